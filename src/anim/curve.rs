@@ -1,0 +1,181 @@
+//! Choosing control frames (spec §2.2.3) and the interpolation weights for
+//! translation and scale (spec §2.2.2).
+
+use serde::{Deserialize, Serialize};
+
+/// Linear or Catmull-Rom. Rotation always uses slerp.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Interpolation {
+    #[default]
+    Linear,
+    Cubic,
+}
+
+/// How Catmull-Rom tangents treat keyframe spacing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Tangents {
+    /// The spec's matrix: tangents 0.5 (P_i - P_{i-2}), whatever the spacing.
+    #[default]
+    Uniform,
+    /// Tangents from the slopes on either side of a key, scaled by the frame
+    /// gaps (see [`time_aware_weights`]). Equal to `Uniform` on evenly spaced
+    /// keys; on uneven keys the velocity no longer jumps at each key.
+    TimeAware,
+}
+
+/// Where a frame falls among the keyframes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Span {
+    /// Exactly on the keyframe with this index (also: past the last one, or
+    /// before the first, which the timeline forbids by keeping frame 0).
+    Key(usize),
+    /// Between keyframes: indices of x0, x1, x2, x3 (x0 may equal x1 and x3
+    /// may equal x2 where fewer than four exist) and t = (x - x1) / (x2 - x1).
+    Between { idx: [usize; 4], t: f32 },
+}
+
+/// Finds the control keyframes for `frame` in the sorted, unique `frames`
+/// (spec §2.2.3, including its corner cases).
+pub fn span(frames: &[u32], frame: u32) -> Span {
+    debug_assert!(!frames.is_empty());
+    match frames.binary_search(&frame) {
+        Ok(i) => Span::Key(i),
+        Err(0) => Span::Key(0),
+        Err(i) if i == frames.len() => Span::Key(i - 1),
+        Err(i2) => {
+            let i1 = i2 - 1;
+            let i0 = i1.saturating_sub(1);
+            let i3 = (i2 + 1).min(frames.len() - 1);
+            let t = (frame - frames[i1]) as f32 / (frames[i2] - frames[i1]) as f32;
+            Span::Between {
+                idx: [i0, i1, i2, i3],
+                t,
+            }
+        }
+    }
+}
+
+/// Weights w such that P(t) = Σ w_k P_k for the control points P_{i-2}..P_{i+1}.
+pub type Weights = [f32; 4];
+
+/// Linear interpolation between x1 and x2, as weights on the four control points.
+pub fn linear_weights(t: f32) -> Weights {
+    [0.0, 1.0 - t, t, 0.0]
+}
+
+/// The spec's Catmull-Rom: ½ [1 t t² t³] M with
+/// M = [[0,2,0,0], [-1,0,1,0], [2,-5,4,-1], [-1,3,-3,1]].
+pub fn catmull_rom_weights(t: f32) -> Weights {
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        0.5 * (-t + 2.0 * t2 - t3),
+        0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
+        0.5 * (t + 4.0 * t2 - 3.0 * t3),
+        0.5 * (-t2 + t3),
+    ]
+}
+
+/// Catmull-Rom with time-aware tangents, as cubic Hermite weights on the four
+/// control points; `x` are their frames.
+///
+/// The tangent at a key, in value per frame, is the mean of the slopes of the
+/// segments on either side (the three-point finite difference; three.js's
+/// `CubicInterpolant` uses the same tangents): m1 = ½((P2−P1)/h + (P1−P0)/h0),
+/// m2 = ½((P3−P2)/h3 + (P2−P1)/h), with h = x2−x1, h0 = x1−x0, h3 = x3−x2,
+/// scaled by h for the unit segment. So the velocity is continuous across every
+/// key, where the uniform form jumps wherever the spacing changes.
+///
+/// A repeated end point (x0 == x1 or x3 == x2) counts as one segment further
+/// out, which keeps the result identical to the uniform form on even spacing,
+/// corner cases included.
+pub fn time_aware_weights(x: [u32; 4], t: f32) -> Weights {
+    let h = (x[2] - x[1]) as f32;
+    let h0 = if x[0] == x[1] {
+        h
+    } else {
+        (x[1] - x[0]) as f32
+    };
+    let h3 = if x[3] == x[2] {
+        h
+    } else {
+        (x[3] - x[2]) as f32
+    };
+    // v1 = -a P0 + (a - ½) P1 + ½ P2,  v2 = -½ P1 + (½ - b) P2 + b P3
+    let a = h / (2.0 * h0);
+    let b = h / (2.0 * h3);
+    let (t2, t3) = (t * t, t * t * t);
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = t3 - 2.0 * t2 + t;
+    let h01 = -2.0 * t3 + 3.0 * t2;
+    let h11 = t3 - t2;
+    [
+        -a * h10,
+        h00 + (a - 0.5) * h10 - 0.5 * h11,
+        h01 + 0.5 * h10 + (0.5 - b) * h11,
+        b * h11,
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spans_follow_the_spec_corner_cases() {
+        let f = [0, 10, 20];
+        assert_eq!(span(&f, 10), Span::Key(1));
+        assert_eq!(span(&f, 25), Span::Key(2));
+        assert_eq!(
+            span(&f, 5),
+            Span::Between {
+                idx: [0, 0, 1, 2],
+                t: 0.5
+            }
+        );
+        assert_eq!(
+            span(&f, 15),
+            Span::Between {
+                idx: [0, 1, 2, 2],
+                t: 0.5
+            }
+        );
+        assert_eq!(span(&[0], 7), Span::Key(0));
+        assert_eq!(
+            span(&[0, 4], 1),
+            Span::Between {
+                idx: [0, 0, 1, 1],
+                t: 0.25
+            }
+        );
+    }
+
+    #[test]
+    fn weights_sum_to_one() {
+        for i in 0..=10 {
+            let t = i as f32 / 10.0;
+            for w in [
+                linear_weights(t),
+                catmull_rom_weights(t),
+                time_aware_weights([0, 3, 10, 11], t),
+            ] {
+                assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+            }
+        }
+    }
+
+    #[test]
+    fn time_aware_equals_uniform_on_even_spacing() {
+        for x in [[0, 5, 10, 15], [0, 0, 5, 10], [0, 5, 10, 10], [3, 3, 6, 6]] {
+            for i in 0..=8 {
+                let t = i as f32 / 8.0;
+                let a = time_aware_weights(x, t);
+                let b = catmull_rom_weights(t);
+                for k in 0..4 {
+                    assert!((a[k] - b[k]).abs() < 1e-6, "{x:?} t={t}: {a:?} vs {b:?}");
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,669 @@
+//! The keyframe file: versioned, human-editable JSON.
+//!
+//! ```json
+//! { "format": "inbetween-keyframes", "version": 1, "fps": 30,
+//!   "nodes": [ { "name": "base", "mesh": { "shape": "cube" }, "children": [] } ],
+//!   "keyframes": [ { "frame": 0, "nodes": { "base": { "rotation_deg": [0, 45, 0] } } } ] }
+//! ```
+//!
+//! The hierarchy is declared once; every keyframe gives every node's transform
+//! by name. Loading checks everything the [`Timeline`] assumes and reports the
+//! first problem with the file name (and line and column where the JSON parser
+//! knows them). Saving writes a temporary file beside the target, syncs it and
+//! renames it over the target, so a failed save never damages the old file.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::fs::{self, File};
+use std::io::{self, Read, Write};
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use serde::de::{Deserializer, MapAccess, Visitor};
+use serde::ser::{SerializeMap, Serializer};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::curve::Tangents;
+use super::scene::{Mesh, Scene, Transform};
+use super::timeline::{DEFAULT_FPS, Timeline};
+use crate::material::{Material, ParamKind, Shader, Shape};
+
+pub const FORMAT: &str = "inbetween-keyframes";
+pub const VERSION: u64 = 1;
+/// Files above this size are refused before reading: a keyframe file for
+/// 10,000 nodes and 16 keyframes is about 20 MiB.
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+/// Frames above this are refused (about 39 days at 30 fps).
+pub const MAX_FRAME: u64 = 100_000_000;
+
+/// A camera set in the file; without one the scene's bounds are framed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    pub eye: [f32; 3],
+    pub target: [f32; 3],
+    #[serde(default = "default_fov")]
+    pub fov_deg: f32,
+}
+
+fn default_fov() -> f32 {
+    40.0
+}
+
+/// A point light set in the file; without one it sits above and behind the camera.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightSpec {
+    pub position: [f32; 3],
+}
+
+/// Everything a keyframe file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Animation {
+    pub timeline: Timeline,
+    pub camera: Option<CameraSpec>,
+    pub light: Option<LightSpec>,
+}
+
+/// A file that could not be loaded or saved: which file, where, and why.
+#[derive(Debug, thiserror::Error)]
+pub struct FileError {
+    pub path: PathBuf,
+    /// 1-based line and column, where the JSON parser gives them.
+    pub position: Option<(usize, usize)>,
+    pub problem: String,
+}
+
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.path.display())?;
+        if let Some((line, column)) = self.position {
+            write!(f, ":{line}:{column}")?;
+        }
+        write!(f, ": {}", self.problem)
+    }
+}
+
+impl FileError {
+    fn new(path: &Path, problem: impl Into<String>) -> Self {
+        FileError {
+            path: path.to_path_buf(),
+            position: None,
+            problem: problem.into(),
+        }
+    }
+
+    fn json(path: &Path, e: serde_json::Error) -> Self {
+        let position = (e.line() > 0).then(|| (e.line(), e.column()));
+        // serde_json appends " at line L column C"; we print the position ourselves.
+        let text = e.to_string();
+        let problem = match text.rfind(" at line ") {
+            Some(i) if position.is_some() => text[..i].to_string(),
+            _ => text,
+        };
+        FileError {
+            path: path.to_path_buf(),
+            position,
+            problem,
+        }
+    }
+}
+
+// ---- on-disk shapes -------------------------------------------------------
+
+#[derive(Deserialize)]
+struct Header {
+    format: Option<Value>,
+    version: Option<Value>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileV1 {
+    format: String,
+    version: u64,
+    #[serde(default = "default_fps")]
+    fps: f32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    length: Option<u64>,
+    #[serde(default, skip_serializing_if = "is_uniform")]
+    tangents: Tangents,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    camera: Option<CameraSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    light: Option<LightSpec>,
+    nodes: Vec<NodeV1>,
+    keyframes: Vec<KeyframeV1>,
+}
+
+fn default_fps() -> f32 {
+    DEFAULT_FPS
+}
+
+fn is_uniform(t: &Tangents) -> bool {
+    *t == Tangents::Uniform
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NodeV1 {
+    name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mesh: Option<MeshV1>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    children: Vec<NodeV1>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshV1 {
+    shape: Shape,
+    #[serde(default = "default_shader")]
+    shader: Shader,
+    #[serde(default, skip_serializing_if = "Entries::is_empty")]
+    params: Entries<Value>,
+}
+
+fn default_shader() -> Shader {
+    Shader::Lambert
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct KeyframeV1 {
+    /// Signed so that a negative frame gets its own message.
+    frame: i64,
+    nodes: Entries<TransformV1>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TransformV1 {
+    #[serde(default, skip_serializing_if = "is_zero")]
+    translation: [f32; 3],
+    #[serde(default, skip_serializing_if = "is_zero")]
+    rotation_deg: [f32; 3],
+    #[serde(default = "ones", skip_serializing_if = "is_one")]
+    scale: [f32; 3],
+}
+
+fn ones() -> [f32; 3] {
+    [1.0; 3]
+}
+
+fn is_zero(v: &[f32; 3]) -> bool {
+    *v == [0.0; 3]
+}
+
+fn is_one(v: &[f32; 3]) -> bool {
+    *v == [1.0; 3]
+}
+
+/// A JSON object read in file order, keeping duplicate keys so that they can
+/// be reported instead of silently overwritten.
+struct Entries<T>(Vec<(String, T)>);
+
+impl<T> Default for Entries<T> {
+    fn default() -> Self {
+        Entries(Vec::new())
+    }
+}
+
+impl<T> Entries<T> {
+    fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Entries<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = Entries<T>;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an object")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = map.next_entry::<String, T>()? {
+                    out.push((k, v));
+                }
+                Ok(Entries(out))
+            }
+        }
+        d.deserialize_map(V(std::marker::PhantomData))
+    }
+}
+
+impl<T: Serialize> Serialize for Entries<T> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+// ---- loading --------------------------------------------------------------
+
+/// Loads a keyframe file.
+pub fn load(path: &Path) -> Result<Animation, FileError> {
+    let io_err = |e: io::Error| FileError::new(path, format!("cannot read: {e}"));
+    let file = File::open(path).map_err(io_err)?;
+    let size = file.metadata().map_err(io_err)?.len();
+    if size > MAX_FILE_BYTES {
+        return Err(too_large(path, size));
+    }
+    let mut text = String::new();
+    // take() guards against a file that grows while we read it.
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| match e.kind() {
+            io::ErrorKind::InvalidData => FileError::new(path, "not UTF-8 text"),
+            _ => io_err(e),
+        })?;
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_large(path, text.len() as u64));
+    }
+    parse(&text, path)
+}
+
+fn too_large(path: &Path, size: u64) -> FileError {
+    FileError::new(
+        path,
+        format!(
+            "file is {size} bytes; keyframe files are limited to {} MiB",
+            MAX_FILE_BYTES >> 20
+        ),
+    )
+}
+
+/// Parses keyframe-file text; `origin` names it in errors.
+pub fn parse(text: &str, origin: &Path) -> Result<Animation, FileError> {
+    let header: Header = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
+    match header.format {
+        Some(Value::String(f)) if f == FORMAT => {}
+        Some(other) => {
+            return Err(FileError::new(
+                origin,
+                format!(
+                    "not an inbetween keyframe file: \"format\" is {other}, expected \"{FORMAT}\""
+                ),
+            ));
+        }
+        None => {
+            return Err(FileError::new(
+                origin,
+                format!("not an inbetween keyframe file: no \"format\": \"{FORMAT}\" at the top"),
+            ));
+        }
+    }
+    match header.version {
+        Some(Value::Number(n)) if n.as_u64() == Some(VERSION) => {}
+        Some(v) => {
+            return Err(FileError::new(
+                origin,
+                format!("file version {v} is not supported; this build reads version {VERSION}"),
+            ));
+        }
+        None => return Err(FileError::new(origin, "no \"version\" at the top")),
+    }
+    let file: FileV1 = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
+    build(file).map_err(|problem| FileError::new(origin, problem))
+}
+
+fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, String> {
+    let v = Vec3::from(v);
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{}: {v} is not a finite number", what()))
+    }
+}
+
+fn build(file: FileV1) -> Result<Animation, String> {
+    if !(file.fps.is_finite() && file.fps > 0.0) {
+        return Err(format!("fps must be a positive number, not {}", file.fps));
+    }
+    if file.nodes.is_empty() {
+        return Err("the scene has no nodes".into());
+    }
+    let mut scene = Scene::new();
+    fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), String> {
+        let mesh = node.mesh.map(|m| mesh(&node.name, m)).transpose()?;
+        let index = scene.add(&node.name, parent, mesh)?;
+        for child in node.children {
+            add(scene, child, Some(index))?;
+        }
+        Ok(())
+    }
+    for node in file.nodes {
+        add(&mut scene, node, None)?;
+    }
+    let names: HashMap<&str, usize> = scene
+        .nodes()
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.name.as_str(), i))
+        .collect();
+
+    let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(file.keyframes.len());
+    for key in file.keyframes {
+        if key.frame < 0 {
+            return Err(format!("keyframe frame {} is negative", key.frame));
+        }
+        if key.frame as u64 > MAX_FRAME {
+            return Err(format!(
+                "keyframe frame {} is beyond the last allowed frame {MAX_FRAME}",
+                key.frame
+            ));
+        }
+        let frame = key.frame as u32;
+        if keys.iter().any(|(f, _)| *f == frame) {
+            return Err(format!("two keyframes at frame {frame}"));
+        }
+        let mut slots: Vec<Option<Transform>> = vec![None; scene.len()];
+        for (name, t) in key.nodes.0 {
+            let &i = names
+                .get(name.as_str())
+                .ok_or_else(|| format!("keyframe at frame {frame}: unknown node `{name}`"))?;
+            if slots[i].is_some() {
+                return Err(format!(
+                    "keyframe at frame {frame} lists node `{name}` twice"
+                ));
+            }
+            let at = |field: &str| format!("keyframe at frame {frame}, node `{name}`, {field}");
+            slots[i] = Some(Transform {
+                translation: vec3(t.translation, || at("translation"))?,
+                rotation_deg: vec3(t.rotation_deg, || at("rotation_deg"))?,
+                scale: vec3(t.scale, || at("scale"))?,
+            });
+        }
+        let transforms = slots
+            .into_iter()
+            .enumerate()
+            .map(|(i, t)| {
+                t.ok_or_else(|| {
+                    format!(
+                        "keyframe at frame {frame} has no transform for node `{}`",
+                        scene.nodes()[i].name
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        keys.push((frame, transforms));
+    }
+    let first = keys
+        .iter()
+        .position(|(f, _)| *f == 0)
+        .ok_or("no keyframe at frame 0 (every animation starts with one)")?;
+    let (_, first) = keys.swap_remove(first);
+    let mut timeline = Timeline::new(scene, first).map_err(|e| e.to_string())?;
+    timeline.set_fps(file.fps).map_err(|e| e.to_string())?;
+    timeline.set_tangents(file.tangents);
+    for (frame, transforms) in keys {
+        timeline
+            .set_keyframe(frame, transforms)
+            .map_err(|e| e.to_string())?;
+    }
+    if let Some(length) = file.length {
+        if length <= timeline.last_frame() as u64 {
+            return Err(format!(
+                "length {length} ends before the keyframe at frame {}",
+                timeline.last_frame()
+            ));
+        }
+        timeline.set_length(length.min(MAX_FRAME + 1) as u32);
+    }
+    if let Some(c) = &file.camera {
+        let eye = vec3(c.eye, || "camera eye".into())?;
+        let target = vec3(c.target, || "camera target".into())?;
+        if eye == target {
+            return Err("camera eye and target are the same point".into());
+        }
+        if !(c.fov_deg > 1.0 && c.fov_deg < 170.0) {
+            return Err(format!("camera fov_deg {} is outside (1, 170)", c.fov_deg));
+        }
+    }
+    if let Some(l) = &file.light {
+        vec3(l.position, || "light position".into())?;
+    }
+    Ok(Animation {
+        timeline,
+        camera: file.camera,
+        light: file.light,
+    })
+}
+
+fn mesh(node: &str, m: MeshV1) -> Result<Mesh, String> {
+    let mut material = Material::new(m.shader);
+    for (name, value) in m.params.0 {
+        let numbers: Vec<f32> = match &value {
+            Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
+            Value::Array(items) => items
+                .iter()
+                .map(|v| v.as_f64().map(|f| f as f32))
+                .collect::<Option<_>>()
+                .ok_or_else(|| format!("node `{node}`: parameter `{name}` must hold numbers"))?,
+            other => {
+                return Err(format!(
+                    "node `{node}`: parameter `{name}` must be a number or [r, g, b], not {other}"
+                ));
+            }
+        };
+        material
+            .set(&name, &numbers)
+            .map_err(|e| format!("node `{node}`: {e}"))?;
+    }
+    Ok(Mesh {
+        shape: m.shape,
+        material,
+    })
+}
+
+// ---- saving ---------------------------------------------------------------
+
+fn to_file(anim: &Animation) -> FileV1 {
+    let tl = &anim.timeline;
+    let scene = tl.scene();
+    fn node(scene: &Scene, i: usize) -> NodeV1 {
+        let n = &scene.nodes()[i];
+        NodeV1 {
+            name: n.name.clone(),
+            mesh: n.mesh.map(|m| MeshV1 {
+                shape: m.shape,
+                shader: m.material.shader,
+                params: Entries(
+                    m.material
+                        .shader
+                        .params()
+                        .iter()
+                        .map(|p| {
+                            let v = m.material.get(p.name).expect("own parameter");
+                            let value = match p.kind {
+                                ParamKind::Color => serde_json::json!(v),
+                                ParamKind::Scalar { .. } => serde_json::json!(v[0]),
+                            };
+                            (p.name.to_string(), value)
+                        })
+                        .collect(),
+                ),
+            }),
+            children: scene.children(Some(i)).map(|c| node(scene, c)).collect(),
+        }
+    }
+    FileV1 {
+        format: FORMAT.into(),
+        version: VERSION,
+        fps: tl.fps(),
+        length: Some(tl.length() as u64),
+        tangents: tl.tangents(),
+        camera: anim.camera,
+        light: anim.light,
+        nodes: scene.children(None).map(|r| node(scene, r)).collect(),
+        keyframes: tl
+            .frames()
+            .iter()
+            .map(|&frame| KeyframeV1 {
+                frame: frame as i64,
+                nodes: Entries(
+                    scene
+                        .nodes()
+                        .iter()
+                        .zip(tl.keyframe(frame).expect("listed frame").transforms())
+                        .map(|(n, t)| {
+                            (
+                                n.name.clone(),
+                                TransformV1 {
+                                    translation: t.translation.into(),
+                                    rotation_deg: t.rotation_deg.into(),
+                                    scale: t.scale.into(),
+                                },
+                            )
+                        })
+                        .collect(),
+                ),
+            })
+            .collect(),
+    }
+}
+
+/// The file's text: JSON indented by two spaces, with arrays of numbers and
+/// short objects kept on one line so that keyframes stay readable.
+pub fn to_text(anim: &Animation) -> String {
+    let mut value = serde_json::to_value(to_file(anim)).expect("keyframe file serialises");
+    tidy_numbers(&mut value);
+    let mut out = String::new();
+    write_value(&mut out, &value, 0);
+    out.push('\n');
+    out
+}
+
+/// Every float in the file comes from an f32; give it the f32's shortest
+/// decimal form, so that 0.1 is saved as 0.1 and not 0.10000000149011612.
+/// Parsing it back gives the same f32.
+fn tidy_numbers(value: &mut Value) {
+    match value {
+        Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().unwrap_or_default() as f32;
+            if let Some(tidy) = x
+                .to_string()
+                .parse::<f64>()
+                .ok()
+                .and_then(serde_json::Number::from_f64)
+            {
+                *n = tidy;
+            }
+        }
+        Value::Array(items) => items.iter_mut().for_each(tidy_numbers),
+        Value::Object(map) => map.values_mut().for_each(tidy_numbers),
+        _ => {}
+    }
+}
+
+fn inline(value: &Value) -> String {
+    match value {
+        Value::Array(items) => {
+            let parts: Vec<_> = items.iter().map(inline).collect();
+            format!("[{}]", parts.join(", "))
+        }
+        Value::Object(map) => {
+            let parts: Vec<_> = map
+                .iter()
+                .map(|(k, v)| format!("{}: {}", Value::String(k.clone()), inline(v)))
+                .collect();
+            format!("{{ {} }}", parts.join(", "))
+        }
+        scalar => scalar.to_string(),
+    }
+}
+
+fn write_value(out: &mut String, value: &Value, indent: usize) {
+    const WIDTH: usize = 120;
+    // Inline what fits on a line and holds no object: transforms, colours,
+    // parameter lists. Lists of nodes and keyframes are always expanded.
+    let holds_object = match value {
+        Value::Array(items) => items.iter().any(Value::is_object),
+        Value::Object(map) => map
+            .values()
+            .any(|v| v.is_object() || v.as_array().is_some_and(|a| a.iter().any(Value::is_object))),
+        _ => false,
+    };
+    let flat = inline(value);
+    if indent * 2 + flat.len() <= WIDTH && !holds_object {
+        out.push_str(&flat);
+        return;
+    }
+    let pad = "  ".repeat(indent + 1);
+    match value {
+        Value::Array(items) => {
+            out.push_str("[\n");
+            for (i, item) in items.iter().enumerate() {
+                out.push_str(&pad);
+                write_value(out, item, indent + 1);
+                out.push_str(if i + 1 < items.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&"  ".repeat(indent));
+            out.push(']');
+        }
+        Value::Object(map) => {
+            out.push_str("{\n");
+            for (i, (k, v)) in map.iter().enumerate() {
+                out.push_str(&pad);
+                out.push_str(&Value::String(k.clone()).to_string());
+                out.push_str(": ");
+                write_value(out, v, indent + 1);
+                out.push_str(if i + 1 < map.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&"  ".repeat(indent));
+            out.push('}');
+        }
+        _ => out.push_str(&flat),
+    }
+}
+
+/// Saves atomically: nothing at `path` changes unless the whole file was written.
+pub fn save(anim: &Animation, path: &Path) -> Result<(), FileError> {
+    let text = to_text(anim);
+    atomic_write(path, |w| w.write_all(text.as_bytes()))
+}
+
+/// Writes a file through `write`, into a temporary file in the same folder
+/// that is synced and then renamed over `path`. On any failure the temporary
+/// file is removed and `path` is left as it was.
+pub fn atomic_write(
+    path: &Path,
+    write: impl FnOnce(&mut File) -> io::Result<()>,
+) -> Result<(), FileError> {
+    let fail =
+        |what: &str, e: io::Error| FileError::new(path, format!("cannot save ({what}): {e}"));
+    let name = path
+        .file_name()
+        .ok_or_else(|| FileError::new(path, "cannot save: the path names no file"))?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".tmp-{}", std::process::id()));
+    let tmp = dir.join(tmp_name);
+    let result = (|| {
+        let mut f = File::create(&tmp).map_err(|e| fail("creating a temporary file", e))?;
+        write(&mut f).map_err(|e| fail("writing", e))?;
+        f.sync_all().map_err(|e| fail("syncing", e))?;
+        drop(f);
+        fs::rename(&tmp, path).map_err(|e| fail("renaming the temporary file", e))?;
+        // Make the rename itself durable; not every filesystem lets us open a folder.
+        if let Ok(d) = File::open(&dir) {
+            let _ = d.sync_all();
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}

@@ -1,0 +1,115 @@
+//! World matrices for drawing: the hierarchy flattened depth-first.
+
+use glam::{Affine3A, Mat4, Quat, Vec3, Vec3A};
+
+use super::curve::Interpolation;
+use super::scene::{Mesh, Scene, Transform};
+use super::timeline::Timeline;
+
+const NO_PARENT: u32 = u32::MAX;
+
+/// Every node of a scene with its world matrix (parent world × T·R·S), in
+/// depth-first order: what the renderer draws. Reuse one `Pose` across frames;
+/// updating it allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct Pose {
+    world: Vec<Affine3A>,
+    parents: Vec<u32>,
+    meshes: Vec<Option<Mesh>>,
+    revision: u64,
+}
+
+impl Pose {
+    /// A pose of `scene` with identity matrices.
+    pub fn new(scene: &Scene) -> Self {
+        let mut pose = Pose::default();
+        pose.reset(scene);
+        pose
+    }
+
+    fn reset(&mut self, scene: &Scene) {
+        self.world = vec![Affine3A::IDENTITY; scene.len()];
+        self.parents = scene
+            .nodes()
+            .iter()
+            .map(|n| n.parent.map_or(NO_PARENT, |p| p as u32))
+            .collect();
+        self.meshes = scene.nodes().iter().map(|n| n.mesh).collect();
+        self.revision = scene.revision();
+    }
+
+    /// Matches the pose to the scene's nodes and meshes (a number compare when they match).
+    fn sync(&mut self, scene: &Scene) {
+        if self.revision != scene.revision() || self.world.len() != scene.len() {
+            self.reset(scene);
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.world.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.world.is_empty()
+    }
+
+    /// World matrix of a node.
+    pub fn world(&self, node: usize) -> Mat4 {
+        Mat4::from(self.world[node])
+    }
+
+    /// The nodes that have a mesh, in depth-first order: (node, world matrix, mesh).
+    pub fn draws(&self) -> impl Iterator<Item = (usize, Mat4, &Mesh)> {
+        self.meshes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.as_ref().map(|m| (i, Mat4::from(self.world[i]), m)))
+    }
+
+    #[inline(always)]
+    fn set_local(&mut self, node: usize, translation: Vec3A, rotation: Quat, scale: Vec3A) {
+        let local =
+            Affine3A::from_scale_rotation_translation(scale.into(), rotation, translation.into());
+        let parent = self.parents[node];
+        self.world[node] = if parent == NO_PARENT {
+            local
+        } else {
+            self.world[parent as usize] * local
+        };
+    }
+
+    /// Poses the timeline's scene at `frame`.
+    pub fn update(&mut self, timeline: &Timeline, frame: u32, mode: Interpolation) {
+        self.sync(timeline.scene());
+        timeline.for_each_local(frame, mode, |n, t, r, s| self.set_local(n, t, r, s));
+    }
+
+    /// Poses `scene` with explicit local transforms (the editor's working pose).
+    pub fn update_from(&mut self, scene: &Scene, transforms: &[Transform]) {
+        self.sync(scene);
+        for (n, tr) in transforms.iter().enumerate().take(scene.len()) {
+            self.set_local(n, tr.translation.into(), tr.rotation(), tr.scale.into());
+        }
+    }
+
+    /// Axis-aligned world bounds of all meshes (each fills at most [-1, 1]^3 in
+    /// model space), or None without meshes.
+    pub fn mesh_bounds(&self) -> Option<(Vec3, Vec3)> {
+        let mut out: Option<(Vec3, Vec3)> = None;
+        for (_, world, _) in self.draws() {
+            for i in 0..8 {
+                let corner = Vec3::new(
+                    if i & 1 == 0 { -1.0 } else { 1.0 },
+                    if i & 2 == 0 { -1.0 } else { 1.0 },
+                    if i & 4 == 0 { -1.0 } else { 1.0 },
+                );
+                let p = world.transform_point3(corner);
+                out = Some(match out {
+                    Some((lo, hi)) => (lo.min(p), hi.max(p)),
+                    None => (p, p),
+                });
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,245 @@
+//! Euler angles, quaternions and slerp, written out per the spec (§2.2.4)
+//! rather than taken from glam: glam stores the quaternion, we do the maths.
+
+use std::f32::consts::{FRAC_PI_2, PI};
+
+use glam::{Quat, Vec3, Vec4};
+
+/// Euler angles (a, b, c) in radians to the quaternion q = qz * qy * qx, where
+/// qx = <cos(a/2), sin(a/2)(1,0,0)> and likewise for y and z (spec §2.2.4).
+///
+/// The product is expanded by hand; `tests::euler_matches_the_spec_product`
+/// checks it against the three axis quaternions multiplied out.
+pub fn euler_to_quat(euler: Vec3) -> Quat {
+    let (sx, cx) = (euler.x * 0.5).sin_cos();
+    let (sy, cy) = (euler.y * 0.5).sin_cos();
+    let (sz, cz) = (euler.z * 0.5).sin_cos();
+    Quat::from_xyzw(
+        sx * cy * cz - cx * sy * sz,
+        cx * sy * cz + sx * cy * sz,
+        cx * cy * sz - sx * sy * cz,
+        cx * cy * cz + sx * sy * sz,
+    )
+}
+
+/// |sin b| above which the pitch is treated as exactly ±90° (within about 0.08°).
+const GIMBAL_LOCK: f32 = 1.0 - 1e-6;
+
+/// Quaternion <w, x, y, z> to Euler angles (a, b, c) in radians by the spec's
+/// formula. The asin argument is clamped to [-1, 1] so that rounding at
+/// ±90° pitch gives ±π/2 instead of NaN.
+///
+/// At ±90° pitch (gimbal lock) only a − c (or a + c) is defined and both
+/// atan2 calls of the formula divide noise by noise. There we return c = 0 and
+/// a = 2 atan2(x, w), which expands q = qz qy qx with c = 0 back exactly, so the
+/// angles still describe the same rotation.
+pub fn quat_to_euler(q: Quat) -> Vec3 {
+    let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+    let sin_b = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0);
+    if sin_b.abs() >= GIMBAL_LOCK {
+        let a = 2.0 * x.atan2(w);
+        let a = (a + PI).rem_euclid(2.0 * PI) - PI;
+        return Vec3::new(a, FRAC_PI_2.copysign(sin_b), 0.0);
+    }
+    Vec3::new(
+        (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y)),
+        sin_b.asin(),
+        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)),
+    )
+}
+
+/// Above this |cos θ| the two rotations are within about 1.8° of each other,
+/// where sin θ is too small to divide by safely: slerp falls back to a
+/// normalised linear blend, which differs from the true arc by under 1e-6 there.
+pub const SLERP_LINEAR_THRESHOLD: f32 = 0.9995;
+
+/// Spherical linear interpolation from `a` (t = 0) to `b` (t = 1) along the
+/// shorter arc, with a unit-length result.
+///
+/// With cos θ = a·b (negating b when that is negative, since q and −q are the
+/// same rotation), slerp is a·sin((1−t)θ)/sin θ + b·sin(tθ)/sin θ. We use
+/// sin((1−t)θ) = sin θ cos(tθ) − cos θ sin(tθ) and sin θ = √(1 − cos²θ), so
+/// each call needs one acos and one sine and cosine, all of angles in
+/// [0, π/2]; there the polynomials below are accurate to about 1e-7, as good
+/// as f32 gets, and several times cheaper than the libm calls.
+#[inline]
+pub fn slerp(a: Quat, b: Quat, t: f32) -> Quat {
+    let (wa, wb) = slerp_weights(Vec4::splat(a.dot(b)), t);
+    a * wa.x + b * wb.x
+}
+
+/// The slerp weights on a and b for four rotation pairs at once, given their
+/// dot products `cos` (the sign of the b weight carries the shortest-path flip).
+/// Lane-parallel and branch-free: the timeline runs four nodes through it per
+/// step, and [`slerp`] one. Above [`SLERP_LINEAR_THRESHOLD`] the weights are
+/// 1 − t and t.
+///
+/// The weights are normalised so that wa·a + wb·b has unit length, using
+/// |wa·a + wb·b|² = wa² + wb² + 2·wa·wb·(a·b) for unit a and b; that costs a
+/// quarter of a square root per rotation instead of one.
+#[inline(always)]
+pub(crate) fn slerp_weights(cos: Vec4, t: f32) -> (Vec4, Vec4) {
+    let sign = Vec4::ONE.copysign(cos);
+    let cos = cos.abs().min(Vec4::ONE);
+    let theta = acos_unit(cos);
+    let sin = (Vec4::ONE - cos * cos).sqrt();
+    let (s, c) = sin_cos_quadrant(theta * t);
+    let near = cos.cmpgt(Vec4::splat(SLERP_LINEAR_THRESHOLD));
+    // sin may be 0 when near: the quotient is then discarded.
+    let wb = Vec4::select(near, Vec4::splat(t), s / sin);
+    let wa = Vec4::select(near, Vec4::splat(1.0 - t), c - cos * wb);
+    let inv_len = (wa * wa + wb * wb + 2.0 * wa * wb * cos).sqrt().recip();
+    (wa * inv_len, wb * (sign * inv_len))
+}
+
+/// acos(x) for x in [0, 1]: √(1−x)·P(x) with the degree-7 polynomial of
+/// Abramowitz & Stegun, Handbook of Mathematical Functions, 4.4.46
+/// (absolute error ≤ 2e-8).
+#[inline(always)]
+fn acos_unit(x: Vec4) -> Vec4 {
+    const A: [f32; 8] = [
+        FRAC_PI_2, // A&S give 1.5707963050: the same f32
+        -0.214_598_8,
+        0.088_978_99,
+        -0.050_174_303,
+        0.030_891_88,
+        -0.017_088_126,
+        0.006_670_09,
+        -0.001_262_491_1,
+    ];
+    let p = horner(x, &A);
+    (Vec4::ONE - x).max(Vec4::ZERO).sqrt() * p
+}
+
+/// Σ c[k] x^k, innermost first.
+#[inline(always)]
+fn horner(x: Vec4, c: &[f32]) -> Vec4 {
+    c.iter()
+        .rev()
+        .fold(Vec4::ZERO, |acc, &k| acc * x + Vec4::splat(k))
+}
+
+/// (sin x, cos x) for x in [0, π/2] by their Taylor series to x¹¹ and x¹²
+/// (truncation error below 6e-8 on that interval).
+#[inline(always)]
+fn sin_cos_quadrant(x: Vec4) -> (Vec4, Vec4) {
+    const S: [f32; 6] = [
+        1.0,
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+    ];
+    const C: [f32; 7] = [
+        1.0,
+        -0.5,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+    ];
+    let x2 = x * x;
+    (x * horner(x2, &S), horner(x2, &C))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Mat3;
+
+    fn axis_product(e: Vec3) -> Quat {
+        let qx = Quat::from_xyzw((e.x / 2.0).sin(), 0.0, 0.0, (e.x / 2.0).cos());
+        let qy = Quat::from_xyzw(0.0, (e.y / 2.0).sin(), 0.0, (e.y / 2.0).cos());
+        let qz = Quat::from_xyzw(0.0, 0.0, (e.z / 2.0).sin(), (e.z / 2.0).cos());
+        qz * qy * qx
+    }
+
+    #[test]
+    fn euler_matches_the_spec_product() {
+        for e in [
+            Vec3::new(0.3, -1.1, 2.0),
+            Vec3::new(-2.9, 0.2, 0.7),
+            Vec3::new(1.0, 1.5, -3.0),
+        ] {
+            let a = euler_to_quat(e);
+            let b = axis_product(e);
+            assert!((a - b).length() < 1e-6, "{a:?} vs {b:?}");
+        }
+    }
+
+    #[test]
+    fn rotation_matrix_is_rz_ry_rx() {
+        let e = Vec3::new(0.4, -0.9, 1.3);
+        let m = Mat3::from_quat(euler_to_quat(e));
+        let r =
+            Mat3::from_rotation_z(e.z) * Mat3::from_rotation_y(e.y) * Mat3::from_rotation_x(e.x);
+        assert!(m.abs_diff_eq(r, 1e-6), "{m:?} vs {r:?}");
+    }
+
+    #[test]
+    fn euler_at_gimbal_lock_is_finite() {
+        for pitch in [FRAC_PI_2, -FRAC_PI_2] {
+            let e = quat_to_euler(euler_to_quat(Vec3::new(0.3, pitch, 0.2)));
+            assert!(e.is_finite(), "{e:?}");
+            assert!((e.y.abs() - FRAC_PI_2).abs() < 1e-3, "{e:?}");
+            // The rotation survives even though the split between a and c does not.
+            let back = euler_to_quat(e);
+            assert!(back.dot(euler_to_quat(Vec3::new(0.3, pitch, 0.2))).abs() > 0.9999);
+        }
+    }
+
+    #[test]
+    fn polynomials_match_libm() {
+        for i in 0..=1000 {
+            let x = i as f32 / 1000.0;
+            assert!(
+                (acos_unit(Vec4::splat(x)).x - x.acos()).abs() < 3e-7,
+                "acos {x}"
+            );
+            let a = x * FRAC_PI_2;
+            let (s, c) = sin_cos_quadrant(Vec4::splat(a));
+            let (s, c) = (s.w, c.w);
+            assert!(
+                (s - a.sin()).abs() < 2e-7 && (c - a.cos()).abs() < 2e-7,
+                "sin_cos {a}"
+            );
+        }
+    }
+
+    #[test]
+    fn slerp_matches_the_textbook_formula() {
+        let a = euler_to_quat(Vec3::new(0.3, -1.2, 0.8));
+        let b = euler_to_quat(Vec3::new(-0.5, 0.4, 2.1));
+        let theta = a.dot(b).abs().acos();
+        let b = if a.dot(b) < 0.0 { -b } else { b };
+        for i in 0..=10 {
+            let t = i as f32 / 10.0;
+            let want =
+                (a * ((1.0 - t) * theta).sin() + b * (t * theta).sin()) * (1.0 / theta.sin());
+            assert!((slerp(a, b, t) - want).length() < 1e-6, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn slerp_fallback_for_nearly_equal_rotations() {
+        let a = Quat::from_rotation_y(0.5);
+        let b = Quat::from_rotation_y(0.5 + 1e-4);
+        let q = slerp(a, b, 0.5);
+        assert!((q.length() - 1.0).abs() < 1e-6);
+        assert!(q.angle_between(Quat::from_rotation_y(0.5 + 5e-5)) < 1e-4);
+        assert_eq!(slerp(a, a, 0.3), a);
+    }
+
+    #[test]
+    fn slerp_takes_the_short_way_round() {
+        let a = Quat::from_rotation_z(0.1);
+        let b = -Quat::from_rotation_z(0.3); // same rotation as +, dot < 0
+        let mid = slerp(a, b, 0.5);
+        assert!(mid.angle_between(Quat::from_rotation_z(0.2)) < 1e-5);
+        // Opposite ends of a half turn still give unit quaternions.
+        let h = slerp(Quat::IDENTITY, Quat::from_rotation_x(PI), 0.5);
+        assert!((h.length() - 1.0).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,306 @@
+//! Keyframes over time and interpolation between them (spec §2.2).
+
+use glam::{Quat, Vec3, Vec3A, Vec4};
+
+use super::curve::{self, Interpolation, Span, Tangents, Weights};
+use super::rotation::{quat_to_euler, slerp_weights};
+use super::scene::{Scene, Transform};
+
+pub const DEFAULT_FPS: f32 = 30.0;
+
+/// One node's interpolated local transform. `rotation_deg` is what the spec's
+/// Scene API returns; `rotation` is the quaternion it was computed from, and
+/// what the model matrix is built from (no lossy Euler round trip).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub translation: Vec3,
+    pub rotation: Quat,
+    pub rotation_deg: Vec3,
+    pub scale: Vec3,
+}
+
+/// A node's keyframed values as interpolation reads them: the quaternion
+/// derived once from the Euler angles, and SIMD-friendly vectors, 48 bytes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct KeyValue {
+    rotation: Quat,
+    translation: Vec3A,
+    scale: Vec3A,
+}
+
+/// Every node's transform at one frame, in scene order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Keyframe {
+    transforms: Vec<Transform>,
+    values: Vec<KeyValue>,
+}
+
+impl Keyframe {
+    pub fn new(transforms: Vec<Transform>) -> Self {
+        let values = transforms
+            .iter()
+            .map(|t| KeyValue {
+                rotation: t.rotation(),
+                translation: t.translation.into(),
+                scale: t.scale.into(),
+            })
+            .collect();
+        Keyframe { transforms, values }
+    }
+
+    pub fn transforms(&self) -> &[Transform] {
+        &self.transforms
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TimelineError {
+    #[error("frame 0 is the first keyframe and cannot be removed")]
+    RemoveFrameZero,
+    #[error("there is no keyframe at frame {0}")]
+    NoKeyframe(u32),
+    #[error("a keyframe has {got} node transforms but the scene has {want} nodes")]
+    WrongNodeCount { got: usize, want: usize },
+    #[error("a transform at frame {0} is not finite")]
+    NotFinite(u32),
+    #[error("fps must be a positive number, not {0}")]
+    BadFps(f32),
+}
+
+/// The hierarchy, its keyframes, fps and length.
+///
+/// Invariants: a keyframe at frame 0 always exists; every keyframe has one
+/// transform per scene node; `frames` is sorted and unique.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Timeline {
+    scene: Scene,
+    frames: Vec<u32>,
+    keys: Vec<Keyframe>,
+    fps: f32,
+    length: u32,
+    tangents: Tangents,
+}
+
+impl Timeline {
+    /// A timeline whose frame 0 holds `first`.
+    pub fn new(scene: Scene, first: Vec<Transform>) -> Result<Self, TimelineError> {
+        let mut tl = Timeline {
+            scene,
+            frames: Vec::new(),
+            keys: Vec::new(),
+            fps: DEFAULT_FPS,
+            length: 1,
+            tangents: Tangents::Uniform,
+        };
+        tl.set_keyframe(0, first)?;
+        Ok(tl)
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Changes a node's mesh (shape, shader, parameters). The hierarchy itself
+    /// is fixed once the timeline exists, so keyframes always match it.
+    pub fn set_mesh(&mut self, node: usize, mesh: Option<super::scene::Mesh>) {
+        self.scene.set_mesh(node, mesh);
+    }
+
+    pub fn fps(&self) -> f32 {
+        self.fps
+    }
+
+    pub fn set_fps(&mut self, fps: f32) -> Result<(), TimelineError> {
+        if !(fps.is_finite() && fps > 0.0) {
+            return Err(TimelineError::BadFps(fps));
+        }
+        self.fps = fps;
+        Ok(())
+    }
+
+    /// Number of frames: playback covers 0..length. Always past the last keyframe.
+    pub fn length(&self) -> u32 {
+        self.length
+    }
+
+    /// Sets the length, but never below last keyframe + 1.
+    pub fn set_length(&mut self, length: u32) {
+        self.length = length.max(self.last_frame() + 1);
+    }
+
+    pub fn last_frame(&self) -> u32 {
+        *self.frames.last().expect("frame 0 always exists")
+    }
+
+    pub fn tangents(&self) -> Tangents {
+        self.tangents
+    }
+
+    pub fn set_tangents(&mut self, tangents: Tangents) {
+        self.tangents = tangents;
+    }
+
+    /// Keyframe frames, ascending; the first is always 0.
+    pub fn frames(&self) -> &[u32] {
+        &self.frames
+    }
+
+    pub fn keyframe(&self, frame: u32) -> Option<&Keyframe> {
+        self.frames
+            .binary_search(&frame)
+            .ok()
+            .map(|i| &self.keys[i])
+    }
+
+    /// Adds a keyframe, or replaces the one at the same frame.
+    pub fn set_keyframe(
+        &mut self,
+        frame: u32,
+        transforms: Vec<Transform>,
+    ) -> Result<(), TimelineError> {
+        if transforms.len() != self.scene.len() {
+            return Err(TimelineError::WrongNodeCount {
+                got: transforms.len(),
+                want: self.scene.len(),
+            });
+        }
+        if !transforms.iter().all(Transform::is_finite) {
+            return Err(TimelineError::NotFinite(frame));
+        }
+        let key = Keyframe::new(transforms);
+        match self.frames.binary_search(&frame) {
+            Ok(i) => self.keys[i] = key,
+            Err(i) => {
+                self.frames.insert(i, frame);
+                self.keys.insert(i, key);
+            }
+        }
+        self.length = self.length.max(frame + 1);
+        Ok(())
+    }
+
+    /// Removes a keyframe. Frame 0 is refused, as is a frame with no keyframe.
+    pub fn remove_keyframe(&mut self, frame: u32) -> Result<(), TimelineError> {
+        if frame == 0 {
+            return Err(TimelineError::RemoveFrameZero);
+        }
+        let i = self
+            .frames
+            .binary_search(&frame)
+            .map_err(|_| TimelineError::NoKeyframe(frame))?;
+        self.frames.remove(i);
+        self.keys.remove(i);
+        Ok(())
+    }
+
+    /// Where `frame` falls and the weights on the four control keyframes for
+    /// translation and scale; slerp runs between the middle two at `t`.
+    fn weights(
+        &self,
+        frame: u32,
+        mode: Interpolation,
+    ) -> Result<usize, ([usize; 4], Weights, f32)> {
+        match curve::span(&self.frames, frame) {
+            Span::Key(i) => Ok(i),
+            Span::Between { idx, t } => {
+                let w = match (mode, self.tangents) {
+                    (Interpolation::Linear, _) => curve::linear_weights(t),
+                    (Interpolation::Cubic, Tangents::Uniform) => curve::catmull_rom_weights(t),
+                    (Interpolation::Cubic, Tangents::TimeAware) => {
+                        curve::time_aware_weights(idx.map(|i| self.frames[i]), t)
+                    }
+                };
+                Err((idx, w, t))
+            }
+        }
+    }
+
+    /// Calls `f(node, translation, rotation, scale)` for every node's local
+    /// transform at `frame`, in scene order. The shared core of [`Self::sample`]
+    /// and pose updates.
+    #[inline]
+    pub(crate) fn for_each_local(
+        &self,
+        frame: u32,
+        mode: Interpolation,
+        mut f: impl FnMut(usize, Vec3A, Quat, Vec3A),
+    ) {
+        match self.weights(frame, mode) {
+            Ok(i) => {
+                for (n, v) in self.keys[i].values.iter().enumerate() {
+                    f(n, v.translation, v.rotation, v.scale);
+                }
+            }
+            Err((idx, w, t)) => {
+                let len = self.scene.len();
+                let [k0, k1, k2, k3] = idx.map(|i| &self.keys[i].values[..len]);
+                let blend = |a: Vec3A, b: Vec3A, c: Vec3A, d: Vec3A| {
+                    a * w[0] + b * w[1] + c * w[2] + d * w[3]
+                };
+                // Slerp weights first, for a block of nodes, four per step: the
+                // steps are independent, so the CPU overlaps their long chains
+                // of arithmetic. Then blend and hand out each node of the block.
+                const LANES: usize = 4;
+                const BLOCK: usize = 64;
+                let mut wa = [Vec4::ZERO; BLOCK / LANES];
+                let mut wb = [Vec4::ZERO; BLOCK / LANES];
+                for start in (0..len).step_by(BLOCK) {
+                    let end = (start + BLOCK).min(len);
+                    for (step, base) in (start..end).step_by(LANES).enumerate() {
+                        let mut cos = [1.0f32; LANES];
+                        for (k, c) in cos.iter_mut().enumerate().take(end - base) {
+                            *c = k1[base + k].rotation.dot(k2[base + k].rotation);
+                        }
+                        (wa[step], wb[step]) = slerp_weights(Vec4::from_array(cos), t);
+                    }
+                    for n in start..end {
+                        let (a, b, c, d) = (&k0[n], &k1[n], &k2[n], &k3[n]);
+                        let (step, lane) = ((n - start) / LANES, (n - start) % LANES);
+                        let rotation = b.rotation * wa[step][lane] + c.rotation * wb[step][lane];
+                        let translation =
+                            blend(a.translation, b.translation, c.translation, d.translation);
+                        let scale = blend(a.scale, b.scale, c.scale, d.scale);
+                        f(n, translation, rotation, scale);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The interpolated scene at `frame`, like the spec's
+    /// `getLinearlyInterpolatedScene` / `getCatmullRomInterpolatedScene`.
+    /// On a keyframe (and past the last one) the stored transforms come back
+    /// unchanged, bit for bit.
+    pub fn sample(&self, frame: u32, mode: Interpolation) -> Vec<Sample> {
+        let on_key = match self.weights(frame, mode) {
+            Ok(i) => Some(&self.keys[i]),
+            Err(_) => None,
+        };
+        let mut out = Vec::with_capacity(self.scene.len());
+        self.for_each_local(frame, mode, |n, translation, rotation, scale| {
+            let rotation_deg = match on_key {
+                Some(key) => key.transforms[n].rotation_deg,
+                None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+            };
+            out.push(Sample {
+                translation: translation.into(),
+                rotation,
+                rotation_deg,
+                scale: scale.into(),
+            });
+        });
+        out
+    }
+
+    /// [`Self::sample`] as editable transforms.
+    pub fn transforms_at(&self, frame: u32, mode: Interpolation) -> Vec<Transform> {
+        self.sample(frame, mode)
+            .into_iter()
+            .map(|s| Transform {
+                translation: s.translation,
+                rotation_deg: s.rotation_deg,
+                scale: s.scale,
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,130 @@
+//! The command line: argument parsing and the `sample` command. Other commands
+//! live beside it, one file each.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::anim::Interpolation;
+use crate::anim::file::{self, Animation};
+
+mod sample;
+
+/// The demo embedded in the binary: used when no FILE is given.
+pub const DEMO: &str = include_str!("../../assets/robot-arm.json");
+pub const DEMO_NAME: &str = "<embedded demo: assets/robot-arm.json>";
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "inbetween",
+    version,
+    about = "Keyframe animation player and editor with its own Vulkan renderer"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Print the interpolated scene at some frames as JSON.
+    Sample(sample::SampleArgs),
+}
+
+/// A keyframe file argument; none means the embedded demo.
+#[derive(Args, Debug, Clone)]
+pub struct FileArg {
+    /// Keyframe file (JSON). Without one, the embedded demo.
+    pub file: Option<PathBuf>,
+}
+
+impl FileArg {
+    pub fn load(&self) -> Result<Animation> {
+        match &self.file {
+            Some(path) => Ok(file::load(path)?),
+            None => Ok(file::parse(DEMO, Path::new(DEMO_NAME))?),
+        }
+    }
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InterpArg {
+    Linear,
+    Cubic,
+}
+
+impl From<InterpArg> for Interpolation {
+    fn from(i: InterpArg) -> Self {
+        match i {
+            InterpArg::Linear => Interpolation::Linear,
+            InterpArg::Cubic => Interpolation::Cubic,
+        }
+    }
+}
+
+/// Inclusive frame range "A..B" (both ends included, as in animation tools), or "N".
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameRange {
+    pub first: u32,
+    pub last: u32,
+}
+
+impl FrameRange {
+    pub fn frames(self) -> impl Iterator<Item = u32> {
+        self.first..=self.last
+    }
+
+    pub fn count(self) -> u64 {
+        (self.last - self.first) as u64 + 1
+    }
+}
+
+impl std::str::FromStr for FrameRange {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let num = |t: &str| {
+            t.trim()
+                .parse::<u32>()
+                .map_err(|_| format!("`{t}` is not a frame number (a whole number >= 0)"))
+        };
+        let (first, last) = match s.split_once("..") {
+            Some((a, b)) => (num(a)?, num(b.strip_prefix('=').unwrap_or(b))?),
+            None => {
+                let n = num(s)?;
+                (n, n)
+            }
+        };
+        if last < first {
+            return Err(format!("range {s} ends before it starts"));
+        }
+        Ok(FrameRange { first, last })
+    }
+}
+
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Some(Command::Sample(args)) => sample::run(args),
+        None => bail!("no command given; try `inbetween --help`"),
+    }
+}
+
+/// Parses the command line and runs it; errors go to stderr as one message.
+pub fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("inbetween: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+/// Context helper for writing to stdout (a closed pipe is an error, not a panic).
+pub(crate) fn stdout_context<T, E: std::error::Error + Send + Sync + 'static>(
+    r: Result<T, E>,
+) -> Result<T> {
+    r.context("writing to standard output")
+}

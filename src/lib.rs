@@ -1,0 +1,10 @@
+//! inbetween: a keyframe animation player and editor with its own Vulkan renderer.
+//!
+//! Layers, in the direction data flows:
+//! - [`anim`]: scene tree, keyframes, interpolation, poses, the file format
+//!   (pure Rust, no Vulkan);
+//! - [`material`]: the shapes and shaders a mesh can have, shared by both sides.
+
+pub mod anim;
+pub mod cli;
+pub mod material;

@@ -1,0 +1,385 @@
+//! The keyframe file: round trips, every bad-file case with its own message,
+//! atomic saves.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use inbetween::anim::file::{self, Animation};
+use inbetween::anim::{Interpolation, Scene, Tangents, Timeline, Transform};
+use inbetween::material::{Material, Shader, Shape};
+use proptest::prelude::*;
+
+/// A fresh empty folder under the target directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("file_format")
+        .join(name);
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const GOOD: &str = r#"{
+  "format": "inbetween-keyframes",
+  "version": 1,
+  "fps": 24,
+  "nodes": [
+    { "name": "base", "mesh": { "shape": "cube" }, "children": [
+      { "name": "arm", "mesh": { "shape": "sphere", "shader": "fire", "params": { "speed": 2, "color1": [1, 0, 0] } } }
+    ] }
+  ],
+  "keyframes": [
+    { "frame": 0, "nodes": { "base": {}, "arm": { "translation": [0, 1, 0] } } },
+    { "frame": 12, "nodes": { "base": { "rotation_deg": [0, 90, 0] }, "arm": { "scale": [2, 2, 2] } } }
+  ]
+}"#;
+
+fn parse(text: &str) -> Result<Animation, String> {
+    file::parse(text, Path::new("test.json")).map_err(|e| e.to_string())
+}
+
+/// GOOD with one substring replaced.
+fn with(from: &str, to: &str) -> String {
+    assert!(GOOD.contains(from), "{from}");
+    GOOD.replacen(from, to, 1)
+}
+
+#[test]
+fn a_good_file_loads_with_defaults_filled_in() {
+    let a = parse(GOOD).unwrap();
+    let tl = &a.timeline;
+    assert_eq!(tl.fps(), 24.0);
+    assert_eq!(tl.frames(), &[0, 12]);
+    assert_eq!(tl.length(), 13);
+    let arm = &tl.scene().nodes()[1];
+    assert_eq!(arm.parent, Some(0));
+    let m = arm.mesh.unwrap().material;
+    assert_eq!(m.shader, Shader::Fire);
+    assert_eq!(m.get("speed"), Some(&[2.0][..]));
+    assert_eq!(
+        m.get("turbulence"),
+        Material::new(Shader::Fire).get("turbulence")
+    );
+    let k0 = tl.keyframe(0).unwrap().transforms();
+    assert_eq!(k0[0], Transform::default());
+    assert_eq!(k0[1].translation, Vec3::Y);
+}
+
+fn assert_err(text: &str, want: &[&str]) {
+    let e = parse(text).expect_err("should fail");
+    assert!(e.starts_with("test.json"), "names the file: {e}");
+    for w in want {
+        assert!(e.contains(w), "`{e}` should contain `{w}`");
+    }
+}
+
+#[test]
+fn malformed_json_names_line_and_column() {
+    assert_err(
+        &with("\"fps\": 24,", "\"fps\": 24,,"),
+        &["test.json:4:13", "key must be a string"],
+    );
+    assert_err("{", &["test.json:1:1", "EOF"]);
+    assert_err("", &["EOF"]);
+}
+
+#[test]
+fn wrong_format_or_version() {
+    assert_err(
+        &with("inbetween-keyframes", "blender"),
+        &["not an inbetween keyframe file", "\"blender\""],
+    );
+    assert_err(
+        &with("\"format\": \"inbetween-keyframes\",", ""),
+        &["no \"format\""],
+    );
+    assert_err(
+        &with("\"version\": 1", "\"version\": 2"),
+        &["version 2 is not supported", "reads version 1"],
+    );
+    assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
+    assert_err("[1, 2]", &["expected"]);
+}
+
+#[test]
+fn node_name_problems() {
+    assert_err(
+        &with("\"name\": \"arm\"", "\"name\": \"base\""),
+        &["`base` is used twice"],
+    );
+    assert_err(
+        &with("\"arm\": { \"translation\"", "\"elbow\": { \"translation\""),
+        &["frame 0: unknown node `elbow`"],
+    );
+    assert_err(
+        &with("\"base\": {}, ", ""),
+        &["frame 0 has no transform for node `base`"],
+    );
+    assert_err(
+        &with("\"base\": {}, ", "\"arm\": {}, "),
+        &["frame 0 lists node `arm` twice"],
+    );
+    assert_err(
+        &with("\"name\": \"arm\"", "\"name\": \"\""),
+        &["empty name"],
+    );
+}
+
+#[test]
+fn frame_problems() {
+    assert_err(
+        &with("\"frame\": 0", "\"frame\": 3"),
+        &["no keyframe at frame 0"],
+    );
+    assert_err(
+        &with("\"frame\": 12", "\"frame\": -12"),
+        &["frame -12 is negative"],
+    );
+    assert_err(
+        &with("\"frame\": 12", "\"frame\": 0"),
+        &["two keyframes at frame 0"],
+    );
+    assert_err(
+        &with("\"frame\": 12", "\"frame\": 1.5"),
+        &["test.json:", "invalid type"],
+    );
+    assert_err(
+        &with("\"frame\": 12", "\"frame\": 99999999999"),
+        &["beyond the last allowed frame"],
+    );
+    assert_err(
+        &with("\"fps\": 24,", "\"fps\": 24, \"length\": 5,"),
+        &["length 5 ends before the keyframe at frame 12"],
+    );
+}
+
+#[test]
+fn numbers_must_be_finite_and_fps_positive() {
+    assert_err(
+        &with("[0, 1, 0]", "[0, 1e39, 0]"),
+        &["node `arm`, translation", "not a finite number"],
+    );
+    assert_err(
+        &with("[0, 1, 0]", "[0, 1e999, 0]"),
+        &["test.json:", "number out of range"],
+    );
+    assert_err(&with("[0, 1, 0]", "[0, NaN, 0]"), &["test.json:"]);
+    assert_err(
+        &with("\"fps\": 24", "\"fps\": 0"),
+        &["fps must be a positive number, not 0"],
+    );
+    assert_err(
+        &with("\"fps\": 24", "\"fps\": -3"),
+        &["fps must be a positive number"],
+    );
+}
+
+#[test]
+fn unknown_shader_shape_or_parameter() {
+    assert_err(
+        &with("\"shader\": \"fire\"", "\"shader\": \"smoke\""),
+        &["unknown variant `smoke`", "fire"],
+    );
+    assert_err(
+        &with("\"shape\": \"cube\"", "\"shape\": \"teapot\""),
+        &["unknown variant `teapot`", "torus"],
+    );
+    assert_err(
+        &with("\"speed\": 2", "\"sped\": 2"),
+        &["node `arm`", "no parameter `sped`"],
+    );
+    assert_err(
+        &with("\"speed\": 2", "\"speed\": [2, 2]"),
+        &["`speed` is a single number"],
+    );
+    assert_err(&with("\"speed\": 2", "\"speed\": 400"), &["outside"]);
+    assert_err(
+        &with("\"speed\": 2", "\"speed\": \"fast\""),
+        &["must be a number or [r, g, b]"],
+    );
+    assert_err(
+        &with("\"fps\": 24", "\"fps\": 24, \"colour\": 1"),
+        &["unknown field `colour`"],
+    );
+}
+
+#[test]
+fn deep_nesting_and_huge_files_fail_cleanly() {
+    let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
+    assert_err(&deep, &["recursion limit exceeded"]);
+    // A deep but valid node chain: 40 levels is fine, far deeper hits the limit.
+    let chain = |depth: usize| {
+        let mut nodes = String::from("{ \"name\": \"n0\" }");
+        let mut key = String::from("\"n0\": {}");
+        for i in 1..depth {
+            nodes = format!("{{ \"name\": \"n{i}\", \"children\": [{nodes}] }}");
+            key.push_str(&format!(", \"n{i}\": {{}}"));
+        }
+        format!(
+            "{{ \"format\": \"inbetween-keyframes\", \"version\": 1, \"nodes\": [{nodes}], \"keyframes\": [{{ \"frame\": 0, \"nodes\": {{ {key} }} }}] }}"
+        )
+    };
+    assert_eq!(parse(&chain(40)).unwrap().timeline.scene().len(), 40);
+    assert_err(&chain(5000), &["recursion limit exceeded"]);
+
+    let dir = scratch("huge");
+    let path = dir.join("huge.json");
+    let f = fs::File::create(&path).unwrap();
+    f.set_len(file::MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
+    let e = file::load(&path).unwrap_err().to_string();
+    assert!(e.contains("huge.json") && e.contains("limited to"), "{e}");
+}
+
+#[test]
+fn missing_and_non_utf8_files() {
+    let dir = scratch("missing");
+    let e = file::load(&dir.join("nope.json")).unwrap_err().to_string();
+    assert!(e.contains("nope.json") && e.contains("cannot read"), "{e}");
+    let bin = dir.join("bin.json");
+    fs::write(&bin, [0xff, 0xfe, 0x00]).unwrap();
+    let e = file::load(&bin).unwrap_err().to_string();
+    assert!(e.contains("bin.json") && e.contains("UTF-8"), "{e}");
+}
+
+#[test]
+fn the_shipped_examples_load_and_round_trip() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let mut n = 0;
+    for entry in fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let a = file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(
+                a.timeline.frames().len() >= 4,
+                "{}: four or more keyframes",
+                path.display()
+            );
+            let gaps: Vec<u32> = a
+                .timeline
+                .frames()
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .collect();
+            assert!(
+                gaps.iter().any(|g| *g != gaps[0]),
+                "{}: uneven spacing",
+                path.display()
+            );
+            let back = file::parse(&file::to_text(&a), &path).unwrap();
+            assert_eq!(back, a);
+            n += 1;
+        }
+    }
+    assert!(n >= 3, "at least three example animations");
+}
+
+fn arb_timeline() -> impl Strategy<Value = Animation> {
+    let t = (
+        prop::array::uniform3(-1e3f32..1e3),
+        prop::array::uniform3(-360f32..360.0),
+        prop::array::uniform3(-5f32..5.0),
+    )
+        .prop_map(|(t, r, s)| Transform {
+            translation: t.into(),
+            rotation_deg: r.into(),
+            scale: s.into(),
+        });
+    (
+        1usize..6,
+        prop::collection::btree_set(1u32..500, 0..5),
+        prop::collection::vec(t, 36),
+        0.5f32..120.0,
+        any::<bool>(),
+        prop::sample::select(Shader::ALL.to_vec()),
+    )
+        .prop_map(|(n, frames, ts, fps, aware, shader)| {
+            let mut scene = Scene::new();
+            for i in 0..n {
+                let mesh = (i % 2 == 0).then(|| inbetween::anim::Mesh {
+                    shape: Shape::ALL[i % Shape::ALL.len()],
+                    material: Material::new(shader),
+                });
+                scene
+                    .add(&format!("node {i}"), i.checked_sub(1), mesh)
+                    .unwrap();
+            }
+            let key = |k: usize| {
+                (0..n)
+                    .map(|i| ts[(k * n + i) % ts.len()])
+                    .collect::<Vec<_>>()
+            };
+            let mut tl = Timeline::new(scene, key(0)).unwrap();
+            for (k, f) in frames.into_iter().enumerate() {
+                tl.set_keyframe(f, key(k + 1)).unwrap();
+            }
+            tl.set_fps(fps).unwrap();
+            tl.set_tangents(if aware {
+                Tangents::TimeAware
+            } else {
+                Tangents::Uniform
+            });
+            Animation {
+                timeline: tl,
+                camera: None,
+                light: None,
+            }
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    #[test]
+    fn save_then_load_gives_the_same_animation(a in arb_timeline()) {
+        let dir = scratch("roundtrip");
+        let path = dir.join("anim.json");
+        file::save(&a, &path).unwrap();
+        let back = file::load(&path).unwrap();
+        prop_assert_eq!(&back, &a);
+        // and the sampled poses agree bit for bit
+        for f in [0, 3, 250, 600] {
+            prop_assert_eq!(back.timeline.sample(f, Interpolation::Cubic), a.timeline.sample(f, Interpolation::Cubic));
+        }
+    }
+}
+
+#[test]
+fn a_failed_save_leaves_the_old_file_and_no_temporary() {
+    let dir = scratch("failed_save");
+    let path = dir.join("anim.json");
+    fs::write(&path, GOOD).unwrap();
+    // The writer fails halfway through.
+    let e = file::atomic_write(&path, |f| {
+        f.write_all(b"{ \"format\": \"inbet")?;
+        Err(std::io::Error::other("disk on fire"))
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("anim.json") && e.contains("disk on fire"), "{e}");
+    assert_eq!(fs::read_to_string(&path).unwrap(), GOOD);
+    assert_eq!(
+        fs::read_dir(&dir).unwrap().count(),
+        1,
+        "temporary file left behind"
+    );
+
+    // The temporary file cannot be created (a folder is in its way).
+    let blocker = dir.join(format!(".anim.json.tmp-{}", std::process::id()));
+    fs::create_dir(&blocker).unwrap();
+    let a = parse(GOOD).unwrap();
+    let e = file::save(&a, &path).unwrap_err().to_string();
+    assert!(e.contains("cannot save"), "{e}");
+    assert_eq!(fs::read_to_string(&path).unwrap(), GOOD);
+    fs::remove_dir(&blocker).unwrap();
+
+    // A folder that does not exist.
+    let e = file::save(&a, &dir.join("no/such/dir/anim.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no/such/dir/anim.json"), "{e}");
+
+    // And a save that works replaces the file.
+    file::save(&a, &path).unwrap();
+    assert_eq!(file::load(&path).unwrap(), a);
+}
