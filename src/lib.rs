@@ -6,5 +6,9 @@
 //! - [`material`]: the shapes and shaders a mesh can have, shared by both sides.
 
 pub mod anim;
+pub mod capture;
 pub mod cli;
+pub mod fsx;
 pub mod material;
+pub mod render;
+pub mod view;

@@ -14,7 +14,7 @@
 
 use std::collections::HashMap;
 use std::fmt;
-use std::fs::{self, File};
+use std::fs::File;
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
@@ -630,40 +630,11 @@ pub fn save(anim: &Animation, path: &Path) -> Result<(), FileError> {
     atomic_write(path, |w| w.write_all(text.as_bytes()))
 }
 
-/// Writes a file through `write`, into a temporary file in the same folder
-/// that is synced and then renamed over `path`. On any failure the temporary
-/// file is removed and `path` is left as it was.
+/// [`crate::fsx::write_atomically`], with the error naming the file.
 pub fn atomic_write(
     path: &Path,
     write: impl FnOnce(&mut File) -> io::Result<()>,
 ) -> Result<(), FileError> {
-    let fail =
-        |what: &str, e: io::Error| FileError::new(path, format!("cannot save ({what}): {e}"));
-    let name = path
-        .file_name()
-        .ok_or_else(|| FileError::new(path, "cannot save: the path names no file"))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = dir.join(tmp_name);
-    let result = (|| {
-        let mut f = File::create(&tmp).map_err(|e| fail("creating a temporary file", e))?;
-        write(&mut f).map_err(|e| fail("writing", e))?;
-        f.sync_all().map_err(|e| fail("syncing", e))?;
-        drop(f);
-        fs::rename(&tmp, path).map_err(|e| fail("renaming the temporary file", e))?;
-        // Make the rename itself durable; not every filesystem lets us open a folder.
-        if let Ok(d) = File::open(&dir) {
-            let _ = d.sync_all();
-        }
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    crate::fsx::write_atomically(path, write)
+        .map_err(|e| FileError::new(path, format!("cannot save ({e})")))
 }

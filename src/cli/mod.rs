@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use crate::anim::Interpolation;
 use crate::anim::file::{self, Animation};
 
+pub mod render;
 mod sample;
 
 /// The demo embedded in the binary: used when no FILE is given.
@@ -30,6 +31,8 @@ pub struct Cli {
 pub enum Command {
     /// Print the interpolated scene at some frames as JSON.
     Sample(sample::SampleArgs),
+    /// Render frames headless (no window) to PNG files.
+    Render(render::RenderArgs),
 }
 
 /// A keyframe file argument; none means the embedded demo.
@@ -106,6 +109,7 @@ impl std::str::FromStr for FrameRange {
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Sample(args)) => sample::run(args),
+        Some(Command::Render(args)) => render::run(args),
         None => bail!("no command given; try `inbetween --help`"),
     }
 }

@@ -1,0 +1,179 @@
+//! `inbetween render`: headless frame dumps to PNG.
+
+use std::cell::RefCell;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context as _, Result, bail};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::{FileArg, FrameRange, InterpArg};
+use crate::anim::Pose;
+use crate::capture::{FrameWriter, frame_path};
+use crate::render::headless::Headless;
+use crate::render::{ContextOptions, FrameParams};
+use crate::view::{self, Stage};
+
+/// Frames in flight: rendering frame n while n-1 and n-2 are read back.
+pub const FRAMES_IN_FLIGHT: usize = 3;
+pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
+
+#[derive(Args, Debug, Clone)]
+pub struct GpuArgs {
+    /// Enable the Khronos validation layer (with synchronization validation);
+    /// any warning or error fails the command.
+    #[arg(long)]
+    pub validate: bool,
+    /// Use the Vulkan device whose name contains this (also INBETWEEN_DEVICE).
+    #[arg(long, value_name = "NAME")]
+    pub device: Option<String>,
+}
+
+impl GpuArgs {
+    pub fn options(&self) -> ContextOptions {
+        ContextOptions {
+            validate: self.validate,
+            device: self.device.clone(),
+        }
+    }
+}
+
+/// WIDTHxHEIGHT.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Size {
+    pub width: u32,
+    pub height: u32,
+}
+
+impl std::str::FromStr for Size {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("`{s}` is not a size like 1280x720");
+        let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+        let (width, height) = (
+            w.trim().parse::<u32>().map_err(|_| bad())?,
+            h.trim().parse::<u32>().map_err(|_| bad())?,
+        );
+        if !(1..=8192).contains(&width) || !(1..=8192).contains(&height) {
+            return Err(format!("size {width}x{height} is outside 1x1 .. 8192x8192"));
+        }
+        Ok(Size { width, height })
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub file: FileArg,
+    /// Frames to render, A..B with both ends included (default: the whole animation).
+    #[arg(long, value_name = "A..B")]
+    pub frames: Option<FrameRange>,
+    /// Image size.
+    #[arg(long, value_name = "WxH", default_value = "1280x720")]
+    pub size: Size,
+    /// Folder for frame_NNNNN.png files (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Interpolation for translation and scale.
+    #[arg(long, value_enum, default_value = "linear")]
+    pub interp: InterpArg,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
+    /// Render only, without encoding or writing PNGs (to measure the renderer).
+    #[arg(long, hide = true)]
+    pub no_write: bool,
+}
+
+pub fn run(args: RenderArgs) -> Result<()> {
+    let anim = args.file.load()?;
+    let tl = &anim.timeline;
+    let range = args.frames.unwrap_or(FrameRange {
+        first: 0,
+        last: tl.length() - 1,
+    });
+    let Size { width, height } = args.size;
+    let writer = if args.no_write {
+        None
+    } else {
+        let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+        Some(FrameWriter::new(&args.out, threads).map_err(anyhow::Error::msg)?)
+    };
+    let started = Instant::now();
+    let mut gpu = Headless::new(&args.gpu.options(), width, height, FRAMES_IN_FLIGHT)?;
+    let reports = gpu.reports();
+    let stage = Stage::for_animation(&anim, width as f32 / height as f32);
+    let aspect = width as f32 / height as f32;
+    let bar = ProgressBar::new(range.count()).with_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} frames {per_sec} {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_message(gpu.ctx.device_name.clone());
+    let mut pose = Pose::new(tl.scene());
+    let mut draws = Vec::new();
+    let write_error: RefCell<Option<String>> = RefCell::new(None);
+    let mut done = |tag: u64, pixels: &[u8]| {
+        if let Some(w) = &writer {
+            let mut failed = write_error.borrow_mut();
+            if failed.is_none() {
+                *failed = w.write(tag as u32, width, height, pixels).err();
+            }
+        }
+        bar.inc(1);
+    };
+    for frame in range.frames() {
+        pose.update(tl, frame, args.interp.into());
+        view::draws(&pose, &mut draws);
+        let params = FrameParams {
+            view: stage.camera.view(),
+            proj: stage.camera.proj(aspect),
+            eye: stage.camera.eye,
+            light: stage.light,
+            time: frame as f32 / tl.fps(),
+            clear: CLEAR,
+            draws: &draws,
+        };
+        gpu.render(&params, frame as u64, &mut done)?;
+        if write_error.borrow().is_some() {
+            break;
+        }
+    }
+    gpu.flush(&mut done)?;
+    drop(gpu); // destroys everything; leak reports arrive here
+    bar.finish_and_clear();
+    let elapsed = started.elapsed();
+    if let Some(e) = write_error.into_inner() {
+        bail!(e);
+    }
+    let written = match writer {
+        Some(w) => w.finish().map_err(anyhow::Error::msg)?,
+        None => 0,
+    };
+    if args.gpu.validate && reports.total() > 0 {
+        bail!("validation: {}", reports.summary());
+    }
+    let secs = elapsed.as_secs_f64();
+    if args.no_write {
+        eprintln!(
+            "rendered {} frames at {width}x{height} in {secs:.2} s ({:.1} frames/s), nothing written",
+            range.count(),
+            range.count() as f64 / secs
+        );
+    } else {
+        eprintln!(
+            "wrote {written} frames at {width}x{height} to {} ({} .. {}) in {secs:.2} s ({:.1} frames/s)",
+            args.out.display(),
+            frame_path(&args.out, range.first).display(),
+            frame_path(&args.out, range.last)
+                .file_name()
+                .unwrap_or_default()
+                .to_string_lossy(),
+            written as f64 / secs
+        );
+    }
+    let _ = std::io::Write::flush(&mut std::io::stderr()).context("stderr");
+    Ok(())
+}

@@ -1,0 +1,96 @@
+//! Context, renderer and offscreen target together, torn down in the right
+//! order even when something fails halfway: what `inbetween render` and the
+//! tests use.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::context::{Context, ContextOptions};
+use super::debug::Reports;
+use super::error::Result;
+use super::offscreen::{OFFSCREEN_FORMAT, Offscreen};
+use super::renderer::{FrameParams, Renderer};
+
+pub struct Headless {
+    renderer: Option<Renderer>,
+    target: Option<Offscreen>,
+    // Declared last: dropped after the Drop impl destroyed what it owns.
+    pub ctx: Context,
+}
+
+impl Headless {
+    pub fn new(
+        options: &ContextOptions,
+        width: u32,
+        height: u32,
+        frames_in_flight: usize,
+    ) -> Result<Headless> {
+        let ctx = Context::new(options, None)?;
+        let mut h = Headless {
+            renderer: None,
+            target: None,
+            ctx,
+        };
+        h.renderer = Some(Renderer::new(&h.ctx, OFFSCREEN_FORMAT, frames_in_flight)?);
+        let extent = vk::Extent2D { width, height };
+        h.target = Some(Offscreen::new(&h.ctx, extent, frames_in_flight)?);
+        Ok(h)
+    }
+
+    pub fn reports(&self) -> Arc<Reports> {
+        self.ctx.reports()
+    }
+
+    pub fn extent(&self) -> vk::Extent2D {
+        self.target.as_ref().expect("built in new").extent
+    }
+
+    pub fn renderer(&self) -> &Renderer {
+        self.renderer.as_ref().expect("built in new")
+    }
+
+    /// Renders and submits one frame tagged `tag`; finished earlier frames
+    /// come out through `done` (tag, RGBA8 sRGB pixels).
+    pub fn render(
+        &mut self,
+        frame: &FrameParams,
+        tag: u64,
+        done: &mut dyn FnMut(u64, &[u8]),
+    ) -> Result<()> {
+        let (Some(r), Some(t)) = (self.renderer.as_mut(), self.target.as_mut()) else {
+            unreachable!("built in new")
+        };
+        t.render(&self.ctx, r, frame, tag, done)
+    }
+
+    /// Finishes all frames in flight, in order.
+    pub fn flush(&mut self, done: &mut dyn FnMut(u64, &[u8])) -> Result<()> {
+        self.target
+            .as_mut()
+            .expect("built in new")
+            .flush(&self.ctx, done)
+    }
+
+    /// Renders one frame and returns its pixels (for tests and stills).
+    pub fn still(&mut self, frame: &FrameParams) -> Result<Vec<u8>> {
+        let mut out = Vec::new();
+        let mut keep = |_: u64, px: &[u8]| out = px.to_vec();
+        self.flush(&mut keep)?;
+        self.render(frame, 0, &mut keep)?;
+        self.flush(&mut keep)?;
+        Ok(out)
+    }
+}
+
+impl Drop for Headless {
+    fn drop(&mut self) {
+        let _ = self.ctx.wait_idle();
+        if let Some(t) = self.target.take() {
+            t.destroy(&self.ctx);
+        }
+        if let Some(r) = self.renderer.take() {
+            r.destroy(&self.ctx);
+        }
+    }
+}

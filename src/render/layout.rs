@@ -1,0 +1,175 @@
+//! The CPU side of `glsl/common.glsl`: the per-draw push constant and the
+//! per-frame uniform block. Tests compare these against the offsets glslang
+//! put into the compiled SPIR-V.
+
+use glam::{Mat4, Vec3};
+
+use crate::material::PARAM_SLOTS;
+
+/// Per draw, pushed before each draw call.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PushConstants {
+    pub model: [f32; 16],
+    pub params: [f32; PARAM_SLOTS],
+}
+
+/// 128 bytes: the minimum every Vulkan device guarantees for push constants.
+pub const PUSH_CONSTANTS_SIZE: u32 = std::mem::size_of::<PushConstants>() as u32;
+const _: () = assert!(PUSH_CONSTANTS_SIZE == 128);
+
+impl PushConstants {
+    pub fn new(model: Mat4, params: &[f32; PARAM_SLOTS]) -> Self {
+        PushConstants {
+            model: model.to_cols_array(),
+            params: *params,
+        }
+    }
+
+    pub fn bytes(&self) -> [u8; PUSH_CONSTANTS_SIZE as usize] {
+        let mut out = [0u8; PUSH_CONSTANTS_SIZE as usize];
+        for (chunk, f) in out
+            .chunks_exact_mut(4)
+            .zip(self.model.iter().chain(&self.params))
+        {
+            chunk.copy_from_slice(&f.to_ne_bytes());
+        }
+        out
+    }
+}
+
+/// Per frame, in a uniform buffer (std140: every member is 16-byte aligned).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameUniforms {
+    pub view: [f32; 16],
+    pub proj: [f32; 16],
+    pub camera_pos: [f32; 4],
+    pub light_pos: [f32; 4],
+    /// x: shader time in seconds.
+    pub time: [f32; 4],
+}
+
+impl FrameUniforms {
+    pub fn new(view: Mat4, proj: Mat4, camera: Vec3, light: Vec3, time: f32) -> Self {
+        FrameUniforms {
+            view: view.to_cols_array(),
+            proj: proj.to_cols_array(),
+            camera_pos: camera.extend(1.0).into(),
+            light_pos: light.extend(1.0).into(),
+            time: [time, 0.0, 0.0, 0.0],
+        }
+    }
+
+    pub fn bytes(&self) -> Vec<u8> {
+        self.view
+            .iter()
+            .chain(&self.proj)
+            .chain(&self.camera_pos)
+            .chain(&self.light_pos)
+            .chain(&self.time)
+            .flat_map(|f| f.to_ne_bytes())
+            .collect()
+    }
+}
+
+/// Where a block lives, to find it in SPIR-V without debug names (the
+/// optimiser strips those).
+#[derive(Clone, Copy, Debug)]
+pub enum BlockKind {
+    PushConstant,
+    /// A uniform buffer at this binding.
+    Uniform(u32),
+}
+
+/// Member offsets, in member order, of the block variable of `kind` in a
+/// SPIR-V module: read from OpVariable, OpTypePointer, OpDecorate Binding and
+/// OpMemberDecorate Offset (SPIR-V specification, section 3).
+pub fn spirv_block_offsets(words: &[u32], kind: BlockKind) -> Option<Vec<u32>> {
+    const OP_DECORATE: u32 = 71;
+    const OP_MEMBER_DECORATE: u32 = 72;
+    const OP_TYPE_POINTER: u32 = 32;
+    const OP_VARIABLE: u32 = 59;
+    const DECORATION_BINDING: u32 = 33;
+    const DECORATION_OFFSET: u32 = 35;
+    const STORAGE_UNIFORM: u32 = 2;
+    const STORAGE_PUSH_CONSTANT: u32 = 9;
+    let mut pointers = std::collections::HashMap::new(); // pointer id -> pointee
+    let mut variables = Vec::new(); // (pointer type, id, storage class)
+    let mut bindings = std::collections::HashMap::new(); // id -> binding
+    let mut offsets = Vec::new(); // (struct, member, offset)
+    let mut i = 5; // after the header
+    while i < words.len() {
+        let count = (words[i] >> 16) as usize;
+        let inst = words.get(i..i + count.max(1))?;
+        match (words[i] & 0xffff, inst) {
+            (OP_TYPE_POINTER, [_, id, _, pointee]) => {
+                pointers.insert(*id, *pointee);
+            }
+            (OP_VARIABLE, [_, ty, id, storage, ..]) => variables.push((*ty, *id, *storage)),
+            (OP_DECORATE, [_, id, DECORATION_BINDING, b]) => {
+                bindings.insert(*id, *b);
+            }
+            (OP_MEMBER_DECORATE, [_, id, member, DECORATION_OFFSET, o]) => {
+                offsets.push((*id, *member, *o))
+            }
+            _ => {}
+        }
+        i += count.max(1);
+    }
+    let (ty, _, _) = variables.into_iter().find(|(_, id, storage)| match kind {
+        BlockKind::PushConstant => *storage == STORAGE_PUSH_CONSTANT,
+        BlockKind::Uniform(b) => *storage == STORAGE_UNIFORM && bindings.get(id) == Some(&b),
+    })?;
+    let block = *pointers.get(&ty)?;
+    let mut members: Vec<(u32, u32)> = offsets
+        .into_iter()
+        .filter(|(id, _, _)| *id == block)
+        .map(|(_, m, o)| (m, o))
+        .collect();
+    members.sort();
+    Some(members.into_iter().map(|(_, o)| o).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::shaders;
+    use std::mem::offset_of;
+
+    #[test]
+    fn push_constants_match_the_glsl_block() {
+        let want = vec![
+            offset_of!(PushConstants, model) as u32,
+            offset_of!(PushConstants, params) as u32,
+        ];
+        let stages = std::iter::once(shaders::MESH_VERT)
+            .chain(crate::material::Shader::ALL.map(shaders::fragment));
+        for spirv in stages {
+            let words = shaders::words(spirv);
+            let offsets =
+                spirv_block_offsets(&words, BlockKind::PushConstant).expect("push constants");
+            assert_eq!(offsets, want);
+        }
+        assert_eq!(std::mem::size_of::<PushConstants>(), 128);
+    }
+
+    #[test]
+    fn frame_uniforms_match_the_glsl_block() {
+        let words = shaders::words(shaders::MESH_VERT);
+        let offsets = spirv_block_offsets(&words, BlockKind::Uniform(0))
+            .expect("frame uniforms in mesh.vert");
+        assert_eq!(
+            offsets,
+            vec![
+                offset_of!(FrameUniforms, view) as u32,
+                offset_of!(FrameUniforms, proj) as u32,
+                offset_of!(FrameUniforms, camera_pos) as u32,
+                offset_of!(FrameUniforms, light_pos) as u32,
+                offset_of!(FrameUniforms, time) as u32,
+            ]
+        );
+        let u = FrameUniforms::new(Mat4::IDENTITY, Mat4::IDENTITY, Vec3::ONE, Vec3::ZERO, 2.5);
+        assert_eq!(u.bytes().len(), std::mem::size_of::<FrameUniforms>());
+    }
+}

@@ -1,0 +1,274 @@
+//! Buffers and images: thin owning wrappers over a Vulkan handle and its
+//! gpu-allocator allocation, each destroyed explicitly with `destroy`.
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+
+use super::context::Context;
+use super::error::{Context as _, Result};
+
+pub struct Buffer {
+    pub raw: vk::Buffer,
+    pub size: u64,
+    allocation: Allocation,
+}
+
+impl Buffer {
+    pub fn new(
+        ctx: &Context,
+        size: u64,
+        usage: vk::BufferUsageFlags,
+        location: MemoryLocation,
+        name: &str,
+    ) -> Result<Buffer> {
+        let info = vk::BufferCreateInfo::default()
+            .size(size.max(4))
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: valid create info; destroyed in `destroy`.
+        let raw = unsafe { ctx.device.create_buffer(&info, None) }
+            .ctx(format!("creating buffer {name}"))?;
+        ctx.namer.name(raw, name);
+        // SAFETY: raw is a live buffer of this device.
+        let requirements = unsafe { ctx.device.get_buffer_memory_requirements(raw) };
+        let allocation = ctx.alloc().allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear: true,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(e) => {
+                unsafe { ctx.device.destroy_buffer(raw, None) };
+                return Err(e).ctx(format!("allocating {size} bytes for buffer {name}"));
+            }
+        };
+        // SAFETY: fresh allocation sized for this buffer.
+        if let Err(e) = unsafe {
+            ctx.device
+                .bind_buffer_memory(raw, allocation.memory(), allocation.offset())
+        } {
+            let _ = ctx.alloc().free(allocation);
+            unsafe { ctx.device.destroy_buffer(raw, None) };
+            return Err(e).ctx(format!("binding memory of buffer {name}"));
+        }
+        Ok(Buffer {
+            raw,
+            size,
+            allocation,
+        })
+    }
+
+    /// The mapped bytes of a host-visible buffer.
+    pub fn mapped(&self) -> &[u8] {
+        &self.allocation.mapped_slice().expect("host-visible buffer")[..self.size as usize]
+    }
+
+    pub fn mapped_mut(&mut self) -> &mut [u8] {
+        let size = self.size as usize;
+        &mut self
+            .allocation
+            .mapped_slice_mut()
+            .expect("host-visible buffer")[..size]
+    }
+
+    /// A host-visible buffer filled with `data`.
+    pub fn with_data(
+        ctx: &Context,
+        data: &[u8],
+        usage: vk::BufferUsageFlags,
+        name: &str,
+    ) -> Result<Buffer> {
+        let mut b = Buffer::new(
+            ctx,
+            data.len() as u64,
+            usage,
+            MemoryLocation::CpuToGpu,
+            name,
+        )?;
+        b.mapped_mut().copy_from_slice(data);
+        Ok(b)
+    }
+
+    /// A device-local buffer filled with `data` through a staging copy.
+    pub fn device_local(
+        ctx: &Context,
+        data: &[u8],
+        usage: vk::BufferUsageFlags,
+        name: &str,
+    ) -> Result<Buffer> {
+        let staging = Buffer::with_data(
+            ctx,
+            data,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            &format!("{name} (staging)"),
+        )?;
+        let result = Buffer::new(
+            ctx,
+            data.len() as u64,
+            usage | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+            name,
+        )
+        .and_then(|dst| {
+            let copied = ctx.submit_once(&format!("uploading {name}"), |cmd| {
+                let region = [vk::BufferCopy::default().size(data.len() as u64)];
+                // SAFETY: both buffers are alive and large enough.
+                unsafe {
+                    ctx.device
+                        .cmd_copy_buffer(cmd, staging.raw, dst.raw, &region)
+                };
+            });
+            match copied {
+                Ok(()) => Ok(dst),
+                Err(e) => {
+                    dst.destroy(ctx);
+                    Err(e)
+                }
+            }
+        });
+        staging.destroy(ctx);
+        result
+    }
+
+    pub fn destroy(self, ctx: &Context) {
+        // SAFETY: the caller guarantees the GPU no longer uses the buffer.
+        unsafe { ctx.device.destroy_buffer(self.raw, None) };
+        let _ = ctx.alloc().free(self.allocation);
+    }
+}
+
+pub struct Image {
+    pub raw: vk::Image,
+    pub view: vk::ImageView,
+    pub format: vk::Format,
+    pub extent: vk::Extent3D,
+    allocation: Allocation,
+}
+
+/// What an image is made of.
+pub struct ImageDesc<'a> {
+    pub name: &'a str,
+    pub kind: vk::ImageType,
+    pub format: vk::Format,
+    pub extent: vk::Extent3D,
+    pub usage: vk::ImageUsageFlags,
+    pub aspect: vk::ImageAspectFlags,
+}
+
+impl Image {
+    pub fn new(ctx: &Context, d: &ImageDesc) -> Result<Image> {
+        let info = vk::ImageCreateInfo::default()
+            .image_type(d.kind)
+            .format(d.format)
+            .extent(d.extent)
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(d.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        let name = d.name;
+        // SAFETY: valid create info; destroyed in `destroy`.
+        let raw = unsafe { ctx.device.create_image(&info, None) }
+            .ctx(format!("creating image {name}"))?;
+        ctx.namer.name(raw, name);
+        let requirements = unsafe { ctx.device.get_image_memory_requirements(raw) };
+        let allocation = match ctx.alloc().allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location: MemoryLocation::GpuOnly,
+            linear: false,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        }) {
+            Ok(a) => a,
+            Err(e) => {
+                unsafe { ctx.device.destroy_image(raw, None) };
+                return Err(e).ctx(format!("allocating image {name}"));
+            }
+        };
+        let view_type = if d.kind == vk::ImageType::TYPE_3D {
+            vk::ImageViewType::TYPE_3D
+        } else {
+            vk::ImageViewType::TYPE_2D
+        };
+        let bound = unsafe {
+            ctx.device
+                .bind_image_memory(raw, allocation.memory(), allocation.offset())
+        }
+        .ctx(format!("binding memory of image {name}"))
+        .and_then(|_| {
+            let view_info = vk::ImageViewCreateInfo::default()
+                .image(raw)
+                .view_type(view_type)
+                .format(d.format)
+                .subresource_range(subresource(d.aspect));
+            unsafe { ctx.device.create_image_view(&view_info, None) }
+                .ctx(format!("creating view of image {name}"))
+        });
+        match bound {
+            Ok(view) => {
+                ctx.namer.name(view, &format!("{name} view"));
+                Ok(Image {
+                    raw,
+                    view,
+                    format: d.format,
+                    extent: d.extent,
+                    allocation,
+                })
+            }
+            Err(e) => {
+                let _ = ctx.alloc().free(allocation);
+                unsafe { ctx.device.destroy_image(raw, None) };
+                Err(e)
+            }
+        }
+    }
+
+    pub fn destroy(self, ctx: &Context) {
+        // SAFETY: the caller guarantees the GPU no longer uses the image.
+        unsafe {
+            ctx.device.destroy_image_view(self.view, None);
+            ctx.device.destroy_image(self.raw, None);
+        }
+        let _ = ctx.alloc().free(self.allocation);
+    }
+}
+
+/// The whole of a single-mip, single-layer image.
+pub fn subresource(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange::default()
+        .aspect_mask(aspect)
+        .level_count(1)
+        .layer_count(1)
+}
+
+/// One image memory barrier (synchronization2) recorded on its own.
+#[allow(clippy::too_many_arguments)]
+pub fn image_barrier(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    aspect: vk::ImageAspectFlags,
+    (src_stage, src_access, old): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+    (dst_stage, dst_access, new): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+) {
+    let barrier = [vk::ImageMemoryBarrier2::default()
+        .src_stage_mask(src_stage)
+        .src_access_mask(src_access)
+        .dst_stage_mask(dst_stage)
+        .dst_access_mask(dst_access)
+        .old_layout(old)
+        .new_layout(new)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .image(image)
+        .subresource_range(subresource(aspect))];
+    let dep = vk::DependencyInfo::default().image_memory_barriers(&barrier);
+    // SAFETY: recording into a command buffer in the recording state.
+    unsafe { ctx.device.cmd_pipeline_barrier2(cmd, &dep) };
+}

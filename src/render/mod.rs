@@ -1,0 +1,22 @@
+//! The Vulkan renderer, hand-written on ash with gpu-allocator. It draws a
+//! flat list of [`Draw`]s with a camera, a light and a shader time into an
+//! offscreen image or a swapchain image; it knows nothing of keyframes.
+
+pub mod context;
+pub mod debug;
+pub mod error;
+pub mod headless;
+pub mod layout;
+pub mod memory;
+pub mod mesh;
+pub mod noise;
+pub mod offscreen;
+pub mod pipeline;
+pub mod renderer;
+pub mod shaders;
+
+pub use context::{Context, ContextOptions, WindowHandles};
+pub use debug::Reports;
+pub use error::{RenderError, Result};
+pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
+pub use renderer::{Draw, FrameParams, Renderer, TargetViews};

@@ -1,0 +1,217 @@
+//! The noise volume (spec §3.1), generated on the device by `glsl/noise.comp`:
+//! 128^3 RGBA8, tileable Perlin noise, each channel twice the frequency and
+//! half the amplitude of the one before. A compute dispatch takes a few
+//! milliseconds where a plain CPU loop took about a second.
+
+use ash::vk;
+
+use super::context::Context;
+use super::error::{Context as _, Result};
+use super::memory::{Image, ImageDesc, image_barrier};
+use super::pipeline::shader_module;
+use super::shaders;
+
+pub const NOISE_SIZE: u32 = 128;
+/// Lattice cells across the volume for the red channel (then 8, 16, 32).
+pub const BASE_CELLS: u32 = 4;
+pub const SEED: u32 = 0x1b873593;
+
+pub struct NoiseVolume {
+    pub image: Image,
+    pub sampler: vk::Sampler,
+}
+
+impl NoiseVolume {
+    pub fn new(ctx: &Context) -> Result<NoiseVolume> {
+        let image = Image::new(
+            ctx,
+            &ImageDesc {
+                name: "noise volume",
+                kind: vk::ImageType::TYPE_3D,
+                format: vk::Format::R8G8B8A8_UNORM,
+                extent: vk::Extent3D {
+                    width: NOISE_SIZE,
+                    height: NOISE_SIZE,
+                    depth: NOISE_SIZE,
+                },
+                usage: vk::ImageUsageFlags::STORAGE
+                    | vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_SRC,
+                aspect: vk::ImageAspectFlags::COLOR,
+            },
+        )?;
+        let filled = generate(ctx, &image);
+        let sampler_info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::REPEAT)
+            .address_mode_v(vk::SamplerAddressMode::REPEAT)
+            .address_mode_w(vk::SamplerAddressMode::REPEAT)
+            .max_lod(0.0);
+        let sampler = filled.and_then(|_| {
+            // SAFETY: valid create info; destroyed in `destroy`.
+            unsafe { ctx.device.create_sampler(&sampler_info, None) }
+                .ctx("creating the noise sampler")
+        });
+        match sampler {
+            Ok(sampler) => {
+                ctx.namer.name(sampler, "noise sampler");
+                Ok(NoiseVolume { image, sampler })
+            }
+            Err(e) => {
+                image.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    pub fn destroy(self, ctx: &Context) {
+        unsafe { ctx.device.destroy_sampler(self.sampler, None) };
+        self.image.destroy(ctx);
+    }
+}
+
+/// Runs noise.comp over the image and leaves it in SHADER_READ_ONLY_OPTIMAL.
+fn generate(ctx: &Context, image: &Image) -> Result<()> {
+    let d = &ctx.device;
+    let binding = [vk::DescriptorSetLayoutBinding::default()
+        .binding(0)
+        .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+        .descriptor_count(1)
+        .stage_flags(vk::ShaderStageFlags::COMPUTE)];
+    // All objects below live only for this one dispatch; destroyed at the end
+    // whether or not it worked (destroying a null handle is a no-op).
+    let mut set_layout = vk::DescriptorSetLayout::null();
+    let mut layout = vk::PipelineLayout::null();
+    let mut pool = vk::DescriptorPool::null();
+    let mut module = vk::ShaderModule::null();
+    let mut pipeline = vk::Pipeline::null();
+    let result = (|| -> Result<()> {
+        // SAFETY (this block): valid create infos for objects destroyed below.
+        set_layout = unsafe {
+            d.create_descriptor_set_layout(
+                &vk::DescriptorSetLayoutCreateInfo::default().bindings(&binding),
+                None,
+            )
+        }
+        .ctx("creating the noise set layout")?;
+        let ranges = [vk::PushConstantRange::default()
+            .stage_flags(vk::ShaderStageFlags::COMPUTE)
+            .size(12)];
+        let sets = [set_layout];
+        layout = unsafe {
+            d.create_pipeline_layout(
+                &vk::PipelineLayoutCreateInfo::default()
+                    .set_layouts(&sets)
+                    .push_constant_ranges(&ranges),
+                None,
+            )
+        }
+        .ctx("creating the noise pipeline layout")?;
+        module = shader_module(ctx, shaders::NOISE_COMP, "noise.comp")?;
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module)
+            .name(c"main");
+        let info = [vk::ComputePipelineCreateInfo::default()
+            .stage(stage)
+            .layout(layout)];
+        pipeline = unsafe { d.create_compute_pipelines(vk::PipelineCache::null(), &info, None) }
+            .map_err(|(_, e)| e)
+            .ctx("creating the noise pipeline")?[0];
+        ctx.namer.name(pipeline, "noise pipeline");
+        let sizes = [vk::DescriptorPoolSize::default()
+            .ty(vk::DescriptorType::STORAGE_IMAGE)
+            .descriptor_count(1)];
+        pool = unsafe {
+            d.create_descriptor_pool(
+                &vk::DescriptorPoolCreateInfo::default()
+                    .max_sets(1)
+                    .pool_sizes(&sizes),
+                None,
+            )
+        }
+        .ctx("creating the noise descriptor pool")?;
+        let set = unsafe {
+            d.allocate_descriptor_sets(
+                &vk::DescriptorSetAllocateInfo::default()
+                    .descriptor_pool(pool)
+                    .set_layouts(&sets),
+            )
+        }
+        .ctx("allocating the noise descriptor set")?[0];
+        let image_info = [vk::DescriptorImageInfo::default()
+            .image_view(image.view)
+            .image_layout(vk::ImageLayout::GENERAL)];
+        let write = [vk::WriteDescriptorSet::default()
+            .dst_set(set)
+            .dst_binding(0)
+            .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+            .image_info(&image_info)];
+        unsafe { d.update_descriptor_sets(&write, &[]) };
+        let params: Vec<u8> = [NOISE_SIZE, BASE_CELLS, SEED]
+            .iter()
+            .flat_map(|v| v.to_ne_bytes())
+            .collect();
+        ctx.submit_once("generating the noise volume", |cmd| {
+            let color = vk::ImageAspectFlags::COLOR;
+            image_barrier(
+                ctx,
+                cmd,
+                image.raw,
+                color,
+                (
+                    vk::PipelineStageFlags2::NONE,
+                    vk::AccessFlags2::NONE,
+                    vk::ImageLayout::UNDEFINED,
+                ),
+                (
+                    vk::PipelineStageFlags2::COMPUTE_SHADER,
+                    vk::AccessFlags2::SHADER_STORAGE_WRITE,
+                    vk::ImageLayout::GENERAL,
+                ),
+            );
+            unsafe {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
+                d.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::COMPUTE,
+                    layout,
+                    0,
+                    &[set],
+                    &[],
+                );
+                d.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::COMPUTE, 0, &params);
+                let groups = NOISE_SIZE.div_ceil(4);
+                d.cmd_dispatch(cmd, groups, groups, groups);
+            }
+            // SHADER_READ rather than SHADER_SAMPLED_READ: Debian's 1.3.239
+            // layer reports the latter with SHADER_READ_ONLY_OPTIMAL wrongly.
+            image_barrier(
+                ctx,
+                cmd,
+                image.raw,
+                color,
+                (
+                    vk::PipelineStageFlags2::COMPUTE_SHADER,
+                    vk::AccessFlags2::SHADER_STORAGE_WRITE,
+                    vk::ImageLayout::GENERAL,
+                ),
+                (
+                    vk::PipelineStageFlags2::FRAGMENT_SHADER,
+                    vk::AccessFlags2::SHADER_READ,
+                    vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                ),
+            );
+        })
+    })();
+    unsafe {
+        d.destroy_pipeline(pipeline, None);
+        d.destroy_shader_module(module, None);
+        d.destroy_descriptor_pool(pool, None);
+        d.destroy_pipeline_layout(layout, None);
+        d.destroy_descriptor_set_layout(set_layout, None);
+    }
+    result
+}

@@ -1,0 +1,311 @@
+//! An offscreen target with frames in flight: each slot has its own colour
+//! and depth image, readback buffer, command buffer and fence. Rendering frame
+//! n waits only for the frame that last used its slot, whose pixels are then
+//! handed out, so readback overlaps rendering.
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use super::context::Context;
+use super::error::{Context as _, Result};
+use super::memory::{Buffer, Image, ImageDesc, image_barrier};
+use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
+
+/// sRGB, so the shaders write linear colour and the PNGs get sRGB bytes.
+pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+
+struct Slot {
+    color: Image,
+    depth: Image,
+    readback: Buffer,
+    cmd: vk::CommandBuffer,
+    fence: vk::Fence,
+    /// The caller's tag (frame number) of the frame in flight here.
+    pending: Option<u64>,
+}
+
+pub struct Offscreen {
+    pub extent: vk::Extent2D,
+    pool: vk::CommandPool,
+    slots: Vec<Slot>,
+    next: usize,
+}
+
+impl Offscreen {
+    pub fn new(ctx: &Context, extent: vk::Extent2D, frames_in_flight: usize) -> Result<Offscreen> {
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: valid create info; destroyed in `destroy`.
+        let pool = unsafe { ctx.device.create_command_pool(&info, None) }
+            .ctx("creating the offscreen command pool")?;
+        ctx.namer.name(pool, "offscreen command pool");
+        let mut target = Offscreen {
+            extent,
+            pool,
+            slots: Vec::new(),
+            next: 0,
+        };
+        for i in 0..frames_in_flight {
+            match Self::slot(ctx, pool, extent, i) {
+                Ok(s) => target.slots.push(s),
+                Err(e) => {
+                    target.destroy(ctx);
+                    return Err(e);
+                }
+            }
+        }
+        Ok(target)
+    }
+
+    fn slot(ctx: &Context, pool: vk::CommandPool, extent: vk::Extent2D, i: usize) -> Result<Slot> {
+        let extent3 = vk::Extent3D {
+            width: extent.width,
+            height: extent.height,
+            depth: 1,
+        };
+        let color = Image::new(
+            ctx,
+            &ImageDesc {
+                name: &format!("offscreen colour {i}"),
+                kind: vk::ImageType::TYPE_2D,
+                format: OFFSCREEN_FORMAT,
+                extent: extent3,
+                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                aspect: vk::ImageAspectFlags::COLOR,
+            },
+        )?;
+        let depth = Image::new(
+            ctx,
+            &ImageDesc {
+                name: &format!("offscreen depth {i}"),
+                kind: vk::ImageType::TYPE_2D,
+                format: DEPTH_FORMAT,
+                extent: extent3,
+                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                aspect: vk::ImageAspectFlags::DEPTH,
+            },
+        );
+        let depth = match depth {
+            Ok(d) => d,
+            Err(e) => {
+                color.destroy(ctx);
+                return Err(e);
+            }
+        };
+        let bytes = extent.width as u64 * extent.height as u64 * 4;
+        let readback = Buffer::new(
+            ctx,
+            bytes,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+            &format!("readback {i}"),
+        );
+        let readback = match readback {
+            Ok(b) => b,
+            Err(e) => {
+                color.destroy(ctx);
+                depth.destroy(ctx);
+                return Err(e);
+            }
+        };
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: valid infos; freed with the pool, fence destroyed in `destroy`.
+        let made = unsafe { ctx.device.allocate_command_buffers(&alloc) }
+            .ctx("allocating an offscreen command buffer")
+            .and_then(|c| {
+                let fence = unsafe {
+                    ctx.device
+                        .create_fence(&vk::FenceCreateInfo::default(), None)
+                }
+                .ctx("creating an offscreen fence")?;
+                Ok((c[0], fence))
+            });
+        match made {
+            Ok((cmd, fence)) => {
+                ctx.namer.name(cmd, &format!("offscreen commands {i}"));
+                ctx.namer.name(fence, &format!("offscreen fence {i}"));
+                Ok(Slot {
+                    color,
+                    depth,
+                    readback,
+                    cmd,
+                    fence,
+                    pending: None,
+                })
+            }
+            Err(e) => {
+                color.destroy(ctx);
+                depth.destroy(ctx);
+                readback.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    pub fn frames_in_flight(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// Waits for the frame in `slot`, if any, and hands its RGBA8 sRGB pixels
+    /// (rows top to bottom, tightly packed) to `done` with its tag.
+    fn collect(
+        &mut self,
+        ctx: &Context,
+        slot: usize,
+        done: &mut dyn FnMut(u64, &[u8]),
+    ) -> Result<()> {
+        let s = &mut self.slots[slot];
+        if let Some(tag) = s.pending.take() {
+            // SAFETY: the fence was submitted with this slot's last frame.
+            unsafe {
+                ctx.device
+                    .wait_for_fences(&[s.fence], true, u64::MAX)
+                    .ctx("waiting for a frame")?;
+                ctx.device
+                    .reset_fences(&[s.fence])
+                    .ctx("resetting a frame fence")?;
+            }
+            done(tag, s.readback.mapped());
+        }
+        Ok(())
+    }
+
+    /// Renders a frame tagged `tag` into the next slot and submits it. Before
+    /// that, the frame that last used the slot is finished and handed to `done`.
+    pub fn render(
+        &mut self,
+        ctx: &Context,
+        renderer: &mut Renderer,
+        frame: &FrameParams,
+        tag: u64,
+        done: &mut dyn FnMut(u64, &[u8]),
+    ) -> Result<()> {
+        let i = self.next;
+        self.next = (self.next + 1) % self.slots.len();
+        self.collect(ctx, i, done)?;
+        let slot_index = i % renderer.frames_in_flight();
+        let s = &self.slots[i];
+        let d = &ctx.device;
+        let cmd = s.cmd;
+        // SAFETY: the slot's previous submission finished (collect waited).
+        unsafe {
+            d.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
+                .ctx("resetting commands")?;
+            d.begin_command_buffer(
+                cmd,
+                &vk::CommandBufferBeginInfo::default()
+                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+            )
+            .ctx("recording a frame")?;
+        }
+        let color = vk::ImageAspectFlags::COLOR;
+        let depth = vk::ImageAspectFlags::DEPTH;
+        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+        // The last use of the colour image was the copy out: a write-after-read.
+        image_barrier(
+            ctx,
+            cmd,
+            s.color.raw,
+            color,
+            (P::COPY, A::NONE, L::UNDEFINED),
+            (
+                P::COLOR_ATTACHMENT_OUTPUT,
+                A::COLOR_ATTACHMENT_WRITE,
+                L::COLOR_ATTACHMENT_OPTIMAL,
+            ),
+        );
+        let tests = P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS;
+        image_barrier(
+            ctx,
+            cmd,
+            s.depth.raw,
+            depth,
+            (tests, A::DEPTH_STENCIL_ATTACHMENT_WRITE, L::UNDEFINED),
+            (
+                tests,
+                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+                L::DEPTH_ATTACHMENT_OPTIMAL,
+            ),
+        );
+        let views = TargetViews {
+            color: s.color.view,
+            depth: s.depth.view,
+            extent: self.extent,
+        };
+        renderer.record(ctx, cmd, slot_index, &views, frame);
+        image_barrier(
+            ctx,
+            cmd,
+            s.color.raw,
+            color,
+            (
+                P::COLOR_ATTACHMENT_OUTPUT,
+                A::COLOR_ATTACHMENT_WRITE,
+                L::COLOR_ATTACHMENT_OPTIMAL,
+            ),
+            (P::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
+        );
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(
+                vk::ImageSubresourceLayers::default()
+                    .aspect_mask(color)
+                    .layer_count(1),
+            )
+            .image_extent(s.color.extent)];
+        let to_host = [vk::BufferMemoryBarrier2::default()
+            .src_stage_mask(P::COPY)
+            .src_access_mask(A::TRANSFER_WRITE)
+            .dst_stage_mask(P::HOST)
+            .dst_access_mask(A::HOST_READ)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .buffer(s.readback.raw)
+            .size(vk::WHOLE_SIZE)];
+        // SAFETY: recording; submitted with the slot's fence below.
+        unsafe {
+            d.cmd_copy_image_to_buffer(
+                cmd,
+                s.color.raw,
+                L::TRANSFER_SRC_OPTIMAL,
+                s.readback.raw,
+                &region,
+            );
+            d.cmd_pipeline_barrier2(
+                cmd,
+                &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
+            );
+            d.end_command_buffer(cmd).ctx("recording a frame")?;
+            let cmds = [cmd];
+            let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
+            d.queue_submit(ctx.queue, &submit, s.fence)
+                .ctx("submitting a frame")?;
+        }
+        self.slots[i].pending = Some(tag);
+        Ok(())
+    }
+
+    /// Finishes every frame in flight, oldest first, handing each to `done`.
+    pub fn flush(&mut self, ctx: &Context, done: &mut dyn FnMut(u64, &[u8])) -> Result<()> {
+        for k in 0..self.slots.len() {
+            let i = (self.next + k) % self.slots.len();
+            self.collect(ctx, i, done)?;
+        }
+        Ok(())
+    }
+
+    pub fn destroy(self, ctx: &Context) {
+        // SAFETY: wait so that nothing in flight uses what we destroy.
+        let _ = ctx.wait_idle();
+        for s in self.slots {
+            unsafe { ctx.device.destroy_fence(s.fence, None) };
+            s.color.destroy(ctx);
+            s.depth.destroy(ctx);
+            s.readback.destroy(ctx);
+        }
+        unsafe { ctx.device.destroy_command_pool(self.pool, None) };
+    }
+}

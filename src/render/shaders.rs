@@ -1,0 +1,29 @@
+//! SPIR-V compiled from `glsl/` by build.rs.
+
+use crate::material::Shader;
+
+macro_rules! spirv {
+    ($file:literal) => {
+        include_bytes!(concat!(env!("OUT_DIR"), "/", $file, ".spv"))
+    };
+}
+
+pub const MESH_VERT: &[u8] = spirv!("mesh.vert");
+pub const NOISE_COMP: &[u8] = spirv!("noise.comp");
+
+/// The fragment shader of each material shader.
+pub fn fragment(shader: Shader) -> &'static [u8] {
+    match shader {
+        Shader::Lambert => spirv!("lambert.frag"),
+        Shader::Fire => spirv!("fire.frag"),
+        Shader::Clouds => spirv!("clouds.frag"),
+        Shader::Marble => spirv!("marble.frag"),
+        Shader::Lava => spirv!("lava.frag"),
+        Shader::Plasma => spirv!("plasma.frag"),
+    }
+}
+
+/// SPIR-V bytes as words (checks the magic number and alignment).
+pub fn words(bytes: &[u8]) -> Vec<u32> {
+    ash::util::read_spv(&mut std::io::Cursor::new(bytes)).expect("build.rs wrote valid SPIR-V")
+}

@@ -1,0 +1,136 @@
+//! Between the animation and the renderer: the camera and light for a
+//! scene, and a pose turned into draws.
+
+use glam::{Mat4, Vec3};
+
+use crate::anim::file::Animation;
+use crate::anim::{Interpolation, Pose, Timeline};
+use crate::render::Draw;
+
+/// A perspective camera looking at a target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub fov_y_deg: f32,
+}
+
+impl Camera {
+    pub fn view(&self) -> Mat4 {
+        glam::camera::rh::view::look_at_mat4(self.eye, self.target, Vec3::Y)
+    }
+
+    /// Vulkan clip space: depth in [0, 1], y down.
+    pub fn proj(&self, aspect: f32) -> Mat4 {
+        let distance = (self.eye - self.target).length();
+        let near = (distance * 0.01).max(1e-3);
+        let far = distance * 20.0 + 10.0;
+        glam::camera::rh::proj::vulkan::perspective(self.fov_y_deg.to_radians(), aspect, near, far)
+    }
+
+    /// A camera that fits the box `bounds` in view at `aspect`, from the front,
+    /// a little above and to the right.
+    pub fn framing(bounds: (Vec3, Vec3), aspect: f32) -> Camera {
+        let (lo, hi) = bounds;
+        let center = (lo + hi) * 0.5;
+        let radius = ((hi - lo).length() * 0.5).max(1e-3);
+        let fov_y_deg = 40.0f32;
+        // the narrower of the two fields of view decides the distance
+        let half_y = (fov_y_deg.to_radians() * 0.5).tan();
+        let half = half_y.min(half_y * aspect).atan();
+        let distance = radius / half.sin() * 1.02;
+        let dir = Vec3::new(0.45, 0.4, 1.0).normalize();
+        Camera {
+            eye: center + dir * distance,
+            target: center,
+            fov_y_deg,
+        }
+    }
+}
+
+/// The bounds of all meshes over every keyframe of the animation, so the
+/// framing camera holds still while the animation plays.
+pub fn animation_bounds(tl: &Timeline) -> (Vec3, Vec3) {
+    let mut pose = Pose::new(tl.scene());
+    let mut out: Option<(Vec3, Vec3)> = None;
+    for &f in tl.frames() {
+        pose.update(tl, f, Interpolation::Linear);
+        if let Some((lo, hi)) = pose.mesh_bounds() {
+            out = Some(match out {
+                Some((a, b)) => (a.min(lo), b.max(hi)),
+                None => (lo, hi),
+            });
+        }
+    }
+    out.unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)))
+}
+
+/// Camera and light for an animation: the file's, or framing its bounds with
+/// the light above, in front and to the right.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stage {
+    pub camera: Camera,
+    pub light: Vec3,
+}
+
+impl Stage {
+    pub fn for_animation(anim: &Animation, aspect: f32) -> Stage {
+        let bounds = animation_bounds(&anim.timeline);
+        let camera = match anim.camera {
+            Some(c) => Camera {
+                eye: c.eye.into(),
+                target: c.target.into(),
+                fov_y_deg: c.fov_deg,
+            },
+            None => Camera::framing(bounds, aspect),
+        };
+        let light = match anim.light {
+            Some(l) => l.position.into(),
+            None => {
+                let (lo, hi) = bounds;
+                let c = (lo + hi) * 0.5;
+                let r = (hi - lo).length().max(1.0);
+                c + Vec3::new(0.8 * r, 1.5 * r, 1.2 * r)
+            }
+        };
+        Stage { camera, light }
+    }
+}
+
+/// The meshes of a pose as draws, grouped by shader (fewer pipeline binds;
+/// the depth buffer makes the order otherwise irrelevant).
+pub fn draws(pose: &Pose, out: &mut Vec<Draw>) {
+    out.clear();
+    out.extend(pose.draws().map(|(_, model, mesh)| Draw {
+        model,
+        shape: mesh.shape,
+        material: mesh.material,
+    }));
+    out.sort_by_key(|d| d.material.shader as u8);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn framing_puts_the_box_in_view() {
+        let bounds = (Vec3::new(-1.0, 0.0, -2.0), Vec3::new(3.0, 2.0, 2.0));
+        for aspect in [0.5, 1.0, 16.0 / 9.0] {
+            let cam = Camera::framing(bounds, aspect);
+            let clip = cam.proj(aspect) * cam.view();
+            for i in 0..8 {
+                let corner = Vec3::new(
+                    if i & 1 == 0 { bounds.0.x } else { bounds.1.x },
+                    if i & 2 == 0 { bounds.0.y } else { bounds.1.y },
+                    if i & 4 == 0 { bounds.0.z } else { bounds.1.z },
+                );
+                let p = clip.project_point3(corner);
+                assert!(
+                    p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z),
+                    "{aspect}: {p}"
+                );
+            }
+        }
+    }
+}
