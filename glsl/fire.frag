@@ -30,7 +30,9 @@ void main() {
     vec3 color = color2 * smoothstep(0.05, 0.45, flame);
     color = mix(color, color1, smoothstep(0.35, 0.85, flame));
     color += vec3(1.0, 0.95, 0.8) * smoothstep(0.8, 1.0, flame) * 0.6;
-    // Fade out toward y = -1 (black) from y = 1 (full).
+    // Fade out toward y = -1 (black) from y = 1 (full), quadratically so that
+    // the lower part reads as dark and not as dim.
     float fade = clamp((v_model.y + 1.0) * 0.5, 0.0, 1.0);
+    fade *= fade;
     out_color = vec4(color * intensity * fade, 1.0);
 }

@@ -150,9 +150,10 @@ impl Drop for FrameWriter {
 fn encode(path: &Path, job: &Job) -> io::Result<()> {
     crate::fsx::write_atomically(path, |file| {
         let mut out = BufWriter::with_capacity(1 << 20, file);
-        // Fast compression: about 10 ms per 720p frame here, against about
-        // 320 ms at the default level.
-        PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive)
+        // Fast compression with the Sub filter: 2.2 ms per 720p demo frame
+        // here (release build), against 3.0 ms with the adaptive filter for
+        // files 2% smaller, and hundreds of ms at the default level.
+        PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Sub)
             .write_image(
                 &job.pixels,
                 job.width,

@@ -109,6 +109,60 @@ pub fn draws(pose: &Pose, out: &mut Vec<Draw>) {
     out.sort_by_key(|d| d.material.shader as u8);
 }
 
+/// Background of every frame.
+pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
+
+/// Turns frames of an animation into what the renderer draws: the pose at
+/// that frame, the stage's camera and light, and shader time frame / fps.
+/// Reuses its buffers from frame to frame.
+pub struct Framer {
+    pub stage: Stage,
+    pub aspect: f32,
+    pose: Pose,
+    draws: Vec<Draw>,
+}
+
+impl Framer {
+    pub fn new(anim: &Animation, width: u32, height: u32) -> Framer {
+        let aspect = width as f32 / height.max(1) as f32;
+        Framer {
+            stage: Stage::for_animation(anim, aspect),
+            aspect,
+            pose: Pose::new(anim.timeline.scene()),
+            draws: Vec::new(),
+        }
+    }
+
+    /// The frame `frame` of `tl`, for a headless render or a capture.
+    pub fn at(
+        &mut self,
+        tl: &Timeline,
+        frame: u32,
+        mode: Interpolation,
+    ) -> crate::render::FrameParams<'_> {
+        self.pose.update(tl, frame, mode);
+        self.params(frame as f32 / tl.fps())
+    }
+
+    /// The current pose (set by [`Self::at`] or [`Self::pose_mut`]) at shader time `time`.
+    pub fn params(&mut self, time: f32) -> crate::render::FrameParams<'_> {
+        draws(&self.pose, &mut self.draws);
+        crate::render::FrameParams {
+            view: self.stage.camera.view(),
+            proj: self.stage.camera.proj(self.aspect),
+            eye: self.stage.camera.eye,
+            light: self.stage.light,
+            time,
+            clear: CLEAR,
+            draws: &self.draws,
+        }
+    }
+
+    pub fn pose_mut(&mut self) -> &mut Pose {
+        &mut self.pose
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

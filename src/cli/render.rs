@@ -9,15 +9,13 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{FileArg, FrameRange, InterpArg};
-use crate::anim::Pose;
 use crate::capture::{FrameWriter, frame_path};
+use crate::render::ContextOptions;
 use crate::render::headless::Headless;
-use crate::render::{ContextOptions, FrameParams};
-use crate::view::{self, Stage};
+use crate::view::Framer;
 
 /// Frames in flight: rendering frame n while n-1 and n-2 are read back.
 pub const FRAMES_IN_FLIGHT: usize = 3;
-pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
 
 #[derive(Args, Debug, Clone)]
 pub struct GpuArgs {
@@ -102,8 +100,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let started = Instant::now();
     let mut gpu = Headless::new(&args.gpu.options(), width, height, FRAMES_IN_FLIGHT)?;
     let reports = gpu.reports();
-    let stage = Stage::for_animation(&anim, width as f32 / height as f32);
-    let aspect = width as f32 / height as f32;
+    let mut framer = Framer::new(&anim, width, height);
     let bar = ProgressBar::new(range.count()).with_style(
         ProgressStyle::with_template(
             "{elapsed_precise} [{bar:40}] {pos}/{len} frames {per_sec} {msg}",
@@ -112,8 +109,6 @@ pub fn run(args: RenderArgs) -> Result<()> {
         .progress_chars("=> "),
     );
     bar.set_message(gpu.ctx.device_name.clone());
-    let mut pose = Pose::new(tl.scene());
-    let mut draws = Vec::new();
     let write_error: RefCell<Option<String>> = RefCell::new(None);
     let mut done = |tag: u64, pixels: &[u8]| {
         if let Some(w) = &writer {
@@ -125,17 +120,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         bar.inc(1);
     };
     for frame in range.frames() {
-        pose.update(tl, frame, args.interp.into());
-        view::draws(&pose, &mut draws);
-        let params = FrameParams {
-            view: stage.camera.view(),
-            proj: stage.camera.proj(aspect),
-            eye: stage.camera.eye,
-            light: stage.light,
-            time: frame as f32 / tl.fps(),
-            clear: CLEAR,
-            draws: &draws,
-        };
+        let params = framer.at(tl, frame, args.interp.into());
         gpu.render(&params, frame as u64, &mut done)?;
         if write_error.borrow().is_some() {
             break;

@@ -64,6 +64,22 @@ impl Headless {
         t.render(&self.ctx, r, frame, tag, done)
     }
 
+    /// [`Offscreen::make_room`] then [`Offscreen::submit`], for measuring the
+    /// CPU cost of a frame apart from waiting for the GPU.
+    pub fn make_room(&mut self, done: &mut dyn FnMut(u64, &[u8])) -> Result<()> {
+        self.target
+            .as_mut()
+            .expect("built in new")
+            .make_room(&self.ctx, done)
+    }
+
+    pub fn submit(&mut self, frame: &FrameParams, tag: u64) -> Result<()> {
+        let (Some(r), Some(t)) = (self.renderer.as_mut(), self.target.as_mut()) else {
+            unreachable!("built in new")
+        };
+        t.submit(&self.ctx, r, frame, tag)
+    }
+
     /// Finishes all frames in flight, in order.
     pub fn flush(&mut self, done: &mut dyn FnMut(u64, &[u8])) -> Result<()> {
         self.target

@@ -215,3 +215,75 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
     }
     result
 }
+
+/// Copies the noise volume back to the host (RGBA8, x fastest, then y, then z):
+/// for tests and for looking at it.
+pub fn read_back(ctx: &Context, image: &Image) -> Result<Vec<u8>> {
+    use super::memory::Buffer;
+    use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+    let bytes = (NOISE_SIZE as u64).pow(3) * 4;
+    let buffer = Buffer::new(
+        ctx,
+        bytes,
+        vk::BufferUsageFlags::TRANSFER_DST,
+        gpu_allocator::MemoryLocation::GpuToCpu,
+        "noise readback",
+    )?;
+    let color = vk::ImageAspectFlags::COLOR;
+    let readers = P::FRAGMENT_SHADER | P::COMPUTE_SHADER;
+    let copied = ctx.submit_once("reading back the noise volume", |cmd| {
+        image_barrier(
+            ctx,
+            cmd,
+            image.raw,
+            color,
+            (readers, A::NONE, L::SHADER_READ_ONLY_OPTIMAL),
+            (P::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
+        );
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(
+                vk::ImageSubresourceLayers::default()
+                    .aspect_mask(color)
+                    .layer_count(1),
+            )
+            .image_extent(image.extent)];
+        let to_host = [vk::BufferMemoryBarrier2::default()
+            .src_stage_mask(P::COPY)
+            .src_access_mask(A::TRANSFER_WRITE)
+            .dst_stage_mask(P::HOST)
+            .dst_access_mask(A::HOST_READ)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .buffer(buffer.raw)
+            .size(vk::WHOLE_SIZE)];
+        // SAFETY: recording a one-shot command buffer; both objects are alive.
+        unsafe {
+            ctx.device.cmd_copy_image_to_buffer(
+                cmd,
+                image.raw,
+                L::TRANSFER_SRC_OPTIMAL,
+                buffer.raw,
+                &region,
+            );
+            ctx.device.cmd_pipeline_barrier2(
+                cmd,
+                &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
+            );
+        }
+        image_barrier(
+            ctx,
+            cmd,
+            image.raw,
+            color,
+            (P::COPY, A::NONE, L::TRANSFER_SRC_OPTIMAL),
+            (
+                P::FRAGMENT_SHADER,
+                A::SHADER_READ,
+                L::SHADER_READ_ONLY_OPTIMAL,
+            ),
+        );
+    });
+    let out = copied.map(|_| buffer.mapped().to_vec());
+    buffer.destroy(ctx);
+    out
+}

@@ -184,9 +184,27 @@ impl Offscreen {
         tag: u64,
         done: &mut dyn FnMut(u64, &[u8]),
     ) -> Result<()> {
+        self.make_room(ctx, done)?;
+        self.submit(ctx, renderer, frame, tag)
+    }
+
+    /// Finishes the frame in the next slot, if any, handing it to `done`.
+    pub fn make_room(&mut self, ctx: &Context, done: &mut dyn FnMut(u64, &[u8])) -> Result<()> {
+        self.collect(ctx, self.next, done)
+    }
+
+    /// Records and submits a frame into the next slot, which must be free
+    /// ([`Self::make_room`]): the CPU side of a frame, without any waiting.
+    pub fn submit(
+        &mut self,
+        ctx: &Context,
+        renderer: &mut Renderer,
+        frame: &FrameParams,
+        tag: u64,
+    ) -> Result<()> {
         let i = self.next;
+        assert!(self.slots[i].pending.is_none(), "submit without make_room");
         self.next = (self.next + 1) % self.slots.len();
-        self.collect(ctx, i, done)?;
         let slot_index = i % renderer.frames_in_flight();
         let s = &self.slots[i];
         let d = &ctx.device;

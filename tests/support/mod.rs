@@ -1,0 +1,131 @@
+//! Shared by the Vulkan tests: a validated lavapipe context that must exist,
+//! scenes to draw, and image measurements.
+#![allow(dead_code)]
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+use inbetween::material::{Material, Shader, Shape};
+use inbetween::render::headless::Headless;
+use inbetween::render::{ContextOptions, Draw, FrameParams, Reports};
+use inbetween::view::Camera;
+
+pub const CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+
+/// A validated headless renderer. No Vulkan device is a failure, not a skip.
+pub fn gpu(width: u32, height: u32) -> Headless {
+    let options = ContextOptions {
+        validate: true,
+        device: None,
+    };
+    match Headless::new(&options, width, height, 2) {
+        Ok(h) => h,
+        Err(e) => panic!(
+            "this test needs Vulkan with the validation layer (on Debian: libvulkan1 \
+             mesa-vulkan-drivers vulkan-validationlayers): {e}"
+        ),
+    }
+}
+
+/// Drops the renderer and asserts that validation and the allocator reported nothing.
+pub fn assert_clean(gpu: Headless) {
+    let reports: Arc<Reports> = gpu.reports();
+    drop(gpu);
+    assert_eq!(reports.total(), 0, "{}", reports.summary());
+}
+
+/// A camera on +z looking at the origin.
+pub fn front_camera() -> Camera {
+    Camera {
+        eye: Vec3::new(0.0, 0.0, 4.0),
+        target: Vec3::ZERO,
+        fov_y_deg: 40.0,
+    }
+}
+
+pub fn frame<'a>(draws: &'a [Draw], light: Vec3, time: f32, aspect: f32) -> FrameParams<'a> {
+    let cam = front_camera();
+    FrameParams {
+        view: cam.view(),
+        proj: cam.proj(aspect),
+        eye: cam.eye,
+        light,
+        time,
+        clear: CLEAR,
+        draws,
+    }
+}
+
+pub fn sphere(shader: Shader) -> Draw {
+    Draw {
+        model: Mat4::IDENTITY,
+        shape: Shape::Sphere,
+        material: Material::new(shader),
+    }
+}
+
+/// Renders one draw list at a shader time.
+pub fn still(gpu: &mut Headless, draws: &[Draw], light: Vec3, time: f32) -> Vec<u8> {
+    let e = gpu.extent();
+    let aspect = e.width as f32 / e.height as f32;
+    gpu.still(&frame(draws, light, time, aspect))
+        .expect("render")
+}
+
+/// sRGB-encoded byte to linear light (IEC 61966-2-1).
+pub fn linear(v: u8) -> f32 {
+    let c = v as f32 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Relative luminance (Rec. 709 weights, linear light) of an sRGB8 pixel, 0..1.
+pub fn luma(px: &[u8]) -> f32 {
+    0.2126 * linear(px[0]) + 0.7152 * linear(px[1]) + 0.0722 * linear(px[2])
+}
+
+/// Pixels that are not the (black) background.
+pub fn mask(rgba: &[u8]) -> Vec<bool> {
+    rgba.chunks(4)
+        .map(|p| p[0] > 2 || p[1] > 2 || p[2] > 2)
+        .collect()
+}
+
+/// Mean luminance over the pixels where `keep(x, y)` and `mask` hold.
+pub fn mean_luma(rgba: &[u8], width: u32, mask: &[bool], keep: impl Fn(u32, u32) -> bool) -> f32 {
+    let (mut sum, mut n) = (0.0, 0);
+    for (i, px) in rgba.chunks(4).enumerate() {
+        let (x, y) = (i as u32 % width, i as u32 / width);
+        if mask[i] && keep(x, y) {
+            sum += luma(px);
+            n += 1;
+        }
+    }
+    assert!(n > 0, "no pixels selected");
+    sum / n as f32
+}
+
+/// Centroid (x, y) of the masked pixels.
+pub fn centroid(width: u32, mask: &[bool]) -> (f32, f32) {
+    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
+    for (i, &m) in mask.iter().enumerate() {
+        if m {
+            sx += (i as u32 % width) as f32;
+            sy += (i as u32 / width) as f32;
+            n += 1.0;
+        }
+    }
+    assert!(n > 0.0, "nothing drawn");
+    (sx / n, sy / n)
+}
+
+pub fn mean_abs_diff(a: &[u8], b: &[u8]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (*x as f32 - *y as f32).abs())
+        .sum::<f32>()
+        / a.len() as f32
+}
