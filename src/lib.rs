@@ -6,6 +6,7 @@
 //! - [`material`]: the shapes and shaders a mesh can have, shared by both sides.
 
 pub mod anim;
+pub mod app;
 pub mod capture;
 pub mod cli;
 pub mod fsx;

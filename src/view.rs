@@ -48,6 +48,65 @@ impl Camera {
     }
 }
 
+/// A camera that orbits a target: what the window's mouse moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orbit {
+    pub target: Vec3,
+    pub distance: f32,
+    /// Radians about +y, 0 looking down -z.
+    pub yaw: f32,
+    /// Radians above the horizon.
+    pub pitch: f32,
+    pub fov_y_deg: f32,
+}
+
+impl Orbit {
+    pub fn from_camera(c: &Camera) -> Orbit {
+        let d = c.eye - c.target;
+        let distance = d.length().max(1e-3);
+        Orbit {
+            target: c.target,
+            distance,
+            yaw: d.x.atan2(d.z),
+            pitch: (d.y / distance).clamp(-1.0, 1.0).asin(),
+            fov_y_deg: c.fov_y_deg,
+        }
+    }
+
+    pub fn camera(&self) -> Camera {
+        let dir = Vec3::new(
+            self.pitch.cos() * self.yaw.sin(),
+            self.pitch.sin(),
+            self.pitch.cos() * self.yaw.cos(),
+        );
+        Camera {
+            eye: self.target + dir * self.distance,
+            target: self.target,
+            fov_y_deg: self.fov_y_deg,
+        }
+    }
+
+    /// Turns about the target; pitch stays short of straight up or down.
+    pub fn rotate(&mut self, dyaw: f32, dpitch: f32) {
+        self.yaw = (self.yaw + dyaw) % std::f32::consts::TAU;
+        self.pitch = (self.pitch + dpitch).clamp(-1.5, 1.5);
+    }
+
+    /// Moves the target in the view plane; `dx`, `dy` in units of the distance.
+    pub fn pan(&mut self, dx: f32, dy: f32) {
+        let c = self.camera();
+        let forward = (c.target - c.eye).normalize();
+        let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        self.target += (right * dx + up * dy) * self.distance;
+    }
+
+    /// Moves toward (factor < 1) or away from (factor > 1) the target.
+    pub fn zoom(&mut self, factor: f32) {
+        self.distance = (self.distance * factor.clamp(0.1, 10.0)).clamp(1e-2, 1e5);
+    }
+}
+
 /// The bounds of all meshes over every keyframe of the animation, so the
 /// framing camera holds still while the animation plays.
 pub fn animation_bounds(tl: &Timeline) -> (Vec3, Vec3) {
@@ -166,6 +225,24 @@ impl Framer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn orbit_round_trips_a_camera_and_zoom_keeps_the_target() {
+        let cam = Camera {
+            eye: Vec3::new(3.0, 2.0, 5.0),
+            target: Vec3::new(0.5, 1.0, 0.0),
+            fov_y_deg: 40.0,
+        };
+        let mut o = Orbit::from_camera(&cam);
+        assert!((o.camera().eye - cam.eye).length() < 1e-4);
+        o.zoom(0.5);
+        assert!((o.camera().eye - cam.target).length() - (cam.eye - cam.target).length() * 0.5 < 1e-4);
+        assert_eq!(o.camera().target, cam.target);
+        o.rotate(0.3, 10.0);
+        assert!(o.pitch <= 1.5);
+        o.pan(0.1, 0.0);
+        assert_ne!(o.target, cam.target);
+    }
 
     #[test]
     fn framing_puts_the_box_in_view() {

@@ -1,0 +1,5 @@
+//! The playback window and editor: the editor state and its commands
+//! ([`editor`]), the egui panel that draws it ([`ui`]), and the winit loop
+//! that drives the renderer into a swapchain ([`window`]).
+
+pub mod editor;
