@@ -236,7 +236,9 @@ mod tests {
         let mut o = Orbit::from_camera(&cam);
         assert!((o.camera().eye - cam.eye).length() < 1e-4);
         o.zoom(0.5);
-        assert!((o.camera().eye - cam.target).length() - (cam.eye - cam.target).length() * 0.5 < 1e-4);
+        assert!(
+            (o.camera().eye - cam.target).length() - (cam.eye - cam.target).length() * 0.5 < 1e-4
+        );
         assert_eq!(o.camera().target, cam.target);
         o.rotate(0.3, 10.0);
         assert!(o.pitch <= 1.5);

@@ -17,7 +17,9 @@ fn editor() -> Editor {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("editor").join(name);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("editor")
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -32,7 +34,10 @@ fn jumping_moves_the_working_pose_and_clamps() {
     let mut e = editor();
     e.apply(Command::JumpTo(30));
     assert_eq!(e.frame, 30);
-    assert_eq!(e.working, e.doc.timeline.transforms_at(30, Interpolation::Linear));
+    assert_eq!(
+        e.working,
+        e.doc.timeline.transforms_at(30, Interpolation::Linear)
+    );
     e.apply(Command::JumpTo(1_000_000));
     assert_eq!(e.frame, e.last_frame());
     e.apply(Command::Step(-5));
@@ -52,7 +57,10 @@ fn keyframe_it_stores_the_edited_pose() {
     e.apply(Command::JumpTo(30));
     let mut t = e.working[elbow];
     t.rotation_deg = Vec3::new(0.0, 0.0, 123.0);
-    e.apply(Command::EditTransform { node: elbow, transform: t });
+    e.apply(Command::EditTransform {
+        node: elbow,
+        transform: t,
+    });
     assert!(!e.dirty, "editing the pose alone changes no keyframe");
     e.apply(Command::KeyframeIt);
     assert!(e.dirty);
@@ -64,7 +72,10 @@ fn keyframe_it_stores_the_edited_pose() {
         translation: Vec3::NAN,
         ..t
     };
-    e.apply(Command::EditTransform { node: elbow, transform: bad });
+    e.apply(Command::EditTransform {
+        node: elbow,
+        transform: bad,
+    });
     assert_eq!(e.working[elbow], t);
 }
 
@@ -129,7 +140,10 @@ fn cubic_checkbox_changes_the_inbetweens() {
     let linear = e.working.clone();
     e.apply(Command::SetInterpolation(Interpolation::Cubic));
     assert_ne!(e.working, linear);
-    assert_eq!(e.working, e.doc.timeline.transforms_at(30, Interpolation::Cubic));
+    assert_eq!(
+        e.working,
+        e.doc.timeline.transforms_at(30, Interpolation::Cubic)
+    );
 }
 
 #[test]
@@ -155,7 +169,9 @@ fn capture_writes_every_following_frame_with_frame_numbers() {
     assert!(!e.playing && !e.capturing);
     assert_eq!(e.capture_path(42), dir.join("frame_00042.png"));
     // an uncreatable folder refuses to start, with a message
-    e.apply(Command::SetCaptureDir(PathBuf::from("/proc/no-capture-here")));
+    e.apply(Command::SetCaptureDir(PathBuf::from(
+        "/proc/no-capture-here",
+    )));
     e.apply(Command::JumpTo(0));
     e.apply(Command::TogglePlay);
     assert!(!e.playing);
@@ -174,7 +190,10 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
         name: "speed".into(),
         value: vec![2.0],
     });
-    assert_eq!(e.selected_material().unwrap().1.get("speed"), Some(&[2.0][..]));
+    assert_eq!(
+        e.selected_material().unwrap().1.get("speed"),
+        Some(&[2.0][..])
+    );
     assert!(e.dirty);
     e.apply(Command::SetShader {
         node: torch,
@@ -182,7 +201,11 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
     });
     let m = e.selected_material().unwrap().1;
     assert_eq!(m.shader, Shader::Plasma);
-    assert_eq!(m.get("speed"), Some(&[2.0][..]), "shared parameters carry over");
+    assert_eq!(
+        m.get("speed"),
+        Some(&[2.0][..]),
+        "shared parameters carry over"
+    );
     // a bad value is refused with a message
     e.apply(Command::SetParam {
         node: torch,
@@ -190,7 +213,10 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
         value: vec![1e9],
     });
     assert!(e.message.clone().unwrap().error);
-    assert_eq!(e.selected_material().unwrap().1.get("speed"), Some(&[2.0][..]));
+    assert_eq!(
+        e.selected_material().unwrap().1.get("speed"),
+        Some(&[2.0][..])
+    );
     // a node without a mesh has no material; selecting past the end selects nothing
     e.apply(Command::Select(Some(node(&e, "robot"))));
     assert!(e.selected_material().is_none());
@@ -215,7 +241,11 @@ fn open_and_save_failures_lose_nothing() {
     assert_eq!(e.path.as_deref(), Some(path.as_path()));
     // a broken file is refused; the document stays
     let broken = dir.join("broken.json");
-    std::fs::write(&broken, "{\"format\": \"inbetween-keyframes\", \"version\": 1, \"nodes\": []").unwrap();
+    std::fs::write(
+        &broken,
+        "{\"format\": \"inbetween-keyframes\", \"version\": 1, \"nodes\": []",
+    )
+    .unwrap();
     e.apply(Command::Open(broken.clone()));
     assert_eq!(e.doc, doc);
     let m = e.message.clone().unwrap();
@@ -252,7 +282,14 @@ fn open_and_save_failures_lose_nothing() {
     });
     e.apply(Command::Save);
     assert!(!e.dirty);
-    assert_eq!(file::load(&copy).unwrap().timeline.scene().nodes()[0].mesh.unwrap().material.shader, Shader::Fire);
+    assert_eq!(
+        file::load(&copy).unwrap().timeline.scene().nodes()[0]
+            .mesh
+            .unwrap()
+            .material
+            .shader,
+        Shader::Fire
+    );
 }
 
 #[test]
@@ -276,7 +313,10 @@ fn quitting_with_unsaved_changes_asks() {
 fn the_camera_orbits_pans_zooms_and_frames_the_scene() {
     let mut e = editor();
     let start = e.orbit;
-    e.apply(Command::Orbit { yaw: 0.5, pitch: 0.1 });
+    e.apply(Command::Orbit {
+        yaw: 0.5,
+        pitch: 0.1,
+    });
     e.apply(Command::Zoom(0.5));
     e.apply(Command::Pan { dx: 0.1, dy: 0.0 });
     assert_ne!(e.orbit, start);

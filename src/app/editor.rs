@@ -30,9 +30,19 @@ pub enum Command {
     SetCapture(bool),
     SetCaptureDir(PathBuf),
     Select(Option<usize>),
-    SetShader { node: usize, shader: Shader },
-    SetParam { node: usize, name: String, value: Vec<f32> },
-    EditTransform { node: usize, transform: Transform },
+    SetShader {
+        node: usize,
+        shader: Shader,
+    },
+    SetParam {
+        node: usize,
+        name: String,
+        value: Vec<f32>,
+    },
+    EditTransform {
+        node: usize,
+        transform: Transform,
+    },
     Open(PathBuf),
     Save,
     SaveAs(PathBuf),
@@ -40,8 +50,14 @@ pub enum Command {
     Quit,
     /// Answer to "discard unsaved changes?" for a pending quit or open.
     ConfirmDiscard(bool),
-    Orbit { yaw: f32, pitch: f32 },
-    Pan { dx: f32, dy: f32 },
+    Orbit {
+        yaw: f32,
+        pitch: f32,
+    },
+    Pan {
+        dx: f32,
+        dy: f32,
+    },
     Zoom(f32),
     FrameScene,
     ToggleHelp,
@@ -232,7 +248,11 @@ impl Editor {
             Command::JumpToStart => self.go_to(0),
             Command::JumpToEnd => self.go_to(self.last_frame()),
             Command::KeyframeIt => {
-                match self.doc.timeline.set_keyframe(self.frame, self.working.clone()) {
+                match self
+                    .doc
+                    .timeline
+                    .set_keyframe(self.frame, self.working.clone())
+                {
                     Ok(()) => {
                         self.dirty = true;
                         self.selected_key = Some(self.frame);
@@ -264,13 +284,13 @@ impl Editor {
                     self.carry = 0.0;
                     self.capturing = self.capture.enabled;
                     self.captured_current = false;
-                    if self.capturing {
-                        if let Err(e) = std::fs::create_dir_all(&self.capture.dir) {
-                            self.playing = false;
-                            self.capturing = false;
-                            let dir = self.capture.dir.display();
-                            self.fail(format!("cannot capture into {dir}: {e}"));
-                        }
+                    if self.capturing
+                        && let Err(e) = std::fs::create_dir_all(&self.capture.dir)
+                    {
+                        self.playing = false;
+                        self.capturing = false;
+                        let dir = self.capture.dir.display();
+                        self.fail(format!("cannot capture into {dir}: {e}"));
                     }
                 }
             }
@@ -287,7 +307,9 @@ impl Editor {
                 }
             }
             Command::SetCaptureDir(d) => self.capture.dir = d,
-            Command::Select(n) => self.selected_node = n.filter(|&i| i < self.doc.timeline.scene().len()),
+            Command::Select(n) => {
+                self.selected_node = n.filter(|&i| i < self.doc.timeline.scene().len())
+            }
             Command::SetShader { node, shader } => {
                 if let Some(mesh) = self.mesh(node) {
                     let material = mesh.material.with_shader(shader);
@@ -335,7 +357,8 @@ impl Editor {
             Command::Pan { dx, dy } => self.orbit.pan(dx, dy),
             Command::Zoom(f) => self.orbit.zoom(f),
             Command::FrameScene => {
-                self.orbit = Orbit::from_camera(&Stage::for_animation(&self.doc, self.aspect).camera);
+                self.orbit =
+                    Orbit::from_camera(&Stage::for_animation(&self.doc, self.aspect).camera);
             }
             Command::ToggleHelp => self.show_help = !self.show_help,
             Command::DismissMessage => self.message = None,
@@ -348,7 +371,12 @@ impl Editor {
     }
 
     fn mesh(&self, node: usize) -> Option<Mesh> {
-        self.doc.timeline.scene().nodes().get(node).and_then(|n| n.mesh)
+        self.doc
+            .timeline
+            .scene()
+            .nodes()
+            .get(node)
+            .and_then(|n| n.mesh)
     }
 
     fn set_mesh(&mut self, node: usize, mesh: Mesh) {

@@ -3,3 +3,5 @@
 //! that drives the renderer into a swapchain ([`window`]).
 
 pub mod editor;
+pub mod ui;
+pub mod window;

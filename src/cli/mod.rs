@@ -3,12 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::anim::Interpolation;
 use crate::anim::file::{self, Animation};
 
+mod play;
 pub mod render;
 mod sample;
 
@@ -20,15 +21,22 @@ pub const DEMO_NAME: &str = "<embedded demo: assets/robot-arm.json>";
 #[command(
     name = "inbetween",
     version,
-    about = "Keyframe animation player and editor with its own Vulkan renderer"
+    about = "Keyframe animation player and editor with its own Vulkan renderer",
+    long_about = "Keyframe animation player and editor with its own Vulkan renderer.\n\n\
+                  Without a command, opens FILE (or the embedded demo) in the playback window.",
+    args_conflicts_with_subcommands = true
 )]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    #[command(flatten)]
+    pub play: play::PlayArgs,
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Open the playback window and editor (the default).
+    Play(play::PlayArgs),
     /// Print the interpolated scene at some frames as JSON.
     Sample(sample::SampleArgs),
     /// Render frames headless (no window) to PNG files.
@@ -110,7 +118,8 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Sample(args)) => sample::run(args),
         Some(Command::Render(args)) => render::run(args),
-        None => bail!("no command given; try `inbetween --help`"),
+        Some(Command::Play(args)) => play::run(args),
+        None => play::run(cli.play),
     }
 }
 

@@ -9,7 +9,7 @@ use ash::vk;
 use super::context::{Context, ContextOptions};
 use super::debug::Reports;
 use super::error::Result;
-use super::offscreen::{OFFSCREEN_FORMAT, Offscreen};
+use super::offscreen::{OFFSCREEN_FORMAT, Offscreen, OffscreenDesc};
 use super::renderer::{FrameParams, Renderer};
 
 pub struct Headless {
@@ -33,8 +33,10 @@ impl Headless {
             ctx,
         };
         h.renderer = Some(Renderer::new(&h.ctx, OFFSCREEN_FORMAT, frames_in_flight)?);
-        let extent = vk::Extent2D { width, height };
-        h.target = Some(Offscreen::new(&h.ctx, extent, frames_in_flight)?);
+        h.target = Some(Offscreen::new(
+            &h.ctx,
+            &OffscreenDesc::new(width, height, frames_in_flight),
+        )?);
         Ok(h)
     }
 

@@ -14,6 +14,8 @@ pub mod offscreen;
 pub mod pipeline;
 pub mod renderer;
 pub mod shaders;
+pub mod swapchain;
+pub mod window;
 
 pub use context::{Context, ContextOptions, WindowHandles};
 pub use debug::Reports;

@@ -26,13 +26,42 @@ struct Slot {
 
 pub struct Offscreen {
     pub extent: vk::Extent2D,
+    format: vk::Format,
     pool: vk::CommandPool,
     slots: Vec<Slot>,
     next: usize,
+    /// The renderer's uniform slots this target uses start here, so that it
+    /// can share a renderer with a window that uses the ones before.
+    first_uniform: usize,
+    /// Pixels turned from BGRA to RGBA, for BGRA formats.
+    swizzled: Vec<u8>,
+}
+
+/// What an offscreen target is made of.
+#[derive(Clone, Copy, Debug)]
+pub struct OffscreenDesc {
+    pub extent: vk::Extent2D,
+    pub frames_in_flight: usize,
+    /// OFFSCREEN_FORMAT, or the window's format when sharing its renderer;
+    /// pixels always come out as RGBA.
+    pub format: vk::Format,
+    pub first_uniform: usize,
+}
+
+impl OffscreenDesc {
+    pub fn new(width: u32, height: u32, frames_in_flight: usize) -> Self {
+        OffscreenDesc {
+            extent: vk::Extent2D { width, height },
+            frames_in_flight,
+            format: OFFSCREEN_FORMAT,
+            first_uniform: 0,
+        }
+    }
 }
 
 impl Offscreen {
-    pub fn new(ctx: &Context, extent: vk::Extent2D, frames_in_flight: usize) -> Result<Offscreen> {
+    pub fn new(ctx: &Context, desc: &OffscreenDesc) -> Result<Offscreen> {
+        let extent = desc.extent;
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
@@ -42,12 +71,15 @@ impl Offscreen {
         ctx.namer.name(pool, "offscreen command pool");
         let mut target = Offscreen {
             extent,
+            format: desc.format,
             pool,
             slots: Vec::new(),
             next: 0,
+            first_uniform: desc.first_uniform,
+            swizzled: Vec::new(),
         };
-        for i in 0..frames_in_flight {
-            match Self::slot(ctx, pool, extent, i) {
+        for i in 0..desc.frames_in_flight {
+            match Self::slot(ctx, pool, extent, desc.format, i) {
                 Ok(s) => target.slots.push(s),
                 Err(e) => {
                     target.destroy(ctx);
@@ -58,7 +90,13 @@ impl Offscreen {
         Ok(target)
     }
 
-    fn slot(ctx: &Context, pool: vk::CommandPool, extent: vk::Extent2D, i: usize) -> Result<Slot> {
+    fn slot(
+        ctx: &Context,
+        pool: vk::CommandPool,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        i: usize,
+    ) -> Result<Slot> {
         let extent3 = vk::Extent3D {
             width: extent.width,
             height: extent.height,
@@ -69,7 +107,7 @@ impl Offscreen {
             &ImageDesc {
                 name: &format!("offscreen colour {i}"),
                 kind: vk::ImageType::TYPE_2D,
-                format: OFFSCREEN_FORMAT,
+                format,
                 extent: extent3,
                 usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
                 aspect: vk::ImageAspectFlags::COLOR,
@@ -169,7 +207,20 @@ impl Offscreen {
                     .reset_fences(&[s.fence])
                     .ctx("resetting a frame fence")?;
             }
-            done(tag, s.readback.mapped());
+            let pixels = s.readback.mapped();
+            if matches!(
+                self.format,
+                vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM
+            ) {
+                self.swizzled.clear();
+                self.swizzled.extend_from_slice(pixels);
+                for px in self.swizzled.chunks_exact_mut(4) {
+                    px.swap(0, 2);
+                }
+                done(tag, &self.swizzled);
+            } else {
+                done(tag, pixels);
+            }
         }
         Ok(())
     }
@@ -205,7 +256,11 @@ impl Offscreen {
         let i = self.next;
         assert!(self.slots[i].pending.is_none(), "submit without make_room");
         self.next = (self.next + 1) % self.slots.len();
-        let slot_index = i % renderer.frames_in_flight();
+        let slot_index = self.first_uniform + i;
+        assert!(
+            slot_index < renderer.frames_in_flight(),
+            "renderer has too few uniform slots"
+        );
         let s = &self.slots[i];
         let d = &ctx.device;
         let cmd = s.cmd;
@@ -249,11 +304,7 @@ impl Offscreen {
                 L::DEPTH_ATTACHMENT_OPTIMAL,
             ),
         );
-        let views = TargetViews {
-            color: s.color.view,
-            depth: s.depth.view,
-            extent: self.extent,
-        };
+        let views = TargetViews::full(s.color.view, s.depth.view, self.extent);
         renderer.record(ctx, cmd, slot_index, &views, frame);
         image_barrier(
             ctx,

@@ -42,7 +42,22 @@ pub struct FrameParams<'a> {
 pub struct TargetViews {
     pub color: vk::ImageView,
     pub depth: vk::ImageView,
+    /// The whole target, all of which is cleared.
     pub extent: vk::Extent2D,
+    /// Where the scene is drawn (the window leaves room for its panel).
+    pub viewport: vk::Rect2D,
+}
+
+impl TargetViews {
+    /// Drawing into all of the target.
+    pub fn full(color: vk::ImageView, depth: vk::ImageView, extent: vk::Extent2D) -> Self {
+        TargetViews {
+            color,
+            depth,
+            extent,
+            viewport: vk::Rect2D::default().extent(extent),
+        }
+    }
 }
 
 struct FrameSlot {
@@ -224,11 +239,12 @@ impl Renderer {
             .layer_count(1)
             .color_attachments(&color)
             .depth_attachment(&depth);
+        let v = target.viewport;
         let viewport = vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: target.extent.width as f32,
-            height: target.extent.height as f32,
+            x: v.offset.x as f32,
+            y: v.offset.y as f32,
+            width: v.extent.width as f32,
+            height: v.extent.height as f32,
             min_depth: 0.0,
             max_depth: 1.0,
         };
@@ -236,7 +252,7 @@ impl Renderer {
         unsafe {
             d.cmd_begin_rendering(cmd, &rendering);
             d.cmd_set_viewport(cmd, 0, &[viewport]);
-            d.cmd_set_scissor(cmd, 0, &[area]);
+            d.cmd_set_scissor(cmd, 0, &[v]);
             d.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,

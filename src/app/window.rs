@@ -1,0 +1,439 @@
+//! The playback window: a winit event loop driving the editor, the panel and
+//! the window renderer. One frame: tick the editor, run the panel, apply its
+//! commands, pose the scene, draw scene + panel, and write a capture frame
+//! when playback asks for one.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context as _, Result, anyhow};
+use ash::vk;
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use winit::application::ApplicationHandler;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::window::{Window, WindowId};
+
+use super::editor::{Command, Editor};
+use super::ui::{PanelState, panel};
+use crate::anim::Interpolation;
+use crate::anim::file::Animation;
+use crate::capture::FrameWriter;
+use crate::render::window::{UiFrame, WindowRenderer};
+use crate::render::{ContextOptions, Reports, WindowHandles};
+use crate::view::Framer;
+
+/// How the window starts, and what it does by itself (for tests and measurements).
+#[derive(Clone, Debug, Default)]
+pub struct PlayOptions {
+    pub gpu: ContextOptions,
+    pub width: u32,
+    pub height: u32,
+    /// Present without waiting for vertical sync (to measure frame rates).
+    pub no_vsync: bool,
+    pub autoplay: bool,
+    pub cubic: bool,
+    /// Quit after this many presented frames.
+    pub exit_after: Option<u64>,
+    /// Resize the window to these sizes, spread over the run.
+    pub resizes: Vec<(u32, u32)>,
+    /// Save the last presented frame, panel included, as a PNG.
+    pub screenshot: Option<PathBuf>,
+    /// Turn "Capture to file" on, into this folder.
+    pub capture: Option<PathBuf>,
+    /// Open this file through File > Open once the window is up.
+    pub open: Option<PathBuf>,
+    /// Save through File > Save As before quitting.
+    pub save_as: Option<PathBuf>,
+    /// Do not draw the panel (to measure what it costs).
+    pub no_panel: bool,
+    /// Print frame-time statistics when the window closes.
+    pub stats: bool,
+}
+
+/// What the window measured, for --stats.
+#[derive(Debug, Default)]
+pub struct Stats {
+    pub frames: u64,
+    pub wall: Duration,
+    /// CPU time in egui: running the panel and tessellating it.
+    pub ui_cpu: Duration,
+}
+
+struct App {
+    opts: PlayOptions,
+    editor: Editor,
+    panel: PanelState,
+    egui: egui::Context,
+    egui_state: Option<egui_winit::State>,
+    window: Option<Arc<Window>>,
+    gpu: Option<WindowRenderer>,
+    framer: Framer,
+    writer: Option<FrameWriter>,
+    last: Instant,
+    minimized: bool,
+    started: Option<Instant>,
+    stats: Stats,
+    reports: Option<Arc<Reports>>,
+    error: Option<anyhow::Error>,
+    next_resize: usize,
+    /// egui texture changes not yet applied (a frame that never reached the
+    /// GPU leaves them for the next).
+    textures: egui::TexturesDelta,
+}
+
+/// Opens the window and runs until it is closed. Returns the validation
+/// reports (when validating) and the statistics.
+pub fn run(
+    doc: Animation,
+    path: Option<PathBuf>,
+    opts: PlayOptions,
+) -> Result<(Option<Arc<Reports>>, Stats)> {
+    let event_loop = EventLoop::new().map_err(|e| {
+        anyhow!(
+            "cannot open a window ({e}); is there a display (DISPLAY or WAYLAND_DISPLAY)? \
+             To render without one, use `inbetween render --out DIR`"
+        )
+    })?;
+    let aspect = opts.width as f32 / opts.height.max(1) as f32;
+    let framer = Framer::new(&doc, opts.width, opts.height);
+    let mut app = App {
+        editor: Editor::new(doc, path, aspect),
+        panel: PanelState::default(),
+        egui: egui::Context::default(),
+        egui_state: None,
+        window: None,
+        gpu: None,
+        framer,
+        writer: None,
+        last: Instant::now(),
+        minimized: false,
+        started: None,
+        stats: Stats::default(),
+        reports: None,
+        error: None,
+        next_resize: 0,
+        textures: egui::TexturesDelta::default(),
+        opts,
+    };
+    event_loop.run_app(&mut app).context("running the window")?;
+    app.shut_down();
+    match app.error.take() {
+        Some(e) => Err(e),
+        None => Ok((app.reports.take(), std::mem::take(&mut app.stats))),
+    }
+}
+
+impl App {
+    fn start(&mut self, el: &ActiveEventLoop) -> Result<()> {
+        let attrs = Window::default_attributes()
+            .with_title("inbetween")
+            .with_inner_size(winit::dpi::PhysicalSize::new(
+                self.opts.width,
+                self.opts.height,
+            ));
+        let window = Arc::new(el.create_window(attrs).context("creating the window")?);
+        let handles = WindowHandles {
+            display: window
+                .display_handle()
+                .context("window display handle")?
+                .as_raw(),
+            window: window.window_handle().context("window handle")?.as_raw(),
+        };
+        let size = window.inner_size();
+        let gpu = WindowRenderer::new(
+            &self.opts.gpu,
+            handles,
+            size.width,
+            size.height,
+            !self.opts.no_vsync,
+        )?;
+        self.reports = Some(gpu.ctx.reports());
+        self.egui_state = Some(egui_winit::State::new(
+            self.egui.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(gpu.ctx.limits.max_image_dimension2_d as usize),
+        ));
+        self.gpu = Some(gpu);
+        if self.opts.cubic {
+            self.editor
+                .apply(Command::SetInterpolation(Interpolation::Cubic));
+        }
+        if let Some(dir) = self.opts.capture.clone() {
+            self.editor.apply(Command::SetCaptureDir(dir));
+            self.editor.apply(Command::SetCapture(true));
+        }
+        if let Some(path) = self.opts.open.clone() {
+            self.editor.apply(Command::Open(path));
+        }
+        if self.opts.autoplay {
+            self.editor.apply(Command::TogglePlay);
+        }
+        window.request_redraw();
+        self.window = Some(window);
+        self.last = Instant::now();
+        Ok(())
+    }
+
+    /// Flushes a capture and destroys the GPU side before the window goes.
+    fn shut_down(&mut self) {
+        if let Err(e) = self.finish_capture() {
+            self.error.get_or_insert(e);
+        }
+        self.textures.clear();
+        self.gpu = None; // waits for the device, destroys, reports leaks
+        self.egui_state = None;
+        self.window = None;
+    }
+
+    fn finish_capture(&mut self) -> Result<()> {
+        let Some(writer) = self.writer.take() else {
+            return Ok(());
+        };
+        if let Some(gpu) = self.gpu.as_mut() {
+            let (w, h) = gpu.capture_extent().map_or((0, 0), |e| (e.width, e.height));
+            let mut failed = None;
+            gpu.flush_capture(&mut |tag, px| {
+                if failed.is_none() {
+                    failed = writer.write(tag as u32, w, h, px).err();
+                }
+            })?;
+            gpu.stop_capture();
+            if let Some(e) = failed {
+                return Err(anyhow!(e));
+            }
+        }
+        let n = writer.finish().map_err(|e| anyhow!(e))?;
+        eprintln!(
+            "captured {n} frames into {}",
+            self.editor.capture.dir.display()
+        );
+        Ok(())
+    }
+
+    fn redraw(&mut self, el: &ActiveEventLoop) -> Result<()> {
+        let (Some(window), Some(state)) = (self.window.clone(), self.egui_state.as_mut()) else {
+            return Ok(());
+        };
+        if self.minimized {
+            return Ok(());
+        }
+        let now = Instant::now();
+        let dt = (now - self.last).as_secs_f64();
+        self.last = now;
+        let capture_frame = self.editor.tick(dt);
+
+        // The panel: draws the editor, returns commands.
+        let ui_start = Instant::now();
+        let raw = state.take_egui_input(&window);
+        let mut output = None;
+        let (editor, panel_state, no_panel) = (&self.editor, &mut self.panel, self.opts.no_panel);
+        let full = self.egui.run_ui(raw, |ui| {
+            if !no_panel {
+                output = Some(panel(ui, editor, panel_state));
+            }
+        });
+        state.handle_platform_output(&window, full.platform_output);
+        let ppp = full.pixels_per_point;
+        let primitives = self.egui.tessellate(full.shapes, ppp);
+        self.stats.ui_cpu += ui_start.elapsed();
+        let scene_rect = output.as_ref().map(|o| o.scene_rect);
+        for c in output.map(|o| o.commands).unwrap_or_default() {
+            self.editor.apply(c);
+        }
+        if self.editor.quit {
+            el.exit();
+            return Ok(());
+        }
+        self.sync_capture()?;
+
+        let gpu = self.gpu.as_mut().expect("started");
+        let size = window.inner_size();
+        let (vx, vy, vw, vh) = match scene_rect {
+            Some(r) => (
+                r.min.x * ppp,
+                r.min.y * ppp,
+                r.width() * ppp,
+                r.height() * ppp,
+            ),
+            None => (0.0, 0.0, size.width as f32, size.height as f32),
+        };
+        let viewport = vk::Rect2D {
+            offset: vk::Offset2D {
+                x: vx.round() as i32,
+                y: vy.round() as i32,
+            },
+            extent: vk::Extent2D {
+                width: vw.round().max(1.0) as u32,
+                height: vh.round().max(1.0) as u32,
+            },
+        };
+        self.editor.set_aspect(vw.max(1.0) / vh.max(1.0));
+        self.framer
+            .pose_mut()
+            .update_from(self.editor.doc.timeline.scene(), &self.editor.working);
+        self.framer.stage.camera = self.editor.orbit.camera();
+        self.framer.aspect = vw.max(1.0) / vh.max(1.0);
+        let time = self.editor.shader_time();
+        let last_frame = self
+            .opts
+            .exit_after
+            .is_some_and(|n| self.stats.frames + 1 >= n);
+        let want_shot = last_frame && self.opts.screenshot.is_some();
+        self.textures.append(full.textures_delta);
+        let ui = UiFrame {
+            primitives: &primitives,
+            textures: &self.textures,
+            pixels_per_point: ppp,
+        };
+        let drawn = gpu.draw(&self.framer.params(time), viewport, &ui, want_shot)?;
+        if drawn.presented {
+            self.textures.clear(); // uploaded
+        }
+
+        if let (Some(frame), Some(writer)) = (capture_frame, self.writer.as_ref()) {
+            let extent = gpu
+                .capture_extent()
+                .expect("capture started with the writer");
+            self.framer.aspect = extent.width as f32 / extent.height as f32;
+            let params = self.framer.params(time);
+            let mut failed = None;
+            gpu.capture(&params, frame as u64, &mut |tag, px| {
+                if failed.is_none() {
+                    failed = writer
+                        .write(tag as u32, extent.width, extent.height, px)
+                        .err();
+                }
+            })?;
+            if let Some(e) = failed {
+                self.editor.apply(Command::Stop);
+                return Err(anyhow!(e));
+            }
+        }
+
+        if drawn.presented {
+            self.stats.frames += 1;
+            let started = *self.started.get_or_insert(now);
+            self.stats.wall = now - started;
+            self.scripted_resize(&window);
+        }
+        if let (Some((w, h, px)), Some(path)) = (drawn.screenshot, &self.opts.screenshot) {
+            save_png(path, w, h, &px)?;
+        }
+        if last_frame && drawn.presented {
+            if let Some(path) = self.opts.save_as.clone() {
+                self.editor.apply(Command::SaveAs(path));
+            }
+            el.exit();
+        }
+        Ok(())
+    }
+
+    /// Starts or finishes the capture target and writer as the editor starts
+    /// or stops capturing.
+    fn sync_capture(&mut self) -> Result<()> {
+        if self.editor.capturing && self.writer.is_none() {
+            let gpu = self.gpu.as_mut().expect("started");
+            let extent = gpu.extent().unwrap_or(vk::Extent2D {
+                width: self.opts.width,
+                height: self.opts.height,
+            });
+            let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+            match FrameWriter::new(&self.editor.capture.dir, threads) {
+                Ok(w) => {
+                    gpu.start_capture(extent.width, extent.height)?;
+                    self.writer = Some(w);
+                }
+                Err(e) => {
+                    self.editor.apply(Command::Stop);
+                    eprintln!("inbetween: {e}");
+                }
+            }
+        } else if !self.editor.capturing && self.writer.is_some() {
+            self.finish_capture()?;
+        }
+        Ok(())
+    }
+
+    /// --resize: spread the sizes over the run.
+    fn scripted_resize(&mut self, window: &Window) {
+        let (Some(total), Some(&(w, h))) = (
+            self.opts.exit_after,
+            self.opts.resizes.get(self.next_resize),
+        ) else {
+            return;
+        };
+        let at = total * (self.next_resize as u64 + 1) / (self.opts.resizes.len() as u64 + 1);
+        if self.stats.frames >= at {
+            let _ = window.request_inner_size(winit::dpi::PhysicalSize::new(w, h));
+            self.next_resize += 1;
+        }
+    }
+}
+
+fn save_png(path: &std::path::Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
+    crate::fsx::write_atomically(path, |f| {
+        image::codecs::png::PngEncoder::new(std::io::BufWriter::new(f))
+            .write_image(rgba, w, h, image::ExtendedColorType::Rgba8)
+            .map_err(std::io::Error::other)
+    })
+    .with_context(|| format!("writing the screenshot {}", path.display()))
+}
+
+use image::ImageEncoder as _;
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, el: &ActiveEventLoop) {
+        if self.window.is_none()
+            && let Err(e) = self.start(el)
+        {
+            self.error = Some(e);
+            el.exit();
+        }
+    }
+
+    fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if let (Some(window), Some(state)) = (&self.window, self.egui_state.as_mut()) {
+            let response = state.on_window_event(window, &event);
+            if response.repaint {
+                window.request_redraw();
+            }
+        }
+        match event {
+            WindowEvent::CloseRequested => {
+                self.editor.apply(Command::Quit);
+                if self.editor.quit {
+                    el.exit();
+                }
+            }
+            WindowEvent::Resized(size) => {
+                self.minimized = size.width == 0 || size.height == 0;
+                if let Some(gpu) = self.gpu.as_mut() {
+                    gpu.resize(size.width, size.height);
+                }
+                if let (false, Some(w)) = (self.minimized, &self.window) {
+                    w.request_redraw();
+                }
+            }
+            WindowEvent::RedrawRequested => {
+                if let Err(e) = self.redraw(el) {
+                    self.error = Some(e);
+                    el.exit();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _el: &ActiveEventLoop) {
+        // Shaders animate all the time: draw continuously, except while
+        // minimised, when the loop sleeps until an event comes.
+        if let (false, Some(w)) = (self.minimized, &self.window) {
+            w.request_redraw();
+        }
+    }
+}

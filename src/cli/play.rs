@@ -1,0 +1,120 @@
+//! `inbetween [FILE]` / `inbetween play [FILE]`: the playback window and editor.
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use clap::Args;
+
+use super::FileArg;
+use super::render::{GpuArgs, Size};
+use crate::app::window::{self, PlayOptions};
+
+#[derive(Args, Debug, Clone)]
+pub struct PlayArgs {
+    #[command(flatten)]
+    pub file: FileArg,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
+    /// Window size.
+    #[arg(long, value_name = "WxH", default_value = "1280x720")]
+    pub size: Size,
+    /// Start playing at once.
+    #[arg(long, help_heading = "Scripting (tests, measurements)")]
+    pub play: bool,
+    /// Start with cubic interpolation.
+    #[arg(long, help_heading = "Scripting (tests, measurements)")]
+    pub cubic: bool,
+    /// Quit after this many frames on screen.
+    #[arg(
+        long,
+        value_name = "N",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub exit_after: Option<u64>,
+    /// Resize the window to this size during the run (repeatable; needs --exit-after).
+    #[arg(
+        long,
+        value_name = "WxH",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub resize: Vec<Size>,
+    /// Save the last frame on screen, panel included, as this PNG (with --exit-after).
+    #[arg(
+        long,
+        value_name = "PNG",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub screenshot: Option<PathBuf>,
+    /// Turn "Capture to file" on, writing into this folder when playing.
+    #[arg(
+        long,
+        value_name = "DIR",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub capture: Option<PathBuf>,
+    /// Open this keyframe file through File > Open once the window is up.
+    #[arg(
+        long,
+        value_name = "FILE",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub open: Option<PathBuf>,
+    /// Save through File > Save As to this path before quitting (with --exit-after).
+    #[arg(
+        long,
+        value_name = "FILE",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub save_as: Option<PathBuf>,
+    /// Present without vertical sync (to measure frame rates).
+    #[arg(long, help_heading = "Scripting (tests, measurements)")]
+    pub no_vsync: bool,
+    /// Hide the panel (to measure what it costs).
+    #[arg(long, help_heading = "Scripting (tests, measurements)")]
+    pub no_panel: bool,
+    /// Print frame statistics when the window closes.
+    #[arg(long, help_heading = "Scripting (tests, measurements)")]
+    pub stats: bool,
+}
+
+pub fn run(args: PlayArgs) -> Result<()> {
+    let doc = args.file.load()?;
+    if (!args.resize.is_empty() || args.screenshot.is_some() || args.save_as.is_some())
+        && args.exit_after.is_none()
+    {
+        bail!("--resize, --screenshot and --save-as need --exit-after N");
+    }
+    let opts = PlayOptions {
+        gpu: args.gpu.options(),
+        width: args.size.width,
+        height: args.size.height,
+        no_vsync: args.no_vsync,
+        autoplay: args.play,
+        cubic: args.cubic,
+        exit_after: args.exit_after,
+        resizes: args.resize.iter().map(|s| (s.width, s.height)).collect(),
+        screenshot: args.screenshot.clone(),
+        capture: args.capture.clone(),
+        open: args.open.clone(),
+        save_as: args.save_as.clone(),
+        no_panel: args.no_panel,
+        stats: args.stats,
+    };
+    let (reports, stats) = window::run(doc, args.file.file.clone(), opts)?;
+    if args.stats && stats.frames > 0 {
+        let secs = stats.wall.as_secs_f64();
+        eprintln!(
+            "{} frames in {secs:.2} s: {:.1} frames/s; panel (egui run + tessellate) {:.2} ms/frame CPU",
+            stats.frames,
+            stats.frames as f64 / secs.max(1e-9),
+            stats.ui_cpu.as_secs_f64() * 1e3 / stats.frames as f64
+        );
+    }
+    if let Some(r) = reports
+        && args.gpu.validate
+        && r.total() > 0
+    {
+        bail!("validation: {}", r.summary());
+    }
+    Ok(())
+}

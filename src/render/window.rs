@@ -1,0 +1,514 @@
+//! Drawing into a window: the swapchain, frames in flight (each with a
+//! fence, an acquire semaphore, a command buffer and a depth image), the
+//! scene, then the UI (egui, drawn by egui-ash-renderer) on top, and an
+//! offscreen target for captures that shares the scene renderer.
+
+use ash::vk;
+use egui::epaint::ClippedPrimitive;
+use egui::{TextureId, TexturesDelta};
+use gpu_allocator::MemoryLocation;
+
+use super::context::{Context, ContextOptions, WindowHandles};
+use super::error::{Context as _, RenderError, Result};
+use super::memory::{Buffer, Image, ImageDesc, image_barrier};
+use super::offscreen::{Offscreen, OffscreenDesc};
+use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
+use super::swapchain::{Swapchain, pick_format};
+
+/// Frames the window keeps in flight.
+pub const WINDOW_FRAMES: usize = 2;
+/// Frames a capture keeps in flight, after the window's in the renderer's uniform slots.
+pub const CAPTURE_FRAMES: usize = 2;
+
+struct FrameSync {
+    cmd: vk::CommandBuffer,
+    fence: vk::Fence,
+    acquired: vk::Semaphore,
+    depth: Option<Image>,
+    /// egui textures this frame stopped using: freed once its fence is signalled.
+    frees: Vec<TextureId>,
+}
+
+/// The UI of one frame, as egui hands it over.
+pub struct UiFrame<'a> {
+    pub primitives: &'a [ClippedPrimitive],
+    pub textures: &'a TexturesDelta,
+    pub pixels_per_point: f32,
+}
+
+/// What came of [`WindowRenderer::draw`].
+#[derive(Debug, Default)]
+pub struct Drawn {
+    /// A frame reached the screen (false while minimised or being recreated).
+    pub presented: bool,
+    /// The swapchain image as presented, RGBA8 sRGB, when a screenshot was asked for.
+    pub screenshot: Option<(u32, u32, Vec<u8>)>,
+}
+
+pub struct WindowRenderer {
+    renderer: Option<Renderer>,
+    egui: Option<egui_ash_renderer::Renderer<egui_ash_renderer::allocator::GpuAllocator>>,
+    swapchain: Option<Swapchain>,
+    frames: Vec<FrameSync>,
+    pool: vk::CommandPool,
+    upload_pool: vk::CommandPool,
+    format: vk::Format,
+    vsync: bool,
+    wanted: vk::Extent2D,
+    recreate: bool,
+    current: usize,
+    capture: Option<Offscreen>,
+    // Declared last: dropped after everything above is destroyed.
+    pub ctx: Context,
+}
+
+impl WindowRenderer {
+    pub fn new(
+        options: &ContextOptions,
+        window: WindowHandles,
+        width: u32,
+        height: u32,
+        vsync: bool,
+    ) -> Result<Self> {
+        let ctx = Context::new(options, Some(window))?;
+        let format = pick_format(&ctx)?;
+        let mut w = WindowRenderer {
+            renderer: None,
+            egui: None,
+            swapchain: None,
+            frames: Vec::new(),
+            pool: vk::CommandPool::null(),
+            upload_pool: vk::CommandPool::null(),
+            format,
+            vsync,
+            wanted: vk::Extent2D { width, height },
+            recreate: true,
+            current: 0,
+            capture: None,
+            ctx,
+        };
+        w.build()?; // on failure Drop cleans up what exists
+        Ok(w)
+    }
+
+    fn build(&mut self) -> Result<()> {
+        let ctx = &self.ctx;
+        self.renderer = Some(Renderer::new(
+            ctx,
+            self.format,
+            WINDOW_FRAMES + CAPTURE_FRAMES,
+        )?);
+        let info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(ctx.queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY (this function): valid create infos; all destroyed in Drop.
+        self.pool = unsafe { ctx.device.create_command_pool(&info, None) }
+            .ctx("creating the window command pool")?;
+        ctx.namer.name(self.pool, "window command pool");
+        self.upload_pool = unsafe { ctx.device.create_command_pool(&info, None) }
+            .ctx("creating the UI upload pool")?;
+        ctx.namer.name(self.upload_pool, "UI upload pool");
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(self.pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(WINDOW_FRAMES as u32);
+        let cmds = unsafe { ctx.device.allocate_command_buffers(&alloc) }
+            .ctx("allocating window commands")?;
+        for (i, cmd) in cmds.into_iter().enumerate() {
+            ctx.namer.name(cmd, &format!("window commands {i}"));
+            let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
+            let fence = unsafe { ctx.device.create_fence(&signalled, None) }
+                .ctx("creating a frame fence")?;
+            ctx.namer.name(fence, &format!("window frame fence {i}"));
+            let acquired = match unsafe {
+                ctx.device
+                    .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
+            } {
+                Ok(s) => s,
+                Err(e) => {
+                    unsafe { ctx.device.destroy_fence(fence, None) };
+                    return Err(e).ctx("creating a semaphore");
+                }
+            };
+            ctx.namer.name(acquired, &format!("image acquired {i}"));
+            self.frames.push(FrameSync {
+                cmd,
+                fence,
+                acquired,
+                depth: None,
+                frees: Vec::new(),
+            });
+        }
+        let egui = egui_ash_renderer::Renderer::with_gpu_allocator(
+            ctx.allocator().clone(),
+            ctx.device.clone(),
+            egui_ash_renderer::RenderMode::DynamicRendering(egui_ash_renderer::DynamicRendering {
+                color_attachment_format: self.format,
+                depth_attachment_format: None,
+                stencil_attachment_format: None,
+            }),
+            egui_ash_renderer::Options {
+                in_flight_frames: WINDOW_FRAMES,
+                enable_depth_test: false,
+                enable_depth_write: false,
+                srgb_framebuffer: true,
+            },
+        )
+        .map_err(|e| RenderError::Other(format!("creating the UI renderer: {e}")))?;
+        self.egui = Some(egui);
+        Ok(())
+    }
+
+    pub fn device_name(&self) -> &str {
+        &self.ctx.device_name
+    }
+
+    /// The window changed size: the swapchain is rebuilt before the next frame.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        self.wanted = vk::Extent2D { width, height };
+        self.recreate = true;
+    }
+
+    /// The swapchain's size, once there is one.
+    pub fn extent(&self) -> Option<vk::Extent2D> {
+        self.swapchain.as_ref().map(|s| s.extent)
+    }
+
+    fn rebuild(&mut self) -> Result<()> {
+        self.ctx.wait_idle()?;
+        let old = self.swapchain.take();
+        self.swapchain = Swapchain::new(&self.ctx, self.format, self.wanted, self.vsync, old)?;
+        for (i, f) in self.frames.iter_mut().enumerate() {
+            if let Some(d) = f.depth.take() {
+                d.destroy(&self.ctx);
+            }
+            if let Some(s) = &self.swapchain {
+                f.depth = Some(Image::new(
+                    &self.ctx,
+                    &ImageDesc {
+                        name: &format!("window depth {i}"),
+                        kind: vk::ImageType::TYPE_2D,
+                        format: DEPTH_FORMAT,
+                        extent: vk::Extent3D {
+                            width: s.extent.width,
+                            height: s.extent.height,
+                            depth: 1,
+                        },
+                        usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                        aspect: vk::ImageAspectFlags::DEPTH,
+                    },
+                )?);
+            }
+        }
+        self.recreate = false;
+        Ok(())
+    }
+
+    /// Draws one frame: the scene into `viewport` (pixels), the UI over the
+    /// whole window, and presents it. Recreates the swapchain when it is out
+    /// of date or the window was resized; does nothing while minimised.
+    pub fn draw(
+        &mut self,
+        scene: &FrameParams,
+        viewport: vk::Rect2D,
+        ui: &UiFrame,
+        screenshot: bool,
+    ) -> Result<Drawn> {
+        if self.recreate || self.swapchain.is_none() {
+            self.rebuild()?;
+        }
+        if self.swapchain.is_none() {
+            return Ok(Drawn::default()); // minimised: nothing to draw into
+        }
+        let d = &self.ctx.device;
+        let i = self.current;
+        // SAFETY (this function): objects of this context; the fence wait
+        // below is what makes reusing frame i's objects safe.
+        unsafe { d.wait_for_fences(&[self.frames[i].fence], true, u64::MAX) }
+            .ctx("waiting for a window frame")?;
+        let egui = self.egui.as_mut().expect("built");
+        for id in std::mem::take(&mut self.frames[i].frees) {
+            egui.free_texture(id)
+                .map_err(|e| RenderError::Other(format!("freeing a UI texture: {e}")))?;
+        }
+        let sc = self.swapchain.as_ref().expect("checked");
+        let Some((image_index, suboptimal)) = sc.acquire(self.frames[i].acquired)? else {
+            self.recreate = true; // fence stays signalled: nothing was submitted
+            return Ok(Drawn::default());
+        };
+        // Only now that a frame will be submitted: reset its fence.
+        unsafe { d.reset_fences(&[self.frames[i].fence]) }.ctx("resetting a frame fence")?;
+        for (id, deltas) in &ui.textures.set {
+            for delta in deltas {
+                egui.set_texture(self.ctx.queue, self.upload_pool, *id, delta)
+                    .map_err(|e| RenderError::Other(format!("uploading a UI texture: {e}")))?;
+            }
+        }
+        self.frames[i]
+            .frees
+            .extend(ui.textures.free.iter().copied());
+
+        let f = &self.frames[i];
+        let image = sc.images[image_index as usize];
+        let extent = sc.extent;
+        let depth = f.depth.as_ref().expect("made with the swapchain");
+        let cmd = f.cmd;
+        unsafe {
+            d.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
+                .ctx("resetting window commands")?;
+            d.begin_command_buffer(
+                cmd,
+                &vk::CommandBufferBeginInfo::default()
+                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+            )
+            .ctx("recording a window frame")?;
+        }
+        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+        let color = vk::ImageAspectFlags::COLOR;
+        // The acquire semaphore is waited on at COLOR_ATTACHMENT_OUTPUT; the
+        // transition chains onto that wait.
+        image_barrier(
+            &self.ctx,
+            cmd,
+            image,
+            color,
+            (P::COLOR_ATTACHMENT_OUTPUT, A::NONE, L::UNDEFINED),
+            (
+                P::COLOR_ATTACHMENT_OUTPUT,
+                A::COLOR_ATTACHMENT_WRITE | A::COLOR_ATTACHMENT_READ,
+                L::COLOR_ATTACHMENT_OPTIMAL,
+            ),
+        );
+        let tests = P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS;
+        image_barrier(
+            &self.ctx,
+            cmd,
+            depth.raw,
+            vk::ImageAspectFlags::DEPTH,
+            (tests, A::DEPTH_STENCIL_ATTACHMENT_WRITE, L::UNDEFINED),
+            (
+                tests,
+                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+                L::DEPTH_ATTACHMENT_OPTIMAL,
+            ),
+        );
+        let view = sc.views[image_index as usize];
+        let viewport = clamp_rect(viewport, extent);
+        let targets = TargetViews {
+            color: view,
+            depth: depth.view,
+            extent,
+            viewport,
+        };
+        self.renderer
+            .as_mut()
+            .expect("built")
+            .record(&self.ctx, cmd, i, &targets, scene);
+        // The UI over everything, in a pass of its own (no depth).
+        let attachment = [vk::RenderingAttachmentInfo::default()
+            .image_view(view)
+            .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(vk::AttachmentStoreOp::STORE)];
+        let pass = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D::default().extent(extent))
+            .layer_count(1)
+            .color_attachments(&attachment);
+        unsafe { d.cmd_begin_rendering(cmd, &pass) };
+        egui.cmd_draw(cmd, extent, ui.pixels_per_point, ui.primitives)
+            .map_err(|e| RenderError::Other(format!("recording the UI: {e}")))?;
+        unsafe { d.cmd_end_rendering(cmd) };
+
+        let shot = if screenshot && sc.can_copy {
+            Some(Buffer::new(
+                &self.ctx,
+                extent.width as u64 * extent.height as u64 * 4,
+                vk::BufferUsageFlags::TRANSFER_DST,
+                MemoryLocation::GpuToCpu,
+                "screenshot",
+            )?)
+        } else {
+            None
+        };
+        let attachment_done = (
+            P::COLOR_ATTACHMENT_OUTPUT,
+            A::COLOR_ATTACHMENT_WRITE,
+            L::COLOR_ATTACHMENT_OPTIMAL,
+        );
+        let to_present = (P::NONE, A::NONE, L::PRESENT_SRC_KHR);
+        if let Some(buf) = &shot {
+            image_barrier(
+                &self.ctx,
+                cmd,
+                image,
+                color,
+                attachment_done,
+                (P::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
+            );
+            let region = [vk::BufferImageCopy::default()
+                .image_subresource(
+                    vk::ImageSubresourceLayers::default()
+                        .aspect_mask(color)
+                        .layer_count(1),
+                )
+                .image_extent(vk::Extent3D {
+                    width: extent.width,
+                    height: extent.height,
+                    depth: 1,
+                })];
+            let to_host = [vk::BufferMemoryBarrier2::default()
+                .src_stage_mask(P::COPY)
+                .src_access_mask(A::TRANSFER_WRITE)
+                .dst_stage_mask(P::HOST)
+                .dst_access_mask(A::HOST_READ)
+                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .buffer(buf.raw)
+                .size(vk::WHOLE_SIZE)];
+            unsafe {
+                d.cmd_copy_image_to_buffer(cmd, image, L::TRANSFER_SRC_OPTIMAL, buf.raw, &region);
+                d.cmd_pipeline_barrier2(
+                    cmd,
+                    &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
+                );
+            }
+            image_barrier(
+                &self.ctx,
+                cmd,
+                image,
+                color,
+                (P::COPY, A::NONE, L::TRANSFER_SRC_OPTIMAL),
+                to_present,
+            );
+        } else {
+            image_barrier(&self.ctx, cmd, image, color, attachment_done, to_present);
+        }
+        let finished = sc.render_finished[image_index as usize];
+        unsafe {
+            d.end_command_buffer(cmd).ctx("recording a window frame")?;
+            let waits = [f.acquired];
+            let stages = [vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT];
+            let cmds = [cmd];
+            let signals = [finished];
+            let submit = [vk::SubmitInfo::default()
+                .wait_semaphores(&waits)
+                .wait_dst_stage_mask(&stages)
+                .command_buffers(&cmds)
+                .signal_semaphores(&signals)];
+            d.queue_submit(self.ctx.queue, &submit, f.fence)
+                .ctx("submitting a window frame")?;
+        }
+        let fresh = sc.present(&self.ctx, image_index)?;
+        if !fresh || suboptimal {
+            self.recreate = true;
+        }
+        let screenshot = match shot {
+            Some(buf) => {
+                let waited = unsafe { d.wait_for_fences(&[f.fence], true, u64::MAX) }
+                    .ctx("waiting for a screenshot");
+                let mut px = buf.mapped().to_vec();
+                buf.destroy(&self.ctx);
+                waited?;
+                if self.format == vk::Format::B8G8R8A8_SRGB {
+                    px.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+                }
+                Some((extent.width, extent.height, px))
+            }
+            None => None,
+        };
+        self.current = (i + 1) % self.frames.len();
+        Ok(Drawn {
+            presented: true,
+            screenshot,
+        })
+    }
+
+    /// Starts a capture at `width` x `height`, replacing any earlier one.
+    pub fn start_capture(&mut self, width: u32, height: u32) -> Result<()> {
+        self.stop_capture();
+        let desc = OffscreenDesc {
+            extent: vk::Extent2D { width, height },
+            frames_in_flight: CAPTURE_FRAMES,
+            format: self.format,
+            first_uniform: WINDOW_FRAMES,
+        };
+        self.capture = Some(Offscreen::new(&self.ctx, &desc)?);
+        Ok(())
+    }
+
+    pub fn capture_extent(&self) -> Option<vk::Extent2D> {
+        self.capture.as_ref().map(|c| c.extent)
+    }
+
+    /// Renders a captured frame; finished ones come out through `done`
+    /// (tag, RGBA8 sRGB pixels), in order.
+    pub fn capture(
+        &mut self,
+        scene: &FrameParams,
+        tag: u64,
+        done: &mut dyn FnMut(u64, &[u8]),
+    ) -> Result<()> {
+        let (Some(target), Some(r)) = (self.capture.as_mut(), self.renderer.as_mut()) else {
+            return Err(RenderError::Other("no capture started".into()));
+        };
+        target.render(&self.ctx, r, scene, tag, done)
+    }
+
+    /// Hands out every captured frame still in flight.
+    pub fn flush_capture(&mut self, done: &mut dyn FnMut(u64, &[u8])) -> Result<()> {
+        match self.capture.as_mut() {
+            Some(t) => t.flush(&self.ctx, done),
+            None => Ok(()),
+        }
+    }
+
+    pub fn stop_capture(&mut self) {
+        if let Some(t) = self.capture.take() {
+            t.destroy(&self.ctx);
+        }
+    }
+}
+
+fn clamp_rect(r: vk::Rect2D, extent: vk::Extent2D) -> vk::Rect2D {
+    let x = r.offset.x.clamp(0, extent.width as i32 - 1);
+    let y = r.offset.y.clamp(0, extent.height as i32 - 1);
+    vk::Rect2D {
+        offset: vk::Offset2D { x, y },
+        extent: vk::Extent2D {
+            width: r.extent.width.clamp(1, extent.width - x as u32),
+            height: r.extent.height.clamp(1, extent.height - y as u32),
+        },
+    }
+}
+
+impl Drop for WindowRenderer {
+    fn drop(&mut self) {
+        let ctx = &self.ctx;
+        let _ = ctx.wait_idle();
+        // egui's renderer holds a clone of the allocator: it goes first.
+        self.egui.take();
+        if let Some(t) = self.capture.take() {
+            t.destroy(ctx);
+        }
+        for f in self.frames.drain(..) {
+            // SAFETY: the device is idle.
+            unsafe {
+                ctx.device.destroy_fence(f.fence, None);
+                ctx.device.destroy_semaphore(f.acquired, None);
+            }
+            if let Some(d) = f.depth {
+                d.destroy(ctx);
+            }
+        }
+        unsafe {
+            ctx.device.destroy_command_pool(self.pool, None);
+            ctx.device.destroy_command_pool(self.upload_pool, None);
+        }
+        if let Some(s) = self.swapchain.take() {
+            s.destroy(ctx);
+        }
+        if let Some(r) = self.renderer.take() {
+            r.destroy(ctx);
+        }
+    }
+}
