@@ -305,7 +305,7 @@ fn animation_panel(
         ));
     });
     let mut frame = editor.frame;
-    ui.spacing_mut().slider_width = ui.available_width();
+    ui.spacing_mut().slider_width = ui.available_width() - 12.0;
     if ui
         .add(egui::Slider::new(&mut frame, 0..=last).show_value(false))
         .changed()

@@ -46,6 +46,8 @@ pub struct PlayOptions {
     pub open: Option<PathBuf>,
     /// Save through File > Save As before quitting.
     pub save_as: Option<PathBuf>,
+    /// Select this node in the scene tree.
+    pub select: Option<String>,
     /// Do not draw the panel (to measure what it costs).
     pub no_panel: bool,
     /// Print frame-time statistics when the window closes.
@@ -169,6 +171,13 @@ impl App {
         }
         if let Some(path) = self.opts.open.clone() {
             self.editor.apply(Command::Open(path));
+        }
+        if let Some(name) = &self.opts.select {
+            let node = self.editor.doc.timeline.scene().index_of(name);
+            if node.is_none() {
+                return Err(anyhow!("--select: there is no node `{name}`"));
+            }
+            self.editor.apply(Command::Select(node));
         }
         if self.opts.autoplay {
             self.editor.apply(Command::TogglePlay);

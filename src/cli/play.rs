@@ -66,6 +66,13 @@ pub struct PlayArgs {
         help_heading = "Scripting (tests, measurements)"
     )]
     pub save_as: Option<PathBuf>,
+    /// Select this node in the scene tree.
+    #[arg(
+        long,
+        value_name = "NODE",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub select: Option<String>,
     /// Present without vertical sync (to measure frame rates).
     #[arg(long, help_heading = "Scripting (tests, measurements)")]
     pub no_vsync: bool,
@@ -97,6 +104,7 @@ pub fn run(args: PlayArgs) -> Result<()> {
         capture: args.capture.clone(),
         open: args.open.clone(),
         save_as: args.save_as.clone(),
+        select: args.select.clone(),
         no_panel: args.no_panel,
         stats: args.stats,
     };

@@ -96,6 +96,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             )
         }
         .ctx("creating the noise set layout")?;
+        ctx.namer.name(set_layout, "noise set layout");
         let ranges = [vk::PushConstantRange::default()
             .stage_flags(vk::ShaderStageFlags::COMPUTE)
             .size(12)];
@@ -109,6 +110,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             )
         }
         .ctx("creating the noise pipeline layout")?;
+        ctx.namer.name(layout, "noise pipeline layout");
         module = shader_module(ctx, shaders::NOISE_COMP, "noise.comp")?;
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
@@ -133,6 +135,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             )
         }
         .ctx("creating the noise descriptor pool")?;
+        ctx.namer.name(pool, "noise descriptor pool");
         let set = unsafe {
             d.allocate_descriptor_sets(
                 &vk::DescriptorSetAllocateInfo::default()
@@ -141,6 +144,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             )
         }
         .ctx("allocating the noise descriptor set")?[0];
+        ctx.namer.name(set, "noise descriptor set");
         let image_info = [vk::DescriptorImageInfo::default()
             .image_view(image.view)
             .image_layout(vk::ImageLayout::GENERAL)];
