@@ -1,23 +1,16 @@
 //! `inbetween sample`, run as the real binary.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod support;
+
+use std::path::PathBuf;
+use std::process::Output;
+
+use support::asset;
 
 use serde_json::Value;
 
 fn inbetween(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_inbetween"))
-        .args(args)
-        .output()
-        .expect("run inbetween")
-}
-
-fn asset(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("assets")
-        .join(name)
-        .display()
-        .to_string()
+    support::inbetween(args, &[])
 }
 
 fn json(out: &Output) -> Value {

@@ -1,5 +1,7 @@
 //! The editor without a window: every control of the Animation panel.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -17,12 +19,7 @@ fn editor() -> Editor {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("editor")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    support::scratch("editor", name)
 }
 
 fn node(e: &Editor, name: &str) -> usize {

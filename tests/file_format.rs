@@ -1,6 +1,8 @@
 //! The keyframe file: round trips, every bad-file case with its own message,
 //! atomic saves.
 
+mod support;
+
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -11,14 +13,8 @@ use inbetween::anim::{Interpolation, Scene, Tangents, Timeline, Transform};
 use inbetween::material::{Material, Shader, Shape};
 use proptest::prelude::*;
 
-/// A fresh empty folder under the target directory.
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("file_format")
-        .join(name);
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir
+    support::scratch("file_format", name)
 }
 
 const GOOD: &str = r#"{

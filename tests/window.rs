@@ -2,16 +2,13 @@
 //! with validation on: it plays, resizes, captures, takes a screenshot of the
 //! swapchain image and quits cleanly.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("window")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    support::scratch("window", name)
 }
 
 fn play(args: &[&str]) -> Output {

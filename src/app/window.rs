@@ -234,7 +234,6 @@ impl App {
         let now = Instant::now();
         let dt = (now - self.last).as_secs_f64();
         self.last = now;
-        let capture_frame = self.editor.tick(dt);
 
         // The panel: draws the editor, returns commands.
         let ui_start = Instant::now();
@@ -258,6 +257,8 @@ impl App {
             el.exit();
             return Ok(());
         }
+        // After the commands, so the frame handed out for capture is the one drawn.
+        let capture_frame = self.editor.tick(dt);
         self.sync_capture()?;
 
         let gpu = self.gpu.as_mut().expect("started");

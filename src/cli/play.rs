@@ -114,7 +114,7 @@ pub fn run(args: PlayArgs) -> Result<()> {
         eprintln!(
             "{} frames in {secs:.2} s: {:.1} frames/s; panel (egui run + tessellate) {:.2} ms/frame CPU",
             stats.frames,
-            stats.frames as f64 / secs.max(1e-9),
+            (stats.frames - 1) as f64 / secs.max(1e-9), // n frames span n - 1 intervals
             stats.ui_cpu.as_secs_f64() * 1e3 / stats.frames as f64
         );
     }

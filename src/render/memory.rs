@@ -272,3 +272,47 @@ pub fn image_barrier(
     // SAFETY: recording into a command buffer in the recording state.
     unsafe { ctx.device.cmd_pipeline_barrier2(cmd, &dep) };
 }
+
+/// Records a copy of a whole single-layer colour image, which must be in
+/// TRANSFER_SRC_OPTIMAL, into `buffer` (tightly packed rows), and the barrier
+/// that makes it readable by the host once the submission's fence signals.
+pub fn copy_to_host(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    extent: vk::Extent3D,
+    buffer: &Buffer,
+) {
+    use vk::{AccessFlags2 as A, PipelineStageFlags2 as P};
+    let region = [vk::BufferImageCopy::default()
+        .image_subresource(
+            vk::ImageSubresourceLayers::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .layer_count(1),
+        )
+        .image_extent(extent)];
+    let to_host = [vk::BufferMemoryBarrier2::default()
+        .src_stage_mask(P::COPY)
+        .src_access_mask(A::TRANSFER_WRITE)
+        .dst_stage_mask(P::HOST)
+        .dst_access_mask(A::HOST_READ)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .buffer(buffer.raw)
+        .size(vk::WHOLE_SIZE)];
+    // SAFETY: recording into a command buffer in the recording state; the
+    // caller keeps both objects alive until the submission finishes.
+    unsafe {
+        ctx.device.cmd_copy_image_to_buffer(
+            cmd,
+            image,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            buffer.raw,
+            &region,
+        );
+        ctx.device.cmd_pipeline_barrier2(
+            cmd,
+            &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
+        );
+    }
+}

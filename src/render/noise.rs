@@ -7,7 +7,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
-use super::memory::{Image, ImageDesc, image_barrier};
+use super::memory::{Image, ImageDesc, copy_to_host, image_barrier};
 use super::pipeline::shader_module;
 use super::shaders;
 
@@ -244,36 +244,7 @@ pub fn read_back(ctx: &Context, image: &Image) -> Result<Vec<u8>> {
             (readers, A::NONE, L::SHADER_READ_ONLY_OPTIMAL),
             (P::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
         );
-        let region = [vk::BufferImageCopy::default()
-            .image_subresource(
-                vk::ImageSubresourceLayers::default()
-                    .aspect_mask(color)
-                    .layer_count(1),
-            )
-            .image_extent(image.extent)];
-        let to_host = [vk::BufferMemoryBarrier2::default()
-            .src_stage_mask(P::COPY)
-            .src_access_mask(A::TRANSFER_WRITE)
-            .dst_stage_mask(P::HOST)
-            .dst_access_mask(A::HOST_READ)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .buffer(buffer.raw)
-            .size(vk::WHOLE_SIZE)];
-        // SAFETY: recording a one-shot command buffer; both objects are alive.
-        unsafe {
-            ctx.device.cmd_copy_image_to_buffer(
-                cmd,
-                image.raw,
-                L::TRANSFER_SRC_OPTIMAL,
-                buffer.raw,
-                &region,
-            );
-            ctx.device.cmd_pipeline_barrier2(
-                cmd,
-                &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
-            );
-        }
+        copy_to_host(ctx, cmd, image.raw, image.extent, &buffer);
         image_barrier(
             ctx,
             cmd,

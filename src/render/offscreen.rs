@@ -8,7 +8,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
-use super::memory::{Buffer, Image, ImageDesc, image_barrier};
+use super::memory::{Buffer, Image, ImageDesc, copy_to_host, image_barrier};
 use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
 
 /// sRGB, so the shaders write linear colour and the PNGs get sRGB bytes.
@@ -318,35 +318,9 @@ impl Offscreen {
             ),
             (P::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
         );
-        let region = [vk::BufferImageCopy::default()
-            .image_subresource(
-                vk::ImageSubresourceLayers::default()
-                    .aspect_mask(color)
-                    .layer_count(1),
-            )
-            .image_extent(s.color.extent)];
-        let to_host = [vk::BufferMemoryBarrier2::default()
-            .src_stage_mask(P::COPY)
-            .src_access_mask(A::TRANSFER_WRITE)
-            .dst_stage_mask(P::HOST)
-            .dst_access_mask(A::HOST_READ)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .buffer(s.readback.raw)
-            .size(vk::WHOLE_SIZE)];
+        copy_to_host(ctx, cmd, s.color.raw, s.color.extent, &s.readback);
         // SAFETY: recording; submitted with the slot's fence below.
         unsafe {
-            d.cmd_copy_image_to_buffer(
-                cmd,
-                s.color.raw,
-                L::TRANSFER_SRC_OPTIMAL,
-                s.readback.raw,
-                &region,
-            );
-            d.cmd_pipeline_barrier2(
-                cmd,
-                &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
-            );
             d.end_command_buffer(cmd).ctx("recording a frame")?;
             let cmds = [cmd];
             let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];

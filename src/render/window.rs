@@ -10,7 +10,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::{Context, ContextOptions, WindowHandles};
 use super::error::{Context as _, RenderError, Result};
-use super::memory::{Buffer, Image, ImageDesc, image_barrier};
+use super::memory::{Buffer, Image, ImageDesc, copy_to_host, image_barrier};
 use super::offscreen::{Offscreen, OffscreenDesc};
 use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
 use super::swapchain::{Swapchain, pick_format};
@@ -345,33 +345,12 @@ impl WindowRenderer {
                 attachment_done,
                 (P::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
             );
-            let region = [vk::BufferImageCopy::default()
-                .image_subresource(
-                    vk::ImageSubresourceLayers::default()
-                        .aspect_mask(color)
-                        .layer_count(1),
-                )
-                .image_extent(vk::Extent3D {
-                    width: extent.width,
-                    height: extent.height,
-                    depth: 1,
-                })];
-            let to_host = [vk::BufferMemoryBarrier2::default()
-                .src_stage_mask(P::COPY)
-                .src_access_mask(A::TRANSFER_WRITE)
-                .dst_stage_mask(P::HOST)
-                .dst_access_mask(A::HOST_READ)
-                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .buffer(buf.raw)
-                .size(vk::WHOLE_SIZE)];
-            unsafe {
-                d.cmd_copy_image_to_buffer(cmd, image, L::TRANSFER_SRC_OPTIMAL, buf.raw, &region);
-                d.cmd_pipeline_barrier2(
-                    cmd,
-                    &vk::DependencyInfo::default().buffer_memory_barriers(&to_host),
-                );
-            }
+            let whole = vk::Extent3D {
+                width: extent.width,
+                height: extent.height,
+                depth: 1,
+            };
+            copy_to_host(&self.ctx, cmd, image, whole, buf);
             image_barrier(
                 &self.ctx,
                 cmd,

@@ -2,6 +2,7 @@
 //! scenes to draw, and image measurements.
 #![allow(dead_code)]
 
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
@@ -11,6 +12,35 @@ use inbetween::render::{ContextOptions, Draw, FrameParams, Reports};
 use inbetween::view::Camera;
 
 pub const CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+
+/// Runs the real binary with `args` and extra environment variables.
+pub fn inbetween(args: &[&str], env: &[(&str, &str)]) -> std::process::Output {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_inbetween"));
+    cmd.args(args);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("run inbetween")
+}
+
+/// The path of a shipped example animation, as a string for the command line.
+pub fn asset(name: &str) -> String {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("assets")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// A fresh, empty folder for one test, under the target directory.
+pub fn scratch(group: &str, name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(group)
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
 
 /// A validated headless renderer. No Vulkan device is a failure, not a skip.
 pub fn gpu(width: u32, height: u32) -> Headless {
