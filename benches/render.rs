@@ -5,7 +5,8 @@
 //! - the same geometry with every mesh on fire, and on the default shader;
 //! - frame dumps at 640x360 and 1280x720: render + PNG against render only;
 //! - 1,000 nodes: CPU time to record and submit one frame's draws;
-//! - start-up: instance, device, meshes, noise volume, pipelines, first frame.
+//! - start-up: instance, device, meshes, noise volume, pipelines, first frame;
+//!   and the noise volume on its own.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -182,6 +183,11 @@ fn startup(c: &mut Criterion) {
     let anim = demo();
     let mut g = c.benchmark_group("start-up");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
+    let ctx = inbetween::render::Context::new(&ContextOptions::default(), None).expect("a Vulkan device");
+    g.bench_function("noise volume 128^3 (compute shader)", |b| {
+        b.iter(|| inbetween::render::noise::NoiseVolume::new(&ctx).unwrap().destroy(&ctx))
+    });
+    drop(ctx);
     g.bench_function("context, noise, pipelines, first 1280x720 frame", |b| {
         b.iter_custom(|iters| {
             let mut spent = Duration::ZERO;

@@ -4,7 +4,9 @@
 // amplitude 2^-c, stored around 0.5. Lattice coordinates wrap at the channel's
 // period, so every channel tiles with the volume. Deterministic: the gradients
 // come from an integer hash of the lattice point.
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+// Rows of 64 along x: CPU Vulkan (lavapipe) runs a workgroup's invocations in
+// SIMD lanes, and neighbours along x share lattice cells.
+layout(local_size_x = 64, local_size_y = 1, local_size_z = 1) in;
 
 layout(set = 0, binding = 0, rgba8) uniform writeonly image3D volume;
 
@@ -38,16 +40,19 @@ vec3 gradient(uvec3 cell, uint channel) {
 
 vec3 fade(vec3 t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
 
-// Perlin gradient noise at p (in lattice units), wrapping every `period` cells.
+// Perlin gradient noise at p (in lattice units), wrapping every `period`
+// cells (a power of two, so wrapping is a mask: integer division is slow on
+// CPU Vulkan).
 float perlin(vec3 p, uint period, uint channel) {
+    uint wrap = period - 1u;
     vec3 i = floor(p);
     vec3 f = p - i;
-    uvec3 c = uvec3(ivec3(i)) % period;
+    uvec3 c = uvec3(ivec3(i)) & wrap;
     vec3 u = fade(f);
     float v[8];
     for (int k = 0; k < 8; k++) {
         uvec3 o = uvec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-        v[k] = dot(gradient((c + o) % period, channel), f - vec3(o));
+        v[k] = dot(gradient((c + o) & wrap, channel), f - vec3(o));
     }
     float x00 = mix(v[0], v[1], u.x), x10 = mix(v[2], v[3], u.x);
     float x01 = mix(v[4], v[5], u.x), x11 = mix(v[6], v[7], u.x);

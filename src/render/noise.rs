@@ -1,7 +1,9 @@
 //! The noise volume (spec §3.1), generated on the device by `glsl/noise.comp`:
 //! 128^3 RGBA8, tileable Perlin noise, each channel twice the frequency and
-//! half the amplitude of the one before. A compute dispatch takes a few
-//! milliseconds where a plain CPU loop took about a second.
+//! half the amplitude of the one before. On lavapipe the dispatch takes about
+//! 60 ms (`cargo bench --bench render -- noise`), where a plain CPU loop took
+//! about a second. Lattice wrapping uses masks, not `%`: CPU Vulkan has no
+//! vector integer division, and with `%` the same dispatch took 260 ms.
 
 use ash::vk;
 
@@ -13,7 +15,9 @@ use super::shaders;
 
 pub const NOISE_SIZE: u32 = 128;
 /// Lattice cells across the volume for the red channel (then 8, 16, 32).
+/// A power of two, so that noise.comp can wrap lattice coordinates with a mask.
 pub const BASE_CELLS: u32 = 4;
+const _: () = assert!(BASE_CELLS.is_power_of_two() && NOISE_SIZE % (BASE_CELLS << 3) == 0);
 pub const SEED: u32 = 0x1b873593;
 
 pub struct NoiseVolume {
@@ -187,8 +191,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
                     &[],
                 );
                 d.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::COMPUTE, 0, &params);
-                let groups = NOISE_SIZE.div_ceil(4);
-                d.cmd_dispatch(cmd, groups, groups, groups);
+                d.cmd_dispatch(cmd, NOISE_SIZE.div_ceil(64), NOISE_SIZE, NOISE_SIZE);
             }
             // SHADER_READ rather than SHADER_SAMPLED_READ: Debian's 1.3.239
             // layer reports the latter with SHADER_READ_ONLY_OPTIMAL wrongly.
