@@ -183,9 +183,14 @@ fn startup(c: &mut Criterion) {
     let anim = demo();
     let mut g = c.benchmark_group("start-up");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
-    let ctx = inbetween::render::Context::new(&ContextOptions::default(), None).expect("a Vulkan device");
+    let ctx =
+        inbetween::render::Context::new(&ContextOptions::default(), None).expect("a Vulkan device");
     g.bench_function("noise volume 128^3 (compute shader)", |b| {
-        b.iter(|| inbetween::render::noise::NoiseVolume::new(&ctx).unwrap().destroy(&ctx))
+        b.iter(|| {
+            inbetween::render::noise::NoiseVolume::new(&ctx)
+                .unwrap()
+                .destroy(&ctx)
+        })
     });
     drop(ctx);
     g.bench_function("context, noise, pipelines, first 1280x720 frame", |b| {
