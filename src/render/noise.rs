@@ -17,7 +17,7 @@ pub const NOISE_SIZE: u32 = 128;
 /// Lattice cells across the volume for the red channel (then 8, 16, 32).
 /// A power of two, so that noise.comp can wrap lattice coordinates with a mask.
 pub const BASE_CELLS: u32 = 4;
-const _: () = assert!(BASE_CELLS.is_power_of_two() && NOISE_SIZE % (BASE_CELLS << 3) == 0);
+const _: () = assert!(BASE_CELLS.is_power_of_two() && NOISE_SIZE.is_multiple_of(BASE_CELLS << 3));
 pub const SEED: u32 = 0x1b873593;
 
 pub struct NoiseVolume {
