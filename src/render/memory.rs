@@ -316,3 +316,40 @@ pub fn copy_to_host(
         );
     }
 }
+
+/// Resets a command buffer whose last submission has finished and begins
+/// recording it for one submission.
+pub fn begin_commands(ctx: &Context, cmd: vk::CommandBuffer, what: &str) -> Result<()> {
+    // SAFETY: the caller waited for the buffer's previous submission.
+    unsafe {
+        ctx.device
+            .reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
+            .ctx(format!("resetting commands for {what}"))?;
+        ctx.device
+            .begin_command_buffer(
+                cmd,
+                &vk::CommandBufferBeginInfo::default()
+                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+            )
+            .ctx(format!("recording {what}"))
+    }
+}
+
+/// Makes a depth image, last written by the previous frame, ready to be
+/// cleared and tested by this one (its old contents are discarded).
+pub fn depth_for_new_frame(ctx: &Context, cmd: vk::CommandBuffer, depth: vk::Image) {
+    use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+    let tests = P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS;
+    image_barrier(
+        ctx,
+        cmd,
+        depth,
+        vk::ImageAspectFlags::DEPTH,
+        (tests, A::DEPTH_STENCIL_ATTACHMENT_WRITE, L::UNDEFINED),
+        (
+            tests,
+            A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            L::DEPTH_ATTACHMENT_OPTIMAL,
+        ),
+    );
+}

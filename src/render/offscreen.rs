@@ -8,7 +8,9 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
-use super::memory::{Buffer, Image, ImageDesc, copy_to_host, image_barrier};
+use super::memory::{
+    Buffer, Image, ImageDesc, begin_commands, copy_to_host, depth_for_new_frame, image_barrier,
+};
 use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
 
 /// sRGB, so the shaders write linear colour and the PNGs get sRGB bytes.
@@ -264,19 +266,8 @@ impl Offscreen {
         let s = &self.slots[i];
         let d = &ctx.device;
         let cmd = s.cmd;
-        // SAFETY: the slot's previous submission finished (collect waited).
-        unsafe {
-            d.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
-                .ctx("resetting commands")?;
-            d.begin_command_buffer(
-                cmd,
-                &vk::CommandBufferBeginInfo::default()
-                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
-            )
-            .ctx("recording a frame")?;
-        }
+        begin_commands(ctx, cmd, "an offscreen frame")?;
         let color = vk::ImageAspectFlags::COLOR;
-        let depth = vk::ImageAspectFlags::DEPTH;
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         // The last use of the colour image was the copy out: a write-after-read.
         image_barrier(
@@ -291,19 +282,7 @@ impl Offscreen {
                 L::COLOR_ATTACHMENT_OPTIMAL,
             ),
         );
-        let tests = P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS;
-        image_barrier(
-            ctx,
-            cmd,
-            s.depth.raw,
-            depth,
-            (tests, A::DEPTH_STENCIL_ATTACHMENT_WRITE, L::UNDEFINED),
-            (
-                tests,
-                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-                L::DEPTH_ATTACHMENT_OPTIMAL,
-            ),
-        );
+        depth_for_new_frame(ctx, cmd, s.depth.raw);
         let views = TargetViews::full(s.color.view, s.depth.view, self.extent);
         renderer.record(ctx, cmd, slot_index, &views, frame);
         image_barrier(

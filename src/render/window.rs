@@ -10,7 +10,9 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::{Context, ContextOptions, WindowHandles};
 use super::error::{Context as _, RenderError, Result};
-use super::memory::{Buffer, Image, ImageDesc, copy_to_host, image_barrier};
+use super::memory::{
+    Buffer, Image, ImageDesc, begin_commands, copy_to_host, depth_for_new_frame, image_barrier,
+};
 use super::offscreen::{Offscreen, OffscreenDesc};
 use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
 use super::swapchain::{Swapchain, pick_format};
@@ -253,16 +255,7 @@ impl WindowRenderer {
         let extent = sc.extent;
         let depth = f.depth.as_ref().expect("made with the swapchain");
         let cmd = f.cmd;
-        unsafe {
-            d.reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())
-                .ctx("resetting window commands")?;
-            d.begin_command_buffer(
-                cmd,
-                &vk::CommandBufferBeginInfo::default()
-                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
-            )
-            .ctx("recording a window frame")?;
-        }
+        begin_commands(&self.ctx, cmd, "a window frame")?;
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let color = vk::ImageAspectFlags::COLOR;
         // The acquire semaphore is waited on at COLOR_ATTACHMENT_OUTPUT; the
@@ -279,19 +272,7 @@ impl WindowRenderer {
                 L::COLOR_ATTACHMENT_OPTIMAL,
             ),
         );
-        let tests = P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS;
-        image_barrier(
-            &self.ctx,
-            cmd,
-            depth.raw,
-            vk::ImageAspectFlags::DEPTH,
-            (tests, A::DEPTH_STENCIL_ATTACHMENT_WRITE, L::UNDEFINED),
-            (
-                tests,
-                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-                L::DEPTH_ATTACHMENT_OPTIMAL,
-            ),
-        );
+        depth_for_new_frame(&self.ctx, cmd, depth.raw);
         let view = sc.views[image_index as usize];
         let viewport = clamp_rect(viewport, extent);
         let targets = TargetViews {
