@@ -14,7 +14,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
-use inbetween::anim::file::{self, Animation};
+use inbetween::anim::Document;
+use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
 use inbetween::capture::FrameWriter;
 use inbetween::cli::DEMO;
@@ -25,7 +26,7 @@ use inbetween::view::Framer;
 
 const IN_FLIGHT: usize = 3;
 
-fn demo() -> Animation {
+fn demo() -> Document {
     file::parse(DEMO, Path::new("demo")).unwrap()
 }
 
@@ -34,7 +35,7 @@ fn gpu(width: u32, height: u32) -> Headless {
 }
 
 /// The demo with every mesh's shader replaced.
-fn all(shader: Shader) -> Animation {
+fn all(shader: Shader) -> Document {
     let mut a = demo();
     let meshes: Vec<(usize, Mesh)> = a
         .timeline
@@ -61,7 +62,7 @@ fn bench_frames(
     c: &mut Criterion,
     group: &str,
     name: &str,
-    anim: &Animation,
+    anim: &Document,
     size: (u32, u32),
     mut on_frame: impl FnMut(u64, &[u8]),
 ) {
@@ -125,7 +126,7 @@ fn dumps(c: &mut Criterion) {
 }
 
 /// 1,000 cubes on a grid, every one its own node with its own push constant.
-fn thousand_nodes() -> Animation {
+fn thousand_nodes() -> Document {
     let mut scene = Scene::new();
     let mesh = Mesh {
         shape: Shape::Cube,
@@ -146,7 +147,7 @@ fn thousand_nodes() -> Animation {
     let mut tl = Timeline::new(scene, keys.clone()).unwrap();
     keys[0].rotation_deg = Vec3::new(0.0, 90.0, 0.0);
     tl.set_keyframe(60, keys).unwrap();
-    Animation {
+    Document {
         timeline: tl,
         camera: None,
         light: None,

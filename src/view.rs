@@ -3,7 +3,7 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::anim::file::Animation;
+use crate::anim::Document;
 use crate::anim::{Interpolation, Pose, Timeline};
 use crate::render::Draw;
 
@@ -133,7 +133,7 @@ pub struct Stage {
 }
 
 impl Stage {
-    pub fn for_animation(anim: &Animation, aspect: f32) -> Stage {
+    pub fn for_animation(anim: &Document, aspect: f32) -> Stage {
         let bounds = animation_bounds(&anim.timeline);
         let camera = match anim.camera {
             Some(c) => Camera {
@@ -182,7 +182,7 @@ pub struct Framer {
 }
 
 impl Framer {
-    pub fn new(anim: &Animation, width: u32, height: u32) -> Framer {
+    pub fn new(anim: &Document, width: u32, height: u32) -> Framer {
         let aspect = width as f32 / height.max(1) as f32;
         Framer {
             stage: Stage::for_animation(anim, aspect),

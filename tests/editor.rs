@@ -5,12 +5,13 @@ mod support;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use inbetween::anim::file::{self, Animation};
+use inbetween::anim::Document;
+use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Transform};
 use inbetween::app::editor::{Command, Editor, Pending};
 use inbetween::material::Shader;
 
-fn demo() -> Animation {
+fn demo() -> Document {
     file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap()
 }
 

@@ -8,7 +8,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use inbetween::anim::file::{self, Animation};
+use inbetween::anim::Document;
+use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Scene, Tangents, Timeline, Transform};
 use inbetween::material::{Material, Shader, Shape};
 use proptest::prelude::*;
@@ -32,7 +33,7 @@ const GOOD: &str = r#"{
   ]
 }"#;
 
-fn parse(text: &str) -> Result<Animation, String> {
+fn parse(text: &str) -> Result<Document, String> {
     file::parse(text, Path::new("test.json")).map_err(|e| e.to_string())
 }
 
@@ -271,7 +272,7 @@ fn the_shipped_examples_load_and_round_trip() {
     assert!(n >= 3, "at least three example animations");
 }
 
-fn arb_timeline() -> impl Strategy<Value = Animation> {
+fn arb_timeline() -> impl Strategy<Value = Document> {
     let t = (
         prop::array::uniform3(-1e3f32..1e3),
         prop::array::uniform3(-360f32..360.0),
@@ -316,7 +317,7 @@ fn arb_timeline() -> impl Strategy<Value = Animation> {
             } else {
                 Tangents::Uniform
             });
-            Animation {
+            Document {
                 timeline: tl,
                 camera: None,
                 light: None,

@@ -25,6 +25,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::curve::Tangents;
+use super::document::{CameraSpec, Document, LightSpec};
 use super::scene::{Mesh, Scene, Transform};
 use super::timeline::{DEFAULT_FPS, Timeline};
 use crate::material::{Material, ParamKind, Shader, Shape};
@@ -36,35 +37,6 @@ pub const VERSION: u64 = 1;
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
 /// Frames above this are refused (about 39 days at 30 fps).
 pub const MAX_FRAME: u64 = 100_000_000;
-
-/// A camera set in the file; without one the scene's bounds are framed.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CameraSpec {
-    pub eye: [f32; 3],
-    pub target: [f32; 3],
-    #[serde(default = "default_fov")]
-    pub fov_deg: f32,
-}
-
-fn default_fov() -> f32 {
-    40.0
-}
-
-/// A point light set in the file; without one it sits above and behind the camera.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LightSpec {
-    pub position: [f32; 3],
-}
-
-/// Everything a keyframe file holds.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Animation {
-    pub timeline: Timeline,
-    pub camera: Option<CameraSpec>,
-    pub light: Option<LightSpec>,
-}
 
 /// A file that could not be loaded or saved: which file, where, and why.
 #[derive(Debug, thiserror::Error)]
@@ -249,7 +221,7 @@ impl<T: Serialize> Serialize for Entries<T> {
 // ---- loading --------------------------------------------------------------
 
 /// Loads a keyframe file.
-pub fn load(path: &Path) -> Result<Animation, FileError> {
+pub fn load(path: &Path) -> Result<Document, FileError> {
     let io_err = |e: io::Error| FileError::new(path, format!("cannot read: {e}"));
     let file = File::open(path).map_err(io_err)?;
     let size = file.metadata().map_err(io_err)?.len();
@@ -281,7 +253,7 @@ fn too_large(path: &Path, size: u64) -> FileError {
 }
 
 /// Parses keyframe-file text; `origin` names it in errors.
-pub fn parse(text: &str, origin: &Path) -> Result<Animation, FileError> {
+pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
     let header: Header = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
     match header.format {
         Some(Value::String(f)) if f == FORMAT => {}
@@ -323,7 +295,7 @@ fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, String> {
     }
 }
 
-fn build(file: FileV1) -> Result<Animation, String> {
+fn build(file: FileV1) -> Result<Document, String> {
     if !(file.fps.is_finite() && file.fps > 0.0) {
         return Err(format!("fps must be a positive number, not {}", file.fps));
     }
@@ -430,7 +402,7 @@ fn build(file: FileV1) -> Result<Animation, String> {
     if let Some(l) = &file.light {
         vec3(l.position, || "light position".into())?;
     }
-    Ok(Animation {
+    Ok(Document {
         timeline,
         camera: file.camera,
         light: file.light,
@@ -465,8 +437,8 @@ fn mesh(node: &str, m: MeshV1) -> Result<Mesh, String> {
 
 // ---- saving ---------------------------------------------------------------
 
-fn to_file(anim: &Animation) -> FileV1 {
-    let tl = &anim.timeline;
+fn to_file(doc: &Document) -> FileV1 {
+    let tl = &doc.timeline;
     let scene = tl.scene();
     fn node(scene: &Scene, i: usize) -> NodeV1 {
         let n = &scene.nodes()[i];
@@ -500,8 +472,8 @@ fn to_file(anim: &Animation) -> FileV1 {
         fps: tl.fps(),
         length: Some(tl.length() as u64),
         tangents: tl.tangents(),
-        camera: anim.camera,
-        light: anim.light,
+        camera: doc.camera,
+        light: doc.light,
         nodes: scene.children(None).map(|r| node(scene, r)).collect(),
         keyframes: tl
             .frames()
@@ -532,8 +504,8 @@ fn to_file(anim: &Animation) -> FileV1 {
 
 /// The file's text: JSON indented by two spaces, with arrays of numbers and
 /// short objects kept on one line so that keyframes stay readable.
-pub fn to_text(anim: &Animation) -> String {
-    let mut value = serde_json::to_value(to_file(anim)).expect("keyframe file serialises");
+pub fn to_text(doc: &Document) -> String {
+    let mut value = serde_json::to_value(to_file(doc)).expect("keyframe file serialises");
     tidy_numbers(&mut value);
     let mut out = String::new();
     write_value(&mut out, &value, 0);
@@ -625,8 +597,8 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
 }
 
 /// Saves atomically: nothing at `path` changes unless the whole file was written.
-pub fn save(anim: &Animation, path: &Path) -> Result<(), FileError> {
-    let text = to_text(anim);
+pub fn save(doc: &Document, path: &Path) -> Result<(), FileError> {
+    let text = to_text(doc);
     atomic_write(path, |w| w.write_all(text.as_bytes()))
 }
 

@@ -1,7 +1,8 @@
-//! The animation core: scene tree, keyframes, interpolation, poses and the
-//! keyframe file format. Pure Rust: no Vulkan, no window.
+//! The animation core: scene tree, keyframes, interpolation, poses, the
+//! document, and its file formats. Pure Rust: no Vulkan, no window.
 
 pub mod curve;
+pub mod document;
 pub mod file;
 pub mod pose;
 pub mod rotation;
@@ -9,6 +10,7 @@ pub mod scene;
 pub mod timeline;
 
 pub use curve::{Interpolation, Tangents};
+pub use document::{CameraSpec, Document, LightSpec};
 pub use pose::Pose;
 pub use scene::{Mesh, Node, Scene, Transform};
 pub use timeline::{Keyframe, Sample, Timeline, TimelineError};

@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::anim::file::{self, Animation};
+use crate::anim::Document;
+use crate::anim::file;
 use crate::anim::{Interpolation, Mesh, Transform};
 use crate::capture::frame_path;
 use crate::material::{Material, Shader};
@@ -86,7 +87,7 @@ pub struct Capture {
 }
 
 pub struct Editor {
-    pub doc: Animation,
+    pub doc: Document,
     /// Where the document was loaded from or last saved to.
     pub path: Option<PathBuf>,
     /// Unsaved changes.
@@ -120,7 +121,7 @@ pub struct Editor {
 }
 
 impl Editor {
-    pub fn new(doc: Animation, path: Option<PathBuf>, aspect: f32) -> Editor {
+    pub fn new(doc: Document, path: Option<PathBuf>, aspect: f32) -> Editor {
         let orbit = Orbit::from_camera(&Stage::for_animation(&doc, aspect).camera);
         let mut e = Editor {
             working: Vec::new(),

@@ -17,8 +17,8 @@ use winit::window::{Window, WindowId};
 
 use super::editor::{Command, Editor};
 use super::ui::{PanelState, panel};
+use crate::anim::Document;
 use crate::anim::Interpolation;
-use crate::anim::file::Animation;
 use crate::capture::FrameWriter;
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, Reports, WindowHandles};
@@ -88,7 +88,7 @@ struct App {
 /// Opens the window and runs until it is closed. Returns the validation
 /// reports (when validating) and the statistics.
 pub fn run(
-    doc: Animation,
+    doc: Document,
     path: Option<PathBuf>,
     opts: PlayOptions,
 ) -> Result<(Option<Arc<Reports>>, Stats)> {

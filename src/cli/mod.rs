@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use crate::anim::Document;
 use crate::anim::Interpolation;
-use crate::anim::file::{self, Animation};
+use crate::anim::file;
 
 mod play;
 pub mod render;
@@ -51,7 +52,7 @@ pub struct FileArg {
 }
 
 impl FileArg {
-    pub fn load(&self) -> Result<Animation> {
+    pub fn load(&self) -> Result<Document> {
         match &self.file {
             Some(path) => Ok(file::load(path)?),
             None => Ok(file::parse(DEMO, Path::new(DEMO_NAME))?),
