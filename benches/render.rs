@@ -19,10 +19,11 @@ use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
 use inbetween::capture::FrameWriter;
 use inbetween::cli::DEMO;
+use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;
-use inbetween::view::Framer;
+use inbetween::stage::Stage;
 
 const IN_FLIGHT: usize = 3;
 
@@ -69,13 +70,15 @@ fn bench_frames(
     let mut g = c.benchmark_group(group);
     g.sample_size(20).measurement_time(Duration::from_secs(8));
     let mut gpu = gpu(size.0, size.1);
-    let mut framer = Framer::new(anim, size.0, size.1);
+    let stage = Stage::for_document(anim);
+    let aspect = size.0 as f32 / size.1 as f32;
+    let mut framer = Framer::new();
     let tl = &anim.timeline;
     let mut frame = 0u32;
     g.bench_function(name, |b| {
         b.iter(|| {
             frame = (frame + 1) % tl.length();
-            let params = framer.at(tl, frame, Interpolation::Cubic);
+            let params = framer.at(tl, &stage, frame, Interpolation::Cubic, aspect);
             gpu.render(&params, frame as u64, &mut on_frame).unwrap();
         })
     });
@@ -158,7 +161,8 @@ fn record(c: &mut Criterion) {
     let anim = thousand_nodes();
     let tl = &anim.timeline;
     let mut gpu = gpu(320, 180);
-    let mut framer = Framer::new(&anim, 320, 180);
+    let stage = Stage::for_document(&anim);
+    let mut framer = Framer::new();
     let mut g = c.benchmark_group("record 1000 nodes");
     g.sample_size(30);
     let mut frame = 0u32;
@@ -169,7 +173,7 @@ fn record(c: &mut Criterion) {
                 gpu.make_room(&mut |_, _| {}).unwrap(); // waiting for the GPU: not counted
                 frame = (frame + 1) % 60;
                 let start = Instant::now();
-                let params = framer.at(tl, frame, Interpolation::Linear);
+                let params = framer.at(tl, &stage, frame, Interpolation::Linear, 320.0 / 180.0);
                 gpu.submit(&params, frame as u64).unwrap();
                 spent += start.elapsed();
             }
@@ -200,9 +204,10 @@ fn startup(c: &mut Criterion) {
             for _ in 0..iters {
                 let start = Instant::now();
                 let mut gpu = gpu(1280, 720);
-                let mut framer = Framer::new(&anim, 1280, 720);
+                let stage = Stage::for_document(&anim);
+                let mut framer = Framer::new();
                 let px = gpu
-                    .still(&framer.at(&anim.timeline, 0, Interpolation::Linear))
+                    .still(&framer.at(&anim.timeline, &stage, 0, Interpolation::Linear, 16.0 / 9.0))
                     .unwrap();
                 spent += start.elapsed();
                 black_box(px);

@@ -4,7 +4,7 @@
 use glam::{Mat4, Quat, Vec3, Vec4};
 use inbetween::anim::curve::{catmull_rom_weights, linear_weights};
 use inbetween::anim::rotation::{euler_to_quat, quat_to_euler, slerp};
-use inbetween::anim::{Interpolation, Pose, Scene, Tangents, Timeline, Transform};
+use inbetween::anim::{Interpolation, Overrides, Pose, Scene, Tangents, Timeline, Transform};
 use proptest::prelude::*;
 
 const DEG: f32 = std::f32::consts::PI / 180.0;
@@ -179,6 +179,38 @@ proptest! {
         let local = |i: usize| Mat4::from_scale_rotation_translation(s[i].scale, s[i].rotation, s[i].translation);
         prop_assert!(pose.world(0).abs_diff_eq(local(0), 1e-4));
         prop_assert!(pose.world(1).abs_diff_eq(local(0) * local(1), 1e-3));
+    }
+
+    #[test]
+    fn one_node_samples_exactly_as_the_whole_scene((f, v) in keys_and_values(6), x in 0u32..220) {
+        let tl = timeline(&f, &v);
+        for mode in MODES {
+            let all = tl.sample(x, mode);
+            for (n, want) in all.iter().enumerate() {
+                prop_assert_eq!(&tl.sample_node(n, x, mode), want);
+            }
+        }
+    }
+
+    #[test]
+    fn overrides_replace_one_local_transform_and_move_its_children(
+        (f, v) in keys_and_values(4), x in 0u32..220, edit in transform()
+    ) {
+        let tl = timeline(&f, &v);
+        let mut plain = Pose::new(tl.scene());
+        plain.update(&tl, x, Interpolation::Cubic);
+        // No overrides: exactly the plain pose.
+        let mut pose = Pose::new(tl.scene());
+        pose.update_with(&tl, x, Interpolation::Cubic, &Overrides::NONE);
+        prop_assert_eq!(pose.world(0), plain.world(0));
+        prop_assert_eq!(pose.world(1), plain.world(1));
+        // The root edited: its world is the edit, the child rides along.
+        let mut o = Overrides::default();
+        o.set(0, edit);
+        pose.update_with(&tl, x, Interpolation::Cubic, &o);
+        prop_assert!(pose.world(0).abs_diff_eq(edit.matrix(), 1e-4));
+        let child_local = plain.world(0).inverse() * plain.world(1);
+        prop_assert!(pose.world(1).abs_diff_eq(edit.matrix() * child_local, 1e-2));
     }
 }
 

@@ -8,7 +8,7 @@ use glam::Vec3;
 use inbetween::anim::Document;
 use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Transform};
-use inbetween::app::editor::{Command, Editor, Pending};
+use inbetween::app::editor::{Command, Editor, Pending, ViewCamera};
 use inbetween::material::Shader;
 
 fn demo() -> Document {
@@ -23,6 +23,13 @@ fn scratch(name: &str) -> PathBuf {
     support::scratch("editor", name)
 }
 
+/// Every node's transform as the panel shows it.
+fn working(e: &Editor) -> Vec<Transform> {
+    (0..e.doc.timeline.scene().len())
+        .map(|n| e.transform(n))
+        .collect()
+}
+
 fn node(e: &Editor, name: &str) -> usize {
     e.doc.timeline.scene().index_of(name).unwrap()
 }
@@ -33,7 +40,7 @@ fn jumping_moves_the_working_pose_and_clamps() {
     e.apply(Command::JumpTo(30));
     assert_eq!(e.frame, 30);
     assert_eq!(
-        e.working,
+        working(&e),
         e.doc.timeline.transforms_at(30, Interpolation::Linear)
     );
     e.apply(Command::JumpTo(1_000_000));
@@ -53,7 +60,7 @@ fn keyframe_it_stores_the_edited_pose() {
     let mut e = editor();
     let elbow = node(&e, "elbow");
     e.apply(Command::JumpTo(30));
-    let mut t = e.working[elbow];
+    let mut t = e.transform(elbow);
     t.rotation_deg = Vec3::new(0.0, 0.0, 123.0);
     e.apply(Command::EditTransform {
         node: elbow,
@@ -74,7 +81,7 @@ fn keyframe_it_stores_the_edited_pose() {
         node: elbow,
         transform: bad,
     });
-    assert_eq!(e.working[elbow], t);
+    assert_eq!(e.transform(elbow), t);
 }
 
 #[test]
@@ -135,11 +142,11 @@ fn play_advances_at_fps_and_stops_or_loops_at_the_end() {
 fn cubic_checkbox_changes_the_inbetweens() {
     let mut e = editor();
     e.apply(Command::JumpTo(30)); // between keyframes 18 and 50
-    let linear = e.working.clone();
+    let linear = working(&e);
     e.apply(Command::SetInterpolation(Interpolation::Cubic));
-    assert_ne!(e.working, linear);
+    assert_ne!(working(&e), linear);
     assert_eq!(
-        e.working,
+        working(&e),
         e.doc.timeline.transforms_at(30, Interpolation::Cubic)
     );
 }
@@ -310,17 +317,23 @@ fn quitting_with_unsaved_changes_asks() {
 #[test]
 fn the_camera_orbits_pans_zooms_and_frames_the_scene() {
     let mut e = editor();
-    let start = e.orbit;
+    let start = e.view_camera();
+    assert_eq!(e.camera, ViewCamera::Stage);
+    e.apply(Command::Zoom(0.5));
+    let zoomed = e.view_camera();
+    assert_eq!(zoomed.target, start.target);
+    let d = |c: &inbetween::stage::Camera| (c.eye - c.target).length();
+    assert!((d(&zoomed) - d(&start) * 0.5).abs() < 1e-3);
     e.apply(Command::Orbit {
         yaw: 0.5,
         pitch: 0.1,
     });
-    e.apply(Command::Zoom(0.5));
     e.apply(Command::Pan { dx: 0.1, dy: 0.0 });
-    assert_ne!(e.orbit, start);
-    assert!((e.orbit.distance - start.distance * 0.5).abs() < 1e-4);
+    assert!(matches!(e.camera, ViewCamera::Free(_)));
+    assert_ne!(e.view_camera(), start);
     e.apply(Command::FrameScene);
-    assert_eq!(e.orbit, start);
+    assert_eq!(e.camera, ViewCamera::Stage);
+    assert_eq!(e.view_camera(), start);
     e.apply(Command::ToggleHelp);
     assert!(e.show_help);
 }

@@ -6,10 +6,10 @@ mod support;
 
 use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Pose, Scene, Timeline, Transform};
+use inbetween::framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::Draw;
 use inbetween::render::noise::{self, NOISE_SIZE};
-use inbetween::view;
 use support::*;
 
 const SIZE: u32 = 128;
@@ -154,7 +154,7 @@ fn keyframed_motion_moves_the_pixels() {
     let mut draws = Vec::new();
     let mut centre = |frame: u32| {
         pose.update(&tl, frame, Interpolation::Linear);
-        view::draws(&pose, &mut draws);
+        framer::draws(&pose, &mut draws);
         centroid(
             SIZE,
             &mask(&still(&mut gpu, &draws, Vec3::new(1.0, 2.0, 5.0), 0.0)),

@@ -89,12 +89,7 @@ fn plays_resizes_captures_and_screenshots_the_window() {
     assert!(coloured > 2000, "scene: {coloured} coloured pixels");
 
     // Capture wrote consecutive frames from where playback started.
-    let mut frames: Vec<u32> = std::fs::read_dir(&capture)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter_map(|n| n.strip_prefix("frame_")?.strip_suffix(".png")?.parse().ok())
-        .collect();
-    frames.sort();
+    let frames = frames_in(&capture);
     assert!(frames.len() >= 30, "{frames:?}");
     assert_eq!(frames, (0..frames.len() as u32).collect::<Vec<_>>());
     let first = image::open(capture.join("frame_00000.png")).unwrap();
@@ -103,6 +98,76 @@ fn plays_resizes_captures_and_screenshots_the_window() {
         (1024, 640),
         "captured at the size when capture started"
     );
+}
+
+/// Frame numbers of the frame_NNNNN.png files in `dir`, sorted.
+fn frames_in(dir: &Path) -> Vec<u32> {
+    let mut frames: Vec<u32> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter_map(|n| n.strip_prefix("frame_")?.strip_suffix(".png")?.parse().ok())
+        .collect();
+    frames.sort();
+    frames
+}
+
+/// The window draws what `render` draws: the camera, light and pose of the
+/// document it has open (also after File > Open of another one), sampled from
+/// the timeline's quaternions as `render` samples them.
+#[test]
+fn captured_frames_equal_render_pixel_for_pixel() {
+    let pendulum = support::asset("pendulum-chain.json");
+    // The embedded demo as it starts, then another file (its own camera and
+    // light) opened over it.
+    for (name, open) in [("demo", None), ("opened", Some(pendulum.as_str()))] {
+        let dir = scratch(&format!("same_{name}"));
+        let (window, rendered) = (dir.join("window"), dir.join("render"));
+        let window_s = window.display().to_string();
+        let mut args = vec![
+            "--no-panel",
+            "--play",
+            "--cubic",
+            "--exit-after",
+            "12",
+            "--size",
+            "320x200",
+            "--capture",
+            &window_s,
+        ];
+        if let Some(f) = open {
+            args.extend(["--open", f]);
+        }
+        assert_ok(&play(&args));
+        let captured = frames_in(&window);
+        assert!(captured.len() >= 8, "{captured:?}");
+        let range = format!("0..{}", captured.last().unwrap());
+        let rendered_s = rendered.display().to_string();
+        let mut args = vec!["render"];
+        args.extend(open);
+        args.extend([
+            "--frames",
+            &range,
+            "--size",
+            "320x200",
+            "--interp",
+            "cubic",
+            "--out",
+            &rendered_s,
+        ]);
+        let o = support::inbetween(&args, &[]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        for f in captured {
+            let file = format!("frame_{f:05}.png");
+            let a = image::open(window.join(&file)).unwrap().to_rgba8();
+            let b = image::open(rendered.join(&file)).unwrap().to_rgba8();
+            assert_eq!(a.dimensions(), b.dimensions());
+            let differ = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+            assert_eq!(
+                differ, 0,
+                "{name}: {file}: {differ} pixels differ from render"
+            );
+        }
+    }
 }
 
 #[test]

@@ -4,6 +4,7 @@
 pub mod curve;
 pub mod document;
 pub mod file;
+pub mod overrides;
 pub mod pose;
 pub mod rotation;
 pub mod scene;
@@ -11,6 +12,7 @@ pub mod timeline;
 
 pub use curve::{Interpolation, Tangents};
 pub use document::{CameraSpec, Document, LightSpec};
+pub use overrides::Overrides;
 pub use pose::Pose;
 pub use scene::{Mesh, Node, Scene, Transform};
 pub use timeline::{Keyframe, Sample, Timeline, TimelineError};

@@ -3,7 +3,8 @@
 use glam::{Affine3A, Mat4, Quat, Vec3, Vec3A};
 
 use super::curve::Interpolation;
-use super::scene::{Mesh, Scene, Transform};
+use super::overrides::Overrides;
+use super::scene::{Mesh, Scene};
 use super::timeline::Timeline;
 
 const NO_PARENT: u32 = u32::MAX;
@@ -80,16 +81,29 @@ impl Pose {
 
     /// Poses the timeline's scene at `frame`.
     pub fn update(&mut self, timeline: &Timeline, frame: u32, mode: Interpolation) {
-        self.sync(timeline.scene());
-        timeline.for_each_local(frame, mode, |n, t, r, s| self.set_local(n, t, r, s));
+        self.update_with(timeline, frame, mode, &Overrides::NONE);
     }
 
-    /// Poses `scene` with explicit local transforms (the editor's working pose).
-    pub fn update_from(&mut self, scene: &Scene, transforms: &[Transform]) {
-        self.sync(scene);
-        for (n, tr) in transforms.iter().enumerate().take(scene.len()) {
-            self.set_local(n, tr.translation.into(), tr.rotation(), tr.scale.into());
-        }
+    /// Poses the timeline's scene at `frame`, with the local transforms in
+    /// `overrides` standing in for the interpolated ones of their nodes. The
+    /// other nodes get exactly what [`Self::update`] gives them: the
+    /// timeline's quaternions, never a round trip through Euler angles.
+    pub fn update_with(
+        &mut self,
+        timeline: &Timeline,
+        frame: u32,
+        mode: Interpolation,
+        overrides: &Overrides,
+    ) {
+        self.sync(timeline.scene());
+        let mut edits = overrides.iter().peekable();
+        timeline.for_each_local(frame, mode, |n, t, r, s| match edits.peek() {
+            Some(&(node, tr)) if node == n => {
+                edits.next();
+                self.set_local(n, tr.translation.into(), tr.rotation(), tr.scale.into());
+            }
+            _ => self.set_local(n, t, r, s),
+        });
     }
 
     /// Axis-aligned world bounds of all meshes (each fills at most [-1, 1]^3 in

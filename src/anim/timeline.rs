@@ -3,7 +3,7 @@
 use glam::{Quat, Vec3, Vec3A, Vec4};
 
 use super::curve::{self, Interpolation, Span, Tangents, Weights};
-use super::rotation::{quat_to_euler, slerp_weights};
+use super::rotation::{quat_to_euler, slerp, slerp_weights};
 use super::scene::{Scene, Transform};
 
 pub const DEFAULT_FPS: f32 = 30.0;
@@ -290,6 +290,36 @@ impl Timeline {
             });
         });
         out
+    }
+
+    /// One node of [`Self::sample`], bit for bit the same, without sampling
+    /// the others (for the editor's fields and motion paths).
+    pub fn sample_node(&self, node: usize, frame: u32, mode: Interpolation) -> Sample {
+        match self.weights(frame, mode) {
+            Ok(i) => {
+                let (key, v) = (&self.keys[i], &self.keys[i].values[node]);
+                Sample {
+                    translation: v.translation.into(),
+                    rotation: v.rotation,
+                    rotation_deg: key.transforms[node].rotation_deg,
+                    scale: v.scale.into(),
+                }
+            }
+            Err((idx, w, t)) => {
+                let [a, b, c, d] = idx.map(|i| &self.keys[i].values[node]);
+                let blend = |a: Vec3A, b: Vec3A, c: Vec3A, d: Vec3A| {
+                    a * w[0] + b * w[1] + c * w[2] + d * w[3]
+                };
+                let rotation = slerp(b.rotation, c.rotation, t);
+                Sample {
+                    translation: blend(a.translation, b.translation, c.translation, d.translation)
+                        .into(),
+                    rotation,
+                    rotation_deg: quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+                    scale: blend(a.scale, b.scale, c.scale, d.scale).into(),
+                }
+            }
+        }
     }
 
     /// [`Self::sample`] as editable transforms.

@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 
 use crate::anim::Document;
 use crate::anim::file;
-use crate::anim::{Interpolation, Mesh, Transform};
+use crate::anim::{Interpolation, Mesh, Overrides, Transform};
 use crate::capture::frame_path;
 use crate::material::{Material, Shader};
-use crate::view::{Orbit, Stage};
+use crate::stage::{Camera, Orbit, Stage};
 
 /// Everything the panel, the keyboard and the mouse can ask for.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,6 +65,14 @@ pub enum Command {
     DismissMessage,
 }
 
+/// Where the window looks from: the document's camera (its own, or one
+/// framing the scene), or a free orbit the mouse moved away from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ViewCamera {
+    Stage,
+    Free(Orbit),
+}
+
 /// A line shown to the user until dismissed or replaced.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Message {
@@ -93,9 +101,9 @@ pub struct Editor {
     /// Unsaved changes.
     pub dirty: bool,
     pub frame: u32,
-    /// The pose being edited: the interpolated pose of the current frame plus
-    /// the user's edits, which "Keyframe it" stores.
-    pub working: Vec<Transform>,
+    /// The user's unkeyed edits at the current frame, on top of the
+    /// interpolated pose; "Keyframe it" stores them.
+    pub overrides: Overrides,
     pub selected_node: Option<usize>,
     pub selected_key: Option<u32>,
     pub mode: Interpolation,
@@ -107,7 +115,10 @@ pub struct Editor {
     pub capturing: bool,
     pub message: Option<Message>,
     pub pending: Option<Pending>,
-    pub orbit: Orbit,
+    /// The document's camera and light.
+    pub stage: Stage,
+    /// Where the window looks from.
+    pub camera: ViewCamera,
     pub show_help: bool,
     /// Set once the user really quits.
     pub quit: bool,
@@ -122,9 +133,10 @@ pub struct Editor {
 
 impl Editor {
     pub fn new(doc: Document, path: Option<PathBuf>, aspect: f32) -> Editor {
-        let orbit = Orbit::from_camera(&Stage::for_animation(&doc, aspect).camera);
-        let mut e = Editor {
-            working: Vec::new(),
+        Editor {
+            overrides: Overrides::default(),
+            stage: Stage::for_document(&doc),
+            camera: ViewCamera::Stage,
             doc,
             path,
             dirty: false,
@@ -141,16 +153,13 @@ impl Editor {
             capturing: false,
             message: None,
             pending: None,
-            orbit,
             show_help: false,
             quit: false,
             aspect,
             clock: 0.0,
             carry: 0.0,
             captured_current: false,
-        };
-        e.resample();
-        e
+        }
     }
 
     fn say(&mut self, text: impl Into<String>) {
@@ -172,14 +181,66 @@ impl Editor {
         self.doc.timeline.length().saturating_sub(1)
     }
 
-    /// The working pose follows the timeline at the current frame.
-    fn resample(&mut self) {
-        self.working = self.doc.timeline.transforms_at(self.frame, self.mode);
+    /// A node's local transform as shown and edited: the unkeyed edit, or
+    /// the timeline's at the current frame.
+    pub fn transform(&self, node: usize) -> Transform {
+        match self.overrides.get(node) {
+            Some(t) => *t,
+            None => {
+                let s = self.doc.timeline.sample_node(node, self.frame, self.mode);
+                Transform {
+                    translation: s.translation,
+                    rotation_deg: s.rotation_deg,
+                    scale: s.scale,
+                }
+            }
+        }
     }
 
+    /// Every node's transform as "Keyframe it" stores it.
+    fn keyed_pose(&self) -> Vec<Transform> {
+        let mut pose = self.doc.timeline.transforms_at(self.frame, self.mode);
+        for (n, t) in self.overrides.iter() {
+            pose[n] = *t;
+        }
+        pose
+    }
+
+    /// The camera the window looks through, for a picture of `aspect`.
+    pub fn view_camera(&self) -> Camera {
+        match self.camera {
+            ViewCamera::Stage => self.stage.camera(self.aspect),
+            ViewCamera::Free(o) => o.camera(),
+        }
+    }
+
+    /// The camera for a picture of another aspect (a capture): the stage's
+    /// framing at that aspect, or the free camera as it is.
+    pub fn camera_for(&self, aspect: f32) -> Camera {
+        match self.camera {
+            ViewCamera::Stage => self.stage.camera(aspect),
+            ViewCamera::Free(o) => o.camera(),
+        }
+    }
+
+    /// Mouse moves turn the stage camera into a free orbit from where it is.
+    fn orbit(&mut self) -> &mut Orbit {
+        if let ViewCamera::Stage = self.camera {
+            self.camera = ViewCamera::Free(Orbit::from_camera(&self.view_camera()));
+        }
+        match &mut self.camera {
+            ViewCamera::Free(o) => o,
+            ViewCamera::Stage => unreachable!("made free above"),
+        }
+    }
+
+    /// Unkeyed edits belong to the frame they were made at.
     fn go_to(&mut self, frame: u32) {
-        self.frame = frame.min(self.last_frame());
-        self.resample();
+        let frame = frame.min(self.last_frame());
+        if frame != self.frame {
+            self.overrides.clear();
+        }
+        self.frame = frame;
     }
 
     /// Shader time: frame / fps while capturing (reproducible), else the wall clock.
@@ -252,9 +313,10 @@ impl Editor {
                 match self
                     .doc
                     .timeline
-                    .set_keyframe(self.frame, self.working.clone())
+                    .set_keyframe(self.frame, self.keyed_pose())
                 {
                     Ok(()) => {
+                        self.overrides.clear();
                         self.dirty = true;
                         self.selected_key = Some(self.frame);
                         self.say(format!("keyframe at frame {}", self.frame));
@@ -269,7 +331,6 @@ impl Editor {
                     if self.selected_key == Some(f) {
                         self.selected_key = None;
                     }
-                    self.resample();
                     self.say(format!("removed the keyframe at frame {f}"));
                 }
                 Err(e) => self.fail(e.to_string()),
@@ -297,10 +358,7 @@ impl Editor {
             }
             Command::Stop => self.stop(),
             Command::SetLoop(l) => self.looping = l,
-            Command::SetInterpolation(m) => {
-                self.mode = m;
-                self.resample();
-            }
+            Command::SetInterpolation(m) => self.mode = m,
             Command::SetCapture(on) => {
                 self.capture.enabled = on;
                 if !on {
@@ -326,8 +384,8 @@ impl Editor {
                 }
             }
             Command::EditTransform { node, transform } => {
-                if node < self.working.len() && transform.is_finite() {
-                    self.working[node] = transform;
+                if node < self.doc.timeline.scene().len() && transform.is_finite() {
+                    self.overrides.set(node, transform);
                 }
             }
             Command::Open(path) => {
@@ -354,13 +412,10 @@ impl Editor {
                 (Some(Pending::Open(p)), true) => self.open(&p),
                 _ => {}
             },
-            Command::Orbit { yaw, pitch } => self.orbit.rotate(yaw, pitch),
-            Command::Pan { dx, dy } => self.orbit.pan(dx, dy),
-            Command::Zoom(f) => self.orbit.zoom(f),
-            Command::FrameScene => {
-                self.orbit =
-                    Orbit::from_camera(&Stage::for_animation(&self.doc, self.aspect).camera);
-            }
+            Command::Orbit { yaw, pitch } => self.orbit().rotate(yaw, pitch),
+            Command::Pan { dx, dy } => self.orbit().pan(dx, dy),
+            Command::Zoom(f) => self.orbit().zoom(f),
+            Command::FrameScene => self.camera = ViewCamera::Stage,
             Command::ToggleHelp => self.show_help = !self.show_help,
             Command::DismissMessage => self.message = None,
         }
@@ -398,7 +453,6 @@ impl Editor {
                 self.capture = capture;
                 self.mode = mode;
                 self.looping = looping;
-                self.resample();
                 self.say(format!("opened {}", path.display()));
             }
             Err(e) => self.fail(format!("not opened: {e}")),

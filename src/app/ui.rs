@@ -368,7 +368,7 @@ fn animation_panel(
         ui.separator();
         let name = &editor.doc.timeline.scene().nodes()[node].name;
         ui.heading(name.as_str());
-        transform_editor(ui, node, editor.working[node], out);
+        transform_editor(ui, node, editor.transform(node), out);
         if let Some((_, material)) = editor.selected_material() {
             ui.separator();
             let mut shader = material.shader;

@@ -20,9 +20,9 @@ use super::ui::{PanelState, panel};
 use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::capture::FrameWriter;
+use crate::framer::Framer;
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, Reports, WindowHandles};
-use crate::view::Framer;
 
 /// How the window starts, and what it does by itself (for tests and measurements).
 #[derive(Clone, Debug, Default)]
@@ -99,7 +99,7 @@ pub fn run(
         )
     })?;
     let aspect = opts.width as f32 / opts.height.max(1) as f32;
-    let framer = Framer::new(&doc, opts.width, opts.height);
+    let framer = Framer::new();
     let mut app = App {
         editor: Editor::new(doc, path, aspect),
         panel: PanelState::default(),
@@ -282,13 +282,13 @@ impl App {
                 height: vh.round().max(1.0) as u32,
             },
         };
-        self.editor.set_aspect(vw.max(1.0) / vh.max(1.0));
+        let aspect = vw.max(1.0) / vh.max(1.0);
+        self.editor.set_aspect(aspect);
+        let ed = &self.editor;
         self.framer
-            .pose_mut()
-            .update_from(self.editor.doc.timeline.scene(), &self.editor.working);
-        self.framer.stage.camera = self.editor.orbit.camera();
-        self.framer.aspect = vw.max(1.0) / vh.max(1.0);
-        let time = self.editor.shader_time();
+            .pose(&ed.doc.timeline, ed.frame, ed.mode, &ed.overrides);
+        let (camera, light) = (ed.view_camera(), ed.stage.light);
+        let time = ed.shader_time();
         let last_frame = self
             .opts
             .exit_after
@@ -300,7 +300,8 @@ impl App {
             textures: &self.textures,
             pixels_per_point: ppp,
         };
-        let drawn = gpu.draw(&self.framer.params(time), viewport, &ui, want_shot)?;
+        let scene = self.framer.params(&camera, aspect, light, time);
+        let drawn = gpu.draw(&scene, viewport, &ui, want_shot)?;
         if drawn.presented {
             self.textures.clear(); // uploaded
         }
@@ -309,8 +310,9 @@ impl App {
             let extent = gpu
                 .capture_extent()
                 .expect("capture started with the writer");
-            self.framer.aspect = extent.width as f32 / extent.height as f32;
-            let params = self.framer.params(time);
+            let aspect = extent.width as f32 / extent.height as f32;
+            let camera = self.editor.camera_for(aspect);
+            let params = self.framer.params(&camera, aspect, light, time);
             let mut failed = None;
             gpu.capture(&params, frame as u64, &mut |tag, px| {
                 if failed.is_none() {

@@ -10,9 +10,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{FileArg, FrameRange, InterpArg};
 use crate::capture::{FrameWriter, frame_path};
+use crate::framer::Framer;
 use crate::render::ContextOptions;
 use crate::render::headless::Headless;
-use crate::view::Framer;
+use crate::stage::Stage;
 
 /// Frames in flight: rendering frame n while n-1 and n-2 are read back.
 pub const FRAMES_IN_FLIGHT: usize = 3;
@@ -100,7 +101,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let started = Instant::now();
     let mut gpu = Headless::new(&args.gpu.options(), width, height, FRAMES_IN_FLIGHT)?;
     let reports = gpu.reports();
-    let mut framer = Framer::new(&anim, width, height);
+    let stage = Stage::for_document(&anim);
+    let aspect = width as f32 / height as f32;
+    let mut framer = Framer::new();
     let bar = ProgressBar::new(range.count()).with_style(
         ProgressStyle::with_template(
             "{elapsed_precise} [{bar:40}] {pos}/{len} frames {per_sec} {msg}",
@@ -120,7 +123,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         bar.inc(1);
     };
     for frame in range.frames() {
-        let params = framer.at(tl, frame, args.interp.into());
+        let params = framer.at(tl, &stage, frame, args.interp.into(), aspect);
         gpu.render(&params, frame as u64, &mut done)?;
         if write_error.borrow().is_some() {
             break;

@@ -1,11 +1,10 @@
-//! Between the animation and the renderer: the camera and light for a
-//! scene, and a pose turned into draws.
+//! The stage of a document: its camera and light (the file's, or framing the
+//! scene), and the orbit camera the window's mouse moves. The editor owns
+//! these; the window and `render` only draw with them.
 
 use glam::{Mat4, Vec3};
 
-use crate::anim::Document;
-use crate::anim::{Interpolation, Pose, Timeline};
-use crate::render::Draw;
+use crate::anim::{Document, Interpolation, Pose, Timeline};
 
 /// A perspective camera looking at a target.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -124,26 +123,27 @@ pub fn animation_bounds(tl: &Timeline) -> (Vec3, Vec3) {
     out.unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)))
 }
 
-/// Camera and light for an animation: the file's, or framing its bounds with
-/// the light above, in front and to the right.
+/// Camera and light of a document: the file's, or a camera framing the
+/// bounds of the scene over all keyframes (at whatever aspect the picture
+/// has) and a light above, in front and to the right of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stage {
-    pub camera: Camera,
+    /// The document's own camera, if it has one.
+    pub camera: Option<Camera>,
+    /// Bounds of every mesh over every keyframe.
+    pub bounds: (Vec3, Vec3),
     pub light: Vec3,
 }
 
 impl Stage {
-    pub fn for_animation(anim: &Document, aspect: f32) -> Stage {
-        let bounds = animation_bounds(&anim.timeline);
-        let camera = match anim.camera {
-            Some(c) => Camera {
-                eye: c.eye.into(),
-                target: c.target.into(),
-                fov_y_deg: c.fov_deg,
-            },
-            None => Camera::framing(bounds, aspect),
-        };
-        let light = match anim.light {
+    pub fn for_document(doc: &Document) -> Stage {
+        let bounds = animation_bounds(&doc.timeline);
+        let camera = doc.camera.map(|c| Camera {
+            eye: c.eye.into(),
+            target: c.target.into(),
+            fov_y_deg: c.fov_deg,
+        });
+        let light = match doc.light {
             Some(l) => l.position.into(),
             None => {
                 let (lo, hi) = bounds;
@@ -152,73 +152,17 @@ impl Stage {
                 c + Vec3::new(0.8 * r, 1.5 * r, 1.2 * r)
             }
         };
-        Stage { camera, light }
-    }
-}
-
-/// The meshes of a pose as draws, grouped by shader (fewer pipeline binds;
-/// the depth buffer makes the order otherwise irrelevant).
-pub fn draws(pose: &Pose, out: &mut Vec<Draw>) {
-    out.clear();
-    out.extend(pose.draws().map(|(_, model, mesh)| Draw {
-        model,
-        shape: mesh.shape,
-        material: mesh.material,
-    }));
-    out.sort_by_key(|d| d.material.shader as u8);
-}
-
-/// Background of every frame.
-pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
-
-/// Turns frames of an animation into what the renderer draws: the pose at
-/// that frame, the stage's camera and light, and shader time frame / fps.
-/// Reuses its buffers from frame to frame.
-pub struct Framer {
-    pub stage: Stage,
-    pub aspect: f32,
-    pose: Pose,
-    draws: Vec<Draw>,
-}
-
-impl Framer {
-    pub fn new(anim: &Document, width: u32, height: u32) -> Framer {
-        let aspect = width as f32 / height.max(1) as f32;
-        Framer {
-            stage: Stage::for_animation(anim, aspect),
-            aspect,
-            pose: Pose::new(anim.timeline.scene()),
-            draws: Vec::new(),
+        Stage {
+            camera,
+            bounds,
+            light,
         }
     }
 
-    /// The frame `frame` of `tl`, for a headless render or a capture.
-    pub fn at(
-        &mut self,
-        tl: &Timeline,
-        frame: u32,
-        mode: Interpolation,
-    ) -> crate::render::FrameParams<'_> {
-        self.pose.update(tl, frame, mode);
-        self.params(frame as f32 / tl.fps())
-    }
-
-    /// The current pose (set by [`Self::at`] or [`Self::pose_mut`]) at shader time `time`.
-    pub fn params(&mut self, time: f32) -> crate::render::FrameParams<'_> {
-        draws(&self.pose, &mut self.draws);
-        crate::render::FrameParams {
-            view: self.stage.camera.view(),
-            proj: self.stage.camera.proj(self.aspect),
-            eye: self.stage.camera.eye,
-            light: self.stage.light,
-            time,
-            clear: CLEAR,
-            draws: &self.draws,
-        }
-    }
-
-    pub fn pose_mut(&mut self) -> &mut Pose {
-        &mut self.pose
+    /// The camera for a picture of this aspect (width / height).
+    pub fn camera(&self, aspect: f32) -> Camera {
+        self.camera
+            .unwrap_or_else(|| Camera::framing(self.bounds, aspect))
     }
 }
 
