@@ -1,15 +1,15 @@
-//! The editor without a window: every control of the Animation panel.
+//! The editor without a window: every control of the Animation panel, every
+//! document edit with its undo and redo, and the session commands.
 
 mod support;
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use inbetween::anim::Document;
-use inbetween::anim::file;
-use inbetween::anim::{Interpolation, Transform};
-use inbetween::app::editor::{Command, Editor, Pending, ViewCamera};
-use inbetween::material::Shader;
+use inbetween::anim::{Document, Interpolation, Transform, file};
+use inbetween::app::editor::{Answer, Command, Edit, Editor, Pending, ViewCamera};
+use inbetween::material::{Shader, Shape};
+use proptest::prelude::*;
 
 fn demo() -> Document {
     file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap()
@@ -25,34 +25,62 @@ fn scratch(name: &str) -> PathBuf {
 
 /// Every node's transform as the panel shows it.
 fn working(e: &Editor) -> Vec<Transform> {
-    (0..e.doc.timeline.scene().len())
+    (0..e.doc().timeline.scene().len())
         .map(|n| e.transform(n))
         .collect()
 }
 
 fn node(e: &Editor, name: &str) -> usize {
-    e.doc.timeline.scene().index_of(name).unwrap()
+    e.doc().timeline.scene().index_of(name).unwrap()
+}
+
+fn names(e: &Editor) -> Vec<String> {
+    e.doc()
+        .timeline
+        .scene()
+        .nodes()
+        .iter()
+        .map(|n| n.name.clone())
+        .collect()
+}
+
+fn edit(e: &mut Editor, edit: Edit) {
+    e.apply(Command::Edit(edit));
+    e.apply(Command::EndGesture);
+}
+
+fn error(e: &Editor) -> String {
+    let m = e.prompts().message.clone().expect("a message");
+    assert!(m.error, "not an error: {m:?}");
+    m.text
+}
+
+fn rotated(t: Transform, z: f32) -> Transform {
+    Transform {
+        rotation_deg: Vec3::new(0.0, 0.0, z),
+        ..t
+    }
 }
 
 #[test]
 fn jumping_moves_the_working_pose_and_clamps() {
     let mut e = editor();
     e.apply(Command::JumpTo(30));
-    assert_eq!(e.frame, 30);
+    assert_eq!(e.frame(), 30);
     assert_eq!(
         working(&e),
-        e.doc.timeline.transforms_at(30, Interpolation::Linear)
+        e.doc().timeline.transforms_at(30, Interpolation::Linear)
     );
     e.apply(Command::JumpTo(1_000_000));
-    assert_eq!(e.frame, e.last_frame());
+    assert_eq!(e.frame(), e.last_frame());
     e.apply(Command::Step(-5));
-    assert_eq!(e.frame, e.last_frame() - 5);
+    assert_eq!(e.frame(), e.last_frame() - 5);
     e.apply(Command::JumpToStart);
-    assert_eq!(e.frame, 0);
+    assert_eq!(e.frame(), 0);
     e.apply(Command::Step(-1));
-    assert_eq!(e.frame, 0);
+    assert_eq!(e.frame(), 0);
     e.apply(Command::JumpToEnd);
-    assert_eq!(e.frame, e.last_frame());
+    assert_eq!(e.frame(), e.last_frame());
 }
 
 #[test]
@@ -60,82 +88,216 @@ fn keyframe_it_stores_the_edited_pose() {
     let mut e = editor();
     let elbow = node(&e, "elbow");
     e.apply(Command::JumpTo(30));
-    let mut t = e.transform(elbow);
-    t.rotation_deg = Vec3::new(0.0, 0.0, 123.0);
-    e.apply(Command::EditTransform {
-        node: elbow,
-        transform: t,
-    });
-    assert!(!e.dirty, "editing the pose alone changes no keyframe");
-    e.apply(Command::KeyframeIt);
-    assert!(e.dirty);
-    assert!(e.doc.timeline.frames().contains(&30));
-    assert_eq!(e.doc.timeline.keyframe(30).unwrap().transforms()[elbow], t);
-    assert_eq!(e.selected_key, Some(30));
-    // a non-finite edit is ignored
+    let t = rotated(e.transform(elbow), 123.0);
+    edit(
+        &mut e,
+        Edit::SetTransform {
+            node: elbow,
+            transform: t,
+        },
+    );
+    assert!(!e.is_dirty(), "editing the pose alone changes no keyframe");
+    assert!(e.is_unkeyed(elbow));
+    edit(&mut e, Edit::KeyframeIt);
+    assert!(e.is_dirty());
+    assert!(!e.is_unkeyed(elbow));
+    assert!(e.doc().timeline.frames().contains(&30));
+    assert_eq!(
+        e.doc().timeline.keyframe(30).unwrap().transforms()[elbow],
+        t
+    );
+    assert_eq!(e.history().undo_label(), Some("Keyframe frame 30"));
+    // a non-finite edit is refused with a message
     let bad = Transform {
         translation: Vec3::NAN,
         ..t
     };
-    e.apply(Command::EditTransform {
-        node: elbow,
-        transform: bad,
-    });
+    edit(
+        &mut e,
+        Edit::SetTransform {
+            node: elbow,
+            transform: bad,
+        },
+    );
     assert_eq!(e.transform(elbow), t);
+    assert!(error(&e).contains("finite"));
+}
+
+#[test]
+fn unkeyed_edits_are_discarded_by_a_frame_change_as_an_undoable_step() {
+    let mut e = editor();
+    let elbow = node(&e, "elbow");
+    e.apply(Command::JumpTo(100));
+    let t = rotated(e.transform(elbow), 33.0);
+    edit(
+        &mut e,
+        Edit::SetTransform {
+            node: elbow,
+            transform: t,
+        },
+    );
+    e.apply(Command::Step(1));
+    e.apply(Command::Step(-1));
+    assert!(!e.is_unkeyed(elbow), "gone, as the issue describes");
+    assert!(
+        e.prompts()
+            .message
+            .clone()
+            .unwrap()
+            .text
+            .contains("discarded"),
+        "but not silently"
+    );
+    assert_eq!(
+        e.history().undo_label(),
+        Some("Discard unkeyed edits at frame 100")
+    );
+    e.apply(Command::Undo);
+    assert_eq!(e.frame(), 100, "undo goes back to where the edit was made");
+    assert_eq!(e.transform(elbow), t);
+}
+
+#[test]
+fn auto_key_makes_edits_keyframes_and_one_drag_is_one_step() {
+    let mut e = editor();
+    let elbow = node(&e, "elbow");
+    e.apply(Command::SetAutoKey(true));
+    e.apply(Command::JumpTo(77));
+    let start = e.transform(elbow);
+    // A drag: many edits, then the gesture ends.
+    for z in 1..=10 {
+        e.apply(Command::Edit(Edit::SetTransform {
+            node: elbow,
+            transform: rotated(start, z as f32 * 9.0),
+        }));
+    }
+    e.apply(Command::EndGesture);
+    assert_eq!(
+        e.doc().timeline.keyframe(77).unwrap().transforms()[elbow]
+            .rotation_deg
+            .z,
+        90.0
+    );
+    assert_eq!(e.history().usage().0, 1, "one drag, one undo step");
+    assert_eq!(e.history().undo_label(), Some("Rotate elbow"));
+    assert_eq!(e.selection().key, Some(77));
+    e.apply(Command::Undo);
+    assert!(e.doc().timeline.keyframe(77).is_none());
+    assert_eq!(e.transform(elbow), start);
+    assert!(!e.is_dirty());
+    e.apply(Command::Redo);
+    assert!(e.doc().timeline.keyframe(77).is_some());
+}
+
+#[test]
+fn a_cancelled_drag_restores_the_pose_without_a_step() {
+    let mut e = editor();
+    let elbow = node(&e, "elbow");
+    let start = e.transform(elbow);
+    for x in 1..5 {
+        e.apply(Command::Edit(Edit::SetTransform {
+            node: elbow,
+            transform: Transform {
+                translation: start.translation + Vec3::X * x as f32,
+                ..start
+            },
+        }));
+    }
+    e.apply(Command::CancelGesture);
+    assert_eq!(e.transform(elbow), start);
+    assert_eq!(e.history().usage(), (0, 0, 0));
 }
 
 #[test]
 fn frame_zero_refuses_removal_with_a_visible_message() {
     let mut e = editor();
-    let before = e.doc.timeline.frames().to_vec();
-    e.apply(Command::RemoveKeyframe(0));
-    assert_eq!(e.doc.timeline.frames(), &before[..]);
-    let m = e.message.clone().expect("a message");
-    assert!(m.error && m.text.contains("frame 0"), "{m:?}");
-    assert!(!e.dirty);
-    // another keyframe goes
+    let before = e.doc().timeline.frames().to_vec();
+    edit(&mut e, Edit::RemoveKeyframe(0));
+    assert_eq!(e.doc().timeline.frames(), &before[..]);
+    assert!(error(&e).contains("frame 0"));
+    assert!(!e.is_dirty());
+    // another keyframe goes, and comes back with undo
     let k = before[2];
     e.apply(Command::SelectKeyframe(Some(k)));
-    e.apply(Command::RemoveKeyframe(k));
-    assert!(!e.doc.timeline.frames().contains(&k));
-    assert_eq!(e.selected_key, None);
-    assert!(e.dirty);
+    edit(&mut e, Edit::RemoveKeyframe(k));
+    assert!(!e.doc().timeline.frames().contains(&k));
+    assert_eq!(e.selection().key, None);
+    assert!(e.is_dirty());
+    assert_eq!(
+        e.history().undo_label(),
+        Some(format!("Remove Keyframe {k}").as_str())
+    );
+    e.apply(Command::Undo);
+    assert_eq!(e.doc().timeline.frames(), &before[..]);
+    assert_eq!(
+        e.history().redo_label(),
+        Some(format!("Remove Keyframe {k}").as_str())
+    );
     e.apply(Command::DismissMessage);
-    assert!(e.message.is_none());
+    assert!(e.prompts().message.is_none());
+}
+
+#[test]
+fn keyframes_move_but_frame_zero_stays_and_occupied_frames_refuse() {
+    let mut e = editor();
+    let frames = e.doc().timeline.frames().to_vec();
+    let (k, next) = (frames[1], frames[2]);
+    let key = e.doc().timeline.keyframe(k).unwrap().clone();
+    edit(&mut e, Edit::MoveKeyframe { from: k, to: k + 3 });
+    assert!(e.doc().timeline.keyframe(k).is_none());
+    assert_eq!(e.doc().timeline.keyframe(k + 3), Some(&key));
+    edit(
+        &mut e,
+        Edit::MoveKeyframe {
+            from: k + 3,
+            to: next,
+        },
+    );
+    assert!(error(&e).contains(&format!("already a keyframe at frame {next}")));
+    edit(&mut e, Edit::MoveKeyframe { from: 0, to: 5 });
+    assert!(error(&e).contains("frame 0"));
+    e.apply(Command::Undo);
+    assert_eq!(e.doc().timeline.frames(), &frames[..]);
 }
 
 #[test]
 fn play_advances_at_fps_and_stops_or_loops_at_the_end() {
     let mut e = editor();
-    let fps = e.doc.timeline.fps() as f64;
+    let fps = e.doc().timeline.fps() as f64;
     e.apply(Command::JumpTo(10));
     e.apply(Command::TogglePlay);
-    assert!(e.playing);
+    assert!(e.playback().playing);
     e.tick(1.0 / fps * 0.5);
-    assert_eq!(e.frame, 10, "half a frame's time does not advance");
+    assert_eq!(e.frame(), 10, "half a frame's time does not advance");
     e.tick(1.0 / fps * 0.6);
-    assert_eq!(e.frame, 11);
+    assert_eq!(e.frame(), 11);
     e.tick(10.0 / fps);
-    assert_eq!(e.frame, 21);
+    assert_eq!(e.frame(), 21);
     e.apply(Command::TogglePlay);
-    assert!(!e.playing);
+    assert!(!e.playback().playing);
     e.tick(1.0);
-    assert_eq!(e.frame, 21, "stopped");
+    assert_eq!(e.frame(), 21, "stopped");
     // looping wraps
     e.apply(Command::JumpTo(e.last_frame() - 1));
     e.apply(Command::TogglePlay);
     e.tick(3.0 / fps);
-    assert!(e.playing && e.frame < 5, "wrapped to {}", e.frame);
+    assert!(
+        e.playback().playing && e.frame() < 5,
+        "wrapped to {}",
+        e.frame()
+    );
     // not looping stops at the last frame
     e.apply(Command::SetLoop(false));
     e.apply(Command::JumpTo(e.last_frame() - 1));
     e.tick(5.0 / fps);
-    assert_eq!(e.frame, e.last_frame());
-    assert!(!e.playing);
+    assert_eq!(e.frame(), e.last_frame());
+    assert!(!e.playback().playing);
     // shaders follow the wall clock while playing
     let t0 = e.shader_time();
     e.tick(0.25);
     assert!((e.shader_time() - t0 - 0.25).abs() < 1e-4);
+    // session commands are not undo steps
+    assert_eq!(e.history().usage().0, 0);
 }
 
 #[test]
@@ -147,7 +309,7 @@ fn cubic_checkbox_changes_the_inbetweens() {
     assert_ne!(working(&e), linear);
     assert_eq!(
         working(&e),
-        e.doc.timeline.transforms_at(30, Interpolation::Cubic)
+        e.doc().timeline.transforms_at(30, Interpolation::Cubic)
     );
 }
 
@@ -160,18 +322,18 @@ fn capture_writes_every_following_frame_with_frame_numbers() {
     let last = e.last_frame();
     e.apply(Command::JumpTo(last - 3));
     e.apply(Command::TogglePlay);
-    assert!(e.capturing);
+    assert!(e.capture().capturing);
     let mut written = Vec::new();
     // however long the ticks, every frame comes out once, in order
     for _ in 0..10 {
         if let Some(f) = e.tick(0.5) {
-            assert_eq!(e.frame, f);
-            assert!((e.shader_time() - f as f32 / e.doc.timeline.fps()).abs() < 1e-6);
+            assert_eq!(e.frame(), f);
+            assert!((e.shader_time() - f as f32 / e.doc().timeline.fps()).abs() < 1e-6);
             written.push(f);
         }
     }
     assert_eq!(written, vec![last - 3, last - 2, last - 1, last]);
-    assert!(!e.playing && !e.capturing);
+    assert!(!e.playback().playing && !e.capture().capturing);
     assert_eq!(e.capture_path(42), dir.join("frame_00042.png"));
     // an uncreatable folder refuses to start, with a message
     e.apply(Command::SetCaptureDir(PathBuf::from(
@@ -179,8 +341,22 @@ fn capture_writes_every_following_frame_with_frame_numbers() {
     )));
     e.apply(Command::JumpTo(0));
     e.apply(Command::TogglePlay);
-    assert!(!e.playing);
-    assert!(e.message.clone().unwrap().error);
+    assert!(!e.playback().playing);
+    assert!(e.prompts().message.clone().unwrap().error);
+    // opening another file disarms the capture
+    e.apply(Command::SetCaptureDir(dir));
+    e.apply(Command::Open(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/orbits.json"),
+    ));
+    assert!(!e.capture().enabled);
+    assert!(
+        e.prompts()
+            .message
+            .clone()
+            .unwrap()
+            .text
+            .contains("Capture to file is off")
+    );
 }
 
 #[test]
@@ -190,20 +366,29 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
     e.apply(Command::Select(Some(torch)));
     let (n, m) = e.selected_material().unwrap();
     assert_eq!((n, m.shader), (torch, Shader::Fire));
-    e.apply(Command::SetParam {
-        node: torch,
-        name: "speed".into(),
-        value: vec![2.0],
-    });
+    // a slider drag: one step
+    for v in [1.0, 1.5, 2.0] {
+        e.apply(Command::Edit(Edit::SetParam {
+            node: torch,
+            name: "speed".into(),
+            value: vec![v],
+        }));
+    }
+    e.apply(Command::EndGesture);
     assert_eq!(
         e.selected_material().unwrap().1.get("speed"),
         Some(&[2.0][..])
     );
-    assert!(e.dirty);
-    e.apply(Command::SetShader {
-        node: torch,
-        shader: Shader::Plasma,
-    });
+    assert!(e.is_dirty());
+    assert_eq!(e.history().usage().0, 1);
+    assert_eq!(e.history().undo_label(), Some("Change speed of torch"));
+    edit(
+        &mut e,
+        Edit::SetShader {
+            node: torch,
+            shader: Shader::Plasma,
+        },
+    );
     let m = e.selected_material().unwrap().1;
     assert_eq!(m.shader, Shader::Plasma);
     assert_eq!(
@@ -212,38 +397,234 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
         "shared parameters carry over"
     );
     // a bad value is refused with a message
-    e.apply(Command::SetParam {
-        node: torch,
-        name: "speed".into(),
-        value: vec![1e9],
-    });
-    assert!(e.message.clone().unwrap().error);
+    edit(
+        &mut e,
+        Edit::SetParam {
+            node: torch,
+            name: "speed".into(),
+            value: vec![1e9],
+        },
+    );
+    assert!(error(&e).contains("outside"));
     assert_eq!(
         e.selected_material().unwrap().1.get("speed"),
         Some(&[2.0][..])
     );
+    e.apply(Command::Undo);
+    e.apply(Command::Undo);
+    let fire = demo().timeline.scene().nodes()[torch]
+        .mesh
+        .unwrap()
+        .material;
+    assert_eq!(e.selected_material().unwrap().1, fire);
+    assert!(!e.is_dirty());
     // a node without a mesh has no material; selecting past the end selects nothing
     e.apply(Command::Select(Some(node(&e, "robot"))));
     assert!(e.selected_material().is_none());
     e.apply(Command::Select(Some(9999)));
-    assert_eq!(e.selected_node, None);
+    assert_eq!(e.selection().node, None);
+}
+
+#[test]
+fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
+    let mut e = editor();
+    let frames = e.doc().timeline.frames().len();
+    let wrist = node(&e, "wrist");
+    // add a sphere under the wrist
+    edit(
+        &mut e,
+        Edit::AddNode {
+            parent: Some(wrist),
+            shape: Some(Shape::Sphere),
+        },
+    );
+    let s = node(&e, "sphere");
+    assert_eq!(e.selection().node, Some(s), "the new node is selected");
+    assert_eq!(
+        e.doc().timeline.scene().nodes()[s].parent,
+        Some(node(&e, "wrist"))
+    );
+    for &f in e.doc().timeline.frames() {
+        assert_eq!(
+            e.doc().timeline.keyframe(f).unwrap().transforms()[s],
+            Transform::default(),
+            "same transform in every keyframe"
+        );
+    }
+    assert_eq!(e.history().undo_label(), Some("Add sphere"));
+    // a second one gets a new name
+    edit(
+        &mut e,
+        Edit::AddNode {
+            parent: None,
+            shape: Some(Shape::Sphere),
+        },
+    );
+    assert!(names(&e).contains(&"sphere.001".to_string()));
+    // rename: empty and existing names are refused, nothing changes
+    let before = e.doc().clone();
+    edit(
+        &mut e,
+        Edit::RenameNode {
+            node: s,
+            name: "  ".into(),
+        },
+    );
+    assert!(error(&e).contains("needs a name"));
+    edit(
+        &mut e,
+        Edit::RenameNode {
+            node: s,
+            name: "torch".into(),
+        },
+    );
+    assert!(error(&e).contains("another node is called `torch`"));
+    assert_eq!(e.doc(), &before);
+    edit(
+        &mut e,
+        Edit::RenameNode {
+            node: s,
+            name: "ball".into(),
+        },
+    );
+    assert_eq!(e.node_name(s), "ball");
+    assert_eq!(e.history().undo_label(), Some("Rename sphere to ball"));
+    // duplicate the elbow: its whole subtree, keyframes included
+    let elbow = node(&e, "elbow");
+    let size = e.doc().timeline.scene().subtree(elbow).len();
+    let count = names(&e).len();
+    edit(&mut e, Edit::DuplicateNode(elbow));
+    assert_eq!(names(&e).len(), count + size);
+    let copy = node(&e, "elbow.001");
+    assert_eq!(e.selection().node, Some(copy));
+    assert!(names(&e).contains(&"torch.001".to_string()));
+    let elbow = node(&e, "elbow");
+    for &f in e.doc().timeline.frames() {
+        let k = e.doc().timeline.keyframe(f).unwrap().transforms();
+        assert_eq!(k[copy], k[elbow]);
+    }
+    // delete the copy: its subtree goes
+    edit(&mut e, Edit::DeleteNode(copy));
+    assert_eq!(names(&e).len(), count);
+    assert!(!names(&e).contains(&"torch.001".to_string()));
+    assert_eq!(e.selection().node, None);
+    assert_eq!(e.doc().timeline.frames().len(), frames);
+    // undo everything: the demo as it was
+    while e.history().undo_label().is_some() {
+        e.apply(Command::Undo);
+    }
+    assert_eq!(e.doc(), &demo());
+    assert!(!e.is_dirty());
+}
+
+#[test]
+fn the_last_node_cannot_be_deleted_and_loops_are_refused() {
+    let mut e = editor();
+    let robot = node(&e, "robot");
+    let torch = node(&e, "torch");
+    edit(
+        &mut e,
+        Edit::Reparent {
+            node: robot,
+            parent: Some(torch),
+            keep_world: false,
+        },
+    );
+    assert!(error(&e).contains("inside it"));
+    for root in ["floor", "forge"] {
+        let n = node(&e, root);
+        edit(&mut e, Edit::DeleteNode(n));
+    }
+    let robot = node(&e, "robot");
+    edit(&mut e, Edit::DeleteNode(robot));
+    assert!(error(&e).contains("at least one node"));
+}
+
+#[test]
+fn reparenting_keeps_the_world_pose_or_the_local_values() {
+    let mut e = editor();
+    e.apply(Command::JumpTo(64));
+    let torch = node(&e, "torch");
+    let world = e.pose().world(torch);
+    let local = e.transform(torch);
+    // (under a parent without non-uniform scale, so that a T·R·S exists)
+    let robot = node(&e, "robot");
+    edit(
+        &mut e,
+        Edit::Reparent {
+            node: torch,
+            parent: Some(robot),
+            keep_world: true,
+        },
+    );
+    let torch = node(&e, "torch");
+    assert_eq!(
+        e.doc().timeline.scene().nodes()[torch].parent,
+        Some(node(&e, "robot"))
+    );
+    assert!(
+        e.pose().world(torch).abs_diff_eq(world, 1e-3),
+        "{:?} vs {world:?}",
+        e.pose().world(torch)
+    );
+    assert_eq!(e.history().undo_label(), Some("Reparent torch under robot"));
+    e.apply(Command::Undo);
+    // keeping the local values instead
+    let torch = node(&e, "torch");
+    edit(
+        &mut e,
+        Edit::Reparent {
+            node: torch,
+            parent: None,
+            keep_world: false,
+        },
+    );
+    let torch = node(&e, "torch");
+    assert_eq!(e.transform(torch), local);
+    assert!(e.pose().world(torch).abs_diff_eq(local.matrix(), 1e-5));
+    assert!(!e.pose().world(torch).abs_diff_eq(world, 1e-2));
+}
+
+#[test]
+fn fps_and_length_are_edits() {
+    let mut e = editor();
+    for fps in [25.0, 24.0] {
+        e.apply(Command::Edit(Edit::SetFps(fps)));
+    }
+    e.apply(Command::EndGesture);
+    assert_eq!(e.doc().timeline.fps(), 24.0);
+    assert_eq!(e.history().usage().0, 1);
+    edit(&mut e, Edit::SetFps(0.0));
+    assert!(error(&e).contains("fps"));
+    edit(&mut e, Edit::SetLength(400));
+    assert_eq!(e.doc().timeline.length(), 400);
+    edit(&mut e, Edit::SetLength(10));
+    assert!(error(&e).contains("at least"));
+    e.apply(Command::Undo);
+    e.apply(Command::Undo);
+    assert_eq!(e.doc(), &demo());
 }
 
 #[test]
 fn open_and_save_failures_lose_nothing() {
     let dir = scratch("files");
     let mut e = editor();
-    e.apply(Command::KeyframeIt); // frame 0 again: dirty
-    let doc = e.doc.clone();
+    edit(&mut e, Edit::SetFps(29.0)); // dirty
+    let doc = e.doc().clone();
     // a save that cannot happen keeps the document dirty
     e.apply(Command::SaveAs(dir.join("missing/folder/anim.json")));
-    assert!(e.dirty && e.message.clone().unwrap().error);
+    assert!(e.is_dirty() && e.prompts().message.clone().unwrap().error);
     // a good save
     let path = dir.join("anim.json");
     e.apply(Command::SaveAs(path.clone()));
-    assert!(!e.dirty, "{:?}", e.message);
+    assert!(!e.is_dirty(), "{:?}", e.prompts().message);
     assert_eq!(file::load(&path).unwrap(), doc);
-    assert_eq!(e.path.as_deref(), Some(path.as_path()));
+    assert_eq!(e.path(), Some(path.as_path()));
+    // undo after saving makes it dirty again, redo clean
+    e.apply(Command::Undo);
+    assert!(e.is_dirty());
+    e.apply(Command::Redo);
+    assert!(!e.is_dirty());
     // a broken file is refused; the document stays
     let broken = dir.join("broken.json");
     std::fs::write(
@@ -252,48 +633,47 @@ fn open_and_save_failures_lose_nothing() {
     )
     .unwrap();
     e.apply(Command::Open(broken.clone()));
-    assert_eq!(e.doc, doc);
-    let m = e.message.clone().unwrap();
-    assert!(m.error && m.text.contains("broken.json"), "{m:?}");
+    assert_eq!(e.doc(), &doc);
+    assert!(error(&e).contains("broken.json"));
     // a file whose keyframe does not fit its hierarchy is refused too
     let unfit = dir.join("unfit.json");
     let text = file::to_text(&doc).replacen("\"floor\"", "\"ceiling\"", 1);
     std::fs::write(&unfit, text).unwrap();
     e.apply(Command::Open(unfit));
-    assert_eq!(e.doc, doc);
-    assert!(e.message.clone().unwrap().error);
-    // opening with unsaved changes asks first
-    e.apply(Command::KeyframeIt);
+    assert_eq!(e.doc(), &doc);
+    assert!(e.prompts().message.clone().unwrap().error);
+    // opening with unsaved changes asks first: cancel, then discard
+    edit(&mut e, Edit::SetFps(31.0));
     let other = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/orbits.json");
     e.apply(Command::Open(other.clone()));
-    assert_eq!(e.pending, Some(Pending::Open(other.clone())));
-    e.apply(Command::ConfirmDiscard(false));
-    assert_eq!(e.doc, doc);
+    assert_eq!(e.prompts().pending, Some(Pending::Open(other.clone())));
+    e.apply(Command::Answer(Answer::Cancel));
+    assert_eq!(e.prompts().pending, None);
+    assert_eq!(e.doc().timeline.fps(), 31.0);
     e.apply(Command::Open(other.clone()));
-    e.apply(Command::ConfirmDiscard(true));
-    assert_eq!(e.doc, file::load(&other).unwrap());
-    assert!(!e.dirty);
-    // Save writes back to where the document came from
-    e.apply(Command::SetShader {
-        node: 0,
-        shader: Shader::Lava,
-    });
-    assert!(e.dirty);
+    e.apply(Command::Answer(Answer::Discard));
+    assert_eq!(e.doc(), &file::load(&other).unwrap());
+    assert!(!e.is_dirty());
+    // ... or save, then open
     let copy = dir.join("orbits.json");
     e.apply(Command::SaveAs(copy.clone()));
-    e.apply(Command::SetShader {
-        node: 0,
-        shader: Shader::Fire,
-    });
-    e.apply(Command::Save);
-    assert!(!e.dirty);
+    edit(
+        &mut e,
+        Edit::SetShader {
+            node: 0,
+            shader: Shader::Lava,
+        },
+    );
+    e.apply(Command::Open(path.clone()));
+    e.apply(Command::Answer(Answer::Save));
+    assert_eq!(e.path(), Some(path.as_path()), "opened after saving");
     assert_eq!(
         file::load(&copy).unwrap().timeline.scene().nodes()[0]
             .mesh
             .unwrap()
             .material
             .shader,
-        Shader::Fire
+        Shader::Lava
     );
 }
 
@@ -301,24 +681,35 @@ fn open_and_save_failures_lose_nothing() {
 fn quitting_with_unsaved_changes_asks() {
     let mut e = editor();
     e.apply(Command::Quit);
-    assert!(e.quit, "nothing to lose: quits at once");
+    assert!(e.prompts().quit, "nothing to lose: quits at once");
     let mut e = editor();
-    e.apply(Command::KeyframeIt);
+    edit(&mut e, Edit::SetFps(12.0));
     e.apply(Command::Quit);
-    assert!(!e.quit);
-    assert_eq!(e.pending, Some(Pending::Quit));
-    e.apply(Command::ConfirmDiscard(false));
-    assert!(!e.quit && e.pending.is_none());
+    assert!(!e.prompts().quit);
+    assert_eq!(e.prompts().pending, Some(Pending::Quit));
+    e.apply(Command::Answer(Answer::Cancel));
+    assert!(!e.prompts().quit && e.prompts().pending.is_none());
+    // Save without a file yet: says where to go, keeps asking
     e.apply(Command::Quit);
-    e.apply(Command::ConfirmDiscard(true));
-    assert!(e.quit);
+    e.apply(Command::Answer(Answer::Save));
+    assert!(!e.prompts().quit);
+    assert!(error(&e).contains("Save As"));
+    // the Save As that follows finishes the quit
+    let path = scratch("quit").join("saved.json");
+    e.apply(Command::SaveAs(path));
+    assert!(e.prompts().quit);
+    let mut e = editor();
+    edit(&mut e, Edit::SetFps(12.0));
+    e.apply(Command::Quit);
+    e.apply(Command::Answer(Answer::Discard));
+    assert!(e.prompts().quit);
 }
 
 #[test]
 fn the_camera_orbits_pans_zooms_and_frames_the_scene() {
     let mut e = editor();
     let start = e.view_camera();
-    assert_eq!(e.camera, ViewCamera::Stage);
+    assert_eq!(e.view().camera, ViewCamera::Stage);
     e.apply(Command::Zoom(0.5));
     let zoomed = e.view_camera();
     assert_eq!(zoomed.target, start.target);
@@ -329,11 +720,95 @@ fn the_camera_orbits_pans_zooms_and_frames_the_scene() {
         pitch: 0.1,
     });
     e.apply(Command::Pan { dx: 0.1, dy: 0.0 });
-    assert!(matches!(e.camera, ViewCamera::Free(_)));
+    assert!(matches!(e.view().camera, ViewCamera::Free(_)));
     assert_ne!(e.view_camera(), start);
     e.apply(Command::FrameScene);
-    assert_eq!(e.camera, ViewCamera::Stage);
+    assert_eq!(e.view().camera, ViewCamera::Stage);
     assert_eq!(e.view_camera(), start);
     e.apply(Command::ToggleHelp);
-    assert!(e.show_help);
+    assert!(e.prompts().show_help);
+    assert_eq!(e.history().usage().0, 0, "camera moves are not undo steps");
+}
+
+/// A document edit of the demo, chosen from numbers.
+fn arb_edit() -> impl Strategy<Value = Edit> {
+    let node = 0usize..16;
+    prop_oneof![
+        Just(Edit::KeyframeIt),
+        (1u32..149).prop_map(Edit::RemoveKeyframe),
+        (1u32..149, 1u32..160).prop_map(|(from, to)| Edit::MoveKeyframe { from, to }),
+        (node.clone(), 0usize..6).prop_map(|(node, s)| Edit::SetShader {
+            node,
+            shader: Shader::ALL[s],
+        }),
+        (node.clone(), 1.0f32..256.0).prop_map(|(node, v)| Edit::SetParam {
+            node,
+            name: "shininess".into(),
+            value: vec![v],
+        }),
+        (node.clone(), prop::array::uniform3(-5.0f32..5.0)).prop_map(|(node, t)| {
+            Edit::SetTransform {
+                node,
+                transform: Transform {
+                    translation: t.into(),
+                    rotation_deg: Vec3::from(t) * 20.0,
+                    scale: Vec3::ONE,
+                },
+            }
+        }),
+        (prop::option::of(node.clone()), prop::option::of(0usize..6)).prop_map(|(parent, s)| {
+            Edit::AddNode {
+                parent,
+                shape: s.map(|s| Shape::ALL[s]),
+            }
+        }),
+        node.clone().prop_map(Edit::DeleteNode),
+        (node.clone(), "[a-z]{0,3}").prop_map(|(node, name)| Edit::RenameNode { node, name }),
+        node.clone().prop_map(Edit::DuplicateNode),
+        (node.clone(), prop::option::of(node), any::<bool>()).prop_map(
+            |(node, parent, keep_world)| Edit::Reparent {
+                node,
+                parent,
+                keep_world,
+            }
+        ),
+        (1.0f32..60.0).prop_map(Edit::SetFps),
+        (150u32..300).prop_map(Edit::SetLength),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Random edits (some refused), with frame changes between them: undo
+    /// all gives the original, redo all the final document, and saving after
+    /// each step loads back equal.
+    #[test]
+    fn undo_all_redo_all_and_every_step_saves(
+        steps in prop::collection::vec((arb_edit(), 0u32..150), 1..12)
+    ) {
+        let dir = scratch("prop");
+        let path = dir.join("step.json");
+        let mut e = editor();
+        let original = e.doc().clone();
+        for (edit, frame) in steps {
+            e.apply(Command::JumpTo(frame));
+            e.apply(Command::Edit(edit));
+            e.apply(Command::EndGesture);
+            e.apply(Command::SaveAs(path.clone()));
+            prop_assert!(!e.is_dirty(), "{:?}", e.prompts().message);
+            prop_assert_eq!(&file::load(&path).unwrap(), e.doc());
+        }
+        let last = e.doc().clone();
+        let mut undone = 0;
+        while e.history().undo_label().is_some() {
+            e.apply(Command::Undo);
+            undone += 1;
+        }
+        prop_assert_eq!(e.doc(), &original);
+        for _ in 0..undone {
+            e.apply(Command::Redo);
+        }
+        prop_assert_eq!(e.doc(), &last);
+    }
 }

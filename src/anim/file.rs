@@ -305,7 +305,9 @@ fn build(file: FileV1) -> Result<Document, String> {
     let mut scene = Scene::new();
     fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), String> {
         let mesh = node.mesh.map(|m| mesh(&node.name, m)).transpose()?;
-        let index = scene.add(&node.name, parent, mesh)?;
+        let index = scene
+            .add(&node.name, parent, mesh)
+            .map_err(|e| e.to_string())?;
         for child in node.children {
             add(scene, child, Some(index))?;
         }

@@ -14,5 +14,5 @@ pub use curve::{Interpolation, Tangents};
 pub use document::{CameraSpec, Document, LightSpec};
 pub use overrides::Overrides;
 pub use pose::Pose;
-pub use scene::{Mesh, Node, Scene, Transform};
+pub use scene::{EditNode, Mesh, Node, Scene, SceneError, Source, Transform, TreeEdit};
 pub use timeline::{Keyframe, Sample, Timeline, TimelineError};

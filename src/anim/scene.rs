@@ -1,5 +1,6 @@
 //! The scene hierarchy, declared once and shared by every keyframe.
 
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{Mat4, Quat, Vec3};
@@ -15,7 +16,7 @@ pub struct Mesh {
 }
 
 /// One node of the tree. Nodes are stored depth-first, so a parent always
-/// comes before its children.
+/// comes before its children and a node's subtree is the run of nodes after it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Node {
     pub name: String,
@@ -55,13 +56,49 @@ impl Transform {
     pub fn is_finite(&self) -> bool {
         self.translation.is_finite() && self.rotation_deg.is_finite() && self.scale.is_finite()
     }
+
+    /// The translation, rotation and scale of an affine matrix (T·R·S), or
+    /// None when it has none: not finite, or a zero scale. A matrix with
+    /// shear has no exact T·R·S; it gets the nearest rotation.
+    pub fn from_matrix(m: Mat4) -> Option<Transform> {
+        if !m.is_finite() || m.determinant().abs() < 1e-12 {
+            return None;
+        }
+        let (scale, rotation, translation) = m.to_scale_rotation_translation();
+        let t = Transform {
+            translation,
+            rotation_deg: super::rotation::quat_to_euler(rotation.normalize())
+                * (180.0 / std::f32::consts::PI),
+            scale,
+        };
+        t.is_finite().then_some(t)
+    }
+}
+
+/// Why a node could not be added, renamed or moved.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SceneError {
+    #[error("a node has an empty name")]
+    EmptyName,
+    #[error("node name `{0}` is used twice")]
+    DuplicateName(String),
+    #[error("node `{name}`: parent {parent} breaks depth-first order")]
+    NotDepthFirst { name: String, parent: usize },
+    #[error("`{node}` cannot move under `{parent}`, which is inside it")]
+    Cycle { node: String, parent: String },
+    #[error("there is no node {0}")]
+    NoNode(usize),
 }
 
 /// The node tree. Built with [`Scene::add`], which keeps depth-first order and
-/// unique names.
+/// unique names, or rebuilt from a [`TreeEdit`]. Looking a name up, and a
+/// node's children, cost no more than the answer.
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
     nodes: Vec<Node>,
+    /// One past the last node of each node's subtree.
+    subtree_end: Vec<usize>,
+    by_name: HashMap<String, usize>,
     /// Changes whenever the nodes do; unique across all scenes of a process,
     /// so a [`super::Pose`] can tell cheaply whether it still matches.
     revision: u64,
@@ -91,30 +128,38 @@ impl Scene {
         name: &str,
         parent: Option<usize>,
         mesh: Option<Mesh>,
-    ) -> Result<usize, String> {
+    ) -> Result<usize, SceneError> {
         if name.is_empty() {
-            return Err("a node has an empty name".into());
+            return Err(SceneError::EmptyName);
         }
-        if self.index_of(name).is_some() {
-            return Err(format!("node name `{name}` is used twice"));
+        if self.by_name.contains_key(name) {
+            return Err(SceneError::DuplicateName(name.to_string()));
         }
+        let index = self.nodes.len();
         if let Some(p) = parent {
-            let on_path = self.nodes.len().checked_sub(1).is_some_and(|last| {
-                std::iter::successors(Some(last), |&i| self.nodes[i].parent).any(|i| i == p)
-            });
-            if !on_path {
-                return Err(format!(
-                    "node `{name}`: parent {p} breaks depth-first order"
-                ));
+            // On the path from the last node up: exactly the nodes whose
+            // subtree still ends at the end of the list.
+            if p >= index || self.subtree_end[p] != index {
+                return Err(SceneError::NotDepthFirst {
+                    name: name.to_string(),
+                    parent: p,
+                });
             }
+        }
+        let mut up = parent;
+        while let Some(a) = up {
+            self.subtree_end[a] = index + 1;
+            up = self.nodes[a].parent;
         }
         self.nodes.push(Node {
             name: name.to_string(),
             parent,
             mesh,
         });
+        self.subtree_end.push(index + 1);
+        self.by_name.insert(name.to_string(), index);
         self.revision = next_revision();
-        Ok(self.nodes.len() - 1)
+        Ok(index)
     }
 
     pub fn nodes(&self) -> &[Node] {
@@ -130,21 +175,37 @@ impl Scene {
     }
 
     pub fn index_of(&self, name: &str) -> Option<usize> {
-        self.nodes.iter().position(|n| n.name == name)
+        self.by_name.get(name).copied()
     }
 
     /// Children of `node` (or the roots for `None`), in order.
     pub fn children(&self, node: Option<usize>) -> impl Iterator<Item = usize> + '_ {
-        self.nodes
-            .iter()
-            .enumerate()
-            .filter(move |(_, n)| n.parent == node)
-            .map(|(i, _)| i)
+        let (mut next, end) = match node {
+            Some(n) => (n + 1, self.subtree_end[n]),
+            None => (0, self.nodes.len()),
+        };
+        std::iter::from_fn(move || {
+            (next < end).then(|| {
+                let child = next;
+                next = self.subtree_end[child];
+                child
+            })
+        })
+    }
+
+    /// The node and everything under it: a contiguous range of indices.
+    pub fn subtree(&self, node: usize) -> std::ops::Range<usize> {
+        node..self.subtree_end[node]
     }
 
     /// Depth of a node; roots are 0.
     pub fn depth(&self, node: usize) -> usize {
-        std::iter::successors(self.nodes[node].parent, |&i| self.nodes[i].parent).count()
+        self.ancestors(node).count()
+    }
+
+    /// The node's parent, grandparent, ... up to its root.
+    pub fn ancestors(&self, node: usize) -> impl Iterator<Item = usize> + '_ {
+        std::iter::successors(self.nodes[node].parent, |&i| self.nodes[i].parent)
     }
 
     pub(crate) fn set_mesh(&mut self, node: usize, mesh: Option<Mesh>) {
@@ -152,7 +213,236 @@ impl Scene {
         self.revision = next_revision();
     }
 
+    pub(crate) fn rename(&mut self, node: usize, name: &str) -> Result<(), SceneError> {
+        if name.is_empty() {
+            return Err(SceneError::EmptyName);
+        }
+        match self.by_name.get(name) {
+            Some(&n) if n == node => return Ok(()),
+            Some(_) => return Err(SceneError::DuplicateName(name.to_string())),
+            None => {}
+        }
+        let old = std::mem::replace(&mut self.nodes[node].name, name.to_string());
+        self.by_name.remove(&old);
+        self.by_name.insert(name.to_string(), node);
+        self.revision = next_revision();
+        Ok(())
+    }
+
     pub fn revision(&self) -> u64 {
         self.revision
+    }
+
+    /// Bytes this scene holds on the heap (nodes, names, the name index),
+    /// about: for the undo history's budget.
+    pub fn heap_bytes(&self) -> usize {
+        let names: usize = self.nodes.iter().map(|n| n.name.capacity()).sum();
+        self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.subtree_end.capacity() * std::mem::size_of::<usize>()
+            + 2 * names
+            + self.by_name.capacity() * (std::mem::size_of::<(String, usize)>() + 1)
+    }
+
+    /// `base`, or `base.001`, `base.002`, ... (as Blender names copies): the
+    /// first that no node has and `taken` does not hold.
+    pub fn unique_name(&self, base: &str, taken: &[String]) -> String {
+        let free = |n: &str| self.index_of(n).is_none() && !taken.iter().any(|t| t == n);
+        if !base.is_empty() && free(base) {
+            return base.to_string();
+        }
+        // A copy of a copy counts on from the original's name.
+        let stem = match base.rsplit_once('.') {
+            Some((s, n)) if n.len() == 3 && n.bytes().all(|b| b.is_ascii_digit()) => s,
+            _ => base,
+        };
+        let stem = if stem.is_empty() { "node" } else { stem };
+        (1..)
+            .map(|i| format!("{stem}.{i:03}"))
+            .find(|n| free(n))
+            .expect("some number is free")
+    }
+}
+
+/// Where a node of an edited tree comes from: a node of the old tree (its
+/// transforms in every keyframe carry over) or a new one (this transform in
+/// every keyframe).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Source {
+    Old(usize),
+    New(Transform),
+}
+
+/// A tree being edited: nodes in any order, each naming its parent by its
+/// place in this list; siblings keep the order they have here. [`Self::build`]
+/// flattens it depth-first into a new scene, with where each node came from.
+#[derive(Clone, Debug, Default)]
+pub struct TreeEdit {
+    pub nodes: Vec<EditNode>,
+}
+
+#[derive(Clone, Debug)]
+pub struct EditNode {
+    pub name: String,
+    pub parent: Option<usize>,
+    pub mesh: Option<Mesh>,
+    pub source: Source,
+}
+
+impl TreeEdit {
+    /// The scene as it is, every node from itself.
+    pub fn of(scene: &Scene) -> TreeEdit {
+        TreeEdit {
+            nodes: scene
+                .nodes()
+                .iter()
+                .enumerate()
+                .map(|(i, n)| EditNode {
+                    name: n.name.clone(),
+                    parent: n.parent,
+                    mesh: n.mesh,
+                    source: Source::Old(i),
+                })
+                .collect(),
+        }
+    }
+
+    /// Moves entry `i` to the end of the list, so it comes last among its
+    /// siblings; parent references follow it.
+    pub fn move_last(&mut self, i: usize) {
+        let last = self.nodes.len() - 1;
+        let entry = self.nodes.remove(i);
+        self.nodes.push(entry);
+        let at = |j: usize| match j.cmp(&i) {
+            std::cmp::Ordering::Equal => last,
+            std::cmp::Ordering::Greater => j - 1,
+            std::cmp::Ordering::Less => j,
+        };
+        for n in &mut self.nodes {
+            n.parent = n.parent.map(at);
+        }
+    }
+
+    /// The scene, depth-first, and the source of each of its nodes. Fails on
+    /// an empty or repeated name, or a parent loop.
+    pub fn build(&self) -> Result<(Scene, Vec<Source>), SceneError> {
+        let n = self.nodes.len();
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut roots = Vec::new();
+        for (i, node) in self.nodes.iter().enumerate() {
+            match node.parent {
+                Some(p) if p < n => children[p].push(i),
+                Some(p) => return Err(SceneError::NoNode(p)),
+                None => roots.push(i),
+            }
+        }
+        let mut scene = Scene::new();
+        let mut sources = Vec::with_capacity(n);
+        // Depth-first, iteratively: (entry, parent's index in the new scene).
+        let mut stack: Vec<(usize, Option<usize>)> =
+            roots.iter().rev().map(|&r| (r, None)).collect();
+        while let Some((e, parent)) = stack.pop() {
+            let node = &self.nodes[e];
+            let index = scene.add(&node.name, parent, node.mesh)?;
+            sources.push(node.source);
+            stack.extend(children[e].iter().rev().map(|&c| (c, Some(index))));
+        }
+        if scene.len() != n {
+            // Some nodes hang off a loop that never reaches a root.
+            let stuck = self
+                .nodes
+                .iter()
+                .find(|x| scene.index_of(&x.name).is_none())
+                .map_or(String::new(), |x| x.name.clone());
+            return Err(SceneError::Cycle {
+                node: stuck.clone(),
+                parent: stuck,
+            });
+        }
+        Ok((scene, sources))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tree() -> Scene {
+        // a ( b ( c ) d ) e
+        let mut s = Scene::new();
+        let a = s.add("a", None, None).unwrap();
+        let b = s.add("b", Some(a), None).unwrap();
+        s.add("c", Some(b), None).unwrap();
+        s.add("d", Some(a), None).unwrap();
+        s.add("e", None, None).unwrap();
+        s
+    }
+
+    #[test]
+    fn children_subtrees_and_lookups() {
+        let s = tree();
+        assert_eq!(s.children(None).collect::<Vec<_>>(), [0, 4]);
+        assert_eq!(s.children(Some(0)).collect::<Vec<_>>(), [1, 3]);
+        assert_eq!(s.children(Some(1)).collect::<Vec<_>>(), [2]);
+        assert_eq!(s.children(Some(2)).count(), 0);
+        assert_eq!(s.subtree(0), 0..4);
+        assert_eq!(s.subtree(1), 1..3);
+        assert_eq!(s.depth(2), 2);
+        assert_eq!(s.index_of("d"), Some(3));
+        assert_eq!(s.index_of("z"), None);
+    }
+
+    #[test]
+    fn add_refuses_bad_names_and_order() {
+        let mut s = tree();
+        assert_eq!(s.add("", None, None), Err(SceneError::EmptyName));
+        assert_eq!(
+            s.add("a", None, None),
+            Err(SceneError::DuplicateName("a".into()))
+        );
+        // b's subtree is closed: d came after it
+        assert!(matches!(
+            s.add("x", Some(1), None),
+            Err(SceneError::NotDepthFirst { .. })
+        ));
+        assert_eq!(s.add("x", Some(4), None), Ok(5));
+    }
+
+    #[test]
+    fn rename_keeps_names_unique() {
+        let mut s = tree();
+        assert_eq!(s.rename(1, "c"), Err(SceneError::DuplicateName("c".into())));
+        assert_eq!(s.rename(1, ""), Err(SceneError::EmptyName));
+        s.rename(1, "bee").unwrap();
+        assert_eq!(s.index_of("bee"), Some(1));
+        assert_eq!(s.index_of("b"), None);
+        assert_eq!(s.unique_name("bee", &[]), "bee.001");
+        assert_eq!(s.unique_name("zed", &[]), "zed");
+        assert_eq!(
+            s.unique_name("zed", &["zed".into(), "zed.001".into()]),
+            "zed.002"
+        );
+        s.rename(2, "bee.001").unwrap();
+        assert_eq!(s.unique_name("bee.001", &[]), "bee.002");
+    }
+
+    #[test]
+    fn tree_edits_flatten_depth_first_and_report_sources() {
+        let s = tree();
+        // move e under b, before nothing: b's children become c, e
+        let mut edit = TreeEdit::of(&s);
+        edit.nodes[4].parent = Some(1);
+        let (t, sources) = edit.build().unwrap();
+        let names: Vec<&str> = t.nodes().iter().map(|n| n.name.as_str()).collect();
+        assert_eq!(names, ["a", "b", "c", "e", "d"]);
+        assert_eq!(
+            sources,
+            [0, 1, 2, 4, 3].map(Source::Old).to_vec(),
+            "each node remembers where it came from"
+        );
+        assert_eq!(t.nodes()[3].parent, Some(1));
+        // a loop is refused
+        let mut edit = TreeEdit::of(&s);
+        edit.nodes[0].parent = Some(2);
+        assert!(matches!(edit.build(), Err(SceneError::Cycle { .. })));
     }
 }

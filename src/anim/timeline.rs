@@ -1,10 +1,12 @@
 //! Keyframes over time and interpolation between them (spec §2.2).
 
+use std::sync::Arc;
+
 use glam::{Quat, Vec3, Vec3A, Vec4};
 
 use super::curve::{self, Interpolation, Span, Tangents, Weights};
 use super::rotation::{quat_to_euler, slerp, slerp_weights};
-use super::scene::{Scene, Transform};
+use super::scene::{Mesh, Scene, SceneError, Source, Transform, TreeEdit};
 
 pub const DEFAULT_FPS: f32 = 30.0;
 
@@ -51,6 +53,12 @@ impl Keyframe {
     pub fn transforms(&self) -> &[Transform] {
         &self.transforms
     }
+
+    /// Bytes this keyframe holds on the heap.
+    pub fn heap_bytes(&self) -> usize {
+        self.transforms.len() * std::mem::size_of::<Transform>()
+            + self.values.len() * std::mem::size_of::<KeyValue>()
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -65,17 +73,27 @@ pub enum TimelineError {
     NotFinite(u32),
     #[error("fps must be a positive number, not {0}")]
     BadFps(f32),
+    #[error("frame 0 is the first keyframe and stays where it is")]
+    MoveFrameZero,
+    #[error("there is already a keyframe at frame {0}")]
+    KeyframeExists(u32),
+    #[error(transparent)]
+    Scene(#[from] SceneError),
 }
 
 /// The hierarchy, its keyframes, fps and length.
 ///
 /// Invariants: a keyframe at frame 0 always exists; every keyframe has one
 /// transform per scene node; `frames` is sorted and unique.
+///
+/// The scene and each keyframe are shared (`Arc`) between clones and copied
+/// only when changed, so the editor's undo history, which keeps a clone per
+/// step, pays for what a step changed and not for the whole timeline.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Timeline {
-    scene: Scene,
+    scene: Arc<Scene>,
     frames: Vec<u32>,
-    keys: Vec<Keyframe>,
+    keys: Vec<Arc<Keyframe>>,
     fps: f32,
     length: u32,
     tangents: Tangents,
@@ -85,7 +103,7 @@ impl Timeline {
     /// A timeline whose frame 0 holds `first`.
     pub fn new(scene: Scene, first: Vec<Transform>) -> Result<Self, TimelineError> {
         let mut tl = Timeline {
-            scene,
+            scene: Arc::new(scene),
             frames: Vec::new(),
             keys: Vec::new(),
             fps: DEFAULT_FPS,
@@ -100,10 +118,53 @@ impl Timeline {
         &self.scene
     }
 
-    /// Changes a node's mesh (shape, shader, parameters). The hierarchy itself
-    /// is fixed once the timeline exists, so keyframes always match it.
-    pub fn set_mesh(&mut self, node: usize, mesh: Option<super::scene::Mesh>) {
-        self.scene.set_mesh(node, mesh);
+    /// Changes a node's mesh (shape, shader, parameters).
+    pub fn set_mesh(&mut self, node: usize, mesh: Option<Mesh>) {
+        Arc::make_mut(&mut self.scene).set_mesh(node, mesh);
+    }
+
+    /// Renames a node; the name must be new and not empty.
+    pub fn rename(&mut self, node: usize, name: &str) -> Result<(), TimelineError> {
+        if node >= self.scene.len() {
+            return Err(SceneError::NoNode(node).into());
+        }
+        if self.scene.nodes()[node].name == name {
+            return Ok(());
+        }
+        let mut scene = (*self.scene).clone();
+        scene.rename(node, name)?;
+        self.scene = Arc::new(scene);
+        Ok(())
+    }
+
+    /// Replaces the hierarchy with an edited one. Every keyframe is rebuilt to
+    /// match it: a node from the old tree keeps its transforms, a new node
+    /// gets its transform in every keyframe. `retransform(key, node, t)` may
+    /// change a carried-over transform (to keep a world pose on reparenting).
+    pub fn edit_hierarchy(
+        &mut self,
+        edit: &TreeEdit,
+        mut retransform: impl FnMut(usize, usize, Transform) -> Transform,
+    ) -> Result<(), TimelineError> {
+        let (scene, sources) = edit.build()?;
+        let mut keys = Vec::with_capacity(self.keys.len());
+        for (k, key) in self.keys.iter().enumerate() {
+            let transforms: Vec<Transform> = sources
+                .iter()
+                .enumerate()
+                .map(|(n, s)| match *s {
+                    Source::Old(i) => retransform(k, n, key.transforms[i]),
+                    Source::New(t) => t,
+                })
+                .collect();
+            if !transforms.iter().all(Transform::is_finite) {
+                return Err(TimelineError::NotFinite(self.frames[k]));
+            }
+            keys.push(Arc::new(Keyframe::new(transforms)));
+        }
+        self.scene = Arc::new(scene);
+        self.keys = keys;
+        Ok(())
     }
 
     pub fn fps(&self) -> f32 {
@@ -149,7 +210,7 @@ impl Timeline {
         self.frames
             .binary_search(&frame)
             .ok()
-            .map(|i| &self.keys[i])
+            .map(|i| &*self.keys[i])
     }
 
     /// Adds a keyframe, or replaces the one at the same frame.
@@ -167,7 +228,7 @@ impl Timeline {
         if !transforms.iter().all(Transform::is_finite) {
             return Err(TimelineError::NotFinite(frame));
         }
-        let key = Keyframe::new(transforms);
+        let key = Arc::new(Keyframe::new(transforms));
         match self.frames.binary_search(&frame) {
             Ok(i) => self.keys[i] = key,
             Err(i) => {
@@ -191,6 +252,42 @@ impl Timeline {
         self.frames.remove(i);
         self.keys.remove(i);
         Ok(())
+    }
+
+    /// Moves the keyframe at `from` to `to`. Frame 0 stays, and a frame that
+    /// already has a keyframe is refused (nothing is overwritten by a drag).
+    pub fn move_keyframe(&mut self, from: u32, to: u32) -> Result<(), TimelineError> {
+        if from == 0 {
+            return Err(TimelineError::MoveFrameZero);
+        }
+        let i = self
+            .frames
+            .binary_search(&from)
+            .map_err(|_| TimelineError::NoKeyframe(from))?;
+        if from == to {
+            return Ok(());
+        }
+        if self.frames.binary_search(&to).is_ok() {
+            return Err(TimelineError::KeyframeExists(to));
+        }
+        self.frames.remove(i);
+        let key = self.keys.remove(i);
+        let j = self.frames.binary_search(&to).unwrap_err();
+        self.frames.insert(j, to);
+        self.keys.insert(j, key);
+        self.length = self.length.max(to + 1);
+        Ok(())
+    }
+
+    /// The keyframe values, shared: the undo history compares these to tell
+    /// what a step changed.
+    pub fn shared_keys(&self) -> &[Arc<Keyframe>] {
+        &self.keys
+    }
+
+    /// The hierarchy, shared (see [`Self::shared_keys`]).
+    pub fn shared_scene(&self) -> &Arc<Scene> {
+        &self.scene
     }
 
     /// Where `frame` falls and the weights on the four control keyframes for

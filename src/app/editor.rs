@@ -1,36 +1,35 @@
 //! The editor: the state behind the window, changed only by [`Command`]s.
 //! The panel draws this state and emits commands; the window loop calls
 //! [`Editor::tick`] once per frame. No window, no Vulkan: tested on its own.
+//!
+//! Commands are of two kinds. An [`Edit`] changes the document (or the
+//! unkeyed edits on top of it) and is undoable: it goes through the
+//! [`History`]. Everything else is the session: playing, the frame, the
+//! camera, the selection, capture; none of that touches the history.
 
 use std::path::{Path, PathBuf};
 
-use crate::anim::Document;
-use crate::anim::file;
-use crate::anim::{Interpolation, Mesh, Overrides, Transform};
+use glam::Mat4;
+
+use super::history::{History, MergeKey, Snapshot};
+use crate::anim::{
+    Document, EditNode, Interpolation, Mesh, Overrides, Pose, Source, Transform, TreeEdit, file,
+};
 use crate::capture::frame_path;
-use crate::material::{Material, Shader};
+use crate::material::{Material, Shader, Shape};
 use crate::stage::{Camera, Orbit, Stage};
 
-/// Everything the panel, the keyboard and the mouse can ask for.
+/// A change of the document: undoable, one step per edit or per gesture.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Command {
-    /// Go to a frame (clamped to the animation).
-    JumpTo(u32),
-    /// Move by this many frames (arrow keys).
-    Step(i64),
-    JumpToStart,
-    JumpToEnd,
-    /// Make the current edited pose a keyframe at the current frame.
+pub enum Edit {
+    /// Make the current pose, with the unkeyed edits, a keyframe here.
     KeyframeIt,
-    SelectKeyframe(Option<u32>),
     RemoveKeyframe(u32),
-    TogglePlay,
-    Stop,
-    SetLoop(bool),
-    SetInterpolation(Interpolation),
-    SetCapture(bool),
-    SetCaptureDir(PathBuf),
-    Select(Option<usize>),
+    /// Move a keyframe to another frame (frame 0 stays; an occupied frame is refused).
+    MoveKeyframe {
+        from: u32,
+        to: u32,
+    },
     SetShader {
         node: usize,
         shader: Shader,
@@ -40,17 +39,73 @@ pub enum Command {
         name: String,
         value: Vec<f32>,
     },
-    EditTransform {
+    /// Pose a node at the current frame: an unkeyed edit, or with auto-key
+    /// a keyframe.
+    SetTransform {
         node: usize,
         transform: Transform,
     },
+    /// A new node (a shape with the default shader, or an empty group) as the
+    /// last child of `parent`, with the identity transform in every keyframe.
+    AddNode {
+        parent: Option<usize>,
+        shape: Option<Shape>,
+    },
+    /// Deletes the node and everything under it.
+    DeleteNode(usize),
+    RenameNode {
+        node: usize,
+        name: String,
+    },
+    /// Copies the node and everything under it, keyframes included, as the
+    /// last child of the same parent.
+    DuplicateNode(usize),
+    /// Moves a node (with its subtree) under another, as its last child.
+    /// `keep_world` keeps where it is at the current frame.
+    Reparent {
+        node: usize,
+        parent: Option<usize>,
+        keep_world: bool,
+    },
+    SetFps(f32),
+    SetLength(u32),
+}
+
+/// Everything the panel, the keyboard and the mouse can ask for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    Edit(Edit),
+    Undo,
+    Redo,
+    /// The gesture (drag, field, slider) is over: the next edit is a new step.
+    EndGesture,
+    /// Esc or right-click during a drag: put back what the gesture changed.
+    CancelGesture,
+    /// Go to a frame (clamped to the animation).
+    JumpTo(u32),
+    /// Move by this many frames (arrow keys).
+    Step(i64),
+    JumpToStart,
+    JumpToEnd,
+    SelectKeyframe(Option<u32>),
+    TogglePlay,
+    Stop,
+    SetLoop(bool),
+    SetInterpolation(Interpolation),
+    /// Edits at the current frame become a keyframe at once.
+    SetAutoKey(bool),
+    SetCapture(bool),
+    SetCaptureDir(PathBuf),
+    Select(Option<usize>),
+    /// The node under the cursor, for highlighting.
+    Hover(Option<usize>),
     Open(PathBuf),
     Save,
     SaveAs(PathBuf),
     /// Quit; asks first when there are unsaved changes.
     Quit,
-    /// Answer to "discard unsaved changes?" for a pending quit or open.
-    ConfirmDiscard(bool),
+    /// The answer to "save the unsaved changes?" before a quit or an open.
+    Answer(Answer),
     Orbit {
         yaw: f32,
         pitch: f32,
@@ -61,8 +116,38 @@ pub enum Command {
     },
     Zoom(f32),
     FrameScene,
+    SetTool(Tool),
+    SetSpace(Space),
+    ToggleMotionPath,
+    ToggleOnionSkin,
     ToggleHelp,
     DismissMessage,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Answer {
+    Save,
+    Discard,
+    Cancel,
+}
+
+/// What a drag in the viewport does to the selected node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tool {
+    /// Click to select; no handles.
+    Select,
+    #[default]
+    Translate,
+    Rotate,
+    Scale,
+}
+
+/// The axes handles move along: the node's own, or its parent's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Space {
+    #[default]
+    Local,
+    Parent,
 }
 
 /// Where the window looks from: the document's camera (its own, or one
@@ -80,11 +165,25 @@ pub struct Message {
     pub error: bool,
 }
 
-/// What waits for "discard unsaved changes?".
+/// What waits for an answer about unsaved changes.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Pending {
     Quit,
     Open(PathBuf),
+}
+
+/// Time: the frame shown, how it moves, how it is interpolated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Playback {
+    pub frame: u32,
+    pub mode: Interpolation,
+    pub playing: bool,
+    pub looping: bool,
+    pub auto_key: bool,
+    /// Wall-clock seconds since start: shader time while not capturing.
+    clock: f64,
+    /// Fraction of a frame carried over between ticks while playing.
+    carry: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -92,163 +191,186 @@ pub struct Capture {
     /// "Capture to file" is checked.
     pub enabled: bool,
     pub dir: PathBuf,
+    /// Playing with capture on: frames advance one per tick and shader time
+    /// is frame / fps.
+    pub capturing: bool,
+    /// While capturing: the current frame was handed out for writing.
+    captured_current: bool,
 }
 
-pub struct Editor {
-    pub doc: Document,
-    /// Where the document was loaded from or last saved to.
-    pub path: Option<PathBuf>,
-    /// Unsaved changes.
-    pub dirty: bool,
-    pub frame: u32,
-    /// The user's unkeyed edits at the current frame, on top of the
-    /// interpolated pose; "Keyframe it" stores them.
-    pub overrides: Overrides,
-    pub selected_node: Option<usize>,
-    pub selected_key: Option<u32>,
-    pub mode: Interpolation,
-    pub playing: bool,
-    pub looping: bool,
-    pub capture: Capture,
-    /// Capturing: playing with "Capture to file" on. Frames advance one per
-    /// tick and shader time is frame / fps.
-    pub capturing: bool,
-    pub message: Option<Message>,
-    pub pending: Option<Pending>,
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Selection {
+    pub node: Option<usize>,
+    pub key: Option<u32>,
+    pub hover: Option<usize>,
+}
+
+/// The viewport: stage, camera, handles, overlays.
+#[derive(Clone, Debug, PartialEq)]
+pub struct View {
     /// The document's camera and light.
     pub stage: Stage,
-    /// Where the window looks from.
     pub camera: ViewCamera,
+    /// Width / height of the viewport.
+    pub aspect: f32,
+    pub tool: Tool,
+    pub space: Space,
+    pub motion_path: bool,
+    pub onion_skin: bool,
+}
+
+/// Messages, questions and windows over the panel.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Prompts {
+    pub message: Option<Message>,
+    pub pending: Option<Pending>,
     pub show_help: bool,
     /// Set once the user really quits.
     pub quit: bool,
-    aspect: f32,
-    /// Wall-clock seconds since start: shader time while not capturing.
-    clock: f64,
-    /// Fraction of a frame carried over between ticks while playing.
-    carry: f64,
-    /// While capturing: the current frame was handed out for writing.
-    captured_current: bool,
+}
+
+pub struct Editor {
+    history: History,
+    /// Where the document was loaded from or last saved to.
+    path: Option<PathBuf>,
+    playback: Playback,
+    capture: Capture,
+    selection: Selection,
+    view: View,
+    prompts: Prompts,
 }
 
 impl Editor {
     pub fn new(doc: Document, path: Option<PathBuf>, aspect: f32) -> Editor {
         Editor {
-            overrides: Overrides::default(),
-            stage: Stage::for_document(&doc),
-            camera: ViewCamera::Stage,
-            doc,
+            view: View {
+                stage: Stage::for_document(&doc),
+                camera: ViewCamera::Stage,
+                aspect,
+                tool: Tool::default(),
+                space: Space::default(),
+                motion_path: true,
+                onion_skin: false,
+            },
+            history: History::new(doc),
             path,
-            dirty: false,
-            frame: 0,
-            selected_node: None,
-            selected_key: None,
-            mode: Interpolation::Linear,
-            playing: false,
-            looping: true,
+            playback: Playback {
+                frame: 0,
+                mode: Interpolation::Linear,
+                playing: false,
+                looping: true,
+                auto_key: false,
+                clock: 0.0,
+                carry: 0.0,
+            },
             capture: Capture {
                 enabled: false,
                 dir: PathBuf::from("capture"),
+                capturing: false,
+                captured_current: false,
             },
-            capturing: false,
-            message: None,
-            pending: None,
-            show_help: false,
-            quit: false,
-            aspect,
-            clock: 0.0,
-            carry: 0.0,
-            captured_current: false,
+            selection: Selection::default(),
+            prompts: Prompts::default(),
         }
     }
 
-    fn say(&mut self, text: impl Into<String>) {
-        self.message = Some(Message {
-            text: text.into(),
-            error: false,
-        });
+    // ---- reading ----------------------------------------------------------
+
+    pub fn doc(&self) -> &Document {
+        self.history.doc()
     }
 
-    fn fail(&mut self, text: impl Into<String>) {
-        self.message = Some(Message {
-            text: text.into(),
-            error: true,
-        });
+    /// The unkeyed edits at the current frame.
+    pub fn overrides(&self) -> &Overrides {
+        &self.history.current().overrides
+    }
+
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    /// Unsaved changes: the document differs from what was loaded or saved.
+    pub fn is_dirty(&self) -> bool {
+        self.history.is_dirty()
+    }
+
+    pub fn playback(&self) -> &Playback {
+        &self.playback
+    }
+
+    pub fn frame(&self) -> u32 {
+        self.playback.frame
+    }
+
+    pub fn mode(&self) -> Interpolation {
+        self.playback.mode
+    }
+
+    pub fn capture(&self) -> &Capture {
+        &self.capture
+    }
+
+    pub fn selection(&self) -> &Selection {
+        &self.selection
+    }
+
+    pub fn view(&self) -> &View {
+        &self.view
+    }
+
+    pub fn prompts(&self) -> &Prompts {
+        &self.prompts
+    }
+
+    pub fn node_name(&self, node: usize) -> &str {
+        &self.doc().timeline.scene().nodes()[node].name
     }
 
     /// The last frame playback reaches.
     pub fn last_frame(&self) -> u32 {
-        self.doc.timeline.length().saturating_sub(1)
+        self.doc().timeline.length().saturating_sub(1)
     }
 
     /// A node's local transform as shown and edited: the unkeyed edit, or
     /// the timeline's at the current frame.
     pub fn transform(&self, node: usize) -> Transform {
-        match self.overrides.get(node) {
-            Some(t) => *t,
-            None => {
-                let s = self.doc.timeline.sample_node(node, self.frame, self.mode);
-                Transform {
-                    translation: s.translation,
-                    rotation_deg: s.rotation_deg,
-                    scale: s.scale,
-                }
-            }
-        }
+        transform_in(
+            self.history.current(),
+            node,
+            self.playback.frame,
+            self.playback.mode,
+        )
     }
 
-    /// Every node's transform as "Keyframe it" stores it.
-    fn keyed_pose(&self) -> Vec<Transform> {
-        let mut pose = self.doc.timeline.transforms_at(self.frame, self.mode);
-        for (n, t) in self.overrides.iter() {
-            pose[n] = *t;
-        }
-        pose
+    /// The node has an unkeyed edit (the panel marks its fields).
+    pub fn is_unkeyed(&self, node: usize) -> bool {
+        self.overrides().get(node).is_some()
     }
 
-    /// The camera the window looks through, for a picture of `aspect`.
+    /// The camera the window looks through.
     pub fn view_camera(&self) -> Camera {
-        match self.camera {
-            ViewCamera::Stage => self.stage.camera(self.aspect),
-            ViewCamera::Free(o) => o.camera(),
-        }
+        self.camera_for(self.view.aspect)
     }
 
-    /// The camera for a picture of another aspect (a capture): the stage's
-    /// framing at that aspect, or the free camera as it is.
+    /// The camera for a picture of `aspect` (a capture): the stage's framing
+    /// at that aspect, or the free camera as it is.
     pub fn camera_for(&self, aspect: f32) -> Camera {
-        match self.camera {
-            ViewCamera::Stage => self.stage.camera(aspect),
+        match self.view.camera {
+            ViewCamera::Stage => self.view.stage.camera(aspect),
             ViewCamera::Free(o) => o.camera(),
         }
-    }
-
-    /// Mouse moves turn the stage camera into a free orbit from where it is.
-    fn orbit(&mut self) -> &mut Orbit {
-        if let ViewCamera::Stage = self.camera {
-            self.camera = ViewCamera::Free(Orbit::from_camera(&self.view_camera()));
-        }
-        match &mut self.camera {
-            ViewCamera::Free(o) => o,
-            ViewCamera::Stage => unreachable!("made free above"),
-        }
-    }
-
-    /// Unkeyed edits belong to the frame they were made at.
-    fn go_to(&mut self, frame: u32) {
-        let frame = frame.min(self.last_frame());
-        if frame != self.frame {
-            self.overrides.clear();
-        }
-        self.frame = frame;
     }
 
     /// Shader time: frame / fps while capturing (reproducible), else the wall clock.
     pub fn shader_time(&self) -> f32 {
-        if self.capturing {
-            self.frame as f32 / self.doc.timeline.fps()
+        if self.capture.capturing {
+            self.playback.frame as f32 / self.doc().timeline.fps()
         } else {
-            self.clock as f32
+            self.playback.clock as f32
         }
     }
 
@@ -257,41 +379,79 @@ impl Editor {
         frame_path(&self.capture.dir, frame)
     }
 
+    /// The selected node and its material, when it has a mesh.
+    pub fn selected_material(&self) -> Option<(usize, Material)> {
+        let n = self.selection.node?;
+        self.mesh(n).map(|m| (n, m.material))
+    }
+
+    /// World matrices of every node at the current frame, unkeyed edits included.
+    pub fn pose(&self) -> Pose {
+        let mut pose = Pose::new(self.doc().timeline.scene());
+        pose.update_with(
+            &self.doc().timeline,
+            self.playback.frame,
+            self.playback.mode,
+            self.overrides(),
+        );
+        pose
+    }
+
+    /// The world matrix of a node's parent at the current frame (identity for a root).
+    pub fn parent_world(&self, node: usize) -> Mat4 {
+        match self.doc().timeline.scene().nodes()[node].parent {
+            Some(p) => self.pose().world(p),
+            None => Mat4::IDENTITY,
+        }
+    }
+
+    fn mesh(&self, node: usize) -> Option<Mesh> {
+        self.doc()
+            .timeline
+            .scene()
+            .nodes()
+            .get(node)
+            .and_then(|n| n.mesh)
+    }
+
+    // ---- time -------------------------------------------------------------
+
     /// Advances time by `dt` seconds. Returns the frame to capture, if this
     /// tick shows one that must be written.
     pub fn tick(&mut self, dt: f64) -> Option<u32> {
-        self.clock += dt;
-        if !self.playing {
+        self.playback.clock += dt;
+        if !self.playback.playing {
             return None;
         }
-        if self.capturing {
+        if self.capture.capturing {
             // Every frame is written, so exactly one frame per tick: the
             // first tick writes the frame playback started from, each later
             // one moves on by one frame and writes that.
-            if self.captured_current {
-                if self.frame >= self.last_frame() {
+            if self.capture.captured_current {
+                if self.playback.frame >= self.last_frame() {
                     self.stop();
                     let dir = self.capture.dir.display().to_string();
-                    self.say(format!("captured up to frame {} into {dir}", self.frame));
+                    let frame = self.playback.frame;
+                    self.say(format!("captured up to frame {frame} into {dir}"));
                     return None;
                 }
-                self.go_to(self.frame + 1);
+                self.go_to(self.playback.frame + 1);
             }
-            self.captured_current = true;
-            return Some(self.frame);
+            self.capture.captured_current = true;
+            return Some(self.playback.frame);
         }
-        self.carry += dt * self.doc.timeline.fps() as f64;
-        let steps = self.carry.floor();
-        self.carry -= steps;
+        self.playback.carry += dt * self.doc().timeline.fps() as f64;
+        let steps = self.playback.carry.floor();
+        self.playback.carry -= steps;
         if steps >= 1.0 {
-            let next = self.frame as u64 + steps as u64;
-            if next > self.last_frame() as u64 {
-                if self.looping {
-                    let len = self.last_frame() as u64 + 1;
-                    self.go_to((next % len) as u32);
+            let next = self.playback.frame as u64 + steps as u64;
+            let last = self.last_frame() as u64;
+            if next > last {
+                if self.playback.looping {
+                    self.go_to((next % (last + 1)) as u32);
                 } else {
-                    self.go_to(self.last_frame());
-                    self.playing = false;
+                    self.go_to(last as u32);
+                    self.playback.playing = false;
                 }
             } else {
                 self.go_to(next as u32);
@@ -300,97 +460,106 @@ impl Editor {
         None
     }
 
+    /// Unkeyed edits belong to the frame they were made at: leaving it
+    /// discards them, as one undoable step (Ctrl+Z brings them back).
+    fn go_to(&mut self, frame: u32) {
+        let frame = frame.min(self.last_frame());
+        if frame != self.playback.frame && !self.overrides().is_empty() {
+            let at = self.playback.frame;
+            let _ = self.history.edit::<()>(None, |s| {
+                s.overrides.clear();
+                Ok(format!("Discard unkeyed edits at frame {at}"))
+            });
+            self.history.seal();
+            self.say(format!(
+                "unkeyed edits at frame {at} discarded (Ctrl+Z brings them back)"
+            ));
+        }
+        if frame != self.playback.frame {
+            self.history.seal();
+        }
+        self.playback.frame = frame;
+        self.history.current_mut_untracked().frame = frame;
+    }
+
+    fn stop(&mut self) {
+        self.playback.playing = false;
+        self.capture.capturing = false;
+    }
+
+    // ---- commands ---------------------------------------------------------
+
     pub fn apply(&mut self, command: Command) {
         match command {
+            Command::Edit(edit) => self.edit(edit),
+            Command::Undo => match self.history.undo() {
+                Some(label) => {
+                    self.after_history();
+                    self.say(format!("undid: {label}"));
+                }
+                None => self.say("nothing to undo"),
+            },
+            Command::Redo => match self.history.redo() {
+                Some(label) => {
+                    self.after_history();
+                    self.say(format!("redid: {label}"));
+                }
+                None => self.say("nothing to redo"),
+            },
+            Command::EndGesture => self.history.seal(),
+            Command::CancelGesture => {
+                if self.history.cancel() {
+                    self.after_history();
+                }
+            }
             Command::JumpTo(f) => self.go_to(f),
             Command::Step(n) => {
-                let f = (self.frame as i64 + n).clamp(0, self.last_frame() as i64);
+                let f = (self.playback.frame as i64 + n).clamp(0, self.last_frame() as i64);
                 self.go_to(f as u32);
             }
             Command::JumpToStart => self.go_to(0),
             Command::JumpToEnd => self.go_to(self.last_frame()),
-            Command::KeyframeIt => {
-                match self
-                    .doc
-                    .timeline
-                    .set_keyframe(self.frame, self.keyed_pose())
-                {
-                    Ok(()) => {
-                        self.overrides.clear();
-                        self.dirty = true;
-                        self.selected_key = Some(self.frame);
-                        self.say(format!("keyframe at frame {}", self.frame));
-                    }
-                    Err(e) => self.fail(e.to_string()),
-                }
-            }
-            Command::SelectKeyframe(k) => self.selected_key = k,
-            Command::RemoveKeyframe(f) => match self.doc.timeline.remove_keyframe(f) {
-                Ok(()) => {
-                    self.dirty = true;
-                    if self.selected_key == Some(f) {
-                        self.selected_key = None;
-                    }
-                    self.say(format!("removed the keyframe at frame {f}"));
-                }
-                Err(e) => self.fail(e.to_string()),
-            },
+            Command::SelectKeyframe(k) => self.selection.key = k,
             Command::TogglePlay => {
-                if self.playing {
+                if self.playback.playing {
                     self.stop();
                 } else {
-                    if self.frame >= self.last_frame() && !self.capture.enabled {
+                    if self.playback.frame >= self.last_frame() && !self.capture.enabled {
                         self.go_to(0);
                     }
-                    self.playing = true;
-                    self.carry = 0.0;
-                    self.capturing = self.capture.enabled;
-                    self.captured_current = false;
-                    if self.capturing
+                    self.playback.playing = true;
+                    self.playback.carry = 0.0;
+                    self.capture.capturing = self.capture.enabled;
+                    self.capture.captured_current = false;
+                    if self.capture.capturing
                         && let Err(e) = std::fs::create_dir_all(&self.capture.dir)
                     {
-                        self.playing = false;
-                        self.capturing = false;
+                        self.stop();
                         let dir = self.capture.dir.display();
                         self.fail(format!("cannot capture into {dir}: {e}"));
                     }
                 }
             }
             Command::Stop => self.stop(),
-            Command::SetLoop(l) => self.looping = l,
-            Command::SetInterpolation(m) => self.mode = m,
+            Command::SetLoop(l) => self.playback.looping = l,
+            Command::SetInterpolation(m) => self.playback.mode = m,
+            Command::SetAutoKey(on) => self.playback.auto_key = on,
             Command::SetCapture(on) => {
                 self.capture.enabled = on;
                 if !on {
-                    self.capturing = false;
+                    self.capture.capturing = false;
                 }
             }
             Command::SetCaptureDir(d) => self.capture.dir = d,
             Command::Select(n) => {
-                self.selected_node = n.filter(|&i| i < self.doc.timeline.scene().len())
+                self.selection.node = n.filter(|&i| i < self.doc().timeline.scene().len())
             }
-            Command::SetShader { node, shader } => {
-                if let Some(mesh) = self.mesh(node) {
-                    let material = mesh.material.with_shader(shader);
-                    self.set_mesh(node, Mesh { material, ..mesh });
-                }
-            }
-            Command::SetParam { node, name, value } => {
-                if let Some(mut mesh) = self.mesh(node) {
-                    match mesh.material.set(&name, &value) {
-                        Ok(()) => self.set_mesh(node, mesh),
-                        Err(e) => self.fail(e),
-                    }
-                }
-            }
-            Command::EditTransform { node, transform } => {
-                if node < self.doc.timeline.scene().len() && transform.is_finite() {
-                    self.overrides.set(node, transform);
-                }
+            Command::Hover(n) => {
+                self.selection.hover = n.filter(|&i| i < self.doc().timeline.scene().len())
             }
             Command::Open(path) => {
-                if self.dirty {
-                    self.pending = Some(Pending::Open(path));
+                if self.is_dirty() {
+                    self.prompts.pending = Some(Pending::Open(path));
                 } else {
                     self.open(&path);
                 }
@@ -401,44 +570,80 @@ impl Editor {
             },
             Command::SaveAs(path) => self.save(&path),
             Command::Quit => {
-                if self.dirty {
-                    self.pending = Some(Pending::Quit);
+                if self.is_dirty() {
+                    self.prompts.pending = Some(Pending::Quit);
                 } else {
-                    self.quit = true;
+                    self.prompts.quit = true;
                 }
             }
-            Command::ConfirmDiscard(yes) => match (self.pending.take(), yes) {
-                (Some(Pending::Quit), true) => self.quit = true,
-                (Some(Pending::Open(p)), true) => self.open(&p),
-                _ => {}
-            },
+            Command::Answer(answer) => self.answer(answer),
             Command::Orbit { yaw, pitch } => self.orbit().rotate(yaw, pitch),
             Command::Pan { dx, dy } => self.orbit().pan(dx, dy),
             Command::Zoom(f) => self.orbit().zoom(f),
-            Command::FrameScene => self.camera = ViewCamera::Stage,
-            Command::ToggleHelp => self.show_help = !self.show_help,
-            Command::DismissMessage => self.message = None,
+            Command::FrameScene => self.view.camera = ViewCamera::Stage,
+            Command::SetTool(t) => self.view.tool = t,
+            Command::SetSpace(s) => self.view.space = s,
+            Command::ToggleMotionPath => self.view.motion_path = !self.view.motion_path,
+            Command::ToggleOnionSkin => self.view.onion_skin = !self.view.onion_skin,
+            Command::ToggleHelp => self.prompts.show_help = !self.prompts.show_help,
+            Command::DismissMessage => self.prompts.message = None,
         }
     }
 
-    fn stop(&mut self) {
-        self.playing = false;
-        self.capturing = false;
+    /// Mouse moves turn the stage camera into a free orbit from where it is.
+    fn orbit(&mut self) -> &mut Orbit {
+        if let ViewCamera::Stage = self.view.camera {
+            self.view.camera = ViewCamera::Free(Orbit::from_camera(&self.view_camera()));
+        }
+        match &mut self.view.camera {
+            ViewCamera::Free(o) => o,
+            ViewCamera::Stage => unreachable!("made free above"),
+        }
     }
 
-    fn mesh(&self, node: usize) -> Option<Mesh> {
-        self.doc
-            .timeline
-            .scene()
-            .nodes()
-            .get(node)
-            .and_then(|n| n.mesh)
+    /// After undo, redo or a cancelled gesture: show the frame the restored
+    /// unkeyed edits belong to, and keep the selection on real nodes.
+    fn after_history(&mut self) {
+        let current = self.history.current();
+        if !current.overrides.is_empty() {
+            self.playback.frame = current.frame;
+        }
+        self.playback.frame = self.playback.frame.min(self.last_frame());
+        let frame = self.playback.frame;
+        self.history.current_mut_untracked().frame = frame;
+        let len = self.doc().timeline.scene().len();
+        self.selection.node = self.selection.node.filter(|&n| n < len);
+        self.selection.hover = self.selection.hover.filter(|&n| n < len);
+        if let Some(k) = self.selection.key
+            && self.doc().timeline.keyframe(k).is_none()
+        {
+            self.selection.key = None;
+        }
     }
 
-    fn set_mesh(&mut self, node: usize, mesh: Mesh) {
-        if self.mesh(node) != Some(mesh) {
-            self.doc.timeline.set_mesh(node, Some(mesh));
-            self.dirty = true;
+    fn answer(&mut self, answer: Answer) {
+        let Some(pending) = self.prompts.pending.clone() else {
+            return;
+        };
+        match answer {
+            Answer::Cancel => self.prompts.pending = None,
+            Answer::Discard => {
+                self.prompts.pending = None;
+                self.continue_with(pending);
+            }
+            // Saved: go on. Without a file the window asks where (Save As),
+            // and the pending action goes on after that save.
+            Answer::Save => match self.path.clone() {
+                Some(p) => self.save(&p),
+                None => self.fail("choose where to save it (File > Save As)"),
+            },
+        }
+    }
+
+    fn continue_with(&mut self, pending: Pending) {
+        match pending {
+            Pending::Quit => self.prompts.quit = true,
+            Pending::Open(p) => self.open(&p),
         }
     }
 
@@ -446,39 +651,442 @@ impl Editor {
     fn open(&mut self, path: &Path) {
         match file::load(path) {
             Ok(doc) => {
-                let aspect = self.aspect;
-                let capture = self.capture.clone();
-                let (mode, looping) = (self.mode, self.looping);
+                let aspect = self.view.aspect;
+                let (mode, looping, auto_key) = (
+                    self.playback.mode,
+                    self.playback.looping,
+                    self.playback.auto_key,
+                );
+                let (tool, space) = (self.view.tool, self.view.space);
+                let dir = self.capture.dir.clone();
+                let was_armed = self.capture.enabled;
                 *self = Editor::new(doc, Some(path.to_path_buf()), aspect);
-                self.capture = capture;
-                self.mode = mode;
-                self.looping = looping;
-                self.say(format!("opened {}", path.display()));
+                self.playback.mode = mode;
+                self.playback.looping = looping;
+                self.playback.auto_key = auto_key;
+                self.view.tool = tool;
+                self.view.space = space;
+                // Capture is disarmed: the next Play must not write the new
+                // scene over the old one's frames.
+                self.capture.dir = dir;
+                let mut said = format!("opened {}", path.display());
+                if was_armed {
+                    said.push_str(" (Capture to file is off again)");
+                }
+                self.say(said);
             }
             Err(e) => self.fail(format!("not opened: {e}")),
         }
     }
 
     fn save(&mut self, path: &Path) {
-        match file::save(&self.doc, path) {
+        match file::save(self.doc(), path) {
             Ok(()) => {
                 self.path = Some(path.to_path_buf());
-                self.dirty = false;
+                self.history.mark_saved();
                 self.say(format!("saved {}", path.display()));
+                if let Some(pending) = self.prompts.pending.take() {
+                    self.continue_with(pending);
+                }
             }
             Err(e) => self.fail(format!("not saved: {e}")),
         }
     }
 
-    /// The material of the selected node, when it has a mesh.
-    pub fn selected_material(&self) -> Option<(usize, Material)> {
-        let n = self.selected_node?;
-        self.mesh(n).map(|m| (n, m.material))
-    }
-
     pub fn set_aspect(&mut self, aspect: f32) {
         if aspect.is_finite() && aspect > 0.0 {
-            self.aspect = aspect;
+            self.view.aspect = aspect;
         }
+    }
+
+    fn say(&mut self, text: impl Into<String>) {
+        self.prompts.message = Some(Message {
+            text: text.into(),
+            error: false,
+        });
+    }
+
+    fn fail(&mut self, text: impl Into<String>) {
+        self.prompts.message = Some(Message {
+            text: text.into(),
+            error: true,
+        });
+    }
+
+    // ---- edits ------------------------------------------------------------
+
+    fn edit(&mut self, edit: Edit) {
+        let (frame, mode) = (self.playback.frame, self.playback.mode);
+        let result = match edit {
+            Edit::KeyframeIt => self.history.edit(None, |s| {
+                let replaced = s.doc().timeline.keyframe(frame).is_some();
+                let pose = keyed_pose(s, frame, mode);
+                s.doc_mut()
+                    .timeline
+                    .set_keyframe(frame, pose)
+                    .map_err(|e| e.to_string())?;
+                s.overrides.clear();
+                Ok(if replaced {
+                    format!("Replace Keyframe {frame}")
+                } else {
+                    format!("Keyframe frame {frame}")
+                })
+            }),
+            Edit::RemoveKeyframe(f) => self.history.edit(None, |s| {
+                s.doc_mut()
+                    .timeline
+                    .remove_keyframe(f)
+                    .map_err(|e| e.to_string())?;
+                Ok(format!("Remove Keyframe {f}"))
+            }),
+            Edit::MoveKeyframe { from, to } => self.history.edit(None, |s| {
+                s.doc_mut()
+                    .timeline
+                    .move_keyframe(from, to)
+                    .map_err(|e| e.to_string())?;
+                Ok(format!("Move Keyframe {from} to {to}"))
+            }),
+            Edit::SetShader { node, shader } => match self.mesh(node) {
+                Some(mesh) => {
+                    let name = self.node_name(node).to_string();
+                    let material = mesh.material.with_shader(shader);
+                    self.history.edit(None, |s| {
+                        s.doc_mut()
+                            .timeline
+                            .set_mesh(node, Some(Mesh { material, ..mesh }));
+                        Ok(format!("Shader of {name}: {}", shader.name()))
+                    })
+                }
+                None => Err(format!("node {node} has no mesh")),
+            },
+            Edit::SetParam { node, name, value } => match self.mesh(node) {
+                Some(mut mesh) => {
+                    let label = format!("Change {name} of {}", self.node_name(node));
+                    let key = MergeKey::Param(node, name.clone());
+                    self.history.edit(Some(key), |s| {
+                        mesh.material.set(&name, &value)?;
+                        s.doc_mut().timeline.set_mesh(node, Some(mesh));
+                        Ok(label)
+                    })
+                }
+                None => Err(format!("node {node} has no mesh")),
+            },
+            Edit::SetTransform { node, transform } => self.set_transform(node, transform),
+            Edit::AddNode { parent, shape } => self.add_node(parent, shape),
+            Edit::DeleteNode(node) => self.delete_node(node),
+            Edit::RenameNode { node, name } => self.rename(node, name),
+            Edit::DuplicateNode(node) => self.duplicate(node),
+            Edit::Reparent {
+                node,
+                parent,
+                keep_world,
+            } => self.reparent(node, parent, keep_world),
+            Edit::SetFps(fps) => self.history.edit(Some(MergeKey::Fps), |s| {
+                s.doc_mut()
+                    .timeline
+                    .set_fps(fps)
+                    .map_err(|e| e.to_string())?;
+                Ok(format!("Set fps to {fps}"))
+            }),
+            Edit::SetLength(length) => {
+                let min = self.doc().timeline.last_frame() + 1;
+                if length < min {
+                    Err(format!(
+                        "the animation has a keyframe at frame {}: it is at least {min} frames long",
+                        min - 1
+                    ))
+                } else {
+                    self.history.edit(Some(MergeKey::Length), |s| {
+                        s.doc_mut().timeline.set_length(length);
+                        Ok(format!("Set length to {length}"))
+                    })
+                }
+            }
+        };
+        match result {
+            Ok(()) => self.after_history(),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    fn set_transform(&mut self, node: usize, transform: Transform) -> Result<(), String> {
+        if node >= self.doc().timeline.scene().len() {
+            return Err(format!("there is no node {node}"));
+        }
+        if !transform.is_finite() {
+            return Err("a transform must be finite numbers".into());
+        }
+        let (frame, mode, auto_key) = (
+            self.playback.frame,
+            self.playback.mode,
+            self.playback.auto_key,
+        );
+        let key = MergeKey::Transform(node);
+        let start = match self.history.gesture_start(&key) {
+            Some(s) => transform_in(s, node, frame, mode),
+            None => self.transform(node),
+        };
+        let label = format!("{} {}", verb(&start, &transform), self.node_name(node));
+        self.history.edit(Some(key), |s| {
+            s.frame = frame;
+            if auto_key {
+                let mut pose = keyed_pose(s, frame, mode);
+                pose[node] = transform;
+                s.doc_mut()
+                    .timeline
+                    .set_keyframe(frame, pose)
+                    .map_err(|e| e.to_string())?;
+                s.overrides.clear();
+            } else {
+                s.overrides.set(node, transform);
+            }
+            Ok::<_, String>(label)
+        })?;
+        if auto_key {
+            self.selection.key = Some(frame);
+        }
+        Ok(())
+    }
+
+    /// Runs a hierarchy edit as one step: the tree edit, the keyframes
+    /// rebuilt to match, the unkeyed edits and the selection carried over.
+    /// `fix(node, t)` may change a carried-over transform (by its new index),
+    /// in every keyframe and in the unkeyed edits.
+    fn restructure(
+        &mut self,
+        label: String,
+        edit: TreeEdit,
+        fix: impl Fn(usize, Transform) -> Transform,
+        select: Option<String>,
+    ) -> Result<(), String> {
+        let (scene, sources) = edit.build().map_err(|e| e.to_string())?;
+        let selected =
+            select.or_else(|| self.selection.node.map(|n| self.node_name(n).to_string()));
+        self.history.edit(None, |s| {
+            s.doc_mut()
+                .timeline
+                .edit_hierarchy(&edit, |_, n, t| fix(n, t))
+                .map_err(|e| e.to_string())?;
+            let mut moved = Overrides::default();
+            for (n, src) in sources.iter().enumerate() {
+                if let Source::Old(i) = src
+                    && let Some(t) = s.overrides.get(*i)
+                {
+                    moved.set(n, fix(n, *t));
+                }
+            }
+            s.overrides = moved;
+            Ok::<_, String>(label)
+        })?;
+        self.selection.node = selected.and_then(|name| scene.index_of(&name));
+        Ok(())
+    }
+
+    fn add_node(&mut self, parent: Option<usize>, shape: Option<Shape>) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if parent.is_some_and(|p| p >= scene.len()) {
+            return Err("there is no such parent node".into());
+        }
+        let name = scene.unique_name(shape.map_or("empty", Shape::name), &[]);
+        let mut edit = TreeEdit::of(scene);
+        edit.nodes.push(EditNode {
+            name: name.clone(),
+            parent,
+            mesh: shape.map(|shape| Mesh {
+                shape,
+                material: Material::new(Shader::Lambert),
+            }),
+            source: Source::New(Transform::default()),
+        });
+        self.restructure(format!("Add {name}"), edit, |_, t| t, Some(name))
+    }
+
+    fn delete_node(&mut self, node: usize) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if node >= scene.len() {
+            return Err(format!("there is no node {node}"));
+        }
+        let gone = scene.subtree(node);
+        if gone.len() == scene.len() {
+            return Err("the scene needs at least one node".into());
+        }
+        let name = self.node_name(node).to_string();
+        let mut edit = TreeEdit::default();
+        // Old index -> index in the edit, for the nodes that stay.
+        let mut at = vec![usize::MAX; scene.len()];
+        for (i, n) in scene.nodes().iter().enumerate() {
+            if gone.contains(&i) {
+                continue;
+            }
+            at[i] = edit.nodes.len();
+            edit.nodes.push(EditNode {
+                name: n.name.clone(),
+                parent: n.parent.map(|p| at[p]),
+                mesh: n.mesh,
+                source: Source::Old(i),
+            });
+        }
+        let keep = self
+            .selection
+            .node
+            .filter(|s| !gone.contains(s))
+            .map(|s| self.node_name(s).to_string());
+        let result = self.restructure(format!("Delete {name}"), edit, |_, t| t, keep.clone());
+        if keep.is_none() {
+            self.selection.node = None;
+        }
+        result
+    }
+
+    fn rename(&mut self, node: usize, name: String) -> Result<(), String> {
+        if node >= self.doc().timeline.scene().len() {
+            return Err(format!("there is no node {node}"));
+        }
+        let name = name.trim().to_string();
+        let old = self.node_name(node).to_string();
+        if name == old {
+            return Ok(());
+        }
+        if name.is_empty() {
+            return Err(format!("`{old}` keeps its name: a node needs a name"));
+        }
+        if self.doc().timeline.scene().index_of(&name).is_some() {
+            return Err(format!(
+                "`{old}` keeps its name: another node is called `{name}`"
+            ));
+        }
+        self.history.edit(None, |s| {
+            s.doc_mut()
+                .timeline
+                .rename(node, &name)
+                .map_err(|e| e.to_string())?;
+            Ok(format!("Rename {old} to {name}"))
+        })
+    }
+
+    fn duplicate(&mut self, node: usize) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if node >= scene.len() {
+            return Err(format!("there is no node {node}"));
+        }
+        let mut edit = TreeEdit::of(scene);
+        let mut names: Vec<String> = Vec::new();
+        let first = edit.nodes.len();
+        for i in scene.subtree(node) {
+            let n = &scene.nodes()[i];
+            let name = scene.unique_name(&n.name, &names);
+            names.push(name.clone());
+            // The copy of the top hangs where the original does; the rest
+            // hang off the copies of their parents.
+            let parent = if i == node {
+                n.parent
+            } else {
+                n.parent.map(|p| first + (p - node))
+            };
+            edit.nodes.push(EditNode {
+                name,
+                parent,
+                mesh: n.mesh,
+                source: Source::Old(i),
+            });
+        }
+        let top = names[0].clone();
+        let label = format!("Duplicate {}", self.node_name(node));
+        self.restructure(label, edit, |_, t| t, Some(top))
+    }
+
+    fn reparent(
+        &mut self,
+        node: usize,
+        parent: Option<usize>,
+        keep_world: bool,
+    ) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if node >= scene.len() || parent.is_some_and(|p| p >= scene.len()) {
+            return Err("there is no such node".into());
+        }
+        let name = self.node_name(node).to_string();
+        if let Some(p) = parent
+            && scene.subtree(node).contains(&p)
+        {
+            return Err(format!(
+                "`{name}` cannot move under `{}`, which is inside it",
+                self.node_name(p)
+            ));
+        }
+        if scene.nodes()[node].parent == parent {
+            return Ok(());
+        }
+        // Keeping the world pose at this frame: one correction for every
+        // keyframe, from the old parent's space into the new one's.
+        let correction = if keep_world {
+            let pose = self.pose();
+            let old = scene.nodes()[node]
+                .parent
+                .map_or(Mat4::IDENTITY, |p| pose.world(p));
+            let new = parent.map_or(Mat4::IDENTITY, |p| pose.world(p));
+            Some(new.inverse() * old)
+        } else {
+            None
+        };
+        let mut edit = TreeEdit::of(scene);
+        edit.nodes[node].parent = parent;
+        edit.move_last(node);
+        let label = format!(
+            "Reparent {name} under {}",
+            parent.map_or("the scene root", |p| self.node_name(p))
+        );
+        // The moved node is the one whose new parent is `parent` and whose
+        // name is `name`; find its new index from the built scene.
+        let new_index = edit.build().map_err(|e| e.to_string())?.0.index_of(&name);
+        let fix = |t: Transform| -> Transform {
+            match correction {
+                Some(c) => Transform::from_matrix(c * t.matrix()).unwrap_or(t),
+                None => t,
+            }
+        };
+        self.restructure(
+            label,
+            edit,
+            |n, t| if Some(n) == new_index { fix(t) } else { t },
+            Some(name),
+        )
+    }
+}
+
+/// A node's local transform in a snapshot: its unkeyed edit, or the timeline's.
+fn transform_in(s: &Snapshot, node: usize, frame: u32, mode: Interpolation) -> Transform {
+    match s.overrides.get(node) {
+        Some(t) => *t,
+        None => {
+            let x = s.doc().timeline.sample_node(node, frame, mode);
+            Transform {
+                translation: x.translation,
+                rotation_deg: x.rotation_deg,
+                scale: x.scale,
+            }
+        }
+    }
+}
+
+/// Every node's transform as "Keyframe it" stores it.
+fn keyed_pose(s: &Snapshot, frame: u32, mode: Interpolation) -> Vec<Transform> {
+    let mut pose = s.doc().timeline.transforms_at(frame, mode);
+    for (n, t) in s.overrides.iter() {
+        pose[n] = *t;
+    }
+    pose
+}
+
+/// What an edit of a transform did, for its undo label.
+fn verb(from: &Transform, to: &Transform) -> &'static str {
+    let moved = from.translation != to.translation;
+    let turned = from.rotation_deg != to.rotation_deg;
+    let scaled = from.scale != to.scale;
+    match (moved, turned, scaled) {
+        (true, false, false) => "Move",
+        (false, true, false) => "Rotate",
+        (false, false, true) => "Scale",
+        _ => "Transform",
     }
 }

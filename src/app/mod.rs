@@ -3,5 +3,6 @@
 //! that drives the renderer into a swapchain ([`window`]).
 
 pub mod editor;
+pub mod history;
 pub mod ui;
 pub mod window;

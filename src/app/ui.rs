@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use egui::{Color32, Key, Modifiers, Rect, Sense, Stroke, Vec2};
 use egui_file_dialog::FileDialog;
 
-use super::editor::{Command, Editor, Pending};
+use super::editor::{Answer, Command, Edit, Editor, Pending};
 use crate::anim::{Interpolation, Transform};
 use crate::material::{ParamKind, Shader};
 
@@ -70,7 +70,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
                     st.open_dialog(Purpose::Open);
                 }
                 if ui
-                    .add_enabled(editor.path.is_some(), egui::Button::new("Save"))
+                    .add_enabled(editor.path().is_some(), egui::Button::new("Save"))
                     .clicked()
                 {
                     out.push(Command::Save);
@@ -92,15 +92,14 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
                 }
             });
             let name = editor
-                .path
-                .as_ref()
+                .path()
                 .and_then(|p| p.file_name())
                 .map_or("embedded demo".to_string(), |n| {
                     n.to_string_lossy().into_owned()
                 });
             ui.label(format!(
                 "{name}{}",
-                if editor.dirty { " (unsaved)" } else { "" }
+                if editor.is_dirty() { " (unsaved)" } else { "" }
             ));
         });
     });
@@ -139,7 +138,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
                     out.push(Command::Zoom((-scroll * 0.002).exp()));
                 }
             }
-            if let Some(m) = &editor.message {
+            if let Some(m) = &editor.prompts().message {
                 let color = if m.error {
                     Color32::from_rgb(255, 120, 110)
                 } else {
@@ -156,7 +155,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
             rect
         });
 
-    if editor.show_help {
+    if editor.prompts().show_help {
         let mut open = true;
         egui::Window::new("Keyboard shortcuts")
             .open(&mut open)
@@ -179,7 +178,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         }
     }
 
-    if let Some(pending) = &editor.pending {
+    if let Some(pending) = &editor.prompts().pending {
         egui::Modal::new(egui::Id::new("discard")).show(&ctx, |ui| {
             ui.heading("Unsaved changes");
             ui.label(match pending {
@@ -188,10 +187,10 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
             });
             ui.horizontal(|ui| {
                 if ui.button("Discard changes").clicked() {
-                    out.push(Command::ConfirmDiscard(true));
+                    out.push(Command::Answer(Answer::Discard));
                 }
                 if ui.button("Cancel").clicked() {
-                    out.push(Command::ConfirmDiscard(false));
+                    out.push(Command::Answer(Answer::Cancel));
                 }
             });
         });
@@ -233,7 +232,7 @@ impl PanelState {
 }
 
 fn shortcuts(ctx: &egui::Context, editor: &Editor, st: &mut PanelState, out: &mut Vec<Command>) {
-    if ctx.egui_wants_keyboard_input() || editor.pending.is_some() {
+    if ctx.egui_wants_keyboard_input() || editor.prompts().pending.is_some() {
         return; // typing in a field, or a dialog is up
     }
     ctx.input_mut(|i| {
@@ -242,7 +241,7 @@ fn shortcuts(ctx: &egui::Context, editor: &Editor, st: &mut PanelState, out: &mu
             out.push(Command::TogglePlay);
         }
         if key(Key::K) {
-            out.push(Command::KeyframeIt);
+            out.push(Command::Edit(Edit::KeyframeIt));
         }
         if key(Key::ArrowLeft) {
             out.push(Command::Step(-1));
@@ -266,9 +265,9 @@ fn shortcuts(ctx: &egui::Context, editor: &Editor, st: &mut PanelState, out: &mu
             out.push(Command::DismissMessage);
         }
         if key(Key::Delete)
-            && let Some(k) = editor.selected_key
+            && let Some(k) = editor.selection().key
         {
-            out.push(Command::RemoveKeyframe(k));
+            out.push(Command::Edit(Edit::RemoveKeyframe(k)));
         }
         if i.consume_key(Modifiers::COMMAND, Key::S) {
             out.push(Command::Save);
@@ -287,12 +286,12 @@ fn animation_panel(
 ) {
     ui.heading("Animation");
     let last = editor.last_frame();
-    let fps = editor.doc.timeline.fps();
+    let fps = editor.doc().timeline.fps();
 
     // Jump to frame: slider and number field.
     ui.horizontal(|ui| {
         ui.label("Frame");
-        let mut frame = editor.frame;
+        let mut frame = editor.frame();
         if ui
             .add(egui::DragValue::new(&mut frame).range(0..=last))
             .changed()
@@ -301,10 +300,10 @@ fn animation_panel(
         }
         ui.label(format!(
             "of {last}  ({:.2} s at {fps} fps)",
-            editor.frame as f32 / fps
+            editor.frame() as f32 / fps
         ));
     });
-    let mut frame = editor.frame;
+    let mut frame = editor.frame();
     ui.spacing_mut().slider_width = ui.available_width() - 12.0;
     if ui
         .add(egui::Slider::new(&mut frame, 0..=last).show_value(false))
@@ -321,18 +320,22 @@ fn animation_panel(
             .on_hover_text("Make the current pose a keyframe here (K)")
             .clicked()
         {
-            out.push(Command::KeyframeIt);
+            out.push(Command::Edit(Edit::KeyframeIt));
         }
-        let play = if editor.playing { "Stop" } else { "Play!" };
+        let play = if editor.playback().playing {
+            "Stop"
+        } else {
+            "Play!"
+        };
         if ui.button(play).on_hover_text("Space").clicked() {
             out.push(Command::TogglePlay);
         }
-        let mut looping = editor.looping;
+        let mut looping = editor.playback().looping;
         if ui.checkbox(&mut looping, "Loop").changed() {
             out.push(Command::SetLoop(looping));
         }
     });
-    let mut cubic = editor.mode == Interpolation::Cubic;
+    let mut cubic = editor.mode() == Interpolation::Cubic;
     if ui
         .checkbox(&mut cubic, "Cubic spline interpolation")
         .changed()
@@ -344,7 +347,7 @@ fn animation_panel(
         }));
     }
     ui.horizontal(|ui| {
-        let mut capture = editor.capture.enabled;
+        let mut capture = editor.capture().enabled;
         if ui.checkbox(&mut capture, "Capture to file").changed() {
             out.push(Command::SetCapture(capture));
         }
@@ -352,11 +355,14 @@ fn animation_panel(
             st.open_dialog(Purpose::CaptureDir);
         }
     });
-    ui.small(format!("{}/frame_NNNNN.png", editor.capture.dir.display()));
-    if editor.capturing {
+    ui.small(format!(
+        "{}/frame_NNNNN.png",
+        editor.capture().dir.display()
+    ));
+    if editor.capture().capturing {
         ui.colored_label(
             Color32::from_rgb(255, 170, 80),
-            format!("capturing frame {}", editor.frame),
+            format!("capturing frame {}", editor.frame()),
         );
     }
 
@@ -364,9 +370,9 @@ fn animation_panel(
     ui.heading("Scene");
     scene_tree(ui, editor, None, out);
 
-    if let Some(node) = editor.selected_node {
+    if let Some(node) = editor.selection().node {
         ui.separator();
-        let name = &editor.doc.timeline.scene().nodes()[node].name;
+        let name = &editor.doc().timeline.scene().nodes()[node].name;
         ui.heading(name.as_str());
         transform_editor(ui, node, editor.transform(node), out);
         if let Some((_, material)) = editor.selected_material() {
@@ -380,7 +386,7 @@ fn animation_panel(
                     }
                 });
             if shader != material.shader {
-                out.push(Command::SetShader { node, shader });
+                out.push(Command::Edit(Edit::SetShader { node, shader }));
             }
             for p in material.shader.params() {
                 let value = material.get(p.name).expect("own parameter");
@@ -389,21 +395,21 @@ fn animation_panel(
                         ParamKind::Color => {
                             let mut rgb = [value[0], value[1], value[2]];
                             if ui.color_edit_button_rgb(&mut rgb).changed() {
-                                out.push(Command::SetParam {
+                                out.push(Command::Edit(Edit::SetParam {
                                     node,
                                     name: p.name.into(),
                                     value: rgb.to_vec(),
-                                });
+                                }));
                             }
                         }
                         ParamKind::Scalar { min, max } => {
                             let mut v = value[0];
                             if ui.add(egui::Slider::new(&mut v, min..=max)).changed() {
-                                out.push(Command::SetParam {
+                                out.push(Command::Edit(Edit::SetParam {
                                     node,
                                     name: p.name.into(),
                                     value: vec![v],
-                                });
+                                }));
                             }
                         }
                     }
@@ -429,20 +435,20 @@ fn timeline(ui: &mut egui::Ui, editor: &Editor, out: &mut Vec<Command>) {
             .clamp(0.0, last as f32) as u32
     };
     // playhead
-    let px = x_of(editor.frame);
+    let px = x_of(editor.frame());
     painter.line_segment(
         [egui::pos2(px, rect.top()), egui::pos2(px, rect.bottom())],
         Stroke::new(2.0, Color32::from_rgb(90, 170, 255)),
     );
     let mut hovered_key = None;
     let pointer = response.hover_pos();
-    for &k in editor.doc.timeline.frames() {
+    for &k in editor.doc().timeline.frames() {
         let c = egui::pos2(x_of(k), rect.center().y);
         let near = pointer.is_some_and(|p| (p.x - c.x).abs() < 6.0);
         if near {
             hovered_key = Some(k);
         }
-        let selected = editor.selected_key == Some(k);
+        let selected = editor.selection().key == Some(k);
         let color = if selected {
             Color32::from_rgb(255, 200, 60)
         } else if near {
@@ -478,11 +484,11 @@ fn timeline(ui: &mut egui::Ui, editor: &Editor, out: &mut Vec<Command>) {
     {
         out.push(Command::SelectKeyframe(Some(k)));
     }
-    response.context_menu(|ui| match editor.selected_key {
+    response.context_menu(|ui| match editor.selection().key {
         Some(k) => {
             ui.label(format!("Keyframe at frame {k}"));
             if ui.button("Remove Keyframe").clicked() {
-                out.push(Command::RemoveKeyframe(k));
+                out.push(Command::Edit(Edit::RemoveKeyframe(k)));
                 ui.close();
             }
         }
@@ -493,7 +499,7 @@ fn timeline(ui: &mut egui::Ui, editor: &Editor, out: &mut Vec<Command>) {
 }
 
 fn scene_tree(ui: &mut egui::Ui, editor: &Editor, parent: Option<usize>, out: &mut Vec<Command>) {
-    let scene = editor.doc.timeline.scene();
+    let scene = editor.doc().timeline.scene();
     for child in scene.children(parent) {
         let node = &scene.nodes()[child];
         let label = match &node.mesh {
@@ -505,7 +511,7 @@ fn scene_tree(ui: &mut egui::Ui, editor: &Editor, parent: Option<usize>, out: &m
             ),
             None => node.name.clone(),
         };
-        let selected = editor.selected_node == Some(child);
+        let selected = editor.selection().node == Some(child);
         if scene.children(Some(child)).next().is_some() {
             let id = ui.make_persistent_id(("node", child));
             egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, true)
@@ -540,9 +546,9 @@ fn transform_editor(ui: &mut egui::Ui, node: usize, t: Transform, out: &mut Vec<
     changed |= row(ui, "Rotate °", &mut edited.rotation_deg, 0.5);
     changed |= row(ui, "Scale", &mut edited.scale, 0.01);
     if changed {
-        out.push(Command::EditTransform {
+        out.push(Command::Edit(Edit::SetTransform {
             node,
             transform: edited,
-        });
+        }));
     }
 }

@@ -165,15 +165,16 @@ impl App {
             self.editor
                 .apply(Command::SetInterpolation(Interpolation::Cubic));
         }
+        if let Some(path) = self.opts.open.clone() {
+            self.editor.apply(Command::Open(path));
+        }
+        // After --open, which disarms capture as File > Open does.
         if let Some(dir) = self.opts.capture.clone() {
             self.editor.apply(Command::SetCaptureDir(dir));
             self.editor.apply(Command::SetCapture(true));
         }
-        if let Some(path) = self.opts.open.clone() {
-            self.editor.apply(Command::Open(path));
-        }
         if let Some(name) = &self.opts.select {
-            let node = self.editor.doc.timeline.scene().index_of(name);
+            let node = self.editor.doc().timeline.scene().index_of(name);
             if node.is_none() {
                 return Err(anyhow!("--select: there is no node `{name}`"));
             }
@@ -219,7 +220,7 @@ impl App {
         let n = writer.finish().map_err(|e| anyhow!(e))?;
         eprintln!(
             "captured {n} frames into {}",
-            self.editor.capture.dir.display()
+            self.editor.capture().dir.display()
         );
         Ok(())
     }
@@ -253,7 +254,7 @@ impl App {
         for c in output.map(|o| o.commands).unwrap_or_default() {
             self.editor.apply(c);
         }
-        if self.editor.quit {
+        if self.editor.prompts().quit {
             el.exit();
             return Ok(());
         }
@@ -286,8 +287,8 @@ impl App {
         self.editor.set_aspect(aspect);
         let ed = &self.editor;
         self.framer
-            .pose(&ed.doc.timeline, ed.frame, ed.mode, &ed.overrides);
-        let (camera, light) = (ed.view_camera(), ed.stage.light);
+            .pose(&ed.doc().timeline, ed.frame(), ed.mode(), ed.overrides());
+        let (camera, light) = (ed.view_camera(), ed.view().stage.light);
         let time = ed.shader_time();
         let last_frame = self
             .opts
@@ -348,14 +349,14 @@ impl App {
     /// Starts or finishes the capture target and writer as the editor starts
     /// or stops capturing.
     fn sync_capture(&mut self) -> Result<()> {
-        if self.editor.capturing && self.writer.is_none() {
+        if self.editor.capture().capturing && self.writer.is_none() {
             let gpu = self.gpu.as_mut().expect("started");
             let extent = gpu.extent().unwrap_or(vk::Extent2D {
                 width: self.opts.width,
                 height: self.opts.height,
             });
             let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-            match FrameWriter::new(&self.editor.capture.dir, threads) {
+            match FrameWriter::new(&self.editor.capture().dir, threads) {
                 Ok(w) => {
                     gpu.start_capture(extent.width, extent.height)?;
                     self.writer = Some(w);
@@ -365,7 +366,7 @@ impl App {
                     eprintln!("inbetween: {e}");
                 }
             }
-        } else if !self.editor.capturing && self.writer.is_some() {
+        } else if !self.editor.capture().capturing && self.writer.is_some() {
             self.finish_capture()?;
         }
         Ok(())
@@ -418,7 +419,7 @@ impl ApplicationHandler for App {
         match event {
             WindowEvent::CloseRequested => {
                 self.editor.apply(Command::Quit);
-                if self.editor.quit {
+                if self.editor.prompts().quit {
                     el.exit();
                 }
             }
