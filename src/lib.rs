@@ -11,6 +11,7 @@ pub mod capture;
 pub mod cli;
 pub mod framer;
 pub mod fsx;
+pub mod geometry;
 pub mod material;
 pub mod render;
 pub mod stage;

@@ -1,149 +1,13 @@
-//! The primitive shapes: generated once with per-vertex normals, all inside
-//! [-1, 1]^3, counter-clockwise seen from outside, uploaded to one
+//! The shapes' geometry (see [`crate::geometry`]) uploaded once to one
 //! device-local vertex buffer and one index buffer.
 
-use std::f32::consts::{PI, TAU};
-
 use ash::vk;
-use glam::Vec3;
 
 use super::context::Context;
 use super::error::Result;
 use super::memory::Buffer;
+use crate::geometry::{self, Vertex};
 use crate::material::Shape;
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Vertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
-}
-
-/// CPU geometry of one shape.
-#[derive(Clone, Debug, Default)]
-pub struct Geometry {
-    pub vertices: Vec<Vertex>,
-    pub indices: Vec<u32>,
-}
-
-impl Geometry {
-    fn vertex(&mut self, p: Vec3, n: Vec3) -> u32 {
-        self.vertices.push(Vertex {
-            position: p.into(),
-            normal: n.normalize().into(),
-        });
-        self.vertices.len() as u32 - 1
-    }
-
-    fn quad(&mut self, a: u32, b: u32, c: u32, d: u32) {
-        // a b c d counter-clockwise
-        self.indices.extend_from_slice(&[a, b, c, a, c, d]);
-    }
-
-    /// A grid of (u, v) in [0, 1]^2 mapped through `f` to (position, normal);
-    /// counter-clockwise when `f` maps increasing u then v counter-clockwise.
-    fn grid(&mut self, nu: u32, nv: u32, f: impl Fn(f32, f32) -> (Vec3, Vec3)) {
-        let base = self.vertices.len() as u32;
-        for j in 0..=nv {
-            for i in 0..=nu {
-                let (p, n) = f(i as f32 / nu as f32, j as f32 / nv as f32);
-                self.vertex(p, n);
-            }
-        }
-        let row = nu + 1;
-        for j in 0..nv {
-            for i in 0..nu {
-                let a = base + j * row + i;
-                self.quad(a, a + 1, a + 1 + row, a + row);
-            }
-        }
-    }
-
-    /// A flat disc at height y facing `up` (+1) or down (-1).
-    fn disc(&mut self, y: f32, up: f32, segments: u32) {
-        let n = Vec3::new(0.0, up, 0.0);
-        let center = self.vertex(Vec3::new(0.0, y, 0.0), n);
-        let first = self.vertices.len() as u32;
-        for i in 0..segments {
-            let a = i as f32 / segments as f32 * TAU;
-            self.vertex(Vec3::new(a.cos(), y, -a.sin()), n);
-        }
-        for i in 0..segments {
-            let (p, q) = (first + i, first + (i + 1) % segments);
-            if up > 0.0 {
-                self.indices.extend_from_slice(&[center, p, q]);
-            } else {
-                self.indices.extend_from_slice(&[center, q, p]);
-            }
-        }
-    }
-}
-
-const SEGMENTS: u32 = 48;
-
-/// Geometry of a shape, in model space inside [-1, 1]^3.
-pub fn geometry(shape: Shape) -> Geometry {
-    let mut g = Geometry::default();
-    match shape {
-        Shape::Cube => {
-            for axis in 0..3 {
-                for sign in [1.0f32, -1.0] {
-                    let mut n = Vec3::ZERO;
-                    n[axis] = sign;
-                    // two tangents with t × b = n
-                    let t = Vec3::new(n.y, n.z, n.x);
-                    let b = n.cross(t);
-                    g.grid(1, 1, |u, v| {
-                        (n + t * (2.0 * u - 1.0) + b * (2.0 * v - 1.0), n)
-                    });
-                }
-            }
-        }
-        Shape::Sphere => g.grid(SEGMENTS, SEGMENTS / 2, |u, v| {
-            let (theta, phi) = (u * TAU, v * PI);
-            let p = Vec3::new(
-                phi.sin() * theta.cos(),
-                -phi.cos(),
-                -phi.sin() * theta.sin(),
-            );
-            (p, p)
-        }),
-        Shape::Cylinder => {
-            g.grid(SEGMENTS, 1, |u, v| {
-                let a = u * TAU;
-                let n = Vec3::new(a.cos(), 0.0, -a.sin());
-                (n + Vec3::Y * (2.0 * v - 1.0), n)
-            });
-            g.disc(1.0, 1.0, SEGMENTS);
-            g.disc(-1.0, -1.0, SEGMENTS);
-        }
-        Shape::Cone => {
-            // apex at y = 1, base of radius 1 at y = -1: the side's normal
-            // leans up by the slope (height 2, radius 1).
-            g.grid(SEGMENTS, 8, |u, v| {
-                let a = u * TAU;
-                let r = 1.0 - v;
-                let n = Vec3::new(2.0 * a.cos(), 1.0, -2.0 * a.sin());
-                (Vec3::new(r * a.cos(), 2.0 * v - 1.0, -r * a.sin()), n)
-            });
-            g.disc(-1.0, -1.0, SEGMENTS);
-        }
-        Shape::Torus => {
-            const MAJOR: f32 = 0.7;
-            const MINOR: f32 = 0.3;
-            g.grid(SEGMENTS, SEGMENTS / 2, |u, v| {
-                let (a, b) = (u * TAU, v * TAU);
-                let ring = Vec3::new(a.cos(), 0.0, -a.sin());
-                let n = ring * -b.cos() + Vec3::Y * -b.sin();
-                (ring * MAJOR + n * MINOR, n)
-            });
-        }
-        Shape::Plane => g.grid(1, 1, |u, v| {
-            (Vec3::new(2.0 * u - 1.0, 0.0, 1.0 - 2.0 * v), Vec3::Y)
-        }),
-    }
-    g
-}
 
 /// Where one shape lies in the shared buffers.
 #[derive(Clone, Copy, Debug)]
@@ -165,7 +29,7 @@ impl Meshes {
         let mut vertices: Vec<Vertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
         let ranges = Shape::ALL.map(|shape| {
-            let g = geometry(shape);
+            let g = geometry::shape(shape);
             let r = MeshRange {
                 first_index: indices.len() as u32,
                 index_count: g.indices.len() as u32,
@@ -217,64 +81,5 @@ impl Meshes {
     pub fn destroy(self, ctx: &Context) {
         self.vertices.destroy(ctx);
         self.indices.destroy(ctx);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn shapes_fit_the_unit_cube_and_face_outward() {
-        for shape in Shape::ALL {
-            let g = geometry(shape);
-            assert!(!g.indices.is_empty(), "{shape:?}");
-            for v in &g.vertices {
-                let p = Vec3::from(v.position);
-                assert!(p.abs().max_element() <= 1.0 + 1e-5, "{shape:?}: {p}");
-                assert!(
-                    (Vec3::from(v.normal).length() - 1.0).abs() < 1e-4,
-                    "{shape:?}"
-                );
-            }
-            let mut checked = 0;
-            for tri in g.indices.chunks(3) {
-                let [a, b, c] = [0, 1, 2].map(|k| g.vertices[tri[k] as usize]);
-                let (pa, pb, pc) = (
-                    Vec3::from(a.position),
-                    Vec3::from(b.position),
-                    Vec3::from(c.position),
-                );
-                let face = (pb - pa).cross(pc - pa);
-                if face.length() < 1e-7 {
-                    continue; // degenerate at a pole or apex
-                }
-                let n = Vec3::from(a.normal) + Vec3::from(b.normal) + Vec3::from(c.normal);
-                assert!(
-                    face.dot(n) > 0.0,
-                    "{shape:?}: triangle {tri:?} winds inward"
-                );
-                checked += 1;
-            }
-            assert!(checked > 0);
-        }
-    }
-
-    #[test]
-    fn shapes_reach_the_faces_of_the_unit_cube_on_y() {
-        for shape in [Shape::Cube, Shape::Sphere, Shape::Cylinder, Shape::Cone] {
-            let ys: Vec<f32> = geometry(shape)
-                .vertices
-                .iter()
-                .map(|v| v.position[1])
-                .collect();
-            let (lo, hi) = ys
-                .iter()
-                .fold((f32::MAX, f32::MIN), |(l, h), y| (l.min(*y), h.max(*y)));
-            assert!(
-                (lo + 1.0).abs() < 1e-5 && (hi - 1.0).abs() < 1e-5,
-                "{shape:?}: {lo}..{hi}"
-            );
-        }
     }
 }

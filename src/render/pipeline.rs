@@ -8,8 +8,8 @@ use ash::vk;
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
 use super::layout::PUSH_CONSTANTS_SIZE;
-use super::mesh::Vertex;
 use super::shaders;
+use crate::geometry::Vertex;
 use crate::material::Shader;
 
 const ENTRY: &CStr = c"main";
