@@ -13,5 +13,6 @@ pub mod framer;
 pub mod fsx;
 pub mod geometry;
 pub mod material;
+pub mod pick;
 pub mod render;
 pub mod stage;

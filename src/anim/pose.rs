@@ -59,6 +59,11 @@ impl Pose {
         Mat4::from(self.world[node])
     }
 
+    /// The mesh of a node, if it has one.
+    pub fn mesh(&self, node: usize) -> Option<&Mesh> {
+        self.meshes.get(node).and_then(Option::as_ref)
+    }
+
     /// The nodes that have a mesh, in depth-first order: (node, world matrix, mesh).
     pub fn draws(&self) -> impl Iterator<Item = (usize, Mat4, &Mesh)> {
         self.meshes

@@ -48,6 +48,27 @@ pub fn quat_to_euler(q: Quat) -> Vec3 {
     )
 }
 
+/// Euler angles in degrees for `q` that are nearest to `reference`: of the
+/// two Euler triples that give every rotation, (a, b, c) and
+/// (a + 180°, 180° − b, c + 180°), each angle shifted by whole turns toward
+/// the reference. A manipulator drag uses it so that angles run on past
+/// ±180° instead of jumping.
+pub fn euler_near(q: Quat, reference: Vec3) -> Vec3 {
+    let e = quat_to_euler(q) * (180.0 / PI);
+    let near = |a: f32, r: f32| a + 360.0 * ((r - a) / 360.0).round();
+    let unwrap = |c: Vec3| {
+        Vec3::new(
+            near(c.x, reference.x),
+            near(c.y, reference.y),
+            near(c.z, reference.z),
+        )
+    };
+    let a = unwrap(e);
+    let b = unwrap(Vec3::new(e.x + 180.0, 180.0 - e.y, e.z + 180.0));
+    let dist = |c: Vec3| (c - reference).abs().element_sum();
+    if dist(b) < dist(a) { b } else { a }
+}
+
 /// Above this |cos θ| the two rotations are within about 1.8° of each other,
 /// where sin θ is too small to divide by safely: slerp falls back to a
 /// normalised linear blend, which differs from the true arc by under 1e-6 there.
@@ -187,6 +208,30 @@ mod tests {
             // The rotation survives even though the split between a and c does not.
             let back = euler_to_quat(e);
             assert!(back.dot(euler_to_quat(Vec3::new(0.3, pitch, 0.2))).abs() > 0.9999);
+        }
+    }
+
+    #[test]
+    fn euler_near_continues_past_half_a_turn_and_keeps_the_rotation() {
+        let deg = PI / 180.0;
+        // 170° and on by 20° about z: 190°, not -170°
+        let q = euler_to_quat(Vec3::new(0.0, 0.0, 190.0) * deg);
+        let e = euler_near(q, Vec3::new(0.0, 0.0, 170.0));
+        assert!(
+            (e - Vec3::new(0.0, 0.0, 190.0)).abs().max_element() < 1e-3,
+            "{e}"
+        );
+        // two turns and a bit
+        let q = euler_to_quat(Vec3::new(0.0, 0.0, 725.0) * deg);
+        let e = euler_near(q, Vec3::new(0.0, 0.0, 719.0));
+        assert!((e.z - 725.0).abs() < 1e-3, "{e}");
+        // the other triple when it is nearer: pitch past 90°
+        let r = Vec3::new(10.0, 100.0, -20.0);
+        let q = euler_to_quat(r * deg);
+        let e = euler_near(q, Vec3::new(12.0, 98.0, -18.0));
+        assert!((e - r).abs().max_element() < 1e-2, "{e}");
+        for e in [e, euler_near(q, Vec3::ZERO)] {
+            assert!(euler_to_quat(e * deg).dot(q).abs() > 1.0 - 1e-6);
         }
     }
 

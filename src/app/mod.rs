@@ -3,6 +3,7 @@
 //! that drives the renderer into a swapchain ([`window`]).
 
 pub mod editor;
+pub mod gizmo;
 pub mod history;
 pub mod ui;
 pub mod window;
