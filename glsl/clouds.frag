@@ -20,5 +20,5 @@ void main() {
     float density = mix(a, b, 0.35 + 0.15 * sin(t * 2.0));
     float edge = 1.0 - coverage;
     float c = smoothstep(edge - softness * 0.5, edge + softness * 0.5, density);
-    out_color = vec4(diffuse(mix(sky, cloud, c)), 1.0);
+    emit(diffuse(mix(sky, cloud, c)));
 }

@@ -34,5 +34,5 @@ void main() {
     // the lower part reads as dark and not as dim.
     float fade = clamp((v_model.y + 1.0) * 0.5, 0.0, 1.0);
     fade *= fade;
-    out_color = vec4(color * intensity * fade, 1.0);
+    emit(color * intensity * fade);
 }

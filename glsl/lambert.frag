@@ -7,5 +7,5 @@ void main() {
     vec3 albedo = COLOR_A;
     float shininess = SCALAR_0;
     float specular = SCALAR_1;
-    out_color = vec4(diffuse(albedo) + specular * highlight(shininess), 1.0);
+    emit(diffuse(albedo) + specular * highlight(shininess));
 }

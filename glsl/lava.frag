@@ -33,5 +33,5 @@ void main() {
     float grain = 0.7 + 0.6 * fbm(noise(p * 3.0));
     float halo = smoothstep(width * 4.0, width, d) * 0.35;
     vec3 rock = diffuse(crust * grain) + hot * vec3(0.8, 0.2, 0.05) * halo * glow * 0.4;
-    out_color = vec4(mix(rock, molten, melt), 1.0);
+    emit(mix(rock, molten, melt));
 }

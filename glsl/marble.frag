@@ -26,5 +26,5 @@ void main() {
     vec3 albedo = mix(base, vein, clamp(v + v2, 0.0, 1.0));
     // a faint cloudiness in the stone itself
     albedo *= 0.92 + 0.16 * fbm(fine);
-    out_color = vec4(diffuse(albedo) + 0.35 * highlight(60.0), 1.0);
+    emit(diffuse(albedo) + 0.35 * highlight(60.0));
 }

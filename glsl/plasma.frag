@@ -25,5 +25,5 @@ void main() {
     float facing = max(dot(surface_normal(), to_eye()), 0.0);
     float fresnel = pow(1.0 - facing, 3.0) * rim;
     vec3 c = core + color * (arcs * 1.6 + sparks + fresnel) + vec3(1.0) * arcs * arcs * 0.3;
-    out_color = vec4(c, 1.0);
+    emit(c);
 }

@@ -47,6 +47,29 @@ vec3 diffuse(vec3 albedo) {
     return albedo * (0.12 + 0.88 * d);
 }
 
+// The editor's mark on this draw (slot 15): 1 under the cursor, 2 selected,
+// 3 an onion-skin ghost. 0 everywhere else, and in every render.
+#define DRAW_MARK (pc.params[3].w)
+
+// Writes the shaded colour, with the editor's mark: a rim tint for the node
+// under the cursor and the selected one, a see-through tint for ghosts.
+void emit(vec3 color) {
+    float mark = DRAW_MARK;
+    if (mark > 2.5) {
+        // Every other pixel, like a screen door, so the scene shows through.
+        if (((int(gl_FragCoord.x) ^ int(gl_FragCoord.y)) & 1) == 0) {
+            discard;
+        }
+        color = mix(color, vec3(0.55, 0.75, 1.0), 0.6) * 0.8;
+    } else if (mark > 0.5) {
+        float rim = pow(1.0 - abs(dot(surface_normal(), to_eye())), 2.0);
+        bool selected = mark > 1.5;
+        vec3 tint = selected ? vec3(1.0, 0.55, 0.1) : vec3(1.0, 0.85, 0.5);
+        color = mix(color, tint, selected ? 0.15 + 0.75 * rim : 0.06 + 0.4 * rim);
+    }
+    out_color = vec4(color, 1.0);
+}
+
 // Blinn-Phong highlight.
 float highlight(float shininess) {
     vec3 n = surface_normal();

@@ -4,19 +4,59 @@
 //! frame captured in the window is the frame `render` writes.
 
 use crate::anim::{Interpolation, Overrides, Pose, Timeline};
-use crate::render::{Draw, FrameParams};
+use crate::render::{Draw, FrameParams, Mark};
 use crate::stage::{Camera, Stage};
+
+/// The editor's marks on nodes: hovered and selected (each with everything
+/// under it), and onion-skin ghosts.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Marks {
+    pub hover: Option<usize>,
+    pub selected: Option<usize>,
+}
 
 /// The meshes of a pose as draws, grouped by shader (fewer pipeline binds;
 /// the depth buffer makes the order otherwise irrelevant).
 pub fn draws(pose: &Pose, out: &mut Vec<Draw>) {
     out.clear();
-    out.extend(pose.draws().map(|(_, model, mesh)| Draw {
-        model,
-        shape: mesh.shape,
-        material: mesh.material,
-    }));
+    push_draws(pose, &Marks::default(), None, out);
+    sort(out);
+}
+
+fn sort(out: &mut [Draw]) {
     out.sort_by_key(|d| d.material.shader as u8);
+}
+
+/// Appends the draws of `pose` (only of nodes in `only`, when given), each
+/// marked as `marks` says.
+fn push_draws(
+    pose: &Pose,
+    marks: &Marks,
+    only: Option<(std::ops::Range<usize>, Mark)>,
+    out: &mut Vec<Draw>,
+) {
+    let within =
+        |n: usize, m: Option<usize>, end: &[usize]| m.is_some_and(|m| n >= m && n < end[m]);
+    let ends = pose.subtree_ends();
+    out.extend(pose.draws().filter_map(|(n, model, mesh)| {
+        let mark = match &only {
+            Some((range, mark)) => {
+                if !range.contains(&n) {
+                    return None;
+                }
+                *mark
+            }
+            None if within(n, marks.selected, ends) => Mark::Selected,
+            None if within(n, marks.hover, ends) => Mark::Hover,
+            None => Mark::None,
+        };
+        Some(Draw {
+            model,
+            shape: mesh.shape,
+            material: mesh.material,
+            mark,
+        })
+    }));
 }
 
 /// Background of every frame.
@@ -27,7 +67,10 @@ pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
 #[derive(Default)]
 pub struct Framer {
     pose: Pose,
+    ghost: Pose,
     draws: Vec<Draw>,
+    ghosts: Vec<Draw>,
+    marks: Marks,
 }
 
 impl Framer {
@@ -41,8 +84,34 @@ impl Framer {
         self.pose.update_with(tl, frame, mode, overrides);
     }
 
-    /// The current pose seen through `camera` at `aspect`, lit from `light`,
-    /// at shader time `time`.
+    /// Marks the hovered and selected nodes in the next draws.
+    pub fn mark(&mut self, marks: Marks) {
+        self.marks = marks;
+    }
+
+    /// Onion skin: `node`'s subtree drawn faintly as it is at each of
+    /// `frames` of `tl`, from now on (none for `None`).
+    pub fn onion_skin(
+        &mut self,
+        tl: &Timeline,
+        mode: Interpolation,
+        node: Option<usize>,
+        frames: &[u32],
+    ) {
+        self.ghosts.clear();
+        let Some(node) = node.filter(|&n| n < tl.scene().len()) else {
+            return;
+        };
+        let range = tl.scene().subtree(node);
+        for &f in frames {
+            self.ghost.update(tl, f, mode);
+            let only = Some((range.clone(), Mark::Ghost));
+            push_draws(&self.ghost, &Marks::default(), only, &mut self.ghosts);
+        }
+    }
+
+    /// The current pose (and ghosts) seen through `camera` at `aspect`, lit
+    /// from `light`, at shader time `time`.
     pub fn params(
         &mut self,
         camera: &Camera,
@@ -50,7 +119,10 @@ impl Framer {
         light: glam::Vec3,
         time: f32,
     ) -> FrameParams<'_> {
-        draws(&self.pose, &mut self.draws);
+        self.draws.clear();
+        push_draws(&self.pose, &self.marks, None, &mut self.draws);
+        self.draws.extend_from_slice(&self.ghosts);
+        sort(&mut self.draws);
         FrameParams {
             view: camera.view(),
             proj: camera.proj(aspect),

@@ -124,6 +124,9 @@ const fn scalar(
 
 /// Number of parameter floats that travel in the push constant (four vec4s).
 pub const PARAM_SLOTS: usize = 16;
+/// Slots a material may use; the renderer fills the rest per draw (the
+/// editor's mark in the last one).
+pub const MATERIAL_SLOTS: usize = 14;
 
 // Slot layout shared by every shader (see glsl/common.glsl):
 //   0..3 colour A, 3 scalar, 4..7 colour B, 7 scalar, 8..16 scalars.
@@ -323,7 +326,7 @@ mod tests {
     #[test]
     fn parameter_slots_do_not_overlap_and_fit() {
         for s in Shader::ALL {
-            let mut used = [false; PARAM_SLOTS];
+            let mut used = [false; MATERIAL_SLOTS];
             for p in s.params() {
                 for slot in &mut used[p.offset..p.offset + p.len()] {
                     assert!(!*slot, "{} overlaps in {}", p.name, s.name());

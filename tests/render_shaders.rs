@@ -8,8 +8,8 @@ use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Pose, Scene, Timeline, Transform};
 use inbetween::framer;
 use inbetween::material::{Material, Shader, Shape};
-use inbetween::render::Draw;
 use inbetween::render::noise::{self, NOISE_SIZE};
+use inbetween::render::{Draw, Mark};
 use support::*;
 
 const SIZE: u32 = 128;
@@ -120,6 +120,7 @@ fn every_shape_and_shader_draws_something() {
                 model,
                 shape,
                 material: Material::new(shader),
+                mark: Mark::None,
             };
             let img = still(&mut gpu, &[draw], Vec3::new(2.0, 3.0, 5.0), 0.5);
             let covered = mask(&img).iter().filter(|m| **m).count();
@@ -249,4 +250,51 @@ fn the_noise_volume_tiles_and_halves_amplitude_per_channel() {
 thread_local! {
     static DEVIATION: std::cell::Cell<f32> = const { std::cell::Cell::new(0.0) };
     static CROSSINGS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
+fn full(mask: &[bool]) -> f32 {
+    mask.iter().filter(|m| **m).count() as f32
+}
+
+#[test]
+fn editor_marks_tint_the_marked_draw_and_ghosts_show_the_scene_through() {
+    let mut gpu = gpu(SIZE, SIZE);
+    let light = Vec3::new(3.0, 3.0, 5.0);
+    let plain = sphere(Shader::Lambert);
+    let base = still(&mut gpu, &[plain], light, 0.0);
+    let shape = mask(&base);
+    let mut change = Vec::new();
+    for mark in [Mark::Hover, Mark::Selected] {
+        let img = still(&mut gpu, &[Draw { mark, ..plain }], light, 0.0);
+        assert_eq!(mask(&img), shape, "{mark:?}: the same silhouette");
+        // warmer: red up against blue
+        let warm = |img: &[u8]| {
+            img.chunks(4)
+                .map(|p| p[0] as f32 - p[2] as f32)
+                .sum::<f32>()
+        };
+        change.push((warm(&img) - warm(&base)) / full(&shape));
+        if std::env::var_os("INBETWEEN_KEEP").is_some() {
+            let out = format!("{}/mark-{mark:?}.png", env!("CARGO_TARGET_TMPDIR"));
+            image::save_buffer(&out, &img, SIZE, SIZE, image::ColorType::Rgba8).unwrap();
+        }
+    }
+    assert!(change[0] > 3.0, "hover tints: {change:?}");
+    assert!(
+        change[1] > 2.0 * change[0],
+        "selection tints more: {change:?}"
+    );
+    // A ghost: every other pixel of the sphere is the background.
+    let img = still(
+        &mut gpu,
+        &[Draw {
+            mark: Mark::Ghost,
+            ..plain
+        }],
+        light,
+        0.0,
+    );
+    let share = full(&mask(&img)) / full(&shape);
+    assert!((0.4..0.6).contains(&share), "{share}");
+    assert_clean(gpu);
 }

@@ -16,6 +16,8 @@ const NO_PARENT: u32 = u32::MAX;
 pub struct Pose {
     world: Vec<Affine3A>,
     parents: Vec<u32>,
+    /// One past the last node of each node's subtree.
+    subtree_ends: Vec<usize>,
     meshes: Vec<Option<Mesh>>,
     revision: u64,
 }
@@ -36,6 +38,7 @@ impl Pose {
             .map(|n| n.parent.map_or(NO_PARENT, |p| p as u32))
             .collect();
         self.meshes = scene.nodes().iter().map(|n| n.mesh).collect();
+        self.subtree_ends = (0..scene.len()).map(|i| scene.subtree(i).end).collect();
         self.revision = scene.revision();
     }
 
@@ -57,6 +60,11 @@ impl Pose {
     /// World matrix of a node.
     pub fn world(&self, node: usize) -> Mat4 {
         Mat4::from(self.world[node])
+    }
+
+    /// One past the last node of each node's subtree (nodes are depth-first).
+    pub fn subtree_ends(&self) -> &[usize] {
+        &self.subtree_ends
     }
 
     /// The mesh of a node, if it has one.

@@ -4,7 +4,11 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::material::PARAM_SLOTS;
+use crate::material::{MATERIAL_SLOTS, PARAM_SLOTS};
+
+/// The parameter slot that carries the editor's mark; materials stop before it.
+pub const MARK_SLOT: usize = PARAM_SLOTS - 1;
+const _: () = assert!(MATERIAL_SLOTS <= MARK_SLOT);
 
 /// Per draw, pushed before each draw call.
 #[repr(C)]
@@ -19,10 +23,14 @@ pub const PUSH_CONSTANTS_SIZE: u32 = std::mem::size_of::<PushConstants>() as u32
 const _: () = assert!(PUSH_CONSTANTS_SIZE == 128);
 
 impl PushConstants {
-    pub fn new(model: Mat4, params: &[f32; PARAM_SLOTS]) -> Self {
+    /// The model matrix, the material's parameters, and in the last slot
+    /// the editor's mark of the draw (`DRAW_MARK` in glsl/shading.glsl).
+    pub fn new(model: Mat4, params: &[f32; PARAM_SLOTS], mark: super::Mark) -> Self {
+        let mut params = *params;
+        params[MARK_SLOT] = mark as u8 as f32;
         PushConstants {
             model: model.to_cols_array(),
-            params: *params,
+            params,
         }
     }
 

@@ -21,4 +21,4 @@ pub use context::{Context, ContextOptions, WindowHandles};
 pub use debug::Reports;
 pub use error::{RenderError, Result};
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
-pub use renderer::{Draw, FrameParams, Renderer, TargetViews};
+pub use renderer::{Draw, FrameParams, Mark, Renderer, TargetViews};

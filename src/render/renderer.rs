@@ -21,6 +21,19 @@ pub struct Draw {
     pub model: Mat4,
     pub shape: Shape,
     pub material: Material,
+    pub mark: Mark,
+}
+
+/// How the editor marks a draw; renders have none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Mark {
+    #[default]
+    None = 0,
+    /// Under the cursor.
+    Hover = 1,
+    Selected = 2,
+    /// An onion-skin copy at another keyframe.
+    Ghost = 3,
 }
 
 /// Everything one frame needs besides the target.
@@ -281,7 +294,7 @@ impl Renderer {
                     d.cmd_set_cull_mode(cmd, want);
                     cull = Some(want);
                 }
-                let push = PushConstants::new(draw.model, &draw.material.params);
+                let push = PushConstants::new(draw.model, &draw.material.params, draw.mark);
                 d.cmd_push_constants(
                     cmd,
                     self.layouts.pipeline,

@@ -91,6 +91,7 @@ pub fn sphere(shader: Shader) -> Draw {
         model: Mat4::IDENTITY,
         shape: Shape::Sphere,
         material: Material::new(shader),
+        mark: Default::default(),
     }
 }
 
