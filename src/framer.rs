@@ -110,18 +110,23 @@ impl Framer {
         }
     }
 
-    /// The current pose (and ghosts) seen through `camera` at `aspect`, lit
-    /// from `light`, at shader time `time`.
+    /// The current pose seen through `camera` at `aspect`, lit from `light`,
+    /// at shader time `time`; with `marks`, the editor's marks and ghosts.
     pub fn params(
         &mut self,
         camera: &Camera,
         aspect: f32,
         light: glam::Vec3,
         time: f32,
+        marks: bool,
     ) -> FrameParams<'_> {
         self.draws.clear();
-        push_draws(&self.pose, &self.marks, None, &mut self.draws);
-        self.draws.extend_from_slice(&self.ghosts);
+        let none = Marks::default();
+        let m = if marks { &self.marks } else { &none };
+        push_draws(&self.pose, m, None, &mut self.draws);
+        if marks {
+            self.draws.extend_from_slice(&self.ghosts);
+        }
         sort(&mut self.draws);
         FrameParams {
             view: camera.view(),
@@ -146,7 +151,7 @@ impl Framer {
     ) -> FrameParams<'_> {
         self.pose(tl, frame, mode, &Overrides::NONE);
         let camera = stage.camera(aspect);
-        self.params(&camera, aspect, stage.light, frame as f32 / tl.fps())
+        self.params(&camera, aspect, stage.light, frame as f32 / tl.fps(), false)
     }
 
     pub fn current_pose(&self) -> &Pose {

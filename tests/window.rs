@@ -92,12 +92,12 @@ fn plays_resizes_captures_and_screenshots_the_window() {
     let frames = frames_in(&capture);
     assert!(frames.len() >= 30, "{frames:?}");
     assert_eq!(frames, (0..frames.len() as u32).collect::<Vec<_>>());
-    let first = image::open(capture.join("frame_00000.png")).unwrap();
-    assert_eq!(
-        (first.width(), first.height()),
-        (1024, 640),
-        "captured at the size when capture started"
-    );
+    // What the view showed when the capture started: the window less the
+    // panels, the same size in every frame.
+    let size = |f: u32| image::image_dimensions(capture.join(format!("frame_{f:05}.png"))).unwrap();
+    let (w0, h0) = size(0);
+    assert!(w0 < 1024 - 200 && h0 < 640 - 60, "{w0}x{h0}");
+    assert!(frames.iter().all(|&f| size(f) == (w0, h0)));
 }
 
 /// Frame numbers of the frame_NNNNN.png files in `dir`, sorted.

@@ -4,6 +4,7 @@
 pub mod curve;
 pub mod document;
 pub mod file;
+pub mod generate;
 pub mod overrides;
 pub mod pose;
 pub mod rotation;

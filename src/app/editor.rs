@@ -405,6 +405,46 @@ impl Editor {
         }
     }
 
+    /// The keyframes just before and just after the current frame (for the
+    /// onion skin).
+    pub fn neighbouring_keys(&self) -> Vec<u32> {
+        let frames = self.doc().timeline.frames();
+        let now = self.playback.frame;
+        let before = frames.iter().rev().find(|&&f| f < now);
+        let after = frames.iter().find(|&&f| f > now);
+        before.into_iter().chain(after).copied().collect()
+    }
+
+    /// Where `node`'s origin is in the world at every frame, 0 to the last:
+    /// its motion path, with the unkeyed edits at the current frame.
+    pub fn motion_path(&self, node: usize) -> Vec<glam::Vec3> {
+        let tl = &self.doc().timeline;
+        let scene = tl.scene();
+        let mut chain: Vec<usize> = scene.ancestors(node).collect();
+        chain.reverse();
+        chain.push(node);
+        let (now, mode) = (self.playback.frame, self.playback.mode);
+        (0..=self.last_frame())
+            .map(|f| {
+                let world = chain.iter().fold(Mat4::IDENTITY, |world, &n| {
+                    let local = match self.overrides().get(n).filter(|_| f == now) {
+                        Some(t) => t.matrix(),
+                        None => {
+                            let s = tl.sample_node(n, f, mode);
+                            Mat4::from_scale_rotation_translation(
+                                s.scale,
+                                s.rotation,
+                                s.translation,
+                            )
+                        }
+                    };
+                    world * local
+                });
+                world.w_axis.truncate()
+            })
+            .collect()
+    }
+
     fn mesh(&self, node: usize) -> Option<Mesh> {
         self.doc()
             .timeline

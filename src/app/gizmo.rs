@@ -192,11 +192,15 @@ impl Gizmo {
                         let (u, v) = (self.world_axis((n + 1) % 3), self.world_axis((n + 2) % 3));
                         let corners = [(0.25, 0.25), (0.45, 0.25), (0.45, 0.45), (0.25, 0.45)]
                             .map(|(a, b)| at(u * a + v * b));
-                        if corners.iter().all(Option::is_some) {
+                        // Seen edge-on a square is a sliver that cannot be
+                        // grabbed (or drawn cleanly): leave it out.
+                        if let [Some(a), Some(b), Some(c), Some(d)] = corners
+                            && (c - a).perp_dot(d - b).abs() * 0.5 > 30.0
+                        {
                             out.push(HandleShape {
                                 handle: Handle::Plane(n),
                                 axis: n,
-                                outline: Outline::Square(corners.map(|c| c.unwrap())),
+                                outline: Outline::Square([a, b, c, d]),
                             });
                         }
                     }

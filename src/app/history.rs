@@ -39,6 +39,11 @@ impl Snapshot {
         &self.doc
     }
 
+    /// Changes whenever the document does (for caches of what is derived from it).
+    pub fn doc_id(&self) -> u64 {
+        self.doc_id
+    }
+
     /// The document, to change: marks it changed.
     pub fn doc_mut(&mut self) -> &mut Document {
         self.doc_id = next_id();

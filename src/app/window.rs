@@ -20,7 +20,7 @@ use super::ui::{PanelState, panel};
 use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::capture::FrameWriter;
-use crate::framer::Framer;
+use crate::framer::{Framer, Marks};
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, Reports, WindowHandles};
 
@@ -52,6 +52,8 @@ pub struct PlayOptions {
     pub no_panel: bool,
     /// Print frame-time statistics when the window closes.
     pub stats: bool,
+    /// Write the editor's state as JSON here after the first frame and on exit.
+    pub report: Option<PathBuf>,
 }
 
 /// What the window measured, for --stats.
@@ -83,6 +85,9 @@ struct App {
     /// egui texture changes not yet applied (a frame that never reached the
     /// GPU leaves them for the next).
     textures: egui::TexturesDelta,
+    /// The 3D view's rectangle in points, for --report.
+    viewport: Option<[f32; 4]>,
+    last_report: Option<String>,
 }
 
 /// Opens the window and runs until it is closed. Returns the validation
@@ -117,6 +122,8 @@ pub fn run(
         error: None,
         next_resize: 0,
         textures: egui::TexturesDelta::default(),
+        viewport: None,
+        last_report: None,
         opts,
     };
     event_loop.run_app(&mut app).context("running the window")?;
@@ -191,6 +198,9 @@ impl App {
 
     /// Flushes a capture and destroys the GPU side before the window goes.
     fn shut_down(&mut self) {
+        if let Err(e) = self.write_report() {
+            self.error.get_or_insert(e);
+        }
         if let Err(e) = self.finish_capture() {
             self.error.get_or_insert(e);
         }
@@ -260,9 +270,7 @@ impl App {
         }
         // After the commands, so the frame handed out for capture is the one drawn.
         let capture_frame = self.editor.tick(dt);
-        self.sync_capture()?;
 
-        let gpu = self.gpu.as_mut().expect("started");
         let size = window.inner_size();
         let (vx, vy, vw, vh) = match scene_rect {
             Some(r) => (
@@ -285,9 +293,21 @@ impl App {
         };
         let aspect = vw.max(1.0) / vh.max(1.0);
         self.editor.set_aspect(aspect);
+        self.viewport = scene_rect.map(|r| [r.min.x, r.min.y, r.width(), r.height()]);
+        // Capture what the view shows, at its size.
+        self.sync_capture(viewport.extent)?;
+        let gpu = self.gpu.as_mut().expect("started");
         let ed = &self.editor;
         self.framer
             .pose(&ed.doc().timeline, ed.frame(), ed.mode(), ed.overrides());
+        self.framer.mark(Marks {
+            hover: ed.selection().hover,
+            selected: ed.selection().node,
+        });
+        let skin = ed.selection().node.filter(|_| ed.view().onion_skin);
+        let around = ed.neighbouring_keys();
+        self.framer
+            .onion_skin(&ed.doc().timeline, ed.mode(), skin, &around);
         let (camera, light) = (ed.view_camera(), ed.view().stage.light);
         let time = ed.shader_time();
         let last_frame = self
@@ -301,7 +321,7 @@ impl App {
             textures: &self.textures,
             pixels_per_point: ppp,
         };
-        let scene = self.framer.params(&camera, aspect, light, time);
+        let scene = self.framer.params(&camera, aspect, light, time, true);
         let drawn = gpu.draw(&scene, viewport, &ui, want_shot)?;
         if drawn.presented {
             self.textures.clear(); // uploaded
@@ -313,7 +333,8 @@ impl App {
                 .expect("capture started with the writer");
             let aspect = extent.width as f32 / extent.height as f32;
             let camera = self.editor.camera_for(aspect);
-            let params = self.framer.params(&camera, aspect, light, time);
+            // The picture without the editor's marks, as `render` has it.
+            let params = self.framer.params(&camera, aspect, light, time, false);
             let mut failed = None;
             gpu.capture(&params, frame as u64, &mut |tag, px| {
                 if failed.is_none() {
@@ -333,6 +354,7 @@ impl App {
             let started = *self.started.get_or_insert(now);
             self.stats.wall = now - started;
             self.scripted_resize(&window);
+            self.write_report()?;
         }
         if let (Some((w, h, px)), Some(path)) = (drawn.screenshot, &self.opts.screenshot) {
             save_png(path, w, h, &px)?;
@@ -348,13 +370,9 @@ impl App {
 
     /// Starts or finishes the capture target and writer as the editor starts
     /// or stops capturing.
-    fn sync_capture(&mut self) -> Result<()> {
+    fn sync_capture(&mut self, extent: vk::Extent2D) -> Result<()> {
         if self.editor.capture().capturing && self.writer.is_none() {
             let gpu = self.gpu.as_mut().expect("started");
-            let extent = gpu.extent().unwrap_or(vk::Extent2D {
-                width: self.opts.width,
-                height: self.opts.height,
-            });
             let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
             match FrameWriter::new(&self.editor.capture().dir, threads) {
                 Ok(w) => {
@@ -370,6 +388,43 @@ impl App {
             self.finish_capture()?;
         }
         Ok(())
+    }
+
+    /// --report: what a script driving the window needs to know; rewritten
+    /// when it changes, and over the first ten frames while the layout settles.
+    fn write_report(&mut self) -> Result<()> {
+        let Some(path) = &self.opts.report else {
+            return Ok(());
+        };
+        let e = &self.editor;
+        let camera = e.view_camera();
+        let selected = e.selection().node;
+        let report = serde_json::json!({
+            "viewport": self.viewport,
+            "pixels_per_point": self.window.as_ref().map(|w| w.scale_factor()),
+            "camera": { "eye": camera.eye.to_array(), "target": camera.target.to_array(),
+                        "fov_deg": camera.fov_y_deg },
+            "frame": e.frame(),
+            "selected": selected.map(|n| e.node_name(n)),
+            "transform": selected.map(|n| {
+                let t = e.transform(n);
+                serde_json::json!({ "translation": t.translation.to_array(),
+                    "rotation_deg": t.rotation_deg.to_array(), "scale": t.scale.to_array(),
+                    "unkeyed": e.is_unkeyed(n) })
+            }),
+            "dirty": e.is_dirty(),
+            "undo": e.history().undo_label(),
+            "redo": e.history().redo_label(),
+            "message": e.prompts().message.as_ref().map(|m| m.text.clone()),
+            "presented": self.stats.frames.min(10),
+        });
+        let text = serde_json::to_string_pretty(&report).expect("JSON");
+        if self.last_report.as_ref() == Some(&text) {
+            return Ok(());
+        }
+        self.last_report = Some(text.clone());
+        crate::fsx::write_atomically(path, |f| std::io::Write::write_all(f, text.as_bytes()))
+            .with_context(|| format!("writing the report {}", path.display()))
     }
 
     /// --resize: spread the sizes over the run.

@@ -10,6 +10,7 @@ use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::anim::file;
 
+mod generate;
 mod play;
 pub mod render;
 mod sample;
@@ -42,6 +43,8 @@ pub enum Command {
     Sample(sample::SampleArgs),
     /// Render frames headless (no window) to PNG files.
     Render(render::RenderArgs),
+    /// Write a big generated scene (a grid of jointed arms) to try scale with.
+    Generate(generate::GenerateArgs),
 }
 
 /// A keyframe file argument; none means the embedded demo.
@@ -120,6 +123,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Sample(args)) => sample::run(args),
         Some(Command::Render(args)) => render::run(args),
         Some(Command::Play(args)) => play::run(args),
+        Some(Command::Generate(args)) => generate::run(args),
         None => play::run(cli.play),
     }
 }

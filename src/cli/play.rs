@@ -82,6 +82,14 @@ pub struct PlayArgs {
     /// Print frame statistics when the window closes.
     #[arg(long, help_heading = "Scripting (tests, measurements)")]
     pub stats: bool,
+    /// Write the editor's state (selection, transform, undo, the view's
+    /// rectangle and camera) as JSON after the first frame and on exit.
+    #[arg(
+        long,
+        value_name = "JSON",
+        help_heading = "Scripting (tests, measurements)"
+    )]
+    pub report: Option<PathBuf>,
 }
 
 pub fn run(args: PlayArgs) -> Result<()> {
@@ -107,6 +115,7 @@ pub fn run(args: PlayArgs) -> Result<()> {
         select: args.select.clone(),
         no_panel: args.no_panel,
         stats: args.stats,
+        report: args.report.clone(),
     };
     let (reports, stats) = window::run(doc, args.file.file.clone(), opts)?;
     if args.stats && stats.frames > 0 {

@@ -1,0 +1,465 @@
+//! The panel (egui). It only reads the editor and returns [`Command`]s; it
+//! never changes the editor, the timeline or anything Vulkan.
+//!
+//! Layout: the menu bar on top; the timeline (the Animation panel's
+//! controls and the keyframe strip) along the bottom with a status line
+//! under it; the scene tree and the inspector on the right, each scrolling
+//! on its own; the 3D view in the middle.
+
+mod timeline;
+mod tree;
+mod viewport;
+
+use std::path::PathBuf;
+
+use egui::{Color32, Key, Modifiers, Rect};
+use egui_file_dialog::{DialogState, FileDialog};
+
+use super::editor::{Answer, Command, Edit, Editor, Pending, Space, Tool};
+
+/// What a file dialog was opened for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Purpose {
+    Open,
+    SaveAs,
+    CaptureDir,
+}
+
+/// UI-only state: dialogs, the tree, the strip, the viewport's drag.
+pub struct PanelState {
+    dialog: FileDialog,
+    purpose: Option<Purpose>,
+    tree: tree::TreeState,
+    strip: timeline::StripState,
+    view: viewport::ViewportState,
+    styled: bool,
+}
+
+impl Default for PanelState {
+    fn default() -> Self {
+        PanelState {
+            dialog: FileDialog::new()
+                .add_file_filter_extensions("Keyframe files (*.json)", vec!["json"])
+                .default_file_filter("Keyframe files (*.json)")
+                .add_save_extension("Keyframe file", "json")
+                .default_save_extension("Keyframe file")
+                .default_file_name("Untitled.json")
+                .default_size([640.0, 420.0]),
+            purpose: None,
+            tree: tree::TreeState::new(),
+            strip: Default::default(),
+            view: Default::default(),
+            styled: false,
+        }
+    }
+}
+
+/// The panel's output for one frame.
+pub struct PanelOutput {
+    pub commands: Vec<Command>,
+    /// Where the 3D view is, in points (the rest is panel).
+    pub scene_rect: Rect,
+}
+
+pub const SHORTCUTS: &[(&str, &str)] = &[
+    ("Space", "Play! / stop"),
+    ("K", "Keyframe it"),
+    ("Left / Right", "previous / next frame"),
+    ("Home / End", "first / last frame"),
+    ("Delete", "remove the selected keyframe"),
+    ("Q / G / R / S", "select / move / rotate / scale tool"),
+    ("L", "local or parent axes"),
+    (
+        "Ctrl while dragging",
+        "snap: 0.1 units, 15°, 0.1 of the scale",
+    ),
+    ("Esc or right-click while dragging", "cancel the drag"),
+    ("Shift+D / X", "duplicate / delete the selected node"),
+    ("Ctrl+Z", "undo"),
+    ("Ctrl+Shift+Z or Ctrl+Y", "redo"),
+    ("F", "frame the scene"),
+    ("P / O", "motion path / onion skin"),
+    ("Ctrl+O / Ctrl+S / Ctrl+Shift+S", "open / save / save as"),
+    ("Ctrl+Q", "quit"),
+    ("H or F1", "this help"),
+    ("Esc", "dismiss the message, or deselect"),
+    (
+        "Left drag / right drag / wheel",
+        "orbit / pan / zoom the camera",
+    ),
+    ("Click", "select the mesh under the cursor"),
+];
+
+pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> PanelOutput {
+    let ctx = root.ctx().clone();
+    if !st.styled {
+        // Panel edges easy to grab.
+        ctx.all_styles_mut(|s| s.interaction.resize_grab_radius_side = 8.0);
+        st.styled = true;
+    }
+    let mut out = Vec::new();
+    let mut open_dialog = None;
+    shortcuts(&ctx, editor, st, &mut open_dialog, &mut out);
+
+    egui::Panel::top("menu").show(root, |ui| {
+        egui::MenuBar::new().ui(ui, |ui| menus(ui, editor, &mut open_dialog, &mut out));
+    });
+    egui::Panel::bottom("status")
+        .exact_size(24.0)
+        .frame(egui::Frame::side_top_panel(&ctx.global_style()).fill(Color32::from_gray(22)))
+        .show(root, |ui| status(ui, editor));
+    egui::Panel::bottom("timeline")
+        .resizable(false)
+        .show(root, |ui| {
+            timeline::timeline(ui, editor, &mut st.strip, &mut open_dialog, &mut out)
+        });
+    egui::Panel::right("scene")
+        .resizable(true)
+        .default_size(340.0)
+        .size_range(260.0..=640.0)
+        .show(root, |ui| {
+            tree::scene_panel(ui, editor, &mut st.tree, &mut out);
+            ui.separator();
+            egui::ScrollArea::vertical()
+                .id_salt("inspector")
+                .auto_shrink([false, false])
+                .show(ui, |ui| tree::inspector(ui, editor, &mut st.tree, &mut out));
+        });
+    let central = egui::CentralPanel::default()
+        .frame(egui::Frame::NONE)
+        .show(root, |ui| {
+            viewport::viewport(ui, editor, &mut st.view, &mut out)
+        });
+
+    if editor.prompts().show_help {
+        let mut open = true;
+        egui::Window::new("Keyboard shortcuts")
+            .open(&mut open)
+            .collapsible(false)
+            .resizable(false)
+            .show(&ctx, |ui| {
+                egui::Grid::new("keys")
+                    .num_columns(2)
+                    .striped(true)
+                    .show(ui, |ui| {
+                        for (k, what) in SHORTCUTS {
+                            ui.strong(*k);
+                            ui.label(*what);
+                            ui.end_row();
+                        }
+                    });
+            });
+        if !open {
+            out.push(Command::ToggleHelp);
+        }
+    }
+
+    if let Some(pending) = &editor.prompts().pending {
+        egui::Modal::new(egui::Id::new("unsaved")).show(&ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(match pending {
+                Pending::Quit => "Save the changes before quitting?".to_string(),
+                Pending::Open(p) => format!("Save the changes before opening {}?", p.display()),
+            });
+            ui.horizontal(|ui| {
+                if ui.button("Save").clicked() {
+                    out.push(Command::Answer(Answer::Save));
+                    if editor.path().is_none() {
+                        open_dialog = Some(Purpose::SaveAs);
+                    }
+                }
+                if ui.button("Discard").clicked() {
+                    out.push(Command::Answer(Answer::Discard));
+                }
+                if ui.button("Cancel").clicked() {
+                    out.push(Command::Answer(Answer::Cancel));
+                }
+            });
+        });
+    }
+
+    if let Some(purpose) = open_dialog {
+        st.open_dialog(purpose);
+    }
+    st.dialog.update(&ctx);
+    if let Some(path) = st.dialog.take_picked() {
+        match st.purpose.take() {
+            Some(Purpose::Open) => out.push(Command::Open(path)),
+            Some(Purpose::SaveAs) => out.push(Command::SaveAs(with_json(path))),
+            Some(Purpose::CaptureDir) => out.push(Command::SetCaptureDir(path)),
+            None => {}
+        }
+    }
+
+    // A gesture (a drag of a field, a slider or a handle, typing in a
+    // field) is over once no button is down and no field has focus: the
+    // next edit is a new undo step.
+    let idle = ctx.input(|i| !i.pointer.any_down()) && ctx.memory(|m| m.focused().is_none());
+    if idle && !st.view.dragging() {
+        out.push(Command::EndGesture);
+    }
+
+    PanelOutput {
+        commands: out,
+        scene_rect: central.inner,
+    }
+}
+
+fn menus(
+    ui: &mut egui::Ui,
+    editor: &Editor,
+    open_dialog: &mut Option<Purpose>,
+    out: &mut Vec<Command>,
+) {
+    ui.menu_button("File", |ui| {
+        if ui.button("Open…  (Ctrl+O)").clicked() {
+            *open_dialog = Some(Purpose::Open);
+        }
+        if ui
+            .add_enabled(editor.path().is_some(), egui::Button::new("Save  (Ctrl+S)"))
+            .clicked()
+        {
+            out.push(Command::Save);
+        }
+        if ui.button("Save As…  (Ctrl+Shift+S)").clicked() {
+            *open_dialog = Some(Purpose::SaveAs);
+        }
+        ui.separator();
+        if ui.button("Quit  (Ctrl+Q)").clicked() {
+            out.push(Command::Quit);
+        }
+    });
+    ui.menu_button("Edit", |ui| {
+        let undo = editor.history().undo_label();
+        let label = undo.map_or("Undo".to_string(), |l| format!("Undo {l}"));
+        if ui
+            .add_enabled(
+                undo.is_some(),
+                egui::Button::new(format!("{label}  (Ctrl+Z)")),
+            )
+            .clicked()
+        {
+            out.push(Command::Undo);
+        }
+        let redo = editor.history().redo_label();
+        let label = redo.map_or("Redo".to_string(), |l| format!("Redo {l}"));
+        if ui
+            .add_enabled(
+                redo.is_some(),
+                egui::Button::new(format!("{label}  (Ctrl+Shift+Z)")),
+            )
+            .clicked()
+        {
+            out.push(Command::Redo);
+        }
+        ui.separator();
+        if ui.button("Keyframe it  (K)").clicked() {
+            out.push(Command::Edit(Edit::KeyframeIt));
+        }
+        let key = editor.selection().key;
+        let remove = ui
+            .add_enabled(
+                key.is_some_and(|k| k != 0),
+                egui::Button::new("Remove Keyframe  (Delete)"),
+            )
+            .on_disabled_hover_text(if key == Some(0) {
+                "Frame 0 is the first keyframe and cannot be removed"
+            } else {
+                "Select a keyframe in the strip first"
+            });
+        if remove.clicked()
+            && let Some(k) = key
+        {
+            out.push(Command::Edit(Edit::RemoveKeyframe(k)));
+        }
+        ui.separator();
+        let sel = editor.selection().node;
+        if ui
+            .add_enabled(
+                sel.is_some(),
+                egui::Button::new("Duplicate node  (Shift+D)"),
+            )
+            .clicked()
+            && let Some(n) = sel
+        {
+            out.push(Command::Edit(Edit::DuplicateNode(n)));
+        }
+        if ui
+            .add_enabled(sel.is_some(), egui::Button::new("Delete node  (X)"))
+            .clicked()
+            && let Some(n) = sel
+        {
+            out.push(Command::Edit(Edit::DeleteNode(n)));
+        }
+    });
+    ui.menu_button("View", |ui| {
+        if ui.button("Frame the scene  (F)").clicked() {
+            out.push(Command::FrameScene);
+        }
+        let mut path = editor.view().motion_path;
+        if ui.checkbox(&mut path, "Motion path  (P)").changed() {
+            out.push(Command::ToggleMotionPath);
+        }
+        let mut onion = editor.view().onion_skin;
+        if ui.checkbox(&mut onion, "Onion skin  (O)").changed() {
+            out.push(Command::ToggleOnionSkin);
+        }
+        if ui.button("Keyboard shortcuts  (H)").clicked() {
+            out.push(Command::ToggleHelp);
+        }
+    });
+    let name = editor
+        .path()
+        .and_then(|p| p.file_name())
+        .map_or("embedded demo".to_string(), |n| {
+            n.to_string_lossy().into_owned()
+        });
+    ui.label(format!(
+        "{name}{}",
+        if editor.is_dirty() { " (unsaved)" } else { "" }
+    ));
+}
+
+/// The status line: the last message, readable on a backdrop of its own.
+fn status(ui: &mut egui::Ui, editor: &Editor) {
+    ui.horizontal_centered(|ui| match &editor.prompts().message {
+        Some(m) => {
+            let color = if m.error {
+                Color32::from_rgb(255, 120, 110)
+            } else {
+                Color32::from_gray(225)
+            };
+            ui.colored_label(color, &m.text);
+        }
+        None => {
+            ui.weak("Click a mesh to select it; H lists the shortcuts.");
+        }
+    });
+}
+
+fn with_json(path: PathBuf) -> PathBuf {
+    if path.extension().is_none() {
+        path.with_extension("json")
+    } else {
+        path
+    }
+}
+
+impl PanelState {
+    fn open_dialog(&mut self, purpose: Purpose) {
+        self.purpose = Some(purpose);
+        match purpose {
+            Purpose::Open => self.dialog.pick_file(),
+            Purpose::SaveAs => self.dialog.save_file(),
+            Purpose::CaptureDir => self.dialog.pick_directory(),
+        }
+    }
+}
+
+fn shortcuts(
+    ctx: &egui::Context,
+    editor: &Editor,
+    st: &mut PanelState,
+    open_dialog: &mut Option<Purpose>,
+    out: &mut Vec<Command>,
+) {
+    let dialog_open = *st.dialog.state() == DialogState::Open;
+    if ctx.egui_wants_keyboard_input() || editor.prompts().pending.is_some() || dialog_open {
+        return; // typing in a field, or a dialog is up
+    }
+    let dragging = st.view.dragging();
+    ctx.input_mut(|i| {
+        let shift = Modifiers::SHIFT;
+        let ctrl = Modifiers::COMMAND;
+        let ctrl_shift = Modifiers::COMMAND | Modifiers::SHIFT;
+        // The longer chords first, so that Ctrl+Shift+Z is not taken for Ctrl+Z.
+        if i.consume_key(ctrl_shift, Key::Z) || i.consume_key(ctrl, Key::Y) {
+            out.push(Command::Redo);
+        }
+        if i.consume_key(ctrl, Key::Z) {
+            out.push(Command::Undo);
+        }
+        if i.consume_key(ctrl_shift, Key::S) {
+            *open_dialog = Some(Purpose::SaveAs);
+        }
+        if i.consume_key(ctrl, Key::S) {
+            out.push(Command::Save);
+        }
+        if i.consume_key(ctrl, Key::O) {
+            *open_dialog = Some(Purpose::Open);
+        }
+        if i.consume_key(ctrl, Key::Q) {
+            out.push(Command::Quit);
+        }
+        if i.consume_key(shift, Key::D)
+            && let Some(n) = editor.selection().node
+        {
+            out.push(Command::Edit(Edit::DuplicateNode(n)));
+        }
+        let mut key = |k: Key| i.consume_key(Modifiers::NONE, k);
+        if key(Key::Space) {
+            out.push(Command::TogglePlay);
+        }
+        if key(Key::K) {
+            out.push(Command::Edit(Edit::KeyframeIt));
+        }
+        if key(Key::ArrowLeft) {
+            out.push(Command::Step(-1));
+        }
+        if key(Key::ArrowRight) {
+            out.push(Command::Step(1));
+        }
+        if key(Key::Home) {
+            out.push(Command::JumpToStart);
+        }
+        if key(Key::End) {
+            out.push(Command::JumpToEnd);
+        }
+        if key(Key::F) {
+            out.push(Command::FrameScene);
+        }
+        if key(Key::H) || key(Key::F1) {
+            out.push(Command::ToggleHelp);
+        }
+        for (k, tool) in [
+            (Key::Q, Tool::Select),
+            (Key::G, Tool::Translate),
+            (Key::R, Tool::Rotate),
+            (Key::S, Tool::Scale),
+        ] {
+            if key(k) {
+                out.push(Command::SetTool(tool));
+            }
+        }
+        if key(Key::L) {
+            out.push(Command::SetSpace(match editor.view().space {
+                Space::Local => Space::Parent,
+                Space::Parent => Space::Local,
+            }));
+        }
+        if key(Key::P) {
+            out.push(Command::ToggleMotionPath);
+        }
+        if key(Key::O) {
+            out.push(Command::ToggleOnionSkin);
+        }
+        // Esc while dragging cancels the drag (the viewport sees it).
+        if !dragging && key(Key::Escape) {
+            if editor.prompts().message.is_some() {
+                out.push(Command::DismissMessage);
+            } else {
+                out.push(Command::Select(None));
+            }
+        }
+        if key(Key::X)
+            && let Some(n) = editor.selection().node
+        {
+            out.push(Command::Edit(Edit::DeleteNode(n)));
+        }
+        if key(Key::Delete)
+            && let Some(k) = editor.selection().key
+        {
+            out.push(Command::Edit(Edit::RemoveKeyframe(k)));
+        }
+    });
+}

@@ -1,0 +1,151 @@
+//! The window driven by real input through the X server (xdotool under
+//! xvfb-run): alone in its own test binary, so that no other window takes
+//! the pointer or the keyboard focus.
+
+mod support;
+
+use std::path::Path;
+use std::process::Command;
+
+/// Runs xdotool with these arguments; it must be installed (CI installs it).
+fn xdotool(args: &[&str]) -> String {
+    let o = Command::new("xdotool")
+        .args(args)
+        .output()
+        .expect("xdotool (Debian: apt-get install xdotool) drives the window test");
+    assert!(
+        o.status.success(),
+        "xdotool {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn pause(ms: u64) {
+    std::thread::sleep(std::time::Duration::from_millis(ms));
+}
+
+/// Real input through the X server: a click on a mesh selects it, dragging
+/// its translate arrow moves it, Ctrl+Z puts it back, Ctrl+Q quits; the
+/// validation layer reports nothing throughout.
+#[test]
+fn clicking_dragging_and_undoing_with_real_input() {
+    use glam::{Vec2, Vec3};
+    use inbetween::anim::{Interpolation, Pose};
+    use inbetween::app::editor::{Space, Tool};
+    use inbetween::app::gizmo::{Gizmo, Handle, Outline, ScreenView};
+    use inbetween::pick::pick;
+    use inbetween::stage::Camera;
+
+    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let dir = support::scratch("window_input", "input");
+    let report = dir.join("report.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+        .args(["play", "--validate", "--size", "1000x640", "--report"])
+        .arg(&report)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let read = || -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap()
+    };
+    // The layout settles over the first frames; the report says how many.
+    let mut r = serde_json::Value::Null;
+    for _ in 0..300 {
+        if report.exists() {
+            r = read();
+            if r["presented"].as_u64() >= Some(10) {
+                break;
+            }
+        }
+        pause(100);
+    }
+    assert!(
+        r["presented"].as_u64() >= Some(10),
+        "the window did not draw: {r}"
+    );
+    let f = |v: &serde_json::Value| v.as_f64().unwrap() as f32;
+    let vp: Vec<f32> = r["viewport"].as_array().unwrap().iter().map(f).collect();
+    let v3 = |v: &serde_json::Value| Vec3::new(f(&v[0]), f(&v[1]), f(&v[2]));
+    let view = ScreenView {
+        camera: Camera {
+            eye: v3(&r["camera"]["eye"]),
+            target: v3(&r["camera"]["target"]),
+            fov_y_deg: f(&r["camera"]["fov_deg"]),
+        },
+        min: Vec2::new(vp[0], vp[1]),
+        size: Vec2::new(vp[2], vp[3]),
+    };
+    // The upper arm: where its centre shows, and that it is what a click there hits.
+    let doc = inbetween::anim::file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let tl = &doc.timeline;
+    let node = tl.scene().index_of("upper_arm").unwrap();
+    let mut pose = Pose::new(tl.scene());
+    pose.update(tl, 0, Interpolation::Linear);
+    let center = view.project(pose.world(node).w_axis.truncate()).unwrap();
+    assert_eq!(pick(&pose, &view.ray(center)).map(|h| h.node), Some(node));
+    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
+    let window = window.lines().next().unwrap().to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    let at = |p: Vec2| [format!("{}", p.x.round()), format!("{}", p.y.round())];
+    let [x, y] = at(center);
+    xdotool(&["mousemove", "--window", &window, &x, &y, "click", "1"]);
+    pause(400);
+
+    // Its translate arrow along local x, grabbed 70% of the way out.
+    let start = tl.keyframe(0).unwrap().transforms()[node];
+    let parent = pose.world(tl.scene().nodes()[node].parent.unwrap());
+    let gizmo = Gizmo::new(Tool::Translate, Space::Local, parent, &start, &view);
+    let (from, to) = gizmo
+        .shapes(&view)
+        .into_iter()
+        .find_map(|s| match (s.handle, s.outline) {
+            (Handle::Axis(0), Outline::Arrow { from, to, .. }) => Some((from, to)),
+            _ => None,
+        })
+        .expect("an x arrow");
+    let grab = from + (to - from) * 0.7;
+    assert_eq!(gizmo.hit(&view, grab), Some(Handle::Axis(0)));
+    let dir = (to - from).normalize();
+    let [x, y] = at(grab);
+    xdotool(&["mousemove", "--window", &window, &x, &y, "mousedown", "1"]);
+    pause(200);
+    for step in 1..=8 {
+        let [x, y] = at(grab + dir * (10.0 * step as f32));
+        xdotool(&["mousemove", "--window", &window, &x, &y]);
+        pause(60);
+    }
+    xdotool(&["mouseup", "1"]);
+    pause(300);
+    xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
+    pause(300);
+    xdotool(&["key", "--clearmodifiers", "ctrl+q"]);
+    let mut waited = 0;
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        waited += 1;
+        if waited > 300 {
+            let _ = child.kill();
+            panic!("the window did not quit on Ctrl+Q");
+        }
+        pause(100);
+    };
+    let mut err = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+    assert!(status.success(), "{err}");
+    assert!(
+        !err.contains("vulkan error") && !err.contains("vulkan warning"),
+        "{err}"
+    );
+    let r = read();
+    assert_eq!(r["selected"], "upper_arm", "{r}");
+    assert_eq!(
+        r["redo"], "Move upper_arm",
+        "the drag moved it, undo took it back: {r}"
+    );
+    let t = v3(&r["transform"]["translation"]);
+    assert_eq!(t, start.translation, "{r}");
+    assert_eq!(r["dirty"], false);
+}
