@@ -132,7 +132,7 @@ fn dumps(c: &mut Criterion) {
 fn thousand_nodes() -> Document {
     let mut scene = Scene::new();
     let mesh = Mesh {
-        shape: Shape::Cube,
+        shape: Shape::Cube.into(),
         material: Material::new(Shader::Lambert),
     };
     let root = scene.add("grid", None, None).unwrap();

@@ -52,7 +52,7 @@ fn push_draws(
         };
         Some(Draw {
             model,
-            shape: mesh.shape,
+            mesh: mesh.shape,
             material: mesh.material,
             mark,
         })

@@ -6,7 +6,7 @@
 use std::f32::consts::{PI, TAU};
 use std::sync::OnceLock;
 
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 
 use crate::material::Shape;
 
@@ -17,15 +17,15 @@ pub struct Vertex {
     pub normal: [f32; 3],
 }
 
-/// CPU geometry of one shape.
-#[derive(Clone, Debug, Default)]
+/// CPU geometry of one mesh: triangles, counter-clockwise seen from outside.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Geometry {
     pub vertices: Vec<Vertex>,
     pub indices: Vec<u32>,
 }
 
 impl Geometry {
-    fn vertex(&mut self, p: Vec3, n: Vec3) -> u32 {
+    pub fn vertex(&mut self, p: Vec3, n: Vec3) -> u32 {
         self.vertices.push(Vertex {
             position: p.into(),
             normal: n.normalize().into(),
@@ -141,6 +141,46 @@ pub fn generate(shape: Shape) -> Geometry {
         }),
     }
     g
+}
+
+/// A mesh of the scene's own (imported, not one of the shapes), normalised
+/// into [-1, 1]^3 like the shapes, because every shader works in that model
+/// space: its bounds are centred and scaled uniformly so the longest side
+/// spans 2. `placement` maps the normalised mesh back onto the original, so
+/// drawing it at world × placement puts it exactly where it was.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomMesh {
+    pub name: String,
+    pub geometry: Geometry,
+    pub placement: Mat4,
+    /// Drawn from both sides (open meshes); otherwise back faces are culled.
+    pub two_sided: bool,
+}
+
+impl CustomMesh {
+    /// Normalises `geometry` (in its own units) into [-1, 1]^3.
+    pub fn normalized(name: &str, mut geometry: Geometry, two_sided: bool) -> CustomMesh {
+        let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
+        for v in &geometry.vertices {
+            let p = Vec3::from(v.position);
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        if geometry.vertices.is_empty() {
+            (lo, hi) = (Vec3::splat(-1.0), Vec3::ONE);
+        }
+        let center = (lo + hi) * 0.5;
+        let half = ((hi - lo).max_element() * 0.5).max(1e-12);
+        for v in &mut geometry.vertices {
+            v.position = ((Vec3::from(v.position) - center) / half).into();
+        }
+        CustomMesh {
+            name: name.to_string(),
+            geometry,
+            placement: Mat4::from_translation(center) * Mat4::from_scale(Vec3::splat(half)),
+            two_sided,
+        }
+    }
 }
 
 /// The geometry of a shape, generated on first use.

@@ -43,6 +43,29 @@ impl Shape {
     }
 }
 
+/// The triangles a mesh draws: one of the built-in shapes, or one of the
+/// scene's own meshes (imported), by its index in the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ShapeRef {
+    Builtin(Shape),
+    Custom(u32),
+}
+
+impl From<Shape> for ShapeRef {
+    fn from(s: Shape) -> ShapeRef {
+        ShapeRef::Builtin(s)
+    }
+}
+
+impl ShapeRef {
+    pub fn builtin(self) -> Option<Shape> {
+        match self {
+            ShapeRef::Builtin(s) => Some(s),
+            ShapeRef::Custom(_) => None,
+        }
+    }
+}
+
 /// The shaders in `glsl/`, one graphics pipeline each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -72,7 +72,7 @@ pub fn pick(pose: &Pose, ray: &Ray) -> Option<Hit> {
         if best.is_some_and(|(t, _)| enter > t) {
             break; // every later box starts behind the nearest hit
         }
-        if let Some(t) = nearest_triangle(geometry::shape(shape), o, d)
+        if let Some(t) = nearest_triangle(pose.geometry(shape), o, d)
             && best.is_none_or(|(b, _)| t < b)
         {
             best = Some((t, node));

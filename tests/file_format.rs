@@ -295,7 +295,7 @@ fn arb_timeline() -> impl Strategy<Value = Document> {
             let mut scene = Scene::new();
             for i in 0..n {
                 let mesh = (i % 2 == 0).then(|| inbetween::anim::Mesh {
-                    shape: Shape::ALL[i % Shape::ALL.len()],
+                    shape: Shape::ALL[i % Shape::ALL.len()].into(),
                     material: Material::new(shader),
                 });
                 scene

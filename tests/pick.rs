@@ -26,7 +26,7 @@ fn cameras() -> [Camera; 2] {
 
 fn mesh(shape: Shape) -> Option<Mesh> {
     Some(Mesh {
-        shape,
+        shape: shape.into(),
         material: Material::new(Shader::Lambert),
     })
 }

@@ -118,7 +118,7 @@ fn every_shape_and_shader_draws_something() {
             };
             let draw = Draw {
                 model,
-                shape,
+                mesh: shape.into(),
                 material: Material::new(shader),
                 mark: Mark::None,
             };
@@ -138,7 +138,7 @@ fn keyframed_motion_moves_the_pixels() {
     // A cube keyed at x = -1.5 (frame 0) and x = +1.5 (frame 20), and up by 1 at frame 30.
     let mut scene = Scene::new();
     let mesh = inbetween::anim::Mesh {
-        shape: Shape::Cube,
+        shape: Shape::Cube.into(),
         material: Material::new(Shader::Lambert),
     };
     scene.add("box", None, Some(mesh)).unwrap();
@@ -296,5 +296,55 @@ fn editor_marks_tint_the_marked_draw_and_ghosts_show_the_scene_through() {
     );
     let share = full(&mask(&img)) / full(&shape);
     assert!((0.4..0.6).contains(&share), "{share}");
+    assert_clean(gpu);
+}
+
+#[test]
+fn a_custom_mesh_draws_where_its_own_coordinates_put_it() {
+    use inbetween::anim::Mesh;
+    use inbetween::geometry::{self, CustomMesh, Geometry};
+    // A cube 1.2 units across, centred at (0.5, 0.2, 0), in its own units:
+    // normalised into [-1, 1]^3 with the placement that undoes it.
+    let mut g: Geometry = geometry::shape(Shape::Cube).clone();
+    for v in &mut g.vertices {
+        v.position = (Vec3::from(v.position) * 0.6 + Vec3::new(0.5, 0.2, 0.0)).into();
+    }
+    let custom = CustomMesh::normalized("box", g, false);
+    let mut scene = Scene::new();
+    let m = scene.add_mesh(custom);
+    scene
+        .add(
+            "box",
+            None,
+            Some(Mesh {
+                shape: inbetween::material::ShapeRef::Custom(m),
+                material: Material::new(Shader::Lambert),
+            }),
+        )
+        .unwrap();
+    let tl = Timeline::new(scene, vec![Transform::default()]).unwrap();
+    let mut pose = Pose::new(tl.scene());
+    pose.update(&tl, 0, Interpolation::Linear);
+    let mut draws = Vec::new();
+    framer::draws(&pose, &mut draws);
+    assert_eq!(draws.len(), 1);
+    let mut gpu = gpu(SIZE, SIZE);
+    gpu.set_custom_meshes(tl.scene().meshes()).unwrap();
+    let light = Vec3::new(2.0, 3.0, 5.0);
+    let custom_px = still(&mut gpu, &draws, light, 0.0);
+    // The same box as the built-in cube, moved and scaled there.
+    let builtin = Draw {
+        model: Mat4::from_translation(Vec3::new(0.5, 0.2, 0.0))
+            * Mat4::from_scale(Vec3::splat(0.6)),
+        ..sphere(Shader::Lambert)
+    };
+    let builtin = Draw {
+        mesh: Shape::Cube.into(),
+        ..builtin
+    };
+    let builtin_px = still(&mut gpu, &[builtin], light, 0.0);
+    let differ = mean_abs_diff(&custom_px, &builtin_px);
+    assert!(differ < 0.05, "{differ}");
+    assert!(mask(&custom_px).iter().filter(|m| **m).count() > 500);
     assert_clean(gpu);
 }

@@ -432,7 +432,7 @@ fn mesh(node: &str, m: MeshV1) -> Result<Mesh, String> {
             .map_err(|e| format!("node `{node}`: {e}"))?;
     }
     Ok(Mesh {
-        shape: m.shape,
+        shape: m.shape.into(),
         material,
     })
 }
@@ -447,7 +447,9 @@ fn to_file(doc: &Document) -> FileV1 {
         NodeV1 {
             name: n.name.clone(),
             mesh: n.mesh.map(|m| MeshV1 {
-                shape: m.shape,
+                // Version 1 has only the built-in shapes; nothing makes
+                // custom meshes until the importer, which brings version 2.
+                shape: m.shape.builtin().expect("a built-in shape"),
                 shader: m.material.shader,
                 params: Entries(
                     m.material

@@ -88,7 +88,7 @@ pub fn grid(spec: &Spec) -> Document {
         };
         count += 1;
         Some(Mesh {
-            shape,
+            shape: shape.into(),
             material: Material::new(shader),
         })
     };
@@ -181,7 +181,7 @@ mod tests {
                 .scene()
                 .nodes()
                 .iter()
-                .all(|n| n.mesh.unwrap().shape == Shape::Sphere)
+                .all(|n| n.mesh.unwrap().shape == Shape::Sphere.into())
         );
         // uneven spacing
         let f = key_frames(6);

@@ -1,11 +1,15 @@
 //! World matrices for drawing: the hierarchy flattened depth-first.
 
+use std::sync::Arc;
+
 use glam::{Affine3A, Mat4, Quat, Vec3, Vec3A};
 
 use super::curve::Interpolation;
 use super::overrides::Overrides;
 use super::scene::{Mesh, Scene};
 use super::timeline::Timeline;
+use crate::geometry::{self, CustomMesh, Geometry};
+use crate::material::ShapeRef;
 
 const NO_PARENT: u32 = u32::MAX;
 
@@ -19,6 +23,8 @@ pub struct Pose {
     /// One past the last node of each node's subtree.
     subtree_ends: Vec<usize>,
     meshes: Vec<Option<Mesh>>,
+    /// The scene's own meshes (shared with it).
+    custom: Vec<Arc<CustomMesh>>,
     revision: u64,
 }
 
@@ -38,6 +44,7 @@ impl Pose {
             .map(|n| n.parent.map_or(NO_PARENT, |p| p as u32))
             .collect();
         self.meshes = scene.nodes().iter().map(|n| n.mesh).collect();
+        self.custom = scene.meshes().to_vec();
         self.subtree_ends = (0..scene.len()).map(|i| scene.subtree(i).end).collect();
         self.revision = scene.revision();
     }
@@ -72,12 +79,33 @@ impl Pose {
         self.meshes.get(node).and_then(Option::as_ref)
     }
 
-    /// The nodes that have a mesh, in depth-first order: (node, world matrix, mesh).
+    /// The nodes that have a mesh, in depth-first order: (node, model
+    /// matrix, mesh). The model matrix is the node's world matrix, times the
+    /// placement of a custom mesh (see [`CustomMesh`]).
     pub fn draws(&self) -> impl Iterator<Item = (usize, Mat4, &Mesh)> {
-        self.meshes
-            .iter()
-            .enumerate()
-            .filter_map(|(i, m)| m.as_ref().map(|m| (i, Mat4::from(self.world[i]), m)))
+        self.meshes.iter().enumerate().filter_map(|(i, m)| {
+            m.as_ref().map(|m| {
+                let world = Mat4::from(self.world[i]);
+                let model = match m.shape {
+                    ShapeRef::Builtin(_) => world,
+                    ShapeRef::Custom(c) => world * self.custom[c as usize].placement,
+                };
+                (i, model, m)
+            })
+        })
+    }
+
+    /// The triangles a mesh draws, in its model space [-1, 1]^3.
+    pub fn geometry(&self, shape: ShapeRef) -> &Geometry {
+        match shape {
+            ShapeRef::Builtin(s) => geometry::shape(s),
+            ShapeRef::Custom(c) => &self.custom[c as usize].geometry,
+        }
+    }
+
+    /// The scene's own meshes this pose draws.
+    pub fn custom_meshes(&self) -> &[Arc<CustomMesh>] {
+        &self.custom
     }
 
     #[inline(always)]

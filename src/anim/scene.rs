@@ -1,17 +1,20 @@
 //! The scene hierarchy, declared once and shared by every keyframe.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{Mat4, Quat, Vec3};
 
 use super::rotation::euler_to_quat;
-use crate::material::{Material, Shape};
+use crate::geometry::CustomMesh;
+use crate::material::{Material, ShapeRef};
 
-/// A primitive shape with its material.
+/// What a node draws: a shape (built-in or one of the scene's own meshes)
+/// with its material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mesh {
-    pub shape: Shape,
+    pub shape: ShapeRef,
     pub material: Material,
 }
 
@@ -88,6 +91,12 @@ pub enum SceneError {
     Cycle { node: String, parent: String },
     #[error("there is no node {0}")]
     NoNode(usize),
+    #[error("node `{node}` draws mesh {mesh}, but the scene has {count} meshes")]
+    NoMesh {
+        node: String,
+        mesh: u32,
+        count: usize,
+    },
 }
 
 /// The node tree. Built with [`Scene::add`], which keeps depth-first order and
@@ -96,6 +105,9 @@ pub enum SceneError {
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
     nodes: Vec<Node>,
+    /// The scene's own meshes (imported), drawn by nodes through
+    /// `ShapeRef::Custom(index)`.
+    meshes: Vec<Arc<CustomMesh>>,
     /// One past the last node of each node's subtree.
     subtree_end: Vec<usize>,
     by_name: HashMap<String, usize>,
@@ -106,7 +118,7 @@ pub struct Scene {
 
 impl PartialEq for Scene {
     fn eq(&self, other: &Self) -> bool {
-        self.nodes == other.nodes
+        self.nodes == other.nodes && self.meshes == other.meshes
     }
 }
 
@@ -134,6 +146,18 @@ impl Scene {
         }
         if self.by_name.contains_key(name) {
             return Err(SceneError::DuplicateName(name.to_string()));
+        }
+        if let Some(Mesh {
+            shape: ShapeRef::Custom(m),
+            ..
+        }) = mesh
+            && m as usize >= self.meshes.len()
+        {
+            return Err(SceneError::NoMesh {
+                node: name.to_string(),
+                mesh: m,
+                count: self.meshes.len(),
+            });
         }
         let index = self.nodes.len();
         if let Some(p) = parent {
@@ -164,6 +188,29 @@ impl Scene {
 
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
+    }
+
+    /// The scene's own meshes, by index.
+    pub fn meshes(&self) -> &[Arc<CustomMesh>] {
+        &self.meshes
+    }
+
+    /// The name of a shape: a built-in's, or a custom mesh's.
+    pub fn shape_name(&self, shape: ShapeRef) -> &str {
+        match shape {
+            ShapeRef::Builtin(s) => s.name(),
+            ShapeRef::Custom(c) => self
+                .meshes
+                .get(c as usize)
+                .map_or("(missing mesh)", |m| m.name.as_str()),
+        }
+    }
+
+    /// Adds a mesh of the scene's own; nodes draw it as `ShapeRef::Custom(index)`.
+    pub fn add_mesh(&mut self, mesh: CustomMesh) -> u32 {
+        self.meshes.push(Arc::new(mesh));
+        self.revision = next_revision();
+        self.meshes.len() as u32 - 1
     }
 
     pub fn len(&self) -> usize {
@@ -241,6 +288,7 @@ impl Scene {
             + self.subtree_end.capacity() * std::mem::size_of::<usize>()
             + 2 * names
             + self.by_name.capacity() * (std::mem::size_of::<(String, usize)>() + 1)
+            + self.meshes.len() * std::mem::size_of::<Arc<CustomMesh>>()
     }
 
     /// `base`, or `base.001`, `base.002`, ... (as Blender names copies): the
@@ -278,6 +326,8 @@ pub enum Source {
 #[derive(Clone, Debug, Default)]
 pub struct TreeEdit {
     pub nodes: Vec<EditNode>,
+    /// The scene's own meshes, carried over as they are.
+    pub meshes: Vec<Arc<CustomMesh>>,
 }
 
 #[derive(Clone, Debug)]
@@ -289,9 +339,18 @@ pub struct EditNode {
 }
 
 impl TreeEdit {
+    /// No nodes yet, and the scene's meshes.
+    pub fn empty_of(scene: &Scene) -> TreeEdit {
+        TreeEdit {
+            nodes: Vec::new(),
+            meshes: scene.meshes.clone(),
+        }
+    }
+
     /// The scene as it is, every node from itself.
     pub fn of(scene: &Scene) -> TreeEdit {
         TreeEdit {
+            meshes: scene.meshes.clone(),
             nodes: scene
                 .nodes()
                 .iter()
@@ -335,7 +394,10 @@ impl TreeEdit {
                 None => roots.push(i),
             }
         }
-        let mut scene = Scene::new();
+        let mut scene = Scene {
+            meshes: self.meshes.clone(),
+            ..Scene::default()
+        };
         let mut sources = Vec::with_capacity(n);
         // Depth-first, iteratively: (entry, parent's index in the new scene).
         let mut stack: Vec<(usize, Option<usize>)> =

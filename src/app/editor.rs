@@ -933,7 +933,7 @@ impl Editor {
             name: name.clone(),
             parent,
             mesh: shape.map(|shape| Mesh {
-                shape,
+                shape: shape.into(),
                 material: Material::new(Shader::Lambert),
             }),
             source: Source::New(Transform::default()),
@@ -951,7 +951,7 @@ impl Editor {
             return Err("the scene needs at least one node".into());
         }
         let name = self.node_name(node).to_string();
-        let mut edit = TreeEdit::default();
+        let mut edit = TreeEdit::empty_of(scene);
         // Old index -> index in the edit, for the nodes that stay.
         let mut at = vec![usize::MAX; scene.len()];
         for (i, n) in scene.nodes().iter().enumerate() {

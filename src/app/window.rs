@@ -298,6 +298,7 @@ impl App {
         self.sync_capture(viewport.extent)?;
         let gpu = self.gpu.as_mut().expect("started");
         let ed = &self.editor;
+        gpu.set_custom_meshes(ed.doc().timeline.scene().meshes())?;
         self.framer
             .pose(&ed.doc().timeline, ed.frame(), ed.mode(), ed.overrides());
         self.framer.mark(Marks {

@@ -101,6 +101,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let started = Instant::now();
     let mut gpu = Headless::new(&args.gpu.options(), width, height, FRAMES_IN_FLIGHT)?;
     let reports = gpu.reports();
+    gpu.set_custom_meshes(tl.scene().meshes())?;
     let stage = Stage::for_document(&anim);
     let aspect = width as f32 / height as f32;
     let mut framer = Framer::new();

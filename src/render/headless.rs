@@ -52,6 +52,12 @@ impl Headless {
         self.renderer.as_ref().expect("built in new")
     }
 
+    /// Uploads the scene's own meshes (see [`Renderer::set_custom_meshes`]).
+    pub fn set_custom_meshes(&mut self, custom: &[Arc<crate::geometry::CustomMesh>]) -> Result<()> {
+        let r = self.renderer.as_mut().expect("built in new");
+        r.set_custom_meshes(&self.ctx, custom)
+    }
+
     /// Renders and submits one frame tagged `tag`; finished earlier frames
     /// come out through `done` (tag, RGBA8 sRGB pixels).
     pub fn render(

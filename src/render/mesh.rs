@@ -1,44 +1,57 @@
-//! The shapes' geometry (see [`crate::geometry`]) uploaded once to one
-//! device-local vertex buffer and one index buffer.
+//! The mesh registry: the six shapes' geometry (see [`crate::geometry`])
+//! and the scene's own meshes, uploaded together to one device-local vertex
+//! buffer and one index buffer. A draw names its mesh by [`ShapeRef`].
+
+use std::sync::Arc;
 
 use ash::vk;
 
 use super::context::Context;
 use super::error::Result;
 use super::memory::Buffer;
-use crate::geometry::{self, Vertex};
-use crate::material::Shape;
+use crate::geometry::{self, CustomMesh, Geometry, Vertex};
+use crate::material::{Shape, ShapeRef};
 
-/// Where one shape lies in the shared buffers.
+/// Where one mesh lies in the shared buffers.
 #[derive(Clone, Copy, Debug)]
 pub struct MeshRange {
     pub first_index: u32,
     pub index_count: u32,
     pub vertex_offset: i32,
+    /// Drawn from both sides (planes, open meshes).
+    pub two_sided: bool,
 }
 
-/// Every shape, uploaded once to device-local memory.
+/// Every shape, and the scene's meshes, in device-local memory.
 pub struct Meshes {
     pub vertices: Buffer,
     pub indices: Buffer,
-    ranges: [MeshRange; Shape::ALL.len()],
+    builtin: [MeshRange; Shape::ALL.len()],
+    custom: Vec<MeshRange>,
+    /// Which meshes `custom` holds (compared by identity).
+    uploaded: Vec<Arc<CustomMesh>>,
 }
 
 impl Meshes {
-    pub fn new(ctx: &Context) -> Result<Meshes> {
+    pub fn new(ctx: &Context, custom: &[Arc<CustomMesh>]) -> Result<Meshes> {
         let mut vertices: Vec<Vertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
-        let ranges = Shape::ALL.map(|shape| {
-            let g = geometry::shape(shape);
+        let mut add = |g: &Geometry, two_sided: bool| {
             let r = MeshRange {
                 first_index: indices.len() as u32,
                 index_count: g.indices.len() as u32,
                 vertex_offset: vertices.len() as i32,
+                two_sided,
             };
             vertices.extend_from_slice(&g.vertices);
             indices.extend_from_slice(&g.indices);
             r
-        });
+        };
+        let builtin = Shape::ALL.map(|s| add(geometry::shape(s), s == Shape::Plane));
+        let ranges = custom
+            .iter()
+            .map(|m| add(&m.geometry, m.two_sided))
+            .collect();
         let vertex_bytes: Vec<u8> = vertices
             .iter()
             .flat_map(|v| {
@@ -70,12 +83,28 @@ impl Meshes {
         Ok(Meshes {
             vertices,
             indices,
-            ranges,
+            builtin,
+            custom: ranges,
+            uploaded: custom.to_vec(),
         })
     }
 
-    pub fn range(&self, shape: Shape) -> MeshRange {
-        self.ranges[shape as usize]
+    /// Where a mesh is; None for a custom mesh that was not uploaded.
+    pub fn range(&self, shape: ShapeRef) -> Option<MeshRange> {
+        match shape {
+            ShapeRef::Builtin(s) => Some(self.builtin[s as usize]),
+            ShapeRef::Custom(c) => self.custom.get(c as usize).copied(),
+        }
+    }
+
+    /// These are the custom meshes uploaded (the same objects, in order).
+    pub fn holds(&self, custom: &[Arc<CustomMesh>]) -> bool {
+        self.uploaded.len() == custom.len()
+            && self
+                .uploaded
+                .iter()
+                .zip(custom)
+                .all(|(a, b)| Arc::ptr_eq(a, b))
     }
 
     pub fn destroy(self, ctx: &Context) {

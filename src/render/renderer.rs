@@ -2,6 +2,8 @@
 //! its pipeline, cull mode and push constant (model matrix + parameters).
 //! Knows nothing of keyframes: it draws a flat list of [`Draw`]s.
 
+use std::sync::Arc;
+
 use ash::vk;
 use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
@@ -13,13 +15,14 @@ use super::memory::Buffer;
 use super::mesh::Meshes;
 use super::noise::NoiseVolume;
 use super::pipeline::{Formats, Layouts, material_pipelines};
-use crate::material::{Material, Shape};
+use crate::geometry::CustomMesh;
+use crate::material::{Material, ShapeRef};
 
 /// One mesh to draw.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Draw {
     pub model: Mat4,
-    pub shape: Shape,
+    pub mesh: ShapeRef,
     pub material: Material,
     pub mark: Mark,
 }
@@ -103,7 +106,7 @@ impl Renderer {
             depth: DEPTH_FORMAT,
         };
         // Build in steps; on failure destroy what exists (Partial keeps it).
-        let meshes = Meshes::new(ctx)?;
+        let meshes = Meshes::new(ctx, &[])?;
         let noise = match NoiseVolume::new(ctx) {
             Ok(n) => n,
             Err(e) => {
@@ -201,6 +204,20 @@ impl Renderer {
         Ok(())
     }
 
+    /// Uploads the scene's own meshes, when they are not the ones uploaded
+    /// already (a pointer compare per mesh when they are). Waits for the
+    /// device before replacing the buffers: this happens when a document is
+    /// opened or imported, not per frame.
+    pub fn set_custom_meshes(&mut self, ctx: &Context, custom: &[Arc<CustomMesh>]) -> Result<()> {
+        if self.meshes.holds(custom) {
+            return Ok(());
+        }
+        let meshes = Meshes::new(ctx, custom)?;
+        ctx.wait_idle()?;
+        std::mem::replace(&mut self.meshes, meshes).destroy(ctx);
+        Ok(())
+    }
+
     pub fn frames_in_flight(&self) -> usize {
         self.slots.len()
     }
@@ -284,8 +301,11 @@ impl Renderer {
                     d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipelines[p]);
                     bound = Some(p);
                 }
-                // Planes are open: drawn from both sides. Everything else is closed.
-                let want = if draw.shape == Shape::Plane {
+                let Some(r) = self.meshes.range(draw.mesh) else {
+                    continue; // a custom mesh not uploaded: nothing to draw
+                };
+                // Planes and open meshes are drawn from both sides.
+                let want = if r.two_sided {
                     vk::CullModeFlags::NONE
                 } else {
                     vk::CullModeFlags::BACK
@@ -302,7 +322,6 @@ impl Renderer {
                     0,
                     &push.bytes(),
                 );
-                let r = self.meshes.range(draw.shape);
                 d.cmd_draw_indexed(cmd, r.index_count, 1, r.first_index, r.vertex_offset, 0);
             }
             d.cmd_end_rendering(cmd);

@@ -383,6 +383,15 @@ impl WindowRenderer {
         })
     }
 
+    /// Uploads the scene's own meshes (see [`Renderer::set_custom_meshes`]).
+    pub fn set_custom_meshes(
+        &mut self,
+        custom: &[std::sync::Arc<crate::geometry::CustomMesh>],
+    ) -> Result<()> {
+        let r = self.renderer.as_mut().expect("built");
+        r.set_custom_meshes(&self.ctx, custom)
+    }
+
     /// Starts a capture at `width` x `height`, replacing any earlier one.
     pub fn start_capture(&mut self, width: u32, height: u32) -> Result<()> {
         self.stop_capture();

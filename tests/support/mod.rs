@@ -89,7 +89,7 @@ pub fn frame<'a>(draws: &'a [Draw], light: Vec3, time: f32, aspect: f32) -> Fram
 pub fn sphere(shader: Shader) -> Draw {
     Draw {
         model: Mat4::IDENTITY,
-        shape: Shape::Sphere,
+        mesh: Shape::Sphere.into(),
         material: Material::new(shader),
         mark: Default::default(),
     }

@@ -204,7 +204,7 @@ fn row(
             Some(m) => format!(
                 "{}  ({} · {})",
                 node.name,
-                m.shape.name(),
+                scene.shape_name(m.shape),
                 m.material.shader.name()
             ),
             None => node.name.clone(),
