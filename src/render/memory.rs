@@ -143,9 +143,14 @@ impl Buffer {
 
 pub struct Image {
     pub raw: vk::Image,
+    /// All mip levels.
     pub view: vk::ImageView,
+    /// One view per mip level, when there are several.
+    pub mip_views: Vec<vk::ImageView>,
     pub format: vk::Format,
     pub extent: vk::Extent3D,
+    pub samples: vk::SampleCountFlags,
+    pub mips: u32,
     allocation: Allocation,
 }
 
@@ -157,6 +162,44 @@ pub struct ImageDesc<'a> {
     pub extent: vk::Extent3D,
     pub usage: vk::ImageUsageFlags,
     pub aspect: vk::ImageAspectFlags,
+    pub samples: vk::SampleCountFlags,
+    pub mips: u32,
+}
+
+impl<'a> ImageDesc<'a> {
+    /// A 2D image, one sample, one mip level.
+    pub fn d2(
+        name: &'a str,
+        format: vk::Format,
+        extent: vk::Extent2D,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+    ) -> Self {
+        ImageDesc {
+            name,
+            kind: vk::ImageType::TYPE_2D,
+            format,
+            extent: vk::Extent3D {
+                width: extent.width,
+                height: extent.height,
+                depth: 1,
+            },
+            usage,
+            aspect,
+            samples: vk::SampleCountFlags::TYPE_1,
+            mips: 1,
+        }
+    }
+
+    pub fn samples(mut self, samples: vk::SampleCountFlags) -> Self {
+        self.samples = samples;
+        self
+    }
+
+    pub fn mips(mut self, mips: u32) -> Self {
+        self.mips = mips.max(1);
+        self
+    }
 }
 
 impl Image {
@@ -165,9 +208,9 @@ impl Image {
             .image_type(d.kind)
             .format(d.format)
             .extent(d.extent)
-            .mip_levels(1)
+            .mip_levels(d.mips.max(1))
             .array_layers(1)
-            .samples(vk::SampleCountFlags::TYPE_1)
+            .samples(d.samples)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(d.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
@@ -202,22 +245,48 @@ impl Image {
         }
         .ctx(format!("binding memory of image {name}"))
         .and_then(|_| {
-            let view_info = vk::ImageViewCreateInfo::default()
-                .image(raw)
-                .view_type(view_type)
-                .format(d.format)
-                .subresource_range(subresource(d.aspect));
-            unsafe { ctx.device.create_image_view(&view_info, None) }
-                .ctx(format!("creating view of image {name}"))
+            let mips = d.mips.max(1);
+            let mut views = Vec::new();
+            let levels = if mips > 1 { 0..mips + 1 } else { 0..1 };
+            for level in levels {
+                // The first view has every level; then one per level.
+                let range = if level == 0 {
+                    subresource(d.aspect).level_count(mips)
+                } else {
+                    subresource(d.aspect).base_mip_level(level - 1)
+                };
+                let view_info = vk::ImageViewCreateInfo::default()
+                    .image(raw)
+                    .view_type(view_type)
+                    .format(d.format)
+                    .subresource_range(range);
+                match unsafe { ctx.device.create_image_view(&view_info, None) } {
+                    Ok(v) => views.push(v),
+                    Err(e) => {
+                        for v in views {
+                            unsafe { ctx.device.destroy_image_view(v, None) };
+                        }
+                        return Err(e).ctx(format!("creating a view of image {name}"));
+                    }
+                }
+            }
+            Ok(views)
         });
         match bound {
-            Ok(view) => {
+            Ok(mut views) => {
+                let view = views.remove(0);
                 ctx.namer.name(view, &format!("{name} view"));
+                for (i, v) in views.iter().enumerate() {
+                    ctx.namer.name(*v, &format!("{name} mip {i} view"));
+                }
                 Ok(Image {
                     raw,
                     view,
+                    mip_views: views,
                     format: d.format,
                     extent: d.extent,
+                    samples: d.samples,
+                    mips: d.mips.max(1),
                     allocation,
                 })
             }
@@ -229,9 +298,20 @@ impl Image {
         }
     }
 
+    /// The extent of a mip level.
+    pub fn mip_extent(&self, level: u32) -> vk::Extent2D {
+        vk::Extent2D {
+            width: (self.extent.width >> level).max(1),
+            height: (self.extent.height >> level).max(1),
+        }
+    }
+
     pub fn destroy(self, ctx: &Context) {
         // SAFETY: the caller guarantees the GPU no longer uses the image.
         unsafe {
+            for v in &self.mip_views {
+                ctx.device.destroy_image_view(*v, None);
+            }
             ctx.device.destroy_image_view(self.view, None);
             ctx.device.destroy_image(self.raw, None);
         }
@@ -239,7 +319,7 @@ impl Image {
     }
 }
 
-/// The whole of a single-mip, single-layer image.
+/// The first mip level of a single-layer image (the whole of a one-level image).
 pub fn subresource(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
     vk::ImageSubresourceRange::default()
         .aspect_mask(aspect)
@@ -247,15 +327,38 @@ pub fn subresource(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
         .layer_count(1)
 }
 
-/// One image memory barrier (synchronization2) recorded on its own.
-#[allow(clippy::too_many_arguments)]
+/// Every mip level of a single-layer image.
+pub fn all_levels(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange::default()
+        .aspect_mask(aspect)
+        .level_count(vk::REMAINING_MIP_LEVELS)
+        .layer_count(1)
+}
+
+/// Where an image is used: stages, access and layout, before or after a barrier.
+pub type Use = (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout);
+
+/// One image memory barrier (synchronization2) over every mip level,
+/// recorded on its own.
 pub fn image_barrier(
     ctx: &Context,
     cmd: vk::CommandBuffer,
     image: vk::Image,
     aspect: vk::ImageAspectFlags,
-    (src_stage, src_access, old): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
-    (dst_stage, dst_access, new): (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout),
+    from: Use,
+    to: Use,
+) {
+    range_barrier(ctx, cmd, image, all_levels(aspect), from, to);
+}
+
+/// One image memory barrier over some mip levels.
+pub fn range_barrier(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    range: vk::ImageSubresourceRange,
+    (src_stage, src_access, old): Use,
+    (dst_stage, dst_access, new): Use,
 ) {
     let barrier = [vk::ImageMemoryBarrier2::default()
         .src_stage_mask(src_stage)
@@ -267,7 +370,7 @@ pub fn image_barrier(
         .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .image(image)
-        .subresource_range(subresource(aspect))];
+        .subresource_range(range)];
     let dep = vk::DependencyInfo::default().image_memory_barriers(&barrier);
     // SAFETY: recording into a command buffer in the recording state.
     unsafe { ctx.device.cmd_pipeline_barrier2(cmd, &dep) };

@@ -42,6 +42,11 @@ impl NoiseVolume {
                     | vk::ImageUsageFlags::SAMPLED
                     | vk::ImageUsageFlags::TRANSFER_SRC,
                 aspect: vk::ImageAspectFlags::COLOR,
+                samples: vk::SampleCountFlags::TYPE_1,
+                // No mip levels: blitting them took 130 ms of start-up on
+                // lavapipe; the shaders fade their finest octaves by
+                // screen-space derivatives instead (noise_aa in shading.glsl).
+                mips: 1,
             },
         )?;
         let filled = generate(ctx, &image);

@@ -106,25 +106,23 @@ impl Offscreen {
         };
         let color = Image::new(
             ctx,
-            &ImageDesc {
-                name: &format!("offscreen colour {i}"),
-                kind: vk::ImageType::TYPE_2D,
+            &ImageDesc::d2(
+                &format!("offscreen colour {i}"),
                 format,
-                extent: extent3,
-                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-                aspect: vk::ImageAspectFlags::COLOR,
-            },
+                extent,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                vk::ImageAspectFlags::COLOR,
+            ),
         )?;
         let depth = Image::new(
             ctx,
-            &ImageDesc {
-                name: &format!("offscreen depth {i}"),
-                kind: vk::ImageType::TYPE_2D,
-                format: DEPTH_FORMAT,
-                extent: extent3,
-                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
-                aspect: vk::ImageAspectFlags::DEPTH,
-            },
+            &ImageDesc::d2(
+                &format!("offscreen depth {i}"),
+                DEPTH_FORMAT,
+                extent,
+                vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                vk::ImageAspectFlags::DEPTH,
+            ),
         );
         let depth = match depth {
             Ok(d) => d,

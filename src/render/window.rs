@@ -187,18 +187,13 @@ impl WindowRenderer {
             if let Some(s) = &self.swapchain {
                 f.depth = Some(Image::new(
                     &self.ctx,
-                    &ImageDesc {
-                        name: &format!("window depth {i}"),
-                        kind: vk::ImageType::TYPE_2D,
-                        format: DEPTH_FORMAT,
-                        extent: vk::Extent3D {
-                            width: s.extent.width,
-                            height: s.extent.height,
-                            depth: 1,
-                        },
-                        usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
-                        aspect: vk::ImageAspectFlags::DEPTH,
-                    },
+                    &ImageDesc::d2(
+                        &format!("window depth {i}"),
+                        DEPTH_FORMAT,
+                        s.extent,
+                        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                        vk::ImageAspectFlags::DEPTH,
+                    ),
                 )?);
             }
         }
