@@ -154,6 +154,7 @@ fn thousand_nodes() -> Document {
         timeline: tl,
         camera: None,
         light: None,
+        sky: None,
     }
 }
 

@@ -15,8 +15,8 @@ void main() {
 
     float t = shader_time() * speed;
     vec3 p = v_model * scale * 0.4;
-    float a = fbm(noise(p + vec3(t, 0.0, t * 0.5)));
-    float b = fbm(noise(p.zxy * 1.7 + vec3(0.0, t * 0.8, -t * 0.3)));
+    float a = fbm(noise_aa(p + vec3(t, 0.0, t * 0.5)));
+    float b = fbm(noise_aa(p.zxy * 1.7 + vec3(0.0, t * 0.8, -t * 0.3)));
     float density = mix(a, b, 0.35 + 0.15 * sin(t * 2.0));
     float edge = 1.0 - coverage;
     float c = smoothstep(edge - softness * 0.5, edge + softness * 0.5, density);

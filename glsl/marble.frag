@@ -17,12 +17,16 @@ void main() {
     vec3 p = v_model * scale;
     vec3 flow = vec3(t * 0.12, t * 0.05, -t * 0.04);
     // Smooth fractal noise bends the bands, a creased octave adds wiggles.
-    vec4 n = noise(p * 0.25 + flow);
-    vec4 fine = noise(p * 0.6 - flow);
+    vec4 n = noise_aa(p * 0.25 + flow);
+    vec4 fine = noise_aa(p * 0.6 - flow);
     float warp = fbm(n) - 0.5 + 0.35 * (creased(fine, 0.5) - 0.25);
     float phase = (p.x + 0.5 * p.y + 0.25 * p.z) * 3.0 + turbulence * warp * 1.3;
-    float v = pow(1.0 - abs(sin(phase)), sharpness * 1.5);
-    float v2 = pow(1.0 - abs(sin(phase * 2.7 + 1.3)), sharpness * 3.0) * 0.4;
+    // Veins thinner than the pixels they cross would alias: where the phase
+    // changes fast across a pixel, widen them and lower their contrast.
+    float w = fwidth(phase);
+    float soften = 1.0 / (1.0 + w * sharpness);
+    float v = pow(1.0 - abs(sin(phase)), sharpness * 1.5 * soften) * soften;
+    float v2 = pow(1.0 - abs(sin(phase * 2.7 + 1.3)), sharpness * 3.0 * soften) * 0.4 * soften * soften;
     vec3 albedo = mix(base, vein, clamp(v + v2, 0.0, 1.0));
     // a faint cloudiness in the stone itself
     albedo *= 0.92 + 0.16 * fbm(fine);

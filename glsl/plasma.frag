@@ -15,8 +15,8 @@ void main() {
 
     float t = shader_time() * speed;
     vec3 p = v_model * scale * 0.3;
-    vec4 a = noise(p + vec3(t * 0.11, -t * 0.07, t * 0.05));
-    vec4 b = noise(p.yzx * 1.3 + vec3(-t * 0.09, t * 0.06, t * 0.1));
+    vec4 a = noise_aa(p + vec3(t * 0.11, -t * 0.07, t * 0.05));
+    vec4 b = noise_aa(p.yzx * 1.3 + vec3(-t * 0.09, t * 0.06, t * 0.1));
     // distance to the zero crossing of each field, two octaves each
     float da = abs(a.r + a.g - 1.0);
     float db = abs(b.r + b.g - 1.0);

@@ -1,4 +1,5 @@
-// Fragment-shader helpers: inputs from mesh.vert, noise lookups, lighting.
+// Fragment-shader helpers: inputs from mesh.vert, noise lookups, lighting,
+// and emit(), which every material shader ends with.
 #include "common.glsl"
 
 layout(location = 0) in vec3 v_world;
@@ -16,11 +17,38 @@ layout(location = 0) out vec4 out_color;
 #define SCALAR_2 (pc.params[2].x)
 #define SCALAR_3 (pc.params[2].y)
 #define SCALAR_4 (pc.params[2].z)
+#define SCALAR_5 (pc.params[2].w)
+
+// The object's noise seed (slot 12): the `seed` parameter, or when that is
+// 0 a hash of the node's name (filled in per draw, see src/framer.rs).
+#define DRAW_SEED (pc.params[3].x)
 
 float shader_time() { return frame.time.x; }
 
+// Where this object's noise starts: a per-object offset into the tiling
+// volume, so two objects with the same parameters look different.
+vec3 seed_offset() {
+    float s = DRAW_SEED;
+    return fract(vec3(s * 0.1031, s * 0.1133, s * 0.0973) + vec3(0.31, 0.57, 0.83));
+}
+
 // The noise volume at a point; one unit of p spans the whole (tiling) volume.
-vec4 noise(vec3 p) { return texture(noise_volume, p); }
+vec4 noise(vec3 p) { return texture(noise_volume, p + seed_offset()); }
+
+// How much of each octave to keep where it is finer than the pixels: an
+// octave whose period covers less than about two pixels fades to its mean,
+// so small or distant objects do not speckle. `p` is the lookup point, 128
+// texels per unit, the red octave 4 cells per unit and each next one twice.
+vec4 octave_weights(vec3 p) {
+    float cells_per_pixel = length(fwidth(p)) * 4.0;
+    vec4 per_pixel = cells_per_pixel * vec4(1.0, 2.0, 4.0, 8.0);
+    return clamp(2.0 - 2.0 * per_pixel, 0.0, 1.0);
+}
+
+// noise() with its too-fine octaves faded to their mean.
+vec4 noise_aa(vec3 p) {
+    return 0.5 + (noise(p) - 0.5) * octave_weights(p);
+}
 
 // The four octaves of a sample summed, each channel already at half the
 // amplitude of the one before: fractal noise around 0.5, about in [0, 1].
@@ -41,19 +69,79 @@ vec3 surface_normal() {
 vec3 to_light() { return normalize(frame.light_pos.xyz - v_world); }
 vec3 to_eye() { return normalize(frame.camera_pos.xyz - v_world); }
 
-// Diffuse lighting with a little ambient, for a surface colour.
+// How much of the point light reaches this point: the shadow map with a
+// 3x3 percentage-closer filter (each tap a 2x2 hardware compare). The lookup
+// point is pushed off the surface along its normal, in proportion to the
+// texel size and the grazing angle, which keeps acne away without the
+// detachment of a large constant bias.
+float light_visibility() {
+    if (frame.light_pos.w < 0.5) {
+        return 1.0;
+    }
+    vec3 n = surface_normal();
+    vec3 l = to_light();
+    float texel = frame.time.y;
+    float grazing = 1.0 - max(dot(n, l), 0.0);
+    float dist = length(frame.light_pos.xyz - v_world);
+    vec3 p = v_world + n * dist * texel * (1.5 + 3.0 * grazing);
+    vec4 s = frame.shadow * vec4(p, 1.0);
+    if (s.w <= 0.0) {
+        return 1.0;
+    }
+    s.xyz /= s.w;
+    vec2 uv = s.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || s.z > 1.0) {
+        return 1.0;
+    }
+    float sum = 0.0;
+    for (int y = -1; y <= 1; y++) {
+        for (int x = -1; x <= 1; x++) {
+            sum += texture(shadow_map, vec3(uv + vec2(x, y) * texel * 1.5, s.z));
+        }
+    }
+    return sum / 9.0;
+}
+
+// Hemisphere ambient: the sky's colour from above, the ground's from below.
+vec3 ambient(vec3 n) {
+    float up = n.y * 0.5 + 0.5;
+    vec3 sky = mix(frame.sky_horizon.rgb, frame.sky_zenith.rgb, 0.5);
+    return mix(frame.ground.rgb, sky, up) * 0.45;
+}
+
+// Lit surface colour: hemisphere ambient plus the point light, shadowed.
 vec3 diffuse(vec3 albedo) {
-    float d = max(dot(surface_normal(), to_light()), 0.0);
-    return albedo * (0.12 + 0.88 * d);
+    vec3 n = surface_normal();
+    float d = max(dot(n, to_light()), 0.0);
+    return albedo * (ambient(n) + frame.light_color.rgb * d * light_visibility());
+}
+
+// Blinn-Phong highlight, in the light's colour, shadowed.
+vec3 highlight(float shininess) {
+    vec3 n = surface_normal();
+    vec3 l = to_light();
+    vec3 h = normalize(l + to_eye());
+    float s = dot(n, l) > 0.0 ? pow(max(dot(n, h), 0.0), shininess) : 0.0;
+    return frame.light_color.rgb * s * light_visibility();
+}
+
+// Distance fog toward the horizon colour: far surfaces (the edges of the
+// floor) melt into the sky instead of ending in a hard line.
+vec3 fogged(vec3 color) {
+    float d = length(frame.camera_pos.xyz - v_world);
+    float f = smoothstep(frame.fog.x, frame.fog.y, d);
+    return mix(color, frame.sky_horizon.rgb, f);
 }
 
 // The editor's mark on this draw (slot 15): 1 under the cursor, 2 selected,
 // 3 an onion-skin ghost. 0 everywhere else, and in every render.
 #define DRAW_MARK (pc.params[3].w)
 
-// Writes the shaded colour, with the editor's mark: a rim tint for the node
-// under the cursor and the selected one, a see-through tint for ghosts.
+// Writes the shaded colour (linear radiance; emissive shaders go above 1),
+// fogged, with the editor's mark: a rim tint for the node under the cursor
+// and the selected one, a see-through tint for ghosts.
 void emit(vec3 color) {
+    color = fogged(color);
     float mark = DRAW_MARK;
     if (mark > 2.5) {
         // Every other pixel, like a screen door, so the scene shows through.
@@ -68,12 +156,4 @@ void emit(vec3 color) {
         color = mix(color, tint, selected ? 0.15 + 0.75 * rim : 0.06 + 0.4 * rim);
     }
     out_color = vec4(color, 1.0);
-}
-
-// Blinn-Phong highlight.
-float highlight(float shininess) {
-    vec3 n = surface_normal();
-    vec3 l = to_light();
-    vec3 h = normalize(l + to_eye());
-    return dot(n, l) > 0.0 ? pow(max(dot(n, h), 0.0), shininess) : 0.0;
 }

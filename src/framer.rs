@@ -4,6 +4,7 @@
 //! frame captured in the window is the frame `render` writes.
 
 use crate::anim::{Interpolation, Overrides, Pose, Timeline};
+use crate::material::SEED_SLOT;
 use crate::render::{Draw, FrameParams, Mark};
 use crate::stage::{Camera, Stage};
 
@@ -19,7 +20,7 @@ pub struct Marks {
 /// the depth buffer makes the order otherwise irrelevant).
 pub fn draws(pose: &Pose, out: &mut Vec<Draw>) {
     out.clear();
-    push_draws(pose, &Marks::default(), None, out);
+    push_draws(pose, &Marks::default(), &[], None, out);
     sort(out);
 }
 
@@ -27,11 +28,22 @@ fn sort(out: &mut [Draw]) {
     out.sort_by_key(|d| d.material.shader as u8);
 }
 
+/// A node's noise seed when its material leaves `seed` at 0: a hash of its
+/// name (FNV-1a), in 1..=997, so the same name always looks the same.
+pub fn name_seed(name: &str) -> f32 {
+    let h = name.bytes().fold(0x811c_9dc5u32, |h, b| {
+        (h ^ b as u32).wrapping_mul(0x0100_0193)
+    });
+    (h % 997 + 1) as f32
+}
+
 /// Appends the draws of `pose` (only of nodes in `only`, when given), each
-/// marked as `marks` says.
+/// marked as `marks` says, with its seed from `seeds` when its material has
+/// none of its own.
 fn push_draws(
     pose: &Pose,
     marks: &Marks,
+    seeds: &[f32],
     only: Option<(std::ops::Range<usize>, Mark)>,
     out: &mut Vec<Draw>,
 ) {
@@ -50,17 +62,18 @@ fn push_draws(
             None if within(n, marks.hover, ends) => Mark::Hover,
             None => Mark::None,
         };
+        let mut material = mesh.material;
+        if material.params[SEED_SLOT] == 0.0 {
+            material.params[SEED_SLOT] = seeds.get(n).copied().unwrap_or(0.0);
+        }
         Some(Draw {
             model,
             mesh: mesh.shape,
-            material: mesh.material,
+            material,
             mark,
         })
     }));
 }
-
-/// Background of every frame.
-pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
 
 /// Poses a timeline and hands the renderer its draws. Reuses its buffers
 /// from frame to frame.
@@ -71,6 +84,9 @@ pub struct Framer {
     draws: Vec<Draw>,
     ghosts: Vec<Draw>,
     marks: Marks,
+    /// Each node's name seed, and the scene revision they were made for.
+    seeds: Vec<f32>,
+    seeds_for: u64,
 }
 
 impl Framer {
@@ -82,6 +98,15 @@ impl Framer {
     /// local transforms of the nodes they name.
     pub fn pose(&mut self, tl: &Timeline, frame: u32, mode: Interpolation, overrides: &Overrides) {
         self.pose.update_with(tl, frame, mode, overrides);
+        self.name_seeds(tl);
+    }
+
+    fn name_seeds(&mut self, tl: &Timeline) {
+        let scene = tl.scene();
+        if self.seeds_for != scene.revision() || self.seeds.len() != scene.len() {
+            self.seeds = scene.nodes().iter().map(|n| name_seed(&n.name)).collect();
+            self.seeds_for = scene.revision();
+        }
     }
 
     /// Marks the hovered and selected nodes in the next draws.
@@ -103,27 +128,35 @@ impl Framer {
             return;
         };
         let range = tl.scene().subtree(node);
+        self.name_seeds(tl);
         for &f in frames {
             self.ghost.update(tl, f, mode);
             let only = Some((range.clone(), Mark::Ghost));
-            push_draws(&self.ghost, &Marks::default(), only, &mut self.ghosts);
+            push_draws(
+                &self.ghost,
+                &Marks::default(),
+                &self.seeds,
+                only,
+                &mut self.ghosts,
+            );
         }
     }
 
-    /// The current pose seen through `camera` at `aspect`, lit from `light`,
-    /// at shader time `time`; with `marks`, the editor's marks and ghosts.
+    /// The current pose seen through `camera` at `aspect`, on `stage` (its
+    /// light, sky and bounds), at shader time `time`; with `marks`, the
+    /// editor's marks and ghosts.
     pub fn params(
         &mut self,
         camera: &Camera,
         aspect: f32,
-        light: glam::Vec3,
+        stage: &Stage,
         time: f32,
         marks: bool,
     ) -> FrameParams<'_> {
         self.draws.clear();
         let none = Marks::default();
         let m = if marks { &self.marks } else { &none };
-        push_draws(&self.pose, m, None, &mut self.draws);
+        push_draws(&self.pose, m, &self.seeds, None, &mut self.draws);
         if marks {
             self.draws.extend_from_slice(&self.ghosts);
         }
@@ -132,9 +165,11 @@ impl Framer {
             view: camera.view(),
             proj: camera.proj(aspect),
             eye: camera.eye,
-            light,
+            light: stage.light,
+            sky: stage.sky,
+            bounds: stage.bounds,
             time,
-            clear: CLEAR,
+            clear: crate::render::renderer::CLEAR,
             draws: &self.draws,
         }
     }
@@ -151,7 +186,7 @@ impl Framer {
     ) -> FrameParams<'_> {
         self.pose(tl, frame, mode, &Overrides::NONE);
         let camera = stage.camera(aspect);
-        self.params(&camera, aspect, stage.light, frame as f32 / tl.fps(), false)
+        self.params(&camera, aspect, stage, frame as f32 / tl.fps(), false)
     }
 
     pub fn current_pose(&self) -> &Pose {

@@ -82,6 +82,9 @@ pub enum Shader {
     Lava,
     /// An electric plasma shell with a rim glow (extra credit).
     Plasma,
+    /// A volumetric flame: noise ray-marched inside the node's box, added
+    /// on top of the scene (beyond the spec).
+    Flame,
 }
 
 /// How a parameter is edited and validated.
@@ -91,6 +94,8 @@ pub enum ParamKind {
     Color,
     /// One slot, within the range (the editor's slider range; files may not exceed it).
     Scalar { min: f32, max: f32 },
+    /// One slot, 0 (off) or 1 (on): a checkbox.
+    Toggle,
 }
 
 /// One named parameter of a shader.
@@ -109,7 +114,7 @@ impl ParamSpec {
     pub fn len(&self) -> usize {
         match self.kind {
             ParamKind::Color => 3,
-            ParamKind::Scalar { .. } => 1,
+            ParamKind::Scalar { .. } | ParamKind::Toggle => 1,
         }
     }
 
@@ -145,11 +150,33 @@ const fn scalar(
     }
 }
 
+const fn toggle(name: &'static str, offset: usize, on: bool, help: &'static str) -> ParamSpec {
+    ParamSpec {
+        name,
+        kind: ParamKind::Toggle,
+        offset,
+        default: [if on { 1.0 } else { 0.0 }, 0.0, 0.0],
+        help,
+    }
+}
+
+/// Every noise shader's seed: which part of the noise the object shows.
+const SEED: ParamSpec = scalar(
+    "seed",
+    SEED_SLOT,
+    0.0,
+    0.0,
+    1000.0,
+    "where in the noise this object starts; 0: from the node's name",
+);
+
 /// Number of parameter floats that travel in the push constant (four vec4s).
 pub const PARAM_SLOTS: usize = 16;
-/// Slots a material may use; the renderer fills the rest per draw (the
-/// editor's mark in the last one).
-pub const MATERIAL_SLOTS: usize = 14;
+/// Slots a material may use; the renderer fills the last one per draw (the
+/// editor's mark).
+pub const MATERIAL_SLOTS: usize = 15;
+/// Where every noise shader keeps its `seed`.
+pub const SEED_SLOT: usize = 12;
 
 // Slot layout shared by every shader (see glsl/common.glsl):
 //   0..3 colour A, 3 scalar, 4..7 colour B, 7 scalar, 8..16 scalars.
@@ -178,7 +205,14 @@ const FIRE: &[ParamSpec] = &[
         "strength of the recursive distortion",
     ),
     scalar("crease", 9, 0.5, 0.0, 1.0, "where abs() folds the noise"),
-    scalar("intensity", 10, 1.4, 0.1, 4.0, "brightness of the flame"),
+    scalar("intensity", 10, 1.4, 0.1, 8.0, "brightness of the flame"),
+    toggle(
+        "world_up",
+        11,
+        false,
+        "flames rise toward the world's up, not the model's +y (off: the spec's model space)",
+    ),
+    SEED,
 ];
 
 const CLOUDS: &[ParamSpec] = &[
@@ -195,6 +229,7 @@ const CLOUDS: &[ParamSpec] = &[
     scalar("scale", 7, 1.0, 0.1, 4.0, "cloud size (noise frequency)"),
     scalar("coverage", 8, 0.5, 0.0, 1.0, "share of the sky under cloud"),
     scalar("softness", 9, 0.25, 0.01, 1.0, "width of the cloud edges"),
+    SEED,
 ];
 
 const MARBLE: &[ParamSpec] = &[
@@ -204,6 +239,7 @@ const MARBLE: &[ParamSpec] = &[
     scalar("scale", 7, 1.0, 0.1, 4.0, "vein spacing"),
     scalar("turbulence", 8, 3.0, 0.0, 8.0, "how much the veins wander"),
     scalar("sharpness", 9, 4.0, 1.0, 16.0, "how thin the veins are"),
+    SEED,
 ];
 
 const LAVA: &[ParamSpec] = &[
@@ -220,6 +256,7 @@ const LAVA: &[ParamSpec] = &[
         "share of the surface under crust",
     ),
     scalar("glow", 9, 2.0, 0.0, 6.0, "brightness of the melt"),
+    SEED,
 ];
 
 const PLASMA: &[ParamSpec] = &[
@@ -229,16 +266,49 @@ const PLASMA: &[ParamSpec] = &[
     scalar("scale", 7, 1.5, 0.1, 4.0, "arc density"),
     scalar("thickness", 8, 0.06, 0.005, 0.3, "arc width"),
     scalar("rim", 9, 1.5, 0.0, 4.0, "strength of the rim glow"),
+    SEED,
+];
+
+const FLAME: &[ParamSpec] = &[
+    color("color1", 0, [1.0, 0.75, 0.3], "the hot core"),
+    scalar(
+        "speed",
+        3,
+        1.0,
+        0.0,
+        4.0,
+        "how fast the flame rises and flickers",
+    ),
+    color("color2", 4, [0.9, 0.18, 0.02], "the cooler edge"),
+    scalar("scale", 7, 1.0, 0.1, 4.0, "noise frequency in model space"),
+    scalar("turbulence", 8, 0.5, 0.0, 2.0, "how much the flame is torn"),
+    scalar("intensity", 9, 3.0, 0.1, 16.0, "brightness (emission)"),
+    scalar(
+        "steps",
+        10,
+        24.0,
+        4.0,
+        96.0,
+        "ray-march steps per pixel (cost)",
+    ),
+    toggle(
+        "world_up",
+        11,
+        true,
+        "the flame rises toward the world's up, not the model's +y",
+    ),
+    SEED,
 ];
 
 impl Shader {
-    pub const ALL: [Shader; 6] = [
+    pub const ALL: [Shader; 7] = [
         Shader::Lambert,
         Shader::Fire,
         Shader::Clouds,
         Shader::Marble,
         Shader::Lava,
         Shader::Plasma,
+        Shader::Flame,
     ];
 
     pub fn name(self) -> &'static str {
@@ -249,6 +319,7 @@ impl Shader {
             Shader::Marble => "marble",
             Shader::Lava => "lava",
             Shader::Plasma => "plasma",
+            Shader::Flame => "flame",
         }
     }
 
@@ -261,6 +332,7 @@ impl Shader {
             Shader::Marble => MARBLE,
             Shader::Lava => LAVA,
             Shader::Plasma => PLASMA,
+            Shader::Flame => FLAME,
         }
     }
 
@@ -315,10 +387,17 @@ impl Material {
             return Err(match p.kind {
                 ParamKind::Color => format!("parameter `{name}` is a colour: give [r, g, b]"),
                 ParamKind::Scalar { .. } => format!("parameter `{name}` is a single number"),
+                ParamKind::Toggle => format!("parameter `{name}` is on or off: 1 or 0"),
             });
         }
+        if p.kind == ParamKind::Toggle && value[0] != 0.0 && value[0] != 1.0 {
+            return Err(format!(
+                "parameter `{name}` = {} is neither 0 (off) nor 1 (on)",
+                value[0]
+            ));
+        }
         let (lo, hi) = match p.kind {
-            ParamKind::Color => (0.0, 1.0),
+            ParamKind::Color | ParamKind::Toggle => (0.0, 1.0),
             ParamKind::Scalar { min, max } => (min, max),
         };
         if let Some(v) = value.iter().find(|v| !(lo..=hi).contains(*v)) {

@@ -5,6 +5,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::anim::{Document, Interpolation, Pose, Timeline};
+use crate::render::{Light, Sky};
 
 /// A perspective camera looking at a target.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -123,16 +124,17 @@ pub fn animation_bounds(tl: &Timeline) -> (Vec3, Vec3) {
     out.unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)))
 }
 
-/// Camera and light of a document: the file's, or a camera framing the
-/// bounds of the scene over all keyframes (at whatever aspect the picture
-/// has) and a light above, in front and to the right of it.
+/// Camera, light and sky of a document: the file's, or a camera framing
+/// the bounds of the scene over all keyframes (at whatever aspect the
+/// picture has) and a white light above, in front and to the right of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stage {
     /// The document's own camera, if it has one.
     pub camera: Option<Camera>,
     /// Bounds of every mesh over every keyframe.
     pub bounds: (Vec3, Vec3),
-    pub light: Vec3,
+    pub light: Light,
+    pub sky: Sky,
 }
 
 impl Stage {
@@ -144,18 +146,30 @@ impl Stage {
             fov_y_deg: c.fov_deg,
         });
         let light = match doc.light {
-            Some(l) => l.position.into(),
+            Some(l) => Light {
+                position: l.position.into(),
+                color: Vec3::from(l.color) * l.intensity,
+            },
             None => {
                 let (lo, hi) = bounds;
                 let c = (lo + hi) * 0.5;
                 let r = (hi - lo).length().max(1.0);
-                c + Vec3::new(0.8 * r, 1.5 * r, 1.2 * r)
+                Light {
+                    position: c + Vec3::new(0.8 * r, 1.5 * r, 1.2 * r),
+                    color: Vec3::ONE,
+                }
             }
         };
+        let sky = doc.sky.unwrap_or_default();
         Stage {
             camera,
             bounds,
             light,
+            sky: Sky {
+                zenith: sky.zenith.into(),
+                horizon: sky.horizon.into(),
+                ground: sky.ground.into(),
+            },
         }
     }
 

@@ -321,6 +321,7 @@ fn arb_timeline() -> impl Strategy<Value = Document> {
                 timeline: tl,
                 camera: None,
                 light: None,
+                sky: None,
             }
         })
 }

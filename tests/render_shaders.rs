@@ -266,7 +266,16 @@ fn editor_marks_tint_the_marked_draw_and_ghosts_show_the_scene_through() {
     let mut change = Vec::new();
     for mark in [Mark::Hover, Mark::Selected] {
         let img = still(&mut gpu, &[Draw { mark, ..plain }], light, 0.0);
-        assert_eq!(mask(&img), shape, "{mark:?}: the same silhouette");
+        // The same silhouette (but for anti-aliased edge pixels).
+        let differ = mask(&img)
+            .iter()
+            .zip(&shape)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(
+            (differ as f32) < full(&shape) * 0.02,
+            "{mark:?}: {differ} pixels differ"
+        );
         // warmer: red up against blue
         let warm = |img: &[u8]| {
             img.chunks(4)

@@ -26,6 +26,64 @@ fn default_fov() -> f32 {
 #[serde(deny_unknown_fields)]
 pub struct LightSpec {
     pub position: [f32; 3],
+    /// Linear RGB.
+    #[serde(default = "white", skip_serializing_if = "is_white")]
+    pub color: [f32; 3],
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub intensity: f32,
+}
+
+fn white() -> [f32; 3] {
+    [1.0; 3]
+}
+
+fn is_white(c: &[f32; 3]) -> bool {
+    *c == [1.0; 3]
+}
+
+fn one() -> f32 {
+    1.0
+}
+
+fn is_one(v: &f32) -> bool {
+    *v == 1.0
+}
+
+/// The background and the ambient light: a gradient sky (linear RGB).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SkySpec {
+    #[serde(default = "SkySpec::default_zenith")]
+    pub zenith: [f32; 3],
+    #[serde(default = "SkySpec::default_horizon")]
+    pub horizon: [f32; 3],
+    #[serde(default = "SkySpec::default_ground")]
+    pub ground: [f32; 3],
+}
+
+impl SkySpec {
+    fn default_zenith() -> [f32; 3] {
+        [0.16, 0.3, 0.62]
+    }
+
+    fn default_horizon() -> [f32; 3] {
+        [0.58, 0.64, 0.72]
+    }
+
+    fn default_ground() -> [f32; 3] {
+        [0.2, 0.18, 0.16]
+    }
+}
+
+impl Default for SkySpec {
+    /// A clear day's blue over a pale horizon, warm grey ground.
+    fn default() -> Self {
+        SkySpec {
+            zenith: SkySpec::default_zenith(),
+            horizon: SkySpec::default_horizon(),
+            ground: SkySpec::default_ground(),
+        }
+    }
 }
 
 /// The hierarchy with its meshes, the keyframes, and the stage settings.
@@ -34,4 +92,6 @@ pub struct Document {
     pub timeline: Timeline,
     pub camera: Option<CameraSpec>,
     pub light: Option<LightSpec>,
+    /// None: the default sky.
+    pub sky: Option<SkySpec>,
 }

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::curve::Tangents;
-use super::document::{CameraSpec, Document, LightSpec};
+use super::document::{CameraSpec, Document, LightSpec, SkySpec};
 use super::scene::{Mesh, Scene, Transform};
 use super::timeline::{DEFAULT_FPS, Timeline};
 use crate::material::{Material, ParamKind, Shader, Shape};
@@ -105,6 +105,8 @@ struct FileV1 {
     camera: Option<CameraSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     light: Option<LightSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sky: Option<SkySpec>,
     nodes: Vec<NodeV1>,
     keyframes: Vec<KeyframeV1>,
 }
@@ -403,11 +405,34 @@ fn build(file: FileV1) -> Result<Document, String> {
     }
     if let Some(l) = &file.light {
         vec3(l.position, || "light position".into())?;
+        let c = vec3(l.color, || "light color".into())?;
+        if c.min_element() < 0.0 {
+            return Err(format!("light color {c} has a negative part"));
+        }
+        if !(l.intensity.is_finite() && l.intensity >= 0.0) {
+            return Err(format!(
+                "light intensity {} must be a number >= 0",
+                l.intensity
+            ));
+        }
+    }
+    if let Some(s) = &file.sky {
+        for (what, c) in [
+            ("zenith", s.zenith),
+            ("horizon", s.horizon),
+            ("ground", s.ground),
+        ] {
+            let c = vec3(c, || format!("sky {what}"))?;
+            if c.min_element() < 0.0 {
+                return Err(format!("sky {what} {c} has a negative part"));
+            }
+        }
     }
     Ok(Document {
         timeline,
         camera: file.camera,
         light: file.light,
+        sky: file.sky,
     })
 }
 
@@ -416,6 +441,7 @@ fn mesh(node: &str, m: MeshV1) -> Result<Mesh, String> {
     for (name, value) in m.params.0 {
         let numbers: Vec<f32> = match &value {
             Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
+            Value::Bool(on) => vec![if *on { 1.0 } else { 0.0 }],
             Value::Array(items) => items
                 .iter()
                 .map(|v| v.as_f64().map(|f| f as f32))
@@ -461,6 +487,7 @@ fn to_file(doc: &Document) -> FileV1 {
                             let value = match p.kind {
                                 ParamKind::Color => serde_json::json!(v),
                                 ParamKind::Scalar { .. } => serde_json::json!(v[0]),
+                                ParamKind::Toggle => serde_json::json!(v[0] != 0.0),
                             };
                             (p.name.to_string(), value)
                         })
@@ -478,6 +505,7 @@ fn to_file(doc: &Document) -> FileV1 {
         tangents: tl.tangents(),
         camera: doc.camera,
         light: doc.light,
+        sky: doc.sky,
         nodes: scene.children(None).map(|r| node(scene, r)).collect(),
         keyframes: tl
             .frames()

@@ -149,7 +149,10 @@ pub fn grid(spec: &Spec) -> Document {
         }),
         light: Some(LightSpec {
             position: [extent, extent * 2.0, extent],
+            color: [1.0; 3],
+            intensity: 1.0,
         }),
+        sky: None,
     }
 }
 

@@ -12,7 +12,7 @@ pub mod scene;
 pub mod timeline;
 
 pub use curve::{Interpolation, Tangents};
-pub use document::{CameraSpec, Document, LightSpec};
+pub use document::{CameraSpec, Document, LightSpec, SkySpec};
 pub use overrides::Overrides;
 pub use pose::Pose;
 pub use scene::{EditNode, Mesh, Node, Scene, SceneError, Source, Transform, TreeEdit};

@@ -323,6 +323,7 @@ mod tests {
             timeline,
             camera: None,
             light: None,
+            sky: None,
         }
     }
 

@@ -309,7 +309,7 @@ impl App {
         let around = ed.neighbouring_keys();
         self.framer
             .onion_skin(&ed.doc().timeline, ed.mode(), skin, &around);
-        let (camera, light) = (ed.view_camera(), ed.view().stage.light);
+        let (camera, stage) = (ed.view_camera(), ed.view().stage);
         let time = ed.shader_time();
         let last_frame = self
             .opts
@@ -322,7 +322,7 @@ impl App {
             textures: &self.textures,
             pixels_per_point: ppp,
         };
-        let scene = self.framer.params(&camera, aspect, light, time, true);
+        let scene = self.framer.params(&camera, aspect, &stage, time, true);
         let drawn = gpu.draw(&scene, viewport, &ui, want_shot)?;
         if drawn.presented {
             self.textures.clear(); // uploaded
@@ -335,7 +335,7 @@ impl App {
             let aspect = extent.width as f32 / extent.height as f32;
             let camera = self.editor.camera_for(aspect);
             // The picture without the editor's marks, as `render` has it.
-            let params = self.framer.params(&camera, aspect, light, time, false);
+            let params = self.framer.params(&camera, aspect, &stage, time, false);
             let mut failed = None;
             gpu.capture(&params, frame as u64, &mut |tag, px| {
                 if failed.is_none() {

@@ -11,8 +11,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::{FileArg, FrameRange, InterpArg};
 use crate::capture::{FrameWriter, frame_path};
 use crate::framer::Framer;
-use crate::render::ContextOptions;
 use crate::render::headless::Headless;
+use crate::render::{ContextOptions, Settings};
 use crate::stage::Stage;
 
 /// Frames in flight: rendering frame n while n-1 and n-2 are read back.
@@ -61,6 +61,50 @@ impl std::str::FromStr for Size {
     }
 }
 
+/// How the picture is made: every feature is on by default.
+#[derive(Args, Debug, Clone)]
+pub struct QualityArgs {
+    /// Multisample anti-aliasing samples (1 turns it off; the device's best
+    /// at or below this is used).
+    #[arg(long, value_name = "N", default_value_t = 4, help_heading = "Quality")]
+    pub samples: u32,
+    /// No shadows.
+    #[arg(long, help_heading = "Quality")]
+    pub no_shadows: bool,
+    /// No bloom around emissive shaders.
+    #[arg(long, help_heading = "Quality")]
+    pub no_bloom: bool,
+    /// No sky (a flat background).
+    #[arg(long, help_heading = "Quality")]
+    pub no_sky: bool,
+    /// Render straight into 8-bit sRGB, without HDR and tone mapping (and so
+    /// without bloom).
+    #[arg(long, help_heading = "Quality")]
+    pub no_hdr: bool,
+    /// Exposure before tone mapping (2 is one stop brighter).
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = 1.0,
+        help_heading = "Quality"
+    )]
+    pub exposure: f32,
+}
+
+impl QualityArgs {
+    pub fn settings(&self) -> Settings {
+        Settings {
+            samples: self.samples.max(1),
+            hdr: !self.no_hdr,
+            shadows: !self.no_shadows,
+            bloom: !self.no_bloom && !self.no_hdr,
+            sky: !self.no_sky,
+            exposure: self.exposure,
+            ..Settings::default()
+        }
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     #[command(flatten)]
@@ -82,6 +126,8 @@ pub struct RenderArgs {
     /// Render only, without encoding or writing PNGs (to measure the renderer).
     #[arg(long, hide = true)]
     pub no_write: bool,
+    #[command(flatten)]
+    pub quality: QualityArgs,
 }
 
 pub fn run(args: RenderArgs) -> Result<()> {
@@ -99,7 +145,14 @@ pub fn run(args: RenderArgs) -> Result<()> {
         Some(FrameWriter::new(&args.out, threads).map_err(anyhow::Error::msg)?)
     };
     let started = Instant::now();
-    let mut gpu = Headless::new(&args.gpu.options(), width, height, FRAMES_IN_FLIGHT)?;
+    let settings = args.quality.settings();
+    let mut gpu = Headless::with_settings(
+        &args.gpu.options(),
+        width,
+        height,
+        FRAMES_IN_FLIGHT,
+        settings,
+    )?;
     let reports = gpu.reports();
     gpu.set_custom_meshes(tl.scene().meshes())?;
     let stage = Stage::for_document(&anim);

@@ -10,7 +10,7 @@ use super::context::{Context, ContextOptions};
 use super::debug::Reports;
 use super::error::Result;
 use super::offscreen::{OFFSCREEN_FORMAT, Offscreen, OffscreenDesc};
-use super::renderer::{FrameParams, Renderer};
+use super::renderer::{FrameParams, Renderer, Settings};
 
 pub struct Headless {
     renderer: Option<Renderer>,
@@ -20,11 +20,28 @@ pub struct Headless {
 }
 
 impl Headless {
+    /// With every feature on ([`Settings::default`]).
     pub fn new(
         options: &ContextOptions,
         width: u32,
         height: u32,
         frames_in_flight: usize,
+    ) -> Result<Headless> {
+        Self::with_settings(
+            options,
+            width,
+            height,
+            frames_in_flight,
+            Settings::default(),
+        )
+    }
+
+    pub fn with_settings(
+        options: &ContextOptions,
+        width: u32,
+        height: u32,
+        frames_in_flight: usize,
+        settings: Settings,
     ) -> Result<Headless> {
         let ctx = Context::new(options, None)?;
         let mut h = Headless {
@@ -32,11 +49,10 @@ impl Headless {
             target: None,
             ctx,
         };
-        h.renderer = Some(Renderer::new(&h.ctx, OFFSCREEN_FORMAT, frames_in_flight)?);
-        h.target = Some(Offscreen::new(
-            &h.ctx,
-            &OffscreenDesc::new(width, height, frames_in_flight),
-        )?);
+        let renderer = Renderer::new(&h.ctx, OFFSCREEN_FORMAT, frames_in_flight, settings)?;
+        let desc = OffscreenDesc::new(width, height, frames_in_flight);
+        h.target = Some(Offscreen::new(&h.ctx, &renderer, &desc)?);
+        h.renderer = Some(renderer);
         Ok(h)
     }
 

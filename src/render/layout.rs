@@ -2,7 +2,7 @@
 //! per-frame uniform block. Tests compare these against the offsets glslang
 //! put into the compiled SPIR-V.
 
-use glam::{Mat4, Vec3};
+use glam::Mat4;
 
 use crate::material::{MATERIAL_SLOTS, PARAM_SLOTS};
 
@@ -47,37 +47,54 @@ impl PushConstants {
 }
 
 /// Per frame, in a uniform buffer (std140: every member is 16-byte aligned).
+/// `glsl/common.glsl` declares the same block.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrameUniforms {
     pub view: [f32; 16],
     pub proj: [f32; 16],
+    /// World to the shadow map's clip space.
+    pub shadow: [f32; 16],
+    /// Clip space back to world (sky rays, flame depth).
+    pub inv_view_proj: [f32; 16],
     pub camera_pos: [f32; 4],
+    /// xyz: the point light; w: 1 when the shadow map is valid.
     pub light_pos: [f32; 4],
-    /// x: shader time in seconds.
+    /// rgb: light colour times intensity.
+    pub light_color: [f32; 4],
+    pub sky_zenith: [f32; 4],
+    pub sky_horizon: [f32; 4],
+    pub ground: [f32; 4],
+    /// x, y: distances from the eye where fog starts and is full; z: exposure;
+    /// w: bloom strength.
+    pub fog: [f32; 4],
+    /// x: shader time in seconds; y: 1 / shadow map size; z, w: target size in pixels.
     pub time: [f32; 4],
+    /// x, y: where the view starts in the target; z, w: its size, in pixels.
+    pub viewport: [f32; 4],
 }
 
 impl FrameUniforms {
-    pub fn new(view: Mat4, proj: Mat4, camera: Vec3, light: Vec3, time: f32) -> Self {
-        FrameUniforms {
-            view: view.to_cols_array(),
-            proj: proj.to_cols_array(),
-            camera_pos: camera.extend(1.0).into(),
-            light_pos: light.extend(1.0).into(),
-            time: [time, 0.0, 0.0, 0.0],
-        }
-    }
-
     pub fn bytes(&self) -> Vec<u8> {
-        self.view
-            .iter()
-            .chain(&self.proj)
-            .chain(&self.camera_pos)
-            .chain(&self.light_pos)
-            .chain(&self.time)
-            .flat_map(|f| f.to_ne_bytes())
-            .collect()
+        [
+            &self.view[..],
+            &self.proj,
+            &self.shadow,
+            &self.inv_view_proj,
+            &self.camera_pos,
+            &self.light_pos,
+            &self.light_color,
+            &self.sky_zenith,
+            &self.sky_horizon,
+            &self.ground,
+            &self.fog,
+            &self.time,
+            &self.viewport,
+        ]
+        .concat()
+        .iter()
+        .flat_map(|f| f.to_ne_bytes())
+        .collect()
     }
 }
 
@@ -172,12 +189,34 @@ mod tests {
             vec![
                 offset_of!(FrameUniforms, view) as u32,
                 offset_of!(FrameUniforms, proj) as u32,
+                offset_of!(FrameUniforms, shadow) as u32,
+                offset_of!(FrameUniforms, inv_view_proj) as u32,
                 offset_of!(FrameUniforms, camera_pos) as u32,
                 offset_of!(FrameUniforms, light_pos) as u32,
+                offset_of!(FrameUniforms, light_color) as u32,
+                offset_of!(FrameUniforms, sky_zenith) as u32,
+                offset_of!(FrameUniforms, sky_horizon) as u32,
+                offset_of!(FrameUniforms, ground) as u32,
+                offset_of!(FrameUniforms, fog) as u32,
                 offset_of!(FrameUniforms, time) as u32,
+                offset_of!(FrameUniforms, viewport) as u32,
             ]
         );
-        let u = FrameUniforms::new(Mat4::IDENTITY, Mat4::IDENTITY, Vec3::ONE, Vec3::ZERO, 2.5);
+        let u = FrameUniforms {
+            view: [0.0; 16],
+            proj: [0.0; 16],
+            shadow: [0.0; 16],
+            inv_view_proj: [0.0; 16],
+            camera_pos: [0.0; 4],
+            light_pos: [0.0; 4],
+            light_color: [0.0; 4],
+            sky_zenith: [0.0; 4],
+            sky_horizon: [0.0; 4],
+            ground: [0.0; 4],
+            fog: [0.0; 4],
+            time: [0.0; 4],
+            viewport: [0.0; 4],
+        };
         assert_eq!(u.bytes().len(), std::mem::size_of::<FrameUniforms>());
     }
 }

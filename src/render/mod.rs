@@ -15,10 +15,11 @@ pub mod pipeline;
 pub mod renderer;
 pub mod shaders;
 pub mod swapchain;
+pub mod targets;
 pub mod window;
 
 pub use context::{Context, ContextOptions, WindowHandles};
 pub use debug::Reports;
 pub use error::{RenderError, Result};
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
-pub use renderer::{Draw, FrameParams, Mark, Renderer, TargetViews};
+pub use renderer::{Draw, FrameParams, Light, Mark, Output, Renderer, Settings, Sky};

@@ -1,24 +1,23 @@
-//! An offscreen target with frames in flight: each slot has its own colour
-//! and depth image, readback buffer, command buffer and fence. Rendering frame
-//! n waits only for the frame that last used its slot, whose pixels are then
-//! handed out, so readback overlaps rendering.
+//! An offscreen target with frames in flight: each slot has its own output
+//! image, readback buffer, command buffer and fence; the scene targets (MSAA,
+//! HDR, bloom) are shared, the frames running one after another. Rendering
+//! frame n waits only for the frame that last used its slot, whose pixels
+//! are then handed out, so readback overlaps rendering.
 
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
-use super::memory::{
-    Buffer, Image, ImageDesc, begin_commands, copy_to_host, depth_for_new_frame, image_barrier,
-};
-use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
+use super::memory::{Buffer, Image, ImageDesc, begin_commands, copy_to_host, image_barrier};
+use super::renderer::{FrameParams, Output, Renderer};
+use super::targets::SceneTargets;
 
 /// sRGB, so the shaders write linear colour and the PNGs get sRGB bytes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
 struct Slot {
     color: Image,
-    depth: Image,
     readback: Buffer,
     cmd: vk::CommandBuffer,
     fence: vk::Fence,
@@ -31,6 +30,7 @@ pub struct Offscreen {
     format: vk::Format,
     pool: vk::CommandPool,
     slots: Vec<Slot>,
+    targets: Option<SceneTargets>,
     next: usize,
     /// The renderer's uniform slots this target uses start here, so that it
     /// can share a renderer with a window that uses the ones before.
@@ -44,8 +44,7 @@ pub struct Offscreen {
 pub struct OffscreenDesc {
     pub extent: vk::Extent2D,
     pub frames_in_flight: usize,
-    /// OFFSCREEN_FORMAT, or the window's format when sharing its renderer;
-    /// pixels always come out as RGBA.
+    /// The renderer's output format; pixels always come out as RGBA.
     pub format: vk::Format,
     pub first_uniform: usize,
 }
@@ -62,7 +61,7 @@ impl OffscreenDesc {
 }
 
 impl Offscreen {
-    pub fn new(ctx: &Context, desc: &OffscreenDesc) -> Result<Offscreen> {
+    pub fn new(ctx: &Context, renderer: &Renderer, desc: &OffscreenDesc) -> Result<Offscreen> {
         let extent = desc.extent;
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family)
@@ -76,20 +75,26 @@ impl Offscreen {
             format: desc.format,
             pool,
             slots: Vec::new(),
+            targets: None,
             next: 0,
             first_uniform: desc.first_uniform,
             swizzled: Vec::new(),
         };
-        for i in 0..desc.frames_in_flight {
-            match Self::slot(ctx, pool, extent, desc.format, i) {
-                Ok(s) => target.slots.push(s),
-                Err(e) => {
-                    target.destroy(ctx);
-                    return Err(e);
-                }
+        let built = (|| -> Result<()> {
+            target.targets = Some(renderer.targets(ctx, extent, "offscreen")?);
+            for i in 0..desc.frames_in_flight {
+                let slot = Self::slot(ctx, pool, extent, desc.format, i)?;
+                target.slots.push(slot);
+            }
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(target),
+            Err(e) => {
+                target.destroy(ctx);
+                Err(e)
             }
         }
-        Ok(target)
     }
 
     fn slot(
@@ -99,11 +104,6 @@ impl Offscreen {
         format: vk::Format,
         i: usize,
     ) -> Result<Slot> {
-        let extent3 = vk::Extent3D {
-            width: extent.width,
-            height: extent.height,
-            depth: 1,
-        };
         let color = Image::new(
             ctx,
             &ImageDesc::d2(
@@ -114,23 +114,6 @@ impl Offscreen {
                 vk::ImageAspectFlags::COLOR,
             ),
         )?;
-        let depth = Image::new(
-            ctx,
-            &ImageDesc::d2(
-                &format!("offscreen depth {i}"),
-                DEPTH_FORMAT,
-                extent,
-                vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
-                vk::ImageAspectFlags::DEPTH,
-            ),
-        );
-        let depth = match depth {
-            Ok(d) => d,
-            Err(e) => {
-                color.destroy(ctx);
-                return Err(e);
-            }
-        };
         let bytes = extent.width as u64 * extent.height as u64 * 4;
         let readback = Buffer::new(
             ctx,
@@ -143,7 +126,6 @@ impl Offscreen {
             Ok(b) => b,
             Err(e) => {
                 color.destroy(ctx);
-                depth.destroy(ctx);
                 return Err(e);
             }
         };
@@ -168,7 +150,6 @@ impl Offscreen {
                 ctx.namer.name(fence, &format!("offscreen fence {i}"));
                 Ok(Slot {
                     color,
-                    depth,
                     readback,
                     cmd,
                     fence,
@@ -177,7 +158,6 @@ impl Offscreen {
             }
             Err(e) => {
                 color.destroy(ctx);
-                depth.destroy(ctx);
                 readback.destroy(ctx);
                 Err(e)
             }
@@ -276,13 +256,13 @@ impl Offscreen {
             (P::COPY, A::NONE, L::UNDEFINED),
             (
                 P::COLOR_ATTACHMENT_OUTPUT,
-                A::COLOR_ATTACHMENT_WRITE,
+                A::COLOR_ATTACHMENT_WRITE | A::COLOR_ATTACHMENT_READ,
                 L::COLOR_ATTACHMENT_OPTIMAL,
             ),
         );
-        depth_for_new_frame(ctx, cmd, s.depth.raw);
-        let views = TargetViews::full(s.color.view, s.depth.view, self.extent);
-        renderer.record(ctx, cmd, slot_index, &views, frame);
+        let targets = self.targets.as_ref().expect("made in new");
+        let out = Output::full(s.color.view, self.extent);
+        renderer.record(ctx, cmd, slot_index, targets, &out, frame);
         image_barrier(
             ctx,
             cmd,
@@ -323,8 +303,10 @@ impl Offscreen {
         for s in self.slots {
             unsafe { ctx.device.destroy_fence(s.fence, None) };
             s.color.destroy(ctx);
-            s.depth.destroy(ctx);
             s.readback.destroy(ctx);
+        }
+        if let Some(t) = self.targets {
+            t.destroy(ctx);
         }
         unsafe { ctx.device.destroy_command_pool(self.pool, None) };
     }

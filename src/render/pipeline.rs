@@ -1,5 +1,9 @@
-//! Shader modules and the graphics pipelines: one per material shader, all
-//! sharing one layout (frame uniforms + noise volume, 128-byte push constant).
+//! Shader modules, layouts and pipelines. One pipeline layout for every
+//! graphics pass (set 0: frame uniforms, noise volume, shadow map; set 1:
+//! the target's depth, HDR picture and bloom; a 128-byte push constant), one
+//! for the bloom compute passes. Pipelines: one per material shader for the
+//! scene pass (the flame's additive, for the pass after it), the sky, the
+//! shadow map's depth-only pass, tone mapping, and bloom.
 
 use std::ffi::CStr;
 
@@ -17,18 +21,51 @@ const ENTRY: &CStr = c"main";
 pub fn shader_module(ctx: &Context, spirv: &[u8], name: &str) -> Result<vk::ShaderModule> {
     let words = shaders::words(spirv);
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
-    // SAFETY: valid SPIR-V from build.rs; the caller destroys the module.
+    // SAFETY: valid SPIR-V from build.rs or shaderc; the caller destroys the module.
     let module = unsafe { ctx.device.create_shader_module(&info, None) }
         .ctx(format!("creating shader {name}"))?;
     ctx.namer.name(module, name);
     Ok(module)
 }
 
-/// The descriptor set layout and pipeline layout every material pipeline uses.
-pub struct Layouts {
-    pub set: vk::DescriptorSetLayout,
-    pub pipeline: vk::PipelineLayout,
+fn set_layout(
+    ctx: &Context,
+    name: &str,
+    bindings: &[(vk::DescriptorType, vk::ShaderStageFlags)],
+) -> Result<vk::DescriptorSetLayout> {
+    let bindings: Vec<_> = bindings
+        .iter()
+        .enumerate()
+        .map(|(i, (ty, stages))| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(i as u32)
+                .descriptor_type(*ty)
+                .descriptor_count(1)
+                .stage_flags(*stages)
+        })
+        .collect();
+    let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+    // SAFETY: valid create info; destroyed by the owner.
+    let layout = unsafe { ctx.device.create_descriptor_set_layout(&info, None) }
+        .ctx(format!("creating the {name} set layout"))?;
+    ctx.namer.name(layout, &format!("{name} set layout"));
+    Ok(layout)
 }
+
+/// The descriptor set layouts and pipeline layouts every pipeline uses.
+pub struct Layouts {
+    /// Set 0, per frame: uniforms, noise volume, shadow map.
+    pub frame: vk::DescriptorSetLayout,
+    /// Set 1, per target: scene depth, HDR picture, bloom.
+    pub target: vk::DescriptorSetLayout,
+    pub pipeline: vk::PipelineLayout,
+    /// The bloom passes: a sampled source and a storage destination.
+    pub bloom_set: vk::DescriptorSetLayout,
+    pub bloom: vk::PipelineLayout,
+}
+
+/// Bytes of the bloom passes' push constant (texel size, mode, threshold).
+pub const BLOOM_PUSH_SIZE: u32 = 16;
 
 impl Layouts {
     pub fn new(ctx: &Context) -> Result<Layouts> {
@@ -38,72 +75,150 @@ impl Layouts {
                 ctx.device_name, ctx.limits.max_push_constants_size
             )));
         }
-        let bindings = [
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .descriptor_count(1)
-                .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT),
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(1)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .descriptor_count(1)
-                .stage_flags(vk::ShaderStageFlags::FRAGMENT),
-        ];
-        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
-        // SAFETY: valid create info; destroyed in `destroy`.
-        let set = unsafe { ctx.device.create_descriptor_set_layout(&info, None) }
-            .ctx("creating the descriptor set layout")?;
-        ctx.namer.name(set, "frame set layout");
-        let ranges = [vk::PushConstantRange::default()
-            .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)
-            .size(PUSH_CONSTANTS_SIZE)];
-        let sets = [set];
-        let info = vk::PipelineLayoutCreateInfo::default()
-            .set_layouts(&sets)
-            .push_constant_ranges(&ranges);
-        let pipeline = match unsafe { ctx.device.create_pipeline_layout(&info, None) } {
-            Ok(p) => p,
-            Err(e) => {
-                unsafe { ctx.device.destroy_descriptor_set_layout(set, None) };
-                return Err(e).ctx("creating the pipeline layout");
-            }
+        use vk::DescriptorType as T;
+        use vk::ShaderStageFlags as S;
+        let mut l = Layouts {
+            frame: vk::DescriptorSetLayout::null(),
+            target: vk::DescriptorSetLayout::null(),
+            pipeline: vk::PipelineLayout::null(),
+            bloom_set: vk::DescriptorSetLayout::null(),
+            bloom: vk::PipelineLayout::null(),
         };
-        ctx.namer.name(pipeline, "material pipeline layout");
-        Ok(Layouts { set, pipeline })
+        let built = (|| -> Result<()> {
+            l.frame = set_layout(
+                ctx,
+                "frame",
+                &[
+                    (T::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT),
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                ],
+            )?;
+            l.target = set_layout(
+                ctx,
+                "target",
+                &[
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                ],
+            )?;
+            l.bloom_set = set_layout(
+                ctx,
+                "bloom",
+                &[
+                    (T::COMBINED_IMAGE_SAMPLER, S::COMPUTE),
+                    (T::STORAGE_IMAGE, S::COMPUTE),
+                ],
+            )?;
+            let ranges = [vk::PushConstantRange::default()
+                .stage_flags(S::VERTEX | S::FRAGMENT)
+                .size(PUSH_CONSTANTS_SIZE)];
+            let sets = [l.frame, l.target];
+            let info = vk::PipelineLayoutCreateInfo::default()
+                .set_layouts(&sets)
+                .push_constant_ranges(&ranges);
+            // SAFETY: valid create infos; destroyed in `destroy`.
+            l.pipeline = unsafe { ctx.device.create_pipeline_layout(&info, None) }
+                .ctx("creating the pipeline layout")?;
+            ctx.namer.name(l.pipeline, "graphics pipeline layout");
+            let ranges = [vk::PushConstantRange::default()
+                .stage_flags(S::COMPUTE)
+                .size(BLOOM_PUSH_SIZE)];
+            let sets = [l.bloom_set];
+            let info = vk::PipelineLayoutCreateInfo::default()
+                .set_layouts(&sets)
+                .push_constant_ranges(&ranges);
+            l.bloom = unsafe { ctx.device.create_pipeline_layout(&info, None) }
+                .ctx("creating the bloom pipeline layout")?;
+            ctx.namer.name(l.bloom, "bloom pipeline layout");
+            Ok(())
+        })();
+        match built {
+            Ok(()) => Ok(l),
+            Err(e) => {
+                l.destroy(ctx);
+                Err(e)
+            }
+        }
     }
 
     pub fn destroy(self, ctx: &Context) {
+        // SAFETY: nothing uses them any more (null handles are skipped by Vulkan).
         unsafe {
             ctx.device.destroy_pipeline_layout(self.pipeline, None);
-            ctx.device.destroy_descriptor_set_layout(self.set, None);
+            ctx.device.destroy_pipeline_layout(self.bloom, None);
+            ctx.device.destroy_descriptor_set_layout(self.frame, None);
+            ctx.device.destroy_descriptor_set_layout(self.target, None);
+            ctx.device
+                .destroy_descriptor_set_layout(self.bloom_set, None);
         }
     }
 }
 
-/// Formats of what the pipelines render into.
+/// What a graphics pass renders into.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Formats {
-    pub color: vk::Format,
-    pub depth: vk::Format,
+pub struct PassFormat {
+    /// None: depth only.
+    pub color: Option<vk::Format>,
+    /// None: no depth attachment.
+    pub depth: Option<vk::Format>,
+    pub samples: vk::SampleCountFlags,
 }
 
-/// Creates one pipeline per shader in `Shader::ALL` order. Lavapipe compiles
-/// each with LLVM at creation, so they are created from two threads.
-pub fn material_pipelines(
+/// How a graphics pipeline draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Recipe<'a> {
+    pub name: &'a str,
+    pub vertex: &'a [u8],
+    /// None: no fragment shader (depth only).
+    pub fragment: Option<&'a [u8]>,
+    /// Reads the mesh vertex buffer (else draws from gl_VertexIndex).
+    pub meshes: bool,
+    /// Reads the normals too (the shadow pass needs only positions).
+    pub normals: bool,
+    pub pass: PassFormat,
+    pub depth_test: Option<vk::CompareOp>,
+    pub depth_write: bool,
+    /// Adds its colour to what is there (the flame).
+    pub additive: bool,
+    /// Depth bias set per draw (the shadow pass).
+    pub depth_bias: bool,
+}
+
+impl Recipe<'_> {
+    /// A material shader in the scene pass.
+    pub fn material<'a>(name: &'a str, fragment: &'a [u8], pass: PassFormat) -> Recipe<'a> {
+        Recipe {
+            name,
+            vertex: shaders::MESH_VERT,
+            fragment: Some(fragment),
+            meshes: true,
+            normals: true,
+            pass,
+            depth_test: Some(vk::CompareOp::LESS),
+            depth_write: true,
+            additive: false,
+            depth_bias: false,
+        }
+    }
+}
+
+/// Creates graphics pipelines, two threads at a time: lavapipe compiles each
+/// with LLVM at creation. Destroys what it made if any fails.
+pub fn graphics_pipelines(
     ctx: &Context,
     layout: vk::PipelineLayout,
-    formats: Formats,
+    recipes: &[Recipe],
 ) -> Result<Vec<vk::Pipeline>> {
-    let vert = shader_module(ctx, shaders::MESH_VERT, "mesh.vert")?;
     let results: Vec<Result<vk::Pipeline>> = std::thread::scope(|scope| {
-        let halves: Vec<_> = Shader::ALL
-            .chunks(Shader::ALL.len().div_ceil(2))
+        let halves: Vec<_> = recipes
+            .chunks(recipes.len().div_ceil(2).max(1))
             .map(|chunk| {
                 scope.spawn(move || {
                     chunk
                         .iter()
-                        .map(|&s| material_pipeline(ctx, layout, formats, vert, s))
+                        .map(|r| graphics_pipeline(ctx, layout, r))
                         .collect::<Vec<_>>()
                 })
             })
@@ -117,7 +232,6 @@ pub fn material_pipelines(
             })
             .collect()
     });
-    unsafe { ctx.device.destroy_shader_module(vert, None) };
     let mut pipelines = Vec::new();
     let mut error = None;
     for r in results {
@@ -128,6 +242,7 @@ pub fn material_pipelines(
     }
     if let Some(e) = error {
         for p in pipelines {
+            // SAFETY: never used.
             unsafe { ctx.device.destroy_pipeline(p, None) };
         }
         return Err(e);
@@ -135,25 +250,37 @@ pub fn material_pipelines(
     Ok(pipelines)
 }
 
-fn material_pipeline(
+pub fn graphics_pipeline(
     ctx: &Context,
     layout: vk::PipelineLayout,
-    formats: Formats,
-    vert: vk::ShaderModule,
-    shader: Shader,
+    r: &Recipe,
 ) -> Result<vk::Pipeline> {
-    let name = format!("{}.frag", shader.name());
-    let frag = shader_module(ctx, shaders::fragment(shader), &name)?;
-    let stages = [
+    let vert = shader_module(ctx, r.vertex, &format!("{} vertex", r.name))?;
+    let frag = match r.fragment {
+        Some(spirv) => match shader_module(ctx, spirv, &format!("{} fragment", r.name)) {
+            Ok(m) => Some(m),
+            Err(e) => {
+                // SAFETY: never used.
+                unsafe { ctx.device.destroy_shader_module(vert, None) };
+                return Err(e);
+            }
+        },
+        None => None,
+    };
+    let mut stages = vec![
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::VERTEX)
             .module(vert)
             .name(ENTRY),
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(frag)
-            .name(ENTRY),
     ];
+    if let Some(frag) = frag {
+        stages.push(
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(frag)
+                .name(ENTRY),
+        );
+    }
     let bindings = [vk::VertexInputBindingDescription::default()
         .binding(0)
         .stride(std::mem::size_of::<Vertex>() as u32)
@@ -170,9 +297,14 @@ fn material_pipeline(
             .format(vk::Format::R32G32B32_SFLOAT)
             .offset(std::mem::offset_of!(Vertex, normal) as u32),
     ];
-    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-        .vertex_binding_descriptions(&bindings)
-        .vertex_attribute_descriptions(&attributes);
+    let used = if r.normals { 2 } else { 1 };
+    let vertex_input = if r.meshes {
+        vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attributes[..used])
+    } else {
+        vk::PipelineVertexInputStateCreateInfo::default()
+    };
     let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
         .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
     let viewport = vk::PipelineViewportStateCreateInfo::default()
@@ -182,27 +314,49 @@ fn material_pipeline(
         .polygon_mode(vk::PolygonMode::FILL)
         .cull_mode(vk::CullModeFlags::BACK)
         .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+        .depth_bias_enable(r.depth_bias)
         .line_width(1.0);
-    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let multisample =
+        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(r.pass.samples);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-        .depth_test_enable(true)
-        .depth_write_enable(true)
-        .depth_compare_op(vk::CompareOp::LESS);
-    let attachments = [vk::PipelineColorBlendAttachmentState::default()
-        .color_write_mask(vk::ColorComponentFlags::RGBA)];
-    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
-    // Cull mode is dynamic: planes are drawn two-sided, closed shapes back-face culled.
-    let dynamic_states = [
+        .depth_test_enable(r.depth_test.is_some())
+        .depth_write_enable(r.depth_write)
+        .depth_compare_op(r.depth_test.unwrap_or(vk::CompareOp::ALWAYS));
+    let blend_state = if r.additive {
+        vk::PipelineColorBlendAttachmentState::default()
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::ONE)
+            .dst_color_blend_factor(vk::BlendFactor::ONE)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+            .alpha_blend_op(vk::BlendOp::ADD)
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+    } else {
+        vk::PipelineColorBlendAttachmentState::default()
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+    };
+    let attachments = [blend_state];
+    let blend = if r.pass.color.is_some() {
+        vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments)
+    } else {
+        vk::PipelineColorBlendStateCreateInfo::default()
+    };
+    // Cull mode is dynamic: planes and open meshes two-sided, closed shapes
+    // back-face culled, the flame's box front-face culled.
+    let mut dynamic_states = vec![
         vk::DynamicState::VIEWPORT,
         vk::DynamicState::SCISSOR,
         vk::DynamicState::CULL_MODE,
     ];
+    if r.depth_bias {
+        dynamic_states.push(vk::DynamicState::DEPTH_BIAS);
+    }
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-    let color_formats = [formats.color];
+    let color_formats: Vec<vk::Format> = r.pass.color.into_iter().collect();
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
         .color_attachment_formats(&color_formats)
-        .depth_attachment_format(formats.depth);
+        .depth_attachment_format(r.pass.depth.unwrap_or(vk::Format::UNDEFINED));
     let info = [vk::GraphicsPipelineCreateInfo::default()
         .stages(&stages)
         .vertex_input_state(&vertex_input)
@@ -220,11 +374,49 @@ fn material_pipeline(
         ctx.device
             .create_graphics_pipelines(vk::PipelineCache::null(), &info, None)
     };
-    unsafe { ctx.device.destroy_shader_module(frag, None) };
+    // SAFETY: the modules are no longer needed once the pipeline exists.
+    unsafe {
+        ctx.device.destroy_shader_module(vert, None);
+        if let Some(f) = frag {
+            ctx.device.destroy_shader_module(f, None);
+        }
+    }
     let pipeline = result
         .map_err(|(_, e)| e)
-        .ctx(format!("creating the {} pipeline", shader.name()))?[0];
-    ctx.namer
-        .name(pipeline, &format!("{} pipeline", shader.name()));
+        .ctx(format!("creating the {} pipeline", r.name))?[0];
+    ctx.namer.name(pipeline, &format!("{} pipeline", r.name));
     Ok(pipeline)
+}
+
+pub fn compute_pipeline(
+    ctx: &Context,
+    layout: vk::PipelineLayout,
+    spirv: &[u8],
+    name: &str,
+) -> Result<vk::Pipeline> {
+    let module = shader_module(ctx, spirv, name)?;
+    let stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::COMPUTE)
+        .module(module)
+        .name(ENTRY);
+    let info = [vk::ComputePipelineCreateInfo::default()
+        .stage(stage)
+        .layout(layout)];
+    // SAFETY: valid create info; the caller destroys the pipeline.
+    let result = unsafe {
+        ctx.device
+            .create_compute_pipelines(vk::PipelineCache::null(), &info, None)
+    };
+    // SAFETY: no longer needed.
+    unsafe { ctx.device.destroy_shader_module(module, None) };
+    let pipeline = result
+        .map_err(|(_, e)| e)
+        .ctx(format!("creating the {name} pipeline"))?[0];
+    ctx.namer.name(pipeline, &format!("{name} pipeline"));
+    Ok(pipeline)
+}
+
+/// The material shaders' fragment SPIR-V names, for the pipelines' labels.
+pub fn material_name(shader: Shader) -> String {
+    format!("{} material", shader.name())
 }

@@ -10,6 +10,12 @@ macro_rules! spirv {
 
 pub const MESH_VERT: &[u8] = spirv!("mesh.vert");
 pub const NOISE_COMP: &[u8] = spirv!("noise.comp");
+pub const SHADOW_VERT: &[u8] = spirv!("shadow.vert");
+pub const FULLSCREEN_VERT: &[u8] = spirv!("fullscreen.vert");
+pub const SKY_FRAG: &[u8] = spirv!("sky.frag");
+pub const TONEMAP_FRAG: &[u8] = spirv!("tonemap.frag");
+pub const FLAME_VERT: &[u8] = spirv!("flame.vert");
+pub const BLOOM_COMP: &[u8] = spirv!("bloom.comp");
 
 /// The fragment shader of each material shader.
 pub fn fragment(shader: Shader) -> &'static [u8] {
@@ -20,6 +26,7 @@ pub fn fragment(shader: Shader) -> &'static [u8] {
         Shader::Marble => spirv!("marble.frag"),
         Shader::Lava => spirv!("lava.frag"),
         Shader::Plasma => spirv!("plasma.frag"),
+        Shader::Flame => spirv!("flame.frag"),
     }
 }
 

@@ -1,5 +1,6 @@
 //! Drawing into a window: the swapchain, frames in flight (each with a
-//! fence, an acquire semaphore, a command buffer and a depth image), the
+//! fence, an acquire semaphore and a command buffer; the scene targets sized
+//! to the swapchain are shared), the
 //! scene, then the UI (egui, drawn by egui-ash-renderer) on top, and an
 //! offscreen target for captures that shares the scene renderer.
 
@@ -10,12 +11,11 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::{Context, ContextOptions, WindowHandles};
 use super::error::{Context as _, RenderError, Result};
-use super::memory::{
-    Buffer, Image, ImageDesc, begin_commands, copy_to_host, depth_for_new_frame, image_barrier,
-};
+use super::memory::{Buffer, begin_commands, copy_to_host, image_barrier};
 use super::offscreen::{Offscreen, OffscreenDesc};
-use super::renderer::{DEPTH_FORMAT, FrameParams, Renderer, TargetViews};
+use super::renderer::{FrameParams, Output, Renderer, Settings};
 use super::swapchain::{Swapchain, pick_format};
+use super::targets::SceneTargets;
 
 /// Frames the window keeps in flight.
 pub const WINDOW_FRAMES: usize = 2;
@@ -26,7 +26,6 @@ struct FrameSync {
     cmd: vk::CommandBuffer,
     fence: vk::Fence,
     acquired: vk::Semaphore,
-    depth: Option<Image>,
     /// egui textures this frame stopped using: freed once its fence is signalled.
     frees: Vec<TextureId>,
 }
@@ -51,6 +50,8 @@ pub struct WindowRenderer {
     renderer: Option<Renderer>,
     egui: Option<egui_ash_renderer::Renderer<egui_ash_renderer::allocator::GpuAllocator>>,
     swapchain: Option<Swapchain>,
+    /// The scene's targets at the swapchain's size.
+    targets: Option<SceneTargets>,
     frames: Vec<FrameSync>,
     pool: vk::CommandPool,
     upload_pool: vk::CommandPool,
@@ -78,6 +79,7 @@ impl WindowRenderer {
             renderer: None,
             egui: None,
             swapchain: None,
+            targets: None,
             frames: Vec::new(),
             pool: vk::CommandPool::null(),
             upload_pool: vk::CommandPool::null(),
@@ -99,6 +101,7 @@ impl WindowRenderer {
             ctx,
             self.format,
             WINDOW_FRAMES + CAPTURE_FRAMES,
+            Settings::default(),
         )?);
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family)
@@ -137,7 +140,6 @@ impl WindowRenderer {
                 cmd,
                 fence,
                 acquired,
-                depth: None,
                 frees: Vec::new(),
             });
         }
@@ -180,22 +182,12 @@ impl WindowRenderer {
         self.ctx.wait_idle()?;
         let old = self.swapchain.take();
         self.swapchain = Swapchain::new(&self.ctx, self.format, self.wanted, self.vsync, old)?;
-        for (i, f) in self.frames.iter_mut().enumerate() {
-            if let Some(d) = f.depth.take() {
-                d.destroy(&self.ctx);
-            }
-            if let Some(s) = &self.swapchain {
-                f.depth = Some(Image::new(
-                    &self.ctx,
-                    &ImageDesc::d2(
-                        &format!("window depth {i}"),
-                        DEPTH_FORMAT,
-                        s.extent,
-                        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
-                        vk::ImageAspectFlags::DEPTH,
-                    ),
-                )?);
-            }
+        if let Some(t) = self.targets.take() {
+            t.destroy(&self.ctx);
+        }
+        if let Some(s) = &self.swapchain {
+            let r = self.renderer.as_ref().expect("built");
+            self.targets = Some(r.targets(&self.ctx, s.extent, "window")?);
         }
         self.recreate = false;
         Ok(())
@@ -248,7 +240,6 @@ impl WindowRenderer {
         let f = &self.frames[i];
         let image = sc.images[image_index as usize];
         let extent = sc.extent;
-        let depth = f.depth.as_ref().expect("made with the swapchain");
         let cmd = f.cmd;
         begin_commands(&self.ctx, cmd, "a window frame")?;
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
@@ -267,19 +258,17 @@ impl WindowRenderer {
                 L::COLOR_ATTACHMENT_OPTIMAL,
             ),
         );
-        depth_for_new_frame(&self.ctx, cmd, depth.raw);
         let view = sc.views[image_index as usize];
-        let viewport = clamp_rect(viewport, extent);
-        let targets = TargetViews {
-            color: view,
-            depth: depth.view,
+        let out = Output {
+            view,
             extent,
-            viewport,
+            viewport: clamp_rect(viewport, extent),
         };
+        let targets = self.targets.as_ref().expect("made with the swapchain");
         self.renderer
             .as_mut()
             .expect("built")
-            .record(&self.ctx, cmd, i, &targets, scene);
+            .record(&self.ctx, cmd, i, targets, &out, scene);
         // The UI over everything, in a pass of its own (no depth).
         let attachment = [vk::RenderingAttachmentInfo::default()
             .image_view(view)
@@ -396,7 +385,8 @@ impl WindowRenderer {
             format: self.format,
             first_uniform: WINDOW_FRAMES,
         };
-        self.capture = Some(Offscreen::new(&self.ctx, &desc)?);
+        let r = self.renderer.as_ref().expect("built");
+        self.capture = Some(Offscreen::new(&self.ctx, r, &desc)?);
         Ok(())
     }
 
@@ -460,9 +450,6 @@ impl Drop for WindowRenderer {
                 ctx.device.destroy_fence(f.fence, None);
                 ctx.device.destroy_semaphore(f.acquired, None);
             }
-            if let Some(d) = f.depth {
-                d.destroy(ctx);
-            }
         }
         unsafe {
             ctx.device.destroy_command_pool(self.pool, None);
@@ -470,6 +457,9 @@ impl Drop for WindowRenderer {
         }
         if let Some(s) = self.swapchain.take() {
             s.destroy(ctx);
+        }
+        if let Some(t) = self.targets.take() {
+            t.destroy(ctx);
         }
         if let Some(r) = self.renderer.take() {
             r.destroy(ctx);

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec3};
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
-use inbetween::render::{ContextOptions, Draw, FrameParams, Reports};
+use inbetween::render::{ContextOptions, Draw, FrameParams, Light, Reports, Settings, Sky};
 use inbetween::stage::Camera;
 
 pub const CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
@@ -42,13 +42,28 @@ pub fn scratch(group: &str, name: &str) -> PathBuf {
     dir
 }
 
-/// A validated headless renderer. No Vulkan device is a failure, not a skip.
+/// A validated headless renderer with every feature on but the sky and
+/// bloom (so the background stays black for the masks). No Vulkan device
+/// is a failure, not a skip.
 pub fn gpu(width: u32, height: u32) -> Headless {
+    gpu_with(
+        width,
+        height,
+        Settings {
+            sky: false,
+            bloom: false,
+            ..Settings::default()
+        },
+    )
+}
+
+/// A validated headless renderer with these settings.
+pub fn gpu_with(width: u32, height: u32, settings: Settings) -> Headless {
     let options = ContextOptions {
         validate: true,
         device: None,
     };
-    match Headless::new(&options, width, height, 2) {
+    match Headless::with_settings(&options, width, height, 2, settings) {
         Ok(h) => h,
         Err(e) => panic!(
             "this test needs Vulkan with the validation layer (on Debian: libvulkan1 \
@@ -73,13 +88,27 @@ pub fn front_camera() -> Camera {
     }
 }
 
+/// A dim, even ambient light: the sky and ground alike, dark grey.
+pub const DIM: Sky = Sky {
+    zenith: Vec3::splat(0.15),
+    horizon: Vec3::splat(0.15),
+    ground: Vec3::splat(0.15),
+};
+
+/// A frame through the front camera, a white light at `light`, a dim even
+/// ambient, bounds of the unit box.
 pub fn frame<'a>(draws: &'a [Draw], light: Vec3, time: f32, aspect: f32) -> FrameParams<'a> {
     let cam = front_camera();
     FrameParams {
         view: cam.view(),
         proj: cam.proj(aspect),
         eye: cam.eye,
-        light,
+        light: Light {
+            position: light,
+            color: Vec3::ONE,
+        },
+        sky: DIM,
+        bounds: (Vec3::splat(-1.0), Vec3::ONE),
         time,
         clear: CLEAR,
         draws,

@@ -338,6 +338,16 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
                             }));
                         }
                     }
+                    ParamKind::Toggle => {
+                        let mut on = value[0] != 0.0;
+                        if ui.checkbox(&mut on, "").changed() {
+                            out.push(Command::Edit(Edit::SetParam {
+                                node,
+                                name: p.name.into(),
+                                value: vec![if on { 1.0 } else { 0.0 }],
+                            }));
+                        }
+                    }
                     ParamKind::Scalar { min, max } => {
                         let mut v = value[0];
                         if ui.add(egui::Slider::new(&mut v, min..=max)).changed() {

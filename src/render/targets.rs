@@ -1,0 +1,377 @@
+//! The images a frame is drawn through on its way to its output, for one
+//! size: the multisampled colour and depth of the scene pass, the resolved
+//! HDR picture and depth, and the bloom chain; with set 1 describing them
+//! to the passes after the scene pass, and the bloom passes' sets.
+//!
+//! One `SceneTargets` serves every frame in flight of a target (they run one
+//! after another on the queue): each frame starts by discarding what the
+//! last one left, behind a barrier on all earlier work.
+
+use ash::vk;
+
+use super::context::Context;
+use super::error::{Context as _, Result};
+use super::memory::{Image, ImageDesc, image_barrier};
+use super::pipeline::Layouts;
+
+/// The scene pass's colour format when rendering HDR.
+pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// Halvings in the bloom chain (half size first).
+pub const BLOOM_LEVELS: u32 = 5;
+
+pub struct SceneTargets {
+    pub extent: vk::Extent2D,
+    pub samples: vk::SampleCountFlags,
+    /// The scene pass draws here when multisampled (HDR format, or the
+    /// output's when not HDR).
+    pub msaa_color: Option<Image>,
+    /// The scene pass's depth, at `samples`; sampled directly at 1 sample.
+    pub depth: Image,
+    /// Depth resolved to one sample, when multisampled.
+    pub depth_resolved: Option<Image>,
+    /// The HDR picture, when HDR (or a 1x1 stand-in, so set 1 is complete).
+    pub hdr: Image,
+    pub has_hdr: bool,
+    /// The bloom chain (or a 1x1 stand-in).
+    pub bloom: Image,
+    pub has_bloom: bool,
+    pool: vk::DescriptorPool,
+    /// Set 1: scene depth, HDR picture, bloom.
+    pub set: vk::DescriptorSet,
+    /// One per bloom pass: the chain down from the HDR picture, then up.
+    pub bloom_sets: Vec<vk::DescriptorSet>,
+}
+
+/// What the targets are made for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TargetDesc {
+    pub extent: vk::Extent2D,
+    pub samples: vk::SampleCountFlags,
+    pub hdr: bool,
+    pub bloom: bool,
+    /// The scene pass's colour format when not HDR (the output's).
+    pub output_format: vk::Format,
+}
+
+impl SceneTargets {
+    pub fn new(
+        ctx: &Context,
+        layouts: &Layouts,
+        samplers: (vk::Sampler, vk::Sampler),
+        d: &TargetDesc,
+        name: &str,
+    ) -> Result<SceneTargets> {
+        use vk::ImageUsageFlags as U;
+        let color = vk::ImageAspectFlags::COLOR;
+        let depth = vk::ImageAspectFlags::DEPTH;
+        let multi = d.samples != vk::SampleCountFlags::TYPE_1;
+        let one = vk::Extent2D {
+            width: 1,
+            height: 1,
+        };
+        let half = vk::Extent2D {
+            width: (d.extent.width / 2).max(1),
+            height: (d.extent.height / 2).max(1),
+        };
+        let names = ["msaa colour", "depth", "resolved depth", "hdr", "bloom"]
+            .map(|what| format!("{name} {what}"));
+        let scene_format = if d.hdr { HDR_FORMAT } else { d.output_format };
+        let depth_usage = if multi {
+            U::DEPTH_STENCIL_ATTACHMENT
+        } else {
+            U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED
+        };
+        // In this order; the multisampled ones only when multisampling.
+        let mut descs = Vec::new();
+        if multi {
+            descs.push(
+                ImageDesc::d2(
+                    &names[0],
+                    scene_format,
+                    d.extent,
+                    U::COLOR_ATTACHMENT | U::TRANSIENT_ATTACHMENT,
+                    color,
+                )
+                .samples(d.samples),
+            );
+        }
+        descs.push(
+            ImageDesc::d2(&names[1], DEPTH_FORMAT, d.extent, depth_usage, depth).samples(d.samples),
+        );
+        if multi {
+            descs.push(ImageDesc::d2(
+                &names[2],
+                DEPTH_FORMAT,
+                d.extent,
+                U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED,
+                depth,
+            ));
+        }
+        descs.push(ImageDesc::d2(
+            &names[3],
+            HDR_FORMAT,
+            if d.hdr { d.extent } else { one },
+            U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+            color,
+        ));
+        descs.push(
+            ImageDesc::d2(
+                &names[4],
+                HDR_FORMAT,
+                if d.bloom { half } else { one },
+                U::STORAGE | U::SAMPLED | U::TRANSFER_DST,
+                color,
+            )
+            .mips(if d.bloom {
+                BLOOM_LEVELS.min(half.width.max(half.height).ilog2() + 1)
+            } else {
+                1
+            }),
+        );
+        let mut made: Vec<Image> = Vec::new();
+        for desc in &descs {
+            match Image::new(ctx, desc) {
+                Ok(i) => made.push(i),
+                Err(e) => {
+                    for i in made {
+                        i.destroy(ctx);
+                    }
+                    return Err(e);
+                }
+            }
+        }
+        let mut images = made.into_iter();
+        let mut next = || images.next().expect("one image per description");
+        let msaa = multi.then(&mut next);
+        let depth = next();
+        let resolved = multi.then(&mut next);
+        let (hdr, bloom) = (next(), next());
+        let mut t = SceneTargets {
+            extent: d.extent,
+            samples: d.samples,
+            msaa_color: msaa,
+            depth,
+            depth_resolved: resolved,
+            hdr,
+            has_hdr: d.hdr,
+            bloom,
+            has_bloom: d.bloom,
+            pool: vk::DescriptorPool::null(),
+            set: vk::DescriptorSet::null(),
+            bloom_sets: Vec::new(),
+        };
+        match t
+            .describe(ctx, layouts, samplers, name)
+            .and_then(|_| t.clear_stand_ins(ctx))
+        {
+            Ok(()) => Ok(t),
+            Err(e) => {
+                t.destroy(ctx);
+                Err(e)
+            }
+        }
+    }
+
+    /// The depth the passes after the scene pass sample: one sample.
+    pub fn sampled_depth(&self) -> &Image {
+        self.depth_resolved.as_ref().unwrap_or(&self.depth)
+    }
+
+    /// The bloom passes, in order: (source view, destination level).
+    fn bloom_passes(&self) -> Vec<(vk::ImageView, u32)> {
+        let levels = self.bloom.mips;
+        let mut passes = vec![(self.hdr.view, 0)];
+        for l in 1..levels {
+            passes.push((self.bloom.mip_views[l as usize - 1], l));
+        }
+        for l in (0..levels - 1).rev() {
+            passes.push((self.bloom.mip_views[l as usize + 1], l));
+        }
+        passes
+    }
+
+    fn describe(
+        &mut self,
+        ctx: &Context,
+        layouts: &Layouts,
+        (linear, nearest): (vk::Sampler, vk::Sampler),
+        name: &str,
+    ) -> Result<()> {
+        let passes = if self.has_bloom {
+            self.bloom_passes()
+        } else {
+            Vec::new()
+        };
+        let sets = 1 + passes.len() as u32;
+        let sizes = [
+            vk::DescriptorPoolSize::default()
+                .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                .descriptor_count(3 + passes.len() as u32),
+            vk::DescriptorPoolSize::default()
+                .ty(vk::DescriptorType::STORAGE_IMAGE)
+                .descriptor_count(passes.len().max(1) as u32),
+        ];
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(sets)
+            .pool_sizes(&sizes);
+        let d = &ctx.device;
+        // SAFETY (this function): valid infos; the pool is destroyed in `destroy`.
+        self.pool = unsafe { d.create_descriptor_pool(&info, None) }
+            .ctx(format!("creating the {name} descriptor pool"))?;
+        ctx.namer
+            .name(self.pool, &format!("{name} descriptor pool"));
+        let mut layouts_list = vec![layouts.target];
+        layouts_list.extend(std::iter::repeat_n(layouts.bloom_set, passes.len()));
+        let alloc = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(self.pool)
+            .set_layouts(&layouts_list);
+        let mut all = unsafe { d.allocate_descriptor_sets(&alloc) }
+            .ctx(format!("allocating the {name} descriptor sets"))?;
+        self.set = all.remove(0);
+        ctx.namer.name(self.set, &format!("{name} set"));
+        self.bloom_sets = all;
+        let bloom_layout = if self.has_bloom {
+            vk::ImageLayout::GENERAL
+        } else {
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL
+        };
+        let top = if self.has_bloom {
+            self.bloom.mip_views[0]
+        } else {
+            self.bloom.view
+        };
+        let images = [
+            [vk::DescriptorImageInfo::default()
+                .sampler(nearest)
+                .image_view(self.sampled_depth().view)
+                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            [vk::DescriptorImageInfo::default()
+                .sampler(nearest)
+                .image_view(self.hdr.view)
+                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            [vk::DescriptorImageInfo::default()
+                .sampler(linear)
+                .image_view(top)
+                .image_layout(bloom_layout)],
+        ];
+        let writes: Vec<_> = images
+            .iter()
+            .enumerate()
+            .map(|(i, info)| {
+                vk::WriteDescriptorSet::default()
+                    .dst_set(self.set)
+                    .dst_binding(i as u32)
+                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                    .image_info(info)
+            })
+            .collect();
+        unsafe { d.update_descriptor_sets(&writes, &[]) };
+        for (set, (src, level)) in self.bloom_sets.iter().zip(passes) {
+            // The HDR picture is read in SHADER_READ_ONLY; the chain stays GENERAL.
+            let src_layout = if src == self.hdr.view {
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL
+            } else {
+                vk::ImageLayout::GENERAL
+            };
+            let src_info = [vk::DescriptorImageInfo::default()
+                .sampler(linear)
+                .image_view(src)
+                .image_layout(src_layout)];
+            let dst_info = [vk::DescriptorImageInfo::default()
+                .image_view(self.bloom.mip_views[level as usize])
+                .image_layout(vk::ImageLayout::GENERAL)];
+            let writes = [
+                vk::WriteDescriptorSet::default()
+                    .dst_set(*set)
+                    .dst_binding(0)
+                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+                    .image_info(&src_info),
+                vk::WriteDescriptorSet::default()
+                    .dst_set(*set)
+                    .dst_binding(1)
+                    .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+                    .image_info(&dst_info),
+            ];
+            unsafe { d.update_descriptor_sets(&writes, &[]) };
+        }
+        Ok(())
+    }
+
+    /// The 1x1 stand-ins for a missing HDR picture or bloom chain are read
+    /// by set 1 as they are: black, in SHADER_READ_ONLY.
+    fn clear_stand_ins(&self, ctx: &Context) -> Result<()> {
+        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+        let stand_ins: Vec<vk::Image> = [
+            (!self.has_hdr).then_some(self.hdr.raw),
+            (!self.has_bloom).then_some(self.bloom.raw),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        if stand_ins.is_empty() {
+            return Ok(());
+        }
+        ctx.submit_once("clearing stand-in images", |cmd| {
+            let color = vk::ImageAspectFlags::COLOR;
+            for &image in &stand_ins {
+                image_barrier(
+                    ctx,
+                    cmd,
+                    image,
+                    color,
+                    (P::NONE, A::NONE, L::UNDEFINED),
+                    (P::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
+                );
+                let range = [super::memory::all_levels(color)];
+                // SAFETY: recording; the image is in TRANSFER_DST_OPTIMAL.
+                unsafe {
+                    ctx.device.cmd_clear_color_image(
+                        cmd,
+                        image,
+                        L::TRANSFER_DST_OPTIMAL,
+                        &vk::ClearColorValue::default(),
+                        &range,
+                    )
+                };
+                image_barrier(
+                    ctx,
+                    cmd,
+                    image,
+                    color,
+                    (P::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
+                    (
+                        P::FRAGMENT_SHADER,
+                        A::SHADER_READ,
+                        L::SHADER_READ_ONLY_OPTIMAL,
+                    ),
+                );
+            }
+        })
+    }
+
+    /// The bloom passes' destination levels and whether each goes down.
+    pub fn bloom_steps(&self) -> Vec<(u32, bool)> {
+        let levels = self.bloom.mips;
+        let down = (0..levels).map(|l| (l, true));
+        let up = (0..levels - 1).rev().map(|l| (l, false));
+        down.chain(up).collect()
+    }
+
+    pub fn destroy(self, ctx: &Context) {
+        // SAFETY: the caller waited for the GPU; the pool frees the sets.
+        unsafe { ctx.device.destroy_descriptor_pool(self.pool, None) };
+        for i in [
+            Some(self.depth),
+            self.depth_resolved,
+            self.msaa_color,
+            Some(self.hdr),
+            Some(self.bloom),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            i.destroy(ctx);
+        }
+    }
+}
