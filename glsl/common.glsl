@@ -16,7 +16,7 @@ layout(set = 0, binding = 0) uniform Frame {
     mat4 inv_view_proj; // clip space -> world
     vec4 camera_pos;    // xyz: eye in world space
     vec4 light_pos;     // xyz: point light in world space; w: 1 when shadows are on
-    vec4 light_color;   // rgb: colour times intensity (linear)
+    vec4 light_color;   // rgb: colour times intensity (linear); a: 1 to dither the output
     vec4 sky_zenith;    // rgb: sky colour straight up
     vec4 sky_horizon;   // rgb: sky colour at the horizon (and the fog)
     vec4 ground;        // rgb: colour below the horizon (hemisphere ambient from below)

@@ -47,7 +47,7 @@ void main() {
     // A 4x4 Bayer dither of half an 8-bit step, added in sRGB terms (the
     // target encodes what we write as linear).
     const float bayer[16] = float[](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
-    float dither = (bayer[(px.y & 3) * 4 + (px.x & 3)] / 16.0 - 0.5) / 255.0;
+    float dither = frame.light_color.a * (bayer[(px.y & 3) * 4 + (px.x & 3)] / 16.0 - 0.5) / 255.0;
     color = from_srgb(clamp(to_srgb(clamp(color, 0.0, 1.0)) + dither, 0.0, 1.0));
     out_color = vec4(color, 1.0);
 }

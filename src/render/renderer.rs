@@ -103,6 +103,8 @@ pub struct Settings {
     pub sky: bool,
     pub exposure: f32,
     pub bloom_strength: f32,
+    /// Dither the tone-mapped picture (against banding in gradients).
+    pub dither: bool,
 }
 
 impl Default for Settings {
@@ -115,6 +117,7 @@ impl Default for Settings {
             sky: true,
             exposure: 1.0,
             bloom_strength: 0.08,
+            dither: true,
         }
     }
 }
@@ -128,6 +131,7 @@ impl Settings {
         sky: false,
         exposure: 1.0,
         bloom_strength: 0.0,
+        dither: false,
     };
 }
 
@@ -670,7 +674,11 @@ impl Renderer {
                 .position
                 .extend(if shadow.is_some() { 1.0 } else { 0.0 })
                 .into(),
-            light_color: frame.light.color.extend(1.0).into(),
+            light_color: frame
+                .light
+                .color
+                .extend(if self.settings.dither { 1.0 } else { 0.0 })
+                .into(),
             sky_zenith: frame.sky.zenith.extend(1.0).into(),
             sky_horizon: frame.sky.horizon.extend(1.0).into(),
             ground: frame.sky.ground.extend(1.0).into(),
