@@ -260,6 +260,8 @@ impl App {
         let ppp = full.pixels_per_point;
         let primitives = self.egui.tessellate(full.shapes, ppp);
         self.stats.ui_cpu += ui_start.elapsed();
+        // Kept until a frame uploads them (also when this one quits instead).
+        self.textures.append(full.textures_delta);
         let scene_rect = output.as_ref().map(|o| o.scene_rect);
         for c in output.map(|o| o.commands).unwrap_or_default() {
             self.editor.apply(c);
@@ -316,7 +318,6 @@ impl App {
             .exit_after
             .is_some_and(|n| self.stats.frames + 1 >= n);
         let want_shot = last_frame && self.opts.screenshot.is_some();
-        self.textures.append(full.textures_delta);
         let ui = UiFrame {
             primitives: &primitives,
             textures: &self.textures,
