@@ -2,16 +2,23 @@
 // Clouds (spec §3.3): like fire but calmer: no recursive sampling; two noise
 // lookups drifting in different directions blend so the clouds evolve as well
 // as move; the cloud pattern is the diffuse colour, lit from the light position.
-// params: sky, speed, cloud, scale, coverage, softness
+// @param sky color 0.25 0.5 0.9 "colour between clouds"
+// @param speed scalar 0 1 0.08 "how fast the clouds drift and evolve"
+// @param cloud color 1 1 1 "cloud colour"
+// @param scale scalar 0.1 4 1 "cloud size (noise frequency)"
+// @param coverage scalar 0 1 0.5 "share of the sky under cloud"
+// @param softness scalar 0.01 1 0.25 "width of the cloud edges"
+// @param seed
 #include "shading.glsl"
+#include "params"
 
 void main() {
-    vec3 sky = COLOR_A;
-    vec3 cloud = COLOR_B;
-    float speed = SCALAR_0;
-    float scale = SCALAR_1;
-    float coverage = SCALAR_2;
-    float softness = SCALAR_3;
+    vec3 sky = P_sky;
+    vec3 cloud = P_cloud;
+    float speed = P_speed;
+    float scale = P_scale;
+    float coverage = P_coverage;
+    float softness = P_softness;
 
     float t = shader_time() * speed;
     vec3 p = v_model * scale * 0.4;

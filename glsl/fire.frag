@@ -12,18 +12,27 @@
 // axis, so tongues form, rise and die. Each object starts at its own place
 // in the noise (its seed). With world_up, "up" is the world's +y seen from
 // the object, so a tilted torch still flames upward.
-// params: color1, speed, color2, scale, turbulence, crease, intensity, world_up
+// @param color1 color 1.0 0.85 0.25 "FireColor1: the hot core"
+// @param speed scalar 0 4 0.6 "how fast the flames rise"
+// @param color2 color 0.75 0.08 0.0 "FireColor2: the cooler edge"
+// @param scale scalar 0.1 4 1 "noise frequency in model space"
+// @param turbulence scalar 0 2 0.6 "strength of the recursive distortion"
+// @param crease scalar 0 1 0.5 "where abs() folds the noise"
+// @param intensity scalar 0.1 8 1.4 "brightness of the flame"
+// @param world_up toggle off "flames rise toward the world's up, not the model's +y (off: the spec's model space)"
+// @param seed
 #include "shading.glsl"
+#include "params"
 
 void main() {
-    vec3 color1 = COLOR_A;
-    vec3 color2 = COLOR_B;
-    float speed = SCALAR_0;
-    float scale = SCALAR_1;
-    float turbulence = SCALAR_2;
-    float crease = SCALAR_3;
-    float intensity = SCALAR_4;
-    bool world_up = SCALAR_5 > 0.5;
+    vec3 color1 = P_color1;
+    vec3 color2 = P_color2;
+    float speed = P_speed;
+    float scale = P_scale;
+    float turbulence = P_turbulence;
+    float crease = P_crease;
+    float intensity = P_intensity;
+    bool world_up = P_world_up;
 
     // Up, and the position along it: model y, or the world's up in model space.
     vec3 up = world_up ? normalize(inverse(mat3(pc.model)) * vec3(0.0, 1.0, 0.0)) : vec3(0.0, 1.0, 0.0);

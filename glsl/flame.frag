@@ -9,8 +9,17 @@
 // never shows through what stands in front of it. The box's back faces are
 // drawn (front faces culled), so the camera may be inside. Cost: the pixels
 // the box covers times `steps`.
-// params: color1, speed, color2, scale, turbulence, intensity, steps, world_up
+// @param color1 color 1.0 0.75 0.3 "the hot core"
+// @param speed scalar 0 4 1 "how fast the flame rises and flickers"
+// @param color2 color 0.9 0.18 0.02 "the cooler edge"
+// @param scale scalar 0.1 4 1 "noise frequency in model space"
+// @param turbulence scalar 0 2 0.5 "how much the flame is torn"
+// @param intensity scalar 0.1 16 3 "brightness (emission)"
+// @param steps scalar 4 96 24 "ray-march steps per pixel (cost)"
+// @param world_up toggle on "the flame rises toward the world's up, not the model's +y"
+// @param seed
 #include "shading.glsl"
+#include "params"
 #include "post.glsl"
 
 layout(location = 4) flat in vec3 v_eye_model;
@@ -36,14 +45,14 @@ float pixel_hash(ivec2 p) {
 }
 
 void main() {
-    vec3 color1 = COLOR_A;
-    vec3 color2 = COLOR_B;
-    float speed = SCALAR_0;
-    float scale = SCALAR_1;
-    float turbulence = SCALAR_2;
-    float intensity = SCALAR_3;
-    int steps = int(SCALAR_4);
-    bool world_up = SCALAR_5 > 0.5;
+    vec3 color1 = P_color1;
+    vec3 color2 = P_color2;
+    float speed = P_speed;
+    float scale = P_scale;
+    float turbulence = P_turbulence;
+    float intensity = P_intensity;
+    int steps = int(P_steps);
+    bool world_up = P_world_up;
 
     vec3 ro = v_eye_model;
     vec3 rd = normalize(v_model - ro);

@@ -3,16 +3,23 @@
 // slow fractal noise is high, glowing cracks between them where it is low;
 // the melt churns (a second, warped lookup) and flickers, and the crust is lit
 // by the light while the melt glows on its own.
-// params: hot, speed, crust, scale, crust_amount, glow
+// @param hot color 1.0 0.45 0.05 "molten colour"
+// @param speed scalar 0 2 0.2 "how fast the melt churns"
+// @param crust color 0.08 0.06 0.06 "cooled crust colour"
+// @param scale scalar 0.1 4 1.2 "size of the crust plates"
+// @param crust_amount scalar 0 1 0.55 "share of the surface under crust"
+// @param glow scalar 0 6 2 "brightness of the melt"
+// @param seed
 #include "shading.glsl"
+#include "params"
 
 void main() {
-    vec3 hot = COLOR_A;
-    vec3 crust = COLOR_B;
-    float speed = SCALAR_0;
-    float scale = SCALAR_1;
-    float amount = SCALAR_2;
-    float glow = SCALAR_3;
+    vec3 hot = P_hot;
+    vec3 crust = P_crust;
+    float speed = P_speed;
+    float scale = P_scale;
+    float amount = P_crust_amount;
+    float glow = P_glow;
 
     float t = shader_time() * speed;
     vec3 p = v_model * scale * 0.45;

@@ -2,16 +2,23 @@
 // Flowing marble (our third shader): veins are the crests of a sine across the
 // object, pushed around by turbulent noise that drifts over time, so the veins
 // slowly flow; polished, with a Blinn-Phong highlight.
-// params: base, speed, vein, scale, turbulence, sharpness
+// @param base color 0.93 0.91 0.86 "stone colour"
+// @param speed scalar 0 2 0.15 "how fast the veins flow"
+// @param vein color 0.12 0.16 0.25 "vein colour"
+// @param scale scalar 0.1 4 1 "vein spacing"
+// @param turbulence scalar 0 8 3 "how much the veins wander"
+// @param sharpness scalar 1 16 4 "how thin the veins are"
+// @param seed
 #include "shading.glsl"
+#include "params"
 
 void main() {
-    vec3 base = COLOR_A;
-    vec3 vein = COLOR_B;
-    float speed = SCALAR_0;
-    float scale = SCALAR_1;
-    float turbulence = SCALAR_2;
-    float sharpness = SCALAR_3;
+    vec3 base = P_base;
+    vec3 vein = P_vein;
+    float speed = P_speed;
+    float scale = P_scale;
+    float turbulence = P_turbulence;
+    float sharpness = P_sharpness;
 
     float t = shader_time() * speed;
     vec3 p = v_model * scale;

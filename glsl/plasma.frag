@@ -2,16 +2,23 @@
 // Electric plasma shell (extra credit): thin bright arcs along the zero
 // crossings of two noise fields crawling in different directions, over a dark
 // core, with a glowing rim where the surface turns away from the eye.
-// params: color, speed, core, scale, thickness, rim
+// @param color color 0.35 0.6 1.0 "arc colour"
+// @param speed scalar 0 4 1 "how fast the arcs crawl"
+// @param core color 0.05 0.0 0.15 "colour between arcs"
+// @param scale scalar 0.1 4 1.5 "arc density"
+// @param thickness scalar 0.005 0.3 0.06 "arc width"
+// @param rim scalar 0 4 1.5 "strength of the rim glow"
+// @param seed
 #include "shading.glsl"
+#include "params"
 
 void main() {
-    vec3 color = COLOR_A;
-    vec3 core = COLOR_B;
-    float speed = SCALAR_0;
-    float scale = SCALAR_1;
-    float thickness = SCALAR_2;
-    float rim = SCALAR_3;
+    vec3 color = P_color;
+    vec3 core = P_core;
+    float speed = P_speed;
+    float scale = P_scale;
+    float thickness = P_thickness;
+    float rim = P_rim;
 
     float t = shader_time() * speed;
     vec3 p = v_model * scale * 0.3;

@@ -9,15 +9,8 @@ layout(location = 3) in vec3 v_model_normal;
 
 layout(location = 0) out vec4 out_color;
 
-// Parameter slots (see src/material.rs): colour A, scalar, colour B, scalar, 8 scalars.
-#define COLOR_A (pc.params[0].rgb)
-#define SCALAR_0 (pc.params[0].a)
-#define COLOR_B (pc.params[1].rgb)
-#define SCALAR_1 (pc.params[1].a)
-#define SCALAR_2 (pc.params[2].x)
-#define SCALAR_3 (pc.params[2].y)
-#define SCALAR_4 (pc.params[2].z)
-#define SCALAR_5 (pc.params[2].w)
+// Each material shader declares its parameters (`// @param` lines) and
+// reads them as P_<name> after `#include "params"` (src/shader_source.rs).
 
 // The object's noise seed (slot 12): the `seed` parameter, or when that is
 // 0 a hash of the node's name (filled in per draw, see src/framer.rs).

@@ -15,4 +15,5 @@ pub mod geometry;
 pub mod material;
 pub mod pick;
 pub mod render;
+pub mod shader_source;
 pub mod stage;

@@ -1,0 +1,296 @@
+//! GLSL sources to SPIR-V, the same way at build time (build.rs includes
+//! this file) and at run time (live shader editing): shaderc (glslang) for
+//! Vulkan 1.3, includes from the shader folder, and each material shader's
+//! parameters, which it declares itself in comments:
+//!
+//! ```glsl
+//! // @param color1 color 1.0 0.85 0.25 "FireColor1: the hot core"
+//! // @param speed scalar 0 4 0.6 "how fast the flames rise"
+//! // @param world_up toggle off "flames rise toward the world's up"
+//! // @param seed
+//! ```
+//!
+//! Parameters get push-constant slots in the order declared (a colour three,
+//! anything else one; `seed` always slot 12, where the renderer looks), and
+//! the shader reads them through `#include "params"`, which defines
+//! `P_<name>` for each. One declaration is all: the editor's widgets, the
+//! file format's checks and the shader's accessors all come from it.
+//!
+//! Nothing here uses the rest of the crate: build.rs compiles it on its own.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+// Debian's static glslang / SPIRV-Tools archives, which shaderc needs.
+use glslang_link as _;
+
+/// Slots the parameters may use (the last of the 16 is the editor's mark).
+pub const SLOTS: usize = 15;
+/// Where `seed` goes.
+pub const SEED_SLOT: usize = 12;
+
+/// What kind of value a parameter is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DeclKind {
+    /// Linear RGB in [0, 1], three slots.
+    Color,
+    Scalar {
+        min: f32,
+        max: f32,
+    },
+    /// 0 or 1.
+    Toggle,
+}
+
+/// One `@param` line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decl {
+    pub name: String,
+    pub kind: DeclKind,
+    pub offset: usize,
+    pub default: [f32; 3],
+    pub help: String,
+}
+
+impl Decl {
+    pub fn len(&self) -> usize {
+        match self.kind {
+            DeclKind::Color => 3,
+            _ => 1,
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+}
+
+/// The `@param` declarations of a shader source, with their slots; errors
+/// say which line is wrong (`file:line: message`).
+pub fn declarations(source: &str, file: &str) -> Result<Vec<Decl>, String> {
+    let mut out: Vec<Decl> = Vec::new();
+    let mut used = [false; SLOTS];
+    for (i, line) in source.lines().enumerate() {
+        let Some(rest) = line.trim_start().strip_prefix("// @param") else {
+            continue;
+        };
+        let at = |m: String| format!("{file}:{}: {m}", i + 1);
+        let (words, help) = match rest.split_once('"') {
+            Some((w, h)) => (w, h.trim_end().trim_end_matches('"').to_string()),
+            None => (rest, String::new()),
+        };
+        let words: Vec<&str> = words.split_whitespace().collect();
+        let num = |s: &str| {
+            s.parse::<f32>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| at(format!("`{s}` is not a number")))
+        };
+        let (name, kind, default) = match words.as_slice() {
+            ["seed"] => (
+                "seed",
+                DeclKind::Scalar {
+                    min: 0.0,
+                    max: 1000.0,
+                },
+                [0.0; 3],
+            ),
+            [name, "color", r, g, b] => (*name, DeclKind::Color, [num(r)?, num(g)?, num(b)?]),
+            [name, "scalar", lo, hi, v] => {
+                let (min, max, v) = (num(lo)?, num(hi)?, num(v)?);
+                if !(min < max && (min..=max).contains(&v)) {
+                    return Err(at(format!("`{name}`: {v} is not within {min} .. {max}")));
+                }
+                (*name, DeclKind::Scalar { min, max }, [v, 0.0, 0.0])
+            }
+            [name, "toggle", on @ ("on" | "off")] => (
+                *name,
+                DeclKind::Toggle,
+                [if *on == "on" { 1.0 } else { 0.0 }, 0.0, 0.0],
+            ),
+            _ => {
+                return Err(at(
+                    "expected `@param NAME color R G B \"help\"`, `@param NAME scalar MIN MAX \
+                     DEFAULT \"help\"`, `@param NAME toggle on|off \"help\"` or `@param seed`"
+                        .into(),
+                ));
+            }
+        };
+        if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(at(format!("`{name}` is not a name (letters, digits, _)")));
+        }
+        if out.iter().any(|d| d.name == name) {
+            return Err(at(format!("`{name}` is declared twice")));
+        }
+        let len = if kind == DeclKind::Color { 3 } else { 1 };
+        // The first free run of slots (the seed's slot is kept for it).
+        let offset = if name == "seed" {
+            SEED_SLOT
+        } else {
+            (0..=SLOTS - len)
+                .find(|&o| (o..o + len).all(|s| s != SEED_SLOT && !used[s]))
+                .ok_or_else(|| {
+                    at(format!(
+                        "`{name}` does not fit: parameters have {SLOTS} slots"
+                    ))
+                })?
+        };
+        used[offset..offset + len].fill(true);
+        out.push(Decl {
+            name: name.to_string(),
+            kind,
+            offset,
+            default,
+            help: if name == "seed" && help.is_empty() {
+                "where in the noise this object starts; 0: from the node's name".into()
+            } else {
+                help
+            },
+        });
+    }
+    Ok(out)
+}
+
+/// GLSL that defines `P_<name>` for each parameter, from the push constant.
+pub fn header(decls: &[Decl]) -> String {
+    let slot = |i: usize| format!("pc.params[{}].{}", i / 4, ["x", "y", "z", "w"][i % 4]);
+    let mut out = String::from("// Generated from the @param lines of this shader.\n");
+    for d in decls {
+        let expr = match d.kind {
+            DeclKind::Color => format!(
+                "vec3({}, {}, {})",
+                slot(d.offset),
+                slot(d.offset + 1),
+                slot(d.offset + 2)
+            ),
+            DeclKind::Scalar { .. } => slot(d.offset),
+            DeclKind::Toggle => format!("({} > 0.5)", slot(d.offset)),
+        };
+        out.push_str(&format!("#define P_{} ({expr})\n", d.name));
+    }
+    out
+}
+
+/// What a compilation is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Vertex,
+    Fragment,
+    Compute,
+}
+
+impl Stage {
+    /// From the file's extension: .vert, .frag, .comp (else not a shader).
+    pub fn of(path: &Path) -> Option<Stage> {
+        match path.extension()?.to_str()? {
+            "vert" => Some(Stage::Vertex),
+            "frag" => Some(Stage::Fragment),
+            "comp" => Some(Stage::Compute),
+            _ => None,
+        }
+    }
+}
+
+/// Compiles `file` (in `dir`, whose other files it may include) to SPIR-V.
+/// `#include "params"` gives the file's own parameters. The error is
+/// glslang's, which reads "file:line: error: ...".
+pub fn compile(
+    compiler: &shaderc::Compiler,
+    dir: &Path,
+    file: &Path,
+    display: &str,
+) -> Result<Vec<u8>, String> {
+    let stage = Stage::of(file).ok_or_else(|| format!("{display}: not a shader"))?;
+    let source = fs::read_to_string(file).map_err(|e| format!("{display}: {e}"))?;
+    let decls = declarations(&source, display)?;
+    let params = header(&decls);
+    let kind = match stage {
+        Stage::Vertex => shaderc::ShaderKind::Vertex,
+        Stage::Fragment => shaderc::ShaderKind::Fragment,
+        Stage::Compute => shaderc::ShaderKind::Compute,
+    };
+    let mut options = shaderc::CompileOptions::new().map_err(|e| e.to_string())?;
+    options.set_target_env(
+        shaderc::TargetEnv::Vulkan,
+        shaderc::EnvVersion::Vulkan1_3 as u32,
+    );
+    options.set_optimization_level(shaderc::OptimizationLevel::Performance);
+    options.set_warnings_as_errors();
+    let dir: PathBuf = dir.to_path_buf();
+    options.set_include_callback(move |requested, _ty, _from, _depth| {
+        if requested == "params" {
+            return Ok(shaderc::ResolvedInclude {
+                resolved_name: "params".into(),
+                content: params.clone(),
+            });
+        }
+        let path = dir.join(requested);
+        let content = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(shaderc::ResolvedInclude {
+            resolved_name: path.display().to_string(),
+            content,
+        })
+    });
+    compiler
+        .compile_into_spirv(&source, kind, display, "main", Some(&options))
+        .map(|spv| spv.as_binary_u8().to_vec())
+        .map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn declarations_take_slots_in_order_and_seed_takes_twelve() {
+        let src = r#"
+// @param color1 color 1 0.5 0.25 "the hot core"
+// @param speed scalar 0 4 0.6 "how fast"
+// @param up toggle on "world up"
+// @param seed
+"#;
+        let d = declarations(src, "fire.frag").unwrap();
+        let slots: Vec<(&str, usize)> = d.iter().map(|d| (d.name.as_str(), d.offset)).collect();
+        assert_eq!(
+            slots,
+            [("color1", 0), ("speed", 3), ("up", 4), ("seed", 12)]
+        );
+        assert_eq!(d[0].default, [1.0, 0.5, 0.25]);
+        assert_eq!(d[1].kind, DeclKind::Scalar { min: 0.0, max: 4.0 });
+        assert_eq!(d[2].default[0], 1.0);
+        assert_eq!(d[1].help, "how fast");
+        let h = header(&d);
+        assert!(
+            h.contains("#define P_color1 (vec3(pc.params[0].x, pc.params[0].y, pc.params[0].z))"),
+            "{h}"
+        );
+        assert!(h.contains("#define P_speed (pc.params[0].w)"), "{h}");
+        assert!(h.contains("#define P_up ((pc.params[1].x > 0.5))"), "{h}");
+        assert!(h.contains("#define P_seed (pc.params[3].x)"), "{h}");
+    }
+
+    #[test]
+    fn bad_declarations_name_the_line() {
+        for (src, want) in [
+            (
+                "// @param speed scalar 0 4 9 \"x\"",
+                "fire.frag:1: `speed`: 9 is not within 0 .. 4",
+            ),
+            ("\n// @param x colour 1 1 1", "fire.frag:2: expected"),
+            (
+                "// @param a toggle on\n// @param a toggle off",
+                "fire.frag:2: `a` is declared twice",
+            ),
+            ("// @param a-b toggle on", "not a name"),
+            ("// @param a scalar 0 1 zero", "`zero` is not a number"),
+        ] {
+            let e = declarations(src, "fire.frag").unwrap_err();
+            assert!(e.contains(want), "{e}");
+        }
+        let many: String = (0..15)
+            .map(|i| format!("// @param p{i} scalar 0 1 0\n"))
+            .collect();
+        let e = declarations(&many, "big.frag").unwrap_err();
+        assert!(e.contains("does not fit"), "{e}");
+    }
+}
