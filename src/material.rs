@@ -8,6 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::shader_source::{Decl, DeclKind};
+
 /// Primitive shapes. Every one fits inside [-1, 1]^3 in model space, which the
 /// noise shaders rely on (fire fades from y = -1 to y = 1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -179,9 +181,48 @@ impl Shader {
     /// Puts a new parameter table in use: the shader was edited while the
     /// program runs. The table lives until the program ends (an edit leaks
     /// its few hundred bytes, which keeps every `&'static` handed out valid).
-    pub fn set_params(self, table: Vec<ParamSpec>) {
+    pub fn set_params(self, decls: &[Decl]) {
+        let leak = |s: &str| -> &'static str { Box::leak(s.to_string().into_boxed_str()) };
+        let table: Vec<ParamSpec> = decls
+            .iter()
+            .map(|d| ParamSpec {
+                name: leak(&d.name),
+                kind: match d.kind {
+                    DeclKind::Color => ParamKind::Color,
+                    DeclKind::Scalar { min, max } => ParamKind::Scalar { min, max },
+                    DeclKind::Toggle => ParamKind::Toggle,
+                },
+                offset: d.offset,
+                default: d.default,
+                help: leak(&d.help),
+            })
+            .collect();
         let table: &'static [ParamSpec] = Box::leak(table.into_boxed_slice());
         TABLES.write().unwrap_or_else(|e| e.into_inner())[self as usize] = table;
+    }
+
+    /// The parameters in use, as declarations (to keep their slots when the
+    /// shader is edited again).
+    pub fn declarations(self) -> Vec<Decl> {
+        self.params()
+            .iter()
+            .map(|p| Decl {
+                name: p.name.to_string(),
+                kind: match p.kind {
+                    ParamKind::Color => DeclKind::Color,
+                    ParamKind::Scalar { min, max } => DeclKind::Scalar { min, max },
+                    ParamKind::Toggle => DeclKind::Toggle,
+                },
+                offset: p.offset,
+                default: p.default,
+                help: p.help.to_string(),
+            })
+            .collect()
+    }
+
+    /// The file of its fragment shader in glsl/.
+    pub fn file_name(self) -> String {
+        format!("{}.frag", self.name())
     }
 
     pub fn param(self, name: &str) -> Option<&'static ParamSpec> {

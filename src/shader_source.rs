@@ -68,8 +68,18 @@ impl Decl {
 /// The `@param` declarations of a shader source, with their slots; errors
 /// say which line is wrong (`file:line: message`).
 pub fn declarations(source: &str, file: &str) -> Result<Vec<Decl>, String> {
-    let mut out: Vec<Decl> = Vec::new();
-    let mut used = [false; SLOTS];
+    declarations_keeping(source, file, &[])
+}
+
+/// [`declarations`], where a parameter that `previous` has (same name and
+/// kind) keeps its slot: for a shader edited while the program runs, so the
+/// values meshes hold stay where the shader reads them.
+pub fn declarations_keeping(
+    source: &str,
+    file: &str,
+    previous: &[Decl],
+) -> Result<Vec<Decl>, String> {
+    let mut parsed: Vec<(Decl, usize)> = Vec::new();
     for (i, line) in source.lines().enumerate() {
         let Some(rest) = line.trim_start().strip_prefix("// @param") else {
             continue;
@@ -119,36 +129,57 @@ pub fn declarations(source: &str, file: &str) -> Result<Vec<Decl>, String> {
         if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
             return Err(at(format!("`{name}` is not a name (letters, digits, _)")));
         }
-        if out.iter().any(|d| d.name == name) {
+        if parsed.iter().any(|(d, _)| d.name == name) {
             return Err(at(format!("`{name}` is declared twice")));
         }
-        let len = if kind == DeclKind::Color { 3 } else { 1 };
-        // The first free run of slots (the seed's slot is kept for it).
-        let offset = if name == "seed" {
-            SEED_SLOT
+        let help = if name == "seed" && help.is_empty() {
+            "where in the noise this object starts; 0: from the node's name".into()
         } else {
-            (0..=SLOTS - len)
-                .find(|&o| (o..o + len).all(|s| s != SEED_SLOT && !used[s]))
-                .ok_or_else(|| {
-                    at(format!(
-                        "`{name}` does not fit: parameters have {SLOTS} slots"
-                    ))
-                })?
+            help
         };
-        used[offset..offset + len].fill(true);
-        out.push(Decl {
-            name: name.to_string(),
-            kind,
-            offset,
-            default,
-            help: if name == "seed" && help.is_empty() {
-                "where in the noise this object starts; 0: from the node's name".into()
-            } else {
-                help
+        parsed.push((
+            Decl {
+                name: name.to_string(),
+                kind,
+                offset: usize::MAX,
+                default,
+                help,
             },
-        });
+            i + 1,
+        ));
     }
-    Ok(out)
+    // Slots: the seed's; then those kept from before; then the first free run.
+    let mut used = [false; SLOTS];
+    used[SEED_SLOT] = true;
+    for (d, _) in &mut parsed {
+        let kept = previous
+            .iter()
+            .find(|p| p.name == d.name && p.kind == d.kind && p.offset + p.len() <= SLOTS);
+        if d.name == "seed" {
+            d.offset = SEED_SLOT;
+        } else if let Some(p) = kept
+            && (p.offset..p.offset + p.len()).all(|s| !used[s])
+        {
+            d.offset = p.offset;
+            used[p.offset..p.offset + p.len()].fill(true);
+        }
+    }
+    for (d, line) in &mut parsed {
+        if d.offset != usize::MAX {
+            continue;
+        }
+        let len = d.len();
+        d.offset = (0..=SLOTS - len)
+            .find(|&o| (o..o + len).all(|s| !used[s]))
+            .ok_or_else(|| {
+                format!(
+                    "{file}:{line}: `{}` does not fit: parameters have {SLOTS} slots",
+                    d.name
+                )
+            })?;
+        used[d.offset..d.offset + len].fill(true);
+    }
+    Ok(parsed.into_iter().map(|(d, _)| d).collect())
 }
 
 /// GLSL that defines `P_<name>` for each parameter, from the push constant.
@@ -200,9 +231,21 @@ pub fn compile(
     file: &Path,
     display: &str,
 ) -> Result<Vec<u8>, String> {
+    compile_keeping(compiler, dir, file, display, &[]).map(|(spv, _)| spv)
+}
+
+/// [`compile`], keeping the slots of `previous` parameters (see
+/// [`declarations_keeping`]); also returns the parameters.
+pub fn compile_keeping(
+    compiler: &shaderc::Compiler,
+    dir: &Path,
+    file: &Path,
+    display: &str,
+    previous: &[Decl],
+) -> Result<(Vec<u8>, Vec<Decl>), String> {
     let stage = Stage::of(file).ok_or_else(|| format!("{display}: not a shader"))?;
     let source = fs::read_to_string(file).map_err(|e| format!("{display}: {e}"))?;
-    let decls = declarations(&source, display)?;
+    let decls = declarations_keeping(&source, display, previous)?;
     let params = header(&decls);
     let kind = match stage {
         Stage::Vertex => shaderc::ShaderKind::Vertex,
@@ -233,7 +276,7 @@ pub fn compile(
     });
     compiler
         .compile_into_spirv(&source, kind, display, "main", Some(&options))
-        .map(|spv| spv.as_binary_u8().to_vec())
+        .map(|spv| (spv.as_binary_u8().to_vec(), decls))
         .map_err(|e| e.to_string())
 }
 
@@ -292,5 +335,29 @@ mod tests {
             .collect();
         let e = declarations(&many, "big.frag").unwrap_err();
         assert!(e.contains("does not fit"), "{e}");
+    }
+
+    #[test]
+    fn an_edited_shader_keeps_the_slots_of_the_parameters_it_had() {
+        let before = declarations(
+            "// @param a color 1 1 1\n// @param b scalar 0 1 0\n// @param c scalar 0 1 0",
+            "x.frag",
+        )
+        .unwrap();
+        // `new` inserted first, `b` removed: `a` and `c` stay where they were.
+        let after = declarations_keeping(
+            "// @param new scalar 0 1 0.5\n// @param a color 1 1 1\n// @param c scalar 0 1 0",
+            "x.frag",
+            &before,
+        )
+        .unwrap();
+        let slot = |ds: &[Decl], n: &str| ds.iter().find(|d| d.name == n).unwrap().offset;
+        assert_eq!(slot(&after, "a"), slot(&before, "a"));
+        assert_eq!(slot(&after, "c"), slot(&before, "c"));
+        assert_eq!(
+            slot(&after, "new"),
+            slot(&before, "b"),
+            "the first free slot"
+        );
     }
 }

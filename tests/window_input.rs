@@ -1,6 +1,6 @@
 //! The window driven by real input through the X server (xdotool under
-//! xvfb-run): alone in its own test binary, so that no other window takes
-//! the pointer or the keyboard focus.
+//! xvfb-run): in a test binary of its own, one test at a time (ONE_WINDOW),
+//! so that no other window takes the pointer or the keyboard focus.
 
 mod support;
 
@@ -21,6 +21,9 @@ fn xdotool(args: &[&str]) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
+/// Held by each test for its window's life.
+static ONE_WINDOW: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn pause(ms: u64) {
     std::thread::sleep(std::time::Duration::from_millis(ms));
 }
@@ -38,6 +41,7 @@ fn clicking_dragging_and_undoing_with_real_input() {
     use inbetween::stage::Camera;
 
     assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
     let dir = support::scratch("window_input", "input");
     let report = dir.join("report.json");
     let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
@@ -148,4 +152,83 @@ fn clicking_dragging_and_undoing_with_real_input() {
     let t = v3(&r["transform"]["translation"]);
     assert_eq!(t, start.translation, "{r}");
     assert_eq!(r["dirty"], false);
+}
+
+/// Waits for the window's report to satisfy `ok` (up to 30 s).
+fn wait_for(report: &Path, ok: impl Fn(&serde_json::Value) -> bool) -> serde_json::Value {
+    let mut last = serde_json::Value::Null;
+    for _ in 0..300 {
+        if let Ok(text) = std::fs::read_to_string(report)
+            && let Ok(v) = serde_json::from_str::<serde_json::Value>(&text)
+        {
+            if ok(&v) {
+                return v;
+            }
+            last = v;
+        }
+        pause(100);
+    }
+    panic!("the window never got there: {last}");
+}
+
+/// Saving a shader while the window runs: a broken one shows its error and
+/// the window goes on drawing; the fixed one is swapped in; no validation
+/// messages throughout.
+#[test]
+fn shaders_edited_while_running_are_swapped_in() {
+    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = support::scratch("window_input", "watch");
+    let glsl = dir.join("glsl");
+    std::fs::create_dir_all(&glsl).unwrap();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl");
+    for e in std::fs::read_dir(src).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), glsl.join(e.file_name())).unwrap();
+    }
+    let report = dir.join("report.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+        .args(["play", "--validate", "--size", "640x400", "--watch-shaders"])
+        .arg(&glsl)
+        .arg("--report")
+        .arg(&report)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
+    let fire = glsl.join("fire.frag");
+    let original = std::fs::read_to_string(&fire).unwrap();
+    // Modification times have a resolution; make sure this one is new.
+    pause(1100);
+    std::fs::write(&fire, original.replace("emit(", "emit(no_such_thing + ")).unwrap();
+    let r = wait_for(&report, |r| r["shader_error"].is_string());
+    let error = r["shader_error"].as_str().unwrap();
+    assert!(error.contains("fire.frag:"), "{error}");
+    pause(1100);
+    std::fs::write(
+        &fire,
+        original.replace("emit(", "emit(vec3(0.2, 0.0, 0.0) + "),
+    )
+    .unwrap();
+    let r = wait_for(&report, |r| r["shader_error"].is_null());
+    assert!(
+        r["message"]
+            .as_str()
+            .unwrap_or("")
+            .contains("reloaded fire.frag"),
+        "{r}"
+    );
+    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
+    let window = window.lines().next().unwrap().to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    xdotool(&["key", "--clearmodifiers", "ctrl+q"]);
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+    assert!(status.success(), "{err}");
+    assert!(
+        !err.contains("vulkan error") && !err.contains("vulkan warning"),
+        "{err}"
+    );
+    assert!(err.contains("reloaded fire.frag in"), "{err}");
 }

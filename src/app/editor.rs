@@ -122,6 +122,17 @@ pub enum Command {
     ToggleOnionSkin,
     ToggleHelp,
     DismissMessage,
+    /// A material shader was compiled anew from its edited source and is in
+    /// use; `previous` are the names of the parameters it had before.
+    ShaderReloaded {
+        shader: Shader,
+        previous: Vec<String>,
+        /// What it took, from noticing the save to the new pipeline.
+        took: std::time::Duration,
+    },
+    /// An edited shader did not compile (glslang's file:line message); the
+    /// old one keeps drawing.
+    ShaderFailed(String),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -223,6 +234,8 @@ pub struct View {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Prompts {
     pub message: Option<Message>,
+    /// The last shader compile error, until that shader compiles.
+    pub shader_error: Option<String>,
     pub pending: Option<Pending>,
     pub show_help: bool,
     /// Set once the user really quits.
@@ -627,7 +640,61 @@ impl Editor {
             Command::ToggleOnionSkin => self.view.onion_skin = !self.view.onion_skin,
             Command::ToggleHelp => self.prompts.show_help = !self.prompts.show_help,
             Command::DismissMessage => self.prompts.message = None,
+            Command::ShaderReloaded {
+                shader,
+                previous,
+                took,
+            } => self.shader_reloaded(shader, &previous, took),
+            Command::ShaderFailed(error) => {
+                self.fail(format!("shader not reloaded: {}", first_line(&error)));
+                self.prompts.shader_error = Some(error);
+            }
         }
+    }
+
+    /// Parameters new to an edited shader start at their defaults in every
+    /// mesh that uses it, in every state of the history (the parameters it
+    /// had kept their slots, so their values stay as they are).
+    fn shader_reloaded(&mut self, shader: Shader, previous: &[String], took: std::time::Duration) {
+        let added: Vec<_> = shader
+            .params()
+            .iter()
+            .filter(|p| !previous.iter().any(|n| n == p.name))
+            .copied()
+            .collect();
+        if !added.is_empty() {
+            self.history.migrate(|doc| {
+                let meshes: Vec<(usize, Mesh)> = doc
+                    .timeline
+                    .scene()
+                    .nodes()
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, n)| n.mesh.map(|m| (i, m)))
+                    .filter(|(_, m)| m.material.shader == shader)
+                    .collect();
+                for (i, mut m) in meshes {
+                    for p in &added {
+                        m.material.params[p.offset..p.offset + p.len()]
+                            .copy_from_slice(&p.default[..p.len()]);
+                    }
+                    doc.timeline.set_mesh(i, Some(m));
+                }
+            });
+        }
+        if self
+            .prompts
+            .shader_error
+            .as_ref()
+            .is_some_and(|e| e.contains(&shader.file_name()))
+        {
+            self.prompts.shader_error = None;
+        }
+        self.say(format!(
+            "reloaded {} in {} ms",
+            shader.file_name(),
+            took.as_millis()
+        ));
     }
 
     /// Mouse moves turn the stage camera into a free orbit from where it is.
@@ -1092,6 +1159,10 @@ impl Editor {
             Some(name),
         )
     }
+}
+
+fn first_line(text: &str) -> &str {
+    text.lines().next().unwrap_or(text)
 }
 
 /// A node's local transform in a snapshot: its unkeyed edit, or the timeline's.

@@ -206,6 +206,17 @@ impl History {
         Ok(())
     }
 
+    /// Changes every state in the history alike (current, undo and redo),
+    /// without a step and without changing what counts as saved: for what
+    /// is not an edit but a change of how the document is held (a shader's
+    /// parameters edited in its source while the program runs).
+    pub fn migrate(&mut self, f: impl Fn(&mut Document)) {
+        f(&mut self.current.doc);
+        for s in self.undo.iter_mut().chain(self.redo.iter_mut()) {
+            f(&mut s.state.doc);
+        }
+    }
+
     /// Ends the gesture: the next edit starts a new step.
     pub fn seal(&mut self) {
         self.open = false;

@@ -6,4 +6,5 @@ pub mod editor;
 pub mod gizmo;
 pub mod history;
 pub mod ui;
+pub mod watch;
 pub mod window;

@@ -17,6 +17,7 @@ use winit::window::{Window, WindowId};
 
 use super::editor::{Command, Editor};
 use super::ui::{PanelState, panel};
+use super::watch::ShaderWatch;
 use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::capture::FrameWriter;
@@ -54,6 +55,8 @@ pub struct PlayOptions {
     pub stats: bool,
     /// Write the editor's state as JSON here after the first frame and on exit.
     pub report: Option<PathBuf>,
+    /// Recompile material shaders edited in this folder while running.
+    pub watch_shaders: Option<PathBuf>,
 }
 
 /// What the window measured, for --stats.
@@ -87,6 +90,7 @@ struct App {
     textures: egui::TexturesDelta,
     /// The 3D view's rectangle in points, for --report.
     viewport: Option<[f32; 4]>,
+    watch: Option<ShaderWatch>,
     last_report: Option<String>,
 }
 
@@ -123,6 +127,7 @@ pub fn run(
         next_resize: 0,
         textures: egui::TexturesDelta::default(),
         viewport: None,
+        watch: None,
         last_report: None,
         opts,
     };
@@ -189,6 +194,11 @@ impl App {
         }
         if self.opts.autoplay {
             self.editor.apply(Command::TogglePlay);
+        }
+        if let Some(dir) = &self.opts.watch_shaders {
+            let watch = ShaderWatch::new(dir).map_err(|e| anyhow!("--watch-shaders: {e}"))?;
+            eprintln!("watching {} for edited shaders", watch.dir().display());
+            self.watch = Some(watch);
         }
         window.request_redraw();
         self.window = Some(window);
@@ -298,6 +308,7 @@ impl App {
         self.viewport = scene_rect.map(|r| [r.min.x, r.min.y, r.width(), r.height()]);
         // Capture what the view shows, at its size.
         self.sync_capture(viewport.extent)?;
+        self.reload_shaders()?;
         let gpu = self.gpu.as_mut().expect("started");
         let ed = &self.editor;
         gpu.set_custom_meshes(ed.doc().timeline.scene().meshes())?;
@@ -392,6 +403,46 @@ impl App {
         Ok(())
     }
 
+    /// Live shader editing: swaps in what the watcher compiled. A compile
+    /// error (or a pipeline that will not build) is shown and the old
+    /// pipeline keeps drawing.
+    fn reload_shaders(&mut self) -> Result<()> {
+        let (Some(watch), Some(gpu)) = (self.watch.as_mut(), self.gpu.as_mut()) else {
+            return Ok(());
+        };
+        for reload in watch.poll() {
+            let shader = reload.shader;
+            match reload.result {
+                Ok((spirv, decls)) => {
+                    let start = Instant::now();
+                    match gpu.replace_material(shader, &spirv) {
+                        Ok(()) => {
+                            let previous =
+                                shader.params().iter().map(|p| p.name.to_string()).collect();
+                            shader.set_params(&decls);
+                            let took = reload.compile + start.elapsed();
+                            eprintln!("reloaded {} in {} ms", shader.file_name(), took.as_millis());
+                            self.editor.apply(Command::ShaderReloaded {
+                                shader,
+                                previous,
+                                took,
+                            });
+                        }
+                        Err(e) => self.editor.apply(Command::ShaderFailed(format!(
+                            "{}: the pipeline did not build: {e}",
+                            shader.file_name()
+                        ))),
+                    }
+                }
+                Err(e) => {
+                    eprintln!("shader not reloaded: {e}");
+                    self.editor.apply(Command::ShaderFailed(e));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// --report: what a script driving the window needs to know; rewritten
     /// when it changes, and over the first ten frames while the layout settles.
     fn write_report(&mut self) -> Result<()> {
@@ -418,6 +469,7 @@ impl App {
             "undo": e.history().undo_label(),
             "redo": e.history().redo_label(),
             "message": e.prompts().message.as_ref().map(|m| m.text.clone()),
+            "shader_error": e.prompts().shader_error.clone(),
             "presented": self.stats.frames.min(10),
         });
         let text = serde_json::to_string_pretty(&report).expect("JSON");

@@ -90,6 +90,13 @@ pub struct PlayArgs {
         help_heading = "Scripting (tests, measurements)"
     )]
     pub report: Option<PathBuf>,
+    /// Live shader editing: recompile a material shader (glsl/*.frag, or an
+    /// include) when it is saved in DIR and swap it in; a compile error is
+    /// shown and the old shader keeps drawing. DIR defaults to the glsl/
+    /// folder of the source tree this program was built from.
+    #[arg(long, value_name = "DIR", num_args = 0..=1,
+          default_missing_value = concat!(env!("CARGO_MANIFEST_DIR"), "/glsl"))]
+    pub watch_shaders: Option<PathBuf>,
 }
 
 pub fn run(args: PlayArgs) -> Result<()> {
@@ -116,6 +123,7 @@ pub fn run(args: PlayArgs) -> Result<()> {
         no_panel: args.no_panel,
         stats: args.stats,
         report: args.report.clone(),
+        watch_shaders: args.watch_shaders.clone(),
     };
     let (reports, stats) = window::run(doc, args.file.file.clone(), opts)?;
     if args.stats && stats.frames > 0 {

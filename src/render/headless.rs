@@ -74,6 +74,16 @@ impl Headless {
         r.set_custom_meshes(&self.ctx, custom)
     }
 
+    /// Swaps a material shader's pipeline (see [`Renderer::replace_material`]).
+    pub fn replace_material(
+        &mut self,
+        shader: crate::material::Shader,
+        fragment: &[u8],
+    ) -> Result<()> {
+        let r = self.renderer.as_mut().expect("built in new");
+        r.replace_material(&self.ctx, shader, fragment)
+    }
+
     /// Renders and submits one frame tagged `tag`; finished earlier frames
     /// come out through `done` (tag, RGBA8 sRGB pixels).
     pub fn render(

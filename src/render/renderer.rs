@@ -25,8 +25,8 @@ use super::memory::{Buffer, Image, ImageDesc, Use, image_barrier};
 use super::mesh::Meshes;
 use super::noise::NoiseVolume;
 use super::pipeline::{
-    BLOOM_PUSH_SIZE, Layouts, PassFormat, Recipe, compute_pipeline, graphics_pipelines,
-    material_name,
+    BLOOM_PUSH_SIZE, Layouts, PassFormat, Recipe, compute_pipeline, graphics_pipeline,
+    graphics_pipelines, material_name,
 };
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
@@ -186,6 +186,18 @@ impl Pipelines {
     }
 }
 
+/// What was replaced while frames that may still use it were in flight.
+enum Garbage {
+    Pipeline(vk::Pipeline),
+    Meshes(Box<Meshes>),
+}
+
+/// A replaced object, and the frames (uniform slot, serial) it waits for.
+struct Retired {
+    garbage: Garbage,
+    waits: Vec<(usize, u64)>,
+}
+
 pub struct Renderer {
     meshes: Meshes,
     noise: NoiseVolume,
@@ -202,6 +214,13 @@ pub struct Renderer {
     pub samples: vk::SampleCountFlags,
     /// The output's format (what the caller's images are).
     pub output_format: vk::Format,
+    /// The deletion queue: each frame recorded gets a serial; a slot's
+    /// previous frame is known finished when the slot is recorded again (the
+    /// caller waited for its fence) or when the device is idle.
+    serial: u64,
+    recorded: Vec<u64>,
+    finished: Vec<u64>,
+    retired: Vec<Retired>,
 }
 
 /// The highest sample count at or below `wanted` that the device renders
@@ -337,6 +356,10 @@ impl Renderer {
             settings,
             samples,
             output_format,
+            serial: 0,
+            recorded: vec![0; frames_in_flight],
+            finished: vec![0; frames_in_flight],
+            retired: Vec::new(),
         };
         match r.finish(ctx, frames_in_flight) {
             Ok(()) => Ok(r),
@@ -622,17 +645,75 @@ impl Renderer {
     }
 
     /// Uploads the scene's own meshes, when they are not the ones uploaded
-    /// already (a pointer compare per mesh when they are). Waits for the
-    /// device before replacing the buffers: this happens when a document is
-    /// opened or imported, not per frame.
+    /// already (a pointer compare per mesh when they are). The old buffers
+    /// wait in the deletion queue for the frames that use them.
     pub fn set_custom_meshes(&mut self, ctx: &Context, custom: &[Arc<CustomMesh>]) -> Result<()> {
         if self.meshes.holds(custom) {
             return Ok(());
         }
         let meshes = Meshes::new(ctx, custom)?;
-        ctx.wait_idle()?;
-        std::mem::replace(&mut self.meshes, meshes).destroy(ctx);
+        let old = std::mem::replace(&mut self.meshes, meshes);
+        self.retire(ctx, Garbage::Meshes(Box::new(old)));
         Ok(())
+    }
+
+    /// Swaps a material shader's pipeline for one built from new fragment
+    /// SPIR-V (a shader edited while the program runs). On failure the old
+    /// pipeline keeps drawing; the old one is destroyed once every frame
+    /// that used it has finished.
+    pub fn replace_material(
+        &mut self,
+        ctx: &Context,
+        shader: Shader,
+        fragment: &[u8],
+    ) -> Result<()> {
+        let name = format!("{} (edited)", material_name(shader));
+        let recipe = self.material_recipe(shader, &name, fragment);
+        let pipeline = graphics_pipeline(ctx, self.layouts.pipeline, &recipe)?;
+        let old = std::mem::replace(&mut self.pipelines.materials[shader as usize], pipeline);
+        self.retire(ctx, Garbage::Pipeline(old));
+        Ok(())
+    }
+
+    /// Queues `garbage` until the frames in flight now have finished (or
+    /// destroys it at once when there are none).
+    fn retire(&mut self, ctx: &Context, garbage: Garbage) {
+        let waits: Vec<(usize, u64)> = (0..self.recorded.len())
+            .filter(|&s| self.recorded[s] > self.finished[s])
+            .map(|s| (s, self.recorded[s]))
+            .collect();
+        let r = Retired { garbage, waits };
+        if r.waits.is_empty() {
+            Self::dispose(ctx, r.garbage);
+        } else {
+            self.retired.push(r);
+        }
+    }
+
+    /// Destroys what no frame in flight can use any more.
+    fn collect(&mut self, ctx: &Context) {
+        let finished = &self.finished;
+        let (done, waiting): (Vec<Retired>, Vec<Retired>) = std::mem::take(&mut self.retired)
+            .into_iter()
+            .partition(|r| r.waits.iter().all(|&(s, serial)| finished[s] >= serial));
+        self.retired = waiting;
+        for r in done {
+            Self::dispose(ctx, r.garbage);
+        }
+    }
+
+    fn dispose(ctx: &Context, garbage: Garbage) {
+        match garbage {
+            // SAFETY: no frame in flight uses it (the deletion queue waited).
+            Garbage::Pipeline(p) => unsafe { ctx.device.destroy_pipeline(p, None) },
+            Garbage::Meshes(m) => m.destroy(ctx),
+        }
+    }
+
+    /// The caller waited for the device: every frame has finished.
+    pub fn device_idle(&mut self, ctx: &Context) {
+        self.finished.clone_from(&self.recorded);
+        self.collect(ctx);
     }
 
     fn uniforms(
@@ -716,6 +797,11 @@ impl Renderer {
         out: &Output,
         frame: &FrameParams,
     ) {
+        // The slot's previous frame has finished (the caller's promise).
+        self.finished[slot] = self.recorded[slot];
+        self.serial += 1;
+        self.recorded[slot] = self.serial;
+        self.collect(ctx);
         let (uniforms, shadows) = self.uniforms(frame, targets, out);
         self.slots[slot]
             .uniforms
@@ -1243,6 +1329,9 @@ impl Renderer {
     }
 
     pub fn destroy(self, ctx: &Context) {
+        for r in self.retired {
+            Self::dispose(ctx, r.garbage);
+        }
         // SAFETY: the caller waited for the GPU to finish with these.
         unsafe {
             for p in self.pipelines.all() {

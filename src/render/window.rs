@@ -180,6 +180,9 @@ impl WindowRenderer {
 
     fn rebuild(&mut self) -> Result<()> {
         self.ctx.wait_idle()?;
+        if let Some(r) = self.renderer.as_mut() {
+            r.device_idle(&self.ctx);
+        }
         let old = self.swapchain.take();
         self.swapchain = Swapchain::new(&self.ctx, self.format, self.wanted, self.vsync, old)?;
         if let Some(t) = self.targets.take() {
@@ -376,6 +379,16 @@ impl WindowRenderer {
         r.set_custom_meshes(&self.ctx, custom)
     }
 
+    /// Swaps a material shader's pipeline (see [`Renderer::replace_material`]).
+    pub fn replace_material(
+        &mut self,
+        shader: crate::material::Shader,
+        fragment: &[u8],
+    ) -> Result<()> {
+        let r = self.renderer.as_mut().expect("built");
+        r.replace_material(&self.ctx, shader, fragment)
+    }
+
     /// Starts a capture at `width` x `height`, replacing any earlier one.
     pub fn start_capture(&mut self, width: u32, height: u32) -> Result<()> {
         self.stop_capture();
@@ -418,7 +431,10 @@ impl WindowRenderer {
 
     pub fn stop_capture(&mut self) {
         if let Some(t) = self.capture.take() {
-            t.destroy(&self.ctx);
+            t.destroy(&self.ctx); // waits for the device
+            if let Some(r) = self.renderer.as_mut() {
+                r.device_idle(&self.ctx);
+            }
         }
     }
 }

@@ -162,7 +162,31 @@ pub fn viewport(
         draw_gizmo(&painter, &g.shapes(&view), hot);
     }
     toolbar(ui, rect, editor, out);
+    if let Some(error) = &editor.prompts().shader_error {
+        shader_error(ui, rect, error);
+    }
     rect
+}
+
+/// A shader that did not compile: glslang's messages over the view, until
+/// it compiles (the old shader keeps drawing meanwhile).
+fn shader_error(ui: &mut egui::Ui, rect: Rect, error: &str) {
+    let area = Rect::from_min_size(
+        rect.left_top() + Vec2::new(8.0, 44.0),
+        Vec2::new((rect.width() - 16.0).max(100.0), 120.0),
+    );
+    let mut child = ui.new_child(egui::UiBuilder::new().max_rect(area));
+    egui::Frame::popup(child.style())
+        .fill(Color32::from_rgb(60, 16, 16))
+        .show(&mut child, |ui| {
+            ui.colored_label(
+                Color32::from_rgb(255, 150, 140),
+                "Shader error (the last good shader keeps drawing)",
+            );
+            for line in error.lines().take(6) {
+                ui.monospace(line);
+            }
+        });
 }
 
 /// Left drag orbits, right or middle drag pans, the wheel zooms.
