@@ -2,6 +2,9 @@
 //! linear and cubic, against a straightforward reference built on glam's
 //! `Quat::slerp` and full 4x4 matrices.
 //!
+//! Also the smooth rotation mode (squad) beside slerp, and squad's cost on
+//! the first frame of a segment, where it makes the control quaternions.
+//!
 //! Run: `cargo bench --bench sample`. Figures are per sampled frame; divide by
 //! 10,000 for the cost per node.
 
@@ -9,7 +12,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Mat4, Quat, Vec3};
-use inbetween::anim::{Interpolation, Pose, Scene, Timeline, Transform};
+use inbetween::anim::{Interpolation, Pose, RotationCurve, Scene, Timeline, Transform};
 
 const NODES: usize = 10_000;
 const KEYS: u32 = 16;
@@ -121,17 +124,34 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("sample 10k nodes");
     g.throughput(Throughput::Elements(NODES as u64));
     let mut pose = Pose::new(tl.scene());
-    for (name, mode) in [
-        ("linear", Interpolation::Linear),
-        ("cubic", Interpolation::Cubic),
+    let mut squad = tl.clone();
+    squad.set_rotation_curve(RotationCurve::Squad);
+    for (name, tl, mode) in [
+        ("linear", &tl, Interpolation::Linear),
+        ("cubic", &tl, Interpolation::Cubic),
+        (
+            "cubic, smooth rotations (squad)",
+            &squad,
+            Interpolation::Cubic,
+        ),
     ] {
         g.bench_function(name, |b| {
             b.iter(|| {
-                pose.update(&tl, black_box(frame), mode);
+                pose.update(tl, black_box(frame), mode);
                 black_box(pose.world(NODES - 1))
             })
         });
     }
+    // A new segment: squad's controls for all 10,000 nodes, then the frame.
+    g.bench_function("cubic, squad, first frame of a segment", |b| {
+        let next = (frames[8] + frames[9]) / 2;
+        let mut at = 0;
+        b.iter(|| {
+            at ^= 1;
+            pose.update(&squad, black_box([frame, next][at]), Interpolation::Cubic);
+            black_box(pose.world(NODES - 1))
+        })
+    });
     let mut out = Vec::with_capacity(NODES);
     for (name, cubic) in [
         ("reference linear (glam slerp)", false),

@@ -3,13 +3,27 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Linear or Catmull-Rom. Rotation always uses slerp.
+/// Linear or Catmull-Rom for translation and scale. Rotation uses slerp in
+/// both, unless the timeline's [`RotationCurve`] asks for squad in cubic mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Interpolation {
     #[default]
     Linear,
     Cubic,
+}
+
+/// How rotations are interpolated in cubic mode (linear mode always slerps).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RotationCurve {
+    /// The spec: slerp between the two keys around the frame.
+    #[default]
+    Slerp,
+    /// Shoemake's squad with Catmull-Rom-style control quaternions (see
+    /// [`crate::anim::rotation::squad_controls`]): C¹, so the angular
+    /// velocity does not jump at keys.
+    Squad,
 }
 
 /// How Catmull-Rom tangents treat keyframe spacing.

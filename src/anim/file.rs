@@ -24,7 +24,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::curve::Tangents;
+use super::curve::{RotationCurve, Tangents};
 use super::document::{CameraSpec, Document, LightSpec, SkySpec};
 use super::scene::{Mesh, Scene, Transform};
 use super::timeline::{DEFAULT_FPS, Timeline};
@@ -101,6 +101,8 @@ struct FileV1 {
     length: Option<u64>,
     #[serde(default, skip_serializing_if = "is_uniform")]
     tangents: Tangents,
+    #[serde(default, skip_serializing_if = "is_slerp")]
+    rotation: RotationCurve,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     camera: Option<CameraSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -117,6 +119,10 @@ fn default_fps() -> f32 {
 
 fn is_uniform(t: &Tangents) -> bool {
     *t == Tangents::Uniform
+}
+
+fn is_slerp(r: &RotationCurve) -> bool {
+    *r == RotationCurve::Slerp
 }
 
 #[derive(Serialize, Deserialize)]
@@ -379,6 +385,7 @@ fn build(file: FileV1) -> Result<Document, String> {
     let mut timeline = Timeline::new(scene, first).map_err(|e| e.to_string())?;
     timeline.set_fps(file.fps).map_err(|e| e.to_string())?;
     timeline.set_tangents(file.tangents);
+    timeline.set_rotation_curve(file.rotation);
     for (frame, transforms) in keys {
         timeline
             .set_keyframe(frame, transforms)
@@ -503,6 +510,7 @@ fn to_file(doc: &Document) -> FileV1 {
         fps: tl.fps(),
         length: Some(tl.length() as u64),
         tangents: tl.tangents(),
+        rotation: tl.rotation_curve(),
         camera: doc.camera,
         light: doc.light,
         sky: doc.sky,

@@ -11,7 +11,7 @@ pub mod rotation;
 pub mod scene;
 pub mod timeline;
 
-pub use curve::{Interpolation, Tangents};
+pub use curve::{Interpolation, RotationCurve, Tangents};
 pub use document::{CameraSpec, Document, LightSpec, SkySpec};
 pub use overrides::Overrides;
 pub use pose::Pose;

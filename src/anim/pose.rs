@@ -7,7 +7,7 @@ use glam::{Affine3A, Mat4, Quat, Vec3, Vec3A};
 use super::curve::Interpolation;
 use super::overrides::Overrides;
 use super::scene::{Mesh, Scene};
-use super::timeline::Timeline;
+use super::timeline::{SquadCache, Timeline};
 use crate::geometry::{self, CustomMesh, Geometry};
 use crate::material::ShapeRef;
 
@@ -26,6 +26,7 @@ pub struct Pose {
     /// The scene's own meshes (shared with it).
     custom: Vec<Arc<CustomMesh>>,
     revision: u64,
+    squad: SquadCache,
 }
 
 impl Pose {
@@ -138,13 +139,15 @@ impl Pose {
     ) {
         self.sync(timeline.scene());
         let mut edits = overrides.iter().peekable();
-        timeline.for_each_local(frame, mode, |n, t, r, s| match edits.peek() {
+        let mut squad = std::mem::take(&mut self.squad);
+        timeline.for_each_local(frame, mode, &mut squad, |n, t, r, s| match edits.peek() {
             Some(&(node, tr)) if node == n => {
                 edits.next();
                 self.set_local(n, tr.translation.into(), tr.rotation(), tr.scale.into());
             }
             _ => self.set_local(n, t, r, s),
         });
+        self.squad = squad;
     }
 
     /// Axis-aligned world bounds of all meshes (each fills at most [-1, 1]^3 in

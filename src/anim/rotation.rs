@@ -113,6 +113,168 @@ pub(crate) fn slerp_weights(cos: Vec4, t: f32) -> (Vec4, Vec4) {
     (wa * inv_len, wb * (sign * inv_len))
 }
 
+/// The logarithm of a unit quaternion q = <cos θ, n sin θ>: the vector n θ
+/// (half the rotation vector). Used once per key and node to build
+/// [`squad_controls`], never per frame, so libm's atan2 is fine here.
+pub fn log_unit(q: Quat) -> Vec3 {
+    let v = Vec3::new(q.x, q.y, q.z);
+    let s = v.length();
+    if s < 1e-12 {
+        return Vec3::ZERO;
+    }
+    v * (s.atan2(q.w) / s)
+}
+
+/// The inverse of [`log_unit`]: exp of the pure quaternion <0, v>, which is
+/// <cos |v|, v/|v| sin |v|>.
+pub fn exp_vec(v: Vec3) -> Quat {
+    let a = v.length();
+    if a < 1e-12 {
+        return Quat::from_xyzw(v.x, v.y, v.z, 1.0).normalize();
+    }
+    let (s, c) = a.sin_cos();
+    let v = v * (s / a);
+    Quat::from_xyzw(v.x, v.y, v.z, c)
+}
+
+/// log(a⁻¹ b) the short way round: the rotation from a to b in a's frame,
+/// taking −b when a·b < 0 (the same rotation, on the shorter arc).
+fn log_between(a: Quat, b: Quat) -> Vec3 {
+    let r = a.conjugate() * b;
+    log_unit(if r.w < 0.0 { -r } else { r })
+}
+
+/// Squad's control quaternion at a key q on the side of the neighbour
+/// `toward`, given the neighbour on the other side, `other`; each comes with
+/// its frame gap to q. `other` is None at a repeated end point of the spec's
+/// control frames (§2.2.3). With `toward` the next key this is the control a
+/// of the segment that starts at q; with the previous key, the control b of
+/// the segment that ends there.
+///
+/// The tangent at q in log space (body frame) is Catmull-Rom's:
+/// T = ½ (d₊/h₊ − d₋/h₋) per frame with d± = log(q⁻¹ q±), where `time_aware`
+/// keeps the real gaps h± and the spec's uniform tangents take both as 1.
+/// Squad leaves a key with the body velocity d₊ + 2 log(q⁻¹ a) and arrives
+/// with −d₋ − 2 log(q⁻¹ b), per unit segment; setting those to h₊T and h₋T
+/// gives
+///   a = q exp(−(d₊ + d₋ h₊/h₋) / 4),   b = q exp(−(d₋ + d₊ h₋/h₊) / 4),
+/// one formula with the roles swapped, and on even spacing Shoemake's
+/// s = q exp(−(d₊ + d₋)/4) for both (K. Shoemake, "Animating rotation with
+/// quaternion curves", SIGGRAPH 1985; E. B. Dam, M. Koch, M. Lillholm,
+/// "Quaternions, Interpolation and Animation", 1998, §6.2 on continuity).
+///
+/// At an end point the control is the key itself, so the end segment leaves
+/// or reaches it at its chord's constant speed, and a timeline of two keys
+/// is exactly slerp.
+pub fn squad_control(
+    q: Quat,
+    toward: (Quat, u32),
+    other: Option<(Quat, u32)>,
+    time_aware: bool,
+) -> Quat {
+    let Some((o, h_other)) = other else {
+        return q;
+    };
+    let (t, h_toward) = toward;
+    let ratio = if time_aware {
+        h_toward as f32 / h_other as f32
+    } else {
+        1.0
+    };
+    let d = log_between(q, t) + log_between(q, o) * ratio;
+    (q * exp_vec(d * -0.25)).normalize()
+}
+
+/// Shoemake's squad from q1 (t = 0) to q2 (t = 1) with the outgoing control
+/// `a` of q1 and the incoming control `b` of q2:
+/// slerp(slerp(q1, q2, t), slerp(a, b, t), 2t(1 − t)), the short way round
+/// from q1 to q2 and unit length. Made ready once per segment (the two inner
+/// arcs as a start, a unit direction and an angle), so that a frame costs
+/// two sine-cosine pairs and one slerp. q1 itself is not kept (the caller
+/// has it in the keyframe), which keeps the timeline's cache of these to 64
+/// bytes a node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Squad {
+    e1: Quat,
+    a: Quat,
+    e2: Quat,
+    theta: [f32; 2],
+}
+
+impl Squad {
+    pub fn new(q1: Quat, a: Quat, b: Quat, q2: Quat) -> Self {
+        let (q2, b) = if q1.dot(q2) < 0.0 { (-q2, -b) } else { (q2, b) };
+        let (e1, t1) = arc(q1, q2);
+        let (e2, t2) = arc(a, b);
+        Squad {
+            e1,
+            a,
+            e2,
+            theta: [t1, t2],
+        }
+    }
+
+    /// The rotation at `t` in [0, 1]; `q1` is the first key, as given to [`Self::new`].
+    pub fn at(&self, q1: Quat, t: f32) -> Quat {
+        let mut out = [Quat::IDENTITY; 1];
+        squad_into(|_| q1, std::slice::from_ref(self), t, &mut out);
+        out[0]
+    }
+}
+
+/// The short great arc from a toward b as a cos s + e sin s, s in [0, angle]:
+/// returns e (unit, orthogonal to a; zero when a and b are one rotation) and
+/// the angle, at most π/2.
+fn arc(a: Quat, b: Quat) -> (Quat, f32) {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    let c = a.dot(b).min(1.0);
+    let perp = b - a * c;
+    let len = perp.length();
+    if len < 1e-7 {
+        return (Quat::from_xyzw(0.0, 0.0, 0.0, 0.0), 0.0);
+    }
+    (perp * len.recip(), len.atan2(c))
+}
+
+/// out[i] = squads[i].at(q1(i), t) for up to [`SQUAD_BLOCK`] squads, four
+/// at a time: the sines and cosines of the inner arcs and the outer slerp's
+/// weights go lane-parallel, as in the timeline's slerp. The inner arcs of
+/// the whole block come first and the outer slerps second, so that the
+/// processor overlaps the long dependency chains of neighbouring nodes.
+#[inline(always)]
+pub(crate) fn squad_into(q1: impl Fn(usize) -> Quat, squads: &[Squad], t: f32, out: &mut [Quat]) {
+    debug_assert!(squads.len() <= SQUAD_BLOCK);
+    let mut p = [Quat::IDENTITY; SQUAD_BLOCK];
+    let mut r = [Quat::IDENTITY; SQUAD_BLOCK];
+    let mut cos = [Vec4::ONE; SQUAD_BLOCK / 4];
+    for (chunk, segs) in squads.chunks(4).enumerate() {
+        let (mut t1, mut t2) = ([0.0f32; 4], [0.0f32; 4]);
+        for (k, s) in segs.iter().enumerate() {
+            t1[k] = s.theta[0];
+            t2[k] = s.theta[1];
+        }
+        let (s1, c1) = sin_cos_quadrant(Vec4::from_array(t1) * t);
+        let (s2, c2) = sin_cos_quadrant(Vec4::from_array(t2) * t);
+        for (k, s) in segs.iter().enumerate() {
+            let i = 4 * chunk + k;
+            p[i] = q1(i) * c1[k] + s.e1 * s1[k];
+            r[i] = s.a * c2[k] + s.e2 * s2[k];
+            cos[chunk][k] = p[i].dot(r[i]);
+        }
+    }
+    let u = 2.0 * t * (1.0 - t);
+    for (chunk, out) in out[..squads.len()].chunks_mut(4).enumerate() {
+        let (wa, wb) = slerp_weights(cos[chunk], u);
+        for (k, o) in out.iter_mut().enumerate() {
+            let i = 4 * chunk + k;
+            *o = p[i] * wa[k] + r[i] * wb[k];
+        }
+    }
+}
+
+/// The most squads [`squad_into`] takes at once.
+pub(crate) const SQUAD_BLOCK: usize = 64;
+
 /// acos(x) for x in [0, 1]: √(1−x)·P(x) with the degree-7 polynomial of
 /// Abramowitz & Stegun, Handbook of Mathematical Functions, 4.4.46
 /// (absolute error ≤ 2e-8).

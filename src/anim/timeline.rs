@@ -4,8 +4,8 @@ use std::sync::Arc;
 
 use glam::{Quat, Vec3, Vec3A, Vec4};
 
-use super::curve::{self, Interpolation, Span, Tangents, Weights};
-use super::rotation::{quat_to_euler, slerp, slerp_weights};
+use super::curve::{self, Interpolation, RotationCurve, Span, Tangents, Weights};
+use super::rotation::{Squad, quat_to_euler, slerp, slerp_weights, squad_control, squad_into};
 use super::scene::{Mesh, Scene, SceneError, Source, Transform, TreeEdit};
 
 pub const DEFAULT_FPS: f32 = 30.0;
@@ -97,6 +97,7 @@ pub struct Timeline {
     fps: f32,
     length: u32,
     tangents: Tangents,
+    rotation: RotationCurve,
 }
 
 impl Timeline {
@@ -109,6 +110,7 @@ impl Timeline {
             fps: DEFAULT_FPS,
             length: 1,
             tangents: Tangents::Uniform,
+            rotation: RotationCurve::Slerp,
         };
         tl.set_keyframe(0, first)?;
         Ok(tl)
@@ -199,6 +201,15 @@ impl Timeline {
 
     pub fn set_tangents(&mut self, tangents: Tangents) {
         self.tangents = tangents;
+    }
+
+    /// How rotations are interpolated in cubic mode.
+    pub fn rotation_curve(&self) -> RotationCurve {
+        self.rotation
+    }
+
+    pub fn set_rotation_curve(&mut self, rotation: RotationCurve) {
+        self.rotation = rotation;
     }
 
     /// Keyframe frames, ascending; the first is always 0.
@@ -312,14 +323,35 @@ impl Timeline {
         }
     }
 
+    /// Whether rotations between keys use squad at this mode.
+    fn squad(&self, mode: Interpolation) -> bool {
+        mode == Interpolation::Cubic && self.rotation == RotationCurve::Squad
+    }
+
+    /// Squad for one node on the segment `idx[1]` → `idx[2]`, with the
+    /// outgoing control of the first key and the incoming one of the second.
+    fn segment_squad(&self, idx: [usize; 4], node: usize) -> Squad {
+        let [i0, i1, i2, i3] = idx;
+        let q = |i: usize| self.keys[i].values[node].rotation;
+        let gap = |a: usize, b: usize| self.frames[b] - self.frames[a];
+        let time_aware = self.tangents == Tangents::TimeAware;
+        let prev = (i0 != i1).then(|| (q(i0), gap(i0, i1)));
+        let next = (i3 != i2).then(|| (q(i3), gap(i2, i3)));
+        let a = squad_control(q(i1), (q(i2), gap(i1, i2)), prev, time_aware);
+        let b = squad_control(q(i2), (q(i1), gap(i1, i2)), next, time_aware);
+        Squad::new(q(i1), a, b, q(i2))
+    }
+
     /// Calls `f(node, translation, rotation, scale)` for every node's local
     /// transform at `frame`, in scene order. The shared core of [`Self::sample`]
-    /// and pose updates.
+    /// and pose updates; `cache` keeps squad's controls between calls on the
+    /// same segment.
     #[inline]
     pub(crate) fn for_each_local(
         &self,
         frame: u32,
         mode: Interpolation,
+        cache: &mut SquadCache,
         mut f: impl FnMut(usize, Vec3A, Quat, Vec3A),
     ) {
         match self.weights(frame, mode) {
@@ -331,33 +363,27 @@ impl Timeline {
             Err((idx, w, t)) => {
                 let len = self.scene.len();
                 let [k0, k1, k2, k3] = idx.map(|i| &self.keys[i].values[..len]);
+                let squads = self.squad(mode).then(|| cache.squads(self, idx));
                 let blend = |a: Vec3A, b: Vec3A, c: Vec3A, d: Vec3A| {
                     a * w[0] + b * w[1] + c * w[2] + d * w[3]
                 };
-                // Slerp weights first, for a block of nodes, four per step: the
-                // steps are independent, so the CPU overlaps their long chains
-                // of arithmetic. Then blend and hand out each node of the block.
-                const LANES: usize = 4;
-                const BLOCK: usize = 64;
-                let mut wa = [Vec4::ZERO; BLOCK / LANES];
-                let mut wb = [Vec4::ZERO; BLOCK / LANES];
+                // Rotations for a block of nodes first, four per step, then
+                // blend and hand out each node of the block.
+                let mut rot = [Quat::IDENTITY; BLOCK];
                 for start in (0..len).step_by(BLOCK) {
                     let end = (start + BLOCK).min(len);
-                    for (step, base) in (start..end).step_by(LANES).enumerate() {
-                        let mut cos = [1.0f32; LANES];
-                        for (k, c) in cos.iter_mut().enumerate().take(end - base) {
-                            *c = k1[base + k].rotation.dot(k2[base + k].rotation);
-                        }
-                        (wa[step], wb[step]) = slerp_weights(Vec4::from_array(cos), t);
+                    let n = end - start;
+                    let (q1, q2) = (&k1[start..end], &k2[start..end]);
+                    match squads {
+                        None => slerp_into(|i| q1[i].rotation, |i| q2[i].rotation, n, t, &mut rot),
+                        Some(sq) => squad_into(|i| q1[i].rotation, &sq[start..end], t, &mut rot),
                     }
-                    for n in start..end {
-                        let (a, b, c, d) = (&k0[n], &k1[n], &k2[n], &k3[n]);
-                        let (step, lane) = ((n - start) / LANES, (n - start) % LANES);
-                        let rotation = b.rotation * wa[step][lane] + c.rotation * wb[step][lane];
+                    for (j, node) in (start..end).enumerate() {
+                        let (a, b, c, d) = (&k0[node], &k1[node], &k2[node], &k3[node]);
                         let translation =
                             blend(a.translation, b.translation, c.translation, d.translation);
                         let scale = blend(a.scale, b.scale, c.scale, d.scale);
-                        f(n, translation, rotation, scale);
+                        f(node, translation, rot[j], scale);
                     }
                 }
             }
@@ -374,47 +400,71 @@ impl Timeline {
             Err(_) => None,
         };
         let mut out = Vec::with_capacity(self.scene.len());
-        self.for_each_local(frame, mode, |n, translation, rotation, scale| {
-            let rotation_deg = match on_key {
-                Some(key) => key.transforms[n].rotation_deg,
-                None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
-            };
-            out.push(Sample {
-                translation: translation.into(),
-                rotation,
-                rotation_deg,
-                scale: scale.into(),
-            });
-        });
+        let mut cache = SquadCache::default();
+        self.for_each_local(
+            frame,
+            mode,
+            &mut cache,
+            |n, translation, rotation, scale| {
+                let rotation_deg = match on_key {
+                    Some(key) => key.transforms[n].rotation_deg,
+                    None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+                };
+                out.push(Sample {
+                    translation: translation.into(),
+                    rotation,
+                    rotation_deg,
+                    scale: scale.into(),
+                });
+            },
+        );
         out
     }
 
     /// One node of [`Self::sample`], bit for bit the same, without sampling
     /// the others (for the editor's fields and motion paths).
     pub fn sample_node(&self, node: usize, frame: u32, mode: Interpolation) -> Sample {
+        let (translation, rotation, scale) = self.local_node(node, frame, mode);
+        let rotation_deg = match self.weights(frame, mode) {
+            Ok(i) => self.keys[i].transforms[node].rotation_deg,
+            Err(_) => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+        };
+        Sample {
+            translation: translation.into(),
+            rotation,
+            rotation_deg,
+            scale: scale.into(),
+        }
+    }
+
+    /// One node's local translation, rotation and scale at `frame`, as
+    /// [`Self::for_each_local`] gives them, without Euler angles.
+    pub(crate) fn local_node(
+        &self,
+        node: usize,
+        frame: u32,
+        mode: Interpolation,
+    ) -> (Vec3A, Quat, Vec3A) {
         match self.weights(frame, mode) {
             Ok(i) => {
-                let (key, v) = (&self.keys[i], &self.keys[i].values[node]);
-                Sample {
-                    translation: v.translation.into(),
-                    rotation: v.rotation,
-                    rotation_deg: key.transforms[node].rotation_deg,
-                    scale: v.scale.into(),
-                }
+                let v = &self.keys[i].values[node];
+                (v.translation, v.rotation, v.scale)
             }
             Err((idx, w, t)) => {
                 let [a, b, c, d] = idx.map(|i| &self.keys[i].values[node]);
                 let blend = |a: Vec3A, b: Vec3A, c: Vec3A, d: Vec3A| {
                     a * w[0] + b * w[1] + c * w[2] + d * w[3]
                 };
-                let rotation = slerp(b.rotation, c.rotation, t);
-                Sample {
-                    translation: blend(a.translation, b.translation, c.translation, d.translation)
-                        .into(),
+                let rotation = if self.squad(mode) {
+                    self.segment_squad(idx, node).at(b.rotation, t)
+                } else {
+                    slerp(b.rotation, c.rotation, t)
+                };
+                (
+                    blend(a.translation, b.translation, c.translation, d.translation),
                     rotation,
-                    rotation_deg: quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
-                    scale: blend(a.scale, b.scale, c.scale, d.scale).into(),
-                }
+                    blend(a.scale, b.scale, c.scale, d.scale),
+                )
             }
         }
     }
@@ -429,5 +479,64 @@ impl Timeline {
                 scale: s.scale,
             })
             .collect()
+    }
+}
+
+/// Nodes per block of [`Timeline::for_each_local`]: its rotations are made
+/// before the rest of each node.
+const BLOCK: usize = super::rotation::SQUAD_BLOCK;
+const LANES: usize = 4;
+
+/// out[i] = slerp(a(i), b(i), t) for i < n, four per step: the steps are
+/// independent, so the CPU overlaps their long chains of arithmetic.
+/// Bit for bit what [`slerp`] gives one at a time.
+#[inline(always)]
+fn slerp_into(
+    a: impl Fn(usize) -> Quat,
+    b: impl Fn(usize) -> Quat,
+    n: usize,
+    t: f32,
+    out: &mut [Quat],
+) {
+    for base in (0..n).step_by(LANES) {
+        let lanes = LANES.min(n - base);
+        let mut cos = [1.0f32; LANES];
+        for (k, c) in cos.iter_mut().enumerate().take(lanes) {
+            *c = a(base + k).dot(b(base + k));
+        }
+        let (wa, wb) = slerp_weights(Vec4::from_array(cos), t);
+        for k in 0..lanes {
+            out[base + k] = a(base + k) * wa[k] + b(base + k) * wb[k];
+        }
+    }
+}
+
+/// Every node's [`Squad`] on one segment, and the keyframes and frames they
+/// were made from, so that the frames of a segment make them once. A
+/// [`crate::anim::Pose`] keeps one.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SquadCache {
+    made_from: Option<([Arc<Keyframe>; 4], [u32; 4], Tangents)>,
+    squads: Vec<Squad>,
+}
+
+impl SquadCache {
+    /// The squads of segment `idx` of `tl`, made now unless they are those
+    /// of the last call. Holding the keyframes' `Arc`s makes pointer
+    /// equality a safe test that nothing changed.
+    fn squads(&mut self, tl: &Timeline, idx: [usize; 4]) -> &[Squad] {
+        let keys = idx.map(|i| &tl.keys[i]);
+        let frames = idx.map(|i| tl.frames[i]);
+        let fresh = matches!(&self.made_from, Some((k, f, tangents))
+            if *f == frames
+                && *tangents == tl.tangents
+                && k.iter().zip(keys).all(|(a, b)| Arc::ptr_eq(a, b)));
+        if !fresh {
+            self.squads.clear();
+            self.squads
+                .extend((0..tl.scene.len()).map(|n| tl.segment_squad(idx, n)));
+            self.made_from = Some((keys.map(Arc::clone), frames, tl.tangents));
+        }
+        &self.squads
     }
 }

@@ -13,7 +13,8 @@ use glam::Mat4;
 
 use super::history::{History, MergeKey, Snapshot};
 use crate::anim::{
-    Document, EditNode, Interpolation, Mesh, Overrides, Pose, Source, Transform, TreeEdit, file,
+    Document, EditNode, Interpolation, Mesh, Overrides, Pose, RotationCurve, Source, Transform,
+    TreeEdit, file,
 };
 use crate::capture::frame_path;
 use crate::material::{Material, Shader, Shape};
@@ -69,6 +70,8 @@ pub enum Edit {
     },
     SetFps(f32),
     SetLength(u32),
+    /// Slerp (the spec) or squad for rotations in cubic mode: a file option.
+    SetRotationCurve(RotationCurve),
 }
 
 /// Everything the panel, the keyboard and the mouse can ask for.
@@ -894,6 +897,13 @@ impl Editor {
                     .set_fps(fps)
                     .map_err(|e| e.to_string())?;
                 Ok(format!("Set fps to {fps}"))
+            }),
+            Edit::SetRotationCurve(curve) => self.history.edit(None, |s| {
+                s.doc_mut().timeline.set_rotation_curve(curve);
+                Ok(match curve {
+                    RotationCurve::Slerp => "Rotations by slerp".to_string(),
+                    RotationCurve::Squad => "Smooth rotations (squad)".to_string(),
+                })
             }),
             Edit::SetLength(length) => {
                 let min = self.doc().timeline.last_frame() + 1;

@@ -8,7 +8,7 @@
 use egui::{Align2, Color32, FontId, PointerButton, Pos2, Sense, Stroke, Vec2};
 
 use super::Purpose;
-use crate::anim::Interpolation;
+use crate::anim::{Interpolation, RotationCurve};
 use crate::app::editor::{Command, Edit, Editor};
 
 /// The strip's view of time, and a keyframe being dragged.
@@ -83,6 +83,22 @@ pub fn timeline(
             } else {
                 Interpolation::Linear
             }));
+        }
+        let mut smooth = editor.doc().timeline.rotation_curve() == RotationCurve::Squad;
+        if ui
+            .add_enabled(cubic, egui::Checkbox::new(&mut smooth, "Smooth rotations"))
+            .on_hover_text(
+                "Squad instead of slerp between rotation keys in cubic mode: \
+                 no sudden change of angular speed at keys. Saved in the file.",
+            )
+            .on_disabled_hover_text("Rotations are smoothed in cubic mode only")
+            .changed()
+        {
+            out.push(Command::Edit(Edit::SetRotationCurve(if smooth {
+                RotationCurve::Squad
+            } else {
+                RotationCurve::Slerp
+            })));
         }
         let mut auto = playback.auto_key;
         let label = egui::RichText::new("Auto-key").color(if auto {
