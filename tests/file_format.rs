@@ -93,8 +93,8 @@ fn wrong_format_or_version() {
         &["no \"format\""],
     );
     assert_err(
-        &with("\"version\": 1", "\"version\": 2"),
-        &["version 2 is not supported", "reads version 1"],
+        &with("\"version\": 1", "\"version\": 3"),
+        &["version 3 is not supported", "reads versions 1 to 2"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
     assert_err("[1, 2]", &["expected"]);

@@ -7,9 +7,11 @@
 //! ```
 //!
 //! The hierarchy is declared once; every keyframe gives every node's transform
-//! by name. Loading checks everything the [`Timeline`] assumes and reports the
-//! first problem with the file name (and line and column where the JSON parser
-//! knows them). Saving writes a temporary file beside the target, syncs it and
+//! by name. Version 2 adds the scene's own meshes (see [`super::file_meshes`]);
+//! a document without any is saved as version 1, byte for byte as before,
+//! and version 1 files load unchanged. Loading checks everything the
+//! [`Timeline`] assumes and reports the first problem with the file name (and
+//! line and column where the JSON parser knows them). Saving writes a temporary file beside the target, syncs it and
 //! renames it over the target, so a failed save never damages the old file.
 
 use std::collections::HashMap;
@@ -26,12 +28,16 @@ use serde_json::Value;
 
 use super::curve::Tangents;
 use super::document::{CameraSpec, Document, LightSpec, SkySpec};
+use super::file_meshes::MeshDataV2;
 use super::scene::{Mesh, Scene, Transform};
 use super::timeline::{DEFAULT_FPS, Timeline};
-use crate::material::{Material, ParamKind, Shader, Shape};
+use crate::material::{Material, ParamKind, Shader, Shape, ShapeRef};
 
 pub const FORMAT: &str = "inbetween-keyframes";
-pub const VERSION: u64 = 1;
+/// The newest version this build reads and writes; it reads every older one.
+pub const VERSION: u64 = 2;
+/// The version without the scene's own meshes, still written when there are none.
+pub const VERSION_1: u64 = 1;
 /// Files above this size are refused before reading: a keyframe file for
 /// 10,000 nodes and 16 keyframes is about 20 MiB.
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
@@ -107,6 +113,9 @@ struct FileV1 {
     light: Option<LightSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     sky: Option<SkySpec>,
+    /// Version 2: the scene's own meshes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    meshes: Vec<MeshDataV2>,
     nodes: Vec<NodeV1>,
     keyframes: Vec<KeyframeV1>,
 }
@@ -132,7 +141,11 @@ struct NodeV1 {
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MeshV1 {
-    shape: Shape,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    shape: Option<Shape>,
+    /// Version 2: one of the file's own `meshes`, by index, instead of a shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    custom: Option<u32>,
     #[serde(default = "default_shader")]
     shader: Shader,
     #[serde(default, skip_serializing_if = "Entries::is_empty")]
@@ -275,11 +288,13 @@ pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
         }
     }
     match header.version {
-        Some(Value::Number(n)) if n.as_u64() == Some(VERSION) => {}
+        Some(Value::Number(n)) if matches!(n.as_u64(), Some(VERSION_1..=VERSION)) => {}
         Some(v) => {
             return Err(FileError::new(
                 origin,
-                format!("file version {v} is not supported; this build reads version {VERSION}"),
+                format!(
+                    "file version {v} is not supported; this build reads versions {VERSION_1} to {VERSION}"
+                ),
             ));
         }
         None => return Err(FileError::new(origin, "no \"version\" at the top")),
@@ -304,7 +319,14 @@ fn build(file: FileV1) -> Result<Document, String> {
     if file.nodes.is_empty() {
         return Err("the scene has no nodes".into());
     }
+    if file.version == VERSION_1 && !file.meshes.is_empty() {
+        return Err("\"meshes\" needs version 2 (this file says version 1)".into());
+    }
     let mut scene = Scene::new();
+    for (i, m) in file.meshes.into_iter().enumerate() {
+        let at = format!("mesh {i} `{}`", m.name());
+        scene.add_mesh(m.build(&at)?);
+    }
     fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), String> {
         let mesh = node.mesh.map(|m| mesh(&node.name, m)).transpose()?;
         let index = scene
@@ -457,10 +479,21 @@ fn mesh(node: &str, m: MeshV1) -> Result<Mesh, String> {
             .set(&name, &numbers)
             .map_err(|e| format!("node `{node}`: {e}"))?;
     }
-    Ok(Mesh {
-        shape: m.shape.into(),
-        material,
-    })
+    let shape = match (m.shape, m.custom) {
+        (Some(s), None) => s.into(),
+        (None, Some(c)) => ShapeRef::Custom(c),
+        (Some(_), Some(_)) => {
+            return Err(format!(
+                "node `{node}`: a mesh has a \"shape\" or a \"custom\" mesh, not both"
+            ));
+        }
+        (None, None) => {
+            return Err(format!(
+                "node `{node}`: a mesh needs a \"shape\" (or, in version 2, a \"custom\" mesh)"
+            ));
+        }
+    };
+    Ok(Mesh { shape, material })
 }
 
 // ---- saving ---------------------------------------------------------------
@@ -473,9 +506,11 @@ fn to_file(doc: &Document) -> FileV1 {
         NodeV1 {
             name: n.name.clone(),
             mesh: n.mesh.map(|m| MeshV1 {
-                // Version 1 has only the built-in shapes; nothing makes
-                // custom meshes until the importer, which brings version 2.
-                shape: m.shape.builtin().expect("a built-in shape"),
+                shape: m.shape.builtin(),
+                custom: match m.shape {
+                    ShapeRef::Custom(c) => Some(c),
+                    ShapeRef::Builtin(_) => None,
+                },
                 shader: m.material.shader,
                 params: Entries(
                     m.material
@@ -499,13 +534,18 @@ fn to_file(doc: &Document) -> FileV1 {
     }
     FileV1 {
         format: FORMAT.into(),
-        version: VERSION,
+        version: if scene.meshes().is_empty() {
+            VERSION_1
+        } else {
+            VERSION
+        },
         fps: tl.fps(),
         length: Some(tl.length() as u64),
         tangents: tl.tangents(),
         camera: doc.camera,
         light: doc.light,
         sky: doc.sky,
+        meshes: scene.meshes().iter().map(|m| MeshDataV2::of(m)).collect(),
         nodes: scene.children(None).map(|r| node(scene, r)).collect(),
         keyframes: tl
             .frames()
