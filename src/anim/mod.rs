@@ -4,7 +4,10 @@
 pub mod curve;
 pub mod document;
 pub mod file;
+mod file_meshes;
 pub mod generate;
+pub mod gltf;
+pub mod obj;
 pub mod overrides;
 pub mod pose;
 pub mod rotation;

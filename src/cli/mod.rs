@@ -10,7 +10,9 @@ use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::anim::file;
 
+mod export;
 mod generate;
+mod import;
 mod play;
 pub mod render;
 mod sample;
@@ -45,6 +47,10 @@ pub enum Command {
     Render(render::RenderArgs),
     /// Write a big generated scene (a grid of jointed arms) to try scale with.
     Generate(generate::GenerateArgs),
+    /// Write the animation as glTF 2.0 (.gltf or .glb).
+    Export(export::ExportArgs),
+    /// Read a glTF 2.0 (.gltf, .glb) or OBJ file into a keyframe file.
+    Import(import::ImportArgs),
 }
 
 /// A keyframe file argument; none means the embedded demo.
@@ -124,6 +130,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render::run(args),
         Some(Command::Play(args)) => play::run(args),
         Some(Command::Generate(args)) => generate::run(args),
+        Some(Command::Export(args)) => export::run(args),
+        Some(Command::Import(args)) => import::run(args),
         None => play::run(cli.play),
     }
 }

@@ -1,0 +1,247 @@
+//! Reading accessors with every bound checked: the `gltf` crate validates
+//! the JSON (indices, enums, required fields) but reads buffer bytes on
+//! trust, so a wrong count or offset would panic or read garbage there.
+//! Here a bad accessor is an error that names it.
+
+use std::path::Path;
+
+use gltf::accessor::{Accessor, DataType, Dimensions};
+
+use super::GltfError;
+
+/// Elements above this in one accessor are refused (a 268-million-vertex
+/// mesh would not fit in memory anyway; a count this big is a broken file).
+pub const MAX_COUNT: usize = 1 << 28;
+
+/// The loaded bytes of every buffer, by index, and the file for errors.
+pub struct Reader<'a> {
+    pub path: &'a Path,
+    pub buffers: &'a [Vec<u8>],
+}
+
+fn type_name(d: Dimensions) -> &'static str {
+    match d {
+        Dimensions::Scalar => "SCALAR",
+        Dimensions::Vec2 => "VEC2",
+        Dimensions::Vec3 => "VEC3",
+        Dimensions::Vec4 => "VEC4",
+        Dimensions::Mat2 => "MAT2",
+        Dimensions::Mat3 => "MAT3",
+        Dimensions::Mat4 => "MAT4",
+    }
+}
+
+fn component_name(t: DataType) -> &'static str {
+    match t {
+        DataType::I8 => "BYTE",
+        DataType::U8 => "UNSIGNED_BYTE",
+        DataType::I16 => "SHORT",
+        DataType::U16 => "UNSIGNED_SHORT",
+        DataType::U32 => "UNSIGNED_INT",
+        DataType::F32 => "FLOAT",
+    }
+}
+
+/// One component at `at` in `bytes` as f64 (normalised integers mapped to
+/// [0, 1] or [-1, 1] as glTF says).
+fn component(bytes: &[u8], at: usize, t: DataType, normalized: bool) -> f64 {
+    let b = &bytes[at..];
+    let raw = match t {
+        DataType::I8 => b[0] as i8 as f64,
+        DataType::U8 => b[0] as f64,
+        DataType::I16 => i16::from_le_bytes([b[0], b[1]]) as f64,
+        DataType::U16 => u16::from_le_bytes([b[0], b[1]]) as f64,
+        DataType::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+        DataType::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
+    };
+    if !normalized {
+        return raw;
+    }
+    match t {
+        DataType::I8 => (raw / 127.0).max(-1.0),
+        DataType::U8 => raw / 255.0,
+        DataType::I16 => (raw / 32767.0).max(-1.0),
+        DataType::U16 => raw / 65535.0,
+        _ => raw,
+    }
+}
+
+impl Reader<'_> {
+    fn err(&self, a: &Accessor, role: &str, detail: String) -> GltfError {
+        GltfError::invalid(self.path, format!("accessors[{}] ({role})", a.index()), detail)
+    }
+
+    /// The bytes of a buffer view and where a run of `count` elements of
+    /// `size` bytes, `offset` into it, lies: (bytes, start, stride).
+    fn span<'b>(
+        &'b self,
+        view: &gltf::buffer::View,
+        offset: usize,
+        count: usize,
+        size: usize,
+        stride: Option<usize>,
+        fail: impl Fn(String) -> GltfError,
+    ) -> Result<(&'b [u8], usize, usize), GltfError> {
+        let buffer = view.buffer().index();
+        let data = &self.buffers[buffer];
+        let (v_start, v_len) = (view.offset() as u64, view.length() as u64);
+        if v_start + v_len > data.len() as u64 {
+            return Err(fail(format!(
+                "bufferViews[{}] ends at byte {} but buffers[{buffer}] has {} bytes",
+                view.index(),
+                v_start + v_len,
+                data.len()
+            )));
+        }
+        let stride = stride.unwrap_or(size);
+        if stride < size {
+            return Err(fail(format!(
+                "bufferViews[{}] has byteStride {stride}, less than the {size}-byte element",
+                view.index()
+            )));
+        }
+        if count > 0 {
+            let end = offset as u64 + (count as u64 - 1) * stride as u64 + size as u64;
+            if end > v_len {
+                return Err(fail(format!(
+                    "{count} elements of {size} bytes from byte {offset} run past the end of \
+                     bufferViews[{}] ({v_len} bytes)",
+                    view.index()
+                )));
+            }
+        }
+        Ok((data, (v_start + offset as u64) as usize, stride))
+    }
+
+    /// The accessor's elements as `width`-component f32 vectors, flattened.
+    /// `dims` is the one type allowed; floats always, and normalised bytes
+    /// and shorts where `normalized_ok` (rotations may be stored so).
+    pub fn floats(
+        &self,
+        a: &Accessor,
+        role: &str,
+        dims: Dimensions,
+        normalized_ok: bool,
+    ) -> Result<Vec<f32>, GltfError> {
+        let fail = |d: String| self.err(a, role, d);
+        if a.dimensions() != dims {
+            return Err(fail(format!(
+                "type is {}, expected {}",
+                type_name(a.dimensions()),
+                type_name(dims)
+            )));
+        }
+        let t = a.data_type();
+        let ok = t == DataType::F32
+            || (normalized_ok
+                && a.normalized()
+                && matches!(t, DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16));
+        if !ok {
+            return Err(fail(format!(
+                "componentType is {}{}, expected FLOAT",
+                if a.normalized() { "normalized " } else { "" },
+                component_name(t)
+            )));
+        }
+        let count = a.count();
+        if count > MAX_COUNT {
+            return Err(fail(format!(
+                "count {count} is more than the {MAX_COUNT} elements inbetween reads"
+            )));
+        }
+        let width = dims.multiplicity();
+        let csize = t.size();
+        let size = width * csize;
+        let mut out = vec![0f32; count * width];
+        if let Some(view) = a.view() {
+            let (bytes, start, stride) =
+                self.span(&view, a.offset(), count, size, view.stride(), &fail)?;
+            for (i, e) in out.chunks_mut(width).enumerate() {
+                for (k, c) in e.iter_mut().enumerate() {
+                    *c = component(bytes, start + i * stride + k * csize, t, a.normalized()) as f32;
+                }
+            }
+        }
+        if let Some(sparse) = a.sparse() {
+            let n = sparse.count();
+            if n > count {
+                return Err(fail(format!(
+                    "sparse count {n} is more than the accessor's {count}"
+                )));
+            }
+            let idx = sparse.indices();
+            let it = match idx.index_type() {
+                gltf::accessor::sparse::IndexType::U8 => DataType::U8,
+                gltf::accessor::sparse::IndexType::U16 => DataType::U16,
+                gltf::accessor::sparse::IndexType::U32 => DataType::U32,
+            };
+            let (ib, istart, _) = self.span(&idx.view(), idx.offset(), n, it.size(), None, &fail)?;
+            let vals = sparse.values();
+            let (vb, vstart, _) = self.span(&vals.view(), vals.offset(), n, size, None, &fail)?;
+            for s in 0..n {
+                let i = component(ib, istart + s * it.size(), it, false) as usize;
+                if i >= count {
+                    return Err(fail(format!(
+                        "sparse index {i} is outside the {count} elements"
+                    )));
+                }
+                for k in 0..width {
+                    out[i * width + k] =
+                        component(vb, vstart + s * size + k * csize, t, a.normalized()) as f32;
+                }
+            }
+        }
+        if let Some(bad) = out.iter().find(|v| !v.is_finite()) {
+            return Err(fail(format!("holds {bad}, not a finite number")));
+        }
+        Ok(out)
+    }
+
+    /// Triangle indices: unsigned bytes, shorts or ints, each below `vertices`.
+    pub fn indices(
+        &self,
+        a: &Accessor,
+        role: &str,
+        vertices: usize,
+    ) -> Result<Vec<u32>, GltfError> {
+        let fail = |d: String| self.err(a, role, d);
+        if a.dimensions() != Dimensions::Scalar {
+            return Err(fail(format!(
+                "type is {}, expected SCALAR",
+                type_name(a.dimensions())
+            )));
+        }
+        let t = a.data_type();
+        if !matches!(t, DataType::U8 | DataType::U16 | DataType::U32) {
+            return Err(fail(format!(
+                "componentType is {}, expected UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
+                component_name(t)
+            )));
+        }
+        let count = a.count();
+        if count > MAX_COUNT {
+            return Err(fail(format!(
+                "count {count} is more than the {MAX_COUNT} elements inbetween reads"
+            )));
+        }
+        if a.sparse().is_some() {
+            return Err(fail("sparse index accessors are not supported".into()));
+        }
+        let Some(view) = a.view() else {
+            return Err(fail("has no bufferView".into()));
+        };
+        let (bytes, start, stride) =
+            self.span(&view, a.offset(), count, t.size(), view.stride(), &fail)?;
+        let mut out = Vec::with_capacity(count);
+        for i in 0..count {
+            let v = component(bytes, start + i * stride, t, false) as u32;
+            if v as usize >= vertices {
+                return Err(fail(format!(
+                    "index {v} at {i} is outside the {vertices} vertices"
+                )));
+            }
+            out.push(v);
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,567 @@
+//! The document as glTF 2.0: hierarchy, meshes, materials and one animation
+//! that a viewer plays exactly as `inbetween sample` samples it.
+//!
+//! - Every node keeps its frame-0 translation, rotation and scale.
+//! - Geometry is shared: one set of accessors per shape (built-in or the
+//!   scene's own); a glTF mesh per shape and material pair points at it.
+//!   The scene's own meshes are written in their original coordinates (the
+//!   `placement` folded back into the vertices), so a viewer, and our own
+//!   import, see them where they were and the node hierarchy stays ours.
+//! - Translation and scale: `LINEAR` in linear mode; in cubic mode
+//!   `CUBICSPLINE`, whose Hermite tangents are our Catmull-Rom's: per key and
+//!   segment, the unit-segment tangent divided by the segment's duration
+//!   (glTF multiplies it back), so on uneven keys a key's in- and
+//!   out-tangents differ. Rotation: `LINEAR` (slerp), the quaternions made
+//!   sign-continuous so even a viewer that does not take the shorter arc
+//!   takes ours. glTF holds the last key, as we do.
+
+use std::borrow::Cow;
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::Path;
+
+use base64::Engine;
+use glam::{Mat4, Quat, Vec3};
+use serde_json::{Map, Value, json};
+
+use super::{EXTRAS_KEY, GltfError};
+use crate::anim::curve::{Interpolation, Tangents};
+use crate::anim::document::Document;
+use crate::anim::timeline::Timeline;
+use crate::geometry::{self, Geometry};
+use crate::material::{Material, ParamKind, Shader, ShapeRef};
+
+const ARRAY_BUFFER: u32 = 34962;
+const ELEMENT_ARRAY_BUFFER: u32 = 34963;
+const FLOAT: u32 = 5126;
+const UNSIGNED_INT: u32 = 5125;
+
+/// Which container to write.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// JSON with the buffer embedded as a base64 data URI: one file.
+    Gltf,
+    /// Binary glTF: the JSON and the buffer in one container.
+    Glb,
+}
+
+impl Format {
+    /// By the file's extension (`.gltf` or `.glb`, any case).
+    pub fn of(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "gltf" => Some(Format::Gltf),
+            "glb" => Some(Format::Glb),
+            _ => None,
+        }
+    }
+}
+
+/// The glTF JSON and its one binary buffer (not yet referenced by a URI).
+pub struct Exported {
+    pub json: Value,
+    pub bin: Vec<u8>,
+}
+
+impl Exported {
+    /// The bytes of a `.gltf` or `.glb` file.
+    pub fn to_bytes(mut self, format: Format) -> Vec<u8> {
+        match format {
+            Format::Gltf => {
+                if !self.bin.is_empty() {
+                    let data = base64::engine::general_purpose::STANDARD.encode(&self.bin);
+                    self.json["buffers"][0]["uri"] =
+                        Value::String(format!("data:application/octet-stream;base64,{data}"));
+                }
+                let mut out = serde_json::to_vec(&self.json).expect("JSON values serialise");
+                out.push(b'\n');
+                out
+            }
+            Format::Glb => {
+                let json = serde_json::to_vec(&self.json).expect("JSON values serialise");
+                let glb = gltf::binary::Glb {
+                    header: gltf::binary::Header {
+                        magic: *b"glTF",
+                        version: 2,
+                        length: 0, // to_vec works the length out itself
+                    },
+                    json: Cow::Owned(json),
+                    bin: (!self.bin.is_empty()).then_some(Cow::Owned(self.bin)),
+                };
+                glb.to_vec().expect("writing to memory does not fail")
+            }
+        }
+    }
+}
+
+/// Writes `doc` to `path` as `.gltf` or `.glb` (by its extension),
+/// atomically; `mode` picks LINEAR or CUBICSPLINE for translation and scale.
+pub fn save(doc: &Document, path: &Path, mode: Interpolation) -> Result<(), GltfError> {
+    let format = Format::of(path).ok_or_else(|| GltfError::Unsupported {
+        path: path.to_path_buf(),
+        detail: "the output must end in .gltf or .glb".into(),
+    })?;
+    let bytes = export(doc, mode).to_bytes(format);
+    crate::fsx::write_atomically(path, |f| f.write_all(&bytes)).map_err(|source| {
+        GltfError::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
+}
+
+/// The accessors, buffer views and bytes being built.
+#[derive(Default)]
+struct Builder {
+    bin: Vec<u8>,
+    views: Vec<Value>,
+    accessors: Vec<Value>,
+}
+
+impl Builder {
+    fn view(&mut self, bytes: impl Iterator<Item = [u8; 4]>, target: Option<u32>) -> usize {
+        // Every view starts 4-byte aligned, as f32 and u32 accessors need.
+        let offset = self.bin.len();
+        for b in bytes {
+            self.bin.extend_from_slice(&b);
+        }
+        let mut v = json!({ "buffer": 0, "byteOffset": offset, "byteLength": self.bin.len() - offset });
+        if let Some(t) = target {
+            v["target"] = json!(t);
+        }
+        self.views.push(v);
+        self.views.len() - 1
+    }
+
+    /// An accessor of `width`-component float elements (SCALAR, VEC3, VEC4),
+    /// with min and max when `bounds` (positions and animation inputs need them).
+    fn floats(&mut self, data: &[f32], width: usize, target: Option<u32>, bounds: bool) -> usize {
+        let view = self.view(data.iter().map(|f| f.to_le_bytes()), target);
+        let kind = match width {
+            1 => "SCALAR",
+            3 => "VEC3",
+            4 => "VEC4",
+            _ => unreachable!("only scalars, VEC3 and VEC4 are written"),
+        };
+        let mut a = json!({
+            "bufferView": view, "componentType": FLOAT, "count": data.len() / width, "type": kind
+        });
+        if bounds {
+            let mut lo = vec![f32::MAX; width];
+            let mut hi = vec![f32::MIN; width];
+            for e in data.chunks(width) {
+                for k in 0..width {
+                    lo[k] = lo[k].min(e[k]);
+                    hi[k] = hi[k].max(e[k]);
+                }
+            }
+            a["min"] = json!(lo);
+            a["max"] = json!(hi);
+        }
+        self.accessors.push(a);
+        self.accessors.len() - 1
+    }
+
+    fn indices(&mut self, data: &[u32]) -> usize {
+        let view = self.view(
+            data.iter().map(|i| i.to_le_bytes()),
+            Some(ELEMENT_ARRAY_BUFFER),
+        );
+        self.accessors.push(json!({
+            "bufferView": view, "componentType": UNSIGNED_INT, "count": data.len(), "type": "SCALAR"
+        }));
+        self.accessors.len() - 1
+    }
+}
+
+/// The glTF of a document; `mode` picks how translation and scale are
+/// interpolated (rotation is always LINEAR, i.e. slerp).
+pub fn export(doc: &Document, mode: Interpolation) -> Exported {
+    let tl = &doc.timeline;
+    let scene = tl.scene();
+    let mut b = Builder::default();
+    let mut meshes = Meshes::default();
+    let first = tl.keyframe(0).expect("frame 0 always exists").transforms();
+    let rotations = rotation_tracks(tl);
+
+    let mut nodes: Vec<Value> = Vec::with_capacity(scene.len());
+    for (i, node) in scene.nodes().iter().enumerate() {
+        let mut n = Map::new();
+        n.insert("name".into(), json!(node.name));
+        let t = first[i];
+        if t.translation != Vec3::ZERO {
+            n.insert("translation".into(), json!(<[f32; 3]>::from(t.translation)));
+        }
+        let q = rotations[i][0];
+        if q != Quat::IDENTITY {
+            n.insert("rotation".into(), json!(q.to_array()));
+        }
+        if t.scale != Vec3::ONE {
+            n.insert("scale".into(), json!(<[f32; 3]>::from(t.scale)));
+        }
+        if let Some(m) = &node.mesh
+            && let Some(mesh) = meshes.mesh(&mut b, doc, m.shape, &m.material)
+        {
+            n.insert("mesh".into(), json!(mesh));
+        }
+        let children: Vec<usize> = scene.children(Some(i)).collect();
+        if !children.is_empty() {
+            n.insert("children".into(), json!(children));
+        }
+        nodes.push(Value::Object(n));
+    }
+
+    let animation = animation(&mut b, tl, mode, &rotations);
+
+    let mut scene_extras = Map::new();
+    scene_extras.insert("fps".into(), json!(tl.fps()));
+    scene_extras.insert("length".into(), json!(tl.length()));
+    if let Some(c) = &doc.camera {
+        scene_extras.insert("camera".into(), json!(c));
+    }
+    if let Some(l) = &doc.light {
+        scene_extras.insert("light".into(), json!(l));
+    }
+    let roots: Vec<usize> = scene.children(None).collect();
+    let mut root = json!({
+        "asset": { "version": "2.0", "generator": concat!("inbetween ", env!("CARGO_PKG_VERSION")) },
+        "scene": 0,
+        "scenes": [{ "name": "Scene", "nodes": roots, "extras": { EXTRAS_KEY: scene_extras } }],
+        "nodes": nodes,
+    });
+    let r = root.as_object_mut().expect("an object");
+    if !meshes.json.is_empty() {
+        r.insert("meshes".into(), Value::Array(meshes.json));
+        r.insert("materials".into(), Value::Array(meshes.materials));
+    }
+    if let Some(a) = animation {
+        r.insert("animations".into(), json!([a]));
+    }
+    // Pad the buffer to a multiple of 4, as GLB requires of its chunk anyway.
+    while b.bin.len() % 4 != 0 {
+        b.bin.push(0);
+    }
+    if !b.bin.is_empty() {
+        r.insert("buffers".into(), json!([{ "byteLength": b.bin.len() }]));
+        r.insert("bufferViews".into(), Value::Array(b.views));
+        r.insert("accessors".into(), Value::Array(b.accessors));
+    }
+    Exported { json: root, bin: b.bin }
+}
+
+// ---- meshes and materials -------------------------------------------------
+
+/// A material's identity: its shader, its parameters' bits and whether it
+/// is drawn from both sides.
+type MaterialKey = (Shader, [u32; 16], bool);
+
+#[derive(Default)]
+struct Meshes {
+    /// POSITION, NORMAL and index accessors of each shape written so far.
+    geometry: HashMap<ShapeRef, Option<[usize; 3]>>,
+    by_pair: HashMap<(ShapeRef, MaterialKey), usize>,
+    by_material: HashMap<MaterialKey, usize>,
+    json: Vec<Value>,
+    materials: Vec<Value>,
+}
+
+impl Meshes {
+    /// The glTF mesh drawing `shape` with `material`; None for an empty mesh.
+    fn mesh(
+        &mut self,
+        b: &mut Builder,
+        doc: &Document,
+        shape: ShapeRef,
+        material: &Material,
+    ) -> Option<usize> {
+        let scene = doc.timeline.scene();
+        let two_sided = match shape {
+            ShapeRef::Builtin(s) => s == crate::material::Shape::Plane,
+            ShapeRef::Custom(c) => scene.meshes()[c as usize].two_sided,
+        };
+        let key: MaterialKey = (
+            material.shader,
+            material.params.map(f32::to_bits),
+            two_sided,
+        );
+        if let Some(&m) = self.by_pair.get(&(shape, key)) {
+            return Some(m);
+        }
+        let [position, normal, indices] = (*self
+            .geometry
+            .entry(shape)
+            .or_insert_with(|| write_geometry(b, doc, shape)))?;
+        let next = self.materials.len();
+        let mat = *self.by_material.entry(key).or_insert(next);
+        if mat == next {
+            self.materials.push(material_json(material, two_sided));
+        }
+        let mut mesh = json!({
+            "name": scene.shape_name(shape),
+            "primitives": [{
+                "attributes": { "POSITION": position, "NORMAL": normal },
+                "indices": indices,
+                "material": mat,
+            }],
+        });
+        if let ShapeRef::Builtin(s) = shape {
+            mesh["extras"] = json!({ EXTRAS_KEY: { "shape": s.name() } });
+        }
+        self.json.push(mesh);
+        let index = self.json.len() - 1;
+        self.by_pair.insert((shape, key), index);
+        Some(index)
+    }
+}
+
+/// Writes a shape's vertices and triangles: a custom mesh back in its own
+/// coordinates, every normal of unit length (glTF requires it).
+fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<[usize; 3]> {
+    let (g, placement): (&Geometry, Mat4) = match shape {
+        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY),
+        ShapeRef::Custom(c) => {
+            let m = &doc.timeline.scene().meshes()[c as usize];
+            (&m.geometry, m.placement)
+        }
+    };
+    if g.vertices.is_empty() || g.indices.len() < 3 {
+        return None;
+    }
+    let mut positions = Vec::with_capacity(g.vertices.len() * 3);
+    let mut normals = Vec::with_capacity(g.vertices.len() * 3);
+    for v in &g.vertices {
+        positions.extend(placement.transform_point3(Vec3::from(v.position)).to_array());
+        // The placement scales uniformly, so normals keep their direction.
+        let n = Vec3::from(v.normal).try_normalize().unwrap_or(Vec3::Y);
+        normals.extend(n.to_array());
+    }
+    let triangles = &g.indices[..g.indices.len() / 3 * 3];
+    Some([
+        b.floats(&positions, 3, Some(ARRAY_BUFFER), true),
+        b.floats(&normals, 3, Some(ARRAY_BUFFER), false),
+        b.indices(triangles),
+    ])
+}
+
+fn mix(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
+    [0, 1, 2].map(|k| (a[k] + (b[k] - a[k]) * t).clamp(0.0, 1.0))
+}
+
+fn scale(c: [f32; 3], s: f32) -> [f32; 3] {
+    c.map(|v| (v * s).clamp(0.0, 1.0))
+}
+
+/// What a PBR viewer can show of a shader: base colour, emission, roughness.
+fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
+    let c = |name: &str| -> [f32; 3] {
+        let v = m.get(name).expect("the shader's own parameter");
+        [v[0], v[1], v[2]]
+    };
+    let s = |name: &str| m.get(name).expect("the shader's own parameter")[0];
+    const BLACK: [f32; 3] = [0.0; 3];
+    match m.shader {
+        // Blinn-Phong exponent to a GGX roughness: α² ≈ 2 / (n + 2).
+        Shader::Lambert => (
+            c("color"),
+            BLACK,
+            (2.0 / (s("shininess") + 2.0)).sqrt().sqrt(),
+        ),
+        Shader::Fire => {
+            let flame = mix(c("color2"), c("color1"), 0.5);
+            (flame, scale(flame, s("intensity").min(1.0)), 1.0)
+        }
+        Shader::Clouds => (mix(c("sky"), c("cloud"), s("coverage")), BLACK, 0.9),
+        Shader::Marble => (mix(c("base"), c("vein"), 0.2), BLACK, 0.3),
+        Shader::Lava => (
+            mix(c("hot"), c("crust"), s("crust_amount")),
+            scale(c("hot"), (1.0 - s("crust_amount")) * (s("glow") * 0.5).min(1.0)),
+            0.8,
+        ),
+        Shader::Plasma => (
+            mix(c("core"), c("color"), 0.5),
+            scale(c("color"), (s("rim") * 0.5).min(1.0)),
+            0.5,
+        ),
+    }
+}
+
+/// The shader's parameters by name, as the keyframe file writes them.
+pub(crate) fn params_json(m: &Material) -> Map<String, Value> {
+    m.shader
+        .params()
+        .iter()
+        .map(|p| {
+            let v = m.get(p.name).expect("own parameter");
+            let value = match p.kind {
+                ParamKind::Color => json!(v),
+                ParamKind::Scalar { .. } => json!(v[0]),
+            };
+            (p.name.to_string(), value)
+        })
+        .collect()
+}
+
+fn material_json(m: &Material, two_sided: bool) -> Value {
+    let (base, emissive, roughness) = look(m);
+    let mut out = json!({
+        "name": m.shader.name(),
+        "pbrMetallicRoughness": {
+            "baseColorFactor": [base[0], base[1], base[2], 1.0],
+            "metallicFactor": 0.0,
+            "roughnessFactor": roughness.clamp(0.0, 1.0),
+        },
+        "extras": { EXTRAS_KEY: { "shader": m.shader.name(), "params": params_json(m) } },
+    });
+    if emissive != [0.0; 3] {
+        out["emissiveFactor"] = json!(emissive);
+    }
+    if two_sided {
+        out["doubleSided"] = json!(true);
+    }
+    out
+}
+
+// ---- the animation --------------------------------------------------------
+
+/// Every node's rotation at every keyframe, as quaternions from our Euler
+/// conversion, each the sign nearer the one before (q and −q are the same
+/// rotation), so consecutive keys are never more than a half turn apart
+/// in 4D and a plain slerp between them takes the shorter arc, as ours does.
+fn rotation_tracks(tl: &Timeline) -> Vec<Vec<Quat>> {
+    let n = tl.scene().len();
+    let mut tracks: Vec<Vec<Quat>> = vec![Vec::with_capacity(tl.frames().len()); n];
+    for &f in tl.frames() {
+        let key = tl.keyframe(f).expect("listed frame").transforms();
+        for (track, t) in tracks.iter_mut().zip(key) {
+            let mut q = t.rotation();
+            if let Some(prev) = track.last()
+                && prev.dot(q) < 0.0
+            {
+                q = -q;
+            }
+            track.push(q);
+        }
+    }
+    tracks
+}
+
+/// Hermite tangents that make glTF's CUBICSPLINE our Catmull-Rom: for each
+/// key, (in-tangent, out-tangent) in value per second.
+///
+/// For the segment from key k to k+1 our curve is the cubic Hermite with
+/// unit-segment tangents M1 = −a·P0 + (a − ½)·P1 + ½·P2 and
+/// M2 = −½·P1 + (½ − b)·P2 + b·P3 on the control keys (k−1, k, k+1, k+2;
+/// the spec repeats an end key where there is none), with a = b = ½ for the
+/// spec's uniform tangents and a = h/(2·h0), b = h/(2·h3) for time-aware ones
+/// (see [`crate::anim::curve::time_aware_weights`]). glTF evaluates
+/// p(s) = h00·v_k + h10·td·b_k + h01·v_{k+1} + h11·td·a_{k+1}, with td the
+/// segment's duration in seconds, so b_k = M1 / td and a_{k+1} = M2 / td.
+fn cubic_tangents(
+    values: &[Vec3],
+    frames: &[u32],
+    times: &[f32],
+    tangents: Tangents,
+) -> Vec<(Vec3, Vec3)> {
+    let n = values.len();
+    let mut out = vec![(Vec3::ZERO, Vec3::ZERO); n];
+    for k in 0..n.saturating_sub(1) {
+        let (i0, i1, i2, i3) = (k.saturating_sub(1), k, k + 1, (k + 2).min(n - 1));
+        let (a, b) = match tangents {
+            Tangents::Uniform => (0.5, 0.5),
+            Tangents::TimeAware => {
+                let x = [i0, i1, i2, i3].map(|i| frames[i]);
+                let h = (x[2] - x[1]) as f32;
+                let h0 = if x[0] == x[1] {
+                    h
+                } else {
+                    (x[1] - x[0]) as f32
+                };
+                let h3 = if x[3] == x[2] {
+                    h
+                } else {
+                    (x[3] - x[2]) as f32
+                };
+                (h / (2.0 * h0), h / (2.0 * h3))
+            }
+        };
+        let [p0, p1, p2, p3] = [i0, i1, i2, i3].map(|i| values[i]);
+        let m1 = -a * p0 + (a - 0.5) * p1 + 0.5 * p2;
+        let m2 = -0.5 * p1 + (0.5 - b) * p2 + b * p3;
+        let td = times[k + 1] - times[k];
+        out[k].1 = m1 / td;
+        out[k + 1].0 = m2 / td;
+    }
+    out
+}
+
+fn animation(
+    b: &mut Builder,
+    tl: &Timeline,
+    mode: Interpolation,
+    rotations: &[Vec<Quat>],
+) -> Option<Value> {
+    let frames = tl.frames();
+    if frames.len() < 2 {
+        return None; // one keyframe: a still scene, all in the nodes
+    }
+    let fps = tl.fps();
+    let times: Vec<f32> = frames.iter().map(|&f| f as f32 / fps).collect();
+    let keys: Vec<_> = frames
+        .iter()
+        .map(|&f| tl.keyframe(f).expect("listed frame").transforms())
+        .collect();
+    let mut input: Option<usize> = None;
+    let mut samplers = Vec::new();
+    let mut channels = Vec::new();
+    let mut channel = |b: &mut Builder, node: usize, path: &str, output: Vec<f32>, width, how| {
+        let input = *input.get_or_insert_with(|| b.floats(&times, 1, None, true));
+        let output = b.floats(&output, width, None, false);
+        samplers.push(json!({ "input": input, "output": output, "interpolation": how }));
+        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": path } }));
+    };
+    for node in 0..tl.scene().len() {
+        for (path, get) in [
+            ("translation", (|t| t.translation) as fn(&crate::anim::Transform) -> Vec3),
+            ("scale", |t| t.scale),
+        ] {
+            let values: Vec<Vec3> = keys.iter().map(|k| get(&k[node])).collect();
+            if values.iter().all(|v| *v == values[0]) {
+                continue; // constant: the node's own value says it
+            }
+            let (output, how) = match mode {
+                Interpolation::Linear => (
+                    values.iter().flat_map(|v| v.to_array()).collect(),
+                    "LINEAR",
+                ),
+                Interpolation::Cubic => (
+                    cubic_tangents(&values, frames, &times, tl.tangents())
+                        .iter()
+                        .zip(&values)
+                        .flat_map(|(&(a, o), &v)| [a, v, o])
+                        .flat_map(|v| v.to_array())
+                        .collect(),
+                    "CUBICSPLINE",
+                ),
+            };
+            channel(b, node, path, output, 3, how);
+        }
+        let track = &rotations[node];
+        if keys.iter().any(|k| k[node].rotation_deg != keys[0][node].rotation_deg) {
+            let output = track.iter().flat_map(|q| q.to_array()).collect();
+            channel(b, node, "rotation", output, 4, "LINEAR");
+        }
+    }
+    if channels.is_empty() {
+        return None;
+    }
+    let how = match mode {
+        Interpolation::Linear => "linear",
+        Interpolation::Cubic => "cubic",
+    };
+    Some(json!({
+        "name": "animation",
+        "samplers": samplers,
+        "channels": channels,
+        "extras": { EXTRAS_KEY: { "interpolation": how, "tangents": tl.tangents() } },
+    }))
+}

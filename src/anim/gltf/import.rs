@@ -1,0 +1,931 @@
+//! glTF 2.0 in: the default scene's hierarchy, its meshes as the scene's own
+//! meshes, and one animation fitted into keyframes (see [`super::fit`]).
+//!
+//! - Names: a node without one is `node<index>`; a name already taken gets
+//!   `.001`, `.002`, ... as Blender names copies ([`Scene::unique_name`]).
+//! - Meshes: the primitives of a glTF mesh that share a material become one
+//!   mesh of ours; a mesh with several materials draws the first on the node
+//!   and each further one on a child node `<node>.<material>`. Every mesh
+//!   is normalised into [-1, 1]^3 with a `placement` back to its own
+//!   coordinates ([`CustomMesh::normalized`]), so shaders see model space as
+//!   they expect and the world pose is unchanged. A mesh we exported from a
+//!   built-in shape (extras) comes back as that shape.
+//! - Imported where cheap: materials (base colour, roughness; our shader
+//!   from extras), the first camera, the first KHR_lights_punctual light.
+//!   Warned once each and skipped: skins, morph targets, textures,
+//!   orthographic cameras, points and lines.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use base64::Engine;
+use glam::{Mat4, Quat, Vec3, Vec4};
+use gltf::accessor::Dimensions;
+use gltf::animation::{Interpolation as GInterp, Property};
+use gltf::mesh::Mode;
+use serde_json::Value;
+
+use super::accessor::Reader;
+use super::curve::{Channel, Interp, NodeCurves, Track};
+use super::fit::{self, Playback};
+use super::{EXTRAS_KEY, GltfError, MAX_FILE_BYTES};
+use crate::anim::curve::{Interpolation, Tangents};
+use crate::anim::document::{CameraSpec, Document, LightSpec};
+use crate::anim::pose::Pose;
+use crate::anim::scene::{Mesh, Scene};
+use crate::anim::timeline::DEFAULT_FPS;
+use crate::geometry::{self, CustomMesh, Geometry, Vertex};
+use crate::material::{Material, Shader, Shape, ShapeRef};
+
+/// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
+pub const MAX_FRAMES: u32 = 1_000_000;
+
+/// Frame rates tried, in order, for a file that does not say its own: the
+/// first on which every key time falls on a frame.
+const LIKELY_FPS: [f32; 7] = [30.0, 24.0, 25.0, 60.0, 50.0, 48.0, 120.0];
+
+/// Choices for an import.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Options {
+    /// Frames per second to sample at; default: the file's (our extras), or
+    /// the first of 30, 24, 25, 60, 50, 48, 120 on which the keys fall on frames.
+    pub fps: Option<f32>,
+    /// Which animation, by name or index; default the first.
+    pub animation: Option<String>,
+    /// The interpolation the keys are fitted for; default: the one the file
+    /// was exported with (our extras), else linear.
+    pub mode: Option<Interpolation>,
+}
+
+/// An imported document, and what the import has to say about it.
+#[derive(Debug)]
+pub struct Imported {
+    pub document: Document,
+    /// One line each for what was skipped or changed.
+    pub warnings: Vec<String>,
+    /// The file's animations as `0 "walk"`, in order.
+    pub animations: Vec<String>,
+    /// The animation imported, by index.
+    pub animation: Option<usize>,
+    /// The interpolation the keyframes are fitted for: play them so.
+    pub mode: Interpolation,
+}
+
+/// Reads a `.gltf`, `.glb` or `.obj` file.
+pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
+    let is_obj = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+    if is_obj {
+        return crate::anim::obj::import(path);
+    }
+    let bytes = read_limited(path)?;
+    import_bytes(&bytes, path, options)
+}
+
+/// Reads a whole file, refusing one above [`MAX_FILE_BYTES`].
+pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, GltfError> {
+    use std::io::Read;
+    let read_err = |source| GltfError::Read {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(read_err)?;
+    let size = file.metadata().map_err(read_err)?.len();
+    if size > MAX_FILE_BYTES {
+        return Err(GltfError::TooLarge {
+            path: path.to_path_buf(),
+            bytes: size,
+        });
+    }
+    let mut bytes = Vec::with_capacity(size as usize);
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_err)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(GltfError::TooLarge {
+            path: path.to_path_buf(),
+            bytes: bytes.len() as u64,
+        });
+    }
+    Ok(bytes)
+}
+
+/// Our object under `extras.inbetween`, if there is one.
+fn ours(extras: &gltf::json::Extras) -> Option<Value> {
+    let raw = extras.as_ref()?;
+    let mut v: Value = serde_json::from_str(raw.get()).ok()?;
+    v.get_mut(EXTRAS_KEY).map(Value::take)
+}
+
+fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
+    match e {
+        gltf::Error::Validation(problems) => {
+            let (at, what) = &problems[0];
+            let more = match problems.len() {
+                1 => String::new(),
+                n => format!(" (and {} more problems)", n - 1),
+            };
+            GltfError::invalid(path, at.to_string(), format!("{what}{more}"))
+        }
+        gltf::Error::Deserialize(e) => GltfError::Parse {
+            path: path.to_path_buf(),
+            detail: format!("{e}"),
+        },
+        other => GltfError::Parse {
+            path: path.to_path_buf(),
+            detail: other.to_string(),
+        },
+    }
+}
+
+/// Extensions whose absence from our reading changes nothing we import.
+fn harmless(ext: &str) -> bool {
+    ext == "KHR_lights_punctual" || ext.starts_with("KHR_materials_") || ext.starts_with("KHR_texture_")
+}
+
+/// Imports glTF or GLB bytes; `path` names the file in errors and is where
+/// relative buffer URIs are looked up.
+pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Imported, GltfError> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| parse_error(path, e))?;
+    if let Some(ext) = gltf.extensions_required().find(|e| !harmless(e)) {
+        return Err(GltfError::Unsupported {
+            path: path.to_path_buf(),
+            detail: format!("the file requires the extension {ext}, which inbetween cannot read"),
+        });
+    }
+    let buffers = load_buffers(&gltf, path)?;
+    let reader = Reader {
+        path,
+        buffers: &buffers,
+    };
+    let mut warnings = Warnings::default();
+    let mut b = SceneBuilder {
+        path,
+        reader: &reader,
+        scene: Scene::new(),
+        curves: Vec::new(),
+        from_gltf: vec![None; gltf.nodes().len()],
+        meshes: HashMap::new(),
+        materials: HashMap::new(),
+        warnings: &mut warnings,
+        renamed: 0,
+    };
+    let roots = scene_roots(&gltf, path)?;
+    b.hierarchy(&gltf, &roots)?;
+    if b.scene.is_empty() {
+        return Err(GltfError::invalid(path, "scene", "has no nodes"));
+    }
+    if b.renamed > 0 {
+        let n = b.renamed;
+        b.warnings
+            .add(format!("{n} repeated or missing node names were made unique (`name.001`, ...)"));
+    }
+    let (scene, mut curves, from_gltf) = (b.scene, b.curves, b.from_gltf);
+
+    if gltf.skins().len() > 0 {
+        warnings.add(format!(
+            "{} skins are not imported: skinned meshes are drawn rigidly at their nodes",
+            gltf.skins().len()
+        ));
+    }
+    let textures = gltf.textures().len();
+    if textures > 0 {
+        warnings.add(format!(
+            "{textures} textures are not imported: materials keep their base colour"
+        ));
+    }
+
+    // Animations: list them, pick one.
+    let animations: Vec<String> = gltf
+        .animations()
+        .map(|a| match a.name() {
+            Some(n) => format!("{} \"{n}\"", a.index()),
+            None => format!("{} (unnamed)", a.index()),
+        })
+        .collect();
+    let chosen = match &options.animation {
+        None => gltf.animations().next(),
+        Some(want) => Some(
+            gltf.animations()
+                .find(|a| a.name() == Some(want.as_str()))
+                .or_else(|| {
+                    want.parse::<usize>()
+                        .ok()
+                        .and_then(|i| gltf.animations().nth(i))
+                })
+                .ok_or_else(|| GltfError::NoAnimation {
+                    path: path.to_path_buf(),
+                    wanted: want.clone(),
+                    available: animations.clone(),
+                })?,
+        ),
+    };
+    let scene_extras = gltf
+        .default_scene()
+        .or_else(|| gltf.scenes().next())
+        .and_then(|s| ours(s.extras()));
+    let anim_extras = chosen.as_ref().and_then(|a| ours(a.extras()));
+    let mut max_time = 0f32;
+    if let Some(anim) = &chosen {
+        for ch in anim.channels() {
+            let node = ch.target().node().index();
+            let Some(ours_at) = from_gltf[node] else {
+                continue; // not in the scene we import
+            };
+            let property = ch.target().property();
+            if property == Property::MorphTargetWeights {
+                warnings.add("morph target weights are not animated: morph targets are not imported");
+                continue;
+            }
+            let track = read_track(&reader, &ch, property)?;
+            max_time = max_time.max(track.end());
+            let c = &mut curves[ours_at];
+            let slot = match property {
+                Property::Translation => &mut c.translation,
+                Property::Rotation => &mut c.rotation,
+                _ => &mut c.scale,
+            };
+            *slot = Channel::Track(track);
+        }
+    }
+
+    // How the keyframes will be played.
+    let extras_f32 = |v: &Option<Value>, key: &str| {
+        v.as_ref()
+            .and_then(|v| v.get(key))
+            .and_then(Value::as_f64)
+            .map(|f| f as f32)
+    };
+    let times: Vec<f32> = curves.iter().flat_map(|c| c.times()).collect();
+    let fps = match options.fps.or_else(|| extras_f32(&scene_extras, "fps")) {
+        Some(f) if f.is_finite() && f > 0.0 => f,
+        Some(f) => {
+            return Err(GltfError::Unsupported {
+                path: path.to_path_buf(),
+                detail: format!("fps must be a positive number, not {f}"),
+            });
+        }
+        None => infer_fps(&times),
+    };
+    let exported_mode = anim_extras
+        .as_ref()
+        .and_then(|v| v.get("interpolation"))
+        .and_then(|v| serde_json::from_value::<Interpolation>(v.clone()).ok());
+    let mode = options.mode.or(exported_mode).unwrap_or_default();
+    let tangents = anim_extras
+        .as_ref()
+        .and_then(|v| v.get("tangents"))
+        .and_then(|v| serde_json::from_value::<Tangents>(v.clone()).ok())
+        .unwrap_or(match mode {
+            Interpolation::Linear => Tangents::Uniform,
+            // A foreign cubic curve on uneven keys: time-aware tangents fit it
+            // with fewer keys.
+            Interpolation::Cubic => Tangents::TimeAware,
+        });
+    let last_f = (max_time as f64 * fps as f64 - 1e-3).ceil().max(0.0);
+    if last_f > MAX_FRAMES as f64 {
+        return Err(GltfError::Unsupported {
+            path: path.to_path_buf(),
+            detail: format!(
+                "the animation lasts {max_time} s, {last_f} frames at {fps} fps; \
+                 inbetween imports at most {MAX_FRAMES} frames"
+            ),
+        });
+    }
+    let last = last_f as u32;
+    let on_frames = times.iter().filter_map(|&t| {
+        let f = t as f64 * fps as f64;
+        ((f - f.round()).abs() < 1e-3).then_some(f.round() as u32)
+    });
+    let playback = Playback {
+        fps,
+        mode,
+        tangents,
+    };
+    let mut timeline = fit::fit(scene, &curves, last, on_frames, &playback).map_err(|e| {
+        GltfError::Unsupported {
+            path: path.to_path_buf(),
+            detail: format!("the animation cannot be keyed: {e}"),
+        }
+    })?;
+    if let Some(length) = scene_extras
+        .as_ref()
+        .and_then(|v| v.get("length"))
+        .and_then(Value::as_u64)
+    {
+        timeline.set_length(length.min(MAX_FRAMES as u64) as u32);
+    }
+    curves.clear();
+
+    let mut document = Document {
+        timeline,
+        camera: None,
+        light: None,
+    };
+    stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
+    Ok(Imported {
+        document,
+        warnings: warnings.0,
+        animations,
+        animation: chosen.map(|a| a.index()),
+        mode,
+    })
+}
+
+/// Warnings, each said once.
+#[derive(Default)]
+struct Warnings(Vec<String>);
+
+impl Warnings {
+    fn add(&mut self, w: impl Into<String>) {
+        let w = w.into();
+        if !self.0.contains(&w) {
+            self.0.push(w);
+        }
+    }
+}
+
+fn infer_fps(times: &[f32]) -> f32 {
+    LIKELY_FPS
+        .into_iter()
+        .find(|&fps| {
+            times.iter().all(|&t| {
+                let f = t as f64 * fps as f64;
+                (f - f.round()).abs() < 1e-3
+            })
+        })
+        .unwrap_or(DEFAULT_FPS)
+}
+
+fn percent_decode(s: &str) -> String {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        let hex = |c: u8| (c as char).to_digit(16);
+        if b[i] == b'%'
+            && i + 2 < b.len()
+            && let (Some(h), Some(l)) = (hex(b[i + 1]), hex(b[i + 2]))
+        {
+            out.push((h * 16 + l) as u8);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Every buffer's bytes: the GLB chunk, a base64 data URI, or a file
+/// beside the glTF file. Each must hold at least its byteLength.
+fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, GltfError> {
+    let mut out = Vec::new();
+    for buffer in gltf.buffers() {
+        let at = format!("buffers[{}]", buffer.index());
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                GltfError::invalid(path, &at, "refers to the GLB binary chunk, which the file lacks")
+            })?,
+            gltf::buffer::Source::Uri(uri) if uri.starts_with("data:") => {
+                let (_, data) = uri.split_once(";base64,").ok_or_else(|| {
+                    GltfError::invalid(path, &at, "a data URI that is not base64")
+                })?;
+                base64::engine::general_purpose::STANDARD
+                    .decode(data)
+                    .map_err(|e| GltfError::invalid(path, &at, format!("bad base64 data: {e}")))?
+            }
+            gltf::buffer::Source::Uri(uri) => {
+                if uri.contains("://") {
+                    return Err(GltfError::invalid(
+                        path,
+                        &at,
+                        format!("{uri} is a URL; inbetween reads only files"),
+                    ));
+                }
+                let file: PathBuf = path
+                    .parent()
+                    .unwrap_or(Path::new("."))
+                    .join(percent_decode(uri));
+                read_limited(&file).map_err(|e| {
+                    GltfError::invalid(path, &at, format!("cannot read {}: {e}", file.display()))
+                })?
+            }
+        };
+        if (data.len() as u64) < buffer.length() as u64 {
+            return Err(GltfError::invalid(
+                path,
+                &at,
+                format!(
+                    "byteLength is {} but only {} bytes are there",
+                    buffer.length(),
+                    data.len()
+                ),
+            ));
+        }
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// The default scene's root nodes (the first scene's, or every node no
+/// other holds); every node must have at most one parent.
+fn scene_roots(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<usize>, GltfError> {
+    let mut parent: Vec<Option<usize>> = vec![None; gltf.nodes().len()];
+    for node in gltf.nodes() {
+        for child in node.children() {
+            let c = child.index();
+            if let Some(p) = parent[c] {
+                return Err(GltfError::invalid(
+                    path,
+                    format!("nodes[{c}]"),
+                    format!("is a child of both nodes[{p}] and nodes[{}]", node.index()),
+                ));
+            }
+            if c == node.index() {
+                return Err(GltfError::invalid(path, format!("nodes[{c}]"), "is its own child"));
+            }
+            parent[c] = Some(node.index());
+        }
+    }
+    let roots: Vec<usize> = match gltf.default_scene().or_else(|| gltf.scenes().next()) {
+        Some(s) => s.nodes().map(|n| n.index()).collect(),
+        None => (0..parent.len()).filter(|&i| parent[i].is_none()).collect(),
+    };
+    for &r in &roots {
+        if let Some(p) = parent[r] {
+            return Err(GltfError::invalid(
+                path,
+                format!("nodes[{r}]"),
+                format!("is a root of the scene and a child of nodes[{p}]"),
+            ));
+        }
+    }
+    Ok(roots)
+}
+
+struct SceneBuilder<'a> {
+    path: &'a Path,
+    reader: &'a Reader<'a>,
+    scene: Scene,
+    curves: Vec<NodeCurves>,
+    /// Our node for each glTF node in the scene.
+    from_gltf: Vec<Option<usize>>,
+    /// What each glTF mesh draws: (shape, material) per material group.
+    meshes: HashMap<usize, Vec<(ShapeRef, Material, String)>>,
+    materials: HashMap<Option<usize>, Material>,
+    warnings: &'a mut Warnings,
+    renamed: usize,
+}
+
+impl SceneBuilder<'_> {
+    fn unique(&mut self, base: &str) -> String {
+        let name = self.scene.unique_name(base, &[]);
+        if name != base {
+            self.renamed += 1;
+        }
+        name
+    }
+
+    fn hierarchy(&mut self, gltf: &gltf::Gltf, roots: &[usize]) -> Result<(), GltfError> {
+        let nodes: Vec<gltf::Node> = gltf.nodes().collect();
+        // Depth-first, iteratively: (glTF node, our parent).
+        let mut stack: Vec<(usize, Option<usize>)> = roots.iter().rev().map(|&r| (r, None)).collect();
+        while let Some((g, parent)) = stack.pop() {
+            if self.from_gltf[g].is_some() {
+                return Err(GltfError::invalid(
+                    self.path,
+                    format!("nodes[{g}]"),
+                    "is reached twice from the scene",
+                ));
+            }
+            let node = &nodes[g];
+            let base = match node.name() {
+                Some(n) if !n.is_empty() => n.to_string(),
+                _ => {
+                    self.renamed += 1;
+                    format!("node{g}")
+                }
+            };
+            let name = self.unique(&base);
+            let (t, r, s) = trs(node, &name, self.path)?;
+            let groups = match node.mesh() {
+                Some(m) => self.mesh(&m)?,
+                None => Vec::new(),
+            };
+            let mut groups = groups.into_iter();
+            let first = groups.next().map(|(shape, material, _)| Mesh { shape, material });
+            let index = self
+                .scene
+                .add(&name, parent, first)
+                .expect("unique names in depth-first order");
+            self.from_gltf[g] = Some(index);
+            self.curves.push(NodeCurves::fixed(t, r, s));
+            for (shape, material, label) in groups {
+                let child = self.unique(&format!("{name}.{label}"));
+                self.scene
+                    .add(&child, Some(index), Some(Mesh { shape, material }))
+                    .expect("unique names in depth-first order");
+                self.curves
+                    .push(NodeCurves::fixed(Vec3::ZERO, Quat::IDENTITY, Vec3::ONE));
+            }
+            if node.camera().is_some_and(|c| {
+                matches!(c.projection(), gltf::camera::Projection::Orthographic(_))
+            }) {
+                self.warnings
+                    .add("orthographic cameras are not imported (only perspective ones)");
+            }
+            let children: Vec<usize> = node.children().map(|c| c.index()).collect();
+            stack.extend(children.into_iter().rev().map(|c| (c, Some(index))));
+        }
+        Ok(())
+    }
+
+    fn material(&mut self, m: &gltf::Material) -> Material {
+        if let Some(done) = self.materials.get(&m.index()) {
+            return *done;
+        }
+        let out = match ours(m.extras()).and_then(|v| material_from_extras(&v).ok()) {
+            Some(mat) => mat,
+            None => {
+                let pbr = m.pbr_metallic_roughness();
+                let c = pbr.base_color_factor();
+                let mut mat = Material::new(Shader::Lambert);
+                let color = [c[0], c[1], c[2]].map(|v| v.clamp(0.0, 1.0));
+                let _ = mat.set("color", &color);
+                // GGX roughness to a Blinn-Phong exponent: n = 2/α² − 2, α = r².
+                let r = pbr.roughness_factor().clamp(0.05, 1.0);
+                let shininess = (2.0 / (r * r * r * r) - 2.0).clamp(1.0, 256.0);
+                let _ = mat.set("shininess", &[shininess]);
+                mat
+            }
+        };
+        self.materials.insert(m.index(), out);
+        out
+    }
+
+    /// The (shape, material, label) groups a glTF mesh draws, read once.
+    fn mesh(&mut self, mesh: &gltf::Mesh) -> Result<Vec<(ShapeRef, Material, String)>, GltfError> {
+        if let Some(done) = self.meshes.get(&mesh.index()) {
+            return Ok(done.clone());
+        }
+        let mut groups: Vec<(Option<usize>, Geometry, bool)> = Vec::new();
+        for prim in mesh.primitives() {
+            let at = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
+            if prim.morph_targets().len() > 0 {
+                self.warnings
+                    .add("morph targets are not imported: meshes keep their base shape");
+            }
+            let Some(g) = self.primitive(&prim, &at)? else {
+                continue;
+            };
+            let key = prim.material().index();
+            match groups.iter_mut().find(|(k, _, _)| *k == key) {
+                Some((_, into, _)) => {
+                    let base = into.vertices.len() as u32;
+                    into.vertices.extend_from_slice(&g.vertices);
+                    into.indices.extend(g.indices.iter().map(|i| i + base));
+                }
+                None => groups.push((key, g, prim.material().double_sided())),
+            }
+        }
+        let hint = ours(mesh.extras())
+            .and_then(|v| v.get("shape").and_then(Value::as_str).map(str::to_string))
+            .and_then(|s| Shape::ALL.into_iter().find(|b| b.name() == s));
+        let name = mesh
+            .name()
+            .map_or_else(|| format!("mesh{}", mesh.index()), str::to_string);
+        let single = groups.len() == 1;
+        let mut out = Vec::new();
+        let all_materials: Vec<gltf::Material> = mesh
+            .primitives()
+            .map(|p| p.material())
+            .collect();
+        for (k, (key, g, two_sided)) in groups.into_iter().enumerate() {
+            let material = all_materials
+                .iter()
+                .find(|m| m.index() == key)
+                .map(|m| self.material(m))
+                .unwrap_or_else(|| Material::new(Shader::Lambert));
+            let shape = match hint {
+                Some(s) if single && same_geometry(&g, geometry::shape(s)) => ShapeRef::Builtin(s),
+                _ => {
+                    let mesh_name = if single { name.clone() } else { format!("{name}.{k}") };
+                    ShapeRef::Custom(
+                        self.scene
+                            .add_mesh(CustomMesh::normalized(&mesh_name, g, two_sided)),
+                    )
+                }
+            };
+            let label = all_materials
+                .iter()
+                .find(|m| m.index() == key)
+                .and_then(|m| m.name())
+                .map_or_else(|| format!("material{k}"), str::to_string);
+            out.push((shape, material, label));
+        }
+        self.meshes.insert(mesh.index(), out.clone());
+        Ok(out)
+    }
+
+    /// A primitive's triangles; None (warned) for points and lines.
+    fn primitive(&mut self, prim: &gltf::Primitive, at: &str) -> Result<Option<Geometry>, GltfError> {
+        let mode = prim.mode();
+        if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+            self.warnings
+                .add("points and lines are not imported (only triangles)");
+            return Ok(None);
+        }
+        let Some(pos) = prim.get(&gltf::Semantic::Positions) else {
+            self.warnings.add("a primitive without POSITION was skipped");
+            return Ok(None);
+        };
+        let positions = self
+            .reader
+            .floats(&pos, &format!("POSITION of {at}"), Dimensions::Vec3, false)?;
+        let n = positions.len() / 3;
+        let normals = match prim.get(&gltf::Semantic::Normals) {
+            Some(a) => {
+                let v = self
+                    .reader
+                    .floats(&a, &format!("NORMAL of {at}"), Dimensions::Vec3, false)?;
+                if v.len() != positions.len() {
+                    return Err(GltfError::invalid(
+                        self.path,
+                        at,
+                        format!("NORMAL has {} elements, POSITION {n}", v.len() / 3),
+                    ));
+                }
+                Some(v)
+            }
+            None => None,
+        };
+        let raw: Vec<u32> = match prim.indices() {
+            Some(a) => self.reader.indices(&a, &format!("indices of {at}"), n)?,
+            None => (0..n as u32).collect(),
+        };
+        let indices = triangles(&raw, mode);
+        let points: Vec<Vec3> = positions.chunks(3).map(Vec3::from_slice).collect();
+        let normals: Vec<Vec3> = match normals {
+            Some(v) => v.chunks(3).map(Vec3::from_slice).collect(),
+            None => smooth_normals(&points, &indices),
+        };
+        Ok(Some(geometry_of(&points, &normals, indices)))
+    }
+}
+
+/// Triangle lists from strips and fans (glTF 2.0 §3.7.2.1 winding).
+fn triangles(raw: &[u32], mode: Mode) -> Vec<u32> {
+    match mode {
+        Mode::TriangleStrip => (0..raw.len().saturating_sub(2))
+            .flat_map(|i| {
+                if i % 2 == 0 {
+                    [raw[i], raw[i + 1], raw[i + 2]]
+                } else {
+                    [raw[i + 1], raw[i], raw[i + 2]]
+                }
+            })
+            .collect(),
+        Mode::TriangleFan => (1..raw.len().saturating_sub(1))
+            .flat_map(|i| [raw[i], raw[i + 1], raw[0]])
+            .collect(),
+        _ => raw[..raw.len() / 3 * 3].to_vec(),
+    }
+}
+
+/// Vertices from positions and normals (normalised; a zero normal points up).
+pub(crate) fn geometry_of(points: &[Vec3], normals: &[Vec3], indices: Vec<u32>) -> Geometry {
+    Geometry {
+        vertices: points
+            .iter()
+            .zip(normals)
+            .map(|(p, n)| Vertex {
+                position: p.to_array(),
+                normal: n.try_normalize().unwrap_or(Vec3::Y).to_array(),
+            })
+            .collect(),
+        indices,
+    }
+}
+
+/// Area-weighted vertex normals, for meshes that come without.
+pub(crate) fn smooth_normals(points: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+    let mut n = vec![Vec3::ZERO; points.len()];
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
+        let face = (points[b] - points[a]).cross(points[c] - points[a]);
+        n[a] += face;
+        n[b] += face;
+        n[c] += face;
+    }
+    n
+}
+
+/// The same triangles as a built-in shape, to within 1e-4.
+fn same_geometry(a: &Geometry, b: &Geometry) -> bool {
+    a.indices == b.indices
+        && a.vertices.len() == b.vertices.len()
+        && a.vertices.iter().zip(&b.vertices).all(|(x, y)| {
+            (Vec3::from(x.position) - Vec3::from(y.position))
+                .abs()
+                .max_element()
+                < 1e-4
+        })
+}
+
+/// A material from our extras: `{ "shader": "fire", "params": { ... } }`.
+pub(crate) fn material_from_extras(v: &Value) -> Result<Material, String> {
+    let shader: Shader = serde_json::from_value(v.get("shader").cloned().unwrap_or_default())
+        .map_err(|e| e.to_string())?;
+    let mut m = Material::new(shader);
+    if let Some(params) = v.get("params").and_then(Value::as_object) {
+        for (name, value) in params {
+            let numbers: Vec<f32> = match value {
+                Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
+                Value::Array(items) => items
+                    .iter()
+                    .map(|v| v.as_f64().map(|f| f as f32))
+                    .collect::<Option<_>>()
+                    .ok_or_else(|| format!("parameter `{name}` must hold numbers"))?,
+                _ => return Err(format!("parameter `{name}` must be a number or [r, g, b]")),
+            };
+            m.set(name, &numbers)?;
+        }
+    }
+    Ok(m)
+}
+
+/// A node's translation, rotation and scale; a matrix is decomposed, and
+/// one that T·R·S cannot hold is an error.
+fn trs(node: &gltf::Node, name: &str, path: &Path) -> Result<(Vec3, Quat, Vec3), GltfError> {
+    let fail = |why| GltfError::Matrix {
+        path: path.to_path_buf(),
+        node: name.to_string(),
+        why,
+    };
+    match node.transform() {
+        gltf::scene::Transform::Decomposed {
+            translation,
+            rotation,
+            scale,
+        } => {
+            let r = Quat::from_array(rotation);
+            let r = if r.length() > 1e-6 {
+                r.normalize()
+            } else {
+                Quat::IDENTITY
+            };
+            Ok((Vec3::from(translation), r, Vec3::from(scale)))
+        }
+        gltf::scene::Transform::Matrix { matrix } => {
+            let m = Mat4::from_cols_array_2d(&matrix);
+            if !m.is_finite() {
+                return Err(fail("is not finite"));
+            }
+            if (m.row(3) - Vec4::W).abs().max_element() > 1e-6 {
+                return Err(fail("is projective (its last row is not 0 0 0 1)"));
+            }
+            if m.determinant().abs() < 1e-12 {
+                return Err(fail("is singular (a zero scale)"));
+            }
+            let (s, r, t) = m.to_scale_rotation_translation();
+            let back = Mat4::from_scale_rotation_translation(s, r, t);
+            let size = m.abs().to_cols_array().into_iter().fold(1f32, f32::max);
+            if (back - m).abs().to_cols_array().into_iter().fold(0f32, f32::max) > 1e-4 * size {
+                return Err(fail("has shear"));
+            }
+            Ok((t, r.normalize(), s))
+        }
+    }
+}
+
+fn read_track(
+    r: &Reader,
+    ch: &gltf::animation::Channel,
+    property: Property,
+) -> Result<Track, GltfError> {
+    let s = ch.sampler();
+    let at = format!(
+        "animations[{}].samplers[{}]",
+        ch.animation().index(),
+        s.index()
+    );
+    let times = r.floats(&s.input(), &format!("input of {at}"), Dimensions::Scalar, false)?;
+    if times.is_empty() {
+        return Err(GltfError::invalid(r.path, &at, "has no key times"));
+    }
+    if times[0] < 0.0 || times.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(GltfError::invalid(
+            r.path,
+            &at,
+            "key times must be zero or more and strictly increasing",
+        ));
+    }
+    let rotation = property == Property::Rotation;
+    let dims = if rotation {
+        Dimensions::Vec4
+    } else {
+        Dimensions::Vec3
+    };
+    let width = dims.multiplicity();
+    let out = r.floats(&s.output(), &format!("output of {at}"), dims, rotation)?;
+    let interp = match s.interpolation() {
+        GInterp::Step => Interp::Step,
+        GInterp::Linear => Interp::Linear,
+        GInterp::CubicSpline => Interp::CubicSpline,
+    };
+    let per_key = if interp == Interp::CubicSpline { 3 } else { 1 };
+    if out.len() / width != times.len() * per_key {
+        return Err(GltfError::invalid(
+            r.path,
+            &at,
+            format!(
+                "{} output values for {} key times; {} expected",
+                out.len() / width,
+                times.len(),
+                times.len() * per_key
+            ),
+        ));
+    }
+    let values = out
+        .chunks(width)
+        .map(|c| {
+            if rotation {
+                Vec4::from_slice(c)
+            } else {
+                Vec3::from_slice(c).extend(0.0)
+            }
+        })
+        .collect();
+    Ok(Track {
+        times,
+        values,
+        interp,
+        rotation,
+    })
+}
+
+/// Camera and light: ours from the extras, else the file's first
+/// perspective camera and first punctual light, where they are at frame 0.
+fn stage_from(
+    gltf: &gltf::Gltf,
+    from_gltf: &[Option<usize>],
+    doc: &mut Document,
+    extras: Option<&Value>,
+) {
+    let get = |key: &str| extras.and_then(|v| v.get(key)).cloned();
+    doc.camera = get("camera")
+        .and_then(|v| serde_json::from_value::<CameraSpec>(v).ok())
+        .filter(|c| {
+            let (eye, target) = (Vec3::from(c.eye), Vec3::from(c.target));
+            eye.is_finite() && target.is_finite() && eye != target && c.fov_deg > 1.0 && c.fov_deg < 170.0
+        });
+    doc.light = get("light")
+        .and_then(|v| serde_json::from_value::<LightSpec>(v).ok())
+        .filter(|l| Vec3::from(l.position).is_finite());
+    if doc.camera.is_some() && doc.light.is_some() {
+        return;
+    }
+    let tl = &doc.timeline;
+    let mut pose = Pose::new(tl.scene());
+    pose.update(tl, 0, Interpolation::Linear);
+    let world = |g: usize| from_gltf[g].map(|i| pose.world(i));
+    if doc.camera.is_none() {
+        for node in gltf.nodes() {
+            let (Some(cam), Some(m)) = (node.camera(), world(node.index())) else {
+                continue;
+            };
+            if let gltf::camera::Projection::Perspective(p) = cam.projection() {
+                let eye = m.transform_point3(Vec3::ZERO);
+                let forward = m.transform_vector3(-Vec3::Z).normalize_or(-Vec3::Z);
+                let distance = eye.length().max(1.0);
+                doc.camera = Some(CameraSpec {
+                    eye: eye.to_array(),
+                    target: (eye + forward * distance).to_array(),
+                    fov_deg: p.yfov().to_degrees().clamp(1.5, 169.0),
+                });
+                break;
+            }
+        }
+    }
+    if doc.light.is_none() {
+        for node in gltf.nodes() {
+            let (Some(light), Some(m)) = (node.light(), world(node.index())) else {
+                continue;
+            };
+            let position = match light.kind() {
+                gltf::khr_lights_punctual::Kind::Directional => {
+                    // Far back along the light's direction (it shines down −Z).
+                    m.transform_vector3(Vec3::Z).normalize_or(Vec3::Y) * 50.0
+                }
+                _ => m.transform_point3(Vec3::ZERO),
+            };
+            doc.light = Some(LightSpec {
+                position: position.to_array(),
+            });
+            break;
+        }
+    }
+}
