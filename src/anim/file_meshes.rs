@@ -106,7 +106,11 @@ impl MeshDataV2 {
             return Err(format!("{at}: normal {i} is not finite"));
         }
         let count = self.positions.len() as u32;
-        if let Some(t) = self.triangles.iter().find(|t| t.iter().any(|&v| v >= count)) {
+        if let Some(t) = self
+            .triangles
+            .iter()
+            .find(|t| t.iter().any(|&v| v >= count))
+        {
             return Err(format!(
                 "{at}: triangle {t:?} names a vertex beyond the {count} positions"
             ));

@@ -26,13 +26,14 @@ pub fn import(path: &Path) -> Result<Imported, GltfError> {
         single_index: true,
         ..Default::default()
     };
-    let (models, materials) = tobj::load_obj_buf(&mut BufReader::new(&bytes[..]), &options, |mtl| {
-        tobj::load_mtl(dir.join(mtl))
-    })
-    .map_err(|e| GltfError::Parse {
-        path: path.to_path_buf(),
-        detail: format!("not a readable OBJ file: {e}"),
-    })?;
+    let (models, materials) =
+        tobj::load_obj_buf(&mut BufReader::new(&bytes[..]), &options, |mtl| {
+            tobj::load_mtl(dir.join(mtl))
+        })
+        .map_err(|e| GltfError::Parse {
+            path: path.to_path_buf(),
+            detail: format!("not a readable OBJ file: {e}"),
+        })?;
     let mut warnings = Vec::new();
     let materials = materials.unwrap_or_else(|e| {
         warnings.push(format!("materials not loaded ({e}): meshes are grey"));

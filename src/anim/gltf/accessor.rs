@@ -68,7 +68,11 @@ fn component(bytes: &[u8], at: usize, t: DataType, normalized: bool) -> f64 {
 
 impl Reader<'_> {
     fn err(&self, a: &Accessor, role: &str, detail: String) -> GltfError {
-        GltfError::invalid(self.path, format!("accessors[{}] ({role})", a.index()), detail)
+        GltfError::invalid(
+            self.path,
+            format!("accessors[{}] ({role})", a.index()),
+            detail,
+        )
     }
 
     /// The bytes of a buffer view and where a run of `count` elements of
@@ -135,7 +139,10 @@ impl Reader<'_> {
         let ok = t == DataType::F32
             || (normalized_ok
                 && a.normalized()
-                && matches!(t, DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16));
+                && matches!(
+                    t,
+                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
+                ));
         if !ok {
             return Err(fail(format!(
                 "componentType is {}{}, expected FLOAT",
@@ -175,7 +182,8 @@ impl Reader<'_> {
                 gltf::accessor::sparse::IndexType::U16 => DataType::U16,
                 gltf::accessor::sparse::IndexType::U32 => DataType::U32,
             };
-            let (ib, istart, _) = self.span(&idx.view(), idx.offset(), n, it.size(), None, &fail)?;
+            let (ib, istart, _) =
+                self.span(&idx.view(), idx.offset(), n, it.size(), None, &fail)?;
             let vals = sparse.values();
             let (vb, vstart, _) = self.span(&vals.view(), vals.offset(), n, size, None, &fail)?;
             for s in 0..n {

@@ -102,11 +102,9 @@ pub fn save(doc: &Document, path: &Path, mode: Interpolation) -> Result<(), Gltf
         detail: "the output must end in .gltf or .glb".into(),
     })?;
     let bytes = export(doc, mode).to_bytes(format);
-    crate::fsx::write_atomically(path, |f| f.write_all(&bytes)).map_err(|source| {
-        GltfError::Write {
-            path: path.to_path_buf(),
-            source,
-        }
+    crate::fsx::write_atomically(path, |f| f.write_all(&bytes)).map_err(|source| GltfError::Write {
+        path: path.to_path_buf(),
+        source,
     })
 }
 
@@ -125,7 +123,8 @@ impl Builder {
         for b in bytes {
             self.bin.extend_from_slice(&b);
         }
-        let mut v = json!({ "buffer": 0, "byteOffset": offset, "byteLength": self.bin.len() - offset });
+        let mut v =
+            json!({ "buffer": 0, "byteOffset": offset, "byteLength": self.bin.len() - offset });
         if let Some(t) = target {
             v["target"] = json!(t);
         }
@@ -246,7 +245,10 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
         r.insert("bufferViews".into(), Value::Array(b.views));
         r.insert("accessors".into(), Value::Array(b.accessors));
     }
-    Exported { json: root, bin: b.bin }
+    Exported {
+        json: root,
+        bin: b.bin,
+    }
 }
 
 // ---- meshes and materials -------------------------------------------------
@@ -330,7 +332,11 @@ fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<[u
     let mut positions = Vec::with_capacity(g.vertices.len() * 3);
     let mut normals = Vec::with_capacity(g.vertices.len() * 3);
     for v in &g.vertices {
-        positions.extend(placement.transform_point3(Vec3::from(v.position)).to_array());
+        positions.extend(
+            placement
+                .transform_point3(Vec3::from(v.position))
+                .to_array(),
+        );
         // The placement scales uniformly, so normals keep their direction.
         let n = Vec3::from(v.normal).try_normalize().unwrap_or(Vec3::Y);
         normals.extend(n.to_array());
@@ -374,7 +380,10 @@ fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
         Shader::Marble => (mix(c("base"), c("vein"), 0.2), BLACK, 0.3),
         Shader::Lava => (
             mix(c("hot"), c("crust"), s("crust_amount")),
-            scale(c("hot"), (1.0 - s("crust_amount")) * (s("glow") * 0.5).min(1.0)),
+            scale(
+                c("hot"),
+                (1.0 - s("crust_amount")) * (s("glow") * 0.5).min(1.0),
+            ),
             0.8,
         ),
         Shader::Plasma => (
@@ -517,11 +526,16 @@ fn animation(
         let input = *input.get_or_insert_with(|| b.floats(&times, 1, None, true));
         let output = b.floats(&output, width, None, false);
         samplers.push(json!({ "input": input, "output": output, "interpolation": how }));
-        channels.push(json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": path } }));
+        channels.push(
+            json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": path } }),
+        );
     };
     for node in 0..tl.scene().len() {
         for (path, get) in [
-            ("translation", (|t| t.translation) as fn(&crate::anim::Transform) -> Vec3),
+            (
+                "translation",
+                (|t| t.translation) as fn(&crate::anim::Transform) -> Vec3,
+            ),
             ("scale", |t| t.scale),
         ] {
             let values: Vec<Vec3> = keys.iter().map(|k| get(&k[node])).collect();
@@ -529,10 +543,9 @@ fn animation(
                 continue; // constant: the node's own value says it
             }
             let (output, how) = match mode {
-                Interpolation::Linear => (
-                    values.iter().flat_map(|v| v.to_array()).collect(),
-                    "LINEAR",
-                ),
+                Interpolation::Linear => {
+                    (values.iter().flat_map(|v| v.to_array()).collect(), "LINEAR")
+                }
                 Interpolation::Cubic => (
                     cubic_tangents(&values, frames, &times, tl.tangents())
                         .iter()
@@ -546,7 +559,10 @@ fn animation(
             channel(b, node, path, output, 3, how);
         }
         let track = &rotations[node];
-        if keys.iter().any(|k| k[node].rotation_deg != keys[0][node].rotation_deg) {
+        if keys
+            .iter()
+            .any(|k| k[node].rotation_deg != keys[0][node].rotation_deg)
+        {
             let output = track.iter().flat_map(|q| q.to_array()).collect();
             channel(b, node, "rotation", output, 4, "LINEAR");
         }

@@ -142,7 +142,9 @@ fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
 
 /// Extensions whose absence from our reading changes nothing we import.
 fn harmless(ext: &str) -> bool {
-    ext == "KHR_lights_punctual" || ext.starts_with("KHR_materials_") || ext.starts_with("KHR_texture_")
+    ext == "KHR_lights_punctual"
+        || ext.starts_with("KHR_materials_")
+        || ext.starts_with("KHR_texture_")
 }
 
 /// Imports glTF or GLB bytes; `path` names the file in errors and is where
@@ -179,8 +181,9 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
     }
     if b.renamed > 0 {
         let n = b.renamed;
-        b.warnings
-            .add(format!("{n} repeated or missing node names were made unique (`name.001`, ...)"));
+        b.warnings.add(format!(
+            "{n} repeated or missing node names were made unique (`name.001`, ...)"
+        ));
     }
     let (scene, mut curves, from_gltf) = (b.scene, b.curves, b.from_gltf);
 
@@ -236,7 +239,8 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             };
             let property = ch.target().property();
             if property == Property::MorphTargetWeights {
-                warnings.add("morph target weights are not animated: morph targets are not imported");
+                warnings
+                    .add("morph target weights are not animated: morph targets are not imported");
                 continue;
             }
             let track = read_track(&reader, &ch, property)?;
@@ -387,7 +391,11 @@ fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, GltfErro
         let at = format!("buffers[{}]", buffer.index());
         let data = match buffer.source() {
             gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
-                GltfError::invalid(path, &at, "refers to the GLB binary chunk, which the file lacks")
+                GltfError::invalid(
+                    path,
+                    &at,
+                    "refers to the GLB binary chunk, which the file lacks",
+                )
             })?,
             gltf::buffer::Source::Uri(uri) if uri.starts_with("data:") => {
                 let (_, data) = uri.split_once(";base64,").ok_or_else(|| {
@@ -410,7 +418,12 @@ fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, GltfErro
                     .unwrap_or(Path::new("."))
                     .join(percent_decode(uri));
                 read_limited(&file).map_err(|e| {
-                    GltfError::invalid(path, &at, format!("cannot read {}: {e}", file.display()))
+                    let why = match e {
+                        GltfError::Read { source, .. } => source.to_string(),
+                        GltfError::TooLarge { bytes, .. } => format!("{bytes} bytes is too large"),
+                        other => other.to_string(),
+                    };
+                    GltfError::invalid(path, &at, format!("cannot read {}: {why}", file.display()))
                 })?
             }
         };
@@ -445,7 +458,11 @@ fn scene_roots(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<usize>, GltfError> 
                 ));
             }
             if c == node.index() {
-                return Err(GltfError::invalid(path, format!("nodes[{c}]"), "is its own child"));
+                return Err(GltfError::invalid(
+                    path,
+                    format!("nodes[{c}]"),
+                    "is its own child",
+                ));
             }
             parent[c] = Some(node.index());
         }
@@ -492,7 +509,8 @@ impl SceneBuilder<'_> {
     fn hierarchy(&mut self, gltf: &gltf::Gltf, roots: &[usize]) -> Result<(), GltfError> {
         let nodes: Vec<gltf::Node> = gltf.nodes().collect();
         // Depth-first, iteratively: (glTF node, our parent).
-        let mut stack: Vec<(usize, Option<usize>)> = roots.iter().rev().map(|&r| (r, None)).collect();
+        let mut stack: Vec<(usize, Option<usize>)> =
+            roots.iter().rev().map(|&r| (r, None)).collect();
         while let Some((g, parent)) = stack.pop() {
             if self.from_gltf[g].is_some() {
                 return Err(GltfError::invalid(
@@ -516,7 +534,9 @@ impl SceneBuilder<'_> {
                 None => Vec::new(),
             };
             let mut groups = groups.into_iter();
-            let first = groups.next().map(|(shape, material, _)| Mesh { shape, material });
+            let first = groups
+                .next()
+                .map(|(shape, material, _)| Mesh { shape, material });
             let index = self
                 .scene
                 .add(&name, parent, first)
@@ -599,10 +619,7 @@ impl SceneBuilder<'_> {
             .map_or_else(|| format!("mesh{}", mesh.index()), str::to_string);
         let single = groups.len() == 1;
         let mut out = Vec::new();
-        let all_materials: Vec<gltf::Material> = mesh
-            .primitives()
-            .map(|p| p.material())
-            .collect();
+        let all_materials: Vec<gltf::Material> = mesh.primitives().map(|p| p.material()).collect();
         for (k, (key, g, two_sided)) in groups.into_iter().enumerate() {
             let material = all_materials
                 .iter()
@@ -612,7 +629,11 @@ impl SceneBuilder<'_> {
             let shape = match hint {
                 Some(s) if single && same_geometry(&g, geometry::shape(s)) => ShapeRef::Builtin(s),
                 _ => {
-                    let mesh_name = if single { name.clone() } else { format!("{name}.{k}") };
+                    let mesh_name = if single {
+                        name.clone()
+                    } else {
+                        format!("{name}.{k}")
+                    };
                     ShapeRef::Custom(
                         self.scene
                             .add_mesh(CustomMesh::normalized(&mesh_name, g, two_sided)),
@@ -631,26 +652,34 @@ impl SceneBuilder<'_> {
     }
 
     /// A primitive's triangles; None (warned) for points and lines.
-    fn primitive(&mut self, prim: &gltf::Primitive, at: &str) -> Result<Option<Geometry>, GltfError> {
+    fn primitive(
+        &mut self,
+        prim: &gltf::Primitive,
+        at: &str,
+    ) -> Result<Option<Geometry>, GltfError> {
         let mode = prim.mode();
-        if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+        if !matches!(
+            mode,
+            Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+        ) {
             self.warnings
                 .add("points and lines are not imported (only triangles)");
             return Ok(None);
         }
         let Some(pos) = prim.get(&gltf::Semantic::Positions) else {
-            self.warnings.add("a primitive without POSITION was skipped");
+            self.warnings
+                .add("a primitive without POSITION was skipped");
             return Ok(None);
         };
-        let positions = self
-            .reader
-            .floats(&pos, &format!("POSITION of {at}"), Dimensions::Vec3, false)?;
+        let positions =
+            self.reader
+                .floats(&pos, &format!("POSITION of {at}"), Dimensions::Vec3, false)?;
         let n = positions.len() / 3;
         let normals = match prim.get(&gltf::Semantic::Normals) {
             Some(a) => {
-                let v = self
-                    .reader
-                    .floats(&a, &format!("NORMAL of {at}"), Dimensions::Vec3, false)?;
+                let v =
+                    self.reader
+                        .floats(&a, &format!("NORMAL of {at}"), Dimensions::Vec3, false)?;
                 if v.len() != positions.len() {
                     return Err(GltfError::invalid(
                         self.path,
@@ -793,7 +822,13 @@ fn trs(node: &gltf::Node, name: &str, path: &Path) -> Result<(Vec3, Quat, Vec3),
             let (s, r, t) = m.to_scale_rotation_translation();
             let back = Mat4::from_scale_rotation_translation(s, r, t);
             let size = m.abs().to_cols_array().into_iter().fold(1f32, f32::max);
-            if (back - m).abs().to_cols_array().into_iter().fold(0f32, f32::max) > 1e-4 * size {
+            if (back - m)
+                .abs()
+                .to_cols_array()
+                .into_iter()
+                .fold(0f32, f32::max)
+                > 1e-4 * size
+            {
                 return Err(fail("has shear"));
             }
             Ok((t, r.normalize(), s))
@@ -812,7 +847,12 @@ fn read_track(
         ch.animation().index(),
         s.index()
     );
-    let times = r.floats(&s.input(), &format!("input of {at}"), Dimensions::Scalar, false)?;
+    let times = r.floats(
+        &s.input(),
+        &format!("input of {at}"),
+        Dimensions::Scalar,
+        false,
+    )?;
     if times.is_empty() {
         return Err(GltfError::invalid(r.path, &at, "has no key times"));
     }
@@ -880,7 +920,11 @@ fn stage_from(
         .and_then(|v| serde_json::from_value::<CameraSpec>(v).ok())
         .filter(|c| {
             let (eye, target) = (Vec3::from(c.eye), Vec3::from(c.target));
-            eye.is_finite() && target.is_finite() && eye != target && c.fov_deg > 1.0 && c.fov_deg < 170.0
+            eye.is_finite()
+                && target.is_finite()
+                && eye != target
+                && c.fov_deg > 1.0
+                && c.fov_deg < 170.0
         });
     doc.light = get("light")
         .and_then(|v| serde_json::from_value::<LightSpec>(v).ok())

@@ -1,0 +1,408 @@
+//! glTF export against outside judges: the Khronos glTF-Validator finds
+//! nothing wrong with any example, and an independent sampler of the glTF
+//! spec's interpolation (Appendix C, written here from the spec and sharing
+//! no code with the exporter) reproduces `inbetween sample` at every frame.
+
+mod support;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use base64::Engine;
+use inbetween::anim::file;
+use inbetween::anim::generate::{Spec, grid};
+use inbetween::anim::gltf::{self, Options};
+use inbetween::anim::{Document, Interpolation, Tangents};
+use serde_json::Value;
+
+fn scratch(name: &str) -> PathBuf {
+    support::scratch("gltf_export", name)
+}
+
+/// The examples: every asset, a generated grid (uneven keys, every shape
+/// and shader) and a document with meshes of its own (imported), each saved
+/// under `dir` with the given tangents. Returns their paths.
+fn examples(dir: &Path, tangents: Tangents) -> Vec<PathBuf> {
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let mut docs: Vec<(String, Document)> = std::fs::read_dir(&assets)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .map(|p| {
+            let name = p.file_stem().unwrap().to_string_lossy().into_owned();
+            (name, file::load(&p).unwrap())
+        })
+        .collect();
+    docs.sort_by(|a, b| a.0.cmp(&b.0));
+    assert!(docs.len() >= 4, "the shipped examples");
+    docs.push((
+        "grid".into(),
+        grid(&Spec {
+            nodes: 40,
+            keys: 7,
+            ..Spec::default()
+        }),
+    ));
+    let nested = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/nested.gltf");
+    let imported = gltf::import(&nested, &Options::default()).unwrap();
+    docs.push(("imported".into(), imported.document));
+    docs.into_iter()
+        .map(|(name, mut doc)| {
+            doc.timeline.set_tangents(tangents);
+            let path = dir.join(format!("{name}.json"));
+            file::save(&doc, &path).unwrap();
+            path
+        })
+        .collect()
+}
+
+fn export(input: &Path, out: &Path, interp: &str) {
+    let o = support::inbetween(
+        &[
+            "export",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--interp",
+            interp,
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+// ---- the Khronos validator ------------------------------------------------
+
+fn validate(files: &[PathBuf]) -> Vec<Value> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/validator");
+    assert!(
+        dir.join("node_modules/gltf-validator").exists(),
+        "the glTF-Validator is not installed: run `npm ci --prefix tests/gltf/validator` \
+         (needs Debian's nodejs and npm; .ci/run does both)"
+    );
+    let out = Command::new("node")
+        .arg(dir.join("validate.mjs"))
+        .args(files)
+        .output()
+        .expect("node runs (on Debian: apt-get install nodejs)");
+    assert!(
+        out.status.success(),
+        "validator: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let reports: Vec<Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(reports.len(), files.len());
+    reports
+}
+
+#[test]
+fn the_khronos_validator_finds_no_errors_or_warnings_in_any_example() {
+    let dir = scratch("validator");
+    let mut files = Vec::new();
+    for tangents in [Tangents::Uniform, Tangents::TimeAware] {
+        let sub = dir.join(format!("{tangents:?}"));
+        std::fs::create_dir_all(&sub).unwrap();
+        for input in examples(&sub, tangents) {
+            for (interp, ext) in [
+                ("linear", "gltf"),
+                ("linear", "glb"),
+                ("cubic", "gltf"),
+                ("cubic", "glb"),
+            ] {
+                if tangents == Tangents::TimeAware && interp == "linear" {
+                    continue; // the tangents only change cubic exports
+                }
+                let out = input.with_extension(format!("{interp}.{ext}"));
+                export(&input, &out, interp);
+                files.push(out);
+            }
+        }
+    }
+    let reports = validate(&files);
+    for r in &reports {
+        assert_eq!(r["errors"], 0, "{r:#}");
+        assert_eq!(r["warnings"], 0, "{r:#}");
+    }
+    // The validator does find faults: one broken copy must fail.
+    let text = std::fs::read_to_string(&files[0]).unwrap();
+    let mut broken: Value = serde_json::from_str(&text).unwrap();
+    broken["nodes"][0]["rotation"] = serde_json::json!([0.0, 0.0, 0.0, 2.0]);
+    let bad = dir.join("broken.gltf");
+    std::fs::write(&bad, broken.to_string()).unwrap();
+    let r = &validate(&[bad])[0];
+    assert!(r["errors"].as_u64().unwrap() > 0, "{r:#}");
+}
+
+// ---- an independent sampler of glTF Appendix C ----------------------------
+
+/// A glTF file read with serde_json alone: JSON and the one buffer.
+struct File {
+    json: Value,
+    bin: Vec<u8>,
+}
+
+fn read_gltf(path: &Path) -> File {
+    let bytes = std::fs::read(path).unwrap();
+    if bytes.starts_with(b"glTF") {
+        // GLB: 12-byte header, then chunks of (length, type, data).
+        let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap()) as usize;
+        let json_len = u32_at(12);
+        assert_eq!(&bytes[16..20], b"JSON");
+        let json = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+        let at = 20 + json_len;
+        let bin_len = u32_at(at);
+        assert_eq!(&bytes[at + 4..at + 8], b"BIN\0");
+        let bin = bytes[at + 8..at + 8 + bin_len].to_vec();
+        File { json, bin }
+    } else {
+        let json: Value = serde_json::from_slice(&bytes).unwrap();
+        let uri = json["buffers"][0]["uri"].as_str().unwrap_or("");
+        let data = uri.split_once(";base64,").map_or("", |(_, d)| d);
+        let bin = base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .unwrap();
+        File { json, bin }
+    }
+}
+
+impl File {
+    /// An accessor's floats, as f64, `width` per element (tightly packed,
+    /// as the exporter writes them; asserted).
+    fn floats(&self, accessor: usize) -> Vec<f64> {
+        let a = &self.json["accessors"][accessor];
+        assert_eq!(a["componentType"], 5126);
+        let width = match a["type"].as_str().unwrap() {
+            "SCALAR" => 1,
+            "VEC3" => 3,
+            "VEC4" => 4,
+            t => panic!("{t}"),
+        };
+        let v = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+        assert!(v.get("byteStride").is_none());
+        let start = v["byteOffset"].as_u64().unwrap_or(0) as usize
+            + a["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let n = a["count"].as_u64().unwrap() as usize * width;
+        (0..n)
+            .map(|i| {
+                let b = &self.bin[start + 4 * i..start + 4 * i + 4];
+                f32::from_le_bytes(b.try_into().unwrap()) as f64
+            })
+            .collect()
+    }
+}
+
+/// Appendix C's slerp: the angle from |a·b|, the sign of a·b on b.
+fn slerp(a: [f64; 4], b: [f64; 4], t: f64) -> [f64; 4] {
+    let d: f64 = (0..4).map(|k| a[k] * b[k]).sum();
+    let sign = if d < 0.0 { -1.0 } else { 1.0 };
+    let angle = d.abs().min(1.0).acos();
+    let (wa, wb) = if angle < 1e-9 {
+        (1.0 - t, t)
+    } else {
+        let s = angle.sin();
+        (((1.0 - t) * angle).sin() / s, (t * angle).sin() / s)
+    };
+    let q: Vec<f64> = (0..4).map(|k| wa * a[k] + sign * wb * b[k]).collect();
+    let len = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    [q[0] / len, q[1] / len, q[2] / len, q[3] / len]
+}
+
+/// A sampler's value at time `t`: §3.11 and Appendix C.
+fn sample(f: &File, sampler: &Value, width: usize, t: f64) -> Vec<f64> {
+    let times = f.floats(sampler["input"].as_u64().unwrap() as usize);
+    let out = f.floats(sampler["output"].as_u64().unwrap() as usize);
+    let how = sampler["interpolation"].as_str().unwrap_or("LINEAR");
+    let cubic = how == "CUBICSPLINE";
+    let value = |k: usize| -> Vec<f64> {
+        let i = if cubic { 3 * k + 1 } else { k };
+        out[i * width..(i + 1) * width].to_vec()
+    };
+    let n = times.len();
+    if t <= times[0] {
+        return value(0);
+    }
+    if t >= times[n - 1] {
+        return value(n - 1);
+    }
+    let k = (0..n - 1)
+        .find(|&k| times[k] <= t && t < times[k + 1])
+        .unwrap();
+    let td = times[k + 1] - times[k];
+    let s = (t - times[k]) / td;
+    match how {
+        "STEP" => value(k),
+        "LINEAR" if width == 4 => {
+            let (a, b) = (value(k), value(k + 1));
+            slerp([a[0], a[1], a[2], a[3]], [b[0], b[1], b[2], b[3]], s).to_vec()
+        }
+        "LINEAR" => {
+            let (a, b) = (value(k), value(k + 1));
+            (0..width).map(|c| a[c] + s * (b[c] - a[c])).collect()
+        }
+        "CUBICSPLINE" => {
+            let e = |i: usize| &out[i * width..(i + 1) * width];
+            let (vk, bk, ak1, vk1) = (e(3 * k + 1), e(3 * k + 2), e(3 * k + 3), e(3 * k + 4));
+            let (s2, s3) = (s * s, s * s * s);
+            (0..width)
+                .map(|c| {
+                    (2.0 * s3 - 3.0 * s2 + 1.0) * vk[c]
+                        + td * (s3 - 2.0 * s2 + s) * bk[c]
+                        + (-2.0 * s3 + 3.0 * s2) * vk1[c]
+                        + td * (s3 - s2) * ak1[c]
+                })
+                .collect()
+        }
+        other => panic!("{other}"),
+    }
+}
+
+/// Every node's local (translation, rotation [x y z w], scale) at time `t`.
+fn pose(f: &File, t: f64) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let nodes = f.json["nodes"].as_array().unwrap();
+    let get = |n: &Value, key: &str, default: Vec<f64>| match n.get(key) {
+        Some(v) => v
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect(),
+        None => default,
+    };
+    let mut out: Vec<_> = nodes
+        .iter()
+        .map(|n| {
+            assert!(n.get("matrix").is_none());
+            (
+                get(n, "translation", vec![0.0; 3]),
+                get(n, "rotation", vec![0.0, 0.0, 0.0, 1.0]),
+                get(n, "scale", vec![1.0; 3]),
+            )
+        })
+        .collect();
+    if let Some(anim) = f.json.get("animations").and_then(|a| a.get(0)) {
+        for ch in anim["channels"].as_array().unwrap() {
+            let node = ch["target"]["node"].as_u64().unwrap() as usize;
+            let sampler = &anim["samplers"][ch["sampler"].as_u64().unwrap() as usize];
+            match ch["target"]["path"].as_str().unwrap() {
+                "translation" => out[node].0 = sample(f, sampler, 3, t),
+                "rotation" => out[node].1 = sample(f, sampler, 4, t),
+                "scale" => out[node].2 = sample(f, sampler, 3, t),
+                p => panic!("{p}"),
+            }
+        }
+    }
+    out
+}
+
+/// The angle between two unit quaternions (either sign), accurate near 0.
+fn angle(a: &[f64], b: &[f64]) -> f64 {
+    let diff: f64 = (0..4).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+    let sum: f64 = (0..4).map(|k| (a[k] + b[k]).powi(2)).sum::<f64>().sqrt();
+    4.0 * (diff.min(sum) / 2.0).min(1.0).asin()
+}
+
+fn sampled(input: &Path, interp: &str, last: u32) -> Value {
+    let o = support::inbetween(
+        &[
+            "sample",
+            input.to_str().unwrap(),
+            "--frames",
+            &format!("0..{last}"),
+            "--interp",
+            interp,
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
+    let dir = scratch("sampler");
+    let mut checked = 0;
+    for tangents in [Tangents::Uniform, Tangents::TimeAware] {
+        let sub = dir.join(format!("{tangents:?}"));
+        std::fs::create_dir_all(&sub).unwrap();
+        for input in examples(&sub, tangents) {
+            let doc = file::load(&input).unwrap();
+            let tl = &doc.timeline;
+            // Past the last key too: both hold it.
+            let last = tl.last_frame() + 5;
+            for (mode, interp, ext) in [
+                (Interpolation::Linear, "linear", "glb"),
+                (Interpolation::Cubic, "cubic", "gltf"),
+            ] {
+                let out = input.with_extension(format!("{interp}.{ext}"));
+                export(&input, &out, interp);
+                let f = read_gltf(&out);
+                let want = sampled(&input, interp, last);
+                let mut worst = [0f64; 3];
+                for frame in want["frames"].as_array().unwrap() {
+                    let n = frame["frame"].as_u64().unwrap() as f64;
+                    let got = pose(&f, n / tl.fps() as f64);
+                    for (i, node) in frame["nodes"].as_array().unwrap().iter().enumerate() {
+                        let v = |k: &str| -> Vec<f64> {
+                            node[k]
+                                .as_array()
+                                .unwrap()
+                                .iter()
+                                .map(|x| x.as_f64().unwrap())
+                                .collect()
+                        };
+                        let (t, r, s) = &got[i];
+                        let dt = (0..3).map(|k| (t[k] - v("translation")[k]).abs());
+                        let ds = (0..3).map(|k| (s[k] - v("scale")[k]).abs());
+                        let wxyz = v("rotation_quat");
+                        let ours = [wxyz[1], wxyz[2], wxyz[3], wxyz[0]];
+                        worst[0] = worst[0].max(dt.fold(0.0, f64::max));
+                        worst[1] = worst[1].max(angle(r, &ours));
+                        worst[2] = worst[2].max(ds.fold(0.0, f64::max));
+                    }
+                }
+                assert!(
+                    worst.iter().all(|&w| w < 1e-4),
+                    "{} {mode:?} {tangents:?}: worst translation, rotation (rad), scale {worst:?}",
+                    input.display()
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 2 * 2 * 6);
+}
+
+#[test]
+fn cubic_export_on_uneven_keys_has_different_in_and_out_tangents() {
+    // The grid's keys are unevenly spaced; the uniform Catmull-Rom's
+    // tangent at a key is the same per unit segment on both sides, so per
+    // second it differs by the ratio of the segment lengths.
+    let doc = grid(&Spec {
+        nodes: 1,
+        keys: 4,
+        ..Spec::default()
+    });
+    let f = {
+        let e = gltf::export(&doc, Interpolation::Cubic);
+        let dir = scratch("tangents");
+        let p = dir.join("g.glb");
+        std::fs::write(&p, e.to_bytes(gltf::Format::Glb)).unwrap();
+        read_gltf(&p)
+    };
+    let anim = &f.json["animations"][0];
+    let s = anim["samplers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["interpolation"] == "CUBICSPLINE")
+        .expect("a cubic channel");
+    let out = f.floats(s["output"].as_u64().unwrap() as usize);
+    // key 1: in-tangent at element 3, out-tangent at element 5 (VEC3)
+    let (a, b) = (&out[9..12], &out[15..18]);
+    let differs = (0..3).any(|k| (a[k] - b[k]).abs() > 1e-6 * (1.0 + a[k].abs()));
+    assert!(differs, "in {a:?} out {b:?}");
+}

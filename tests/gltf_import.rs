@@ -1,0 +1,631 @@
+//! glTF and OBJ import: the hand-made fixtures in tests/gltf/ (see
+//! make_fixtures.py there), every bad file with its own message, the round
+//! trips export → import → sample and import → export → import, and the
+//! version 2 keyframe file that holds imported meshes.
+
+mod support;
+
+use std::path::{Path, PathBuf};
+
+use glam::{Mat4, Quat, Vec3};
+use inbetween::anim::file;
+use inbetween::anim::gltf::{self, Imported, Options};
+use inbetween::anim::{Document, Interpolation, Pose, Tangents, Timeline};
+use inbetween::material::{Shader, ShapeRef};
+
+const DEG: f32 = std::f32::consts::PI / 180.0;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/gltf")
+        .join(name)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    support::scratch("gltf_import", name)
+}
+
+fn import(name: &str, options: &Options) -> Imported {
+    gltf::import(&fixture(name), options).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn animation(name: &str) -> Options {
+    Options {
+        animation: Some(name.into()),
+        ..Options::default()
+    }
+}
+
+fn close(a: Vec3, b: Vec3, eps: f32) -> bool {
+    (a - b).abs().max_element() < eps
+}
+
+fn angle(a: Quat, b: Quat) -> f32 {
+    let d = (a - b).length().min((a + b).length());
+    4.0 * (d / 2.0).min(1.0).asin()
+}
+
+#[test]
+fn nested_nodes_with_a_matrix_and_trs_keep_names_meshes_and_world_pose() {
+    let im = import("nested.gltf", &Options::default());
+    let tl = &im.document.timeline;
+    let s = tl.scene();
+    let names: Vec<&str> = s.nodes().iter().map(|n| n.name.as_str()).collect();
+    // The second "arm" becomes arm.001 (as Blender names copies); the
+    // nameless camera node is named by its index.
+    assert_eq!(names, ["root", "arm", "arm.001", "node3"]);
+    let parents: Vec<_> = s.nodes().iter().map(|n| n.parent).collect();
+    assert_eq!(parents, [None, Some(0), Some(1), Some(0)]);
+    assert!(
+        im.warnings.iter().any(|w| w.contains("made unique")),
+        "{:?}",
+        im.warnings
+    );
+
+    // The matrix: rotation 0.5 rad about z, scale 2, translation (1, 2, 3).
+    let root = tl.keyframe(0).unwrap().transforms()[0];
+    assert!(close(root.translation, Vec3::new(1.0, 2.0, 3.0), 1e-5));
+    assert!(close(root.scale, Vec3::splat(2.0), 1e-5));
+    assert!(close(
+        root.rotation_deg,
+        Vec3::new(0.0, 0.0, 0.5 / DEG),
+        1e-3
+    ));
+
+    // World pose at frame 0 is the glTF's own product of node matrices.
+    let node_m = |t: Vec3, r: Quat, s: Vec3| Mat4::from_scale_rotation_translation(s, r, t);
+    let m_root = Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0))
+        * Mat4::from_rotation_z(0.5)
+        * Mat4::from_scale(Vec3::splat(2.0));
+    // frame 0 of "bob": arm's translation is (0, 0, 0), arm.001's rotation identity
+    let m_arm = node_m(
+        Vec3::ZERO,
+        Quat::from_rotation_x(0.4),
+        Vec3::new(1.0, 2.0, 1.0),
+    );
+    let m_arm1 = node_m(Vec3::new(2.0, 0.0, 0.0), Quat::IDENTITY, Vec3::ONE);
+    let mut pose = Pose::new(s);
+    pose.update(tl, 0, Interpolation::Linear);
+    assert!(pose.world(2).abs_diff_eq(m_root * m_arm * m_arm1, 1e-4));
+
+    // One mesh of its own, shared by both arms, normalised into [-1, 1]^3:
+    // the bar spans x 0..2, so its placement moves it by (1, 0, 0).
+    assert_eq!(s.meshes().len(), 1);
+    let bar = &s.meshes()[0];
+    assert_eq!(bar.name, "bar");
+    assert!(
+        bar.placement
+            .abs_diff_eq(Mat4::from_translation(Vec3::X), 1e-6)
+    );
+    for v in &bar.geometry.vertices {
+        assert!(Vec3::from(v.position).abs().max_element() <= 1.0 + 1e-6);
+    }
+    for i in [1, 2] {
+        let m = s.nodes()[i].mesh.unwrap();
+        assert_eq!(m.shape, ShapeRef::Custom(0));
+        assert_eq!(m.material.shader, Shader::Lambert);
+        assert_eq!(m.material.get("color"), Some(&[0.8, 0.1, 0.1][..]));
+    }
+    // The camera: yfov 0.8 rad, 8 units along the root's local z.
+    let cam = im.document.camera.expect("the camera is imported");
+    assert!((cam.fov_deg - 0.8 / DEG).abs() < 1e-3);
+    let eye = m_root.transform_point3(Vec3::new(0.0, 0.0, 8.0));
+    assert!(close(Vec3::from(cam.eye), eye, 1e-4));
+}
+
+#[test]
+fn linear_curves_get_keys_only_on_their_own_key_frames() {
+    let im = import("nested.gltf", &Options::default());
+    assert_eq!(im.animation, Some(0));
+    let tl = &im.document.timeline;
+    // "bob": translation keys at 0, 0.5, 2 s; rotation at 0, 1 s; 30 fps.
+    assert_eq!(tl.fps(), 30.0);
+    assert_eq!(tl.frames(), &[0, 15, 30, 60]);
+    let at = |frame: u32| tl.sample(frame, Interpolation::Linear);
+    // 1.5 s: two thirds of the way from (0, 1, 0) to (1, 1, -1)
+    assert!(close(
+        at(45)[1].translation,
+        Vec3::new(2.0 / 3.0, 1.0, -2.0 / 3.0),
+        1e-5
+    ));
+    // 0.5 s: half of a 3 rad turn about y
+    assert!(angle(at(15)[2].rotation, Quat::from_rotation_y(1.5)) < 1e-4);
+    assert!(angle(at(7)[2].rotation, Quat::from_rotation_y(3.0 * 7.0 / 30.0)) < 1e-4);
+    // held after the last key
+    assert!(close(
+        at(90)[1].translation,
+        Vec3::new(1.0, 1.0, -1.0),
+        1e-6
+    ));
+}
+
+/// The "spin" animation of nested.gltf, evaluated by hand from the fixture:
+/// STEP scale of arm.001 (1 until 0.3 s, 2 until 1.5 s, then 0.5) and the
+/// CUBICSPLINE translation of arm.
+fn spin(t: f32) -> (Vec3, Vec3) {
+    let scale = Vec3::splat(if t < 0.3 {
+        1.0
+    } else if t < 1.5 {
+        2.0
+    } else {
+        0.5
+    });
+    // (in, value, out) per key at 0, 1, 3 s
+    let keys = [
+        (Vec3::ZERO, Vec3::ZERO, Vec3::X),
+        (
+            Vec3::new(0.5, 0.0, 0.0),
+            Vec3::new(2.0, 1.0, 0.0),
+            Vec3::new(0.0, -1.0, 0.0),
+        ),
+        (
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 3.0),
+            Vec3::ZERO,
+        ),
+    ];
+    let times = [0.0, 1.0, 3.0];
+    let translation = if t >= 3.0 {
+        keys[2].1
+    } else {
+        let k = if t < 1.0 { 0 } else { 1 };
+        let td = times[k + 1] - times[k];
+        let s = (t - times[k]) / td;
+        let (s2, s3) = (s * s, s * s * s);
+        keys[k].1 * (2.0 * s3 - 3.0 * s2 + 1.0)
+            + keys[k].2 * (td * (s3 - 2.0 * s2 + s))
+            + keys[k + 1].1 * (-2.0 * s3 + 3.0 * s2)
+            + keys[k + 1].0 * (td * (s3 - s2))
+    };
+    (translation, scale)
+}
+
+#[test]
+fn step_and_cubicspline_are_reproduced_at_every_frame_in_both_modes() {
+    for fps in [30.0, 24.0] {
+        for mode in [Interpolation::Linear, Interpolation::Cubic] {
+            let im = import(
+                "nested.gltf",
+                &Options {
+                    animation: Some("spin".into()),
+                    fps: Some(fps),
+                    mode: Some(mode),
+                },
+            );
+            assert_eq!(im.mode, mode);
+            let tl = &im.document.timeline;
+            assert_eq!(tl.fps(), fps);
+            let last = (3.0 * fps) as u32;
+            assert_eq!(tl.last_frame(), last);
+            for frame in 0..=last + 3 {
+                let s = tl.sample(frame, mode);
+                let (t, sc) = spin(frame as f32 / fps);
+                assert!(
+                    close(s[1].translation, t, 1e-4),
+                    "{fps} {mode:?} {frame}: {} vs {t}",
+                    s[1].translation
+                );
+                assert!(
+                    close(s[2].scale, sc, 1e-4),
+                    "{fps} {mode:?} {frame}: {} vs {sc}",
+                    s[2].scale
+                );
+            }
+            // 0.3 s is frame 7.2 at 24 fps: the step shows from frame 8.
+            if fps == 24.0 {
+                assert_eq!(tl.sample(7, mode)[2].scale, Vec3::ONE);
+                assert_eq!(tl.sample(8, mode)[2].scale, Vec3::splat(2.0));
+            }
+        }
+    }
+}
+
+#[test]
+fn two_animations_pick_by_name_or_index_and_unknown_ones_are_listed() {
+    let by_name = import("nested.gltf", &animation("spin"));
+    let by_index = import("nested.gltf", &animation("1"));
+    assert_eq!(by_name.animation, Some(1));
+    assert_eq!(by_name.animations, ["0 \"bob\"", "1 \"spin\""]);
+    assert_eq!(by_name.document, by_index.document);
+    let e = gltf::import(&fixture("nested.gltf"), &animation("walk"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("nested.gltf") && e.contains("no animation `walk`"),
+        "{e}"
+    );
+    assert!(e.contains("0 \"bob\", 1 \"spin\""), "{e}");
+}
+
+#[test]
+fn an_external_bin_and_a_glb_load() {
+    let ext = import("external.gltf", &Options::default());
+    let tl = &ext.document.timeline;
+    assert_eq!(tl.frames(), &[0]);
+    assert_eq!(tl.scene().nodes()[0].name, "bar");
+    assert!(close(
+        tl.keyframe(0).unwrap().transforms()[0].translation,
+        -Vec3::Z,
+        1e-6
+    ));
+    assert_eq!(tl.scene().meshes()[0].geometry.indices.len(), 36);
+
+    let glb = import("box.glb", &Options::default());
+    let tl = &glb.document.timeline;
+    assert_eq!(tl.frames(), &[0, 30, 60]);
+    let mid = tl.sample(30, Interpolation::Linear)[0].translation;
+    assert!(close(mid, Vec3::new(0.0, 2.0, 0.0), 1e-6));
+    // A box from -1 to 1 needs no placement.
+    assert!(
+        tl.scene().meshes()[0]
+            .placement
+            .abs_diff_eq(Mat4::IDENTITY, 1e-6)
+    );
+}
+
+#[test]
+fn a_skin_is_warned_about_and_the_mesh_still_comes_in() {
+    let im = import("skin.gltf", &Options::default());
+    assert!(
+        im.warnings
+            .iter()
+            .any(|w| w.contains("skins are not imported")),
+        "{:?}",
+        im.warnings
+    );
+    let s = im.document.timeline.scene();
+    assert_eq!(s.len(), 2);
+    assert!(s.nodes()[0].mesh.is_some());
+}
+
+#[test]
+fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "syntax.gltf",
+            &["not a readable glTF file", "trailing comma", "line 3"],
+        ),
+        (
+            "missing-buffer.gltf",
+            &["buffers[0]", "nowhere.bin", "No such file"],
+        ),
+        (
+            "accessor-range.gltf",
+            &[
+                "accessors[0] (POSITION",
+                "run past the end of bufferViews[0]",
+            ],
+        ),
+        (
+            "component-type.gltf",
+            &[
+                "accessors[0]",
+                "componentType is UNSIGNED_SHORT, expected FLOAT",
+            ],
+        ),
+        ("huge-count.gltf", &["accessors[2]", "count 4000000000"]),
+        (
+            "bad-index.gltf",
+            &["indices of meshes[0]", "index 5", "outside the 3 vertices"],
+        ),
+        ("shear-matrix.gltf", &["node `bar`", "shear"]),
+        (
+            "two-parents.gltf",
+            &["nodes[2]", "child of both nodes[0] and nodes[1]"],
+        ),
+        (
+            "decreasing-times.gltf",
+            &["animations[0].samplers[0]", "strictly increasing"],
+        ),
+        ("truncated.glb", &["not a readable glTF file"]),
+    ];
+    for (name, want) in cases {
+        let path = fixture(&format!("bad/{name}"));
+        let e = gltf::import(&path, &Options::default())
+            .expect_err(name)
+            .to_string();
+        assert!(
+            e.starts_with(&path.display().to_string()),
+            "names the file: {e}"
+        );
+        for w in *want {
+            assert!(e.contains(w), "{name}: `{e}` should say `{w}`");
+        }
+    }
+    let e = gltf::import(Path::new("/no/such/file.gltf"), &Options::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("/no/such/file.gltf") && e.contains("cannot read"),
+        "{e}"
+    );
+}
+
+// ---- round trips ------------------------------------------------------------
+
+fn assets() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// The worst difference between two timelines' samples over every frame.
+fn worst(a: &Timeline, b: &Timeline, mode: Interpolation, frames: u32) -> f32 {
+    let mut worst = 0f32;
+    for f in 0..=frames {
+        for (x, y) in a.sample(f, mode).iter().zip(b.sample(f, mode)) {
+            worst = worst
+                .max((x.translation - y.translation).abs().max_element())
+                .max((x.scale - y.scale).abs().max_element())
+                .max(angle(x.rotation, y.rotation));
+        }
+    }
+    worst
+}
+
+fn through_gltf(doc: &Document, mode: Interpolation, dir: &Path, name: &str) -> Imported {
+    let out = dir.join(name);
+    gltf::save(doc, &out, mode).unwrap();
+    gltf::import(&out, &Options::default()).unwrap()
+}
+
+#[test]
+fn export_import_sample_equals_the_original_at_every_frame() {
+    let dir = scratch("round-trip");
+    for path in assets() {
+        let mut doc = file::load(&path).unwrap();
+        for tangents in [Tangents::Uniform, Tangents::TimeAware] {
+            doc.timeline.set_tangents(tangents);
+            for (mode, ext) in [
+                (Interpolation::Linear, "glb"),
+                (Interpolation::Cubic, "gltf"),
+            ] {
+                let back = through_gltf(&doc, mode, &dir, &format!("x.{ext}"));
+                let (a, b) = (&doc.timeline, &back.document.timeline);
+                assert_eq!(back.mode, mode, "the export's interpolation is fitted for");
+                let e = worst(a, b, mode, a.length() + 2);
+                assert!(e < 1e-4, "{} {mode:?} {tangents:?}: {e}", path.display());
+                // Nothing was lost: the same keys, names, materials, stage.
+                assert_eq!(a.frames(), b.frames(), "{}", path.display());
+                assert_eq!(
+                    (a.fps(), a.length(), a.tangents()),
+                    (b.fps(), b.length(), b.tangents())
+                );
+                let meshes = |t: &Timeline| -> Vec<_> {
+                    t.scene()
+                        .nodes()
+                        .iter()
+                        .map(|n| (n.name.clone(), n.parent, n.mesh))
+                        .collect()
+                };
+                assert_eq!(meshes(a), meshes(b));
+                assert_eq!(doc.camera, back.document.camera);
+                assert_eq!(doc.light, back.document.light);
+                assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+            }
+        }
+    }
+}
+
+/// Two documents the same to within `eps`: nodes, meshes, keys, transforms.
+fn assert_same(a: &Document, b: &Document, eps: f32) {
+    let (ta, tb) = (&a.timeline, &b.timeline);
+    assert_eq!(ta.scene().nodes(), tb.scene().nodes());
+    assert_eq!(ta.frames(), tb.frames());
+    assert_eq!(ta.scene().meshes().len(), tb.scene().meshes().len());
+    for (x, y) in ta.scene().meshes().iter().zip(tb.scene().meshes()) {
+        assert_eq!(x.geometry.indices, y.geometry.indices);
+        assert!(x.placement.abs_diff_eq(y.placement, eps));
+        for (v, w) in x.geometry.vertices.iter().zip(&y.geometry.vertices) {
+            assert!(close(v.position.into(), w.position.into(), eps));
+            assert!(close(v.normal.into(), w.normal.into(), eps));
+        }
+    }
+    for &f in ta.frames() {
+        let (ka, kb) = (ta.keyframe(f).unwrap(), tb.keyframe(f).unwrap());
+        for (x, y) in ka.transforms().iter().zip(kb.transforms()) {
+            assert!(close(x.translation, y.translation, eps) && close(x.scale, y.scale, eps));
+            assert!(angle(x.rotation(), y.rotation()) < eps, "frame {f}");
+        }
+    }
+}
+
+#[test]
+fn import_export_import_is_stable() {
+    let dir = scratch("stable");
+    for (name, options) in [
+        ("nested.gltf", Options::default()),
+        (
+            "nested.gltf",
+            Options {
+                animation: Some("spin".into()),
+                mode: Some(Interpolation::Cubic),
+                ..Options::default()
+            },
+        ),
+        ("box.glb", Options::default()),
+        ("external.gltf", Options::default()),
+    ] {
+        let first = import(name, &options);
+        let second = through_gltf(&first.document, first.mode, &dir, "again.glb");
+        assert_eq!(second.mode, first.mode);
+        assert_same(&first.document, &second.document, 1e-5);
+        let third = through_gltf(&second.document, second.mode, &dir, "third.gltf");
+        assert_same(&second.document, &third.document, 1e-5);
+    }
+}
+
+// ---- OBJ ----------------------------------------------------------------------
+
+#[test]
+fn obj_objects_become_nodes_with_meshes_of_their_own() {
+    let dir = scratch("obj");
+    std::fs::write(dir.join("two.mtl"), "newmtl green\nKd 0.1 0.7 0.2\n").unwrap();
+    let obj = "mtllib two.mtl\n\
+               o tri\nusemtl green\nv 0 0 0\nv 4 0 0\nv 0 2 0\nf 1 2 3\n\
+               o quad\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 4 5 6 7\n";
+    let path = dir.join("two.obj");
+    std::fs::write(&path, obj).unwrap();
+    let im = gltf::import(&path, &Options::default()).unwrap();
+    let s = im.document.timeline.scene();
+    let names: Vec<&str> = s.nodes().iter().map(|n| n.name.as_str()).collect();
+    assert_eq!(names, ["tri", "quad"]);
+    assert_eq!(s.meshes().len(), 2);
+    assert_eq!(
+        s.meshes()[1].geometry.indices.len(),
+        6,
+        "the quad is triangulated"
+    );
+    assert_eq!(
+        s.nodes()[0].mesh.unwrap().material.get("color"),
+        Some(&[0.1, 0.7, 0.2][..])
+    );
+    // The triangle spans 4 x 2: normalised to 2 x 1, placed back.
+    let tri = &s.meshes()[0];
+    let far = tri.placement.transform_point3(Vec3::new(1.0, -0.5, 0.0));
+    assert!(close(far, Vec3::new(4.0, 0.0, 0.0), 1e-5), "{far}");
+    assert_eq!(im.document.timeline.frames(), &[0]);
+
+    let bad = dir.join("bad.obj");
+    std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+    let e = gltf::import(&bad, &Options::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with(&bad.display().to_string()), "{e}");
+}
+
+// ---- the version 2 keyframe file ------------------------------------------------
+
+#[test]
+fn imported_meshes_save_as_version_2_and_load_back_equal() {
+    let dir = scratch("v2");
+    let im = import("nested.gltf", &animation("spin"));
+    let path = dir.join("nested.json");
+    file::save(&im.document, &path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\"version\": 2"), "{}", &text[..200]);
+    let back = file::load(&path).unwrap();
+    assert_eq!(back, im.document);
+    assert_eq!(file::to_text(&back), text, "saving again changes nothing");
+
+    // Without meshes of its own a document is still version 1.
+    let plain = through_gltf(
+        &file::load(&assets()[0]).unwrap(),
+        Interpolation::Linear,
+        &dir,
+        "p.glb",
+    );
+    assert!(file::to_text(&plain.document).contains("\"version\": 1"));
+
+    // Broken meshes are refused with a message.
+    let bad = |from: &str, to: &str, want: &str| {
+        assert!(text.contains(from), "{from}");
+        let e = file::parse(&text.replacen(from, to, 1), Path::new("v2.json"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(want), "`{e}` should say `{want}`");
+    };
+    bad(
+        "[0, 1, 2]",
+        "[0, 1, 99]",
+        "names a vertex beyond the 24 positions",
+    );
+    bad("\"custom\": 0", "\"custom\": 3", "has 1 meshes");
+    bad(
+        "[1.0, -0.5, -0.5]",
+        "[3.0, -0.5, -0.5]",
+        "outside the model space",
+    );
+    bad("\"version\": 2", "\"version\": 1", "needs version 2");
+    bad(
+        "\"custom\": 0",
+        "\"custom\": 0, \"shape\": \"cube\"",
+        "not both",
+    );
+}
+
+// ---- the command line -------------------------------------------------------------
+
+#[test]
+fn the_commands_write_files_and_say_what_they_did() {
+    let dir = scratch("cli");
+    let out = dir.join("nested.json");
+    let o = support::inbetween(
+        &[
+            "import",
+            fixture("nested.gltf").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("2 animations") && err.contains("1 \"spin\""),
+        "{err}"
+    );
+    assert!(
+        err.contains("warning") && err.contains("made unique"),
+        "{err}"
+    );
+    assert!(file::load(&out).is_ok());
+
+    let glb = dir.join("nested.glb");
+    let o = support::inbetween(
+        &[
+            "export",
+            out.to_str().unwrap(),
+            "--out",
+            glb.to_str().unwrap(),
+            "--interp",
+            "cubic",
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read(&glb).unwrap().starts_with(b"glTF"));
+
+    // The embedded demo, without a FILE.
+    let demo = dir.join("demo.gltf");
+    let o = support::inbetween(&["export", "--out", demo.to_str().unwrap()], &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let o = support::inbetween(
+        &[
+            "export",
+            out.to_str().unwrap(),
+            "--out",
+            dir.join("x.fbx").to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("must end in .gltf or .glb"));
+
+    let bad = fixture("bad/two-parents.gltf");
+    let o = support::inbetween(
+        &[
+            "import",
+            bad.to_str().unwrap(),
+            "--out",
+            dir.join("y.json").to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("two-parents.gltf") && err.contains("child of both"),
+        "{err}"
+    );
+    assert!(
+        !dir.join("y.json").exists(),
+        "no file is written on failure"
+    );
+}

@@ -1,0 +1,79 @@
+//! An imported glTF mesh draws on lavapipe (validation on), where its own
+//! coordinates put it: the same pixels as the built-in cube moved there.
+
+mod support;
+
+use std::path::Path;
+
+use glam::{Mat4, Vec3};
+use inbetween::anim::gltf::{self, Options};
+use inbetween::anim::{Interpolation, Pose};
+use inbetween::framer;
+use inbetween::material::{Material, Shader, Shape};
+use inbetween::render::Draw;
+use support::*;
+
+const SIZE: u32 = 128;
+
+#[test]
+fn an_imported_mesh_draws_where_the_file_puts_it() {
+    // external.gltf: a bar from (0, -0.5, -0.5) to (2, 0.5, 0.5), its node
+    // moved by (0, 0, -1); red Lambert.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/external.gltf");
+    let im = gltf::import(&path, &Options::default()).unwrap();
+    let tl = &im.document.timeline;
+    let mut pose = Pose::new(tl.scene());
+    pose.update(tl, 0, Interpolation::Linear);
+    let mut draws = Vec::new();
+    framer::draws(&pose, &mut draws);
+    assert_eq!(draws.len(), 1);
+
+    let mut gpu = gpu(SIZE, SIZE);
+    gpu.set_custom_meshes(tl.scene().meshes()).unwrap();
+    let light = Vec3::new(2.0, 3.0, 5.0);
+    let imported = still(&mut gpu, &draws, light, 0.0);
+    let drawn = mask(&imported);
+    assert!(
+        drawn.iter().filter(|m| **m).count() > 300,
+        "the mesh is drawn"
+    );
+    // It lies right of centre: x from 0 to 2.
+    let (cx, _) = centroid(SIZE, &drawn);
+    assert!(cx > SIZE as f32 * 0.6, "{cx}");
+    // Red, as the file's material says.
+    let px = imported
+        .chunks(4)
+        .zip(&drawn)
+        .filter(|(_, m)| **m)
+        .fold([0u64; 3], |acc, (p, _)| {
+            [
+                acc[0] + p[0] as u64,
+                acc[1] + p[1] as u64,
+                acc[2] + p[2] as u64,
+            ]
+        });
+    assert!(2 * px[0] > 3 * px[1] && 2 * px[0] > 3 * px[2], "{px:?}");
+
+    // The built-in cube scaled and moved onto the bar draws the same pixels.
+    let mut material = Material::new(Shader::Lambert);
+    material.set("color", &[0.8, 0.1, 0.1]).unwrap();
+    let cube = Draw {
+        model: Mat4::from_translation(Vec3::new(1.0, 0.0, -1.0))
+            * Mat4::from_scale(Vec3::new(1.0, 0.5, 0.5)),
+        mesh: Shape::Cube.into(),
+        material,
+        mark: Default::default(),
+    };
+    let builtin = still(&mut gpu, &[cube], light, 0.0);
+    // Edge pixels may round differently (the triangles differ); the
+    // silhouettes and shading agree.
+    let differ = mean_abs_diff(&imported, &builtin);
+    assert!(differ < 0.5, "{differ}");
+    let same = drawn
+        .iter()
+        .zip(mask(&builtin))
+        .filter(|(a, b)| **a == *b)
+        .count();
+    assert!(same as f32 > 0.995 * drawn.len() as f32, "{same}");
+    assert_clean(gpu);
+}
