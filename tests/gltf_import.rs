@@ -629,3 +629,36 @@ fn the_commands_write_files_and_say_what_they_did() {
         "no file is written on failure"
     );
 }
+
+#[test]
+fn the_window_exports_gltf_through_an_editor_command() {
+    use inbetween::app::editor::{Command, Editor};
+    let dir = scratch("editor");
+    let demo = file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let mut e = Editor::new(demo.clone(), None, 16.0 / 9.0);
+    e.apply(Command::SetInterpolation(Interpolation::Cubic));
+    let out = dir.join("demo.glb");
+    e.apply(Command::ExportGltf(out.clone()));
+    let m = e.prompts().message.clone().expect("a message");
+    assert!(!m.error && m.text.contains("exported"), "{m:?}");
+    assert!(!e.is_dirty(), "exporting is not an edit");
+    let back = gltf::import(&out, &Options::default()).unwrap();
+    assert_eq!(
+        back.mode,
+        Interpolation::Cubic,
+        "exported as the window plays"
+    );
+    let tl = &demo.timeline;
+    assert!(
+        worst(
+            tl,
+            &back.document.timeline,
+            Interpolation::Cubic,
+            tl.length()
+        ) < 1e-4
+    );
+
+    e.apply(Command::ExportGltf(dir.join("no/such/folder/x.glb")));
+    let m = e.prompts().message.clone().expect("a message");
+    assert!(m.error && m.text.contains("not exported"), "{m:?}");
+}

@@ -102,6 +102,10 @@ pub enum Command {
     Open(PathBuf),
     Save,
     SaveAs(PathBuf),
+    /// Writes the document as glTF 2.0 (.gltf or .glb), translation and
+    /// scale as the current interpolation plays them. The document's own
+    /// file and unsaved state are untouched.
+    ExportGltf(PathBuf),
     /// Quit; asks first when there are unsaved changes.
     Quit,
     /// The answer to "save the unsaved changes?" before a quit or an open.
@@ -622,6 +626,12 @@ impl Editor {
                 None => self.fail("no file yet: use File > Save As"),
             },
             Command::SaveAs(path) => self.save(&path),
+            Command::ExportGltf(path) => {
+                match crate::anim::gltf::save(self.doc(), &path, self.playback.mode) {
+                    Ok(()) => self.say(format!("exported {}", path.display())),
+                    Err(e) => self.fail(format!("not exported: {e}")),
+                }
+            }
             Command::Quit => {
                 if self.is_dirty() {
                     self.prompts.pending = Some(Pending::Quit);

@@ -23,11 +23,14 @@ pub enum Purpose {
     Open,
     SaveAs,
     CaptureDir,
+    ExportGltf,
 }
 
 /// UI-only state: dialogs, the tree, the strip, the viewport's drag.
 pub struct PanelState {
     dialog: FileDialog,
+    /// File > Export glTF…: its own dialog, for its own file types.
+    export: FileDialog,
     purpose: Option<Purpose>,
     tree: tree::TreeState,
     strip: timeline::StripState,
@@ -44,6 +47,12 @@ impl Default for PanelState {
                 .add_save_extension("Keyframe file", "json")
                 .default_save_extension("Keyframe file")
                 .default_file_name("Untitled.json")
+                .default_size([640.0, 420.0]),
+            export: FileDialog::new()
+                .add_save_extension("glTF binary", "glb")
+                .add_save_extension("glTF JSON", "gltf")
+                .default_save_extension("glTF binary")
+                .default_file_name("Untitled.glb")
                 .default_size([640.0, 420.0]),
             purpose: None,
             tree: tree::TreeState::new(),
@@ -182,12 +191,17 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         st.open_dialog(purpose);
     }
     st.dialog.update(&ctx);
+    st.export.update(&ctx);
+    if let Some(path) = st.export.take_picked() {
+        st.purpose = None;
+        out.push(Command::ExportGltf(with_gltf(path)));
+    }
     if let Some(path) = st.dialog.take_picked() {
         match st.purpose.take() {
             Some(Purpose::Open) => out.push(Command::Open(path)),
             Some(Purpose::SaveAs) => out.push(Command::SaveAs(with_json(path))),
             Some(Purpose::CaptureDir) => out.push(Command::SetCaptureDir(path)),
-            None => {}
+            Some(Purpose::ExportGltf) | None => {}
         }
     }
 
@@ -223,6 +237,9 @@ fn menus(
         }
         if ui.button("Save As…  (Ctrl+Shift+S)").clicked() {
             *open_dialog = Some(Purpose::SaveAs);
+        }
+        if ui.button("Export glTF…").clicked() {
+            *open_dialog = Some(Purpose::ExportGltf);
         }
         ui.separator();
         if ui.button("Quit  (Ctrl+Q)").clicked() {
@@ -337,6 +354,14 @@ fn status(ui: &mut egui::Ui, editor: &Editor) {
     });
 }
 
+/// A glTF export's path: .glb unless it says .gltf or .glb.
+fn with_gltf(path: PathBuf) -> PathBuf {
+    match crate::anim::gltf::Format::of(&path) {
+        Some(_) => path,
+        None => path.with_extension("glb"),
+    }
+}
+
 fn with_json(path: PathBuf) -> PathBuf {
     if path.extension().is_none() {
         path.with_extension("json")
@@ -352,6 +377,7 @@ impl PanelState {
             Purpose::Open => self.dialog.pick_file(),
             Purpose::SaveAs => self.dialog.save_file(),
             Purpose::CaptureDir => self.dialog.pick_directory(),
+            Purpose::ExportGltf => self.export.save_file(),
         }
     }
 }
@@ -363,7 +389,8 @@ fn shortcuts(
     open_dialog: &mut Option<Purpose>,
     out: &mut Vec<Command>,
 ) {
-    let dialog_open = *st.dialog.state() == DialogState::Open;
+    let dialog_open =
+        *st.dialog.state() == DialogState::Open || *st.export.state() == DialogState::Open;
     if ctx.egui_wants_keyboard_input() || editor.prompts().pending.is_some() || dialog_open {
         return; // typing in a field, or a dialog is up
     }
