@@ -162,7 +162,7 @@ impl Reader<'_> {
         let mut out = vec![0f32; count * width];
         if let Some(view) = a.view() {
             let (bytes, start, stride) =
-                self.span(&view, a.offset(), count, size, view.stride(), &fail)?;
+                self.span(&view, a.offset(), count, size, view.stride(), fail)?;
             for (i, e) in out.chunks_mut(width).enumerate() {
                 for (k, c) in e.iter_mut().enumerate() {
                     *c = component(bytes, start + i * stride + k * csize, t, a.normalized()) as f32;
@@ -183,9 +183,9 @@ impl Reader<'_> {
                 gltf::accessor::sparse::IndexType::U32 => DataType::U32,
             };
             let (ib, istart, _) =
-                self.span(&idx.view(), idx.offset(), n, it.size(), None, &fail)?;
+                self.span(&idx.view(), idx.offset(), n, it.size(), None, fail)?;
             let vals = sparse.values();
-            let (vb, vstart, _) = self.span(&vals.view(), vals.offset(), n, size, None, &fail)?;
+            let (vb, vstart, _) = self.span(&vals.view(), vals.offset(), n, size, None, fail)?;
             for s in 0..n {
                 let i = component(ib, istart + s * it.size(), it, false) as usize;
                 if i >= count {
@@ -239,7 +239,7 @@ impl Reader<'_> {
             return Err(fail("has no bufferView".into()));
         };
         let (bytes, start, stride) =
-            self.span(&view, a.offset(), count, t.size(), view.stride(), &fail)?;
+            self.span(&view, a.offset(), count, t.size(), view.stride(), fail)?;
         let mut out = Vec::with_capacity(count);
         for i in 0..count {
             let v = component(bytes, start + i * stride, t, false) as u32;
