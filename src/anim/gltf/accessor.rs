@@ -182,8 +182,7 @@ impl Reader<'_> {
                 gltf::accessor::sparse::IndexType::U16 => DataType::U16,
                 gltf::accessor::sparse::IndexType::U32 => DataType::U32,
             };
-            let (ib, istart, _) =
-                self.span(&idx.view(), idx.offset(), n, it.size(), None, fail)?;
+            let (ib, istart, _) = self.span(&idx.view(), idx.offset(), n, it.size(), None, fail)?;
             let vals = sparse.values();
             let (vb, vstart, _) = self.span(&vals.view(), vals.offset(), n, size, None, fail)?;
             for s in 0..n {

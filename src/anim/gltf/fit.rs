@@ -13,7 +13,7 @@ use glam::{Quat, Vec3, Vec3A};
 
 use super::curve::NodeCurves;
 use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::rotation::{euler_near, quat_to_euler};
+use crate::anim::rotation::{euler_near, euler_to_quat, quat_to_euler};
 use crate::anim::scene::{Scene, Transform};
 use crate::anim::timeline::{Timeline, TimelineError};
 
@@ -27,6 +27,52 @@ pub const TOLERANCE: f32 = 5e-5;
 pub fn angle_between(a: Quat, b: Quat) -> f32 {
     let d = (a - b).length().min((a + b).length());
     4.0 * (d * 0.5).min(1.0).asin()
+}
+
+const DEG: f32 = std::f32::consts::PI / 180.0;
+
+/// Our Euler angles (radians) for `q`, giving `q` back to within f32
+/// rounding at every pitch. [`quat_to_euler`] takes pitches within about
+/// 0.08° of ±90° for exactly ±90° (where f32 cannot tell a from c), which
+/// costs up to 1.4e-3 rad there; an import meets such rotations among
+/// thousands of keys, so there the spec's formula is evaluated in f64 on
+/// the quaternion normalised in f64, where it holds.
+fn euler_of(q: Quat) -> Vec3 {
+    let e = quat_to_euler(q);
+    let miss = angle_between(euler_to_quat(e), q);
+    if miss <= 1e-6 {
+        return e;
+    }
+    let (w, x, y, z) = (q.w as f64, q.x as f64, q.y as f64, q.z as f64);
+    let n = (w * w + x * x + y * y + z * z).sqrt();
+    let (w, x, y, z) = (w / n, x / n, y / n, z / n);
+    let exact = Vec3::new(
+        (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y)) as f32,
+        (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin() as f32,
+        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)) as f32,
+    );
+    if angle_between(euler_to_quat(exact), q) < miss {
+        exact
+    } else {
+        e
+    }
+}
+
+/// Euler degrees for `q` that run on from `previous` (190° after 170°, not
+/// −170°), as [`euler_near`] gives them, or by whole turns from
+/// [`euler_of`] where that one is nearer the rotation.
+fn continuing(q: Quat, previous: Vec3) -> Vec3 {
+    let near = euler_near(q, previous);
+    if angle_between(euler_to_quat(near * DEG), q) <= 1e-6 {
+        return near;
+    }
+    let e = euler_of(q) / DEG;
+    let turn = |a: f32, r: f32| a + 360.0 * ((r - a) / 360.0).round();
+    Vec3::new(
+        turn(e.x, previous.x),
+        turn(e.y, previous.y),
+        turn(e.z, previous.z),
+    )
 }
 
 /// How the fitted timeline will be played.
@@ -49,7 +95,7 @@ fn transforms(curves: &[NodeCurves], frame: u32, fps: f32) -> Vec<Transform> {
             let (translation, q, scale) = c.at(time(frame, fps));
             Transform {
                 translation,
-                rotation_deg: quat_to_euler(q) * (180.0 / std::f32::consts::PI),
+                rotation_deg: euler_of(q) / DEG,
                 scale,
             }
         })
@@ -118,9 +164,9 @@ pub fn fit(
     let mut out: Option<Timeline> = None;
     for &f in &keys {
         let mut key = transforms(curves, f, p.fps);
-        for (t, prev) in key.iter_mut().zip(&mut previous) {
-            let q = t.rotation();
-            t.rotation_deg = euler_near(q, *prev);
+        for ((t, prev), c) in key.iter_mut().zip(&mut previous).zip(curves) {
+            let (_, q, _) = c.at(time(f, p.fps));
+            t.rotation_deg = continuing(q, *prev);
             *prev = t.rotation_deg;
         }
         match &mut out {
@@ -132,4 +178,29 @@ pub fn fit(
     out.set_fps(p.fps)?;
     out.set_tangents(p.tangents);
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn euler_angles_of_imported_rotations_give_the_rotation_back() {
+        let deg = std::f32::consts::PI / 180.0;
+        for pitch in [0.0, 45.0, 89.0, 89.9, 89.97, 89.995, 90.0, -89.97, -90.0] {
+            let q = euler_to_quat(Vec3::new(17.0, pitch, -33.0) * deg);
+            let err = angle_between(euler_to_quat(euler_of(q)), q);
+            assert!(err < 2e-6, "pitch {pitch}: {err}");
+            let prev = Vec3::new(370.0, pitch, -30.0);
+            let c = continuing(q, prev);
+            assert!(
+                angle_between(euler_to_quat(c * deg), q) < 2e-6,
+                "pitch {pitch}"
+            );
+            assert!(
+                (c - prev).abs().max_element() < 180.0,
+                "{c} runs on from {prev}"
+            );
+        }
+    }
 }
