@@ -22,6 +22,7 @@ use std::path::Path;
 
 use base64::Engine;
 use glam::{Mat4, Quat, Vec3};
+use serde::Serialize;
 use serde_json::{Map, Value, json};
 
 use super::{EXTRAS_KEY, GltfError};
@@ -57,10 +58,111 @@ impl Format {
     }
 }
 
-/// The glTF JSON and its one binary buffer (not yet referenced by a URI).
+// The glTF objects there are thousands of (one accessor, view, sampler and
+// channel per animated property of every node, a node per node) are typed,
+// so that writing them allocates nothing per field; the few others are
+// JSON values.
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Root {
+    asset: Value,
+    scene: usize,
+    scenes: Vec<Value>,
+    nodes: Vec<Node>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    meshes: Vec<Value>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    materials: Vec<Value>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    animations: Vec<Animation>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    buffers: Vec<Buffer>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    buffer_views: Vec<View>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    accessors: Vec<Accessor>,
+}
+
+#[derive(Serialize)]
+struct Node {
+    name: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    translation: Option<[f32; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rotation: Option<[f32; 4]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    scale: Option<[f32; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mesh: Option<usize>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    children: Vec<usize>,
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Buffer {
+    byte_length: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    uri: Option<String>,
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct View {
+    buffer: usize,
+    byte_offset: usize,
+    byte_length: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    target: Option<u32>,
+}
+
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Accessor {
+    buffer_view: usize,
+    component_type: u32,
+    count: usize,
+    #[serde(rename = "type")]
+    kind: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min: Option<Vec<f32>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max: Option<Vec<f32>>,
+}
+
+#[derive(Serialize)]
+struct Animation {
+    name: &'static str,
+    samplers: Vec<Sampler>,
+    channels: Vec<Channel>,
+    extras: Value,
+}
+
+#[derive(Serialize)]
+struct Sampler {
+    input: usize,
+    output: usize,
+    interpolation: &'static str,
+}
+
+#[derive(Serialize)]
+struct Channel {
+    sampler: usize,
+    target: Target,
+}
+
+#[derive(Serialize)]
+struct Target {
+    node: usize,
+    path: &'static str,
+}
+
+/// The glTF of a document and its one binary buffer (not yet referenced by
+/// a URI).
 pub struct Exported {
-    pub json: Value,
-    pub bin: Vec<u8>,
+    root: Root,
+    bin: Vec<u8>,
 }
 
 impl Exported {
@@ -68,17 +170,16 @@ impl Exported {
     pub fn to_bytes(mut self, format: Format) -> Vec<u8> {
         match format {
             Format::Gltf => {
-                if !self.bin.is_empty() {
+                if let Some(b) = self.root.buffers.first_mut() {
                     let data = base64::engine::general_purpose::STANDARD.encode(&self.bin);
-                    self.json["buffers"][0]["uri"] =
-                        Value::String(format!("data:application/octet-stream;base64,{data}"));
+                    b.uri = Some(format!("data:application/octet-stream;base64,{data}"));
                 }
-                let mut out = serde_json::to_vec(&self.json).expect("JSON values serialise");
+                let mut out = serde_json::to_vec(&self.root).expect("glTF serialises");
                 out.push(b'\n');
                 out
             }
             Format::Glb => {
-                let json = serde_json::to_vec(&self.json).expect("JSON values serialise");
+                let json = serde_json::to_vec(&self.root).expect("glTF serialises");
                 let glb = gltf::binary::Glb {
                     header: gltf::binary::Header {
                         magic: *b"glTF",
@@ -112,8 +213,8 @@ pub fn save(doc: &Document, path: &Path, mode: Interpolation) -> Result<(), Gltf
 #[derive(Default)]
 struct Builder {
     bin: Vec<u8>,
-    views: Vec<Value>,
-    accessors: Vec<Value>,
+    views: Vec<View>,
+    accessors: Vec<Accessor>,
 }
 
 impl Builder {
@@ -123,12 +224,12 @@ impl Builder {
         for b in bytes {
             self.bin.extend_from_slice(&b);
         }
-        let mut v =
-            json!({ "buffer": 0, "byteOffset": offset, "byteLength": self.bin.len() - offset });
-        if let Some(t) = target {
-            v["target"] = json!(t);
-        }
-        self.views.push(v);
+        self.views.push(View {
+            buffer: 0,
+            byte_offset: offset,
+            byte_length: self.bin.len() - offset,
+            target,
+        });
         self.views.len() - 1
     }
 
@@ -142,9 +243,14 @@ impl Builder {
             4 => "VEC4",
             _ => unreachable!("only scalars, VEC3 and VEC4 are written"),
         };
-        let mut a = json!({
-            "bufferView": view, "componentType": FLOAT, "count": data.len() / width, "type": kind
-        });
+        let mut a = Accessor {
+            buffer_view: view,
+            component_type: FLOAT,
+            count: data.len() / width,
+            kind,
+            min: None,
+            max: None,
+        };
         if bounds {
             let mut lo = vec![f32::MAX; width];
             let mut hi = vec![f32::MIN; width];
@@ -154,8 +260,8 @@ impl Builder {
                     hi[k] = hi[k].max(e[k]);
                 }
             }
-            a["min"] = json!(lo);
-            a["max"] = json!(hi);
+            a.min = Some(lo);
+            a.max = Some(hi);
         }
         self.accessors.push(a);
         self.accessors.len() - 1
@@ -166,9 +272,14 @@ impl Builder {
             data.iter().map(|i| i.to_le_bytes()),
             Some(ELEMENT_ARRAY_BUFFER),
         );
-        self.accessors.push(json!({
-            "bufferView": view, "componentType": UNSIGNED_INT, "count": data.len(), "type": "SCALAR"
-        }));
+        self.accessors.push(Accessor {
+            buffer_view: view,
+            component_type: UNSIGNED_INT,
+            count: data.len(),
+            kind: "SCALAR",
+            min: None,
+            max: None,
+        });
         self.accessors.len() - 1
     }
 }
@@ -183,31 +294,19 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
     let first = tl.keyframe(0).expect("frame 0 always exists").transforms();
     let rotations = rotation_tracks(tl);
 
-    let mut nodes: Vec<Value> = Vec::with_capacity(scene.len());
+    let mut nodes: Vec<Node> = Vec::with_capacity(scene.len());
     for (i, node) in scene.nodes().iter().enumerate() {
-        let mut n = Map::new();
-        n.insert("name".into(), json!(node.name));
-        let t = first[i];
-        if t.translation != Vec3::ZERO {
-            n.insert("translation".into(), json!(<[f32; 3]>::from(t.translation)));
-        }
-        let q = rotations[i][0];
-        if q != Quat::IDENTITY {
-            n.insert("rotation".into(), json!(q.to_array()));
-        }
-        if t.scale != Vec3::ONE {
-            n.insert("scale".into(), json!(<[f32; 3]>::from(t.scale)));
-        }
-        if let Some(m) = &node.mesh
-            && let Some(mesh) = meshes.mesh(&mut b, doc, m.shape, &m.material)
-        {
-            n.insert("mesh".into(), json!(mesh));
-        }
-        let children: Vec<usize> = scene.children(Some(i)).collect();
-        if !children.is_empty() {
-            n.insert("children".into(), json!(children));
-        }
-        nodes.push(Value::Object(n));
+        let (t, q) = (first[i], rotations[i][0]);
+        nodes.push(Node {
+            name: node.name.clone(),
+            translation: (t.translation != Vec3::ZERO).then(|| t.translation.to_array()),
+            rotation: (q != Quat::IDENTITY).then(|| q.to_array()),
+            scale: (t.scale != Vec3::ONE).then(|| t.scale.to_array()),
+            mesh: node
+                .mesh
+                .and_then(|m| meshes.mesh(&mut b, doc, m.shape, &m.material)),
+            children: scene.children(Some(i)).collect(),
+        });
     }
 
     let animation = animation(&mut b, tl, mode, &rotations);
@@ -222,33 +321,31 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
         scene_extras.insert("light".into(), json!(l));
     }
     let roots: Vec<usize> = scene.children(None).collect();
-    let mut root = json!({
-        "asset": { "version": "2.0", "generator": concat!("inbetween ", env!("CARGO_PKG_VERSION")) },
-        "scene": 0,
-        "scenes": [{ "name": "Scene", "nodes": roots, "extras": { EXTRAS_KEY: scene_extras } }],
-        "nodes": nodes,
-    });
-    let r = root.as_object_mut().expect("an object");
-    if !meshes.json.is_empty() {
-        r.insert("meshes".into(), Value::Array(meshes.json));
-        r.insert("materials".into(), Value::Array(meshes.materials));
-    }
-    if let Some(a) = animation {
-        r.insert("animations".into(), json!([a]));
-    }
-    // Pad the buffer to a multiple of 4, as GLB requires of its chunk anyway.
-    while b.bin.len() % 4 != 0 {
-        b.bin.push(0);
-    }
-    if !b.bin.is_empty() {
-        r.insert("buffers".into(), json!([{ "byteLength": b.bin.len() }]));
-        r.insert("bufferViews".into(), Value::Array(b.views));
-        r.insert("accessors".into(), Value::Array(b.accessors));
-    }
-    Exported {
-        json: root,
-        bin: b.bin,
-    }
+    // Views start 4-byte aligned, so the buffer is a multiple of 4 long, as
+    // GLB requires of its chunk.
+    let buffers = if b.bin.is_empty() {
+        Vec::new()
+    } else {
+        vec![Buffer {
+            byte_length: b.bin.len(),
+            uri: None,
+        }]
+    };
+    let root = Root {
+        asset: json!({ "version": "2.0", "generator": concat!("inbetween ", env!("CARGO_PKG_VERSION")) }),
+        scene: 0,
+        scenes: vec![
+            json!({ "name": "Scene", "nodes": roots, "extras": { EXTRAS_KEY: scene_extras } }),
+        ],
+        nodes,
+        meshes: meshes.json,
+        materials: meshes.materials,
+        animations: animation.into_iter().collect(),
+        buffers,
+        buffer_views: b.views,
+        accessors: b.accessors,
+    };
+    Exported { root, bin: b.bin }
 }
 
 // ---- meshes and materials -------------------------------------------------
@@ -508,7 +605,7 @@ fn animation(
     tl: &Timeline,
     mode: Interpolation,
     rotations: &[Vec<Quat>],
-) -> Option<Value> {
+) -> Option<Animation> {
     let frames = tl.frames();
     if frames.len() < 2 {
         return None; // one keyframe: a still scene, all in the nodes
@@ -522,13 +619,18 @@ fn animation(
     let mut input: Option<usize> = None;
     let mut samplers = Vec::new();
     let mut channels = Vec::new();
-    let mut channel = |b: &mut Builder, node: usize, path: &str, output: Vec<f32>, width, how| {
+    let mut channel = |b: &mut Builder, node, path, output: Vec<f32>, width, interpolation| {
         let input = *input.get_or_insert_with(|| b.floats(&times, 1, None, true));
         let output = b.floats(&output, width, None, false);
-        samplers.push(json!({ "input": input, "output": output, "interpolation": how }));
-        channels.push(
-            json!({ "sampler": samplers.len() - 1, "target": { "node": node, "path": path } }),
-        );
+        samplers.push(Sampler {
+            input,
+            output,
+            interpolation,
+        });
+        channels.push(Channel {
+            sampler: samplers.len() - 1,
+            target: Target { node, path },
+        });
     };
     for node in 0..tl.scene().len() {
         for (path, get) in [
@@ -574,10 +676,10 @@ fn animation(
         Interpolation::Linear => "linear",
         Interpolation::Cubic => "cubic",
     };
-    Some(json!({
-        "name": "animation",
-        "samplers": samplers,
-        "channels": channels,
-        "extras": { EXTRAS_KEY: { "interpolation": how, "tangents": tl.tangents() } },
-    }))
+    Some(Animation {
+        name: "animation",
+        samplers,
+        channels,
+        extras: json!({ EXTRAS_KEY: { "interpolation": how, "tangents": tl.tangents() } }),
+    })
 }
