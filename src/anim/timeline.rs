@@ -392,29 +392,43 @@ impl Timeline {
     /// One node of [`Self::sample`], bit for bit the same, without sampling
     /// the others (for the editor's fields and motion paths).
     pub fn sample_node(&self, node: usize, frame: u32, mode: Interpolation) -> Sample {
+        let (translation, rotation, scale) = self.local_node(node, frame, mode);
+        let rotation_deg = match self.weights(frame, mode) {
+            Ok(i) => self.keys[i].transforms[node].rotation_deg,
+            Err(_) => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+        };
+        Sample {
+            translation: translation.into(),
+            rotation,
+            rotation_deg,
+            scale: scale.into(),
+        }
+    }
+
+    /// One node's local translation, rotation and scale at `frame`, as
+    /// [`Self::for_each_local`] gives them, without Euler angles (the glTF
+    /// import compares thousands of these against its curves).
+    pub(crate) fn local_node(
+        &self,
+        node: usize,
+        frame: u32,
+        mode: Interpolation,
+    ) -> (Vec3A, Quat, Vec3A) {
         match self.weights(frame, mode) {
             Ok(i) => {
-                let (key, v) = (&self.keys[i], &self.keys[i].values[node]);
-                Sample {
-                    translation: v.translation.into(),
-                    rotation: v.rotation,
-                    rotation_deg: key.transforms[node].rotation_deg,
-                    scale: v.scale.into(),
-                }
+                let v = &self.keys[i].values[node];
+                (v.translation, v.rotation, v.scale)
             }
             Err((idx, w, t)) => {
                 let [a, b, c, d] = idx.map(|i| &self.keys[i].values[node]);
                 let blend = |a: Vec3A, b: Vec3A, c: Vec3A, d: Vec3A| {
                     a * w[0] + b * w[1] + c * w[2] + d * w[3]
                 };
-                let rotation = slerp(b.rotation, c.rotation, t);
-                Sample {
-                    translation: blend(a.translation, b.translation, c.translation, d.translation)
-                        .into(),
-                    rotation,
-                    rotation_deg: quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
-                    scale: blend(a.scale, b.scale, c.scale, d.scale).into(),
-                }
+                (
+                    blend(a.translation, b.translation, c.translation, d.translation),
+                    slerp(b.rotation, c.rotation, t),
+                    blend(a.scale, b.scale, c.scale, d.scale),
+                )
             }
         }
     }

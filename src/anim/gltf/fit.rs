@@ -102,20 +102,15 @@ fn transforms(curves: &[NodeCurves], frame: u32, fps: f32) -> Vec<Transform> {
         .collect()
 }
 
-/// The worst error of `tl` at `frame` against the curves.
-fn error_at(tl: &Timeline, curves: &[NodeCurves], frame: u32, p: &Playback) -> f32 {
-    let t = time(frame, p.fps);
-    let mut worst = 0f32;
-    tl.for_each_local(frame, p.mode, |n, tr, r, s| {
-        let (want_t, want_r, want_s) = curves[n].at(t);
-        let e = (tr - Vec3A::from(want_t))
-            .abs()
-            .max_element()
-            .max((s - Vec3A::from(want_s)).abs().max_element())
-            .max(angle_between(r, want_r));
-        worst = worst.max(e);
-    });
-    worst
+/// The error of node `n` of `tl` at `frame` against its curves.
+fn error_at(tl: &Timeline, curves: &NodeCurves, n: usize, frame: u32, p: &Playback) -> f32 {
+    let (tr, r, s) = tl.local_node(n, frame, p.mode);
+    let (want_t, want_r, want_s) = curves.at(time(frame, p.fps));
+    (tr - Vec3A::from(want_t))
+        .abs()
+        .max_element()
+        .max((s - Vec3A::from(want_s)).abs().max_element())
+        .max(angle_between(r, want_r))
 }
 
 /// A timeline of `scene` whose keyframes reproduce `curves` (one per node)
@@ -139,17 +134,25 @@ pub fn fit(
     }
     loop {
         let frames = tl.frames().to_vec();
-        let mut added = Vec::new();
-        for w in frames.windows(2) {
-            let (mut worst, mut at) = (TOLERANCE, None);
-            for f in w[0] + 1..w[1] {
-                let e = error_at(&tl, curves, f, p);
-                if e > worst {
-                    (worst, at) = (e, Some(f));
+        // The worst frame of each span between keys. Node by node, so that
+        // one node's curves and keys stay in cache while all its frames are
+        // checked (frame by frame, a big scene's curves stream from memory
+        // once per frame).
+        let mut worst: Vec<(f32, Option<u32>)> = vec![(TOLERANCE, None); frames.len() - 1];
+        for (n, c) in curves.iter().enumerate() {
+            if c.is_fixed() {
+                continue; // matches at its keys, so everywhere
+            }
+            for (w, span) in frames.windows(2).zip(&mut worst) {
+                for f in w[0] + 1..w[1] {
+                    let e = error_at(&tl, c, n, f, p);
+                    if e > span.0 {
+                        *span = (e, Some(f));
+                    }
                 }
             }
-            added.extend(at);
         }
+        let added: Vec<u32> = worst.into_iter().filter_map(|(_, at)| at).collect();
         if added.is_empty() {
             break;
         }
