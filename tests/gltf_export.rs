@@ -324,11 +324,13 @@ fn sampled(input: &Path, interp: &str, last: u32) -> Value {
 #[test]
 fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
     let dir = scratch("sampler");
-    let mut checked = 0;
+    let (mut checked, mut expected) = (0, 0);
     for tangents in [Tangents::Uniform, Tangents::TimeAware] {
         let sub = dir.join(format!("{tangents:?}"));
         std::fs::create_dir_all(&sub).unwrap();
-        for input in examples(&sub, tangents) {
+        let inputs = examples(&sub, tangents);
+        expected += 2 * inputs.len();
+        for input in inputs {
             let doc = file::load(&input).unwrap();
             let tl = &doc.timeline;
             // Past the last key too: both hold it.
@@ -373,7 +375,7 @@ fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
             }
         }
     }
-    assert_eq!(checked, 2 * 2 * 6);
+    assert_eq!(checked, expected);
 }
 
 #[test]

@@ -100,6 +100,7 @@ pub fn import(path: &Path) -> Result<Imported, GltfError> {
             timeline,
             camera: None,
             light: None,
+            sky: None,
         },
         warnings,
         animations: Vec::new(),

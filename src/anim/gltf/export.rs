@@ -320,6 +320,9 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
     if let Some(l) = &doc.light {
         scene_extras.insert("light".into(), json!(l));
     }
+    if let Some(sky) = &doc.sky {
+        scene_extras.insert("sky".into(), json!(sky));
+    }
     let roots: Vec<usize> = scene.children(None).collect();
     // Views start 4-byte aligned, so the buffer is a multiple of 4 long, as
     // GLB requires of its chunk.
@@ -455,12 +458,16 @@ fn scale(c: [f32; 3], s: f32) -> [f32; 3] {
 }
 
 /// What a PBR viewer can show of a shader: base colour, emission, roughness.
+/// A parameter the shader lacks (its table can be edited while the program
+/// runs) counts as mid grey, or 1.
 fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
     let c = |name: &str| -> [f32; 3] {
-        let v = m.get(name).expect("the shader's own parameter");
-        [v[0], v[1], v[2]]
+        match m.get(name) {
+            Some(&[r, g, b]) => [r, g, b],
+            _ => [0.5; 3],
+        }
     };
-    let s = |name: &str| m.get(name).expect("the shader's own parameter")[0];
+    let s = |name: &str| m.get(name).map_or(1.0, |v| v[0]);
     const BLACK: [f32; 3] = [0.0; 3];
     match m.shader {
         // Blinn-Phong exponent to a GGX roughness: α² ≈ 2 / (n + 2).
@@ -469,7 +476,7 @@ fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
             BLACK,
             (2.0 / (s("shininess") + 2.0)).sqrt().sqrt(),
         ),
-        Shader::Fire => {
+        Shader::Fire | Shader::Flame => {
             let flame = mix(c("color2"), c("color1"), 0.5);
             (flame, scale(flame, s("intensity").min(1.0)), 1.0)
         }
@@ -501,6 +508,7 @@ pub(crate) fn params_json(m: &Material) -> Map<String, Value> {
             let value = match p.kind {
                 ParamKind::Color => json!(v),
                 ParamKind::Scalar { .. } => json!(v[0]),
+                ParamKind::Toggle => json!(v[0] != 0.0),
             };
             (p.name.to_string(), value)
         })

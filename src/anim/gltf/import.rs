@@ -30,7 +30,7 @@ use super::curve::{Channel, Interp, NodeCurves, Track};
 use super::fit::{self, Playback};
 use super::{EXTRAS_KEY, GltfError, MAX_FILE_BYTES};
 use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::document::{CameraSpec, Document, LightSpec};
+use crate::anim::document::{CameraSpec, Document, LightSpec, SkySpec};
 use crate::anim::pose::Pose;
 use crate::anim::scene::{Mesh, Scene};
 use crate::anim::timeline::DEFAULT_FPS;
@@ -327,6 +327,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         timeline,
         camera: None,
         light: None,
+        sky: None,
     };
     stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
     Ok(Imported {
@@ -773,6 +774,7 @@ pub(crate) fn material_from_extras(v: &Value) -> Result<Material, String> {
         for (name, value) in params {
             let numbers: Vec<f32> = match value {
                 Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
+                Value::Bool(on) => vec![if *on { 1.0 } else { 0.0 }],
                 Value::Array(items) => items
                     .iter()
                     .map(|v| v.as_f64().map(|f| f as f32))
@@ -928,7 +930,20 @@ fn stage_from(
         });
     doc.light = get("light")
         .and_then(|v| serde_json::from_value::<LightSpec>(v).ok())
-        .filter(|l| Vec3::from(l.position).is_finite());
+        .filter(|l| {
+            Vec3::from(l.position).is_finite()
+                && Vec3::from(l.color).is_finite()
+                && Vec3::from(l.color).min_element() >= 0.0
+                && l.intensity.is_finite()
+                && l.intensity >= 0.0
+        });
+    doc.sky = get("sky")
+        .and_then(|v| serde_json::from_value::<SkySpec>(v).ok())
+        .filter(|s| {
+            [s.zenith, s.horizon, s.ground]
+                .iter()
+                .all(|c| Vec3::from(*c).is_finite() && Vec3::from(*c).min_element() >= 0.0)
+        });
     if doc.camera.is_some() && doc.light.is_some() {
         return;
     }
@@ -968,6 +983,8 @@ fn stage_from(
             };
             doc.light = Some(LightSpec {
                 position: position.to_array(),
+                color: light.color().map(|c| c.max(0.0)),
+                intensity: 1.0,
             });
             break;
         }
