@@ -438,7 +438,8 @@ impl Timeline {
     }
 
     /// One node's local translation, rotation and scale at `frame`, as
-    /// [`Self::for_each_local`] gives them, without Euler angles.
+    /// [`Self::for_each_local`] gives them, without Euler angles (the glTF
+    /// import compares thousands of these against its curves).
     pub(crate) fn local_node(
         &self,
         node: usize,

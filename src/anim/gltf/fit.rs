@@ -1,0 +1,209 @@
+//! Keyframes from glTF curves: as few as reproduce them at every frame.
+//!
+//! Keys start at frame 0, the last frame, and every glTF key time that falls
+//! on a frame. Then, span by span, the frame where our interpolation (in the
+//! mode the file will be played in) strays furthest from the glTF curve gets
+//! a key, while that error is above [`TOLERANCE`]; until no frame strays.
+//! Linear glTF curves sampled on their own key frames need no extra keys
+//! (slerp and lerp subdivide exactly); STEP and CUBICSPLINE get what they need.
+
+use std::collections::BTreeSet;
+
+use glam::{Quat, Vec3, Vec3A};
+
+use super::curve::NodeCurves;
+use crate::anim::curve::{Interpolation, Tangents};
+use crate::anim::rotation::{euler_near, euler_to_quat, quat_to_euler};
+use crate::anim::scene::{Scene, Transform};
+use crate::anim::timeline::{Timeline, TimelineError};
+
+/// Largest error allowed at any frame: translation and scale components in
+/// their units, rotation as an angle in radians. Half the 1e-4, so
+/// that another evaluator's float rounding stays inside 1e-4.
+pub const TOLERANCE: f32 = 5e-5;
+
+/// The angle between two rotations, accurate for tiny angles (where
+/// acos of a dot product near 1 is not): 4·asin(|a − b|/2), b's sign matched.
+pub fn angle_between(a: Quat, b: Quat) -> f32 {
+    let d = (a - b).length().min((a + b).length());
+    4.0 * (d * 0.5).min(1.0).asin()
+}
+
+const DEG: f32 = std::f32::consts::PI / 180.0;
+
+/// Our Euler angles (radians) for `q`, giving `q` back to within f32
+/// rounding at every pitch. [`quat_to_euler`] takes pitches within about
+/// 0.08° of ±90° for exactly ±90° (where f32 cannot tell a from c), which
+/// costs up to 1.4e-3 rad there; an import meets such rotations among
+/// thousands of keys, so there the spec's formula is evaluated in f64 on
+/// the quaternion normalised in f64, where it holds.
+fn euler_of(q: Quat) -> Vec3 {
+    let e = quat_to_euler(q);
+    let miss = angle_between(euler_to_quat(e), q);
+    if miss <= 1e-6 {
+        return e;
+    }
+    let (w, x, y, z) = (q.w as f64, q.x as f64, q.y as f64, q.z as f64);
+    let n = (w * w + x * x + y * y + z * z).sqrt();
+    let (w, x, y, z) = (w / n, x / n, y / n, z / n);
+    let exact = Vec3::new(
+        (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y)) as f32,
+        (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin() as f32,
+        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)) as f32,
+    );
+    if angle_between(euler_to_quat(exact), q) < miss {
+        exact
+    } else {
+        e
+    }
+}
+
+/// Euler degrees for `q` that run on from `previous` (190° after 170°, not
+/// −170°), as [`euler_near`] gives them, or by whole turns from
+/// [`euler_of`] where that one is nearer the rotation.
+fn continuing(q: Quat, previous: Vec3) -> Vec3 {
+    let near = euler_near(q, previous);
+    if angle_between(euler_to_quat(near * DEG), q) <= 1e-6 {
+        return near;
+    }
+    let e = euler_of(q) / DEG;
+    let turn = |a: f32, r: f32| a + 360.0 * ((r - a) / 360.0).round();
+    Vec3::new(
+        turn(e.x, previous.x),
+        turn(e.y, previous.y),
+        turn(e.z, previous.z),
+    )
+}
+
+/// How the fitted timeline will be played.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Playback {
+    pub fps: f32,
+    pub mode: Interpolation,
+    pub tangents: Tangents,
+}
+
+fn time(frame: u32, fps: f32) -> f32 {
+    frame as f32 / fps
+}
+
+/// Every node's transform at `frame`, rotation as Euler degrees.
+fn transforms(curves: &[NodeCurves], frame: u32, fps: f32) -> Vec<Transform> {
+    curves
+        .iter()
+        .map(|c| {
+            let (translation, q, scale) = c.at(time(frame, fps));
+            Transform {
+                translation,
+                rotation_deg: euler_of(q) / DEG,
+                scale,
+            }
+        })
+        .collect()
+}
+
+/// The error of node `n` of `tl` at `frame` against its curves.
+fn error_at(tl: &Timeline, curves: &NodeCurves, n: usize, frame: u32, p: &Playback) -> f32 {
+    let (tr, r, s) = tl.local_node(n, frame, p.mode);
+    let (want_t, want_r, want_s) = curves.at(time(frame, p.fps));
+    (tr - Vec3A::from(want_t))
+        .abs()
+        .max_element()
+        .max((s - Vec3A::from(want_s)).abs().max_element())
+        .max(angle_between(r, want_r))
+}
+
+/// A timeline of `scene` whose keyframes reproduce `curves` (one per node)
+/// at every frame from 0 to `last` within [`TOLERANCE`], played as `p` says.
+/// `candidates` are frames that should be keys anyway (glTF key times).
+pub fn fit(
+    scene: Scene,
+    curves: &[NodeCurves],
+    last: u32,
+    candidates: impl IntoIterator<Item = u32>,
+    p: &Playback,
+) -> Result<Timeline, TimelineError> {
+    let mut keys: BTreeSet<u32> = candidates.into_iter().filter(|&f| f <= last).collect();
+    keys.insert(0);
+    keys.insert(last);
+    let mut tl = Timeline::new(scene.clone(), transforms(curves, 0, p.fps))?;
+    tl.set_fps(p.fps)?;
+    tl.set_tangents(p.tangents);
+    for &f in keys.iter().skip(1) {
+        tl.set_keyframe(f, transforms(curves, f, p.fps))?;
+    }
+    loop {
+        let frames = tl.frames().to_vec();
+        // The worst frame of each span between keys. Node by node, so that
+        // one node's curves and keys stay in cache while all its frames are
+        // checked (frame by frame, a big scene's curves stream from memory
+        // once per frame).
+        let mut worst: Vec<(f32, Option<u32>)> = vec![(TOLERANCE, None); frames.len() - 1];
+        for (n, c) in curves.iter().enumerate() {
+            if c.is_fixed() {
+                continue; // matches at its keys, so everywhere
+            }
+            for (w, span) in frames.windows(2).zip(&mut worst) {
+                for f in w[0] + 1..w[1] {
+                    let e = error_at(&tl, c, n, f, p);
+                    if e > span.0 {
+                        *span = (e, Some(f));
+                    }
+                }
+            }
+        }
+        let added: Vec<u32> = worst.into_iter().filter_map(|(_, at)| at).collect();
+        if added.is_empty() {
+            break;
+        }
+        for f in added {
+            keys.insert(f);
+            tl.set_keyframe(f, transforms(curves, f, p.fps))?;
+        }
+    }
+    // The final keys with Euler angles that run on from key to key (190°
+    // after 170°, not −170°): the same rotations, easier to edit.
+    let mut previous: Vec<Vec3> = vec![Vec3::ZERO; curves.len()];
+    let mut out: Option<Timeline> = None;
+    for &f in &keys {
+        let mut key = transforms(curves, f, p.fps);
+        for ((t, prev), c) in key.iter_mut().zip(&mut previous).zip(curves) {
+            let (_, q, _) = c.at(time(f, p.fps));
+            t.rotation_deg = continuing(q, *prev);
+            *prev = t.rotation_deg;
+        }
+        match &mut out {
+            None => out = Some(Timeline::new(scene.clone(), key)?),
+            Some(tl) => tl.set_keyframe(f, key)?,
+        }
+    }
+    let mut out = out.expect("frame 0 is a key");
+    out.set_fps(p.fps)?;
+    out.set_tangents(p.tangents);
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn euler_angles_of_imported_rotations_give_the_rotation_back() {
+        let deg = std::f32::consts::PI / 180.0;
+        for pitch in [0.0, 45.0, 89.0, 89.9, 89.97, 89.995, 90.0, -89.97, -90.0] {
+            let q = euler_to_quat(Vec3::new(17.0, pitch, -33.0) * deg);
+            let err = angle_between(euler_to_quat(euler_of(q)), q);
+            assert!(err < 2e-6, "pitch {pitch}: {err}");
+            let prev = Vec3::new(370.0, pitch, -30.0);
+            let c = continuing(q, prev);
+            assert!(
+                angle_between(euler_to_quat(c * deg), q) < 2e-6,
+                "pitch {pitch}"
+            );
+            assert!(
+                (c - prev).abs().max_element() < 180.0,
+                "{c} runs on from {prev}"
+            );
+        }
+    }
+}
