@@ -12,7 +12,7 @@ use base64::Engine;
 use inbetween::anim::file;
 use inbetween::anim::generate::{Spec, grid};
 use inbetween::anim::gltf::{self, Options};
-use inbetween::anim::{Document, Interpolation, Tangents};
+use inbetween::anim::{Document, Interpolation, RotationCurve, Tangents};
 use serde_json::Value;
 
 fn scratch(name: &str) -> PathBuf {
@@ -21,8 +21,8 @@ fn scratch(name: &str) -> PathBuf {
 
 /// The examples: every asset, a generated grid (uneven keys, every shape
 /// and shader) and a document with meshes of its own (imported), each saved
-/// under `dir` with the given tangents. Returns their paths.
-fn examples(dir: &Path, tangents: Tangents) -> Vec<PathBuf> {
+/// under `dir` with the given tangents and rotation curve. Returns their paths.
+fn examples(dir: &Path, tangents: Tangents, rotation: RotationCurve) -> Vec<PathBuf> {
     let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
     let mut docs: Vec<(String, Document)> = std::fs::read_dir(&assets)
         .unwrap()
@@ -49,6 +49,7 @@ fn examples(dir: &Path, tangents: Tangents) -> Vec<PathBuf> {
     docs.into_iter()
         .map(|(name, mut doc)| {
             doc.timeline.set_tangents(tangents);
+            doc.timeline.set_rotation_curve(rotation);
             let path = dir.join(format!("{name}.json"));
             file::save(&doc, &path).unwrap();
             path
@@ -103,18 +104,24 @@ fn validate(files: &[PathBuf]) -> Vec<Value> {
 fn the_khronos_validator_finds_no_errors_or_warnings_in_any_example() {
     let dir = scratch("validator");
     let mut files = Vec::new();
-    for tangents in [Tangents::Uniform, Tangents::TimeAware] {
-        let sub = dir.join(format!("{tangents:?}"));
+    for (tangents, rotation) in [
+        (Tangents::Uniform, RotationCurve::Slerp),
+        (Tangents::TimeAware, RotationCurve::Slerp),
+        (Tangents::Uniform, RotationCurve::Squad),
+    ] {
+        let sub = dir.join(format!("{tangents:?}-{rotation:?}"));
         std::fs::create_dir_all(&sub).unwrap();
-        for input in examples(&sub, tangents) {
+        for input in examples(&sub, tangents, rotation) {
             for (interp, ext) in [
                 ("linear", "gltf"),
                 ("linear", "glb"),
                 ("cubic", "gltf"),
                 ("cubic", "glb"),
             ] {
-                if tangents == Tangents::TimeAware && interp == "linear" {
-                    continue; // the tangents only change cubic exports
+                if (tangents, rotation) != (Tangents::Uniform, RotationCurve::Slerp)
+                    && interp == "linear"
+                {
+                    continue; // the tangents and squad only change cubic exports
                 }
                 let out = input.with_extension(format!("{interp}.{ext}"));
                 export(&input, &out, interp);
@@ -325,10 +332,15 @@ fn sampled(input: &Path, interp: &str, last: u32) -> Value {
 fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
     let dir = scratch("sampler");
     let (mut checked, mut expected) = (0, 0);
-    for tangents in [Tangents::Uniform, Tangents::TimeAware] {
-        let sub = dir.join(format!("{tangents:?}"));
+    for (tangents, rotation) in [
+        (Tangents::Uniform, RotationCurve::Slerp),
+        (Tangents::TimeAware, RotationCurve::Slerp),
+        (Tangents::Uniform, RotationCurve::Squad),
+        (Tangents::TimeAware, RotationCurve::Squad),
+    ] {
+        let sub = dir.join(format!("{tangents:?}-{rotation:?}"));
         std::fs::create_dir_all(&sub).unwrap();
-        let inputs = examples(&sub, tangents);
+        let inputs = examples(&sub, tangents, rotation);
         expected += 2 * inputs.len();
         for input in inputs {
             let doc = file::load(&input).unwrap();
@@ -368,7 +380,7 @@ fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
                 }
                 assert!(
                     worst.iter().all(|&w| w < 1e-4),
-                    "{} {mode:?} {tangents:?}: worst translation, rotation (rad), scale {worst:?}",
+                    "{} {mode:?} {tangents:?} {rotation:?}: worst translation, rotation (rad), scale {worst:?}",
                     input.display()
                 );
                 checked += 1;

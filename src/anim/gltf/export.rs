@@ -26,7 +26,8 @@ use serde::Serialize;
 use serde_json::{Map, Value, json};
 
 use super::{EXTRAS_KEY, GltfError};
-use crate::anim::curve::{Interpolation, Tangents};
+use crate::anim::curve::{Interpolation, RotationCurve, Tangents};
+use crate::anim::rotation::slerp;
 use crate::anim::document::Document;
 use crate::anim::timeline::Timeline;
 use crate::geometry::{self, Geometry};
@@ -559,6 +560,63 @@ fn rotation_tracks(tl: &Timeline) -> Vec<Vec<Quat>> {
     tracks
 }
 
+/// Largest angle (radians) between our squad and the slerp through the
+/// frames [`dense_rotations`] keeps, at any frame.
+pub const SQUAD_TOLERANCE: f32 = 2e-5;
+
+/// The angle of the rotation between a and b, accurate for tiny angles too
+/// (acos of a dot product near 1 is not, in f32).
+fn rotation_angle(a: Quat, b: Quat) -> f32 {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    4.0 * (a - b).length().atan2((a + b).length())
+}
+
+/// A node's rotation under squad (cubic mode) as frames and quaternions for
+/// glTF's LINEAR: every keyframe, and in each segment between keys the
+/// fewest evenly spread frames (1, 2, 4, … parts, up to every frame) with
+/// which slerp between them stays within [`SQUAD_TOLERANCE`] of our squad at
+/// every frame. Signs follow each other, as in [`rotation_tracks`].
+fn dense_rotations(tl: &Timeline, node: usize) -> (Vec<u32>, Vec<Quat>) {
+    let at = |f: u32| tl.sample_node(node, f, Interpolation::Cubic).rotation;
+    let keys = tl.frames();
+    let mut frames = vec![0];
+    for pair in keys.windows(2) {
+        let (f0, f1) = (pair[0], pair[1]);
+        let ours: Vec<Quat> = (f0..=f1).map(at).collect();
+        let gap = f1 - f0;
+        let mut parts = 1;
+        let pick = |parts: u32| -> Vec<u32> {
+            let mut v: Vec<u32> = (0..=parts).map(|j| f0 + (j * gap) / parts).collect();
+            v.dedup();
+            v
+        };
+        let fits = |kept: &[u32]| {
+            kept.windows(2).all(|w| {
+                let (a, b) = (ours[(w[0] - f0) as usize], ours[(w[1] - f0) as usize]);
+                (w[0]..=w[1]).all(|f| {
+                    let t = (f - w[0]) as f32 / (w[1] - w[0]) as f32;
+                    rotation_angle(slerp(a, b, t), ours[(f - f0) as usize]) <= SQUAD_TOLERANCE
+                })
+            })
+        };
+        while parts < gap && !fits(&pick(parts)) {
+            parts = (parts * 2).min(gap);
+        }
+        frames.extend(pick(parts).into_iter().skip(1));
+    }
+    let mut track: Vec<Quat> = Vec::with_capacity(frames.len());
+    for &f in &frames {
+        let mut q = at(f);
+        if let Some(prev) = track.last()
+            && prev.dot(q) < 0.0
+        {
+            q = -q;
+        }
+        track.push(q);
+    }
+    (frames, track)
+}
+
 /// Hermite tangents that make glTF's CUBICSPLINE our Catmull-Rom: for each
 /// key, (in-tangent, out-tangent) in value per second.
 ///
@@ -627,8 +685,18 @@ fn animation(
     let mut input: Option<usize> = None;
     let mut samplers = Vec::new();
     let mut channels = Vec::new();
-    let mut channel = |b: &mut Builder, node, path, output: Vec<f32>, width, interpolation| {
-        let input = *input.get_or_insert_with(|| b.floats(&times, 1, None, true));
+    // `own_times`: this channel's own key times, where it has other keys than the timeline's
+    let mut channel = |b: &mut Builder,
+                       node,
+                       path,
+                       output: Vec<f32>,
+                       width,
+                       interpolation,
+                       own_times: Option<&[f32]>| {
+        let input = match own_times {
+            Some(own) => b.floats(own, 1, None, true),
+            None => *input.get_or_insert_with(|| b.floats(&times, 1, None, true)),
+        };
         let output = b.floats(&output, width, None, false);
         samplers.push(Sampler {
             input,
@@ -666,15 +734,23 @@ fn animation(
                     "CUBICSPLINE",
                 ),
             };
-            channel(b, node, path, output, 3, how);
+            channel(b, node, path, output, 3, how, None);
         }
         let track = &rotations[node];
         if keys
             .iter()
             .any(|k| k[node].rotation_deg != keys[0][node].rotation_deg)
         {
-            let output = track.iter().flat_map(|q| q.to_array()).collect();
-            channel(b, node, "rotation", output, 4, "LINEAR");
+            if mode == Interpolation::Cubic && tl.rotation_curve() == RotationCurve::Squad {
+                // glTF has no squad: its LINEAR slerp through enough of our frames.
+                let (frames, track) = dense_rotations(tl, node);
+                let own: Vec<f32> = frames.iter().map(|&f| f as f32 / fps).collect();
+                let output = track.iter().flat_map(|q| q.to_array()).collect();
+                channel(b, node, "rotation", output, 4, "LINEAR", Some(&own));
+            } else {
+                let output = track.iter().flat_map(|q| q.to_array()).collect();
+                channel(b, node, "rotation", output, 4, "LINEAR", None);
+            }
         }
     }
     if channels.is_empty() {
@@ -688,6 +764,10 @@ fn animation(
         name: "animation",
         samplers,
         channels,
-        extras: json!({ EXTRAS_KEY: { "interpolation": how, "tangents": tl.tangents() } }),
+        extras: json!({ EXTRAS_KEY: {
+            "interpolation": how,
+            "tangents": tl.tangents(),
+            "rotation": tl.rotation_curve(),
+        } }),
     })
 }
