@@ -19,7 +19,7 @@ fn picking(c: &mut Criterion) {
     let mut pose = Pose::new(tl.scene());
     pose.update(tl, 30, Interpolation::Cubic);
     let aspect = 16.0 / 9.0;
-    let camera = Stage::for_document(&doc).camera(aspect);
+    let camera = Stage::for_document(&doc).still_camera(aspect);
     // The cursor over the centres of 16 meshes spread through the scene:
     // every ray hits, the costly case (box tests, then triangles).
     let clip = camera.proj(aspect) * camera.view();

@@ -185,7 +185,7 @@ impl Framer {
         aspect: f32,
     ) -> FrameParams<'_> {
         self.pose(tl, frame, mode, &Overrides::NONE);
-        let camera = stage.camera(aspect);
+        let camera = stage.camera(tl, frame, mode, aspect);
         self.params(&camera, aspect, stage, frame as f32 / tl.fps(), false)
     }
 

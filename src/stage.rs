@@ -4,7 +4,7 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::anim::{Document, Interpolation, Pose, Timeline};
+use crate::anim::{CameraSpec, Document, Interpolation, Pose, Timeline};
 use crate::render::{Light, Sky};
 
 /// A perspective camera looking at a target.
@@ -13,6 +13,26 @@ pub struct Camera {
     pub eye: Vec3,
     pub target: Vec3,
     pub fov_y_deg: f32,
+}
+
+impl From<CameraSpec> for Camera {
+    fn from(c: CameraSpec) -> Camera {
+        Camera {
+            eye: c.eye.into(),
+            target: c.target.into(),
+            fov_y_deg: c.fov_deg,
+        }
+    }
+}
+
+impl From<Camera> for CameraSpec {
+    fn from(c: Camera) -> CameraSpec {
+        CameraSpec {
+            eye: c.eye.into(),
+            target: c.target.into(),
+            fov_deg: c.fov_y_deg,
+        }
+    }
 }
 
 impl Camera {
@@ -127,9 +147,10 @@ pub fn animation_bounds(tl: &Timeline) -> (Vec3, Vec3) {
 /// Camera, light and sky of a document: the file's, or a camera framing
 /// the bounds of the scene over all keyframes (at whatever aspect the
 /// picture has) and a white light above, in front and to the right of it.
+/// Where the timeline keys the camera, that is the camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stage {
-    /// The document's own camera, if it has one.
+    /// The document's still camera, if it has one.
     pub camera: Option<Camera>,
     /// Bounds of every mesh over every keyframe.
     pub bounds: (Vec3, Vec3),
@@ -140,11 +161,7 @@ pub struct Stage {
 impl Stage {
     pub fn for_document(doc: &Document) -> Stage {
         let bounds = animation_bounds(&doc.timeline);
-        let camera = doc.camera.map(|c| Camera {
-            eye: c.eye.into(),
-            target: c.target.into(),
-            fov_y_deg: c.fov_deg,
-        });
+        let camera = doc.camera.map(Camera::from);
         let light = match doc.light {
             Some(l) => Light {
                 position: l.position.into(),
@@ -173,8 +190,17 @@ impl Stage {
         }
     }
 
-    /// The camera for a picture of this aspect (width / height).
-    pub fn camera(&self, aspect: f32) -> Camera {
+    /// The camera at `frame` of `tl` for a picture of this aspect (width /
+    /// height): the keyed camera, else the still one, else a framing.
+    pub fn camera(&self, tl: &Timeline, frame: u32, mode: Interpolation, aspect: f32) -> Camera {
+        match tl.camera_at(frame, mode) {
+            Some(c) => c.into(),
+            None => self.still_camera(aspect),
+        }
+    }
+
+    /// The camera when it is not keyed: the document's, or a framing.
+    pub fn still_camera(&self, aspect: f32) -> Camera {
         self.camera
             .unwrap_or_else(|| Camera::framing(self.bounds, aspect))
     }
@@ -202,6 +228,30 @@ mod tests {
         assert!(o.pitch <= 1.5);
         o.pan(0.1, 0.0);
         assert_ne!(o.target, cam.target);
+    }
+
+    #[test]
+    fn a_keyed_camera_wins_over_the_still_one_and_moves() {
+        let mut doc =
+            crate::anim::file::parse(crate::cli::DEMO, std::path::Path::new("demo")).unwrap();
+        let stage = Stage::for_document(&doc);
+        let tl = &mut doc.timeline;
+        let still = stage.still_camera(1.5);
+        assert_eq!(stage.camera(tl, 5, Interpolation::Linear, 1.5), still);
+        let last = tl.last_frame();
+        let spec = CameraSpec {
+            eye: [9.0, 1.0, 0.0],
+            target: [0.0, 1.0, 0.0],
+            fov_deg: 60.0,
+        };
+        tl.key_camera(last, spec, still.into()).unwrap();
+        assert_eq!(stage.camera(tl, 0, Interpolation::Linear, 1.5), still);
+        assert_eq!(
+            stage.camera(tl, last, Interpolation::Cubic, 1.5),
+            spec.into()
+        );
+        let between = stage.camera(tl, last - 1, Interpolation::Cubic, 1.5);
+        assert!(between != still && between.fov_y_deg > still.fov_y_deg);
     }
 
     #[test]

@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use inbetween::anim::{Document, Interpolation, Transform, file};
-use inbetween::app::editor::{Answer, Command, Edit, Editor, Pending, ViewCamera};
+use inbetween::app::editor::{Answer, CameraState, Command, Edit, Editor, Pending, ViewCamera};
 use inbetween::material::{Shader, Shape};
+use inbetween::stage::Camera;
 use proptest::prelude::*;
 
 fn demo() -> Document {
@@ -728,6 +729,92 @@ fn the_camera_orbits_pans_zooms_and_frames_the_scene() {
     e.apply(Command::ToggleHelp);
     assert!(e.prompts().show_help);
     assert_eq!(e.history().usage().0, 0, "camera moves are not undo steps");
+}
+
+#[test]
+fn the_camera_is_keyed_from_a_view_and_plays_back() {
+    let mut e = editor();
+    assert!(!e.doc().timeline.camera_keyed());
+    assert_eq!(
+        e.camera_state(),
+        CameraState::Still,
+        "the demo's own camera"
+    );
+    let still = e.view_camera();
+    let second = e.doc().timeline.frames()[1];
+
+    // Orbit away, put the camera there: an unkeyed edit, shown through the camera.
+    e.apply(Command::Orbit {
+        yaw: 0.8,
+        pitch: 0.2,
+    });
+    let posed = e.view_camera();
+    edit(&mut e, Edit::CameraToView);
+    assert_eq!(e.view().camera, ViewCamera::Stage);
+    assert_eq!(e.camera_state(), CameraState::Unkeyed);
+    assert_eq!(e.view_camera(), posed);
+    assert!(!e.doc().timeline.camera_keyed(), "not keyed yet");
+
+    // Keyframe it keys it at frame 0; every other keyframe keeps the still camera.
+    edit(&mut e, Edit::KeyframeIt);
+    let tl = &e.doc().timeline;
+    assert!(tl.camera_keyed());
+    assert_eq!(e.camera_state(), CameraState::Keyed);
+    assert_eq!(
+        Camera::from(tl.camera_at(0, Interpolation::Linear).unwrap()),
+        posed
+    );
+    let at_second = Camera::from(tl.camera_at(second, Interpolation::Linear).unwrap());
+    assert!((at_second.eye - still.eye).length() < 1e-4);
+    // In between, the camera moves on the way from one to the other.
+    e.apply(Command::JumpTo(second / 2));
+    let mid = e.view_camera();
+    assert!(
+        (mid.eye - (posed.eye + still.eye) * 0.5).length() < 1e-3,
+        "{mid:?}"
+    );
+
+    // Saved and opened again, it is the same animation.
+    let path = scratch("camera").join("camera.json");
+    e.apply(Command::SaveAs(path.clone()));
+    let back = file::load(&path).unwrap();
+    assert_eq!(back.timeline, e.doc().timeline);
+    assert_eq!(back.camera, None);
+
+    // Undo takes the keying back; redo brings it.
+    e.apply(Command::Undo);
+    assert!(!e.doc().timeline.camera_keyed());
+    e.apply(Command::Redo);
+    assert!(e.doc().timeline.camera_keyed());
+
+    // A new keyframe in between records the camera as it is there.
+    e.apply(Command::JumpTo(second / 2));
+    edit(&mut e, Edit::KeyframeIt);
+    let key = e.doc().timeline.keyframe(second / 2).unwrap();
+    assert!((Vec3::from(key.camera().unwrap().eye) - mid.eye).length() < 1e-4);
+
+    // Stop animating: the camera stays where it is at this frame.
+    edit(&mut e, Edit::StillCamera);
+    assert!(!e.doc().timeline.camera_keyed());
+    assert_eq!(e.camera_state(), CameraState::Still);
+    e.apply(Command::JumpTo(0));
+    assert!((e.view_camera().eye - mid.eye).length() < 1e-4);
+}
+
+#[test]
+fn with_auto_key_the_camera_is_keyed_at_once() {
+    let mut e = editor();
+    e.apply(Command::SetAutoKey(true));
+    e.apply(Command::JumpTo(7));
+    e.apply(Command::ToggleCameraView);
+    assert!(matches!(e.view().camera, ViewCamera::Free(_)));
+    e.apply(Command::Zoom(0.5));
+    let posed = e.view_camera();
+    edit(&mut e, Edit::CameraToView);
+    let tl = &e.doc().timeline;
+    assert!(tl.keyframe(7).is_some() && tl.camera_keyed());
+    assert_eq!(e.view_camera(), posed);
+    assert_eq!(e.history().usage().0, 1, "one step");
 }
 
 /// A document edit of the demo, chosen from numbers.

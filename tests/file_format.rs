@@ -381,3 +381,40 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     file::save(&a, &path).unwrap();
     assert_eq!(file::load(&path).unwrap(), a);
 }
+
+#[test]
+fn an_animated_camera_is_keyed_in_every_keyframe() {
+    let cam = |x: f32| {
+        format!(r#""camera": {{"eye": [{x}, 2, 8], "target": [0, 1, 0], "fov_deg": 35}}, "#)
+    };
+    let keyed = with(
+        r#"{ "frame": 0, "#,
+        &format!(r#"{{ "frame": 0, {}"#, cam(0.0)),
+    );
+    let keyed = keyed.replace(
+        r#"{ "frame": 12, "#,
+        &format!(r#"{{ "frame": 12, {}"#, cam(4.0)),
+    );
+    let doc = parse(&keyed).unwrap();
+    let tl = &doc.timeline;
+    assert!(tl.camera_keyed());
+    let mid = tl.camera_at(6, Interpolation::Linear).unwrap();
+    assert_eq!(mid.eye, [2.0, 2.0, 8.0]);
+    assert_eq!(mid.fov_deg, 35.0);
+    // saved and read back the same
+    let again = parse(&file::to_text(&doc)).unwrap();
+    assert_eq!(again, doc);
+    // A keyframe without it, or a top-level camera beside it, is refused.
+    let partial = with(
+        r#"{ "frame": 0, "#,
+        &format!(r#"{{ "frame": 0, {}"#, cam(0.0)),
+    );
+    assert_err(&partial, &["frame 12", "no camera", "every keyframe"]);
+    let both = keyed.replace(
+        r#""fps": 24,"#,
+        r#""fps": 24, "camera": {"eye": [0, 0, 5], "target": [0, 0, 0]},"#,
+    );
+    assert_err(&both, &["top-level camera"]);
+    let bad = keyed.replace(r#""fov_deg": 35}, "#, r#""fov_deg": 300}, "#);
+    assert_err(&bad, &["frame 0", "camera", "fov_deg"]);
+}

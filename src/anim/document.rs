@@ -20,6 +20,28 @@ fn default_fov() -> f32 {
     40.0
 }
 
+impl CameraSpec {
+    /// The field of view a camera may have, in degrees (exclusive).
+    pub const MIN_FOV: f32 = 1.0;
+    pub const MAX_FOV: f32 = 170.0;
+
+    /// What makes it a camera: finite numbers, an eye apart from the target,
+    /// a field of view in (1°, 170°).
+    pub fn check(&self) -> Result<(), &'static str> {
+        let finite = |v: [f32; 3]| v.iter().all(|x| x.is_finite());
+        if !finite(self.eye) || !finite(self.target) {
+            return Err("eye and target must be finite numbers");
+        }
+        if self.eye == self.target {
+            return Err("eye and target are the same point");
+        }
+        if !(self.fov_deg > Self::MIN_FOV && self.fov_deg < Self::MAX_FOV) {
+            return Err("fov_deg is outside (1, 170)");
+        }
+        Ok(())
+    }
+}
+
 /// A point light set in the document; without one it sits above, in front
 /// of and to the right of the scene.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -90,6 +112,8 @@ impl Default for SkySpec {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Document {
     pub timeline: Timeline,
+    /// A still camera. Where the timeline keys the camera, that wins and
+    /// this is None.
     pub camera: Option<CameraSpec>,
     pub light: Option<LightSpec>,
     /// None: the default sky.

@@ -167,6 +167,9 @@ fn default_shader() -> Shader {
 struct KeyframeV1 {
     /// Signed so that a negative frame gets its own message.
     frame: i64,
+    /// An animated camera: in every keyframe or in none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    camera: Option<CameraSpec>,
     nodes: Entries<TransformV1>,
 }
 
@@ -354,6 +357,7 @@ fn build(file: FileV1) -> Result<Document, String> {
         .collect();
 
     let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(file.keyframes.len());
+    let mut cameras: Vec<(u32, Option<CameraSpec>)> = Vec::with_capacity(file.keyframes.len());
     for key in file.keyframes {
         if key.frame < 0 {
             return Err(format!("keyframe frame {} is negative", key.frame));
@@ -398,6 +402,7 @@ fn build(file: FileV1) -> Result<Document, String> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         keys.push((frame, transforms));
+        cameras.push((frame, key.camera));
     }
     let first = keys
         .iter()
@@ -421,6 +426,28 @@ fn build(file: FileV1) -> Result<Document, String> {
             ));
         }
         timeline.set_length(length.min(MAX_FRAME + 1) as u32);
+    }
+    if cameras.iter().any(|(_, c)| c.is_some()) {
+        if file.camera.is_some() {
+            return Err(
+                "the keyframes key the camera, so there is no top-level camera (remove one)".into(),
+            );
+        }
+        cameras.sort_by_key(|(f, _)| *f);
+        let first = cameras[0].1;
+        for (frame, camera) in &cameras {
+            let camera = camera.ok_or_else(|| {
+                format!(
+                    "keyframe at frame {frame} has no camera; an animated camera is keyed in every keyframe"
+                )
+            })?;
+            camera
+                .check()
+                .map_err(|e| format!("keyframe at frame {frame}, camera: {e}"))?;
+            timeline
+                .key_camera(*frame, camera, first.expect("checked above"))
+                .map_err(|e| e.to_string())?;
+        }
     }
     if let Some(c) = &file.camera {
         let eye = vec3(c.eye, || "camera eye".into())?;
@@ -560,6 +587,7 @@ fn to_file(doc: &Document) -> FileV1 {
             .iter()
             .map(|&frame| KeyframeV1 {
                 frame: frame as i64,
+                camera: tl.keyframe(frame).and_then(|k| k.camera().copied()),
                 nodes: Entries(
                     scene
                         .nodes()

@@ -1,18 +1,24 @@
-//! Unkeyed edits: local transforms that stand in for the timeline's at the
-//! frame being edited, until "Keyframe it" records them.
+//! Unkeyed edits: local transforms (and a camera) that stand in for the
+//! timeline's at the frame being edited, until "Keyframe it" records them.
 
+use super::document::CameraSpec;
 use super::scene::Transform;
 
 /// Local transforms by node, sorted by node index (so a pose update walks
-/// them alongside the nodes, one comparison per node).
+/// them alongside the nodes, one comparison per node), and the camera.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Overrides {
     edits: Vec<(usize, Transform)>,
+    /// The camera moved to a view, not keyed yet.
+    pub camera: Option<CameraSpec>,
 }
 
 impl Overrides {
     /// No edits: the timeline as it is.
-    pub const NONE: Overrides = Overrides { edits: Vec::new() };
+    pub const NONE: Overrides = Overrides {
+        edits: Vec::new(),
+        camera: None,
+    };
 
     pub fn get(&self, node: usize) -> Option<&Transform> {
         self.edits
@@ -30,12 +36,14 @@ impl Overrides {
 
     pub fn clear(&mut self) {
         self.edits.clear();
+        self.camera = None;
     }
 
     pub fn is_empty(&self) -> bool {
-        self.edits.is_empty()
+        self.edits.is_empty() && self.camera.is_none()
     }
 
+    /// How many nodes have an unkeyed edit.
     pub fn len(&self) -> usize {
         self.edits.len()
     }

@@ -5,6 +5,7 @@ use std::sync::Arc;
 use glam::{Quat, Vec3, Vec3A, Vec4};
 
 use super::curve::{self, Interpolation, RotationCurve, Span, Tangents, Weights};
+use super::document::CameraSpec;
 use super::rotation::{Squad, quat_to_euler, slerp, slerp_weights, squad_control, squad_into};
 use super::scene::{Mesh, Scene, SceneError, Source, Transform, TreeEdit};
 
@@ -30,11 +31,13 @@ struct KeyValue {
     scale: Vec3A,
 }
 
-/// Every node's transform at one frame, in scene order.
+/// Every node's transform at one frame, in scene order, and the camera
+/// where the timeline keys it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Keyframe {
     transforms: Vec<Transform>,
     values: Vec<KeyValue>,
+    camera: Option<CameraSpec>,
 }
 
 impl Keyframe {
@@ -47,11 +50,20 @@ impl Keyframe {
                 scale: t.scale.into(),
             })
             .collect();
-        Keyframe { transforms, values }
+        Keyframe {
+            transforms,
+            values,
+            camera: None,
+        }
     }
 
     pub fn transforms(&self) -> &[Transform] {
         &self.transforms
+    }
+
+    /// The camera at this keyframe, where the timeline keys it.
+    pub fn camera(&self) -> Option<&CameraSpec> {
+        self.camera.as_ref()
     }
 
     /// Bytes this keyframe holds on the heap.
@@ -77,6 +89,8 @@ pub enum TimelineError {
     MoveFrameZero,
     #[error("there is already a keyframe at frame {0}")]
     KeyframeExists(u32),
+    #[error("the camera at frame {0} is not a camera: {1}")]
+    BadCamera(u32, &'static str),
     #[error(transparent)]
     Scene(#[from] SceneError),
 }
@@ -84,7 +98,8 @@ pub enum TimelineError {
 /// The hierarchy, its keyframes, fps and length.
 ///
 /// Invariants: a keyframe at frame 0 always exists; every keyframe has one
-/// transform per scene node; `frames` is sorted and unique.
+/// transform per scene node; `frames` is sorted and unique; either every
+/// keyframe holds a camera (an animated camera) or none does.
 ///
 /// The scene and each keyframe are shared (`Arc`) between clones and copied
 /// only when changed, so the editor's undo history, which keeps a clone per
@@ -162,7 +177,9 @@ impl Timeline {
             if !transforms.iter().all(Transform::is_finite) {
                 return Err(TimelineError::NotFinite(self.frames[k]));
             }
-            keys.push(Arc::new(Keyframe::new(transforms)));
+            let mut rebuilt = Keyframe::new(transforms);
+            rebuilt.camera = key.camera;
+            keys.push(Arc::new(rebuilt));
         }
         self.scene = Arc::new(scene);
         self.keys = keys;
@@ -239,7 +256,14 @@ impl Timeline {
         if !transforms.iter().all(Transform::is_finite) {
             return Err(TimelineError::NotFinite(frame));
         }
-        let key = Arc::new(Keyframe::new(transforms));
+        let mut key = Keyframe::new(transforms);
+        // An animated camera stays keyed everywhere: a replaced keyframe
+        // keeps its camera, a new one gets the camera's path at its frame.
+        key.camera = match self.frames.binary_search(&frame) {
+            Ok(i) => self.keys[i].camera,
+            Err(_) => self.camera_at(frame, Interpolation::Linear),
+        };
+        let key = Arc::new(key);
         match self.frames.binary_search(&frame) {
             Ok(i) => self.keys[i] = key,
             Err(i) => {
@@ -249,6 +273,71 @@ impl Timeline {
         }
         self.length = self.length.max(frame + 1);
         Ok(())
+    }
+
+    /// Whether the keyframes hold a camera (the camera is animated).
+    pub fn camera_keyed(&self) -> bool {
+        self.keys.first().is_some_and(|k| k.camera.is_some())
+    }
+
+    /// Keys the camera at the keyframe at `frame`. Where the camera was not
+    /// keyed yet, every other keyframe gets `elsewhere` (the still camera
+    /// until now), so that it is keyed everywhere.
+    pub fn key_camera(
+        &mut self,
+        frame: u32,
+        camera: CameraSpec,
+        elsewhere: CameraSpec,
+    ) -> Result<(), TimelineError> {
+        let i = self
+            .frames
+            .binary_search(&frame)
+            .map_err(|_| TimelineError::NoKeyframe(frame))?;
+        for (c, f) in [(&camera, frame), (&elsewhere, frame)] {
+            c.check().map_err(|e| TimelineError::BadCamera(f, e))?;
+        }
+        if !self.camera_keyed() {
+            for key in &mut self.keys {
+                Arc::make_mut(key).camera = Some(elsewhere);
+            }
+        }
+        Arc::make_mut(&mut self.keys[i]).camera = Some(camera);
+        Ok(())
+    }
+
+    /// Stops keying the camera: no keyframe holds one any more.
+    pub fn unkey_camera(&mut self) {
+        if self.camera_keyed() {
+            for key in &mut self.keys {
+                Arc::make_mut(key).camera = None;
+            }
+        }
+    }
+
+    /// The animated camera at `frame`: eye, target and field of view
+    /// interpolated with the weights translation uses (linear or
+    /// Catmull-Rom, the same control frames and tangents). None where the
+    /// camera is not keyed.
+    pub fn camera_at(&self, frame: u32, mode: Interpolation) -> Option<CameraSpec> {
+        if !self.camera_keyed() {
+            return None;
+        }
+        let cam = |i: usize| self.keys[i].camera.expect("keyed everywhere");
+        Some(match self.weights(frame, mode) {
+            Ok(i) => cam(i),
+            Err((idx, w, _)) => {
+                let c = idx.map(cam);
+                let blend = |f: fn(&CameraSpec) -> Vec3| {
+                    (0..4).fold(Vec3::ZERO, |acc, k| acc + f(&c[k]) * w[k])
+                };
+                let fov = (0..4).fold(0.0, |acc, k| acc + c[k].fov_deg * w[k]);
+                CameraSpec {
+                    eye: blend(|c| Vec3::from(c.eye)).into(),
+                    target: blend(|c| Vec3::from(c.target)).into(),
+                    fov_deg: fov.clamp(CameraSpec::MIN_FOV, CameraSpec::MAX_FOV),
+                }
+            }
+        })
     }
 
     /// Removes a keyframe. Frame 0 is refused, as is a frame with no keyframe.

@@ -13,8 +13,8 @@ use glam::Mat4;
 
 use super::history::{History, MergeKey, Snapshot};
 use crate::anim::{
-    Document, EditNode, Interpolation, Mesh, Overrides, Pose, RotationCurve, Source, Transform,
-    TreeEdit, file,
+    CameraSpec, Document, EditNode, Interpolation, Mesh, Overrides, Pose, RotationCurve, Source,
+    Transform, TreeEdit, file,
 };
 use crate::capture::frame_path;
 use crate::material::{Material, Shader, Shape};
@@ -72,6 +72,11 @@ pub enum Edit {
     SetLength(u32),
     /// Slerp (the spec) or squad for rotations in cubic mode: a file option.
     SetRotationCurve(RotationCurve),
+    /// Move the document's camera to where the window looks from now: an
+    /// unkeyed edit ("Keyframe it" keys it), or a key with auto-key.
+    CameraToView,
+    /// Stop animating the camera: it stays where it is at this frame.
+    StillCamera,
 }
 
 /// Everything the panel, the keyboard and the mouse can ask for.
@@ -122,7 +127,10 @@ pub enum Command {
         dy: f32,
     },
     Zoom(f32),
+    /// Look through the document's camera again (F).
     FrameScene,
+    /// Between the document's camera and a free orbit from where it is (C).
+    ToggleCameraView,
     SetTool(Tool),
     SetSpace(Space),
     ToggleMotionPath,
@@ -168,12 +176,25 @@ pub enum Space {
     Parent,
 }
 
-/// Where the window looks from: the document's camera (its own, or one
+/// Where the window looks from: the document's camera (keyed, still, or one
 /// framing the scene), or a free orbit the mouse moved away from it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ViewCamera {
     Stage,
     Free(Orbit),
+}
+
+/// The document's camera, as the viewport names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CameraState {
+    /// Moved to a view at this frame, not keyed yet.
+    Unkeyed,
+    /// Animated: every keyframe holds it.
+    Keyed,
+    /// The file's camera, the same at every frame.
+    Still,
+    /// No camera of its own: one that frames the scene.
+    Framing,
 }
 
 /// A line shown to the user until dismissed or replaced.
@@ -376,12 +397,39 @@ impl Editor {
         self.camera_for(self.view.aspect)
     }
 
-    /// The camera for a picture of `aspect` (a capture): the stage's framing
-    /// at that aspect, or the free camera as it is.
+    /// The camera for a picture of `aspect` (a capture): the document's
+    /// camera at this frame, or the free camera as it is.
     pub fn camera_for(&self, aspect: f32) -> Camera {
         match self.view.camera {
-            ViewCamera::Stage => self.view.stage.camera(aspect),
+            ViewCamera::Stage => self.document_camera(aspect),
             ViewCamera::Free(o) => o.camera(),
+        }
+    }
+
+    /// The document's camera at the current frame: its unkeyed edit, the
+    /// keyed camera, the still camera, or one framing the scene.
+    pub fn document_camera(&self, aspect: f32) -> Camera {
+        match self.overrides().camera {
+            Some(c) => c.into(),
+            None => self.view.stage.camera(
+                &self.doc().timeline,
+                self.playback.frame,
+                self.playback.mode,
+                aspect,
+            ),
+        }
+    }
+
+    /// What the document's camera is at this frame, for the viewport.
+    pub fn camera_state(&self) -> CameraState {
+        if self.overrides().camera.is_some() {
+            CameraState::Unkeyed
+        } else if self.doc().timeline.camera_keyed() {
+            CameraState::Keyed
+        } else if self.doc().camera.is_some() {
+            CameraState::Still
+        } else {
+            CameraState::Framing
         }
     }
 
@@ -647,6 +695,12 @@ impl Editor {
             Command::Pan { dx, dy } => self.orbit().pan(dx, dy),
             Command::Zoom(f) => self.orbit().zoom(f),
             Command::FrameScene => self.view.camera = ViewCamera::Stage,
+            Command::ToggleCameraView => {
+                self.view.camera = match self.view.camera {
+                    ViewCamera::Stage => ViewCamera::Free(Orbit::from_camera(&self.view_camera())),
+                    ViewCamera::Free(_) => ViewCamera::Stage,
+                }
+            }
             Command::SetTool(t) => self.view.tool = t,
             Command::SetSpace(s) => self.view.space = s,
             Command::ToggleMotionPath => self.view.motion_path = !self.view.motion_path,
@@ -724,6 +778,7 @@ impl Editor {
     /// After undo, redo or a cancelled gesture: show the frame the restored
     /// unkeyed edits belong to, and keep the selection on real nodes.
     fn after_history(&mut self) {
+        self.view.stage.camera = self.doc().camera.map(Camera::from);
         let current = self.history.current();
         if !current.overrides.is_empty() {
             self.playback.frame = current.frame;
@@ -837,14 +892,23 @@ impl Editor {
 
     fn edit(&mut self, edit: Edit) {
         let (frame, mode) = (self.playback.frame, self.playback.mode);
+        // The camera keyframes had before the camera was keyed.
+        let still: CameraSpec = self.view.stage.still_camera(self.view.aspect).into();
         let result = match edit {
             Edit::KeyframeIt => self.history.edit(None, |s| {
                 let replaced = s.doc().timeline.keyframe(frame).is_some();
                 let pose = keyed_pose(s, frame, mode);
+                let camera = s
+                    .overrides
+                    .camera
+                    .or_else(|| s.doc().timeline.camera_at(frame, mode));
                 s.doc_mut()
                     .timeline
                     .set_keyframe(frame, pose)
                     .map_err(|e| e.to_string())?;
+                if let Some(c) = camera {
+                    key_camera(s, frame, c, still)?;
+                }
                 s.overrides.clear();
                 Ok(if replaced {
                     format!("Replace Keyframe {frame}")
@@ -915,6 +979,43 @@ impl Editor {
                     RotationCurve::Squad => "Smooth rotations (squad)".to_string(),
                 })
             }),
+            Edit::CameraToView => {
+                let camera: CameraSpec = self.view_camera().into();
+                let auto_key = self.playback.auto_key;
+                let r = self.history.edit(None, |s| {
+                    s.frame = frame;
+                    if auto_key {
+                        let pose = keyed_pose(s, frame, mode);
+                        s.doc_mut()
+                            .timeline
+                            .set_keyframe(frame, pose)
+                            .map_err(|e| e.to_string())?;
+                        key_camera(s, frame, camera, still)?;
+                        s.overrides.clear();
+                    } else {
+                        s.overrides.camera = Some(camera);
+                    }
+                    Ok::<_, String>("Camera to view".to_string())
+                });
+                if r.is_ok() {
+                    self.view.camera = ViewCamera::Stage;
+                }
+                r
+            }
+            Edit::StillCamera => {
+                let camera: CameraSpec = self.document_camera(self.view.aspect).into();
+                self.history.edit(None, |s| {
+                    if !s.doc().timeline.camera_keyed() {
+                        return Err("the camera is not animated".to_string());
+                    }
+                    s.doc_mut().timeline.unkey_camera();
+                    s.doc_mut().camera = Some(camera);
+                    s.overrides.camera = None;
+                    Ok(format!(
+                        "Stop animating the camera (still as at frame {frame})"
+                    ))
+                })
+            }
             Edit::SetLength(length) => {
                 let min = self.doc().timeline.last_frame() + 1;
                 if length < min {
@@ -1198,6 +1299,24 @@ fn transform_in(s: &Snapshot, node: usize, frame: u32, mode: Interpolation) -> T
             }
         }
     }
+}
+
+/// Keys the camera at `frame` (a keyframe there). The first time, the other
+/// keyframes get the camera the document had until now, `still`, and the
+/// document's still camera goes: the keyed one wins.
+fn key_camera(
+    s: &mut Snapshot,
+    frame: u32,
+    camera: CameraSpec,
+    still: CameraSpec,
+) -> Result<(), String> {
+    let doc = s.doc_mut();
+    let elsewhere = doc.camera.unwrap_or(still);
+    doc.timeline
+        .key_camera(frame, camera, elsewhere)
+        .map_err(|e| e.to_string())?;
+    doc.camera = None;
+    Ok(())
 }
 
 /// Every node's transform as "Keyframe it" stores it.

@@ -27,8 +27,8 @@ use serde_json::{Map, Value, json};
 
 use super::{EXTRAS_KEY, GltfError};
 use crate::anim::curve::{Interpolation, RotationCurve, Tangents};
-use crate::anim::rotation::slerp;
 use crate::anim::document::Document;
+use crate::anim::rotation::slerp;
 use crate::anim::timeline::Timeline;
 use crate::geometry::{self, Geometry};
 use crate::material::{Material, ParamKind, Shader, ShapeRef};

@@ -86,7 +86,12 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Shift+D / X", "duplicate / delete the selected node"),
     ("Ctrl+Z", "undo"),
     ("Ctrl+Shift+Z or Ctrl+Y", "redo"),
-    ("F", "frame the scene"),
+    ("F", "look through the document's camera"),
+    ("C", "camera view or free orbit"),
+    (
+        "Ctrl+Alt+C",
+        "camera to view (K keys it: an animated camera)",
+    ),
     ("P / O", "motion path / onion skin"),
     ("Ctrl+O / Ctrl+S / Ctrl+Shift+S", "open / save / save as"),
     ("Ctrl+Q", "quit"),
@@ -94,7 +99,7 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Esc", "dismiss the message, or deselect"),
     (
         "Left drag / right drag / wheel",
-        "orbit / pan / zoom the camera",
+        "orbit / pan / zoom the view (leaves the camera view)",
     ),
     ("Click", "select the mesh under the cursor"),
 ];
@@ -310,8 +315,29 @@ fn menus(
         }
     });
     ui.menu_button("View", |ui| {
-        if ui.button("Frame the scene  (F)").clicked() {
+        if ui.button("Look through the camera  (F)").clicked() {
             out.push(Command::FrameScene);
+        }
+        let free = matches!(
+            editor.view().camera,
+            crate::app::editor::ViewCamera::Free(_)
+        );
+        if ui
+            .add_enabled(free, egui::Button::new("Camera to view  (Ctrl+Alt+C)"))
+            .on_disabled_hover_text("Orbit away from the camera first (drag, or C)")
+            .clicked()
+        {
+            out.push(Command::Edit(Edit::CameraToView));
+        }
+        if ui
+            .add_enabled(
+                editor.doc().timeline.camera_keyed(),
+                egui::Button::new("Stop animating the camera"),
+            )
+            .on_hover_text("The camera stays where it is at this frame, in every frame")
+            .clicked()
+        {
+            out.push(Command::Edit(Edit::StillCamera));
         }
         let mut path = editor.view().motion_path;
         if ui.checkbox(&mut path, "Motion path  (P)").changed() {
@@ -418,6 +444,9 @@ fn shortcuts(
         if i.consume_key(ctrl, Key::Q) {
             out.push(Command::Quit);
         }
+        if i.consume_key(ctrl | Modifiers::ALT, Key::C) {
+            out.push(Command::Edit(Edit::CameraToView));
+        }
         if i.consume_key(shift, Key::D)
             && let Some(n) = editor.selection().node
         {
@@ -444,6 +473,9 @@ fn shortcuts(
         }
         if key(Key::F) {
             out.push(Command::FrameScene);
+        }
+        if key(Key::C) {
+            out.push(Command::ToggleCameraView);
         }
         if key(Key::H) || key(Key::F1) {
             out.push(Command::ToggleHelp);

@@ -6,7 +6,7 @@
 use egui::{Align2, Color32, FontId, Key, PointerButton, Pos2, Rect, Sense, Stroke, Vec2};
 use glam::{Vec2 as V2, Vec3};
 
-use crate::app::editor::{Command, Edit, Editor, Space, Tool};
+use crate::app::editor::{CameraState, Command, Edit, Editor, Space, Tool, ViewCamera};
 use crate::app::gizmo::{Drag, Gizmo, Handle, HandleShape, Outline, ScreenView};
 use crate::pick::pick;
 
@@ -321,7 +321,7 @@ fn motion_path(
 
 /// Tool buttons over the top-left corner of the view.
 fn toolbar(ui: &mut egui::Ui, rect: Rect, editor: &Editor, out: &mut Vec<Command>) {
-    let bar = Rect::from_min_size(rect.min + Vec2::new(8.0, 8.0), Vec2::new(520.0, 28.0));
+    let bar = Rect::from_min_size(rect.min + Vec2::new(8.0, 8.0), Vec2::new(760.0, 28.0));
     let mut child = ui.new_child(egui::UiBuilder::new().max_rect(bar));
     egui::Frame::popup(child.style())
         .inner_margin(egui::Margin::symmetric(4, 2))
@@ -358,6 +358,8 @@ fn toolbar(ui: &mut egui::Ui, rect: Rect, editor: &Editor, out: &mut Vec<Command
                         Space::Parent => Space::Local,
                     }));
                 }
+                ui.separator();
+                camera_controls(ui, editor, out);
             });
         });
     if let Some(h) = editor.selection().hover {
@@ -370,4 +372,38 @@ fn toolbar(ui: &mut egui::Ui, rect: Rect, editor: &Editor, out: &mut Vec<Command
             Color32::from_gray(230),
         );
     }
+}
+
+/// The camera part of the toolbar: look through the document's camera or
+/// orbit freely, move the camera to the free view, and what the camera is.
+fn camera_controls(ui: &mut egui::Ui, editor: &Editor, out: &mut Vec<Command>) {
+    let through = matches!(editor.view().camera, ViewCamera::Stage);
+    if ui
+        .selectable_label(through, "Camera view")
+        .on_hover_text(
+            "C: look through the document's camera (what render draws), \
+             or orbit freely (dragging also leaves it)",
+        )
+        .clicked()
+    {
+        out.push(Command::ToggleCameraView);
+    }
+    if !through
+        && ui
+            .button("Camera to view")
+            .on_hover_text(
+                "Ctrl+Alt+C: put the document's camera where you look from now; \
+                 Keyframe it (K) keys it, auto-key keys it at once",
+            )
+            .clicked()
+    {
+        out.push(Command::Edit(Edit::CameraToView));
+    }
+    let (text, color) = match editor.camera_state() {
+        CameraState::Unkeyed => ("camera: unkeyed", Color32::from_rgb(255, 190, 90)),
+        CameraState::Keyed => ("camera: animated", Color32::from_rgb(120, 200, 255)),
+        CameraState::Still => ("camera: still", Color32::from_gray(200)),
+        CameraState::Framing => ("camera: framing the scene", Color32::from_gray(170)),
+    };
+    ui.label(egui::RichText::new(text).color(color));
 }
