@@ -419,7 +419,7 @@ fn build(file: FileV1) -> Result<Document, String> {
             .map_err(|e| e.to_string())?;
     }
     if let Some(length) = file.length {
-        if length <= timeline.last_frame() as u64 {
+        if length < timeline.min_length() as u64 {
             return Err(format!(
                 "length {length} ends before the keyframe at frame {}",
                 timeline.last_frame()

@@ -198,14 +198,22 @@ impl Timeline {
         Ok(())
     }
 
-    /// Number of frames: playback covers 0..length. Always past the last keyframe.
+    /// Number of frames: playback covers 0..length. At least 1, and at
+    /// least the last keyframe: a keyframe at frame `length` itself closes a
+    /// loop (playback wraps from `length − 1` onto frame 0, which it should
+    /// equal, so the loop has neither a hold nor a jump).
     pub fn length(&self) -> u32 {
         self.length
     }
 
-    /// Sets the length, but never below last keyframe + 1.
+    /// The shortest length the keyframes allow.
+    pub fn min_length(&self) -> u32 {
+        self.last_frame().max(1)
+    }
+
+    /// Sets the length, but never below [`Self::min_length`].
     pub fn set_length(&mut self, length: u32) {
-        self.length = length.max(self.last_frame() + 1);
+        self.length = length.max(self.min_length());
     }
 
     pub fn last_frame(&self) -> u32 {

@@ -1017,11 +1017,11 @@ impl Editor {
                 })
             }
             Edit::SetLength(length) => {
-                let min = self.doc().timeline.last_frame() + 1;
+                let min = self.doc().timeline.min_length();
                 if length < min {
                     Err(format!(
                         "the animation has a keyframe at frame {}: it is at least {min} frames long",
-                        min - 1
+                        self.doc().timeline.last_frame()
                     ))
                 } else {
                     self.history.edit(Some(MergeKey::Length), |s| {

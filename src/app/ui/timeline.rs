@@ -145,10 +145,13 @@ pub fn timeline(
         }
         ui.label("length");
         let mut length = editor.doc().timeline.length();
-        let min = editor.doc().timeline.last_frame() + 1;
+        let min = editor.doc().timeline.min_length();
         if ui
             .add(egui::DragValue::new(&mut length).range(min..=1_000_000))
-            .on_hover_text("Frames played: 0 to length − 1")
+            .on_hover_text(
+                "Frames played: 0 to length − 1. A keyframe at frame = length closes \
+                 a loop: playback wraps onto it, so make it equal frame 0.",
+            )
             .changed()
         {
             out.push(Command::Edit(Edit::SetLength(length)));
@@ -160,7 +163,8 @@ pub fn timeline(
 const PAD: f32 = 10.0;
 
 fn keyframe_strip(ui: &mut egui::Ui, editor: &Editor, st: &mut StripState, out: &mut Vec<Command>) {
-    let last = editor.last_frame().max(1) as f32;
+    // Up to frame `length`, where a keyframe closes a loop.
+    let last = editor.doc().timeline.length().max(1) as f32;
     let (rect, response) = ui.allocate_exact_size(
         Vec2::new(ui.available_width(), 44.0),
         Sense::click_and_drag(),
