@@ -18,8 +18,9 @@ layout(set = 0, binding = 0) uniform Frame {
     vec4 light_pos;     // xyz: point light in world space; w: 1 when shadows are on
     vec4 light_color;   // rgb: colour times intensity (linear); a: 1 to dither the output
     vec4 sky_zenith;    // rgb: sky colour straight up
-    vec4 sky_horizon;   // rgb: sky colour at the horizon (and the fog)
-    vec4 ground;        // rgb: colour below the horizon (hemisphere ambient from below)
+    vec4 sky_horizon;   // rgb: sky colour at the horizon (and the fog); w: 1 with a floor
+    vec4 ground;        // rgb: colour below the horizon (hemisphere ambient from below,
+                        // and the floor's); w: the floor's height
     vec4 fog;           // x, y: fog start and full distance from the eye; z: exposure; w: bloom
     vec4 time;          // x: shader time in seconds; y: 1 / shadow map size; zw: target size
     vec4 viewport;      // xy: where the view starts in the target, zw: its size, in pixels
@@ -31,3 +32,35 @@ layout(set = 0, binding = 1) uniform sampler3D noise_volume;
 
 // Depth from the point light (a spot shadow map aimed at the scene).
 layout(set = 0, binding = 2) uniform sampler2DShadow shadow_map;
+
+// How much of the point light reaches point p with normal n: the shadow map
+// with a 3x3 percentage-closer filter (each tap a 2x2 hardware compare). The
+// lookup point is pushed off the surface along its normal, in proportion to
+// the texel size and the grazing angle, which keeps acne away without the
+// detachment of a large constant bias. 1 where shadows are off or p is
+// outside the map.
+float light_visibility_at(vec3 p, vec3 n) {
+    if (frame.light_pos.w < 0.5) {
+        return 1.0;
+    }
+    vec3 l = normalize(frame.light_pos.xyz - p);
+    float texel = frame.time.y;
+    float grazing = 1.0 - max(dot(n, l), 0.0);
+    float dist = length(frame.light_pos.xyz - p);
+    vec4 s = frame.shadow * vec4(p + n * dist * texel * (1.5 + 3.0 * grazing), 1.0);
+    if (s.w <= 0.0) {
+        return 1.0;
+    }
+    s.xyz /= s.w;
+    vec2 uv = s.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || s.z > 1.0) {
+        return 1.0;
+    }
+    float sum = 0.0;
+    for (int y = -1; y <= 1; y++) {
+        for (int x = -1; x <= 1; x++) {
+            sum += texture(shadow_map, vec3(uv + vec2(x, y) * texel * 1.5, s.z));
+        }
+    }
+    return sum / 9.0;
+}

@@ -62,37 +62,9 @@ vec3 surface_normal() {
 vec3 to_light() { return normalize(frame.light_pos.xyz - v_world); }
 vec3 to_eye() { return normalize(frame.camera_pos.xyz - v_world); }
 
-// How much of the point light reaches this point: the shadow map with a
-// 3x3 percentage-closer filter (each tap a 2x2 hardware compare). The lookup
-// point is pushed off the surface along its normal, in proportion to the
-// texel size and the grazing angle, which keeps acne away without the
-// detachment of a large constant bias.
+// How much of the point light reaches this fragment (see light_visibility_at).
 float light_visibility() {
-    if (frame.light_pos.w < 0.5) {
-        return 1.0;
-    }
-    vec3 n = surface_normal();
-    vec3 l = to_light();
-    float texel = frame.time.y;
-    float grazing = 1.0 - max(dot(n, l), 0.0);
-    float dist = length(frame.light_pos.xyz - v_world);
-    vec3 p = v_world + n * dist * texel * (1.5 + 3.0 * grazing);
-    vec4 s = frame.shadow * vec4(p, 1.0);
-    if (s.w <= 0.0) {
-        return 1.0;
-    }
-    s.xyz /= s.w;
-    vec2 uv = s.xy * 0.5 + 0.5;
-    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || s.z > 1.0) {
-        return 1.0;
-    }
-    float sum = 0.0;
-    for (int y = -1; y <= 1; y++) {
-        for (int x = -1; x <= 1; x++) {
-            sum += texture(shadow_map, vec3(uv + vec2(x, y) * texel * 1.5, s.z));
-        }
-    }
-    return sum / 9.0;
+    return light_visibility_at(v_world, surface_normal());
 }
 
 // Hemisphere ambient: the sky's colour from above, the ground's from below.

@@ -186,6 +186,7 @@ impl Stage {
                 zenith: sky.zenith.into(),
                 horizon: sky.horizon.into(),
                 ground: sky.ground.into(),
+                floor: sky.floor.then_some(bounds.0.y),
             },
         }
     }

@@ -81,6 +81,18 @@ pub struct SkySpec {
     pub horizon: [f32; 3],
     #[serde(default = "SkySpec::default_ground")]
     pub ground: [f32; 3],
+    /// An endless floor in the ground's colour under the scene's lowest
+    /// point, which takes shadows and fades into the horizon.
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    pub floor: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_yes(v: &bool) -> bool {
+    *v
 }
 
 impl SkySpec {
@@ -104,6 +116,7 @@ impl Default for SkySpec {
             zenith: SkySpec::default_zenith(),
             horizon: SkySpec::default_horizon(),
             ground: SkySpec::default_ground(),
+            floor: true,
         }
     }
 }

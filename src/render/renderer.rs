@@ -61,12 +61,14 @@ pub struct Light {
     pub color: Vec3,
 }
 
-/// The sky's colours (linear): straight up, at the horizon, below it.
+/// The sky's colours (linear): straight up, at the horizon, below it; and
+/// the height of an endless floor in the ground's colour, if there is one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sky {
     pub zenith: Vec3,
     pub horizon: Vec3,
     pub ground: Vec3,
+    pub floor: Option<f32>,
 }
 
 /// Everything one frame needs besides the target.
@@ -761,8 +763,16 @@ impl Renderer {
                 .extend(if self.settings.dither { 1.0 } else { 0.0 })
                 .into(),
             sky_zenith: frame.sky.zenith.extend(1.0).into(),
-            sky_horizon: frame.sky.horizon.extend(1.0).into(),
-            ground: frame.sky.ground.extend(1.0).into(),
+            sky_horizon: frame
+                .sky
+                .horizon
+                .extend(if frame.sky.floor.is_some() { 1.0 } else { 0.0 })
+                .into(),
+            ground: frame
+                .sky
+                .ground
+                .extend(frame.sky.floor.unwrap_or(0.0))
+                .into(),
             fog: if self.settings.sky {
                 fog
             } else {

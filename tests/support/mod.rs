@@ -93,6 +93,7 @@ pub const DIM: Sky = Sky {
     zenith: Vec3::splat(0.15),
     horizon: Vec3::splat(0.15),
     ground: Vec3::splat(0.15),
+    floor: None,
 };
 
 /// A frame through the front camera, a white light at `light`, a dim even
