@@ -3,11 +3,11 @@
 //! Layers, in the direction data flows:
 //! - [`anim`]: scene tree, keyframes, interpolation, poses, the file format
 //!   (pure Rust, no Vulkan);
-//! - [`material`]: the shapes and shaders a mesh can have, shared by both sides.
+//! - [`material`]: the shapes and shaders a mesh can have, shared by both sides;
+//! - [`sink`]: where rendered frames go (PNG frames, video, GIF).
 
 pub mod anim;
 pub mod app;
-pub mod capture;
 pub mod cli;
 pub mod framer;
 pub mod fsx;
@@ -15,4 +15,5 @@ pub mod geometry;
 pub mod material;
 pub mod pick;
 pub mod render;
+pub mod sink;
 pub mod stage;

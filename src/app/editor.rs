@@ -15,8 +15,8 @@ use super::history::{History, MergeKey, Snapshot};
 use crate::anim::{
     Document, EditNode, Interpolation, Mesh, Overrides, Pose, Source, Transform, TreeEdit, file,
 };
-use crate::capture::frame_path;
 use crate::material::{Material, Shader, Shape};
+use crate::sink::{Target, frame_path};
 use crate::stage::{Camera, Orbit, Stage};
 
 /// A change of the document: undoable, one step per edit or per gesture.
@@ -95,7 +95,10 @@ pub enum Command {
     /// Edits at the current frame become a keyframe at once.
     SetAutoKey(bool),
     SetCapture(bool),
+    /// Capture into this folder (PNG frames, or the video by its name).
     SetCaptureDir(PathBuf),
+    /// Capture to PNG frames or to a video file.
+    SetCaptureTo(Target),
     Select(Option<usize>),
     /// The node under the cursor, for highlighting.
     Hover(Option<usize>),
@@ -190,7 +193,8 @@ pub struct Playback {
 pub struct Capture {
     /// "Capture to file" is checked.
     pub enabled: bool,
-    pub dir: PathBuf,
+    /// PNG frames into a folder, or one video file.
+    pub target: Target,
     /// Playing with capture on: frames advance one per tick and shader time
     /// is frame / fps.
     pub capturing: bool,
@@ -265,7 +269,7 @@ impl Editor {
             },
             capture: Capture {
                 enabled: false,
-                dir: PathBuf::from("capture"),
+                target: Target::Frames(PathBuf::from("capture")),
                 capturing: false,
                 captured_current: false,
             },
@@ -374,9 +378,9 @@ impl Editor {
         }
     }
 
-    /// Where a captured frame goes.
+    /// Where a captured frame goes, when capturing PNG frames.
     pub fn capture_path(&self, frame: u32) -> PathBuf {
-        frame_path(&self.capture.dir, frame)
+        frame_path(self.capture.target.folder(), frame)
     }
 
     /// The selected node and its material, when it has a mesh.
@@ -470,9 +474,9 @@ impl Editor {
             if self.capture.captured_current {
                 if self.playback.frame >= self.last_frame() {
                     self.stop();
-                    let dir = self.capture.dir.display().to_string();
+                    let to = self.capture.target.to_string();
                     let frame = self.playback.frame;
-                    self.say(format!("captured up to frame {frame} into {dir}"));
+                    self.say(format!("captured up to frame {frame} into {to}"));
                     return None;
                 }
                 self.go_to(self.playback.frame + 1);
@@ -572,10 +576,10 @@ impl Editor {
                     self.capture.capturing = self.capture.enabled;
                     self.capture.captured_current = false;
                     if self.capture.capturing
-                        && let Err(e) = std::fs::create_dir_all(&self.capture.dir)
+                        && let Err(e) = std::fs::create_dir_all(self.capture.target.folder())
                     {
                         self.stop();
-                        let dir = self.capture.dir.display();
+                        let dir = self.capture.target.folder().display();
                         self.fail(format!("cannot capture into {dir}: {e}"));
                     }
                 }
@@ -590,7 +594,14 @@ impl Editor {
                     self.capture.capturing = false;
                 }
             }
-            Command::SetCaptureDir(d) => self.capture.dir = d,
+            // Not while capturing: the frames so far went to the old target.
+            Command::SetCaptureDir(d) if !self.capture.capturing => {
+                self.capture.target = self.capture.target.in_folder(&d)
+            }
+            Command::SetCaptureTo(t) if !self.capture.capturing => self.capture.target = t,
+            Command::SetCaptureDir(_) | Command::SetCaptureTo(_) => {
+                self.say("the capture goes on where it started: stop it first")
+            }
             Command::Select(n) => {
                 self.selection.node = n.filter(|&i| i < self.doc().timeline.scene().len())
             }
@@ -698,7 +709,7 @@ impl Editor {
                     self.playback.auto_key,
                 );
                 let (tool, space) = (self.view.tool, self.view.space);
-                let dir = self.capture.dir.clone();
+                let target = self.capture.target.clone();
                 let was_armed = self.capture.enabled;
                 *self = Editor::new(doc, Some(path.to_path_buf()), aspect);
                 self.playback.mode = mode;
@@ -708,7 +719,7 @@ impl Editor {
                 self.view.space = space;
                 // Capture is disarmed: the next Play must not write the new
                 // scene over the old one's frames.
-                self.capture.dir = dir;
+                self.capture.target = target;
                 let mut said = format!("opened {}", path.display());
                 if was_armed {
                     said.push_str(" (Capture to file is off again)");

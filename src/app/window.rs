@@ -19,10 +19,10 @@ use super::editor::{Command, Editor};
 use super::ui::{PanelState, panel};
 use crate::anim::Document;
 use crate::anim::Interpolation;
-use crate::capture::FrameWriter;
 use crate::framer::{Framer, Marks};
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, Reports, WindowHandles};
+use crate::sink::{FrameSink, Spec, Target};
 
 /// How the window starts, and what it does by itself (for tests and measurements).
 #[derive(Clone, Debug, Default)]
@@ -40,7 +40,8 @@ pub struct PlayOptions {
     pub resizes: Vec<(u32, u32)>,
     /// Save the last presented frame, panel included, as a PNG.
     pub screenshot: Option<PathBuf>,
-    /// Turn "Capture to file" on, into this folder.
+    /// Turn "Capture to file" on: PNG frames into this folder, or a video
+    /// when it ends in .mp4, .webm or .gif.
     pub capture: Option<PathBuf>,
     /// Open this file through File > Open once the window is up.
     pub open: Option<PathBuf>,
@@ -74,7 +75,7 @@ struct App {
     window: Option<Arc<Window>>,
     gpu: Option<WindowRenderer>,
     framer: Framer,
-    writer: Option<FrameWriter>,
+    sink: Option<Box<dyn FrameSink>>,
     last: Instant,
     minimized: bool,
     started: Option<Instant>,
@@ -113,7 +114,7 @@ pub fn run(
         window: None,
         gpu: None,
         framer,
-        writer: None,
+        sink: None,
         last: Instant::now(),
         minimized: false,
         started: None,
@@ -176,8 +177,9 @@ impl App {
             self.editor.apply(Command::Open(path));
         }
         // After --open, which disarms capture as File > Open does.
-        if let Some(dir) = self.opts.capture.clone() {
-            self.editor.apply(Command::SetCaptureDir(dir));
+        if let Some(path) = &self.opts.capture {
+            self.editor
+                .apply(Command::SetCaptureTo(Target::guess(path)));
             self.editor.apply(Command::SetCapture(true));
         }
         if let Some(name) = &self.opts.select {
@@ -211,7 +213,7 @@ impl App {
     }
 
     fn finish_capture(&mut self) -> Result<()> {
-        let Some(writer) = self.writer.take() else {
+        let Some(mut sink) = self.sink.take() else {
             return Ok(());
         };
         if let Some(gpu) = self.gpu.as_mut() {
@@ -219,19 +221,16 @@ impl App {
             let mut failed = None;
             gpu.flush_capture(&mut |tag, px| {
                 if failed.is_none() {
-                    failed = writer.write(tag as u32, w, h, px).err();
+                    failed = sink.write(tag as u32, w, h, px).err();
                 }
             })?;
             gpu.stop_capture();
             if let Some(e) = failed {
-                return Err(anyhow!(e));
+                return Err(e.into());
             }
         }
-        let n = writer.finish().map_err(|e| anyhow!(e))?;
-        eprintln!(
-            "captured {n} frames into {}",
-            self.editor.capture().dir.display()
-        );
+        let written = sink.finish()?;
+        eprintln!("captured {written}");
         Ok(())
     }
 
@@ -328,10 +327,8 @@ impl App {
             self.textures.clear(); // uploaded
         }
 
-        if let (Some(frame), Some(writer)) = (capture_frame, self.writer.as_ref()) {
-            let extent = gpu
-                .capture_extent()
-                .expect("capture started with the writer");
+        if let (Some(frame), Some(sink)) = (capture_frame, self.sink.as_mut()) {
+            let extent = gpu.capture_extent().expect("capture started with the sink");
             let aspect = extent.width as f32 / extent.height as f32;
             let camera = self.editor.camera_for(aspect);
             // The picture without the editor's marks, as `render` has it.
@@ -339,14 +336,14 @@ impl App {
             let mut failed = None;
             gpu.capture(&params, frame as u64, &mut |tag, px| {
                 if failed.is_none() {
-                    failed = writer
+                    failed = sink
                         .write(tag as u32, extent.width, extent.height, px)
                         .err();
                 }
             })?;
             if let Some(e) = failed {
                 self.editor.apply(Command::Stop);
-                return Err(anyhow!(e));
+                return Err(e.into());
             }
         }
 
@@ -358,7 +355,7 @@ impl App {
             self.write_report()?;
         }
         if let (Some((w, h, px)), Some(path)) = (drawn.screenshot, &self.opts.screenshot) {
-            save_png(path, w, h, &px)?;
+            crate::sink::write_png(path, w, h, &px).context("writing the screenshot")?;
         }
         if last_frame && drawn.presented {
             if let Some(path) = self.opts.save_as.clone() {
@@ -369,23 +366,27 @@ impl App {
         Ok(())
     }
 
-    /// Starts or finishes the capture target and writer as the editor starts
+    /// Starts or finishes the capture target and sink as the editor starts
     /// or stops capturing.
     fn sync_capture(&mut self, extent: vk::Extent2D) -> Result<()> {
-        if self.editor.capture().capturing && self.writer.is_none() {
+        if self.editor.capture().capturing && self.sink.is_none() {
             let gpu = self.gpu.as_mut().expect("started");
-            let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-            match FrameWriter::new(&self.editor.capture().dir, threads) {
-                Ok(w) => {
+            let spec = Spec {
+                width: extent.width,
+                height: extent.height,
+                fps: self.editor.doc().timeline.fps(),
+            };
+            match self.editor.capture().target.open(spec) {
+                Ok(sink) => {
                     gpu.start_capture(extent.width, extent.height)?;
-                    self.writer = Some(w);
+                    self.sink = Some(sink);
                 }
                 Err(e) => {
                     self.editor.apply(Command::Stop);
                     eprintln!("inbetween: {e}");
                 }
             }
-        } else if !self.editor.capture().capturing && self.writer.is_some() {
+        } else if !self.editor.capture().capturing && self.sink.is_some() {
             self.finish_capture()?;
         }
         Ok(())
@@ -443,17 +444,6 @@ impl App {
         }
     }
 }
-
-fn save_png(path: &std::path::Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
-    crate::fsx::write_atomically(path, |f| {
-        image::codecs::png::PngEncoder::new(std::io::BufWriter::new(f))
-            .write_image(rgba, w, h, image::ExtendedColorType::Rgba8)
-            .map_err(std::io::Error::other)
-    })
-    .with_context(|| format!("writing the screenshot {}", path.display()))
-}
-
-use image::ImageEncoder as _;
 
 impl ApplicationHandler for App {
     fn resumed(&mut self, el: &ActiveEventLoop) {

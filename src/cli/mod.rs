@@ -14,6 +14,8 @@ mod generate;
 mod play;
 pub mod render;
 mod sample;
+pub mod shard;
+pub mod stitch;
 
 /// The demo embedded in the binary: used when no FILE is given.
 pub const DEMO: &str = include_str!("../../assets/robot-arm.json");
@@ -41,8 +43,10 @@ pub enum Command {
     Play(play::PlayArgs),
     /// Print the interpolated scene at some frames as JSON.
     Sample(sample::SampleArgs),
-    /// Render frames headless (no window) to PNG files.
+    /// Render frames headless (no window) to PNG files or a video.
     Render(render::RenderArgs),
+    /// Join a folder of rendered frames (of all shards) into a video.
+    Stitch(stitch::StitchArgs),
     /// Write a big generated scene (a grid of jointed arms) to try scale with.
     Generate(generate::GenerateArgs),
 }
@@ -122,6 +126,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Sample(args)) => sample::run(args),
         Some(Command::Render(args)) => render::run(args),
+        Some(Command::Stitch(args)) => stitch::run(args),
         Some(Command::Play(args)) => play::run(args),
         Some(Command::Generate(args)) => generate::run(args),
         None => play::run(cli.play),

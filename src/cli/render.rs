@@ -1,18 +1,21 @@
-//! `inbetween render`: headless frame dumps to PNG.
+//! `inbetween render`: headless frames to PNG files or to one video, a slice
+//! of them on a render farm, resumable.
 
 use std::cell::RefCell;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context as _, Result, bail};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::shard::{self, Shard};
+use super::stitch::Manifest;
 use super::{FileArg, FrameRange, InterpArg};
-use crate::capture::{FrameWriter, frame_path};
 use crate::framer::Framer;
 use crate::render::ContextOptions;
 use crate::render::headless::Headless;
+use crate::sink::{FrameSink, SinkError, Spec, Target, frame_path, png};
 use crate::stage::Stage;
 
 /// Frames in flight: rendering frame n while n-1 and n-2 are read back.
@@ -62,6 +65,15 @@ impl std::str::FromStr for Size {
 }
 
 #[derive(Args, Debug)]
+#[command(group = clap::ArgGroup::new("output").required(true).args(["out", "video", "no_write"]))]
+#[command(after_long_help = "\
+Render farm: --shard K/N renders the K-th (from 0) of N contiguous slices of the \
+frame range, balanced to within one frame (slice k of C frames starts at \
+floor(k*C/N)). Without --shard, a Slurm array task takes its slice from \
+SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (or SLURM_ARRAY_TASK_MIN/MAX), and \
+a Kubernetes Indexed Job from JOB_COMPLETION_INDEX with --shards N. Every shard \
+writes into the same --out folder; `inbetween stitch DIR --video OUT.mp4` joins \
+them. Examples: deploy/slurm/render-array.sh, deploy/k8s/render-indexed-job.yaml.")]
 pub struct RenderArgs {
     #[command(flatten)]
     pub file: FileArg,
@@ -73,31 +85,109 @@ pub struct RenderArgs {
     pub size: Size,
     /// Folder for frame_NNNNN.png files (created if missing).
     #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
+    pub out: Option<PathBuf>,
+    /// One video file instead: .mp4 (H.264, through ffmpeg), .webm (VP9,
+    /// through ffmpeg) or .gif (no ffmpeg), at the animation's fps.
+    #[arg(long, value_name = "FILE")]
+    pub video: Option<PathBuf>,
     /// Interpolation for translation and scale.
     #[arg(long, value_enum, default_value = "linear")]
     pub interp: InterpArg,
+    /// Render only slice K of N of the frames (K from 0, contiguous, balanced).
+    #[arg(long, value_name = "K/N", conflicts_with = "shards")]
+    pub shard: Option<Shard>,
+    /// The number of slices when the slice index comes from the environment
+    /// (JOB_COMPLETION_INDEX of a Kubernetes Indexed Job).
+    #[arg(long, value_name = "N")]
+    pub shards: Option<u32>,
+    /// Skip frames whose frame_NNNNN.png is already there (a present frame is
+    /// complete: frames are written under a temporary name and renamed).
+    #[arg(long, requires = "out")]
+    pub resume: bool,
     #[command(flatten)]
     pub gpu: GpuArgs,
-    /// Render only, without encoding or writing PNGs (to measure the renderer).
+    /// Render only, without encoding or writing anything (to measure the renderer).
     #[arg(long, hide = true)]
     pub no_write: bool,
+}
+
+/// The progress bar of `render` and `stitch`.
+pub fn progress_bar(len: u64, message: String) -> ProgressBar {
+    let bar = ProgressBar::new(len).with_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} frames {per_sec} {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_message(message);
+    bar
 }
 
 pub fn run(args: RenderArgs) -> Result<()> {
     let anim = args.file.load()?;
     let tl = &anim.timeline;
-    let range = args.frames.unwrap_or(FrameRange {
+    let whole = args.frames.unwrap_or(FrameRange {
         first: 0,
         last: tl.length() - 1,
     });
     let Size { width, height } = args.size;
-    let writer = if args.no_write {
-        None
-    } else {
-        let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-        Some(FrameWriter::new(&args.out, threads).map_err(anyhow::Error::msg)?)
+    let spec = Spec {
+        width,
+        height,
+        fps: tl.fps(),
     };
+    let target = match (&args.out, &args.video) {
+        (Some(dir), _) => Some(Target::Frames(dir.clone())),
+        (None, Some(file)) => Some(Target::video(file)?),
+        (None, None) => None, // --no-write
+    };
+
+    let choice = shard::choose(args.shard, args.shards, |k| std::env::var(k).ok())?;
+    let range = match &choice {
+        Some(c) => {
+            if let Some(Target::Video(..)) = target {
+                bail!(
+                    "{} asks for a slice of the frames, but --video writes one file of them all: \
+                     render the slices as PNG frames with --out DIR, then join them with \
+                     `inbetween stitch DIR --video FILE` (or unset the variable)",
+                    c.from
+                );
+            }
+            let slice = c.shard.slice(whole.first, whole.last);
+            let said = match slice {
+                Some((a, b)) => format!("frames {a}..{b}"),
+                None => "no frames (there are more slices than frames)".into(),
+            };
+            eprintln!(
+                "shard {} ({}): {said} of {}..{}",
+                c.shard, c.from, whole.first, whole.last
+            );
+            slice.map(|(first, last)| FrameRange { first, last })
+        }
+        None => Some(whole),
+    };
+
+    let mut sink: Option<Box<dyn FrameSink>> = match &target {
+        Some(t) => Some(t.open(spec)?),
+        None => None,
+    };
+    // Which frames to render: on --resume, those not already there.
+    let mut todo: Vec<u32> = range.map(|r| r.frames().collect()).unwrap_or_default();
+    if let Some(Target::Frames(dir)) = &target {
+        Manifest::new(whole, spec, args.interp).record(dir, args.resume)?;
+        if args.resume {
+            let before = todo.len();
+            todo = remove_leftovers_and_keep_missing(dir, &todo)?;
+            eprintln!(
+                "resuming: {} of {} frames are there already, {} to render",
+                before - todo.len(),
+                before,
+                todo.len()
+            );
+        }
+    }
+
     let started = Instant::now();
     let mut gpu = Headless::new(&args.gpu.options(), width, height, FRAMES_IN_FLIGHT)?;
     let reports = gpu.reports();
@@ -105,25 +195,16 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let stage = Stage::for_document(&anim);
     let aspect = width as f32 / height as f32;
     let mut framer = Framer::new();
-    let bar = ProgressBar::new(range.count()).with_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} frames {per_sec} {msg}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar.set_message(gpu.ctx.device_name.clone());
-    let write_error: RefCell<Option<String>> = RefCell::new(None);
+    let bar = progress_bar(todo.len() as u64, gpu.ctx.device_name.clone());
+    let write_error: RefCell<Option<SinkError>> = RefCell::new(None);
     let mut done = |tag: u64, pixels: &[u8]| {
-        if let Some(w) = &writer {
-            let mut failed = write_error.borrow_mut();
-            if failed.is_none() {
-                *failed = w.write(tag as u32, width, height, pixels).err();
-            }
+        let mut failed = write_error.borrow_mut();
+        if let (Some(s), None) = (sink.as_mut(), &*failed) {
+            *failed = s.write(tag as u32, width, height, pixels).err();
         }
         bar.inc(1);
     };
-    for frame in range.frames() {
+    for &frame in &todo {
         let params = framer.at(tl, &stage, frame, args.interp.into(), aspect);
         gpu.render(&params, frame as u64, &mut done)?;
         if write_error.borrow().is_some() {
@@ -133,36 +214,51 @@ pub fn run(args: RenderArgs) -> Result<()> {
     gpu.flush(&mut done)?;
     drop(gpu); // destroys everything; leak reports arrive here
     bar.finish_and_clear();
-    let elapsed = started.elapsed();
     if let Some(e) = write_error.into_inner() {
-        bail!(e);
+        return Err(e.into()); // dropping the sink removes what it started
     }
-    let written = match writer {
-        Some(w) => w.finish().map_err(anyhow::Error::msg)?,
-        None => 0,
-    };
+    let written = sink.map(|s| s.finish()).transpose()?;
+    let elapsed = started.elapsed();
     if args.gpu.validate && reports.total() > 0 {
         bail!("validation: {}", reports.summary());
     }
     let secs = elapsed.as_secs_f64();
-    if args.no_write {
-        eprintln!(
-            "rendered {} frames at {width}x{height} in {secs:.2} s ({:.1} frames/s), nothing written",
-            range.count(),
-            range.count() as f64 / secs
-        );
-    } else {
-        eprintln!(
-            "wrote {written} frames at {width}x{height} to {} ({} .. {}) in {secs:.2} s ({:.1} frames/s)",
-            args.out.display(),
-            frame_path(&args.out, range.first).display(),
-            frame_path(&args.out, range.last)
-                .file_name()
-                .unwrap_or_default()
-                .to_string_lossy(),
-            written as f64 / secs
-        );
+    let rate = todo.len() as f64 / secs;
+    match written {
+        None => eprintln!(
+            "rendered {} frames at {width}x{height} in {secs:.2} s ({rate:.1} frames/s), nothing written",
+            todo.len(),
+        ),
+        Some(w) => eprintln!("wrote {w} in {secs:.2} s ({rate:.1} frames/s)"),
     }
     let _ = std::io::Write::flush(&mut std::io::stderr()).context("stderr");
     Ok(())
+}
+
+/// For --resume: the frames of `todo` without a `frame_NNNNN.png` in `dir`.
+/// Also removes the temporary files a killed run left for those frames
+/// (only those: other shards may be writing theirs into the same folder).
+fn remove_leftovers_and_keep_missing(dir: &Path, todo: &[u32]) -> Result<Vec<u32>> {
+    let (Some(&lo), Some(&hi)) = (todo.first(), todo.last()) else {
+        return Ok(Vec::new());
+    };
+    let entries = std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        // `.frame_00042.png.tmp-PID`, as fsx::write_atomically names them.
+        let leftover = name
+            .strip_prefix('.')
+            .and_then(|n| n.split_once(".tmp-"))
+            .and_then(|(frame, _)| png::frame_number(frame));
+        if let Some(f) = leftover
+            && (lo..=hi).contains(&f)
+        {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+    Ok(todo
+        .iter()
+        .copied()
+        .filter(|&f| !frame_path(dir, f).exists())
+        .collect())
 }

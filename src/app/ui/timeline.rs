@@ -10,6 +10,7 @@ use egui::{Align2, Color32, FontId, PointerButton, Pos2, Sense, Stroke, Vec2};
 use super::Purpose;
 use crate::anim::Interpolation;
 use crate::app::editor::{Command, Edit, Editor};
+use crate::sink::VideoFormat;
 
 /// The strip's view of time, and a keyframe being dragged.
 #[derive(Default)]
@@ -99,16 +100,17 @@ pub fn timeline(
         }
         ui.separator();
         let mut capture = editor.capture().enabled;
+        let target = &editor.capture().target;
         if ui
             .checkbox(&mut capture, "Capture to file")
             .on_hover_text(format!(
-                "While playing, write every frame the view shows to {}/frame_NNNNN.png",
-                editor.capture().dir.display()
+                "While playing, write every frame the view shows to {target}"
             ))
             .changed()
         {
             out.push(Command::SetCapture(capture));
         }
+        capture_format(ui, editor, out);
         if ui.button("Folder…").clicked() {
             *open_dialog = Some(Purpose::CaptureDir);
         }
@@ -353,5 +355,25 @@ fn keyframe_strip(ui: &mut egui::Ui, editor: &Editor, st: &mut StripState, out: 
         None => {
             ui.label("Right-click a keyframe diamond");
         }
+    });
+}
+
+/// Beside "Capture to file": PNG frames or a video file, in the same folder.
+fn capture_format(ui: &mut egui::Ui, editor: &Editor, out: &mut Vec<Command>) {
+    let capture = editor.capture();
+    let name = |f: Option<VideoFormat>| f.map_or("PNG frames", VideoFormat::label);
+    let now = capture.target.format();
+    ui.add_enabled_ui(!capture.capturing, |ui| {
+        egui::ComboBox::from_id_salt("capture format")
+            .selected_text(name(now))
+            .show_ui(ui, |ui| {
+                for f in std::iter::once(None).chain(VideoFormat::ALL.map(Some)) {
+                    if ui.selectable_label(now == f, name(f)).clicked() && now != f {
+                        out.push(Command::SetCaptureTo(capture.target.with_format(f)));
+                    }
+                }
+            })
+            .response
+            .on_hover_text("PNG frames (frame_NNNNN.png), or one video: MP4 and WebM through ffmpeg, GIF without");
     });
 }
