@@ -102,7 +102,7 @@ pub struct RenderArgs {
     pub shards: Option<u32>,
     /// Skip frames whose frame_NNNNN.png is already there (a present frame is
     /// complete: frames are written under a temporary name and renamed).
-    #[arg(long, requires = "out")]
+    #[arg(long)]
     pub resume: bool,
     #[command(flatten)]
     pub gpu: GpuArgs,
@@ -137,6 +137,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
         height,
         fps: tl.fps(),
     };
+    if args.resume && args.out.is_none() {
+        bail!("--resume skips the frames already in --out DIR: it needs --out");
+    }
     let target = match (&args.out, &args.video) {
         (Some(dir), _) => Some(Target::Frames(dir.clone())),
         (None, Some(file)) => Some(Target::video(file)?),
