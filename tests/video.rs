@@ -379,6 +379,14 @@ fn a_killed_encode_leaves_no_file_that_looks_complete() {
         names.iter().all(|n| n.starts_with(".demo.mp4.tmp-")),
         "{names:?}"
     );
+    // The next render of the same file tidies up what the killed one left.
+    render(
+        None,
+        "0..1",
+        "64x36",
+        &["--video", &video.display().to_string()],
+    );
+    assert_eq!(names_in(&dir), ["demo.mp4"]);
 }
 
 #[test]

@@ -161,8 +161,16 @@ impl Target {
                 let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
                 Ok(Box::new(PngSequence::new(dir, threads)?))
             }
-            Target::Video(path, VideoFormat::Gif) => Ok(Box::new(gif::GifFile::new(path, spec)?)),
-            Target::Video(path, f) => Ok(Box::new(video::Ffmpeg::new(path, *f, spec)?)),
+            Target::Video(path, VideoFormat::Gif) => {
+                let sink = gif::GifFile::new(path, spec)?;
+                remove_leftovers(path);
+                Ok(Box::new(sink))
+            }
+            Target::Video(path, f) => {
+                let sink = video::Ffmpeg::new(path, *f, spec)?;
+                remove_leftovers(path);
+                Ok(Box::new(sink))
+            }
         }
     }
 }
@@ -331,4 +339,34 @@ fn check_frame(
 fn temp_path(path: &Path) -> PathBuf {
     let name = path.file_name().unwrap_or_default().to_string_lossy();
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+/// Removes what killed runs left while writing `path` (a Ctrl+C lets
+/// ffmpeg close its temporary file, under its temporary name): those of
+/// processes that no longer run, so a render writing the same file right
+/// now keeps its own.
+fn remove_leftovers(path: &Path) {
+    let (Some(dir), Some(name)) = (path.parent(), path.file_name()) else {
+        return;
+    };
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let prefix = format!(".{}.tmp-", name.to_string_lossy());
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let pid = file
+            .strip_prefix(&prefix)
+            .and_then(|p| p.parse::<u32>().ok());
+        if let Some(pid) = pid
+            && !Path::new(&format!("/proc/{pid}")).exists()
+        {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
