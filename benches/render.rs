@@ -4,8 +4,6 @@
 //! - demo at 1280x720: frames per second of rendering (three frames in flight);
 //! - the same geometry with every mesh on fire, and on the default shader;
 //! - frame dumps at 640x360 and 1280x720: render + PNG against render only;
-//! - video of the demo at 1280x720: render + MP4 / WebM / GIF against render
-//!   only, in frames per second (`cargo bench --bench render -- video`);
 //! - 1,000 nodes: CPU time to record and submit one frame's draws;
 //! - start-up: instance, device, meshes, noise volume, pipelines, first frame;
 //!   and the noise volume on its own.
@@ -14,7 +12,7 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::Document;
 use inbetween::anim::file;
@@ -24,7 +22,7 @@ use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;
-use inbetween::sink::{FrameSink, Spec, Target};
+use inbetween::sink::{Spec, Target};
 use inbetween::stage::Stage;
 
 const IN_FLIGHT: usize = 3;
@@ -70,9 +68,7 @@ fn bench_frames(
     mut on_frame: impl FnMut(u64, &[u8]),
 ) {
     let mut g = c.benchmark_group(group);
-    g.sample_size(20)
-        .measurement_time(Duration::from_secs(8))
-        .throughput(Throughput::Elements(1)); // frames/s
+    g.sample_size(20).measurement_time(Duration::from_secs(8));
     let mut gpu = gpu(size.0, size.1);
     let stage = Stage::for_document(anim);
     let aspect = size.0 as f32 / size.1 as f32;
@@ -133,31 +129,6 @@ fn dumps(c: &mut Criterion) {
             sink.write(tag as u32, w, h, px).unwrap();
         });
         sink.finish().unwrap();
-    }
-}
-
-/// What `render --video` does, per frame: render only, then into MP4 and
-/// WebM (ffmpeg runs beside rendering). GIF is slower than both: its
-/// figure comes from `render --video demo.gif`, see docs/output.md.
-fn video(c: &mut Criterion) {
-    let anim = demo();
-    let (w, h) = (1280, 720);
-    let group = format!("video {w}x{h}");
-    bench_frames(c, &group, "render only", &anim, (w, h), |_, _| {});
-    for ext in ["mp4", "webm"] {
-        let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("bench-video.{ext}"));
-        let spec = Spec {
-            width: w,
-            height: h,
-            fps: anim.timeline.fps(),
-        };
-        let mut sink: Box<dyn FrameSink> = Target::video(&path).unwrap().open(spec).unwrap();
-        let name = format!("render + {ext}");
-        bench_frames(c, &group, &name, &anim, (w, h), |tag, px| {
-            sink.write(tag as u32, w, h, px).unwrap();
-        });
-        let written = sink.finish().unwrap();
-        eprintln!("{name}: wrote {written}");
     }
 }
 
@@ -251,5 +222,5 @@ fn startup(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, startup, record, rendering, dumps, video);
+criterion_group!(benches, startup, record, rendering, dumps);
 criterion_main!(benches);

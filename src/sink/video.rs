@@ -14,13 +14,15 @@ use std::thread::JoinHandle;
 
 use super::{FrameSink, SinkError, Spec, Target, VideoFormat, Written, check_frame, temp_path};
 
-/// H.264's constant rate factor. Frame 30 of the demo at 1280x720 decodes
-/// at 37.5 dB PSNR against its PNG (the tests ask >= 35); yuv420p itself,
-/// at CRF 0, reaches 38.9 dB, so a lower CRF buys little but size.
-const H264_CRF: &str = "20";
-/// Fast enough to keep up with rendering on two cores; slower presets give
-/// files about 10% smaller at this CRF for twice the encoding time.
-const H264_PRESET: &str = "veryfast";
+/// H.264: the fastest preset, so that encoding keeps up with rendering on
+/// two cores (`cargo bench --bench video`: about 0.85x the render-only rate,
+/// against 0.7x with `veryfast`), at a CRF that makes up for its simpler
+/// coding: frames of the demo at 1280x720 decode at 38.3 dB PSNR against
+/// their PNGs (yuv420p itself allows 38.9), and the file is about 3.4
+/// Mbit/s, where `veryfast` at CRF 20 gives 1.0 Mbit/s and 37.5 dB for
+/// twice the encoding time. See docs/output.md for the measurements.
+const H264_PRESET: &str = "ultrafast";
+const H264_CRF: &str = "23";
 /// VP9 in realtime mode: libvpx's "good" deadline is several times slower
 /// than the renderer.
 const VP9_CRF: &str = "32";
