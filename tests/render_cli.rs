@@ -52,9 +52,15 @@ fn render_writes_numbered_pngs_of_the_requested_size() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
+    // and frames.json, which tells `inbetween stitch` what the folder holds
     assert_eq!(
         names,
-        ["frame_00003.png", "frame_00004.png", "frame_00005.png"]
+        [
+            "frame_00003.png",
+            "frame_00004.png",
+            "frame_00005.png",
+            "frames.json"
+        ]
     );
     let img = load_png(&out.join("frame_00004.png"));
     assert_eq!(img.dimensions(), (160, 90));
