@@ -94,6 +94,14 @@ fn the_editor_captures_to_the_target_chosen_and_keeps_it_across_open() {
         e.capture().target,
         Target::Video(dir.join("other/capture.mp4"), VideoFormat::Mp4)
     );
+    // The window reports an output that failed: capture and playback stop.
+    e.apply(Cmd::SetCapture(true));
+    e.apply(Cmd::TogglePlay);
+    assert!(e.capture().capturing);
+    e.apply(Cmd::CaptureFailed("writing x.mp4 needs ffmpeg".into()));
+    assert!(!e.capture().capturing && !e.playback().playing);
+    let said = e.prompts().message.clone().unwrap();
+    assert!(said.error && said.text.contains("needs ffmpeg"), "{said:?}");
 }
 
 fn probe(path: &Path) -> String {
@@ -174,4 +182,32 @@ fn the_window_captures_a_video_of_its_view() {
             assert_eq!(decoded[0].buffer().dimensions(), (w, h));
         }
     }
+}
+
+#[test]
+fn a_capture_that_cannot_be_written_stops_with_a_message_not_the_window() {
+    let dir = support::scratch("capture", "no_ffmpeg");
+    let bin = dir.join("bin"); // a PATH without ffmpeg
+    std::fs::create_dir_all(&bin).unwrap();
+    let clip = dir.join("clip.mp4");
+    let o = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+        .args([
+            "play",
+            "--validate",
+            "--play",
+            "--exit-after",
+            "6",
+            "--size",
+            "480x300",
+        ])
+        .arg("--capture")
+        .arg(&clip)
+        .env("PATH", &bin)
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{log}");
+    assert!(log.contains("Debian package `ffmpeg`"), "{log}");
+    assert!(!log.contains("panicked"), "{log}");
+    assert!(!clip.exists());
 }

@@ -99,6 +99,8 @@ pub enum Command {
     SetCaptureDir(PathBuf),
     /// Capture to PNG frames or to a video file.
     SetCaptureTo(Target),
+    /// The capture's output failed (from the window): stop, and say why.
+    CaptureFailed(String),
     Select(Option<usize>),
     /// The node under the cursor, for highlighting.
     Hover(Option<usize>),
@@ -601,6 +603,10 @@ impl Editor {
             Command::SetCaptureTo(t) if !self.capture.capturing => self.capture.target = t,
             Command::SetCaptureDir(_) | Command::SetCaptureTo(_) => {
                 self.say("the capture goes on where it started: stop it first")
+            }
+            Command::CaptureFailed(why) => {
+                self.stop();
+                self.fail(format!("capture stopped: {why}"));
             }
             Command::Select(n) => {
                 self.selection.node = n.filter(|&i| i < self.doc().timeline.scene().len())

@@ -22,7 +22,7 @@ use crate::anim::Interpolation;
 use crate::framer::{Framer, Marks};
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, Reports, WindowHandles};
-use crate::sink::{FrameSink, Spec, Target};
+use crate::sink::{FrameSink, SinkError, Spec, Target};
 
 /// How the window starts, and what it does by itself (for tests and measurements).
 #[derive(Clone, Debug, Default)]
@@ -203,8 +203,14 @@ impl App {
         if let Err(e) = self.write_report() {
             self.error.get_or_insert(e);
         }
-        if let Err(e) = self.finish_capture() {
-            self.error.get_or_insert(e);
+        match self.finish_capture() {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => {
+                self.error.get_or_insert(e.into());
+            }
+            Err(e) => {
+                self.error.get_or_insert(e);
+            }
         }
         self.textures.clear();
         self.gpu = None; // waits for the device, destroys, reports leaks
@@ -212,9 +218,12 @@ impl App {
         self.window = None;
     }
 
-    fn finish_capture(&mut self) -> Result<()> {
+    /// Writes the frames still in flight and closes the capture's output.
+    /// The outer error is the GPU's; the inner one the output's, which the
+    /// session survives.
+    fn finish_capture(&mut self) -> Result<Result<(), SinkError>> {
         let Some(mut sink) = self.sink.take() else {
-            return Ok(());
+            return Ok(Ok(()));
         };
         if let Some(gpu) = self.gpu.as_mut() {
             let (w, h) = gpu.capture_extent().map_or((0, 0), |e| (e.width, e.height));
@@ -226,12 +235,17 @@ impl App {
             })?;
             gpu.stop_capture();
             if let Some(e) = failed {
-                return Err(e.into());
+                return Ok(Err(e)); // dropping the sink removes its output
             }
         }
-        let written = sink.finish()?;
-        eprintln!("captured {written}");
-        Ok(())
+        Ok(sink.finish().map(|written| eprintln!("captured {written}")))
+    }
+
+    /// The capture's output failed (no ffmpeg, a full disk): capturing
+    /// stops and the panel says why; the session goes on.
+    fn capture_failed(&mut self, e: SinkError) {
+        eprintln!("inbetween: {e}");
+        self.editor.apply(Command::CaptureFailed(e.to_string()));
     }
 
     fn redraw(&mut self, el: &ActiveEventLoop) -> Result<()> {
@@ -342,8 +356,9 @@ impl App {
                 }
             })?;
             if let Some(e) = failed {
-                self.editor.apply(Command::Stop);
-                return Err(e.into());
+                self.sink = None; // removes what it wrote
+                gpu.stop_capture();
+                self.capture_failed(e);
             }
         }
 
@@ -381,13 +396,13 @@ impl App {
                     gpu.start_capture(extent.width, extent.height)?;
                     self.sink = Some(sink);
                 }
-                Err(e) => {
-                    self.editor.apply(Command::Stop);
-                    eprintln!("inbetween: {e}");
-                }
+                Err(e) => self.capture_failed(e),
             }
-        } else if !self.editor.capture().capturing && self.sink.is_some() {
-            self.finish_capture()?;
+        } else if !self.editor.capture().capturing
+            && self.sink.is_some()
+            && let Err(e) = self.finish_capture()?
+        {
+            self.capture_failed(e);
         }
         Ok(())
     }
