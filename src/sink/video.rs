@@ -14,17 +14,17 @@ use std::thread::JoinHandle;
 
 use super::{FrameSink, SinkError, Spec, Target, VideoFormat, Written, check_frame, temp_path};
 
-/// H.264: the fastest preset, so that encoding keeps up with rendering on
-/// two cores (`cargo bench --bench video`: about 0.85x the render-only rate,
-/// against 0.7x with `veryfast`), at a CRF that makes up for its simpler
-/// coding: frames of the demo at 1280x720 decode at 38.3 dB PSNR against
-/// their PNGs (yuv420p itself allows 38.9), and the file is about 3.4
-/// Mbit/s, where `veryfast` at CRF 20 gives 1.0 Mbit/s and 37.5 dB for
-/// twice the encoding time. See docs/output.md for the measurements.
+/// H.264: the fastest preset, so that encoding keeps as close to rendering
+/// as it can on two cores (interleaved rounds of `cargo bench --bench
+/// video`: 0.84x the render-only rate, against 0.69x with `veryfast`), at a
+/// CRF that makes up for its simpler coding: frames of the demo at 1280x720
+/// decode at 38.3 dB PSNR against their PNGs (yuv420p itself allows 38.9),
+/// at 3.6 Mbit/s, where `veryfast` at CRF 20 gives 1.0 Mbit/s and 37.5 dB
+/// for twice the encoding time. See docs/output.md for the measurements.
 const H264_PRESET: &str = "ultrafast";
 const H264_CRF: &str = "23";
-/// VP9 in realtime mode: libvpx's "good" deadline is several times slower
-/// than the renderer.
+/// VP9 in realtime mode: libvpx's default "good" deadline takes 97 ms of CPU
+/// a 720p frame here, five times what rendering one takes.
 const VP9_CRF: &str = "32";
 
 /// How many frames may wait for the pipe.
