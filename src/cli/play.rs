@@ -45,10 +45,11 @@ pub struct PlayArgs {
         help_heading = "Scripting (tests, measurements)"
     )]
     pub screenshot: Option<PathBuf>,
-    /// Turn "Capture to file" on, writing into this folder when playing.
+    /// Turn "Capture to file" on when playing: PNG frames into this folder,
+    /// or a video if it ends in .mp4, .webm or .gif.
     #[arg(
         long,
-        value_name = "DIR",
+        value_name = "DIR|FILE",
         help_heading = "Scripting (tests, measurements)"
     )]
     pub capture: Option<PathBuf>,

@@ -150,10 +150,15 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let range = match &choice {
         Some(c) => {
             if let Some(Target::Video(..)) = target {
+                let unset = if c.from == "--shard" {
+                    ""
+                } else {
+                    " (or unset those variables to render it all here)"
+                };
                 bail!(
                     "{} asks for a slice of the frames, but --video writes one file of them all: \
                      render the slices as PNG frames with --out DIR, then join them with \
-                     `inbetween stitch DIR --video FILE` (or unset the variable)",
+                     `inbetween stitch DIR --video FILE`{unset}",
                     c.from
                 );
             }
@@ -189,6 +194,14 @@ pub fn run(args: RenderArgs) -> Result<()> {
                 todo.len()
             );
         }
+    }
+
+    if todo.is_empty() && target.is_some() {
+        if let Some(s) = sink {
+            s.finish()?;
+        }
+        eprintln!("nothing to render");
+        return Ok(());
     }
 
     let started = Instant::now();
