@@ -203,14 +203,9 @@ impl App {
         if let Err(e) = self.write_report() {
             self.error.get_or_insert(e);
         }
-        match self.finish_capture() {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => {
-                self.error.get_or_insert(e.into());
-            }
-            Err(e) => {
-                self.error.get_or_insert(e);
-            }
+        // Here an output that failed is an error of the run, for scripts.
+        if let Err(e) = self.finish_capture().and_then(|r| Ok(r?)) {
+            self.error.get_or_insert(e);
         }
         self.textures.clear();
         self.gpu = None; // waits for the device, destroys, reports leaks
