@@ -17,12 +17,12 @@ use glam::Vec3;
 use inbetween::anim::Document;
 use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::capture::FrameWriter;
 use inbetween::cli::DEMO;
 use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;
+use inbetween::sink::{Spec, Target};
 use inbetween::stage::Stage;
 
 const IN_FLIGHT: usize = 3;
@@ -119,12 +119,16 @@ fn dumps(c: &mut Criterion) {
         let group = format!("dump {w}x{h}");
         bench_frames(c, &group, "render only", &anim, (w, h), |_, _| {});
         let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("bench-dump-{w}x{h}"));
-        let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-        let writer = FrameWriter::new(&dir, threads).unwrap();
+        let spec = Spec {
+            width: w,
+            height: h,
+            fps: anim.timeline.fps(),
+        };
+        let mut sink = Target::Frames(dir).open(spec).unwrap();
         bench_frames(c, &group, "render + PNG", &anim, (w, h), |tag, px| {
-            writer.write(tag as u32, w, h, px).unwrap();
+            sink.write(tag as u32, w, h, px).unwrap();
         });
-        writer.finish().unwrap();
+        sink.finish().unwrap();
     }
 }
 

@@ -20,10 +20,10 @@ use super::ui::{PanelState, panel};
 use super::watch::ShaderWatch;
 use crate::anim::Document;
 use crate::anim::Interpolation;
-use crate::capture::FrameWriter;
 use crate::framer::{Framer, Marks};
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, Reports, WindowHandles};
+use crate::sink::{FrameSink, SinkError, Spec, Target};
 
 /// How the window starts, and what it does by itself (for tests and measurements).
 #[derive(Clone, Debug, Default)]
@@ -41,7 +41,8 @@ pub struct PlayOptions {
     pub resizes: Vec<(u32, u32)>,
     /// Save the last presented frame, panel included, as a PNG.
     pub screenshot: Option<PathBuf>,
-    /// Turn "Capture to file" on, into this folder.
+    /// Turn "Capture to file" on: PNG frames into this folder, or a video
+    /// when it ends in .mp4, .webm or .gif.
     pub capture: Option<PathBuf>,
     /// Open this file through File > Open once the window is up.
     pub open: Option<PathBuf>,
@@ -77,7 +78,7 @@ struct App {
     window: Option<Arc<Window>>,
     gpu: Option<WindowRenderer>,
     framer: Framer,
-    writer: Option<FrameWriter>,
+    sink: Option<Box<dyn FrameSink>>,
     last: Instant,
     minimized: bool,
     started: Option<Instant>,
@@ -117,7 +118,7 @@ pub fn run(
         window: None,
         gpu: None,
         framer,
-        writer: None,
+        sink: None,
         last: Instant::now(),
         minimized: false,
         started: None,
@@ -181,8 +182,9 @@ impl App {
             self.editor.apply(Command::Open(path));
         }
         // After --open, which disarms capture as File > Open does.
-        if let Some(dir) = self.opts.capture.clone() {
-            self.editor.apply(Command::SetCaptureDir(dir));
+        if let Some(path) = &self.opts.capture {
+            self.editor
+                .apply(Command::SetCaptureTo(Target::guess(path)));
             self.editor.apply(Command::SetCapture(true));
         }
         if let Some(name) = &self.opts.select {
@@ -211,7 +213,8 @@ impl App {
         if let Err(e) = self.write_report() {
             self.error.get_or_insert(e);
         }
-        if let Err(e) = self.finish_capture() {
+        // Here an output that failed is an error of the run, for scripts.
+        if let Err(e) = self.finish_capture().and_then(|r| Ok(r?)) {
             self.error.get_or_insert(e);
         }
         self.textures.clear();
@@ -220,29 +223,34 @@ impl App {
         self.window = None;
     }
 
-    fn finish_capture(&mut self) -> Result<()> {
-        let Some(writer) = self.writer.take() else {
-            return Ok(());
+    /// Writes the frames still in flight and closes the capture's output.
+    /// The outer error is the GPU's; the inner one the output's, which the
+    /// session survives.
+    fn finish_capture(&mut self) -> Result<Result<(), SinkError>> {
+        let Some(mut sink) = self.sink.take() else {
+            return Ok(Ok(()));
         };
         if let Some(gpu) = self.gpu.as_mut() {
             let (w, h) = gpu.capture_extent().map_or((0, 0), |e| (e.width, e.height));
             let mut failed = None;
             gpu.flush_capture(&mut |tag, px| {
                 if failed.is_none() {
-                    failed = writer.write(tag as u32, w, h, px).err();
+                    failed = sink.write(tag as u32, w, h, px).err();
                 }
             })?;
             gpu.stop_capture();
             if let Some(e) = failed {
-                return Err(anyhow!(e));
+                return Ok(Err(e)); // dropping the sink removes its output
             }
         }
-        let n = writer.finish().map_err(|e| anyhow!(e))?;
-        eprintln!(
-            "captured {n} frames into {}",
-            self.editor.capture().dir.display()
-        );
-        Ok(())
+        Ok(sink.finish().map(|written| eprintln!("captured {written}")))
+    }
+
+    /// The capture's output failed (no ffmpeg, a full disk): capturing
+    /// stops and the panel says why; the session goes on.
+    fn capture_failed(&mut self, e: SinkError) {
+        eprintln!("inbetween: {e}");
+        self.editor.apply(Command::CaptureFailed(e.to_string()));
     }
 
     fn redraw(&mut self, el: &ActiveEventLoop) -> Result<()> {
@@ -340,10 +348,8 @@ impl App {
             self.textures.clear(); // uploaded
         }
 
-        if let (Some(frame), Some(writer)) = (capture_frame, self.writer.as_ref()) {
-            let extent = gpu
-                .capture_extent()
-                .expect("capture started with the writer");
+        if let (Some(frame), Some(sink)) = (capture_frame, self.sink.as_mut()) {
+            let extent = gpu.capture_extent().expect("capture started with the sink");
             let aspect = extent.width as f32 / extent.height as f32;
             let camera = self.editor.camera_for(aspect);
             // The picture without the editor's marks, as `render` has it.
@@ -351,14 +357,15 @@ impl App {
             let mut failed = None;
             gpu.capture(&params, frame as u64, &mut |tag, px| {
                 if failed.is_none() {
-                    failed = writer
+                    failed = sink
                         .write(tag as u32, extent.width, extent.height, px)
                         .err();
                 }
             })?;
             if let Some(e) = failed {
-                self.editor.apply(Command::Stop);
-                return Err(anyhow!(e));
+                self.sink = None; // removes what it wrote
+                gpu.stop_capture();
+                self.capture_failed(e);
             }
         }
 
@@ -370,7 +377,7 @@ impl App {
             self.write_report()?;
         }
         if let (Some((w, h, px)), Some(path)) = (drawn.screenshot, &self.opts.screenshot) {
-            save_png(path, w, h, &px)?;
+            crate::sink::write_png(path, w, h, &px).context("writing the screenshot")?;
         }
         if last_frame && drawn.presented {
             if let Some(path) = self.opts.save_as.clone() {
@@ -381,24 +388,28 @@ impl App {
         Ok(())
     }
 
-    /// Starts or finishes the capture target and writer as the editor starts
+    /// Starts or finishes the capture target and sink as the editor starts
     /// or stops capturing.
     fn sync_capture(&mut self, extent: vk::Extent2D) -> Result<()> {
-        if self.editor.capture().capturing && self.writer.is_none() {
+        if self.editor.capture().capturing && self.sink.is_none() {
             let gpu = self.gpu.as_mut().expect("started");
-            let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-            match FrameWriter::new(&self.editor.capture().dir, threads) {
-                Ok(w) => {
+            let spec = Spec {
+                width: extent.width,
+                height: extent.height,
+                fps: self.editor.doc().timeline.fps(),
+            };
+            match self.editor.capture().target.open(spec) {
+                Ok(sink) => {
                     gpu.start_capture(extent.width, extent.height)?;
-                    self.writer = Some(w);
+                    self.sink = Some(sink);
                 }
-                Err(e) => {
-                    self.editor.apply(Command::Stop);
-                    eprintln!("inbetween: {e}");
-                }
+                Err(e) => self.capture_failed(e),
             }
-        } else if !self.editor.capture().capturing && self.writer.is_some() {
-            self.finish_capture()?;
+        } else if !self.editor.capture().capturing
+            && self.sink.is_some()
+            && let Err(e) = self.finish_capture()?
+        {
+            self.capture_failed(e);
         }
         Ok(())
     }
@@ -496,17 +507,6 @@ impl App {
         }
     }
 }
-
-fn save_png(path: &std::path::Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
-    crate::fsx::write_atomically(path, |f| {
-        image::codecs::png::PngEncoder::new(std::io::BufWriter::new(f))
-            .write_image(rgba, w, h, image::ExtendedColorType::Rgba8)
-            .map_err(std::io::Error::other)
-    })
-    .with_context(|| format!("writing the screenshot {}", path.display()))
-}
-
-use image::ImageEncoder as _;
 
 impl ApplicationHandler for App {
     fn resumed(&mut self, el: &ActiveEventLoop) {
