@@ -72,6 +72,11 @@ void main() {
         discard;
     }
     vec3 up = world_up ? v_up_model : vec3(0.0, 1.0, 0.0);
+    // Along the model's +y the flame fills the box from its floor. Rising
+    // toward the world's up it starts just below the box's centre, so a box
+    // centred on a torch's mouth keeps the flame on it however the torch
+    // tilts (the box's bottom half may point anywhere).
+    float base = world_up ? -0.25 : -1.0;
     float t = shader_time() * speed;
     // Two lookups drifting at different rates, blended back and forth, so
     // tongues form, rise and die instead of scrolling by as one piece.
@@ -84,10 +89,11 @@ void main() {
     for (int i = 0; i < steps; i++, s += dt) {
         vec3 p = ro + rd * s;
         float h = dot(p, up);
-        float height = clamp(h * 0.5 + 0.5, 0.0, 1.0);
+        float height = clamp((h - base) / (1.0 - base), 0.0, 1.0);
         vec3 across = p - up * h;
         // A teardrop: widest a third of the way up, to a point at the top.
-        float width = 0.8 * pow(1.0 - height, 0.65) * (0.55 + 0.45 * smoothstep(0.0, 0.35, height));
+        float width = (1.0 - base) * 0.4 * pow(1.0 - height, 0.65)
+            * (0.55 + 0.45 * smoothstep(0.0, 0.35, height));
         vec3 q = (across + up * (h * 0.55 - t)) * scale * 0.45;
         vec4 warp = noise(q * 0.6 + up * t * 0.2);
         vec3 bend = (warp.rgb - 0.5) * turbulence;

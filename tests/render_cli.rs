@@ -121,6 +121,10 @@ fn golden_frames_match() {
         ("pendulum-chain.json", 50, "cubic"),
         ("orbits.json", 70, "linear"),
         ("shader-gallery.json", 30, "linear"),
+        ("pendulum-chain-smooth.json", 50, "cubic"),
+        ("walk-cycle.json", 60, "cubic"),
+        ("newtons-cradle.json", 10, "cubic"),
+        ("crane.json", 100, "cubic"),
     ];
     let bless = std::env::var("INBETWEEN_BLESS").is_ok_and(|v| v == "1");
     let golden_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
