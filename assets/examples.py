@@ -313,7 +313,7 @@ def gallery():
     d.add("bowl", "brazier", "cylinder", DARK, t=(0, 0.18, 0), s=(0.38, 0.18, 0.38))
     d.add("flame", "brazier", "cube", shader("flame", color1=[1.0, 0.75, 0.3], speed=1.0, color2=[0.9, 0.18, 0.02], scale=1.0, turbulence=0.5, intensity=3.0, steps=24.0, world_up=1.0), t=(0, 0.9, 0), s=(0.4, 0.6, 0.4))
     # Each shape turns once about its own axis over the loop.
-    for f in [0, 60, 120, 180, 240]:
+    for f in [0, 50, 120, 170, 240]:
         ch = {}
         for name, _ in looks:
             for k, (shape, _) in enumerate(shapes):

@@ -52,7 +52,7 @@ fn samples_the_embedded_demo_with_the_documented_shape() {
 
 #[test]
 fn frame_ranges_include_both_ends_and_modes_differ() {
-    let file = asset("pendulum-chain.json");
+    let file = asset("pendulum-chain-smooth.json");
     let lin = json(&inbetween(&["sample", &file, "--frames", "3..6"]));
     let frames: Vec<u64> = lin["frames"]
         .as_array()
@@ -66,9 +66,9 @@ fn frame_ranges_include_both_ends_and_modes_differ() {
     ]));
     assert_ne!(lin, cub);
     // world of a root node is its local matrix: translation in the last column
-    let beam = &lin["frames"][0]["nodes"][0];
-    assert_eq!(beam["name"], "beam");
-    assert_eq!(beam["world"][13], beam["translation"][1]);
+    let stand = &lin["frames"][0]["nodes"][0];
+    assert_eq!(stand["name"], "stand");
+    assert_eq!(stand["world"][13], stand["translation"][1]);
 }
 
 #[test]

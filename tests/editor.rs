@@ -366,7 +366,7 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
     let torch = node(&e, "torch");
     e.apply(Command::Select(Some(torch)));
     let (n, m) = e.selected_material().unwrap();
-    assert_eq!((n, m.shader), (torch, Shader::Fire));
+    assert_eq!((n, m.shader), (torch, Shader::Flame));
     // a slider drag: one step
     for v in [1.0, 1.5, 2.0] {
         e.apply(Command::Edit(Edit::SetParam {

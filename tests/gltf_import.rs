@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use glam::{Mat4, Quat, Vec3};
 use inbetween::anim::file;
 use inbetween::anim::gltf::{self, Imported, Options};
-use inbetween::anim::{Document, Interpolation, Pose, Tangents, Timeline};
+use inbetween::anim::{Document, Interpolation, Pose, RotationCurve, Tangents, Timeline};
 use inbetween::material::{Shader, ShapeRef};
 
 const DEG: f32 = std::f32::consts::PI / 180.0;
@@ -391,7 +391,13 @@ fn export_import_sample_equals_the_original_at_every_frame() {
                 let e = worst(a, b, mode, a.length() + 2);
                 assert!(e < 1e-4, "{} {mode:?} {tangents:?}: {e}", path.display());
                 // Nothing was lost: the same keys, names, materials, stage.
-                assert_eq!(a.frames(), b.frames(), "{}", path.display());
+                // (Smooth rotations go out as many LINEAR keys, and come
+                // back as keys of their own.)
+                if a.rotation_curve() == RotationCurve::Squad && mode == Interpolation::Cubic {
+                    assert!(a.frames().iter().all(|f| b.frames().contains(f)));
+                } else {
+                    assert_eq!(a.frames(), b.frames(), "{}", path.display());
+                }
                 assert_eq!(
                     (a.fps(), a.length(), a.tangents()),
                     (b.fps(), b.length(), b.tangents())

@@ -14,6 +14,7 @@ mod export;
 mod generate;
 mod import;
 mod play;
+mod reel;
 pub mod render;
 mod sample;
 pub mod shard;
@@ -55,6 +56,9 @@ pub enum Command {
     Export(export::ExportArgs),
     /// Read a glTF 2.0 (.gltf, .glb) or OBJ file into a keyframe file.
     Import(import::ImportArgs),
+    /// Make the README's gallery from the current code: a contact sheet of
+    /// every example, the demo as a GIF, before/after pictures of each feature.
+    Reel(reel::ReelArgs),
 }
 
 /// A keyframe file argument; none means the embedded demo.
@@ -133,6 +137,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Sample(args)) => sample::run(args),
         Some(Command::Render(args)) => render::run(args),
         Some(Command::Stitch(args)) => stitch::run(args),
+        Some(Command::Reel(args)) => reel::run(args),
         Some(Command::Play(args)) => play::run(args),
         Some(Command::Generate(args)) => generate::run(args),
         Some(Command::Export(args)) => export::run(args),
