@@ -264,3 +264,50 @@ fn bad_output_folders_and_arguments_are_clear_errors() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn the_reel_makes_every_picture_under_validation() {
+    let assets = scratch("reel-assets");
+    std::fs::copy(
+        asset("newtons-cradle.json"),
+        assets.join("newtons-cradle.json"),
+    )
+    .unwrap();
+    let out = scratch("reel");
+    let o = support::inbetween(
+        &[
+            "reel",
+            out.to_str().unwrap(),
+            "--assets",
+            assets.to_str().unwrap(),
+            "--validate",
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let sheet = load_png(&out.join("newtons-cradle.png"));
+    assert_eq!(sheet.dimensions(), (4 * 320, 2 * 180));
+    for f in ["msaa", "tonemap", "shadows", "sky", "bloom", "flame"] {
+        let pair = load_png(&out.join(format!("feature-{f}.png")));
+        assert_eq!(pair.dimensions(), (2 * 400 + 4, 225), "{f}");
+        // the two halves differ: the feature shows
+        let (w, h) = (400, 225);
+        let diff: u64 = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let (a, b) = (sheet_px(&pair, x, y), sheet_px(&pair, x + w + 4, y));
+                (0..3).map(|k| a[k].abs_diff(b[k]) as u64).sum::<u64>()
+            })
+            .sum();
+        assert!(
+            diff > (w * h) as u64 / 4,
+            "{f}: the halves are alike ({diff})"
+        );
+    }
+    let gif = std::fs::read(out.join("demo.gif")).unwrap();
+    assert!(gif.starts_with(b"GIF89a"));
+}
+
+fn sheet_px(img: &image::RgbaImage, x: u32, y: u32) -> [u8; 4] {
+    img.get_pixel(x, y).0
+}
