@@ -16,7 +16,9 @@ pub struct ExportArgs {
     #[arg(long, value_name = "OUT.gltf|OUT.glb")]
     pub out: PathBuf,
     /// Translation and scale as LINEAR or as CUBICSPLINE reproducing the
-    /// Catmull-Rom (rotation is always slerp).
+    /// Catmull-Rom (rotation is LINEAR, glTF's slerp; a file's smooth
+    /// rotations in cubic mode go out as enough LINEAR keys to stay within
+    /// 2e-5 rad of them).
     #[arg(long, value_enum, default_value = "linear")]
     pub interp: InterpArg,
 }

@@ -19,7 +19,8 @@ pub struct SampleArgs {
     /// An inclusive range of frames, A..B.
     #[arg(long, value_name = "A..B")]
     pub frames: Option<FrameRange>,
-    /// Interpolation for translation and scale (rotation always uses slerp).
+    /// Interpolation for translation and scale (rotation: slerp, or squad in
+    /// cubic mode where the file asks for "rotation": "squad").
     #[arg(long, value_enum, default_value = "linear")]
     pub interp: InterpArg,
 }
