@@ -278,6 +278,31 @@ impl Shader {
     }
 }
 
+/// Why [`Material::set`] refused a value.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    #[error("shader `{}` has no parameter `{name}` (it has: {})", .shader.name(), known(*.shader))]
+    Unknown { shader: Shader, name: String },
+    #[error("parameter `{name}` is {}", match .kind {
+        ParamKind::Color => "a colour: give [r, g, b]",
+        ParamKind::Scalar { .. } => "a single number",
+    })]
+    WrongLength { name: &'static str, kind: ParamKind },
+    #[error("parameter `{name}` = {value} is outside [{lo}, {hi}]")]
+    OutOfRange {
+        name: &'static str,
+        value: f32,
+        lo: f32,
+        hi: f32,
+    },
+}
+
+/// The names of a shader's parameters, for messages.
+fn known(shader: Shader) -> String {
+    let names: Vec<_> = shader.params().iter().map(|p| p.name).collect();
+    names.join(", ")
+}
+
 /// A shader with its packed parameter values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
@@ -301,28 +326,29 @@ impl Material {
 
     /// Sets a named parameter; the value's length must match its kind and it
     /// must lie in range. The error says which rule it broke.
-    pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), String> {
+    pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), ParamError> {
         let shader = self.shader;
-        let p = shader.param(name).ok_or_else(|| {
-            let known: Vec<_> = shader.params().iter().map(|p| p.name).collect();
-            format!(
-                "shader `{}` has no parameter `{name}` (it has: {})",
-                shader.name(),
-                known.join(", ")
-            )
+        let p = shader.param(name).ok_or_else(|| ParamError::Unknown {
+            shader,
+            name: name.to_string(),
         })?;
         if value.len() != p.len() {
-            return Err(match p.kind {
-                ParamKind::Color => format!("parameter `{name}` is a colour: give [r, g, b]"),
-                ParamKind::Scalar { .. } => format!("parameter `{name}` is a single number"),
+            return Err(ParamError::WrongLength {
+                name: p.name,
+                kind: p.kind,
             });
         }
         let (lo, hi) = match p.kind {
             ParamKind::Color => (0.0, 1.0),
             ParamKind::Scalar { min, max } => (min, max),
         };
-        if let Some(v) = value.iter().find(|v| !(lo..=hi).contains(*v)) {
-            return Err(format!("parameter `{name}` = {v} is outside [{lo}, {hi}]"));
+        if let Some(&value) = value.iter().find(|v| !(lo..=hi).contains(*v)) {
+            return Err(ParamError::OutOfRange {
+                name: p.name,
+                value,
+                lo,
+                hi,
+            });
         }
         self.params[p.offset..p.offset + p.len()].copy_from_slice(value);
         Ok(())
@@ -372,13 +398,39 @@ mod tests {
         let mut m = Material::new(Shader::Fire);
         assert!(m.set("speed", &[1.5]).is_ok());
         assert_eq!(m.get("speed"), Some(&[1.5][..]));
-        assert!(
-            m.set("sped", &[1.0])
-                .unwrap_err()
-                .contains("no parameter `sped`")
+        let e = m.set("sped", &[1.0]).unwrap_err();
+        assert_eq!(
+            e,
+            ParamError::Unknown {
+                shader: Shader::Fire,
+                name: "sped".into()
+            }
         );
-        assert!(m.set("color1", &[1.0]).unwrap_err().contains("colour"));
-        assert!(m.set("speed", &[99.0]).unwrap_err().contains("outside"));
+        assert_eq!(
+            e.to_string(),
+            "shader `fire` has no parameter `sped` (it has: color1, speed, color2, scale, \
+             turbulence, crease, intensity)"
+        );
+        assert_eq!(
+            m.set("color1", &[1.0]).unwrap_err().to_string(),
+            "parameter `color1` is a colour: give [r, g, b]"
+        );
+        assert_eq!(
+            m.set("speed", &[1.0, 2.0]).unwrap_err().to_string(),
+            "parameter `speed` is a single number"
+        );
+        assert_eq!(
+            m.set("speed", &[99.0]).unwrap_err().to_string(),
+            "parameter `speed` = 99 is outside [0, 4]"
+        );
+        assert_eq!(
+            m.set("color1", &[0.5, -0.1, 0.5]).unwrap_err().to_string(),
+            "parameter `color1` = -0.1 is outside [0, 1]"
+        );
+        // The ends of a range are inside it; a refused value changes nothing.
+        m.set("speed", &[4.0]).unwrap();
+        m.set("speed", &[0.0]).unwrap();
+        assert_eq!(m.get("speed"), Some(&[0.0][..]));
     }
 
     #[test]

@@ -804,7 +804,9 @@ impl Editor {
                     let label = format!("Change {name} of {}", self.node_name(node));
                     let key = MergeKey::Param(node, name.clone());
                     self.history.edit(Some(key), |s| {
-                        mesh.material.set(&name, &value)?;
+                        mesh.material
+                            .set(&name, &value)
+                            .map_err(|e| e.to_string())?;
                         s.doc_mut().timeline.set_mesh(node, Some(mesh));
                         Ok(label)
                     })
