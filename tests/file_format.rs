@@ -72,6 +72,235 @@ fn assert_err(text: &str, want: &[&str]) {
     }
 }
 
+/// Parses `text` and returns the problem and the whole message.
+fn problem(text: &str) -> (file::Problem, String) {
+    let e = file::parse(text, Path::new("test.json")).expect_err("should fail");
+    let message = e.to_string();
+    (e.problem, message)
+}
+
+/// Every check of the loader has its own variant and its whole message: a
+/// test that matched only a word any failure contains would pass on any of them.
+#[test]
+fn each_problem_has_its_own_variant_and_message() {
+    use file::Problem as P;
+    use inbetween::anim::{SceneError, TimelineError};
+    let camera = |c: &str| with("\"fps\": 24,", &format!("\"fps\": 24, \"camera\": {c},"));
+    #[allow(clippy::type_complexity)]
+    let cases: Vec<(String, fn(&P) -> bool, &str)> = vec![
+        (
+            with("\"frame\": 12", "\"frame\": 0"),
+            |p| matches!(p, P::TwoKeyframes(0)),
+            "two keyframes at frame 0",
+        ),
+        (
+            with("\"frame\": 12", "\"frame\": -12"),
+            |p| matches!(p, P::NegativeFrame(-12)),
+            "keyframe frame -12 is negative",
+        ),
+        (
+            with("\"frame\": 12", "\"frame\": 100000001"),
+            |p| matches!(p, P::FrameTooLate(100_000_001)),
+            "keyframe frame 100000001 is beyond the last allowed frame 100000000",
+        ),
+        (
+            with("\"frame\": 0", "\"frame\": 3"),
+            |p| matches!(p, P::NoFrameZero),
+            "no keyframe at frame 0 (every animation starts with one)",
+        ),
+        (
+            with("\"arm\": { \"translation\"", "\"elbow\": { \"translation\""),
+            |p| matches!(p, P::UnknownNode { frame: 0, node } if node == "elbow"),
+            "keyframe at frame 0: unknown node `elbow`",
+        ),
+        (
+            with("\"base\": {}, ", ""),
+            |p| matches!(p, P::MissingNode { frame: 0, node } if node == "base"),
+            "keyframe at frame 0 has no transform for node `base`",
+        ),
+        (
+            with("\"base\": {}, ", "\"arm\": {}, "),
+            |p| matches!(p, P::NodeTwice { frame: 0, node } if node == "arm"),
+            "keyframe at frame 0 lists node `arm` twice",
+        ),
+        (
+            with("\"name\": \"arm\"", "\"name\": \"base\""),
+            |p| matches!(p, P::Scene(SceneError::DuplicateName(n)) if n == "base"),
+            "node name `base` is used twice",
+        ),
+        (
+            with("\"name\": \"arm\"", "\"name\": \"\""),
+            |p| matches!(p, P::Scene(SceneError::EmptyName)),
+            "a node has an empty name",
+        ),
+        (
+            with("\"fps\": 24", "\"fps\": 0"),
+            |p| matches!(p, P::Timeline(TimelineError::BadFps(f)) if *f == 0.0),
+            "fps must be a positive number, not 0",
+        ),
+        (
+            with("\"fps\": 24", "\"fps\": -3"),
+            |p| matches!(p, P::Timeline(TimelineError::BadFps(f)) if *f == -3.0),
+            "fps must be a positive number, not -3",
+        ),
+        (
+            with("\"fps\": 24,", "\"fps\": 24, \"length\": 12,"),
+            |p| {
+                matches!(
+                    p,
+                    P::LengthTooShort {
+                        length: 12,
+                        last: 12
+                    }
+                )
+            },
+            "length 12 ends before the keyframe at frame 12",
+        ),
+        (
+            with("[0, 1, 0]", "[0, 1e39, 0]"),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "keyframe at frame 0, node `arm`, translation"),
+            "keyframe at frame 0, node `arm`, translation: [0, inf, 0] is not a finite number",
+        ),
+        (
+            with(
+                "\"rotation_deg\": [0, 90, 0]",
+                "\"rotation_deg\": [0, -1e39, 0]",
+            ),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "keyframe at frame 12, node `base`, rotation_deg"),
+            "keyframe at frame 12, node `base`, rotation_deg: [0, -inf, 0] is not a finite number",
+        ),
+        (
+            with("\"scale\": [2, 2, 2]", "\"scale\": [2, 2, 1e39]"),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "keyframe at frame 12, node `arm`, scale"),
+            "keyframe at frame 12, node `arm`, scale: [2, 2, inf] is not a finite number",
+        ),
+        (
+            with("\"speed\": 2", "\"sped\": 2"),
+            |p| matches!(p, P::Param { node, source: inbetween::material::ParamError::Unknown { .. } } if node == "arm"),
+            "node `arm`: shader `fire` has no parameter `sped` (it has: color1, speed, color2, \
+             scale, turbulence, crease, intensity)",
+        ),
+        (
+            with("\"speed\": 2", "\"speed\": [2, 2]"),
+            |p| {
+                matches!(
+                    p,
+                    P::Param {
+                        source: inbetween::material::ParamError::WrongLength { .. },
+                        ..
+                    }
+                )
+            },
+            "node `arm`: parameter `speed` is a single number",
+        ),
+        (
+            with("\"speed\": 2", "\"speed\": 400"),
+            |p| {
+                matches!(
+                    p,
+                    P::Param {
+                        source: inbetween::material::ParamError::OutOfRange { .. },
+                        ..
+                    }
+                )
+            },
+            "node `arm`: parameter `speed` = 400 is outside [0, 4]",
+        ),
+        (
+            with("\"speed\": 2", "\"speed\": \"fast\""),
+            |p| matches!(p, P::ParamNotNumber { node, param, .. } if node == "arm" && param == "speed"),
+            "node `arm`: parameter `speed` must be a number or [r, g, b], not \"fast\"",
+        ),
+        (
+            with("\"color1\": [1, 0, 0]", "\"color1\": [1, \"red\", 0]"),
+            |p| matches!(p, P::ParamNotNumbers { node, param } if node == "arm" && param == "color1"),
+            "node `arm`: parameter `color1` must hold numbers",
+        ),
+        (
+            with("inbetween-keyframes", "blender"),
+            |p| matches!(p, P::WrongFormat(_)),
+            "not an inbetween keyframe file: \"format\" is \"blender\", expected \"inbetween-keyframes\"",
+        ),
+        (
+            with("\"format\": \"inbetween-keyframes\",", ""),
+            |p| matches!(p, P::NoFormat),
+            "not an inbetween keyframe file: no \"format\": \"inbetween-keyframes\" at the top",
+        ),
+        (
+            with("\"version\": 1", "\"version\": 2"),
+            |p| matches!(p, P::UnsupportedVersion(_)),
+            "file version 2 is not supported; this build reads version 1",
+        ),
+        (
+            with("\"version\": 1,", ""),
+            |p| matches!(p, P::NoVersion),
+            "no \"version\" at the top",
+        ),
+        (
+            r#"{ "format": "inbetween-keyframes", "version": 1, "nodes": [], "keyframes": [] }"#
+                .to_string(),
+            |p| matches!(p, P::NoNodes),
+            "the scene has no nodes",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [1, 2, 3] }"#),
+            |p| matches!(p, P::CameraEyeIsTarget),
+            "camera eye and target are the same point",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [0, 0, 0], "fov_deg": 170 }"#),
+            |p| matches!(p, P::BadFov(f) if *f == 170.0),
+            "camera fov_deg 170 is outside (1, 170)",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [0, 0, 0], "fov_deg": 1 }"#),
+            |p| matches!(p, P::BadFov(f) if *f == 1.0),
+            "camera fov_deg 1 is outside (1, 170)",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 1e39], "target": [0, 0, 0] }"#),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "camera eye"),
+            "camera eye: [1, 2, inf] is not a finite number",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [1e39, 0, 0] }"#),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "camera target"),
+            "camera target: [inf, 0, 0] is not a finite number",
+        ),
+        (
+            with(
+                "\"fps\": 24,",
+                "\"fps\": 24, \"light\": { \"position\": [0, 1e39, 0] },",
+            ),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "light position"),
+            "light position: [0, inf, 0] is not a finite number",
+        ),
+    ];
+    for (text, is, message) in cases {
+        let (p, got) = problem(&text);
+        assert!(is(&p), "{message}: got {p:?}");
+        assert_eq!(got, format!("test.json: {message}"));
+    }
+}
+
+#[test]
+fn camera_fov_inside_the_range_loads_and_defaults_to_40() {
+    let camera = |c: &str| with("\"fps\": 24,", &format!("\"fps\": 24, \"camera\": {c},"));
+    for fov in [1.01f32, 40.0, 169.9] {
+        let d = parse(&camera(&format!(
+            r#"{{ "eye": [1, 2, 3], "target": [0, 0, 0], "fov_deg": {fov} }}"#
+        )))
+        .unwrap();
+        assert_eq!(d.camera.unwrap().fov_deg, fov);
+    }
+    let d = parse(&camera(r#"{ "eye": [1, 2, 3], "target": [0, 0, 0] }"#)).unwrap();
+    let c = d.camera.unwrap();
+    assert_eq!(
+        (c.eye, c.target, c.fov_deg),
+        ([1.0, 2.0, 3.0], [0.0; 3], 40.0)
+    );
+}
+
 #[test]
 fn malformed_json_names_line_and_column() {
     assert_err(

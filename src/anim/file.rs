@@ -26,9 +26,11 @@ use serde_json::Value;
 
 use super::curve::Tangents;
 use super::document::{CameraSpec, Document, LightSpec};
+use super::scene::SceneError;
 use super::scene::{Mesh, Scene, Transform};
+use super::timeline::TimelineError;
 use super::timeline::{DEFAULT_FPS, Timeline};
-use crate::material::{Material, ParamKind, Shader, Shape};
+use crate::material::{Material, ParamError, ParamKind, Shader, Shape};
 
 pub const FORMAT: &str = "inbetween-keyframes";
 pub const VERSION: u64 = 1;
@@ -44,7 +46,72 @@ pub struct FileError {
     pub path: PathBuf,
     /// 1-based line and column, where the JSON parser gives them.
     pub position: Option<(usize, usize)>,
-    pub problem: String,
+    pub problem: Problem,
+}
+
+/// What is wrong with a keyframe file (or with saving one).
+#[derive(Debug, thiserror::Error)]
+pub enum Problem {
+    #[error("cannot read: {0}")]
+    Read(io::Error),
+    #[error("not UTF-8 text")]
+    NotUtf8,
+    #[error("file is {0} bytes; keyframe files are limited to {limit} MiB", limit = MAX_FILE_BYTES >> 20)]
+    TooLarge(u64),
+    /// What the JSON parser said, without its position (that is in
+    /// [`FileError::position`]).
+    #[error("{0}")]
+    Json(String),
+    #[error("not an inbetween keyframe file: \"format\" is {0}, expected \"{FORMAT}\"")]
+    WrongFormat(Value),
+    #[error("not an inbetween keyframe file: no \"format\": \"{FORMAT}\" at the top")]
+    NoFormat,
+    #[error("file version {0} is not supported; this build reads version {VERSION}")]
+    UnsupportedVersion(Value),
+    #[error("no \"version\" at the top")]
+    NoVersion,
+    #[error("the scene has no nodes")]
+    NoNodes,
+    #[error("keyframe frame {0} is negative")]
+    NegativeFrame(i64),
+    #[error("keyframe frame {0} is beyond the last allowed frame {MAX_FRAME}")]
+    FrameTooLate(i64),
+    #[error("two keyframes at frame {0}")]
+    TwoKeyframes(u32),
+    #[error("keyframe at frame {frame}: unknown node `{node}`")]
+    UnknownNode { frame: u32, node: String },
+    #[error("keyframe at frame {frame} lists node `{node}` twice")]
+    NodeTwice { frame: u32, node: String },
+    #[error("keyframe at frame {frame} has no transform for node `{node}`")]
+    MissingNode { frame: u32, node: String },
+    /// `what` says where: "keyframe at frame 3, node `arm`, scale", "camera eye".
+    #[error("{what}: {value} is not a finite number")]
+    NotFinite { what: String, value: Vec3 },
+    #[error("no keyframe at frame 0 (every animation starts with one)")]
+    NoFrameZero,
+    #[error("length {length} ends before the keyframe at frame {last}")]
+    LengthTooShort { length: u64, last: u32 },
+    #[error("camera eye and target are the same point")]
+    CameraEyeIsTarget,
+    #[error("camera fov_deg {0} is outside (1, 170)")]
+    BadFov(f32),
+    #[error("node `{node}`: parameter `{param}` must hold numbers")]
+    ParamNotNumbers { node: String, param: String },
+    #[error("node `{node}`: parameter `{param}` must be a number or [r, g, b], not {found}")]
+    ParamNotNumber {
+        node: String,
+        param: String,
+        found: Value,
+    },
+    #[error("node `{node}`: {source}")]
+    Param { node: String, source: ParamError },
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// What the timeline refused (fps, for one).
+    #[error(transparent)]
+    Timeline(#[from] TimelineError),
+    #[error("cannot save ({0})")]
+    Save(io::Error),
 }
 
 impl fmt::Display for FileError {
@@ -58,11 +125,11 @@ impl fmt::Display for FileError {
 }
 
 impl FileError {
-    fn new(path: &Path, problem: impl Into<String>) -> Self {
+    fn new(path: &Path, problem: Problem) -> Self {
         FileError {
             path: path.to_path_buf(),
             position: None,
-            problem: problem.into(),
+            problem,
         }
     }
 
@@ -70,10 +137,10 @@ impl FileError {
         let position = (e.line() > 0).then(|| (e.line(), e.column()));
         // serde_json appends " at line L column C"; we print the position ourselves.
         let text = e.to_string();
-        let problem = match text.rfind(" at line ") {
+        let problem = Problem::Json(match text.rfind(" at line ") {
             Some(i) if position.is_some() => text[..i].to_string(),
             _ => text,
-        };
+        });
         FileError {
             path: path.to_path_buf(),
             position,
@@ -222,7 +289,7 @@ impl<T: Serialize> Serialize for Entries<T> {
 
 /// Loads a keyframe file.
 pub fn load(path: &Path) -> Result<Document, FileError> {
-    let io_err = |e: io::Error| FileError::new(path, format!("cannot read: {e}"));
+    let io_err = |e: io::Error| FileError::new(path, Problem::Read(e));
     let file = File::open(path).map_err(io_err)?;
     let size = file.metadata().map_err(io_err)?.len();
     if size > MAX_FILE_BYTES {
@@ -233,7 +300,7 @@ pub fn load(path: &Path) -> Result<Document, FileError> {
     file.take(MAX_FILE_BYTES + 1)
         .read_to_string(&mut text)
         .map_err(|e| match e.kind() {
-            io::ErrorKind::InvalidData => FileError::new(path, "not UTF-8 text"),
+            io::ErrorKind::InvalidData => FileError::new(path, Problem::NotUtf8),
             _ => io_err(e),
         })?;
     if text.len() as u64 > MAX_FILE_BYTES {
@@ -243,71 +310,47 @@ pub fn load(path: &Path) -> Result<Document, FileError> {
 }
 
 fn too_large(path: &Path, size: u64) -> FileError {
-    FileError::new(
-        path,
-        format!(
-            "file is {size} bytes; keyframe files are limited to {} MiB",
-            MAX_FILE_BYTES >> 20
-        ),
-    )
+    FileError::new(path, Problem::TooLarge(size))
 }
 
 /// Parses keyframe-file text; `origin` names it in errors.
 pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
     let header: Header = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
+    let fail = |problem| Err(FileError::new(origin, problem));
     match header.format {
         Some(Value::String(f)) if f == FORMAT => {}
-        Some(other) => {
-            return Err(FileError::new(
-                origin,
-                format!(
-                    "not an inbetween keyframe file: \"format\" is {other}, expected \"{FORMAT}\""
-                ),
-            ));
-        }
-        None => {
-            return Err(FileError::new(
-                origin,
-                format!("not an inbetween keyframe file: no \"format\": \"{FORMAT}\" at the top"),
-            ));
-        }
+        Some(other) => return fail(Problem::WrongFormat(other)),
+        None => return fail(Problem::NoFormat),
     }
     match header.version {
         Some(Value::Number(n)) if n.as_u64() == Some(VERSION) => {}
-        Some(v) => {
-            return Err(FileError::new(
-                origin,
-                format!("file version {v} is not supported; this build reads version {VERSION}"),
-            ));
-        }
-        None => return Err(FileError::new(origin, "no \"version\" at the top")),
+        Some(v) => return fail(Problem::UnsupportedVersion(v)),
+        None => return fail(Problem::NoVersion),
     }
     let file: FileV1 = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
     build(file).map_err(|problem| FileError::new(origin, problem))
 }
 
-fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, String> {
+fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, Problem> {
     let v = Vec3::from(v);
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("{}: {v} is not a finite number", what()))
+        Err(Problem::NotFinite {
+            what: what(),
+            value: v,
+        })
     }
 }
 
-fn build(file: FileV1) -> Result<Document, String> {
-    if !(file.fps.is_finite() && file.fps > 0.0) {
-        return Err(format!("fps must be a positive number, not {}", file.fps));
-    }
+fn build(file: FileV1) -> Result<Document, Problem> {
     if file.nodes.is_empty() {
-        return Err("the scene has no nodes".into());
+        return Err(Problem::NoNodes);
     }
     let mut scene = Scene::new();
-    fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), String> {
+    fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), Problem> {
         let mesh = node.mesh.map(|m| mesh(&node.name, m)).transpose()?;
-        let index = scene
-            .add(&node.name, parent, mesh)
-            .map_err(|e| e.to_string())?;
+        let index = scene.add(&node.name, parent, mesh)?;
         for child in node.children {
             add(scene, child, Some(index))?;
         }
@@ -326,27 +369,22 @@ fn build(file: FileV1) -> Result<Document, String> {
     let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(file.keyframes.len());
     for key in file.keyframes {
         if key.frame < 0 {
-            return Err(format!("keyframe frame {} is negative", key.frame));
+            return Err(Problem::NegativeFrame(key.frame));
         }
         if key.frame as u64 > MAX_FRAME {
-            return Err(format!(
-                "keyframe frame {} is beyond the last allowed frame {MAX_FRAME}",
-                key.frame
-            ));
+            return Err(Problem::FrameTooLate(key.frame));
         }
         let frame = key.frame as u32;
         if keys.iter().any(|(f, _)| *f == frame) {
-            return Err(format!("two keyframes at frame {frame}"));
+            return Err(Problem::TwoKeyframes(frame));
         }
         let mut slots: Vec<Option<Transform>> = vec![None; scene.len()];
         for (name, t) in key.nodes.0 {
-            let &i = names
-                .get(name.as_str())
-                .ok_or_else(|| format!("keyframe at frame {frame}: unknown node `{name}`"))?;
+            let Some(&i) = names.get(name.as_str()) else {
+                return Err(Problem::UnknownNode { frame, node: name });
+            };
             if slots[i].is_some() {
-                return Err(format!(
-                    "keyframe at frame {frame} lists node `{name}` twice"
-                ));
+                return Err(Problem::NodeTwice { frame, node: name });
             }
             let at = |field: &str| format!("keyframe at frame {frame}, node `{name}`, {field}");
             slots[i] = Some(Transform {
@@ -359,11 +397,9 @@ fn build(file: FileV1) -> Result<Document, String> {
             .into_iter()
             .enumerate()
             .map(|(i, t)| {
-                t.ok_or_else(|| {
-                    format!(
-                        "keyframe at frame {frame} has no transform for node `{}`",
-                        scene.nodes()[i].name
-                    )
+                t.ok_or_else(|| Problem::MissingNode {
+                    frame,
+                    node: scene.nodes()[i].name.clone(),
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -372,22 +408,20 @@ fn build(file: FileV1) -> Result<Document, String> {
     let first = keys
         .iter()
         .position(|(f, _)| *f == 0)
-        .ok_or("no keyframe at frame 0 (every animation starts with one)")?;
+        .ok_or(Problem::NoFrameZero)?;
     let (_, first) = keys.swap_remove(first);
-    let mut timeline = Timeline::new(scene, first).map_err(|e| e.to_string())?;
-    timeline.set_fps(file.fps).map_err(|e| e.to_string())?;
+    let mut timeline = Timeline::new(scene, first)?;
+    timeline.set_fps(file.fps)?;
     timeline.set_tangents(file.tangents);
     for (frame, transforms) in keys {
-        timeline
-            .set_keyframe(frame, transforms)
-            .map_err(|e| e.to_string())?;
+        timeline.set_keyframe(frame, transforms)?;
     }
     if let Some(length) = file.length {
         if length <= timeline.last_frame() as u64 {
-            return Err(format!(
-                "length {length} ends before the keyframe at frame {}",
-                timeline.last_frame()
-            ));
+            return Err(Problem::LengthTooShort {
+                length,
+                last: timeline.last_frame(),
+            });
         }
         timeline.set_length(length.min(MAX_FRAME + 1) as u32);
     }
@@ -395,10 +429,10 @@ fn build(file: FileV1) -> Result<Document, String> {
         let eye = vec3(c.eye, || "camera eye".into())?;
         let target = vec3(c.target, || "camera target".into())?;
         if eye == target {
-            return Err("camera eye and target are the same point".into());
+            return Err(Problem::CameraEyeIsTarget);
         }
         if !(c.fov_deg > 1.0 && c.fov_deg < 170.0) {
-            return Err(format!("camera fov_deg {} is outside (1, 170)", c.fov_deg));
+            return Err(Problem::BadFov(c.fov_deg));
         }
     }
     if let Some(l) = &file.light {
@@ -411,25 +445,33 @@ fn build(file: FileV1) -> Result<Document, String> {
     })
 }
 
-fn mesh(node: &str, m: MeshV1) -> Result<Mesh, String> {
+fn mesh(node: &str, m: MeshV1) -> Result<Mesh, Problem> {
     let mut material = Material::new(m.shader);
-    for (name, value) in m.params.0 {
-        let numbers: Vec<f32> = match &value {
+    for (param, value) in m.params.0 {
+        let numbers: Vec<f32> = match value {
             Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
-            Value::Array(items) => items
+            Value::Array(items) => match items
                 .iter()
                 .map(|v| v.as_f64().map(|f| f as f32))
                 .collect::<Option<_>>()
-                .ok_or_else(|| format!("node `{node}`: parameter `{name}` must hold numbers"))?,
-            other => {
-                return Err(format!(
-                    "node `{node}`: parameter `{name}` must be a number or [r, g, b], not {other}"
-                ));
+            {
+                Some(numbers) => numbers,
+                None => {
+                    let node = node.to_string();
+                    return Err(Problem::ParamNotNumbers { node, param });
+                }
+            },
+            found => {
+                let node = node.to_string();
+                return Err(Problem::ParamNotNumber { node, param, found });
             }
         };
         material
-            .set(&name, &numbers)
-            .map_err(|e| format!("node `{node}`: {e}"))?;
+            .set(&param, &numbers)
+            .map_err(|source| Problem::Param {
+                node: node.to_string(),
+                source,
+            })?;
     }
     Ok(Mesh {
         shape: m.shape.into(),
@@ -611,6 +653,5 @@ pub fn atomic_write(
     path: &Path,
     write: impl FnOnce(&mut File) -> io::Result<()>,
 ) -> Result<(), FileError> {
-    crate::fsx::write_atomically(path, write)
-        .map_err(|e| FileError::new(path, format!("cannot save ({e})")))
+    crate::fsx::write_atomically(path, write).map_err(|e| FileError::new(path, Problem::Save(e)))
 }
