@@ -63,11 +63,13 @@ pub enum Problem {
     #[error("{0}")]
     Json(String),
     #[error("not an inbetween keyframe file: \"format\" is {0}, expected \"{FORMAT}\"")]
-    WrongFormat(Value),
+    /// With the JSON of the "format" found.
+    WrongFormat(String),
     #[error("not an inbetween keyframe file: no \"format\": \"{FORMAT}\" at the top")]
     NoFormat,
     #[error("file version {0} is not supported; this build reads version {VERSION}")]
-    UnsupportedVersion(Value),
+    /// With the JSON of the "version" found.
+    UnsupportedVersion(String),
     #[error("no \"version\" at the top")]
     NoVersion,
     #[error("the scene has no nodes")]
@@ -101,7 +103,8 @@ pub enum Problem {
     ParamNotNumber {
         node: String,
         param: String,
-        found: Value,
+        /// The JSON of the value found.
+        found: String,
     },
     #[error("node `{node}`: {source}")]
     Param { node: String, source: ParamError },
@@ -319,12 +322,12 @@ pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
     let fail = |problem| Err(FileError::new(origin, problem));
     match header.format {
         Some(Value::String(f)) if f == FORMAT => {}
-        Some(other) => return fail(Problem::WrongFormat(other)),
+        Some(other) => return fail(Problem::WrongFormat(other.to_string())),
         None => return fail(Problem::NoFormat),
     }
     match header.version {
         Some(Value::Number(n)) if n.as_u64() == Some(VERSION) => {}
-        Some(v) => return fail(Problem::UnsupportedVersion(v)),
+        Some(v) => return fail(Problem::UnsupportedVersion(v.to_string())),
         None => return fail(Problem::NoVersion),
     }
     let file: FileV1 = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
@@ -462,7 +465,7 @@ fn mesh(node: &str, m: MeshV1) -> Result<Mesh, Problem> {
                 }
             },
             found => {
-                let node = node.to_string();
+                let (node, found) = (node.to_string(), found.to_string());
                 return Err(Problem::ParamNotNumber { node, param, found });
             }
         };
