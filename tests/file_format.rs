@@ -307,8 +307,116 @@ fn malformed_json_names_line_and_column() {
         &with("\"fps\": 24,", "\"fps\": 24,,"),
         &["test.json:4:13", "key must be a string"],
     );
-    assert_err("{", &["test.json:1:1", "EOF"]);
-    assert_err("", &["EOF"]);
+    assert_eq!(
+        parse("{").unwrap_err(),
+        "test.json:1:1: EOF while parsing an object"
+    );
+    for empty in ["", " \n\t"] {
+        assert_eq!(
+            parse(empty).unwrap_err(),
+            format!("test.json: the file is empty; expected {WHAT_A_FILE_IS}")
+        );
+    }
+    assert_eq!(
+        parse(&with("[0, 1, 0]", "[0, NaN, 0]")).unwrap_err(),
+        "test.json:11:70: expected value"
+    );
+}
+
+const WHAT_A_FILE_IS: &str = "a keyframe file: a JSON object { \"format\": \"inbetween-keyframes\", \
+                              \"version\": 1, \"nodes\": [...], \"keyframes\": [...] }";
+
+#[test]
+fn a_file_that_is_not_an_object_says_what_a_keyframe_file_is() {
+    for (text, found) in [
+        ("42", "integer `42`"),
+        ("null", "null"),
+        ("[]", "sequence"),
+        ("[\"inbetween-keyframes\", 1]", "sequence"),
+        ("\"x\"", "string \"x\""),
+        ("true", "boolean `true`"),
+    ] {
+        let e = parse(text).unwrap_err();
+        assert!(
+            e.ends_with(&format!(
+                ": invalid type: {found}, expected {WHAT_A_FILE_IS}"
+            )),
+            "{text}: {e}"
+        );
+    }
+}
+
+/// Inner values of the wrong type say what they should be, not the name of
+/// a type inside the loader.
+#[test]
+fn a_value_of_the_wrong_type_says_what_it_should_be() {
+    for (from, to, want) in [
+        (
+            "\"nodes\": [\n",
+            "\"nodes\": [ 42,\n",
+            "invalid type: integer `42`, expected a node: { \"name\": ..., \"mesh\": { ... }, \
+             \"children\": [ ... ] }",
+        ),
+        (
+            "\"mesh\": { \"shape\": \"cube\" }",
+            "\"mesh\": 7",
+            "invalid type: integer `7`, expected a mesh: { \"shape\": ..., \"shader\": ..., \
+             \"params\": { ... } }",
+        ),
+        (
+            "\"base\": {}",
+            "\"base\": 5",
+            "invalid type: integer `5`, expected a transform: { \"translation\": [x, y, z], \
+             \"rotation_deg\": [x, y, z], \"scale\": [x, y, z] }",
+        ),
+        (
+            "\"keyframes\": [",
+            "\"keyframes\": [ 7,",
+            "invalid type: integer `7`, expected a keyframe: { \"frame\": N, \"nodes\": \
+             { \"node name\": { ... }, ... } }",
+        ),
+        (
+            "\"fps\": 24,",
+            "\"fps\": 24, \"camera\": \"front\",",
+            "invalid type: string \"front\", expected a camera: { \"eye\": [x, y, z], \"target\": \
+             [x, y, z], \"fov_deg\": 40 }",
+        ),
+        (
+            "\"fps\": 24,",
+            "\"fps\": 24, \"light\": true,",
+            "invalid type: boolean `true`, expected a light: { \"position\": [x, y, z] }",
+        ),
+        (
+            "\"frame\": 12",
+            "\"frame\": 1.5",
+            "invalid type: floating point `1.5`, expected a whole frame number",
+        ),
+        (
+            "\"frame\": 12",
+            "\"frame\": \"12\"",
+            "invalid type: string \"12\", expected a whole frame number",
+        ),
+    ] {
+        let e = parse(&with(from, to)).unwrap_err();
+        assert!(e.ends_with(want), "{to}: {e}");
+        assert!(!e.contains("struct") && !e.contains("V1"), "{e}");
+    }
+    // A whole number written as a float is a frame all the same.
+    let a = parse(&with("\"frame\": 12", "\"frame\": 12.0")).unwrap();
+    assert_eq!(a.timeline.frames(), &[0, 12]);
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let with_bom = format!("\u{feff}{GOOD}");
+    assert_eq!(parse(&with_bom).unwrap(), parse(GOOD).unwrap());
+    let dir = scratch("bom");
+    let path = dir.join("bom.json");
+    fs::write(&path, with_bom.as_bytes()).unwrap();
+    assert_eq!(file::load(&path).unwrap(), parse(GOOD).unwrap());
+    // Only at the start: elsewhere it is not JSON.
+    let e = parse(&GOOD.replacen("\"fps\"", "\u{feff}\"fps\"", 1)).unwrap_err();
+    assert_eq!(e, "test.json:4:3: key must be a string");
 }
 
 #[test]
@@ -326,7 +434,6 @@ fn wrong_format_or_version() {
         &["version 2 is not supported", "reads version 1"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
-    assert_err("[1, 2]", &["expected"]);
 }
 
 #[test]
@@ -433,9 +540,25 @@ fn unknown_shader_shape_or_parameter() {
 
 #[test]
 fn deep_nesting_and_huge_files_fail_cleanly() {
-    let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
-    assert_err(&deep, &["recursion limit exceeded"]);
-    // A deep but valid node chain: 40 levels is fine, far deeper hits the limit.
+    // Arrays as a parameter's value, under seven levels of objects and
+    // arrays: 127 levels in all are read (and the value refused), 128 are not.
+    let nested = |levels: usize| {
+        let n = levels - 7;
+        with(
+            "\"speed\": 2",
+            &format!("\"speed\": {}{}", "[".repeat(n), "]".repeat(n)),
+        )
+    };
+    assert_err(
+        &nested(file::MAX_NESTING),
+        &["parameter `speed` must hold numbers"],
+    );
+    let too_deep = format!("JSON nested deeper than {} levels", file::MAX_NESTING);
+    for levels in [file::MAX_NESTING + 1, 100_000] {
+        let e = parse(&nested(levels)).unwrap_err();
+        assert!(e.ends_with(&too_deep), "{e}");
+    }
+    // A node chain: two levels per generation under two at the top.
     let chain = |depth: usize| {
         let mut nodes = String::from("{ \"name\": \"n0\" }");
         let mut key = String::from("\"n0\": {}");
@@ -447,8 +570,12 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
             "{{ \"format\": \"inbetween-keyframes\", \"version\": 1, \"nodes\": [{nodes}], \"keyframes\": [{{ \"frame\": 0, \"nodes\": {{ {key} }} }}] }}"
         )
     };
-    assert_eq!(parse(&chain(40)).unwrap().timeline.scene().len(), 40);
-    assert_err(&chain(5000), &["recursion limit exceeded"]);
+    assert_eq!(parse(&chain(63)).unwrap().timeline.scene().len(), 63);
+    for n in [64, 5000] {
+        let e = parse(&chain(n)).unwrap_err();
+        assert!(e.ends_with(&too_deep), "{e}");
+        assert!(!e.contains("recursion limit"), "{e}");
+    }
 
     let dir = scratch("huge");
     let path = dir.join("huge.json");
@@ -608,4 +735,41 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     // And a save that works replaces the file.
     file::save(&a, &path).unwrap();
     assert_eq!(file::load(&path).unwrap(), a);
+}
+
+/// A chain of `n` nodes, each the child of the one before, without meshes.
+fn chain_document(n: usize) -> Document {
+    let mut scene = Scene::new();
+    for i in 0..n {
+        scene.add(&format!("n{i}"), i.checked_sub(1), None).unwrap();
+    }
+    Document {
+        timeline: Timeline::new(scene, vec![Transform::default(); n]).unwrap(),
+        camera: None,
+        light: None,
+    }
+}
+
+/// The editor can build a hierarchy deeper than a file holds; saving it is
+/// refused with the reason, since the file would not load again.
+#[test]
+fn saving_a_hierarchy_too_deep_to_load_is_refused() {
+    let dir = scratch("too_deep");
+    let path = dir.join("deep.json");
+    file::save(&chain_document(63), &path).unwrap();
+    assert_eq!(file::load(&path).unwrap(), chain_document(63));
+    let e = file::save(&chain_document(64), &path).unwrap_err();
+    assert!(
+        matches!(e.problem, file::Problem::TooDeepToSave(129)),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: the hierarchy nests 129 levels of JSON deep, more than the 127 a keyframe \
+             file may hold (the file would not load again); flatten the deepest chain of nodes",
+            path.display()
+        )
+    );
+    assert_eq!(file::load(&path).unwrap(), chain_document(63), "untouched");
 }

@@ -8,7 +8,10 @@ use super::timeline::Timeline;
 
 /// A camera set in the document; without one the scene's bounds are framed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a camera: { \"eye\": [x, y, z], \"target\": [x, y, z], \"fov_deg\": 40 }"
+)]
 pub struct CameraSpec {
     pub eye: [f32; 3],
     pub target: [f32; 3],
@@ -23,7 +26,10 @@ fn default_fov() -> f32 {
 /// A point light set in the document; without one it sits above, in front
 /// of and to the right of the scene.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a light: { \"position\": [x, y, z] }"
+)]
 pub struct LightSpec {
     pub position: [f32; 3],
 }

@@ -39,6 +39,15 @@ pub const VERSION: u64 = 1;
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
 /// Frames above this are refused (about 39 days at 30 fps).
 pub const MAX_FRAME: u64 = 100_000_000;
+/// How deep JSON arrays and objects may nest: serde_json's limit, which
+/// keeps a hostile file from exhausting the stack. Nodes nest two levels per
+/// generation (the node and its "children"), so a hierarchy can be about 60
+/// generations deep; saving refuses anything deeper, so that every saved
+/// file loads again.
+pub const MAX_NESTING: usize = 127;
+/// What the top of a keyframe file must be, for messages.
+const WHAT_A_FILE_IS: &str = "a keyframe file: a JSON object { \"format\": \"inbetween-keyframes\", \
+                              \"version\": 1, \"nodes\": [...], \"keyframes\": [...] }";
 
 /// A file that could not be loaded or saved: which file, where, and why.
 #[derive(Debug, thiserror::Error)]
@@ -54,6 +63,8 @@ pub struct FileError {
 pub enum Problem {
     #[error("cannot read: {0}")]
     Read(io::Error),
+    #[error("the file is empty; expected {WHAT_A_FILE_IS}")]
+    Empty,
     #[error("not UTF-8 text")]
     NotUtf8,
     #[error("file is {0} bytes; keyframe files are limited to {limit} MiB", limit = MAX_FILE_BYTES >> 20)]
@@ -62,6 +73,13 @@ pub enum Problem {
     /// [`FileError::position`]).
     #[error("{0}")]
     Json(String),
+    #[error("JSON nested deeper than {MAX_NESTING} levels")]
+    TooDeep,
+    #[error(
+        "the hierarchy nests {0} levels of JSON deep, more than the {MAX_NESTING} a keyframe file \
+         may hold (the file would not load again); flatten the deepest chain of nodes"
+    )]
+    TooDeepToSave(usize),
     #[error("not an inbetween keyframe file: \"format\" is {0}, expected \"{FORMAT}\"")]
     /// With the JSON of the "format" found.
     WrongFormat(String),
@@ -140,10 +158,16 @@ impl FileError {
         let position = (e.line() > 0).then(|| (e.line(), e.column()));
         // serde_json appends " at line L column C"; we print the position ourselves.
         let text = e.to_string();
-        let problem = Problem::Json(match text.rfind(" at line ") {
+        let text = match text.rfind(" at line ") {
             Some(i) if position.is_some() => text[..i].to_string(),
             _ => text,
-        });
+        };
+        // serde_json's words for its depth limit name no limit; ours do.
+        let problem = if text == "recursion limit exceeded" {
+            Problem::TooDeep
+        } else {
+            Problem::Json(text)
+        };
         FileError {
             path: path.to_path_buf(),
             position,
@@ -154,14 +178,72 @@ impl FileError {
 
 // ---- on-disk shapes -------------------------------------------------------
 
-#[derive(Deserialize)]
+/// The top of the file, read first so that a file of another kind or
+/// version is named as such before its fields are checked. Only an object
+/// is one (serde's derive would also take an array).
 struct Header {
     format: Option<Value>,
     version: Option<Value>,
 }
 
+impl<'de> Deserialize<'de> for Header {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Header;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(WHAT_A_FILE_IS)
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Header, A::Error> {
+                let mut header = Header {
+                    format: None,
+                    version: None,
+                };
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "format" => header.format = Some(map.next_value()?),
+                        "version" => header.version = Some(map.next_value()?),
+                        _ => {
+                            map.next_value::<serde::de::IgnoredAny>()?;
+                        }
+                    }
+                }
+                Ok(header)
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// A keyframe's frame: a whole number, also when written as 12.0. Negative
+/// ones are read, to be refused by name; ones past i64 read as i64::MAX, to
+/// be refused as too late.
+fn frame_number<'de, D: Deserializer<'de>>(d: D) -> Result<i64, D::Error> {
+    struct V;
+    impl Visitor<'_> for V {
+        type Value = i64;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a whole frame number")
+        }
+        fn visit_i64<E>(self, v: i64) -> Result<i64, E> {
+            Ok(v)
+        }
+        fn visit_u64<E>(self, v: u64) -> Result<i64, E> {
+            Ok(i64::try_from(v).unwrap_or(i64::MAX))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<i64, E> {
+            if v.fract() == 0.0 {
+                Ok(v as i64) // saturating
+            } else {
+                Err(E::invalid_type(serde::de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+    d.deserialize_i64(V)
+}
+
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a keyframe file (a JSON object)")]
 struct FileV1 {
     format: String,
     version: u64,
@@ -188,7 +270,10 @@ fn is_uniform(t: &Tangents) -> bool {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a node: { \"name\": ..., \"mesh\": { ... }, \"children\": [ ... ] }"
+)]
 struct NodeV1 {
     name: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -198,7 +283,10 @@ struct NodeV1 {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a mesh: { \"shape\": ..., \"shader\": ..., \"params\": { ... } }"
+)]
 struct MeshV1 {
     shape: Shape,
     #[serde(default = "default_shader")]
@@ -212,15 +300,23 @@ fn default_shader() -> Shader {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a keyframe: { \"frame\": N, \"nodes\": { \"node name\": { ... }, ... } }"
+)]
 struct KeyframeV1 {
     /// Signed so that a negative frame gets its own message.
+    #[serde(deserialize_with = "frame_number")]
     frame: i64,
     nodes: Entries<TransformV1>,
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a transform: { \"translation\": [x, y, z], \"rotation_deg\": [x, y, z], \
+                 \"scale\": [x, y, z] }"
+)]
 struct TransformV1 {
     #[serde(default, skip_serializing_if = "is_zero")]
     translation: [f32; 3],
@@ -316,8 +412,13 @@ fn too_large(path: &Path, size: u64) -> FileError {
     FileError::new(path, Problem::TooLarge(size))
 }
 
-/// Parses keyframe-file text; `origin` names it in errors.
+/// Parses keyframe-file text; `origin` names it in errors. A UTF-8 byte
+/// order mark at the start (some Windows editors write one) is skipped.
 pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if text.trim().is_empty() {
+        return Err(FileError::new(origin, Problem::Empty));
+    }
     let header: Header = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
     let fail = |problem| Err(FileError::new(origin, problem));
     match header.format {
@@ -554,12 +655,29 @@ fn to_file(doc: &Document) -> FileV1 {
 /// The file's text: JSON indented by two spaces, with arrays of numbers and
 /// short objects kept on one line so that keyframes stay readable.
 pub fn to_text(doc: &Document) -> String {
+    layout(&to_value(doc))
+}
+
+fn to_value(doc: &Document) -> Value {
     let mut value = serde_json::to_value(to_file(doc)).expect("keyframe file serialises");
     tidy_numbers(&mut value);
+    value
+}
+
+fn layout(value: &Value) -> String {
     let mut out = String::new();
-    write_value(&mut out, &value, 0);
+    write_value(&mut out, value, 0);
     out.push('\n');
     out
+}
+
+/// Levels of arrays and objects, as serde_json counts them for its limit.
+fn nesting(value: &Value) -> usize {
+    match value {
+        Value::Array(items) => 1 + items.iter().map(nesting).max().unwrap_or(0),
+        Value::Object(map) => 1 + map.values().map(nesting).max().unwrap_or(0),
+        _ => 0,
+    }
 }
 
 /// Every float in the file comes from an f32; give it the f32's shortest
@@ -646,8 +764,14 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
 }
 
 /// Saves atomically: nothing at `path` changes unless the whole file was written.
+/// A hierarchy too deep to load again is refused (see [`MAX_NESTING`]).
 pub fn save(doc: &Document, path: &Path) -> Result<(), FileError> {
-    let text = to_text(doc);
+    let value = to_value(doc);
+    let depth = nesting(&value);
+    if depth > MAX_NESTING {
+        return Err(FileError::new(path, Problem::TooDeepToSave(depth)));
+    }
+    let text = layout(&value);
     atomic_write(path, |w| w.write_all(text.as_bytes()))
 }
 
