@@ -773,3 +773,34 @@ fn saving_a_hierarchy_too_deep_to_load_is_refused() {
     );
     assert_eq!(file::load(&path).unwrap(), chain_document(63), "untouched");
 }
+
+/// Saving as an editor does: a 0600 file stays 0600, and saving to a
+/// symbolic link writes the file it points to.
+#[test]
+fn saving_keeps_the_mode_and_writes_through_symlinks() {
+    use std::os::unix::fs::{PermissionsExt as _, symlink};
+    let dir = scratch("mode_and_links");
+    let a = parse(GOOD).unwrap();
+    let real = dir.join("real.json");
+    fs::write(&real, "old").unwrap();
+    fs::set_permissions(&real, fs::Permissions::from_mode(0o600)).unwrap();
+    symlink("real.json", dir.join("link.json")).unwrap();
+    file::save(&a, &dir.join("link.json")).unwrap();
+    let link = fs::symlink_metadata(dir.join("link.json")).unwrap();
+    assert!(link.file_type().is_symlink());
+    assert_eq!(file::load(&real).unwrap(), a);
+    assert_eq!(
+        fs::metadata(&real).unwrap().permissions().mode() & 0o777,
+        0o600
+    );
+    assert_eq!(fs::read_dir(&dir).unwrap().count(), 2, "no temporary left");
+    // A folder is refused by name, and nothing changes.
+    let e = file::save(&a, &dir).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: cannot save (the path names a folder, not a file)",
+            dir.display()
+        )
+    );
+}
