@@ -605,10 +605,14 @@ impl Editor {
                 }
             }
             Command::Save => match self.path.clone() {
-                Some(p) => self.save(&p),
+                Some(p) => {
+                    let _ = self.save_to(&p);
+                }
                 None => self.fail("no file yet: use File > Save As"),
             },
-            Command::SaveAs(path) => self.save(&path),
+            Command::SaveAs(path) => {
+                let _ = self.save_to(&path);
+            }
             Command::Quit => {
                 if self.is_dirty() {
                     self.prompts.pending = Some(Pending::Quit);
@@ -674,7 +678,9 @@ impl Editor {
             // Saved: go on. Without a file the window asks where (Save As),
             // and the pending action goes on after that save.
             Answer::Save => match self.path.clone() {
-                Some(p) => self.save(&p),
+                Some(p) => {
+                    let _ = self.save_to(&p);
+                }
                 None => self.fail("choose where to save it (File > Save As)"),
             },
         }
@@ -719,7 +725,9 @@ impl Editor {
         }
     }
 
-    fn save(&mut self, path: &Path) {
+    /// Saves as File > Save As does, and says how it went; a scripted run
+    /// also gets the error, to fail with.
+    pub fn save_to(&mut self, path: &Path) -> Result<(), file::FileError> {
         match file::save(self.doc(), path) {
             Ok(()) => {
                 self.path = Some(path.to_path_buf());
@@ -728,8 +736,12 @@ impl Editor {
                 if let Some(pending) = self.prompts.pending.take() {
                     self.continue_with(pending);
                 }
+                Ok(())
             }
-            Err(e) => self.fail(format!("not saved: {e}")),
+            Err(e) => {
+                self.fail(format!("not saved: {e}"));
+                Err(e)
+            }
         }
     }
 

@@ -173,7 +173,12 @@ impl App {
                 .apply(Command::SetInterpolation(Interpolation::Cubic));
         }
         if let Some(path) = self.opts.open.clone() {
-            self.editor.apply(Command::Open(path));
+            self.editor.apply(Command::Open(path.clone()));
+            // A script must not go on with another document than it asked for.
+            if self.editor.path() != Some(path.as_path()) {
+                let why = self.editor.prompts().message.as_ref();
+                return Err(anyhow!("--open: {}", why.map_or("", |m| m.text.as_str())));
+            }
         }
         // After --open, which disarms capture as File > Open does.
         if let Some(dir) = self.opts.capture.clone() {
@@ -362,7 +367,9 @@ impl App {
         }
         if last_frame && drawn.presented {
             if let Some(path) = self.opts.save_as.clone() {
-                self.editor.apply(Command::SaveAs(path));
+                self.editor
+                    .save_to(&path)
+                    .map_err(|e| anyhow!("--save-as: not saved: {e}"))?;
             }
             el.exit();
         }
