@@ -35,8 +35,17 @@ impl Reports {
     }
 }
 
+/// The loader's own messages carry this id name; the layers' carry a VUID
+/// or another id of their own.
+const LOADER_MESSAGE: &CStr = c"Loader Message";
+
 /// The debug-utils callback. `user_data` points at the context's `Reports`,
 /// which outlives the messenger. Prints the message and counts it.
+///
+/// Only the layers' warnings and errors count: the loader's (such as
+/// "forced enabled due to env var" when VK_LOADER_LAYERS_ENABLE turns the
+/// validation layer on from outside) say how the instance was set up, not
+/// that we used Vulkan wrongly. They are printed as the loader's.
 pub(crate) unsafe extern "system" fn messenger_callback(
     severity: vk::DebugUtilsMessageSeverityFlagsEXT,
     kind: vk::DebugUtilsMessageTypeFlagsEXT,
@@ -46,28 +55,32 @@ pub(crate) unsafe extern "system" fn messenger_callback(
     // SAFETY: the layer passes valid callback data for the call's duration;
     // user_data is the Arc<Reports> pointer we registered, kept alive by the
     // context until after the messenger is destroyed.
-    let (message, reports) = unsafe {
+    let (message, from_loader, reports) = unsafe {
         let message = if data.is_null() || (*data).p_message.is_null() {
             "(no message)".into()
         } else {
             CStr::from_ptr((*data).p_message).to_string_lossy()
         };
-        (message, (user_data as *const Reports).as_ref())
+        let from_loader = !data.is_null()
+            && !(*data).p_message_id_name.is_null()
+            && CStr::from_ptr((*data).p_message_id_name) == LOADER_MESSAGE;
+        (message, from_loader, (user_data as *const Reports).as_ref())
     };
-    let level = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
-        if let Some(r) = reports {
-            r.errors.fetch_add(1, Ordering::SeqCst);
-        }
-        "error"
+    let (level, count) = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+        ("error", reports.map(|r| &r.errors))
     } else if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING) {
-        if let Some(r) = reports {
-            r.warnings.fetch_add(1, Ordering::SeqCst);
-        }
-        "warning"
+        ("warning", reports.map(|r| &r.warnings))
     } else {
-        "info"
+        ("info", None)
     };
-    eprintln!("vulkan {level} ({kind:?}): {message}");
+    if from_loader {
+        eprintln!("vulkan loader {level} ({kind:?}): {message}");
+    } else {
+        if let Some(count) = count {
+            count.fetch_add(1, Ordering::SeqCst);
+        }
+        eprintln!("vulkan {level} ({kind:?}): {message}");
+    }
     vk::FALSE
 }
 
@@ -89,5 +102,88 @@ impl Namer {
         // SAFETY: the handle belongs to this device and is alive.
         // Naming is best effort: a failure only loses a label.
         let _ = unsafe { utils.set_debug_utils_object_name(&info) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Severity = vk::DebugUtilsMessageSeverityFlagsEXT;
+    type Kind = vk::DebugUtilsMessageTypeFlagsEXT;
+
+    /// Sends one message through the callback as a layer or the loader would.
+    fn send(reports: &Reports, severity: Severity, kind: Kind, id: Option<&CStr>) {
+        let mut data = vk::DebugUtilsMessengerCallbackDataEXT::default().message(c"test message");
+        if let Some(id) = id {
+            data = data.message_id_name(id);
+        }
+        // SAFETY: valid callback data and a Reports that outlives the call.
+        let r = unsafe {
+            messenger_callback(
+                severity,
+                kind,
+                &data,
+                reports as *const Reports as *mut c_void,
+            )
+        };
+        assert_eq!(r, vk::FALSE, "never abort the call");
+    }
+
+    fn counts(r: &Reports) -> (u32, u32) {
+        (
+            r.errors.load(Ordering::SeqCst),
+            r.warnings.load(Ordering::SeqCst),
+        )
+    }
+
+    #[test]
+    fn the_loaders_messages_do_not_count() {
+        let r = Reports::default();
+        send(&r, Severity::WARNING, Kind::GENERAL, Some(LOADER_MESSAGE));
+        send(&r, Severity::ERROR, Kind::GENERAL, Some(LOADER_MESSAGE));
+        assert_eq!(counts(&r), (0, 0));
+        assert_eq!(r.total(), 0);
+    }
+
+    #[test]
+    fn every_layer_warning_and_error_counts() {
+        let r = Reports::default();
+        let vuid = c"VUID-vkCmdDraw-None-08600";
+        send(&r, Severity::ERROR, Kind::VALIDATION, Some(vuid));
+        assert_eq!(counts(&r), (1, 0));
+        send(&r, Severity::WARNING, Kind::VALIDATION, Some(vuid));
+        send(
+            &r,
+            Severity::WARNING,
+            Kind::PERFORMANCE,
+            Some(c"BestPractices-x"),
+        );
+        // A layer's GENERAL warning is still the layer's, as is one without an id.
+        send(
+            &r,
+            Severity::WARNING,
+            Kind::GENERAL,
+            Some(c"WARNING-CreateInstance-x"),
+        );
+        send(&r, Severity::WARNING, Kind::VALIDATION, None);
+        assert_eq!(counts(&r), (1, 4));
+        // Information is printed, never counted.
+        send(&r, Severity::INFO, Kind::VALIDATION, Some(vuid));
+        send(&r, Severity::VERBOSE, Kind::GENERAL, None);
+        assert_eq!(counts(&r), (1, 4));
+        assert_eq!(r.total(), 5);
+        assert_eq!(
+            r.summary(),
+            "1 validation errors, 4 validation warnings, 0 leaked allocations"
+        );
+    }
+
+    #[test]
+    fn leaks_count_in_the_total() {
+        let r = Reports::default();
+        r.leaked_allocations.store(2, Ordering::SeqCst);
+        send(&r, Severity::WARNING, Kind::VALIDATION, None);
+        assert_eq!(r.total(), 3);
     }
 }
