@@ -86,3 +86,19 @@ fn a_failed_open_exits_non_zero_before_saving() {
         "nothing written"
     );
 }
+
+/// A lost device (injected: no driver loses one when asked, see
+/// src/render/error.rs) ends the window at once with one line, never a
+/// panic or a hang.
+#[test]
+fn a_lost_device_ends_the_window_with_one_line() {
+    let o = support::inbetween(
+        &["play", "--size", "320x200", "--exit-after", "50"],
+        &[("INBETWEEN_FAULT", "DEVICE_LOST@submitting a window frame#5")],
+    );
+    assert_fails_with(
+        &o,
+        "inbetween: submitting a window frame: the Vulkan device was lost (the driver reset or \
+         crashed); inbetween cannot go on with it",
+    );
+}

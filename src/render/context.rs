@@ -164,15 +164,14 @@ impl Context {
             }
         }
         // SAFETY: valid create info; the instance is destroyed in Drop.
-        let instance = unsafe { entry.create_instance(&info, None) }.map_err(|e| match e {
-            vk::Result::ERROR_INCOMPATIBLE_DRIVER | vk::Result::ERROR_INITIALIZATION_FAILED => {
-                RenderError::NoDriver(e)
-            }
-            e => RenderError::Vk {
-                context: "creating the Vulkan instance".into(),
-                result: e,
-            },
-        })?;
+        let instance = match unsafe { entry.create_instance(&info, None) } {
+            Ok(instance) => instance,
+            Err(
+                e @ (vk::Result::ERROR_INCOMPATIBLE_DRIVER
+                | vk::Result::ERROR_INITIALIZATION_FAILED),
+            ) => return Err(RenderError::NoDriver(e)),
+            Err(e) => return Err(e).ctx("creating the Vulkan instance"),
+        };
         // From here on, a failure must clean up what exists: build a partial
         // context step by step and let its Drop do that.
         let debug = if debug_utils {
