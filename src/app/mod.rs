@@ -5,5 +5,6 @@
 pub mod editor;
 pub mod gizmo;
 pub mod history;
+pub mod lost;
 pub mod ui;
 pub mod window;

@@ -16,13 +16,14 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
 use super::editor::{Command, Editor};
+use super::lost;
 use super::ui::{PanelState, panel};
 use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::capture::FrameWriter;
 use crate::framer::{Framer, Marks};
 use crate::render::window::{UiFrame, WindowRenderer};
-use crate::render::{ContextOptions, Reports, WindowHandles};
+use crate::render::{ContextOptions, RenderError, Reports, WindowHandles};
 
 /// How the window starts, and what it does by itself (for tests and measurements).
 #[derive(Clone, Debug, Default)]
@@ -126,7 +127,10 @@ pub fn run(
         last_report: None,
         opts,
     };
-    event_loop.run_app(&mut app).context("running the window")?;
+    lost::on_x_connection_lost();
+    if let Err(e) = event_loop.run_app(&mut app) {
+        app.fail(anyhow!(e).context("running the window"), false);
+    }
     app.shut_down();
     match app.error.take() {
         Some(e) => Err(e),
@@ -269,6 +273,13 @@ impl App {
         for c in output.map(|o| o.commands).unwrap_or_default() {
             self.editor.apply(c);
         }
+        let e = &self.editor;
+        lost::remember(
+            e.history().current().doc_id(),
+            e.is_dirty(),
+            e.doc(),
+            e.path(),
+        );
         if self.editor.prompts().quit {
             el.exit();
             return Ok(());
@@ -462,17 +473,42 @@ fn save_png(path: &std::path::Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
 
 use image::ImageEncoder as _;
 
-impl ApplicationHandler for App {
-    fn resumed(&mut self, el: &ActiveEventLoop) {
-        if self.window.is_none()
-            && let Err(e) = self.start(el)
-        {
-            self.error = Some(e);
+impl App {
+    /// Ends the session on a failure: unsaved changes go to a recovery file,
+    /// and the closing line says where. The first failure is the one told.
+    fn fail(&mut self, why: anyhow::Error, lost_window: bool) {
+        if self.error.is_some() {
+            return;
+        }
+        let mut line = format!("{why:#}");
+        if self.editor.is_dirty() {
+            let kept = lost::keep(self.editor.doc(), self.editor.path());
+            line = format!("{line}; {kept}");
+        } else if lost_window {
+            line.push_str("; nothing was unsaved");
+        }
+        lost::closing(&line);
+        self.error = Some(anyhow!(line));
+    }
+
+    /// Runs a step of the loop that asks X about the window; see
+    /// [`lost::guard`]: when the window is found gone, the session ends.
+    fn guarded(&mut self, el: &ActiveEventLoop, step: impl FnOnce(&mut App, &ActiveEventLoop)) {
+        if self.error.is_some() {
+            return; // ending: the window may be gone
+        }
+        let window = self.window.clone();
+        let still_there = lost::guard(
+            || step(self, el),
+            move || window.is_some_and(|w| lost::probe(&w)),
+        );
+        if !still_there {
+            self.fail(anyhow!(lost::WHY_WINDOW), true);
             el.exit();
         }
     }
 
-    fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+    fn handle(&mut self, el: &ActiveEventLoop, event: WindowEvent) {
         if let (Some(window), Some(state)) = (&self.window, self.egui_state.as_mut()) {
             let response = state.on_window_event(window, &event);
             if response.repaint {
@@ -497,15 +533,50 @@ impl ApplicationHandler for App {
             }
             WindowEvent::RedrawRequested => {
                 if let Err(e) = self.redraw(el) {
-                    self.error = Some(e);
+                    // The surface may be lost because the window is: say which.
+                    let surface_lost =
+                        matches!(e.downcast_ref(), Some(RenderError::SurfaceLost { .. }));
+                    if surface_lost && self.window.as_deref().is_some_and(lost::window_gone) {
+                        self.fail(anyhow!(lost::WHY_WINDOW), true);
+                    } else {
+                        self.fail(e, false);
+                    }
                     el.exit();
                 }
             }
             _ => {}
         }
     }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, el: &ActiveEventLoop) {
+        if self.window.is_none() {
+            self.guarded(el, |app, el| {
+                if let Err(e) = app.start(el) {
+                    app.fail(e, false);
+                    el.exit();
+                }
+            });
+        }
+    }
+
+    fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if let WindowEvent::Destroyed = event {
+            // We never destroy the window while the loop runs: someone else did.
+            if !self.editor.prompts().quit {
+                self.fail(anyhow!(lost::WHY_WINDOW), true);
+            }
+            el.exit();
+            return;
+        }
+        self.guarded(el, |app, el| app.handle(el, event));
+    }
 
     fn about_to_wait(&mut self, _el: &ActiveEventLoop) {
+        if self.error.is_some() {
+            return;
+        }
         // Shaders animate all the time: draw continuously, except while
         // minimised, when the loop sleeps until an event comes.
         if let (false, Some(w)) = (self.minimized, &self.window) {
