@@ -582,7 +582,13 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
     let f = fs::File::create(&path).unwrap();
     f.set_len(file::MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
     let e = file::load(&path).unwrap_err().to_string();
-    assert!(e.contains("huge.json") && e.contains("limited to"), "{e}");
+    assert_eq!(
+        e,
+        format!(
+            "{}: file is 1073741825 bytes; keyframe files are limited to 1024 MiB",
+            path.display()
+        )
+    );
 }
 
 #[test]

@@ -12,7 +12,7 @@
 //! knows them). Saving writes a temporary file beside the target, syncs it and
 //! renames it over the target, so a failed save never damages the old file.
 
-use std::collections::HashMap;
+use std::collections::HashSet;
 use std::fmt;
 use std::fs::File;
 use std::io::{self, Read, Write};
@@ -35,8 +35,9 @@ use crate::material::{Material, ParamError, ParamKind, Shader, Shape};
 pub const FORMAT: &str = "inbetween-keyframes";
 pub const VERSION: u64 = 1;
 /// Files above this size are refused before reading: a keyframe file for
-/// 10,000 nodes and 16 keyframes is about 20 MiB.
-pub const MAX_FILE_BYTES: u64 = 256 << 20;
+/// 10,000 nodes and 16 keyframes is about 32 MiB, one for 1,000,000 nodes
+/// and 2 keyframes about 730 MiB (`inbetween generate`).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// Frames above this are refused (about 39 days at 30 fps).
 pub const MAX_FRAME: u64 = 100_000_000;
 /// How deep JSON arrays and objects may nest: serde_json's limit, which
@@ -394,7 +395,7 @@ pub fn load(path: &Path) -> Result<Document, FileError> {
     if size > MAX_FILE_BYTES {
         return Err(too_large(path, size));
     }
-    let mut text = String::new();
+    let mut text = String::with_capacity(size as usize);
     // take() guards against a file that grows while we read it.
     file.take(MAX_FILE_BYTES + 1)
         .read_to_string(&mut text)
@@ -463,14 +464,8 @@ fn build(file: FileV1) -> Result<Document, Problem> {
     for node in file.nodes {
         add(&mut scene, node, None)?;
     }
-    let names: HashMap<&str, usize> = scene
-        .nodes()
-        .iter()
-        .enumerate()
-        .map(|(i, n)| (n.name.as_str(), i))
-        .collect();
-
     let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(file.keyframes.len());
+    let mut seen = HashSet::with_capacity(file.keyframes.len());
     for key in file.keyframes {
         if key.frame < 0 {
             return Err(Problem::NegativeFrame(key.frame));
@@ -479,12 +474,12 @@ fn build(file: FileV1) -> Result<Document, Problem> {
             return Err(Problem::FrameTooLate(key.frame));
         }
         let frame = key.frame as u32;
-        if keys.iter().any(|(f, _)| *f == frame) {
+        if !seen.insert(frame) {
             return Err(Problem::TwoKeyframes(frame));
         }
         let mut slots: Vec<Option<Transform>> = vec![None; scene.len()];
         for (name, t) in key.nodes.0 {
-            let Some(&i) = names.get(name.as_str()) else {
+            let Some(i) = scene.index_of(&name) else {
                 return Err(Problem::UnknownNode { frame, node: name });
             };
             if slots[i].is_some() {
@@ -509,11 +504,14 @@ fn build(file: FileV1) -> Result<Document, Problem> {
             .collect::<Result<Vec<_>, _>>()?;
         keys.push((frame, transforms));
     }
-    let first = keys
-        .iter()
-        .position(|(f, _)| *f == 0)
-        .ok_or(Problem::NoFrameZero)?;
-    let (_, first) = keys.swap_remove(first);
+    // In frame order, each keyframe goes at the end of the timeline's list:
+    // loading stays linear in the number of keyframes too.
+    keys.sort_unstable_by_key(|(f, _)| *f);
+    let mut keys = keys.into_iter();
+    let first = match keys.next() {
+        Some((0, first)) => first,
+        _ => return Err(Problem::NoFrameZero),
+    };
     let mut timeline = Timeline::new(scene, first)?;
     timeline.set_fps(file.fps)?;
     timeline.set_tangents(file.tangents);
