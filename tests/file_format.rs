@@ -810,3 +810,236 @@ fn saving_keeps_the_mode_and_writes_through_symlinks() {
         )
     );
 }
+
+/// Every kind of line the saver writes: the layout is pinned, so that a
+/// change to it is a decision and not an accident.
+const LAYOUT_IN: &str = r#"{
+  "format": "inbetween-keyframes",
+  "version": 1,
+  "fps": 24,
+  "tangents": "time-aware",
+  "camera": { "eye": [0.1, 2, 3.3333333], "target": [0, 0, 0], "fov_deg": 35 },
+  "light": { "position": [1e-8, 1e20, -4.5] },
+  "nodes": [
+    { "name": "base", "mesh": { "shape": "cube" }, "children": [
+      { "name": "arm", "mesh": { "shape": "sphere", "shader": "fire", "params": { "speed": 2, "color1": [1, 0, 0] } } },
+      { "name": "an empty node with a rather long name that makes its keyframe line too long to fit" }
+    ] }
+  ],
+  "keyframes": [
+    { "frame": 0, "nodes": { "base": {}, "arm": { "translation": [0, 1, 0] }, "an empty node with a rather long name that makes its keyframe line too long to fit": { "translation": [0.1, 0.2, 0.3], "rotation_deg": [10, 20, 30] } } },
+    { "frame": 12, "nodes": { "base": { "rotation_deg": [0, 90, 0] }, "arm": { "scale": [2, 2, 2] }, "an empty node with a rather long name that makes its keyframe line too long to fit": {} } }
+  ]
+}"#;
+
+const LAYOUT_OUT: &str = r#"{
+  "format": "inbetween-keyframes",
+  "version": 1,
+  "fps": 24.0,
+  "length": 13,
+  "tangents": "time-aware",
+  "camera": { "eye": [0.1, 2.0, 3.3333333], "target": [0.0, 0.0, 0.0], "fov_deg": 35.0 },
+  "light": { "position": [1e-8, 1e+20, -4.5] },
+  "nodes": [
+    {
+      "name": "base",
+      "mesh": {
+        "shape": "cube",
+        "shader": "lambert",
+        "params": { "color": [0.8, 0.8, 0.8], "shininess": 32.0, "specular": 0.3 }
+      },
+      "children": [
+        {
+          "name": "arm",
+          "mesh": {
+            "shape": "sphere",
+            "shader": "fire",
+            "params": {
+              "color1": [1.0, 0.0, 0.0],
+              "speed": 2.0,
+              "color2": [0.75, 0.08, 0.0],
+              "scale": 1.0,
+              "turbulence": 0.6,
+              "crease": 0.5,
+              "intensity": 1.4
+            }
+          }
+        },
+        { "name": "an empty node with a rather long name that makes its keyframe line too long to fit" }
+      ]
+    }
+  ],
+  "keyframes": [
+    {
+      "frame": 0,
+      "nodes": {
+        "base": {},
+        "arm": { "translation": [0.0, 1.0, 0.0] },
+        "an empty node with a rather long name that makes its keyframe line too long to fit": {
+          "translation": [0.1, 0.2, 0.3],
+          "rotation_deg": [10.0, 20.0, 30.0]
+        }
+      }
+    },
+    {
+      "frame": 12,
+      "nodes": {
+        "base": { "rotation_deg": [0.0, 90.0, 0.0] },
+        "arm": { "scale": [2.0, 2.0, 2.0] },
+        "an empty node with a rather long name that makes its keyframe line too long to fit": {}
+      }
+    }
+  ]
+}
+"#;
+
+#[test]
+fn the_saved_text_is_laid_out_as_pinned() {
+    let doc = parse(LAYOUT_IN).unwrap();
+    assert_eq!(file::to_text(&doc), LAYOUT_OUT);
+    // And it reads back as the same document, which saves as the same text.
+    let back = parse(LAYOUT_OUT).unwrap();
+    assert_eq!(back, doc);
+    assert_eq!(file::to_text(&back), LAYOUT_OUT);
+    // save writes exactly that text.
+    let dir = scratch("layout");
+    file::save(&doc, &dir.join("a.json")).unwrap();
+    assert_eq!(fs::read_to_string(dir.join("a.json")).unwrap(), LAYOUT_OUT);
+}
+
+/// A line is kept on one line up to 120 bytes, key included, and no further.
+#[test]
+fn lines_wrap_past_120_bytes() {
+    let text_for = |name_len: usize| {
+        let name = "n".repeat(name_len);
+        let mut scene = Scene::new();
+        scene.add(&name, None, None).unwrap();
+        let t = Transform {
+            translation: Vec3::X,
+            ..Transform::default()
+        };
+        let doc = Document {
+            timeline: Timeline::new(scene, vec![t]).unwrap(),
+            camera: None,
+            light: None,
+        };
+        file::to_text(&doc)
+    };
+    // `        "nnn": { "translation": [1.0, 0.0, 0.0] }`: 8 + 2 + n + 2 + 34 bytes.
+    let fits = 120 - 8 - 2 - 2 - 34;
+    let text = text_for(fits);
+    let line = text.lines().find(|l| l.contains("translation")).unwrap();
+    assert_eq!(line.len(), 120, "{line}");
+    assert!(
+        line.ends_with("{ \"translation\": [1.0, 0.0, 0.0] }"),
+        "{line}"
+    );
+    let text = text_for(fits + 1);
+    let opening = format!("        \"{}\": {{", "n".repeat(fits + 1));
+    let wrapped: Vec<&str> = text.lines().skip_while(|l| *l != opening).take(3).collect();
+    assert_eq!(
+        wrapped,
+        [
+            opening.as_str(),
+            "          \"translation\": [1.0, 0.0, 0.0]",
+            "        }"
+        ]
+    );
+}
+
+/// Every number is an f32 in memory: it is written in the shortest form that
+/// reads back as the same f32 (0.1, not 0.10000000149011612).
+#[test]
+fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
+    let values = [
+        0.1f32,
+        1.0 / 3.0,
+        1e-8,
+        1e20,
+        -4.5,
+        16_777_216.0,
+        f32::MAX,
+        f32::MIN_POSITIVE,
+    ];
+    let mut scene = Scene::new();
+    scene.add("n", None, None).unwrap();
+    for (i, v) in values.into_iter().enumerate() {
+        let t = Transform {
+            translation: Vec3::new(v, -v, 0.0),
+            ..Transform::default()
+        };
+        let doc = Document {
+            timeline: Timeline::new(scene.clone(), vec![t]).unwrap(),
+            camera: None,
+            light: None,
+        };
+        let text = file::to_text(&doc);
+        let written = format!("[{}, {}, 0.0]", tidy(v), tidy(-v));
+        assert!(text.contains(&written), "{i}: {v} as {written} in\n{text}");
+        let back = parse(&text).unwrap();
+        assert_eq!(back.timeline.keyframe(0).unwrap().transforms()[0], t, "{v}");
+    }
+    assert_eq!(tidy(0.1), "0.1");
+    assert_eq!(tidy(1.0 / 3.0), "0.33333334");
+    assert_eq!(tidy(1e20), "1e+20");
+}
+
+/// What serde_json writes for the f64 nearest the f32's shortest decimal form.
+fn tidy(v: f32) -> String {
+    serde_json::Number::from_f64(v.to_string().parse().unwrap())
+        .unwrap()
+        .to_string()
+}
+
+/// What a file leaves out takes its documented default.
+#[test]
+fn what_a_file_leaves_out_takes_the_defaults() {
+    let minimal = r#"{ "format": "inbetween-keyframes", "version": 1,
+        "nodes": [ { "name": "a", "mesh": { "shape": "torus" } }, { "name": "b" } ],
+        "keyframes": [ { "frame": 0, "nodes": { "a": {}, "b": {} } },
+                       { "frame": 7, "nodes": { "a": {}, "b": {} } } ] }"#;
+    let d = parse(minimal).unwrap();
+    let tl = &d.timeline;
+    assert_eq!(tl.fps(), 30.0, "fps 30");
+    assert_eq!(tl.length(), 8, "the last keyframe + 1");
+    assert_eq!(tl.tangents(), Tangents::Uniform);
+    assert_eq!((d.camera, d.light), (None, None));
+    let mesh = tl.scene().nodes()[0].mesh.unwrap();
+    assert_eq!(mesh.shape, Shape::Torus.into());
+    assert_eq!(
+        mesh.material,
+        Material::new(Shader::Lambert),
+        "lambert, default parameters"
+    );
+    assert_eq!(tl.scene().nodes()[1].mesh, None);
+    assert_eq!(tl.scene().nodes()[1].parent, None);
+    for f in [0, 7] {
+        for t in tl.keyframe(f).unwrap().transforms() {
+            assert_eq!(t.translation, Vec3::ZERO);
+            assert_eq!(t.rotation_deg, Vec3::ZERO);
+            assert_eq!(t.scale, Vec3::ONE);
+        }
+    }
+    // And a saved default shows as what it is.
+    let text = file::to_text(&d);
+    assert!(
+        text.contains("\"fps\": 30.0,\n  \"length\": 8,\n  \"nodes\""),
+        "{text}"
+    );
+}
+
+#[test]
+fn length_is_kept_and_clamped_to_the_frame_limit() {
+    let length = |l: u64| {
+        parse(&with(
+            "\"fps\": 24,",
+            &format!("\"fps\": 24, \"length\": {l},"),
+        ))
+        .map(|d| d.timeline.length())
+    };
+    assert_eq!(length(13), Ok(13), "just past the last keyframe");
+    assert_eq!(length(500), Ok(500));
+    assert_eq!(length(file::MAX_FRAME + 1), Ok(100_000_001));
+    assert_eq!(length(200_000_000), Ok(100_000_001), "clamped");
+    assert_eq!(length(u64::MAX), Ok(100_000_001), "clamped");
+}

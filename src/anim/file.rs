@@ -664,7 +664,7 @@ fn to_value(doc: &Document) -> Value {
 
 fn layout(value: &Value) -> String {
     let mut out = String::new();
-    write_value(&mut out, value, 0);
+    write_value(&mut out, value, 0, 0);
     out.push('\n');
     out
 }
@@ -706,6 +706,7 @@ fn inline(value: &Value) -> String {
             let parts: Vec<_> = items.iter().map(inline).collect();
             format!("[{}]", parts.join(", "))
         }
+        Value::Object(map) if map.is_empty() => "{}".to_string(),
         Value::Object(map) => {
             let parts: Vec<_> = map
                 .iter()
@@ -717,9 +718,13 @@ fn inline(value: &Value) -> String {
     }
 }
 
-fn write_value(out: &mut String, value: &Value, indent: usize) {
-    const WIDTH: usize = 120;
-    // Inline what fits on a line and holds no object: transforms, colours,
+/// Lines are kept within this many bytes where they can be.
+const WIDTH: usize = 120;
+
+/// Writes `value` starting at byte `column` of a line whose items are
+/// indented `indent` levels.
+fn write_value(out: &mut String, value: &Value, indent: usize, column: usize) {
+    // Inline what fits on the line and holds no object: transforms, colours,
     // parameter lists. Lists of nodes and keyframes are always expanded.
     let holds_object = match value {
         Value::Array(items) => items.iter().any(Value::is_object),
@@ -728,10 +733,12 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
             .any(|v| v.is_object() || v.as_array().is_some_and(|a| a.iter().any(Value::is_object))),
         _ => false,
     };
-    let flat = inline(value);
-    if indent * 2 + flat.len() <= WIDTH && !holds_object {
-        out.push_str(&flat);
-        return;
+    if !holds_object {
+        let flat = inline(value);
+        if column + flat.len() <= WIDTH || !(value.is_array() || value.is_object()) {
+            out.push_str(&flat);
+            return;
+        }
     }
     let pad = "  ".repeat(indent + 1);
     match value {
@@ -739,7 +746,7 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
             out.push_str("[\n");
             for (i, item) in items.iter().enumerate() {
                 out.push_str(&pad);
-                write_value(out, item, indent + 1);
+                write_value(out, item, indent + 1, pad.len());
                 out.push_str(if i + 1 < items.len() { ",\n" } else { "\n" });
             }
             out.push_str(&"  ".repeat(indent));
@@ -748,16 +755,17 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
         Value::Object(map) => {
             out.push_str("{\n");
             for (i, (k, v)) in map.iter().enumerate() {
+                let key = Value::String(k.clone()).to_string();
                 out.push_str(&pad);
-                out.push_str(&Value::String(k.clone()).to_string());
+                out.push_str(&key);
                 out.push_str(": ");
-                write_value(out, v, indent + 1);
+                write_value(out, v, indent + 1, pad.len() + key.len() + 2);
                 out.push_str(if i + 1 < map.len() { ",\n" } else { "\n" });
             }
             out.push_str(&"  ".repeat(indent));
             out.push('}');
         }
-        _ => out.push_str(&flat),
+        _ => unreachable!("scalars are written inline above"),
     }
 }
 
