@@ -69,9 +69,11 @@ pub fn euler_near(q: Quat, reference: Vec3) -> Vec3 {
     if dist(b) < dist(a) { b } else { a }
 }
 
-/// Above this |cos θ| the two rotations are within about 1.8° of each other,
-/// where sin θ is too small to divide by safely: slerp falls back to a
-/// normalised linear blend, which differs from the true arc by under 1e-6 there.
+/// Above this |cos θ| (θ is the arc between the quaternions, half the angle
+/// between the rotations) the two rotations are within about 3.6° of each
+/// other (2·acos(0.9995) ≈ 3.62°), where sin θ is too small to divide by
+/// safely: slerp falls back to a normalised linear blend, which differs from
+/// the true arc by under 1e-6 there.
 pub const SLERP_LINEAR_THRESHOLD: f32 = 0.9995;
 
 /// Spherical linear interpolation from `a` (t = 0) to `b` (t = 1) along the
