@@ -98,7 +98,7 @@ fn bad_input_is_a_clear_error_without_a_panic() {
                 "--frame".into(),
                 "1".into(),
             ],
-            "/no/such/file.json",
+            "inbetween: /no/such/file.json: cannot read: No such file or directory",
         ),
         (vec!["sample".into()], "say which frames"),
         (
@@ -111,7 +111,7 @@ fn bad_input_is_a_clear_error_without_a_panic() {
         ),
         (
             vec!["sample".into(), "--frame".into(), "-2".into()],
-            "error",
+            "unexpected argument '-2' found",
         ),
         (
             vec!["sample".into(), "--frames".into(), "0..4000000000".into()],

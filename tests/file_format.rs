@@ -594,12 +594,23 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
 #[test]
 fn missing_and_non_utf8_files() {
     let dir = scratch("missing");
-    let e = file::load(&dir.join("nope.json")).unwrap_err().to_string();
-    assert!(e.contains("nope.json") && e.contains("cannot read"), "{e}");
+    let nope = dir.join("nope.json");
+    let e = file::load(&nope).unwrap_err();
+    assert!(
+        matches!(&e.problem, file::Problem::Read(io) if io.kind() == std::io::ErrorKind::NotFound)
+    );
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: cannot read: No such file or directory (os error 2)",
+            nope.display()
+        )
+    );
     let bin = dir.join("bin.json");
     fs::write(&bin, [0xff, 0xfe, 0x00]).unwrap();
-    let e = file::load(&bin).unwrap_err().to_string();
-    assert!(e.contains("bin.json") && e.contains("UTF-8"), "{e}");
+    let e = file::load(&bin).unwrap_err();
+    assert!(matches!(e.problem, file::Problem::NotUtf8));
+    assert_eq!(e.to_string(), format!("{}: not UTF-8 text", bin.display()));
 }
 
 #[test]
@@ -715,7 +726,10 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     })
     .unwrap_err()
     .to_string();
-    assert!(e.contains("anim.json") && e.contains("disk on fire"), "{e}");
+    assert_eq!(
+        e,
+        format!("{}: cannot save (writing: disk on fire)", path.display())
+    );
     assert_eq!(fs::read_to_string(&path).unwrap(), GOOD);
     assert_eq!(
         fs::read_dir(&dir).unwrap().count(),
@@ -728,15 +742,26 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     fs::create_dir(&blocker).unwrap();
     let a = parse(GOOD).unwrap();
     let e = file::save(&a, &path).unwrap_err().to_string();
-    assert!(e.contains("cannot save"), "{e}");
+    assert!(
+        e.starts_with(&format!(
+            "{}: cannot save (creating a temporary file: ",
+            path.display()
+        )),
+        "{e}"
+    );
     assert_eq!(fs::read_to_string(&path).unwrap(), GOOD);
     fs::remove_dir(&blocker).unwrap();
 
     // A folder that does not exist.
-    let e = file::save(&a, &dir.join("no/such/dir/anim.json"))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("no/such/dir/anim.json"), "{e}");
+    let missing = dir.join("no/such/dir/anim.json");
+    let e = file::save(&a, &missing).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: cannot save (creating a temporary file: No such file or directory (os error 2))",
+            missing.display()
+        )
+    );
 
     // And a save that works replaces the file.
     file::save(&a, &path).unwrap();
