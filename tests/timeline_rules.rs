@@ -297,3 +297,90 @@ fn mesh_bounds_hold_every_mesh_and_nothing_else() {
     assert!(lo.abs_diff_eq(want_lo, 1e-5), "{lo} vs {want_lo}");
     assert!(hi.abs_diff_eq(want_hi, 1e-5), "{hi} vs {want_hi}");
 }
+
+/// A node drawing one of the scene's own meshes is drawn at its world matrix
+/// times the mesh's placement, which puts the normalised mesh back where
+/// its vertices were; its bounds are the placed mesh's.
+#[test]
+fn custom_meshes_are_drawn_where_their_vertices_were() {
+    use inbetween::geometry::{CustomMesh, Geometry};
+    use inbetween::material::ShapeRef;
+    let mut g = Geometry::default();
+    for p in [
+        Vec3::new(2.0, 1.0, 0.0),
+        Vec3::new(6.0, 1.0, 0.0),
+        Vec3::new(2.0, 3.0, 1.0),
+    ] {
+        g.vertex(p, Vec3::Z);
+    }
+    g.indices = vec![0, 1, 2];
+    let mesh = CustomMesh::normalized("tri", g, true);
+    let mut scene = Scene::new();
+    let m = scene.add_mesh(mesh.clone());
+    let custom = Some(Mesh {
+        shape: ShapeRef::Custom(m),
+        material: Material::new(Shader::Lambert),
+    });
+    scene.add("a", None, custom).unwrap();
+    let tl = Timeline::new(scene, vec![at(10.0)]).unwrap();
+    let mut pose = Pose::new(tl.scene());
+    pose.update(&tl, 0, Interpolation::Linear);
+    let (node, model, drawn) = pose.draws().next().unwrap();
+    assert_eq!((node, drawn.shape), (0, ShapeRef::Custom(m)));
+    assert_eq!(pose.geometry(ShapeRef::Custom(m)), &mesh.geometry);
+    assert_eq!(pose.custom_meshes().len(), 1);
+    let placed: Vec<Vec3> = mesh
+        .geometry
+        .vertices
+        .iter()
+        .map(|v| model.transform_point3(v.position.into()))
+        .collect();
+    let want = [
+        Vec3::new(12.0, 1.0, 0.0),
+        Vec3::new(16.0, 1.0, 0.0),
+        Vec3::new(12.0, 3.0, 1.0),
+    ];
+    for (p, w) in placed.iter().zip(want) {
+        assert!(p.abs_diff_eq(w, 1e-5), "{p} vs {w}");
+    }
+    // Bounds of the placed [-1, 1] box: x 12..16, y 0..4 (the longest side
+    // sets the scale), z -1.5..2.5, about the centre (14, 2, 0.5).
+    let (lo, hi) = pose.mesh_bounds().unwrap();
+    assert!(lo.abs_diff_eq(Vec3::new(12.0, 0.0, -1.5), 1e-5), "{lo}");
+    assert!(hi.abs_diff_eq(Vec3::new(16.0, 4.0, 2.5), 1e-5), "{hi}");
+}
+
+/// T·R·S back from a matrix: what reparenting keeps a world pose with.
+#[test]
+fn a_transform_comes_back_from_its_matrix() {
+    let t = Transform {
+        translation: Vec3::new(1.0, -2.0, 3.5),
+        rotation_deg: Vec3::new(30.0, -50.0, 120.0),
+        scale: Vec3::new(0.5, 2.0, 1.5),
+    };
+    let back = Transform::from_matrix(t.matrix()).unwrap();
+    assert!(
+        back.translation.abs_diff_eq(t.translation, 1e-5),
+        "{back:?}"
+    );
+    assert!(back.scale.abs_diff_eq(t.scale, 1e-5), "{back:?}");
+    assert!(
+        back.rotation_deg.abs_diff_eq(t.rotation_deg, 1e-3),
+        "{back:?}"
+    );
+    assert!(back.matrix().abs_diff_eq(t.matrix(), 1e-5));
+    // No T·R·S: a zero scale, or numbers that are not finite.
+    let flat = Transform {
+        scale: Vec3::new(1.0, 0.0, 1.0),
+        ..t
+    };
+    assert_eq!(Transform::from_matrix(flat.matrix()), None);
+    assert_eq!(
+        Transform::from_matrix(Mat4::from_translation(Vec3::NAN)),
+        None
+    );
+    assert_eq!(
+        Transform::from_matrix(Mat4::IDENTITY),
+        Some(Transform::default())
+    );
+}

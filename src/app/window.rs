@@ -273,13 +273,10 @@ impl App {
         for c in output.map(|o| o.commands).unwrap_or_default() {
             self.editor.apply(c);
         }
+        // What a broken X connection keeps: unsaved changes not given up on quitting.
         let e = &self.editor;
-        lost::remember(
-            e.history().current().doc_id(),
-            e.is_dirty(),
-            e.doc(),
-            e.path(),
-        );
+        let keep = e.is_dirty() && !e.prompts().quit;
+        lost::remember(e.history().current().doc_id(), keep, e.doc(), e.path());
         if self.editor.prompts().quit {
             el.exit();
             return Ok(());
