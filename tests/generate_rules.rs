@@ -64,6 +64,13 @@ fn arms_stand_on_a_centred_grid_and_chain_their_links() {
             assert!(r.z.abs() <= 30.0, "{r}");
         }
     }
+    // The turns are spread over their ranges, not one value.
+    let mut turns: Vec<f32> = (0..45)
+        .map(|i| home[i].rotation_deg.y + home[i].rotation_deg.z)
+        .collect();
+    turns.sort_by(f32::total_cmp);
+    turns.dedup();
+    assert_eq!(turns.len(), 45, "{turns:?}");
     let mut xs: Vec<f32> = bases.iter().map(|b| b.x).collect();
     let mut zs: Vec<f32> = bases.iter().map(|b| b.z).collect();
     xs.sort_by(f32::total_cmp);
@@ -102,6 +109,20 @@ fn keys_wobble_each_node_about_its_home() {
         }
     }
     assert!(moved > 200 * 15 * 9 / 10, "they do move: {moved}");
+    // ...each its own way, across the whole range.
+    let last = tl
+        .keyframe(*tl.frames().last().unwrap())
+        .unwrap()
+        .transforms();
+    let bob: Vec<f32> = home
+        .iter()
+        .zip(last)
+        .map(|(h, t)| t.translation.y - h.translation.y)
+        .collect();
+    let (lo, hi) = bob
+        .iter()
+        .fold((0.0f32, 0.0f32), |(lo, hi), b| (lo.min(*b), hi.max(*b)));
+    assert!(lo < -0.15 && hi > 0.15, "{lo} {hi}");
 }
 
 /// A mixed grid cycles through the six shapes, and through the shaders once

@@ -384,3 +384,26 @@ fn a_transform_comes_back_from_its_matrix() {
         Some(Transform::default())
     );
 }
+
+/// What the undo history budgets with: a scene's and a keyframe's heap bytes.
+#[test]
+fn heap_bytes_grow_with_what_is_held() {
+    use inbetween::anim::Keyframe;
+    let scene = |n: usize, name_len: usize| {
+        let mut s = Scene::new();
+        for i in 0..n {
+            s.add(&format!("{i:0name_len$}"), None, None).unwrap();
+        }
+        s
+    };
+    assert!(Scene::new().is_empty());
+    assert!(!scene(1, 1).is_empty());
+    let (small, big, long_names) = (scene(10, 4), scene(1000, 4), scene(1000, 40));
+    assert!(small.heap_bytes() > 10 * std::mem::size_of::<inbetween::anim::Node>());
+    assert!(big.heap_bytes() > 50 * small.heap_bytes());
+    assert!(long_names.heap_bytes() >= big.heap_bytes() + 2 * 1000 * 36);
+    // A keyframe: each transform (36 bytes) and its interpolation values (48).
+    let k = Keyframe::new(vec![Transform::default(); 10]);
+    assert_eq!(k.heap_bytes(), 10 * (36 + 48));
+    assert_eq!(Keyframe::new(vec![]).heap_bytes(), 0);
+}
