@@ -407,3 +407,62 @@ fn heap_bytes_grow_with_what_is_held() {
     assert_eq!(k.heap_bytes(), 10 * (36 + 48));
     assert_eq!(Keyframe::new(vec![]).heap_bytes(), 0);
 }
+
+#[test]
+fn the_scenes_own_meshes_have_indices_and_names() {
+    use inbetween::geometry::{CustomMesh, Geometry};
+    use inbetween::material::ShapeRef;
+    let mut scene = Scene::new();
+    let revision = scene.revision();
+    let a = scene.add_mesh(CustomMesh::normalized("rock", Geometry::default(), false));
+    assert_ne!(scene.revision(), revision, "a new mesh is a change");
+    let b = scene.add_mesh(CustomMesh::normalized("tree", Geometry::default(), true));
+    assert_eq!((a, b), (0, 1));
+    assert_eq!(scene.meshes().len(), 2);
+    assert_eq!(scene.shape_name(ShapeRef::Custom(1)), "tree");
+    assert_eq!(scene.shape_name(ShapeRef::Custom(0)), "rock");
+    assert_eq!(scene.shape_name(ShapeRef::Custom(2)), "(missing mesh)");
+    assert_eq!(scene.shape_name(Shape::Torus.into()), "torus");
+    // A node may draw only a mesh the scene has.
+    let draws = |m| {
+        Some(Mesh {
+            shape: ShapeRef::Custom(m),
+            material: Material::new(Shader::Lambert),
+        })
+    };
+    assert_eq!(scene.add("ok", None, draws(1)), Ok(0));
+    assert_eq!(
+        scene.add("bad", None, draws(2)),
+        Err(SceneError::NoMesh {
+            node: "bad".into(),
+            mesh: 2,
+            count: 2
+        })
+    );
+}
+
+/// Moving an entry of a tree edit to the end of the list: the entries
+/// after it move up one, and every parent reference follows.
+#[test]
+fn move_last_keeps_parent_references() {
+    let mut scene = Scene::new();
+    let a = scene.add("a", None, None).unwrap();
+    let b = scene.add("b", Some(a), None).unwrap();
+    scene.add("c", Some(b), None).unwrap();
+    scene.add("d", None, None).unwrap();
+    let mut edit = TreeEdit::of(&scene);
+    edit.move_last(1); // b
+    let names: Vec<&str> = edit.nodes.iter().map(|n| n.name.as_str()).collect();
+    assert_eq!(names, ["a", "c", "d", "b"]);
+    let parents: Vec<Option<usize>> = edit.nodes.iter().map(|n| n.parent).collect();
+    assert_eq!(parents, [None, Some(3), None, Some(0)]);
+    let (built, sources) = edit.build().unwrap();
+    let names: Vec<&str> = built.nodes().iter().map(|n| n.name.as_str()).collect();
+    assert_eq!(names, ["a", "b", "c", "d"], "depth-first again");
+    assert_eq!(sources, [0, 1, 2, 3].map(Source::Old));
+    // Moving the last entry changes nothing.
+    let mut edit = TreeEdit::of(&scene);
+    edit.move_last(3);
+    let parents: Vec<Option<usize>> = edit.nodes.iter().map(|n| n.parent).collect();
+    assert_eq!(parents, [None, Some(0), Some(1), None]);
+}
