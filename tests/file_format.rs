@@ -1068,3 +1068,36 @@ fn length_is_kept_and_clamped_to_the_frame_limit() {
     assert_eq!(length(200_000_000), Ok(100_000_001), "clamped");
     assert_eq!(length(u64::MAX), Ok(100_000_001), "clamped");
 }
+
+/// The smallest file: short lists of objects are expanded all the same.
+#[test]
+fn the_smallest_file_is_laid_out_as_pinned() {
+    let mut scene = Scene::new();
+    scene.add("a", None, None).unwrap();
+    let doc = Document {
+        timeline: Timeline::new(scene, vec![Transform::default()]).unwrap(),
+        camera: None,
+        light: None,
+    };
+    assert_eq!(
+        file::to_text(&doc),
+        r#"{
+  "format": "inbetween-keyframes",
+  "version": 1,
+  "fps": 30.0,
+  "length": 1,
+  "nodes": [
+    { "name": "a" }
+  ],
+  "keyframes": [
+    {
+      "frame": 0,
+      "nodes": {
+        "a": {}
+      }
+    }
+  ]
+}
+"#
+    );
+}
