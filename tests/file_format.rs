@@ -72,14 +72,351 @@ fn assert_err(text: &str, want: &[&str]) {
     }
 }
 
+/// Parses `text` and returns the problem and the whole message.
+fn problem(text: &str) -> (file::Problem, String) {
+    let e = file::parse(text, Path::new("test.json")).expect_err("should fail");
+    let message = e.to_string();
+    (e.problem, message)
+}
+
+/// Every check of the loader has its own variant and its whole message: a
+/// test that matched only a word any failure contains would pass on any of them.
+#[test]
+fn each_problem_has_its_own_variant_and_message() {
+    use file::Problem as P;
+    use inbetween::anim::{SceneError, TimelineError};
+    let camera = |c: &str| with("\"fps\": 24,", &format!("\"fps\": 24, \"camera\": {c},"));
+    #[allow(clippy::type_complexity)]
+    let cases: Vec<(String, fn(&P) -> bool, &str)> = vec![
+        (
+            with("\"frame\": 12", "\"frame\": 0"),
+            |p| matches!(p, P::TwoKeyframes(0)),
+            "two keyframes at frame 0",
+        ),
+        (
+            with("\"frame\": 12", "\"frame\": -12"),
+            |p| matches!(p, P::NegativeFrame(-12)),
+            "keyframe frame -12 is negative",
+        ),
+        (
+            with("\"frame\": 12", "\"frame\": 100000001"),
+            |p| matches!(p, P::FrameTooLate(100_000_001)),
+            "keyframe frame 100000001 is beyond the last allowed frame 100000000",
+        ),
+        (
+            with("\"frame\": 0", "\"frame\": 3"),
+            |p| matches!(p, P::NoFrameZero),
+            "no keyframe at frame 0 (every animation starts with one)",
+        ),
+        (
+            with("\"arm\": { \"translation\"", "\"elbow\": { \"translation\""),
+            |p| matches!(p, P::UnknownNode { frame: 0, node } if node == "elbow"),
+            "keyframe at frame 0: unknown node `elbow`",
+        ),
+        (
+            with("\"base\": {}, ", ""),
+            |p| matches!(p, P::MissingNode { frame: 0, node } if node == "base"),
+            "keyframe at frame 0 has no transform for node `base`",
+        ),
+        (
+            with("\"base\": {}, ", "\"arm\": {}, "),
+            |p| matches!(p, P::NodeTwice { frame: 0, node } if node == "arm"),
+            "keyframe at frame 0 lists node `arm` twice",
+        ),
+        (
+            with("\"name\": \"arm\"", "\"name\": \"base\""),
+            |p| matches!(p, P::Scene(SceneError::DuplicateName(n)) if n == "base"),
+            "node name `base` is used twice",
+        ),
+        (
+            with("\"name\": \"arm\"", "\"name\": \"\""),
+            |p| matches!(p, P::Scene(SceneError::EmptyName)),
+            "a node has an empty name",
+        ),
+        (
+            with("\"fps\": 24", "\"fps\": 0"),
+            |p| matches!(p, P::Timeline(TimelineError::BadFps(f)) if *f == 0.0),
+            "fps must be a positive number, not 0",
+        ),
+        (
+            with("\"fps\": 24", "\"fps\": -3"),
+            |p| matches!(p, P::Timeline(TimelineError::BadFps(f)) if *f == -3.0),
+            "fps must be a positive number, not -3",
+        ),
+        (
+            with("\"fps\": 24,", "\"fps\": 24, \"length\": 11,"),
+            |p| {
+                matches!(
+                    p,
+                    P::LengthTooShort {
+                        length: 11,
+                        last: 12
+                    }
+                )
+            },
+            "length 11 ends before the keyframe at frame 12",
+        ),
+        (
+            with("[0, 1, 0]", "[0, 1e39, 0]"),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "keyframe at frame 0, node `arm`, translation"),
+            "keyframe at frame 0, node `arm`, translation: [0, inf, 0] is not a finite number",
+        ),
+        (
+            with(
+                "\"rotation_deg\": [0, 90, 0]",
+                "\"rotation_deg\": [0, -1e39, 0]",
+            ),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "keyframe at frame 12, node `base`, rotation_deg"),
+            "keyframe at frame 12, node `base`, rotation_deg: [0, -inf, 0] is not a finite number",
+        ),
+        (
+            with("\"scale\": [2, 2, 2]", "\"scale\": [2, 2, 1e39]"),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "keyframe at frame 12, node `arm`, scale"),
+            "keyframe at frame 12, node `arm`, scale: [2, 2, inf] is not a finite number",
+        ),
+        (
+            with("\"speed\": 2", "\"sped\": 2"),
+            |p| matches!(p, P::Param { node, source: inbetween::material::ParamError::Unknown { .. } } if node == "arm"),
+            "node `arm`: shader `fire` has no parameter `sped` (it has: color1, speed, color2, \
+             scale, turbulence, crease, intensity, world_up, seed)",
+        ),
+        (
+            with("\"speed\": 2", "\"speed\": [2, 2]"),
+            |p| {
+                matches!(
+                    p,
+                    P::Param {
+                        source: inbetween::material::ParamError::WrongLength { .. },
+                        ..
+                    }
+                )
+            },
+            "node `arm`: parameter `speed` is a single number",
+        ),
+        (
+            with("\"speed\": 2", "\"speed\": 400"),
+            |p| {
+                matches!(
+                    p,
+                    P::Param {
+                        source: inbetween::material::ParamError::OutOfRange { .. },
+                        ..
+                    }
+                )
+            },
+            "node `arm`: parameter `speed` = 400 is outside [0, 4]",
+        ),
+        (
+            with("\"speed\": 2", "\"speed\": \"fast\""),
+            |p| matches!(p, P::ParamNotNumber { node, param, .. } if node == "arm" && param == "speed"),
+            "node `arm`: parameter `speed` must be a number or [r, g, b], not \"fast\"",
+        ),
+        (
+            with("\"color1\": [1, 0, 0]", "\"color1\": [1, \"red\", 0]"),
+            |p| matches!(p, P::ParamNotNumbers { node, param } if node == "arm" && param == "color1"),
+            "node `arm`: parameter `color1` must hold numbers",
+        ),
+        (
+            with("inbetween-keyframes", "blender"),
+            |p| matches!(p, P::WrongFormat(_)),
+            "not an inbetween keyframe file: \"format\" is \"blender\", expected \"inbetween-keyframes\"",
+        ),
+        (
+            with("\"format\": \"inbetween-keyframes\",", ""),
+            |p| matches!(p, P::NoFormat),
+            "not an inbetween keyframe file: no \"format\": \"inbetween-keyframes\" at the top",
+        ),
+        (
+            with("\"version\": 1", "\"version\": 3"),
+            |p| matches!(p, P::UnsupportedVersion(_)),
+            "file version 3 is not supported; this build reads versions 1 to 2",
+        ),
+        (
+            with("\"version\": 1,", ""),
+            |p| matches!(p, P::NoVersion),
+            "no \"version\" at the top",
+        ),
+        (
+            r#"{ "format": "inbetween-keyframes", "version": 1, "nodes": [], "keyframes": [] }"#
+                .to_string(),
+            |p| matches!(p, P::NoNodes),
+            "the scene has no nodes",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [1, 2, 3] }"#),
+            |p| matches!(p, P::CameraEyeIsTarget),
+            "camera eye and target are the same point",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [0, 0, 0], "fov_deg": 170 }"#),
+            |p| matches!(p, P::BadFov(f) if *f == 170.0),
+            "camera fov_deg 170 is outside (1, 170)",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [0, 0, 0], "fov_deg": 1 }"#),
+            |p| matches!(p, P::BadFov(f) if *f == 1.0),
+            "camera fov_deg 1 is outside (1, 170)",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 1e39], "target": [0, 0, 0] }"#),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "camera eye"),
+            "camera eye: [1, 2, inf] is not a finite number",
+        ),
+        (
+            camera(r#"{ "eye": [1, 2, 3], "target": [1e39, 0, 0] }"#),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "camera target"),
+            "camera target: [inf, 0, 0] is not a finite number",
+        ),
+        (
+            with(
+                "\"fps\": 24,",
+                "\"fps\": 24, \"light\": { \"position\": [0, 1e39, 0] },",
+            ),
+            |p| matches!(p, P::NotFinite { what, .. } if what == "light position"),
+            "light position: [0, inf, 0] is not a finite number",
+        ),
+    ];
+    for (text, is, message) in cases {
+        let (p, got) = problem(&text);
+        assert!(is(&p), "{message}: got {p:?}");
+        assert_eq!(got, format!("test.json: {message}"));
+    }
+}
+
+#[test]
+fn camera_fov_inside_the_range_loads_and_defaults_to_40() {
+    let camera = |c: &str| with("\"fps\": 24,", &format!("\"fps\": 24, \"camera\": {c},"));
+    for fov in [1.01f32, 40.0, 169.9] {
+        let d = parse(&camera(&format!(
+            r#"{{ "eye": [1, 2, 3], "target": [0, 0, 0], "fov_deg": {fov} }}"#
+        )))
+        .unwrap();
+        assert_eq!(d.camera.unwrap().fov_deg, fov);
+    }
+    let d = parse(&camera(r#"{ "eye": [1, 2, 3], "target": [0, 0, 0] }"#)).unwrap();
+    let c = d.camera.unwrap();
+    assert_eq!(
+        (c.eye, c.target, c.fov_deg),
+        ([1.0, 2.0, 3.0], [0.0; 3], 40.0)
+    );
+}
+
 #[test]
 fn malformed_json_names_line_and_column() {
     assert_err(
         &with("\"fps\": 24,", "\"fps\": 24,,"),
         &["test.json:4:13", "key must be a string"],
     );
-    assert_err("{", &["test.json:1:1", "EOF"]);
-    assert_err("", &["EOF"]);
+    assert_eq!(
+        parse("{").unwrap_err(),
+        "test.json:1:1: EOF while parsing an object"
+    );
+    for empty in ["", " \n\t"] {
+        assert_eq!(
+            parse(empty).unwrap_err(),
+            format!("test.json: the file is empty; expected {WHAT_A_FILE_IS}")
+        );
+    }
+    assert_eq!(
+        parse(&with("[0, 1, 0]", "[0, NaN, 0]")).unwrap_err(),
+        "test.json:11:70: expected value"
+    );
+}
+
+const WHAT_A_FILE_IS: &str = "a keyframe file: a JSON object { \"format\": \"inbetween-keyframes\", \
+                              \"version\": 1, \"nodes\": [...], \"keyframes\": [...] }";
+
+#[test]
+fn a_file_that_is_not_an_object_says_what_a_keyframe_file_is() {
+    for (text, found) in [
+        ("42", "integer `42`"),
+        ("null", "null"),
+        ("[]", "sequence"),
+        ("[\"inbetween-keyframes\", 1]", "sequence"),
+        ("\"x\"", "string \"x\""),
+        ("true", "boolean `true`"),
+    ] {
+        let e = parse(text).unwrap_err();
+        assert!(
+            e.ends_with(&format!(
+                ": invalid type: {found}, expected {WHAT_A_FILE_IS}"
+            )),
+            "{text}: {e}"
+        );
+    }
+}
+
+/// Inner values of the wrong type say what they should be, not the name of
+/// a type inside the loader.
+#[test]
+fn a_value_of_the_wrong_type_says_what_it_should_be() {
+    for (from, to, want) in [
+        (
+            "\"nodes\": [\n",
+            "\"nodes\": [ 42,\n",
+            "invalid type: integer `42`, expected a node: { \"name\": ..., \"mesh\": { ... }, \
+             \"children\": [ ... ] }",
+        ),
+        (
+            "\"mesh\": { \"shape\": \"cube\" }",
+            "\"mesh\": 7",
+            "invalid type: integer `7`, expected a mesh: { \"shape\": ..., \"shader\": ..., \
+             \"params\": { ... } }",
+        ),
+        (
+            "\"base\": {}",
+            "\"base\": 5",
+            "invalid type: integer `5`, expected a transform: { \"translation\": [x, y, z], \
+             \"rotation_deg\": [x, y, z], \"scale\": [x, y, z] }",
+        ),
+        (
+            "\"keyframes\": [",
+            "\"keyframes\": [ 7,",
+            "invalid type: integer `7`, expected a keyframe: { \"frame\": N, \"nodes\": \
+             { \"node name\": { ... }, ... } }",
+        ),
+        (
+            "\"fps\": 24,",
+            "\"fps\": 24, \"camera\": \"front\",",
+            "invalid type: string \"front\", expected a camera: { \"eye\": [x, y, z], \"target\": \
+             [x, y, z], \"fov_deg\": 40 }",
+        ),
+        (
+            "\"fps\": 24,",
+            "\"fps\": 24, \"light\": true,",
+            "invalid type: boolean `true`, expected a light: { \"position\": [x, y, z] }",
+        ),
+        (
+            "\"frame\": 12",
+            "\"frame\": 1.5",
+            "invalid type: floating point `1.5`, expected a whole frame number",
+        ),
+        (
+            "\"frame\": 12",
+            "\"frame\": \"12\"",
+            "invalid type: string \"12\", expected a whole frame number",
+        ),
+    ] {
+        let e = parse(&with(from, to)).unwrap_err();
+        assert!(e.ends_with(want), "{to}: {e}");
+        assert!(!e.contains("struct") && !e.contains("V1"), "{e}");
+    }
+    // A whole number written as a float is a frame all the same.
+    let a = parse(&with("\"frame\": 12", "\"frame\": 12.0")).unwrap();
+    assert_eq!(a.timeline.frames(), &[0, 12]);
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let with_bom = format!("\u{feff}{GOOD}");
+    assert_eq!(parse(&with_bom).unwrap(), parse(GOOD).unwrap());
+    let dir = scratch("bom");
+    let path = dir.join("bom.json");
+    fs::write(&path, with_bom.as_bytes()).unwrap();
+    assert_eq!(file::load(&path).unwrap(), parse(GOOD).unwrap());
+    // Only at the start: elsewhere it is not JSON.
+    let e = parse(&GOOD.replacen("\"fps\"", "\u{feff}\"fps\"", 1)).unwrap_err();
+    assert_eq!(e, "test.json:4:3: key must be a string");
 }
 
 #[test]
@@ -97,7 +434,6 @@ fn wrong_format_or_version() {
         &["version 3 is not supported", "reads versions 1 to 2"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
-    assert_err("[1, 2]", &["expected"]);
 }
 
 #[test]
@@ -204,9 +540,25 @@ fn unknown_shader_shape_or_parameter() {
 
 #[test]
 fn deep_nesting_and_huge_files_fail_cleanly() {
-    let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
-    assert_err(&deep, &["recursion limit exceeded"]);
-    // A deep but valid node chain: 40 levels is fine, far deeper hits the limit.
+    // Arrays as a parameter's value, under seven levels of objects and
+    // arrays: 127 levels in all are read (and the value refused), 128 are not.
+    let nested = |levels: usize| {
+        let n = levels - 7;
+        with(
+            "\"speed\": 2",
+            &format!("\"speed\": {}{}", "[".repeat(n), "]".repeat(n)),
+        )
+    };
+    assert_err(
+        &nested(file::MAX_NESTING),
+        &["parameter `speed` must hold numbers"],
+    );
+    let too_deep = format!("JSON nested deeper than {} levels", file::MAX_NESTING);
+    for levels in [file::MAX_NESTING + 1, 100_000] {
+        let e = parse(&nested(levels)).unwrap_err();
+        assert!(e.ends_with(&too_deep), "{e}");
+    }
+    // A node chain: two levels per generation under two at the top.
     let chain = |depth: usize| {
         let mut nodes = String::from("{ \"name\": \"n0\" }");
         let mut key = String::from("\"n0\": {}");
@@ -218,26 +570,47 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
             "{{ \"format\": \"inbetween-keyframes\", \"version\": 1, \"nodes\": [{nodes}], \"keyframes\": [{{ \"frame\": 0, \"nodes\": {{ {key} }} }}] }}"
         )
     };
-    assert_eq!(parse(&chain(40)).unwrap().timeline.scene().len(), 40);
-    assert_err(&chain(5000), &["recursion limit exceeded"]);
+    assert_eq!(parse(&chain(63)).unwrap().timeline.scene().len(), 63);
+    for n in [64, 5000] {
+        let e = parse(&chain(n)).unwrap_err();
+        assert!(e.ends_with(&too_deep), "{e}");
+        assert!(!e.contains("recursion limit"), "{e}");
+    }
 
     let dir = scratch("huge");
     let path = dir.join("huge.json");
     let f = fs::File::create(&path).unwrap();
     f.set_len(file::MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
     let e = file::load(&path).unwrap_err().to_string();
-    assert!(e.contains("huge.json") && e.contains("limited to"), "{e}");
+    assert_eq!(
+        e,
+        format!(
+            "{}: file is 1073741825 bytes; keyframe files are limited to 1024 MiB",
+            path.display()
+        )
+    );
 }
 
 #[test]
 fn missing_and_non_utf8_files() {
     let dir = scratch("missing");
-    let e = file::load(&dir.join("nope.json")).unwrap_err().to_string();
-    assert!(e.contains("nope.json") && e.contains("cannot read"), "{e}");
+    let nope = dir.join("nope.json");
+    let e = file::load(&nope).unwrap_err();
+    assert!(
+        matches!(&e.problem, file::Problem::Read(io) if io.kind() == std::io::ErrorKind::NotFound)
+    );
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: cannot read: No such file or directory (os error 2)",
+            nope.display()
+        )
+    );
     let bin = dir.join("bin.json");
     fs::write(&bin, [0xff, 0xfe, 0x00]).unwrap();
-    let e = file::load(&bin).unwrap_err().to_string();
-    assert!(e.contains("bin.json") && e.contains("UTF-8"), "{e}");
+    let e = file::load(&bin).unwrap_err();
+    assert!(matches!(e.problem, file::Problem::NotUtf8));
+    assert_eq!(e.to_string(), format!("{}: not UTF-8 text", bin.display()));
 }
 
 #[test]
@@ -354,7 +727,10 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     })
     .unwrap_err()
     .to_string();
-    assert!(e.contains("anim.json") && e.contains("disk on fire"), "{e}");
+    assert_eq!(
+        e,
+        format!("{}: cannot save (writing: disk on fire)", path.display())
+    );
     assert_eq!(fs::read_to_string(&path).unwrap(), GOOD);
     assert_eq!(
         fs::read_dir(&dir).unwrap().count(),
@@ -367,15 +743,26 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     fs::create_dir(&blocker).unwrap();
     let a = parse(GOOD).unwrap();
     let e = file::save(&a, &path).unwrap_err().to_string();
-    assert!(e.contains("cannot save"), "{e}");
+    assert!(
+        e.starts_with(&format!(
+            "{}: cannot save (creating a temporary file: ",
+            path.display()
+        )),
+        "{e}"
+    );
     assert_eq!(fs::read_to_string(&path).unwrap(), GOOD);
     fs::remove_dir(&blocker).unwrap();
 
     // A folder that does not exist.
-    let e = file::save(&a, &dir.join("no/such/dir/anim.json"))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("no/such/dir/anim.json"), "{e}");
+    let missing = dir.join("no/such/dir/anim.json");
+    let e = file::save(&a, &missing).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: cannot save (creating a temporary file: No such file or directory (os error 2))",
+            missing.display()
+        )
+    );
 
     // And a save that works replaces the file.
     file::save(&a, &path).unwrap();
@@ -417,4 +804,344 @@ fn an_animated_camera_is_keyed_in_every_keyframe() {
     assert_err(&both, &["top-level camera"]);
     let bad = keyed.replace(r#""fov_deg": 35}, "#, r#""fov_deg": 300}, "#);
     assert_err(&bad, &["frame 0", "camera", "fov_deg"]);
+}
+
+/// A chain of `n` nodes, each the child of the one before, without meshes.
+fn chain_document(n: usize) -> Document {
+    let mut scene = Scene::new();
+    for i in 0..n {
+        scene.add(&format!("n{i}"), i.checked_sub(1), None).unwrap();
+    }
+    Document {
+        timeline: Timeline::new(scene, vec![Transform::default(); n]).unwrap(),
+        camera: None,
+        light: None,
+        sky: None,
+    }
+}
+
+/// The editor can build a hierarchy deeper than a file holds; saving it is
+/// refused with the reason, since the file would not load again.
+#[test]
+fn saving_a_hierarchy_too_deep_to_load_is_refused() {
+    let dir = scratch("too_deep");
+    let path = dir.join("deep.json");
+    file::save(&chain_document(63), &path).unwrap();
+    assert_eq!(file::load(&path).unwrap(), chain_document(63));
+    let e = file::save(&chain_document(64), &path).unwrap_err();
+    assert!(
+        matches!(e.problem, file::Problem::TooDeepToSave(129)),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: the hierarchy nests 129 levels of JSON deep, more than the 127 a keyframe \
+             file may hold (the file would not load again); flatten the deepest chain of nodes",
+            path.display()
+        )
+    );
+    assert_eq!(file::load(&path).unwrap(), chain_document(63), "untouched");
+}
+
+/// Saving as an editor does: a 0600 file stays 0600, and saving to a
+/// symbolic link writes the file it points to.
+#[test]
+fn saving_keeps_the_mode_and_writes_through_symlinks() {
+    use std::os::unix::fs::{PermissionsExt as _, symlink};
+    let dir = scratch("mode_and_links");
+    let a = parse(GOOD).unwrap();
+    let real = dir.join("real.json");
+    fs::write(&real, "old").unwrap();
+    fs::set_permissions(&real, fs::Permissions::from_mode(0o600)).unwrap();
+    symlink("real.json", dir.join("link.json")).unwrap();
+    file::save(&a, &dir.join("link.json")).unwrap();
+    let link = fs::symlink_metadata(dir.join("link.json")).unwrap();
+    assert!(link.file_type().is_symlink());
+    assert_eq!(file::load(&real).unwrap(), a);
+    assert_eq!(
+        fs::metadata(&real).unwrap().permissions().mode() & 0o777,
+        0o600
+    );
+    assert_eq!(fs::read_dir(&dir).unwrap().count(), 2, "no temporary left");
+    // A folder is refused by name, and nothing changes.
+    let e = file::save(&a, &dir).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: cannot save (the path names a folder, not a file)",
+            dir.display()
+        )
+    );
+}
+
+/// Every kind of line the saver writes: the layout is pinned, so that a
+/// change to it is a decision and not an accident.
+const LAYOUT_IN: &str = r#"{
+  "format": "inbetween-keyframes",
+  "version": 1,
+  "fps": 24,
+  "tangents": "time-aware",
+  "camera": { "eye": [0.1, 2, 3.3333333], "target": [0, 0, 0], "fov_deg": 35 },
+  "light": { "position": [1e-8, 1e20, -4.5] },
+  "nodes": [
+    { "name": "base", "mesh": { "shape": "cube" }, "children": [
+      { "name": "arm", "mesh": { "shape": "sphere", "shader": "fire", "params": { "speed": 2, "color1": [1, 0, 0] } } },
+      { "name": "an empty node with a rather long name that makes its keyframe line too long to fit" }
+    ] }
+  ],
+  "keyframes": [
+    { "frame": 0, "nodes": { "base": {}, "arm": { "translation": [0, 1, 0] }, "an empty node with a rather long name that makes its keyframe line too long to fit": { "translation": [0.1, 0.2, 0.3], "rotation_deg": [10, 20, 30] } } },
+    { "frame": 12, "nodes": { "base": { "rotation_deg": [0, 90, 0] }, "arm": { "scale": [2, 2, 2] }, "an empty node with a rather long name that makes its keyframe line too long to fit": {} } }
+  ]
+}"#;
+
+const LAYOUT_OUT: &str = r#"{
+  "format": "inbetween-keyframes",
+  "version": 1,
+  "fps": 24.0,
+  "length": 13,
+  "tangents": "time-aware",
+  "camera": { "eye": [0.1, 2.0, 3.3333333], "target": [0.0, 0.0, 0.0], "fov_deg": 35.0 },
+  "light": { "position": [1e-8, 1e+20, -4.5] },
+  "nodes": [
+    {
+      "name": "base",
+      "mesh": {
+        "shape": "cube",
+        "shader": "lambert",
+        "params": { "color": [0.8, 0.8, 0.8], "shininess": 32.0, "specular": 0.3 }
+      },
+      "children": [
+        {
+          "name": "arm",
+          "mesh": {
+            "shape": "sphere",
+            "shader": "fire",
+            "params": {
+              "color1": [1.0, 0.0, 0.0],
+              "speed": 2.0,
+              "color2": [0.75, 0.08, 0.0],
+              "scale": 1.0,
+              "turbulence": 0.6,
+              "crease": 0.5,
+              "intensity": 1.4,
+              "world_up": false,
+              "seed": 0.0
+            }
+          }
+        },
+        { "name": "an empty node with a rather long name that makes its keyframe line too long to fit" }
+      ]
+    }
+  ],
+  "keyframes": [
+    {
+      "frame": 0,
+      "nodes": {
+        "base": {},
+        "arm": { "translation": [0.0, 1.0, 0.0] },
+        "an empty node with a rather long name that makes its keyframe line too long to fit": {
+          "translation": [0.1, 0.2, 0.3],
+          "rotation_deg": [10.0, 20.0, 30.0]
+        }
+      }
+    },
+    {
+      "frame": 12,
+      "nodes": {
+        "base": { "rotation_deg": [0.0, 90.0, 0.0] },
+        "arm": { "scale": [2.0, 2.0, 2.0] },
+        "an empty node with a rather long name that makes its keyframe line too long to fit": {}
+      }
+    }
+  ]
+}
+"#;
+
+#[test]
+fn the_saved_text_is_laid_out_as_pinned() {
+    let doc = parse(LAYOUT_IN).unwrap();
+    assert_eq!(file::to_text(&doc), LAYOUT_OUT);
+    // And it reads back as the same document, which saves as the same text.
+    let back = parse(LAYOUT_OUT).unwrap();
+    assert_eq!(back, doc);
+    assert_eq!(file::to_text(&back), LAYOUT_OUT);
+    // save writes exactly that text.
+    let dir = scratch("layout");
+    file::save(&doc, &dir.join("a.json")).unwrap();
+    assert_eq!(fs::read_to_string(dir.join("a.json")).unwrap(), LAYOUT_OUT);
+}
+
+/// A line is kept on one line up to 120 bytes, key included, and no further.
+#[test]
+fn lines_wrap_past_120_bytes() {
+    let text_for = |name_len: usize| {
+        let name = "n".repeat(name_len);
+        let mut scene = Scene::new();
+        scene.add(&name, None, None).unwrap();
+        let t = Transform {
+            translation: Vec3::X,
+            ..Transform::default()
+        };
+        let doc = Document {
+            timeline: Timeline::new(scene, vec![t]).unwrap(),
+            camera: None,
+            light: None,
+            sky: None,
+        };
+        file::to_text(&doc)
+    };
+    // `        "nnn": { "translation": [1.0, 0.0, 0.0] }`: 8 + 2 + n + 2 + 34 bytes.
+    let fits = 120 - 8 - 2 - 2 - 34;
+    let text = text_for(fits);
+    let line = text.lines().find(|l| l.contains("translation")).unwrap();
+    assert_eq!(line.len(), 120, "{line}");
+    assert!(
+        line.ends_with("{ \"translation\": [1.0, 0.0, 0.0] }"),
+        "{line}"
+    );
+    let text = text_for(fits + 1);
+    let opening = format!("        \"{}\": {{", "n".repeat(fits + 1));
+    let wrapped: Vec<&str> = text.lines().skip_while(|l| *l != opening).take(3).collect();
+    assert_eq!(
+        wrapped,
+        [
+            opening.as_str(),
+            "          \"translation\": [1.0, 0.0, 0.0]",
+            "        }"
+        ]
+    );
+}
+
+/// Every number is an f32 in memory: it is written in the shortest form that
+/// reads back as the same f32 (0.1, not 0.10000000149011612).
+#[test]
+fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
+    let values = [
+        0.1f32,
+        1.0 / 3.0,
+        1e-8,
+        1e20,
+        -4.5,
+        16_777_216.0,
+        f32::MAX,
+        f32::MIN_POSITIVE,
+    ];
+    let mut scene = Scene::new();
+    scene.add("n", None, None).unwrap();
+    for (i, v) in values.into_iter().enumerate() {
+        let t = Transform {
+            translation: Vec3::new(v, -v, 0.0),
+            ..Transform::default()
+        };
+        let doc = Document {
+            timeline: Timeline::new(scene.clone(), vec![t]).unwrap(),
+            camera: None,
+            light: None,
+            sky: None,
+        };
+        let text = file::to_text(&doc);
+        let written = format!("[{}, {}, 0.0]", tidy(v), tidy(-v));
+        assert!(text.contains(&written), "{i}: {v} as {written} in\n{text}");
+        let back = parse(&text).unwrap();
+        assert_eq!(back.timeline.keyframe(0).unwrap().transforms()[0], t, "{v}");
+    }
+    assert_eq!(tidy(0.1), "0.1");
+    assert_eq!(tidy(1.0 / 3.0), "0.33333334");
+    assert_eq!(tidy(1e20), "1e+20");
+}
+
+/// What serde_json writes for the f64 nearest the f32's shortest decimal form.
+fn tidy(v: f32) -> String {
+    serde_json::Number::from_f64(v.to_string().parse().unwrap())
+        .unwrap()
+        .to_string()
+}
+
+/// What a file leaves out takes its documented default.
+#[test]
+fn what_a_file_leaves_out_takes_the_defaults() {
+    let minimal = r#"{ "format": "inbetween-keyframes", "version": 1,
+        "nodes": [ { "name": "a", "mesh": { "shape": "torus" } }, { "name": "b" } ],
+        "keyframes": [ { "frame": 0, "nodes": { "a": {}, "b": {} } },
+                       { "frame": 7, "nodes": { "a": {}, "b": {} } } ] }"#;
+    let d = parse(minimal).unwrap();
+    let tl = &d.timeline;
+    assert_eq!(tl.fps(), 30.0, "fps 30");
+    assert_eq!(tl.length(), 8, "the last keyframe + 1");
+    assert_eq!(tl.tangents(), Tangents::Uniform);
+    assert_eq!((d.camera, d.light), (None, None));
+    let mesh = tl.scene().nodes()[0].mesh.unwrap();
+    assert_eq!(mesh.shape, Shape::Torus.into());
+    assert_eq!(
+        mesh.material,
+        Material::new(Shader::Lambert),
+        "lambert, default parameters"
+    );
+    assert_eq!(tl.scene().nodes()[1].mesh, None);
+    assert_eq!(tl.scene().nodes()[1].parent, None);
+    for f in [0, 7] {
+        for t in tl.keyframe(f).unwrap().transforms() {
+            assert_eq!(t.translation, Vec3::ZERO);
+            assert_eq!(t.rotation_deg, Vec3::ZERO);
+            assert_eq!(t.scale, Vec3::ONE);
+        }
+    }
+    // And a saved default shows as what it is.
+    let text = file::to_text(&d);
+    assert!(
+        text.contains("\"fps\": 30.0,\n  \"length\": 8,\n  \"nodes\""),
+        "{text}"
+    );
+}
+
+#[test]
+fn length_is_kept_and_clamped_to_the_frame_limit() {
+    let length = |l: u64| {
+        parse(&with(
+            "\"fps\": 24,",
+            &format!("\"fps\": 24, \"length\": {l},"),
+        ))
+        .map(|d| d.timeline.length())
+    };
+    assert_eq!(length(13), Ok(13), "just past the last keyframe");
+    assert_eq!(length(500), Ok(500));
+    assert_eq!(length(file::MAX_FRAME + 1), Ok(100_000_001));
+    assert_eq!(length(200_000_000), Ok(100_000_001), "clamped");
+    assert_eq!(length(u64::MAX), Ok(100_000_001), "clamped");
+}
+
+/// The smallest file: short lists of objects are expanded all the same.
+#[test]
+fn the_smallest_file_is_laid_out_as_pinned() {
+    let mut scene = Scene::new();
+    scene.add("a", None, None).unwrap();
+    let doc = Document {
+        timeline: Timeline::new(scene, vec![Transform::default()]).unwrap(),
+        camera: None,
+        light: None,
+        sky: None,
+    };
+    assert_eq!(
+        file::to_text(&doc),
+        r#"{
+  "format": "inbetween-keyframes",
+  "version": 1,
+  "fps": 30.0,
+  "length": 1,
+  "nodes": [
+    { "name": "a" }
+  ],
+  "keyframes": [
+    {
+      "frame": 0,
+      "nodes": {
+        "a": {}
+      }
+    }
+  ]
+}
+"#
+    );
 }

@@ -14,7 +14,7 @@
 //! line and column where the JSON parser knows them). Saving writes a temporary file beside the target, syncs it and
 //! renames it over the target, so a failed save never damages the old file.
 
-use std::collections::HashMap;
+use std::collections::HashSet;
 use std::fmt;
 use std::fs::File;
 use std::io::{self, Read, Write};
@@ -29,9 +29,11 @@ use serde_json::Value;
 use super::curve::{RotationCurve, Tangents};
 use super::document::{CameraSpec, Document, LightSpec, SkySpec};
 use super::file_meshes::MeshDataV2;
+use super::scene::SceneError;
 use super::scene::{Mesh, Scene, Transform};
+use super::timeline::TimelineError;
 use super::timeline::{DEFAULT_FPS, Timeline};
-use crate::material::{Material, ParamKind, Shader, Shape, ShapeRef};
+use crate::material::{Material, ParamError, ParamKind, Shader, Shape, ShapeRef};
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
@@ -39,10 +41,20 @@ pub const VERSION: u64 = 2;
 /// The version without the scene's own meshes, still written when there are none.
 pub const VERSION_1: u64 = 1;
 /// Files above this size are refused before reading: a keyframe file for
-/// 10,000 nodes and 16 keyframes is about 20 MiB.
-pub const MAX_FILE_BYTES: u64 = 256 << 20;
+/// 10,000 nodes and 16 keyframes is about 32 MiB, one for 1,000,000 nodes
+/// and 2 keyframes about 730 MiB (`inbetween generate`).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// Frames above this are refused (about 39 days at 30 fps).
 pub const MAX_FRAME: u64 = 100_000_000;
+/// How deep JSON arrays and objects may nest: serde_json's limit, which
+/// keeps a hostile file from exhausting the stack. Nodes nest two levels per
+/// generation (the node and its "children"), so a hierarchy can be about 60
+/// generations deep; saving refuses anything deeper, so that every saved
+/// file loads again.
+pub const MAX_NESTING: usize = 127;
+/// What the top of a keyframe file must be, for messages.
+const WHAT_A_FILE_IS: &str = "a keyframe file: a JSON object { \"format\": \"inbetween-keyframes\", \
+                              \"version\": 1, \"nodes\": [...], \"keyframes\": [...] }";
 
 /// A file that could not be loaded or saved: which file, where, and why.
 #[derive(Debug, thiserror::Error)]
@@ -50,7 +62,106 @@ pub struct FileError {
     pub path: PathBuf,
     /// 1-based line and column, where the JSON parser gives them.
     pub position: Option<(usize, usize)>,
-    pub problem: String,
+    pub problem: Problem,
+}
+
+/// What is wrong with a keyframe file (or with saving one).
+#[derive(Debug, thiserror::Error)]
+pub enum Problem {
+    #[error("cannot read: {0}")]
+    Read(io::Error),
+    #[error("the file is empty; expected {WHAT_A_FILE_IS}")]
+    Empty,
+    #[error("not UTF-8 text")]
+    NotUtf8,
+    #[error("file is {0} bytes; keyframe files are limited to {limit} MiB", limit = MAX_FILE_BYTES >> 20)]
+    TooLarge(u64),
+    /// What the JSON parser said, without its position (that is in
+    /// [`FileError::position`]).
+    #[error("{0}")]
+    Json(String),
+    #[error("JSON nested deeper than {MAX_NESTING} levels")]
+    TooDeep,
+    #[error(
+        "the hierarchy nests {0} levels of JSON deep, more than the {MAX_NESTING} a keyframe file \
+         may hold (the file would not load again); flatten the deepest chain of nodes"
+    )]
+    TooDeepToSave(usize),
+    #[error("not an inbetween keyframe file: \"format\" is {0}, expected \"{FORMAT}\"")]
+    /// With the JSON of the "format" found.
+    WrongFormat(String),
+    #[error("not an inbetween keyframe file: no \"format\": \"{FORMAT}\" at the top")]
+    NoFormat,
+    #[error(
+        "file version {0} is not supported; this build reads versions {VERSION_1} to {VERSION}"
+    )]
+    /// With the JSON of the "version" found.
+    UnsupportedVersion(String),
+    #[error("no \"version\" at the top")]
+    NoVersion,
+    #[error("the scene has no nodes")]
+    NoNodes,
+    #[error("keyframe frame {0} is negative")]
+    NegativeFrame(i64),
+    #[error("keyframe frame {0} is beyond the last allowed frame {MAX_FRAME}")]
+    FrameTooLate(i64),
+    #[error("two keyframes at frame {0}")]
+    TwoKeyframes(u32),
+    #[error("keyframe at frame {frame}: unknown node `{node}`")]
+    UnknownNode { frame: u32, node: String },
+    #[error("keyframe at frame {frame} lists node `{node}` twice")]
+    NodeTwice { frame: u32, node: String },
+    #[error("keyframe at frame {frame} has no transform for node `{node}`")]
+    MissingNode { frame: u32, node: String },
+    /// `what` says where: "keyframe at frame 3, node `arm`, scale", "camera eye".
+    #[error("{what}: {value} is not a finite number")]
+    NotFinite { what: String, value: Vec3 },
+    #[error("no keyframe at frame 0 (every animation starts with one)")]
+    NoFrameZero,
+    #[error("length {length} ends before the keyframe at frame {last}")]
+    LengthTooShort { length: u64, last: u32 },
+    #[error("\"meshes\" needs version 2 (this file says version 1)")]
+    MeshesNeedVersion2,
+    /// A custom mesh that does not hold together; the text names the mesh.
+    #[error("{0}")]
+    Mesh(String),
+    #[error("node `{0}`: a mesh has a \"shape\" or a \"custom\" mesh, not both")]
+    ShapeAndCustom(String),
+    #[error("node `{0}`: a mesh needs a \"shape\" (or, in version 2, a \"custom\" mesh)")]
+    NoShape(String),
+    #[error("the keyframes key the camera, so there is no top-level camera (remove one)")]
+    CameraKeyedAndFixed,
+    #[error("keyframe at frame {0} has no camera; an animated camera is keyed in every keyframe")]
+    CameraNotKeyed(u32),
+    #[error("keyframe at frame {frame}, camera: {why}")]
+    BadKeyedCamera { frame: u32, why: &'static str },
+    /// `what` names the colour: "light color", "sky zenith".
+    #[error("{what} {value} has a negative part")]
+    NegativeColor { what: &'static str, value: Vec3 },
+    #[error("light intensity {0} must be a number >= 0")]
+    BadIntensity(f32),
+    #[error("camera eye and target are the same point")]
+    CameraEyeIsTarget,
+    #[error("camera fov_deg {0} is outside (1, 170)")]
+    BadFov(f32),
+    #[error("node `{node}`: parameter `{param}` must hold numbers")]
+    ParamNotNumbers { node: String, param: String },
+    #[error("node `{node}`: parameter `{param}` must be a number or [r, g, b], not {found}")]
+    ParamNotNumber {
+        node: String,
+        param: String,
+        /// The JSON of the value found.
+        found: String,
+    },
+    #[error("node `{node}`: {source}")]
+    Param { node: String, source: ParamError },
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// What the timeline refused (fps, for one).
+    #[error(transparent)]
+    Timeline(#[from] TimelineError),
+    #[error("cannot save ({0})")]
+    Save(io::Error),
 }
 
 impl fmt::Display for FileError {
@@ -64,11 +175,11 @@ impl fmt::Display for FileError {
 }
 
 impl FileError {
-    fn new(path: &Path, problem: impl Into<String>) -> Self {
+    fn new(path: &Path, problem: Problem) -> Self {
         FileError {
             path: path.to_path_buf(),
             position: None,
-            problem: problem.into(),
+            problem,
         }
     }
 
@@ -76,9 +187,15 @@ impl FileError {
         let position = (e.line() > 0).then(|| (e.line(), e.column()));
         // serde_json appends " at line L column C"; we print the position ourselves.
         let text = e.to_string();
-        let problem = match text.rfind(" at line ") {
+        let text = match text.rfind(" at line ") {
             Some(i) if position.is_some() => text[..i].to_string(),
             _ => text,
+        };
+        // serde_json's words for its depth limit name no limit; ours do.
+        let problem = if text == "recursion limit exceeded" {
+            Problem::TooDeep
+        } else {
+            Problem::Json(text)
         };
         FileError {
             path: path.to_path_buf(),
@@ -90,14 +207,72 @@ impl FileError {
 
 // ---- on-disk shapes -------------------------------------------------------
 
-#[derive(Deserialize)]
+/// The top of the file, read first so that a file of another kind or
+/// version is named as such before its fields are checked. Only an object
+/// is one (serde's derive would also take an array).
 struct Header {
     format: Option<Value>,
     version: Option<Value>,
 }
 
+impl<'de> Deserialize<'de> for Header {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Header;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str(WHAT_A_FILE_IS)
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Header, A::Error> {
+                let mut header = Header {
+                    format: None,
+                    version: None,
+                };
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "format" => header.format = Some(map.next_value()?),
+                        "version" => header.version = Some(map.next_value()?),
+                        _ => {
+                            map.next_value::<serde::de::IgnoredAny>()?;
+                        }
+                    }
+                }
+                Ok(header)
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// A keyframe's frame: a whole number, also when written as 12.0. Negative
+/// ones are read, to be refused by name; ones past i64 read as i64::MAX, to
+/// be refused as too late.
+fn frame_number<'de, D: Deserializer<'de>>(d: D) -> Result<i64, D::Error> {
+    struct V;
+    impl Visitor<'_> for V {
+        type Value = i64;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a whole frame number")
+        }
+        fn visit_i64<E>(self, v: i64) -> Result<i64, E> {
+            Ok(v)
+        }
+        fn visit_u64<E>(self, v: u64) -> Result<i64, E> {
+            Ok(i64::try_from(v).unwrap_or(i64::MAX))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<i64, E> {
+            if v.fract() == 0.0 {
+                Ok(v as i64) // saturating
+            } else {
+                Err(E::invalid_type(serde::de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+    d.deserialize_i64(V)
+}
+
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a keyframe file (a JSON object)")]
 struct FileV1 {
     format: String,
     version: u64,
@@ -135,7 +310,10 @@ fn is_slerp(r: &RotationCurve) -> bool {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a node: { \"name\": ..., \"mesh\": { ... }, \"children\": [ ... ] }"
+)]
 struct NodeV1 {
     name: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -145,7 +323,10 @@ struct NodeV1 {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a mesh: { \"shape\": ..., \"shader\": ..., \"params\": { ... } }"
+)]
 struct MeshV1 {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     shape: Option<Shape>,
@@ -163,9 +344,13 @@ fn default_shader() -> Shader {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a keyframe: { \"frame\": N, \"nodes\": { \"node name\": { ... }, ... } }"
+)]
 struct KeyframeV1 {
     /// Signed so that a negative frame gets its own message.
+    #[serde(deserialize_with = "frame_number")]
     frame: i64,
     /// An animated camera: in every keyframe or in none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -174,7 +359,11 @@ struct KeyframeV1 {
 }
 
 #[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a transform: { \"translation\": [x, y, z], \"rotation_deg\": [x, y, z], \
+                 \"scale\": [x, y, z] }"
+)]
 struct TransformV1 {
     #[serde(default, skip_serializing_if = "is_zero")]
     translation: [f32; 3],
@@ -246,18 +435,18 @@ impl<T: Serialize> Serialize for Entries<T> {
 
 /// Loads a keyframe file.
 pub fn load(path: &Path) -> Result<Document, FileError> {
-    let io_err = |e: io::Error| FileError::new(path, format!("cannot read: {e}"));
+    let io_err = |e: io::Error| FileError::new(path, Problem::Read(e));
     let file = File::open(path).map_err(io_err)?;
     let size = file.metadata().map_err(io_err)?.len();
     if size > MAX_FILE_BYTES {
         return Err(too_large(path, size));
     }
-    let mut text = String::new();
+    let mut text = String::with_capacity(size as usize);
     // take() guards against a file that grows while we read it.
     file.take(MAX_FILE_BYTES + 1)
         .read_to_string(&mut text)
         .map_err(|e| match e.kind() {
-            io::ErrorKind::InvalidData => FileError::new(path, "not UTF-8 text"),
+            io::ErrorKind::InvalidData => FileError::new(path, Problem::NotUtf8),
             _ => io_err(e),
         })?;
     if text.len() as u64 > MAX_FILE_BYTES {
@@ -267,80 +456,59 @@ pub fn load(path: &Path) -> Result<Document, FileError> {
 }
 
 fn too_large(path: &Path, size: u64) -> FileError {
-    FileError::new(
-        path,
-        format!(
-            "file is {size} bytes; keyframe files are limited to {} MiB",
-            MAX_FILE_BYTES >> 20
-        ),
-    )
+    FileError::new(path, Problem::TooLarge(size))
 }
 
-/// Parses keyframe-file text; `origin` names it in errors.
+/// Parses keyframe-file text; `origin` names it in errors. A UTF-8 byte
+/// order mark at the start (some Windows editors write one) is skipped.
 pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if text.trim().is_empty() {
+        return Err(FileError::new(origin, Problem::Empty));
+    }
     let header: Header = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
+    let fail = |problem| Err(FileError::new(origin, problem));
     match header.format {
         Some(Value::String(f)) if f == FORMAT => {}
-        Some(other) => {
-            return Err(FileError::new(
-                origin,
-                format!(
-                    "not an inbetween keyframe file: \"format\" is {other}, expected \"{FORMAT}\""
-                ),
-            ));
-        }
-        None => {
-            return Err(FileError::new(
-                origin,
-                format!("not an inbetween keyframe file: no \"format\": \"{FORMAT}\" at the top"),
-            ));
-        }
+        Some(other) => return fail(Problem::WrongFormat(other.to_string())),
+        None => return fail(Problem::NoFormat),
     }
     match header.version {
         Some(Value::Number(n)) if matches!(n.as_u64(), Some(VERSION_1..=VERSION)) => {}
-        Some(v) => {
-            return Err(FileError::new(
-                origin,
-                format!(
-                    "file version {v} is not supported; this build reads versions {VERSION_1} to {VERSION}"
-                ),
-            ));
-        }
-        None => return Err(FileError::new(origin, "no \"version\" at the top")),
+        Some(v) => return fail(Problem::UnsupportedVersion(v.to_string())),
+        None => return fail(Problem::NoVersion),
     }
     let file: FileV1 = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
     build(file).map_err(|problem| FileError::new(origin, problem))
 }
 
-fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, String> {
+fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, Problem> {
     let v = Vec3::from(v);
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("{}: {v} is not a finite number", what()))
+        Err(Problem::NotFinite {
+            what: what(),
+            value: v,
+        })
     }
 }
 
-fn build(file: FileV1) -> Result<Document, String> {
-    if !(file.fps.is_finite() && file.fps > 0.0) {
-        return Err(format!("fps must be a positive number, not {}", file.fps));
-    }
+fn build(file: FileV1) -> Result<Document, Problem> {
     if file.nodes.is_empty() {
-        return Err("the scene has no nodes".into());
+        return Err(Problem::NoNodes);
     }
     if file.version == VERSION_1 && !file.meshes.is_empty() {
-        return Err("\"meshes\" needs version 2 (this file says version 1)".into());
+        return Err(Problem::MeshesNeedVersion2);
     }
     let mut scene = Scene::new();
     for (i, m) in file.meshes.into_iter().enumerate() {
         let at = format!("mesh {i} `{}`", m.name());
-        scene.add_mesh(m.build(&at)?);
+        scene.add_mesh(m.build(&at).map_err(Problem::Mesh)?);
     }
-    fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), String> {
+    fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), Problem> {
         let mesh = node.mesh.map(|m| mesh(&node.name, m)).transpose()?;
-        let index = scene
-            .add(&node.name, parent, mesh)
-            .map_err(|e| e.to_string())?;
+        let index = scene.add(&node.name, parent, mesh)?;
         for child in node.children {
             add(scene, child, Some(index))?;
         }
@@ -349,38 +517,27 @@ fn build(file: FileV1) -> Result<Document, String> {
     for node in file.nodes {
         add(&mut scene, node, None)?;
     }
-    let names: HashMap<&str, usize> = scene
-        .nodes()
-        .iter()
-        .enumerate()
-        .map(|(i, n)| (n.name.as_str(), i))
-        .collect();
-
     let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(file.keyframes.len());
+    let mut seen = HashSet::with_capacity(file.keyframes.len());
     let mut cameras: Vec<(u32, Option<CameraSpec>)> = Vec::with_capacity(file.keyframes.len());
     for key in file.keyframes {
         if key.frame < 0 {
-            return Err(format!("keyframe frame {} is negative", key.frame));
+            return Err(Problem::NegativeFrame(key.frame));
         }
         if key.frame as u64 > MAX_FRAME {
-            return Err(format!(
-                "keyframe frame {} is beyond the last allowed frame {MAX_FRAME}",
-                key.frame
-            ));
+            return Err(Problem::FrameTooLate(key.frame));
         }
         let frame = key.frame as u32;
-        if keys.iter().any(|(f, _)| *f == frame) {
-            return Err(format!("two keyframes at frame {frame}"));
+        if !seen.insert(frame) {
+            return Err(Problem::TwoKeyframes(frame));
         }
         let mut slots: Vec<Option<Transform>> = vec![None; scene.len()];
         for (name, t) in key.nodes.0 {
-            let &i = names
-                .get(name.as_str())
-                .ok_or_else(|| format!("keyframe at frame {frame}: unknown node `{name}`"))?;
+            let Some(i) = scene.index_of(&name) else {
+                return Err(Problem::UnknownNode { frame, node: name });
+            };
             if slots[i].is_some() {
-                return Err(format!(
-                    "keyframe at frame {frame} lists node `{name}` twice"
-                ));
+                return Err(Problem::NodeTwice { frame, node: name });
             }
             let at = |field: &str| format!("keyframe at frame {frame}, node `{name}`, {field}");
             slots[i] = Some(Transform {
@@ -393,94 +550,85 @@ fn build(file: FileV1) -> Result<Document, String> {
             .into_iter()
             .enumerate()
             .map(|(i, t)| {
-                t.ok_or_else(|| {
-                    format!(
-                        "keyframe at frame {frame} has no transform for node `{}`",
-                        scene.nodes()[i].name
-                    )
+                t.ok_or_else(|| Problem::MissingNode {
+                    frame,
+                    node: scene.nodes()[i].name.clone(),
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
         keys.push((frame, transforms));
         cameras.push((frame, key.camera));
     }
-    let first = keys
-        .iter()
-        .position(|(f, _)| *f == 0)
-        .ok_or("no keyframe at frame 0 (every animation starts with one)")?;
-    let (_, first) = keys.swap_remove(first);
-    let mut timeline = Timeline::new(scene, first).map_err(|e| e.to_string())?;
-    timeline.set_fps(file.fps).map_err(|e| e.to_string())?;
+    // In frame order, each keyframe goes at the end of the timeline's list:
+    // loading stays linear in the number of keyframes too.
+    keys.sort_unstable_by_key(|(f, _)| *f);
+    let mut keys = keys.into_iter();
+    let first = match keys.next() {
+        Some((0, first)) => first,
+        _ => return Err(Problem::NoFrameZero),
+    };
+    let mut timeline = Timeline::new(scene, first)?;
+    timeline.set_fps(file.fps)?;
     timeline.set_tangents(file.tangents);
     timeline.set_rotation_curve(file.rotation);
     for (frame, transforms) in keys {
-        timeline
-            .set_keyframe(frame, transforms)
-            .map_err(|e| e.to_string())?;
+        timeline.set_keyframe(frame, transforms)?;
     }
     if let Some(length) = file.length {
         if length < timeline.min_length() as u64 {
-            return Err(format!(
-                "length {length} ends before the keyframe at frame {}",
-                timeline.last_frame()
-            ));
+            return Err(Problem::LengthTooShort {
+                length,
+                last: timeline.last_frame(),
+            });
         }
         timeline.set_length(length.min(MAX_FRAME + 1) as u32);
     }
     if cameras.iter().any(|(_, c)| c.is_some()) {
         if file.camera.is_some() {
-            return Err(
-                "the keyframes key the camera, so there is no top-level camera (remove one)".into(),
-            );
+            return Err(Problem::CameraKeyedAndFixed);
         }
         cameras.sort_by_key(|(f, _)| *f);
         let first = cameras[0].1;
         for (frame, camera) in &cameras {
-            let camera = camera.ok_or_else(|| {
-                format!(
-                    "keyframe at frame {frame} has no camera; an animated camera is keyed in every keyframe"
-                )
-            })?;
+            let camera = camera.ok_or(Problem::CameraNotKeyed(*frame))?;
             camera
                 .check()
-                .map_err(|e| format!("keyframe at frame {frame}, camera: {e}"))?;
-            timeline
-                .key_camera(*frame, camera, first.expect("checked above"))
-                .map_err(|e| e.to_string())?;
+                .map_err(|why| Problem::BadKeyedCamera { frame: *frame, why })?;
+            timeline.key_camera(*frame, camera, first.expect("checked above"))?;
         }
     }
     if let Some(c) = &file.camera {
         let eye = vec3(c.eye, || "camera eye".into())?;
         let target = vec3(c.target, || "camera target".into())?;
         if eye == target {
-            return Err("camera eye and target are the same point".into());
+            return Err(Problem::CameraEyeIsTarget);
         }
         if !(c.fov_deg > 1.0 && c.fov_deg < 170.0) {
-            return Err(format!("camera fov_deg {} is outside (1, 170)", c.fov_deg));
+            return Err(Problem::BadFov(c.fov_deg));
         }
     }
     if let Some(l) = &file.light {
         vec3(l.position, || "light position".into())?;
         let c = vec3(l.color, || "light color".into())?;
         if c.min_element() < 0.0 {
-            return Err(format!("light color {c} has a negative part"));
+            return Err(Problem::NegativeColor {
+                what: "light color",
+                value: c,
+            });
         }
         if !(l.intensity.is_finite() && l.intensity >= 0.0) {
-            return Err(format!(
-                "light intensity {} must be a number >= 0",
-                l.intensity
-            ));
+            return Err(Problem::BadIntensity(l.intensity));
         }
     }
     if let Some(s) = &file.sky {
         for (what, c) in [
-            ("zenith", s.zenith),
-            ("horizon", s.horizon),
-            ("ground", s.ground),
+            ("sky zenith", s.zenith),
+            ("sky horizon", s.horizon),
+            ("sky ground", s.ground),
         ] {
-            let c = vec3(c, || format!("sky {what}"))?;
+            let c = vec3(c, || what.into())?;
             if c.min_element() < 0.0 {
-                return Err(format!("sky {what} {c} has a negative part"));
+                return Err(Problem::NegativeColor { what, value: c });
             }
         }
     }
@@ -492,40 +640,40 @@ fn build(file: FileV1) -> Result<Document, String> {
     })
 }
 
-fn mesh(node: &str, m: MeshV1) -> Result<Mesh, String> {
+fn mesh(node: &str, m: MeshV1) -> Result<Mesh, Problem> {
     let mut material = Material::new(m.shader);
-    for (name, value) in m.params.0 {
-        let numbers: Vec<f32> = match &value {
+    for (param, value) in m.params.0 {
+        let numbers: Vec<f32> = match value {
             Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
-            Value::Bool(on) => vec![if *on { 1.0 } else { 0.0 }],
-            Value::Array(items) => items
+            Value::Bool(on) => vec![if on { 1.0 } else { 0.0 }],
+            Value::Array(items) => match items
                 .iter()
                 .map(|v| v.as_f64().map(|f| f as f32))
                 .collect::<Option<_>>()
-                .ok_or_else(|| format!("node `{node}`: parameter `{name}` must hold numbers"))?,
-            other => {
-                return Err(format!(
-                    "node `{node}`: parameter `{name}` must be a number or [r, g, b], not {other}"
-                ));
+            {
+                Some(numbers) => numbers,
+                None => {
+                    let node = node.to_string();
+                    return Err(Problem::ParamNotNumbers { node, param });
+                }
+            },
+            found => {
+                let (node, found) = (node.to_string(), found.to_string());
+                return Err(Problem::ParamNotNumber { node, param, found });
             }
         };
         material
-            .set(&name, &numbers)
-            .map_err(|e| format!("node `{node}`: {e}"))?;
+            .set(&param, &numbers)
+            .map_err(|source| Problem::Param {
+                node: node.to_string(),
+                source,
+            })?;
     }
     let shape = match (m.shape, m.custom) {
         (Some(s), None) => s.into(),
         (None, Some(c)) => ShapeRef::Custom(c),
-        (Some(_), Some(_)) => {
-            return Err(format!(
-                "node `{node}`: a mesh has a \"shape\" or a \"custom\" mesh, not both"
-            ));
-        }
-        (None, None) => {
-            return Err(format!(
-                "node `{node}`: a mesh needs a \"shape\" (or, in version 2, a \"custom\" mesh)"
-            ));
-        }
+        (Some(_), Some(_)) => return Err(Problem::ShapeAndCustom(node.to_string())),
+        (None, None) => return Err(Problem::NoShape(node.to_string())),
     };
     Ok(Mesh { shape, material })
 }
@@ -613,12 +761,29 @@ fn to_file(doc: &Document) -> FileV1 {
 /// The file's text: JSON indented by two spaces, with arrays of numbers and
 /// short objects kept on one line so that keyframes stay readable.
 pub fn to_text(doc: &Document) -> String {
+    layout(&to_value(doc))
+}
+
+fn to_value(doc: &Document) -> Value {
     let mut value = serde_json::to_value(to_file(doc)).expect("keyframe file serialises");
     tidy_numbers(&mut value);
+    value
+}
+
+fn layout(value: &Value) -> String {
     let mut out = String::new();
-    write_value(&mut out, &value, 0);
+    write_value(&mut out, value, 0, 0);
     out.push('\n');
     out
+}
+
+/// Levels of arrays and objects, as serde_json counts them for its limit.
+fn nesting(value: &Value) -> usize {
+    match value {
+        Value::Array(items) => 1 + items.iter().map(nesting).max().unwrap_or(0),
+        Value::Object(map) => 1 + map.values().map(nesting).max().unwrap_or(0),
+        _ => 0,
+    }
 }
 
 /// Every float in the file comes from an f32; give it the f32's shortest
@@ -649,6 +814,7 @@ fn inline(value: &Value) -> String {
             let parts: Vec<_> = items.iter().map(inline).collect();
             format!("[{}]", parts.join(", "))
         }
+        Value::Object(map) if map.is_empty() => "{}".to_string(),
         Value::Object(map) => {
             let parts: Vec<_> = map
                 .iter()
@@ -660,9 +826,13 @@ fn inline(value: &Value) -> String {
     }
 }
 
-fn write_value(out: &mut String, value: &Value, indent: usize) {
-    const WIDTH: usize = 120;
-    // Inline what fits on a line and holds no object: transforms, colours,
+/// Lines are kept within this many bytes where they can be.
+const WIDTH: usize = 120;
+
+/// Writes `value` starting at byte `column` of a line whose items are
+/// indented `indent` levels.
+fn write_value(out: &mut String, value: &Value, indent: usize, column: usize) {
+    // Inline what fits on the line and holds no object: transforms, colours,
     // parameter lists. Lists of nodes and keyframes are always expanded.
     let holds_object = match value {
         Value::Array(items) => items.iter().any(Value::is_object),
@@ -671,10 +841,12 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
             .any(|v| v.is_object() || v.as_array().is_some_and(|a| a.iter().any(Value::is_object))),
         _ => false,
     };
-    let flat = inline(value);
-    if indent * 2 + flat.len() <= WIDTH && !holds_object {
-        out.push_str(&flat);
-        return;
+    if !holds_object {
+        let flat = inline(value);
+        if column + flat.len() <= WIDTH || !(value.is_array() || value.is_object()) {
+            out.push_str(&flat);
+            return;
+        }
     }
     let pad = "  ".repeat(indent + 1);
     match value {
@@ -682,7 +854,7 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
             out.push_str("[\n");
             for (i, item) in items.iter().enumerate() {
                 out.push_str(&pad);
-                write_value(out, item, indent + 1);
+                write_value(out, item, indent + 1, pad.len());
                 out.push_str(if i + 1 < items.len() { ",\n" } else { "\n" });
             }
             out.push_str(&"  ".repeat(indent));
@@ -691,22 +863,29 @@ fn write_value(out: &mut String, value: &Value, indent: usize) {
         Value::Object(map) => {
             out.push_str("{\n");
             for (i, (k, v)) in map.iter().enumerate() {
+                let key = Value::String(k.clone()).to_string();
                 out.push_str(&pad);
-                out.push_str(&Value::String(k.clone()).to_string());
+                out.push_str(&key);
                 out.push_str(": ");
-                write_value(out, v, indent + 1);
+                write_value(out, v, indent + 1, pad.len() + key.len() + 2);
                 out.push_str(if i + 1 < map.len() { ",\n" } else { "\n" });
             }
             out.push_str(&"  ".repeat(indent));
             out.push('}');
         }
-        _ => out.push_str(&flat),
+        _ => unreachable!("scalars are written inline above"),
     }
 }
 
 /// Saves atomically: nothing at `path` changes unless the whole file was written.
+/// A hierarchy too deep to load again is refused (see [`MAX_NESTING`]).
 pub fn save(doc: &Document, path: &Path) -> Result<(), FileError> {
-    let text = to_text(doc);
+    let value = to_value(doc);
+    let depth = nesting(&value);
+    if depth > MAX_NESTING {
+        return Err(FileError::new(path, Problem::TooDeepToSave(depth)));
+    }
+    let text = layout(&value);
     atomic_write(path, |w| w.write_all(text.as_bytes()))
 }
 
@@ -715,6 +894,5 @@ pub fn atomic_write(
     path: &Path,
     write: impl FnOnce(&mut File) -> io::Result<()>,
 ) -> Result<(), FileError> {
-    crate::fsx::write_atomically(path, write)
-        .map_err(|e| FileError::new(path, format!("cannot save ({e})")))
+    crate::fsx::write_atomically(path, write).map_err(|e| FileError::new(path, Problem::Save(e)))
 }

@@ -690,10 +690,14 @@ impl Editor {
                 }
             }
             Command::Save => match self.path.clone() {
-                Some(p) => self.save(&p),
+                Some(p) => {
+                    let _ = self.save_to(&p);
+                }
                 None => self.fail("no file yet: use File > Save As"),
             },
-            Command::SaveAs(path) => self.save(&path),
+            Command::SaveAs(path) => {
+                let _ = self.save_to(&path);
+            }
             Command::ExportGltf(path) => {
                 match crate::anim::gltf::save(self.doc(), &path, self.playback.mode) {
                     Ok(()) => self.say(format!("exported {}", path.display())),
@@ -826,7 +830,9 @@ impl Editor {
             // Saved: go on. Without a file the window asks where (Save As),
             // and the pending action goes on after that save.
             Answer::Save => match self.path.clone() {
-                Some(p) => self.save(&p),
+                Some(p) => {
+                    let _ = self.save_to(&p);
+                }
                 None => self.fail("choose where to save it (File > Save As)"),
             },
         }
@@ -871,7 +877,9 @@ impl Editor {
         }
     }
 
-    fn save(&mut self, path: &Path) {
+    /// Saves as File > Save As does, and says how it went; a scripted run
+    /// also gets the error, to fail with.
+    pub fn save_to(&mut self, path: &Path) -> Result<(), file::FileError> {
         match file::save(self.doc(), path) {
             Ok(()) => {
                 self.path = Some(path.to_path_buf());
@@ -880,8 +888,12 @@ impl Editor {
                 if let Some(pending) = self.prompts.pending.take() {
                     self.continue_with(pending);
                 }
+                Ok(())
             }
-            Err(e) => self.fail(format!("not saved: {e}")),
+            Err(e) => {
+                self.fail(format!("not saved: {e}"));
+                Err(e)
+            }
         }
     }
 
@@ -965,7 +977,9 @@ impl Editor {
                     let label = format!("Change {name} of {}", self.node_name(node));
                     let key = MergeKey::Param(node, name.clone());
                     self.history.edit(Some(key), |s| {
-                        mesh.material.set(&name, &value)?;
+                        mesh.material
+                            .set(&name, &value)
+                            .map_err(|e| e.to_string())?;
                         s.doc_mut().timeline.set_mesh(node, Some(mesh));
                         Ok(label)
                     })

@@ -5,6 +5,7 @@
 pub mod editor;
 pub mod gizmo;
 pub mod history;
+pub mod lost;
 pub mod ui;
 pub mod watch;
 pub mod window;

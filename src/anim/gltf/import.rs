@@ -782,7 +782,7 @@ pub(crate) fn material_from_extras(v: &Value) -> Result<Material, String> {
                     .ok_or_else(|| format!("parameter `{name}` must hold numbers"))?,
                 _ => return Err(format!("parameter `{name}` must be a number or [r, g, b]")),
             };
-            m.set(name, &numbers)?;
+            m.set(name, &numbers).map_err(|e| e.to_string())?;
         }
     }
     Ok(m)
