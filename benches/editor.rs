@@ -1,4 +1,5 @@
-//! The editor's costs: picking under the cursor in a 1,000-node scene, and
+//! The editor's costs: picking under the cursor in a 1,000-node scene, the
+//! panel's CPU time a frame with the demo and with a 5,000-node tree, and
 //! what an undo step holds, for the demo and a 10,000-node document.
 //! `cargo bench --bench editor`.
 
@@ -10,6 +11,7 @@ use glam::{Vec2, Vec3};
 use inbetween::anim::generate::{Spec, grid};
 use inbetween::anim::{Document, Interpolation, Pose, Transform, file};
 use inbetween::app::editor::{Command, Edit, Editor};
+use inbetween::app::ui::{PanelState, panel as ui_panel};
 use inbetween::pick::{Ray, pick};
 use inbetween::stage::Stage;
 
@@ -42,6 +44,57 @@ fn picking(c: &mut Criterion) {
             black_box(pick(&pose, &rays[i]))
         })
     });
+}
+
+/// One frame of the panel as the window runs it (egui's layout of every
+/// panel, then tessellation), at 1600x900, a node in the middle of the tree
+/// selected: the CPU the window spends on its UI, without the renderer.
+fn panel(c: &mut Criterion) {
+    let demo = file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let big = grid(&Spec {
+        nodes: 5_000,
+        ..Spec::default()
+    });
+    let mut g = c.benchmark_group("panel, one frame at 1600x900");
+    for (name, doc) in [("demo", demo), ("5,000-node tree", big)] {
+        let nodes = doc.timeline.scene().len();
+        let mut editor = Editor::new(doc, None, 16.0 / 9.0);
+        editor.apply(Command::Select(Some(nodes / 2)));
+        let ctx = egui::Context::default();
+        let mut state = PanelState::default();
+        let input = || egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(1600.0, 900.0),
+            )),
+            ..Default::default()
+        };
+        // The first frames lay out fonts and settle the panels' sizes.
+        let mut triangles = 0;
+        for _ in 0..3 {
+            let full = ctx.run_ui(input(), |ui| {
+                ui_panel(ui, &editor, &mut state);
+            });
+            let meshes = ctx.tessellate(full.shapes, full.pixels_per_point);
+            triangles = meshes
+                .iter()
+                .map(|m| match &m.primitive {
+                    egui::epaint::Primitive::Mesh(m) => m.indices.len() / 3,
+                    egui::epaint::Primitive::Callback(_) => 0,
+                })
+                .sum::<usize>();
+        }
+        eprintln!("panel, {name} ({nodes} nodes): {triangles} triangles a frame");
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let full = ctx.run_ui(input(), |ui| {
+                    black_box(ui_panel(ui, &editor, &mut state));
+                });
+                black_box(ctx.tessellate(full.shapes, full.pixels_per_point))
+            })
+        });
+    }
+    g.finish();
 }
 
 /// Bytes the history holds after one edit of each kind, one at a time.
@@ -115,5 +168,5 @@ fn history(_c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, picking, history);
+criterion_group!(benches, picking, panel, history);
 criterion_main!(benches);
