@@ -1145,3 +1145,12 @@ fn the_smallest_file_is_laid_out_as_pinned() {
 "#
     );
 }
+
+/// The last allowed frame is allowed: the check is "beyond", not "at".
+#[test]
+fn a_keyframe_at_the_last_allowed_frame_loads() {
+    let text = with("\"frame\": 12", &format!("\"frame\": {}", file::MAX_FRAME));
+    let doc = parse(&text).unwrap();
+    assert_eq!(u64::from(doc.timeline.last_frame()), file::MAX_FRAME);
+    assert_eq!(u64::from(doc.timeline.length()), file::MAX_FRAME + 1);
+}

@@ -435,6 +435,10 @@ fn the_scenes_own_meshes_have_indices_and_names() {
         })
     };
     assert_eq!(scene.add("ok", None, draws(1)), Ok(0));
+    // A rebuilt tree keeps the scene's meshes, and its nodes still draw them.
+    let (rebuilt, _) = TreeEdit::of(&scene).build().unwrap();
+    assert_eq!(rebuilt.meshes().len(), 2);
+    assert_eq!(rebuilt.shape_name(ShapeRef::Custom(1)), "tree");
     assert_eq!(
         scene.add("bad", None, draws(2)),
         Err(SceneError::NoMesh {
@@ -464,6 +468,11 @@ fn move_last_keeps_parent_references() {
     let names: Vec<&str> = built.nodes().iter().map(|n| n.name.as_str()).collect();
     assert_eq!(names, ["a", "b", "c", "d"], "depth-first again");
     assert_eq!(sources, [0, 1, 2, 3].map(Source::Old));
+    // Moving the first entry: references to entries after it move up one.
+    let mut edit = TreeEdit::of(&scene);
+    edit.move_last(0); // a
+    let parents: Vec<Option<usize>> = edit.nodes.iter().map(|n| n.parent).collect();
+    assert_eq!(parents, [Some(3), Some(0), None, None]);
     // Moving the last entry changes nothing.
     let mut edit = TreeEdit::of(&scene);
     edit.move_last(3);
