@@ -310,6 +310,8 @@ impl Context {
                     unsafe { instance.get_physical_device_queue_family_properties(physical) };
                 let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
                 let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
+                // SAFETY: `physical` was enumerated from this live instance; `f2` and its chained
+                // `v13` are live locals.
                 unsafe { instance.get_physical_device_features2(physical, &mut f2) };
                 let features_ok = v13.dynamic_rendering == vk::TRUE
                     && v13.synchronization2 == vk::TRUE
@@ -431,8 +433,12 @@ impl Context {
             self.namer.name(fence, name);
             let cmds = [cmd];
             let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
+            // SAFETY: `cmd` was ended just above and `fence` is fresh and unsignalled; the
+            // once-pool lock held here serialises these one-off submissions.
             let r = unsafe { self.device.queue_submit(self.queue, &submit, fence) }
+                // SAFETY: `fence` belongs to this device and was just submitted.
                 .and_then(|_| unsafe { self.device.wait_for_fences(&[fence], true, u64::MAX) });
+            // SAFETY: the wait above finished (or the submit failed), so the fence is not in use.
             unsafe { self.device.destroy_fence(fence, None) };
             r.ctx(format!("submitting {name}"))
         })();

@@ -42,6 +42,7 @@ impl Buffer {
         let allocation = match allocation {
             Ok(a) => a,
             Err(e) => {
+                // SAFETY: `raw` was created just above and never bound or used.
                 unsafe { ctx.device.destroy_buffer(raw, None) };
                 return Err(e).ctx(format!("allocating {size} bytes for buffer {name}"));
             }
@@ -52,6 +53,8 @@ impl Buffer {
                 .bind_buffer_memory(raw, allocation.memory(), allocation.offset())
         } {
             let _ = ctx.alloc().free(allocation);
+            // SAFETY: the bind failed, so `raw` is unbound and unused; its allocation was freed
+            // above.
             unsafe { ctx.device.destroy_buffer(raw, None) };
             return Err(e).ctx(format!("binding memory of buffer {name}"));
         }
@@ -220,6 +223,7 @@ impl Image {
         let raw = unsafe { ctx.device.create_image(&info, None) }
             .ctx(format!("creating image {name}"))?;
         ctx.namer.name(raw, name);
+        // SAFETY: `raw` was created just above on this device.
         let requirements = unsafe { ctx.device.get_image_memory_requirements(raw) };
         let allocation = match ctx.alloc().allocate(&AllocationCreateDesc {
             name,
@@ -230,6 +234,7 @@ impl Image {
         }) {
             Ok(a) => a,
             Err(e) => {
+                // SAFETY: `raw` was created just above and never bound or used.
                 unsafe { ctx.device.destroy_image(raw, None) };
                 return Err(e).ctx(format!("allocating image {name}"));
             }
@@ -239,6 +244,8 @@ impl Image {
         } else {
             vk::ImageViewType::TYPE_2D
         };
+        // SAFETY: `allocation` was made for `raw`'s requirements and is bound once, at its own
+        // offset.
         let bound = unsafe {
             ctx.device
                 .bind_image_memory(raw, allocation.memory(), allocation.offset())
@@ -260,10 +267,12 @@ impl Image {
                     .view_type(view_type)
                     .format(d.format)
                     .subresource_range(range);
+                // SAFETY: `raw` is bound to memory and `range` lies within its mips and layers.
                 match unsafe { ctx.device.create_image_view(&view_info, None) } {
                     Ok(v) => views.push(v),
                     Err(e) => {
                         for v in views {
+                            // SAFETY: the views were created above and never used.
                             unsafe { ctx.device.destroy_image_view(v, None) };
                         }
                         return Err(e).ctx(format!("creating a view of image {name}"));
@@ -292,6 +301,8 @@ impl Image {
             }
             Err(e) => {
                 let _ = ctx.alloc().free(allocation);
+                // SAFETY: view creation failed, so `raw` was never used; its allocation was freed
+                // above.
                 unsafe { ctx.device.destroy_image(raw, None) };
                 Err(e)
             }

@@ -76,6 +76,7 @@ impl NoiseVolume {
     }
 
     pub fn destroy(self, ctx: &Context) {
+        // SAFETY: called after the device is idle, so no submission samples with it.
         unsafe { ctx.device.destroy_sampler(self.sampler, None) };
         self.image.destroy(ctx);
     }
@@ -110,6 +111,8 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             .stage_flags(vk::ShaderStageFlags::COMPUTE)
             .size(12)];
         let sets = [set_layout];
+        // SAFETY: the device is live and `set_layout` was created above; the layout is destroyed
+        // at the end of this function.
         layout = unsafe {
             d.create_pipeline_layout(
                 &vk::PipelineLayoutCreateInfo::default()
@@ -128,6 +131,8 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
         let info = [vk::ComputePipelineCreateInfo::default()
             .stage(stage)
             .layout(layout)];
+        // SAFETY: `stage` names the module created above and `layout` is live; both outlive the
+        // call.
         pipeline = unsafe { d.create_compute_pipelines(vk::PipelineCache::null(), &info, None) }
             .map_err(|(_, e)| e)
             .ctx("creating the noise pipeline")?[0];
@@ -135,6 +140,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
         let sizes = [vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::STORAGE_IMAGE)
             .descriptor_count(1)];
+        // SAFETY: the device is live; the pool is destroyed at the end of this function.
         pool = unsafe {
             d.create_descriptor_pool(
                 &vk::DescriptorPoolCreateInfo::default()
@@ -145,6 +151,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
         }
         .ctx("creating the noise descriptor pool")?;
         ctx.namer.name(pool, "noise descriptor pool");
+        // SAFETY: the pool holds one storage-image descriptor and `set_layout` is live.
         let set = unsafe {
             d.allocate_descriptor_sets(
                 &vk::DescriptorSetAllocateInfo::default()
@@ -162,6 +169,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             .dst_binding(0)
             .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
             .image_info(&image_info)];
+        // SAFETY: the set is fresh and unused; the view it names is owned by the returned volume.
         unsafe { d.update_descriptor_sets(&write, &[]) };
         let params: Vec<u8> = [NOISE_SIZE, BASE_CELLS, SEED]
             .iter()
@@ -185,6 +193,8 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
                     vk::ImageLayout::GENERAL,
                 ),
             );
+            // SAFETY: `cmd` is recording; the pipeline, layout and set are live until the submit
+            // below has waited.
             unsafe {
                 d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
                 d.cmd_bind_descriptor_sets(
@@ -218,6 +228,8 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             );
         })
     })();
+    // SAFETY: `submit` waited for the fence, so the GPU is done with these objects (or they were
+    // never used).
     unsafe {
         d.destroy_pipeline(pipeline, None);
         d.destroy_shader_module(module, None);

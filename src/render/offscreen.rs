@@ -137,6 +137,8 @@ impl Offscreen {
         let made = unsafe { ctx.device.allocate_command_buffers(&alloc) }
             .ctx("allocating an offscreen command buffer")
             .and_then(|c| {
+                // SAFETY: the device is live; the fence is owned by the target and destroyed in
+                // `destroy`.
                 let fence = unsafe {
                     ctx.device
                         .create_fence(&vk::FenceCreateInfo::default(), None)
@@ -308,6 +310,8 @@ impl Offscreen {
         if let Some(t) = self.targets {
             t.destroy(ctx);
         }
+        // SAFETY: we waited for the device to be idle above, so no command buffer from the pool is
+        // pending.
         unsafe { ctx.device.destroy_command_pool(self.pool, None) };
     }
 }

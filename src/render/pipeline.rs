@@ -129,6 +129,8 @@ impl Layouts {
             let info = vk::PipelineLayoutCreateInfo::default()
                 .set_layouts(&sets)
                 .push_constant_ranges(&ranges);
+            // SAFETY: the device is live and `info` points at the set layouts and ranges above,
+            // which outlive the call; the layout is owned by `l` and destroyed with it.
             l.bloom = unsafe { ctx.device.create_pipeline_layout(&info, None) }
                 .ctx("creating the bloom pipeline layout")?;
             ctx.namer.name(l.bloom, "bloom pipeline layout");

@@ -536,6 +536,7 @@ impl Renderer {
             let alloc = vk::DescriptorSetAllocateInfo::default()
                 .descriptor_pool(self.pool)
                 .set_layouts(&layouts);
+            // SAFETY: the pool was sized for one set per frame in flight and the layouts are live.
             let set = match unsafe { d.allocate_descriptor_sets(&alloc) } {
                 Ok(s) => s[0],
                 Err(e) => {
@@ -572,6 +573,8 @@ impl Renderer {
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&shadow_info),
             ];
+            // SAFETY: the sets were just allocated and no submission uses them yet; the buffers
+            // and images they name are owned by the renderer.
             unsafe { d.update_descriptor_sets(&writes, &[]) };
             self.slots.push(FrameSlot { uniforms, set });
         }
@@ -897,6 +900,8 @@ impl Renderer {
             };
             let p = only.unwrap_or(self.pipelines.materials[draw.material.shader as usize]);
             if bound != Some(p) {
+                // SAFETY: `cmd` is recording; the pipeline is owned by the renderer and retired
+                // only after frames using it finish.
                 unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, p) };
                 bound = Some(p);
             }
@@ -910,10 +915,14 @@ impl Renderer {
                 vk::CullModeFlags::BACK
             };
             if cull != Some(want) {
+                // SAFETY: `cmd` is recording and the pipelines declare cull mode dynamic.
                 unsafe { d.cmd_set_cull_mode(cmd, want) };
                 cull = Some(want);
             }
             let push = PushConstants::new(draw.model, &draw.material.params, draw.mark);
+            // SAFETY: `cmd` is recording; the push range lies within the layout's 128 bytes
+            // (checked in layout.rs); the range `r` lies within the bound index and vertex
+            // buffers, which outlive the submission.
             unsafe {
                 d.cmd_push_constants(
                     cmd,
@@ -973,9 +982,11 @@ impl Renderer {
         self.viewport_state(ctx, cmd, vk::Rect2D::default().extent(size));
         self.bind_sets(ctx, cmd, &[set]);
         // Slope-scaled bias against acne; the receivers add a normal offset.
+        // SAFETY: `cmd` is recording and the shadow pipeline declares depth bias dynamic.
         unsafe { ctx.device.cmd_set_depth_bias(cmd, 1.25, 0.0, 2.0) };
         let casts = |d: &Draw| d.material.shader != Shader::Flame && d.mark != Mark::Ghost;
         self.draw_meshes(ctx, cmd, frame.draws, casts, Some(self.pipelines.shadow));
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };
         image_barrier(
             ctx,
@@ -1113,6 +1124,8 @@ impl Renderer {
             None,
         );
         if self.settings.sky {
+            // SAFETY: `cmd` is recording inside the scene rendering; the sky pipeline is owned by
+            // the renderer and draws a vertex-less triangle.
             unsafe {
                 ctx.device.cmd_bind_pipeline(
                     cmd,
@@ -1123,6 +1136,7 @@ impl Renderer {
                 ctx.device.cmd_draw(cmd, 3, 1, 0, 0);
             }
         }
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };
     }
 
@@ -1178,6 +1192,8 @@ impl Renderer {
             .render_area(vk::Rect2D::default().extent(targets.extent))
             .layer_count(1)
             .color_attachments(&colors);
+        // SAFETY: `cmd` is recording; the attachment view is owned by the targets or the output,
+        // both outliving the submission.
         unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
         self.viewport_state(ctx, cmd, out.viewport);
         self.bind_sets(ctx, cmd, &[set, targets.set]);
@@ -1188,6 +1204,7 @@ impl Renderer {
             |d| d.material.shader == Shader::Flame,
             None,
         );
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };
     }
 
@@ -1248,6 +1265,9 @@ impl Renderer {
             push[4..8].copy_from_slice(&(1.0 / src.height as f32).to_ne_bytes());
             push[8..12].copy_from_slice(&mode.to_ne_bytes());
             push[12..16].copy_from_slice(&1.0f32.to_ne_bytes());
+            // SAFETY: `cmd` is recording outside any rendering; the bloom pipeline, layout and
+            // sets are owned by the renderer and targets, and the dispatch covers the level's
+            // extent.
             unsafe {
                 d.cmd_bind_descriptor_sets(
                     cmd,
@@ -1272,6 +1292,7 @@ impl Renderer {
                 .src_access_mask(A::SHADER_WRITE)
                 .dst_stage_mask(P::COMPUTE_SHADER | P::FRAGMENT_SHADER)
                 .dst_access_mask(A::SHADER_READ | A::SHADER_WRITE)];
+            // SAFETY: `cmd` is recording outside any rendering.
             unsafe {
                 d.cmd_pipeline_barrier2(
                     cmd,
@@ -1326,6 +1347,8 @@ impl Renderer {
         }
         self.viewport_state(ctx, cmd, out.viewport);
         self.bind_sets(ctx, cmd, &[set, targets.set]);
+        // SAFETY: `cmd` is recording inside the rendering begun above; the pipeline and sets are
+        // live until the submission finishes.
         unsafe {
             ctx.device.cmd_bind_pipeline(
                 cmd,

@@ -89,6 +89,8 @@ impl Swapchain {
         if caps.max_image_count > 0 {
             count = count.min(caps.max_image_count);
         }
+        // SAFETY: `surface` was created from this instance and `ctx.physical` supports presenting
+        // to it.
         let modes = unsafe {
             surface_loader.get_physical_device_surface_present_modes(ctx.physical, *surface)
         }
@@ -130,6 +132,8 @@ impl Swapchain {
             .present_mode(present_mode)
             .clipped(true)
             .old_swapchain(old.as_ref().map_or(vk::SwapchainKHR::null(), |o| o.raw));
+        // SAFETY: `info` names a live surface and (if any) the old swapchain, which is retired
+        // only after this call.
         let created = unsafe { loader.create_swapchain(&info, None) }.ctx("creating the swapchain");
         if let Some(old) = old {
             old.destroy(ctx);
@@ -166,10 +170,14 @@ impl Swapchain {
                 .view_type(vk::ImageViewType::TYPE_2D)
                 .format(self.format)
                 .subresource_range(super::memory::subresource(vk::ImageAspectFlags::COLOR));
+            // SAFETY: the image belongs to the swapchain just created; the view is owned by `self`
+            // and destroyed before it.
             let view = unsafe { ctx.device.create_image_view(&info, None) }
                 .ctx("creating a swapchain view")?;
             ctx.namer.name(view, &format!("swapchain view {i}"));
             self.views.push(view);
+            // SAFETY: the device is live; the semaphore is owned by `self` and destroyed in
+            // `destroy`.
             let sem = unsafe {
                 ctx.device
                     .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)

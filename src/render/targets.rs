@@ -226,6 +226,7 @@ impl SceneTargets {
         let alloc = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(self.pool)
             .set_layouts(&layouts_list);
+        // SAFETY: the pool was sized for these sets and the layouts are live.
         let mut all = unsafe { d.allocate_descriptor_sets(&alloc) }
             .ctx(format!("allocating the {name} descriptor sets"))?;
         self.set = all.remove(0);
@@ -266,6 +267,8 @@ impl SceneTargets {
                     .image_info(info)
             })
             .collect();
+        // SAFETY: the sets were just allocated and are not in use by any submission; the views
+        // they name are owned by these targets.
         unsafe { d.update_descriptor_sets(&writes, &[]) };
         for (set, (src, level)) in self.bloom_sets.iter().zip(passes) {
             // The HDR picture is read in SHADER_READ_ONLY; the chain stays GENERAL.
@@ -293,6 +296,8 @@ impl SceneTargets {
                     .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
                     .image_info(&dst_info),
             ];
+            // SAFETY: as above: fresh sets, not yet used by any submission; the images are owned
+            // by these targets.
             unsafe { d.update_descriptor_sets(&writes, &[]) };
         }
         Ok(())

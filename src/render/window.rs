@@ -110,6 +110,7 @@ impl WindowRenderer {
         self.pool = unsafe { ctx.device.create_command_pool(&info, None) }
             .ctx("creating the window command pool")?;
         ctx.namer.name(self.pool, "window command pool");
+        // SAFETY: the device is live; the pool is owned by `self` and destroyed in `destroy`.
         self.upload_pool = unsafe { ctx.device.create_command_pool(&info, None) }
             .ctx("creating the UI upload pool")?;
         ctx.namer.name(self.upload_pool, "UI upload pool");
@@ -117,20 +118,26 @@ impl WindowRenderer {
             .command_pool(self.pool)
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(WINDOW_FRAMES as u32);
+        // SAFETY: `self.pool` was created just above on this device.
         let cmds = unsafe { ctx.device.allocate_command_buffers(&alloc) }
             .ctx("allocating window commands")?;
         for (i, cmd) in cmds.into_iter().enumerate() {
             ctx.namer.name(cmd, &format!("window commands {i}"));
             let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
+            // SAFETY: the device is live; the fence is owned by this frame and destroyed in
+            // `destroy`.
             let fence = unsafe { ctx.device.create_fence(&signalled, None) }
                 .ctx("creating a frame fence")?;
             ctx.namer.name(fence, &format!("window frame fence {i}"));
+            // SAFETY: the device is live; the semaphore is owned by this frame and destroyed in
+            // `destroy`.
             let acquired = match unsafe {
                 ctx.device
                     .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
             } {
                 Ok(s) => s,
                 Err(e) => {
+                    // SAFETY: the fence was created just above and never submitted.
                     unsafe { ctx.device.destroy_fence(fence, None) };
                     return Err(e).ctx("creating a semaphore");
                 }
@@ -229,6 +236,8 @@ impl WindowRenderer {
             return Ok(Drawn::default());
         };
         // Only now that a frame will be submitted: reset its fence.
+        // SAFETY: the wait above returned, so the fence is signalled and no pending submission
+        // uses it.
         unsafe { d.reset_fences(&[self.frames[i].fence]) }.ctx("resetting a frame fence")?;
         for (id, deltas) in &ui.textures.set {
             for delta in deltas {
@@ -282,9 +291,12 @@ impl WindowRenderer {
             .render_area(vk::Rect2D::default().extent(extent))
             .layer_count(1)
             .color_attachments(&attachment);
+        // SAFETY: `cmd` is recording and every attachment view in `pass` outlives the frame's
+        // submission.
         unsafe { d.cmd_begin_rendering(cmd, &pass) };
         egui.cmd_draw(cmd, extent, ui.pixels_per_point, ui.primitives)
             .map_err(|e| RenderError::Other(format!("recording the UI: {e}")))?;
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { d.cmd_end_rendering(cmd) };
 
         let shot = if screenshot && sc.can_copy {
@@ -331,6 +343,8 @@ impl WindowRenderer {
             image_barrier(&self.ctx, cmd, image, color, attachment_done, to_present);
         }
         let finished = sc.render_finished[image_index as usize];
+        // SAFETY: `cmd` is recording; the semaphores and fence belong to this frame and its image,
+        // and its previous use was waited for.
         unsafe {
             d.end_command_buffer(cmd).ctx("recording a window frame")?;
             let waits = [f.acquired];
@@ -351,6 +365,8 @@ impl WindowRenderer {
         }
         let screenshot = match shot {
             Some(buf) => {
+                // SAFETY: the fence belongs to this device and the frame was just submitted with
+                // it.
                 let waited = unsafe { d.wait_for_fences(&[f.fence], true, u64::MAX) }
                     .ctx("waiting for a screenshot");
                 let mut px = buf.mapped().to_vec();
@@ -467,6 +483,8 @@ impl Drop for WindowRenderer {
                 ctx.device.destroy_semaphore(f.acquired, None);
             }
         }
+        // SAFETY: we waited for the device to be idle above, so no command buffer from these
+        // pools is pending.
         unsafe {
             ctx.device.destroy_command_pool(self.pool, None);
             ctx.device.destroy_command_pool(self.upload_pool, None);
