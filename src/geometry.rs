@@ -77,10 +77,29 @@ impl Geometry {
     }
 }
 
-const SEGMENTS: u32 = 48;
+/// Segments around the curved shapes at full detail.
+pub const SEGMENTS: u32 = 48;
 
 /// Geometry of a shape, in model space inside [-1, 1]^3.
 pub fn generate(shape: Shape) -> Geometry {
+    generate_with(shape, SEGMENTS)
+}
+
+/// Whether a shape is curved: built of `segments` around, so coarser levels
+/// of detail of it exist.
+pub fn is_curved(shape: Shape) -> bool {
+    matches!(
+        shape,
+        Shape::Sphere | Shape::Cylinder | Shape::Cone | Shape::Torus
+    )
+}
+
+/// Geometry of a shape with `segments` (even, at least 4) around its curved
+/// surface, in model space inside [-1, 1]^3: [`generate`] at a coarser level
+/// of detail. Cubes and planes do not depend on it.
+pub fn generate_with(shape: Shape, segments: u32) -> Geometry {
+    let segments = segments.max(4);
+    let rings = (8 * segments / SEGMENTS).max(1);
     let mut g = Geometry::default();
     match shape {
         Shape::Cube => {
@@ -97,7 +116,7 @@ pub fn generate(shape: Shape) -> Geometry {
                 }
             }
         }
-        Shape::Sphere => g.grid(SEGMENTS, SEGMENTS / 2, |u, v| {
+        Shape::Sphere => g.grid(segments, segments / 2, |u, v| {
             let (theta, phi) = (u * TAU, v * PI);
             let p = Vec3::new(
                 phi.sin() * theta.cos(),
@@ -107,29 +126,29 @@ pub fn generate(shape: Shape) -> Geometry {
             (p, p)
         }),
         Shape::Cylinder => {
-            g.grid(SEGMENTS, 1, |u, v| {
+            g.grid(segments, 1, |u, v| {
                 let a = u * TAU;
                 let n = Vec3::new(a.cos(), 0.0, -a.sin());
                 (n + Vec3::Y * (2.0 * v - 1.0), n)
             });
-            g.disc(1.0, 1.0, SEGMENTS);
-            g.disc(-1.0, -1.0, SEGMENTS);
+            g.disc(1.0, 1.0, segments);
+            g.disc(-1.0, -1.0, segments);
         }
         Shape::Cone => {
             // apex at y = 1, base of radius 1 at y = -1: the side's normal
             // leans up by the slope (height 2, radius 1).
-            g.grid(SEGMENTS, 8, |u, v| {
+            g.grid(segments, rings, |u, v| {
                 let a = u * TAU;
                 let r = 1.0 - v;
                 let n = Vec3::new(2.0 * a.cos(), 1.0, -2.0 * a.sin());
                 (Vec3::new(r * a.cos(), 2.0 * v - 1.0, -r * a.sin()), n)
             });
-            g.disc(-1.0, -1.0, SEGMENTS);
+            g.disc(-1.0, -1.0, segments);
         }
         Shape::Torus => {
             const MAJOR: f32 = 0.7;
             const MINOR: f32 = 0.3;
-            g.grid(SEGMENTS, SEGMENTS / 2, |u, v| {
+            g.grid(segments, segments / 2, |u, v| {
                 let (a, b) = (u * TAU, v * TAU);
                 let ring = Vec3::new(a.cos(), 0.0, -a.sin());
                 let n = ring * -b.cos() + Vec3::Y * -b.sin();
@@ -231,6 +250,30 @@ mod tests {
             }
             assert!(checked > 0);
         }
+    }
+
+    #[test]
+    fn coarser_levels_are_the_same_shape_with_fewer_triangles() {
+        for shape in Shape::ALL {
+            assert_eq!(generate_with(shape, SEGMENTS), generate(shape), "{shape:?}");
+            let mut last = usize::MAX;
+            for segments in [48, 24, 12, 6] {
+                let g = generate_with(shape, segments);
+                let tris = g.indices.len() / 3;
+                if is_curved(shape) {
+                    assert!(tris < last, "{shape:?} at {segments}: {tris}");
+                } else {
+                    assert_eq!(g, generate(shape), "{shape:?}");
+                }
+                last = tris;
+                for v in &g.vertices {
+                    let p = Vec3::from(v.position);
+                    assert!(p.abs().max_element() <= 1.0 + 1e-5, "{shape:?}: {p}");
+                }
+                assert!(g.indices.iter().all(|&i| (i as usize) < g.vertices.len()));
+            }
+        }
+        assert_eq!(generate_with(Shape::Sphere, 6).indices.len() / 3, 36);
     }
 
     #[test]

@@ -5,8 +5,10 @@
 use std::sync::Arc;
 
 use ash::vk;
+use glam::Vec3;
 
 use super::context::Context;
+use super::cull::LOD_SEGMENTS;
 use super::error::Result;
 use super::memory::Buffer;
 use crate::geometry::{self, CustomMesh, Geometry, Vertex};
@@ -20,13 +22,20 @@ pub struct MeshRange {
     pub vertex_offset: i32,
     /// Drawn from both sides (planes, open meshes).
     pub two_sided: bool,
+    /// The radius of a sphere about the model-space origin that holds every
+    /// vertex: what culling and level of detail test.
+    pub radius: f32,
 }
+
+/// Levels of detail of each shape: the curved shapes at each of
+/// [`LOD_SEGMENTS`] around; the cube and plane the same at every level.
+pub const LEVELS: usize = LOD_SEGMENTS.len();
 
 /// Every shape, and the scene's meshes, in device-local memory.
 pub struct Meshes {
     pub vertices: Buffer,
     pub indices: Buffer,
-    builtin: [MeshRange; Shape::ALL.len()],
+    builtin: [[MeshRange; LEVELS]; Shape::ALL.len()],
     custom: Vec<MeshRange>,
     /// Which meshes `custom` holds (compared by identity).
     uploaded: Vec<Arc<CustomMesh>>,
@@ -37,17 +46,33 @@ impl Meshes {
         let mut vertices: Vec<Vertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
         let mut add = |g: &Geometry, two_sided: bool| {
+            let radius = g
+                .vertices
+                .iter()
+                .map(|v| Vec3::from(v.position).length())
+                .fold(0.0f32, f32::max);
             let r = MeshRange {
                 first_index: indices.len() as u32,
                 index_count: g.indices.len() as u32,
                 vertex_offset: vertices.len() as i32,
                 two_sided,
+                // a hair over, against rounding in the shader's transform
+                radius: radius * (1.0 + 1e-5),
             };
             vertices.extend_from_slice(&g.vertices);
             indices.extend_from_slice(&g.indices);
             r
         };
-        let builtin = Shape::ALL.map(|s| add(geometry::shape(s), s == Shape::Plane));
+        let builtin = Shape::ALL.map(|s| {
+            let full = add(geometry::shape(s), s == Shape::Plane);
+            let mut levels = [full; LEVELS];
+            if geometry::is_curved(s) {
+                for (level, &segments) in levels.iter_mut().zip(&LOD_SEGMENTS).skip(1) {
+                    *level = add(&geometry::generate_with(s, segments), false);
+                }
+            }
+            levels
+        });
         let ranges = custom
             .iter()
             .map(|m| add(&m.geometry, m.two_sided))
@@ -89,10 +114,17 @@ impl Meshes {
         })
     }
 
-    /// Where a mesh is; None for a custom mesh that was not uploaded.
+    /// Where a mesh is, at full detail; None for a custom mesh that was not
+    /// uploaded.
     pub fn range(&self, shape: ShapeRef) -> Option<MeshRange> {
+        self.range_at(shape, 0)
+    }
+
+    /// Where a mesh is at a level of detail (0: full, as [`LOD_SEGMENTS`];
+    /// past the last, the last). Custom meshes have one level.
+    pub fn range_at(&self, shape: ShapeRef, level: usize) -> Option<MeshRange> {
         match shape {
-            ShapeRef::Builtin(s) => Some(self.builtin[s as usize]),
+            ShapeRef::Builtin(s) => Some(self.builtin[s as usize][level.min(LEVELS - 1)]),
             ShapeRef::Custom(c) => self.custom.get(c as usize).copied(),
         }
     }

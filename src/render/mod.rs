@@ -3,6 +3,7 @@
 //! offscreen image or a swapchain image; it knows nothing of keyframes.
 
 pub mod context;
+pub mod cull;
 pub mod debug;
 pub mod error;
 pub mod headless;

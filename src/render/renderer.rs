@@ -19,6 +19,7 @@ use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
+use super::cull::{Frustum, LodView, world_sphere};
 use super::error::{Context as _, Result};
 use super::layout::{FrameUniforms, PushConstants};
 use super::memory::{Buffer, Image, ImageDesc, Use, image_barrier};
@@ -32,6 +33,13 @@ use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
 use crate::geometry::CustomMesh;
 use crate::material::{Material, Shader, ShapeRef};
+
+/// What one pass may skip (outside `frustum`) or coarsen (by `lod`).
+#[derive(Clone, Copy, Debug)]
+struct PassView {
+    frustum: Option<Frustum>,
+    lod: Option<LodView>,
+}
 
 /// One mesh to draw.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,6 +115,12 @@ pub struct Settings {
     pub bloom_strength: f32,
     /// Dither the tone-mapped picture (against banding in gradients).
     pub dither: bool,
+    /// Skip draws whose bounding sphere is outside the view (or, for the
+    /// shadow map, outside the light's view): the same picture, cheaper.
+    pub cull: bool,
+    /// Draw curved shapes that are small on screen with fewer segments
+    /// (see [`super::cull::LOD_MAX_ERROR_PX`]).
+    pub lod: bool,
 }
 
 impl Default for Settings {
@@ -120,6 +134,8 @@ impl Default for Settings {
             exposure: 1.0,
             bloom_strength: 0.08,
             dither: true,
+            cull: true,
+            lod: false,
         }
     }
 }
@@ -134,6 +150,8 @@ impl Settings {
         exposure: 1.0,
         bloom_strength: 0.0,
         dither: false,
+        cull: true,
+        lod: true,
     };
 }
 
@@ -726,7 +744,7 @@ impl Renderer {
         frame: &FrameParams,
         targets: &SceneTargets,
         out: &Output,
-    ) -> (FrameUniforms, bool) {
+    ) -> (FrameUniforms, Option<Mat4>) {
         let shadow = self
             .settings
             .shadows
@@ -795,7 +813,7 @@ impl Renderer {
                 v.extent.height as f32,
             ],
         };
-        (u, shadow.is_some())
+        (u, shadow)
     }
 
     /// Records one frame into `cmd`: every pass, into `out` through
@@ -815,14 +833,20 @@ impl Renderer {
         self.serial += 1;
         self.recorded[slot] = self.serial;
         self.collect(ctx);
-        let (uniforms, shadows) = self.uniforms(frame, targets, out);
+        let (uniforms, shadow) = self.uniforms(frame, targets, out);
         self.slots[slot]
             .uniforms
             .mapped_mut()
             .copy_from_slice(&uniforms.bytes());
         let set = self.slots[slot].set;
-        if shadows {
-            self.shadow_pass(ctx, cmd, set, frame);
+        let camera = self.pass_view(frame.proj * frame.view, frame, out);
+        if let Some(shadow) = shadow {
+            let light = PassView {
+                frustum: self.settings.cull.then(|| Frustum::new(shadow)),
+                // a shadow of the shape as drawn
+                lod: camera.lod,
+            };
+            self.shadow_pass(ctx, cmd, set, frame, &light);
         }
         self.scene_pass(ctx, cmd, set, targets, out, frame);
         let flames = frame
@@ -837,6 +861,19 @@ impl Renderer {
                 self.bloom_pass(ctx, cmd, targets);
             }
             self.tonemap_pass(ctx, cmd, set, targets, out);
+        }
+    }
+
+    /// What a pass drawn through `view_proj` may skip or coarsen, as the
+    /// settings say.
+    fn pass_view(&self, view_proj: Mat4, frame: &FrameParams, out: &Output) -> PassView {
+        let v = out.viewport.extent;
+        PassView {
+            frustum: self.settings.cull.then(|| Frustum::new(view_proj)),
+            lod: self
+                .settings
+                .lod
+                .then(|| LodView::new(frame.view, frame.proj, v.width as f32, v.height as f32)),
         }
     }
 
@@ -879,6 +916,7 @@ impl Renderer {
         draws: &[Draw],
         keep: impl Fn(&Draw) -> bool,
         only: Option<vk::Pipeline>,
+        pass: &PassView,
     ) {
         let d = &ctx.device;
         // SAFETY (this function): recording; every bound object outlives the submission.
@@ -895,8 +933,19 @@ impl Renderer {
             } else {
                 draw.mesh
             };
-            let Some(r) = self.meshes.range(mesh) else {
+            let Some(full) = self.meshes.range(mesh) else {
                 continue; // a custom mesh not uploaded: nothing to draw
+            };
+            let (center, radius) = world_sphere(&draw.model, Vec3::ZERO, full.radius);
+            if pass.frustum.is_some_and(|f| !f.sees(center, radius)) {
+                continue;
+            }
+            let r = match pass.lod {
+                Some(lod) if draw.material.shader != Shader::Flame => self
+                    .meshes
+                    .range_at(mesh, lod.level(center, radius))
+                    .unwrap_or(full),
+                _ => full,
             };
             let p = only.unwrap_or(self.pipelines.materials[draw.material.shader as usize]);
             if bound != Some(p) {
@@ -942,6 +991,7 @@ impl Renderer {
         cmd: vk::CommandBuffer,
         set: vk::DescriptorSet,
         frame: &FrameParams,
+        pass: &PassView,
     ) {
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let depth = vk::ImageAspectFlags::DEPTH;
@@ -985,7 +1035,14 @@ impl Renderer {
         // SAFETY: `cmd` is recording and the shadow pipeline declares depth bias dynamic.
         unsafe { ctx.device.cmd_set_depth_bias(cmd, 1.25, 0.0, 2.0) };
         let casts = |d: &Draw| d.material.shader != Shader::Flame && d.mark != Mark::Ghost;
-        self.draw_meshes(ctx, cmd, frame.draws, casts, Some(self.pipelines.shadow));
+        self.draw_meshes(
+            ctx,
+            cmd,
+            frame.draws,
+            casts,
+            Some(self.pipelines.shadow),
+            pass,
+        );
         // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };
         image_barrier(
@@ -1025,6 +1082,7 @@ impl Renderer {
         out: &Output,
         frame: &FrameParams,
     ) {
+        let pass = &self.pass_view(frame.proj * frame.view, frame, out);
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let color = vk::ImageAspectFlags::COLOR;
         let depth = vk::ImageAspectFlags::DEPTH;
@@ -1122,6 +1180,7 @@ impl Renderer {
             frame.draws,
             |d| d.material.shader != Shader::Flame,
             None,
+            pass,
         );
         if self.settings.sky {
             // SAFETY: `cmd` is recording inside the scene rendering; the sky pipeline is owned by
@@ -1149,6 +1208,7 @@ impl Renderer {
         out: &Output,
         frame: &FrameParams,
     ) {
+        let pass = &self.pass_view(frame.proj * frame.view, frame, out);
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let depth = targets.sampled_depth();
         // The depth was written by the tests (one sample) or by the resolve.
@@ -1203,6 +1263,7 @@ impl Renderer {
             frame.draws,
             |d| d.material.shader == Shader::Flame,
             None,
+            pass,
         );
         // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };

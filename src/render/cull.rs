@@ -1,0 +1,256 @@
+//! What a pass can skip: frustum culling of bounding spheres, and the level
+//! of detail of a curved shape by its size on screen. Pure math on glam
+//! types, no Vulkan, so it unit-tests on the CPU.
+//!
+//! Culling is conservative: a draw is skipped only when its bounding sphere
+//! lies wholly outside one of the six clip planes, where it cannot produce a
+//! fragment, so a frame with culling is the frame without it, byte for byte.
+
+use glam::{Mat4, Vec3, Vec4};
+
+use crate::geometry::SEGMENTS;
+
+/// A mesh's bounding sphere moved by `model`: the centre transformed, the
+/// radius scaled by the longest axis of `model` (conservative for shear and
+/// non-uniform scale).
+pub fn world_sphere(model: &Mat4, center: Vec3, radius: f32) -> (Vec3, f32) {
+    let scale = model
+        .x_axis
+        .truncate()
+        .length()
+        .max(model.y_axis.truncate().length())
+        .max(model.z_axis.truncate().length());
+    (model.transform_point3(center), radius * scale)
+}
+
+/// The six planes of a view-projection's clip volume (Vulkan: x, y in
+/// [-w, w], z in [0, w]), each `n·p + d >= 0` inside, with |n| = 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frustum {
+    planes: [Vec4; 6],
+}
+
+impl Frustum {
+    /// The planes of `view_proj` (Gribb and Hartmann's row combinations).
+    pub fn new(view_proj: Mat4) -> Frustum {
+        let m = view_proj.transpose(); // rows of view_proj as columns
+        let (r0, r1, r2, r3) = (m.x_axis, m.y_axis, m.z_axis, m.w_axis);
+        let raw = [r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2];
+        Frustum {
+            planes: raw.map(|p| {
+                let len = p.truncate().length();
+                if len > 0.0 && len.is_finite() {
+                    p / len
+                } else {
+                    // A degenerate plane culls nothing.
+                    Vec4::new(0.0, 0.0, 0.0, 1.0)
+                }
+            }),
+        }
+    }
+
+    /// Whether any of the sphere may lie inside: false only when it is wholly
+    /// outside one plane. A small margin keeps rounding on the safe side.
+    pub fn sees(&self, center: Vec3, radius: f32) -> bool {
+        let margin = radius * 1e-3 + 1e-5;
+        self.planes
+            .iter()
+            .all(|p| p.truncate().dot(center) + p.w >= -(radius + margin))
+    }
+}
+
+/// Segment counts of the curved shapes' levels of detail, finest first.
+pub const LOD_SEGMENTS: [u32; 4] = [SEGMENTS, SEGMENTS / 2, SEGMENTS / 4, SEGMENTS / 8];
+
+/// The largest silhouette error, in pixels, a level may make: the gap
+/// between a circle of the sphere's projected radius and its polygon of
+/// `n` segments, r (1 - cos(pi / n)).
+pub const LOD_MAX_ERROR_PX: f32 = 0.25;
+
+/// Picks the level of detail for a bounding sphere on screen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LodView {
+    view_proj: Mat4,
+    /// Pixels per unit of normalised device coordinates times the
+    /// projection's focal scale, the larger of x and y.
+    pixels: f32,
+}
+
+impl LodView {
+    /// For `proj * view` drawn into a viewport of `width` x `height` pixels.
+    pub fn new(view: Mat4, proj: Mat4, width: f32, height: f32) -> LodView {
+        let pixels = (proj.x_axis.x.abs() * width * 0.5).max(proj.y_axis.y.abs() * height * 0.5);
+        LodView {
+            view_proj: proj * view,
+            pixels,
+        }
+    }
+
+    /// The radius on screen, in pixels, of a sphere; infinite when it reaches
+    /// the eye's plane (nothing to gain from a coarser level there).
+    pub fn projected_radius(&self, center: Vec3, radius: f32) -> f32 {
+        let w = (self.view_proj * center.extend(1.0)).w;
+        if w <= radius {
+            return f32::INFINITY;
+        }
+        radius * self.pixels / w
+    }
+
+    /// The index into [`LOD_SEGMENTS`] for a sphere: the coarsest level whose
+    /// silhouette error stays within [`LOD_MAX_ERROR_PX`].
+    pub fn level(&self, center: Vec3, radius: f32) -> usize {
+        level_for_radius(self.projected_radius(center, radius))
+    }
+}
+
+/// The coarsest level whose silhouette error for a circle of `radius_px`
+/// pixels is at most [`LOD_MAX_ERROR_PX`]; 0 (finest) otherwise.
+pub fn level_for_radius(radius_px: f32) -> usize {
+    if !radius_px.is_finite() {
+        return 0;
+    }
+    (0..LOD_SEGMENTS.len())
+        .rev()
+        .find(|&l| {
+            let n = LOD_SEGMENTS[l] as f32;
+            radius_px * (1.0 - (std::f32::consts::PI / n).cos()) <= LOD_MAX_ERROR_PX
+        })
+        .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera() -> (Mat4, Mat4) {
+        let view =
+            glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 0.0, 10.0), Vec3::ZERO, Vec3::Y);
+        let proj =
+            glam::camera::rh::proj::vulkan::perspective(60f32.to_radians(), 16.0 / 9.0, 0.1, 100.0);
+        (view, proj)
+    }
+
+    #[test]
+    fn planes_are_normalised_and_face_inward() {
+        let (view, proj) = camera();
+        let f = Frustum::new(proj * view);
+        for p in f.planes {
+            assert!((p.truncate().length() - 1.0).abs() < 1e-5, "{p}");
+            // the point the camera looks at is inside every plane
+            assert!(p.w > 0.0, "{p}");
+        }
+        // near is 0.1 in front of the eye, far 100
+        let near = f.planes[4];
+        assert!((near.truncate().dot(Vec3::new(0.0, 0.0, 9.9)) + near.w).abs() < 1e-4);
+        let far = f.planes[5];
+        assert!((far.truncate().dot(Vec3::new(0.0, 0.0, -90.0)) + far.w).abs() < 1e-3);
+    }
+
+    #[test]
+    fn spheres_inside_touching_and_outside() {
+        let (view, proj) = camera();
+        let f = Frustum::new(proj * view);
+        assert!(f.sees(Vec3::ZERO, 0.5));
+        // behind the eye, beyond the far plane
+        assert!(!f.sees(Vec3::new(0.0, 0.0, 12.0), 1.0));
+        assert!(!f.sees(Vec3::new(0.0, 0.0, -95.0), 1.0));
+        assert!(f.sees(Vec3::new(0.0, 0.0, -95.0), 6.0));
+        // half-width of the view at the origin: 10 * tan(30°) * 16/9
+        let half = 10.0 * 30f32.to_radians().tan() * 16.0 / 9.0;
+        assert!(f.sees(Vec3::new(half + 0.9, 0.0, 0.0), 1.0), "straddles");
+        assert!(
+            !f.sees(Vec3::new(half + 1.5, 0.0, 0.0), 1.0),
+            "right of the view"
+        );
+        assert!(!f.sees(Vec3::new(-half - 1.5, 0.0, 0.0), 1.0), "left");
+        let up = 10.0 * 30f32.to_radians().tan();
+        assert!(!f.sees(Vec3::new(0.0, up + 1.5, 0.0), 1.0), "above");
+        assert!(!f.sees(Vec3::new(0.0, -up - 1.5, 0.0), 1.0), "below");
+        assert!(f.sees(Vec3::new(0.0, -up - 0.9, 0.0), 1.0));
+    }
+
+    #[test]
+    fn every_vertex_of_a_culled_sphere_is_clipped() {
+        // Brute force against clip space: wherever `sees` says no, all
+        // points of the sphere are outside the clip volume.
+        let (view, proj) = camera();
+        let vp = proj * view;
+        let f = Frustum::new(vp);
+        let mut culled = 0;
+        for i in -12..=12 {
+            for j in -8..=8 {
+                for k in -3..=1 {
+                    let c = Vec3::new(i as f32, j as f32 * 0.9, k as f32 * 4.0 + 2.0);
+                    if f.sees(c, 1.0) {
+                        continue;
+                    }
+                    culled += 1;
+                    for a in 0..24 {
+                        for b in 0..12 {
+                            let (t, p) = (
+                                a as f32 / 24.0 * std::f32::consts::TAU,
+                                b as f32 / 11.0 * std::f32::consts::PI,
+                            );
+                            let q = c + Vec3::new(p.sin() * t.cos(), p.cos(), p.sin() * t.sin());
+                            let clip = vp * q.extend(1.0);
+                            let inside = clip.x.abs() <= clip.w
+                                && clip.y.abs() <= clip.w
+                                && clip.z >= 0.0
+                                && clip.z <= clip.w;
+                            assert!(!inside, "{c} culled but {q} is inside");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(culled > 100, "{culled}");
+    }
+
+    #[test]
+    fn world_spheres_grow_with_the_largest_scale() {
+        let m = Mat4::from_scale_rotation_translation(
+            Vec3::new(1.0, 3.0, 0.5),
+            glam::Quat::from_rotation_z(0.7),
+            Vec3::new(1.0, 2.0, 3.0),
+        );
+        let (c, r) = world_sphere(&m, Vec3::ZERO, 2.0);
+        assert!((c - Vec3::new(1.0, 2.0, 3.0)).length() < 1e-6);
+        assert!((r - 6.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn levels_coarsen_as_spheres_shrink_on_screen() {
+        assert_eq!(level_for_radius(f32::INFINITY), 0);
+        assert_eq!(level_for_radius(10_000.0), 0);
+        // a sphere 10 px across gets few triangles
+        assert!(LOD_SEGMENTS[level_for_radius(5.0)] <= 12);
+        assert_eq!(level_for_radius(1.0), LOD_SEGMENTS.len() - 1);
+        let mut last = 0;
+        for r in (1..2000).rev().map(|r| r as f32 * 0.25) {
+            let l = level_for_radius(r);
+            assert!(l >= last, "level goes back at {r} px");
+            last = l;
+            let n = LOD_SEGMENTS[l] as f32;
+            let err = r * (1.0 - (std::f32::consts::PI / n).cos());
+            assert!(l == 0 || err <= LOD_MAX_ERROR_PX, "{r} px: {err}");
+        }
+        assert_eq!(last, LOD_SEGMENTS.len() - 1);
+    }
+
+    #[test]
+    fn projected_radius_follows_distance_and_viewport() {
+        let (view, proj) = camera();
+        let lod = LodView::new(view, proj, 1280.0, 720.0);
+        // at distance 10 with a 60° vertical fov, 1 unit is 720/2/(10 tan 30°) px
+        let expect = 360.0 / (10.0 * 30f32.to_radians().tan());
+        let got = lod.projected_radius(Vec3::ZERO, 1.0);
+        assert!((got - expect).abs() < 1e-2, "{got} vs {expect}");
+        let far = lod.projected_radius(Vec3::new(0.0, 0.0, -10.0), 1.0);
+        assert!((far - expect / 2.0).abs() < 1e-2);
+        assert_eq!(
+            lod.projected_radius(Vec3::new(0.0, 0.0, 10.0), 1.0),
+            f32::INFINITY
+        );
+        assert!(lod.level(Vec3::new(0.0, 0.0, -80.0), 0.2) > lod.level(Vec3::ZERO, 0.2));
+    }
+}

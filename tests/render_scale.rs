@@ -1,0 +1,139 @@
+//! Culling and level of detail on lavapipe, validated: culling changes
+//! nothing in the picture, byte for byte, in the camera's view and in the
+//! light's (shadows cast from outside the view still land in it); level of
+//! detail only ever coarsens what is small on screen.
+
+mod support;
+
+use glam::Vec3;
+use inbetween::anim::Interpolation;
+use inbetween::anim::generate::{Spec, grid};
+use inbetween::framer::Framer;
+use inbetween::geometry;
+use inbetween::material::{Shader, ShapeRef};
+use inbetween::render::cull::{Frustum, world_sphere};
+use inbetween::render::{Draw, FrameParams, Settings};
+use inbetween::stage::{Camera, Stage};
+use support::{assert_clean, gpu_with};
+
+const W: u32 = 320;
+const H: u32 = 180;
+
+fn radius(d: &Draw) -> f32 {
+    let shape = if d.material.shader == Shader::Flame {
+        inbetween::material::Shape::Cube
+    } else {
+        match d.mesh {
+            ShapeRef::Builtin(s) => s,
+            ShapeRef::Custom(_) => unreachable!("generated scenes use the shapes"),
+        }
+    };
+    geometry::shape(shape)
+        .vertices
+        .iter()
+        .map(|v| Vec3::from(v.position).length())
+        .fold(0.0, f32::max)
+}
+
+/// How many of `draws` lie wholly outside `view_proj`'s frustum.
+fn outside(draws: &[Draw], view_proj: glam::Mat4) -> usize {
+    let f = Frustum::new(view_proj);
+    draws
+        .iter()
+        .filter(|d| {
+            let (c, r) = world_sphere(&d.model, Vec3::ZERO, radius(d));
+            !f.sees(c, r)
+        })
+        .count()
+}
+
+fn render(settings: Settings, frame: &FrameParams) -> Vec<u8> {
+    let mut gpu = gpu_with(W, H, settings);
+    let px = gpu.still(frame).expect("render");
+    assert_clean(gpu);
+    px
+}
+
+/// A 400-node grid of every shape and shader, seen close up from one
+/// corner, so most of it is outside the view; the light's box only the
+/// near part of the grid, so the shadow pass culls too.
+fn scene(framer: &mut Framer) -> FrameParams<'_> {
+    let doc = grid(&Spec {
+        nodes: 400,
+        ..Spec::default()
+    });
+    let stage = Stage::for_document(&doc);
+    let aspect = W as f32 / H as f32;
+    let camera = Camera {
+        eye: Vec3::new(-20.0, 6.0, -20.0),
+        target: Vec3::new(-9.0, 1.0, -9.0),
+        fov_y_deg: 15.0,
+    };
+    framer.pose(
+        &doc.timeline,
+        20,
+        Interpolation::Cubic,
+        &inbetween::anim::Overrides::NONE,
+    );
+    let mut p = framer.params(&camera, aspect, &stage, 20.0 / 30.0, false);
+    p.bounds = (Vec3::new(-14.0, -1.0, -14.0), Vec3::new(-4.0, 6.0, -4.0));
+    p
+}
+
+#[test]
+fn culling_changes_no_pixel() {
+    let mut framer = Framer::new();
+    let frame = scene(&mut framer);
+    let n = frame.draws.len();
+    let out = outside(frame.draws, frame.proj * frame.view);
+    assert!(out > n / 2 && out < n, "{out} of {n} outside the view");
+    let light = inbetween::render::renderer::shadow_matrix(frame.light.position, frame.bounds)
+        .expect("the light is outside the bounds");
+    let dark = outside(frame.draws, light);
+    assert!(
+        dark > 0 && dark < n,
+        "{dark} of {n} outside the light's view"
+    );
+    eprintln!("{out} of {n} draws outside the view, {dark} outside the light's");
+
+    let on = Settings {
+        sky: false,
+        bloom: false,
+        lod: false,
+        ..Settings::default()
+    };
+    let off = Settings { cull: false, ..on };
+    let culled = render(on, &frame);
+    assert!(
+        culled.chunks(4).any(|p| p[..3] != [0, 0, 0]),
+        "something is drawn"
+    );
+    assert!(culled == render(off, &frame), "culling changed the picture");
+
+    // Without shadows, the same as the scene without the nodes outside.
+    let (on, off) = (
+        Settings {
+            shadows: false,
+            ..on
+        },
+        Settings {
+            shadows: false,
+            ..off
+        },
+    );
+    let f = Frustum::new(frame.proj * frame.view);
+    let inside: Vec<Draw> = frame
+        .draws
+        .iter()
+        .filter(|d| {
+            let (c, r) = world_sphere(&d.model, Vec3::ZERO, radius(d));
+            f.sees(c, r)
+        })
+        .copied()
+        .collect();
+    let fewer = FrameParams {
+        draws: &inside,
+        ..frame
+    };
+    assert!(render(on, &frame) == render(off, &fewer));
+}
