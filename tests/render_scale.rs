@@ -137,3 +137,32 @@ fn culling_changes_no_pixel() {
     };
     assert!(render(on, &frame) == render(off, &fewer));
 }
+
+#[test]
+fn level_of_detail_touches_only_what_is_small_on_screen() {
+    let on = Settings {
+        sky: false,
+        bloom: false,
+        ..Settings::default()
+    };
+    let off = Settings { lod: false, ..on };
+    // A sphere filling the view: full detail either way.
+    let big = [support::sphere(Shader::Lambert)];
+    let aspect = W as f32 / H as f32;
+    let near = support::frame(&big, Vec3::new(2.0, 3.0, 4.0), 0.0, aspect);
+    assert!(render(on, &near) == render(off, &near));
+    // 2,000 spheres far off, a few pixels each: coarser, nearly the same.
+    let doc = grid(&Spec {
+        nodes: 2000,
+        shape: Some(inbetween::material::Shape::Sphere),
+        ..Spec::default()
+    });
+    let stage = Stage::for_document(&doc);
+    let mut framer = Framer::new();
+    let far = framer.at(&doc.timeline, &stage, 10, Interpolation::Cubic, aspect);
+    let (a, b) = (render(on, &far), render(off, &far));
+    let diff = support::mean_abs_diff(&a, &b);
+    eprintln!("2,000 far spheres: mean |difference| {diff:.4} of 255");
+    assert!(a != b, "the far spheres were coarsened");
+    assert!(diff < 0.5, "{diff}");
+}

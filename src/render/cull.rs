@@ -62,10 +62,17 @@ impl Frustum {
 /// Segment counts of the curved shapes' levels of detail, finest first.
 pub const LOD_SEGMENTS: [u32; 4] = [SEGMENTS, SEGMENTS / 2, SEGMENTS / 4, SEGMENTS / 8];
 
-/// The largest silhouette error, in pixels, a level may make: the gap
-/// between a circle of the sphere's projected radius and its polygon of
-/// `n` segments, r (1 - cos(pi / n)).
-pub const LOD_MAX_ERROR_PX: f32 = 0.25;
+/// The largest silhouette error, in pixels, a coarser level may make: the
+/// gap between a circle of the sphere's projected radius r and its polygon
+/// of n segments, r (1 - cos(pi / n)). Small, because any coarser level
+/// changes some pixels: tiny shapes lose area to their polygon (a hexagon
+/// has 17% less than its circle, so far spheres would darken) and the noise
+/// shaders read model-space positions, which move onto the chords. At 0.03
+/// px a sphere drops to 24 segments below 3.5 px radius (7 px across), to
+/// 12 below 0.9 px and to 6 below 0.22 px; the smallest curved meshes of the
+/// examples' golden frames (256x256) are larger, so none of them changes
+/// (at 0.04 px three goldens would).
+pub const LOD_MAX_ERROR_PX: f32 = 0.03;
 
 /// Picks the level of detail for a bounding sphere on screen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,15 +103,14 @@ impl LodView {
         radius * self.pixels / w
     }
 
-    /// The index into [`LOD_SEGMENTS`] for a sphere: the coarsest level whose
-    /// silhouette error stays within [`LOD_MAX_ERROR_PX`].
+    /// The index into [`LOD_SEGMENTS`] for a sphere (see [`level_for_radius`]).
     pub fn level(&self, center: Vec3, radius: f32) -> usize {
         level_for_radius(self.projected_radius(center, radius))
     }
 }
 
-/// The coarsest level whose silhouette error for a circle of `radius_px`
-/// pixels is at most [`LOD_MAX_ERROR_PX`]; 0 (finest) otherwise.
+/// For a circle of `radius_px` pixels, the coarsest level whose silhouette
+/// error is at most [`LOD_MAX_ERROR_PX`]; 0 (finest) otherwise.
 pub fn level_for_radius(radius_px: f32) -> usize {
     if !radius_px.is_finite() {
         return 0;
@@ -222,11 +228,16 @@ mod tests {
     fn levels_coarsen_as_spheres_shrink_on_screen() {
         assert_eq!(level_for_radius(f32::INFINITY), 0);
         assert_eq!(level_for_radius(10_000.0), 0);
-        // a sphere 10 px across gets few triangles
-        assert!(LOD_SEGMENTS[level_for_radius(5.0)] <= 12);
-        assert_eq!(level_for_radius(1.0), LOD_SEGMENTS.len() - 1);
+        assert_eq!(level_for_radius(f32::NAN), 0);
+        // 10 px across: full detail (the goldens' smallest are about that)
+        assert_eq!(level_for_radius(5.0), 0);
+        // 6 px across: 24 segments (576 triangles, not 2,304)
+        assert_eq!(LOD_SEGMENTS[level_for_radius(3.0)], 24);
+        // 1.5 px across: 12 (144 triangles); a speck: 6 (36)
+        assert_eq!(LOD_SEGMENTS[level_for_radius(0.75)], 12);
+        assert_eq!(level_for_radius(0.1), LOD_SEGMENTS.len() - 1);
         let mut last = 0;
-        for r in (1..2000).rev().map(|r| r as f32 * 0.25) {
+        for r in (1..2000).rev().map(|r| r as f32 * 0.01) {
             let l = level_for_radius(r);
             assert!(l >= last, "level goes back at {r} px");
             last = l;
@@ -251,6 +262,7 @@ mod tests {
             lod.projected_radius(Vec3::new(0.0, 0.0, 10.0), 1.0),
             f32::INFINITY
         );
-        assert!(lod.level(Vec3::new(0.0, 0.0, -80.0), 0.2) > lod.level(Vec3::ZERO, 0.2));
+        assert_eq!(lod.level(Vec3::ZERO, 0.2), 0);
+        assert!(lod.level(Vec3::new(0.0, 0.0, -80.0), 0.02) > 0);
     }
 }

@@ -118,8 +118,8 @@ pub struct Settings {
     /// Skip draws whose bounding sphere is outside the view (or, for the
     /// shadow map, outside the light's view): the same picture, cheaper.
     pub cull: bool,
-    /// Draw curved shapes that are small on screen with fewer segments
-    /// (see [`super::cull::LOD_MAX_ERROR_PX`]).
+    /// Draw curved shapes that are small on screen with fewer segments, at
+    /// most [`super::cull::LOD_MAX_ERROR_PX`] off their true outline.
     pub lod: bool,
 }
 
@@ -135,7 +135,7 @@ impl Default for Settings {
             bloom_strength: 0.08,
             dither: true,
             cull: true,
-            lod: false,
+            lod: true,
         }
     }
 }
