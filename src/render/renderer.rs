@@ -34,11 +34,13 @@ use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
 use crate::geometry::CustomMesh;
 use crate::material::{Material, Shader, ShapeRef};
 
-/// What one pass may skip (outside `frustum`) or coarsen (by `lod`).
+/// What one pass may skip (outside `frustum`) or coarsen (by `lod`, then
+/// `coarser` levels more for a shape already coarsened).
 #[derive(Clone, Copy, Debug)]
 struct PassView {
     frustum: Option<Frustum>,
     lod: Option<LodView>,
+    coarser: usize,
 }
 
 /// One mesh to draw.
@@ -843,8 +845,12 @@ impl Renderer {
         if let Some(shadow) = shadow {
             let light = PassView {
                 frustum: self.settings.cull.then(|| Frustum::new(shadow)),
-                // a shadow of the shape as drawn
+                // A shape small enough on screen to be coarsened casts a
+                // shadow as small: one level coarser still, which halves
+                // the shadow pass's triangles in big scenes. A shape at
+                // full detail (every one in the examples) casts its own.
                 lod: camera.lod,
+                coarser: 1,
             };
             self.shadow_pass(ctx, cmd, set, frame, &light);
         }
@@ -874,6 +880,7 @@ impl Renderer {
                 .settings
                 .lod
                 .then(|| LodView::new(frame.view, frame.proj, v.width as f32, v.height as f32)),
+            coarser: 0,
         }
     }
 
@@ -943,7 +950,10 @@ impl Renderer {
             let r = match pass.lod {
                 Some(lod) if draw.material.shader != Shader::Flame => self
                     .meshes
-                    .range_at(mesh, lod.level(center, radius))
+                    .range_at(mesh, {
+                        let level = lod.level(center, radius);
+                        if level > 0 { level + pass.coarser } else { 0 }
+                    })
                     .unwrap_or(full),
                 _ => full,
             };

@@ -1,0 +1,155 @@
+//! Big scenes at 1280x720 on whatever Vulkan device is there (lavapipe on
+//! the build machine), without validation: `cargo bench --bench scale`.
+//!
+//! - the demo (as in benches/render.rs), the yardstick for the rest;
+//! - 5,000 spheres and 5,000 cubes spread over the view (`inbetween
+//!   generate`'s grid), with culling and level of detail on and off;
+//! - 100 to 20,000 nodes of every shape and shader, the camera's field of
+//!   view narrowed so part of the grid is outside it: cost per node.
+//!
+//! Before the measurements it prints, per scene, how many draws are
+//! outside the view and how many triangles the levels of detail leave.
+
+use std::path::Path;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use glam::Vec3;
+use inbetween::anim::generate::{Spec, grid};
+use inbetween::anim::{Document, Interpolation, file};
+use inbetween::cli::DEMO;
+use inbetween::framer::Framer;
+use inbetween::geometry;
+use inbetween::material::{Shader, Shape, ShapeRef};
+use inbetween::render::cull::{Frustum, LOD_SEGMENTS, LodView, world_sphere};
+use inbetween::render::headless::Headless;
+use inbetween::render::{ContextOptions, FrameParams, Settings};
+use inbetween::stage::Stage;
+
+const IN_FLIGHT: usize = 3;
+const SIZE: (u32, u32) = (1280, 720);
+
+fn demo() -> Document {
+    file::parse(DEMO, Path::new("demo")).unwrap()
+}
+
+fn nodes(n: usize, shape: Option<Shape>, narrow: bool) -> Document {
+    let mut doc = grid(&Spec {
+        nodes: n,
+        shape,
+        ..Spec::default()
+    });
+    if narrow && let Some(c) = doc.camera.as_mut() {
+        c.fov_deg = 20.0;
+    }
+    doc
+}
+
+/// Draws outside the view, and triangles drawn (with and without the levels
+/// of detail), in frame 0: what the renderer's culling and LOD decide.
+fn census(name: &str, frame: &FrameParams) {
+    let (w, h) = (SIZE.0 as f32, SIZE.1 as f32);
+    let f = Frustum::new(frame.proj * frame.view);
+    let lod = LodView::new(frame.view, frame.proj, w, h);
+    let (mut outside, mut full, mut drawn) = (0, 0usize, 0usize);
+    for d in frame.draws {
+        let shape = match d.mesh {
+            _ if d.material.shader == Shader::Flame => Shape::Cube,
+            ShapeRef::Builtin(s) => s,
+            ShapeRef::Custom(_) => continue,
+        };
+        let g = geometry::shape(shape);
+        let radius = g
+            .vertices
+            .iter()
+            .map(|v| Vec3::from(v.position).length())
+            .fold(0.0, f32::max);
+        let tris = g.indices.len() / 3;
+        full += tris;
+        let (c, r) = world_sphere(&d.model, Vec3::ZERO, radius);
+        if !f.sees(c, r) {
+            outside += 1;
+            continue;
+        }
+        let level = lod.level(c, r);
+        drawn += if geometry::is_curved(shape) && level > 0 && shape != Shape::Cube {
+            geometry::generate_with(shape, LOD_SEGMENTS[level])
+                .indices
+                .len()
+                / 3
+        } else {
+            tris
+        };
+    }
+    eprintln!(
+        "{name}: {} draws, {outside} outside the view; {full} triangles without culling or LOD, \
+         {drawn} with",
+        frame.draws.len()
+    );
+}
+
+fn bench(c: &mut Criterion, name: &str, doc: &Document, settings: Settings) {
+    let mut g = c.benchmark_group("scale 1280x720");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4));
+    let mut gpu = Headless::with_settings(
+        &ContextOptions::default(),
+        SIZE.0,
+        SIZE.1,
+        IN_FLIGHT,
+        settings,
+    )
+    .expect("a Vulkan device");
+    let stage = Stage::for_document(doc);
+    let aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    let mut framer = Framer::new();
+    let tl = &doc.timeline;
+    census(
+        name,
+        &framer.at(tl, &stage, 0, Interpolation::Cubic, aspect),
+    );
+    let mut frame = 0u32;
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            frame = (frame + 1) % tl.length();
+            let params = framer.at(tl, &stage, frame, Interpolation::Cubic, aspect);
+            gpu.render(&params, frame as u64, &mut |_, _| {}).unwrap();
+        })
+    });
+    gpu.flush(&mut |_, _| {}).unwrap();
+    g.finish();
+}
+
+fn scale(c: &mut Criterion) {
+    let on = Settings::default();
+    let off = Settings {
+        cull: false,
+        lod: false,
+        ..on
+    };
+    bench(c, "demo", &demo(), on);
+    let spheres = nodes(5000, Some(Shape::Sphere), false);
+    bench(c, "5000 spheres", &spheres, on);
+    bench(c, "5000 spheres, no culling or LOD", &spheres, off);
+    let cubes = nodes(5000, Some(Shape::Cube), false);
+    bench(c, "5000 cubes", &cubes, on);
+    bench(c, "5000 cubes, no culling", &cubes, off);
+    for n in [100, 1000, 5000, 20000] {
+        bench(
+            c,
+            &format!("{n} nodes, part outside"),
+            &nodes(n, None, true),
+            on,
+        );
+    }
+    bench(
+        c,
+        "20000 nodes, part outside, no culling or LOD",
+        &nodes(20000, None, true),
+        off,
+    );
+}
+
+criterion_group!(benches, scale);
+criterion_main!(benches);
