@@ -306,6 +306,7 @@ impl Context {
             .map(|physical| {
                 // SAFETY: plain queries on an enumerated device.
                 let props = unsafe { instance.get_physical_device_properties(physical) };
+                // SAFETY: as above, a query on an enumerated device.
                 let families =
                     unsafe { instance.get_physical_device_queue_family_properties(physical) };
                 let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
@@ -423,6 +424,7 @@ impl Context {
             // SAFETY: a fresh command buffer from our pool.
             unsafe { self.device.begin_command_buffer(cmd, &begin) }.ctx(name.to_string())?;
             record(cmd);
+            // SAFETY: `cmd` was begun above and `record` left it recording.
             unsafe { self.device.end_command_buffer(cmd) }.ctx(name.to_string())?;
             // SAFETY: valid create info; the fence is destroyed below.
             let fence = unsafe {

@@ -98,7 +98,8 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
     let mut module = vk::ShaderModule::null();
     let mut pipeline = vk::Pipeline::null();
     let result = (|| -> Result<()> {
-        // SAFETY (this block): valid create infos for objects destroyed below.
+        // SAFETY: valid create infos for objects destroyed below.
+        // (This holds for every unsafe block of this closure.)
         set_layout = unsafe {
             d.create_descriptor_set_layout(
                 &vk::DescriptorSetLayoutCreateInfo::default().bindings(&binding),

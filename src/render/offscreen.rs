@@ -303,6 +303,7 @@ impl Offscreen {
         // SAFETY: wait so that nothing in flight uses what we destroy.
         let _ = ctx.wait_idle();
         for s in self.slots {
+            // SAFETY: the device is idle (above), so no submission waits on the fence.
             unsafe { ctx.device.destroy_fence(s.fence, None) };
             s.color.destroy(ctx);
             s.readback.destroy(ctx);

@@ -926,7 +926,8 @@ impl Renderer {
         pass: &PassView,
     ) {
         let d = &ctx.device;
-        // SAFETY (this function): recording; every bound object outlives the submission.
+        // SAFETY: recording; every bound object outlives the submission.
+        // (This holds for every unsafe block of this function.)
         unsafe {
             d.cmd_bind_vertex_buffers(cmd, 0, &[self.meshes.vertices.raw], &[0]);
             d.cmd_bind_index_buffer(cmd, self.meshes.indices.raw, 0, vk::IndexType::UINT32);
@@ -1037,7 +1038,8 @@ impl Renderer {
             .render_area(vk::Rect2D::default().extent(size))
             .layer_count(1)
             .depth_attachment(&attachment);
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
         self.viewport_state(ctx, cmd, vk::Rect2D::default().extent(size));
         self.bind_sets(ctx, cmd, &[set]);
@@ -1180,7 +1182,8 @@ impl Renderer {
             .layer_count(1)
             .color_attachments(&colors)
             .depth_attachment(&depth_attachment);
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
         self.viewport_state(ctx, cmd, out.viewport);
         self.bind_sets(ctx, cmd, &[set]);
@@ -1248,7 +1251,8 @@ impl Renderer {
             .src_access_mask(A::COLOR_ATTACHMENT_WRITE)
             .dst_stage_mask(P::COLOR_ATTACHMENT_OUTPUT)
             .dst_access_mask(A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE)];
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe {
             ctx.device
                 .cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&memory))
@@ -1311,7 +1315,8 @@ impl Renderer {
                 L::GENERAL,
             ),
         );
-        // SAFETY (this function): recording; the sets and images outlive it.
+        // SAFETY: recording; the sets and images outlive it.
+        // (This holds for every unsafe block of this function.)
         unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipelines.bloom) };
         let steps = targets.bloom_steps();
         for (i, (&set, &(level, down))) in targets.bloom_sets.iter().zip(&steps).enumerate() {
@@ -1412,7 +1417,8 @@ impl Renderer {
             .render_area(vk::Rect2D::default().extent(out.extent))
             .layer_count(1)
             .color_attachments(&colors);
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe {
             ctx.device.cmd_begin_rendering(cmd, &rendering);
         }

@@ -60,7 +60,8 @@ impl Swapchain {
             .surface
             .as_ref()
             .ok_or_else(|| RenderError::Other("no window surface".into()))?;
-        // SAFETY (this function): queries and creation on live objects of this context.
+        // SAFETY: queries and creation on live objects of this context.
+        // (This holds for every unsafe block of this function.)
         let caps = unsafe {
             surface_loader.get_physical_device_surface_capabilities(ctx.physical, *surface)
         }

@@ -216,7 +216,8 @@ impl SceneTargets {
             .max_sets(sets)
             .pool_sizes(&sizes);
         let d = &ctx.device;
-        // SAFETY (this function): valid infos; the pool is destroyed in `destroy`.
+        // SAFETY: valid infos; the pool is destroyed in `destroy`.
+        // (This holds for every unsafe block of this function.)
         self.pool = unsafe { d.create_descriptor_pool(&info, None) }
             .ctx(format!("creating the {name} descriptor pool"))?;
         ctx.namer

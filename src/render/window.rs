@@ -106,7 +106,8 @@ impl WindowRenderer {
         let info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(ctx.queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
-        // SAFETY (this function): valid create infos; all destroyed in Drop.
+        // SAFETY: valid create infos; all destroyed in Drop.
+        // (This holds for every unsafe block of this function.)
         self.pool = unsafe { ctx.device.create_command_pool(&info, None) }
             .ctx("creating the window command pool")?;
         ctx.namer.name(self.pool, "window command pool");
@@ -221,8 +222,9 @@ impl WindowRenderer {
         }
         let d = &self.ctx.device;
         let i = self.current;
-        // SAFETY (this function): objects of this context; the fence wait
+        // SAFETY: objects of this context; the fence wait
         // below is what makes reusing frame i's objects safe.
+        // (This holds for every unsafe block of this function.)
         unsafe { d.wait_for_fences(&[self.frames[i].fence], true, u64::MAX) }
             .ctx("waiting for a window frame")?;
         let egui = self.egui.as_mut().expect("built");
