@@ -305,10 +305,13 @@ impl Context {
             .map(|physical| {
                 // SAFETY: plain queries on an enumerated device.
                 let props = unsafe { instance.get_physical_device_properties(physical) };
+                // SAFETY: as above, a query on an enumerated device.
                 let families =
                     unsafe { instance.get_physical_device_queue_family_properties(physical) };
                 let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
                 let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
+                // SAFETY: `physical` was enumerated from this live instance; `f2` and its chained
+                // `v13` are live locals.
                 unsafe { instance.get_physical_device_features2(physical, &mut f2) };
                 let features_ok = v13.dynamic_rendering == vk::TRUE
                     && v13.synchronization2 == vk::TRUE
@@ -420,6 +423,7 @@ impl Context {
             // SAFETY: a fresh command buffer from our pool.
             unsafe { self.device.begin_command_buffer(cmd, &begin) }.ctx(name.to_string())?;
             record(cmd);
+            // SAFETY: `cmd` was begun above and `record` left it recording.
             unsafe { self.device.end_command_buffer(cmd) }.ctx(name.to_string())?;
             // SAFETY: valid create info; the fence is destroyed below.
             let fence = unsafe {
@@ -430,8 +434,12 @@ impl Context {
             self.namer.name(fence, name);
             let cmds = [cmd];
             let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
+            // SAFETY: `cmd` was ended just above and `fence` is fresh and unsignalled; the
+            // once-pool lock held here serialises these one-off submissions.
             let r = unsafe { self.device.queue_submit(self.queue, &submit, fence) }
+                // SAFETY: `fence` belongs to this device and was just submitted.
                 .and_then(|_| unsafe { self.device.wait_for_fences(&[fence], true, u64::MAX) });
+            // SAFETY: the wait above finished (or the submit failed), so the fence is not in use.
             unsafe { self.device.destroy_fence(fence, None) };
             r.ctx(format!("submitting {name}"))
         })();

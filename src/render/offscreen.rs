@@ -137,6 +137,8 @@ impl Offscreen {
         let made = unsafe { ctx.device.allocate_command_buffers(&alloc) }
             .ctx("allocating an offscreen command buffer")
             .and_then(|c| {
+                // SAFETY: the device is live; the fence is owned by the target and destroyed in
+                // `destroy`.
                 let fence = unsafe {
                     ctx.device
                         .create_fence(&vk::FenceCreateInfo::default(), None)
@@ -301,6 +303,7 @@ impl Offscreen {
         // SAFETY: wait so that nothing in flight uses what we destroy.
         let _ = ctx.wait_idle();
         for s in self.slots {
+            // SAFETY: the device is idle (above), so no submission waits on the fence.
             unsafe { ctx.device.destroy_fence(s.fence, None) };
             s.color.destroy(ctx);
             s.readback.destroy(ctx);
@@ -308,6 +311,8 @@ impl Offscreen {
         if let Some(t) = self.targets {
             t.destroy(ctx);
         }
+        // SAFETY: we waited for the device to be idle above, so no command buffer from the pool is
+        // pending.
         unsafe { ctx.device.destroy_command_pool(self.pool, None) };
     }
 }

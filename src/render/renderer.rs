@@ -19,6 +19,7 @@ use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
+use super::cull::{Frustum, LodView, world_sphere};
 use super::error::{Context as _, Result};
 use super::layout::{FrameUniforms, PushConstants};
 use super::memory::{Buffer, Image, ImageDesc, Use, image_barrier};
@@ -32,6 +33,15 @@ use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
 use crate::geometry::CustomMesh;
 use crate::material::{Material, Shader, ShapeRef};
+
+/// What one pass may skip (outside `frustum`) or coarsen (by `lod`, then
+/// `coarser` levels more for a shape already coarsened).
+#[derive(Clone, Copy, Debug)]
+struct PassView {
+    frustum: Option<Frustum>,
+    lod: Option<LodView>,
+    coarser: usize,
+}
 
 /// One mesh to draw.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,6 +117,12 @@ pub struct Settings {
     pub bloom_strength: f32,
     /// Dither the tone-mapped picture (against banding in gradients).
     pub dither: bool,
+    /// Skip draws whose bounding sphere is outside the view (or, for the
+    /// shadow map, outside the light's view): the same picture, cheaper.
+    pub cull: bool,
+    /// Draw curved shapes that are small on screen with fewer segments, at
+    /// most [`super::cull::LOD_MAX_ERROR_PX`] off their true outline.
+    pub lod: bool,
 }
 
 impl Default for Settings {
@@ -120,6 +136,8 @@ impl Default for Settings {
             exposure: 1.0,
             bloom_strength: 0.08,
             dither: true,
+            cull: true,
+            lod: true,
         }
     }
 }
@@ -134,6 +152,8 @@ impl Settings {
         exposure: 1.0,
         bloom_strength: 0.0,
         dither: false,
+        cull: true,
+        lod: true,
     };
 }
 
@@ -536,6 +556,7 @@ impl Renderer {
             let alloc = vk::DescriptorSetAllocateInfo::default()
                 .descriptor_pool(self.pool)
                 .set_layouts(&layouts);
+            // SAFETY: the pool was sized for one set per frame in flight and the layouts are live.
             let set = match unsafe { d.allocate_descriptor_sets(&alloc) } {
                 Ok(s) => s[0],
                 Err(e) => {
@@ -572,6 +593,8 @@ impl Renderer {
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&shadow_info),
             ];
+            // SAFETY: the sets were just allocated and no submission uses them yet; the buffers
+            // and images they name are owned by the renderer.
             unsafe { d.update_descriptor_sets(&writes, &[]) };
             self.slots.push(FrameSlot { uniforms, set });
         }
@@ -723,7 +746,7 @@ impl Renderer {
         frame: &FrameParams,
         targets: &SceneTargets,
         out: &Output,
-    ) -> (FrameUniforms, bool) {
+    ) -> (FrameUniforms, Option<Mat4>) {
         let shadow = self
             .settings
             .shadows
@@ -792,7 +815,7 @@ impl Renderer {
                 v.extent.height as f32,
             ],
         };
-        (u, shadow.is_some())
+        (u, shadow)
     }
 
     /// Records one frame into `cmd`: every pass, into `out` through
@@ -812,14 +835,24 @@ impl Renderer {
         self.serial += 1;
         self.recorded[slot] = self.serial;
         self.collect(ctx);
-        let (uniforms, shadows) = self.uniforms(frame, targets, out);
+        let (uniforms, shadow) = self.uniforms(frame, targets, out);
         self.slots[slot]
             .uniforms
             .mapped_mut()
             .copy_from_slice(&uniforms.bytes());
         let set = self.slots[slot].set;
-        if shadows {
-            self.shadow_pass(ctx, cmd, set, frame);
+        let camera = self.pass_view(frame.proj * frame.view, frame, out);
+        if let Some(shadow) = shadow {
+            let light = PassView {
+                frustum: self.settings.cull.then(|| Frustum::new(shadow)),
+                // A shape small enough on screen to be coarsened casts a
+                // shadow as small: one level coarser still, which halves
+                // the shadow pass's triangles in big scenes. A shape at
+                // full detail (every one in the examples) casts its own.
+                lod: camera.lod,
+                coarser: 1,
+            };
+            self.shadow_pass(ctx, cmd, set, frame, &light);
         }
         self.scene_pass(ctx, cmd, set, targets, out, frame);
         let flames = frame
@@ -834,6 +867,20 @@ impl Renderer {
                 self.bloom_pass(ctx, cmd, targets);
             }
             self.tonemap_pass(ctx, cmd, set, targets, out);
+        }
+    }
+
+    /// What a pass drawn through `view_proj` may skip or coarsen, as the
+    /// settings say.
+    fn pass_view(&self, view_proj: Mat4, frame: &FrameParams, out: &Output) -> PassView {
+        let v = out.viewport.extent;
+        PassView {
+            frustum: self.settings.cull.then(|| Frustum::new(view_proj)),
+            lod: self
+                .settings
+                .lod
+                .then(|| LodView::new(frame.view, frame.proj, v.width as f32, v.height as f32)),
+            coarser: 0,
         }
     }
 
@@ -876,9 +923,11 @@ impl Renderer {
         draws: &[Draw],
         keep: impl Fn(&Draw) -> bool,
         only: Option<vk::Pipeline>,
+        pass: &PassView,
     ) {
         let d = &ctx.device;
-        // SAFETY (this function): recording; every bound object outlives the submission.
+        // SAFETY: recording; every bound object outlives the submission.
+        // (This holds for every unsafe block of this function.)
         unsafe {
             d.cmd_bind_vertex_buffers(cmd, 0, &[self.meshes.vertices.raw], &[0]);
             d.cmd_bind_index_buffer(cmd, self.meshes.indices.raw, 0, vk::IndexType::UINT32);
@@ -892,11 +941,27 @@ impl Renderer {
             } else {
                 draw.mesh
             };
-            let Some(r) = self.meshes.range(mesh) else {
+            let Some(full) = self.meshes.range(mesh) else {
                 continue; // a custom mesh not uploaded: nothing to draw
+            };
+            let (center, radius) = world_sphere(&draw.model, Vec3::ZERO, full.radius);
+            if pass.frustum.is_some_and(|f| !f.sees(center, radius)) {
+                continue;
+            }
+            let r = match pass.lod {
+                Some(lod) if draw.material.shader != Shader::Flame => self
+                    .meshes
+                    .range_at(mesh, {
+                        let level = lod.level(center, radius);
+                        if level > 0 { level + pass.coarser } else { 0 }
+                    })
+                    .unwrap_or(full),
+                _ => full,
             };
             let p = only.unwrap_or(self.pipelines.materials[draw.material.shader as usize]);
             if bound != Some(p) {
+                // SAFETY: `cmd` is recording; the pipeline is owned by the renderer and retired
+                // only after frames using it finish.
                 unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, p) };
                 bound = Some(p);
             }
@@ -910,10 +975,14 @@ impl Renderer {
                 vk::CullModeFlags::BACK
             };
             if cull != Some(want) {
+                // SAFETY: `cmd` is recording and the pipelines declare cull mode dynamic.
                 unsafe { d.cmd_set_cull_mode(cmd, want) };
                 cull = Some(want);
             }
             let push = PushConstants::new(draw.model, &draw.material.params, draw.mark);
+            // SAFETY: `cmd` is recording; the push range lies within the layout's 128 bytes
+            // (checked in layout.rs); the range `r` lies within the bound index and vertex
+            // buffers, which outlive the submission.
             unsafe {
                 d.cmd_push_constants(
                     cmd,
@@ -933,6 +1002,7 @@ impl Renderer {
         cmd: vk::CommandBuffer,
         set: vk::DescriptorSet,
         frame: &FrameParams,
+        pass: &PassView,
     ) {
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let depth = vk::ImageAspectFlags::DEPTH;
@@ -968,14 +1038,24 @@ impl Renderer {
             .render_area(vk::Rect2D::default().extent(size))
             .layer_count(1)
             .depth_attachment(&attachment);
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
         self.viewport_state(ctx, cmd, vk::Rect2D::default().extent(size));
         self.bind_sets(ctx, cmd, &[set]);
         // Slope-scaled bias against acne; the receivers add a normal offset.
+        // SAFETY: `cmd` is recording and the shadow pipeline declares depth bias dynamic.
         unsafe { ctx.device.cmd_set_depth_bias(cmd, 1.25, 0.0, 2.0) };
         let casts = |d: &Draw| d.material.shader != Shader::Flame && d.mark != Mark::Ghost;
-        self.draw_meshes(ctx, cmd, frame.draws, casts, Some(self.pipelines.shadow));
+        self.draw_meshes(
+            ctx,
+            cmd,
+            frame.draws,
+            casts,
+            Some(self.pipelines.shadow),
+            pass,
+        );
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };
         image_barrier(
             ctx,
@@ -1014,6 +1094,7 @@ impl Renderer {
         out: &Output,
         frame: &FrameParams,
     ) {
+        let pass = &self.pass_view(frame.proj * frame.view, frame, out);
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let color = vk::ImageAspectFlags::COLOR;
         let depth = vk::ImageAspectFlags::DEPTH;
@@ -1101,7 +1182,8 @@ impl Renderer {
             .layer_count(1)
             .color_attachments(&colors)
             .depth_attachment(&depth_attachment);
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
         self.viewport_state(ctx, cmd, out.viewport);
         self.bind_sets(ctx, cmd, &[set]);
@@ -1111,8 +1193,11 @@ impl Renderer {
             frame.draws,
             |d| d.material.shader != Shader::Flame,
             None,
+            pass,
         );
         if self.settings.sky {
+            // SAFETY: `cmd` is recording inside the scene rendering; the sky pipeline is owned by
+            // the renderer and draws a vertex-less triangle.
             unsafe {
                 ctx.device.cmd_bind_pipeline(
                     cmd,
@@ -1123,6 +1208,7 @@ impl Renderer {
                 ctx.device.cmd_draw(cmd, 3, 1, 0, 0);
             }
         }
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };
     }
 
@@ -1135,6 +1221,7 @@ impl Renderer {
         out: &Output,
         frame: &FrameParams,
     ) {
+        let pass = &self.pass_view(frame.proj * frame.view, frame, out);
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let depth = targets.sampled_depth();
         // The depth was written by the tests (one sample) or by the resolve.
@@ -1164,7 +1251,8 @@ impl Renderer {
             .src_access_mask(A::COLOR_ATTACHMENT_WRITE)
             .dst_stage_mask(P::COLOR_ATTACHMENT_OUTPUT)
             .dst_access_mask(A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE)];
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe {
             ctx.device
                 .cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&memory))
@@ -1178,6 +1266,8 @@ impl Renderer {
             .render_area(vk::Rect2D::default().extent(targets.extent))
             .layer_count(1)
             .color_attachments(&colors);
+        // SAFETY: `cmd` is recording; the attachment view is owned by the targets or the output,
+        // both outliving the submission.
         unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
         self.viewport_state(ctx, cmd, out.viewport);
         self.bind_sets(ctx, cmd, &[set, targets.set]);
@@ -1187,7 +1277,9 @@ impl Renderer {
             frame.draws,
             |d| d.material.shader == Shader::Flame,
             None,
+            pass,
         );
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { ctx.device.cmd_end_rendering(cmd) };
     }
 
@@ -1223,7 +1315,8 @@ impl Renderer {
                 L::GENERAL,
             ),
         );
-        // SAFETY (this function): recording; the sets and images outlive it.
+        // SAFETY: recording; the sets and images outlive it.
+        // (This holds for every unsafe block of this function.)
         unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipelines.bloom) };
         let steps = targets.bloom_steps();
         for (i, (&set, &(level, down))) in targets.bloom_sets.iter().zip(&steps).enumerate() {
@@ -1248,6 +1341,9 @@ impl Renderer {
             push[4..8].copy_from_slice(&(1.0 / src.height as f32).to_ne_bytes());
             push[8..12].copy_from_slice(&mode.to_ne_bytes());
             push[12..16].copy_from_slice(&1.0f32.to_ne_bytes());
+            // SAFETY: `cmd` is recording outside any rendering; the bloom pipeline, layout and
+            // sets are owned by the renderer and targets, and the dispatch covers the level's
+            // extent.
             unsafe {
                 d.cmd_bind_descriptor_sets(
                     cmd,
@@ -1272,6 +1368,7 @@ impl Renderer {
                 .src_access_mask(A::SHADER_WRITE)
                 .dst_stage_mask(P::COMPUTE_SHADER | P::FRAGMENT_SHADER)
                 .dst_access_mask(A::SHADER_READ | A::SHADER_WRITE)];
+            // SAFETY: `cmd` is recording outside any rendering.
             unsafe {
                 d.cmd_pipeline_barrier2(
                     cmd,
@@ -1320,12 +1417,15 @@ impl Renderer {
             .render_area(vk::Rect2D::default().extent(out.extent))
             .layer_count(1)
             .color_attachments(&colors);
-        // SAFETY (this function): recording.
+        // SAFETY: recording.
+        // (This holds for every unsafe block of this function.)
         unsafe {
             ctx.device.cmd_begin_rendering(cmd, &rendering);
         }
         self.viewport_state(ctx, cmd, out.viewport);
         self.bind_sets(ctx, cmd, &[set, targets.set]);
+        // SAFETY: `cmd` is recording inside the rendering begun above; the pipeline and sets are
+        // live until the submission finishes.
         unsafe {
             ctx.device.cmd_bind_pipeline(
                 cmd,

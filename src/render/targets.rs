@@ -216,7 +216,8 @@ impl SceneTargets {
             .max_sets(sets)
             .pool_sizes(&sizes);
         let d = &ctx.device;
-        // SAFETY (this function): valid infos; the pool is destroyed in `destroy`.
+        // SAFETY: valid infos; the pool is destroyed in `destroy`.
+        // (This holds for every unsafe block of this function.)
         self.pool = unsafe { d.create_descriptor_pool(&info, None) }
             .ctx(format!("creating the {name} descriptor pool"))?;
         ctx.namer
@@ -226,6 +227,7 @@ impl SceneTargets {
         let alloc = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(self.pool)
             .set_layouts(&layouts_list);
+        // SAFETY: the pool was sized for these sets and the layouts are live.
         let mut all = unsafe { d.allocate_descriptor_sets(&alloc) }
             .ctx(format!("allocating the {name} descriptor sets"))?;
         self.set = all.remove(0);
@@ -266,6 +268,8 @@ impl SceneTargets {
                     .image_info(info)
             })
             .collect();
+        // SAFETY: the sets were just allocated and are not in use by any submission; the views
+        // they name are owned by these targets.
         unsafe { d.update_descriptor_sets(&writes, &[]) };
         for (set, (src, level)) in self.bloom_sets.iter().zip(passes) {
             // The HDR picture is read in SHADER_READ_ONLY; the chain stays GENERAL.
@@ -293,6 +297,8 @@ impl SceneTargets {
                     .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
                     .image_info(&dst_info),
             ];
+            // SAFETY: as above: fresh sets, not yet used by any submission; the images are owned
+            // by these targets.
             unsafe { d.update_descriptor_sets(&writes, &[]) };
         }
         Ok(())
