@@ -497,6 +497,29 @@ fn obj_objects_become_nodes_with_meshes_of_their_own() {
     assert!(close(far, Vec3::new(4.0, 0.0, 0.0), 1e-5), "{far}");
     assert_eq!(im.document.timeline.frames(), &[0]);
 
+    // Normals indexed apart from positions (`f v//vn`): a position shared
+    // by two faces with their own normals (a hard edge) is split in two.
+    let normals = dir.join("normals.obj");
+    std::fs::write(
+        &normals,
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 1 0 0\n\
+         f 1//1 2//1 3//1\nf 1//2 3//2 4//2\n",
+    )
+    .unwrap();
+    let im = gltf::import(&normals, &Options::default()).unwrap();
+    let g = &im.document.timeline.scene().meshes()[0].geometry;
+    assert_eq!(
+        g.vertices.len(),
+        6,
+        "the two corners shared with other normals are split"
+    );
+    for (face, want) in g.indices.chunks(3).zip([Vec3::Z, Vec3::X]) {
+        for &i in face {
+            let n = Vec3::from(g.vertices[i as usize].normal);
+            assert!(close(n, want, 1e-5), "{n} should be {want}");
+        }
+    }
+
     let bad = dir.join("bad.obj");
     std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
     let e = gltf::import(&bad, &Options::default())
