@@ -5,7 +5,10 @@
 //! - 5,000 spheres and 5,000 cubes spread over the view (`inbetween
 //!   generate`'s grid), with culling and level of detail on and off;
 //! - 100 to 20,000 nodes of every shape and shader, the camera's field of
-//!   view narrowed so part of the grid is outside it: cost per node.
+//!   view narrowed so part of the grid is outside it: cost per node;
+//! - the 5,000 cubes merged into one mesh drawn once: the most that
+//!   instanced draws (one draw for all nodes of a mesh and shader) could
+//!   save over a draw per node with its push constants.
 //!
 //! Before the measurements it prints, per scene, how many draws are
 //! outside the view and how many triangles the levels of detail leave.
@@ -16,11 +19,11 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::generate::{Spec, grid};
-use inbetween::anim::{Document, Interpolation, file};
+use inbetween::anim::{Document, Interpolation, Mesh, Scene, Timeline, Transform, file};
 use inbetween::cli::DEMO;
 use inbetween::framer::Framer;
 use inbetween::geometry;
-use inbetween::material::{Shader, Shape, ShapeRef};
+use inbetween::material::{Material, Shader, Shape, ShapeRef};
 use inbetween::render::cull::{Frustum, LOD_SEGMENTS, LodView, world_sphere};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, FrameParams, Settings};
@@ -47,7 +50,7 @@ fn nodes(n: usize, shape: Option<Shape>, narrow: bool) -> Document {
 
 /// Draws outside the view, and triangles drawn (with and without the levels
 /// of detail), in frame 0: what the renderer's culling and LOD decide.
-fn census(name: &str, frame: &FrameParams) {
+fn census(name: &str, doc: &Document, frame: &FrameParams) {
     let (w, h) = (SIZE.0 as f32, SIZE.1 as f32);
     let f = Frustum::new(frame.proj * frame.view);
     let lod = LodView::new(frame.view, frame.proj, w, h);
@@ -56,7 +59,16 @@ fn census(name: &str, frame: &FrameParams) {
         let shape = match d.mesh {
             _ if d.material.shader == Shader::Flame => Shape::Cube,
             ShapeRef::Builtin(s) => s,
-            ShapeRef::Custom(_) => continue,
+            ShapeRef::Custom(c) => {
+                // The scene's own mesh: drawn whole (not culled here).
+                let tris = doc.timeline.scene().meshes()[c as usize]
+                    .geometry
+                    .indices
+                    .len()
+                    / 3;
+                (full, drawn) = (full + tris, drawn + tris);
+                continue;
+            }
         };
         let g = geometry::shape(shape);
         let radius = g
@@ -88,6 +100,40 @@ fn census(name: &str, frame: &FrameParams) {
     );
 }
 
+/// The cubes of `doc` at frame 0 merged into one mesh of the scene, drawn by
+/// one node: the same triangles and shading (lambert) in a single draw.
+fn merged(doc: &Document) -> Document {
+    let stage = Stage::for_document(doc);
+    let mut framer = Framer::new();
+    let aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    let params = framer.at(&doc.timeline, &stage, 0, Interpolation::Cubic, aspect);
+    let cube = geometry::shape(Shape::Cube);
+    let mut all = geometry::Geometry::default();
+    for d in params.draws {
+        let normal = d.model.inverse().transpose();
+        let base = all.vertices.len() as u32;
+        for v in &cube.vertices {
+            let p = d.model.transform_point3(Vec3::from(v.position));
+            let n = normal.transform_vector3(Vec3::from(v.normal)).normalize();
+            all.vertex(p, n);
+        }
+        all.indices.extend(cube.indices.iter().map(|i| base + i));
+    }
+    let mut scene = Scene::new();
+    let mesh = scene.add_mesh(geometry::CustomMesh::normalized("cubes", all, false));
+    let lambert = Mesh {
+        shape: ShapeRef::Custom(mesh),
+        material: Material::new(Shader::Lambert),
+    };
+    scene.add("cubes", None, Some(lambert)).unwrap();
+    Document {
+        timeline: Timeline::new(scene, vec![Transform::default()]).unwrap(),
+        camera: doc.camera,
+        light: doc.light,
+        sky: doc.sky,
+    }
+}
+
 fn bench(c: &mut Criterion, name: &str, doc: &Document, settings: Settings) {
     let mut g = c.benchmark_group("scale 1280x720");
     g.sample_size(10)
@@ -107,6 +153,7 @@ fn bench(c: &mut Criterion, name: &str, doc: &Document, settings: Settings) {
     let tl = &doc.timeline;
     census(
         name,
+        doc,
         &framer.at(tl, &stage, 0, Interpolation::Cubic, aspect),
     );
     let mut frame = 0u32;
@@ -135,6 +182,7 @@ fn scale(c: &mut Criterion) {
     let cubes = nodes(5000, Some(Shape::Cube), false);
     bench(c, "5000 cubes", &cubes, on);
     bench(c, "5000 cubes, no culling", &cubes, off);
+    bench(c, "5000 cubes merged into one draw", &merged(&cubes), on);
     for n in [100, 1000, 5000, 20000] {
         bench(
             c,
