@@ -7,6 +7,7 @@
 //! the keyboard focus.
 
 mod support;
+use support::xdotool;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -17,20 +18,6 @@ use inbetween::anim::file;
 
 /// One window at a time: the edit is a key press into the focused window.
 static ONE_WINDOW: Mutex<()> = Mutex::new(());
-
-/// Runs xdotool with these arguments; it must be installed (CI installs it).
-fn xdotool(args: &[&str]) -> String {
-    let o = Command::new("xdotool")
-        .args(args)
-        .output()
-        .expect("xdotool (Debian: apt-get install xdotool) drives the window test");
-    assert!(
-        o.status.success(),
-        "xdotool {args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
 
 fn pause(ms: u64) {
     std::thread::sleep(Duration::from_millis(ms));

@@ -3,23 +3,10 @@
 //! so that no other window takes the pointer or the keyboard focus.
 
 mod support;
+use support::xdotool;
 
 use std::path::Path;
 use std::process::Command;
-
-/// Runs xdotool with these arguments; it must be installed (CI installs it).
-fn xdotool(args: &[&str]) -> String {
-    let o = Command::new("xdotool")
-        .args(args)
-        .output()
-        .expect("xdotool (Debian: apt-get install xdotool) drives the window test");
-    assert!(
-        o.status.success(),
-        "xdotool {args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
 
 /// Held by each test for its window's life.
 static ONE_WINDOW: std::sync::Mutex<()> = std::sync::Mutex::new(());

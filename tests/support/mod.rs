@@ -190,3 +190,17 @@ pub fn mean_abs_diff(a: &[u8], b: &[u8]) -> f32 {
         .sum::<f32>()
         / a.len() as f32
 }
+
+/// Runs xdotool with these arguments; it must be installed (CI installs it).
+pub fn xdotool(args: &[&str]) -> String {
+    let o = std::process::Command::new("xdotool")
+        .args(args)
+        .output()
+        .expect("xdotool (Debian: apt-get install xdotool) drives the window test");
+    assert!(
+        o.status.success(),
+        "xdotool {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
