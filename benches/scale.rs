@@ -6,9 +6,9 @@
 //!   generate`'s grid), with culling and level of detail on and off;
 //! - 100 to 20,000 nodes of every shape and shader, the camera's field of
 //!   view narrowed so part of the grid is outside it: cost per node;
-//! - the 5,000 cubes merged into one mesh drawn once: the most that
-//!   instanced draws (one draw for all nodes of a mesh and shader) could
-//!   save over a draw per node with its push constants.
+//! - instanced draws against a draw per node with its push constants, and
+//!   the 5,000 cubes merged into one mesh drawn once (the most batching
+//!   could give).
 //!
 //! Before the measurements it prints, per scene, how many draws are
 //! outside the view and how many triangles the levels of detail leave.
@@ -173,15 +173,27 @@ fn scale(c: &mut Criterion) {
     let off = Settings {
         cull: false,
         lod: false,
+        instancing: false,
         ..on
     };
     bench(c, "demo", &demo(), on);
     let spheres = nodes(5000, Some(Shape::Sphere), false);
     bench(c, "5000 spheres", &spheres, on);
-    bench(c, "5000 spheres, no culling or LOD", &spheres, off);
+    bench(
+        c,
+        "5000 spheres, no culling, LOD or instancing",
+        &spheres,
+        off,
+    );
+    let single = Settings {
+        instancing: false,
+        ..on
+    };
+    bench(c, "5000 spheres, a draw each", &spheres, single);
     let cubes = nodes(5000, Some(Shape::Cube), false);
     bench(c, "5000 cubes", &cubes, on);
-    bench(c, "5000 cubes, no culling", &cubes, off);
+    bench(c, "5000 cubes, no culling or instancing", &cubes, off);
+    bench(c, "5000 cubes, a draw each", &cubes, single);
     bench(c, "5000 cubes merged into one draw", &merged(&cubes), on);
     for n in [100, 1000, 5000, 20000] {
         bench(
@@ -193,7 +205,7 @@ fn scale(c: &mut Criterion) {
     }
     bench(
         c,
-        "20000 nodes, part outside, no culling or LOD",
+        "20000 nodes, part outside, no culling, LOD or instancing",
         &nodes(20000, None, true),
         off,
     );

@@ -33,6 +33,16 @@ layout(set = 0, binding = 1) uniform sampler3D noise_volume;
 // Depth from the point light (a spot shadow map aimed at the scene).
 layout(set = 0, binding = 2) uniform sampler2DShadow shadow_map;
 
+// Per frame: the model matrices and parameters of batched draws, laid out
+// as the push constants are (see instance.glsl).
+struct Instance {
+    mat4 model;
+    vec4 params[4];
+};
+layout(std430, set = 0, binding = 3) readonly buffer Instances {
+    Instance instances[];
+};
+
 // How much of the point light reaches point p with normal n: the shadow map
 // with a 3x3 percentage-closer filter (each tap a 2x2 hardware compare). The
 // lookup point is pushed off the surface along its normal, in proportion to

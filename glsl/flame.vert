@@ -15,8 +15,13 @@ layout(location = 3) out vec3 v_model_normal;
 layout(location = 4) flat out vec3 v_eye_model;
 layout(location = 5) flat out vec3 v_up_model;
 layout(location = 6) flat out mat4 v_to_model;
+// The draw's parameters, flat, for the fragment shader (shading.glsl).
+layout(location = 10) flat out vec4 v_params[4];
 
 void main() {
+    for (int i = 0; i < 4; i++) {
+        v_params[i] = pc.params[i]; // a flame is never batched
+    }
     vec4 world = pc.model * vec4(in_position, 1.0);
     v_world = world.xyz;
     v_normal = transpose(inverse(mat3(pc.model))) * in_normal;

@@ -1,7 +1,7 @@
 #version 450
 // Shared vertex shader: world position and normal for lighting, model-space
 // position and normal for the noise shaders (meshes fill [-1, 1]^3).
-#include "common.glsl"
+#include "instance.glsl"
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
@@ -10,11 +10,17 @@ layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec3 v_model;
 layout(location = 3) out vec3 v_model_normal;
+// The draw's parameters, flat, for the fragment shader (shading.glsl).
+layout(location = 10) flat out vec4 v_params[4];
 
 void main() {
-    vec4 world = pc.model * vec4(in_position, 1.0);
+    mat4 model = draw_model();
+    vec4 world = model * vec4(in_position, 1.0);
     v_world = world.xyz;
-    v_normal = transpose(inverse(mat3(pc.model))) * in_normal;
+    v_normal = transpose(inverse(mat3(model))) * in_normal;
+    for (int i = 0; i < 4; i++) {
+        v_params[i] = batched() ? instances[gl_InstanceIndex].params[i] : pc.params[i];
+    }
     v_model = in_position;
     v_model_normal = in_normal;
     gl_Position = frame.proj * frame.view * world;

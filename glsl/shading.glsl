@@ -6,6 +6,10 @@ layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec3 v_model;
 layout(location = 3) in vec3 v_model_normal;
+// The draw's parameters: its push constants, or its instance's in a batch
+// (written by the vertex shader; the generated P_ names read them).
+layout(location = 10) flat in vec4 v_params[4];
+#define DRAW_PARAMS v_params
 
 layout(location = 0) out vec4 out_color;
 
@@ -14,7 +18,7 @@ layout(location = 0) out vec4 out_color;
 
 // The object's noise seed (slot 12): the `seed` parameter, or when that is
 // 0 a hash of the node's name (filled in per draw, see src/framer.rs).
-#define DRAW_SEED (pc.params[3].x)
+#define DRAW_SEED (DRAW_PARAMS[3].x)
 
 float shader_time() { return frame.time.x; }
 
@@ -100,7 +104,7 @@ vec3 fogged(vec3 color) {
 
 // The editor's mark on this draw (slot 15): 1 under the cursor, 2 selected,
 // 3 an onion-skin ghost. 0 everywhere else, and in every render.
-#define DRAW_MARK (pc.params[3].w)
+#define DRAW_MARK (DRAW_PARAMS[3].w)
 
 // Writes the shaded colour (linear radiance; emissive shaders go above 1),
 // fogged, with the editor's mark: a rim tint for the node under the cursor

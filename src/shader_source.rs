@@ -184,7 +184,7 @@ pub fn declarations_keeping(
 
 /// GLSL that defines `P_<name>` for each parameter, from the push constant.
 pub fn header(decls: &[Decl]) -> String {
-    let slot = |i: usize| format!("pc.params[{}].{}", i / 4, ["x", "y", "z", "w"][i % 4]);
+    let slot = |i: usize| format!("DRAW_PARAMS[{}].{}", i / 4, ["x", "y", "z", "w"][i % 4]);
     let mut out = String::from("// Generated from the @param lines of this shader.\n");
     for d in decls {
         let expr = match d.kind {
@@ -304,12 +304,14 @@ mod tests {
         assert_eq!(d[1].help, "how fast");
         let h = header(&d);
         assert!(
-            h.contains("#define P_color1 (vec3(pc.params[0].x, pc.params[0].y, pc.params[0].z))"),
+            h.contains(
+                "#define P_color1 (vec3(DRAW_PARAMS[0].x, DRAW_PARAMS[0].y, DRAW_PARAMS[0].z))"
+            ),
             "{h}"
         );
-        assert!(h.contains("#define P_speed (pc.params[0].w)"), "{h}");
-        assert!(h.contains("#define P_up ((pc.params[1].x > 0.5))"), "{h}");
-        assert!(h.contains("#define P_seed (pc.params[3].x)"), "{h}");
+        assert!(h.contains("#define P_speed (DRAW_PARAMS[0].w)"), "{h}");
+        assert!(h.contains("#define P_up ((DRAW_PARAMS[1].x > 0.5))"), "{h}");
+        assert!(h.contains("#define P_seed (DRAW_PARAMS[3].x)"), "{h}");
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! Culling and level of detail on lavapipe, validated: culling changes
 //! nothing in the picture, byte for byte, in the camera's view and in the
 //! light's (shadows cast from outside the view still land in it); level of
-//! detail only ever coarsens what is small on screen.
+//! detail only ever coarsens what is small on screen; instanced draws of
+//! runs of lambert nodes and shadow casters change nothing either.
 
 mod support;
 
@@ -165,4 +166,52 @@ fn level_of_detail_touches_only_what_is_small_on_screen() {
     eprintln!("2,000 far spheres: mean |difference| {diff:.4} of 255");
     assert!(a != b, "the far spheres were coarsened");
     assert!(diff < 0.5, "{diff}");
+}
+
+/// Runs of lambert cubes drawn as instanced draws (scene and shadow pass),
+/// the selected node's mark among them: the same bytes as a draw each.
+#[test]
+fn instanced_draws_change_no_pixel() {
+    let doc = grid(&Spec {
+        nodes: 300,
+        shape: Some(inbetween::material::Shape::Cube),
+        ..Spec::default()
+    });
+    let stage = Stage::for_document(&doc);
+    let aspect = W as f32 / H as f32;
+    let mut framer = Framer::new();
+    framer.pose(
+        &doc.timeline,
+        12,
+        Interpolation::Cubic,
+        &inbetween::anim::Overrides::NONE,
+    );
+    let camera = stage.camera(&doc.timeline, 12, Interpolation::Cubic, aspect);
+    let mut frame = framer.params(&camera, aspect, &stage, 12.0 / 30.0, false);
+    let mut draws = frame.draws.to_vec();
+    draws[150].mark = inbetween::render::Mark::Selected;
+    frame.draws = &draws;
+    let on = Settings {
+        bloom: false,
+        ..Settings::default()
+    };
+    let render = |settings: Settings| {
+        let mut gpu = gpu_with(W, H, settings);
+        let px = gpu.still(&frame).expect("render");
+        let batched = gpu.renderer().batched_instances();
+        assert_clean(gpu);
+        (px, batched)
+    };
+    let (batched, instances) = render(on);
+    let (single, none) = render(Settings {
+        instancing: false,
+        ..on
+    });
+    assert!(instances > 250, "{instances} instances drawn in batches");
+    assert_eq!(none, 0);
+    assert!(
+        batched.chunks(4).any(|p| p[..3] != [0, 0, 0]),
+        "something is drawn"
+    );
+    assert!(batched == single, "instancing changed the picture");
 }

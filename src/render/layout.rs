@@ -34,6 +34,17 @@ impl PushConstants {
         }
     }
 
+    /// What a batched (instanced) draw pushes: a model matrix of zeros,
+    /// whose [3][3] = 0 no node's model matrix has, so the vertex shaders
+    /// read each instance's own from the frame's instance buffer
+    /// (glsl/instance.glsl), laid out as these push constants are.
+    pub fn batched() -> Self {
+        PushConstants {
+            model: [0.0; 16],
+            params: [0.0; PARAM_SLOTS],
+        }
+    }
+
     pub fn bytes(&self) -> [u8; PUSH_CONSTANTS_SIZE as usize] {
         let mut out = [0u8; PUSH_CONSTANTS_SIZE as usize];
         for (chunk, f) in out
@@ -168,13 +179,17 @@ mod tests {
             offset_of!(PushConstants, model) as u32,
             offset_of!(PushConstants, params) as u32,
         ];
-        let stages = std::iter::once(shaders::MESH_VERT)
-            .chain(crate::material::Shader::ALL.map(shaders::fragment));
-        for spirv in stages {
+        let words = shaders::words(shaders::MESH_VERT);
+        let offsets = spirv_block_offsets(&words, BlockKind::PushConstant).expect("mesh.vert");
+        assert_eq!(offsets, want);
+        // Fragment shaders read their parameters from mesh.vert (flat, as
+        // batched draws need); one that still reads the block (fire, for
+        // its model matrix) must see the same layout.
+        for spirv in crate::material::Shader::ALL.map(shaders::fragment) {
             let words = shaders::words(spirv);
-            let offsets =
-                spirv_block_offsets(&words, BlockKind::PushConstant).expect("push constants");
-            assert_eq!(offsets, want);
+            if let Some(offsets) = spirv_block_offsets(&words, BlockKind::PushConstant) {
+                assert_eq!(offsets, want);
+            }
         }
         assert_eq!(std::mem::size_of::<PushConstants>(), 128);
     }

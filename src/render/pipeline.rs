@@ -54,7 +54,7 @@ fn set_layout(
 
 /// The descriptor set layouts and pipeline layouts every pipeline uses.
 pub struct Layouts {
-    /// Set 0, per frame: uniforms, noise volume, shadow map.
+    /// Set 0, per frame: uniforms, noise volume, shadow map, instances.
     pub frame: vk::DescriptorSetLayout,
     /// Set 1, per target: scene depth, HDR picture, bloom.
     pub target: vk::DescriptorSetLayout,
@@ -92,6 +92,7 @@ impl Layouts {
                     (T::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT),
                     (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
                     (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                    (T::STORAGE_BUFFER, S::VERTEX),
                 ],
             )?;
             l.target = set_layout(

@@ -12,6 +12,7 @@
 //! 4. bloom: the picture's emission, blurred down and back up (compute);
 //! 5. tone mapping (PBR Neutral) with exposure, into the sRGB output.
 
+use std::cell::RefCell;
 use std::sync::Arc;
 
 use ash::vk;
@@ -21,9 +22,9 @@ use gpu_allocator::MemoryLocation;
 use super::context::Context;
 use super::cull::{Frustum, LodView, world_sphere};
 use super::error::{Context as _, Result};
-use super::layout::{FrameUniforms, PushConstants};
+use super::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE, PushConstants};
 use super::memory::{Buffer, Image, ImageDesc, Use, image_barrier};
-use super::mesh::Meshes;
+use super::mesh::{MeshRange, Meshes};
 use super::noise::NoiseVolume;
 use super::pipeline::{
     BLOOM_PUSH_SIZE, Layouts, PassFormat, Recipe, compute_pipeline, graphics_pipeline,
@@ -123,6 +124,10 @@ pub struct Settings {
     /// Draw curved shapes that are small on screen with fewer segments, at
     /// most [`super::cull::LOD_MAX_ERROR_PX`] off their true outline.
     pub lod: bool,
+    /// Draw runs of lambert nodes (and shadow casters) that share a mesh as
+    /// one instanced draw, their model matrices and parameters read from the
+    /// frame's instance buffer: the same picture, far fewer draws.
+    pub instancing: bool,
 }
 
 impl Default for Settings {
@@ -138,6 +143,7 @@ impl Default for Settings {
             dither: true,
             cull: true,
             lod: true,
+            instancing: true,
         }
     }
 }
@@ -154,6 +160,7 @@ impl Settings {
         dither: false,
         cull: true,
         lod: true,
+        instancing: true,
     };
 }
 
@@ -186,7 +193,33 @@ impl Output {
 
 struct FrameSlot {
     uniforms: Buffer,
+    /// Model matrices and parameters of batched draws (as push constants).
+    instances: Buffer,
     set: vk::DescriptorSet,
+}
+
+/// Instances a frame's batched draws may hold; runs beyond it are drawn one
+/// by one.
+const MAX_INSTANCES: usize = 65_536;
+
+/// Draws recorded as one when they may be (see `Renderer::draw_meshes`).
+struct Run {
+    pipeline: vk::Pipeline,
+    cull: vk::CullModeFlags,
+    range: MeshRange,
+    batchable: bool,
+    /// Each draw's push constants (model, parameters, mark).
+    items: Vec<[u8; PUSH_CONSTANTS_SIZE as usize]>,
+}
+
+impl Run {
+    fn joins(&self, pipeline: vk::Pipeline, cull: vk::CullModeFlags, r: &MeshRange) -> bool {
+        self.pipeline == pipeline
+            && self.cull == cull
+            && self.range.first_index == r.first_index
+            && self.range.index_count == r.index_count
+            && self.range.vertex_offset == r.vertex_offset
+    }
 }
 
 /// Pipelines, in one list so that creating and destroying them is one loop.
@@ -243,6 +276,9 @@ pub struct Renderer {
     recorded: Vec<u64>,
     finished: Vec<u64>,
     retired: Vec<Retired>,
+    /// The instances of the frame being recorded, copied into its slot's
+    /// instance buffer when the recording is done.
+    batch: RefCell<Vec<[u8; PUSH_CONSTANTS_SIZE as usize]>>,
 }
 
 /// The highest sample count at or below `wanted` that the device renders
@@ -382,6 +418,7 @@ impl Renderer {
             recorded: vec![0; frames_in_flight],
             finished: vec![0; frames_in_flight],
             retired: Vec::new(),
+            batch: RefCell::new(Vec::new()),
         };
         match r.finish(ctx, frames_in_flight) {
             Ok(()) => Ok(r),
@@ -535,6 +572,9 @@ impl Renderer {
             vk::DescriptorPoolSize::default()
                 .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                 .descriptor_count(2 * n),
+            vk::DescriptorPoolSize::default()
+                .ty(vk::DescriptorType::STORAGE_BUFFER)
+                .descriptor_count(n),
         ];
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(n)
@@ -552,6 +592,20 @@ impl Renderer {
                 MemoryLocation::CpuToGpu,
                 &format!("frame uniforms {i}"),
             )?;
+            let instance_bytes = (MAX_INSTANCES * PUSH_CONSTANTS_SIZE as usize) as u64;
+            let instances = match Buffer::new(
+                ctx,
+                instance_bytes,
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+                MemoryLocation::CpuToGpu,
+                &format!("frame instances {i}"),
+            ) {
+                Ok(b) => b,
+                Err(e) => {
+                    uniforms.destroy(ctx);
+                    return Err(e);
+                }
+            };
             let layouts = [self.layouts.frame];
             let alloc = vk::DescriptorSetAllocateInfo::default()
                 .descriptor_pool(self.pool)
@@ -561,6 +615,7 @@ impl Renderer {
                 Ok(s) => s[0],
                 Err(e) => {
                     uniforms.destroy(ctx);
+                    instances.destroy(ctx);
                     return Err(e).ctx("allocating a frame descriptor set");
                 }
             };
@@ -568,6 +623,9 @@ impl Renderer {
             let buffer_info = [vk::DescriptorBufferInfo::default()
                 .buffer(uniforms.raw)
                 .range(size)];
+            let instance_info = [vk::DescriptorBufferInfo::default()
+                .buffer(instances.raw)
+                .range(instance_bytes)];
             let noise_info = [vk::DescriptorImageInfo::default()
                 .sampler(self.noise.sampler)
                 .image_view(self.noise.image.view)
@@ -592,11 +650,20 @@ impl Renderer {
                     .dst_binding(2)
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&shadow_info),
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(3)
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .buffer_info(&instance_info),
             ];
             // SAFETY: the sets were just allocated and no submission uses them yet; the buffers
             // and images they name are owned by the renderer.
             unsafe { d.update_descriptor_sets(&writes, &[]) };
-            self.slots.push(FrameSlot { uniforms, set });
+            self.slots.push(FrameSlot {
+                uniforms,
+                instances,
+                set,
+            });
         }
         Ok(())
     }
@@ -641,6 +708,12 @@ impl Renderer {
                 ),
             );
         })
+    }
+
+    /// How many instances the last recorded frame drew in batches (0 when
+    /// every draw was a single one).
+    pub fn batched_instances(&self) -> usize {
+        self.batch.borrow().len()
     }
 
     pub fn frames_in_flight(&self) -> usize {
@@ -841,6 +914,7 @@ impl Renderer {
             .mapped_mut()
             .copy_from_slice(&uniforms.bytes());
         let set = self.slots[slot].set;
+        self.batch.get_mut().clear();
         let camera = self.pass_view(frame.proj * frame.view, frame, out);
         if let Some(shadow) = shadow {
             let light = PassView {
@@ -868,6 +942,11 @@ impl Renderer {
             }
             self.tonemap_pass(ctx, cmd, set, targets, out);
         }
+        // The batched draws read their instances when the frame runs, after
+        // this copy (host writes before the submission are visible to it).
+        let batch = self.batch.get_mut();
+        let bytes = batch.as_flattened();
+        self.slots[slot].instances.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
     }
 
     /// What a pass drawn through `view_proj` may skip or coarsen, as the
@@ -934,6 +1013,61 @@ impl Renderer {
         }
         let mut bound: Option<vk::Pipeline> = None;
         let mut cull: Option<vk::CullModeFlags> = None;
+        // Consecutive draws of one pipeline, cull mode and mesh range that
+        // may share a draw: lambert nodes (their shading reads nothing but
+        // the instance) and every shadow caster (depth only).
+        let mut run: Option<Run> = None;
+        let mut batch = self.batch.borrow_mut();
+        let mut flush = |run: Run, batch: &mut Vec<[u8; PUSH_CONSTANTS_SIZE as usize]>| {
+            if bound != Some(run.pipeline) {
+                // SAFETY: `cmd` is recording; the pipeline is owned by the renderer and retired
+                // only after frames using it finish.
+                unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, run.pipeline) };
+                bound = Some(run.pipeline);
+            }
+            if cull != Some(run.cull) {
+                // SAFETY: `cmd` is recording and the pipelines declare cull mode dynamic.
+                unsafe { d.cmd_set_cull_mode(cmd, run.cull) };
+                cull = Some(run.cull);
+            }
+            let r = run.range;
+            let n = run.items.len();
+            // One instanced draw when the run has several and they fit the
+            // frame's buffer: a model matrix with [3][3] = 0 tells the vertex
+            // shaders to read instance `first + i` (instance.glsl). Else a
+            // draw each, from its push constants.
+            let batched = PushConstants::batched().bytes();
+            let draws: Vec<(&[u8], u32, u32)> = if n > 1 && batch.len() + n <= MAX_INSTANCES {
+                let first = batch.len() as u32;
+                batch.extend_from_slice(&run.items);
+                vec![(&batched[..], n as u32, first)]
+            } else {
+                run.items.iter().map(|p| (&p[..], 1, 0)).collect()
+            };
+            for (push, count, first) in draws {
+                // SAFETY: `cmd` is recording; the push range lies within the layout's 128
+                // bytes (checked in layout.rs); the range `r` lies within the bound index and
+                // vertex buffers, and the instances within the frame's instance buffer, all of
+                // which outlive the submission.
+                unsafe {
+                    d.cmd_push_constants(
+                        cmd,
+                        self.layouts.pipeline,
+                        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                        0,
+                        push,
+                    );
+                    d.cmd_draw_indexed(
+                        cmd,
+                        r.index_count,
+                        count,
+                        r.first_index,
+                        r.vertex_offset,
+                        first,
+                    );
+                }
+            }
+        };
         for draw in draws.iter().filter(|d| keep(d)) {
             // A flame fills its node's box, whatever the node's shape.
             let mesh = if draw.material.shader == Shader::Flame {
@@ -959,12 +1093,6 @@ impl Renderer {
                 _ => full,
             };
             let p = only.unwrap_or(self.pipelines.materials[draw.material.shader as usize]);
-            if bound != Some(p) {
-                // SAFETY: `cmd` is recording; the pipeline is owned by the renderer and retired
-                // only after frames using it finish.
-                unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, p) };
-                bound = Some(p);
-            }
             // The flame draws its box's far side; planes and open meshes
             // both sides; closed shapes only the sides facing the eye.
             let want = if draw.material.shader == Shader::Flame && only.is_none() {
@@ -974,25 +1102,29 @@ impl Renderer {
             } else {
                 vk::CullModeFlags::BACK
             };
-            if cull != Some(want) {
-                // SAFETY: `cmd` is recording and the pipelines declare cull mode dynamic.
-                unsafe { d.cmd_set_cull_mode(cmd, want) };
-                cull = Some(want);
+            let push = PushConstants::new(draw.model, &draw.material.params, draw.mark).bytes();
+            let batchable = self.settings.instancing
+                && (only.is_some() || draw.material.shader == Shader::Lambert);
+            match &mut run {
+                Some(open) if batchable && open.batchable && open.joins(p, want, &r) => {
+                    open.items.push(push);
+                }
+                _ => {
+                    if let Some(done) = run.take() {
+                        flush(done, &mut batch);
+                    }
+                    run = Some(Run {
+                        pipeline: p,
+                        cull: want,
+                        range: r,
+                        batchable,
+                        items: vec![push],
+                    });
+                }
             }
-            let push = PushConstants::new(draw.model, &draw.material.params, draw.mark);
-            // SAFETY: `cmd` is recording; the push range lies within the layout's 128 bytes
-            // (checked in layout.rs); the range `r` lies within the bound index and vertex
-            // buffers, which outlive the submission.
-            unsafe {
-                d.cmd_push_constants(
-                    cmd,
-                    self.layouts.pipeline,
-                    vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                    0,
-                    &push.bytes(),
-                );
-                d.cmd_draw_indexed(cmd, r.index_count, 1, r.first_index, r.vertex_offset, 0);
-            }
+        }
+        if let Some(done) = run.take() {
+            flush(done, &mut batch);
         }
     }
 
@@ -1454,6 +1586,7 @@ impl Renderer {
         }
         for s in self.slots {
             s.uniforms.destroy(ctx);
+            s.instances.destroy(ctx);
         }
         self.shadow_map.destroy(ctx);
         self.layouts.destroy(ctx);
