@@ -208,8 +208,6 @@ struct Run {
     cull: vk::CullModeFlags,
     range: MeshRange,
     batchable: bool,
-    /// Each draw's push constants (model, parameters, mark).
-    items: Vec<[u8; PUSH_CONSTANTS_SIZE as usize]>,
 }
 
 impl Run {
@@ -1017,8 +1015,11 @@ impl Renderer {
         // may share a draw: lambert nodes (their shading reads nothing but
         // the instance) and every shadow caster (depth only).
         let mut run: Option<Run> = None;
+        // The open run's push constants; reused, so a pass allocates once.
+        let mut items: Vec<[u8; PUSH_CONSTANTS_SIZE as usize]> = Vec::new();
         let mut batch = self.batch.borrow_mut();
-        let mut flush = |run: Run, batch: &mut Vec<[u8; PUSH_CONSTANTS_SIZE as usize]>| {
+        let batched = PushConstants::batched().bytes();
+        let mut flush = |run: &Run, items: &mut Vec<_>, batch: &mut Vec<_>| {
             if bound != Some(run.pipeline) {
                 // SAFETY: `cmd` is recording; the pipeline is owned by the renderer and retired
                 // only after frames using it finish.
@@ -1031,20 +1032,19 @@ impl Renderer {
                 cull = Some(run.cull);
             }
             let r = run.range;
-            let n = run.items.len();
+            let n = items.len();
             // One instanced draw when the run has several and they fit the
             // frame's buffer: a model matrix with [3][3] = 0 tells the vertex
             // shaders to read instance `first + i` (instance.glsl). Else a
             // draw each, from its push constants.
-            let batched = PushConstants::batched().bytes();
-            let draws: Vec<(&[u8], u32, u32)> = if n > 1 && batch.len() + n <= MAX_INSTANCES {
-                let first = batch.len() as u32;
-                batch.extend_from_slice(&run.items);
-                vec![(&batched[..], n as u32, first)]
-            } else {
-                run.items.iter().map(|p| (&p[..], 1, 0)).collect()
-            };
-            for (push, count, first) in draws {
+            let one_draw = n > 1 && batch.len() + n <= MAX_INSTANCES;
+            let first = batch.len() as u32;
+            if one_draw {
+                batch.extend_from_slice(items);
+            }
+            let draws = if one_draw { &[batched][..] } else { &items[..] };
+            let (count, first) = if one_draw { (n as u32, first) } else { (1, 0) };
+            for push in draws {
                 // SAFETY: `cmd` is recording; the push range lies within the layout's 128
                 // bytes (checked in layout.rs); the range `r` lies within the bound index and
                 // vertex buffers, and the instances within the frame's instance buffer, all of
@@ -1067,6 +1067,7 @@ impl Renderer {
                     );
                 }
             }
+            items.clear();
         };
         for draw in draws.iter().filter(|d| keep(d)) {
             // A flame fills its node's box, whatever the node's shape.
@@ -1105,26 +1106,24 @@ impl Renderer {
             let push = PushConstants::new(draw.model, &draw.material.params, draw.mark).bytes();
             let batchable = self.settings.instancing
                 && (only.is_some() || draw.material.shader == Shader::Lambert);
-            match &mut run {
-                Some(open) if batchable && open.batchable && open.joins(p, want, &r) => {
-                    open.items.push(push);
+            let joins = run
+                .as_ref()
+                .is_some_and(|open| batchable && open.batchable && open.joins(p, want, &r));
+            if !joins {
+                if let Some(done) = &run {
+                    flush(done, &mut items, &mut batch);
                 }
-                _ => {
-                    if let Some(done) = run.take() {
-                        flush(done, &mut batch);
-                    }
-                    run = Some(Run {
-                        pipeline: p,
-                        cull: want,
-                        range: r,
-                        batchable,
-                        items: vec![push],
-                    });
-                }
+                run = Some(Run {
+                    pipeline: p,
+                    cull: want,
+                    range: r,
+                    batchable,
+                });
             }
+            items.push(push);
         }
-        if let Some(done) = run.take() {
-            flush(done, &mut batch);
+        if let Some(done) = &run {
+            flush(done, &mut items, &mut batch);
         }
     }
 
