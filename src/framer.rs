@@ -4,8 +4,8 @@
 //! frame captured in the window is the frame `render` writes.
 
 use crate::anim::{Interpolation, Overrides, Pose, Timeline};
+use crate::frame::{CLEAR, Draw, FrameParams, Mark};
 use crate::material::SEED_SLOT;
-use crate::render::{Draw, FrameParams, Mark};
 use crate::stage::{Camera, Stage};
 
 /// The editor's marks on nodes: hovered and selected (each with everything
@@ -169,7 +169,7 @@ impl Framer {
             sky: stage.sky,
             bounds: stage.bounds,
             time,
-            clear: crate::render::renderer::CLEAR,
+            clear: CLEAR,
             draws: &self.draws,
         }
     }

@@ -9,6 +9,7 @@
 pub mod anim;
 pub mod app;
 pub mod cli;
+pub mod frame;
 pub mod framer;
 pub mod fsx;
 pub mod geometry;

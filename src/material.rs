@@ -89,6 +89,20 @@ pub enum Shader {
     Flame,
 }
 
+/// Which pass draws a material: data of the material, so the renderer
+/// asks instead of naming shaders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pass {
+    /// The scene pass: depth-tested and written, multisampled, lit and
+    /// shadowed; casts a shadow; coarsened by level of detail.
+    Scene,
+    /// After the scene, onto its resolved picture, added: a volume
+    /// ray-marched inside its node's unit box (whatever the node's shape),
+    /// drawn by the box's far faces and clipped by the scene's depth. Casts
+    /// no shadow; always at full detail.
+    Volume,
+}
+
 /// How a parameter is edited and validated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ParamKind {
@@ -171,6 +185,22 @@ impl Shader {
             Shader::Plasma => "plasma",
             Shader::Flame => "flame",
         }
+    }
+
+    /// The pass that draws it (see [`Pass`]).
+    pub fn pass(self) -> Pass {
+        match self {
+            Shader::Flame => Pass::Volume,
+            _ => Pass::Scene,
+        }
+    }
+
+    /// Whether nodes of it that share a mesh may be drawn as one instanced
+    /// draw: its fragment shader reads its parameters from the vertex
+    /// shader's outputs (which read the instance's), not from the push
+    /// constants. Lambert's does; the noise shaders read `pc` directly.
+    pub fn instanced(self) -> bool {
+        self == Shader::Lambert
     }
 
     /// The shader's parameters, in the order declared.

@@ -153,6 +153,10 @@ pub struct RenderArgs {
     /// Render only, without encoding or writing anything (to measure the renderer).
     #[arg(long, hide = true)]
     pub no_write: bool,
+    /// Print the GPU time of each pass (shadow, scene, volume, bloom, tone
+    /// map), the mean over the frames rendered, from GPU timestamps.
+    #[arg(long)]
+    pub profile: bool,
     #[command(flatten)]
     pub quality: QualityArgs,
 }
@@ -260,6 +264,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
         settings,
     )?;
     let reports = gpu.reports();
+    if args.profile {
+        gpu.enable_profiling()?;
+    }
     gpu.set_custom_meshes(tl.scene().meshes())?;
     let stage = Stage::for_document(&anim);
     let aspect = width as f32 / height as f32;
@@ -281,6 +288,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         }
     }
     gpu.flush(&mut done)?;
+    let times = gpu.pass_times();
     drop(gpu); // destroys everything; leak reports arrive here
     bar.finish_and_clear();
     if let Some(e) = write_error.into_inner() {
@@ -299,6 +307,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
             todo.len(),
         ),
         Some(w) => eprintln!("wrote {w} in {secs:.2} s ({rate:.1} frames/s)"),
+    }
+    if let Some(t) = times {
+        eprint!("{}", t.report());
     }
     let _ = std::io::Write::flush(&mut std::io::stderr()).context("stderr");
     Ok(())

@@ -10,7 +10,8 @@ use super::context::{Context, ContextOptions};
 use super::debug::Reports;
 use super::error::Result;
 use super::offscreen::{OFFSCREEN_FORMAT, Offscreen, OffscreenDesc};
-use super::renderer::{FrameParams, Renderer, Settings};
+use super::renderer::Renderer;
+use crate::frame::{FrameParams, Settings};
 
 pub struct Headless {
     renderer: Option<Renderer>,
@@ -72,6 +73,17 @@ impl Headless {
     pub fn set_custom_meshes(&mut self, custom: &[Arc<crate::geometry::CustomMesh>]) -> Result<()> {
         let r = self.renderer.as_mut().expect("built in new");
         r.set_custom_meshes(&self.ctx, custom)
+    }
+
+    /// Turns on GPU timestamps per pass ([`Renderer::enable_profiling`]).
+    pub fn enable_profiling(&mut self) -> Result<()> {
+        let r = self.renderer.as_mut().expect("built in new");
+        r.enable_profiling(&self.ctx)
+    }
+
+    /// The pass times of every finished frame, when profiling.
+    pub fn pass_times(&self) -> Option<super::profile::PassTimes> {
+        self.renderer().pass_times(&self.ctx)
     }
 
     /// Swaps a material shader's pipeline (see [`Renderer::replace_material`]).

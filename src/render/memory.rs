@@ -1,6 +1,8 @@
 //! Buffers and images: thin owning wrappers over a Vulkan handle and its
 //! gpu-allocator allocation, each destroyed explicitly with `destroy`.
 
+use std::cell::Cell;
+
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
@@ -154,6 +156,12 @@ pub struct Image {
     pub extent: vk::Extent3D,
     pub samples: vk::SampleCountFlags,
     pub mips: u32,
+    pub aspect: vk::ImageAspectFlags,
+    /// How the last command recorded for it used it (every mip level): what
+    /// the next use's barrier waits for and transitions from. Commands are
+    /// submitted in the order they are recorded, so this is the image's
+    /// state when the next recorded command runs.
+    state: Cell<Use>,
     allocation: Allocation,
 }
 
@@ -296,6 +304,8 @@ impl Image {
                     extent: d.extent,
                     samples: d.samples,
                     mips: d.mips.max(1),
+                    aspect: d.aspect,
+                    state: Cell::new(UNUSED),
                     allocation,
                 })
             }
@@ -315,6 +325,36 @@ impl Image {
             width: (self.extent.width >> level).max(1),
             height: (self.extent.height >> level).max(1),
         }
+    }
+
+    /// Records the barrier that makes every level ready for `to`, after the
+    /// image's last recorded use, and makes `to` its state. Nothing is
+    /// recorded when both uses only read it in the same layout.
+    pub fn transition(&self, ctx: &Context, cmd: vk::CommandBuffer, to: Use) {
+        let from = self.state.get();
+        self.state.set(to);
+        if from.2 == to.2 && !writes(from.1) && !writes(to.1) {
+            return;
+        }
+        image_barrier(ctx, cmd, self.raw, self.aspect, from, to);
+    }
+
+    /// Its contents are not needed any more: the next transition discards
+    /// them (from UNDEFINED), still after the last use.
+    pub fn discard(&self) {
+        let (stage, access, _) = self.state.get();
+        self.state.set((stage, access, vk::ImageLayout::UNDEFINED));
+    }
+
+    /// What the last recorded command did with it.
+    pub fn state(&self) -> Use {
+        self.state.get()
+    }
+
+    /// A command recorded outside [`Image::transition`] (a render pass's
+    /// resolve, a caller's own barrier) left it in `now`.
+    pub fn assume(&self, now: Use) {
+        self.state.set(now);
     }
 
     pub fn destroy(self, ctx: &Context) {
@@ -348,6 +388,27 @@ pub fn all_levels(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
 
 /// Where an image is used: stages, access and layout, before or after a barrier.
 pub type Use = (vk::PipelineStageFlags2, vk::AccessFlags2, vk::ImageLayout);
+
+/// A new image's state: nothing to wait for, nothing in it.
+pub const UNUSED: Use = (
+    vk::PipelineStageFlags2::NONE,
+    vk::AccessFlags2::NONE,
+    vk::ImageLayout::UNDEFINED,
+);
+
+/// Whether an access writes.
+fn writes(access: vk::AccessFlags2) -> bool {
+    use vk::AccessFlags2 as A;
+    access.intersects(
+        A::SHADER_WRITE
+            | A::SHADER_STORAGE_WRITE
+            | A::COLOR_ATTACHMENT_WRITE
+            | A::DEPTH_STENCIL_ATTACHMENT_WRITE
+            | A::TRANSFER_WRITE
+            | A::HOST_WRITE
+            | A::MEMORY_WRITE,
+    )
+}
 
 /// One image memory barrier (synchronization2) over every mip level,
 /// recorded on its own.

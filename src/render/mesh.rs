@@ -15,7 +15,7 @@ use crate::geometry::{self, CustomMesh, Geometry, Vertex};
 use crate::material::{Shape, ShapeRef};
 
 /// Where one mesh lies in the shared buffers.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MeshRange {
     pub first_index: u32,
     pub index_count: u32,
@@ -142,5 +142,11 @@ impl Meshes {
     pub fn destroy(self, ctx: &Context) {
         self.vertices.destroy(ctx);
         self.indices.destroy(ctx);
+    }
+}
+
+impl super::drawlist::MeshLookup for Meshes {
+    fn range_at(&self, shape: ShapeRef, level: usize) -> Option<MeshRange> {
+        Meshes::range_at(self, shape, level)
     }
 }

@@ -5,6 +5,7 @@
 pub mod context;
 pub mod cull;
 pub mod debug;
+pub mod drawlist;
 pub mod error;
 pub mod headless;
 pub mod layout;
@@ -12,15 +13,18 @@ pub mod memory;
 pub mod mesh;
 pub mod noise;
 pub mod offscreen;
+pub mod passes;
 pub mod pipeline;
+pub mod profile;
 pub mod renderer;
 pub mod shaders;
 pub mod swapchain;
 pub mod targets;
 pub mod window;
 
+pub use crate::frame::{Draw, FrameParams, Light, Mark, Settings, Sky};
 pub use context::{Context, ContextOptions, WindowHandles};
 pub use debug::Reports;
 pub use error::{RenderError, Result};
 pub use offscreen::{OFFSCREEN_FORMAT, Offscreen};
-pub use renderer::{Draw, FrameParams, Light, Mark, Output, Renderer, Settings, Sky};
+pub use renderer::{Output, Renderer};

@@ -10,8 +10,9 @@ use gpu_allocator::MemoryLocation;
 use super::context::Context;
 use super::error::{Context as _, Result};
 use super::memory::{Buffer, Image, ImageDesc, begin_commands, copy_to_host, image_barrier};
-use super::renderer::{FrameParams, Output, Renderer};
+use super::renderer::{Output, Renderer};
 use super::targets::SceneTargets;
+use crate::frame::FrameParams;
 
 /// sRGB, so the shaders write linear colour and the PNGs get sRGB bytes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
@@ -264,7 +265,9 @@ impl Offscreen {
         );
         let targets = self.targets.as_ref().expect("made in new");
         let out = Output::full(s.color.view, self.extent);
-        renderer.record(ctx, cmd, slot_index, targets, &out, frame);
+        // SAFETY: `make_room` waited for this slot's fence (asserted above: nothing pending),
+        // and the uniform slot `slot_index` is used by this slot alone.
+        unsafe { renderer.record(ctx, cmd, slot_index, targets, &out, frame) };
         image_barrier(
             ctx,
             cmd,

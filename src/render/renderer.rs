@@ -12,7 +12,6 @@
 //! 4. bloom: the picture's emission, blurred down and back up (compute);
 //! 5. tone mapping (PBR Neutral) with exposure, into the sRGB output.
 
-use std::cell::RefCell;
 use std::sync::Arc;
 
 use ash::vk;
@@ -20,154 +19,24 @@ use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
-use super::cull::{Frustum, LodView, world_sphere};
+use super::cull::{Frustum, LodView};
+use super::drawlist::{FrameDraws, MAX_INSTANCES, PassKind, PassView};
 use super::error::{Context as _, Result};
-use super::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE, PushConstants};
-use super::memory::{Buffer, Image, ImageDesc, Use, image_barrier};
-use super::mesh::{MeshRange, Meshes};
+use super::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE};
+use super::memory::{Buffer, Image, ImageDesc};
+use super::mesh::Meshes;
 use super::noise::NoiseVolume;
+use super::passes::{self, Pipelines, Recorder};
 use super::pipeline::{
-    BLOOM_PUSH_SIZE, Layouts, PassFormat, Recipe, compute_pipeline, graphics_pipeline,
-    graphics_pipelines, material_name,
+    Layouts, PassFormat, Recipe, compute_pipeline, graphics_pipeline, graphics_pipelines,
+    material_name,
 };
+use super::profile::{PassTimes, Profiler};
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
+use crate::frame::{FrameParams, Settings};
 use crate::geometry::CustomMesh;
-use crate::material::{Material, Shader, ShapeRef};
-
-/// What one pass may skip (outside `frustum`) or coarsen (by `lod`, then
-/// `coarser` levels more for a shape already coarsened).
-#[derive(Clone, Copy, Debug)]
-struct PassView {
-    frustum: Option<Frustum>,
-    lod: Option<LodView>,
-    coarser: usize,
-}
-
-/// One mesh to draw.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Draw {
-    pub model: Mat4,
-    pub mesh: ShapeRef,
-    pub material: Material,
-    pub mark: Mark,
-}
-
-/// How the editor marks a draw; renders have none.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Mark {
-    #[default]
-    None = 0,
-    /// Under the cursor.
-    Hover = 1,
-    Selected = 2,
-    /// An onion-skin copy at another keyframe.
-    Ghost = 3,
-}
-
-/// The point light: where, and its colour times its intensity (linear).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Light {
-    pub position: Vec3,
-    pub color: Vec3,
-}
-
-/// The sky's colours (linear): straight up, at the horizon, below it; and
-/// the height of an endless floor in the ground's colour, if there is one.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sky {
-    pub zenith: Vec3,
-    pub horizon: Vec3,
-    pub ground: Vec3,
-    pub floor: Option<f32>,
-}
-
-/// Everything one frame needs besides the target.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameParams<'a> {
-    pub view: Mat4,
-    pub proj: Mat4,
-    pub eye: Vec3,
-    pub light: Light,
-    pub sky: Sky,
-    /// The scene's bounds over the whole animation: the shadow map is aimed
-    /// at them, and fog starts beyond them.
-    pub bounds: (Vec3, Vec3),
-    /// Shader time in seconds.
-    pub time: f32,
-    /// The background when the sky is off (linear RGBA).
-    pub clear: [f32; 4],
-    pub draws: &'a [Draw],
-}
-
-/// What the renderer does; each switch is one feature, for measuring what
-/// it costs. [`Settings::PLAIN`] is the first renderer: one sample, straight
-/// into the sRGB output, a flat background.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Settings {
-    /// MSAA samples asked for; the device's best at or below it is used.
-    pub samples: u32,
-    /// Render in floating point and tone-map (else straight into the output).
-    pub hdr: bool,
-    pub shadows: bool,
-    /// Needs `hdr`.
-    pub bloom: bool,
-    /// A gradient sky behind the scene (else a flat colour).
-    pub sky: bool,
-    pub exposure: f32,
-    pub bloom_strength: f32,
-    /// Dither the tone-mapped picture (against banding in gradients).
-    pub dither: bool,
-    /// Skip draws whose bounding sphere is outside the view (or, for the
-    /// shadow map, outside the light's view): the same picture, cheaper.
-    pub cull: bool,
-    /// Draw curved shapes that are small on screen with fewer segments, at
-    /// most [`super::cull::LOD_MAX_ERROR_PX`] off their true outline.
-    pub lod: bool,
-    /// Draw runs of lambert nodes (and shadow casters) that share a mesh as
-    /// one instanced draw, their model matrices and parameters read from the
-    /// frame's instance buffer: the same picture, far fewer draws.
-    pub instancing: bool,
-}
-
-impl Default for Settings {
-    fn default() -> Self {
-        Settings {
-            samples: 4,
-            hdr: true,
-            shadows: true,
-            bloom: true,
-            sky: true,
-            exposure: 1.0,
-            bloom_strength: 0.08,
-            dither: true,
-            cull: true,
-            lod: true,
-            instancing: true,
-        }
-    }
-}
-
-impl Settings {
-    pub const PLAIN: Settings = Settings {
-        samples: 1,
-        hdr: false,
-        shadows: false,
-        bloom: false,
-        sky: false,
-        exposure: 1.0,
-        bloom_strength: 0.0,
-        dither: false,
-        cull: true,
-        lod: true,
-        instancing: true,
-    };
-}
-
-/// Background when the sky is off, and around the view in the window.
-pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
-/// Shadow map size (square).
-pub const SHADOW_SIZE: u32 = 2048;
+use crate::material::{Pass, Shader};
 
 /// Where a frame ends up: a colour view the caller put into
 /// COLOR_ATTACHMENT_OPTIMAL; the renderer leaves it there, written.
@@ -191,52 +60,14 @@ impl Output {
     }
 }
 
+/// Shadow map size (square).
+pub const SHADOW_SIZE: u32 = 2048;
+
 struct FrameSlot {
     uniforms: Buffer,
     /// Model matrices and parameters of batched draws (as push constants).
     instances: Buffer,
     set: vk::DescriptorSet,
-}
-
-/// Instances a frame's batched draws may hold; runs beyond it are drawn one
-/// by one.
-const MAX_INSTANCES: usize = 65_536;
-
-/// Draws recorded as one when they may be (see `Renderer::draw_meshes`).
-struct Run {
-    pipeline: vk::Pipeline,
-    cull: vk::CullModeFlags,
-    range: MeshRange,
-    batchable: bool,
-}
-
-impl Run {
-    fn joins(&self, pipeline: vk::Pipeline, cull: vk::CullModeFlags, r: &MeshRange) -> bool {
-        self.pipeline == pipeline
-            && self.cull == cull
-            && self.range.first_index == r.first_index
-            && self.range.index_count == r.index_count
-            && self.range.vertex_offset == r.vertex_offset
-    }
-}
-
-/// Pipelines, in one list so that creating and destroying them is one loop.
-struct Pipelines {
-    /// One per `Shader::ALL`: the scene pass's (the flame's: its own pass).
-    materials: Vec<vk::Pipeline>,
-    sky: vk::Pipeline,
-    shadow: vk::Pipeline,
-    tonemap: vk::Pipeline,
-    bloom: vk::Pipeline,
-}
-
-impl Pipelines {
-    fn all(&self) -> impl Iterator<Item = vk::Pipeline> + '_ {
-        self.materials
-            .iter()
-            .copied()
-            .chain([self.sky, self.shadow, self.tonemap, self.bloom])
-    }
 }
 
 /// What was replaced while frames that may still use it were in flight.
@@ -274,9 +105,10 @@ pub struct Renderer {
     recorded: Vec<u64>,
     finished: Vec<u64>,
     retired: Vec<Retired>,
-    /// The instances of the frame being recorded, copied into its slot's
-    /// instance buffer when the recording is done.
-    batch: RefCell<Vec<[u8; PUSH_CONSTANTS_SIZE as usize]>>,
+    /// The draw list of the frame being recorded (kept: its lists'
+    /// allocations are reused frame after frame).
+    draws: FrameDraws,
+    profiler: Option<Profiler>,
 }
 
 /// The highest sample count at or below `wanted` that the device renders
@@ -416,7 +248,8 @@ impl Renderer {
             recorded: vec![0; frames_in_flight],
             finished: vec![0; frames_in_flight],
             retired: Vec::new(),
-            batch: RefCell::new(Vec::new()),
+            draws: FrameDraws::default(),
+            profiler: None,
         };
         match r.finish(ctx, frames_in_flight) {
             Ok(()) => Ok(r),
@@ -451,7 +284,7 @@ impl Renderer {
 
     /// The recipe of a material shader's pipeline, from its fragment SPIR-V.
     fn material_recipe<'a>(&self, shader: Shader, name: &'a str, frag: &'a [u8]) -> Recipe<'a> {
-        if shader == Shader::Flame {
+        if shader.pass() == Pass::Volume {
             Recipe {
                 name,
                 vertex: shaders::FLAME_VERT,
@@ -668,23 +501,19 @@ impl Renderer {
 
     fn clear_shadow_map(&self, ctx: &Context) -> Result<()> {
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let image = self.shadow_map.raw;
+        let map = &self.shadow_map;
         ctx.submit_once("clearing the shadow map", |cmd| {
-            let depth = vk::ImageAspectFlags::DEPTH;
-            image_barrier(
+            map.transition(
                 ctx,
                 cmd,
-                image,
-                depth,
-                (P::NONE, A::NONE, L::UNDEFINED),
                 (P::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
             );
-            let range = [super::memory::subresource(depth)];
+            let range = [super::memory::subresource(map.aspect)];
             // SAFETY: recording; the image is in TRANSFER_DST_OPTIMAL.
             unsafe {
                 ctx.device.cmd_clear_depth_stencil_image(
                     cmd,
-                    image,
+                    map.raw,
                     L::TRANSFER_DST_OPTIMAL,
                     &vk::ClearDepthStencilValue {
                         depth: 1.0,
@@ -693,25 +522,14 @@ impl Renderer {
                     &range,
                 )
             };
-            image_barrier(
-                ctx,
-                cmd,
-                image,
-                depth,
-                (P::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
-                (
-                    P::FRAGMENT_SHADER,
-                    A::SHADER_READ,
-                    L::SHADER_READ_ONLY_OPTIMAL,
-                ),
-            );
+            map.transition(ctx, cmd, passes::shadow::SAMPLED);
         })
     }
 
     /// How many instances the last recorded frame drew in batches (0 when
     /// every draw was a single one).
     pub fn batched_instances(&self) -> usize {
-        self.batch.borrow().len()
+        self.draws.instances.len()
     }
 
     pub fn frames_in_flight(&self) -> usize {
@@ -810,6 +628,9 @@ impl Renderer {
     pub fn device_idle(&mut self, ctx: &Context) {
         self.finished.clone_from(&self.recorded);
         self.collect(ctx);
+        if let Some(p) = &self.profiler {
+            p.read_all(ctx);
+        }
     }
 
     fn uniforms(
@@ -890,9 +711,13 @@ impl Renderer {
     }
 
     /// Records one frame into `cmd`: every pass, into `out` through
-    /// `targets` (the same size). `slot` picks the uniform buffer; the caller
-    /// guarantees the GPU is done with that slot's previous frame.
-    pub fn record(
+    /// `targets` (the same size). `slot` picks the uniform buffer.
+    ///
+    /// # Safety
+    /// The GPU has finished the frame last recorded with `slot` (the caller
+    /// waited for its fence): its uniforms, instances and timestamps are
+    /// rewritten, and what it was the last to use may be destroyed.
+    pub unsafe fn record(
         &mut self,
         ctx: &Context,
         cmd: vk::CommandBuffer,
@@ -901,7 +726,6 @@ impl Renderer {
         out: &Output,
         frame: &FrameParams,
     ) {
-        // The slot's previous frame has finished (the caller's promise).
         self.finished[slot] = self.recorded[slot];
         self.serial += 1;
         self.recorded[slot] = self.serial;
@@ -911,12 +735,62 @@ impl Renderer {
             .uniforms
             .mapped_mut()
             .copy_from_slice(&uniforms.bytes());
-        let set = self.slots[slot].set;
-        self.batch.get_mut().clear();
-        let camera = self.pass_view(frame.proj * frame.view, frame, out);
+        self.build_draws(frame, out, shadow);
+        // The batched draws read their instances when the frame runs, after
+        // this copy (host writes before the submission are visible to it).
+        let bytes = self.draws.instances.as_flattened();
+        self.slots[slot].instances.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
+        if let Some(p) = &self.profiler {
+            p.begin(ctx, cmd, slot);
+        }
+        let rec = Recorder {
+            ctx,
+            cmd,
+            layouts: &self.layouts,
+            pipelines: &self.pipelines,
+            meshes: &self.meshes,
+            frame_set: self.slots[slot].set,
+            profiler: self.profiler.as_ref(),
+        };
+        let draws = &self.draws;
+        if shadow.is_some() {
+            passes::shadow::record(&rec, &self.shadow_map, &draws.shadow);
+        }
+        let scene = passes::scene::SceneDesc {
+            clear: frame.clear,
+            sky: self.settings.sky,
+            keep_depth: !draws.volume.is_empty(),
+            items: &draws.scene,
+        };
+        passes::scene::record(&rec, targets, out, &scene);
+        if !draws.volume.is_empty() {
+            passes::volume::record(&rec, targets, out, &draws.volume);
+        }
+        if self.settings.hdr {
+            if self.settings.bloom {
+                passes::bloom::record(&rec, targets);
+            }
+            passes::tonemap::record(&rec, targets, out);
+        }
+    }
+
+    /// The frame's draw list: the shadow casters seen by the light (when
+    /// there is a shadow map), the scene's and the volumes' seen by the camera.
+    fn build_draws(&mut self, frame: &FrameParams, out: &Output, shadow: Option<Mat4>) {
+        let s = self.settings;
+        let v = out.viewport.extent;
+        let camera = PassView {
+            frustum: s.cull.then(|| Frustum::new(frame.proj * frame.view)),
+            lod: s
+                .lod
+                .then(|| LodView::new(frame.view, frame.proj, v.width as f32, v.height as f32)),
+            coarser: 0,
+        };
+        let draws = &mut self.draws;
+        draws.clear();
         if let Some(shadow) = shadow {
             let light = PassView {
-                frustum: self.settings.cull.then(|| Frustum::new(shadow)),
+                frustum: s.cull.then(|| Frustum::new(shadow)),
                 // A shape small enough on screen to be coarsened casts a
                 // shadow as small: one level coarser still, which halves
                 // the shadow pass's triangles in big scenes. A shape at
@@ -924,652 +798,58 @@ impl Renderer {
                 lod: camera.lod,
                 coarser: 1,
             };
-            self.shadow_pass(ctx, cmd, set, frame, &light);
-        }
-        self.scene_pass(ctx, cmd, set, targets, out, frame);
-        let flames = frame
-            .draws
-            .iter()
-            .any(|d| d.material.shader == Shader::Flame);
-        if flames {
-            self.flame_pass(ctx, cmd, set, targets, out, frame);
-        }
-        if self.settings.hdr {
-            if self.settings.bloom {
-                self.bloom_pass(ctx, cmd, targets);
-            }
-            self.tonemap_pass(ctx, cmd, set, targets, out);
-        }
-        // The batched draws read their instances when the frame runs, after
-        // this copy (host writes before the submission are visible to it).
-        let batch = self.batch.get_mut();
-        let bytes = batch.as_flattened();
-        self.slots[slot].instances.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
-    }
-
-    /// What a pass drawn through `view_proj` may skip or coarsen, as the
-    /// settings say.
-    fn pass_view(&self, view_proj: Mat4, frame: &FrameParams, out: &Output) -> PassView {
-        let v = out.viewport.extent;
-        PassView {
-            frustum: self.settings.cull.then(|| Frustum::new(view_proj)),
-            lod: self
-                .settings
-                .lod
-                .then(|| LodView::new(frame.view, frame.proj, v.width as f32, v.height as f32)),
-            coarser: 0,
-        }
-    }
-
-    fn viewport_state(&self, ctx: &Context, cmd: vk::CommandBuffer, rect: vk::Rect2D) {
-        let viewport = vk::Viewport {
-            x: rect.offset.x as f32,
-            y: rect.offset.y as f32,
-            width: rect.extent.width as f32,
-            height: rect.extent.height as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        };
-        // SAFETY: recording.
-        unsafe {
-            ctx.device.cmd_set_viewport(cmd, 0, &[viewport]);
-            ctx.device.cmd_set_scissor(cmd, 0, &[rect]);
-        }
-    }
-
-    fn bind_sets(&self, ctx: &Context, cmd: vk::CommandBuffer, sets: &[vk::DescriptorSet]) {
-        // SAFETY: recording; the sets outlive the submission.
-        unsafe {
-            ctx.device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layouts.pipeline,
-                0,
-                sets,
-                &[],
-            )
-        };
-    }
-
-    /// Draws `draws` (those `keep` accepts) with their pipelines (or with
-    /// `only`), cull mode and push constants.
-    fn draw_meshes(
-        &self,
-        ctx: &Context,
-        cmd: vk::CommandBuffer,
-        draws: &[Draw],
-        keep: impl Fn(&Draw) -> bool,
-        only: Option<vk::Pipeline>,
-        pass: &PassView,
-    ) {
-        let d = &ctx.device;
-        // SAFETY: recording; every bound object outlives the submission.
-        // (This holds for every unsafe block of this function.)
-        unsafe {
-            d.cmd_bind_vertex_buffers(cmd, 0, &[self.meshes.vertices.raw], &[0]);
-            d.cmd_bind_index_buffer(cmd, self.meshes.indices.raw, 0, vk::IndexType::UINT32);
-        }
-        let mut bound: Option<vk::Pipeline> = None;
-        let mut cull: Option<vk::CullModeFlags> = None;
-        // Consecutive draws of one pipeline, cull mode and mesh range that
-        // may share a draw: lambert nodes (their shading reads nothing but
-        // the instance) and every shadow caster (depth only).
-        let mut run: Option<Run> = None;
-        // The open run's push constants; reused, so a pass allocates once.
-        let mut items: Vec<[u8; PUSH_CONSTANTS_SIZE as usize]> = Vec::new();
-        let mut batch = self.batch.borrow_mut();
-        let batched = PushConstants::batched().bytes();
-        let mut flush = |run: &Run, items: &mut Vec<_>, batch: &mut Vec<_>| {
-            if bound != Some(run.pipeline) {
-                // SAFETY: `cmd` is recording; the pipeline is owned by the renderer and retired
-                // only after frames using it finish.
-                unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, run.pipeline) };
-                bound = Some(run.pipeline);
-            }
-            if cull != Some(run.cull) {
-                // SAFETY: `cmd` is recording and the pipelines declare cull mode dynamic.
-                unsafe { d.cmd_set_cull_mode(cmd, run.cull) };
-                cull = Some(run.cull);
-            }
-            let r = run.range;
-            let n = items.len();
-            // One instanced draw when the run has several and they fit the
-            // frame's buffer: a model matrix with [3][3] = 0 tells the vertex
-            // shaders to read instance `first + i` (instance.glsl). Else a
-            // draw each, from its push constants.
-            let one_draw = n > 1 && batch.len() + n <= MAX_INSTANCES;
-            let first = batch.len() as u32;
-            if one_draw {
-                batch.extend_from_slice(items);
-            }
-            let draws = if one_draw { &[batched][..] } else { &items[..] };
-            let (count, first) = if one_draw { (n as u32, first) } else { (1, 0) };
-            for push in draws {
-                // SAFETY: `cmd` is recording; the push range lies within the layout's 128
-                // bytes (checked in layout.rs); the range `r` lies within the bound index and
-                // vertex buffers, and the instances within the frame's instance buffer, all of
-                // which outlive the submission.
-                unsafe {
-                    d.cmd_push_constants(
-                        cmd,
-                        self.layouts.pipeline,
-                        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                        0,
-                        push,
-                    );
-                    d.cmd_draw_indexed(
-                        cmd,
-                        r.index_count,
-                        count,
-                        r.first_index,
-                        r.vertex_offset,
-                        first,
-                    );
-                }
-            }
-            items.clear();
-        };
-        for draw in draws.iter().filter(|d| keep(d)) {
-            // A flame fills its node's box, whatever the node's shape.
-            let mesh = if draw.material.shader == Shader::Flame {
-                crate::material::Shape::Cube.into()
-            } else {
-                draw.mesh
-            };
-            let Some(full) = self.meshes.range(mesh) else {
-                continue; // a custom mesh not uploaded: nothing to draw
-            };
-            let (center, radius) = world_sphere(&draw.model, Vec3::ZERO, full.radius);
-            if pass.frustum.is_some_and(|f| !f.sees(center, radius)) {
-                continue;
-            }
-            let r = match pass.lod {
-                Some(lod) if draw.material.shader != Shader::Flame => self
-                    .meshes
-                    .range_at(mesh, {
-                        let level = lod.level(center, radius);
-                        if level > 0 { level + pass.coarser } else { 0 }
-                    })
-                    .unwrap_or(full),
-                _ => full,
-            };
-            let p = only.unwrap_or(self.pipelines.materials[draw.material.shader as usize]);
-            // The flame draws its box's far side; planes and open meshes
-            // both sides; closed shapes only the sides facing the eye.
-            let want = if draw.material.shader == Shader::Flame && only.is_none() {
-                vk::CullModeFlags::FRONT
-            } else if r.two_sided || only.is_some() {
-                vk::CullModeFlags::NONE
-            } else {
-                vk::CullModeFlags::BACK
-            };
-            let push = PushConstants::new(draw.model, &draw.material.params, draw.mark).bytes();
-            let batchable = self.settings.instancing
-                && (only.is_some() || draw.material.shader == Shader::Lambert);
-            let joins = run
-                .as_ref()
-                .is_some_and(|open| batchable && open.batchable && open.joins(p, want, &r));
-            if !joins {
-                if let Some(done) = &run {
-                    flush(done, &mut items, &mut batch);
-                }
-                run = Some(Run {
-                    pipeline: p,
-                    cull: want,
-                    range: r,
-                    batchable,
-                });
-            }
-            items.push(push);
-        }
-        if let Some(done) = &run {
-            flush(done, &mut items, &mut batch);
-        }
-    }
-
-    fn shadow_pass(
-        &self,
-        ctx: &Context,
-        cmd: vk::CommandBuffer,
-        set: vk::DescriptorSet,
-        frame: &FrameParams,
-        pass: &PassView,
-    ) {
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let depth = vk::ImageAspectFlags::DEPTH;
-        let tests = P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS;
-        image_barrier(
-            ctx,
-            cmd,
-            self.shadow_map.raw,
-            depth,
-            (P::FRAGMENT_SHADER, A::NONE, L::UNDEFINED),
-            (
-                tests,
-                A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-                L::DEPTH_ATTACHMENT_OPTIMAL,
-            ),
-        );
-        let size = vk::Extent2D {
-            width: SHADOW_SIZE,
-            height: SHADOW_SIZE,
-        };
-        let attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(self.shadow_map.view)
-            .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue {
-                depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 1.0,
-                    stencil: 0,
-                },
-            });
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D::default().extent(size))
-            .layer_count(1)
-            .depth_attachment(&attachment);
-        // SAFETY: recording.
-        // (This holds for every unsafe block of this function.)
-        unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
-        self.viewport_state(ctx, cmd, vk::Rect2D::default().extent(size));
-        self.bind_sets(ctx, cmd, &[set]);
-        // Slope-scaled bias against acne; the receivers add a normal offset.
-        // SAFETY: `cmd` is recording and the shadow pipeline declares depth bias dynamic.
-        unsafe { ctx.device.cmd_set_depth_bias(cmd, 1.25, 0.0, 2.0) };
-        let casts = |d: &Draw| d.material.shader != Shader::Flame && d.mark != Mark::Ghost;
-        self.draw_meshes(
-            ctx,
-            cmd,
-            frame.draws,
-            casts,
-            Some(self.pipelines.shadow),
-            pass,
-        );
-        // SAFETY: `cmd` is recording inside the rendering begun above.
-        unsafe { ctx.device.cmd_end_rendering(cmd) };
-        image_barrier(
-            ctx,
-            cmd,
-            self.shadow_map.raw,
-            depth,
-            (
-                tests,
-                A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-                L::DEPTH_ATTACHMENT_OPTIMAL,
-            ),
-            (
-                P::FRAGMENT_SHADER,
-                A::SHADER_READ,
-                L::SHADER_READ_ONLY_OPTIMAL,
-            ),
-        );
-    }
-
-    /// Where the scene pass's single-sample colour goes: the HDR picture, or
-    /// the output itself.
-    fn resolved_view(&self, targets: &SceneTargets, out: &Output) -> vk::ImageView {
-        if self.settings.hdr {
-            targets.hdr.view
-        } else {
-            out.view
-        }
-    }
-
-    fn scene_pass(
-        &self,
-        ctx: &Context,
-        cmd: vk::CommandBuffer,
-        set: vk::DescriptorSet,
-        targets: &SceneTargets,
-        out: &Output,
-        frame: &FrameParams,
-    ) {
-        let pass = &self.pass_view(frame.proj * frame.view, frame, out);
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let color = vk::ImageAspectFlags::COLOR;
-        let depth = vk::ImageAspectFlags::DEPTH;
-        // Whatever the last frame left in the shared targets is discarded,
-        // after all earlier work on them.
-        let before: Use = (P::ALL_COMMANDS, A::MEMORY_WRITE, L::UNDEFINED);
-        let attachment_rw = A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE;
-        let as_color: Use = (
-            P::COLOR_ATTACHMENT_OUTPUT,
-            attachment_rw,
-            L::COLOR_ATTACHMENT_OPTIMAL,
-        );
-        let tests = P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS;
-        let as_depth: Use = (
-            tests | P::COLOR_ATTACHMENT_OUTPUT,
-            A::DEPTH_STENCIL_ATTACHMENT_READ
-                | A::DEPTH_STENCIL_ATTACHMENT_WRITE
-                | A::COLOR_ATTACHMENT_READ,
-            L::DEPTH_ATTACHMENT_OPTIMAL,
-        );
-        if let Some(m) = &targets.msaa_color {
-            image_barrier(ctx, cmd, m.raw, color, before, as_color);
-        }
-        if self.settings.hdr {
-            image_barrier(ctx, cmd, targets.hdr.raw, color, before, as_color);
-        }
-        image_barrier(ctx, cmd, targets.depth.raw, depth, before, as_depth);
-        if let Some(r) = &targets.depth_resolved {
-            // Resolves are written in the colour output stage, as colour writes.
-            image_barrier(
-                ctx,
-                cmd,
-                r.raw,
-                depth,
-                before,
-                (
-                    P::COLOR_ATTACHMENT_OUTPUT,
-                    A::COLOR_ATTACHMENT_WRITE,
-                    L::DEPTH_ATTACHMENT_OPTIMAL,
-                ),
+            draws.add_pass(
+                PassKind::Shadow,
+                frame.draws,
+                &self.meshes,
+                &light,
+                s.instancing,
             );
         }
-        let clear = vk::ClearValue {
-            color: vk::ClearColorValue {
-                float32: frame.clear,
-            },
-        };
-        let single = self.resolved_view(targets, out);
-        let mut color_attachment = vk::RenderingAttachmentInfo::default()
-            .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .clear_value(clear);
-        color_attachment = match &targets.msaa_color {
-            Some(m) => color_attachment
-                .image_view(m.view)
-                .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                .resolve_mode(vk::ResolveModeFlags::AVERAGE)
-                .resolve_image_view(single)
-                .resolve_image_layout(L::COLOR_ATTACHMENT_OPTIMAL),
-            None => color_attachment
-                .image_view(single)
-                .store_op(vk::AttachmentStoreOp::STORE),
-        };
-        let mut depth_attachment = vk::RenderingAttachmentInfo::default()
-            .image_view(targets.depth.view)
-            .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .clear_value(vk::ClearValue {
-                depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 1.0,
-                    stencil: 0,
-                },
-            });
-        depth_attachment = match &targets.depth_resolved {
-            Some(r) => depth_attachment
-                .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                .resolve_mode(vk::ResolveModeFlags::SAMPLE_ZERO)
-                .resolve_image_view(r.view)
-                .resolve_image_layout(L::DEPTH_ATTACHMENT_OPTIMAL),
-            None => depth_attachment.store_op(vk::AttachmentStoreOp::STORE),
-        };
-        let colors = [color_attachment];
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D::default().extent(targets.extent))
-            .layer_count(1)
-            .color_attachments(&colors)
-            .depth_attachment(&depth_attachment);
-        // SAFETY: recording.
-        // (This holds for every unsafe block of this function.)
-        unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
-        self.viewport_state(ctx, cmd, out.viewport);
-        self.bind_sets(ctx, cmd, &[set]);
-        self.draw_meshes(
-            ctx,
-            cmd,
+        draws.add_pass(
+            PassKind::Scene,
             frame.draws,
-            |d| d.material.shader != Shader::Flame,
-            None,
-            pass,
+            &self.meshes,
+            &camera,
+            s.instancing,
         );
-        if self.settings.sky {
-            // SAFETY: `cmd` is recording inside the scene rendering; the sky pipeline is owned by
-            // the renderer and draws a vertex-less triangle.
-            unsafe {
-                ctx.device.cmd_bind_pipeline(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.pipelines.sky,
-                );
-                ctx.device.cmd_set_cull_mode(cmd, vk::CullModeFlags::NONE);
-                ctx.device.cmd_draw(cmd, 3, 1, 0, 0);
-            }
-        }
-        // SAFETY: `cmd` is recording inside the rendering begun above.
-        unsafe { ctx.device.cmd_end_rendering(cmd) };
-    }
-
-    fn flame_pass(
-        &self,
-        ctx: &Context,
-        cmd: vk::CommandBuffer,
-        set: vk::DescriptorSet,
-        targets: &SceneTargets,
-        out: &Output,
-        frame: &FrameParams,
-    ) {
-        let pass = &self.pass_view(frame.proj * frame.view, frame, out);
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let depth = targets.sampled_depth();
-        // The depth was written by the tests (one sample) or by the resolve.
-        let written = if targets.depth_resolved.is_some() {
-            (P::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE)
-        } else {
-            (
-                P::EARLY_FRAGMENT_TESTS | P::LATE_FRAGMENT_TESTS,
-                A::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            )
-        };
-        image_barrier(
-            ctx,
-            cmd,
-            depth.raw,
-            vk::ImageAspectFlags::DEPTH,
-            (written.0, written.1, L::DEPTH_ATTACHMENT_OPTIMAL),
-            (
-                P::FRAGMENT_SHADER,
-                A::SHADER_READ,
-                L::SHADER_READ_ONLY_OPTIMAL,
-            ),
-        );
-        // The picture the scene pass wrote is read and added to.
-        let memory = [vk::MemoryBarrier2::default()
-            .src_stage_mask(P::COLOR_ATTACHMENT_OUTPUT)
-            .src_access_mask(A::COLOR_ATTACHMENT_WRITE)
-            .dst_stage_mask(P::COLOR_ATTACHMENT_OUTPUT)
-            .dst_access_mask(A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE)];
-        // SAFETY: recording.
-        // (This holds for every unsafe block of this function.)
-        unsafe {
-            ctx.device
-                .cmd_pipeline_barrier2(cmd, &vk::DependencyInfo::default().memory_barriers(&memory))
-        };
-        let colors = [vk::RenderingAttachmentInfo::default()
-            .image_view(self.resolved_view(targets, out))
-            .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::LOAD)
-            .store_op(vk::AttachmentStoreOp::STORE)];
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D::default().extent(targets.extent))
-            .layer_count(1)
-            .color_attachments(&colors);
-        // SAFETY: `cmd` is recording; the attachment view is owned by the targets or the output,
-        // both outliving the submission.
-        unsafe { ctx.device.cmd_begin_rendering(cmd, &rendering) };
-        self.viewport_state(ctx, cmd, out.viewport);
-        self.bind_sets(ctx, cmd, &[set, targets.set]);
-        self.draw_meshes(
-            ctx,
-            cmd,
+        draws.add_pass(
+            PassKind::Volume,
             frame.draws,
-            |d| d.material.shader == Shader::Flame,
-            None,
-            pass,
+            &self.meshes,
+            &camera,
+            s.instancing,
         );
-        // SAFETY: `cmd` is recording inside the rendering begun above.
-        unsafe { ctx.device.cmd_end_rendering(cmd) };
     }
 
-    fn bloom_pass(&self, ctx: &Context, cmd: vk::CommandBuffer, targets: &SceneTargets) {
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let color = vk::ImageAspectFlags::COLOR;
-        let d = &ctx.device;
-        image_barrier(
-            ctx,
-            cmd,
-            targets.hdr.raw,
-            color,
-            (
-                P::COLOR_ATTACHMENT_OUTPUT,
-                A::COLOR_ATTACHMENT_WRITE,
-                L::COLOR_ATTACHMENT_OPTIMAL,
-            ),
-            (
-                P::COMPUTE_SHADER | P::FRAGMENT_SHADER,
-                A::SHADER_READ,
-                L::SHADER_READ_ONLY_OPTIMAL,
-            ),
-        );
-        image_barrier(
-            ctx,
-            cmd,
-            targets.bloom.raw,
-            color,
-            (P::ALL_COMMANDS, A::MEMORY_WRITE, L::UNDEFINED),
-            (
-                P::COMPUTE_SHADER,
-                A::SHADER_READ | A::SHADER_WRITE,
-                L::GENERAL,
-            ),
-        );
-        // SAFETY: recording; the sets and images outlive it.
-        // (This holds for every unsafe block of this function.)
-        unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipelines.bloom) };
-        let steps = targets.bloom_steps();
-        for (i, (&set, &(level, down))) in targets.bloom_sets.iter().zip(&steps).enumerate() {
-            let dst = targets.bloom.mip_extent(level);
-            // The source: the HDR picture, or the level above (down) or below (up).
-            let src = if i == 0 {
-                targets.extent
-            } else if down {
-                targets.bloom.mip_extent(level - 1)
-            } else {
-                targets.bloom.mip_extent(level + 1)
-            };
-            let mode: i32 = if i == 0 {
-                0
-            } else if down {
-                1
-            } else {
-                2
-            };
-            let mut push = [0u8; BLOOM_PUSH_SIZE as usize];
-            push[0..4].copy_from_slice(&(1.0 / src.width as f32).to_ne_bytes());
-            push[4..8].copy_from_slice(&(1.0 / src.height as f32).to_ne_bytes());
-            push[8..12].copy_from_slice(&mode.to_ne_bytes());
-            push[12..16].copy_from_slice(&1.0f32.to_ne_bytes());
-            // SAFETY: `cmd` is recording outside any rendering; the bloom pipeline, layout and
-            // sets are owned by the renderer and targets, and the dispatch covers the level's
-            // extent.
-            unsafe {
-                d.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::COMPUTE,
-                    self.layouts.bloom,
-                    0,
-                    &[set],
-                    &[],
-                );
-                d.cmd_push_constants(
-                    cmd,
-                    self.layouts.bloom,
-                    vk::ShaderStageFlags::COMPUTE,
-                    0,
-                    &push,
-                );
-                d.cmd_dispatch(cmd, dst.width.div_ceil(8), dst.height.div_ceil(8), 1);
-            }
-            // Each pass reads what the one before wrote.
-            let memory = [vk::MemoryBarrier2::default()
-                .src_stage_mask(P::COMPUTE_SHADER)
-                .src_access_mask(A::SHADER_WRITE)
-                .dst_stage_mask(P::COMPUTE_SHADER | P::FRAGMENT_SHADER)
-                .dst_access_mask(A::SHADER_READ | A::SHADER_WRITE)];
-            // SAFETY: `cmd` is recording outside any rendering.
-            unsafe {
-                d.cmd_pipeline_barrier2(
-                    cmd,
-                    &vk::DependencyInfo::default().memory_barriers(&memory),
-                )
-            };
+    /// Turns on GPU timestamps per pass (see [`Renderer::pass_times`]).
+    pub fn enable_profiling(&mut self, ctx: &Context) -> Result<()> {
+        if self.profiler.is_none() {
+            self.profiler = Some(Profiler::new(ctx, self.slots.len())?);
         }
+        Ok(())
     }
 
-    fn tonemap_pass(
-        &self,
-        ctx: &Context,
-        cmd: vk::CommandBuffer,
-        set: vk::DescriptorSet,
-        targets: &SceneTargets,
-        out: &Output,
-    ) {
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        if !self.settings.bloom {
-            image_barrier(
-                ctx,
-                cmd,
-                targets.hdr.raw,
-                vk::ImageAspectFlags::COLOR,
-                (
-                    P::COLOR_ATTACHMENT_OUTPUT,
-                    A::COLOR_ATTACHMENT_WRITE,
-                    L::COLOR_ATTACHMENT_OPTIMAL,
-                ),
-                (
-                    P::FRAGMENT_SHADER,
-                    A::SHADER_READ,
-                    L::SHADER_READ_ONLY_OPTIMAL,
-                ),
-            );
-        }
-        let colors = [vk::RenderingAttachmentInfo::default()
-            .image_view(out.view)
-            .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .clear_value(vk::ClearValue {
-                color: vk::ClearColorValue { float32: CLEAR },
-            })];
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D::default().extent(out.extent))
-            .layer_count(1)
-            .color_attachments(&colors);
-        // SAFETY: recording.
-        // (This holds for every unsafe block of this function.)
-        unsafe {
-            ctx.device.cmd_begin_rendering(cmd, &rendering);
-        }
-        self.viewport_state(ctx, cmd, out.viewport);
-        self.bind_sets(ctx, cmd, &[set, targets.set]);
-        // SAFETY: `cmd` is recording inside the rendering begun above; the pipeline and sets are
-        // live until the submission finishes.
-        unsafe {
-            ctx.device.cmd_bind_pipeline(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.pipelines.tonemap,
-            );
-            ctx.device.cmd_set_cull_mode(cmd, vk::CullModeFlags::NONE);
-            ctx.device.cmd_draw(cmd, 3, 1, 0, 0);
-            ctx.device.cmd_end_rendering(cmd);
+    /// GPU time per pass of the finished frames, when profiling (frames
+    /// still running count once they finish).
+    pub fn pass_times(&self, ctx: &Context) -> Option<PassTimes> {
+        self.profiler.as_ref().map(|p| {
+            p.read_all(ctx);
+            p.times()
+        })
+    }
+
+    /// Forgets the pass times measured so far (e.g. the warm-up frames).
+    pub fn reset_pass_times(&self) {
+        if let Some(p) = &self.profiler {
+            p.reset();
         }
     }
 
     pub fn destroy(self, ctx: &Context) {
+        if let Some(p) = self.profiler {
+            p.destroy(ctx);
+        }
         for r in self.retired {
             Self::dispose(ctx, r.garbage);
         }

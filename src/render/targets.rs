@@ -11,7 +11,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
-use super::memory::{Image, ImageDesc, image_barrier};
+use super::memory::{Image, ImageDesc};
 use super::pipeline::Layouts;
 
 /// The scene pass's colour format when rendering HDR.
@@ -173,6 +173,16 @@ impl SceneTargets {
         }
     }
 
+    /// Where the scene pass's single-sample colour goes: the HDR picture, or
+    /// the output itself.
+    pub fn resolved_view(&self, out: &super::renderer::Output) -> vk::ImageView {
+        if self.has_hdr {
+            self.hdr.view
+        } else {
+            out.view
+        }
+    }
+
     /// The depth the passes after the scene pass sample: one sample.
     pub fn sampled_depth(&self) -> &Image {
         self.depth_resolved.as_ref().unwrap_or(&self.depth)
@@ -308,9 +318,9 @@ impl SceneTargets {
     /// by set 1 as they are: black, in SHADER_READ_ONLY.
     fn clear_stand_ins(&self, ctx: &Context) -> Result<()> {
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let stand_ins: Vec<vk::Image> = [
-            (!self.has_hdr).then_some(self.hdr.raw),
-            (!self.has_bloom).then_some(self.bloom.raw),
+        let stand_ins: Vec<&Image> = [
+            (!self.has_hdr).then_some(&self.hdr),
+            (!self.has_bloom).then_some(&self.bloom),
         ]
         .into_iter()
         .flatten()
@@ -319,33 +329,26 @@ impl SceneTargets {
             return Ok(());
         }
         ctx.submit_once("clearing stand-in images", |cmd| {
-            let color = vk::ImageAspectFlags::COLOR;
-            for &image in &stand_ins {
-                image_barrier(
+            for image in &stand_ins {
+                image.transition(
                     ctx,
                     cmd,
-                    image,
-                    color,
-                    (P::NONE, A::NONE, L::UNDEFINED),
                     (P::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
                 );
-                let range = [super::memory::all_levels(color)];
+                let range = [super::memory::all_levels(image.aspect)];
                 // SAFETY: recording; the image is in TRANSFER_DST_OPTIMAL.
                 unsafe {
                     ctx.device.cmd_clear_color_image(
                         cmd,
-                        image,
+                        image.raw,
                         L::TRANSFER_DST_OPTIMAL,
                         &vk::ClearColorValue::default(),
                         &range,
                     )
                 };
-                image_barrier(
+                image.transition(
                     ctx,
                     cmd,
-                    image,
-                    color,
-                    (P::CLEAR, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
                     (
                         P::FRAGMENT_SHADER,
                         A::SHADER_READ,

@@ -13,9 +13,10 @@ use super::context::{Context, ContextOptions, WindowHandles};
 use super::error::{Context as _, RenderError, Result};
 use super::memory::{Buffer, begin_commands, copy_to_host, image_barrier};
 use super::offscreen::{Offscreen, OffscreenDesc};
-use super::renderer::{FrameParams, Output, Renderer, Settings};
+use super::renderer::{Output, Renderer};
 use super::swapchain::{Swapchain, pick_format};
 use super::targets::SceneTargets;
+use crate::frame::{FrameParams, Settings};
 
 /// Frames the window keeps in flight.
 pub const WINDOW_FRAMES: usize = 2;
@@ -279,10 +280,9 @@ impl WindowRenderer {
             viewport: clamp_rect(viewport, extent),
         };
         let targets = self.targets.as_ref().expect("made with the swapchain");
-        self.renderer
-            .as_mut()
-            .expect("built")
-            .record(&self.ctx, cmd, i, targets, &out, scene);
+        let renderer = self.renderer.as_mut().expect("built");
+        // SAFETY: frame i's fence was waited for above: its last frame finished.
+        unsafe { renderer.record(&self.ctx, cmd, i, targets, &out, scene) };
         // The UI over everything, in a pass of its own (no depth).
         let attachment = [vk::RenderingAttachmentInfo::default()
             .image_view(view)

@@ -1,0 +1,131 @@
+//! What one frame is: the draws, the camera, the light, the sky and what
+//! the renderer does with them. Plain data without Vulkan in it, the
+//! contract between the middle layer (the framer, the editor) and
+//! [`crate::render`], which draws it.
+
+use glam::{Mat4, Vec3};
+
+use crate::material::{Material, ShapeRef};
+
+/// One mesh to draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Draw {
+    pub model: Mat4,
+    pub mesh: ShapeRef,
+    pub material: Material,
+    pub mark: Mark,
+}
+
+/// How the editor marks a draw; renders have none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Mark {
+    #[default]
+    None = 0,
+    /// Under the cursor.
+    Hover = 1,
+    Selected = 2,
+    /// An onion-skin copy at another keyframe.
+    Ghost = 3,
+}
+
+/// The point light: where, and its colour times its intensity (linear).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    pub position: Vec3,
+    pub color: Vec3,
+}
+
+/// The sky's colours (linear): straight up, at the horizon, below it; and
+/// the height of an endless floor in the ground's colour, if there is one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sky {
+    pub zenith: Vec3,
+    pub horizon: Vec3,
+    pub ground: Vec3,
+    pub floor: Option<f32>,
+}
+
+/// Everything one frame needs besides the target.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameParams<'a> {
+    pub view: Mat4,
+    pub proj: Mat4,
+    pub eye: Vec3,
+    pub light: Light,
+    pub sky: Sky,
+    /// The scene's bounds over the whole animation: the shadow map is aimed
+    /// at them, and fog starts beyond them.
+    pub bounds: (Vec3, Vec3),
+    /// Shader time in seconds.
+    pub time: f32,
+    /// The background when the sky is off (linear RGBA).
+    pub clear: [f32; 4],
+    pub draws: &'a [Draw],
+}
+
+/// What the renderer does; each switch is one feature, for measuring what
+/// it costs. [`Settings::PLAIN`] is the first renderer: one sample, straight
+/// into the sRGB output, a flat background.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// MSAA samples asked for; the device's best at or below it is used.
+    pub samples: u32,
+    /// Render in floating point and tone-map (else straight into the output).
+    pub hdr: bool,
+    pub shadows: bool,
+    /// Needs `hdr`.
+    pub bloom: bool,
+    /// A gradient sky behind the scene (else a flat colour).
+    pub sky: bool,
+    pub exposure: f32,
+    pub bloom_strength: f32,
+    /// Dither the tone-mapped picture (against banding in gradients).
+    pub dither: bool,
+    /// Skip draws whose bounding sphere is outside the view (or, for the
+    /// shadow map, outside the light's view): the same picture, cheaper.
+    pub cull: bool,
+    /// Draw curved shapes that are small on screen with fewer segments, at
+    /// most [`crate::render::cull::LOD_MAX_ERROR_PX`] off their true outline.
+    pub lod: bool,
+    /// Draw runs of lambert nodes (and shadow casters) that share a mesh as
+    /// one instanced draw, their model matrices and parameters read from the
+    /// frame's instance buffer: the same picture, far fewer draws.
+    pub instancing: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            samples: 4,
+            hdr: true,
+            shadows: true,
+            bloom: true,
+            sky: true,
+            exposure: 1.0,
+            bloom_strength: 0.08,
+            dither: true,
+            cull: true,
+            lod: true,
+            instancing: true,
+        }
+    }
+}
+
+impl Settings {
+    pub const PLAIN: Settings = Settings {
+        samples: 1,
+        hdr: false,
+        shadows: false,
+        bloom: false,
+        sky: false,
+        exposure: 1.0,
+        bloom_strength: 0.0,
+        dither: false,
+        cull: true,
+        lod: true,
+        instancing: true,
+    };
+}
+
+/// Background when the sky is off, and around the view in the window.
+pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];

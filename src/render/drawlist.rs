@@ -1,0 +1,496 @@
+//! The draw list: what each pass of a frame draws, decided on the CPU before
+//! anything is recorded. Culling (outside the pass's frustum), level of
+//! detail (by size on screen) and batching (runs of instanceable draws that
+//! share a pipeline, a cull mode and a mesh range become one instanced draw)
+//! all happen here, on plain data, so they unit-test without a device; the
+//! passes only record what the list says.
+
+use glam::Vec3;
+
+use super::cull::{Frustum, LodView, world_sphere};
+use super::layout::{PUSH_CONSTANTS_SIZE, PushConstants};
+use super::mesh::MeshRange;
+use crate::frame::{Draw, Mark};
+use crate::material::{Pass, Shape, ShapeRef};
+
+/// One draw's push constants, as bytes.
+pub type Push = [u8; PUSH_CONSTANTS_SIZE as usize];
+
+/// Instances a frame's batched draws may hold; runs beyond it are drawn one
+/// by one.
+pub const MAX_INSTANCES: usize = 65_536;
+
+/// Where the mesh ranges come from (the mesh registry; a table in tests).
+pub trait MeshLookup {
+    /// A mesh at a level of detail (0: full; past the last, the last); None
+    /// for a mesh that is not there.
+    fn range_at(&self, shape: ShapeRef, level: usize) -> Option<MeshRange>;
+}
+
+/// Which pipeline draws an item: a material's, or the shadow pass's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pipe {
+    Material(crate::material::Shader),
+    Shadow,
+}
+
+/// Which faces are culled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Faces {
+    /// Closed shapes: only the sides facing the eye are drawn.
+    CullBack,
+    /// A volume's box: its far side is drawn.
+    CullFront,
+    /// Planes, open meshes, and every shadow caster.
+    Both,
+}
+
+/// What one recorded draw reads for its model matrix and parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Source {
+    /// Its own push constants.
+    Push(Push),
+    /// `count` instances of the frame's instance buffer from `first`.
+    Instances { first: u32, count: u32 },
+}
+
+/// One draw command.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Item {
+    pub pipe: Pipe,
+    pub faces: Faces,
+    pub range: MeshRange,
+    pub source: Source,
+}
+
+/// What a pass drawn through one view may skip (outside `frustum`) or
+/// coarsen (by `lod`, then `coarser` levels more for a shape already
+/// coarsened).
+#[derive(Clone, Copy, Debug)]
+pub struct PassView {
+    pub frustum: Option<Frustum>,
+    pub lod: Option<LodView>,
+    pub coarser: usize,
+}
+
+impl PassView {
+    /// Everything, at full detail.
+    pub const ALL: PassView = PassView {
+        frustum: None,
+        lod: None,
+        coarser: 0,
+    };
+}
+
+/// The draws of one frame's passes, and the instances their batches read
+/// (what the frame's instance buffer gets).
+#[derive(Debug, Default)]
+pub struct FrameDraws {
+    pub shadow: Vec<Item>,
+    pub scene: Vec<Item>,
+    pub volume: Vec<Item>,
+    pub instances: Vec<Push>,
+}
+
+/// Which draws a pass takes, and how.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PassKind {
+    /// Depth from the light: every scene-pass material but ghosts.
+    Shadow,
+    Scene,
+    Volume,
+}
+
+impl PassKind {
+    fn takes(self, d: &Draw) -> bool {
+        let pass = d.material.shader.pass();
+        match self {
+            PassKind::Shadow => pass == Pass::Scene && d.mark != Mark::Ghost,
+            PassKind::Scene => pass == Pass::Scene,
+            PassKind::Volume => pass == Pass::Volume,
+        }
+    }
+}
+
+impl FrameDraws {
+    pub fn clear(&mut self) {
+        self.shadow.clear();
+        self.scene.clear();
+        self.volume.clear();
+        self.instances.clear();
+    }
+
+    /// The list of one pass over `draws`, appended to the pass's list; its
+    /// batches' instances appended to `self.instances`. `instancing` allows
+    /// batches at all.
+    pub fn add_pass(
+        &mut self,
+        kind: PassKind,
+        draws: &[Draw],
+        meshes: &dyn MeshLookup,
+        view: &PassView,
+        instancing: bool,
+    ) {
+        let mut list = std::mem::take(match kind {
+            PassKind::Shadow => &mut self.shadow,
+            PassKind::Scene => &mut self.scene,
+            PassKind::Volume => &mut self.volume,
+        });
+        let mut batcher = Batcher {
+            list: &mut list,
+            instances: &mut self.instances,
+            open: None,
+            items: Vec::new(),
+        };
+        for draw in draws.iter().filter(|d| kind.takes(d)) {
+            let shader = draw.material.shader;
+            let volume = shader.pass() == Pass::Volume;
+            // A volume fills its node's box, whatever the node's shape.
+            let mesh = if volume {
+                ShapeRef::Builtin(Shape::Cube)
+            } else {
+                draw.mesh
+            };
+            let Some(full) = meshes.range_at(mesh, 0) else {
+                continue; // a custom mesh not uploaded: nothing to draw
+            };
+            let (center, radius) = world_sphere(&draw.model, Vec3::ZERO, full.radius);
+            if view.frustum.is_some_and(|f| !f.sees(center, radius)) {
+                continue;
+            }
+            let range = match view.lod {
+                Some(lod) if !volume => {
+                    let level = lod.level(center, radius);
+                    let level = if level > 0 { level + view.coarser } else { 0 };
+                    meshes.range_at(mesh, level).unwrap_or(full)
+                }
+                _ => full,
+            };
+            let shadow = kind == PassKind::Shadow;
+            let faces = if volume {
+                Faces::CullFront
+            } else if range.two_sided || shadow {
+                Faces::Both
+            } else {
+                Faces::CullBack
+            };
+            let pipe = if shadow {
+                Pipe::Shadow
+            } else {
+                Pipe::Material(shader)
+            };
+            // Depth only reads the model matrix: every caster may batch.
+            let batchable = instancing && (shadow || shader.instanced());
+            let push = PushConstants::new(draw.model, &draw.material.params, draw.mark).bytes();
+            batcher.push(
+                Run {
+                    pipe,
+                    faces,
+                    range,
+                    batchable,
+                },
+                push,
+            );
+        }
+        batcher.close();
+        *match kind {
+            PassKind::Shadow => &mut self.shadow,
+            PassKind::Scene => &mut self.scene,
+            PassKind::Volume => &mut self.volume,
+        } = list;
+    }
+}
+
+/// Draws that may become one: a pipeline, cull mode and mesh range.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    pipe: Pipe,
+    faces: Faces,
+    range: MeshRange,
+    batchable: bool,
+}
+
+impl Run {
+    fn joins(&self, next: &Run) -> bool {
+        self.batchable
+            && next.batchable
+            && self.pipe == next.pipe
+            && self.faces == next.faces
+            && self.range.first_index == next.range.first_index
+            && self.range.index_count == next.range.index_count
+            && self.range.vertex_offset == next.range.vertex_offset
+    }
+}
+
+/// Collects consecutive draws of one run, then writes them out as one
+/// instanced item (when several, and they fit the instance buffer) or one
+/// item each.
+struct Batcher<'a> {
+    list: &'a mut Vec<Item>,
+    instances: &'a mut Vec<Push>,
+    open: Option<Run>,
+    items: Vec<Push>,
+}
+
+impl Batcher<'_> {
+    fn push(&mut self, run: Run, push: Push) {
+        if !self.open.is_some_and(|open| open.joins(&run)) {
+            self.close();
+            self.open = Some(run);
+        }
+        self.items.push(push);
+    }
+
+    fn close(&mut self) {
+        let Some(run) = self.open.take() else {
+            return;
+        };
+        let n = self.items.len();
+        let item = |source| Item {
+            pipe: run.pipe,
+            faces: run.faces,
+            range: run.range,
+            source,
+        };
+        if n > 1 && self.instances.len() + n <= MAX_INSTANCES {
+            let first = self.instances.len() as u32;
+            self.instances.extend_from_slice(&self.items);
+            self.list.push(item(Source::Instances {
+                first,
+                count: n as u32,
+            }));
+        } else {
+            self.list
+                .extend(self.items.iter().map(|&p| item(Source::Push(p))));
+        }
+        self.items.clear();
+    }
+}
+
+/// What a batched draw pushes (see [`PushConstants::batched`]).
+pub fn batched_push() -> Push {
+    PushConstants::batched().bytes()
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{Mat4, Vec3};
+
+    use super::*;
+    use crate::material::{Material, Shader};
+
+    /// Each builtin shape at `levels` levels, 100 indices a level apart;
+    /// custom mesh 0 exists, others do not.
+    struct Table;
+
+    impl MeshLookup for Table {
+        fn range_at(&self, shape: ShapeRef, level: usize) -> Option<MeshRange> {
+            let (base, two_sided) = match shape {
+                ShapeRef::Builtin(s) => (s as u32 * 1000, s == Shape::Plane),
+                ShapeRef::Custom(0) => (50_000, true),
+                ShapeRef::Custom(_) => return None,
+            };
+            let level = level.min(3) as u32;
+            Some(MeshRange {
+                first_index: base + level * 100,
+                index_count: 96 >> level,
+                vertex_offset: 0,
+                two_sided,
+                radius: 1.0,
+            })
+        }
+    }
+
+    fn draw(shape: Shape, shader: Shader, at: Vec3) -> Draw {
+        Draw {
+            model: Mat4::from_translation(at),
+            mesh: shape.into(),
+            material: Material::new(shader),
+            mark: Mark::None,
+        }
+    }
+
+    fn build(kind: PassKind, draws: &[Draw], view: &PassView, instancing: bool) -> FrameDraws {
+        let mut f = FrameDraws::default();
+        f.add_pass(kind, draws, &Table, view, instancing);
+        f
+    }
+
+    fn list(f: &FrameDraws, kind: PassKind) -> &[Item] {
+        match kind {
+            PassKind::Shadow => &f.shadow,
+            PassKind::Scene => &f.scene,
+            PassKind::Volume => &f.volume,
+        }
+    }
+
+    #[test]
+    fn lambert_runs_of_one_mesh_batch_and_others_do_not() {
+        let draws = [
+            draw(Shape::Sphere, Shader::Lambert, Vec3::X),
+            draw(Shape::Sphere, Shader::Lambert, Vec3::Y),
+            draw(Shape::Sphere, Shader::Lambert, Vec3::Z),
+            draw(Shape::Sphere, Shader::Fire, Vec3::X),
+            draw(Shape::Sphere, Shader::Fire, Vec3::Y),
+            draw(Shape::Cube, Shader::Lambert, Vec3::X),
+        ];
+        let f = build(PassKind::Scene, &draws, &PassView::ALL, true);
+        assert_eq!(f.scene.len(), 4, "{:?}", f.scene);
+        assert_eq!(f.scene[0].source, Source::Instances { first: 0, count: 3 });
+        assert_eq!(f.instances.len(), 3);
+        // The instances are the draws' push constants, in order.
+        for (i, d) in draws[..3].iter().enumerate() {
+            let want = PushConstants::new(d.model, &d.material.params, d.mark).bytes();
+            assert_eq!(f.instances[i], want);
+        }
+        // Fire reads its push constants: one draw each.
+        assert!(matches!(f.scene[1].source, Source::Push(_)));
+        assert!(matches!(f.scene[2].source, Source::Push(_)));
+        assert_eq!(f.scene[1].pipe, Pipe::Material(Shader::Fire));
+        // A run of one is a single draw.
+        assert!(matches!(f.scene[3].source, Source::Push(_)));
+        assert_eq!(f.scene[3].range.first_index, Shape::Cube as u32 * 1000);
+    }
+
+    #[test]
+    fn without_instancing_every_draw_is_its_own() {
+        let draws = [
+            draw(Shape::Sphere, Shader::Lambert, Vec3::X),
+            draw(Shape::Sphere, Shader::Lambert, Vec3::Y),
+        ];
+        for kind in [PassKind::Scene, PassKind::Shadow] {
+            let f = build(kind, &draws, &PassView::ALL, false);
+            let l = list(&f, kind);
+            assert_eq!(l.len(), 2);
+            assert!(l.iter().all(|i| matches!(i.source, Source::Push(_))));
+            assert!(f.instances.is_empty());
+        }
+    }
+
+    #[test]
+    fn shadows_take_every_scene_material_as_depth_but_ghosts_and_volumes() {
+        let mut ghost = draw(Shape::Sphere, Shader::Lambert, Vec3::X);
+        ghost.mark = Mark::Ghost;
+        let draws = [
+            draw(Shape::Sphere, Shader::Fire, Vec3::X),
+            draw(Shape::Sphere, Shader::Clouds, Vec3::Y),
+            ghost,
+            draw(Shape::Sphere, Shader::Flame, Vec3::Z),
+            draw(Shape::Plane, Shader::Lambert, Vec3::Z),
+        ];
+        let f = build(PassKind::Shadow, &draws, &PassView::ALL, true);
+        // Fire and clouds share the shadow pipeline and mesh: one batch.
+        assert_eq!(f.shadow.len(), 2, "{:?}", f.shadow);
+        assert_eq!(f.shadow[0].source, Source::Instances { first: 0, count: 2 });
+        assert!(f.shadow.iter().all(|i| i.pipe == Pipe::Shadow));
+        assert!(f.shadow.iter().all(|i| i.faces == Faces::Both));
+    }
+
+    #[test]
+    fn volumes_draw_their_box_far_side_at_full_detail() {
+        let draws = [
+            draw(Shape::Sphere, Shader::Flame, Vec3::new(0.0, 0.0, -400.0)),
+            draw(Shape::Sphere, Shader::Lambert, Vec3::new(0.0, 0.0, -400.0)),
+        ];
+        let (view, proj) = camera();
+        let lod = PassView {
+            frustum: None,
+            lod: Some(LodView::new(view, proj, 64.0, 64.0)),
+            coarser: 0,
+        };
+        let f = build(PassKind::Volume, &draws, &lod, true);
+        assert_eq!(f.volume.len(), 1);
+        let v = f.volume[0];
+        assert_eq!(v.faces, Faces::CullFront);
+        assert_eq!(v.pipe, Pipe::Material(Shader::Flame));
+        assert_eq!(v.range.first_index, Shape::Cube as u32 * 1000);
+        // The scene's far sphere is coarsened; the volume was not.
+        let s = build(PassKind::Scene, &draws, &lod, true);
+        assert_eq!(s.scene.len(), 1);
+        assert!(s.scene[0].range.first_index > Shape::Sphere as u32 * 1000);
+        assert_eq!(s.scene[0].faces, Faces::CullBack);
+    }
+
+    fn camera() -> (Mat4, Mat4) {
+        let view =
+            glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y);
+        let proj = glam::camera::rh::proj::vulkan::perspective(1.0, 1.0, 0.1, 1000.0);
+        (view, proj)
+    }
+
+    #[test]
+    fn culled_draws_and_missing_meshes_are_left_out() {
+        let (view, proj) = camera();
+        let pass = PassView {
+            frustum: Some(Frustum::new(proj * view)),
+            lod: None,
+            coarser: 0,
+        };
+        let mut missing = draw(Shape::Sphere, Shader::Lambert, Vec3::ZERO);
+        missing.mesh = ShapeRef::Custom(7);
+        let mut custom = missing;
+        custom.mesh = ShapeRef::Custom(0);
+        let draws = [
+            draw(Shape::Sphere, Shader::Lambert, Vec3::ZERO),
+            draw(Shape::Sphere, Shader::Lambert, Vec3::new(0.0, 0.0, 50.0)), // behind the eye
+            missing,
+            custom,
+        ];
+        let f = build(PassKind::Scene, &draws, &pass, true);
+        assert_eq!(f.scene.len(), 2, "{:?}", f.scene);
+        assert_eq!(f.scene[1].range.first_index, 50_000);
+        // Two-sided meshes are drawn from both sides.
+        assert_eq!(f.scene[1].faces, Faces::Both);
+        // Without culling the one behind is kept.
+        let all = build(PassKind::Scene, &draws, &PassView::ALL, true);
+        assert_eq!(all.scene.len(), 2);
+        assert_eq!(all.instances.len(), 2);
+    }
+
+    #[test]
+    fn coarser_shadows_step_down_only_shapes_already_coarsened() {
+        let (view, proj) = camera();
+        let near = draw(Shape::Sphere, Shader::Lambert, Vec3::ZERO);
+        let far = draw(Shape::Sphere, Shader::Lambert, Vec3::new(0.0, 0.0, -300.0));
+        let lod = LodView::new(view, proj, 256.0, 256.0);
+        let level = |d: &Draw, coarser: usize| {
+            let pass = PassView {
+                frustum: None,
+                lod: Some(lod),
+                coarser,
+            };
+            let f = build(PassKind::Shadow, std::slice::from_ref(d), &pass, true);
+            (f.shadow[0].range.first_index - Shape::Sphere as u32 * 1000) / 100
+        };
+        assert_eq!(level(&near, 0), 0);
+        assert_eq!(level(&near, 1), 0, "full detail casts its own shadow");
+        let l = level(&far, 0);
+        assert!(l > 0);
+        assert_eq!(level(&far, 1), (l + 1).min(3));
+    }
+
+    #[test]
+    fn batches_that_would_overflow_the_instance_buffer_draw_one_by_one() {
+        let draws = [
+            draw(Shape::Sphere, Shader::Lambert, Vec3::X),
+            draw(Shape::Sphere, Shader::Lambert, Vec3::Y),
+        ];
+        let mut f = FrameDraws {
+            instances: vec![[0; PUSH_CONSTANTS_SIZE as usize]; MAX_INSTANCES - 1],
+            ..FrameDraws::default()
+        };
+        f.add_pass(PassKind::Scene, &draws, &Table, &PassView::ALL, true);
+        assert_eq!(f.scene.len(), 2);
+        assert_eq!(f.instances.len(), MAX_INSTANCES - 1);
+        // Exactly filling it is allowed.
+        let mut g = FrameDraws {
+            instances: vec![[0; PUSH_CONSTANTS_SIZE as usize]; MAX_INSTANCES - 2],
+            ..FrameDraws::default()
+        };
+        g.add_pass(PassKind::Scene, &draws, &Table, &PassView::ALL, true);
+        assert_eq!(g.scene.len(), 1);
+        assert_eq!(g.instances.len(), MAX_INSTANCES);
+        g.clear();
+        assert!(g.scene.is_empty() && g.instances.is_empty());
+    }
+}

@@ -1,0 +1,131 @@
+//! The scene pass: every mesh of the draw list (push constants or
+//! instances: model matrix and parameters), lit with hemisphere ambient and
+//! the shadowed light, then the sky behind them, into the multisampled
+//! target resolved at the end: into the HDR picture, or straight into the
+//! output without HDR. Its depth is resolved (or kept) only when a pass
+//! after it reads it.
+
+use ash::vk;
+
+use super::{Recorder, sky};
+use crate::render::drawlist::Item;
+use crate::render::memory::Use;
+use crate::render::renderer::Output;
+use crate::render::targets::SceneTargets;
+
+use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+
+/// A colour attachment, written and blended.
+pub const AS_COLOR: Use = (
+    P::COLOR_ATTACHMENT_OUTPUT,
+    A::from_raw(A::COLOR_ATTACHMENT_READ.as_raw() | A::COLOR_ATTACHMENT_WRITE.as_raw()),
+    L::COLOR_ATTACHMENT_OPTIMAL,
+);
+
+/// The depth attachment, tested, written, and read by a resolve.
+const AS_DEPTH: Use = (
+    P::from_raw(
+        P::EARLY_FRAGMENT_TESTS.as_raw()
+            | P::LATE_FRAGMENT_TESTS.as_raw()
+            | P::COLOR_ATTACHMENT_OUTPUT.as_raw(),
+    ),
+    A::from_raw(
+        A::DEPTH_STENCIL_ATTACHMENT_READ.as_raw()
+            | A::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw()
+            | A::COLOR_ATTACHMENT_READ.as_raw(),
+    ),
+    L::DEPTH_ATTACHMENT_OPTIMAL,
+);
+
+/// The resolved depth: written by the resolve, in the colour output stage.
+const AS_DEPTH_RESOLVE: Use = (
+    P::COLOR_ATTACHMENT_OUTPUT,
+    A::COLOR_ATTACHMENT_WRITE,
+    L::DEPTH_ATTACHMENT_OPTIMAL,
+);
+
+/// What the scene pass draws besides its meshes.
+pub struct SceneDesc<'a> {
+    pub clear: [f32; 4],
+    pub sky: bool,
+    /// A pass after this one samples the depth.
+    pub keep_depth: bool,
+    pub items: &'a [Item],
+}
+
+/// Records the scene pass into `targets` (and `out`, without HDR).
+pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDesc) {
+    // Whatever the last frame left in the shared targets is discarded.
+    if let Some(m) = &targets.msaa_color {
+        m.discard();
+        m.transition(r.ctx, r.cmd, AS_COLOR);
+    }
+    if targets.has_hdr {
+        targets.hdr.discard();
+        targets.hdr.transition(r.ctx, r.cmd, AS_COLOR);
+    }
+    targets.depth.discard();
+    targets.depth.transition(r.ctx, r.cmd, AS_DEPTH);
+    let resolve_depth = desc.keep_depth && targets.depth_resolved.is_some();
+    if let Some(resolved) = targets.depth_resolved.as_ref().filter(|_| resolve_depth) {
+        resolved.discard();
+        resolved.transition(r.ctx, r.cmd, AS_DEPTH_RESOLVE);
+    }
+    let single = targets.resolved_view(out);
+    let mut color = vk::RenderingAttachmentInfo::default()
+        .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .clear_value(vk::ClearValue {
+            color: vk::ClearColorValue {
+                float32: desc.clear,
+            },
+        });
+    color = match &targets.msaa_color {
+        Some(m) => color
+            .image_view(m.view)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .resolve_mode(vk::ResolveModeFlags::AVERAGE)
+            .resolve_image_view(single)
+            .resolve_image_layout(L::COLOR_ATTACHMENT_OPTIMAL),
+        None => color
+            .image_view(single)
+            .store_op(vk::AttachmentStoreOp::STORE),
+    };
+    let mut depth = vk::RenderingAttachmentInfo::default()
+        .image_view(targets.depth.view)
+        .image_layout(L::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .clear_value(vk::ClearValue {
+            depth_stencil: vk::ClearDepthStencilValue {
+                depth: 1.0,
+                stencil: 0,
+            },
+        });
+    depth = match targets.depth_resolved.as_ref().filter(|_| resolve_depth) {
+        Some(resolved) => depth
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .resolve_mode(vk::ResolveModeFlags::SAMPLE_ZERO)
+            .resolve_image_view(resolved.view)
+            .resolve_image_layout(L::DEPTH_ATTACHMENT_OPTIMAL),
+        None if desc.keep_depth => depth.store_op(vk::AttachmentStoreOp::STORE),
+        None => depth.store_op(vk::AttachmentStoreOp::DONT_CARE),
+    };
+    let colors = [color];
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D::default().extent(targets.extent))
+        .layer_count(1)
+        .color_attachments(&colors)
+        .depth_attachment(&depth);
+    // SAFETY: recording; the attachments are the targets' or the caller's output, which
+    // outlive the submission.
+    unsafe { r.ctx.device.cmd_begin_rendering(r.cmd, &rendering) };
+    r.viewport(out.viewport);
+    r.bind_sets(&[r.frame_set]);
+    r.draw_items(desc.items);
+    if desc.sky {
+        sky::record(r);
+    }
+    // SAFETY: recording inside the rendering begun above.
+    unsafe { r.ctx.device.cmd_end_rendering(r.cmd) };
+    r.stamp("scene");
+}
