@@ -2,7 +2,10 @@
 // Bloom for emissive shaders, on the HDR picture: a chain of half-size
 // copies, then back up, each level adding the blurred one below (the "dual
 // filter" of M. Bjørge, "Bandwidth-Efficient Rendering", SIGGRAPH 2015:
-// 5 taps down, 8 taps up). The first step down keeps only what is brighter
+// 5 taps down, 8 taps up). The first step goes straight to a quarter of the
+// picture's size: four bilinear taps, each the mean of a 2x2 block, average
+// the 4x4 texels under the pixel (a quarter of the work of a half-size first
+// level, whose detail the blur loses anyway), and keeps only what is brighter
 // than 1 (emission), with a soft knee.
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -33,16 +36,19 @@ void main() {
     vec2 uv = (vec2(px) + 0.5) / vec2(size);
     vec2 h = pc.src_texel;
     vec3 c;
-    if (pc.mode < 2) {
+    if (pc.mode == 0) {
+        c = textureLod(src, uv + vec2(-h.x, -h.y), 0.0).rgb;
+        c += textureLod(src, uv + vec2(h.x, -h.y), 0.0).rgb;
+        c += textureLod(src, uv + vec2(-h.x, h.y), 0.0).rgb;
+        c += textureLod(src, uv + vec2(h.x, h.y), 0.0).rgb;
+        c = bright(c * 0.25);
+    } else if (pc.mode == 1) {
         c = textureLod(src, uv, 0.0).rgb * 4.0;
         c += textureLod(src, uv - h, 0.0).rgb;
         c += textureLod(src, uv + h, 0.0).rgb;
         c += textureLod(src, uv + vec2(h.x, -h.y), 0.0).rgb;
         c += textureLod(src, uv - vec2(h.x, -h.y), 0.0).rgb;
         c /= 8.0;
-        if (pc.mode == 0) {
-            c = bright(c);
-        }
     } else {
         vec3 s = textureLod(src, uv + vec2(-2.0 * h.x, 0.0), 0.0).rgb;
         s += textureLod(src, uv + vec2(-h.x, h.y), 0.0).rgb * 2.0;

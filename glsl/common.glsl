@@ -23,7 +23,9 @@ layout(set = 0, binding = 0) uniform Frame {
                         // and the floor's); w: the floor's height
     vec4 fog;           // x, y: fog start and full distance from the eye; z: exposure; w: bloom
     vec4 time;          // x: shader time in seconds; y: 1 / shadow map size; zw: target size
-    vec4 viewport;      // xy: where the view starts in the target, zw: its size, in pixels
+    vec4 viewport;      // xy: where the scene is drawn in the target, zw: its size, in pixels
+    vec4 output_rect;   // xy: where the view starts in the output, zw: its size (larger than
+                        // viewport's when the viewport lowered its resolution)
 } frame;
 
 // Tileable 3D Perlin noise: r, g, b, a each twice the frequency and half the

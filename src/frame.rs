@@ -129,3 +129,44 @@ impl Settings {
 
 /// Background when the sky is off, and around the view in the window.
 pub const CLEAR: [f32; 4] = [0.02, 0.022, 0.03, 1.0];
+
+/// How much of the full picture one frame draws: what a viewport lowers to
+/// hold its frame rate. [`Fidelity::FULL`] is what `render` draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fidelity {
+    /// The scene's resolution as a fraction of the view's, in (0, 1]:
+    /// below 1 the scene is drawn smaller and the tone map scales it up.
+    pub scale: f32,
+    /// Bloom, where the settings have it.
+    pub bloom: bool,
+    /// Shadows, where the settings have them.
+    pub shadows: bool,
+}
+
+impl Fidelity {
+    pub const FULL: Fidelity = Fidelity {
+        scale: 1.0,
+        bloom: true,
+        shadows: true,
+    };
+
+    /// The size the scene is drawn at for a view of `width` x `height`.
+    pub fn scene_size(&self, width: u32, height: u32) -> (u32, u32) {
+        if self.scale >= 1.0 {
+            return (width, height);
+        }
+        let s = self.scale.max(0.05);
+        let at = |n: u32| ((n as f32 * s).round() as u32).clamp(1, n.max(1));
+        (at(width), at(height))
+    }
+
+    pub fn is_full(&self) -> bool {
+        *self == Fidelity::FULL
+    }
+}
+
+impl Default for Fidelity {
+    fn default() -> Self {
+        Fidelity::FULL
+    }
+}

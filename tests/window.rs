@@ -204,3 +204,57 @@ fn without_a_display_it_points_to_render() {
     assert!(err.contains("inbetween render"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// View > Quality: playing, Adaptive draws smaller (and says so in --stats)
+/// while Full never does; a still window refines to the full picture, so
+/// Adaptive's still screenshot is Full's, pixel for pixel.
+#[test]
+fn adaptive_quality_lowers_while_playing_and_refines_to_full_when_still() {
+    let dir = scratch("quality");
+    let lowered = |o: &Output| -> u64 {
+        let err = assert_ok(o);
+        let line = err
+            .lines()
+            .find(|l| l.contains("of them lowered"))
+            .unwrap_or_else(|| panic!("no lowered count in:\n{err}"));
+        line.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let common = [
+        "--exit-after",
+        "12",
+        "--size",
+        "640x400",
+        "--no-vsync",
+        "--stats",
+    ];
+    let playing = |q: &str| play(&[&common[..], &["--play", "--quality", q]].concat());
+    assert!(lowered(&playing("adaptive")) >= 8);
+    assert_eq!(lowered(&playing("full")), 0);
+    assert_eq!(lowered(&playing("fast")), 12);
+    let still = |q: &str| {
+        let shot = dir.join(format!("{q}.png"));
+        let s = shot.display().to_string();
+        // 20 frames of a still window last well past the quarter second it
+        // takes to settle.
+        let o = play(&[
+            "--exit-after",
+            "20",
+            "--size",
+            "640x400",
+            "--quality",
+            q,
+            "--screenshot",
+            &s,
+        ]);
+        assert_ok(&o);
+        image::open(&shot).unwrap().to_rgba8()
+    };
+    let (adaptive, full) = (still("adaptive"), still("full"));
+    assert_eq!(adaptive.dimensions(), full.dimensions());
+    assert!(
+        adaptive == full,
+        "a still Adaptive view is the full picture"
+    );
+    let fast = still("fast");
+    assert!(fast != full, "Fast stays lowered");
+}

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use glam::Mat4;
 
 use super::history::{History, MergeKey, Snapshot};
+use super::quality::{Policy, Quality};
 use crate::anim::{
     CameraSpec, Document, EditNode, Interpolation, Mesh, Overrides, Pose, RotationCurve, Source,
     Transform, TreeEdit, file,
@@ -140,6 +141,10 @@ pub enum Command {
     SetSpace(Space),
     ToggleMotionPath,
     ToggleOnionSkin,
+    /// View > Quality.
+    SetQuality(Quality),
+    /// The frame rate Adaptive quality holds (at least 1).
+    SetTargetFps(f32),
     ToggleHelp,
     DismissMessage,
     /// A material shader was compiled anew from its edited source and is in
@@ -262,6 +267,8 @@ pub struct View {
     pub space: Space,
     pub motion_path: bool,
     pub onion_skin: bool,
+    /// How the viewport holds its frame rate (View > Quality).
+    pub policy: Policy,
 }
 
 /// Messages, questions and windows over the panel.
@@ -298,6 +305,7 @@ impl Editor {
                 space: Space::default(),
                 motion_path: true,
                 onion_skin: false,
+                policy: Policy::default(),
             },
             history: History::new(doc),
             path,
@@ -442,10 +450,16 @@ impl Editor {
     /// Shader time: frame / fps while capturing (reproducible), else the wall clock.
     pub fn shader_time(&self) -> f32 {
         if self.capture.capturing {
-            self.playback.frame as f32 / self.doc().timeline.fps()
+            self.frame_time()
         } else {
             self.playback.clock as f32
         }
+    }
+
+    /// The current frame's own time, frame / fps: the shader time `render`
+    /// and captures use, and the still viewport's.
+    pub fn frame_time(&self) -> f32 {
+        self.playback.frame as f32 / self.doc().timeline.fps()
     }
 
     /// Where a captured frame goes, when capturing PNG frames.
@@ -726,6 +740,14 @@ impl Editor {
             Command::SetSpace(s) => self.view.space = s,
             Command::ToggleMotionPath => self.view.motion_path = !self.view.motion_path,
             Command::ToggleOnionSkin => self.view.onion_skin = !self.view.onion_skin,
+            Command::SetQuality(q) => self.view.policy.quality = q,
+            Command::SetTargetFps(fps) => {
+                self.view.policy.target_fps = if fps.is_finite() {
+                    fps.clamp(1.0, 240.0)
+                } else {
+                    self.view.policy.target_fps
+                }
+            }
             Command::ToggleHelp => self.prompts.show_help = !self.prompts.show_help,
             Command::DismissMessage => self.prompts.message = None,
             Command::ShaderReloaded {

@@ -6,6 +6,7 @@ pub mod editor;
 pub mod gizmo;
 pub mod history;
 pub mod lost;
+pub mod quality;
 pub mod ui;
 pub mod watch;
 pub mod window;

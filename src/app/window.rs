@@ -17,10 +17,12 @@ use winit::window::{Window, WindowId};
 
 use super::editor::{Command, Editor};
 use super::lost;
-use super::ui::{PanelState, panel};
+use super::quality::{Governor, Picture, Policy};
+use super::ui::{Drawn as PanelDrawn, PanelState, panel};
 use super::watch::ShaderWatch;
 use crate::anim::Document;
 use crate::anim::Interpolation;
+use crate::frame::FrameParams;
 use crate::framer::{Framer, Marks};
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, RenderError, Reports, WindowHandles};
@@ -59,6 +61,8 @@ pub struct PlayOptions {
     pub report: Option<PathBuf>,
     /// Recompile material shaders edited in this folder while running.
     pub watch_shaders: Option<PathBuf>,
+    /// View > Quality and the frame rate Adaptive holds, to start with.
+    pub policy: Policy,
 }
 
 /// What the window measured, for --stats.
@@ -68,6 +72,10 @@ pub struct Stats {
     pub wall: Duration,
     /// CPU time in egui: running the panel and tessellating it.
     pub ui_cpu: Duration,
+    /// Frames drawn lowered (smaller, fewer features) while the view moved.
+    pub lowered: u64,
+    /// GPU time per pass, with --stats.
+    pub pass_times: Option<crate::render::profile::PassTimes>,
 }
 
 struct App {
@@ -94,6 +102,10 @@ struct App {
     viewport: Option<[f32; 4]>,
     watch: Option<ShaderWatch>,
     last_report: Option<String>,
+    /// Chooses each frame's fidelity (View > Quality).
+    governor: Governor,
+    /// The last frame's picture, to tell whether this one moved.
+    picture: Picture,
 }
 
 /// Opens the window and runs until it is closed. Returns the validation
@@ -111,8 +123,11 @@ pub fn run(
     })?;
     let aspect = opts.width as f32 / opts.height.max(1) as f32;
     let framer = Framer::new();
+    let mut editor = Editor::new(doc, path, aspect);
+    editor.apply(Command::SetQuality(opts.policy.quality));
+    editor.apply(Command::SetTargetFps(opts.policy.target_fps));
     let mut app = App {
-        editor: Editor::new(doc, path, aspect),
+        editor,
         panel: PanelState::default(),
         egui: egui::Context::default(),
         egui_state: None,
@@ -131,6 +146,8 @@ pub fn run(
         viewport: None,
         watch: None,
         last_report: None,
+        governor: Governor::new(),
+        picture: Picture::default(),
         opts,
     };
     lost::on_x_connection_lost();
@@ -168,6 +185,10 @@ impl App {
             size.height,
             !self.opts.no_vsync,
         )?;
+        let mut gpu = gpu;
+        if self.opts.stats {
+            gpu.enable_profiling()?;
+        }
         self.reports = Some(gpu.ctx.reports());
         self.egui_state = Some(egui_winit::State::new(
             self.egui.clone(),
@@ -227,6 +248,9 @@ impl App {
             self.error.get_or_insert(e);
         }
         self.textures.clear();
+        if let Some(g) = self.gpu.as_mut() {
+            self.stats.pass_times = g.pass_times();
+        }
         self.gpu = None; // waits for the device, destroys, reports leaks
         self.egui_state = None;
         self.window = None;
@@ -356,7 +380,34 @@ impl App {
             pixels_per_point: ppp,
         };
         let scene = self.framer.params(&camera, aspect, &stage, time, true);
-        let drawn = gpu.draw(&scene, viewport, &ui, want_shot)?;
+        let o = viewport.offset;
+        let rect = [
+            i64::from(o.x),
+            i64::from(o.y),
+            i64::from(viewport.extent.width),
+            i64::from(viewport.extent.height),
+        ];
+        let changed = self.picture.update(&scene, rect);
+        let choice = self.governor.next(ed.view().policy, changed, dt);
+        // A still view shows the frame's own shader time, as `render` does,
+        // so its full picture is drawn once and kept.
+        let scene = if choice.still {
+            FrameParams {
+                time: ed.frame_time(),
+                ..scene
+            }
+        } else {
+            scene
+        };
+        self.panel.drawn = PanelDrawn {
+            lowered: (!choice.fidelity.is_full()).then(|| {
+                choice
+                    .fidelity
+                    .scene_size(viewport.extent.width, viewport.extent.height)
+            }),
+            fps: self.governor.fps(),
+        };
+        let drawn = gpu.draw(&scene, viewport, choice.fidelity, &ui, want_shot)?;
         if drawn.presented {
             self.textures.clear(); // uploaded
         }
@@ -384,6 +435,7 @@ impl App {
 
         if drawn.presented {
             self.stats.frames += 1;
+            self.stats.lowered += u64::from(!choice.fidelity.is_full());
             let started = *self.started.get_or_insert(now);
             self.stats.wall = now - started;
             self.scripted_resize(&window);

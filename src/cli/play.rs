@@ -7,7 +7,25 @@ use clap::Args;
 
 use super::FileArg;
 use super::render::{GpuArgs, Size};
+use crate::app::quality::{DEFAULT_TARGET_FPS, Policy, Quality};
 use crate::app::window::{self, PlayOptions};
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum QualityArg {
+    Adaptive,
+    Full,
+    Fast,
+}
+
+impl From<QualityArg> for Quality {
+    fn from(q: QualityArg) -> Quality {
+        match q {
+            QualityArg::Adaptive => Quality::Adaptive,
+            QualityArg::Full => Quality::Full,
+            QualityArg::Fast => Quality::Fast,
+        }
+    }
+}
 
 #[derive(Args, Debug, Clone)]
 pub struct PlayArgs {
@@ -18,6 +36,15 @@ pub struct PlayArgs {
     /// Window size.
     #[arg(long, value_name = "WxH", default_value = "1280x720")]
     pub size: Size,
+    /// How the viewport holds its frame rate (View > Quality): adaptive
+    /// lowers the resolution while anything moves and draws the full picture
+    /// once still; full always draws the full picture; fast always half
+    /// resolution without bloom or shadows.
+    #[arg(long, value_enum, default_value = "adaptive")]
+    pub quality: QualityArg,
+    /// The frame rate adaptive quality holds.
+    #[arg(long, value_name = "FPS", default_value_t = DEFAULT_TARGET_FPS)]
+    pub target_fps: f32,
     /// Start playing at once.
     #[arg(long, help_heading = "Scripting (tests, measurements)")]
     pub play: bool,
@@ -125,7 +152,14 @@ pub fn run(args: PlayArgs) -> Result<()> {
         stats: args.stats,
         report: args.report.clone(),
         watch_shaders: args.watch_shaders.clone(),
+        policy: Policy {
+            quality: args.quality.into(),
+            target_fps: args.target_fps,
+        },
     };
+    if !(args.target_fps.is_finite() && (1.0..=240.0).contains(&args.target_fps)) {
+        bail!("--target-fps {} is outside 1 .. 240", args.target_fps);
+    }
     let (reports, stats) = window::run(doc, args.file.file.clone(), opts)?;
     if args.stats && stats.frames > 0 {
         let secs = stats.wall.as_secs_f64();
@@ -135,6 +169,14 @@ pub fn run(args: PlayArgs) -> Result<()> {
             (stats.frames - 1) as f64 / secs.max(1e-9), // n frames span n - 1 intervals
             stats.ui_cpu.as_secs_f64() * 1e3 / stats.frames as f64
         );
+        eprintln!(
+            "{} of them lowered (drawn smaller while moving), {} the full picture",
+            stats.lowered,
+            stats.frames - stats.lowered.min(stats.frames)
+        );
+        if let Some(t) = &stats.pass_times {
+            eprint!("{}", t.report());
+        }
     }
     if let Some(r) = reports
         && args.gpu.validate

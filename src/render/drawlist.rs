@@ -90,6 +90,8 @@ pub struct FrameDraws {
     pub scene: Vec<Item>,
     pub volume: Vec<Item>,
     pub instances: Vec<Push>,
+    /// Which of `instances` the shadow pass's batches read.
+    pub shadow_instances: std::ops::Range<usize>,
 }
 
 /// Which draws a pass takes, and how.
@@ -118,6 +120,7 @@ impl FrameDraws {
         self.scene.clear();
         self.volume.clear();
         self.instances.clear();
+        self.shadow_instances = 0..0;
     }
 
     /// The list of one pass over `draws`, appended to the pass's list; its
@@ -136,6 +139,7 @@ impl FrameDraws {
             PassKind::Scene => &mut self.scene,
             PassKind::Volume => &mut self.volume,
         });
+        let first_instance = self.instances.len();
         let mut batcher = Batcher {
             list: &mut list,
             instances: &mut self.instances,
@@ -193,6 +197,9 @@ impl FrameDraws {
             );
         }
         batcher.close();
+        if kind == PassKind::Shadow {
+            self.shadow_instances = first_instance..self.instances.len();
+        }
         *match kind {
             PassKind::Shadow => &mut self.shadow,
             PassKind::Scene => &mut self.scene,
@@ -383,6 +390,17 @@ mod tests {
         assert_eq!(f.shadow.len(), 2, "{:?}", f.shadow);
         assert_eq!(f.shadow[0].source, Source::Instances { first: 0, count: 2 });
         assert!(f.shadow.iter().all(|i| i.pipe == Pipe::Shadow));
+        assert_eq!(f.shadow_instances, 0..2);
+        let mut g = FrameDraws::default();
+        g.add_pass(PassKind::Scene, &draws, &Table, &PassView::ALL, true);
+        g.add_pass(PassKind::Shadow, &draws, &Table, &PassView::ALL, true);
+        assert_eq!(
+            g.shadow_instances,
+            0..2,
+            "fire and clouds do not batch in the scene"
+        );
+        g.add_pass(PassKind::Scene, &draws[..2], &Table, &PassView::ALL, true);
+        assert_eq!(g.shadow_instances, 0..2, "only the shadow pass sets it");
         assert!(f.shadow.iter().all(|i| i.faces == Faces::Both));
     }
 

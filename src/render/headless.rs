@@ -75,6 +75,13 @@ impl Headless {
         r.set_custom_meshes(&self.ctx, custom)
     }
 
+    /// How much of the picture the next frames draw ([`Fidelity::FULL`]
+    /// unless changed here): what the window's viewport lowers, for tests
+    /// and measurements.
+    pub fn set_fidelity(&mut self, fidelity: crate::frame::Fidelity) {
+        self.target.as_mut().expect("built in new").fidelity = fidelity;
+    }
+
     /// Turns on GPU timestamps per pass ([`Renderer::enable_profiling`]).
     pub fn enable_profiling(&mut self) -> Result<()> {
         let r = self.renderer.as_mut().expect("built in new");

@@ -81,8 +81,11 @@ pub struct FrameUniforms {
     pub fog: [f32; 4],
     /// x: shader time in seconds; y: 1 / shadow map size; z, w: target size in pixels.
     pub time: [f32; 4],
-    /// x, y: where the view starts in the target; z, w: its size, in pixels.
+    /// x, y: where the scene is drawn in the target; z, w: its size, in
+    /// pixels (smaller than `output`'s when the viewport lowered it).
     pub viewport: [f32; 4],
+    /// x, y: where the view starts in the output; z, w: its size, in pixels.
+    pub output: [f32; 4],
 }
 
 impl FrameUniforms {
@@ -101,6 +104,7 @@ impl FrameUniforms {
             &self.fog,
             &self.time,
             &self.viewport,
+            &self.output,
         ]
         .concat()
         .iter()
@@ -215,6 +219,7 @@ mod tests {
                 offset_of!(FrameUniforms, fog) as u32,
                 offset_of!(FrameUniforms, time) as u32,
                 offset_of!(FrameUniforms, viewport) as u32,
+                offset_of!(FrameUniforms, output) as u32,
             ]
         );
         let u = FrameUniforms {
@@ -231,6 +236,7 @@ mod tests {
             fog: [0.0; 4],
             time: [0.0; 4],
             viewport: [0.0; 4],
+            output: [0.0; 4],
         };
         assert_eq!(u.bytes().len(), std::mem::size_of::<FrameUniforms>());
     }

@@ -12,7 +12,7 @@ use super::error::{Context as _, Result};
 use super::memory::{Buffer, Image, ImageDesc, begin_commands, copy_to_host, image_barrier};
 use super::renderer::{Output, Renderer};
 use super::targets::SceneTargets;
-use crate::frame::FrameParams;
+use crate::frame::{Fidelity, FrameParams};
 
 /// sRGB, so the shaders write linear colour and the PNGs get sRGB bytes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
@@ -38,6 +38,9 @@ pub struct Offscreen {
     first_uniform: usize,
     /// Pixels turned from BGRA to RGBA, for BGRA formats.
     swizzled: Vec<u8>,
+    /// How much of the picture its frames draw: full unless a test or a
+    /// measurement asks for less (the window's captures are always full).
+    pub fidelity: Fidelity,
 }
 
 /// What an offscreen target is made of.
@@ -72,6 +75,7 @@ impl Offscreen {
             .ctx("creating the offscreen command pool")?;
         ctx.namer.name(pool, "offscreen command pool");
         let mut target = Offscreen {
+            fidelity: Fidelity::FULL,
             extent,
             format: desc.format,
             pool,
@@ -264,7 +268,10 @@ impl Offscreen {
             ),
         );
         let targets = self.targets.as_ref().expect("made in new");
-        let out = Output::full(s.color.view, self.extent);
+        let out = Output {
+            fidelity: self.fidelity,
+            ..Output::full(s.color.view, self.extent)
+        };
         // SAFETY: `make_room` waited for this slot's fence (asserted above: nothing pending),
         // and the uniform slot `slot_index` is used by this slot alone.
         unsafe { renderer.record(ctx, cmd, slot_index, targets, &out, frame) };

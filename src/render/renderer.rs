@@ -34,7 +34,7 @@ use super::pipeline::{
 use super::profile::{PassTimes, Profiler};
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
-use crate::frame::{FrameParams, Settings};
+use crate::frame::{Draw, Fidelity, FrameParams, Light, Settings, Sky};
 use crate::geometry::CustomMesh;
 use crate::material::{Pass, Shader};
 
@@ -45,20 +45,42 @@ pub struct Output {
     pub view: vk::ImageView,
     /// The whole image, all of which is cleared.
     pub extent: vk::Extent2D,
-    /// Where the scene is drawn (the window leaves room for its panels).
+    /// Where the scene is shown (the window leaves room for its panels).
     pub viewport: vk::Rect2D,
+    /// How much of the full picture to draw ([`Fidelity::FULL`] for
+    /// everything `render` draws).
+    pub fidelity: Fidelity,
 }
 
 impl Output {
-    /// Drawing into all of the image.
+    /// Drawing into all of the image, the full picture.
     pub fn full(view: vk::ImageView, extent: vk::Extent2D) -> Self {
         Output {
             view,
             extent,
             viewport: vk::Rect2D::default().extent(extent),
+            fidelity: Fidelity::FULL,
         }
     }
+
+    /// Where in the targets the scene is drawn: the viewport itself at full
+    /// scale; else a smaller rectangle at the targets' origin, which the
+    /// tone map scales up into the viewport.
+    pub fn scene_rect(&self) -> vk::Rect2D {
+        if self.fidelity.scale >= 1.0 {
+            return self.viewport;
+        }
+        let v = self.viewport.extent;
+        let (width, height) = self.fidelity.scene_size(v.width, v.height);
+        vk::Rect2D::default().extent(vk::Extent2D { width, height })
+    }
 }
+
+/// The bloom chain starts at a quarter of the picture's size: the glow
+/// the half-size level added (about a fifth of the whole, measured on the
+/// reel's bloom picture) is made up by this gain, so `bloom_strength` means
+/// what it meant with five levels from half size.
+const BLOOM_GAIN: f32 = 1.25;
 
 /// Shadow map size (square).
 pub const SHADOW_SIZE: u32 = 2048;
@@ -109,6 +131,82 @@ pub struct Renderer {
     /// allocations are reused frame after frame).
     draws: FrameDraws,
     profiler: Option<Profiler>,
+    /// What the last frame showed, when it went through the HDR picture.
+    shown: Option<Shown>,
+    /// What the shadow map holds, once drawn.
+    shadow_holds: Option<ShadowHolds>,
+}
+
+/// What one frame drew into its targets: the same again reuses them.
+#[derive(Debug)]
+struct Shown {
+    view: Mat4,
+    proj: Mat4,
+    eye: Vec3,
+    light: Light,
+    sky: Sky,
+    bounds: (Vec3, Vec3),
+    time: f32,
+    clear: [f32; 4],
+    draws: Vec<Draw>,
+    scene: vk::Rect2D,
+    fidelity: Fidelity,
+    settings: Settings,
+    targets: u64,
+}
+
+impl Shown {
+    fn matches(&self, f: &FrameParams, out: &Output, t: &SceneTargets, s: &Settings) -> bool {
+        self.view == f.view
+            && self.proj == f.proj
+            && self.eye == f.eye
+            && self.light == f.light
+            && self.sky == f.sky
+            && self.bounds == f.bounds
+            && self.time == f.time
+            && self.clear == f.clear
+            && self.scene == out.scene_rect()
+            && self.fidelity == out.fidelity
+            && self.settings == *s
+            && self.targets == t.id
+            && self.draws == f.draws
+    }
+
+    /// Remembers a frame in `slot`, reusing its list of draws.
+    fn remember(
+        slot: &mut Option<Shown>,
+        f: &FrameParams,
+        out: &Output,
+        t: &SceneTargets,
+        s: &Settings,
+    ) {
+        let mut draws = slot.take().map(|old| old.draws).unwrap_or_default();
+        draws.clear();
+        draws.extend_from_slice(f.draws);
+        *slot = Some(Shown {
+            view: f.view,
+            proj: f.proj,
+            eye: f.eye,
+            light: f.light,
+            sky: f.sky,
+            bounds: f.bounds,
+            time: f.time,
+            clear: f.clear,
+            draws,
+            scene: out.scene_rect(),
+            fidelity: out.fidelity,
+            settings: *s,
+            targets: t.id,
+        });
+    }
+}
+
+/// The shadow map's contents: the light's projection and the casters drawn.
+#[derive(Debug, Default)]
+struct ShadowHolds {
+    matrix: Mat4,
+    items: Vec<super::drawlist::Item>,
+    instances: Vec<super::drawlist::Push>,
 }
 
 /// The highest sample count at or below `wanted` that the device renders
@@ -233,6 +331,7 @@ impl Renderer {
                 sky: vk::Pipeline::null(),
                 shadow: vk::Pipeline::null(),
                 tonemap: vk::Pipeline::null(),
+                upscale: vk::Pipeline::null(),
                 bloom: vk::Pipeline::null(),
             },
             shadow_map,
@@ -250,6 +349,8 @@ impl Renderer {
             retired: Vec::new(),
             draws: FrameDraws::default(),
             profiler: None,
+            shown: None,
+            shadow_holds: None,
         };
         match r.finish(ctx, frames_in_flight) {
             Ok(()) => Ok(r),
@@ -337,23 +438,29 @@ impl Renderer {
             additive: false,
             depth_bias: true,
         });
-        recipes.push(Recipe {
-            name: "tone mapping",
-            vertex: shaders::FULLSCREEN_VERT,
-            fragment: Some(shaders::TONEMAP_FRAG),
-            meshes: false,
-            normals: false,
-            pass: PassFormat {
-                color: Some(self.output_format),
-                depth: None,
-                samples: vk::SampleCountFlags::TYPE_1,
-            },
-            depth_test: None,
-            depth_write: false,
-            additive: false,
-            depth_bias: false,
-        });
+        for (name, fragment) in [
+            ("tone mapping", shaders::TONEMAP_FRAG),
+            ("tone mapping, scaled up", shaders::UPSCALE_FRAG),
+        ] {
+            recipes.push(Recipe {
+                name,
+                vertex: shaders::FULLSCREEN_VERT,
+                fragment: Some(fragment),
+                meshes: false,
+                normals: false,
+                pass: PassFormat {
+                    color: Some(self.output_format),
+                    depth: None,
+                    samples: vk::SampleCountFlags::TYPE_1,
+                },
+                depth_test: None,
+                depth_write: false,
+                additive: false,
+                depth_bias: false,
+            });
+        }
         let mut made = graphics_pipelines(ctx, self.layouts.pipeline, &recipes)?;
+        self.pipelines.upscale = made.pop().expect("made");
         self.pipelines.tonemap = made.pop().expect("made");
         self.pipelines.shadow = made.pop().expect("made");
         self.pipelines.sky = made.pop().expect("made");
@@ -567,6 +674,7 @@ impl Renderer {
         }
         let meshes = Meshes::new(ctx, custom)?;
         let old = std::mem::replace(&mut self.meshes, meshes);
+        self.forget_pictures();
         self.retire(ctx, Garbage::Meshes(Box::new(old)));
         Ok(())
     }
@@ -585,8 +693,16 @@ impl Renderer {
         let recipe = self.material_recipe(shader, &name, fragment);
         let pipeline = graphics_pipeline(ctx, self.layouts.pipeline, &recipe)?;
         let old = std::mem::replace(&mut self.pipelines.materials[shader as usize], pipeline);
+        self.forget_pictures();
         self.retire(ctx, Garbage::Pipeline(old));
         Ok(())
+    }
+
+    /// The shadow map and the last picture were drawn with meshes or
+    /// shaders that changed: the next frame draws them anew.
+    fn forget_pictures(&mut self) {
+        self.shown = None;
+        self.shadow_holds = None;
     }
 
     /// Queues `garbage` until the frames in flight now have finished (or
@@ -640,8 +756,7 @@ impl Renderer {
         out: &Output,
     ) -> (FrameUniforms, Option<Mat4>) {
         let shadow = self
-            .settings
-            .shadows
+            .shadows_on(out)
             .then(|| shadow_matrix(frame.light.position, frame.bounds))
             .flatten();
         let (lo, hi) = frame.bounds;
@@ -654,13 +769,14 @@ impl Renderer {
             to_center + radius * 0.6,
             to_center + radius * 3.0,
             self.settings.exposure,
-            if self.settings.bloom {
-                self.settings.bloom_strength
+            if self.bloom_on(out) {
+                self.settings.bloom_strength * BLOOM_GAIN
             } else {
                 0.0
             },
         ];
-        let v = out.viewport;
+        let v = out.scene_rect();
+        let o = out.viewport;
         let u = FrameUniforms {
             view: frame.view.to_cols_array(),
             proj: frame.proj.to_cols_array(),
@@ -706,6 +822,12 @@ impl Renderer {
                 v.extent.width as f32,
                 v.extent.height as f32,
             ],
+            output: [
+                o.offset.x as f32,
+                o.offset.y as f32,
+                o.extent.width as f32,
+                o.extent.height as f32,
+            ],
         };
         (u, shadow)
     }
@@ -730,19 +852,62 @@ impl Renderer {
         self.serial += 1;
         self.recorded[slot] = self.serial;
         self.collect(ctx);
+        // Only the tone map scales a smaller scene up: without HDR the scene
+        // goes straight into the output, at its full size.
+        let out = &Output {
+            fidelity: Fidelity {
+                scale: if self.settings.hdr {
+                    out.fidelity.scale
+                } else {
+                    1.0
+                },
+                ..out.fidelity
+            },
+            ..*out
+        };
         let (uniforms, shadow) = self.uniforms(frame, targets, out);
         self.slots[slot]
             .uniforms
             .mapped_mut()
             .copy_from_slice(&uniforms.bytes());
-        self.build_draws(frame, out, shadow);
-        // The batched draws read their instances when the frame runs, after
-        // this copy (host writes before the submission are visible to it).
-        let bytes = self.draws.instances.as_flattened();
-        self.slots[slot].instances.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
         if let Some(p) = &self.profiler {
             p.begin(ctx, cmd, slot);
         }
+        // The same picture as the last frame drawn into these targets: its
+        // HDR picture (and bloom) are still there; only the tone map runs.
+        let again = self.settings.hdr
+            && self
+                .shown
+                .as_ref()
+                .is_some_and(|s| s.matches(frame, out, targets, &self.settings));
+        if !again {
+            self.build_draws(frame, out, shadow);
+            // The batched draws read their instances when the frame runs,
+            // after this copy (host writes before the submission are
+            // visible to it).
+            let bytes = self.draws.instances.as_flattened();
+            self.slots[slot].instances.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
+        }
+        // The shadow map holds what these casters cast from this light.
+        let redraw_shadow = !again
+            && shadow.is_some_and(|m| {
+                let k = &mut self.shadow_holds;
+                let same = k.as_ref().is_some_and(|k| {
+                    k.matrix == m
+                        && k.items == self.draws.shadow
+                        && k.instances == self.draws.instances[self.draws.shadow_instances.clone()]
+                });
+                if !same {
+                    let held = k.get_or_insert_with(ShadowHolds::default);
+                    held.matrix = m;
+                    held.items.clone_from(&self.draws.shadow);
+                    held.instances.clear();
+                    held.instances.extend_from_slice(
+                        &self.draws.instances[self.draws.shadow_instances.clone()],
+                    );
+                }
+                !same
+            });
         let rec = Recorder {
             ctx,
             cmd,
@@ -753,32 +918,53 @@ impl Renderer {
             profiler: self.profiler.as_ref(),
         };
         let draws = &self.draws;
-        if shadow.is_some() {
+        let scene_rect = out.scene_rect();
+        if redraw_shadow {
             passes::shadow::record(&rec, &self.shadow_map, &draws.shadow);
         }
-        let scene = passes::scene::SceneDesc {
-            clear: frame.clear,
-            sky: self.settings.sky,
-            keep_depth: !draws.volume.is_empty(),
-            items: &draws.scene,
-        };
-        passes::scene::record(&rec, targets, out, &scene);
-        if !draws.volume.is_empty() {
-            passes::volume::record(&rec, targets, out, &draws.volume);
-        }
-        if self.settings.hdr {
-            if self.settings.bloom {
+        if !again {
+            let scene = passes::scene::SceneDesc {
+                clear: frame.clear,
+                sky: self.settings.sky,
+                keep_depth: !draws.volume.is_empty(),
+                items: &draws.scene,
+                rect: scene_rect,
+            };
+            passes::scene::record(&rec, targets, out, &scene);
+            if !draws.volume.is_empty() {
+                passes::volume::record(&rec, targets, out, scene_rect, &draws.volume);
+            }
+            if self.bloom_on(out) {
                 passes::bloom::record(&rec, targets);
             }
+        }
+        if self.settings.hdr {
             passes::tonemap::record(&rec, targets, out);
         }
+        if !self.settings.hdr {
+            self.shown = None;
+        } else if !again {
+            Shown::remember(&mut self.shown, frame, out, targets, &self.settings);
+        }
+    }
+
+    /// Whether this frame casts shadows: the settings have them and the
+    /// output's fidelity keeps them.
+    fn shadows_on(&self, out: &Output) -> bool {
+        self.settings.shadows && out.fidelity.shadows
+    }
+
+    /// Whether this frame blooms: the settings have it and the fidelity
+    /// keeps it, at full scale (the chain reads the whole picture).
+    fn bloom_on(&self, out: &Output) -> bool {
+        self.settings.bloom && out.fidelity.bloom && out.fidelity.scale >= 1.0
     }
 
     /// The frame's draw list: the shadow casters seen by the light (when
     /// there is a shadow map), the scene's and the volumes' seen by the camera.
     fn build_draws(&mut self, frame: &FrameParams, out: &Output, shadow: Option<Mat4>) {
         let s = self.settings;
-        let v = out.viewport.extent;
+        let v = out.scene_rect().extent;
         let camera = PassView {
             frustum: s.cull.then(|| Frustum::new(frame.proj * frame.view)),
             lod: s

@@ -11,16 +11,20 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
-use super::memory::{Image, ImageDesc};
+use super::memory::{Image, ImageDesc, Use};
 use super::pipeline::Layouts;
 
 /// The scene pass's colour format when rendering HDR.
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
-/// Halvings in the bloom chain (half size first).
-pub const BLOOM_LEVELS: u32 = 5;
+/// Levels of the bloom chain, the first at a quarter of the picture's size
+/// (each level half the one before: at 1280x720, 320x180 down to 40x22).
+pub const BLOOM_LEVELS: u32 = 4;
 
 pub struct SceneTargets {
+    /// Tells these targets from any others made before or after (handles
+    /// of destroyed images may come back).
+    pub id: u64,
     pub extent: vk::Extent2D,
     pub samples: vk::SampleCountFlags,
     /// The scene pass draws here when multisampled (HDR format, or the
@@ -70,9 +74,9 @@ impl SceneTargets {
             width: 1,
             height: 1,
         };
-        let half = vk::Extent2D {
-            width: (d.extent.width / 2).max(1),
-            height: (d.extent.height / 2).max(1),
+        let quarter = vk::Extent2D {
+            width: (d.extent.width / 4).max(1),
+            height: (d.extent.height / 4).max(1),
         };
         let names = ["msaa colour", "depth", "resolved depth", "hdr", "bloom"]
             .map(|what| format!("{name} {what}"));
@@ -119,12 +123,12 @@ impl SceneTargets {
             ImageDesc::d2(
                 &names[4],
                 HDR_FORMAT,
-                if d.bloom { half } else { one },
+                if d.bloom { quarter } else { one },
                 U::STORAGE | U::SAMPLED | U::TRANSFER_DST,
                 color,
             )
             .mips(if d.bloom {
-                BLOOM_LEVELS.min(half.width.max(half.height).ilog2() + 1)
+                BLOOM_LEVELS.min(quarter.width.max(quarter.height).ilog2() + 1)
             } else {
                 1
             }),
@@ -147,7 +151,9 @@ impl SceneTargets {
         let depth = next();
         let resolved = multi.then(&mut next);
         let (hdr, bloom) = (next(), next());
+        static MADE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         let mut t = SceneTargets {
+            id: MADE.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             extent: d.extent,
             samples: d.samples,
             msaa_color: msaa,
@@ -163,7 +169,7 @@ impl SceneTargets {
         };
         match t
             .describe(ctx, layouts, samplers, name)
-            .and_then(|_| t.clear_stand_ins(ctx))
+            .and_then(|_| t.clear_unwritten(ctx))
         {
             Ok(()) => Ok(t),
             Err(e) => {
@@ -314,22 +320,30 @@ impl SceneTargets {
         Ok(())
     }
 
-    /// The 1x1 stand-ins for a missing HDR picture or bloom chain are read
-    /// by set 1 as they are: black, in SHADER_READ_ONLY.
-    fn clear_stand_ins(&self, ctx: &Context) -> Result<()> {
+    /// Images set 1 may be read from before any pass wrote them start
+    /// black in the layout set 1 names: the 1x1 stand-ins for a missing HDR
+    /// picture or bloom chain (SHADER_READ_ONLY), and the bloom chain itself
+    /// (GENERAL), which the tone map reads, at strength 0, in frames that
+    /// do not draw it.
+    fn clear_unwritten(&self, ctx: &Context) -> Result<()> {
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let stand_ins: Vec<&Image> = [
-            (!self.has_hdr).then_some(&self.hdr),
-            (!self.has_bloom).then_some(&self.bloom),
+        let read = |layout| (P::FRAGMENT_SHADER, A::SHADER_READ, layout);
+        let images: Vec<(&Image, Use)> = [
+            (!self.has_hdr).then_some((&self.hdr, read(L::SHADER_READ_ONLY_OPTIMAL))),
+            Some((
+                &self.bloom,
+                read(if self.has_bloom {
+                    L::GENERAL
+                } else {
+                    L::SHADER_READ_ONLY_OPTIMAL
+                }),
+            )),
         ]
         .into_iter()
         .flatten()
         .collect();
-        if stand_ins.is_empty() {
-            return Ok(());
-        }
-        ctx.submit_once("clearing stand-in images", |cmd| {
-            for image in &stand_ins {
+        ctx.submit_once("clearing images read before they are drawn", |cmd| {
+            for (image, then) in &images {
                 image.transition(
                     ctx,
                     cmd,
@@ -346,15 +360,7 @@ impl SceneTargets {
                         &range,
                     )
                 };
-                image.transition(
-                    ctx,
-                    cmd,
-                    (
-                        P::FRAGMENT_SHADER,
-                        A::SHADER_READ,
-                        L::SHADER_READ_ONLY_OPTIMAL,
-                    ),
-                );
+                image.transition(ctx, cmd, *then);
             }
         })
     }

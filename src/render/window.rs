@@ -16,7 +16,7 @@ use super::offscreen::{Offscreen, OffscreenDesc};
 use super::renderer::{Output, Renderer};
 use super::swapchain::{Swapchain, pick_format};
 use super::targets::SceneTargets;
-use crate::frame::{FrameParams, Settings};
+use crate::frame::{Fidelity, FrameParams, Settings};
 
 /// Frames the window keeps in flight.
 pub const WINDOW_FRAMES: usize = 2;
@@ -208,10 +208,13 @@ impl WindowRenderer {
     /// Draws one frame: the scene into `viewport` (pixels), the UI over the
     /// whole window, and presents it. Recreates the swapchain when it is out
     /// of date or the window was resized; does nothing while minimised.
+    /// Draws `scene` into `viewport` of the next swapchain image at
+    /// `fidelity`, then the UI over it.
     pub fn draw(
         &mut self,
         scene: &FrameParams,
         viewport: vk::Rect2D,
+        fidelity: Fidelity,
         ui: &UiFrame,
         screenshot: bool,
     ) -> Result<Drawn> {
@@ -278,6 +281,7 @@ impl WindowRenderer {
             view,
             extent,
             viewport: clamp_rect(viewport, extent),
+            fidelity,
         };
         let targets = self.targets.as_ref().expect("made with the swapchain");
         let renderer = self.renderer.as_mut().expect("built");
@@ -386,6 +390,19 @@ impl WindowRenderer {
             presented: true,
             screenshot,
         })
+    }
+
+    /// Turns on GPU timestamps per pass ([`Renderer::enable_profiling`]).
+    pub fn enable_profiling(&mut self) -> Result<()> {
+        let r = self.renderer.as_mut().expect("built");
+        r.enable_profiling(&self.ctx)
+    }
+
+    /// GPU time per pass of the frames finished so far (waits for the
+    /// device), when profiling.
+    pub fn pass_times(&mut self) -> Option<crate::render::profile::PassTimes> {
+        let _ = self.ctx.wait_idle();
+        self.renderer.as_ref()?.pass_times(&self.ctx)
     }
 
     /// Uploads the scene's own meshes (see [`Renderer::set_custom_meshes`]).

@@ -16,6 +16,7 @@ use egui::{Color32, Key, Modifiers, Rect};
 use egui_file_dialog::{DialogState, FileDialog};
 
 use super::editor::{Answer, Command, Edit, Editor, Pending, Space, Tool};
+use super::quality::Quality;
 
 /// What a file dialog was opened for.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,6 +37,17 @@ pub struct PanelState {
     strip: timeline::StripState,
     view: viewport::ViewportState,
     styled: bool,
+    /// What the window's viewport drew last (set by the window before each
+    /// frame's panel): shown on the status line while it is lowered.
+    pub drawn: Drawn,
+}
+
+/// What the viewport drew: its frame rate, and the scene's internal size
+/// when Adaptive or Fast lowered it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drawn {
+    pub lowered: Option<(u32, u32)>,
+    pub fps: Option<f64>,
 }
 
 impl Default for PanelState {
@@ -59,6 +71,7 @@ impl Default for PanelState {
             strip: Default::default(),
             view: Default::default(),
             styled: false,
+            drawn: Drawn::default(),
         }
     }
 }
@@ -121,7 +134,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
     egui::Panel::bottom("status")
         .exact_size(24.0)
         .frame(egui::Frame::side_top_panel(&ctx.global_style()).fill(Color32::from_gray(22)))
-        .show(root, |ui| status(ui, editor));
+        .show(root, |ui| status(ui, editor, &st.drawn));
     egui::Panel::bottom("timeline")
         .resizable(false)
         .show(root, |ui| {
@@ -347,6 +360,32 @@ fn menus(
         if ui.checkbox(&mut onion, "Onion skin  (O)").changed() {
             out.push(Command::ToggleOnionSkin);
         }
+        ui.menu_button("Quality", |ui| {
+            let policy = editor.view().policy;
+            for q in Quality::ALL {
+                if ui
+                    .radio(policy.quality == q, q.name())
+                    .on_hover_text(q.help())
+                    .clicked()
+                {
+                    out.push(Command::SetQuality(q));
+                }
+            }
+            ui.separator();
+            let mut fps = policy.target_fps;
+            let field = ui
+                .add_enabled(
+                    policy.quality == Quality::Adaptive,
+                    egui::DragValue::new(&mut fps)
+                        .range(1.0..=240.0)
+                        .speed(1.0)
+                        .suffix(" frames/s"),
+                )
+                .on_hover_text("The frame rate Adaptive holds while anything moves");
+            if field.changed() {
+                out.push(Command::SetTargetFps(fps));
+            }
+        });
         if ui.button("Keyboard shortcuts  (H)").clicked() {
             out.push(Command::ToggleHelp);
         }
@@ -363,21 +402,42 @@ fn menus(
     ));
 }
 
-/// The status line: the last message, readable on a backdrop of its own.
-fn status(ui: &mut egui::Ui, editor: &Editor) {
-    ui.horizontal_centered(|ui| match &editor.prompts().message {
-        Some(m) => {
-            let color = if m.error {
-                Color32::from_rgb(255, 120, 110)
-            } else {
-                Color32::from_gray(225)
-            };
-            ui.colored_label(color, &m.text);
+/// The status line: the last message, readable on a backdrop of its own;
+/// on the right, the viewport's internal size and frame rate while it is
+/// lowered.
+fn status(ui: &mut egui::Ui, editor: &Editor, drawn: &Drawn) {
+    // One row whatever it holds: the view's size must not change with the
+    // note (a still view would lower itself again).
+    ui.horizontal_centered(|ui| {
+        match &editor.prompts().message {
+            Some(m) => {
+                let color = if m.error {
+                    Color32::from_rgb(255, 120, 110)
+                } else {
+                    Color32::from_gray(225)
+                };
+                ui.colored_label(color, &m.text);
+            }
+            None => {
+                ui.weak("Click a mesh to select it; H lists the shortcuts.");
+            }
         }
-        None => {
-            ui.weak("Click a mesh to select it; H lists the shortcuts.");
+        if let Some(note) = lowered_note(drawn) {
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                ui.weak(note)
+                    .on_hover_text("View > Quality: the picture is drawn smaller while it moves");
+            });
         }
     });
+}
+
+/// "640x360 · 31 fps" while the viewport is lowered.
+fn lowered_note(drawn: &Drawn) -> Option<String> {
+    let (w, h) = drawn.lowered?;
+    Some(match drawn.fps {
+        Some(fps) => format!("{w}x{h} · {fps:.0} fps"),
+        None => format!("{w}x{h}"),
+    })
 }
 
 /// A glTF export's path: .glb unless it says .gltf or .glb.

@@ -28,15 +28,20 @@ pub struct Pipelines {
     pub sky: vk::Pipeline,
     pub shadow: vk::Pipeline,
     pub tonemap: vk::Pipeline,
+    /// The tone map of a scene drawn smaller than the view.
+    pub upscale: vk::Pipeline,
     pub bloom: vk::Pipeline,
 }
 
 impl Pipelines {
     pub fn all(&self) -> impl Iterator<Item = vk::Pipeline> + '_ {
-        self.materials
-            .iter()
-            .copied()
-            .chain([self.sky, self.shadow, self.tonemap, self.bloom])
+        self.materials.iter().copied().chain([
+            self.sky,
+            self.shadow,
+            self.tonemap,
+            self.upscale,
+            self.bloom,
+        ])
     }
 
     pub fn get(&self, pipe: Pipe) -> vk::Pipeline {

@@ -51,6 +51,8 @@ pub struct SceneDesc<'a> {
     /// A pass after this one samples the depth.
     pub keep_depth: bool,
     pub items: &'a [Item],
+    /// Where in the targets the scene is drawn ([`Output::scene_rect`]).
+    pub rect: vk::Rect2D,
 }
 
 /// Records the scene pass into `targets` (and `out`, without HDR).
@@ -111,15 +113,23 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDe
         None => depth.store_op(vk::AttachmentStoreOp::DONT_CARE),
     };
     let colors = [color];
+    // A scene drawn at the view's size clears all of the targets (bloom
+    // reads around the view); one drawn smaller touches only its rectangle,
+    // which is all the passes after it read.
+    let area = if desc.rect == out.viewport {
+        vk::Rect2D::default().extent(targets.extent)
+    } else {
+        desc.rect
+    };
     let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D::default().extent(targets.extent))
+        .render_area(area)
         .layer_count(1)
         .color_attachments(&colors)
         .depth_attachment(&depth);
     // SAFETY: recording; the attachments are the targets' or the caller's output, which
     // outlive the submission.
     unsafe { r.ctx.device.cmd_begin_rendering(r.cmd, &rendering) };
-    r.viewport(out.viewport);
+    r.viewport(desc.rect);
     r.bind_sets(&[r.frame_set]);
     r.draw_items(desc.items);
     if desc.sky {

@@ -10,7 +10,9 @@ use crate::render::targets::SceneTargets;
 
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 
-/// Records the tone map into `out` (which it clears around the viewport).
+/// Records the tone map into `out` (which it clears around the viewport),
+/// scaling the scene up when it was drawn smaller. The bloom chain is read
+/// (times this frame's strength, which may be 0) at the view's size.
 pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output) {
     targets.hdr.transition(
         r.ctx,
@@ -44,7 +46,12 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output) {
     unsafe { r.ctx.device.cmd_begin_rendering(r.cmd, &rendering) };
     r.viewport(out.viewport);
     r.bind_sets(&[r.frame_set, targets.set]);
-    r.fullscreen(r.pipelines.tonemap);
+    let scaled = out.scene_rect() != out.viewport;
+    r.fullscreen(if scaled {
+        r.pipelines.upscale
+    } else {
+        r.pipelines.tonemap
+    });
     // SAFETY: recording inside the rendering begun above.
     unsafe { r.ctx.device.cmd_end_rendering(r.cmd) };
     r.stamp("tone map");

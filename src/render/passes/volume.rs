@@ -12,8 +12,15 @@ use crate::render::targets::SceneTargets;
 
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 
-/// Records the volumes onto the scene pass's picture.
-pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, items: &[Item]) {
+/// Records the volumes onto the scene pass's picture, in `rect` of the
+/// targets (where the scene was drawn).
+pub fn record(
+    r: &Recorder,
+    targets: &SceneTargets,
+    out: &Output,
+    rect: vk::Rect2D,
+    items: &[Item],
+) {
     targets.sampled_depth().transition(
         r.ctx,
         r.cmd,
@@ -46,13 +53,13 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, items: &[Item]
         .load_op(vk::AttachmentLoadOp::LOAD)
         .store_op(vk::AttachmentStoreOp::STORE)];
     let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D::default().extent(targets.extent))
+        .render_area(rect)
         .layer_count(1)
         .color_attachments(&colors);
     // SAFETY: recording; the attachment view is the targets' or the output's, both outliving
     // the submission.
     unsafe { r.ctx.device.cmd_begin_rendering(r.cmd, &rendering) };
-    r.viewport(out.viewport);
+    r.viewport(rect);
     r.bind_sets(&[r.frame_set, targets.set]);
     r.draw_items(items);
     // SAFETY: recording inside the rendering begun above.

@@ -1,0 +1,423 @@
+//! How the window holds its frame rate: a viewport's policy over the one
+//! renderer. While the picture changes (playback, the camera, a drag, an
+//! edit) the window draws at a lower internal resolution, scaled up, and
+//! without bloom, choosing the resolution from the frame times it measures
+//! so the frame rate holds its target; once the picture has been still for
+//! a moment it draws the full picture (what `render` draws of that frame)
+//! and keeps it, at the cost of a tone map per frame, until something moves.
+//!
+//! Pure logic on numbers: no window, no Vulkan; unit-tested below.
+
+use glam::{Mat4, Vec3};
+
+use crate::frame::{Draw, Fidelity, FrameParams, Light, Sky};
+
+/// View > Quality.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Quality {
+    /// Lowered while the picture moves, to hold the target frame rate; the
+    /// full picture once it is still.
+    #[default]
+    Adaptive,
+    /// Always the full picture, whatever it costs.
+    Full,
+    /// Always lowered: half resolution, no bloom, no shadows.
+    Fast,
+}
+
+impl Quality {
+    pub const ALL: [Quality; 3] = [Quality::Adaptive, Quality::Full, Quality::Fast];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Quality::Adaptive => "Adaptive",
+            Quality::Full => "Full",
+            Quality::Fast => "Fast",
+        }
+    }
+
+    pub fn help(self) -> &'static str {
+        match self {
+            Quality::Adaptive => {
+                "Lower resolution while anything moves, to hold the target frame rate; \
+                 the full picture once it is still"
+            }
+            Quality::Full => "Always the full picture, as `render` draws it, however slow",
+            Quality::Fast => "Always half resolution, without bloom or shadows",
+        }
+    }
+}
+
+/// The frame rate Adaptive holds by default.
+pub const DEFAULT_TARGET_FPS: f32 = 30.0;
+/// How long the picture must stay unchanged to count as still, in seconds.
+pub const SETTLE_S: f64 = 0.25;
+/// The lowest scale Adaptive goes to (a sixteenth of the pixels).
+pub const MIN_SCALE: f32 = 0.25;
+/// Fast's scale.
+pub const FAST_SCALE: f32 = 0.5;
+
+/// What the governor chose for one frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Choice {
+    pub fidelity: Fidelity,
+    /// The picture counts as still: shaders show the frame's own time (as
+    /// `render` does), so the full picture drawn once is kept.
+    pub still: bool,
+}
+
+/// What the user asked of the viewport (View > Quality; `play --quality`,
+/// `--target-fps`): the editor's session state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Policy {
+    pub quality: Quality,
+    /// Frames per second Adaptive holds.
+    pub target_fps: f32,
+}
+
+impl Default for Policy {
+    fn default() -> Self {
+        Policy {
+            quality: Quality::default(),
+            target_fps: DEFAULT_TARGET_FPS,
+        }
+    }
+}
+
+/// Chooses each frame's fidelity from what changed and how long frames take.
+#[derive(Clone, Debug)]
+pub struct Governor {
+    /// The scale of lowered frames, adjusted to the frame times measured.
+    scale: f32,
+    /// Seconds since the picture last changed.
+    unchanged_s: f64,
+    /// Smoothed seconds per lowered frame; None until one is measured.
+    lowered_s: Option<f64>,
+    /// Smoothed seconds per frame of any kind, for the status line.
+    frame_s: Option<f64>,
+    last: Option<Choice>,
+}
+
+impl Default for Governor {
+    fn default() -> Self {
+        Governor::new()
+    }
+}
+
+impl Governor {
+    pub fn new() -> Governor {
+        Governor {
+            scale: 0.5,
+            unchanged_s: SETTLE_S, // a new window starts still: the full picture
+            lowered_s: None,
+            frame_s: None,
+            last: None,
+        }
+    }
+
+    /// The choice for the next frame. `changed`: its picture differs from
+    /// the last frame's in anything but the shader clock; `dt`: seconds
+    /// since the last frame (how long that frame took, as the user saw it).
+    pub fn next(&mut self, policy: Policy, changed: bool, dt: f64) -> Choice {
+        let dt = dt.clamp(0.0, 1.0);
+        let target = policy.target_fps.max(1.0);
+        if let Some(last) = self.last {
+            self.frame_s = Some(smooth(self.frame_s, dt));
+            if policy.quality == Quality::Adaptive && !last.still && !last.fidelity.is_full() {
+                self.learn(last.fidelity.scale, dt, target);
+            }
+        }
+        if changed {
+            self.unchanged_s = 0.0;
+        } else {
+            self.unchanged_s += dt;
+        }
+        let still = !changed && self.unchanged_s >= SETTLE_S;
+        let fidelity = match policy.quality {
+            Quality::Full => Fidelity::FULL,
+            Quality::Fast => Fidelity {
+                scale: FAST_SCALE,
+                bloom: false,
+                shadows: false,
+            },
+            Quality::Adaptive if still => Fidelity::FULL,
+            Quality::Adaptive => Fidelity {
+                scale: self.scale,
+                bloom: false,
+                // Shadows go last, when even the least resolution is too slow.
+                shadows: !(self.scale <= MIN_SCALE && self.over_budget(target)),
+            },
+        };
+        let choice = Choice { fidelity, still };
+        self.last = Some(choice);
+        choice
+    }
+
+    /// A lowered frame at `scale` took `dt`: move the scale toward the one
+    /// that fits the budget. The cost of the scene goes with its pixels,
+    /// scale squared; the step is damped so the scale settles.
+    fn learn(&mut self, scale: f32, dt: f64, target_fps: f32) {
+        let s = smooth(self.lowered_s, dt);
+        self.lowered_s = Some(s);
+        let budget = 1.0 / f64::from(target_fps);
+        let fit = f64::from(scale) * (budget / s.max(1e-4)).sqrt();
+        let damped = f64::from(self.scale) + (fit - f64::from(self.scale)) * 0.25;
+        self.scale = (damped as f32).clamp(MIN_SCALE, 1.0);
+    }
+
+    fn over_budget(&self, target_fps: f32) -> bool {
+        self.lowered_s
+            .is_some_and(|s| s > 1.05 / f64::from(target_fps))
+    }
+
+    /// The scale lowered frames are drawn at now.
+    pub fn scale(&self) -> f32 {
+        self.scale
+    }
+
+    /// Smoothed frames per second over recent frames (None before two).
+    pub fn fps(&self) -> Option<f64> {
+        self.frame_s.map(|s| 1.0 / s.max(1e-6))
+    }
+
+    /// The last choice.
+    pub fn last(&self) -> Option<Choice> {
+        self.last
+    }
+}
+
+/// The last frame's picture but for its shader clock: what tells a frame
+/// that changed from one that did not.
+#[derive(Debug, Default)]
+pub struct Picture {
+    view: Option<View>,
+    draws: Vec<Draw>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct View {
+    view: Mat4,
+    proj: Mat4,
+    eye: Vec3,
+    light: Light,
+    sky: Sky,
+    bounds: (Vec3, Vec3),
+    clear: [f32; 4],
+    /// Where in the window, in pixels: x, y, width, height.
+    rect: [i64; 4],
+}
+
+impl Picture {
+    /// Remembers `frame` shown in `rect` (x, y, width, height in pixels);
+    /// whether it differs from the last one remembered (a first one does).
+    pub fn update(&mut self, frame: &FrameParams, rect: [i64; 4]) -> bool {
+        let view = View {
+            view: frame.view,
+            proj: frame.proj,
+            eye: frame.eye,
+            light: frame.light,
+            sky: frame.sky,
+            bounds: frame.bounds,
+            clear: frame.clear,
+            rect,
+        };
+        let same = self.view == Some(view) && self.draws == frame.draws;
+        if !same {
+            self.view = Some(view);
+            self.draws.clear();
+            self.draws.extend_from_slice(frame.draws);
+        }
+        !same
+    }
+}
+
+/// An exponential moving average that starts at its first value.
+fn smooth(avg: Option<f64>, x: f64) -> f64 {
+    match avg {
+        Some(a) => a + (x - a) * 0.2,
+        None => x,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Runs `frames` frames whose time follows `cost(choice)`.
+    fn policy(quality: Quality) -> Policy {
+        Policy {
+            quality,
+            target_fps: 30.0,
+        }
+    }
+
+    fn run(
+        g: &mut Governor,
+        quality: Quality,
+        frames: usize,
+        changed: bool,
+        cost: impl Fn(&Choice) -> f64,
+    ) -> Choice {
+        let mut c = g.next(policy(quality), changed, 0.0);
+        for _ in 1..frames {
+            let dt = cost(&c);
+            c = g.next(policy(quality), changed, dt);
+        }
+        c
+    }
+
+    /// A machine where the full picture costs 300 ms and a lowered frame 10
+    /// ms plus 200 ms times its share of the pixels.
+    fn slow(c: &Choice) -> f64 {
+        if c.fidelity.is_full() {
+            0.3
+        } else {
+            0.01 + 0.2 * f64::from(c.fidelity.scale).powi(2)
+        }
+    }
+
+    #[test]
+    fn adaptive_lowers_the_scale_until_the_target_holds() {
+        let mut g = Governor::new();
+        let c = run(&mut g, Quality::Adaptive, 200, true, slow);
+        assert!(!c.still);
+        assert!(!c.fidelity.bloom);
+        // 0.01 + 0.2 s^2 = 1/30 at s = 0.342
+        assert!((c.fidelity.scale - 0.342).abs() < 0.03, "{c:?}");
+        assert!(c.fidelity.shadows);
+        let fps = g.fps().unwrap();
+        assert!((fps - 30.0).abs() < 2.0, "{fps}");
+    }
+
+    #[test]
+    fn a_fast_machine_goes_up_to_full_resolution_while_moving() {
+        let mut g = Governor::new();
+        let c = run(&mut g, Quality::Adaptive, 200, true, |c| {
+            0.005 + 0.01 * f64::from(c.fidelity.scale)
+        });
+        assert_eq!(c.fidelity.scale, 1.0);
+        assert!(!c.fidelity.bloom, "moving frames drop bloom");
+    }
+
+    #[test]
+    fn when_even_the_least_scale_is_too_slow_shadows_go_too() {
+        let mut g = Governor::new();
+        let c = run(&mut g, Quality::Adaptive, 300, true, |_| 0.1);
+        assert_eq!(c.fidelity.scale, MIN_SCALE);
+        assert!(!c.fidelity.shadows);
+    }
+
+    #[test]
+    fn still_pictures_refine_to_the_full_one_after_settling() {
+        let mut g = Governor::new();
+        run(&mut g, Quality::Adaptive, 50, true, slow);
+        // Frames of 40 ms: still after 0.25 s, i.e. on the 7th unchanged frame.
+        let mut seen = Vec::new();
+        for _ in 0..8 {
+            seen.push(g.next(policy(Quality::Adaptive), false, 0.04).still);
+        }
+        assert_eq!(seen, [false, false, false, false, false, false, true, true]);
+        assert!(g.last().unwrap().fidelity.is_full());
+        // Any change lowers it again at once.
+        let c = g.next(policy(Quality::Adaptive), true, 0.3);
+        assert!(!c.still && c.fidelity.scale < 1.0);
+    }
+
+    #[test]
+    fn a_new_window_starts_with_the_full_picture() {
+        let mut g = Governor::default();
+        assert!(g.next(Policy::default(), false, 0.0).still);
+        assert_eq!(Policy::default().quality, Quality::Adaptive);
+        assert_eq!(Policy::default().target_fps, DEFAULT_TARGET_FPS);
+        assert_eq!(g.fps(), None);
+        g.next(Policy::default(), false, 0.05);
+        assert!((g.fps().unwrap() - 20.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn full_and_fast_ignore_motion_and_time() {
+        for changed in [true, false] {
+            let mut full = Governor::new();
+            let c = run(&mut full, Quality::Full, 20, changed, slow);
+            assert!(c.fidelity.is_full());
+            let mut fast = Governor::new();
+            let c = run(&mut fast, Quality::Fast, 20, changed, slow);
+            assert_eq!(
+                c.fidelity,
+                Fidelity {
+                    scale: FAST_SCALE,
+                    bloom: false,
+                    shadows: false
+                }
+            );
+        }
+        // Full frames do not teach the scale.
+        let mut g = Governor::new();
+        run(&mut g, Quality::Full, 20, true, slow);
+        assert_eq!(g.scale(), 0.5);
+    }
+
+    #[test]
+    fn a_picture_changes_with_anything_but_its_shader_clock() {
+        use crate::material::{Material, Shader, Shape};
+        let draws = [Draw {
+            model: Mat4::IDENTITY,
+            mesh: Shape::Cube.into(),
+            material: Material::new(Shader::Fire),
+            mark: crate::frame::Mark::None,
+        }];
+        let frame = FrameParams {
+            view: Mat4::IDENTITY,
+            proj: Mat4::IDENTITY,
+            eye: Vec3::Z,
+            light: Light {
+                position: Vec3::Y,
+                color: Vec3::ONE,
+            },
+            sky: Sky {
+                zenith: Vec3::Z,
+                horizon: Vec3::Y,
+                ground: Vec3::X,
+                floor: None,
+            },
+            bounds: (Vec3::ZERO, Vec3::ONE),
+            time: 0.0,
+            clear: [0.0; 4],
+            draws: &draws,
+        };
+        let rect = [0, 0, 640, 360];
+        let mut p = Picture::default();
+        assert!(p.update(&frame, rect), "the first frame is new");
+        assert!(!p.update(&frame, rect));
+        assert!(!p.update(&FrameParams { time: 9.0, ..frame }, rect));
+        assert!(p.update(&frame, [0, 0, 640, 361]), "a resized view");
+        let eye = FrameParams {
+            eye: Vec3::X,
+            ..frame
+        };
+        assert!(p.update(&eye, [0, 0, 640, 361]));
+        let mut moved = draws;
+        moved[0].model = Mat4::from_translation(Vec3::X);
+        assert!(p.update(
+            &FrameParams {
+                draws: &moved,
+                ..eye
+            },
+            [0, 0, 640, 361]
+        ));
+        assert!(!p.update(
+            &FrameParams {
+                draws: &moved,
+                ..eye
+            },
+            [0, 0, 640, 361]
+        ));
+    }
+
+    #[test]
+    fn names_and_help_of_every_quality() {
+        let names: Vec<_> = Quality::ALL.iter().map(|q| q.name()).collect();
+        assert_eq!(names, ["Adaptive", "Full", "Fast"]);
+        assert!(Quality::ALL.iter().all(|q| q.help().len() > 20));
+    }
+}

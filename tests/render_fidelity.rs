@@ -1,0 +1,135 @@
+//! What the viewport lowers and what the renderer keeps: a frame drawn at a
+//! lower internal resolution (scaled up by the tone map) or without bloom
+//! and shadows, a frame that repeats the last one (only the tone map runs),
+//! and a shadow map kept while its casters and light stand still. All on
+//! lavapipe with validation.
+
+mod support;
+
+use glam::{Mat4, Vec3};
+use inbetween::frame::Fidelity;
+use inbetween::material::{Shader, Shape};
+use inbetween::render::Settings;
+use support::*;
+
+const W: u32 = 160;
+const H: u32 = 96;
+
+/// Every feature, the sky and floor too.
+fn everything() -> Settings {
+    Settings::default()
+}
+
+/// A lit sphere over a box, a fire sphere, above the floor.
+fn scene() -> Vec<inbetween::render::Draw> {
+    let mut a = sphere(Shader::Lambert);
+    a.model =
+        Mat4::from_translation(Vec3::new(-0.6, 0.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5));
+    let mut b = sphere(Shader::Fire);
+    b.model = Mat4::from_translation(Vec3::new(0.6, 0.2, 0.0)) * Mat4::from_scale(Vec3::splat(0.4));
+    let mut c = sphere(Shader::Lambert);
+    c.mesh = Shape::Cube.into();
+    c.model =
+        Mat4::from_translation(Vec3::new(0.0, -0.7, -0.5)) * Mat4::from_scale(Vec3::splat(0.3));
+    vec![a, b, c]
+}
+
+fn with_floor(f: inbetween::render::FrameParams) -> inbetween::render::FrameParams {
+    let mut f = f;
+    f.sky.floor = Some(-1.0);
+    f.light.position = Vec3::new(1.0, 3.0, 2.0);
+    f
+}
+
+fn mean_abs(a: &[u8], b: &[u8]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(&x, &y)| f64::from(x.abs_diff(y)))
+        .sum::<f64>()
+        / a.len() as f64
+}
+
+#[test]
+fn a_lowered_frame_is_the_picture_scaled_up_and_full_fidelity_is_unchanged() {
+    let draws = scene();
+    let frame = with_floor(frame(&draws, Vec3::ONE, 0.5, W as f32 / H as f32));
+    let mut gpu = gpu_with(W, H, everything());
+    let full = gpu.still(&frame).unwrap();
+    for scale in [0.5, 0.25] {
+        gpu.set_fidelity(Fidelity {
+            scale,
+            bloom: false,
+            shadows: true,
+        });
+        let low = gpu.still(&frame).unwrap();
+        assert_eq!(low.len(), full.len());
+        let d = mean_abs(&full, &low);
+        // The same picture, softer: close on average, but not the same.
+        assert!(d > 0.05, "scale {scale}: {d}");
+        assert!(d < 12.0, "scale {scale}: {d}");
+    }
+    // Without shadows: the floor under the objects is lit.
+    gpu.set_fidelity(Fidelity {
+        shadows: false,
+        ..Fidelity::FULL
+    });
+    let unshadowed = gpu.still(&frame).unwrap();
+    assert_ne!(unshadowed, full);
+    // Back to full fidelity: the full picture again, byte for byte.
+    gpu.set_fidelity(Fidelity::FULL);
+    assert_eq!(gpu.still(&frame).unwrap(), full);
+    assert_clean(gpu);
+}
+
+#[test]
+fn the_same_frame_again_runs_only_the_tone_map_and_is_the_same_picture() {
+    let draws = scene();
+    let frame = with_floor(frame(&draws, Vec3::ONE, 0.5, W as f32 / H as f32));
+    let mut gpu = gpu_with(W, H, everything());
+    gpu.enable_profiling().unwrap();
+    let first = gpu.still(&frame).unwrap();
+    let again = gpu.still(&frame).unwrap();
+    assert_eq!(first, again);
+    let t = gpu.pass_times().unwrap();
+    let runs = |name: &str| t.passes.iter().find(|p| p.0 == name).map_or(0, |p| p.2);
+    assert_eq!(runs("scene"), 1, "{t:?}");
+    assert_eq!(runs("bloom"), 1, "{t:?}");
+    assert_eq!(runs("tone map"), 2, "{t:?}");
+    // Another shader time is another picture (the fire moves).
+    let later = gpu
+        .still(&inbetween::render::FrameParams { time: 2.0, ..frame })
+        .unwrap();
+    assert_ne!(later, first);
+    assert_clean(gpu);
+}
+
+#[test]
+fn a_shadow_map_is_kept_while_casters_and_light_stand_still() {
+    let draws = scene();
+    let aspect = W as f32 / H as f32;
+    let at = |t: f32| with_floor(frame(&draws, Vec3::ONE, t, aspect));
+    let mut gpu = gpu_with(W, H, everything());
+    gpu.enable_profiling().unwrap();
+    let mut shots = Vec::new();
+    for t in [0.0, 1.0, 2.0] {
+        shots.push(gpu.still(&at(t)).unwrap());
+    }
+    let times = gpu.pass_times().unwrap();
+    let runs = |name: &str| times.passes.iter().find(|p| p.0 == name).map_or(0, |p| p.2);
+    assert_eq!(runs("scene"), 3);
+    assert_eq!(runs("shadow"), 1, "{times:?}");
+    // Each is the picture a fresh renderer makes of that frame.
+    let mut fresh = gpu_with(W, H, everything());
+    assert_eq!(fresh.still(&at(2.0)).unwrap(), shots[2]);
+    // A caster that moves draws the map anew.
+    let mut moved = draws.clone();
+    moved[0].model = Mat4::from_translation(Vec3::new(0.0, 0.3, 0.0)) * moved[0].model;
+    let f = with_floor(frame(&moved, Vec3::ONE, 2.0, aspect));
+    let m = gpu.still(&f).unwrap();
+    assert_eq!(fresh.still(&f).unwrap(), m, "the moved caster's picture");
+    let times = gpu.pass_times().unwrap();
+    let runs = |name: &str| times.passes.iter().find(|p| p.0 == name).map_or(0, |p| p.2);
+    assert_eq!(runs("shadow"), 2, "{times:?}");
+    assert_clean(fresh);
+    assert_clean(gpu);
+}
