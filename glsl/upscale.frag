@@ -1,5 +1,20 @@
 #version 450
-// Tone mapping of a scene drawn smaller than the view, scaled up bilinearly
-// (the viewport's lowered frames; see tonemap.glsl).
-#define SCALED
-#include "tonemap.glsl"
+// A lowered frame into the output: the scene was drawn smaller (the
+// viewport lowered its resolution) and tone-mapped at that size; this
+// scales it up into the view, bilinear (in linear light: the picture is
+// sRGB), within the scene's rectangle. One lookup a pixel: the full-size
+// pass of a lowered frame is as cheap as a pass can be.
+#include "common.glsl"
+
+layout(set = 1, binding = 3) uniform sampler2D lowered_color;
+
+layout(location = 0) in vec2 v_ndc;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec2 size = vec2(textureSize(lowered_color, 0));
+    vec2 at = frame.viewport.xy
+        + (gl_FragCoord.xy - frame.output_rect.xy) * frame.viewport.zw / frame.output_rect.zw;
+    at = clamp(at, frame.viewport.xy + 0.5, frame.viewport.xy + frame.viewport.zw - 0.5);
+    out_color = vec4(textureLod(lowered_color, at / size, 0.0).rgb, 1.0);
+}

@@ -56,7 +56,8 @@ fn set_layout(
 pub struct Layouts {
     /// Set 0, per frame: uniforms, noise volume, shadow map, instances.
     pub frame: vk::DescriptorSetLayout,
-    /// Set 1, per target: scene depth, HDR picture, bloom.
+    /// Set 1, per target: scene depth, HDR picture, bloom, the small
+    /// tone-mapped picture of a lowered frame.
     pub target: vk::DescriptorSetLayout,
     pub pipeline: vk::PipelineLayout,
     /// The bloom passes: a sampled source and a storage destination.
@@ -99,6 +100,7 @@ impl Layouts {
                 ctx,
                 "target",
                 &[
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
                     (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
                     (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
                     (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),

@@ -40,6 +40,10 @@ pub struct SceneTargets {
     /// The bloom chain (or a 1x1 stand-in).
     pub bloom: Image,
     pub has_bloom: bool,
+    /// A lowered frame's picture, tone-mapped at the scene's size, which
+    /// the upscale pass scales into the output (or a 1x1 stand-in without
+    /// HDR). Between frames it stays in SHADER_READ_ONLY, as set 1 names it.
+    pub lowered: Image,
     pool: vk::DescriptorPool,
     /// Set 1: scene depth, HDR picture, bloom.
     pub set: vk::DescriptorSet,
@@ -78,8 +82,15 @@ impl SceneTargets {
             width: (d.extent.width / 4).max(1),
             height: (d.extent.height / 4).max(1),
         };
-        let names = ["msaa colour", "depth", "resolved depth", "hdr", "bloom"]
-            .map(|what| format!("{name} {what}"));
+        let names = [
+            "msaa colour",
+            "depth",
+            "resolved depth",
+            "hdr",
+            "bloom",
+            "lowered",
+        ]
+        .map(|what| format!("{name} {what}"));
         let scene_format = if d.hdr { HDR_FORMAT } else { d.output_format };
         let depth_usage = if multi {
             U::DEPTH_STENCIL_ATTACHMENT
@@ -133,6 +144,15 @@ impl SceneTargets {
                 1
             }),
         );
+        // A lowered frame's tone-mapped picture, at the scene's size, before
+        // it is scaled up into the output (a 1x1 stand-in without HDR).
+        descs.push(ImageDesc::d2(
+            &names[5],
+            d.output_format,
+            if d.hdr { d.extent } else { one },
+            U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+            color,
+        ));
         let mut made: Vec<Image> = Vec::new();
         for desc in &descs {
             match Image::new(ctx, desc) {
@@ -150,7 +170,7 @@ impl SceneTargets {
         let msaa = multi.then(&mut next);
         let depth = next();
         let resolved = multi.then(&mut next);
-        let (hdr, bloom) = (next(), next());
+        let (hdr, bloom, lowered) = (next(), next(), next());
         static MADE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         let mut t = SceneTargets {
             id: MADE.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
@@ -163,6 +183,7 @@ impl SceneTargets {
             has_hdr: d.hdr,
             bloom,
             has_bloom: d.bloom,
+            lowered,
             pool: vk::DescriptorPool::null(),
             set: vk::DescriptorSet::null(),
             bloom_sets: Vec::new(),
@@ -223,7 +244,7 @@ impl SceneTargets {
         let sizes = [
             vk::DescriptorPoolSize::default()
                 .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .descriptor_count(3 + passes.len() as u32),
+                .descriptor_count(4 + passes.len() as u32),
             vk::DescriptorPoolSize::default()
                 .ty(vk::DescriptorType::STORAGE_IMAGE)
                 .descriptor_count(passes.len().max(1) as u32),
@@ -272,6 +293,10 @@ impl SceneTargets {
                 .sampler(linear)
                 .image_view(top)
                 .image_layout(bloom_layout)],
+            [vk::DescriptorImageInfo::default()
+                .sampler(linear)
+                .image_view(self.lowered.view)
+                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
         ];
         let writes: Vec<_> = images
             .iter()
@@ -330,6 +355,7 @@ impl SceneTargets {
         let read = |layout| (P::FRAGMENT_SHADER, A::SHADER_READ, layout);
         let images: Vec<(&Image, Use)> = [
             (!self.has_hdr).then_some((&self.hdr, read(L::SHADER_READ_ONLY_OPTIMAL))),
+            Some((&self.lowered, read(L::SHADER_READ_ONLY_OPTIMAL))),
             Some((
                 &self.bloom,
                 read(if self.has_bloom {
@@ -382,6 +408,7 @@ impl SceneTargets {
             self.msaa_color,
             Some(self.hdr),
             Some(self.bloom),
+            Some(self.lowered),
         ]
         .into_iter()
         .flatten()
