@@ -83,7 +83,7 @@ fn census(name: &str, doc: &Document, frame: &FrameParams) {
             outside += 1;
             continue;
         }
-        let level = lod.level(c, r);
+        let level = lod.level(c, r, d.material.shader.lod_error_px(), d.mesh);
         drawn += if geometry::is_curved(shape) && level > 0 && shape != Shape::Cube {
             geometry::generate_with(shape, LOD_SEGMENTS[level])
                 .indices

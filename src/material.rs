@@ -195,6 +195,16 @@ impl Shader {
         }
     }
 
+    /// How far, in pixels, a coarser level of detail may move its outline.
+    /// Lambert's shading follows the surface's normals, so half a pixel
+    /// ([`crate::render::cull::LOD_MAX_ERROR_PX`]); the noise shaders'
+    /// patterns live on model-space positions, which move onto the chords
+    /// of a coarser mesh and shift the pattern, so they keep their detail
+    /// far longer (0.03 px: below 7 px across).
+    pub fn lod_error_px(self) -> f32 {
+        if self == Shader::Lambert { 0.5 } else { 0.03 }
+    }
+
     /// Whether nodes of it that share a mesh may be drawn as one instanced
     /// draw: its fragment shader reads its parameters from the vertex
     /// shader's outputs (which read the instance's), not from the push

@@ -167,13 +167,20 @@ fn golden_frames_match() {
             nv_flip::FlipImageRgb8::with_data(w, h, &rgb(&b)),
             nv_flip::DEFAULT_PIXELS_PER_DEGREE,
         );
-        let mean = nv_flip::FlipPool::from_image(&err).mean();
-        eprintln!("{file} frame {frame}: mean FLIP {mean:.5}");
-        // lavapipe renders bit-identically here; the tolerance allows for
-        // another LLVM or Mesa build, not for a different picture.
-        if mean > 0.01 {
+        let mut pool = nv_flip::FlipPool::from_image(&err);
+        let mean = pool.mean();
+        let worst = pool.get_percentile(0.999, false);
+        eprintln!("{file} frame {frame}: mean FLIP {mean:.5}, 99.9th percentile {worst:.3}");
+        // lavapipe renders bit-identically here (determinism is tested
+        // exactly elsewhere); the tolerance allows for another LLVM or Mesa
+        // build and for geometry that moves legitimately (a level of detail
+        // moves an outline by up to half a pixel), not for another picture:
+        // a mean bound, and one on all but the worst 0.1% of pixels (65 of
+        // 65,536; the level-of-detail change moved them by 0.2 at most).
+        if mean > 0.01 || worst > 0.35 {
             failures.push(format!(
-                "{file} frame {frame}: mean FLIP error {mean:.4} > 0.01 (output in {})",
+                "{file} frame {frame}: mean FLIP error {mean:.4} (at most 0.01), 99.9th percentile \
+                 {worst:.3} (at most 0.35); output in {}",
                 got.display()
             ));
         }

@@ -147,8 +147,9 @@ fn level_of_detail_touches_only_what_is_small_on_screen() {
         ..Settings::default()
     };
     let off = Settings { lod: false, ..on };
-    // A sphere filling the view: full detail either way.
-    let big = [support::sphere(Shader::Lambert)];
+    // A sphere filling the view (100 px in radius): full detail either way.
+    let mut big = [support::sphere(Shader::Lambert)];
+    big[0].model = glam::Mat4::from_scale(Vec3::splat(1.6));
     let aspect = W as f32 / H as f32;
     let near = support::frame(&big, Vec3::new(2.0, 3.0, 4.0), 0.0, aspect);
     assert!(render(on, &near) == render(off, &near));
@@ -163,9 +164,21 @@ fn level_of_detail_touches_only_what_is_small_on_screen() {
     let far = framer.at(&doc.timeline, &stage, 10, Interpolation::Cubic, aspect);
     let (a, b) = (render(on, &far), render(off, &far));
     let diff = support::mean_abs_diff(&a, &b);
-    eprintln!("2,000 far spheres: mean |difference| {diff:.4} of 255");
+    let flip = support::mean_flip(&a, &b, W, H);
+    eprintln!("2,000 far spheres: mean |difference| {diff:.4} of 255, mean FLIP {flip:.4}");
     assert!(a != b, "the far spheres were coarsened");
-    assert!(diff < 0.5, "{diff}");
+    // Half a pixel of outline on specks a few pixels across: the same
+    // picture to the eye, and on the whole darker by less than a level of
+    // 255 (coarser spheres keep their equator's area, 0.76 here; seen from
+    // above the coarsest, with one ring of latitude, still lose some).
+    assert!(flip < 0.05, "{flip}");
+    let mean = |p: &[u8]| p.iter().map(|&v| f64::from(v)).sum::<f64>() / p.len() as f64;
+    assert!(
+        (mean(&a) - mean(&b)).abs() < 1.0,
+        "{} vs {}",
+        mean(&a),
+        mean(&b)
+    );
 }
 
 /// Runs of lambert cubes drawn as instanced draws (scene and shadow pass),

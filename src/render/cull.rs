@@ -9,6 +9,7 @@
 use glam::{Mat4, Vec3, Vec4};
 
 use crate::geometry::SEGMENTS;
+use crate::material::ShapeRef;
 
 /// A mesh's bounding sphere moved by `model`: the centre transformed, the
 /// radius scaled by the longest axis of `model` (conservative for shear and
@@ -62,17 +63,14 @@ impl Frustum {
 /// Segment counts of the curved shapes' levels of detail, finest first.
 pub const LOD_SEGMENTS: [u32; 4] = [SEGMENTS, SEGMENTS / 2, SEGMENTS / 4, SEGMENTS / 8];
 
-/// The largest silhouette error, in pixels, a coarser level may make: the
-/// gap between a circle of the sphere's projected radius r and its polygon
-/// of n segments, r (1 - cos(pi / n)). Small, because any coarser level
-/// changes some pixels: tiny shapes lose area to their polygon (a hexagon
-/// has 17% less than its circle, so far spheres would darken) and the noise
-/// shaders read model-space positions, which move onto the chords. At 0.03
-/// px a sphere drops to 24 segments below 3.5 px radius (7 px across), to
-/// 12 below 0.9 px and to 6 below 0.22 px; the smallest curved meshes of the
-/// examples' golden frames (256x256) are larger, so none of them changes
-/// (at 0.04 px three goldens would).
-pub const LOD_MAX_ERROR_PX: f32 = 0.03;
+/// The largest silhouette error, in pixels, a coarser level may make:
+/// the gap between a circle of the sphere's projected radius r and its
+/// polygon of n segments, r (1 - cos(pi / n)). Half a pixel: below what an
+/// anti-aliased edge shows. A sphere keeps its 48 segments down to a radius
+/// of 58 px, 24 down to 14.7 px, 12 down to 3.7 px, then 6. A material may
+/// ask for less ([`crate::material::Shader::lod_error_px`]). (The examples'
+/// golden frames change with it: they compare perceptually.)
+pub const LOD_MAX_ERROR_PX: f32 = 0.5;
 
 /// Picks the level of detail for a bounding sphere on screen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -103,23 +101,39 @@ impl LodView {
         radius * self.pixels / w
     }
 
-    /// The index into [`LOD_SEGMENTS`] for a sphere (see [`level_for_radius`]).
-    pub fn level(&self, center: Vec3, radius: f32) -> usize {
-        level_for_radius(self.projected_radius(center, radius))
+    /// The index into [`LOD_SEGMENTS`] for a bounding sphere of `shape`
+    /// whose outline may be `max_error` pixels off (see [`level_for_radius`]).
+    pub fn level(&self, center: Vec3, radius: f32, max_error: f32, shape: ShapeRef) -> usize {
+        let scale = |n| match shape {
+            ShapeRef::Builtin(s) => super::mesh::area_scale(s, n),
+            ShapeRef::Custom(_) => 1.0,
+        };
+        level_for_radius(self.projected_radius(center, radius), max_error, scale)
     }
 }
 
+/// How far, per unit of radius, the outline of a polygon of `segments`
+/// around, scaled by `scale` from the inscribed one, strays from its
+/// circle: out by scale - 1 at its corners, in by 1 - scale cos(pi / n) at
+/// its edges' middles.
+pub fn outline_error(segments: u32, scale: f32) -> f32 {
+    let inside = 1.0 - scale * (std::f32::consts::PI / segments as f32).cos();
+    (scale - 1.0).max(inside)
+}
+
 /// For a circle of `radius_px` pixels, the coarsest level whose silhouette
-/// error is at most [`LOD_MAX_ERROR_PX`]; 0 (finest) otherwise.
-pub fn level_for_radius(radius_px: f32) -> usize {
+/// error is at most `max_error` pixels ([`LOD_MAX_ERROR_PX`] unless the
+/// material asks for less); 0 (finest) otherwise. `scale(segments)`: how
+/// the shape's coarser levels are scaled ([`super::mesh::area_scale`]).
+pub fn level_for_radius(radius_px: f32, max_error: f32, scale: impl Fn(u32) -> f32) -> usize {
     if !radius_px.is_finite() {
         return 0;
     }
     (0..LOD_SEGMENTS.len())
         .rev()
         .find(|&l| {
-            let n = LOD_SEGMENTS[l] as f32;
-            radius_px * (1.0 - (std::f32::consts::PI / n).cos()) <= LOD_MAX_ERROR_PX
+            let n = LOD_SEGMENTS[l];
+            radius_px * outline_error(n, scale(n)) <= max_error
         })
         .unwrap_or(0)
 }
@@ -224,28 +238,76 @@ mod tests {
         assert!((r - 6.0).abs() < 1e-5);
     }
 
+    /// Levels of a shape whose coarser levels keep their size.
+    fn unscaled(r: f32, err: f32) -> usize {
+        level_for_radius(r, err, |_| 1.0)
+    }
+
+    fn sphere(r: f32) -> usize {
+        level_for_radius(r, LOD_MAX_ERROR_PX, |n| {
+            crate::render::mesh::area_scale(crate::material::Shape::Sphere, n)
+        })
+    }
+
     #[test]
     fn levels_coarsen_as_spheres_shrink_on_screen() {
-        assert_eq!(level_for_radius(f32::INFINITY), 0);
-        assert_eq!(level_for_radius(10_000.0), 0);
-        assert_eq!(level_for_radius(f32::NAN), 0);
-        // 10 px across: full detail (the goldens' smallest are about that)
-        assert_eq!(level_for_radius(5.0), 0);
-        // 6 px across: 24 segments (576 triangles, not 2,304)
-        assert_eq!(LOD_SEGMENTS[level_for_radius(3.0)], 24);
-        // 1.5 px across: 12 (144 triangles); a speck: 6 (36)
-        assert_eq!(LOD_SEGMENTS[level_for_radius(0.75)], 12);
-        assert_eq!(level_for_radius(0.1), LOD_SEGMENTS.len() - 1);
-        let mut last = 0;
-        for r in (1..2000).rev().map(|r| r as f32 * 0.01) {
-            let l = level_for_radius(r);
-            assert!(l >= last, "level goes back at {r} px");
-            last = l;
-            let n = LOD_SEGMENTS[l] as f32;
-            let err = r * (1.0 - (std::f32::consts::PI / n).cos());
-            assert!(l == 0 || err <= LOD_MAX_ERROR_PX, "{r} px: {err}");
+        let e = LOD_MAX_ERROR_PX;
+        assert_eq!(unscaled(f32::INFINITY, e), 0);
+        assert_eq!(unscaled(10_000.0, e), 0);
+        assert_eq!(unscaled(f32::NAN, e), 0);
+        // 120 px across and more: full detail
+        assert_eq!(unscaled(60.0, e), 0);
+        assert_eq!(LOD_SEGMENTS[unscaled(58.0, e)], 24);
+        // 10 px across: 12 segments (144 triangles, not 2,304)
+        assert_eq!(LOD_SEGMENTS[unscaled(14.0, e)], 12);
+        assert_eq!(LOD_SEGMENTS[unscaled(5.0, e)], 12);
+        // 6 px across and less: 6 (36)
+        assert_eq!(LOD_SEGMENTS[unscaled(3.0, e)], 6);
+        assert_eq!(unscaled(0.1, e), LOD_SEGMENTS.len() - 1);
+        // Spheres keep their outline's area, and stray less: coarser sooner.
+        assert_eq!(LOD_SEGMENTS[sphere(80.0)], 24);
+        assert_eq!(LOD_SEGMENTS[sphere(20.0)], 12);
+        assert_eq!(LOD_SEGMENTS[sphere(4.9)], 6);
+        assert_eq!(sphere(90.0), 0);
+        for scaled in [false, true] {
+            let mut last = 0;
+            for r in (1..30_000).rev().map(|r| r as f32 * 0.01) {
+                let l = if scaled { sphere(r) } else { unscaled(r, e) };
+                assert!(l >= last, "level goes back at {r} px");
+                last = l;
+                let n = LOD_SEGMENTS[l];
+                let k = if scaled {
+                    crate::render::mesh::area_scale(crate::material::Shape::Sphere, n)
+                } else {
+                    1.0
+                };
+                let err = r * outline_error(n, k);
+                assert!(l == 0 || err <= LOD_MAX_ERROR_PX, "{r} px: {err}");
+            }
+            assert_eq!(last, LOD_SEGMENTS.len() - 1);
         }
-        assert_eq!(last, LOD_SEGMENTS.len() - 1);
+        // A stricter bound keeps more detail.
+        assert_eq!(unscaled(5.0, 0.03), 0);
+        assert_eq!(LOD_SEGMENTS[unscaled(3.0, 0.03)], 24);
+    }
+
+    #[test]
+    fn outlines_stray_out_at_corners_and_in_between() {
+        // Inscribed: only inward, by the sagitta.
+        let n = 6;
+        assert!((outline_error(n, 1.0) - (1.0 - (std::f32::consts::PI / 6.0).cos())).abs() < 1e-6);
+        // Scaled to the circle's area: out by 10% at the corners, which is
+        // more than the 4.8% it falls short in between.
+        let k = crate::render::mesh::area_scale(crate::material::Shape::Sphere, n);
+        assert!((k - 1.0996).abs() < 1e-3, "{k}");
+        assert!((outline_error(n, k) - (k - 1.0)).abs() < 1e-6);
+        // The hexagon's area is the circle's.
+        let area = 0.5 * 6.0 * (std::f32::consts::TAU / 6.0).sin() * k * k;
+        assert!((area - std::f32::consts::PI).abs() < 1e-4);
+        assert_eq!(
+            crate::render::mesh::area_scale(crate::material::Shape::Torus, n),
+            1.0
+        );
     }
 
     #[test]
@@ -262,7 +324,12 @@ mod tests {
             lod.projected_radius(Vec3::new(0.0, 0.0, 10.0), 1.0),
             f32::INFINITY
         );
-        assert_eq!(lod.level(Vec3::ZERO, 0.2), 0);
-        assert!(lod.level(Vec3::new(0.0, 0.0, -80.0), 0.02) > 0);
+        let torus = ShapeRef::Builtin(crate::material::Shape::Torus);
+        assert_eq!(lod.level(Vec3::ZERO, 5.0, LOD_MAX_ERROR_PX, torus), 0);
+        assert_eq!(
+            LOD_SEGMENTS[lod.level(Vec3::ZERO, 0.2, LOD_MAX_ERROR_PX, torus)],
+            12
+        );
+        assert!(lod.level(Vec3::new(0.0, 0.0, -80.0), 0.02, LOD_MAX_ERROR_PX, torus) > 0);
     }
 }

@@ -64,13 +64,16 @@ pub struct Item {
 }
 
 /// What a pass drawn through one view may skip (outside `frustum`) or
-/// coarsen (by `lod`, then `coarser` levels more for a shape already
-/// coarsened).
+/// coarsen (by its size in that view, `lod`, but never finer than in
+/// `no_finer_than`'s view).
 #[derive(Clone, Copy, Debug)]
 pub struct PassView {
     pub frustum: Option<Frustum>,
     pub lod: Option<LodView>,
-    pub coarser: usize,
+    /// The shadow pass: a caster drawn finer than the camera draws it would
+    /// stand outside its own surface and shadow it (acne), so it is at
+    /// least as coarse as in the camera's view.
+    pub no_finer_than: Option<LodView>,
 }
 
 impl PassView {
@@ -78,7 +81,7 @@ impl PassView {
     pub const ALL: PassView = PassView {
         frustum: None,
         lod: None,
-        coarser: 0,
+        no_finer_than: None,
     };
 }
 
@@ -164,8 +167,11 @@ impl FrameDraws {
             }
             let range = match view.lod {
                 Some(lod) if !volume => {
-                    let level = lod.level(center, radius);
-                    let level = if level > 0 { level + view.coarser } else { 0 };
+                    let err = shader.lod_error_px();
+                    let level = lod.level(center, radius, err, mesh).max(
+                        view.no_finer_than
+                            .map_or(0, |v| v.level(center, radius, err, mesh)),
+                    );
                     meshes.range_at(mesh, level).unwrap_or(full)
                 }
                 _ => full,
@@ -414,7 +420,7 @@ mod tests {
         let lod = PassView {
             frustum: None,
             lod: Some(LodView::new(view, proj, 64.0, 64.0)),
-            coarser: 0,
+            no_finer_than: None,
         };
         let f = build(PassKind::Volume, &draws, &lod, true);
         assert_eq!(f.volume.len(), 1);
@@ -442,7 +448,7 @@ mod tests {
         let pass = PassView {
             frustum: Some(Frustum::new(proj * view)),
             lod: None,
-            coarser: 0,
+            no_finer_than: None,
         };
         let mut missing = draw(Shape::Sphere, Shader::Lambert, Vec3::ZERO);
         missing.mesh = ShapeRef::Custom(7);
@@ -466,25 +472,39 @@ mod tests {
     }
 
     #[test]
-    fn coarser_shadows_step_down_only_shapes_already_coarsened() {
+    fn shadows_are_never_finer_than_the_camera_draws_and_noise_keeps_detail() {
         let (view, proj) = camera();
-        let near = draw(Shape::Sphere, Shader::Lambert, Vec3::ZERO);
-        let far = draw(Shape::Sphere, Shader::Lambert, Vec3::new(0.0, 0.0, -300.0));
-        let lod = LodView::new(view, proj, 256.0, 256.0);
-        let level = |d: &Draw, coarser: usize| {
-            let pass = PassView {
-                frustum: None,
-                lod: Some(lod),
-                coarser,
-            };
-            let f = build(PassKind::Shadow, std::slice::from_ref(d), &pass, true);
+        let far = |shader| draw(Shape::Sphere, shader, Vec3::new(0.0, 0.0, -60.0));
+        let level = |d: Draw, pass: &PassView| {
+            let f = build(PassKind::Shadow, &[d], pass, true);
             (f.shadow[0].range.first_index - Shape::Sphere as u32 * 1000) / 100
         };
-        assert_eq!(level(&near, 0), 0);
-        assert_eq!(level(&near, 1), 0, "full detail casts its own shadow");
-        let l = level(&far, 0);
-        assert!(l > 0);
-        assert_eq!(level(&far, 1), (l + 1).min(3));
+        let sharp = Some(LodView::new(view, proj, 4096.0, 4096.0));
+        let blunt = Some(LodView::new(view, proj, 64.0, 64.0));
+        let only = |lod| PassView {
+            frustum: None,
+            lod,
+            no_finer_than: None,
+        };
+        let (fine, coarse) = (
+            level(far(Shader::Lambert), &only(sharp)),
+            level(far(Shader::Lambert), &only(blunt)),
+        );
+        assert!(fine < coarse, "{fine} {coarse}");
+        let both = PassView {
+            frustum: None,
+            lod: sharp,
+            no_finer_than: blunt,
+        };
+        assert_eq!(level(far(Shader::Lambert), &both), coarse);
+        let reversed = PassView {
+            frustum: None,
+            lod: blunt,
+            no_finer_than: sharp,
+        };
+        assert_eq!(level(far(Shader::Lambert), &reversed), coarse);
+        // A noise shader at the same size keeps more of its detail.
+        assert!(level(far(Shader::Clouds), &only(blunt)) < coarse);
     }
 
     #[test]

@@ -31,6 +31,22 @@ pub struct MeshRange {
 /// [`LOD_SEGMENTS`] around; the cube and plane the same at every level.
 pub const LEVELS: usize = LOD_SEGMENTS.len();
 
+/// How much a coarser level of `shape` with `segments` around is scaled so
+/// that its outline keeps the area of the true one: a sphere's n-gon
+/// outline inscribed in its circle has (n/2) sin(2 pi / n) r^2 of the
+/// circle's pi r^2 (a hexagon 17% less), and thousands of far spheres would
+/// darken by that much. Scaled by the square root of the ratio, the polygon
+/// has the circle's area and strays from it less (see
+/// [`super::cull::outline_error`]). The other curved shapes keep their size.
+pub fn area_scale(shape: Shape, segments: u32) -> f32 {
+    if shape != Shape::Sphere {
+        return 1.0;
+    }
+    let n = segments as f32;
+    let polygon = 0.5 * n * (std::f32::consts::TAU / n).sin();
+    (std::f32::consts::PI / polygon).sqrt()
+}
+
 /// Every shape, and the scene's meshes, in device-local memory.
 pub struct Meshes {
     pub vertices: Buffer,
@@ -68,10 +84,18 @@ impl Meshes {
             let mut levels = [full; LEVELS];
             if geometry::is_curved(s) {
                 for (level, &segments) in levels.iter_mut().zip(&LOD_SEGMENTS).skip(1) {
-                    *level = add(&geometry::generate_with(s, segments), false);
+                    let mut g = geometry::generate_with(s, segments);
+                    let k = area_scale(s, segments);
+                    for v in &mut g.vertices {
+                        v.position = (Vec3::from(v.position) * k).into();
+                    }
+                    *level = add(&g, false);
                 }
             }
-            levels
+            // Culling tests every level against the sphere of level 0: the
+            // largest of them.
+            let radius = levels.iter().map(|l| l.radius).fold(0.0, f32::max);
+            levels.map(|l| MeshRange { radius, ..l })
         });
         let ranges = custom
             .iter()

@@ -242,6 +242,12 @@ fn pick_samples(ctx: &Context, wanted: u32, color: vk::Format) -> vk::SampleCoun
 /// sphere of `bounds`. None when the light is inside it (a spot cannot
 /// cover all around; the scene is drawn without shadows then).
 pub fn shadow_matrix(light: Vec3, bounds: (Vec3, Vec3)) -> Option<Mat4> {
+    shadow_view(light, bounds).map(|(view, proj)| proj * view)
+}
+
+/// [`shadow_matrix`]'s view and projection, apart (for the light's level
+/// of detail).
+pub fn shadow_view(light: Vec3, bounds: (Vec3, Vec3)) -> Option<(Mat4, Mat4)> {
     let (lo, hi) = bounds;
     let center = (lo + hi) * 0.5;
     let radius = ((hi - lo).length() * 0.5).max(1e-3);
@@ -260,7 +266,7 @@ pub fn shadow_matrix(light: Vec3, bounds: (Vec3, Vec3)) -> Option<Mat4> {
     let near = (dist - radius).max(dist * 0.01);
     let far = dist + radius;
     let proj = glam::camera::rh::proj::vulkan::perspective(fov, 1.0, near, far);
-    Some(proj * view)
+    Some((view, proj))
 }
 
 impl Renderer {
@@ -970,19 +976,23 @@ impl Renderer {
             lod: s
                 .lod
                 .then(|| LodView::new(frame.view, frame.proj, v.width as f32, v.height as f32)),
-            coarser: 0,
+            no_finer_than: None,
         };
         let draws = &mut self.draws;
         draws.clear();
         if let Some(shadow) = shadow {
+            // The casters' detail is what the shadow map sees of them, at
+            // its own resolution.
+            let light_lod = s
+                .lod
+                .then(|| shadow_view(frame.light.position, frame.bounds))
+                .flatten();
             let light = PassView {
                 frustum: s.cull.then(|| Frustum::new(shadow)),
-                // A shape small enough on screen to be coarsened casts a
-                // shadow as small: one level coarser still, which halves
-                // the shadow pass's triangles in big scenes. A shape at
-                // full detail (every one in the examples) casts its own.
-                lod: camera.lod,
-                coarser: 1,
+                lod: light_lod.map(|(view, proj)| {
+                    LodView::new(view, proj, SHADOW_SIZE as f32, SHADOW_SIZE as f32)
+                }),
+                no_finer_than: camera.lod,
             };
             draws.add_pass(
                 PassKind::Shadow,

@@ -204,3 +204,16 @@ pub fn xdotool(args: &[&str]) -> String {
     );
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// The mean FLIP error (NVIDIA's perceptual difference, 0 = the same)
+/// between two RGBA8 pictures of `width` x `height`.
+pub fn mean_flip(a: &[u8], b: &[u8], width: u32, height: u32) -> f32 {
+    let rgb =
+        |p: &[u8]| -> Vec<u8> { p.chunks_exact(4).flat_map(|q| [q[0], q[1], q[2]]).collect() };
+    let err = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(width, height, &rgb(a)),
+        nv_flip::FlipImageRgb8::with_data(width, height, &rgb(b)),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
+    nv_flip::FlipPool::from_image(&err).mean()
+}
