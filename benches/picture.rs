@@ -16,6 +16,7 @@ use inbetween::anim::{
     CameraSpec, Document, Interpolation, Mesh, Scene, Timeline, Transform, file,
 };
 use inbetween::cli::DEMO;
+use inbetween::frame::Fidelity;
 use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
@@ -44,9 +45,24 @@ fn bench_doc(
     size: (u32, u32),
     settings: Settings,
 ) {
+    bench_at(c, group, name, doc, size, settings, Fidelity::FULL);
+}
+
+/// [`bench_doc`] at a fidelity below the full picture (the window's
+/// lowered frames).
+fn bench_at(
+    c: &mut Criterion,
+    group: &str,
+    name: &str,
+    doc: &Document,
+    size: (u32, u32),
+    settings: Settings,
+    fidelity: Fidelity,
+) {
     let mut g = c.benchmark_group(group);
     g.sample_size(15).measurement_time(Duration::from_secs(8));
     let mut gpu = gpu(size.0, size.1, settings);
+    gpu.set_fidelity(fidelity);
     let stage = Stage::for_document(doc);
     let aspect = size.0 as f32 / size.1 as f32;
     let mut framer = Framer::new();
@@ -105,6 +121,25 @@ fn features(c: &mut Criterion) {
     ];
     for (name, settings) in cases {
         bench_doc(c, "demo 1280x720", name, &demo, (1280, 720), settings);
+    }
+    // What the window's Adaptive quality draws while the picture moves.
+    for scale in [0.5, 0.25] {
+        let lowered = Fidelity {
+            scale,
+            bloom: false,
+            shadows: true,
+        };
+        let name = format!("lowered to {scale} (no bloom)");
+        let demo_size = (1280, 720);
+        bench_at(
+            c,
+            "demo 1280x720",
+            &name,
+            &demo,
+            demo_size,
+            Settings::default(),
+            lowered,
+        );
     }
 }
 

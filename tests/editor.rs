@@ -899,3 +899,53 @@ proptest! {
         prop_assert_eq!(e.doc(), &last);
     }
 }
+
+/// The stage follows the document: a node keyed away past the bounds and
+/// below the floor moves the bounds the shadow map is aimed at and the
+/// floor's height, so it still casts its shadow (the first stage's map
+/// misses it); undo brings the first stage back.
+#[test]
+fn the_stage_follows_edits_that_move_geometry_past_its_bounds() {
+    let mut e = editor();
+    let before = e.view().stage;
+    let n = node(&e, "crucible");
+    let far = Vec3::new(6.0, -2.0, -4.0);
+    let transform = Transform {
+        translation: far,
+        ..e.transform(n)
+    };
+    edit(&mut e, Edit::SetTransform { node: n, transform });
+    edit(&mut e, Edit::KeyframeIt);
+    let stage = e.view().stage;
+    let (lo, hi) = stage.bounds;
+    assert!(
+        hi.x >= far.x - 1.0 && lo.z <= far.z + 1.0,
+        "{:?}",
+        stage.bounds
+    );
+    assert!(lo.y <= far.y, "the floor goes under it: {:?}", stage.bounds);
+    assert_eq!(
+        stage.sky.floor,
+        Some(lo.y).filter(|_| before.sky.floor.is_some())
+    );
+    // Its shadow: the node lies inside the shadow map's view.
+    let m = inbetween::render::renderer::shadow_matrix(stage.light.position, stage.bounds)
+        .expect("the light is outside the bounds");
+    let clip = m * far.extend(1.0);
+    let ndc = clip.truncate() / clip.w;
+    assert!(
+        clip.w > 0.0 && ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0,
+        "{ndc:?}"
+    );
+    let old = inbetween::render::renderer::shadow_matrix(before.light.position, before.bounds)
+        .expect("a shadow before");
+    let c = old * far.extend(1.0);
+    let old_ndc = c.truncate() / c.w;
+    assert!(
+        old_ndc.x.abs() > 1.0 || old_ndc.y.abs() > 1.0 || c.w <= 0.0,
+        "the first stage's shadow map missed it: {old_ndc:?}"
+    );
+    e.apply(Command::Undo);
+    e.apply(Command::Undo);
+    assert_eq!(e.view().stage, before);
+}

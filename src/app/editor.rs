@@ -269,6 +269,8 @@ pub struct View {
     pub onion_skin: bool,
     /// How the viewport holds its frame rate (View > Quality).
     pub policy: Policy,
+    /// The document (its `doc_id`) the stage was derived from.
+    pub stage_of: u64,
 }
 
 /// Messages, questions and windows over the panel.
@@ -306,6 +308,7 @@ impl Editor {
                 motion_path: true,
                 onion_skin: false,
                 policy: Policy::default(),
+                stage_of: 0,
             },
             history: History::new(doc),
             path,
@@ -618,6 +621,23 @@ impl Editor {
     // ---- commands ---------------------------------------------------------
 
     pub fn apply(&mut self, command: Command) {
+        self.apply_one(command);
+        self.refresh_stage();
+    }
+
+    /// The stage (the shadow map's aim, the floor's height, the framing)
+    /// follows the document: derived anew whenever the document changed,
+    /// so an edit that moves geometry past the first bounds keeps its
+    /// shadow and stays above the floor.
+    fn refresh_stage(&mut self) {
+        let id = self.history.current().doc_id();
+        if self.view.stage_of != id {
+            self.view.stage = Stage::for_document(self.doc());
+            self.view.stage_of = id;
+        }
+    }
+
+    fn apply_one(&mut self, command: Command) {
         match command {
             Command::Edit(edit) => self.edit(edit),
             Command::Undo => match self.history.undo() {
