@@ -101,6 +101,13 @@ impl Framer {
         self.name_seeds(tl);
     }
 
+    /// Takes `pose`, already computed for `tl` (the editor's, shared with
+    /// its handles and picking), instead of posing again.
+    pub fn set_pose(&mut self, pose: &Pose, tl: &Timeline) {
+        self.pose.clone_from(pose);
+        self.name_seeds(tl);
+    }
+
     fn name_seeds(&mut self, tl: &Timeline) {
         let scene = tl.scene();
         if self.seeds_for != scene.revision() || self.seeds.len() != scene.len() {

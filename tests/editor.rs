@@ -949,3 +949,32 @@ fn the_stage_follows_edits_that_move_geometry_past_its_bounds() {
     e.apply(Command::Undo);
     assert_eq!(e.view().stage, before);
 }
+
+/// One pose a state: asking again shares it; a new frame or an unkeyed edit
+/// makes a new one, equal to posing afresh.
+#[test]
+fn the_pose_is_computed_once_per_state_and_shared() {
+    use std::sync::Arc;
+    let mut e = editor();
+    let a = e.pose();
+    assert!(Arc::ptr_eq(&a, &e.pose()));
+    e.apply(Command::JumpTo(30));
+    let b = e.pose();
+    assert!(!Arc::ptr_eq(&a, &b));
+    let n = node(&e, "crucible");
+    let fresh = |e: &Editor| {
+        let mut p = inbetween::anim::Pose::new(e.doc().timeline.scene());
+        p.update_with(&e.doc().timeline, e.frame(), e.mode(), e.overrides());
+        p.world(n)
+    };
+    assert_eq!(b.world(n), fresh(&e));
+    let transform = Transform {
+        translation: Vec3::new(0.0, 3.0, 0.0),
+        ..e.transform(n)
+    };
+    edit(&mut e, Edit::SetTransform { node: n, transform });
+    let c = e.pose();
+    assert!(!Arc::ptr_eq(&b, &c));
+    assert_eq!(c.world(n), fresh(&e));
+    assert_ne!(c.world(n), b.world(n));
+}

@@ -8,6 +8,7 @@
 //! camera, the selection, capture; none of that touches the history.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use glam::Mat4;
 
@@ -294,6 +295,18 @@ pub struct Editor {
     selection: Selection,
     view: View,
     prompts: Prompts,
+    /// The last pose computed, and what it was computed for.
+    pose_cache: std::cell::RefCell<Option<(PoseKey, Arc<Pose>)>>,
+}
+
+/// What a pose is of: the document, the frame, the interpolation and the
+/// unkeyed edits.
+#[derive(Debug, PartialEq)]
+struct PoseKey {
+    doc: u64,
+    frame: u32,
+    mode: Interpolation,
+    overrides: Overrides,
 }
 
 impl Editor {
@@ -328,6 +341,7 @@ impl Editor {
                 captured_current: false,
             },
             selection: Selection::default(),
+            pose_cache: std::cell::RefCell::new(None),
             prompts: Prompts::default(),
         }
     }
@@ -476,8 +490,22 @@ impl Editor {
         self.mesh(n).map(|m| (n, m.material))
     }
 
-    /// World matrices of every node at the current frame, unkeyed edits included.
-    pub fn pose(&self) -> Pose {
+    /// World matrices of every node at the current frame, unkeyed edits
+    /// included: computed once for each state and shared by everything that
+    /// asks in between (the window's draws, the handles, picking).
+    pub fn pose(&self) -> Arc<Pose> {
+        let key = PoseKey {
+            doc: self.history.current().doc_id(),
+            frame: self.playback.frame,
+            mode: self.playback.mode,
+            overrides: self.overrides().clone(),
+        };
+        let mut cache = self.pose_cache.borrow_mut();
+        if let Some((k, pose)) = cache.as_ref()
+            && *k == key
+        {
+            return Arc::clone(pose);
+        }
         let mut pose = Pose::new(self.doc().timeline.scene());
         pose.update_with(
             &self.doc().timeline,
@@ -485,6 +513,8 @@ impl Editor {
             self.playback.mode,
             self.overrides(),
         );
+        let pose = Arc::new(pose);
+        *cache = Some((key, Arc::clone(&pose)));
         pose
     }
 

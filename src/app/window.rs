@@ -357,8 +357,8 @@ impl App {
         let gpu = self.gpu.as_mut().expect("started");
         let ed = &self.editor;
         gpu.set_custom_meshes(ed.doc().timeline.scene().meshes())?;
-        self.framer
-            .pose(&ed.doc().timeline, ed.frame(), ed.mode(), ed.overrides());
+        // The editor's pose of this frame, which the handles and picking share.
+        self.framer.set_pose(&ed.pose(), &ed.doc().timeline);
         self.framer.mark(Marks {
             hover: ed.selection().hover,
             selected: ed.selection().node,
