@@ -77,6 +77,9 @@ fn msaa_halves_the_aliasing_error_against_a_supersampled_reference() {
         sky: false,
         bloom: false,
         shadows: false,
+        // The same geometry at every size: levels of detail would draw the
+        // 4x reference finer, and measure outlines, not anti-aliasing.
+        lod: false,
         ..Settings::default()
     };
     // The reference: 4x4 times the pixels, one sample each, box-filtered in linear light.
