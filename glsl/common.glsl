@@ -68,11 +68,15 @@ float light_visibility_at(vec3 p, vec3 n) {
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || s.z > 1.0) {
         return 1.0;
     }
+    // Four filtered lookups (each a 2x2 comparison) at the corners of a
+    // square 2.25 texels wide: a soft edge about as wide as a 3x3 grid of
+    // them 1.5 texels apart gave, at less than half its cost.
     float sum = 0.0;
-    for (int y = -1; y <= 1; y++) {
-        for (int x = -1; x <= 1; x++) {
-            sum += texture(shadow_map, vec3(uv + vec2(x, y) * texel * 1.5, s.z));
+    for (int y = 0; y < 2; y++) {
+        for (int x = 0; x < 2; x++) {
+            vec2 at = (vec2(x, y) * 2.0 - 1.0) * 1.125;
+            sum += texture(shadow_map, vec3(uv + at * texel, s.z));
         }
     }
-    return sum / 9.0;
+    return sum * 0.25;
 }
