@@ -63,6 +63,34 @@ pub struct FrameParams<'a> {
     pub draws: &'a [Draw],
 }
 
+/// A frame but for its draws and its shader time: the camera, the light,
+/// the sky, the bounds, the background. What stays put while only the
+/// clock runs; compared to tell a frame that changed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Setting {
+    pub view: Mat4,
+    pub proj: Mat4,
+    pub eye: Vec3,
+    pub light: Light,
+    pub sky: Sky,
+    pub bounds: (Vec3, Vec3),
+    pub clear: [f32; 4],
+}
+
+impl FrameParams<'_> {
+    pub fn setting(&self) -> Setting {
+        Setting {
+            view: self.view,
+            proj: self.proj,
+            eye: self.eye,
+            light: self.light,
+            sky: self.sky,
+            bounds: self.bounds,
+            clear: self.clear,
+        }
+    }
+}
+
 /// What the renderer does; each switch is one feature, for measuring what
 /// it costs. [`Settings::PLAIN`] is the first renderer: one sample, straight
 /// into the sRGB output, a flat background.

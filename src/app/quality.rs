@@ -8,9 +8,7 @@
 //!
 //! Pure logic on numbers: no window, no Vulkan; unit-tested below.
 
-use glam::{Mat4, Vec3};
-
-use crate::frame::{Draw, Fidelity, FrameParams, Light, Sky};
+use crate::frame::{Draw, Fidelity, FrameParams, Setting};
 
 /// View > Quality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -196,13 +194,7 @@ pub struct Picture {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct View {
-    view: Mat4,
-    proj: Mat4,
-    eye: Vec3,
-    light: Light,
-    sky: Sky,
-    bounds: (Vec3, Vec3),
-    clear: [f32; 4],
+    setting: Setting,
     /// Where in the window, in pixels: x, y, width, height.
     rect: [i64; 4],
 }
@@ -212,13 +204,7 @@ impl Picture {
     /// whether it differs from the last one remembered (a first one does).
     pub fn update(&mut self, frame: &FrameParams, rect: [i64; 4]) -> bool {
         let view = View {
-            view: frame.view,
-            proj: frame.proj,
-            eye: frame.eye,
-            light: frame.light,
-            sky: frame.sky,
-            bounds: frame.bounds,
-            clear: frame.clear,
+            setting: frame.setting(),
             rect,
         };
         let same = self.view == Some(view) && self.draws == frame.draws;
@@ -241,7 +227,10 @@ fn smooth(avg: Option<f64>, x: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use glam::{Mat4, Vec3};
+
     use super::*;
+    use crate::frame::{Light, Sky};
 
     /// Runs `frames` frames whose time follows `cost(choice)`.
     fn policy(quality: Quality) -> Policy {

@@ -34,7 +34,7 @@ use super::pipeline::{
 use super::profile::{PassTimes, Profiler};
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
-use crate::frame::{Draw, Fidelity, FrameParams, Light, Settings, Sky};
+use crate::frame::{Draw, Fidelity, FrameParams, Setting, Settings};
 use crate::geometry::CustomMesh;
 use crate::material::{Pass, Shader};
 
@@ -140,14 +140,8 @@ pub struct Renderer {
 /// What one frame drew into its targets: the same again reuses them.
 #[derive(Debug)]
 struct Shown {
-    view: Mat4,
-    proj: Mat4,
-    eye: Vec3,
-    light: Light,
-    sky: Sky,
-    bounds: (Vec3, Vec3),
+    setting: Setting,
     time: f32,
-    clear: [f32; 4],
     draws: Vec<Draw>,
     scene: vk::Rect2D,
     fidelity: Fidelity,
@@ -157,14 +151,8 @@ struct Shown {
 
 impl Shown {
     fn matches(&self, f: &FrameParams, out: &Output, t: &SceneTargets, s: &Settings) -> bool {
-        self.view == f.view
-            && self.proj == f.proj
-            && self.eye == f.eye
-            && self.light == f.light
-            && self.sky == f.sky
-            && self.bounds == f.bounds
+        self.setting == f.setting()
             && self.time == f.time
-            && self.clear == f.clear
             && self.scene == out.scene_rect()
             && self.fidelity == out.fidelity
             && self.settings == *s
@@ -184,14 +172,8 @@ impl Shown {
         draws.clear();
         draws.extend_from_slice(f.draws);
         *slot = Some(Shown {
-            view: f.view,
-            proj: f.proj,
-            eye: f.eye,
-            light: f.light,
-            sky: f.sky,
-            bounds: f.bounds,
+            setting: f.setting(),
             time: f.time,
-            clear: f.clear,
             draws,
             scene: out.scene_rect(),
             fidelity: out.fidelity,

@@ -50,26 +50,14 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output) {
                 L::SHADER_READ_ONLY_OPTIMAL,
             ),
         );
-        let whole = vk::Rect2D::default().extent(out.extent);
-        render_into(
-            r,
-            targets,
-            out.view,
-            whole,
-            out.viewport,
-            r.pipelines.upscale,
-        );
-    } else {
-        let whole = vk::Rect2D::default().extent(out.extent);
-        render_into(
-            r,
-            targets,
-            out.view,
-            whole,
-            out.viewport,
-            r.pipelines.tonemap,
-        );
     }
+    let into_view = if lowered {
+        r.pipelines.upscale
+    } else {
+        r.pipelines.tonemap
+    };
+    let whole = vk::Rect2D::default().extent(out.extent);
+    render_into(r, targets, out.view, whole, out.viewport, into_view);
     r.stamp("tone map");
 }
 
