@@ -1,16 +1,17 @@
-//! Records the passes of one frame. Knows nothing of keyframes: it draws a
-//! flat list of [`Draw`]s with a camera, a light, a sky and a shader time.
+//! One frame, from its [`FrameParams`] to its output. Knows nothing of
+//! keyframes: it draws a flat list of [`Draw`]s with a camera, a light, a
+//! sky and a shader time. It owns what every frame shares (meshes, noise,
+//! pipelines, the shadow map, per-frame uniforms and instances, the
+//! deletion queue) and decides, per frame, what to record:
 //!
-//! The passes, each one a [`Settings`] switch:
-//! 1. shadows: the meshes' depth seen from the point light, into a spot
-//!    shadow map aimed at the scene's bounds;
-//! 2. the scene: every mesh (push constants: model matrix and parameters),
-//!    lit with hemisphere ambient and the shadowed light, then the sky
-//!    behind them, into a multisampled HDR target resolved at the end (or
-//!    straight into the output, without HDR);
-//! 3. volumetric flames, added onto the resolved picture, clipped by its depth;
-//! 4. bloom: the picture's emission, blurred down and back up (compute);
-//! 5. tone mapping (PBR Neutral) with exposure, into the sRGB output.
+//! 1. the draw list ([`super::drawlist`]): culled and coarsened per pass,
+//!    batched;
+//! 2. which passes run ([`super::passes`], one file each): shadow (unless
+//!    the map already holds these casters from this light), scene with the
+//!    sky, volume (when a volume is in view), bloom, tone map; a frame equal
+//!    to the last one drawn into the same targets runs only the tone map;
+//! 3. at what fidelity ([`crate::frame::Fidelity`], per [`Output`]): a
+//!    lowered frame draws the scene smaller and the tone map scales it up.
 
 use std::sync::Arc;
 
