@@ -198,3 +198,33 @@ impl Default for Fidelity {
         Fidelity::FULL
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scene_sizes_scale_round_and_keep_a_pixel() {
+        assert_eq!(Fidelity::FULL.scene_size(1280, 720), (1280, 720));
+        let half = Fidelity {
+            scale: 0.5,
+            ..Fidelity::FULL
+        };
+        assert_eq!(half.scene_size(1280, 720), (640, 360));
+        assert_eq!(half.scene_size(3, 7), (2, 4));
+        let tiny = Fidelity {
+            scale: 0.001,
+            ..Fidelity::FULL
+        };
+        // At least a twentieth, and a pixel.
+        assert_eq!(tiny.scene_size(1000, 10), (50, 1));
+        assert!(!half.is_full());
+        assert!(Fidelity::default().is_full());
+        let no_bloom = Fidelity {
+            bloom: false,
+            ..Fidelity::FULL
+        };
+        assert!(!no_bloom.is_full());
+        assert_eq!(no_bloom.scene_size(9, 9), (9, 9));
+    }
+}

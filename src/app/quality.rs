@@ -404,6 +404,33 @@ mod tests {
     }
 
     #[test]
+    fn a_lowered_frame_moves_the_scale_a_quarter_of_the_way_to_the_fit() {
+        let mut g = Governor::new();
+        g.next(policy(Quality::Adaptive), true, 0.0);
+        // At 0.5 a frame took four budgets: the fit is 0.5 * sqrt(1/4).
+        g.next(policy(Quality::Adaptive), true, 4.0 / 30.0);
+        let want = 0.5 + (0.25 - 0.5) * 0.25;
+        assert!((g.scale() - want).abs() < 1e-6, "{}", g.scale());
+    }
+
+    #[test]
+    fn fast_frames_do_not_teach_the_scale() {
+        let mut g = Governor::new();
+        run(&mut g, Quality::Fast, 20, true, slow);
+        assert_eq!(g.scale(), 0.5);
+    }
+
+    #[test]
+    fn shadows_stay_while_the_least_scale_holds_the_budget() {
+        // A little over the budget at any scale: down to the least, but
+        // within the 5% slack, so the shadows stay.
+        let mut g = Governor::new();
+        let c = run(&mut g, Quality::Adaptive, 400, true, |_| 0.034);
+        assert_eq!(c.fidelity.scale, MIN_SCALE);
+        assert!(c.fidelity.shadows, "{c:?}");
+    }
+
+    #[test]
     fn names_and_help_of_every_quality() {
         let names: Vec<_> = Quality::ALL.iter().map(|q| q.name()).collect();
         assert_eq!(names, ["Adaptive", "Full", "Fast"]);
