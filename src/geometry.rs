@@ -174,6 +174,79 @@ pub struct CustomMesh {
     pub placement: Mat4,
     /// Drawn from both sides (open meshes); otherwise back faces are culled.
     pub two_sided: bool,
+    /// Bound to a skeleton: each vertex follows the joints that hold it.
+    pub skin: Option<Skin>,
+}
+
+/// Up to four joints that move a vertex, and how much each (the weights
+/// are at least 0 and add up to 1; unused ones are 0).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Influence {
+    /// Indices into [`Skin::joints`].
+    pub joints: [u16; 4],
+    pub weights: [f32; 4],
+}
+
+impl Influence {
+    /// The four largest of any number of (joint, weight) pairs, scaled to
+    /// add up to 1 (glTF's JOINTS_1/WEIGHTS_1 folded in); None when no
+    /// weight is positive.
+    pub fn strongest(pairs: impl IntoIterator<Item = (u16, f32)>) -> Option<Influence> {
+        let mut all: Vec<(u16, f32)> = pairs
+            .into_iter()
+            .filter(|&(_, w)| w > 0.0 && w.is_finite())
+            .collect();
+        // Stable: of equal weights the earlier stays.
+        all.sort_by(|a, b| b.1.total_cmp(&a.1));
+        all.truncate(4);
+        let sum: f32 = all.iter().map(|p| p.1).sum();
+        if sum <= 0.0 {
+            return None;
+        }
+        let mut out = Influence::default();
+        for (k, (j, w)) in all.into_iter().enumerate() {
+            out.joints[k] = j;
+            out.weights[k] = w / sum;
+        }
+        Some(out)
+    }
+}
+
+/// Linear blend skinning data of one mesh (glTF 2.0 §3.7.3): the joints
+/// are nodes of the scene, by name; a vertex at `p` (in the mesh's
+/// normalised space) is drawn at Σ wᵢ · world(jointᵢ) · inverse_bindᵢ ·
+/// placement · p. The node that draws a skinned mesh does not move it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Skin {
+    pub joints: Vec<String>,
+    /// Per joint: the mesh's own coordinates to the joint's at bind time.
+    pub inverse_bind: Vec<Mat4>,
+    /// Per vertex of the geometry.
+    pub influences: Vec<Influence>,
+}
+
+impl Skin {
+    /// Per joint, the box (in the mesh's normalised space) of the vertices
+    /// it moves, or None for a joint that moves none: a skinned vertex lies
+    /// in the convex hull of its joints' transforms of itself, so the union
+    /// of each joint's transformed box holds the deformed mesh.
+    pub fn joint_boxes(&self, geometry: &Geometry) -> Vec<Option<(Vec3, Vec3)>> {
+        let mut out: Vec<Option<(Vec3, Vec3)>> = vec![None; self.joints.len()];
+        for (v, inf) in geometry.vertices.iter().zip(&self.influences) {
+            let p = Vec3::from(v.position);
+            for (&j, &w) in inf.joints.iter().zip(&inf.weights) {
+                if w > 0.0
+                    && let Some(b) = out.get_mut(j as usize)
+                {
+                    *b = Some(match *b {
+                        Some((lo, hi)) => (lo.min(p), hi.max(p)),
+                        None => (p, p),
+                    });
+                }
+            }
+        }
+        out
+    }
 }
 
 impl CustomMesh {
@@ -198,6 +271,7 @@ impl CustomMesh {
             geometry,
             placement: Mat4::from_translation(center) * Mat4::from_scale(Vec3::splat(half)),
             two_sided,
+            skin: None,
         }
     }
 }

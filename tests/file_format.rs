@@ -227,9 +227,9 @@ fn each_problem_has_its_own_variant_and_message() {
             "not an inbetween keyframe file: no \"format\": \"inbetween-keyframes\" at the top",
         ),
         (
-            with("\"version\": 1", "\"version\": 3"),
+            with("\"version\": 1", "\"version\": 4"),
             |p| matches!(p, P::UnsupportedVersion(_)),
-            "file version 3 is not supported; this build reads versions 1 to 2",
+            "file version 4 is not supported; this build reads versions 1 to 3",
         ),
         (
             with("\"version\": 1,", ""),
@@ -430,8 +430,8 @@ fn wrong_format_or_version() {
         &["no \"format\""],
     );
     assert_err(
-        &with("\"version\": 1", "\"version\": 3"),
-        &["version 3 is not supported", "reads versions 1 to 2"],
+        &with("\"version\": 1", "\"version\": 4"),
+        &["version 4 is not supported", "reads versions 1 to 3"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
 }
@@ -695,6 +695,7 @@ fn arb_timeline() -> impl Strategy<Value = Document> {
                 camera: None,
                 light: None,
                 sky: None,
+                clips: Default::default(),
             }
         })
 }
@@ -817,6 +818,7 @@ fn chain_document(n: usize) -> Document {
         camera: None,
         light: None,
         sky: None,
+        clips: Default::default(),
     }
 }
 
@@ -989,6 +991,7 @@ fn lines_wrap_past_120_bytes() {
             camera: None,
             light: None,
             sky: None,
+            clips: Default::default(),
         };
         file::to_text(&doc)
     };
@@ -1040,6 +1043,7 @@ fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
             camera: None,
             light: None,
             sky: None,
+            clips: Default::default(),
         };
         let text = file::to_text(&doc);
         let written = format!("[{}, {}, 0.0]", tidy(v), tidy(-v));
@@ -1122,6 +1126,7 @@ fn the_smallest_file_is_laid_out_as_pinned() {
         camera: None,
         light: None,
         sky: None,
+        clips: Default::default(),
     };
     assert_eq!(
         file::to_text(&doc),
@@ -1153,4 +1158,99 @@ fn a_keyframe_at_the_last_allowed_frame_loads() {
     let doc = parse(&text).unwrap();
     assert_eq!(u64::from(doc.timeline.last_frame()), file::MAX_FRAME);
     assert_eq!(u64::from(doc.timeline.length()), file::MAX_FRAME + 1);
+}
+
+/// A version 3 file: a triangle skinned to the node `bone`.
+fn skinned_file(version: u32, skin: &str) -> String {
+    format!(
+        r#"{{ "format": "inbetween-keyframes", "version": {version},
+  "meshes": [ {{ "name": "tri", "placement": {{ "translation": [0, 0, 0], "scale": [1, 1, 1] }},
+      "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "normals": [[0, 0, 1], [0, 0, 1], [0, 0, 1]],
+      "triangles": [[0, 1, 2]], "skin": {skin} }} ],
+  "nodes": [ {{ "name": "bone" }}, {{ "name": "body", "mesh": {{ "custom": 0 }} }} ],
+  "keyframes": [ {{ "frame": 0, "nodes": {{ "bone": {{}}, "body": {{}} }} }} ] }}"#
+    )
+}
+
+const IDENTITY: &str = "[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]";
+
+fn skin_json(joints: &str, ibm: &str, vj: &str, vw: &str) -> String {
+    format!(
+        r#"{{ "joints": {joints}, "inverse_bind": {ibm}, "vertex_joints": {vj}, "vertex_weights": {vw} }}"#
+    )
+}
+
+#[test]
+fn skins_load_in_version_3_and_every_fault_is_named() {
+    let good = skin_json(
+        r#"["bone"]"#,
+        &format!("[{IDENTITY}]"),
+        "[[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]",
+        "[[1, 0, 0, 0], [1, 0, 0, 0], [0.5, 0.5, 0, 0]]",
+    );
+    let doc = file::parse(&skinned_file(3, &good), Path::new("test.json")).unwrap();
+    let skin = doc.timeline.scene().meshes()[0].skin.clone().unwrap();
+    assert_eq!(skin.joints, ["bone"]);
+    assert_eq!(skin.influences[2].weights, [0.5, 0.5, 0.0, 0.0]);
+    let cases: Vec<(String, &str)> = vec![
+        (
+            skinned_file(2, &good),
+            "a mesh's \"skin\" needs version 3 (this file says version 2)",
+        ),
+        (
+            skinned_file(3, &good.replace(r#"["bone"]"#, r#"["elbow"]"#)),
+            "mesh 0 `tri`: its skin's joint `elbow` is not a node",
+        ),
+        (
+            skinned_file(3, &good.replace("[0.5, 0.5, 0, 0]", "[0, 0, 0, 0]")),
+            "mesh 0 `tri`: vertex 2's weights [0.0, 0.0, 0.0, 0.0] must be at least 0 and not all 0",
+        ),
+        (
+            skinned_file(3, &good.replace("[0.5, 0.5, 0, 0]", "[0.5, -0.5, 0, 0]")),
+            "vertex 2's weights [0.5, -0.5, 0.0, 0.0] must be at least 0",
+        ),
+        (
+            skinned_file(3, &good.replacen("[0, 0, 0, 0]", "[2, 0, 0, 0]", 1)),
+            "mesh 0 `tri`: vertex 0 names joint 2, but the skin has 1",
+        ),
+        (
+            skinned_file(3, &good.replacen("[0, 0, 0, 0], ", "", 1)),
+            "mesh 0 `tri`: 2 vertex_joints for 3 positions",
+        ),
+        (
+            skinned_file(3, &good.replace(&format!("[{IDENTITY}]"), "[]")),
+            "mesh 0 `tri`: 0 inverse bind matrices for 1 joints",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = file::parse(&text, Path::new("test.json"))
+            .expect_err(want)
+            .to_string();
+        assert!(
+            e.starts_with("test.json") && e.contains(want),
+            "`{e}` should say `{want}`"
+        );
+    }
+    let singular = skinned_file(
+        3,
+        &good.replace(IDENTITY, "[0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]"),
+    );
+    let e = file::parse(&singular, Path::new("test.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("the inverse bind matrix of joint `bone` is not finite and invertible"),
+        "{e}"
+    );
+    // A skin saves as version 3 and comes back the same.
+    let dir = std::env::temp_dir().join("inbetween-file-format-skin");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("skin.json");
+    file::save(&doc, &path).unwrap();
+    assert!(
+        std::fs::read_to_string(&path)
+            .unwrap()
+            .contains("\"version\": 3")
+    );
+    assert_eq!(file::load(&path).unwrap(), doc);
 }

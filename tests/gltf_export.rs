@@ -58,17 +58,19 @@ fn examples(dir: &Path, tangents: Tangents, rotation: RotationCurve) -> Vec<Path
 }
 
 fn export(input: &Path, out: &Path, interp: &str) {
-    let o = support::inbetween(
-        &[
-            "export",
-            input.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--interp",
-            interp,
-        ],
-        &[],
-    );
+    export_with(input, out, &["--interp", interp]);
+}
+
+/// `inbetween export INPUT --out OUT` with `args` after, which must succeed.
+fn export_with(input: &Path, out: &Path, args: &[&str]) {
+    let mut all = vec![
+        "export",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    all.extend_from_slice(args);
+    let o = support::inbetween(&all, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
@@ -142,6 +144,66 @@ fn the_khronos_validator_finds_no_errors_or_warnings_in_any_example() {
     std::fs::write(&bad, broken.to_string()).unwrap();
     let r = &validate(&[bad])[0];
     assert!(r["errors"].as_u64().unwrap() > 0, "{r:#}");
+}
+
+#[test]
+fn a_skinned_character_exports_validator_clean_and_comes_back_deforming_the_same() {
+    // Blender's rig, opened straight from its .glb and exported both ways.
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
+    let dir = scratch("skin");
+    std::fs::create_dir_all(&dir).unwrap();
+    let original = inbetween::anim::open::open(&input).unwrap().document;
+    let mut files = Vec::new();
+    for (interp, ext) in [("linear", "glb"), ("cubic", "gltf")] {
+        let out = dir.join(format!("rig.{interp}.{ext}"));
+        export(&input, &out, interp);
+        files.push(out);
+    }
+    for r in validate(&files) {
+        assert_eq!(r["errors"], 0, "{r:#}");
+        assert_eq!(r["warnings"], 0, "{r:#}");
+    }
+    let back = gltf::import(&files[0], &Options::default())
+        .unwrap()
+        .document;
+    let (a, b) = (&original.timeline, &back.timeline);
+    // The same nodes: the root node drawing the lifted mesh folds back.
+    let names = |tl: &inbetween::anim::Timeline| -> Vec<String> {
+        tl.scene().nodes().iter().map(|n| n.name.clone()).collect()
+    };
+    assert_eq!(names(a), names(b));
+    let skins = |tl: &inbetween::anim::Timeline| -> Vec<Option<Vec<String>>> {
+        let m = tl.scene().meshes();
+        m.iter()
+            .map(|m| m.skin.as_ref().map(|s| s.joints.clone()))
+            .collect()
+    };
+    assert_eq!(skins(a), skins(b));
+    let tube = |tl: &inbetween::anim::Timeline| tl.scene().index_of("tube").unwrap();
+    let (mut pa, mut pb) = (
+        inbetween::anim::Pose::new(a.scene()),
+        inbetween::anim::Pose::new(b.scene()),
+    );
+    for frame in [0, 17, 40, 60] {
+        pa.update(a, frame, Interpolation::Linear);
+        pb.update(b, frame, Interpolation::Linear);
+        let (va, vb) = (pa.deformed(tube(a)).unwrap(), pb.deformed(tube(b)).unwrap());
+        assert_eq!(va.len(), vb.len());
+        let worst = va
+            .iter()
+            .zip(&vb)
+            .map(|(p, q)| (*p - *q).abs().max_element())
+            .fold(0.0, f32::max);
+        assert!(worst < 1e-4, "frame {frame}: {worst}");
+    }
+    // The file says it: a skin, its joints, JOINTS_0 as unsigned shorts.
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&files[1]).unwrap()).unwrap();
+    assert_eq!(json["skins"].as_array().unwrap().len(), 1);
+    assert_eq!(json["skins"][0]["joints"].as_array().unwrap().len(), 3);
+    let joints_at = json["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"]
+        .as_u64()
+        .unwrap() as usize;
+    assert_eq!(json["accessors"][joints_at]["componentType"], 5123);
 }
 
 // ---- an independent sampler of glTF Appendix C ----------------------------
@@ -218,8 +280,10 @@ fn slerp(a: [f64; 4], b: [f64; 4], t: f64) -> [f64; 4] {
     [q[0] / len, q[1] / len, q[2] / len, q[3] / len]
 }
 
-/// A sampler's value at time `t`: §3.11 and Appendix C.
-fn sample(f: &File, sampler: &Value, width: usize, t: f64) -> Vec<f64> {
+/// A sampler's value at time `t`: §3.11 and Appendix C; or with
+/// `lerp_quaternions` as Blender's importer plays LINEAR rotations: the
+/// components lerped, then normalised.
+fn sample_as(f: &File, sampler: &Value, width: usize, t: f64, lerp_quaternions: bool) -> Vec<f64> {
     let times = f.floats(sampler["input"].as_u64().unwrap() as usize);
     let out = f.floats(sampler["output"].as_u64().unwrap() as usize);
     let how = sampler["interpolation"].as_str().unwrap_or("LINEAR");
@@ -242,13 +306,19 @@ fn sample(f: &File, sampler: &Value, width: usize, t: f64) -> Vec<f64> {
     let s = (t - times[k]) / td;
     match how {
         "STEP" => value(k),
-        "LINEAR" if width == 4 => {
+        "LINEAR" if width == 4 && !lerp_quaternions => {
             let (a, b) = (value(k), value(k + 1));
             slerp([a[0], a[1], a[2], a[3]], [b[0], b[1], b[2], b[3]], s).to_vec()
         }
         "LINEAR" => {
             let (a, b) = (value(k), value(k + 1));
-            (0..width).map(|c| a[c] + s * (b[c] - a[c])).collect()
+            let v: Vec<f64> = (0..width).map(|c| a[c] + s * (b[c] - a[c])).collect();
+            if width == 4 {
+                let len = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                v.iter().map(|x| x / len).collect()
+            } else {
+                v
+            }
         }
         "CUBICSPLINE" => {
             let e = |i: usize| &out[i * width..(i + 1) * width];
@@ -267,8 +337,9 @@ fn sample(f: &File, sampler: &Value, width: usize, t: f64) -> Vec<f64> {
     }
 }
 
-/// Every node's local (translation, rotation [x y z w], scale) at time `t`.
-fn pose(f: &File, t: f64) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+/// Every node's local (translation, rotation [x y z w], scale) at time
+/// `t`; with `lerp_quaternions`, rotations as Blender's importer plays them.
+fn pose_as(f: &File, t: f64, lerp_quaternions: bool) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
     let nodes = f.json["nodes"].as_array().unwrap();
     let get = |n: &Value, key: &str, default: Vec<f64>| match n.get(key) {
         Some(v) => v
@@ -295,9 +366,9 @@ fn pose(f: &File, t: f64) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
             let node = ch["target"]["node"].as_u64().unwrap() as usize;
             let sampler = &anim["samplers"][ch["sampler"].as_u64().unwrap() as usize];
             match ch["target"]["path"].as_str().unwrap() {
-                "translation" => out[node].0 = sample(f, sampler, 3, t),
-                "rotation" => out[node].1 = sample(f, sampler, 4, t),
-                "scale" => out[node].2 = sample(f, sampler, 3, t),
+                "translation" => out[node].0 = sample_as(f, sampler, 3, t, lerp_quaternions),
+                "rotation" => out[node].1 = sample_as(f, sampler, 4, t, lerp_quaternions),
+                "scale" => out[node].2 = sample_as(f, sampler, 3, t, lerp_quaternions),
                 p => panic!("{p}"),
             }
         }
@@ -310,6 +381,36 @@ fn angle(a: &[f64], b: &[f64]) -> f64 {
     let diff: f64 = (0..4).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
     let sum: f64 = (0..4).map(|k| (a[k] + b[k]).powi(2)).sum::<f64>().sqrt();
     4.0 * (diff.min(sum) / 2.0).min(1.0).asin()
+}
+
+/// The largest differences between `inbetween sample`'s output `want` and
+/// the glTF file `f` played at `fps` (quaternions lerped when
+/// `lerp_quaternions`): translation, rotation (as an angle, radians), scale.
+fn worst_error(f: &File, want: &Value, fps: f32, lerp_quaternions: bool) -> [f64; 3] {
+    let mut worst = [0f64; 3];
+    for frame in want["frames"].as_array().unwrap() {
+        let n = frame["frame"].as_u64().unwrap() as f64;
+        let got = pose_as(f, n / fps as f64, lerp_quaternions);
+        for (i, node) in frame["nodes"].as_array().unwrap().iter().enumerate() {
+            let v = |k: &str| -> Vec<f64> {
+                node[k]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            };
+            let (t, r, s) = &got[i];
+            let dt = (0..3).map(|k| (t[k] - v("translation")[k]).abs());
+            let ds = (0..3).map(|k| (s[k] - v("scale")[k]).abs());
+            let wxyz = v("rotation_quat");
+            let ours = [wxyz[1], wxyz[2], wxyz[3], wxyz[0]];
+            worst[0] = worst[0].max(dt.fold(0.0, f64::max));
+            worst[1] = worst[1].max(angle(r, &ours));
+            worst[2] = worst[2].max(ds.fold(0.0, f64::max));
+        }
+    }
+    worst
 }
 
 fn sampled(input: &Path, interp: &str, last: u32) -> Value {
@@ -355,29 +456,7 @@ fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
                 export(&input, &out, interp);
                 let f = read_gltf(&out);
                 let want = sampled(&input, interp, last);
-                let mut worst = [0f64; 3];
-                for frame in want["frames"].as_array().unwrap() {
-                    let n = frame["frame"].as_u64().unwrap() as f64;
-                    let got = pose(&f, n / tl.fps() as f64);
-                    for (i, node) in frame["nodes"].as_array().unwrap().iter().enumerate() {
-                        let v = |k: &str| -> Vec<f64> {
-                            node[k]
-                                .as_array()
-                                .unwrap()
-                                .iter()
-                                .map(|x| x.as_f64().unwrap())
-                                .collect()
-                        };
-                        let (t, r, s) = &got[i];
-                        let dt = (0..3).map(|k| (t[k] - v("translation")[k]).abs());
-                        let ds = (0..3).map(|k| (s[k] - v("scale")[k]).abs());
-                        let wxyz = v("rotation_quat");
-                        let ours = [wxyz[1], wxyz[2], wxyz[3], wxyz[0]];
-                        worst[0] = worst[0].max(dt.fold(0.0, f64::max));
-                        worst[1] = worst[1].max(angle(r, &ours));
-                        worst[2] = worst[2].max(ds.fold(0.0, f64::max));
-                    }
-                }
+                let worst = worst_error(&f, &want, tl.fps(), false);
                 assert!(
                     worst.iter().all(|&w| w < 1e-4),
                     "{} {mode:?} {tangents:?} {rotation:?}: worst translation, rotation (rad), scale {worst:?}",
@@ -388,6 +467,42 @@ fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
         }
     }
     assert_eq!(checked, expected);
+}
+
+#[test]
+fn a_baked_export_plays_the_same_where_quaternions_are_lerped() {
+    // The crane in cubic mode (its slew and jib turn far between keys): baked,
+    // every channel is LINEAR with a key per frame, and a player that lerps
+    // quaternion components (Blender's importer) gets `sample` at every
+    // frame; the exact export, played so, does not.
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/crane.json");
+    let dir = scratch("bake");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("baked.gltf");
+    export_with(&input, &out, &["--interp", "cubic", "--bake"]);
+    assert_eq!(validate(std::slice::from_ref(&out))[0]["warnings"], 0);
+    let f = read_gltf(&out);
+    let doc = file::load(&input).unwrap();
+    let tl = &doc.timeline;
+    let samplers = f.json["animations"][0]["samplers"].as_array().unwrap();
+    assert!(samplers.iter().all(|s| s["interpolation"] == "LINEAR"));
+    let keys = f.floats(samplers[0]["input"].as_u64().unwrap() as usize);
+    assert_eq!(keys.len() as u32, tl.last_frame() + 1);
+    let want = sampled(&input, "cubic", tl.last_frame());
+    let worst = |f: &File| {
+        worst_error(f, &want, tl.fps(), true)
+            .into_iter()
+            .fold(0.0, f64::max)
+    };
+    let baked = worst(&f);
+    assert!(baked < 1e-4, "{baked}");
+    let exact = dir.join("exact.gltf");
+    export(&input, &exact, "cubic");
+    let off = worst(&read_gltf(&exact));
+    assert!(
+        off > 1e-3,
+        "the exact export played with lerped quaternions is {off} off"
+    );
 }
 
 #[test]

@@ -116,7 +116,7 @@ fn nested_nodes_with_a_matrix_and_trs_keep_names_meshes_and_world_pose() {
 #[test]
 fn linear_curves_get_keys_only_on_their_own_key_frames() {
     let im = import("nested.gltf", &Options::default());
-    assert_eq!(im.animation, Some(0));
+    assert_eq!(im.imported, [0]);
     let tl = &im.document.timeline;
     // "bob": translation keys at 0, 0.5, 2 s; rotation at 0, 1 s; 30 fps.
     assert_eq!(tl.fps(), 30.0);
@@ -224,7 +224,7 @@ fn step_and_cubicspline_are_reproduced_at_every_frame_in_both_modes() {
 fn two_animations_pick_by_name_or_index_and_unknown_ones_are_listed() {
     let by_name = import("nested.gltf", &animation("spin"));
     let by_index = import("nested.gltf", &animation("1"));
-    assert_eq!(by_name.animation, Some(1));
+    assert_eq!(by_name.imported, [1]);
     assert_eq!(by_name.animations, ["0 \"bob\"", "1 \"spin\""]);
     assert_eq!(by_name.document, by_index.document);
     let e = gltf::import(&fixture("nested.gltf"), &animation("walk"))
@@ -264,18 +264,36 @@ fn an_external_bin_and_a_glb_load() {
 }
 
 #[test]
-fn a_skin_is_warned_about_and_the_mesh_still_comes_in() {
+fn a_skin_with_unsigned_byte_joints_comes_in_bound_to_its_bone() {
+    // skin.gltf: a cube skinned to one joint `bone` (JOINTS_0 as
+    // UNSIGNED_BYTE, the usual type), the bone one unit up.
     let im = import("skin.gltf", &Options::default());
     assert!(
-        im.warnings
-            .iter()
-            .any(|w| w.contains("skins are not imported")),
+        !im.warnings.iter().any(|w| w.contains("skin")),
         "{:?}",
         im.warnings
     );
     let s = im.document.timeline.scene();
     assert_eq!(s.len(), 2);
-    assert!(s.nodes()[0].mesh.is_some());
+    let ShapeRef::Custom(c) = s.nodes()[0].mesh.unwrap().shape else {
+        panic!("a custom mesh")
+    };
+    let mesh = &s.meshes()[c as usize];
+    let skin = mesh.skin.as_ref().expect("the skin is imported");
+    assert_eq!(skin.joints, ["bone"]);
+    assert_eq!(skin.influences.len(), mesh.geometry.vertices.len());
+    assert!(
+        skin.influences
+            .iter()
+            .all(|i| i.joints[0] == 0 && i.weights[0] == 1.0)
+    );
+    // Posed, the cube follows the bone: it is drawn by its joint.
+    let tl = &im.document.timeline;
+    let mut pose = Pose::new(s);
+    pose.update(tl, 0, Interpolation::Linear);
+    let points = pose.deformed(0).expect("deformed by its skin");
+    assert_eq!(points.len(), mesh.geometry.vertices.len());
+    assert!(pose.deformed(1).is_none(), "the bone draws nothing");
 }
 
 #[test]
@@ -318,6 +336,31 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
             &["animations[0].samplers[0]", "strictly increasing"],
         ),
         ("truncated.glb", &["not a readable glTF file"]),
+        (
+            "position-index.gltf",
+            &[
+                "meshes[0].primitives[0]",
+                "POSITION names accessor 2147483648, but the file has 3",
+            ],
+        ),
+        (
+            "skin-no-weight.gltf",
+            &[
+                "meshes[0].primitives[0]",
+                "vertex 0 has no positive joint weight",
+            ],
+        ),
+        (
+            "skin-joint-index.gltf",
+            &["skins[0]", "a vertex names joint 3, but the skin has 1"],
+        ),
+        (
+            "skin-no-weights.gltf",
+            &[
+                "meshes[0].primitives[0]",
+                "has only one of JOINTS_0 and WEIGHTS_0",
+            ],
+        ),
     ];
     for (name, want) in cases {
         let path = fixture(&format!("bad/{name}"));
@@ -690,4 +733,116 @@ fn the_window_exports_gltf_through_an_editor_command() {
     e.apply(Command::ExportGltf(dir.join("no/such/folder/x.glb")));
     let m = e.prompts().message.clone().expect("a message");
     assert!(m.error && m.text.contains("not exported"), "{m:?}");
+}
+
+#[test]
+fn animations_of_the_same_nodes_come_in_as_clips_that_play_and_save() {
+    // nested.gltf: "bob" and "spin" both drive node 1: two clips.
+    let mut doc = import("nested.gltf", &Options::default()).document;
+    assert_eq!(doc.clip_names(), ["bob", "spin"]);
+    assert_eq!(doc.active_clip(), Some("bob"));
+    let bob = import("nested.gltf", &animation("bob")).document;
+    let spin = import("nested.gltf", &animation("spin")).document;
+    let samples = |d: &Document| -> Vec<Vec<(Vec3, Quat, Vec3)>> {
+        (0..=d.timeline.last_frame() + 2)
+            .map(|f| {
+                d.timeline
+                    .sample(f, Interpolation::Linear)
+                    .iter()
+                    .map(|s| (s.translation, s.rotation, s.scale))
+                    .collect()
+            })
+            .collect()
+    };
+    assert_eq!(samples(&doc), samples(&bob));
+    // Saved and loaded, the clips are all there.
+    let path = scratch("clips").join("clips.json");
+    file::save(&doc, &path).unwrap();
+    assert!(
+        std::fs::read_to_string(&path)
+            .unwrap()
+            .contains("\"clip\": \"bob\"")
+    );
+    assert_eq!(file::load(&path).unwrap(), doc);
+    // Playing "spin" plays what importing "spin" alone gives.
+    doc.play_clip("spin").unwrap();
+    assert_eq!(doc.active_clip(), Some("spin"));
+    assert_eq!(samples(&doc), samples(&spin));
+    assert_eq!(doc.timeline.fps(), spin.timeline.fps());
+    file::save(&doc, &path).unwrap();
+    assert_eq!(file::load(&path).unwrap(), doc);
+    // And back.
+    doc.play_clip("bob").unwrap();
+    assert_eq!(samples(&doc), samples(&bob));
+    let e = doc.play_clip("walk").unwrap_err().to_string();
+    assert_eq!(e, "no clip `walk`; the file has bob, spin");
+    // The command line plays a clip by name, and names the file when it has none such.
+    let out = support::inbetween(
+        &[
+            "sample",
+            "--clip",
+            "spin",
+            "--frame",
+            "40",
+            fixture("nested.gltf").to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = &v["frames"][0]["nodes"][1]["translation"];
+    let want = spin.timeline.sample(40, Interpolation::Linear)[1].translation;
+    assert!(
+        (t[0].as_f64().unwrap() as f32 - want.x).abs() < 1e-6,
+        "{t} vs {want}"
+    );
+    let out = support::inbetween(
+        &[
+            "sample",
+            "--clip",
+            "walk",
+            "--frame",
+            "0",
+            fixture("nested.gltf").to_str().unwrap(),
+        ],
+        &[],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("nested.gltf") && err.contains("no clip `walk`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn clips_export_as_named_animations_and_come_back_as_clips() {
+    let doc = import("nested.gltf", &Options::default()).document;
+    let dir = scratch("clips-export");
+    let out = dir.join("clips.glb");
+    gltf::save(&doc, &out, Interpolation::Linear).unwrap();
+    let back = gltf::import(&out, &Options::default()).unwrap().document;
+    assert_eq!(back.clip_names(), ["bob", "spin"]);
+    for clip in ["bob", "spin"] {
+        let (mut a, mut b) = (doc.clone(), back.clone());
+        a.play_clip(clip).unwrap();
+        b.play_clip(clip).unwrap();
+        for f in 0..=a.timeline.last_frame() {
+            let (sa, sb) = (
+                a.timeline.sample(f, Interpolation::Linear),
+                b.timeline.sample(f, Interpolation::Linear),
+            );
+            for (x, y) in sa.iter().zip(&sb) {
+                assert!(close(x.translation, y.translation, 1e-4), "{clip} {f}");
+                assert!(close(x.scale, y.scale, 1e-4), "{clip} {f}");
+                let d = (x.rotation - y.rotation)
+                    .length()
+                    .min((x.rotation + y.rotation).length());
+                assert!(d < 1e-4, "{clip} {f}: {} vs {}", x.rotation, y.rotation);
+            }
+        }
+    }
 }

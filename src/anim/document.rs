@@ -4,7 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::timeline::Timeline;
+use super::scene::Transform;
+use super::timeline::{Timeline, TimelineError};
 
 /// A camera set in the document; without one the scene's bounds are framed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -137,4 +138,146 @@ pub struct Document {
     pub light: Option<LightSpec>,
     /// None: the default sky.
     pub sky: Option<SkySpec>,
+    /// Other animations of the same scene; the timeline plays one of them.
+    pub clips: Clips,
+}
+
+/// One of a document's animations of the same scene: a walk, an idle. The
+/// timeline plays one clip; the others wait here with their keys by node
+/// name, so tree edits between switches lose nothing but deleted nodes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Clip {
+    pub name: String,
+    pub fps: f32,
+    pub length: u32,
+    /// (frame, node name and transform), frames increasing, frame 0 first.
+    pub keys: Vec<(u32, Vec<(String, Transform)>)>,
+}
+
+/// A document's clips: their names in order, which the timeline plays, and
+/// the keys of the others (the played one's slot is empty: the timeline
+/// holds it). No clips: a document of one unnamed animation.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Clips {
+    pub active: usize,
+    pub all: Vec<Clip>,
+}
+
+/// Why a clip could not be played.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ClipError {
+    #[error("no clip `{wanted}`; the file has {}", if .available.is_empty() { "no clips".to_string() } else { .available.join(", ") })]
+    NoClip {
+        wanted: String,
+        available: Vec<String>,
+    },
+    #[error("the camera is animated; clips hold node keys only (make the camera still first)")]
+    CameraKeyed,
+    #[error("clip `{clip}`: {source}")]
+    Timeline { clip: String, source: TimelineError },
+}
+
+impl Clip {
+    /// The keys the timeline holds, by node name.
+    pub fn of(name: &str, tl: &Timeline) -> Clip {
+        let names: Vec<&str> = tl.scene().nodes().iter().map(|n| n.name.as_str()).collect();
+        Clip {
+            name: name.to_string(),
+            fps: tl.fps(),
+            length: tl.length(),
+            keys: tl
+                .frames()
+                .iter()
+                .map(|&f| {
+                    let t = tl.keyframe(f).expect("listed frame").transforms();
+                    (
+                        f,
+                        names
+                            .iter()
+                            .map(|n| n.to_string())
+                            .zip(t.iter().copied())
+                            .collect(),
+                    )
+                })
+                .collect(),
+        }
+    }
+}
+
+impl Document {
+    /// The clips' names, in order (none for a document of one animation).
+    pub fn clip_names(&self) -> Vec<String> {
+        self.clips.all.iter().map(|c| c.name.clone()).collect()
+    }
+
+    /// The clip the timeline plays, by name.
+    pub fn active_clip(&self) -> Option<&str> {
+        self.clips
+            .all
+            .get(self.clips.active)
+            .map(|c| c.name.as_str())
+    }
+
+    /// Plays clip `name`: the timeline's keys go back to their clip, and the
+    /// named clip's keys come into the timeline (a node it does not name
+    /// keeps its frame-0 transform; names it has that the scene lost are
+    /// dropped). The scene, tangents and rotation curve stay.
+    pub fn play_clip(&mut self, name: &str) -> Result<(), ClipError> {
+        let Some(want) = self.clips.all.iter().position(|c| c.name == name) else {
+            return Err(ClipError::NoClip {
+                wanted: name.to_string(),
+                available: self.clip_names(),
+            });
+        };
+        if want == self.clips.active {
+            return Ok(());
+        }
+        if self.timeline.camera_keyed() {
+            return Err(ClipError::CameraKeyed);
+        }
+        let clip = self.clips.all[want].clone();
+        let fail = |source| ClipError::Timeline {
+            clip: clip.name.clone(),
+            source,
+        };
+        let scene = self.timeline.scene().clone();
+        let rest = self
+            .timeline
+            .keyframe(0)
+            .expect("frame 0")
+            .transforms()
+            .to_vec();
+        let pose = |named: &[(String, Transform)]| {
+            let mut t = rest.clone();
+            for (n, tr) in named {
+                if let Some(i) = scene.index_of(n) {
+                    t[i] = *tr;
+                }
+            }
+            t
+        };
+        let mut keys = clip.keys.iter();
+        let first = keys.next().map_or_else(|| rest.clone(), |(_, k)| pose(k));
+        let mut tl = Timeline::new(scene.clone(), first).map_err(fail)?;
+        tl.set_fps(clip.fps).map_err(fail)?;
+        tl.set_tangents(self.timeline.tangents());
+        tl.set_rotation_curve(self.timeline.rotation_curve());
+        for (f, k) in keys {
+            tl.set_keyframe(*f, pose(k)).map_err(fail)?;
+        }
+        tl.set_length(clip.length);
+        let old = std::mem::replace(&mut self.timeline, tl);
+        let leaving = self.clips.active;
+        self.clips.all[leaving] = Clip {
+            keys: Clip::of(&self.clips.all[leaving].name, &old).keys,
+            fps: old.fps(),
+            length: old.length(),
+            name: self.clips.all[leaving].name.clone(),
+        };
+        // The played clip's slot holds only its name: the timeline has the rest.
+        self.clips.all[want].keys.clear();
+        self.clips.all[want].length = 0;
+        self.clips.active = want;
+        Ok(())
+    }
 }

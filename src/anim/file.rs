@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::curve::{RotationCurve, Tangents};
-use super::document::{CameraSpec, Document, LightSpec, SkySpec};
+use super::document::{CameraSpec, Clip, Clips, Document, LightSpec, SkySpec};
 use super::file_meshes::MeshDataV2;
 use super::scene::SceneError;
 use super::scene::{Mesh, Scene, Transform};
@@ -37,7 +37,10 @@ use crate::material::{Material, ParamError, ParamKind, Shader, Shape, ShapeRef};
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
-pub const VERSION: u64 = 2;
+pub const VERSION: u64 = 3;
+/// The version with the scene's own meshes but no skins, still written when
+/// no mesh has a skin.
+pub const VERSION_2: u64 = 2;
 /// The version without the scene's own meshes, still written when there are none.
 pub const VERSION_1: u64 = 1;
 /// Files above this size are refused before reading: a keyframe file for
@@ -122,6 +125,12 @@ pub enum Problem {
     LengthTooShort { length: u64, last: u32 },
     #[error("\"meshes\" needs version 2 (this file says version 1)")]
     MeshesNeedVersion2,
+    #[error("a mesh's \"skin\" needs version 3 (this file says version {0})")]
+    SkinsNeedVersion3(u64),
+    #[error("\"clips\" need version 3 (this file says version {0})")]
+    ClipsNeedVersion3(u64),
+    #[error("clip `{clip}`: {why}")]
+    Clip { clip: String, why: String },
     /// A custom mesh that does not hold together; the text names the mesh.
     #[error("{0}")]
     Mesh(String),
@@ -294,6 +303,28 @@ struct FileV1 {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     meshes: Vec<MeshDataV2>,
     nodes: Vec<NodeV1>,
+    keyframes: Vec<KeyframeV1>,
+    /// Version 3: the name of the clip `keyframes` hold, when there are clips.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    clip: Option<String>,
+    /// Version 3: every clip by name, in order; the one named by `clip` has
+    /// no keyframes of its own (they are the top-level ones).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    clips: Vec<ClipV3>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a clip: { \"name\": ..., \"fps\": 30, \"length\": 60, \"keyframes\": [ ... ] }"
+)]
+struct ClipV3 {
+    name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fps: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    length: Option<u64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     keyframes: Vec<KeyframeV1>,
 }
 
@@ -494,16 +525,21 @@ fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, Problem> {
     }
 }
 
-fn build(file: FileV1) -> Result<Document, Problem> {
+fn build(mut file: FileV1) -> Result<Document, Problem> {
     if file.nodes.is_empty() {
         return Err(Problem::NoNodes);
     }
     if file.version == VERSION_1 && !file.meshes.is_empty() {
         return Err(Problem::MeshesNeedVersion2);
     }
+    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::has_skin) {
+        return Err(Problem::SkinsNeedVersion3(file.version));
+    }
     let mut scene = Scene::new();
+    let mut joints: Vec<(String, String)> = Vec::new();
     for (i, m) in file.meshes.into_iter().enumerate() {
         let at = format!("mesh {i} `{}`", m.name());
+        joints.extend(m.joints().iter().map(|j| (at.clone(), j.clone())));
         scene.add_mesh(m.build(&at).map_err(Problem::Mesh)?);
     }
     fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), Problem> {
@@ -517,72 +553,31 @@ fn build(file: FileV1) -> Result<Document, Problem> {
     for node in file.nodes {
         add(&mut scene, node, None)?;
     }
-    let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(file.keyframes.len());
-    let mut seen = HashSet::with_capacity(file.keyframes.len());
-    let mut cameras: Vec<(u32, Option<CameraSpec>)> = Vec::with_capacity(file.keyframes.len());
-    for key in file.keyframes {
-        if key.frame < 0 {
-            return Err(Problem::NegativeFrame(key.frame));
-        }
-        if key.frame as u64 > MAX_FRAME {
-            return Err(Problem::FrameTooLate(key.frame));
-        }
-        let frame = key.frame as u32;
-        if !seen.insert(frame) {
-            return Err(Problem::TwoKeyframes(frame));
-        }
-        let mut slots: Vec<Option<Transform>> = vec![None; scene.len()];
-        for (name, t) in key.nodes.0 {
-            let Some(i) = scene.index_of(&name) else {
-                return Err(Problem::UnknownNode { frame, node: name });
-            };
-            if slots[i].is_some() {
-                return Err(Problem::NodeTwice { frame, node: name });
-            }
-            let at = |field: &str| format!("keyframe at frame {frame}, node `{name}`, {field}");
-            slots[i] = Some(Transform {
-                translation: vec3(t.translation, || at("translation"))?,
-                rotation_deg: vec3(t.rotation_deg, || at("rotation_deg"))?,
-                scale: vec3(t.scale, || at("scale"))?,
-            });
-        }
-        let transforms = slots
-            .into_iter()
-            .enumerate()
-            .map(|(i, t)| {
-                t.ok_or_else(|| Problem::MissingNode {
-                    frame,
-                    node: scene.nodes()[i].name.clone(),
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        keys.push((frame, transforms));
-        cameras.push((frame, key.camera));
+    if let Some((at, joint)) = joints
+        .into_iter()
+        .find(|(_, j)| scene.index_of(j).is_none())
+    {
+        return Err(Problem::Mesh(format!(
+            "{at}: its skin's joint `{joint}` is not a node"
+        )));
     }
-    // In frame order, each keyframe goes at the end of the timeline's list:
-    // loading stays linear in the number of keyframes too.
-    keys.sort_unstable_by_key(|(f, _)| *f);
-    let mut keys = keys.into_iter();
-    let first = match keys.next() {
-        Some((0, first)) => first,
-        _ => return Err(Problem::NoFrameZero),
-    };
-    let mut timeline = Timeline::new(scene, first)?;
-    timeline.set_fps(file.fps)?;
-    timeline.set_tangents(file.tangents);
-    timeline.set_rotation_curve(file.rotation);
-    for (frame, transforms) in keys {
-        timeline.set_keyframe(frame, transforms)?;
+    if file.version < VERSION && (!file.clips.is_empty() || file.clip.is_some()) {
+        return Err(Problem::ClipsNeedVersion3(file.version));
     }
-    if let Some(length) = file.length {
-        if length < timeline.min_length() as u64 {
-            return Err(Problem::LengthTooShort {
-                length,
-                last: timeline.last_frame(),
-            });
-        }
-        timeline.set_length(length.min(MAX_FRAME + 1) as u32);
-    }
+    let clips = clips_of(
+        &scene,
+        std::mem::take(&mut file.clips),
+        file.clip.as_deref(),
+        (file.fps, file.tangents, file.rotation),
+    )?;
+    let (mut timeline, mut cameras) = timeline_of(
+        scene,
+        file.keyframes,
+        file.fps,
+        file.length,
+        file.tangents,
+        file.rotation,
+    )?;
     if cameras.iter().any(|(_, c)| c.is_some()) {
         if file.camera.is_some() {
             return Err(Problem::CameraKeyedAndFixed);
@@ -637,7 +632,163 @@ fn build(file: FileV1) -> Result<Document, Problem> {
         camera: file.camera,
         light: file.light,
         sky: file.sky,
+        clips,
     })
+}
+
+/// Each keyframe's camera, if it keys one.
+type KeyedCameras = Vec<(u32, Option<CameraSpec>)>;
+
+/// Keyframes on `scene`, checked, as a timeline; and each keyframe's camera
+/// (keyed into the timeline by the caller, who knows the still camera).
+fn timeline_of(
+    scene: Scene,
+    keyframes: Vec<KeyframeV1>,
+    fps: f32,
+    length: Option<u64>,
+    tangents: Tangents,
+    rotation: RotationCurve,
+) -> Result<(Timeline, KeyedCameras), Problem> {
+    let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(keyframes.len());
+    let mut seen = HashSet::with_capacity(keyframes.len());
+    let mut cameras: Vec<(u32, Option<CameraSpec>)> = Vec::with_capacity(keyframes.len());
+    for key in keyframes {
+        if key.frame < 0 {
+            return Err(Problem::NegativeFrame(key.frame));
+        }
+        if key.frame as u64 > MAX_FRAME {
+            return Err(Problem::FrameTooLate(key.frame));
+        }
+        let frame = key.frame as u32;
+        if !seen.insert(frame) {
+            return Err(Problem::TwoKeyframes(frame));
+        }
+        let mut slots: Vec<Option<Transform>> = vec![None; scene.len()];
+        for (name, t) in key.nodes.0 {
+            let Some(i) = scene.index_of(&name) else {
+                return Err(Problem::UnknownNode { frame, node: name });
+            };
+            if slots[i].is_some() {
+                return Err(Problem::NodeTwice { frame, node: name });
+            }
+            let at = |field: &str| format!("keyframe at frame {frame}, node `{name}`, {field}");
+            slots[i] = Some(Transform {
+                translation: vec3(t.translation, || at("translation"))?,
+                rotation_deg: vec3(t.rotation_deg, || at("rotation_deg"))?,
+                scale: vec3(t.scale, || at("scale"))?,
+            });
+        }
+        let transforms = slots
+            .into_iter()
+            .enumerate()
+            .map(|(i, t)| {
+                t.ok_or_else(|| Problem::MissingNode {
+                    frame,
+                    node: scene.nodes()[i].name.clone(),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        keys.push((frame, transforms));
+        cameras.push((frame, key.camera));
+    }
+    // In frame order, each keyframe goes at the end of the timeline's list:
+    // loading stays linear in the number of keyframes too.
+    keys.sort_unstable_by_key(|(f, _)| *f);
+    let mut keys = keys.into_iter();
+    let first = match keys.next() {
+        Some((0, first)) => first,
+        _ => return Err(Problem::NoFrameZero),
+    };
+    let mut timeline = Timeline::new(scene, first)?;
+    timeline.set_fps(fps)?;
+    timeline.set_tangents(tangents);
+    timeline.set_rotation_curve(rotation);
+    for (frame, transforms) in keys {
+        timeline.set_keyframe(frame, transforms)?;
+    }
+    if let Some(length) = length {
+        if length < timeline.min_length() as u64 {
+            return Err(Problem::LengthTooShort {
+                length,
+                last: timeline.last_frame(),
+            });
+        }
+        timeline.set_length(length.min(MAX_FRAME + 1) as u32);
+    }
+    Ok((timeline, cameras))
+}
+
+/// The file's clips, checked: unique names, the top-level keyframes' clip
+/// among them without keyframes of its own, every other one with its own
+/// (each checked as the top-level ones are) and no camera.
+fn clips_of(
+    scene: &Scene,
+    clips: Vec<ClipV3>,
+    active: Option<&str>,
+    (fps, tangents, rotation): (f32, Tangents, RotationCurve),
+) -> Result<Clips, Problem> {
+    if clips.is_empty() {
+        return match active {
+            Some(name) => Err(Problem::Clip {
+                clip: name.to_string(),
+                why: "is named by \"clip\" but \"clips\" does not list it".into(),
+            }),
+            None => Ok(Clips::default()),
+        };
+    }
+    let Some(active) = active else {
+        return Err(Problem::Clip {
+            clip: clips[0].name.clone(),
+            why: "\"clips\" needs \"clip\": the name of the clip the top-level keyframes hold"
+                .into(),
+        });
+    };
+    let mut out = Clips::default();
+    for (i, c) in clips.into_iter().enumerate() {
+        let fail = |why: String| Problem::Clip {
+            clip: c.name.clone(),
+            why,
+        };
+        if c.name.is_empty() || out.all.iter().any(|o| o.name == c.name) {
+            return Err(fail("a clip's name must be new and not empty".into()));
+        }
+        if c.name == active {
+            if !c.keyframes.is_empty() || c.fps.is_some() || c.length.is_some() {
+                return Err(fail(
+                    "is the clip the top-level keyframes hold: it has no keyframes, fps or length of its own"
+                        .into(),
+                ));
+            }
+            out.active = i;
+            out.all.push(Clip {
+                name: c.name,
+                fps,
+                length: 0,
+                keys: Vec::new(),
+            });
+            continue;
+        }
+        let (tl, cameras) = timeline_of(
+            scene.clone(),
+            c.keyframes,
+            c.fps.unwrap_or(fps),
+            c.length,
+            tangents,
+            rotation,
+        )
+        .map_err(|p| fail(p.to_string()))?;
+        if cameras.iter().any(|(_, cam)| cam.is_some()) {
+            return Err(fail("keys a camera; clips key nodes only".into()));
+        }
+        out.all.push(Clip::of(&c.name, &tl));
+    }
+    if !out.all.iter().any(|c| c.name == active) {
+        return Err(Problem::Clip {
+            clip: active.to_string(),
+            why: "is named by \"clip\" but \"clips\" does not list it".into(),
+        });
+    }
+    Ok(out)
 }
 
 fn mesh(node: &str, m: MeshV1) -> Result<Mesh, Problem> {
@@ -716,10 +867,12 @@ fn to_file(doc: &Document) -> FileV1 {
     }
     FileV1 {
         format: FORMAT.into(),
-        version: if scene.meshes().is_empty() {
-            VERSION_1
-        } else {
+        version: if !doc.clips.all.is_empty() || scene.meshes().iter().any(|m| m.skin.is_some()) {
             VERSION
+        } else if !scene.meshes().is_empty() {
+            VERSION_2
+        } else {
+            VERSION_1
         },
         fps: tl.fps(),
         length: Some(tl.length() as u64),
@@ -755,7 +908,70 @@ fn to_file(doc: &Document) -> FileV1 {
                 ),
             })
             .collect(),
+        clip: doc.active_clip().map(str::to_string),
+        clips: clips_to_file(doc),
     }
+}
+
+fn transform_v1(t: &Transform) -> TransformV1 {
+    TransformV1 {
+        translation: t.translation.into(),
+        rotation_deg: t.rotation_deg.into(),
+        scale: t.scale.into(),
+    }
+}
+
+/// The document's clips for the file: every keyframe of a clip holds every
+/// node of the scene (a node added since the clip was played keeps its
+/// frame-0 transform; one deleted is left out).
+fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
+    let tl = &doc.timeline;
+    let scene = tl.scene();
+    let rest = tl.keyframe(0).expect("frame 0").transforms();
+    doc.clips
+        .all
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            if i == doc.clips.active {
+                return ClipV3 {
+                    name: c.name.clone(),
+                    fps: None,
+                    length: None,
+                    keyframes: Vec::new(),
+                };
+            }
+            ClipV3 {
+                name: c.name.clone(),
+                fps: Some(c.fps),
+                length: Some(c.length as u64),
+                keyframes: c
+                    .keys
+                    .iter()
+                    .map(|(frame, named)| {
+                        let mut t = rest.to_vec();
+                        for (n, tr) in named {
+                            if let Some(k) = scene.index_of(n) {
+                                t[k] = *tr;
+                            }
+                        }
+                        KeyframeV1 {
+                            frame: *frame as i64,
+                            camera: None,
+                            nodes: Entries(
+                                scene
+                                    .nodes()
+                                    .iter()
+                                    .zip(&t)
+                                    .map(|(n, t)| (n.name.clone(), transform_v1(t)))
+                                    .collect(),
+                            ),
+                        }
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
 }
 
 /// The file's text: JSON indented by two spaces, with arrays of numbers and

@@ -153,6 +153,7 @@ pub fn grid(spec: &Spec) -> Document {
             intensity: 1.0,
         }),
         sky: None,
+        clips: Default::default(),
     }
 }
 

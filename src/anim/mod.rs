@@ -1,6 +1,7 @@
 //! The animation core: scene tree, keyframes, interpolation, poses, the
 //! document, and its file formats. Pure Rust: no Vulkan, no window.
 
+pub mod character;
 pub mod curve;
 pub mod document;
 pub mod file;
@@ -8,6 +9,7 @@ mod file_meshes;
 pub mod generate;
 pub mod gltf;
 pub mod obj;
+pub mod open;
 pub mod overrides;
 pub mod pose;
 pub mod rotation;
@@ -15,7 +17,7 @@ pub mod scene;
 pub mod timeline;
 
 pub use curve::{Interpolation, RotationCurve, Tangents};
-pub use document::{CameraSpec, Document, LightSpec, SkySpec};
+pub use document::{CameraSpec, Clip, ClipError, Clips, Document, LightSpec, SkySpec};
 pub use overrides::Overrides;
 pub use pose::Pose;
 pub use scene::{EditNode, Mesh, Node, Scene, SceneError, Source, Transform, TreeEdit};

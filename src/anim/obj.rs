@@ -101,10 +101,11 @@ pub fn import(path: &Path) -> Result<Imported, GltfError> {
             camera: None,
             light: None,
             sky: None,
+            clips: Default::default(),
         },
         warnings,
         animations: Vec::new(),
-        animation: None,
+        imported: Vec::new(),
         mode: Interpolation::Linear,
     })
 }

@@ -13,6 +13,26 @@ use crate::material::ShapeRef;
 
 const NO_PARENT: u32 = u32::MAX;
 
+/// The matrix that maps [-1, 1]^3 onto the box from `lo` to `hi` (a flat
+/// box keeps a hair of thickness, so the matrix stays invertible).
+fn box_matrix(lo: Vec3, hi: Vec3) -> Mat4 {
+    let half = ((hi - lo) * 0.5).max(Vec3::splat(1e-6));
+    Mat4::from_translation((lo + hi) * 0.5) * Mat4::from_scale(half)
+}
+
+/// A vertex's skinning matrix: its joints' matrices mixed by its weights.
+pub fn blend(joints: &[Mat4], inf: &crate::geometry::Influence) -> Mat4 {
+    let mut m = Mat4::ZERO;
+    for (&j, &w) in inf.joints.iter().zip(&inf.weights) {
+        if w != 0.0
+            && let Some(jm) = joints.get(j as usize)
+        {
+            m += *jm * w;
+        }
+    }
+    m
+}
+
 /// Every node of a scene with its world matrix (parent world × T·R·S), in
 /// depth-first order: what the renderer draws. Reuse one `Pose` across frames;
 /// updating it allocates nothing.
@@ -27,6 +47,22 @@ pub struct Pose {
     custom: Vec<Arc<CustomMesh>>,
     revision: u64,
     squad: SquadCache,
+    /// Per custom mesh: its skin's joints as nodes, if it has a skin.
+    skins: Arc<Vec<Option<SkinJoints>>>,
+    /// Every skinned mesh's joint matrices, one run per mesh (see
+    /// [`Pose::joints`]); refreshed by every update.
+    joint_matrices: Vec<Mat4>,
+    /// Per custom mesh: where its run starts in `joint_matrices`, and the
+    /// world box of its deformed vertices.
+    skinned: Vec<Option<(u32, (Vec3, Vec3))>>,
+}
+
+/// A skin resolved against a scene: each joint's node (None where no node
+/// has the joint's name), and the box of the vertices each joint moves.
+#[derive(Clone, Debug, Default)]
+struct SkinJoints {
+    nodes: Vec<Option<usize>>,
+    boxes: Vec<Option<(Vec3, Vec3)>>,
 }
 
 impl Pose {
@@ -46,6 +82,18 @@ impl Pose {
             .collect();
         self.meshes = scene.nodes().iter().map(|n| n.mesh).collect();
         self.custom = scene.meshes().to_vec();
+        self.skins = Arc::new(
+            self.custom
+                .iter()
+                .map(|m| {
+                    m.skin.as_ref().map(|skin| SkinJoints {
+                        nodes: skin.joints.iter().map(|j| scene.index_of(j)).collect(),
+                        boxes: skin.joint_boxes(&m.geometry),
+                    })
+                })
+                .collect(),
+        );
+        self.skinned = vec![None; self.custom.len()];
         self.subtree_ends = (0..scene.len()).map(|i| scene.subtree(i).end).collect();
         self.revision = scene.revision();
     }
@@ -83,17 +131,130 @@ impl Pose {
     /// The nodes that have a mesh, in depth-first order: (node, model
     /// matrix, mesh). The model matrix is the node's world matrix, times the
     /// placement of a custom mesh (see [`CustomMesh`]).
+    ///
+    /// A skinned mesh is placed by its joints, not its node (glTF's rule):
+    /// its "model matrix" maps [-1, 1]^3 onto the world box that holds its
+    /// deformed vertices, which is all culling, framing and picking ask of
+    /// it; [`Pose::skin_of`] says where its joint matrices are.
     pub fn draws(&self) -> impl Iterator<Item = (usize, Mat4, &Mesh)> {
         self.meshes.iter().enumerate().filter_map(|(i, m)| {
             m.as_ref().map(|m| {
                 let world = Mat4::from(self.world[i]);
                 let model = match m.shape {
                     ShapeRef::Builtin(_) => world,
-                    ShapeRef::Custom(c) => world * self.custom[c as usize].placement,
+                    ShapeRef::Custom(c) => match self.skinned.get(c as usize) {
+                        Some(Some((_, (lo, hi)))) => box_matrix(*lo, *hi),
+                        _ => world * self.custom[c as usize].placement,
+                    },
                 };
                 (i, model, m)
             })
         })
+    }
+
+    /// Every skinned mesh's joint matrices at this pose, one run per mesh:
+    /// jointᵢ's world × its inverse bind matrix × the mesh's placement,
+    /// which take the mesh's normalised vertices to the world.
+    pub fn joints(&self) -> &[Mat4] {
+        &self.joint_matrices
+    }
+
+    /// Where a node's joint matrices start in [`Pose::joints`], if the
+    /// node draws a skinned mesh (the run is as long as the skin's joints).
+    pub fn skin_of(&self, node: usize) -> Option<u32> {
+        match self.mesh(node)?.shape {
+            ShapeRef::Custom(c) => self.skinned.get(c as usize)?.map(|(first, _)| first),
+            ShapeRef::Builtin(_) => None,
+        }
+    }
+
+    /// The world positions of the vertices of a node's skinned mesh at this
+    /// pose (in the mesh's vertex order), skinned on the CPU exactly as the
+    /// vertex shader skins them; None for a node without a skinned mesh.
+    pub fn deformed(&self, node: usize) -> Option<Vec<Vec3>> {
+        let first = self.skin_of(node)? as usize;
+        let ShapeRef::Custom(c) = self.mesh(node)?.shape else {
+            return None;
+        };
+        let mesh = &self.custom[c as usize];
+        let skin = mesh.skin.as_ref()?;
+        let joints = &self.joint_matrices[first..first + skin.joints.len()];
+        Some(
+            mesh.geometry
+                .vertices
+                .iter()
+                .zip(&skin.influences)
+                .map(|(v, inf)| blend(joints, inf).transform_point3(Vec3::from(v.position)))
+                .collect(),
+        )
+    }
+
+    /// The node of the joint that moves triangle `tri` of a node's skinned
+    /// mesh most (the largest sum of its three vertices' weights); None for
+    /// a node without a skinned mesh, or a joint no node answers to.
+    pub fn strongest_joint(&self, node: usize, tri: usize) -> Option<usize> {
+        let ShapeRef::Custom(c) = self.mesh(node)?.shape else {
+            return None;
+        };
+        let mesh = &self.custom[c as usize];
+        let skin = mesh.skin.as_ref()?;
+        let joints = self.skins.get(c as usize)?.as_ref()?;
+        let mut weight = vec![0f32; skin.joints.len()];
+        for k in 0..3 {
+            let v = *mesh.geometry.indices.get(tri * 3 + k)? as usize;
+            let inf = skin.influences.get(v)?;
+            for (&j, &w) in inf.joints.iter().zip(&inf.weights) {
+                if let Some(sum) = weight.get_mut(j as usize) {
+                    *sum += w;
+                }
+            }
+        }
+        let (strongest, _) = weight
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))?;
+        joints.nodes[strongest]
+    }
+
+    /// The joint matrices and boxes of every skinned mesh, from the world
+    /// matrices just computed. A joint no node answers to stays where the
+    /// skin was bound.
+    fn pose_skins(&mut self) {
+        self.joint_matrices.clear();
+        let skins = Arc::clone(&self.skins);
+        for (c, joints) in skins.iter().enumerate() {
+            let Some(joints) = joints else {
+                continue;
+            };
+            let mesh = &self.custom[c];
+            let skin = mesh.skin.as_ref().expect("resolved from this mesh's skin");
+            let first = self.joint_matrices.len() as u32;
+            let mut bounds: Option<(Vec3, Vec3)> = None;
+            for (k, node) in joints.nodes.iter().enumerate() {
+                let world = node.map_or_else(
+                    || skin.inverse_bind[k].inverse(),
+                    |n| Mat4::from(self.world[n]),
+                );
+                let m = world * skin.inverse_bind[k] * mesh.placement;
+                self.joint_matrices.push(m);
+                if let Some((lo, hi)) = joints.boxes[k] {
+                    for i in 0..8 {
+                        let corner = Vec3::select(
+                            glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0),
+                            hi,
+                            lo,
+                        );
+                        let p = m.transform_point3(corner);
+                        bounds = Some(match bounds {
+                            Some((a, b)) => (a.min(p), b.max(p)),
+                            None => (p, p),
+                        });
+                    }
+                }
+            }
+            let bounds = bounds.unwrap_or((Vec3::ZERO, Vec3::ZERO));
+            self.skinned[c] = Some((first, bounds));
+        }
     }
 
     /// The triangles a mesh draws, in its model space [-1, 1]^3.
@@ -148,6 +309,7 @@ impl Pose {
             _ => self.set_local(n, t, r, s),
         });
         self.squad = squad;
+        self.pose_skins();
     }
 
     /// Axis-aligned world bounds of all meshes (each fills at most [-1, 1]^3 in

@@ -213,6 +213,12 @@ impl Scene {
         self.meshes.len() as u32 - 1
     }
 
+    /// Binds one of the scene's own meshes to a skeleton.
+    pub(crate) fn set_skin(&mut self, mesh: u32, skin: crate::geometry::Skin) {
+        Arc::make_mut(&mut self.meshes[mesh as usize]).skin = Some(skin);
+        self.revision = next_revision();
+    }
+
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
@@ -270,6 +276,15 @@ impl Scene {
             None => {}
         }
         let old = std::mem::replace(&mut self.nodes[node].name, name.to_string());
+        // Skins name their joints: they follow the node.
+        for mesh in &mut self.meshes {
+            if mesh.skin.as_ref().is_some_and(|s| s.joints.contains(&old)) {
+                let skin = Arc::make_mut(mesh).skin.as_mut().expect("checked above");
+                for j in skin.joints.iter_mut().filter(|j| **j == old) {
+                    *j = name.to_string();
+                }
+            }
+        }
         self.by_name.remove(&old);
         self.by_name.insert(name.to_string(), node);
         self.revision = next_revision();

@@ -219,20 +219,28 @@ glb = {
 finish(glb, buf)
 write_glb("box.glb", glb, buf.data)
 
-# ---- skin.gltf: a skinned mesh (imported rigid, warned) -------------------
-buf = Buffer()
-p, n, i = box(buf, (-1, -1, -1), (1, 1, 1))
-joints = buf.add("B", [[0, 0, 0, 0]] * 24, "VEC4", 5121, target=34962)
-weights = buf.floats([[1, 0, 0, 0]] * 24, "VEC4", target=34962)
-ibm = buf.floats([[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]], "MAT4")
-skin = {
-    "asset": ASSET,
-    "scenes": [{"nodes": [0, 1]}],
-    "nodes": [{"name": "skinned", "mesh": 0, "skin": 0}, {"name": "bone", "translation": [0, 1, 0]}],
-    "meshes": [{"primitives": [{"attributes": {"POSITION": p, "NORMAL": n, "JOINTS_0": joints, "WEIGHTS_0": weights}, "indices": i}]}],
-    "skins": [{"joints": [1], "inverseBindMatrices": ibm}],
-}
-write_json("skin.gltf", finish(skin, buf, "base64"))
+# ---- skin.gltf: a cube skinned to one bone --------------------------------
+def skinned(joint_rows=None, weight_rows=None, weights=True):
+    """The skinned cube, with its JOINTS_0 and WEIGHTS_0 rows replaced."""
+    buf = Buffer()
+    p, n, i = box(buf, (-1, -1, -1), (1, 1, 1))
+    joints = buf.add("B", joint_rows or [[0, 0, 0, 0]] * 24, "VEC4", 5121, target=34962)
+    w = buf.floats(weight_rows or [[1, 0, 0, 0]] * 24, "VEC4", target=34962)
+    ibm = buf.floats([[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]], "MAT4")
+    attributes = {"POSITION": p, "NORMAL": n, "JOINTS_0": joints}
+    if weights:
+        attributes["WEIGHTS_0"] = w
+    doc = {
+        "asset": ASSET,
+        "scenes": [{"nodes": [0, 1]}],
+        "nodes": [{"name": "skinned", "mesh": 0, "skin": 0}, {"name": "bone", "translation": [0, 1, 0]}],
+        "meshes": [{"primitives": [{"attributes": attributes, "indices": i}]}],
+        "skins": [{"joints": [1], "inverseBindMatrices": ibm}],
+    }
+    return finish(doc, buf, "base64")
+
+
+write_json("skin.gltf", skinned())
 
 # ---- bad files: one per error ---------------------------------------------
 BAD = os.path.join(HERE, "bad")
@@ -298,6 +306,11 @@ times_doc = {
 buf.floats([0.0, 2.0, 1.0], "SCALAR", minmax=True)
 buf.floats([[0, 0, 0], [1, 0, 0], [2, 0, 0]], "VEC3")
 bad("decreasing-times.gltf", finish(times_doc, buf, "base64"))
+# gltf-json 1.4.1's validation indexes accessors by POSITION unchecked (found by fuzzing).
+bad("position-index.gltf", simple(**{"meshes/0/primitives/0/attributes/POSITION": 2147483648}))
+bad("skin-no-weight.gltf", skinned(weight_rows=[[0, 0, 0, 0]] + [[1, 0, 0, 0]] * 23))
+bad("skin-joint-index.gltf", skinned(joint_rows=[[3, 0, 0, 0]] * 24))
+bad("skin-no-weights.gltf", skinned(weights=False))
 with open(os.path.join(HERE, "box.glb"), "rb") as f:
     data = f.read()
 with open(os.path.join(BAD, "truncated.glb"), "wb") as f:

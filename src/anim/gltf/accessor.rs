@@ -127,6 +127,40 @@ impl Reader<'_> {
         dims: Dimensions,
         normalized_ok: bool,
     ) -> Result<Vec<f32>, GltfError> {
+        let t = a.data_type();
+        let ok = t == DataType::F32
+            || (normalized_ok
+                && a.normalized()
+                && matches!(
+                    t,
+                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
+                ));
+        self.read(a, role, dims, ok, "FLOAT")
+    }
+
+    /// Joint indices (JOINTS_n): unsigned bytes or shorts, not normalised,
+    /// as exact whole numbers.
+    pub fn joints(&self, a: &Accessor, role: &str) -> Result<Vec<f32>, GltfError> {
+        let ok = !a.normalized() && matches!(a.data_type(), DataType::U8 | DataType::U16);
+        self.read(
+            a,
+            role,
+            Dimensions::Vec4,
+            ok,
+            "UNSIGNED_BYTE or UNSIGNED_SHORT",
+        )
+    }
+
+    /// The accessor's elements, when its component type is `ok` (else an
+    /// error that says it was not `expected`).
+    fn read(
+        &self,
+        a: &Accessor,
+        role: &str,
+        dims: Dimensions,
+        ok: bool,
+        expected: &str,
+    ) -> Result<Vec<f32>, GltfError> {
         let fail = |d: String| self.err(a, role, d);
         if a.dimensions() != dims {
             return Err(fail(format!(
@@ -136,16 +170,9 @@ impl Reader<'_> {
             )));
         }
         let t = a.data_type();
-        let ok = t == DataType::F32
-            || (normalized_ok
-                && a.normalized()
-                && matches!(
-                    t,
-                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
-                ));
         if !ok {
             return Err(fail(format!(
-                "componentType is {}{}, expected FLOAT",
+                "componentType is {}{}, expected {expected}",
                 if a.normalized() { "normalized " } else { "" },
                 component_name(t)
             )));

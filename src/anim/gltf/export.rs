@@ -30,13 +30,14 @@ use crate::anim::curve::{Interpolation, RotationCurve, Tangents};
 use crate::anim::document::Document;
 use crate::anim::rotation::slerp;
 use crate::anim::timeline::Timeline;
-use crate::geometry::{self, Geometry};
+use crate::geometry;
 use crate::material::{Material, ParamKind, Shader, ShapeRef};
 
 const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
 const FLOAT: u32 = 5126;
 const UNSIGNED_INT: u32 = 5125;
+const UNSIGNED_SHORT: u32 = 5123;
 
 /// Which container to write.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,6 +77,8 @@ struct Root {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     materials: Vec<Value>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
+    skins: Vec<Value>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     animations: Vec<Animation>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     buffers: Vec<Buffer>,
@@ -96,8 +99,12 @@ struct Node {
     scale: Option<[f32; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     mesh: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    skin: Option<usize>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     children: Vec<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    extras: Option<Value>,
 }
 
 #[derive(Serialize)]
@@ -134,7 +141,7 @@ struct Accessor {
 
 #[derive(Serialize)]
 struct Animation {
-    name: &'static str,
+    name: String,
     samplers: Vec<Sampler>,
     channels: Vec<Channel>,
     extras: Value,
@@ -199,11 +206,33 @@ impl Exported {
 /// Writes `doc` to `path` as `.gltf` or `.glb` (by its extension),
 /// atomically; `mode` picks LINEAR or CUBICSPLINE for translation and scale.
 pub fn save(doc: &Document, path: &Path, mode: Interpolation) -> Result<(), GltfError> {
+    save_with(doc, path, mode, Curves::Exact)
+}
+
+/// How the animation's curves go out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Curves {
+    /// As few keys as reproduce ours exactly: LINEAR, CUBICSPLINE with our
+    /// tangents, slerp rotations (what the glTF spec's sampler plays).
+    Exact,
+    /// A LINEAR key at every frame, sampled from our curves: what plays the
+    /// same in importers that ignore CUBICSPLINE tangents or lerp
+    /// quaternion components (Blender's), exact at every frame.
+    Baked,
+}
+
+/// [`save`], with the curves written as `curves` says.
+pub fn save_with(
+    doc: &Document,
+    path: &Path,
+    mode: Interpolation,
+    curves: Curves,
+) -> Result<(), GltfError> {
     let format = Format::of(path).ok_or_else(|| GltfError::Unsupported {
         path: path.to_path_buf(),
         detail: "the output must end in .gltf or .glb".into(),
     })?;
-    let bytes = export(doc, mode).to_bytes(format);
+    let bytes = export_with(doc, mode, curves).to_bytes(format);
     crate::fsx::write_atomically(path, |f| f.write_all(&bytes)).map_err(|source| GltfError::Write {
         path: path.to_path_buf(),
         source,
@@ -242,7 +271,8 @@ impl Builder {
             1 => "SCALAR",
             3 => "VEC3",
             4 => "VEC4",
-            _ => unreachable!("only scalars, VEC3 and VEC4 are written"),
+            16 => "MAT4",
+            _ => unreachable!("only scalars, VEC3, VEC4 and MAT4 are written"),
         };
         let mut a = Accessor {
             buffer_view: view,
@@ -268,6 +298,29 @@ impl Builder {
         self.accessors.len() - 1
     }
 
+    /// A JOINTS_0 accessor: four unsigned shorts per vertex.
+    fn joints(&mut self, data: impl Iterator<Item = [u16; 4]>) -> usize {
+        let mut count = 0;
+        let words = data.flat_map(|j| {
+            count += 1;
+            let b = j.map(u16::to_le_bytes);
+            [
+                [b[0][0], b[0][1], b[1][0], b[1][1]],
+                [b[2][0], b[2][1], b[3][0], b[3][1]],
+            ]
+        });
+        let view = self.view(words, Some(ARRAY_BUFFER));
+        self.accessors.push(Accessor {
+            buffer_view: view,
+            component_type: UNSIGNED_SHORT,
+            count,
+            kind: "VEC4",
+            min: None,
+            max: None,
+        });
+        self.accessors.len() - 1
+    }
+
     fn indices(&mut self, data: &[u32]) -> usize {
         let view = self.view(
             data.iter().map(|i| i.to_le_bytes()),
@@ -288,6 +341,11 @@ impl Builder {
 /// The glTF of a document; `mode` picks how translation and scale are
 /// interpolated (rotation is always LINEAR, i.e. slerp).
 pub fn export(doc: &Document, mode: Interpolation) -> Exported {
+    export_with(doc, mode, Curves::Exact)
+}
+
+/// [`export`], with the curves written as `curves` says.
+pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Exported {
     let tl = &doc.timeline;
     let scene = tl.scene();
     let mut b = Builder::default();
@@ -296,21 +354,96 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
     let rotations = rotation_tracks(tl);
 
     let mut nodes: Vec<Node> = Vec::with_capacity(scene.len());
+    // Skinned meshes of nodes that have a parent, drawn from extra root nodes.
+    let mut lifted: Vec<Node> = Vec::new();
     for (i, node) in scene.nodes().iter().enumerate() {
         let (t, q) = (first[i], rotations[i][0]);
+        let mut mesh = node
+            .mesh
+            .and_then(|m| meshes.mesh(&mut b, doc, m.shape, &m.material));
+        let mut skin = node.mesh.and_then(|m| meshes.skin(&mut b, doc, m.shape));
+        // A skinned mesh ignores its node's transform, and glTF validators
+        // warn where it has a parent (whose transform looks as if it should
+        // move it): such a mesh is drawn by a root node of its own that our
+        // import folds back onto its node (extras `mesh_of`).
+        if skin.is_some() && node.parent.is_some() {
+            lifted.push(Node {
+                name: format!("{} (skinned mesh)", node.name),
+                translation: None,
+                rotation: None,
+                scale: None,
+                mesh: mesh.take(),
+                skin: skin.take(),
+                children: Vec::new(),
+                extras: Some(json!({ EXTRAS_KEY: { "mesh_of": node.name } })),
+            });
+        }
         nodes.push(Node {
             name: node.name.clone(),
             translation: (t.translation != Vec3::ZERO).then(|| t.translation.to_array()),
             rotation: (q != Quat::IDENTITY).then(|| q.to_array()),
             scale: (t.scale != Vec3::ONE).then(|| t.scale.to_array()),
-            mesh: node
-                .mesh
-                .and_then(|m| meshes.mesh(&mut b, doc, m.shape, &m.material)),
+            mesh,
+            skin,
             children: scene.children(Some(i)).collect(),
+            extras: None,
         });
     }
+    let mut roots: Vec<usize> = scene.children(None).collect();
+    roots.extend(nodes.len()..nodes.len() + lifted.len());
+    nodes.extend(lifted);
 
-    let animation = animation(&mut b, tl, mode, &rotations);
+    // A channel that never changes is left to the node's own value, the
+    // played clip's frame 0; another clip's is written unless it is that.
+    let write = |b: &mut Builder, clip: &Timeline, rotations: &[Vec<Quat>]| {
+        let base = (!std::ptr::eq(clip, tl)).then_some(first);
+        match curves {
+            Curves::Exact => animation(b, clip, mode, rotations, base),
+            Curves::Baked => baked_animation(b, clip, mode, base),
+        }
+    };
+    // One glTF animation per clip, named after it (the clip the timeline
+    // plays first); without clips, one.
+    let mut animations: Vec<Animation> = Vec::new();
+    let names = doc.clip_names();
+    if names.is_empty() {
+        animations.extend(write(&mut b, tl, &rotations));
+    }
+    for (i, name) in names.iter().enumerate() {
+        let other;
+        let (clip_tl, clip_rotations) = if i == doc.clips.active {
+            (tl, None)
+        } else {
+            let mut d = doc.clone();
+            if d.play_clip(name).is_err() {
+                continue; // a clip the timeline cannot hold (none in a loaded file)
+            }
+            other = d.timeline;
+            (&other, Some(rotation_tracks(&other)))
+        };
+        let r = clip_rotations.as_deref().unwrap_or(&rotations);
+        // Every clip is written, a still one too: its name must survive.
+        let a = write(&mut b, clip_tl, r).unwrap_or_else(|| Animation {
+            name: String::new(),
+            samplers: Vec::new(),
+            channels: Vec::new(),
+            extras: json!({}),
+        });
+        if a.channels.is_empty() {
+            continue; // glTF needs channels; a still clip goes
+        }
+        animations.push(Animation {
+            name: name.clone(),
+            ..a
+        });
+    }
+    // The played clip first (an importer plays the first), the rest in order.
+    if let Some(i) = animations
+        .iter()
+        .position(|a| Some(a.name.as_str()) == doc.active_clip())
+    {
+        animations[..=i].rotate_right(1);
+    }
 
     let mut scene_extras = Map::new();
     scene_extras.insert("fps".into(), json!(tl.fps()));
@@ -324,7 +457,6 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
     if let Some(sky) = &doc.sky {
         scene_extras.insert("sky".into(), json!(sky));
     }
-    let roots: Vec<usize> = scene.children(None).collect();
     // Views start 4-byte aligned, so the buffer is a multiple of 4 long, as
     // GLB requires of its chunk.
     let buffers = if b.bin.is_empty() {
@@ -344,7 +476,8 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
         nodes,
         meshes: meshes.json,
         materials: meshes.materials,
-        animations: animation.into_iter().collect(),
+        skins: meshes.skins,
+        animations,
         buffers,
         buffer_views: b.views,
         accessors: b.accessors,
@@ -360,8 +493,11 @@ type MaterialKey = (Shader, [u32; 16], bool);
 
 #[derive(Default)]
 struct Meshes {
-    /// POSITION, NORMAL and index accessors of each shape written so far.
-    geometry: HashMap<ShapeRef, Option<[usize; 3]>>,
+    /// The accessors of each shape written so far.
+    geometry: HashMap<ShapeRef, Option<Written>>,
+    /// The glTF skin of each skinned mesh written so far.
+    skin_of: HashMap<u32, usize>,
+    skins: Vec<Value>,
     by_pair: HashMap<(ShapeRef, MaterialKey), usize>,
     by_material: HashMap<MaterialKey, usize>,
     json: Vec<Value>,
@@ -390,7 +526,12 @@ impl Meshes {
         if let Some(&m) = self.by_pair.get(&(shape, key)) {
             return Some(m);
         }
-        let [position, normal, indices] = (*self
+        let Written {
+            position,
+            normal,
+            indices,
+            skin,
+        } = (*self
             .geometry
             .entry(shape)
             .or_insert_with(|| write_geometry(b, doc, shape)))?;
@@ -399,10 +540,15 @@ impl Meshes {
         if mat == next {
             self.materials.push(material_json(material, two_sided));
         }
+        let mut attributes = json!({ "POSITION": position, "NORMAL": normal });
+        if let Some([joints, weights]) = skin {
+            attributes["JOINTS_0"] = json!(joints);
+            attributes["WEIGHTS_0"] = json!(weights);
+        }
         let mut mesh = json!({
             "name": scene.shape_name(shape),
             "primitives": [{
-                "attributes": { "POSITION": position, "NORMAL": normal },
+                "attributes": attributes,
                 "indices": indices,
                 "material": mat,
             }],
@@ -417,14 +563,56 @@ impl Meshes {
     }
 }
 
+impl Meshes {
+    /// The glTF skin of a node drawing `shape`, if the shape is a skinned
+    /// mesh: its joints (our nodes keep their indices in the export) and
+    /// inverse bind matrices, written once per mesh.
+    fn skin(&mut self, b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<usize> {
+        let ShapeRef::Custom(c) = shape else {
+            return None;
+        };
+        if let Some(&s) = self.skin_of.get(&c) {
+            return Some(s);
+        }
+        let scene = doc.timeline.scene();
+        let skin = scene.meshes()[c as usize].skin.as_ref()?;
+        let joints: Vec<usize> = skin
+            .joints
+            .iter()
+            .map(|j| scene.index_of(j))
+            .collect::<Option<_>>()?;
+        let matrices: Vec<f32> = skin
+            .inverse_bind
+            .iter()
+            .flat_map(Mat4::to_cols_array)
+            .collect();
+        let ibm = b.floats(&matrices, 16, None, false);
+        self.skins
+            .push(json!({ "joints": joints, "inverseBindMatrices": ibm }));
+        let index = self.skins.len() - 1;
+        self.skin_of.insert(c, index);
+        Some(index)
+    }
+}
+
+/// The accessors of a shape's geometry: POSITION, NORMAL, indices, and a
+/// skinned mesh's JOINTS_0 and WEIGHTS_0.
+#[derive(Clone, Copy)]
+struct Written {
+    position: usize,
+    normal: usize,
+    indices: usize,
+    skin: Option<[usize; 2]>,
+}
+
 /// Writes a shape's vertices and triangles: a custom mesh back in its own
 /// coordinates, every normal of unit length (glTF requires it).
-fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<[usize; 3]> {
-    let (g, placement): (&Geometry, Mat4) = match shape {
-        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY),
+fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Written> {
+    let (g, placement, skin) = match shape {
+        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY, None),
         ShapeRef::Custom(c) => {
             let m = &doc.timeline.scene().meshes()[c as usize];
-            (&m.geometry, m.placement)
+            (&m.geometry, m.placement, m.skin.as_ref())
         }
     };
     if g.vertices.is_empty() || g.indices.len() < 3 {
@@ -443,11 +631,18 @@ fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<[u
         normals.extend(n.to_array());
     }
     let triangles = &g.indices[..g.indices.len() / 3 * 3];
-    Some([
-        b.floats(&positions, 3, Some(ARRAY_BUFFER), true),
-        b.floats(&normals, 3, Some(ARRAY_BUFFER), false),
-        b.indices(triangles),
-    ])
+    Some(Written {
+        position: b.floats(&positions, 3, Some(ARRAY_BUFFER), true),
+        normal: b.floats(&normals, 3, Some(ARRAY_BUFFER), false),
+        indices: b.indices(triangles),
+        skin: skin.map(|s| {
+            let weights: Vec<f32> = s.influences.iter().flat_map(|i| i.weights).collect();
+            [
+                b.joints(s.influences.iter().map(|i| i.joints)),
+                b.floats(&weights, 4, Some(ARRAY_BUFFER), false),
+            ]
+        }),
+    })
 }
 
 fn mix(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
@@ -666,11 +861,90 @@ fn cubic_tangents(
     out
 }
 
+/// Every node's channels sampled at every frame from 0 to the last
+/// keyframe, as LINEAR keys (quaternions sign-matched frame to frame, so a
+/// component lerp between two keys takes the short way); a channel that
+/// never changes is left to the node's own value.
+fn baked_animation(
+    b: &mut Builder,
+    tl: &Timeline,
+    mode: Interpolation,
+    base: Option<&[crate::anim::Transform]>,
+) -> Option<Animation> {
+    let last = tl.last_frame();
+    if last == 0 {
+        return None;
+    }
+    let fps = tl.fps();
+    let samples: Vec<Vec<crate::anim::Sample>> = (0..=last).map(|f| tl.sample(f, mode)).collect();
+    let times: Vec<f32> = (0..=last).map(|f| f as f32 / fps).collect();
+    let input = b.floats(&times, 1, None, true);
+    let mut samplers = Vec::new();
+    let mut channels = Vec::new();
+    for node in 0..tl.scene().len() {
+        let t: Vec<Vec3> = samples.iter().map(|s| s[node].translation).collect();
+        let sc: Vec<Vec3> = samples.iter().map(|s| s[node].scale).collect();
+        let mut q: Vec<Quat> = samples.iter().map(|s| s[node].rotation).collect();
+        for i in 1..q.len() {
+            if q[i].dot(q[i - 1]) < 0.0 {
+                q[i] = -q[i];
+            }
+        }
+        // Left out: a channel that never changes and is the node's own value.
+        let own = base.map(|b| b[node]);
+        let outputs: [(&'static str, Vec<f32>, usize, bool); 3] = [
+            (
+                "translation",
+                t.iter().flat_map(|v| v.to_array()).collect(),
+                3,
+                t.iter().all(|v| *v == t[0]) && own.is_none_or(|o| o.translation == t[0]),
+            ),
+            (
+                "rotation",
+                q.iter().flat_map(|v| v.to_array()).collect(),
+                4,
+                q.iter().all(|v| *v == q[0]) && own.is_none(),
+            ),
+            (
+                "scale",
+                sc.iter().flat_map(|v| v.to_array()).collect(),
+                3,
+                sc.iter().all(|v| *v == sc[0]) && own.is_none_or(|o| o.scale == sc[0]),
+            ),
+        ];
+        for (path, output, width, constant) in outputs {
+            if constant {
+                continue;
+            }
+            let output = b.floats(&output, width, None, false);
+            samplers.push(Sampler {
+                input,
+                output,
+                interpolation: "LINEAR",
+            });
+            channels.push(Channel {
+                sampler: samplers.len() - 1,
+                target: Target { node, path },
+            });
+        }
+    }
+    if channels.is_empty() {
+        return None;
+    }
+    Some(Animation {
+        name: "animation".into(),
+        samplers,
+        channels,
+        extras: json!({ EXTRAS_KEY: { "interpolation": "linear", "baked": true } }),
+    })
+}
+
 fn animation(
     b: &mut Builder,
     tl: &Timeline,
     mode: Interpolation,
     rotations: &[Vec<Quat>],
+    base: Option<&[crate::anim::Transform]>,
 ) -> Option<Animation> {
     let frames = tl.frames();
     if frames.len() < 2 {
@@ -717,7 +991,8 @@ fn animation(
             ("scale", |t| t.scale),
         ] {
             let values: Vec<Vec3> = keys.iter().map(|k| get(&k[node])).collect();
-            if values.iter().all(|v| *v == values[0]) {
+            let own = base.map_or(values[0], |b| get(&b[node]));
+            if values.iter().all(|v| *v == own) {
                 continue; // constant: the node's own value says it
             }
             let (output, how) = match mode {
@@ -737,10 +1012,8 @@ fn animation(
             channel(b, node, path, output, 3, how, None);
         }
         let track = &rotations[node];
-        if keys
-            .iter()
-            .any(|k| k[node].rotation_deg != keys[0][node].rotation_deg)
-        {
+        let own = base.map_or(keys[0][node].rotation_deg, |b| b[node].rotation_deg);
+        if keys.iter().any(|k| k[node].rotation_deg != own) {
             if mode == Interpolation::Cubic && tl.rotation_curve() == RotationCurve::Squad {
                 // glTF has no squad: its LINEAR slerp through enough of our frames.
                 let (frames, track) = dense_rotations(tl, node);
@@ -761,7 +1034,7 @@ fn animation(
         Interpolation::Cubic => "cubic",
     };
     Some(Animation {
-        name: "animation",
+        name: "animation".into(),
         samplers,
         channels,
         extras: json!({ EXTRAS_KEY: {

@@ -30,11 +30,11 @@ use super::curve::{Channel, Interp, NodeCurves, Track};
 use super::fit::{self, Playback};
 use super::{EXTRAS_KEY, GltfError, MAX_FILE_BYTES};
 use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::document::{CameraSpec, Document, LightSpec, SkySpec};
+use crate::anim::document::{CameraSpec, Clip, Clips, Document, LightSpec, SkySpec};
 use crate::anim::pose::Pose;
 use crate::anim::scene::{Mesh, Scene};
 use crate::anim::timeline::DEFAULT_FPS;
-use crate::geometry::{self, CustomMesh, Geometry, Vertex};
+use crate::geometry::{self, CustomMesh, Geometry, Influence, Skin, Vertex};
 use crate::material::{Material, Shader, Shape, ShapeRef};
 
 /// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
@@ -50,7 +50,8 @@ pub struct Options {
     /// Frames per second to sample at; default: the file's (our extras), or
     /// the first of 30, 24, 25, 60, 50, 48, 120 on which the keys fall on frames.
     pub fps: Option<f32>,
-    /// Which animation, by name or index; default the first.
+    /// Which animation, by name or index; default: all of them when no two
+    /// drive the same channel (they play together), else the first.
     pub animation: Option<String>,
     /// The interpolation the keys are fitted for; default: the one the file
     /// was exported with (our extras), else linear.
@@ -65,8 +66,10 @@ pub struct Imported {
     pub warnings: Vec<String>,
     /// The file's animations as `0 "walk"`, in order.
     pub animations: Vec<String>,
-    /// The animation imported, by index.
-    pub animation: Option<usize>,
+    /// The animations imported, by index: the one asked for, or every one
+    /// when they drive disjoint channels (Blender's one action per object),
+    /// else the first.
+    pub imported: Vec<usize>,
     /// The interpolation the keyframes are fitted for: play them so.
     pub mode: Interpolation,
 }
@@ -150,7 +153,22 @@ fn harmless(ext: &str) -> bool {
 /// Imports glTF or GLB bytes; `path` names the file in errors and is where
 /// relative buffer URIs are looked up.
 pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Imported, GltfError> {
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| parse_error(path, e))?;
+    precheck(bytes, path)?;
+    // The `gltf` crate's validation indexes some arrays unchecked; what
+    // precheck does not catch still must not take the program down.
+    let gltf = std::panic::catch_unwind(|| gltf::Gltf::from_slice(bytes))
+        .map_err(|panic| GltfError::Parse {
+            path: path.to_path_buf(),
+            detail: format!(
+                "the glTF reader failed on it ({})",
+                panic
+                    .downcast_ref::<String>()
+                    .map(String::as_str)
+                    .or_else(|| panic.downcast_ref::<&str>().copied())
+                    .unwrap_or("a malformed file")
+            ),
+        })?
+        .map_err(|e| parse_error(path, e))?;
     if let Some(ext) = gltf.extensions_required().find(|e| !harmless(e)) {
         return Err(GltfError::Unsupported {
             path: path.to_path_buf(),
@@ -170,12 +188,14 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         curves: Vec::new(),
         from_gltf: vec![None; gltf.nodes().len()],
         meshes: HashMap::new(),
+        skinned: Vec::new(),
         materials: HashMap::new(),
         warnings: &mut warnings,
         renamed: 0,
     };
     let roots = scene_roots(&gltf, path)?;
     b.hierarchy(&gltf, &roots)?;
+    b.bind_skins(&gltf)?;
     if b.scene.is_empty() {
         return Err(GltfError::invalid(path, "scene", "has no nodes"));
     }
@@ -187,12 +207,6 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
     }
     let (scene, mut curves, from_gltf) = (b.scene, b.curves, b.from_gltf);
 
-    if gltf.skins().len() > 0 {
-        warnings.add(format!(
-            "{} skins are not imported: skinned meshes are drawn rigidly at their nodes",
-            gltf.skins().len()
-        ));
-    }
     let textures = gltf.textures().len();
     if textures > 0 {
         warnings.add(format!(
@@ -208,9 +222,11 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             None => format!("{} (unnamed)", a.index()),
         })
         .collect();
-    let chosen = match &options.animation {
-        None => gltf.animations().next(),
-        Some(want) => Some(
+    // Groups of animations, one timeline each: the one asked for; or all
+    // together when they drive disjoint channels; or one clip each.
+    let groups: Vec<Vec<gltf::Animation>> = match &options.animation {
+        None => clip_groups(&gltf),
+        Some(want) => vec![vec![
             gltf.animations()
                 .find(|a| a.name() == Some(want.as_str()))
                 .or_else(|| {
@@ -223,46 +239,63 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
                     wanted: want.clone(),
                     available: animations.clone(),
                 })?,
-        ),
+        ]],
     };
     let scene_extras = gltf
         .default_scene()
         .or_else(|| gltf.scenes().next())
         .and_then(|s| ours(s.extras()));
-    let anim_extras = chosen.as_ref().and_then(|a| ours(a.extras()));
-    let mut max_time = 0f32;
-    if let Some(anim) = &chosen {
-        for ch in anim.channels() {
-            let node = ch.target().node().index();
-            let Some(ours_at) = from_gltf[node] else {
-                continue; // not in the scene we import
-            };
-            let property = ch.target().property();
-            if property == Property::MorphTargetWeights {
-                warnings
-                    .add("morph target weights are not animated: morph targets are not imported");
-                continue;
+    let anim_extras = groups
+        .first()
+        .and_then(|g| g.first())
+        .and_then(|a| ours(a.extras()));
+    // Each group's curves: the nodes' own values where no channel drives them.
+    let mut grouped: Vec<(Vec<NodeCurves>, f32)> = Vec::with_capacity(groups.len().max(1));
+    for group in groups
+        .iter()
+        .chain(groups.is_empty().then_some(&Vec::new()))
+    {
+        let mut curves = curves.clone();
+        let mut max_time = 0f32;
+        for anim in group {
+            for ch in anim.channels() {
+                let node = ch.target().node().index();
+                let Some(ours_at) = from_gltf[node] else {
+                    continue; // not in the scene we import
+                };
+                let property = ch.target().property();
+                if property == Property::MorphTargetWeights {
+                    warnings.add(
+                        "morph target weights are not animated: morph targets are not imported",
+                    );
+                    continue;
+                }
+                let track = read_track(&reader, &ch, property)?;
+                max_time = max_time.max(track.end());
+                let c = &mut curves[ours_at];
+                let slot = match property {
+                    Property::Translation => &mut c.translation,
+                    Property::Rotation => &mut c.rotation,
+                    _ => &mut c.scale,
+                };
+                *slot = Channel::Track(track);
             }
-            let track = read_track(&reader, &ch, property)?;
-            max_time = max_time.max(track.end());
-            let c = &mut curves[ours_at];
-            let slot = match property {
-                Property::Translation => &mut c.translation,
-                Property::Rotation => &mut c.rotation,
-                _ => &mut c.scale,
-            };
-            *slot = Channel::Track(track);
         }
+        grouped.push((curves, max_time));
     }
+    curves.clear();
 
-    // How the keyframes will be played.
+    // How the keyframes will be played (one fps for every clip).
     let extras_f32 = |v: &Option<Value>, key: &str| {
         v.as_ref()
             .and_then(|v| v.get(key))
             .and_then(Value::as_f64)
             .map(|f| f as f32)
     };
-    let times: Vec<f32> = curves.iter().flat_map(|c| c.times()).collect();
+    let times: Vec<f32> = grouped
+        .iter()
+        .flat_map(|(c, _)| c.iter().flat_map(|c| c.times()))
+        .collect();
     let fps = match options.fps.or_else(|| extras_f32(&scene_extras, "fps")) {
         Some(f) if f.is_finite() && f > 0.0 => f,
         Some(f) => {
@@ -288,6 +321,128 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             // with fewer keys.
             Interpolation::Cubic => Tangents::TimeAware,
         });
+    let playback = Playback {
+        fps,
+        mode,
+        tangents,
+    };
+    let mut timelines = Vec::with_capacity(grouped.len());
+    for (curves, max_time) in &grouped {
+        timelines.push(fit_timeline(
+            scene.clone(),
+            curves,
+            *max_time,
+            &playback,
+            path,
+        )?);
+    }
+    let mut timeline = timelines.remove(0);
+    if let Some(length) = scene_extras
+        .as_ref()
+        .and_then(|v| v.get("length"))
+        .and_then(Value::as_u64)
+    {
+        timeline.set_length(length.min(MAX_FRAMES as u64) as u32);
+    }
+    let clips = if groups.len() > 1 {
+        let mut names: Vec<String> = Vec::new();
+        for g in &groups {
+            let a = &g[0];
+            let base = a
+                .name()
+                .filter(|n| !n.is_empty())
+                .map_or_else(|| format!("animation{}", a.index()), str::to_string);
+            let mut name = base.clone();
+            let mut k = 1;
+            while names.contains(&name) {
+                name = format!("{base}.{k:03}");
+                k += 1;
+            }
+            names.push(name);
+        }
+        let mut all = vec![Clip {
+            name: names[0].clone(),
+            fps,
+            length: 0,
+            keys: Vec::new(),
+        }];
+        all.extend(
+            names[1..]
+                .iter()
+                .zip(&timelines)
+                .map(|(n, tl)| Clip::of(n, tl)),
+        );
+        Clips { active: 0, all }
+    } else {
+        Clips::default()
+    };
+
+    let mut document = Document {
+        timeline,
+        camera: None,
+        light: None,
+        sky: None,
+        clips,
+    };
+    stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
+    Ok(Imported {
+        document,
+        warnings: warnings.0,
+        animations,
+        imported: groups
+            .first()
+            .map(|g| g.iter().map(|a| a.index()).collect())
+            .unwrap_or_default(),
+        mode,
+    })
+}
+
+/// The animations to import when the user names none, as timelines: all
+/// in one when no two drive the same channel of the same node (Blender
+/// exports one animation per object, meant to play together); otherwise
+/// one clip each (an "Idle" and a "Walk" of one character).
+fn clip_groups(gltf: &gltf::Gltf) -> Vec<Vec<gltf::Animation<'_>>> {
+    let all: Vec<gltf::Animation> = gltf.animations().collect();
+    let mut driven: HashMap<(usize, u8), usize> = HashMap::new();
+    let mut overlap = false;
+    for a in &all {
+        for ch in a.channels() {
+            let key = (
+                ch.target().node().index(),
+                match ch.target().property() {
+                    Property::Translation => 0,
+                    Property::Rotation => 1,
+                    Property::Scale => 2,
+                    Property::MorphTargetWeights => 3,
+                },
+            );
+            if driven
+                .insert(key, a.index())
+                .is_some_and(|o| o != a.index())
+            {
+                overlap = true;
+            }
+        }
+    }
+    if overlap {
+        all.into_iter().map(|a| vec![a]).collect()
+    } else if all.is_empty() {
+        Vec::new()
+    } else {
+        vec![all]
+    }
+}
+
+/// Keyframes reproducing `curves` (lasting `max_time` seconds) as they
+/// will be played.
+fn fit_timeline(
+    scene: Scene,
+    curves: &[NodeCurves],
+    max_time: f32,
+    playback: &Playback,
+    path: &Path,
+) -> Result<crate::anim::timeline::Timeline, GltfError> {
+    let fps = playback.fps;
     let last_f = (max_time as f64 * fps as f64 - 1e-3).ceil().max(0.0);
     if last_f > MAX_FRAMES as f64 {
         return Err(GltfError::Unsupported {
@@ -298,45 +453,75 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             ),
         });
     }
-    let last = last_f as u32;
+    let times: Vec<f32> = curves.iter().flat_map(|c| c.times()).collect();
     let on_frames = times.iter().filter_map(|&t| {
         let f = t as f64 * fps as f64;
         ((f - f.round()).abs() < 1e-3).then_some(f.round() as u32)
     });
-    let playback = Playback {
-        fps,
-        mode,
-        tangents,
-    };
-    let mut timeline = fit::fit(scene, &curves, last, on_frames, &playback).map_err(|e| {
+    fit::fit(scene, curves, last_f as u32, on_frames, playback).map_err(|e| {
         GltfError::Unsupported {
             path: path.to_path_buf(),
             detail: format!("the animation cannot be keyed: {e}"),
         }
-    })?;
-    if let Some(length) = scene_extras
-        .as_ref()
-        .and_then(|v| v.get("length"))
-        .and_then(Value::as_u64)
-    {
-        timeline.set_length(length.min(MAX_FRAMES as u64) as u32);
-    }
-    curves.clear();
-
-    let mut document = Document {
-        timeline,
-        camera: None,
-        light: None,
-        sky: None,
-    };
-    stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
-    Ok(Imported {
-        document,
-        warnings: warnings.0,
-        animations,
-        animation: chosen.map(|a| a.index()),
-        mode,
     })
+}
+
+/// The JSON of a .gltf, or of a GLB's first chunk; None when it is neither
+/// (the reader then says what is wrong).
+fn json_of(bytes: &[u8]) -> Option<Value> {
+    let text = if bytes.starts_with(b"glTF") {
+        let len = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
+        bytes.get(20..20usize.checked_add(len)?)?
+    } else {
+        bytes
+    };
+    serde_json::from_slice(text).ok()
+}
+
+/// What the `gltf` crate's validation reads unchecked (gltf-json 1.4.1
+/// indexes `accessors` by a primitive's POSITION while validating): every
+/// accessor a primitive names must exist, or the file is an error here.
+fn precheck(bytes: &[u8], path: &Path) -> Result<(), GltfError> {
+    let Some(json) = json_of(bytes) else {
+        return Ok(());
+    };
+    let accessors = json
+        .get("accessors")
+        .and_then(Value::as_array)
+        .map_or(0, Vec::len) as u64;
+    let meshes = json.get("meshes").and_then(Value::as_array);
+    for (m, mesh) in meshes.into_iter().flatten().enumerate() {
+        let prims = mesh.get("primitives").and_then(Value::as_array);
+        for (p, prim) in prims.into_iter().flatten().enumerate() {
+            let at = format!("meshes[{m}].primitives[{p}]");
+            let mut named: Vec<(String, &Value)> = Vec::new();
+            let attrs = prim.get("attributes").and_then(Value::as_object);
+            named.extend(attrs.into_iter().flatten().map(|(k, v)| (k.clone(), v)));
+            named.extend(prim.get("indices").map(|v| ("indices".to_string(), v)));
+            let targets = prim.get("targets").and_then(Value::as_array);
+            for (t, target) in targets.into_iter().flatten().enumerate() {
+                let attrs = target.as_object();
+                named.extend(
+                    attrs
+                        .into_iter()
+                        .flatten()
+                        .map(|(k, v)| (format!("targets[{t}].{k}"), v)),
+                );
+            }
+            for (what, v) in named {
+                if let Some(i) = v.as_u64()
+                    && i >= accessors
+                {
+                    return Err(GltfError::invalid(
+                        path,
+                        &at,
+                        format!("{what} names accessor {i}, but the file has {accessors}"),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Warnings, each said once.
@@ -484,6 +669,10 @@ fn scene_roots(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<usize>, GltfError> 
     Ok(roots)
 }
 
+/// One material's part of a glTF mesh: what it draws, with what, and the
+/// material's name (for the child node that draws it).
+type Group = (ShapeRef, Material, String);
+
 struct SceneBuilder<'a> {
     path: &'a Path,
     reader: &'a Reader<'a>,
@@ -491,8 +680,12 @@ struct SceneBuilder<'a> {
     curves: Vec<NodeCurves>,
     /// Our node for each glTF node in the scene.
     from_gltf: Vec<Option<usize>>,
-    /// What each glTF mesh draws: (shape, material) per material group.
-    meshes: HashMap<usize, Vec<(ShapeRef, Material, String)>>,
+    /// What each glTF mesh draws (with the skin it is drawn with): (shape,
+    /// material) per material group.
+    meshes: HashMap<(usize, Option<usize>), Vec<Group>>,
+    /// Our skinned meshes and the glTF skin each waits for (the joints'
+    /// names are known once the whole hierarchy is).
+    skinned: Vec<(u32, usize, Vec<Influence>)>,
     materials: HashMap<Option<usize>, Material>,
     warnings: &'a mut Warnings,
     renamed: usize,
@@ -521,6 +714,21 @@ impl SceneBuilder<'_> {
                 ));
             }
             let node = &nodes[g];
+            // Our export's root node drawing the skinned mesh of a node
+            // with a parent: the mesh goes back onto that node.
+            if parent.is_none()
+                && let Some(target) = ours(node.extras())
+                    .and_then(|v| v.get("mesh_of").and_then(Value::as_str).map(str::to_string))
+                    .and_then(|n| self.scene.index_of(&n))
+                && self.scene.nodes()[target].mesh.is_none()
+                && let Some(m) = node.mesh()
+            {
+                let groups = self.mesh(&m, node.skin().map(|s| s.index()))?;
+                if let Some((shape, material, _)) = groups.into_iter().next() {
+                    self.scene.set_mesh(target, Some(Mesh { shape, material }));
+                }
+                continue;
+            }
             let base = match node.name() {
                 Some(n) if !n.is_empty() => n.to_string(),
                 _ => {
@@ -531,7 +739,7 @@ impl SceneBuilder<'_> {
             let name = self.unique(&base);
             let (t, r, s) = trs(node, &name, self.path)?;
             let groups = match node.mesh() {
-                Some(m) => self.mesh(&m)?,
+                Some(m) => self.mesh(&m, node.skin().map(|s| s.index()))?,
                 None => Vec::new(),
             };
             let mut groups = groups.into_iter();
@@ -587,12 +795,13 @@ impl SceneBuilder<'_> {
         out
     }
 
-    /// The (shape, material, label) groups a glTF mesh draws, read once.
-    fn mesh(&mut self, mesh: &gltf::Mesh) -> Result<Vec<(ShapeRef, Material, String)>, GltfError> {
-        if let Some(done) = self.meshes.get(&mesh.index()) {
+    /// The (shape, material, label) groups a glTF mesh draws, read once
+    /// for each skin it is drawn with (`skin`: a glTF skin's index).
+    fn mesh(&mut self, mesh: &gltf::Mesh, skin: Option<usize>) -> Result<Vec<Group>, GltfError> {
+        if let Some(done) = self.meshes.get(&(mesh.index(), skin)) {
             return Ok(done.clone());
         }
-        let mut groups: Vec<(Option<usize>, Geometry, bool)> = Vec::new();
+        let mut groups: Vec<(Option<usize>, Geometry, bool, Vec<Influence>)> = Vec::new();
         for prim in mesh.primitives() {
             let at = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
             if prim.morph_targets().len() > 0 {
@@ -602,14 +811,19 @@ impl SceneBuilder<'_> {
             let Some(g) = self.primitive(&prim, &at)? else {
                 continue;
             };
+            let influences = match skin {
+                Some(_) => self.influences(&prim, &at, g.vertices.len())?,
+                None => Vec::new(),
+            };
             let key = prim.material().index();
-            match groups.iter_mut().find(|(k, _, _)| *k == key) {
-                Some((_, into, _)) => {
+            match groups.iter_mut().find(|(k, _, _, _)| *k == key) {
+                Some((_, into, _, inf)) => {
                     let base = into.vertices.len() as u32;
                     into.vertices.extend_from_slice(&g.vertices);
                     into.indices.extend(g.indices.iter().map(|i| i + base));
+                    inf.extend(influences);
                 }
-                None => groups.push((key, g, prim.material().double_sided())),
+                None => groups.push((key, g, prim.material().double_sided(), influences)),
             }
         }
         let hint = ours(mesh.extras())
@@ -621,24 +835,29 @@ impl SceneBuilder<'_> {
         let single = groups.len() == 1;
         let mut out = Vec::new();
         let all_materials: Vec<gltf::Material> = mesh.primitives().map(|p| p.material()).collect();
-        for (k, (key, g, two_sided)) in groups.into_iter().enumerate() {
+        for (k, (key, g, two_sided, influences)) in groups.into_iter().enumerate() {
             let material = all_materials
                 .iter()
                 .find(|m| m.index() == key)
                 .map(|m| self.material(m))
                 .unwrap_or_else(|| Material::new(Shader::Lambert));
             let shape = match hint {
-                Some(s) if single && same_geometry(&g, geometry::shape(s)) => ShapeRef::Builtin(s),
+                Some(s) if single && skin.is_none() && same_geometry(&g, geometry::shape(s)) => {
+                    ShapeRef::Builtin(s)
+                }
                 _ => {
                     let mesh_name = if single {
                         name.clone()
                     } else {
                         format!("{name}.{k}")
                     };
-                    ShapeRef::Custom(
-                        self.scene
-                            .add_mesh(CustomMesh::normalized(&mesh_name, g, two_sided)),
-                    )
+                    let index = self
+                        .scene
+                        .add_mesh(CustomMesh::normalized(&mesh_name, g, two_sided));
+                    if let Some(skin) = skin {
+                        self.skinned.push((index, skin, influences));
+                    }
+                    ShapeRef::Custom(index)
                 }
             };
             let label = all_materials
@@ -648,8 +867,152 @@ impl SceneBuilder<'_> {
                 .map_or_else(|| format!("material{k}"), str::to_string);
             out.push((shape, material, label));
         }
-        self.meshes.insert(mesh.index(), out.clone());
+        self.meshes.insert((mesh.index(), skin), out.clone());
         Ok(out)
+    }
+
+    /// A skinned primitive's joints and weights per vertex: JOINTS_0 and
+    /// WEIGHTS_0, and JOINTS_1/WEIGHTS_1 where there are more than four,
+    /// folded to the four largest (renormalised). A vertex with no weight
+    /// at all is an error.
+    fn influences(
+        &self,
+        prim: &gltf::Primitive,
+        at: &str,
+        vertices: usize,
+    ) -> Result<Vec<Influence>, GltfError> {
+        let mut sets = Vec::new();
+        for set in 0..2 {
+            let (j, w) = (
+                prim.get(&gltf::Semantic::Joints(set)),
+                prim.get(&gltf::Semantic::Weights(set)),
+            );
+            let (j, w) = match (j, w) {
+                (Some(j), Some(w)) => (j, w),
+                (None, None) => break,
+                _ => {
+                    return Err(GltfError::invalid(
+                        self.path,
+                        at,
+                        format!("has only one of JOINTS_{set} and WEIGHTS_{set}"),
+                    ));
+                }
+            };
+            let joints = self.reader.joints(&j, &format!("JOINTS_{set} of {at}"))?;
+            let weights = self.reader.floats(
+                &w,
+                &format!("WEIGHTS_{set} of {at}"),
+                Dimensions::Vec4,
+                true,
+            )?;
+            for (name, n) in [("JOINTS", joints.len()), ("WEIGHTS", weights.len())] {
+                if n / 4 != vertices {
+                    return Err(GltfError::invalid(
+                        self.path,
+                        at,
+                        format!("{name}_{set} has {} elements, POSITION {vertices}", n / 4),
+                    ));
+                }
+            }
+            sets.push((joints, weights));
+        }
+        if sets.is_empty() {
+            return Err(GltfError::invalid(
+                self.path,
+                at,
+                "is drawn by a skinned node but has no JOINTS_0 and WEIGHTS_0",
+            ));
+        }
+        (0..vertices)
+            .map(|v| {
+                let pairs = sets
+                    .iter()
+                    .flat_map(|(j, w)| (0..4).map(move |k| (j[v * 4 + k] as u16, w[v * 4 + k])));
+                Influence::strongest(pairs).ok_or_else(|| {
+                    GltfError::invalid(
+                        self.path,
+                        at,
+                        format!("vertex {v} has no positive joint weight"),
+                    )
+                })
+            })
+            .collect()
+    }
+
+    /// Gives each skinned mesh its skin, now that every joint has its name.
+    fn bind_skins(&mut self, gltf: &gltf::Gltf) -> Result<(), GltfError> {
+        for (mesh, skin, influences) in std::mem::take(&mut self.skinned) {
+            let skin = gltf.skins().nth(skin).expect("a skin the file has");
+            let at = format!("skins[{}]", skin.index());
+            let mut joints = Vec::new();
+            for j in skin.joints() {
+                let Some(ours) = self.from_gltf[j.index()] else {
+                    return Err(GltfError::invalid(
+                        self.path,
+                        &at,
+                        format!("joint nodes[{}] is not in the scene", j.index()),
+                    ));
+                };
+                joints.push(self.scene.nodes()[ours].name.clone());
+            }
+            if joints.is_empty() || joints.len() > u16::MAX as usize {
+                return Err(GltfError::invalid(
+                    self.path,
+                    &at,
+                    format!("has {} joints; 1 to {} are allowed", joints.len(), u16::MAX),
+                ));
+            }
+            let inverse_bind = match skin.inverse_bind_matrices() {
+                Some(a) => {
+                    let m = self.reader.floats(
+                        &a,
+                        &format!("inverseBindMatrices of {at}"),
+                        Dimensions::Mat4,
+                        false,
+                    )?;
+                    if m.len() / 16 < joints.len() {
+                        return Err(GltfError::invalid(
+                            self.path,
+                            &at,
+                            format!(
+                                "{} inverse bind matrices for {} joints",
+                                m.len() / 16,
+                                joints.len()
+                            ),
+                        ));
+                    }
+                    m.chunks(16)
+                        .take(joints.len())
+                        .map(Mat4::from_cols_slice)
+                        .collect()
+                }
+                None => vec![Mat4::IDENTITY; joints.len()],
+            };
+            if let Some(bad) = influences
+                .iter()
+                .flat_map(|i| i.joints.iter().zip(&i.weights))
+                .find(|&(&j, &w)| w > 0.0 && j as usize >= joints.len())
+            {
+                return Err(GltfError::invalid(
+                    self.path,
+                    &at,
+                    format!(
+                        "a vertex names joint {}, but the skin has {}",
+                        bad.0,
+                        joints.len()
+                    ),
+                ));
+            }
+            self.scene.set_skin(
+                mesh,
+                Skin {
+                    joints,
+                    inverse_bind,
+                    influences,
+                },
+            );
+        }
+        Ok(())
     }
 
     /// A primitive's triangles; None (warned) for points and lines.

@@ -16,7 +16,7 @@ pub mod import;
 
 use std::path::{Path, PathBuf};
 
-pub use export::{Format, export, save};
+pub use export::{Curves, Format, export, export_with, save, save_with};
 pub use import::{Imported, Options, import, import_bytes};
 
 /// The key under `extras` where our own data lives.

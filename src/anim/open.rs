@@ -1,0 +1,120 @@
+//! Opening any file a user has: a keyframe file, or a glTF (`.gltf`,
+//! `.glb`) or OBJ file imported on the fly. Every command that takes a FILE
+//! and the window's File > Open go through [`open`], so they accept the
+//! same files and say the same things about them.
+
+use std::path::{Path, PathBuf};
+
+use super::document::Document;
+use super::file::{self, FileError};
+use super::gltf::{self, GltfError, Options};
+
+/// What a file turned out to be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// An inbetween keyframe file.
+    Keyframes,
+    /// A glTF or OBJ file, imported.
+    Imported,
+}
+
+/// An opened document, what it came from, and what the import had to say.
+#[derive(Debug)]
+pub struct Opened {
+    pub document: Document,
+    pub kind: Kind,
+    /// One line each for what an import skipped or changed (none for a
+    /// keyframe file).
+    pub warnings: Vec<String>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    #[error(transparent)]
+    Keyframes(#[from] FileError),
+    #[error(transparent)]
+    Import(#[from] GltfError),
+}
+
+/// Whether `path` names a file to import (by its extension: `.gltf`,
+/// `.glb`, `.obj`, any case) rather than a keyframe file.
+pub fn is_importable(path: &Path) -> bool {
+    path.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+        ["gltf", "glb", "obj"]
+            .iter()
+            .any(|x| e.eq_ignore_ascii_case(x))
+    })
+}
+
+/// Opens `path`: a keyframe file as it is, a glTF or OBJ file imported with
+/// the import's defaults (every animation that can play together, see
+/// [`gltf::import`]).
+pub fn open(path: &Path) -> Result<Opened, OpenError> {
+    if is_importable(path) {
+        let imported = gltf::import(path, &Options::default())?;
+        Ok(Opened {
+            document: imported.document,
+            kind: Kind::Imported,
+            warnings: imported.warnings,
+        })
+    } else {
+        Ok(Opened {
+            document: file::load(path)?,
+            kind: Kind::Keyframes,
+            warnings: Vec::new(),
+        })
+    }
+}
+
+/// Where the keyframe file of an imported `source` is saved: beside it, as
+/// `NAME.json` (never over the source itself).
+pub fn keyframe_path(source: &Path) -> PathBuf {
+    source.with_extension("json")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn imports_go_by_extension_in_any_case() {
+        for p in ["a.gltf", "b.GLB", "dir/c.Obj"] {
+            assert!(is_importable(Path::new(p)), "{p}");
+        }
+        for p in ["a.json", "b", "c.gltf.json", "glb"] {
+            assert!(!is_importable(Path::new(p)), "{p}");
+        }
+    }
+
+    #[test]
+    fn a_glb_is_imported_and_a_keyframe_file_loaded() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let glb = open(&root.join("tests/blender/actions.glb")).unwrap();
+        assert_eq!(glb.kind, Kind::Imported);
+        assert!(glb.document.timeline.scene().index_of("orbiter").is_some());
+        let json = open(&root.join("assets/robot-arm.json")).unwrap();
+        assert_eq!(json.kind, Kind::Keyframes);
+        assert!(json.warnings.is_empty());
+        assert_eq!(
+            json.document,
+            file::load(&root.join("assets/robot-arm.json")).unwrap()
+        );
+        // Errors name the file: text that is no keyframe file, a broken glTF.
+        let e = open(&root.join("tests/blender/README.md"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("README.md"), "{e}");
+        let e = open(&root.join("tests/gltf/bad/syntax.gltf"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a readable glTF file"), "{e}");
+    }
+
+    #[test]
+    fn the_keyframe_file_of_an_import_sits_beside_it() {
+        assert_eq!(
+            keyframe_path(Path::new("models/fox.glb")),
+            Path::new("models/fox.json")
+        );
+    }
+}
