@@ -77,6 +77,7 @@ fn load(c: &mut Criterion) {
         camera: None,
         light: None,
         sky: None,
+        clips: Default::default(),
     };
     let path = written("load-keys.json", doc);
     g.throughput(Throughput::Elements(keys as u64));

@@ -171,6 +171,7 @@ fn one_box(shader: Shader) -> Document {
         }),
         light: None,
         sky: None,
+        clips: Default::default(),
     }
 }
 

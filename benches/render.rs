@@ -159,6 +159,7 @@ fn thousand_nodes() -> Document {
         camera: None,
         light: None,
         sky: None,
+        clips: Default::default(),
     }
 }
 

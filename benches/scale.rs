@@ -131,6 +131,7 @@ fn merged(doc: &Document) -> Document {
         camera: doc.camera,
         light: doc.light,
         sky: doc.sky,
+        clips: Default::default(),
     }
 }
 

@@ -45,6 +45,22 @@ layout(std430, set = 0, binding = 3) readonly buffer Instances {
     Instance instances[];
 };
 
+// Per frame: the joint matrices of skinned draws (each takes a mesh's model
+// space to the world; see instance.glsl).
+layout(std430, set = 0, binding = 4) readonly buffer Joints {
+    mat4 joints[];
+};
+
+// The mesh registry's skinned vertices: four joints (indices into the
+// draw's run of joints) and their weights each.
+struct Influence {
+    uvec4 joints;
+    vec4 weights;
+};
+layout(std430, set = 0, binding = 5) readonly buffer Influences {
+    Influence influences[];
+};
+
 // How much of the point light reaches point p with normal n: the shadow map
 // with a 3x3 percentage-closer filter (each tap a 2x2 hardware compare). The
 // lookup point is pushed off the surface along its normal, in proportion to

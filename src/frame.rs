@@ -10,10 +10,16 @@ use crate::material::{Material, ShapeRef};
 /// One mesh to draw.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Draw {
+    /// Model space to world. For a skinned draw, the box that holds its
+    /// deformed vertices (what culling and level of detail look at): its
+    /// joints place the vertices.
     pub model: Mat4,
     pub mesh: ShapeRef,
     pub material: Material,
     pub mark: Mark,
+    /// A skinned mesh: where its joint matrices start in
+    /// [`FrameParams::joints`] (as many as its skin has joints).
+    pub skin: Option<u32>,
 }
 
 /// How the editor marks a draw; renders have none.
@@ -61,6 +67,9 @@ pub struct FrameParams<'a> {
     /// The background when the sky is off (linear RGBA).
     pub clear: [f32; 4],
     pub draws: &'a [Draw],
+    /// The joint matrices of the skinned draws: each takes a mesh's model
+    /// space (its normalised vertices) to the world.
+    pub joints: &'a [Mat4],
 }
 
 /// A frame but for its draws and its shader time: the camera, the light,
@@ -75,6 +84,28 @@ pub struct Setting {
     pub sky: Sky,
     pub bounds: (Vec3, Vec3),
     pub clear: [f32; 4],
+}
+
+/// A copy of a frame's draws and joint matrices, kept to tell whether a
+/// later frame draws the same (its allocations are reused).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Contents {
+    draws: Vec<Draw>,
+    joints: Vec<Mat4>,
+}
+
+impl Contents {
+    /// Whether `f` draws exactly what was remembered.
+    pub fn same(&self, f: &FrameParams) -> bool {
+        self.draws == f.draws && self.joints == f.joints
+    }
+
+    pub fn remember(&mut self, f: &FrameParams) {
+        self.draws.clear();
+        self.draws.extend_from_slice(f.draws);
+        self.joints.clear();
+        self.joints.extend_from_slice(f.joints);
+    }
 }
 
 impl FrameParams<'_> {

@@ -3,6 +3,8 @@
 //! shader time. `render` and the window both go through [`Framer`], so a
 //! frame captured in the window is the frame `render` writes.
 
+use glam::Mat4;
+
 use crate::anim::{Interpolation, Overrides, Pose, Timeline};
 use crate::frame::{CLEAR, Draw, FrameParams, Mark};
 use crate::material::SEED_SLOT;
@@ -17,10 +19,12 @@ pub struct Marks {
 }
 
 /// The meshes of a pose as draws, grouped by shader (fewer pipeline binds;
-/// the depth buffer makes the order otherwise irrelevant).
-pub fn draws(pose: &Pose, out: &mut Vec<Draw>) {
+/// the depth buffer makes the order otherwise irrelevant), and the joint
+/// matrices its skinned draws point into.
+pub fn draws(pose: &Pose, out: &mut Vec<Draw>, joints: &mut Vec<Mat4>) {
     out.clear();
-    push_draws(pose, &Marks::default(), &[], None, out);
+    joints.clear();
+    push_draws(pose, &Marks::default(), &[], None, out, joints);
     sort(out);
 }
 
@@ -39,14 +43,20 @@ pub fn name_seed(name: &str) -> f32 {
 
 /// Appends the draws of `pose` (only of nodes in `only`, when given), each
 /// marked as `marks` says, with its seed from `seeds` when its material has
-/// none of its own.
+/// none of its own; and the pose's joint matrices to `joints`, which the
+/// skinned draws point into.
 fn push_draws(
     pose: &Pose,
     marks: &Marks,
     seeds: &[f32],
     only: Option<(std::ops::Range<usize>, Mark)>,
     out: &mut Vec<Draw>,
+    joints: &mut Vec<Mat4>,
 ) {
+    let first_joint = joints.len() as u32;
+    if pose.draws().any(|(n, _, _)| pose.skin_of(n).is_some()) {
+        joints.extend_from_slice(pose.joints());
+    }
     let within =
         |n: usize, m: Option<usize>, end: &[usize]| m.is_some_and(|m| n >= m && n < end[m]);
     let ends = pose.subtree_ends();
@@ -71,6 +81,7 @@ fn push_draws(
             mesh: mesh.shape,
             material,
             mark,
+            skin: pose.skin_of(n).map(|j| first_joint + j),
         })
     }));
 }
@@ -83,6 +94,9 @@ pub struct Framer {
     ghost: Pose,
     draws: Vec<Draw>,
     ghosts: Vec<Draw>,
+    /// The joint matrices of the draws, and of the ghosts.
+    joints: Vec<Mat4>,
+    ghost_joints: Vec<Mat4>,
     marks: Marks,
     /// Each node's name seed, and the scene revision they were made for.
     seeds: Vec<f32>,
@@ -131,6 +145,7 @@ impl Framer {
         frames: &[u32],
     ) {
         self.ghosts.clear();
+        self.ghost_joints.clear();
         let Some(node) = node.filter(|&n| n < tl.scene().len()) else {
             return;
         };
@@ -145,6 +160,7 @@ impl Framer {
                 &self.seeds,
                 only,
                 &mut self.ghosts,
+                &mut self.ghost_joints,
             );
         }
     }
@@ -161,11 +177,25 @@ impl Framer {
         marks: bool,
     ) -> FrameParams<'_> {
         self.draws.clear();
+        self.joints.clear();
         let none = Marks::default();
         let m = if marks { &self.marks } else { &none };
-        push_draws(&self.pose, m, &self.seeds, None, &mut self.draws);
+        push_draws(
+            &self.pose,
+            m,
+            &self.seeds,
+            None,
+            &mut self.draws,
+            &mut self.joints,
+        );
         if marks {
-            self.draws.extend_from_slice(&self.ghosts);
+            // The ghosts' joints follow the pose's.
+            let shift = self.joints.len() as u32;
+            self.draws.extend(self.ghosts.iter().map(|g| Draw {
+                skin: g.skin.map(|j| j + shift),
+                ..*g
+            }));
+            self.joints.extend_from_slice(&self.ghost_joints);
         }
         sort(&mut self.draws);
         FrameParams {
@@ -178,6 +208,7 @@ impl Framer {
             time,
             clear: CLEAR,
             draws: &self.draws,
+            joints: &self.joints,
         }
     }
 

@@ -25,7 +25,7 @@ fn an_imported_mesh_draws_where_the_file_puts_it() {
     let mut pose = Pose::new(tl.scene());
     pose.update(tl, 0, Interpolation::Linear);
     let mut draws = Vec::new();
-    framer::draws(&pose, &mut draws);
+    framer::draws(&pose, &mut draws, &mut Vec::new());
     assert_eq!(draws.len(), 1);
 
     let mut gpu = gpu(SIZE, SIZE);
@@ -63,6 +63,7 @@ fn an_imported_mesh_draws_where_the_file_puts_it() {
         mesh: Shape::Cube.into(),
         material,
         mark: Default::default(),
+        skin: None,
     };
     let builtin = still(&mut gpu, &[cube], light, 0.0);
     // Edge pixels may round differently (the triangles differ); the

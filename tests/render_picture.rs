@@ -18,6 +18,7 @@ fn draw(shape: Shape, model: Mat4) -> Draw {
         mesh: shape.into(),
         material: Material::new(Shader::Lambert),
         mark: Mark::None,
+        skin: None,
     }
 }
 
@@ -255,6 +256,7 @@ fn named_fire(name: &str) -> (Timeline, Stage) {
         }),
         light: None,
         sky: None,
+        clips: Default::default(),
     };
     let stage = Stage::for_document(&doc);
     (tl, stage)

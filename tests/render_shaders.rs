@@ -121,6 +121,7 @@ fn every_shape_and_shader_draws_something() {
                 mesh: shape.into(),
                 material: Material::new(shader),
                 mark: Mark::None,
+                skin: None,
             };
             let img = still(&mut gpu, &[draw], Vec3::new(2.0, 3.0, 5.0), 0.5);
             let covered = mask(&img).iter().filter(|m| **m).count();
@@ -155,7 +156,7 @@ fn keyframed_motion_moves_the_pixels() {
     let mut draws = Vec::new();
     let mut centre = |frame: u32| {
         pose.update(&tl, frame, Interpolation::Linear);
-        framer::draws(&pose, &mut draws);
+        framer::draws(&pose, &mut draws, &mut Vec::new());
         centroid(
             SIZE,
             &mask(&still(&mut gpu, &draws, Vec3::new(1.0, 2.0, 5.0), 0.0)),
@@ -335,7 +336,7 @@ fn a_custom_mesh_draws_where_its_own_coordinates_put_it() {
     let mut pose = Pose::new(tl.scene());
     pose.update(&tl, 0, Interpolation::Linear);
     let mut draws = Vec::new();
-    framer::draws(&pose, &mut draws);
+    framer::draws(&pose, &mut draws, &mut Vec::new());
     assert_eq!(draws.len(), 1);
     let mut gpu = gpu(SIZE, SIZE);
     gpu.set_custom_meshes(tl.scene().meshes()).unwrap();

@@ -20,6 +20,10 @@ pub type Push = [u8; PUSH_CONSTANTS_SIZE as usize];
 /// by one.
 pub const MAX_INSTANCES: usize = 65_536;
 
+/// Joint matrices a frame's skinned draws may read; a skinned draw past
+/// them is not drawn.
+pub const MAX_JOINTS: usize = 16_384;
+
 /// Where the mesh ranges come from (the mesh registry; a table in tests).
 pub trait MeshLookup {
     /// A mesh at a level of detail (0: full; past the last, the last); None
@@ -189,9 +193,27 @@ impl FrameDraws {
             } else {
                 Pipe::Material(shader)
             };
-            // Depth only reads the model matrix: every caster may batch.
-            let batchable = instancing && (shadow || shader.instanced());
-            let push = PushConstants::new(draw.model, &draw.material.params, draw.mark).bytes();
+            let skin = match (draw.skin, volume) {
+                (Some(first), false) => match full.skin {
+                    // Its joints must all be in the frame's joint buffer.
+                    Some(s) if first as usize + s.joints as usize <= MAX_JOINTS => Some((first, s)),
+                    _ => continue,
+                },
+                _ => None,
+            };
+            // Depth only reads the model matrix: every caster may batch. A
+            // skinned mesh reads its own joints: it never does.
+            let batchable = instancing && skin.is_none() && (shadow || shader.instanced());
+            let push = match skin {
+                Some((first, s)) => PushConstants::skinned(
+                    first,
+                    s.first as i64 - range.vertex_offset as i64,
+                    &draw.material.params,
+                    draw.mark,
+                ),
+                None => PushConstants::new(draw.model, &draw.material.params, draw.mark),
+            }
+            .bytes();
             batcher.push(
                 Run {
                     pipe,
@@ -310,6 +332,7 @@ mod tests {
                 vertex_offset: 0,
                 two_sided,
                 radius: 1.0,
+                skin: None,
             })
         }
     }
@@ -320,6 +343,7 @@ mod tests {
             mesh: shape.into(),
             material: Material::new(shader),
             mark: Mark::None,
+            skin: None,
         }
     }
 

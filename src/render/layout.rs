@@ -10,6 +10,9 @@ use crate::material::{MATERIAL_SLOTS, PARAM_SLOTS};
 pub const MARK_SLOT: usize = PARAM_SLOTS - 1;
 const _: () = assert!(MATERIAL_SLOTS <= MARK_SLOT);
 
+/// The model matrix's [3][3] of a skinned draw's push constants.
+pub const SKINNED: f32 = 2.0;
+
 /// Per draw, pushed before each draw call.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +35,24 @@ impl PushConstants {
             model: model.to_cols_array(),
             params,
         }
+    }
+
+    /// What a skinned draw pushes: its joints place its vertices, so the
+    /// model matrix is free to say where they are. Its [3][3] is 2 (no
+    /// affine matrix has that), [0][0] the first of its joint matrices in
+    /// the frame's joint buffer, [0][1] what to add to a vertex's index to
+    /// find its influence in the mesh registry's (glsl/instance.glsl).
+    pub fn skinned(
+        first_joint: u32,
+        influence_shift: i64,
+        params: &[f32; PARAM_SLOTS],
+        mark: super::Mark,
+    ) -> Self {
+        let mut p = PushConstants::new(Mat4::ZERO, params, mark);
+        p.model[15] = SKINNED;
+        p.model[0] = first_joint as f32;
+        p.model[1] = influence_shift as f32;
+        p
     }
 
     /// What a batched (instanced) draw pushes: a model matrix of zeros,

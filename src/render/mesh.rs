@@ -25,7 +25,23 @@ pub struct MeshRange {
     /// The radius of a sphere about the model-space origin that holds every
     /// vertex: what culling and level of detail test.
     pub radius: f32,
+    /// A skinned mesh: where its vertices' joints and weights are.
+    pub skin: Option<SkinRange>,
 }
+
+/// Where a skinned mesh's influences lie in [`Meshes::influences`], and how
+/// many joint matrices its draws read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SkinRange {
+    /// The influence of the mesh's first vertex.
+    pub first: u32,
+    pub joints: u32,
+}
+
+/// Bytes of one vertex's influence in the storage buffer: four joint
+/// indices (uint) and four weights (float), as `Influence` in
+/// glsl/instance.glsl.
+pub const INFLUENCE_BYTES: usize = 32;
 
 /// Levels of detail of each shape: the curved shapes at each of
 /// [`LOD_SEGMENTS`] around; the cube and plane the same at every level.
@@ -51,6 +67,11 @@ pub fn area_scale(shape: Shape, segments: u32) -> f32 {
 pub struct Meshes {
     pub vertices: Buffer,
     pub indices: Buffer,
+    /// The skinned meshes' joints and weights per vertex, read by the
+    /// vertex shaders (one unused entry when no mesh is skinned).
+    pub influences: Buffer,
+    /// Unique to this upload: a frame's descriptors point at its buffers.
+    pub id: u64,
     builtin: [[MeshRange; LEVELS]; Shape::ALL.len()],
     custom: Vec<MeshRange>,
     /// Which meshes `custom` holds (compared by identity).
@@ -74,6 +95,7 @@ impl Meshes {
                 two_sided,
                 // a hair over, against rounding in the shader's transform
                 radius: radius * (1.0 + 1e-5),
+                skin: None,
             };
             vertices.extend_from_slice(&g.vertices);
             indices.extend_from_slice(&g.indices);
@@ -97,10 +119,27 @@ impl Meshes {
             let radius = levels.iter().map(|l| l.radius).fold(0.0, f32::max);
             levels.map(|l| MeshRange { radius, ..l })
         });
+        let mut influences: Vec<u8> = Vec::new();
         let ranges = custom
             .iter()
-            .map(|m| add(&m.geometry, m.two_sided))
+            .map(|m| {
+                let mut range = add(&m.geometry, m.two_sided);
+                if let Some(skin) = &m.skin {
+                    range.skin = Some(SkinRange {
+                        first: (influences.len() / INFLUENCE_BYTES) as u32,
+                        joints: skin.joints.len() as u32,
+                    });
+                    for i in &skin.influences {
+                        influences.extend(i.joints.iter().flat_map(|&j| (j as u32).to_le_bytes()));
+                        influences.extend(i.weights.iter().flat_map(|w| w.to_le_bytes()));
+                    }
+                }
+                range
+            })
             .collect();
+        if influences.is_empty() {
+            influences = vec![0; INFLUENCE_BYTES];
+        }
         let vertex_bytes: Vec<u8> = vertices
             .iter()
             .flat_map(|v| {
@@ -129,9 +168,25 @@ impl Meshes {
                 return Err(e);
             }
         };
+        let influences = match Buffer::device_local(
+            ctx,
+            &influences,
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            "mesh influences",
+        ) {
+            Ok(b) => b,
+            Err(e) => {
+                vertices.destroy(ctx);
+                indices.destroy(ctx);
+                return Err(e);
+            }
+        };
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Ok(Meshes {
             vertices,
             indices,
+            influences,
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             builtin,
             custom: ranges,
             uploaded: custom.to_vec(),
@@ -166,6 +221,7 @@ impl Meshes {
     pub fn destroy(self, ctx: &Context) {
         self.vertices.destroy(ctx);
         self.indices.destroy(ctx);
+        self.influences.destroy(ctx);
     }
 }
 

@@ -54,7 +54,8 @@ fn set_layout(
 
 /// The descriptor set layouts and pipeline layouts every pipeline uses.
 pub struct Layouts {
-    /// Set 0, per frame: uniforms, noise volume, shadow map, instances.
+    /// Set 0, per frame: uniforms, noise volume, shadow map, instances,
+    /// joint matrices, the mesh registry's influences.
     pub frame: vk::DescriptorSetLayout,
     /// Set 1, per target: scene depth, HDR picture, bloom, the small
     /// tone-mapped picture of a lowered frame.
@@ -93,6 +94,8 @@ impl Layouts {
                     (T::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT),
                     (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
                     (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                    (T::STORAGE_BUFFER, S::VERTEX),
+                    (T::STORAGE_BUFFER, S::VERTEX),
                     (T::STORAGE_BUFFER, S::VERTEX),
                 ],
             )?;

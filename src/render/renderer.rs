@@ -21,7 +21,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::cull::{Frustum, LodView};
-use super::drawlist::{FrameDraws, MAX_INSTANCES, PassKind, PassView};
+use super::drawlist::{FrameDraws, MAX_INSTANCES, MAX_JOINTS, PassKind, PassView};
 use super::error::{Context as _, Result};
 use super::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE};
 use super::memory::{Buffer, Image, ImageDesc};
@@ -35,7 +35,7 @@ use super::pipeline::{
 use super::profile::{PassTimes, Profiler};
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
-use crate::frame::{Draw, Fidelity, FrameParams, Setting, Settings};
+use crate::frame::{Contents, Fidelity, FrameParams, Setting, Settings};
 use crate::geometry::CustomMesh;
 use crate::material::{Pass, Shader};
 
@@ -90,7 +90,35 @@ struct FrameSlot {
     uniforms: Buffer,
     /// Model matrices and parameters of batched draws (as push constants).
     instances: Buffer,
+    /// Joint matrices of skinned draws.
+    joints: Buffer,
     set: vk::DescriptorSet,
+    /// The mesh upload (`Meshes::id`) whose influences the set points at.
+    meshes_bound: u64,
+}
+
+impl FrameSlot {
+    /// Points the set at `meshes`' influences, unless it does already.
+    ///
+    /// # Safety
+    /// No submission that uses the set may be pending.
+    unsafe fn bind_meshes(&mut self, ctx: &Context, meshes: &Meshes) {
+        if self.meshes_bound == meshes.id {
+            return;
+        }
+        let info = [vk::DescriptorBufferInfo::default()
+            .buffer(meshes.influences.raw)
+            .range(vk::WHOLE_SIZE)];
+        let write = [vk::WriteDescriptorSet::default()
+            .dst_set(self.set)
+            .dst_binding(5)
+            .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+            .buffer_info(&info)];
+        // SAFETY: the caller's promise; the buffer lives as long as `meshes`,
+        // which outlives every frame recorded with it (the deletion queue).
+        unsafe { ctx.device.update_descriptor_sets(&write, &[]) };
+        self.meshes_bound = meshes.id;
+    }
 }
 
 /// What was replaced while frames that may still use it were in flight.
@@ -143,7 +171,7 @@ pub struct Renderer {
 struct Shown {
     setting: Setting,
     time: f32,
-    draws: Vec<Draw>,
+    contents: Contents,
     scene: vk::Rect2D,
     fidelity: Fidelity,
     settings: Settings,
@@ -158,10 +186,10 @@ impl Shown {
             && self.fidelity == out.fidelity
             && self.settings == *s
             && self.targets == t.id
-            && self.draws == f.draws
+            && self.contents.same(f)
     }
 
-    /// Remembers a frame in `slot`, reusing its list of draws.
+    /// Remembers a frame in `slot`, reusing its lists.
     fn remember(
         slot: &mut Option<Shown>,
         f: &FrameParams,
@@ -169,13 +197,12 @@ impl Shown {
         t: &SceneTargets,
         s: &Settings,
     ) {
-        let mut draws = slot.take().map(|old| old.draws).unwrap_or_default();
-        draws.clear();
-        draws.extend_from_slice(f.draws);
+        let mut contents = slot.take().map(|old| old.contents).unwrap_or_default();
+        contents.remember(f);
         *slot = Some(Shown {
             setting: f.setting(),
             time: f.time,
-            draws,
+            contents,
             scene: out.scene_rect(),
             fidelity: out.fidelity,
             settings: *s,
@@ -188,6 +215,8 @@ impl Shown {
 #[derive(Debug, Default)]
 struct ShadowHolds {
     matrix: Mat4,
+    /// The skinned casters' joints.
+    joints: Vec<Mat4>,
     items: Vec<super::drawlist::Item>,
     instances: Vec<super::drawlist::Push>,
 }
@@ -501,7 +530,7 @@ impl Renderer {
                 .descriptor_count(2 * n),
             vk::DescriptorPoolSize::default()
                 .ty(vk::DescriptorType::STORAGE_BUFFER)
-                .descriptor_count(n),
+                .descriptor_count(3 * n),
         ];
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(n)
@@ -533,6 +562,21 @@ impl Renderer {
                     return Err(e);
                 }
             };
+            let joint_bytes = (MAX_JOINTS * std::mem::size_of::<Mat4>()) as u64;
+            let joints = match Buffer::new(
+                ctx,
+                joint_bytes,
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+                MemoryLocation::CpuToGpu,
+                &format!("frame joints {i}"),
+            ) {
+                Ok(b) => b,
+                Err(e) => {
+                    uniforms.destroy(ctx);
+                    instances.destroy(ctx);
+                    return Err(e);
+                }
+            };
             let layouts = [self.layouts.frame];
             let alloc = vk::DescriptorSetAllocateInfo::default()
                 .descriptor_pool(self.pool)
@@ -543,6 +587,7 @@ impl Renderer {
                 Err(e) => {
                     uniforms.destroy(ctx);
                     instances.destroy(ctx);
+                    joints.destroy(ctx);
                     return Err(e).ctx("allocating a frame descriptor set");
                 }
             };
@@ -553,6 +598,9 @@ impl Renderer {
             let instance_info = [vk::DescriptorBufferInfo::default()
                 .buffer(instances.raw)
                 .range(instance_bytes)];
+            let joint_info = [vk::DescriptorBufferInfo::default()
+                .buffer(joints.raw)
+                .range(joint_bytes)];
             let noise_info = [vk::DescriptorImageInfo::default()
                 .sampler(self.noise.sampler)
                 .image_view(self.noise.image.view)
@@ -582,15 +630,25 @@ impl Renderer {
                     .dst_binding(3)
                     .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
                     .buffer_info(&instance_info),
+                vk::WriteDescriptorSet::default()
+                    .dst_set(set)
+                    .dst_binding(4)
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .buffer_info(&joint_info),
             ];
             // SAFETY: the sets were just allocated and no submission uses them yet; the buffers
             // and images they name are owned by the renderer.
             unsafe { d.update_descriptor_sets(&writes, &[]) };
-            self.slots.push(FrameSlot {
+            let mut slot = FrameSlot {
                 uniforms,
                 instances,
+                joints,
                 set,
-            });
+                meshes_bound: 0,
+            };
+            // SAFETY: no submission uses the new set yet.
+            unsafe { slot.bind_meshes(ctx, &self.meshes) };
+            self.slots.push(slot);
         }
         Ok(())
     }
@@ -876,19 +934,30 @@ impl Renderer {
             // visible to it).
             let bytes = self.draws.instances.as_flattened();
             self.slots[slot].instances.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
+            let mapped = self.slots[slot].joints.mapped_mut();
+            for (out, m) in mapped.chunks_exact_mut(64).zip(frame.joints) {
+                for (o, f) in out.chunks_exact_mut(4).zip(m.to_cols_array()) {
+                    o.copy_from_slice(&f.to_ne_bytes());
+                }
+            }
         }
+        // SAFETY: this slot's last frame finished (record's contract).
+        unsafe { self.slots[slot].bind_meshes(ctx, &self.meshes) };
         // The shadow map holds what these casters cast from this light.
         let redraw_shadow = !again
             && shadow.is_some_and(|m| {
                 let k = &mut self.shadow_holds;
                 let same = k.as_ref().is_some_and(|k| {
                     k.matrix == m
+                        && k.joints == frame.joints
                         && k.items == self.draws.shadow
                         && k.instances == self.draws.instances[self.draws.shadow_instances.clone()]
                 });
                 if !same {
                     let held = k.get_or_insert_with(ShadowHolds::default);
                     held.matrix = m;
+                    held.joints.clear();
+                    held.joints.extend_from_slice(frame.joints);
                     held.items.clone_from(&self.draws.shadow);
                     held.instances.clear();
                     held.instances.extend_from_slice(
@@ -1045,6 +1114,7 @@ impl Renderer {
         for s in self.slots {
             s.uniforms.destroy(ctx);
             s.instances.destroy(ctx);
+            s.joints.destroy(ctx);
         }
         self.shadow_map.destroy(ctx);
         self.layouts.destroy(ctx);

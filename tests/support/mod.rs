@@ -113,6 +113,7 @@ pub fn frame<'a>(draws: &'a [Draw], light: Vec3, time: f32, aspect: f32) -> Fram
         time,
         clear: CLEAR,
         draws,
+        joints: &[],
     }
 }
 
@@ -122,6 +123,7 @@ pub fn sphere(shader: Shader) -> Draw {
         mesh: Shape::Sphere.into(),
         material: Material::new(shader),
         mark: Default::default(),
+        skin: None,
     }
 }
 
