@@ -14,7 +14,6 @@
 use glam::{Mat4, Vec2, Vec3};
 
 use crate::anim::Pose;
-use crate::geometry;
 use crate::stage::Camera;
 
 /// A half-line in world space; `dir` has unit length.
@@ -72,10 +71,19 @@ pub fn pick(pose: &Pose, ray: &Ray) -> Option<Hit> {
         if best.is_some_and(|(t, _)| enter > t) {
             break; // every later box starts behind the nearest hit
         }
-        if let Some(t) = nearest_triangle(pose.geometry(shape), o, d)
+        let g = pose.geometry(shape);
+        // A skinned mesh is hit where its joints put it; the joint that
+        // moves the triangle most is what was clicked.
+        let hit = match pose.deformed(node) {
+            Some(points) => nearest_triangle(|i| points[i], &g.indices, ray.origin, ray.dir)
+                .map(|(t, tri)| (t, pose.strongest_joint(node, tri).unwrap_or(node))),
+            None => nearest_triangle(|i| g.vertices[i].position.into(), &g.indices, o, d)
+                .map(|(t, _)| (t, node)),
+        };
+        if let Some((t, hit)) = hit
             && best.is_none_or(|(b, _)| t < b)
         {
-            best = Some((t, node));
+            best = Some((t, hit));
         }
     }
     best.map(|(t, node)| Hit {
@@ -108,13 +116,18 @@ fn unit_box(o: Vec3, d: Vec3) -> Option<(f32, f32)> {
     (lo <= hi).then_some((lo, hi))
 }
 
-/// The nearest t > 0 at which o + t d crosses a triangle (either side), by
-/// Möller and Trumbore, "Fast, Minimum Storage Ray/Triangle Intersection",
-/// JGT 1997.
-fn nearest_triangle(g: &geometry::Geometry, o: Vec3, d: Vec3) -> Option<f32> {
-    let mut best: Option<f32> = None;
-    for tri in g.indices.chunks_exact(3) {
-        let [a, b, c] = [0, 1, 2].map(|k| Vec3::from(g.vertices[tri[k] as usize].position));
+/// The nearest t > 0 at which o + t d crosses a triangle (either side), and
+/// which triangle, by Möller and Trumbore, "Fast, Minimum Storage
+/// Ray/Triangle Intersection", JGT 1997.
+fn nearest_triangle(
+    point: impl Fn(usize) -> Vec3,
+    indices: &[u32],
+    o: Vec3,
+    d: Vec3,
+) -> Option<(f32, usize)> {
+    let mut best: Option<(f32, usize)> = None;
+    for (i, tri) in indices.chunks_exact(3).enumerate() {
+        let [a, b, c] = [0, 1, 2].map(|k| point(tri[k] as usize));
         let (e1, e2) = (b - a, c - a);
         let p = d.cross(e2);
         let det = e1.dot(p);
@@ -133,8 +146,8 @@ fn nearest_triangle(g: &geometry::Geometry, o: Vec3, d: Vec3) -> Option<f32> {
             continue;
         }
         let t = e2.dot(q) * inv;
-        if t > 0.0 && best.is_none_or(|b| t < b) {
-            best = Some(t);
+        if t > 0.0 && best.is_none_or(|(b, _)| t < b) {
+            best = Some((t, i));
         }
     }
     best

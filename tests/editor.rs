@@ -978,3 +978,18 @@ fn the_pose_is_computed_once_per_state_and_shared() {
     assert_eq!(c.world(n), fresh(&e));
     assert_ne!(c.world(n), b.world(n));
 }
+
+#[test]
+fn playing_another_clip_is_one_undo_step() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/nested.gltf");
+    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
+    edit(&mut e, Edit::PlayClip("spin".into()));
+    assert_eq!(e.doc().active_clip(), Some("spin"));
+    assert_ne!(e.doc().timeline, doc.timeline);
+    assert_eq!(e.history().undo_label(), Some("Play clip spin"));
+    e.apply(Command::Undo);
+    assert_eq!(e.doc(), &doc);
+    edit(&mut e, Edit::PlayClip("run".into()));
+    assert!(error(&e).contains("no clip `run`"), "{}", error(&e));
+}

@@ -25,6 +25,7 @@ const LOOPS: &[&str] = &[
     "walk-cycle",
     "newtons-cradle",
     "crane",
+    "waving-creature",
 ];
 
 /// Where every mesh is at `frame` (a point off its centre, so that turning

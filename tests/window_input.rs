@@ -20,12 +20,11 @@ fn pause(ms: u64) {
 /// validation layer reports nothing throughout.
 #[test]
 fn clicking_dragging_and_undoing_with_real_input() {
-    use glam::{Vec2, Vec3};
+    use glam::Vec2;
     use inbetween::anim::{Interpolation, Pose};
     use inbetween::app::editor::{Space, Tool};
-    use inbetween::app::gizmo::{Gizmo, Handle, Outline, ScreenView};
+    use inbetween::app::gizmo::{Gizmo, Handle, Outline};
     use inbetween::pick::pick;
-    use inbetween::stage::Camera;
 
     assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
     let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
@@ -55,18 +54,7 @@ fn clicking_dragging_and_undoing_with_real_input() {
         r["presented"].as_u64() >= Some(10),
         "the window did not draw: {r}"
     );
-    let f = |v: &serde_json::Value| v.as_f64().unwrap() as f32;
-    let vp: Vec<f32> = r["viewport"].as_array().unwrap().iter().map(f).collect();
-    let v3 = |v: &serde_json::Value| Vec3::new(f(&v[0]), f(&v[1]), f(&v[2]));
-    let view = ScreenView {
-        camera: Camera {
-            eye: v3(&r["camera"]["eye"]),
-            target: v3(&r["camera"]["target"]),
-            fov_y_deg: f(&r["camera"]["fov_deg"]),
-        },
-        min: Vec2::new(vp[0], vp[1]),
-        size: Vec2::new(vp[2], vp[3]),
-    };
+    let view = screen_view(&r);
     // The upper arm: where its centre shows, and that it is what a click there hits.
     let doc = inbetween::anim::file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
     let tl = &doc.timeline;
@@ -110,6 +98,87 @@ fn clicking_dragging_and_undoing_with_real_input() {
     pause(300);
     xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
     pause(300);
+    quit_cleanly(&mut child);
+    let r = read();
+    assert_eq!(r["selected"], "upper_arm", "{r}");
+    assert_eq!(
+        r["redo"], "Move upper_arm",
+        "the drag moved it, undo took it back: {r}"
+    );
+    let t: Vec<f32> = serde_json::from_value(r["transform"]["translation"].clone()).unwrap();
+    assert_eq!(t, start.translation.to_array(), "{r}");
+    assert_eq!(r["dirty"], false);
+}
+
+/// A character opened straight from Blender's .glb: a click on the upper
+/// part of its skinned tube selects the joint that moves it there, a click
+/// on a joint's dot (View > Bones) selects that joint; no validation
+/// messages.
+#[test]
+fn clicking_a_skinned_character_selects_its_joints() {
+    use glam::{Vec2, Vec3};
+    use inbetween::anim::{Interpolation, Pose};
+    use inbetween::pick::pick;
+
+    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = support::scratch("window_input", "skin");
+    let report = dir.join("report.json");
+    let _ = std::fs::remove_file(&report);
+    let rig = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+        .args(["play", "--validate", "--size", "1000x640", "--report"])
+        .arg(&report)
+        .arg(&rig)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let r = wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
+    let view = screen_view(&r);
+    let doc = inbetween::anim::open::open(&rig).unwrap().document;
+    let tl = &doc.timeline;
+    let mut pose = Pose::new(tl.scene());
+    pose.update(tl, 0, Interpolation::Linear);
+    let window = xdotool(&["search", "--sync", "--name", "^inbetween"]);
+    let window = window.lines().next().unwrap().to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    let click = |p: Vec2| {
+        let (x, y) = (format!("{}", p.x.round()), format!("{}", p.y.round()));
+        xdotool(&["mousemove", "--window", &window, &x, &y, "click", "1"]);
+    };
+    // The tube at 2.6 units up, between joints: `upper` moves it there.
+    let on_tube = view.project(Vec3::new(0.0, 2.6, 0.0)).unwrap();
+    let upper = tl.scene().index_of("upper").unwrap();
+    assert_eq!(pick(&pose, &view.ray(on_tube)).map(|h| h.node), Some(upper));
+    click(on_tube);
+    wait_for(&report, |r| r["selected"] == "upper");
+    // The `middle` joint's dot.
+    let middle = tl.scene().index_of("middle").unwrap();
+    click(view.project(pose.world(middle).w_axis.truncate()).unwrap());
+    wait_for(&report, |r| r["selected"] == "middle");
+    quit_cleanly(&mut child);
+}
+
+/// The viewport as the report says it is: where on screen, and its camera.
+fn screen_view(r: &serde_json::Value) -> inbetween::app::gizmo::ScreenView {
+    use glam::{Vec2, Vec3};
+    let f = |v: &serde_json::Value| v.as_f64().unwrap() as f32;
+    let vp: Vec<f32> = r["viewport"].as_array().unwrap().iter().map(f).collect();
+    let v3 = |v: &serde_json::Value| Vec3::new(f(&v[0]), f(&v[1]), f(&v[2]));
+    inbetween::app::gizmo::ScreenView {
+        camera: inbetween::stage::Camera {
+            eye: v3(&r["camera"]["eye"]),
+            target: v3(&r["camera"]["target"]),
+            fov_y_deg: f(&r["camera"]["fov_deg"]),
+        },
+        min: Vec2::new(vp[0], vp[1]),
+        size: Vec2::new(vp[2], vp[3]),
+    }
+}
+
+/// Ctrl+Q, then: the window quits within 30 s, successfully, and the
+/// validation layer said nothing.
+fn quit_cleanly(child: &mut std::process::Child) {
     xdotool(&["key", "--clearmodifiers", "ctrl+q"]);
     let mut waited = 0;
     let status = loop {
@@ -130,15 +199,6 @@ fn clicking_dragging_and_undoing_with_real_input() {
         !err.contains("vulkan error") && !err.contains("vulkan warning"),
         "{err}"
     );
-    let r = read();
-    assert_eq!(r["selected"], "upper_arm", "{r}");
-    assert_eq!(
-        r["redo"], "Move upper_arm",
-        "the drag moved it, undo took it back: {r}"
-    );
-    let t = v3(&r["transform"]["translation"]);
-    assert_eq!(t, start.translation, "{r}");
-    assert_eq!(r["dirty"], false);
 }
 
 /// Waits for the window's report to satisfy `ok` (up to 30 s).

@@ -14,6 +14,7 @@ use glam::Mat4;
 
 use super::history::{History, MergeKey, Snapshot};
 use super::quality::{Policy, Quality};
+use crate::anim::open;
 use crate::anim::{
     CameraSpec, Document, EditNode, Interpolation, Mesh, Overrides, Pose, RotationCurve, Source,
     Transform, TreeEdit, file,
@@ -56,6 +57,9 @@ pub enum Edit {
     },
     /// Deletes the node and everything under it.
     DeleteNode(usize),
+    /// Plays another of the document's clips (the timeline's keys go back
+    /// to their own clip).
+    PlayClip(String),
     RenameNode {
         node: usize,
         name: String,
@@ -141,6 +145,7 @@ pub enum Command {
     SetTool(Tool),
     SetSpace(Space),
     ToggleMotionPath,
+    ToggleBones,
     ToggleOnionSkin,
     /// View > Quality.
     SetQuality(Quality),
@@ -267,6 +272,8 @@ pub struct View {
     pub tool: Tool,
     pub space: Space,
     pub motion_path: bool,
+    /// Draw the skeletons of skinned meshes (View > Bones).
+    pub bones: bool,
     pub onion_skin: bool,
     /// How the viewport holds its frame rate (View > Quality).
     pub policy: Policy,
@@ -319,6 +326,7 @@ impl Editor {
                 tool: Tool::default(),
                 space: Space::default(),
                 motion_path: true,
+                bones: true,
                 onion_skin: false,
                 policy: Policy::default(),
                 stage_of: 0,
@@ -534,6 +542,32 @@ impl Editor {
         let before = frames.iter().rev().find(|&&f| f < now);
         let after = frames.iter().find(|&&f| f > now);
         before.into_iter().chain(after).copied().collect()
+    }
+
+    /// The skeletons of the skinned meshes at the current pose: each joint
+    /// (its node and world position) with its parent's position where the
+    /// parent is a joint too, so that a bone is drawn between them.
+    pub fn bones(&self) -> Vec<(usize, glam::Vec3, Option<glam::Vec3>)> {
+        let scene = self.doc().timeline.scene();
+        let mut joints: Vec<usize> = scene
+            .meshes()
+            .iter()
+            .filter_map(|m| m.skin.as_ref())
+            .flat_map(|s| s.joints.iter().filter_map(|j| scene.index_of(j)))
+            .collect();
+        joints.sort_unstable();
+        joints.dedup();
+        let pose = self.pose();
+        let at = |n: usize| pose.world(n).w_axis.truncate();
+        joints
+            .iter()
+            .map(|&j| {
+                let parent = scene.nodes()[j]
+                    .parent
+                    .filter(|p| joints.binary_search(p).is_ok());
+                (j, at(j), parent.map(at))
+            })
+            .collect()
     }
 
     /// Where `node`'s origin is in the world at every frame, 0 to the last:
@@ -789,6 +823,7 @@ impl Editor {
             Command::SetTool(t) => self.view.tool = t,
             Command::SetSpace(s) => self.view.space = s,
             Command::ToggleMotionPath => self.view.motion_path = !self.view.motion_path,
+            Command::ToggleBones => self.view.bones = !self.view.bones,
             Command::ToggleOnionSkin => self.view.onion_skin = !self.view.onion_skin,
             Command::SetQuality(q) => self.view.policy.quality = q,
             Command::SetTargetFps(fps) => {
@@ -919,8 +954,14 @@ impl Editor {
 
     /// Replaces the document, or keeps everything as it was and says why not.
     fn open(&mut self, path: &Path) {
-        match file::load(path) {
-            Ok(doc) => {
+        match open::open(path) {
+            Ok(opened) => {
+                let doc = opened.document;
+                // An import is saved beside its source, never over it.
+                let save_path = match opened.kind {
+                    open::Kind::Keyframes => path.to_path_buf(),
+                    open::Kind::Imported => open::keyframe_path(path),
+                };
                 let aspect = self.view.aspect;
                 let (mode, looping, auto_key) = (
                     self.playback.mode,
@@ -930,7 +971,7 @@ impl Editor {
                 let (tool, space) = (self.view.tool, self.view.space);
                 let target = self.capture.target.clone();
                 let was_armed = self.capture.enabled;
-                *self = Editor::new(doc, Some(path.to_path_buf()), aspect);
+                *self = Editor::new(doc, Some(save_path.clone()), aspect);
                 self.playback.mode = mode;
                 self.playback.looping = looping;
                 self.playback.auto_key = auto_key;
@@ -939,7 +980,18 @@ impl Editor {
                 // Capture is disarmed: the next Play must not write the new
                 // scene over the old one's frames.
                 self.capture.target = target;
-                let mut said = format!("opened {}", path.display());
+                let mut said = match opened.kind {
+                    open::Kind::Keyframes => format!("opened {}", path.display()),
+                    open::Kind::Imported => format!(
+                        "imported {} (Save writes {}){}",
+                        path.display(),
+                        save_path.display(),
+                        match opened.warnings.len() {
+                            0 => String::new(),
+                            n => format!("; {n} warnings: {}", opened.warnings.join("; ")),
+                        }
+                    ),
+                };
                 if was_armed {
                     said.push_str(" (Capture to file is off again)");
                 }
@@ -1061,6 +1113,12 @@ impl Editor {
             Edit::SetTransform { node, transform } => self.set_transform(node, transform),
             Edit::AddNode { parent, shape } => self.add_node(parent, shape),
             Edit::DeleteNode(node) => self.delete_node(node),
+            Edit::PlayClip(name) => self.history.edit(None, |s| {
+                s.doc_mut().play_clip(&name).map_err(|e| e.to_string())?;
+                s.overrides.clear();
+                s.frame = s.frame.min(s.doc().timeline.length().saturating_sub(1));
+                Ok(format!("Play clip {name}"))
+            }),
             Edit::RenameNode { node, name } => self.rename(node, name),
             Edit::DuplicateNode(node) => self.duplicate(node),
             Edit::Reparent {

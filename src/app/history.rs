@@ -335,6 +335,7 @@ mod tests {
             camera: None,
             light: None,
             sky: None,
+            clips: Default::default(),
         }
     }
 

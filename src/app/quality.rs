@@ -8,7 +8,7 @@
 //!
 //! Pure logic on numbers: no window, no Vulkan; unit-tested below.
 
-use crate::frame::{Draw, Fidelity, FrameParams, Setting};
+use crate::frame::{Contents, Fidelity, FrameParams, Setting};
 
 /// View > Quality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -189,7 +189,7 @@ impl Governor {
 #[derive(Debug, Default)]
 pub struct Picture {
     view: Option<View>,
-    draws: Vec<Draw>,
+    contents: Contents,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -207,11 +207,10 @@ impl Picture {
             setting: frame.setting(),
             rect,
         };
-        let same = self.view == Some(view) && self.draws == frame.draws;
+        let same = self.view == Some(view) && self.contents.same(frame);
         if !same {
             self.view = Some(view);
-            self.draws.clear();
-            self.draws.extend_from_slice(frame.draws);
+            self.contents.remember(frame);
         }
         !same
     }
@@ -348,12 +347,14 @@ mod tests {
 
     #[test]
     fn a_picture_changes_with_anything_but_its_shader_clock() {
+        use crate::frame::Draw;
         use crate::material::{Material, Shader, Shape};
         let draws = [Draw {
             model: Mat4::IDENTITY,
             mesh: Shape::Cube.into(),
             material: Material::new(Shader::Fire),
             mark: crate::frame::Mark::None,
+            skin: None,
         }];
         let frame = FrameParams {
             view: Mat4::IDENTITY,
@@ -373,6 +374,7 @@ mod tests {
             time: 0.0,
             clear: [0.0; 4],
             draws: &draws,
+            joints: &[],
         };
         let rect = [0, 0, 640, 360];
         let mut p = Picture::default();

@@ -21,6 +21,12 @@ pub struct ExportArgs {
     /// 2e-5 rad of them).
     #[arg(long, value_enum, default_value = "linear")]
     pub interp: InterpArg,
+    /// A LINEAR key at every frame, sampled from this animation as --interp
+    /// plays it: for importers that ignore CUBICSPLINE tangents or lerp
+    /// quaternion components (Blender's glTF importer), where the exact
+    /// export plays differently; exact at every frame, larger.
+    #[arg(long)]
+    pub bake: bool,
 }
 
 pub fn run(args: ExportArgs) -> Result<()> {
@@ -31,13 +37,23 @@ pub fn run(args: ExportArgs) -> Result<()> {
         );
     }
     let doc = args.file.load()?;
-    gltf::save(&doc, &args.out, args.interp.into())?;
+    let curves = if args.bake {
+        gltf::Curves::Baked
+    } else {
+        gltf::Curves::Exact
+    };
+    gltf::save_with(&doc, &args.out, args.interp.into(), curves)?;
     let tl = &doc.timeline;
     eprintln!(
-        "wrote {} nodes, {} keyframes ({:?}) to {}",
+        "wrote {} nodes, {} keyframes ({:?}{}) to {}",
         tl.scene().len(),
         tl.frames().len(),
         args.interp,
+        if args.bake {
+            format!(", baked to a key at each of {} frames", tl.last_frame() + 1)
+        } else {
+            String::new()
+        },
         args.out.display()
     );
     Ok(())

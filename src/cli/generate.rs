@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 
-use crate::anim::file;
 use crate::anim::generate::{Spec, grid};
+use crate::anim::{character, file};
 use crate::material::Shape;
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,9 +34,26 @@ pub struct GenerateArgs {
     /// Where to write the keyframe file.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+    /// Instead of a grid of arms: N waving creatures, each a skinned mesh
+    /// of about 4,000 vertices on 21 joints (1 makes assets/waving-creature.json).
+    #[arg(long, value_name = "N", conflicts_with_all = ["nodes", "keys", "shape"])]
+    pub characters: Option<usize>,
 }
 
 pub fn run(args: GenerateArgs) -> Result<()> {
+    if let Some(n) = args.characters {
+        if n == 0 {
+            anyhow::bail!("--characters must be at least 1");
+        }
+        let doc = character::crowd(n, character::Detail::default());
+        file::save(&doc, &args.out)?;
+        eprintln!(
+            "wrote {n} waving creatures ({} nodes) to {}",
+            doc.timeline.scene().len(),
+            args.out.display()
+        );
+        return Ok(());
+    }
     if args.nodes == 0 || args.keys == 0 {
         anyhow::bail!("--nodes and --keys must be at least 1");
     }

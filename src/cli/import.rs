@@ -21,7 +21,8 @@ pub struct ImportArgs {
     /// else the first of 30, 24, 25, 60, 50, 48, 120 its keys fall on).
     #[arg(long, value_name = "N")]
     pub fps: Option<f32>,
-    /// Which animation to import, by name or index (default: the first).
+    /// Which animation to import, by name or index (default: every one, as
+    /// one timeline when they drive different nodes, else as clips).
     #[arg(long, value_name = "NAME|INDEX")]
     pub animation: Option<String>,
     /// Fit the keyframes for this interpolation (default: the one the file
@@ -41,15 +42,32 @@ pub fn run(args: ImportArgs) -> Result<()> {
         eprintln!("inbetween: warning: {}: {w}", args.input.display());
     }
     if imported.animations.len() > 1 {
-        let chosen = imported
-            .animation
-            .and_then(|i| imported.animations.get(i))
-            .map_or("none", String::as_str);
+        let chosen = match imported.imported.len() {
+            0 => "none".to_string(),
+            n if n == imported.animations.len() => "all of them (they play together)".to_string(),
+            _ => imported
+                .imported
+                .iter()
+                .filter_map(|&i| imported.animations.get(i))
+                .cloned()
+                .collect::<Vec<_>>()
+                .join(", "),
+        };
         eprintln!(
             "{} animations in {}:\n  {}\nimported {chosen} (choose another with --animation NAME|INDEX)",
             imported.animations.len(),
             args.input.display(),
             imported.animations.join("\n  ")
+        );
+    }
+    let clips = imported.document.clip_names();
+    if !clips.is_empty() {
+        eprintln!(
+            "{} clips (they drive the same nodes): {}; the file plays {} (pick another with --clip NAME \
+             in sample, render, export and play, or the clip menu in the window)",
+            clips.len(),
+            clips.join(", "),
+            clips[0]
         );
     }
     file::save(&imported.document, &args.out)?;

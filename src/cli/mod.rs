@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::anim::file;
+use crate::anim::open;
 
 mod export;
 mod generate;
@@ -64,16 +65,36 @@ pub enum Command {
 /// A keyframe file argument; none means the embedded demo.
 #[derive(Args, Debug, Clone)]
 pub struct FileArg {
-    /// Keyframe file (JSON). Without one, the embedded demo.
+    /// Keyframe file (JSON), or a glTF (.gltf, .glb) or OBJ file imported on
+    /// the fly. Without one, the embedded demo.
     pub file: Option<PathBuf>,
+    /// Play this clip of the file (a character's "Walk", "Idle", ...;
+    /// default: the one the file plays).
+    #[arg(long, value_name = "NAME")]
+    pub clip: Option<String>,
 }
 
 impl FileArg {
+    /// The document, playing `--clip` if given; an import's warnings go to
+    /// stderr.
     pub fn load(&self) -> Result<Document> {
-        match &self.file {
-            Some(path) => Ok(file::load(path)?),
-            None => Ok(file::parse(DEMO, Path::new(DEMO_NAME))?),
+        let (mut doc, name) = match &self.file {
+            Some(path) => {
+                let opened = open::open(path)?;
+                for w in &opened.warnings {
+                    eprintln!("inbetween: warning: {}: {w}", path.display());
+                }
+                (opened.document, path.display().to_string())
+            }
+            None => (
+                file::parse(DEMO, Path::new(DEMO_NAME))?,
+                DEMO_NAME.to_string(),
+            ),
+        };
+        if let Some(clip) = &self.clip {
+            doc.play_clip(clip).with_context(|| name.clone())?;
         }
+        Ok(doc)
     }
 }
 

@@ -7,6 +7,7 @@ use clap::Args;
 
 use super::FileArg;
 use super::render::{GpuArgs, Size};
+use crate::anim::open;
 use crate::app::quality::{DEFAULT_TARGET_FPS, Policy, Quality};
 use crate::app::window::{self, PlayOptions};
 
@@ -160,7 +161,15 @@ pub fn run(args: PlayArgs) -> Result<()> {
     if !(args.target_fps.is_finite() && (1.0..=240.0).contains(&args.target_fps)) {
         bail!("--target-fps {} is outside 1 .. 240", args.target_fps);
     }
-    let (reports, stats) = window::run(doc, args.file.file.clone(), opts)?;
+    // An imported file is never saved over: Save writes a keyframe file beside it.
+    let save_path = args.file.file.as_deref().map(|p| {
+        if open::is_importable(p) {
+            open::keyframe_path(p)
+        } else {
+            p.to_path_buf()
+        }
+    });
+    let (reports, stats) = window::run(doc, save_path, opts)?;
     if args.stats && stats.frames > 0 {
         let secs = stats.wall.as_secs_f64();
         eprintln!(

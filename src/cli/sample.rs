@@ -1,5 +1,6 @@
 //! `inbetween sample`: the interpolated scene as JSON on stdout.
 
+use std::collections::BTreeMap;
 use std::io::Write;
 
 use anyhow::{Result, bail};
@@ -23,6 +24,10 @@ pub struct SampleArgs {
     /// cubic mode where the file asks for "rotation": "squad").
     #[arg(long, value_enum, default_value = "linear")]
     pub interp: InterpArg,
+    /// Also print the world positions of the vertices of every skinned
+    /// mesh, deformed as they are drawn (by node, in the mesh's vertex order).
+    #[arg(long)]
+    pub vertices: bool,
 }
 
 #[derive(Serialize)]
@@ -34,6 +39,9 @@ struct Output {
 struct FrameOut {
     frame: u32,
     nodes: Vec<NodeOut>,
+    /// With --vertices: node name -> deformed world positions.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    vertices: Option<BTreeMap<String, Vec<[f32; 3]>>>,
 }
 
 #[derive(Serialize)]
@@ -52,7 +60,13 @@ struct NodeOut {
 /// be gigabytes).
 const MAX_FRAMES: u64 = 100_000;
 
-fn frame(tl: &Timeline, pose: &mut Pose, frame: u32, mode: Interpolation) -> FrameOut {
+fn frame(
+    tl: &Timeline,
+    pose: &mut Pose,
+    frame: u32,
+    mode: Interpolation,
+    vertices: bool,
+) -> FrameOut {
     pose.update(tl, frame, mode);
     let nodes = tl
         .sample(frame, mode)
@@ -68,7 +82,25 @@ fn frame(tl: &Timeline, pose: &mut Pose, frame: u32, mode: Interpolation) -> Fra
             world: pose.world(i).to_cols_array(),
         })
         .collect();
-    FrameOut { frame, nodes }
+    let vertices = vertices.then(|| {
+        tl.scene()
+            .nodes()
+            .iter()
+            .enumerate()
+            .filter_map(|(i, node)| {
+                let points = pose.deformed(i)?;
+                Some((
+                    node.name.clone(),
+                    points.iter().map(|p| p.to_array()).collect(),
+                ))
+            })
+            .collect()
+    });
+    FrameOut {
+        frame,
+        nodes,
+        vertices,
+    }
 }
 
 pub fn run(args: SampleArgs) -> Result<()> {
@@ -92,7 +124,7 @@ pub fn run(args: SampleArgs) -> Result<()> {
     let out = Output {
         frames: frames
             .into_iter()
-            .map(|f| frame(tl, &mut pose, f, mode))
+            .map(|f| frame(tl, &mut pose, f, mode, args.vertices))
             .collect(),
     };
     let stdout = std::io::stdout();

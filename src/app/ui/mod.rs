@@ -18,10 +18,16 @@ use egui_file_dialog::{DialogState, FileDialog};
 use super::editor::{Answer, Command, Edit, Editor, Pending, Space, Tool};
 use super::quality::Quality;
 
+/// The files File > Import… reads (and File > Open also opens).
+const MODELS: &str = "Models to import (*.gltf, *.glb, *.obj)";
+const MODEL_EXTENSIONS: [&str; 3] = ["gltf", "glb", "obj"];
+
 /// What a file dialog was opened for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Purpose {
     Open,
+    /// File > Import…: a glTF or OBJ file, opened as a new document.
+    Import,
     SaveAs,
     CaptureDir,
     ExportGltf,
@@ -32,6 +38,8 @@ pub struct PanelState {
     dialog: FileDialog,
     /// File > Export glTF…: its own dialog, for its own file types.
     export: FileDialog,
+    /// File > Import…: the models it reads.
+    import: FileDialog,
     purpose: Option<Purpose>,
     tree: tree::TreeState,
     strip: timeline::StripState,
@@ -55,10 +63,15 @@ impl Default for PanelState {
         PanelState {
             dialog: FileDialog::new()
                 .add_file_filter_extensions("Keyframe files (*.json)", vec!["json"])
+                .add_file_filter_extensions(MODELS, MODEL_EXTENSIONS.to_vec())
                 .default_file_filter("Keyframe files (*.json)")
                 .add_save_extension("Keyframe file", "json")
                 .default_save_extension("Keyframe file")
                 .default_file_name("Untitled.json")
+                .default_size([640.0, 420.0]),
+            import: FileDialog::new()
+                .add_file_filter_extensions(MODELS, MODEL_EXTENSIONS.to_vec())
+                .default_file_filter(MODELS)
                 .default_size([640.0, 420.0]),
             export: FileDialog::new()
                 .add_save_extension("glTF binary", "glb")
@@ -210,6 +223,11 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
     }
     st.dialog.update(&ctx);
     st.export.update(&ctx);
+    st.import.update(&ctx);
+    if let Some(path) = st.import.take_picked() {
+        st.purpose = None;
+        out.push(Command::Open(path));
+    }
     if let Some(path) = st.export.take_picked() {
         st.purpose = None;
         out.push(Command::ExportGltf(with_gltf(path)));
@@ -219,7 +237,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
             Some(Purpose::Open) => out.push(Command::Open(path)),
             Some(Purpose::SaveAs) => out.push(Command::SaveAs(with_json(path))),
             Some(Purpose::CaptureDir) => out.push(Command::SetCaptureDir(path)),
-            Some(Purpose::ExportGltf) | None => {}
+            Some(Purpose::ExportGltf | Purpose::Import) | None => {}
         }
     }
 
@@ -246,6 +264,15 @@ fn menus(
     ui.menu_button("File", |ui| {
         if ui.button("Open…  (Ctrl+O)").clicked() {
             *open_dialog = Some(Purpose::Open);
+        }
+        if ui
+            .button("Import…")
+            .on_hover_text(
+                "A glTF (.gltf, .glb) or OBJ model; Save writes a keyframe file beside it",
+            )
+            .clicked()
+        {
+            *open_dialog = Some(Purpose::Import);
         }
         if ui
             .add_enabled(editor.path().is_some(), egui::Button::new("Save  (Ctrl+S)"))
@@ -360,6 +387,14 @@ fn menus(
         if ui.checkbox(&mut onion, "Onion skin  (O)").changed() {
             out.push(Command::ToggleOnionSkin);
         }
+        let mut bones = editor.view().bones;
+        if ui
+            .checkbox(&mut bones, "Bones  (B)")
+            .on_hover_text("The skeletons of skinned meshes: click a joint to select it")
+            .changed()
+        {
+            out.push(Command::ToggleBones);
+        }
         ui.menu_button("Quality", |ui| {
             let policy = editor.view().policy;
             for q in Quality::ALL {
@@ -464,6 +499,7 @@ impl PanelState {
             Purpose::SaveAs => self.dialog.save_file(),
             Purpose::CaptureDir => self.dialog.pick_directory(),
             Purpose::ExportGltf => self.export.save_file(),
+            Purpose::Import => self.import.pick_file(),
         }
     }
 }
@@ -475,8 +511,9 @@ fn shortcuts(
     open_dialog: &mut Option<Purpose>,
     out: &mut Vec<Command>,
 ) {
-    let dialog_open =
-        *st.dialog.state() == DialogState::Open || *st.export.state() == DialogState::Open;
+    let dialog_open = [&st.dialog, &st.export, &st.import]
+        .iter()
+        .any(|d| *d.state() == DialogState::Open);
     if ctx.egui_wants_keyboard_input() || editor.prompts().pending.is_some() || dialog_open {
         return; // typing in a field, or a dialog is up
     }
@@ -561,6 +598,9 @@ fn shortcuts(
         }
         if key(Key::O) {
             out.push(Command::ToggleOnionSkin);
+        }
+        if key(Key::B) {
+            out.push(Command::ToggleBones);
         }
         // Esc while dragging cancels the drag (the viewport sees it).
         if !dragging && key(Key::Escape) {

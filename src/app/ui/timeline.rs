@@ -136,6 +136,23 @@ pub fn timeline(
                 format!("capturing frame {}", editor.frame()),
             );
         }
+        let clips = editor.doc().clip_names();
+        if !clips.is_empty() {
+            ui.separator();
+            let playing = editor.doc().active_clip().unwrap_or_default().to_string();
+            egui::ComboBox::from_label("clip")
+                .selected_text(&playing)
+                .show_ui(ui, |ui| {
+                    for name in &clips {
+                        if ui.selectable_label(*name == playing, name).clicked() && *name != playing
+                        {
+                            out.push(Command::Edit(Edit::PlayClip(name.clone())));
+                        }
+                    }
+                })
+                .response
+                .on_hover_text("The file's animations of this scene: a walk, an idle, ...");
+        }
         ui.separator();
         ui.label("fps");
         let mut f = fps;

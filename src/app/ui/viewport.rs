@@ -138,14 +138,14 @@ pub fn viewport(
             if response.clicked_by(PointerButton::Primary)
                 && let Some(c) = response.interact_pointer_pos()
             {
-                let hit = pick(&pose, &view.ray(v2(c))).map(|h| h.node);
+                let hit = joint_under(editor, &view, c)
+                    .or_else(|| pick(&pose, &view.ray(v2(c))).map(|h| h.node));
                 out.push(Command::Select(hit));
             }
             // Hover: the mesh under the cursor, unless a handle is.
             let hover = match cursor {
-                Some(c) if response.hovered() && hot.is_none() => {
-                    pick(&pose, &view.ray(v2(c))).map(|h| h.node)
-                }
+                Some(c) if response.hovered() && hot.is_none() => joint_under(editor, &view, c)
+                    .or_else(|| pick(&pose, &view.ray(v2(c))).map(|h| h.node)),
                 _ => None,
             };
             if hover != editor.selection().hover {
@@ -155,6 +155,9 @@ pub fn viewport(
     }
 
     let painter = ui.painter_at(rect);
+    if editor.view().bones {
+        bones(&painter, editor, &view, selected);
+    }
     if let (Some(node), true) = (selected, editor.view().motion_path) {
         motion_path(&painter, editor, st, &view, node);
     }
@@ -263,6 +266,55 @@ fn draw_gizmo(painter: &egui::Painter, shapes: &[HandleShape], hot: Option<Handl
                     Stroke::new(if lit { 3.5 } else { 1.5 }, color),
                 );
             }
+        }
+    }
+}
+
+/// The joint whose dot (View > Bones) is within 6 points of `at`, nearest
+/// first.
+fn joint_under(editor: &Editor, view: &ScreenView, at: Pos2) -> Option<usize> {
+    if !editor.view().bones {
+        return None;
+    }
+    editor
+        .bones()
+        .into_iter()
+        .filter_map(|(node, head, _)| {
+            let d = pos(view.project(head)?).distance(at);
+            (d <= 6.0).then_some((d, node))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, node)| node)
+}
+
+/// The skeletons over the picture: a line from each joint to its parent
+/// joint, a dot on each joint (the selected one larger and blue).
+fn bones(painter: &egui::Painter, editor: &Editor, view: &ScreenView, selected: Option<usize>) {
+    let bone = Stroke::new(2.0, Color32::from_rgba_unmultiplied(255, 150, 40, 200));
+    let joints = editor.bones();
+    for &(_, head, parent) in &joints {
+        if let (Some(a), Some(b)) = (parent.and_then(|p| view.project(p)), view.project(head)) {
+            painter.line_segment([pos(a), pos(b)], bone);
+        }
+    }
+    for &(node, head, _) in &joints {
+        let Some(p) = view.project(head).map(pos) else {
+            continue;
+        };
+        if Some(node) == selected {
+            painter.circle(
+                p,
+                5.0,
+                Color32::from_rgb(90, 170, 255),
+                Stroke::new(1.0, Color32::BLACK),
+            );
+        } else {
+            painter.circle(
+                p,
+                3.5,
+                Color32::from_rgb(255, 150, 40),
+                Stroke::new(1.0, Color32::BLACK),
+            );
         }
     }
 }
