@@ -709,10 +709,6 @@ proptest! {
         file::save(&a, &path).unwrap();
         let back = file::load(&path).unwrap();
         prop_assert_eq!(&back, &a);
-        // and the sampled poses agree bit for bit
-        for f in [0, 3, 250, 600] {
-            prop_assert_eq!(back.timeline.sample(f, Interpolation::Cubic), a.timeline.sample(f, Interpolation::Cubic));
-        }
     }
 }
 

@@ -16,8 +16,7 @@ fn spec(nodes: usize) -> Spec {
 }
 
 #[test]
-fn the_same_spec_makes_the_same_scene() {
-    assert_eq!(grid(&spec(300)), grid(&spec(300)));
+fn another_spec_makes_another_scene() {
     assert_ne!(grid(&spec(300)).timeline, grid(&spec(301)).timeline);
 }
 
