@@ -1,6 +1,10 @@
 //! Instance, device, queue and allocator: what every other render object
-//! borrows. Only this type implements `Drop`; it waits for the device and
-//! destroys in reverse order: allocator, device, surface, messenger, instance.
+//! borrows. Its `Drop` waits for the device and destroys in reverse order:
+//! command pool, allocator, device, surface, messenger, instance. The objects
+//! that borrow it (buffers, images, pipelines) have no `Drop`: their owners
+//! destroy them explicitly before the context goes (`Headless` and
+//! `WindowRenderer` do so in theirs). `Partial` undoes a start that failed
+//! halfway.
 
 use std::ffi::{CStr, CString, c_char};
 use std::mem::ManuallyDrop;
