@@ -25,7 +25,12 @@ done
 
 if [ -z "${INBETWEEN:-}" ]; then
   cargo build --locked --quiet --bin inbetween
-  INBETWEEN="$repo/${CARGO_TARGET_DIR:-target}/debug/inbetween"
+  target_dir=${CARGO_TARGET_DIR:-target}
+  case "$target_dir" in
+    /*) ;;                              # absolute: as it is
+    *) target_dir="$repo/$target_dir" ;; # relative: to the repository, where cargo put it
+  esac
+  INBETWEEN="$target_dir/debug/inbetween"
 fi
 INBETWEEN=$(realpath "$INBETWEEN")
 export INBETWEEN
