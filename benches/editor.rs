@@ -50,7 +50,7 @@ fn picking(c: &mut Criterion) {
 /// panel, then tessellation), at 1600x900, a node in the middle of the tree
 /// selected: the CPU the window spends on its UI, without the renderer.
 fn panel(c: &mut Criterion) {
-    let demo = file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let demo = inbetween::anim::Document::demo();
     let big = grid(&Spec {
         nodes: 5_000,
         ..Spec::default()
@@ -157,7 +157,7 @@ fn undo_memory(name: &str, doc: Document) {
 }
 
 fn history(_c: &mut Criterion) {
-    let demo = file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let demo = inbetween::anim::Document::demo();
     undo_memory("demo", demo);
     undo_memory(
         "generated",

@@ -15,7 +15,6 @@ use glam::Vec3;
 use inbetween::anim::{
     CameraSpec, Document, Interpolation, Mesh, Scene, Timeline, Transform, file,
 };
-use inbetween::cli::DEMO;
 use inbetween::frame::Fidelity;
 use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
@@ -80,7 +79,7 @@ fn bench_at(
 }
 
 fn features(c: &mut Criterion) {
-    let demo = file::parse(DEMO, Path::new("demo")).unwrap();
+    let demo = inbetween::anim::Document::demo();
     let plain = Settings::PLAIN;
     let cases = [
         ("first renderer (PLAIN)", plain),

@@ -17,7 +17,6 @@ use glam::Vec3;
 use inbetween::anim::Document;
 use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::cli::DEMO;
 use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::ContextOptions;
@@ -28,7 +27,7 @@ use inbetween::stage::Stage;
 const IN_FLIGHT: usize = 3;
 
 fn demo() -> Document {
-    file::parse(DEMO, Path::new("demo")).unwrap()
+    inbetween::anim::Document::demo()
 }
 
 fn gpu(width: u32, height: u32) -> Headless {

@@ -20,7 +20,6 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::generate::{Spec, grid};
 use inbetween::anim::{Document, Interpolation, Mesh, Scene, Timeline, Transform, file};
-use inbetween::cli::DEMO;
 use inbetween::framer::Framer;
 use inbetween::geometry;
 use inbetween::material::{Material, Shader, Shape, ShapeRef};
@@ -33,7 +32,7 @@ const IN_FLIGHT: usize = 3;
 const SIZE: (u32, u32) = (1280, 720);
 
 fn demo() -> Document {
-    file::parse(DEMO, Path::new("demo")).unwrap()
+    inbetween::anim::Document::demo()
 }
 
 fn nodes(n: usize, shape: Option<Shape>, narrow: bool) -> Document {

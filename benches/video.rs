@@ -13,7 +13,6 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use inbetween::anim::{Document, Interpolation, file};
-use inbetween::cli::DEMO;
 use inbetween::framer::Framer;
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;
@@ -32,7 +31,7 @@ struct Run {
 
 impl Run {
     fn new() -> Run {
-        let anim = file::parse(DEMO, Path::new("demo")).unwrap();
+        let anim = inbetween::anim::Document::demo();
         let gpu =
             Headless::new(&ContextOptions::default(), SIZE.0, SIZE.1, 3).expect("a Vulkan device");
         let stage = Stage::for_document(&anim);

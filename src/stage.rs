@@ -233,8 +233,7 @@ mod tests {
 
     #[test]
     fn a_keyed_camera_wins_over_the_still_one_and_moves() {
-        let mut doc =
-            crate::anim::file::parse(crate::cli::DEMO, std::path::Path::new("demo")).unwrap();
+        let mut doc = crate::anim::Document::demo();
         let stage = Stage::for_document(&doc);
         let tl = &mut doc.timeline;
         let still = stage.still_camera(1.5);

@@ -12,7 +12,7 @@ use inbetween::app::editor::{Command as Cmd, Editor};
 use inbetween::sink::{Target, VideoFormat};
 
 fn editor() -> Editor {
-    let demo = file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let demo = inbetween::anim::Document::demo();
     Editor::new(demo, None, 16.0 / 9.0)
 }
 

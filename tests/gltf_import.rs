@@ -706,7 +706,7 @@ fn the_commands_write_files_and_say_what_they_did() {
 fn the_window_exports_gltf_through_an_editor_command() {
     use inbetween::app::editor::{Command, Editor};
     let dir = scratch("editor");
-    let demo = file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let demo = inbetween::anim::Document::demo();
     let mut e = Editor::new(demo.clone(), None, 16.0 / 9.0);
     e.apply(Command::SetInterpolation(Interpolation::Cubic));
     let out = dir.join("demo.glb");

@@ -159,7 +159,7 @@ fn assert_recovered(recovery: &Path, doc: Option<&Path>) {
         scene.index_of("upper_arm.001").is_some(),
         "the edit is kept"
     );
-    let original = file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let original = inbetween::anim::Document::demo();
     let o = original.timeline.scene();
     let copied = o.subtree(o.index_of("upper_arm").unwrap()).len();
     assert_eq!(

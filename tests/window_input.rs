@@ -56,7 +56,7 @@ fn clicking_dragging_and_undoing_with_real_input() {
     );
     let view = screen_view(&r);
     // The upper arm: where its centre shows, and that it is what a click there hits.
-    let doc = inbetween::anim::file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap();
+    let doc = inbetween::anim::Document::demo();
     let tl = &doc.timeline;
     let node = tl.scene().index_of("upper_arm").unwrap();
     let mut pose = Pose::new(tl.scene());

@@ -490,6 +490,19 @@ fn too_large(path: &Path, size: u64) -> FileError {
     FileError::new(path, Problem::TooLarge(size))
 }
 
+/// The demo embedded in the binary (assets/robot-arm.json): what inbetween
+/// plays when no file is given, and what tests and benchmarks start from.
+pub const DEMO: &str = include_str!("../../assets/robot-arm.json");
+/// How errors and titles name the embedded demo.
+pub const DEMO_NAME: &str = "<embedded demo: assets/robot-arm.json>";
+
+impl Document {
+    /// The embedded demo, parsed.
+    pub fn demo() -> Document {
+        parse(DEMO, Path::new(DEMO_NAME)).expect("the embedded demo is a valid keyframe file")
+    }
+}
+
 /// Parses keyframe-file text; `origin` names it in errors. A UTF-8 byte
 /// order mark at the start (some Windows editors write one) is skipped.
 pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {

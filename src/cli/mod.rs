@@ -1,14 +1,13 @@
 //! The command line: argument parsing and the `sample` command. Other commands
 //! live beside it, one file each.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::anim::Document;
 use crate::anim::Interpolation;
-use crate::anim::file;
 use crate::anim::open;
 
 mod export;
@@ -21,9 +20,7 @@ mod sample;
 pub mod shard;
 pub mod stitch;
 
-/// The demo embedded in the binary: used when no FILE is given.
-pub const DEMO: &str = include_str!("../../assets/robot-arm.json");
-pub const DEMO_NAME: &str = "<embedded demo: assets/robot-arm.json>";
+use crate::anim::file::DEMO_NAME;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -86,10 +83,7 @@ impl FileArg {
                 }
                 (opened.document, path.display().to_string())
             }
-            None => (
-                file::parse(DEMO, Path::new(DEMO_NAME))?,
-                DEMO_NAME.to_string(),
-            ),
+            None => (Document::demo(), DEMO_NAME.to_string()),
         };
         if let Some(clip) = &self.clip {
             doc.play_clip(clip).with_context(|| name.clone())?;

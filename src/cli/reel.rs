@@ -66,7 +66,7 @@ pub fn run(args: ReelArgs) -> Result<()> {
         reel.sheet(&doc, &out)?;
         eprintln!("wrote {}", out.display());
     }
-    let demo = file::parse(super::DEMO, Path::new(super::DEMO_NAME))?;
+    let demo = crate::anim::Document::demo();
     let gif = args.out.join("demo.gif");
     reel.gif(&demo, &gif)?;
     eprintln!("wrote {}", gif.display());
