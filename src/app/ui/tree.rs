@@ -388,7 +388,12 @@ fn transform_fields(
                     w.inactive.weak_bg_fill = tint.gamma_multiply(0.35);
                     w.inactive.bg_fill = tint.gamma_multiply(0.35);
                     changed |= ui
-                        .add(egui::DragValue::new(&mut v[c]).speed(speed).max_decimals(3))
+                        .add(
+                            egui::DragValue::new(&mut v[c])
+                                .speed(speed)
+                                .max_decimals(3)
+                                .custom_formatter(field_text),
+                        )
                         .changed();
                 });
             }
@@ -400,5 +405,38 @@ fn transform_fields(
             node,
             transform: edited,
         }));
+    }
+}
+
+/// A number field's text: egui's own, except that a value shown as zero has
+/// no sign. A drag back to zero, or a rotation decomposed to -1e-7, would
+/// otherwise read "-0" or "-0.000".
+fn field_text(value: f64, decimals: std::ops::RangeInclusive<usize>) -> String {
+    unsigned_zero(egui::emath::format_with_decimals_in_range(value, decimals))
+}
+
+fn unsigned_zero(text: String) -> String {
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_shows_without_a_sign() {
+        assert_eq!(field_text(-0.0, 0..=3), "0");
+        assert_eq!(field_text(-0.0001, 1..=3), "0.000");
+        assert_eq!(field_text(0.0, 0..=3), "0");
+    }
+
+    #[test]
+    fn other_numbers_keep_their_sign() {
+        assert_eq!(field_text(-0.5, 1..=3), "-0.5");
+        assert_eq!(field_text(-10.0, 0..=3), "-10");
+        assert_eq!(field_text(0.25, 0..=3), "0.25");
     }
 }
