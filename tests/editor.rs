@@ -6,14 +6,14 @@ mod support;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use inbetween::anim::{Document, Interpolation, Transform, file};
+use inbetween::anim::{Document, Interpolation, Overrides, Pose, Transform, file};
 use inbetween::app::editor::{Answer, CameraState, Command, Edit, Editor, Pending, ViewCamera};
 use inbetween::material::{Shader, Shape};
 use inbetween::stage::Camera;
 use proptest::prelude::*;
 
 fn demo() -> Document {
-    file::parse(inbetween::cli::DEMO, Path::new("demo")).unwrap()
+    inbetween::anim::Document::demo()
 }
 
 fn editor() -> Editor {
@@ -690,20 +690,110 @@ fn quitting_with_unsaved_changes_asks() {
     assert_eq!(e.prompts().pending, Some(Pending::Quit));
     e.apply(Command::Answer(Answer::Cancel));
     assert!(!e.prompts().quit && e.prompts().pending.is_none());
-    // Save without a file yet: says where to go, keeps asking
+    // Save without a file yet: the question gives way to the Save As dialog
+    // (the window hides it, so the dialog takes the clicks and the typing)...
     e.apply(Command::Quit);
     e.apply(Command::Answer(Answer::Save));
     assert!(!e.prompts().quit);
-    assert!(error(&e).contains("Save As"));
-    // the Save As that follows finishes the quit
-    let path = scratch("quit").join("saved.json");
-    e.apply(Command::SaveAs(path));
+    assert!(e.prompts().choosing_path);
+    assert_eq!(e.prompts().pending, Some(Pending::Quit));
+    // ... closing the dialog asks again ...
+    e.apply(Command::Answer(Answer::NoPath));
+    assert!(!e.prompts().choosing_path && !e.prompts().quit);
+    assert_eq!(e.prompts().pending, Some(Pending::Quit));
+    // ... and the Save As that follows a Save finishes the quit, at the typed name
+    e.apply(Command::Answer(Answer::Save));
+    let path = scratch("quit").join("typed name.json");
+    e.apply(Command::SaveAs(path.clone()));
     assert!(e.prompts().quit);
+    assert!(!e.prompts().choosing_path);
+    assert_eq!(file::load(&path).unwrap().timeline.fps(), 12.0);
     let mut e = editor();
     edit(&mut e, Edit::SetFps(12.0));
     e.apply(Command::Quit);
     e.apply(Command::Answer(Answer::Discard));
     assert!(e.prompts().quit);
+}
+
+#[test]
+fn quitting_with_an_unkeyed_pose_asks_and_save_keys_it() {
+    let mut e = editor();
+    let elbow = node(&e, "elbow");
+    e.apply(Command::JumpTo(30));
+    let t = rotated(e.transform(elbow), 50.0);
+    edit(
+        &mut e,
+        Edit::SetTransform {
+            node: elbow,
+            transform: t,
+        },
+    );
+    assert!(!e.is_dirty() && e.has_unkeyed());
+    assert!(e.has_unsaved_work(), "the title says (unsaved)");
+    e.apply(Command::Quit);
+    assert!(!e.prompts().quit, "the pose would be lost");
+    assert_eq!(e.prompts().pending, Some(Pending::Quit));
+    // Discard quits without it
+    let mut discarded = editor();
+    edit(
+        &mut discarded,
+        Edit::SetTransform {
+            node: elbow,
+            transform: t,
+        },
+    );
+    discarded.apply(Command::Quit);
+    discarded.apply(Command::Answer(Answer::Discard));
+    assert!(discarded.prompts().quit);
+    // Save keys the pose, then saves, then quits
+    e.apply(Command::Answer(Answer::Save));
+    let path = scratch("quit_unkeyed").join("posed.json");
+    e.apply(Command::SaveAs(path.clone()));
+    assert!(e.prompts().quit);
+    let saved = file::load(&path).unwrap();
+    assert_eq!(saved.timeline.keyframe(30).unwrap().transforms()[elbow], t);
+}
+
+#[test]
+fn a_refused_key_move_keeps_the_moved_key_selected() {
+    let mut e = editor();
+    let frames = e.doc().timeline.frames().to_vec();
+    let (k, next) = (frames[1], frames[2]);
+    e.apply(Command::SelectKeyframe(Some(k)));
+    edit(&mut e, Edit::MoveKeyframe { from: k, to: next });
+    assert!(error(&e).contains("already a keyframe"));
+    assert_eq!(e.selection().key, Some(k), "not the key it was dropped onto");
+    // Delete then removes the key that was dragged, not its neighbour
+    edit(&mut e, Edit::RemoveKeyframe(k));
+    assert!(e.doc().timeline.keyframe(next).is_some());
+    // a move that is taken carries the selection along
+    e.apply(Command::SelectKeyframe(Some(next)));
+    edit(
+        &mut e,
+        Edit::MoveKeyframe {
+            from: next,
+            to: next + 1,
+        },
+    );
+    assert_eq!(e.selection().key, Some(next + 1));
+}
+
+#[test]
+fn the_status_line_forgets_what_an_edit_made_untrue() {
+    let mut e = editor();
+    let path = scratch("status").join("saved.json");
+    e.apply(Command::SaveAs(path));
+    assert!(e.prompts().message.as_ref().unwrap().text.starts_with("saved"));
+    edit(&mut e, Edit::SetFps(20.0));
+    assert_eq!(e.prompts().message, None, "no \"saved\" beside (unsaved)");
+    e.apply(Command::Undo);
+    e.apply(Command::Redo);
+    assert!(e.prompts().message.as_ref().unwrap().text.starts_with("redid"));
+    edit(&mut e, Edit::SetFps(21.0));
+    assert_eq!(e.prompts().message, None, "no \"redid\" after a later edit");
+    // a refused edit still says why
+    edit(&mut e, Edit::MoveKeyframe { from: 0, to: 5 });
+    assert!(error(&e).contains("frame 0"));
 }
 
 #[test]
@@ -992,4 +1082,49 @@ fn playing_another_clip_is_one_undo_step() {
     assert_eq!(e.doc(), &doc);
     edit(&mut e, Edit::PlayClip("run".into()));
     assert!(error(&e).contains("no clip `run`"), "{}", error(&e));
+}
+
+/// The motion path is the node's world position at every frame, as `sample`
+/// reports it (the pose's world matrices), in the panel's interpolation; at the
+/// current frame it shows the unkeyed pose being edited.
+#[test]
+fn the_motion_path_follows_the_sampled_world_position() {
+    let mut e = editor();
+    let torch = node(&e, "torch");
+    e.apply(Command::SetInterpolation(Interpolation::Cubic));
+    e.apply(Command::JumpTo(30));
+    let path = e.motion_path(torch);
+    let tl = &e.doc().timeline;
+    assert_eq!(path.len() as u32, e.last_frame() + 1, "a point per frame");
+    let mut pose = Pose::new(tl.scene());
+    let mut moved = 0.0f32;
+    for (f, p) in path.iter().enumerate() {
+        pose.update(tl, f as u32, Interpolation::Cubic);
+        let want = pose.world(torch).w_axis.truncate();
+        assert!((*p - want).length() < 1e-5, "frame {f}: {p} vs {want}");
+        moved = moved.max((*p - path[0]).length());
+    }
+    assert!(moved > 0.5, "the torch moves in the demo ({moved})");
+
+    // An unkeyed edit of an ancestor moves the current frame's point only.
+    let elbow = node(&e, "elbow");
+    let t = rotated(e.transform(elbow), 40.0);
+    edit(
+        &mut e,
+        Edit::SetTransform {
+            node: elbow,
+            transform: t,
+        },
+    );
+    let edited = e.motion_path(torch);
+    let mut overrides = Overrides::default();
+    overrides.set(elbow, t);
+    let tl = &e.doc().timeline;
+    pose.update_with(tl, 30, Interpolation::Cubic, &overrides);
+    let want = pose.world(torch).w_axis.truncate();
+    assert!((edited[30] - want).length() < 1e-5);
+    assert!((edited[30] - path[30]).length() > 0.01, "the edit moved it");
+    for f in [0, 29, 31, 60] {
+        assert_eq!(edited[f], path[f], "frame {f} is not the edited one");
+    }
 }

@@ -171,6 +171,9 @@ pub enum Answer {
     Save,
     Discard,
     Cancel,
+    /// The Save As dialog that a Save answer opened was closed without a
+    /// file: the question is asked again.
+    NoPath,
 }
 
 /// What a drag in the viewport does to the selected node.
@@ -288,6 +291,9 @@ pub struct Prompts {
     /// The last shader compile error, until that shader compiles.
     pub shader_error: Option<String>,
     pub pending: Option<Pending>,
+    /// The pending question was answered Save on a document without a file:
+    /// the window asks where (Save As) instead of showing the question.
+    pub choosing_path: bool,
     pub show_help: bool,
     /// Set once the user really quits.
     pub quit: bool,
@@ -376,6 +382,17 @@ impl Editor {
     /// Unsaved changes: the document differs from what was loaded or saved.
     pub fn is_dirty(&self) -> bool {
         self.history.is_dirty()
+    }
+
+    /// What quitting or opening another file would lose: unsaved changes, or
+    /// a pose edited and not keyed (which no file holds until it is keyed).
+    pub fn has_unsaved_work(&self) -> bool {
+        self.is_dirty() || self.has_unkeyed()
+    }
+
+    /// Some node's pose, or the camera, is edited and not keyed.
+    pub fn has_unkeyed(&self) -> bool {
+        !self.overrides().is_empty()
     }
 
     pub fn playback(&self) -> &Playback {
@@ -781,7 +798,7 @@ impl Editor {
                 self.selection.hover = n.filter(|&i| i < self.doc().timeline.scene().len())
             }
             Command::Open(path) => {
-                if self.is_dirty() {
+                if self.has_unsaved_work() {
                     self.prompts.pending = Some(Pending::Open(path));
                 } else {
                     self.open(&path);
@@ -803,7 +820,7 @@ impl Editor {
                 }
             }
             Command::Quit => {
-                if self.is_dirty() {
+                if self.has_unsaved_work() {
                     self.prompts.pending = Some(Pending::Quit);
                 } else {
                     self.prompts.quit = true;
@@ -928,20 +945,36 @@ impl Editor {
         let Some(pending) = self.prompts.pending.clone() else {
             return;
         };
+        self.prompts.choosing_path = false;
         match answer {
             Answer::Cancel => self.prompts.pending = None,
             Answer::Discard => {
                 self.prompts.pending = None;
                 self.continue_with(pending);
             }
-            // Saved: go on. Without a file the window asks where (Save As),
-            // and the pending action goes on after that save.
-            Answer::Save => match self.path.clone() {
-                Some(p) => {
-                    let _ = self.save_to(&p);
+            // Saved: go on. An unkeyed pose is keyed first (the button says
+            // so), or the save would not hold it. Without a file the window
+            // asks where (Save As), and the pending action goes on after that
+            // save; closing that dialog brings the question back.
+            Answer::Save => {
+                if self.has_unkeyed() {
+                    self.edit(Edit::KeyframeIt);
+                    self.history.seal();
+                    if self.has_unkeyed() {
+                        return; // not keyed: the message says why
+                    }
                 }
-                None => self.fail("choose where to save it (File > Save As)"),
-            },
+                match self.path.clone() {
+                    Some(p) => {
+                        let _ = self.save_to(&p);
+                    }
+                    None => {
+                        self.prompts.choosing_path = true;
+                        self.say("choose where to save it");
+                    }
+                }
+            }
+            Answer::NoPath => {}
         }
     }
 
@@ -1008,6 +1041,7 @@ impl Editor {
             Ok(()) => {
                 self.path = Some(path.to_path_buf());
                 self.history.mark_saved();
+                self.prompts.choosing_path = false;
                 self.say(format!("saved {}", path.display()));
                 if let Some(pending) = self.prompts.pending.take() {
                     self.continue_with(pending);
@@ -1015,6 +1049,7 @@ impl Editor {
                 Ok(())
             }
             Err(e) => {
+                self.prompts.choosing_path = false;
                 self.fail(format!("not saved: {e}"));
                 Err(e)
             }
@@ -1076,13 +1111,21 @@ impl Editor {
                     .map_err(|e| e.to_string())?;
                 Ok(format!("Remove Keyframe {f}"))
             }),
-            Edit::MoveKeyframe { from, to } => self.history.edit(None, |s| {
-                s.doc_mut()
-                    .timeline
-                    .move_keyframe(from, to)
-                    .map_err(|e| e.to_string())?;
-                Ok(format!("Move Keyframe {from} to {to}"))
-            }),
+            Edit::MoveKeyframe { from, to } => {
+                let moved = self.history.edit(None, |s| {
+                    s.doc_mut()
+                        .timeline
+                        .move_keyframe(from, to)
+                        .map_err(|e| e.to_string())?;
+                    Ok(format!("Move Keyframe {from} to {to}"))
+                });
+                // The selection goes with the key; a refused move leaves it on
+                // the key that stayed (not on the one it was dropped onto).
+                if moved.is_ok() && self.selection.key == Some(from) {
+                    self.selection.key = Some(to);
+                }
+                moved
+            }
             Edit::SetShader { node, shader } => match self.mesh(node) {
                 Some(mesh) => {
                     let name = self.node_name(node).to_string();
@@ -1193,7 +1236,12 @@ impl Editor {
             }
         };
         match result {
-            Ok(()) => self.after_history(),
+            Ok(()) => {
+                // What the status line said was about the document before
+                // this edit ("saved", "redid: ..."): it no longer holds.
+                self.prompts.message = None;
+                self.after_history();
+            }
             Err(e) => self.fail(e),
         }
     }

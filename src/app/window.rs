@@ -544,6 +544,7 @@ impl App {
                     "unkeyed": e.is_unkeyed(n) })
             }),
             "dirty": e.is_dirty(),
+            "unsaved": e.has_unsaved_work(),
             "undo": e.history().undo_label(),
             "redo": e.history().redo_label(),
             "message": e.prompts().message.as_ref().map(|m| m.text.clone()),

@@ -194,15 +194,38 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         }
     }
 
-    if let Some(pending) = &editor.prompts().pending {
+    // The question, unless its Save is asking where (the dialog must not sit
+    // under it, where it takes no clicks).
+    if let Some(pending) = editor
+        .prompts()
+        .pending
+        .as_ref()
+        .filter(|_| !editor.prompts().choosing_path)
+    {
         egui::Modal::new(egui::Id::new("unsaved")).show(&ctx, |ui| {
             ui.heading("Unsaved changes");
+            let what = if editor.is_dirty() {
+                "the changes"
+            } else {
+                "the pose"
+            };
             ui.label(match pending {
-                Pending::Quit => "Save the changes before quitting?".to_string(),
-                Pending::Open(p) => format!("Save the changes before opening {}?", p.display()),
+                Pending::Quit => format!("Save {what} before quitting?"),
+                Pending::Open(p) => format!("Save {what} before opening {}?", p.display()),
             });
+            if editor.has_unkeyed() {
+                ui.label(format!(
+                    "The pose at frame {} is not keyed: Save keys it first.",
+                    editor.frame()
+                ));
+            }
+            let save = if editor.has_unkeyed() {
+                "Key and save"
+            } else {
+                "Save"
+            };
             ui.horizontal(|ui| {
-                if ui.button("Save").clicked() {
+                if ui.button(save).clicked() {
                     out.push(Command::Answer(Answer::Save));
                     if editor.path().is_none() {
                         open_dialog = Some(Purpose::SaveAs);
@@ -238,6 +261,12 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
             Some(Purpose::SaveAs) => out.push(Command::SaveAs(with_json(path))),
             Some(Purpose::CaptureDir) => out.push(Command::SetCaptureDir(path)),
             Some(Purpose::ExportGltf | Purpose::Import) | None => {}
+        }
+    }
+    if st.purpose == Some(Purpose::SaveAs) && *st.dialog.state() == DialogState::Cancelled {
+        st.purpose = None;
+        if editor.prompts().choosing_path {
+            out.push(Command::Answer(Answer::NoPath));
         }
     }
 
@@ -433,7 +462,11 @@ fn menus(
         });
     ui.label(format!(
         "{name}{}",
-        if editor.is_dirty() { " (unsaved)" } else { "" }
+        if editor.has_unsaved_work() {
+            " (unsaved)"
+        } else {
+            ""
+        }
     ));
 }
 

@@ -298,8 +298,8 @@ fn keyframe_strip(ui: &mut egui::Ui, editor: &Editor, st: &mut StripState, out: 
         && let Some((from, to)) = st.moving.take()
         && from != to
     {
+        // The editor moves the selection with the key if the move is taken.
         out.push(Command::Edit(Edit::MoveKeyframe { from, to }));
-        out.push(Command::SelectKeyframe(Some(to)));
     }
     if response.clicked() {
         match (hovered_key, pointer) {
