@@ -179,3 +179,17 @@ pub(crate) fn stdout_context<T, E: std::error::Error + Send + Sync + 'static>(
 ) -> Result<T> {
     r.context("writing to standard output")
 }
+
+/// The progress bar of `render` and `stitch`.
+fn progress_bar(len: u64, message: String) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressStyle};
+    let bar = ProgressBar::new(len).with_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} frames {per_sec} {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_message(message);
+    bar
+}

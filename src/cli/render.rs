@@ -7,11 +7,10 @@ use std::time::Instant;
 
 use anyhow::{Context as _, Result, bail};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use super::shard::{self, Shard};
 use super::stitch::Manifest;
-use super::{FileArg, FrameRange, InterpArg};
+use super::{FileArg, FrameRange, InterpArg, progress_bar};
 use crate::framer::Framer;
 use crate::render::headless::Headless;
 use crate::render::{ContextOptions, Settings};
@@ -159,19 +158,6 @@ pub struct RenderArgs {
     pub profile: bool,
     #[command(flatten)]
     pub quality: QualityArgs,
-}
-
-/// The progress bar of `render` and `stitch`.
-pub fn progress_bar(len: u64, message: String) -> ProgressBar {
-    let bar = ProgressBar::new(len).with_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} frames {per_sec} {msg}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar.set_message(message);
-    bar
 }
 
 pub fn run(args: RenderArgs) -> Result<()> {

@@ -13,8 +13,7 @@ use anyhow::{Context as _, Result, bail};
 use clap::{Args, ValueEnum};
 use serde::{Deserialize, Serialize};
 
-use super::render::progress_bar;
-use super::{FrameRange, InterpArg};
+use super::{FrameRange, InterpArg, progress_bar};
 use crate::sink::{Spec, Target, frame_path, png};
 
 #[derive(Args, Debug)]
