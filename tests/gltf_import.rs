@@ -8,9 +8,9 @@ mod support;
 use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Quat, Vec3};
-use inbetween::anim::file;
 use inbetween::anim::gltf::{self, Imported, Options};
 use inbetween::anim::{Document, Interpolation, Pose, RotationCurve, Tangents, Timeline};
+use inbetween::anim::{file, open};
 use inbetween::material::{Shader, ShapeRef};
 
 const DEG: f32 = std::f32::consts::PI / 180.0;
@@ -520,7 +520,7 @@ fn obj_objects_become_nodes_with_meshes_of_their_own() {
                o quad\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 4 5 6 7\n";
     let path = dir.join("two.obj");
     std::fs::write(&path, obj).unwrap();
-    let im = gltf::import(&path, &Options::default()).unwrap();
+    let im = open::import(&path, &Options::default()).unwrap();
     let s = im.document.timeline.scene();
     let names: Vec<&str> = s.nodes().iter().map(|n| n.name.as_str()).collect();
     assert_eq!(names, ["tri", "quad"]);
@@ -549,7 +549,7 @@ fn obj_objects_become_nodes_with_meshes_of_their_own() {
          f 1//1 2//1 3//1\nf 1//2 3//2 4//2\n",
     )
     .unwrap();
-    let im = gltf::import(&normals, &Options::default()).unwrap();
+    let im = open::import(&normals, &Options::default()).unwrap();
     let g = &im.document.timeline.scene().meshes()[0].geometry;
     assert_eq!(
         g.vertices.len(),
@@ -565,7 +565,7 @@ fn obj_objects_become_nodes_with_meshes_of_their_own() {
 
     let bad = dir.join("bad.obj");
     std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
-    let e = gltf::import(&bad, &Options::default())
+    let e = open::import(&bad, &Options::default())
         .unwrap_err()
         .to_string();
     assert!(e.starts_with(&bad.display().to_string()), "{e}");

@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use super::document::Document;
 use super::file::{self, FileError};
-use super::gltf::{self, GltfError, Options};
+use super::gltf::{self, GltfError, Imported, Options};
+use super::obj;
 
 /// What a file turned out to be.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,7 +52,7 @@ pub fn is_importable(path: &Path) -> bool {
 /// [`gltf::import`]).
 pub fn open(path: &Path) -> Result<Opened, OpenError> {
     if is_importable(path) {
-        let imported = gltf::import(path, &Options::default())?;
+        let imported = import(path, &Options::default())?;
         Ok(Opened {
             document: imported.document,
             kind: Kind::Imported,
@@ -63,6 +64,19 @@ pub fn open(path: &Path) -> Result<Opened, OpenError> {
             kind: Kind::Keyframes,
             warnings: Vec::new(),
         })
+    }
+}
+
+/// Imports a glTF (`.gltf`, `.glb`) or OBJ (`.obj`) file, by its extension.
+pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
+    let is_obj = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+    if is_obj {
+        obj::import(path)
+    } else {
+        gltf::import(path, options)
     }
 }
 

@@ -7,8 +7,8 @@ use anyhow::Result;
 use clap::Args;
 
 use super::InterpArg;
-use crate::anim::file;
-use crate::anim::gltf::{self, Options};
+use crate::anim::gltf::Options;
+use crate::anim::{file, open};
 
 #[derive(Args, Debug)]
 pub struct ImportArgs {
@@ -37,7 +37,7 @@ pub fn run(args: ImportArgs) -> Result<()> {
         animation: args.animation.clone(),
         mode: args.interp.map(Into::into),
     };
-    let imported = gltf::import(&args.input, &options)?;
+    let imported = open::import(&args.input, &options)?;
     for w in &imported.warnings {
         eprintln!("inbetween: warning: {}: {w}", args.input.display());
     }

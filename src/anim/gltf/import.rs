@@ -30,9 +30,10 @@ use super::curve::{Channel, Interp, NodeCurves, Track};
 use super::fit::{self, Playback};
 use super::{EXTRAS_KEY, GltfError, MAX_FILE_BYTES};
 use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::document::{CameraSpec, Clip, Clips, Document, LightSpec, SkySpec};
+use crate::anim::document::{Clip, Clips, Document};
 use crate::anim::pose::Pose;
 use crate::anim::scene::{Mesh, Scene};
+use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
 use crate::geometry::{self, CustomMesh, Geometry, Influence, Skin, Vertex};
 use crate::material::{Material, Shader, Shape, ShapeRef};
@@ -74,15 +75,8 @@ pub struct Imported {
     pub mode: Interpolation,
 }
 
-/// Reads a `.gltf`, `.glb` or `.obj` file.
+/// Reads a `.gltf` or `.glb` file (`anim::open::import` also takes `.obj`).
 pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
-    let is_obj = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
-    if is_obj {
-        return crate::anim::obj::import(path);
-    }
     let bytes = read_limited(path)?;
     import_bytes(&bytes, path, options)
 }
