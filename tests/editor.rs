@@ -762,7 +762,11 @@ fn a_refused_key_move_keeps_the_moved_key_selected() {
     e.apply(Command::SelectKeyframe(Some(k)));
     edit(&mut e, Edit::MoveKeyframe { from: k, to: next });
     assert!(error(&e).contains("already a keyframe"));
-    assert_eq!(e.selection().key, Some(k), "not the key it was dropped onto");
+    assert_eq!(
+        e.selection().key,
+        Some(k),
+        "not the key it was dropped onto"
+    );
     // Delete then removes the key that was dragged, not its neighbour
     edit(&mut e, Edit::RemoveKeyframe(k));
     assert!(e.doc().timeline.keyframe(next).is_some());
@@ -783,12 +787,26 @@ fn the_status_line_forgets_what_an_edit_made_untrue() {
     let mut e = editor();
     let path = scratch("status").join("saved.json");
     e.apply(Command::SaveAs(path));
-    assert!(e.prompts().message.as_ref().unwrap().text.starts_with("saved"));
+    assert!(
+        e.prompts()
+            .message
+            .as_ref()
+            .unwrap()
+            .text
+            .starts_with("saved")
+    );
     edit(&mut e, Edit::SetFps(20.0));
     assert_eq!(e.prompts().message, None, "no \"saved\" beside (unsaved)");
     e.apply(Command::Undo);
     e.apply(Command::Redo);
-    assert!(e.prompts().message.as_ref().unwrap().text.starts_with("redid"));
+    assert!(
+        e.prompts()
+            .message
+            .as_ref()
+            .unwrap()
+            .text
+            .starts_with("redid")
+    );
     edit(&mut e, Edit::SetFps(21.0));
     assert_eq!(e.prompts().message, None, "no \"redid\" after a later edit");
     // a refused edit still says why

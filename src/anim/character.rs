@@ -12,8 +12,9 @@ use std::f32::consts::TAU;
 
 use glam::{Mat4, Vec3};
 
-use super::document::{CameraSpec, Document, LightSpec};
+use super::document::Document;
 use super::scene::{Mesh, Scene, Transform};
+use super::stage_spec::{CameraSpec, LightSpec};
 use super::timeline::Timeline;
 use crate::geometry::{CustomMesh, Geometry, Influence, Skin, Vertex};
 use crate::material::{Material, Shader, ShapeRef};

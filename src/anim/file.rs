@@ -27,10 +27,11 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::curve::{RotationCurve, Tangents};
-use super::document::{CameraSpec, Clip, Clips, Document, LightSpec, SkySpec};
+use super::document::{Clip, Clips, Document};
 use super::file_meshes::MeshDataV2;
 use super::scene::SceneError;
 use super::scene::{Mesh, Scene, Transform};
+use super::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use super::timeline::TimelineError;
 use super::timeline::{DEFAULT_FPS, Timeline};
 use crate::material::{Material, ParamError, ParamKind, Shader, Shape, ShapeRef};

@@ -7,8 +7,9 @@
 
 use glam::Vec3;
 
-use super::document::{CameraSpec, Document, LightSpec};
+use super::document::Document;
 use super::scene::{Mesh, Scene, Transform};
+use super::stage_spec::{CameraSpec, LightSpec};
 use super::timeline::Timeline;
 use crate::material::{Material, Shader, Shape};
 

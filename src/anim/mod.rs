@@ -14,11 +14,13 @@ pub mod overrides;
 pub mod pose;
 pub mod rotation;
 pub mod scene;
+pub mod stage_spec;
 pub mod timeline;
 
 pub use curve::{Interpolation, RotationCurve, Tangents};
-pub use document::{CameraSpec, Clip, ClipError, Clips, Document, LightSpec, SkySpec};
+pub use document::{Clip, ClipError, Clips, Document};
 pub use overrides::Overrides;
 pub use pose::Pose;
 pub use scene::{EditNode, Mesh, Node, Scene, SceneError, Source, Transform, TreeEdit};
+pub use stage_spec::{CameraSpec, LightSpec, SkySpec};
 pub use timeline::{Keyframe, Sample, Timeline, TimelineError};

@@ -1,8 +1,8 @@
 //! Unkeyed edits: local transforms (and a camera) that stand in for the
 //! timeline's at the frame being edited, until "Keyframe it" records them.
 
-use super::document::CameraSpec;
 use super::scene::Transform;
+use super::stage_spec::CameraSpec;
 
 /// Local transforms by node, sorted by node index (so a pose update walks
 /// them alongside the nodes, one comparison per node), and the camera.

@@ -5,9 +5,9 @@ use std::sync::Arc;
 use glam::{Quat, Vec3, Vec3A, Vec4};
 
 use super::curve::{self, Interpolation, RotationCurve, Span, Tangents, Weights};
-use super::document::CameraSpec;
 use super::rotation::{Squad, quat_to_euler, slerp, slerp_weights, squad_control, squad_into};
 use super::scene::{Mesh, Scene, SceneError, Source, Transform, TreeEdit};
+use super::stage_spec::CameraSpec;
 
 pub const DEFAULT_FPS: f32 = 30.0;
 
