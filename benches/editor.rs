@@ -4,12 +4,11 @@
 //! `cargo bench --bench editor`.
 
 use std::hint::black_box;
-use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{Vec2, Vec3};
 use inbetween::anim::generate::{Spec, grid};
-use inbetween::anim::{Document, Interpolation, Pose, Transform, file};
+use inbetween::anim::{Document, Interpolation, Pose, Transform};
 use inbetween::app::editor::{Command, Edit, Editor};
 use inbetween::app::ui::{PanelState, panel as ui_panel};
 use inbetween::pick::{Ray, pick};

@@ -12,9 +12,7 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
-use inbetween::anim::{
-    CameraSpec, Document, Interpolation, Mesh, Scene, Timeline, Transform, file,
-};
+use inbetween::anim::{CameraSpec, Document, Interpolation, Mesh, Scene, Timeline, Transform};
 use inbetween::frame::Fidelity;
 use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};

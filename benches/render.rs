@@ -15,7 +15,6 @@ use std::time::{Duration, Instant};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::Document;
-use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
 use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};

@@ -13,13 +13,12 @@
 //! Before the measurements it prints, per scene, how many draws are
 //! outside the view and how many triangles the levels of detail leave.
 
-use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::generate::{Spec, grid};
-use inbetween::anim::{Document, Interpolation, Mesh, Scene, Timeline, Transform, file};
+use inbetween::anim::{Document, Interpolation, Mesh, Scene, Timeline, Transform};
 use inbetween::framer::Framer;
 use inbetween::geometry;
 use inbetween::material::{Material, Shader, Shape, ShapeRef};

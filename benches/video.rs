@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use inbetween::anim::{Document, Interpolation, file};
+use inbetween::anim::{Document, Interpolation};
 use inbetween::framer::Framer;
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;

@@ -7,7 +7,6 @@ mod support;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use inbetween::anim::file;
 use inbetween::app::editor::{Command as Cmd, Editor};
 use inbetween::sink::{Target, VideoFormat};
 
