@@ -11,8 +11,8 @@ use inbetween::anim::generate::{Spec, grid};
 use inbetween::anim::{Document, Interpolation, Pose, Transform};
 use inbetween::app::editor::{Command, Edit, Editor};
 use inbetween::app::ui::{PanelState, panel as ui_panel};
-use inbetween::pick::{Ray, pick};
-use inbetween::stage::Stage;
+use inbetween::view::pick::{Ray, pick};
+use inbetween::view::stage::Stage;
 
 fn picking(c: &mut Criterion) {
     let doc = grid(&Spec::default());

@@ -14,11 +14,11 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::{CameraSpec, Document, Interpolation, Mesh, Scene, Timeline, Transform};
 use inbetween::frame::Fidelity;
-use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, Settings};
-use inbetween::stage::Stage;
+use inbetween::view::framer::Framer;
+use inbetween::view::stage::Stage;
 
 const IN_FLIGHT: usize = 3;
 

@@ -16,12 +16,12 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::Document;
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;
 use inbetween::sink::{Spec, Target};
-use inbetween::stage::Stage;
+use inbetween::view::framer::Framer;
+use inbetween::view::stage::Stage;
 
 const IN_FLIGHT: usize = 3;
 

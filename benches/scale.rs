@@ -19,13 +19,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::generate::{Spec, grid};
 use inbetween::anim::{Document, Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::framer::Framer;
 use inbetween::geometry;
 use inbetween::material::{Material, Shader, Shape, ShapeRef};
 use inbetween::render::cull::{Frustum, LOD_SEGMENTS, LodView, world_sphere};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, FrameParams, Settings};
-use inbetween::stage::Stage;
+use inbetween::view::framer::Framer;
+use inbetween::view::stage::Stage;
 
 const IN_FLIGHT: usize = 3;
 const SIZE: (u32, u32) = (1280, 720);

@@ -16,10 +16,10 @@ use glam::Mat4;
 use inbetween::anim::character::{Detail, crowd};
 use inbetween::anim::gltf;
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::framer::Framer;
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, Draw, Settings};
-use inbetween::stage::Stage;
+use inbetween::view::framer::Framer;
+use inbetween::view::stage::Stage;
 
 const SIZE: (u32, u32) = (1280, 720);
 

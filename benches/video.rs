@@ -13,11 +13,11 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use inbetween::anim::{Document, Interpolation};
-use inbetween::framer::Framer;
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;
 use inbetween::sink::{FrameSink, Spec, Target};
-use inbetween::stage::Stage;
+use inbetween::view::framer::Framer;
+use inbetween::view::stage::Stage;
 
 const SIZE: (u32, u32) = (1280, 720);
 

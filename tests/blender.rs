@@ -237,7 +237,7 @@ fn a_skin_survives_the_keyframe_file_and_samples_the_same_from_it() {
 
 #[test]
 fn clicking_a_skinned_mesh_picks_the_joint_that_moves_it() {
-    use inbetween::pick::{Ray, pick};
+    use inbetween::view::pick::{Ray, pick};
     let doc = opened("rig");
     let tl = &doc.timeline;
     let mut pose = Pose::new(tl.scene());

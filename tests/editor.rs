@@ -9,7 +9,7 @@ use glam::Vec3;
 use inbetween::anim::{Document, Interpolation, Overrides, Pose, Transform, file};
 use inbetween::app::editor::{Answer, CameraState, Command, Edit, Editor, Pending, ViewCamera};
 use inbetween::material::{Shader, Shape};
-use inbetween::stage::Camera;
+use inbetween::view::stage::Camera;
 use proptest::prelude::*;
 
 fn demo() -> Document {
@@ -822,7 +822,7 @@ fn the_camera_orbits_pans_zooms_and_frames_the_scene() {
     e.apply(Command::Zoom(0.5));
     let zoomed = e.view_camera();
     assert_eq!(zoomed.target, start.target);
-    let d = |c: &inbetween::stage::Camera| (c.eye - c.target).length();
+    let d = |c: &inbetween::view::stage::Camera| (c.eye - c.target).length();
     assert!((d(&zoomed) - d(&start) * 0.5).abs() < 1e-3);
     e.apply(Command::Orbit {
         yaw: 0.5,

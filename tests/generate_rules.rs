@@ -6,7 +6,7 @@ use glam::Vec3;
 use inbetween::anim::generate::{Spec, grid, key_frames};
 use inbetween::anim::{Interpolation, Pose};
 use inbetween::material::{Shader, Shape};
-use inbetween::stage::Camera;
+use inbetween::view::stage::Camera;
 
 fn spec(nodes: usize) -> Spec {
     Spec {

@@ -8,9 +8,9 @@ use std::path::Path;
 use glam::{Mat4, Vec3};
 use inbetween::anim::gltf::{self, Options};
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::Draw;
+use inbetween::view::framer;
 use support::*;
 
 const SIZE: u32 = 128;

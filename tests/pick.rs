@@ -4,8 +4,8 @@
 use glam::{Vec2, Vec3};
 use inbetween::anim::{Mesh, Pose, Scene, Timeline, Transform};
 use inbetween::material::{Material, Shader, Shape};
-use inbetween::pick::{Ray, pick};
-use inbetween::stage::Camera;
+use inbetween::view::pick::{Ray, pick};
+use inbetween::view::stage::Camera;
 
 const ASPECT: f32 = 16.0 / 9.0;
 

@@ -6,10 +6,10 @@ mod support;
 
 use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::framer::Framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::{Draw, Mark, Settings};
-use inbetween::stage::Stage;
+use inbetween::view::framer::Framer;
+use inbetween::view::stage::Stage;
 use support::*;
 
 fn draw(shape: Shape, model: Mat4) -> Draw {
@@ -170,7 +170,7 @@ fn the_floor_under_an_object_in_the_light_is_in_shadow() {
         Mat4::from_translation(Vec3::new(0.0, 2.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
     );
     let mut gpu = gpu(N, N);
-    let camera = inbetween::stage::Camera {
+    let camera = inbetween::view::stage::Camera {
         eye: Vec3::new(0.0, 5.0, 5.0),
         target: Vec3::ZERO,
         fov_y_deg: 50.0,

@@ -9,12 +9,12 @@ mod support;
 use glam::Vec3;
 use inbetween::anim::Interpolation;
 use inbetween::anim::generate::{Spec, grid};
-use inbetween::framer::Framer;
 use inbetween::geometry;
 use inbetween::material::{Shader, ShapeRef};
 use inbetween::render::cull::{Frustum, world_sphere};
 use inbetween::render::{Draw, FrameParams, Settings};
-use inbetween::stage::{Camera, Stage};
+use inbetween::view::framer::Framer;
+use inbetween::view::stage::{Camera, Stage};
 use support::{assert_clean, gpu_with};
 
 const W: u32 = 320;

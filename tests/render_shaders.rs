@@ -6,10 +6,10 @@ mod support;
 
 use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Pose, Scene, Timeline, Transform};
-use inbetween::framer;
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::noise::{self, NOISE_SIZE};
 use inbetween::render::{Draw, Mark};
+use inbetween::view::framer;
 use support::*;
 
 const SIZE: u32 = 128;

@@ -11,10 +11,10 @@ use std::sync::Arc;
 use glam::{Mat3, Mat4, Vec3};
 use inbetween::anim::open;
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::framer;
 use inbetween::geometry::{CustomMesh, Geometry, Vertex};
 use inbetween::material::ShapeRef;
 use inbetween::render::{Draw, FrameParams};
+use inbetween::view::framer;
 use support::*;
 
 const SIZE: u32 = 160;

@@ -24,7 +24,7 @@ fn clicking_dragging_and_undoing_with_real_input() {
     use inbetween::anim::{Interpolation, Pose};
     use inbetween::app::editor::{Space, Tool};
     use inbetween::app::gizmo::{Gizmo, Handle, Outline};
-    use inbetween::pick::pick;
+    use inbetween::view::pick::pick;
 
     assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
     let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
@@ -118,7 +118,7 @@ fn clicking_dragging_and_undoing_with_real_input() {
 fn clicking_a_skinned_character_selects_its_joints() {
     use glam::{Vec2, Vec3};
     use inbetween::anim::{Interpolation, Pose};
-    use inbetween::pick::pick;
+    use inbetween::view::pick::pick;
 
     assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
     let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
@@ -166,7 +166,7 @@ fn screen_view(r: &serde_json::Value) -> inbetween::app::gizmo::ScreenView {
     let vp: Vec<f32> = r["viewport"].as_array().unwrap().iter().map(f).collect();
     let v3 = |v: &serde_json::Value| Vec3::new(f(&v[0]), f(&v[1]), f(&v[2]));
     inbetween::app::gizmo::ScreenView {
-        camera: inbetween::stage::Camera {
+        camera: inbetween::view::stage::Camera {
             eye: v3(&r["camera"]["eye"]),
             target: v3(&r["camera"]["target"]),
             fov_y_deg: f(&r["camera"]["fov_deg"]),

@@ -21,7 +21,7 @@ use crate::anim::{
 };
 use crate::material::{Material, Shader, Shape};
 use crate::sink::{Target, frame_path};
-use crate::stage::{Camera, Orbit, Stage};
+use crate::view::stage::{Camera, Orbit, Stage};
 
 /// A change of the document: undoable, one step per edit or per gesture.
 #[derive(Clone, Debug, PartialEq)]

@@ -22,8 +22,8 @@ use glam::{Mat3, Mat4, Quat, Vec2, Vec3};
 use super::editor::{Space, Tool};
 use crate::anim::Transform;
 use crate::anim::rotation::euler_near;
-use crate::pick::Ray;
-use crate::stage::Camera;
+use crate::view::pick::Ray;
+use crate::view::stage::Camera;
 
 /// Length of an arrow, radius of a ring, in screen points.
 pub const SIZE: f32 = 90.0;

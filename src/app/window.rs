@@ -23,10 +23,10 @@ use super::watch::ShaderWatch;
 use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::frame::FrameParams;
-use crate::framer::{Framer, Marks};
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, RenderError, Reports, WindowHandles};
 use crate::sink::{FrameSink, SinkError, Spec, Target};
+use crate::view::framer::{Framer, Marks};
 
 /// How the window starts, and what it does by itself (for tests and measurements).
 #[derive(Clone, Debug, Default)]

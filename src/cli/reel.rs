@@ -12,12 +12,12 @@ use image::{RgbaImage, imageops};
 
 use super::render::GpuArgs;
 use crate::anim::{Document, Interpolation, Mesh, file};
-use crate::framer::Framer;
 use crate::material::{Material, Shader, Shape};
 use crate::render::headless::Headless;
 use crate::render::{Reports, Settings};
 use crate::sink::{Spec, Target};
-use crate::stage::Stage;
+use crate::view::framer::Framer;
+use crate::view::stage::Stage;
 
 #[derive(Args, Debug)]
 pub struct ReelArgs {

@@ -11,11 +11,11 @@ use clap::Args;
 use super::shard::{self, Shard};
 use super::stitch::Manifest;
 use super::{FileArg, FrameRange, InterpArg, progress_bar};
-use crate::framer::Framer;
 use crate::render::headless::Headless;
 use crate::render::{ContextOptions, Settings};
 use crate::sink::{FrameSink, SinkError, Spec, Target, frame_path, png};
-use crate::stage::Stage;
+use crate::view::framer::Framer;
+use crate::view::stage::Stage;
 
 /// Frames in flight: rendering frame n while n-1 and n-2 are read back.
 pub const FRAMES_IN_FLIGHT: usize = 3;

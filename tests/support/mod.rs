@@ -9,7 +9,7 @@ use glam::{Mat4, Vec3};
 use inbetween::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, Draw, FrameParams, Light, Reports, Settings, Sky};
-use inbetween::stage::Camera;
+use inbetween::view::stage::Camera;
 
 pub const CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 

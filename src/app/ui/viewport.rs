@@ -8,7 +8,7 @@ use glam::{Vec2 as V2, Vec3};
 
 use crate::app::editor::{CameraState, Command, Edit, Editor, Space, Tool, ViewCamera};
 use crate::app::gizmo::{Drag, Gizmo, Handle, HandleShape, Outline, ScreenView};
-use crate::pick::pick;
+use crate::view::pick::pick;
 
 /// What the viewport keeps between frames.
 #[derive(Default)]

@@ -8,7 +8,7 @@ use glam::Mat4;
 use crate::anim::{Interpolation, Overrides, Pose, Timeline};
 use crate::frame::{CLEAR, Draw, FrameParams, Mark};
 use crate::material::SEED_SLOT;
-use crate::stage::{Camera, Stage};
+use crate::view::stage::{Camera, Stage};
 
 /// The editor's marks on nodes: hovered and selected (each with everything
 /// under it), and onion-skin ghosts.

@@ -14,7 +14,7 @@
 use glam::{Mat4, Vec2, Vec3};
 
 use crate::anim::Pose;
-use crate::stage::Camera;
+use crate::view::stage::Camera;
 
 /// A half-line in world space; `dir` has unit length.
 #[derive(Clone, Copy, Debug, PartialEq)]
