@@ -1,0 +1,372 @@
+//! The editor: the state behind the window, changed only by [`Command`]s.
+//! The panel draws this state and emits commands; the window loop calls
+//! [`Editor::tick`] once per frame. No window, no Vulkan: tested on its own.
+//!
+//! Commands are of two kinds. An [`Edit`] changes the document (or the
+//! unkeyed edits on top of it) and is undoable: it goes through the
+//! [`History`]. Everything else is the session: playing, the frame, the
+//! camera, the selection, capture; none of that touches the history.
+//!
+//! Here: the types and the state. Beside it: `read.rs` (what the panel and
+//! the viewport read), `time.rs` (playing), `commands.rs` (applying
+//! commands), `edits.rs` (document edits), `tree.rs` (tree surgery).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::Mat4;
+
+use super::history::{History, MergeKey, Snapshot};
+use super::quality::{Policy, Quality};
+use crate::anim::open;
+use crate::anim::{
+    CameraSpec, Document, EditNode, Interpolation, Mesh, Overrides, Pose, RotationCurve, Source,
+    Transform, TreeEdit, file,
+};
+use crate::material::{Material, Shader, Shape};
+use crate::sink::{Target, frame_path};
+use crate::view::stage::{Camera, Orbit, Stage};
+
+mod commands;
+mod edits;
+mod read;
+mod time;
+mod tree;
+
+/// A change of the document: undoable, one step per edit or per gesture.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Edit {
+    /// Make the current pose, with the unkeyed edits, a keyframe here.
+    KeyframeIt,
+    RemoveKeyframe(u32),
+    /// Move a keyframe to another frame (frame 0 stays; an occupied frame is refused).
+    MoveKeyframe {
+        from: u32,
+        to: u32,
+    },
+    SetShader {
+        node: usize,
+        shader: Shader,
+    },
+    SetParam {
+        node: usize,
+        name: String,
+        value: Vec<f32>,
+    },
+    /// Pose a node at the current frame: an unkeyed edit, or with auto-key
+    /// a keyframe.
+    SetTransform {
+        node: usize,
+        transform: Transform,
+    },
+    /// A new node (a shape with the default shader, or an empty group) as the
+    /// last child of `parent`, with the identity transform in every keyframe.
+    AddNode {
+        parent: Option<usize>,
+        shape: Option<Shape>,
+    },
+    /// Deletes the node and everything under it.
+    DeleteNode(usize),
+    /// Plays another of the document's clips (the timeline's keys go back
+    /// to their own clip).
+    PlayClip(String),
+    RenameNode {
+        node: usize,
+        name: String,
+    },
+    /// Copies the node and everything under it, keyframes included, as the
+    /// last child of the same parent.
+    DuplicateNode(usize),
+    /// Moves a node (with its subtree) under another, as its last child.
+    /// `keep_world` keeps where it is at the current frame.
+    Reparent {
+        node: usize,
+        parent: Option<usize>,
+        keep_world: bool,
+    },
+    SetFps(f32),
+    SetLength(u32),
+    /// Slerp (the spec) or squad for rotations in cubic mode: a file option.
+    SetRotationCurve(RotationCurve),
+    /// Move the document's camera to where the window looks from now: an
+    /// unkeyed edit ("Keyframe it" keys it), or a key with auto-key.
+    CameraToView,
+    /// Stop animating the camera: it stays where it is at this frame.
+    StillCamera,
+}
+
+/// Everything the panel, the keyboard and the mouse can ask for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    Edit(Edit),
+    Undo,
+    Redo,
+    /// The gesture (drag, field, slider) is over: the next edit is a new step.
+    EndGesture,
+    /// Esc or right-click during a drag: put back what the gesture changed.
+    CancelGesture,
+    /// Go to a frame (clamped to the animation).
+    JumpTo(u32),
+    /// Move by this many frames (arrow keys).
+    Step(i64),
+    JumpToStart,
+    JumpToEnd,
+    SelectKeyframe(Option<u32>),
+    TogglePlay,
+    Stop,
+    SetLoop(bool),
+    SetInterpolation(Interpolation),
+    /// Edits at the current frame become a keyframe at once.
+    SetAutoKey(bool),
+    SetCapture(bool),
+    /// Capture into this folder (PNG frames, or the video by its name).
+    SetCaptureDir(PathBuf),
+    /// Capture to PNG frames or to a video file.
+    SetCaptureTo(Target),
+    /// The capture's output failed (from the window): stop, and say why.
+    CaptureFailed(String),
+    Select(Option<usize>),
+    /// The node under the cursor, for highlighting.
+    Hover(Option<usize>),
+    Open(PathBuf),
+    Save,
+    SaveAs(PathBuf),
+    /// Writes the document as glTF 2.0 (.gltf or .glb), translation and
+    /// scale as the current interpolation plays them. The document's own
+    /// file and unsaved state are untouched.
+    ExportGltf(PathBuf),
+    /// Quit; asks first when there are unsaved changes.
+    Quit,
+    /// The answer to "save the unsaved changes?" before a quit or an open.
+    Answer(Answer),
+    Orbit {
+        yaw: f32,
+        pitch: f32,
+    },
+    Pan {
+        dx: f32,
+        dy: f32,
+    },
+    Zoom(f32),
+    /// Look through the document's camera again (F).
+    FrameScene,
+    /// Between the document's camera and a free orbit from where it is (C).
+    ToggleCameraView,
+    SetTool(Tool),
+    SetSpace(Space),
+    ToggleMotionPath,
+    ToggleBones,
+    ToggleOnionSkin,
+    /// View > Quality.
+    SetQuality(Quality),
+    /// The frame rate Adaptive quality holds (at least 1).
+    SetTargetFps(f32),
+    ToggleHelp,
+    DismissMessage,
+    /// A material shader was compiled anew from its edited source and is in
+    /// use; `previous` are the names of the parameters it had before.
+    ShaderReloaded {
+        shader: Shader,
+        previous: Vec<String>,
+        /// What it took, from noticing the save to the new pipeline.
+        took: std::time::Duration,
+    },
+    /// An edited shader did not compile (glslang's file:line message); the
+    /// old one keeps drawing.
+    ShaderFailed(String),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Answer {
+    Save,
+    Discard,
+    Cancel,
+    /// The Save As dialog that a Save answer opened was closed without a
+    /// file: the question is asked again.
+    NoPath,
+}
+
+/// What a drag in the viewport does to the selected node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tool {
+    /// Click to select; no handles.
+    Select,
+    #[default]
+    Translate,
+    Rotate,
+    Scale,
+}
+
+/// The axes handles move along: the node's own, or its parent's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Space {
+    #[default]
+    Local,
+    Parent,
+}
+
+/// Where the window looks from: the document's camera (keyed, still, or one
+/// framing the scene), or a free orbit the mouse moved away from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ViewCamera {
+    Stage,
+    Free(Orbit),
+}
+
+/// The document's camera, as the viewport names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CameraState {
+    /// Moved to a view at this frame, not keyed yet.
+    Unkeyed,
+    /// Animated: every keyframe holds it.
+    Keyed,
+    /// The file's camera, the same at every frame.
+    Still,
+    /// No camera of its own: one that frames the scene.
+    Framing,
+}
+
+/// A line shown to the user until dismissed or replaced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Message {
+    pub text: String,
+    pub error: bool,
+}
+
+/// What waits for an answer about unsaved changes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pending {
+    Quit,
+    Open(PathBuf),
+}
+
+/// Time: the frame shown, how it moves, how it is interpolated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Playback {
+    pub frame: u32,
+    pub mode: Interpolation,
+    pub playing: bool,
+    pub looping: bool,
+    pub auto_key: bool,
+    /// Wall-clock seconds since start: shader time while not capturing.
+    clock: f64,
+    /// Fraction of a frame carried over between ticks while playing.
+    carry: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Capture {
+    /// "Capture to file" is checked.
+    pub enabled: bool,
+    /// PNG frames into a folder, or one video file.
+    pub target: Target,
+    /// Playing with capture on: frames advance one per tick and shader time
+    /// is frame / fps.
+    pub capturing: bool,
+    /// While capturing: the current frame was handed out for writing.
+    captured_current: bool,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Selection {
+    pub node: Option<usize>,
+    pub key: Option<u32>,
+    pub hover: Option<usize>,
+}
+
+/// The viewport: stage, camera, handles, overlays.
+#[derive(Clone, Debug, PartialEq)]
+pub struct View {
+    /// The document's camera and light.
+    pub stage: Stage,
+    pub camera: ViewCamera,
+    /// Width / height of the viewport.
+    pub aspect: f32,
+    pub tool: Tool,
+    pub space: Space,
+    pub motion_path: bool,
+    /// Draw the skeletons of skinned meshes (View > Bones).
+    pub bones: bool,
+    pub onion_skin: bool,
+    /// How the viewport holds its frame rate (View > Quality).
+    pub policy: Policy,
+    /// The document (its `doc_id`) the stage was derived from.
+    pub stage_of: u64,
+}
+
+/// Messages, questions and windows over the panel.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Prompts {
+    pub message: Option<Message>,
+    /// The last shader compile error, until that shader compiles.
+    pub shader_error: Option<String>,
+    pub pending: Option<Pending>,
+    /// The pending question was answered Save on a document without a file:
+    /// the window asks where (Save As) instead of showing the question.
+    pub choosing_path: bool,
+    pub show_help: bool,
+    /// Set once the user really quits.
+    pub quit: bool,
+}
+
+pub struct Editor {
+    history: History,
+    /// Where the document was loaded from or last saved to.
+    path: Option<PathBuf>,
+    playback: Playback,
+    capture: Capture,
+    selection: Selection,
+    view: View,
+    prompts: Prompts,
+    /// The last pose computed, and what it was computed for.
+    pose_cache: std::cell::RefCell<Option<(PoseKey, Arc<Pose>)>>,
+}
+
+/// What a pose is of: the document, the frame, the interpolation and the
+/// unkeyed edits.
+#[derive(Debug, PartialEq)]
+struct PoseKey {
+    doc: u64,
+    frame: u32,
+    mode: Interpolation,
+    overrides: Overrides,
+}
+
+impl Editor {
+    pub fn new(doc: Document, path: Option<PathBuf>, aspect: f32) -> Editor {
+        Editor {
+            view: View {
+                stage: Stage::for_document(&doc),
+                camera: ViewCamera::Stage,
+                aspect,
+                tool: Tool::default(),
+                space: Space::default(),
+                motion_path: true,
+                bones: true,
+                onion_skin: false,
+                policy: Policy::default(),
+                stage_of: 0,
+            },
+            history: History::new(doc),
+            path,
+            playback: Playback {
+                frame: 0,
+                mode: Interpolation::Linear,
+                playing: false,
+                looping: true,
+                auto_key: false,
+                clock: 0.0,
+                carry: 0.0,
+            },
+            capture: Capture {
+                enabled: false,
+                target: Target::Frames(PathBuf::from("capture")),
+                capturing: false,
+                captured_current: false,
+            },
+            selection: Selection::default(),
+            pose_cache: std::cell::RefCell::new(None),
+            prompts: Prompts::default(),
+        }
+    }
+}

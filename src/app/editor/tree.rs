@@ -1,0 +1,215 @@
+//! Tree surgery: adding, deleting, renaming, duplicating and reparenting
+//! nodes, each with its keyframes kept in step.
+
+use super::*;
+
+impl Editor {
+    /// Runs a hierarchy edit as one step: the tree edit, the keyframes
+    /// rebuilt to match, the unkeyed edits and the selection carried over.
+    /// `fix(node, t)` may change a carried-over transform (by its new index),
+    /// in every keyframe and in the unkeyed edits.
+    pub(super) fn restructure(
+        &mut self,
+        label: String,
+        edit: TreeEdit,
+        fix: impl Fn(usize, Transform) -> Transform,
+        select: Option<String>,
+    ) -> Result<(), String> {
+        let (scene, sources) = edit.build().map_err(|e| e.to_string())?;
+        let selected =
+            select.or_else(|| self.selection.node.map(|n| self.node_name(n).to_string()));
+        self.history.edit(None, |s| {
+            s.doc_mut()
+                .timeline
+                .edit_hierarchy(&edit, |_, n, t| fix(n, t))
+                .map_err(|e| e.to_string())?;
+            let mut moved = Overrides::default();
+            for (n, src) in sources.iter().enumerate() {
+                if let Source::Old(i) = src
+                    && let Some(t) = s.overrides.get(*i)
+                {
+                    moved.set(n, fix(n, *t));
+                }
+            }
+            s.overrides = moved;
+            Ok::<_, String>(label)
+        })?;
+        self.selection.node = selected.and_then(|name| scene.index_of(&name));
+        Ok(())
+    }
+
+    pub(super) fn add_node(
+        &mut self,
+        parent: Option<usize>,
+        shape: Option<Shape>,
+    ) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if parent.is_some_and(|p| p >= scene.len()) {
+            return Err("there is no such parent node".into());
+        }
+        let name = scene.unique_name(shape.map_or("empty", Shape::name), &[]);
+        let mut edit = TreeEdit::of(scene);
+        edit.nodes.push(EditNode {
+            name: name.clone(),
+            parent,
+            mesh: shape.map(|shape| Mesh {
+                shape: shape.into(),
+                material: Material::new(Shader::Lambert),
+            }),
+            source: Source::New(Transform::default()),
+        });
+        self.restructure(format!("Add {name}"), edit, |_, t| t, Some(name))
+    }
+
+    pub(super) fn delete_node(&mut self, node: usize) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if node >= scene.len() {
+            return Err(format!("there is no node {node}"));
+        }
+        let gone = scene.subtree(node);
+        if gone.len() == scene.len() {
+            return Err("the scene needs at least one node".into());
+        }
+        let name = self.node_name(node).to_string();
+        let mut edit = TreeEdit::empty_of(scene);
+        // Old index -> index in the edit, for the nodes that stay.
+        let mut at = vec![usize::MAX; scene.len()];
+        for (i, n) in scene.nodes().iter().enumerate() {
+            if gone.contains(&i) {
+                continue;
+            }
+            at[i] = edit.nodes.len();
+            edit.nodes.push(EditNode {
+                name: n.name.clone(),
+                parent: n.parent.map(|p| at[p]),
+                mesh: n.mesh,
+                source: Source::Old(i),
+            });
+        }
+        let keep = self
+            .selection
+            .node
+            .filter(|s| !gone.contains(s))
+            .map(|s| self.node_name(s).to_string());
+        let result = self.restructure(format!("Delete {name}"), edit, |_, t| t, keep.clone());
+        if keep.is_none() {
+            self.selection.node = None;
+        }
+        result
+    }
+
+    pub(super) fn rename(&mut self, node: usize, name: String) -> Result<(), String> {
+        if node >= self.doc().timeline.scene().len() {
+            return Err(format!("there is no node {node}"));
+        }
+        let name = name.trim().to_string();
+        let old = self.node_name(node).to_string();
+        if name == old {
+            return Ok(());
+        }
+        if name.is_empty() {
+            return Err(format!("`{old}` keeps its name: a node needs a name"));
+        }
+        if self.doc().timeline.scene().index_of(&name).is_some() {
+            return Err(format!(
+                "`{old}` keeps its name: another node is called `{name}`"
+            ));
+        }
+        self.history.edit(None, |s| {
+            s.doc_mut()
+                .timeline
+                .rename(node, &name)
+                .map_err(|e| e.to_string())?;
+            Ok(format!("Rename {old} to {name}"))
+        })
+    }
+
+    pub(super) fn duplicate(&mut self, node: usize) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if node >= scene.len() {
+            return Err(format!("there is no node {node}"));
+        }
+        let mut edit = TreeEdit::of(scene);
+        let mut names: Vec<String> = Vec::new();
+        let first = edit.nodes.len();
+        for i in scene.subtree(node) {
+            let n = &scene.nodes()[i];
+            let name = scene.unique_name(&n.name, &names);
+            names.push(name.clone());
+            // The copy of the top hangs where the original does; the rest
+            // hang off the copies of their parents.
+            let parent = if i == node {
+                n.parent
+            } else {
+                n.parent.map(|p| first + (p - node))
+            };
+            edit.nodes.push(EditNode {
+                name,
+                parent,
+                mesh: n.mesh,
+                source: Source::Old(i),
+            });
+        }
+        let top = names[0].clone();
+        let label = format!("Duplicate {}", self.node_name(node));
+        self.restructure(label, edit, |_, t| t, Some(top))
+    }
+
+    pub(super) fn reparent(
+        &mut self,
+        node: usize,
+        parent: Option<usize>,
+        keep_world: bool,
+    ) -> Result<(), String> {
+        let scene = self.doc().timeline.scene();
+        if node >= scene.len() || parent.is_some_and(|p| p >= scene.len()) {
+            return Err("there is no such node".into());
+        }
+        let name = self.node_name(node).to_string();
+        if let Some(p) = parent
+            && scene.subtree(node).contains(&p)
+        {
+            return Err(format!(
+                "`{name}` cannot move under `{}`, which is inside it",
+                self.node_name(p)
+            ));
+        }
+        if scene.nodes()[node].parent == parent {
+            return Ok(());
+        }
+        // Keeping the world pose at this frame: one correction for every
+        // keyframe, from the old parent's space into the new one's.
+        let correction = if keep_world {
+            let pose = self.pose();
+            let old = scene.nodes()[node]
+                .parent
+                .map_or(Mat4::IDENTITY, |p| pose.world(p));
+            let new = parent.map_or(Mat4::IDENTITY, |p| pose.world(p));
+            Some(new.inverse() * old)
+        } else {
+            None
+        };
+        let mut edit = TreeEdit::of(scene);
+        edit.nodes[node].parent = parent;
+        edit.move_last(node);
+        let label = format!(
+            "Reparent {name} under {}",
+            parent.map_or("the scene root", |p| self.node_name(p))
+        );
+        // The moved node is the one whose new parent is `parent` and whose
+        // name is `name`; find its new index from the built scene.
+        let new_index = edit.build().map_err(|e| e.to_string())?.0.index_of(&name);
+        let fix = |t: Transform| -> Transform {
+            match correction {
+                Some(c) => Transform::from_matrix(c * t.matrix()).unwrap_or(t),
+                None => t,
+            }
+        };
+        self.restructure(
+            label,
+            edit,
+            |n, t| if Some(n) == new_index { fix(t) } else { t },
+            Some(name),
+        )
+    }
+}
