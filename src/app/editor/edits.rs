@@ -15,10 +15,7 @@ impl Editor {
                     .overrides
                     .camera
                     .or_else(|| s.doc().timeline.camera_at(frame, mode));
-                s.doc_mut()
-                    .timeline
-                    .set_keyframe(frame, pose)
-                    .map_err(|e| e.to_string())?;
+                s.doc_mut().timeline.set_keyframe(frame, pose)?;
                 if let Some(c) = camera {
                     key_camera(s, frame, c, still)?;
                 }
@@ -30,18 +27,12 @@ impl Editor {
                 })
             }),
             Edit::RemoveKeyframe(f) => self.history.edit(None, |s| {
-                s.doc_mut()
-                    .timeline
-                    .remove_keyframe(f)
-                    .map_err(|e| e.to_string())?;
+                s.doc_mut().timeline.remove_keyframe(f)?;
                 Ok(format!("Remove Keyframe {f}"))
             }),
             Edit::MoveKeyframe { from, to } => {
                 let moved = self.history.edit(None, |s| {
-                    s.doc_mut()
-                        .timeline
-                        .move_keyframe(from, to)
-                        .map_err(|e| e.to_string())?;
+                    s.doc_mut().timeline.move_keyframe(from, to)?;
                     Ok(format!("Move Keyframe {from} to {to}"))
                 });
                 // The selection goes with the key; a refused move leaves it on
@@ -62,27 +53,25 @@ impl Editor {
                         Ok(format!("Shader of {name}: {}", shader.name()))
                     })
                 }
-                None => Err(format!("node {node} has no mesh")),
+                None => Err(EditError::NoMesh(node)),
             },
             Edit::SetParam { node, name, value } => match self.mesh(node) {
                 Some(mut mesh) => {
                     let label = format!("Change {name} of {}", self.node_name(node));
                     let key = MergeKey::Param(node, name.clone());
                     self.history.edit(Some(key), |s| {
-                        mesh.material
-                            .set(&name, &value)
-                            .map_err(|e| e.to_string())?;
+                        mesh.material.set(&name, &value)?;
                         s.doc_mut().timeline.set_mesh(node, Some(mesh));
                         Ok(label)
                     })
                 }
-                None => Err(format!("node {node} has no mesh")),
+                None => Err(EditError::NoMesh(node)),
             },
             Edit::SetTransform { node, transform } => self.set_transform(node, transform),
             Edit::AddNode { parent, shape } => self.add_node(parent, shape),
             Edit::DeleteNode(node) => self.delete_node(node),
             Edit::PlayClip(name) => self.history.edit(None, |s| {
-                s.doc_mut().play_clip(&name).map_err(|e| e.to_string())?;
+                s.doc_mut().play_clip(&name)?;
                 s.overrides.clear();
                 s.frame = s.frame.min(s.doc().timeline.length().saturating_sub(1));
                 Ok(format!("Play clip {name}"))
@@ -95,10 +84,7 @@ impl Editor {
                 keep_world,
             } => self.reparent(node, parent, keep_world),
             Edit::SetFps(fps) => self.history.edit(Some(MergeKey::Fps), |s| {
-                s.doc_mut()
-                    .timeline
-                    .set_fps(fps)
-                    .map_err(|e| e.to_string())?;
+                s.doc_mut().timeline.set_fps(fps)?;
                 Ok(format!("Set fps to {fps}"))
             }),
             Edit::SetRotationCurve(curve) => self.history.edit(None, |s| {
@@ -115,16 +101,13 @@ impl Editor {
                     s.frame = frame;
                     if auto_key {
                         let pose = keyed_pose(s, frame, mode);
-                        s.doc_mut()
-                            .timeline
-                            .set_keyframe(frame, pose)
-                            .map_err(|e| e.to_string())?;
+                        s.doc_mut().timeline.set_keyframe(frame, pose)?;
                         key_camera(s, frame, camera, still)?;
                         s.overrides.clear();
                     } else {
                         s.overrides.camera = Some(camera);
                     }
-                    Ok::<_, String>("Camera to view".to_string())
+                    Ok::<_, EditError>("Camera to view".to_string())
                 });
                 if r.is_ok() {
                     self.view.camera = ViewCamera::Stage;
@@ -135,7 +118,7 @@ impl Editor {
                 let camera: CameraSpec = self.document_camera(self.view.aspect).into();
                 self.history.edit(None, |s| {
                     if !s.doc().timeline.camera_keyed() {
-                        return Err("the camera is not animated".to_string());
+                        return Err(EditError::CameraNotAnimated);
                     }
                     s.doc_mut().timeline.unkey_camera();
                     s.doc_mut().camera = Some(camera);
@@ -148,10 +131,10 @@ impl Editor {
             Edit::SetLength(length) => {
                 let min = self.doc().timeline.min_length();
                 if length < min {
-                    Err(format!(
-                        "the animation has a keyframe at frame {}: it is at least {min} frames long",
-                        self.doc().timeline.last_frame()
-                    ))
+                    Err(EditError::TooShort {
+                        last: self.doc().timeline.last_frame(),
+                        min,
+                    })
                 } else {
                     self.history.edit(Some(MergeKey::Length), |s| {
                         s.doc_mut().timeline.set_length(length);
@@ -167,7 +150,7 @@ impl Editor {
                 self.prompts.message = None;
                 self.after_history();
             }
-            Err(e) => self.fail(e),
+            Err(e) => self.fail(e.to_string()),
         }
     }
 
@@ -175,12 +158,12 @@ impl Editor {
         &mut self,
         node: usize,
         transform: Transform,
-    ) -> Result<(), String> {
+    ) -> Result<(), EditError> {
         if node >= self.doc().timeline.scene().len() {
-            return Err(format!("there is no node {node}"));
+            return Err(EditError::NoNode(node));
         }
         if !transform.is_finite() {
-            return Err("a transform must be finite numbers".into());
+            return Err(EditError::NotFinite);
         }
         let (frame, mode, auto_key) = (
             self.playback.frame,
@@ -198,15 +181,12 @@ impl Editor {
             if auto_key {
                 let mut pose = keyed_pose(s, frame, mode);
                 pose[node] = transform;
-                s.doc_mut()
-                    .timeline
-                    .set_keyframe(frame, pose)
-                    .map_err(|e| e.to_string())?;
+                s.doc_mut().timeline.set_keyframe(frame, pose)?;
                 s.overrides.clear();
             } else {
                 s.overrides.set(node, transform);
             }
-            Ok::<_, String>(label)
+            Ok::<_, EditError>(label)
         })?;
         if auto_key {
             self.selection.key = Some(frame);
@@ -247,12 +227,10 @@ pub(super) fn key_camera(
     frame: u32,
     camera: CameraSpec,
     still: CameraSpec,
-) -> Result<(), String> {
+) -> Result<(), EditError> {
     let doc = s.doc_mut();
     let elsewhere = doc.camera.unwrap_or(still);
-    doc.timeline
-        .key_camera(frame, camera, elsewhere)
-        .map_err(|e| e.to_string())?;
+    doc.timeline.key_camera(frame, camera, elsewhere)?;
     doc.camera = None;
     Ok(())
 }

@@ -26,9 +26,11 @@ use crate::anim::{
 use crate::material::{Material, Shader, Shape};
 use crate::sink::{Target, frame_path};
 use crate::view::stage::{Camera, Orbit, Stage};
+pub use error::EditError;
 
 mod commands;
 mod edits;
+mod error;
 mod read;
 mod time;
 mod tree;

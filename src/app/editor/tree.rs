@@ -14,15 +14,14 @@ impl Editor {
         edit: TreeEdit,
         fix: impl Fn(usize, Transform) -> Transform,
         select: Option<String>,
-    ) -> Result<(), String> {
-        let (scene, sources) = edit.build().map_err(|e| e.to_string())?;
+    ) -> Result<(), EditError> {
+        let (scene, sources) = edit.build()?;
         let selected =
             select.or_else(|| self.selection.node.map(|n| self.node_name(n).to_string()));
         self.history.edit(None, |s| {
             s.doc_mut()
                 .timeline
-                .edit_hierarchy(&edit, |_, n, t| fix(n, t))
-                .map_err(|e| e.to_string())?;
+                .edit_hierarchy(&edit, |_, n, t| fix(n, t))?;
             let mut moved = Overrides::default();
             for (n, src) in sources.iter().enumerate() {
                 if let Source::Old(i) = src
@@ -32,7 +31,7 @@ impl Editor {
                 }
             }
             s.overrides = moved;
-            Ok::<_, String>(label)
+            Ok::<_, EditError>(label)
         })?;
         self.selection.node = selected.and_then(|name| scene.index_of(&name));
         Ok(())
@@ -42,10 +41,10 @@ impl Editor {
         &mut self,
         parent: Option<usize>,
         shape: Option<Shape>,
-    ) -> Result<(), String> {
+    ) -> Result<(), EditError> {
         let scene = self.doc().timeline.scene();
-        if parent.is_some_and(|p| p >= scene.len()) {
-            return Err("there is no such parent node".into());
+        if let Some(p) = parent.filter(|&p| p >= scene.len()) {
+            return Err(EditError::NoNode(p));
         }
         let name = scene.unique_name(shape.map_or("empty", Shape::name), &[]);
         let mut edit = TreeEdit::of(scene);
@@ -61,14 +60,14 @@ impl Editor {
         self.restructure(format!("Add {name}"), edit, |_, t| t, Some(name))
     }
 
-    pub(super) fn delete_node(&mut self, node: usize) -> Result<(), String> {
+    pub(super) fn delete_node(&mut self, node: usize) -> Result<(), EditError> {
         let scene = self.doc().timeline.scene();
         if node >= scene.len() {
-            return Err(format!("there is no node {node}"));
+            return Err(EditError::NoNode(node));
         }
         let gone = scene.subtree(node);
         if gone.len() == scene.len() {
-            return Err("the scene needs at least one node".into());
+            return Err(EditError::LastNode);
         }
         let name = self.node_name(node).to_string();
         let mut edit = TreeEdit::empty_of(scene);
@@ -98,9 +97,9 @@ impl Editor {
         result
     }
 
-    pub(super) fn rename(&mut self, node: usize, name: String) -> Result<(), String> {
+    pub(super) fn rename(&mut self, node: usize, name: String) -> Result<(), EditError> {
         if node >= self.doc().timeline.scene().len() {
-            return Err(format!("there is no node {node}"));
+            return Err(EditError::NoNode(node));
         }
         let name = name.trim().to_string();
         let old = self.node_name(node).to_string();
@@ -108,26 +107,21 @@ impl Editor {
             return Ok(());
         }
         if name.is_empty() {
-            return Err(format!("`{old}` keeps its name: a node needs a name"));
+            return Err(EditError::EmptyName(old));
         }
         if self.doc().timeline.scene().index_of(&name).is_some() {
-            return Err(format!(
-                "`{old}` keeps its name: another node is called `{name}`"
-            ));
+            return Err(EditError::NameTaken { old, name });
         }
         self.history.edit(None, |s| {
-            s.doc_mut()
-                .timeline
-                .rename(node, &name)
-                .map_err(|e| e.to_string())?;
+            s.doc_mut().timeline.rename(node, &name)?;
             Ok(format!("Rename {old} to {name}"))
         })
     }
 
-    pub(super) fn duplicate(&mut self, node: usize) -> Result<(), String> {
+    pub(super) fn duplicate(&mut self, node: usize) -> Result<(), EditError> {
         let scene = self.doc().timeline.scene();
         if node >= scene.len() {
-            return Err(format!("there is no node {node}"));
+            return Err(EditError::NoNode(node));
         }
         let mut edit = TreeEdit::of(scene);
         let mut names: Vec<String> = Vec::new();
@@ -160,19 +154,23 @@ impl Editor {
         node: usize,
         parent: Option<usize>,
         keep_world: bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), EditError> {
         let scene = self.doc().timeline.scene();
-        if node >= scene.len() || parent.is_some_and(|p| p >= scene.len()) {
-            return Err("there is no such node".into());
+        if let Some(n) = Some(node)
+            .into_iter()
+            .chain(parent)
+            .find(|&n| n >= scene.len())
+        {
+            return Err(EditError::NoNode(n));
         }
         let name = self.node_name(node).to_string();
         if let Some(p) = parent
             && scene.subtree(node).contains(&p)
         {
-            return Err(format!(
-                "`{name}` cannot move under `{}`, which is inside it",
-                self.node_name(p)
-            ));
+            return Err(EditError::IntoItself {
+                node: name,
+                parent: self.node_name(p).to_string(),
+            });
         }
         if scene.nodes()[node].parent == parent {
             return Ok(());
@@ -198,7 +196,7 @@ impl Editor {
         );
         // The moved node is the one whose new parent is `parent` and whose
         // name is `name`; find its new index from the built scene.
-        let new_index = edit.build().map_err(|e| e.to_string())?.0.index_of(&name);
+        let new_index = edit.build()?.0.index_of(&name);
         let fix = |t: Transform| -> Transform {
             match correction {
                 Some(c) => Transform::from_matrix(c * t.matrix()).unwrap_or(t),
