@@ -18,19 +18,22 @@ use crate::anim::{Document, Overrides};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Snapshot {
     doc: Document,
-    /// Unkeyed edits, made at `frame`.
+    /// Unkeyed edits, made at `edits_at`.
     pub overrides: Overrides,
-    pub frame: u32,
+    /// The frame the unkeyed edits were made at: undo and redo go back to it.
+    /// Only meaningful while there are some; the current frame itself is the
+    /// editor's (`Playback::frame`), not history.
+    pub edits_at: u32,
     /// Changes whenever the document does, so that "saved" can be a number.
     doc_id: u64,
 }
 
 impl Snapshot {
-    fn new(doc: Document, frame: u32) -> Snapshot {
+    fn new(doc: Document) -> Snapshot {
         Snapshot {
             doc,
             overrides: Overrides::default(),
-            frame,
+            edits_at: 0,
             doc_id: next_id(),
         }
     }
@@ -128,7 +131,7 @@ fn unique_bytes(a: &Snapshot, b: &Snapshot) -> usize {
 impl History {
     /// A history that starts at `doc`, which counts as saved.
     pub fn new(doc: Document) -> History {
-        let current = Snapshot::new(doc, 0);
+        let current = Snapshot::new(doc);
         History {
             saved: Some(current.doc_id),
             current,
@@ -152,12 +155,6 @@ impl History {
 
     pub fn doc(&self) -> &Document {
         &self.current.doc
-    }
-
-    /// Changes the current state without a step: for what is not an edit
-    /// (the frame the unkeyed edits belong to).
-    pub fn current_mut_untracked(&mut self) -> &mut Snapshot {
-        &mut self.current
     }
 
     /// The state before the open gesture, if it is one of `key`'s.

@@ -235,11 +235,9 @@ impl Editor {
         self.view.stage.camera = self.doc().camera.map(Camera::from);
         let current = self.history.current();
         if !current.overrides.is_empty() {
-            self.playback.frame = current.frame;
+            self.playback.frame = current.edits_at;
         }
         self.playback.frame = self.playback.frame.min(self.last_frame());
-        let frame = self.playback.frame;
-        self.history.current_mut_untracked().frame = frame;
         let len = self.doc().timeline.scene().len();
         self.selection.node = self.selection.node.filter(|&n| n < len);
         self.selection.hover = self.selection.hover.filter(|&n| n < len);

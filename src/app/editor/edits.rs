@@ -73,7 +73,6 @@ impl Editor {
             Edit::PlayClip(name) => self.history.edit(None, |s| {
                 s.doc_mut().play_clip(&name)?;
                 s.overrides.clear();
-                s.frame = s.frame.min(s.doc().timeline.length().saturating_sub(1));
                 Ok(format!("Play clip {name}"))
             }),
             Edit::RenameNode { node, name } => self.rename(node, name),
@@ -98,7 +97,7 @@ impl Editor {
                 let camera: CameraSpec = self.view_camera().into();
                 let auto_key = self.playback.auto_key;
                 let r = self.history.edit(None, |s| {
-                    s.frame = frame;
+                    s.edits_at = frame;
                     if auto_key {
                         let pose = keyed_pose(s, frame, mode);
                         s.doc_mut().timeline.set_keyframe(frame, pose)?;
@@ -177,7 +176,7 @@ impl Editor {
         };
         let label = format!("{} {}", verb(&start, &transform), self.node_name(node));
         self.history.edit(Some(key), |s| {
-            s.frame = frame;
+            s.edits_at = frame;
             if auto_key {
                 let mut pose = keyed_pose(s, frame, mode);
                 pose[node] = transform;

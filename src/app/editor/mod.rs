@@ -245,6 +245,8 @@ pub enum Pending {
 /// Time: the frame shown, how it moves, how it is interpolated.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Playback {
+    /// The current frame: its one owner (history keeps only the frame that
+    /// unkeyed edits were made at, to return there on undo).
     pub frame: u32,
     pub mode: Interpolation,
     pub playing: bool,

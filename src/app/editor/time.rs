@@ -66,7 +66,6 @@ impl Editor {
             self.history.seal();
         }
         self.playback.frame = frame;
-        self.history.current_mut_untracked().frame = frame;
     }
 
     pub(super) fn stop(&mut self) {
