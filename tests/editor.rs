@@ -1146,3 +1146,67 @@ fn the_motion_path_follows_the_sampled_world_position() {
         assert_eq!(edited[f], path[f], "frame {f} is not the edited one");
     }
 }
+
+/// Clicking a rig's link poses its joint: the leaf meshes under an empty node
+/// belong to it; anything else is itself.
+#[test]
+fn a_click_on_a_link_poses_its_joint() {
+    let e = editor();
+    let scene = e.doc().timeline.scene();
+    let joint = |n: &str| {
+        scene
+            .joint_of(node(&e, n))
+            .map(|j| scene.nodes()[j].name.clone())
+    };
+    assert_eq!(joint("upper_arm").as_deref(), Some("shoulder"));
+    assert_eq!(joint("forearm").as_deref(), Some("elbow"));
+    assert_eq!(joint("torch").as_deref(), Some("wrist"));
+    assert_eq!(joint("base").as_deref(), Some("robot"));
+    assert_eq!(joint("floor"), None, "a root");
+    assert_eq!(joint("elbow"), None, "an empty: the joint itself");
+    assert_eq!(joint("shoulder"), None);
+    assert_eq!(scene.joint_of(9999), None);
+    // a mesh with children is not a link
+    let mut e = editor();
+    let arm = node(&e, "upper_arm");
+    edit(
+        &mut e,
+        Edit::AddNode {
+            parent: Some(arm),
+            shape: Some(Shape::Cube),
+        },
+    );
+    let scene = e.doc().timeline.scene();
+    let arm = scene.index_of("upper_arm").unwrap();
+    assert_eq!(scene.joint_of(arm), None);
+    let cube = scene.index_of("cube").unwrap();
+    assert_eq!(scene.joint_of(cube), None, "under a mesh");
+}
+
+#[test]
+fn brackets_walk_up_and_down_the_tree() {
+    let mut e = editor();
+    let elbow = node(&e, "elbow");
+    e.apply(Command::SelectParent);
+    assert_eq!(
+        e.selection().node,
+        None,
+        "nothing selected: nothing to walk"
+    );
+    e.apply(Command::Select(Some(elbow)));
+    e.apply(Command::SelectChild);
+    assert_eq!(e.selection().node, Some(node(&e, "elbow_ball")));
+    e.apply(Command::SelectChild);
+    assert_eq!(
+        e.selection().node,
+        Some(node(&e, "elbow_ball")),
+        "a leaf stays"
+    );
+    e.apply(Command::SelectParent);
+    e.apply(Command::SelectParent);
+    assert_eq!(e.selection().node, Some(node(&e, "shoulder")));
+    let robot = node(&e, "robot");
+    e.apply(Command::Select(Some(robot)));
+    e.apply(Command::SelectParent);
+    assert_eq!(e.selection().node, Some(robot), "a root stays");
+}

@@ -15,8 +15,8 @@ fn pause(ms: u64) {
     std::thread::sleep(std::time::Duration::from_millis(ms));
 }
 
-/// Real input through the X server: a click on a mesh selects it, dragging
-/// its translate arrow moves it, Ctrl+Z puts it back, Ctrl+Q quits; the
+/// Real input through the X server: a click on a link of the arm selects its
+/// joint, Alt+click the link itself, dragging its translate arrow moves it, Ctrl+Z puts it back, Ctrl+Q quits; the
 /// validation layer reports nothing throughout.
 #[test]
 fn clicking_dragging_and_undoing_with_real_input() {
@@ -68,8 +68,12 @@ fn clicking_dragging_and_undoing_with_real_input() {
     xdotool(&["windowfocus", "--sync", &window]);
     let at = |p: Vec2| [format!("{}", p.x.round()), format!("{}", p.y.round())];
     let [x, y] = at(center);
+    // A click on a rig's link selects the joint that turns it; Alt+click the link.
     xdotool(&["mousemove", "--window", &window, &x, &y, "click", "1"]);
-    pause(400);
+    wait_for(&report, |r| r["selected"] == "shoulder");
+    xdotool(&["keydown", "alt", "click", "1", "keyup", "alt"]);
+    wait_for(&report, |r| r["selected"] == "upper_arm");
+    pause(200);
 
     // Its translate arrow along local x, grabbed 70% of the way out.
     let start = tl.keyframe(0).unwrap().transforms()[node];

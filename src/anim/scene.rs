@@ -251,6 +251,18 @@ impl Scene {
         node..self.subtree_end[node]
     }
 
+    /// The joint a click on `node`'s mesh poses: in a rig, links are leaf
+    /// meshes hanging off an empty node (the joint, e.g. `elbow` above
+    /// `forearm`), and rotating the link should turn it about the joint, not
+    /// spin it about its own centre. `None` for anything else (a mesh with
+    /// children, a root, a mesh under a mesh, an empty).
+    pub fn joint_of(&self, node: usize) -> Option<usize> {
+        let n = self.nodes.get(node)?;
+        let parent = n.parent?;
+        let leaf = self.subtree(node).len() == 1;
+        (n.mesh.is_some() && leaf && self.nodes[parent].mesh.is_none()).then_some(parent)
+    }
+
     /// Depth of a node; roots are 0.
     pub fn depth(&self, node: usize) -> usize {
         self.ancestors(node).count()

@@ -98,6 +98,22 @@ impl Editor {
             Command::Select(n) => {
                 self.selection.node = n.filter(|&i| i < self.doc().timeline.scene().len())
             }
+            Command::SelectParent => {
+                let scene = self.doc().timeline.scene();
+                if let Some(p) = self.selection.node.and_then(|n| scene.nodes()[n].parent) {
+                    self.selection.node = Some(p);
+                }
+            }
+            Command::SelectChild => {
+                let scene = self.doc().timeline.scene();
+                if let Some(c) = self
+                    .selection
+                    .node
+                    .and_then(|n| scene.children(Some(n)).next())
+                {
+                    self.selection.node = Some(c);
+                }
+            }
             Command::Hover(n) => {
                 self.selection.hover = n.filter(|&i| i < self.doc().timeline.scene().len())
             }

@@ -128,6 +128,9 @@ pub enum Command {
     /// The capture's output failed (from the window): stop, and say why.
     CaptureFailed(String),
     Select(Option<usize>),
+    /// Walk the tree from the selection: to its parent, to its first child.
+    SelectParent,
+    SelectChild,
     /// The node under the cursor, for highlighting.
     Hover(Option<usize>),
     Open(PathBuf),

@@ -127,7 +127,11 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
         "Left drag / right drag / wheel",
         "orbit / pan / zoom the view (leaves the camera view)",
     ),
-    ("Click", "select the mesh under the cursor"),
+    (
+        "Click / Alt+click",
+        "select the joint that moves the mesh under the cursor / the mesh itself",
+    ),
+    ("[ / ]", "select the parent / the first child"),
 ];
 
 pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> PanelOutput {
@@ -625,6 +629,12 @@ fn shortcuts(
                 Space::Local => Space::Parent,
                 Space::Parent => Space::Local,
             }));
+        }
+        if key(Key::OpenBracket) {
+            out.push(Command::SelectParent);
+        }
+        if key(Key::CloseBracket) {
+            out.push(Command::SelectChild);
         }
         if key(Key::P) {
             out.push(Command::ToggleMotionPath);

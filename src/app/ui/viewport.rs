@@ -135,17 +135,29 @@ pub fn viewport(
             {
                 hot = g.hit(&view, v2(c));
             }
+            // What a click there selects: a bone's dot, else the joint that
+            // moves the mesh under the cursor (Alt: the mesh itself).
+            let alt = ui.input(|i| i.modifiers.alt);
+            let scene = editor.doc().timeline.scene();
+            let under = |c: Pos2| {
+                joint_under(editor, &view, c).or_else(|| {
+                    pick(&pose, &view.ray(v2(c))).map(|h| {
+                        if alt {
+                            h.node
+                        } else {
+                            scene.joint_of(h.node).unwrap_or(h.node)
+                        }
+                    })
+                })
+            };
             if response.clicked_by(PointerButton::Primary)
                 && let Some(c) = response.interact_pointer_pos()
             {
-                let hit = joint_under(editor, &view, c)
-                    .or_else(|| pick(&pose, &view.ray(v2(c))).map(|h| h.node));
-                out.push(Command::Select(hit));
+                out.push(Command::Select(under(c)));
             }
-            // Hover: the mesh under the cursor, unless a handle is.
+            // Hover: what a click would select, unless a handle is under the cursor.
             let hover = match cursor {
-                Some(c) if response.hovered() && hot.is_none() => joint_under(editor, &view, c)
-                    .or_else(|| pick(&pose, &view.ray(v2(c))).map(|h| h.node)),
+                Some(c) if response.hovered() && hot.is_none() => under(c),
                 _ => None,
             };
             if hover != editor.selection().hover {
