@@ -445,10 +445,11 @@ fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
         e.doc().timeline.scene().nodes()[s].parent,
         Some(node(&e, "wrist"))
     );
+    let placed = e.doc().timeline.keyframe(0).unwrap().transforms()[s];
     for &f in e.doc().timeline.frames() {
         assert_eq!(
             e.doc().timeline.keyframe(f).unwrap().transforms()[s],
-            Transform::default(),
+            placed,
             "same transform in every keyframe"
         );
     }
@@ -1209,4 +1210,64 @@ fn brackets_walk_up_and_down_the_tree() {
     e.apply(Command::Select(Some(robot)));
     e.apply(Command::SelectParent);
     assert_eq!(e.selection().node, Some(robot), "a root stays");
+}
+
+/// A node added lands where the user looks, at a size the view shows, not at
+/// the origin inside the model; under a moved parent too.
+#[test]
+fn an_added_node_lands_in_front_of_the_view() {
+    for parent in [None, Some("wrist")] {
+        let mut e = editor();
+        e.apply(Command::JumpTo(40));
+        let cam = e.view_camera();
+        let parent = parent.map(|p| node(&e, p));
+        edit(
+            &mut e,
+            Edit::AddNode {
+                parent,
+                shape: Some(Shape::Cube),
+            },
+        );
+        let cube = node(&e, "cube");
+        let world = e.pose().world(cube);
+        let (scale, _, at) = world.to_scale_rotation_translation();
+        let want = cam.eye.lerp(cam.target, 0.5);
+        assert!(at.distance(want) < 1e-3, "{parent:?}: at {at}, want {want}");
+        // an eighth of the view's height: 2 * scale of 2 * d * tan(fov / 2)
+        let d = want.distance(cam.eye);
+        let height = 2.0 * d * (cam.fov_y_deg.to_radians() / 2.0).tan();
+        for s in scale.to_array() {
+            assert!(
+                (2.0 * s / height - 0.125).abs() < 1e-3,
+                "{parent:?}: {scale}"
+            );
+        }
+        assert!(at.distance(Vec3::ZERO) > 0.5, "not at the origin");
+    }
+}
+
+#[test]
+fn file_new_starts_from_one_cube_and_asks_before_losing_work() {
+    let mut e = editor();
+    e.apply(Command::New);
+    assert_eq!(e.doc(), &Document::new_scene());
+    assert_eq!(e.path(), None);
+    assert_eq!(e.name(), "untitled", "not the embedded demo any more");
+    assert!(!e.has_unsaved_work());
+    let scene = e.doc().timeline.scene();
+    assert_eq!(scene.len(), 1);
+    assert_eq!(scene.nodes()[0].mesh.unwrap().shape, Shape::Cube.into());
+    assert_eq!(e.doc().timeline.frames(), &[0]);
+    assert_eq!(e.doc().timeline.length(), 150);
+    // with unsaved work it asks first
+    let mut e = editor();
+    edit(&mut e, Edit::SetFps(12.0));
+    e.apply(Command::New);
+    assert_eq!(e.prompts().pending, Some(Pending::New));
+    assert_eq!(e.doc().timeline.fps(), 12.0);
+    e.apply(Command::Answer(Answer::Cancel));
+    assert_eq!(e.doc().timeline.fps(), 12.0);
+    e.apply(Command::New);
+    e.apply(Command::Answer(Answer::Discard));
+    assert_eq!(e.doc(), &Document::new_scene());
 }

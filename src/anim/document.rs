@@ -2,9 +2,10 @@
 //! through undoable edits. Formats (`file.rs` for our JSON, later glTF) read
 //! and write it; nothing here knows about files.
 
-use super::scene::Transform;
+use super::scene::{Mesh, Scene, Transform};
 use super::stage_spec::{CameraSpec, LightSpec, SkySpec};
-use super::timeline::{Timeline, TimelineError};
+use super::timeline::{DEFAULT_FPS, Timeline, TimelineError};
+use crate::material::{Material, Shader, Shape};
 
 /// The hierarchy with its meshes, the keyframes, and the stage settings.
 #[derive(Clone, Debug, PartialEq)]
@@ -83,6 +84,30 @@ impl Clip {
 }
 
 impl Document {
+    /// What File > New starts from: one cube at the origin, keyed at frame 0,
+    /// five seconds at the default frame rate; camera, light and sky framed
+    /// to the scene as for any file that sets none.
+    pub fn new_scene() -> Document {
+        let mut scene = Scene::new();
+        let mesh = Mesh {
+            shape: Shape::Cube.into(),
+            material: Material::new(Shader::Lambert),
+        };
+        scene
+            .add("cube", None, Some(mesh))
+            .expect("one named node is a valid scene");
+        let mut timeline = Timeline::new(scene, vec![Transform::default()])
+            .expect("frame 0 of one node is a valid timeline");
+        timeline.set_length(5 * DEFAULT_FPS as u32);
+        Document {
+            timeline,
+            camera: None,
+            light: None,
+            sky: None,
+            clips: Clips::default(),
+        }
+    }
+
     /// The clips' names, in order (none for a document of one animation).
     pub fn clip_names(&self) -> Vec<String> {
         self.clips.all.iter().map(|c| c.name.clone()).collect()

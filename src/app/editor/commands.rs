@@ -117,6 +117,13 @@ impl Editor {
             Command::Hover(n) => {
                 self.selection.hover = n.filter(|&i| i < self.doc().timeline.scene().len())
             }
+            Command::New => {
+                if self.has_unsaved_work() {
+                    self.prompts.pending = Some(Pending::New);
+                } else {
+                    self.continue_with(Pending::New);
+                }
+            }
             Command::Open(path) => {
                 if self.has_unsaved_work() {
                     self.prompts.pending = Some(Pending::Open(path));
@@ -305,7 +312,40 @@ impl Editor {
         match pending {
             Pending::Quit => self.prompts.quit = true,
             Pending::Open(p) => self.open(&p),
+            Pending::New => {
+                let was_armed = self.replace(Document::new_scene(), None);
+                self.unnamed = "untitled";
+                self.say(if was_armed {
+                    "new document (Capture to file is off again)"
+                } else {
+                    "new document"
+                });
+            }
         }
+    }
+
+    /// Puts `doc` in place of the document, keeping the session's settings
+    /// (interpolation, looping, auto-key, tool, axes, capture target).
+    /// Capture is disarmed: the next Play must not write the new scene over
+    /// the old one's frames. Returns whether it was armed.
+    fn replace(&mut self, doc: Document, path: Option<PathBuf>) -> bool {
+        let aspect = self.view.aspect;
+        let (mode, looping, auto_key) = (
+            self.playback.mode,
+            self.playback.looping,
+            self.playback.auto_key,
+        );
+        let (tool, space) = (self.view.tool, self.view.space);
+        let target = self.capture.target.clone();
+        let was_armed = self.capture.enabled;
+        *self = Editor::new(doc, path, aspect);
+        self.playback.mode = mode;
+        self.playback.looping = looping;
+        self.playback.auto_key = auto_key;
+        self.view.tool = tool;
+        self.view.space = space;
+        self.capture.target = target;
+        was_armed
     }
 
     /// Replaces the document, or keeps everything as it was and says why not.
@@ -318,24 +358,7 @@ impl Editor {
                     open::Kind::Keyframes => path.to_path_buf(),
                     open::Kind::Imported => open::keyframe_path(path),
                 };
-                let aspect = self.view.aspect;
-                let (mode, looping, auto_key) = (
-                    self.playback.mode,
-                    self.playback.looping,
-                    self.playback.auto_key,
-                );
-                let (tool, space) = (self.view.tool, self.view.space);
-                let target = self.capture.target.clone();
-                let was_armed = self.capture.enabled;
-                *self = Editor::new(doc, Some(save_path.clone()), aspect);
-                self.playback.mode = mode;
-                self.playback.looping = looping;
-                self.playback.auto_key = auto_key;
-                self.view.tool = tool;
-                self.view.space = space;
-                // Capture is disarmed: the next Play must not write the new
-                // scene over the old one's frames.
-                self.capture.target = target;
+                let was_armed = self.replace(doc, Some(save_path.clone()));
                 let mut said = match opened.kind {
                     open::Kind::Keyframes => format!("opened {}", path.display()),
                     open::Kind::Imported => format!(

@@ -62,7 +62,8 @@ pub enum Edit {
         transform: Transform,
     },
     /// A new node (a shape with the default shader, or an empty group) as the
-    /// last child of `parent`, with the identity transform in every keyframe.
+    /// last child of `parent`, in front of the view at a size that fits it
+    /// (the same transform in every keyframe).
     AddNode {
         parent: Option<usize>,
         shape: Option<Shape>,
@@ -133,6 +134,8 @@ pub enum Command {
     SelectChild,
     /// The node under the cursor, for highlighting.
     Hover(Option<usize>),
+    /// File > New: a scene of one cube; asks first when there is unsaved work.
+    New,
     Open(PathBuf),
     Save,
     SaveAs(PathBuf),
@@ -243,6 +246,7 @@ pub struct Message {
 pub enum Pending {
     Quit,
     Open(PathBuf),
+    New,
 }
 
 /// Time: the frame shown, how it moves, how it is interpolated.
@@ -320,6 +324,9 @@ pub struct Editor {
     history: History,
     /// Where the document was loaded from or last saved to.
     path: Option<PathBuf>,
+    /// What the document is called while it has no path: the embedded
+    /// demo, or a File > New document.
+    unnamed: &'static str,
     playback: Playback,
     capture: Capture,
     selection: Selection,
@@ -356,6 +363,7 @@ impl Editor {
             },
             history: History::new(doc),
             path,
+            unnamed: "embedded demo",
             playback: Playback {
                 frame: 0,
                 mode: Interpolation::Linear,

@@ -18,6 +18,17 @@ impl Editor {
         &self.history
     }
 
+    /// What the title shows: the file's name, or what the document is
+    /// while it has none ("embedded demo", "untitled").
+    pub fn name(&self) -> String {
+        self.path
+            .as_deref()
+            .and_then(|p| p.file_name())
+            .map_or(self.unnamed.to_string(), |n| {
+                n.to_string_lossy().into_owned()
+            })
+    }
+
     pub fn path(&self) -> Option<&Path> {
         self.path.as_deref()
     }

@@ -47,6 +47,8 @@ impl Editor {
             return Err(EditError::NoNode(p));
         }
         let name = scene.unique_name(shape.map_or("empty", Shape::name), &[]);
+        let placed = self.placement(parent);
+        let scene = self.doc().timeline.scene();
         let mut edit = TreeEdit::of(scene);
         edit.nodes.push(EditNode {
             name: name.clone(),
@@ -55,9 +57,33 @@ impl Editor {
                 shape: shape.into(),
                 material: Material::new(Shader::Lambert),
             }),
-            source: Source::New(Transform::default()),
+            source: Source::New(placed),
         });
         self.restructure(format!("Add {name}"), edit, |_, t| t, Some(name))
+    }
+
+    /// Where a new node goes: halfway between the eye and what the view
+    /// looks at (in front of the model, not inside it at the origin), upright
+    /// in the world, its unit shape an eighth of the view's height there;
+    /// as a local transform under `parent` at this frame.
+    pub(super) fn placement(&self, parent: Option<usize>) -> Transform {
+        let cam = self.view_camera();
+        let at = cam.eye.lerp(cam.target, 0.5);
+        let distance = at.distance(cam.eye);
+        let half_height = distance * (cam.fov_y_deg.to_radians() * 0.5).tan();
+        // The shapes span [-1, 1]: a scale s is 2s tall, 1/8 of 2 half_height.
+        let size = half_height / 8.0;
+        let world = Mat4::from_scale_rotation_translation(
+            glam::Vec3::splat(size),
+            glam::Quat::IDENTITY,
+            at,
+        );
+        let parent_world = parent.map_or(Mat4::IDENTITY, |p| self.pose().world(p));
+        let local = parent_world.inverse() * world;
+        match Transform::from_matrix(local) {
+            Some(t) if size > 1e-6 && t.is_finite() => t,
+            _ => Transform::default(),
+        }
     }
 
     pub(super) fn delete_node(&mut self, node: usize) -> Result<(), EditError> {

@@ -119,7 +119,10 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
         "camera to view (K keys it: an animated camera)",
     ),
     ("P / O", "motion path / onion skin"),
-    ("Ctrl+O / Ctrl+S / Ctrl+Shift+S", "open / save / save as"),
+    (
+        "Ctrl+N / Ctrl+O / Ctrl+S / Ctrl+Shift+S",
+        "new / open / save / save as",
+    ),
     ("Ctrl+Q", "quit"),
     ("H or F1", "this help"),
     ("Esc", "dismiss the message, or deselect"),
@@ -216,6 +219,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
             ui.label(match pending {
                 Pending::Quit => format!("Save {what} before quitting?"),
                 Pending::Open(p) => format!("Save {what} before opening {}?", p.display()),
+                Pending::New => format!("Save {what} before starting a new document?"),
             });
             if editor.has_unkeyed() {
                 ui.label(format!(
@@ -295,6 +299,9 @@ fn menus(
     out: &mut Vec<Command>,
 ) {
     ui.menu_button("File", |ui| {
+        if ui.button("New  (Ctrl+N)").clicked() {
+            out.push(Command::New);
+        }
         if ui.button("Open…  (Ctrl+O)").clicked() {
             *open_dialog = Some(Purpose::Open);
         }
@@ -458,14 +465,9 @@ fn menus(
             out.push(Command::ToggleHelp);
         }
     });
-    let name = editor
-        .path()
-        .and_then(|p| p.file_name())
-        .map_or("embedded demo".to_string(), |n| {
-            n.to_string_lossy().into_owned()
-        });
     ui.label(format!(
-        "{name}{}",
+        "{}{}",
+        editor.name(),
         if editor.has_unsaved_work() {
             " (unsaved)"
         } else {
@@ -571,6 +573,9 @@ fn shortcuts(
         }
         if i.consume_key(ctrl, Key::S) {
             out.push(Command::Save);
+        }
+        if i.consume_key(ctrl, Key::N) {
+            out.push(Command::New);
         }
         if i.consume_key(ctrl, Key::O) {
             *open_dialog = Some(Purpose::Open);
