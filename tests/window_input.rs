@@ -283,3 +283,44 @@ fn shaders_edited_while_running_are_swapped_in() {
     );
     assert!(err.contains("reloaded fire.frag in"), "{err}");
 }
+
+/// Esc with a menu open closes the menu and nothing else (the selection
+/// stays); with no menu open it deselects.
+#[test]
+fn escape_closes_an_open_menu_before_it_deselects() {
+    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = support::scratch("window_input", "escape");
+    let report = dir.join("report.json");
+    let _ = std::fs::remove_file(&report);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+        .args([
+            "play",
+            "--validate",
+            "--size",
+            "1000x640",
+            "--select",
+            "elbow",
+        ])
+        .arg("--report")
+        .arg(&report)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
+    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
+    let window = window.lines().next().unwrap().to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    // The File menu, top left of the menu bar.
+    xdotool(&["mousemove", "--window", &window, "20", "11", "click", "1"]);
+    pause(600);
+    xdotool(&["key", "Escape"]);
+    pause(600);
+    let r = wait_for(&report, |r| r["selected"] == "elbow");
+    assert_eq!(r["selected"], "elbow", "Esc closed the menu only: {r}");
+    // The menu is closed: the next Esc is the view's, and deselects.
+    xdotool(&["key", "Escape"]);
+    let r = wait_for(&report, |r| r["selected"].is_null());
+    assert!(r["selected"].is_null(), "{r}");
+    quit_cleanly(&mut child);
+}

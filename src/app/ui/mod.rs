@@ -557,6 +557,7 @@ fn shortcuts(
         return; // typing in a field, or a dialog is up
     }
     let dragging = st.view.dragging();
+    let menu_open = egui::Popup::is_any_open(ctx);
     ctx.input_mut(|i| {
         let shift = Modifiers::SHIFT;
         let ctrl = Modifiers::COMMAND;
@@ -650,8 +651,10 @@ fn shortcuts(
         if key(Key::B) {
             out.push(Command::ToggleBones);
         }
-        // Esc while dragging cancels the drag (the viewport sees it).
-        if !dragging && key(Key::Escape) {
+        // Esc with a menu open is the menu's (it closes, nothing else
+        // happens: not consumed here); while dragging it cancels the drag
+        // (the viewport sees it).
+        if !menu_open && !dragging && key(Key::Escape) {
             if editor.prompts().message.is_some() {
                 out.push(Command::DismissMessage);
             } else {
