@@ -324,3 +324,57 @@ fn escape_closes_an_open_menu_before_it_deselects() {
     assert!(r["selected"].is_null(), "{r}");
     quit_cleanly(&mut child);
 }
+
+/// Ctrl+Q with unsaved changes and no file yet, then Save: the question
+/// gives way to the Save As dialog, which takes the click and the typed
+/// name, and the window quits after saving there. (Positions are those of
+/// the question and the dialog at 1000x640, both centred by egui.)
+#[test]
+fn quitting_unsaved_and_saving_writes_the_typed_name() {
+    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = support::scratch("window_input", "save_on_quit");
+    let report = dir.join("report.json");
+    let _ = std::fs::remove_file(&report);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+        .args(["play", "--validate", "--size", "1000x640", "--report"])
+        .arg(&report)
+        .current_dir(&dir)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
+    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
+    let window = window.lines().next().unwrap().to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    // A keyframe at frame 1: unsaved changes in the embedded demo.
+    xdotool(&["key", "Right", "k"]);
+    wait_for(&report, |r| r["dirty"] == true);
+    xdotool(&["key", "--clearmodifiers", "ctrl+q"]);
+    pause(800);
+    // The question's Save button, then the dialog's file name field.
+    xdotool(&["mousemove", "--window", &window, "418", "341", "click", "1"]);
+    pause(1000);
+    xdotool(&["mousemove", "--window", &window, "364", "393", "click", "1"]);
+    pause(500);
+    xdotool(&["key", "--clearmodifiers", "ctrl+a"]);
+    xdotool(&["type", "typed"]);
+    pause(300);
+    xdotool(&["key", "Return"]);
+    let mut waited = 0;
+    while child.try_wait().unwrap().is_none() {
+        waited += 1;
+        if waited > 300 {
+            let _ = child.kill();
+            panic!("the window did not quit after saving");
+        }
+        pause(100);
+    }
+    let saved = dir.join("typed.json");
+    let doc = inbetween::anim::file::load(&saved).unwrap_or_else(|e| panic!("{e}"));
+    assert!(doc.timeline.keyframe(1).is_some(), "the change was saved");
+    assert!(
+        !dir.join("Untitled.json").exists(),
+        "not under the default name"
+    );
+}
