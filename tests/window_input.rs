@@ -378,3 +378,34 @@ fn quitting_unsaved_and_saving_writes_the_typed_name() {
         "not under the default name"
     );
 }
+
+/// At small window sizes the timeline's controls wrap instead of running
+/// past the window's edge (which widened the keyframe strip too, cutting it
+/// off after frame ~130 at 1024x600).
+#[test]
+fn the_timeline_fits_small_windows() {
+    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    for size in ["1024x600", "800x600"] {
+        let dir = support::scratch("window_input", &format!("fits_{size}"));
+        let report = dir.join("report.json");
+        let _ = std::fs::remove_file(&report);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+            .args(["play", "--validate", "--size", size, "--report"])
+            .arg(&report)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let r = wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
+        let right = r["timeline"][2].as_f64().unwrap();
+        let width = r["window_points"][0].as_f64().unwrap();
+        assert!(
+            right <= width,
+            "{size}: the timeline reaches {right} of {width}: {r}"
+        );
+        let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
+        let window = window.lines().next().unwrap().to_string();
+        xdotool(&["windowfocus", "--sync", &window]);
+        quit_cleanly(&mut child);
+    }
+}

@@ -100,6 +100,8 @@ struct App {
     textures: egui::TexturesDelta,
     /// The 3D view's rectangle in points, for --report.
     viewport: Option<[f32; 4]>,
+    /// The timeline panel's content: min x, min y, max x, max y, in points.
+    timeline: Option<[f32; 4]>,
     watch: Option<ShaderWatch>,
     last_report: Option<String>,
     /// Chooses each frame's fidelity (View > Quality).
@@ -144,6 +146,7 @@ pub fn run(
         next_resize: 0,
         textures: egui::TexturesDelta::default(),
         viewport: None,
+        timeline: None,
         watch: None,
         last_report: None,
         governor: Governor::new(),
@@ -314,6 +317,10 @@ impl App {
         // Kept until a frame uploads them (also when this one quits instead).
         self.textures.append(full.textures_delta);
         let scene_rect = output.as_ref().map(|o| o.scene_rect);
+        self.timeline = output.as_ref().map(|o| {
+            let r = o.timeline_rect;
+            [r.min.x, r.min.y, r.max.x, r.max.y]
+        });
         for c in output.map(|o| o.commands).unwrap_or_default() {
             self.editor.apply(c);
         }
@@ -532,6 +539,11 @@ impl App {
         let selected = e.selection().node;
         let report = serde_json::json!({
             "viewport": self.viewport,
+            "timeline": self.timeline,
+            "window_points": self.window.as_ref().map(|w| {
+                let size = w.inner_size().to_logical::<f32>(w.scale_factor());
+                [size.width, size.height]
+            }),
             "pixels_per_point": self.window.as_ref().map(|w| w.scale_factor()),
             "camera": { "eye": camera.eye.to_array(), "target": camera.target.to_array(),
                         "fov_deg": camera.fov_y_deg },

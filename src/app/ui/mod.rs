@@ -94,6 +94,9 @@ pub struct PanelOutput {
     pub commands: Vec<Command>,
     /// Where the 3D view is, in points (the rest is panel).
     pub scene_rect: Rect,
+    /// What the timeline's controls and keyframe strip take, in points: within
+    /// the window at any size (the report shows it to the window tests).
+    pub timeline_rect: Rect,
 }
 
 pub const SHORTCUTS: &[(&str, &str)] = &[
@@ -155,11 +158,13 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         .exact_size(24.0)
         .frame(egui::Frame::side_top_panel(&ctx.global_style()).fill(Color32::from_gray(22)))
         .show(root, |ui| status(ui, editor, &st.drawn));
-    egui::Panel::bottom("timeline")
+    let timeline_rect = egui::Panel::bottom("timeline")
         .resizable(false)
         .show(root, |ui| {
-            timeline::timeline(ui, editor, &mut st.strip, &mut open_dialog, &mut out)
-        });
+            timeline::timeline(ui, editor, &mut st.strip, &mut open_dialog, &mut out);
+            ui.min_rect()
+        })
+        .inner;
     egui::Panel::right("scene")
         .resizable(true)
         .default_size(340.0)
@@ -289,6 +294,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
     PanelOutput {
         commands: out,
         scene_rect: central.inner,
+        timeline_rect,
     }
 }
 

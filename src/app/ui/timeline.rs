@@ -115,6 +115,7 @@ pub fn timeline(
             out.push(Command::SetAutoKey(auto));
         }
         ui.separator();
+        room_for(ui, 330.0); // the checkbox, the format's box, Folder…
         let mut capture = editor.capture().enabled;
         let target = &editor.capture().target;
         if ui
@@ -139,6 +140,7 @@ pub fn timeline(
         let clips = editor.doc().clip_names();
         if !clips.is_empty() {
             ui.separator();
+            room_for(ui, 200.0);
             let playing = editor.doc().active_clip().unwrap_or_default().to_string();
             egui::ComboBox::from_label("clip")
                 .selected_text(&playing)
@@ -154,6 +156,7 @@ pub fn timeline(
                 .on_hover_text("The file's animations of this scene: a walk, an idle, ...");
         }
         ui.separator();
+        room_for(ui, 90.0);
         ui.label("fps");
         let mut f = fps;
         if ui
@@ -162,6 +165,7 @@ pub fn timeline(
         {
             out.push(Command::Edit(Edit::SetFps(f)));
         }
+        room_for(ui, 110.0); // the label with its field, never apart
         ui.label("length");
         let mut length = editor.doc().timeline.length();
         let min = editor.doc().timeline.min_length();
@@ -177,6 +181,18 @@ pub fn timeline(
         }
     });
     keyframe_strip(ui, editor, strip, out);
+}
+
+/// Starts a new row of the wrapped controls unless `width` points fit on
+/// this one. The wrapping layout breaks before a single widget, but not
+/// before a block egui lays out on its own (a combo box, which would run
+/// past the window's edge and widen the panel and the strip under it), nor
+/// does it keep a label with its field.
+fn room_for(ui: &mut egui::Ui, width: f32) {
+    // (In a wrapping row, available_width() is the whole row's.)
+    if ui.max_rect().right() - ui.cursor().min.x < width {
+        ui.end_row();
+    }
 }
 
 const PAD: f32 = 10.0;
