@@ -423,7 +423,7 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
     e.apply(Command::Select(Some(node(&e, "robot"))));
     assert!(e.selected_material().is_none());
     e.apply(Command::Select(Some(9999)));
-    assert_eq!(e.selection().node, None);
+    assert_eq!(e.selected(), None);
 }
 
 #[test]
@@ -440,7 +440,7 @@ fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
         },
     );
     let s = node(&e, "sphere");
-    assert_eq!(e.selection().node, Some(s), "the new node is selected");
+    assert_eq!(e.selected(), Some(s), "the new node is selected");
     assert_eq!(
         e.doc().timeline.scene().nodes()[s].parent,
         Some(node(&e, "wrist"))
@@ -498,7 +498,7 @@ fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
     edit(&mut e, Edit::DuplicateNode(elbow));
     assert_eq!(names(&e).len(), count + size);
     let copy = node(&e, "elbow.001");
-    assert_eq!(e.selection().node, Some(copy));
+    assert_eq!(e.selected(), Some(copy));
     assert!(names(&e).contains(&"torch.001".to_string()));
     let elbow = node(&e, "elbow");
     for &f in e.doc().timeline.frames() {
@@ -509,7 +509,7 @@ fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
     edit(&mut e, Edit::DeleteNode(copy));
     assert_eq!(names(&e).len(), count);
     assert!(!names(&e).contains(&"torch.001".to_string()));
-    assert_eq!(e.selection().node, None);
+    assert_eq!(e.selected(), None);
     assert_eq!(e.doc().timeline.frames().len(), frames);
     // undo everything: the demo as it was
     while e.history().undo_label().is_some() {
@@ -1189,27 +1189,19 @@ fn brackets_walk_up_and_down_the_tree() {
     let mut e = editor();
     let elbow = node(&e, "elbow");
     e.apply(Command::SelectParent);
-    assert_eq!(
-        e.selection().node,
-        None,
-        "nothing selected: nothing to walk"
-    );
+    assert_eq!(e.selected(), None, "nothing selected: nothing to walk");
     e.apply(Command::Select(Some(elbow)));
     e.apply(Command::SelectChild);
-    assert_eq!(e.selection().node, Some(node(&e, "elbow_ball")));
+    assert_eq!(e.selected(), Some(node(&e, "elbow_ball")));
     e.apply(Command::SelectChild);
-    assert_eq!(
-        e.selection().node,
-        Some(node(&e, "elbow_ball")),
-        "a leaf stays"
-    );
+    assert_eq!(e.selected(), Some(node(&e, "elbow_ball")), "a leaf stays");
     e.apply(Command::SelectParent);
     e.apply(Command::SelectParent);
-    assert_eq!(e.selection().node, Some(node(&e, "shoulder")));
+    assert_eq!(e.selected(), Some(node(&e, "shoulder")));
     let robot = node(&e, "robot");
     e.apply(Command::Select(Some(robot)));
     e.apply(Command::SelectParent);
-    assert_eq!(e.selection().node, Some(robot), "a root stays");
+    assert_eq!(e.selected(), Some(robot), "a root stays");
 }
 
 /// A node added lands where the user looks, at a size the view shows, not at
@@ -1270,4 +1262,52 @@ fn file_new_starts_from_one_cube_and_asks_before_losing_work() {
     e.apply(Command::New);
     e.apply(Command::Answer(Answer::Discard));
     assert_eq!(e.doc(), &Document::new_scene());
+}
+
+/// The selection is a node's identity: it follows the node when an edit
+/// moves it to another index, and goes when the node does.
+#[test]
+fn the_selection_follows_its_node_through_tree_edits() {
+    let mut e = editor();
+    let torch = node(&e, "torch");
+    e.apply(Command::Select(Some(torch)));
+    e.apply(Command::Hover(Some(torch)));
+    let id = e.doc().timeline.scene().id(torch);
+    // Deleting a node before it moves the torch to a lower index.
+    let floor = node(&e, "floor");
+    edit(&mut e, Edit::DeleteNode(floor));
+    assert_eq!(e.selected(), Some(node(&e, "torch")));
+    assert_eq!(e.hovered(), Some(node(&e, "torch")));
+    assert_ne!(e.selected(), Some(torch), "its index changed");
+    // Renaming and reparenting keep the identity.
+    let torch_now = node(&e, "torch");
+    edit(
+        &mut e,
+        Edit::RenameNode {
+            node: torch_now,
+            name: "lamp".into(),
+        },
+    );
+    let lamp = node(&e, "lamp");
+    edit(
+        &mut e,
+        Edit::Reparent {
+            node: lamp,
+            parent: None,
+            keep_world: true,
+        },
+    );
+    let lamp = node(&e, "lamp");
+    assert_eq!(e.selected(), Some(lamp));
+    assert_eq!(e.doc().timeline.scene().id(lamp), id);
+    // Undo brings the old tree back, the selection with it.
+    e.apply(Command::Undo);
+    e.apply(Command::Undo);
+    e.apply(Command::Undo);
+    assert_eq!(e.selected(), Some(torch));
+    // Deleting it (its parent) deselects.
+    let wrist = node(&e, "wrist");
+    edit(&mut e, Edit::DeleteNode(wrist));
+    assert_eq!(e.selected(), None);
+    assert_eq!(e.hovered(), None);
 }

@@ -206,6 +206,7 @@ fn a_hierarchy_edit_that_makes_a_transform_not_finite_is_refused() {
         parent: Some(0),
         mesh: None,
         source: Source::New(at(7.0)),
+        id: None,
     });
     tl.edit_hierarchy(&edit, |_, _, t| t).unwrap();
     let names: Vec<&str> = tl.scene().nodes().iter().map(|n| n.name.as_str()).collect();
@@ -256,6 +257,7 @@ fn a_pose_follows_changes_of_the_scene() {
         parent: None,
         mesh: cube(),
         source: Source::New(at(5.0)),
+        id: None,
     });
     tl.edit_hierarchy(&edit, |_, _, t| t).unwrap();
     pose.update(&tl, 0, Interpolation::Linear);

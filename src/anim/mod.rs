@@ -21,6 +21,6 @@ pub use curve::{Interpolation, RotationCurve, Tangents};
 pub use document::{Clip, ClipError, Clips, Document};
 pub use overrides::Overrides;
 pub use pose::Pose;
-pub use scene::{EditNode, Mesh, Node, Scene, SceneError, Source, Transform, TreeEdit};
+pub use scene::{EditNode, Mesh, Node, NodeId, Scene, SceneError, Source, Transform, TreeEdit};
 pub use stage_spec::{CameraSpec, LightSpec, SkySpec};
 pub use timeline::{Keyframe, Sample, Timeline, TimelineError};

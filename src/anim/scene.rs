@@ -18,6 +18,22 @@ pub struct Mesh {
     pub material: Material,
 }
 
+/// A node's identity for the length of a session: kept through renames,
+/// reparenting and every tree edit that keeps the node, never reused (unique
+/// across all scenes of a process). Selections, undo steps and overlays hold
+/// it, so they need not re-find a node by name after the tree changes.
+/// Not written to files: a loaded node gets a new one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(u64);
+
+impl NodeId {
+    /// An identity no node has had (for a node about to be added).
+    pub fn fresh() -> NodeId {
+        static NEXT: AtomicU64 = AtomicU64::new(1);
+        NodeId(NEXT.fetch_add(1, Ordering::Relaxed))
+    }
+}
+
 /// One node of the tree. Nodes are stored depth-first, so a parent always
 /// comes before its children and a node's subtree is the run of nodes after it.
 #[derive(Clone, Debug, PartialEq)]
@@ -111,6 +127,9 @@ pub struct Scene {
     /// One past the last node of each node's subtree.
     subtree_end: Vec<usize>,
     by_name: HashMap<String, usize>,
+    /// Each node's identity, by index, and the way back.
+    ids: Vec<NodeId>,
+    by_id: HashMap<NodeId, usize>,
     /// Changes whenever the nodes do; unique across all scenes of a process,
     /// so a [`super::Pose`] can tell cheaply whether it still matches.
     revision: u64,
@@ -140,6 +159,17 @@ impl Scene {
         name: &str,
         parent: Option<usize>,
         mesh: Option<Mesh>,
+    ) -> Result<usize, SceneError> {
+        self.add_as(name, parent, mesh, NodeId::fresh())
+    }
+
+    /// [`Scene::add`] of a node that keeps its identity `id`.
+    fn add_as(
+        &mut self,
+        name: &str,
+        parent: Option<usize>,
+        mesh: Option<Mesh>,
+        id: NodeId,
     ) -> Result<usize, SceneError> {
         if name.is_empty() {
             return Err(SceneError::EmptyName);
@@ -182,8 +212,20 @@ impl Scene {
         });
         self.subtree_end.push(index + 1);
         self.by_name.insert(name.to_string(), index);
+        self.ids.push(id);
+        self.by_id.insert(id, index);
         self.revision = next_revision();
         Ok(index)
+    }
+
+    /// The node's identity (see [`NodeId`]).
+    pub fn id(&self, node: usize) -> NodeId {
+        self.ids[node]
+    }
+
+    /// Where the node with identity `id` is now; None once it is gone.
+    pub fn index_of_id(&self, id: NodeId) -> Option<usize> {
+        self.by_id.get(&id).copied()
     }
 
     pub fn nodes(&self) -> &[Node] {
@@ -363,6 +405,9 @@ pub struct EditNode {
     pub parent: Option<usize>,
     pub mesh: Option<Mesh>,
     pub source: Source,
+    /// The identity it keeps (a node that stays), or None for a new node
+    /// (an added one, a copy).
+    pub id: Option<NodeId>,
 }
 
 impl TreeEdit {
@@ -387,6 +432,7 @@ impl TreeEdit {
                     parent: n.parent,
                     mesh: n.mesh,
                     source: Source::Old(i),
+                    id: Some(scene.id(i)),
                 })
                 .collect(),
         }
@@ -431,7 +477,12 @@ impl TreeEdit {
             roots.iter().rev().map(|&r| (r, None)).collect();
         while let Some((e, parent)) = stack.pop() {
             let node = &self.nodes[e];
-            let index = scene.add(&node.name, parent, node.mesh)?;
+            // An identity claimed twice stays with the first node.
+            let id = node
+                .id
+                .filter(|id| !scene.by_id.contains_key(id))
+                .unwrap_or_else(NodeId::fresh);
+            let index = scene.add_as(&node.name, parent, node.mesh, id)?;
             sources.push(node.source);
             stack.extend(children[e].iter().rev().map(|&c| (c, Some(index))));
         }
@@ -454,6 +505,49 @@ impl TreeEdit {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn identities_survive_tree_edits_and_are_never_reused() {
+        let s = tree();
+        let ids: Vec<NodeId> = (0..s.len()).map(|i| s.id(i)).collect();
+        let mut unique = ids.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), ids.len(), "one each");
+        // Moving `b` last keeps every identity, at new indices.
+        let mut edit = TreeEdit::of(&s);
+        edit.move_last(1);
+        let (moved, _) = edit.build().unwrap();
+        for (i, id) in ids.iter().enumerate() {
+            let at = moved.index_of_id(*id).unwrap();
+            assert_eq!(moved.nodes()[at].name, s.nodes()[i].name);
+        }
+        assert_ne!(moved.index_of_id(ids[1]), Some(1), "b moved");
+        // A node without one gets a fresh identity; one claimed twice stays
+        // with the first node that claims it.
+        let mut edit = TreeEdit::of(&s);
+        for (name, id) in [("f", None), ("g", Some(ids[0]))] {
+            edit.nodes.push(EditNode {
+                name: name.into(),
+                parent: None,
+                mesh: None,
+                source: Source::New(Transform::default()),
+                id,
+            });
+        }
+        let (grown, _) = edit.build().unwrap();
+        let f = grown.index_of("f").unwrap();
+        let g = grown.index_of("g").unwrap();
+        assert!(!ids.contains(&grown.id(f)));
+        assert!(!ids.contains(&grown.id(g)));
+        assert_eq!(grown.index_of_id(ids[0]), grown.index_of("a"));
+        // A rename keeps it; another scene's nodes never share it.
+        let mut renamed = s.clone();
+        renamed.rename(0, "z").unwrap();
+        assert_eq!(renamed.id(0), ids[0]);
+        assert!(!ids.contains(&tree().id(0)));
+        assert_eq!(s.index_of_id(NodeId::fresh()), None);
+    }
 
     fn tree() -> Scene {
         // a ( b ( c ) d ) e

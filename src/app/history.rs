@@ -12,7 +12,7 @@
 use std::collections::{HashSet, VecDeque};
 use std::sync::Arc;
 
-use crate::anim::{Document, Overrides};
+use crate::anim::{Document, NodeId, Overrides};
 
 /// The state undo and redo move between.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,8 +64,9 @@ fn next_id() -> u64 {
 /// thing, in one gesture.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum MergeKey {
-    Transform(usize),
-    Param(usize, String),
+    /// A node's transform, by its identity.
+    Transform(NodeId),
+    Param(NodeId, String),
     Fps,
     Length,
 }
@@ -337,7 +338,7 @@ mod tests {
     }
 
     fn nudge(h: &mut History, node: usize, x: f32, merge: bool) {
-        let key = merge.then_some(MergeKey::Transform(node));
+        let key = merge.then(|| MergeKey::Transform(h.doc().timeline.scene().id(node)));
         h.edit::<()>(key, |s| {
             let t = Transform {
                 translation: Vec3::X * x,

@@ -367,10 +367,10 @@ impl App {
         // The editor's pose of this frame, which the handles and picking share.
         self.framer.set_pose(&ed.pose(), &ed.doc().timeline);
         self.framer.mark(Marks {
-            hover: ed.selection().hover,
-            selected: ed.selection().node,
+            hover: ed.hovered(),
+            selected: ed.selected(),
         });
-        let skin = ed.selection().node.filter(|_| ed.view().onion_skin);
+        let skin = ed.selected().filter(|_| ed.view().onion_skin);
         let around = ed.neighbouring_keys();
         self.framer
             .onion_skin(&ed.doc().timeline, ed.mode(), skin, &around);
@@ -536,7 +536,7 @@ impl App {
         };
         let e = &self.editor;
         let camera = e.view_camera();
-        let selected = e.selection().node;
+        let selected = e.selected();
         let report = serde_json::json!({
             "viewport": self.viewport,
             "timeline": self.timeline,

@@ -95,28 +95,20 @@ impl Editor {
                 self.stop();
                 self.fail(format!("capture stopped: {why}"));
             }
-            Command::Select(n) => {
-                self.selection.node = n.filter(|&i| i < self.doc().timeline.scene().len())
-            }
+            Command::Select(n) => self.selection.node = n.and_then(|i| self.id_of(i)),
             Command::SelectParent => {
                 let scene = self.doc().timeline.scene();
-                if let Some(p) = self.selection.node.and_then(|n| scene.nodes()[n].parent) {
-                    self.selection.node = Some(p);
+                if let Some(p) = self.selected().and_then(|n| scene.nodes()[n].parent) {
+                    self.selection.node = Some(scene.id(p));
                 }
             }
             Command::SelectChild => {
                 let scene = self.doc().timeline.scene();
-                if let Some(c) = self
-                    .selection
-                    .node
-                    .and_then(|n| scene.children(Some(n)).next())
-                {
-                    self.selection.node = Some(c);
+                if let Some(c) = self.selected().and_then(|n| scene.children(Some(n)).next()) {
+                    self.selection.node = Some(scene.id(c));
                 }
             }
-            Command::Hover(n) => {
-                self.selection.hover = n.filter(|&i| i < self.doc().timeline.scene().len())
-            }
+            Command::Hover(n) => self.selection.hover = n.and_then(|i| self.id_of(i)),
             Command::New => {
                 if self.has_unsaved_work() {
                     self.prompts.pending = Some(Pending::New);
@@ -261,9 +253,12 @@ impl Editor {
             self.playback.frame = current.edits_at;
         }
         self.playback.frame = self.playback.frame.min(self.last_frame());
-        let len = self.doc().timeline.scene().len();
-        self.selection.node = self.selection.node.filter(|&n| n < len);
-        self.selection.hover = self.selection.hover.filter(|&n| n < len);
+        if self.selected().is_none() {
+            self.selection.node = None;
+        }
+        if self.hovered().is_none() {
+            self.selection.hover = None;
+        }
         if let Some(k) = self.selection.key
             && self.doc().timeline.keyframe(k).is_none()
         {

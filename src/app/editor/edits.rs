@@ -58,7 +58,7 @@ impl Editor {
             Edit::SetParam { node, name, value } => match self.mesh(node) {
                 Some(mut mesh) => {
                     let label = format!("Change {name} of {}", self.node_name(node));
-                    let key = MergeKey::Param(node, name.clone());
+                    let key = MergeKey::Param(self.doc().timeline.scene().id(node), name.clone());
                     self.history.edit(Some(key), |s| {
                         mesh.material.set(&name, &value)?;
                         s.doc_mut().timeline.set_mesh(node, Some(mesh));
@@ -169,7 +169,7 @@ impl Editor {
             self.playback.mode,
             self.playback.auto_key,
         );
-        let key = MergeKey::Transform(node);
+        let key = MergeKey::Transform(self.doc().timeline.scene().id(node));
         let start = match self.history.gesture_start(&key) {
             Some(s) => transform_in(s, node, frame, mode),
             None => self.transform(node),

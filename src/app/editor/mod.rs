@@ -20,8 +20,8 @@ use super::history::{History, MergeKey, Snapshot};
 use super::quality::{Policy, Quality};
 use crate::anim::open;
 use crate::anim::{
-    CameraSpec, Document, EditNode, Interpolation, Mesh, Overrides, Pose, RotationCurve, Source,
-    Transform, TreeEdit, file,
+    CameraSpec, Document, EditNode, Interpolation, Mesh, NodeId, Overrides, Pose, RotationCurve,
+    Source, Transform, TreeEdit, file,
 };
 use crate::material::{Material, Shader, Shape};
 use crate::sink::{Target, frame_path};
@@ -280,9 +280,12 @@ pub struct Capture {
 
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Selection {
-    pub node: Option<usize>,
+    /// The selected node, by identity (it stays selected through tree
+    /// edits); [`Editor::selected`] gives its index now.
+    pub node: Option<NodeId>,
     pub key: Option<u32>,
-    pub hover: Option<usize>,
+    /// The node under the cursor ([`Editor::hovered`]).
+    pub hover: Option<NodeId>,
 }
 
 /// The viewport: stage, camera, handles, overlays.

@@ -29,6 +29,26 @@ impl Editor {
             })
     }
 
+    /// The selected node's index now.
+    pub fn selected(&self) -> Option<usize> {
+        self.selection
+            .node
+            .and_then(|id| self.doc().timeline.scene().index_of_id(id))
+    }
+
+    /// The hovered node's index now.
+    pub fn hovered(&self) -> Option<usize> {
+        self.selection
+            .hover
+            .and_then(|id| self.doc().timeline.scene().index_of_id(id))
+    }
+
+    /// The identity of node `node`, if there is one.
+    pub(super) fn id_of(&self, node: usize) -> Option<NodeId> {
+        let scene = self.doc().timeline.scene();
+        (node < scene.len()).then(|| scene.id(node))
+    }
+
     pub fn path(&self) -> Option<&Path> {
         self.path.as_deref()
     }
@@ -165,7 +185,7 @@ impl Editor {
 
     /// The selected node and its material, when it has a mesh.
     pub fn selected_material(&self) -> Option<(usize, Material)> {
-        let n = self.selection.node?;
+        let n = self.selected()?;
         self.mesh(n).map(|m| (n, m.material))
     }
 

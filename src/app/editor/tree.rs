@@ -5,19 +5,18 @@ use super::*;
 
 impl Editor {
     /// Runs a hierarchy edit as one step: the tree edit, the keyframes
-    /// rebuilt to match, the unkeyed edits and the selection carried over.
-    /// `fix(node, t)` may change a carried-over transform (by its new index),
-    /// in every keyframe and in the unkeyed edits.
+    /// rebuilt to match, the unkeyed edits carried over. The selection is an
+    /// identity, so it follows its node; `select` selects another (a node
+    /// the edit adds). `fix(node, t)` may change a carried-over transform (by
+    /// its new index), in every keyframe and in the unkeyed edits.
     pub(super) fn restructure(
         &mut self,
         label: String,
         edit: TreeEdit,
         fix: impl Fn(usize, Transform) -> Transform,
-        select: Option<String>,
+        select: Option<NodeId>,
     ) -> Result<(), EditError> {
-        let (scene, sources) = edit.build()?;
-        let selected =
-            select.or_else(|| self.selection.node.map(|n| self.node_name(n).to_string()));
+        let (_, sources) = edit.build()?;
         self.history.edit(None, |s| {
             s.doc_mut()
                 .timeline
@@ -33,7 +32,9 @@ impl Editor {
             s.overrides = moved;
             Ok::<_, EditError>(label)
         })?;
-        self.selection.node = selected.and_then(|name| scene.index_of(&name));
+        if select.is_some() {
+            self.selection.node = select;
+        }
         Ok(())
     }
 
@@ -48,6 +49,7 @@ impl Editor {
         }
         let name = scene.unique_name(shape.map_or("empty", Shape::name), &[]);
         let placed = self.placement(parent);
+        let id = NodeId::fresh();
         let scene = self.doc().timeline.scene();
         let mut edit = TreeEdit::of(scene);
         edit.nodes.push(EditNode {
@@ -58,8 +60,9 @@ impl Editor {
                 material: Material::new(Shader::Lambert),
             }),
             source: Source::New(placed),
+            id: Some(id),
         });
-        self.restructure(format!("Add {name}"), edit, |_, t| t, Some(name))
+        self.restructure(format!("Add {name}"), edit, |_, t| t, Some(id))
     }
 
     /// Where a new node goes: halfway between the eye and what the view
@@ -109,18 +112,12 @@ impl Editor {
                 parent: n.parent.map(|p| at[p]),
                 mesh: n.mesh,
                 source: Source::Old(i),
+                id: Some(scene.id(i)),
             });
         }
-        let keep = self
-            .selection
-            .node
-            .filter(|s| !gone.contains(s))
-            .map(|s| self.node_name(s).to_string());
-        let result = self.restructure(format!("Delete {name}"), edit, |_, t| t, keep.clone());
-        if keep.is_none() {
-            self.selection.node = None;
-        }
-        result
+        // A selection inside the deleted subtree goes with it (after_history
+        // drops an identity the scene no longer has).
+        self.restructure(format!("Delete {name}"), edit, |_, t| t, None)
     }
 
     pub(super) fn rename(&mut self, node: usize, name: String) -> Result<(), EditError> {
@@ -152,6 +149,7 @@ impl Editor {
         let mut edit = TreeEdit::of(scene);
         let mut names: Vec<String> = Vec::new();
         let first = edit.nodes.len();
+        let top = NodeId::fresh();
         for i in scene.subtree(node) {
             let n = &scene.nodes()[i];
             let name = scene.unique_name(&n.name, &names);
@@ -167,10 +165,11 @@ impl Editor {
                 name,
                 parent,
                 mesh: n.mesh,
+                // copies are new nodes, with keyframes from the originals
                 source: Source::Old(i),
+                id: Some(if i == node { top } else { NodeId::fresh() }),
             });
         }
-        let top = names[0].clone();
         let label = format!("Duplicate {}", self.node_name(node));
         self.restructure(label, edit, |_, t| t, Some(top))
     }
@@ -220,9 +219,9 @@ impl Editor {
             "Reparent {name} under {}",
             parent.map_or("the scene root", |p| self.node_name(p))
         );
-        // The moved node is the one whose new parent is `parent` and whose
-        // name is `name`; find its new index from the built scene.
-        let new_index = edit.build()?.0.index_of(&name);
+        // The moved node keeps its identity: its new index, from the built scene.
+        let id = scene.id(node);
+        let new_index = edit.build()?.0.index_of_id(id);
         let fix = |t: Transform| -> Transform {
             match correction {
                 Some(c) => Transform::from_matrix(c * t.matrix()).unwrap_or(t),
@@ -233,7 +232,7 @@ impl Editor {
             label,
             edit,
             |n, t| if Some(n) == new_index { fix(t) } else { t },
-            Some(name),
+            Some(id),
         )
     }
 }

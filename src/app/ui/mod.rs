@@ -381,7 +381,7 @@ fn menus(
             out.push(Command::Edit(Edit::RemoveKeyframe(k)));
         }
         ui.separator();
-        let sel = editor.selection().node;
+        let sel = editor.selected();
         if ui
             .add_enabled(
                 sel.is_some(),
@@ -594,7 +594,7 @@ fn shortcuts(
             out.push(Command::Edit(Edit::CameraToView));
         }
         if i.consume_key(shift, Key::D)
-            && let Some(n) = editor.selection().node
+            && let Some(n) = editor.selected()
         {
             out.push(Command::Edit(Edit::DuplicateNode(n)));
         }
@@ -668,7 +668,7 @@ fn shortcuts(
             }
         }
         if key(Key::X)
-            && let Some(n) = editor.selection().node
+            && let Some(n) = editor.selected()
         {
             out.push(Command::Edit(Edit::DeleteNode(n)));
         }

@@ -53,7 +53,7 @@ fn visible_rows(editor: &Editor, collapsed: &HashSet<String>) -> Vec<(usize, usi
 }
 
 pub fn scene_panel(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &mut Vec<Command>) {
-    let selected = editor.selection().node;
+    let selected = editor.selected();
     ui.horizontal(|ui| {
         ui.heading("Scene");
         ui.menu_button("Add", |ui| add_menu(ui, selected, out));
@@ -213,7 +213,7 @@ fn row(
         if editor.is_unkeyed(n) {
             text = text.color(Color32::from_rgb(255, 170, 80));
         }
-        let selected = editor.selection().node == Some(n);
+        let selected = editor.selected() == Some(n);
         let response = ui
             .add(egui::Button::selectable(selected, text).sense(Sense::click_and_drag()))
             .on_hover_text(
@@ -272,7 +272,7 @@ fn row(
 
 /// The selected node: name, transform, shader and parameters.
 pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &mut Vec<Command>) {
-    let Some(node) = editor.selection().node else {
+    let Some(node) = editor.selected() else {
         ui.weak("Click a mesh in the view or a node in the tree to edit it.");
         return;
     };

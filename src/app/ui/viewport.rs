@@ -69,7 +69,7 @@ pub fn viewport(
         size: V2::new(rect.width(), rect.height()),
     };
     let pose = editor.pose();
-    let selected = editor.selection().node;
+    let selected = editor.selected();
     let tool = editor.view().tool;
     let gizmo = selected.filter(|_| tool != Tool::Select).map(|n| {
         Gizmo::new(
@@ -160,7 +160,7 @@ pub fn viewport(
                 Some(c) if response.hovered() && hot.is_none() => under(c),
                 _ => None,
             };
-            if hover != editor.selection().hover {
+            if hover != editor.hovered() {
                 out.push(Command::Hover(hover));
             }
         }
@@ -426,7 +426,7 @@ fn toolbar(ui: &mut egui::Ui, rect: Rect, editor: &Editor, out: &mut Vec<Command
                 camera_controls(ui, editor, out);
             });
         });
-    if let Some(h) = editor.selection().hover {
+    if let Some(h) = editor.hovered() {
         let name = editor.node_name(h);
         ui.painter_at(rect).text(
             rect.left_top() + Vec2::new(12.0, 44.0),
