@@ -1311,3 +1311,48 @@ fn the_selection_follows_its_node_through_tree_edits() {
     assert_eq!(e.selected(), None);
     assert_eq!(e.hovered(), None);
 }
+
+/// Renaming a node renames it in the clips that are not playing too: their
+/// keys hold node names, and the renamed node keeps its animation there.
+#[test]
+fn a_renamed_node_keeps_its_keys_in_the_other_clips() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/nested.gltf");
+    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let spin = doc.clips.all.iter().find(|c| c.name == "spin").unwrap();
+    assert_ne!(doc.active_clip(), Some("spin"));
+    // A node the clip moves: its key differs between the first two frames.
+    let keyed = spin.keys[0]
+        .1
+        .iter()
+        .zip(&spin.keys[1].1)
+        .find(|(a, b)| a.1 != b.1)
+        .map(|(a, _)| a.0.clone())
+        .expect("spin moves something");
+    let frames: Vec<u32> = spin.keys.iter().map(|(f, _)| *f).collect();
+    let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
+    edit(&mut e, Edit::PlayClip("spin".into()));
+    let n = node(&e, &keyed);
+    let before: Vec<_> = frames
+        .iter()
+        .map(|&f| e.doc().timeline.sample_node(n, f, Interpolation::Linear))
+        .collect();
+    e.apply(Command::Undo);
+    edit(
+        &mut e,
+        Edit::RenameNode {
+            node: n,
+            name: "renamed".into(),
+        },
+    );
+    edit(&mut e, Edit::PlayClip("spin".into()));
+    let n = node(&e, "renamed");
+    let after: Vec<_> = frames
+        .iter()
+        .map(|&f| e.doc().timeline.sample_node(n, f, Interpolation::Linear))
+        .collect();
+    assert_eq!(after, before);
+    assert!(
+        before.windows(2).any(|w| w[0] != w[1]),
+        "the node moves in the clip"
+    );
+}

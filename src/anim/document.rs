@@ -108,6 +108,21 @@ impl Document {
         }
     }
 
+    /// Renames node `node`: in the scene, and in the keys of the clips the
+    /// timeline does not play (they hold their keys by node name).
+    pub fn rename_node(&mut self, node: usize, name: &str) -> Result<(), TimelineError> {
+        let old = self.timeline.scene().nodes()[node].name.clone();
+        self.timeline.rename(node, name)?;
+        for clip in &mut self.clips.all {
+            for (_, keys) in &mut clip.keys {
+                for (n, _) in keys.iter_mut().filter(|(n, _)| *n == old) {
+                    *n = name.to_string();
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The clips' names, in order (none for a document of one animation).
     pub fn clip_names(&self) -> Vec<String> {
         self.clips.all.iter().map(|c| c.name.clone()).collect()

@@ -136,7 +136,7 @@ impl Editor {
             return Err(EditError::NameTaken { old, name });
         }
         self.history.edit(None, |s| {
-            s.doc_mut().timeline.rename(node, &name)?;
+            s.doc_mut().rename_node(node, &name)?;
             Ok(format!("Rename {old} to {name}"))
         })
     }
