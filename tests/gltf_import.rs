@@ -846,3 +846,59 @@ fn clips_export_as_named_animations_and_come_back_as_clips() {
         }
     }
 }
+
+/// A still clip, and clips that drive different nodes, come back as the
+/// clips they were (our export marks its clips; a still one gets one key),
+/// each as long as it was.
+#[test]
+fn still_and_disjoint_clips_survive_export() {
+    use inbetween::anim::{Clip, Clips};
+    let mut doc = Document::demo();
+    let fps = doc.timeline.fps();
+    doc.clips = Clips {
+        active: 0,
+        all: vec![
+            Clip {
+                name: "move".into(),
+                fps,
+                length: 0,
+                keys: Vec::new(),
+            },
+            Clip {
+                name: "hold".into(),
+                fps,
+                length: 90,
+                keys: vec![(0, Vec::new())],
+            },
+        ],
+    };
+    let out = scratch("clips-still").join("clips.glb");
+    gltf::save(&doc, &out, Interpolation::Linear).unwrap();
+    let mut back = gltf::import(&out, &Options::default()).unwrap().document;
+    assert_eq!(back.clip_names(), ["move", "hold"]);
+    assert_eq!(back.timeline.length(), doc.timeline.length());
+    let moving = back.timeline.clone();
+    back.play_clip("hold").unwrap();
+    assert_eq!(back.timeline.frames(), &[0]);
+    assert_eq!(back.timeline.length(), 90);
+    let rest = doc.timeline.sample(0, Interpolation::Linear);
+    for f in [0, 45, 89] {
+        for (x, y) in back
+            .timeline
+            .sample(f, Interpolation::Linear)
+            .iter()
+            .zip(&rest)
+        {
+            assert!(close(x.translation, y.translation, 1e-4), "hold {f}");
+        }
+    }
+    for f in [0, 37, 90] {
+        let (a, b) = (
+            doc.timeline.sample(f, Interpolation::Linear),
+            moving.sample(f, Interpolation::Linear),
+        );
+        for (x, y) in a.iter().zip(&b) {
+            assert!(close(x.translation, y.translation, 1e-4), "move {f}");
+        }
+    }
+}

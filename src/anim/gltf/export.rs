@@ -423,15 +423,11 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
         };
         let r = clip_rotations.as_deref().unwrap_or(&rotations);
         // Every clip is written, a still one too: its name must survive.
-        let a = write(&mut b, clip_tl, r).unwrap_or_else(|| Animation {
-            name: String::new(),
-            samplers: Vec::new(),
-            channels: Vec::new(),
-            extras: json!({}),
-        });
-        if a.channels.is_empty() {
-            continue; // glTF needs channels; a still clip goes
-        }
+        let mut a = write(&mut b, clip_tl, r).unwrap_or_else(|| still_animation(&mut b, clip_tl));
+        // Marked as a clip: our import keeps it one even when it drives
+        // other channels than the rest (which would merge them).
+        a.extras[EXTRAS_KEY]["clip"] = json!(true);
+        a.extras[EXTRAS_KEY]["length"] = json!(clip_tl.length());
         animations.push(Animation {
             name: name.clone(),
             ..a
@@ -937,6 +933,31 @@ fn baked_animation(
         channels,
         extras: json!({ EXTRAS_KEY: { "interpolation": "linear", "baked": true } }),
     })
+}
+
+/// A clip that holds still: one STEP key of the first node's translation at
+/// its frame 0 (glTF wants an animation to have a channel), so the clip and
+/// its name survive export.
+fn still_animation(b: &mut Builder, tl: &Timeline) -> Animation {
+    let t = tl.keyframe(0).expect("frame 0").transforms()[0].translation;
+    let input = b.floats(&[0.0], 1, None, true);
+    let output = b.floats(&t.to_array(), 3, None, false);
+    Animation {
+        name: String::new(),
+        samplers: vec![Sampler {
+            input,
+            output,
+            interpolation: "STEP",
+        }],
+        channels: vec![Channel {
+            sampler: 0,
+            target: Target {
+                node: 0,
+                path: "translation",
+            },
+        }],
+        extras: json!({}),
+    }
 }
 
 fn animation(

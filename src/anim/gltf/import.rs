@@ -321,14 +321,18 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         tangents,
     };
     let mut timelines = Vec::with_capacity(grouped.len());
-    for (curves, max_time) in &grouped {
-        timelines.push(fit_timeline(
-            scene.clone(),
-            curves,
-            *max_time,
-            &playback,
-            path,
-        )?);
+    for (i, (curves, max_time)) in grouped.iter().enumerate() {
+        let mut tl = fit_timeline(scene.clone(), curves, *max_time, &playback, path)?;
+        // A clip of our own export says how long it plays.
+        if let Some(length) = groups
+            .get(i)
+            .and_then(|g| g.first())
+            .and_then(|a| ours(a.extras()))
+            .and_then(|v| v.get("length").and_then(Value::as_u64))
+        {
+            tl.set_length(length.min(MAX_FRAMES as u64) as u32);
+        }
+        timelines.push(tl);
     }
     let mut timeline = timelines.remove(0);
     if let Some(length) = scene_extras
@@ -418,7 +422,11 @@ fn clip_groups(gltf: &gltf::Gltf) -> Vec<Vec<gltf::Animation<'_>>> {
             }
         }
     }
-    if overlap {
+    // Our own export marks its clips: they stay clips, disjoint or not.
+    let marked = all
+        .iter()
+        .any(|a| ours(a.extras()).is_some_and(|v| v["clip"] == true));
+    if overlap || marked {
         all.into_iter().map(|a| vec![a]).collect()
     } else if all.is_empty() {
         Vec::new()
