@@ -902,3 +902,223 @@ fn still_and_disjoint_clips_survive_export() {
         }
     }
 }
+
+// ---- hand-made files: what the fixtures do not feed in ---------------------
+
+/// A glTF written by hand: one buffer in a file beside it whose name has a
+/// space (so its URI is percent-encoded), views and accessors appended.
+#[derive(Default)]
+struct Hand {
+    bin: Vec<u8>,
+    views: Vec<serde_json::Value>,
+    accessors: Vec<serde_json::Value>,
+}
+
+impl Hand {
+    fn view(&mut self, bytes: &[u8]) -> usize {
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
+        }
+        self.views.push(serde_json::json!({
+            "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()
+        }));
+        self.bin.extend_from_slice(bytes);
+        self.views.len() - 1
+    }
+
+    fn accessor(&mut self, a: serde_json::Value) -> usize {
+        self.accessors.push(a);
+        self.accessors.len() - 1
+    }
+
+    fn floats(&mut self, v: &[f32], kind: &str) -> usize {
+        let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
+        let view = self.view(&bytes);
+        let width = match kind {
+            "SCALAR" => 1,
+            "VEC3" => 3,
+            _ => 4,
+        };
+        let mut a = serde_json::json!({
+            "bufferView": view, "componentType": 5126, "count": v.len() / width, "type": kind
+        });
+        let column = |c: usize| v.iter().skip(c).step_by(width).copied();
+        let min: Vec<f32> = (0..width)
+            .map(|c| column(c).fold(f32::MAX, f32::min))
+            .collect();
+        let max: Vec<f32> = (0..width)
+            .map(|c| column(c).fold(f32::MIN, f32::max))
+            .collect();
+        a["min"] = serde_json::json!(min);
+        a["max"] = serde_json::json!(max);
+        self.accessor(a)
+    }
+
+    /// Writes NAME.gltf and "NAME data.bin" into `dir`, `rest` holding the
+    /// scene, nodes, meshes and animations.
+    fn write(self, dir: &Path, name: &str, mut rest: serde_json::Value) -> PathBuf {
+        let bin = format!("{name} data.bin");
+        std::fs::write(dir.join(&bin), &self.bin).unwrap();
+        rest["asset"] = serde_json::json!({ "version": "2.0" });
+        rest["buffers"] = serde_json::json!([{
+            "uri": format!("{name}%20data.bin"), "byteLength": self.bin.len()
+        }]);
+        rest["bufferViews"] = serde_json::Value::Array(self.views);
+        rest["accessors"] = serde_json::Value::Array(self.accessors);
+        let path = dir.join(format!("{name}.gltf"));
+        std::fs::write(&path, serde_json::to_string(&rest).unwrap()).unwrap();
+        path
+    }
+}
+
+/// The imported mesh's triangles in the file's own coordinates (placement
+/// undone), with their face normals.
+fn triangles_of(doc: &Document, mesh: usize) -> Vec<([Vec3; 3], Vec3)> {
+    let m = &doc.timeline.scene().meshes()[mesh];
+    let g = &m.geometry;
+    let p = |i: u32| {
+        m.placement
+            .transform_point3(Vec3::from(g.vertices[i as usize].position))
+    };
+    g.indices
+        .chunks(3)
+        .map(|t| {
+            let v = [p(t[0]), p(t[1]), p(t[2])];
+            (v, (v[1] - v[0]).cross(v[2] - v[0]).normalize())
+        })
+        .collect()
+}
+
+/// Strips and fans become triangles wound as glTF 2.0 §3.7.2.1 says (all
+/// facing +z here, the way the file's vertices turn), UNSIGNED_BYTE indices
+/// read, a percent-encoded URI found, and normals made where the file has
+/// none (smooth, facing +z on a flat mesh).
+#[test]
+fn strips_and_fans_with_byte_indices_and_no_normals() {
+    let dir = scratch("hand-strip");
+    let mut h = Hand::default();
+    // A strip of two triangles: (0,1) (0,0) (1,1) (1,0).
+    let strip = h.floats(
+        &[0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 0.0, 0.0],
+        "VEC3",
+    );
+    let view = h.view(&[0u8, 1, 2, 3]);
+    let strip_indices = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5121, "count": 4, "type": "SCALAR"
+    }));
+    // A fan of two triangles about (0,0): (1,0) (0.7,0.7) (0,1).
+    let fan = h.floats(
+        &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.7, 0.7, 0.0, 0.0, 1.0, 0.0],
+        "VEC3",
+    );
+    let path = h.write(
+        &dir,
+        "strip",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0, 1] }],
+            "nodes": [{ "name": "strip", "mesh": 0 }, { "name": "fan", "mesh": 1 }],
+            "meshes": [
+                { "primitives": [{ "attributes": { "POSITION": strip },
+                                   "indices": strip_indices, "mode": 5 }] },
+                { "primitives": [{ "attributes": { "POSITION": fan }, "mode": 6 }] }
+            ]
+        }),
+    );
+    let doc = open::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    for (mesh, name) in [(0, "strip"), (1, "fan")] {
+        let tris = triangles_of(&doc, mesh);
+        assert_eq!(tris.len(), 2, "{name}");
+        for (v, n) in &tris {
+            assert!(close(*n, Vec3::Z, 1e-5), "{name}: {v:?} faces {n}");
+        }
+        let m = &doc.timeline.scene().meshes()[mesh];
+        for v in &m.geometry.vertices {
+            let n = m.placement.transform_vector3(Vec3::from(v.normal));
+            assert!(close(n.normalize(), Vec3::Z, 1e-5), "{name}: normal {n}");
+        }
+    }
+    // the strip's four corners, in the file's order of first use
+    let (first, _) = triangles_of(&doc, 0)[0];
+    assert!(close(first[0], Vec3::new(0.0, 1.0, 0.0), 1e-5));
+    assert!(close(first[1], Vec3::ZERO, 1e-5));
+    assert!(close(first[2], Vec3::new(1.0, 1.0, 0.0), 1e-5));
+}
+
+/// A sparse accessor replaces the elements it names, reading its values
+/// at their view's offset: positions (0,0,0) (5,5,5) (0,1,0) with element 1
+/// replaced by (1,0,0), the values stored after twelve bytes of something
+/// else.
+#[test]
+fn sparse_positions_replace_their_elements() {
+    let dir = scratch("hand-sparse");
+    let mut h = Hand::default();
+    let base = h.floats(&[0.0, 0.0, 0.0, 5.0, 5.0, 5.0, 0.0, 1.0, 0.0], "VEC3");
+    // the bounds of what it holds after the replacement
+    h.accessors[base]["min"] = serde_json::json!([0.0, 0.0, 0.0]);
+    h.accessors[base]["max"] = serde_json::json!([1.0, 1.0, 0.0]);
+    let index_view = h.view(&[1u8, 0, 0, 0]);
+    let mut values = vec![9u8; 12];
+    values.extend([1.0f32, 0.0, 0.0].iter().flat_map(|x| x.to_le_bytes()));
+    let value_view = h.view(&values);
+    h.accessors[base]["sparse"] = serde_json::json!({
+        "count": 1,
+        "indices": { "bufferView": index_view, "componentType": 5121 },
+        "values": { "bufferView": value_view, "byteOffset": 12 }
+    });
+    let path = h.write(
+        &dir,
+        "sparse",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": "tri", "mesh": 0 }],
+            "meshes": [{ "primitives": [{ "attributes": { "POSITION": base } }] }]
+        }),
+    );
+    let doc = open::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let (v, n) = triangles_of(&doc, 0)[0];
+    assert!(close(v[0], Vec3::ZERO, 1e-5), "{v:?}");
+    assert!(close(v[1], Vec3::X, 1e-5), "element 1 replaced: {v:?}");
+    assert!(close(v[2], Vec3::Y, 1e-5), "{v:?}");
+    assert!(close(n, Vec3::Z, 1e-5));
+}
+
+/// Without our extras the frame rate is the first usual one every key time
+/// falls on (1/25 s steps: 25; 1/24 s: 24), else 30.
+#[test]
+fn the_frame_rate_is_inferred_from_the_key_times() {
+    let dir = scratch("hand-fps");
+    for (name, times, fps) in [
+        ("pal", vec![0.0, 0.04, 0.08, 0.4], 25.0),
+        ("film", vec![0.0, 1.0 / 24.0, 5.0 / 24.0], 24.0),
+        ("video", vec![0.0, 0.5, 1.0], 30.0),
+        ("odd", vec![0.0, 0.013, 0.5], 30.0),
+    ] {
+        let mut h = Hand::default();
+        let input = h.floats(&times, "SCALAR");
+        let values: Vec<f32> = times.iter().flat_map(|&t| [t, 0.0, 0.0]).collect();
+        let output = h.floats(&values, "VEC3");
+        let path = h.write(
+            &dir,
+            name,
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "moved" }],
+                "animations": [{
+                    "samplers": [{ "input": input, "output": output, "interpolation": "LINEAR" }],
+                    "channels": [{ "sampler": 0, "target": { "node": 0, "path": "translation" } }]
+                }]
+            }),
+        );
+        let doc = open::import(&path, &Options::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .document;
+        assert_eq!(doc.timeline.fps(), fps, "{name}");
+    }
+}
