@@ -8,6 +8,7 @@ pub mod debug;
 pub mod drawlist;
 pub mod error;
 pub mod headless;
+pub mod inflight;
 pub mod layout;
 pub mod memory;
 pub mod mesh;

@@ -9,6 +9,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::inflight::Finished;
 use super::memory::{Buffer, Image, ImageDesc, begin_commands, copy_to_host, image_barrier};
 use super::renderer::{Output, Renderer};
 use super::targets::SceneTargets;
@@ -142,13 +143,13 @@ impl Offscreen {
         let made = unsafe { ctx.device.allocate_command_buffers(&alloc) }
             .ctx("allocating an offscreen command buffer")
             .and_then(|c| {
+                // Made signalled: the slot has no frame in flight.
+                let signalled =
+                    vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
                 // SAFETY: the device is live; the fence is owned by the target and destroyed in
                 // `destroy`.
-                let fence = unsafe {
-                    ctx.device
-                        .create_fence(&vk::FenceCreateInfo::default(), None)
-                }
-                .ctx("creating an offscreen fence")?;
+                let fence = unsafe { ctx.device.create_fence(&signalled, None) }
+                    .ctx("creating an offscreen fence")?;
                 Ok((c[0], fence))
             });
         match made {
@@ -185,15 +186,9 @@ impl Offscreen {
     ) -> Result<()> {
         let s = &mut self.slots[slot];
         if let Some(tag) = s.pending.take() {
-            // SAFETY: the fence was submitted with this slot's last frame.
-            unsafe {
-                ctx.device
-                    .wait_for_fences(&[s.fence], true, u64::MAX)
-                    .ctx("waiting for a frame")?;
-                ctx.device
-                    .reset_fences(&[s.fence])
-                    .ctx("resetting a frame fence")?;
-            }
+            // The fence stays signalled: `submit` waits on it again (at once)
+            // for the renderer's proof, and resets it.
+            let _ = Finished::wait(ctx, s.fence, self.first_uniform + slot)?;
             let pixels = s.readback.mapped();
             if matches!(
                 self.format,
@@ -251,6 +246,8 @@ impl Offscreen {
         let s = &self.slots[i];
         let d = &ctx.device;
         let cmd = s.cmd;
+        // Signalled: the slot's last frame was collected (or there was none).
+        let finished = Finished::wait(ctx, s.fence, slot_index)?;
         begin_commands(ctx, cmd, "an offscreen frame")?;
         let color = vk::ImageAspectFlags::COLOR;
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
@@ -272,9 +269,7 @@ impl Offscreen {
             fidelity: self.fidelity,
             ..Output::full(s.color.view, self.extent)
         };
-        // SAFETY: `make_room` waited for this slot's fence (asserted above: nothing pending),
-        // and the uniform slot `slot_index` is used by this slot alone.
-        unsafe { renderer.record(ctx, cmd, slot_index, targets, &out, frame) };
+        renderer.record(ctx, cmd, finished, targets, &out, frame);
         image_barrier(
             ctx,
             cmd,
@@ -288,9 +283,13 @@ impl Offscreen {
             (P::COPY, A::TRANSFER_READ, L::TRANSFER_SRC_OPTIMAL),
         );
         copy_to_host(ctx, cmd, s.color.raw, s.color.extent, &s.readback);
-        // SAFETY: recording; submitted with the slot's fence below.
+        // SAFETY: recording; the slot's fence was waited on above (signalled,
+        // no submission pending on it), so it may be reset and submitted with.
         unsafe {
             d.end_command_buffer(cmd).ctx("recording a frame")?;
+            // Reset only now that a frame will be submitted with it: a failure
+            // before this leaves it signalled, and the slot free.
+            d.reset_fences(&[s.fence]).ctx("resetting a frame fence")?;
             let cmds = [cmd];
             let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
             d.queue_submit(ctx.queue, &submit, s.fence)

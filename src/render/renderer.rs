@@ -23,6 +23,7 @@ use super::context::Context;
 use super::cull::{Frustum, LodView};
 use super::drawlist::{FrameDraws, MAX_INSTANCES, MAX_JOINTS, PassKind, PassView};
 use super::error::{Context as _, Result};
+use super::inflight::{Finished, Idle};
 use super::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE};
 use super::memory::{Buffer, Image, ImageDesc};
 use super::mesh::Meshes;
@@ -150,8 +151,8 @@ pub struct Renderer {
     /// The output's format (what the caller's images are).
     pub output_format: vk::Format,
     /// The deletion queue: each frame recorded gets a serial; a slot's
-    /// previous frame is known finished when the slot is recorded again (the
-    /// caller waited for its fence) or when the device is idle.
+    /// previous frame is known finished by a [`Finished`] for it (its fence
+    /// was waited on), every frame by an [`Idle`].
     serial: u64,
     recorded: Vec<u64>,
     finished: Vec<u64>,
@@ -787,8 +788,8 @@ impl Renderer {
         }
     }
 
-    /// The caller waited for the device: every frame has finished.
-    pub fn device_idle(&mut self, ctx: &Context) {
+    /// The device is idle: every frame has finished.
+    pub fn device_idle(&mut self, ctx: &Context, _idle: &Idle) {
         self.finished.clone_from(&self.recorded);
         self.collect(ctx);
         if let Some(p) = &self.profiler {
@@ -880,21 +881,19 @@ impl Renderer {
     }
 
     /// Records one frame into `cmd`: every pass, into `out` through
-    /// `targets` (the same size). `slot` picks the uniform buffer.
-    ///
-    /// # Safety
-    /// The GPU has finished the frame last recorded with `slot` (the caller
-    /// waited for its fence): its uniforms, instances and timestamps are
-    /// rewritten, and what it was the last to use may be destroyed.
-    pub unsafe fn record(
+    /// `targets` (the same size). The slot `finished` names is reused: the
+    /// GPU is done with its last frame, so its uniforms, instances and
+    /// timestamps are rewritten, and what it was the last to use may go.
+    pub fn record(
         &mut self,
         ctx: &Context,
         cmd: vk::CommandBuffer,
-        slot: usize,
+        finished: Finished,
         targets: &SceneTargets,
         out: &Output,
         frame: &FrameParams,
     ) {
+        let slot = finished.slot();
         self.finished[slot] = self.recorded[slot];
         self.serial += 1;
         self.recorded[slot] = self.serial;

@@ -11,6 +11,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::{Context, ContextOptions, WindowHandles};
 use super::error::{Context as _, RenderError, Result};
+use super::inflight::Finished;
 use super::memory::{Buffer, begin_commands, copy_to_host, image_barrier};
 use super::offscreen::{Offscreen, OffscreenDesc};
 use super::renderer::{Output, Renderer};
@@ -188,9 +189,9 @@ impl WindowRenderer {
     }
 
     fn rebuild(&mut self) -> Result<()> {
-        self.ctx.wait_idle()?;
+        let idle = self.ctx.idle()?;
         if let Some(r) = self.renderer.as_mut() {
-            r.device_idle(&self.ctx);
+            r.device_idle(&self.ctx, &idle);
         }
         let old = self.swapchain.take();
         self.swapchain = Swapchain::new(&self.ctx, self.format, self.wanted, self.vsync, old)?;
@@ -226,11 +227,10 @@ impl WindowRenderer {
         }
         let d = &self.ctx.device;
         let i = self.current;
-        // SAFETY: objects of this context; the fence wait
-        // below is what makes reusing frame i's objects safe.
-        // (This holds for every unsafe block of this function.)
-        unsafe { d.wait_for_fences(&[self.frames[i].fence], true, u64::MAX) }
-            .ctx("waiting for a window frame")?;
+        // Frame i's last frame is done: reusing its objects is safe from here
+        // on (this holds for every unsafe block of this function, which use
+        // objects of this context).
+        let finished = Finished::wait(&self.ctx, self.frames[i].fence, i)?;
         let egui = self.egui.as_mut().expect("built");
         for id in std::mem::take(&mut self.frames[i].frees) {
             egui.free_texture(id)
@@ -285,8 +285,7 @@ impl WindowRenderer {
         };
         let targets = self.targets.as_ref().expect("made with the swapchain");
         let renderer = self.renderer.as_mut().expect("built");
-        // SAFETY: frame i's fence was waited for above: its last frame finished.
-        unsafe { renderer.record(&self.ctx, cmd, i, targets, &out, scene) };
+        renderer.record(&self.ctx, cmd, finished, targets, &out, scene);
         // The UI over everything, in a pass of its own (no depth).
         let attachment = [vk::RenderingAttachmentInfo::default()
             .image_view(view)
@@ -467,8 +466,8 @@ impl WindowRenderer {
     pub fn stop_capture(&mut self) {
         if let Some(t) = self.capture.take() {
             t.destroy(&self.ctx); // waits for the device
-            if let Some(r) = self.renderer.as_mut() {
-                r.device_idle(&self.ctx);
+            if let (Some(r), Ok(idle)) = (self.renderer.as_mut(), self.ctx.idle()) {
+                r.device_idle(&self.ctx, &idle);
             }
         }
     }
