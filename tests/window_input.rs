@@ -5,7 +5,7 @@
 mod support;
 use support::xdotool;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Held by each test for its window's life.
@@ -26,35 +26,11 @@ fn clicking_dragging_and_undoing_with_real_input() {
     use inbetween::app::gizmo::{Gizmo, Handle, Outline};
     use inbetween::view::pick::pick;
 
-    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
-    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = support::scratch("window_input", "input");
-    let report = dir.join("report.json");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
-        .args(["play", "--validate", "--size", "1000x640", "--report"])
-        .arg(&report)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut w = start("input", &["--size", "1000x640"]);
     let read = || -> serde_json::Value {
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap()
+        serde_json::from_str(&std::fs::read_to_string(&w.report).unwrap()).unwrap()
     };
-    // The layout settles over the first frames; the report says how many.
-    let mut r = serde_json::Value::Null;
-    for _ in 0..300 {
-        if report.exists() {
-            r = read();
-            if r["presented"].as_u64() >= Some(10) {
-                break;
-            }
-        }
-        pause(100);
-    }
-    assert!(
-        r["presented"].as_u64() >= Some(10),
-        "the window did not draw: {r}"
-    );
-    let view = screen_view(&r);
+    let view = screen_view(&w.first);
     // The upper arm: where its centre shows, and that it is what a click there hits.
     let doc = inbetween::anim::Document::demo();
     let tl = &doc.timeline;
@@ -63,16 +39,13 @@ fn clicking_dragging_and_undoing_with_real_input() {
     pose.update(tl, 0, Interpolation::Linear);
     let center = view.project(pose.world(node).w_axis.truncate()).unwrap();
     assert_eq!(pick(&pose, &view.ray(center)).map(|h| h.node), Some(node));
-    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
-    let window = window.lines().next().unwrap().to_string();
-    xdotool(&["windowfocus", "--sync", &window]);
     let at = |p: Vec2| [format!("{}", p.x.round()), format!("{}", p.y.round())];
     let [x, y] = at(center);
     // A click on a rig's link selects the joint that turns it; Alt+click the link.
-    xdotool(&["mousemove", "--window", &window, &x, &y, "click", "1"]);
-    wait_for(&report, |r| r["selected"] == "shoulder");
+    xdotool(&["mousemove", "--window", &w.window, &x, &y, "click", "1"]);
+    wait_for(&w.report, |r| r["selected"] == "shoulder");
     xdotool(&["keydown", "alt", "click", "1", "keyup", "alt"]);
-    wait_for(&report, |r| r["selected"] == "upper_arm");
+    wait_for(&w.report, |r| r["selected"] == "upper_arm");
     pause(200);
 
     // Its translate arrow along local x, grabbed 70% of the way out.
@@ -91,18 +64,18 @@ fn clicking_dragging_and_undoing_with_real_input() {
     assert_eq!(gizmo.hit(&view, grab), Some(Handle::Axis(0)));
     let dir = (to - from).normalize();
     let [x, y] = at(grab);
-    xdotool(&["mousemove", "--window", &window, &x, &y, "mousedown", "1"]);
+    xdotool(&["mousemove", "--window", &w.window, &x, &y, "mousedown", "1"]);
     pause(200);
     for step in 1..=8 {
         let [x, y] = at(grab + dir * (10.0 * step as f32));
-        xdotool(&["mousemove", "--window", &window, &x, &y]);
+        xdotool(&["mousemove", "--window", &w.window, &x, &y]);
         pause(60);
     }
     xdotool(&["mouseup", "1"]);
     pause(300);
     xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
     pause(300);
-    quit_cleanly(&mut child);
+    quit_cleanly(&mut w.child);
     let r = read();
     assert_eq!(r["selected"], "upper_arm", "{r}");
     assert_eq!(
@@ -124,43 +97,28 @@ fn clicking_a_skinned_character_selects_its_joints() {
     use inbetween::anim::{Interpolation, Pose};
     use inbetween::view::pick::pick;
 
-    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
-    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = support::scratch("window_input", "skin");
-    let report = dir.join("report.json");
-    let _ = std::fs::remove_file(&report);
     let rig = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
-        .args(["play", "--validate", "--size", "1000x640", "--report"])
-        .arg(&report)
-        .arg(&rig)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let r = wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
-    let view = screen_view(&r);
+    let mut w = start("skin", &["--size", "1000x640", rig.to_str().unwrap()]);
+    let view = screen_view(&w.first);
     let doc = inbetween::anim::open::open(&rig).unwrap().document;
     let tl = &doc.timeline;
     let mut pose = Pose::new(tl.scene());
     pose.update(tl, 0, Interpolation::Linear);
-    let window = xdotool(&["search", "--sync", "--name", "^inbetween"]);
-    let window = window.lines().next().unwrap().to_string();
-    xdotool(&["windowfocus", "--sync", &window]);
     let click = |p: Vec2| {
         let (x, y) = (format!("{}", p.x.round()), format!("{}", p.y.round()));
-        xdotool(&["mousemove", "--window", &window, &x, &y, "click", "1"]);
+        xdotool(&["mousemove", "--window", &w.window, &x, &y, "click", "1"]);
     };
     // The tube at 2.6 units up, between joints: `upper` moves it there.
     let on_tube = view.project(Vec3::new(0.0, 2.6, 0.0)).unwrap();
     let upper = tl.scene().index_of("upper").unwrap();
     assert_eq!(pick(&pose, &view.ray(on_tube)).map(|h| h.node), Some(upper));
     click(on_tube);
-    wait_for(&report, |r| r["selected"] == "upper");
+    wait_for(&w.report, |r| r["selected"] == "upper");
     // The `middle` joint's dot.
     let middle = tl.scene().index_of("middle").unwrap();
     click(view.project(pose.world(middle).w_axis.truncate()).unwrap());
-    wait_for(&report, |r| r["selected"] == "middle");
-    quit_cleanly(&mut child);
+    wait_for(&w.report, |r| r["selected"] == "middle");
+    quit_cleanly(&mut w.child);
 }
 
 /// The viewport as the report says it is: where on screen, and its camera.
@@ -203,6 +161,59 @@ fn quit_cleanly(child: &mut std::process::Child) {
         !err.contains("vulkan error") && !err.contains("vulkan warning"),
         "{err}"
     );
+}
+
+/// A window under test: `inbetween play --validate ARGS --report R` run in a
+/// scratch folder of its own, drawn ten frames, its X window focused; holds
+/// ONE_WINDOW for its life.
+struct Started {
+    child: std::process::Child,
+    report: PathBuf,
+    dir: PathBuf,
+    window: String,
+    /// The report once the layout settled.
+    first: serde_json::Value,
+    _one: std::sync::MutexGuard<'static, ()>,
+}
+
+/// A test that fails leaves no window behind to take the next one's input.
+impl Drop for Started {
+    fn drop(&mut self) {
+        if self.child.try_wait().ok().flatten().is_none() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
+
+fn start(name: &str, args: &[&str]) -> Started {
+    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
+    let one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = support::scratch("window_input", name);
+    let report = dir.join("report.json");
+    let _ = std::fs::remove_file(&report);
+    let child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
+        .args(["play", "--validate"])
+        .args(args)
+        .arg("--report")
+        .arg(&report)
+        .current_dir(&dir)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The layout settles over the first frames; the report says how many.
+    let first = wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
+    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
+    let window = window.lines().next().unwrap().to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    Started {
+        child,
+        report,
+        dir,
+        window,
+        first,
+        _one: one,
+    }
 }
 
 /// Waits for the window's report to satisfy `ok` (up to 30 s).
@@ -288,41 +299,19 @@ fn shaders_edited_while_running_are_swapped_in() {
 /// stays); with no menu open it deselects.
 #[test]
 fn escape_closes_an_open_menu_before_it_deselects() {
-    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
-    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = support::scratch("window_input", "escape");
-    let report = dir.join("report.json");
-    let _ = std::fs::remove_file(&report);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
-        .args([
-            "play",
-            "--validate",
-            "--size",
-            "1000x640",
-            "--select",
-            "elbow",
-        ])
-        .arg("--report")
-        .arg(&report)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
-    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
-    let window = window.lines().next().unwrap().to_string();
-    xdotool(&["windowfocus", "--sync", &window]);
+    let mut w = start("escape", &["--size", "1000x640", "--select", "elbow"]);
     // The File menu, top left of the menu bar.
-    xdotool(&["mousemove", "--window", &window, "20", "11", "click", "1"]);
+    xdotool(&["mousemove", "--window", &w.window, "20", "11", "click", "1"]);
     pause(600);
     xdotool(&["key", "Escape"]);
     pause(600);
-    let r = wait_for(&report, |r| r["selected"] == "elbow");
+    let r = wait_for(&w.report, |r| r["selected"] == "elbow");
     assert_eq!(r["selected"], "elbow", "Esc closed the menu only: {r}");
     // The menu is closed: the next Esc is the view's, and deselects.
     xdotool(&["key", "Escape"]);
-    let r = wait_for(&report, |r| r["selected"].is_null());
+    let r = wait_for(&w.report, |r| r["selected"].is_null());
     assert!(r["selected"].is_null(), "{r}");
-    quit_cleanly(&mut child);
+    quit_cleanly(&mut w.child);
 }
 
 /// Ctrl+Q with unsaved changes and no file yet, then Save: the question
@@ -331,50 +320,53 @@ fn escape_closes_an_open_menu_before_it_deselects() {
 /// the question and the dialog at 1000x640, both centred by egui.)
 #[test]
 fn quitting_unsaved_and_saving_writes_the_typed_name() {
-    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
-    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = support::scratch("window_input", "save_on_quit");
-    let report = dir.join("report.json");
-    let _ = std::fs::remove_file(&report);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
-        .args(["play", "--validate", "--size", "1000x640", "--report"])
-        .arg(&report)
-        .current_dir(&dir)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
-    let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
-    let window = window.lines().next().unwrap().to_string();
-    xdotool(&["windowfocus", "--sync", &window]);
+    let mut w = start("save_on_quit", &["--size", "1000x640"]);
     // A keyframe at frame 1: unsaved changes in the embedded demo.
-    xdotool(&["key", "Right", "k"]);
-    wait_for(&report, |r| r["dirty"] == true);
+    xdotool(&["key", "Right"]);
+    wait_for(&w.report, |r| r["frame"] == 1);
+    xdotool(&["key", "k"]);
+    wait_for(&w.report, |r| r["dirty"] == true);
     xdotool(&["key", "--clearmodifiers", "ctrl+q"]);
     pause(800);
     // The question's Save button, then the dialog's file name field.
-    xdotool(&["mousemove", "--window", &window, "418", "341", "click", "1"]);
+    xdotool(&[
+        "mousemove",
+        "--window",
+        &w.window,
+        "418",
+        "341",
+        "click",
+        "1",
+    ]);
     pause(1000);
-    xdotool(&["mousemove", "--window", &window, "364", "393", "click", "1"]);
+    xdotool(&[
+        "mousemove",
+        "--window",
+        &w.window,
+        "364",
+        "393",
+        "click",
+        "1",
+    ]);
     pause(500);
     xdotool(&["key", "--clearmodifiers", "ctrl+a"]);
     xdotool(&["type", "typed"]);
     pause(300);
     xdotool(&["key", "Return"]);
     let mut waited = 0;
-    while child.try_wait().unwrap().is_none() {
+    while w.child.try_wait().unwrap().is_none() {
         waited += 1;
         if waited > 300 {
-            let _ = child.kill();
+            let _ = w.child.kill();
             panic!("the window did not quit after saving");
         }
         pause(100);
     }
-    let saved = dir.join("typed.json");
+    let saved = w.dir.join("typed.json");
     let doc = inbetween::anim::file::load(&saved).unwrap_or_else(|e| panic!("{e}"));
     assert!(doc.timeline.keyframe(1).is_some(), "the change was saved");
     assert!(
-        !dir.join("Untitled.json").exists(),
+        !w.dir.join("Untitled.json").exists(),
         "not under the default name"
     );
 }
@@ -384,28 +376,15 @@ fn quitting_unsaved_and_saving_writes_the_typed_name() {
 /// off after frame ~130 at 1024x600).
 #[test]
 fn the_timeline_fits_small_windows() {
-    assert!(std::env::var_os("DISPLAY").is_some(), "run under xvfb-run");
-    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
     for size in ["1024x600", "800x600"] {
-        let dir = support::scratch("window_input", &format!("fits_{size}"));
-        let report = dir.join("report.json");
-        let _ = std::fs::remove_file(&report);
-        let mut child = Command::new(env!("CARGO_BIN_EXE_inbetween"))
-            .args(["play", "--validate", "--size", size, "--report"])
-            .arg(&report)
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        let r = wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
-        let right = r["timeline"][2].as_f64().unwrap();
-        let width = r["window_points"][0].as_f64().unwrap();
+        let mut w = start(&format!("fits_{size}"), &["--size", size]);
+        let right = w.first["timeline"][2].as_f64().unwrap();
+        let width = w.first["window_points"][0].as_f64().unwrap();
         assert!(
             right <= width,
-            "{size}: the timeline reaches {right} of {width}: {r}"
+            "{size}: the timeline reaches {right} of {width}: {}",
+            w.first
         );
-        let window = xdotool(&["search", "--sync", "--name", "^inbetween$"]);
-        let window = window.lines().next().unwrap().to_string();
-        xdotool(&["windowfocus", "--sync", &window]);
-        quit_cleanly(&mut child);
+        quit_cleanly(&mut w.child);
     }
 }
