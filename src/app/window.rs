@@ -100,8 +100,9 @@ struct App {
     textures: egui::TexturesDelta,
     /// The 3D view's rectangle in points, for --report.
     viewport: Option<[f32; 4]>,
-    /// The timeline panel's content: min x, min y, max x, max y, in points.
-    timeline: Option<[f32; 4]>,
+    /// The timeline panel's content (min x, min y, max x, max y) and the
+    /// window's size (width, height), in points, as the panel last laid out.
+    timeline: Option<[f32; 6]>,
     watch: Option<ShaderWatch>,
     last_report: Option<String>,
     /// Chooses each frame's fidelity (View > Quality).
@@ -318,8 +319,8 @@ impl App {
         self.textures.append(full.textures_delta);
         let scene_rect = output.as_ref().map(|o| o.scene_rect);
         self.timeline = output.as_ref().map(|o| {
-            let r = o.timeline_rect;
-            [r.min.x, r.min.y, r.max.x, r.max.y]
+            let (r, s) = (o.timeline_rect, o.screen_rect);
+            [r.min.x, r.min.y, r.max.x, r.max.y, s.width(), s.height()]
         });
         for c in output.map(|o| o.commands).unwrap_or_default() {
             self.editor.apply(c);
@@ -539,11 +540,10 @@ impl App {
         let selected = e.selected();
         let report = serde_json::json!({
             "viewport": self.viewport,
-            "timeline": self.timeline,
-            "window_points": self.window.as_ref().map(|w| {
-                let size = w.inner_size().to_logical::<f32>(w.scale_factor());
-                [size.width, size.height]
-            }),
+            "timeline": self.timeline.map(|t| [t[0], t[1], t[2], t[3]]),
+            // From the last layout: asking X for the size would fail once the
+            // window is destroyed from outside (winit panics then).
+            "window_points": self.timeline.map(|t| [t[4], t[5]]),
             "pixels_per_point": self.window.as_ref().map(|w| w.scale_factor()),
             "camera": { "eye": camera.eye.to_array(), "target": camera.target.to_array(),
                         "fov_deg": camera.fov_y_deg },

@@ -97,6 +97,8 @@ pub struct PanelOutput {
     /// What the timeline's controls and keyframe strip take, in points: within
     /// the window at any size (the report shows it to the window tests).
     pub timeline_rect: Rect,
+    /// The whole window, in points.
+    pub screen_rect: Rect,
 }
 
 pub const SHORTCUTS: &[(&str, &str)] = &[
@@ -295,6 +297,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         commands: out,
         scene_rect: central.inner,
         timeline_rect,
+        screen_rect: ctx.content_rect(),
     }
 }
 
