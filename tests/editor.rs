@@ -1356,3 +1356,33 @@ fn a_renamed_node_keeps_its_keys_in_the_other_clips() {
         "the node moves in the clip"
     );
 }
+
+/// Under a parent scaled to nothing there is no local space to place a new
+/// node in: it gets the identity, not a matrix of infinities.
+#[test]
+fn a_node_added_under_a_flattened_parent_gets_the_identity() {
+    let mut e = editor();
+    let wrist = node(&e, "wrist");
+    let flat = Transform {
+        scale: Vec3::ZERO,
+        ..e.transform(wrist)
+    };
+    edit(
+        &mut e,
+        Edit::SetTransform {
+            node: wrist,
+            transform: flat,
+        },
+    );
+    edit(&mut e, Edit::KeyframeIt);
+    edit(
+        &mut e,
+        Edit::AddNode {
+            parent: Some(wrist),
+            shape: Some(Shape::Cube),
+        },
+    );
+    let cube = node(&e, "cube");
+    let t = e.doc().timeline.keyframe(0).unwrap().transforms()[cube];
+    assert_eq!(t, Transform::default());
+}

@@ -83,10 +83,8 @@ impl Editor {
         );
         let parent_world = parent.map_or(Mat4::IDENTITY, |p| self.pose().world(p));
         let local = parent_world.inverse() * world;
-        match Transform::from_matrix(local) {
-            Some(t) if size > 1e-6 && t.is_finite() => t,
-            _ => Transform::default(),
-        }
+        // (A parent that scales to nothing has no local space: the identity.)
+        Transform::from_matrix(local).unwrap_or_default()
     }
 
     pub(super) fn delete_node(&mut self, node: usize) -> Result<(), EditError> {
