@@ -90,7 +90,7 @@ fn reference(tl: &Timeline, frame: u32, cubic: bool, out: &mut Vec<Mat4>) {
     let i0 = i1.saturating_sub(1);
     let i3 = (i2 + 1).min(frames.len() - 1);
     let t = (frame - frames[i1]) as f32 / (frames[i2] - frames[i1]) as f32;
-    let keys = [i0, i1, i2, i3].map(|i| tl.keyframe(frames[i]).unwrap().transforms());
+    let keys = [i0, i1, i2, i3].map(|i| tl.keyframe(frames[i]).unwrap().transforms().unwrap());
     out.clear();
     for (n, node) in tl.scene().nodes().iter().enumerate() {
         let p = |f: fn(&Transform) -> Vec3| -> Vec3 {

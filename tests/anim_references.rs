@@ -78,8 +78,8 @@ fn timeline(keys: &[Vec<Transform>], tangents: Tangents) -> Timeline {
         scene.add(&format!("n{n}"), parent(n), None).unwrap();
     }
     let mut tl = Timeline::new(scene, keys[0].clone()).unwrap();
-    for (k, &f) in FRAMES.iter().enumerate().skip(1) {
-        tl.set_keyframe(f, keys[k].clone()).unwrap();
+    for (&f, key) in FRAMES.iter().zip(keys).skip(1) {
+        tl.set_keyframe(f, key.clone()).unwrap();
     }
     tl.set_tangents(tangents);
     tl
@@ -109,18 +109,19 @@ fn textbook_slerp(a: DQuat, b: DQuat, t: f64) -> DQuat {
     (a * ((1.0 - t) * theta).sin() + b * (t * theta).sin()) * (1.0 / theta.sin())
 }
 
-/// Control keys (spec §2.2.3) and t for `frame`, or the key it sits on.
-fn controls(frame: u32) -> Result<usize, ([usize; 4], f64)> {
-    let last = FRAMES.len() - 1;
-    if let Some(k) = FRAMES.iter().position(|&f| f == frame) {
+/// Control keys (spec §2.2.3) among `frames` and t for `frame`, or the key
+/// it sits on (indices into `frames`).
+fn controls(frames: &[u32], frame: u32) -> Result<usize, ([usize; 4], f64)> {
+    let last = frames.len() - 1;
+    if let Some(k) = frames.iter().position(|&f| f == frame) {
         return Ok(k);
     }
-    if frame > FRAMES[last] {
+    if frame > frames[last] {
         return Ok(last);
     }
-    let i2 = FRAMES.iter().position(|&f| f > frame).unwrap();
+    let i2 = frames.iter().position(|&f| f > frame).unwrap();
     let i1 = i2 - 1;
-    let t = (frame - FRAMES[i1]) as f64 / (FRAMES[i2] - FRAMES[i1]) as f64;
+    let t = (frame - frames[i1]) as f64 / (frames[i2] - frames[i1]) as f64;
     Err(([i1.saturating_sub(1), i1, i2, (i2 + 1).min(last)], t))
 }
 
@@ -177,16 +178,29 @@ fn reference(
     mode: Interpolation,
     tangents: Tangents,
 ) -> (DVec3, DQuat, DVec3) {
-    match controls(frame) {
+    let own: Vec<(u32, Transform)> = FRAMES.iter().zip(keys).map(|(&f, k)| (f, k[n])).collect();
+    reference_of(&own, frame, mode, tangents)
+}
+
+/// The reference local transform at `frame` of a node keyed at `own`
+/// (frame, transform), frames ascending: its own keys only.
+fn reference_of(
+    own: &[(u32, Transform)],
+    frame: u32,
+    mode: Interpolation,
+    tangents: Tangents,
+) -> (DVec3, DQuat, DVec3) {
+    let frames: Vec<u32> = own.iter().map(|k| k.0).collect();
+    match controls(&frames, frame) {
         Ok(k) => {
-            let t = &keys[k][n];
+            let t = &own[k].1;
             (d3(t.translation), rotation(t), d3(t.scale))
         }
         Err((idx, t)) => {
-            let x = idx.map(|i| FRAMES[i]);
-            let tr = idx.map(|i| d3(keys[i][n].translation));
-            let sc = idx.map(|i| d3(keys[i][n].scale));
-            let r = textbook_slerp(rotation(&keys[idx[1]][n]), rotation(&keys[idx[2]][n]), t);
+            let x = idx.map(|i| frames[i]);
+            let tr = idx.map(|i| d3(own[i].1.translation));
+            let sc = idx.map(|i| d3(own[i].1.scale));
+            let r = textbook_slerp(rotation(&own[idx[1]].1), rotation(&own[idx[2]].1), t);
             (
                 curve(tr, x, t, mode, tangents),
                 r,
@@ -250,6 +264,60 @@ fn every_node_interpolates_as_the_references_say() {
                     assert_quat_close(back.as_quat(), r, eps, &format!("{what} euler"));
                     // One node alone is sampled bit for bit as the whole scene.
                     assert_eq!(&tl.sample_node(n, frame, mode), s, "{what}");
+                }
+            }
+        }
+    }
+}
+
+/// Keys per node: each node keyed at frames of its own (frame 0 and a
+/// random subset of the others, some of them at frames no other node has),
+/// each sampled through its own keys only, against the same references.
+#[test]
+fn every_node_with_keys_of_its_own_interpolates_as_the_references_say() {
+    let keys = values();
+    let mut rng = Lcg(11);
+    let extra = [2u32, 7, 26, 40];
+    for round in 0..4 {
+        // Per node: its own (frame, transform) keys, frame 0 always.
+        let own: Vec<Vec<(u32, Transform)>> = (0..NODES)
+            .map(|n| {
+                let mut k = vec![(0, keys[0][n])];
+                for (i, &f) in FRAMES.iter().enumerate().skip(1) {
+                    if rng.next() < 0.5 {
+                        k.push((f, keys[i][n]));
+                    }
+                }
+                for &f in &extra {
+                    if rng.next() < 0.2 {
+                        let at = keys[(f as usize) % FRAMES.len()][n];
+                        k.push((f, at));
+                    }
+                }
+                k.sort_by_key(|k| k.0);
+                k
+            })
+            .collect();
+        for tangents in [Tangents::Uniform, Tangents::TimeAware] {
+            let mut tl = timeline(&[keys[0].clone()], tangents);
+            for (n, k) in own.iter().enumerate() {
+                for &(f, t) in &k[1..] {
+                    tl.key_nodes(f, &[(n, t)]).unwrap();
+                }
+            }
+            assert!(tl.has_partial_keys(), "round {round}");
+            for mode in [Interpolation::Linear, Interpolation::Cubic] {
+                for frame in 0..=44 {
+                    let all = tl.sample(frame, mode);
+                    for (n, s) in all.iter().enumerate() {
+                        let what =
+                            format!("round {round} {tangents:?} {mode:?} frame {frame} node {n}");
+                        let (t, r, sc) = reference_of(&own[n], frame, mode, tangents);
+                        assert_vec_close(s.translation, t, 2e-6, &format!("{what} translation"));
+                        assert_vec_close(s.scale, sc, 2e-6, &format!("{what} scale"));
+                        assert_quat_close(s.rotation, r, 2e-6, &format!("{what} rotation"));
+                        assert_eq!(&tl.sample_node(n, frame, mode), s, "{what}");
+                    }
                 }
             }
         }

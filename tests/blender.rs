@@ -207,8 +207,14 @@ fn a_skin_survives_the_keyframe_file_and_samples_the_same_from_it() {
     let path = scratch("rig.json");
     inbetween::anim::file::save(&doc, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
+    // Skins need version 3; joints keyed at frames of their own, version 4.
+    let version = if doc.timeline.has_partial_keys() {
+        4
+    } else {
+        3
+    };
     assert!(
-        text.contains("\"version\": 3") && text.contains("\"skin\""),
+        text.contains(&format!("\"version\": {version}")) && text.contains("\"skin\""),
         "{}",
         &text[..200]
     );

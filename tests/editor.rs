@@ -104,7 +104,7 @@ fn keyframe_it_stores_the_edited_pose() {
     assert!(!e.is_unkeyed(elbow));
     assert!(e.doc().timeline.frames().contains(&30));
     assert_eq!(
-        e.doc().timeline.keyframe(30).unwrap().transforms()[elbow],
+        e.doc().timeline.keyframe(30).unwrap().transforms().unwrap()[elbow],
         t
     );
     assert_eq!(e.history().undo_label(), Some("Keyframe frame 30"));
@@ -173,12 +173,8 @@ fn auto_key_makes_edits_keyframes_and_one_drag_is_one_step() {
         }));
     }
     e.apply(Command::EndGesture);
-    assert_eq!(
-        e.doc().timeline.keyframe(77).unwrap().transforms()[elbow]
-            .rotation_deg
-            .z,
-        90.0
-    );
+    let key = e.doc().timeline.keyframe(77).unwrap();
+    assert_eq!(key.transform(elbow).unwrap().rotation_deg.z, 90.0);
     assert_eq!(e.history().usage().0, 1, "one drag, one undo step");
     assert_eq!(e.history().undo_label(), Some("Rotate elbow"));
     assert_eq!(e.selection().key, Some(77));
@@ -427,7 +423,7 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
 }
 
 #[test]
-fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
+fn nodes_are_added_deleted_renamed_and_duplicated() {
     let mut e = editor();
     let frames = e.doc().timeline.frames().len();
     let wrist = node(&e, "wrist");
@@ -445,13 +441,22 @@ fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
         e.doc().timeline.scene().nodes()[s].parent,
         Some(node(&e, "wrist"))
     );
-    let placed = e.doc().timeline.keyframe(0).unwrap().transforms()[s];
-    for &f in e.doc().timeline.frames() {
-        assert_eq!(
-            e.doc().timeline.keyframe(f).unwrap().transforms()[s],
-            placed,
-            "same transform in every keyframe"
-        );
+    let placed = e.doc().timeline.rest()[s];
+    assert_eq!(
+        e.doc().timeline.node_frames(s),
+        &[0],
+        "a new node is keyed at frame 0 only"
+    );
+    let tl = &e.doc().timeline;
+    for f in 0..tl.length() {
+        for mode in [Interpolation::Linear, Interpolation::Cubic] {
+            let at = tl.sample_node(s, f, mode);
+            assert_eq!(
+                (at.translation, at.rotation_deg, at.scale),
+                (placed.translation, placed.rotation_deg, placed.scale),
+                "it stays where it was made, at frame {f}"
+            );
+        }
     }
     assert_eq!(e.history().undo_label(), Some("Add sphere"));
     // a second one gets a new name
@@ -501,9 +506,11 @@ fn nodes_are_added_deleted_renamed_and_duplicated_with_every_keyframe() {
     assert_eq!(e.selected(), Some(copy));
     assert!(names(&e).contains(&"torch.001".to_string()));
     let elbow = node(&e, "elbow");
-    for &f in e.doc().timeline.frames() {
-        let k = e.doc().timeline.keyframe(f).unwrap().transforms();
-        assert_eq!(k[copy], k[elbow]);
+    let tl = &e.doc().timeline;
+    assert_eq!(tl.node_frames(copy), tl.node_frames(elbow));
+    for &f in tl.node_frames(elbow) {
+        let k = tl.keyframe(f).unwrap();
+        assert_eq!(k.transform(copy), k.transform(elbow));
     }
     // delete the copy: its subtree goes
     edit(&mut e, Edit::DeleteNode(copy));
@@ -752,7 +759,10 @@ fn quitting_with_an_unkeyed_pose_asks_and_save_keys_it() {
     e.apply(Command::SaveAs(path.clone()));
     assert!(e.prompts().quit);
     let saved = file::load(&path).unwrap();
-    assert_eq!(saved.timeline.keyframe(30).unwrap().transforms()[elbow], t);
+    assert_eq!(
+        saved.timeline.keyframe(30).unwrap().transforms().unwrap()[elbow],
+        t
+    );
 }
 
 #[test]
@@ -1320,13 +1330,13 @@ fn a_renamed_node_keeps_its_keys_in_the_other_clips() {
     let doc = inbetween::anim::open::open(&path).unwrap().document;
     let spin = doc.clips.all.iter().find(|c| c.name == "spin").unwrap();
     assert_ne!(doc.active_clip(), Some("spin"));
-    // A node the clip moves: its key differs between the first two frames.
-    let keyed = spin.keys[0]
+    // A node the clip moves: keyed at the second key frame, differently
+    // from the first.
+    let keyed = spin.keys[1]
         .1
         .iter()
-        .zip(&spin.keys[1].1)
-        .find(|(a, b)| a.1 != b.1)
-        .map(|(a, _)| a.0.clone())
+        .find(|(name, t)| spin.keys[0].1.iter().any(|(m, u)| m == name && u != t))
+        .map(|(name, _)| name.clone())
         .expect("spin moves something");
     let frames: Vec<u32> = spin.keys.iter().map(|(f, _)| *f).collect();
     let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
@@ -1383,6 +1393,6 @@ fn a_node_added_under_a_flattened_parent_gets_the_identity() {
         },
     );
     let cube = node(&e, "cube");
-    let t = e.doc().timeline.keyframe(0).unwrap().transforms()[cube];
+    let t = e.doc().timeline.keyframe(0).unwrap().transforms().unwrap()[cube];
     assert_eq!(t, Transform::default());
 }

@@ -59,7 +59,7 @@ fn a_good_file_loads_with_defaults_filled_in() {
         m.get("turbulence"),
         Material::new(Shader::Fire).get("turbulence")
     );
-    let k0 = tl.keyframe(0).unwrap().transforms();
+    let k0 = tl.keyframe(0).unwrap().transforms().unwrap();
     assert_eq!(k0[0], Transform::default());
     assert_eq!(k0[1].translation, Vec3::Y);
 }
@@ -116,7 +116,26 @@ fn each_problem_has_its_own_variant_and_message() {
         (
             with("\"base\": {}, ", ""),
             |p| matches!(p, P::MissingNode { frame: 0, node } if node == "base"),
-            "keyframe at frame 0 has no transform for node `base`",
+            "keyframe at frame 0 has no transform for node `base` (frame 0 holds every node)",
+        ),
+        (
+            with("\"base\": { \"rotation_deg\": [0, 90, 0] }, ", ""),
+            |p| matches!(p, P::MissingNode { frame: 12, node } if node == "base"),
+            "keyframe at frame 12 has no transform for node `base` (keys for some of the nodes need version 4)",
+        ),
+        (
+            with("\"version\": 1", "\"version\": 4").replacen("\"base\": {}, ", "", 1),
+            |p| matches!(p, P::MissingNode { frame: 0, node } if node == "base"),
+            "keyframe at frame 0 has no transform for node `base` (frame 0 holds every node)",
+        ),
+        (
+            with("\"version\": 1", "\"version\": 4").replacen(
+                "\"base\": { \"rotation_deg\": [0, 90, 0] }, \"arm\": { \"scale\": [2, 2, 2] }",
+                "",
+                1,
+            ),
+            |p| matches!(p, P::EmptyKeyframe(12)),
+            "keyframe at frame 12 keys no node",
         ),
         (
             with("\"base\": {}, ", "\"arm\": {}, "),
@@ -227,9 +246,9 @@ fn each_problem_has_its_own_variant_and_message() {
             "not an inbetween keyframe file: no \"format\": \"inbetween-keyframes\" at the top",
         ),
         (
-            with("\"version\": 1", "\"version\": 4"),
+            with("\"version\": 1", "\"version\": 5"),
             |p| matches!(p, P::UnsupportedVersion(_)),
-            "file version 4 is not supported; this build reads versions 1 to 3",
+            "file version 5 is not supported; this build reads versions 1 to 4",
         ),
         (
             with("\"version\": 1,", ""),
@@ -430,8 +449,8 @@ fn wrong_format_or_version() {
         &["no \"format\""],
     );
     assert_err(
-        &with("\"version\": 1", "\"version\": 4"),
-        &["version 4 is not supported", "reads versions 1 to 3"],
+        &with("\"version\": 1", "\"version\": 5"),
+        &["version 5 is not supported", "reads versions 1 to 4"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
 }
@@ -1045,7 +1064,11 @@ fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
         let written = format!("[{}, {}, 0.0]", tidy(v), tidy(-v));
         assert!(text.contains(&written), "{i}: {v} as {written} in\n{text}");
         let back = parse(&text).unwrap();
-        assert_eq!(back.timeline.keyframe(0).unwrap().transforms()[0], t, "{v}");
+        assert_eq!(
+            back.timeline.keyframe(0).unwrap().transforms().unwrap()[0],
+            t,
+            "{v}"
+        );
     }
     assert_eq!(tidy(0.1), "0.1");
     assert_eq!(tidy(1.0 / 3.0), "0.33333334");
@@ -1082,7 +1105,7 @@ fn what_a_file_leaves_out_takes_the_defaults() {
     assert_eq!(tl.scene().nodes()[1].mesh, None);
     assert_eq!(tl.scene().nodes()[1].parent, None);
     for f in [0, 7] {
-        for t in tl.keyframe(f).unwrap().transforms() {
+        for t in tl.keyframe(f).unwrap().transforms().unwrap() {
             assert_eq!(t.translation, Vec3::ZERO);
             assert_eq!(t.rotation_deg, Vec3::ZERO);
             assert_eq!(t.scale, Vec3::ONE);

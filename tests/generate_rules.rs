@@ -41,7 +41,7 @@ fn arms_stand_on_a_centred_grid_and_chain_their_links() {
     let d = grid(&spec(45)); // 9 arms on a 3x3 grid
     let tl = &d.timeline;
     let scene = tl.scene();
-    let home = tl.keyframe(0).unwrap().transforms();
+    let home = tl.keyframe(0).unwrap().transforms().unwrap();
     let mut bases = Vec::new();
     for (i, n) in scene.nodes().iter().enumerate() {
         let (arm, link) = (i / 5, i % 5);
@@ -91,10 +91,13 @@ fn keys_wobble_each_node_about_its_home() {
     let d = grid(&spec(200));
     let tl = &d.timeline;
     assert_eq!(tl.frames(), &key_frames(16)[..]);
-    let home = tl.keyframe(0).unwrap().transforms();
+    let home = tl.keyframe(0).unwrap().transforms().unwrap();
     let mut moved = 0;
     for &f in &tl.frames()[1..] {
-        for (h, t) in home.iter().zip(tl.keyframe(f).unwrap().transforms()) {
+        for (h, t) in home
+            .iter()
+            .zip(tl.keyframe(f).unwrap().transforms().unwrap())
+        {
             let d = t.translation - h.translation;
             assert_eq!((d.x, d.z), (0.0, 0.0));
             assert!(d.y.abs() <= 0.2, "{d}");
@@ -112,7 +115,8 @@ fn keys_wobble_each_node_about_its_home() {
     let last = tl
         .keyframe(*tl.frames().last().unwrap())
         .unwrap()
-        .transforms();
+        .transforms()
+        .unwrap();
     let bob: Vec<f32> = home
         .iter()
         .zip(last)

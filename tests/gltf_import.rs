@@ -63,7 +63,7 @@ fn nested_nodes_with_a_matrix_and_trs_keep_names_meshes_and_world_pose() {
     );
 
     // The matrix: rotation 0.5 rad about z, scale 2, translation (1, 2, 3).
-    let root = tl.keyframe(0).unwrap().transforms()[0];
+    let root = tl.keyframe(0).unwrap().transforms().unwrap()[0];
     assert!(close(root.translation, Vec3::new(1.0, 2.0, 3.0), 1e-5));
     assert!(close(root.scale, Vec3::splat(2.0), 1e-5));
     assert!(close(
@@ -244,7 +244,7 @@ fn an_external_bin_and_a_glb_load() {
     assert_eq!(tl.frames(), &[0]);
     assert_eq!(tl.scene().nodes()[0].name, "bar");
     assert!(close(
-        tl.keyframe(0).unwrap().transforms()[0].translation,
+        tl.keyframe(0).unwrap().transforms().unwrap()[0].translation,
         -Vec3::Z,
         1e-6
     ));
@@ -466,6 +466,9 @@ fn assert_same(a: &Document, b: &Document, eps: f32) {
     let (ta, tb) = (&a.timeline, &b.timeline);
     assert_eq!(ta.scene().nodes(), tb.scene().nodes());
     assert_eq!(ta.frames(), tb.frames());
+    for n in 0..ta.scene().len() {
+        assert_eq!(ta.node_frames(n), tb.node_frames(n), "node {n}'s keys");
+    }
     assert_eq!(ta.scene().meshes().len(), tb.scene().meshes().len());
     for (x, y) in ta.scene().meshes().iter().zip(tb.scene().meshes()) {
         assert_eq!(x.geometry.indices, y.geometry.indices);
@@ -477,7 +480,11 @@ fn assert_same(a: &Document, b: &Document, eps: f32) {
     }
     for &f in ta.frames() {
         let (ka, kb) = (ta.keyframe(f).unwrap(), tb.keyframe(f).unwrap());
-        for (x, y) in ka.transforms().iter().zip(kb.transforms()) {
+        for n in 0..ta.scene().len() {
+            let (Some(x), Some(y)) = (ka.transform(n), kb.transform(n)) else {
+                assert_eq!(ka.holds(n), kb.holds(n), "frame {f}, node {n}");
+                continue;
+            };
             assert!(close(x.translation, y.translation, eps) && close(x.scale, y.scale, eps));
             assert!(angle(x.rotation(), y.rotation()) < eps, "frame {f}");
         }
@@ -580,19 +587,25 @@ fn imported_meshes_save_as_version_2_and_load_back_equal() {
     let path = dir.join("nested.json");
     file::save(&im.document, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.contains("\"version\": 2"), "{}", &text[..200]);
+    // The import keys each node at frames of its own: version 4.
+    assert!(im.document.timeline.has_partial_keys());
+    assert!(text.contains("\"version\": 4"), "{}", &text[..200]);
     let back = file::load(&path).unwrap();
     assert_eq!(back, im.document);
     assert_eq!(file::to_text(&back), text, "saving again changes nothing");
+    // Where every keyframe holds every node, meshes of its own make version 2.
+    let mut full = im.document.clone();
+    for f in full.timeline.frames().to_vec() {
+        let pose = full.timeline.transforms_at(f, Interpolation::Linear);
+        full.timeline.set_keyframe(f, pose).unwrap();
+    }
+    let text = file::to_text(&full);
+    assert!(text.contains("\"version\": 2"));
 
     // Without meshes of its own a document is still version 1.
-    let plain = through_gltf(
-        &file::load(&assets()[0]).unwrap(),
-        Interpolation::Linear,
-        &dir,
-        "p.glb",
-    );
-    assert!(file::to_text(&plain.document).contains("\"version\": 1"));
+    let plain = file::load(&assets()[0]).unwrap();
+    assert!(!plain.timeline.has_partial_keys());
+    assert!(file::to_text(&plain).contains("\"version\": 1"));
 
     // Broken meshes are refused with a message.
     let bad = |from: &str, to: &str, want: &str| {

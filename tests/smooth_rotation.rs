@@ -80,7 +80,7 @@ fn keys_come_back_bit_for_bit() {
     let tl = timeline(&evenly(30), RotationCurve::Squad, Tangents::Uniform);
     let mut pose = Pose::new(tl.scene());
     for &f in tl.frames() {
-        let want = tl.keyframe(f).unwrap().transforms()[0].rotation();
+        let want = tl.keyframe(f).unwrap().transforms().unwrap()[0].rotation();
         assert_eq!(q(&tl, f), want, "frame {f}");
         assert_eq!(tl.sample_node(0, f, CUBIC).rotation, want);
         pose.update(&tl, f, CUBIC);
@@ -202,7 +202,7 @@ proptest! {
             // the one-node path and the whole-scene path agree bit for bit
             prop_assert_eq!(tl.sample_node(0, f, CUBIC).rotation, s);
             if let Some(key) = tl.keyframe(f) {
-                prop_assert_eq!(s, key.transforms()[0].rotation());
+                prop_assert_eq!(s, key.transforms().unwrap()[0].rotation());
             }
             pose.update(&tl, f, CUBIC);
             let (_, r, _) = pose.world(0).to_scale_rotation_translation();

@@ -158,11 +158,11 @@ fn removing_and_moving_keyframes_follow_their_rules() {
     tl.move_keyframe(10, 30).unwrap();
     assert_eq!(tl.frames(), &[0, 20, 30]);
     assert_eq!(tl.length(), 31);
-    assert_eq!(tl.keyframe(30).unwrap().transforms()[1], at(3.0));
-    assert_eq!(tl.keyframe(20).unwrap().transforms()[1], at(5.0));
+    assert_eq!(tl.keyframe(30).unwrap().transforms().unwrap()[1], at(3.0));
+    assert_eq!(tl.keyframe(20).unwrap().transforms().unwrap()[1], at(5.0));
     tl.move_keyframe(30, 5).unwrap();
     assert_eq!(tl.frames(), &[0, 5, 20]);
-    assert_eq!(tl.keyframe(5).unwrap().transforms()[0], at(2.0));
+    assert_eq!(tl.keyframe(5).unwrap().transforms().unwrap()[0], at(2.0));
     assert!(tl.keyframe(30).is_none());
 }
 
@@ -199,7 +199,7 @@ fn a_hierarchy_edit_that_makes_a_transform_not_finite_is_refused() {
         .unwrap_err();
     assert_eq!(e, TimelineError::NotFinite(10));
     assert_eq!(tl, before, "nothing changes");
-    // A new node gets its transform in every keyframe.
+    // A new node is keyed at frame 0 only; the others keep their keys.
     let mut edit = TreeEdit::of(tl.scene());
     edit.nodes.push(EditNode {
         name: "c".into(),
@@ -211,10 +211,16 @@ fn a_hierarchy_edit_that_makes_a_transform_not_finite_is_refused() {
     tl.edit_hierarchy(&edit, |_, _, t| t).unwrap();
     let names: Vec<&str> = tl.scene().nodes().iter().map(|n| n.name.as_str()).collect();
     assert_eq!(names, ["a", "c", "b"]);
+    assert_eq!(tl.rest()[1], at(7.0));
+    assert_eq!(tl.node_frames(1), &[0]);
+    assert_eq!(
+        tl.sample(10, Interpolation::Linear)[1].translation,
+        at(7.0).translation
+    );
     for f in [0, 10] {
-        let t = tl.keyframe(f).unwrap().transforms();
-        assert_eq!(t[1], at(7.0));
-        assert_eq!(t[2], before.keyframe(f).unwrap().transforms()[1]);
+        let key = tl.keyframe(f).unwrap();
+        assert_eq!(key.transform(2), before.keyframe(f).unwrap().transform(1));
+        assert_eq!(key.holds(1), f == 0);
     }
 }
 

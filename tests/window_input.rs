@@ -49,7 +49,7 @@ fn clicking_dragging_and_undoing_with_real_input() {
     pause(200);
 
     // Its translate arrow along local x, grabbed 70% of the way out.
-    let start = tl.keyframe(0).unwrap().transforms()[node];
+    let start = tl.keyframe(0).unwrap().transforms().unwrap()[node];
     let parent = pose.world(tl.scene().nodes()[node].parent.unwrap());
     let gizmo = Gizmo::new(Tool::Translate, Space::Local, parent, &start, &view);
     let (from, to) = gizmo

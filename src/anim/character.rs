@@ -460,7 +460,7 @@ mod tests {
             assert!(scene.index_of(&format!("c{c}.arm_r3")).is_some());
         }
         // A 2 x 2 grid 2.5 apart about the origin, in row order.
-        let at = |c: usize| doc.timeline.keyframe(0).unwrap().transforms()[c * 23].translation;
+        let at = |c: usize| doc.timeline.rest()[c * 23].translation;
         assert_eq!(at(0), Vec3::new(-1.25, 0.0, -1.25));
         assert_eq!(at(1), Vec3::new(1.25, 0.0, -1.25));
         assert_eq!(at(2), Vec3::new(-1.25, 0.0, 1.25));

@@ -29,7 +29,8 @@ pub struct Clip {
     pub name: String,
     pub fps: f32,
     pub length: u32,
-    /// (frame, node name and transform), frames increasing, frame 0 first.
+    /// (frame, node name and transform), frames increasing, frame 0 first;
+    /// a key names the nodes keyed there (frame 0's: every node).
     pub keys: Vec<(u32, Vec<(String, Transform)>)>,
 }
 
@@ -68,13 +69,13 @@ impl Clip {
                 .frames()
                 .iter()
                 .map(|&f| {
-                    let t = tl.keyframe(f).expect("listed frame").transforms();
+                    let key = tl.keyframe(f).expect("listed frame");
                     (
                         f,
                         names
                             .iter()
-                            .map(|n| n.to_string())
-                            .zip(t.iter().copied())
+                            .enumerate()
+                            .filter_map(|(i, n)| key.transform(i).map(|t| (n.to_string(), *t)))
                             .collect(),
                     )
                 })
@@ -137,9 +138,10 @@ impl Document {
     }
 
     /// Plays clip `name`: the timeline's keys go back to their clip, and the
-    /// named clip's keys come into the timeline (a node it does not name
-    /// keeps its frame-0 transform; names it has that the scene lost are
-    /// dropped). The scene, tangents and rotation curve stay.
+    /// named clip's keys come into the timeline (a node its frame 0 does not
+    /// name keeps the timeline's frame-0 transform there; a later key keys
+    /// the nodes it names; names the scene lost are dropped). The scene,
+    /// tangents and rotation curve stay.
     pub fn play_clip(&mut self, name: &str) -> Result<(), ClipError> {
         let Some(want) = self.clips.all.iter().position(|c| c.name == name) else {
             return Err(ClipError::NoClip {
@@ -159,29 +161,25 @@ impl Document {
             source,
         };
         let scene = self.timeline.scene().clone();
-        let rest = self
-            .timeline
-            .keyframe(0)
-            .expect("frame 0")
-            .transforms()
-            .to_vec();
-        let pose = |named: &[(String, Transform)]| {
-            let mut t = rest.clone();
-            for (n, tr) in named {
-                if let Some(i) = scene.index_of(n) {
-                    t[i] = *tr;
-                }
-            }
-            t
+        let named = |named: &[(String, Transform)]| -> Vec<(usize, Transform)> {
+            named
+                .iter()
+                .filter_map(|(n, t)| Some((scene.index_of(n)?, *t)))
+                .collect()
         };
         let mut keys = clip.keys.iter();
-        let first = keys.next().map_or_else(|| rest.clone(), |(_, k)| pose(k));
+        let mut first = self.timeline.rest().to_vec();
+        if let Some((_, k)) = keys.next() {
+            for (i, t) in named(k) {
+                first[i] = t;
+            }
+        }
         let mut tl = Timeline::new(scene.clone(), first).map_err(fail)?;
         tl.set_fps(clip.fps).map_err(fail)?;
         tl.set_tangents(self.timeline.tangents());
         tl.set_rotation_curve(self.timeline.rotation_curve());
         for (f, k) in keys {
-            tl.set_keyframe(*f, pose(k)).map_err(fail)?;
+            tl.key_nodes(*f, &named(k)).map_err(fail)?;
         }
         tl.set_length(clip.length);
         let old = std::mem::replace(&mut self.timeline, tl);

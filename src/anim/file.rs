@@ -38,7 +38,12 @@ use crate::material::{Material, ParamError, ParamKind, Shader, Shape, ShapeRef};
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
-pub const VERSION: u64 = 3;
+/// Version 4: a keyframe after frame 0 may hold some of the nodes (keys per
+/// node); written only when one does.
+pub const VERSION: u64 = 4;
+/// The version with skins and clips, where every keyframe holds every node;
+/// still written when every keyframe does.
+pub const VERSION_3: u64 = 3;
 /// The version with the scene's own meshes but no skins, still written when
 /// no mesh has a skin.
 pub const VERSION_2: u64 = 2;
@@ -115,8 +120,10 @@ pub enum Problem {
     UnknownNode { frame: u32, node: String },
     #[error("keyframe at frame {frame} lists node `{node}` twice")]
     NodeTwice { frame: u32, node: String },
-    #[error("keyframe at frame {frame} has no transform for node `{node}`")]
+    #[error("keyframe at frame {frame} has no transform for node `{node}`{}", if *.frame == 0 { " (frame 0 holds every node)" } else { " (keys for some of the nodes need version 4)" })]
     MissingNode { frame: u32, node: String },
+    #[error("keyframe at frame {0} keys no node")]
+    EmptyKeyframe(u32),
     /// `what` says where: "keyframe at frame 3, node `arm`, scale", "camera eye".
     #[error("{what}: {value} is not a finite number")]
     NotFinite { what: String, value: Vec3 },
@@ -546,7 +553,7 @@ fn build(mut file: FileV1) -> Result<Document, Problem> {
     if file.version == VERSION_1 && !file.meshes.is_empty() {
         return Err(Problem::MeshesNeedVersion2);
     }
-    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::has_skin) {
+    if file.version < VERSION_3 && file.meshes.iter().any(MeshDataV2::has_skin) {
         return Err(Problem::SkinsNeedVersion3(file.version));
     }
     let mut scene = Scene::new();
@@ -575,7 +582,7 @@ fn build(mut file: FileV1) -> Result<Document, Problem> {
             "{at}: its skin's joint `{joint}` is not a node"
         )));
     }
-    if file.version < VERSION && (!file.clips.is_empty() || file.clip.is_some()) {
+    if file.version < VERSION_3 && (!file.clips.is_empty() || file.clip.is_some()) {
         return Err(Problem::ClipsNeedVersion3(file.version));
     }
     let clips = clips_of(
@@ -583,9 +590,12 @@ fn build(mut file: FileV1) -> Result<Document, Problem> {
         std::mem::take(&mut file.clips),
         file.clip.as_deref(),
         (file.fps, file.tangents, file.rotation),
+        file.version >= VERSION,
     )?;
+    let partial = file.version >= VERSION;
     let (mut timeline, mut cameras) = timeline_of(
         scene,
+        partial,
         file.keyframes,
         file.fps,
         file.length,
@@ -655,15 +665,17 @@ type KeyedCameras = Vec<(u32, Option<CameraSpec>)>;
 
 /// Keyframes on `scene`, checked, as a timeline; and each keyframe's camera
 /// (keyed into the timeline by the caller, who knows the still camera).
+/// `partial`: a keyframe after frame 0 may hold some of the nodes.
 fn timeline_of(
     scene: Scene,
+    partial: bool,
     keyframes: Vec<KeyframeV1>,
     fps: f32,
     length: Option<u64>,
     tangents: Tangents,
     rotation: RotationCurve,
 ) -> Result<(Timeline, KeyedCameras), Problem> {
-    let mut keys: Vec<(u32, Vec<Transform>)> = Vec::with_capacity(keyframes.len());
+    let mut keys: Vec<(u32, Vec<Option<Transform>>)> = Vec::with_capacity(keyframes.len());
     let mut seen = HashSet::with_capacity(keyframes.len());
     let mut cameras: Vec<(u32, Option<CameraSpec>)> = Vec::with_capacity(keyframes.len());
     for key in keyframes {
@@ -692,17 +704,18 @@ fn timeline_of(
                 scale: vec3(t.scale, || at("scale"))?,
             });
         }
-        let transforms = slots
-            .into_iter()
-            .enumerate()
-            .map(|(i, t)| {
-                t.ok_or_else(|| Problem::MissingNode {
-                    frame,
-                    node: scene.nodes()[i].name.clone(),
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        keys.push((frame, transforms));
+        let missing = |i: usize| Problem::MissingNode {
+            frame,
+            node: scene.nodes()[i].name.clone(),
+        };
+        if frame == 0 || !partial {
+            if let Some(i) = slots.iter().position(Option::is_none) {
+                return Err(missing(i));
+            }
+        } else if slots.iter().all(Option::is_none) {
+            return Err(Problem::EmptyKeyframe(frame));
+        }
+        keys.push((frame, slots));
         cameras.push((frame, key.camera));
     }
     // In frame order, each keyframe goes at the end of the timeline's list:
@@ -710,15 +723,27 @@ fn timeline_of(
     keys.sort_unstable_by_key(|(f, _)| *f);
     let mut keys = keys.into_iter();
     let first = match keys.next() {
-        Some((0, first)) => first,
+        Some((0, first)) => first
+            .into_iter()
+            .map(|t| t.expect("frame 0 is full"))
+            .collect(),
         _ => return Err(Problem::NoFrameZero),
     };
     let mut timeline = Timeline::new(scene, first)?;
     timeline.set_fps(fps)?;
     timeline.set_tangents(tangents);
     timeline.set_rotation_curve(rotation);
-    for (frame, transforms) in keys {
-        timeline.set_keyframe(frame, transforms)?;
+    for (frame, slots) in keys {
+        if slots.iter().all(Option::is_some) {
+            timeline.set_keyframe(frame, slots.into_iter().flatten().collect())?;
+        } else {
+            let held: Vec<(usize, Transform)> = slots
+                .into_iter()
+                .enumerate()
+                .filter_map(|(i, t)| Some((i, t?)))
+                .collect();
+            timeline.key_nodes(frame, &held)?;
+        }
     }
     if let Some(length) = length {
         if length < timeline.min_length() as u64 {
@@ -740,6 +765,7 @@ fn clips_of(
     clips: Vec<ClipV3>,
     active: Option<&str>,
     (fps, tangents, rotation): (f32, Tangents, RotationCurve),
+    partial: bool,
 ) -> Result<Clips, Problem> {
     if clips.is_empty() {
         return match active {
@@ -784,6 +810,7 @@ fn clips_of(
         }
         let (tl, cameras) = timeline_of(
             scene.clone(),
+            partial,
             c.keyframes,
             c.fps.unwrap_or(fps),
             c.length,
@@ -881,8 +908,10 @@ fn to_file(doc: &Document) -> FileV1 {
     }
     FileV1 {
         format: FORMAT.into(),
-        version: if !doc.clips.all.is_empty() || scene.meshes().iter().any(|m| m.skin.is_some()) {
+        version: if partial_keys(doc) {
             VERSION
+        } else if !doc.clips.all.is_empty() || scene.meshes().iter().any(|m| m.skin.is_some()) {
+            VERSION_3
         } else if !scene.meshes().is_empty() {
             VERSION_2
         } else {
@@ -900,26 +929,22 @@ fn to_file(doc: &Document) -> FileV1 {
         keyframes: tl
             .frames()
             .iter()
-            .map(|&frame| KeyframeV1 {
-                frame: frame as i64,
-                camera: tl.keyframe(frame).and_then(|k| k.camera().copied()),
-                nodes: Entries(
-                    scene
-                        .nodes()
-                        .iter()
-                        .zip(tl.keyframe(frame).expect("listed frame").transforms())
-                        .map(|(n, t)| {
-                            (
-                                n.name.clone(),
-                                TransformV1 {
-                                    translation: t.translation.into(),
-                                    rotation_deg: t.rotation_deg.into(),
-                                    scale: t.scale.into(),
-                                },
-                            )
-                        })
-                        .collect(),
-                ),
+            .map(|&frame| {
+                let key = tl.keyframe(frame).expect("listed frame");
+                KeyframeV1 {
+                    frame: frame as i64,
+                    camera: key.camera().copied(),
+                    nodes: Entries(
+                        scene
+                            .nodes()
+                            .iter()
+                            .enumerate()
+                            .filter_map(|(i, n)| {
+                                Some((n.name.clone(), transform_v1(key.transform(i)?)))
+                            })
+                            .collect(),
+                    ),
+                }
             })
             .collect(),
         clip: doc.active_clip().map(str::to_string),
@@ -935,13 +960,28 @@ fn transform_v1(t: &Transform) -> TransformV1 {
     }
 }
 
-/// The document's clips for the file: every keyframe of a clip holds every
-/// node of the scene (a node added since the clip was played keeps its
-/// frame-0 transform; one deleted is left out).
+/// Whether some keyframe, of the timeline or of a clip, holds only some of
+/// the scene's nodes: the file needs version 4.
+fn partial_keys(doc: &Document) -> bool {
+    let scene = doc.timeline.scene();
+    doc.timeline.has_partial_keys()
+        || doc.clips.all.iter().any(|c| {
+            c.keys.iter().skip(1).any(|(_, named)| {
+                let present = named.iter().filter(|(m, _)| scene.index_of(m).is_some());
+                present.count() < scene.len()
+            })
+        })
+}
+
+/// The document's clips for the file. Frame 0 of a clip holds every node of
+/// the scene (a node added since the clip was played keeps the timeline's
+/// frame-0 transform; one deleted is left out); a later keyframe holds the
+/// nodes the clip keys there, which is every node below version 4.
 fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
     let tl = &doc.timeline;
     let scene = tl.scene();
-    let rest = tl.keyframe(0).expect("frame 0").transforms();
+    let rest = tl.rest();
+    let partial = partial_keys(doc);
     doc.clips
         .all
         .iter()
@@ -963,10 +1003,14 @@ fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
                     .keys
                     .iter()
                     .map(|(frame, named)| {
-                        let mut t = rest.to_vec();
+                        let mut t: Vec<Option<Transform>> = if *frame == 0 || !partial {
+                            rest.iter().copied().map(Some).collect()
+                        } else {
+                            vec![None; rest.len()]
+                        };
                         for (n, tr) in named {
                             if let Some(k) = scene.index_of(n) {
-                                t[k] = *tr;
+                                t[k] = Some(*tr);
                             }
                         }
                         KeyframeV1 {
@@ -977,7 +1021,9 @@ fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
                                     .nodes()
                                     .iter()
                                     .zip(&t)
-                                    .map(|(n, t)| (n.name.clone(), transform_v1(t)))
+                                    .filter_map(|(n, t)| {
+                                        Some((n.name.clone(), transform_v1(t.as_ref()?)))
+                                    })
                                     .collect(),
                             ),
                         }

@@ -34,6 +34,13 @@ impl Overrides {
         }
     }
 
+    /// Drops node `node`'s edit, if it has one.
+    pub fn remove(&mut self, node: usize) {
+        if let Ok(i) = self.edits.binary_search_by_key(&node, |(n, _)| *n) {
+            self.edits.remove(i);
+        }
+    }
+
     pub fn clear(&mut self) {
         self.edits.clear();
         self.camera = None;

@@ -1,6 +1,6 @@
 //! Keyframes over time and interpolation between them (spec §2.2).
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use glam::{Quat, Vec3, Vec3A, Vec4};
 
@@ -31,13 +31,30 @@ struct KeyValue {
     scale: Vec3A,
 }
 
-/// Every node's transform at one frame, in scene order, and the camera
-/// where the timeline keys it.
-#[derive(Clone, Debug, PartialEq)]
+/// The nodes' transforms at one frame, in scene order, and the camera
+/// where the timeline keys it. A keyframe holds every node (the spec's
+/// "Keyframe it") or some of them ("Key selected"): a node it does not hold
+/// is not keyed there, and its curve runs through its own keys only. Frame
+/// 0 holds every node.
+#[derive(Clone, Debug)]
 pub struct Keyframe {
+    /// One per scene node; a slot the keyframe does not hold is never read
+    /// by interpolation.
     transforms: Vec<Transform>,
     values: Vec<KeyValue>,
     camera: Option<CameraSpec>,
+    /// Which nodes the keyframe holds; None: every one.
+    held: Option<Vec<bool>>,
+}
+
+/// Keyframes are equal when they hold the same nodes with the same
+/// transforms and camera: what a slot not held contains does not count.
+impl PartialEq for Keyframe {
+    fn eq(&self, other: &Self) -> bool {
+        self.camera == other.camera
+            && self.transforms.len() == other.transforms.len()
+            && (0..self.transforms.len()).all(|n| self.transform(n) == other.transform(n))
+    }
 }
 
 impl Keyframe {
@@ -54,11 +71,45 @@ impl Keyframe {
             transforms,
             values,
             camera: None,
+            held: None,
         }
     }
 
-    pub fn transforms(&self) -> &[Transform] {
-        &self.transforms
+    /// Every node's transform, in scene order, for a keyframe that holds
+    /// every node (frame 0 always does); None for one that holds some.
+    pub fn transforms(&self) -> Option<&[Transform]> {
+        self.held.is_none().then_some(&self.transforms[..])
+    }
+
+    /// Node `node`'s transform, if this keyframe holds it.
+    pub fn transform(&self, node: usize) -> Option<&Transform> {
+        self.holds(node).then(|| &self.transforms[node])
+    }
+
+    /// Whether this keyframe keys node `node`.
+    pub fn holds(&self, node: usize) -> bool {
+        node < self.transforms.len() && self.held.as_ref().is_none_or(|h| h[node])
+    }
+
+    /// Whether this keyframe holds every node.
+    pub fn holds_all(&self) -> bool {
+        self.held.is_none()
+    }
+
+    /// Keys node `node` here with `t`.
+    fn set(&mut self, node: usize, t: Transform) {
+        self.transforms[node] = t;
+        self.values[node] = KeyValue {
+            rotation: t.rotation(),
+            translation: t.translation.into(),
+            scale: t.scale.into(),
+        };
+        if let Some(h) = &mut self.held {
+            h[node] = true;
+            if h.iter().all(|&b| b) {
+                self.held = None;
+            }
+        }
     }
 
     /// The camera at this keyframe, where the timeline keys it.
@@ -81,6 +132,10 @@ pub enum TimelineError {
     NoKeyframe(u32),
     #[error("a keyframe has {got} node transforms but the scene has {want} nodes")]
     WrongNodeCount { got: usize, want: usize },
+    #[error("frame 0 holds every node: its keys cannot be removed")]
+    UnkeyFrameZero,
+    #[error("there is no node {0}")]
+    NoNode(usize),
     #[error("a transform at frame {0} is not finite")]
     NotFinite(u32),
     #[error("fps must be a positive number, not {0}")]
@@ -97,14 +152,16 @@ pub enum TimelineError {
 
 /// The hierarchy, its keyframes, fps and length.
 ///
-/// Invariants: a keyframe at frame 0 always exists; every keyframe has one
-/// transform per scene node; `frames` is sorted and unique; either every
-/// keyframe holds a camera (an animated camera) or none does.
+/// Invariants: a keyframe at frame 0 always exists and holds every node;
+/// every keyframe has one transform slot per scene node and holds at least
+/// one node; `frames` is sorted and unique; either every keyframe holds a
+/// camera (an animated camera) or none does; `tracks` is None when every
+/// keyframe holds every node and otherwise lists each node's own keys.
 ///
 /// The scene and each keyframe are shared (`Arc`) between clones and copied
 /// only when changed, so the editor's undo history, which keeps a clone per
 /// step, pays for what a step changed and not for the whole timeline.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Timeline {
     scene: Arc<Scene>,
     frames: Vec<u32>,
@@ -113,6 +170,45 @@ pub struct Timeline {
     length: u32,
     tangents: Tangents,
     rotation: RotationCurve,
+    /// Derived from `keys` on first use after a change (loading adds
+    /// keyframes one by one without rebuilding it each time).
+    tracks: OnceLock<Option<Arc<Tracks>>>,
+}
+
+/// Timelines are equal when their scene, keyframes and settings are:
+/// `tracks` is derived from the keyframes.
+impl PartialEq for Timeline {
+    fn eq(&self, other: &Self) -> bool {
+        self.scene == other.scene
+            && self.frames == other.frames
+            && self.keys == other.keys
+            && self.fps == other.fps
+            && self.length == other.length
+            && self.tangents == other.tangents
+            && self.rotation == other.rotation
+    }
+}
+
+/// Each node's own keys, where some keyframe does not hold every node.
+#[derive(Clone, Debug, PartialEq, Default)]
+struct Tracks {
+    /// Per node: the frames of the keyframes that hold it, ascending.
+    frames: Vec<Vec<u32>>,
+    /// Per node: those keyframes' indices in `Timeline::keys`.
+    keys: Vec<Vec<usize>>,
+}
+
+/// Where a frame falls for one node: on key index `i` of `Timeline::keys`,
+/// or between four control keys (indices into `Timeline::keys`, their
+/// frames), with the weights for translation and scale and slerp's t.
+enum NodeSpan {
+    Key(usize),
+    Between {
+        keys: [usize; 4],
+        frames: [u32; 4],
+        w: Weights,
+        t: f32,
+    },
 }
 
 impl Timeline {
@@ -126,6 +222,7 @@ impl Timeline {
             length: 1,
             tangents: Tangents::Uniform,
             rotation: RotationCurve::Slerp,
+            tracks: OnceLock::new(),
         };
         tl.set_keyframe(0, first)?;
         Ok(tl)
@@ -155,9 +252,10 @@ impl Timeline {
     }
 
     /// Replaces the hierarchy with an edited one. Every keyframe is rebuilt to
-    /// match it: a node from the old tree keeps its transforms, a new node
-    /// gets its transform in every keyframe. `retransform(key, node, t)` may
-    /// change a carried-over transform (to keep a world pose on reparenting).
+    /// match it: a node from the old tree keeps its keys, a new node is keyed
+    /// at frame 0 only (so it stays where it was made until it is keyed
+    /// elsewhere). `retransform(key, node, t)` may change a carried-over
+    /// transform (to keep a world pose on reparenting).
     pub fn edit_hierarchy(
         &mut self,
         edit: &TreeEdit,
@@ -179,11 +277,76 @@ impl Timeline {
             }
             let mut rebuilt = Keyframe::new(transforms);
             rebuilt.camera = key.camera;
+            if k > 0 {
+                let held: Vec<bool> = sources
+                    .iter()
+                    .map(|s| match *s {
+                        Source::Old(i) => key.holds(i),
+                        Source::New(_) => false,
+                    })
+                    .collect();
+                if !held.iter().all(|&h| h) {
+                    rebuilt.held = Some(held);
+                }
+            }
             keys.push(Arc::new(rebuilt));
         }
         self.scene = Arc::new(scene);
         self.keys = keys;
+        // A keyframe that held only deleted nodes goes (unless it keys the camera).
+        let camera = self.camera_keyed();
+        let mut i = 1;
+        while i < self.keys.len() {
+            if !camera && !(0..self.scene.len()).any(|n| self.keys[i].holds(n)) {
+                self.keys.remove(i);
+                self.frames.remove(i);
+            } else {
+                i += 1;
+            }
+        }
+        self.reindex();
         Ok(())
+    }
+
+    /// Forgets `tracks` after the keyframes changed: the next read rebuilds them.
+    fn reindex(&mut self) {
+        self.tracks = OnceLock::new();
+    }
+
+    /// Each node's own keys; None while every keyframe holds every node.
+    fn tracks(&self) -> Option<&Tracks> {
+        self.tracks.get_or_init(|| self.build_tracks()).as_deref()
+    }
+
+    fn build_tracks(&self) -> Option<Arc<Tracks>> {
+        if self.keys.iter().all(|k| k.holds_all()) {
+            return None;
+        }
+        let n = self.scene.len();
+        let mut tracks = Tracks {
+            frames: vec![Vec::new(); n],
+            keys: vec![Vec::new(); n],
+        };
+        for (i, (key, &f)) in self.keys.iter().zip(&self.frames).enumerate() {
+            for node in (0..n).filter(|&node| key.holds(node)) {
+                tracks.frames[node].push(f);
+                tracks.keys[node].push(i);
+            }
+        }
+        Some(Arc::new(tracks))
+    }
+
+    /// Whether some keyframe holds only some of the nodes.
+    pub fn has_partial_keys(&self) -> bool {
+        self.tracks().is_some()
+    }
+
+    /// The frames at which node `node` is keyed, ascending (frame 0 first).
+    pub fn node_frames(&self, node: usize) -> &[u32] {
+        match self.tracks() {
+            Some(t) => &t.frames[node],
+            None => &self.frames,
+        }
     }
 
     pub fn fps(&self) -> f32 {
@@ -242,6 +405,11 @@ impl Timeline {
         &self.frames
     }
 
+    /// Every node's transform at frame 0 (which holds every node).
+    pub fn rest(&self) -> &[Transform] {
+        &self.keys[0].transforms
+    }
+
     pub fn keyframe(&self, frame: u32) -> Option<&Keyframe> {
         self.frames
             .binary_search(&frame)
@@ -271,6 +439,12 @@ impl Timeline {
             Ok(i) => self.keys[i].camera,
             Err(_) => self.camera_at(frame, Interpolation::Linear),
         };
+        self.insert(frame, key);
+        Ok(())
+    }
+
+    /// Puts `key` at `frame` (replacing any keyframe there).
+    fn insert(&mut self, frame: u32, key: Keyframe) {
         let key = Arc::new(key);
         match self.frames.binary_search(&frame) {
             Ok(i) => self.keys[i] = key,
@@ -280,6 +454,71 @@ impl Timeline {
             }
         }
         self.length = self.length.max(frame + 1);
+        self.reindex();
+    }
+
+    /// Keys some nodes at `frame` ("Key selected"): each `(node, transform)`
+    /// goes into the keyframe there, which is made (holding only these
+    /// nodes) where there is none. The other nodes' keys do not change.
+    pub fn key_nodes(
+        &mut self,
+        frame: u32,
+        keys: &[(usize, Transform)],
+    ) -> Result<(), TimelineError> {
+        if let Some(&(n, _)) = keys.iter().find(|(n, _)| *n >= self.scene.len()) {
+            return Err(TimelineError::NoNode(n));
+        }
+        if !keys.iter().all(|(_, t)| t.is_finite()) {
+            return Err(TimelineError::NotFinite(frame));
+        }
+        if keys.is_empty() {
+            return Ok(());
+        }
+        let mut key = match self.frames.binary_search(&frame) {
+            Ok(i) => (*self.keys[i]).clone(),
+            Err(_) => {
+                let rest = &self.keys[0];
+                let mut key = Keyframe::new(rest.transforms.clone());
+                key.held = Some(vec![false; self.scene.len()]);
+                key.camera = self.camera_at(frame, Interpolation::Linear);
+                key
+            }
+        };
+        for &(n, t) in keys {
+            key.set(n, t);
+        }
+        self.insert(frame, key);
+        Ok(())
+    }
+
+    /// Takes some nodes' keys out of the keyframe at `frame`; the keyframe
+    /// goes when it holds no node any more (and does not key the camera).
+    /// Frame 0 keeps every node's key.
+    pub fn unkey_nodes(&mut self, frame: u32, nodes: &[usize]) -> Result<(), TimelineError> {
+        if frame == 0 {
+            return Err(TimelineError::UnkeyFrameZero);
+        }
+        let i = self
+            .frames
+            .binary_search(&frame)
+            .map_err(|_| TimelineError::NoKeyframe(frame))?;
+        if let Some(&n) = nodes.iter().find(|&&n| n >= self.scene.len()) {
+            return Err(TimelineError::NoNode(n));
+        }
+        let len = self.scene.len();
+        let key = Arc::make_mut(&mut self.keys[i]);
+        let held = key.held.get_or_insert_with(|| vec![true; len]);
+        for &n in nodes {
+            held[n] = false;
+        }
+        if held.iter().all(|&h| h) {
+            key.held = None;
+        }
+        if !self.camera_keyed() && !(0..len).any(|n| self.keys[i].holds(n)) {
+            self.frames.remove(i);
+            self.keys.remove(i);
+        }
+        self.reindex();
         Ok(())
     }
 
@@ -359,6 +598,7 @@ impl Timeline {
             .map_err(|_| TimelineError::NoKeyframe(frame))?;
         self.frames.remove(i);
         self.keys.remove(i);
+        self.reindex();
         Ok(())
     }
 
@@ -384,6 +624,7 @@ impl Timeline {
         self.frames.insert(j, to);
         self.keys.insert(j, key);
         self.length = self.length.max(to + 1);
+        self.reindex();
         Ok(())
     }
 
@@ -405,18 +646,24 @@ impl Timeline {
         frame: u32,
         mode: Interpolation,
     ) -> Result<usize, ([usize; 4], Weights, f32)> {
-        match curve::span(&self.frames, frame) {
-            Span::Key(i) => Ok(i),
-            Span::Between { idx, t } => {
-                let w = match (mode, self.tangents) {
-                    (Interpolation::Linear, _) => curve::linear_weights(t),
-                    (Interpolation::Cubic, Tangents::Uniform) => curve::catmull_rom_weights(t),
-                    (Interpolation::Cubic, Tangents::TimeAware) => {
-                        curve::time_aware_weights(idx.map(|i| self.frames[i]), t)
-                    }
-                };
-                Err((idx, w, t))
-            }
+        weights_in(&self.frames, frame, mode, self.tangents)
+    }
+
+    /// [`Self::weights`] for one node, among its own keys.
+    fn node_span(&self, node: usize, frame: u32, mode: Interpolation) -> NodeSpan {
+        let (frames, keys): (&[u32], Option<&[usize]>) = match self.tracks() {
+            Some(t) => (&t.frames[node], Some(&t.keys[node])),
+            None => (&self.frames, None),
+        };
+        let key = |i: usize| keys.map_or(i, |k| k[i]);
+        match weights_in(frames, frame, mode, self.tangents) {
+            Ok(i) => NodeSpan::Key(key(i)),
+            Err((idx, w, t)) => NodeSpan::Between {
+                keys: idx.map(key),
+                frames: idx.map(|i| frames[i]),
+                w,
+                t,
+            },
         }
     }
 
@@ -425,17 +672,18 @@ impl Timeline {
         mode == Interpolation::Cubic && self.rotation == RotationCurve::Squad
     }
 
-    /// Squad for one node on the segment `idx[1]` → `idx[2]`, with the
-    /// outgoing control of the first key and the incoming one of the second.
-    fn segment_squad(&self, idx: [usize; 4], node: usize) -> Squad {
-        let [i0, i1, i2, i3] = idx;
+    /// Squad for one node on the segment `keys[1]` → `keys[2]` (indices into
+    /// the keyframes, at `frames`), with the outgoing control of the first
+    /// key and the incoming one of the second.
+    fn segment_squad(&self, keys: [usize; 4], frames: [u32; 4], node: usize) -> Squad {
+        let [i0, i1, i2, i3] = keys;
         let q = |i: usize| self.keys[i].values[node].rotation;
-        let gap = |a: usize, b: usize| self.frames[b] - self.frames[a];
+        let gap = |a: usize, b: usize| frames[b] - frames[a];
         let time_aware = self.tangents == Tangents::TimeAware;
-        let prev = (i0 != i1).then(|| (q(i0), gap(i0, i1)));
-        let next = (i3 != i2).then(|| (q(i3), gap(i2, i3)));
-        let a = squad_control(q(i1), (q(i2), gap(i1, i2)), prev, time_aware);
-        let b = squad_control(q(i2), (q(i1), gap(i1, i2)), next, time_aware);
+        let prev = (i0 != i1).then(|| (q(i0), gap(0, 1)));
+        let next = (i3 != i2).then(|| (q(i3), gap(2, 3)));
+        let a = squad_control(q(i1), (q(i2), gap(1, 2)), prev, time_aware);
+        let b = squad_control(q(i2), (q(i1), gap(1, 2)), next, time_aware);
         Squad::new(q(i1), a, b, q(i2))
     }
 
@@ -451,6 +699,14 @@ impl Timeline {
         cache: &mut SquadCache,
         mut f: impl FnMut(usize, Vec3A, Quat, Vec3A),
     ) {
+        if self.tracks().is_some() {
+            // Each node among its own keys.
+            for n in 0..self.scene.len() {
+                let (translation, rotation, scale) = self.local_node(n, frame, mode);
+                f(n, translation, rotation, scale);
+            }
+            return;
+        }
         match self.weights(frame, mode) {
             Ok(i) => {
                 for (n, v) in self.keys[i].values.iter().enumerate() {
@@ -487,14 +743,23 @@ impl Timeline {
         }
     }
 
+    /// The keyframe `node` is exactly on at `frame` (one of its own keys,
+    /// or its last one past it), if any: there its stored Euler angles hold.
+    fn on_key(&self, node: usize, frame: u32, mode: Interpolation) -> Option<usize> {
+        match self.node_span(node, frame, mode) {
+            NodeSpan::Key(i) => Some(i),
+            NodeSpan::Between { .. } => None,
+        }
+    }
+
     /// The interpolated scene at `frame`, like the spec's
     /// `getLinearlyInterpolatedScene` / `getCatmullRomInterpolatedScene`.
-    /// On a keyframe (and past the last one) the stored transforms come back
-    /// unchanged, bit for bit.
+    /// On a node's key (and past its last one) its stored transform comes
+    /// back unchanged, bit for bit.
     pub fn sample(&self, frame: u32, mode: Interpolation) -> Vec<Sample> {
-        let on_key = match self.weights(frame, mode) {
-            Ok(i) => Some(&self.keys[i]),
-            Err(_) => None,
+        let on_key = match (self.tracks(), self.weights(frame, mode)) {
+            (None, Ok(i)) => Some(&self.keys[i]),
+            _ => None,
         };
         let mut out = Vec::with_capacity(self.scene.len());
         let mut cache = SquadCache::default();
@@ -505,7 +770,7 @@ impl Timeline {
             |n, translation, rotation, scale| {
                 let rotation_deg = match on_key {
                     Some(key) => key.transforms[n].rotation_deg,
-                    None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+                    None => self.euler_at(n, frame, mode, rotation),
                 };
                 out.push(Sample {
                     translation: translation.into(),
@@ -518,13 +783,26 @@ impl Timeline {
         out
     }
 
+    /// Node `node`'s Euler angles at `frame` for its interpolated `rotation`:
+    /// the stored ones on its own key, else derived.
+    fn euler_at(&self, node: usize, frame: u32, mode: Interpolation, rotation: Quat) -> Vec3 {
+        match self
+            .tracks()
+            .is_some()
+            .then(|| self.on_key(node, frame, mode))
+        {
+            Some(Some(i)) => self.keys[i].transforms[node].rotation_deg,
+            _ => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+        }
+    }
+
     /// One node of [`Self::sample`], bit for bit the same, without sampling
     /// the others (for the editor's fields and motion paths).
     pub fn sample_node(&self, node: usize, frame: u32, mode: Interpolation) -> Sample {
         let (translation, rotation, scale) = self.local_node(node, frame, mode);
-        let rotation_deg = match self.weights(frame, mode) {
-            Ok(i) => self.keys[i].transforms[node].rotation_deg,
-            Err(_) => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+        let rotation_deg = match self.on_key(node, frame, mode) {
+            Some(i) => self.keys[i].transforms[node].rotation_deg,
+            None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
         };
         Sample {
             translation: translation.into(),
@@ -543,18 +821,18 @@ impl Timeline {
         frame: u32,
         mode: Interpolation,
     ) -> (Vec3A, Quat, Vec3A) {
-        match self.weights(frame, mode) {
-            Ok(i) => {
+        match self.node_span(node, frame, mode) {
+            NodeSpan::Key(i) => {
                 let v = &self.keys[i].values[node];
                 (v.translation, v.rotation, v.scale)
             }
-            Err((idx, w, t)) => {
-                let [a, b, c, d] = idx.map(|i| &self.keys[i].values[node]);
+            NodeSpan::Between { keys, frames, w, t } => {
+                let [a, b, c, d] = keys.map(|i| &self.keys[i].values[node]);
                 let blend = |a: Vec3A, b: Vec3A, c: Vec3A, d: Vec3A| {
                     a * w[0] + b * w[1] + c * w[2] + d * w[3]
                 };
                 let rotation = if self.squad(mode) {
-                    self.segment_squad(idx, node).at(b.rotation, t)
+                    self.segment_squad(keys, frames, node).at(b.rotation, t)
                 } else {
                     slerp(b.rotation, c.rotation, t)
                 };
@@ -577,6 +855,29 @@ impl Timeline {
                 scale: s.scale,
             })
             .collect()
+    }
+}
+
+/// Where `frame` falls among the sorted, unique `frames` and the weights on
+/// the four control keys for translation and scale (indices into `frames`).
+fn weights_in(
+    frames: &[u32],
+    frame: u32,
+    mode: Interpolation,
+    tangents: Tangents,
+) -> Result<usize, ([usize; 4], Weights, f32)> {
+    match curve::span(frames, frame) {
+        Span::Key(i) => Ok(i),
+        Span::Between { idx, t } => {
+            let w = match (mode, tangents) {
+                (Interpolation::Linear, _) => curve::linear_weights(t),
+                (Interpolation::Cubic, Tangents::Uniform) => curve::catmull_rom_weights(t),
+                (Interpolation::Cubic, Tangents::TimeAware) => {
+                    curve::time_aware_weights(idx.map(|i| frames[i]), t)
+                }
+            };
+            Err((idx, w, t))
+        }
     }
 }
 
@@ -632,7 +933,7 @@ impl SquadCache {
         if !fresh {
             self.squads.clear();
             self.squads
-                .extend((0..tl.scene.len()).map(|n| tl.segment_squad(idx, n)));
+                .extend((0..tl.scene.len()).map(|n| tl.segment_squad(idx, frames, n)));
             self.made_from = Some((keys.map(Arc::clone), frames, tl.tangents));
         }
         &self.squads

@@ -227,11 +227,14 @@ impl Reel<'_> {
             .scene()
             .index_of("torch")
             .context("the demo has a torch")?;
-        for f in tl.frames().to_vec() {
-            let mut key = tl.keyframe(f).expect("listed").transforms().to_vec();
-            key[torch].translation.y -= 0.05;
-            key[torch].scale = glam::Vec3::new(0.2, 0.36, 0.2);
-            tl.set_keyframe(f, key)?;
+        for f in tl.node_frames(torch).to_vec() {
+            let mut key = *tl
+                .keyframe(f)
+                .and_then(|k| k.transform(torch))
+                .expect("its key");
+            key.translation.y -= 0.05;
+            key.scale = glam::Vec3::new(0.2, 0.36, 0.2);
+            tl.key_nodes(f, &[(torch, key)])?;
         }
         tl.set_mesh(
             torch,

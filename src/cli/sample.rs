@@ -54,6 +54,9 @@ struct NodeOut {
     scale: [f32; 3],
     /// Column-major 4x4.
     world: [f32; 16],
+    /// Whether the node has a key of its own at this frame (a keyframe may
+    /// key some of the nodes; the others run on their own curves).
+    keyed: bool,
 }
 
 /// Sampling more frames than this in one call is refused (the output would
@@ -80,6 +83,7 @@ fn frame(
             rotation_quat: [s.rotation.w, s.rotation.x, s.rotation.y, s.rotation.z],
             scale: s.scale.into(),
             world: pose.world(i).to_cols_array(),
+            keyed: tl.keyframe(frame).is_some_and(|k| k.holds(i)),
         })
         .collect();
     let vertices = vertices.then(|| {

@@ -29,6 +29,7 @@ use super::{EXTRAS_KEY, GltfError};
 use crate::anim::curve::{Interpolation, RotationCurve, Tangents};
 use crate::anim::document::Document;
 use crate::anim::rotation::slerp;
+use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
 use crate::geometry;
 use crate::material::{Material, ParamKind, Shader, ShapeRef};
@@ -350,7 +351,7 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
     let scene = tl.scene();
     let mut b = Builder::default();
     let mut meshes = Meshes::default();
-    let first = tl.keyframe(0).expect("frame 0 always exists").transforms();
+    let first = tl.rest();
     let rotations = rotation_tracks(tl);
 
     let mut nodes: Vec<Node> = Vec::with_capacity(scene.len());
@@ -729,26 +730,35 @@ fn material_json(m: &Material, two_sided: bool) -> Value {
 
 // ---- the animation --------------------------------------------------------
 
-/// Every node's rotation at every keyframe, as quaternions from our Euler
+/// Every node's rotation at each of its keys, as quaternions from our Euler
 /// conversion, each the sign nearer the one before (q and −q are the same
 /// rotation), so consecutive keys are never more than a half turn apart
 /// in 4D and a plain slerp between them takes the shorter arc, as ours does.
 fn rotation_tracks(tl: &Timeline) -> Vec<Vec<Quat>> {
-    let n = tl.scene().len();
-    let mut tracks: Vec<Vec<Quat>> = vec![Vec::with_capacity(tl.frames().len()); n];
-    for &f in tl.frames() {
-        let key = tl.keyframe(f).expect("listed frame").transforms();
-        for (track, t) in tracks.iter_mut().zip(key) {
-            let mut q = t.rotation();
-            if let Some(prev) = track.last()
-                && prev.dot(q) < 0.0
-            {
-                q = -q;
+    (0..tl.scene().len())
+        .map(|node| {
+            let mut track: Vec<Quat> = Vec::with_capacity(tl.node_frames(node).len());
+            for t in node_keys(tl, node) {
+                let mut q = t.rotation();
+                if let Some(prev) = track.last()
+                    && prev.dot(q) < 0.0
+                {
+                    q = -q;
+                }
+                track.push(q);
             }
-            track.push(q);
-        }
-    }
-    tracks
+            track
+        })
+        .collect()
+}
+
+/// Node `node`'s transforms at its own keys, in frame order.
+fn node_keys(tl: &Timeline, node: usize) -> impl Iterator<Item = Transform> + '_ {
+    tl.node_frames(node).iter().map(move |&f| {
+        *tl.keyframe(f)
+            .and_then(|k| k.transform(node))
+            .expect("a node's own key holds it")
+    })
 }
 
 /// Largest angle (radians) between our squad and the slerp through the
@@ -769,7 +779,7 @@ fn rotation_angle(a: Quat, b: Quat) -> f32 {
 /// every frame. Signs follow each other, as in [`rotation_tracks`].
 fn dense_rotations(tl: &Timeline, node: usize) -> (Vec<u32>, Vec<Quat>) {
     let at = |f: u32| tl.sample_node(node, f, Interpolation::Cubic).rotation;
-    let keys = tl.frames();
+    let keys = tl.node_frames(node);
     let mut frames = vec![0];
     for pair in keys.windows(2) {
         let (f0, f1) = (pair[0], pair[1]);
@@ -865,7 +875,7 @@ fn baked_animation(
     b: &mut Builder,
     tl: &Timeline,
     mode: Interpolation,
-    base: Option<&[crate::anim::Transform]>,
+    base: Option<&[Transform]>,
 ) -> Option<Animation> {
     let last = tl.last_frame();
     if last == 0 {
@@ -939,7 +949,7 @@ fn baked_animation(
 /// its frame 0 (glTF wants an animation to have a channel), so the clip and
 /// its name survive export.
 fn still_animation(b: &mut Builder, tl: &Timeline) -> Animation {
-    let t = tl.keyframe(0).expect("frame 0").transforms()[0].translation;
+    let t = tl.rest()[0].translation;
     let input = b.floats(&[0.0], 1, None, true);
     let output = b.floats(&t.to_array(), 3, None, false);
     Animation {
@@ -965,53 +975,43 @@ fn animation(
     tl: &Timeline,
     mode: Interpolation,
     rotations: &[Vec<Quat>],
-    base: Option<&[crate::anim::Transform]>,
+    base: Option<&[Transform]>,
 ) -> Option<Animation> {
-    let frames = tl.frames();
-    if frames.len() < 2 {
+    if tl.frames().len() < 2 {
         return None; // one keyframe: a still scene, all in the nodes
     }
     let fps = tl.fps();
-    let times: Vec<f32> = frames.iter().map(|&f| f as f32 / fps).collect();
-    let keys: Vec<_> = frames
-        .iter()
-        .map(|&f| tl.keyframe(f).expect("listed frame").transforms())
-        .collect();
-    let mut input: Option<usize> = None;
     let mut samplers = Vec::new();
     let mut channels = Vec::new();
-    // `own_times`: this channel's own key times, where it has other keys than the timeline's
-    let mut channel = |b: &mut Builder,
-                       node,
-                       path,
-                       output: Vec<f32>,
-                       width,
-                       interpolation,
-                       own_times: Option<&[f32]>| {
-        let input = match own_times {
-            Some(own) => b.floats(own, 1, None, true),
-            None => *input.get_or_insert_with(|| b.floats(&times, 1, None, true)),
+    // Key times are shared by the channels of the nodes keyed at the same
+    // frames (every node, where every keyframe holds every node).
+    let mut inputs: HashMap<Vec<u32>, usize> = HashMap::new();
+    let mut channel =
+        |b: &mut Builder, node, path, output: Vec<f32>, width, interpolation, frames: &[u32]| {
+            let input = *inputs.entry(frames.to_vec()).or_insert_with(|| {
+                let times: Vec<f32> = frames.iter().map(|&f| f as f32 / fps).collect();
+                b.floats(&times, 1, None, true)
+            });
+            let output = b.floats(&output, width, None, false);
+            samplers.push(Sampler {
+                input,
+                output,
+                interpolation,
+            });
+            channels.push(Channel {
+                sampler: samplers.len() - 1,
+                target: Target { node, path },
+            });
         };
-        let output = b.floats(&output, width, None, false);
-        samplers.push(Sampler {
-            input,
-            output,
-            interpolation,
-        });
-        channels.push(Channel {
-            sampler: samplers.len() - 1,
-            target: Target { node, path },
-        });
-    };
     for node in 0..tl.scene().len() {
+        let frames = tl.node_frames(node);
+        let times: Vec<f32> = frames.iter().map(|&f| f as f32 / fps).collect();
+        let keys: Vec<Transform> = node_keys(tl, node).collect();
         for (path, get) in [
-            (
-                "translation",
-                (|t| t.translation) as fn(&crate::anim::Transform) -> Vec3,
-            ),
+            ("translation", (|t| t.translation) as fn(&Transform) -> Vec3),
             ("scale", |t| t.scale),
         ] {
-            let values: Vec<Vec3> = keys.iter().map(|k| get(&k[node])).collect();
+            let values: Vec<Vec3> = keys.iter().map(get).collect();
             let own = base.map_or(values[0], |b| get(&b[node]));
             if values.iter().all(|v| *v == own) {
                 continue; // constant: the node's own value says it
@@ -1030,20 +1030,19 @@ fn animation(
                     "CUBICSPLINE",
                 ),
             };
-            channel(b, node, path, output, 3, how, None);
+            channel(b, node, path, output, 3, how, frames);
         }
         let track = &rotations[node];
-        let own = base.map_or(keys[0][node].rotation_deg, |b| b[node].rotation_deg);
-        if keys.iter().any(|k| k[node].rotation_deg != own) {
+        let own = base.map_or(keys[0].rotation_deg, |b| b[node].rotation_deg);
+        if keys.iter().any(|k| k.rotation_deg != own) {
             if mode == Interpolation::Cubic && tl.rotation_curve() == RotationCurve::Squad {
                 // glTF has no squad: its LINEAR slerp through enough of our frames.
                 let (frames, track) = dense_rotations(tl, node);
-                let own: Vec<f32> = frames.iter().map(|&f| f as f32 / fps).collect();
                 let output = track.iter().flat_map(|q| q.to_array()).collect();
-                channel(b, node, "rotation", output, 4, "LINEAR", Some(&own));
+                channel(b, node, "rotation", output, 4, "LINEAR", &frames);
             } else {
                 let output = track.iter().flat_map(|q| q.to_array()).collect();
-                channel(b, node, "rotation", output, 4, "LINEAR", None);
+                channel(b, node, "rotation", output, 4, "LINEAR", frames);
             }
         }
     }

@@ -1,13 +1,14 @@
 //! Keyframes from glTF curves: as few as reproduce them at every frame.
 //!
-//! Keys start at frame 0, the last frame, and every glTF key time that falls
-//! on a frame. Then, span by span, the frame where our interpolation (in the
+//! Each node has its own keys (see [`fit`]). They start at frame 0, the
+//! node's last key time, and every glTF key time of the node that falls on
+//! a frame. Then, span by span, the frame where our interpolation (in the
 //! mode the file will be played in) strays furthest from the glTF curve gets
 //! a key, while that error is above [`TOLERANCE`]; until no frame strays.
 //! Linear glTF curves sampled on their own key frames need no extra keys
 //! (slerp and lerp subdivide exactly); STEP and CUBICSPLINE get what they need.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 use glam::{Quat, Vec3, Vec3A};
 
@@ -87,19 +88,14 @@ fn time(frame: u32, fps: f32) -> f32 {
     frame as f32 / fps
 }
 
-/// Every node's transform at `frame`, rotation as Euler degrees.
-fn transforms(curves: &[NodeCurves], frame: u32, fps: f32) -> Vec<Transform> {
-    curves
-        .iter()
-        .map(|c| {
-            let (translation, q, scale) = c.at(time(frame, fps));
-            Transform {
-                translation,
-                rotation_deg: euler_of(q) / DEG,
-                scale,
-            }
-        })
-        .collect()
+/// A node's transform at `frame`, rotation as Euler degrees.
+fn transform(c: &NodeCurves, frame: u32, fps: f32) -> Transform {
+    let (translation, q, scale) = c.at(time(frame, fps));
+    Transform {
+        translation,
+        rotation_deg: euler_of(q) / DEG,
+        scale,
+    }
 }
 
 /// The error of node `n` of `tl` at `frame` against its curves.
@@ -113,74 +109,113 @@ fn error_at(tl: &Timeline, curves: &NodeCurves, n: usize, frame: u32, p: &Playba
         .max(angle_between(r, want_r))
 }
 
-/// A timeline of `scene` whose keyframes reproduce `curves` (one per node)
-/// at every frame from 0 to `last` within [`TOLERANCE`], played as `p` says.
-/// `candidates` are frames that should be keys anyway (glTF key times).
+/// The frames a node is keyed at to begin with: 0, its glTF key times that
+/// fall on a frame, and the first frame at or after its last key time
+/// (from there its curve holds, as our timeline does after a node's last
+/// key). A node whose curves never change: frame 0 only.
+fn first_keys(c: &NodeCurves, last: u32, fps: f32) -> BTreeSet<u32> {
+    let mut keys = BTreeSet::from([0]);
+    if c.is_fixed() {
+        return keys;
+    }
+    let frame_of = |t: f32| t as f64 * fps as f64;
+    let end = c.times().fold(0.0f32, f32::max);
+    keys.insert(((frame_of(end) - 1e-3).ceil().max(0.0) as u32).min(last));
+    keys.extend(c.times().filter_map(|t| {
+        let f = frame_of(t);
+        ((f - f.round()).abs() < 1e-3 && f.round() <= last as f64).then_some(f.round() as u32)
+    }));
+    keys
+}
+
+/// Keys every `(frame, node)` of `todo` into `tl`, a keyframe's nodes at once.
+fn key_all(
+    tl: &mut Timeline,
+    todo: impl IntoIterator<Item = (u32, usize, Transform)>,
+) -> Result<(), TimelineError> {
+    let mut by_frame: BTreeMap<u32, Vec<(usize, Transform)>> = BTreeMap::new();
+    for (f, n, t) in todo {
+        by_frame.entry(f).or_default().push((n, t));
+    }
+    for (f, keys) in by_frame {
+        tl.key_nodes(f, &keys)?;
+    }
+    Ok(())
+}
+
+/// A timeline of `scene` whose keys reproduce `curves` (one per node) at
+/// every frame from 0 to `last` within [`TOLERANCE`], played as `p` says.
+/// Each node has its own keys (glTF's key times are per channel): a node
+/// that never moves is keyed at frame 0 only.
 pub fn fit(
     scene: Scene,
     curves: &[NodeCurves],
     last: u32,
-    candidates: impl IntoIterator<Item = u32>,
     p: &Playback,
 ) -> Result<Timeline, TimelineError> {
-    let mut keys: BTreeSet<u32> = candidates.into_iter().filter(|&f| f <= last).collect();
-    keys.insert(0);
-    keys.insert(last);
-    let mut tl = Timeline::new(scene.clone(), transforms(curves, 0, p.fps))?;
+    let mut keys: Vec<BTreeSet<u32>> = curves.iter().map(|c| first_keys(c, last, p.fps)).collect();
+    let first: Vec<Transform> = curves.iter().map(|c| transform(c, 0, p.fps)).collect();
+    let mut tl = Timeline::new(scene.clone(), first)?;
     tl.set_fps(p.fps)?;
     tl.set_tangents(p.tangents);
-    for &f in keys.iter().skip(1) {
-        tl.set_keyframe(f, transforms(curves, f, p.fps))?;
-    }
+    let later = |keys: &[BTreeSet<u32>]| -> Vec<(u32, usize, Transform)> {
+        keys.iter()
+            .enumerate()
+            .flat_map(|(n, k)| {
+                k.iter()
+                    .skip(1)
+                    .map(move |&f| (f, n, transform(&curves[n], f, p.fps)))
+            })
+            .collect()
+    };
+    key_all(&mut tl, later(&keys))?;
     loop {
-        let frames = tl.frames().to_vec();
-        // The worst frame of each span between keys. Node by node, so that
-        // one node's curves and keys stay in cache while all its frames are
-        // checked (frame by frame, a big scene's curves stream from memory
-        // once per frame).
-        let mut worst: Vec<(f32, Option<u32>)> = vec![(TOLERANCE, None); frames.len() - 1];
+        // Node by node, so that one node's curves and keys stay in cache
+        // while all its frames are checked: the worst frame of each span
+        // between its keys gets a key.
+        let mut added: Vec<(u32, usize, Transform)> = Vec::new();
         for (n, c) in curves.iter().enumerate() {
-            if c.is_fixed() {
-                continue; // matches at its keys, so everywhere
-            }
-            for (w, span) in frames.windows(2).zip(&mut worst) {
+            let frames: Vec<u32> = keys[n].iter().copied().collect();
+            for w in frames.windows(2) {
+                let mut worst = (TOLERANCE, None);
                 for f in w[0] + 1..w[1] {
                     let e = error_at(&tl, c, n, f, p);
-                    if e > span.0 {
-                        *span = (e, Some(f));
+                    if e > worst.0 {
+                        worst = (e, Some(f));
                     }
+                }
+                if let Some(f) = worst.1 {
+                    added.push((f, n, transform(c, f, p.fps)));
                 }
             }
         }
-        let added: Vec<u32> = worst.into_iter().filter_map(|(_, at)| at).collect();
         if added.is_empty() {
             break;
         }
-        for f in added {
-            keys.insert(f);
-            tl.set_keyframe(f, transforms(curves, f, p.fps))?;
+        for &(f, n, _) in &added {
+            keys[n].insert(f);
         }
+        key_all(&mut tl, added)?;
     }
     // The final keys with Euler angles that run on from key to key (190°
     // after 170°, not −170°): the same rotations, easier to edit.
-    let mut previous: Vec<Vec3> = vec![Vec3::ZERO; curves.len()];
-    let mut out: Option<Timeline> = None;
-    for &f in &keys {
-        let mut key = transforms(curves, f, p.fps);
-        for ((t, prev), c) in key.iter_mut().zip(&mut previous).zip(curves) {
+    let mut out: Vec<(u32, usize, Transform)> = Vec::new();
+    for (n, (c, frames)) in curves.iter().zip(&keys).enumerate() {
+        let mut previous = Vec3::ZERO;
+        for &f in frames {
+            let mut t = transform(c, f, p.fps);
             let (_, q, _) = c.at(time(f, p.fps));
-            t.rotation_deg = continuing(q, *prev);
-            *prev = t.rotation_deg;
-        }
-        match &mut out {
-            None => out = Some(Timeline::new(scene.clone(), key)?),
-            Some(tl) => tl.set_keyframe(f, key)?,
+            t.rotation_deg = continuing(q, previous);
+            previous = t.rotation_deg;
+            out.push((f, n, t));
         }
     }
-    let mut out = out.expect("frame 0 is a key");
-    out.set_fps(p.fps)?;
-    out.set_tangents(p.tangents);
-    Ok(out)
+    let first: Vec<Transform> = out.iter().filter(|k| k.0 == 0).map(|k| k.2).collect();
+    let mut tl = Timeline::new(scene, first)?;
+    key_all(&mut tl, out.into_iter().filter(|k| k.0 > 0))?;
+    tl.set_fps(p.fps)?;
+    tl.set_tangents(p.tangents);
+    Ok(tl)
 }
 
 #[cfg(test)]

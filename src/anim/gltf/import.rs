@@ -455,16 +455,9 @@ fn fit_timeline(
             ),
         });
     }
-    let times: Vec<f32> = curves.iter().flat_map(|c| c.times()).collect();
-    let on_frames = times.iter().filter_map(|&t| {
-        let f = t as f64 * fps as f64;
-        ((f - f.round()).abs() < 1e-3).then_some(f.round() as u32)
-    });
-    fit::fit(scene, curves, last_f as u32, on_frames, playback).map_err(|e| {
-        GltfError::Unsupported {
-            path: path.to_path_buf(),
-            detail: format!("the animation cannot be keyed: {e}"),
-        }
+    fit::fit(scene, curves, last_f as u32, playback).map_err(|e| GltfError::Unsupported {
+        path: path.to_path_buf(),
+        detail: format!("the animation cannot be keyed: {e}"),
     })
 }
 
