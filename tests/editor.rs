@@ -175,6 +175,11 @@ fn auto_key_makes_edits_keyframes_and_one_drag_is_one_step() {
     e.apply(Command::EndGesture);
     let key = e.doc().timeline.keyframe(77).unwrap();
     assert_eq!(key.transform(elbow).unwrap().rotation_deg.z, 90.0);
+    let base = node(&e, "base");
+    assert!(
+        !key.holds(base),
+        "auto-key keys the node posed, not the others"
+    );
     assert_eq!(e.history().usage().0, 1, "one drag, one undo step");
     assert_eq!(e.history().undo_label(), Some("Rotate elbow"));
     assert_eq!(e.selection().key, Some(77));
@@ -1395,4 +1400,77 @@ fn a_node_added_under_a_flattened_parent_gets_the_identity() {
     let cube = node(&e, "cube");
     let t = e.doc().timeline.keyframe(0).unwrap().transforms().unwrap()[cube];
     assert_eq!(t, Transform::default());
+}
+
+/// The case: a sphere added to the keyed demo and keyed at 0, 30
+/// and 60 ran through the origin at the demo's own keys 22, 40 and 52. With
+/// keys per node it follows its own keys, and the demo's nodes keep theirs.
+#[test]
+fn key_selected_keys_one_node_and_a_new_node_follows_its_own_keys() {
+    let d = demo();
+    let mut e = editor();
+    edit(
+        &mut e,
+        Edit::AddNode {
+            parent: None,
+            shape: Some(Shape::Sphere),
+        },
+    );
+    let s = node(&e, "sphere");
+    let placed = e.transform(s);
+    for (f, x) in [(0, -1.0), (30, 2.0), (60, 4.0)] {
+        e.apply(Command::JumpTo(f));
+        let mut t = placed;
+        t.translation.x = x;
+        edit(
+            &mut e,
+            Edit::SetTransform {
+                node: s,
+                transform: t,
+            },
+        );
+        edit(&mut e, Edit::KeySelected);
+        assert_eq!(
+            e.history().undo_label(),
+            Some(format!("Key sphere at frame {f}").as_str())
+        );
+        assert!(!e.has_unkeyed(), "the key took the unkeyed edit");
+    }
+    let tl = &e.doc().timeline;
+    assert_eq!(tl.node_frames(s), &[0, 30, 60]);
+    for (f, want) in [
+        (22, -1.0 + 3.0 * 22.0 / 30.0),
+        (40, 2.0 + 2.0 * 10.0 / 30.0),
+        (52, 2.0 + 2.0 * 22.0 / 30.0),
+    ] {
+        assert!(d.timeline.frames().contains(&f));
+        let x = tl.sample_node(s, f, Interpolation::Linear).translation.x;
+        assert!((x - want).abs() < 1e-5, "frame {f}: x = {x}, not {want}");
+    }
+    // The demo's nodes sample exactly as the demo's.
+    for (n, node) in d.timeline.scene().nodes().iter().enumerate() {
+        let m = tl.scene().index_of(&node.name).unwrap();
+        for f in 0..d.timeline.length() {
+            assert_eq!(
+                tl.sample_node(m, f, Interpolation::Cubic),
+                d.timeline.sample_node(n, f, Interpolation::Cubic),
+                "{} at {f}",
+                node.name
+            );
+        }
+    }
+    // Nothing selected: K has nothing to key alone, and says so.
+    e.apply(Command::Select(None));
+    edit(&mut e, Edit::KeySelected);
+    assert!(error(&e).contains("select a node"));
+    // The key comes out again; frame 0 keeps it.
+    e.apply(Command::Select(Some(s)));
+    edit(&mut e, Edit::UnkeySelected(30));
+    assert_eq!(e.doc().timeline.node_frames(s), &[0, 60]);
+    assert!(
+        e.doc().timeline.keyframe(30).is_none(),
+        "it keyed the sphere alone"
+    );
+    edit(&mut e, Edit::UnkeySelected(0));
+    assert!(error(&e).contains("frame 0 holds every node"));
 }

@@ -26,6 +26,28 @@ impl Editor {
                     format!("Keyframe frame {frame}")
                 })
             }),
+            Edit::KeySelected => match self.selected() {
+                None => Err(EditError::NothingSelected),
+                Some(node) => {
+                    let name = self.node_name(node).to_string();
+                    self.history.edit(None, |s| {
+                        let t = pose_of(s, node, frame, mode);
+                        s.doc_mut().timeline.key_nodes(frame, &[(node, t)])?;
+                        s.overrides.remove(node);
+                        Ok(format!("Key {name} at frame {frame}"))
+                    })
+                }
+            },
+            Edit::UnkeySelected(f) => match self.selected() {
+                None => Err(EditError::NothingSelected),
+                Some(node) => {
+                    let name = self.node_name(node).to_string();
+                    self.history.edit(None, |s| {
+                        s.doc_mut().timeline.unkey_nodes(f, &[node])?;
+                        Ok(format!("Remove the key of {name} at frame {f}"))
+                    })
+                }
+            },
             Edit::RemoveKeyframe(f) => self.history.edit(None, |s| {
                 s.doc_mut().timeline.remove_keyframe(f)?;
                 Ok(format!("Remove Keyframe {f}"))
@@ -178,9 +200,13 @@ impl Editor {
         self.history.edit(Some(key), |s| {
             s.edits_at = frame;
             if auto_key {
-                let mut pose = keyed_pose(s, frame, mode);
-                pose[node] = transform;
-                s.doc_mut().timeline.set_keyframe(frame, pose)?;
+                // Keys the node posed and the other nodes' unkeyed edits,
+                // nothing else: the rest keep their own curves.
+                let mut keys: Vec<(usize, Transform)> =
+                    s.overrides.iter().map(|(n, t)| (n, *t)).collect();
+                keys.retain(|(n, _)| *n != node);
+                keys.push((node, transform));
+                s.doc_mut().timeline.key_nodes(frame, &keys)?;
                 s.overrides.clear();
             } else {
                 s.overrides.set(node, transform);
@@ -235,6 +261,18 @@ pub(super) fn key_camera(
 }
 
 /// Every node's transform as "Keyframe it" stores it.
+/// Node `node`'s pose at `frame`: its unkeyed edit, or where the timeline has it.
+fn pose_of(s: &Snapshot, node: usize, frame: u32, mode: Interpolation) -> Transform {
+    s.overrides.get(node).copied().unwrap_or_else(|| {
+        let at = s.doc().timeline.sample_node(node, frame, mode);
+        Transform {
+            translation: at.translation,
+            rotation_deg: at.rotation_deg,
+            scale: at.scale,
+        }
+    })
+}
+
 pub(super) fn keyed_pose(s: &Snapshot, frame: u32, mode: Interpolation) -> Vec<Transform> {
     let mut pose = s.doc().timeline.transforms_at(frame, mode);
     for (n, t) in s.overrides.iter() {

@@ -27,6 +27,8 @@ pub enum EditError {
     NameTaken { old: String, name: String },
     #[error("`{node}` cannot move under `{parent}`, which is inside it")]
     IntoItself { node: String, parent: String },
+    #[error("select a node to key it")]
+    NothingSelected,
     #[error("the camera is not animated")]
     CameraNotAnimated,
     #[error("the animation has a keyframe at frame {last}: it is at least {min} frames long")]

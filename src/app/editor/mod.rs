@@ -40,6 +40,12 @@ mod tree;
 pub enum Edit {
     /// Make the current pose, with the unkeyed edits, a keyframe here.
     KeyframeIt,
+    /// Key the selected node's pose here (its unkeyed edit, or where it is),
+    /// without keying the others.
+    KeySelected,
+    /// Take the selected node's key out of the keyframe at this frame (the
+    /// keyframe goes if it held nothing else).
+    UnkeySelected(u32),
     RemoveKeyframe(u32),
     /// Move a keyframe to another frame (frame 0 stays; an occupied frame is refused).
     MoveKeyframe {

@@ -225,10 +225,14 @@ impl Editor {
         }
     }
 
-    /// The keyframes just before and just after the current frame (for the
-    /// onion skin).
+    /// The keys just before and just after the current frame (for the
+    /// onion skin): the selected node's own, or any keyframe's.
     pub fn neighbouring_keys(&self) -> Vec<u32> {
-        let frames = self.doc().timeline.frames();
+        let tl = &self.doc().timeline;
+        let frames = match self.selected() {
+            Some(n) => tl.node_frames(n),
+            None => tl.frames(),
+        };
         let now = self.playback.frame;
         let before = frames.iter().rev().find(|&&f| f < now);
         let after = frames.iter().find(|&&f| f > now);

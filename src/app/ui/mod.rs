@@ -103,7 +103,8 @@ pub struct PanelOutput {
 
 pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Space", "Play! / stop"),
-    ("K", "Keyframe it"),
+    ("K", "key the selected node (nothing selected: Keyframe it)"),
+    ("Shift+K", "Keyframe it: key every node"),
     ("Left / Right", "previous / next frame"),
     ("Home / End", "first / last frame"),
     ("Delete", "remove the selected keyframe"),
@@ -364,8 +365,17 @@ fn menus(
             out.push(Command::Redo);
         }
         ui.separator();
-        if ui.button("Keyframe it  (K)").clicked() {
+        if ui.button("Keyframe it  (Shift+K)").clicked() {
             out.push(Command::Edit(Edit::KeyframeIt));
+        }
+        if ui
+            .add_enabled(
+                editor.selected().is_some(),
+                egui::Button::new("Key selected  (K)"),
+            )
+            .clicked()
+        {
+            out.push(Command::Edit(Edit::KeySelected));
         }
         let key = editor.selection().key;
         let remove = ui
@@ -601,12 +611,18 @@ fn shortcuts(
         {
             out.push(Command::Edit(Edit::DuplicateNode(n)));
         }
+        if i.consume_key(shift, Key::K) {
+            out.push(Command::Edit(Edit::KeyframeIt));
+        }
         let mut key = |k: Key| i.consume_key(Modifiers::NONE, k);
         if key(Key::Space) {
             out.push(Command::TogglePlay);
         }
         if key(Key::K) {
-            out.push(Command::Edit(Edit::KeyframeIt));
+            out.push(Command::Edit(match editor.selected() {
+                Some(_) => Edit::KeySelected,
+                None => Edit::KeyframeIt,
+            }));
         }
         if key(Key::ArrowLeft) {
             out.push(Command::Step(-1));

@@ -64,10 +64,21 @@ pub fn timeline(
         ui.label(format!("of {last} ({:.2} s)", editor.frame() as f32 / fps));
         if ui
             .button("Keyframe it")
-            .on_hover_text("Make the pose on screen a keyframe here (K)")
+            .on_hover_text("Make the pose on screen a keyframe of every node here (Shift+K)")
             .clicked()
         {
             out.push(Command::Edit(Edit::KeyframeIt));
+        }
+        if ui
+            .add_enabled(
+                editor.selected().is_some(),
+                egui::Button::new("Key selected"),
+            )
+            .on_hover_text("Key the selected node here, and no other (K)")
+            .on_disabled_hover_text("Select a node to key it alone")
+            .clicked()
+        {
+            out.push(Command::Edit(Edit::KeySelected));
         }
         ui.separator();
         let mut looping = playback.looping;
@@ -339,7 +350,14 @@ fn keyframe_strip(ui: &mut egui::Ui, editor: &Editor, st: &mut StripState, out: 
         [Pos2::new(px, rect.top()), Pos2::new(px, rect.bottom())],
         Stroke::new(2.0, Color32::from_rgb(90, 170, 255)),
     );
-    for &k in editor.doc().timeline.frames() {
+    // With a node selected, a keyframe that does not key it is drawn hollow.
+    let tl = &editor.doc().timeline;
+    let keys_it = |k: u32| {
+        editor
+            .selected()
+            .is_none_or(|n| tl.keyframe(k).is_some_and(|key| key.holds(n)))
+    };
+    for &k in tl.frames() {
         let (at, ghost) = match st.moving {
             Some((from, to)) if from == k => (to, true),
             _ => (k, false),
@@ -357,6 +375,16 @@ fn keyframe_strip(ui: &mut egui::Ui, editor: &Editor, st: &mut StripState, out: 
             Color32::from_gray(190)
         };
         let r = if selected { 7.0 } else { 5.5 };
+        let color = if ghost {
+            color.gamma_multiply(0.6)
+        } else {
+            color
+        };
+        let (fill, stroke) = if keys_it(k) {
+            (color, Stroke::new(1.0, Color32::BLACK))
+        } else {
+            (Color32::TRANSPARENT, Stroke::new(1.5, color))
+        };
         painter.add(egui::Shape::convex_polygon(
             vec![
                 c + Vec2::new(0.0, -r),
@@ -364,12 +392,8 @@ fn keyframe_strip(ui: &mut egui::Ui, editor: &Editor, st: &mut StripState, out: 
                 c + Vec2::new(0.0, r),
                 c + Vec2::new(-r, 0.0),
             ],
-            if ghost {
-                color.gamma_multiply(0.6)
-            } else {
-                color
-            },
-            Stroke::new(1.0, Color32::BLACK),
+            fill,
+            stroke,
         ));
         if ghost {
             painter.text(
@@ -403,6 +427,22 @@ fn keyframe_strip(ui: &mut egui::Ui, editor: &Editor, st: &mut StripState, out: 
             if remove.clicked() {
                 out.push(Command::Edit(Edit::RemoveKeyframe(k)));
                 ui.close();
+            }
+            if let Some(n) = editor.selected() {
+                let name = editor.node_name(n);
+                let unkey = ui.add_enabled(
+                    k != 0 && keys_it(k),
+                    egui::Button::new(format!("Remove the key of {name}")),
+                );
+                let why = if k == 0 {
+                    "Frame 0 keys every node"
+                } else {
+                    "This keyframe does not key it"
+                };
+                if unkey.on_disabled_hover_text(why).clicked() {
+                    out.push(Command::Edit(Edit::UnkeySelected(k)));
+                    ui.close();
+                }
             }
         }
         None => {

@@ -358,7 +358,8 @@ fn motion_path(
             painter.line_segment([*a, *b], Stroke::new(1.5, line));
         }
     }
-    let keys = editor.doc().timeline.frames();
+    // A diamond where the node has a key of its own.
+    let keys = editor.doc().timeline.node_frames(node);
     for (f, p) in points.iter().enumerate() {
         let Some(p) = *p else { continue };
         let f = f as u32;
