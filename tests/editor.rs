@@ -1474,3 +1474,159 @@ fn key_selected_keys_one_node_and_a_new_node_follows_its_own_keys() {
     edit(&mut e, Edit::UnkeySelected(0));
     assert!(error(&e).contains("frame 0 holds every node"));
 }
+
+// ---- the graph editor ------------------------------------------------------
+
+/// The graph editor draws what plays: each channel at each frame is the
+/// sampled value (rotation as Euler angles of the sampled rotation, running
+/// on across ±180° from the keys as stored).
+#[test]
+fn the_graph_curves_are_the_sampled_channels() {
+    use inbetween::anim::Channel;
+    use inbetween::anim::rotation::euler_to_quat;
+    let mut e = editor();
+    e.apply(Command::SetInterpolation(Interpolation::Cubic));
+    let frames: Vec<u32> = (0..=e.doc().timeline.length()).collect();
+    for name in ["elbow", "torch", "turret"] {
+        let n = node(&e, name);
+        let curves = e.channel_curves(n, &frames);
+        for (&f, v) in frames.iter().zip(&curves) {
+            let s = e.doc().timeline.sample_node(n, f, Interpolation::Cubic);
+            assert_eq!(&v[0..3], &s.translation.to_array(), "{name} at {f}");
+            assert_eq!(&v[6..9], &s.scale.to_array(), "{name} at {f}");
+            let q = euler_to_quat(Vec3::new(v[3], v[4], v[5]) * (std::f32::consts::PI / 180.0));
+            assert!(
+                (q - s.rotation).length().min((q + s.rotation).length()) < 1e-5,
+                "{name} at {f}"
+            );
+        }
+        // Its keys are its own keys' values.
+        let keys = e.channel_keys(n);
+        assert_eq!(
+            keys.iter().map(|k| k.0).collect::<Vec<_>>(),
+            e.doc().timeline.node_frames(n)
+        );
+        for (f, v) in keys {
+            let t = *e.doc().timeline.keyframe(f).unwrap().transform(n).unwrap();
+            assert_eq!(v, Channel::values(&t));
+        }
+    }
+    // Across ±180°: keyed at 170° and 190°, the curve runs 170..190 without a jump.
+    let elbow = node(&e, "elbow");
+    e.apply(Command::Select(Some(elbow)));
+    for (f, x) in [(0, 170.0), (22, 190.0)] {
+        e.apply(Command::JumpTo(f));
+        let mut t = e.transform(elbow);
+        t.rotation_deg = Vec3::new(x, 0.0, 0.0);
+        edit(
+            &mut e,
+            Edit::SetTransform {
+                node: elbow,
+                transform: t,
+            },
+        );
+        edit(&mut e, Edit::KeySelected);
+    }
+    let span: Vec<u32> = (0..=22).collect();
+    let x: Vec<f32> = e
+        .channel_curves(elbow, &span)
+        .iter()
+        .map(|v| v[3])
+        .collect();
+    assert_eq!((x[0], x[22]), (170.0, 190.0));
+    assert!(x.windows(2).all(|w| (w[1] - w[0]).abs() < 5.0), "{x:?}");
+}
+
+/// Dragging keys in the graph editor: exactly the dragged channel changes,
+/// keys move in time (frame 0 keeps its time), a refused move changes
+/// nothing, and a drag of many steps is one undo step.
+#[test]
+fn dragging_graph_keys_changes_their_values_and_times() {
+    use inbetween::anim::{Channel, Property};
+    use inbetween::app::editor::KeyDrag;
+    let mut e = editor();
+    let elbow = node(&e, "elbow");
+    let before = e.doc().clone();
+    let rot_x = Channel {
+        property: Property::Rotation,
+        axis: 0,
+    };
+    let ty = Channel {
+        property: Property::Translation,
+        axis: 1,
+    };
+    let key = |e: &Editor, f: u32| {
+        *e.doc()
+            .timeline
+            .keyframe(f)
+            .unwrap()
+            .transform(elbow)
+            .unwrap()
+    };
+    let k22 = key(&e, 22);
+    // One gesture of three steps, each counted from where it began.
+    for v in [1.0, 2.0, 3.0] {
+        e.apply(Command::Edit(Edit::DragKeys(KeyDrag {
+            node: elbow,
+            keys: vec![(22, rot_x)],
+            frames: 0,
+            value: v,
+        })));
+    }
+    e.apply(Command::EndGesture);
+    assert_eq!(e.history().usage().0, 1, "one drag, one undo step");
+    assert_eq!(
+        e.history().undo_label(),
+        Some("Change rotation x of elbow at frame 22")
+    );
+    let mut want = k22;
+    want.rotation_deg.x += 3.0;
+    assert_eq!(key(&e, 22), want);
+    // Nothing else changed: the other nodes, the elbow's other keys.
+    for f in before.timeline.frames() {
+        for n in 0..before.timeline.scene().len() {
+            if (n, *f) != (elbow, 22) {
+                assert_eq!(
+                    e.doc().timeline.keyframe(*f).unwrap().transform(n),
+                    before.timeline.keyframe(*f).unwrap().transform(n)
+                );
+            }
+        }
+    }
+    // Two keys up by 0.5 and 5 frames later; frame 0's value changes, its time stays.
+    edit(
+        &mut e,
+        Edit::DragKeys(KeyDrag {
+            node: elbow,
+            keys: vec![(0, ty), (22, ty), (40, ty)],
+            frames: 5,
+            value: 0.5,
+        }),
+    );
+    let tl = &e.doc().timeline;
+    assert_eq!(e.history().undo_label(), Some("Move keys of elbow"));
+    assert_eq!(&tl.node_frames(elbow)[..4], &[0, 27, 45, 52]);
+    assert_eq!(tl.keyframe(22).map(|k| k.holds(elbow)), Some(false));
+    assert_eq!(key(&e, 27).translation.y, k22.translation.y + 0.5);
+    assert_eq!(
+        key(&e, 0).translation.y,
+        before.timeline.rest()[elbow].translation.y + 0.5
+    );
+    // Onto the elbow's own key at 52: refused, nothing changes.
+    let now = e.doc().clone();
+    edit(
+        &mut e,
+        Edit::DragKeys(KeyDrag {
+            node: elbow,
+            keys: vec![(45, ty)],
+            frames: 7,
+            value: 0.0,
+        }),
+    );
+    assert!(error(&e).contains("already has a key at frame 52"));
+    assert_eq!(e.doc(), &now);
+    while e.history().undo_label().is_some() {
+        e.apply(Command::Undo);
+    }
+    assert_eq!(e.doc(), &before);
+}

@@ -309,3 +309,54 @@ fn gltf_keeps_each_nodes_key_times() {
         }
     }
 }
+
+/// Moving some of a node's keys in time: all at once (one may land where
+/// another leaves), never onto a key the node keeps, never its frame 0.
+#[test]
+fn a_nodes_keys_move_in_time_together() {
+    let mut tl = two_tracks();
+    // a's keys at 10 and 20 move by 10: 20 lands where 20 leaves... and 30 stays.
+    assert_eq!(
+        tl.move_node_keys(0, &[(10, 20), (20, 30)]),
+        Err(TimelineError::NodeKeyExists { node: 0, frame: 30 })
+    );
+    assert_eq!(tl, two_tracks(), "a refused move changes nothing");
+    tl.move_node_keys(0, &[(20, 25), (10, 20)]).unwrap();
+    assert_eq!(tl.node_frames(0), &[0, 20, 25, 30, 40]);
+    let k = |tl: &Timeline, f: u32, n: usize| *tl.keyframe(f).unwrap().transform(n).unwrap();
+    let old = two_tracks();
+    assert_eq!(k(&tl, 20, 0), k(&old, 10, 0));
+    assert_eq!(k(&tl, 25, 0), k(&old, 20, 0));
+    assert_eq!(tl.node_frames(1), &[0, 15, 35], "b's keys stay");
+    for (moves, err) in [
+        (vec![(0, 5)], TimelineError::MoveFrameZero),
+        (
+            vec![(11, 12)],
+            TimelineError::NoNodeKey { node: 0, frame: 11 },
+        ),
+        (
+            vec![(15, 16)],
+            TimelineError::NoNodeKey { node: 0, frame: 15 },
+        ),
+        (
+            vec![(20, 0)],
+            TimelineError::NodeKeyExists { node: 0, frame: 0 },
+        ),
+        (
+            vec![(20, 33), (25, 33)],
+            TimelineError::NodeKeyExists { node: 0, frame: 33 },
+        ),
+    ] {
+        let before = tl.clone();
+        assert_eq!(tl.move_node_keys(0, &moves), Err(err), "{moves:?}");
+        assert_eq!(tl, before);
+    }
+    assert_eq!(
+        tl.move_node_keys(2, &[(1, 2)]),
+        Err(TimelineError::NoNode(2))
+    );
+    // A move to where it is changes nothing.
+    let before = tl.clone();
+    tl.move_node_keys(0, &[(25, 25)]).unwrap();
+    assert_eq!(tl, before);
+}

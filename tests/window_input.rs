@@ -388,3 +388,73 @@ fn the_timeline_fits_small_windows() {
         quit_cleanly(&mut w.child);
     }
 }
+
+/// The graph editor with real input: the elbow's rotation x key at frame
+/// 22, dragged straight up 40 points, changes that value by 40 points of
+/// the plot's scale and nothing else; one undo step puts it back.
+#[test]
+fn dragging_a_key_in_the_graph_editor_changes_that_value() {
+    let mut w = start(
+        "graph",
+        &["--size", "1280x720", "--select", "elbow", "--graph"],
+    );
+    let read = || -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(&w.report).unwrap()).unwrap()
+    };
+    let doc = inbetween::anim::Document::demo();
+    let tl = &doc.timeline;
+    let elbow = tl.scene().index_of("elbow").unwrap();
+    let key = *tl.keyframe(22).unwrap().transform(elbow).unwrap();
+    // To frame 22, where the report shows the key's values.
+    xdotool(&["key", "--repeat", "22", "--delay", "30", "Right"]);
+    let r = wait_for(&w.report, |r| r["frame"] == 22);
+    let rotation = |r: &serde_json::Value| -> Vec<f32> {
+        serde_json::from_value(r["transform"]["rotation_deg"].clone()).unwrap()
+    };
+    assert_eq!(rotation(&r), key.rotation_deg.to_array(), "{r}");
+    let g = &r["graph"];
+    let f = |k: &str| g[k].as_f64().unwrap() as f32;
+    let plot: Vec<f32> = serde_json::from_value(g["plot"].clone()).unwrap();
+    let x = plot[0] + (22.0 - f("start")) / f("frames_per_point");
+    let y = plot[1] + (f("top") - key.rotation_deg.x) / f("values_per_point");
+    let (x, y) = (x.round(), y.round());
+    xdotool(&[
+        "mousemove",
+        "--window",
+        &w.window,
+        &format!("{x}"),
+        &format!("{y}"),
+        "mousedown",
+        "1",
+    ]);
+    pause(200);
+    for step in 1..=8 {
+        let to = format!("{}", y - 5.0 * step as f32);
+        xdotool(&["mousemove", "--window", &w.window, &format!("{x}"), &to]);
+        pause(60);
+    }
+    xdotool(&["mouseup", "1"]);
+    let r = wait_for(&w.report, |r| {
+        r["undo"] == "Change rotation x of elbow at frame 22"
+    });
+    let want = key.rotation_deg.x + 40.0 * f("values_per_point");
+    let got = rotation(&r);
+    assert!(
+        (got[0] - want).abs() < 1e-3 * want.abs().max(1.0),
+        "{got:?}, not {want}: {r}"
+    );
+    assert_eq!(
+        &got[1..],
+        &key.rotation_deg.to_array()[1..],
+        "only rotation x: {r}"
+    );
+    let t: Vec<f32> = serde_json::from_value(r["transform"]["translation"].clone()).unwrap();
+    assert_eq!(t, key.translation.to_array());
+    xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
+    let r = wait_for(&w.report, |r| {
+        r["undo"] != "Change rotation x of elbow at frame 22"
+    });
+    assert_eq!(rotation(&r), key.rotation_deg.to_array(), "undone: {r}");
+    quit_cleanly(&mut w.child);
+    assert_eq!(read()["dirty"], false);
+}

@@ -1,6 +1,7 @@
 //! The animation core: scene tree, keyframes, interpolation, poses, the
 //! document, and its file formats. Pure Rust: no Vulkan, no window.
 
+pub mod channel;
 pub mod character;
 pub mod curve;
 pub mod document;
@@ -17,6 +18,7 @@ pub mod scene;
 pub mod stage_spec;
 pub mod timeline;
 
+pub use channel::{Channel, Property};
 pub use curve::{Interpolation, RotationCurve, Tangents};
 pub use document::{Clip, ClipError, Clips, Document};
 pub use overrides::Overrides;

@@ -136,6 +136,10 @@ pub enum TimelineError {
     UnkeyFrameZero,
     #[error("there is no node {0}")]
     NoNode(usize),
+    #[error("node {node} has no key at frame {frame}")]
+    NoNodeKey { node: usize, frame: u32 },
+    #[error("node {node} already has a key at frame {frame}")]
+    NodeKeyExists { node: usize, frame: u32 },
     #[error("a transform at frame {0} is not finite")]
     NotFinite(u32),
     #[error("fps must be a positive number, not {0}")]
@@ -488,6 +492,47 @@ impl Timeline {
             key.set(n, t);
         }
         self.insert(frame, key);
+        Ok(())
+    }
+
+    /// Moves some of node `node`'s keys in time, all at once: each
+    /// `(from, to)` takes its key at `from` to `to`. Its key at frame 0
+    /// stays, and a frame where the node keeps another key is refused
+    /// (nothing is overwritten); on a refusal nothing changes.
+    pub fn move_node_keys(
+        &mut self,
+        node: usize,
+        moves: &[(u32, u32)],
+    ) -> Result<(), TimelineError> {
+        if node >= self.scene.len() {
+            return Err(TimelineError::NoNode(node));
+        }
+        let moves: Vec<(u32, u32)> = moves.iter().copied().filter(|(f, t)| f != t).collect();
+        let mut keys = Vec::with_capacity(moves.len());
+        for &(from, _) in &moves {
+            if from == 0 {
+                return Err(TimelineError::MoveFrameZero);
+            }
+            match self.keyframe(from).and_then(|k| k.transform(node)) {
+                Some(t) => keys.push(*t),
+                None => return Err(TimelineError::NoNodeKey { node, frame: from }),
+            }
+        }
+        let leaving: Vec<u32> = moves.iter().map(|m| m.0).collect();
+        let mut landing: Vec<u32> = Vec::with_capacity(moves.len());
+        for &(_, to) in &moves {
+            let kept = self.node_frames(node).contains(&to) && !leaving.contains(&to);
+            if kept || landing.contains(&to) {
+                return Err(TimelineError::NodeKeyExists { node, frame: to });
+            }
+            landing.push(to);
+        }
+        for &from in &leaving {
+            self.unkey_nodes(from, &[node])?;
+        }
+        for (&(_, to), t) in moves.iter().zip(keys) {
+            self.key_nodes(to, &[(node, t)])?;
+        }
         Ok(())
     }
 

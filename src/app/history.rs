@@ -67,6 +67,8 @@ pub enum MergeKey {
     /// A node's transform, by its identity.
     Transform(NodeId),
     Param(NodeId, String),
+    /// A drag of a node's keys in the graph editor.
+    Keys(NodeId),
     Fps,
     Length,
 }

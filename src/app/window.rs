@@ -53,6 +53,8 @@ pub struct PlayOptions {
     pub save_as: Option<PathBuf>,
     /// Select this node in the scene tree.
     pub select: Option<String>,
+    /// Open the graph editor (View > Graph editor).
+    pub graph: bool,
     /// Do not draw the panel (to measure what it costs).
     pub no_panel: bool,
     /// Print frame-time statistics when the window closes.
@@ -103,6 +105,9 @@ struct App {
     /// The timeline panel's content (min x, min y, max x, max y) and the
     /// window's size (width, height), in points, as the panel last laid out.
     timeline: Option<[f32; 6]>,
+    /// The graph editor's plot (min x, min y, max x, max y) and view (first
+    /// frame, frames per point, top value, values per point), for --report.
+    graph: Option<[f32; 8]>,
     watch: Option<ShaderWatch>,
     last_report: Option<String>,
     /// Chooses each frame's fidelity (View > Quality).
@@ -148,6 +153,7 @@ pub fn run(
         textures: egui::TexturesDelta::default(),
         viewport: None,
         timeline: None,
+        graph: None,
         watch: None,
         last_report: None,
         governor: Governor::new(),
@@ -227,6 +233,9 @@ impl App {
                 return Err(anyhow!("--select: there is no node `{name}`"));
             }
             self.editor.apply(Command::Select(node));
+        }
+        if self.opts.graph && !self.editor.view().graph {
+            self.editor.apply(Command::ToggleGraph);
         }
         if self.opts.autoplay {
             self.editor.apply(Command::TogglePlay);
@@ -321,6 +330,18 @@ impl App {
         self.timeline = output.as_ref().map(|o| {
             let (r, s) = (o.timeline_rect, o.screen_rect);
             [r.min.x, r.min.y, r.max.x, r.max.y, s.width(), s.height()]
+        });
+        self.graph = output.as_ref().and_then(|o| o.graph).map(|(r, v)| {
+            [
+                r.min.x,
+                r.min.y,
+                r.max.x,
+                r.max.y,
+                v.start,
+                v.frames_per_point,
+                v.top,
+                v.values_per_point,
+            ]
         });
         for c in output.map(|o| o.commands).unwrap_or_default() {
             self.editor.apply(c);
@@ -544,6 +565,8 @@ impl App {
             // From the last layout: asking X for the size would fail once the
             // window is destroyed from outside (winit panics then).
             "window_points": self.timeline.map(|t| [t[4], t[5]]),
+            "graph": self.graph.map(|g| serde_json::json!({ "plot": [g[0], g[1], g[2], g[3]],
+                "start": g[4], "frames_per_point": g[5], "top": g[6], "values_per_point": g[7] })),
             "pixels_per_point": self.window.as_ref().map(|w| w.scale_factor()),
             "camera": { "eye": camera.eye.to_array(), "target": camera.target.to_array(),
                         "fov_deg": camera.fov_y_deg },

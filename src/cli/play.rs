@@ -102,6 +102,9 @@ pub struct PlayArgs {
         help_heading = "Scripting (tests, measurements)"
     )]
     pub select: Option<String>,
+    /// Open the graph editor (View > Graph editor).
+    #[arg(long, help_heading = "Scripting (tests, measurements)")]
+    pub graph: bool,
     /// Present without vertical sync (to measure frame rates).
     #[arg(long, help_heading = "Scripting (tests, measurements)")]
     pub no_vsync: bool,
@@ -149,6 +152,7 @@ pub fn run(args: PlayArgs) -> Result<()> {
         open: args.open.clone(),
         save_as: args.save_as.clone(),
         select: args.select.clone(),
+        graph: args.graph,
         no_panel: args.no_panel,
         stats: args.stats,
         report: args.report.clone(),

@@ -161,6 +161,7 @@ impl Editor {
             Command::ToggleMotionPath => self.view.motion_path = !self.view.motion_path,
             Command::ToggleBones => self.view.bones = !self.view.bones,
             Command::ToggleOnionSkin => self.view.onion_skin = !self.view.onion_skin,
+            Command::ToggleGraph => self.view.graph = !self.view.graph,
             Command::SetQuality(q) => self.view.policy.quality = q,
             Command::SetTargetFps(fps) => {
                 self.view.policy.target_fps = if fps.is_finite() {

@@ -48,6 +48,7 @@ impl Editor {
                     })
                 }
             },
+            Edit::DragKeys(drag) => self.drag_keys(drag),
             Edit::RemoveKeyframe(f) => self.history.edit(None, |s| {
                 s.doc_mut().timeline.remove_keyframe(f)?;
                 Ok(format!("Remove Keyframe {f}"))

@@ -20,8 +20,8 @@ use super::history::{History, MergeKey, Snapshot};
 use super::quality::{Policy, Quality};
 use crate::anim::open;
 use crate::anim::{
-    CameraSpec, Document, EditNode, Interpolation, Mesh, NodeId, Overrides, Pose, RotationCurve,
-    Source, Transform, TreeEdit, file,
+    CameraSpec, Channel, Document, EditNode, Interpolation, Mesh, NodeId, Overrides, Pose,
+    RotationCurve, Source, Transform, TreeEdit, file,
 };
 use crate::material::{Material, Shader, Shape};
 use crate::sink::{Target, frame_path};
@@ -31,6 +31,7 @@ pub use error::EditError;
 mod commands;
 mod edits;
 mod error;
+mod graph;
 mod read;
 mod time;
 mod tree;
@@ -46,6 +47,10 @@ pub enum Edit {
     /// Take the selected node's key out of the keyframe at this frame (the
     /// keyframe goes if it held nothing else).
     UnkeySelected(u32),
+    /// The graph editor's drag of some of a node's keys: each key's channel
+    /// changed by `value` and each key moved by `frames` in time, both
+    /// counted from where the drag began (its key at frame 0 keeps its time).
+    DragKeys(KeyDrag),
     RemoveKeyframe(u32),
     /// Move a keyframe to another frame (frame 0 stays; an occupied frame is refused).
     MoveKeyframe {
@@ -102,6 +107,16 @@ pub enum Edit {
     CameraToView,
     /// Stop animating the camera: it stays where it is at this frame.
     StillCamera,
+}
+
+/// Keys of one node dragged in the graph editor; see [`Edit::DragKeys`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct KeyDrag {
+    pub node: usize,
+    /// The keys by their frame when the drag began, and the channel of each.
+    pub keys: Vec<(u32, Channel)>,
+    pub frames: i64,
+    pub value: f32,
 }
 
 /// Everything the panel, the keyboard and the mouse can ask for.
@@ -171,6 +186,8 @@ pub enum Command {
     ToggleMotionPath,
     ToggleBones,
     ToggleOnionSkin,
+    /// View > Graph editor: the selected node's curves above the strip.
+    ToggleGraph,
     /// View > Quality.
     SetQuality(Quality),
     /// The frame rate Adaptive quality holds (at least 1).
@@ -308,6 +325,8 @@ pub struct View {
     /// Draw the skeletons of skinned meshes (View > Bones).
     pub bones: bool,
     pub onion_skin: bool,
+    /// The graph editor is open (View > Graph editor).
+    pub graph: bool,
     /// How the viewport holds its frame rate (View > Quality).
     pub policy: Policy,
     /// The document (its `doc_id`) the stage was derived from.
@@ -367,6 +386,7 @@ impl Editor {
                 motion_path: true,
                 bones: true,
                 onion_skin: false,
+                graph: false,
                 policy: Policy::default(),
                 stage_of: 0,
             },

@@ -6,6 +6,7 @@
 //! under it; the scene tree and the inspector on the right, each scrolling
 //! on its own; the 3D view in the middle.
 
+pub mod graph;
 mod timeline;
 mod tree;
 mod viewport;
@@ -43,6 +44,7 @@ pub struct PanelState {
     purpose: Option<Purpose>,
     tree: tree::TreeState,
     strip: timeline::StripState,
+    graph: graph::GraphState,
     view: viewport::ViewportState,
     styled: bool,
     /// What the window's viewport drew last (set by the window before each
@@ -82,6 +84,7 @@ impl Default for PanelState {
             purpose: None,
             tree: tree::TreeState::new(),
             strip: Default::default(),
+            graph: Default::default(),
             view: Default::default(),
             styled: false,
             drawn: Drawn::default(),
@@ -97,6 +100,8 @@ pub struct PanelOutput {
     /// What the timeline's controls and keyframe strip take, in points: within
     /// the window at any size (the report shows it to the window tests).
     pub timeline_rect: Rect,
+    /// The graph editor's plot and its view, when it is open and shows a node.
+    pub graph: Option<(Rect, graph::GraphView)>,
     /// The whole window, in points.
     pub screen_rect: Rect,
 }
@@ -164,6 +169,10 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
     let timeline_rect = egui::Panel::bottom("timeline")
         .resizable(false)
         .show(root, |ui| {
+            st.graph.shown = None;
+            if editor.view().graph {
+                graph::graph_editor(ui, editor, &mut st.graph, &mut out);
+            }
             timeline::timeline(ui, editor, &mut st.strip, &mut open_dialog, &mut out);
             ui.min_rect()
         })
@@ -298,6 +307,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         commands: out,
         scene_rect: central.inner,
         timeline_rect,
+        graph: st.graph.shown,
         screen_rect: ctx.content_rect(),
     }
 }
@@ -445,6 +455,14 @@ fn menus(
         let mut onion = editor.view().onion_skin;
         if ui.checkbox(&mut onion, "Onion skin  (O)").changed() {
             out.push(Command::ToggleOnionSkin);
+        }
+        let mut graph = editor.view().graph;
+        if ui
+            .checkbox(&mut graph, "Graph editor")
+            .on_hover_text("The selected node's curves over time, above the keyframe strip")
+            .changed()
+        {
+            out.push(Command::ToggleGraph);
         }
         let mut bones = editor.view().bones;
         if ui
@@ -614,6 +632,12 @@ fn shortcuts(
         if i.consume_key(shift, Key::K) {
             out.push(Command::Edit(Edit::KeyframeIt));
         }
+        // Every press counts: a held arrow's repeats can come several a frame.
+        let steps = i.count_and_consume_key(Modifiers::NONE, Key::ArrowRight) as i64
+            - i.count_and_consume_key(Modifiers::NONE, Key::ArrowLeft) as i64;
+        if steps != 0 {
+            out.push(Command::Step(steps));
+        }
         let mut key = |k: Key| i.consume_key(Modifiers::NONE, k);
         if key(Key::Space) {
             out.push(Command::TogglePlay);
@@ -623,12 +647,6 @@ fn shortcuts(
                 Some(_) => Edit::KeySelected,
                 None => Edit::KeyframeIt,
             }));
-        }
-        if key(Key::ArrowLeft) {
-            out.push(Command::Step(-1));
-        }
-        if key(Key::ArrowRight) {
-            out.push(Command::Step(1));
         }
         if key(Key::Home) {
             out.push(Command::JumpToStart);

@@ -1,0 +1,571 @@
+//! The graph editor (View > Graph editor): the selected node's channels
+//! over time, drawn from the same sampling as playback, its keys as points.
+//! Drag a key up and down to change its value, sideways to move it in time
+//! (frame 0 stays; a frame where the node has another key is refused);
+//! drag on empty space to box-select (Shift adds); F frames every visible
+//! curve, Shift+F the selected keys; the wheel zooms time about the cursor,
+//! Ctrl+wheel the values, Shift+wheel pans time, a middle drag pans both.
+//! The channel list toggles each curve and shows its value under the
+//! cursor. Every drag is one undo step.
+
+use egui::{Align2, Color32, FontId, PointerButton, Pos2, Rect, Sense, Stroke, Vec2};
+
+use crate::anim::{Channel, Property};
+use crate::app::editor::{Command, Edit, Editor, KeyDrag};
+
+/// The plot's mapping between frames and values and points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GraphView {
+    /// The frame at the plot's left edge, and frames per point.
+    pub start: f32,
+    pub frames_per_point: f32,
+    /// The value at the plot's top edge, and value per point (up is more).
+    pub top: f32,
+    pub values_per_point: f32,
+}
+
+/// Points kept clear around what [`GraphView::fit`] frames.
+const MARGIN: f32 = 16.0;
+
+impl GraphView {
+    /// The view that shows frames `frames` and values `values` in `rect`,
+    /// with a margin; a flat range of values gets a unit of height.
+    pub fn fit(rect: Rect, frames: (f32, f32), values: (f32, f32)) -> GraphView {
+        let (mut lo, mut hi) = values;
+        if hi - lo < 1e-3 {
+            lo -= 0.5;
+            hi += 0.5;
+        }
+        let (f0, f1) = (frames.0, frames.1.max(frames.0 + 1.0));
+        let w = (rect.width() - 2.0 * MARGIN).max(10.0);
+        let h = (rect.height() - 2.0 * MARGIN).max(10.0);
+        let frames_per_point = (f1 - f0) / w;
+        let values_per_point = (hi - lo) / h;
+        GraphView {
+            start: f0 - MARGIN * frames_per_point,
+            frames_per_point,
+            top: hi + MARGIN * values_per_point,
+            values_per_point,
+        }
+    }
+
+    pub fn x(&self, rect: Rect, frame: f32) -> f32 {
+        rect.left() + (frame - self.start) / self.frames_per_point
+    }
+
+    pub fn y(&self, rect: Rect, value: f32) -> f32 {
+        rect.top() + (self.top - value) / self.values_per_point
+    }
+
+    pub fn point(&self, rect: Rect, frame: f32, value: f32) -> Pos2 {
+        Pos2::new(self.x(rect, frame), self.y(rect, value))
+    }
+
+    pub fn frame_at(&self, rect: Rect, x: f32) -> f32 {
+        self.start + (x - rect.left()) * self.frames_per_point
+    }
+
+    pub fn value_at(&self, rect: Rect, y: f32) -> f32 {
+        self.top - (y - rect.top()) * self.values_per_point
+    }
+
+    /// Zooms by `factor` (< 1 zooms in) in time, values or both, keeping
+    /// the frame and value under `about` where they are.
+    pub fn zoom(&mut self, rect: Rect, about: Pos2, time: f32, value: f32) {
+        let (f, v) = (self.frame_at(rect, about.x), self.value_at(rect, about.y));
+        self.frames_per_point *= time;
+        self.values_per_point *= value;
+        self.start = f - (about.x - rect.left()) * self.frames_per_point;
+        self.top = v + (about.y - rect.top()) * self.values_per_point;
+    }
+}
+
+/// A key of the shown node: its frame and channel.
+pub type KeyId = (u32, Channel);
+
+enum Drag {
+    /// Keys being dragged: where the drag began.
+    Keys {
+        origin: Pos2,
+    },
+    /// A selection box from here.
+    Select {
+        origin: Pos2,
+    },
+    Pan,
+}
+
+/// The graph editor's own state: its view, the shown curves, the selected
+/// keys and what a drag is doing.
+#[derive(Default)]
+pub struct GraphState {
+    view: Option<GraphView>,
+    hidden: [bool; 9],
+    /// The node the selection and view belong to.
+    node: Option<usize>,
+    selected: Vec<KeyId>,
+    drag: Option<Drag>,
+    /// The view and plot rectangle drawn last (for the window's report).
+    pub shown: Option<(Rect, GraphView)>,
+}
+
+
+/// Each channel's colour: x red, y green, z blue, as the handles; rotation
+/// lighter and scale darker than translation.
+pub fn color(c: Channel) -> Color32 {
+    let base = [[235, 80, 80], [110, 215, 90], [90, 140, 255]][c.axis];
+    let mix = |v: u8| -> u8 {
+        match c.property {
+            Property::Translation => v,
+            Property::Rotation => (v as u16 + (255 - v as u16) / 2) as u8,
+            Property::Scale => (v as u16 * 3 / 5) as u8,
+        }
+    };
+    Color32::from_rgb(mix(base[0]), mix(base[1]), mix(base[2]))
+}
+
+const HEIGHT: f32 = 230.0;
+const LIST: f32 = 150.0;
+const KEY_RADIUS: f32 = 4.0;
+
+/// The frames sampled to draw curves across the plot: at most one a point.
+fn sample_frames(view: &GraphView, rect: Rect, last: u32) -> Vec<u32> {
+    let first = view.frame_at(rect, rect.left()).floor().max(0.0) as u32;
+    let end = (view.frame_at(rect, rect.right()).ceil().max(0.0) as u32).min(last);
+    let step = (view.frames_per_point.ceil() as u32).max(1);
+    let mut frames: Vec<u32> = (first..=end).step_by(step as usize).collect();
+    if frames.last() != Some(&end) && end >= first {
+        frames.push(end);
+    }
+    frames
+}
+
+/// The view framing every visible channel's curve (or the selected keys).
+fn framing(
+    editor: &Editor,
+    node: usize,
+    hidden: &[bool; 9],
+    only: Option<&[KeyId]>,
+    rect: Rect,
+) -> GraphView {
+    let last = editor.doc().timeline.length().max(1);
+    let keys = editor.channel_keys(node);
+    let mut frames = (0.0f32, last as f32);
+    let mut lo = f32::INFINITY;
+    let mut hi = f32::NEG_INFINITY;
+    match only.filter(|s| !s.is_empty()) {
+        Some(sel) => {
+            frames = (f32::INFINITY, f32::NEG_INFINITY);
+            for (f, vals) in &keys {
+                for c in Channel::ALL {
+                    if sel.contains(&(*f, c)) {
+                        frames = (frames.0.min(*f as f32), frames.1.max(*f as f32));
+                        lo = lo.min(vals[c.index()]);
+                        hi = hi.max(vals[c.index()]);
+                    }
+                }
+            }
+            if frames.1 - frames.0 < 10.0 {
+                frames = (frames.0 - 5.0, frames.1 + 5.0);
+            }
+        }
+        None => {
+            let all: Vec<u32> = (0..=last).collect();
+            for vals in editor.channel_curves(node, &all) {
+                for c in Channel::ALL.into_iter().filter(|c| !hidden[c.index()]) {
+                    lo = lo.min(vals[c.index()]);
+                    hi = hi.max(vals[c.index()]);
+                }
+            }
+        }
+    }
+    if !lo.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    GraphView::fit(rect, frames, (lo, hi))
+}
+
+/// A round step near `span / 6`: 1, 2 or 5 times a power of ten.
+fn grid_step(span: f32) -> f32 {
+    let raw = (span / 6.0).max(1e-6);
+    let p = 10f32.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|&s| s >= raw)
+        .unwrap_or(10.0 * p)
+}
+
+pub fn graph_editor(
+    ui: &mut egui::Ui,
+    editor: &Editor,
+    st: &mut GraphState,
+    out: &mut Vec<Command>,
+) {
+    st.shown = None;
+    let Some(node) = editor.selected() else {
+        ui.add_sized(
+            [ui.available_width(), 40.0],
+            egui::Label::new("Graph editor: select a node to see its curves"),
+        );
+        return;
+    };
+    if st.node != Some(node) {
+        st.node = Some(node);
+        st.selected.clear();
+        st.view = None;
+        st.drag = None;
+    }
+    let keys = editor.channel_keys(node);
+    // Keys that no longer exist (a move was refused, an undo) drop out.
+    st.selected
+        .retain(|(f, _)| keys.iter().any(|(k, _)| k == f));
+    let (whole, response) = ui.allocate_exact_size(
+        Vec2::new(ui.available_width(), HEIGHT),
+        Sense::click_and_drag(),
+    );
+    let list = Rect::from_min_max(whole.min, Pos2::new(whole.left() + LIST, whole.bottom()));
+    let rect = Rect::from_min_max(Pos2::new(list.right() + 4.0, whole.top()), whole.max);
+    let painter = ui.painter_at(whole);
+    painter.rect_filled(rect, 2.0, Color32::from_gray(28));
+    let view = *st
+        .view
+        .get_or_insert_with(|| framing(editor, node, &st.hidden, None, rect));
+    let mut view = view;
+    let pointer = response.hover_pos();
+    let in_plot = |p: Pos2| rect.contains(p);
+
+    // Keys: F frames all, Shift+F the selection (with the pointer on the plot).
+    if pointer.is_some_and(in_plot) {
+        let (all, sel) = ui.input_mut(|i| {
+            let sel = i.consume_key(egui::Modifiers::SHIFT, egui::Key::F);
+            (i.consume_key(egui::Modifiers::NONE, egui::Key::F), sel)
+        });
+        if all {
+            view = framing(editor, node, &st.hidden, None, rect);
+        }
+        if sel {
+            view = framing(editor, node, &st.hidden, Some(&st.selected), rect);
+        }
+        let (scroll, mods) = ui.input(|i| (i.smooth_scroll_delta, i.modifiers));
+        let p = pointer.expect("hovered");
+        if scroll.y != 0.0 {
+            let z = (-scroll.y * 0.003).exp();
+            if mods.shift {
+                view.start -= scroll.y * view.frames_per_point;
+            } else if mods.ctrl {
+                view.zoom(rect, p, 1.0, z);
+            } else {
+                view.zoom(rect, p, z, 1.0);
+            }
+        }
+    }
+
+    // Which key is under a point: the nearest drawn one within reach.
+    let key_at = |p: Pos2, view: &GraphView, hidden: &[bool; 9]| -> Option<KeyId> {
+        let mut best: Option<(f32, KeyId)> = None;
+        for (f, vals) in &keys {
+            for c in Channel::ALL.into_iter().filter(|c| !hidden[c.index()]) {
+                let d = view.point(rect, *f as f32, vals[c.index()]).distance(p);
+                if d <= KEY_RADIUS + 3.0 && best.is_none_or(|b| d < b.0) {
+                    best = Some((d, (*f, c)));
+                }
+            }
+        }
+        best.map(|b| b.1)
+    };
+
+    let shift = ui.input(|i| i.modifiers.shift);
+    if response.drag_started_by(PointerButton::Middle) {
+        st.drag = Some(Drag::Pan);
+    }
+    if response.drag_started_by(PointerButton::Primary)
+        && let Some(origin) = ui.input(|i| i.pointer.press_origin())
+    {
+        st.drag = Some(match key_at(origin, &view, &st.hidden) {
+            Some(k) => {
+                if !st.selected.contains(&k) {
+                    if !shift {
+                        st.selected.clear();
+                    }
+                    st.selected.push(k);
+                }
+                Drag::Keys { origin }
+            }
+            None => Drag::Select { origin },
+        });
+    }
+    let now = response.interact_pointer_pos();
+    let mut moved = (0i64, 0.0f32);
+    match (&st.drag, now) {
+        (Some(Drag::Pan), _) => {
+            let d = response.drag_delta();
+            view.start -= d.x * view.frames_per_point;
+            view.top += d.y * view.values_per_point;
+        }
+        (Some(Drag::Keys { origin }), Some(p)) => {
+            let frames = ((p.x - origin.x) * view.frames_per_point).round() as i64;
+            let value = (origin.y - p.y) * view.values_per_point;
+            moved = (frames, value);
+            if response.dragged() {
+                out.push(Command::Edit(Edit::DragKeys(KeyDrag {
+                    node,
+                    keys: st.selected.clone(),
+                    frames,
+                    value,
+                })));
+            }
+        }
+        _ => {}
+    }
+    if response.drag_stopped() {
+        match st.drag.take() {
+            Some(Drag::Keys { .. }) => {
+                // The selection follows the keys (a refused move drops out
+                // on the next frame); frame 0 keeps its time.
+                for (f, _) in &mut st.selected {
+                    if *f != 0 {
+                        *f = (*f as i64 + moved.0).max(0) as u32;
+                    }
+                }
+                out.push(Command::EndGesture);
+            }
+            Some(Drag::Select { origin }) => {
+                if let Some(p) = now.or(pointer) {
+                    let area = Rect::from_two_pos(origin, p);
+                    if !shift {
+                        st.selected.clear();
+                    }
+                    for (f, vals) in &keys {
+                        for c in Channel::ALL.into_iter().filter(|c| !st.hidden[c.index()]) {
+                            let at = view.point(rect, *f as f32, vals[c.index()]);
+                            if area.contains(at) && !st.selected.contains(&(*f, c)) {
+                                st.selected.push((*f, c));
+                            }
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    if response.clicked()
+        && let Some(p) = pointer
+    {
+        match key_at(p, &view, &st.hidden) {
+            Some(k) if shift => {
+                if let Some(i) = st.selected.iter().position(|s| *s == k) {
+                    st.selected.remove(i);
+                } else {
+                    st.selected.push(k);
+                }
+            }
+            Some(k) => st.selected = vec![k],
+            None if !shift => st.selected.clear(),
+            None => {}
+        }
+    }
+
+    // The grid: frames along the bottom, values on the left.
+    let plot = painter.with_clip_rect(rect);
+    let grid = Stroke::new(1.0, Color32::from_gray(45));
+    let text = Color32::from_gray(130);
+    let fs = grid_step(rect.width() * view.frames_per_point)
+        .max(1.0)
+        .round();
+    let mut f = (view.frame_at(rect, rect.left()) / fs).ceil() * fs;
+    while view.x(rect, f) < rect.right() {
+        let x = view.x(rect, f);
+        plot.line_segment(
+            [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
+            grid,
+        );
+        plot.text(
+            Pos2::new(x + 2.0, rect.bottom() - 2.0),
+            Align2::LEFT_BOTTOM,
+            format!("{f}"),
+            FontId::proportional(10.0),
+            text,
+        );
+        f += fs;
+    }
+    let vs = grid_step(rect.height() * view.values_per_point);
+    let mut v = (view.value_at(rect, rect.bottom()) / vs).ceil() * vs;
+    while view.y(rect, v) > rect.top() {
+        let y = view.y(rect, v);
+        plot.line_segment(
+            [Pos2::new(rect.left(), y), Pos2::new(rect.right(), y)],
+            grid,
+        );
+        plot.text(
+            Pos2::new(rect.left() + 2.0, y - 1.0),
+            Align2::LEFT_BOTTOM,
+            format!("{}", (v / vs).round() * vs + 0.0),
+            FontId::proportional(10.0),
+            text,
+        );
+        v += vs;
+    }
+    // The end of the animation and the playhead.
+    let end = view.x(rect, editor.doc().timeline.length() as f32);
+    plot.line_segment(
+        [Pos2::new(end, rect.top()), Pos2::new(end, rect.bottom())],
+        Stroke::new(1.0, Color32::from_gray(90)),
+    );
+    let px = view.x(rect, editor.frame() as f32);
+    plot.line_segment(
+        [Pos2::new(px, rect.top()), Pos2::new(px, rect.bottom())],
+        Stroke::new(2.0, Color32::from_rgb(90, 170, 255)),
+    );
+
+    // The curves, from the same sampling as playback.
+    let frames = sample_frames(&view, rect, editor.doc().timeline.length());
+    let curves = editor.channel_curves(node, &frames);
+    for c in Channel::ALL.into_iter().filter(|c| !st.hidden[c.index()]) {
+        let points: Vec<Pos2> = frames
+            .iter()
+            .zip(&curves)
+            .map(|(&f, v)| view.point(rect, f as f32, v[c.index()]))
+            .collect();
+        plot.add(egui::Shape::line(points, Stroke::new(1.5, color(c))));
+    }
+    // The keys over them; selected ones drawn where the drag takes them.
+    for (f, vals) in &keys {
+        for c in Channel::ALL.into_iter().filter(|c| !st.hidden[c.index()]) {
+            let selected = st.selected.contains(&(*f, c));
+            let at = view.point(rect, *f as f32, vals[c.index()]);
+            let (fill, r) = if selected {
+                (Color32::from_rgb(255, 200, 60), KEY_RADIUS + 1.0)
+            } else {
+                (Color32::from_gray(20), KEY_RADIUS)
+            };
+            plot.circle(at, r, fill, Stroke::new(1.5, color(c)));
+        }
+    }
+    if let (Some(Drag::Select { origin }), Some(p)) = (&st.drag, now) {
+        plot.rect_stroke(
+            Rect::from_two_pos(*origin, p),
+            0.0,
+            Stroke::new(1.0, Color32::from_gray(200)),
+            egui::StrokeKind::Inside,
+        );
+    }
+
+    // The channel list: a toggle per curve, and its value under the cursor
+    // (or at the current frame).
+    let under = pointer
+        .filter(|p| in_plot(*p))
+        .map(|p| view.frame_at(rect, p.x).round().max(0.0) as u32)
+        .unwrap_or(editor.frame());
+    let values = editor.channel_curves(node, &[under]);
+    let mut list_ui = ui.new_child(egui::UiBuilder::new().max_rect(list.shrink(2.0)));
+    list_ui.spacing_mut().item_spacing.y = 0.0;
+    list_ui.label(
+        egui::RichText::new(format!("{} · frame {under}", editor.node_name(node)))
+            .size(11.0)
+            .color(Color32::from_gray(200)),
+    );
+    for c in Channel::ALL {
+        let mut shown = !st.hidden[c.index()];
+        let label = egui::RichText::new(format!("{}  {:.3}", c.name(), values[0][c.index()]))
+            .size(11.0)
+            .color(color(c));
+        if list_ui.checkbox(&mut shown, label).changed() {
+            st.hidden[c.index()] = !shown;
+        }
+    }
+    if let Some(p) = pointer.filter(|p| in_plot(*p)) {
+        plot.text(
+            rect.right_top() + Vec2::new(-6.0, 4.0),
+            Align2::RIGHT_TOP,
+            format!(
+                "frame {:.1} · {:.3}",
+                view.frame_at(rect, p.x),
+                view.value_at(rect, p.y)
+            ),
+            FontId::proportional(11.0),
+            Color32::from_gray(170),
+        );
+    }
+    st.view = Some(view);
+    st.shown = Some((rect, view));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect() -> Rect {
+        Rect::from_min_size(Pos2::new(100.0, 50.0), Vec2::new(632.0, 232.0))
+    }
+
+    #[test]
+    fn the_view_maps_frames_and_values_to_points_and_back() {
+        let r = rect();
+        let v = GraphView::fit(r, (0.0, 300.0), (-2.0, 4.0));
+        // What it frames lies inside the margin, the ends on it.
+        assert!((v.x(r, 0.0) - (r.left() + MARGIN)).abs() < 1e-3);
+        assert!((v.x(r, 300.0) - (r.right() - MARGIN)).abs() < 1e-3);
+        assert!((v.y(r, 4.0) - (r.top() + MARGIN)).abs() < 1e-3);
+        assert!((v.y(r, -2.0) - (r.bottom() - MARGIN)).abs() < 1e-3);
+        for (f, val) in [(0.0, 0.0), (17.5, 3.25), (299.0, -1.9)] {
+            let p = v.point(r, f, val);
+            assert!((v.frame_at(r, p.x) - f).abs() < 1e-3);
+            assert!((v.value_at(r, p.y) - val).abs() < 1e-4);
+        }
+        // A flat curve gets a unit of height, centred.
+        let flat = GraphView::fit(r, (0.0, 10.0), (2.0, 2.0));
+        assert!((flat.value_at(r, r.center().y) - 2.0).abs() < 1e-4);
+        assert!(flat.values_per_point > 0.0);
+    }
+
+    #[test]
+    fn zooming_keeps_what_is_under_the_cursor() {
+        let r = rect();
+        let mut v = GraphView::fit(r, (0.0, 100.0), (0.0, 1.0));
+        let about = Pos2::new(300.0, 120.0);
+        let (f, val) = (v.frame_at(r, about.x), v.value_at(r, about.y));
+        v.zoom(r, about, 0.5, 2.0);
+        assert!((v.frame_at(r, about.x) - f).abs() < 1e-3);
+        assert!((v.value_at(r, about.y) - val).abs() < 1e-4);
+        assert!((v.frames_per_point - 100.0 / (632.0 - 2.0 * MARGIN) * 0.5).abs() < 1e-5);
+    }
+
+    #[test]
+    fn curves_are_sampled_at_most_once_a_point_and_end_on_the_last_frame() {
+        let r = rect();
+        let v = GraphView::fit(r, (0.0, 3000.0), (0.0, 1.0));
+        let frames = sample_frames(&v, r, 3000);
+        assert_eq!(frames[0], 0);
+        assert_eq!(*frames.last().unwrap(), 3000);
+        assert!(frames.len() as f32 <= r.width() + 2.0, "{}", frames.len());
+        let close = GraphView::fit(r, (10.0, 20.0), (0.0, 1.0));
+        let frames = sample_frames(&close, r, 3000);
+        assert!(
+            frames.windows(2).all(|w| w[1] == w[0] + 1),
+            "every frame when zoomed in"
+        );
+        assert!(frames[0] <= 10 && *frames.last().unwrap() >= 20);
+    }
+
+    #[test]
+    fn grid_steps_are_round() {
+        assert_eq!(grid_step(60.0), 10.0);
+        assert_eq!(grid_step(300.0), 50.0);
+        assert_eq!(grid_step(1.2), 0.2);
+        assert_eq!(grid_step(7.0), 2.0);
+    }
+
+    #[test]
+    fn each_axis_has_its_colour_and_each_property_its_shade() {
+        let c = |i: usize| color(Channel::ALL[i]);
+        let all: Vec<Color32> = (0..9).map(c).collect();
+        for i in 0..9 {
+            for j in 0..i {
+                assert_ne!(all[i], all[j], "{i} and {j}");
+            }
+        }
+        assert!(c(0).r() > c(0).g() && c(1).g() > c(1).r() && c(2).b() > c(2).r());
+        assert!(c(3).g() > c(0).g() && c(6).r() < c(0).r());
+    }
+}
