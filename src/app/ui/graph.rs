@@ -109,7 +109,6 @@ pub struct GraphState {
     pub shown: Option<(Rect, GraphView)>,
 }
 
-
 /// Each channel's colour: x red, y green, z blue, as the handles; rotation
 /// lighter and scale darker than translation.
 pub fn color(c: Channel) -> Color32 {
