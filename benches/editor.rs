@@ -96,6 +96,65 @@ fn panel(c: &mut Criterion) {
     g.finish();
 }
 
+/// One frame of the graph editor alone (its layout, painting and
+/// tessellation) at 1600x260, showing a node with 1,000 keys over 10,000
+/// frames: nine channels, each curve sampled once a point and 1,000 key
+/// points (of which the framed view shows all).
+fn graph(c: &mut Criterion) {
+    use inbetween::anim::{Scene, Timeline};
+    use inbetween::app::ui::graph::{GraphState, graph_editor};
+    let mut scene = Scene::new();
+    scene.add("n", None, None).unwrap();
+    let key = |k: u32| {
+        let x = k as f32;
+        Transform {
+            translation: Vec3::new((x * 0.37).sin(), (x * 0.11).cos() * 2.0, x * 0.001),
+            rotation_deg: Vec3::new((x * 7.0) % 360.0, (x * 0.13).sin() * 80.0, x * 0.5),
+            scale: Vec3::splat(1.0 + 0.3 * (x * 0.05).sin()),
+        }
+    };
+    let mut tl = Timeline::new(scene, vec![key(0)]).unwrap();
+    for k in 1..1000 {
+        tl.set_keyframe(k * 10, vec![key(k)]).unwrap();
+    }
+    let mut doc = Document::new_scene();
+    doc.timeline = tl;
+    let mut editor = Editor::new(doc, None, 16.0 / 9.0);
+    editor.apply(Command::Select(Some(0)));
+    editor.apply(Command::SetInterpolation(Interpolation::Cubic));
+    let ctx = egui::Context::default();
+    let mut state = GraphState::default();
+    let input = || egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(1600.0, 260.0),
+        )),
+        ..Default::default()
+    };
+    let mut frame = || {
+        let full = ctx.run_ui(input(), |ui| {
+            let mut out = Vec::new();
+            graph_editor(ui, &editor, &mut state, &mut out);
+            black_box(out);
+        });
+        ctx.tessellate(full.shapes, full.pixels_per_point)
+    };
+    for _ in 0..3 {
+        frame();
+    }
+    let triangles: usize = frame()
+        .iter()
+        .map(|m| match &m.primitive {
+            egui::epaint::Primitive::Mesh(m) => m.indices.len() / 3,
+            egui::epaint::Primitive::Callback(_) => 0,
+        })
+        .sum();
+    eprintln!("graph editor, 1,000 keys: {triangles} triangles a frame");
+    c.bench_function("graph editor, one frame, 9 channels x 1,000 keys", |b| {
+        b.iter(|| black_box(frame()))
+    });
+}
+
 /// Bytes the history holds after one edit of each kind, one at a time.
 fn undo_memory(name: &str, doc: Document) {
     let nodes = doc.timeline.scene().len();
@@ -167,5 +226,5 @@ fn history(_c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, picking, panel, history);
+criterion_group!(benches, picking, panel, graph, history);
 criterion_main!(benches);

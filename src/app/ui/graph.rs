@@ -127,6 +127,21 @@ const HEIGHT: f32 = 230.0;
 const LIST: f32 = 150.0;
 const KEY_RADIUS: f32 = 4.0;
 
+/// A filled diamond of radius `r` at `at`, added to `mesh`.
+fn diamond(mesh: &mut egui::Mesh, at: Pos2, r: f32, color: Color32) {
+    let i = mesh.vertices.len() as u32;
+    for d in [
+        Vec2::new(0.0, -r),
+        Vec2::new(r, 0.0),
+        Vec2::new(0.0, r),
+        Vec2::new(-r, 0.0),
+    ] {
+        mesh.colored_vertex(at + d, color);
+    }
+    mesh.add_triangle(i, i + 1, i + 2);
+    mesh.add_triangle(i, i + 2, i + 3);
+}
+
 /// The frames sampled to draw curves across the plot: at most one a point.
 fn sample_frames(view: &GraphView, rect: Rect, last: u32) -> Vec<u32> {
     let first = view.frame_at(rect, rect.left()).floor().max(0.0) as u32;
@@ -182,6 +197,13 @@ fn framing(
         (lo, hi) = (0.0, 1.0);
     }
     GraphView::fit(rect, frames, (lo, hi))
+}
+
+/// A grid line's value, with as many decimals as its step needs (and no
+/// "-0").
+fn label(v: f32, step: f32) -> String {
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    format!("{:.*}", decimals, (v / step).round() * step + 0.0)
 }
 
 /// A round step near `span / 6`: 1, 2 or 5 times a power of ten.
@@ -382,7 +404,7 @@ pub fn graph_editor(
         plot.text(
             Pos2::new(x + 2.0, rect.bottom() - 2.0),
             Align2::LEFT_BOTTOM,
-            format!("{f}"),
+            label(f, fs),
             FontId::proportional(10.0),
             text,
         );
@@ -399,7 +421,7 @@ pub fn graph_editor(
         plot.text(
             Pos2::new(rect.left() + 2.0, y - 1.0),
             Align2::LEFT_BOTTOM,
-            format!("{}", (v / vs).round() * vs + 0.0),
+            label(v, vs),
             FontId::proportional(10.0),
             text,
         );
@@ -428,19 +450,28 @@ pub fn graph_editor(
             .collect();
         plot.add(egui::Shape::line(points, Stroke::new(1.5, color(c))));
     }
-    // The keys over them; selected ones drawn where the drag takes them.
+    // The keys over them, as diamonds in one mesh: a thousand keys cost a
+    // thousand quads, not a thousand tessellated circles. Keys off the plot
+    // are left out.
+    let mut mesh = egui::Mesh::default();
+    let (left, right) = (rect.left() - 8.0, rect.right() + 8.0);
     for (f, vals) in &keys {
+        let x = view.x(rect, *f as f32);
+        if x < left || x > right {
+            continue;
+        }
         for c in Channel::ALL.into_iter().filter(|c| !st.hidden[c.index()]) {
-            let selected = st.selected.contains(&(*f, c));
-            let at = view.point(rect, *f as f32, vals[c.index()]);
-            let (fill, r) = if selected {
+            let at = Pos2::new(x, view.y(rect, vals[c.index()]));
+            let (fill, r) = if st.selected.contains(&(*f, c)) {
                 (Color32::from_rgb(255, 200, 60), KEY_RADIUS + 1.0)
             } else {
                 (Color32::from_gray(20), KEY_RADIUS)
             };
-            plot.circle(at, r, fill, Stroke::new(1.5, color(c)));
+            diamond(&mut mesh, at, r + 1.5, color(c));
+            diamond(&mut mesh, at, r, fill);
         }
     }
+    plot.add(egui::Shape::mesh(mesh));
     if let (Some(Drag::Select { origin }), Some(p)) = (&st.drag, now) {
         plot.rect_stroke(
             Rect::from_two_pos(*origin, p),
@@ -545,6 +576,15 @@ mod tests {
             "every frame when zoomed in"
         );
         assert!(frames[0] <= 10 && *frames.last().unwrap() >= 20);
+    }
+
+    #[test]
+    fn grid_labels_have_the_decimals_their_step_needs() {
+        assert_eq!(label(0.19999999, 0.1), "0.2");
+        assert_eq!(label(-0.0, 10.0), "0");
+        assert_eq!(label(-1e-9, 0.05), "0.00");
+        assert_eq!(label(150.0, 50.0), "150");
+        assert_eq!(label(-2.5, 0.5), "-2.5");
     }
 
     #[test]
