@@ -324,6 +324,138 @@ fn every_node_with_keys_of_its_own_interpolates_as_the_references_say() {
     }
 }
 
+/// Kochanek-Bartels, from the 1984 paper's tangents written out in f64:
+/// TS = (1−t)(1+c)(1+b)/2 (P − P₋) + (1−t)(1−c)(1−b)/2 (P₊ − P) leaving a
+/// key, TD = (1−t)(1−c)(1+b)/2 (P − P₋) + (1−t)(1+c)(1−b)/2 (P₊ − P)
+/// arriving; with time-aware spacing each chord as a slope times the
+/// segment's frames. An end key repeats (the spec's corner case).
+fn kb(p: [DVec3; 4], x: [u32; 4], t: f64, from: [f64; 3], to: [f64; 3], time_aware: bool) -> DVec3 {
+    let h = (x[2] - x[1]) as f64;
+    let gap = |a: u32, b: u32| if a == b { h } else { (b - a) as f64 };
+    // The chords on either side of each key, in value per segment.
+    let (before1, after1, before2, after2) = if time_aware {
+        (
+            (p[1] - p[0]) / gap(x[0], x[1]) * h,
+            p[2] - p[1],
+            p[2] - p[1],
+            (p[3] - p[2]) / gap(x[2], x[3]) * h,
+        )
+    } else {
+        (p[1] - p[0], p[2] - p[1], p[2] - p[1], p[3] - p[2])
+    };
+    let [tt, c, b] = from;
+    let m1 = before1 * ((1.0 - tt) * (1.0 + c) * (1.0 + b) / 2.0)
+        + after1 * ((1.0 - tt) * (1.0 - c) * (1.0 - b) / 2.0);
+    let [tt, c, b] = to;
+    let m2 = before2 * ((1.0 - tt) * (1.0 - c) * (1.0 + b) / 2.0)
+        + after2 * ((1.0 - tt) * (1.0 + c) * (1.0 - b) / 2.0);
+    let (t2, t3) = (t * t, t * t * t);
+    p[1] * (2.0 * t3 - 3.0 * t2 + 1.0)
+        + m1 * (t3 - 2.0 * t2 + t)
+        + p[2] * (-2.0 * t3 + 3.0 * t2)
+        + m2 * (t3 - t2)
+}
+
+/// Per-key tension, continuity, bias and holds against [`kb`]: every node
+/// keyed at every frame of FRAMES with a random shape (some the default,
+/// some holds), uniform and time-aware, cubic (and linear, where only the
+/// hold applies); rotations slerp (TCB shapes squad only).
+#[test]
+fn tension_continuity_bias_and_holds_follow_the_references() {
+    use inbetween::anim::KeyShape;
+    let keys = values();
+    let mut rng = Lcg(5);
+    let shapes: Vec<Vec<KeyShape>> = FRAMES
+        .iter()
+        .map(|_| {
+            (0..NODES)
+                .map(|_| match (rng.next() * 5.0) as u32 {
+                    0 => KeyShape::DEFAULT,
+                    1 => KeyShape {
+                        hold: true,
+                        ..KeyShape::DEFAULT
+                    },
+                    _ => KeyShape {
+                        tension: rng.range(-1.0, 1.0),
+                        continuity: rng.range(-1.0, 1.0),
+                        bias: rng.range(-1.0, 1.0),
+                        hold: false,
+                    },
+                })
+                .collect()
+        })
+        .collect();
+    let tcb = |s: &KeyShape| [s.tension, s.continuity, s.bias].map(|v| v as f64);
+    for tangents in [Tangents::Uniform, Tangents::TimeAware] {
+        let mut tl = timeline(&keys, tangents);
+        for (k, &f) in FRAMES.iter().enumerate() {
+            for (n, &shape) in shapes[k].iter().enumerate() {
+                tl.set_key_shape(f, n, shape).unwrap();
+            }
+        }
+        for mode in [Interpolation::Linear, Interpolation::Cubic] {
+            for frame in 0..=36 {
+                let all = tl.sample(frame, mode);
+                for (n, s) in all.iter().enumerate() {
+                    let what = format!("{tangents:?} {mode:?} frame {frame} node {n}");
+                    let (t, r, sc) = match controls(&FRAMES, frame) {
+                        Err((idx, _)) if shapes[idx[1]][n].hold => {
+                            reference(&keys, n, FRAMES[idx[1]], mode, tangents)
+                        }
+                        Err((idx, t)) if mode == Interpolation::Cubic => {
+                            let x = idx.map(|i| FRAMES[i]);
+                            let (from, to) = (tcb(&shapes[idx[1]][n]), tcb(&shapes[idx[2]][n]));
+                            let ta = tangents == Tangents::TimeAware;
+                            let tr = idx.map(|i| d3(keys[i][n].translation));
+                            let scl = idx.map(|i| d3(keys[i][n].scale));
+                            let (_, r, _) = reference(&keys, n, frame, mode, tangents);
+                            (kb(tr, x, t, from, to, ta), r, kb(scl, x, t, from, to, ta))
+                        }
+                        _ => reference(&keys, n, frame, mode, tangents),
+                    };
+                    assert_vec_close(s.translation, t, 2e-6, &format!("{what} translation"));
+                    assert_vec_close(s.scale, sc, 2e-6, &format!("{what} scale"));
+                    assert_quat_close(s.rotation, r, 2e-6, &format!("{what} rotation"));
+                }
+            }
+        }
+    }
+}
+
+/// Default shapes leave the curve as it was, bit for bit: shaping one node's
+/// key changes nothing for the others, and a shape set back to the default
+/// gives the old timeline back.
+#[test]
+fn a_default_shape_changes_nothing() {
+    use inbetween::anim::KeyShape;
+    let keys = values();
+    let plain = timeline(&keys, Tangents::TimeAware);
+    let mut shaped = plain.clone();
+    let bent = KeyShape {
+        tension: 0.5,
+        ..KeyShape::DEFAULT
+    };
+    shaped.set_key_shape(FRAMES[2], 3, bent).unwrap();
+    assert!(shaped.has_key_shapes());
+    for mode in [Interpolation::Linear, Interpolation::Cubic] {
+        for frame in 0..=36 {
+            let (a, b) = (plain.sample(frame, mode), shaped.sample(frame, mode));
+            for n in (0..NODES).filter(|&n| n != 3) {
+                assert_eq!(a[n], b[n], "{mode:?} frame {frame} node {n}");
+            }
+        }
+    }
+    assert_ne!(
+        plain.sample(FRAMES[2] + 2, Interpolation::Cubic)[3],
+        shaped.sample(FRAMES[2] + 2, Interpolation::Cubic)[3]
+    );
+    shaped
+        .set_key_shape(FRAMES[2], 3, KeyShape::DEFAULT)
+        .unwrap();
+    assert!(!shaped.has_key_shapes());
+    assert_eq!(shaped, plain);
+}
+
 /// On a keyframe, every node's stored transform comes back as it was.
 #[test]
 fn on_a_keyframe_every_node_comes_back_bit_for_bit() {

@@ -1630,3 +1630,89 @@ fn dragging_graph_keys_changes_their_values_and_times() {
     }
     assert_eq!(e.doc(), &before);
 }
+
+/// A key's shape from the inspector or the graph editor's presets: one undo
+/// step for a drag of its fields, and what the curve does follows it.
+#[test]
+fn key_shapes_are_edited_as_one_step_and_shape_the_curve() {
+    use inbetween::anim::KeyShape;
+    let mut e = editor();
+    e.apply(Command::SetInterpolation(Interpolation::Cubic));
+    let elbow = node(&e, "elbow");
+    e.apply(Command::JumpTo(22));
+    assert_eq!(e.key_shape(elbow), Some(KeyShape::DEFAULT));
+    e.apply(Command::JumpTo(41));
+    assert_eq!(e.key_shape(elbow), None, "not on its key");
+    let before = e.doc().clone();
+    let at = |e: &Editor, f: u32| e.doc().timeline.sample_node(elbow, f, Interpolation::Cubic);
+    for t in [0.2, 0.6, 1.0] {
+        e.apply(Command::Edit(Edit::SetKeyShape {
+            node: elbow,
+            frames: vec![22],
+            shape: KeyShape {
+                tension: t,
+                ..KeyShape::DEFAULT
+            },
+        }));
+    }
+    e.apply(Command::EndGesture);
+    assert_eq!(e.history().usage().0, 1);
+    assert_eq!(
+        e.history().undo_label(),
+        Some("Shape the key of elbow at frame 22")
+    );
+    // Tension 1 with smooth rotations: the elbow arrives at the key and
+    // leaves it at rest (a frame's turn there is a fraction of before).
+    edit(
+        &mut e,
+        Edit::SetRotationCurve(inbetween::anim::RotationCurve::Squad),
+    );
+    let mut smooth = before.clone();
+    smooth
+        .timeline
+        .set_rotation_curve(inbetween::anim::RotationCurve::Squad);
+    let turn =
+        |a: glam::Quat, b: glam::Quat| 4.0 * ((a - b).length().min((a + b).length()) / 2.0).asin();
+    let near = |tl: &inbetween::anim::Timeline, f: u32| {
+        let q = |f| tl.sample_node(elbow, f, Interpolation::Cubic).rotation;
+        turn(q(f), q(22))
+    };
+    // At rest, the turn grows with the square of the distance from the key
+    // (a frame away: a quarter of two frames away); in motion, linearly.
+    for (a, b) in [(21, 20), (23, 24)] {
+        let shaped = near(&e.doc().timeline, a) / near(&e.doc().timeline, b);
+        let was = near(&smooth.timeline, a) / near(&smooth.timeline, b);
+        assert!(
+            shaped < 0.3 && was > 0.4,
+            "frames {a}, {b}: {shaped} vs {was}"
+        );
+    }
+    e.apply(Command::Undo);
+    // Hold from the graph editor's menu, on two keys at once: one step.
+    edit(
+        &mut e,
+        Edit::SetKeyShape {
+            node: elbow,
+            frames: vec![52, 78],
+            shape: KeyShape {
+                hold: true,
+                ..KeyShape::DEFAULT
+            },
+        },
+    );
+    assert_eq!(e.history().undo_label(), Some("Shape 2 keys of elbow"));
+    assert_eq!(at(&e, 60), at(&e, 52), "held");
+    edit(
+        &mut e,
+        Edit::SetKeyShape {
+            node: elbow,
+            frames: vec![41],
+            shape: KeyShape::DEFAULT,
+        },
+    );
+    assert!(error(&e).contains("no key at frame 41"));
+    e.apply(Command::Undo);
+    e.apply(Command::Undo);
+    assert_eq!(e.doc(), &before);
+    let _ = at;
+}

@@ -46,6 +46,7 @@ fn examples(dir: &Path, tangents: Tangents, rotation: RotationCurve) -> Vec<Path
     let nested = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/nested.gltf");
     let imported = gltf::import(&nested, &Options::default()).unwrap();
     docs.push(("imported".into(), imported.document));
+    docs.push(("shaped".into(), shaped()));
     docs.into_iter()
         .map(|(name, mut doc)| {
             doc.timeline.set_tangents(tangents);
@@ -55,6 +56,51 @@ fn examples(dir: &Path, tangents: Tangents, rotation: RotationCurve) -> Vec<Path
             path
         })
         .collect()
+}
+
+/// The demo with keys of their own shapes (tension, continuity, bias, and
+/// holds, some a frame before the next key) and a node keyed alone.
+fn shaped() -> Document {
+    use inbetween::anim::{KeyShape, Transform};
+    let mut doc = Document::demo();
+    let tl = &mut doc.timeline;
+    let shapes = [
+        KeyShape {
+            tension: 0.6,
+            ..KeyShape::DEFAULT
+        },
+        KeyShape {
+            continuity: -1.0,
+            ..KeyShape::DEFAULT
+        },
+        KeyShape {
+            tension: -0.3,
+            bias: 0.5,
+            ..KeyShape::DEFAULT
+        },
+        KeyShape {
+            hold: true,
+            ..KeyShape::DEFAULT
+        },
+        KeyShape {
+            continuity: 0.4,
+            bias: -0.8,
+            hold: false,
+            tension: 0.2,
+        },
+    ];
+    let base = tl.scene().index_of("base").unwrap();
+    tl.key_nodes(23, &[(base, Transform::default())]).unwrap();
+    for n in 0..tl.scene().len() {
+        for (k, f) in tl.node_frames(n).to_vec().into_iter().enumerate() {
+            let i = n * 7 + k;
+            if i % 6 < 5 {
+                tl.set_key_shape(f, n, shapes[i % 6]).unwrap();
+            }
+        }
+    }
+    assert!(tl.has_key_shapes() && tl.has_partial_keys());
+    doc
 }
 
 fn export(input: &Path, out: &Path, interp: &str) {

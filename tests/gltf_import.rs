@@ -876,12 +876,14 @@ fn still_and_disjoint_clips_survive_export() {
                 fps,
                 length: 0,
                 keys: Vec::new(),
+                shapes: Vec::new(),
             },
             Clip {
                 name: "hold".into(),
                 fps,
                 length: 90,
                 keys: vec![(0, Vec::new())],
+                shapes: Vec::new(),
             },
         ],
     };

@@ -360,3 +360,96 @@ fn a_nodes_keys_move_in_time_together() {
     tl.move_node_keys(0, &[(25, 25)]).unwrap();
     assert_eq!(tl, before);
 }
+
+/// Key shapes in the file: "tcb" and "hold" where not the default, version
+/// 4, read back equal; refused below version 4 and out of range.
+#[test]
+fn key_shapes_travel_in_the_file() {
+    use inbetween::anim::KeyShape;
+    let mut doc = Document::new_scene();
+    let mut tl = two_tracks();
+    let full: Vec<Transform> = tl.transforms_at(20, Interpolation::Linear);
+    tl.set_keyframe(20, full).unwrap();
+    let shape = KeyShape {
+        tension: 0.5,
+        continuity: -1.0,
+        bias: 0.25,
+        hold: false,
+    };
+    tl.set_key_shape(10, 0, shape).unwrap();
+    tl.set_key_shape(
+        35,
+        1,
+        KeyShape {
+            hold: true,
+            ..KeyShape::DEFAULT
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        tl.set_key_shape(15, 0, shape),
+        Err(TimelineError::NoNodeKey { node: 0, frame: 15 })
+    );
+    assert_eq!(
+        tl.set_key_shape(10, 0, KeyShape { bias: 2.0, ..shape }),
+        Err(TimelineError::BadShape)
+    );
+    doc.timeline = tl;
+    let text = file::to_text(&doc);
+    assert!(text.contains("\"tcb\": [0.5, -1.0, 0.25]"), "{text}");
+    assert!(text.contains("\"hold\": true"), "{text}");
+    assert_eq!(
+        text.matches("\"tcb\"").count(),
+        1,
+        "only where not the default"
+    );
+    let back = file::parse(&text, Path::new("t.json")).unwrap();
+    assert_eq!(back, doc);
+    assert_eq!(back.timeline.keyframe(10).unwrap().shape(0), shape);
+    // Re-keying a key keeps its shape; taking the key out forgets it.
+    let mut tl = back.timeline.clone();
+    let pose = tl.transforms_at(10, Interpolation::Cubic);
+    tl.set_keyframe(10, pose).unwrap();
+    assert_eq!(tl.keyframe(10).unwrap().shape(0), shape);
+    tl.move_node_keys(0, &[(10, 12)]).unwrap();
+    assert_eq!(
+        tl.keyframe(12).unwrap().shape(0),
+        shape,
+        "a moved key keeps its shape"
+    );
+    tl.unkey_nodes(12, &[0]).unwrap();
+    tl.key_nodes(12, &[(0, Transform::default())]).unwrap();
+    assert_eq!(tl.keyframe(12).unwrap().shape(0), KeyShape::DEFAULT);
+    // A hold holds: b stays at its frame-35 value... it is its last key; use a.
+    let mut tl = two_tracks();
+    tl.set_key_shape(
+        10,
+        0,
+        KeyShape {
+            hold: true,
+            ..KeyShape::DEFAULT
+        },
+    )
+    .unwrap();
+    let held = tl.sample(10, Interpolation::Cubic)[0];
+    for f in 11..20 {
+        for mode in [Interpolation::Linear, Interpolation::Cubic] {
+            assert_eq!(tl.sample(f, mode)[0], held, "frame {f} {mode:?}");
+        }
+    }
+    assert_ne!(tl.sample(20, Interpolation::Linear)[0], held);
+    // Refused: below version 4, and out of range.
+    let bad = text.replacen("\"version\": 4", "\"version\": 3", 1);
+    let e = file::parse(&bad, Path::new("t.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("\"tcb\" and \"hold\" need version 4") || e.contains("version 4"),
+        "{e}"
+    );
+    let bad = text.replacen("[0.5, -1.0, 0.25]", "[0.5, -1.5, 0.25]", 1);
+    let e = file::parse(&bad, Path::new("t.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("must be three numbers from -1 to 1"), "{e}");
+}

@@ -132,6 +132,109 @@ pub fn time_aware_weights(x: [u32; 4], t: f32) -> Weights {
     ]
 }
 
+/// A key's shape in cubic mode (Kochanek-Bartels): tension, continuity and
+/// bias, each in [-1, 1], and a hold (the value steps to the next key's). The
+/// default, all 0 and no hold, is the spec's Catmull-Rom.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct KeyShape {
+    pub tension: f32,
+    pub continuity: f32,
+    pub bias: f32,
+    pub hold: bool,
+}
+
+impl KeyShape {
+    pub const DEFAULT: KeyShape = KeyShape {
+        tension: 0.0,
+        continuity: 0.0,
+        bias: 0.0,
+        hold: false,
+    };
+
+    pub fn is_default(&self) -> bool {
+        *self == KeyShape::DEFAULT
+    }
+
+    /// Whether tension, continuity and bias are all 0 (the spec's tangents).
+    pub fn is_smooth(&self) -> bool {
+        self.tension == 0.0 && self.continuity == 0.0 && self.bias == 0.0
+    }
+
+    /// Whether each of tension, continuity and bias is a number in [-1, 1].
+    pub fn is_valid(&self) -> bool {
+        [self.tension, self.continuity, self.bias]
+            .iter()
+            .all(|v| (-1.0..=1.0).contains(v))
+    }
+
+    /// The weights of the outgoing tangent on the chords before and after
+    /// the key: TS = A (P − P₋) + B (P₊ − P).
+    pub fn outgoing(&self) -> (f32, f32) {
+        let (t, c, b) = (self.tension, self.continuity, self.bias);
+        (
+            (1.0 - t) * (1.0 + c) * (1.0 + b) * 0.5,
+            (1.0 - t) * (1.0 - c) * (1.0 - b) * 0.5,
+        )
+    }
+
+    /// The weights of the incoming tangent on the chords before and after
+    /// the key: TD = C (P − P₋) + D (P₊ − P).
+    pub fn incoming(&self) -> (f32, f32) {
+        let (t, c, b) = (self.tension, self.continuity, self.bias);
+        (
+            (1.0 - t) * (1.0 - c) * (1.0 + b) * 0.5,
+            (1.0 - t) * (1.0 + c) * (1.0 - b) * 0.5,
+        )
+    }
+}
+
+/// Kochanek-Bartels ("Interpolating splines with local tension, continuity,
+/// and bias control", SIGGRAPH 1984) as cubic Hermite weights on the four
+/// control points of the segment P1 → P2 (frames `x`): the outgoing tangent
+/// of P1 from `from`'s shape, the incoming one of P2 from `to`'s, each
+/// chord's share as the shape says, and with `time_aware` each chord taken
+/// as a slope scaled to the segment (as [`time_aware_weights`] does). With
+/// both shapes 0, 0, 0 the same curve as [`catmull_rom_weights`] or
+/// [`time_aware_weights`] (the timeline uses those then, bit for bit).
+pub fn tcb_weights(
+    x: [u32; 4],
+    t: f32,
+    from: &KeyShape,
+    to: &KeyShape,
+    time_aware: bool,
+) -> Weights {
+    let h = (x[2] - x[1]) as f32;
+    let (r0, r3) = if time_aware {
+        let h0 = if x[0] == x[1] {
+            h
+        } else {
+            (x[1] - x[0]) as f32
+        };
+        let h3 = if x[3] == x[2] {
+            h
+        } else {
+            (x[3] - x[2]) as f32
+        };
+        (h / h0, h / h3)
+    } else {
+        (1.0, 1.0)
+    };
+    // m1 = A r0 (P1 − P0) + B (P2 − P1),  m2 = C (P2 − P1) + D r3 (P3 − P2)
+    let (a, b) = from.outgoing();
+    let (c, d) = to.incoming();
+    let (t2, t3) = (t * t, t * t * t);
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = t3 - 2.0 * t2 + t;
+    let h01 = -2.0 * t3 + 3.0 * t2;
+    let h11 = t3 - t2;
+    [
+        -a * r0 * h10,
+        h00 + (a * r0 - b) * h10 - c * h11,
+        h01 + b * h10 + (c - d * r3) * h11,
+        d * r3 * h11,
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -177,6 +280,53 @@ mod tests {
                 assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6);
             }
         }
+    }
+
+    #[test]
+    fn tcb_of_zero_is_the_spec_curve_and_its_weights_sum_to_one() {
+        let zero = KeyShape::DEFAULT;
+        let shaped = KeyShape {
+            tension: 0.4,
+            continuity: -0.7,
+            bias: 0.3,
+            hold: false,
+        };
+        for x in [[0, 5, 10, 15], [0, 0, 5, 10], [2, 3, 10, 30], [3, 3, 6, 6]] {
+            for i in 0..=8 {
+                let t = i as f32 / 8.0;
+                for (w, want) in [
+                    (
+                        tcb_weights(x, t, &zero, &zero, false),
+                        catmull_rom_weights(t),
+                    ),
+                    (
+                        tcb_weights(x, t, &zero, &zero, true),
+                        time_aware_weights(x, t),
+                    ),
+                ] {
+                    for k in 0..4 {
+                        assert!(
+                            (w[k] - want[k]).abs() < 1e-6,
+                            "{x:?} t={t}: {w:?} vs {want:?}"
+                        );
+                    }
+                }
+                for ta in [false, true] {
+                    let w = tcb_weights(x, t, &shaped, &zero, ta);
+                    assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-5, "{w:?}");
+                }
+            }
+        }
+        // Tension 1 stops at both keys: no tangent, so a smoothstep between.
+        let stop = KeyShape {
+            tension: 1.0,
+            ..zero
+        };
+        let w = tcb_weights([0, 10, 20, 30], 0.5, &stop, &stop, false);
+        assert_eq!(w, [0.0, 0.5, 0.5, 0.0]);
+        assert!(shaped.is_valid() && !shaped.is_smooth() && !shaped.is_default());
+        assert!(!KeyShape { bias: 1.5, ..zero }.is_valid());
+        assert!(KeyShape { hold: true, ..zero }.is_smooth());
     }
 
     #[test]

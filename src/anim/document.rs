@@ -2,6 +2,7 @@
 //! through undoable edits. Formats (`file.rs` for our JSON, later glTF) read
 //! and write it; nothing here knows about files.
 
+use super::curve::KeyShape;
 use super::scene::{Mesh, Scene, Transform};
 use super::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use super::timeline::{DEFAULT_FPS, Timeline, TimelineError};
@@ -32,6 +33,8 @@ pub struct Clip {
     /// (frame, node name and transform), frames increasing, frame 0 first;
     /// a key names the nodes keyed there (frame 0's: every node).
     pub keys: Vec<(u32, Vec<(String, Transform)>)>,
+    /// The keys whose shape is not the default: (frame, node name, shape).
+    pub shapes: Vec<(u32, String, KeyShape)>,
 }
 
 /// A document's clips: their names in order, which the timeline plays, and
@@ -80,6 +83,17 @@ impl Clip {
                     )
                 })
                 .collect(),
+            shapes: tl
+                .frames()
+                .iter()
+                .flat_map(|&f| {
+                    let key = tl.keyframe(f).expect("listed frame");
+                    names.iter().enumerate().filter_map(move |(i, n)| {
+                        let s = key.shape(i);
+                        (!s.is_default()).then(|| (f, n.to_string(), s))
+                    })
+                })
+                .collect(),
         }
     }
 }
@@ -119,6 +133,9 @@ impl Document {
                 for (n, _) in keys.iter_mut().filter(|(n, _)| *n == old) {
                     *n = name.to_string();
                 }
+            }
+            for (_, n, _) in clip.shapes.iter_mut().filter(|(_, n, _)| *n == old) {
+                *n = name.to_string();
             }
         }
         Ok(())
@@ -181,17 +198,18 @@ impl Document {
         for (f, k) in keys {
             tl.key_nodes(*f, &named(k)).map_err(fail)?;
         }
+        for (f, n, shape) in &clip.shapes {
+            if let Some(i) = scene.index_of(n) {
+                tl.set_key_shape(*f, i, *shape).map_err(fail)?;
+            }
+        }
         tl.set_length(clip.length);
         let old = std::mem::replace(&mut self.timeline, tl);
         let leaving = self.clips.active;
-        self.clips.all[leaving] = Clip {
-            keys: Clip::of(&self.clips.all[leaving].name, &old).keys,
-            fps: old.fps(),
-            length: old.length(),
-            name: self.clips.all[leaving].name.clone(),
-        };
+        self.clips.all[leaving] = Clip::of(&self.clips.all[leaving].name, &old);
         // The played clip's slot holds only its name: the timeline has the rest.
         self.clips.all[want].keys.clear();
+        self.clips.all[want].shapes.clear();
         self.clips.all[want].length = 0;
         self.clips.active = want;
         Ok(())

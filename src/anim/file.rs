@@ -26,7 +26,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::curve::{RotationCurve, Tangents};
+use super::curve::{KeyShape, RotationCurve, Tangents};
 use super::document::{Clip, Clips, Document};
 use super::file_meshes::MeshDataV2;
 use super::scene::SceneError;
@@ -124,6 +124,16 @@ pub enum Problem {
     MissingNode { frame: u32, node: String },
     #[error("keyframe at frame {0} keys no node")]
     EmptyKeyframe(u32),
+    #[error("keyframe at frame {frame}, node `{node}`: \"tcb\" and \"hold\" need version 4")]
+    ShapeNeedsVersion4 { frame: u32, node: String },
+    #[error(
+        "keyframe at frame {frame}, node `{node}`, tcb: {value:?} must be three numbers from -1 to 1"
+    )]
+    BadShape {
+        frame: u32,
+        node: String,
+        value: [f32; 3],
+    },
     /// `what` says where: "keyframe at frame 3, node `arm`, scale", "camera eye".
     #[error("{what}: {value} is not a finite number")]
     NotFinite { what: String, value: Vec3 },
@@ -410,6 +420,12 @@ struct TransformV1 {
     rotation_deg: [f32; 3],
     #[serde(default = "ones", skip_serializing_if = "is_one")]
     scale: [f32; 3],
+    /// Version 4: the key's tension, continuity and bias (cubic mode).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tcb: Option<[f32; 3]>,
+    /// Version 4: the value holds until the next key.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    hold: bool,
 }
 
 fn ones() -> [f32; 3] {
@@ -676,6 +692,7 @@ fn timeline_of(
     rotation: RotationCurve,
 ) -> Result<(Timeline, KeyedCameras), Problem> {
     let mut keys: Vec<(u32, Vec<Option<Transform>>)> = Vec::with_capacity(keyframes.len());
+    let mut shapes: Vec<(u32, usize, KeyShape)> = Vec::new();
     let mut seen = HashSet::with_capacity(keyframes.len());
     let mut cameras: Vec<(u32, Option<CameraSpec>)> = Vec::with_capacity(keyframes.len());
     for key in keyframes {
@@ -698,6 +715,27 @@ fn timeline_of(
                 return Err(Problem::NodeTwice { frame, node: name });
             }
             let at = |field: &str| format!("keyframe at frame {frame}, node `{name}`, {field}");
+            if t.tcb.is_some() || t.hold {
+                if !partial {
+                    return Err(Problem::ShapeNeedsVersion4 { frame, node: name });
+                }
+                let [tension, continuity, bias] = t.tcb.unwrap_or_default();
+                let shape = KeyShape {
+                    tension,
+                    continuity,
+                    bias,
+                    hold: t.hold,
+                };
+                if !shape.is_valid() {
+                    let value = [tension, continuity, bias];
+                    return Err(Problem::BadShape {
+                        frame,
+                        node: name,
+                        value,
+                    });
+                }
+                shapes.push((frame, i, shape));
+            }
             slots[i] = Some(Transform {
                 translation: vec3(t.translation, || at("translation"))?,
                 rotation_deg: vec3(t.rotation_deg, || at("rotation_deg"))?,
@@ -744,6 +782,9 @@ fn timeline_of(
                 .collect();
             timeline.key_nodes(frame, &held)?;
         }
+    }
+    for (frame, node, shape) in shapes {
+        timeline.set_key_shape(frame, node, shape)?;
     }
     if let Some(length) = length {
         if length < timeline.min_length() as u64 {
@@ -805,6 +846,7 @@ fn clips_of(
                 fps,
                 length: 0,
                 keys: Vec::new(),
+                shapes: Vec::new(),
             });
             continue;
         }
@@ -940,7 +982,9 @@ fn to_file(doc: &Document) -> FileV1 {
                             .iter()
                             .enumerate()
                             .filter_map(|(i, n)| {
-                                Some((n.name.clone(), transform_v1(key.transform(i)?)))
+                                let mut t = transform_v1(key.transform(i)?);
+                                shape_v1(&mut t, key.shape(i));
+                                Some((n.name.clone(), t))
                             })
                             .collect(),
                     ),
@@ -957,7 +1001,17 @@ fn transform_v1(t: &Transform) -> TransformV1 {
         translation: t.translation.into(),
         rotation_deg: t.rotation_deg.into(),
         scale: t.scale.into(),
+        tcb: None,
+        hold: false,
     }
+}
+
+/// A key's shape in the file: only where it is not the default.
+fn shape_v1(t: &mut TransformV1, shape: KeyShape) {
+    if !shape.is_smooth() {
+        t.tcb = Some([shape.tension, shape.continuity, shape.bias]);
+    }
+    t.hold = shape.hold;
 }
 
 /// Whether some keyframe, of the timeline or of a clip, holds only some of
@@ -965,6 +1019,8 @@ fn transform_v1(t: &Transform) -> TransformV1 {
 fn partial_keys(doc: &Document) -> bool {
     let scene = doc.timeline.scene();
     doc.timeline.has_partial_keys()
+        || doc.timeline.has_key_shapes()
+        || doc.clips.all.iter().any(|c| !c.shapes.is_empty())
         || doc.clips.all.iter().any(|c| {
             c.keys.iter().skip(1).any(|(_, named)| {
                 let present = named.iter().filter(|(m, _)| scene.index_of(m).is_some());
@@ -1013,6 +1069,12 @@ fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
                                 t[k] = Some(*tr);
                             }
                         }
+                        let shape = |n: &str| {
+                            c.shapes
+                                .iter()
+                                .find(|(f, m, _)| f == frame && m == n)
+                                .map_or(KeyShape::DEFAULT, |s| s.2)
+                        };
                         KeyframeV1 {
                             frame: *frame as i64,
                             camera: None,
@@ -1022,7 +1084,9 @@ fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
                                     .iter()
                                     .zip(&t)
                                     .filter_map(|(n, t)| {
-                                        Some((n.name.clone(), transform_v1(t.as_ref()?)))
+                                        let mut v = transform_v1(t.as_ref()?);
+                                        shape_v1(&mut v, shape(&n.name));
+                                        Some((n.name.clone(), v))
                                     })
                                     .collect(),
                             ),

@@ -19,7 +19,7 @@ pub mod stage_spec;
 pub mod timeline;
 
 pub use channel::{Channel, Property};
-pub use curve::{Interpolation, RotationCurve, Tangents};
+pub use curve::{Interpolation, KeyShape, RotationCurve, Tangents};
 pub use document::{Clip, ClipError, Clips, Document};
 pub use overrides::Overrides;
 pub use pose::Pose;

@@ -187,6 +187,33 @@ pub fn squad_control(
     (q * exp_vec(d * -0.25)).normalize()
 }
 
+/// [`squad_control`] with a Kochanek-Bartels shape (see
+/// [`crate::anim::curve::KeyShape`]): the key's velocity in log space takes
+/// `alpha` of the chord toward the segment's other key and `beta` of the
+/// chord on the far side (the outgoing control: the shape's B and A; the
+/// incoming one: its C and D). With both ½ it is [`squad_control`]:
+/// q exp((α d_toward − β r d_other − d_toward) / 2), r the time-aware ratio.
+pub fn squad_control_shaped(
+    q: Quat,
+    toward: (Quat, u32),
+    other: Option<(Quat, u32)>,
+    time_aware: bool,
+    (alpha, beta): (f32, f32),
+) -> Quat {
+    let Some((o, h_other)) = other else {
+        return q;
+    };
+    let (t, h_toward) = toward;
+    let ratio = if time_aware {
+        h_toward as f32 / h_other as f32
+    } else {
+        1.0
+    };
+    let d_toward = log_between(q, t);
+    let d = d_toward * (alpha - 1.0) - log_between(q, o) * (beta * ratio);
+    (q * exp_vec(d * 0.5)).normalize()
+}
+
 /// Shoemake's squad from q1 (t = 0) to q2 (t = 1) with the outgoing control
 /// `a` of q1 and the incoming control `b` of q2:
 /// slerp(slerp(q1, q2, t), slerp(a, b, t), 2t(1 − t)), the short way round

@@ -4,8 +4,10 @@ use std::sync::{Arc, OnceLock};
 
 use glam::{Quat, Vec3, Vec3A, Vec4};
 
-use super::curve::{self, Interpolation, RotationCurve, Span, Tangents, Weights};
-use super::rotation::{Squad, quat_to_euler, slerp, slerp_weights, squad_control, squad_into};
+use super::curve::{self, Interpolation, KeyShape, RotationCurve, Span, Tangents, Weights};
+use super::rotation::{
+    Squad, quat_to_euler, slerp, slerp_weights, squad_control, squad_control_shaped, squad_into,
+};
 use super::scene::{Mesh, Scene, SceneError, Source, Transform, TreeEdit};
 use super::stage_spec::CameraSpec;
 
@@ -45,6 +47,9 @@ pub struct Keyframe {
     camera: Option<CameraSpec>,
     /// Which nodes the keyframe holds; None: every one.
     held: Option<Vec<bool>>,
+    /// Each held node's key shape (tension, continuity, bias, hold); None:
+    /// every one the default.
+    shapes: Option<Vec<KeyShape>>,
 }
 
 /// Keyframes are equal when they hold the same nodes with the same
@@ -53,7 +58,8 @@ impl PartialEq for Keyframe {
     fn eq(&self, other: &Self) -> bool {
         self.camera == other.camera
             && self.transforms.len() == other.transforms.len()
-            && (0..self.transforms.len()).all(|n| self.transform(n) == other.transform(n))
+            && (0..self.transforms.len())
+                .all(|n| self.transform(n) == other.transform(n) && self.shape(n) == other.shape(n))
     }
 }
 
@@ -72,6 +78,32 @@ impl Keyframe {
             values,
             camera: None,
             held: None,
+            shapes: None,
+        }
+    }
+
+    /// Node `node`'s key shape here (the default where it has none, or the
+    /// keyframe does not hold it).
+    pub fn shape(&self, node: usize) -> KeyShape {
+        match &self.shapes {
+            Some(s) if self.holds(node) => s[node],
+            _ => KeyShape::DEFAULT,
+        }
+    }
+
+    /// Whether some node's key here has a shape other than the default.
+    pub fn has_shapes(&self) -> bool {
+        self.shapes.is_some()
+    }
+
+    fn set_shape(&mut self, node: usize, shape: KeyShape) {
+        let len = self.transforms.len();
+        let shapes = self
+            .shapes
+            .get_or_insert_with(|| vec![KeyShape::DEFAULT; len]);
+        shapes[node] = shape;
+        if shapes.iter().all(KeyShape::is_default) {
+            self.shapes = None;
         }
     }
 
@@ -136,6 +168,8 @@ pub enum TimelineError {
     UnkeyFrameZero,
     #[error("there is no node {0}")]
     NoNode(usize),
+    #[error("tension, continuity and bias are numbers from -1 to 1")]
+    BadShape,
     #[error("node {node} has no key at frame {frame}")]
     NoNodeKey { node: usize, frame: u32 },
     #[error("node {node} already has a key at frame {frame}")]
@@ -281,6 +315,13 @@ impl Timeline {
             }
             let mut rebuilt = Keyframe::new(transforms);
             rebuilt.camera = key.camera;
+            for (n, s) in sources.iter().enumerate() {
+                if let Source::Old(i) = *s
+                    && !key.shape(i).is_default()
+                {
+                    rebuilt.set_shape(n, key.shape(i));
+                }
+            }
             if k > 0 {
                 let held: Vec<bool> = sources
                     .iter()
@@ -323,7 +364,7 @@ impl Timeline {
     }
 
     fn build_tracks(&self) -> Option<Arc<Tracks>> {
-        if self.keys.iter().all(|k| k.holds_all()) {
+        if self.keys.iter().all(|k| k.holds_all() && !k.has_shapes()) {
             return None;
         }
         let n = self.scene.len();
@@ -342,7 +383,34 @@ impl Timeline {
 
     /// Whether some keyframe holds only some of the nodes.
     pub fn has_partial_keys(&self) -> bool {
-        self.tracks().is_some()
+        self.keys.iter().any(|k| !k.holds_all())
+    }
+
+    /// Whether some key has a shape other than the default.
+    pub fn has_key_shapes(&self) -> bool {
+        self.keys.iter().any(|k| k.has_shapes())
+    }
+
+    /// Gives node `node`'s key at `frame` a shape (tension, continuity,
+    /// bias and hold for cubic mode; the hold also in linear mode).
+    pub fn set_key_shape(
+        &mut self,
+        frame: u32,
+        node: usize,
+        shape: KeyShape,
+    ) -> Result<(), TimelineError> {
+        if !shape.is_valid() {
+            return Err(TimelineError::BadShape);
+        }
+        let i = self
+            .frames
+            .binary_search(&frame)
+            .ok()
+            .filter(|&i| self.keys[i].holds(node))
+            .ok_or(TimelineError::NoNodeKey { node, frame })?;
+        Arc::make_mut(&mut self.keys[i]).set_shape(node, shape);
+        self.reindex();
+        Ok(())
     }
 
     /// The frames at which node `node` is keyed, ascending (frame 0 first).
@@ -439,8 +507,12 @@ impl Timeline {
         let mut key = Keyframe::new(transforms);
         // An animated camera stays keyed everywhere: a replaced keyframe
         // keeps its camera, a new one gets the camera's path at its frame.
+        // ...and its keys keep their shapes.
         key.camera = match self.frames.binary_search(&frame) {
-            Ok(i) => self.keys[i].camera,
+            Ok(i) => {
+                key.shapes = self.keys[i].shapes.clone();
+                self.keys[i].camera
+            }
             Err(_) => self.camera_at(frame, Interpolation::Linear),
         };
         self.insert(frame, key);
@@ -513,9 +585,9 @@ impl Timeline {
             if from == 0 {
                 return Err(TimelineError::MoveFrameZero);
             }
-            match self.keyframe(from).and_then(|k| k.transform(node)) {
-                Some(t) => keys.push(*t),
-                None => return Err(TimelineError::NoNodeKey { node, frame: from }),
+            match self.keyframe(from) {
+                Some(k) if k.holds(node) => keys.push((k.transforms[node], k.shape(node))),
+                _ => return Err(TimelineError::NoNodeKey { node, frame: from }),
             }
         }
         let leaving: Vec<u32> = moves.iter().map(|m| m.0).collect();
@@ -530,8 +602,9 @@ impl Timeline {
         for &from in &leaving {
             self.unkey_nodes(from, &[node])?;
         }
-        for (&(_, to), t) in moves.iter().zip(keys) {
+        for (&(_, to), (t, shape)) in moves.iter().zip(keys) {
             self.key_nodes(to, &[(node, t)])?;
+            self.set_key_shape(to, node, shape)?;
         }
         Ok(())
     }
@@ -552,6 +625,9 @@ impl Timeline {
         }
         let len = self.scene.len();
         let key = Arc::make_mut(&mut self.keys[i]);
+        for &n in nodes {
+            key.set_shape(n, KeyShape::DEFAULT);
+        }
         let held = key.held.get_or_insert_with(|| vec![true; len]);
         for &n in nodes {
             held[n] = false;
@@ -703,12 +779,25 @@ impl Timeline {
         let key = |i: usize| keys.map_or(i, |k| k[i]);
         match weights_in(frames, frame, mode, self.tangents) {
             Ok(i) => NodeSpan::Key(key(i)),
-            Err((idx, w, t)) => NodeSpan::Between {
-                keys: idx.map(key),
-                frames: idx.map(|i| frames[i]),
-                w,
-                t,
-            },
+            Err((idx, w, t)) => {
+                let keys = idx.map(key);
+                let frames = idx.map(|i| frames[i]);
+                let (from, to) = (
+                    self.keys[keys[1]].shape(node),
+                    self.keys[keys[2]].shape(node),
+                );
+                if from.hold {
+                    // Held: the key's value until the next key.
+                    return NodeSpan::Key(keys[1]);
+                }
+                let w = if mode == Interpolation::Cubic && !(from.is_smooth() && to.is_smooth()) {
+                    let time_aware = self.tangents == Tangents::TimeAware;
+                    curve::tcb_weights(frames, t, &from, &to, time_aware)
+                } else {
+                    w
+                };
+                NodeSpan::Between { keys, frames, w, t }
+            }
         }
     }
 
@@ -727,8 +816,18 @@ impl Timeline {
         let time_aware = self.tangents == Tangents::TimeAware;
         let prev = (i0 != i1).then(|| (q(i0), gap(0, 1)));
         let next = (i3 != i2).then(|| (q(i3), gap(2, 3)));
-        let a = squad_control(q(i1), (q(i2), gap(1, 2)), prev, time_aware);
-        let b = squad_control(q(i2), (q(i1), gap(1, 2)), next, time_aware);
+        let (from, to) = (self.keys[i1].shape(node), self.keys[i2].shape(node));
+        let a = if from.is_smooth() {
+            squad_control(q(i1), (q(i2), gap(1, 2)), prev, time_aware)
+        } else {
+            let (a, b) = from.outgoing();
+            squad_control_shaped(q(i1), (q(i2), gap(1, 2)), prev, time_aware, (b, a))
+        };
+        let b = if to.is_smooth() {
+            squad_control(q(i2), (q(i1), gap(1, 2)), next, time_aware)
+        } else {
+            squad_control_shaped(q(i2), (q(i1), gap(1, 2)), next, time_aware, to.incoming())
+        };
         Squad::new(q(i1), a, b, q(i2))
     }
 

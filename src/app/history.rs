@@ -69,6 +69,8 @@ pub enum MergeKey {
     Param(NodeId, String),
     /// A drag of a node's keys in the graph editor.
     Keys(NodeId),
+    /// A key's shape (tension, continuity, bias) dragged in the inspector.
+    Shape(NodeId, Vec<u32>),
     Fps,
     Length,
 }

@@ -26,7 +26,7 @@ use serde::Serialize;
 use serde_json::{Map, Value, json};
 
 use super::{EXTRAS_KEY, GltfError};
-use crate::anim::curve::{Interpolation, RotationCurve, Tangents};
+use crate::anim::curve::{Interpolation, KeyShape, RotationCurve, Tangents};
 use crate::anim::document::Document;
 use crate::anim::rotation::slerp;
 use crate::anim::scene::Transform;
@@ -834,11 +834,44 @@ fn cubic_tangents(
     frames: &[u32],
     times: &[f32],
     tangents: Tangents,
+    shapes: &[KeyShape],
 ) -> Vec<(Vec3, Vec3)> {
     let n = values.len();
     let mut out = vec![(Vec3::ZERO, Vec3::ZERO); n];
     for k in 0..n.saturating_sub(1) {
         let (i0, i1, i2, i3) = (k.saturating_sub(1), k, k + 1, (k + 2).min(n - 1));
+        let (from, to) = (&shapes[i1], &shapes[i2]);
+        if !(from.is_smooth() && to.is_smooth()) {
+            // Kochanek-Bartels: each chord's share as the keys' shapes say
+            // (crate::anim::curve::tcb_weights), time-aware chords as slopes.
+            let x = [i0, i1, i2, i3].map(|i| frames[i]);
+            let h = (x[2] - x[1]) as f32;
+            let (r0, r3) = match tangents {
+                Tangents::Uniform => (1.0, 1.0),
+                Tangents::TimeAware => {
+                    let h0 = if x[0] == x[1] {
+                        h
+                    } else {
+                        (x[1] - x[0]) as f32
+                    };
+                    let h3 = if x[3] == x[2] {
+                        h
+                    } else {
+                        (x[3] - x[2]) as f32
+                    };
+                    (h / h0, h / h3)
+                }
+            };
+            let [p0, p1, p2, p3] = [i0, i1, i2, i3].map(|i| values[i]);
+            let (a, b) = from.outgoing();
+            let (c, d) = to.incoming();
+            let m1 = (p1 - p0) * (a * r0) + (p2 - p1) * b;
+            let m2 = (p2 - p1) * c + (p3 - p2) * (d * r3);
+            let td = times[k + 1] - times[k];
+            out[k].1 = m1 / td;
+            out[k + 1].0 = m2 / td;
+            continue;
+        }
         let (a, b) = match tangents {
             Tangents::Uniform => (0.5, 0.5),
             Tangents::TimeAware => {
@@ -865,6 +898,69 @@ fn cubic_tangents(
         out[k + 1].0 = m2 / td;
     }
     out
+}
+
+/// A node's keys for glTF with its holds made exact: after each held key
+/// that is more than a frame before the next, one more key at the frame
+/// before the next, with the held value (no frame falls between it and the
+/// next key, so what glTF does there is never seen).
+struct Held {
+    frames: Vec<u32>,
+    /// Per key of `frames`: the key of the node it stands for, and whether
+    /// it is the added end of a hold.
+    from: Vec<(usize, bool)>,
+}
+
+impl Held {
+    fn new(frames: &[u32], shapes: &[KeyShape]) -> Held {
+        let mut out = Held {
+            frames: Vec::with_capacity(frames.len()),
+            from: Vec::with_capacity(frames.len()),
+        };
+        for (k, &f) in frames.iter().enumerate() {
+            out.frames.push(f);
+            out.from.push((k, false));
+            if shapes[k].hold
+                && let Some(&next) = frames.get(k + 1)
+                && next > f + 1
+            {
+                out.frames.push(next - 1);
+                out.from.push((k, true));
+            }
+        }
+        out
+    }
+
+    /// Values per key of `frames` from the node's values per key.
+    fn values<T: Copy>(&self, values: &[T]) -> Vec<T> {
+        self.from.iter().map(|&(k, _)| values[k]).collect()
+    }
+
+    /// CUBICSPLINE (in-tangent, value, out-tangent) per key from the node's
+    /// values and tangents: flat across a hold, then a straight line to the
+    /// next key in the frame before it.
+    fn tangents(
+        &self,
+        values: &[Vec3],
+        tangents: &[(Vec3, Vec3)],
+        fps: f32,
+    ) -> Vec<(Vec3, Vec3, Vec3)> {
+        let mut out: Vec<(Vec3, Vec3, Vec3)> = self
+            .from
+            .iter()
+            .map(|&(k, added)| match added {
+                false => (tangents[k].0, values[k], tangents[k].1),
+                true => (Vec3::ZERO, values[k], (values[k + 1] - values[k]) * fps),
+            })
+            .collect();
+        for i in 0..out.len() {
+            if self.from[i].1 {
+                out[i - 1].2 = Vec3::ZERO;
+                out[i + 1].0 = out[i].2;
+            }
+        }
+        out
+    }
 }
 
 /// Every node's channels sampled at every frame from 0 to the last
@@ -1007,6 +1103,13 @@ fn animation(
         let frames = tl.node_frames(node);
         let times: Vec<f32> = frames.iter().map(|&f| f as f32 / fps).collect();
         let keys: Vec<Transform> = node_keys(tl, node).collect();
+        let shapes: Vec<KeyShape> = frames
+            .iter()
+            .map(|&f| tl.keyframe(f).expect("its own key").shape(node))
+            .collect();
+        // A held key keeps its value up to the frame before the next key:
+        // one more key there makes that exact at every frame.
+        let held = Held::new(frames, &shapes);
         for (path, get) in [
             ("translation", (|t| t.translation) as fn(&Transform) -> Vec3),
             ("scale", |t| t.scale),
@@ -1017,22 +1120,28 @@ fn animation(
                 continue; // constant: the node's own value says it
             }
             let (output, how) = match mode {
-                Interpolation::Linear => {
-                    (values.iter().flat_map(|v| v.to_array()).collect(), "LINEAR")
-                }
-                Interpolation::Cubic => (
-                    cubic_tangents(&values, frames, &times, tl.tangents())
+                Interpolation::Linear => (
+                    held.values(&values)
                         .iter()
-                        .zip(&values)
-                        .flat_map(|(&(a, o), &v)| [a, v, o])
                         .flat_map(|v| v.to_array())
                         .collect(),
-                    "CUBICSPLINE",
+                    "LINEAR",
                 ),
+                Interpolation::Cubic => {
+                    let tangents = cubic_tangents(&values, frames, &times, tl.tangents(), &shapes);
+                    (
+                        held.tangents(&values, &tangents, fps)
+                            .iter()
+                            .flat_map(|&(a, v, o)| [a, v, o])
+                            .flat_map(|v| v.to_array())
+                            .collect(),
+                        "CUBICSPLINE",
+                    )
+                }
             };
-            channel(b, node, path, output, 3, how, frames);
+            channel(b, node, path, output, 3, how, &held.frames);
         }
-        let track = &rotations[node];
+        let track = &held.values(&rotations[node]);
         let own = base.map_or(keys[0].rotation_deg, |b| b[node].rotation_deg);
         if keys.iter().any(|k| k.rotation_deg != own) {
             if mode == Interpolation::Cubic && tl.rotation_curve() == RotationCurve::Squad {
@@ -1042,7 +1151,7 @@ fn animation(
                 channel(b, node, "rotation", output, 4, "LINEAR", &frames);
             } else {
                 let output = track.iter().flat_map(|q| q.to_array()).collect();
-                channel(b, node, "rotation", output, 4, "LINEAR", frames);
+                channel(b, node, "rotation", output, 4, "LINEAR", &held.frames);
             }
         }
     }

@@ -363,6 +363,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             fps,
             length: 0,
             keys: Vec::new(),
+            shapes: Vec::new(),
         }];
         all.extend(
             names[1..]

@@ -49,6 +49,29 @@ impl Editor {
                 }
             },
             Edit::DragKeys(drag) => self.drag_keys(drag),
+            Edit::SetKeyShape {
+                node,
+                frames,
+                shape,
+            } => {
+                if node >= self.doc().timeline.scene().len() {
+                    Err(EditError::NoNode(node))
+                } else {
+                    let name = self.node_name(node).to_string();
+                    let id = self.doc().timeline.scene().id(node);
+                    let key = MergeKey::Shape(id, frames.clone());
+                    let label = match frames.as_slice() {
+                        [f] => format!("Shape the key of {name} at frame {f}"),
+                        _ => format!("Shape {} keys of {name}", frames.len()),
+                    };
+                    self.history.edit(Some(key), |s| {
+                        for &f in &frames {
+                            s.doc_mut().timeline.set_key_shape(f, node, shape)?;
+                        }
+                        Ok::<_, EditError>(label)
+                    })
+                }
+            }
             Edit::RemoveKeyframe(f) => self.history.edit(None, |s| {
                 s.doc_mut().timeline.remove_keyframe(f)?;
                 Ok(format!("Remove Keyframe {f}"))

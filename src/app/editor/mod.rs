@@ -20,8 +20,8 @@ use super::history::{History, MergeKey, Snapshot};
 use super::quality::{Policy, Quality};
 use crate::anim::open;
 use crate::anim::{
-    CameraSpec, Channel, Document, EditNode, Interpolation, Mesh, NodeId, Overrides, Pose,
-    RotationCurve, Source, Transform, TreeEdit, file,
+    CameraSpec, Channel, Document, EditNode, Interpolation, KeyShape, Mesh, NodeId, Overrides,
+    Pose, RotationCurve, Source, Transform, TreeEdit, file,
 };
 use crate::material::{Material, Shader, Shape};
 use crate::sink::{Target, frame_path};
@@ -51,6 +51,13 @@ pub enum Edit {
     /// changed by `value` and each key moved by `frames` in time, both
     /// counted from where the drag began (its key at frame 0 keeps its time).
     DragKeys(KeyDrag),
+    /// The shape of node `node`'s keys at `frames`: tension, continuity,
+    /// bias and hold.
+    SetKeyShape {
+        node: usize,
+        frames: Vec<u32>,
+        shape: KeyShape,
+    },
     RemoveKeyframe(u32),
     /// Move a keyframe to another frame (frame 0 stays; an occupied frame is refused).
     MoveKeyframe {

@@ -225,6 +225,12 @@ impl Editor {
         }
     }
 
+    /// The shape of `node`'s own key at the current frame, if it has one.
+    pub fn key_shape(&self, node: usize) -> Option<KeyShape> {
+        let key = self.doc().timeline.keyframe(self.playback.frame)?;
+        key.holds(node).then(|| key.shape(node))
+    }
+
     /// The keys just before and just after the current frame (for the
     /// onion skin): the selected node's own, or any keyframe's.
     pub fn neighbouring_keys(&self) -> Vec<u32> {

@@ -370,6 +370,38 @@ pub fn graph_editor(
             _ => {}
         }
     }
+    // Right-click: the ease presets for the selected keys (or the one under
+    // the pointer).
+    if response.secondary_clicked()
+        && let Some(k) = pointer.and_then(|p| key_at(p, &view, &st.hidden))
+        && !st.selected.contains(&k)
+    {
+        st.selected = vec![k];
+    }
+    response.context_menu(|ui| {
+        let mut frames: Vec<u32> = st.selected.iter().map(|k| k.0).collect();
+        frames.sort_unstable();
+        frames.dedup();
+        if frames.is_empty() {
+            ui.label("Right-click a key, or select keys first");
+            return;
+        }
+        ui.label(format!(
+            "{} key(s) of {}",
+            frames.len(),
+            editor.node_name(node)
+        ));
+        for (label, shape) in super::tree::KEY_PRESETS {
+            if ui.button(*label).clicked() {
+                out.push(Command::Edit(Edit::SetKeyShape {
+                    node,
+                    frames: frames.clone(),
+                    shape: *shape,
+                }));
+                ui.close();
+            }
+        }
+    });
     if response.clicked()
         && let Some(p) = pointer
     {

@@ -8,7 +8,7 @@ use std::collections::HashSet;
 
 use egui::{Color32, RichText, Sense, Vec2};
 
-use crate::anim::Transform;
+use crate::anim::{KeyShape, Transform};
 use crate::app::editor::{Command, Edit, Editor};
 use crate::material::{ParamKind, Shader, Shape};
 
@@ -294,16 +294,16 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
             st.renaming = None;
         }
     });
-    let keyed = editor.doc().timeline.keyframe(editor.frame()).is_some();
+    let shape = editor.key_shape(node);
     let (state, color) = if editor.is_unkeyed(node) {
         (
-            "unkeyed edit: Keyframe it (K) keeps it",
+            "unkeyed edit: Key selected (K) keeps it",
             Color32::from_rgb(255, 150, 60),
         )
-    } else if keyed {
-        ("on a keyframe", Color32::from_rgb(235, 205, 70))
+    } else if shape.is_some() {
+        ("on its key", Color32::from_rgb(235, 205, 70))
     } else {
-        ("in between keyframes", Color32::from_rgb(110, 190, 110))
+        ("in between its keys", Color32::from_rgb(110, 190, 110))
     };
     ui.horizontal(|ui| {
         let (dot, _) = ui.allocate_exact_size(Vec2::splat(12.0), Sense::hover());
@@ -311,6 +311,9 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
         ui.weak(state);
     });
     transform_fields(ui, node, editor.transform(node), color, out);
+    if let Some(shape) = shape {
+        key_shape(ui, node, editor.frame(), shape, out);
+    }
     if let Some((_, material)) = editor.selected_material() {
         ui.separator();
         let mut shader = material.shader;
@@ -421,6 +424,101 @@ fn unsigned_zero(text: String) -> String {
         _ => text,
     }
 }
+
+/// The key's shape at this frame: tension, continuity and bias (cubic
+/// mode), a hold, and presets.
+fn key_shape(ui: &mut egui::Ui, node: usize, frame: u32, shape: KeyShape, out: &mut Vec<Command>) {
+    let mut next = shape;
+    ui.horizontal(|ui| {
+        ui.label("Key").on_hover_text(
+            "This key's shape in cubic mode (Kochanek-Bartels): 0, 0, 0 is the spec's Catmull-Rom",
+        );
+        for (v, name, tip) in [
+            (
+                &mut next.tension,
+                "T",
+                "Tension: 1 stops at the key (eases in and out), -1 rounds it",
+            ),
+            (
+                &mut next.continuity,
+                "C",
+                "Continuity: -1 makes a corner (linear in and out), 1 bulges",
+            ),
+            (
+                &mut next.bias,
+                "B",
+                "Bias: 1 follows the way in (overshoots), -1 the way out",
+            ),
+        ] {
+            ui.add(
+                egui::DragValue::new(v)
+                    .range(-1.0..=1.0)
+                    .speed(0.01)
+                    .max_decimals(2)
+                    .prefix(format!("{name} ")),
+            )
+            .on_hover_text(tip);
+        }
+        ui.checkbox(&mut next.hold, "Hold")
+            .on_hover_text("Keep this value until the next key (a step)");
+        ui.menu_button("Ease", |ui| {
+            for (label, preset) in KEY_PRESETS {
+                if ui.button(*label).clicked() {
+                    next = *preset;
+                    ui.close();
+                }
+            }
+        });
+    });
+    if next != shape {
+        out.push(Command::Edit(Edit::SetKeyShape {
+            node,
+            frames: vec![frame],
+            shape: next,
+        }));
+    }
+}
+
+/// The ease presets of the inspector and the graph editor, as key shapes.
+pub const KEY_PRESETS: &[(&str, KeyShape)] = &[
+    ("Smooth (Catmull-Rom)", KeyShape::DEFAULT),
+    (
+        "Ease in and out (T = 1)",
+        KeyShape {
+            tension: 1.0,
+            continuity: 0.0,
+            bias: 0.0,
+            hold: false,
+        },
+    ),
+    (
+        "Linear in and out (C = -1)",
+        KeyShape {
+            tension: 0.0,
+            continuity: -1.0,
+            bias: 0.0,
+            hold: false,
+        },
+    ),
+    (
+        "Overshoot (B = 1)",
+        KeyShape {
+            tension: 0.0,
+            continuity: 0.0,
+            bias: 1.0,
+            hold: false,
+        },
+    ),
+    (
+        "Hold",
+        KeyShape {
+            tension: 0.0,
+            continuity: 0.0,
+            bias: 0.0,
+            hold: true,
+        },
+    ),
+];
 
 #[cfg(test)]
 mod tests {
