@@ -142,6 +142,28 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // Keys per node: the same keys with every node keyed at its own frames
+    // (each keyframe after 0 drops every other node, in turn), sampled
+    // node by node among its own keys.
+    let mut sparse = tl.clone();
+    for (k, &f) in frames.iter().enumerate().skip(1) {
+        let drop: Vec<usize> = (0..NODES).filter(|n| (n + k) % 2 == 0).collect();
+        sparse.unkey_nodes(f, &drop).unwrap();
+    }
+    assert!(sparse.has_partial_keys());
+    let sframes = sparse.frames().to_vec();
+    let sframe = (sframes[7] + sframes[8]) / 2;
+    for (name, mode) in [
+        ("keys per node, linear", Interpolation::Linear),
+        ("keys per node, cubic", Interpolation::Cubic),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                pose.update(&sparse, black_box(sframe), mode);
+                black_box(pose.world(NODES - 1))
+            })
+        });
+    }
     // A new segment: squad's controls for all 10,000 nodes, then the frame.
     g.bench_function("cubic, squad, first frame of a segment", |b| {
         let next = (frames[8] + frames[9]) / 2;
