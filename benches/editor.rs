@@ -155,6 +155,33 @@ fn graph(c: &mut Criterion) {
     });
 }
 
+/// One IK solve of a 10-joint chain (CCD), a link a unit long each, bent,
+/// toward a reachable target off to the side; and the analytic two-bone.
+fn ik(c: &mut Criterion) {
+    use inbetween::anim::ik::{Chain, solve};
+    let link = |y: f32, z: f32| Transform {
+        translation: Vec3::new(0.0, y, 0.0),
+        rotation_deg: Vec3::new(8.0, 3.0, z),
+        scale: Vec3::ONE,
+    };
+    let chain = |n: usize| Chain {
+        parent_world: glam::Affine3A::IDENTITY,
+        joints: (0..n)
+            .map(|i| link(if i == 0 { 0.0 } else { 1.0 }, 6.0))
+            .collect(),
+        end: link(1.0, 0.0),
+    };
+    let (ten, two) = (chain(10), chain(2));
+    let far = Vec3::new(4.0, 6.0, 2.0);
+    let near = Vec3::new(0.6, 1.2, 0.5);
+    c.bench_function("ik solve, 10-joint chain (CCD)", |b| {
+        b.iter(|| black_box(solve(&ten, black_box(far))))
+    });
+    c.bench_function("ik solve, two-bone (analytic)", |b| {
+        b.iter(|| black_box(solve(&two, black_box(near))))
+    });
+}
+
 /// Bytes the history holds after one edit of each kind, one at a time.
 fn undo_memory(name: &str, doc: Document) {
     let nodes = doc.timeline.scene().len();
@@ -226,5 +253,5 @@ fn history(_c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, picking, panel, graph, history);
+criterion_group!(benches, picking, panel, graph, ik, history);
 criterion_main!(benches);

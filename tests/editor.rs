@@ -1716,3 +1716,114 @@ fn key_shapes_are_edited_as_one_step_and_shape_the_curve() {
     assert_eq!(e.doc(), &before);
     let _ = at;
 }
+
+// ---- posing by IK --------------------------------------------------------
+
+/// Dragging the torch by IK: the end reaches a reachable target within
+/// 1e-3, the chain's links keep their lengths, only the chain's joints
+/// change, and one undo step puts the pose back.
+#[test]
+fn posing_by_ik_reaches_the_target_and_keeps_the_lengths() {
+    let mut e = editor();
+    e.apply(Command::JumpTo(30));
+    let torch = node(&e, "torch");
+    let chain = e.ik_chain(torch);
+    // The demo never branches in three (its meshes hang on the joints):
+    // the chain runs up to the scene root.
+    let names: Vec<&str> = chain.iter().map(|&n| e.node_name(n)).collect();
+    assert_eq!(names, ["robot", "turntable", "shoulder", "elbow", "wrist"]);
+    let world = |e: &Editor, n: usize| e.pose().world(n).w_axis.truncate();
+    let links = |e: &Editor| -> Vec<f32> {
+        let mut pts: Vec<Vec3> = chain.iter().map(|&j| world(e, j)).collect();
+        pts.push(world(e, torch));
+        pts.windows(2).map(|w| w[0].distance(w[1])).collect()
+    };
+    let before = (links(&e), e.pose().clone());
+    let start = world(&e, torch);
+    // A drag of several steps toward a point nearer the chain's root.
+    let root = world(&e, chain[0]);
+    let target = start + (root - start) * 0.3 + Vec3::new(0.0, 0.2, 0.1);
+    for i in 1..=5 {
+        let t = start + (target - start) * (i as f32 / 5.0);
+        e.apply(Command::Edit(Edit::PoseIk {
+            node: torch,
+            target: t,
+        }));
+    }
+    e.apply(Command::EndGesture);
+    assert!(
+        world(&e, torch).distance(target) < 1e-3,
+        "{} vs {target}",
+        world(&e, torch)
+    );
+    for (a, b) in links(&e).iter().zip(&before.0) {
+        assert!((a - b).abs() < 1e-4, "a link changed length: {a} vs {b}");
+    }
+    assert_eq!(e.history().usage().0, 1, "one drag, one undo step");
+    assert_eq!(e.history().undo_label(), Some("Pose torch by IK"));
+    // Only the chain's joints have unkeyed edits.
+    for n in 0..e.doc().timeline.scene().len() {
+        if e.is_unkeyed(n) {
+            assert!(chain.contains(&n), "{} changed", e.node_name(n));
+        }
+    }
+    e.apply(Command::Undo);
+    for n in 0..e.doc().timeline.scene().len() {
+        assert_eq!(
+            e.pose().world(n),
+            before.1.world(n),
+            "undone: {}",
+            e.node_name(n)
+        );
+    }
+    // Out of reach: the chain points at it.
+    let far = root + (start - root).normalize() * 100.0 + Vec3::new(0.0, 50.0, 0.0);
+    edit(
+        &mut e,
+        Edit::PoseIk {
+            node: torch,
+            target: far,
+        },
+    );
+    let dir = (world(&e, torch) - root).normalize();
+    assert!(dir.dot((far - root).normalize()) > 0.999, "{dir}");
+}
+
+/// An IK root stops the chain; with auto-key the posed joints are keyed,
+/// the others not; a root node cannot be posed by IK.
+#[test]
+fn ik_roots_stop_the_chain_and_auto_key_keys_the_joints() {
+    let mut e = editor();
+    let torch = node(&e, "torch");
+    let elbow = node(&e, "elbow");
+    e.apply(Command::SetIkRoot(elbow, true));
+    assert!(e.is_ik_root(elbow));
+    let chain = e.ik_chain(torch);
+    assert_eq!(chain[0], elbow, "{chain:?}");
+    e.apply(Command::SetAutoKey(true));
+    e.apply(Command::JumpTo(70));
+    let target = e.pose().world(torch).w_axis.truncate() + Vec3::new(0.05, -0.1, 0.0);
+    edit(
+        &mut e,
+        Edit::PoseIk {
+            node: torch,
+            target,
+        },
+    );
+    let key = e.doc().timeline.keyframe(70).expect("keyed at once");
+    for n in 0..e.doc().timeline.scene().len() {
+        assert_eq!(key.holds(n), chain.contains(&n), "{}", e.node_name(n));
+    }
+    e.apply(Command::SetIkRoot(elbow, false));
+    assert!(!e.is_ik_root(elbow));
+    assert!(e.ik_chain(torch).len() > chain.len());
+    let roots: Vec<usize> = e.doc().timeline.scene().children(None).collect();
+    edit(
+        &mut e,
+        Edit::PoseIk {
+            node: roots[0],
+            target: Vec3::ONE,
+        },
+    );
+    assert!(error(&e).contains("has no parent"));
+}

@@ -9,6 +9,7 @@ pub mod file;
 mod file_meshes;
 pub mod generate;
 pub mod gltf;
+pub mod ik;
 pub mod obj;
 pub mod open;
 pub mod overrides;

@@ -71,6 +71,8 @@ pub enum MergeKey {
     Keys(NodeId),
     /// A key's shape (tension, continuity, bias) dragged in the inspector.
     Shape(NodeId, Vec<u32>),
+    /// A drag of a node by IK (its chain's joints).
+    Ik(NodeId),
     Fps,
     Length,
 }

@@ -162,6 +162,17 @@ impl Editor {
             Command::ToggleBones => self.view.bones = !self.view.bones,
             Command::ToggleOnionSkin => self.view.onion_skin = !self.view.onion_skin,
             Command::ToggleGraph => self.view.graph = !self.view.graph,
+            Command::ToggleIk => self.view.ik = !self.view.ik,
+            Command::SetIkRoot(node, on) => {
+                if node < self.doc().timeline.scene().len() {
+                    let id = self.doc().timeline.scene().id(node);
+                    if on {
+                        self.view.ik_roots.insert(id);
+                    } else {
+                        self.view.ik_roots.remove(&id);
+                    }
+                }
+            }
             Command::SetQuality(q) => self.view.policy.quality = q,
             Command::SetTargetFps(fps) => {
                 self.view.policy.target_fps = if fps.is_finite() {

@@ -49,6 +49,7 @@ impl Editor {
                 }
             },
             Edit::DragKeys(drag) => self.drag_keys(drag),
+            Edit::PoseIk { node, target } => self.pose_ik(node, target),
             Edit::SetKeyShape {
                 node,
                 frames,

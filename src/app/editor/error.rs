@@ -27,6 +27,8 @@ pub enum EditError {
     NameTaken { old: String, name: String },
     #[error("`{node}` cannot move under `{parent}`, which is inside it")]
     IntoItself { node: String, parent: String },
+    #[error("`{0}` has no parent: IK turns the joints above a node")]
+    NoChain(String),
     #[error("select a node to key it")]
     NothingSelected,
     #[error("the camera is not animated")]

@@ -32,6 +32,7 @@ mod commands;
 mod edits;
 mod error;
 mod graph;
+mod ik;
 mod read;
 mod time;
 mod tree;
@@ -51,6 +52,13 @@ pub enum Edit {
     /// changed by `value` and each key moved by `frames` in time, both
     /// counted from where the drag began (its key at frame 0 keeps its time).
     DragKeys(KeyDrag),
+    /// Drag node `node`'s origin to `target` (world) by turning the joints
+    /// above it, up to its IK root ([`Editor::ik_chain`]): unkeyed edits of
+    /// those joints, or keys with auto-key.
+    PoseIk {
+        node: usize,
+        target: glam::Vec3,
+    },
     /// The shape of node `node`'s keys at `frames`: tension, continuity,
     /// bias and hold.
     SetKeyShape {
@@ -195,6 +203,10 @@ pub enum Command {
     ToggleOnionSkin,
     /// View > Graph editor: the selected node's curves above the strip.
     ToggleGraph,
+    /// The move handle poses by IK (the chain above the node follows).
+    ToggleIk,
+    /// Marks a node as an IK root (chains stop there), or unmarks it.
+    SetIkRoot(usize, bool),
     /// View > Quality.
     SetQuality(Quality),
     /// The frame rate Adaptive quality holds (at least 1).
@@ -334,6 +346,10 @@ pub struct View {
     pub onion_skin: bool,
     /// The graph editor is open (View > Graph editor).
     pub graph: bool,
+    /// The move handle poses by IK.
+    pub ik: bool,
+    /// Nodes marked as IK roots (a posing aid of the session, not saved).
+    pub ik_roots: std::collections::HashSet<NodeId>,
     /// How the viewport holds its frame rate (View > Quality).
     pub policy: Policy,
     /// The document (its `doc_id`) the stage was derived from.
@@ -394,6 +410,8 @@ impl Editor {
                 bones: true,
                 onion_skin: false,
                 graph: false,
+                ik: false,
+                ik_roots: Default::default(),
                 policy: Policy::default(),
                 stage_of: 0,
             },

@@ -314,6 +314,18 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
     if let Some(shape) = shape {
         key_shape(ui, node, editor.frame(), shape, out);
     }
+    let mut root = editor.is_ik_root(node);
+    if ui
+        .checkbox(&mut root, "IK root")
+        .on_hover_text(
+            "Posing by IK (the IK button, or Alt-drag the move handle) turns the joints \
+             above the dragged node up to here; unmarked, up to the nearest node with \
+             three or more branches (children with children), or the scene root",
+        )
+        .changed()
+    {
+        out.push(Command::SetIkRoot(node, root));
+    }
     if let Some((_, material)) = editor.selected_material() {
         ui.separator();
         let mut shader = material.shader;

@@ -14,6 +14,9 @@ use crate::view::pick::pick;
 #[derive(Default)]
 pub struct ViewportState {
     drag: Option<Drag>,
+    /// A move drag that poses by IK: the dragged node's parent's world
+    /// matrix when it began (the handle's frame).
+    ik: Option<glam::Mat4>,
     /// The motion path and what it was computed from.
     path: Option<(PathKey, Vec<Vec3>)>,
 }
@@ -99,16 +102,25 @@ pub fn viewport(
         if escape || right_press || node.is_none() {
             out.push(Command::CancelGesture);
             st.drag = None;
+            st.ik = None;
         } else if ui.input(|i| i.pointer.primary_down()) {
             if let (Some(c), Some(node)) = (cursor, node) {
                 let transform = drag.update(&view, v2(c), ctrl);
-                if transform != editor.transform(node) {
-                    out.push(Command::Edit(Edit::SetTransform { node, transform }));
+                match st.ik {
+                    Some(parent) => {
+                        let target = parent.transform_point3(transform.translation);
+                        out.push(Command::Edit(Edit::PoseIk { node, target }));
+                    }
+                    None if transform != editor.transform(node) => {
+                        out.push(Command::Edit(Edit::SetTransform { node, transform }));
+                    }
+                    None => {}
                 }
             }
         } else {
             out.push(Command::EndGesture);
             st.drag = None;
+            st.ik = None;
         }
     } else {
         // ---- a new drag: of a handle, else of the camera
@@ -122,9 +134,21 @@ pub fn viewport(
         };
         if let (Some((g, handle, o)), Some(node)) = (grabbed, selected) {
             let mut drag = Drag::begin(g, handle, v2(o), editor.transform(node));
+            // IK mode or Alt: the move handle drags the node by its chain.
+            let alt = ui.input(|i| i.modifiers.alt);
+            let by_ik = tool == Tool::Translate
+                && (editor.view().ik || alt)
+                && !editor.ik_chain(node).is_empty();
+            st.ik = by_ik.then(|| editor.parent_world(node));
             if let Some(c) = cursor {
                 let transform = drag.update(&view, v2(c), ctrl);
-                out.push(Command::Edit(Edit::SetTransform { node, transform }));
+                out.push(Command::Edit(match st.ik {
+                    Some(parent) => Edit::PoseIk {
+                        node,
+                        target: parent.transform_point3(transform.translation),
+                    },
+                    None => Edit::SetTransform { node, transform },
+                }));
             }
             hot = Some(handle);
             st.drag = Some(drag);
@@ -422,6 +446,17 @@ fn toolbar(ui: &mut egui::Ui, rect: Rect, editor: &Editor, out: &mut Vec<Command
                         Space::Local => Space::Parent,
                         Space::Parent => Space::Local,
                     }));
+                }
+                let ik = editor.view().ik;
+                if ui
+                    .selectable_label(ik, "IK")
+                    .on_hover_text(
+                        "The move handle poses by the end of the chain: the joints above \
+                         the node turn to follow it (or hold Alt while dragging)",
+                    )
+                    .clicked()
+                {
+                    out.push(Command::ToggleIk);
                 }
                 ui.separator();
                 camera_controls(ui, editor, out);
