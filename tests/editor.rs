@@ -1605,6 +1605,33 @@ fn dragging_graph_keys_changes_their_values_and_times() {
     );
     let tl = &e.doc().timeline;
     assert_eq!(e.history().undo_label(), Some("Move keys of elbow"));
+    let tl_moved = tl.clone();
+    edit(
+        &mut e,
+        Edit::DragKeys(KeyDrag {
+            node: elbow,
+            keys: vec![(27, ty), (45, ty)],
+            frames: 0,
+            value: 0.0,
+        }),
+    );
+    assert_eq!(
+        e.doc().timeline,
+        tl_moved,
+        "a drag of nothing changes nothing"
+    );
+    edit(
+        &mut e,
+        Edit::DragKeys(KeyDrag {
+            node: elbow,
+            keys: vec![(27, ty), (45, ty)],
+            frames: 0,
+            value: 0.1,
+        }),
+    );
+    assert_eq!(e.history().undo_label(), Some("Change 2 keys of elbow"));
+    e.apply(Command::Undo);
+    let tl = &e.doc().timeline;
     assert_eq!(&tl.node_frames(elbow)[..4], &[0, 27, 45, 52]);
     assert_eq!(tl.keyframe(22).map(|k| k.holds(elbow)), Some(false));
     assert_eq!(key(&e, 27).translation.y, k22.translation.y + 0.5);
@@ -1816,6 +1843,10 @@ fn ik_roots_stop_the_chain_and_auto_key_keys_the_joints() {
     }
     e.apply(Command::SetIkRoot(elbow, false));
     assert!(!e.is_ik_root(elbow));
+    assert!(
+        !e.is_ik_root(e.doc().timeline.scene().len()),
+        "no such node"
+    );
     assert!(e.ik_chain(torch).len() > chain.len());
     let roots: Vec<usize> = e.doc().timeline.scene().children(None).collect();
     edit(
@@ -1826,4 +1857,86 @@ fn ik_roots_stop_the_chain_and_auto_key_keys_the_joints() {
         },
     );
     assert!(error(&e).contains("has no parent"));
+}
+
+/// With auto-key, an IK drag keys the chain's joints and any other unkeyed
+/// edit waiting at that frame (nothing is dropped).
+#[test]
+fn an_ik_drag_with_auto_key_keeps_the_other_unkeyed_edits() {
+    let mut e = editor();
+    let torch = node(&e, "torch");
+    let base = node(&e, "base");
+    e.apply(Command::JumpTo(70));
+    let mut moved = e.transform(base);
+    moved.translation.x += 0.25;
+    edit(
+        &mut e,
+        Edit::SetTransform {
+            node: base,
+            transform: moved,
+        },
+    );
+    assert!(e.is_unkeyed(base));
+    e.apply(Command::SetAutoKey(true));
+    let target = e.pose().world(torch).w_axis.truncate() + Vec3::new(0.05, -0.1, 0.0);
+    edit(
+        &mut e,
+        Edit::PoseIk {
+            node: torch,
+            target,
+        },
+    );
+    let key = e.doc().timeline.keyframe(70).expect("keyed");
+    assert_eq!(
+        key.transform(base),
+        Some(&moved),
+        "the other edit was keyed too"
+    );
+    for &j in &e.ik_chain(torch) {
+        assert!(key.holds(j), "{}", e.node_name(j));
+    }
+}
+
+/// Graph curves sampled from the middle of the animation run on from the
+/// node's key before them, as the ones from frame 0 do.
+#[test]
+fn graph_curves_from_mid_animation_run_on_from_the_key_before() {
+    let mut e = editor();
+    let elbow = node(&e, "elbow");
+    e.apply(Command::Select(Some(elbow)));
+    // From -10 (frame 0 and the last key) the way to 183 is shorter
+    // backwards (-177): only the key before the first sampled frame (170
+    // at 22) says which way.
+    let last = *e.doc().timeline.node_frames(elbow).last().unwrap();
+    edit(&mut e, Edit::SetLength(last + 10));
+    for (f, x) in [(0, -10.0), (22, 170.0), (40, 200.0), (last, -10.0)] {
+        e.apply(Command::JumpTo(f));
+        let mut t = e.transform(elbow);
+        t.rotation_deg = Vec3::new(x, 0.0, 0.0);
+        edit(
+            &mut e,
+            Edit::SetTransform {
+                node: elbow,
+                transform: t,
+            },
+        );
+        edit(&mut e, Edit::KeySelected);
+    }
+    let all: Vec<u32> = (0..=40).collect();
+    let whole = e.channel_curves(elbow, &all);
+    let tail: Vec<u32> = (30..=40).collect();
+    let part = e.channel_curves(elbow, &tail);
+    for (f, v) in tail.iter().zip(&part) {
+        assert!(
+            (v[3] - whole[*f as usize][3]).abs() < 1e-3,
+            "frame {f}: {} vs {}",
+            v[3],
+            whole[*f as usize][3]
+        );
+    }
+    assert!(
+        part[8][3] > 180.0,
+        "past 180 without a jump: {}",
+        part[8][3]
+    );
 }

@@ -458,3 +458,68 @@ fn dragging_a_key_in_the_graph_editor_changes_that_value() {
     quit_cleanly(&mut w.child);
     assert_eq!(read()["dirty"], false);
 }
+
+/// Alt-dragging the torch's move arrow poses the arm by IK with real
+/// input: one undo step "Pose torch by IK", the torch's own transform
+/// unchanged (its ancestors turned), its world position moved along the
+/// drag; Ctrl+Z puts the pose back; no validation messages.
+#[test]
+fn alt_dragging_the_move_handle_poses_the_chain_by_ik() {
+    use glam::Vec2;
+    use inbetween::anim::{Interpolation, Pose};
+    use inbetween::app::editor::{Space, Tool};
+    use inbetween::app::gizmo::{Gizmo, Handle, Outline};
+
+    let mut w = start("ik", &["--size", "1000x640", "--select", "torch"]);
+    let view = screen_view(&w.first);
+    let doc = inbetween::anim::Document::demo();
+    let tl = &doc.timeline;
+    let torch = tl.scene().index_of("torch").unwrap();
+    let mut pose = Pose::new(tl.scene());
+    pose.update(tl, 0, Interpolation::Linear);
+    let start_t = tl.rest()[torch];
+    let parent = pose.world(tl.scene().nodes()[torch].parent.unwrap());
+    let gizmo = Gizmo::new(Tool::Translate, Space::Local, parent, &start_t, &view);
+    let (from, to) = gizmo
+        .shapes(&view)
+        .into_iter()
+        .find_map(|s| match (s.handle, s.outline) {
+            (Handle::Axis(0), Outline::Arrow { from, to, .. }) => Some((from, to)),
+            _ => None,
+        })
+        .expect("an x arrow");
+    let grab = from + (to - from) * 0.7;
+    assert_eq!(gizmo.hit(&view, grab), Some(Handle::Axis(0)));
+    let at = |p: Vec2| [format!("{}", p.x.round()), format!("{}", p.y.round())];
+    let dir = (to - from).normalize();
+    let [x, y] = at(grab);
+    xdotool(&["mousemove", "--window", &w.window, &x, &y]);
+    xdotool(&["keydown", "alt", "mousedown", "1"]);
+    pause(200);
+    for step in 1..=8 {
+        let [x, y] = at(grab - dir * (8.0 * step as f32));
+        xdotool(&["mousemove", "--window", &w.window, &x, &y]);
+        pause(60);
+    }
+    xdotool(&["mouseup", "1", "keyup", "alt"]);
+    let r = wait_for(&w.report, |r| r["undo"] == "Pose torch by IK");
+    let t: Vec<f32> = serde_json::from_value(r["transform"]["translation"].clone()).unwrap();
+    assert_eq!(
+        t,
+        start_t.translation.to_array(),
+        "the torch itself is not moved: {r}"
+    );
+    // docs/images/ik.png is this moment (ImageMagick's import, when asked).
+    if let Some(png) = std::env::var_os("INBETWEEN_IK_PICTURE") {
+        pause(500);
+        let ok = Command::new("import")
+            .args(["-window", "root"])
+            .arg(png)
+            .status();
+        assert!(ok.is_ok_and(|s| s.success()));
+    }
+    xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
+    let r = wait_for(&w.report, |r| r["redo"] == "Pose torch by IK");
+    assert_eq!(r["dirty"], false, "{r}");
+    quit_cleanly(&mut w.child);
+}

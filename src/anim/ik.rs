@@ -269,4 +269,124 @@ mod tests {
         let r = rotation_of(&m);
         assert!((r - q).length().min((r + q).length()) < 1e-5);
     }
+
+    /// Turning a joint turns everything under it rigidly about the joint's
+    /// origin by that world rotation, whatever the turns of the joints above.
+    #[test]
+    fn a_turn_is_a_rigid_world_rotation_of_the_joints_below() {
+        let chain = Chain {
+            parent_world: Affine3A::from_rotation_translation(
+                Quat::from_euler(glam::EulerRot::ZYX, 0.7, -0.4, 1.2),
+                Vec3::new(0.3, -1.0, 2.0),
+            ),
+            joints: vec![
+                link(0.0, 0.0, 0.0, Vec3::new(40.0, -25.0, 60.0)),
+                link(0.2, 1.0, -0.3, Vec3::new(-70.0, 35.0, 15.0)),
+                link(0.0, 1.2, 0.4, Vec3::new(20.0, 80.0, -45.0)),
+            ],
+            end: link(0.5, 0.9, 0.0, Vec3::new(10.0, 0.0, 0.0)),
+        };
+        let r = Quat::from_axis_angle(Vec3::new(0.3, 0.9, -0.2).normalize(), 0.8);
+        for j in 0..3 {
+            let mut s = Solver::new(&chain);
+            let before: Vec<Vec3A> = (0..=3).map(|k| s.position(k)).collect();
+            s.turn(j, r);
+            let pivot = before[j];
+            for (k, &was) in before.iter().enumerate() {
+                if k < j {
+                    assert_eq!(s.position(k), was, "above joint {j}");
+                } else {
+                    let want = pivot + Vec3A::from(r * Vec3::from(was - pivot));
+                    assert!(s.position(k).distance(want) < 1e-5, "joint {j}, point {k}");
+                }
+            }
+        }
+    }
+
+    /// The two-bone solution on a chain turned every way: exact, in one go.
+    #[test]
+    fn two_bones_reach_exactly_on_a_turned_chain() {
+        let chain = Chain {
+            parent_world: Affine3A::from_rotation_translation(
+                Quat::from_euler(glam::EulerRot::ZYX, -0.5, 0.9, 0.3),
+                Vec3::new(1.0, 2.0, 3.0),
+            ),
+            joints: vec![
+                link(0.0, 0.0, 0.0, Vec3::new(50.0, 20.0, -30.0)),
+                link(0.0, 1.5, 0.0, Vec3::new(-40.0, 60.0, 25.0)),
+            ],
+            end: link(0.0, 0.7, 0.0, Vec3::ZERO),
+        };
+        let root = Vec3::new(1.0, 2.0, 3.0);
+        for target in [
+            root + Vec3::new(0.9, 1.2, -0.4),
+            root + Vec3::new(-1.0, 0.3, 1.4),
+        ] {
+            let end = end_of(&chain, &solve(&chain, target));
+            assert!(end.distance(target) < 1e-4, "{end} vs {target}");
+        }
+    }
+
+    /// A link of no length: nothing to bend, the rest still aims; no NaN.
+    #[test]
+    fn a_link_of_no_length_does_not_break_the_solve() {
+        let chain = Chain {
+            parent_world: Affine3A::IDENTITY,
+            joints: vec![
+                link(0.0, 0.0, 0.0, Vec3::ZERO),
+                link(0.0, 0.0, 0.0, Vec3::ZERO),
+            ],
+            end: link(0.0, 1.0, 0.0, Vec3::ZERO),
+        };
+        let target = Vec3::new(1.0, 1.0, 0.0);
+        let r = solve(&chain, target);
+        assert!(r.iter().all(|q| q.is_finite()));
+        let end = end_of(&chain, &r);
+        assert!(end.normalize().dot(target.normalize()) > 0.9999, "{end}");
+    }
+
+    /// A straight chain (no bend plane yet) bends toward the target, with
+    /// its root anywhere; a target straight along it still gets a bend.
+    #[test]
+    fn a_straight_chain_bends_wherever_it_is() {
+        let root = Vec3::new(2.0, -1.0, 0.5);
+        let chain = Chain {
+            parent_world: Affine3A::from_translation(root),
+            joints: vec![
+                link(0.0, 0.0, 0.0, Vec3::ZERO),
+                link(0.0, 1.5, 0.0, Vec3::ZERO),
+            ],
+            end: link(0.0, 1.0, 0.0, Vec3::ZERO),
+        };
+        for target in [
+            root + Vec3::new(0.9, 1.1, 0.3),
+            root + Vec3::new(0.0, 1.8, 0.0),
+        ] {
+            let end = end_of(&chain, &solve(&chain, target));
+            assert!(end.distance(target) < 1e-4, "{end} vs {target}");
+        }
+        // It bends in the plane of the chain and the target, nothing turns
+        // out of it: the middle joint stays in that plane.
+        let target = root + Vec3::new(0.9, 1.1, 0.3);
+        let r = solve(&chain, target);
+        let mid = (chain.parent_world * affine(&chain.joints[0], r[0]))
+            .transform_point3(Vec3::new(0.0, 1.5, 0.0));
+        let normal = Vec3::Y.cross(target - root).normalize();
+        assert!((mid - root).dot(normal).abs() < 1e-4, "{mid}");
+    }
+
+    /// An end on its joint (a link of no length at the end): no NaN.
+    #[test]
+    fn an_end_on_its_joint_does_not_break_the_solve() {
+        let chain = Chain {
+            parent_world: Affine3A::IDENTITY,
+            joints: vec![
+                link(0.0, 0.0, 0.0, Vec3::ZERO),
+                link(0.0, 1.0, 0.0, Vec3::ZERO),
+            ],
+            end: link(0.0, 0.0, 0.0, Vec3::ZERO),
+        };
+        let r = solve(&chain, Vec3::new(0.5, 0.5, 0.0));
+        assert!(r.iter().all(|q| q.is_finite()), "{r:?}");
+    }
 }

@@ -110,6 +110,10 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Space", "Play! / stop"),
     ("K", "key the selected node (nothing selected: Keyframe it)"),
     ("Shift+K", "Keyframe it: key every node"),
+    (
+        "Alt while dragging the move handle",
+        "pose by IK: the chain above follows",
+    ),
     ("Left / Right", "previous / next frame"),
     ("Home / End", "first / last frame"),
     ("Delete", "remove the selected keyframe"),
