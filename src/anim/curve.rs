@@ -91,6 +91,24 @@ pub fn catmull_rom_weights(t: f32) -> Weights {
     ]
 }
 
+/// The frame gaps around the segment x1 → x2 of four control frames:
+/// (x1 − x0, x2 − x1, x3 − x2), where a repeated end point (x0 == x1 or
+/// x3 == x2) counts as one more gap of the segment's size.
+pub fn gaps(x: [u32; 4]) -> (f32, f32, f32) {
+    let h = (x[2] - x[1]) as f32;
+    let h0 = if x[0] == x[1] {
+        h
+    } else {
+        (x[1] - x[0]) as f32
+    };
+    let h3 = if x[3] == x[2] {
+        h
+    } else {
+        (x[3] - x[2]) as f32
+    };
+    (h0, h, h3)
+}
+
 /// Catmull-Rom with time-aware tangents, as cubic Hermite weights on the four
 /// control points; `x` are their frames.
 ///
@@ -105,17 +123,7 @@ pub fn catmull_rom_weights(t: f32) -> Weights {
 /// out, which keeps the result identical to the uniform form on even spacing,
 /// corner cases included.
 pub fn time_aware_weights(x: [u32; 4], t: f32) -> Weights {
-    let h = (x[2] - x[1]) as f32;
-    let h0 = if x[0] == x[1] {
-        h
-    } else {
-        (x[1] - x[0]) as f32
-    };
-    let h3 = if x[3] == x[2] {
-        h
-    } else {
-        (x[3] - x[2]) as f32
-    };
+    let (h0, h, h3) = gaps(x);
     // v1 = -a P0 + (a - ½) P1 + ½ P2,  v2 = -½ P1 + (½ - b) P2 + b P3
     let a = h / (2.0 * h0);
     let b = h / (2.0 * h3);
@@ -203,18 +211,8 @@ pub fn tcb_weights(
     to: &KeyShape,
     time_aware: bool,
 ) -> Weights {
-    let h = (x[2] - x[1]) as f32;
     let (r0, r3) = if time_aware {
-        let h0 = if x[0] == x[1] {
-            h
-        } else {
-            (x[1] - x[0]) as f32
-        };
-        let h3 = if x[3] == x[2] {
-            h
-        } else {
-            (x[3] - x[2]) as f32
-        };
+        let (h0, h, h3) = gaps(x);
         (h / h0, h / h3)
     } else {
         (1.0, 1.0)

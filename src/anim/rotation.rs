@@ -174,17 +174,8 @@ pub fn squad_control(
     other: Option<(Quat, u32)>,
     time_aware: bool,
 ) -> Quat {
-    let Some((o, h_other)) = other else {
-        return q;
-    };
-    let (t, h_toward) = toward;
-    let ratio = if time_aware {
-        h_toward as f32 / h_other as f32
-    } else {
-        1.0
-    };
-    let d = log_between(q, t) + log_between(q, o) * ratio;
-    (q * exp_vec(d * -0.25)).normalize()
+    // (½ d₊ − ½ r d₋ − d₊)/2 = −(d₊ + r d₋)/4, bit for bit (halving is exact).
+    squad_control_shaped(q, toward, other, time_aware, (0.5, 0.5))
 }
 
 /// [`squad_control`] with a Kochanek-Bartels shape (see
@@ -360,6 +351,35 @@ fn sin_cos_quadrant(x: Vec4) -> (Vec4, Vec4) {
 mod tests {
     use super::*;
     use glam::Mat3;
+
+    /// Shoemake's control through the shaped one at ½, ½ is the formula
+    /// q exp(−(d₊ + r d₋)/4) bit for bit (every file keeps its squad).
+    #[test]
+    fn squad_control_is_shoemakes_bit_for_bit() {
+        let q = |a: f32, b: f32, c: f32| euler_to_quat(Vec3::new(a, b, c));
+        let keys = [
+            q(0.3, -1.1, 2.0),
+            q(-0.7, 0.4, 0.1),
+            q(2.9, 0.2, -1.4),
+            q(0.01, 0.02, 0.0),
+        ];
+        for &k in &keys {
+            for &t in &keys {
+                for &o in &keys {
+                    for (ht, ho, ta) in [(10, 10, false), (7, 30, true), (30, 7, true)] {
+                        let ratio = if ta { ht as f32 / ho as f32 } else { 1.0 };
+                        let d = log_between(k, t) + log_between(k, o) * ratio;
+                        let want = (k * exp_vec(d * -0.25)).normalize();
+                        let got = squad_control(k, (t, ht), Some((o, ho)), ta);
+                        assert_eq!(
+                            got.to_array().map(f32::to_bits),
+                            want.to_array().map(f32::to_bits)
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     fn axis_product(e: Vec3) -> Quat {
         let qx = Quat::from_xyzw((e.x / 2.0).sin(), 0.0, 0.0, (e.x / 2.0).cos());

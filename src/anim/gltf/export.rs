@@ -844,21 +844,10 @@ fn cubic_tangents(
         if !(from.is_smooth() && to.is_smooth()) {
             // Kochanek-Bartels: each chord's share as the keys' shapes say
             // (crate::anim::curve::tcb_weights), time-aware chords as slopes.
-            let x = [i0, i1, i2, i3].map(|i| frames[i]);
-            let h = (x[2] - x[1]) as f32;
             let (r0, r3) = match tangents {
                 Tangents::Uniform => (1.0, 1.0),
                 Tangents::TimeAware => {
-                    let h0 = if x[0] == x[1] {
-                        h
-                    } else {
-                        (x[1] - x[0]) as f32
-                    };
-                    let h3 = if x[3] == x[2] {
-                        h
-                    } else {
-                        (x[3] - x[2]) as f32
-                    };
+                    let (h0, h, h3) = crate::anim::curve::gaps([i0, i1, i2, i3].map(|i| frames[i]));
                     (h / h0, h / h3)
                 }
             };
@@ -875,18 +864,7 @@ fn cubic_tangents(
         let (a, b) = match tangents {
             Tangents::Uniform => (0.5, 0.5),
             Tangents::TimeAware => {
-                let x = [i0, i1, i2, i3].map(|i| frames[i]);
-                let h = (x[2] - x[1]) as f32;
-                let h0 = if x[0] == x[1] {
-                    h
-                } else {
-                    (x[1] - x[0]) as f32
-                };
-                let h3 = if x[3] == x[2] {
-                    h
-                } else {
-                    (x[3] - x[2]) as f32
-                };
+                let (h0, h, h3) = crate::anim::curve::gaps([i0, i1, i2, i3].map(|i| frames[i]));
                 (h / (2.0 * h0), h / (2.0 * h3))
             }
         };
