@@ -7,7 +7,7 @@ use glam::Vec3;
 use super::scene::Transform;
 
 /// What a channel animates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Property {
     Translation,
     Rotation,
@@ -15,7 +15,7 @@ pub enum Property {
 }
 
 /// One of the nine channels: a property and an axis (0 = x, 1 = y, 2 = z).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Channel {
     pub property: Property,
     pub axis: usize,

@@ -8,6 +8,8 @@
 //! The channel list toggles each curve and shows its value under the
 //! cursor. Every drag is one undo step.
 
+use std::collections::BTreeSet;
+
 use egui::{Align2, Color32, FontId, PointerButton, Pos2, Rect, Sense, Stroke, Vec2};
 
 use crate::anim::{Channel, Property};
@@ -103,7 +105,8 @@ pub struct GraphState {
     hidden: [bool; 9],
     /// The node the selection and view belong to.
     node: Option<usize>,
-    selected: Vec<KeyId>,
+    /// A set: a box can select thousands, and every key drawn asks.
+    selected: BTreeSet<KeyId>,
     drag: Option<Drag>,
     /// The view and plot rectangle drawn last (for the window's report).
     pub shown: Option<(Rect, GraphView)>,
@@ -159,7 +162,7 @@ fn framing(
     editor: &Editor,
     node: usize,
     hidden: &[bool; 9],
-    only: Option<&[KeyId]>,
+    only: Option<&BTreeSet<KeyId>>,
     rect: Rect,
 ) -> GraphView {
     let last = editor.doc().timeline.length().max(1);
@@ -240,7 +243,7 @@ pub fn graph_editor(
     let keys = editor.channel_keys(node);
     // Keys that no longer exist (a move was refused, an undo) drop out.
     st.selected
-        .retain(|(f, _)| keys.iter().any(|(k, _)| k == f));
+        .retain(|(f, _)| keys.binary_search_by_key(f, |k| k.0).is_ok());
     let (whole, response) = ui.allocate_exact_size(
         Vec2::new(ui.available_width(), HEIGHT),
         Sense::click_and_drag(),
@@ -309,7 +312,7 @@ pub fn graph_editor(
                     if !shift {
                         st.selected.clear();
                     }
-                    st.selected.push(k);
+                    st.selected.insert(k);
                 }
                 Drag::Keys { origin }
             }
@@ -331,7 +334,7 @@ pub fn graph_editor(
             if response.dragged() {
                 out.push(Command::Edit(Edit::DragKeys(KeyDrag {
                     node,
-                    keys: st.selected.clone(),
+                    keys: st.selected.iter().copied().collect(),
                     frames,
                     value,
                 })));
@@ -344,11 +347,11 @@ pub fn graph_editor(
             Some(Drag::Keys { .. }) => {
                 // The selection follows the keys (a refused move drops out
                 // on the next frame); frame 0 keeps its time.
-                for (f, _) in &mut st.selected {
-                    if *f != 0 {
-                        *f = (*f as i64 + moved.0).max(0) as u32;
-                    }
-                }
+                let shift = |f: u32| match f {
+                    0 => 0,
+                    f => (f as i64 + moved.0).max(0) as u32,
+                };
+                st.selected = st.selected.iter().map(|&(f, c)| (shift(f), c)).collect();
                 out.push(Command::EndGesture);
             }
             Some(Drag::Select { origin }) => {
@@ -360,8 +363,8 @@ pub fn graph_editor(
                     for (f, vals) in &keys {
                         for c in Channel::ALL.into_iter().filter(|c| !st.hidden[c.index()]) {
                             let at = view.point(rect, *f as f32, vals[c.index()]);
-                            if area.contains(at) && !st.selected.contains(&(*f, c)) {
-                                st.selected.push((*f, c));
+                            if area.contains(at) {
+                                st.selected.insert((*f, c));
                             }
                         }
                     }
@@ -376,7 +379,7 @@ pub fn graph_editor(
         && let Some(k) = pointer.and_then(|p| key_at(p, &view, &st.hidden))
         && !st.selected.contains(&k)
     {
-        st.selected = vec![k];
+        st.selected = BTreeSet::from([k]);
     }
     response.context_menu(|ui| {
         let mut frames: Vec<u32> = st.selected.iter().map(|k| k.0).collect();
@@ -406,14 +409,12 @@ pub fn graph_editor(
         && let Some(p) = pointer
     {
         match key_at(p, &view, &st.hidden) {
-            Some(k) if shift => {
-                if let Some(i) = st.selected.iter().position(|s| *s == k) {
-                    st.selected.remove(i);
-                } else {
-                    st.selected.push(k);
-                }
+            // Shift+click toggles a key.
+            Some(k) if shift && !st.selected.remove(&k) => {
+                st.selected.insert(k);
             }
-            Some(k) => st.selected = vec![k],
+            Some(_) if shift => {}
+            Some(k) => st.selected = BTreeSet::from([k]),
             None if !shift => st.selected.clear(),
             None => {}
         }
