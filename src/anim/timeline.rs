@@ -887,24 +887,18 @@ impl Timeline {
         }
     }
 
-    /// The keyframe `node` is exactly on at `frame` (one of its own keys,
-    /// or its last one past it), if any: there its stored Euler angles hold.
-    fn on_key(&self, node: usize, frame: u32, mode: Interpolation) -> Option<usize> {
-        match self.node_span(node, frame, mode) {
-            NodeSpan::Key(i) => Some(i),
-            NodeSpan::Between { .. } => None,
-        }
-    }
-
     /// The interpolated scene at `frame`, like the spec's
     /// `getLinearlyInterpolatedScene` / `getCatmullRomInterpolatedScene`.
     /// On a node's key (and past its last one) its stored transform comes
     /// back unchanged, bit for bit.
     pub fn sample(&self, frame: u32, mode: Interpolation) -> Vec<Sample> {
-        let on_key = match (self.tracks(), self.weights(frame, mode)) {
-            (None, Ok(i)) => Some(&self.keys[i]),
-            _ => None,
-        };
+        if self.tracks().is_some() {
+            // Each node among its own keys, its span found once.
+            return (0..self.scene.len())
+                .map(|n| self.sample_node(n, frame, mode))
+                .collect();
+        }
+        let on_key = self.weights(frame, mode).ok().map(|i| &self.keys[i]);
         let mut out = Vec::with_capacity(self.scene.len());
         let mut cache = SquadCache::default();
         self.for_each_local(
@@ -914,7 +908,7 @@ impl Timeline {
             |n, translation, rotation, scale| {
                 let rotation_deg = match on_key {
                     Some(key) => key.transforms[n].rotation_deg,
-                    None => self.euler_at(n, frame, mode, rotation),
+                    None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
                 };
                 out.push(Sample {
                     translation: translation.into(),
@@ -927,26 +921,15 @@ impl Timeline {
         out
     }
 
-    /// Node `node`'s Euler angles at `frame` for its interpolated `rotation`:
-    /// the stored ones on its own key, else derived.
-    fn euler_at(&self, node: usize, frame: u32, mode: Interpolation, rotation: Quat) -> Vec3 {
-        match self
-            .tracks()
-            .is_some()
-            .then(|| self.on_key(node, frame, mode))
-        {
-            Some(Some(i)) => self.keys[i].transforms[node].rotation_deg,
-            _ => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
-        }
-    }
-
     /// One node of [`Self::sample`], bit for bit the same, without sampling
     /// the others (for the editor's fields and motion paths).
     pub fn sample_node(&self, node: usize, frame: u32, mode: Interpolation) -> Sample {
-        let (translation, rotation, scale) = self.local_node(node, frame, mode);
-        let rotation_deg = match self.on_key(node, frame, mode) {
-            Some(i) => self.keys[i].transforms[node].rotation_deg,
-            None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+        let span = self.node_span(node, frame, mode);
+        let (translation, rotation, scale) = self.local_in(&span, node, mode);
+        // On one of its own keys (or past its last) the stored angles hold.
+        let rotation_deg = match span {
+            NodeSpan::Key(i) => self.keys[i].transforms[node].rotation_deg,
+            NodeSpan::Between { .. } => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
         };
         Sample {
             translation: translation.into(),
@@ -965,7 +948,12 @@ impl Timeline {
         frame: u32,
         mode: Interpolation,
     ) -> (Vec3A, Quat, Vec3A) {
-        match self.node_span(node, frame, mode) {
+        self.local_in(&self.node_span(node, frame, mode), node, mode)
+    }
+
+    /// Node `node`'s local translation, rotation and scale where `span` says.
+    fn local_in(&self, span: &NodeSpan, node: usize, mode: Interpolation) -> (Vec3A, Quat, Vec3A) {
+        match *span {
             NodeSpan::Key(i) => {
                 let v = &self.keys[i].values[node];
                 (v.translation, v.rotation, v.scale)
