@@ -196,9 +196,9 @@ fn startup(c: &mut Criterion) {
         inbetween::render::Context::new(&ContextOptions::default(), None).expect("a Vulkan device");
     g.bench_function("noise volume 128^3 (compute shader)", |b| {
         b.iter(|| {
-            inbetween::render::noise::NoiseVolume::new(&ctx)
-                .unwrap()
-                .destroy(&ctx)
+            let volume = inbetween::render::noise::NoiseVolume::new(&ctx).unwrap();
+            // SAFETY: `new` waited for its fill; nothing else ever used the volume.
+            unsafe { volume.destroy(&ctx) }
         })
     });
     drop(ctx);

@@ -159,7 +159,8 @@ impl Drop for Headless {
             t.destroy(&self.ctx);
         }
         if let Some(r) = self.renderer.take() {
-            r.destroy(&self.ctx);
+            // SAFETY: the device is idle (above) and the renderer records nothing more.
+            unsafe { r.destroy(&self.ctx) };
         }
     }
 }

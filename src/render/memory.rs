@@ -9,6 +9,7 @@ use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::inflight::Finished;
 
 pub struct Buffer {
     pub raw: vk::Buffer,
@@ -130,16 +131,23 @@ impl Buffer {
             match copied {
                 Ok(()) => Ok(dst),
                 Err(e) => {
-                    dst.destroy(ctx);
+                    // SAFETY: `submit_once` returned, so the copy finished or never ran.
+                    unsafe { dst.destroy(ctx) };
                     Err(e)
                 }
             }
         });
-        staging.destroy(ctx);
+        // SAFETY: as above: the copy reading it finished or never ran.
+        unsafe { staging.destroy(ctx) };
         result
     }
 
-    pub fn destroy(self, ctx: &Context) {
+    /// Frees the buffer and its memory.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no pending command buffer refers to it
+    /// (and none recorded with it is submitted afterwards).
+    pub unsafe fn destroy(self, ctx: &Context) {
         // SAFETY: the caller guarantees the GPU no longer uses the buffer.
         unsafe { ctx.device.destroy_buffer(self.raw, None) };
         let _ = ctx.alloc().free(self.allocation);
@@ -357,7 +365,13 @@ impl Image {
         self.state.set(now);
     }
 
-    pub fn destroy(self, ctx: &Context) {
+    /// Frees the image, its views and its memory.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no pending command buffer refers to it
+    /// or to a descriptor set that holds one of its views (and none
+    /// recorded with it is submitted afterwards).
+    pub unsafe fn destroy(self, ctx: &Context) {
         // SAFETY: the caller guarantees the GPU no longer uses the image.
         unsafe {
             for v in &self.mip_views {
@@ -475,8 +489,8 @@ pub fn copy_to_host(
         .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .buffer(buffer.raw)
         .size(vk::WHOLE_SIZE)];
-    // SAFETY: recording into a command buffer in the recording state; the
-    // caller keeps both objects alive until the submission finishes.
+    // SAFETY: recording into a command buffer in the recording state; both objects outlive
+    // the submission (destroying them while it is pending breaks `destroy`'s contract).
     unsafe {
         ctx.device.cmd_copy_image_to_buffer(
             cmd,
@@ -492,10 +506,15 @@ pub fn copy_to_host(
     }
 }
 
-/// Resets a command buffer whose last submission has finished and begins
-/// recording it for one submission.
-pub fn begin_commands(ctx: &Context, cmd: vk::CommandBuffer, what: &str) -> Result<()> {
-    // SAFETY: the caller waited for the buffer's previous submission.
+/// Resets the command buffer of the frame `_finished` says has finished and
+/// begins recording it for one submission.
+pub fn begin_commands(
+    ctx: &Context,
+    cmd: vk::CommandBuffer,
+    what: &str,
+    _finished: &Finished,
+) -> Result<()> {
+    // SAFETY: the buffer's previous submission finished (`_finished`).
     unsafe {
         ctx.device
             .reset_command_buffer(cmd, vk::CommandBufferResetFlags::empty())

@@ -164,7 +164,8 @@ impl Meshes {
         ) {
             Ok(b) => b,
             Err(e) => {
-                vertices.destroy(ctx);
+                // SAFETY: made just above; no command buffer refers to it yet.
+                unsafe { vertices.destroy(ctx) };
                 return Err(e);
             }
         };
@@ -176,8 +177,11 @@ impl Meshes {
         ) {
             Ok(b) => b,
             Err(e) => {
-                vertices.destroy(ctx);
-                indices.destroy(ctx);
+                // SAFETY: made just above; no command buffer refers to them yet.
+                unsafe {
+                    vertices.destroy(ctx);
+                    indices.destroy(ctx);
+                }
                 return Err(e);
             }
         };
@@ -218,10 +222,17 @@ impl Meshes {
                 .all(|(a, b)| Arc::ptr_eq(a, b))
     }
 
-    pub fn destroy(self, ctx: &Context) {
-        self.vertices.destroy(ctx);
-        self.indices.destroy(ctx);
-        self.influences.destroy(ctx);
+    /// Destroys what it owns.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no pending or later-submitted command buffer draws from these buffers.
+    pub unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract: the GPU no longer uses them.
+        unsafe {
+            self.vertices.destroy(ctx);
+            self.indices.destroy(ctx);
+            self.influences.destroy(ctx);
+        }
     }
 }
 

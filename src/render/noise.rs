@@ -69,16 +69,24 @@ impl NoiseVolume {
                 Ok(NoiseVolume { image, sampler })
             }
             Err(e) => {
-                image.destroy(ctx);
+                // SAFETY: the fill ran through `submit_once`, which waited for it (or it
+                // never ran); nothing else has the image yet.
+                unsafe { image.destroy(ctx) };
                 Err(e)
             }
         }
     }
 
-    pub fn destroy(self, ctx: &Context) {
-        // SAFETY: called after the device is idle, so no submission samples with it.
-        unsafe { ctx.device.destroy_sampler(self.sampler, None) };
-        self.image.destroy(ctx);
+    /// Destroys what it owns.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no pending command buffer samples the volume.
+    pub unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract: no submission samples with them.
+        unsafe {
+            ctx.device.destroy_sampler(self.sampler, None);
+            self.image.destroy(ctx);
+        }
     }
 }
 
@@ -280,6 +288,7 @@ pub fn read_back(ctx: &Context, image: &Image) -> Result<Vec<u8>> {
         );
     });
     let out = copied.map(|_| buffer.mapped().to_vec());
-    buffer.destroy(ctx);
+    // SAFETY: `submit_once` returned: the copy into it finished or never ran.
+    unsafe { buffer.destroy(ctx) };
     out
 }

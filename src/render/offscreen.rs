@@ -131,7 +131,8 @@ impl Offscreen {
         let readback = match readback {
             Ok(b) => b,
             Err(e) => {
-                color.destroy(ctx);
+                // SAFETY: made just above; nothing refers to it yet.
+                unsafe { color.destroy(ctx) };
                 return Err(e);
             }
         };
@@ -165,8 +166,11 @@ impl Offscreen {
                 })
             }
             Err(e) => {
-                color.destroy(ctx);
-                readback.destroy(ctx);
+                // SAFETY: made just above; nothing refers to them yet.
+                unsafe {
+                    color.destroy(ctx);
+                    readback.destroy(ctx);
+                }
                 Err(e)
             }
         }
@@ -248,7 +252,7 @@ impl Offscreen {
         let cmd = s.cmd;
         // Signalled: the slot's last frame was collected (or there was none).
         let finished = Finished::wait(ctx, s.fence, slot_index)?;
-        begin_commands(ctx, cmd, "an offscreen frame")?;
+        begin_commands(ctx, cmd, "an offscreen frame", &finished)?;
         let color = vk::ImageAspectFlags::COLOR;
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         // The last use of the colour image was the copy out: a write-after-read.
@@ -308,17 +312,23 @@ impl Offscreen {
         Ok(())
     }
 
+    /// Waits for the device, then destroys what it owns: the caller owes
+    /// nothing.
     pub fn destroy(self, ctx: &Context) {
-        // SAFETY: wait so that nothing in flight uses what we destroy.
+        // Wait so that nothing in flight uses what we destroy.
         let _ = ctx.wait_idle();
         for s in self.slots {
-            // SAFETY: the device is idle (above), so no submission waits on the fence.
-            unsafe { ctx.device.destroy_fence(s.fence, None) };
-            s.color.destroy(ctx);
-            s.readback.destroy(ctx);
+            // SAFETY: the device is idle (above): no submission waits on the fence or uses the
+            // image and buffer.
+            unsafe {
+                ctx.device.destroy_fence(s.fence, None);
+                s.color.destroy(ctx);
+                s.readback.destroy(ctx);
+            }
         }
         if let Some(t) = self.targets {
-            t.destroy(ctx);
+            // SAFETY: the device is idle (above).
+            unsafe { t.destroy(ctx) };
         }
         // SAFETY: we waited for the device to be idle above, so no command buffer from the pool is
         // pending.

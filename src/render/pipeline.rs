@@ -145,14 +145,19 @@ impl Layouts {
         match built {
             Ok(()) => Ok(l),
             Err(e) => {
-                l.destroy(ctx);
+                // SAFETY: made just above; no pipeline was built with them yet.
+                unsafe { l.destroy(ctx) };
                 Err(e)
             }
         }
     }
 
-    pub fn destroy(self, ctx: &Context) {
-        // SAFETY: nothing uses them any more (null handles are skipped by Vulkan).
+    /// Destroys what it owns.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no pipeline built with these layouts is bound by a pending command buffer, and none is created with them afterwards.
+    pub unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract (null handles are skipped by Vulkan).
         unsafe {
             ctx.device.destroy_pipeline_layout(self.pipeline, None);
             ctx.device.destroy_pipeline_layout(self.bloom, None);

@@ -12,6 +12,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
+use super::inflight::Finished;
 
 /// Timestamps one frame may write: the start and one per pass.
 const STAMPS: u32 = 16;
@@ -126,10 +127,11 @@ impl Profiler {
         })
     }
 
-    /// Starts the frame recorded with `slot`: what that slot's previous
-    /// frame wrote is added up (the caller waited for it), and its pool is
+    /// Starts the frame recorded with `finished`'s slot: what that slot's
+    /// previous frame wrote is added up (it has finished), and its pool is
     /// reset and stamped with the frame's start.
-    pub fn begin(&self, ctx: &Context, cmd: vk::CommandBuffer, slot: usize) {
+    pub fn begin(&self, ctx: &Context, cmd: vk::CommandBuffer, finished: &Finished) {
+        let slot = finished.slot();
         self.read(ctx, slot);
         self.current.set(slot);
         let pool = self.pools[slot];
@@ -207,9 +209,13 @@ impl Profiler {
         *self.times.borrow_mut() = PassTimes::default();
     }
 
-    pub fn destroy(self, ctx: &Context) {
+    /// Destroys what it owns.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no frame that writes these query pools is pending.
+    pub unsafe fn destroy(self, ctx: &Context) {
         for p in self.pools {
-            // SAFETY: the caller waited for the device; no frame uses the pools.
+            // SAFETY: this function's own contract: no frame uses the pools.
             unsafe { ctx.device.destroy_query_pool(p, None) };
         }
     }

@@ -306,15 +306,19 @@ impl Renderer {
         let noise = match NoiseVolume::new(ctx) {
             Ok(n) => n,
             Err(e) => {
-                meshes.destroy(ctx);
+                // SAFETY: made just above; its uploads waited and nothing draws from it yet.
+                unsafe { meshes.destroy(ctx) };
                 return Err(e);
             }
         };
         let layouts = match Layouts::new(ctx) {
             Ok(l) => l,
             Err(e) => {
-                meshes.destroy(ctx);
-                noise.destroy(ctx);
+                // SAFETY: made just above; their uploads waited and nothing uses them yet.
+                unsafe {
+                    meshes.destroy(ctx);
+                    noise.destroy(ctx);
+                }
                 return Err(e);
             }
         };
@@ -335,9 +339,12 @@ impl Renderer {
         ) {
             Ok(i) => i,
             Err(e) => {
-                meshes.destroy(ctx);
-                noise.destroy(ctx);
-                layouts.destroy(ctx);
+                // SAFETY: made just above; their uploads waited and nothing uses them yet.
+                unsafe {
+                    meshes.destroy(ctx);
+                    noise.destroy(ctx);
+                    layouts.destroy(ctx);
+                }
                 return Err(e);
             }
         };
@@ -374,7 +381,8 @@ impl Renderer {
         match r.finish(ctx, frames_in_flight) {
             Ok(()) => Ok(r),
             Err(e) => {
-                r.destroy(ctx);
+                // SAFETY: it has recorded no frame; what `finish` uploaded, it waited for.
+                unsafe { r.destroy(ctx) };
                 Err(e)
             }
         }
@@ -559,7 +567,8 @@ impl Renderer {
             ) {
                 Ok(b) => b,
                 Err(e) => {
-                    uniforms.destroy(ctx);
+                    // SAFETY: made just above; nothing refers to it yet.
+                    unsafe { uniforms.destroy(ctx) };
                     return Err(e);
                 }
             };
@@ -573,8 +582,11 @@ impl Renderer {
             ) {
                 Ok(b) => b,
                 Err(e) => {
-                    uniforms.destroy(ctx);
-                    instances.destroy(ctx);
+                    // SAFETY: made just above; nothing refers to them yet.
+                    unsafe {
+                        uniforms.destroy(ctx);
+                        instances.destroy(ctx);
+                    }
                     return Err(e);
                 }
             };
@@ -586,9 +598,12 @@ impl Renderer {
             let set = match unsafe { d.allocate_descriptor_sets(&alloc) } {
                 Ok(s) => s[0],
                 Err(e) => {
-                    uniforms.destroy(ctx);
-                    instances.destroy(ctx);
-                    joints.destroy(ctx);
+                    // SAFETY: made just above; nothing refers to them yet.
+                    unsafe {
+                        uniforms.destroy(ctx);
+                        instances.destroy(ctx);
+                        joints.destroy(ctx);
+                    }
                     return Err(e).ctx("allocating a frame descriptor set");
                 }
             };
@@ -762,7 +777,8 @@ impl Renderer {
             .collect();
         let r = Retired { garbage, waits };
         if r.waits.is_empty() {
-            Self::dispose(ctx, r.garbage);
+            // SAFETY: no frame in flight was recorded with it (no waits).
+            unsafe { Self::dispose(ctx, r.garbage) };
         } else {
             self.retired.push(r);
         }
@@ -776,15 +792,20 @@ impl Renderer {
             .partition(|r| r.waits.iter().all(|&(s, serial)| finished[s] >= serial));
         self.retired = waiting;
         for r in done {
-            Self::dispose(ctx, r.garbage);
+            // SAFETY: every frame recorded with it has finished (the partition above).
+            unsafe { Self::dispose(ctx, r.garbage) };
         }
     }
 
-    fn dispose(ctx: &Context, garbage: Garbage) {
-        match garbage {
-            // SAFETY: no frame in flight uses it (the deletion queue waited).
-            Garbage::Pipeline(p) => unsafe { ctx.device.destroy_pipeline(p, None) },
-            Garbage::Meshes(m) => m.destroy(ctx),
+    /// # Safety
+    /// No pending command buffer uses it.
+    unsafe fn dispose(ctx: &Context, garbage: Garbage) {
+        // SAFETY: this function's own contract.
+        unsafe {
+            match garbage {
+                Garbage::Pipeline(p) => ctx.device.destroy_pipeline(p, None),
+                Garbage::Meshes(m) => m.destroy(ctx),
+            }
         }
     }
 
@@ -917,7 +938,7 @@ impl Renderer {
             .mapped_mut()
             .copy_from_slice(&uniforms.bytes());
         if let Some(p) = &self.profiler {
-            p.begin(ctx, cmd, slot);
+            p.begin(ctx, cmd, &finished);
         }
         // The same picture as the last frame drawn into these targets: its
         // HDR picture (and bloom) are still there; only the tone map runs.
@@ -1093,15 +1114,20 @@ impl Renderer {
         }
     }
 
-    pub fn destroy(self, ctx: &Context) {
-        if let Some(p) = self.profiler {
-            p.destroy(ctx);
-        }
-        for r in self.retired {
-            Self::dispose(ctx, r.garbage);
-        }
-        // SAFETY: the caller waited for the GPU to finish with these.
+    /// Destroys what it owns.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: the device is idle: no command buffer this renderer recorded is pending, and none is submitted afterwards.
+    pub unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract: the device is idle and nothing more is
+        // recorded, so nothing below is in use.
         unsafe {
+            if let Some(p) = self.profiler {
+                p.destroy(ctx);
+            }
+            for r in self.retired {
+                Self::dispose(ctx, r.garbage);
+            }
             for p in self.pipelines.all() {
                 ctx.device.destroy_pipeline(p, None);
             }
@@ -1109,15 +1135,15 @@ impl Renderer {
             for s in [self.shadow_sampler, self.linear, self.nearest] {
                 ctx.device.destroy_sampler(s, None);
             }
+            for s in self.slots {
+                s.uniforms.destroy(ctx);
+                s.instances.destroy(ctx);
+                s.joints.destroy(ctx);
+            }
+            self.shadow_map.destroy(ctx);
+            self.layouts.destroy(ctx);
+            self.noise.destroy(ctx);
+            self.meshes.destroy(ctx);
         }
-        for s in self.slots {
-            s.uniforms.destroy(ctx);
-            s.instances.destroy(ctx);
-            s.joints.destroy(ctx);
-        }
-        self.shadow_map.destroy(ctx);
-        self.layouts.destroy(ctx);
-        self.noise.destroy(ctx);
-        self.meshes.destroy(ctx);
     }
 }

@@ -6,6 +6,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
+use super::inflight::{Finished, Idle};
 
 pub struct Swapchain {
     loader: ash::khr::swapchain::Device,
@@ -47,15 +48,16 @@ pub fn pick_format(ctx: &Context) -> Result<vk::Format> {
 
 impl Swapchain {
     /// A swapchain for the window at about `wanted` pixels, replacing `old`
-    /// (destroyed here; the caller made sure the GPU is done with it).
+    /// (destroyed here: the [`Idle`] says the GPU is done with it).
     /// Returns None while the window has no area (minimised).
     pub fn new(
         ctx: &Context,
         format: vk::Format,
         wanted: vk::Extent2D,
         vsync: bool,
-        old: Option<Swapchain>,
+        old: Option<(Swapchain, &Idle)>,
     ) -> Result<Option<Swapchain>> {
+        let old = old.map(|(s, _idle)| s);
         let (surface_loader, surface) = ctx
             .surface
             .as_ref()
@@ -81,7 +83,8 @@ impl Swapchain {
         let loader = ash::khr::swapchain::Device::new(&ctx.instance, &ctx.device);
         if extent.width == 0 || extent.height == 0 {
             if let Some(old) = old {
-                old.destroy(ctx);
+                // SAFETY: the device was idle when `old` came in, and nothing used it since.
+                unsafe { old.destroy(ctx) };
             }
             return Ok(None);
         }
@@ -137,7 +140,8 @@ impl Swapchain {
         // only after this call.
         let created = unsafe { loader.create_swapchain(&info, None) }.ctx("creating the swapchain");
         if let Some(old) = old {
-            old.destroy(ctx);
+            // SAFETY: as above: idle, and retired by the creation just made.
+            unsafe { old.destroy(ctx) };
         }
         let raw = created?;
         ctx.namer.name(raw, "swapchain");
@@ -154,7 +158,8 @@ impl Swapchain {
         match s.fill(ctx) {
             Ok(()) => Ok(Some(s)),
             Err(e) => {
-                s.destroy(ctx);
+                // SAFETY: made just above; none of its images was acquired yet.
+                unsafe { s.destroy(ctx) };
                 Err(e)
             }
         }
@@ -190,11 +195,17 @@ impl Swapchain {
         Ok(())
     }
 
-    /// Acquires the next image, signalling `ready`. Ok(None) means the
-    /// swapchain is out of date and must be recreated; the bool is "suboptimal".
-    pub fn acquire(&self, ready: vk::Semaphore) -> Result<Option<(u32, bool)>> {
-        // SAFETY: ready is unsignalled: its last wait (a submit) finished,
-        // which the caller's frame fence guarantees.
+    /// Acquires the next image, signalling `ready`, the semaphore of the
+    /// frame `_finished` says has finished (so its last wait is over).
+    /// Ok(None) means the swapchain is out of date and must be recreated;
+    /// the bool is "suboptimal".
+    pub fn acquire(
+        &self,
+        ready: vk::Semaphore,
+        _finished: &Finished,
+    ) -> Result<Option<(u32, bool)>> {
+        // SAFETY: ready is unsignalled: the submit that last waited on it finished
+        // (`_finished`).
         match unsafe {
             self.loader
                 .acquire_next_image(self.raw, u64::MAX, ready, vk::Fence::null())
@@ -223,8 +234,12 @@ impl Swapchain {
         }
     }
 
-    pub fn destroy(self, ctx: &Context) {
-        // SAFETY: the caller waited for the device; nothing uses these now.
+    /// Destroys what it owns.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no pending submission waits on its semaphores or presents its images (the device is idle).
+    pub unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract: nothing uses these now.
         unsafe {
             for &s in &self.render_finished {
                 ctx.device.destroy_semaphore(s, None);

@@ -159,7 +159,8 @@ impl SceneTargets {
                 Ok(i) => made.push(i),
                 Err(e) => {
                     for i in made {
-                        i.destroy(ctx);
+                        // SAFETY: made just above; nothing refers to them yet.
+                        unsafe { i.destroy(ctx) };
                     }
                     return Err(e);
                 }
@@ -194,7 +195,9 @@ impl SceneTargets {
         {
             Ok(()) => Ok(t),
             Err(e) => {
-                t.destroy(ctx);
+                // SAFETY: made just above; the clear ran through `submit_once`, which waited
+                // (or it never ran).
+                unsafe { t.destroy(ctx) };
                 Err(e)
             }
         }
@@ -399,8 +402,12 @@ impl SceneTargets {
         down.chain(up).collect()
     }
 
-    pub fn destroy(self, ctx: &Context) {
-        // SAFETY: the caller waited for the GPU; the pool frees the sets.
+    /// Destroys what it owns.
+    ///
+    /// # Safety
+    /// The GPU no longer uses it: no pending command buffer reads or writes these images or uses their descriptor sets.
+    pub unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract; the pool frees the sets.
         unsafe { ctx.device.destroy_descriptor_pool(self.pool, None) };
         for i in [
             Some(self.depth),
@@ -413,7 +420,8 @@ impl SceneTargets {
         .into_iter()
         .flatten()
         {
-            i.destroy(ctx);
+            // SAFETY: this function's own contract.
+            unsafe { i.destroy(ctx) };
         }
     }
 }

@@ -193,10 +193,11 @@ impl WindowRenderer {
         if let Some(r) = self.renderer.as_mut() {
             r.device_idle(&self.ctx, &idle);
         }
-        let old = self.swapchain.take();
+        let old = self.swapchain.take().map(|s| (s, &idle));
         self.swapchain = Swapchain::new(&self.ctx, self.format, self.wanted, self.vsync, old)?;
         if let Some(t) = self.targets.take() {
-            t.destroy(&self.ctx);
+            // SAFETY: the device is idle (`idle` above) and no frame was recorded since.
+            unsafe { t.destroy(&self.ctx) };
         }
         if let Some(s) = &self.swapchain {
             let r = self.renderer.as_ref().expect("built");
@@ -237,7 +238,8 @@ impl WindowRenderer {
                 .map_err(|e| RenderError::Other(format!("freeing a UI texture: {e}")))?;
         }
         let sc = self.swapchain.as_ref().expect("checked");
-        let Some((image_index, suboptimal)) = sc.acquire(self.frames[i].acquired)? else {
+        let Some((image_index, suboptimal)) = sc.acquire(self.frames[i].acquired, &finished)?
+        else {
             self.recreate = true; // fence stays signalled: nothing was submitted
             return Ok(Drawn::default());
         };
@@ -259,7 +261,7 @@ impl WindowRenderer {
         let image = sc.images[image_index as usize];
         let extent = sc.extent;
         let cmd = f.cmd;
-        begin_commands(&self.ctx, cmd, "a window frame")?;
+        begin_commands(&self.ctx, cmd, "a window frame", &finished)?;
         use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
         let color = vk::ImageAspectFlags::COLOR;
         // The acquire semaphore is waited on at COLOR_ATTACHMENT_OUTPUT; the
@@ -375,7 +377,9 @@ impl WindowRenderer {
                 let waited = unsafe { d.wait_for_fences(&[f.fence], true, u64::MAX) }
                     .ctx("waiting for a screenshot");
                 let mut px = buf.mapped().to_vec();
-                buf.destroy(&self.ctx);
+                // SAFETY: the frame that copied into it finished (the wait above; a failed wait
+                // means a lost device, which runs nothing any more).
+                unsafe { buf.destroy(&self.ctx) };
                 waited?;
                 if self.format == vk::Format::B8G8R8A8_SRGB {
                     px.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
@@ -507,14 +511,17 @@ impl Drop for WindowRenderer {
             ctx.device.destroy_command_pool(self.pool, None);
             ctx.device.destroy_command_pool(self.upload_pool, None);
         }
-        if let Some(s) = self.swapchain.take() {
-            s.destroy(ctx);
-        }
-        if let Some(t) = self.targets.take() {
-            t.destroy(ctx);
-        }
-        if let Some(r) = self.renderer.take() {
-            r.destroy(ctx);
+        // SAFETY: the device is idle (above) and nothing more is recorded.
+        unsafe {
+            if let Some(s) = self.swapchain.take() {
+                s.destroy(ctx);
+            }
+            if let Some(t) = self.targets.take() {
+                t.destroy(ctx);
+            }
+            if let Some(r) = self.renderer.take() {
+                r.destroy(ctx);
+            }
         }
     }
 }
