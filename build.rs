@@ -73,7 +73,7 @@ fn main() {
                 shader_source::DeclKind::Toggle => "ParamKind::Toggle".to_string(),
             };
             params.push_str(&format!(
-                "    ParamSpec {{ name: {:?}, kind: {kind}, offset: {}, default: {:?}, help: {:?} }},\n",
+                "    ParamSpec {{ name: Cow::Borrowed({:?}), kind: {kind}, offset: {}, default: {:?}, help: Cow::Borrowed({:?}) }},\n",
                 d.name, d.offset, d.default, d.help
             ));
         }

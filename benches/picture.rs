@@ -233,7 +233,7 @@ fn reload(c: &mut Criterion) {
                 &glsl,
                 &file,
                 "glsl/fire.frag",
-                &Shader::Fire.declarations(),
+                &inbetween::material::ShaderRegistry::builtin().declarations(Shader::Fire),
             )
             .unwrap();
             gpu.replace_material(Shader::Fire, &spirv).unwrap();

@@ -6,6 +6,8 @@
 //! renderer gets the packed values ([`Material::params`]) in its push constant,
 //! where `glsl/common.glsl` names the same slots.
 
+use std::borrow::Cow;
+
 use serde::{Deserialize, Serialize};
 
 use crate::shader_source::{Decl, DeclKind};
@@ -115,15 +117,15 @@ pub enum ParamKind {
 }
 
 /// One named parameter of a shader.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ParamSpec {
-    pub name: &'static str,
+    pub name: Cow<'static, str>,
     pub kind: ParamKind,
     /// First slot in [`Material::params`].
     pub offset: usize,
     /// Default value; a scalar uses only the first component.
     pub default: [f32; 3],
-    pub help: &'static str,
+    pub help: Cow<'static, str>,
 }
 
 impl ParamSpec {
@@ -152,17 +154,102 @@ pub const SEED_SLOT: usize = crate::shader_source::SEED_SLOT;
 // by the shader, the file format and the panel.
 include!(concat!(env!("OUT_DIR"), "/params.rs"));
 
-/// The parameter tables in use: the built-in ones, or those of a shader
-/// edited while the program runs ([`Shader::set_params`]).
-static TABLES: std::sync::RwLock<[&'static [ParamSpec]; 7]> = std::sync::RwLock::new([
-    LAMBERT_PARAMS,
-    FIRE_PARAMS,
-    CLOUDS_PARAMS,
-    MARBLE_PARAMS,
-    LAVA_PARAMS,
-    PLASMA_PARAMS,
-    FLAME_PARAMS,
-]);
+/// Every shader's parameter table: what the file format validates against,
+/// what the panel builds its widgets from, where a material's values sit.
+///
+/// [`ShaderRegistry::builtin`] holds the tables built from `glsl/` (the
+/// command line, the file format by default and every [`Shader::params`]
+/// use it). The window owns one of its own, which starts as the built-in
+/// one and takes the tables of shaders edited while it runs
+/// ([`ShaderRegistry::set_params`]); it opens, saves and edits with that
+/// one, so a parameter added live is kept (and a build from the edited
+/// shader reads the file back with its own built-in tables).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShaderRegistry {
+    tables: [Cow<'static, [ParamSpec]>; 7],
+}
+
+static BUILTIN: ShaderRegistry = ShaderRegistry {
+    tables: [
+        Cow::Borrowed(LAMBERT_PARAMS),
+        Cow::Borrowed(FIRE_PARAMS),
+        Cow::Borrowed(CLOUDS_PARAMS),
+        Cow::Borrowed(MARBLE_PARAMS),
+        Cow::Borrowed(LAVA_PARAMS),
+        Cow::Borrowed(PLASMA_PARAMS),
+        Cow::Borrowed(FLAME_PARAMS),
+    ],
+};
+
+impl Default for ShaderRegistry {
+    fn default() -> Self {
+        BUILTIN.clone()
+    }
+}
+
+impl ShaderRegistry {
+    /// The tables built from `glsl/` into the program.
+    pub fn builtin() -> &'static ShaderRegistry {
+        &BUILTIN
+    }
+
+    /// A shader's parameters, in the order declared.
+    pub fn params(&self, shader: Shader) -> &[ParamSpec] {
+        &self.tables[shader as usize]
+    }
+
+    pub fn param(&self, shader: Shader, name: &str) -> Option<&ParamSpec> {
+        self.params(shader).iter().find(|p| p.name == name)
+    }
+
+    /// Puts a new table in use for `shader`: it was edited while the
+    /// program runs.
+    pub fn set_params(&mut self, shader: Shader, decls: &[Decl]) {
+        let table: Vec<ParamSpec> = decls
+            .iter()
+            .map(|d| ParamSpec {
+                name: Cow::Owned(d.name.clone()),
+                kind: match d.kind {
+                    DeclKind::Color => ParamKind::Color,
+                    DeclKind::Scalar { min, max } => ParamKind::Scalar { min, max },
+                    DeclKind::Toggle => ParamKind::Toggle,
+                },
+                offset: d.offset,
+                default: d.default,
+                help: Cow::Owned(d.help.clone()),
+            })
+            .collect();
+        self.tables[shader as usize] = Cow::Owned(table);
+    }
+
+    /// A shader's parameters as declarations (to keep their slots when the
+    /// shader is edited again).
+    pub fn declarations(&self, shader: Shader) -> Vec<Decl> {
+        self.params(shader)
+            .iter()
+            .map(|p| Decl {
+                name: p.name.to_string(),
+                kind: match p.kind {
+                    ParamKind::Color => DeclKind::Color,
+                    ParamKind::Scalar { min, max } => DeclKind::Scalar { min, max },
+                    ParamKind::Toggle => DeclKind::Toggle,
+                },
+                offset: p.offset,
+                default: p.default,
+                help: p.help.to_string(),
+            })
+            .collect()
+    }
+
+    /// All of a shader's parameters at their defaults.
+    pub fn default_params(&self, shader: Shader) -> [f32; PARAM_SLOTS] {
+        let mut out = [0.0; PARAM_SLOTS];
+        for p in self.params(shader) {
+            out[p.offset..p.offset + p.len()].copy_from_slice(&p.default[..p.len()]);
+        }
+        out
+    }
+}
 
 impl Shader {
     pub const ALL: [Shader; 7] = [
@@ -213,51 +300,9 @@ impl Shader {
         self == Shader::Lambert
     }
 
-    /// The shader's parameters, in the order declared.
+    /// The shader's built-in parameters, in the order declared.
     pub fn params(self) -> &'static [ParamSpec] {
-        TABLES.read().unwrap_or_else(|e| e.into_inner())[self as usize]
-    }
-
-    /// Puts a new parameter table in use: the shader was edited while the
-    /// program runs. The table lives until the program ends (an edit leaks
-    /// its few hundred bytes, which keeps every `&'static` handed out valid).
-    pub fn set_params(self, decls: &[Decl]) {
-        let leak = |s: &str| -> &'static str { Box::leak(s.to_string().into_boxed_str()) };
-        let table: Vec<ParamSpec> = decls
-            .iter()
-            .map(|d| ParamSpec {
-                name: leak(&d.name),
-                kind: match d.kind {
-                    DeclKind::Color => ParamKind::Color,
-                    DeclKind::Scalar { min, max } => ParamKind::Scalar { min, max },
-                    DeclKind::Toggle => ParamKind::Toggle,
-                },
-                offset: d.offset,
-                default: d.default,
-                help: leak(&d.help),
-            })
-            .collect();
-        let table: &'static [ParamSpec] = Box::leak(table.into_boxed_slice());
-        TABLES.write().unwrap_or_else(|e| e.into_inner())[self as usize] = table;
-    }
-
-    /// The parameters in use, as declarations (to keep their slots when the
-    /// shader is edited again).
-    pub fn declarations(self) -> Vec<Decl> {
-        self.params()
-            .iter()
-            .map(|p| Decl {
-                name: p.name.to_string(),
-                kind: match p.kind {
-                    ParamKind::Color => DeclKind::Color,
-                    ParamKind::Scalar { min, max } => DeclKind::Scalar { min, max },
-                    ParamKind::Toggle => DeclKind::Toggle,
-                },
-                offset: p.offset,
-                default: p.default,
-                help: p.help.to_string(),
-            })
-            .collect()
+        BUILTIN.params(self)
     }
 
     /// The file of its fragment shader in glsl/.
@@ -266,45 +311,40 @@ impl Shader {
     }
 
     pub fn param(self, name: &str) -> Option<&'static ParamSpec> {
-        self.params().iter().find(|p| p.name == name)
+        BUILTIN.param(self, name)
     }
 
-    /// All parameters at their defaults.
+    /// All built-in parameters at their defaults.
     pub fn default_params(self) -> [f32; PARAM_SLOTS] {
-        let mut out = [0.0; PARAM_SLOTS];
-        for p in self.params() {
-            out[p.offset..p.offset + p.len()].copy_from_slice(&p.default[..p.len()]);
-        }
-        out
+        BUILTIN.default_params(self)
     }
 }
 
 /// Why [`Material::set`] refused a value.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ParamError {
-    #[error("shader `{}` has no parameter `{name}` (it has: {})", .shader.name(), known(*.shader))]
-    Unknown { shader: Shader, name: String },
+    #[error("shader `{}` has no parameter `{name}` (it has: {known})", .shader.name())]
+    Unknown {
+        shader: Shader,
+        name: Box<str>,
+        /// The names it has, for the message.
+        known: Box<str>,
+    },
     #[error("parameter `{name}` is {}", match .kind {
         ParamKind::Color => "a colour: give [r, g, b]",
         ParamKind::Scalar { .. } => "a single number",
         ParamKind::Toggle => "on or off: 1 or 0",
     })]
-    WrongLength { name: &'static str, kind: ParamKind },
+    WrongLength { name: Box<str>, kind: ParamKind },
     #[error("parameter `{name}` = {value} is neither 0 (off) nor 1 (on)")]
-    NotToggle { name: &'static str, value: f32 },
+    NotToggle { name: Box<str>, value: f32 },
     #[error("parameter `{name}` = {value} is outside [{lo}, {hi}]")]
     OutOfRange {
-        name: &'static str,
+        name: Box<str>,
         value: f32,
         lo: f32,
         hi: f32,
     },
-}
-
-/// The names of a shader's parameters, for messages.
-fn known(shader: Shader) -> String {
-    let names: Vec<_> = shader.params().iter().map(|p| p.name).collect();
-    names.join(", ")
 }
 
 /// A shader with its packed parameter values.
@@ -315,36 +355,62 @@ pub struct Material {
 }
 
 impl Material {
+    /// A material of the shader with its built-in defaults.
     pub fn new(shader: Shader) -> Self {
+        Self::new_in(&BUILTIN, shader)
+    }
+
+    /// A material of the shader with its defaults in `tables`.
+    pub fn new_in(tables: &ShaderRegistry, shader: Shader) -> Self {
         Material {
             shader,
-            params: shader.default_params(),
+            params: tables.default_params(shader),
         }
     }
 
-    /// The value of a named parameter (3 floats for a colour, 1 for a scalar).
+    /// The value of a named built-in parameter (3 floats for a colour, 1
+    /// for a scalar).
     pub fn get(&self, name: &str) -> Option<&[f32]> {
-        let p = self.shader.param(name)?;
+        self.get_in(&BUILTIN, name)
+    }
+
+    /// The value of a named parameter of `tables`.
+    pub fn get_in(&self, tables: &ShaderRegistry, name: &str) -> Option<&[f32]> {
+        let p = tables.param(self.shader, name)?;
         Some(&self.params[p.offset..p.offset + p.len()])
     }
 
-    /// Sets a named parameter; the value's length must match its kind and it
-    /// must lie in range. The error says which rule it broke.
+    /// Sets a named built-in parameter (see [`Material::set_in`]).
     pub fn set(&mut self, name: &str, value: &[f32]) -> Result<(), ParamError> {
+        self.set_in(&BUILTIN, name, value)
+    }
+
+    /// Sets a named parameter of `tables`; the value's length must match
+    /// its kind and it must lie in range. The error says which rule it broke.
+    pub fn set_in(
+        &mut self,
+        tables: &ShaderRegistry,
+        name: &str,
+        value: &[f32],
+    ) -> Result<(), ParamError> {
         let shader = self.shader;
-        let p = shader.param(name).ok_or_else(|| ParamError::Unknown {
-            shader,
-            name: name.to_string(),
+        let p = tables.param(shader, name).ok_or_else(|| {
+            let names: Vec<_> = tables.params(shader).iter().map(|p| &*p.name).collect();
+            ParamError::Unknown {
+                shader,
+                name: name.into(),
+                known: names.join(", ").into(),
+            }
         })?;
         if value.len() != p.len() {
             return Err(ParamError::WrongLength {
-                name: p.name,
+                name: p.name.as_ref().into(),
                 kind: p.kind,
             });
         }
         if p.kind == ParamKind::Toggle && value[0] != 0.0 && value[0] != 1.0 {
             return Err(ParamError::NotToggle {
-                name: p.name,
+                name: p.name.as_ref().into(),
                 value: value[0],
             });
         }
@@ -354,7 +420,7 @@ impl Material {
         };
         if let Some(&value) = value.iter().find(|v| !(lo..=hi).contains(*v)) {
             return Err(ParamError::OutOfRange {
-                name: p.name,
+                name: p.name.as_ref().into(),
                 value,
                 lo,
                 hi,
@@ -364,12 +430,20 @@ impl Material {
         Ok(())
     }
 
-    /// Switches shader, keeping the values of parameters both shaders share by
-    /// name and kind, and defaults for the rest.
+    /// Switches shader, keeping the values of built-in parameters both
+    /// shaders share by name and kind, and defaults for the rest.
     pub fn with_shader(&self, shader: Shader) -> Material {
-        let mut out = Material::new(shader);
-        for p in shader.params() {
-            if let Some(old) = self.shader.param(p.name).filter(|o| o.kind == p.kind) {
+        self.with_shader_in(&BUILTIN, shader)
+    }
+
+    /// [`Material::with_shader`] with the parameters of `tables`.
+    pub fn with_shader_in(&self, tables: &ShaderRegistry, shader: Shader) -> Material {
+        let mut out = Material::new_in(tables, shader);
+        for p in tables.params(shader) {
+            if let Some(old) = tables
+                .param(self.shader, &p.name)
+                .filter(|o| o.kind == p.kind)
+            {
                 out.params[p.offset..p.offset + p.len()]
                     .copy_from_slice(&self.params[old.offset..old.offset + old.len()]);
             }
@@ -409,13 +483,10 @@ mod tests {
         assert!(m.set("speed", &[1.5]).is_ok());
         assert_eq!(m.get("speed"), Some(&[1.5][..]));
         let e = m.set("sped", &[1.0]).unwrap_err();
-        assert_eq!(
-            e,
-            ParamError::Unknown {
-                shader: Shader::Fire,
-                name: "sped".into()
-            }
-        );
+        assert!(matches!(
+            &e,
+            ParamError::Unknown { shader: Shader::Fire, name, .. } if &**name == "sped"
+        ));
         assert_eq!(
             e.to_string(),
             "shader `fire` has no parameter `sped` (it has: color1, speed, color2, scale, \

@@ -1940,3 +1940,76 @@ fn graph_curves_from_mid_animation_run_on_from_the_key_before() {
         part[8][3]
     );
 }
+
+/// A shader edited while the window runs gets a parameter: the editor's own
+/// tables take it (the built-in ones do not), every mesh of that shader in
+/// the history gets its default, the panel can set it, and Save and Open
+/// keep it. A program with only the built-in tables refuses the file,
+/// naming the parameter.
+#[test]
+fn a_parameter_added_live_is_edited_saved_and_opened_with_the_editors_tables() {
+    use inbetween::shader_source::{Decl, DeclKind};
+    let mut e = editor();
+    let arm = node(&e, "upper_arm");
+    let material =
+        |e: &Editor, n: usize| e.doc().timeline.scene().nodes()[n].mesh.unwrap().material;
+    assert_eq!(material(&e, arm).shader, Shader::Lambert);
+    let mut decls = e.shaders().declarations(Shader::Lambert);
+    let used: usize = decls.iter().map(|d| d.offset + d.len()).max().unwrap();
+    decls.push(Decl {
+        name: "glow".into(),
+        kind: DeclKind::Scalar { min: 0.0, max: 2.0 },
+        offset: used,
+        default: [0.25, 0.0, 0.0],
+        help: "added while running".into(),
+    });
+    e.apply(Command::ShaderReloaded {
+        shader: Shader::Lambert,
+        decls,
+        took: std::time::Duration::from_millis(3),
+    });
+    assert!(
+        Shader::Lambert.param("glow").is_none(),
+        "built-in tables unchanged"
+    );
+    let m = material(&e, arm);
+    assert_eq!(
+        m.get_in(e.shaders(), "glow"),
+        Some(&[0.25][..]),
+        "the default, migrated"
+    );
+    edit(
+        &mut e,
+        Edit::SetParam {
+            node: arm,
+            name: "glow".into(),
+            value: vec![1.5],
+        },
+    );
+    let m = material(&e, arm);
+    assert_eq!(m.get_in(e.shaders(), "glow"), Some(&[1.5][..]));
+    // Undo goes back to the migrated default, not to a state without it.
+    e.apply(Command::Undo);
+    let m = material(&e, arm);
+    assert_eq!(m.get_in(e.shaders(), "glow"), Some(&[0.25][..]));
+    e.apply(Command::Redo);
+
+    let path = scratch("live-param").join("live-param.json");
+    e.save_to(&path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\"glow\": 1.5"), "{text}");
+    let err = file::load(&path).unwrap_err().to_string();
+    assert!(
+        err.contains("live-param.json") && err.contains("no parameter `glow`"),
+        "{err}"
+    );
+
+    e.apply(Command::Open(path.clone()));
+    let arm = node(&e, "upper_arm");
+    let m = material(&e, arm);
+    assert_eq!(
+        m.get_in(e.shaders(), "glow"),
+        Some(&[1.5][..]),
+        "opened with it"
+    );
+}

@@ -1,15 +1,15 @@
 //! Live shader editing, headless, under validation: a broken shader is
 //! reported with file:line and the old pipeline keeps drawing; a changed one
 //! replaces it and the picture changes; parameters declared in the new
-//! source are in use. Its own test binary: it changes the process-wide
-//! parameter tables.
+//! source are in use, in an owned registry (the built-in tables stay as
+//! they are).
 
 mod support;
 
 use std::path::Path;
 
 use glam::Vec3;
-use inbetween::material::{Material, Shader};
+use inbetween::material::{Material, Shader, ShaderRegistry};
 use inbetween::shader_source;
 use support::*;
 
@@ -32,13 +32,14 @@ fn edited_shaders_swap_in_and_broken_ones_leave_the_old_one_drawing() {
     let file = dir.join("lambert.frag");
     let original = std::fs::read_to_string(&file).unwrap();
     let compiler = shaderc::Compiler::new().unwrap();
-    let compile = || {
+    let mut tables = ShaderRegistry::default();
+    let compile = |tables: &ShaderRegistry| {
         shader_source::compile_keeping(
             &compiler,
             &dir,
             &file,
             "glsl/lambert.frag",
-            &Shader::Lambert.declarations(),
+            &tables.declarations(Shader::Lambert),
         )
     };
     let mut gpu = gpu(N, N);
@@ -53,7 +54,7 @@ fn edited_shaders_swap_in_and_broken_ones_leave_the_old_one_drawing() {
         .position(|l| l.contains("undefined_thing"))
         .unwrap()
         + 1;
-    let e = compile().unwrap_err();
+    let e = compile(&tables).unwrap_err();
     assert!(
         e.contains(&format!("glsl/lambert.frag:{line}")),
         "names file and line {line}: {e}"
@@ -71,22 +72,33 @@ fn edited_shaders_swap_in_and_broken_ones_leave_the_old_one_drawing() {
         )
         .replace("emit(", "emit(P_tint * 0.6 + ");
     std::fs::write(&file, &changed).unwrap();
-    let (spirv, decls) = compile().expect("compiles");
+    let (spirv, decls) = compile(&tables).expect("compiles");
     gpu.replace_material(Shader::Lambert, &spirv).unwrap();
-    let kept: Vec<(String, usize)> = Shader::Lambert
-        .declarations()
+    let kept: Vec<(String, usize)> = tables
+        .declarations(Shader::Lambert)
         .into_iter()
         .map(|d| (d.name, d.offset))
         .collect();
-    Shader::Lambert.set_params(&decls);
-    // The parameters it had keep their slots; the new one is in the table.
+    tables.set_params(Shader::Lambert, &decls);
+    // The parameters it had keep their slots; the new one is in the table,
+    // and only in this registry: the built-in one is as it was.
     for (name, offset) in kept {
-        assert_eq!(Shader::Lambert.param(&name).unwrap().offset, offset);
+        assert_eq!(tables.param(Shader::Lambert, &name).unwrap().offset, offset);
     }
-    let tint = Shader::Lambert.param("tint").expect("the new parameter");
+    let tint = tables
+        .param(Shader::Lambert, "tint")
+        .expect("the new parameter");
     assert_eq!(tint.default, [1.0, 0.0, 0.0]);
-    let mut m = Material::new(Shader::Lambert);
-    m.set("tint", &[1.0, 0.0, 0.0]).unwrap();
+    assert!(Shader::Lambert.param("tint").is_none());
+    assert_eq!(ShaderRegistry::builtin(), &ShaderRegistry::default());
+    assert_ne!(&tables, ShaderRegistry::builtin());
+    let mut m = Material::new_in(&tables, Shader::Lambert);
+    m.set_in(&tables, "tint", &[1.0, 0.0, 0.0]).unwrap();
+    assert!(
+        Material::new(Shader::Lambert)
+            .set("tint", &[1.0, 0.0, 0.0])
+            .is_err()
+    );
     let red = Draw {
         material: m,
         ..sphere(Shader::Lambert)

@@ -34,7 +34,7 @@ use super::scene::{Mesh, Scene, Transform};
 use super::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use super::timeline::TimelineError;
 use super::timeline::{DEFAULT_FPS, Timeline};
-use crate::material::{Material, ParamError, ParamKind, Shader, Shape, ShapeRef};
+use crate::material::{Material, ParamError, ParamKind, Shader, ShaderRegistry, Shape, ShapeRef};
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
@@ -488,8 +488,14 @@ impl<T: Serialize> Serialize for Entries<T> {
 
 // ---- loading --------------------------------------------------------------
 
-/// Loads a keyframe file.
+/// Loads a keyframe file, its materials checked against the built-in
+/// parameter tables.
 pub fn load(path: &Path) -> Result<Document, FileError> {
+    load_in(path, ShaderRegistry::builtin())
+}
+
+/// Loads a keyframe file, its materials checked against `tables`.
+pub fn load_in(path: &Path, tables: &ShaderRegistry) -> Result<Document, FileError> {
     let io_err = |e: io::Error| FileError::new(path, Problem::Read(e));
     let file = File::open(path).map_err(io_err)?;
     let size = file.metadata().map_err(io_err)?.len();
@@ -507,7 +513,7 @@ pub fn load(path: &Path) -> Result<Document, FileError> {
     if text.len() as u64 > MAX_FILE_BYTES {
         return Err(too_large(path, text.len() as u64));
     }
-    parse(&text, path)
+    parse_in(&text, path, tables)
 }
 
 fn too_large(path: &Path, size: u64) -> FileError {
@@ -529,7 +535,13 @@ impl Document {
 
 /// Parses keyframe-file text; `origin` names it in errors. A UTF-8 byte
 /// order mark at the start (some Windows editors write one) is skipped.
+/// Materials are checked against the built-in parameter tables.
 pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
+    parse_in(text, origin, ShaderRegistry::builtin())
+}
+
+/// [`parse`], materials checked against `tables`.
+pub fn parse_in(text: &str, origin: &Path, tables: &ShaderRegistry) -> Result<Document, FileError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if text.trim().is_empty() {
         return Err(FileError::new(origin, Problem::Empty));
@@ -547,7 +559,7 @@ pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
         None => return fail(Problem::NoVersion),
     }
     let file: FileV1 = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
-    build(file).map_err(|problem| FileError::new(origin, problem))
+    build(file, tables).map_err(|problem| FileError::new(origin, problem))
 }
 
 fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, Problem> {
@@ -562,7 +574,7 @@ fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, Problem> {
     }
 }
 
-fn build(mut file: FileV1) -> Result<Document, Problem> {
+fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem> {
     if file.nodes.is_empty() {
         return Err(Problem::NoNodes);
     }
@@ -579,16 +591,21 @@ fn build(mut file: FileV1) -> Result<Document, Problem> {
         joints.extend(m.joints().iter().map(|j| (at.clone(), j.clone())));
         scene.add_mesh(m.build(&at).map_err(Problem::Mesh)?);
     }
-    fn add(scene: &mut Scene, node: NodeV1, parent: Option<usize>) -> Result<(), Problem> {
-        let mesh = node.mesh.map(|m| mesh(&node.name, m)).transpose()?;
+    fn add(
+        scene: &mut Scene,
+        node: NodeV1,
+        parent: Option<usize>,
+        tables: &ShaderRegistry,
+    ) -> Result<(), Problem> {
+        let mesh = node.mesh.map(|m| mesh(&node.name, m, tables)).transpose()?;
         let index = scene.add(&node.name, parent, mesh)?;
         for child in node.children {
-            add(scene, child, Some(index))?;
+            add(scene, child, Some(index), tables)?;
         }
         Ok(())
     }
     for node in file.nodes {
-        add(&mut scene, node, None)?;
+        add(&mut scene, node, None, tables)?;
     }
     if let Some((at, joint)) = joints
         .into_iter()
@@ -874,8 +891,8 @@ fn clips_of(
     Ok(out)
 }
 
-fn mesh(node: &str, m: MeshV1) -> Result<Mesh, Problem> {
-    let mut material = Material::new(m.shader);
+fn mesh(node: &str, m: MeshV1, tables: &ShaderRegistry) -> Result<Mesh, Problem> {
+    let mut material = Material::new_in(tables, m.shader);
     for (param, value) in m.params.0 {
         let numbers: Vec<f32> = match value {
             Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
@@ -897,7 +914,7 @@ fn mesh(node: &str, m: MeshV1) -> Result<Mesh, Problem> {
             }
         };
         material
-            .set(&param, &numbers)
+            .set_in(tables, &param, &numbers)
             .map_err(|source| Problem::Param {
                 node: node.to_string(),
                 source,
@@ -914,10 +931,10 @@ fn mesh(node: &str, m: MeshV1) -> Result<Mesh, Problem> {
 
 // ---- saving ---------------------------------------------------------------
 
-fn to_file(doc: &Document) -> FileV1 {
+fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     let tl = &doc.timeline;
     let scene = tl.scene();
-    fn node(scene: &Scene, i: usize) -> NodeV1 {
+    fn node(scene: &Scene, i: usize, tables: &ShaderRegistry) -> NodeV1 {
         let n = &scene.nodes()[i];
         NodeV1 {
             name: n.name.clone(),
@@ -929,12 +946,11 @@ fn to_file(doc: &Document) -> FileV1 {
                 },
                 shader: m.material.shader,
                 params: Entries(
-                    m.material
-                        .shader
-                        .params()
+                    tables
+                        .params(m.material.shader)
                         .iter()
                         .map(|p| {
-                            let v = m.material.get(p.name).expect("own parameter");
+                            let v = m.material.get_in(tables, &p.name).expect("own parameter");
                             let value = match p.kind {
                                 ParamKind::Color => serde_json::json!(v),
                                 ParamKind::Scalar { .. } => serde_json::json!(v[0]),
@@ -945,7 +961,10 @@ fn to_file(doc: &Document) -> FileV1 {
                         .collect(),
                 ),
             }),
-            children: scene.children(Some(i)).map(|c| node(scene, c)).collect(),
+            children: scene
+                .children(Some(i))
+                .map(|c| node(scene, c, tables))
+                .collect(),
         }
     }
     FileV1 {
@@ -967,7 +986,10 @@ fn to_file(doc: &Document) -> FileV1 {
         light: doc.light,
         sky: doc.sky,
         meshes: scene.meshes().iter().map(|m| MeshDataV2::of(m)).collect(),
-        nodes: scene.children(None).map(|r| node(scene, r)).collect(),
+        nodes: scene
+            .children(None)
+            .map(|r| node(scene, r, tables))
+            .collect(),
         keyframes: tl
             .frames()
             .iter()
@@ -1100,12 +1122,18 @@ fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
 
 /// The file's text: JSON indented by two spaces, with arrays of numbers and
 /// short objects kept on one line so that keyframes stay readable.
+/// Materials are written with the built-in parameter tables.
 pub fn to_text(doc: &Document) -> String {
-    layout(&to_value(doc))
+    to_text_in(doc, ShaderRegistry::builtin())
 }
 
-fn to_value(doc: &Document) -> Value {
-    let mut value = serde_json::to_value(to_file(doc)).expect("keyframe file serialises");
+/// [`to_text`], materials written with the parameters of `tables`.
+pub fn to_text_in(doc: &Document, tables: &ShaderRegistry) -> String {
+    layout(&to_value(doc, tables))
+}
+
+fn to_value(doc: &Document, tables: &ShaderRegistry) -> Value {
+    let mut value = serde_json::to_value(to_file(doc, tables)).expect("keyframe file serialises");
     tidy_numbers(&mut value);
     value
 }
@@ -1219,8 +1247,14 @@ fn write_value(out: &mut String, value: &Value, indent: usize, column: usize) {
 
 /// Saves atomically: nothing at `path` changes unless the whole file was written.
 /// A hierarchy too deep to load again is refused (see [`MAX_NESTING`]).
+/// Materials are written with the built-in parameter tables.
 pub fn save(doc: &Document, path: &Path) -> Result<(), FileError> {
-    let value = to_value(doc);
+    save_in(doc, path, ShaderRegistry::builtin())
+}
+
+/// [`save`], materials written with the parameters of `tables`.
+pub fn save_in(doc: &Document, path: &Path, tables: &ShaderRegistry) -> Result<(), FileError> {
+    let value = to_value(doc, tables);
     let depth = nesting(&value);
     if depth > MAX_NESTING {
         return Err(FileError::new(path, Problem::TooDeepToSave(depth)));

@@ -9,6 +9,7 @@ use super::document::Document;
 use super::file::{self, FileError};
 use super::gltf::{self, GltfError, Imported, Options};
 use super::obj;
+use crate::material::ShaderRegistry;
 
 /// What a file turned out to be.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,6 +52,11 @@ pub fn is_importable(path: &Path) -> bool {
 /// the import's defaults (every animation that can play together, see
 /// [`gltf::import`]).
 pub fn open(path: &Path) -> Result<Opened, OpenError> {
+    open_in(path, ShaderRegistry::builtin())
+}
+
+/// [`open`], a keyframe file's materials checked against `tables`.
+pub fn open_in(path: &Path, tables: &ShaderRegistry) -> Result<Opened, OpenError> {
     if is_importable(path) {
         let imported = import(path, &Options::default())?;
         Ok(Opened {
@@ -60,7 +66,7 @@ pub fn open(path: &Path) -> Result<Opened, OpenError> {
         })
     } else {
         Ok(Opened {
-            document: file::load(path)?,
+            document: file::load_in(path, tables)?,
             kind: Kind::Keyframes,
             warnings: Vec::new(),
         })

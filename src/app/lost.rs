@@ -21,6 +21,7 @@ use std::sync::{Mutex, Once};
 
 use crate::anim::Document;
 use crate::anim::file::{self, FileError};
+use crate::material::ShaderRegistry;
 
 /// Recovery files tried for one document before giving up.
 const MAX_RECOVERY_FILES: usize = 1000;
@@ -49,13 +50,13 @@ pub fn recovery_path(doc_path: Option<&Path>) -> Option<PathBuf> {
 
 /// Writes `doc` to its recovery file and says, for the closing line, where:
 /// "unsaved changes kept in P (open it, check it, and save it over F)".
-pub fn keep(doc: &Document, doc_path: Option<&Path>) -> String {
+pub fn keep(doc: &Document, doc_path: Option<&Path>, tables: &ShaderRegistry) -> String {
     let Some(path) = recovery_path(doc_path) else {
         return format!(
             "unsaved changes could not be kept: {MAX_RECOVERY_FILES} recovery files are in the way"
         );
     };
-    match file::save(doc, &path) {
+    match file::save_in(doc, &path, tables) {
         Ok(()) => {
             let over =
                 doc_path.map_or("where you want it".to_string(), |p| p.display().to_string());
@@ -75,7 +76,7 @@ pub fn keep(doc: &Document, doc_path: Option<&Path>) -> String {
 
 /// The last unsaved document, with where it was loaded from, for the X I/O
 /// error handler (which cannot reach the editor); None when nothing is unsaved.
-type Pending = Option<(u64, Document, Option<PathBuf>)>;
+type Pending = Option<(u64, Document, Option<PathBuf>, ShaderRegistry)>;
 static PENDING: Mutex<Pending> = Mutex::new(None);
 /// The session's closing line once it is decided, so that the handler,
 /// should Xlib fail after that (closing a broken connection), prints it and
@@ -84,11 +85,19 @@ static CLOSING: Mutex<Option<String>> = Mutex::new(None);
 
 /// Notes the document for the I/O error handler: `id` changes whenever the
 /// document does, so this clones it (cheaply: its parts are shared) only then.
-pub fn remember(id: u64, dirty: bool, doc: &Document, path: Option<&Path>) {
+pub fn remember(
+    id: u64,
+    dirty: bool,
+    doc: &Document,
+    path: Option<&Path>,
+    tables: &ShaderRegistry,
+) {
     let mut pending = PENDING.lock().unwrap_or_else(|e| e.into_inner());
     match (&*pending, dirty) {
-        (Some((seen, ..)), true) if *seen == id => {}
-        (_, true) => *pending = Some((id, doc.clone(), path.map(Path::to_path_buf))),
+        (Some((seen, .., kept)), true) if *seen == id && kept == tables => {}
+        (_, true) => {
+            *pending = Some((id, doc.clone(), path.map(Path::to_path_buf), tables.clone()))
+        }
         (_, false) => *pending = None,
     }
 }
@@ -153,7 +162,7 @@ unsafe extern "C" fn x_io_error(_display: *mut x11_dl::xlib::Display) -> std::os
     let closing = CLOSING.try_lock().ok().and_then(|c| c.clone());
     let line = closing.unwrap_or_else(|| {
         let kept = match PENDING.try_lock().ok().and_then(|p| p.clone()) {
-            Some((_, doc, path)) => keep(&doc, path.as_deref()),
+            Some((_, doc, path, tables)) => keep(&doc, path.as_deref(), &tables),
             None => "nothing was unsaved".to_string(),
         };
         format!("{}; {kept}", WHY_CONNECTION)
@@ -262,7 +271,7 @@ mod tests {
             keys: 2,
             ..Default::default()
         });
-        let said = keep(&d, Some(&doc));
+        let said = keep(&d, Some(&doc), ShaderRegistry::builtin());
         let kept = dir.join("anim.recovered-3.json");
         assert_eq!(
             said,
@@ -287,7 +296,11 @@ mod tests {
             keys: 1,
             ..Default::default()
         });
-        let said = keep(&d, Some(Path::new("/nonexistent-dir/anim.json")));
+        let said = keep(
+            &d,
+            Some(Path::new("/nonexistent-dir/anim.json")),
+            ShaderRegistry::builtin(),
+        );
         assert!(
             said.starts_with(
                 "unsaved changes could not be kept in /nonexistent-dir/anim.recovered.json: \
@@ -321,11 +334,17 @@ mod tests {
             ..Default::default()
         });
         let held = || PENDING.lock().unwrap().as_ref().map(|(id, ..)| *id);
-        remember(7, true, &d, None);
+        remember(7, true, &d, None, ShaderRegistry::builtin());
         assert_eq!(held(), Some(7));
-        remember(8, true, &d, Some(Path::new("a.json")));
+        remember(
+            8,
+            true,
+            &d,
+            Some(Path::new("a.json")),
+            ShaderRegistry::builtin(),
+        );
         assert_eq!(held(), Some(8));
-        remember(8, false, &d, None);
+        remember(8, false, &d, None, ShaderRegistry::builtin());
         assert_eq!(held(), None);
     }
 }

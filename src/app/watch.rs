@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant, SystemTime};
 
-use crate::material::Shader;
+use crate::material::{Shader, ShaderRegistry};
 use crate::shader_source::{self, Decl};
 
 /// A material shader compiled anew.
@@ -93,7 +93,7 @@ impl ShaderWatch {
     }
 
     /// Looks for saved shaders (at most every 250 ms) and compiles them.
-    pub fn poll(&mut self) -> Vec<Reload> {
+    pub fn poll(&mut self, tables: &ShaderRegistry) -> Vec<Reload> {
         if self.last.elapsed() < EVERY {
             return Vec::new();
         }
@@ -101,12 +101,13 @@ impl ShaderWatch {
         let files = self.changed();
         Self::affected(&files)
             .into_iter()
-            .map(|shader| self.compile(shader))
+            .map(|shader| self.compile(shader, tables))
             .collect()
     }
 
-    /// Compiles one material shader from the folder now.
-    pub fn compile(&self, shader: Shader) -> Reload {
+    /// Compiles one material shader from the folder now, keeping the slots
+    /// of the parameters it has in `tables`.
+    pub fn compile(&self, shader: Shader, tables: &ShaderRegistry) -> Reload {
         let start = Instant::now();
         let file = self.dir.join(shader.file_name());
         let display = file.display().to_string();
@@ -115,7 +116,7 @@ impl ShaderWatch {
             &self.dir,
             &file,
             &display,
-            &shader.declarations(),
+            &tables.declarations(shader),
         );
         Reload {
             shader,

@@ -349,7 +349,13 @@ impl App {
         // What a broken X connection keeps: unsaved changes not given up on quitting.
         let e = &self.editor;
         let keep = e.is_dirty() && !e.prompts().quit;
-        lost::remember(e.history().current().doc_id(), keep, e.doc(), e.path());
+        lost::remember(
+            e.history().current().doc_id(),
+            keep,
+            e.doc(),
+            e.path(),
+            e.shaders(),
+        );
         if self.editor.prompts().quit {
             el.exit();
             return Ok(());
@@ -517,21 +523,18 @@ impl App {
         let (Some(watch), Some(gpu)) = (self.watch.as_mut(), self.gpu.as_mut()) else {
             return Ok(());
         };
-        for reload in watch.poll() {
+        for reload in watch.poll(self.editor.shaders()) {
             let shader = reload.shader;
             match reload.result {
                 Ok((spirv, decls)) => {
                     let start = Instant::now();
                     match gpu.replace_material(shader, &spirv) {
                         Ok(()) => {
-                            let previous =
-                                shader.params().iter().map(|p| p.name.to_string()).collect();
-                            shader.set_params(&decls);
                             let took = reload.compile + start.elapsed();
                             eprintln!("reloaded {} in {} ms", shader.file_name(), took.as_millis());
                             self.editor.apply(Command::ShaderReloaded {
                                 shader,
-                                previous,
+                                decls,
                                 took,
                             });
                         }
@@ -620,7 +623,7 @@ impl App {
         }
         let mut line = format!("{why:#}");
         if self.editor.is_dirty() {
-            let kept = lost::keep(self.editor.doc(), self.editor.path());
+            let kept = lost::keep(self.editor.doc(), self.editor.path(), self.editor.shaders());
             line = format!("{line}; {kept}");
         } else if lost_window {
             line.push_str("; nothing was unsaved");

@@ -697,7 +697,7 @@ pub(crate) fn params_json(m: &Material) -> Map<String, Value> {
         .params()
         .iter()
         .map(|p| {
-            let v = m.get(p.name).expect("own parameter");
+            let v = m.get(&p.name).expect("own parameter");
             let value = match p.kind {
                 ParamKind::Color => json!(v),
                 ParamKind::Scalar { .. } => json!(v[0]),

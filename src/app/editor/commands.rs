@@ -185,9 +185,9 @@ impl Editor {
             Command::DismissMessage => self.prompts.message = None,
             Command::ShaderReloaded {
                 shader,
-                previous,
+                decls,
                 took,
-            } => self.shader_reloaded(shader, &previous, took),
+            } => self.shader_reloaded(shader, &decls, took),
             Command::ShaderFailed(error) => {
                 self.fail(format!("shader not reloaded: {}", first_line(&error)));
                 self.prompts.shader_error = Some(error);
@@ -195,20 +195,24 @@ impl Editor {
         }
     }
 
-    /// Parameters new to an edited shader start at their defaults in every
-    /// mesh that uses it, in every state of the history (the parameters it
-    /// had kept their slots, so their values stay as they are).
+    /// The edited shader's parameters are now `decls`. Parameters new to it
+    /// start at their defaults in every mesh that uses it, in every state of
+    /// the history (the parameters it had kept their slots, so their values
+    /// stay as they are).
     pub(super) fn shader_reloaded(
         &mut self,
         shader: Shader,
-        previous: &[String],
+        decls: &[Decl],
         took: std::time::Duration,
     ) {
-        let added: Vec<_> = shader
-            .params()
+        let before = self.shaders.clone();
+        self.shaders.set_params(shader, decls);
+        let added: Vec<_> = self
+            .shaders
+            .params(shader)
             .iter()
-            .filter(|p| !previous.iter().any(|n| n == p.name))
-            .copied()
+            .filter(|p| before.param(shader, &p.name).is_none())
+            .cloned()
             .collect();
         if !added.is_empty() {
             self.history.migrate(|doc| {
@@ -345,7 +349,9 @@ impl Editor {
         let (tool, space) = (self.view.tool, self.view.space);
         let target = self.capture.target.clone();
         let was_armed = self.capture.enabled;
+        let shaders = std::mem::take(&mut self.shaders);
         *self = Editor::new(doc, path, aspect);
+        self.shaders = shaders;
         self.playback.mode = mode;
         self.playback.looping = looping;
         self.playback.auto_key = auto_key;
@@ -357,7 +363,7 @@ impl Editor {
 
     /// Replaces the document, or keeps everything as it was and says why not.
     pub(super) fn open(&mut self, path: &Path) {
-        match open::open(path) {
+        match open::open_in(path, &self.shaders) {
             Ok(opened) => {
                 let doc = opened.document;
                 // An import is saved beside its source, never over it.
@@ -390,7 +396,7 @@ impl Editor {
     /// Saves as File > Save As does, and says how it went; a scripted run
     /// also gets the error, to fail with.
     pub fn save_to(&mut self, path: &Path) -> Result<(), file::FileError> {
-        match file::save(self.doc(), path) {
+        match file::save_in(self.doc(), path, &self.shaders) {
             Ok(()) => {
                 self.path = Some(path.to_path_buf());
                 self.history.mark_saved();

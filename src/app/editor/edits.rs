@@ -92,7 +92,7 @@ impl Editor {
             Edit::SetShader { node, shader } => match self.mesh(node) {
                 Some(mesh) => {
                     let name = self.node_name(node).to_string();
-                    let material = mesh.material.with_shader(shader);
+                    let material = mesh.material.with_shader_in(&self.shaders, shader);
                     self.history.edit(None, |s| {
                         s.doc_mut()
                             .timeline
@@ -106,8 +106,9 @@ impl Editor {
                 Some(mut mesh) => {
                     let label = format!("Change {name} of {}", self.node_name(node));
                     let key = MergeKey::Param(self.doc().timeline.scene().id(node), name.clone());
+                    let tables = &self.shaders;
                     self.history.edit(Some(key), |s| {
-                        mesh.material.set(&name, &value)?;
+                        mesh.material.set_in(tables, &name, &value)?;
                         s.doc_mut().timeline.set_mesh(node, Some(mesh));
                         Ok(label)
                     })

@@ -23,7 +23,8 @@ use crate::anim::{
     CameraSpec, Channel, Document, EditNode, Interpolation, KeyShape, Mesh, NodeId, Overrides,
     Pose, RotationCurve, Source, Transform, TreeEdit, file,
 };
-use crate::material::{Material, Shader, Shape};
+use crate::material::{Material, Shader, ShaderRegistry, Shape};
+use crate::shader_source::Decl;
 use crate::sink::{Target, frame_path};
 use crate::view::stage::{Camera, Orbit, Stage};
 pub use error::EditError;
@@ -214,10 +215,10 @@ pub enum Command {
     ToggleHelp,
     DismissMessage,
     /// A material shader was compiled anew from its edited source and is in
-    /// use; `previous` are the names of the parameters it had before.
+    /// use; `decls` are its parameters now.
     ShaderReloaded {
         shader: Shader,
-        previous: Vec<String>,
+        decls: Vec<Decl>,
         /// What it took, from noticing the save to the new pipeline.
         took: std::time::Duration,
     },
@@ -385,6 +386,9 @@ pub struct Editor {
     prompts: Prompts,
     /// The last pose computed, and what it was computed for.
     pose_cache: std::cell::RefCell<Option<(PoseKey, Arc<Pose>)>>,
+    /// The shaders' parameter tables this session edits, opens and saves
+    /// with: the built-in ones, and those of shaders edited while it runs.
+    shaders: ShaderRegistry,
 }
 
 /// What a pose is of: the document, the frame, the interpolation and the
@@ -436,6 +440,7 @@ impl Editor {
             selection: Selection::default(),
             pose_cache: std::cell::RefCell::new(None),
             prompts: Prompts::default(),
+            shaders: ShaderRegistry::default(),
         }
     }
 }

@@ -18,6 +18,11 @@ impl Editor {
         &self.history
     }
 
+    /// The shaders' parameter tables in use (see [`ShaderRegistry`]).
+    pub fn shaders(&self) -> &ShaderRegistry {
+        &self.shaders
+    }
+
     /// What the title shows: the file's name, or what the document is
     /// while it has none ("embedded demo", "untitled").
     pub fn name(&self) -> String {

@@ -57,7 +57,7 @@ impl Editor {
             parent,
             mesh: shape.map(|shape| Mesh {
                 shape: shape.into(),
-                material: Material::new(Shader::Lambert),
+                material: Material::new_in(&self.shaders, Shader::Lambert),
             }),
             source: Source::New(placed),
             id: Some(id),

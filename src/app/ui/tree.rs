@@ -339,8 +339,10 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
         if shader != material.shader {
             out.push(Command::Edit(Edit::SetShader { node, shader }));
         }
-        for p in material.shader.params() {
-            let value = material.get(p.name).expect("own parameter");
+        for p in editor.shaders().params(material.shader) {
+            let value = material
+                .get_in(editor.shaders(), &p.name)
+                .expect("own parameter");
             ui.horizontal(|ui| {
                 match p.kind {
                     ParamKind::Color => {
@@ -348,7 +350,7 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
                         if ui.color_edit_button_rgb(&mut rgb).changed() {
                             out.push(Command::Edit(Edit::SetParam {
                                 node,
-                                name: p.name.into(),
+                                name: p.name.to_string(),
                                 value: rgb.to_vec(),
                             }));
                         }
@@ -358,7 +360,7 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
                         if ui.checkbox(&mut on, "").changed() {
                             out.push(Command::Edit(Edit::SetParam {
                                 node,
-                                name: p.name.into(),
+                                name: p.name.to_string(),
                                 value: vec![if on { 1.0 } else { 0.0 }],
                             }));
                         }
@@ -368,13 +370,13 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
                         if ui.add(egui::Slider::new(&mut v, min..=max)).changed() {
                             out.push(Command::Edit(Edit::SetParam {
                                 node,
-                                name: p.name.into(),
+                                name: p.name.to_string(),
                                 value: vec![v],
                             }));
                         }
                     }
                 }
-                ui.label(p.name).on_hover_text(p.help);
+                ui.label(&*p.name).on_hover_text(&*p.help);
             });
         }
     }
