@@ -65,9 +65,14 @@ fn bench_at(
     let mut framer = Framer::new();
     let tl = &doc.timeline;
     let mut frame = 0u32;
+    // A picture drawn in bands stays for as many frames (then the next).
+    let (per, mut drawn) = (fidelity.bands.max(1), 0u32);
     g.bench_function(name, |b| {
         b.iter(|| {
-            frame = (frame + 1) % tl.length();
+            if drawn % per == 0 {
+                frame = (frame + 1) % tl.length();
+            }
+            drawn += 1;
             let params = framer.at(tl, &stage, frame, Interpolation::Cubic, aspect);
             gpu.render(&params, frame as u64, &mut |_, _| {}).unwrap();
         })
@@ -125,6 +130,7 @@ fn features(c: &mut Criterion) {
             scale,
             bloom: false,
             shadows: true,
+            bands: 1,
         };
         let name = format!("lowered to {scale} (no bloom)");
         let demo_size = (1280, 720);
@@ -138,6 +144,18 @@ fn features(c: &mut Criterion) {
             lowered,
         );
     }
+    // What it draws once still: the full picture in 16 bands, a band a
+    // frame (the mean over the bands: 15 shown part-drawn, the last with
+    // bloom and the whole tone map).
+    bench_at(
+        c,
+        "demo 1280x720",
+        "still, in 16 bands (a band a frame)",
+        &demo,
+        (1280, 720),
+        Settings::default(),
+        Fidelity::in_bands(16),
+    );
 }
 
 /// One box in front of the camera, covering about a quarter of the frame.

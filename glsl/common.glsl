@@ -26,6 +26,9 @@ layout(set = 0, binding = 0) uniform Frame {
     vec4 viewport;      // xy: where the scene is drawn in the target, zw: its size, in pixels
     vec4 output_rect;   // xy: where the view starts in the output, zw: its size (larger than
                         // viewport's when the viewport lowered its resolution)
+    vec4 lowered;       // xy, zw: where the lowered picture the upscale reads lies in its
+                        // image (the viewport's lowered rectangle, or the one kept from the
+                        // last lowered frame while a still frame is drawn band by band)
 } frame;
 
 // Tileable 3D Perlin noise: r, g, b, a each twice the frequency and half the

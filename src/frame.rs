@@ -200,6 +200,12 @@ pub struct Fidelity {
     pub bloom: bool,
     /// Shadows, where the settings have them.
     pub shadows: bool,
+    /// Over how many frames the full picture may be drawn, a band of rows
+    /// each (1: in one frame). Until the last band, a frame shows the
+    /// bands drawn over the last lowered picture; the last one makes the
+    /// picture `render` draws. Only the full picture (scale 1) is drawn in
+    /// bands; the others ignore it.
+    pub bands: u32,
 }
 
 impl Fidelity {
@@ -207,7 +213,25 @@ impl Fidelity {
         scale: 1.0,
         bloom: true,
         shadows: true,
+        bands: 1,
     };
+
+    /// The most bands a picture is drawn in.
+    pub const MAX_BANDS: u32 = 16;
+
+    /// The full picture, over `bands` frames (at least 1, at most
+    /// [`Fidelity::MAX_BANDS`]).
+    pub fn in_bands(bands: u32) -> Fidelity {
+        Fidelity {
+            bands: bands.clamp(1, Fidelity::MAX_BANDS),
+            ..Fidelity::FULL
+        }
+    }
+
+    /// The same picture, drawn in one frame.
+    pub fn whole(self) -> Fidelity {
+        Fidelity { bands: 1, ..self }
+    }
 
     /// The size the scene is drawn at for a view of `width` x `height`.
     pub fn scene_size(&self, width: u32, height: u32) -> (u32, u32) {
@@ -219,8 +243,14 @@ impl Fidelity {
         (at(width), at(height))
     }
 
+    /// Whether it makes the full picture (in one frame or in bands).
     pub fn is_full(&self) -> bool {
-        *self == Fidelity::FULL
+        self.whole() == Fidelity::FULL
+    }
+
+    /// Whether it is drawn in bands: the full picture, over frames.
+    pub fn banded(&self) -> bool {
+        self.is_full() && self.bands > 1
     }
 }
 
@@ -257,5 +287,13 @@ mod tests {
         };
         assert!(!no_bloom.is_full());
         assert_eq!(no_bloom.scene_size(9, 9), (9, 9));
+        // Bands are the full picture, over frames; only the full one is banded.
+        let banded = Fidelity::in_bands(4);
+        assert!(banded.is_full() && banded.banded());
+        assert_eq!(banded.whole(), Fidelity::FULL);
+        assert!(!Fidelity::FULL.banded());
+        assert!(!Fidelity { bands: 4, ..half }.banded());
+        assert_eq!(Fidelity::in_bands(0).bands, 1);
+        assert_eq!(Fidelity::in_bands(99).bands, Fidelity::MAX_BANDS);
     }
 }

@@ -1,15 +1,15 @@
 //! What the viewport lowers and what the renderer keeps: a frame drawn at a
 //! lower internal resolution (scaled up by the tone map) or without bloom
 //! and shadows, a frame that repeats the last one (only the tone map runs),
-//! and a shadow map kept while its casters and light stand still. All on
-//! lavapipe with validation.
+//! a shadow map kept while its casters and light stand still, and a still
+//! picture drawn band by band over frames. All on lavapipe with validation.
 
 mod support;
 
 use glam::{Mat4, Vec3};
 use inbetween::frame::Fidelity;
 use inbetween::material::{Shader, Shape};
-use inbetween::render::Settings;
+use inbetween::render::{FrameParams, Settings};
 use support::*;
 
 const W: u32 = 160;
@@ -60,6 +60,7 @@ fn a_lowered_frame_is_the_picture_scaled_up_and_full_fidelity_is_unchanged() {
             scale,
             bloom: false,
             shadows: true,
+            bands: 1,
         });
         let low = gpu.still(&frame).unwrap();
         assert_eq!(low.len(), full.len());
@@ -131,5 +132,79 @@ fn a_shadow_map_is_kept_while_casters_and_light_stand_still() {
     let runs = |name: &str| times.passes.iter().find(|p| p.0 == name).map_or(0, |p| p.2);
     assert_eq!(runs("shadow"), 2, "{times:?}");
     assert_clean(fresh);
+    assert_clean(gpu);
+}
+
+/// Rows `[from, to)` of an RGBA picture `W` wide.
+fn rows(px: &[u8], from: u32, to: u32) -> &[u8] {
+    &px[(from * W * 4) as usize..(to * W * 4) as usize]
+}
+
+#[test]
+fn a_still_picture_drawn_in_bands_ends_as_the_whole_picture_byte_for_byte() {
+    let mut draws = scene();
+    let mut flame = sphere(Shader::Flame);
+    flame.model =
+        Mat4::from_translation(Vec3::new(0.1, 0.2, 0.3)) * Mat4::from_scale(Vec3::splat(0.6));
+    draws.push(flame);
+    let aspect = W as f32 / H as f32;
+    let frame = with_floor(frame(&draws, Vec3::ONE, 0.5, aspect));
+    let mut gpu = gpu_with(W, H, everything());
+    gpu.enable_profiling().unwrap();
+    let whole = gpu.still(&frame).unwrap();
+    gpu.set_fidelity(Fidelity {
+        bloom: false,
+        ..Fidelity::FULL
+    });
+    let unbloomed = gpu.still(&frame).unwrap();
+    assert_ne!(unbloomed, whole, "the test needs bloom to show");
+    // Moving: a lowered frame, as the window draws then.
+    gpu.set_fidelity(Fidelity {
+        scale: 0.5,
+        bloom: false,
+        shadows: true,
+        bands: 1,
+    });
+    let low = gpu.still(&frame).unwrap();
+    // Still: five bands. Before the last, the rows drawn so far are the
+    // picture without its bloom (which needs all of it), the rest the
+    // lowered picture; the last band makes the whole picture.
+    gpu.reset_pass_times();
+    gpu.set_fidelity(Fidelity::in_bands(5));
+    for k in 0..5u32 {
+        let shot = gpu.still(&frame).unwrap();
+        let done = H * (k + 1) / 5;
+        if k < 4 {
+            assert_eq!(rows(&shot, 0, done), rows(&unbloomed, 0, done), "band {k}");
+            assert_eq!(rows(&shot, done, H), rows(&low, done, H), "band {k}");
+        } else {
+            assert_eq!(shot, whole, "the last band");
+        }
+    }
+    let t = gpu.pass_times().unwrap();
+    let runs = |name: &str| t.passes.iter().find(|p| p.0 == name).map_or(0, |p| p.2);
+    assert_eq!(runs("scene"), 5, "{t:?}");
+    assert_eq!(runs("volume"), 5, "{t:?}");
+    assert_eq!(runs("bloom"), 1, "{t:?}");
+    // Kept: the same frame again runs the tone map only.
+    gpu.reset_pass_times();
+    assert_eq!(gpu.still(&frame).unwrap(), whole);
+    let t = gpu.pass_times().unwrap();
+    let runs = |name: &str| t.passes.iter().find(|p| p.0 == name).map_or(0, |p| p.2);
+    assert_eq!(runs("scene"), 0, "{t:?}");
+
+    // A picture that changes between bands starts its bands again: two
+    // bands of one, then five of another, which end as that one whole.
+    let later = FrameParams { time: 2.0, ..frame };
+    gpu.set_fidelity(Fidelity::FULL);
+    let later_whole = gpu.still(&later).unwrap();
+    gpu.set_fidelity(Fidelity::in_bands(5));
+    let _ = gpu.still(&FrameParams { time: 3.0, ..frame }).unwrap();
+    let _ = gpu.still(&FrameParams { time: 3.0, ..frame }).unwrap();
+    let mut last = Vec::new();
+    for _ in 0..5 {
+        last = gpu.still(&later).unwrap();
+    }
+    assert_eq!(last, later_whole);
     assert_clean(gpu);
 }

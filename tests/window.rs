@@ -206,8 +206,8 @@ fn without_a_display_it_points_to_render() {
 }
 
 /// View > Quality: playing, Adaptive draws smaller (and says so in --stats)
-/// while Full never does; a still window refines to the full picture, so
-/// Adaptive's still screenshot is Full's, pixel for pixel.
+/// while Full never does; a still window refines to the full picture band
+/// by band, so Adaptive's still screenshot is Full's, pixel for pixel.
 #[test]
 fn adaptive_quality_lowers_while_playing_and_refines_to_full_when_still() {
     let dir = scratch("quality");
@@ -234,27 +234,41 @@ fn adaptive_quality_lowers_while_playing_and_refines_to_full_when_still() {
     let still = |q: &str| {
         let shot = dir.join(format!("{q}.png"));
         let s = shot.display().to_string();
-        // 60 frames of a still window last past the quarter second it takes
+        // 90 frames of a still window last past the quarter second it takes
         // to settle even at 200 frames/s (here they take about 1.5 s).
         let o = play(&[
             "--exit-after",
-            "60",
+            "90",
             "--size",
             "640x400",
             "--quality",
             q,
+            // A budget no software renderer meets for the full picture.
+            "--target-fps",
+            "240",
+            "--stats",
             "--screenshot",
             &s,
         ]);
-        assert_ok(&o);
-        image::open(&shot).unwrap().to_rgba8()
+        let err = assert_ok(&o);
+        (image::open(&shot).unwrap().to_rgba8(), err)
     };
-    let (adaptive, full) = (still("adaptive"), still("full"));
+    let ((adaptive, said), (full, _)) = (still("adaptive"), still("full"));
+    // A full frame costs more than the budget of 1/240 s: the still
+    // picture comes band by band, some frames showing it part-drawn (how
+    // many depends on the machine).
+    let part_drawn: u64 = said
+        .split(" of those showing it part-drawn")
+        .next()
+        .and_then(|s| s.rsplit('(').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no part-drawn count in:\n{said}"));
+    assert!(part_drawn >= 1, "{said}");
     assert_eq!(adaptive.dimensions(), full.dimensions());
     assert!(
         adaptive == full,
         "a still Adaptive view is the full picture"
     );
-    let fast = still("fast");
+    let (fast, _) = still("fast");
     assert!(fast != full, "Fast stays lowered");
 }

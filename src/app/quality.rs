@@ -3,8 +3,10 @@
 //! edit) the window draws at a lower internal resolution, scaled up, and
 //! without bloom, choosing the resolution from the frame times it measures
 //! so the frame rate holds its target; once the picture has been still for
-//! a moment it draws the full picture (what `render` draws of that frame)
-//! and keeps it, at the cost of a tone map per frame, until something moves.
+//! a moment it draws the full picture (what `render` draws of that frame),
+//! progressively: in bands of rows over as many frames as keep each within
+//! the budget, shown over the last lowered picture as they come, and keeps
+//! it, at the cost of a tone map per frame, until something moves.
 //!
 //! Pure logic on numbers: no window, no Vulkan; unit-tested below.
 
@@ -54,6 +56,8 @@ pub const SETTLE_S: f64 = 0.25;
 pub const MIN_SCALE: f32 = 0.25;
 /// Fast's scale.
 pub const FAST_SCALE: f32 = 0.5;
+/// Bands a still picture is drawn in before any frame was measured.
+pub const UNMEASURED_BANDS: u32 = 4;
 
 /// What the governor chose for one frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -137,13 +141,15 @@ impl Governor {
                 scale: FAST_SCALE,
                 bloom: false,
                 shadows: false,
+                bands: 1,
             },
-            Quality::Adaptive if still => Fidelity::FULL,
+            Quality::Adaptive if still => Fidelity::in_bands(self.bands(target)),
             Quality::Adaptive => Fidelity {
                 scale: self.scale,
                 bloom: false,
                 // Shadows go last, when even the least resolution is too slow.
                 shadows: !(self.scale <= MIN_SCALE && self.over_budget(target)),
+                bands: 1,
             },
         };
         let choice = Choice { fidelity, still };
@@ -161,6 +167,19 @@ impl Governor {
         let fit = f64::from(scale) * (budget / s.max(1e-4)).sqrt();
         let damped = f64::from(self.scale) + (fit - f64::from(self.scale)) * 0.25;
         self.scale = (damped as f32).clamp(MIN_SCALE, 1.0);
+    }
+
+    /// Over how many frames the full picture fits the budget: its cost, as
+    /// the lowered frames measured it (their cost goes with the pixels,
+    /// scale squared), over the budget.
+    fn bands(&self, target_fps: f32) -> u32 {
+        let Some(lowered) = self.lowered_s else {
+            return UNMEASURED_BANDS;
+        };
+        let scale = f64::from(self.scale.max(MIN_SCALE));
+        let full = lowered / (scale * scale);
+        let n = (full * f64::from(target_fps)).ceil();
+        n.clamp(1.0, f64::from(Fidelity::MAX_BANDS)) as u32
     }
 
     fn over_budget(&self, target_fps: f32) -> bool {
@@ -305,16 +324,49 @@ mod tests {
             seen.push(g.next(policy(Quality::Adaptive), false, 0.04).still);
         }
         assert_eq!(seen, [false, false, false, false, false, false, true, true]);
-        assert!(g.last().unwrap().fidelity.is_full());
+        let full = g.last().unwrap().fidelity;
+        assert!(full.is_full());
+        // In bands that fit the budget: the full picture costs what the
+        // lowered frames cost over their share of the pixels.
+        let cost = g.lowered_s.unwrap() / f64::from(g.scale).powi(2);
+        assert_eq!(full.bands, (cost * 30.0).ceil() as u32, "{g:?}");
+        assert!(full.bands > 1);
         // Any change lowers it again at once.
         let c = g.next(policy(Quality::Adaptive), true, 0.3);
         assert!(!c.still && c.fidelity.scale < 1.0);
     }
 
     #[test]
+    fn bands_follow_the_measured_cost_and_stay_in_range() {
+        // A fast machine: the full picture in one frame.
+        let fast = |c: &Choice| 0.002 + 0.01 * f64::from(c.fidelity.scale);
+        let mut g = Governor::new();
+        run(&mut g, Quality::Adaptive, 200, true, fast);
+        let c = run(&mut g, Quality::Adaptive, 40, false, fast);
+        assert!(c.still);
+        assert_eq!(c.fidelity.bands, 1);
+        // A very slow one: no more than the most.
+        let mut g = Governor::new();
+        run(&mut g, Quality::Adaptive, 300, true, |_| 2.0);
+        let c = run(&mut g, Quality::Adaptive, 2, false, |_| 2.0);
+        assert!(c.still);
+        assert_eq!(c.fidelity.bands, Fidelity::MAX_BANDS);
+        // A higher target asks for more bands of the same picture.
+        let mut a = Governor::new();
+        run(&mut a, Quality::Adaptive, 100, true, slow);
+        assert!(a.bands(10.0) < a.bands(60.0), "{a:?}");
+        // Full draws in one frame, whatever it costs.
+        let mut f = Governor::new();
+        let c = run(&mut f, Quality::Full, 20, false, slow);
+        assert_eq!(c.fidelity, Fidelity::FULL);
+    }
+
+    #[test]
     fn a_new_window_starts_with_the_full_picture() {
         let mut g = Governor::default();
-        assert!(g.next(Policy::default(), false, 0.0).still);
+        let c = g.next(Policy::default(), false, 0.0);
+        assert!(c.still && c.fidelity.is_full());
+        assert_eq!(c.fidelity.bands, UNMEASURED_BANDS, "nothing measured yet");
         assert_eq!(Policy::default().quality, Quality::Adaptive);
         assert_eq!(Policy::default().target_fps, DEFAULT_TARGET_FPS);
         assert_eq!(g.fps(), None);
@@ -335,7 +387,8 @@ mod tests {
                 Fidelity {
                     scale: FAST_SCALE,
                     bloom: false,
-                    shadows: false
+                    shadows: false,
+                    bands: 1,
                 }
             );
         }

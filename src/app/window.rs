@@ -76,6 +76,10 @@ pub struct Stats {
     pub ui_cpu: Duration,
     /// Frames drawn lowered (smaller, fewer features) while the view moved.
     pub lowered: u64,
+    /// Frames that showed a still picture part-drawn (bands still to come).
+    pub part_drawn: u64,
+    /// The longest time from one presented frame to the next.
+    pub slowest: Duration,
     /// GPU time per pass, with --stats.
     pub pass_times: Option<crate::render::profile::PassTimes>,
 }
@@ -423,7 +427,11 @@ impl App {
             i64::from(viewport.extent.height),
         ];
         let changed = self.picture.update(&scene, rect);
-        let choice = self.governor.next(ed.view().policy, changed, dt);
+        let mut choice = self.governor.next(ed.view().policy, changed, dt);
+        if want_shot {
+            // The screenshot is of the whole picture, not of bands so far.
+            choice.fidelity = choice.fidelity.whole();
+        }
         // A still view shows the frame's own shader time, as `render` does,
         // so its full picture is drawn once and kept.
         let scene = if choice.still {
@@ -441,8 +449,11 @@ impl App {
                     .scene_size(viewport.extent.width, viewport.extent.height)
             }),
             fps: self.governor.fps(),
+            // Bands the last frame drew; the note goes once they are all.
+            refining: gpu.refining(),
         };
         let drawn = gpu.draw(&scene, viewport, choice.fidelity, &ui, want_shot)?;
+        let part_drawn = gpu.refining().is_some();
         if drawn.presented {
             self.textures.clear(); // uploaded
         }
@@ -469,8 +480,13 @@ impl App {
         }
 
         if drawn.presented {
+            if self.stats.frames > 0 {
+                // From the last frame's start to this one's: the last frame.
+                self.stats.slowest = self.stats.slowest.max(Duration::from_secs_f64(dt));
+            }
             self.stats.frames += 1;
             self.stats.lowered += u64::from(!choice.fidelity.is_full());
+            self.stats.part_drawn += u64::from(part_drawn);
             let started = *self.started.get_or_insert(now);
             self.stats.wall = now - started;
             self.scripted_resize(&window);
@@ -588,6 +604,8 @@ impl App {
             "message": e.prompts().message.as_ref().map(|m| m.text.clone()),
             "shader_error": e.prompts().shader_error.clone(),
             "presented": self.stats.frames.min(10),
+            // A still picture being drawn band by band: [bands drawn, bands].
+            "refining": self.gpu.as_ref().and_then(|g| g.refining()).map(|(d, n)| [d, n]),
         });
         let text = serde_json::to_string_pretty(&report).expect("JSON");
         if self.last_report.as_ref() == Some(&text) {

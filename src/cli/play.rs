@@ -182,10 +182,13 @@ pub fn run(args: PlayArgs) -> Result<()> {
             (stats.frames - 1) as f64 / secs.max(1e-9), // n frames span n - 1 intervals
             stats.ui_cpu.as_secs_f64() * 1e3 / stats.frames as f64
         );
+        eprintln!("slowest frame {:.1} ms", stats.slowest.as_secs_f64() * 1e3);
         eprintln!(
-            "{} of them lowered (drawn smaller while moving), {} the full picture",
+            "{} of them lowered (drawn smaller while moving), {} the full picture \
+             ({} of those showing it part-drawn, band by band)",
             stats.lowered,
-            stats.frames - stats.lowered.min(stats.frames)
+            stats.frames - stats.lowered.min(stats.frames),
+            stats.part_drawn
         );
         if let Some(t) = &stats.pass_times {
             eprint!("{}", t.report());

@@ -93,6 +93,12 @@ impl Headless {
         self.renderer().pass_times(&self.ctx)
     }
 
+    /// Forgets the pass times of the frames finished so far.
+    pub fn reset_pass_times(&self) {
+        let _ = self.pass_times();
+        self.renderer().reset_pass_times();
+    }
+
     /// Swaps a material shader's pipeline (see [`Renderer::replace_material`]).
     pub fn replace_material(
         &mut self,

@@ -107,6 +107,8 @@ pub struct FrameUniforms {
     pub viewport: [f32; 4],
     /// x, y: where the view starts in the output; z, w: its size, in pixels.
     pub output: [f32; 4],
+    /// x, y, z, w: the rectangle of the lowered picture the upscale reads.
+    pub lowered: [f32; 4],
 }
 
 impl FrameUniforms {
@@ -126,6 +128,7 @@ impl FrameUniforms {
             &self.time,
             &self.viewport,
             &self.output,
+            &self.lowered,
         ]
         .concat()
         .iter()
@@ -241,6 +244,7 @@ mod tests {
                 offset_of!(FrameUniforms, time) as u32,
                 offset_of!(FrameUniforms, viewport) as u32,
                 offset_of!(FrameUniforms, output) as u32,
+                offset_of!(FrameUniforms, lowered) as u32,
             ]
         );
         let u = FrameUniforms {
@@ -258,6 +262,7 @@ mod tests {
             time: [0.0; 4],
             viewport: [0.0; 4],
             output: [0.0; 4],
+            lowered: [0.0; 4],
         };
         assert_eq!(u.bytes().len(), std::mem::size_of::<FrameUniforms>());
     }

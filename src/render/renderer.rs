@@ -163,8 +163,60 @@ pub struct Renderer {
     profiler: Option<Profiler>,
     /// What the last frame showed, when it went through the HDR picture.
     shown: Option<Shown>,
+    /// A full picture being drawn band by band, and how far it got.
+    progress: Option<Progress>,
+    /// The last lowered picture in `SceneTargets::lowered`: which targets,
+    /// for which viewport, in which rectangle. Banded frames show it where
+    /// their bands are not drawn yet.
+    lowered_kept: Option<(u64, vk::Rect2D, vk::Rect2D)>,
     /// What the shadow map holds, once drawn.
     shadow_holds: Option<ShadowHolds>,
+}
+
+/// A full picture drawn over frames ([`Fidelity::bands`]): of which frame
+/// (as [`Shown`] keys it) and how many of its bands are in the targets.
+#[derive(Debug)]
+struct Progress {
+    of: Shown,
+    bands: u32,
+    done: u32,
+}
+
+/// Which band of a banded picture a frame draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Band {
+    index: u32,
+    of: u32,
+}
+
+impl Band {
+    fn last(self) -> bool {
+        self.index + 1 == self.of
+    }
+
+    /// Rows `[from, to)` of a picture `height` rows high: band `index` of
+    /// `of` (the first from the top), or every band up to and including it.
+    fn rows(self, height: u32, up_to: bool) -> (u32, u32) {
+        let at = |k: u32| (u64::from(height) * u64::from(k) / u64::from(self.of)) as u32;
+        let from = if up_to { 0 } else { at(self.index) };
+        (from, at(self.index + 1))
+    }
+}
+
+/// The rows `[from, to)` of `r`, clipped to it (empty when they miss it).
+pub(crate) fn rows_of(r: vk::Rect2D, (from, to): (u32, u32)) -> vk::Rect2D {
+    let top = (r.offset.y.max(0) as u32).max(from);
+    let bottom = (r.offset.y.max(0) as u32 + r.extent.height).min(to);
+    vk::Rect2D {
+        offset: vk::Offset2D {
+            x: r.offset.x,
+            y: top as i32,
+        },
+        extent: vk::Extent2D {
+            width: r.extent.width,
+            height: bottom.saturating_sub(top),
+        },
+    }
 }
 
 /// What one frame drew into its targets: the same again reuses them.
@@ -184,7 +236,7 @@ impl Shown {
         self.setting == f.setting()
             && self.time == f.time
             && self.scene == out.scene_rect()
-            && self.fidelity == out.fidelity
+            && self.fidelity == out.fidelity.whole()
             && self.settings == *s
             && self.targets == t.id
             && self.contents.same(f)
@@ -205,7 +257,7 @@ impl Shown {
             time: f.time,
             contents,
             scene: out.scene_rect(),
-            fidelity: out.fidelity,
+            fidelity: out.fidelity.whole(),
             settings: *s,
             targets: t.id,
         });
@@ -376,6 +428,8 @@ impl Renderer {
             draws: FrameDraws::default(),
             profiler: None,
             shown: None,
+            progress: None,
+            lowered_kept: None,
             shadow_holds: None,
         };
         match r.finish(ctx, frames_in_flight) {
@@ -765,6 +819,7 @@ impl Renderer {
     /// shaders that changed: the next frame draws them anew.
     fn forget_pictures(&mut self) {
         self.shown = None;
+        self.progress = None;
         self.shadow_holds = None;
     }
 
@@ -823,6 +878,7 @@ impl Renderer {
         frame: &FrameParams,
         targets: &SceneTargets,
         out: &Output,
+        band: Option<Band>,
     ) -> (FrameUniforms, Option<Mat4>) {
         let shadow = self
             .shadows_on(out)
@@ -838,7 +894,8 @@ impl Renderer {
             to_center + radius * 0.6,
             to_center + radius * 3.0,
             self.settings.exposure,
-            if self.bloom_on(out) {
+            // Bloom reads the whole picture: only the last band has it.
+            if self.bloom_on(out) && band.is_none_or(Band::last) {
                 self.settings.bloom_strength * BLOOM_GAIN
             } else {
                 0.0
@@ -846,6 +903,12 @@ impl Renderer {
         ];
         let v = out.scene_rect();
         let o = out.viewport;
+        // What the upscale reads: this frame's lowered picture, or (while
+        // bands are drawn) the one kept from the last lowered frame.
+        let l = match band {
+            Some(_) => self.kept_lowered(targets, out).unwrap_or_default(),
+            None => v,
+        };
         let u = FrameUniforms {
             view: frame.view.to_cols_array(),
             proj: frame.proj.to_cols_array(),
@@ -897,6 +960,12 @@ impl Renderer {
                 o.extent.width as f32,
                 o.extent.height as f32,
             ],
+            lowered: [
+                l.offset.x as f32,
+                l.offset.y as f32,
+                l.extent.width as f32,
+                l.extent.height as f32,
+            ],
         };
         (u, shadow)
     }
@@ -932,14 +1001,6 @@ impl Renderer {
             },
             ..*out
         };
-        let (uniforms, shadow) = self.uniforms(frame, targets, out);
-        self.slots[slot]
-            .uniforms
-            .mapped_mut()
-            .copy_from_slice(&uniforms.bytes());
-        if let Some(p) = &self.profiler {
-            p.begin(ctx, cmd, &finished);
-        }
         // The same picture as the last frame drawn into these targets: its
         // HDR picture (and bloom) are still there; only the tone map runs.
         let again = self.settings.hdr
@@ -947,6 +1008,19 @@ impl Renderer {
                 .shown
                 .as_ref()
                 .is_some_and(|s| s.matches(frame, out, targets, &self.settings));
+        let band = (!again && self.settings.hdr && out.fidelity.banded())
+            .then(|| self.next_band(frame, out, targets));
+        if band.is_none() {
+            self.progress = None;
+        }
+        let (uniforms, shadow) = self.uniforms(frame, targets, out, band);
+        self.slots[slot]
+            .uniforms
+            .mapped_mut()
+            .copy_from_slice(&uniforms.bytes());
+        if let Some(p) = &self.profiler {
+            p.begin(ctx, cmd, &finished);
+        }
         if !again {
             self.build_draws(frame, out, shadow);
             // The batched draws read their instances when the frame runs,
@@ -997,6 +1071,14 @@ impl Renderer {
         };
         let draws = &self.draws;
         let scene_rect = out.scene_rect();
+        let last = band.is_none_or(Band::last);
+        // The rows of the targets this frame draws (all of them, unbanded).
+        let area = band.map(|b| {
+            rows_of(
+                vk::Rect2D::default().extent(targets.extent),
+                b.rows(targets.extent.height, false),
+            )
+        });
         if redraw_shadow {
             passes::shadow::record(&rec, &self.shadow_map, &draws.shadow);
         }
@@ -1007,23 +1089,88 @@ impl Renderer {
                 keep_depth: !draws.volume.is_empty(),
                 items: &draws.scene,
                 rect: scene_rect,
+                band: area,
+                keep_bands: band.is_some_and(|b| b.index > 0),
             };
             passes::scene::record(&rec, targets, out, &scene);
             if !draws.volume.is_empty() {
-                passes::volume::record(&rec, targets, out, scene_rect, &draws.volume);
+                let within = area.map_or(scene_rect, |a| {
+                    rows_of(
+                        scene_rect,
+                        (a.offset.y as u32, a.offset.y as u32 + a.extent.height),
+                    )
+                });
+                if within.extent.height > 0 {
+                    passes::volume::record(&rec, targets, out, scene_rect, within, &draws.volume);
+                }
             }
-            if self.bloom_on(out) {
+            if self.bloom_on(out) && last {
                 passes::bloom::record(&rec, targets);
             }
         }
         if self.settings.hdr {
-            passes::tonemap::record(&rec, targets, out);
+            match band.filter(|b| !b.last()) {
+                // The bands so far, over the last lowered picture.
+                Some(b) => {
+                    let done = rows_of(out.viewport, b.rows(targets.extent.height, true));
+                    let kept = self.kept_lowered(targets, out).is_some();
+                    passes::tonemap::record_partial(&rec, targets, out, done, kept);
+                }
+                None => passes::tonemap::record(&rec, targets, out),
+            }
+            if scene_rect != out.viewport {
+                self.lowered_kept = Some((targets.id, out.viewport, scene_rect));
+            }
         }
         if !self.settings.hdr {
             self.shown = None;
-        } else if !again {
+        } else if !again && last {
             Shown::remember(&mut self.shown, frame, out, targets, &self.settings);
+            self.progress = None;
         }
+    }
+
+    /// The band a banded frame draws: the next of the picture in progress
+    /// when this frame is that picture, else the first of a new one (the
+    /// targets' earlier bands are of another picture).
+    fn next_band(&mut self, frame: &FrameParams, out: &Output, targets: &SceneTargets) -> Band {
+        let s = &self.settings;
+        let going = self
+            .progress
+            .take()
+            .filter(|p| p.of.matches(frame, out, targets, s) && p.done < p.bands);
+        let mut p = going.unwrap_or_else(|| {
+            let mut of = None;
+            Shown::remember(&mut of, frame, out, targets, s);
+            Progress {
+                of: of.expect("remembered"),
+                bands: out.fidelity.bands,
+                done: 0,
+            }
+        });
+        let band = Band {
+            index: p.done,
+            of: p.bands,
+        };
+        p.done += 1;
+        // The targets hold part of a picture: not the last one shown.
+        self.shown = None;
+        self.progress = Some(p);
+        band
+    }
+
+    /// The last lowered picture's rectangle, if it is in these targets for
+    /// this viewport.
+    fn kept_lowered(&self, targets: &SceneTargets, out: &Output) -> Option<vk::Rect2D> {
+        self.lowered_kept
+            .filter(|&(id, viewport, _)| id == targets.id && viewport == out.viewport)
+            .map(|(.., rect)| rect)
+    }
+
+    /// How far the picture being drawn band by band got: (bands drawn,
+    /// bands), while one is.
+    pub fn refining(&self) -> Option<(u32, u32)> {
+        self.progress.as_ref().map(|p| (p.done, p.bands))
     }
 
     /// Whether this frame casts shadows: the settings have them and the

@@ -401,6 +401,12 @@ impl WindowRenderer {
         r.enable_profiling(&self.ctx)
     }
 
+    /// How far the still picture being drawn band by band got (bands drawn,
+    /// bands), while one is.
+    pub fn refining(&self) -> Option<(u32, u32)> {
+        self.renderer.as_ref()?.refining()
+    }
+
     /// GPU time per pass of the frames finished so far (waits for the
     /// device), when profiling.
     pub fn pass_times(&mut self) -> Option<crate::render::profile::PassTimes> {

@@ -52,12 +52,14 @@ pub struct PanelState {
     pub drawn: Drawn,
 }
 
-/// What the viewport drew: its frame rate, and the scene's internal size
-/// when Adaptive or Fast lowered it.
+/// What the viewport drew: its frame rate, the scene's internal size when
+/// Adaptive or Fast lowered it, and how far a still picture drawn band by
+/// band got (bands drawn, bands).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Drawn {
     pub lowered: Option<(u32, u32)>,
     pub fps: Option<f64>,
+    pub refining: Option<(u32, u32)>,
 }
 
 impl Default for PanelState {
@@ -541,6 +543,12 @@ fn status(ui: &mut egui::Ui, editor: &Editor, drawn: &Drawn) {
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 ui.weak(note)
                     .on_hover_text("View > Quality: the picture is drawn smaller while it moves");
+            });
+        } else if let Some((done, of)) = drawn.refining {
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                ui.weak(format!("refining {done}/{of}")).on_hover_text(
+                    "View > Quality: the full picture is drawn band by band while it is still",
+                );
             });
         }
     });

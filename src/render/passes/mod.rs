@@ -89,6 +89,13 @@ impl Recorder<'_> {
         }
     }
 
+    /// Limits drawing to `rect` (after [`Recorder::viewport`], which sets
+    /// the scissor to the whole viewport).
+    pub fn scissor(&self, rect: vk::Rect2D) {
+        // SAFETY: recording.
+        unsafe { self.ctx.device.cmd_set_scissor(self.cmd, 0, &[rect]) };
+    }
+
     /// Binds graphics sets from set 0.
     pub fn bind_sets(&self, sets: &[vk::DescriptorSet]) {
         // SAFETY: recording; the sets outlive the submission.

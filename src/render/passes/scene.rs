@@ -53,6 +53,11 @@ pub struct SceneDesc<'a> {
     pub items: &'a [Item],
     /// Where in the targets the scene is drawn ([`Output::scene_rect`]).
     pub rect: vk::Rect2D,
+    /// The rows of the targets this frame draws, when the picture is drawn
+    /// band by band (else all of them).
+    pub band: Option<vk::Rect2D>,
+    /// The bands drawn before this one are kept (not the first band).
+    pub keep_bands: bool,
 }
 
 /// Records the scene pass into `targets` (and `out`, without HDR).
@@ -63,7 +68,9 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDe
         m.transition(r.ctx, r.cmd, AS_COLOR);
     }
     if targets.has_hdr {
-        targets.hdr.discard();
+        if !desc.keep_bands {
+            targets.hdr.discard();
+        }
         targets.hdr.transition(r.ctx, r.cmd, AS_COLOR);
     }
     targets.depth.discard();
@@ -116,7 +123,10 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDe
     // A scene drawn at the view's size clears all of the targets (bloom
     // reads around the view); one drawn smaller touches only its rectangle,
     // which is all the passes after it read.
-    let area = if desc.rect == out.viewport {
+    // A band draws its rows alone (clearing, drawing, resolving).
+    let area = if let Some(band) = desc.band {
+        band
+    } else if desc.rect == out.viewport {
         vk::Rect2D::default().extent(targets.extent)
     } else {
         desc.rect
@@ -130,6 +140,15 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDe
     // outlive the submission.
     unsafe { r.ctx.device.cmd_begin_rendering(r.cmd, &rendering) };
     r.viewport(desc.rect);
+    if let Some(band) = desc.band {
+        r.scissor(crate::render::renderer::rows_of(
+            desc.rect,
+            (
+                band.offset.y as u32,
+                band.offset.y as u32 + band.extent.height,
+            ),
+        ));
+    }
     r.bind_sets(&[r.frame_set]);
     r.draw_items(desc.items);
     if desc.sky {

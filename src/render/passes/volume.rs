@@ -13,12 +13,14 @@ use crate::render::targets::SceneTargets;
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 
 /// Records the volumes onto the scene pass's picture, in `rect` of the
-/// targets (where the scene was drawn).
+/// targets (where the scene was drawn), within `area` of it (all of it, or
+/// the band drawn this frame).
 pub fn record(
     r: &Recorder,
     targets: &SceneTargets,
     out: &Output,
     rect: vk::Rect2D,
+    area: vk::Rect2D,
     items: &[Item],
 ) {
     targets.sampled_depth().transition(
@@ -53,13 +55,14 @@ pub fn record(
         .load_op(vk::AttachmentLoadOp::LOAD)
         .store_op(vk::AttachmentStoreOp::STORE)];
     let rendering = vk::RenderingInfo::default()
-        .render_area(rect)
+        .render_area(area)
         .layer_count(1)
         .color_attachments(&colors);
     // SAFETY: recording; the attachment view is the targets' or the output's, both outliving
     // the submission.
     unsafe { r.ctx.device.cmd_begin_rendering(r.cmd, &rendering) };
     r.viewport(rect);
+    r.scissor(area);
     r.bind_sets(&[r.frame_set, targets.set]);
     r.draw_items(items);
     // SAFETY: recording inside the rendering begun above.
