@@ -234,7 +234,7 @@ fn adaptive_quality_lowers_while_playing_and_refines_to_full_when_still() {
     let still = |q: &str| {
         let shot = dir.join(format!("{q}.png"));
         let s = shot.display().to_string();
-        // 90 frames of a still window last past the quarter second it takes
+        // 90 frames of a still window last past the 0.15 s it takes
         // to settle even at 200 frames/s (here they take about 1.5 s).
         let o = play(&[
             "--exit-after",

@@ -51,7 +51,9 @@ impl Quality {
 /// The frame rate Adaptive holds by default.
 pub const DEFAULT_TARGET_FPS: f32 = 30.0;
 /// How long the picture must stay unchanged to count as still, in seconds.
-pub const SETTLE_S: f64 = 0.25;
+/// Short: refining starts soon after a drag stops, and costs a drag that
+/// goes on nothing (a band is one frame's work; the next change drops it).
+pub const SETTLE_S: f64 = 0.15;
 /// The lowest scale Adaptive goes to (a sixteenth of the pixels).
 pub const MIN_SCALE: f32 = 0.25;
 /// Fast's scale.
@@ -318,12 +320,12 @@ mod tests {
     fn still_pictures_refine_to_the_full_one_after_settling() {
         let mut g = Governor::new();
         run(&mut g, Quality::Adaptive, 50, true, slow);
-        // Frames of 40 ms: still after 0.25 s, i.e. on the 7th unchanged frame.
+        // Frames of 40 ms: still after 0.15 s, i.e. on the 4th unchanged frame.
         let mut seen = Vec::new();
-        for _ in 0..8 {
+        for _ in 0..6 {
             seen.push(g.next(policy(Quality::Adaptive), false, 0.04).still);
         }
-        assert_eq!(seen, [false, false, false, false, false, false, true, true]);
+        assert_eq!(seen, [false, false, false, true, true, true]);
         let full = g.last().unwrap().fidelity;
         assert!(full.is_full());
         // In bands that fit the budget: the full picture costs what the
