@@ -514,6 +514,95 @@ mod tests {
         assert_eq!(m.get("speed"), Some(&[0.0][..]));
     }
 
+    /// Lambert's declarations with one more scalar, `glow`, after the last
+    /// slot used: what a live edit of lambert.frag gives.
+    fn edited() -> (ShaderRegistry, usize) {
+        let mut tables = ShaderRegistry::default();
+        let mut decls = tables.declarations(Shader::Lambert);
+        let used = decls.iter().map(|d| d.offset + d.len()).max().unwrap();
+        decls.push(Decl {
+            name: "glow".into(),
+            kind: DeclKind::Scalar { min: 0.0, max: 2.0 },
+            offset: used,
+            default: [0.25, 0.0, 0.0],
+            help: "added while running".into(),
+        });
+        tables.set_params(Shader::Lambert, &decls);
+        (tables, used)
+    }
+
+    #[test]
+    fn a_registry_takes_an_edited_table_and_the_built_in_one_stays() {
+        assert_eq!(ShaderRegistry::default(), *ShaderRegistry::builtin());
+        for s in Shader::ALL {
+            assert_eq!(ShaderRegistry::builtin().params(s), s.params());
+            assert!(!s.params().is_empty(), "{}", s.name());
+            assert_eq!(
+                ShaderRegistry::builtin().default_params(s),
+                s.default_params()
+            );
+            // Declarations round-trip through a table unchanged.
+            let mut again = ShaderRegistry::default();
+            again.set_params(s, &ShaderRegistry::builtin().declarations(s));
+            assert_eq!(again.params(s), s.params());
+        }
+        let (tables, at) = edited();
+        assert_ne!(tables, *ShaderRegistry::builtin());
+        let glow = tables.param(Shader::Lambert, "glow").unwrap();
+        assert_eq!((glow.offset, glow.default[0]), (at, 0.25));
+        assert_eq!(&*glow.help, "added while running");
+        assert!(Shader::Lambert.param("glow").is_none());
+        assert!(tables.param(Shader::Lambert, "nope").is_none());
+        // The parameters it had are where they were; other shaders unchanged.
+        let color = tables.param(Shader::Lambert, "color").unwrap();
+        assert_eq!(color, Shader::Lambert.param("color").unwrap());
+        assert_eq!(tables.params(Shader::Fire), Shader::Fire.params());
+        let defaults = tables.default_params(Shader::Lambert);
+        assert_eq!(defaults[at], 0.25);
+        assert_eq!(defaults[..3], [0.8, 0.8, 0.8]);
+        assert_eq!(defaults[at + 1..], [0.0; PARAM_SLOTS][at + 1..]);
+        let kinds: Vec<DeclKind> = tables
+            .declarations(Shader::Lambert)
+            .iter()
+            .map(|d| d.kind)
+            .collect();
+        assert_eq!(kinds.last(), Some(&DeclKind::Scalar { min: 0.0, max: 2.0 }));
+    }
+
+    #[test]
+    fn materials_read_and_write_through_the_tables_given() {
+        let (tables, at) = edited();
+        let mut m = Material::new_in(&tables, Shader::Lambert);
+        assert_eq!(m.params[at], 0.25);
+        assert_eq!(m.get_in(&tables, "glow"), Some(&[0.25][..]));
+        assert_eq!(m.get("glow"), None, "not a built-in parameter");
+        assert_eq!(m.get_in(&tables, "color"), Some(&[0.8, 0.8, 0.8][..]));
+        m.set_in(&tables, "glow", &[1.5]).unwrap();
+        assert_eq!(m.params[at], 1.5);
+        assert_eq!(m.get_in(&tables, "glow"), Some(&[1.5][..]));
+        let e = m.set("glow", &[1.0]).unwrap_err();
+        assert!(e.to_string().contains("has no parameter `glow`"), "{e}");
+        assert!(!e.to_string().contains("glow,"), "the built-in names: {e}");
+        let e = m.set_in(&tables, "glw", &[1.0]).unwrap_err();
+        assert!(e.to_string().ends_with("specular, glow)"), "{e}");
+        assert!(m.set_in(&tables, "glow", &[2.5]).is_err(), "out of range");
+        assert_eq!(m.params[at], 1.5, "a refused value changes nothing");
+        // Switching shader and back keeps what both share, by these tables.
+        let fire = m.with_shader_in(&tables, Shader::Fire);
+        assert_eq!(fire.shader, Shader::Fire);
+        let back = fire.with_shader_in(&tables, Shader::Lambert);
+        assert_eq!(
+            back.get_in(&tables, "glow"),
+            Some(&[0.25][..]),
+            "fire has none"
+        );
+        let mut shiny = m;
+        shiny.set_in(&tables, "shininess", &[100.0]).unwrap();
+        let same = shiny.with_shader_in(&tables, Shader::Lambert);
+        assert_eq!(same.params, shiny.params);
+        assert_eq!(Material::new(Shader::Lambert).params[at], 0.0);
+    }
+
     #[test]
     fn switching_shader_keeps_shared_parameters() {
         let mut m = Material::new(Shader::Fire);
