@@ -64,6 +64,12 @@ layout(std430, set = 0, binding = 5) readonly buffer Influences {
     Influence influences[];
 };
 
+// The mesh registry's texture coordinates, one per vertex (0, 0 for meshes
+// without), at gl_VertexIndex.
+layout(std430, set = 0, binding = 6) readonly buffer Uvs {
+    vec2 uvs[];
+};
+
 // How much of the point light reaches point p with normal n: the shadow map
 // with a 3x3 percentage-closer filter (each tap a 2x2 hardware compare). The
 // lookup point is pushed off the surface along its normal, in proportion to

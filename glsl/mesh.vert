@@ -12,6 +12,8 @@ layout(location = 2) out vec3 v_model;
 layout(location = 3) out vec3 v_model_normal;
 // The draw's parameters, flat, for the fragment shader (shading.glsl).
 layout(location = 10) flat out vec4 v_params[4];
+// Where the vertex is in the mesh's base-colour texture (lambert.frag).
+layout(location = 14) out vec2 v_uv;
 
 void main() {
     mat4 model = draw_model();
@@ -23,5 +25,6 @@ void main() {
     }
     v_model = in_position;
     v_model_normal = in_normal;
+    v_uv = uvs[gl_VertexIndex];
     gl_Position = frame.proj * frame.view * world;
 }

@@ -4,7 +4,7 @@
 //! click hits exactly what is drawn.
 
 use std::f32::consts::{PI, TAU};
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use glam::{Mat4, Vec3};
 
@@ -176,6 +176,90 @@ pub struct CustomMesh {
     pub two_sided: bool,
     /// Bound to a skeleton: each vertex follows the joints that hold it.
     pub skin: Option<Skin>,
+    /// Texture coordinates, one per vertex of `geometry` (or none): where
+    /// the vertex is in `texture`, glTF's convention (0, 0 the image's top
+    /// left, v down).
+    pub uvs: Vec<[f32; 2]>,
+    /// The base colour image the lambert shader multiplies its colour by.
+    pub texture: Option<Arc<Texture>>,
+}
+
+/// A base-colour image: sRGB RGBA8 pixels, rows from the top, and how it
+/// is sampled (glTF's sampler).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    pub name: String,
+    pub width: u32,
+    pub height: u32,
+    /// `width` × `height` × 4 bytes: sRGB colour, straight alpha.
+    pub rgba: Vec<u8>,
+    pub sampler: Sampler,
+}
+
+/// How a texture repeats past its edges, per axis (glTF's wrapS, wrapT).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Wrap {
+    #[default]
+    Repeat,
+    MirroredRepeat,
+    ClampToEdge,
+}
+
+/// Between texels: the nearest, or linear.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Filter {
+    Nearest,
+    #[default]
+    Linear,
+}
+
+/// A texture's sampler (glTF 2.0 §5.26): wrap per axis, the filters when
+/// magnified and minified, and whether minified lookups use mip maps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sampler {
+    pub wrap_u: Wrap,
+    pub wrap_v: Wrap,
+    pub magnify: Filter,
+    pub minify: Filter,
+    pub mipmaps: bool,
+}
+
+impl Default for Sampler {
+    /// glTF leaves an absent sampler's filters to the viewer: linear, mip
+    /// mapped, repeating.
+    fn default() -> Self {
+        Sampler {
+            wrap_u: Wrap::Repeat,
+            wrap_v: Wrap::Repeat,
+            magnify: Filter::Linear,
+            minify: Filter::Linear,
+            mipmaps: true,
+        }
+    }
+}
+
+impl Texture {
+    /// A texture of `width` × `height` RGBA8 pixels; None when the bytes
+    /// are not that many or a side is 0 or over 16384.
+    pub fn new(
+        name: &str,
+        width: u32,
+        height: u32,
+        rgba: Vec<u8>,
+        sampler: Sampler,
+    ) -> Option<Texture> {
+        let sides = 1..=16384;
+        (sides.contains(&width)
+            && sides.contains(&height)
+            && rgba.len() as u64 == u64::from(width) * u64::from(height) * 4)
+            .then(|| Texture {
+                name: name.to_string(),
+                width,
+                height,
+                rgba,
+                sampler,
+            })
+    }
 }
 
 /// Up to four joints that move a vertex, and how much each (the weights
@@ -272,6 +356,17 @@ impl CustomMesh {
             placement: Mat4::from_translation(center) * Mat4::from_scale(Vec3::splat(half)),
             two_sided,
             skin: None,
+            uvs: Vec::new(),
+            texture: None,
+        }
+    }
+
+    /// The mesh with texture coordinates (one per vertex) and its image.
+    pub fn textured(self, uvs: Vec<[f32; 2]>, texture: Option<Arc<Texture>>) -> CustomMesh {
+        CustomMesh {
+            uvs,
+            texture,
+            ..self
         }
     }
 }

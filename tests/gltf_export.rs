@@ -193,6 +193,34 @@ fn the_khronos_validator_finds_no_errors_or_warnings_in_any_example() {
 }
 
 #[test]
+fn a_textured_mesh_exports_validator_clean_with_its_image_sampler_and_coordinates() {
+    // Blender's textured cube, opened straight from its .glb.
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/textured.glb");
+    let dir = scratch("textured");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut files = Vec::new();
+    for ext in ["gltf", "glb"] {
+        let out = dir.join(format!("crate.{ext}"));
+        export(&input, &out, "linear");
+        files.push(out);
+    }
+    for r in validate(&files) {
+        assert_eq!(r["errors"], 0, "{r:#}");
+        assert_eq!(r["warnings"], 0, "{r:#}");
+    }
+    let text = std::fs::read_to_string(&files[0]).unwrap();
+    let gltf: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(gltf["images"][0]["mimeType"], "image/png");
+    assert_eq!(gltf["samplers"][0]["minFilter"], 9987);
+    assert_eq!(gltf["textures"][0]["source"], 0);
+    assert_eq!(
+        gltf["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"],
+        0
+    );
+    assert!(gltf["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"].is_u64());
+}
+
+#[test]
 fn a_skinned_character_exports_validator_clean_and_comes_back_deforming_the_same() {
     // Blender's rig, opened straight from its .glb and exported both ways.
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");

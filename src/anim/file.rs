@@ -38,9 +38,12 @@ use crate::material::{Material, ParamError, ParamKind, Shader, ShaderRegistry, S
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
+/// Version 5: a mesh may have texture coordinates and a base-colour
+/// texture; written only when one does.
+pub const VERSION: u64 = 5;
 /// Version 4: a keyframe after frame 0 may hold some of the nodes (keys per
 /// node); written only when one does.
-pub const VERSION: u64 = 4;
+pub const VERSION_4: u64 = 4;
 /// The version with skins and clips, where every keyframe holds every node;
 /// still written when every keyframe does.
 pub const VERSION_3: u64 = 3;
@@ -145,6 +148,8 @@ pub enum Problem {
     MeshesNeedVersion2,
     #[error("a mesh's \"skin\" needs version 3 (this file says version {0})")]
     SkinsNeedVersion3(u64),
+    #[error("a mesh's \"uvs\" and \"texture\" need version 5 (this file says version {0})")]
+    TexturesNeedVersion5(u64),
     #[error("\"clips\" need version 3 (this file says version {0})")]
     ClipsNeedVersion3(u64),
     #[error("clip `{clip}`: {why}")]
@@ -584,6 +589,9 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
     if file.version < VERSION_3 && file.meshes.iter().any(MeshDataV2::has_skin) {
         return Err(Problem::SkinsNeedVersion3(file.version));
     }
+    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::has_texture) {
+        return Err(Problem::TexturesNeedVersion5(file.version));
+    }
     let mut scene = Scene::new();
     let mut joints: Vec<(String, String)> = Vec::new();
     for (i, m) in file.meshes.into_iter().enumerate() {
@@ -623,9 +631,9 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
         std::mem::take(&mut file.clips),
         file.clip.as_deref(),
         (file.fps, file.tangents, file.rotation),
-        file.version >= VERSION,
+        file.version >= VERSION_4,
     )?;
-    let partial = file.version >= VERSION;
+    let partial = file.version >= VERSION_4;
     let (mut timeline, mut cameras) = timeline_of(
         scene,
         partial,
@@ -969,8 +977,14 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     }
     FileV1 {
         format: FORMAT.into(),
-        version: if partial_keys(doc) {
+        version: if scene
+            .meshes()
+            .iter()
+            .any(|m| !m.uvs.is_empty() || m.texture.is_some())
+        {
             VERSION
+        } else if partial_keys(doc) {
+            VERSION_4
         } else if !doc.clips.all.is_empty() || scene.meshes().iter().any(|m| m.skin.is_some()) {
             VERSION_3
         } else if !scene.meshes().is_empty() {

@@ -15,11 +15,26 @@
 //! in `meshes`) where a built-in shape has `"shape": "cube"`. Positions lie
 //! in [-1, 1]^3 (the shaders' model space); drawn at world × placement, the
 //! mesh is where its own coordinates put it.
+//!
+//! Version 5 adds a mesh's texture: `"uvs"` (one `[u, v]` per position) and
+//! `"texture"`, its base-colour image embedded as a base64 PNG with its
+//! sampler, so the file stays one self-contained thing:
+//!
+//! ```json
+//! "uvs": [[0, 0], [1, 0], ...],
+//! "texture": { "name": "checker", "png": "iVBORw0KGgo...",
+//!              "wrap": ["repeat", "repeat"], "filter": ["linear", "linear"], "mipmaps": true }
+//! ```
 
+use std::sync::Arc;
+
+use base64::Engine as _;
 use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{CustomMesh, Geometry, Influence, Skin, Vertex};
+use crate::geometry::{
+    CustomMesh, Filter, Geometry, Influence, Sampler, Skin, Texture, Vertex, Wrap,
+};
 
 /// Positions may overshoot [-1, 1] by this much (rounding in other tools).
 const SLACK: f32 = 1e-3;
@@ -44,6 +59,129 @@ pub(super) struct MeshDataV2 {
     /// Version 3: the skeleton that deforms the mesh.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     skin: Option<SkinDataV3>,
+    /// Version 5: texture coordinates, one per position.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    uvs: Vec<[f32; 2]>,
+    /// Version 5: the base-colour image.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    texture: Option<TextureDataV5>,
+}
+
+/// A texture on disk (version 5): a base64 PNG and its sampler.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TextureDataV5 {
+    name: String,
+    png: String,
+    /// u, v.
+    wrap: [WrapV5; 2],
+    /// Magnified, minified.
+    filter: [FilterV5; 2],
+    mipmaps: bool,
+}
+
+#[derive(Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum WrapV5 {
+    Repeat,
+    MirroredRepeat,
+    ClampToEdge,
+}
+
+#[derive(Clone, Copy, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum FilterV5 {
+    Nearest,
+    Linear,
+}
+
+impl From<Wrap> for WrapV5 {
+    fn from(w: Wrap) -> WrapV5 {
+        match w {
+            Wrap::Repeat => WrapV5::Repeat,
+            Wrap::MirroredRepeat => WrapV5::MirroredRepeat,
+            Wrap::ClampToEdge => WrapV5::ClampToEdge,
+        }
+    }
+}
+
+impl From<WrapV5> for Wrap {
+    fn from(w: WrapV5) -> Wrap {
+        match w {
+            WrapV5::Repeat => Wrap::Repeat,
+            WrapV5::MirroredRepeat => Wrap::MirroredRepeat,
+            WrapV5::ClampToEdge => Wrap::ClampToEdge,
+        }
+    }
+}
+
+impl From<Filter> for FilterV5 {
+    fn from(f: Filter) -> FilterV5 {
+        match f {
+            Filter::Nearest => FilterV5::Nearest,
+            Filter::Linear => FilterV5::Linear,
+        }
+    }
+}
+
+impl From<FilterV5> for Filter {
+    fn from(f: FilterV5) -> Filter {
+        match f {
+            FilterV5::Nearest => Filter::Nearest,
+            FilterV5::Linear => Filter::Linear,
+        }
+    }
+}
+
+/// A texture's pixels as PNG bytes (lossless: decoding gives them back).
+pub(crate) fn png_of(t: &Texture) -> Vec<u8> {
+    let mut out = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new(&mut out);
+    image::ImageEncoder::write_image(
+        encoder,
+        &t.rgba,
+        t.width,
+        t.height,
+        image::ExtendedColorType::Rgba8,
+    )
+    .expect("PNG into memory");
+    out
+}
+
+impl TextureDataV5 {
+    fn of(t: &Texture) -> TextureDataV5 {
+        let s = t.sampler;
+        TextureDataV5 {
+            name: t.name.clone(),
+            png: base64::engine::general_purpose::STANDARD.encode(png_of(t)),
+            wrap: [s.wrap_u.into(), s.wrap_v.into()],
+            filter: [s.magnify.into(), s.minify.into()],
+            mipmaps: s.mipmaps,
+        }
+    }
+
+    fn build(self, at: &str) -> Result<Texture, String> {
+        let bytes = base64::engine::general_purpose::STANDARD
+            .decode(&self.png)
+            .map_err(|e| format!("{at}: texture `{}` is not base64: {e}", self.name))?;
+        let img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .map_err(|e| format!("{at}: texture `{}` is not a PNG image: {e}", self.name))?
+            .to_rgba8();
+        let (w, h) = img.dimensions();
+        let sampler = Sampler {
+            wrap_u: self.wrap[0].into(),
+            wrap_v: self.wrap[1].into(),
+            magnify: self.filter[0].into(),
+            minify: self.filter[1].into(),
+            mipmaps: self.mipmaps,
+        };
+        Texture::new(&self.name, w, h, img.into_raw(), sampler).ok_or_else(|| {
+            format!(
+                "{at}: texture `{}` is {w}x{h}: 1 to 16384 a side",
+                self.name
+            )
+        })
+    }
 }
 
 /// A skin on disk (version 3): joints by node name, an inverse bind matrix
@@ -92,11 +230,18 @@ impl MeshDataV2 {
                 vertex_joints: s.influences.iter().map(|i| i.joints).collect(),
                 vertex_weights: s.influences.iter().map(|i| i.weights).collect(),
             }),
+            uvs: m.uvs.clone(),
+            texture: m.texture.as_deref().map(TextureDataV5::of),
         }
     }
 
     pub(super) fn has_skin(&self) -> bool {
         self.skin.is_some()
+    }
+
+    /// Whether it holds what version 5 added (texture coordinates, a texture).
+    pub(super) fn has_texture(&self) -> bool {
+        !self.uvs.is_empty() || self.texture.is_some()
     }
 
     /// The names of the nodes the mesh's skin needs.
@@ -149,6 +294,24 @@ impl MeshDataV2 {
             Some(skin) => Some(skin.build(at, self.positions.len())?),
             None => None,
         };
+        if !self.uvs.is_empty() && self.uvs.len() != self.positions.len() {
+            return Err(format!(
+                "{at}: {} uvs for {} positions",
+                self.uvs.len(),
+                self.positions.len()
+            ));
+        }
+        if let Some(i) = self
+            .uvs
+            .iter()
+            .position(|uv| !uv[0].is_finite() || !uv[1].is_finite())
+        {
+            return Err(format!("{at}: uv {i} is not finite"));
+        }
+        let texture = match self.texture {
+            Some(t) => Some(Arc::new(t.build(at)?)),
+            None => None,
+        };
         Ok(CustomMesh {
             name: self.name,
             geometry: Geometry {
@@ -163,6 +326,8 @@ impl MeshDataV2 {
             placement: Mat4::from_translation(t) * Mat4::from_scale(s),
             two_sided: self.two_sided,
             skin,
+            uvs: self.uvs,
+            texture,
         })
     }
 }

@@ -333,6 +333,7 @@ mod tests {
                 two_sided,
                 radius: 1.0,
                 skin: None,
+                texture: None,
             })
         }
     }

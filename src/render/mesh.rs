@@ -9,9 +9,10 @@ use glam::Vec3;
 
 use super::context::Context;
 use super::cull::LOD_SEGMENTS;
-use super::error::Result;
+use super::error::{Context as _, Result};
 use super::memory::Buffer;
-use crate::geometry::{self, CustomMesh, Geometry, Vertex};
+use super::texture::GpuTexture;
+use crate::geometry::{self, CustomMesh, Geometry, Texture, Vertex};
 use crate::material::{Shape, ShapeRef};
 
 /// Where one mesh lies in the shared buffers.
@@ -27,6 +28,9 @@ pub struct MeshRange {
     pub radius: f32,
     /// A skinned mesh: where its vertices' joints and weights are.
     pub skin: Option<SkinRange>,
+    /// Its base-colour texture, an index into [`Meshes::textures`] (None:
+    /// the white texel).
+    pub texture: Option<u32>,
 }
 
 /// Where a skinned mesh's influences lie in [`Meshes::influences`], and how
@@ -70,6 +74,15 @@ pub struct Meshes {
     /// The skinned meshes' joints and weights per vertex, read by the
     /// vertex shaders (one unused entry when no mesh is skinned).
     pub influences: Buffer,
+    /// Texture coordinates, one per vertex of `vertices` (0, 0 where a
+    /// mesh has none), read by mesh.vert.
+    pub uvs: Buffer,
+    /// The meshes' base-colour textures, each with its set (set 2).
+    pub textures: Vec<GpuTexture>,
+    /// One white texel, bound by draws without a texture.
+    pub white: GpuTexture,
+    /// Where the textures' sets come from.
+    texture_pool: vk::DescriptorPool,
     /// Unique to this upload: a frame's descriptors point at its buffers.
     pub id: u64,
     builtin: [[MeshRange; LEVELS]; Shape::ALL.len()],
@@ -79,7 +92,11 @@ pub struct Meshes {
 }
 
 impl Meshes {
-    pub fn new(ctx: &Context, custom: &[Arc<CustomMesh>]) -> Result<Meshes> {
+    pub fn new(
+        ctx: &Context,
+        custom: &[Arc<CustomMesh>],
+        texture_layout: vk::DescriptorSetLayout,
+    ) -> Result<Meshes> {
         let mut vertices: Vec<Vertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
         let mut add = |g: &Geometry, two_sided: bool| {
@@ -96,6 +113,7 @@ impl Meshes {
                 // a hair over, against rounding in the shader's transform
                 radius: radius * (1.0 + 1e-5),
                 skin: None,
+                texture: None,
             };
             vertices.extend_from_slice(&g.vertices);
             indices.extend_from_slice(&g.indices);
@@ -120,10 +138,24 @@ impl Meshes {
             levels.map(|l| MeshRange { radius, ..l })
         });
         let mut influences: Vec<u8> = Vec::new();
-        let ranges = custom
+        let mut uvs: Vec<[f32; 2]> = Vec::new();
+        let mut images: Vec<Arc<Texture>> = Vec::new();
+        let ranges: Vec<MeshRange> = custom
             .iter()
             .map(|m| {
                 let mut range = add(&m.geometry, m.two_sided);
+                uvs.resize(range.vertex_offset as usize, [0.0; 2]);
+                uvs.extend_from_slice(&m.uvs);
+                if let Some(t) = &m.texture {
+                    let at = match images.iter().position(|u| Arc::ptr_eq(u, t)) {
+                        Some(i) => i,
+                        None => {
+                            images.push(t.clone());
+                            images.len() - 1
+                        }
+                    };
+                    range.texture = Some(at as u32);
+                }
                 if let Some(skin) = &m.skin {
                     range.skin = Some(SkinRange {
                         first: (influences.len() / INFLUENCE_BYTES) as u32,
@@ -140,6 +172,8 @@ impl Meshes {
         if influences.is_empty() {
             influences = vec![0; INFLUENCE_BYTES];
         }
+        uvs.resize(vertices.len().max(1), [0.0; 2]);
+        let uv_bytes: Vec<u8> = uvs.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
         let vertex_bytes: Vec<u8> = vertices
             .iter()
             .flat_map(|v| {
@@ -185,11 +219,41 @@ impl Meshes {
                 return Err(e);
             }
         };
+        let buffers = [vertices, indices, influences];
+        let uploaded = Buffer::device_local(
+            ctx,
+            &uv_bytes,
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            "mesh texture coordinates",
+        )
+        .and_then(|uvs| match Textures::new(ctx, &images, texture_layout) {
+            Ok(t) => Ok((uvs, t)),
+            Err(e) => {
+                // SAFETY: made just above; no command buffer refers to it yet.
+                unsafe { uvs.destroy(ctx) };
+                Err(e)
+            }
+        });
+        let (uvs, textures) = match uploaded {
+            Ok(u) => u,
+            Err(e) => {
+                for b in buffers {
+                    // SAFETY: made just above; no command buffer refers to them yet.
+                    unsafe { b.destroy(ctx) };
+                }
+                return Err(e);
+            }
+        };
+        let [vertices, indices, influences] = buffers;
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Ok(Meshes {
             vertices,
             indices,
             influences,
+            uvs,
+            textures: textures.all,
+            white: textures.white,
+            texture_pool: textures.pool,
             id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             builtin,
             custom: ranges,
@@ -232,6 +296,85 @@ impl Meshes {
             self.vertices.destroy(ctx);
             self.indices.destroy(ctx);
             self.influences.destroy(ctx);
+            self.uvs.destroy(ctx);
+            for t in self.textures {
+                t.destroy(ctx);
+            }
+            self.white.destroy(ctx);
+            ctx.device.destroy_descriptor_pool(self.texture_pool, None);
+        }
+    }
+
+    /// The set a draw of `range` binds for its texture (set 2).
+    pub fn texture_set(&self, range: &MeshRange) -> vk::DescriptorSet {
+        range
+            .texture
+            .and_then(|t| self.textures.get(t as usize))
+            .unwrap_or(&self.white)
+            .set
+    }
+}
+
+/// The textures of one upload, the white texel and the pool of their sets.
+struct Textures {
+    all: Vec<GpuTexture>,
+    white: GpuTexture,
+    pool: vk::DescriptorPool,
+}
+
+impl Textures {
+    fn new(
+        ctx: &Context,
+        images: &[Arc<Texture>],
+        layout: vk::DescriptorSetLayout,
+    ) -> Result<Textures> {
+        let sets = images.len() as u32 + 1;
+        let sizes = [vk::DescriptorPoolSize::default()
+            .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(sets)];
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(sets)
+            .pool_sizes(&sizes);
+        // SAFETY: valid create info; destroyed with the meshes.
+        let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }
+            .ctx("creating the texture descriptor pool")?;
+        let white = Texture::new(
+            "white",
+            1,
+            1,
+            vec![255; 4],
+            crate::geometry::Sampler {
+                mipmaps: false,
+                ..Default::default()
+            },
+        )
+        .expect("a 1x1 texture");
+        let mut all: Vec<GpuTexture> = Vec::new();
+        let made = GpuTexture::new(ctx, &white, pool, layout).and_then(|white| {
+            for t in images {
+                match GpuTexture::new(ctx, t, pool, layout) {
+                    Ok(g) => all.push(g),
+                    Err(e) => {
+                        // SAFETY: made just above; nothing uses them yet.
+                        unsafe { white.destroy(ctx) };
+                        return Err(e);
+                    }
+                }
+            }
+            Ok(white)
+        });
+        match made {
+            Ok(white) => Ok(Textures { all, white, pool }),
+            Err(e) => {
+                // SAFETY: made just above (their uploads waited); nothing uses them yet.
+                unsafe {
+                    for t in all {
+                        t.destroy(ctx);
+                    }
+                    ctx.device.destroy_descriptor_pool(pool, None);
+                }
+                Err(e)
+            }
         }
     }
 }

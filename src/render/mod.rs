@@ -21,6 +21,7 @@ pub mod renderer;
 pub mod shaders;
 pub mod swapchain;
 pub mod targets;
+pub mod texture;
 pub mod window;
 
 pub use crate::frame::{Draw, FrameParams, Light, Mark, Settings, Sky};

@@ -60,6 +60,8 @@ pub struct Layouts {
     /// Set 1, per target: scene depth, HDR picture, bloom, the small
     /// tone-mapped picture of a lowered frame.
     pub target: vk::DescriptorSetLayout,
+    /// Set 2, per draw: the mesh's base-colour texture.
+    pub texture: vk::DescriptorSetLayout,
     pub pipeline: vk::PipelineLayout,
     /// The bloom passes: a sampled source and a storage destination.
     pub bloom_set: vk::DescriptorSetLayout,
@@ -82,6 +84,7 @@ impl Layouts {
         let mut l = Layouts {
             frame: vk::DescriptorSetLayout::null(),
             target: vk::DescriptorSetLayout::null(),
+            texture: vk::DescriptorSetLayout::null(),
             pipeline: vk::PipelineLayout::null(),
             bloom_set: vk::DescriptorSetLayout::null(),
             bloom: vk::PipelineLayout::null(),
@@ -97,8 +100,10 @@ impl Layouts {
                     (T::STORAGE_BUFFER, S::VERTEX),
                     (T::STORAGE_BUFFER, S::VERTEX),
                     (T::STORAGE_BUFFER, S::VERTEX),
+                    (T::STORAGE_BUFFER, S::VERTEX),
                 ],
             )?;
+            l.texture = set_layout(ctx, "texture", &[(T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT)])?;
             l.target = set_layout(
                 ctx,
                 "target",
@@ -120,7 +125,7 @@ impl Layouts {
             let ranges = [vk::PushConstantRange::default()
                 .stage_flags(S::VERTEX | S::FRAGMENT)
                 .size(PUSH_CONSTANTS_SIZE)];
-            let sets = [l.frame, l.target];
+            let sets = [l.frame, l.target, l.texture];
             let info = vk::PipelineLayoutCreateInfo::default()
                 .set_layouts(&sets)
                 .push_constant_ranges(&ranges);
@@ -163,6 +168,7 @@ impl Layouts {
             ctx.device.destroy_pipeline_layout(self.bloom, None);
             ctx.device.destroy_descriptor_set_layout(self.frame, None);
             ctx.device.destroy_descriptor_set_layout(self.target, None);
+            ctx.device.destroy_descriptor_set_layout(self.texture, None);
             ctx.device
                 .destroy_descriptor_set_layout(self.bloom_set, None);
         }

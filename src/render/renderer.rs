@@ -99,7 +99,8 @@ struct FrameSlot {
 }
 
 impl FrameSlot {
-    /// Points the set at `meshes`' influences, unless it does already.
+    /// Points the set at `meshes`' influences and texture coordinates,
+    /// unless it does already.
     ///
     /// # Safety
     /// No submission that uses the set may be pending.
@@ -110,11 +111,21 @@ impl FrameSlot {
         let info = [vk::DescriptorBufferInfo::default()
             .buffer(meshes.influences.raw)
             .range(vk::WHOLE_SIZE)];
-        let write = [vk::WriteDescriptorSet::default()
-            .dst_set(self.set)
-            .dst_binding(5)
-            .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-            .buffer_info(&info)];
+        let uvs = [vk::DescriptorBufferInfo::default()
+            .buffer(meshes.uvs.raw)
+            .range(vk::WHOLE_SIZE)];
+        let write = [
+            vk::WriteDescriptorSet::default()
+                .dst_set(self.set)
+                .dst_binding(5)
+                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                .buffer_info(&info),
+            vk::WriteDescriptorSet::default()
+                .dst_set(self.set)
+                .dst_binding(6)
+                .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                .buffer_info(&uvs),
+        ];
         // SAFETY: the caller's promise; the buffer lives as long as `meshes`,
         // which outlives every frame recorded with it (the deletion queue).
         unsafe { ctx.device.update_descriptor_sets(&write, &[]) };
@@ -354,22 +365,22 @@ impl Renderer {
         let samples = pick_samples(ctx, settings.samples, scene_format);
         settings.samples = samples.as_raw();
         // Build in steps; on failure destroy what exists.
-        let meshes = Meshes::new(ctx, &[])?;
+        let layouts = Layouts::new(ctx)?;
+        let meshes = match Meshes::new(ctx, &[], layouts.texture) {
+            Ok(m) => m,
+            Err(e) => {
+                // SAFETY: made just above; no pipeline was built with them yet.
+                unsafe { layouts.destroy(ctx) };
+                return Err(e);
+            }
+        };
         let noise = match NoiseVolume::new(ctx) {
             Ok(n) => n,
             Err(e) => {
                 // SAFETY: made just above; its uploads waited and nothing draws from it yet.
-                unsafe { meshes.destroy(ctx) };
-                return Err(e);
-            }
-        };
-        let layouts = match Layouts::new(ctx) {
-            Ok(l) => l,
-            Err(e) => {
-                // SAFETY: made just above; their uploads waited and nothing uses them yet.
                 unsafe {
                     meshes.destroy(ctx);
-                    noise.destroy(ctx);
+                    layouts.destroy(ctx);
                 }
                 return Err(e);
             }
@@ -593,7 +604,7 @@ impl Renderer {
                 .descriptor_count(2 * n),
             vk::DescriptorPoolSize::default()
                 .ty(vk::DescriptorType::STORAGE_BUFFER)
-                .descriptor_count(3 * n),
+                .descriptor_count(4 * n),
         ];
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(n)
@@ -789,7 +800,7 @@ impl Renderer {
         if self.meshes.holds(custom) {
             return Ok(());
         }
-        let meshes = Meshes::new(ctx, custom)?;
+        let meshes = Meshes::new(ctx, custom, self.layouts.texture)?;
         let old = std::mem::replace(&mut self.meshes, meshes);
         self.forget_pictures();
         self.retire(ctx, Garbage::Meshes(Box::new(old)));

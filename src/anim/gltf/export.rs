@@ -31,7 +31,7 @@ use crate::anim::document::Document;
 use crate::anim::rotation::slerp;
 use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
-use crate::geometry;
+use crate::geometry::{self, Filter, Texture, Wrap};
 use crate::material::{Material, ParamKind, Shader, ShapeRef};
 
 const ARRAY_BUFFER: u32 = 34962;
@@ -77,6 +77,12 @@ struct Root {
     meshes: Vec<Value>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     materials: Vec<Value>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    textures: Vec<Value>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    images: Vec<Value>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    samplers: Vec<Value>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     skins: Vec<Value>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -270,10 +276,11 @@ impl Builder {
         let view = self.view(data.iter().map(|f| f.to_le_bytes()), target);
         let kind = match width {
             1 => "SCALAR",
+            2 => "VEC2",
             3 => "VEC3",
             4 => "VEC4",
             16 => "MAT4",
-            _ => unreachable!("only scalars, VEC3, VEC4 and MAT4 are written"),
+            _ => unreachable!("only scalars, VEC2, VEC3, VEC4 and MAT4 are written"),
         };
         let mut a = Accessor {
             buffer_view: view,
@@ -473,6 +480,9 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
         nodes,
         meshes: meshes.json,
         materials: meshes.materials,
+        textures: meshes.textures,
+        images: meshes.images,
+        samplers: meshes.samplers,
         skins: meshes.skins,
         animations,
         buffers,
@@ -484,9 +494,9 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
 
 // ---- meshes and materials -------------------------------------------------
 
-/// A material's identity: its shader, its parameters' bits and whether it
-/// is drawn from both sides.
-type MaterialKey = (Shader, [u32; 16], bool);
+/// A material's identity: its shader, its parameters' bits, whether it is
+/// drawn from both sides, and its base-colour texture (a glTF texture index).
+type MaterialKey = (Shader, [u32; 16], bool, Option<usize>);
 
 #[derive(Default)]
 struct Meshes {
@@ -499,9 +509,54 @@ struct Meshes {
     by_material: HashMap<MaterialKey, usize>,
     json: Vec<Value>,
     materials: Vec<Value>,
+    /// The glTF texture of each of our textures written so far (by address).
+    texture_of: HashMap<*const Texture, usize>,
+    textures: Vec<Value>,
+    images: Vec<Value>,
+    samplers: Vec<Value>,
 }
 
 impl Meshes {
+    /// The glTF texture of `t` (its image as PNG in the buffer, its
+    /// sampler), written once.
+    fn texture(&mut self, b: &mut Builder, t: &std::sync::Arc<Texture>) -> usize {
+        if let Some(&i) = self.texture_of.get(&std::sync::Arc::as_ptr(t)) {
+            return i;
+        }
+        let mut png = crate::anim::file_meshes::png_of(t);
+        let length = png.len();
+        png.resize(length.div_ceil(4) * 4, 0);
+        let view = b.view(png.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]), None);
+        b.views[view].byte_length = length;
+        self.images
+            .push(json!({ "name": t.name, "bufferView": view, "mimeType": "image/png" }));
+        let wrap = |w: Wrap| match w {
+            Wrap::Repeat => 10497,
+            Wrap::MirroredRepeat => 33648,
+            Wrap::ClampToEdge => 33071,
+        };
+        let s = t.sampler;
+        let mag = match s.magnify {
+            Filter::Nearest => 9728,
+            Filter::Linear => 9729,
+        };
+        let min = match (s.minify, s.mipmaps) {
+            (Filter::Nearest, false) => 9728,
+            (Filter::Linear, false) => 9729,
+            (Filter::Nearest, true) => 9986,
+            (Filter::Linear, true) => 9987,
+        };
+        self.samplers.push(json!({
+            "magFilter": mag, "minFilter": min, "wrapS": wrap(s.wrap_u), "wrapT": wrap(s.wrap_v),
+        }));
+        self.textures.push(json!({
+            "source": self.images.len() - 1, "sampler": self.samplers.len() - 1,
+        }));
+        let index = self.textures.len() - 1;
+        self.texture_of.insert(std::sync::Arc::as_ptr(t), index);
+        index
+    }
+
     /// The glTF mesh drawing `shape` with `material`; None for an empty mesh.
     fn mesh(
         &mut self,
@@ -515,10 +570,21 @@ impl Meshes {
             ShapeRef::Builtin(s) => s == crate::material::Shape::Plane,
             ShapeRef::Custom(c) => scene.meshes()[c as usize].two_sided,
         };
+        let texture = match shape {
+            ShapeRef::Custom(c) if material.shader == Shader::Lambert => {
+                let m = &scene.meshes()[c as usize];
+                m.texture
+                    .as_ref()
+                    .filter(|_| !m.uvs.is_empty())
+                    .map(|t| self.texture(b, t))
+            }
+            _ => None,
+        };
         let key: MaterialKey = (
             material.shader,
             material.params.map(f32::to_bits),
             two_sided,
+            texture,
         );
         if let Some(&m) = self.by_pair.get(&(shape, key)) {
             return Some(m);
@@ -528,6 +594,7 @@ impl Meshes {
             normal,
             indices,
             skin,
+            uv,
         } = (*self
             .geometry
             .entry(shape)
@@ -535,9 +602,16 @@ impl Meshes {
         let next = self.materials.len();
         let mat = *self.by_material.entry(key).or_insert(next);
         if mat == next {
-            self.materials.push(material_json(material, two_sided));
+            let mut m = material_json(material, two_sided);
+            if let Some(t) = texture {
+                m["pbrMetallicRoughness"]["baseColorTexture"] = json!({ "index": t });
+            }
+            self.materials.push(m);
         }
         let mut attributes = json!({ "POSITION": position, "NORMAL": normal });
+        if let Some(uv) = uv.filter(|_| texture.is_some()) {
+            attributes["TEXCOORD_0"] = json!(uv);
+        }
         if let Some([joints, weights]) = skin {
             attributes["JOINTS_0"] = json!(joints);
             attributes["WEIGHTS_0"] = json!(weights);
@@ -600,16 +674,18 @@ struct Written {
     normal: usize,
     indices: usize,
     skin: Option<[usize; 2]>,
+    /// TEXCOORD_0, for a mesh with texture coordinates.
+    uv: Option<usize>,
 }
 
 /// Writes a shape's vertices and triangles: a custom mesh back in its own
 /// coordinates, every normal of unit length (glTF requires it).
 fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Written> {
-    let (g, placement, skin) = match shape {
-        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY, None),
+    let (g, placement, skin, uvs) = match shape {
+        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY, None, &[][..]),
         ShapeRef::Custom(c) => {
             let m = &doc.timeline.scene().meshes()[c as usize];
-            (&m.geometry, m.placement, m.skin.as_ref())
+            (&m.geometry, m.placement, m.skin.as_ref(), &m.uvs[..])
         }
     };
     if g.vertices.is_empty() || g.indices.len() < 3 {
@@ -638,6 +714,10 @@ fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Wr
                 b.joints(s.influences.iter().map(|i| i.joints)),
                 b.floats(&weights, 4, Some(ARRAY_BUFFER), false),
             ]
+        }),
+        uv: (!uvs.is_empty()).then(|| {
+            let flat: Vec<f32> = uvs.iter().flatten().copied().collect();
+            b.floats(&flat, 2, Some(ARRAY_BUFFER), false)
         }),
     })
 }

@@ -35,7 +35,9 @@ use crate::anim::pose::Pose;
 use crate::anim::scene::{Mesh, Scene};
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
-use crate::geometry::{self, CustomMesh, Geometry, Influence, Skin, Vertex};
+use crate::geometry::{
+    self, CustomMesh, Filter, Geometry, Influence, Sampler, Skin, Texture, Vertex, Wrap,
+};
 use crate::material::{Material, Shader, Shape, ShapeRef};
 
 /// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
@@ -184,6 +186,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         meshes: HashMap::new(),
         skinned: Vec::new(),
         materials: HashMap::new(),
+        textures: HashMap::new(),
         warnings: &mut warnings,
         renamed: 0,
     };
@@ -201,10 +204,21 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
     }
     let (scene, mut curves, from_gltf) = (b.scene, b.curves, b.from_gltf);
 
-    let textures = gltf.textures().len();
-    if textures > 0 {
+    let maps = gltf
+        .materials()
+        .filter(|m| {
+            m.normal_texture().is_some()
+                || m.emissive_texture().is_some()
+                || m.occlusion_texture().is_some()
+                || m.pbr_metallic_roughness()
+                    .metallic_roughness_texture()
+                    .is_some()
+        })
+        .count();
+    if maps > 0 {
         warnings.add(format!(
-            "{textures} textures are not imported: materials keep their base colour"
+            "{maps} materials have normal, emissive, occlusion or metal/roughness maps, which \
+             are not imported (base-colour textures are)"
         ));
     }
 
@@ -565,6 +579,38 @@ fn percent_decode(s: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
+/// What a buffer's or image's URI holds: a base64 data URI's bytes, or a
+/// file's, relative to the glTF file (`at` names the part in errors).
+fn uri_bytes(uri: &str, path: &Path, at: &str) -> Result<Vec<u8>, GltfError> {
+    if uri.starts_with("data:") {
+        let (_, data) = uri
+            .split_once(";base64,")
+            .ok_or_else(|| GltfError::invalid(path, at, "a data URI that is not base64"))?;
+        return base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .map_err(|e| GltfError::invalid(path, at, format!("bad base64 data: {e}")));
+    }
+    if uri.contains("://") {
+        return Err(GltfError::invalid(
+            path,
+            at,
+            format!("{uri} is a URL; inbetween reads only files"),
+        ));
+    }
+    let file: PathBuf = path
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join(percent_decode(uri));
+    read_limited(&file).map_err(|e| {
+        let why = match e {
+            GltfError::Read { source, .. } => source.to_string(),
+            GltfError::TooLarge { bytes, .. } => format!("{bytes} bytes is too large"),
+            other => other.to_string(),
+        };
+        GltfError::invalid(path, at, format!("cannot read {}: {why}", file.display()))
+    })
+}
+
 /// Every buffer's bytes: the GLB chunk, a base64 data URI, or a file
 /// beside the glTF file. Each must hold at least its byteLength.
 fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, GltfError> {
@@ -579,35 +625,7 @@ fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, GltfErro
                     "refers to the GLB binary chunk, which the file lacks",
                 )
             })?,
-            gltf::buffer::Source::Uri(uri) if uri.starts_with("data:") => {
-                let (_, data) = uri.split_once(";base64,").ok_or_else(|| {
-                    GltfError::invalid(path, &at, "a data URI that is not base64")
-                })?;
-                base64::engine::general_purpose::STANDARD
-                    .decode(data)
-                    .map_err(|e| GltfError::invalid(path, &at, format!("bad base64 data: {e}")))?
-            }
-            gltf::buffer::Source::Uri(uri) => {
-                if uri.contains("://") {
-                    return Err(GltfError::invalid(
-                        path,
-                        &at,
-                        format!("{uri} is a URL; inbetween reads only files"),
-                    ));
-                }
-                let file: PathBuf = path
-                    .parent()
-                    .unwrap_or(Path::new("."))
-                    .join(percent_decode(uri));
-                read_limited(&file).map_err(|e| {
-                    let why = match e {
-                        GltfError::Read { source, .. } => source.to_string(),
-                        GltfError::TooLarge { bytes, .. } => format!("{bytes} bytes is too large"),
-                        other => other.to_string(),
-                    };
-                    GltfError::invalid(path, &at, format!("cannot read {}: {why}", file.display()))
-                })?
-            }
+            gltf::buffer::Source::Uri(uri) => uri_bytes(uri, path, &at)?,
         };
         if (data.len() as u64) < buffer.length() as u64 {
             return Err(GltfError::invalid(
@@ -669,6 +687,11 @@ fn scene_roots(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<usize>, GltfError> 
 /// material's name (for the child node that draws it).
 type Group = (ShapeRef, Material, String);
 
+/// A glTF mesh's primitives of one material, merged: the material, the
+/// triangles, drawn from both sides, the skin's influences and the texture
+/// coordinates per vertex.
+type Part = (Option<usize>, Geometry, bool, Vec<Influence>, Vec<[f32; 2]>);
+
 struct SceneBuilder<'a> {
     path: &'a Path,
     reader: &'a Reader<'a>,
@@ -683,6 +706,8 @@ struct SceneBuilder<'a> {
     /// names are known once the whole hierarchy is).
     skinned: Vec<(u32, usize, Vec<Influence>)>,
     materials: HashMap<Option<usize>, Material>,
+    /// Each glTF texture, decoded once.
+    textures: HashMap<usize, std::sync::Arc<Texture>>,
     warnings: &'a mut Warnings,
     renamed: usize,
 }
@@ -797,7 +822,7 @@ impl SceneBuilder<'_> {
         if let Some(done) = self.meshes.get(&(mesh.index(), skin)) {
             return Ok(done.clone());
         }
-        let mut groups: Vec<(Option<usize>, Geometry, bool, Vec<Influence>)> = Vec::new();
+        let mut groups: Vec<Part> = Vec::new();
         for prim in mesh.primitives() {
             let at = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
             if prim.morph_targets().len() > 0 {
@@ -811,15 +836,17 @@ impl SceneBuilder<'_> {
                 Some(_) => self.influences(&prim, &at, g.vertices.len())?,
                 None => Vec::new(),
             };
+            let uvs = self.uvs(&prim, &at, g.vertices.len())?;
             let key = prim.material().index();
-            match groups.iter_mut().find(|(k, _, _, _)| *k == key) {
-                Some((_, into, _, inf)) => {
+            match groups.iter_mut().find(|(k, ..)| *k == key) {
+                Some((_, into, _, inf, into_uvs)) => {
                     let base = into.vertices.len() as u32;
                     into.vertices.extend_from_slice(&g.vertices);
                     into.indices.extend(g.indices.iter().map(|i| i + base));
                     inf.extend(influences);
+                    into_uvs.extend(uvs);
                 }
-                None => groups.push((key, g, prim.material().double_sided(), influences)),
+                None => groups.push((key, g, prim.material().double_sided(), influences, uvs)),
             }
         }
         let hint = ours(mesh.extras())
@@ -831,14 +858,22 @@ impl SceneBuilder<'_> {
         let single = groups.len() == 1;
         let mut out = Vec::new();
         let all_materials: Vec<gltf::Material> = mesh.primitives().map(|p| p.material()).collect();
-        for (k, (key, g, two_sided, influences)) in groups.into_iter().enumerate() {
-            let material = all_materials
-                .iter()
-                .find(|m| m.index() == key)
+        for (k, (key, g, two_sided, influences, uvs)) in groups.into_iter().enumerate() {
+            let gltf_material = all_materials.iter().find(|m| m.index() == key);
+            let material = gltf_material
                 .map(|m| self.material(m))
                 .unwrap_or_else(|| Material::new(Shader::Lambert));
+            let texture = match gltf_material {
+                Some(m) if material.shader == Shader::Lambert => self.base_color(m)?,
+                _ => None,
+            };
             let shape = match hint {
-                Some(s) if single && skin.is_none() && same_geometry(&g, geometry::shape(s)) => {
+                Some(s)
+                    if single
+                        && skin.is_none()
+                        && texture.is_none()
+                        && same_geometry(&g, geometry::shape(s)) =>
+                {
                     ShapeRef::Builtin(s)
                 }
                 _ => {
@@ -847,9 +882,17 @@ impl SceneBuilder<'_> {
                     } else {
                         format!("{name}.{k}")
                     };
-                    let index = self
-                        .scene
-                        .add_mesh(CustomMesh::normalized(&mesh_name, g, two_sided));
+                    let mut custom = CustomMesh::normalized(&mesh_name, g, two_sided);
+                    if let Some(t) = texture.clone() {
+                        // Texture coordinates only with a texture to look up.
+                        let uvs = if uvs.is_empty() {
+                            vec![[0.0; 2]; custom.geometry.vertices.len()]
+                        } else {
+                            uvs
+                        };
+                        custom = custom.textured(uvs, Some(t));
+                    }
+                    let index = self.scene.add_mesh(custom);
                     if let Some(skin) = skin {
                         self.skinned.push((index, skin, influences));
                     }
@@ -865,6 +908,120 @@ impl SceneBuilder<'_> {
         }
         self.meshes.insert((mesh.index(), skin), out.clone());
         Ok(out)
+    }
+
+    /// A primitive's TEXCOORD_0 (the set base-colour textures read, see
+    /// [`SceneBuilder::base_color`]), one per vertex; none without.
+    fn uvs(
+        &self,
+        prim: &gltf::Primitive,
+        at: &str,
+        vertices: usize,
+    ) -> Result<Vec<[f32; 2]>, GltfError> {
+        let set = prim
+            .material()
+            .pbr_metallic_roughness()
+            .base_color_texture()
+            .map_or(0, |t| t.tex_coord());
+        let Some(a) = prim.get(&gltf::Semantic::TexCoords(set)) else {
+            return Ok(Vec::new());
+        };
+        let role = format!("TEXCOORD_{set} of {at}");
+        let v = self.reader.floats(&a, &role, Dimensions::Vec2, true)?;
+        if v.len() != vertices * 2 {
+            return Err(GltfError::invalid(
+                self.path,
+                at,
+                format!(
+                    "TEXCOORD_{set} has {} elements, POSITION {vertices}",
+                    v.len() / 2
+                ),
+            ));
+        }
+        if v.iter().any(|f| !f.is_finite()) {
+            return Err(GltfError::invalid(
+                self.path,
+                at,
+                format!("TEXCOORD_{set} is not finite"),
+            ));
+        }
+        Ok(v.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
+    }
+
+    /// A material's base-colour texture, decoded (PNG or JPEG) once per
+    /// glTF texture, with its sampler.
+    fn base_color(
+        &mut self,
+        m: &gltf::Material,
+    ) -> Result<Option<std::sync::Arc<Texture>>, GltfError> {
+        let Some(info) = m.pbr_metallic_roughness().base_color_texture() else {
+            return Ok(None);
+        };
+        let t = info.texture();
+        if let Some(done) = self.textures.get(&t.index()) {
+            return Ok(Some(done.clone()));
+        }
+        let image = t.source();
+        let at = format!("images[{}]", image.index());
+        let bytes: Vec<u8> = match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let data = &self.reader.buffers[view.buffer().index()];
+                let (start, len) = (view.offset(), view.length());
+                data.get(start..start + len)
+                    .ok_or_else(|| {
+                        GltfError::invalid(
+                            self.path,
+                            &at,
+                            format!("bufferViews[{}] runs past its buffer", view.index()),
+                        )
+                    })?
+                    .to_vec()
+            }
+            gltf::image::Source::Uri { uri, .. } => uri_bytes(uri, self.path, &at)?,
+        };
+        let decoded = image::load_from_memory(&bytes)
+            .map_err(|e| {
+                GltfError::invalid(self.path, &at, format!("not a PNG or JPEG image: {e}"))
+            })?
+            .to_rgba8();
+        let (w, h) = decoded.dimensions();
+        let s = t.sampler();
+        let wrap = |w: gltf::texture::WrappingMode| match w {
+            gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
+            gltf::texture::WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+            gltf::texture::WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+        };
+        use gltf::texture::{MagFilter, MinFilter};
+        let (minify, mipmaps) = match s.min_filter() {
+            Some(MinFilter::Nearest) => (Filter::Nearest, false),
+            Some(MinFilter::Linear) => (Filter::Linear, false),
+            Some(MinFilter::NearestMipmapNearest | MinFilter::NearestMipmapLinear) => {
+                (Filter::Nearest, true)
+            }
+            Some(MinFilter::LinearMipmapNearest | MinFilter::LinearMipmapLinear) | None => {
+                (Filter::Linear, true)
+            }
+        };
+        let sampler = Sampler {
+            wrap_u: wrap(s.wrap_s()),
+            wrap_v: wrap(s.wrap_t()),
+            magnify: match s.mag_filter() {
+                Some(MagFilter::Nearest) => Filter::Nearest,
+                _ => Filter::Linear,
+            },
+            minify,
+            mipmaps,
+        };
+        let name = image
+            .name()
+            .or(t.name())
+            .map_or_else(|| format!("image{}", image.index()), str::to_string);
+        let texture = Texture::new(&name, w, h, decoded.into_raw(), sampler).ok_or_else(|| {
+            GltfError::invalid(self.path, &at, format!("is {w}x{h}: 1 to 16384 a side"))
+        })?;
+        let texture = std::sync::Arc::new(texture);
+        self.textures.insert(t.index(), texture.clone());
+        Ok(Some(texture))
     }
 
     /// A skinned primitive's joints and weights per vertex: JOINTS_0 and

@@ -139,7 +139,23 @@ impl Recorder<'_> {
         let batched = batched_push();
         let mut bound = None;
         let mut faces = None;
+        let mut texture = None;
         for item in items {
+            let set = self.meshes.texture_set(&item.range);
+            if texture != Some(set) {
+                // SAFETY: recording; the set is the meshes', which outlive the submission.
+                unsafe {
+                    d.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        self.layouts.pipeline,
+                        2,
+                        &[set],
+                        &[],
+                    )
+                };
+                texture = Some(set);
+            }
             let pipeline = self.pipelines.get(item.pipe);
             if bound != Some(pipeline) {
                 // SAFETY: recording; the pipeline is owned by the renderer and retired only
