@@ -570,6 +570,30 @@ mod tests {
     }
 
     #[test]
+    fn a_toggle_takes_0_or_1_only() {
+        let (tables, _) = edited();
+        let shader = Shader::ALL
+            .into_iter()
+            .find(|s| s.params().iter().any(|p| p.kind == ParamKind::Toggle))
+            .expect("a shader with a toggle");
+        let toggle = shader
+            .params()
+            .iter()
+            .find(|p| p.kind == ParamKind::Toggle)
+            .unwrap();
+        let mut m = Material::new_in(&tables, shader);
+        for ok in [0.0, 1.0] {
+            m.set_in(&tables, &toggle.name, &[ok]).unwrap();
+            assert_eq!(m.get_in(&tables, &toggle.name), Some(&[ok][..]));
+        }
+        for bad in [0.5, 2.0, -1.0] {
+            let e = m.set_in(&tables, &toggle.name, &[bad]).unwrap_err();
+            assert!(matches!(e, ParamError::NotToggle { .. }), "{bad}: {e}");
+        }
+        assert_eq!(m.get_in(&tables, &toggle.name), Some(&[1.0][..]));
+    }
+
+    #[test]
     fn materials_read_and_write_through_the_tables_given() {
         let (tables, at) = edited();
         let mut m = Material::new_in(&tables, Shader::Lambert);

@@ -11,8 +11,11 @@ use std::path::{Path, PathBuf};
 use inbetween::anim::gltf::{self, Options};
 use inbetween::anim::open;
 use inbetween::anim::{Document, Interpolation, file};
-use inbetween::geometry::{Filter, Wrap};
-use inbetween::material::ShapeRef;
+use std::sync::Arc;
+
+use inbetween::geometry::{CustomMesh, Filter, Geometry, Sampler, Texture, Wrap};
+use inbetween::material::{Material, Shader, ShapeRef};
+use inbetween::render::Draw;
 use inbetween::view::framer::Framer;
 use inbetween::view::stage::Stage;
 use support::*;
@@ -227,4 +230,133 @@ fn broken_images_and_coordinates_are_refused_with_the_part_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("uvs for") && e.contains("positions"), "{e}");
+}
+
+/// A square facing the camera with a 2x2 checker (red, blue / blue, red)
+/// and texture coordinates from -1 to 2, drawn at 96x96 with `sampler`.
+fn square_with(sampler: Sampler) -> Vec<u8> {
+    let mut g = Geometry::default();
+    for p in [
+        [-1.0, -1.0, 0.0],
+        [1.0, -1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [-1.0, 1.0, 0.0],
+    ] {
+        g.vertex(glam::Vec3::from(p), glam::Vec3::Z);
+    }
+    g.indices = vec![0, 1, 2, 0, 2, 3];
+    let (r, b) = ([230u8, 51, 26, 255], [26u8, 77, 230, 255]);
+    let image = [r, b, b, r].concat();
+    let t = Texture::new("2x2", 2, 2, image, sampler).unwrap();
+    let mesh = CustomMesh::normalized("square", g, true).textured(
+        vec![[-1.0, 2.0], [2.0, 2.0], [2.0, -1.0], [-1.0, -1.0]],
+        Some(Arc::new(t)),
+    );
+    let mut gpu = gpu(96, 96);
+    gpu.set_custom_meshes(&[Arc::new(mesh)]).unwrap();
+    let draw = Draw {
+        mesh: ShapeRef::Custom(0),
+        material: Material::new(Shader::Lambert),
+        ..sphere(Shader::Lambert)
+    };
+    let px = still(&mut gpu, &[draw], glam::Vec3::new(0.0, 0.0, 5.0), 0.0);
+    assert_clean(gpu);
+    px
+}
+
+#[test]
+fn the_sampler_wraps_and_filters_as_the_file_says() {
+    let nearest = Sampler {
+        magnify: Filter::Nearest,
+        minify: Filter::Nearest,
+        mipmaps: false,
+        ..Sampler::default()
+    };
+    let with = |wrap: Wrap, filter: Filter| {
+        square_with(Sampler {
+            wrap_u: wrap,
+            wrap_v: wrap,
+            magnify: filter,
+            ..nearest
+        })
+    };
+    let repeat = with(Wrap::Repeat, Filter::Nearest);
+    let mirrored = with(Wrap::MirroredRepeat, Filter::Nearest);
+    let clamped = with(Wrap::ClampToEdge, Filter::Nearest);
+    let linear = with(Wrap::Repeat, Filter::Linear);
+    assert_ne!(repeat, mirrored, "mirrored repeat flips every other tile");
+    assert_ne!(repeat, clamped, "clamping stretches the edge texels");
+    assert_ne!(mirrored, clamped);
+    // Nearest: every texel a hard-edged block, so pixels are red or blue;
+    // linear blends them, so many are neither.
+    let mixed = |px: &[u8]| {
+        px.chunks(4)
+            .filter(|p| (p[0] as i32 - p[2] as i32).abs() < 100 && p[0].max(p[2]) > 60)
+            .count()
+    };
+    assert!(
+        mixed(&linear) > 4 * mixed(&repeat) + 50,
+        "{} vs {}",
+        mixed(&linear),
+        mixed(&repeat)
+    );
+}
+
+#[test]
+fn every_sampler_goes_through_the_file_and_glb_and_back() {
+    let doc = textured();
+    let text = file::to_text(&doc);
+    let dir = scratch("textures", "samplers");
+    let cases = [
+        (
+            ["mirrored_repeat", "clamp_to_edge"],
+            ["nearest", "nearest"],
+            false,
+        ),
+        (["clamp_to_edge", "repeat"], ["nearest", "linear"], true),
+        (["repeat", "mirrored_repeat"], ["linear", "nearest"], true),
+        (["repeat", "repeat"], ["linear", "linear"], false),
+    ];
+    for (k, (wrap, filter, mipmaps)) in cases.into_iter().enumerate() {
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let t = &mut v["meshes"][0]["texture"];
+        t["wrap"] = serde_json::json!(wrap);
+        t["filter"] = serde_json::json!(filter);
+        t["mipmaps"] = serde_json::json!(mipmaps);
+        let doc = file::parse(&v.to_string(), Path::new("case.json")).unwrap();
+        let s = doc.timeline.scene().meshes()[0]
+            .texture
+            .as_ref()
+            .unwrap()
+            .sampler;
+        let wraps = |w: &str| match w {
+            "repeat" => Wrap::Repeat,
+            "mirrored_repeat" => Wrap::MirroredRepeat,
+            _ => Wrap::ClampToEdge,
+        };
+        let filters = |f: &str| {
+            if f == "nearest" {
+                Filter::Nearest
+            } else {
+                Filter::Linear
+            }
+        };
+        let want = Sampler {
+            wrap_u: wraps(wrap[0]),
+            wrap_v: wraps(wrap[1]),
+            magnify: filters(filter[0]),
+            minify: filters(filter[1]),
+            mipmaps,
+        };
+        assert_eq!(s, want, "case {k}: from the keyframe file");
+        let out = dir.join(format!("case{k}.glb"));
+        gltf::save(&doc, &out, Interpolation::Linear).unwrap();
+        let back = gltf::import(&out, &Options::default()).unwrap().document;
+        let b = back.timeline.scene().meshes()[0]
+            .texture
+            .as_ref()
+            .unwrap()
+            .sampler;
+        assert_eq!(b, want, "case {k}: through glTF");
+    }
 }

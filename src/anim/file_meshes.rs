@@ -404,3 +404,102 @@ impl SkinDataV3 {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A textured square: four vertices, two triangles, a 2x1 image.
+    fn square(sampler: Sampler) -> CustomMesh {
+        let mut g = Geometry::default();
+        for p in [
+            [-1.0, -1.0, 0.0],
+            [1.0, -1.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [-1.0, 1.0, 0.0],
+        ] {
+            g.vertex(Vec3::from(p), Vec3::Z);
+        }
+        g.indices = vec![0, 1, 2, 0, 2, 3];
+        let image = vec![255, 0, 0, 255, 0, 0, 255, 128];
+        let t = Texture::new("two", 2, 1, image, sampler).unwrap();
+        CustomMesh::normalized("square", g, true).textured(
+            vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]],
+            Some(Arc::new(t)),
+        )
+    }
+
+    fn again(m: &CustomMesh) -> Result<CustomMesh, String> {
+        let text = serde_json::to_string(&MeshDataV2::of(m)).unwrap();
+        let data: MeshDataV2 = serde_json::from_str(&text).unwrap();
+        assert!(data.has_texture());
+        data.build("mesh 0 `square`")
+    }
+
+    #[test]
+    fn every_sampler_and_the_pixels_survive_the_file() {
+        let wraps = [Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge];
+        let filters = [Filter::Nearest, Filter::Linear];
+        for (i, &wrap_u) in wraps.iter().enumerate() {
+            for &magnify in &filters {
+                for &minify in &filters {
+                    for mipmaps in [false, true] {
+                        let sampler = Sampler {
+                            wrap_u,
+                            wrap_v: wraps[(i + 1) % 3],
+                            magnify,
+                            minify,
+                            mipmaps,
+                        };
+                        let m = square(sampler);
+                        let back = again(&m).unwrap();
+                        assert_eq!(back, m, "{sampler:?}");
+                    }
+                }
+            }
+        }
+        // The PNG is lossless, alpha too.
+        let m = square(Sampler::default());
+        let t = again(&m).unwrap().texture.unwrap();
+        assert_eq!(t.rgba, [255, 0, 0, 255, 0, 0, 255, 128]);
+        assert_eq!((t.width, t.height, t.name.as_str()), (2, 1, "two"));
+        // Without a texture the mesh holds nothing of version 5.
+        let plain = CustomMesh::normalized("plain", m.geometry.clone(), false);
+        assert!(!MeshDataV2::of(&plain).has_texture());
+        let only_uvs = plain.clone().textured(m.uvs.clone(), None);
+        assert!(MeshDataV2::of(&only_uvs).has_texture());
+    }
+
+    #[test]
+    fn broken_textures_and_coordinates_say_what_is_wrong() {
+        let m = square(Sampler::default());
+        let mut data = serde_json::to_value(MeshDataV2::of(&m)).unwrap();
+        let fail = |v: &serde_json::Value| {
+            let d: MeshDataV2 = serde_json::from_value(v.clone()).unwrap();
+            d.build("mesh 0 `square`").unwrap_err()
+        };
+        let good = data.clone();
+        data["uvs"][1] = serde_json::json!([0.5, null]);
+        assert!(
+            serde_json::from_value::<MeshDataV2>(data).is_err(),
+            "a uv is two numbers"
+        );
+        let mut bad = good.clone();
+        bad["uvs"].as_array_mut().unwrap().pop();
+        assert_eq!(fail(&bad), "mesh 0 `square`: 3 uvs for 4 positions");
+        let mut bad = good.clone();
+        bad["texture"]["png"] = serde_json::json!("@@@");
+        assert!(
+            fail(&bad).starts_with("mesh 0 `square`: texture `two` is not base64"),
+            "{}",
+            fail(&bad)
+        );
+        let mut bad = good.clone();
+        bad["texture"]["png"] = serde_json::json!("aGVsbG8=");
+        assert!(
+            fail(&bad).contains("texture `two` is not a PNG image"),
+            "{}",
+            fail(&bad)
+        );
+    }
+}
