@@ -136,7 +136,9 @@ fn sample_reads_a_glb_directly() {
 
 #[test]
 fn every_fixtures_objects_are_where_blender_has_them() {
-    for name in ["rig", "textured"] {
+    // morph.glb's one channel animates morph target weights, which are not
+    // imported yet; its key times still give Blender's 24 fps.
+    for name in ["rig", "textured", "morph"] {
         assert!(check_objects(name) > 0, "{name}");
     }
 }

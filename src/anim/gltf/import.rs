@@ -259,6 +259,9 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         .and_then(|a| ours(a.extras()));
     // Each group's curves: the nodes' own values where no channel drives them.
     let mut grouped: Vec<(Vec<NodeCurves>, f32)> = Vec::with_capacity(groups.len().max(1));
+    // The key times of channels not imported (morph target weights): the
+    // file's clock all the same, for the fps.
+    let mut skipped_times: Vec<f32> = Vec::new();
     for group in groups
         .iter()
         .chain(groups.is_empty().then_some(&Vec::new()))
@@ -276,6 +279,12 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
                     warnings.add(
                         "morph target weights are not animated: morph targets are not imported",
                     );
+                    // Read leniently: a channel not imported does not fail the import.
+                    let input = ch.sampler().input();
+                    if let Ok(t) = reader.floats(&input, "weights input", Dimensions::Scalar, false)
+                    {
+                        skipped_times.extend(t);
+                    }
                     continue;
                 }
                 let track = read_track(&reader, &ch, property)?;
@@ -303,6 +312,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
     let times: Vec<f32> = grouped
         .iter()
         .flat_map(|(c, _)| c.iter().flat_map(|c| c.times()))
+        .chain(skipped_times)
         .collect();
     let fps = match options.fps.or_else(|| extras_f32(&scene_extras, "fps")) {
         Some(f) if f.is_finite() && f > 0.0 => f,
