@@ -17,14 +17,16 @@ layout(location = 14) out vec2 v_uv;
 
 void main() {
     mat4 model = draw_model();
-    vec4 world = model * vec4(in_position, 1.0);
+    vec3 position = morphed(in_position, false);
+    vec3 normal = morphed(in_normal, true);
+    vec4 world = model * vec4(position, 1.0);
     v_world = world.xyz;
-    v_normal = transpose(inverse(mat3(model))) * in_normal;
+    v_normal = transpose(inverse(mat3(model))) * normal;
     for (int i = 0; i < 4; i++) {
         v_params[i] = batched() ? instances[gl_InstanceIndex].params[i] : pc.params[i];
     }
-    v_model = in_position;
-    v_model_normal = in_normal;
+    v_model = position;
+    v_model_normal = normal;
     v_uv = uvs[gl_VertexIndex];
     gl_Position = frame.proj * frame.view * world;
 }

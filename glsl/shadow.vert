@@ -6,5 +6,5 @@
 layout(location = 0) in vec3 in_position;
 
 void main() {
-    gl_Position = frame.shadow * draw_model() * vec4(in_position, 1.0);
+    gl_Position = frame.shadow * draw_model() * vec4(morphed(in_position, false), 1.0);
 }

@@ -17,9 +17,14 @@ pub struct Draw {
     pub mesh: ShapeRef,
     pub material: Material,
     pub mark: Mark,
-    /// A skinned mesh: where its joint matrices start in
-    /// [`FrameParams::joints`] (as many as its skin has joints).
+    /// A skinned or morphed mesh: where its joint matrices start in
+    /// [`FrameParams::joints`] (as many as its skin has joints; one, its
+    /// model matrix, for a mesh with morph targets and no skin).
     pub skin: Option<u32>,
+    /// A mesh with morph targets: the slot of [`FrameParams::joints`]
+    /// whose 16 floats start its weights (one per target, in order,
+    /// running on into the next slots).
+    pub morph: Option<u32>,
 }
 
 /// How the editor marks a draw; renders have none.
@@ -68,7 +73,8 @@ pub struct FrameParams<'a> {
     pub clear: [f32; 4],
     pub draws: &'a [Draw],
     /// The joint matrices of the skinned draws: each takes a mesh's model
-    /// space (its normalised vertices) to the world.
+    /// space (its normalised vertices) to the world; and the morphed
+    /// draws' weights, 16 to a slot.
     pub joints: &'a [Mat4],
 }
 

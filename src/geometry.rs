@@ -182,6 +182,77 @@ pub struct CustomMesh {
     pub uvs: Vec<[f32; 2]>,
     /// The base colour image the lambert shader multiplies its colour by.
     pub texture: Option<Arc<Texture>>,
+    /// Morph targets (glTF 2.0 §3.7.2.2; Blender's shape keys): each moves
+    /// every vertex by its own offset times its weight; a node drawing the
+    /// mesh keys the weights.
+    pub morph: Option<Morph>,
+}
+
+/// A mesh's morph targets: a vertex at `p` with normal `n` is drawn at
+/// p + Σ wₜ·Δpₜ with normal n + Σ wₜ·Δnₜ (then skinned, where the mesh is),
+/// for the weights wₜ of the node that draws it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Morph {
+    pub targets: Vec<MorphTarget>,
+    /// The weights where a node keys none of its own (glTF's mesh.weights;
+    /// zeros where the file has none). One per target.
+    pub weights: Vec<f32>,
+}
+
+/// One morph target: per vertex of the mesh, in the mesh's normalised
+/// space, how far it moves at weight 1 and how its normal changes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MorphTarget {
+    pub name: String,
+    pub positions: Vec<[f32; 3]>,
+    /// Empty where the target leaves the normals as they are.
+    pub normals: Vec<[f32; 3]>,
+}
+
+impl Morph {
+    /// Per target, the box of its position offsets: what culling adds to a
+    /// mesh's box per unit of weight (see [`Morph::reach`]).
+    pub fn offset_boxes(&self) -> Vec<(Vec3, Vec3)> {
+        self.targets
+            .iter()
+            .map(|t| {
+                t.positions.iter().fold((Vec3::ZERO, Vec3::ZERO), |(lo, hi), d| {
+                    let d = Vec3::from(*d);
+                    (lo.min(d), hi.max(d))
+                })
+            })
+            .collect()
+    }
+
+    /// A box that holds every vertex of `base` (the undeformed mesh's box)
+    /// moved by targets whose offsets lie in `boxes`, at `weights`: per
+    /// target the box scaled by its weight (flipped where negative).
+    pub fn reach(base: (Vec3, Vec3), boxes: &[(Vec3, Vec3)], weights: &[f32]) -> (Vec3, Vec3) {
+        boxes
+            .iter()
+            .zip(weights)
+            .fold(base, |(lo, hi), (&(dlo, dhi), &w)| {
+                let (a, b) = (dlo * w, dhi * w);
+                (lo + a.min(b), hi + a.max(b))
+            })
+    }
+
+    /// Vertex `v` moved by the targets at `weights`: position and normal
+    /// (the normal not normalised), the sum taken in target order, as the
+    /// vertex shader takes it (glsl/instance.glsl).
+    pub fn apply(&self, v: usize, vertex: &Vertex, weights: &[f32]) -> (Vec3, Vec3) {
+        let mut p = Vec3::from(vertex.position);
+        let mut n = Vec3::from(vertex.normal);
+        for (t, &w) in self.targets.iter().zip(weights) {
+            if w != 0.0 {
+                p += w * Vec3::from(t.positions[v]);
+                if let Some(d) = t.normals.get(v) {
+                    n += w * Vec3::from(*d);
+                }
+            }
+        }
+        (p, n)
+    }
 }
 
 /// A base-colour image: sRGB RGBA8 pixels, rows from the top, and how it
@@ -311,20 +382,20 @@ pub struct Skin {
 
 impl Skin {
     /// Per joint, the box (in the mesh's normalised space) of the vertices
-    /// it moves, or None for a joint that moves none: a skinned vertex lies
+    /// it moves (each given as a box: a point, or where morph targets may
+    /// take it), or None for a joint that moves none: a skinned vertex lies
     /// in the convex hull of its joints' transforms of itself, so the union
     /// of each joint's transformed box holds the deformed mesh.
-    pub fn joint_boxes(&self, geometry: &Geometry) -> Vec<Option<(Vec3, Vec3)>> {
+    pub fn joint_boxes(&self, points: &[(Vec3, Vec3)]) -> Vec<Option<(Vec3, Vec3)>> {
         let mut out: Vec<Option<(Vec3, Vec3)>> = vec![None; self.joints.len()];
-        for (v, inf) in geometry.vertices.iter().zip(&self.influences) {
-            let p = Vec3::from(v.position);
+        for (&(plo, phi), inf) in points.iter().zip(&self.influences) {
             for (&j, &w) in inf.joints.iter().zip(&inf.weights) {
                 if w > 0.0
                     && let Some(b) = out.get_mut(j as usize)
                 {
                     *b = Some(match *b {
-                        Some((lo, hi)) => (lo.min(p), hi.max(p)),
-                        None => (p, p),
+                        Some((lo, hi)) => (lo.min(plo), hi.max(phi)),
+                        None => (plo, phi),
                     });
                 }
             }
@@ -358,7 +429,29 @@ impl CustomMesh {
             skin: None,
             uvs: Vec::new(),
             texture: None,
+            morph: None,
         }
+    }
+
+    /// The mesh with morph targets whose offsets are in the geometry's own
+    /// units (as a file gives them): scaled into the normalised space as
+    /// the vertices were.
+    pub fn morphed(self, mut morph: Morph) -> CustomMesh {
+        let s = 1.0 / self.placement.x_axis.x;
+        for t in &mut morph.targets {
+            for d in &mut t.positions {
+                *d = (Vec3::from(*d) * s).into();
+            }
+        }
+        CustomMesh {
+            morph: Some(morph),
+            ..self
+        }
+    }
+
+    /// How many morph targets the mesh has.
+    pub fn targets(&self) -> usize {
+        self.morph.as_ref().map_or(0, |m| m.targets.len())
     }
 
     /// The mesh with texture coordinates (one per vertex) and its image.

@@ -136,8 +136,8 @@ fn sample_reads_a_glb_directly() {
 
 #[test]
 fn every_fixtures_objects_are_where_blender_has_them() {
-    // morph.glb's one channel animates morph target weights, which are not
-    // imported yet; its key times still give Blender's 24 fps.
+    // morph.glb's one channel animates morph target weights; its key
+    // times give Blender's 24 fps.
     for name in ["rig", "textured", "morph"] {
         assert!(check_objects(name) > 0, "{name}");
     }
@@ -181,6 +181,11 @@ fn check_vertices(name: &str) -> usize {
 #[test]
 fn a_skinned_tube_bends_with_its_bones_as_in_blender() {
     assert_eq!(check_vertices("rig"), 13);
+}
+
+#[test]
+fn a_sheet_bulges_and_twists_with_its_shape_keys_as_in_blender() {
+    assert_eq!(check_vertices("morph"), 13);
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -877,6 +877,7 @@ fn still_and_disjoint_clips_survive_export() {
                 length: 0,
                 keys: Vec::new(),
                 shapes: Vec::new(),
+                weights: Vec::new(),
             },
             Clip {
                 name: "hold".into(),
@@ -884,6 +885,7 @@ fn still_and_disjoint_clips_survive_export() {
                 length: 90,
                 keys: vec![(0, Vec::new())],
                 shapes: Vec::new(),
+                weights: Vec::new(),
             },
         ],
     };

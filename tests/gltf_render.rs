@@ -64,6 +64,7 @@ fn an_imported_mesh_draws_where_the_file_puts_it() {
         material,
         mark: Default::default(),
         skin: None,
+        morph: None,
     };
     let builtin = still(&mut gpu, &[cube], light, 0.0);
     // Edge pixels may round differently (the triangles differ); the

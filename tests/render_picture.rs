@@ -19,6 +19,7 @@ fn draw(shape: Shape, model: Mat4) -> Draw {
         material: Material::new(Shader::Lambert),
         mark: Mark::None,
         skin: None,
+        morph: None,
     }
 }
 

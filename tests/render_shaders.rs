@@ -122,6 +122,7 @@ fn every_shape_and_shader_draws_something() {
                 material: Material::new(shader),
                 mark: Mark::None,
                 skin: None,
+                morph: None,
             };
             let img = still(&mut gpu, &[draw], Vec3::new(2.0, 3.0, 5.0), 0.5);
             let covered = mask(&img).iter().filter(|m| **m).count();

@@ -1,17 +1,18 @@
-//! GPU skinning on lavapipe (validation on) is the CPU's: Blender's rig
-//! (tests/blender/rig.glb) drawn skinned by the vertex shaders gives the
-//! pixels of its CPU-deformed mesh ([`Pose::deformed`]) drawn rigidly, in
-//! the scene pass and in the shadow map.
+//! GPU skinning and morphing on lavapipe (validation on) are the CPU's:
+//! Blender's rig and sheet (tests/blender/rig.glb, morph.glb), and the rig
+//! with a morph target added, drawn deformed by the vertex shaders give the
+//! pixels of their CPU-deformed meshes ([`Pose::deformed_with_normals`])
+//! drawn rigidly, in the scene pass and in the shadow map.
 
 mod support;
 
 use std::path::Path;
 use std::sync::Arc;
 
-use glam::{Mat3, Mat4, Vec3};
+use glam::{Mat4, Vec3};
 use inbetween::anim::open;
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::geometry::{CustomMesh, Geometry, Vertex};
+use inbetween::geometry::{CustomMesh, Geometry, Morph, MorphTarget, Vertex};
 use inbetween::material::ShapeRef;
 use inbetween::render::{Draw, FrameParams};
 use inbetween::view::framer;
@@ -30,31 +31,20 @@ fn looking_at_the_rig<'a>(draws: &'a [Draw], joints: &'a [Mat4]) -> FrameParams<
     }
 }
 
-/// The mesh of a skinned node as the CPU deforms it, in world space, with
-/// normals skinned the same way (by the inverse transpose of each vertex's
-/// blended matrix).
+/// The mesh of a skinned or morphed node as the CPU deforms it, in world
+/// space, with normals deformed the same way ([`Pose::deformed_with_normals`]).
 fn deformed_mesh(pose: &Pose, node: usize) -> CustomMesh {
     let ShapeRef::Custom(c) = pose.mesh(node).unwrap().shape else {
         panic!("a custom mesh")
     };
     let mesh = &pose.custom_meshes()[c as usize];
-    let skin = mesh.skin.as_ref().unwrap();
-    let first = pose.skin_of(node).unwrap() as usize;
-    let joints = &pose.joints()[first..first + skin.joints.len()];
-    let points = pose.deformed(node).unwrap();
-    let vertices = mesh
-        .geometry
-        .vertices
+    let (points, normals) = pose.deformed_with_normals(node).unwrap();
+    let vertices = points
         .iter()
-        .zip(&skin.influences)
-        .zip(&points)
-        .map(|((v, inf), p)| {
-            let m = inbetween::anim::pose::blend(joints, inf);
-            let n = Mat3::from_mat4(m).inverse().transpose() * Vec3::from(v.normal);
-            Vertex {
-                position: p.to_array(),
-                normal: n.normalize().to_array(),
-            }
+        .zip(&normals)
+        .map(|(p, n)| Vertex {
+            position: p.to_array(),
+            normal: n.to_array(),
         })
         .collect();
     CustomMesh::normalized(
@@ -67,16 +57,21 @@ fn deformed_mesh(pose: &Pose, node: usize) -> CustomMesh {
     )
 }
 
-#[test]
-fn a_skinned_mesh_draws_as_its_cpu_skinned_mesh_drawn_rigidly() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
-    let doc = open::open(&path).unwrap().document;
-    let tl = &doc.timeline;
-    let tube = tl.scene().index_of("tube").unwrap();
+/// Draws `node` of `tl` at each of `frames` deformed on the GPU and as the
+/// CPU deforms it, drawn rigidly, seen as `look` says; the two agree but
+/// for a few edge pixels, the mesh covers more than `least` pixels, and it
+/// moves between the frames. Validation stays silent.
+fn gpu_deforms_as_the_cpu(
+    tl: &inbetween::anim::Timeline,
+    node: usize,
+    frames: &[u32],
+    least: usize,
+    look: impl for<'a> Fn(&'a [Draw], &'a [Mat4]) -> FrameParams<'a>,
+) {
     let mut pose = Pose::new(tl.scene());
     let mut gpu = gpu(SIZE, SIZE);
-    let mut rest = None;
-    for frame in [0, 40] {
+    let mut first = None;
+    for &frame in frames {
         pose.update(tl, frame, Interpolation::Linear);
         let (mut draws, mut joints) = (Vec::new(), Vec::new());
         framer::draws(&pose, &mut draws, &mut joints);
@@ -84,24 +79,25 @@ fn a_skinned_mesh_draws_as_its_cpu_skinned_mesh_drawn_rigidly() {
         assert!(draws[0].skin.is_some() && !joints.is_empty());
 
         gpu.set_custom_meshes(tl.scene().meshes()).unwrap();
-        let skinned = gpu.still(&looking_at_the_rig(&draws, &joints)).unwrap();
+        let deformed = gpu.still(&look(&draws, &joints)).unwrap();
 
-        let cpu = Arc::new(deformed_mesh(&pose, tube));
+        let cpu = Arc::new(deformed_mesh(&pose, node));
         let rigid = [Draw {
             model: cpu.placement,
             mesh: ShapeRef::Custom(0),
             skin: None,
+            morph: None,
             ..draws[0]
         }];
         gpu.set_custom_meshes(&[cpu]).unwrap();
-        let reference = gpu.still(&looking_at_the_rig(&rigid, &[])).unwrap();
+        let reference = gpu.still(&look(&rigid, &[])).unwrap();
 
-        let covered = mask(&skinned).iter().filter(|m| **m).count();
+        let covered = mask(&deformed).iter().filter(|m| **m).count();
         assert!(
-            covered > 1500,
-            "frame {frame}: the tube is drawn ({covered} px)"
+            covered > least,
+            "frame {frame}: the mesh is drawn ({covered} px)"
         );
-        let differ = skinned
+        let differ = deformed
             .chunks(4)
             .zip(reference.chunks(4))
             .filter(|(a, b)| a.iter().zip(*b).any(|(x, y)| x.abs_diff(*y) > 2))
@@ -110,21 +106,124 @@ fn a_skinned_mesh_draws_as_its_cpu_skinned_mesh_drawn_rigidly() {
             differ * 200 < covered,
             "frame {frame}: {differ} of {covered} pixels differ from the CPU's"
         );
-        match &rest {
-            None => rest = Some(skinned),
+        match &first {
+            None => first = Some(deformed),
             Some(r) => {
                 let moved = r
                     .chunks(4)
-                    .zip(skinned.chunks(4))
+                    .zip(deformed.chunks(4))
                     .filter(|(a, b)| a != b)
                     .count();
-                assert!(
-                    moved > 500,
-                    "the tube bends between frames 0 and 40 ({moved} px)"
-                );
+                assert!(moved > 500, "the mesh moves between frames ({moved} px)");
             }
         }
     }
     let reports = gpu.reports();
     assert_eq!(reports.total(), 0, "{}", reports.summary());
+}
+
+fn fixture(name: &str) -> inbetween::anim::Document {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/blender")
+        .join(name);
+    open::open(&path).unwrap().document
+}
+
+#[test]
+fn a_skinned_mesh_draws_as_its_cpu_skinned_mesh_drawn_rigidly() {
+    let doc = fixture("rig.glb");
+    let tube = doc.timeline.scene().index_of("tube").unwrap();
+    gpu_deforms_as_the_cpu(&doc.timeline, tube, &[0, 40], 1500, looking_at_the_rig);
+}
+
+/// Blender's sheet seen from above and in front.
+fn looking_at_the_sheet<'a>(draws: &'a [Draw], joints: &'a [Mat4]) -> FrameParams<'a> {
+    let eye = Vec3::new(0.0, 2.2, 2.6);
+    FrameParams {
+        view: glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, Vec3::Y),
+        eye,
+        joints,
+        ..frame(draws, Vec3::new(1.0, 5.0, 3.0), 0.0, 1.0)
+    }
+}
+
+#[test]
+fn a_morphed_mesh_draws_as_its_cpu_morphed_mesh_drawn_rigidly() {
+    let doc = fixture("morph.glb");
+    let tl = &doc.timeline;
+    let sheet = tl.scene().index_of("sheet").unwrap();
+    let mut pose = Pose::new(tl.scene());
+    pose.update(tl, 20, Interpolation::Linear);
+    assert!(pose.weights_of(sheet).iter().any(|&w| w > 0.1), "{:?}", pose.weights_of(sheet));
+    gpu_deforms_as_the_cpu(tl, sheet, &[0, 20, 40], 3000, looking_at_the_sheet);
+}
+
+#[test]
+fn a_skinned_mesh_with_a_morph_target_is_morphed_then_skinned() {
+    // The rig's tube with a target that swells it (along its normals),
+    // keyed from 0 at frame 0 to 1 at frame 40.
+    let doc = fixture("rig.glb");
+    let old = &doc.timeline;
+    let tube = old.scene().index_of("tube").unwrap();
+    let mut scene = old.scene().clone();
+    let mesh = scene.nodes()[tube].mesh.unwrap();
+    let ShapeRef::Custom(c) = mesh.shape else {
+        panic!("a custom mesh")
+    };
+    let base = (*scene.meshes()[c as usize]).clone();
+    let swell = MorphTarget {
+        name: "swell".into(),
+        positions: base
+            .geometry
+            .vertices
+            .iter()
+            .map(|v| (Vec3::from(v.normal) * 0.15).to_array())
+            .collect(),
+        normals: Vec::new(),
+    };
+    let unit = base.placement.x_axis.x;
+    let mut morphed = base.morphed(Morph {
+        targets: vec![swell],
+        weights: vec![0.0],
+    });
+    // `morphed` takes offsets in the file's units; these were made in the
+    // normalised space, so undo its scaling.
+    for d in &mut morphed.morph.as_mut().unwrap().targets[0].positions {
+        *d = (Vec3::from(*d) * unit).to_array();
+    }
+    let index = scene.add_mesh(morphed);
+    let mut tl = inbetween::anim::Timeline::new(scene, old.rest().to_vec()).unwrap();
+    tl.set_mesh(
+        tube,
+        Some(inbetween::anim::scene::Mesh {
+            shape: ShapeRef::Custom(index),
+            ..mesh
+        }),
+    );
+    for &f in &old.frames()[1..] {
+        let key = old.keyframe(f).unwrap();
+        let held: Vec<_> = (0..old.scene().len())
+            .filter_map(|n| key.transform(n).map(|t| (n, *t)))
+            .collect();
+        tl.key_nodes(f, &held).unwrap();
+    }
+    tl.set_length(old.length());
+    let at_40 = old.sample_node(tube, 40, Interpolation::Linear);
+    tl.key_nodes(
+        40,
+        &[(
+            tube,
+            inbetween::anim::scene::Transform {
+                translation: at_40.translation,
+                rotation_deg: at_40.rotation_deg,
+                scale: at_40.scale,
+            },
+        )],
+    )
+    .unwrap();
+    tl.key_weights(40, tube, &[1.0]).unwrap();
+    let mut pose = Pose::new(tl.scene());
+    pose.update(&tl, 20, Interpolation::Linear);
+    assert_eq!(pose.weights_of(tube), &[0.5]);
+    gpu_deforms_as_the_cpu(&tl, tube, &[0, 40], 1500, looking_at_the_rig);
 }

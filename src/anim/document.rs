@@ -35,6 +35,8 @@ pub struct Clip {
     pub keys: Vec<(u32, Vec<(String, Transform)>)>,
     /// The keys whose shape is not the default: (frame, node name, shape).
     pub shapes: Vec<(u32, String, KeyShape)>,
+    /// The keys of nodes with morph targets: (frame, node name, weights).
+    pub weights: Vec<(u32, String, Vec<f32>)>,
 }
 
 /// A document's clips: their names in order, which the timeline plays, and
@@ -94,6 +96,17 @@ impl Clip {
                     })
                 })
                 .collect(),
+            weights: tl
+                .frames()
+                .iter()
+                .flat_map(|&f| {
+                    let key = tl.keyframe(f).expect("listed frame");
+                    names.iter().enumerate().filter_map(move |(i, n)| {
+                        let w = key.weights(i);
+                        (!w.is_empty()).then(|| (f, n.to_string(), w.to_vec()))
+                    })
+                })
+                .collect(),
         }
     }
 }
@@ -135,6 +148,9 @@ impl Document {
                 }
             }
             for (_, n, _) in clip.shapes.iter_mut().filter(|(_, n, _)| *n == old) {
+                *n = name.to_string();
+            }
+            for (_, n, _) in clip.weights.iter_mut().filter(|(_, n, _)| *n == old) {
                 *n = name.to_string();
             }
         }
@@ -203,6 +219,14 @@ impl Document {
                 tl.set_key_shape(*f, i, *shape).map_err(fail)?;
             }
         }
+        for (f, n, weights) in &clip.weights {
+            // A node whose mesh changed its targets since keeps its own.
+            if let Some(i) = scene.index_of(n)
+                && scene.morph_of(i).is_some_and(|m| m.targets.len() == weights.len())
+            {
+                tl.key_weights(*f, i, weights).map_err(fail)?;
+            }
+        }
         tl.set_length(clip.length);
         let old = std::mem::replace(&mut self.timeline, tl);
         let leaving = self.clips.active;
@@ -210,6 +234,7 @@ impl Document {
         // The played clip's slot holds only its name: the timeline has the rest.
         self.clips.all[want].keys.clear();
         self.clips.all[want].shapes.clear();
+        self.clips.all[want].weights.clear();
         self.clips.all[want].length = 0;
         self.clips.active = want;
         Ok(())

@@ -872,6 +872,7 @@ fn clips_of(
                 length: 0,
                 keys: Vec::new(),
                 shapes: Vec::new(),
+                weights: Vec::new(),
             });
             continue;
         }

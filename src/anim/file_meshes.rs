@@ -328,6 +328,7 @@ impl MeshDataV2 {
             skin,
             uvs: self.uvs,
             texture,
+            morph: None,
         })
     }
 }

@@ -20,6 +20,27 @@ fn box_matrix(lo: Vec3, hi: Vec3) -> Mat4 {
     Mat4::from_translation((lo + hi) * 0.5) * Mat4::from_scale(half)
 }
 
+/// Per vertex of a mesh, a box that holds it at any weights of its morph
+/// targets from 0 to 1 (the vertex itself for a mesh without targets):
+/// what a skinned mesh's joint boxes are made of.
+fn reach_points(mesh: &CustomMesh) -> Vec<(Vec3, Vec3)> {
+    mesh.geometry
+        .vertices
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let p = Vec3::from(v.position);
+            match &mesh.morph {
+                None => (p, p),
+                Some(m) => m.targets.iter().fold((p, p), |(lo, hi), t| {
+                    let d = Vec3::from(t.positions[i]);
+                    (lo + d.min(Vec3::ZERO), hi + d.max(Vec3::ZERO))
+                }),
+            }
+        })
+        .collect()
+}
+
 /// A vertex's skinning matrix: its joints' matrices mixed by its weights.
 pub fn blend(joints: &[Mat4], inf: &crate::geometry::Influence) -> Mat4 {
     let mut m = Mat4::ZERO;
@@ -55,6 +76,24 @@ pub struct Pose {
     /// Per custom mesh: where its run starts in `joint_matrices`, and the
     /// world box of its deformed vertices.
     skinned: Vec<Option<(u32, (Vec3, Vec3))>>,
+    /// Per custom mesh with morph targets: the box of its undeformed
+    /// vertices and of each target's offsets (normalised space).
+    morph_boxes: Arc<Vec<Option<MorphBoxes>>>,
+    /// Every morphed node's weights at this pose, one run per node.
+    morph_weights: Vec<f32>,
+    /// Per node that draws a mesh with morph targets: where its weights
+    /// start in `morph_weights`; and for a mesh without a skin, where its
+    /// model matrix is in `joint_matrices` and the model matrix of the
+    /// box that holds its deformed vertices.
+    morphed: Vec<Option<(u32, Option<(u32, Mat4)>)>>,
+}
+
+/// What culling needs of a mesh's morph targets: its undeformed box and
+/// each target's offset box (see [`geometry::Morph::reach`]).
+#[derive(Clone, Debug, Default)]
+struct MorphBoxes {
+    base: (Vec3, Vec3),
+    offsets: Vec<(Vec3, Vec3)>,
 }
 
 /// A skin resolved against a scene: each joint's node (None where no node
@@ -88,11 +127,29 @@ impl Pose {
                 .map(|m| {
                     m.skin.as_ref().map(|skin| SkinJoints {
                         nodes: skin.joints.iter().map(|j| scene.index_of(j)).collect(),
-                        boxes: skin.joint_boxes(&m.geometry),
+                        boxes: skin.joint_boxes(&reach_points(m)),
                     })
                 })
                 .collect(),
         );
+        self.morph_boxes = Arc::new(
+            self.custom
+                .iter()
+                .map(|m| {
+                    m.morph.as_ref().map(|morph| MorphBoxes {
+                        base: m.geometry.vertices.iter().fold(
+                            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+                            |(lo, hi), v| {
+                                let p = Vec3::from(v.position);
+                                (lo.min(p), hi.max(p))
+                            },
+                        ),
+                        offsets: morph.offset_boxes(),
+                    })
+                })
+                .collect(),
+        );
+        self.morphed = vec![None; scene.len()];
         self.skinned = vec![None; self.custom.len()];
         self.subtree_ends = (0..scene.len()).map(|i| scene.subtree(i).end).collect();
         self.revision = scene.revision();
@@ -144,7 +201,10 @@ impl Pose {
                     ShapeRef::Builtin(_) => world,
                     ShapeRef::Custom(c) => match self.skinned.get(c as usize) {
                         Some(Some((_, (lo, hi)))) => box_matrix(*lo, *hi),
-                        _ => world * self.custom[c as usize].placement,
+                        _ => match self.morphed.get(i) {
+                            Some(Some((_, Some((_, boxed))))) => *boxed,
+                            _ => world * self.custom[c as usize].placement,
+                        },
                     },
                 };
                 (i, model, m)
@@ -168,25 +228,90 @@ impl Pose {
         }
     }
 
-    /// The world positions of the vertices of a node's skinned mesh at this
-    /// pose (in the mesh's vertex order), skinned on the CPU exactly as the
-    /// vertex shader skins them; None for a node without a skinned mesh.
+    /// Where a deformed draw's matrices start in [`Pose::joints`]: a
+    /// skinned mesh's joints ([`Pose::skin_of`]), or for a mesh with morph
+    /// targets and no skin a run of one, its model matrix (the vertex
+    /// shader reads every deformed draw's placement there). None for a
+    /// node whose mesh is neither.
+    pub fn deform_of(&self, node: usize) -> Option<u32> {
+        self.skin_of(node)
+            .or_else(|| self.morphed.get(node)?.and_then(|(_, rigid)| rigid.map(|r| r.0)))
+    }
+
+    /// Every morphed node's morph target weights at this pose, one run per
+    /// node (see [`Pose::morph_of`]).
+    pub fn morph_weights(&self) -> &[f32] {
+        &self.morph_weights
+    }
+
+    /// Where a node's weights start in [`Pose::morph_weights`], if the node
+    /// draws a mesh with morph targets (the run is one per target).
+    pub fn morph_of(&self, node: usize) -> Option<u32> {
+        self.morphed.get(node)?.map(|(first, _)| first)
+    }
+
+    /// The weights of node `node`'s morph targets at this pose (empty for
+    /// a node without).
+    pub fn weights_of(&self, node: usize) -> &[f32] {
+        let Some(first) = self.morph_of(node) else {
+            return &[];
+        };
+        let Some(ShapeRef::Custom(c)) = self.mesh(node).map(|m| m.shape) else {
+            return &[];
+        };
+        let n = self.custom[c as usize].targets();
+        &self.morph_weights[first as usize..first as usize + n]
+    }
+
+    /// The world positions of the vertices of a node's skinned or morphed
+    /// mesh at this pose (in the mesh's vertex order), morphed then skinned
+    /// on the CPU as the vertex shader does it (glsl/instance.glsl); None
+    /// for a node whose mesh is neither.
     pub fn deformed(&self, node: usize) -> Option<Vec<Vec3>> {
-        let first = self.skin_of(node)? as usize;
+        Some(self.deformed_with_normals(node)?.0)
+    }
+
+    /// [`Pose::deformed`] and the deformed normals (world space, unit).
+    pub fn deformed_with_normals(&self, node: usize) -> Option<(Vec<Vec3>, Vec<Vec3>)> {
+        let first = self.deform_of(node)? as usize;
         let ShapeRef::Custom(c) = self.mesh(node)?.shape else {
             return None;
         };
         let mesh = &self.custom[c as usize];
-        let skin = mesh.skin.as_ref()?;
-        let joints = &self.joint_matrices[first..first + skin.joints.len()];
-        Some(
-            mesh.geometry
-                .vertices
-                .iter()
-                .zip(&skin.influences)
-                .map(|(v, inf)| blend(joints, inf).transform_point3(Vec3::from(v.position)))
-                .collect(),
-        )
+        let weights = self.weights_of(node);
+        let vertex = |i: usize, v: &geometry::Vertex| match &mesh.morph {
+            Some(m) => m.apply(i, v, weights),
+            None => (Vec3::from(v.position), Vec3::from(v.normal)),
+        };
+        let place = |m: Mat4, (p, n): (Vec3, Vec3)| {
+            let normal = Mat4::from_mat3(glam::Mat3::from_mat4(m).inverse().transpose());
+            (
+                m.transform_point3(p),
+                normal.transform_vector3(n).normalize_or_zero(),
+            )
+        };
+        let out: Vec<(Vec3, Vec3)> = match &mesh.skin {
+            Some(skin) => {
+                let joints = &self.joint_matrices[first..first + skin.joints.len()];
+                mesh.geometry
+                    .vertices
+                    .iter()
+                    .zip(&skin.influences)
+                    .enumerate()
+                    .map(|(i, (v, inf))| place(blend(joints, inf), vertex(i, v)))
+                    .collect()
+            }
+            None => {
+                let m = self.joint_matrices[first];
+                mesh.geometry
+                    .vertices
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| place(m, vertex(i, v)))
+                    .collect()
+            }
+        };
+        Some(out.into_iter().unzip())
     }
 
     /// The node of the joint that moves triangle `tri` of a node's skinned
@@ -310,6 +435,46 @@ impl Pose {
         });
         self.squad = squad;
         self.pose_skins();
+        self.pose_morphs(timeline, frame, mode);
+    }
+
+    /// The weights of every node with morph targets at `frame`; for each
+    /// without a skin, its model matrix (after the joints) and its box.
+    fn pose_morphs(&mut self, timeline: &Timeline, frame: u32, mode: Interpolation) {
+        self.morph_weights.clear();
+        if !timeline.has_morphs() {
+            return;
+        }
+        let boxes = Arc::clone(&self.morph_boxes);
+        for n in 0..self.meshes.len() {
+            let Some(Mesh {
+                shape: ShapeRef::Custom(c),
+                ..
+            }) = self.meshes[n]
+            else {
+                continue;
+            };
+            let Some(Some(b)) = boxes.get(c as usize) else {
+                continue;
+            };
+            let first = self.morph_weights.len();
+            timeline.node_weights_into(n, frame, mode, &mut self.morph_weights);
+            let mesh = &self.custom[c as usize];
+            let rigid = mesh.skin.is_none().then(|| {
+                let model = Mat4::from(self.world[n]) * mesh.placement;
+                let (lo, hi) = geometry::Morph::reach(
+                    b.base,
+                    &b.offsets,
+                    &self.morph_weights[first..],
+                );
+                self.joint_matrices.push(model);
+                (
+                    self.joint_matrices.len() as u32 - 1,
+                    model * box_matrix(lo, hi),
+                )
+            });
+            self.morphed[n] = Some((first as u32, rigid));
+        }
     }
 
     /// Axis-aligned world bounds of all meshes (each fills at most [-1, 1]^3 in

@@ -237,6 +237,14 @@ impl Scene {
         &self.meshes
     }
 
+    /// The morph targets of the mesh node `node` draws, if it has any.
+    pub fn morph_of(&self, node: usize) -> Option<&crate::geometry::Morph> {
+        match self.nodes.get(node)?.mesh?.shape {
+            ShapeRef::Custom(c) => self.meshes.get(c as usize)?.morph.as_ref(),
+            ShapeRef::Builtin(_) => None,
+        }
+    }
+
     /// The name of a shape: a built-in's, or a custom mesh's.
     pub fn shape_name(&self, shape: ShapeRef) -> &str {
         match shape {

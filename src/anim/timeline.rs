@@ -50,6 +50,10 @@ pub struct Keyframe {
     /// Each held node's key shape (tension, continuity, bias, hold); None:
     /// every one the default.
     shapes: Option<Vec<KeyShape>>,
+    /// Per node, the morph target weights of its key (one per target of
+    /// the mesh it draws; empty for a node without targets). Empty when no
+    /// node of the scene has morph targets.
+    weights: Vec<Box<[f32]>>,
 }
 
 /// Keyframes are equal when they hold the same nodes with the same
@@ -58,8 +62,11 @@ impl PartialEq for Keyframe {
     fn eq(&self, other: &Self) -> bool {
         self.camera == other.camera
             && self.transforms.len() == other.transforms.len()
-            && (0..self.transforms.len())
-                .all(|n| self.transform(n) == other.transform(n) && self.shape(n) == other.shape(n))
+            && (0..self.transforms.len()).all(|n| {
+                self.transform(n) == other.transform(n)
+                    && self.shape(n) == other.shape(n)
+                    && self.weights(n) == other.weights(n)
+            })
     }
 }
 
@@ -79,6 +86,16 @@ impl Keyframe {
             camera: None,
             held: None,
             shapes: None,
+            weights: Vec::new(),
+        }
+    }
+
+    /// Node `node`'s morph target weights here (empty where the keyframe
+    /// does not hold it, or its mesh has no targets).
+    pub fn weights(&self, node: usize) -> &[f32] {
+        match self.weights.get(node) {
+            Some(w) if self.holds(node) => w,
+            _ => &[],
         }
     }
 
@@ -153,6 +170,8 @@ impl Keyframe {
     pub fn heap_bytes(&self) -> usize {
         self.transforms.len() * std::mem::size_of::<Transform>()
             + self.values.len() * std::mem::size_of::<KeyValue>()
+            + self.weights.len() * std::mem::size_of::<Box<[f32]>>()
+            + self.weights.iter().map(|w| std::mem::size_of_val(&**w)).sum::<usize>()
     }
 }
 
@@ -176,6 +195,10 @@ pub enum TimelineError {
     NodeKeyExists { node: usize, frame: u32 },
     #[error("a transform at frame {0} is not finite")]
     NotFinite(u32),
+    #[error("node {node} has {want} morph targets, so a key of it has {want} weights, not {got}")]
+    WrongWeightCount { node: usize, got: usize, want: usize },
+    #[error("a morph target weight of node {node} at frame {frame} is not finite")]
+    WeightNotFinite { node: usize, frame: u32 },
     #[error("fps must be a positive number, not {0}")]
     BadFps(f32),
     #[error("frame 0 is the first keyframe and stays where it is")]
@@ -263,7 +286,113 @@ impl Timeline {
             tracks: OnceLock::new(),
         };
         tl.set_keyframe(0, first)?;
+        tl.conform_weights();
         Ok(tl)
+    }
+
+    /// Gives every key of every node that has morph targets as many
+    /// weights as its mesh has targets (the mesh's own weights where a key
+    /// has none yet, or had another mesh's), and none to the others.
+    fn conform_weights(&mut self) {
+        let scene = Arc::clone(&self.scene);
+        let targets: Vec<Option<&[f32]>> = (0..scene.len())
+            .map(|n| scene.morph_of(n).map(|m| &m.weights[..]))
+            .collect();
+        let any = targets.iter().any(Option::is_some);
+        for key in &mut self.keys {
+            let fits = |k: &Keyframe| {
+                if !any {
+                    return k.weights.is_empty();
+                }
+                k.weights.len() == targets.len()
+                    && k.weights
+                        .iter()
+                        .zip(&targets)
+                        .all(|(w, t)| w.len() == t.map_or(0, <[f32]>::len))
+            };
+            if fits(key) {
+                continue;
+            }
+            let key = Arc::make_mut(key);
+            if !any {
+                key.weights = Vec::new();
+                continue;
+            }
+            key.weights.resize_with(targets.len(), Default::default);
+            for (w, t) in key.weights.iter_mut().zip(&targets) {
+                let want = t.unwrap_or(&[]);
+                if w.len() != want.len() {
+                    *w = want.into();
+                }
+            }
+        }
+    }
+
+    /// Keys node `node`'s morph target weights at `frame`, where the node
+    /// has a key (one weight per target of its mesh, finite).
+    pub fn key_weights(
+        &mut self,
+        frame: u32,
+        node: usize,
+        weights: &[f32],
+    ) -> Result<(), TimelineError> {
+        let want = self.scene.morph_of(node).map_or(0, |m| m.targets.len());
+        if weights.len() != want {
+            return Err(TimelineError::WrongWeightCount {
+                node,
+                got: weights.len(),
+                want,
+            });
+        }
+        if !weights.iter().all(|w| w.is_finite()) {
+            return Err(TimelineError::WeightNotFinite { node, frame });
+        }
+        let i = self
+            .frames
+            .binary_search(&frame)
+            .ok()
+            .filter(|&i| self.keys[i].holds(node))
+            .ok_or(TimelineError::NoNodeKey { node, frame })?;
+        if want > 0 {
+            Arc::make_mut(&mut self.keys[i]).weights[node] = weights.into();
+        }
+        Ok(())
+    }
+
+    /// Whether some node draws a mesh with morph targets.
+    pub fn has_morphs(&self) -> bool {
+        self.keys[0].weights.iter().any(|w| !w.is_empty())
+    }
+
+    /// Node `node`'s morph target weights at `frame`, interpolated among
+    /// its own keys as its translation is (the same span, weights, shapes
+    /// and holds); empty for a node without targets.
+    pub fn node_weights(&self, node: usize, frame: u32, mode: Interpolation) -> Vec<f32> {
+        let mut out = Vec::new();
+        self.node_weights_into(node, frame, mode, &mut out);
+        out
+    }
+
+    /// [`Self::node_weights`], appended to `out`.
+    pub fn node_weights_into(
+        &self,
+        node: usize,
+        frame: u32,
+        mode: Interpolation,
+        out: &mut Vec<f32>,
+    ) {
+        if self.keys[0].weights(node).is_empty() {
+            return;
+        }
+        match self.node_span(node, frame, mode) {
+            NodeSpan::Key(i) => out.extend_from_slice(self.keys[i].weights(node)),
+            NodeSpan::Between { keys, w, .. } => {
+                let [a, b, c, d] = keys.map(|i| self.keys[i].weights(node));
+                out.extend(
+                    (0..a.len()).map(|t| a[t] * w[0] + b[t] * w[1] + c[t] * w[2] + d[t] * w[3]),
+                );
+            }
+        }
     }
 
     pub fn scene(&self) -> &Scene {
@@ -273,6 +402,7 @@ impl Timeline {
     /// Changes a node's mesh (shape, shader, parameters).
     pub fn set_mesh(&mut self, node: usize, mesh: Option<Mesh>) {
         Arc::make_mut(&mut self.scene).set_mesh(node, mesh);
+        self.conform_weights();
     }
 
     /// Renames a node; the name must be new and not empty.
@@ -315,6 +445,15 @@ impl Timeline {
             }
             let mut rebuilt = Keyframe::new(transforms);
             rebuilt.camera = key.camera;
+            if !key.weights.is_empty() {
+                rebuilt.weights = sources
+                    .iter()
+                    .map(|s| match *s {
+                        Source::Old(i) => key.weights[i].clone(),
+                        Source::New(_) => Box::default(),
+                    })
+                    .collect();
+            }
             for (n, s) in sources.iter().enumerate() {
                 if let Source::Old(i) = *s
                     && !key.shape(i).is_default()
@@ -350,6 +489,7 @@ impl Timeline {
             }
         }
         self.reindex();
+        self.conform_weights();
         Ok(())
     }
 
@@ -507,7 +647,8 @@ impl Timeline {
         let mut key = Keyframe::new(transforms);
         // An animated camera stays keyed everywhere: a replaced keyframe
         // keeps its camera, a new one gets the camera's path at its frame.
-        // ...and its keys keep their shapes.
+        // ...and its keys keep their shapes. Morph target weights: those of
+        // the node's key there, else their curve's linear value.
         key.camera = match self.frames.binary_search(&frame) {
             Ok(i) => {
                 key.shapes = self.keys[i].shapes.clone();
@@ -515,8 +656,22 @@ impl Timeline {
             }
             Err(_) => self.camera_at(frame, Interpolation::Linear),
         };
+        if self.keys.first().is_some_and(|k| !k.weights.is_empty()) {
+            key.weights = (0..self.scene.len())
+                .map(|n| self.weights_for_key(frame, n))
+                .collect();
+        }
         self.insert(frame, key);
         Ok(())
+    }
+
+    /// The weights a new key of node `n` at `frame` starts with: those of
+    /// its key there, or their curve's value (linear, as for the camera).
+    fn weights_for_key(&self, frame: u32, n: usize) -> Box<[f32]> {
+        match self.keyframe(frame) {
+            Some(k) if k.holds(n) => k.weights(n).into(),
+            _ => self.node_weights(n, frame, Interpolation::Linear).into(),
+        }
     }
 
     /// Puts `key` at `frame` (replacing any keyframe there).
@@ -555,13 +710,25 @@ impl Timeline {
             Err(_) => {
                 let rest = &self.keys[0];
                 let mut key = Keyframe::new(rest.transforms.clone());
+                key.weights = rest.weights.clone();
                 key.held = Some(vec![false; self.scene.len()]);
                 key.camera = self.camera_at(frame, Interpolation::Linear);
                 key
             }
         };
+        let fresh: Vec<(usize, Box<[f32]>)> = if self.has_morphs() {
+            keys.iter()
+                .filter(|&&(n, _)| !key.holds(n))
+                .map(|&(n, _)| (n, self.weights_for_key(frame, n)))
+                .collect()
+        } else {
+            Vec::new()
+        };
         for &(n, t) in keys {
             key.set(n, t);
+        }
+        for (n, w) in fresh {
+            key.weights[n] = w;
         }
         self.insert(frame, key);
         Ok(())
@@ -586,7 +753,9 @@ impl Timeline {
                 return Err(TimelineError::MoveFrameZero);
             }
             match self.keyframe(from) {
-                Some(k) if k.holds(node) => keys.push((k.transforms[node], k.shape(node))),
+                Some(k) if k.holds(node) => {
+                    keys.push((k.transforms[node], k.shape(node), k.weights(node).to_vec()))
+                }
                 _ => return Err(TimelineError::NoNodeKey { node, frame: from }),
             }
         }
@@ -602,9 +771,10 @@ impl Timeline {
         for &from in &leaving {
             self.unkey_nodes(from, &[node])?;
         }
-        for (&(_, to), (t, shape)) in moves.iter().zip(keys) {
+        for (&(_, to), (t, shape, weights)) in moves.iter().zip(keys) {
             self.key_nodes(to, &[(node, t)])?;
             self.set_key_shape(to, node, shape)?;
+            self.key_weights(to, node, &weights)?;
         }
         Ok(())
     }

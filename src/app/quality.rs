@@ -410,6 +410,7 @@ mod tests {
             material: Material::new(Shader::Fire),
             mark: crate::frame::Mark::None,
             skin: None,
+            morph: None,
         }];
         let frame = FrameParams {
             view: Mat4::IDENTITY,

@@ -8,7 +8,7 @@
 use glam::Vec3;
 
 use super::cull::{Frustum, LodView, world_sphere};
-use super::layout::{PUSH_CONSTANTS_SIZE, PushConstants};
+use super::layout::{EXACT_INTS, Morphing, PUSH_CONSTANTS_SIZE, PushConstants};
 use super::mesh::MeshRange;
 use crate::frame::{Draw, Mark};
 use crate::material::{Pass, Shape, ShapeRef};
@@ -193,24 +193,20 @@ impl FrameDraws {
             } else {
                 Pipe::Material(shader)
             };
-            let skin = match (draw.skin, volume) {
-                (Some(first), false) => match full.skin {
-                    // Its joints must all be in the frame's joint buffer.
-                    Some(s) if first as usize + s.joints as usize <= MAX_JOINTS => Some((first, s)),
-                    _ => continue,
+            let deform = match (draw.skin, volume) {
+                (Some(first), false) => match deforming(first, draw.morph, &full, &range) {
+                    Some(d) => Some(d),
+                    None => continue,
                 },
                 _ => None,
             };
             // Depth only reads the model matrix: every caster may batch. A
-            // skinned mesh reads its own joints: it never does.
-            let batchable = instancing && skin.is_none() && (shadow || shader.instanced());
-            let push = match skin {
-                Some((first, s)) => PushConstants::skinned(
-                    first,
-                    s.first as i64 - range.vertex_offset as i64,
-                    &draw.material.params,
-                    draw.mark,
-                ),
+            // deformed mesh reads its own joints: it never does.
+            let batchable = instancing && deform.is_none() && (shadow || shader.instanced());
+            let push = match deform {
+                Some((first, skin, morph)) => {
+                    PushConstants::deformed(first, skin, morph, &draw.material.params, draw.mark)
+                }
                 None => PushConstants::new(draw.model, &draw.material.params, draw.mark),
             }
             .bytes();
@@ -234,6 +230,48 @@ impl FrameDraws {
             PassKind::Volume => &mut self.volume,
         } = list;
     }
+}
+
+/// What a deformed draw pushes (see [`PushConstants::deformed`]): its first
+/// joint matrix, its influence shift if skinned, its morph targets; None
+/// when it cannot be drawn: its joints or weights past the frame's joint
+/// buffer, a mesh neither skinned nor morphed, or an index past what a
+/// float carries.
+fn deforming(
+    first: u32,
+    weights: Option<u32>,
+    full: &MeshRange,
+    range: &MeshRange,
+) -> Option<(u32, Option<i64>, Option<Morphing>)> {
+    let matrices = match full.skin {
+        Some(s) => s.joints as usize,
+        None if full.morph.is_some() => 1,
+        None => return None,
+    };
+    if first as usize + matrices > MAX_JOINTS {
+        return None;
+    }
+    let skin = full.skin.map(|s| s.first as i64 - range.vertex_offset as i64);
+    let morph = match (full.morph, weights) {
+        (Some(m), Some(w)) => {
+            if w as usize + (m.targets as usize).div_ceil(16) > MAX_JOINTS {
+                return None;
+            }
+            Some(Morphing {
+                targets: m.targets,
+                first_weights: w,
+                record_shift: m.first as i64 - range.vertex_offset as i64,
+                stride: m.vertices,
+            })
+        }
+        _ => None,
+    };
+    let exact = |v: i64| v.abs() < EXACT_INTS;
+    let last_record = morph.map_or(0, |m| m.record_shift + m.stride as i64 * m.targets as i64);
+    if !(exact(first as i64 + matrices as i64) && skin.is_none_or(exact) && exact(last_record)) {
+        return None;
+    }
+    Some((first, skin, morph))
 }
 
 /// Draws that may become one: a pipeline, cull mode and mesh range.
@@ -333,6 +371,7 @@ mod tests {
                 two_sided,
                 radius: 1.0,
                 skin: None,
+                morph: None,
                 texture: None,
             })
         }
@@ -345,6 +384,7 @@ mod tests {
             material: Material::new(shader),
             mark: Mark::None,
             skin: None,
+            morph: None,
         }
     }
 

@@ -10,8 +10,24 @@ use crate::material::{MATERIAL_SLOTS, PARAM_SLOTS};
 pub const MARK_SLOT: usize = PARAM_SLOTS - 1;
 const _: () = assert!(MATERIAL_SLOTS <= MARK_SLOT);
 
-/// The model matrix's [3][3] of a skinned draw's push constants.
-pub const SKINNED: f32 = 2.0;
+/// The model matrix's [3][3] of a deformed (skinned or morphed) draw's
+/// push constants.
+pub const DEFORMED: f32 = 2.0;
+
+/// Integers a push constant's float carries exactly (2^24): a deformed
+/// draw whose indices reach past it is not drawn.
+pub const EXACT_INTS: i64 = 1 << 24;
+
+/// A morphed draw's targets: how many, the joint slot where its weights
+/// start (16 a slot), what to add to a vertex's index for its first
+/// target's record, and the records per target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Morphing {
+    pub targets: u32,
+    pub first_weights: u32,
+    pub record_shift: i64,
+    pub stride: u32,
+}
 
 /// Per draw, pushed before each draw call.
 #[repr(C)]
@@ -37,21 +53,36 @@ impl PushConstants {
         }
     }
 
-    /// What a skinned draw pushes: its joints place its vertices, so the
-    /// model matrix is free to say where they are. Its [3][3] is 2 (no
-    /// affine matrix has that), [0][0] the first of its joint matrices in
-    /// the frame's joint buffer, [0][1] what to add to a vertex's index to
-    /// find its influence in the mesh registry's (glsl/instance.glsl).
-    pub fn skinned(
+    /// What a deformed (skinned or morphed) draw pushes: its joint
+    /// matrices place its vertices, so the model matrix is free to say
+    /// where they are (glsl/instance.glsl). Its [3][3] is 2 (no affine
+    /// matrix has that); [0][0] the first of its matrices in the frame's
+    /// joint buffer; with a skin, [0][2] = 1 and [0][1] what to add to a
+    /// vertex's index to find its influence, else joint [0][0] is the model
+    /// matrix; with morph targets, [0][3] their count, [1][0] the joint
+    /// slot whose 16 floats start the draw's weights, [1][1] what to add to
+    /// a vertex's index to find its first target's offsets in the mesh
+    /// registry's records and [1][2] the records per target.
+    pub fn deformed(
         first_joint: u32,
-        influence_shift: i64,
+        skin: Option<i64>,
+        morph: Option<Morphing>,
         params: &[f32; PARAM_SLOTS],
         mark: super::Mark,
     ) -> Self {
         let mut p = PushConstants::new(Mat4::ZERO, params, mark);
-        p.model[15] = SKINNED;
+        p.model[15] = DEFORMED;
         p.model[0] = first_joint as f32;
-        p.model[1] = influence_shift as f32;
+        if let Some(shift) = skin {
+            p.model[1] = shift as f32;
+            p.model[2] = 1.0;
+        }
+        if let Some(m) = morph {
+            p.model[3] = m.targets as f32;
+            p.model[4] = m.first_weights as f32;
+            p.model[5] = m.record_shift as f32;
+            p.model[6] = m.stride as f32;
+        }
         p
     }
 

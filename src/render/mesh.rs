@@ -28,6 +28,8 @@ pub struct MeshRange {
     pub radius: f32,
     /// A skinned mesh: where its vertices' joints and weights are.
     pub skin: Option<SkinRange>,
+    /// A mesh with morph targets: where their offsets are.
+    pub morph: Option<MorphRange>,
     /// Its base-colour texture, an index into [`Meshes::textures`] (None:
     /// the white texel).
     pub texture: Option<u32>,
@@ -40,6 +42,19 @@ pub struct SkinRange {
     /// The influence of the mesh's first vertex.
     pub first: u32,
     pub joints: u32,
+}
+
+/// Where a mesh's morph target offsets lie in [`Meshes::influences`]: one
+/// record per vertex per target (target by target), the position offset
+/// in the record's first four words (as float bits) and the normal offset
+/// in its last four, read by glsl/instance.glsl's `morphed`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MorphRange {
+    /// The record of the first target's first vertex.
+    pub first: u32,
+    pub targets: u32,
+    /// Records per target: the mesh's vertices.
+    pub vertices: u32,
 }
 
 /// Bytes of one vertex's influence in the storage buffer: four joint
@@ -71,8 +86,9 @@ pub fn area_scale(shape: Shape, segments: u32) -> f32 {
 pub struct Meshes {
     pub vertices: Buffer,
     pub indices: Buffer,
-    /// The skinned meshes' joints and weights per vertex, read by the
-    /// vertex shaders (one unused entry when no mesh is skinned).
+    /// The skinned meshes' joints and weights per vertex, and the morph
+    /// targets' offsets, read by the vertex shaders (one unused entry when
+    /// no mesh is skinned or morphed).
     pub influences: Buffer,
     /// Texture coordinates, one per vertex of `vertices` (0, 0 where a
     /// mesh has none), read by mesh.vert.
@@ -113,6 +129,7 @@ impl Meshes {
                 // a hair over, against rounding in the shader's transform
                 radius: radius * (1.0 + 1e-5),
                 skin: None,
+                morph: None,
                 texture: None,
             };
             vertices.extend_from_slice(&g.vertices);
@@ -164,6 +181,22 @@ impl Meshes {
                     for i in &skin.influences {
                         influences.extend(i.joints.iter().flat_map(|&j| (j as u32).to_le_bytes()));
                         influences.extend(i.weights.iter().flat_map(|w| w.to_le_bytes()));
+                    }
+                }
+                if let Some(morph) = &m.morph {
+                    let n = m.geometry.vertices.len();
+                    range.morph = Some(MorphRange {
+                        first: (influences.len() / INFLUENCE_BYTES) as u32,
+                        targets: morph.targets.len() as u32,
+                        vertices: n as u32,
+                    });
+                    for t in &morph.targets {
+                        for v in 0..n {
+                            let normal = t.normals.get(v).copied().unwrap_or([0.0; 3]);
+                            for d in [t.positions[v], normal] {
+                                influences.extend(d.iter().chain(&[0.0]).flat_map(|f| f.to_le_bytes()));
+                            }
+                        }
                     }
                 }
                 range

@@ -54,7 +54,7 @@ fn push_draws(
     joints: &mut Vec<Mat4>,
 ) {
     let first_joint = joints.len() as u32;
-    if pose.draws().any(|(n, _, _)| pose.skin_of(n).is_some()) {
+    if pose.draws().any(|(n, _, _)| pose.deform_of(n).is_some()) {
         joints.extend_from_slice(pose.joints());
     }
     let within =
@@ -81,9 +81,23 @@ fn push_draws(
             mesh: mesh.shape,
             material,
             mark,
-            skin: pose.skin_of(n).map(|j| first_joint + j),
+            skin: pose.deform_of(n).map(|j| first_joint + j),
+            morph: pose.morph_of(n).map(|_| pack_weights(pose.weights_of(n), joints)),
         })
     }));
+}
+
+/// Appends `weights` to `joints`, 16 to a slot (the last slot padded with
+/// zeros), as the vertex shader reads a morphed draw's weights; the slot
+/// where they start.
+fn pack_weights(weights: &[f32], joints: &mut Vec<Mat4>) -> u32 {
+    let first = joints.len() as u32;
+    for chunk in weights.chunks(16) {
+        let mut slot = [0.0f32; 16];
+        slot[..chunk.len()].copy_from_slice(chunk);
+        joints.push(Mat4::from_cols_array(&slot));
+    }
+    first
 }
 
 /// Poses a timeline and hands the renderer its draws. Reuses its buffers
@@ -193,6 +207,7 @@ impl Framer {
             let shift = self.joints.len() as u32;
             self.draws.extend(self.ghosts.iter().map(|g| Draw {
                 skin: g.skin.map(|j| j + shift),
+                morph: g.morph.map(|j| j + shift),
                 ..*g
             }));
             self.joints.extend_from_slice(&self.ghost_joints);

@@ -124,6 +124,7 @@ pub fn sphere(shader: Shader) -> Draw {
         material: Material::new(shader),
         mark: Default::default(),
         skin: None,
+        morph: None,
     }
 }
 

@@ -100,12 +100,15 @@ impl Channel {
     }
 }
 
-/// A node's translation, rotation and scale over time.
+/// A node's translation, rotation and scale over time, and the weights of
+/// its mesh's morph targets (one scalar channel per target, in lane 0;
+/// none for a node without).
 #[derive(Clone, Debug)]
 pub struct NodeCurves {
     pub translation: Channel,
     pub rotation: Channel,
     pub scale: Channel,
+    pub weights: Vec<Channel>,
 }
 
 impl NodeCurves {
@@ -115,13 +118,15 @@ impl NodeCurves {
             translation: Channel::Fixed(translation.extend(0.0)),
             rotation: Channel::Fixed(Vec4::from(rotation)),
             scale: Channel::Fixed(scale.extend(0.0)),
+            weights: Vec::new(),
         }
     }
 
     /// No tracks: the same at every time.
     pub fn is_fixed(&self) -> bool {
         [&self.translation, &self.rotation, &self.scale]
-            .iter()
+            .into_iter()
+            .chain(&self.weights)
             .all(|c| matches!(c, Channel::Fixed(_)))
     }
 
@@ -134,10 +139,16 @@ impl NodeCurves {
         )
     }
 
+    /// The morph target weights at time `t`.
+    pub fn weights_at(&self, t: f32) -> Vec<f32> {
+        self.weights.iter().map(|c| c.at(t).x).collect()
+    }
+
     /// Key times of every track.
     pub fn times(&self) -> impl Iterator<Item = f32> + '_ {
         [&self.translation, &self.rotation, &self.scale]
             .into_iter()
+            .chain(&self.weights)
             .flat_map(|c| match c {
                 Channel::Track(t) => t.times.as_slice(),
                 Channel::Fixed(_) => &[],

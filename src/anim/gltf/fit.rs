@@ -98,15 +98,26 @@ fn transform(c: &NodeCurves, frame: u32, fps: f32) -> Transform {
     }
 }
 
-/// The error of node `n` of `tl` at `frame` against its curves.
+/// The error of node `n` of `tl` at `frame` against its curves (morph
+/// target weights count as translation does).
 fn error_at(tl: &Timeline, curves: &NodeCurves, n: usize, frame: u32, p: &Playback) -> f32 {
     let (tr, r, s) = tl.local_node(n, frame, p.mode);
     let (want_t, want_r, want_s) = curves.at(time(frame, p.fps));
+    let weights = if curves.weights.is_empty() {
+        0.0
+    } else {
+        let want = curves.weights_at(time(frame, p.fps));
+        tl.node_weights(n, frame, p.mode)
+            .iter()
+            .zip(&want)
+            .fold(0.0f32, |e, (a, b)| e.max((a - b).abs()))
+    };
     (tr - Vec3A::from(want_t))
         .abs()
         .max_element()
         .max((s - Vec3A::from(want_s)).abs().max_element())
         .max(angle_between(r, want_r))
+        .max(weights)
 }
 
 /// The frames a node is keyed at to begin with: 0, its glTF key times that
@@ -128,17 +139,42 @@ fn first_keys(c: &NodeCurves, last: u32, fps: f32) -> BTreeSet<u32> {
     keys
 }
 
+/// A node's key: its frame, the node, its transform and its morph target
+/// weights (empty for a node without).
+type Key = (u32, usize, Transform, Vec<f32>);
+
 /// Keys every `(frame, node)` of `todo` into `tl`, a keyframe's nodes at once.
-fn key_all(
-    tl: &mut Timeline,
-    todo: impl IntoIterator<Item = (u32, usize, Transform)>,
-) -> Result<(), TimelineError> {
-    let mut by_frame: BTreeMap<u32, Vec<(usize, Transform)>> = BTreeMap::new();
-    for (f, n, t) in todo {
-        by_frame.entry(f).or_default().push((n, t));
+fn key_all(tl: &mut Timeline, todo: impl IntoIterator<Item = Key>) -> Result<(), TimelineError> {
+    let mut by_frame: BTreeMap<u32, Vec<(usize, Transform, Vec<f32>)>> = BTreeMap::new();
+    for (f, n, t, w) in todo {
+        by_frame.entry(f).or_default().push((n, t, w));
     }
     for (f, keys) in by_frame {
-        tl.key_nodes(f, &keys)?;
+        let transforms: Vec<(usize, Transform)> = keys.iter().map(|k| (k.0, k.1)).collect();
+        tl.key_nodes(f, &transforms)?;
+        for (n, _, w) in keys.iter().filter(|k| !k.2.is_empty()) {
+            tl.key_weights(f, *n, w)?;
+        }
+    }
+    Ok(())
+}
+
+/// Node `n`'s key at `frame` from its curves.
+fn key_of(c: &NodeCurves, n: usize, frame: u32, fps: f32) -> Key {
+    (
+        frame,
+        n,
+        transform(c, frame, fps),
+        c.weights_at(time(frame, fps)),
+    )
+}
+
+/// Frame 0's morph target weights from the curves, keyed into `tl`.
+fn key_first_weights(tl: &mut Timeline, curves: &[NodeCurves]) -> Result<(), TimelineError> {
+    for (n, c) in curves.iter().enumerate() {
+        if !c.weights.is_empty() {
+            tl.key_weights(0, n, &c.weights_at(0.0))?;
+        }
     }
     Ok(())
 }
@@ -158,13 +194,14 @@ pub fn fit(
     let mut tl = Timeline::new(scene.clone(), first)?;
     tl.set_fps(p.fps)?;
     tl.set_tangents(p.tangents);
-    let later = |keys: &[BTreeSet<u32>]| -> Vec<(u32, usize, Transform)> {
+    key_first_weights(&mut tl, curves)?;
+    let later = |keys: &[BTreeSet<u32>]| -> Vec<Key> {
         keys.iter()
             .enumerate()
             .flat_map(|(n, k)| {
                 k.iter()
                     .skip(1)
-                    .map(move |&f| (f, n, transform(&curves[n], f, p.fps)))
+                    .map(move |&f| key_of(&curves[n], n, f, p.fps))
             })
             .collect()
     };
@@ -173,7 +210,7 @@ pub fn fit(
         // Node by node, so that one node's curves and keys stay in cache
         // while all its frames are checked: the worst frame of each span
         // between its keys gets a key.
-        let mut added: Vec<(u32, usize, Transform)> = Vec::new();
+        let mut added: Vec<Key> = Vec::new();
         for (n, c) in curves.iter().enumerate() {
             let frames: Vec<u32> = keys[n].iter().copied().collect();
             for w in frames.windows(2) {
@@ -185,33 +222,34 @@ pub fn fit(
                     }
                 }
                 if let Some(f) = worst.1 {
-                    added.push((f, n, transform(c, f, p.fps)));
+                    added.push(key_of(c, n, f, p.fps));
                 }
             }
         }
         if added.is_empty() {
             break;
         }
-        for &(f, n, _) in &added {
+        for &(f, n, ..) in &added {
             keys[n].insert(f);
         }
         key_all(&mut tl, added)?;
     }
     // The final keys with Euler angles that run on from key to key (190°
     // after 170°, not −170°): the same rotations, easier to edit.
-    let mut out: Vec<(u32, usize, Transform)> = Vec::new();
+    let mut out: Vec<Key> = Vec::new();
     for (n, (c, frames)) in curves.iter().zip(&keys).enumerate() {
         let mut previous = Vec3::ZERO;
         for &f in frames {
-            let mut t = transform(c, f, p.fps);
+            let mut key = key_of(c, n, f, p.fps);
             let (_, q, _) = c.at(time(f, p.fps));
-            t.rotation_deg = continuing(q, previous);
-            previous = t.rotation_deg;
-            out.push((f, n, t));
+            key.2.rotation_deg = continuing(q, previous);
+            previous = key.2.rotation_deg;
+            out.push(key);
         }
     }
     let first: Vec<Transform> = out.iter().filter(|k| k.0 == 0).map(|k| k.2).collect();
     let mut tl = Timeline::new(scene, first)?;
+    key_first_weights(&mut tl, curves)?;
     key_all(&mut tl, out.into_iter().filter(|k| k.0 > 0))?;
     tl.set_fps(p.fps)?;
     tl.set_tangents(p.tangents);

@@ -36,7 +36,8 @@ use crate::anim::scene::{Mesh, Scene};
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
 use crate::geometry::{
-    self, CustomMesh, Filter, Geometry, Influence, Sampler, Skin, Texture, Vertex, Wrap,
+    self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, Sampler, Skin, Texture,
+    Vertex, Wrap,
 };
 use crate::material::{Material, Shader, Shape, ShapeRef};
 
@@ -183,6 +184,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         scene: Scene::new(),
         curves: Vec::new(),
         from_gltf: vec![None; gltf.nodes().len()],
+        drawn_by: vec![Vec::new(); gltf.nodes().len()],
         meshes: HashMap::new(),
         skinned: Vec::new(),
         materials: HashMap::new(),
@@ -202,7 +204,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             "{n} repeated or missing node names were made unique (`name.001`, ...)"
         ));
     }
-    let (scene, mut curves, from_gltf) = (b.scene, b.curves, b.from_gltf);
+    let (scene, mut curves, from_gltf, drawn_by) = (b.scene, b.curves, b.from_gltf, b.drawn_by);
 
     let maps = gltf
         .materials()
@@ -259,8 +261,8 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         .and_then(|a| ours(a.extras()));
     // Each group's curves: the nodes' own values where no channel drives them.
     let mut grouped: Vec<(Vec<NodeCurves>, f32)> = Vec::with_capacity(groups.len().max(1));
-    // The key times of channels not imported (morph target weights): the
-    // file's clock all the same, for the fps.
+    // The key times of channels not imported (weights of a node without
+    // morph targets): the file's clock all the same, for the fps.
     let mut skipped_times: Vec<f32> = Vec::new();
     for group in groups
         .iter()
@@ -276,14 +278,28 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
                 };
                 let property = ch.target().property();
                 if property == Property::MorphTargetWeights {
-                    warnings.add(
-                        "morph target weights are not animated: morph targets are not imported",
-                    );
-                    // Read leniently: a channel not imported does not fail the import.
-                    let input = ch.sampler().input();
-                    if let Ok(t) = reader.floats(&input, "weights input", Dimensions::Scalar, false)
-                    {
-                        skipped_times.extend(t);
+                    let drives: Vec<(usize, usize)> = drawn_by[node]
+                        .iter()
+                        .filter_map(|&n| Some((n, scene.morph_of(n)?.targets.len())))
+                        .collect();
+                    if drives.is_empty() {
+                        warnings.add(
+                            "morph target weights of a node whose mesh has no morph targets \
+                             were skipped",
+                        );
+                        // Read leniently: a channel not imported does not fail the import.
+                        let input = ch.sampler().input();
+                        if let Ok(t) =
+                            reader.floats(&input, "weights input", Dimensions::Scalar, false)
+                        {
+                            skipped_times.extend(t);
+                        }
+                        continue;
+                    }
+                    for (n, targets) in drives {
+                        let tracks = read_weight_tracks(&reader, &ch, targets)?;
+                        max_time = tracks.iter().fold(max_time, |m, t| m.max(t.end()));
+                        curves[n].weights = tracks.into_iter().map(Channel::Track).collect();
                     }
                     continue;
                 }
@@ -388,6 +404,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             length: 0,
             keys: Vec::new(),
             shapes: Vec::new(),
+            weights: Vec::new(),
         }];
         all.extend(
             names[1..]
@@ -698,9 +715,17 @@ fn scene_roots(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<usize>, GltfError> 
 type Group = (ShapeRef, Material, String);
 
 /// A glTF mesh's primitives of one material, merged: the material, the
-/// triangles, drawn from both sides, the skin's influences and the texture
-/// coordinates per vertex.
-type Part = (Option<usize>, Geometry, bool, Vec<Influence>, Vec<[f32; 2]>);
+/// triangles, drawn from both sides, the skin's influences, the texture
+/// coordinates per vertex and the morph targets (offsets in the file's
+/// units).
+type Part = (
+    Option<usize>,
+    Geometry,
+    bool,
+    Vec<Influence>,
+    Vec<[f32; 2]>,
+    Vec<MorphTarget>,
+);
 
 struct SceneBuilder<'a> {
     path: &'a Path,
@@ -709,6 +734,9 @@ struct SceneBuilder<'a> {
     curves: Vec<NodeCurves>,
     /// Our node for each glTF node in the scene.
     from_gltf: Vec<Option<usize>>,
+    /// For each glTF node, our nodes that draw its mesh (the node, and a
+    /// child per further material): what its morph target weights drive.
+    drawn_by: Vec<Vec<usize>>,
     /// What each glTF mesh draws (with the skin it is drawn with): (shape,
     /// material) per material group.
     meshes: HashMap<(usize, Option<usize>), Vec<Group>>,
@@ -757,6 +785,8 @@ impl SceneBuilder<'_> {
                 let groups = self.mesh(&m, node.skin().map(|s| s.index()))?;
                 if let Some((shape, material, _)) = groups.into_iter().next() {
                     self.scene.set_mesh(target, Some(Mesh { shape, material }));
+                    self.drawn_by[g].push(target);
+                    self.fixed_weights(node, target)?;
                 }
                 continue;
             }
@@ -783,13 +813,20 @@ impl SceneBuilder<'_> {
                 .expect("unique names in depth-first order");
             self.from_gltf[g] = Some(index);
             self.curves.push(NodeCurves::fixed(t, r, s));
+            if first.is_some() {
+                self.drawn_by[g].push(index);
+                self.fixed_weights(node, index)?;
+            }
             for (shape, material, label) in groups {
                 let child = self.unique(&format!("{name}.{label}"));
-                self.scene
+                let c = self
+                    .scene
                     .add(&child, Some(index), Some(Mesh { shape, material }))
                     .expect("unique names in depth-first order");
                 self.curves
                     .push(NodeCurves::fixed(Vec3::ZERO, Quat::IDENTITY, Vec3::ONE));
+                self.drawn_by[g].push(c);
+                self.fixed_weights(node, c)?;
             }
             if node.camera().is_some_and(|c| {
                 matches!(c.projection(), gltf::camera::Projection::Orthographic(_))
@@ -801,6 +838,83 @@ impl SceneBuilder<'_> {
             stack.extend(children.into_iter().rev().map(|c| (c, Some(index))));
         }
         Ok(())
+    }
+
+    /// The morph target weights our node `ours` (drawing glTF node
+    /// `node`'s mesh) has where no animation drives them: the node's own
+    /// (glTF's node.weights), else its mesh's.
+    fn fixed_weights(&mut self, node: &gltf::Node, ours: usize) -> Result<(), GltfError> {
+        let Some(morph) = self.scene.morph_of(ours) else {
+            return Ok(());
+        };
+        let weights = match node.weights() {
+            Some(w) if w.len() != morph.targets.len() => {
+                return Err(GltfError::invalid(
+                    self.path,
+                    format!("nodes[{}].weights", node.index()),
+                    format!(
+                        "has {} weights, but its mesh has {} morph targets",
+                        w.len(),
+                        morph.targets.len()
+                    ),
+                ));
+            }
+            Some(w) => w.to_vec(),
+            None => morph.weights.clone(),
+        };
+        if let Some(i) = weights.iter().position(|w| !w.is_finite()) {
+            return Err(GltfError::invalid(
+                self.path,
+                format!("nodes[{}].weights[{i}]", node.index()),
+                "is not a finite number",
+            ));
+        }
+        self.curves[ours].weights = weights
+            .into_iter()
+            .map(|w| Channel::Fixed(Vec4::new(w, 0.0, 0.0, 0.0)))
+            .collect();
+        Ok(())
+    }
+
+    /// A primitive's morph targets: per target its POSITION offsets and
+    /// NORMAL offsets (empty where the target has none), one per vertex.
+    fn targets(
+        &self,
+        prim: &gltf::Primitive,
+        at: &str,
+        vertices: usize,
+    ) -> Result<Vec<MorphTarget>, GltfError> {
+        let mut out = Vec::new();
+        for (t, target) in prim.morph_targets().enumerate() {
+            let read = |a: Option<gltf::Accessor>, what: &str| -> Result<Vec<[f32; 3]>, GltfError> {
+                let Some(a) = a else {
+                    return Ok(Vec::new());
+                };
+                let role = format!("targets[{t}].{what} of {at}");
+                let v = self.reader.floats(&a, &role, Dimensions::Vec3, false)?;
+                if v.len() / 3 != vertices {
+                    return Err(GltfError::invalid(
+                        self.path,
+                        at,
+                        format!(
+                            "targets[{t}].{what} has {} elements, POSITION {vertices}",
+                            v.len() / 3
+                        ),
+                    ));
+                }
+                Ok(v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
+            };
+            let mut positions = read(target.positions(), "POSITION")?;
+            if positions.is_empty() {
+                positions = vec![[0.0; 3]; vertices];
+            }
+            out.push(MorphTarget {
+                name: format!("target{t}"),
+                positions,
+                normals: read(target.normals(), "NORMAL")?,
+            });
+        }
+        Ok(out)
     }
 
     fn material(&mut self, m: &gltf::Material) -> Material {
@@ -835,28 +949,63 @@ impl SceneBuilder<'_> {
         let mut groups: Vec<Part> = Vec::new();
         for prim in mesh.primitives() {
             let at = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
-            if prim.morph_targets().len() > 0 {
-                self.warnings
-                    .add("morph targets are not imported: meshes keep their base shape");
-            }
             let Some(g) = self.primitive(&prim, &at)? else {
                 continue;
             };
+            let targets = self.targets(&prim, &at, g.vertices.len())?;
+            if prim.morph_targets().any(|t| t.tangents().is_some()) {
+                self.warnings
+                    .add("morph targets' TANGENT offsets are not imported (positions and normals are)");
+            }
             let influences = match skin {
                 Some(_) => self.influences(&prim, &at, g.vertices.len())?,
                 None => Vec::new(),
             };
             let uvs = self.uvs(&prim, &at, g.vertices.len())?;
             let key = prim.material().index();
+            if let Some((.., first)) = groups.first()
+                && first.len() != targets.len()
+            {
+                return Err(GltfError::invalid(
+                    self.path,
+                    &at,
+                    format!(
+                        "has {} morph targets, the mesh's first primitive {}",
+                        targets.len(),
+                        first.len()
+                    ),
+                ));
+            }
             match groups.iter_mut().find(|(k, ..)| *k == key) {
-                Some((_, into, _, inf, into_uvs)) => {
-                    let base = into.vertices.len() as u32;
+                Some((_, into, _, inf, into_uvs, into_targets)) => {
+                    let (had, adds) = (into.vertices.len(), g.vertices.len());
+                    let base = had as u32;
                     into.vertices.extend_from_slice(&g.vertices);
                     into.indices.extend(g.indices.iter().map(|i| i + base));
                     inf.extend(influences);
                     into_uvs.extend(uvs);
+                    for (into, t) in into_targets.iter_mut().zip(targets) {
+                        into.positions.extend(t.positions);
+                        // Normal offsets for all or none of the vertices.
+                        match (into.normals.is_empty(), t.normals.is_empty()) {
+                            (true, true) => {}
+                            (false, true) => into.normals.resize(had + adds, [0.0; 3]),
+                            (true, false) => {
+                                into.normals.resize(had, [0.0; 3]);
+                                into.normals.extend(t.normals);
+                            }
+                            (false, false) => into.normals.extend(t.normals),
+                        }
+                    }
                 }
-                None => groups.push((key, g, prim.material().double_sided(), influences, uvs)),
+                None => groups.push((
+                    key,
+                    g,
+                    prim.material().double_sided(),
+                    influences,
+                    uvs,
+                    targets,
+                )),
             }
         }
         let hint = ours(mesh.extras())
@@ -868,7 +1017,11 @@ impl SceneBuilder<'_> {
         let single = groups.len() == 1;
         let mut out = Vec::new();
         let all_materials: Vec<gltf::Material> = mesh.primitives().map(|p| p.material()).collect();
-        for (k, (key, g, two_sided, influences, uvs)) in groups.into_iter().enumerate() {
+        let names: Vec<String> = ours_or_blender_target_names(mesh);
+        let defaults = mesh.weights().map(<[f32]>::to_vec);
+        for (k, (key, g, two_sided, influences, uvs, mut targets)) in
+            groups.into_iter().enumerate()
+        {
             let gltf_material = all_materials.iter().find(|m| m.index() == key);
             let material = gltf_material
                 .map(|m| self.material(m))
@@ -882,6 +1035,7 @@ impl SceneBuilder<'_> {
                     if single
                         && skin.is_none()
                         && texture.is_none()
+                        && targets.is_empty()
                         && same_geometry(&g, geometry::shape(s)) =>
                 {
                     ShapeRef::Builtin(s)
@@ -901,6 +1055,34 @@ impl SceneBuilder<'_> {
                             uvs
                         };
                         custom = custom.textured(uvs, Some(t));
+                    }
+                    if !targets.is_empty() {
+                        let weights = match &defaults {
+                            Some(w) if w.len() != targets.len() => {
+                                return Err(GltfError::invalid(
+                                    self.path,
+                                    format!("meshes[{}].weights", mesh.index()),
+                                    format!(
+                                        "has {} weights for {} morph targets",
+                                        w.len(),
+                                        targets.len()
+                                    ),
+                                ));
+                            }
+                            Some(w) => w.clone(),
+                            None => vec![0.0; targets.len()],
+                        };
+                        if let Some(i) = weights.iter().position(|w| !w.is_finite()) {
+                            return Err(GltfError::invalid(
+                                self.path,
+                                format!("meshes[{}].weights[{i}]", mesh.index()),
+                                "is not a finite number",
+                            ));
+                        }
+                        for (t, name) in targets.iter_mut().zip(&names) {
+                            t.name = name.clone();
+                        }
+                        custom = custom.morphed(Morph { targets, weights });
                     }
                     let index = self.scene.add_mesh(custom);
                     if let Some(skin) = skin {
@@ -1232,6 +1414,18 @@ impl SceneBuilder<'_> {
     }
 }
 
+/// The names of a mesh's morph targets where the file gives them: the
+/// `targetNames` of the mesh's extras (Blender's exporter and three.js
+/// both use it), else none.
+fn ours_or_blender_target_names(mesh: &gltf::Mesh) -> Vec<String> {
+    mesh.extras()
+        .as_ref()
+        .and_then(|raw| serde_json::from_str::<Value>(raw.get()).ok())
+        .and_then(|v| v.get("targetNames").cloned())
+        .and_then(|v| serde_json::from_value::<Vec<String>>(v).ok())
+        .unwrap_or_default()
+}
+
 /// Triangle lists from strips and fans (glTF 2.0 §3.7.2.1 winding).
 fn triangles(raw: &[u32], mode: Mode) -> Vec<u32> {
     match mode {
@@ -1364,11 +1558,48 @@ fn trs(node: &gltf::Node, name: &str, path: &Path) -> Result<(Vec3, Quat, Vec3),
     }
 }
 
-fn read_track(
+/// A weights channel's sampler as one scalar track per morph target (of
+/// `targets`): glTF stores each key's weights together (with CUBICSPLINE,
+/// all in-tangents, then all values, then all out-tangents).
+fn read_weight_tracks(
     r: &Reader,
     ch: &gltf::animation::Channel,
-    property: Property,
-) -> Result<Track, GltfError> {
+    targets: usize,
+) -> Result<Vec<Track>, GltfError> {
+    let (times, out, interp, at) = read_sampler(r, ch, Dimensions::Scalar, true)?;
+    let per_key = if interp == Interp::CubicSpline { 3 } else { 1 };
+    if out.len() != times.len() * per_key * targets {
+        return Err(GltfError::invalid(
+            r.path,
+            &at,
+            format!(
+                "{} output values for {} key times of {targets} morph targets; {} expected",
+                out.len(),
+                times.len(),
+                times.len() * per_key * targets
+            ),
+        ));
+    }
+    Ok((0..targets)
+        .map(|t| Track {
+            times: times.clone(),
+            values: (0..times.len() * per_key)
+                .map(|k| Vec4::new(out[k * targets + t], 0.0, 0.0, 0.0))
+                .collect(),
+            interp,
+            rotation: false,
+        })
+        .collect())
+}
+
+/// A channel's sampler: its key times (checked), its output values
+/// (flattened, of type `dims`), its interpolation, and where it is.
+fn read_sampler(
+    r: &Reader,
+    ch: &gltf::animation::Channel,
+    dims: Dimensions,
+    normalized_ok: bool,
+) -> Result<(Vec<f32>, Vec<f32>, Interp, String), GltfError> {
     let s = ch.sampler();
     let at = format!(
         "animations[{}].samplers[{}]",
@@ -1391,6 +1622,20 @@ fn read_track(
             "key times must be zero or more and strictly increasing",
         ));
     }
+    let out = r.floats(&s.output(), &format!("output of {at}"), dims, normalized_ok)?;
+    let interp = match s.interpolation() {
+        GInterp::Step => Interp::Step,
+        GInterp::Linear => Interp::Linear,
+        GInterp::CubicSpline => Interp::CubicSpline,
+    };
+    Ok((times, out, interp, at))
+}
+
+fn read_track(
+    r: &Reader,
+    ch: &gltf::animation::Channel,
+    property: Property,
+) -> Result<Track, GltfError> {
     let rotation = property == Property::Rotation;
     let dims = if rotation {
         Dimensions::Vec4
@@ -1398,12 +1643,7 @@ fn read_track(
         Dimensions::Vec3
     };
     let width = dims.multiplicity();
-    let out = r.floats(&s.output(), &format!("output of {at}"), dims, rotation)?;
-    let interp = match s.interpolation() {
-        GInterp::Step => Interp::Step,
-        GInterp::Linear => Interp::Linear,
-        GInterp::CubicSpline => Interp::CubicSpline,
-    };
+    let (times, out, interp, at) = read_sampler(r, ch, dims, rotation)?;
     let per_key = if interp == Interp::CubicSpline { 3 } else { 1 };
     if out.len() / width != times.len() * per_key {
         return Err(GltfError::invalid(
