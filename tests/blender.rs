@@ -249,6 +249,42 @@ fn a_skin_survives_the_keyframe_file_and_samples_the_same_from_it() {
 }
 
 #[test]
+fn morph_targets_survive_the_keyframe_file_and_sample_the_same_from_it() {
+    let doc = opened("morph");
+    let path = scratch("morph.json");
+    inbetween::anim::file::save(&doc, &path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.contains("\"version\": 6") && text.contains("\"morph\"") && text.contains("\"weights\""),
+        "{}",
+        &text[..200]
+    );
+    let back = inbetween::anim::file::load(&path).unwrap();
+    assert_eq!(back, doc);
+    for frame in [0, 20, 33] {
+        let from_glb = sample_vertices(&fixture("morph.glb"), frame);
+        assert_eq!(sample_vertices(&path, frame), from_glb, "frame {frame}");
+    }
+    // The file says what is wrong with its weights, and where.
+    let key = "\"sheet\": { \"weights\": [0.01967593, 0.0] }";
+    assert!(text.contains(key), "a later key of the sheet");
+    for (weights, says) in [
+        ("[0.5, 0.0, 0.0]", "weights: 3 given, one per morph target of the node's mesh: 2"),
+        ("[0.5]", "weights: 1 given"),
+    ] {
+        let broken = text.replace(key, &format!("\"sheet\": {{ \"weights\": {weights} }}"));
+        let err = inbetween::anim::file::parse(&broken, &path).unwrap_err().to_string();
+        assert!(err.contains("frame 1, node `sheet`") && err.contains(says), "{err}");
+    }
+    let broken = text.replacen("\"weights\": [0.0, 0.0]", "\"weights\": [0.0]", 1);
+    let err = inbetween::anim::file::parse(&broken, &path).unwrap_err().to_string();
+    assert!(err.contains("morph has 1 weights for 2 targets"), "{err}");
+    let old = text.replace("\"version\": 6", "\"version\": 5");
+    let err = inbetween::anim::file::parse(&old, &path).unwrap_err().to_string();
+    assert!(err.contains("need version 6"), "{err}");
+}
+
+#[test]
 fn clicking_a_skinned_mesh_picks_the_joint_that_moves_it() {
     use inbetween::view::pick::{Ray, pick};
     let doc = opened("rig");

@@ -38,9 +38,12 @@ use crate::material::{Material, ParamError, ParamKind, Shader, ShaderRegistry, S
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
+/// Version 6: a mesh may have morph targets, and a node's key their
+/// weights; written only when a mesh has them.
+pub const VERSION: u64 = 6;
 /// Version 5: a mesh may have texture coordinates and a base-colour
 /// texture; written only when one does.
-pub const VERSION: u64 = 5;
+pub const VERSION_5: u64 = 5;
 /// Version 4: a keyframe after frame 0 may hold some of the nodes (keys per
 /// node); written only when one does.
 pub const VERSION_4: u64 = 4;
@@ -150,6 +153,14 @@ pub enum Problem {
     SkinsNeedVersion3(u64),
     #[error("a mesh's \"uvs\" and \"texture\" need version 5 (this file says version {0})")]
     TexturesNeedVersion5(u64),
+    #[error("a mesh's \"morph\" targets need version 6 (this file says version {0})")]
+    MorphsNeedVersion6(u64),
+    #[error("keyframe at frame {frame}, node `{node}`, weights: {why}")]
+    BadWeights {
+        frame: u32,
+        node: String,
+        why: String,
+    },
     #[error("\"clips\" need version 3 (this file says version {0})")]
     ClipsNeedVersion3(u64),
     #[error("clip `{clip}`: {why}")]
@@ -431,6 +442,11 @@ struct TransformV1 {
     /// Version 4: the value holds until the next key.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     hold: bool,
+    /// Version 6: the weights of the node's morph targets, one per target
+    /// of its mesh (none: frame 0 takes the mesh's own, a later key their
+    /// curve's value there).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    weights: Vec<f32>,
 }
 
 fn ones() -> [f32; 3] {
@@ -589,8 +605,11 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
     if file.version < VERSION_3 && file.meshes.iter().any(MeshDataV2::has_skin) {
         return Err(Problem::SkinsNeedVersion3(file.version));
     }
-    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::has_texture) {
+    if file.version < VERSION_5 && file.meshes.iter().any(MeshDataV2::has_texture) {
         return Err(Problem::TexturesNeedVersion5(file.version));
+    }
+    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::has_morph) {
+        return Err(Problem::MorphsNeedVersion6(file.version));
     }
     let mut scene = Scene::new();
     let mut joints: Vec<(String, String)> = Vec::new();
@@ -718,6 +737,7 @@ fn timeline_of(
 ) -> Result<(Timeline, KeyedCameras), Problem> {
     let mut keys: Vec<(u32, Vec<Option<Transform>>)> = Vec::with_capacity(keyframes.len());
     let mut shapes: Vec<(u32, usize, KeyShape)> = Vec::new();
+    let mut weights: Vec<(u32, usize, Vec<f32>)> = Vec::new();
     let mut seen = HashSet::with_capacity(keyframes.len());
     let mut cameras: Vec<(u32, Option<CameraSpec>)> = Vec::with_capacity(keyframes.len());
     for key in keyframes {
@@ -760,6 +780,9 @@ fn timeline_of(
                     });
                 }
                 shapes.push((frame, i, shape));
+            }
+            if !t.weights.is_empty() {
+                weights.push((frame, i, t.weights));
             }
             slots[i] = Some(Transform {
                 translation: vec3(t.translation, || at("translation"))?,
@@ -810,6 +833,22 @@ fn timeline_of(
     }
     for (frame, node, shape) in shapes {
         timeline.set_key_shape(frame, node, shape)?;
+    }
+    for (frame, node, w) in weights {
+        timeline.key_weights(frame, node, &w).map_err(|e| Problem::BadWeights {
+            frame,
+            node: timeline.scene().nodes()[node].name.clone(),
+            why: match e {
+                TimelineError::WrongWeightCount { got, want: 0, .. } => {
+                    format!("{got} given, but the node's mesh has no morph targets")
+                }
+                TimelineError::WrongWeightCount { got, want, .. } => {
+                    format!("{got} given, one per morph target of the node's mesh: {want}")
+                }
+                TimelineError::WeightNotFinite { .. } => "must be finite numbers".into(),
+                e => e.to_string(),
+            },
+        })?;
     }
     if let Some(length) = length {
         if length < timeline.min_length() as u64 {
@@ -978,12 +1017,14 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     }
     FileV1 {
         format: FORMAT.into(),
-        version: if scene
+        version: if scene.meshes().iter().any(|m| m.morph.is_some()) {
+            VERSION
+        } else if scene
             .meshes()
             .iter()
             .any(|m| !m.uvs.is_empty() || m.texture.is_some())
         {
-            VERSION
+            VERSION_5
         } else if partial_keys(doc) {
             VERSION_4
         } else if !doc.clips.all.is_empty() || scene.meshes().iter().any(|m| m.skin.is_some()) {
@@ -1021,6 +1062,7 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
                             .filter_map(|(i, n)| {
                                 let mut t = transform_v1(key.transform(i)?);
                                 shape_v1(&mut t, key.shape(i));
+                                t.weights = key.weights(i).to_vec();
                                 Some((n.name.clone(), t))
                             })
                             .collect(),
@@ -1040,6 +1082,7 @@ fn transform_v1(t: &Transform) -> TransformV1 {
         scale: t.scale.into(),
         tcb: None,
         hold: false,
+        weights: Vec::new(),
     }
 }
 
@@ -1123,6 +1166,11 @@ fn clips_to_file(doc: &Document) -> Vec<ClipV3> {
                                     .filter_map(|(n, t)| {
                                         let mut v = transform_v1(t.as_ref()?);
                                         shape_v1(&mut v, shape(&n.name));
+                                        v.weights = c
+                                            .weights
+                                            .iter()
+                                            .find(|(f, m, _)| f == frame && *m == n.name)
+                                            .map_or_else(Vec::new, |w| w.2.clone());
                                         Some((n.name.clone(), v))
                                     })
                                     .collect(),

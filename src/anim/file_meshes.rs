@@ -33,7 +33,7 @@ use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{
-    CustomMesh, Filter, Geometry, Influence, Sampler, Skin, Texture, Vertex, Wrap,
+    CustomMesh, Morph, MorphTarget, Filter, Geometry, Influence, Sampler, Skin, Texture, Vertex, Wrap,
 };
 
 /// Positions may overshoot [-1, 1] by this much (rounding in other tools).
@@ -65,6 +65,91 @@ pub(super) struct MeshDataV2 {
     /// Version 5: the base-colour image.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     texture: Option<TextureDataV5>,
+    /// Version 6: morph targets.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    morph: Option<MorphDataV6>,
+}
+
+/// A mesh's morph targets on disk (version 6): offsets in the mesh's
+/// normalised space, as `positions` are, and the weights of a node that
+/// keys none.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MorphDataV6 {
+    targets: Vec<TargetDataV6>,
+    weights: Vec<f32>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct TargetDataV6 {
+    name: String,
+    /// One per position.
+    positions: Vec<[f32; 3]>,
+    /// One per position, or none (the normals stay).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    normals: Vec<[f32; 3]>,
+}
+
+impl MorphDataV6 {
+    fn of(m: &Morph) -> MorphDataV6 {
+        MorphDataV6 {
+            targets: m
+                .targets
+                .iter()
+                .map(|t| TargetDataV6 {
+                    name: t.name.clone(),
+                    positions: t.positions.clone(),
+                    normals: t.normals.clone(),
+                })
+                .collect(),
+            weights: m.weights.clone(),
+        }
+    }
+
+    fn build(self, at: &str, vertices: usize) -> Result<Morph, String> {
+        if self.targets.is_empty() {
+            return Err(format!("{at}: morph has no targets"));
+        }
+        if self.weights.len() != self.targets.len() {
+            return Err(format!(
+                "{at}: morph has {} weights for {} targets",
+                self.weights.len(),
+                self.targets.len()
+            ));
+        }
+        if self.weights.iter().any(|w| !w.is_finite()) {
+            return Err(format!("{at}: a morph weight is not finite"));
+        }
+        let mut targets = Vec::with_capacity(self.targets.len());
+        for (k, t) in self.targets.into_iter().enumerate() {
+            let at = format!("{at}: morph target {k} `{}`", t.name);
+            if t.positions.len() != vertices {
+                return Err(format!(
+                    "{at} has {} positions for {vertices} vertices",
+                    t.positions.len()
+                ));
+            }
+            if !t.normals.is_empty() && t.normals.len() != vertices {
+                return Err(format!(
+                    "{at} has {} normals for {vertices} vertices (give one per vertex, or none)",
+                    t.normals.len()
+                ));
+            }
+            if t.positions.iter().chain(&t.normals).flatten().any(|v| !v.is_finite()) {
+                return Err(format!("{at}: an offset is not finite"));
+            }
+            targets.push(MorphTarget {
+                name: t.name,
+                positions: t.positions,
+                normals: t.normals,
+            });
+        }
+        Ok(Morph {
+            targets,
+            weights: self.weights,
+        })
+    }
 }
 
 /// A texture on disk (version 5): a base64 PNG and its sampler.
@@ -232,7 +317,13 @@ impl MeshDataV2 {
             }),
             uvs: m.uvs.clone(),
             texture: m.texture.as_deref().map(TextureDataV5::of),
+            morph: m.morph.as_ref().map(MorphDataV6::of),
         }
+    }
+
+    /// Whether it holds what version 6 added (morph targets).
+    pub(super) fn has_morph(&self) -> bool {
+        self.morph.is_some()
     }
 
     pub(super) fn has_skin(&self) -> bool {
@@ -312,6 +403,10 @@ impl MeshDataV2 {
             Some(t) => Some(Arc::new(t.build(at)?)),
             None => None,
         };
+        let morph = match self.morph {
+            Some(m) => Some(m.build(at, self.positions.len())?),
+            None => None,
+        };
         Ok(CustomMesh {
             name: self.name,
             geometry: Geometry {
@@ -328,7 +423,7 @@ impl MeshDataV2 {
             skin,
             uvs: self.uvs,
             texture,
-            morph: None,
+            morph,
         })
     }
 }
