@@ -216,10 +216,12 @@ impl Morph {
         self.targets
             .iter()
             .map(|t| {
-                t.positions.iter().fold((Vec3::ZERO, Vec3::ZERO), |(lo, hi), d| {
-                    let d = Vec3::from(*d);
-                    (lo.min(d), hi.max(d))
-                })
+                t.positions
+                    .iter()
+                    .fold((Vec3::ZERO, Vec3::ZERO), |(lo, hi), d| {
+                        let d = Vec3::from(*d);
+                        (lo.min(d), hi.max(d))
+                    })
             })
             .collect()
     }

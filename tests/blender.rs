@@ -255,7 +255,9 @@ fn morph_targets_survive_the_keyframe_file_and_sample_the_same_from_it() {
     inbetween::anim::file::save(&doc, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(
-        text.contains("\"version\": 6") && text.contains("\"morph\"") && text.contains("\"weights\""),
+        text.contains("\"version\": 6")
+            && text.contains("\"morph\"")
+            && text.contains("\"weights\""),
         "{}",
         &text[..200]
     );
@@ -269,18 +271,30 @@ fn morph_targets_survive_the_keyframe_file_and_sample_the_same_from_it() {
     let key = "\"sheet\": { \"weights\": [0.01967593, 0.0] }";
     assert!(text.contains(key), "a later key of the sheet");
     for (weights, says) in [
-        ("[0.5, 0.0, 0.0]", "weights: 3 given, one per morph target of the node's mesh: 2"),
+        (
+            "[0.5, 0.0, 0.0]",
+            "weights: 3 given, one per morph target of the node's mesh: 2",
+        ),
         ("[0.5]", "weights: 1 given"),
     ] {
         let broken = text.replace(key, &format!("\"sheet\": {{ \"weights\": {weights} }}"));
-        let err = inbetween::anim::file::parse(&broken, &path).unwrap_err().to_string();
-        assert!(err.contains("frame 1, node `sheet`") && err.contains(says), "{err}");
+        let err = inbetween::anim::file::parse(&broken, &path)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("frame 1, node `sheet`") && err.contains(says),
+            "{err}"
+        );
     }
     let broken = text.replacen("\"weights\": [0.0, 0.0]", "\"weights\": [0.0]", 1);
-    let err = inbetween::anim::file::parse(&broken, &path).unwrap_err().to_string();
+    let err = inbetween::anim::file::parse(&broken, &path)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("morph has 1 weights for 2 targets"), "{err}");
     let old = text.replace("\"version\": 6", "\"version\": 5");
-    let err = inbetween::anim::file::parse(&old, &path).unwrap_err().to_string();
+    let err = inbetween::anim::file::parse(&old, &path)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("need version 6"), "{err}");
 }
 

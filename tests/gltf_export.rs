@@ -280,6 +280,108 @@ fn a_skinned_character_exports_validator_clean_and_comes_back_deforming_the_same
     assert_eq!(json["accessors"][joints_at]["componentType"], 5123);
 }
 
+#[test]
+fn morph_targets_and_their_weights_survive_export_and_play_the_same() {
+    // Blender's sheet keyed at every 12th frame, with a shaped key (tension
+    // and bias: the cubic export's Kochanek-Bartels tangents) on its
+    // weights, saved, then exported linear, cubic and baked.
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/morph.glb");
+    let dir = scratch("morph");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut original = inbetween::anim::open::open(&input).unwrap().document;
+    let sheet = original.timeline.scene().index_of("sheet").unwrap();
+    // Blender keys every frame; keep every 12th, so that the curve between
+    // keys (where tangents matter) is seen.
+    let frames = original.timeline.node_frames(sheet).to_vec();
+    assert!(frames.len() > 40, "{frames:?}");
+    for f in frames.into_iter().filter(|f| f % 12 != 0) {
+        original.timeline.unkey_nodes(f, &[sheet]).unwrap();
+    }
+    let shaped = original.timeline.node_frames(sheet)[2];
+    original
+        .timeline
+        .set_key_shape(
+            shaped,
+            sheet,
+            inbetween::anim::KeyShape {
+                tension: 0.5,
+                bias: -0.4,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    let saved = dir.join("sheet.json");
+    file::save(&original, &saved).unwrap();
+    let runs = [
+        (
+            "linear",
+            "glb",
+            &["--interp", "linear"][..],
+            Interpolation::Linear,
+        ),
+        (
+            "cubic",
+            "gltf",
+            &["--interp", "cubic"][..],
+            Interpolation::Cubic,
+        ),
+        (
+            "baked",
+            "glb",
+            &["--interp", "cubic", "--bake"][..],
+            Interpolation::Cubic,
+        ),
+    ];
+    let mut files = Vec::new();
+    for (name, ext, args, _) in runs {
+        let out = dir.join(format!("sheet.{name}.{ext}"));
+        export_with(&saved, &out, args);
+        files.push(out);
+    }
+    for r in validate(&files) {
+        assert_eq!(r["errors"], 0, "{r:#}");
+        assert_eq!(r["warnings"], 0, "{r:#}");
+    }
+    let a = &original.timeline;
+    let mut pa = inbetween::anim::Pose::new(a.scene());
+    for (file, (name, _, _, mode)) in files.iter().zip(runs) {
+        let back = gltf::import(file, &Options::default()).unwrap().document;
+        let b = &back.timeline;
+        let mut pb = inbetween::anim::Pose::new(b.scene());
+        let at = b.scene().index_of("sheet").unwrap();
+        assert_eq!(b.scene().morph_of(at), a.scene().morph_of(sheet), "{name}");
+        let mut worst = 0f32;
+        for frame in 0..=a.last_frame() + 2 {
+            pa.update(a, frame, mode);
+            pb.update(b, frame, mode);
+            let (va, vb) = (pa.deformed(sheet).unwrap(), pb.deformed(at).unwrap());
+            let off = va
+                .iter()
+                .zip(&vb)
+                .map(|(p, q)| (*p - *q).abs().max_element())
+                .fold(0.0, f32::max);
+            worst = worst.max(off);
+        }
+        assert!(worst < 1e-4, "{name}: {worst}");
+    }
+    // The file says it: two targets with their names, the weights channel.
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&files[1]).unwrap()).unwrap();
+    let mesh = &json["meshes"][0];
+    assert_eq!(
+        mesh["primitives"][0]["targets"].as_array().unwrap().len(),
+        2
+    );
+    assert_eq!(mesh["weights"].as_array().unwrap().len(), 2);
+    assert_eq!(mesh["extras"]["targetNames"].as_array().unwrap().len(), 2);
+    let channels = json["animations"][0]["channels"].as_array().unwrap();
+    let weights = channels
+        .iter()
+        .find(|c| c["target"]["path"] == "weights")
+        .expect("a weights channel");
+    let sampler = &json["animations"][0]["samplers"][weights["sampler"].as_u64().unwrap() as usize];
+    assert_eq!(sampler["interpolation"], "CUBICSPLINE");
+}
+
 // ---- an independent sampler of glTF Appendix C ----------------------------
 
 /// A glTF file read with serde_json alone: JSON and the one buffer.

@@ -154,7 +154,11 @@ fn a_morphed_mesh_draws_as_its_cpu_morphed_mesh_drawn_rigidly() {
     let sheet = tl.scene().index_of("sheet").unwrap();
     let mut pose = Pose::new(tl.scene());
     pose.update(tl, 20, Interpolation::Linear);
-    assert!(pose.weights_of(sheet).iter().any(|&w| w > 0.1), "{:?}", pose.weights_of(sheet));
+    assert!(
+        pose.weights_of(sheet).iter().any(|&w| w > 0.1),
+        "{:?}",
+        pose.weights_of(sheet)
+    );
     gpu_deforms_as_the_cpu(tl, sheet, &[0, 20, 40], 3000, looking_at_the_sheet);
 }
 

@@ -222,7 +222,9 @@ impl Document {
         for (f, n, weights) in &clip.weights {
             // A node whose mesh changed its targets since keeps its own.
             if let Some(i) = scene.index_of(n)
-                && scene.morph_of(i).is_some_and(|m| m.targets.len() == weights.len())
+                && scene
+                    .morph_of(i)
+                    .is_some_and(|m| m.targets.len() == weights.len())
             {
                 tl.key_weights(*f, i, weights).map_err(fail)?;
             }

@@ -835,20 +835,22 @@ fn timeline_of(
         timeline.set_key_shape(frame, node, shape)?;
     }
     for (frame, node, w) in weights {
-        timeline.key_weights(frame, node, &w).map_err(|e| Problem::BadWeights {
-            frame,
-            node: timeline.scene().nodes()[node].name.clone(),
-            why: match e {
-                TimelineError::WrongWeightCount { got, want: 0, .. } => {
-                    format!("{got} given, but the node's mesh has no morph targets")
-                }
-                TimelineError::WrongWeightCount { got, want, .. } => {
-                    format!("{got} given, one per morph target of the node's mesh: {want}")
-                }
-                TimelineError::WeightNotFinite { .. } => "must be finite numbers".into(),
-                e => e.to_string(),
-            },
-        })?;
+        timeline
+            .key_weights(frame, node, &w)
+            .map_err(|e| Problem::BadWeights {
+                frame,
+                node: timeline.scene().nodes()[node].name.clone(),
+                why: match e {
+                    TimelineError::WrongWeightCount { got, want: 0, .. } => {
+                        format!("{got} given, but the node's mesh has no morph targets")
+                    }
+                    TimelineError::WrongWeightCount { got, want, .. } => {
+                        format!("{got} given, one per morph target of the node's mesh: {want}")
+                    }
+                    TimelineError::WeightNotFinite { .. } => "must be finite numbers".into(),
+                    e => e.to_string(),
+                },
+            })?;
     }
     if let Some(length) = length {
         if length < timeline.min_length() as u64 {

@@ -33,7 +33,8 @@ use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{
-    CustomMesh, Morph, MorphTarget, Filter, Geometry, Influence, Sampler, Skin, Texture, Vertex, Wrap,
+    CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, Sampler, Skin, Texture, Vertex,
+    Wrap,
 };
 
 /// Positions may overshoot [-1, 1] by this much (rounding in other tools).
@@ -136,7 +137,12 @@ impl MorphDataV6 {
                     t.normals.len()
                 ));
             }
-            if t.positions.iter().chain(&t.normals).flatten().any(|v| !v.is_finite()) {
+            if t.positions
+                .iter()
+                .chain(&t.normals)
+                .flatten()
+                .any(|v| !v.is_finite())
+            {
                 return Err(format!("{at}: an offset is not finite"));
             }
             targets.push(MorphTarget {

@@ -85,8 +85,13 @@ pub struct Pose {
     /// start in `morph_weights`; and for a mesh without a skin, where its
     /// model matrix is in `joint_matrices` and the model matrix of the
     /// box that holds its deformed vertices.
-    morphed: Vec<Option<(u32, Option<(u32, Mat4)>)>>,
+    morphed: Vec<Option<(u32, Option<Rigid>)>>,
 }
+
+/// A mesh with morph targets and no skin, as a pose places it: where its
+/// model matrix is in the joint matrices, and the model matrix of the box
+/// that holds its deformed vertices.
+type Rigid = (u32, Mat4);
 
 /// What culling needs of a mesh's morph targets: its undeformed box and
 /// each target's offset box (see [`geometry::Morph::reach`]).
@@ -234,8 +239,11 @@ impl Pose {
     /// shader reads every deformed draw's placement there). None for a
     /// node whose mesh is neither.
     pub fn deform_of(&self, node: usize) -> Option<u32> {
-        self.skin_of(node)
-            .or_else(|| self.morphed.get(node)?.and_then(|(_, rigid)| rigid.map(|r| r.0)))
+        self.skin_of(node).or_else(|| {
+            self.morphed
+                .get(node)?
+                .and_then(|(_, rigid)| rigid.map(|r| r.0))
+        })
     }
 
     /// Every morphed node's morph target weights at this pose, one run per
@@ -462,11 +470,8 @@ impl Pose {
             let mesh = &self.custom[c as usize];
             let rigid = mesh.skin.is_none().then(|| {
                 let model = Mat4::from(self.world[n]) * mesh.placement;
-                let (lo, hi) = geometry::Morph::reach(
-                    b.base,
-                    &b.offsets,
-                    &self.morph_weights[first..],
-                );
+                let (lo, hi) =
+                    geometry::Morph::reach(b.base, &b.offsets, &self.morph_weights[first..]);
                 self.joint_matrices.push(model);
                 (
                     self.joint_matrices.len() as u32 - 1,

@@ -171,7 +171,11 @@ impl Keyframe {
         self.transforms.len() * std::mem::size_of::<Transform>()
             + self.values.len() * std::mem::size_of::<KeyValue>()
             + self.weights.len() * std::mem::size_of::<Box<[f32]>>()
-            + self.weights.iter().map(|w| std::mem::size_of_val(&**w)).sum::<usize>()
+            + self
+                .weights
+                .iter()
+                .map(|w| std::mem::size_of_val(&**w))
+                .sum::<usize>()
     }
 }
 
@@ -196,7 +200,11 @@ pub enum TimelineError {
     #[error("a transform at frame {0} is not finite")]
     NotFinite(u32),
     #[error("node {node} has {want} morph targets, so a key of it has {want} weights, not {got}")]
-    WrongWeightCount { node: usize, got: usize, want: usize },
+    WrongWeightCount {
+        node: usize,
+        got: usize,
+        want: usize,
+    },
     #[error("a morph target weight of node {node} at frame {frame} is not finite")]
     WeightNotFinite { node: usize, frame: u32 },
     #[error("fps must be a positive number, not {0}")]

@@ -251,7 +251,9 @@ fn deforming(
     if first as usize + matrices > MAX_JOINTS {
         return None;
     }
-    let skin = full.skin.map(|s| s.first as i64 - range.vertex_offset as i64);
+    let skin = full
+        .skin
+        .map(|s| s.first as i64 - range.vertex_offset as i64);
     let morph = match (full.morph, weights) {
         (Some(m), Some(w)) => {
             if w as usize + (m.targets as usize).div_ceil(16) > MAX_JOINTS {

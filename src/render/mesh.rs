@@ -194,7 +194,8 @@ impl Meshes {
                         for v in 0..n {
                             let normal = t.normals.get(v).copied().unwrap_or([0.0; 3]);
                             for d in [t.positions[v], normal] {
-                                influences.extend(d.iter().chain(&[0.0]).flat_map(|f| f.to_le_bytes()));
+                                influences
+                                    .extend(d.iter().chain(&[0.0]).flat_map(|f| f.to_le_bytes()));
                             }
                         }
                     }

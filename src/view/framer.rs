@@ -82,7 +82,9 @@ fn push_draws(
             material,
             mark,
             skin: pose.deform_of(n).map(|j| first_joint + j),
-            morph: pose.morph_of(n).map(|_| pack_weights(pose.weights_of(n), joints)),
+            morph: pose
+                .morph_of(n)
+                .map(|_| pack_weights(pose.weights_of(n), joints)),
         })
     }));
 }

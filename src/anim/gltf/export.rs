@@ -108,6 +108,10 @@ struct Node {
     mesh: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     skin: Option<usize>,
+    /// The weights of its mesh's morph targets where no animation drives
+    /// them, when they are not the mesh's own.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    weights: Option<Vec<f32>>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     children: Vec<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -364,7 +368,16 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
     let mut nodes: Vec<Node> = Vec::with_capacity(scene.len());
     // Skinned meshes of nodes that have a parent, drawn from extra root nodes.
     let mut lifted: Vec<Node> = Vec::new();
+    // Per node, the glTF node that draws its mesh (what weights target):
+    // the node itself, or (as `!lifted`) its lifted one.
+    let mut draws_at: Vec<usize> = (0..scene.len()).collect();
     for (i, node) in scene.nodes().iter().enumerate() {
+        // Frame 0's weights, where they are not the mesh's own.
+        let weights = scene
+            .morph_of(i)
+            .map(|m| (tl.keyframe(0).expect("frame 0").weights(i), &m.weights))
+            .filter(|(w, own)| w != own)
+            .map(|(w, _)| w.to_vec());
         let (t, q) = (first[i], rotations[i][0]);
         let mut mesh = node
             .mesh
@@ -374,7 +387,9 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
         // warn where it has a parent (whose transform looks as if it should
         // move it): such a mesh is drawn by a root node of its own that our
         // import folds back onto its node (extras `mesh_of`).
+        let mut own_weights = weights;
         if skin.is_some() && node.parent.is_some() {
+            draws_at[i] = !lifted.len();
             lifted.push(Node {
                 name: format!("{} (skinned mesh)", node.name),
                 translation: None,
@@ -382,6 +397,7 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
                 scale: None,
                 mesh: mesh.take(),
                 skin: skin.take(),
+                weights: own_weights.take(),
                 children: Vec::new(),
                 extras: Some(json!({ EXTRAS_KEY: { "mesh_of": node.name } })),
             });
@@ -393,21 +409,31 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
             scale: (t.scale != Vec3::ONE).then(|| t.scale.to_array()),
             mesh,
             skin,
+            weights: own_weights,
             children: scene.children(Some(i)).collect(),
             extras: None,
         });
     }
     let mut roots: Vec<usize> = scene.children(None).collect();
     roots.extend(nodes.len()..nodes.len() + lifted.len());
+    for at in &mut draws_at {
+        if *at >= scene.len() {
+            *at = nodes.len() + !*at;
+        }
+    }
     nodes.extend(lifted);
 
     // A channel that never changes is left to the node's own value, the
     // played clip's frame 0; another clip's is written unless it is that.
     let write = |b: &mut Builder, clip: &Timeline, rotations: &[Vec<Quat>]| {
         let base = (!std::ptr::eq(clip, tl)).then_some(first);
+        let targets = Targets {
+            draws_at: &draws_at,
+            own: base.map(|_| tl),
+        };
         match curves {
-            Curves::Exact => animation(b, clip, mode, rotations, base),
-            Curves::Baked => baked_animation(b, clip, mode, base),
+            Curves::Exact => animation(b, clip, mode, rotations, base, &targets),
+            Curves::Baked => baked_animation(b, clip, mode, base, &targets),
         }
     };
     // One glTF animation per clip, named after it (the clip the timeline
@@ -504,6 +530,9 @@ struct Meshes {
     geometry: HashMap<ShapeRef, Option<Written>>,
     /// The glTF skin of each skinned mesh written so far.
     skin_of: HashMap<u32, usize>,
+    /// The morph targets of each custom mesh written so far: per target
+    /// its POSITION offsets' accessor and its NORMAL offsets' (if any).
+    targets_of: HashMap<u32, Vec<(usize, Option<usize>)>>,
     skins: Vec<Value>,
     by_pair: HashMap<(ShapeRef, MaterialKey), usize>,
     by_material: HashMap<MaterialKey, usize>,
@@ -624,6 +653,22 @@ impl Meshes {
                 "material": mat,
             }],
         });
+        if let ShapeRef::Custom(c) = shape
+            && let Some(morph) = &scene.meshes()[c as usize].morph
+        {
+            let targets = self.targets(b, doc, c);
+            mesh["primitives"][0]["targets"] = targets
+                .iter()
+                .map(|&(p, n)| match n {
+                    Some(n) => json!({ "POSITION": p, "NORMAL": n }),
+                    None => json!({ "POSITION": p }),
+                })
+                .collect();
+            mesh["weights"] = json!(morph.weights);
+            // Blender's importer and three.js name the targets from here.
+            let names: Vec<&str> = morph.targets.iter().map(|t| t.name.as_str()).collect();
+            mesh["extras"] = json!({ "targetNames": names });
+        }
         if let ShapeRef::Builtin(s) = shape {
             mesh["extras"] = json!({ EXTRAS_KEY: { "shape": s.name() } });
         }
@@ -635,6 +680,36 @@ impl Meshes {
 }
 
 impl Meshes {
+    /// The accessors of custom mesh `c`'s morph targets, written once: the
+    /// offsets back in the mesh's own coordinates (POSITION with its
+    /// bounds, as glTF requires of a target's).
+    fn targets(&mut self, b: &mut Builder, doc: &Document, c: u32) -> Vec<(usize, Option<usize>)> {
+        if let Some(t) = self.targets_of.get(&c) {
+            return t.clone();
+        }
+        let mesh = &doc.timeline.scene().meshes()[c as usize];
+        let scale = mesh.placement.x_axis.x;
+        let out: Vec<(usize, Option<usize>)> = mesh
+            .morph
+            .iter()
+            .flat_map(|m| &m.targets)
+            .map(|t| {
+                let positions: Vec<f32> = t
+                    .positions
+                    .iter()
+                    .flat_map(|d| (Vec3::from(*d) * scale).to_array())
+                    .collect();
+                let normals: Vec<f32> = t.normals.iter().flatten().copied().collect();
+                (
+                    b.floats(&positions, 3, Some(ARRAY_BUFFER), true),
+                    (!normals.is_empty()).then(|| b.floats(&normals, 3, Some(ARRAY_BUFFER), false)),
+                )
+            })
+            .collect();
+        self.targets_of.insert(c, out.clone());
+        out
+    }
+
     /// The glTF skin of a node drawing `shape`, if the shape is a skinned
     /// mesh: its joints (our nodes keep their indices in the export) and
     /// inverse bind matrices, written once per mesh.
@@ -990,8 +1065,8 @@ impl Held {
     }
 
     /// Values per key of `frames` from the node's values per key.
-    fn values<T: Copy>(&self, values: &[T]) -> Vec<T> {
-        self.from.iter().map(|&(k, _)| values[k]).collect()
+    fn values<T: Clone>(&self, values: &[T]) -> Vec<T> {
+        self.from.iter().map(|&(k, _)| values[k].clone()).collect()
     }
 
     /// CUBICSPLINE (in-tangent, value, out-tangent) per key from the node's
@@ -1021,6 +1096,67 @@ impl Held {
     }
 }
 
+/// Where morph target weights go in an export: per node, the glTF node
+/// that draws its mesh; and for a clip other than the played one, the
+/// played timeline, whose frame-0 weights the nodes hold (a clip's channel
+/// that never leaves them is left out).
+struct Targets<'a> {
+    draws_at: &'a [usize],
+    own: Option<&'a Timeline>,
+}
+
+impl Targets<'_> {
+    /// Node `node`'s weights where no channel drives them, given the
+    /// clip's own first ones.
+    fn own<'a>(&'a self, node: usize, first: &'a [f32]) -> &'a [f32] {
+        match self.own {
+            Some(tl) => tl.keyframe(0).expect("frame 0").weights(node),
+            None => first,
+        }
+    }
+}
+
+/// glTF's layout of a weights output: per key all the targets' values
+/// (with CUBICSPLINE: all in-tangents, all values, all out-tangents).
+fn weights_output(per_key: &[Vec<Vec<f32>>]) -> Vec<f32> {
+    per_key.iter().flatten().flatten().copied().collect()
+}
+
+/// A node's weights as CUBICSPLINE (in-tangents, values, out-tangents per
+/// key), our Catmull-Rom or Kochanek-Bartels curve exactly: the targets
+/// three at a time through [`cubic_tangents`] and [`Held::tangents`], whose
+/// arithmetic is per component.
+fn cubic_weights(
+    values: &[Vec<f32>],
+    held: &Held,
+    frames: &[u32],
+    times: &[f32],
+    tl: &Timeline,
+    shapes: &[KeyShape],
+) -> Vec<Vec<Vec<f32>>> {
+    let targets = values.first().map_or(0, Vec::len);
+    let mut out = vec![vec![vec![0.0; targets]; 3]; held.frames.len()];
+    for start in (0..targets).step_by(3) {
+        let lane = |v: &Vec<f32>| {
+            Vec3::from_array([0, 1, 2].map(|k| v.get(start + k).copied().unwrap_or(0.0)))
+        };
+        let packed: Vec<Vec3> = values.iter().map(lane).collect();
+        let tangents = cubic_tangents(&packed, frames, times, tl.tangents(), shapes);
+        for (key, (a, v, o)) in held
+            .tangents(&packed, &tangents, tl.fps())
+            .into_iter()
+            .enumerate()
+        {
+            for k in 0..3.min(targets - start) {
+                out[key][0][start + k] = a[k];
+                out[key][1][start + k] = v[k];
+                out[key][2][start + k] = o[k];
+            }
+        }
+    }
+    out
+}
+
 /// Every node's channels sampled at every frame from 0 to the last
 /// keyframe, as LINEAR keys (quaternions sign-matched frame to frame, so a
 /// component lerp between two keys takes the short way); a channel that
@@ -1030,6 +1166,7 @@ fn baked_animation(
     tl: &Timeline,
     mode: Interpolation,
     base: Option<&[Transform]>,
+    targets: &Targets,
 ) -> Option<Animation> {
     let last = tl.last_frame();
     if last == 0 {
@@ -1087,6 +1224,24 @@ fn baked_animation(
                 target: Target { node, path },
             });
         }
+        if tl.scene().morph_of(node).is_some() {
+            let w: Vec<Vec<f32>> = (0..=last).map(|f| tl.node_weights(node, f, mode)).collect();
+            if w.iter().any(|v| v[..] != *targets.own(node, &w[0])) {
+                let output = b.floats(&weights_output(&[w]), 1, None, false);
+                samplers.push(Sampler {
+                    input,
+                    output,
+                    interpolation: "LINEAR",
+                });
+                channels.push(Channel {
+                    sampler: samplers.len() - 1,
+                    target: Target {
+                        node: targets.draws_at[node],
+                        path: "weights",
+                    },
+                });
+            }
+        }
     }
     if channels.is_empty() {
         return None;
@@ -1130,6 +1285,7 @@ fn animation(
     mode: Interpolation,
     rotations: &[Vec<Quat>],
     base: Option<&[Transform]>,
+    targets: &Targets,
 ) -> Option<Animation> {
     if tl.frames().len() < 2 {
         return None; // one keyframe: a still scene, all in the nodes
@@ -1210,6 +1366,26 @@ fn animation(
             } else {
                 let output = track.iter().flat_map(|q| q.to_array()).collect();
                 channel(b, node, "rotation", output, 4, "LINEAR", &held.frames);
+            }
+        }
+        if tl.scene().morph_of(node).is_some() {
+            let values: Vec<Vec<f32>> = frames
+                .iter()
+                .map(|&f| tl.keyframe(f).expect("its own key").weights(node).to_vec())
+                .collect();
+            if values
+                .iter()
+                .any(|v| v[..] != *targets.own(node, &values[0]))
+            {
+                let (output, how) = match mode {
+                    Interpolation::Linear => (weights_output(&[held.values(&values)]), "LINEAR"),
+                    Interpolation::Cubic => (
+                        weights_output(&cubic_weights(&values, &held, frames, &times, tl, &shapes)),
+                        "CUBICSPLINE",
+                    ),
+                };
+                let at = targets.draws_at[node];
+                channel(b, at, "weights", output, 1, how, &held.frames);
             }
         }
     }

@@ -886,24 +886,25 @@ impl SceneBuilder<'_> {
     ) -> Result<Vec<MorphTarget>, GltfError> {
         let mut out = Vec::new();
         for (t, target) in prim.morph_targets().enumerate() {
-            let read = |a: Option<gltf::Accessor>, what: &str| -> Result<Vec<[f32; 3]>, GltfError> {
-                let Some(a) = a else {
-                    return Ok(Vec::new());
+            let read =
+                |a: Option<gltf::Accessor>, what: &str| -> Result<Vec<[f32; 3]>, GltfError> {
+                    let Some(a) = a else {
+                        return Ok(Vec::new());
+                    };
+                    let role = format!("targets[{t}].{what} of {at}");
+                    let v = self.reader.floats(&a, &role, Dimensions::Vec3, false)?;
+                    if v.len() / 3 != vertices {
+                        return Err(GltfError::invalid(
+                            self.path,
+                            at,
+                            format!(
+                                "targets[{t}].{what} has {} elements, POSITION {vertices}",
+                                v.len() / 3
+                            ),
+                        ));
+                    }
+                    Ok(v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
                 };
-                let role = format!("targets[{t}].{what} of {at}");
-                let v = self.reader.floats(&a, &role, Dimensions::Vec3, false)?;
-                if v.len() / 3 != vertices {
-                    return Err(GltfError::invalid(
-                        self.path,
-                        at,
-                        format!(
-                            "targets[{t}].{what} has {} elements, POSITION {vertices}",
-                            v.len() / 3
-                        ),
-                    ));
-                }
-                Ok(v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
-            };
             let mut positions = read(target.positions(), "POSITION")?;
             if positions.is_empty() {
                 positions = vec![[0.0; 3]; vertices];
@@ -954,8 +955,9 @@ impl SceneBuilder<'_> {
             };
             let targets = self.targets(&prim, &at, g.vertices.len())?;
             if prim.morph_targets().any(|t| t.tangents().is_some()) {
-                self.warnings
-                    .add("morph targets' TANGENT offsets are not imported (positions and normals are)");
+                self.warnings.add(
+                    "morph targets' TANGENT offsets are not imported (positions and normals are)",
+                );
             }
             let influences = match skin {
                 Some(_) => self.influences(&prim, &at, g.vertices.len())?,
@@ -1019,8 +1021,7 @@ impl SceneBuilder<'_> {
         let all_materials: Vec<gltf::Material> = mesh.primitives().map(|p| p.material()).collect();
         let names: Vec<String> = ours_or_blender_target_names(mesh);
         let defaults = mesh.weights().map(<[f32]>::to_vec);
-        for (k, (key, g, two_sided, influences, uvs, mut targets)) in
-            groups.into_iter().enumerate()
+        for (k, (key, g, two_sided, influences, uvs, mut targets)) in groups.into_iter().enumerate()
         {
             let gltf_material = all_materials.iter().find(|m| m.index() == key);
             let material = gltf_material
