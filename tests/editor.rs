@@ -2013,3 +2013,79 @@ fn a_parameter_added_live_is_edited_saved_and_opened_with_the_editors_tables() {
         "opened with it"
     );
 }
+
+#[test]
+fn shape_key_sliders_key_the_weights_at_the_frame_in_one_step() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/morph.glb");
+    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
+    let sheet = node(&e, "sheet");
+    // Keys at every 12th frame only: frame 18 lies between two.
+    e.apply(Command::Select(Some(sheet)));
+    let frames: Vec<u32> = e.doc().timeline.node_frames(sheet).to_vec();
+    for f in frames.into_iter().filter(|f| f % 12 != 0) {
+        e.apply(Command::JumpTo(f));
+        edit(&mut e, Edit::UnkeySelected(f));
+    }
+    assert!(
+        e.doc()
+            .timeline
+            .node_frames(sheet)
+            .iter()
+            .all(|f| f % 12 == 0)
+    );
+    e.apply(Command::SetInterpolation(Interpolation::Cubic));
+    e.apply(Command::JumpTo(18));
+    let before = e.doc().clone();
+    let shown = e.morph_weights(sheet);
+    assert_eq!(shown.len(), 2);
+    let played = e
+        .doc()
+        .timeline
+        .node_weights(sheet, 18, Interpolation::Cubic);
+    assert_eq!(shown.iter().map(|s| s.1).collect::<Vec<_>>(), played);
+    // A slider dragged: three changes, one step.
+    for w in [0.2, 0.5, 0.8] {
+        e.apply(Command::Edit(Edit::SetWeights {
+            node: sheet,
+            weights: vec![w, played[1]],
+        }));
+    }
+    e.apply(Command::EndGesture);
+    let tl = &e.doc().timeline;
+    let key = tl.keyframe(18).expect("keyed at 18");
+    assert!(key.holds(sheet));
+    assert_eq!(key.weights(sheet), &[0.8, played[1]]);
+    assert_eq!(e.morph_weights(sheet)[0].1, 0.8);
+    // The pose did not move: keyed where it was played.
+    assert_eq!(
+        tl.sample_node(sheet, 18, Interpolation::Cubic),
+        before.timeline.sample_node(sheet, 18, Interpolation::Cubic)
+    );
+    e.apply(Command::Undo);
+    assert_eq!(e.doc(), &before, "one undo step puts it back");
+    // Keying the pose in cubic mode keeps the weights as cubic plays them.
+    e.apply(Command::JumpTo(30));
+    let cubic = e
+        .doc()
+        .timeline
+        .node_weights(sheet, 30, Interpolation::Cubic);
+    edit(&mut e, Edit::KeySelected);
+    assert_eq!(
+        e.doc().timeline.keyframe(30).unwrap().weights(sheet),
+        &cubic[..]
+    );
+    edit(&mut e, Edit::KeyframeIt);
+    assert_eq!(
+        e.doc().timeline.keyframe(30).unwrap().weights(sheet),
+        &cubic[..]
+    );
+    // A node without targets: nothing to show, and a refusal that says why.
+    let mut plain = editor();
+    assert!(plain.morph_weights(0).is_empty());
+    plain.apply(Command::Edit(Edit::SetWeights {
+        node: 0,
+        weights: vec![1.0],
+    }));
+    assert!(error(&plain).contains("morph targets"), "{}", error(&plain));
+}

@@ -637,11 +637,24 @@ impl Timeline {
             .map(|i| &*self.keys[i])
     }
 
-    /// Adds a keyframe, or replaces the one at the same frame.
+    /// Adds a keyframe, or replaces the one at the same frame. A node with
+    /// morph targets that had no key there gets its weights' value there
+    /// when played linearly (see [`Self::set_keyframe_in`]).
     pub fn set_keyframe(
         &mut self,
         frame: u32,
         transforms: Vec<Transform>,
+    ) -> Result<(), TimelineError> {
+        self.set_keyframe_in(frame, transforms, Interpolation::Linear)
+    }
+
+    /// [`Self::set_keyframe`], new keys' morph target weights as `mode`
+    /// plays them there (what a player of that mode shows does not change).
+    pub fn set_keyframe_in(
+        &mut self,
+        frame: u32,
+        transforms: Vec<Transform>,
+        mode: Interpolation,
     ) -> Result<(), TimelineError> {
         if transforms.len() != self.scene.len() {
             return Err(TimelineError::WrongNodeCount {
@@ -666,7 +679,7 @@ impl Timeline {
         };
         if self.keys.first().is_some_and(|k| !k.weights.is_empty()) {
             key.weights = (0..self.scene.len())
-                .map(|n| self.weights_for_key(frame, n))
+                .map(|n| self.weights_for_key(frame, n, mode))
                 .collect();
         }
         self.insert(frame, key);
@@ -674,11 +687,11 @@ impl Timeline {
     }
 
     /// The weights a new key of node `n` at `frame` starts with: those of
-    /// its key there, or their curve's value (linear, as for the camera).
-    fn weights_for_key(&self, frame: u32, n: usize) -> Box<[f32]> {
+    /// its key there, or their curve's value as `mode` plays it.
+    fn weights_for_key(&self, frame: u32, n: usize, mode: Interpolation) -> Box<[f32]> {
         match self.keyframe(frame) {
             Some(k) if k.holds(n) => k.weights(n).into(),
-            _ => self.node_weights(n, frame, Interpolation::Linear).into(),
+            _ => self.node_weights(n, frame, mode).into(),
         }
     }
 
@@ -698,11 +711,24 @@ impl Timeline {
 
     /// Keys some nodes at `frame` ("Key selected"): each `(node, transform)`
     /// goes into the keyframe there, which is made (holding only these
-    /// nodes) where there is none. The other nodes' keys do not change.
+    /// nodes) where there is none. The other nodes' keys do not change. A
+    /// node with morph targets not keyed there before gets its weights'
+    /// value there played linearly (see [`Self::key_nodes_in`]).
     pub fn key_nodes(
         &mut self,
         frame: u32,
         keys: &[(usize, Transform)],
+    ) -> Result<(), TimelineError> {
+        self.key_nodes_in(frame, keys, Interpolation::Linear)
+    }
+
+    /// [`Self::key_nodes`], new keys' morph target weights as `mode` plays
+    /// them there.
+    pub fn key_nodes_in(
+        &mut self,
+        frame: u32,
+        keys: &[(usize, Transform)],
+        mode: Interpolation,
     ) -> Result<(), TimelineError> {
         if let Some(&(n, _)) = keys.iter().find(|(n, _)| *n >= self.scene.len()) {
             return Err(TimelineError::NoNode(n));
@@ -727,7 +753,7 @@ impl Timeline {
         let fresh: Vec<(usize, Box<[f32]>)> = if self.has_morphs() {
             keys.iter()
                 .filter(|&&(n, _)| !key.holds(n))
-                .map(|&(n, _)| (n, self.weights_for_key(frame, n)))
+                .map(|&(n, _)| (n, self.weights_for_key(frame, n, mode)))
                 .collect()
         } else {
             Vec::new()

@@ -67,6 +67,8 @@ pub enum MergeKey {
     /// A node's transform, by its identity.
     Transform(NodeId),
     Param(NodeId, String),
+    /// A node's morph target weights at a frame.
+    Weights(NodeId, u32),
     /// A drag of a node's keys in the graph editor.
     Keys(NodeId),
     /// A key's shape (tension, continuity, bias) dragged in the inspector.

@@ -15,7 +15,7 @@ impl Editor {
                     .overrides
                     .camera
                     .or_else(|| s.doc().timeline.camera_at(frame, mode));
-                s.doc_mut().timeline.set_keyframe(frame, pose)?;
+                s.doc_mut().timeline.set_keyframe_in(frame, pose, mode)?;
                 if let Some(c) = camera {
                     key_camera(s, frame, c, still)?;
                 }
@@ -32,7 +32,9 @@ impl Editor {
                     let name = self.node_name(node).to_string();
                     self.history.edit(None, |s| {
                         let t = pose_of(s, node, frame, mode);
-                        s.doc_mut().timeline.key_nodes(frame, &[(node, t)])?;
+                        s.doc_mut()
+                            .timeline
+                            .key_nodes_in(frame, &[(node, t)], mode)?;
                         s.overrides.remove(node);
                         Ok(format!("Key {name} at frame {frame}"))
                     })
@@ -115,6 +117,30 @@ impl Editor {
                 }
                 None => Err(EditError::NoMesh(node)),
             },
+            Edit::SetWeights { node, weights } => {
+                if node >= self.doc().timeline.scene().len() {
+                    Err(EditError::NoNode(node))
+                } else {
+                    let name = self.node_name(node).to_string();
+                    let key = MergeKey::Weights(self.doc().timeline.scene().id(node), frame);
+                    self.history.edit(Some(key), |s| {
+                        if !s
+                            .doc()
+                            .timeline
+                            .keyframe(frame)
+                            .is_some_and(|k| k.holds(node))
+                        {
+                            let t = pose_of(s, node, frame, mode);
+                            s.doc_mut()
+                                .timeline
+                                .key_nodes_in(frame, &[(node, t)], mode)?;
+                            s.overrides.remove(node);
+                        }
+                        s.doc_mut().timeline.key_weights(frame, node, &weights)?;
+                        Ok::<_, EditError>(format!("Key the shape keys of {name} at frame {frame}"))
+                    })
+                }
+            }
             Edit::SetTransform { node, transform } => self.set_transform(node, transform),
             Edit::AddNode { parent, shape } => self.add_node(parent, shape),
             Edit::DeleteNode(node) => self.delete_node(node),
@@ -148,7 +174,7 @@ impl Editor {
                     s.edits_at = frame;
                     if auto_key {
                         let pose = keyed_pose(s, frame, mode);
-                        s.doc_mut().timeline.set_keyframe(frame, pose)?;
+                        s.doc_mut().timeline.set_keyframe_in(frame, pose, mode)?;
                         key_camera(s, frame, camera, still)?;
                         s.overrides.clear();
                     } else {
@@ -232,7 +258,7 @@ impl Editor {
                     s.overrides.iter().map(|(n, t)| (n, *t)).collect();
                 keys.retain(|(n, _)| *n != node);
                 keys.push((node, transform));
-                s.doc_mut().timeline.key_nodes(frame, &keys)?;
+                s.doc_mut().timeline.key_nodes_in(frame, &keys, mode)?;
                 s.overrides.clear();
             } else {
                 s.overrides.set(node, transform);

@@ -89,7 +89,7 @@ impl Editor {
                     s.overrides.iter().map(|(n, t)| (n, *t)).collect();
                 keys.retain(|(n, _)| !joints.contains(n));
                 keys.extend(posed);
-                s.doc_mut().timeline.key_nodes(frame, &keys)?;
+                s.doc_mut().timeline.key_nodes_in(frame, &keys, mode)?;
                 s.overrides.clear();
             } else {
                 for (j, t) in posed {

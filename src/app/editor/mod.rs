@@ -82,6 +82,12 @@ pub enum Edit {
         name: String,
         value: Vec<f32>,
     },
+    /// The weights of node `node`'s morph targets at the current frame,
+    /// keyed there (the node keyed with its pose there if it was not).
+    SetWeights {
+        node: usize,
+        weights: Vec<f32>,
+    },
     /// Pose a node at the current frame: an unkeyed edit, or with auto-key
     /// a keyframe.
     SetTransform {

@@ -122,6 +122,21 @@ impl Editor {
         )
     }
 
+    /// The names and current weights of the morph targets of the mesh node
+    /// `node` draws (none for a node without).
+    pub fn morph_weights(&self, node: usize) -> Vec<(String, f32)> {
+        let pose = self.pose();
+        let Some(morph) = self.doc().timeline.scene().morph_of(node) else {
+            return Vec::new();
+        };
+        morph
+            .targets
+            .iter()
+            .zip(pose.weights_of(node))
+            .map(|(t, &w)| (t.name.clone(), w))
+            .collect()
+    }
+
     /// The node has an unkeyed edit (the panel marks its fields).
     pub fn is_unkeyed(&self, node: usize) -> bool {
         self.overrides().get(node).is_some()

@@ -314,6 +314,7 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
     if let Some(shape) = shape {
         key_shape(ui, node, editor.frame(), shape, out);
     }
+    morph_weights(ui, node, &editor.morph_weights(node), out);
     let mut root = editor.is_ik_root(node);
     if ui
         .checkbox(&mut root, "IK root")
@@ -379,6 +380,39 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
                 ui.label(&*p.name).on_hover_text(&*p.help);
             });
         }
+    }
+}
+
+/// A slider per morph target (Blender's shape keys): its weight at this
+/// frame, keyed here as it changes (0 to 1 on the slider; typing may go
+/// beyond, as glTF allows any weight).
+fn morph_weights(
+    ui: &mut egui::Ui,
+    node: usize,
+    targets: &[(String, f32)],
+    out: &mut Vec<Command>,
+) {
+    if targets.is_empty() {
+        return;
+    }
+    ui.separator();
+    ui.label("Shape keys").on_hover_text(
+        "The mesh's morph targets: each moves the vertices by its own offsets times its \
+         weight; a change keys the weights at this frame",
+    );
+    let mut weights: Vec<f32> = targets.iter().map(|t| t.1).collect();
+    let mut changed = false;
+    for (i, (name, _)) in targets.iter().enumerate() {
+        ui.horizontal(|ui| {
+            let slider = egui::Slider::new(&mut weights[i], 0.0..=1.0)
+                .clamping(egui::SliderClamping::Edits)
+                .max_decimals(3);
+            changed |= ui.add(slider).changed();
+            ui.label(name);
+        });
+    }
+    if changed {
+        out.push(Command::Edit(Edit::SetWeights { node, weights }));
     }
 }
 
