@@ -1139,3 +1139,184 @@ fn the_frame_rate_is_inferred_from_the_key_times() {
         assert_eq!(doc.timeline.fps(), fps, "{name}");
     }
 }
+
+/// A hand-made mesh with morph targets, in two primitives of two materials
+/// (so two nodes of ours draw it), the first target's offsets sparse on a
+/// zero accessor without a buffer view (how exporters store offsets that
+/// touch few vertices), the second with NORMAL offsets; node weights over
+/// the mesh's; a CUBICSPLINE weights channel. `change` edits the written
+/// JSON.
+fn morph_file(dir: &Path, name: &str, change: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
+    let mut h = Hand::default();
+    let tri = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    let a = h.floats(&tri, "VEC3");
+    let b = h.floats(&tri.map(|v| v + 2.0), "VEC3");
+    // Target 0: vertex 2 rises by 1 in z (sparse: one element).
+    let index_view = h.view(&[2u8, 0, 0, 0]);
+    let value_view = h.view(&[0.0f32, 0.0, 1.0].map(f32::to_le_bytes).concat());
+    let sparse = |h: &mut Hand| {
+        h.accessor(serde_json::json!({
+            "componentType": 5126, "count": 3, "type": "VEC3",
+            "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 1.0],
+            "sparse": { "count": 1,
+                        "indices": { "bufferView": index_view, "componentType": 5121 },
+                        "values": { "bufferView": value_view } }
+        }))
+    };
+    let (sa, sb) = (sparse(&mut h), sparse(&mut h));
+    // Target 1: every vertex moves by (0.5, 0, 0); normals tilt.
+    let shift = h.floats(&[0.5, 0.0, 0.0].repeat(3), "VEC3");
+    let tilt = h.floats(&[0.0, 0.1, 0.0].repeat(3), "VEC3");
+    // Weights at 0 s and 1 s, CUBICSPLINE: per key in-tangents, values,
+    // out-tangents, two targets each.
+    let times = h.floats(&[0.0, 1.0], "SCALAR");
+    let out = h.floats(
+        &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0],
+        "SCALAR",
+    );
+    let json = serde_json::json!({
+        "scene": 0,
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "name": "bump", "mesh": 0, "weights": [0.25, 0.0] }],
+        "materials": [{ "name": "red" }, { "name": "blue" }],
+        "meshes": [{
+            "weights": [0.75, 0.0],
+            "extras": { "targetNames": ["rise", "slide"] },
+            "primitives": [
+                { "attributes": { "POSITION": a }, "material": 0,
+                  "targets": [{ "POSITION": sa }, { "POSITION": shift, "NORMAL": tilt }] },
+                { "attributes": { "POSITION": b }, "material": 1,
+                  "targets": [{ "POSITION": sb }, { "POSITION": shift, "NORMAL": tilt }] }
+            ]
+        }],
+        "animations": [{
+            "samplers": [{ "input": times, "output": out, "interpolation": "CUBICSPLINE" }],
+            "channels": [{ "sampler": 0, "target": { "node": 0, "path": "weights" } }]
+        }]
+    });
+    let path = h.write(dir, name, json);
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    change(&mut json);
+    std::fs::write(&path, serde_json::to_string(&json).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn morph_targets_come_in_with_their_names_weights_and_curve() {
+    let dir = scratch("hand-morph");
+    let path = morph_file(&dir, "morph", |_| {});
+    let imported = open::import(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
+    let doc = imported.document;
+    let tl = &doc.timeline;
+    let bump = tl.scene().index_of("bump").unwrap();
+    let blue = tl.scene().index_of("bump.blue").unwrap();
+    let morph = tl.scene().morph_of(bump).expect("targets");
+    let names: Vec<&str> = morph.targets.iter().map(|t| t.name.as_str()).collect();
+    assert_eq!(names, ["rise", "slide"]);
+    assert_eq!(morph.weights, [0.75, 0.0], "the mesh's own");
+    assert_eq!(morph.targets[1].normals.len(), 3);
+    let fps = tl.fps();
+    let mut pose = Pose::new(tl.scene());
+    for frame in 0..=fps as u32 + 2 {
+        pose.update(tl, frame, Interpolation::Linear);
+        // glTF's CUBICSPLINE from 0 to 1 with flat tangents: smoothstep.
+        let s = (frame as f32 / fps).min(1.0);
+        let want = s * s * (3.0 - 2.0 * s);
+        for node in [bump, blue] {
+            let w = pose.weights_of(node);
+            assert!((w[0] - want).abs() < 1e-4, "frame {frame}: {w:?} vs {want}");
+            assert!((w[1] - 0.5 * want).abs() < 1e-4, "frame {frame}: {w:?}");
+            // Vertex 2 of each triangle: up by w0, right by w1/2.
+            let p = pose.deformed(node).unwrap();
+            let base = if node == bump { 0.0 } else { 2.0 };
+            let expect = Vec3::new(base + 0.5 * w[1], base + 1.0, base + w[0]);
+            assert!(
+                close(p[2], expect, 1e-5),
+                "frame {frame}: {} vs {expect}",
+                p[2]
+            );
+        }
+    }
+    // A still file: the node's own weights beat the mesh's.
+    let still = morph_file(&dir, "still", |j| {
+        j.as_object_mut().unwrap().remove("animations");
+    });
+    let doc = open::import(&still, &Options::default()).unwrap().document;
+    let tl = &doc.timeline;
+    let mut pose = Pose::new(tl.scene());
+    pose.update(tl, 0, Interpolation::Linear);
+    assert_eq!(
+        pose.weights_of(tl.scene().index_of("bump").unwrap()),
+        &[0.25, 0.0]
+    );
+}
+
+#[test]
+fn malformed_morph_targets_and_weights_are_errors_naming_the_part() {
+    let dir = scratch("hand-morph-bad");
+    type Change = fn(&mut serde_json::Value);
+    let cases: [(&str, Change, &str); 6] = [
+        (
+            "fewer-targets",
+            |j| {
+                j["meshes"][0]["primitives"][1]["targets"]
+                    .as_array_mut()
+                    .unwrap()
+                    .pop();
+            },
+            "meshes[0].primitives[1]: has 1 morph targets, the mesh's first primitive 2",
+        ),
+        (
+            "short-offsets",
+            |j| {
+                let a = j["meshes"][0]["primitives"][0]["targets"][1]["POSITION"]
+                    .as_u64()
+                    .unwrap();
+                j["accessors"][a as usize]["count"] = serde_json::json!(2);
+            },
+            "targets[1].POSITION has 2 elements, POSITION 3",
+        ),
+        (
+            "mesh-weights",
+            |j| j["meshes"][0]["weights"] = serde_json::json!([1.0]),
+            "meshes[0].weights: has 1 weights for 2 morph targets",
+        ),
+        (
+            "node-weights",
+            |j| j["nodes"][0]["weights"] = serde_json::json!([1.0, 0.0, 0.0]),
+            "nodes[0].weights: has 3 weights, but its mesh has 2 morph targets",
+        ),
+        (
+            "outputs",
+            |j| {
+                let o = j["animations"][0]["samplers"][0]["output"]
+                    .as_u64()
+                    .unwrap();
+                j["accessors"][o as usize]["count"] = serde_json::json!(10);
+            },
+            "10 output values for 2 key times of 2 morph targets; 12 expected",
+        ),
+        (
+            "normals",
+            |j| {
+                let a = j["meshes"][0]["primitives"][0]["targets"][1]["NORMAL"]
+                    .as_u64()
+                    .unwrap();
+                j["accessors"][a as usize]["count"] = serde_json::json!(1);
+            },
+            "targets[1].NORMAL has 1 elements, POSITION 3",
+        ),
+    ];
+    for (name, change, says) in cases {
+        let path = morph_file(&dir, name, change);
+        let err = match open::import(&path, &Options::default()) {
+            Ok(_) => panic!("{name}: imported"),
+            Err(e) => e.to_string(),
+        };
+        assert!(
+            err.contains(&format!("{name}.gltf")) && err.contains(says),
+            "{name}: {err}"
+        );
+    }
+}
