@@ -557,4 +557,96 @@ mod tests {
             );
         }
     }
+
+    fn morph() -> Morph {
+        Morph {
+            targets: vec![
+                MorphTarget {
+                    name: "a".into(),
+                    positions: vec![[1.0, -2.0, 0.0], [3.0, 0.5, -1.0]],
+                    normals: vec![[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]],
+                },
+                MorphTarget {
+                    name: "b".into(),
+                    positions: vec![[0.0, 0.0, 4.0], [0.0, 0.0, 0.0]],
+                    normals: Vec::new(),
+                },
+            ],
+            weights: vec![0.0, 0.0],
+        }
+    }
+
+    #[test]
+    fn morph_targets_move_vertices_by_their_weighted_offsets() {
+        let m = morph();
+        assert_eq!(
+            m.offset_boxes(),
+            [
+                (Vec3::new(0.0, -2.0, -1.0), Vec3::new(3.0, 0.5, 0.0)),
+                (Vec3::ZERO, Vec3::new(0.0, 0.0, 4.0))
+            ]
+        );
+        let v = Vertex {
+            position: [1.0, 1.0, 1.0],
+            normal: [0.0, 1.0, 0.0],
+        };
+        assert_eq!(
+            m.apply(0, &v, &[0.5, 0.25]),
+            (Vec3::new(1.5, 0.0, 2.0), Vec3::new(0.0, 1.0, 0.5))
+        );
+        assert_eq!(
+            m.apply(1, &v, &[2.0, 1.0]),
+            (Vec3::new(7.0, 2.0, -1.0), Vec3::new(2.0, 1.0, 0.0))
+        );
+        assert_eq!(m.apply(1, &v, &[0.0, 0.0]), (Vec3::ONE, Vec3::Y));
+        // Fewer weights than targets: the rest count as 0.
+        assert_eq!(
+            m.apply(0, &v, &[1.0]),
+            (Vec3::new(2.0, -1.0, 1.0), Vec3::new(0.0, 1.0, 1.0))
+        );
+        // The box at some weights holds each vertex moved by them.
+        let base = (Vec3::splat(-1.0), Vec3::ONE);
+        let boxes = m.offset_boxes();
+        for w in [[0.5, 0.25], [-1.0, 2.0], [0.0, -0.5]] {
+            let (lo, hi) = Morph::reach(base, &boxes, &w);
+            for i in 0..2 {
+                let (p, _) = m.apply(i, &v, &w);
+                assert!(
+                    p.cmpge(lo).all() && p.cmple(hi).all(),
+                    "{w:?}: {p} {lo} {hi}"
+                );
+            }
+        }
+        assert_eq!(
+            Morph::reach(base, &boxes, &[-1.0, 0.0]),
+            (Vec3::new(-4.0, -1.5, -1.0), Vec3::new(1.0, 3.0, 2.0))
+        );
+        assert_eq!(Morph::reach(base, &boxes, &[]), base);
+    }
+
+    #[test]
+    fn offsets_in_a_files_units_are_scaled_into_the_normalised_mesh() {
+        let g = Geometry {
+            vertices: vec![
+                Vertex {
+                    position: [0.0, 0.0, 0.0],
+                    normal: [0.0, 0.0, 1.0],
+                },
+                Vertex {
+                    position: [8.0, 0.0, 0.0],
+                    normal: [0.0, 0.0, 1.0],
+                },
+            ],
+            indices: vec![],
+        };
+        let plain = CustomMesh::normalized("m", g, false);
+        assert_eq!(plain.targets(), 0);
+        let m = plain.morphed(morph());
+        assert_eq!(m.targets(), 2);
+        // The mesh spans 8 units and 2 normalised: offsets shrink by 4,
+        // normal offsets stay.
+        let t = &m.morph.as_ref().unwrap().targets[0];
+        assert_eq!(t.positions, [[0.25, -0.5, 0.0], [0.75, 0.125, -0.25]]);
+        assert_eq!(t.normals, morph().targets[0].normals);
+    }
 }

@@ -503,3 +503,437 @@ impl Pose {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Morph targets through the core: the timeline keys weights with a
+    //! node's keys, the pose blends them as the vertex shader does.
+    use super::*;
+    use crate::anim::curve::KeyShape;
+    use crate::anim::scene::{Source, Transform, TreeEdit};
+    use crate::anim::timeline::{Keyframe, TimelineError};
+    use crate::geometry::{Morph, MorphTarget, Vertex};
+    use crate::material::{Material, Shader, Shape};
+
+    /// A triangle (in its own units: x from 0 to 4) with two targets: the
+    /// first lifts every vertex by 2 in z, the second moves vertex 2 by 4
+    /// in x and tilts its normal; its own weights 0.25, 0.
+    fn triangle() -> CustomMesh {
+        let v = |p: [f32; 3]| Vertex {
+            position: p,
+            normal: [0.0, 0.0, 1.0],
+        };
+        let g = Geometry {
+            vertices: vec![v([0.0, 0.0, 0.0]), v([4.0, 0.0, 0.0]), v([0.0, 4.0, 0.0])],
+            indices: vec![0, 1, 2],
+        };
+        CustomMesh::normalized("tri", g, true).morphed(Morph {
+            targets: vec![
+                MorphTarget {
+                    name: "lift".into(),
+                    positions: vec![[0.0, 0.0, 2.0]; 3],
+                    normals: Vec::new(),
+                },
+                MorphTarget {
+                    name: "pull".into(),
+                    positions: vec![[0.0; 3], [0.0; 3], [4.0, 0.0, 0.0]],
+                    normals: vec![[0.0; 3], [0.0; 3], [1.0, 0.0, 0.0]],
+                },
+            ],
+            weights: vec![0.25, 0.0],
+        })
+    }
+
+    /// `sheet` draws the triangle (at x = 10), `cube` a built-in shape.
+    fn timeline() -> Timeline {
+        let mut scene = Scene::new();
+        let c = scene.add_mesh(triangle());
+        let mesh = |shape| Mesh {
+            shape,
+            material: Material::new(Shader::Lambert),
+        };
+        scene
+            .add("sheet", None, Some(mesh(ShapeRef::Custom(c))))
+            .unwrap();
+        scene
+            .add("cube", None, Some(mesh(Shape::Cube.into())))
+            .unwrap();
+        let at = Transform {
+            translation: Vec3::new(10.0, 0.0, 0.0),
+            ..Transform::default()
+        };
+        Timeline::new(scene, vec![at, Transform::default()]).unwrap()
+    }
+
+    /// The world box node `node` is drawn in (its draw's model matrix
+    /// applied to [-1, 1]^3; axis-aligned here).
+    fn draw_box(pose: &Pose, node: usize) -> (Vec3, Vec3) {
+        let (_, model, _) = pose.draws().find(|d| d.0 == node).unwrap();
+        let (a, b) = (
+            model.transform_point3(Vec3::splat(-1.0)),
+            model.transform_point3(Vec3::ONE),
+        );
+        (a.min(b), a.max(b))
+    }
+
+    fn moved(x: f32) -> Transform {
+        Transform {
+            translation: Vec3::new(x, 0.0, 0.0),
+            ..Transform::default()
+        }
+    }
+
+    #[test]
+    fn frame_zero_takes_the_meshs_weights_and_other_nodes_have_none() {
+        let tl = timeline();
+        assert!(tl.has_morphs());
+        assert_eq!(tl.keyframe(0).unwrap().weights(0), &[0.25, 0.0]);
+        assert!(tl.keyframe(0).unwrap().weights(1).is_empty());
+        assert!(tl.node_weights(1, 3, Interpolation::Linear).is_empty());
+        assert_eq!(tl.node_weights(0, 3, Interpolation::Cubic), [0.25, 0.0]);
+    }
+
+    #[test]
+    fn weights_follow_the_same_curve_as_translation() {
+        // The weights keyed equal to translation x at every key: they must
+        // sample equal at every frame, in both modes, with tangents,
+        // shapes and holds.
+        let mut tl = timeline();
+        let keys = [(0, 0.25), (8, 1.0), (13, -0.5), (30, 2.0), (31, 0.0)];
+        for &(f, x) in &keys {
+            if f > 0 {
+                tl.key_nodes(f, &[(0, moved(x))]).unwrap();
+            } else {
+                tl.key_nodes(0, &[(0, moved(x))]).unwrap();
+            }
+            tl.key_weights(f, 0, &[x, 2.0 * x]).unwrap();
+        }
+        tl.set_key_shape(
+            8,
+            0,
+            KeyShape {
+                tension: 0.5,
+                continuity: -0.3,
+                bias: 0.2,
+                hold: false,
+            },
+        )
+        .unwrap();
+        tl.set_key_shape(
+            30,
+            0,
+            KeyShape {
+                hold: true,
+                ..KeyShape::DEFAULT
+            },
+        )
+        .unwrap();
+        for tangents in [
+            crate::anim::Tangents::Uniform,
+            crate::anim::Tangents::TimeAware,
+        ] {
+            tl.set_tangents(tangents);
+            for mode in [Interpolation::Linear, Interpolation::Cubic] {
+                for f in 0..36 {
+                    let x = tl.sample_node(0, f, mode).translation.x;
+                    let w = tl.node_weights(0, f, mode);
+                    assert_eq!(w[0], x, "frame {f} {mode:?} {tangents:?}");
+                    assert_eq!(w[1], tl.node_weights(0, f, mode)[1]);
+                    assert!(
+                        (w[1] - 2.0 * x).abs() <= 1e-5 * x.abs().max(1.0),
+                        "frame {f}"
+                    );
+                }
+            }
+        }
+        // Between 0 and 8, linearly: 0.25 + (1 - 0.25) * 3/8 at frame 3.
+        tl.set_tangents(crate::anim::Tangents::Uniform);
+        let w = tl.node_weights(0, 3, Interpolation::Linear);
+        assert!((w[0] - (0.25 + 0.75 * 3.0 / 8.0)).abs() < 1e-6, "{w:?}");
+    }
+
+    #[test]
+    fn keying_weights_checks_the_node_the_count_and_the_numbers() {
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(0, moved(1.0)), (1, moved(0.0))])
+            .unwrap();
+        assert_eq!(
+            tl.key_weights(10, 1, &[1.0]),
+            Err(TimelineError::WrongWeightCount {
+                node: 1,
+                got: 1,
+                want: 0
+            })
+        );
+        assert_eq!(
+            tl.key_weights(10, 0, &[1.0]),
+            Err(TimelineError::WrongWeightCount {
+                node: 0,
+                got: 1,
+                want: 2
+            })
+        );
+        assert_eq!(
+            tl.key_weights(10, 0, &[f32::NAN, 0.0]),
+            Err(TimelineError::WeightNotFinite { node: 0, frame: 10 })
+        );
+        assert_eq!(
+            tl.key_weights(5, 0, &[1.0, 0.0]),
+            Err(TimelineError::NoNodeKey { node: 0, frame: 5 })
+        );
+        // A node with no targets takes an empty set of weights.
+        assert_eq!(tl.key_weights(10, 1, &[]), Ok(()));
+        tl.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        assert_eq!(tl.keyframe(10).unwrap().weights(0), &[1.0, 0.5]);
+        // Keyframes differ by their weights alone.
+        let mut other = tl.clone();
+        other.key_weights(10, 0, &[1.0, 0.25]).unwrap();
+        assert_ne!(other, tl);
+        assert!(
+            tl.keyframe(10).unwrap().heap_bytes() > Keyframe::new(vec![moved(0.0); 2]).heap_bytes()
+        );
+    }
+
+    #[test]
+    fn new_keys_take_the_weights_their_mode_plays_there() {
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(0, moved(10.0))]).unwrap();
+        tl.key_weights(10, 0, &[1.0, 1.0]).unwrap();
+        tl.key_nodes(20, &[(0, moved(10.0))]).unwrap();
+        tl.key_weights(20, 0, &[0.0, 1.0]).unwrap();
+        for mode in [Interpolation::Linear, Interpolation::Cubic] {
+            let mut t = tl.clone();
+            let want = t.node_weights(0, 4, mode);
+            t.key_nodes_in(4, &[(0, moved(10.0))], mode).unwrap();
+            assert_eq!(t.keyframe(4).unwrap().weights(0), &want[..], "{mode:?}");
+            let mut t = tl.clone();
+            t.set_keyframe_in(4, vec![moved(10.0); 2], mode).unwrap();
+            assert_eq!(t.keyframe(4).unwrap().weights(0), &want[..], "{mode:?}");
+            // Keying again where it has a key keeps its weights.
+            t.key_nodes_in(4, &[(0, moved(3.0))], mode).unwrap();
+            t.set_keyframe_in(4, vec![moved(3.0); 2], mode).unwrap();
+            assert_eq!(t.keyframe(4).unwrap().weights(0), &want[..], "{mode:?}");
+        }
+        assert_ne!(
+            tl.node_weights(0, 4, Interpolation::Linear),
+            tl.node_weights(0, 4, Interpolation::Cubic)
+        );
+        // Moving a key takes its weights along.
+        tl.move_node_keys(0, &[(10, 12)]).unwrap();
+        assert_eq!(tl.keyframe(12).unwrap().weights(0), &[1.0, 1.0]);
+    }
+
+    #[test]
+    fn a_new_mesh_or_tree_keeps_the_weights_that_still_fit() {
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(0, moved(1.0))]).unwrap();
+        tl.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        // The cube goes, a new node comes: the sheet keeps its weights.
+        let mut edit = TreeEdit::of(tl.scene());
+        edit.nodes.remove(1);
+        edit.nodes.push(crate::anim::scene::EditNode {
+            name: "new".into(),
+            parent: None,
+            mesh: tl.scene().nodes()[0].mesh,
+            source: Source::New(Transform::default()),
+            id: None,
+        });
+        tl.edit_hierarchy(&edit, |_, _, t| t).unwrap();
+        assert_eq!(tl.keyframe(10).unwrap().weights(0), &[1.0, 0.5]);
+        // The new node draws the triangle too: the mesh's own weights.
+        assert_eq!(tl.keyframe(0).unwrap().weights(1), &[0.25, 0.0]);
+        // A node that stops drawing the mesh has no weights any more.
+        tl.set_mesh(0, None);
+        assert!(tl.keyframe(10).unwrap().weights(0).is_empty());
+        assert!(tl.has_morphs(), "the new node still draws it");
+        tl.set_mesh(1, None);
+        assert!(!tl.has_morphs());
+        assert!(tl.node_weights(1, 10, Interpolation::Linear).is_empty());
+    }
+
+    #[test]
+    fn the_pose_blends_the_targets_at_its_weights() {
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(0, moved(10.0))]).unwrap();
+        tl.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        let mut pose = Pose::new(tl.scene());
+        pose.update(&tl, 10, Interpolation::Linear);
+        assert_eq!(pose.weights_of(0), &[1.0, 0.5]);
+        assert!(pose.weights_of(1).is_empty());
+        assert_eq!(pose.morph_of(0), Some(0));
+        assert_eq!(pose.morph_of(1), None);
+        assert_eq!(pose.morph_weights(), &[1.0, 0.5]);
+        // No skin: the model matrix is its one joint matrix.
+        let first = pose.deform_of(0).unwrap() as usize;
+        assert_eq!(pose.skin_of(0), None);
+        assert_eq!(pose.deform_of(1), None);
+        let mesh = &tl.scene().meshes()[0];
+        assert_eq!(pose.joints()[first], pose.world(0) * mesh.placement);
+        // Vertices: lifted by 2, vertex 2 pulled by 2 (weight 0.5 of 4).
+        let (points, normals) = pose.deformed_with_normals(0).unwrap();
+        let want = [
+            Vec3::new(10.0, 0.0, 2.0),
+            Vec3::new(14.0, 0.0, 2.0),
+            Vec3::new(12.0, 4.0, 2.0),
+        ];
+        for (p, w) in points.iter().zip(want) {
+            assert!((*p - w).abs().max_element() < 1e-5, "{p} vs {w}");
+        }
+        assert_eq!(normals[0], Vec3::Z);
+        let tilted = Vec3::new(0.5, 0.0, 1.0).normalize();
+        assert!((normals[2] - tilted).length() < 1e-6, "{}", normals[2]);
+        assert_eq!(pose.deformed(0).unwrap(), points);
+        assert!(pose.deformed(1).is_none());
+        // The box it is drawn with holds every deformed vertex, snugly.
+        let (_, model, _) = pose.draws().find(|d| d.0 == 0).unwrap();
+        let inv = model.inverse();
+        for p in &points {
+            let q = inv.transform_point3(*p);
+            assert!(q.abs().max_element() <= 1.0 + 1e-4, "{q}");
+        }
+        // The box: the undeformed one (x 10 to 14) plus each target's
+        // offsets at its weight (z up to 2, x up to 0.5 of 4 more).
+        let (lo, hi) = draw_box(&pose, 0);
+        assert!(
+            (lo - Vec3::new(10.0, 0.0, 0.0)).abs().max_element() < 1e-4,
+            "{lo}"
+        );
+        assert!(
+            (hi - Vec3::new(16.0, 4.0, 2.0)).abs().max_element() < 1e-4,
+            "{hi}"
+        );
+        // At frame 0, the mesh's own 0.25 lift and no pull.
+        pose.update(&tl, 0, Interpolation::Linear);
+        let p = pose.deformed(0).unwrap();
+        assert!(
+            (p[2] - Vec3::new(10.0, 4.0, 0.5)).length() < 1e-5,
+            "{}",
+            p[2]
+        );
+        let (lo, hi) = draw_box(&pose, 0);
+        assert!(
+            (lo - Vec3::new(10.0, 0.0, 0.0)).abs().max_element() < 1e-4,
+            "{lo}"
+        );
+        assert!(
+            (hi - Vec3::new(14.0, 4.0, 0.5)).abs().max_element() < 1e-4,
+            "{hi}"
+        );
+    }
+
+    #[test]
+    fn negative_weights_turn_the_box_the_other_way() {
+        let mut tl = timeline();
+        tl.key_weights(0, 0, &[-1.0, 0.0]).unwrap();
+        let mut pose = Pose::new(tl.scene());
+        pose.update(&tl, 0, Interpolation::Linear);
+        let (lo, hi) = draw_box(&pose, 0);
+        assert!((lo.z + 2.0).abs() < 1e-4 && hi.z.abs() < 1e-3, "{lo} {hi}");
+    }
+
+    #[test]
+    fn a_skinned_mesh_with_targets_is_morphed_then_skinned() {
+        // The triangle bound wholly to one joint, which moves it by 5 in y.
+        let mut mesh = triangle();
+        mesh.skin = Some(crate::geometry::Skin {
+            joints: vec!["bone".into()],
+            inverse_bind: vec![Mat4::IDENTITY],
+            influences: vec![
+                crate::geometry::Influence {
+                    joints: [0; 4],
+                    weights: [1.0, 0.0, 0.0, 0.0],
+                };
+                3
+            ],
+        });
+        let mut scene = Scene::new();
+        let c = scene.add_mesh(mesh);
+        scene.add("bone", None, None).unwrap();
+        scene
+            .add(
+                "skin",
+                None,
+                Some(Mesh {
+                    shape: ShapeRef::Custom(c),
+                    material: Material::new(Shader::Lambert),
+                }),
+            )
+            .unwrap();
+        let bone = Transform {
+            translation: Vec3::new(0.0, 5.0, 0.0),
+            ..Transform::default()
+        };
+        let mut tl = Timeline::new(scene, vec![bone, Transform::default()]).unwrap();
+        tl.key_weights(0, 1, &[1.0, 1.0]).unwrap();
+        let mut pose = Pose::new(tl.scene());
+        pose.update(&tl, 0, Interpolation::Linear);
+        assert_eq!(pose.skin_of(1), pose.deform_of(1));
+        let p = pose.deformed(1).unwrap();
+        assert!(
+            (p[2] - Vec3::new(4.0, 9.0, 2.0)).length() < 1e-5,
+            "{}",
+            p[2]
+        );
+        // Its box (from joint boxes that allow every weight from 0 to 1)
+        // holds the morphed vertices.
+        let (lo, hi) = pose.mesh_bounds().unwrap();
+        for q in &p {
+            assert!(
+                q.cmpge(lo - 1e-4).all() && q.cmple(hi + 1e-4).all(),
+                "{q} {lo} {hi}"
+            );
+        }
+        assert!(
+            (hi.z - 2.0).abs() < 1e-4 && (hi.x - 4.0).abs() < 1e-4,
+            "{hi}"
+        );
+    }
+
+    #[test]
+    fn clips_keep_their_weights_through_switches_and_renames() {
+        use crate::anim::document::{Clip, Clips, Document};
+        let mut walk = timeline();
+        walk.key_nodes(10, &[(0, moved(1.0))]).unwrap();
+        walk.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        let mut idle = timeline();
+        idle.key_weights(0, 0, &[0.0, 1.0]).unwrap();
+        idle.key_nodes(6, &[(0, moved(2.0))]).unwrap();
+        idle.key_weights(6, 0, &[0.75, 0.0]).unwrap();
+        let idle_clip = Clip::of("idle", &idle);
+        assert_eq!(
+            idle_clip.weights,
+            [
+                (0, "sheet".to_string(), vec![0.0, 1.0]),
+                (6, "sheet".to_string(), vec![0.75, 0.0])
+            ]
+        );
+        let mut doc = Document {
+            timeline: walk.clone(),
+            camera: None,
+            light: None,
+            sky: None,
+            clips: Clips {
+                active: 0,
+                all: vec![Clip::of("walk", &walk), idle_clip],
+            },
+        };
+        doc.clips.all[0].weights.clear();
+        doc.play_clip("idle").unwrap();
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.0, 1.0]);
+        assert_eq!(doc.timeline.keyframe(6).unwrap().weights(0), &[0.75, 0.0]);
+        assert!(
+            doc.clips.all[1].weights.is_empty(),
+            "the played clip's slot is empty"
+        );
+        assert_eq!(
+            doc.clips.all[0].weights.len(),
+            2,
+            "walk's went back to its clip"
+        );
+        doc.rename_node(0, "cloth").unwrap();
+        assert!(doc.clips.all[0].weights.iter().all(|w| w.1 == "cloth"));
+        doc.play_clip("walk").unwrap();
+        assert_eq!(doc.timeline.keyframe(10).unwrap().weights(0), &[1.0, 0.5]);
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.25, 0.0]);
+    }
+}

@@ -353,6 +353,7 @@ mod tests {
 
     use super::*;
     use crate::material::{Material, Shader};
+    use crate::render::mesh::{MorphRange, SkinRange};
 
     /// Each builtin shape at `levels` levels, 100 indices a level apart;
     /// custom mesh 0 exists, others do not.
@@ -597,5 +598,114 @@ mod tests {
         assert_eq!(g.instances.len(), MAX_INSTANCES);
         g.clear();
         assert!(g.scene.is_empty() && g.instances.is_empty());
+    }
+
+    fn custom(skin: Option<SkinRange>, morph: Option<MorphRange>) -> MeshRange {
+        MeshRange {
+            first_index: 0,
+            index_count: 3,
+            vertex_offset: 40,
+            two_sided: false,
+            radius: 1.0,
+            skin,
+            morph,
+            texture: None,
+        }
+    }
+
+    #[test]
+    fn a_deformed_draw_says_where_its_joints_weights_and_offsets_are() {
+        let skin = Some(SkinRange {
+            first: 100,
+            joints: 3,
+        });
+        let morph = Some(MorphRange {
+            first: 500,
+            targets: 17,
+            vertices: 3,
+        });
+        let targets = Morphing {
+            targets: 17,
+            first_weights: 7,
+            record_shift: 460,
+            stride: 3,
+        };
+        let (s, mo) = (custom(skin, None), custom(None, morph));
+        assert_eq!(deforming(5, None, &s, &s), Some((5, Some(60), None)));
+        assert_eq!(
+            deforming(5, Some(7), &mo, &mo),
+            Some((5, None, Some(targets)))
+        );
+        let both = custom(skin, morph);
+        assert_eq!(
+            deforming(5, Some(7), &both, &both),
+            Some((5, Some(60), Some(targets)))
+        );
+        // Weights not given: drawn by its matrix alone.
+        assert_eq!(deforming(5, None, &mo, &mo), Some((5, None, None)));
+        // Neither skinned nor morphed: nothing to deform with.
+        assert_eq!(
+            deforming(5, Some(7), &custom(None, None), &custom(None, None)),
+            None
+        );
+        // Its joints within the frame's buffer, to the last slot.
+        let last = (MAX_JOINTS - 3) as u32;
+        assert!(deforming(last, None, &s, &s).is_some());
+        assert_eq!(deforming(last + 1, None, &s, &s), None);
+        assert!(deforming(MAX_JOINTS as u32 - 1, None, &mo, &mo).is_some());
+        assert_eq!(deforming(MAX_JOINTS as u32, None, &mo, &mo), None);
+        // 17 weights take two slots.
+        let w = (MAX_JOINTS - 2) as u32;
+        assert!(deforming(0, Some(w), &mo, &mo).is_some());
+        assert_eq!(deforming(0, Some(w + 1), &mo, &mo), None);
+        // Offsets past what a float carries exactly.
+        let far = custom(
+            None,
+            Some(MorphRange {
+                first: (1 << 24) + 40 - 3,
+                targets: 1,
+                vertices: 3,
+            }),
+        );
+        assert_eq!(deforming(0, Some(0), &far, &far), None);
+        let near = custom(
+            None,
+            Some(MorphRange {
+                first: (1 << 24) + 40 - 4,
+                targets: 1,
+                vertices: 3,
+            }),
+        );
+        assert!(deforming(0, Some(0), &near, &near).is_some());
+        let far_skin = custom(
+            Some(SkinRange {
+                first: (1 << 24) + 40,
+                joints: 1,
+            }),
+            None,
+        );
+        assert_eq!(deforming(0, None, &far_skin, &far_skin), None);
+    }
+
+    #[test]
+    fn a_deformed_draw_pushes_its_indices_where_the_shader_reads_them() {
+        let targets = Morphing {
+            targets: 17,
+            first_weights: 7,
+            record_shift: -460,
+            stride: 3,
+        };
+        let params = [0.5; crate::material::PARAM_SLOTS];
+        let p = PushConstants::deformed(5, Some(60), Some(targets), &params, Mark::Selected);
+        assert_eq!(&p.model[..7], &[5.0, 60.0, 1.0, 17.0, 7.0, -460.0, 3.0]);
+        assert_eq!(&p.model[7..15], &[0.0; 8]);
+        assert_eq!(p.model[15], crate::render::layout::DEFORMED);
+        assert_eq!(
+            p.params[crate::render::layout::MARK_SLOT],
+            Mark::Selected as u8 as f32
+        );
+        let rigid = PushConstants::deformed(9, None, None, &params, Mark::None);
+        assert_eq!(&rigid.model[..4], &[9.0, 0.0, 0.0, 0.0]);
+        assert_eq!(rigid.model[15], 2.0);
     }
 }

@@ -248,3 +248,29 @@ impl Framer {
         &self.pose
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_go_sixteen_to_a_slot_each_run_from_a_slot_of_its_own() {
+        let mut joints = vec![Mat4::IDENTITY];
+        let w: Vec<f32> = (1..=17).map(|i| i as f32).collect();
+        assert_eq!(pack_weights(&w, &mut joints), 1);
+        assert_eq!(joints.len(), 3);
+        assert_eq!(
+            joints[1].to_cols_array(),
+            std::array::from_fn(|i| (i + 1) as f32)
+        );
+        let mut last = [0.0; 16];
+        last[0] = 17.0;
+        assert_eq!(joints[2].to_cols_array(), last);
+        assert_eq!(pack_weights(&[0.5, 0.25], &mut joints), 3);
+        let mut two = [0.0; 16];
+        two[..2].copy_from_slice(&[0.5, 0.25]);
+        assert_eq!(joints[3].to_cols_array(), two);
+        assert_eq!(pack_weights(&[], &mut joints), 4);
+        assert_eq!(joints.len(), 4);
+    }
+}
