@@ -640,4 +640,151 @@ mod tests {
         assert!(c(0).r() > c(0).g() && c(1).g() > c(1).r() && c(2).b() > c(2).r());
         assert!(c(3).g() > c(0).g() && c(6).r() < c(0).r());
     }
+
+    #[test]
+    fn fitting_keeps_a_frame_and_a_thousandth_of_value_at_least() {
+        let r = rect();
+        let w = r.width() - 2.0 * MARGIN;
+        let h = r.height() - 2.0 * MARGIN;
+        // One frame: a frame wide.
+        let one = GraphView::fit(r, (5.0, 5.0), (0.0, 1.0));
+        assert!((one.frames_per_point - 1.0 / w).abs() < 1e-7);
+        assert!((one.x(r, 5.0) - (r.left() + MARGIN)).abs() < 1e-3);
+        // A span of exactly 1e-3 is kept as it is; less gets a unit.
+        let thin = GraphView::fit(r, (0.0, 10.0), (0.0, 1e-3));
+        assert!((thin.values_per_point - 1e-3 / h).abs() < 1e-9);
+        let flat = GraphView::fit(r, (0.0, 10.0), (0.0, 5e-4));
+        assert!((flat.values_per_point - 1.0005 / h).abs() < 1e-7);
+        assert!((flat.y(r, 0.5005) - (r.top() + MARGIN)).abs() < 1e-2);
+        // A plot smaller than its margins still maps something.
+        let tiny = Rect::from_min_size(Pos2::ZERO, Vec2::new(20.0, 20.0));
+        let v = GraphView::fit(tiny, (0.0, 10.0), (0.0, 1.0));
+        assert!((v.frames_per_point - 1.0).abs() < 1e-6 && (v.values_per_point - 0.1).abs() < 1e-6);
+    }
+
+    #[test]
+    fn zoom_factors_multiply_the_scales() {
+        let r = rect();
+        let mut v = GraphView::fit(r, (0.0, 100.0), (0.0, 1.0));
+        let (f, val) = (v.frames_per_point, v.values_per_point);
+        v.zoom(r, r.center(), 3.0, 0.25);
+        assert!((v.frames_per_point - 3.0 * f).abs() < 1e-6);
+        assert!((v.values_per_point - 0.25 * val).abs() < 1e-7);
+    }
+
+    #[test]
+    fn rotation_is_the_lighter_shade_and_scale_the_darker() {
+        let ch = |property, axis| color(Channel { property, axis });
+        assert_eq!(ch(Property::Translation, 0), Color32::from_rgb(235, 80, 80));
+        assert_eq!(ch(Property::Rotation, 0), Color32::from_rgb(245, 167, 167));
+        assert_eq!(ch(Property::Scale, 0), Color32::from_rgb(141, 48, 48));
+        assert_eq!(ch(Property::Rotation, 2), Color32::from_rgb(172, 197, 255));
+        assert_eq!(ch(Property::Scale, 1), Color32::from_rgb(66, 129, 54));
+    }
+
+    #[test]
+    fn a_key_is_a_diamond_of_two_triangles() {
+        let mut mesh = egui::Mesh::default();
+        diamond(&mut mesh, Pos2::new(10.0, 20.0), 4.0, Color32::RED);
+        diamond(&mut mesh, Pos2::new(0.0, 0.0), 2.0, Color32::BLUE);
+        let pos: Vec<Pos2> = mesh.vertices.iter().map(|v| v.pos).collect();
+        assert_eq!(
+            pos,
+            [
+                Pos2::new(10.0, 16.0),
+                Pos2::new(14.0, 20.0),
+                Pos2::new(10.0, 24.0),
+                Pos2::new(6.0, 20.0),
+                Pos2::new(0.0, -2.0),
+                Pos2::new(2.0, 0.0),
+                Pos2::new(0.0, 2.0),
+                Pos2::new(-2.0, 0.0),
+            ]
+        );
+        assert_eq!(mesh.indices, [0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7]);
+        assert!(mesh.vertices[..4].iter().all(|v| v.color == Color32::RED));
+        assert!(mesh.vertices[4..].iter().all(|v| v.color == Color32::BLUE));
+    }
+
+    #[test]
+    fn nothing_is_sampled_past_the_last_frame() {
+        let r = rect();
+        let later = GraphView::fit(r, (50.0, 80.0), (0.0, 1.0));
+        assert!(sample_frames(&later, r, 10).is_empty());
+        // The last frame just inside the plot's left edge (frame 9 and a
+        // bit there, in the margin): the frames up to it.
+        let edge = GraphView::fit(r, (10.0, 40.0), (0.0, 1.0));
+        assert_eq!(sample_frames(&edge, r, 10), [9, 10]);
+    }
+
+    #[test]
+    fn framing_shows_the_visible_curves_or_the_selected_keys() {
+        let demo = crate::anim::Document::demo();
+        let editor = Editor::new(demo, None, 16.0 / 9.0);
+        let tl = &editor.doc().timeline;
+        let node = (0..tl.scene().len())
+            .find(|&n| tl.node_frames(n).len() >= 3)
+            .expect("a node with keys");
+        let r = rect();
+        let keys = editor.channel_keys(node);
+        let all: Vec<u32> = (0..=tl.length()).collect();
+        let curves = editor.channel_curves(node, &all);
+        let range = |hidden: &[bool; 9]| {
+            curves
+                .iter()
+                .flat_map(|v| {
+                    Channel::ALL
+                        .into_iter()
+                        .filter(|c| !hidden[c.index()])
+                        .map(move |c| v[c.index()])
+                })
+                .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), x| {
+                    (a.min(x), b.max(x))
+                })
+        };
+        // Every channel: the frames from 0 to the length, all values.
+        let shown = [false; 9];
+        let v = framing(&editor, node, &shown, None, r);
+        let (lo, hi) = range(&shown);
+        assert_eq!(v, GraphView::fit(r, (0.0, tl.length() as f32), (lo, hi)));
+        // Only translation x shown: its range alone.
+        let mut hidden = [true; 9];
+        hidden[0] = false;
+        let v = framing(&editor, node, &hidden, None, r);
+        assert_eq!(
+            v,
+            GraphView::fit(r, (0.0, tl.length() as f32), range(&hidden))
+        );
+        // An empty selection frames everything; a selection its keys,
+        // at least ten frames wide.
+        assert_eq!(
+            framing(&editor, node, &shown, Some(&BTreeSet::new()), r),
+            framing(&editor, node, &shown, None, r)
+        );
+        let (f, vals) = keys[1];
+        let c = Channel::ALL[4];
+        let one = BTreeSet::from([(f, c)]);
+        let v = framing(&editor, node, &shown, Some(&one), r);
+        let x = vals[c.index()];
+        assert_eq!(
+            v,
+            GraphView::fit(r, (f as f32 - 5.0, f as f32 + 5.0), (x, x))
+        );
+        let (g, other) = keys[2];
+        let two = BTreeSet::from([(f, c), (g, Channel::ALL[0])]);
+        let v = framing(&editor, node, &shown, Some(&two), r);
+        let (a, b) = (vals[4].min(other[0]), vals[4].max(other[0]));
+        let frames = if g - f < 10 {
+            (f as f32 - 5.0, g as f32 + 5.0)
+        } else {
+            (f as f32, g as f32)
+        };
+        assert_eq!(v, GraphView::fit(r, frames, (a, b)));
+        // Nothing visible: a unit range.
+        let none = [true; 9];
+        assert_eq!(
+            framing(&editor, node, &none, None, r),
+            GraphView::fit(r, (0.0, tl.length() as f32), (0.0, 1.0))
+        );
+    }
 }
