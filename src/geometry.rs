@@ -622,6 +622,10 @@ mod tests {
             (Vec3::new(-4.0, -1.5, -1.0), Vec3::new(1.0, 3.0, 2.0))
         );
         assert_eq!(Morph::reach(base, &boxes, &[]), base);
+        assert_eq!(
+            Morph::reach(base, &boxes, &[0.5, 0.25]),
+            (Vec3::new(-1.0, -2.0, -1.5), Vec3::new(2.5, 1.25, 2.0))
+        );
     }
 
     #[test]
