@@ -64,10 +64,17 @@ layout(std430, set = 0, binding = 5) readonly buffer Influences {
     Influence influences[];
 };
 
-// The mesh registry's texture coordinates, one per vertex (0, 0 for meshes
-// without), at gl_VertexIndex.
-layout(std430, set = 0, binding = 6) readonly buffer Uvs {
-    vec2 uvs[];
+// The mesh registry's surface records, one per vertex at gl_VertexIndex
+// (zeros for meshes without): the tangent (xyz; w the bitangent's sign),
+// texture coordinates, and the normal map's scale (src/render/mesh.rs).
+struct Surface {
+    vec4 tangent;
+    vec2 uv;
+    float normal_scale;
+    float unused;
+};
+layout(std430, set = 0, binding = 6) readonly buffer Surfaces {
+    Surface surfaces[];
 };
 
 // How much of the point light reaches point p with normal n: the shadow map

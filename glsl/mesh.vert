@@ -12,8 +12,11 @@ layout(location = 2) out vec3 v_model;
 layout(location = 3) out vec3 v_model_normal;
 // The draw's parameters, flat, for the fragment shader (shading.glsl).
 layout(location = 10) flat out vec4 v_params[4];
-// Where the vertex is in the mesh's base-colour texture (lambert.frag).
+// Where the vertex is in the mesh's textures, its tangent (world; w the
+// bitangent's sign) and how much its normal map bends (lambert.frag).
 layout(location = 14) out vec2 v_uv;
+layout(location = 15) out vec4 v_tangent;
+layout(location = 16) out float v_normal_scale;
 
 void main() {
     mat4 model = draw_model();
@@ -27,6 +30,9 @@ void main() {
     }
     v_model = position;
     v_model_normal = normal;
-    v_uv = uvs[gl_VertexIndex];
+    Surface s = surfaces[gl_VertexIndex];
+    v_uv = s.uv;
+    v_tangent = vec4(mat3(model) * s.tangent.xyz, s.tangent.w);
+    v_normal_scale = s.normal_scale;
     gl_Position = frame.proj * frame.view * world;
 }

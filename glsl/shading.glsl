@@ -78,21 +78,26 @@ vec3 ambient(vec3 n) {
     return mix(frame.ground.rgb, sky, up) * 0.45;
 }
 
-// Lit surface colour: hemisphere ambient plus the point light, shadowed.
-vec3 diffuse(vec3 albedo) {
-    vec3 n = surface_normal();
+// Lit surface colour with shading normal n (facing the viewer): hemisphere
+// ambient plus the point light, shadowed (the shadow looks up along the
+// geometric normal).
+vec3 diffuse_at(vec3 albedo, vec3 n) {
     float d = max(dot(n, to_light()), 0.0);
     return albedo * (ambient(n) + frame.light_color.rgb * d * light_visibility());
 }
 
-// Blinn-Phong highlight, in the light's colour, shadowed.
-vec3 highlight(float shininess) {
-    vec3 n = surface_normal();
+vec3 diffuse(vec3 albedo) { return diffuse_at(albedo, surface_normal()); }
+
+// Blinn-Phong highlight with shading normal n, in the light's colour,
+// shadowed.
+vec3 highlight_at(float shininess, vec3 n) {
     vec3 l = to_light();
     vec3 h = normalize(l + to_eye());
     float s = dot(n, l) > 0.0 ? pow(max(dot(n, h), 0.0), shininess) : 0.0;
     return frame.light_color.rgb * s * light_visibility();
 }
+
+vec3 highlight(float shininess) { return highlight_at(shininess, surface_normal()); }
 
 // Distance fog toward the horizon colour: far surfaces (the edges of the
 // floor) melt into the sky instead of ending in a hard line.

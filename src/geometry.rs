@@ -186,6 +186,72 @@ pub struct CustomMesh {
     /// every vertex by its own offset times its weight; a node drawing the
     /// mesh keys the weights.
     pub morph: Option<Morph>,
+    /// A tangent-space normal map the lambert shader bends its normals by
+    /// (glTF's normalTexture), read at `uvs`.
+    pub normal_map: Option<NormalMap>,
+    /// Per vertex with a normal map: the tangent (xyz, unit, along +u) and
+    /// the bitangent's sign (w, ±1: bitangent = w · normal × tangent),
+    /// glTF's TANGENT.
+    pub tangents: Vec<[f32; 4]>,
+}
+
+/// A normal map: its image (linear RGBA8, +x right, +y up the texture's
+/// v = 0 edge, as glTF has them; z out of the surface) and how much its
+/// x and y bend (glTF's `scale`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalMap {
+    pub texture: Arc<Texture>,
+    pub scale: f32,
+}
+
+/// Per vertex, a tangent along +u and the bitangent's sign, from the
+/// triangles' texture coordinates (Lengyel, "Computing Tangent Space Basis
+/// Vectors for an Arbitrary Mesh", 2001: each triangle's dP/du and dP/dv
+/// summed at its vertices, then made orthogonal to the normal). glTF asks
+/// for MikkTSpace where a file has no TANGENT; this agrees with it on
+/// meshes whose uv charts are not mirrored within a triangle fan, and
+/// differs at most in how seams are split. A vertex no triangle with a uv
+/// area touches gets any tangent orthogonal to its normal.
+pub fn tangents_of(g: &Geometry, uvs: &[[f32; 2]]) -> Vec<[f32; 4]> {
+    let n = g.vertices.len();
+    let mut t = vec![Vec3::ZERO; n];
+    let mut b = vec![Vec3::ZERO; n];
+    for tri in g.indices.chunks_exact(3) {
+        let [i, j, k] = [0, 1, 2].map(|c| tri[c] as usize);
+        let (Some(ui), Some(uj), Some(uk)) = (uvs.get(i), uvs.get(j), uvs.get(k)) else {
+            continue;
+        };
+        let p = |v: usize| Vec3::from(g.vertices[v].position);
+        let (e1, e2) = (p(j) - p(i), p(k) - p(i));
+        let (s1, t1) = (uj[0] - ui[0], uj[1] - ui[1]);
+        let (s2, t2) = (uk[0] - ui[0], uk[1] - ui[1]);
+        let det = s1 * t2 - s2 * t1;
+        if det.abs() < 1e-12 {
+            continue;
+        }
+        let r = 1.0 / det;
+        let du = (e1 * t2 - e2 * t1) * r;
+        let dv = (e2 * s1 - e1 * s2) * r;
+        for v in [i, j, k] {
+            t[v] += du;
+            b[v] += dv;
+        }
+    }
+    g.vertices
+        .iter()
+        .zip(t.iter().zip(&b))
+        .map(|(v, (&t, &b))| {
+            let n = Vec3::from(v.normal).normalize_or(Vec3::Z);
+            let along = (t - n * n.dot(t)).normalize_or(n.any_orthonormal_vector());
+            // glTF's v runs down the image: the bitangent along -v.
+            let w = if n.cross(along).dot(-b) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            [along.x, along.y, along.z, w]
+        })
+        .collect()
 }
 
 /// A mesh's morph targets: a vertex at `p` with normal `n` is drawn at
@@ -432,6 +498,18 @@ impl CustomMesh {
             uvs: Vec::new(),
             texture: None,
             morph: None,
+            normal_map: None,
+            tangents: Vec::new(),
+        }
+    }
+
+    /// The mesh with a normal map and a tangent per vertex (`uvs` must be
+    /// there: the map is read at them).
+    pub fn normal_mapped(self, map: NormalMap, tangents: Vec<[f32; 4]>) -> CustomMesh {
+        CustomMesh {
+            normal_map: Some(map),
+            tangents,
+            ..self
         }
     }
 

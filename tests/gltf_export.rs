@@ -382,6 +382,78 @@ fn morph_targets_and_their_weights_survive_export_and_play_the_same() {
     assert_eq!(sampler["interpolation"], "CUBICSPLINE");
 }
 
+#[test]
+fn a_normal_map_and_its_tangents_export_validator_clean() {
+    use glam::Vec3;
+    use inbetween::geometry::{CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of};
+    let mut g = Geometry::default();
+    for p in [
+        [-1.0, -1.0, 0.0],
+        [1.0, -1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [-1.0, 1.0, 0.0],
+    ] {
+        g.vertex(Vec3::from(p), Vec3::Z);
+    }
+    g.indices = vec![0, 1, 2, 0, 2, 3];
+    let uvs = vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]];
+    let tangents = tangents_of(&g, &uvs);
+    let map = Texture::new(
+        "map",
+        2,
+        2,
+        [204u8, 128, 230, 255].repeat(4),
+        Sampler::default(),
+    )
+    .unwrap();
+    let mesh = CustomMesh::normalized("square", g, false)
+        .textured(uvs, None)
+        .normal_mapped(
+            NormalMap {
+                texture: std::sync::Arc::new(map),
+                scale: 0.75,
+            },
+            tangents,
+        );
+    let mut scene = inbetween::anim::Scene::new();
+    let c = scene.add_mesh(mesh);
+    scene
+        .add(
+            "square",
+            None,
+            Some(inbetween::anim::Mesh {
+                shape: inbetween::material::ShapeRef::Custom(c),
+                material: inbetween::material::Material::new(inbetween::material::Shader::Lambert),
+            }),
+        )
+        .unwrap();
+    let tl = inbetween::anim::Timeline::new(scene, vec![Default::default()]).unwrap();
+    let doc = Document {
+        timeline: tl,
+        camera: None,
+        light: None,
+        sky: None,
+        clips: Default::default(),
+    };
+    let dir = scratch("normal-map");
+    std::fs::create_dir_all(&dir).unwrap();
+    let saved = dir.join("square.json");
+    file::save(&doc, &saved).unwrap();
+    let out = dir.join("square.gltf");
+    export(&saved, &out, "linear");
+    for r in validate(std::slice::from_ref(&out)) {
+        assert_eq!(r["errors"], 0, "{r:#}");
+        assert_eq!(r["warnings"], 0, "{r:#}");
+    }
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(json["materials"][0]["normalTexture"]["scale"], 0.75);
+    let attributes = &json["meshes"][0]["primitives"][0]["attributes"];
+    assert!(
+        attributes["TANGENT"].is_u64() && attributes["TEXCOORD_0"].is_u64(),
+        "{attributes}"
+    );
+}
+
 // ---- an independent sampler of glTF Appendix C ----------------------------
 
 /// A glTF file read with serde_json alone: JSON and the one buffer.

@@ -38,8 +38,9 @@ use crate::material::{Material, ParamError, ParamKind, Shader, ShaderRegistry, S
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
-/// Version 6: a mesh may have morph targets, and a node's key their
-/// weights; written only when a mesh has them.
+/// Version 6: a mesh may have morph targets (and a node's key their
+/// weights) and a normal map with tangents; written only when a mesh has
+/// one of them.
 pub const VERSION: u64 = 6;
 /// Version 5: a mesh may have texture coordinates and a base-colour
 /// texture; written only when one does.
@@ -153,7 +154,9 @@ pub enum Problem {
     SkinsNeedVersion3(u64),
     #[error("a mesh's \"uvs\" and \"texture\" need version 5 (this file says version {0})")]
     TexturesNeedVersion5(u64),
-    #[error("a mesh's \"morph\" targets need version 6 (this file says version {0})")]
+    #[error(
+        "a mesh's \"morph\" targets and \"normal_map\" need version 6 (this file says version {0})"
+    )]
     MorphsNeedVersion6(u64),
     #[error("keyframe at frame {frame}, node `{node}`, weights: {why}")]
     BadWeights {
@@ -608,7 +611,7 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
     if file.version < VERSION_5 && file.meshes.iter().any(MeshDataV2::has_texture) {
         return Err(Problem::TexturesNeedVersion5(file.version));
     }
-    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::has_morph) {
+    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::needs_version_6) {
         return Err(Problem::MorphsNeedVersion6(file.version));
     }
     let mut scene = Scene::new();
@@ -1019,7 +1022,11 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     }
     FileV1 {
         format: FORMAT.into(),
-        version: if scene.meshes().iter().any(|m| m.morph.is_some()) {
+        version: if scene
+            .meshes()
+            .iter()
+            .any(|m| m.morph.is_some() || m.normal_map.is_some())
+        {
             VERSION
         } else if scene
             .meshes()

@@ -33,8 +33,8 @@ use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{
-    CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, Sampler, Skin, Texture, Vertex,
-    Wrap,
+    CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin, Texture,
+    Vertex, Wrap,
 };
 
 /// Positions may overshoot [-1, 1] by this much (rounding in other tools).
@@ -69,6 +69,22 @@ pub(super) struct MeshDataV2 {
     /// Version 6: morph targets.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     morph: Option<MorphDataV6>,
+    /// Version 6: a normal map, read at `uvs`, and its scale.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    normal_map: Option<NormalMapDataV6>,
+    /// Version 6: with a normal map, per position the tangent (x, y, z)
+    /// and the bitangent's sign (±1).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    tangents: Vec<[f32; 4]>,
+}
+
+/// A normal map on disk (version 6): its image as a texture is stored,
+/// and how much it bends.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct NormalMapDataV6 {
+    texture: TextureDataV5,
+    scale: f32,
 }
 
 /// A mesh's morph targets on disk (version 6): offsets in the mesh's
@@ -324,12 +340,21 @@ impl MeshDataV2 {
             uvs: m.uvs.clone(),
             texture: m.texture.as_deref().map(TextureDataV5::of),
             morph: m.morph.as_ref().map(MorphDataV6::of),
+            normal_map: m.normal_map.as_ref().map(|n| NormalMapDataV6 {
+                texture: TextureDataV5::of(&n.texture),
+                scale: n.scale,
+            }),
+            tangents: if m.normal_map.is_some() {
+                m.tangents.clone()
+            } else {
+                Vec::new()
+            },
         }
     }
 
-    /// Whether it holds what version 6 added (morph targets).
-    pub(super) fn has_morph(&self) -> bool {
-        self.morph.is_some()
+    /// Whether it holds what version 6 added (morph targets, a normal map).
+    pub(super) fn needs_version_6(&self) -> bool {
+        self.morph.is_some() || self.normal_map.is_some() || !self.tangents.is_empty()
     }
 
     pub(super) fn has_skin(&self) -> bool {
@@ -413,6 +438,39 @@ impl MeshDataV2 {
             Some(m) => Some(m.build(at, self.positions.len())?),
             None => None,
         };
+        let n = self.positions.len();
+        let normal_map = match self.normal_map {
+            Some(m) => {
+                if self.uvs.len() != n {
+                    return Err(format!("{at}: a normal map needs uvs, one per position"));
+                }
+                if self.tangents.len() != n {
+                    return Err(format!(
+                        "{at}: a normal map needs tangents, one per position ({} for {n})",
+                        self.tangents.len()
+                    ));
+                }
+                if !m.scale.is_finite() {
+                    return Err(format!("{at}: the normal map's scale is not finite"));
+                }
+                Some(NormalMap {
+                    texture: Arc::new(m.texture.build(at)?),
+                    scale: m.scale,
+                })
+            }
+            None if !self.tangents.is_empty() => {
+                return Err(format!("{at}: tangents without a normal map"));
+            }
+            None => None,
+        };
+        if let Some(i) = self.tangents.iter().position(|t| {
+            let v = Vec3::new(t[0], t[1], t[2]);
+            !(v.is_finite() && (v.length() - 1.0).abs() < 1e-3 && (t[3] == 1.0 || t[3] == -1.0))
+        }) {
+            return Err(format!(
+                "{at}: tangent {i} is not a unit vector with a sign of 1 or -1"
+            ));
+        }
         Ok(CustomMesh {
             name: self.name,
             geometry: Geometry {
@@ -430,6 +488,8 @@ impl MeshDataV2 {
             uvs: self.uvs,
             texture,
             morph,
+            normal_map,
+            tangents: self.tangents,
         })
     }
 }

@@ -30,8 +30,8 @@ pub struct MeshRange {
     pub skin: Option<SkinRange>,
     /// A mesh with morph targets: where their offsets are.
     pub morph: Option<MorphRange>,
-    /// Its base-colour texture, an index into [`Meshes::textures`] (None:
-    /// the white texel).
+    /// Its textures (base colour, normal map): an index into the upload's
+    /// texture sets (None: the white and the flat texel).
     pub texture: Option<u32>,
 }
 
@@ -90,15 +90,13 @@ pub struct Meshes {
     /// targets' offsets, read by the vertex shaders (one unused entry when
     /// no mesh is skinned or morphed).
     pub influences: Buffer,
-    /// Texture coordinates, one per vertex of `vertices` (0, 0 where a
-    /// mesh has none), read by mesh.vert.
+    /// Per vertex of `vertices`, its surface record (glsl/common.glsl's
+    /// `Surface`): texture coordinates, the tangent and the normal map's
+    /// scale (zeros where a mesh has none), read by mesh.vert.
     pub uvs: Buffer,
-    /// The meshes' base-colour textures, each with its set (set 2).
-    pub textures: Vec<GpuTexture>,
-    /// One white texel, bound by draws without a texture.
-    pub white: GpuTexture,
-    /// Where the textures' sets come from.
-    texture_pool: vk::DescriptorPool,
+    /// The meshes' textures, their white and flat texels, and the sets
+    /// (set 2) draws bind.
+    textures: Textures,
     /// Unique to this upload: a frame's descriptors point at its buffers.
     pub id: u64,
     builtin: [[MeshRange; LEVELS]; Shape::ALL.len()],
@@ -155,22 +153,36 @@ impl Meshes {
             levels.map(|l| MeshRange { radius, ..l })
         });
         let mut influences: Vec<u8> = Vec::new();
-        let mut uvs: Vec<[f32; 2]> = Vec::new();
-        let mut images: Vec<Arc<Texture>> = Vec::new();
+        let mut surfaces: Vec<[f32; SURFACE_FLOATS]> = Vec::new();
+        // Each image once per use (a base colour is sRGB, a normal map
+        // linear), and each pair of them once.
+        let mut images: Vec<(Arc<Texture>, bool)> = Vec::new();
+        let mut pairs: Vec<(Option<usize>, Option<usize>)> = Vec::new();
+        let mut image = |t: &Arc<Texture>, srgb: bool| match images
+            .iter()
+            .position(|(u, s)| Arc::ptr_eq(u, t) && *s == srgb)
+        {
+            Some(i) => i,
+            None => {
+                images.push((t.clone(), srgb));
+                images.len() - 1
+            }
+        };
         let ranges: Vec<MeshRange> = custom
             .iter()
             .map(|m| {
                 let mut range = add(&m.geometry, m.two_sided);
-                uvs.resize(range.vertex_offset as usize, [0.0; 2]);
-                uvs.extend_from_slice(&m.uvs);
-                if let Some(t) = &m.texture {
-                    let at = match images.iter().position(|u| Arc::ptr_eq(u, t)) {
-                        Some(i) => i,
-                        None => {
-                            images.push(t.clone());
-                            images.len() - 1
-                        }
-                    };
+                surfaces.resize(range.vertex_offset as usize, [0.0; SURFACE_FLOATS]);
+                surfaces.extend((0..m.geometry.vertices.len()).map(|v| surface(m, v)));
+                let pair = (
+                    m.texture.as_ref().map(|t| image(t, true)),
+                    m.normal_map.as_ref().map(|n| image(&n.texture, false)),
+                );
+                if pair != (None, None) {
+                    let at = pairs.iter().position(|p| *p == pair).unwrap_or_else(|| {
+                        pairs.push(pair);
+                        pairs.len() - 1
+                    });
                     range.texture = Some(at as u32);
                 }
                 if let Some(skin) = &m.skin {
@@ -206,8 +218,12 @@ impl Meshes {
         if influences.is_empty() {
             influences = vec![0; INFLUENCE_BYTES];
         }
-        uvs.resize(vertices.len().max(1), [0.0; 2]);
-        let uv_bytes: Vec<u8> = uvs.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
+        surfaces.resize(vertices.len().max(1), [0.0; SURFACE_FLOATS]);
+        let uv_bytes: Vec<u8> = surfaces
+            .iter()
+            .flatten()
+            .flat_map(|f| f.to_le_bytes())
+            .collect();
         let vertex_bytes: Vec<u8> = vertices
             .iter()
             .flat_map(|v| {
@@ -260,14 +276,16 @@ impl Meshes {
             vk::BufferUsageFlags::STORAGE_BUFFER,
             "mesh texture coordinates",
         )
-        .and_then(|uvs| match Textures::new(ctx, &images, texture_layout) {
-            Ok(t) => Ok((uvs, t)),
-            Err(e) => {
-                // SAFETY: made just above; no command buffer refers to it yet.
-                unsafe { uvs.destroy(ctx) };
-                Err(e)
-            }
-        });
+        .and_then(
+            |uvs| match Textures::new(ctx, &images, &pairs, texture_layout) {
+                Ok(t) => Ok((uvs, t)),
+                Err(e) => {
+                    // SAFETY: made just above; no command buffer refers to it yet.
+                    unsafe { uvs.destroy(ctx) };
+                    Err(e)
+                }
+            },
+        );
         let (uvs, textures) = match uploaded {
             Ok(u) => u,
             Err(e) => {
@@ -285,9 +303,7 @@ impl Meshes {
             indices,
             influences,
             uvs,
-            textures: textures.all,
-            white: textures.white,
-            texture_pool: textures.pool,
+            textures,
             id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             builtin,
             custom: ranges,
@@ -331,74 +347,119 @@ impl Meshes {
             self.indices.destroy(ctx);
             self.influences.destroy(ctx);
             self.uvs.destroy(ctx);
-            for t in self.textures {
-                t.destroy(ctx);
-            }
-            self.white.destroy(ctx);
-            ctx.device.destroy_descriptor_pool(self.texture_pool, None);
+            self.textures.destroy(ctx);
         }
     }
 
-    /// The set a draw of `range` binds for its texture (set 2).
+    /// The set a draw of `range` binds for its textures (set 2).
     pub fn texture_set(&self, range: &MeshRange) -> vk::DescriptorSet {
         range
             .texture
-            .and_then(|t| self.textures.get(t as usize))
-            .unwrap_or(&self.white)
-            .set
+            .and_then(|t| self.textures.sets.get(t as usize))
+            .copied()
+            .unwrap_or(self.textures.plain)
+    }
+
+    /// How many textures the upload holds (each image once per use).
+    pub fn texture_count(&self) -> usize {
+        self.textures.all.len()
     }
 }
 
-/// The textures of one upload, the white texel and the pool of their sets.
+/// Floats of one vertex's surface record: the tangent (xyz, and the
+/// bitangent's sign), the texture coordinates, the normal map's scale and
+/// one unused (glsl/common.glsl's `Surface`, 32 bytes).
+const SURFACE_FLOATS: usize = 8;
+
+/// Vertex `v` of `m` as the vertex shader reads its surface.
+fn surface(m: &CustomMesh, v: usize) -> [f32; SURFACE_FLOATS] {
+    let uv = m.uvs.get(v).copied().unwrap_or([0.0; 2]);
+    let (t, scale) = match &m.normal_map {
+        Some(n) => (m.tangents.get(v).copied().unwrap_or([0.0; 4]), n.scale),
+        None => ([0.0; 4], 0.0),
+    };
+    [t[0], t[1], t[2], t[3], uv[0], uv[1], scale, 0.0]
+}
+
+/// The textures of one upload: each image once per use, the white texel
+/// (no base colour) and the flat one (no normal map), a set per pair of
+/// them that some mesh draws with, the set of neither, and their pool.
 struct Textures {
     all: Vec<GpuTexture>,
     white: GpuTexture,
+    flat: GpuTexture,
+    sets: Vec<vk::DescriptorSet>,
+    plain: vk::DescriptorSet,
     pool: vk::DescriptorPool,
 }
 
 impl Textures {
     fn new(
         ctx: &Context,
-        images: &[Arc<Texture>],
+        images: &[(Arc<Texture>, bool)],
+        pairs: &[(Option<usize>, Option<usize>)],
         layout: vk::DescriptorSetLayout,
     ) -> Result<Textures> {
-        let sets = images.len() as u32 + 1;
+        let sets = pairs.len() as u32 + 1;
         let sizes = [vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(sets)];
+            .descriptor_count(2 * sets)];
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(sets)
             .pool_sizes(&sizes);
         // SAFETY: valid create info; destroyed with the meshes.
         let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }
             .ctx("creating the texture descriptor pool")?;
-        let white = Texture::new(
-            "white",
-            1,
-            1,
-            vec![255; 4],
-            crate::geometry::Sampler {
-                mipmaps: false,
-                ..Default::default()
-            },
-        )
-        .expect("a 1x1 texture");
+        let texel = |name: &str, rgba: [u8; 4]| {
+            Texture::new(
+                name,
+                1,
+                1,
+                rgba.to_vec(),
+                crate::geometry::Sampler {
+                    mipmaps: false,
+                    ..Default::default()
+                },
+            )
+            .expect("a 1x1 texture")
+        };
         let mut all: Vec<GpuTexture> = Vec::new();
-        let made = GpuTexture::new(ctx, &white, pool, layout).and_then(|white| {
-            for t in images {
-                match GpuTexture::new(ctx, t, pool, layout) {
-                    Ok(g) => all.push(g),
-                    Err(e) => {
-                        // SAFETY: made just above; nothing uses them yet.
-                        unsafe { white.destroy(ctx) };
-                        return Err(e);
-                    }
-                }
+        let mut made = || -> Result<()> {
+            // A flat normal: (0, 0, 1) as 128, 128, 255.
+            all.push(GpuTexture::new(ctx, &texel("white", [255; 4]), true)?);
+            all.push(GpuTexture::new(
+                ctx,
+                &texel("flat", [128, 128, 255, 255]),
+                false,
+            )?);
+            for (t, srgb) in images {
+                all.push(GpuTexture::new(ctx, t, *srgb)?);
             }
-            Ok(white)
+            Ok(())
+        };
+        let done = made().and_then(|()| {
+            let set = |p: &(Option<usize>, Option<usize>)| {
+                let base = &all[p.0.map_or(0, |i| i + 2)];
+                let normal = &all[p.1.map_or(1, |i| i + 2)];
+                super::texture::material_set(ctx, pool, layout, base, normal)
+            };
+            let plain = set(&(None, None))?;
+            let sets = pairs.iter().map(set).collect::<Result<Vec<_>>>()?;
+            Ok((plain, sets))
         });
-        match made {
-            Ok(white) => Ok(Textures { all, white, pool }),
+        match done {
+            Ok((plain, sets)) => {
+                let mut all = all.into_iter();
+                let (white, flat) = (all.next().expect("white"), all.next().expect("flat"));
+                Ok(Textures {
+                    all: all.collect(),
+                    white,
+                    flat,
+                    sets,
+                    plain,
+                    pool,
+                })
+            }
             Err(e) => {
                 // SAFETY: made just above (their uploads waited); nothing uses them yet.
                 unsafe {
@@ -409,6 +470,20 @@ impl Textures {
                 }
                 Err(e)
             }
+        }
+    }
+
+    /// # Safety
+    /// The GPU no longer uses them: no pending command buffer binds a set.
+    unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract (the sets go with their pool).
+        unsafe {
+            for t in self.all {
+                t.destroy(ctx);
+            }
+            self.white.destroy(ctx);
+            self.flat.destroy(ctx);
+            ctx.device.destroy_descriptor_pool(self.pool, None);
         }
     }
 }

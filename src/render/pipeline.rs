@@ -103,7 +103,14 @@ impl Layouts {
                     (T::STORAGE_BUFFER, S::VERTEX),
                 ],
             )?;
-            l.texture = set_layout(ctx, "texture", &[(T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT)])?;
+            l.texture = set_layout(
+                ctx,
+                "texture",
+                &[
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                ],
+            )?;
             l.target = set_layout(
                 ctx,
                 "target",

@@ -1,9 +1,10 @@
-//! Base-colour textures on the device: each mesh's image as sRGB RGBA8 with
-//! its mip chain (blitted down from the image on upload), its glTF sampler
-//! (wrap and filter), and a descriptor set of its own (set 2,
-//! `base_color` in glsl/shading.glsl) that a draw of the mesh binds. Meshes
-//! without one bind a white texel, so lambert multiplies by 1 and draws
-//! exactly as it did before textures.
+//! Mesh textures on the device: each image as RGBA8 (sRGB for a base
+//! colour, linear for a normal map) with its mip chain (blitted down from
+//! the image on upload) and its glTF sampler (wrap and filter); and the
+//! descriptor sets (set 2: `base_color`, `normal_map` in glsl/lambert.frag)
+//! a draw of a mesh binds, one per pair of them. Meshes without a base
+//! colour bind a white texel, without a normal map a flat one, so lambert
+//! draws them exactly as it did before textures.
 
 use ash::vk;
 
@@ -23,7 +24,6 @@ pub fn mip_levels(width: u32, height: u32) -> u32 {
 pub struct GpuTexture {
     pub image: Image,
     pub sampler: vk::Sampler,
-    pub set: vk::DescriptorSet,
 }
 
 const READ: Use = (
@@ -48,14 +48,9 @@ fn filter(f: Filter) -> vk::Filter {
 }
 
 impl GpuTexture {
-    /// Uploads `t` (its pixels, then its mip chain), makes its sampler and
-    /// writes its set, allocated from `pool` with `layout`.
-    pub fn new(
-        ctx: &Context,
-        t: &Texture,
-        pool: vk::DescriptorPool,
-        layout: vk::DescriptorSetLayout,
-    ) -> Result<GpuTexture> {
+    /// Uploads `t` (its pixels, then its mip chain; sRGB colour, or
+    /// linear data where not `srgb`) and makes its sampler.
+    pub fn new(ctx: &Context, t: &Texture, srgb: bool) -> Result<GpuTexture> {
         let mips = if t.sampler.mipmaps {
             mip_levels(t.width, t.height)
         } else {
@@ -69,7 +64,11 @@ impl GpuTexture {
             ctx,
             &ImageDesc::d2(
                 &format!("texture `{}`", t.name),
-                vk::Format::R8G8B8A8_SRGB,
+                if srgb {
+                    vk::Format::R8G8B8A8_SRGB
+                } else {
+                    vk::Format::R8G8B8A8_UNORM
+                },
                 extent,
                 vk::ImageUsageFlags::SAMPLED
                     | vk::ImageUsageFlags::TRANSFER_DST
@@ -93,40 +92,11 @@ impl GpuTexture {
                 .address_mode_w(vk::SamplerAddressMode::REPEAT)
                 .max_lod(mips as f32);
             // SAFETY: valid create info; destroyed in `destroy`.
-            let sampler = unsafe { ctx.device.create_sampler(&info, None) }
-                .ctx(format!("creating the sampler of texture `{}`", t.name))?;
-            let layouts = [layout];
-            let alloc = vk::DescriptorSetAllocateInfo::default()
-                .descriptor_pool(pool)
-                .set_layouts(&layouts);
-            // SAFETY: the pool was sized for one set per texture; the layout is live.
-            let set = match unsafe { ctx.device.allocate_descriptor_sets(&alloc) } {
-                Ok(s) => s[0],
-                Err(e) => {
-                    // SAFETY: made just above; nothing uses it yet.
-                    unsafe { ctx.device.destroy_sampler(sampler, None) };
-                    return Err(e).ctx("allocating a texture set");
-                }
-            };
-            let info = [vk::DescriptorImageInfo::default()
-                .sampler(sampler)
-                .image_view(image.view)
-                .image_layout(L::SHADER_READ_ONLY_OPTIMAL)];
-            let write = [vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .image_info(&info)];
-            // SAFETY: a fresh set no submission uses; the view and sampler are live.
-            unsafe { ctx.device.update_descriptor_sets(&write, &[]) };
-            Ok((sampler, set))
+            unsafe { ctx.device.create_sampler(&info, None) }
+                .ctx(format!("creating the sampler of texture `{}`", t.name))
         });
         match made {
-            Ok((sampler, set)) => Ok(GpuTexture {
-                image,
-                sampler,
-                set,
-            }),
+            Ok(sampler) => Ok(GpuTexture { image, sampler }),
             Err(e) => {
                 // SAFETY: the upload ran through `submit_once`, which waited (or it never ran).
                 unsafe { image.destroy(ctx) };
@@ -135,10 +105,11 @@ impl GpuTexture {
         }
     }
 
-    /// Destroys the image and sampler (the set goes with its pool).
+    /// Destroys the image and sampler.
     ///
     /// # Safety
-    /// The GPU no longer uses it: no pending command buffer binds its set.
+    /// The GPU no longer uses it: no pending command buffer binds a set
+    /// that names it.
     pub unsafe fn destroy(self, ctx: &Context) {
         // SAFETY: this function's own contract.
         unsafe {
@@ -146,6 +117,46 @@ impl GpuTexture {
             self.image.destroy(ctx);
         }
     }
+}
+
+/// A draw's set 2 from `pool` with `layout`: `base` as its base colour
+/// (binding 0), `normal` as its normal map (binding 1).
+pub fn material_set(
+    ctx: &Context,
+    pool: vk::DescriptorPool,
+    layout: vk::DescriptorSetLayout,
+    base: &GpuTexture,
+    normal: &GpuTexture,
+) -> Result<vk::DescriptorSet> {
+    let layouts = [layout];
+    let alloc = vk::DescriptorSetAllocateInfo::default()
+        .descriptor_pool(pool)
+        .set_layouts(&layouts);
+    // SAFETY: the pool was sized for every set of the upload; the layout is live.
+    let set =
+        unsafe { ctx.device.allocate_descriptor_sets(&alloc) }.ctx("allocating a texture set")?[0];
+    let info = |t: &GpuTexture| {
+        [vk::DescriptorImageInfo::default()
+            .sampler(t.sampler)
+            .image_view(t.image.view)
+            .image_layout(L::SHADER_READ_ONLY_OPTIMAL)]
+    };
+    let (b, n) = (info(base), info(normal));
+    let write = [
+        vk::WriteDescriptorSet::default()
+            .dst_set(set)
+            .dst_binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .image_info(&b),
+        vk::WriteDescriptorSet::default()
+            .dst_set(set)
+            .dst_binding(1)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .image_info(&n),
+    ];
+    // SAFETY: a fresh set no submission uses; the views and samplers are live.
+    unsafe { ctx.device.update_descriptor_sets(&write, &[]) };
+    Ok(set)
 }
 
 /// Copies the pixels into level 0, blits each level from the one above

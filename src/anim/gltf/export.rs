@@ -521,8 +521,9 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
 // ---- meshes and materials -------------------------------------------------
 
 /// A material's identity: its shader, its parameters' bits, whether it is
-/// drawn from both sides, and its base-colour texture (a glTF texture index).
-type MaterialKey = (Shader, [u32; 16], bool, Option<usize>);
+/// drawn from both sides, its base-colour texture (a glTF texture index)
+/// and its normal map (a glTF texture index and its scale's bits).
+type MaterialKey = (Shader, [u32; 16], bool, Option<usize>, Option<(usize, u32)>);
 
 #[derive(Default)]
 struct Meshes {
@@ -609,11 +610,22 @@ impl Meshes {
             }
             _ => None,
         };
+        let normal_map = match shape {
+            ShapeRef::Custom(c) if material.shader == Shader::Lambert => {
+                let m = &scene.meshes()[c as usize];
+                m.normal_map
+                    .as_ref()
+                    .filter(|_| !m.uvs.is_empty())
+                    .map(|n| (self.texture(b, &n.texture), n.scale.to_bits()))
+            }
+            _ => None,
+        };
         let key: MaterialKey = (
             material.shader,
             material.params.map(f32::to_bits),
             two_sided,
             texture,
+            normal_map,
         );
         if let Some(&m) = self.by_pair.get(&(shape, key)) {
             return Some(m);
@@ -624,6 +636,7 @@ impl Meshes {
             indices,
             skin,
             uv,
+            tangent,
         } = (*self
             .geometry
             .entry(shape)
@@ -635,11 +648,17 @@ impl Meshes {
             if let Some(t) = texture {
                 m["pbrMetallicRoughness"]["baseColorTexture"] = json!({ "index": t });
             }
+            if let Some((t, scale)) = normal_map {
+                m["normalTexture"] = json!({ "index": t, "scale": f32::from_bits(scale) });
+            }
             self.materials.push(m);
         }
         let mut attributes = json!({ "POSITION": position, "NORMAL": normal });
-        if let Some(uv) = uv.filter(|_| texture.is_some()) {
+        if let Some(uv) = uv.filter(|_| texture.is_some() || normal_map.is_some()) {
             attributes["TEXCOORD_0"] = json!(uv);
+        }
+        if let Some(t) = tangent.filter(|_| normal_map.is_some()) {
+            attributes["TANGENT"] = json!(t);
         }
         if let Some([joints, weights]) = skin {
             attributes["JOINTS_0"] = json!(joints);
@@ -751,16 +770,29 @@ struct Written {
     skin: Option<[usize; 2]>,
     /// TEXCOORD_0, for a mesh with texture coordinates.
     uv: Option<usize>,
+    /// TANGENT, for a mesh with a normal map.
+    tangent: Option<usize>,
 }
 
 /// Writes a shape's vertices and triangles: a custom mesh back in its own
 /// coordinates, every normal of unit length (glTF requires it).
 fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Written> {
-    let (g, placement, skin, uvs) = match shape {
-        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY, None, &[][..]),
+    let (g, placement, skin, uvs, tangents) = match shape {
+        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY, None, &[][..], &[][..]),
         ShapeRef::Custom(c) => {
             let m = &doc.timeline.scene().meshes()[c as usize];
-            (&m.geometry, m.placement, m.skin.as_ref(), &m.uvs[..])
+            let tangents = if m.normal_map.is_some() {
+                &m.tangents[..]
+            } else {
+                &[]
+            };
+            (
+                &m.geometry,
+                m.placement,
+                m.skin.as_ref(),
+                &m.uvs[..],
+                tangents,
+            )
         }
     };
     if g.vertices.is_empty() || g.indices.len() < 3 {
@@ -793,6 +825,10 @@ fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Wr
         uv: (!uvs.is_empty()).then(|| {
             let flat: Vec<f32> = uvs.iter().flatten().copied().collect();
             b.floats(&flat, 2, Some(ARRAY_BUFFER), false)
+        }),
+        tangent: (!tangents.is_empty()).then(|| {
+            let flat: Vec<f32> = tangents.iter().flatten().copied().collect();
+            b.floats(&flat, 4, Some(ARRAY_BUFFER), false)
         }),
     })
 }

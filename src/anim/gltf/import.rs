@@ -36,8 +36,8 @@ use crate::anim::scene::{Mesh, Scene};
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
 use crate::geometry::{
-    self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, Sampler, Skin, Texture,
-    Vertex, Wrap,
+    self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin,
+    Texture, Vertex, Wrap,
 };
 use crate::material::{Material, Shader, Shape, ShapeRef};
 
@@ -209,8 +209,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
     let maps = gltf
         .materials()
         .filter(|m| {
-            m.normal_texture().is_some()
-                || m.emissive_texture().is_some()
+            m.emissive_texture().is_some()
                 || m.occlusion_texture().is_some()
                 || m.pbr_metallic_roughness()
                     .metallic_roughness_texture()
@@ -219,8 +218,8 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         .count();
     if maps > 0 {
         warnings.add(format!(
-            "{maps} materials have normal, emissive, occlusion or metal/roughness maps, which \
-             are not imported (base-colour textures are)"
+            "{maps} materials have emissive, occlusion or metal/roughness maps, which \
+             are not imported (base-colour textures and normal maps are)"
         ));
     }
 
@@ -725,6 +724,7 @@ type Part = (
     Vec<Influence>,
     Vec<[f32; 2]>,
     Vec<MorphTarget>,
+    Option<Vec<[f32; 4]>>,
 );
 
 struct SceneBuilder<'a> {
@@ -954,6 +954,7 @@ impl SceneBuilder<'_> {
                 continue;
             };
             let targets = self.targets(&prim, &at, g.vertices.len())?;
+            let tangents = self.tangents(&prim, &at, g.vertices.len())?;
             if prim.morph_targets().any(|t| t.tangents().is_some()) {
                 self.warnings.add(
                     "morph targets' TANGENT offsets are not imported (positions and normals are)",
@@ -965,7 +966,7 @@ impl SceneBuilder<'_> {
             };
             let uvs = self.uvs(&prim, &at, g.vertices.len())?;
             let key = prim.material().index();
-            if let Some((.., first)) = groups.first()
+            if let Some((.., first, _)) = groups.first()
                 && first.len() != targets.len()
             {
                 return Err(GltfError::invalid(
@@ -979,7 +980,15 @@ impl SceneBuilder<'_> {
                 ));
             }
             match groups.iter_mut().find(|(k, ..)| *k == key) {
-                Some((_, into, _, inf, into_uvs, into_targets)) => {
+                Some((_, into, _, inf, into_uvs, into_targets, into_tangents)) => {
+                    // Tangents from the file where every primitive has them.
+                    *into_tangents = match (into_tangents.take(), tangents) {
+                        (Some(mut a), Some(b)) => {
+                            a.extend(b);
+                            Some(a)
+                        }
+                        _ => None,
+                    };
                     let (had, adds) = (into.vertices.len(), g.vertices.len());
                     let base = had as u32;
                     into.vertices.extend_from_slice(&g.vertices);
@@ -1007,6 +1016,7 @@ impl SceneBuilder<'_> {
                     influences,
                     uvs,
                     targets,
+                    tangents,
                 )),
             }
         }
@@ -1021,21 +1031,34 @@ impl SceneBuilder<'_> {
         let all_materials: Vec<gltf::Material> = mesh.primitives().map(|p| p.material()).collect();
         let names: Vec<String> = ours_or_blender_target_names(mesh);
         let defaults = mesh.weights().map(<[f32]>::to_vec);
-        for (k, (key, g, two_sided, influences, uvs, mut targets)) in groups.into_iter().enumerate()
+        for (k, (key, g, two_sided, influences, uvs, mut targets, tangents)) in
+            groups.into_iter().enumerate()
         {
             let gltf_material = all_materials.iter().find(|m| m.index() == key);
             let material = gltf_material
                 .map(|m| self.material(m))
                 .unwrap_or_else(|| Material::new(Shader::Lambert));
-            let texture = match gltf_material {
-                Some(m) if material.shader == Shader::Lambert => self.base_color(m)?,
-                _ => None,
+            let (texture, normal_map) = match gltf_material {
+                Some(m) if material.shader == Shader::Lambert => {
+                    (self.base_color(m)?, self.normal_map(m)?)
+                }
+                _ => (None, None),
             };
+            // A normal map needs coordinates to be read at.
+            let normal_map = normal_map.filter(|_| {
+                let ok = !uvs.is_empty();
+                if !ok {
+                    self.warnings
+                        .add("a normal map of a mesh without texture coordinates was skipped");
+                }
+                ok
+            });
             let shape = match hint {
                 Some(s)
                     if single
                         && skin.is_none()
                         && texture.is_none()
+                        && normal_map.is_none()
                         && targets.is_empty()
                         && same_geometry(&g, geometry::shape(s)) =>
                 {
@@ -1048,14 +1071,20 @@ impl SceneBuilder<'_> {
                         format!("{name}.{k}")
                     };
                     let mut custom = CustomMesh::normalized(&mesh_name, g, two_sided);
-                    if let Some(t) = texture.clone() {
+                    if texture.is_some() || normal_map.is_some() {
                         // Texture coordinates only with a texture to look up.
                         let uvs = if uvs.is_empty() {
                             vec![[0.0; 2]; custom.geometry.vertices.len()]
                         } else {
                             uvs
                         };
-                        custom = custom.textured(uvs, Some(t));
+                        custom = custom.textured(uvs, texture.clone());
+                    }
+                    if let Some(map) = normal_map {
+                        let tangents = tangents.unwrap_or_else(|| {
+                            geometry::tangents_of(&custom.geometry, &custom.uvs)
+                        });
+                        custom = custom.normal_mapped(map, tangents);
                     }
                     if !targets.is_empty() {
                         let weights = match &defaults {
@@ -1111,11 +1140,14 @@ impl SceneBuilder<'_> {
         at: &str,
         vertices: usize,
     ) -> Result<Vec<[f32; 2]>, GltfError> {
-        let set = prim
-            .material()
+        // The base colour's set; without one, the normal map's.
+        let m = prim.material();
+        let set = m
             .pbr_metallic_roughness()
             .base_color_texture()
-            .map_or(0, |t| t.tex_coord());
+            .map(|t| t.tex_coord())
+            .or_else(|| m.normal_texture().map(|t| t.tex_coord()))
+            .unwrap_or(0);
         let Some(a) = prim.get(&gltf::Semantic::TexCoords(set)) else {
             return Ok(Vec::new());
         };
@@ -1147,12 +1179,36 @@ impl SceneBuilder<'_> {
         &mut self,
         m: &gltf::Material,
     ) -> Result<Option<std::sync::Arc<Texture>>, GltfError> {
-        let Some(info) = m.pbr_metallic_roughness().base_color_texture() else {
+        match m.pbr_metallic_roughness().base_color_texture() {
+            Some(info) => Ok(Some(self.decode(info.texture())?)),
+            None => Ok(None),
+        }
+    }
+
+    /// A material's normal map, decoded once per glTF texture, and its
+    /// scale.
+    fn normal_map(&mut self, m: &gltf::Material) -> Result<Option<NormalMap>, GltfError> {
+        let Some(info) = m.normal_texture() else {
             return Ok(None);
         };
-        let t = info.texture();
+        let scale = info.scale();
+        if !scale.is_finite() {
+            return Err(GltfError::invalid(
+                self.path,
+                format!("materials[{}].normalTexture.scale", m.index().unwrap_or(0)),
+                "is not a finite number",
+            ));
+        }
+        Ok(Some(NormalMap {
+            texture: self.decode(info.texture())?,
+            scale,
+        }))
+    }
+
+    /// A glTF texture's image, decoded (PNG or JPEG) once, with its sampler.
+    fn decode(&mut self, t: gltf::texture::Texture) -> Result<std::sync::Arc<Texture>, GltfError> {
         if let Some(done) = self.textures.get(&t.index()) {
-            return Ok(Some(done.clone()));
+            return Ok(done.clone());
         }
         let image = t.source();
         let at = format!("images[{}]", image.index());
@@ -1214,7 +1270,38 @@ impl SceneBuilder<'_> {
         })?;
         let texture = std::sync::Arc::new(texture);
         self.textures.insert(t.index(), texture.clone());
-        Ok(Some(texture))
+        Ok(texture)
+    }
+
+    /// A primitive's TANGENT (xyz unit, w ±1), one per vertex; None where
+    /// it has none.
+    fn tangents(
+        &self,
+        prim: &gltf::Primitive,
+        at: &str,
+        vertices: usize,
+    ) -> Result<Option<Vec<[f32; 4]>>, GltfError> {
+        let Some(a) = prim.get(&gltf::Semantic::Tangents) else {
+            return Ok(None);
+        };
+        let v = self
+            .reader
+            .floats(&a, &format!("TANGENT of {at}"), Dimensions::Vec4, false)?;
+        if v.len() != vertices * 4 {
+            return Err(GltfError::invalid(
+                self.path,
+                at,
+                format!("TANGENT has {} elements, POSITION {vertices}", v.len() / 4),
+            ));
+        }
+        Ok(Some(
+            v.chunks_exact(4)
+                .map(|c| {
+                    let t = Vec3::new(c[0], c[1], c[2]).normalize_or(Vec3::X);
+                    [t.x, t.y, t.z, if c[3] < 0.0 { -1.0 } else { 1.0 }]
+                })
+                .collect(),
+        ))
     }
 
     /// A skinned primitive's joints and weights per vertex: JOINTS_0 and
