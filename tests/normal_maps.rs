@@ -264,3 +264,76 @@ fn a_normal_map_imports_saves_and_exports_with_its_tangents() {
         "{err}"
     );
 }
+
+/// A 128x128 map of 4x4 round bumps (each a half sphere's normals).
+fn bumps() -> Texture {
+    let mut rgba = Vec::with_capacity(128 * 128 * 4);
+    for y in 0..128 {
+        for x in 0..128 {
+            let (u, v) = ((x % 32) as f32 / 16.0 - 1.0, (y % 32) as f32 / 16.0 - 1.0);
+            let r2 = u * u + v * v;
+            // +y of the map is up the image: v runs down it.
+            let n = if r2 < 0.8 {
+                Vec3::new(u, -v, (1.0 - r2).sqrt()).normalize()
+            } else {
+                Vec3::Z
+            };
+            let px = ((n * 0.5 + 0.5) * 255.0).round();
+            rgba.extend([px.x as u8, px.y as u8, px.z as u8, 255]);
+        }
+    }
+    Texture::new("bumps", 128, 128, rgba, Sampler::default()).unwrap()
+}
+
+#[test]
+fn bumps_show_where_the_light_comes_from() {
+    let (g, uvs) = square();
+    let tangents = tangents_of(&g, &uvs);
+    let plain = CustomMesh::normalized("square", g, false).textured(uvs, None);
+    let bumpy = plain.clone().normal_mapped(
+        NormalMap {
+            texture: Arc::new(bumps()),
+            scale: 1.0,
+        },
+        tangents,
+    );
+    let mut gpu = gpu(160, 160);
+    gpu.set_custom_meshes(&[Arc::new(bumpy)]).unwrap();
+    let draw = Draw {
+        mesh: ShapeRef::Custom(0),
+        material: Material::new(Shader::Lambert),
+        ..sphere(Shader::Lambert)
+    };
+    // Lit from the upper left: each bump's upper left brighter than its
+    // lower right (bump centres at texels 16 + 32k; the square fills the
+    // middle of the picture).
+    let px = still(&mut gpu, &[draw], Vec3::new(-3.0, 3.0, 2.0), 0.0);
+    assert_clean(gpu);
+    let at = |x: usize, y: usize| -> u32 {
+        let i = (y * 160 + x) * 4;
+        px[i] as u32 + px[i + 1] as u32 + px[i + 2] as u32
+    };
+    let (lo, hi) = {
+        let covered: Vec<usize> = (0..160 * 160).filter(|&i| px[i * 4..i * 4 + 3] != px[..3]).collect();
+        let xs = covered.iter().map(|i| i % 160);
+        (xs.clone().min().unwrap(), xs.max().unwrap())
+    };
+    let side = (hi - lo) as f32;
+    let mut brighter = 0;
+    for by in 0..4 {
+        for bx in 0..4 {
+            let cx = lo as f32 + side * (bx as f32 * 0.25 + 0.125);
+            let cy = lo as f32 + side * (by as f32 * 0.25 + 0.125);
+            let d = side * 0.06;
+            let ul = at((cx - d) as usize, (cy - d) as usize);
+            let lr = at((cx + d) as usize, (cy + d) as usize);
+            brighter += (ul > lr + 30) as u32;
+        }
+    }
+    assert!(brighter >= 14, "{brighter} of 16 bumps lit from the upper left");
+    // docs/images/normal-map.png is this picture, when asked.
+    if let Some(png) = std::env::var_os("INBETWEEN_NORMAL_MAP_PICTURE") {
+        let rgb: Vec<u8> = px.chunks(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+        image::RgbImage::from_raw(160, 160, rgb).unwrap().save(png).unwrap();
+    }
+}
