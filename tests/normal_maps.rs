@@ -314,7 +314,9 @@ fn bumps_show_where_the_light_comes_from() {
         px[i] as u32 + px[i + 1] as u32 + px[i + 2] as u32
     };
     let (lo, hi) = {
-        let covered: Vec<usize> = (0..160 * 160).filter(|&i| px[i * 4..i * 4 + 3] != px[..3]).collect();
+        let covered: Vec<usize> = (0..160 * 160)
+            .filter(|&i| px[i * 4..i * 4 + 3] != px[..3])
+            .collect();
         let xs = covered.iter().map(|i| i % 160);
         (xs.clone().min().unwrap(), xs.max().unwrap())
     };
@@ -330,10 +332,16 @@ fn bumps_show_where_the_light_comes_from() {
             brighter += (ul > lr + 30) as u32;
         }
     }
-    assert!(brighter >= 14, "{brighter} of 16 bumps lit from the upper left");
+    assert!(
+        brighter >= 14,
+        "{brighter} of 16 bumps lit from the upper left"
+    );
     // docs/images/normal-map.png is this picture, when asked.
     if let Some(png) = std::env::var_os("INBETWEEN_NORMAL_MAP_PICTURE") {
         let rgb: Vec<u8> = px.chunks(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        image::RgbImage::from_raw(160, 160, rgb).unwrap().save(png).unwrap();
+        image::RgbImage::from_raw(160, 160, rgb)
+            .unwrap()
+            .save(png)
+            .unwrap();
     }
 }

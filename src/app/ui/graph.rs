@@ -241,9 +241,13 @@ pub fn graph_editor(
         st.drag = None;
     }
     let keys = editor.channel_keys(node);
-    // Keys that no longer exist (a move was refused, an undo) drop out.
-    st.selected
-        .retain(|(f, _)| keys.binary_search_by_key(f, |k| k.0).is_ok());
+    // Keys that no longer exist (a move was refused, an undo) drop out;
+    // not while they are dragged: the selection names them by the frames
+    // the drag began at, which a drag in time leaves.
+    if !matches!(st.drag, Some(Drag::Keys { .. })) {
+        st.selected
+            .retain(|(f, _)| keys.binary_search_by_key(f, |k| k.0).is_ok());
+    }
     let (whole, response) = ui.allocate_exact_size(
         Vec2::new(ui.available_width(), HEIGHT),
         Sense::click_and_drag(),
@@ -271,13 +275,20 @@ pub fn graph_editor(
         if sel {
             view = framing(editor, node, &st.hidden, Some(&st.selected), rect);
         }
-        let (scroll, mods) = ui.input(|i| (i.smooth_scroll_delta, i.modifiers));
+        let (scroll, mods, pinch) =
+            ui.input(|i| (i.smooth_scroll_delta, i.modifiers, i.zoom_delta()));
         let p = pointer.expect("hovered");
-        if scroll.y != 0.0 {
+        // egui turns Ctrl+wheel into a zoom (as a pinch), not a scroll.
+        if pinch != 1.0 {
+            view.zoom(rect, p, 1.0, 1.0 / pinch);
+        }
+        if mods.shift {
+            // egui turns Shift+wheel into a sideways scroll.
+            let pan = if scroll.x != 0.0 { scroll.x } else { scroll.y };
+            view.start -= pan * view.frames_per_point;
+        } else if scroll.y != 0.0 {
             let z = (-scroll.y * 0.003).exp();
-            if mods.shift {
-                view.start -= scroll.y * view.frames_per_point;
-            } else if mods.ctrl {
+            if mods.ctrl {
                 view.zoom(rect, p, 1.0, z);
             } else {
                 view.zoom(rect, p, z, 1.0);
@@ -786,5 +797,560 @@ mod tests {
             framing(&editor, node, &none, None, r),
             GraphView::fit(r, (0.0, tl.length() as f32), (0.0, 1.0))
         );
+    }
+
+    // ---- the panel driven by input, as the window drives it ----------------
+
+    use crate::app::editor::Command;
+    use egui::{Event, Modifiers, PointerButton, RawInput};
+
+    /// The graph editor alone in an 800x300 screen, frame by frame.
+    struct Harness {
+        ctx: egui::Context,
+        st: GraphState,
+        editor: Editor,
+        time: f64,
+        mods: Modifiers,
+    }
+
+    impl Harness {
+        /// The demo with its elbow selected (a node keyed on several frames).
+        fn new() -> Harness {
+            let mut editor = Editor::new(crate::anim::Document::demo(), None, 16.0 / 9.0);
+            let tl = &editor.doc().timeline;
+            let node = (0..tl.scene().len())
+                .max_by_key(|&n| tl.node_frames(n).len())
+                .unwrap();
+            editor.apply(Command::Select(Some(node)));
+            let mut h = Harness {
+                ctx: egui::Context::default(),
+                st: GraphState::default(),
+                editor,
+                time: 0.0,
+                mods: Modifiers::NONE,
+            };
+            h.run(vec![]);
+            h.run(vec![]);
+            h
+        }
+
+        fn node(&self) -> usize {
+            self.editor.selected().unwrap()
+        }
+
+        /// One frame with these events; what the panel asked for, and what
+        /// it painted.
+        fn run(&mut self, events: Vec<Event>) -> (Vec<Command>, Vec<egui::Shape>) {
+            self.time += 1.0 / 30.0;
+            let mut all = vec![Event::ModifiersChanged(self.mods)];
+            all.extend(events);
+            let input = RawInput {
+                screen_rect: Some(Rect::from_min_size(Pos2::ZERO, Vec2::new(800.0, 300.0))),
+                time: Some(self.time),
+                events: all,
+                ..Default::default()
+            };
+            let mut out = Vec::new();
+            let (editor, st) = (&self.editor, &mut self.st);
+            let mut full = self.ctx.run_ui(input, |ui| {
+                graph_editor(ui, editor, st, &mut out);
+            });
+            full.textures_delta.clear();
+            let shapes = full.shapes.into_iter().map(|c| c.shape).collect();
+            // As the window does: the editor takes what the panel asked.
+            for c in &out {
+                self.editor.apply(c.clone());
+            }
+            (out, shapes)
+        }
+
+        fn view(&self) -> (Rect, GraphView) {
+            self.st.shown.expect("a plot")
+        }
+
+        /// Where key `k` of the shown node is drawn.
+        fn at(&self, k: KeyId) -> Pos2 {
+            let (rect, view) = self.view();
+            let keys = self.editor.channel_keys(self.node());
+            let vals = keys.iter().find(|key| key.0 == k.0).unwrap().1;
+            view.point(rect, k.0 as f32, vals[k.1.index()])
+        }
+
+        fn mv(&mut self, p: Pos2) -> Vec<Command> {
+            self.run(vec![Event::PointerMoved(p)]).0
+        }
+
+        fn button(&mut self, p: Pos2, button: PointerButton, pressed: bool) -> Vec<Command> {
+            let e = Event::PointerButton {
+                pos: p,
+                button,
+                pressed,
+                modifiers: self.mods,
+            };
+            self.run(vec![Event::PointerMoved(p), e]).0
+        }
+
+        /// Press at `from`, move to `to` in steps, release: every command.
+        fn drag(&mut self, from: Pos2, to: Pos2, button: PointerButton) -> Vec<Command> {
+            let mut out = self.mv(from);
+            out.extend(self.button(from, button, true));
+            for k in 1..=4 {
+                out.extend(self.mv(from + (to - from) * (k as f32 / 4.0)));
+            }
+            out.extend(self.button(to, button, false));
+            out.extend(self.run(vec![]).0);
+            out
+        }
+
+        fn click(&mut self, p: Pos2) -> Vec<Command> {
+            let mut out = self.mv(p);
+            out.extend(self.button(p, PointerButton::Primary, true));
+            out.extend(self.button(p, PointerButton::Primary, false));
+            out
+        }
+
+        fn key(&mut self, key: egui::Key, mods: Modifiers) {
+            let e = |pressed| Event::Key {
+                key,
+                physical_key: None,
+                pressed,
+                repeat: false,
+                modifiers: mods,
+            };
+            self.mods = mods;
+            self.run(vec![e(true), e(false)]);
+            self.mods = Modifiers::NONE;
+            self.run(vec![]);
+        }
+
+        /// The curves drawn (line shapes inside the plot) and the key
+        /// diamonds' mesh.
+        fn painted(&mut self) -> (Vec<Vec<Pos2>>, Option<egui::Mesh>) {
+            let (_, shapes) = self.run(vec![]);
+            let mut lines = Vec::new();
+            let mut mesh = None;
+            let mut visit = |s: &egui::Shape| match s {
+                egui::Shape::Path(p) if p.points.len() > 8 => lines.push(p.points.clone()),
+                egui::Shape::Mesh(m)
+                    if !m.vertices.is_empty()
+                        && m.texture_id == egui::TextureId::default()
+                        && m.indices.len() % 6 == 0
+                        && m.vertices.len() % 8 == 0 =>
+                {
+                    mesh = Some((**m).clone())
+                }
+                _ => {}
+            };
+            each(&shapes, &mut visit);
+            (lines, mesh)
+        }
+    }
+
+    /// Every shape, nested ones too.
+    fn each(shapes: &[egui::Shape], f: &mut dyn FnMut(&egui::Shape)) {
+        for s in shapes {
+            match s {
+                egui::Shape::Vec(v) => each(v, f),
+                s => f(s),
+            }
+        }
+    }
+
+    /// The second key (a key after frame 0) on the given channel.
+    fn second(h: &Harness, c: usize) -> KeyId {
+        (h.editor.channel_keys(h.node())[1].0, Channel::ALL[c])
+    }
+
+    #[test]
+    fn without_a_selection_it_says_what_to_do_and_draws_no_plot() {
+        let mut h = Harness::new();
+        h.editor.apply(Command::Select(None));
+        let (out, shapes) = h.run(vec![]);
+        assert!(out.is_empty() && h.st.shown.is_none());
+        let mut text = String::new();
+        each(&shapes, &mut |s| {
+            if let egui::Shape::Text(t) = s {
+                text.push_str(&t.galley.job.text);
+            }
+        });
+        assert!(text.contains("select a node"), "{text}");
+    }
+
+    #[test]
+    fn it_frames_the_curves_and_draws_them_from_playback_with_keys_on_them() {
+        let mut h = Harness::new();
+        let (rect, view) = h.view();
+        assert_eq!(view, framing(&h.editor, h.node(), &[false; 9], None, rect));
+        assert!(rect.left() >= LIST && rect.height() == HEIGHT, "{rect:?}");
+        let (lines, mesh) = h.painted();
+        assert_eq!(lines.len(), 9, "a curve per channel");
+        let frames = sample_frames(&view, rect, h.editor.doc().timeline.length());
+        let curves = h.editor.channel_curves(h.node(), &frames);
+        for (c, line) in Channel::ALL.iter().zip(&lines) {
+            let want: Vec<Pos2> = frames
+                .iter()
+                .zip(&curves)
+                .map(|(&f, v)| view.point(rect, f as f32, v[c.index()]))
+                .collect();
+            assert_eq!(line, &want, "{c:?}");
+        }
+        // Two diamonds (outline, fill) a key a channel.
+        let keys = h.editor.channel_keys(h.node()).len();
+        let mesh = mesh.expect("the keys");
+        assert_eq!(mesh.vertices.len(), keys * 9 * 2 * 4);
+        let k = second(&h, 0);
+        let at = h.at(k);
+        assert!(
+            mesh.vertices
+                .iter()
+                .any(|v| (v.pos - (at - Vec2::new(0.0, KEY_RADIUS + 1.5))).length() < 1e-3)
+        );
+        // A hidden channel is neither drawn nor keyed.
+        h.st.hidden[0] = true;
+        let (lines, mesh) = h.painted();
+        assert_eq!(lines.len(), 8);
+        assert_eq!(mesh.unwrap().vertices.len(), keys * 8 * 2 * 4);
+    }
+
+    #[test]
+    fn dragging_a_key_up_changes_its_value_by_the_distance_times_the_scale() {
+        let mut h = Harness::new();
+        let k = second(&h, 1);
+        let from = h.at(k);
+        let (_, view) = h.view();
+        let out = h.drag(from, from - Vec2::new(0.0, 40.0), PointerButton::Primary);
+        let drags: Vec<&KeyDrag> = out
+            .iter()
+            .filter_map(|c| match c {
+                Command::Edit(Edit::DragKeys(d)) => Some(d),
+                _ => None,
+            })
+            .collect();
+        assert!(drags.len() >= 2, "{out:?}");
+        let last = drags.last().unwrap();
+        assert_eq!(last.node, h.node());
+        assert_eq!(last.keys, vec![k]);
+        assert_eq!(last.frames, 0);
+        assert!(
+            (last.value - 40.0 * view.values_per_point).abs() < 1e-4,
+            "{}",
+            last.value
+        );
+        // Values grow as it goes: the drag is counted from where it began.
+        assert!(drags[0].value < last.value);
+        assert!(out.ends_with(&[Command::EndGesture]) || out.contains(&Command::EndGesture));
+        assert_eq!(h.st.selected, BTreeSet::from([k]));
+    }
+
+    #[test]
+    fn dragging_a_key_sideways_moves_it_in_time_and_the_selection_follows() {
+        let mut h = Harness::new();
+        let k = second(&h, 0);
+        let from = h.at(k);
+        let (_, view) = h.view();
+        let dx = 6.0 / view.frames_per_point;
+        let out = h.drag(from, from + Vec2::new(dx, 0.0), PointerButton::Primary);
+        let last = out
+            .iter()
+            .rev()
+            .find_map(|c| match c {
+                Command::Edit(Edit::DragKeys(d)) => Some(d.clone()),
+                _ => None,
+            })
+            .unwrap();
+        assert_eq!(last.frames, 6);
+        assert!(last.value.abs() < 1e-4);
+        // Every step of the drag carries the key (by where it began).
+        assert!(
+            out.iter().all(|c| match c {
+                Command::Edit(Edit::DragKeys(d)) => d.keys == vec![k],
+                _ => true,
+            }),
+            "{out:?}"
+        );
+        assert_eq!(h.st.selected, BTreeSet::from([(k.0 + 6, k.1)]));
+        let frames: Vec<u32> = h
+            .editor
+            .channel_keys(h.node())
+            .iter()
+            .map(|k| k.0)
+            .collect();
+        assert!(
+            frames.contains(&(k.0 + 6)) && !frames.contains(&k.0),
+            "{frames:?}"
+        );
+        // One undo step puts it back.
+        h.editor.apply(Command::Undo);
+        assert!(h.editor.history().undo_label().is_none());
+        let frames: Vec<u32> = h
+            .editor
+            .channel_keys(h.node())
+            .iter()
+            .map(|k| k.0)
+            .collect();
+        assert!(
+            frames.contains(&k.0) && !frames.contains(&(k.0 + 6)),
+            "{frames:?}"
+        );
+    }
+
+    #[test]
+    fn clicks_select_keys_and_shift_toggles_them() {
+        let mut h = Harness::new();
+        let (a, b) = (second(&h, 0), second(&h, 1));
+        h.click(h.at(a));
+        assert_eq!(h.st.selected, BTreeSet::from([a]));
+        h.click(h.at(b));
+        assert_eq!(h.st.selected, BTreeSet::from([b]));
+        h.mods = Modifiers::SHIFT;
+        h.click(h.at(a));
+        assert_eq!(h.st.selected, BTreeSet::from([a, b]));
+        h.click(h.at(a));
+        assert_eq!(h.st.selected, BTreeSet::from([b]));
+        // Shift and an empty spot: nothing changes; without: all go.
+        let (rect, _) = h.view();
+        let empty = Pos2::new(rect.right() - 3.0, rect.top() + 3.0);
+        h.click(empty);
+        assert_eq!(h.st.selected, BTreeSet::from([b]));
+        h.mods = Modifiers::NONE;
+        h.click(empty);
+        assert!(h.st.selected.is_empty());
+    }
+
+    #[test]
+    fn a_box_selects_the_visible_keys_inside_it() {
+        let mut h = Harness::new();
+        let (rect, view) = h.view();
+        let keys = h.editor.channel_keys(h.node());
+        let (f0, f1) = (keys[1].0 as f32, keys[2].0 as f32);
+        // From left of the second key to right of the third, over the whole height.
+        let from = Pos2::new(view.x(rect, f0) - 2.0, rect.top() + 1.0);
+        let to = Pos2::new(view.x(rect, f1) + 2.0, rect.bottom() - 1.0);
+        h.drag(from, to, PointerButton::Primary);
+        let want: BTreeSet<KeyId> = [keys[1].0, keys[2].0]
+            .into_iter()
+            .flat_map(|f| Channel::ALL.map(|c| (f, c)))
+            .filter(|&(f, c)| {
+                let vals = keys.iter().find(|k| k.0 == f).unwrap().1;
+                rect.contains(view.point(rect, f as f32, vals[c.index()]))
+            })
+            .collect();
+        assert!(!want.is_empty());
+        assert_eq!(h.st.selected, want);
+        // With a channel hidden, its keys stay out of a new box.
+        h.st.hidden[0] = true;
+        h.drag(from, to, PointerButton::Primary);
+        assert!(h.st.selected.iter().all(|k| k.1 != Channel::ALL[0]));
+        assert!(!h.st.selected.is_empty());
+        // Shift adds to what was selected.
+        h.st.selected = BTreeSet::from([(0, Channel::ALL[5])]);
+        h.mods = Modifiers::SHIFT;
+        h.drag(from, to, PointerButton::Primary);
+        assert!(h.st.selected.contains(&(0, Channel::ALL[5])) && h.st.selected.len() > 1);
+    }
+
+    #[test]
+    fn f_frames_everything_shift_f_the_selection_and_the_wheel_zooms() {
+        let mut h = Harness::new();
+        let (rect, all) = h.view();
+        let k = second(&h, 2);
+        h.st.selected = BTreeSet::from([k]);
+        h.mv(rect.center());
+        h.key(egui::Key::F, Modifiers::SHIFT);
+        let (_, sel) = h.view();
+        assert_eq!(
+            sel,
+            framing(&h.editor, h.node(), &[false; 9], Some(&h.st.selected), rect)
+        );
+        h.key(egui::Key::F, Modifiers::NONE);
+        assert_eq!(h.view().1, all);
+        // Outside the plot (on the channel list), F does nothing.
+        h.st.view = Some(sel);
+        h.run(vec![]);
+        h.mv(Pos2::new(20.0, 50.0));
+        h.key(egui::Key::F, Modifiers::NONE);
+        assert_eq!(h.view().1, sel);
+        h.st.view = Some(all);
+        h.run(vec![]);
+        // The wheel: time about the cursor; Ctrl values; Shift pans.
+        let p = rect.center();
+        h.mv(p);
+        let wheel = |h: &mut Harness, mods| {
+            h.mods = mods;
+            h.run(vec![Event::MouseWheel {
+                unit: egui::MouseWheelUnit::Point,
+                delta: Vec2::new(0.0, 50.0),
+                phase: egui::TouchPhase::Move,
+                modifiers: mods,
+            }]);
+            for _ in 0..30 {
+                h.run(vec![]);
+            }
+            h.mods = Modifiers::NONE;
+            h.view().1
+        };
+        let z = wheel(&mut h, Modifiers::NONE);
+        assert!(z.frames_per_point < all.frames_per_point, "zoomed in time");
+        assert_eq!(z.values_per_point, all.values_per_point);
+        assert!((z.frame_at(rect, p.x) - all.frame_at(rect, p.x)).abs() < 0.05);
+        let v = wheel(&mut h, Modifiers::CTRL);
+        assert!(v.values_per_point < z.values_per_point, "zoomed in value");
+        assert_eq!(v.frames_per_point, z.frames_per_point);
+        let s = wheel(&mut h, Modifiers::SHIFT);
+        assert!(
+            s.start < v.start,
+            "panned back in time: {} {}",
+            s.start,
+            v.start
+        );
+        assert_eq!(
+            (s.frames_per_point, s.values_per_point),
+            (v.frames_per_point, v.values_per_point)
+        );
+    }
+
+    #[test]
+    fn the_middle_button_pans() {
+        let mut h = Harness::new();
+        let (rect, before) = h.view();
+        let out = h.drag(
+            rect.center(),
+            rect.center() + Vec2::new(-50.0, 20.0),
+            PointerButton::Middle,
+        );
+        assert!(
+            out.iter().all(|c| !matches!(c, Command::Edit(_))),
+            "{out:?}"
+        );
+        let after = h.view().1;
+        let dx = (after.start - before.start) / before.frames_per_point;
+        let dy = (after.top - before.top) / before.values_per_point;
+        assert!(
+            (dx - 50.0).abs() < 12.0 && (dy - 20.0).abs() < 8.0,
+            "{dx} {dy}"
+        );
+        assert!(dx > 40.0 && dy > 0.0);
+    }
+
+    #[test]
+    fn the_list_toggles_channels_and_shows_values_under_the_cursor() {
+        let mut h = Harness::new();
+        let (rect, view) = h.view();
+        // Values at the current frame while the pointer is off the plot.
+        let text = |shapes: &[egui::Shape]| {
+            let mut t = String::new();
+            each(shapes, &mut |s| {
+                if let egui::Shape::Text(x) = s {
+                    t.push_str(&x.galley.job.text);
+                    t.push('|');
+                }
+            });
+            t
+        };
+        let (_, shapes) = h.run(vec![]);
+        let now = h.editor.channel_curves(h.node(), &[h.editor.frame()])[0];
+        let t = text(&shapes);
+        assert!(t.contains(&format!("frame {}", h.editor.frame())), "{t}");
+        assert!(
+            t.contains(&format!("{}  {:.3}", Channel::ALL[4].name(), now[4])),
+            "{t}"
+        );
+        // On the plot: the frame under the pointer, and the point's value.
+        let p = Pos2::new(view.x(rect, 12.0), rect.center().y);
+        h.mv(p);
+        let (_, shapes) = h.run(vec![]);
+        let t = text(&shapes);
+        assert!(t.contains("· frame 12"), "{t}");
+        assert!(
+            t.contains(&format!(
+                "frame {:.1} · {:.3}",
+                view.frame_at(rect, p.x),
+                view.value_at(rect, p.y)
+            )),
+            "{t}"
+        );
+        let at12 = h.editor.channel_curves(h.node(), &[12])[0];
+        assert!(
+            t.contains(&format!("{}  {:.3}", Channel::ALL[0].name(), at12[0])),
+            "{t}"
+        );
+        // A click on the first channel's box hides its curve.
+        let lines = h.painted().0.len();
+        let (_, shapes) = h.run(vec![]);
+        let mut boxes: Vec<Rect> = Vec::new();
+        each(&shapes, &mut |s| {
+            if let egui::Shape::Rect(r) = s
+                && r.rect.right() < LIST
+                && r.rect.width() < 20.0
+                && r.rect.width() > 6.0
+            {
+                boxes.push(r.rect);
+            }
+        });
+        assert!(boxes.len() >= 9, "{boxes:?}");
+        h.click(boxes[0].center());
+        assert!(h.st.hidden[0]);
+        assert_eq!(h.painted().0.len(), lines - 1);
+        h.click(boxes[0].center());
+        assert!(!h.st.hidden[0]);
+    }
+
+    #[test]
+    fn a_right_click_offers_the_ease_presets_for_the_key_under_it() {
+        let mut h = Harness::new();
+        let k = second(&h, 0);
+        let p = h.at(k);
+        h.mv(p);
+        h.button(p, PointerButton::Secondary, true);
+        h.button(p, PointerButton::Secondary, false);
+        assert_eq!(h.st.selected, BTreeSet::from([k]));
+        // The menu is up: its first preset's button, clicked.
+        let (_, shapes) = h.run(vec![]);
+        let (label, shape) = super::super::tree::KEY_PRESETS[0];
+        let mut at = None;
+        each(&shapes, &mut |s| {
+            if let egui::Shape::Text(t) = s
+                && t.galley.job.text == label
+            {
+                at = Some(t.pos + t.galley.rect.center().to_vec2());
+            }
+        });
+        let at = at.unwrap_or_else(|| panic!("the preset `{label}` is offered"));
+        let out = h.click(at);
+        assert!(
+            out.contains(&Command::Edit(Edit::SetKeyShape {
+                node: h.node(),
+                frames: vec![k.0],
+                shape,
+            })),
+            "{out:?}"
+        );
+    }
+
+    #[test]
+    fn the_playhead_and_the_end_are_drawn_where_they_are() {
+        let mut h = Harness::new();
+        h.editor.apply(Command::JumpTo(20));
+        let (_, shapes) = h.run(vec![]);
+        let (rect, view) = h.view();
+        let mut verticals: Vec<(f32, f32)> = Vec::new();
+        each(&shapes, &mut |s| {
+            if let egui::Shape::LineSegment { points, stroke } = s
+                && points[0].x == points[1].x
+                && (points[0].y - rect.top()).abs() < 1e-3
+            {
+                verticals.push((points[0].x, stroke.width));
+            }
+        });
+        let near = |x: f32, w: f32| verticals.iter().any(|v| (v.0 - x).abs() < 1e-3 && v.1 == w);
+        assert!(near(view.x(rect, 20.0), 2.0), "the playhead: {verticals:?}");
+        let length = h.editor.doc().timeline.length() as f32;
+        assert!(near(view.x(rect, length), 1.0), "the end: {verticals:?}");
+        // Grid lines at round frames, labelled.
+        let step = grid_step(rect.width() * view.frames_per_point)
+            .max(1.0)
+            .round();
+        let first = (view.frame_at(rect, rect.left()) / step).ceil() * step;
+        assert!(near(view.x(rect, first), 1.0) && near(view.x(rect, first + step), 1.0));
     }
 }
