@@ -835,6 +835,14 @@ mod tests {
     fn a_skinned_mesh_with_targets_is_morphed_then_skinned() {
         // The triangle bound wholly to one joint, which moves it by 5 in y.
         let mut mesh = triangle();
+        // A third target that sinks vertex 1 (offsets below zero too).
+        let morph = mesh.morph.as_mut().unwrap();
+        morph.targets.push(MorphTarget {
+            name: "sink".into(),
+            positions: vec![[0.0; 3], [0.0, 0.0, -1.5], [0.0; 3]],
+            normals: Vec::new(),
+        });
+        morph.weights.push(0.0);
         mesh.skin = Some(crate::geometry::Skin {
             joints: vec!["bone".into()],
             inverse_bind: vec![Mat4::IDENTITY],
@@ -864,7 +872,7 @@ mod tests {
             ..Transform::default()
         };
         let mut tl = Timeline::new(scene, vec![bone, Transform::default()]).unwrap();
-        tl.key_weights(0, 1, &[1.0, 1.0]).unwrap();
+        tl.key_weights(0, 1, &[1.0, 1.0, 1.0]).unwrap();
         let mut pose = Pose::new(tl.scene());
         pose.update(&tl, 0, Interpolation::Linear);
         assert_eq!(pose.skin_of(1), pose.deform_of(1));
@@ -935,5 +943,82 @@ mod tests {
         doc.play_clip("walk").unwrap();
         assert_eq!(doc.timeline.keyframe(10).unwrap().weights(0), &[1.0, 0.5]);
         assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.25, 0.0]);
+    }
+
+    #[test]
+    fn keyframes_answer_for_the_nodes_they_hold_and_count_their_weights() {
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(1, moved(2.0))]).unwrap();
+        let key = tl.keyframe(10).unwrap();
+        assert!(!key.holds(0));
+        assert!(key.weights(0).is_empty(), "not held: no weights");
+        assert_eq!(tl.keyframe(0).unwrap().weights(0), &[0.25, 0.0]);
+        // The weights' bytes: two boxes and two floats more than a scene
+        // of the same nodes without targets.
+        let mut plain = Scene::new();
+        plain.add("sheet", None, None).unwrap();
+        plain.add("cube", None, None).unwrap();
+        let plain = Timeline::new(plain, vec![moved(0.0); 2]).unwrap();
+        let with = tl.keyframe(0).unwrap().heap_bytes();
+        let without = plain.keyframe(0).unwrap().heap_bytes();
+        assert_eq!(
+            with - without,
+            2 * std::mem::size_of::<Box<[f32]>>() + 2 * 4
+        );
+        // A scene without targets takes no weights, and has no morphs.
+        let mut plain = plain;
+        assert_eq!(plain.key_weights(0, 0, &[]), Ok(()));
+        assert!(!plain.has_morphs());
+        // Every node with targets: it has morphs.
+        let mut scene = Scene::new();
+        let c = scene.add_mesh(triangle());
+        let mesh = Mesh {
+            shape: ShapeRef::Custom(c),
+            material: Material::new(Shader::Lambert),
+        };
+        scene.add("only", None, Some(mesh)).unwrap();
+        assert!(Timeline::new(scene, vec![moved(0.0)]).unwrap().has_morphs());
+    }
+
+    #[test]
+    fn a_mesh_edit_that_leaves_the_targets_alone_copies_no_keyframe() {
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(0, moved(1.0))]).unwrap();
+        let before = tl.clone();
+        tl.set_mesh(
+            1,
+            Some(Mesh {
+                shape: Shape::Sphere.into(),
+                material: Material::new(Shader::Lambert),
+            }),
+        );
+        for (a, b) in tl.shared_keys().iter().zip(before.shared_keys()) {
+            assert!(Arc::ptr_eq(a, b), "the undo history shares them");
+        }
+    }
+
+    #[test]
+    fn a_custom_mesh_without_targets_or_skin_is_placed_by_its_node() {
+        let mut scene = Scene::new();
+        let mut mesh = triangle();
+        mesh.morph = None;
+        let c = scene.add_mesh(mesh);
+        scene
+            .add(
+                "plain",
+                None,
+                Some(Mesh {
+                    shape: ShapeRef::Custom(c),
+                    material: Material::new(Shader::Lambert),
+                }),
+            )
+            .unwrap();
+        let tl = Timeline::new(scene, vec![moved(3.0)]).unwrap();
+        let mut pose = Pose::new(tl.scene());
+        pose.update(&tl, 0, Interpolation::Linear);
+        let (_, model, _) = pose.draws().next().unwrap();
+        assert_eq!(model, pose.world(0) * tl.scene().meshes()[0].placement);
+        assert_eq!(pose.deform_of(0), None);
+        assert!(pose.deformed(0).is_none());
     }
 }
