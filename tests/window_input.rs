@@ -459,6 +459,57 @@ fn dragging_a_key_in_the_graph_editor_changes_that_value() {
     assert_eq!(read()["dirty"], false);
 }
 
+/// The same key dragged sideways with real input moves in time by the
+/// frames the drag covers (all of them: the key was once lost after the
+/// first frame of the drag), one undo step.
+#[test]
+fn dragging_a_key_sideways_in_the_graph_editor_moves_it_in_time() {
+    let mut w = start(
+        "graph-time",
+        &["--size", "1280x720", "--select", "elbow", "--graph"],
+    );
+    let doc = inbetween::anim::Document::demo();
+    let tl = &doc.timeline;
+    let elbow = tl.scene().index_of("elbow").unwrap();
+    let key = *tl.keyframe(22).unwrap().transform(elbow).unwrap();
+    let r = wait_for(&w.report, |r| r["graph"].is_object());
+    let g = &r["graph"];
+    let f = |k: &str| g[k].as_f64().unwrap() as f32;
+    let plot: Vec<f32> = serde_json::from_value(g["plot"].clone()).unwrap();
+    let x = plot[0] + (22.0 - f("start")) / f("frames_per_point");
+    let y = plot[1] + (f("top") - key.rotation_deg.x) / f("values_per_point");
+    let (x, y) = (x.round(), y.round());
+    // Six frames to the right, in eight steps.
+    let dx = 6.0 / f("frames_per_point");
+    xdotool(&[
+        "mousemove",
+        "--window",
+        &w.window,
+        &format!("{x}"),
+        &format!("{y}"),
+        "mousedown",
+        "1",
+    ]);
+    pause(200);
+    for step in 1..=8 {
+        let to = format!("{}", (x + dx * step as f32 / 8.0).round());
+        xdotool(&["mousemove", "--window", &w.window, &to, &format!("{y}")]);
+        pause(60);
+    }
+    xdotool(&["mouseup", "1"]);
+    wait_for(&w.report, |r| r["undo"] == "Move keys of elbow");
+    // Frame 28 now keys the elbow with the key's values; 22 no longer.
+    xdotool(&["key", "--repeat", "28", "--delay", "30", "Right"]);
+    let r = wait_for(&w.report, |r| r["frame"] == 28);
+    let rotation: Vec<f32> =
+        serde_json::from_value(r["transform"]["rotation_deg"].clone()).unwrap();
+    assert_eq!(rotation, key.rotation_deg.to_array(), "{r}");
+    xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
+    let r = wait_for(&w.report, |r| r["undo"] != "Move keys of elbow");
+    assert_eq!(r["dirty"], false, "{r}");
+    quit_cleanly(&mut w.child);
+}
+
 /// Alt-dragging the torch's move arrow poses the arm by IK with real
 /// input: one undo step "Pose torch by IK", the torch's own transform
 /// unchanged (its ancestors turned), its world position moved along the
