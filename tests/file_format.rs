@@ -246,9 +246,9 @@ fn each_problem_has_its_own_variant_and_message() {
             "not an inbetween keyframe file: no \"format\": \"inbetween-keyframes\" at the top",
         ),
         (
-            with("\"version\": 1", "\"version\": 6"),
+            with("\"version\": 1", "\"version\": 7"),
             |p| matches!(p, P::UnsupportedVersion(_)),
-            "file version 6 is not supported; this build reads versions 1 to 5",
+            "file version 7 is not supported; this build reads versions 1 to 6",
         ),
         (
             with("\"version\": 1,", ""),
@@ -449,8 +449,8 @@ fn wrong_format_or_version() {
         &["no \"format\""],
     );
     assert_err(
-        &with("\"version\": 1", "\"version\": 6"),
-        &["version 6 is not supported", "reads versions 1 to 5"],
+        &with("\"version\": 1", "\"version\": 7"),
+        &["version 7 is not supported", "reads versions 1 to 6"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
 }

@@ -342,7 +342,9 @@ pub fn graph_editor(
             let frames = ((p.x - origin.x) * view.frames_per_point).round() as i64;
             let value = (origin.y - p.y) * view.values_per_point;
             moved = (frames, value);
-            if response.dragged() {
+            // The frame the button comes up in counts too: a last move and
+            // the release can arrive together.
+            if response.dragged() || response.drag_stopped() {
                 out.push(Command::Edit(Edit::DragKeys(KeyDrag {
                     node,
                     keys: st.selected.iter().copied().collect(),
@@ -1040,6 +1042,34 @@ mod tests {
         assert!(drags[0].value < last.value);
         assert!(out.ends_with(&[Command::EndGesture]) || out.contains(&Command::EndGesture));
         assert_eq!(h.st.selected, BTreeSet::from([k]));
+    }
+
+    #[test]
+    fn a_last_move_that_comes_with_the_release_still_counts() {
+        let mut h = Harness::new();
+        let k = second(&h, 1);
+        let from = h.at(k);
+        let (_, view) = h.view();
+        h.mv(from);
+        h.button(from, PointerButton::Primary, true);
+        h.mv(from - Vec2::new(0.0, 10.0));
+        h.mv(from - Vec2::new(0.0, 20.0));
+        // The pointer jumps to 40 up and the button comes up, one frame.
+        let out = h.button(from - Vec2::new(0.0, 40.0), PointerButton::Primary, false);
+        let last = out
+            .iter()
+            .rev()
+            .find_map(|c| match c {
+                Command::Edit(Edit::DragKeys(d)) => Some(d.clone()),
+                _ => None,
+            })
+            .expect("the release's own step");
+        assert!(
+            (last.value - 40.0 * view.values_per_point).abs() < 1e-4,
+            "{}",
+            last.value
+        );
+        assert!(out.contains(&Command::EndGesture));
     }
 
     #[test]
