@@ -1021,4 +1021,81 @@ mod tests {
         assert_eq!(pose.deform_of(0), None);
         assert!(pose.deformed(0).is_none());
     }
+
+    #[test]
+    fn a_key_not_held_cannot_be_moved_and_a_new_key_beside_one_samples_its_weights() {
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(1, moved(2.0))]).unwrap();
+        assert_eq!(
+            tl.move_node_keys(0, &[(10, 12)]),
+            Err(TimelineError::NoNodeKey { node: 0, frame: 10 })
+        );
+        // The sheet keyed at 10, where the cube already is: its weights
+        // there are its curve's (frame 0's, its only key).
+        tl.key_nodes(10, &[(0, moved(1.0))]).unwrap();
+        assert_eq!(tl.keyframe(10).unwrap().weights(0), &[0.25, 0.0]);
+    }
+
+    #[test]
+    fn the_framer_hands_the_renderer_weights_and_model_matrices() {
+        use crate::view::framer::{self, Framer};
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(0, moved(10.0))]).unwrap();
+        tl.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        let mut pose = Pose::new(tl.scene());
+        pose.update(&tl, 10, Interpolation::Linear);
+        let (mut draws, mut joints) = (vec![], vec![Mat4::IDENTITY]);
+        framer::draws(&pose, &mut draws, &mut joints);
+        assert_eq!(draws.len(), 2);
+        let sheet = draws.iter().find(|d| d.morph.is_some()).unwrap();
+        // framer::draws starts afresh: the pose's matrices first.
+        let m = sheet.skin.unwrap() as usize;
+        assert_eq!(
+            joints[m],
+            pose.joints()[pose.deform_of(0).unwrap() as usize]
+        );
+        let w = joints[sheet.morph.unwrap() as usize].to_cols_array();
+        assert_eq!(&w[..3], &[1.0, 0.5, 0.0]);
+        // With marks and ghosts: the ghosts' joints and weights after the
+        // pose's, each ghost pointing at its own.
+        let mut f = Framer::new();
+        f.pose(
+            &tl,
+            10,
+            Interpolation::Linear,
+            &crate::anim::Overrides::NONE,
+        );
+        f.onion_skin(&tl, Interpolation::Linear, Some(0), &[0]);
+        let doc = crate::anim::Document {
+            timeline: tl.clone(),
+            camera: None,
+            light: None,
+            sky: None,
+            clips: Default::default(),
+        };
+        let stage = crate::view::stage::Stage::for_document(&doc);
+        let camera = stage.still_camera(1.0);
+        let p = f.params(&camera, 1.0, &stage, 0.0, true);
+        let ghost = p
+            .draws
+            .iter()
+            .find(|d| d.mark == crate::frame::Mark::Ghost)
+            .unwrap();
+        let live = p
+            .draws
+            .iter()
+            .find(|d| d.mark != crate::frame::Mark::Ghost && d.morph.is_some())
+            .unwrap();
+        assert_ne!(ghost.morph, live.morph);
+        let at = |d: &crate::frame::Draw| p.joints[d.morph.unwrap() as usize].to_cols_array();
+        assert_eq!(&at(live)[..2], &[1.0, 0.5]);
+        assert_eq!(&at(ghost)[..2], &[0.25, 0.0], "frame 0's");
+        assert_ne!(ghost.skin, live.skin);
+        let mut at_0 = Pose::new(tl.scene());
+        at_0.update(&tl, 0, Interpolation::Linear);
+        assert_eq!(
+            p.joints[ghost.skin.unwrap() as usize],
+            at_0.world(0) * tl.scene().meshes()[0].placement
+        );
+    }
 }

@@ -679,20 +679,11 @@ impl Timeline {
         };
         if self.keys.first().is_some_and(|k| !k.weights.is_empty()) {
             key.weights = (0..self.scene.len())
-                .map(|n| self.weights_for_key(frame, n, mode))
+                .map(|n| self.node_weights(n, frame, mode).into())
                 .collect();
         }
         self.insert(frame, key);
         Ok(())
-    }
-
-    /// The weights a new key of node `n` at `frame` starts with: those of
-    /// its key there, or their curve's value as `mode` plays it.
-    fn weights_for_key(&self, frame: u32, n: usize, mode: Interpolation) -> Box<[f32]> {
-        match self.keyframe(frame) {
-            Some(k) if k.holds(n) => k.weights(n).into(),
-            _ => self.node_weights(n, frame, mode).into(),
-        }
     }
 
     /// Puts `key` at `frame` (replacing any keyframe there).
@@ -753,7 +744,7 @@ impl Timeline {
         let fresh: Vec<(usize, Box<[f32]>)> = if self.has_morphs() {
             keys.iter()
                 .filter(|&&(n, _)| !key.holds(n))
-                .map(|&(n, _)| (n, self.weights_for_key(frame, n, mode)))
+                .map(|&(n, _)| (n, self.node_weights(n, frame, mode).into()))
                 .collect()
         } else {
             Vec::new()

@@ -232,6 +232,8 @@ impl FrameDraws {
     }
 }
 
+const _: () = assert!((MAX_JOINTS as i64) < EXACT_INTS);
+
 /// What a deformed draw pushes (see [`PushConstants::deformed`]): its first
 /// joint matrix, its influence shift if skinned, its morph targets; None
 /// when it cannot be drawn: its joints or weights past the frame's joint
@@ -268,9 +270,10 @@ fn deforming(
         }
         _ => None,
     };
+    // The joint and weight slots are within MAX_JOINTS, far below.
     let exact = |v: i64| v.abs() < EXACT_INTS;
     let last_record = morph.map_or(0, |m| m.record_shift + m.stride as i64 * m.targets as i64);
-    if !(exact(first as i64 + matrices as i64) && skin.is_none_or(exact) && exact(last_record)) {
+    if !(skin.is_none_or(exact) && exact(last_record)) {
         return None;
     }
     Some((first, skin, morph))
@@ -707,5 +710,91 @@ mod tests {
         let rigid = PushConstants::deformed(9, None, None, &params, Mark::None);
         assert_eq!(&rigid.model[..4], &[9.0, 0.0, 0.0, 0.0]);
         assert_eq!(rigid.model[15], 2.0);
+    }
+
+    /// Custom mesh 0 skinned, custom mesh 1 morphed; the shapes as `Table`.
+    struct Deforming;
+
+    impl MeshLookup for Deforming {
+        fn range_at(&self, shape: ShapeRef, level: usize) -> Option<MeshRange> {
+            match shape {
+                ShapeRef::Custom(0) => Some(custom(
+                    Some(SkinRange {
+                        first: 100,
+                        joints: 3,
+                    }),
+                    None,
+                )),
+                ShapeRef::Custom(1) => Some(custom(
+                    None,
+                    Some(MorphRange {
+                        first: 500,
+                        targets: 2,
+                        vertices: 3,
+                    }),
+                )),
+                s => Table.range_at(s, level),
+            }
+        }
+    }
+
+    #[test]
+    fn deformed_draws_push_their_indices_and_are_never_batched() {
+        let draw = |mesh: u32, skin, morph| Draw {
+            mesh: ShapeRef::Custom(mesh),
+            skin,
+            morph,
+            ..draw(Shape::Cube, Shader::Lambert, Vec3::ZERO)
+        };
+        let draws = [
+            draw(0, Some(4), None),
+            draw(0, Some(4), None),
+            draw(1, Some(9), Some(11)),
+            // A skinned mesh whose draw says nothing of its joints: rigid.
+            draw(0, None, None),
+            // Joints past the frame's buffer: not drawn.
+            draw(0, Some(MAX_JOINTS as u32), None),
+        ];
+        let mut f = FrameDraws::default();
+        f.add_pass(PassKind::Scene, &draws, &Deforming, &PassView::ALL, true);
+        assert_eq!(f.scene.len(), 4, "{:?}", f.scene);
+        let model = |i: usize| match f.scene[i].source {
+            Source::Push(p) => {
+                let floats: Vec<f32> = p
+                    .chunks(4)
+                    .take(16)
+                    .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+                    .collect();
+                floats
+            }
+            Source::Instances { .. } => panic!("batched: {:?}", f.scene[i]),
+        };
+        assert_eq!(&model(0)[..3], &[4.0, 60.0, 1.0]);
+        assert_eq!(model(0)[15], 2.0);
+        assert_eq!(model(1), model(0), "two of the same skin, each its own");
+        assert_eq!(&model(2)[..7], &[9.0, 0.0, 0.0, 2.0, 11.0, 460.0, 3.0]);
+        assert_eq!(model(3)[15], 1.0, "an ordinary model matrix");
+    }
+
+    #[test]
+    fn offsets_are_bounded_by_the_last_targets_record() {
+        let many = custom(
+            None,
+            Some(MorphRange {
+                first: 40,
+                targets: 20,
+                vertices: 1 << 20,
+            }),
+        );
+        assert_eq!(deforming(0, Some(0), &many, &many), None);
+        let fewer = custom(
+            None,
+            Some(MorphRange {
+                first: 40,
+                targets: 15,
+                vertices: 1 << 20,
+            }),
+        );
+        assert!(deforming(0, Some(0), &fewer, &fewer).is_some());
     }
 }
