@@ -24,8 +24,9 @@ pub struct SampleArgs {
     /// cubic mode where the file asks for "rotation": "squad").
     #[arg(long, value_enum, default_value = "linear")]
     pub interp: InterpArg,
-    /// Also print the world positions of the vertices of every skinned
-    /// mesh, deformed as they are drawn (by node, in the mesh's vertex order).
+    /// Also print the world positions of the vertices of every skinned or
+    /// morphed mesh, deformed as they are drawn (by node, in the mesh's
+    /// vertex order).
     #[arg(long)]
     pub vertices: bool,
 }

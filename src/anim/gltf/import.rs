@@ -1,5 +1,5 @@
 //! glTF 2.0 in: the default scene's hierarchy, its meshes as the scene's own
-//! meshes, and one animation fitted into keyframes (see [`super::fit`]).
+//! meshes, and its animations fitted into keyframes (see [`super::fit`]).
 //!
 //! - Names: a node without one is `node<index>`; a name already taken gets
 //!   `.001`, `.002`, ... as Blender names copies ([`Scene::unique_name`]).
@@ -10,10 +10,12 @@
 //!   coordinates ([`CustomMesh::normalized`]), so shaders see model space as
 //!   they expect and the world pose is unchanged. A mesh we exported from a
 //!   built-in shape (extras) comes back as that shape.
-//! - Imported where cheap: materials (base colour, roughness; our shader
-//!   from extras), the first camera, the first KHR_lights_punctual light.
-//!   Warned once each and skipped: skins, morph targets, textures,
-//!   orthographic cameras, points and lines.
+//! - Also imported: materials (base colour, roughness; our shader from
+//!   extras), base-colour textures and normal maps, skins, morph targets
+//!   and their weights, every animation (merged or as clips), the first
+//!   camera, the first KHR_lights_punctual light. Warned once each and
+//!   skipped: emissive, occlusion and metal/roughness maps, morph
+//!   targets' TANGENT offsets, orthographic cameras, points and lines.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
