@@ -1225,27 +1225,36 @@ fn baked_animation(
         }
         // Left out: a channel that never changes and is the node's own value.
         let own = base.map(|b| b[node]);
-        let outputs: [(&'static str, Vec<f32>, usize, bool); 3] = [
+        let mut outputs: Vec<(usize, &'static str, Vec<f32>, usize, bool)> = vec![
             (
+                node,
                 "translation",
                 t.iter().flat_map(|v| v.to_array()).collect(),
                 3,
                 t.iter().all(|v| *v == t[0]) && own.is_none_or(|o| o.translation == t[0]),
             ),
             (
+                node,
                 "rotation",
                 q.iter().flat_map(|v| v.to_array()).collect(),
                 4,
                 q.iter().all(|v| *v == q[0]) && own.is_none(),
             ),
             (
+                node,
                 "scale",
                 sc.iter().flat_map(|v| v.to_array()).collect(),
                 3,
                 sc.iter().all(|v| *v == sc[0]) && own.is_none_or(|o| o.scale == sc[0]),
             ),
         ];
-        for (path, output, width, constant) in outputs {
+        if tl.scene().morph_of(node).is_some() {
+            let w: Vec<Vec<f32>> = (0..=last).map(|f| tl.node_weights(node, f, mode)).collect();
+            let constant = w.iter().all(|v| v[..] == *targets.own(node, &w[0]));
+            let output = weights_output(&[w]);
+            outputs.push((targets.draws_at[node], "weights", output, 1, constant));
+        }
+        for (node, path, output, width, constant) in outputs {
             if constant {
                 continue;
             }
@@ -1259,24 +1268,6 @@ fn baked_animation(
                 sampler: samplers.len() - 1,
                 target: Target { node, path },
             });
-        }
-        if tl.scene().morph_of(node).is_some() {
-            let w: Vec<Vec<f32>> = (0..=last).map(|f| tl.node_weights(node, f, mode)).collect();
-            if w.iter().any(|v| v[..] != *targets.own(node, &w[0])) {
-                let output = b.floats(&weights_output(&[w]), 1, None, false);
-                samplers.push(Sampler {
-                    input,
-                    output,
-                    interpolation: "LINEAR",
-                });
-                channels.push(Channel {
-                    sampler: samplers.len() - 1,
-                    target: Target {
-                        node: targets.draws_at[node],
-                        path: "weights",
-                    },
-                });
-            }
         }
     }
     if channels.is_empty() {

@@ -870,6 +870,15 @@ mod tests {
             self.st.shown.expect("a plot")
         }
 
+        /// The frames the shown node has keys at.
+        fn frames(&self) -> Vec<u32> {
+            self.editor
+                .channel_keys(self.node())
+                .iter()
+                .map(|k| k.0)
+                .collect()
+        }
+
         /// Where key `k` of the shown node is drawn.
         fn at(&self, k: KeyId) -> Pos2 {
             let (rect, view) = self.view();
@@ -1099,12 +1108,7 @@ mod tests {
             "{out:?}"
         );
         assert_eq!(h.st.selected, BTreeSet::from([(k.0 + 6, k.1)]));
-        let frames: Vec<u32> = h
-            .editor
-            .channel_keys(h.node())
-            .iter()
-            .map(|k| k.0)
-            .collect();
+        let frames = h.frames();
         assert!(
             frames.contains(&(k.0 + 6)) && !frames.contains(&k.0),
             "{frames:?}"
@@ -1112,12 +1116,7 @@ mod tests {
         // One undo step puts it back.
         h.editor.apply(Command::Undo);
         assert!(h.editor.history().undo_label().is_none());
-        let frames: Vec<u32> = h
-            .editor
-            .channel_keys(h.node())
-            .iter()
-            .map(|k| k.0)
-            .collect();
+        let frames = h.frames();
         assert!(
             frames.contains(&k.0) && !frames.contains(&(k.0 + 6)),
             "{frames:?}"
