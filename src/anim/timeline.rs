@@ -355,16 +355,20 @@ impl Timeline {
         if !weights.iter().all(|w| w.is_finite()) {
             return Err(TimelineError::WeightNotFinite { node, frame });
         }
-        let i = self
-            .frames
-            .binary_search(&frame)
-            .ok()
-            .filter(|&i| self.keys[i].holds(node))
-            .ok_or(TimelineError::NoNodeKey { node, frame })?;
+        let i = self.node_key(frame, node)?;
         if want > 0 {
             Arc::make_mut(&mut self.keys[i]).weights[node] = weights.into();
         }
         Ok(())
+    }
+
+    /// The index in `keys` of node `node`'s own key at `frame`.
+    fn node_key(&self, frame: u32, node: usize) -> Result<usize, TimelineError> {
+        self.frames
+            .binary_search(&frame)
+            .ok()
+            .filter(|&i| self.keys[i].holds(node))
+            .ok_or(TimelineError::NoNodeKey { node, frame })
     }
 
     /// Whether some node draws a mesh with morph targets.
@@ -550,12 +554,7 @@ impl Timeline {
         if !shape.is_valid() {
             return Err(TimelineError::BadShape);
         }
-        let i = self
-            .frames
-            .binary_search(&frame)
-            .ok()
-            .filter(|&i| self.keys[i].holds(node))
-            .ok_or(TimelineError::NoNodeKey { node, frame })?;
+        let i = self.node_key(frame, node)?;
         Arc::make_mut(&mut self.keys[i]).set_shape(node, shape);
         self.reindex();
         Ok(())
