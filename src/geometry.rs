@@ -731,4 +731,75 @@ mod tests {
         assert_eq!(t.positions, [[0.25, -0.5, 0.0], [0.75, 0.125, -0.25]]);
         assert_eq!(t.normals, morph().targets[0].normals);
     }
+
+    /// A square in the xy plane facing +z, made of two triangles, with a
+    /// skewed, scaled uv layout so each component of the tangent maths
+    /// shows: u runs along +x at 2 units a unit, v down −y.
+    fn square() -> (Geometry, Vec<[f32; 2]>) {
+        let mut g = Geometry::default();
+        for p in [
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [2.0, 2.0, 0.0],
+            [0.0, 2.0, 0.0],
+        ] {
+            g.vertex(Vec3::from(p), Vec3::Z);
+        }
+        g.indices = vec![0, 1, 2, 0, 2, 3];
+        (g, vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
+    }
+
+    fn close(a: [f32; 4], b: [f32; 4]) -> bool {
+        a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5)
+    }
+
+    #[test]
+    fn tangents_follow_u_and_the_bitangent_sign_follows_v() {
+        let (g, uvs) = square();
+        for t in tangents_of(&g, &uvs) {
+            assert!(close(t, [1.0, 0.0, 0.0, 1.0]), "{t:?}");
+        }
+        // v up the image instead: the same tangent, the other sign.
+        let up: Vec<[f32; 2]> = uvs.iter().map(|uv| [uv[0], 1.0 - uv[1]]).collect();
+        for t in tangents_of(&g, &up) {
+            assert!(close(t, [1.0, 0.0, 0.0, -1.0]), "{t:?}");
+        }
+        // u along +y (the layout turned a quarter): the tangent turns too.
+        let turned: Vec<[f32; 2]> = uvs.iter().map(|uv| [1.0 - uv[1], uv[0]]).collect();
+        for t in tangents_of(&g, &turned) {
+            assert!(close(t, [0.0, 1.0, 0.0, 1.0]), "{t:?}");
+        }
+        // A tilted normal: the tangent is made orthogonal to it.
+        let (mut tilted, _) = square();
+        for v in &mut tilted.vertices {
+            v.normal = Vec3::new(0.6, 0.0, 0.8).into();
+        }
+        for t in tangents_of(&tilted, &uvs) {
+            assert!(close(t, [0.8, 0.0, -0.6, 1.0]), "{t:?}");
+        }
+    }
+
+    #[test]
+    fn a_triangle_without_uv_area_adds_nothing_to_its_vertices() {
+        let (g, _) = square();
+        // The first triangle maps to a uv triangle (its tangent along
+        // (1, 1, 0)); the second's uvs lie on a line (no area, det 0).
+        let uvs = vec![[0.0, 0.0], [0.0, 1.0], [1.0, 0.0], [2.0, 0.0]];
+        let t = tangents_of(&g, &uvs);
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        for v in [0, 1, 2] {
+            assert!(close(t[v], [h, h, 0.0, 1.0]), "vertex {v}: {:?}", t[v]);
+        }
+        // Vertex 3, only in the second: some unit tangent across its normal.
+        let v3 = Vec3::new(t[3][0], t[3][1], t[3][2]);
+        assert!(
+            (v3.length() - 1.0).abs() < 1e-5 && v3.z.abs() < 1e-5,
+            "{v3}"
+        );
+        // Missing coordinates: the same for every vertex.
+        for t in tangents_of(&g, &[]) {
+            let v = Vec3::new(t[0], t[1], t[2]);
+            assert!((v.length() - 1.0).abs() < 1e-5 && v.z.abs() < 1e-5);
+        }
+    }
 }
