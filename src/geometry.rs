@@ -780,6 +780,22 @@ mod tests {
     }
 
     #[test]
+    fn tangents_do_not_depend_on_where_the_mesh_or_its_uvs_are() {
+        let (mut g, uvs) = square();
+        for v in &mut g.vertices {
+            v.position = (Vec3::from(v.position) + Vec3::new(5.0, 3.0, 1.0)).into();
+        }
+        let moved: Vec<[f32; 2]> = uvs.iter().map(|uv| [uv[0] + 0.25, uv[1] + 0.5]).collect();
+        let turned: Vec<[f32; 2]> = uvs.iter().map(|uv| [1.5 - uv[1], uv[0] + 0.75]).collect();
+        for t in tangents_of(&g, &moved) {
+            assert!(close(t, [1.0, 0.0, 0.0, 1.0]), "{t:?}");
+        }
+        for t in tangents_of(&g, &turned) {
+            assert!(close(t, [0.0, 1.0, 0.0, 1.0]), "{t:?}");
+        }
+    }
+
+    #[test]
     fn a_triangle_without_uv_area_adds_nothing_to_its_vertices() {
         let (g, _) = square();
         // The first triangle maps to a uv triangle (its tangent along
