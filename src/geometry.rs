@@ -796,6 +796,45 @@ mod tests {
     }
 
     #[test]
+    fn a_sheared_layout_gives_the_gradient_of_u_and_a_shared_vertex_sums_its_triangles() {
+        // u = 0.5x + 0.25y, v = 0.1x - 0.5y over the whole square: dP/du
+        // is the first column of the layout's inverse, (1.818, 0.364).
+        let (g, _) = square();
+        let uvs: Vec<[f32; 2]> = g
+            .vertices
+            .iter()
+            .map(|v| {
+                let [x, y, _] = v.position;
+                [0.5 * x + 0.25 * y, 0.1 * x - 0.5 * y]
+            })
+            .collect();
+        let d = Vec3::new(0.5, 0.1, 0.0).normalize();
+        for t in tangents_of(&g, &uvs) {
+            assert!(close(t, [d.x, d.y, 0.0, 1.0]), "{t:?} vs {d}");
+        }
+        // Two triangles about vertex 0 with their own layouts: u = x on
+        // one (dP/du = (1, 0, 0)), u = 2y on the other ((0, 0.5, 0)); the
+        // vertex's tangent is their sum's direction.
+        // (Vertex 0 is their only shared vertex; the other corner at
+        // (0, 1) is split, a seam, with a uv in each layout.)
+        let mut fan = Geometry::default();
+        for p in [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [-1.0, 0.0, 0.0],
+        ] {
+            fan.vertex(Vec3::from(p), Vec3::Z);
+        }
+        fan.indices = vec![0, 1, 2, 0, 3, 4];
+        let uvs = [[0.0, 0.0], [1.0, 0.0], [0.0, -1.0], [2.0, 0.0], [0.0, -1.0]];
+        let t = tangents_of(&fan, &uvs);
+        let sum = Vec3::new(1.0, 0.5, 0.0).normalize();
+        assert!(close(t[0], [sum.x, sum.y, 0.0, 1.0]), "{:?}", t[0]);
+    }
+
+    #[test]
     fn a_triangle_without_uv_area_adds_nothing_to_its_vertices() {
         let (g, _) = square();
         // The first triangle maps to a uv triangle (its tangent along
