@@ -11,24 +11,27 @@
 #include "params"
 
 layout(location = 14) in vec2 v_uv;
-layout(location = 15) in vec4 v_tangent;
-layout(location = 16) in float v_normal_scale;
+layout(location = 4) in vec4 v_tangent;
+layout(location = 5) in float v_normal_scale;
 layout(set = 2, binding = 0) uniform sampler2D base_color;
 layout(set = 2, binding = 1) uniform sampler2D normal_map;
 
 // The shading normal: the surface's, or where the mesh has a normal map
 // and a tangent, the map's normal in the tangent frame (glTF 2.0 §3.9.3:
 // bitangent = w * normal x tangent).
+// Seen from behind, the whole frame turns over (t, b and n negated), as
+// glTF's sample viewer does it.
 vec3 shading_normal() {
-    vec3 n = surface_normal();
     if (v_normal_scale == 0.0 || dot(v_tangent.xyz, v_tangent.xyz) < 1e-12) {
-        return n;
+        return surface_normal();
     }
+    vec3 n = normalize(v_normal);
     vec3 t = normalize(v_tangent.xyz - n * dot(n, v_tangent.xyz));
-    vec3 b = cross(n, t) * v_tangent.w * (gl_FrontFacing ? 1.0 : -1.0);
+    vec3 b = cross(n, t) * v_tangent.w;
     vec3 m = texture(normal_map, v_uv).xyz * 2.0 - 1.0;
     m.xy *= v_normal_scale;
-    return normalize(t * m.x + b * m.y + n * m.z);
+    vec3 bent = normalize(t * m.x + b * m.y + n * m.z);
+    return gl_FrontFacing ? bent : -bent;
 }
 
 void main() {

@@ -15,8 +15,8 @@ layout(location = 10) flat out vec4 v_params[4];
 // Where the vertex is in the mesh's textures, its tangent (world; w the
 // bitangent's sign) and how much its normal map bends (lambert.frag).
 layout(location = 14) out vec2 v_uv;
-layout(location = 15) out vec4 v_tangent;
-layout(location = 16) out float v_normal_scale;
+layout(location = 4) out vec4 v_tangent;
+layout(location = 5) out float v_normal_scale;
 
 void main() {
     mat4 model = draw_model();

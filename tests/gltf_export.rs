@@ -383,6 +383,43 @@ fn morph_targets_and_their_weights_survive_export_and_play_the_same() {
 }
 
 #[test]
+fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
+    // The tube's node has a parent, so export draws it from a root node of
+    // its own, whose weights channel our import must bring back to it.
+    let tl = support::swelling_rig();
+    let doc = Document {
+        timeline: tl,
+        camera: None,
+        light: None,
+        sky: None,
+        clips: Default::default(),
+    };
+    let dir = scratch("swelling");
+    std::fs::create_dir_all(&dir).unwrap();
+    let saved = dir.join("rig.json");
+    file::save(&doc, &saved).unwrap();
+    let out = dir.join("rig.glb");
+    export(&saved, &out, "linear");
+    for r in validate(std::slice::from_ref(&out)) {
+        assert_eq!(r["errors"], 0, "{r:#}");
+    }
+    let back = gltf::import(&out, &Options::default()).unwrap().document;
+    let (a, b) = (&doc.timeline, &back.timeline);
+    let tube = |tl: &inbetween::anim::Timeline| tl.scene().index_of("tube").unwrap();
+    for frame in [0, 10, 20, 40] {
+        let (wa, wb) = (
+            a.node_weights(tube(a), frame, Interpolation::Linear),
+            b.node_weights(tube(b), frame, Interpolation::Linear),
+        );
+        assert_eq!(wa.len(), 1);
+        assert!(
+            (wa[0] - wb[0]).abs() < 1e-4,
+            "frame {frame}: {wa:?} vs {wb:?}"
+        );
+    }
+}
+
+#[test]
 fn a_normal_map_and_its_tangents_export_validator_clean() {
     use glam::Vec3;
     use inbetween::geometry::{CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of};

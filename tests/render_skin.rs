@@ -12,7 +12,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec3};
 use inbetween::anim::open;
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::geometry::{CustomMesh, Geometry, Morph, MorphTarget, Vertex};
+use inbetween::geometry::{CustomMesh, Geometry, Vertex};
 use inbetween::material::ShapeRef;
 use inbetween::render::{Draw, FrameParams};
 use inbetween::view::framer;
@@ -164,68 +164,8 @@ fn a_morphed_mesh_draws_as_its_cpu_morphed_mesh_drawn_rigidly() {
 
 #[test]
 fn a_skinned_mesh_with_a_morph_target_is_morphed_then_skinned() {
-    // The rig's tube with a target that swells it (along its normals),
-    // keyed from 0 at frame 0 to 1 at frame 40.
-    let doc = fixture("rig.glb");
-    let old = &doc.timeline;
-    let tube = old.scene().index_of("tube").unwrap();
-    let mut scene = old.scene().clone();
-    let mesh = scene.nodes()[tube].mesh.unwrap();
-    let ShapeRef::Custom(c) = mesh.shape else {
-        panic!("a custom mesh")
-    };
-    let base = (*scene.meshes()[c as usize]).clone();
-    let swell = MorphTarget {
-        name: "swell".into(),
-        positions: base
-            .geometry
-            .vertices
-            .iter()
-            .map(|v| (Vec3::from(v.normal) * 0.15).to_array())
-            .collect(),
-        normals: Vec::new(),
-    };
-    let unit = base.placement.x_axis.x;
-    let mut morphed = base.morphed(Morph {
-        targets: vec![swell],
-        weights: vec![0.0],
-    });
-    // `morphed` takes offsets in the file's units; these were made in the
-    // normalised space, so undo its scaling.
-    for d in &mut morphed.morph.as_mut().unwrap().targets[0].positions {
-        *d = (Vec3::from(*d) * unit).to_array();
-    }
-    let index = scene.add_mesh(morphed);
-    let mut tl = inbetween::anim::Timeline::new(scene, old.rest().to_vec()).unwrap();
-    tl.set_mesh(
-        tube,
-        Some(inbetween::anim::scene::Mesh {
-            shape: ShapeRef::Custom(index),
-            ..mesh
-        }),
-    );
-    for &f in &old.frames()[1..] {
-        let key = old.keyframe(f).unwrap();
-        let held: Vec<_> = (0..old.scene().len())
-            .filter_map(|n| key.transform(n).map(|t| (n, *t)))
-            .collect();
-        tl.key_nodes(f, &held).unwrap();
-    }
-    tl.set_length(old.length());
-    let at_40 = old.sample_node(tube, 40, Interpolation::Linear);
-    tl.key_nodes(
-        40,
-        &[(
-            tube,
-            inbetween::anim::scene::Transform {
-                translation: at_40.translation,
-                rotation_deg: at_40.rotation_deg,
-                scale: at_40.scale,
-            },
-        )],
-    )
-    .unwrap();
-    tl.key_weights(40, tube, &[1.0]).unwrap();
+    let tl = swelling_rig();
+    let tube = tl.scene().index_of("tube").unwrap();
     let mut pose = Pose::new(tl.scene());
     pose.update(&tl, 20, Interpolation::Linear);
     assert_eq!(pose.weights_of(tube), &[0.5]);

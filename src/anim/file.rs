@@ -446,8 +446,7 @@ struct TransformV1 {
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     hold: bool,
     /// Version 6: the weights of the node's morph targets, one per target
-    /// of its mesh (none: frame 0 takes the mesh's own, a later key their
-    /// curve's value there).
+    /// of its mesh (none: the mesh's own).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     weights: Vec<f32>,
 }

@@ -165,7 +165,13 @@ impl FrameDraws {
             let Some(full) = meshes.range_at(mesh, 0) else {
                 continue; // a custom mesh not uploaded: nothing to draw
             };
-            let (center, radius) = world_sphere(&draw.model, Vec3::ZERO, full.radius);
+            // A deformed draw's model matrix maps [-1, 1]^3 onto the box
+            // that holds its vertices: the sphere must hold the box's corners.
+            let radius = match draw.skin {
+                Some(_) => full.radius.max(3f32.sqrt()),
+                None => full.radius,
+            };
+            let (center, radius) = world_sphere(&draw.model, Vec3::ZERO, radius);
             if view.frustum.is_some_and(|f| !f.sees(center, radius)) {
                 continue;
             }
@@ -796,5 +802,32 @@ mod tests {
             }),
         );
         assert!(deforming(0, Some(0), &fewer, &fewer).is_some());
+    }
+
+    #[test]
+    fn a_deformed_draws_box_is_culled_by_its_corners_not_its_meshs_radius() {
+        // A box turned 45 degrees with a corner reaching into the top of
+        // the view, its centre a sphere of the mesh's radius (1) outside.
+        let (view, proj) = camera();
+        let pass = PassView {
+            frustum: Some(Frustum::new(proj * view)),
+            lod: None,
+            no_finer_than: None,
+        };
+        let model = Mat4::from_translation(Vec3::new(0.0, 3.93, 0.0))
+            * Mat4::from_rotation_z(std::f32::consts::FRAC_PI_4);
+        let at = |skin| Draw {
+            model,
+            mesh: ShapeRef::Custom(1),
+            skin,
+            morph: None,
+            ..draw(Shape::Cube, Shader::Lambert, Vec3::ZERO)
+        };
+        let mut f = FrameDraws::default();
+        f.add_pass(PassKind::Scene, &[at(Some(4))], &Deforming, &pass, true);
+        assert_eq!(f.scene.len(), 1, "the deformed box's corner is seen");
+        let mut f = FrameDraws::default();
+        f.add_pass(PassKind::Scene, &[at(None)], &Deforming, &pass, true);
+        assert_eq!(f.scene.len(), 0, "a rigid mesh of radius 1 there is not");
     }
 }

@@ -220,3 +220,64 @@ pub fn mean_flip(a: &[u8], b: &[u8], width: u32, height: u32) -> f32 {
     );
     nv_flip::FlipPool::from_image(&err).mean()
 }
+
+/// Blender's rig (tests/blender/rig.glb) with a morph target on its tube
+/// that swells it along its normals, keyed from 0 at frame 0 to 1 at
+/// frame 40: a skinned mesh (whose node has a parent) with animated
+/// weights.
+pub fn swelling_rig() -> inbetween::anim::Timeline {
+    use inbetween::anim::{Interpolation, scene::Transform};
+    use inbetween::geometry::{Morph, MorphTarget};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
+    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let old = &doc.timeline;
+    let tube = old.scene().index_of("tube").unwrap();
+    let mut scene = old.scene().clone();
+    let mesh = scene.nodes()[tube].mesh.unwrap();
+    let inbetween::material::ShapeRef::Custom(c) = mesh.shape else {
+        panic!("a custom mesh")
+    };
+    let base = (*scene.meshes()[c as usize]).clone();
+    // Offsets in the file's units (`morphed` scales them in).
+    let unit = base.placement.x_axis.x;
+    let swell = MorphTarget {
+        name: "swell".into(),
+        positions: base
+            .geometry
+            .vertices
+            .iter()
+            .map(|v| (Vec3::from(v.normal) * 0.15 * unit).to_array())
+            .collect(),
+        normals: Vec::new(),
+    };
+    let morphed = base.morphed(Morph {
+        targets: vec![swell],
+        weights: vec![0.0],
+    });
+    let index = scene.add_mesh(morphed);
+    let mut tl = inbetween::anim::Timeline::new(scene, old.rest().to_vec()).unwrap();
+    tl.set_mesh(
+        tube,
+        Some(inbetween::anim::Mesh {
+            shape: inbetween::material::ShapeRef::Custom(index),
+            ..mesh
+        }),
+    );
+    for &f in &old.frames()[1..] {
+        let key = old.keyframe(f).unwrap();
+        let held: Vec<_> = (0..old.scene().len())
+            .filter_map(|n| key.transform(n).map(|t| (n, *t)))
+            .collect();
+        tl.key_nodes(f, &held).unwrap();
+    }
+    tl.set_length(old.length());
+    let at_40 = old.sample_node(tube, 40, Interpolation::Linear);
+    let t = Transform {
+        translation: at_40.translation,
+        rotation_deg: at_40.rotation_deg,
+        scale: at_40.scale,
+    };
+    tl.key_nodes(40, &[(tube, t)]).unwrap();
+    tl.key_weights(40, tube, &[1.0]).unwrap();
+    tl
+}

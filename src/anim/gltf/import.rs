@@ -274,11 +274,13 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         for anim in group {
             for ch in anim.channels() {
                 let node = ch.target().node().index();
-                let Some(ours_at) = from_gltf[node] else {
-                    continue; // not in the scene we import
-                };
                 let property = ch.target().property();
-                if property == Property::MorphTargetWeights {
+                // Weights drive the nodes that draw the glTF node's mesh,
+                // which for our export's root node of a skinned mesh is
+                // the node it folded back onto (not in `from_gltf`).
+                if property == Property::MorphTargetWeights
+                    && (from_gltf[node].is_some() || !drawn_by[node].is_empty())
+                {
                     let drives: Vec<(usize, usize)> = drawn_by[node]
                         .iter()
                         .filter_map(|&n| Some((n, scene.morph_of(n)?.targets.len())))
@@ -304,6 +306,9 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
                     }
                     continue;
                 }
+                let Some(ours_at) = from_gltf[node] else {
+                    continue; // not in the scene we import
+                };
                 let track = read_track(&reader, &ch, property)?;
                 max_time = max_time.max(track.end());
                 let c = &mut curves[ours_at];
@@ -996,7 +1001,16 @@ impl SceneBuilder<'_> {
                     into.vertices.extend_from_slice(&g.vertices);
                     into.indices.extend(g.indices.iter().map(|i| i + base));
                     inf.extend(influences);
-                    into_uvs.extend(uvs);
+                    // Coordinates for all or none of the vertices.
+                    match (into_uvs.is_empty(), uvs.is_empty()) {
+                        (true, true) => {}
+                        (false, true) => into_uvs.resize(had + adds, [0.0; 2]),
+                        (true, false) => {
+                            into_uvs.resize(had, [0.0; 2]);
+                            into_uvs.extend(uvs);
+                        }
+                        (false, false) => into_uvs.extend(uvs),
+                    }
                     for (into, t) in into_targets.iter_mut().zip(targets) {
                         into.positions.extend(t.positions);
                         // Normal offsets for all or none of the vertices.
@@ -1046,8 +1060,21 @@ impl SceneBuilder<'_> {
                 }
                 _ => (None, None),
             };
-            // A normal map needs coordinates to be read at.
+            // A normal map needs coordinates to be read at: the mesh's one
+            // set (the base colour's, where it has one).
+            let sets_differ = gltf_material.is_some_and(|m| {
+                let base = m.pbr_metallic_roughness().base_color_texture();
+                let normal = m.normal_texture();
+                matches!((base, normal), (Some(b), Some(n)) if b.tex_coord() != n.tex_coord())
+            });
             let normal_map = normal_map.filter(|_| {
+                if sets_differ {
+                    self.warnings.add(
+                        "a normal map on other texture coordinates than its base colour was \
+                         skipped (a mesh keeps one set)",
+                    );
+                    return false;
+                }
                 let ok = !uvs.is_empty();
                 if !ok {
                     self.warnings
@@ -1144,12 +1171,12 @@ impl SceneBuilder<'_> {
     ) -> Result<Vec<[f32; 2]>, GltfError> {
         // The base colour's set; without one, the normal map's.
         let m = prim.material();
-        let set = m
+        let base = m
             .pbr_metallic_roughness()
             .base_color_texture()
-            .map(|t| t.tex_coord())
-            .or_else(|| m.normal_texture().map(|t| t.tex_coord()))
-            .unwrap_or(0);
+            .map(|t| t.tex_coord());
+        let normal = m.normal_texture().map(|t| t.tex_coord());
+        let set = base.or(normal).unwrap_or(0);
         let Some(a) = prim.get(&gltf::Semantic::TexCoords(set)) else {
             return Ok(Vec::new());
         };
