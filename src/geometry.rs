@@ -851,10 +851,21 @@ mod tests {
             (v3.length() - 1.0).abs() < 1e-5 && v3.z.abs() < 1e-5,
             "{v3}"
         );
-        // Missing coordinates: the same for every vertex.
+        // Missing coordinates: the same for every vertex, sign +1.
         for t in tangents_of(&g, &[]) {
             let v = Vec3::new(t[0], t[1], t[2]);
             assert!((v.length() - 1.0).abs() < 1e-5 && v.z.abs() < 1e-5);
+            assert_eq!(t[3], 1.0);
         }
+        // A normal-mapped mesh keeps the map and the tangents it is given.
+        let map = NormalMap {
+            texture: Arc::new(
+                Texture::new("n", 1, 1, vec![128, 128, 255, 255], Sampler::default()).unwrap(),
+            ),
+            scale: 0.5,
+        };
+        let tangents = tangents_of(&g, &[]);
+        let m = CustomMesh::normalized("m", g, false).normal_mapped(map.clone(), tangents.clone());
+        assert_eq!((m.normal_map, m.tangents), (Some(map), tangents));
     }
 }
