@@ -89,6 +89,8 @@ enum Drag {
     /// Keys being dragged: where the drag began.
     Keys {
         origin: Pos2,
+        /// The frames and value last asked for (None: nothing yet).
+        sent: Option<(i64, f32)>,
     },
     /// A selection box from here.
     Select {
@@ -325,7 +327,7 @@ pub fn graph_editor(
                     }
                     st.selected.insert(k);
                 }
-                Drag::Keys { origin }
+                Drag::Keys { origin, sent: None }
             }
             None => Drag::Select { origin },
         });
@@ -338,19 +340,27 @@ pub fn graph_editor(
             view.start -= d.x * view.frames_per_point;
             view.top += d.y * view.values_per_point;
         }
-        (Some(Drag::Keys { origin }), Some(p)) => {
+        (Some(Drag::Keys { origin, sent }), Some(p)) => {
             let frames = ((p.x - origin.x) * view.frames_per_point).round() as i64;
             let value = (origin.y - p.y) * view.values_per_point;
             moved = (frames, value);
-            // The frame the button comes up in counts too: a last move and
-            // the release can arrive together.
-            if response.dragged() || response.drag_stopped() {
+            // The frame the button comes up in counts too where the pointer
+            // moved on since the last step (a last move and the release can
+            // arrive together); where it did not, nothing is asked again
+            // (an undo in the same frame must not be redone by it).
+            let fresh = *sent != Some(moved);
+            if response.dragged() || (response.drag_stopped() && fresh) {
                 out.push(Command::Edit(Edit::DragKeys(KeyDrag {
                     node,
                     keys: st.selected.iter().copied().collect(),
                     frames,
                     value,
                 })));
+                let origin = *origin;
+                st.drag = Some(Drag::Keys {
+                    origin,
+                    sent: Some(moved),
+                });
             }
         }
         _ => {}
@@ -1079,6 +1089,28 @@ mod tests {
             last.value
         );
         assert!(out.contains(&Command::EndGesture));
+    }
+
+    #[test]
+    fn a_release_where_the_last_step_was_asks_for_nothing_again() {
+        // Ctrl+Z can land in the frame the button comes up in: the drag
+        // must not be asked for again after it.
+        let mut h = Harness::new();
+        let k = second(&h, 1);
+        let from = h.at(k);
+        h.mv(from);
+        h.button(from, PointerButton::Primary, true);
+        let to = from - Vec2::new(0.0, 30.0);
+        h.mv(from - Vec2::new(0.0, 10.0));
+        h.mv(to);
+        h.editor.apply(Command::EndGesture);
+        h.editor.apply(Command::Undo);
+        let out = h.button(to, PointerButton::Primary, false);
+        assert!(
+            out.iter().all(|c| !matches!(c, Command::Edit(_))),
+            "{out:?}"
+        );
+        assert!(h.editor.history().undo_label().is_none(), "still undone");
     }
 
     #[test]
