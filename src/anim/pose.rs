@@ -1065,7 +1065,7 @@ mod tests {
             Interpolation::Linear,
             &crate::anim::Overrides::NONE,
         );
-        f.onion_skin(&tl, Interpolation::Linear, Some(0), &[0]);
+        f.onion_skin(&tl, Interpolation::Linear, Some(0), &[5, 0]);
         let doc = crate::anim::Document {
             timeline: tl.clone(),
             camera: None,
@@ -1076,11 +1076,28 @@ mod tests {
         let stage = crate::view::stage::Stage::for_document(&doc);
         let camera = stage.still_camera(1.0);
         let p = f.params(&camera, 1.0, &stage, 0.0, true);
-        let ghost = p
+        let ghosts: Vec<_> = p
             .draws
             .iter()
-            .find(|d| d.mark == crate::frame::Mark::Ghost)
+            .filter(|d| d.mark == crate::frame::Mark::Ghost && d.morph.is_some())
+            .collect();
+        assert_eq!(ghosts.len(), 2);
+        // Each ghost points at its own run (the second's after the first's).
+        let ghost = *ghosts
+            .iter()
+            .find(|g| p.joints[g.morph.unwrap() as usize].to_cols_array()[0] == 0.25)
             .unwrap();
+        let other = *ghosts.iter().find(|g| g.morph != ghost.morph).unwrap();
+        assert_eq!(
+            &p.joints[other.morph.unwrap() as usize].to_cols_array()[..2],
+            &tl.node_weights(0, 5, Interpolation::Linear)[..]
+        );
+        let mut at_5 = Pose::new(tl.scene());
+        at_5.update(&tl, 5, Interpolation::Linear);
+        assert_eq!(
+            p.joints[other.skin.unwrap() as usize],
+            at_5.world(0) * tl.scene().meshes()[0].placement
+        );
         let live = p
             .draws
             .iter()
