@@ -434,10 +434,13 @@ fn dragging_a_key_in_the_graph_editor_changes_that_value() {
         pause(60);
     }
     xdotool(&["mouseup", "1"]);
+    // The report follows the drag step by step: wait for where it ends
+    // (a loaded machine shows the steps before it).
+    let want = key.rotation_deg.x + 40.0 * f("values_per_point");
     let r = wait_for(&w.report, |r| {
         r["undo"] == "Change rotation x of elbow at frame 22"
+            && (rotation(r)[0] - want).abs() < 1e-3 * want.abs().max(1.0)
     });
-    let want = key.rotation_deg.x + 40.0 * f("values_per_point");
     let got = rotation(&r);
     assert!(
         (got[0] - want).abs() < 1e-3 * want.abs().max(1.0),
