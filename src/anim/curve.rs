@@ -238,6 +238,45 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_gaps_count_a_repeated_end_as_one_more_segment() {
+        assert_eq!(gaps([2, 3, 10, 30]), (1.0, 7.0, 20.0));
+        assert_eq!(gaps([3, 3, 6, 6]), (3.0, 3.0, 3.0));
+        assert_eq!(gaps([0, 4, 10, 10]), (4.0, 6.0, 6.0));
+    }
+
+    #[test]
+    fn each_tangent_weight_is_kochanek_bartels() {
+        // Kochanek & Bartels 1984, eqs. 8 and 9: with t = 0.5, c = 0.25,
+        // b = -0.5 the four chord shares are (1-t)(1±c)(1±b)/2.
+        let k = KeyShape {
+            tension: 0.5,
+            continuity: 0.25,
+            bias: -0.5,
+            hold: false,
+        };
+        assert_eq!(k.outgoing(), (0.15625, 0.28125));
+        assert_eq!(k.incoming(), (0.09375, 0.46875));
+        assert_eq!(KeyShape::DEFAULT.outgoing(), (0.5, 0.5));
+        assert_eq!(KeyShape::DEFAULT.incoming(), (0.5, 0.5));
+        assert!(KeyShape::DEFAULT.is_default() && KeyShape::DEFAULT.is_smooth());
+        let zero = KeyShape::DEFAULT;
+        for one in [
+            KeyShape {
+                tension: 0.5,
+                ..zero
+            },
+            KeyShape {
+                continuity: 0.5,
+                ..zero
+            },
+            KeyShape { bias: 0.5, ..zero },
+        ] {
+            assert!(!one.is_smooth() && !one.is_default(), "{one:?}");
+        }
+        assert!(!KeyShape { hold: true, ..zero }.is_default());
+    }
+
+    #[test]
     fn spans_follow_the_spec_corner_cases() {
         let f = [0, 10, 20];
         assert_eq!(span(&f, 10), Span::Key(1));
