@@ -1252,22 +1252,147 @@ mod tests {
         };
         let z = wheel(&mut h, Modifiers::NONE);
         assert!(z.frames_per_point < all.frames_per_point, "zoomed in time");
+        // 50 points of wheel zoom by e^(-50 * 0.003).
+        let rate = z.frames_per_point / all.frames_per_point;
+        assert!((rate - (-0.15f32).exp()).abs() < 1e-3, "{rate}");
         assert_eq!(z.values_per_point, all.values_per_point);
         assert!((z.frame_at(rect, p.x) - all.frame_at(rect, p.x)).abs() < 0.05);
         let v = wheel(&mut h, Modifiers::CTRL);
         assert!(v.values_per_point < z.values_per_point, "zoomed in value");
         assert_eq!(v.frames_per_point, z.frames_per_point);
         let s = wheel(&mut h, Modifiers::SHIFT);
-        assert!(
-            s.start < v.start,
-            "panned back in time: {} {}",
-            s.start,
-            v.start
-        );
+        // 50 points of pan: 50 points' worth of frames back in time.
+        let pan = (v.start - s.start) / v.frames_per_point;
+        assert!((pan - 50.0).abs() < 0.5, "panned back in time: {pan}");
         assert_eq!(
             (s.frames_per_point, s.values_per_point),
             (v.frames_per_point, v.values_per_point)
         );
+    }
+
+    #[test]
+    fn a_selection_ten_frames_wide_is_framed_as_it_is() {
+        let mut h = Harness::new();
+        let node = h.node();
+        let free = (1..200)
+            .find(|&f| {
+                let fr = h.frames();
+                !fr.contains(&f) && !fr.contains(&(f + 10))
+            })
+            .unwrap();
+        for f in [free, free + 10] {
+            h.editor.apply(Command::JumpTo(f));
+            h.editor.apply(Command::Edit(Edit::KeySelected));
+        }
+        assert!(h.frames().contains(&free) && h.frames().contains(&(free + 10)));
+        let c = Channel::ALL[0];
+        let sel = BTreeSet::from([(free, c), (free + 10, c)]);
+        let keys = h.editor.channel_keys(node);
+        let value = |f: u32| keys.iter().find(|k| k.0 == f).unwrap().1[0];
+        let (a, b) = (value(free), value(free + 10));
+        let r = rect();
+        assert_eq!(
+            framing(&h.editor, node, &[false; 9], Some(&sel), r),
+            GraphView::fit(r, (free as f32, free as f32 + 10.0), (a.min(b), a.max(b)))
+        );
+    }
+
+    #[test]
+    fn another_node_starts_with_no_keys_selected_and_its_own_view() {
+        let mut h = Harness::new();
+        let first = h.node();
+        h.click(h.at((0, Channel::ALL[0])));
+        assert_eq!(h.st.selected, BTreeSet::from([(0, Channel::ALL[0])]));
+        let other = (0..h.editor.doc().timeline.scene().len())
+            .find(|&n| n != first && h.editor.channel_keys(n).len() >= 2)
+            .unwrap();
+        h.editor.apply(Command::Select(Some(other)));
+        h.run(vec![]);
+        // Frame 0 is keyed on every node: only a new node's reset empties it.
+        assert!(h.st.selected.is_empty());
+        let (rect, view) = h.view();
+        assert_eq!(view, framing(&h.editor, other, &[false; 9], None, rect));
+    }
+
+    #[test]
+    fn a_press_takes_the_nearest_key_within_seven_points() {
+        let mut h = Harness::new();
+        let (rect, _) = h.view();
+        let keys = h.editor.channel_keys(h.node());
+        // A key whose neighbours on the plot are all more than 20 points off.
+        let all: Vec<KeyId> = keys
+            .iter()
+            .flat_map(|k| Channel::ALL.map(|c| (k.0, c)))
+            .collect();
+        let lonely = *all
+            .iter()
+            .find(|&&k| {
+                let p = h.at(k);
+                rect.shrink(20.0).contains(p)
+                    && all.iter().all(|&o| o == k || h.at(o).distance(p) > 20.0)
+            })
+            .expect("a key apart from the others");
+        let p = h.at(lonely);
+        h.click(p + Vec2::new(6.5, 0.0));
+        assert_eq!(h.st.selected, BTreeSet::from([lonely]), "6.5 points off");
+        h.click(p + Vec2::new(0.0, 9.0));
+        assert!(
+            h.st.selected.is_empty(),
+            "9 points off: {:?}",
+            h.st.selected
+        );
+        // Keys a few points apart: the one under the pointer, not another
+        // within reach. Squeeze every value at one frame into 3 points.
+        let (f, vals) = keys[1];
+        let (lo, hi) = vals
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let mut v = h.view().1;
+        v.values_per_point = (hi - lo) / 3.0;
+        v.top = hi + (rect.height() / 2.0) * v.values_per_point;
+        h.st.view = Some(v);
+        h.run(vec![]);
+        let unique = Channel::ALL
+            .into_iter()
+            .filter(|c| {
+                let x = vals[c.index()];
+                vals.iter().filter(|&&y| y == x).count() == 1 && x > lo
+            })
+            .collect::<Vec<_>>();
+        assert!(!unique.is_empty());
+        for c in unique {
+            h.click(h.at((f, c)));
+            assert_eq!(h.st.selected, BTreeSet::from([(f, c)]));
+        }
+    }
+
+    #[test]
+    fn dragging_an_unselected_key_selects_it_alone_or_with_shift_adds_it() {
+        let mut h = Harness::new();
+        let (a, b) = (second(&h, 0), second(&h, 1));
+        h.click(h.at(a));
+        let up = Vec2::new(0.0, -10.0);
+        h.drag(h.at(b), h.at(b) + up, PointerButton::Primary);
+        assert_eq!(h.st.selected, BTreeSet::from([b]));
+        h.editor.apply(Command::Undo);
+        h.run(vec![]);
+        h.mods = Modifiers::SHIFT;
+        h.drag(h.at(a), h.at(a) + up, PointerButton::Primary);
+        assert_eq!(h.st.selected, BTreeSet::from([a, b]));
+    }
+
+    #[test]
+    fn the_plot_starts_beside_the_channel_list() {
+        let h = Harness::new();
+        let (rect, _) = h.view();
+        // The panel starts at egui's window margin, the list is LIST wide.
+        assert!(
+            rect.left() >= LIST + 4.0 && rect.left() <= LIST + 4.0 + 16.0,
+            "{rect:?}"
+        );
+        assert!(rect.width() > 800.0 - LIST - 40.0, "{rect:?}");
     }
 
     #[test]
