@@ -242,3 +242,52 @@ impl Document {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rename_renames_the_node_in_every_part_of_the_other_clips_only() {
+        let mut doc = Document::demo();
+        let names: Vec<String> = doc
+            .timeline
+            .scene()
+            .nodes()
+            .iter()
+            .map(|n| n.name.clone())
+            .collect();
+        let (a, b) = (names[0].clone(), names[1].clone());
+        let shape = KeyShape {
+            tension: 0.5,
+            ..KeyShape::DEFAULT
+        };
+        let other = Clip {
+            name: "other".into(),
+            fps: 24.0,
+            length: 20,
+            keys: vec![(
+                0,
+                vec![
+                    (a.clone(), Transform::default()),
+                    (b.clone(), Transform::default()),
+                ],
+            )],
+            shapes: vec![(0, a.clone(), shape), (0, b.clone(), shape)],
+            weights: vec![(0, a.clone(), vec![0.5]), (0, b.clone(), vec![0.25])],
+        };
+        doc.clips = Clips {
+            active: 0,
+            all: vec![Clip::of("main", &doc.timeline), other],
+        };
+        doc.rename_node(0, "renamed").unwrap();
+        assert_eq!(doc.timeline.scene().nodes()[0].name, "renamed");
+        let clip = &doc.clips.all[1];
+        let key_names: Vec<&str> = clip.keys[0].1.iter().map(|k| k.0.as_str()).collect();
+        assert_eq!(key_names, ["renamed", b.as_str()]);
+        let shape_names: Vec<&str> = clip.shapes.iter().map(|s| s.1.as_str()).collect();
+        assert_eq!(shape_names, ["renamed", b.as_str()]);
+        let weight_names: Vec<&str> = clip.weights.iter().map(|w| w.1.as_str()).collect();
+        assert_eq!(weight_names, ["renamed", b.as_str()]);
+    }
+}
