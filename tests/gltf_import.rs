@@ -327,6 +327,9 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
             &["indices of meshes[0]", "index 5", "outside the 3 vertices"],
         ),
         ("shear-matrix.gltf", &["node `bar`", "shear"]),
+        ("singular-matrix.gltf", &["node `bar`", "singular"]),
+        ("projective-matrix.gltf", &["node `bar`", "projective"]),
+        ("infinite-matrix.gltf", &["node `bar`", "not finite"]),
         (
             "two-parents.gltf",
             &["nodes[2]", "child of both nodes[0] and nodes[1]"],

@@ -292,6 +292,14 @@ index_doc = {
 bad("bad-index.gltf", finish(index_doc, buf, "base64"))
 shear = [1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
 bad("shear-matrix.gltf", simple(**{"nodes/0/matrix": shear}))
+# A zero scale on z (singular), a perspective row (projective), and an
+# overflowing entry (not finite once read as f32).
+flat = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1]
+bad("singular-matrix.gltf", simple(**{"nodes/0/matrix": flat}))
+seen = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -1, 0, 0, 0, 1]
+bad("projective-matrix.gltf", simple(**{"nodes/0/matrix": seen}))
+huge = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 1e39, 0, 0, 1]
+bad("infinite-matrix.gltf", simple(**{"nodes/0/matrix": huge}))
 two = simple()
 two["nodes"] = [{"name": "a", "children": [2]}, {"name": "b", "children": [2]}, {"name": "c"}]
 two["scenes"] = [{"nodes": [0, 1]}]
