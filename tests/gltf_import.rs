@@ -1140,7 +1140,39 @@ fn the_frame_rate_is_inferred_from_the_key_times() {
             .unwrap_or_else(|e| panic!("{e}"))
             .document;
         assert_eq!(doc.timeline.fps(), fps, "{name}");
+        // A rate asked for, or written in the scene's extras, that is not a
+        // positive number is refused.
+        for bad in [0.0, -24.0] {
+            let e = open::import(
+                &path,
+                &Options {
+                    fps: Some(bad),
+                    ..Options::default()
+                },
+            )
+            .expect_err("not a rate");
+            assert!(
+                e.to_string().contains("fps must be a positive number"),
+                "{e}"
+            );
+        }
     }
+    let mut h = Hand::default();
+    let path = h.write(
+        &dir,
+        "negative",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0], "extras": { "inbetween": { "fps": -30 } } }],
+            "nodes": [{ "name": "still" }]
+        }),
+    );
+    let e = open::import(&path, &Options::default()).expect_err("a negative rate");
+    assert!(
+        e.to_string()
+            .contains("fps must be a positive number, not -30"),
+        "{e}"
+    );
 }
 
 /// A hand-made mesh with morph targets, in two primitives of two materials
