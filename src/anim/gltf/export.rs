@@ -1434,3 +1434,136 @@ fn animation(
         } }),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn material(shader: Shader, params: &[(&str, &[f32])]) -> Material {
+        let mut m = Material::new(shader);
+        for (name, v) in params {
+            m.set(name, v).unwrap();
+        }
+        m
+    }
+
+    fn near(a: [f32; 3], b: [f32; 3]) -> bool {
+        (0..3).all(|k| (a[k] - b[k]).abs() < 1e-6)
+    }
+
+    /// Each shader's base colour, emission and roughness, from parameters
+    /// chosen so every term shows (values worked by hand).
+    #[test]
+    fn each_shader_looks_as_its_parameters_say() {
+        let lambert = material(
+            Shader::Lambert,
+            &[("color", &[0.2, 0.4, 0.6]), ("shininess", &[30.0])],
+        );
+        let (base, glow, rough) = look(&lambert);
+        // α = (2 / (30 + 2))^½, roughness = α^½ = (1/16)^¼.
+        assert!(near(base, [0.2, 0.4, 0.6]) && glow == [0.0; 3]);
+        assert!((rough - 0.5).abs() < 1e-6, "{rough}");
+
+        for shader in [Shader::Fire, Shader::Flame] {
+            let dim = material(
+                shader,
+                &[
+                    ("color1", &[1.0, 0.5, 0.0]),
+                    ("color2", &[0.0, 0.5, 1.0]),
+                    ("intensity", &[0.5]),
+                ],
+            );
+            let (base, glow, rough) = look(&dim);
+            assert!(near(base, [0.5, 0.5, 0.5]), "{base:?}");
+            assert!(near(glow, [0.25, 0.25, 0.25]), "{glow:?}");
+            assert_eq!(rough, 1.0);
+            let bright = material(shader, &[("intensity", &[3.0])]);
+            let (base, glow, _) = look(&bright);
+            assert!(near(glow, base), "emission at most the colour");
+        }
+
+        let clouds = material(
+            Shader::Clouds,
+            &[
+                ("sky", &[0.0, 0.0, 1.0]),
+                ("cloud", &[1.0, 1.0, 1.0]),
+                ("coverage", &[0.25]),
+            ],
+        );
+        assert_eq!(look(&clouds), ([0.25, 0.25, 1.0], [0.0; 3], 0.9));
+
+        let marble = material(
+            Shader::Marble,
+            &[("base", &[0.0, 0.0, 0.0]), ("vein", &[1.0, 0.5, 0.0])],
+        );
+        let (base, glow, rough) = look(&marble);
+        assert!(near(base, [0.2, 0.1, 0.0]) && glow == [0.0; 3] && rough == 0.3);
+
+        let lava = material(
+            Shader::Lava,
+            &[
+                ("hot", &[1.0, 0.5, 0.0]),
+                ("crust", &[0.0, 0.0, 0.0]),
+                ("crust_amount", &[0.25]),
+                ("glow", &[1.0]),
+            ],
+        );
+        let (base, glow, rough) = look(&lava);
+        assert!(near(base, [0.75, 0.375, 0.0]), "{base:?}");
+        // (1 − 0.25) · min(1 · 0.5, 1) of the molten colour.
+        assert!(near(glow, [0.375, 0.1875, 0.0]), "{glow:?}");
+        assert_eq!(rough, 0.8);
+        let molten = material(Shader::Lava, &[("glow", &[4.0]), ("crust_amount", &[0.0])]);
+        let (_, glow, _) = look(&molten);
+        assert!(near(glow, molten.get("hot").unwrap().try_into().unwrap()));
+
+        let plasma = material(
+            Shader::Plasma,
+            &[
+                ("core", &[1.0, 1.0, 1.0]),
+                ("color", &[0.0, 0.0, 1.0]),
+                ("rim", &[1.0]),
+            ],
+        );
+        let (base, glow, rough) = look(&plasma);
+        assert!(near(base, [0.5, 0.5, 1.0]) && near(glow, [0.0, 0.0, 0.5]));
+        assert_eq!(rough, 0.5);
+        let strong = material(Shader::Plasma, &[("rim", &[3.0])]);
+        let (_, glow, _) = look(&strong);
+        assert!(near(glow, strong.get("color").unwrap().try_into().unwrap()));
+    }
+
+    #[test]
+    fn mixes_and_scales_stay_in_the_unit_range() {
+        assert_eq!(
+            mix([0.0, 1.0, 0.5], [1.0, 0.0, 0.5], 0.25),
+            [0.25, 0.75, 0.5]
+        );
+        assert_eq!(mix([0.0; 3], [1.0; 3], 2.0), [1.0; 3]);
+        assert_eq!(mix([0.0; 3], [1.0; 3], -1.0), [0.0; 3]);
+        assert_eq!(scale([0.5, 0.25, 1.0], 2.0), [1.0, 0.5, 1.0]);
+        assert_eq!(scale([0.5; 3], -1.0), [0.0; 3]);
+    }
+
+    /// A material's glTF: its look's factors, its own shader and
+    /// parameters in the extras, emission only where there is some.
+    #[test]
+    fn a_material_writes_its_look_and_its_own_parameters() {
+        let lambert = material(Shader::Lambert, &[("color", &[0.2, 0.4, 0.6])]);
+        let j = material_json(&lambert, false);
+        assert_eq!(j["name"], "lambert");
+        let f = &j["pbrMetallicRoughness"]["baseColorFactor"];
+        assert_eq!(f.as_array().unwrap().len(), 4);
+        assert!((f[1].as_f64().unwrap() - 0.4).abs() < 1e-6 && f[3] == 1.0);
+        assert_eq!(j["pbrMetallicRoughness"]["metallicFactor"], 0.0);
+        assert!(j.get("emissiveFactor").is_none() && j.get("doubleSided").is_none());
+        assert_eq!(j["extras"][EXTRAS_KEY]["shader"], "lambert");
+        let params = &j["extras"][EXTRAS_KEY]["params"];
+        assert!((params["shininess"].as_f64().unwrap() - 32.0).abs() < 1e-6);
+        assert!(params["color"].is_array());
+        let fire = material(Shader::Fire, &[]);
+        let j = material_json(&fire, true);
+        assert!(j["emissiveFactor"].is_array() && j["doubleSided"] == true);
+        assert_eq!(j["extras"][EXTRAS_KEY]["params"]["world_up"], false);
+    }
+}
