@@ -1157,7 +1157,7 @@ fn the_frame_rate_is_inferred_from_the_key_times() {
             );
         }
     }
-    let mut h = Hand::default();
+    let h = Hand::default();
     let path = h.write(
         &dir,
         "negative",
