@@ -107,6 +107,10 @@ struct MorphBoxes {
 struct SkinJoints {
     nodes: Vec<Option<usize>>,
     boxes: Vec<Option<(Vec3, Vec3)>>,
+    /// Per joint, the widest of its vertices' boxes (each axis): how far
+    /// weights of at most 1 in size can carry a vertex out of them
+    /// (zero without morph targets).
+    spreads: Vec<Vec3>,
 }
 
 impl Pose {
@@ -130,9 +134,21 @@ impl Pose {
             self.custom
                 .iter()
                 .map(|m| {
-                    m.skin.as_ref().map(|skin| SkinJoints {
-                        nodes: skin.joints.iter().map(|j| scene.index_of(j)).collect(),
-                        boxes: skin.joint_boxes(&reach_points(m)),
+                    m.skin.as_ref().map(|skin| {
+                        let reach = reach_points(m);
+                        let widths: Vec<(Vec3, Vec3)> = reach
+                            .iter()
+                            .map(|&(lo, hi)| (Vec3::ZERO, hi - lo))
+                            .collect();
+                        SkinJoints {
+                            nodes: skin.joints.iter().map(|j| scene.index_of(j)).collect(),
+                            boxes: skin.joint_boxes(&reach),
+                            spreads: skin
+                                .joint_boxes(&widths)
+                                .into_iter()
+                                .map(|b| b.map_or(Vec3::ZERO, |b| b.1))
+                                .collect(),
+                        }
                     })
                 })
                 .collect(),
@@ -349,9 +365,9 @@ impl Pose {
         joints.nodes[strongest]
     }
 
-    /// The joint matrices and boxes of every skinned mesh, from the world
-    /// matrices just computed. A joint no node answers to stays where the
-    /// skin was bound.
+    /// The joint matrices of every skinned mesh, from the world matrices
+    /// just computed. A joint no node answers to stays where the skin was
+    /// bound.
     fn pose_skins(&mut self) {
         self.joint_matrices.clear();
         let skins = Arc::clone(&self.skins);
@@ -362,15 +378,46 @@ impl Pose {
             let mesh = &self.custom[c];
             let skin = mesh.skin.as_ref().expect("resolved from this mesh's skin");
             let first = self.joint_matrices.len() as u32;
-            let mut bounds: Option<(Vec3, Vec3)> = None;
             for (k, node) in joints.nodes.iter().enumerate() {
                 let world = node.map_or_else(
                     || skin.inverse_bind[k].inverse(),
                     |n| Mat4::from(self.world[n]),
                 );
-                let m = world * skin.inverse_bind[k] * mesh.placement;
-                self.joint_matrices.push(m);
-                if let Some((lo, hi)) = joints.boxes[k] {
+                self.joint_matrices
+                    .push(world * skin.inverse_bind[k] * mesh.placement);
+            }
+            self.skinned[c] = Some((first, (Vec3::ZERO, Vec3::ZERO)));
+        }
+    }
+
+    /// The world box of every skinned mesh's deformed vertices: its joints'
+    /// boxes through their matrices. The boxes hold any weights from 0 to
+    /// 1; where a node drawing the mesh has a weight outside them, each
+    /// grows by its spread times the largest weight's size (a vertex moves
+    /// at most that far from its box: |Σ wₜ dₜ| ≤ max|wₜ| · Σ|dₜ|).
+    fn bound_skins(&mut self) {
+        let skins = Arc::clone(&self.skins);
+        for (c, joints) in skins.iter().enumerate() {
+            let (Some(joints), Some((first, _))) = (joints, self.skinned[c]) else {
+                continue;
+            };
+            let mut beyond = 0.0f32;
+            let morphs = self.custom[c].morph.is_some() && !self.morph_weights.is_empty();
+            for n in (0..self.meshes.len()).filter(|_| morphs) {
+                if self.meshes[n].map(|m| m.shape) == Some(ShapeRef::Custom(c as u32)) {
+                    for &w in self.weights_of(n) {
+                        if !(0.0..=1.0).contains(&w) {
+                            beyond = beyond.max(w.abs());
+                        }
+                    }
+                }
+            }
+            let mut bounds: Option<(Vec3, Vec3)> = None;
+            for (k, b) in joints.boxes.iter().enumerate() {
+                let m = self.joint_matrices[first as usize + k];
+                if let Some((lo, hi)) = *b {
+                    let grow = joints.spreads[k] * beyond;
+                    let (lo, hi) = (lo - grow, hi + grow);
                     for i in 0..8 {
                         let corner = Vec3::select(
                             glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0),
@@ -444,6 +491,7 @@ impl Pose {
         self.squad = squad;
         self.pose_skins();
         self.pose_morphs(timeline, frame, mode);
+        self.bound_skins();
     }
 
     /// The weights of every node with morph targets at `frame`; for each
@@ -895,6 +943,20 @@ mod tests {
             (hi.z - 2.0).abs() < 1e-4 && (hi.x - 4.0).abs() < 1e-4,
             "{hi}"
         );
+        // Weights past 1 and below 0 (glTF allows any): the box grows to
+        // hold the vertices they carry further.
+        for weights in [[2.5, -1.5, 3.0], [-2.0, 0.0, -0.5], [0.5, 1.25, 0.0]] {
+            tl.key_weights(0, 1, &weights).unwrap();
+            pose.update(&tl, 0, Interpolation::Linear);
+            let p = pose.deformed(1).unwrap();
+            let (lo, hi) = pose.mesh_bounds().unwrap();
+            for q in &p {
+                assert!(
+                    q.cmpge(lo - 1e-4).all() && q.cmple(hi + 1e-4).all(),
+                    "{weights:?}: {q} outside {lo} {hi}"
+                );
+            }
+        }
     }
 
     #[test]
