@@ -1534,6 +1534,55 @@ mod tests {
     }
 
     #[test]
+    fn the_angle_between_rotations_is_exact_for_small_and_large_turns() {
+        let a = Quat::from_rotation_x(0.4);
+        for angle in [1e-6f32, 0.3, 2.0, 3.0] {
+            let b = a * Quat::from_rotation_y(angle);
+            let got = rotation_angle(a, b);
+            assert!(
+                (got - angle).abs() < 1e-6 * angle.max(1.0),
+                "{angle}: {got}"
+            );
+            // q and -q are the same rotation.
+            assert!((rotation_angle(a, -b) - angle).abs() < 1e-6 * angle.max(1.0));
+        }
+        assert_eq!(rotation_angle(a, a), 0.0);
+    }
+
+    /// Squad through two keys is a slerp: the export keeps only the keys;
+    /// through three uneven ones it needs frames between, but not all.
+    #[test]
+    fn squad_is_written_with_the_fewest_frames_that_keep_it() {
+        use crate::anim::scene::Scene;
+        let mut scene = Scene::new();
+        scene.add("spun", None, None).unwrap();
+        let turned = |deg: [f32; 3]| Transform {
+            rotation_deg: Vec3::from(deg),
+            ..Transform::default()
+        };
+        let mut tl = Timeline::new(scene, vec![Transform::default()]).unwrap();
+        tl.set_length(80);
+        tl.set_rotation_curve(RotationCurve::Squad);
+        tl.key_nodes(40, &[(0, turned([0.0, 40.0, 0.0]))]).unwrap();
+        let (frames, track) = dense_rotations(&tl, 0);
+        assert_eq!(frames, [0, 40]);
+        assert_eq!(track.len(), 2);
+        // Turning a little faster after frame 40.
+        tl.key_nodes(80, &[(0, turned([0.0, 82.0, 0.0]))]).unwrap();
+        let (frames, track) = dense_rotations(&tl, 0);
+        assert!(frames.len() > 3 && frames.len() < 81, "{frames:?}");
+        assert!(frames.contains(&40) && frames.contains(&80));
+        // What was kept plays within the tolerance at every frame.
+        for (f, q) in frames.windows(2).zip(track.windows(2)) {
+            for g in f[0]..=f[1] {
+                let t = (g - f[0]) as f32 / (f[1] - f[0]) as f32;
+                let ours = tl.sample_node(0, g, Interpolation::Cubic).rotation;
+                assert!(rotation_angle(slerp(q[0], q[1], t), ours) <= SQUAD_TOLERANCE * 1.01);
+            }
+        }
+    }
+
+    #[test]
     fn mixes_and_scales_stay_in_the_unit_range() {
         assert_eq!(
             mix([0.0, 1.0, 0.5], [1.0, 0.0, 0.5], 0.25),
