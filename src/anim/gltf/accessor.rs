@@ -279,3 +279,35 @@ impl Reader<'_> {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The glTF 2.0 spec's normalised-integer equations: c / (2ⁿ⁻¹ − 1)
+    /// for signed types, clamped at −1; c / (2ⁿ − 1) for unsigned ones.
+    #[test]
+    fn normalized_integers_map_to_the_unit_range_as_gltf_says() {
+        let i8s = [127u8, 64, 0x80, 0x81];
+        let got: Vec<f64> = (0..4)
+            .map(|k| component(&i8s, k, DataType::I8, true))
+            .collect();
+        assert_eq!(got, [1.0, 64.0 / 127.0, -1.0, -1.0]);
+        assert_eq!(component(&[51], 0, DataType::U8, true), 0.2);
+        assert_eq!(component(&[255], 0, DataType::U8, true), 1.0);
+        let i16s = [0x00, 0x80, 0xff, 0x3f];
+        assert_eq!(component(&i16s, 0, DataType::I16, true), -1.0);
+        assert_eq!(component(&i16s, 2, DataType::I16, true), 16383.0 / 32767.0);
+        assert_eq!(component(&[0xff, 0xff], 0, DataType::U16, true), 1.0);
+        assert_eq!(
+            component(&[0x00, 0x40], 0, DataType::U16, true),
+            16384.0 / 65535.0
+        );
+        // Not normalised: the integer itself; floats and u32 as they are.
+        assert_eq!(component(&[0x80], 0, DataType::I8, false), -128.0);
+        assert_eq!(component(&[0x00, 0x80], 0, DataType::I16, false), -32768.0);
+        assert_eq!(component(&[7, 0, 0, 0], 0, DataType::U32, true), 7.0);
+        let f = 0.375f32.to_le_bytes();
+        assert_eq!(component(&f, 0, DataType::F32, true), 0.375);
+    }
+}
