@@ -1355,3 +1355,87 @@ fn malformed_morph_targets_and_weights_are_errors_naming_the_part() {
         );
     }
 }
+
+/// Our own camera, light and sky in the scene's extras come back where
+/// they make sense; one that cannot be drawn (a field of view outside
+/// (1°, 170°), an eye on its target, a value beyond f32, a negative colour
+/// or intensity) is dropped, so the file frames itself as one without.
+#[test]
+fn the_stage_in_our_extras_is_kept_only_where_it_can_be_drawn() {
+    use inbetween::anim::{CameraSpec, LightSpec, SkySpec};
+    let dir = scratch("hand-stage");
+    let import_with = |name: &str, stage: serde_json::Value| -> Document {
+        let path = Hand::default().write(
+            &dir,
+            name,
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0], "extras": { "inbetween": stage } }],
+                "nodes": [{ "name": "still" }]
+            }),
+        );
+        open::import(&path, &Options::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .document
+    };
+    let camera = |eye: [f64; 3], fov: f64| serde_json::json!({ "eye": eye, "target": [0.0, 0.0, 0.0], "fov_deg": fov });
+    for (i, (cam, kept)) in [
+        (camera([0.0, 2.0, 8.0], 40.0), true),
+        (camera([0.0, 2.0, 8.0], 1.5), true),
+        (camera([0.0, 2.0, 8.0], 169.5), true),
+        (camera([0.0, 2.0, 8.0], 1.0), false),
+        (camera([0.0, 2.0, 8.0], 170.0), false),
+        (camera([0.0, 0.0, 0.0], 40.0), false),
+        (camera([1e39, 0.0, 8.0], 40.0), false),
+        (
+            serde_json::json!({ "eye": [0, 2, 8], "target": [1e39, 0, 0] }),
+            false,
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let doc = import_with(&format!("camera{i}"), serde_json::json!({ "camera": cam }));
+        let want: Option<CameraSpec> = kept.then(|| serde_json::from_value(cam.clone()).unwrap());
+        assert_eq!(doc.camera, want, "{cam}");
+    }
+    let light = |color: [f64; 3], intensity: f64| serde_json::json!({ "position": [1.0, 5.0, 2.0], "color": color, "intensity": intensity });
+    for (i, (l, kept)) in [
+        (light([1.0, 0.9, 0.8], 2.0), true),
+        (light([0.0, 0.0, 0.0], 0.0), true),
+        (light([1.0, -0.1, 0.8], 2.0), false),
+        (light([1.0, 0.9, 0.8], -0.5), false),
+        (light([1.0, 0.9, 1e39], 1.0), false),
+        (light([1.0, 0.9, 0.8], 1e39), false),
+        (serde_json::json!({ "position": [1e39, 5.0, 2.0] }), false),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let doc = import_with(&format!("light{i}"), serde_json::json!({ "light": l }));
+        let want: Option<LightSpec> = kept.then(|| serde_json::from_value(l.clone()).unwrap());
+        assert_eq!(doc.light, want, "{l}");
+    }
+    let sky = |zenith: [f64; 3]| serde_json::json!({ "zenith": zenith, "horizon": [0.8, 0.8, 0.9], "ground": [0.2, 0.2, 0.2] });
+    for (i, (s, kept)) in [
+        (sky([0.1, 0.3, 0.8]), true),
+        (sky([0.0, 0.0, 0.0]), true),
+        (sky([0.1, -0.3, 0.8]), false),
+        (sky([0.1, 1e39, 0.8]), false),
+        (
+            serde_json::json!({ "zenith": [0.1, 0.3, 0.8], "horizon": [-1, 0, 0] }),
+            false,
+        ),
+        (
+            serde_json::json!({ "zenith": [0.1, 0.3, 0.8], "ground": [0, 0, -1] }),
+            false,
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let doc = import_with(&format!("sky{i}"), serde_json::json!({ "sky": s }));
+        let want: Option<SkySpec> = kept.then(|| serde_json::from_value(s.clone()).unwrap());
+        assert_eq!(doc.sky, want, "{s}");
+    }
+}
