@@ -1439,3 +1439,42 @@ fn the_stage_in_our_extras_is_kept_only_where_it_can_be_drawn() {
         assert_eq!(doc.sky, want, "{s}");
     }
 }
+
+/// A node matrix whose last row is off 0 0 0 1 by an exporter's rounding
+/// (up to 1e-6) is taken as the affine matrix it means.
+#[test]
+fn a_matrix_off_affine_by_rounding_is_taken_as_affine() {
+    let dir = scratch("hand-rounding");
+    let mut m = [0.0f64; 16];
+    for k in [0, 5, 10, 15] {
+        m[k] = 2.0;
+    }
+    m[15] = 1.0;
+    m[12] = 3.0; // translation x
+    m[11] = 1e-6; // the last row's z, rounding
+    let path = Hand::default().write(
+        &dir,
+        "rounded",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": "rounded", "matrix": m }]
+        }),
+    );
+    let doc = open::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let t = doc
+        .timeline
+        .keyframe(0)
+        .unwrap()
+        .transform(0)
+        .copied()
+        .unwrap();
+    assert!((t.translation - Vec3::new(3.0, 0.0, 0.0)).length() < 1e-6);
+    assert!(
+        (t.scale - Vec3::splat(2.0)).length() < 1e-5,
+        "{:?}",
+        t.scale
+    );
+}
