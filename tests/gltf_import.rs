@@ -323,6 +323,10 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
         ),
         ("huge-count.gltf", &["accessors[2]", "count 4000000000"]),
         (
+            "count-at-limit.gltf",
+            &["accessors[2]", "run past the end of bufferViews[2]"],
+        ),
+        (
             "bad-index.gltf",
             &["indices of meshes[0]", "index 5", "outside the 3 vertices"],
         ),

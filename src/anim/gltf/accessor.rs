@@ -186,10 +186,13 @@ impl Reader<'_> {
         let width = dims.multiplicity();
         let csize = t.size();
         let size = width * csize;
+        // The bytes are checked before anything the count asks for is allocated.
+        let span = match a.view() {
+            Some(view) => Some(self.span(&view, a.offset(), count, size, view.stride(), &fail)?),
+            None => None,
+        };
         let mut out = vec![0f32; count * width];
-        if let Some(view) = a.view() {
-            let (bytes, start, stride) =
-                self.span(&view, a.offset(), count, size, view.stride(), fail)?;
+        if let Some((bytes, start, stride)) = span {
             for (i, e) in out.chunks_mut(width).enumerate() {
                 for (k, c) in e.iter_mut().enumerate() {
                     *c = component(bytes, start + i * stride + k * csize, t, a.normalized()) as f32;
