@@ -188,7 +188,7 @@ impl Reader<'_> {
         let size = width * csize;
         // The bytes are checked before anything the count asks for is allocated.
         let span = match a.view() {
-            Some(view) => Some(self.span(&view, a.offset(), count, size, view.stride(), &fail)?),
+            Some(view) => Some(self.span(&view, a.offset(), count, size, view.stride(), fail)?),
             None => None,
         };
         let mut out = vec![0f32; count * width];
