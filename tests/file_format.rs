@@ -1273,3 +1273,38 @@ fn skins_load_in_version_3_and_every_fault_is_named() {
     );
     assert_eq!(file::load(&path).unwrap(), doc);
 }
+
+/// Clips came in with version 3: a file of whole-scene keys and clips is
+/// written as version 3 and read back with them; the same file saying
+/// version 2 is refused, naming what needs 3.
+#[test]
+fn clips_are_version_3_and_refused_below() {
+    use inbetween::anim::{Clip, Clips};
+    let mut doc = Document::demo();
+    let walk = Clip::of("walk", &doc.timeline);
+    let mut idle = Clip::of("idle", &doc.timeline);
+    idle.keys.truncate(1);
+    idle.length = 12;
+    doc.clips = Clips {
+        active: 0,
+        all: vec![walk, idle],
+    };
+    doc.play_clip("idle").unwrap();
+    let text = file::to_text(&doc);
+    assert!(
+        text.contains("\"version\": 3"),
+        "clips alone need version 3"
+    );
+    let back = file::parse(&text, Path::new("clips.json")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.clip_names(), ["walk", "idle"]);
+    assert_eq!(back.active_clip(), Some("idle"));
+    assert_eq!(back.timeline.length(), 12);
+    let old = text.replace("\"version\": 3", "\"version\": 2");
+    let e = file::parse(&old, Path::new("old.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("old.json") && e.contains("\"clips\" need version 3 (this file says version 2)"),
+        "{e}"
+    );
+}
