@@ -1079,17 +1079,22 @@ fn strips_and_fans_with_byte_indices_and_no_normals() {
 fn sparse_positions_replace_their_elements() {
     let dir = scratch("hand-sparse");
     let mut h = Hand::default();
-    let base = h.floats(&[0.0, 0.0, 0.0, 5.0, 5.0, 5.0, 0.0, 1.0, 0.0], "VEC3");
+    let base = h.floats(&[0.0, 0.0, 0.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0], "VEC3");
     // the bounds of what it holds after the replacement
     h.accessors[base]["min"] = serde_json::json!([0.0, 0.0, 0.0]);
     h.accessors[base]["max"] = serde_json::json!([1.0, 1.0, 0.0]);
-    let index_view = h.view(&[1u8, 0, 0, 0]);
+    // Two indices two bytes into their view, two values twelve into theirs.
+    let index_view = h.view(&[7u8, 7, 1, 2]);
     let mut values = vec![9u8; 12];
-    values.extend([1.0f32, 0.0, 0.0].iter().flat_map(|x| x.to_le_bytes()));
+    values.extend(
+        [1.0f32, 0.0, 0.0, 0.0, 1.0, 0.0]
+            .iter()
+            .flat_map(|x| x.to_le_bytes()),
+    );
     let value_view = h.view(&values);
     h.accessors[base]["sparse"] = serde_json::json!({
-        "count": 1,
-        "indices": { "bufferView": index_view, "componentType": 5121 },
+        "count": 2,
+        "indices": { "bufferView": index_view, "byteOffset": 2, "componentType": 5121 },
         "values": { "bufferView": value_view, "byteOffset": 12 }
     });
     let path = h.write(
@@ -1108,7 +1113,7 @@ fn sparse_positions_replace_their_elements() {
     let (v, n) = triangles_of(&doc, 0)[0];
     assert!(close(v[0], Vec3::ZERO, 1e-5), "{v:?}");
     assert!(close(v[1], Vec3::X, 1e-5), "element 1 replaced: {v:?}");
-    assert!(close(v[2], Vec3::Y, 1e-5), "{v:?}");
+    assert!(close(v[2], Vec3::Y, 1e-5), "element 2 replaced: {v:?}");
     assert!(close(n, Vec3::Z, 1e-5));
 }
 

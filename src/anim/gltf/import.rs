@@ -1873,3 +1873,26 @@ fn stage_from(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// RFC 3986 percent-encoding: %XX is the byte XX (so multi-byte UTF-8
+    /// decodes), and a % that starts no escape stays as it is.
+    #[test]
+    fn percent_escapes_decode_and_stray_percent_signs_stay() {
+        for (uri, want) in [
+            ("a%20b.bin", "a b.bin"),
+            ("%41%42", "AB"),
+            ("%e2%82%AC", "\u{20ac}"),
+            ("100%", "100%"),
+            ("x%2", "x%2"),
+            ("%4", "%4"),
+            ("%zz%", "%zz%"),
+            ("", ""),
+        ] {
+            assert_eq!(percent_decode(uri), want, "{uri}");
+        }
+    }
+}
