@@ -1308,3 +1308,40 @@ fn clips_are_version_3_and_refused_below() {
         "{e}"
     );
 }
+
+/// A clip the timeline does not play keeps its shape-key weights through
+/// the file: Blender's morph.glb as two clips, the other one's weights
+/// changed, saved while the second plays, read, and the first played back.
+#[test]
+fn the_other_clips_keep_their_weights_through_the_file() {
+    use inbetween::anim::{Clip, Clips, gltf::Options, open};
+    let glb = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/morph.glb");
+    let mut doc = open::import(&glb, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let first = Clip::of("first", &doc.timeline);
+    assert!(!first.weights.is_empty(), "morph.glb keys its weights");
+    let mut second = first.clone();
+    second.name = "second".into();
+    for w in &mut second.weights {
+        w.2.iter_mut().for_each(|x| *x = 0.5);
+    }
+    doc.clips = Clips {
+        active: 0,
+        all: vec![first.clone(), second],
+    };
+    doc.play_clip("second").unwrap();
+    let text = file::to_text(&doc);
+    let mut back = file::parse(&text, Path::new("morph.json")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.active_clip(), Some("second"));
+    back.play_clip("first").unwrap();
+    let scene = back.timeline.scene();
+    for (f, name, w) in &first.weights {
+        let n = scene.index_of(name).unwrap();
+        assert_eq!(
+            back.timeline.keyframe(*f).unwrap().weights(n),
+            &w[..],
+            "{name} at {f}"
+        );
+    }
+}
