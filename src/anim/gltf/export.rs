@@ -1582,6 +1582,61 @@ mod tests {
         }
     }
 
+    /// A baked rotation's quaternions each take the sign nearer the one
+    /// before: a spin past half a turn, whose key is stored the other way
+    /// round, never jumps to −q (where importers lerp components, that
+    /// would swing the long way through the identity).
+    #[test]
+    fn baked_rotations_never_flip_sign() {
+        let mut doc = Document::new_scene();
+        doc.timeline.set_length(10);
+        let spun = Transform {
+            rotation_deg: Vec3::new(0.0, 350.0, 0.0),
+            ..Transform::default()
+        };
+        doc.timeline.key_nodes(10, &[(0, spun)]).unwrap();
+        let text = export_with(&doc, Interpolation::Linear, Curves::Baked).to_bytes(Format::Gltf);
+        let json: Value = serde_json::from_slice(&text).unwrap();
+        let uri = json["buffers"][0]["uri"].as_str().unwrap();
+        let bin = base64::engine::general_purpose::STANDARD
+            .decode(uri.split_once(",").unwrap().1)
+            .unwrap();
+        let anim = &json["animations"][0];
+        let channel = anim["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["target"]["path"] == "rotation")
+            .expect("a rotation channel");
+        let sampler = &anim["samplers"][channel["sampler"].as_u64().unwrap() as usize];
+        let acc = &json["accessors"][sampler["output"].as_u64().unwrap() as usize];
+        let view = &json["bufferViews"][acc["bufferView"].as_u64().unwrap() as usize];
+        let start = view["byteOffset"].as_u64().unwrap_or(0) as usize
+            + acc["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let count = acc["count"].as_u64().unwrap() as usize;
+        assert_eq!(count, 11, "a key every frame");
+        let q: Vec<Quat> = (0..count)
+            .map(|i| {
+                let f = |k: usize| {
+                    let at = start + (i * 4 + k) * 4;
+                    f32::from_le_bytes(bin[at..at + 4].try_into().unwrap())
+                };
+                Quat::from_xyzw(f(0), f(1), f(2), f(3))
+            })
+            .collect();
+        for w in q.windows(2) {
+            assert!(w[0].dot(w[1]) > 0.9, "{} then {}", w[0], w[1]);
+        }
+        // Each is the rotation the timeline plays there.
+        for (f, q) in q.iter().enumerate() {
+            let ours = doc
+                .timeline
+                .sample_node(0, f as u32, Interpolation::Linear)
+                .rotation;
+            assert!(rotation_angle(*q, ours) < 1e-5, "frame {f}");
+        }
+    }
+
     #[test]
     fn mixes_and_scales_stay_in_the_unit_range() {
         assert_eq!(
