@@ -1487,3 +1487,41 @@ fn a_matrix_off_affine_by_rounding_is_taken_as_affine() {
         t.scale
     );
 }
+
+/// Our export marks a built-in shape's mesh with its name, and the import
+/// takes it back as the built-in only where the mesh is still just that
+/// shape: a second primitive of another material (drawn by a node of its
+/// own) makes each primitive a mesh of its own.
+#[test]
+fn a_shape_hint_is_taken_only_for_a_mesh_that_is_just_the_shape() {
+    let dir = scratch("hand-hint");
+    let doc = Document::new_scene();
+    let plain = dir.join("cube.gltf");
+    gltf::save(&doc, &plain, Interpolation::Linear).unwrap();
+    let back = gltf::import(&plain, &Options::default()).unwrap().document;
+    let scene = back.timeline.scene();
+    assert!(scene.meshes().is_empty(), "the cube comes back built in");
+    let mut json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&plain).unwrap()).unwrap();
+    let mut second = json["meshes"][0]["primitives"][0].clone();
+    let material = json["materials"][0].clone();
+    json["materials"].as_array_mut().unwrap().push(material);
+    second["material"] = serde_json::json!(1);
+    json["meshes"][0]["primitives"]
+        .as_array_mut()
+        .unwrap()
+        .push(second);
+    let two = dir.join("two.gltf");
+    std::fs::write(&two, serde_json::to_vec(&json).unwrap()).unwrap();
+    let back = gltf::import(&two, &Options::default()).unwrap().document;
+    let scene = back.timeline.scene();
+    assert_eq!(scene.meshes().len(), 2, "one mesh a primitive");
+    assert!(
+        scene
+            .nodes()
+            .iter()
+            .filter_map(|n| n.mesh.as_ref())
+            .all(|m| matches!(m.shape, ShapeRef::Custom(_))),
+        "no node draws the built-in"
+    );
+}
