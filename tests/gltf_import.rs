@@ -327,6 +327,10 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
             &["accessors[2]", "run past the end of bufferViews[2]"],
         ),
         (
+            "position-count-at-limit.gltf",
+            &["accessors[0] (POSITION", "run past the end of bufferViews[0]"],
+        ),
+        (
             "bad-index.gltf",
             &["indices of meshes[0]", "index 5", "outside the 3 vertices"],
         ),
