@@ -328,7 +328,10 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
         ),
         (
             "position-count-at-limit.gltf",
-            &["accessors[0] (POSITION", "run past the end of bufferViews[0]"],
+            &[
+                "accessors[0] (POSITION",
+                "run past the end of bufferViews[0]",
+            ],
         ),
         (
             "bad-index.gltf",
