@@ -401,17 +401,17 @@ impl Pose {
             let (Some(joints), Some((first, _))) = (joints, self.skinned[c]) else {
                 continue;
             };
-            let mut beyond = 0.0f32;
-            let morphs = self.custom[c].morph.is_some() && !self.morph_weights.is_empty();
-            for n in (0..self.meshes.len()).filter(|_| morphs) {
-                if self.meshes[n].map(|m| m.shape) == Some(ShapeRef::Custom(c as u32)) {
-                    for &w in self.weights_of(n) {
-                        if !(0.0..=1.0).contains(&w) {
-                            beyond = beyond.max(w.abs());
-                        }
-                    }
-                }
-            }
+            // Only a mesh with targets looks at the nodes (per frame).
+            let beyond = match self.custom[c].morph {
+                None => 0.0,
+                Some(_) => (0..self.meshes.len())
+                    .filter(|&n| {
+                        self.meshes[n].map(|m| m.shape) == Some(ShapeRef::Custom(c as u32))
+                    })
+                    .flat_map(|n| self.weights_of(n))
+                    .filter(|w| !(0.0..=1.0).contains(*w))
+                    .fold(0.0f32, |m, w| m.max(w.abs())),
+            };
             let mut bounds: Option<(Vec3, Vec3)> = None;
             for (k, b) in joints.boxes.iter().enumerate() {
                 let m = self.joint_matrices[first as usize + k];
