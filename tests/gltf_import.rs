@@ -375,6 +375,10 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
                 "has only one of JOINTS_0 and WEIGHTS_0",
             ],
         ),
+        (
+            "skin-inverse-binds.gltf",
+            &["skins[0]", "1 inverse bind matrices for 2 joints"],
+        ),
     ];
     for (name, want) in cases {
         let path = fixture(&format!("bad/{name}"));

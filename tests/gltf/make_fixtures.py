@@ -220,8 +220,10 @@ finish(glb, buf)
 write_glb("box.glb", glb, buf.data)
 
 # ---- skin.gltf: a cube skinned to one bone --------------------------------
-def skinned(joint_rows=None, weight_rows=None, weights=True):
-    """The skinned cube, with its JOINTS_0 and WEIGHTS_0 rows replaced."""
+def skinned(joint_rows=None, weight_rows=None, weights=True, tip=False):
+    """The skinned cube, with its JOINTS_0 and WEIGHTS_0 rows replaced; with
+    `tip`, a second joint (a child of the bone) without an inverse bind
+    matrix of its own."""
     buf = Buffer()
     p, n, i = box(buf, (-1, -1, -1), (1, 1, 1))
     joints = buf.add("B", joint_rows or [[0, 0, 0, 0]] * 24, "VEC4", 5121, target=34962)
@@ -237,6 +239,10 @@ def skinned(joint_rows=None, weight_rows=None, weights=True):
         "meshes": [{"primitives": [{"attributes": attributes, "indices": i}]}],
         "skins": [{"joints": [1], "inverseBindMatrices": ibm}],
     }
+    if tip:
+        doc["nodes"][1]["children"] = [2]
+        doc["nodes"].append({"name": "tip", "translation": [0, 1, 0]})
+        doc["skins"][0]["joints"].append(2)
     return finish(doc, buf, "base64")
 
 
@@ -321,6 +327,7 @@ bad("position-index.gltf", simple(**{"meshes/0/primitives/0/attributes/POSITION"
 bad("skin-no-weight.gltf", skinned(weight_rows=[[0, 0, 0, 0]] + [[1, 0, 0, 0]] * 23))
 bad("skin-joint-index.gltf", skinned(joint_rows=[[3, 0, 0, 0]] * 24))
 bad("skin-no-weights.gltf", skinned(weights=False))
+bad("skin-inverse-binds.gltf", skinned(tip=True))
 with open(os.path.join(HERE, "box.glb"), "rb") as f:
     data = f.read()
 with open(os.path.join(BAD, "truncated.glb"), "wb") as f:
