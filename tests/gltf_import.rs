@@ -111,6 +111,12 @@ fn nested_nodes_with_a_matrix_and_trs_keep_names_meshes_and_world_pose() {
     assert!((cam.fov_deg - 0.8 / DEG).abs() < 1e-3);
     let eye = m_root.transform_point3(Vec3::new(0.0, 0.0, 8.0));
     assert!(close(Vec3::from(cam.eye), eye, 1e-4));
+    // It looks down its node's −Z, at a target as far along the view as
+    // the eye is from the origin.
+    let view = Vec3::from(cam.target) - eye;
+    let forward = m_root.transform_vector3(-Vec3::Z).normalize();
+    assert!(close(view.normalize(), forward, 1e-4), "{view}");
+    assert!((view.length() - eye.length()).abs() < 1e-3, "{view}");
 }
 
 #[test]
