@@ -1508,7 +1508,7 @@ fn a_matrix_off_affine_by_rounding_is_taken_as_affine() {
 /// Our export marks a built-in shape's mesh with its name, and the import
 /// takes it back as the built-in only where the mesh is still just that
 /// shape: a second primitive of another material (drawn by a node of its
-/// own) makes each primitive a mesh of its own.
+/// own) makes each primitive a mesh of its own, and so does a corner moved.
 #[test]
 fn a_shape_hint_is_taken_only_for_a_mesh_that_is_just_the_shape() {
     let dir = scratch("hand-hint");
@@ -1540,5 +1540,32 @@ fn a_shape_hint_is_taken_only_for_a_mesh_that_is_just_the_shape() {
             .filter_map(|n| n.mesh.as_ref())
             .all(|m| matches!(m.shape, ShapeRef::Custom(_))),
         "no node draws the built-in"
+    );
+    // The cube with one corner moved (same triangles, same vertex count) is
+    // no longer the cube.
+    let glb = dir.join("cube.glb");
+    gltf::save(&doc, &glb, Interpolation::Linear).unwrap();
+    let mut bytes = std::fs::read(&glb).unwrap();
+    let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let json: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    let position = &json["accessors"][json["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
+        .as_u64()
+        .unwrap() as usize];
+    let view = &json["bufferViews"][position["bufferView"].as_u64().unwrap() as usize];
+    let at = 20
+        + json_len
+        + 8
+        + view["byteOffset"].as_u64().unwrap_or(0) as usize
+        + position["byteOffset"].as_u64().unwrap_or(0) as usize;
+    let x = f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap());
+    bytes[at..at + 4].copy_from_slice(&(x * 0.5).to_le_bytes());
+    let moved = dir.join("moved.glb");
+    std::fs::write(&moved, &bytes).unwrap();
+    let back = gltf::import(&moved, &Options::default()).unwrap().document;
+    let scene = back.timeline.scene();
+    assert_eq!(
+        scene.meshes().len(),
+        1,
+        "the moved cube is a mesh of its own"
     );
 }
