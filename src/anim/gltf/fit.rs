@@ -264,10 +264,12 @@ mod tests {
     fn euler_angles_of_imported_rotations_give_the_rotation_back() {
         let deg = std::f32::consts::PI / 180.0;
         for pitch in [0.0, 45.0, 89.0, 89.9, 89.97, 89.995, 90.0, -89.97, -90.0] {
-            let q = euler_to_quat(Vec3::new(17.0, pitch, -33.0) * deg);
+            // Angles past 90° on x and z: a whole turn taken the wrong
+            // way round would show as a jump of 360° from `prev`.
+            let q = euler_to_quat(Vec3::new(117.0, pitch, -133.0) * deg);
             let err = angle_between(euler_to_quat(euler_of(q)), q);
             assert!(err < 2e-6, "pitch {pitch}: {err}");
-            let prev = Vec3::new(370.0, pitch, -30.0);
+            let prev = Vec3::new(480.0, pitch, -490.0);
             let c = continuing(q, prev);
             assert!(
                 angle_between(euler_to_quat(c * deg), q) < 2e-6,
