@@ -1201,6 +1201,46 @@ fn the_frame_rate_is_inferred_from_the_key_times() {
     );
 }
 
+/// An animation of exactly the most frames inbetween imports (1,000,000:
+/// 40,000 s at 25 fps, both exact in f32) comes in; one that lasts a
+/// frame longer is refused, saying why.
+#[test]
+fn the_longest_animation_is_a_million_frames() {
+    let dir = scratch("hand-long");
+    let options = Options {
+        fps: Some(25.0),
+        ..Options::default()
+    };
+    for (name, end, fits) in [("million", 40_000.0f32, true), ("more", 40_000.04, false)] {
+        let mut h = Hand::default();
+        let input = h.floats(&[0.0, end], "SCALAR");
+        let output = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0], "VEC3");
+        let path = h.write(
+            &dir,
+            name,
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "slow" }],
+                "animations": [{
+                    "samplers": [{ "input": input, "output": output, "interpolation": "LINEAR" }],
+                    "channels": [{ "sampler": 0, "target": { "node": 0, "path": "translation" } }]
+                }]
+            }),
+        );
+        match open::import(&path, &options) {
+            Ok(im) if fits => assert_eq!(im.document.timeline.last_frame(), 1_000_000),
+            Err(e) if !fits => assert!(
+                e.to_string()
+                    .contains("1000001 frames at 25 fps; inbetween imports at most 1000000 frames"),
+                "{e}"
+            ),
+            Ok(_) => panic!("{name}: imported"),
+            Err(e) => panic!("{name}: {e}"),
+        }
+    }
+}
+
 /// A hand-made mesh with morph targets, in two primitives of two materials
 /// (so two nodes of ours draw it), the first target's offsets sparse on a
 /// zero accessor without a buffer view (how exporters store offsets that
