@@ -419,6 +419,96 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
     }
 }
 
+/// `tl` saved as a keyframe file in `dir` and exported with `args`;
+/// the glTF file written.
+fn saved_and_exported(tl: inbetween::anim::Timeline, dir: &Path, args: &[&str]) -> PathBuf {
+    let doc = Document {
+        timeline: tl,
+        camera: None,
+        light: None,
+        sky: None,
+        clips: Default::default(),
+    };
+    std::fs::create_dir_all(dir).unwrap();
+    let saved = dir.join("rig.json");
+    file::save(&doc, &saved).unwrap();
+    let out = dir.join("rig.gltf");
+    export_with(&saved, &out, args);
+    for r in validate(std::slice::from_ref(&out)) {
+        assert_eq!(r["errors"], 0, "{r:#}");
+        assert_eq!(r["warnings"], 0, "{r:#}");
+    }
+    out
+}
+
+/// The glTF file's channels that drive morph target weights.
+fn weight_channels(out: &Path) -> usize {
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap();
+    json["animations"][0]["channels"].as_array().map_or(0, |c| {
+        c.iter()
+            .filter(|c| c["target"]["path"] == "weights")
+            .count()
+    })
+}
+
+#[test]
+fn five_shape_keys_export_cubic_and_come_back_the_same() {
+    // Five targets: the cubic export's tangents go three targets at a
+    // time, so the second three are two targets and a gap.
+    let mut tl = support::swelling_rig_of(5);
+    let tube = tl.scene().index_of("tube").unwrap();
+    // A key between, so that the curve bends.
+    let s = tl.sample_node(tube, 20, Interpolation::Linear);
+    let t = inbetween::anim::Transform {
+        translation: s.translation,
+        rotation_deg: s.rotation_deg,
+        scale: s.scale,
+    };
+    tl.key_nodes(20, &[(tube, t)]).unwrap();
+    tl.key_weights(20, tube, &[0.2, 0.9, 0.4, 0.7, 0.1])
+        .unwrap();
+    let out = saved_and_exported(tl.clone(), &scratch("five-keys"), &["--interp", "cubic"]);
+    assert_eq!(weight_channels(&out), 1);
+    let back = gltf::import(&out, &Options::default())
+        .unwrap()
+        .document
+        .timeline;
+    let at = back.scene().index_of("tube").unwrap();
+    for frame in 0..=45 {
+        let (a, b) = (
+            tl.node_weights(tube, frame, Interpolation::Cubic),
+            back.node_weights(at, frame, Interpolation::Cubic),
+        );
+        assert_eq!(a.len(), 5);
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-4) && a.len() == b.len(),
+            "frame {frame}: {a:?} vs {b:?}"
+        );
+    }
+}
+
+#[test]
+fn weights_that_never_change_are_written_once_not_as_a_channel() {
+    let mut tl = support::swelling_rig_of(2);
+    let tube = tl.scene().index_of("tube").unwrap();
+    for f in [0, 40] {
+        tl.key_weights(f, tube, &[0.3, 0.6]).unwrap();
+    }
+    let out = saved_and_exported(tl, &scratch("still-weights"), &["--interp", "linear"]);
+    assert_eq!(weight_channels(&out), 0, "no channel for still weights");
+    let back = gltf::import(&out, &Options::default())
+        .unwrap()
+        .document
+        .timeline;
+    let at = back.scene().index_of("tube").unwrap();
+    for frame in [0, 20, 40] {
+        assert_eq!(
+            back.node_weights(at, frame, Interpolation::Linear),
+            [0.3, 0.6]
+        );
+    }
+}
+
 #[test]
 fn a_normal_map_and_its_tangents_export_validator_clean() {
     use glam::Vec3;

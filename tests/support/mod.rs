@@ -226,6 +226,13 @@ pub fn mean_flip(a: &[u8], b: &[u8], width: u32, height: u32) -> f32 {
 /// frame 40: a skinned mesh (whose node has a parent) with animated
 /// weights.
 pub fn swelling_rig() -> inbetween::anim::Timeline {
+    swelling_rig_of(1)
+}
+
+/// [`swelling_rig`] with `targets` shape keys on the tube, each swelling
+/// it by a share of 0.15 along the normals (the last by all of it),
+/// keyed at frame 40 to weights falling from 1 (`[1.0]` for one).
+pub fn swelling_rig_of(targets: usize) -> inbetween::anim::Timeline {
     use inbetween::anim::{Interpolation, scene::Transform};
     use inbetween::geometry::{Morph, MorphTarget};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
@@ -240,19 +247,26 @@ pub fn swelling_rig() -> inbetween::anim::Timeline {
     let base = (*scene.meshes()[c as usize]).clone();
     // Offsets in the file's units (`morphed` scales them in).
     let unit = base.placement.x_axis.x;
-    let swell = MorphTarget {
-        name: "swell".into(),
+    let swell = |k: usize| MorphTarget {
+        name: if targets == 1 {
+            "swell".into()
+        } else {
+            format!("swell{k}")
+        },
         positions: base
             .geometry
             .vertices
             .iter()
-            .map(|v| (Vec3::from(v.normal) * 0.15 * unit).to_array())
+            .map(|v| {
+                (Vec3::from(v.normal) * 0.15 * unit * (k + 1) as f32 / targets as f32).to_array()
+            })
             .collect(),
         normals: Vec::new(),
     };
+    let shapes = (0..targets).map(swell).collect();
     let morphed = base.morphed(Morph {
-        targets: vec![swell],
-        weights: vec![0.0],
+        targets: shapes,
+        weights: vec![0.0; targets],
     });
     let index = scene.add_mesh(morphed);
     let mut tl = inbetween::anim::Timeline::new(scene, old.rest().to_vec()).unwrap();
@@ -278,6 +292,9 @@ pub fn swelling_rig() -> inbetween::anim::Timeline {
         scale: at_40.scale,
     };
     tl.key_nodes(40, &[(tube, t)]).unwrap();
-    tl.key_weights(40, tube, &[1.0]).unwrap();
+    let falling: Vec<f32> = (0..targets)
+        .map(|k| 1.0 - k as f32 / targets as f32)
+        .collect();
+    tl.key_weights(40, tube, &falling).unwrap();
     tl
 }
