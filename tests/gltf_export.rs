@@ -844,6 +844,52 @@ fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
     assert_eq!(checked, expected);
 }
 
+/// A held key plays its value until the frame before the next key, then
+/// a straight line into it: the cubic export's Hermite segment there is
+/// that line, so between frames too it plays as the linear export does.
+#[test]
+fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
+    let dir = scratch("held");
+    std::fs::create_dir_all(&dir).unwrap();
+    let doc = shaped();
+    let input = dir.join("held.json");
+    file::save(&doc, &input).unwrap();
+    let tl = &doc.timeline;
+    let fps = tl.fps() as f64;
+    let played = |interp: &str| {
+        let out = dir.join(format!("held.{interp}.gltf"));
+        export(&input, &out, interp);
+        read_gltf(&out)
+    };
+    let (linear, cubic) = (played("linear"), played("cubic"));
+    let mut runs = 0;
+    for n in 0..tl.scene().len() {
+        for pair in tl.node_frames(n).windows(2) {
+            let (f, next) = (pair[0], pair[1]);
+            if !tl.keyframe(f).unwrap().shape(n).hold || next - f < 2 {
+                continue;
+            }
+            runs += 1;
+            for quarter in 4 * f..=4 * next {
+                let t = quarter as f64 / 4.0 / fps;
+                let (a, b) = (
+                    &pose_as(&linear, t, false)[n],
+                    &pose_as(&cubic, t, false)[n],
+                );
+                let off = (0..3)
+                    .map(|k| (a.0[k] - b.0[k]).abs().max((a.2[k] - b.2[k]).abs()))
+                    .fold(0.0, f64::max);
+                assert!(
+                    off < 1e-5,
+                    "node {n}, frame {}: {a:?} vs {b:?}",
+                    quarter as f64 / 4.0
+                );
+            }
+        }
+    }
+    assert!(runs > 0, "the shaped demo holds a key");
+}
+
 #[test]
 fn a_baked_export_plays_the_same_where_quaternions_are_lerped() {
     // The crane in cubic mode (its slew and jib turn far between keys): baked,
