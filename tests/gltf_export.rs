@@ -890,6 +890,45 @@ fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
     assert!(runs > 0, "the shaped demo holds a key");
 }
 
+/// +90° then −90° about x: quaternions whose dot is exactly 0 in f32 (a
+/// half turn apart, both ways round as short). Ours keeps b's sign there
+/// and turns through 0°; the export's sign matching must keep it too, or a
+/// glTF player turns through 180°.
+#[test]
+fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
+    use glam::Vec3;
+    use inbetween::anim::Transform;
+    let dir = scratch("half-turn");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut doc = Document::new_scene();
+    for (frame, x) in [(0, 90.0), (10, -90.0)] {
+        let t = Transform {
+            rotation_deg: Vec3::new(x, 0.0, 0.0),
+            ..Transform::default()
+        };
+        doc.timeline.key_nodes(frame, &[(0, t)]).unwrap();
+    }
+    let input = dir.join("turn.json");
+    file::save(&doc, &input).unwrap();
+    let want = sampled(&input, "linear", 10);
+    let half = &want["frames"][5]["nodes"][0]["rotation_quat"];
+    assert!(
+        (half[0].as_f64().unwrap() - 1.0).abs() < 1e-6,
+        "ours passes 0°: {half}"
+    );
+    for interp in ["linear", "cubic"] {
+        let out = dir.join(format!("turn.{interp}.gltf"));
+        export(&input, &out, interp);
+        let worst = worst_error(
+            &read_gltf(&out),
+            &sampled(&input, interp, 10),
+            doc.timeline.fps(),
+            false,
+        );
+        assert!(worst[1] < 1e-4, "{interp}: {worst:?}");
+    }
+}
+
 #[test]
 fn a_baked_export_plays_the_same_where_quaternions_are_lerped() {
     // The crane in cubic mode (its slew and jib turn far between keys): baked,
