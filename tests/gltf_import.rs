@@ -1201,6 +1201,108 @@ fn the_frame_rate_is_inferred_from_the_key_times() {
     );
 }
 
+/// A channel that ends between frames gets its last key on the frame
+/// after (where it holds its last value), not at the animation's end.
+#[test]
+fn a_channel_ending_between_frames_is_keyed_on_the_frame_after() {
+    let dir = scratch("hand-ends");
+    let mut h = Hand::default();
+    let short = h.floats(&[0.0, 0.51], "SCALAR");
+    let long = h.floats(&[0.0, 2.0], "SCALAR");
+    let moves = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0], "VEC3");
+    let path = h.write(
+        &dir,
+        "ends",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0, 1] }],
+            "nodes": [{ "name": "short" }, { "name": "long" }],
+            "animations": [{
+                "samplers": [
+                    { "input": short, "output": moves, "interpolation": "LINEAR" },
+                    { "input": long, "output": moves, "interpolation": "LINEAR" }
+                ],
+                "channels": [
+                    { "sampler": 0, "target": { "node": 0, "path": "translation" } },
+                    { "sampler": 1, "target": { "node": 1, "path": "translation" } }
+                ]
+            }]
+        }),
+    );
+    let options = Options {
+        fps: Some(30.0),
+        ..Options::default()
+    };
+    let tl = open::import(&path, &options)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document
+        .timeline;
+    let n = tl.scene().index_of("short").unwrap();
+    // 0.51 s is frame 15.3: the last key is at 16.
+    assert_eq!(
+        tl.node_frames(n).last(),
+        Some(&16),
+        "{:?}",
+        tl.node_frames(n)
+    );
+    assert_eq!(tl.last_frame(), 60);
+    let x = |f| tl.sample_node(n, f, Interpolation::Linear).translation.x;
+    assert!((x(16) - 1.0).abs() < 1e-6 && (x(60) - 1.0).abs() < 1e-6);
+}
+
+/// glTF's roughness comes in as our lambert's Blinn-Phong exponent:
+/// n = 2/α² − 2 with α = roughness² (GGX's width), kept within 1..256.
+#[test]
+fn roughness_becomes_a_shininess_exponent() {
+    let dir = scratch("hand-rough");
+    let mut h = Hand::default();
+    let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+    let cases = [
+        (0.5, 30.0),
+        (0.3, 2.0 / 0.0081 - 2.0),
+        (1.0, 1.0),
+        (0.2, 256.0),
+    ];
+    let materials: Vec<serde_json::Value> = cases
+        .iter()
+        .map(|(r, _)| serde_json::json!({ "pbrMetallicRoughness": { "roughnessFactor": r } }))
+        .collect();
+    let meshes: Vec<serde_json::Value> = (0..cases.len())
+        .map(|m| serde_json::json!({ "primitives": [{ "attributes": { "POSITION": tri }, "material": m }] }))
+        .collect();
+    let nodes: Vec<serde_json::Value> = (0..cases.len())
+        .map(|m| serde_json::json!({ "name": format!("n{m}"), "mesh": m }))
+        .collect();
+    let path = h.write(
+        &dir,
+        "rough",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0, 1, 2, 3] }],
+            "nodes": nodes,
+            "materials": materials,
+            "meshes": meshes
+        }),
+    );
+    let doc = open::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let scene = doc.timeline.scene();
+    for (m, (r, want)) in cases.iter().enumerate() {
+        let n = scene.index_of(&format!("n{m}")).unwrap();
+        let got = scene.nodes()[n]
+            .mesh
+            .unwrap()
+            .material
+            .get("shininess")
+            .unwrap()[0];
+        assert!(
+            (got - want).abs() < 1e-3 * want,
+            "roughness {r}: {got}, not {want}"
+        );
+    }
+}
+
 /// An animation of exactly the most frames inbetween imports (1,000,000:
 /// 40,000 s at 25 fps, both exact in f32) comes in; one that lasts a
 /// frame longer is refused, saying why.
