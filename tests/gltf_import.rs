@@ -57,7 +57,9 @@ fn nested_nodes_with_a_matrix_and_trs_keep_names_meshes_and_world_pose() {
     let parents: Vec<_> = s.nodes().iter().map(|n| n.parent).collect();
     assert_eq!(parents, [None, Some(0), Some(1), Some(0)]);
     assert!(
-        im.warnings.iter().any(|w| w.contains("made unique")),
+        im.warnings
+            .iter()
+            .any(|w| w.contains("2 repeated or missing node names were made unique")),
         "{:?}",
         im.warnings
     );
