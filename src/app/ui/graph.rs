@@ -1547,10 +1547,17 @@ mod tests {
     fn grid_lines_cover_the_plot_at_round_steps_with_their_labels_beside() {
         let mut h = Harness::new();
         let grid = Stroke::new(1.0, Color32::from_gray(45));
-        for pan in [(0.0, 0.0), (37.25, -0.3)] {
-            let mut v = h.st.view.unwrap();
-            v.start -= pan.0;
-            v.top += pan.1;
+        // Panned by steps and a fraction each way, so that the plot's
+        // edges lie past whole steps of either sign.
+        let (rect, framed) = h.view();
+        let fs0 = grid_step(rect.width() * framed.frames_per_point)
+            .max(1.0)
+            .round();
+        let vs0 = grid_step(rect.height() * framed.values_per_point);
+        for pan in [(0.0, 0.0), (2.37, 1.63), (-2.37, -1.63)] {
+            let mut v = framed;
+            v.start -= pan.0 * fs0;
+            v.top += pan.1 * vs0;
             h.st.view = Some(v);
             let (_, shapes) = h.run(vec![]);
             let (rect, view) = h.view();
