@@ -980,6 +980,7 @@ impl Hand {
         let width = match kind {
             "SCALAR" => 1,
             "VEC3" => 3,
+            "MAT4" => 16,
             _ => 4,
         };
         let mut a = serde_json::json!({
@@ -1302,6 +1303,50 @@ fn roughness_becomes_a_shininess_exponent() {
             (got - want).abs() < 1e-3 * want,
             "roughness {r}: {got}, not {want}"
         );
+    }
+}
+
+/// A skin may have as many joints as a 16-bit joint index can name
+/// (65,535); one more is refused.
+#[test]
+fn a_skin_has_at_most_65535_joints() {
+    let dir = scratch("hand-joints");
+    for (name, joints, fits) in [("most", 65_535usize, true), ("more", 65_536, false)] {
+        let mut h = Hand::default();
+        let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+        let bone = h.view(&[0u8; 12]);
+        let which = h.accessor(serde_json::json!({
+            "bufferView": bone, "componentType": 5121, "count": 3, "type": "VEC4"
+        }));
+        let weights = h.floats(&[1.0, 0.0, 0.0, 0.0].repeat(3), "VEC4");
+        let identity = [
+            1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+        ];
+        let ibm = h.floats(&identity.repeat(joints), "MAT4");
+        let mut nodes = vec![serde_json::json!({ "name": "skinned", "mesh": 0, "skin": 0 })];
+        nodes.extend((0..joints).map(|j| serde_json::json!({ "name": format!("j{j}") })));
+        let path = h.write(
+            &dir,
+            name,
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": (0..=joints).collect::<Vec<_>>() }],
+                "nodes": nodes,
+                "meshes": [{ "primitives": [{ "attributes": {
+                    "POSITION": tri, "JOINTS_0": which, "WEIGHTS_0": weights } }] }],
+                "skins": [{ "joints": (1..=joints).collect::<Vec<_>>(), "inverseBindMatrices": ibm }]
+            }),
+        );
+        match open::import(&path, &Options::default()) {
+            Ok(im) if fits => assert_eq!(im.document.timeline.scene().len(), joints + 1),
+            Err(e) if !fits => assert!(
+                e.to_string()
+                    .contains("has 65536 joints; 1 to 65535 are allowed"),
+                "{e}"
+            ),
+            Ok(_) => panic!("{name}: imported"),
+            Err(e) => panic!("{name}: {e}"),
+        }
     }
 }
 
