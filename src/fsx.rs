@@ -1,4 +1,5 @@
-//! Writing files so that a failure never leaves a half-written file behind.
+//! Files written so that a failure never leaves a half-written file
+//! behind, and read whole within a size limit.
 
 use std::ffi::OsString;
 use std::fs::{self, File};
@@ -75,6 +76,25 @@ pub fn write_atomically(
         let _ = fs::remove_file(&tmp);
     }
     result
+}
+
+/// Reads the whole of `path` if it holds at most `limit` bytes; otherwise
+/// `Ok(Err(size))` with the size it claims or, for a file that grows while
+/// read or whose size is not known ahead (a pipe, /proc), the bytes it gave
+/// before reading stopped, which is more than `limit`.
+pub fn read_limited(path: &Path, limit: u64) -> io::Result<Result<Vec<u8>, u64>> {
+    use std::io::Read as _;
+    let file = File::open(path)?;
+    let size = file.metadata()?.len();
+    if size > limit {
+        return Ok(Err(size));
+    }
+    let mut bytes = Vec::with_capacity(size as usize);
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Ok(Err(bytes.len() as u64));
+    }
+    Ok(Ok(bytes))
 }
 
 /// The path a chain of symbolic links at `path` ends at (`path` itself when
@@ -272,5 +292,31 @@ mod tests {
             "{e}"
         );
         assert_eq!(e.kind(), io::ErrorKind::NotFound);
+    }
+
+    #[test]
+    fn a_file_is_read_whole_up_to_the_limit_and_refused_past_it() {
+        let dir = scratch("limited");
+        let path = dir.join("ten");
+        fs::write(&path, b"0123456789").unwrap();
+        assert_eq!(read_limited(&path, 10).unwrap(), Ok(b"0123456789".to_vec()));
+        assert_eq!(read_limited(&path, 9).unwrap(), Err(10));
+        let e = read_limited(&dir.join("none"), 10).unwrap_err();
+        assert_eq!(e.kind(), io::ErrorKind::NotFound);
+    }
+
+    /// A file whose size is not known ahead (procfs says 0) is refused by
+    /// what it gives: one byte past the limit is read, no more.
+    #[test]
+    fn a_file_without_a_known_size_is_refused_by_what_it_gives() {
+        let path = Path::new("/proc/self/status");
+        assert_eq!(fs::metadata(path).unwrap().len(), 0);
+        assert_eq!(read_limited(path, 16).unwrap(), Err(17));
+        let all = read_limited(path, 1 << 20).unwrap().unwrap();
+        assert!(
+            all.starts_with(b"Name:"),
+            "{}",
+            String::from_utf8_lossy(&all)
+        );
     }
 }

@@ -17,7 +17,7 @@
 use std::collections::HashSet;
 use std::fmt;
 use std::fs::File;
-use std::io::{self, Read, Write};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -519,28 +519,11 @@ pub fn load(path: &Path) -> Result<Document, FileError> {
 
 /// Loads a keyframe file, its materials checked against `tables`.
 pub fn load_in(path: &Path, tables: &ShaderRegistry) -> Result<Document, FileError> {
-    let io_err = |e: io::Error| FileError::new(path, Problem::Read(e));
-    let file = File::open(path).map_err(io_err)?;
-    let size = file.metadata().map_err(io_err)?.len();
-    if size > MAX_FILE_BYTES {
-        return Err(too_large(path, size));
-    }
-    let mut text = String::with_capacity(size as usize);
-    // take() guards against a file that grows while we read it.
-    file.take(MAX_FILE_BYTES + 1)
-        .read_to_string(&mut text)
-        .map_err(|e| match e.kind() {
-            io::ErrorKind::InvalidData => FileError::new(path, Problem::NotUtf8),
-            _ => io_err(e),
-        })?;
-    if text.len() as u64 > MAX_FILE_BYTES {
-        return Err(too_large(path, text.len() as u64));
-    }
+    let bytes = crate::fsx::read_limited(path, MAX_FILE_BYTES)
+        .map_err(|e| FileError::new(path, Problem::Read(e)))?
+        .map_err(|size| FileError::new(path, Problem::TooLarge(size)))?;
+    let text = String::from_utf8(bytes).map_err(|_| FileError::new(path, Problem::NotUtf8))?;
     parse_in(&text, path, tables)
-}
-
-fn too_large(path: &Path, size: u64) -> FileError {
-    FileError::new(path, Problem::TooLarge(size))
 }
 
 /// The demo embedded in the binary (assets/robot-arm.json): what inbetween

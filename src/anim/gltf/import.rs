@@ -88,30 +88,17 @@ pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
 
 /// Reads a whole file, refusing one above [`MAX_FILE_BYTES`].
 pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, GltfError> {
-    use std::io::Read;
-    let read_err = |source| GltfError::Read {
-        path: path.to_path_buf(),
-        source,
-    };
-    let file = std::fs::File::open(path).map_err(read_err)?;
-    let size = file.metadata().map_err(read_err)?.len();
-    if size > MAX_FILE_BYTES {
-        return Err(GltfError::TooLarge {
+    match crate::fsx::read_limited(path, MAX_FILE_BYTES) {
+        Ok(Ok(bytes)) => Ok(bytes),
+        Ok(Err(bytes)) => Err(GltfError::TooLarge {
             path: path.to_path_buf(),
-            bytes: size,
-        });
-    }
-    let mut bytes = Vec::with_capacity(size as usize);
-    file.take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(read_err)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(GltfError::TooLarge {
+            bytes,
+        }),
+        Err(source) => Err(GltfError::Read {
             path: path.to_path_buf(),
-            bytes: bytes.len() as u64,
-        });
+            source,
+        }),
     }
-    Ok(bytes)
 }
 
 /// Our object under `extras.inbetween`, if there is one.
