@@ -1307,6 +1307,16 @@ fn clips_are_version_3_and_refused_below() {
         e.contains("old.json") && e.contains("\"clips\" need version 3 (this file says version 2)"),
         "{e}"
     );
+    // Clips without the played one named are refused as well.
+    let mut value: serde_json::Value = serde_json::from_str(&old).unwrap();
+    assert!(value.as_object_mut().unwrap().remove("clip").is_some());
+    let e = file::parse(&value.to_string(), Path::new("old.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("need version 3 (this file says version 2)"),
+        "{e}"
+    );
 }
 
 /// A clip the timeline does not play keeps its shape-key weights through

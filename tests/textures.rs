@@ -177,6 +177,19 @@ fn a_texture_survives_the_keyframe_file_and_gltf_export() {
         e.contains("old.json") && e.contains("need version 5"),
         "{e}"
     );
+    // Texture coordinates without a texture need version 5 as well.
+    let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    value["meshes"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("texture");
+    let bare = file::parse(&value.to_string(), Path::new("bare.json")).unwrap();
+    let again = file::to_text(&bare);
+    assert!(
+        again.contains("\"version\": 5"),
+        "coordinates need version 5"
+    );
+    assert_eq!(file::parse(&again, Path::new("bare.json")).unwrap(), bare);
 
     for name in ["crate.glb", "crate.gltf"] {
         let out = dir.join(name);
