@@ -72,13 +72,7 @@ fn load(c: &mut Criterion) {
         };
         tl.set_keyframe(f, vec![t]).unwrap();
     }
-    let doc = Document {
-        timeline: tl,
-        camera: None,
-        light: None,
-        sky: None,
-        clips: Default::default(),
-    };
+    let doc = Document::from(tl);
     let path = written("load-keys.json", doc);
     g.throughput(Throughput::Elements(keys as u64));
     g.sample_size(10).measurement_time(Duration::from_secs(10));

@@ -152,13 +152,7 @@ fn thousand_nodes() -> Document {
     let mut tl = Timeline::new(scene, keys.clone()).unwrap();
     keys[0].rotation_deg = Vec3::new(0.0, 90.0, 0.0);
     tl.set_keyframe(60, keys).unwrap();
-    Document {
-        timeline: tl,
-        camera: None,
-        light: None,
-        sky: None,
-        clips: Default::default(),
-    }
+    Document::from(tl)
 }
 
 fn record(c: &mut Criterion) {

@@ -709,13 +709,7 @@ fn arb_timeline() -> impl Strategy<Value = Document> {
             } else {
                 Tangents::Uniform
             });
-            Document {
-                timeline: tl,
-                camera: None,
-                light: None,
-                sky: None,
-                clips: Default::default(),
-            }
+            Document::from(tl)
         })
 }
 
@@ -828,13 +822,7 @@ fn chain_document(n: usize) -> Document {
     for i in 0..n {
         scene.add(&format!("n{i}"), i.checked_sub(1), None).unwrap();
     }
-    Document {
-        timeline: Timeline::new(scene, vec![Transform::default(); n]).unwrap(),
-        camera: None,
-        light: None,
-        sky: None,
-        clips: Default::default(),
-    }
+    Document::from(Timeline::new(scene, vec![Transform::default(); n]).unwrap())
 }
 
 /// The editor can build a hierarchy deeper than a file holds; saving it is
@@ -1001,13 +989,7 @@ fn lines_wrap_past_120_bytes() {
             translation: Vec3::X,
             ..Transform::default()
         };
-        let doc = Document {
-            timeline: Timeline::new(scene, vec![t]).unwrap(),
-            camera: None,
-            light: None,
-            sky: None,
-            clips: Default::default(),
-        };
+        let doc = Document::from(Timeline::new(scene, vec![t]).unwrap());
         file::to_text(&doc)
     };
     // `        "nnn": { "translation": [1.0, 0.0, 0.0] }`: 8 + 2 + n + 2 + 34 bytes.
@@ -1053,13 +1035,7 @@ fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
             translation: Vec3::new(v, -v, 0.0),
             ..Transform::default()
         };
-        let doc = Document {
-            timeline: Timeline::new(scene.clone(), vec![t]).unwrap(),
-            camera: None,
-            light: None,
-            sky: None,
-            clips: Default::default(),
-        };
+        let doc = Document::from(Timeline::new(scene.clone(), vec![t]).unwrap());
         let text = file::to_text(&doc);
         let written = format!("[{}, {}, 0.0]", tidy(v), tidy(-v));
         assert!(text.contains(&written), "{i}: {v} as {written} in\n{text}");
@@ -1140,13 +1116,7 @@ fn length_is_kept_and_clamped_to_the_frame_limit() {
 fn the_smallest_file_is_laid_out_as_pinned() {
     let mut scene = Scene::new();
     scene.add("a", None, None).unwrap();
-    let doc = Document {
-        timeline: Timeline::new(scene, vec![Transform::default()]).unwrap(),
-        camera: None,
-        light: None,
-        sky: None,
-        clips: Default::default(),
-    };
+    let doc = Document::from(Timeline::new(scene, vec![Transform::default()]).unwrap());
     assert_eq!(
         file::to_text(&doc),
         r#"{

@@ -387,13 +387,7 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
     // The tube's node has a parent, so export draws it from a root node of
     // its own, whose weights channel our import must bring back to it.
     let tl = support::swelling_rig();
-    let doc = Document {
-        timeline: tl,
-        camera: None,
-        light: None,
-        sky: None,
-        clips: Default::default(),
-    };
+    let doc = Document::from(tl);
     let dir = scratch("swelling");
     std::fs::create_dir_all(&dir).unwrap();
     let saved = dir.join("rig.json");
@@ -422,13 +416,7 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
 /// `tl` saved as a keyframe file in `dir` and exported with `args`;
 /// the glTF file written.
 fn saved_and_exported(tl: inbetween::anim::Timeline, dir: &Path, args: &[&str]) -> PathBuf {
-    let doc = Document {
-        timeline: tl,
-        camera: None,
-        light: None,
-        sky: None,
-        clips: Default::default(),
-    };
+    let doc = Document::from(tl);
     std::fs::create_dir_all(dir).unwrap();
     let saved = dir.join("rig.json");
     file::save(&doc, &saved).unwrap();
@@ -555,13 +543,7 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
         )
         .unwrap();
     let tl = inbetween::anim::Timeline::new(scene, vec![Default::default()]).unwrap();
-    let doc = Document {
-        timeline: tl,
-        camera: None,
-        light: None,
-        sky: None,
-        clips: Default::default(),
-    };
+    let doc = Document::from(tl);
     let dir = scratch("normal-map");
     std::fs::create_dir_all(&dir).unwrap();
     let saved = dir.join("square.json");

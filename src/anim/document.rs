@@ -111,6 +111,21 @@ impl Clip {
     }
 }
 
+/// A document of this timeline alone: no camera, light or sky of its own
+/// (each is framed to the scene, as for any file that sets none) and no
+/// other clips.
+impl From<Timeline> for Document {
+    fn from(timeline: Timeline) -> Document {
+        Document {
+            timeline,
+            camera: None,
+            light: None,
+            sky: None,
+            clips: Clips::default(),
+        }
+    }
+}
+
 impl Document {
     /// What File > New starts from: one cube at the origin, keyed at frame 0,
     /// five seconds at the default frame rate; camera, light and sky framed
@@ -127,13 +142,7 @@ impl Document {
         let mut timeline = Timeline::new(scene, vec![Transform::default()])
             .expect("frame 0 of one node is a valid timeline");
         timeline.set_length(5 * DEFAULT_FPS as u32);
-        Document {
-            timeline,
-            camera: None,
-            light: None,
-            sky: None,
-            clips: Clips::default(),
-        }
+        Document::from(timeline)
     }
 
     /// Renames node `node`: in the scene, and in the keys of the clips the

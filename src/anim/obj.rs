@@ -96,13 +96,7 @@ pub fn import(path: &Path) -> Result<Imported, GltfError> {
     let timeline =
         Timeline::new(scene, vec![Transform::default(); n]).expect("one transform per node");
     Ok(Imported {
-        document: Document {
-            timeline,
-            camera: None,
-            light: None,
-            sky: None,
-            clips: Default::default(),
-        },
+        document: Document::from(timeline),
         warnings,
         animations: Vec::new(),
         imported: Vec::new(),

@@ -1128,13 +1128,7 @@ mod tests {
             &crate::anim::Overrides::NONE,
         );
         f.onion_skin(&tl, Interpolation::Linear, Some(0), &[5, 0]);
-        let doc = crate::anim::Document {
-            timeline: tl.clone(),
-            camera: None,
-            light: None,
-            sky: None,
-            clips: Default::default(),
-        };
+        let doc = crate::anim::Document::from(tl.clone());
         let stage = crate::view::stage::Stage::for_document(&doc);
         let camera = stage.still_camera(1.0);
         let p = f.params(&camera, 1.0, &stage, 0.0, true);

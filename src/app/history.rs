@@ -336,13 +336,7 @@ mod tests {
                 .set_keyframe(k * 10, vec![Transform::default(); nodes])
                 .unwrap();
         }
-        Document {
-            timeline,
-            camera: None,
-            light: None,
-            sky: None,
-            clips: Default::default(),
-        }
+        Document::from(timeline)
     }
 
     fn nudge(h: &mut History, node: usize, x: f32, merge: bool) {
