@@ -387,18 +387,14 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
     // The tube's node has a parent, so export draws it from a root node of
     // its own, whose weights channel our import must bring back to it.
     let tl = support::swelling_rig();
-    let doc = Document::from(tl);
-    let dir = scratch("swelling");
-    std::fs::create_dir_all(&dir).unwrap();
-    let saved = dir.join("rig.json");
-    file::save(&doc, &saved).unwrap();
-    let out = dir.join("rig.glb");
-    export(&saved, &out, "linear");
-    for r in validate(std::slice::from_ref(&out)) {
-        assert_eq!(r["errors"], 0, "{r:#}");
-    }
+    let out = saved_and_exported(
+        tl.clone(),
+        &scratch("swelling"),
+        "rig.glb",
+        &["--interp", "linear"],
+    );
     let back = gltf::import(&out, &Options::default()).unwrap().document;
-    let (a, b) = (&doc.timeline, &back.timeline);
+    let (a, b) = (&tl, &back.timeline);
     let tube = |tl: &inbetween::anim::Timeline| tl.scene().index_of("tube").unwrap();
     for frame in [0, 10, 20, 40] {
         let (wa, wb) = (
@@ -413,14 +409,19 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
     }
 }
 
-/// `tl` saved as a keyframe file in `dir` and exported with `args`;
-/// the glTF file written.
-fn saved_and_exported(tl: inbetween::anim::Timeline, dir: &Path, args: &[&str]) -> PathBuf {
+/// `tl` saved as a keyframe file in `dir` and exported to `name` there
+/// with `args`, validator-clean; the glTF file written.
+fn saved_and_exported(
+    tl: inbetween::anim::Timeline,
+    dir: &Path,
+    name: &str,
+    args: &[&str],
+) -> PathBuf {
     let doc = Document::from(tl);
     std::fs::create_dir_all(dir).unwrap();
     let saved = dir.join("rig.json");
     file::save(&doc, &saved).unwrap();
-    let out = dir.join("rig.gltf");
+    let out = dir.join(name);
     export_with(&saved, &out, args);
     for r in validate(std::slice::from_ref(&out)) {
         assert_eq!(r["errors"], 0, "{r:#}");
@@ -455,7 +456,12 @@ fn five_shape_keys_export_cubic_and_come_back_the_same() {
     tl.key_nodes(20, &[(tube, t)]).unwrap();
     tl.key_weights(20, tube, &[0.2, 0.9, 0.4, 0.7, 0.1])
         .unwrap();
-    let out = saved_and_exported(tl.clone(), &scratch("five-keys"), &["--interp", "cubic"]);
+    let out = saved_and_exported(
+        tl.clone(),
+        &scratch("five-keys"),
+        "rig.gltf",
+        &["--interp", "cubic"],
+    );
     assert_eq!(weight_channels(&out), 1);
     let back = gltf::import(&out, &Options::default())
         .unwrap()
@@ -482,7 +488,12 @@ fn weights_that_never_change_are_written_once_not_as_a_channel() {
     for f in [0, 40] {
         tl.key_weights(f, tube, &[0.3, 0.6]).unwrap();
     }
-    let out = saved_and_exported(tl, &scratch("still-weights"), &["--interp", "linear"]);
+    let out = saved_and_exported(
+        tl,
+        &scratch("still-weights"),
+        "rig.gltf",
+        &["--interp", "linear"],
+    );
     assert_eq!(weight_channels(&out), 0, "no channel for still weights");
     let back = gltf::import(&out, &Options::default())
         .unwrap()

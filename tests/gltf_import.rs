@@ -1148,23 +1148,7 @@ fn the_frame_rate_is_inferred_from_the_key_times() {
         ("video", vec![0.0, 0.5, 1.0], 30.0),
         ("odd", vec![0.0, 0.013, 0.5], 30.0),
     ] {
-        let mut h = Hand::default();
-        let input = h.floats(&times, "SCALAR");
-        let values: Vec<f32> = times.iter().flat_map(|&t| [t, 0.0, 0.0]).collect();
-        let output = h.floats(&values, "VEC3");
-        let path = h.write(
-            &dir,
-            name,
-            serde_json::json!({
-                "scene": 0,
-                "scenes": [{ "nodes": [0] }],
-                "nodes": [{ "name": "moved" }],
-                "animations": [{
-                    "samplers": [{ "input": input, "output": output, "interpolation": "LINEAR" }],
-                    "channels": [{ "sampler": 0, "target": { "node": 0, "path": "translation" } }]
-                }]
-            }),
-        );
+        let path = moved(&dir, name, "moved", &times, &times);
         let doc = open::import(&path, &Options::default())
             .unwrap_or_else(|e| panic!("{e}"))
             .document;
@@ -1202,6 +1186,28 @@ fn the_frame_rate_is_inferred_from_the_key_times() {
             .contains("fps must be a positive number, not -30"),
         "{e}"
     );
+}
+
+/// A hand-made file of one node, `name`, moved along x by a LINEAR
+/// translation channel: x = `xs[k]` at `times[k]` seconds.
+fn moved(dir: &Path, file: &str, name: &str, times: &[f32], xs: &[f32]) -> PathBuf {
+    let mut h = Hand::default();
+    let input = h.floats(times, "SCALAR");
+    let values: Vec<f32> = xs.iter().flat_map(|&x| [x, 0.0, 0.0]).collect();
+    let output = h.floats(&values, "VEC3");
+    h.write(
+        dir,
+        file,
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": name }],
+            "animations": [{
+                "samplers": [{ "input": input, "output": output, "interpolation": "LINEAR" }],
+                "channels": [{ "sampler": 0, "target": { "node": 0, "path": "translation" } }]
+            }]
+        }),
+    )
 }
 
 /// A channel that ends between frames gets its last key on the frame
@@ -1361,22 +1367,7 @@ fn the_longest_animation_is_a_million_frames() {
         ..Options::default()
     };
     for (name, end, fits) in [("million", 40_000.0f32, true), ("more", 40_000.04, false)] {
-        let mut h = Hand::default();
-        let input = h.floats(&[0.0, end], "SCALAR");
-        let output = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0], "VEC3");
-        let path = h.write(
-            &dir,
-            name,
-            serde_json::json!({
-                "scene": 0,
-                "scenes": [{ "nodes": [0] }],
-                "nodes": [{ "name": "slow" }],
-                "animations": [{
-                    "samplers": [{ "input": input, "output": output, "interpolation": "LINEAR" }],
-                    "channels": [{ "sampler": 0, "target": { "node": 0, "path": "translation" } }]
-                }]
-            }),
-        );
+        let path = moved(&dir, name, "slow", &[0.0, end], &[0.0, 1.0]);
         match open::import(&path, &options) {
             Ok(im) if fits => assert_eq!(im.document.timeline.last_frame(), 1_000_000),
             Err(e) if !fits => assert!(
