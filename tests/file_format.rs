@@ -1289,6 +1289,78 @@ fn clips_are_version_3_and_refused_below() {
     );
 }
 
+/// Version 4 (keys of some nodes, key shapes) is written wherever the
+/// document needs it: for the timeline's keys or shapes, or another
+/// clip's; each such document reads back as it was. A clip's frame 0
+/// missing a node (added since the clip was played) holds it at the
+/// timeline's frame-0 transform.
+#[test]
+fn version_4_is_written_for_partial_keys_or_shapes_anywhere() {
+    use inbetween::anim::{Clip, Clips, KeyShape};
+    let base = Document::demo();
+    assert!(
+        !file::to_text(&base).contains("\"version\": 4"),
+        "the demo alone needs no version 4"
+    );
+    let tl = &base.timeline;
+    let node = 1;
+    let name = tl.scene().nodes()[node].name.clone();
+    let other = tl.scene().nodes()[2].name.clone();
+    let f = tl.node_frames(node)[1];
+    let eased = KeyShape {
+        tension: 0.5,
+        ..KeyShape::DEFAULT
+    };
+    let with_clip = |change: &dyn Fn(&mut Clip)| {
+        let mut d = base.clone();
+        // The played clip's slot is empty: the timeline holds it.
+        let mut walk = Clip::of("walk", tl);
+        walk.keys.clear();
+        walk.length = 0;
+        let mut idle = Clip::of("idle", tl);
+        change(&mut idle);
+        d.clips = Clips {
+            active: 0,
+            all: vec![walk, idle],
+        };
+        d
+    };
+    let mut partial = base.clone();
+    partial.timeline.unkey_nodes(f, &[node]).unwrap();
+    let mut shaped = base.clone();
+    shaped.timeline.set_key_shape(f, node, eased).unwrap();
+    let clip_shaped = with_clip(&|c| c.shapes.push((f, name.clone(), eased)));
+    let clip_partial = with_clip(&|c| c.keys[1].1.retain(|(n, _)| *n == name));
+    for (what, doc) in [
+        ("the timeline's keys", &partial),
+        ("the timeline's shapes", &shaped),
+        ("another clip's shapes", &clip_shaped),
+        ("another clip's keys", &clip_partial),
+    ] {
+        let text = file::to_text(doc);
+        assert!(text.contains("\"version\": 4"), "{what}");
+        let back =
+            file::parse(&text, Path::new("v4.json")).unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert_eq!(back.clips.all.len(), doc.clips.all.len(), "{what}");
+        for (a, b) in back.clips.all.iter().zip(&doc.clips.all) {
+            assert_eq!(a.keys.len(), b.keys.len(), "{what}: {}", a.name);
+            for (x, y) in a.keys.iter().zip(&b.keys) {
+                assert_eq!(x, y, "{what}: {}", a.name);
+            }
+            assert_eq!(a.shapes, b.shapes, "{what}: {}", a.name);
+            assert_eq!((a.fps, a.length), (b.fps, b.length), "{what}: {}", a.name);
+        }
+        assert!(back == *doc, "{what}");
+    }
+    let mut missing = clip_partial.clone();
+    missing.clips.all[1].keys[0].1.retain(|(n, _)| *n != other);
+    let back = file::parse(&file::to_text(&missing), Path::new("v4.json")).unwrap();
+    assert_eq!(
+        back, clip_partial,
+        "frame 0 of the clip holds the node again"
+    );
+}
+
 /// A clip the timeline does not play keeps its shape-key weights through
 /// the file: Blender's morph.glb as two clips, the other one's weights
 /// changed, saved while the second plays, read, and the first played back.
