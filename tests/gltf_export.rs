@@ -554,17 +554,12 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
         )
         .unwrap();
     let tl = inbetween::anim::Timeline::new(scene, vec![Default::default()]).unwrap();
-    let doc = Document::from(tl);
-    let dir = scratch("normal-map");
-    std::fs::create_dir_all(&dir).unwrap();
-    let saved = dir.join("square.json");
-    file::save(&doc, &saved).unwrap();
-    let out = dir.join("square.gltf");
-    export(&saved, &out, "linear");
-    for r in validate(std::slice::from_ref(&out)) {
-        assert_eq!(r["errors"], 0, "{r:#}");
-        assert_eq!(r["warnings"], 0, "{r:#}");
-    }
+    let out = saved_and_exported(
+        tl,
+        &scratch("normal-map"),
+        "square.gltf",
+        &["--interp", "linear"],
+    );
     let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(json["materials"][0]["normalTexture"]["scale"], 0.75);
     let attributes = &json["meshes"][0]["primitives"][0]["attributes"];
