@@ -1265,3 +1265,19 @@ impl SquadCache {
         &self.squads
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A keyframe answers for a node past its end as for one it does not
+    /// hold: not held, no transform, the default shape, no weights.
+    #[test]
+    fn a_node_past_the_end_is_not_held() {
+        let k = Keyframe::new(vec![Transform::default(); 2]);
+        assert!(k.holds(1) && !k.holds(2));
+        assert_eq!(k.transform(2), None);
+        assert_eq!(k.shape(2), KeyShape::DEFAULT);
+        assert!(k.weights(2).is_empty());
+    }
+}
