@@ -199,7 +199,13 @@ fn a_hierarchy_edit_that_makes_a_transform_not_finite_is_refused() {
         .unwrap_err();
     assert_eq!(e, TimelineError::NotFinite(10));
     assert_eq!(tl, before, "nothing changes");
-    // A new node is keyed at frame 0 only; the others keep their keys.
+    // A new node is keyed at frame 0 only; the others keep their keys,
+    // with their shapes.
+    let eased = inbetween::anim::KeyShape {
+        tension: 0.5,
+        ..inbetween::anim::KeyShape::DEFAULT
+    };
+    tl.set_key_shape(10, 1, eased).unwrap();
     let mut edit = TreeEdit::of(tl.scene());
     edit.nodes.push(EditNode {
         name: "c".into(),
@@ -222,6 +228,7 @@ fn a_hierarchy_edit_that_makes_a_transform_not_finite_is_refused() {
         assert_eq!(key.transform(2), before.keyframe(f).unwrap().transform(1));
         assert_eq!(key.holds(1), f == 0);
     }
+    assert_eq!(tl.keyframe(10).unwrap().shape(2), eased);
 }
 
 fn cube() -> Option<Mesh> {
