@@ -231,6 +231,24 @@ fn a_hierarchy_edit_that_makes_a_transform_not_finite_is_refused() {
     assert_eq!(tl.keyframe(10).unwrap().shape(2), eased);
 }
 
+/// Deleting a node deletes the keyframes that held only it; the others
+/// stay, each node's keys with it.
+#[test]
+fn deleting_the_only_node_a_keyframe_holds_removes_that_keyframe() {
+    let mut tl = two();
+    tl.key_nodes(20, &[(1, at(4.0))]).unwrap();
+    tl.key_nodes(30, &[(0, at(5.0))]).unwrap();
+    tl.key_nodes(40, &[(1, at(6.0))]).unwrap();
+    assert_eq!(tl.frames(), &[0, 10, 20, 30, 40]);
+    let mut edit = TreeEdit::of(tl.scene());
+    edit.nodes.remove(1);
+    tl.edit_hierarchy(&edit, |_, _, t| t).unwrap();
+    assert_eq!(tl.scene().len(), 1);
+    assert_eq!(tl.frames(), &[0, 10, 30]);
+    assert_eq!(tl.node_frames(0), &[0, 10, 30]);
+    assert_eq!(tl.keyframe(30).unwrap().transform(0), Some(&at(5.0)));
+}
+
 fn cube() -> Option<Mesh> {
     Some(Mesh {
         shape: Shape::Cube.into(),
