@@ -387,6 +387,13 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
             "skin-inverse-binds.gltf",
             &["skins[0]", "1 inverse bind matrices for 2 joints"],
         ),
+        (
+            "skin-float-joints.gltf",
+            &[
+                "JOINTS_0",
+                "componentType is FLOAT, expected UNSIGNED_BYTE or UNSIGNED_SHORT",
+            ],
+        ),
     ];
     for (name, want) in cases {
         let path = fixture(&format!("bad/{name}"));

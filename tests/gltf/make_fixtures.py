@@ -328,6 +328,9 @@ bad("skin-no-weight.gltf", skinned(weight_rows=[[0, 0, 0, 0]] + [[1, 0, 0, 0]] *
 bad("skin-joint-index.gltf", skinned(joint_rows=[[3, 0, 0, 0]] * 24))
 bad("skin-no-weights.gltf", skinned(weights=False))
 bad("skin-inverse-binds.gltf", skinned(tip=True))
+float_joints = skinned()
+float_joints["accessors"][float_joints["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"]]["componentType"] = 5126
+bad("skin-float-joints.gltf", float_joints)
 with open(os.path.join(HERE, "box.glb"), "rb") as f:
     data = f.read()
 with open(os.path.join(BAD, "truncated.glb"), "wb") as f:
