@@ -569,6 +569,41 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
     );
 }
 
+/// A mesh of points without a whole triangle (what an OBJ of vertices
+/// alone gives) has nothing to draw: the node is written without it, and
+/// the file stays validator-clean.
+#[test]
+fn a_mesh_without_a_triangle_is_left_out_of_the_export() {
+    use glam::Vec3;
+    use inbetween::geometry::{CustomMesh, Geometry};
+    let mut g = Geometry::default();
+    for p in [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+        g.vertex(Vec3::from(p), Vec3::Z);
+    }
+    g.indices = vec![0, 1];
+    let mut scene = inbetween::anim::Scene::new();
+    let c = scene.add_mesh(CustomMesh::normalized("dots", g, false));
+    scene
+        .add(
+            "dots",
+            None,
+            Some(inbetween::anim::Mesh {
+                shape: inbetween::material::ShapeRef::Custom(c),
+                material: inbetween::material::Material::new(inbetween::material::Shader::Lambert),
+            }),
+        )
+        .unwrap();
+    let tl = inbetween::anim::Timeline::new(scene, vec![Default::default()]).unwrap();
+    let out = saved_and_exported(tl, &scratch("dots"), "dots.gltf", &["--interp", "linear"]);
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(json["nodes"][0]["name"], "dots");
+    assert!(
+        json["nodes"][0].get("mesh").is_none(),
+        "{}",
+        json["nodes"][0]
+    );
+}
+
 // ---- an independent sampler of glTF Appendix C ----------------------------
 
 /// A glTF file read with serde_json alone: JSON and the one buffer.
