@@ -874,7 +874,26 @@ fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
 fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
     let dir = scratch("held");
     std::fs::create_dir_all(&dir).unwrap();
-    let doc = shaped();
+    let mut doc = shaped();
+    // And a hold before a key that moves the node (the shaped demo's holds
+    // are of nodes whose next key is where they are).
+    let moves = |tl: &inbetween::anim::Timeline, n: usize, f: u32, g: u32| {
+        let at = |f| tl.keyframe(f).unwrap().transform(n).unwrap().translation;
+        at(f) != at(g)
+    };
+    let (n, f) = {
+        let tl = &doc.timeline;
+        (0..tl.scene().len())
+            .flat_map(|n| tl.node_frames(n).windows(2).map(move |w| (n, w[0], w[1])))
+            .find(|&(n, f, g)| g - f >= 2 && moves(tl, n, f, g))
+            .map(|(n, f, _)| (n, f))
+            .expect("a node that moves")
+    };
+    let hold = inbetween::anim::KeyShape {
+        hold: true,
+        ..inbetween::anim::KeyShape::DEFAULT
+    };
+    doc.timeline.set_key_shape(f, n, hold).unwrap();
     let input = dir.join("held.json");
     file::save(&doc, &input).unwrap();
     let tl = &doc.timeline;
@@ -885,7 +904,7 @@ fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
         read_gltf(&out)
     };
     let (linear, cubic) = (played("linear"), played("cubic"));
-    let mut runs = 0;
+    let (mut runs, mut moving) = (0, 0);
     for n in 0..tl.scene().len() {
         for pair in tl.node_frames(n).windows(2) {
             let (f, next) = (pair[0], pair[1]);
@@ -893,6 +912,7 @@ fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
                 continue;
             }
             runs += 1;
+            moving += moves(tl, n, f, next) as usize;
             for quarter in 4 * f..=4 * next {
                 let t = quarter as f64 / 4.0 / fps;
                 let (a, b) = (
@@ -910,7 +930,7 @@ fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
             }
         }
     }
-    assert!(runs > 0, "the shaped demo holds a key");
+    assert!(runs > 1 && moving > 0, "{runs} holds, {moving} moving");
 }
 
 /// +90° then −90° about x: quaternions whose dot is exactly 0 in f32 (a
