@@ -875,20 +875,28 @@ fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
     let dir = scratch("held");
     std::fs::create_dir_all(&dir).unwrap();
     let mut doc = shaped();
-    // And a hold before a key that moves the node (the shaped demo's holds
-    // are of nodes whose next key is where they are).
+    // And a hold before a key that moves the node, from a key elsewhere
+    // again (the shaped demo's holds are of nodes whose keys around are
+    // where they are, so neither the slope nor the key it is taken from
+    // would show).
     let moves = |tl: &inbetween::anim::Timeline, n: usize, f: u32, g: u32| {
         let at = |f| tl.keyframe(f).unwrap().transform(n).unwrap().translation;
         at(f) != at(g)
     };
-    let (n, f) = {
-        let tl = &doc.timeline;
-        (0..tl.scene().len())
-            .flat_map(|n| tl.node_frames(n).windows(2).map(move |w| (n, w[0], w[1])))
-            .find(|&(n, f, g)| g - f >= 2 && moves(tl, n, f, g))
-            .map(|(n, f, _)| (n, f))
-            .expect("a node that moves")
-    };
+    let tl = &doc.timeline;
+    let n = (0..tl.scene().len())
+        .max_by_key(|&n| tl.node_frames(n).len())
+        .unwrap();
+    let frames = tl.node_frames(n).to_vec();
+    let i = (1..frames.len() - 1)
+        .find(|&i| frames[i + 1] - frames[i] >= 2)
+        .expect("keys apart");
+    let (f, g) = (frames[i], frames[i + 1]);
+    for (frame, by) in [(f, glam::Vec3::X * 0.5), (g, glam::Vec3::Y * 0.7)] {
+        let mut t = *doc.timeline.keyframe(frame).unwrap().transform(n).unwrap();
+        t.translation += by;
+        doc.timeline.key_nodes(frame, &[(n, t)]).unwrap();
+    }
     let hold = inbetween::anim::KeyShape {
         hold: true,
         ..inbetween::anim::KeyShape::DEFAULT
