@@ -91,6 +91,21 @@ fn shaped() -> Document {
     ];
     let base = tl.scene().index_of("base").unwrap();
     tl.key_nodes(23, &[(base, Transform::default())]).unwrap();
+    // Every key moved a little, differently per node and key (the demo's
+    // nodes mostly turn in place, and a shape's tangents only show where
+    // the values around a key differ).
+    for n in 0..tl.scene().len() {
+        for (k, f) in tl.node_frames(n).to_vec().into_iter().enumerate() {
+            let mut t = *tl.keyframe(f).unwrap().transform(n).unwrap();
+            t.translation += glam::Vec3::new(
+                0.1 * k as f32,
+                0.07 * ((n + k) % 3) as f32,
+                -0.05 * k as f32,
+            );
+            t.scale *= 1.0 + 0.04 * ((n * 7 + k) % 5) as f32;
+            tl.key_nodes(f, &[(n, t)]).unwrap();
+        }
+    }
     for n in 0..tl.scene().len() {
         for (k, f) in tl.node_frames(n).to_vec().into_iter().enumerate() {
             let i = n * 7 + k;
