@@ -1465,6 +1465,15 @@ fn morph_targets_come_in_with_their_names_weights_and_curve() {
     assert_eq!(morph.weights, [0.75, 0.0], "the mesh's own");
     assert_eq!(morph.targets[1].normals.len(), 3);
     let fps = tl.fps();
+    // Keyed where the weights need it, by their difference from the
+    // curve: at smoothstep's inflection (frame 15 of 30) the line between
+    // its neighbours is within the tolerance.
+    assert_eq!(fps, 30.0);
+    assert!(
+        !tl.node_frames(bump).contains(&15),
+        "{:?}",
+        tl.node_frames(bump)
+    );
     let mut pose = Pose::new(tl.scene());
     for frame in 0..=fps as u32 + 2 {
         pose.update(tl, frame, Interpolation::Linear);
