@@ -1263,7 +1263,17 @@ fn a_channel_ending_between_frames_is_keyed_on_the_frame_after() {
     );
     assert_eq!(tl.last_frame(), 60);
     let x = |f| tl.sample_node(n, f, Interpolation::Linear).translation.x;
-    assert!((x(16) - 1.0).abs() < 1e-6 && (x(60) - 1.0).abs() < 1e-6);
+    assert!((x(16) - 1.0).abs() < 1e-6 && (x(60) - 1.0).abs() < 1e-6); // A key time between frames is not a key of its own: a straight
+    // motion through 0.51 s needs its ends only.
+    let path = moved(
+        &dir,
+        "straight",
+        "moved",
+        &[0.0, 0.51, 1.0],
+        &[0.0, 0.51, 1.0],
+    );
+    let tl = open::import(&path, &options).unwrap().document.timeline;
+    assert_eq!(tl.node_frames(0), &[0, 30]);
 }
 
 /// glTF's roughness comes in as our lambert's Blinn-Phong exponent:
