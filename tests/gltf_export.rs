@@ -424,6 +424,23 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
     }
 }
 
+/// A still timeline of one node `name` drawing `mesh` with a lambert.
+fn still_mesh(name: &str, mesh: inbetween::geometry::CustomMesh) -> inbetween::anim::Timeline {
+    let mut scene = inbetween::anim::Scene::new();
+    let c = scene.add_mesh(mesh);
+    scene
+        .add(
+            name,
+            None,
+            Some(inbetween::anim::Mesh {
+                shape: inbetween::material::ShapeRef::Custom(c),
+                material: inbetween::material::Material::new(inbetween::material::Shader::Lambert),
+            }),
+        )
+        .unwrap();
+    inbetween::anim::Timeline::new(scene, vec![Default::default()]).unwrap()
+}
+
 /// `tl` saved as a keyframe file in `dir` and exported to `name` there
 /// with `args`, validator-clean; the glTF file written.
 fn saved_and_exported(
@@ -556,19 +573,7 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
             },
             tangents,
         );
-    let mut scene = inbetween::anim::Scene::new();
-    let c = scene.add_mesh(mesh);
-    scene
-        .add(
-            "square",
-            None,
-            Some(inbetween::anim::Mesh {
-                shape: inbetween::material::ShapeRef::Custom(c),
-                material: inbetween::material::Material::new(inbetween::material::Shader::Lambert),
-            }),
-        )
-        .unwrap();
-    let tl = inbetween::anim::Timeline::new(scene, vec![Default::default()]).unwrap();
+    let tl = still_mesh("square", mesh);
     let out = saved_and_exported(
         tl,
         &scratch("normal-map"),
@@ -596,19 +601,7 @@ fn a_mesh_without_a_triangle_is_left_out_of_the_export() {
         g.vertex(Vec3::from(p), Vec3::Z);
     }
     g.indices = vec![0, 1];
-    let mut scene = inbetween::anim::Scene::new();
-    let c = scene.add_mesh(CustomMesh::normalized("dots", g, false));
-    scene
-        .add(
-            "dots",
-            None,
-            Some(inbetween::anim::Mesh {
-                shape: inbetween::material::ShapeRef::Custom(c),
-                material: inbetween::material::Material::new(inbetween::material::Shader::Lambert),
-            }),
-        )
-        .unwrap();
-    let tl = inbetween::anim::Timeline::new(scene, vec![Default::default()]).unwrap();
+    let tl = still_mesh("dots", CustomMesh::normalized("dots", g, false));
     let out = saved_and_exported(tl, &scratch("dots"), "dots.gltf", &["--interp", "linear"]);
     let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(json["nodes"][0]["name"], "dots");
