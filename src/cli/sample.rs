@@ -132,8 +132,8 @@ pub fn run(args: SampleArgs) -> Result<()> {
             .map(|f| frame(tl, &mut pose, f, mode, args.vertices))
             .collect(),
     };
-    let stdout = std::io::stdout();
-    let mut lock = stdout.lock();
+    // Buffered past stdout's 1 KiB: `--vertices` of a character is megabytes.
+    let mut lock = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
     stdout_context(serde_json::to_writer(&mut lock, &out))?;
     stdout_context(writeln!(lock))?;
     stdout_context(lock.flush())?;
