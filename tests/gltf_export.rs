@@ -614,10 +614,13 @@ fn a_mesh_without_a_triangle_is_left_out_of_the_export() {
 
 // ---- an independent sampler of glTF Appendix C ----------------------------
 
-/// A glTF file read with serde_json alone: JSON and the one buffer.
+/// A glTF file read with serde_json alone: JSON and the one buffer, and
+/// each accessor's floats once decoded (the sampler asks for them at every
+/// frame of every channel).
 struct File {
     json: Value,
     bin: Vec<u8>,
+    decoded: Vec<std::cell::OnceCell<Vec<f64>>>,
 }
 
 fn read_gltf(path: &Path) -> File {
@@ -632,7 +635,7 @@ fn read_gltf(path: &Path) -> File {
         let bin_len = u32_at(at);
         assert_eq!(&bytes[at + 4..at + 8], b"BIN\0");
         let bin = bytes[at + 8..at + 8 + bin_len].to_vec();
-        File { json, bin }
+        File::new(json, bin)
     } else {
         let json: Value = serde_json::from_slice(&bytes).unwrap();
         let uri = json["buffers"][0]["uri"].as_str().unwrap_or("");
@@ -640,14 +643,24 @@ fn read_gltf(path: &Path) -> File {
         let bin = base64::engine::general_purpose::STANDARD
             .decode(data)
             .unwrap();
-        File { json, bin }
+        File::new(json, bin)
     }
 }
 
 impl File {
+    fn new(json: Value, bin: Vec<u8>) -> File {
+        let accessors = json["accessors"].as_array().map_or(0, Vec::len);
+        let decoded = (0..accessors).map(|_| Default::default()).collect();
+        File { json, bin, decoded }
+    }
+
     /// An accessor's floats, as f64, `width` per element (tightly packed,
     /// as the exporter writes them; asserted).
-    fn floats(&self, accessor: usize) -> Vec<f64> {
+    fn floats(&self, accessor: usize) -> &[f64] {
+        self.decoded[accessor].get_or_init(|| self.decode(accessor))
+    }
+
+    fn decode(&self, accessor: usize) -> Vec<f64> {
         let a = &self.json["accessors"][accessor];
         assert_eq!(a["componentType"], 5126);
         let width = match a["type"].as_str().unwrap() {
