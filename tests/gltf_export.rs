@@ -1014,7 +1014,8 @@ fn exported_rotation_keys_are_sign_matched_key_to_key() {
 /// +90° then −90° about x: quaternions whose dot is exactly 0 in f32 (a
 /// half turn apart, both ways round as short). Ours keeps b's sign there
 /// and turns through 0°; the export's sign matching must keep it too, or a
-/// glTF player turns through 180°.
+/// glTF player turns through 180°. So must the baked export's, between
+/// two frames a half turn apart.
 #[test]
 fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
     use glam::Vec3;
@@ -1048,6 +1049,29 @@ fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
         );
         assert!(worst[1] < 1e-4, "{interp}: {worst:?}");
     }
+    // The same half turn in one frame, baked: half a frame in, a player
+    // lerping the components turns as the exact export does, through 0°.
+    let mut quick = Document::new_scene();
+    for (frame, x) in [(0, 90.0), (1, -90.0)] {
+        let t = Transform {
+            rotation_deg: Vec3::new(x, 0.0, 0.0),
+            ..Transform::default()
+        };
+        quick.timeline.key_nodes(frame, &[(0, t)]).unwrap();
+    }
+    let input = dir.join("quick.json");
+    file::save(&quick, &input).unwrap();
+    let (exact, baked) = (dir.join("quick.gltf"), dir.join("quick.baked.gltf"));
+    export(&input, &exact, "linear");
+    export_with(&input, &baked, &["--interp", "linear", "--bake"]);
+    let half = 0.5 / quick.timeline.fps() as f64;
+    let exact = pose_as(&read_gltf(&exact), half, false)[0].1.clone();
+    let baked = pose_as(&read_gltf(&baked), half, true)[0].1.clone();
+    assert!((exact[3].abs() - 1.0).abs() < 1e-6, "exact: {exact:?}");
+    assert!(
+        angle(&exact, &baked) < 1e-4,
+        "exact {exact:?} baked {baked:?}"
+    );
 }
 
 #[test]
