@@ -1775,3 +1775,66 @@ fn a_shape_hint_is_taken_only_for_a_mesh_that_is_just_the_shape() {
         "the moved cube is a mesh of its own"
     );
 }
+
+/// KHR_lights_punctual: the first light on a node of the scene lights it,
+/// its colour kept (negative parts as 0). A directional light shines down
+/// its node's −Z, so it is placed 50 units back along +Z; a point light
+/// where its node is in the world.
+#[test]
+fn the_first_punctual_light_in_the_scene_lights_it() {
+    let dir = scratch("lights");
+    let s = std::f32::consts::FRAC_1_SQRT_2;
+    let lit = |name: &str, nodes: serde_json::Value, roots: serde_json::Value| {
+        let path = Hand::default().write(
+            &dir,
+            name,
+            serde_json::json!({
+                "extensionsUsed": ["KHR_lights_punctual"],
+                "extensions": { "KHR_lights_punctual": { "lights": [
+                    { "type": "directional", "color": [1.0, 0.5, -0.2] },
+                    { "type": "point", "color": [0.2, 0.3, 0.4] }
+                ] } },
+                "scene": 0,
+                "scenes": [{ "nodes": roots }],
+                "nodes": nodes
+            }),
+        );
+        gltf::import(&path, &Options::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .document
+            .light
+            .expect("a light")
+    };
+    let light = |i: usize| serde_json::json!({ "KHR_lights_punctual": { "light": i } });
+    // The sun turned −90° about x shines straight down: it sits above.
+    let sun = lit(
+        "sun",
+        serde_json::json!([
+            { "name": "plain" },
+            { "name": "sun", "rotation": [-s, 0.0, 0.0, s], "extensions": light(0) },
+            { "name": "lamp", "translation": [1.0, 2.0, 3.0], "extensions": light(1) }
+        ]),
+        serde_json::json!([0, 1, 2]),
+    );
+    assert!(
+        close(sun.position.into(), Vec3::new(0.0, 50.0, 0.0), 1e-4),
+        "{sun:?}"
+    );
+    assert_eq!(sun.color, [1.0, 0.5, 0.0]);
+    assert_eq!(sun.intensity, 1.0);
+    // A lamp under a moved parent, after a sun outside the scene.
+    let lamp = lit(
+        "lamp",
+        serde_json::json!([
+            { "name": "sun", "extensions": light(0) },
+            { "name": "parent", "translation": [0.0, 1.0, 0.0], "children": [2] },
+            { "name": "lamp", "translation": [1.0, 2.0, 3.0], "extensions": light(1) }
+        ]),
+        serde_json::json!([1]),
+    );
+    assert!(
+        close(lamp.position.into(), Vec3::new(1.0, 3.0, 3.0), 1e-6),
+        "{lamp:?}"
+    );
+    assert_eq!(lamp.color, [0.2, 0.3, 0.4]);
+}
