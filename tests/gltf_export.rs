@@ -591,25 +591,30 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
 
 /// A mesh of points without a whole triangle (what an OBJ of vertices
 /// alone gives) has nothing to draw: the node is written without it, and
-/// the file stays validator-clean.
+/// the file stays validator-clean. One whole triangle is a mesh.
 #[test]
 fn a_mesh_without_a_triangle_is_left_out_of_the_export() {
     use glam::Vec3;
     use inbetween::geometry::{CustomMesh, Geometry};
-    let mut g = Geometry::default();
-    for p in [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
-        g.vertex(Vec3::from(p), Vec3::Z);
+    for (indices, drawn) in [(vec![0, 1], false), (vec![0, 1, 2], true)] {
+        let mut g = Geometry::default();
+        for p in [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+            g.vertex(Vec3::from(p), Vec3::Z);
+        }
+        g.indices = indices;
+        let count = g.indices.len();
+        let tl = still_mesh("dots", CustomMesh::normalized("dots", g, false));
+        let dir = scratch(&format!("dots{count}"));
+        let out = saved_and_exported(tl, &dir, "dots.gltf", &["--interp", "linear"]);
+        let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(json["nodes"][0]["name"], "dots");
+        assert_eq!(
+            json["nodes"][0].get("mesh").is_some(),
+            drawn,
+            "{count} indices: {}",
+            json["nodes"][0]
+        );
     }
-    g.indices = vec![0, 1];
-    let tl = still_mesh("dots", CustomMesh::normalized("dots", g, false));
-    let out = saved_and_exported(tl, &scratch("dots"), "dots.gltf", &["--interp", "linear"]);
-    let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    assert_eq!(json["nodes"][0]["name"], "dots");
-    assert!(
-        json["nodes"][0].get("mesh").is_none(),
-        "{}",
-        json["nodes"][0]
-    );
 }
 
 // ---- an independent sampler of glTF Appendix C ----------------------------
