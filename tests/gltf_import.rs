@@ -329,6 +329,14 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
                 "componentType is UNSIGNED_SHORT, expected FLOAT",
             ],
         ),
+        (
+            "normal-type.gltf",
+            &["accessors[1] (NORMAL", "type is VEC4, expected VEC3"],
+        ),
+        (
+            "index-type.gltf",
+            &["accessors[2]", "type is VEC2, expected SCALAR"],
+        ),
         ("huge-count.gltf", &["accessors[2]", "count 4000000000"]),
         (
             "count-at-limit.gltf",

@@ -285,6 +285,8 @@ with open(os.path.join(BAD, "syntax.gltf"), "w") as f:
 bad("missing-buffer.gltf", simple(**{"buffers/0/uri": "nowhere.bin"}))
 bad("accessor-range.gltf", simple(**{"accessors/0/count": 40}))
 bad("component-type.gltf", simple(**{"accessors/0/componentType": 5123}))
+bad("normal-type.gltf", simple(**{"accessors/1/type": "VEC4"}))
+bad("index-type.gltf", simple(**{"accessors/2/type": "VEC2"}))
 bad("huge-count.gltf", simple(**{"accessors/2/count": 4000000000}))
 bad("count-at-limit.gltf", simple(**{"accessors/2/count": 1 << 28}))
 bad("position-count-at-limit.gltf", simple(**{"accessors/0/count": 1 << 28}))
