@@ -969,16 +969,21 @@ fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
 
 /// Each rotation key is the sign (q or −q) nearer the key before, so a
 /// player that lerps quaternion components (Blender's importer) takes the
-/// short way between keys as ours does: in every example, and in a
-/// three-quarter turn between two keys, whose quaternions from our Euler
-/// conversion are more than a half turn apart in 4D (the export flips the
-/// second).
+/// short way between keys as ours does: in every example, linear and cubic
+/// (with squad, the frames kept between keys too), and in a three-quarter
+/// turn between two keys, whose quaternions from our Euler conversion are
+/// more than a half turn apart in 4D (the export flips the second), and in
+/// such turns under squad (the frames kept between keys flipped as well).
 #[test]
 fn exported_rotation_keys_are_sign_matched_key_to_key() {
     use inbetween::anim::Transform;
     let dir = scratch("signs");
-    std::fs::create_dir_all(&dir).unwrap();
-    let mut inputs = examples(&dir, Tangents::Uniform, RotationCurve::Slerp);
+    let mut inputs = Vec::new();
+    for rotation in [RotationCurve::Slerp, RotationCurve::Squad] {
+        let sub = dir.join(format!("{rotation:?}"));
+        std::fs::create_dir_all(&sub).unwrap();
+        inputs.extend(examples(&sub, Tangents::Uniform, rotation));
+    }
     let mut spin = Document::new_scene();
     let t = Transform {
         rotation_deg: glam::Vec3::new(0.0, 270.0, 0.0),
@@ -988,32 +993,49 @@ fn exported_rotation_keys_are_sign_matched_key_to_key() {
     assert!(t.rotation().dot(Transform::default().rotation()) < 0.0);
     inputs.push(dir.join("spin.json"));
     file::save(&spin, inputs.last().unwrap()).unwrap();
+    spin.timeline.set_rotation_curve(RotationCurve::Squad);
+    let t2 = Transform {
+        rotation_deg: glam::Vec3::new(0.0, 540.0, 0.0),
+        ..Transform::default()
+    };
+    spin.timeline.key_nodes(20, &[(0, t2)]).unwrap();
+    inputs.push(dir.join("squad-spin.json"));
+    file::save(&spin, inputs.last().unwrap()).unwrap();
     let mut checked = 0;
     for input in &inputs {
-        let out = input.with_extension("linear.gltf");
-        export(input, &out, "linear");
-        let f = read_gltf(&out);
-        let Some(anim) = f.json.get("animations").and_then(|a| a.get(0)) else {
-            continue;
-        };
-        for ch in anim["channels"].as_array().unwrap() {
-            if ch["target"]["path"] != "rotation" {
+        for interp in ["linear", "cubic"] {
+            let out = input.with_extension(format!("{interp}.gltf"));
+            export(input, &out, interp);
+            let f = read_gltf(&out);
+            let Some(anim) = f.json.get("animations").and_then(|a| a.get(0)) else {
                 continue;
-            }
-            let sampler = &anim["samplers"][ch["sampler"].as_u64().unwrap() as usize];
-            let q = f.floats(sampler["output"].as_u64().unwrap() as usize);
-            for k in 1..q.len() / 4 {
-                let dot: f64 = (0..4).map(|c| q[4 * (k - 1) + c] * q[4 * k + c]).sum();
-                assert!(
-                    dot >= 0.0,
-                    "{}: key {k} of {ch}: dot {dot}",
-                    input.display()
-                );
-                checked += input.ends_with("spin.json") as usize;
+            };
+            for ch in anim["channels"].as_array().unwrap() {
+                if ch["target"]["path"] != "rotation" {
+                    continue;
+                }
+                let sampler = &anim["samplers"][ch["sampler"].as_u64().unwrap() as usize];
+                let q = f.floats(sampler["output"].as_u64().unwrap() as usize);
+                // CUBICSPLINE: (in-tangent, value, out-tangent) per key.
+                let (step, at) = match sampler["interpolation"].as_str() {
+                    Some("CUBICSPLINE") => (3, 1),
+                    _ => (1, 0),
+                };
+                let key = |k: usize| &q[4 * (step * k + at)..4 * (step * k + at) + 4];
+                for k in 1..q.len() / (4 * step) {
+                    let (a, b) = (key(k - 1), key(k));
+                    let dot: f64 = (0..4).map(|c| a[c] * b[c]).sum();
+                    assert!(
+                        dot >= 0.0,
+                        "{} {interp}: key {k} of {ch}: dot {dot}",
+                        input.display()
+                    );
+                    checked += input.ends_with("spin.json") as usize;
+                }
             }
         }
     }
-    assert_eq!(checked, 1, "the spin's one pair of keys");
+    assert_eq!(checked, 2, "the spin's one pair of keys, linear and cubic");
 }
 
 /// +90° then −90° about x: quaternions whose dot is exactly 0 in f32 (a
