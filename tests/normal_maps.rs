@@ -210,7 +210,9 @@ fn a_normal_map_imports_saves_and_exports_with_its_tangents() {
     std::fs::create_dir_all(&dir).unwrap();
     for with_tangents in [false, true] {
         let path = gltf_square(&dir, &format!("square-{with_tangents}"), with_tangents);
-        let doc = open::open(&path).unwrap_or_else(|e| panic!("{e}")).document;
+        let opened = open::open(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert!(opened.warnings.is_empty(), "{:?}", opened.warnings);
+        let doc = opened.document;
         let m = &doc.timeline.scene().meshes()[0];
         let map = m.normal_map.as_ref().expect("the normal map");
         assert_eq!(map.scale, 0.5);
@@ -240,6 +242,23 @@ fn a_normal_map_imports_saves_and_exports_with_its_tangents() {
         assert_eq!(b.tangents, m.tangents);
         assert_eq!(b.uvs, m.uvs);
     }
+    // Without texture coordinates the map cannot be read: skipped, said.
+    let path = gltf_square(&dir, "square-no-uvs", false);
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let attributes = &mut v["meshes"][0]["primitives"][0]["attributes"];
+    attributes.as_object_mut().unwrap().remove("TEXCOORD_0");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let opened = open::open(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        opened.document.timeline.scene().meshes()[0]
+            .normal_map
+            .is_none()
+    );
+    assert_eq!(
+        opened.warnings,
+        ["a normal map of a mesh without texture coordinates was skipped"]
+    );
     // Broken: tangents without a map, a map without tangents.
     let path = gltf_square(&dir, "square-broken", true);
     let doc = open::open(&path).unwrap().document;
