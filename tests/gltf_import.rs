@@ -1413,6 +1413,20 @@ fn the_longest_animation_is_a_million_frames() {
 /// the mesh's; a CUBICSPLINE weights channel. `change` edits the written
 /// JSON.
 fn morph_file(dir: &Path, name: &str, change: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
+    // Weights at 0 s and 1 s, CUBICSPLINE: per key in-tangents, values,
+    // out-tangents, two targets each.
+    let out = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0];
+    morph_file_keyed(dir, name, (&[0.0, 1.0], &out, "CUBICSPLINE"), change)
+}
+
+/// [`morph_file`] with its weights channel's key times, output values and
+/// interpolation given.
+fn morph_file_keyed(
+    dir: &Path,
+    name: &str,
+    (times, out, interpolation): (&[f32], &[f32], &str),
+    change: impl FnOnce(&mut serde_json::Value),
+) -> PathBuf {
     let mut h = Hand::default();
     let tri = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
     let a = h.floats(&tri, "VEC3");
@@ -1433,13 +1447,8 @@ fn morph_file(dir: &Path, name: &str, change: impl FnOnce(&mut serde_json::Value
     // Target 1: every vertex moves by (0.5, 0, 0); normals tilt.
     let shift = h.floats(&[0.5, 0.0, 0.0].repeat(3), "VEC3");
     let tilt = h.floats(&[0.0, 0.1, 0.0].repeat(3), "VEC3");
-    // Weights at 0 s and 1 s, CUBICSPLINE: per key in-tangents, values,
-    // out-tangents, two targets each.
-    let times = h.floats(&[0.0, 1.0], "SCALAR");
-    let out = h.floats(
-        &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0],
-        "SCALAR",
-    );
+    let times = h.floats(times, "SCALAR");
+    let out = h.floats(out, "SCALAR");
     let json = serde_json::json!({
         "scene": 0,
         "scenes": [{ "nodes": [0] }],
@@ -1456,7 +1465,7 @@ fn morph_file(dir: &Path, name: &str, change: impl FnOnce(&mut serde_json::Value
             ]
         }],
         "animations": [{
-            "samplers": [{ "input": times, "output": out, "interpolation": "CUBICSPLINE" }],
+            "samplers": [{ "input": times, "output": out, "interpolation": interpolation }],
             "channels": [{ "sampler": 0, "target": { "node": 0, "path": "weights" } }]
         }]
     });
@@ -1525,6 +1534,40 @@ fn morph_targets_come_in_with_their_names_weights_and_curve() {
         pose.weights_of(tl.scene().index_of("bump").unwrap()),
         &[0.25, 0.0]
     );
+}
+
+/// Weights keyed LINEAR and STEP (three keys of two targets) play as
+/// glTF says at every frame.
+#[test]
+fn linear_and_step_morph_weights_play_as_keyed() {
+    let dir = scratch("hand-morph-keys");
+    let keys = [0.0, 0.0, 1.0, 0.5, 0.5, 1.0];
+    for how in ["LINEAR", "STEP"] {
+        let path = morph_file_keyed(&dir, how, (&[0.0, 0.5, 1.0], &keys, how), |_| {});
+        let doc = open::import(&path, &Options::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .document;
+        let tl = &doc.timeline;
+        let bump = tl.scene().index_of("bump").unwrap();
+        let mut pose = Pose::new(tl.scene());
+        for frame in 0..=32u32 {
+            pose.update(tl, frame, Interpolation::Linear);
+            // Key k at frame 15k; between, the way there, or the key held.
+            let k = (frame / 15).min(2) as usize;
+            let s = if k == 2 || how == "STEP" {
+                0.0
+            } else {
+                (frame % 15) as f32 / 15.0
+            };
+            let next = (k + 1).min(2);
+            let want: Vec<f32> = (0..2)
+                .map(|t| keys[2 * k + t] + s * (keys[2 * next + t] - keys[2 * k + t]))
+                .collect();
+            let w = pose.weights_of(bump);
+            let off = (0..2).map(|t| (w[t] - want[t]).abs()).fold(0.0, f32::max);
+            assert!(off < 1e-5, "{how} frame {frame}: {w:?} vs {want:?}");
+        }
+    }
 }
 
 #[test]
