@@ -1889,3 +1889,36 @@ fn the_first_punctual_light_in_the_scene_lights_it() {
     );
     assert_eq!(lamp.color, [0.2, 0.3, 0.4]);
 }
+
+/// Emissive, occlusion and metal/roughness maps are not imported: one
+/// warning counts the materials that have any of them.
+#[test]
+fn materials_with_maps_not_imported_are_counted_in_a_warning() {
+    let dir = scratch("hand-maps");
+    let texture = serde_json::json!({ "index": 0 });
+    let path = Hand::default().write(
+        &dir,
+        "maps",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": "empty" }],
+            "materials": [
+                { "emissiveTexture": texture },
+                { "occlusionTexture": texture },
+                { "pbrMetallicRoughness": { "metallicRoughnessTexture": texture } },
+                { "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.0, 0.0, 1.0] } }
+            ],
+            "textures": [{ "source": 0 }],
+            "images": [{ "uri": "nowhere.png" }]
+        }),
+    );
+    let im = gltf::import(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        im.warnings,
+        [
+            "3 materials have emissive, occlusion or metal/roughness maps, which are not \
+          imported (base-colour textures and normal maps are)"
+        ]
+    );
+}
