@@ -1042,7 +1042,7 @@ fn exported_rotation_keys_are_sign_matched_key_to_key() {
 /// half turn apart, both ways round as short). Ours keeps b's sign there
 /// and turns through 0°; the export's sign matching must keep it too, or a
 /// glTF player turns through 180°. So must the baked export's, between
-/// two frames a half turn apart.
+/// two frames a half turn apart, and squad's.
 #[test]
 fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
     use glam::Vec3;
@@ -1095,6 +1095,16 @@ fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
     let exact = pose_as(&read_gltf(&exact), half, false)[0].1.clone();
     let baked = pose_as(&read_gltf(&baked), half, true)[0].1.clone();
     assert!((exact[3].abs() - 1.0).abs() < 1e-6, "exact: {exact:?}");
+    // And under squad, whose cubic export keeps frames for glTF's slerp.
+    quick.timeline.set_rotation_curve(RotationCurve::Squad);
+    file::save(&quick, &input).unwrap();
+    let squad = dir.join("quick.squad.gltf");
+    export(&input, &squad, "cubic");
+    let squad = pose_as(&read_gltf(&squad), half, false)[0].1.clone();
+    assert!(
+        angle(&exact, &squad) < 1e-4,
+        "exact {exact:?} squad {squad:?}"
+    );
     assert!(
         angle(&exact, &baked) < 1e-4,
         "exact {exact:?} baked {baked:?}"
