@@ -122,14 +122,6 @@ impl NodeCurves {
         }
     }
 
-    /// No tracks: the same at every time.
-    pub fn is_fixed(&self) -> bool {
-        [&self.translation, &self.rotation, &self.scale]
-            .into_iter()
-            .chain(&self.weights)
-            .all(|c| matches!(c, Channel::Fixed(_)))
-    }
-
     /// (translation, rotation, scale) at time `t`.
     pub fn at(&self, t: f32) -> (Vec3, Quat, Vec3) {
         (

@@ -123,12 +123,9 @@ fn error_at(tl: &Timeline, curves: &NodeCurves, n: usize, frame: u32, p: &Playba
 /// The frames a node is keyed at to begin with: 0, its glTF key times that
 /// fall on a frame, and the first frame at or after its last key time
 /// (from there its curve holds, as our timeline does after a node's last
-/// key). A node whose curves never change: frame 0 only.
+/// key). A node whose curves never change has no key times: frame 0 only.
 fn first_keys(c: &NodeCurves, last: u32, fps: f32) -> BTreeSet<u32> {
     let mut keys = BTreeSet::from([0]);
-    if c.is_fixed() {
-        return keys;
-    }
     let frame_of = |t: f32| t as f64 * fps as f64;
     let end = c.times().fold(0.0f32, f32::max);
     keys.insert(((frame_of(end) - 1e-3).ceil().max(0.0) as u32).min(last));
