@@ -1922,3 +1922,34 @@ fn materials_with_maps_not_imported_are_counted_in_a_warning() {
         ]
     );
 }
+
+/// A node matrix is split into translation, rotation and scale; the check
+/// that nothing (shear) is left over scales with the matrix, so a node
+/// scaled by 500 to 2000 and far from the origin (a file in millimetres)
+/// is no error for its rounding (2.4e-4 here).
+#[test]
+fn a_node_matrix_of_a_large_scale_splits_into_its_trs() {
+    let dir = scratch("hand-matrix");
+    let (scale, turn, at) = (
+        Vec3::new(1000.0, 2000.0, 500.0),
+        Quat::from_axis_angle(Vec3::new(1.0, 2.0, 3.0).normalize(), 50f32.to_radians()),
+        Vec3::new(1234.5, -77.0, 3.0),
+    );
+    let m = Mat4::from_scale_rotation_translation(scale, turn, at);
+    let path = Hand::default().write(
+        &dir,
+        "millimetres",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": "big", "matrix": m.to_cols_array() }]
+        }),
+    );
+    let doc = gltf::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let t = doc.timeline.keyframe(0).unwrap().transform(0).unwrap();
+    assert!(close(t.scale, scale, 1e-2), "{t:?}");
+    assert!(close(t.translation, at, 1e-3), "{t:?}");
+    assert!(angle(t.rotation(), turn) < 1e-4, "{t:?}");
+}
