@@ -233,6 +233,26 @@ fn a_textured_mesh_exports_validator_clean_with_its_image_sampler_and_coordinate
         0
     );
     assert!(gltf["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"].is_u64());
+    // Drawn with fire, the crate shows no texture: none is written.
+    let mut doc = inbetween::anim::open::open(&input).unwrap().document;
+    let node = (0..doc.timeline.scene().len())
+        .find(|&n| doc.timeline.scene().nodes()[n].mesh.is_some())
+        .unwrap();
+    let mut mesh = doc.timeline.scene().nodes()[node].mesh.clone().unwrap();
+    mesh.material = inbetween::material::Material::new(inbetween::material::Shader::Fire);
+    doc.timeline.set_mesh(node, Some(mesh));
+    let out = saved_and_exported(doc.timeline, &dir, "fire.gltf", &["--interp", "linear"]);
+    let gltf: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert!(
+        gltf.get("textures").is_none() && gltf.get("images").is_none(),
+        "{}",
+        gltf["materials"]
+    );
+    assert!(
+        gltf["materials"][0]["pbrMetallicRoughness"]
+            .get("baseColorTexture")
+            .is_none()
+    );
 }
 
 #[test]
@@ -573,7 +593,7 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
             },
             tangents,
         );
-    let tl = still_mesh("square", mesh);
+    let tl = still_mesh("square", mesh.clone());
     let out = saved_and_exported(
         tl,
         &scratch("normal-map"),
@@ -587,6 +607,28 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
         attributes["TANGENT"].is_u64() && attributes["TEXCOORD_0"].is_u64(),
         "{attributes}"
     );
+    // Drawn with fire, the square shows no normal map: none is written.
+    let mut tl = still_mesh("square", mesh);
+    tl.set_mesh(
+        0,
+        Some(inbetween::anim::Mesh {
+            shape: inbetween::material::ShapeRef::Custom(0),
+            material: inbetween::material::Material::new(inbetween::material::Shader::Fire),
+        }),
+    );
+    let out = saved_and_exported(
+        tl,
+        &scratch("normal-map"),
+        "fire.gltf",
+        &["--interp", "linear"],
+    );
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert!(
+        json["materials"][0].get("normalTexture").is_none(),
+        "{}",
+        json["materials"]
+    );
+    assert!(json.get("images").is_none());
 }
 
 /// A mesh of points without a whole triangle (what an OBJ of vertices
