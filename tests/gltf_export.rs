@@ -238,7 +238,7 @@ fn a_textured_mesh_exports_validator_clean_with_its_image_sampler_and_coordinate
     let node = (0..doc.timeline.scene().len())
         .find(|&n| doc.timeline.scene().nodes()[n].mesh.is_some())
         .unwrap();
-    let mut mesh = doc.timeline.scene().nodes()[node].mesh.clone().unwrap();
+    let mut mesh = doc.timeline.scene().nodes()[node].mesh.unwrap();
     mesh.material = inbetween::material::Material::new(inbetween::material::Shader::Fire);
     doc.timeline.set_mesh(node, Some(mesh));
     let out = saved_and_exported(doc.timeline, &dir, "fire.gltf", &["--interp", "linear"]);
