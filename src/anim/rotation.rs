@@ -115,6 +115,14 @@ pub(crate) fn slerp_weights(cos: Vec4, t: f32) -> (Vec4, Vec4) {
     (wa * inv_len, wb * (sign * inv_len))
 }
 
+/// The angle (radians) of the rotation between a and b, accurate for tiny
+/// angles too (acos of a dot product near 1 is not, in f32); q and −q are
+/// one rotation.
+pub fn angle_between(a: Quat, b: Quat) -> f32 {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    4.0 * (a - b).length().atan2((a + b).length())
+}
+
 /// The logarithm of a unit quaternion q = <cos θ, n sin θ>: the vector n θ
 /// (half the rotation vector). Used once per key and node to build
 /// [`squad_controls`], never per frame, so libm's atan2 is fine here.
@@ -351,6 +359,22 @@ fn sin_cos_quadrant(x: Vec4) -> (Vec4, Vec4) {
 mod tests {
     use super::*;
     use glam::Mat3;
+
+    #[test]
+    fn the_angle_between_rotations_is_exact_for_small_and_large_turns() {
+        let a = Quat::from_rotation_x(0.4);
+        for angle in [1e-6f32, 0.3, 2.0, 3.0] {
+            let b = a * Quat::from_rotation_y(angle);
+            let got = angle_between(a, b);
+            assert!(
+                (got - angle).abs() < 1e-6 * angle.max(1.0),
+                "{angle}: {got}"
+            );
+            // q and -q are the same rotation.
+            assert!((angle_between(a, -b) - angle).abs() < 1e-6 * angle.max(1.0));
+        }
+        assert_eq!(angle_between(a, a), 0.0);
+    }
 
     /// Shoemake's control through the shaped one at ½, ½ is the formula
     /// q exp(−(d₊ + r d₋)/4) bit for bit (every file keeps its squad).

@@ -28,7 +28,7 @@ use serde_json::{Map, Value, json};
 use super::{EXTRAS_KEY, GltfError};
 use crate::anim::curve::{Interpolation, KeyShape, RotationCurve, Tangents};
 use crate::anim::document::Document;
-use crate::anim::rotation::slerp;
+use crate::anim::rotation::{angle_between, slerp};
 use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
 use crate::geometry::{self, Filter, Texture, Wrap};
@@ -956,13 +956,6 @@ fn node_keys(tl: &Timeline, node: usize) -> impl Iterator<Item = Transform> + '_
 /// frames [`dense_rotations`] keeps, at any frame.
 pub const SQUAD_TOLERANCE: f32 = 2e-5;
 
-/// The angle of the rotation between a and b, accurate for tiny angles too
-/// (acos of a dot product near 1 is not, in f32).
-fn rotation_angle(a: Quat, b: Quat) -> f32 {
-    let b = if a.dot(b) < 0.0 { -b } else { b };
-    4.0 * (a - b).length().atan2((a + b).length())
-}
-
 /// A node's rotation under squad (cubic mode) as frames and quaternions for
 /// glTF's LINEAR: every keyframe, and in each segment between keys the
 /// fewest evenly spread frames (1, 2, 4, … parts, up to every frame) with
@@ -987,7 +980,7 @@ fn dense_rotations(tl: &Timeline, node: usize) -> (Vec<u32>, Vec<Quat>) {
                 let (a, b) = (ours[(w[0] - f0) as usize], ours[(w[1] - f0) as usize]);
                 (w[0]..=w[1]).all(|f| {
                     let t = (f - w[0]) as f32 / (w[1] - w[0]) as f32;
-                    rotation_angle(slerp(a, b, t), ours[(f - f0) as usize]) <= SQUAD_TOLERANCE
+                    angle_between(slerp(a, b, t), ours[(f - f0) as usize]) <= SQUAD_TOLERANCE
                 })
             })
         };
@@ -1533,22 +1526,6 @@ mod tests {
         assert!(near(glow, strong.get("color").unwrap().try_into().unwrap()));
     }
 
-    #[test]
-    fn the_angle_between_rotations_is_exact_for_small_and_large_turns() {
-        let a = Quat::from_rotation_x(0.4);
-        for angle in [1e-6f32, 0.3, 2.0, 3.0] {
-            let b = a * Quat::from_rotation_y(angle);
-            let got = rotation_angle(a, b);
-            assert!(
-                (got - angle).abs() < 1e-6 * angle.max(1.0),
-                "{angle}: {got}"
-            );
-            // q and -q are the same rotation.
-            assert!((rotation_angle(a, -b) - angle).abs() < 1e-6 * angle.max(1.0));
-        }
-        assert_eq!(rotation_angle(a, a), 0.0);
-    }
-
     /// Squad through two keys is a slerp: the export keeps only the keys;
     /// through three uneven ones it needs frames between, but not all.
     #[test]
@@ -1577,7 +1554,7 @@ mod tests {
             for g in f[0]..=f[1] {
                 let t = (g - f[0]) as f32 / (f[1] - f[0]) as f32;
                 let ours = tl.sample_node(0, g, Interpolation::Cubic).rotation;
-                assert!(rotation_angle(slerp(q[0], q[1], t), ours) <= SQUAD_TOLERANCE * 1.01);
+                assert!(angle_between(slerp(q[0], q[1], t), ours) <= SQUAD_TOLERANCE * 1.01);
             }
         }
     }
@@ -1633,7 +1610,7 @@ mod tests {
                 .timeline
                 .sample_node(0, f as u32, Interpolation::Linear)
                 .rotation;
-            assert!(rotation_angle(*q, ours) < 1e-5, "frame {f}");
+            assert!(angle_between(*q, ours) < 1e-5, "frame {f}");
         }
     }
 

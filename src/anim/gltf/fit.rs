@@ -14,7 +14,7 @@ use glam::{Quat, Vec3, Vec3A};
 
 use super::curve::NodeCurves;
 use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::rotation::{euler_near, euler_to_quat, quat_to_euler};
+use crate::anim::rotation::{angle_between, euler_near, euler_to_quat, quat_to_euler};
 use crate::anim::scene::{Scene, Transform};
 use crate::anim::timeline::{Timeline, TimelineError};
 
@@ -22,13 +22,6 @@ use crate::anim::timeline::{Timeline, TimelineError};
 /// their units, rotation as an angle in radians. Half the 1e-4, so
 /// that another evaluator's float rounding stays inside 1e-4.
 pub const TOLERANCE: f32 = 5e-5;
-
-/// The angle between two rotations, accurate for tiny angles (where
-/// acos of a dot product near 1 is not): 4·asin(|a − b|/2), b's sign matched.
-pub fn angle_between(a: Quat, b: Quat) -> f32 {
-    let d = (a - b).length().min((a + b).length());
-    4.0 * (d * 0.5).min(1.0).asin()
-}
 
 const DEG: f32 = std::f32::consts::PI / 180.0;
 
