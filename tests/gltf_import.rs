@@ -1953,3 +1953,51 @@ fn a_node_matrix_of_a_large_scale_splits_into_its_trs() {
     assert!(close(t.translation, at, 1e-3), "{t:?}");
     assert!(angle(t.rotation(), turn) < 1e-4, "{t:?}");
 }
+
+/// A file that requires an extension we cannot read is refused, naming it;
+/// one that requires only extensions whose absence changes nothing we
+/// import (lights, materials, texture transforms) comes in.
+#[test]
+fn required_extensions_are_read_or_refused_by_name() {
+    let dir = scratch("hand-required");
+    let requiring = |name: &str, ext: &[&str]| {
+        Hand::default().write(
+            &dir,
+            name,
+            serde_json::json!({
+                "extensionsUsed": ext,
+                "extensionsRequired": ext,
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "empty" }]
+            }),
+        )
+    };
+    let fine = [
+        "KHR_lights_punctual",
+        "KHR_materials_emissive_strength",
+        "KHR_materials_ior",
+        "KHR_materials_transmission",
+        "KHR_materials_unlit",
+        "KHR_texture_transform",
+    ];
+    let path = requiring("fine", &fine);
+    gltf::import(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
+    for ext in [
+        "KHR_draco_mesh_compression",
+        "KHR_materials_pbrSpecularGlossiness",
+        "KHR_texture_basisu",
+    ] {
+        let path = requiring(ext, &["KHR_lights_punctual", ext]);
+        let e = gltf::import(&path, &Options::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&path.display().to_string())
+                && e.contains(&format!(
+                    "requires the extension {ext}, which inbetween cannot read"
+                )),
+            "{e}"
+        );
+    }
+}

@@ -129,12 +129,20 @@ fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
     }
 }
 
-/// Extensions whose absence from our reading changes nothing we import.
-fn harmless(ext: &str) -> bool {
-    ext == "KHR_lights_punctual"
-        || ext.starts_with("KHR_materials_")
-        || ext.starts_with("KHR_texture_")
-}
+/// Extensions a file may require that we read without: the first punctual
+/// light is imported; the others refine a material's look (emission
+/// strength, refraction, transmission, unlit) or move its texture
+/// coordinates, where we keep the base colour, texture and coordinates as
+/// written. Each is a feature of the `gltf` crate (Cargo.toml), whose
+/// validation refuses a required extension it does not know.
+const HARMLESS: [&str; 6] = [
+    "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+    "KHR_materials_transmission",
+    "KHR_materials_unlit",
+    "KHR_texture_transform",
+];
 
 /// Imports glTF or GLB bytes; `path` names the file in errors and is where
 /// relative buffer URIs are looked up.
@@ -155,12 +163,6 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             ),
         })?
         .map_err(|e| parse_error(path, e))?;
-    if let Some(ext) = gltf.extensions_required().find(|e| !harmless(e)) {
-        return Err(GltfError::Unsupported {
-            path: path.to_path_buf(),
-            detail: format!("the file requires the extension {ext}, which inbetween cannot read"),
-        });
-    }
     let buffers = load_buffers(&gltf, path)?;
     let reader = Reader {
         path,
@@ -508,13 +510,27 @@ fn json_of(bytes: &[u8]) -> Option<Value> {
     serde_json::from_slice(text).ok()
 }
 
-/// What the `gltf` crate's validation reads unchecked (gltf-json 1.4.1
-/// indexes `accessors` by a primitive's POSITION while validating): every
-/// accessor a primitive names must exist, or the file is an error here.
+/// What is refused before the `gltf` crate reads the file: an extension it
+/// requires that is not [`HARMLESS`] (said here by name, not as the crate's
+/// "Unsupported extension"); and what the crate's validation reads
+/// unchecked (gltf-json 1.4.1 indexes `accessors` by a primitive's POSITION
+/// while validating): every accessor a primitive names must exist.
 fn precheck(bytes: &[u8], path: &Path) -> Result<(), GltfError> {
     let Some(json) = json_of(bytes) else {
         return Ok(());
     };
+    let required = json.get("extensionsRequired").and_then(Value::as_array);
+    if let Some(ext) = required
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+        .find(|e| !HARMLESS.contains(e))
+    {
+        return Err(GltfError::Unsupported {
+            path: path.to_path_buf(),
+            detail: format!("the file requires the extension {ext}, which inbetween cannot read"),
+        });
+    }
     let accessors = json
         .get("accessors")
         .and_then(Value::as_array)
