@@ -2001,3 +2001,69 @@ fn required_extensions_are_read_or_refused_by_name() {
         );
     }
 }
+
+/// Texture coordinates may be normalized bytes or shorts (0..=65535 is
+/// 0..=1); shorts that are not normalized are refused, saying what may be.
+#[test]
+fn texture_coordinates_may_be_normalized_shorts() {
+    let dir = scratch("hand-uv-shorts");
+    // Coordinates are kept with a texture to look up: a pixel's.
+    image::RgbaImage::new(1, 1)
+        .save(dir.join("pixel.png"))
+        .unwrap();
+    for normalized in [true, false] {
+        let mut h = Hand::default();
+        let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+        let shorts: Vec<u8> = [0u16, 65535, 65535, 0, 32768, 16384]
+            .iter()
+            .flat_map(|s| s.to_le_bytes())
+            .collect();
+        let view = h.view(&shorts);
+        let uv = h.accessor(serde_json::json!({
+            "bufferView": view, "componentType": 5123, "normalized": normalized,
+            "count": 3, "type": "VEC2"
+        }));
+        let path = h.write(
+            &dir,
+            &format!("uv-{normalized}"),
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "tri", "mesh": 0 }],
+                "meshes": [{ "primitives": [{
+                    "attributes": { "POSITION": tri, "TEXCOORD_0": uv }, "material": 0
+                }] }],
+                "materials": [{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }],
+                "textures": [{ "source": 0 }],
+                "images": [{ "uri": "pixel.png" }]
+            }),
+        );
+        let got = gltf::import(&path, &Options::default());
+        if normalized {
+            let doc = got.unwrap_or_else(|e| panic!("{e}")).document;
+            let uvs = &doc.timeline.scene().meshes()[0].uvs;
+            let want = [
+                [0.0, 1.0],
+                [1.0, 0.0],
+                [32768.0 / 65535.0, 16384.0 / 65535.0],
+            ];
+            assert_eq!(uvs.len(), 3);
+            for (u, w) in uvs.iter().zip(want) {
+                assert!(
+                    (u[0] - w[0]).abs() < 1e-6 && (u[1] - w[1]).abs() < 1e-6,
+                    "{uvs:?}"
+                );
+            }
+        } else {
+            let e = got.map(|_| ()).unwrap_err().to_string();
+            assert!(
+                e.contains("TEXCOORD_0")
+                    && e.contains(
+                        "componentType is UNSIGNED_SHORT, expected FLOAT or normalized BYTE, \
+                         UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT"
+                    ),
+                "{e}"
+            );
+        }
+    }
+}

@@ -135,7 +135,12 @@ impl Reader<'_> {
                     t,
                     DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
                 ));
-        self.read(a, role, dims, ok, "FLOAT")
+        let expected = if normalized_ok {
+            "FLOAT or normalized BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT"
+        } else {
+            "FLOAT"
+        };
+        self.read(a, role, dims, ok, expected)
     }
 
     /// Joint indices (JOINTS_n): unsigned bytes or shorts, not normalised,
