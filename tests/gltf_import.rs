@@ -1835,7 +1835,7 @@ fn a_shape_hint_is_taken_only_for_a_mesh_that_is_just_the_shape() {
 fn the_first_punctual_light_in_the_scene_lights_it() {
     let dir = scratch("lights");
     let s = std::f32::consts::FRAC_1_SQRT_2;
-    let lit = |name: &str, nodes: serde_json::Value, roots: serde_json::Value| {
+    let lit = |name: &str, nodes: serde_json::Value, scene: serde_json::Value| {
         let path = Hand::default().write(
             &dir,
             name,
@@ -1846,7 +1846,7 @@ fn the_first_punctual_light_in_the_scene_lights_it() {
                     { "type": "point", "color": [0.2, 0.3, 0.4] }
                 ] } },
                 "scene": 0,
-                "scenes": [{ "nodes": roots }],
+                "scenes": [scene],
                 "nodes": nodes
             }),
         );
@@ -1865,7 +1865,7 @@ fn the_first_punctual_light_in_the_scene_lights_it() {
             { "name": "sun", "rotation": [-s, 0.0, 0.0, s], "extensions": light(0) },
             { "name": "lamp", "translation": [1.0, 2.0, 3.0], "extensions": light(1) }
         ]),
-        serde_json::json!([0, 1, 2]),
+        serde_json::json!({ "nodes": [0, 1, 2] }),
     );
     assert!(
         close(sun.position.into(), Vec3::new(0.0, 50.0, 0.0), 1e-4),
@@ -1881,13 +1881,23 @@ fn the_first_punctual_light_in_the_scene_lights_it() {
             { "name": "parent", "translation": [0.0, 1.0, 0.0], "children": [2] },
             { "name": "lamp", "translation": [1.0, 2.0, 3.0], "extensions": light(1) }
         ]),
-        serde_json::json!([1]),
+        serde_json::json!({ "nodes": [1] }),
     );
     assert!(
         close(lamp.position.into(), Vec3::new(1.0, 3.0, 3.0), 1e-6),
         "{lamp:?}"
     );
     assert_eq!(lamp.color, [0.2, 0.3, 0.4]);
+    // Our own camera in the scene's extras, no light there: the file's
+    // light is still looked for.
+    let camera =
+        serde_json::json!({ "eye": [0.0, 2.0, 8.0], "target": [0.0, 0.0, 0.0], "fov_deg": 40.0 });
+    let ours = lit(
+        "camera-only",
+        serde_json::json!([{ "name": "lamp", "translation": [1.0, 2.0, 3.0], "extensions": light(1) }]),
+        serde_json::json!({ "nodes": [0], "extras": { "inbetween": { "camera": camera } } }),
+    );
+    assert_eq!(ours.position, [1.0, 2.0, 3.0]);
 }
 
 /// Emissive, occlusion and metal/roughness maps are not imported: one
