@@ -994,6 +994,7 @@ impl Hand {
         let view = self.view(&bytes);
         let width = match kind {
             "SCALAR" => 1,
+            "VEC2" => 2,
             "VEC3" => 3,
             "MAT4" => 16,
             _ => 4,
@@ -2076,4 +2077,70 @@ fn texture_coordinates_may_be_normalized_shorts() {
             );
         }
     }
+}
+
+/// Primitives of one material are one mesh of ours: the second's indices
+/// move past the first's vertices, and its texture coordinates follow
+/// (a primitive without any gets zeros beside one with them).
+#[test]
+fn primitives_of_one_material_merge_into_one_mesh() {
+    let dir = scratch("hand-merge");
+    image::RgbaImage::new(1, 1)
+        .save(dir.join("pixel.png"))
+        .unwrap();
+    let mut h = Hand::default();
+    let a = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+    let b = h.floats(&[5.0, 0.0, 0.0, 6.0, 0.0, 0.0, 5.0, 1.0, 0.0], "VEC3");
+    let uv = h.floats(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0], "VEC2");
+    let view = h.view(&[0u8, 1, 2, 0]);
+    let indices = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5121, "count": 3, "type": "SCALAR"
+    }));
+    let path = h.write(
+        &dir,
+        "merge",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": "pair", "mesh": 0 }],
+            "meshes": [{ "primitives": [
+                { "attributes": { "POSITION": a }, "indices": indices, "material": 0 },
+                { "attributes": { "POSITION": b, "TEXCOORD_0": uv }, "indices": indices, "material": 0 }
+            ] }],
+            "materials": [{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }],
+            "textures": [{ "source": 0 }],
+            "images": [{ "uri": "pixel.png" }]
+        }),
+    );
+    let doc = gltf::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    assert_eq!(doc.timeline.scene().meshes().len(), 1);
+    let tris = triangles_of(&doc, 0);
+    assert_eq!(tris.len(), 2);
+    let want = [
+        [Vec3::ZERO, Vec3::X, Vec3::Y],
+        [
+            Vec3::new(5.0, 0.0, 0.0),
+            Vec3::new(6.0, 0.0, 0.0),
+            Vec3::new(5.0, 1.0, 0.0),
+        ],
+    ];
+    for ((got, _), want) in tris.iter().zip(want) {
+        for k in 0..3 {
+            assert!(close(got[k], want[k], 1e-5), "{got:?} vs {want:?}");
+        }
+    }
+    let uvs = &doc.timeline.scene().meshes()[0].uvs;
+    assert_eq!(
+        uvs,
+        &[
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [0.0, 1.0]
+        ]
+    );
 }
