@@ -1114,43 +1114,107 @@ fn strips_and_fans_with_byte_indices_and_no_normals() {
 #[test]
 fn sparse_positions_replace_their_elements() {
     let dir = scratch("hand-sparse");
-    let mut h = Hand::default();
-    let base = h.floats(&[0.0, 0.0, 0.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0], "VEC3");
-    // the bounds of what it holds after the replacement
-    h.accessors[base]["min"] = serde_json::json!([0.0, 0.0, 0.0]);
-    h.accessors[base]["max"] = serde_json::json!([1.0, 1.0, 0.0]);
-    // Two indices two bytes into their view, two values twelve into theirs.
-    let index_view = h.view(&[7u8, 7, 1, 2]);
-    let mut values = vec![9u8; 12];
-    values.extend(
-        [1.0f32, 0.0, 0.0, 0.0, 1.0, 0.0]
-            .iter()
-            .flat_map(|x| x.to_le_bytes()),
-    );
-    let value_view = h.view(&values);
-    h.accessors[base]["sparse"] = serde_json::json!({
-        "count": 2,
-        "indices": { "bufferView": index_view, "byteOffset": 2, "componentType": 5121 },
-        "values": { "bufferView": value_view, "byteOffset": 12 }
-    });
-    let path = h.write(
-        &dir,
-        "sparse",
-        serde_json::json!({
-            "scene": 0,
-            "scenes": [{ "nodes": [0] }],
-            "nodes": [{ "name": "tri", "mesh": 0 }],
-            "meshes": [{ "primitives": [{ "attributes": { "POSITION": base } }] }]
-        }),
-    );
-    let doc = open::import(&path, &Options::default())
-        .unwrap_or_else(|e| panic!("{e}"))
-        .document;
-    let (v, n) = triangles_of(&doc, 0)[0];
-    assert!(close(v[0], Vec3::ZERO, 1e-5), "{v:?}");
-    assert!(close(v[1], Vec3::X, 1e-5), "element 1 replaced: {v:?}");
-    assert!(close(v[2], Vec3::Y, 1e-5), "element 2 replaced: {v:?}");
-    assert!(close(n, Vec3::Z, 1e-5));
+    // Indices as bytes and as shorts (little-endian), after two bytes of
+    // something else.
+    for (kind, indices) in [(5121, vec![7u8, 7, 1, 2]), (5123, vec![7, 7, 1, 0, 2, 0])] {
+        let mut h = Hand::default();
+        let base = h.floats(&[0.0, 0.0, 0.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0], "VEC3");
+        // the bounds of what it holds after the replacement
+        h.accessors[base]["min"] = serde_json::json!([0.0, 0.0, 0.0]);
+        h.accessors[base]["max"] = serde_json::json!([1.0, 1.0, 0.0]);
+        // Two indices two bytes into their view, two values twelve into theirs.
+        let index_view = h.view(&indices);
+        let mut values = vec![9u8; 12];
+        values.extend(
+            [1.0f32, 0.0, 0.0, 0.0, 1.0, 0.0]
+                .iter()
+                .flat_map(|x| x.to_le_bytes()),
+        );
+        let value_view = h.view(&values);
+        h.accessors[base]["sparse"] = serde_json::json!({
+            "count": 2,
+            "indices": { "bufferView": index_view, "byteOffset": 2, "componentType": kind },
+            "values": { "bufferView": value_view, "byteOffset": 12 }
+        });
+        let path = h.write(
+            &dir,
+            &format!("sparse-{kind}"),
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "tri", "mesh": 0 }],
+                "meshes": [{ "primitives": [{ "attributes": { "POSITION": base } }] }]
+            }),
+        );
+        let doc = open::import(&path, &Options::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .document;
+        let (v, n) = triangles_of(&doc, 0)[0];
+        assert!(close(v[0], Vec3::ZERO, 1e-5), "{kind}: {v:?}");
+        assert!(
+            close(v[1], Vec3::X, 1e-5),
+            "{kind}: element 1 replaced: {v:?}"
+        );
+        assert!(
+            close(v[2], Vec3::Y, 1e-5),
+            "{kind}: element 2 replaced: {v:?}"
+        );
+        assert!(close(n, Vec3::Z, 1e-5));
+    }
+}
+
+/// Positions and normals interleaved in one view (byteStride 24) are read
+/// element by element; a stride shorter than the element is an error.
+#[test]
+fn interleaved_attributes_are_read_by_their_stride() {
+    let dir = scratch("hand-stride");
+    for stride in [24, 8] {
+        let mut h = Hand::default();
+        let interleaved: Vec<u8> = [
+            [0.0f32, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        ]
+        .iter()
+        .flatten()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+        let view = h.view(&interleaved);
+        h.views[view]["byteStride"] = serde_json::json!(stride);
+        let position = h.accessor(serde_json::json!({
+            "bufferView": view, "componentType": 5126, "count": 3, "type": "VEC3",
+            "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0]
+        }));
+        let normal = h.accessor(serde_json::json!({
+            "bufferView": view, "byteOffset": 12, "componentType": 5126, "count": 3, "type": "VEC3"
+        }));
+        let path = h.write(
+            &dir,
+            &format!("stride-{stride}"),
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "tri", "mesh": 0 }],
+                "meshes": [{ "primitives": [{ "attributes": { "POSITION": position, "NORMAL": normal } }] }]
+            }),
+        );
+        let got = open::import(&path, &Options::default());
+        if stride == 24 {
+            let doc = got.unwrap_or_else(|e| panic!("{e}")).document;
+            let (v, n) = triangles_of(&doc, 0)[0];
+            assert!(
+                close(v[1], Vec3::X, 1e-5) && close(v[2], Vec3::Y, 1e-5),
+                "{v:?}"
+            );
+            assert!(close(n, Vec3::Z, 1e-5));
+        } else {
+            let e = got.map(|_| ()).unwrap_err().to_string();
+            assert!(
+                e.contains("has byteStride 8, less than the 12-byte element"),
+                "{e}"
+            );
+        }
+    }
 }
 
 /// Without our extras the frame rate is the first usual one every key time
