@@ -659,6 +659,55 @@ fn a_mesh_without_a_triangle_is_left_out_of_the_export() {
     }
 }
 
+/// A shape key of a mesh bigger than our unit box: its offsets go out in
+/// the file's units (the mesh's placement scales them), so the mesh comes
+/// back deforming where it did.
+#[test]
+fn shape_keys_of_a_large_mesh_export_in_its_units() {
+    use glam::Vec3;
+    use inbetween::anim::{Interpolation, Pose};
+    use inbetween::geometry::{CustomMesh, Geometry, Morph, MorphTarget};
+    let mut g = Geometry::default();
+    for p in [[0.0, 0.0, 0.0], [3.0, 0.0, 0.0], [0.0, 3.0, 0.0]] {
+        g.vertex(Vec3::from(p), Vec3::Z);
+    }
+    g.indices = vec![0, 1, 2];
+    let mesh = CustomMesh::normalized("big", g, false).morphed(Morph {
+        targets: vec![MorphTarget {
+            name: "lift".into(),
+            positions: vec![[0.0; 3], [0.0; 3], [0.0, 0.0, 3.0]],
+            normals: Vec::new(),
+        }],
+        weights: vec![0.5],
+    });
+    assert_ne!(
+        mesh.placement.x_axis.x, 1.0,
+        "a mesh scaled into our unit box"
+    );
+    let tl = still_mesh("big", mesh);
+    let deformed = |tl: &inbetween::anim::Timeline| {
+        let mut pose = Pose::new(tl.scene());
+        pose.update(tl, 0, Interpolation::Linear);
+        pose.deformed(0).unwrap()
+    };
+    let before = deformed(&tl);
+    assert!(
+        (before[2] - Vec3::new(0.0, 3.0, 1.5)).length() < 1e-5,
+        "{before:?}"
+    );
+    let out = saved_and_exported(
+        tl,
+        &scratch("big-morph"),
+        "big.gltf",
+        &["--interp", "linear"],
+    );
+    let back = inbetween::anim::gltf::import(&out, &Default::default()).unwrap();
+    let after = deformed(&back.document.timeline);
+    for (a, b) in before.iter().zip(&after) {
+        assert!((*a - *b).length() < 1e-5, "{before:?} vs {after:?}");
+    }
+}
+
 // ---- an independent sampler of glTF Appendix C ----------------------------
 
 /// A glTF file read with serde_json alone: JSON and the one buffer, and
