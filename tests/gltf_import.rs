@@ -1163,6 +1163,56 @@ fn sparse_positions_replace_their_elements() {
     }
 }
 
+/// A sparse accessor may replace every element, not more.
+#[test]
+fn a_sparse_accessor_replaces_at_most_every_element() {
+    let dir = scratch("hand-sparse-count");
+    for count in [3, 4] {
+        let mut h = Hand::default();
+        let base = h.floats(&[5.0; 9], "VEC3");
+        h.accessors[base]["min"] = serde_json::json!([0.0, 0.0, 0.0]);
+        h.accessors[base]["max"] = serde_json::json!([1.0, 1.0, 0.0]);
+        let index_view = h.view(&[0u8, 1, 2, 2]);
+        let values: Vec<u8> = [
+            0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0,
+        ]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+        let value_view = h.view(&values);
+        h.accessors[base]["sparse"] = serde_json::json!({
+            "count": count,
+            "indices": { "bufferView": index_view, "componentType": 5121 },
+            "values": { "bufferView": value_view }
+        });
+        let path = h.write(
+            &dir,
+            &format!("sparse-{count}"),
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "tri", "mesh": 0 }],
+                "meshes": [{ "primitives": [{ "attributes": { "POSITION": base } }] }]
+            }),
+        );
+        let got = open::import(&path, &Options::default());
+        if count == 3 {
+            let doc = got.unwrap_or_else(|e| panic!("{e}")).document;
+            let (v, _) = triangles_of(&doc, 0)[0];
+            assert!(
+                close(v[1], Vec3::X, 1e-5) && close(v[2], Vec3::Y, 1e-5),
+                "{v:?}"
+            );
+        } else {
+            let e = got.map(|_| ()).unwrap_err().to_string();
+            assert!(
+                e.contains("sparse count 4 is more than the accessor's 3"),
+                "{e}"
+            );
+        }
+    }
+}
+
 /// Positions and normals interleaved in one view (byteStride 24) are read
 /// element by element; a stride shorter than the element is an error.
 #[test]
