@@ -420,8 +420,32 @@ fn morph_targets_and_their_weights_survive_export_and_play_the_same() {
 #[test]
 fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
     // The tube's node has a parent, so export draws it from a root node of
-    // its own, whose weights channel our import must bring back to it.
-    let tl = support::swelling_rig();
+    // its own, whose weights channel our import must bring back to it; a
+    // second tube beside it, swelling less, from a second such root.
+    let one = support::swelling_rig();
+    let tube = one.scene().index_of("tube").unwrap();
+    let mut scene = one.scene().clone();
+    let node = &one.scene().nodes()[tube];
+    let twin = scene.add("twin", node.parent, node.mesh).unwrap();
+    let mut rest = one.rest().to_vec();
+    rest.push(rest[tube]);
+    let mut tl = inbetween::anim::Timeline::new(scene, rest).unwrap();
+    for &f in &one.frames()[1..] {
+        let key = one.keyframe(f).unwrap();
+        let mut held: Vec<_> = (0..one.scene().len())
+            .filter_map(|n| key.transform(n).map(|t| (n, *t)))
+            .collect();
+        if let Some(t) = key.transform(tube) {
+            held.push((twin, *t));
+        }
+        tl.key_nodes(f, &held).unwrap();
+        if !key.weights(tube).is_empty() {
+            tl.key_weights(f, tube, key.weights(tube)).unwrap();
+            tl.key_weights(f, twin, &[0.5 * key.weights(tube)[0]])
+                .unwrap();
+        }
+    }
+    tl.set_length(one.length());
     let out = saved_and_exported(
         tl.clone(),
         &scratch("swelling"),
@@ -430,18 +454,22 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
     );
     let back = gltf::import(&out, &Options::default()).unwrap().document;
     let (a, b) = (&tl, &back.timeline);
-    let tube = |tl: &inbetween::anim::Timeline| tl.scene().index_of("tube").unwrap();
-    for frame in [0, 10, 20, 40] {
-        let (wa, wb) = (
-            a.node_weights(tube(a), frame, Interpolation::Linear),
-            b.node_weights(tube(b), frame, Interpolation::Linear),
-        );
-        assert_eq!(wa.len(), 1);
-        assert!(
-            (wa[0] - wb[0]).abs() < 1e-4,
-            "frame {frame}: {wa:?} vs {wb:?}"
-        );
+    for name in ["tube", "twin"] {
+        let node = |tl: &inbetween::anim::Timeline| tl.scene().index_of(name).unwrap();
+        for frame in [0, 10, 20, 40] {
+            let (wa, wb) = (
+                a.node_weights(node(a), frame, Interpolation::Linear),
+                b.node_weights(node(b), frame, Interpolation::Linear),
+            );
+            assert_eq!(wa.len(), 1);
+            assert!(
+                (wa[0] - wb[0]).abs() < 1e-4,
+                "{name} frame {frame}: {wa:?} vs {wb:?}"
+            );
+        }
     }
+    let w = |n: &str| a.node_weights(a.scene().index_of(n).unwrap(), 40, Interpolation::Linear)[0];
+    assert!((w("twin") - 0.5 * w("tube")).abs() < 1e-6 && w("tube") > 0.5);
 }
 
 /// A still timeline of one node `name` drawing `mesh` with a lambert.
