@@ -2193,9 +2193,9 @@ fn texture_coordinates_may_be_normalized_shorts() {
     }
 }
 
-/// Primitives of one material are one mesh of ours: the second's indices
-/// move past the first's vertices, and its texture coordinates follow
-/// (a primitive without any gets zeros beside one with them).
+/// Primitives of one material are one mesh of ours: each one's indices
+/// move past the vertices before, and texture coordinates follow (a
+/// primitive without any gets zeros beside ones with them, before or after).
 #[test]
 fn primitives_of_one_material_merge_into_one_mesh() {
     let dir = scratch("hand-merge");
@@ -2205,6 +2205,7 @@ fn primitives_of_one_material_merge_into_one_mesh() {
     let mut h = Hand::default();
     let a = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
     let b = h.floats(&[5.0, 0.0, 0.0, 6.0, 0.0, 0.0, 5.0, 1.0, 0.0], "VEC3");
+    let c = h.floats(&[9.0, 0.0, 0.0, 10.0, 0.0, 0.0, 9.0, 1.0, 0.0], "VEC3");
     let uv = h.floats(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0], "VEC2");
     let view = h.view(&[0u8, 1, 2, 0]);
     let indices = h.accessor(serde_json::json!({
@@ -2219,7 +2220,8 @@ fn primitives_of_one_material_merge_into_one_mesh() {
             "nodes": [{ "name": "pair", "mesh": 0 }],
             "meshes": [{ "primitives": [
                 { "attributes": { "POSITION": a }, "indices": indices, "material": 0 },
-                { "attributes": { "POSITION": b, "TEXCOORD_0": uv }, "indices": indices, "material": 0 }
+                { "attributes": { "POSITION": b, "TEXCOORD_0": uv }, "indices": indices, "material": 0 },
+                { "attributes": { "POSITION": c }, "indices": indices, "material": 0 }
             ] }],
             "materials": [{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }],
             "textures": [{ "source": 0 }],
@@ -2231,13 +2233,18 @@ fn primitives_of_one_material_merge_into_one_mesh() {
         .document;
     assert_eq!(doc.timeline.scene().meshes().len(), 1);
     let tris = triangles_of(&doc, 0);
-    assert_eq!(tris.len(), 2);
+    assert_eq!(tris.len(), 3);
     let want = [
         [Vec3::ZERO, Vec3::X, Vec3::Y],
         [
             Vec3::new(5.0, 0.0, 0.0),
             Vec3::new(6.0, 0.0, 0.0),
             Vec3::new(5.0, 1.0, 0.0),
+        ],
+        [
+            Vec3::new(9.0, 0.0, 0.0),
+            Vec3::new(10.0, 0.0, 0.0),
+            Vec3::new(9.0, 1.0, 0.0),
         ],
     ];
     for ((got, _), want) in tris.iter().zip(want) {
@@ -2246,15 +2253,33 @@ fn primitives_of_one_material_merge_into_one_mesh() {
         }
     }
     let uvs = &doc.timeline.scene().meshes()[0].uvs;
-    assert_eq!(
-        uvs,
-        &[
-            [0.0, 0.0],
-            [0.0, 0.0],
-            [0.0, 0.0],
-            [0.0, 0.0],
-            [1.0, 0.0],
-            [0.0, 1.0]
-        ]
+    let mut want = vec![[0.0, 0.0]; 9];
+    want[4] = [1.0, 0.0];
+    want[5] = [0.0, 1.0];
+    assert_eq!(uvs, &want);
+}
+
+/// Key times start at 0 or later (a channel that starts late holds its
+/// first value until then); a negative one is an error.
+#[test]
+fn key_times_may_start_late_but_not_before_zero() {
+    let dir = scratch("hand-late");
+    let late = moved(&dir, "late", "slider", &[0.5, 1.0], &[2.0, 4.0]);
+    let doc = open::import(&late, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let tl = &doc.timeline;
+    let x = |f: u32| tl.sample(f, Interpolation::Linear)[0].translation.x;
+    assert_eq!((x(0), x(15), x(30)), (2.0, 2.0, 4.0));
+    assert!((x(20) - 2.0 - 2.0 / 3.0).abs() < 1e-5, "{}", x(20));
+    let early = moved(&dir, "early", "slider", &[-0.5, 1.0], &[2.0, 4.0]);
+    let e = open::import(&early, &Options::default())
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("animations[0].samplers[0]")
+            && e.contains("key times must be zero or more and strictly increasing"),
+        "{e}"
     );
 }
