@@ -1557,6 +1557,31 @@ mod tests {
                 assert!(angle_between(slerp(q[0], q[1], t), ours) <= SQUAD_TOLERANCE * 1.01);
             }
         }
+        // The second segment evenly in a power of two of parts, and the
+        // fewest: half as many would leave a frame beyond the tolerance.
+        let parts = frames.iter().filter(|&&f| f > 40).count() as u32;
+        assert!(parts.is_power_of_two() && parts > 1, "{frames:?}");
+        let spread = |parts: u32| (0..=parts).map(move |j| 40 + j * 40 / parts);
+        assert!(spread(parts).eq(frames.iter().copied().filter(|&f| f >= 40)));
+        let half: Vec<u32> = spread(parts / 2).collect();
+        let worst = half
+            .windows(2)
+            .flat_map(|w| {
+                let (a, b) = (
+                    tl.sample_node(0, w[0], Interpolation::Cubic).rotation,
+                    tl.sample_node(0, w[1], Interpolation::Cubic).rotation,
+                );
+                let tl = &tl;
+                (w[0]..=w[1]).map(move |g| {
+                    let t = (g - w[0]) as f32 / (w[1] - w[0]) as f32;
+                    angle_between(
+                        slerp(a, b, t),
+                        tl.sample_node(0, g, Interpolation::Cubic).rotation,
+                    )
+                })
+            })
+            .fold(0.0f32, f32::max);
+        assert!(worst > SQUAD_TOLERANCE, "{parts} parts: {worst}");
     }
 
     /// A baked rotation's quaternions each take the sign nearer the one
