@@ -2283,3 +2283,49 @@ fn key_times_may_start_late_but_not_before_zero() {
         "{e}"
     );
 }
+
+/// Merged primitives keep the file's tangents where every one has them;
+/// where one has none, the whole mesh's are made from its coordinates.
+#[test]
+fn merged_primitives_keep_their_tangents_only_when_all_have_them() {
+    let dir = scratch("hand-merge-tangents");
+    image::RgbaImage::new(1, 1)
+        .save(dir.join("pixel.png"))
+        .unwrap();
+    for both in [true, false] {
+        let mut h = Hand::default();
+        let a = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+        let b = h.floats(&[5.0, 0.0, 0.0, 6.0, 0.0, 0.0, 5.0, 1.0, 0.0], "VEC3");
+        let uv = h.floats(&[0.0, 1.0, 1.0, 1.0, 0.0, 0.0], "VEC2");
+        // Given along −x, mirrored: what coordinates would not make.
+        let tangent = h.floats(&[-1.0, 0.0, 0.0, -1.0].repeat(3), "VEC4");
+        let mut second = serde_json::json!({ "POSITION": b, "TEXCOORD_0": uv });
+        if both {
+            second["TANGENT"] = serde_json::json!(tangent);
+        }
+        let path = h.write(
+            &dir,
+            &format!("tangents-{both}"),
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0] }],
+                "nodes": [{ "name": "pair", "mesh": 0 }],
+                "meshes": [{ "primitives": [
+                    { "attributes": { "POSITION": a, "TEXCOORD_0": uv, "TANGENT": tangent }, "material": 0 },
+                    { "attributes": second, "material": 0 }
+                ] }],
+                "materials": [{ "normalTexture": { "index": 0 } }],
+                "textures": [{ "source": 0 }],
+                "images": [{ "uri": "pixel.png" }]
+            }),
+        );
+        let doc = gltf::import(&path, &Options::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .document;
+        let m = &doc.timeline.scene().meshes()[0];
+        assert!(m.normal_map.is_some());
+        assert_eq!(m.tangents.len(), 6);
+        let given = m.tangents.iter().all(|t| *t == [-1.0, 0.0, 0.0, -1.0]);
+        assert_eq!(given, both, "{:?}", m.tangents);
+    }
+}
