@@ -568,23 +568,33 @@ fn weights_that_never_change_are_written_once_not_as_a_channel() {
     for f in [0, 40] {
         tl.key_weights(f, tube, &[0.3, 0.6]).unwrap();
     }
-    let out = saved_and_exported(
-        tl,
-        &scratch("still-weights"),
-        "rig.gltf",
-        &["--interp", "linear"],
-    );
-    assert_eq!(weight_channels(&out), 0, "no channel for still weights");
-    let back = gltf::import(&out, &Options::default())
-        .unwrap()
-        .document
-        .timeline;
-    let at = back.scene().index_of("tube").unwrap();
-    for frame in [0, 20, 40] {
-        assert_eq!(
-            back.node_weights(at, frame, Interpolation::Linear),
-            [0.3, 0.6]
+    for (name, args) in [
+        ("exact", &["--interp", "linear"][..]),
+        ("baked", &["--interp", "linear", "--bake"][..]),
+    ] {
+        let out = saved_and_exported(
+            tl.clone(),
+            &scratch(&format!("still-weights-{name}")),
+            "rig.gltf",
+            args,
         );
+        assert_eq!(
+            weight_channels(&out),
+            0,
+            "{name}: no channel for still weights"
+        );
+        let back = gltf::import(&out, &Options::default())
+            .unwrap()
+            .document
+            .timeline;
+        let at = back.scene().index_of("tube").unwrap();
+        for frame in [0, 20, 40] {
+            assert_eq!(
+                back.node_weights(at, frame, Interpolation::Linear),
+                [0.3, 0.6],
+                "{name}"
+            );
+        }
     }
 }
 
