@@ -1685,6 +1685,37 @@ fn linear_and_step_morph_weights_play_as_keyed() {
     }
 }
 
+/// Two primitives of one material merge with their targets: offsets
+/// follow each other, and where the second has no normal offsets they are
+/// zero for its vertices.
+#[test]
+fn merged_primitives_merge_their_morph_targets() {
+    let dir = scratch("hand-morph-merge");
+    let path = morph_file(&dir, "merged", |j| {
+        let second = &mut j["meshes"][0]["primitives"][1];
+        second["material"] = serde_json::json!(0);
+        second["targets"][1]
+            .as_object_mut()
+            .unwrap()
+            .remove("NORMAL");
+    });
+    let doc = open::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let scene = doc.timeline.scene();
+    assert_eq!(scene.meshes().len(), 1);
+    let morph = scene.meshes()[0].morph.as_ref().expect("targets");
+    let (rise, slide) = (&morph.targets[0], &morph.targets[1]);
+    assert_eq!((rise.positions.len(), slide.positions.len()), (6, 6));
+    // Vertex 2 of each triangle rises; every vertex slides.
+    let moved: Vec<bool> = rise.positions.iter().map(|d| d[2] != 0.0).collect();
+    assert_eq!(moved, [false, false, true, false, false, true]);
+    assert!(slide.positions.iter().all(|d| d[0] > 0.0));
+    assert_eq!(slide.normals.len(), 6);
+    assert!(slide.normals[..3].iter().all(|n| n[1] != 0.0));
+    assert_eq!(&slide.normals[3..], &[[0.0; 3]; 3]);
+}
+
 #[test]
 fn malformed_morph_targets_and_weights_are_errors_naming_the_part() {
     let dir = scratch("hand-morph-bad");
