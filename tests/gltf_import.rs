@@ -930,10 +930,35 @@ fn still_and_disjoint_clips_survive_export() {
             },
         ],
     };
+    // A clip holding the first node still, elsewhere than its own place:
+    // its channel is written, though it never changes.
+    let scene = doc.timeline.scene();
+    let mut aside: Vec<(String, inbetween::anim::Transform)> = (0..scene.len())
+        .map(|n| (scene.nodes()[n].name.clone(), doc.timeline.rest()[n]))
+        .collect();
+    aside[0].1.translation += Vec3::new(5.0, 0.0, 0.0);
+    let moved_to = aside[0].1.translation;
+    // Another node moves, so the clip is an animation, not a still one.
+    let mut other = aside[1].clone();
+    other.1.translation += Vec3::Y;
+    doc.clips.all.push(Clip {
+        name: "aside".into(),
+        fps,
+        length: 30,
+        keys: vec![(0, aside), (30, vec![other])],
+        shapes: Vec::new(),
+        weights: Vec::new(),
+    });
     let out = scratch("clips-still").join("clips.glb");
     gltf::save(&doc, &out, Interpolation::Linear).unwrap();
     let mut back = gltf::import(&out, &Options::default()).unwrap().document;
-    assert_eq!(back.clip_names(), ["move", "hold"]);
+    assert_eq!(back.clip_names(), ["move", "hold", "aside"]);
+    let mut aside = back.clone();
+    aside.play_clip("aside").unwrap();
+    for f in [0, 15, 29] {
+        let at = aside.timeline.sample(f, Interpolation::Linear)[0].translation;
+        assert!(close(at, moved_to, 1e-4), "aside {f}: {at} vs {moved_to}");
+    }
     assert_eq!(back.timeline.length(), doc.timeline.length());
     let moving = back.timeline.clone();
     back.play_clip("hold").unwrap();
