@@ -2385,3 +2385,27 @@ fn merged_primitives_keep_their_tangents_only_when_all_have_them() {
         assert_eq!(given, both, "{:?}", m.tangents);
     }
 }
+
+/// A node named "" is as nameless as one without a name: named by its
+/// index, and counted in the renaming warning.
+#[test]
+fn an_empty_node_name_is_no_name() {
+    let dir = scratch("hand-empty-name");
+    let path = Hand::default().write(
+        &dir,
+        "empty-name",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0, 1] }],
+            "nodes": [{ "name": "kept" }, { "name": "" }]
+        }),
+    );
+    let im = gltf::import(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
+    let scene = im.document.timeline.scene();
+    let names: Vec<&str> = scene.nodes().iter().map(|n| n.name.as_str()).collect();
+    assert_eq!(names, ["kept", "node1"]);
+    assert_eq!(
+        im.warnings,
+        ["1 repeated or missing node names were made unique (`name.001`, ...)"]
+    );
+}
