@@ -2409,3 +2409,78 @@ fn an_empty_node_name_is_no_name() {
         ["1 repeated or missing node names were made unique (`name.001`, ...)"]
     );
 }
+
+/// An influence of weight 0 may name any joint (exporters leave unused
+/// slots so); one that weighs must name a joint of the skin.
+#[test]
+fn a_weightless_influence_may_name_a_joint_the_skin_lacks() {
+    let dir = scratch("hand-weightless");
+    for (weight, fits) in [(0.0f32, true), (0.25, false)] {
+        let mut h = Hand::default();
+        let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+        // Slot 1 names joint 7 of a one-joint skin.
+        let bone = h.view(&[0u8, 7, 0, 0].repeat(3));
+        let which = h.accessor(serde_json::json!({
+            "bufferView": bone, "componentType": 5121, "count": 3, "type": "VEC4"
+        }));
+        let weights = h.floats(&[1.0 - weight, weight, 0.0, 0.0].repeat(3), "VEC4");
+        let path = h.write(
+            &dir,
+            &format!("weight-{weight}"),
+            serde_json::json!({
+                "scene": 0,
+                "scenes": [{ "nodes": [0, 1] }],
+                "nodes": [{ "name": "skinned", "mesh": 0, "skin": 0 }, { "name": "bone" }],
+                "meshes": [{ "primitives": [{ "attributes": {
+                    "POSITION": tri, "JOINTS_0": which, "WEIGHTS_0": weights } }] }],
+                "skins": [{ "joints": [1] }]
+            }),
+        );
+        match open::import(&path, &Options::default()) {
+            Ok(_) if fits => {}
+            Err(e) if !fits => assert!(
+                e.to_string()
+                    .contains("a vertex names joint 7, but the skin has 1"),
+                "{e}"
+            ),
+            Ok(_) => panic!("{weight}: imported"),
+            Err(e) => panic!("{weight}: {e}"),
+        }
+    }
+}
+
+/// Three animations of one name driving the same channels come in as
+/// clips named apart: walk, walk.001, walk.002.
+#[test]
+fn clips_of_one_name_are_numbered_apart() {
+    let dir = scratch("hand-same-names");
+    let mut h = Hand::default();
+    let times = h.floats(&[0.0, 1.0], "SCALAR");
+    let xs: Vec<usize> = (0..3)
+        .map(|k| h.floats(&[0.0, 0.0, 0.0, k as f32 + 1.0, 0.0, 0.0], "VEC3"))
+        .collect();
+    let animations: Vec<serde_json::Value> = xs
+        .iter()
+        .map(|&out| {
+            serde_json::json!({
+                "name": "walk",
+                "samplers": [{ "input": times, "output": out }],
+                "channels": [{ "sampler": 0, "target": { "node": 0, "path": "translation" } }]
+            })
+        })
+        .collect();
+    let path = h.write(
+        &dir,
+        "walks",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": "walker" }],
+            "animations": animations
+        }),
+    );
+    let doc = open::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    assert_eq!(doc.clip_names(), ["walk", "walk.001", "walk.002"]);
+}
