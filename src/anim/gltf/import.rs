@@ -1453,17 +1453,18 @@ impl SceneBuilder<'_> {
                 }
                 None => vec![Mat4::IDENTITY; joints.len()],
             };
+            // Weightless slots were dropped by `Influence::strongest` (their
+            // joint is 0, which every skin has), so every joint here weighs.
             if let Some(bad) = influences
                 .iter()
-                .flat_map(|i| i.joints.iter().zip(&i.weights))
-                .find(|&(&j, &w)| w > 0.0 && j as usize >= joints.len())
+                .flat_map(|i| i.joints)
+                .find(|&j| j as usize >= joints.len())
             {
                 return Err(GltfError::invalid(
                     self.path,
                     &at,
                     format!(
-                        "a vertex names joint {}, but the skin has {}",
-                        bad.0,
+                        "a vertex names joint {bad}, but the skin has {}",
                         joints.len()
                     ),
                 ));
