@@ -2484,3 +2484,31 @@ fn clips_of_one_name_are_numbered_apart() {
         .document;
     assert_eq!(doc.clip_names(), ["walk", "walk.001", "walk.002"]);
 }
+
+/// An accessor of no elements reads as none, whatever its view: a mesh
+/// of no vertices.
+#[test]
+fn an_accessor_of_no_elements_reads_as_none() {
+    let dir = scratch("hand-empty-accessor");
+    let mut h = Hand::default();
+    let view = h.view(&[0u8; 12]);
+    let empty = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5126, "count": 0, "type": "VEC3",
+        "min": [0.0, 0.0, 0.0], "max": [0.0, 0.0, 0.0]
+    }));
+    let path = h.write(
+        &dir,
+        "empty",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "name": "nothing", "mesh": 0 }],
+            "meshes": [{ "primitives": [{ "attributes": { "POSITION": empty } }] }]
+        }),
+    );
+    let doc = gltf::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let meshes = doc.timeline.scene().meshes();
+    assert!(meshes.iter().all(|m| m.geometry.vertices.is_empty()));
+}
