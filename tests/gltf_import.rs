@@ -1130,6 +1130,17 @@ fn strips_and_fans_with_byte_indices_and_no_normals() {
     assert!(close(first[0], Vec3::new(0.0, 1.0, 0.0), 1e-5));
     assert!(close(first[1], Vec3::ZERO, 1e-5));
     assert!(close(first[2], Vec3::new(1.0, 1.0, 0.0), 1e-5));
+    // the second: vertices 2, 1, 3 (an odd triangle's first two swapped)
+    let (second, _) = triangles_of(&doc, 0)[1];
+    assert!(
+        close(second[0], Vec3::new(1.0, 1.0, 0.0), 1e-5),
+        "{second:?}"
+    );
+    assert!(close(second[1], Vec3::ZERO, 1e-5), "{second:?}");
+    assert!(
+        close(second[2], Vec3::new(1.0, 0.0, 0.0), 1e-5),
+        "{second:?}"
+    );
 }
 
 /// A sparse accessor replaces the elements it names, reading its values
