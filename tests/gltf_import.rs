@@ -316,6 +316,10 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
             &["buffers[0]", "nowhere.bin", "No such file"],
         ),
         (
+            "short-buffer.gltf",
+            &["buffers[0]", "byteLength is 4096 but only 648 bytes are there"],
+        ),
+        (
             "accessor-range.gltf",
             &[
                 "accessors[0] (POSITION",

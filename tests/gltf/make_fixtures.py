@@ -283,6 +283,7 @@ def simple(**changes):
 with open(os.path.join(BAD, "syntax.gltf"), "w") as f:
     f.write('{\n  "asset": { "version": "2.0" },\n  "nodes": [ { "name": "a" }, ]\n}\n')
 bad("missing-buffer.gltf", simple(**{"buffers/0/uri": "nowhere.bin"}))
+bad("short-buffer.gltf", simple(**{"buffers/0/byteLength": 4096}))
 bad("accessor-range.gltf", simple(**{"accessors/0/count": 40}))
 bad("component-type.gltf", simple(**{"accessors/0/componentType": 5123}))
 bad("normal-type.gltf", simple(**{"accessors/1/type": "VEC4"}))
