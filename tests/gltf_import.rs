@@ -317,7 +317,10 @@ fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
         ),
         (
             "short-buffer.gltf",
-            &["buffers[0]", "byteLength is 4096 but only 648 bytes are there"],
+            &[
+                "buffers[0]",
+                "byteLength is 4096 but only 648 bytes are there",
+            ],
         ),
         (
             "accessor-range.gltf",
@@ -2526,4 +2529,57 @@ fn an_accessor_of_no_elements_reads_as_none() {
         .document;
     let meshes = doc.timeline.scene().meshes();
     assert!(meshes.iter().all(|m| m.geometry.vertices.is_empty()));
+}
+
+/// A base-colour texture comes in only for a lambert material: a material
+/// of ours whose shader is an effect (fire here) draws no texture, so none
+/// is read, and its image is not even opened.
+#[test]
+fn only_a_lambert_material_takes_its_base_colour_texture() {
+    let dir = scratch("hand-effect-texture");
+    image::RgbaImage::new(1, 1)
+        .save(dir.join("pixel.png"))
+        .unwrap();
+    let mut h = Hand::default();
+    let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+    let uv = h.floats(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0], "VEC2");
+    let primitive = |material: usize| {
+        serde_json::json!({ "primitives": [{
+            "attributes": { "POSITION": tri, "TEXCOORD_0": uv }, "material": material
+        }] })
+    };
+    let textured = |image: usize| serde_json::json!({ "baseColorTexture": { "index": image } });
+    let path = h.write(
+        &dir,
+        "effect",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0, 1] }],
+            "nodes": [{ "name": "plain", "mesh": 0 }, { "name": "flame", "mesh": 1 }],
+            "meshes": [primitive(0), primitive(1)],
+            "materials": [
+                { "pbrMetallicRoughness": textured(0) },
+                {
+                    "pbrMetallicRoughness": textured(1),
+                    "extras": { "inbetween": { "shader": "fire" } }
+                }
+            ],
+            "textures": [{ "source": 0 }, { "source": 1 }],
+            "images": [{ "uri": "pixel.png" }, { "uri": "nowhere.png" }]
+        }),
+    );
+    let doc = gltf::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let scene = doc.timeline.scene();
+    let node = |name: &str| scene.nodes()[scene.index_of(name).unwrap()].mesh.unwrap();
+    let mesh_of = |name: &str| {
+        let ShapeRef::Custom(c) = node(name).shape else {
+            panic!("{name} draws a built-in shape")
+        };
+        &scene.meshes()[c as usize]
+    };
+    assert!(mesh_of("plain").texture.is_some());
+    assert!(mesh_of("flame").texture.is_none());
+    assert_eq!(node("flame").material.shader, Shader::Fire);
 }
