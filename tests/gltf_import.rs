@@ -2583,3 +2583,28 @@ fn only_a_lambert_material_takes_its_base_colour_texture() {
     assert!(mesh_of("flame").texture.is_none());
     assert_eq!(node("flame").material.shader, Shader::Fire);
 }
+
+/// A camera node scaled to nothing has no direction of its own left: it
+/// looks down the world's −Z, as an unturned glTF camera does, at its
+/// distance from the origin.
+#[test]
+fn a_camera_scaled_to_nothing_looks_down_minus_z() {
+    let dir = scratch("hand-flat-camera");
+    let path = Hand::default().write(
+        &dir,
+        "flat-camera",
+        serde_json::json!({
+            "scene": 0,
+            "scenes": [{ "nodes": [0] }],
+            "nodes": [{ "camera": 0, "translation": [0.0, 0.0, 5.0], "scale": [0.0, 0.0, 0.0] }],
+            "cameras": [{ "type": "perspective", "perspective": { "yfov": 0.5, "znear": 0.1 } }]
+        }),
+    );
+    let cam = gltf::import(&path, &Options::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document
+        .camera
+        .expect("the camera is imported");
+    assert_eq!(cam.eye, [0.0, 0.0, 5.0]);
+    assert_eq!(cam.target, [0.0, 0.0, 0.0]);
+}
