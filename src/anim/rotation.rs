@@ -55,18 +55,16 @@ pub fn quat_to_euler(q: Quat) -> Vec3 {
 /// ±180° instead of jumping.
 pub fn euler_near(q: Quat, reference: Vec3) -> Vec3 {
     let e = quat_to_euler(q) * (180.0 / PI);
-    let near = |a: f32, r: f32| a + 360.0 * ((r - a) / 360.0).round();
-    let unwrap = |c: Vec3| {
-        Vec3::new(
-            near(c.x, reference.x),
-            near(c.y, reference.y),
-            near(c.z, reference.z),
-        )
-    };
-    let a = unwrap(e);
-    let b = unwrap(Vec3::new(e.x + 180.0, 180.0 - e.y, e.z + 180.0));
+    let a = turned_toward(e, reference);
+    let b = turned_toward(Vec3::new(e.x + 180.0, 180.0 - e.y, e.z + 180.0), reference);
     let dist = |c: Vec3| (c - reference).abs().element_sum();
     if dist(b) < dist(a) { b } else { a }
+}
+
+/// Euler degrees `e`, each angle shifted by whole turns to within half a
+/// turn of `reference`'s: the same rotation.
+pub(crate) fn turned_toward(e: Vec3, reference: Vec3) -> Vec3 {
+    e + 360.0 * ((reference - e) / 360.0).round()
 }
 
 /// Above this |cos θ| (θ is the arc between the quaternions, half the angle

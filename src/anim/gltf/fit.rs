@@ -14,7 +14,9 @@ use glam::{Quat, Vec3, Vec3A};
 
 use super::curve::NodeCurves;
 use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::rotation::{angle_between, euler_near, euler_to_quat, quat_to_euler};
+use crate::anim::rotation::{
+    angle_between, euler_near, euler_to_quat, quat_to_euler, turned_toward,
+};
 use crate::anim::scene::{Scene, Transform};
 use crate::anim::timeline::{Timeline, TimelineError};
 
@@ -60,13 +62,7 @@ fn continuing(q: Quat, previous: Vec3) -> Vec3 {
     if angle_between(euler_to_quat(near * DEG), q) <= 1e-6 {
         return near;
     }
-    let e = euler_of(q) / DEG;
-    let turn = |a: f32, r: f32| a + 360.0 * ((r - a) / 360.0).round();
-    Vec3::new(
-        turn(e.x, previous.x),
-        turn(e.y, previous.y),
-        turn(e.z, previous.z),
-    )
+    turned_toward(euler_of(q) / DEG, previous)
 }
 
 /// How the fitted timeline will be played.
@@ -270,5 +266,19 @@ mod tests {
                 "{c} runs on from {prev}"
             );
         }
+    }
+
+    /// A pitch that runs on past 90° stays a pitch (0°, 100°, 0° after
+    /// 0°, 80°, 0°), not the other triple of the same rotation (180°, 80°,
+    /// 180°), which is a jump of half a turn on x and z.
+    #[test]
+    fn a_pitch_past_a_quarter_turn_runs_on() {
+        let deg = std::f32::consts::PI / 180.0;
+        let q = euler_to_quat(Vec3::new(0.0, 100.0, 0.0) * deg);
+        let c = continuing(q, Vec3::new(0.0, 80.0, 0.0));
+        assert!(
+            (c - Vec3::new(0.0, 100.0, 0.0)).abs().max_element() < 1e-3,
+            "{c}"
+        );
     }
 }
