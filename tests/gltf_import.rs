@@ -1063,6 +1063,28 @@ impl Hand {
     }
 }
 
+/// A scene of one node drawing one mesh of `primitives`.
+fn one_mesh(primitives: serde_json::Value) -> serde_json::Value {
+    serde_json::json!({
+        "scene": 0,
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "name": "mesh", "mesh": 0 }],
+        "meshes": [{ "primitives": primitives }]
+    })
+}
+
+/// `scene` with `material` as its only one, its texture index 0 naming
+/// pixel.png beside the file.
+fn with_pixel_material(
+    mut scene: serde_json::Value,
+    material: serde_json::Value,
+) -> serde_json::Value {
+    scene["materials"] = serde_json::json!([material]);
+    scene["textures"] = serde_json::json!([{ "source": 0 }]);
+    scene["images"] = serde_json::json!([{ "uri": "pixel.png" }]);
+    scene
+}
+
 /// The imported mesh's triangles in the file's own coordinates (placement
 /// undone), with their face normals.
 fn triangles_of(doc: &Document, mesh: usize) -> Vec<([Vec3; 3], Vec3)> {
@@ -1182,12 +1204,7 @@ fn sparse_positions_replace_their_elements() {
         let path = h.write(
             &dir,
             &format!("sparse-{kind}"),
-            serde_json::json!({
-                "scene": 0,
-                "scenes": [{ "nodes": [0] }],
-                "nodes": [{ "name": "tri", "mesh": 0 }],
-                "meshes": [{ "primitives": [{ "attributes": { "POSITION": base } }] }]
-            }),
+            one_mesh(serde_json::json!([{ "attributes": { "POSITION": base } }])),
         );
         let doc = open::import(&path, &Options::default())
             .unwrap_or_else(|e| panic!("{e}"))
@@ -1231,12 +1248,7 @@ fn a_sparse_accessor_replaces_at_most_every_element() {
         let path = h.write(
             &dir,
             &format!("sparse-{count}"),
-            serde_json::json!({
-                "scene": 0,
-                "scenes": [{ "nodes": [0] }],
-                "nodes": [{ "name": "tri", "mesh": 0 }],
-                "meshes": [{ "primitives": [{ "attributes": { "POSITION": base } }] }]
-            }),
+            one_mesh(serde_json::json!([{ "attributes": { "POSITION": base } }])),
         );
         let got = open::import(&path, &Options::default());
         if count == 3 {
@@ -1284,12 +1296,9 @@ fn interleaved_attributes_are_read_by_their_stride() {
         let path = h.write(
             &dir,
             &format!("stride-{stride}"),
-            serde_json::json!({
-                "scene": 0,
-                "scenes": [{ "nodes": [0] }],
-                "nodes": [{ "name": "tri", "mesh": 0 }],
-                "meshes": [{ "primitives": [{ "attributes": { "POSITION": position, "NORMAL": normal } }] }]
-            }),
+            one_mesh(
+                serde_json::json!([{ "attributes": { "POSITION": position, "NORMAL": normal } }]),
+            ),
         );
         let got = open::import(&path, &Options::default());
         if stride == 24 {
@@ -2225,17 +2234,12 @@ fn texture_coordinates_may_be_normalized_shorts() {
         let path = h.write(
             &dir,
             &format!("uv-{normalized}"),
-            serde_json::json!({
-                "scene": 0,
-                "scenes": [{ "nodes": [0] }],
-                "nodes": [{ "name": "tri", "mesh": 0 }],
-                "meshes": [{ "primitives": [{
+            with_pixel_material(
+                one_mesh(serde_json::json!([{
                     "attributes": { "POSITION": tri, "TEXCOORD_0": uv }, "material": 0
-                }] }],
-                "materials": [{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }],
-                "textures": [{ "source": 0 }],
-                "images": [{ "uri": "pixel.png" }]
-            }),
+                }])),
+                serde_json::json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }),
+            ),
         );
         let got = gltf::import(&path, &Options::default());
         if normalized {
@@ -2288,19 +2292,14 @@ fn primitives_of_one_material_merge_into_one_mesh() {
     let path = h.write(
         &dir,
         "merge",
-        serde_json::json!({
-            "scene": 0,
-            "scenes": [{ "nodes": [0] }],
-            "nodes": [{ "name": "pair", "mesh": 0 }],
-            "meshes": [{ "primitives": [
+        with_pixel_material(
+            one_mesh(serde_json::json!([
                 { "attributes": { "POSITION": a }, "indices": indices, "material": 0 },
                 { "attributes": { "POSITION": b, "TEXCOORD_0": uv }, "indices": indices, "material": 0 },
                 { "attributes": { "POSITION": c }, "indices": indices, "material": 0 }
-            ] }],
-            "materials": [{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }],
-            "textures": [{ "source": 0 }],
-            "images": [{ "uri": "pixel.png" }]
-        }),
+            ])),
+            serde_json::json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }),
+        ),
     );
     let doc = gltf::import(&path, &Options::default())
         .unwrap_or_else(|e| panic!("{e}"))
@@ -2380,18 +2379,13 @@ fn merged_primitives_keep_their_tangents_only_when_all_have_them() {
         let path = h.write(
             &dir,
             &format!("tangents-{both}"),
-            serde_json::json!({
-                "scene": 0,
-                "scenes": [{ "nodes": [0] }],
-                "nodes": [{ "name": "pair", "mesh": 0 }],
-                "meshes": [{ "primitives": [
+            with_pixel_material(
+                one_mesh(serde_json::json!([
                     { "attributes": { "POSITION": a, "TEXCOORD_0": uv, "TANGENT": tangent }, "material": 0 },
                     { "attributes": second, "material": 0 }
-                ] }],
-                "materials": [{ "normalTexture": { "index": 0 } }],
-                "textures": [{ "source": 0 }],
-                "images": [{ "uri": "pixel.png" }]
-            }),
+                ])),
+                serde_json::json!({ "normalTexture": { "index": 0 } }),
+            ),
         );
         let doc = gltf::import(&path, &Options::default())
             .unwrap_or_else(|e| panic!("{e}"))
@@ -2517,12 +2511,7 @@ fn an_accessor_of_no_elements_reads_as_none() {
     let path = h.write(
         &dir,
         "empty",
-        serde_json::json!({
-            "scene": 0,
-            "scenes": [{ "nodes": [0] }],
-            "nodes": [{ "name": "nothing", "mesh": 0 }],
-            "meshes": [{ "primitives": [{ "attributes": { "POSITION": empty } }] }]
-        }),
+        one_mesh(serde_json::json!([{ "attributes": { "POSITION": empty } }])),
     );
     let doc = gltf::import(&path, &Options::default())
         .unwrap_or_else(|e| panic!("{e}"))
