@@ -2597,3 +2597,153 @@ fn a_camera_scaled_to_nothing_looks_down_minus_z() {
     assert_eq!(cam.eye, [0.0, 0.0, 5.0]);
     assert_eq!(cam.target, [0.0, 0.0, 0.0]);
 }
+
+/// KHR_texture_transform moves the coordinates a texture reads, so import
+/// applies it to them: uv' = T·R·S·uv. The extension's own example (offset
+/// 0, 1; a quarter turn; scale ½) reads the image's lower left quadrant,
+/// turned: (0, 0) → (0, 1), (1, 0) → (0, ½), (0, 1) → (½, 1). Its
+/// `texCoord` picks the set. A normal map reading other coordinates than
+/// the base colour is skipped with a warning (a mesh keeps one set); one
+/// with a malformed transform is an error naming the material.
+#[test]
+fn texture_transforms_move_the_coordinates_a_texture_reads() {
+    let dir = scratch("hand-texture-transform");
+    image::RgbaImage::new(1, 1)
+        .save(dir.join("pixel.png"))
+        .unwrap();
+    let quadrant = serde_json::json!({
+        "offset": [0.0, 1.0], "rotation": std::f64::consts::FRAC_PI_2, "scale": [0.5, 0.5]
+    });
+    let import = |name: &str, material: serde_json::Value| {
+        let mut h = Hand::default();
+        let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
+        let uv0 = h.floats(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0], "VEC2");
+        let uv1 = h.floats(&[0.25, 0.5, 0.25, 0.5, 0.75, 0.5], "VEC2");
+        let path = h.write(
+            &dir,
+            name,
+            with_pixel_material(
+                one_mesh(serde_json::json!([{
+                    "attributes": { "POSITION": tri, "TEXCOORD_0": uv0, "TEXCOORD_1": uv1 },
+                    "material": 0
+                }])),
+                material,
+            ),
+        );
+        gltf::import(&path, &Options::default())
+    };
+    let read = |transform: serde_json::Value| serde_json::json!({ "index": 0, "extensions": { "KHR_texture_transform": transform } });
+    let uvs_of = |im: &Imported| im.document.timeline.scene().meshes()[0].uvs.clone();
+    let near = |got: &[[f32; 2]], want: &[[f32; 2]]| {
+        got.len() == want.len()
+            && got
+                .iter()
+                .zip(want)
+                .all(|(g, w)| (g[0] - w[0]).abs() < 1e-6 && (g[1] - w[1]).abs() < 1e-6)
+    };
+    let turned = [[0.0, 1.0], [0.0, 0.5], [0.5, 1.0]];
+
+    // The base colour's transform; a normal map under the same one is kept.
+    let im = import(
+        "base",
+        serde_json::json!({
+            "pbrMetallicRoughness": { "baseColorTexture": read(quadrant.clone()) },
+            "normalTexture": read(quadrant.clone())
+        }),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(near(&uvs_of(&im), &turned), "{:?}", uvs_of(&im));
+    assert!(
+        im.document.timeline.scene().meshes()[0]
+            .normal_map
+            .is_some()
+    );
+    assert!(im.warnings.is_empty(), "{:?}", im.warnings);
+
+    // Without a base colour, the normal map's own.
+    let im = import(
+        "normal",
+        serde_json::json!({ "normalTexture": read(quadrant.clone()) }),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(near(&uvs_of(&im), &turned), "{:?}", uvs_of(&im));
+
+    // `texCoord` in the transform picks TEXCOORD_1; the normal map, left
+    // on TEXCOORD_0, reads other coordinates and is skipped.
+    let im = import(
+        "set",
+        serde_json::json!({
+            "pbrMetallicRoughness": {
+                "baseColorTexture": read(serde_json::json!({ "texCoord": 1, "offset": [1.0, 0.0] }))
+            },
+            "normalTexture": { "index": 0 }
+        }),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        near(&uvs_of(&im), &[[1.25, 0.5], [1.25, 0.5], [1.75, 0.5]]),
+        "{:?}",
+        uvs_of(&im)
+    );
+    assert!(
+        im.document.timeline.scene().meshes()[0]
+            .normal_map
+            .is_none()
+    );
+    assert_eq!(
+        im.warnings,
+        [
+            "a normal map on other texture coordinates than its base colour was skipped \
+          (a mesh keeps one set)"
+        ]
+    );
+
+    // A scale the normal map does not share: skipped too.
+    let im = import(
+        "scale",
+        serde_json::json!({
+            "pbrMetallicRoughness": { "baseColorTexture": read(serde_json::json!({ "scale": [2.0, 1.0] })) },
+            "normalTexture": { "index": 0 }
+        }),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        near(&uvs_of(&im), &[[0.0, 0.0], [2.0, 0.0], [0.0, 1.0]]),
+        "{:?}",
+        uvs_of(&im)
+    );
+    assert!(
+        im.document.timeline.scene().meshes()[0]
+            .normal_map
+            .is_none()
+    );
+
+    // A transform that takes coordinates past f32: an error too.
+    let e = import(
+        "overflow",
+        serde_json::json!({
+            "pbrMetallicRoughness": {
+                "baseColorTexture": read(serde_json::json!({ "offset": [3e38, 0.0], "scale": [3e38, 1.0] }))
+            }
+        }),
+    )
+    .map(|_| ())
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("meshes[0].primitives[0]") && e.contains("TEXCOORD_0 is not finite"),
+        "{e}"
+    );
+
+    let e = import(
+        "malformed",
+        serde_json::json!({ "normalTexture": read(serde_json::json!({ "offset": "up" })) }),
+    )
+    .map(|_| ())
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("materials[0].normalTexture") && e.contains("KHR_texture_transform"),
+        "{e}"
+    );
+}

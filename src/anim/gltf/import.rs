@@ -129,12 +129,13 @@ fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
     }
 }
 
-/// Extensions a file may require that we read without: the first punctual
-/// light is imported; the others refine a material's look (emission
-/// strength, refraction, transmission, unlit) or move its texture
-/// coordinates, where we keep the base colour, texture and coordinates as
-/// written. Each is a feature of the `gltf` crate (Cargo.toml), whose
-/// validation refuses a required extension it does not know.
+/// Extensions a file may require that we can read it with: the first
+/// punctual light is imported, and a texture transform is applied to the
+/// coordinates it moves ([`UvRead`]); the others refine a material's look
+/// (emission strength, refraction, transmission, unlit), where we keep its
+/// base colour and texture. Each is a feature of the `gltf` crate
+/// (Cargo.toml), whose validation refuses a required extension it does not
+/// know.
 const HARMLESS: [&str; 6] = [
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
@@ -1065,11 +1066,10 @@ impl SceneBuilder<'_> {
             };
             // A normal map needs coordinates to be read at: the mesh's one
             // set (the base colour's, where it has one).
-            let sets_differ = gltf_material.is_some_and(|m| {
-                let base = m.pbr_metallic_roughness().base_color_texture();
-                let normal = m.normal_texture();
-                matches!((base, normal), (Some(b), Some(n)) if b.tex_coord() != n.tex_coord())
-            });
+            let sets_differ = match gltf_material {
+                Some(m) => UvRead::of(m, self.path)?.1,
+                None => false,
+            };
             let normal_map = normal_map.filter(|_| {
                 if sets_differ {
                     self.warnings.add(
@@ -1164,22 +1164,16 @@ impl SceneBuilder<'_> {
         Ok(out)
     }
 
-    /// A primitive's TEXCOORD_0 (the set base-colour textures read, see
-    /// [`SceneBuilder::base_color`]), one per vertex; none without.
+    /// A primitive's texture coordinates, one pair per vertex, as its
+    /// material's textures read them ([`UvRead::of`]); none without.
     fn uvs(
         &self,
         prim: &gltf::Primitive,
         at: &str,
         vertices: usize,
     ) -> Result<Vec<[f32; 2]>, GltfError> {
-        // The base colour's set; without one, the normal map's.
-        let m = prim.material();
-        let base = m
-            .pbr_metallic_roughness()
-            .base_color_texture()
-            .map(|t| t.tex_coord());
-        let normal = m.normal_texture().map(|t| t.tex_coord());
-        let set = base.or(normal).unwrap_or(0);
+        let read = UvRead::of(&prim.material(), self.path)?.0;
+        let set = read.set;
         let Some(a) = prim.get(&gltf::Semantic::TexCoords(set)) else {
             return Ok(Vec::new());
         };
@@ -1195,14 +1189,15 @@ impl SceneBuilder<'_> {
                 ),
             ));
         }
-        if v.iter().any(|f| !f.is_finite()) {
+        let uvs: Vec<[f32; 2]> = v.chunks_exact(2).map(|c| read.map([c[0], c[1]])).collect();
+        if uvs.iter().flatten().any(|f| !f.is_finite()) {
             return Err(GltfError::invalid(
                 self.path,
                 at,
-                format!("TEXCOORD_{set} is not finite"),
+                format!("TEXCOORD_{set} is not finite (after its KHR_texture_transform, if any)"),
             ));
         }
-        Ok(v.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
+        Ok(uvs)
     }
 
     /// A material's base-colour texture, decoded (PNG or JPEG) once per
@@ -1627,6 +1622,94 @@ pub(crate) fn material_from_extras(v: &Value) -> Result<Material, String> {
         }
     }
     Ok(m)
+}
+
+/// How a material's textures read a mesh's texture coordinates: the
+/// TEXCOORD set, and the affine map of KHR_texture_transform on it, which
+/// import applies to the coordinates themselves (exactly: texture lookups
+/// interpolate coordinates linearly, and the map is affine).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct UvRead {
+    set: u32,
+    /// The rows of uv' = T·R·S·uv (KHR_texture_transform's specification:
+    /// scale, then rotation by `rotation` radians, then offset).
+    rows: [[f32; 3]; 2],
+}
+
+impl UvRead {
+    /// Set `set` as written.
+    fn plain(set: u32) -> Self {
+        UvRead {
+            set,
+            rows: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        }
+    }
+
+    /// Set `set` (or the transform's own `tex_coord`) under a
+    /// KHR_texture_transform of `offset`, `rotation` and `scale`.
+    fn transformed(
+        set: u32,
+        [ox, oy]: [f32; 2],
+        rotation: f32,
+        [sx, sy]: [f32; 2],
+        tex_coord: Option<u32>,
+    ) -> Self {
+        let (sin, cos) = rotation.sin_cos();
+        UvRead {
+            set: tex_coord.unwrap_or(set),
+            rows: [[cos * sx, sin * sy, ox], [-sin * sx, cos * sy, oy]],
+        }
+    }
+
+    /// `uv` as the texture reads it.
+    fn map(&self, [u, v]: [f32; 2]) -> [f32; 2] {
+        let [a, b] = self.rows;
+        [a[0] * u + a[1] * v + a[2], b[0] * u + b[1] * v + b[2]]
+    }
+
+    /// The coordinates `m`'s base colour reads, or without one its normal
+    /// map's (set 0 without either); and whether the normal map would read
+    /// others, which the one set a mesh keeps cannot give it.
+    fn of(m: &gltf::Material, path: &Path) -> Result<(UvRead, bool), GltfError> {
+        let base =
+            m.pbr_metallic_roughness()
+                .base_color_texture()
+                .map(|t| match t.texture_transform() {
+                    Some(x) => UvRead::transformed(
+                        t.tex_coord(),
+                        x.offset(),
+                        x.rotation(),
+                        x.scale(),
+                        x.tex_coord(),
+                    ),
+                    None => UvRead::plain(t.tex_coord()),
+                });
+        let normal = match m.normal_texture() {
+            Some(n) => Some(match n.extension_value("KHR_texture_transform") {
+                Some(v) => {
+                    let x: gltf::json::extensions::texture::TextureTransform =
+                        serde_json::from_value(v.clone()).map_err(|e| {
+                            GltfError::invalid(
+                                path,
+                                format!("materials[{}].normalTexture", m.index().unwrap_or(0)),
+                                format!("KHR_texture_transform: {e}"),
+                            )
+                        })?;
+                    UvRead::transformed(
+                        n.tex_coord(),
+                        x.offset.0,
+                        x.rotation.0,
+                        x.scale.0,
+                        x.tex_coord,
+                    )
+                }
+                None => UvRead::plain(n.tex_coord()),
+            }),
+            None => None,
+        };
+        let read = base.or(normal).unwrap_or(UvRead::plain(0));
+        Ok((read, normal.is_some_and(|n| n != read)))
+    }
 }
 
 /// A node's translation, rotation and scale; a matrix is decomposed, and
