@@ -2702,13 +2702,13 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
     let im = import(
         "scale",
         serde_json::json!({
-            "pbrMetallicRoughness": { "baseColorTexture": read(serde_json::json!({ "scale": [2.0, 1.0] })) },
+            "pbrMetallicRoughness": { "baseColorTexture": read(serde_json::json!({ "scale": [2.0, 0.5] })) },
             "normalTexture": { "index": 0 }
         }),
     )
     .unwrap_or_else(|e| panic!("{e}"));
     assert!(
-        near(&uvs_of(&im), &[[0.0, 0.0], [2.0, 0.0], [0.0, 1.0]]),
+        near(&uvs_of(&im), &[[0.0, 0.0], [2.0, 0.0], [0.0, 0.5]]),
         "{:?}",
         uvs_of(&im)
     );
