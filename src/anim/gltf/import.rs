@@ -133,10 +133,9 @@ fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
 /// punctual light is imported, and a texture transform is applied to the
 /// coordinates it moves ([`UvRead`]); the others refine a material's look
 /// (emission strength, refraction, transmission, unlit), where we keep its
-/// base colour and texture. Each is a feature of the `gltf` crate
-/// (Cargo.toml), whose validation refuses a required extension it does not
-/// know.
-const HARMLESS: [&str; 6] = [
+/// base colour and texture. Any other required extension is refused by
+/// name ([`precheck`]).
+const READABLE: [&str; 6] = [
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
@@ -145,13 +144,35 @@ const HARMLESS: [&str; 6] = [
     "KHR_texture_transform",
 ];
 
+/// The `gltf` crate's parse and schema validation, less its refusal of
+/// required extensions it has no feature for: which extensions a file may
+/// require is [`precheck`]'s to say ([`READABLE`]), checked before.
+fn parse(bytes: &[u8]) -> Result<gltf::Gltf, gltf::Error> {
+    use gltf::json::validation::{Error, Validate};
+    let gltf = gltf::Gltf::from_slice_without_validation(bytes)?;
+    let root = gltf.document.as_json();
+    let mut problems = Vec::new();
+    root.validate(root, gltf::json::Path::new, &mut |at, error| {
+        let at = at();
+        let required = at.as_str().starts_with("extensionsRequired");
+        if !(required && matches!(error, Error::Unsupported)) {
+            problems.push((at, error));
+        }
+    });
+    if problems.is_empty() {
+        Ok(gltf)
+    } else {
+        Err(gltf::Error::Validation(problems))
+    }
+}
+
 /// Imports glTF or GLB bytes; `path` names the file in errors and is where
 /// relative buffer URIs are looked up.
 pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Imported, GltfError> {
     precheck(bytes, path)?;
     // The `gltf` crate's validation indexes some arrays unchecked; what
     // precheck does not catch still must not take the program down.
-    let gltf = std::panic::catch_unwind(|| gltf::Gltf::from_slice(bytes))
+    let gltf = std::panic::catch_unwind(|| parse(bytes))
         .map_err(|panic| GltfError::Parse {
             path: path.to_path_buf(),
             detail: format!(
@@ -512,7 +533,7 @@ fn json_of(bytes: &[u8]) -> Option<Value> {
 }
 
 /// What is refused before the `gltf` crate reads the file: an extension it
-/// requires that is not [`HARMLESS`] (said here by name, not as the crate's
+/// requires that is not [`READABLE`] (said here by name, not as the crate's
 /// "Unsupported extension"); and what the crate's validation reads
 /// unchecked (gltf-json 1.4.1 indexes `accessors` by a primitive's POSITION
 /// while validating): every accessor a primitive names must exist.
@@ -525,7 +546,7 @@ fn precheck(bytes: &[u8], path: &Path) -> Result<(), GltfError> {
         .into_iter()
         .flatten()
         .filter_map(Value::as_str)
-        .find(|e| !HARMLESS.contains(e))
+        .find(|e| !READABLE.contains(e))
     {
         return Err(GltfError::Unsupported {
             path: path.to_path_buf(),
