@@ -2183,6 +2183,7 @@ fn required_extensions_are_read_or_refused_by_name() {
     };
     let fine = [
         "KHR_lights_punctual",
+        "KHR_mesh_quantization",
         "KHR_materials_emissive_strength",
         "KHR_materials_ior",
         "KHR_materials_transmission",
@@ -2746,4 +2747,140 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
         e.contains("materials[0].normalTexture") && e.contains("KHR_texture_transform"),
         "{e}"
     );
+}
+
+/// KHR_mesh_quantization, as gltfpack writes it: positions as shorts
+/// scaled back by their node, normals as normalised bytes, texture
+/// coordinates as unsigned shorts, tangents and a morph target's offsets
+/// as normalised shorts, each padded to 4 bytes. Where the file does not
+/// use the extension, or stores a type even it does not allow, the
+/// accessor is refused naming what may be.
+#[test]
+fn quantized_attributes_are_read_where_the_file_uses_the_extension() {
+    let dir = scratch("hand-quantized");
+    image::RgbaImage::new(1, 1)
+        .save(dir.join("pixel.png"))
+        .unwrap();
+    let file = |name: &str, used: bool, change: &dyn Fn(&mut [serde_json::Value])| {
+        let mut h = Hand::default();
+        let shorts = |v: &[[i16; 4]]| -> Vec<u8> {
+            v.iter().flatten().flat_map(|c| c.to_le_bytes()).collect()
+        };
+        let view = h.view(&shorts(&[[0, 0, 0, 0], [1000, 0, 0, 0], [0, 1000, 0, 0]]));
+        h.views[view]["byteStride"] = serde_json::json!(8);
+        let position = h.accessor(serde_json::json!({
+            "bufferView": view, "componentType": 5122, "count": 3, "type": "VEC3",
+            "min": [0, 0, 0], "max": [1000, 1000, 0]
+        }));
+        let view = h.view(&[0, 0, 127, 0].repeat(3));
+        h.views[view]["byteStride"] = serde_json::json!(4);
+        let normal = h.accessor(serde_json::json!({
+            "bufferView": view, "componentType": 5120, "normalized": true, "count": 3,
+            "type": "VEC3"
+        }));
+        let uvs: Vec<u8> = [0u16, 0, 2, 0, 0, 2]
+            .iter()
+            .flat_map(|c| c.to_le_bytes())
+            .collect();
+        let view = h.view(&uvs);
+        let uv = h.accessor(serde_json::json!({
+            "bufferView": view, "componentType": 5123, "count": 3, "type": "VEC2"
+        }));
+        let view = h.view(&shorts(&[[32767, 0, 0, 32767]; 3]));
+        let tangent = h.accessor(serde_json::json!({
+            "bufferView": view, "componentType": 5122, "normalized": true, "count": 3,
+            "type": "VEC4"
+        }));
+        let view = h.view(&shorts(&[[0; 4], [0; 4], [0, 0, -32767, 0]]));
+        h.views[view]["byteStride"] = serde_json::json!(8);
+        let sink = h.accessor(serde_json::json!({
+            "bufferView": view, "componentType": 5122, "normalized": true, "count": 3,
+            "type": "VEC3", "min": [0, 0, -1], "max": [0, 0, 0]
+        }));
+        let mut scene = with_pixel_material(
+            one_mesh(serde_json::json!([{
+                "attributes": {
+                    "POSITION": position, "NORMAL": normal, "TEXCOORD_0": uv, "TANGENT": tangent
+                },
+                "targets": [{ "POSITION": sink }],
+                "material": 0
+            }])),
+            serde_json::json!({
+                "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } },
+                "normalTexture": { "index": 0 }
+            }),
+        );
+        scene["nodes"][0]["scale"] = serde_json::json!([0.001, 0.001, 0.001]);
+        if used {
+            scene["extensionsUsed"] = serde_json::json!(["KHR_mesh_quantization"]);
+            scene["extensionsRequired"] = serde_json::json!(["KHR_mesh_quantization"]);
+        }
+        change(&mut h.accessors);
+        let path = h.write(&dir, name, scene);
+        gltf::import(&path, &Options::default()).map(|im| im.document)
+    };
+
+    let doc = file("quantized", true, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let (v, _) = triangles_of(&doc, 0)[0];
+    assert_eq!(
+        v,
+        [
+            Vec3::ZERO,
+            Vec3::new(1000.0, 0.0, 0.0),
+            Vec3::new(0.0, 1000.0, 0.0)
+        ]
+    );
+    let scene = doc.timeline.scene();
+    let at = scene.index_of("mesh").unwrap();
+    assert_eq!(
+        doc.timeline.sample(0, Interpolation::Linear)[at].scale,
+        Vec3::splat(0.001)
+    );
+    let m = &scene.meshes()[0];
+    assert!(
+        m.geometry
+            .vertices
+            .iter()
+            .all(|v| v.normal == [0.0, 0.0, 1.0])
+    );
+    assert_eq!(m.uvs, [[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]);
+    assert_eq!(m.tangents, [[1.0, 0.0, 0.0, 1.0]; 3]);
+    let sink = &m.morph.as_ref().expect("a morph target").targets[0].positions;
+    let offset = m.placement.transform_vector3(Vec3::from(sink[2]));
+    assert!(close(offset, Vec3::new(0.0, 0.0, -1.0), 1e-6), "{offset}");
+    assert_eq!(sink[..2], [[0.0; 3]; 2]);
+
+    let refused = |name: &str, used: bool, change: &dyn Fn(&mut [serde_json::Value])| {
+        file(name, used, change)
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
+    };
+    let e = refused("unused", false, &|_| {});
+    assert!(
+        e.contains("POSITION of meshes[0].primitives[0]")
+            && e.contains("componentType is SHORT, expected FLOAT"),
+        "{e}"
+    );
+    let e = refused("int-positions", true, &|s| {
+        s[0]["componentType"] = serde_json::json!(5125);
+    });
+    assert!(
+        e.contains("POSITION of")
+            && e.contains(
+                "componentType is UNSIGNED_INT, expected FLOAT or BYTE, UNSIGNED_BYTE, SHORT \
+                 or UNSIGNED_SHORT, normalized or not"
+            ),
+        "{e}"
+    );
+    for (accessor, what) in [(1, "NORMAL"), (3, "TANGENT"), (4, "targets[0].POSITION")] {
+        let e = refused(&format!("unsigned-{accessor}"), true, &|s| {
+            s[accessor]["componentType"] = serde_json::json!(5121);
+        });
+        assert!(
+            e.contains(&format!("{what} of"))
+                && e.contains("componentType is normalized UNSIGNED_BYTE, expected FLOAT or"),
+            "{e}"
+        );
+    }
 }

@@ -13,6 +13,70 @@ use super::GltfError;
 /// mesh would not fit in memory anyway; a count this big is a broken file).
 pub const MAX_COUNT: usize = 1 << 28;
 
+/// The integer component types an accessor of floats may have besides
+/// FLOAT: `types` normalised (mapped to [0, 1] or [−1, 1]), and as they
+/// are where `plain` too.
+#[derive(Clone, Copy, Debug)]
+pub struct Ints {
+    types: &'static [DataType],
+    plain: bool,
+}
+
+const SMALL: [DataType; 4] = [DataType::I8, DataType::U8, DataType::I16, DataType::U16];
+const SIGNED: [DataType; 2] = [DataType::I8, DataType::I16];
+
+impl Ints {
+    /// FLOAT only.
+    pub const NONE: Ints = Ints {
+        types: &[],
+        plain: false,
+    };
+    /// Core glTF's texture coordinates, weights and rotations: normalised
+    /// bytes and shorts (we take the signed ones as well).
+    pub const NORMALIZED: Ints = Ints {
+        types: &SMALL,
+        plain: false,
+    };
+    /// KHR_mesh_quantization's positions and texture coordinates: bytes
+    /// and shorts, normalised or not.
+    pub const SMALL: Ints = Ints {
+        types: &SMALL,
+        plain: true,
+    };
+    /// KHR_mesh_quantization's morph target positions: signed bytes and
+    /// shorts, normalised or not.
+    pub const SIGNED: Ints = Ints {
+        types: &SIGNED,
+        plain: true,
+    };
+    /// KHR_mesh_quantization's normals and tangents (and their morph
+    /// offsets): normalised signed bytes and shorts.
+    pub const SIGNED_NORMALIZED: Ints = Ints {
+        types: &SIGNED,
+        plain: false,
+    };
+
+    fn allows(&self, t: DataType, normalized: bool) -> bool {
+        t == DataType::F32 || ((normalized || self.plain) && self.types.contains(&t))
+    }
+
+    /// What an accessor of these may be, for an error: "FLOAT or
+    /// normalized BYTE or SHORT".
+    fn expected(&self) -> String {
+        let names: Vec<&str> = self.types.iter().map(|t| component_name(*t)).collect();
+        let list = match names.split_last() {
+            Some((last, [])) => last.to_string(),
+            Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+            None => return "FLOAT".to_string(),
+        };
+        if self.plain {
+            format!("FLOAT or {list}, normalized or not")
+        } else {
+            format!("FLOAT or normalized {list}")
+        }
+    }
+}
+
 /// The loaded bytes of every buffer, by index, and the file for errors.
 pub struct Reader<'a> {
     pub path: &'a Path,
@@ -118,29 +182,17 @@ impl Reader<'_> {
     }
 
     /// The accessor's elements as `width`-component f32 vectors, flattened.
-    /// `dims` is the one type allowed; floats always, and normalised bytes
-    /// and shorts where `normalized_ok` (rotations may be stored so).
+    /// `dims` is the one type allowed; floats always, and the integer
+    /// component types `ints` names.
     pub fn floats(
         &self,
         a: &Accessor,
         role: &str,
         dims: Dimensions,
-        normalized_ok: bool,
+        ints: Ints,
     ) -> Result<Vec<f32>, GltfError> {
-        let t = a.data_type();
-        let ok = t == DataType::F32
-            || (normalized_ok
-                && a.normalized()
-                && matches!(
-                    t,
-                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
-                ));
-        let expected = if normalized_ok {
-            "FLOAT or normalized BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT"
-        } else {
-            "FLOAT"
-        };
-        self.read(a, role, dims, ok, expected)
+        let ok = ints.allows(a.data_type(), a.normalized());
+        self.read(a, role, dims, ok, &ints.expected())
     }
 
     /// Joint indices (JOINTS_n): unsigned bytes or shorts, not normalised,

@@ -27,7 +27,7 @@ use gltf::animation::{Interpolation as GInterp, Property};
 use gltf::mesh::Mode;
 use serde_json::Value;
 
-use super::accessor::Reader;
+use super::accessor::{Ints, Reader};
 use super::curve::{Channel, Interp, NodeCurves, Track};
 use super::fit::{self, Playback};
 use super::{EXTRAS_KEY, GltfError, MAX_FILE_BYTES};
@@ -130,13 +130,15 @@ fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
 }
 
 /// Extensions a file may require that we can read it with: the first
-/// punctual light is imported, and a texture transform is applied to the
-/// coordinates it moves ([`UvRead`]); the others refine a material's look
+/// punctual light is imported, a texture transform is applied to the
+/// coordinates it moves ([`UvRead`]), quantized attributes are read
+/// ([`QUANTIZATION`]); the others refine a material's look
 /// (emission strength, refraction, transmission, unlit), where we keep its
 /// base colour and texture. Any other required extension is refused by
 /// name ([`precheck`]).
-const READABLE: [&str; 6] = [
+const READABLE: [&str; 7] = [
     "KHR_lights_punctual",
+    QUANTIZATION,
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
     "KHR_materials_transmission",
@@ -165,6 +167,11 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf, gltf::Error> {
         Err(gltf::Error::Validation(problems))
     }
 }
+
+/// Attributes stored as bytes and shorts (positions, normals, tangents,
+/// texture coordinates and morph offsets), read as the extension's table
+/// allows ([`Ints`]); their scale and offset are the node's transform.
+const QUANTIZATION: &str = "KHR_mesh_quantization";
 
 /// Imports glTF or GLB bytes; `path` names the file in errors and is where
 /// relative buffer URIs are looked up.
@@ -204,6 +211,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         textures: HashMap::new(),
         warnings: &mut warnings,
         renamed: 0,
+        quantized: gltf.extensions_used().any(|e| e == QUANTIZATION),
     };
     let roots = scene_roots(&gltf, path)?;
     b.hierarchy(&gltf, &roots)?;
@@ -304,7 +312,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
                         // Read leniently: a channel not imported does not fail the import.
                         let input = ch.sampler().input();
                         if let Ok(t) =
-                            reader.floats(&input, "weights input", Dimensions::Scalar, false)
+                            reader.floats(&input, "weights input", Dimensions::Scalar, Ints::NONE)
                         {
                             skipped_times.extend(t);
                         }
@@ -780,6 +788,8 @@ struct SceneBuilder<'a> {
     textures: HashMap<usize, std::sync::Arc<Texture>>,
     warnings: &'a mut Warnings,
     renamed: usize,
+    /// The file uses KHR_mesh_quantization: attributes may be integers.
+    quantized: bool,
 }
 
 impl SceneBuilder<'_> {
@@ -924,7 +934,11 @@ impl SceneBuilder<'_> {
                         return Ok(Vec::new());
                     };
                     let role = format!("targets[{t}].{what} of {at}");
-                    let v = self.reader.floats(&a, &role, Dimensions::Vec3, false)?;
+                    let ints = match what {
+                        "POSITION" => self.allowed(Ints::NONE, Ints::SIGNED),
+                        _ => self.allowed(Ints::NONE, Ints::SIGNED_NORMALIZED),
+                    };
+                    let v = self.reader.floats(&a, &role, Dimensions::Vec3, ints)?;
                     if v.len() / 3 != vertices {
                         return Err(GltfError::invalid(
                             self.path,
@@ -1185,6 +1199,12 @@ impl SceneBuilder<'_> {
         Ok(out)
     }
 
+    /// The integer types an attribute may hold: core glTF's, or
+    /// KHR_mesh_quantization's where the file uses it.
+    fn allowed(&self, core: Ints, quantized: Ints) -> Ints {
+        if self.quantized { quantized } else { core }
+    }
+
     /// A primitive's texture coordinates, one pair per vertex, as its
     /// material's textures read them ([`UvRead::of`]); none without.
     fn uvs(
@@ -1199,7 +1219,8 @@ impl SceneBuilder<'_> {
             return Ok(Vec::new());
         };
         let role = format!("TEXCOORD_{set} of {at}");
-        let v = self.reader.floats(&a, &role, Dimensions::Vec2, true)?;
+        let ints = self.allowed(Ints::NORMALIZED, Ints::SMALL);
+        let v = self.reader.floats(&a, &role, Dimensions::Vec2, ints)?;
         if v.len() != vertices * 2 {
             return Err(GltfError::invalid(
                 self.path,
@@ -1332,9 +1353,12 @@ impl SceneBuilder<'_> {
         let Some(a) = prim.get(&gltf::Semantic::Tangents) else {
             return Ok(None);
         };
-        let v = self
-            .reader
-            .floats(&a, &format!("TANGENT of {at}"), Dimensions::Vec4, false)?;
+        let v = self.reader.floats(
+            &a,
+            &format!("TANGENT of {at}"),
+            Dimensions::Vec4,
+            self.allowed(Ints::NONE, Ints::SIGNED_NORMALIZED),
+        )?;
         if v.len() != vertices * 4 {
             return Err(GltfError::invalid(
                 self.path,
@@ -1384,7 +1408,7 @@ impl SceneBuilder<'_> {
                 &w,
                 &format!("WEIGHTS_{set} of {at}"),
                 Dimensions::Vec4,
-                true,
+                Ints::NORMALIZED,
             )?;
             for (name, n) in [("JOINTS", joints.len()), ("WEIGHTS", weights.len())] {
                 if n / 4 != vertices {
@@ -1449,7 +1473,7 @@ impl SceneBuilder<'_> {
                         &a,
                         &format!("inverseBindMatrices of {at}"),
                         Dimensions::Mat4,
-                        false,
+                        Ints::NONE,
                     )?;
                     if m.len() / 16 < joints.len() {
                         return Err(GltfError::invalid(
@@ -1517,15 +1541,21 @@ impl SceneBuilder<'_> {
                 .add("a primitive without POSITION was skipped");
             return Ok(None);
         };
-        let positions =
-            self.reader
-                .floats(&pos, &format!("POSITION of {at}"), Dimensions::Vec3, false)?;
+        let positions = self.reader.floats(
+            &pos,
+            &format!("POSITION of {at}"),
+            Dimensions::Vec3,
+            self.allowed(Ints::NONE, Ints::SMALL),
+        )?;
         let n = positions.len() / 3;
         let normals = match prim.get(&gltf::Semantic::Normals) {
             Some(a) => {
-                let v =
-                    self.reader
-                        .floats(&a, &format!("NORMAL of {at}"), Dimensions::Vec3, false)?;
+                let v = self.reader.floats(
+                    &a,
+                    &format!("NORMAL of {at}"),
+                    Dimensions::Vec3,
+                    self.allowed(Ints::NONE, Ints::SIGNED_NORMALIZED),
+                )?;
                 if v.len() != positions.len() {
                     return Err(GltfError::invalid(
                         self.path,
@@ -1791,7 +1821,7 @@ fn read_weight_tracks(
     ch: &gltf::animation::Channel,
     targets: usize,
 ) -> Result<Vec<Track>, GltfError> {
-    let (times, out, interp, at) = read_sampler(r, ch, Dimensions::Scalar, true)?;
+    let (times, out, interp, at) = read_sampler(r, ch, Dimensions::Scalar, Ints::NORMALIZED)?;
     let per_key = if interp == Interp::CubicSpline { 3 } else { 1 };
     if out.len() != times.len() * per_key * targets {
         return Err(GltfError::invalid(
@@ -1823,7 +1853,7 @@ fn read_sampler(
     r: &Reader,
     ch: &gltf::animation::Channel,
     dims: Dimensions,
-    normalized_ok: bool,
+    ints: Ints,
 ) -> Result<(Vec<f32>, Vec<f32>, Interp, String), GltfError> {
     let s = ch.sampler();
     let at = format!(
@@ -1835,7 +1865,7 @@ fn read_sampler(
         &s.input(),
         &format!("input of {at}"),
         Dimensions::Scalar,
-        false,
+        Ints::NONE,
     )?;
     if times.is_empty() {
         return Err(GltfError::invalid(r.path, &at, "has no key times"));
@@ -1847,7 +1877,7 @@ fn read_sampler(
             "key times must be zero or more and strictly increasing",
         ));
     }
-    let out = r.floats(&s.output(), &format!("output of {at}"), dims, normalized_ok)?;
+    let out = r.floats(&s.output(), &format!("output of {at}"), dims, ints)?;
     let interp = match s.interpolation() {
         GInterp::Step => Interp::Step,
         GInterp::Linear => Interp::Linear,
@@ -1868,7 +1898,12 @@ fn read_track(
         Dimensions::Vec3
     };
     let width = dims.multiplicity();
-    let (times, out, interp, at) = read_sampler(r, ch, dims, rotation)?;
+    let ints = if rotation {
+        Ints::NORMALIZED
+    } else {
+        Ints::NONE
+    };
+    let (times, out, interp, at) = read_sampler(r, ch, dims, ints)?;
     let per_key = if interp == Interp::CubicSpline { 3 } else { 1 };
     if out.len() / width != times.len() * per_key {
         return Err(GltfError::invalid(
