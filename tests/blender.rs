@@ -11,7 +11,7 @@ use std::process::Command;
 
 use glam::Vec3;
 use inbetween::anim::open::{self, Kind};
-use inbetween::anim::{Document, Interpolation, Pose};
+use inbetween::anim::{Document, Interpolation, Pose, Scene};
 use serde::Deserialize;
 
 /// Blender's answer and ours may differ by this much (the 1e-4).
@@ -42,7 +42,11 @@ fn truth(name: &str) -> Truth {
 }
 
 fn opened(name: &str) -> Document {
-    let o = open::open(&fixture(&format!("{name}.glb"))).unwrap_or_else(|e| panic!("{e}"));
+    opened_file(&format!("{name}.glb"))
+}
+
+fn opened_file(file: &str) -> Document {
+    let o = open::open(&fixture(file)).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(o.kind, Kind::Imported);
     o.document
 }
@@ -153,7 +157,24 @@ fn farthest_from(a: &[Vec3], b: &[Vec3]) -> f32 {
 /// Every deformed mesh of the truth, at every truth frame, as point sets
 /// within [`TOLERANCE`] both ways; returns how many frames were compared.
 fn check_vertices(name: &str) -> usize {
-    let doc = opened(name);
+    check_vertices_of(&format!("{name}.glb"), name, TOLERANCE)
+}
+
+/// The deformed vertices of the meshes `node` and the nodes under it draw.
+fn deformed_under(pose: &Pose, scene: &Scene, node: &str) -> Vec<Vec3> {
+    let i = scene.index_of(node).unwrap();
+    scene
+        .subtree(i)
+        .filter_map(|n| pose.deformed(n))
+        .flatten()
+        .collect()
+}
+
+/// [`check_vertices`] for `file` (under tests/blender) against `name`'s
+/// truth, within `tolerance`: a mesh is the deformed meshes its node and
+/// the nodes under it draw.
+fn check_vertices_of(file: &str, name: &str, tolerance: f32) -> usize {
+    let doc = opened_file(file);
     let truth = truth(name);
     let tl = &doc.timeline;
     let mut pose = Pose::new(tl.scene());
@@ -162,15 +183,13 @@ fn check_vertices(name: &str) -> usize {
         let frame: u32 = frame.parse().unwrap();
         pose.update(tl, frame, Interpolation::Linear);
         for (mesh, points) in &want.vertices {
-            let i = tl.scene().index_of(mesh).unwrap();
-            let ours = pose
-                .deformed(i)
-                .unwrap_or_else(|| panic!("{name}: `{mesh}` is not deformed"));
+            let ours = deformed_under(&pose, tl.scene(), mesh);
+            assert!(!ours.is_empty(), "{file}: `{mesh}` is not deformed");
             let theirs: Vec<Vec3> = points.iter().map(|p| Vec3::from(*p)).collect();
             let (a, b) = (farthest_from(&ours, &theirs), farthest_from(&theirs, &ours));
             assert!(
-                a < TOLERANCE && b < TOLERANCE,
-                "{name} frame {frame} `{mesh}`: ours {a:.2e} from Blender's, theirs {b:.2e} from ours"
+                a < tolerance && b < tolerance,
+                "{file} frame {frame} `{mesh}`: ours {a:.2e} from Blender's, theirs {b:.2e} from ours"
             );
         }
         compared += 1;
@@ -186,6 +205,42 @@ fn a_skinned_tube_bends_with_its_bones_as_in_blender() {
 #[test]
 fn a_sheet_bulges_and_twists_with_its_shape_keys_as_in_blender() {
     assert_eq!(check_vertices("morph"), 13);
+}
+
+/// The same files packed by gltfpack (tests/blender/gltfpack/README.md):
+/// KHR_mesh_quantization's integer attributes under a node that scales
+/// them back, which the skinned tube's node may not do (glTF: its joints
+/// place it). gltfpack's other lossy steps keep them within 1e-3 of
+/// Blender's tube and 2e-3 of the sheet (its float packing: 7.6e-4 and
+/// 1.5e-3).
+#[test]
+fn gltfpacks_quantized_files_bend_and_bulge_as_in_blender() {
+    assert_eq!(check_vertices_of("gltfpack/rig.glb", "rig", 1e-3), 13);
+    assert_eq!(check_vertices_of("gltfpack/morph.glb", "morph", 2e-3), 13);
+}
+
+/// Quantization alone: the packed sheet is the same packing in floats,
+/// vertex by vertex at every frame, within a few of its 14-bit steps
+/// (1.3e-4 over its 2.1 units; the offsets of two shape keys add theirs).
+#[test]
+fn quantized_vertices_are_the_float_ones_within_their_steps() {
+    let (q, f) = (
+        opened_file("gltfpack/morph.glb"),
+        opened_file("gltfpack/morph-float.glb"),
+    );
+    let (mut pq, mut pf) = (Pose::new(q.timeline.scene()), Pose::new(f.timeline.scene()));
+    let mut worst = 0f32;
+    for frame in 0..q.timeline.length() {
+        pq.update(&q.timeline, frame, Interpolation::Linear);
+        pf.update(&f.timeline, frame, Interpolation::Linear);
+        let a = deformed_under(&pq, q.timeline.scene(), "sheet");
+        let b = deformed_under(&pf, f.timeline.scene(), "sheet");
+        assert!(!a.is_empty() && a.len() == b.len());
+        for (x, y) in a.iter().zip(&b) {
+            worst = worst.max(x.distance(*y));
+        }
+    }
+    assert!(worst < 3e-4, "{worst:.2e}");
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -373,3 +373,24 @@ fn every_sampler_goes_through_the_file_and_glb_and_back() {
         assert_eq!(b, want, "case {k}: through glTF");
     }
 }
+
+/// gltfpack's packing of the cube (tests/blender/gltfpack/README.md):
+/// its texture coordinates quantized to 12 bits and moved back by a
+/// KHR_texture_transform, its positions to 14 bits under a node that
+/// scales them back. It renders as the original (no pixel differs by more
+/// than 24 here on lavapipe; 1 % may, for other rasterisers' rounding).
+#[test]
+fn the_cube_packed_by_gltfpack_renders_as_the_original() {
+    let packed = open::open(&fixture("gltfpack/textured.glb"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .document;
+    let (a, b) = (rendered(&textured()), rendered(&packed));
+    let differ = a
+        .chunks(4)
+        .zip(b.chunks(4))
+        .filter(|(p, q)| p.iter().zip(*q).any(|(x, y)| x.abs_diff(*y) > 24))
+        .count();
+    assert!(differ < a.len() / 4 / 100, "{differ} pixels differ");
+    let (reds, blues) = checker_pixels(&b);
+    assert!(reds > 800 && blues > 800, "red {reds}, blue {blues}");
+}
