@@ -2751,10 +2751,10 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
 
 /// KHR_mesh_quantization, as gltfpack writes it: positions as shorts
 /// scaled back by their node, normals as normalised bytes, texture
-/// coordinates as unsigned shorts, tangents and a morph target's offsets
-/// as normalised shorts, each padded to 4 bytes. Where the file does not
-/// use the extension, or stores a type even it does not allow, the
-/// accessor is refused naming what may be.
+/// coordinates as unsigned shorts, tangents as normalised shorts, a morph
+/// target's position offsets as shorts, each padded to 4 bytes. Where the
+/// file does not use the extension, or stores a type even it does not
+/// allow, the accessor is refused naming what may be.
 #[test]
 fn quantized_attributes_are_read_where_the_file_uses_the_extension() {
     let dir = scratch("hand-quantized");
@@ -2791,11 +2791,11 @@ fn quantized_attributes_are_read_where_the_file_uses_the_extension() {
             "bufferView": view, "componentType": 5122, "normalized": true, "count": 3,
             "type": "VEC4"
         }));
-        let view = h.view(&shorts(&[[0; 4], [0; 4], [0, 0, -32767, 0]]));
+        let view = h.view(&shorts(&[[0; 4], [0; 4], [0, 0, -1, 0]]));
         h.views[view]["byteStride"] = serde_json::json!(8);
         let sink = h.accessor(serde_json::json!({
-            "bufferView": view, "componentType": 5122, "normalized": true, "count": 3,
-            "type": "VEC3", "min": [0, 0, -1], "max": [0, 0, 0]
+            "bufferView": view, "componentType": 5122, "count": 3, "type": "VEC3",
+            "min": [0, 0, -1], "max": [0, 0, 0]
         }));
         let mut scene = with_pixel_material(
             one_mesh(serde_json::json!([{
@@ -2873,13 +2873,21 @@ fn quantized_attributes_are_read_where_the_file_uses_the_extension() {
             ),
         "{e}"
     );
-    for (accessor, what) in [(1, "NORMAL"), (3, "TANGENT"), (4, "targets[0].POSITION")] {
+    let signed = "expected FLOAT or normalized BYTE or SHORT";
+    for (accessor, what, why) in [
+        (1, "NORMAL", format!("normalized UNSIGNED_BYTE, {signed}")),
+        (3, "TANGENT", format!("normalized UNSIGNED_BYTE, {signed}")),
+        (
+            4,
+            "targets[0].POSITION",
+            "UNSIGNED_BYTE, expected FLOAT or BYTE or SHORT, normalized or not".to_string(),
+        ),
+    ] {
         let e = refused(&format!("unsigned-{accessor}"), true, &|s| {
             s[accessor]["componentType"] = serde_json::json!(5121);
         });
         assert!(
-            e.contains(&format!("{what} of"))
-                && e.contains("componentType is normalized UNSIGNED_BYTE, expected FLOAT or"),
+            e.contains(&format!("{what} of")) && e.contains(&format!("componentType is {why}")),
             "{e}"
         );
     }
