@@ -1073,6 +1073,16 @@ fn one_mesh(primitives: serde_json::Value) -> serde_json::Value {
     })
 }
 
+/// A scratch folder holding pixel.png, the 1x1 image
+/// [`with_pixel_material`] names.
+fn scratch_with_pixel(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    image::RgbaImage::new(1, 1)
+        .save(dir.join("pixel.png"))
+        .unwrap();
+    dir
+}
+
 /// `scene` with `material` as its only one, its texture index 0 naming
 /// pixel.png beside the file.
 fn with_pixel_material(
@@ -2215,11 +2225,8 @@ fn required_extensions_are_read_or_refused_by_name() {
 /// 0..=1); shorts that are not normalized are refused, saying what may be.
 #[test]
 fn texture_coordinates_may_be_normalized_shorts() {
-    let dir = scratch("hand-uv-shorts");
     // Coordinates are kept with a texture to look up: a pixel's.
-    image::RgbaImage::new(1, 1)
-        .save(dir.join("pixel.png"))
-        .unwrap();
+    let dir = scratch_with_pixel("hand-uv-shorts");
     for normalized in [true, false] {
         let mut h = Hand::default();
         let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
@@ -2277,10 +2284,7 @@ fn texture_coordinates_may_be_normalized_shorts() {
 /// primitive without any gets zeros beside ones with them, before or after).
 #[test]
 fn primitives_of_one_material_merge_into_one_mesh() {
-    let dir = scratch("hand-merge");
-    image::RgbaImage::new(1, 1)
-        .save(dir.join("pixel.png"))
-        .unwrap();
+    let dir = scratch_with_pixel("hand-merge");
     let mut h = Hand::default();
     let a = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
     let b = h.floats(&[5.0, 0.0, 0.0, 6.0, 0.0, 0.0, 5.0, 1.0, 0.0], "VEC3");
@@ -2362,10 +2366,7 @@ fn key_times_may_start_late_but_not_before_zero() {
 /// where one has none, the whole mesh's are made from its coordinates.
 #[test]
 fn merged_primitives_keep_their_tangents_only_when_all_have_them() {
-    let dir = scratch("hand-merge-tangents");
-    image::RgbaImage::new(1, 1)
-        .save(dir.join("pixel.png"))
-        .unwrap();
+    let dir = scratch_with_pixel("hand-merge-tangents");
     for both in [true, false] {
         let mut h = Hand::default();
         let a = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
@@ -2526,10 +2527,7 @@ fn an_accessor_of_no_elements_reads_as_none() {
 /// is read, and its image is not even opened.
 #[test]
 fn only_a_lambert_material_takes_its_base_colour_texture() {
-    let dir = scratch("hand-effect-texture");
-    image::RgbaImage::new(1, 1)
-        .save(dir.join("pixel.png"))
-        .unwrap();
+    let dir = scratch_with_pixel("hand-effect-texture");
     let mut h = Hand::default();
     let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
     let uv = h.floats(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0], "VEC2");
@@ -2608,10 +2606,7 @@ fn a_camera_scaled_to_nothing_looks_down_minus_z() {
 /// with a malformed transform is an error naming the material.
 #[test]
 fn texture_transforms_move_the_coordinates_a_texture_reads() {
-    let dir = scratch("hand-texture-transform");
-    image::RgbaImage::new(1, 1)
-        .save(dir.join("pixel.png"))
-        .unwrap();
+    let dir = scratch_with_pixel("hand-texture-transform");
     let quadrant = serde_json::json!({
         "offset": [0.0, 1.0], "rotation": std::f64::consts::FRAC_PI_2, "scale": [0.5, 0.5]
     });
@@ -2757,10 +2752,7 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
 /// allow, the accessor is refused naming what may be.
 #[test]
 fn quantized_attributes_are_read_where_the_file_uses_the_extension() {
-    let dir = scratch("hand-quantized");
-    image::RgbaImage::new(1, 1)
-        .save(dir.join("pixel.png"))
-        .unwrap();
+    let dir = scratch_with_pixel("hand-quantized");
     let file = |name: &str, used: bool, change: &dyn Fn(&mut [serde_json::Value])| {
         let mut h = Hand::default();
         let shorts = |v: &[[i16; 4]]| -> Vec<u8> {
