@@ -2629,7 +2629,12 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
         gltf::import(&path, &Options::default())
     };
     let read = |transform: serde_json::Value| serde_json::json!({ "index": 0, "extensions": { "KHR_texture_transform": transform } });
-    let uvs_of = |im: &Imported| im.document.timeline.scene().meshes()[0].uvs.clone();
+    // The imported coordinates, whether the normal map was kept, warnings.
+    let got = |name: &str, material: serde_json::Value| {
+        let im = import(name, material).unwrap_or_else(|e| panic!("{e}"));
+        let m = &im.document.timeline.scene().meshes()[0];
+        (m.uvs.clone(), m.normal_map.is_some(), im.warnings)
+    };
     let near = |got: &[[f32; 2]], want: &[[f32; 2]]| {
         got.len() == want.len()
             && got
@@ -2638,35 +2643,30 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
                 .all(|(g, w)| (g[0] - w[0]).abs() < 1e-6 && (g[1] - w[1]).abs() < 1e-6)
     };
     let turned = [[0.0, 1.0], [0.0, 0.5], [0.5, 1.0]];
+    let skipped = "a normal map on other texture coordinates than its base colour was \
+                   skipped (a mesh keeps one set)";
 
     // The base colour's transform; a normal map under the same one is kept.
-    let im = import(
+    let (uvs, normal_map, warnings) = got(
         "base",
         serde_json::json!({
             "pbrMetallicRoughness": { "baseColorTexture": read(quadrant.clone()) },
             "normalTexture": read(quadrant.clone())
         }),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    assert!(near(&uvs_of(&im), &turned), "{:?}", uvs_of(&im));
-    assert!(
-        im.document.timeline.scene().meshes()[0]
-            .normal_map
-            .is_some()
     );
-    assert!(im.warnings.is_empty(), "{:?}", im.warnings);
+    assert!(near(&uvs, &turned) && normal_map, "{uvs:?}");
+    assert!(warnings.is_empty(), "{warnings:?}");
 
     // Without a base colour, the normal map's own.
-    let im = import(
+    let (uvs, normal_map, _) = got(
         "normal",
         serde_json::json!({ "normalTexture": read(quadrant.clone()) }),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    assert!(near(&uvs_of(&im), &turned), "{:?}", uvs_of(&im));
+    );
+    assert!(near(&uvs, &turned) && normal_map, "{uvs:?}");
 
     // `texCoord` in the transform picks TEXCOORD_1; the normal map, left
     // on TEXCOORD_0, reads other coordinates and is skipped.
-    let im = import(
+    let (uvs, normal_map, warnings) = got(
         "set",
         serde_json::json!({
             "pbrMetallicRoughness": {
@@ -2674,70 +2674,48 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
             },
             "normalTexture": { "index": 0 }
         }),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    assert!(
-        near(&uvs_of(&im), &[[1.25, 0.5], [1.25, 0.5], [1.75, 0.5]]),
-        "{:?}",
-        uvs_of(&im)
     );
     assert!(
-        im.document.timeline.scene().meshes()[0]
-            .normal_map
-            .is_none()
+        near(&uvs, &[[1.25, 0.5], [1.25, 0.5], [1.75, 0.5]]) && !normal_map,
+        "{uvs:?}"
     );
-    assert_eq!(
-        im.warnings,
-        [
-            "a normal map on other texture coordinates than its base colour was skipped \
-          (a mesh keeps one set)"
-        ]
-    );
+    assert_eq!(warnings, [skipped]);
 
     // A scale the normal map does not share: skipped too.
-    let im = import(
+    let (uvs, normal_map, warnings) = got(
         "scale",
         serde_json::json!({
             "pbrMetallicRoughness": { "baseColorTexture": read(serde_json::json!({ "scale": [2.0, 0.5] })) },
             "normalTexture": { "index": 0 }
         }),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    assert!(
-        near(&uvs_of(&im), &[[0.0, 0.0], [2.0, 0.0], [0.0, 0.5]]),
-        "{:?}",
-        uvs_of(&im)
     );
     assert!(
-        im.document.timeline.scene().meshes()[0]
-            .normal_map
-            .is_none()
+        near(&uvs, &[[0.0, 0.0], [2.0, 0.0], [0.0, 0.5]]) && !normal_map,
+        "{uvs:?}"
     );
+    assert_eq!(warnings, [skipped]);
 
+    let refused = |name: &str, material: serde_json::Value| {
+        import(name, material).map(|_| ()).unwrap_err().to_string()
+    };
     // A transform that takes coordinates past f32: an error too.
-    let e = import(
+    let e = refused(
         "overflow",
         serde_json::json!({
             "pbrMetallicRoughness": {
                 "baseColorTexture": read(serde_json::json!({ "offset": [3e38, 0.0], "scale": [3e38, 1.0] }))
             }
         }),
-    )
-    .map(|_| ())
-    .unwrap_err()
-    .to_string();
+    );
     assert!(
         e.contains("meshes[0].primitives[0]") && e.contains("TEXCOORD_0 is not finite"),
         "{e}"
     );
 
-    let e = import(
+    let e = refused(
         "malformed",
         serde_json::json!({ "normalTexture": read(serde_json::json!({ "offset": "up" })) }),
-    )
-    .map(|_| ())
-    .unwrap_err()
-    .to_string();
+    );
     assert!(
         e.contains("materials[0].normalTexture") && e.contains("KHR_texture_transform"),
         "{e}"
