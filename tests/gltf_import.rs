@@ -2194,10 +2194,18 @@ fn required_extensions_are_read_or_refused_by_name() {
     let fine = [
         "KHR_lights_punctual",
         "KHR_mesh_quantization",
+        "KHR_materials_anisotropy",
+        "KHR_materials_clearcoat",
+        "KHR_materials_dispersion",
         "KHR_materials_emissive_strength",
         "KHR_materials_ior",
+        "KHR_materials_iridescence",
+        "KHR_materials_sheen",
+        "KHR_materials_specular",
         "KHR_materials_transmission",
         "KHR_materials_unlit",
+        "KHR_materials_variants",
+        "KHR_materials_volume",
         "KHR_texture_transform",
     ];
     let path = requiring("fine", &fine);

@@ -132,17 +132,27 @@ fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
 /// Extensions a file may require that we can read it with: the first
 /// punctual light is imported, a texture transform is applied to the
 /// coordinates it moves ([`UvRead`]), quantized attributes are read
-/// ([`QUANTIZATION`]); the others refine a material's look
-/// (emission strength, refraction, transmission, unlit), where we keep its
-/// base colour and texture. Any other required extension is refused by
-/// name ([`precheck`]).
-const READABLE: [&str; 7] = [
+/// ([`QUANTIZATION`]). The KHR_materials_* ones layer effects on the core
+/// material (clear coat, sheen, refraction, ...) or pick among materials
+/// (variants; the core one is the default) and lambert draws the core
+/// base colour and texture without them. Any other required extension is
+/// refused by name ([`precheck`]): a specular-glossiness material, for
+/// one, keeps its colour where we would not read it.
+const READABLE: [&str; 15] = [
     "KHR_lights_punctual",
     QUANTIZATION,
+    "KHR_materials_anisotropy",
+    "KHR_materials_clearcoat",
+    "KHR_materials_dispersion",
     "KHR_materials_emissive_strength",
     "KHR_materials_ior",
+    "KHR_materials_iridescence",
+    "KHR_materials_sheen",
+    "KHR_materials_specular",
     "KHR_materials_transmission",
     "KHR_materials_unlit",
+    "KHR_materials_variants",
+    "KHR_materials_volume",
     "KHR_texture_transform",
 ];
 
