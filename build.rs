@@ -1,11 +1,11 @@
 //! Compiles every shader in `glsl/` (`*.vert`, `*.frag`, `*.comp`) to SPIR-V
 //! with shaderc (glslang) into OUT_DIR as `<name>.<stage>.spv`, the same way
 //! the running program does when shaders are edited live (the code is
-//! src/shader_source.rs, included here). `*.glsl` files are includes. A
+//! src/common/shader_source.rs, included here). `*.glsl` files are includes. A
 //! glslang error fails the build with file:line.
 //!
 //! Also writes OUT_DIR/params.rs: each material shader's parameters, from
-//! the `@param` lines of its `.frag`, for src/material.rs.
+//! the `@param` lines of its `.frag`, for src/common/material.rs.
 
 use std::path::{Path, PathBuf};
 use std::{env, fs};
@@ -13,11 +13,11 @@ use std::{env, fs};
 // Debian's static glslang / SPIRV-Tools archives, linked into this script.
 use glslang_link as _;
 
-#[path = "src/shader_source.rs"]
+#[path = "src/common/shader_source.rs"]
 #[allow(dead_code)]
 mod shader_source;
 
-/// The material shaders, in `Shader::ALL` order (src/material.rs).
+/// The material shaders, in `Shader::ALL` order (src/common/material.rs).
 const MATERIALS: [&str; 7] = [
     "lambert", "fire", "clouds", "marble", "lava", "plasma", "flame",
 ];
@@ -27,7 +27,7 @@ fn main() {
     let glsl = root.join("glsl");
     let out = PathBuf::from(env::var_os("OUT_DIR").unwrap());
     println!("cargo:rerun-if-changed={}", glsl.display());
-    println!("cargo:rerun-if-changed=src/shader_source.rs");
+    println!("cargo:rerun-if-changed=src/common/shader_source.rs");
 
     let compiler = shaderc::Compiler::new().expect("shaderc compiler");
     let mut entries: Vec<_> = fs::read_dir(&glsl)

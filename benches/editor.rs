@@ -7,10 +7,10 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::{Vec2, Vec3};
-use inbetween::anim::generate::{Spec, grid};
 use inbetween::anim::{Document, Interpolation, Pose, Transform};
 use inbetween::app::editor::{Command, Edit, Editor};
 use inbetween::app::ui::{PanelState, panel as ui_panel};
+use inbetween::generate::{Spec, grid};
 use inbetween::view::pick::{Ray, pick};
 use inbetween::view::stage::Stage;
 
@@ -212,7 +212,7 @@ fn undo_memory(name: &str, doc: Document) {
             "change a shader parameter",
             vec![Command::Edit(Edit::SetShader {
                 node: 0,
-                shader: inbetween::material::Shader::Plasma,
+                shader: inbetween::common::material::Shader::Plasma,
             })],
         ),
         (

@@ -1,4 +1,4 @@
-//! glTF export and import of generated scenes (`anim::generate::grid`: jointed
+//! glTF export and import of generated scenes (`generate::grid`: jointed
 //! arms, every shape and shader, 16 unevenly spaced keyframes) of 1,000,
 //! 3,000 and 10,000 nodes, to see how each grows with the node count. The
 //! target is 10,000 nodes in at most 1 s each way.
@@ -14,8 +14,8 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use inbetween::anim::Interpolation;
-use inbetween::anim::generate::{Spec, grid};
-use inbetween::anim::gltf::{self, Format, Options};
+use inbetween::formats::gltf::{self, Format, Options};
+use inbetween::generate::{Spec, grid};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("gltf");

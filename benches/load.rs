@@ -5,7 +5,7 @@
 //! the cost of the keyframe count shows too. Target: 100,000 nodes in 1 s.
 //!
 //! Run: `cargo bench --bench load`. The files are written (through
-//! `file::save`) into the target folder first; the 1,000,000-node one is
+//! `keyframe::save`) into the target folder first; the 1,000,000-node one is
 //! about 730 MiB, and loading it takes a few GiB of memory.
 
 use std::hint::black_box;
@@ -13,13 +13,14 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use inbetween::anim::generate::{Spec, grid};
-use inbetween::anim::{Document, Interpolation, Pose, Scene, Timeline, Transform, file};
+use inbetween::anim::{Document, Interpolation, Pose, Scene, Timeline, Transform};
+use inbetween::formats::keyframe;
+use inbetween::generate::{Spec, grid};
 
 /// Writes `doc` to `name` under the target folder and returns the path.
 fn written(name: &str, doc: Document) -> PathBuf {
     let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    file::save(&doc, &path).expect("write the benchmark file");
+    keyframe::save(&doc, &path).expect("write the benchmark file");
     let mib = std::fs::metadata(&path).unwrap().len() as f64 / (1 << 20) as f64;
     eprintln!("{name}: {mib:.1} MiB");
     path
@@ -27,7 +28,7 @@ fn written(name: &str, doc: Document) -> PathBuf {
 
 /// Loads and poses a frame between the first two keyframes.
 fn load_and_pose(path: &Path) -> Pose {
-    let doc = file::load(path).expect("load");
+    let doc = keyframe::load(path).expect("load");
     let tl = &doc.timeline;
     let frame = tl.frames().get(1).map_or(0, |f| f / 2);
     let mut pose = Pose::new(tl.scene());

@@ -13,8 +13,8 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::{CameraSpec, Document, Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::frame::Fidelity;
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::frame::Fidelity;
+use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, Settings};
 use inbetween::view::framer::Framer;
@@ -246,12 +246,12 @@ fn reload(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("compile fire.frag and swap its pipeline", |b| {
         b.iter(|| {
-            let (spirv, _) = inbetween::shader_source::compile_keeping(
+            let (spirv, _) = inbetween::common::shader_source::compile_keeping(
                 &compiler,
                 &glsl,
                 &file,
                 "glsl/fire.frag",
-                &inbetween::material::ShaderRegistry::builtin().declarations(Shader::Fire),
+                &inbetween::common::material::ShaderRegistry::builtin().declarations(Shader::Fire),
             )
             .unwrap();
             gpu.replace_material(Shader::Fire, &spirv).unwrap();

@@ -16,7 +16,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
 use inbetween::anim::Document;
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::render::ContextOptions;
 use inbetween::render::headless::Headless;
 use inbetween::sink::{Spec, Target};

@@ -17,10 +17,10 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Vec3;
-use inbetween::anim::generate::{Spec, grid};
 use inbetween::anim::{Document, Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::geometry;
-use inbetween::material::{Material, Shader, Shape, ShapeRef};
+use inbetween::common::geometry;
+use inbetween::common::material::{Material, Shader, Shape, ShapeRef};
+use inbetween::generate::{Spec, grid};
 use inbetween::render::cull::{Frustum, LOD_SEGMENTS, LodView, world_sphere};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, FrameParams, Settings};

@@ -13,9 +13,9 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use glam::Mat4;
-use inbetween::anim::character::{Detail, crowd};
-use inbetween::anim::gltf;
 use inbetween::anim::{Interpolation, Pose};
+use inbetween::formats::gltf;
+use inbetween::generate::character::{Detail, crowd};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, Draw, Settings};
 use inbetween::view::framer::Framer;
@@ -68,7 +68,7 @@ fn frames(c: &mut Criterion) {
         .iter()
         .zip(&bodies)
         .map(|(d, &n)| {
-            let inbetween::material::ShapeRef::Custom(c) = d.mesh else {
+            let inbetween::common::material::ShapeRef::Custom(c) = d.mesh else {
                 unreachable!("every draw is a creature's body")
             };
             let stands = pose.world(tl.scene().nodes()[n].parent.unwrap());

@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::Vec3;
-use inbetween::anim::open::{self, Kind};
 use inbetween::anim::{Document, Interpolation, Pose, Scene};
+use inbetween::formats::open::{self, Kind};
 use serde::Deserialize;
 
 /// Blender's answer and ours may differ by this much (the 1e-4).
@@ -267,7 +267,7 @@ fn sample_vertices(file: &Path, frame: u32) -> serde_json::Value {
 fn a_skin_survives_the_keyframe_file_and_samples_the_same_from_it() {
     let doc = opened("rig");
     let path = scratch("rig.json");
-    inbetween::anim::file::save(&doc, &path).unwrap();
+    inbetween::formats::keyframe::save(&doc, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     // Skins need version 3; joints keyed at frames of their own, version 4.
     let version = if doc.timeline.has_partial_keys() {
@@ -280,7 +280,7 @@ fn a_skin_survives_the_keyframe_file_and_samples_the_same_from_it() {
         "{}",
         &text[..200]
     );
-    let back = inbetween::anim::file::load(&path).unwrap();
+    let back = inbetween::formats::keyframe::load(&path).unwrap();
     assert_eq!(back, doc);
     // The command line agrees with itself from both files, and with Blender.
     let from_glb = sample_vertices(&fixture("rig.glb"), 40);
@@ -307,7 +307,7 @@ fn a_skin_survives_the_keyframe_file_and_samples_the_same_from_it() {
 fn morph_targets_survive_the_keyframe_file_and_sample_the_same_from_it() {
     let doc = opened("morph");
     let path = scratch("morph.json");
-    inbetween::anim::file::save(&doc, &path).unwrap();
+    inbetween::formats::keyframe::save(&doc, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(
         text.contains("\"version\": 6")
@@ -316,7 +316,7 @@ fn morph_targets_survive_the_keyframe_file_and_sample_the_same_from_it() {
         "{}",
         &text[..200]
     );
-    let back = inbetween::anim::file::load(&path).unwrap();
+    let back = inbetween::formats::keyframe::load(&path).unwrap();
     assert_eq!(back, doc);
     for frame in [0, 20, 33] {
         let from_glb = sample_vertices(&fixture("morph.glb"), frame);
@@ -333,7 +333,7 @@ fn morph_targets_survive_the_keyframe_file_and_sample_the_same_from_it() {
         ("[0.5]", "weights: 1 given"),
     ] {
         let broken = text.replace(key, &format!("\"sheet\": {{ \"weights\": {weights} }}"));
-        let err = inbetween::anim::file::parse(&broken, &path)
+        let err = inbetween::formats::keyframe::parse(&broken, &path)
             .unwrap_err()
             .to_string();
         assert!(
@@ -342,12 +342,12 @@ fn morph_targets_survive_the_keyframe_file_and_sample_the_same_from_it() {
         );
     }
     let broken = text.replacen("\"weights\": [0.0, 0.0]", "\"weights\": [0.0]", 1);
-    let err = inbetween::anim::file::parse(&broken, &path)
+    let err = inbetween::formats::keyframe::parse(&broken, &path)
         .unwrap_err()
         .to_string();
     assert!(err.contains("morph has 1 weights for 2 targets"), "{err}");
     let old = text.replace("\"version\": 6", "\"version\": 5");
-    let err = inbetween::anim::file::parse(&old, &path)
+    let err = inbetween::formats::keyframe::parse(&old, &path)
         .unwrap_err()
         .to_string();
     assert!(err.contains("need version 6"), "{err}");

@@ -6,9 +6,10 @@ mod support;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use inbetween::anim::{Document, Interpolation, Overrides, Pose, Transform, file};
+use inbetween::anim::{Document, Interpolation, Overrides, Pose, Transform};
 use inbetween::app::editor::{Answer, CameraState, Command, Edit, Editor, Pending, ViewCamera};
-use inbetween::material::{Shader, Shape};
+use inbetween::common::material::{Shader, Shape};
+use inbetween::formats::keyframe;
 use inbetween::view::stage::Camera;
 use proptest::prelude::*;
 
@@ -632,7 +633,7 @@ fn open_and_save_failures_lose_nothing() {
     let path = dir.join("anim.json");
     e.apply(Command::SaveAs(path.clone()));
     assert!(!e.is_dirty(), "{:?}", e.prompts().message);
-    assert_eq!(file::load(&path).unwrap(), doc);
+    assert_eq!(keyframe::load(&path).unwrap(), doc);
     assert_eq!(e.path(), Some(path.as_path()));
     // undo after saving makes it dirty again, redo clean
     e.apply(Command::Undo);
@@ -651,7 +652,7 @@ fn open_and_save_failures_lose_nothing() {
     assert!(error(&e).contains("broken.json"));
     // a file whose keyframe does not fit its hierarchy is refused too
     let unfit = dir.join("unfit.json");
-    let text = file::to_text(&doc).replacen("\"floor\"", "\"ceiling\"", 1);
+    let text = keyframe::to_text(&doc).replacen("\"floor\"", "\"ceiling\"", 1);
     std::fs::write(&unfit, text).unwrap();
     e.apply(Command::Open(unfit));
     assert_eq!(e.doc(), &doc);
@@ -666,7 +667,7 @@ fn open_and_save_failures_lose_nothing() {
     assert_eq!(e.doc().timeline.fps(), 31.0);
     e.apply(Command::Open(other.clone()));
     e.apply(Command::Answer(Answer::Discard));
-    assert_eq!(e.doc(), &file::load(&other).unwrap());
+    assert_eq!(e.doc(), &keyframe::load(&other).unwrap());
     assert!(!e.is_dirty());
     // ... or save, then open
     let copy = dir.join("orbits.json");
@@ -682,7 +683,7 @@ fn open_and_save_failures_lose_nothing() {
     e.apply(Command::Answer(Answer::Save));
     assert_eq!(e.path(), Some(path.as_path()), "opened after saving");
     assert_eq!(
-        file::load(&copy).unwrap().timeline.scene().nodes()[0]
+        keyframe::load(&copy).unwrap().timeline.scene().nodes()[0]
             .mesh
             .unwrap()
             .material
@@ -720,7 +721,7 @@ fn quitting_with_unsaved_changes_asks() {
     e.apply(Command::SaveAs(path.clone()));
     assert!(e.prompts().quit);
     assert!(!e.prompts().choosing_path);
-    assert_eq!(file::load(&path).unwrap().timeline.fps(), 12.0);
+    assert_eq!(keyframe::load(&path).unwrap().timeline.fps(), 12.0);
     let mut e = editor();
     edit(&mut e, Edit::SetFps(12.0));
     e.apply(Command::Quit);
@@ -763,7 +764,7 @@ fn quitting_with_an_unkeyed_pose_asks_and_save_keys_it() {
     let path = scratch("quit_unkeyed").join("posed.json");
     e.apply(Command::SaveAs(path.clone()));
     assert!(e.prompts().quit);
-    let saved = file::load(&path).unwrap();
+    let saved = keyframe::load(&path).unwrap();
     assert_eq!(
         saved.timeline.keyframe(30).unwrap().transforms().unwrap()[elbow],
         t
@@ -901,7 +902,7 @@ fn the_camera_is_keyed_from_a_view_and_plays_back() {
     // Saved and opened again, it is the same animation.
     let path = scratch("camera").join("camera.json");
     e.apply(Command::SaveAs(path.clone()));
-    let back = file::load(&path).unwrap();
+    let back = keyframe::load(&path).unwrap();
     assert_eq!(back.timeline, e.doc().timeline);
     assert_eq!(back.camera, None);
 
@@ -1008,7 +1009,7 @@ proptest! {
             e.apply(Command::EndGesture);
             e.apply(Command::SaveAs(path.clone()));
             prop_assert!(!e.is_dirty(), "{:?}", e.prompts().message);
-            prop_assert_eq!(&file::load(&path).unwrap(), e.doc());
+            prop_assert_eq!(&keyframe::load(&path).unwrap(), e.doc());
         }
         let last = e.doc().clone();
         let mut undone = 0;
@@ -1106,7 +1107,7 @@ fn the_pose_is_computed_once_per_state_and_shared() {
 #[test]
 fn playing_another_clip_is_one_undo_step() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/nested.gltf");
-    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let doc = inbetween::formats::open::open(&path).unwrap().document;
     let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
     edit(&mut e, Edit::PlayClip("spin".into()));
     assert_eq!(e.doc().active_clip(), Some("spin"));
@@ -1332,7 +1333,7 @@ fn the_selection_follows_its_node_through_tree_edits() {
 #[test]
 fn a_renamed_node_keeps_its_keys_in_the_other_clips() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf/nested.gltf");
-    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let doc = inbetween::formats::open::open(&path).unwrap().document;
     let spin = doc.clips.all.iter().find(|c| c.name == "spin").unwrap();
     assert_ne!(doc.active_clip(), Some("spin"));
     // A node the clip moves: keyed at the second key frame, differently
@@ -1948,7 +1949,7 @@ fn graph_curves_from_mid_animation_run_on_from_the_key_before() {
 /// naming the parameter.
 #[test]
 fn a_parameter_added_live_is_edited_saved_and_opened_with_the_editors_tables() {
-    use inbetween::shader_source::{Decl, DeclKind};
+    use inbetween::common::shader_source::{Decl, DeclKind};
     let mut e = editor();
     let arm = node(&e, "upper_arm");
     let material =
@@ -1998,7 +1999,7 @@ fn a_parameter_added_live_is_edited_saved_and_opened_with_the_editors_tables() {
     e.save_to(&path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"glow\": 1.5"), "{text}");
-    let err = file::load(&path).unwrap_err().to_string();
+    let err = keyframe::load(&path).unwrap_err().to_string();
     assert!(
         err.contains("live-param.json") && err.contains("no parameter `glow`"),
         "{err}"
@@ -2017,7 +2018,7 @@ fn a_parameter_added_live_is_edited_saved_and_opened_with_the_editors_tables() {
 #[test]
 fn shape_key_sliders_key_the_weights_at_the_frame_in_one_step() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/morph.glb");
-    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let doc = inbetween::formats::open::open(&path).unwrap().document;
     let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
     let sheet = node(&e, "sheet");
     // Keys at every 12th frame only: frame 18 lies between two.

@@ -6,14 +6,15 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use inbetween::anim::{Document, Interpolation, Pose, RotationCurve, file};
+use inbetween::anim::{Document, Interpolation, Pose, RotationCurve};
+use inbetween::formats::keyframe;
 
 fn assets() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets")
 }
 
 fn load(name: &str) -> Document {
-    file::load(&assets().join(format!("{name}.json"))).unwrap()
+    keyframe::load(&assets().join(format!("{name}.json"))).unwrap()
 }
 
 const LOOPS: &[&str] = &[

@@ -9,9 +9,9 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use inbetween::anim::Document;
-use inbetween::anim::file;
 use inbetween::anim::{Interpolation, Scene, Tangents, Timeline, Transform};
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
+use inbetween::formats::keyframe;
 use proptest::prelude::*;
 
 fn scratch(name: &str) -> PathBuf {
@@ -34,7 +34,7 @@ const GOOD: &str = r#"{
 }"#;
 
 fn parse(text: &str) -> Result<Document, String> {
-    file::parse(text, Path::new("test.json")).map_err(|e| e.to_string())
+    keyframe::parse(text, Path::new("test.json")).map_err(|e| e.to_string())
 }
 
 /// GOOD with one substring replaced.
@@ -73,8 +73,8 @@ fn assert_err(text: &str, want: &[&str]) {
 }
 
 /// Parses `text` and returns the problem and the whole message.
-fn problem(text: &str) -> (file::Problem, String) {
-    let e = file::parse(text, Path::new("test.json")).expect_err("should fail");
+fn problem(text: &str) -> (keyframe::Problem, String) {
+    let e = keyframe::parse(text, Path::new("test.json")).expect_err("should fail");
     let message = e.to_string();
     (e.problem, message)
 }
@@ -83,8 +83,8 @@ fn problem(text: &str) -> (file::Problem, String) {
 /// test that matched only a word any failure contains would pass on any of them.
 #[test]
 fn each_problem_has_its_own_variant_and_message() {
-    use file::Problem as P;
     use inbetween::anim::{SceneError, TimelineError};
+    use keyframe::Problem as P;
     let camera = |c: &str| with("\"fps\": 24,", &format!("\"fps\": 24, \"camera\": {c},"));
     #[allow(clippy::type_complexity)]
     let cases: Vec<(String, fn(&P) -> bool, &str)> = vec![
@@ -195,7 +195,7 @@ fn each_problem_has_its_own_variant_and_message() {
         ),
         (
             with("\"speed\": 2", "\"sped\": 2"),
-            |p| matches!(p, P::Param { node, source: inbetween::material::ParamError::Unknown { .. } } if node == "arm"),
+            |p| matches!(p, P::Param { node, source: inbetween::common::material::ParamError::Unknown { .. } } if node == "arm"),
             "node `arm`: shader `fire` has no parameter `sped` (it has: color1, speed, color2, \
              scale, turbulence, crease, intensity, world_up, seed)",
         ),
@@ -205,7 +205,7 @@ fn each_problem_has_its_own_variant_and_message() {
                 matches!(
                     p,
                     P::Param {
-                        source: inbetween::material::ParamError::WrongLength { .. },
+                        source: inbetween::common::material::ParamError::WrongLength { .. },
                         ..
                     }
                 )
@@ -218,7 +218,7 @@ fn each_problem_has_its_own_variant_and_message() {
                 matches!(
                     p,
                     P::Param {
-                        source: inbetween::material::ParamError::OutOfRange { .. },
+                        source: inbetween::common::material::ParamError::OutOfRange { .. },
                         ..
                     }
                 )
@@ -432,7 +432,7 @@ fn a_byte_order_mark_is_skipped() {
     let dir = scratch("bom");
     let path = dir.join("bom.json");
     fs::write(&path, with_bom.as_bytes()).unwrap();
-    assert_eq!(file::load(&path).unwrap(), parse(GOOD).unwrap());
+    assert_eq!(keyframe::load(&path).unwrap(), parse(GOOD).unwrap());
     // Only at the start: elsewhere it is not JSON.
     let e = parse(&GOOD.replacen("\"fps\"", "\u{feff}\"fps\"", 1)).unwrap_err();
     assert_eq!(e, "test.json:4:3: key must be a string");
@@ -569,11 +569,11 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
         )
     };
     assert_err(
-        &nested(file::MAX_NESTING),
+        &nested(keyframe::MAX_NESTING),
         &["parameter `speed` must hold numbers"],
     );
-    let too_deep = format!("JSON nested deeper than {} levels", file::MAX_NESTING);
-    for levels in [file::MAX_NESTING + 1, 100_000] {
+    let too_deep = format!("JSON nested deeper than {} levels", keyframe::MAX_NESTING);
+    for levels in [keyframe::MAX_NESTING + 1, 100_000] {
         let e = parse(&nested(levels)).unwrap_err();
         assert!(e.ends_with(&too_deep), "{e}");
     }
@@ -599,8 +599,8 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
     let dir = scratch("huge");
     let path = dir.join("huge.json");
     let f = fs::File::create(&path).unwrap();
-    f.set_len(file::MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
-    let e = file::load(&path).unwrap_err().to_string();
+    f.set_len(keyframe::MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
+    let e = keyframe::load(&path).unwrap_err().to_string();
     assert_eq!(
         e,
         format!(
@@ -614,9 +614,9 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
 fn missing_and_non_utf8_files() {
     let dir = scratch("missing");
     let nope = dir.join("nope.json");
-    let e = file::load(&nope).unwrap_err();
+    let e = keyframe::load(&nope).unwrap_err();
     assert!(
-        matches!(&e.problem, file::Problem::Read(io) if io.kind() == std::io::ErrorKind::NotFound)
+        matches!(&e.problem, keyframe::Problem::Read(io) if io.kind() == std::io::ErrorKind::NotFound)
     );
     assert_eq!(
         e.to_string(),
@@ -627,8 +627,8 @@ fn missing_and_non_utf8_files() {
     );
     let bin = dir.join("bin.json");
     fs::write(&bin, [0xff, 0xfe, 0x00]).unwrap();
-    let e = file::load(&bin).unwrap_err();
-    assert!(matches!(e.problem, file::Problem::NotUtf8));
+    let e = keyframe::load(&bin).unwrap_err();
+    assert!(matches!(e.problem, keyframe::Problem::NotUtf8));
     assert_eq!(e.to_string(), format!("{}: not UTF-8 text", bin.display()));
 }
 
@@ -639,7 +639,7 @@ fn the_shipped_examples_load_and_round_trip() {
     for entry in fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "json") {
-            let a = file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            let a = keyframe::load(&path).unwrap_or_else(|e| panic!("{e}"));
             assert!(
                 a.timeline.frames().len() >= 4,
                 "{}: four or more keyframes",
@@ -656,7 +656,7 @@ fn the_shipped_examples_load_and_round_trip() {
                 "{}: uneven spacing",
                 path.display()
             );
-            let back = file::parse(&file::to_text(&a), &path).unwrap();
+            let back = keyframe::parse(&keyframe::to_text(&a), &path).unwrap();
             assert_eq!(back, a);
             n += 1;
         }
@@ -719,8 +719,8 @@ proptest! {
     fn save_then_load_gives_the_same_animation(a in arb_timeline()) {
         let dir = scratch("roundtrip");
         let path = dir.join("anim.json");
-        file::save(&a, &path).unwrap();
-        let back = file::load(&path).unwrap();
+        keyframe::save(&a, &path).unwrap();
+        let back = keyframe::load(&path).unwrap();
         prop_assert_eq!(&back, &a);
     }
 }
@@ -731,7 +731,7 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     let path = dir.join("anim.json");
     fs::write(&path, GOOD).unwrap();
     // The writer fails halfway through.
-    let e = file::atomic_write(&path, |f| {
+    let e = keyframe::atomic_write(&path, |f| {
         f.write_all(b"{ \"format\": \"inbet")?;
         Err(std::io::Error::other("disk on fire"))
     })
@@ -752,7 +752,7 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     let blocker = dir.join(format!(".anim.json.tmp-{}", std::process::id()));
     fs::create_dir(&blocker).unwrap();
     let a = parse(GOOD).unwrap();
-    let e = file::save(&a, &path).unwrap_err().to_string();
+    let e = keyframe::save(&a, &path).unwrap_err().to_string();
     assert!(
         e.starts_with(&format!(
             "{}: cannot save (creating a temporary file: ",
@@ -765,7 +765,7 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
 
     // A folder that does not exist.
     let missing = dir.join("no/such/dir/anim.json");
-    let e = file::save(&a, &missing).unwrap_err().to_string();
+    let e = keyframe::save(&a, &missing).unwrap_err().to_string();
     assert_eq!(
         e,
         format!(
@@ -775,8 +775,8 @@ fn a_failed_save_leaves_the_old_file_and_no_temporary() {
     );
 
     // And a save that works replaces the file.
-    file::save(&a, &path).unwrap();
-    assert_eq!(file::load(&path).unwrap(), a);
+    keyframe::save(&a, &path).unwrap();
+    assert_eq!(keyframe::load(&path).unwrap(), a);
 }
 
 #[test]
@@ -799,7 +799,7 @@ fn an_animated_camera_is_keyed_in_every_keyframe() {
     assert_eq!(mid.eye, [2.0, 2.0, 8.0]);
     assert_eq!(mid.fov_deg, 35.0);
     // saved and read back the same
-    let again = parse(&file::to_text(&doc)).unwrap();
+    let again = parse(&keyframe::to_text(&doc)).unwrap();
     assert_eq!(again, doc);
     // A keyframe without it, or a top-level camera beside it, is refused.
     let partial = with(
@@ -831,11 +831,11 @@ fn chain_document(n: usize) -> Document {
 fn saving_a_hierarchy_too_deep_to_load_is_refused() {
     let dir = scratch("too_deep");
     let path = dir.join("deep.json");
-    file::save(&chain_document(63), &path).unwrap();
-    assert_eq!(file::load(&path).unwrap(), chain_document(63));
-    let e = file::save(&chain_document(64), &path).unwrap_err();
+    keyframe::save(&chain_document(63), &path).unwrap();
+    assert_eq!(keyframe::load(&path).unwrap(), chain_document(63));
+    let e = keyframe::save(&chain_document(64), &path).unwrap_err();
     assert!(
-        matches!(e.problem, file::Problem::TooDeepToSave(129)),
+        matches!(e.problem, keyframe::Problem::TooDeepToSave(129)),
         "{e:?}"
     );
     assert_eq!(
@@ -846,7 +846,11 @@ fn saving_a_hierarchy_too_deep_to_load_is_refused() {
             path.display()
         )
     );
-    assert_eq!(file::load(&path).unwrap(), chain_document(63), "untouched");
+    assert_eq!(
+        keyframe::load(&path).unwrap(),
+        chain_document(63),
+        "untouched"
+    );
 }
 
 /// Saving as an editor does: a 0600 file stays 0600, and saving to a
@@ -860,17 +864,17 @@ fn saving_keeps_the_mode_and_writes_through_symlinks() {
     fs::write(&real, "old").unwrap();
     fs::set_permissions(&real, fs::Permissions::from_mode(0o600)).unwrap();
     symlink("real.json", dir.join("link.json")).unwrap();
-    file::save(&a, &dir.join("link.json")).unwrap();
+    keyframe::save(&a, &dir.join("link.json")).unwrap();
     let link = fs::symlink_metadata(dir.join("link.json")).unwrap();
     assert!(link.file_type().is_symlink());
-    assert_eq!(file::load(&real).unwrap(), a);
+    assert_eq!(keyframe::load(&real).unwrap(), a);
     assert_eq!(
         fs::metadata(&real).unwrap().permissions().mode() & 0o777,
         0o600
     );
     assert_eq!(fs::read_dir(&dir).unwrap().count(), 2, "no temporary left");
     // A folder is refused by name, and nothing changes.
-    let e = file::save(&a, &dir).unwrap_err().to_string();
+    let e = keyframe::save(&a, &dir).unwrap_err().to_string();
     assert_eq!(
         e,
         format!(
@@ -967,14 +971,14 @@ const LAYOUT_OUT: &str = r#"{
 #[test]
 fn the_saved_text_is_laid_out_as_pinned() {
     let doc = parse(LAYOUT_IN).unwrap();
-    assert_eq!(file::to_text(&doc), LAYOUT_OUT);
+    assert_eq!(keyframe::to_text(&doc), LAYOUT_OUT);
     // And it reads back as the same document, which saves as the same text.
     let back = parse(LAYOUT_OUT).unwrap();
     assert_eq!(back, doc);
-    assert_eq!(file::to_text(&back), LAYOUT_OUT);
+    assert_eq!(keyframe::to_text(&back), LAYOUT_OUT);
     // save writes exactly that text.
     let dir = scratch("layout");
-    file::save(&doc, &dir.join("a.json")).unwrap();
+    keyframe::save(&doc, &dir.join("a.json")).unwrap();
     assert_eq!(fs::read_to_string(dir.join("a.json")).unwrap(), LAYOUT_OUT);
 }
 
@@ -990,7 +994,7 @@ fn lines_wrap_past_120_bytes() {
             ..Transform::default()
         };
         let doc = Document::from(Timeline::new(scene, vec![t]).unwrap());
-        file::to_text(&doc)
+        keyframe::to_text(&doc)
     };
     // `        "nnn": { "translation": [1.0, 0.0, 0.0] }`: 8 + 2 + n + 2 + 34 bytes.
     let fits = 120 - 8 - 2 - 2 - 34;
@@ -1036,7 +1040,7 @@ fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
             ..Transform::default()
         };
         let doc = Document::from(Timeline::new(scene.clone(), vec![t]).unwrap());
-        let text = file::to_text(&doc);
+        let text = keyframe::to_text(&doc);
         let written = format!("[{}, {}, 0.0]", tidy(v), tidy(-v));
         assert!(text.contains(&written), "{i}: {v} as {written} in\n{text}");
         let back = parse(&text).unwrap();
@@ -1088,7 +1092,7 @@ fn what_a_file_leaves_out_takes_the_defaults() {
         }
     }
     // And a saved default shows as what it is.
-    let text = file::to_text(&d);
+    let text = keyframe::to_text(&d);
     assert!(
         text.contains("\"fps\": 30.0,\n  \"length\": 8,\n  \"nodes\""),
         "{text}"
@@ -1106,7 +1110,7 @@ fn length_is_kept_and_clamped_to_the_frame_limit() {
     };
     assert_eq!(length(13), Ok(13), "just past the last keyframe");
     assert_eq!(length(500), Ok(500));
-    assert_eq!(length(file::MAX_FRAME + 1), Ok(100_000_001));
+    assert_eq!(length(keyframe::MAX_FRAME + 1), Ok(100_000_001));
     assert_eq!(length(200_000_000), Ok(100_000_001), "clamped");
     assert_eq!(length(u64::MAX), Ok(100_000_001), "clamped");
 }
@@ -1118,7 +1122,7 @@ fn the_smallest_file_is_laid_out_as_pinned() {
     scene.add("a", None, None).unwrap();
     let doc = Document::from(Timeline::new(scene, vec![Transform::default()]).unwrap());
     assert_eq!(
-        file::to_text(&doc),
+        keyframe::to_text(&doc),
         r#"{
   "format": "inbetween-keyframes",
   "version": 1,
@@ -1143,10 +1147,13 @@ fn the_smallest_file_is_laid_out_as_pinned() {
 /// The last allowed frame is allowed: the check is "beyond", not "at".
 #[test]
 fn a_keyframe_at_the_last_allowed_frame_loads() {
-    let text = with("\"frame\": 12", &format!("\"frame\": {}", file::MAX_FRAME));
+    let text = with(
+        "\"frame\": 12",
+        &format!("\"frame\": {}", keyframe::MAX_FRAME),
+    );
     let doc = parse(&text).unwrap();
-    assert_eq!(u64::from(doc.timeline.last_frame()), file::MAX_FRAME);
-    assert_eq!(u64::from(doc.timeline.length()), file::MAX_FRAME + 1);
+    assert_eq!(u64::from(doc.timeline.last_frame()), keyframe::MAX_FRAME);
+    assert_eq!(u64::from(doc.timeline.length()), keyframe::MAX_FRAME + 1);
 }
 
 /// A version 3 file: a triangle skinned to the node `bone`.
@@ -1177,7 +1184,7 @@ fn skins_load_in_version_3_and_every_fault_is_named() {
         "[[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]",
         "[[1, 0, 0, 0], [1, 0, 0, 0], [0.5, 0.5, 0, 0]]",
     );
-    let doc = file::parse(&skinned_file(3, &good), Path::new("test.json")).unwrap();
+    let doc = keyframe::parse(&skinned_file(3, &good), Path::new("test.json")).unwrap();
     let skin = doc.timeline.scene().meshes()[0].skin.clone().unwrap();
     assert_eq!(skin.joints, ["bone"]);
     assert_eq!(skin.influences[2].weights, [0.5, 0.5, 0.0, 0.0]);
@@ -1212,7 +1219,7 @@ fn skins_load_in_version_3_and_every_fault_is_named() {
         ),
     ];
     for (text, want) in cases {
-        let e = file::parse(&text, Path::new("test.json"))
+        let e = keyframe::parse(&text, Path::new("test.json"))
             .expect_err(want)
             .to_string();
         assert!(
@@ -1224,7 +1231,7 @@ fn skins_load_in_version_3_and_every_fault_is_named() {
         3,
         &good.replace(IDENTITY, "[0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]"),
     );
-    let e = file::parse(&singular, Path::new("test.json"))
+    let e = keyframe::parse(&singular, Path::new("test.json"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -1235,13 +1242,13 @@ fn skins_load_in_version_3_and_every_fault_is_named() {
     let dir = std::env::temp_dir().join("inbetween-file-format-skin");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("skin.json");
-    file::save(&doc, &path).unwrap();
+    keyframe::save(&doc, &path).unwrap();
     assert!(
         std::fs::read_to_string(&path)
             .unwrap()
             .contains("\"version\": 3")
     );
-    assert_eq!(file::load(&path).unwrap(), doc);
+    assert_eq!(keyframe::load(&path).unwrap(), doc);
 }
 
 /// Clips came in with version 3: a file of whole-scene keys and clips is
@@ -1260,17 +1267,17 @@ fn clips_are_version_3_and_refused_below() {
         all: vec![walk, idle],
     };
     doc.play_clip("idle").unwrap();
-    let text = file::to_text(&doc);
+    let text = keyframe::to_text(&doc);
     assert!(
         text.contains("\"version\": 3"),
         "clips alone need version 3"
     );
-    let back = file::parse(&text, Path::new("clips.json")).unwrap_or_else(|e| panic!("{e}"));
+    let back = keyframe::parse(&text, Path::new("clips.json")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(back.clip_names(), ["walk", "idle"]);
     assert_eq!(back.active_clip(), Some("idle"));
     assert_eq!(back.timeline.length(), 12);
     let old = text.replace("\"version\": 3", "\"version\": 2");
-    let e = file::parse(&old, Path::new("old.json"))
+    let e = keyframe::parse(&old, Path::new("old.json"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -1280,7 +1287,7 @@ fn clips_are_version_3_and_refused_below() {
     // Clips without the played one named are refused as well.
     let mut value: serde_json::Value = serde_json::from_str(&old).unwrap();
     assert!(value.as_object_mut().unwrap().remove("clip").is_some());
-    let e = file::parse(&value.to_string(), Path::new("old.json"))
+    let e = keyframe::parse(&value.to_string(), Path::new("old.json"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -1299,7 +1306,7 @@ fn version_4_is_written_for_partial_keys_or_shapes_anywhere() {
     use inbetween::anim::{Clip, Clips, KeyShape};
     let base = Document::demo();
     assert!(
-        !file::to_text(&base).contains("\"version\": 4"),
+        !keyframe::to_text(&base).contains("\"version\": 4"),
         "the demo alone needs no version 4"
     );
     let tl = &base.timeline;
@@ -1337,10 +1344,10 @@ fn version_4_is_written_for_partial_keys_or_shapes_anywhere() {
         ("another clip's shapes", &clip_shaped),
         ("another clip's keys", &clip_partial),
     ] {
-        let text = file::to_text(doc);
+        let text = keyframe::to_text(doc);
         assert!(text.contains("\"version\": 4"), "{what}");
         let back =
-            file::parse(&text, Path::new("v4.json")).unwrap_or_else(|e| panic!("{what}: {e}"));
+            keyframe::parse(&text, Path::new("v4.json")).unwrap_or_else(|e| panic!("{what}: {e}"));
         assert_eq!(back.clips.all.len(), doc.clips.all.len(), "{what}");
         for (a, b) in back.clips.all.iter().zip(&doc.clips.all) {
             assert_eq!(a.keys.len(), b.keys.len(), "{what}: {}", a.name);
@@ -1354,7 +1361,7 @@ fn version_4_is_written_for_partial_keys_or_shapes_anywhere() {
     }
     let mut missing = clip_partial.clone();
     missing.clips.all[1].keys[0].1.retain(|(n, _)| *n != other);
-    let back = file::parse(&file::to_text(&missing), Path::new("v4.json")).unwrap();
+    let back = keyframe::parse(&keyframe::to_text(&missing), Path::new("v4.json")).unwrap();
     assert_eq!(
         back, clip_partial,
         "frame 0 of the clip holds the node again"
@@ -1366,7 +1373,8 @@ fn version_4_is_written_for_partial_keys_or_shapes_anywhere() {
 /// changed, saved while the second plays, read, and the first played back.
 #[test]
 fn the_other_clips_keep_their_weights_through_the_file() {
-    use inbetween::anim::{Clip, Clips, gltf::Options, open};
+    use inbetween::anim::{Clip, Clips};
+    use inbetween::formats::{gltf::Options, open};
     let glb = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/morph.glb");
     let mut doc = open::import(&glb, &Options::default())
         .unwrap_or_else(|e| panic!("{e}"))
@@ -1383,8 +1391,9 @@ fn the_other_clips_keep_their_weights_through_the_file() {
         all: vec![first.clone(), second],
     };
     doc.play_clip("second").unwrap();
-    let text = file::to_text(&doc);
-    let mut back = file::parse(&text, Path::new("morph.json")).unwrap_or_else(|e| panic!("{e}"));
+    let text = keyframe::to_text(&doc);
+    let mut back =
+        keyframe::parse(&text, Path::new("morph.json")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(back.active_clip(), Some("second"));
     back.play_clip("first").unwrap();
     let scene = back.timeline.scene();

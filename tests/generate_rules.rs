@@ -3,9 +3,9 @@
 //! that a scene that only has the right number of nodes does not pass.
 
 use glam::Vec3;
-use inbetween::anim::generate::{Spec, grid, key_frames};
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::material::{Shader, Shape};
+use inbetween::common::material::{Shader, Shape};
+use inbetween::generate::{Spec, grid, key_frames};
 use inbetween::view::stage::Camera;
 
 fn spec(nodes: usize) -> Spec {

@@ -9,10 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use base64::Engine;
-use inbetween::anim::file;
-use inbetween::anim::generate::{Spec, grid};
-use inbetween::anim::gltf::{self, Options};
 use inbetween::anim::{Document, Interpolation, RotationCurve, Tangents};
+use inbetween::formats::gltf::{self, Options};
+use inbetween::formats::keyframe;
+use inbetween::generate::{Spec, grid};
 use serde_json::Value;
 
 fn scratch(name: &str) -> PathBuf {
@@ -30,7 +30,7 @@ fn examples(dir: &Path, tangents: Tangents, rotation: RotationCurve) -> Vec<Path
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
         .map(|p| {
             let name = p.file_stem().unwrap().to_string_lossy().into_owned();
-            (name, file::load(&p).unwrap())
+            (name, keyframe::load(&p).unwrap())
         })
         .collect();
     docs.sort_by(|a, b| a.0.cmp(&b.0));
@@ -52,7 +52,7 @@ fn examples(dir: &Path, tangents: Tangents, rotation: RotationCurve) -> Vec<Path
             doc.timeline.set_tangents(tangents);
             doc.timeline.set_rotation_curve(rotation);
             let path = dir.join(format!("{name}.json"));
-            file::save(&doc, &path).unwrap();
+            keyframe::save(&doc, &path).unwrap();
             path
         })
         .collect()
@@ -234,12 +234,13 @@ fn a_textured_mesh_exports_validator_clean_with_its_image_sampler_and_coordinate
     );
     assert!(gltf["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"].is_u64());
     // Drawn with fire, the crate shows no texture: none is written.
-    let mut doc = inbetween::anim::open::open(&input).unwrap().document;
+    let mut doc = inbetween::formats::open::open(&input).unwrap().document;
     let node = (0..doc.timeline.scene().len())
         .find(|&n| doc.timeline.scene().nodes()[n].mesh.is_some())
         .unwrap();
     let mut mesh = doc.timeline.scene().nodes()[node].mesh.unwrap();
-    mesh.material = inbetween::material::Material::new(inbetween::material::Shader::Fire);
+    mesh.material =
+        inbetween::common::material::Material::new(inbetween::common::material::Shader::Fire);
     doc.timeline.set_mesh(node, Some(mesh));
     let out = saved_and_exported(doc.timeline, &dir, "fire.gltf", &["--interp", "linear"]);
     let gltf: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
@@ -261,7 +262,7 @@ fn a_skinned_character_exports_validator_clean_and_comes_back_deforming_the_same
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
     let dir = scratch("skin");
     std::fs::create_dir_all(&dir).unwrap();
-    let original = inbetween::anim::open::open(&input).unwrap().document;
+    let original = inbetween::formats::open::open(&input).unwrap().document;
     let mut files = Vec::new();
     for (interp, ext) in [("linear", "glb"), ("cubic", "gltf")] {
         let out = dir.join(format!("rig.{interp}.{ext}"));
@@ -323,7 +324,7 @@ fn morph_targets_and_their_weights_survive_export_and_play_the_same() {
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/morph.glb");
     let dir = scratch("morph");
     std::fs::create_dir_all(&dir).unwrap();
-    let mut original = inbetween::anim::open::open(&input).unwrap().document;
+    let mut original = inbetween::formats::open::open(&input).unwrap().document;
     let sheet = original.timeline.scene().index_of("sheet").unwrap();
     // Blender keys every frame; keep every 12th, so that the curve between
     // keys (where tangents matter) is seen.
@@ -346,7 +347,7 @@ fn morph_targets_and_their_weights_survive_export_and_play_the_same() {
         )
         .unwrap();
     let saved = dir.join("sheet.json");
-    file::save(&original, &saved).unwrap();
+    keyframe::save(&original, &saved).unwrap();
     let runs = [
         (
             "linear",
@@ -473,7 +474,10 @@ fn a_skinned_mesh_under_a_parent_keeps_its_animated_weights_through_export() {
 }
 
 /// A still timeline of one node `name` drawing `mesh` with a lambert.
-fn still_mesh(name: &str, mesh: inbetween::geometry::CustomMesh) -> inbetween::anim::Timeline {
+fn still_mesh(
+    name: &str,
+    mesh: inbetween::common::geometry::CustomMesh,
+) -> inbetween::anim::Timeline {
     let mut scene = inbetween::anim::Scene::new();
     let c = scene.add_mesh(mesh);
     scene
@@ -481,8 +485,10 @@ fn still_mesh(name: &str, mesh: inbetween::geometry::CustomMesh) -> inbetween::a
             name,
             None,
             Some(inbetween::anim::Mesh {
-                shape: inbetween::material::ShapeRef::Custom(c),
-                material: inbetween::material::Material::new(inbetween::material::Shader::Lambert),
+                shape: inbetween::common::material::ShapeRef::Custom(c),
+                material: inbetween::common::material::Material::new(
+                    inbetween::common::material::Shader::Lambert,
+                ),
             }),
         )
         .unwrap();
@@ -500,7 +506,7 @@ fn saved_and_exported(
     let doc = Document::from(tl);
     std::fs::create_dir_all(dir).unwrap();
     let saved = dir.join("rig.json");
-    file::save(&doc, &saved).unwrap();
+    keyframe::save(&doc, &saved).unwrap();
     let out = dir.join(name);
     export_with(&saved, &out, args);
     for r in validate(std::slice::from_ref(&out)) {
@@ -601,7 +607,9 @@ fn weights_that_never_change_are_written_once_not_as_a_channel() {
 #[test]
 fn a_normal_map_and_its_tangents_export_validator_clean() {
     use glam::Vec3;
-    use inbetween::geometry::{CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of};
+    use inbetween::common::geometry::{
+        CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of,
+    };
     let mut g = Geometry::default();
     for p in [
         [-1.0, -1.0, 0.0],
@@ -650,8 +658,10 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
     tl.set_mesh(
         0,
         Some(inbetween::anim::Mesh {
-            shape: inbetween::material::ShapeRef::Custom(0),
-            material: inbetween::material::Material::new(inbetween::material::Shader::Fire),
+            shape: inbetween::common::material::ShapeRef::Custom(0),
+            material: inbetween::common::material::Material::new(
+                inbetween::common::material::Shader::Fire,
+            ),
         }),
     );
     let out = saved_and_exported(
@@ -675,7 +685,7 @@ fn a_normal_map_and_its_tangents_export_validator_clean() {
 #[test]
 fn a_mesh_without_a_triangle_is_left_out_of_the_export() {
     use glam::Vec3;
-    use inbetween::geometry::{CustomMesh, Geometry};
+    use inbetween::common::geometry::{CustomMesh, Geometry};
     for (indices, drawn) in [(vec![0, 1], false), (vec![0, 1, 2], true)] {
         let mut g = Geometry::default();
         for p in [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
@@ -704,7 +714,7 @@ fn a_mesh_without_a_triangle_is_left_out_of_the_export() {
 fn shape_keys_of_a_large_mesh_export_in_its_units() {
     use glam::Vec3;
     use inbetween::anim::{Interpolation, Pose};
-    use inbetween::geometry::{CustomMesh, Geometry, Morph, MorphTarget};
+    use inbetween::common::geometry::{CustomMesh, Geometry, Morph, MorphTarget};
     let mut g = Geometry::default();
     for p in [[0.0, 0.0, 0.0], [3.0, 0.0, 0.0], [0.0, 3.0, 0.0]] {
         g.vertex(Vec3::from(p), Vec3::Z);
@@ -739,7 +749,7 @@ fn shape_keys_of_a_large_mesh_export_in_its_units() {
         "big.gltf",
         &["--interp", "linear"],
     );
-    let back = inbetween::anim::gltf::import(&out, &Default::default()).unwrap();
+    let back = inbetween::formats::gltf::import(&out, &Default::default()).unwrap();
     let after = deformed(&back.document.timeline);
     for (a, b) in before.iter().zip(&after) {
         assert!((*a - *b).length() < 1e-5, "{before:?} vs {after:?}");
@@ -997,7 +1007,7 @@ fn an_independent_gltf_sampler_reproduces_inbetween_sample_at_every_frame() {
         let inputs = examples(&sub, tangents, rotation);
         expected += 2 * inputs.len();
         for input in inputs {
-            let doc = file::load(&input).unwrap();
+            let doc = keyframe::load(&input).unwrap();
             let tl = &doc.timeline;
             // Past the last key too: both hold it.
             let last = tl.last_frame() + 5;
@@ -1058,7 +1068,7 @@ fn a_held_key_exports_cubic_as_a_flat_run_then_a_straight_last_frame() {
     };
     doc.timeline.set_key_shape(f, n, hold).unwrap();
     let input = dir.join("held.json");
-    file::save(&doc, &input).unwrap();
+    keyframe::save(&doc, &input).unwrap();
     let tl = &doc.timeline;
     let fps = tl.fps() as f64;
     let played = |interp: &str| {
@@ -1121,7 +1131,7 @@ fn exported_rotation_keys_are_sign_matched_key_to_key() {
     spin.timeline.key_nodes(10, &[(0, t)]).unwrap();
     assert!(t.rotation().dot(Transform::default().rotation()) < 0.0);
     inputs.push(dir.join("spin.json"));
-    file::save(&spin, inputs.last().unwrap()).unwrap();
+    keyframe::save(&spin, inputs.last().unwrap()).unwrap();
     spin.timeline.set_rotation_curve(RotationCurve::Squad);
     let t2 = Transform {
         rotation_deg: glam::Vec3::new(0.0, 540.0, 0.0),
@@ -1129,7 +1139,7 @@ fn exported_rotation_keys_are_sign_matched_key_to_key() {
     };
     spin.timeline.key_nodes(20, &[(0, t2)]).unwrap();
     inputs.push(dir.join("squad-spin.json"));
-    file::save(&spin, inputs.last().unwrap()).unwrap();
+    keyframe::save(&spin, inputs.last().unwrap()).unwrap();
     let mut checked = 0;
     for input in &inputs {
         for interp in ["linear", "cubic"] {
@@ -1187,7 +1197,7 @@ fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
         doc.timeline.key_nodes(frame, &[(0, t)]).unwrap();
     }
     let input = dir.join("turn.json");
-    file::save(&doc, &input).unwrap();
+    keyframe::save(&doc, &input).unwrap();
     let want = sampled(&input, "linear", 10);
     let half = &want["frames"][5]["nodes"][0]["rotation_quat"];
     assert!(
@@ -1216,7 +1226,7 @@ fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
         quick.timeline.key_nodes(frame, &[(0, t)]).unwrap();
     }
     let input = dir.join("quick.json");
-    file::save(&quick, &input).unwrap();
+    keyframe::save(&quick, &input).unwrap();
     let (exact, baked) = (dir.join("quick.gltf"), dir.join("quick.baked.gltf"));
     export(&input, &exact, "linear");
     export_with(&input, &baked, &["--interp", "linear", "--bake"]);
@@ -1226,7 +1236,7 @@ fn a_half_turn_between_keys_plays_the_same_way_round_in_gltf() {
     assert!((exact[3].abs() - 1.0).abs() < 1e-6, "exact: {exact:?}");
     // And under squad, whose cubic export keeps frames for glTF's slerp.
     quick.timeline.set_rotation_curve(RotationCurve::Squad);
-    file::save(&quick, &input).unwrap();
+    keyframe::save(&quick, &input).unwrap();
     let squad = dir.join("quick.squad.gltf");
     export(&input, &squad, "cubic");
     let squad = pose_as(&read_gltf(&squad), half, false)[0].1.clone();
@@ -1253,7 +1263,7 @@ fn a_baked_export_plays_the_same_where_quaternions_are_lerped() {
     export_with(&input, &out, &["--interp", "cubic", "--bake"]);
     assert_eq!(validate(std::slice::from_ref(&out))[0]["warnings"], 0);
     let f = read_gltf(&out);
-    let doc = file::load(&input).unwrap();
+    let doc = keyframe::load(&input).unwrap();
     let tl = &doc.timeline;
     let samplers = f.json["animations"][0]["samplers"].as_array().unwrap();
     assert!(samplers.iter().all(|s| s["interpolation"] == "LINEAR"));

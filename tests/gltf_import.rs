@@ -8,10 +8,10 @@ mod support;
 use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Quat, Vec3};
-use inbetween::anim::gltf::{self, Imported, Options};
 use inbetween::anim::{Document, Interpolation, Pose, RotationCurve, Tangents, Timeline};
-use inbetween::anim::{file, open};
-use inbetween::material::{Shader, ShapeRef};
+use inbetween::common::material::{Shader, ShapeRef};
+use inbetween::formats::gltf::{self, Imported, Options};
+use inbetween::formats::{keyframe, open};
 
 const DEG: f32 = std::f32::consts::PI / 180.0;
 
@@ -469,7 +469,7 @@ fn through_gltf(doc: &Document, mode: Interpolation, dir: &Path, name: &str) -> 
 fn export_import_sample_equals_the_original_at_every_frame() {
     let dir = scratch("round-trip");
     for path in assets() {
-        let mut doc = file::load(&path).unwrap();
+        let mut doc = keyframe::load(&path).unwrap();
         for tangents in [Tangents::Uniform, Tangents::TimeAware] {
             doc.timeline.set_tangents(tangents);
             for (mode, ext) in [
@@ -633,32 +633,36 @@ fn imported_meshes_save_as_version_2_and_load_back_equal() {
     let dir = scratch("v2");
     let im = import("nested.gltf", &animation("spin"));
     let path = dir.join("nested.json");
-    file::save(&im.document, &path).unwrap();
+    keyframe::save(&im.document, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     // The import keys each node at frames of its own: version 4.
     assert!(im.document.timeline.has_partial_keys());
     assert!(text.contains("\"version\": 4"), "{}", &text[..200]);
-    let back = file::load(&path).unwrap();
+    let back = keyframe::load(&path).unwrap();
     assert_eq!(back, im.document);
-    assert_eq!(file::to_text(&back), text, "saving again changes nothing");
+    assert_eq!(
+        keyframe::to_text(&back),
+        text,
+        "saving again changes nothing"
+    );
     // Where every keyframe holds every node, meshes of its own make version 2.
     let mut full = im.document.clone();
     for f in full.timeline.frames().to_vec() {
         let pose = full.timeline.transforms_at(f, Interpolation::Linear);
         full.timeline.set_keyframe(f, pose).unwrap();
     }
-    let text = file::to_text(&full);
+    let text = keyframe::to_text(&full);
     assert!(text.contains("\"version\": 2"));
 
     // Without meshes of its own a document is still version 1.
-    let plain = file::load(&assets()[0]).unwrap();
+    let plain = keyframe::load(&assets()[0]).unwrap();
     assert!(!plain.timeline.has_partial_keys());
-    assert!(file::to_text(&plain).contains("\"version\": 1"));
+    assert!(keyframe::to_text(&plain).contains("\"version\": 1"));
 
     // Broken meshes are refused with a message.
     let bad = |from: &str, to: &str, want: &str| {
         assert!(text.contains(from), "{from}");
-        let e = file::parse(&text.replacen(from, to, 1), Path::new("v2.json"))
+        let e = keyframe::parse(&text.replacen(from, to, 1), Path::new("v2.json"))
             .unwrap_err()
             .to_string();
         assert!(e.contains(want), "`{e}` should say `{want}`");
@@ -707,7 +711,7 @@ fn the_commands_write_files_and_say_what_they_did() {
         err.contains("warning") && err.contains("made unique"),
         "{err}"
     );
-    assert!(file::load(&out).is_ok());
+    assert!(keyframe::load(&out).is_ok());
 
     let glb = dir.join("nested.glb");
     let o = support::inbetween(
@@ -818,20 +822,20 @@ fn animations_of_the_same_nodes_come_in_as_clips_that_play_and_save() {
     assert_eq!(samples(&doc), samples(&bob));
     // Saved and loaded, the clips are all there.
     let path = scratch("clips").join("clips.json");
-    file::save(&doc, &path).unwrap();
+    keyframe::save(&doc, &path).unwrap();
     assert!(
         std::fs::read_to_string(&path)
             .unwrap()
             .contains("\"clip\": \"bob\"")
     );
-    assert_eq!(file::load(&path).unwrap(), doc);
+    assert_eq!(keyframe::load(&path).unwrap(), doc);
     // Playing "spin" plays what importing "spin" alone gives.
     doc.play_clip("spin").unwrap();
     assert_eq!(doc.active_clip(), Some("spin"));
     assert_eq!(samples(&doc), samples(&spin));
     assert_eq!(doc.timeline.fps(), spin.timeline.fps());
-    file::save(&doc, &path).unwrap();
-    assert_eq!(file::load(&path).unwrap(), doc);
+    keyframe::save(&doc, &path).unwrap();
+    assert_eq!(keyframe::load(&path).unwrap(), doc);
     // And back.
     doc.play_clip("bob").unwrap();
     assert_eq!(samples(&doc), samples(&bob));

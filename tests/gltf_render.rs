@@ -6,9 +6,9 @@ mod support;
 use std::path::Path;
 
 use glam::{Mat4, Vec3};
-use inbetween::anim::gltf::{self, Options};
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
+use inbetween::formats::gltf::{self, Options};
 use inbetween::render::Draw;
 use inbetween::view::framer;
 use support::*;

@@ -8,11 +8,12 @@ mod support;
 use std::path::Path;
 
 use glam::Vec3;
-use inbetween::anim::gltf::{self, Options};
 use inbetween::anim::{
     Document, Interpolation, RotationCurve, Sample, Scene, Tangents, Timeline, TimelineError,
-    Transform, file,
+    Transform,
 };
+use inbetween::formats::gltf::{self, Options};
+use inbetween::formats::keyframe;
 
 fn t(x: f32, turn: f32, s: f32) -> Transform {
     Transform {
@@ -210,7 +211,7 @@ fn moving_and_removing_a_keyframe_moves_and_removes_its_nodes_keys() {
 fn the_file_keeps_each_nodes_keys() {
     let mut doc = Document::new_scene();
     doc.timeline = two_tracks();
-    let text = file::to_text(&doc);
+    let text = keyframe::to_text(&doc);
     assert!(text.contains("\"version\": 4"), "{text}");
     let file: serde_json::Value = serde_json::from_str(&text).unwrap();
     let named = |k: usize| -> Vec<String> {
@@ -220,7 +221,7 @@ fn the_file_keeps_each_nodes_keys() {
     assert_eq!(file["keyframes"][2]["frame"], 15);
     assert_eq!(named(2), ["b"], "frame 15 names b only");
     assert_eq!(named(0), ["a", "b"], "frame 0 names every node");
-    let back = file::parse(&text, Path::new("t.json")).unwrap();
+    let back = keyframe::parse(&text, Path::new("t.json")).unwrap();
     assert_eq!(back, doc);
     assert_eq!(back.timeline.node_frames(1), &[0, 15, 35]);
     for f in 0..=45 {
@@ -229,7 +230,11 @@ fn the_file_keeps_each_nodes_keys() {
             doc.timeline.sample(f, Interpolation::Cubic)
         );
     }
-    assert_eq!(file::to_text(&back), text, "saving again changes nothing");
+    assert_eq!(
+        keyframe::to_text(&back),
+        text,
+        "saving again changes nothing"
+    );
 }
 
 /// Clips keep their nodes' own keys through a switch and through the file.
@@ -239,9 +244,9 @@ fn clips_keep_each_nodes_keys() {
     doc.timeline = two_tracks();
     let mut other = two_tracks();
     other.unkey_nodes(20, &[0]).unwrap();
-    let text = file::to_text(&doc);
+    let text = keyframe::to_text(&doc);
     // Two clips: "a" is the two-track timeline, "b" the one without a's key at 20.
-    let mut with_clips = file::parse(&text, Path::new("t.json")).unwrap();
+    let mut with_clips = keyframe::parse(&text, Path::new("t.json")).unwrap();
     with_clips.clips.all = vec![
         inbetween::anim::Clip::of("a", &doc.timeline),
         inbetween::anim::Clip::of("b", &other),
@@ -251,8 +256,8 @@ fn clips_keep_each_nodes_keys() {
     with_clips.play_clip("b").unwrap();
     assert_eq!(with_clips.timeline.node_frames(0), &[0, 10, 30, 40]);
     assert_eq!(with_clips.timeline.node_frames(1), &[0, 15, 35]);
-    let text = file::to_text(&with_clips);
-    let mut back = file::parse(&text, Path::new("t.json")).unwrap();
+    let text = keyframe::to_text(&with_clips);
+    let mut back = keyframe::parse(&text, Path::new("t.json")).unwrap();
     assert_eq!(back, with_clips);
     back.play_clip("a").unwrap();
     assert_eq!(back.timeline.node_frames(0), &[0, 10, 20, 30, 40]);
@@ -395,7 +400,7 @@ fn key_shapes_travel_in_the_file() {
         Err(TimelineError::BadShape)
     );
     doc.timeline = tl;
-    let text = file::to_text(&doc);
+    let text = keyframe::to_text(&doc);
     assert!(text.contains("\"tcb\": [0.5, -1.0, 0.25]"), "{text}");
     assert!(text.contains("\"hold\": true"), "{text}");
     assert_eq!(
@@ -403,7 +408,7 @@ fn key_shapes_travel_in_the_file() {
         1,
         "only where not the default"
     );
-    let back = file::parse(&text, Path::new("t.json")).unwrap();
+    let back = keyframe::parse(&text, Path::new("t.json")).unwrap();
     assert_eq!(back, doc);
     assert_eq!(back.timeline.keyframe(10).unwrap().shape(0), shape);
     // Re-keying a key keeps its shape; taking the key out forgets it.
@@ -440,7 +445,7 @@ fn key_shapes_travel_in_the_file() {
     assert_ne!(tl.sample(20, Interpolation::Linear)[0], held);
     // Refused: below version 4, and out of range.
     let bad = text.replacen("\"version\": 4", "\"version\": 3", 1);
-    let e = file::parse(&bad, Path::new("t.json"))
+    let e = keyframe::parse(&bad, Path::new("t.json"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -448,7 +453,7 @@ fn key_shapes_travel_in_the_file() {
         "{e}"
     );
     let bad = text.replacen("[0.5, -1.0, 0.25]", "[0.5, -1.5, 0.25]", 1);
-    let e = file::parse(&bad, Path::new("t.json"))
+    let e = keyframe::parse(&bad, Path::new("t.json"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("must be three numbers from -1 to 1"), "{e}");

@@ -11,10 +11,10 @@ use std::sync::Arc;
 
 use base64::Engine;
 use glam::Vec3;
-use inbetween::anim::gltf::{self, Options};
-use inbetween::anim::{file, open};
-use inbetween::geometry::{CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of};
-use inbetween::material::{Material, Shader, ShapeRef};
+use inbetween::common::geometry::{CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of};
+use inbetween::common::material::{Material, Shader, ShapeRef};
+use inbetween::formats::gltf::{self, Options};
+use inbetween::formats::{keyframe, open};
 use inbetween::render::Draw;
 use support::*;
 
@@ -229,10 +229,10 @@ fn a_normal_map_imports_saves_and_exports_with_its_tangents() {
         assert!(m.texture.is_none() && m.uvs.len() == 4);
         // The keyframe file (version 6) and back.
         let saved = dir.join(format!("square-{with_tangents}.json"));
-        file::save(&doc, &saved).unwrap();
+        keyframe::save(&doc, &saved).unwrap();
         let text = std::fs::read_to_string(&saved).unwrap();
         assert!(text.contains("\"version\": 6") && text.contains("\"normal_map\""));
-        assert_eq!(file::load(&saved).unwrap(), doc);
+        assert_eq!(keyframe::load(&saved).unwrap(), doc);
         // glTF out (validator clean in tests/gltf_export.rs's way) and in.
         let out = dir.join(format!("square-{with_tangents}.glb"));
         gltf::save(&doc, &out, inbetween::anim::Interpolation::Linear).unwrap();
@@ -263,21 +263,23 @@ fn a_normal_map_imports_saves_and_exports_with_its_tangents() {
     let path = gltf_square(&dir, "square-broken", true);
     let doc = open::open(&path).unwrap().document;
     let saved = dir.join("square-broken.json");
-    file::save(&doc, &saved).unwrap();
+    keyframe::save(&doc, &saved).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
     let no_map = {
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v["meshes"][0].as_object_mut().unwrap().remove("normal_map");
         v.to_string()
     };
-    let err = file::parse(&no_map, &saved).unwrap_err().to_string();
+    let err = keyframe::parse(&no_map, &saved).unwrap_err().to_string();
     assert!(err.contains("tangents without a normal map"), "{err}");
     let no_tangents = {
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v["meshes"][0].as_object_mut().unwrap().remove("tangents");
         v.to_string()
     };
-    let err = file::parse(&no_tangents, &saved).unwrap_err().to_string();
+    let err = keyframe::parse(&no_tangents, &saved)
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("a normal map needs tangents, one per position (0 for 4)"),
         "{err}"

@@ -3,7 +3,7 @@
 
 use glam::{Vec2, Vec3};
 use inbetween::anim::{Mesh, Pose, Scene, Timeline, Transform};
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::view::pick::{Ray, pick};
 use inbetween::view::stage::Camera;
 

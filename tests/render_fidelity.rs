@@ -7,8 +7,8 @@
 mod support;
 
 use glam::{Mat4, Vec3};
-use inbetween::frame::Fidelity;
-use inbetween::material::{Shader, Shape};
+use inbetween::common::frame::Fidelity;
+use inbetween::common::material::{Shader, Shape};
 use inbetween::render::{FrameParams, Settings};
 use support::*;
 

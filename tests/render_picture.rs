@@ -6,7 +6,7 @@ mod support;
 
 use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Mesh, Scene, Timeline, Transform};
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::render::{Draw, Mark, Settings};
 use inbetween::view::framer::Framer;
 use inbetween::view::stage::Stage;

@@ -8,9 +8,9 @@ mod support;
 
 use glam::Vec3;
 use inbetween::anim::Interpolation;
-use inbetween::anim::generate::{Spec, grid};
-use inbetween::geometry;
-use inbetween::material::{Shader, ShapeRef};
+use inbetween::common::geometry;
+use inbetween::common::material::{Shader, ShapeRef};
+use inbetween::generate::{Spec, grid};
 use inbetween::render::cull::{Frustum, world_sphere};
 use inbetween::render::{Draw, FrameParams, Settings};
 use inbetween::view::framer::Framer;
@@ -22,7 +22,7 @@ const H: u32 = 180;
 
 fn radius(d: &Draw) -> f32 {
     let shape = if d.material.shader == Shader::Flame {
-        inbetween::material::Shape::Cube
+        inbetween::common::material::Shape::Cube
     } else {
         match d.mesh {
             ShapeRef::Builtin(s) => s,
@@ -156,7 +156,7 @@ fn level_of_detail_touches_only_what_is_small_on_screen() {
     // 2,000 spheres far off, a few pixels each: coarser, nearly the same.
     let doc = grid(&Spec {
         nodes: 2000,
-        shape: Some(inbetween::material::Shape::Sphere),
+        shape: Some(inbetween::common::material::Shape::Sphere),
         ..Spec::default()
     });
     let stage = Stage::for_document(&doc);
@@ -187,7 +187,7 @@ fn level_of_detail_touches_only_what_is_small_on_screen() {
 fn instanced_draws_change_no_pixel() {
     let doc = grid(&Spec {
         nodes: 300,
-        shape: Some(inbetween::material::Shape::Cube),
+        shape: Some(inbetween::common::material::Shape::Cube),
         ..Spec::default()
     });
     let stage = Stage::for_document(&doc);

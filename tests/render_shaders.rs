@@ -6,7 +6,7 @@ mod support;
 
 use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Pose, Scene, Timeline, Transform};
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::render::noise::{self, NOISE_SIZE};
 use inbetween::render::{Draw, Mark};
 use inbetween::view::framer;
@@ -313,7 +313,7 @@ fn editor_marks_tint_the_marked_draw_and_ghosts_show_the_scene_through() {
 #[test]
 fn a_custom_mesh_draws_where_its_own_coordinates_put_it() {
     use inbetween::anim::Mesh;
-    use inbetween::geometry::{self, CustomMesh, Geometry};
+    use inbetween::common::geometry::{self, CustomMesh, Geometry};
     // A cube 1.2 units across, centred at (0.5, 0.2, 0), in its own units:
     // normalised into [-1, 1]^3 with the placement that undoes it.
     let mut g: Geometry = geometry::shape(Shape::Cube).clone();
@@ -328,7 +328,7 @@ fn a_custom_mesh_draws_where_its_own_coordinates_put_it() {
             "box",
             None,
             Some(Mesh {
-                shape: inbetween::material::ShapeRef::Custom(m),
+                shape: inbetween::common::material::ShapeRef::Custom(m),
                 material: Material::new(Shader::Lambert),
             }),
         )

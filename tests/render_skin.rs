@@ -10,10 +10,10 @@ use std::path::Path;
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
-use inbetween::anim::open;
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::geometry::{CustomMesh, Geometry, Vertex};
-use inbetween::material::ShapeRef;
+use inbetween::common::geometry::{CustomMesh, Geometry, Vertex};
+use inbetween::common::material::ShapeRef;
+use inbetween::formats::open;
 use inbetween::render::{Draw, FrameParams};
 use inbetween::view::framer;
 use support::*;

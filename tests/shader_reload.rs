@@ -9,8 +9,8 @@ mod support;
 use std::path::Path;
 
 use glam::Vec3;
-use inbetween::material::{Material, Shader, ShaderRegistry};
-use inbetween::shader_source;
+use inbetween::common::material::{Material, Shader, ShaderRegistry};
+use inbetween::common::shader_source;
 use support::*;
 
 const N: u32 = 96;

@@ -164,14 +164,14 @@ fn the_file_option_round_trips() {
     let text = r#"{"format": "inbetween-keyframes", "version": 1, "rotation": "squad",
         "nodes": [{"name": "a"}],
         "keyframes": [{"frame": 0, "nodes": {"a": {}}}, {"frame": 5, "nodes": {"a": {"rotation_deg": [0, 90, 0]}}}]}"#;
-    let doc = inbetween::anim::file::parse(text, std::path::Path::new("t.json")).unwrap();
+    let doc = inbetween::formats::keyframe::parse(text, std::path::Path::new("t.json")).unwrap();
     assert_eq!(doc.timeline.rotation_curve(), RotationCurve::Squad);
-    let saved = inbetween::anim::file::to_text(&doc);
+    let saved = inbetween::formats::keyframe::to_text(&doc);
     assert!(saved.contains(r#""rotation": "squad""#), "{saved}");
     let plain = text.replace(r#""rotation": "squad","#, "");
-    let doc = inbetween::anim::file::parse(&plain, std::path::Path::new("t.json")).unwrap();
+    let doc = inbetween::formats::keyframe::parse(&plain, std::path::Path::new("t.json")).unwrap();
     assert_eq!(doc.timeline.rotation_curve(), RotationCurve::Slerp);
-    assert!(!inbetween::anim::file::to_text(&doc).contains("squad"));
+    assert!(!inbetween::formats::keyframe::to_text(&doc).contains("squad"));
 }
 
 fn euler() -> impl Strategy<Value = [f32; 3]> {

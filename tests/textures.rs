@@ -8,13 +8,14 @@ mod support;
 
 use std::path::{Path, PathBuf};
 
-use inbetween::anim::gltf::{self, Options};
-use inbetween::anim::open;
-use inbetween::anim::{Document, Interpolation, file};
+use inbetween::anim::{Document, Interpolation};
+use inbetween::formats::gltf::{self, Options};
+use inbetween::formats::keyframe;
+use inbetween::formats::open;
 use std::sync::Arc;
 
-use inbetween::geometry::{CustomMesh, Filter, Geometry, Sampler, Texture, Wrap};
-use inbetween::material::{Material, Shader, ShapeRef};
+use inbetween::common::geometry::{CustomMesh, Filter, Geometry, Sampler, Texture, Wrap};
+use inbetween::common::material::{Material, Shader, ShapeRef};
 use inbetween::render::Draw;
 use inbetween::view::framer::Framer;
 use inbetween::view::stage::Stage;
@@ -145,11 +146,11 @@ fn the_cube_renders_with_the_checker_on_its_faces() {
     }
     assert!(changes >= 3, "{changes} changes along row {row}");
     // The same cube without its texture is neither red nor blue.
-    let mut value: serde_json::Value = serde_json::from_str(&file::to_text(&doc)).unwrap();
+    let mut value: serde_json::Value = serde_json::from_str(&keyframe::to_text(&doc)).unwrap();
     let mesh = value["meshes"][0].as_object_mut().unwrap();
     mesh.remove("texture");
     mesh.remove("uvs");
-    let plain = file::parse(&value.to_string(), Path::new("plain.json")).unwrap();
+    let plain = keyframe::parse(&value.to_string(), Path::new("plain.json")).unwrap();
     let (reds, blues) = checker_pixels(&rendered(&plain));
     assert_eq!((reds, blues), (0, 0));
 }
@@ -159,18 +160,18 @@ fn a_texture_survives_the_keyframe_file_and_gltf_export() {
     let doc = textured();
     let dir = scratch("textures", "round-trip");
     let json = dir.join("crate.json");
-    file::save(&doc, &json).unwrap();
+    keyframe::save(&doc, &json).unwrap();
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"version\": 5"), "textures need version 5");
     assert!(
         text.contains("\"png\": \"iVBORw0KGgo"),
         "embedded as a base64 PNG"
     );
-    let back = file::load(&json).unwrap();
+    let back = keyframe::load(&json).unwrap();
     assert_eq!(back, doc);
     // Below version 5 the same mesh is refused, saying why.
     let old = text.replace("\"version\": 5", "\"version\": 4");
-    let e = file::parse(&old, Path::new("old.json"))
+    let e = keyframe::parse(&old, Path::new("old.json"))
         .unwrap_err()
         .to_string();
     assert!(
@@ -183,13 +184,16 @@ fn a_texture_survives_the_keyframe_file_and_gltf_export() {
         .as_object_mut()
         .unwrap()
         .remove("texture");
-    let bare = file::parse(&value.to_string(), Path::new("bare.json")).unwrap();
-    let again = file::to_text(&bare);
+    let bare = keyframe::parse(&value.to_string(), Path::new("bare.json")).unwrap();
+    let again = keyframe::to_text(&bare);
     assert!(
         again.contains("\"version\": 5"),
         "coordinates need version 5"
     );
-    assert_eq!(file::parse(&again, Path::new("bare.json")).unwrap(), bare);
+    assert_eq!(
+        keyframe::parse(&again, Path::new("bare.json")).unwrap(),
+        bare
+    );
 
     for name in ["crate.glb", "crate.gltf"] {
         let out = dir.join(name);
@@ -230,16 +234,16 @@ fn broken_images_and_coordinates_are_refused_with_the_part_named() {
     // In a keyframe file: a texture that is not base64, and uvs that do not
     // match the positions.
     let doc = textured();
-    let text = file::to_text(&doc);
+    let text = keyframe::to_text(&doc);
     let bad = text.replacen("\"png\": \"", "\"png\": \"!!", 1);
-    let e = file::parse(&bad, Path::new("bad.json"))
+    let e = keyframe::parse(&bad, Path::new("bad.json"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("bad.json") && e.contains("not base64"), "{e}");
     let value: serde_json::Value = serde_json::from_str(&text).unwrap();
     let mut fewer = value.clone();
     fewer["meshes"][0]["uvs"].as_array_mut().unwrap().pop();
-    let e = file::parse(&fewer.to_string(), Path::new("few.json"))
+    let e = keyframe::parse(&fewer.to_string(), Path::new("few.json"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("uvs for") && e.contains("positions"), "{e}");
@@ -318,7 +322,7 @@ fn the_sampler_wraps_and_filters_as_the_file_says() {
 #[test]
 fn every_sampler_goes_through_the_file_and_glb_and_back() {
     let doc = textured();
-    let text = file::to_text(&doc);
+    let text = keyframe::to_text(&doc);
     let dir = scratch("textures", "samplers");
     let cases = [
         (
@@ -336,7 +340,7 @@ fn every_sampler_goes_through_the_file_and_glb_and_back() {
         t["wrap"] = serde_json::json!(wrap);
         t["filter"] = serde_json::json!(filter);
         t["mipmaps"] = serde_json::json!(mipmaps);
-        let doc = file::parse(&v.to_string(), Path::new("case.json")).unwrap();
+        let doc = keyframe::parse(&v.to_string(), Path::new("case.json")).unwrap();
         let s = doc.timeline.scene().meshes()[0]
             .texture
             .as_ref()

@@ -8,7 +8,7 @@ use inbetween::anim::{
     EditNode, Interpolation, Mesh, Pose, Scene, SceneError, Source, Tangents, Timeline,
     TimelineError, Transform, TreeEdit,
 };
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
 
 fn at(x: f32) -> Transform {
     Transform {
@@ -340,8 +340,8 @@ fn mesh_bounds_hold_every_mesh_and_nothing_else() {
 /// its vertices were; its bounds are the placed mesh's.
 #[test]
 fn custom_meshes_are_drawn_where_their_vertices_were() {
-    use inbetween::geometry::{CustomMesh, Geometry};
-    use inbetween::material::ShapeRef;
+    use inbetween::common::geometry::{CustomMesh, Geometry};
+    use inbetween::common::material::ShapeRef;
     let mut g = Geometry::default();
     for p in [
         Vec3::new(2.0, 1.0, 0.0),
@@ -447,8 +447,8 @@ fn heap_bytes_grow_with_what_is_held() {
 
 #[test]
 fn the_scenes_own_meshes_have_indices_and_names() {
-    use inbetween::geometry::{CustomMesh, Geometry};
-    use inbetween::material::ShapeRef;
+    use inbetween::common::geometry::{CustomMesh, Geometry};
+    use inbetween::common::material::ShapeRef;
     let mut scene = Scene::new();
     let revision = scene.revision();
     let a = scene.add_mesh(CustomMesh::normalized("rock", Geometry::default(), false));

@@ -187,8 +187,8 @@ fn opens_and_saves_through_the_editor() {
         "640x400",
     ]);
     assert_ok(&o);
-    let saved = inbetween::anim::file::load(&out).unwrap();
-    assert_eq!(saved, inbetween::anim::file::load(&orbits).unwrap());
+    let saved = inbetween::formats::keyframe::load(&out).unwrap();
+    assert_eq!(saved, inbetween::formats::keyframe::load(&orbits).unwrap());
 }
 
 #[test]

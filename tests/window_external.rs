@@ -14,7 +14,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use inbetween::anim::file;
+use inbetween::formats::keyframe;
 
 /// One window at a time: the edit is a key press into the focused window.
 static ONE_WINDOW: Mutex<()> = Mutex::new(());
@@ -153,7 +153,7 @@ fn document(name: &str) -> (PathBuf, PathBuf) {
 /// The recovery file holds the edit (the duplicated arm) and loads; the
 /// document itself is untouched.
 fn assert_recovered(recovery: &Path, doc: Option<&Path>) {
-    let kept = file::load(recovery).unwrap_or_else(|e| panic!("{e}"));
+    let kept = keyframe::load(recovery).unwrap_or_else(|e| panic!("{e}"));
     let scene = kept.timeline.scene();
     assert!(
         scene.index_of("upper_arm.001").is_some(),
@@ -169,7 +169,7 @@ fn assert_recovered(recovery: &Path, doc: Option<&Path>) {
     );
     if let Some(doc) = doc {
         assert_eq!(
-            file::load(doc).unwrap(),
+            keyframe::load(doc).unwrap(),
             original,
             "the document is untouched"
         );

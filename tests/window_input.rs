@@ -100,7 +100,7 @@ fn clicking_a_skinned_character_selects_its_joints() {
     let rig = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
     let mut w = start("skin", &["--size", "1000x640", rig.to_str().unwrap()]);
     let view = screen_view(&w.first);
-    let doc = inbetween::anim::open::open(&rig).unwrap().document;
+    let doc = inbetween::formats::open::open(&rig).unwrap().document;
     let tl = &doc.timeline;
     let mut pose = Pose::new(tl.scene());
     pose.update(tl, 0, Interpolation::Linear);
@@ -363,7 +363,7 @@ fn quitting_unsaved_and_saving_writes_the_typed_name() {
         pause(100);
     }
     let saved = w.dir.join("typed.json");
-    let doc = inbetween::anim::file::load(&saved).unwrap_or_else(|e| panic!("{e}"));
+    let doc = inbetween::formats::keyframe::load(&saved).unwrap_or_else(|e| panic!("{e}"));
     assert!(doc.timeline.keyframe(1).is_some(), "the change was saved");
     assert!(
         !w.dir.join("Untitled.json").exists(),

@@ -6,7 +6,7 @@ use super::curve::KeyShape;
 use super::scene::{Mesh, Scene, Transform};
 use super::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use super::timeline::{DEFAULT_FPS, Timeline, TimelineError};
-use crate::material::{Material, Shader, Shape};
+use crate::common::material::{Material, Shader, Shape};
 
 /// The hierarchy with its meshes, the keyframes, and the stage settings.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,17 +1,12 @@
-//! The animation core: scene tree, keyframes, interpolation, poses, the
-//! document, and its file formats. Pure Rust: no Vulkan, no window.
+//! The animation core: scene tree, keyframes, interpolation, poses, inverse
+//! kinematics, the document. Pure Rust: no Vulkan, no window, and no file
+//! format: the formats ([`crate::formats`]) and the generators
+//! ([`crate::generate`]) build on it.
 
 pub mod channel;
-pub mod character;
 pub mod curve;
 pub mod document;
-pub mod file;
-mod file_meshes;
-pub mod generate;
-pub mod gltf;
 pub mod ik;
-pub mod obj;
-pub mod open;
 pub mod overrides;
 pub mod pose;
 pub mod rotation;

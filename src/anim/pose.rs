@@ -8,8 +8,8 @@ use super::curve::Interpolation;
 use super::overrides::Overrides;
 use super::scene::{Mesh, Scene};
 use super::timeline::{SquadCache, Timeline};
-use crate::geometry::{self, CustomMesh, Geometry};
-use crate::material::ShapeRef;
+use crate::common::geometry::{self, CustomMesh, Geometry};
+use crate::common::material::ShapeRef;
 
 const NO_PARENT: u32 = u32::MAX;
 
@@ -42,7 +42,7 @@ fn reach_points(mesh: &CustomMesh) -> Vec<(Vec3, Vec3)> {
 }
 
 /// A vertex's skinning matrix: its joints' matrices mixed by its weights.
-pub fn blend(joints: &[Mat4], inf: &crate::geometry::Influence) -> Mat4 {
+pub fn blend(joints: &[Mat4], inf: &crate::common::geometry::Influence) -> Mat4 {
     let mut m = Mat4::ZERO;
     for (&j, &w) in inf.joints.iter().zip(&inf.weights) {
         if w != 0.0
@@ -560,8 +560,8 @@ mod tests {
     use crate::anim::curve::KeyShape;
     use crate::anim::scene::{Source, Transform, TreeEdit};
     use crate::anim::timeline::{Keyframe, TimelineError};
-    use crate::geometry::{Morph, MorphTarget, Vertex};
-    use crate::material::{Material, Shader, Shape};
+    use crate::common::geometry::{Morph, MorphTarget, Vertex};
+    use crate::common::material::{Material, Shader, Shape};
 
     /// A triangle (in its own units: x from 0 to 4) with two targets: the
     /// first lifts every vertex by 2 in z, the second moves vertex 2 by 4
@@ -891,11 +891,11 @@ mod tests {
             normals: Vec::new(),
         });
         morph.weights.push(0.0);
-        mesh.skin = Some(crate::geometry::Skin {
+        mesh.skin = Some(crate::common::geometry::Skin {
             joints: vec!["bone".into()],
             inverse_bind: vec![Mat4::IDENTITY],
             influences: vec![
-                crate::geometry::Influence {
+                crate::common::geometry::Influence {
                     joints: [0; 4],
                     weights: [1.0, 0.0, 0.0, 0.0],
                 };
@@ -1135,7 +1135,7 @@ mod tests {
         let ghosts: Vec<_> = p
             .draws
             .iter()
-            .filter(|d| d.mark == crate::frame::Mark::Ghost && d.morph.is_some())
+            .filter(|d| d.mark == crate::common::frame::Mark::Ghost && d.morph.is_some())
             .collect();
         assert_eq!(ghosts.len(), 2);
         // Each ghost points at its own run (the second's after the first's).
@@ -1157,10 +1157,11 @@ mod tests {
         let live = p
             .draws
             .iter()
-            .find(|d| d.mark != crate::frame::Mark::Ghost && d.morph.is_some())
+            .find(|d| d.mark != crate::common::frame::Mark::Ghost && d.morph.is_some())
             .unwrap();
         assert_ne!(ghost.morph, live.morph);
-        let at = |d: &crate::frame::Draw| p.joints[d.morph.unwrap() as usize].to_cols_array();
+        let at =
+            |d: &crate::common::frame::Draw| p.joints[d.morph.unwrap() as usize].to_cols_array();
         assert_eq!(&at(live)[..2], &[1.0, 0.5]);
         assert_eq!(&at(ghost)[..2], &[0.25, 0.0], "frame 0's");
         assert_ne!(ghost.skin, live.skin);

@@ -7,8 +7,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use glam::{Mat4, Quat, Vec3};
 
 use super::rotation::euler_to_quat;
-use crate::geometry::CustomMesh;
-use crate::material::{Material, ShapeRef};
+use crate::common::geometry::CustomMesh;
+use crate::common::material::{Material, ShapeRef};
 
 /// What a node draws: a shape (built-in or one of the scene's own meshes)
 /// with its material.
@@ -238,7 +238,7 @@ impl Scene {
     }
 
     /// The morph targets of the mesh node `node` draws, if it has any.
-    pub fn morph_of(&self, node: usize) -> Option<&crate::geometry::Morph> {
+    pub fn morph_of(&self, node: usize) -> Option<&crate::common::geometry::Morph> {
         match self.nodes.get(node)?.mesh?.shape {
             ShapeRef::Custom(c) => self.meshes.get(c as usize)?.morph.as_ref(),
             ShapeRef::Builtin(_) => None,
@@ -264,7 +264,7 @@ impl Scene {
     }
 
     /// Binds one of the scene's own meshes to a skeleton.
-    pub(crate) fn set_skin(&mut self, mesh: u32, skin: crate::geometry::Skin) {
+    pub(crate) fn set_skin(&mut self, mesh: u32, skin: crate::common::geometry::Skin) {
         Arc::make_mut(&mut self.meshes[mesh as usize]).skin = Some(skin);
         self.revision = next_revision();
     }

@@ -20,8 +20,8 @@ use std::path::{Path, PathBuf};
 use std::sync::{Mutex, Once};
 
 use crate::anim::Document;
-use crate::anim::file::{self, FileError};
-use crate::material::ShaderRegistry;
+use crate::common::material::ShaderRegistry;
+use crate::formats::keyframe::{self, FileError};
 
 /// Recovery files tried for one document before giving up.
 const MAX_RECOVERY_FILES: usize = 1000;
@@ -56,7 +56,7 @@ pub fn keep(doc: &Document, doc_path: Option<&Path>, tables: &ShaderRegistry) ->
             "unsaved changes could not be kept: {MAX_RECOVERY_FILES} recovery files are in the way"
         );
     };
-    match file::save_in(doc, &path, tables) {
+    match keyframe::save_in(doc, &path, tables) {
         Ok(()) => {
             let over =
                 doc_path.map_or("where you want it".to_string(), |p| p.display().to_string());
@@ -266,7 +266,7 @@ mod tests {
             Some(PathBuf::from("anim.recovered.json"))
         );
 
-        let d = crate::anim::generate::grid(&crate::anim::generate::Spec {
+        let d = crate::generate::grid(&crate::generate::Spec {
             nodes: 3,
             keys: 2,
             ..Default::default()
@@ -281,7 +281,7 @@ mod tests {
                 doc.display()
             )
         );
-        assert_eq!(file::load(&kept).unwrap(), d);
+        assert_eq!(keyframe::load(&kept).unwrap(), d);
         assert_eq!(
             std::fs::read_to_string(dir.join("anim.recovered.json")).unwrap(),
             "older"
@@ -291,7 +291,7 @@ mod tests {
 
     #[test]
     fn a_recovery_that_cannot_be_written_says_why() {
-        let d = crate::anim::generate::grid(&crate::anim::generate::Spec {
+        let d = crate::generate::grid(&crate::generate::Spec {
             nodes: 1,
             keys: 1,
             ..Default::default()
@@ -328,7 +328,7 @@ mod tests {
 
     #[test]
     fn remember_keeps_the_last_unsaved_document_only() {
-        let d = crate::anim::generate::grid(&crate::anim::generate::Spec {
+        let d = crate::generate::grid(&crate::generate::Spec {
             nodes: 2,
             keys: 1,
             ..Default::default()

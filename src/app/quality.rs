@@ -10,7 +10,7 @@
 //!
 //! Pure logic on numbers: no window, no Vulkan; unit-tested below.
 
-use crate::frame::{Contents, Fidelity, FrameParams, Setting};
+use crate::common::frame::{Contents, Fidelity, FrameParams, Setting};
 
 /// View > Quality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -250,7 +250,7 @@ mod tests {
     use glam::{Mat4, Vec3};
 
     use super::*;
-    use crate::frame::{Light, Sky};
+    use crate::common::frame::{Light, Sky};
 
     /// Runs `frames` frames whose time follows `cost(choice)`.
     fn policy(quality: Quality) -> Policy {
@@ -402,13 +402,13 @@ mod tests {
 
     #[test]
     fn a_picture_changes_with_anything_but_its_shader_clock() {
-        use crate::frame::Draw;
-        use crate::material::{Material, Shader, Shape};
+        use crate::common::frame::Draw;
+        use crate::common::material::{Material, Shader, Shape};
         let draws = [Draw {
             model: Mat4::IDENTITY,
             mesh: Shape::Cube.into(),
             material: Material::new(Shader::Fire),
-            mark: crate::frame::Mark::None,
+            mark: crate::common::frame::Mark::None,
             skin: None,
             morph: None,
         }];

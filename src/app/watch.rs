@@ -1,6 +1,6 @@
 //! Live shader editing: watches a folder of GLSL (`play --watch-shaders`)
 //! and, when a material shader or an include is saved, compiles what changed
-//! with shaderc exactly as the build does (src/shader_source.rs), keeping
+//! with shaderc exactly as the build does (src/common/shader_source.rs), keeping
 //! the slots of the parameters the shader already had. The window swaps the
 //! pipelines in; on a compile error the old pipeline keeps drawing.
 //!
@@ -11,8 +11,8 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant, SystemTime};
 
-use crate::material::{Shader, ShaderRegistry};
-use crate::shader_source::{self, Decl};
+use crate::common::material::{Shader, ShaderRegistry};
+use crate::common::shader_source::{self, Decl};
 
 /// A material shader compiled anew.
 pub struct Reload {

@@ -22,7 +22,7 @@ use super::ui::{Drawn as PanelDrawn, PanelState, panel};
 use super::watch::ShaderWatch;
 use crate::anim::Document;
 use crate::anim::Interpolation;
-use crate::frame::FrameParams;
+use crate::common::frame::FrameParams;
 use crate::render::window::{UiFrame, WindowRenderer};
 use crate::render::{ContextOptions, RenderError, Reports, WindowHandles};
 use crate::sink::{FrameSink, SinkError, Spec, Target};
@@ -612,8 +612,10 @@ impl App {
             return Ok(());
         }
         self.last_report = Some(text.clone());
-        crate::fsx::write_atomically(path, |f| std::io::Write::write_all(f, text.as_bytes()))
-            .with_context(|| format!("writing the report {}", path.display()))
+        crate::common::atomic_file::write_atomically(path, |f| {
+            std::io::Write::write_all(f, text.as_bytes())
+        })
+        .with_context(|| format!("writing the report {}", path.display()))
     }
 
     /// --resize: spread the sizes over the run.

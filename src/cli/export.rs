@@ -6,7 +6,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 
 use super::{FileArg, InterpArg};
-use crate::anim::gltf::{self, Format};
+use crate::formats::gltf::{self, Format};
 
 #[derive(Args, Debug)]
 pub struct ExportArgs {

@@ -5,9 +5,10 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 
-use crate::anim::generate::{Spec, grid};
-use crate::anim::{character, file};
-use crate::material::Shape;
+use crate::common::material::Shape;
+use crate::formats::keyframe;
+use crate::generate::character;
+use crate::generate::{Spec, grid};
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShapeArg {
@@ -46,7 +47,7 @@ pub fn run(args: GenerateArgs) -> Result<()> {
             anyhow::bail!("--characters must be at least 1");
         }
         let doc = character::crowd(n, character::Detail::default());
-        file::save(&doc, &args.out)?;
+        keyframe::save(&doc, &args.out)?;
         eprintln!(
             "wrote {n} waving creatures ({} nodes) to {}",
             doc.timeline.scene().len(),
@@ -72,7 +73,7 @@ pub fn run(args: GenerateArgs) -> Result<()> {
         shape,
         ..Spec::default()
     });
-    file::save(&doc, &args.out)?;
+    keyframe::save(&doc, &args.out)?;
     eprintln!(
         "wrote {} nodes, {} keyframes to {}",
         args.nodes,

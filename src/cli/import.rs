@@ -7,8 +7,8 @@ use anyhow::Result;
 use clap::Args;
 
 use super::InterpArg;
-use crate::anim::gltf::Options;
-use crate::anim::{file, open};
+use crate::formats::gltf::Options;
+use crate::formats::{keyframe, open};
 
 #[derive(Args, Debug)]
 pub struct ImportArgs {
@@ -70,7 +70,7 @@ pub fn run(args: ImportArgs) -> Result<()> {
             clips[0]
         );
     }
-    file::save(&imported.document, &args.out)?;
+    keyframe::save(&imported.document, &args.out)?;
     let tl = &imported.document.timeline;
     eprintln!(
         "wrote {} nodes, {} meshes of their own, {} keyframes at {} fps (for {} interpolation) to {}",

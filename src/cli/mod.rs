@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::anim::Document;
 use crate::anim::Interpolation;
-use crate::anim::open;
+use crate::formats::open;
 
 mod export;
 mod generate;
@@ -20,7 +20,7 @@ mod sample;
 pub mod shard;
 pub mod stitch;
 
-use crate::anim::file::DEMO_NAME;
+use crate::formats::keyframe::DEMO_NAME;
 
 #[derive(Parser, Debug)]
 #[command(

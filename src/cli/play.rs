@@ -7,9 +7,9 @@ use clap::Args;
 
 use super::FileArg;
 use super::render::{GpuArgs, Size};
-use crate::anim::open;
 use crate::app::quality::{DEFAULT_TARGET_FPS, Policy, Quality};
 use crate::app::window::{self, PlayOptions};
+use crate::formats::open;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum QualityArg {

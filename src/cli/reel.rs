@@ -11,8 +11,9 @@ use clap::Args;
 use image::{RgbaImage, imageops};
 
 use super::render::GpuArgs;
-use crate::anim::{Document, Interpolation, Mesh, file};
-use crate::material::{Material, Shader, Shape};
+use crate::anim::{Document, Interpolation, Mesh};
+use crate::common::material::{Material, Shader, Shape};
+use crate::formats::keyframe;
 use crate::render::headless::Headless;
 use crate::render::{Reports, Settings};
 use crate::sink::{Spec, Target};
@@ -60,7 +61,7 @@ pub fn run(args: ReelArgs) -> Result<()> {
         reports: Vec::new(),
     };
     for path in &examples {
-        let doc = file::load(path)?;
+        let doc = keyframe::load(path)?;
         let name = path.file_stem().unwrap_or_default().to_string_lossy();
         let out = args.out.join(format!("{name}.png"));
         reel.sheet(&doc, &out)?;
@@ -314,7 +315,7 @@ fn save(path: &Path, img: &RgbaImage) -> Result<()> {
     use image::ImageEncoder;
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     let rgb = image::DynamicImage::ImageRgba8(img.clone()).to_rgb8();
-    crate::fsx::write_atomically(path, |file| {
+    crate::common::atomic_file::write_atomically(path, |file| {
         let mut out = std::io::BufWriter::new(file);
         PngEncoder::new_with_quality(&mut out, CompressionType::Best, FilterType::Adaptive)
             .write_image(

@@ -311,7 +311,7 @@ fn remove_leftovers_and_keep_missing(dir: &Path, todo: &[u32]) -> Result<Vec<u32
     let entries = std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
-        // `.frame_00042.png.tmp-PID`, as fsx::write_atomically names them.
+        // `.frame_00042.png.tmp-PID`, as atomic_file::write_atomically names them.
         let leftover = name
             .strip_prefix('.')
             .and_then(|n| n.split_once(".tmp-"))

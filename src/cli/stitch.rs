@@ -98,8 +98,9 @@ impl Manifest {
         }
         let text = serde_json::to_string_pretty(self).expect("JSON") + "\n";
         let path = Manifest::path(dir);
-        let written =
-            crate::fsx::write_atomically(&path, |f| std::io::Write::write_all(f, text.as_bytes()));
+        let written = crate::common::atomic_file::write_atomically(&path, |f| {
+            std::io::Write::write_all(f, text.as_bytes())
+        });
         match written {
             Ok(()) => Ok(()),
             // Another shard wrote the same at the same moment.

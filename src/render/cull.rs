@@ -8,8 +8,8 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
-use crate::geometry::SEGMENTS;
-use crate::material::ShapeRef;
+use crate::common::geometry::SEGMENTS;
+use crate::common::material::ShapeRef;
 
 /// A mesh's bounding sphere moved by `model`: the centre transformed, the
 /// radius scaled by the longest axis of `model` (conservative for shear and
@@ -68,7 +68,7 @@ pub const LOD_SEGMENTS: [u32; 4] = [SEGMENTS, SEGMENTS / 2, SEGMENTS / 4, SEGMEN
 /// polygon of n segments, r (1 - cos(pi / n)). Half a pixel: below what an
 /// anti-aliased edge shows. A sphere keeps its 48 segments down to a radius
 /// of 58 px, 24 down to 14.7 px, 12 down to 3.7 px, then 6. A material may
-/// ask for less ([`crate::material::Shader::lod_error_px`]). (The examples'
+/// ask for less ([`crate::common::material::Shader::lod_error_px`]). (The examples'
 /// golden frames change with it: they compare perceptually.)
 pub const LOD_MAX_ERROR_PX: f32 = 0.5;
 
@@ -245,7 +245,7 @@ mod tests {
 
     fn sphere(r: f32) -> usize {
         level_for_radius(r, LOD_MAX_ERROR_PX, |n| {
-            crate::render::mesh::area_scale(crate::material::Shape::Sphere, n)
+            crate::render::mesh::area_scale(crate::common::material::Shape::Sphere, n)
         })
     }
 
@@ -277,7 +277,7 @@ mod tests {
                 last = l;
                 let n = LOD_SEGMENTS[l];
                 let k = if scaled {
-                    crate::render::mesh::area_scale(crate::material::Shape::Sphere, n)
+                    crate::render::mesh::area_scale(crate::common::material::Shape::Sphere, n)
                 } else {
                     1.0
                 };
@@ -298,14 +298,14 @@ mod tests {
         assert!((outline_error(n, 1.0) - (1.0 - (std::f32::consts::PI / 6.0).cos())).abs() < 1e-6);
         // Scaled to the circle's area: out by 10% at the corners, which is
         // more than the 4.8% it falls short in between.
-        let k = crate::render::mesh::area_scale(crate::material::Shape::Sphere, n);
+        let k = crate::render::mesh::area_scale(crate::common::material::Shape::Sphere, n);
         assert!((k - 1.0996).abs() < 1e-3, "{k}");
         assert!((outline_error(n, k) - (k - 1.0)).abs() < 1e-6);
         // The hexagon's area is the circle's.
         let area = 0.5 * 6.0 * (std::f32::consts::TAU / 6.0).sin() * k * k;
         assert!((area - std::f32::consts::PI).abs() < 1e-4);
         assert_eq!(
-            crate::render::mesh::area_scale(crate::material::Shape::Torus, n),
+            crate::render::mesh::area_scale(crate::common::material::Shape::Torus, n),
             1.0
         );
     }
@@ -324,7 +324,7 @@ mod tests {
             lod.projected_radius(Vec3::new(0.0, 0.0, 10.0), 1.0),
             f32::INFINITY
         );
-        let torus = ShapeRef::Builtin(crate::material::Shape::Torus);
+        let torus = ShapeRef::Builtin(crate::common::material::Shape::Torus);
         assert_eq!(lod.level(Vec3::ZERO, 5.0, LOD_MAX_ERROR_PX, torus), 0);
         assert_eq!(
             LOD_SEGMENTS[lod.level(Vec3::ZERO, 0.2, LOD_MAX_ERROR_PX, torus)],

@@ -10,8 +10,8 @@ use glam::Vec3;
 use super::cull::{Frustum, LodView, world_sphere};
 use super::layout::{EXACT_INTS, Morphing, PUSH_CONSTANTS_SIZE, PushConstants};
 use super::mesh::MeshRange;
-use crate::frame::{Draw, Mark};
-use crate::material::{Pass, Shape, ShapeRef};
+use crate::common::frame::{Draw, Mark};
+use crate::common::material::{Pass, Shape, ShapeRef};
 
 /// One draw's push constants, as bytes.
 pub type Push = [u8; PUSH_CONSTANTS_SIZE as usize];
@@ -34,7 +34,7 @@ pub trait MeshLookup {
 /// Which pipeline draws an item: a material's, or the shadow pass's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pipe {
-    Material(crate::material::Shader),
+    Material(crate::common::material::Shader),
     Shadow,
 }
 
@@ -361,7 +361,7 @@ mod tests {
     use glam::{Mat4, Vec3};
 
     use super::*;
-    use crate::material::{Material, Shader};
+    use crate::common::material::{Material, Shader};
     use crate::render::mesh::{MorphRange, SkinRange};
 
     /// Each builtin shape at `levels` levels, 100 indices a level apart;
@@ -704,7 +704,7 @@ mod tests {
             record_shift: -460,
             stride: 3,
         };
-        let params = [0.5; crate::material::PARAM_SLOTS];
+        let params = [0.5; crate::common::material::PARAM_SLOTS];
         let p = PushConstants::deformed(5, Some(60), Some(targets), &params, Mark::Selected);
         assert_eq!(&p.model[..7], &[5.0, 60.0, 1.0, 17.0, 7.0, -460.0, 3.0]);
         assert_eq!(&p.model[7..15], &[0.0; 8]);

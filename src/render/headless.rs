@@ -11,7 +11,7 @@ use super::debug::Reports;
 use super::error::Result;
 use super::offscreen::{OFFSCREEN_FORMAT, Offscreen, OffscreenDesc};
 use super::renderer::Renderer;
-use crate::frame::{FrameParams, Settings};
+use crate::common::frame::{FrameParams, Settings};
 
 pub struct Headless {
     renderer: Option<Renderer>,
@@ -70,7 +70,10 @@ impl Headless {
     }
 
     /// Uploads the scene's own meshes (see [`Renderer::set_custom_meshes`]).
-    pub fn set_custom_meshes(&mut self, custom: &[Arc<crate::geometry::CustomMesh>]) -> Result<()> {
+    pub fn set_custom_meshes(
+        &mut self,
+        custom: &[Arc<crate::common::geometry::CustomMesh>],
+    ) -> Result<()> {
         let r = self.renderer.as_mut().expect("built in new");
         r.set_custom_meshes(&self.ctx, custom)
     }
@@ -78,7 +81,7 @@ impl Headless {
     /// How much of the picture the next frames draw ([`Fidelity::FULL`]
     /// unless changed here): what the window's viewport lowers, for tests
     /// and measurements.
-    pub fn set_fidelity(&mut self, fidelity: crate::frame::Fidelity) {
+    pub fn set_fidelity(&mut self, fidelity: crate::common::frame::Fidelity) {
         self.target.as_mut().expect("built in new").fidelity = fidelity;
     }
 
@@ -102,7 +105,7 @@ impl Headless {
     /// Swaps a material shader's pipeline (see [`Renderer::replace_material`]).
     pub fn replace_material(
         &mut self,
-        shader: crate::material::Shader,
+        shader: crate::common::material::Shader,
         fragment: &[u8],
     ) -> Result<()> {
         let r = self.renderer.as_mut().expect("built in new");

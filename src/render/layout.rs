@@ -4,7 +4,7 @@
 
 use glam::Mat4;
 
-use crate::material::{MATERIAL_SLOTS, PARAM_SLOTS};
+use crate::common::material::{MATERIAL_SLOTS, PARAM_SLOTS};
 
 /// The parameter slot that carries the editor's mark; materials stop before it.
 pub const MARK_SLOT: usize = PARAM_SLOTS - 1;
@@ -244,7 +244,7 @@ mod tests {
         // Fragment shaders read their parameters from mesh.vert (flat, as
         // batched draws need); one that still reads the block (fire, for
         // its model matrix) must see the same layout.
-        for spirv in crate::material::Shader::ALL.map(shaders::fragment) {
+        for spirv in crate::common::material::Shader::ALL.map(shaders::fragment) {
             let words = shaders::words(spirv);
             if let Some(offsets) = spirv_block_offsets(&words, BlockKind::PushConstant) {
                 assert_eq!(offsets, want);

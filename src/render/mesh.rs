@@ -1,4 +1,4 @@
-//! The mesh registry: the six shapes' geometry (see [`crate::geometry`])
+//! The mesh registry: the six shapes' geometry (see [`crate::common::geometry`])
 //! and the scene's own meshes, uploaded together to one device-local vertex
 //! buffer and one index buffer. A draw names its mesh by [`ShapeRef`].
 
@@ -12,8 +12,8 @@ use super::cull::LOD_SEGMENTS;
 use super::error::{Context as _, Result};
 use super::memory::Buffer;
 use super::texture::GpuTexture;
-use crate::geometry::{self, CustomMesh, Geometry, Texture, Vertex};
-use crate::material::{Shape, ShapeRef};
+use crate::common::geometry::{self, CustomMesh, Geometry, Texture, Vertex};
+use crate::common::material::{Shape, ShapeRef};
 
 /// Where one mesh lies in the shared buffers.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -416,7 +416,7 @@ impl Textures {
                 1,
                 1,
                 rgba.to_vec(),
-                crate::geometry::Sampler {
+                crate::common::geometry::Sampler {
                     mipmaps: false,
                     ..Default::default()
                 },

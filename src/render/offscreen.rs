@@ -13,7 +13,7 @@ use super::inflight::Finished;
 use super::memory::{Buffer, Image, ImageDesc, begin_commands, copy_to_host, image_barrier};
 use super::renderer::{Output, Renderer};
 use super::targets::SceneTargets;
-use crate::frame::{Fidelity, FrameParams};
+use crate::common::frame::{Fidelity, FrameParams};
 
 /// sRGB, so the shaders write linear colour and the PNGs get sRGB bytes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;

@@ -13,8 +13,8 @@ use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
 use super::layout::PUSH_CONSTANTS_SIZE;
 use super::shaders;
-use crate::geometry::Vertex;
-use crate::material::Shader;
+use crate::common::geometry::Vertex;
+use crate::common::material::Shader;
 
 const ENTRY: &CStr = c"main";
 

@@ -10,7 +10,7 @@
 //!    the map already holds these casters from this light), scene with the
 //!    sky, volume (when a volume is in view), bloom, tone map; a frame equal
 //!    to the last one drawn into the same targets runs only the tone map;
-//! 3. at what fidelity ([`crate::frame::Fidelity`], per [`Output`]): a
+//! 3. at what fidelity ([`crate::common::frame::Fidelity`], per [`Output`]): a
 //!    lowered frame draws the scene smaller and the tone map scales it up.
 
 use std::sync::Arc;
@@ -36,9 +36,9 @@ use super::pipeline::{
 use super::profile::{PassTimes, Profiler};
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
-use crate::frame::{Contents, Fidelity, FrameParams, Setting, Settings};
-use crate::geometry::CustomMesh;
-use crate::material::{Pass, Shader};
+use crate::common::frame::{Contents, Fidelity, FrameParams, Setting, Settings};
+use crate::common::geometry::CustomMesh;
+use crate::common::material::{Pass, Shader};
 
 /// Where a frame ends up: a colour view the caller put into
 /// COLOR_ATTACHMENT_OPTIMAL; the renderer leaves it there, written.

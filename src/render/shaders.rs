@@ -1,6 +1,6 @@
 //! SPIR-V compiled from `glsl/` by build.rs.
 
-use crate::material::Shader;
+use crate::common::material::Shader;
 
 macro_rules! spirv {
     ($file:literal) => {

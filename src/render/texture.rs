@@ -11,7 +11,7 @@ use ash::vk;
 use super::context::Context;
 use super::error::{Context as _, Result};
 use super::memory::{Buffer, Image, ImageDesc, Use};
-use crate::geometry::{Filter, Texture, Wrap};
+use crate::common::geometry::{Filter, Texture, Wrap};
 
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 

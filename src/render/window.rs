@@ -17,7 +17,7 @@ use super::offscreen::{Offscreen, OffscreenDesc};
 use super::renderer::{Output, Renderer};
 use super::swapchain::{Swapchain, pick_format};
 use super::targets::SceneTargets;
-use crate::frame::{Fidelity, FrameParams, Settings};
+use crate::common::frame::{Fidelity, FrameParams, Settings};
 
 /// Frames the window keeps in flight.
 pub const WINDOW_FRAMES: usize = 2;
@@ -417,7 +417,7 @@ impl WindowRenderer {
     /// Uploads the scene's own meshes (see [`Renderer::set_custom_meshes`]).
     pub fn set_custom_meshes(
         &mut self,
-        custom: &[std::sync::Arc<crate::geometry::CustomMesh>],
+        custom: &[std::sync::Arc<crate::common::geometry::CustomMesh>],
     ) -> Result<()> {
         let r = self.renderer.as_mut().expect("built");
         r.set_custom_meshes(&self.ctx, custom)
@@ -426,7 +426,7 @@ impl WindowRenderer {
     /// Swaps a material shader's pipeline (see [`Renderer::replace_material`]).
     pub fn replace_material(
         &mut self,
-        shader: crate::material::Shader,
+        shader: crate::common::material::Shader,
         fragment: &[u8],
     ) -> Result<()> {
         let r = self.renderer.as_mut().expect("built");

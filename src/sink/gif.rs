@@ -1,6 +1,6 @@
 //! Animated GIF with the image crate's encoder, on a thread of its own so it
 //! runs beside rendering. The file is written through
-//! [`crate::fsx::write_atomically`]: the encoding runs inside it, and a sink
+//! [`crate::common::atomic_file::write_atomically`]: the encoding runs inside it, and a sink
 //! dropped before `finish` makes it fail, so the temporary file goes.
 //!
 //! A palette per frame (the image crate's `GifEncoder` quantises each frame
@@ -60,7 +60,7 @@ impl GifFile {
             .name("gif".into())
             .spawn(move || {
                 let mut gif_error = None;
-                let written = crate::fsx::write_atomically(&out, |file| {
+                let written = crate::common::atomic_file::write_atomically(&out, |file| {
                     let mut buf = BufWriter::with_capacity(1 << 20, file);
                     let mut enc = GifEncoder::new_with_speed(&mut buf, SPEED);
                     let encoded = (|| {

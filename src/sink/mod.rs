@@ -334,7 +334,7 @@ fn check_frame(
 }
 
 /// `DIR/.NAME.tmp-PID`: where an output is written before it is renamed to
-/// `DIR/NAME`, named as [`crate::fsx::write_atomically`] names its
+/// `DIR/NAME`, named as [`crate::common::atomic_file::write_atomically`] names its
 /// temporary files, so one pattern finds the leftovers of a killed run.
 fn temp_path(path: &Path) -> PathBuf {
     let name = path.file_name().unwrap_or_default().to_string_lossy();

@@ -32,7 +32,7 @@ pub fn frame_number(name: &str) -> Option<u32> {
 
 /// Writes one PNG (a screenshot, a frame) atomically.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), SinkError> {
-    crate::fsx::write_atomically(path, |file| {
+    crate::common::atomic_file::write_atomically(path, |file| {
         let mut out = BufWriter::with_capacity(1 << 20, file);
         // Fast compression with the Sub filter: 2.2 ms per 720p demo frame
         // here (release build), against 3.0 ms with the adaptive filter for

@@ -6,8 +6,8 @@
 use glam::Mat4;
 
 use crate::anim::{Interpolation, Overrides, Pose, Timeline};
-use crate::frame::{CLEAR, Draw, FrameParams, Mark};
-use crate::material::SEED_SLOT;
+use crate::common::frame::{CLEAR, Draw, FrameParams, Mark};
+use crate::common::material::SEED_SLOT;
 use crate::view::stage::{Camera, Stage};
 
 /// The editor's marks on nodes: hovered and selected (each with everything

@@ -1,7 +1,7 @@
 //! Picking: which node's mesh is under a point of the viewport.
 //!
 //! A CPU ray cast against the very triangles the renderer draws
-//! ([`crate::geometry`]), in each node's model space, rather than an ID
+//! ([`crate::common::geometry`]), in each node's model space, rather than an ID
 //! attachment read back from the GPU. Why: it answers at once (no waiting for
 //! a frame and a readback, so hover follows the cursor), it costs nothing in
 //! the render pass (no extra attachment, nothing to resolve under MSAA), it

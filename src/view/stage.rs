@@ -5,7 +5,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::anim::{CameraSpec, Document, Interpolation, Pose, Timeline};
-use crate::frame::{Light, Sky};
+use crate::common::frame::{Light, Sky};
 
 /// A perspective camera looking at a target.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
-use inbetween::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, Draw, FrameParams, Light, Reports, Settings, Sky};
 use inbetween::view::stage::Camera;
@@ -234,14 +234,14 @@ pub fn swelling_rig() -> inbetween::anim::Timeline {
 /// keyed at frame 40 to weights falling from 1 (`[1.0]` for one).
 pub fn swelling_rig_of(targets: usize) -> inbetween::anim::Timeline {
     use inbetween::anim::{Interpolation, scene::Transform};
-    use inbetween::geometry::{Morph, MorphTarget};
+    use inbetween::common::geometry::{Morph, MorphTarget};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
-    let doc = inbetween::anim::open::open(&path).unwrap().document;
+    let doc = inbetween::formats::open::open(&path).unwrap().document;
     let old = &doc.timeline;
     let tube = old.scene().index_of("tube").unwrap();
     let mut scene = old.scene().clone();
     let mesh = scene.nodes()[tube].mesh.unwrap();
-    let inbetween::material::ShapeRef::Custom(c) = mesh.shape else {
+    let inbetween::common::material::ShapeRef::Custom(c) = mesh.shape else {
         panic!("a custom mesh")
     };
     let base = (*scene.meshes()[c as usize]).clone();
@@ -273,7 +273,7 @@ pub fn swelling_rig_of(targets: usize) -> inbetween::anim::Timeline {
     tl.set_mesh(
         tube,
         Some(inbetween::anim::Mesh {
-            shape: inbetween::material::ShapeRef::Custom(index),
+            shape: inbetween::common::material::ShapeRef::Custom(index),
             ..mesh
         }),
     );

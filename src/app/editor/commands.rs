@@ -133,7 +133,7 @@ impl Editor {
                 let _ = self.save_to(&path);
             }
             Command::ExportGltf(path) => {
-                match crate::anim::gltf::save(self.doc(), &path, self.playback.mode) {
+                match crate::formats::gltf::save(self.doc(), &path, self.playback.mode) {
                     Ok(()) => self.say(format!("exported {}", path.display())),
                     Err(e) => self.fail(format!("not exported: {e}")),
                 }
@@ -395,8 +395,8 @@ impl Editor {
 
     /// Saves as File > Save As does, and says how it went; a scripted run
     /// also gets the error, to fail with.
-    pub fn save_to(&mut self, path: &Path) -> Result<(), file::FileError> {
-        match file::save_in(self.doc(), path, &self.shaders) {
+    pub fn save_to(&mut self, path: &Path) -> Result<(), keyframe::FileError> {
+        match keyframe::save_in(self.doc(), path, &self.shaders) {
             Ok(()) => {
                 self.path = Some(path.to_path_buf());
                 self.history.mark_saved();

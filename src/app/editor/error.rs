@@ -1,7 +1,7 @@
 //! Why an edit was refused: the status line says it, and nothing changed.
 
 use crate::anim::{ClipError, SceneError, TimelineError};
-use crate::material::ParamError;
+use crate::common::material::ParamError;
 
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum EditError {

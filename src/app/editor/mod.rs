@@ -18,13 +18,14 @@ use glam::Mat4;
 
 use super::history::{History, MergeKey, Snapshot};
 use super::quality::{Policy, Quality};
-use crate::anim::open;
 use crate::anim::{
     CameraSpec, Channel, Document, EditNode, Interpolation, KeyShape, Mesh, NodeId, Overrides,
-    Pose, RotationCurve, Source, Transform, TreeEdit, file,
+    Pose, RotationCurve, Source, Transform, TreeEdit,
 };
-use crate::material::{Material, Shader, ShaderRegistry, Shape};
-use crate::shader_source::Decl;
+use crate::common::material::{Material, Shader, ShaderRegistry, Shape};
+use crate::common::shader_source::Decl;
+use crate::formats::keyframe;
+use crate::formats::open;
 use crate::sink::{Target, frame_path};
 use crate::view::stage::{Camera, Orbit, Stage};
 pub use error::EditError;

@@ -565,7 +565,7 @@ fn lowered_note(drawn: &Drawn) -> Option<String> {
 
 /// A glTF export's path: .glb unless it says .gltf or .glb.
 fn with_gltf(path: PathBuf) -> PathBuf {
-    match crate::anim::gltf::Format::of(&path) {
+    match crate::formats::gltf::Format::of(&path) {
         Some(_) => path,
         None => path.with_extension("glb"),
     }

@@ -10,7 +10,7 @@ use egui::{Color32, RichText, Sense, Vec2};
 
 use crate::anim::{KeyShape, Transform};
 use crate::app::editor::{Command, Edit, Editor};
-use crate::material::{ParamKind, Shader, Shape};
+use crate::common::material::{ParamKind, Shader, Shape};
 
 const ROW: f32 = 20.0;
 

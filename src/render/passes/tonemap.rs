@@ -5,7 +5,7 @@ use ash::vk;
 
 use super::Recorder;
 use super::scene::AS_COLOR;
-use crate::frame::CLEAR;
+use crate::common::frame::CLEAR;
 use crate::render::memory::Use;
 use crate::render::renderer::Output;
 use crate::render::targets::SceneTargets;

@@ -37,11 +37,11 @@ use crate::anim::pose::Pose;
 use crate::anim::scene::{Mesh, Scene};
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
-use crate::geometry::{
+use crate::common::geometry::{
     self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin,
     Texture, Vertex, Wrap,
 };
-use crate::material::{Material, Shader, Shape, ShapeRef};
+use crate::common::material::{Material, Shader, Shape, ShapeRef};
 
 /// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
 pub const MAX_FRAMES: u32 = 1_000_000;
@@ -80,7 +80,7 @@ pub struct Imported {
     pub mode: Interpolation,
 }
 
-/// Reads a `.gltf` or `.glb` file (`anim::open::import` also takes `.obj`).
+/// Reads a `.gltf` or `.glb` file (`formats::open::import` also takes `.obj`).
 pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
     let bytes = read_limited(path)?;
     import_bytes(&bytes, path, options)
@@ -88,7 +88,7 @@ pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
 
 /// Reads a whole file, refusing one above [`MAX_FILE_BYTES`].
 pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, GltfError> {
-    match crate::fsx::read_limited(path, MAX_FILE_BYTES) {
+    match crate::common::atomic_file::read_limited(path, MAX_FILE_BYTES) {
         Ok(Ok(bytes)) => Ok(bytes),
         Ok(Err(bytes)) => Err(GltfError::TooLarge {
             path: path.to_path_buf(),

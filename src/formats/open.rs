@@ -5,11 +5,11 @@
 
 use std::path::{Path, PathBuf};
 
-use super::document::Document;
-use super::file::{self, FileError};
 use super::gltf::{self, GltfError, Imported, Options};
+use super::keyframe::{self, FileError};
 use super::obj;
-use crate::material::ShaderRegistry;
+use crate::anim::document::Document;
+use crate::common::material::ShaderRegistry;
 
 /// What a file turned out to be.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -66,7 +66,7 @@ pub fn open_in(path: &Path, tables: &ShaderRegistry) -> Result<Opened, OpenError
         })
     } else {
         Ok(Opened {
-            document: file::load_in(path, tables)?,
+            document: keyframe::load_in(path, tables)?,
             kind: Kind::Keyframes,
             warnings: Vec::new(),
         })
@@ -117,7 +117,7 @@ mod tests {
         assert!(json.warnings.is_empty());
         assert_eq!(
             json.document,
-            file::load(&root.join("assets/robot-arm.json")).unwrap()
+            keyframe::load(&root.join("assets/robot-arm.json")).unwrap()
         );
         // Errors name the file: text that is no keyframe file, a broken glTF.
         let e = open(&root.join("tests/blender/README.md"))

@@ -12,12 +12,12 @@ use std::f32::consts::TAU;
 
 use glam::{Mat4, Vec3};
 
-use super::document::Document;
-use super::scene::{Mesh, Scene, Transform};
-use super::stage_spec::{CameraSpec, LightSpec};
-use super::timeline::Timeline;
-use crate::geometry::{CustomMesh, Geometry, Influence, Skin, Vertex};
-use crate::material::{Material, Shader, ShapeRef};
+use crate::anim::document::Document;
+use crate::anim::scene::{Mesh, Scene, Transform};
+use crate::anim::stage_spec::{CameraSpec, LightSpec};
+use crate::anim::timeline::Timeline;
+use crate::common::geometry::{CustomMesh, Geometry, Influence, Skin, Vertex};
+use crate::common::material::{Material, Shader, ShapeRef};
 
 /// How finely the tubes are made: rings between two joints, and vertices
 /// around each ring.
@@ -446,7 +446,8 @@ mod tests {
         // `inbetween generate --characters 1 --out assets/waving-creature.json`
         let text = include_str!("../../assets/waving-creature.json");
         let asset =
-            crate::anim::file::parse(text, std::path::Path::new("waving-creature.json")).unwrap();
+            crate::formats::keyframe::parse(text, std::path::Path::new("waving-creature.json"))
+                .unwrap();
         assert_eq!(asset, creature(Detail::default()));
     }
 

@@ -5,7 +5,7 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::material::{Material, ShapeRef};
+use crate::common::material::{Material, ShapeRef};
 
 /// One mesh to draw.
 #[derive(Clone, Copy, Debug, PartialEq)]

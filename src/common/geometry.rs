@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 
 use glam::{Mat4, Vec3};
 
-use crate::material::Shape;
+use crate::common::material::Shape;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]

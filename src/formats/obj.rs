@@ -8,14 +8,14 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::curve::Interpolation;
-use super::document::Document;
 use super::gltf::GltfError;
 use super::gltf::import::{Imported, geometry_of, read_limited, smooth_normals};
-use super::scene::{Mesh, Scene, Transform};
-use super::timeline::Timeline;
-use crate::geometry::CustomMesh;
-use crate::material::{Material, Shader, ShapeRef};
+use crate::anim::curve::Interpolation;
+use crate::anim::document::Document;
+use crate::anim::scene::{Mesh, Scene, Transform};
+use crate::anim::timeline::Timeline;
+use crate::common::geometry::CustomMesh;
+use crate::common::material::{Material, Shader, ShapeRef};
 
 /// Reads an OBJ file (and the MTL files it names, beside it).
 pub fn import(path: &Path) -> Result<Imported, GltfError> {

@@ -31,8 +31,8 @@ use crate::anim::document::Document;
 use crate::anim::rotation::{angle_between, slerp};
 use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
-use crate::geometry::{self, Filter, Texture, Wrap};
-use crate::material::{Material, ParamKind, Shader, ShapeRef};
+use crate::common::geometry::{self, Filter, Texture, Wrap};
+use crate::common::material::{Material, ParamKind, Shader, ShapeRef};
 
 const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
@@ -244,9 +244,11 @@ pub fn save_with(
         detail: "the output must end in .gltf or .glb".into(),
     })?;
     let bytes = export_with(doc, mode, curves).to_bytes(format);
-    crate::fsx::write_atomically(path, |f| f.write_all(&bytes)).map_err(|source| GltfError::Write {
-        path: path.to_path_buf(),
-        source,
+    crate::common::atomic_file::write_atomically(path, |f| f.write_all(&bytes)).map_err(|source| {
+        GltfError::Write {
+            path: path.to_path_buf(),
+            source,
+        }
     })
 }
 
@@ -553,7 +555,7 @@ impl Meshes {
         if let Some(&i) = self.texture_of.get(&std::sync::Arc::as_ptr(t)) {
             return i;
         }
-        let mut png = crate::anim::file_meshes::png_of(t);
+        let mut png = crate::formats::keyframe::meshes::png_of(t);
         let length = png.len();
         png.resize(length.div_ceil(4) * 4, 0);
         let view = b.view(png.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]), None);
@@ -597,7 +599,7 @@ impl Meshes {
     ) -> Option<usize> {
         let scene = doc.timeline.scene();
         let two_sided = match shape {
-            ShapeRef::Builtin(s) => s == crate::material::Shape::Plane,
+            ShapeRef::Builtin(s) => s == crate::common::material::Shape::Plane,
             ShapeRef::Custom(c) => scene.meshes()[c as usize].two_sided,
         };
         let texture = match shape {

@@ -7,11 +7,11 @@
 
 use glam::Vec3;
 
-use super::document::Document;
-use super::scene::{Mesh, Scene, Transform};
-use super::stage_spec::{CameraSpec, LightSpec};
-use super::timeline::Timeline;
-use crate::material::{Material, Shader, Shape};
+use crate::anim::document::Document;
+use crate::anim::scene::{Mesh, Scene, Transform};
+use crate::anim::stage_spec::{CameraSpec, LightSpec};
+use crate::anim::timeline::Timeline;
+use crate::common::material::{Material, Shader, Shape};
 
 /// What to generate.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -32,7 +32,7 @@ use base64::Engine as _;
 use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{
+use crate::common::geometry::{
     CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin, Texture,
     Vertex, Wrap,
 };

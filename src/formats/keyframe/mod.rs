@@ -7,7 +7,7 @@
 //! ```
 //!
 //! The hierarchy is declared once; every keyframe gives every node's transform
-//! by name. Version 2 adds the scene's own meshes (see [`super::file_meshes`]);
+//! by name. Version 2 adds the scene's own meshes (see [`meshes`]);
 //! a document without any is saved as version 1, byte for byte as before,
 //! and version 1 files load unchanged. Loading checks everything the
 //! [`Timeline`] assumes and reports the first problem with the file name (and
@@ -26,15 +26,19 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::curve::{KeyShape, RotationCurve, Tangents};
-use super::document::{Clip, Clips, Document};
-use super::file_meshes::MeshDataV2;
-use super::scene::SceneError;
-use super::scene::{Mesh, Scene, Transform};
-use super::stage_spec::{CameraSpec, LightSpec, SkySpec};
-use super::timeline::TimelineError;
-use super::timeline::{DEFAULT_FPS, Timeline};
-use crate::material::{Material, ParamError, ParamKind, Shader, ShaderRegistry, Shape, ShapeRef};
+use crate::anim::curve::{KeyShape, RotationCurve, Tangents};
+use crate::anim::document::{Clip, Clips, Document};
+use meshes::MeshDataV2;
+
+pub(crate) mod meshes;
+use crate::anim::scene::SceneError;
+use crate::anim::scene::{Mesh, Scene, Transform};
+use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
+use crate::anim::timeline::TimelineError;
+use crate::anim::timeline::{DEFAULT_FPS, Timeline};
+use crate::common::material::{
+    Material, ParamError, ParamKind, Shader, ShaderRegistry, Shape, ShapeRef,
+};
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
@@ -519,7 +523,7 @@ pub fn load(path: &Path) -> Result<Document, FileError> {
 
 /// Loads a keyframe file, its materials checked against `tables`.
 pub fn load_in(path: &Path, tables: &ShaderRegistry) -> Result<Document, FileError> {
-    let bytes = crate::fsx::read_limited(path, MAX_FILE_BYTES)
+    let bytes = crate::common::atomic_file::read_limited(path, MAX_FILE_BYTES)
         .map_err(|e| FileError::new(path, Problem::Read(e)))?
         .map_err(|size| FileError::new(path, Problem::TooLarge(size)))?;
     let text = String::from_utf8(bytes).map_err(|_| FileError::new(path, Problem::NotUtf8))?;
@@ -528,7 +532,7 @@ pub fn load_in(path: &Path, tables: &ShaderRegistry) -> Result<Document, FileErr
 
 /// The demo embedded in the binary (assets/robot-arm.json): what inbetween
 /// plays when no file is given, and what tests and benchmarks start from.
-pub const DEMO: &str = include_str!("../../assets/robot-arm.json");
+pub const DEMO: &str = include_str!("../../../assets/robot-arm.json");
 /// How errors and titles name the embedded demo.
 pub const DEMO_NAME: &str = "<embedded demo: assets/robot-arm.json>";
 
@@ -1317,10 +1321,11 @@ pub fn save_in(doc: &Document, path: &Path, tables: &ShaderRegistry) -> Result<(
     atomic_write(path, |w| w.write_all(text.as_bytes()))
 }
 
-/// [`crate::fsx::write_atomically`], with the error naming the file.
+/// [`crate::common::atomic_file::write_atomically`], with the error naming the file.
 pub fn atomic_write(
     path: &Path,
     write: impl FnOnce(&mut File) -> io::Result<()>,
 ) -> Result<(), FileError> {
-    crate::fsx::write_atomically(path, write).map_err(|e| FileError::new(path, Problem::Save(e)))
+    crate::common::atomic_file::write_atomically(path, write)
+        .map_err(|e| FileError::new(path, Problem::Save(e)))
 }
