@@ -50,8 +50,8 @@ fn nodes(n: usize, shape: Option<Shape>, narrow: bool) -> Document {
 /// of detail), in frame 0: what the renderer's culling and LOD decide.
 fn census(name: &str, doc: &Document, frame: &FrameParams) {
     let (w, h) = (SIZE.0 as f32, SIZE.1 as f32);
-    let f = Frustum::new(frame.proj * frame.view);
-    let lod = LodView::new(frame.view, frame.proj, w, h);
+    let f = Frustum::new(frame.shot.proj * frame.shot.view);
+    let lod = LodView::new(frame.shot.view, frame.shot.proj, w, h);
     let (mut outside, mut full, mut drawn) = (0, 0usize, 0usize);
     for d in frame.draws {
         let shape = match d.mesh {

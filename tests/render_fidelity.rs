@@ -36,8 +36,8 @@ fn scene() -> Vec<inbetween::render::Draw> {
 
 fn with_floor(f: inbetween::render::FrameParams) -> inbetween::render::FrameParams {
     let mut f = f;
-    f.sky.floor = Some(-1.0);
-    f.light.position = Vec3::new(1.0, 3.0, 2.0);
+    f.shot.sky.floor = Some(-1.0);
+    f.shot.light.position = Vec3::new(1.0, 3.0, 2.0);
     f
 }
 

@@ -89,7 +89,7 @@ fn msaa_halves_the_aliasing_error_against_a_supersampled_reference() {
     let grey = |gpu: &mut inbetween::render::headless::Headless| {
         let e = gpu.extent();
         let mut f = support::frame(&scene, light, 0.0, e.width as f32 / e.height as f32);
-        f.clear = [0.3, 0.3, 0.3, 1.0];
+        f.shot.clear = [0.3, 0.3, 0.3, 1.0];
         linear_rgb(&gpu.still(&f).expect("render"))
     };
     let hi = grey(&mut big);
@@ -178,10 +178,10 @@ fn the_floor_under_an_object_in_the_light_is_in_shadow() {
     };
     let mut frame = |draws: &[Draw]| -> Vec<u8> {
         let mut f = support::frame(draws, Vec3::new(0.0, 14.0, 0.5), 0.0, 1.0);
-        f.view = camera.view();
-        f.proj = camera.proj(1.0);
-        f.eye = camera.eye;
-        f.bounds = (Vec3::new(-4.0, 0.0, -4.0), Vec3::new(4.0, 3.0, 4.0));
+        f.shot.view = camera.view();
+        f.shot.proj = camera.proj(1.0);
+        f.shot.eye = camera.eye;
+        f.shot.bounds = (Vec3::new(-4.0, 0.0, -4.0), Vec3::new(4.0, 3.0, 4.0));
         gpu.still(&f).expect("render")
     };
     let lit = frame(&[floor]);
@@ -220,15 +220,15 @@ fn the_floor_under_an_object_in_the_light_is_in_shadow() {
     );
     let both = [floor, block];
     let mut f = support::frame(&both, Vec3::new(0.0, 14.0, 0.5), 0.0, 1.0);
-    f.view = camera.view();
-    f.proj = camera.proj(1.0);
-    f.eye = camera.eye;
+    f.shot.view = camera.view();
+    f.shot.proj = camera.proj(1.0);
+    f.shot.eye = camera.eye;
     let unshadowed = flat.still(&f).unwrap();
     let alone = [floor];
     let mut f = support::frame(&alone, Vec3::new(0.0, 14.0, 0.5), 0.0, 1.0);
-    f.view = camera.view();
-    f.proj = camera.proj(1.0);
-    f.eye = camera.eye;
+    f.shot.view = camera.view();
+    f.shot.proj = camera.proj(1.0);
+    f.shot.eye = camera.eye;
     let bare = flat.still(&f).unwrap();
     assert!((patch(&unshadowed) / patch(&bare) - 1.0).abs() < 0.02);
     assert_clean(flat);

@@ -77,7 +77,7 @@ fn scene(framer: &mut Framer) -> FrameParams<'_> {
         &inbetween::anim::Overrides::NONE,
     );
     let mut p = framer.params(&camera, aspect, &stage, 20.0 / 30.0, false);
-    p.bounds = (Vec3::new(-14.0, -1.0, -14.0), Vec3::new(-4.0, 6.0, -4.0));
+    p.shot.bounds = (Vec3::new(-14.0, -1.0, -14.0), Vec3::new(-4.0, 6.0, -4.0));
     p
 }
 
@@ -86,10 +86,11 @@ fn culling_changes_no_pixel() {
     let mut framer = Framer::new();
     let frame = scene(&mut framer);
     let n = frame.draws.len();
-    let out = outside(frame.draws, frame.proj * frame.view);
+    let out = outside(frame.draws, frame.shot.proj * frame.shot.view);
     assert!(out > n / 2 && out < n, "{out} of {n} outside the view");
-    let light = inbetween::render::renderer::shadow_matrix(frame.light.position, frame.bounds)
-        .expect("the light is outside the bounds");
+    let light =
+        inbetween::render::renderer::shadow_matrix(frame.shot.light.position, frame.shot.bounds)
+            .expect("the light is outside the bounds");
     let dark = outside(frame.draws, light);
     assert!(
         dark > 0 && dark < n,
@@ -122,7 +123,7 @@ fn culling_changes_no_pixel() {
             ..off
         },
     );
-    let f = Frustum::new(frame.proj * frame.view);
+    let f = Frustum::new(frame.shot.proj * frame.shot.view);
     let inside: Vec<Draw> = frame
         .draws
         .iter()

@@ -14,7 +14,7 @@ use inbetween::anim::{Interpolation, Pose};
 use inbetween::common::geometry::{CustomMesh, Geometry, Vertex};
 use inbetween::common::material::ShapeRef;
 use inbetween::formats::open;
-use inbetween::render::{Draw, FrameParams};
+use inbetween::render::{Draw, FrameParams, Shot};
 use inbetween::view::framer;
 use support::*;
 
@@ -24,8 +24,11 @@ const SIZE: u32 = 160;
 fn looking_at_the_rig<'a>(draws: &'a [Draw], joints: &'a [Mat4]) -> FrameParams<'a> {
     let eye = Vec3::new(0.6, 1.4, 6.5);
     FrameParams {
-        view: glam::camera::rh::view::look_at_mat4(eye, Vec3::new(0.6, 1.4, 0.0), Vec3::Y),
-        eye,
+        shot: Shot {
+            view: glam::camera::rh::view::look_at_mat4(eye, Vec3::new(0.6, 1.4, 0.0), Vec3::Y),
+            eye,
+            ..frame(draws, Vec3::new(3.0, 5.0, 6.0), 0.0, 1.0).shot
+        },
         joints,
         ..frame(draws, Vec3::new(3.0, 5.0, 6.0), 0.0, 1.0)
     }
@@ -140,8 +143,11 @@ fn a_skinned_mesh_draws_as_its_cpu_skinned_mesh_drawn_rigidly() {
 fn looking_at_the_sheet<'a>(draws: &'a [Draw], joints: &'a [Mat4]) -> FrameParams<'a> {
     let eye = Vec3::new(0.0, 2.2, 2.6);
     FrameParams {
-        view: glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, Vec3::Y),
-        eye,
+        shot: Shot {
+            view: glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, Vec3::Y),
+            eye,
+            ..frame(draws, Vec3::new(1.0, 5.0, 3.0), 0.0, 1.0).shot
+        },
         joints,
         ..frame(draws, Vec3::new(1.0, 5.0, 3.0), 0.0, 1.0)
     }

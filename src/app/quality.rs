@@ -10,7 +10,7 @@
 //!
 //! Pure logic on numbers: no window, no Vulkan; unit-tested below.
 
-use crate::common::frame::{Contents, Fidelity, FrameParams, Setting};
+use crate::common::frame::{Contents, Fidelity, FrameParams, Shot};
 
 /// View > Quality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -215,7 +215,7 @@ pub struct Picture {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct View {
-    setting: Setting,
+    shot: Shot,
     /// Where in the window, in pixels: x, y, width, height.
     rect: [i64; 4],
 }
@@ -225,7 +225,7 @@ impl Picture {
     /// whether it differs from the last one remembered (a first one does).
     pub fn update(&mut self, frame: &FrameParams, rect: [i64; 4]) -> bool {
         let view = View {
-            setting: frame.setting(),
+            shot: frame.shot,
             rect,
         };
         let same = self.view == Some(view) && self.contents.same(frame);
@@ -413,22 +413,24 @@ mod tests {
             morph: None,
         }];
         let frame = FrameParams {
-            view: Mat4::IDENTITY,
-            proj: Mat4::IDENTITY,
-            eye: Vec3::Z,
-            light: Light {
-                position: Vec3::Y,
-                color: Vec3::ONE,
+            shot: Shot {
+                view: Mat4::IDENTITY,
+                proj: Mat4::IDENTITY,
+                eye: Vec3::Z,
+                light: Light {
+                    position: Vec3::Y,
+                    color: Vec3::ONE,
+                },
+                sky: Sky {
+                    zenith: Vec3::Z,
+                    horizon: Vec3::Y,
+                    ground: Vec3::X,
+                    floor: None,
+                },
+                bounds: (Vec3::ZERO, Vec3::ONE),
+                clear: [0.0; 4],
             },
-            sky: Sky {
-                zenith: Vec3::Z,
-                horizon: Vec3::Y,
-                ground: Vec3::X,
-                floor: None,
-            },
-            bounds: (Vec3::ZERO, Vec3::ONE),
             time: 0.0,
-            clear: [0.0; 4],
             draws: &draws,
             joints: &[],
         };
@@ -439,7 +441,10 @@ mod tests {
         assert!(!p.update(&FrameParams { time: 9.0, ..frame }, rect));
         assert!(p.update(&frame, [0, 0, 640, 361]), "a resized view");
         let eye = FrameParams {
-            eye: Vec3::X,
+            shot: Shot {
+                eye: Vec3::X,
+                ..frame.shot
+            },
             ..frame
         };
         assert!(p.update(&eye, [0, 0, 640, 361]));

@@ -145,7 +145,10 @@ mod tests {
     }
 
     fn scratch(name: &str) -> Scratch {
-        let dir = std::env::temp_dir().join(format!("inbetween-atomic-file-{}-{name}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!(
+            "inbetween-atomic-file-{}-{name}",
+            std::process::id()
+        ));
         let _ = fs::remove_dir_all(&dir);
         fs::create_dir_all(&dir).unwrap();
         Scratch(dir)

@@ -56,21 +56,13 @@ pub struct Sky {
     pub floor: Option<f32>,
 }
 
-/// Everything one frame needs besides the target.
+/// Everything one frame needs besides the target: its shot, its shader
+/// time and what it draws.
 #[derive(Clone, Copy, Debug)]
 pub struct FrameParams<'a> {
-    pub view: Mat4,
-    pub proj: Mat4,
-    pub eye: Vec3,
-    pub light: Light,
-    pub sky: Sky,
-    /// The scene's bounds over the whole animation: the shadow map is aimed
-    /// at them, and fog starts beyond them.
-    pub bounds: (Vec3, Vec3),
+    pub shot: Shot,
     /// Shader time in seconds.
     pub time: f32,
-    /// The background when the sky is off (linear RGBA).
-    pub clear: [f32; 4],
     pub draws: &'a [Draw],
     /// The joint matrices of the skinned draws: each takes a mesh's model
     /// space (its normalised vertices) to the world; and the morphed
@@ -82,13 +74,16 @@ pub struct FrameParams<'a> {
 /// the sky, the bounds, the background. What stays put while only the
 /// clock runs; compared to tell a frame that changed.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Setting {
+pub struct Shot {
     pub view: Mat4,
     pub proj: Mat4,
     pub eye: Vec3,
     pub light: Light,
     pub sky: Sky,
+    /// The scene's bounds over the whole animation: the shadow map is aimed
+    /// at them, and fog starts beyond them.
     pub bounds: (Vec3, Vec3),
+    /// The background when the sky is off (linear RGBA).
     pub clear: [f32; 4],
 }
 
@@ -111,20 +106,6 @@ impl Contents {
         self.draws.extend_from_slice(f.draws);
         self.joints.clear();
         self.joints.extend_from_slice(f.joints);
-    }
-}
-
-impl FrameParams<'_> {
-    pub fn setting(&self) -> Setting {
-        Setting {
-            view: self.view,
-            proj: self.proj,
-            eye: self.eye,
-            light: self.light,
-            sky: self.sky,
-            bounds: self.bounds,
-            clear: self.clear,
-        }
     }
 }
 

@@ -24,7 +24,7 @@ pub mod targets;
 pub mod texture;
 pub mod window;
 
-pub use crate::common::frame::{Draw, FrameParams, Light, Mark, Settings, Sky};
+pub use crate::common::frame::{Draw, FrameParams, Light, Mark, Settings, Shot, Sky};
 pub use context::{Context, ContextOptions, WindowHandles};
 pub use debug::Reports;
 pub use error::{RenderError, Result};

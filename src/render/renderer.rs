@@ -36,7 +36,7 @@ use super::pipeline::{
 use super::profile::{PassTimes, Profiler};
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
-use crate::common::frame::{Contents, Fidelity, FrameParams, Setting, Settings};
+use crate::common::frame::{Contents, Fidelity, FrameParams, Settings, Shot};
 use crate::common::geometry::CustomMesh;
 use crate::common::material::{Pass, Shader};
 
@@ -233,7 +233,7 @@ pub(crate) fn rows_of(r: vk::Rect2D, (from, to): (u32, u32)) -> vk::Rect2D {
 /// What one frame drew into its targets: the same again reuses them.
 #[derive(Debug)]
 struct Shown {
-    setting: Setting,
+    shot: Shot,
     time: f32,
     contents: Contents,
     scene: vk::Rect2D,
@@ -244,7 +244,7 @@ struct Shown {
 
 impl Shown {
     fn matches(&self, f: &FrameParams, out: &Output, t: &SceneTargets, s: &Settings) -> bool {
-        self.setting == f.setting()
+        self.shot == f.shot
             && self.time == f.time
             && self.scene == out.scene_rect()
             && self.fidelity == out.fidelity.whole()
@@ -264,7 +264,7 @@ impl Shown {
         let mut contents = slot.take().map(|old| old.contents).unwrap_or_default();
         contents.remember(f);
         *slot = Some(Shown {
-            setting: f.setting(),
+            shot: f.shot,
             time: f.time,
             contents,
             scene: out.scene_rect(),
@@ -893,14 +893,14 @@ impl Renderer {
     ) -> (FrameUniforms, Option<Mat4>) {
         let shadow = self
             .shadows_on(out)
-            .then(|| shadow_matrix(frame.light.position, frame.bounds))
+            .then(|| shadow_matrix(frame.shot.light.position, frame.shot.bounds))
             .flatten();
-        let (lo, hi) = frame.bounds;
+        let (lo, hi) = frame.shot.bounds;
         let center = (lo + hi) * 0.5;
         let radius = ((hi - lo).length() * 0.5).max(1.0);
         // Fog begins past the far side of the scene and is full a few
         // scene-sizes out: the scene stays clear, the floor's far edge fades.
-        let to_center = (center - frame.eye).length();
+        let to_center = (center - frame.shot.eye).length();
         let fog = [
             to_center + radius * 0.6,
             to_center + radius * 3.0,
@@ -921,31 +921,41 @@ impl Renderer {
             None => v,
         };
         let u = FrameUniforms {
-            view: frame.view.to_cols_array(),
-            proj: frame.proj.to_cols_array(),
+            view: frame.shot.view.to_cols_array(),
+            proj: frame.shot.proj.to_cols_array(),
             shadow: shadow.unwrap_or(Mat4::IDENTITY).to_cols_array(),
-            inv_view_proj: (frame.proj * frame.view).inverse().to_cols_array(),
-            camera_pos: frame.eye.extend(1.0).into(),
+            inv_view_proj: (frame.shot.proj * frame.shot.view)
+                .inverse()
+                .to_cols_array(),
+            camera_pos: frame.shot.eye.extend(1.0).into(),
             light_pos: frame
+                .shot
                 .light
                 .position
                 .extend(if shadow.is_some() { 1.0 } else { 0.0 })
                 .into(),
             light_color: frame
+                .shot
                 .light
                 .color
                 .extend(if self.settings.dither { 1.0 } else { 0.0 })
                 .into(),
-            sky_zenith: frame.sky.zenith.extend(1.0).into(),
+            sky_zenith: frame.shot.sky.zenith.extend(1.0).into(),
             sky_horizon: frame
+                .shot
                 .sky
                 .horizon
-                .extend(if frame.sky.floor.is_some() { 1.0 } else { 0.0 })
+                .extend(if frame.shot.sky.floor.is_some() {
+                    1.0
+                } else {
+                    0.0
+                })
                 .into(),
             ground: frame
+                .shot
                 .sky
                 .ground
-                .extend(frame.sky.floor.unwrap_or(0.0))
+                .extend(frame.shot.sky.floor.unwrap_or(0.0))
                 .into(),
             fog: if self.settings.sky {
                 fog
@@ -1095,7 +1105,7 @@ impl Renderer {
         }
         if !again {
             let scene = passes::scene::SceneDesc {
-                clear: frame.clear,
+                clear: frame.shot.clear,
                 sky: self.settings.sky,
                 keep_depth: !draws.volume.is_empty(),
                 items: &draws.scene,
@@ -1202,10 +1212,17 @@ impl Renderer {
         let s = self.settings;
         let v = out.scene_rect().extent;
         let camera = PassView {
-            frustum: s.cull.then(|| Frustum::new(frame.proj * frame.view)),
-            lod: s
-                .lod
-                .then(|| LodView::new(frame.view, frame.proj, v.width as f32, v.height as f32)),
+            frustum: s
+                .cull
+                .then(|| Frustum::new(frame.shot.proj * frame.shot.view)),
+            lod: s.lod.then(|| {
+                LodView::new(
+                    frame.shot.view,
+                    frame.shot.proj,
+                    v.width as f32,
+                    v.height as f32,
+                )
+            }),
             no_finer_than: None,
         };
         let draws = &mut self.draws;
@@ -1215,7 +1232,7 @@ impl Renderer {
             // its own resolution.
             let light_lod = s
                 .lod
-                .then(|| shadow_view(frame.light.position, frame.bounds))
+                .then(|| shadow_view(frame.shot.light.position, frame.shot.bounds))
                 .flatten();
             let light = PassView {
                 frustum: s.cull.then(|| Frustum::new(shadow)),

@@ -6,7 +6,7 @@
 use glam::Mat4;
 
 use crate::anim::{Interpolation, Overrides, Pose, Timeline};
-use crate::common::frame::{CLEAR, Draw, FrameParams, Mark};
+use crate::common::frame::{CLEAR, Draw, FrameParams, Mark, Shot};
 use crate::common::material::SEED_SLOT;
 use crate::view::stage::{Camera, Stage};
 
@@ -216,14 +216,16 @@ impl Framer {
         }
         sort(&mut self.draws);
         FrameParams {
-            view: camera.view(),
-            proj: camera.proj(aspect),
-            eye: camera.eye,
-            light: stage.light,
-            sky: stage.sky,
-            bounds: stage.bounds,
+            shot: Shot {
+                view: camera.view(),
+                proj: camera.proj(aspect),
+                eye: camera.eye,
+                light: stage.light,
+                sky: stage.sky,
+                bounds: stage.bounds,
+                clear: CLEAR,
+            },
             time,
-            clear: CLEAR,
             draws: &self.draws,
             joints: &self.joints,
         }

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec3};
 use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
-use inbetween::render::{ContextOptions, Draw, FrameParams, Light, Reports, Settings, Sky};
+use inbetween::render::{ContextOptions, Draw, FrameParams, Light, Reports, Settings, Shot, Sky};
 use inbetween::view::stage::Camera;
 
 pub const CLEAR: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
@@ -101,17 +101,19 @@ pub const DIM: Sky = Sky {
 pub fn frame<'a>(draws: &'a [Draw], light: Vec3, time: f32, aspect: f32) -> FrameParams<'a> {
     let cam = front_camera();
     FrameParams {
-        view: cam.view(),
-        proj: cam.proj(aspect),
-        eye: cam.eye,
-        light: Light {
-            position: light,
-            color: Vec3::ONE,
+        shot: Shot {
+            view: cam.view(),
+            proj: cam.proj(aspect),
+            eye: cam.eye,
+            light: Light {
+                position: light,
+                color: Vec3::ONE,
+            },
+            sky: DIM,
+            bounds: (Vec3::splat(-1.0), Vec3::ONE),
+            clear: CLEAR,
         },
-        sky: DIM,
-        bounds: (Vec3::splat(-1.0), Vec3::ONE),
         time,
-        clear: CLEAR,
         draws,
         joints: &[],
     }
