@@ -599,7 +599,7 @@ fn deep_nesting_and_huge_files_fail_cleanly() {
     let dir = scratch("huge");
     let path = dir.join("huge.json");
     let f = fs::File::create(&path).unwrap();
-    f.set_len(keyframe::MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
+    f.set_len(inbetween::formats::MAX_FILE_BYTES + 1).unwrap(); // sparse: no disk used
     let e = keyframe::load(&path).unwrap_err().to_string();
     assert_eq!(
         e,

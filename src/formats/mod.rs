@@ -6,6 +6,11 @@
 //! - [`obj`]: Wavefront OBJ in;
 //! - [`open`]: any of them by its name, as the window and the CLI open files.
 
+/// Files above this size are refused before reading, in every format: a
+/// keyframe file for 10,000 nodes and 16 keyframes is about 32 MiB, one for
+/// 1,000,000 nodes and 2 keyframes about 730 MiB (`inbetween generate`).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
 pub mod gltf;
 pub mod keyframe;
 pub mod obj;

@@ -30,7 +30,7 @@ use serde_json::Value;
 use super::accessor::{Ints, Reader};
 use super::curve::{Channel, Interp, NodeCurves, Track};
 use super::fit::{self, Playback};
-use super::{EXTRAS_KEY, GltfError, MAX_FILE_BYTES};
+use super::{EXTRAS_KEY, GltfError};
 use crate::anim::curve::{Interpolation, Tangents};
 use crate::anim::document::{Clip, Clips, Document};
 use crate::anim::pose::Pose;
@@ -42,6 +42,7 @@ use crate::common::geometry::{
     Texture, Vertex, Wrap,
 };
 use crate::common::material::{Material, Shader, Shape, ShapeRef};
+use crate::formats::MAX_FILE_BYTES;
 
 /// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
 pub const MAX_FRAMES: u32 = 1_000_000;

@@ -16,14 +16,13 @@ pub mod import;
 
 use std::path::{Path, PathBuf};
 
+use crate::formats::MAX_FILE_BYTES;
+
 pub use export::{Curves, Format, export, export_with, save, save_with};
 pub use import::{Imported, Options, import, import_bytes};
 
 /// The key under `extras` where our own data lives.
 pub(crate) const EXTRAS_KEY: &str = "inbetween";
-
-/// Files above this size are refused before reading.
-pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
 /// A glTF (or OBJ) file that could not be read or written: which file, and why.
 #[derive(Debug, thiserror::Error)]

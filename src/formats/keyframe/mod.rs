@@ -28,6 +28,7 @@ use serde_json::Value;
 
 use crate::anim::curve::{KeyShape, RotationCurve, Tangents};
 use crate::anim::document::{Clip, Clips, Document};
+use crate::formats::MAX_FILE_BYTES;
 use meshes::MeshDataV2;
 
 pub(crate) mod meshes;
@@ -60,10 +61,6 @@ pub const VERSION_3: u64 = 3;
 pub const VERSION_2: u64 = 2;
 /// The version without the scene's own meshes, still written when there are none.
 pub const VERSION_1: u64 = 1;
-/// Files above this size are refused before reading: a keyframe file for
-/// 10,000 nodes and 16 keyframes is about 32 MiB, one for 1,000,000 nodes
-/// and 2 keyframes about 730 MiB (`inbetween generate`).
-pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// Frames above this are refused (about 39 days at 30 fps).
 pub const MAX_FRAME: u64 = 100_000_000;
 /// How deep JSON arrays and objects may nest: serde_json's limit, which
