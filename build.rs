@@ -45,7 +45,7 @@ fn main() {
         match shader_source::compile(&compiler, &glsl, path, &relative(&root, path)) {
             Ok(spv) => fs::write(out.join(format!("{name}.spv")), spv).unwrap(),
             // glslang's messages already read "file:line: error: ...".
-            Err(e) => failed.push(e),
+            Err(e) => failed.push(e.to_string()),
         }
     }
     let mut params =
@@ -56,7 +56,7 @@ fn main() {
         let decls = match shader_source::declarations(&source, &relative(&root, &file)) {
             Ok(d) => d,
             Err(e) => {
-                failed.push(e);
+                failed.push(e.to_string());
                 continue;
             }
         };

@@ -54,7 +54,7 @@ fn edited_shaders_swap_in_and_broken_ones_leave_the_old_one_drawing() {
         .position(|l| l.contains("undefined_thing"))
         .unwrap()
         + 1;
-    let e = compile(&tables).unwrap_err();
+    let e = compile(&tables).unwrap_err().to_string();
     assert!(
         e.contains(&format!("glsl/lambert.frag:{line}")),
         "names file and line {line}: {e}"

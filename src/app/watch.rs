@@ -12,13 +12,23 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant, SystemTime};
 
 use crate::common::material::{Shader, ShaderRegistry};
-use crate::common::shader_source::{self, Decl};
+use crate::common::shader_source::{self, Decl, ShaderError};
+
+/// Why a folder cannot be watched.
+#[derive(Debug, thiserror::Error)]
+pub enum WatchError {
+    #[error("{}: not a shader folder (it has no shading.glsl)", .0.display())]
+    NotAShaderFolder(PathBuf),
+    #[error("cannot start the shader compiler (shaderc): {0}")]
+    Compiler(shaderc::Error),
+}
 
 /// A material shader compiled anew.
 pub struct Reload {
     pub shader: Shader,
-    /// Its SPIR-V and parameters, or glslang's error ("file:line: error: ...").
-    pub result: Result<(Vec<u8>, Vec<Decl>), String>,
+    /// Its SPIR-V and parameters, or why not (glslang's errors read
+    /// "file:line: error: ...").
+    pub result: Result<(Vec<u8>, Vec<Decl>), ShaderError>,
     /// From noticing the save to having the SPIR-V.
     pub compile: Duration,
 }
@@ -33,15 +43,11 @@ pub struct ShaderWatch {
 const EVERY: Duration = Duration::from_millis(250);
 
 impl ShaderWatch {
-    pub fn new(dir: &Path) -> Result<ShaderWatch, String> {
+    pub fn new(dir: &Path) -> Result<ShaderWatch, WatchError> {
         if !dir.join("shading.glsl").is_file() {
-            return Err(format!(
-                "{}: not a shader folder (it has no shading.glsl)",
-                dir.display()
-            ));
+            return Err(WatchError::NotAShaderFolder(dir.to_path_buf()));
         }
-        let compiler = shaderc::Compiler::new()
-            .map_err(|e| format!("cannot start the shader compiler (shaderc): {e}"))?;
+        let compiler = shaderc::Compiler::new().map_err(WatchError::Compiler)?;
         let mut w = ShaderWatch {
             dir: dir.to_path_buf(),
             compiler,

@@ -562,7 +562,7 @@ impl App {
                 }
                 Err(e) => {
                     eprintln!("shader not reloaded: {e}");
-                    self.editor.apply(Command::ShaderFailed(e));
+                    self.editor.apply(Command::ShaderFailed(e.to_string()));
                 }
             }
         }

@@ -18,11 +18,55 @@
 //!
 //! Nothing here uses the rest of the crate: build.rs compiles it on its own.
 
-use std::fs;
 use std::path::{Path, PathBuf};
+use std::{fs, io};
 
 // Debian's static glslang / SPIRV-Tools archives, which shaderc needs.
 use glslang_link as _;
+
+/// Why a shader could not be read or compiled; each names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ShaderError {
+    /// An `@param` line that does not declare a parameter.
+    #[error("{file}:{line}: {problem}")]
+    Param {
+        file: String,
+        line: usize,
+        problem: ParamProblem,
+    },
+    #[error("{file}: not a shader")]
+    NotAShader { file: String },
+    #[error("{file}: {source}")]
+    Read { file: String, source: io::Error },
+    /// shaderc's own error; glslang's messages read "file:line: error: ...".
+    #[error("{0}")]
+    Compile(#[from] shaderc::Error),
+}
+
+/// What is wrong with an `@param` line.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ParamProblem {
+    #[error("`{0}` is not a number")]
+    NotANumber(String),
+    #[error("`{name}`: {value} is not within {min} .. {max}")]
+    OutOfRange {
+        name: String,
+        value: f32,
+        min: f32,
+        max: f32,
+    },
+    #[error(
+        "expected `@param NAME color R G B \"help\"`, `@param NAME scalar MIN MAX \
+         DEFAULT \"help\"`, `@param NAME toggle on|off \"help\"` or `@param seed`"
+    )]
+    Malformed,
+    #[error("`{0}` is not a name (letters, digits, _)")]
+    NotAName(String),
+    #[error("`{0}` is declared twice")]
+    Twice(String),
+    #[error("`{0}` does not fit: parameters have {SLOTS} slots")]
+    DoesNotFit(String),
+}
 
 /// Slots the parameters may use (the last of the 16 is the editor's mark).
 pub const SLOTS: usize = 15;
@@ -67,7 +111,7 @@ impl Decl {
 
 /// The `@param` declarations of a shader source, with their slots; errors
 /// say which line is wrong (`file:line: message`).
-pub fn declarations(source: &str, file: &str) -> Result<Vec<Decl>, String> {
+pub fn declarations(source: &str, file: &str) -> Result<Vec<Decl>, ShaderError> {
     declarations_keeping(source, file, &[])
 }
 
@@ -78,13 +122,17 @@ pub fn declarations_keeping(
     source: &str,
     file: &str,
     previous: &[Decl],
-) -> Result<Vec<Decl>, String> {
+) -> Result<Vec<Decl>, ShaderError> {
     let mut parsed: Vec<(Decl, usize)> = Vec::new();
     for (i, line) in source.lines().enumerate() {
         let Some(rest) = line.trim_start().strip_prefix("// @param") else {
             continue;
         };
-        let at = |m: String| format!("{file}:{}: {m}", i + 1);
+        let at = |problem: ParamProblem| ShaderError::Param {
+            file: file.to_string(),
+            line: i + 1,
+            problem,
+        };
         let (words, help) = match rest.split_once('"') {
             Some((w, h)) => (w, h.trim_end().trim_end_matches('"').to_string()),
             None => (rest, String::new()),
@@ -94,7 +142,7 @@ pub fn declarations_keeping(
             s.parse::<f32>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| at(format!("`{s}` is not a number")))
+                .ok_or_else(|| at(ParamProblem::NotANumber(s.to_string())))
         };
         let (name, kind, default) = match words.as_slice() {
             ["seed"] => (
@@ -109,7 +157,12 @@ pub fn declarations_keeping(
             [name, "scalar", lo, hi, v] => {
                 let (min, max, v) = (num(lo)?, num(hi)?, num(v)?);
                 if !(min < max && (min..=max).contains(&v)) {
-                    return Err(at(format!("`{name}`: {v} is not within {min} .. {max}")));
+                    return Err(at(ParamProblem::OutOfRange {
+                        name: name.to_string(),
+                        value: v,
+                        min,
+                        max,
+                    }));
                 }
                 (*name, DeclKind::Scalar { min, max }, [v, 0.0, 0.0])
             }
@@ -119,18 +172,14 @@ pub fn declarations_keeping(
                 [if *on == "on" { 1.0 } else { 0.0 }, 0.0, 0.0],
             ),
             _ => {
-                return Err(at(
-                    "expected `@param NAME color R G B \"help\"`, `@param NAME scalar MIN MAX \
-                     DEFAULT \"help\"`, `@param NAME toggle on|off \"help\"` or `@param seed`"
-                        .into(),
-                ));
+                return Err(at(ParamProblem::Malformed));
             }
         };
         if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            return Err(at(format!("`{name}` is not a name (letters, digits, _)")));
+            return Err(at(ParamProblem::NotAName(name.to_string())));
         }
         if parsed.iter().any(|(d, _)| d.name == name) {
-            return Err(at(format!("`{name}` is declared twice")));
+            return Err(at(ParamProblem::Twice(name.to_string())));
         }
         let help = if name == "seed" && help.is_empty() {
             "where in the noise this object starts; 0: from the node's name".into()
@@ -171,11 +220,10 @@ pub fn declarations_keeping(
         let len = d.len();
         d.offset = (0..=SLOTS - len)
             .find(|&o| (o..o + len).all(|s| !used[s]))
-            .ok_or_else(|| {
-                format!(
-                    "{file}:{line}: `{}` does not fit: parameters have {SLOTS} slots",
-                    d.name
-                )
+            .ok_or_else(|| ShaderError::Param {
+                file: file.to_string(),
+                line: *line,
+                problem: ParamProblem::DoesNotFit(d.name.clone()),
             })?;
         used[d.offset..d.offset + len].fill(true);
     }
@@ -230,7 +278,7 @@ pub fn compile(
     dir: &Path,
     file: &Path,
     display: &str,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, ShaderError> {
     compile_keeping(compiler, dir, file, display, &[]).map(|(spv, _)| spv)
 }
 
@@ -242,9 +290,14 @@ pub fn compile_keeping(
     file: &Path,
     display: &str,
     previous: &[Decl],
-) -> Result<(Vec<u8>, Vec<Decl>), String> {
-    let stage = Stage::of(file).ok_or_else(|| format!("{display}: not a shader"))?;
-    let source = fs::read_to_string(file).map_err(|e| format!("{display}: {e}"))?;
+) -> Result<(Vec<u8>, Vec<Decl>), ShaderError> {
+    let stage = Stage::of(file).ok_or_else(|| ShaderError::NotAShader {
+        file: display.to_string(),
+    })?;
+    let source = fs::read_to_string(file).map_err(|source| ShaderError::Read {
+        file: display.to_string(),
+        source,
+    })?;
     let decls = declarations_keeping(&source, display, previous)?;
     let params = header(&decls);
     let kind = match stage {
@@ -252,7 +305,7 @@ pub fn compile_keeping(
         Stage::Fragment => shaderc::ShaderKind::Fragment,
         Stage::Compute => shaderc::ShaderKind::Compute,
     };
-    let mut options = shaderc::CompileOptions::new().map_err(|e| e.to_string())?;
+    let mut options = shaderc::CompileOptions::new()?;
     options.set_target_env(
         shaderc::TargetEnv::Vulkan,
         shaderc::EnvVersion::Vulkan1_3 as u32,
@@ -277,7 +330,7 @@ pub fn compile_keeping(
     compiler
         .compile_into_spirv(&source, kind, display, "main", Some(&options))
         .map(|spv| (spv.as_binary_u8().to_vec(), decls))
-        .map_err(|e| e.to_string())
+        .map_err(ShaderError::from)
 }
 
 #[cfg(test)]
@@ -329,13 +382,13 @@ mod tests {
             ("// @param a-b toggle on", "not a name"),
             ("// @param a scalar 0 1 zero", "`zero` is not a number"),
         ] {
-            let e = declarations(src, "fire.frag").unwrap_err();
+            let e = declarations(src, "fire.frag").unwrap_err().to_string();
             assert!(e.contains(want), "{e}");
         }
         let many: String = (0..15)
             .map(|i| format!("// @param p{i} scalar 0 1 0\n"))
             .collect();
-        let e = declarations(&many, "big.frag").unwrap_err();
+        let e = declarations(&many, "big.frag").unwrap_err().to_string();
         assert!(e.contains("does not fit"), "{e}");
     }
 
