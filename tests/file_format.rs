@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use inbetween::anim::Document;
 use inbetween::anim::{Interpolation, Scene, Tangents, Timeline, Transform};
-use inbetween::common::material::{Material, Shader, Shape};
+use inbetween::common::material::{Material, ParamError, ParamValueError, Shader, Shape};
 use inbetween::formats::keyframe;
 use proptest::prelude::*;
 
@@ -195,7 +195,7 @@ fn each_problem_has_its_own_variant_and_message() {
         ),
         (
             with("\"speed\": 2", "\"sped\": 2"),
-            |p| matches!(p, P::Param { node, source: inbetween::common::material::ParamError::Unknown { .. } } if node == "arm"),
+            |p| matches!(p, P::Param { node, source: ParamValueError::Param(ParamError::Unknown { .. }) } if node == "arm"),
             "node `arm`: shader `fire` has no parameter `sped` (it has: color1, speed, color2, \
              scale, turbulence, crease, intensity, world_up, seed)",
         ),
@@ -205,7 +205,7 @@ fn each_problem_has_its_own_variant_and_message() {
                 matches!(
                     p,
                     P::Param {
-                        source: inbetween::common::material::ParamError::WrongLength { .. },
+                        source: ParamValueError::Param(ParamError::WrongLength { .. }),
                         ..
                     }
                 )
@@ -218,7 +218,7 @@ fn each_problem_has_its_own_variant_and_message() {
                 matches!(
                     p,
                     P::Param {
-                        source: inbetween::common::material::ParamError::OutOfRange { .. },
+                        source: ParamValueError::Param(ParamError::OutOfRange { .. }),
                         ..
                     }
                 )
@@ -227,12 +227,12 @@ fn each_problem_has_its_own_variant_and_message() {
         ),
         (
             with("\"speed\": 2", "\"speed\": \"fast\""),
-            |p| matches!(p, P::ParamNotNumber { node, param, .. } if node == "arm" && param == "speed"),
+            |p| matches!(p, P::Param { node, source: ParamValueError::NotNumber { param, .. } } if node == "arm" && param == "speed"),
             "node `arm`: parameter `speed` must be a number or [r, g, b], not \"fast\"",
         ),
         (
             with("\"color1\": [1, 0, 0]", "\"color1\": [1, \"red\", 0]"),
-            |p| matches!(p, P::ParamNotNumbers { node, param } if node == "arm" && param == "color1"),
+            |p| matches!(p, P::Param { node, source: ParamValueError::NotNumbers { param } } if node == "arm" && param == "color1"),
             "node `arm`: parameter `color1` must hold numbers",
         ),
         (

@@ -9,6 +9,7 @@
 use std::borrow::Cow;
 
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
 use crate::common::shader_source::{Decl, DeclKind};
 
@@ -449,6 +450,72 @@ impl Material {
             }
         }
         out
+    }
+}
+
+/// A parameter value in a file that does not set: not numbers, or against
+/// a rule of the shader.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamValueError {
+    #[error("parameter `{param}` must hold numbers")]
+    NotNumbers { param: String },
+    #[error("parameter `{param}` must be a number or [r, g, b], not {found}")]
+    NotNumber { param: String, found: String },
+    #[error(transparent)]
+    Param(#[from] ParamError),
+}
+
+/// A material's parameters as the files write them (the keyframe file's
+/// `params`, our glTF extras): by name, a colour as `[r, g, b]`, a scalar as
+/// a number, a toggle as `true` or `false`. The one place both formats
+/// write and read them.
+impl Material {
+    /// The parameters of `tables` by name, in the order declared.
+    pub fn params_json_in(&self, tables: &ShaderRegistry) -> serde_json::Map<String, Value> {
+        tables
+            .params(self.shader)
+            .iter()
+            .map(|p| {
+                let v = self.get_in(tables, &p.name).expect("own parameter");
+                let value = match p.kind {
+                    ParamKind::Color => serde_json::json!(v),
+                    ParamKind::Scalar { .. } => serde_json::json!(v[0]),
+                    ParamKind::Toggle => serde_json::json!(v[0] != 0.0),
+                };
+                (p.name.to_string(), value)
+            })
+            .collect()
+    }
+
+    /// Sets each named parameter of `tables` from its JSON value (a
+    /// number, `true`/`false`, or an array of numbers); stops at the first
+    /// that does not set.
+    pub fn set_params_json_in<'a>(
+        &mut self,
+        tables: &ShaderRegistry,
+        params: impl IntoIterator<Item = (&'a str, &'a Value)>,
+    ) -> Result<(), ParamValueError> {
+        for (param, value) in params {
+            let numbers: Vec<f32> = match value {
+                Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
+                Value::Bool(on) => vec![if *on { 1.0 } else { 0.0 }],
+                Value::Array(items) => items
+                    .iter()
+                    .map(|v| v.as_f64().map(|f| f as f32))
+                    .collect::<Option<_>>()
+                    .ok_or_else(|| ParamValueError::NotNumbers {
+                        param: param.to_string(),
+                    })?,
+                found => {
+                    return Err(ParamValueError::NotNumber {
+                        param: param.to_string(),
+                        found: found.to_string(),
+                    });
+                }
+            };
+            self.set_in(tables, param, &numbers)?;
+        }
+        Ok(())
     }
 }
 

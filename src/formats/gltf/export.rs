@@ -32,7 +32,7 @@ use crate::anim::rotation::{angle_between, slerp};
 use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
 use crate::common::geometry::{self, Filter, Texture, Wrap};
-use crate::common::material::{Material, ParamKind, Shader, ShapeRef};
+use crate::common::material::{Material, Shader, ShaderRegistry, ShapeRef};
 
 const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
@@ -884,23 +884,6 @@ fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
     }
 }
 
-/// The shader's parameters by name, as the keyframe file writes them.
-pub(crate) fn params_json(m: &Material) -> Map<String, Value> {
-    m.shader
-        .params()
-        .iter()
-        .map(|p| {
-            let v = m.get(&p.name).expect("own parameter");
-            let value = match p.kind {
-                ParamKind::Color => json!(v),
-                ParamKind::Scalar { .. } => json!(v[0]),
-                ParamKind::Toggle => json!(v[0] != 0.0),
-            };
-            (p.name.to_string(), value)
-        })
-        .collect()
-}
-
 fn material_json(m: &Material, two_sided: bool) -> Value {
     let (base, emissive, roughness) = look(m);
     let mut out = json!({
@@ -910,7 +893,7 @@ fn material_json(m: &Material, two_sided: bool) -> Value {
             "metallicFactor": 0.0,
             "roughnessFactor": roughness.clamp(0.0, 1.0),
         },
-        "extras": { EXTRAS_KEY: { "shader": m.shader.name(), "params": params_json(m) } },
+        "extras": { EXTRAS_KEY: { "shader": m.shader.name(), "params": m.params_json_in(ShaderRegistry::builtin()) } },
     });
     if emissive != [0.0; 3] {
         out["emissiveFactor"] = json!(emissive);

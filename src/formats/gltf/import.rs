@@ -41,7 +41,7 @@ use crate::common::geometry::{
     self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin,
     Texture, Vertex, Wrap,
 };
-use crate::common::material::{Material, Shader, Shape, ShapeRef};
+use crate::common::material::{Material, ParamValueError, Shader, ShaderRegistry, Shape, ShapeRef};
 use crate::formats::MAX_FILE_BYTES;
 
 /// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
@@ -1663,25 +1663,25 @@ fn same_geometry(a: &Geometry, b: &Geometry) -> bool {
         })
 }
 
-/// A material from our extras: `{ "shader": "fire", "params": { ... } }`.
-pub(crate) fn material_from_extras(v: &Value) -> Result<Material, String> {
+/// Why our extras on a material do not make a material: then the material
+/// is the glTF one's look in lambert.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum ExtrasError {
+    #[error("shader: {0}")]
+    Shader(serde_json::Error),
+    #[error(transparent)]
+    Param(#[from] ParamValueError),
+}
+
+/// A material from our extras: `{ "shader": "fire", "params": { ... } }`,
+/// with the built-in shaders' parameters.
+pub(crate) fn material_from_extras(v: &Value) -> Result<Material, ExtrasError> {
     let shader: Shader = serde_json::from_value(v.get("shader").cloned().unwrap_or_default())
-        .map_err(|e| e.to_string())?;
+        .map_err(ExtrasError::Shader)?;
     let mut m = Material::new(shader);
     if let Some(params) = v.get("params").and_then(Value::as_object) {
-        for (name, value) in params {
-            let numbers: Vec<f32> = match value {
-                Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
-                Value::Bool(on) => vec![if *on { 1.0 } else { 0.0 }],
-                Value::Array(items) => items
-                    .iter()
-                    .map(|v| v.as_f64().map(|f| f as f32))
-                    .collect::<Option<_>>()
-                    .ok_or_else(|| format!("parameter `{name}` must hold numbers"))?,
-                _ => return Err(format!("parameter `{name}` must be a number or [r, g, b]")),
-            };
-            m.set(name, &numbers).map_err(|e| e.to_string())?;
-        }
+        let params = params.iter().map(|(k, v)| (k.as_str(), v));
+        m.set_params_json_in(ShaderRegistry::builtin(), params)?;
     }
     Ok(m)
 }

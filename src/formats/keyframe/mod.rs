@@ -37,9 +37,7 @@ use crate::anim::scene::{Mesh, Scene, Transform};
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::TimelineError;
 use crate::anim::timeline::{DEFAULT_FPS, Timeline};
-use crate::common::material::{
-    Material, ParamError, ParamKind, Shader, ShaderRegistry, Shape, ShapeRef,
-};
+use crate::common::material::{Material, ParamValueError, Shader, ShaderRegistry, Shape, ShapeRef};
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
@@ -191,17 +189,13 @@ pub enum Problem {
     CameraEyeIsTarget,
     #[error("camera fov_deg {0} is outside (1, 170)")]
     BadFov(f32),
-    #[error("node `{node}`: parameter `{param}` must hold numbers")]
-    ParamNotNumbers { node: String, param: String },
-    #[error("node `{node}`: parameter `{param}` must be a number or [r, g, b], not {found}")]
-    ParamNotNumber {
-        node: String,
-        param: String,
-        /// The JSON of the value found.
-        found: String,
-    },
+    /// A mesh's parameter that does not set: not numbers, or against a
+    /// rule of its shader.
     #[error("node `{node}`: {source}")]
-    Param { node: String, source: ParamError },
+    Param {
+        node: String,
+        source: ParamValueError,
+    },
     #[error(transparent)]
     Scene(#[from] SceneError),
     /// What the timeline refused (fps, for one).
@@ -929,33 +923,12 @@ fn clips_of(
 
 fn mesh(node: &str, m: MeshV1, tables: &ShaderRegistry) -> Result<Mesh, Problem> {
     let mut material = Material::new_in(tables, m.shader);
-    for (param, value) in m.params.0 {
-        let numbers: Vec<f32> = match value {
-            Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN) as f32],
-            Value::Bool(on) => vec![if on { 1.0 } else { 0.0 }],
-            Value::Array(items) => match items
-                .iter()
-                .map(|v| v.as_f64().map(|f| f as f32))
-                .collect::<Option<_>>()
-            {
-                Some(numbers) => numbers,
-                None => {
-                    let node = node.to_string();
-                    return Err(Problem::ParamNotNumbers { node, param });
-                }
-            },
-            found => {
-                let (node, found) = (node.to_string(), found.to_string());
-                return Err(Problem::ParamNotNumber { node, param, found });
-            }
-        };
-        material
-            .set_in(tables, &param, &numbers)
-            .map_err(|source| Problem::Param {
-                node: node.to_string(),
-                source,
-            })?;
-    }
+    material
+        .set_params_json_in(tables, m.params.0.iter().map(|(k, v)| (k.as_str(), v)))
+        .map_err(|source| Problem::Param {
+            node: node.to_string(),
+            source,
+        })?;
     let shape = match (m.shape, m.custom) {
         (Some(s), None) => s.into(),
         (None, Some(c)) => ShapeRef::Custom(c),
@@ -981,21 +954,7 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
                     ShapeRef::Builtin(_) => None,
                 },
                 shader: m.material.shader,
-                params: Entries(
-                    tables
-                        .params(m.material.shader)
-                        .iter()
-                        .map(|p| {
-                            let v = m.material.get_in(tables, &p.name).expect("own parameter");
-                            let value = match p.kind {
-                                ParamKind::Color => serde_json::json!(v),
-                                ParamKind::Scalar { .. } => serde_json::json!(v[0]),
-                                ParamKind::Toggle => serde_json::json!(v[0] != 0.0),
-                            };
-                            (p.name.to_string(), value)
-                        })
-                        .collect(),
-                ),
+                params: Entries(m.material.params_json_in(tables).into_iter().collect()),
             }),
             children: scene
                 .children(Some(i))
