@@ -3,22 +3,23 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use clap::{Args, ValueEnum};
+use clap::Args;
+use clap::builder::{PossibleValuesParser, TypedValueParser as _};
 
 use crate::common::material::Shape;
 use crate::formats::keyframe;
 use crate::generate::character;
 use crate::generate::{Spec, grid};
 
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ShapeArg {
-    Mixed,
-    Cube,
-    Sphere,
-    Cylinder,
-    Cone,
-    Torus,
-    Plane,
+/// `--shape`: a built-in shape by its name, or `mixed` (None).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ShapeChoice(pub Option<Shape>);
+
+/// `mixed` or any of the shapes' own names.
+fn shape_choice() -> impl clap::builder::TypedValueParser<Value = ShapeChoice> {
+    let names = std::iter::once("mixed").chain(Shape::ALL.map(Shape::name));
+    PossibleValuesParser::new(names)
+        .map(|name| ShapeChoice(Shape::ALL.into_iter().find(|s| s.name() == name)))
 }
 
 #[derive(Args, Debug)]
@@ -30,8 +31,8 @@ pub struct GenerateArgs {
     #[arg(long, default_value_t = 16)]
     pub keys: u32,
     /// The shape of every mesh; mixed cycles through all six (and the shaders).
-    #[arg(long, value_enum, default_value = "mixed")]
-    pub shape: ShapeArg,
+    #[arg(long, value_parser = shape_choice(), default_value = "mixed")]
+    pub shape: ShapeChoice,
     /// Where to write the keyframe file.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -58,19 +59,10 @@ pub fn run(args: GenerateArgs) -> Result<()> {
     if args.nodes == 0 || args.keys == 0 {
         anyhow::bail!("--nodes and --keys must be at least 1");
     }
-    let shape = match args.shape {
-        ShapeArg::Mixed => None,
-        ShapeArg::Cube => Some(Shape::Cube),
-        ShapeArg::Sphere => Some(Shape::Sphere),
-        ShapeArg::Cylinder => Some(Shape::Cylinder),
-        ShapeArg::Cone => Some(Shape::Cone),
-        ShapeArg::Torus => Some(Shape::Torus),
-        ShapeArg::Plane => Some(Shape::Plane),
-    };
     let doc = grid(&Spec {
         nodes: args.nodes,
         keys: args.keys,
-        shape,
+        shape: args.shape.0,
         ..Spec::default()
     });
     keyframe::save(&doc, &args.out)?;
