@@ -12,9 +12,10 @@ use std::f32::consts::TAU;
 
 use glam::{Mat4, Vec3};
 
+use super::framing::framed;
 use crate::anim::document::Document;
 use crate::anim::scene::{Mesh, Scene, Transform};
-use crate::anim::stage_spec::{CameraSpec, LightSpec};
+use crate::anim::stage_spec::CameraSpec;
 use crate::anim::timeline::Timeline;
 use crate::common::geometry::{CustomMesh, Geometry, Influence, Skin, Vertex};
 use crate::common::material::{Material, Shader, ShapeRef};
@@ -383,21 +384,16 @@ pub fn crowd(count: usize, detail: Detail) -> Document {
     // Frame 60 keys what frame 0 does: the loop plays 0 to 59.
     timeline.set_length(60);
     let extent = side as f32 * 1.25 + 2.5;
-    Document {
+    let camera = CameraSpec {
+        eye: [extent * 0.3, 1.6 + extent * 0.3, extent * 2.0],
+        target: [0.0, 1.7, 0.0],
+        fov_deg: 40.0,
+    };
+    framed(
         timeline,
-        camera: Some(CameraSpec {
-            eye: [extent * 0.3, 1.6 + extent * 0.3, extent * 2.0],
-            target: [0.0, 1.7, 0.0],
-            fov_deg: 40.0,
-        }),
-        light: Some(LightSpec {
-            position: [extent * 0.8, extent * 1.5 + 4.0, extent * 1.2],
-            color: [1.0; 3],
-            intensity: 1.0,
-        }),
-        sky: None,
-        clips: Default::default(),
-    }
+        camera,
+        [extent * 0.8, extent * 1.5 + 4.0, extent * 1.2],
+    )
 }
 
 #[cfg(test)]

@@ -7,9 +7,10 @@
 
 use glam::Vec3;
 
+use super::framing::framed;
 use crate::anim::document::Document;
 use crate::anim::scene::{Mesh, Scene, Transform};
-use crate::anim::stage_spec::{CameraSpec, LightSpec};
+use crate::anim::stage_spec::CameraSpec;
 use crate::anim::timeline::Timeline;
 use crate::common::material::{Material, Shader, Shape};
 
@@ -141,21 +142,12 @@ pub fn grid(spec: &Spec) -> Document {
             .expect("one transform per node");
     }
     let extent = side as f32 * spacing * 0.5 + 2.0;
-    Document {
-        timeline,
-        camera: Some(CameraSpec {
-            eye: [extent * 0.9, extent * 1.1, extent * 1.6],
-            target: [0.0, 1.0, 0.0],
-            fov_deg: 45.0,
-        }),
-        light: Some(LightSpec {
-            position: [extent, extent * 2.0, extent],
-            color: [1.0; 3],
-            intensity: 1.0,
-        }),
-        sky: None,
-        clips: Default::default(),
-    }
+    let camera = CameraSpec {
+        eye: [extent * 0.9, extent * 1.1, extent * 1.6],
+        target: [0.0, 1.0, 0.0],
+        fov_deg: 45.0,
+    };
+    framed(timeline, camera, [extent, extent * 2.0, extent])
 }
 
 #[cfg(test)]

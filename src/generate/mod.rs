@@ -3,6 +3,7 @@
 //! ([`character`]). Both build on the core ([`crate::anim`]).
 
 pub mod character;
+mod framing;
 pub mod grid;
 
 pub use character::{Detail, creature, crowd};
