@@ -35,17 +35,91 @@ const GIMBAL_LOCK: f32 = 1.0 - 1e-6;
 /// angles still describe the same rotation.
 pub fn quat_to_euler(q: Quat) -> Vec3 {
     let (w, x, y, z) = (q.w, q.x, q.y, q.z);
-    let sin_b = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0);
+    let sin_b = pitch_sine(w, x, y, z);
     if sin_b.abs() >= GIMBAL_LOCK {
         let a = 2.0 * x.atan2(w);
         let a = (a + PI).rem_euclid(2.0 * PI) - PI;
         return Vec3::new(a, FRAC_PI_2.copysign(sin_b), 0.0);
     }
+    Vec3::new(roll(w, x, y, z), sin_b.asin(), yaw(w, x, y, z))
+}
+
+/// [`quat_to_euler`] in degrees: the `rotation_deg` of a quaternion, as a
+/// sample between keys, a matrix's transform and [`euler_near`] give it.
+#[inline]
+pub fn quat_to_euler_deg(q: Quat) -> Vec3 {
+    quat_to_euler(q) * (180.0 / PI)
+}
+
+/// The spec's formula of [`quat_to_euler`] evaluated in f64, on `q`
+/// normalised in f64, and without the gimbal-lock rule: near ±90° pitch,
+/// where f32 cannot tell a from c, f64 still can (the glTF import's fit
+/// takes these where they give the rotation back more closely).
+pub fn quat_to_euler_f64(q: Quat) -> Vec3 {
+    let (w, x, y, z) = (q.w as f64, q.x as f64, q.y as f64, q.z as f64);
+    let n = (w * w + x * x + y * y + z * z).sqrt();
+    let (w, x, y, z) = (w / n, x / n, y / n, z / n);
     Vec3::new(
-        (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y)),
-        sin_b.asin(),
-        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)),
+        roll(w, x, y, z) as f32,
+        pitch_sine(w, x, y, z).asin() as f32,
+        yaw(w, x, y, z) as f32,
     )
+}
+
+/// The float widths the spec's Euler formula is evaluated in: f32 for the
+/// timeline, f64 for [`quat_to_euler_f64`]. One formula, the same
+/// operations in the same order in each width.
+trait EulerFloat:
+    Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self>
+{
+    const ONE: Self;
+    const TWO: Self;
+    fn atan2(self, other: Self) -> Self;
+    fn clamp_unit(self) -> Self;
+}
+
+impl EulerFloat for f32 {
+    const ONE: Self = 1.0;
+    const TWO: Self = 2.0;
+    #[inline]
+    fn atan2(self, other: Self) -> Self {
+        f32::atan2(self, other)
+    }
+    #[inline]
+    fn clamp_unit(self) -> Self {
+        self.clamp(-1.0, 1.0)
+    }
+}
+
+impl EulerFloat for f64 {
+    const ONE: Self = 1.0;
+    const TWO: Self = 2.0;
+    #[inline]
+    fn atan2(self, other: Self) -> Self {
+        f64::atan2(self, other)
+    }
+    #[inline]
+    fn clamp_unit(self) -> Self {
+        self.clamp(-1.0, 1.0)
+    }
+}
+
+/// The spec's a (about x): atan2(2(wx + yz), 1 − 2(x² + y²)).
+#[inline]
+fn roll<F: EulerFloat>(w: F, x: F, y: F, z: F) -> F {
+    (F::TWO * (w * x + y * z)).atan2(F::ONE - F::TWO * (x * x + y * y))
+}
+
+/// sin b (about y) of the spec: 2(wy − zx), clamped to [-1, 1].
+#[inline]
+fn pitch_sine<F: EulerFloat>(w: F, x: F, y: F, z: F) -> F {
+    (F::TWO * (w * y - z * x)).clamp_unit()
+}
+
+/// The spec's c (about z): atan2(2(wz + xy), 1 − 2(y² + z²)).
+#[inline]
+fn yaw<F: EulerFloat>(w: F, x: F, y: F, z: F) -> F {
+    (F::TWO * (w * z + x * y)).atan2(F::ONE - F::TWO * (y * y + z * z))
 }
 
 /// Euler angles in degrees for `q` that are nearest to `reference`: of the
@@ -54,7 +128,7 @@ pub fn quat_to_euler(q: Quat) -> Vec3 {
 /// the reference. A manipulator drag uses it so that angles run on past
 /// ±180° instead of jumping.
 pub fn euler_near(q: Quat, reference: Vec3) -> Vec3 {
-    let e = quat_to_euler(q) * (180.0 / PI);
+    let e = quat_to_euler_deg(q);
     let a = turned_toward(e, reference);
     let b = turned_toward(Vec3::new(e.x + 180.0, 180.0 - e.y, e.z + 180.0), reference);
     let dist = |c: Vec3| (c - reference).abs().element_sum();
@@ -430,6 +504,37 @@ mod tests {
         let r =
             Mat3::from_rotation_z(e.z) * Mat3::from_rotation_y(e.y) * Mat3::from_rotation_x(e.x);
         assert!(m.abs_diff_eq(r, 1e-6), "{m:?} vs {r:?}");
+    }
+
+    /// The one formula in each width is the spec's, written out, bit for
+    /// bit (the fit of imported rotations and the timeline both rest on it).
+    #[test]
+    fn euler_in_f32_and_f64_is_the_spec_formula_bit_for_bit() {
+        for e in [
+            Vec3::new(0.3, -1.1, 2.0),
+            Vec3::new(-2.9, 0.2, 0.7),
+            Vec3::new(2.0, 1.569, -3.0),
+        ] {
+            let q = euler_to_quat(e);
+            let (w, x, y, z) = (q.w, q.x, q.y, q.z);
+            let want = Vec3::new(
+                (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y)),
+                (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin(),
+                (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)),
+            );
+            let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+            assert_eq!(bits(quat_to_euler(q)), bits(want));
+            assert_eq!(bits(quat_to_euler_deg(q)), bits(want * (180.0 / PI)));
+            let (w, x, y, z) = (w as f64, x as f64, y as f64, z as f64);
+            let n = (w * w + x * x + y * y + z * z).sqrt();
+            let (w, x, y, z) = (w / n, x / n, y / n, z / n);
+            let wide = Vec3::new(
+                (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y)) as f32,
+                (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin() as f32,
+                (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)) as f32,
+            );
+            assert_eq!(bits(quat_to_euler_f64(q)), bits(wide));
+        }
     }
 
     #[test]

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::{Mat4, Quat, Vec3};
 
-use super::rotation::euler_to_quat;
+use super::rotation::{euler_to_quat, quat_to_euler_deg};
 use crate::common::geometry::CustomMesh;
 use crate::common::material::{Material, ShapeRef};
 
@@ -86,8 +86,7 @@ impl Transform {
         let (scale, rotation, translation) = m.to_scale_rotation_translation();
         let t = Transform {
             translation,
-            rotation_deg: super::rotation::quat_to_euler(rotation.normalize())
-                * (180.0 / std::f32::consts::PI),
+            rotation_deg: quat_to_euler_deg(rotation.normalize()),
             scale,
         };
         t.is_finite().then_some(t)

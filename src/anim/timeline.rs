@@ -6,7 +6,7 @@ use glam::{Quat, Vec3, Vec3A, Vec4};
 
 use super::curve::{self, Interpolation, KeyShape, RotationCurve, Span, Tangents, Weights};
 use super::rotation::{
-    Squad, quat_to_euler, slerp, slerp_weights, squad_control, squad_control_shaped, squad_into,
+    Squad, quat_to_euler_deg, slerp, slerp_weights, squad_control, squad_control_shaped, squad_into,
 };
 use super::scene::{Mesh, Scene, SceneError, Source, Transform, TreeEdit};
 use super::stage_spec::CameraSpec;
@@ -1102,7 +1102,7 @@ impl Timeline {
             |n, translation, rotation, scale| {
                 let rotation_deg = match on_key {
                     Some(key) => key.transforms[n].rotation_deg,
-                    None => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+                    None => quat_to_euler_deg(rotation),
                 };
                 out.push(Sample {
                     translation: translation.into(),
@@ -1123,7 +1123,7 @@ impl Timeline {
         // On one of its own keys (or past its last) the stored angles hold.
         let rotation_deg = match span {
             NodeSpan::Key(i) => self.keys[i].transforms[node].rotation_deg,
-            NodeSpan::Between { .. } => quat_to_euler(rotation) * (180.0 / std::f32::consts::PI),
+            NodeSpan::Between { .. } => quat_to_euler_deg(rotation),
         };
         Sample {
             translation: translation.into(),

@@ -15,7 +15,7 @@ use glam::{Quat, Vec3, Vec3A};
 use super::curve::NodeCurves;
 use crate::anim::curve::{Interpolation, Tangents};
 use crate::anim::rotation::{
-    angle_between, euler_near, euler_to_quat, quat_to_euler, turned_toward,
+    angle_between, euler_near, euler_to_quat, quat_to_euler, quat_to_euler_f64, turned_toward,
 };
 use crate::anim::scene::{Scene, Transform};
 use crate::anim::timeline::{Timeline, TimelineError};
@@ -32,21 +32,14 @@ const DEG: f32 = std::f32::consts::PI / 180.0;
 /// 0.08° of ±90° for exactly ±90° (where f32 cannot tell a from c), which
 /// costs up to 1.4e-3 rad there; an import meets such rotations among
 /// thousands of keys, so there the spec's formula is evaluated in f64 on
-/// the quaternion normalised in f64, where it holds.
+/// the quaternion normalised in f64 ([`quat_to_euler_f64`]), where it holds.
 fn euler_of(q: Quat) -> Vec3 {
     let e = quat_to_euler(q);
     let miss = angle_between(euler_to_quat(e), q);
     if miss <= 1e-6 {
         return e;
     }
-    let (w, x, y, z) = (q.w as f64, q.x as f64, q.y as f64, q.z as f64);
-    let n = (w * w + x * x + y * y + z * z).sqrt();
-    let (w, x, y, z) = (w / n, x / n, y / n, z / n);
-    let exact = Vec3::new(
-        (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y)) as f32,
-        (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin() as f32,
-        (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z)) as f32,
-    );
+    let exact = quat_to_euler_f64(q);
     if angle_between(euler_to_quat(exact), q) < miss {
         exact
     } else {
