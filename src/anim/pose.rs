@@ -7,7 +7,8 @@ use glam::{Affine3A, Mat4, Quat, Vec3, Vec3A};
 use super::curve::Interpolation;
 use super::overrides::Overrides;
 use super::scene::{Mesh, Scene};
-use super::timeline::{SquadCache, Timeline};
+use super::timeline::Timeline;
+use super::timeline::sampling::SquadCache;
 use crate::common::geometry::{self, CustomMesh, Geometry};
 use crate::common::material::ShapeRef;
 
