@@ -255,6 +255,7 @@ impl Document {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::anim::fixtures::{moved, timeline};
 
     #[test]
     fn a_rename_renames_the_node_in_every_part_of_the_other_clips_only() {
@@ -298,5 +299,53 @@ mod tests {
         assert_eq!(shape_names, ["renamed", b.as_str()]);
         let weight_names: Vec<&str> = clip.weights.iter().map(|w| w.1.as_str()).collect();
         assert_eq!(weight_names, ["renamed", b.as_str()]);
+    }
+
+    #[test]
+    fn clips_keep_their_weights_through_switches_and_renames() {
+        use crate::anim::document::{Clip, Clips, Document};
+        let mut walk = timeline();
+        walk.key_nodes(10, &[(0, moved(1.0))]).unwrap();
+        walk.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        let mut idle = timeline();
+        idle.key_weights(0, 0, &[0.0, 1.0]).unwrap();
+        idle.key_nodes(6, &[(0, moved(2.0))]).unwrap();
+        idle.key_weights(6, 0, &[0.75, 0.0]).unwrap();
+        let idle_clip = Clip::of("idle", &idle);
+        assert_eq!(
+            idle_clip.weights,
+            [
+                (0, "sheet".to_string(), vec![0.0, 1.0]),
+                (6, "sheet".to_string(), vec![0.75, 0.0])
+            ]
+        );
+        let mut doc = Document {
+            timeline: walk.clone(),
+            camera: None,
+            light: None,
+            sky: None,
+            clips: Clips {
+                active: 0,
+                all: vec![Clip::of("walk", &walk), idle_clip],
+            },
+        };
+        doc.clips.all[0].weights.clear();
+        doc.play_clip("idle").unwrap();
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.0, 1.0]);
+        assert_eq!(doc.timeline.keyframe(6).unwrap().weights(0), &[0.75, 0.0]);
+        assert!(
+            doc.clips.all[1].weights.is_empty(),
+            "the played clip's slot is empty"
+        );
+        assert_eq!(
+            doc.clips.all[0].weights.len(),
+            2,
+            "walk's went back to its clip"
+        );
+        doc.rename_node(0, "cloth").unwrap();
+        assert!(doc.clips.all[0].weights.iter().all(|w| w.1 == "cloth"));
+        doc.play_clip("walk").unwrap();
+        assert_eq!(doc.timeline.keyframe(10).unwrap().weights(0), &[1.0, 0.5]);
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.25, 0.0]);
     }
 }

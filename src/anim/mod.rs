@@ -6,6 +6,8 @@
 pub mod channel;
 pub mod curve;
 pub mod document;
+#[cfg(test)]
+pub(crate) mod fixtures;
 pub mod ik;
 pub mod overrides;
 pub mod pose;

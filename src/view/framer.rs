@@ -254,6 +254,7 @@ impl Framer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::anim::fixtures::{moved, timeline};
 
     #[test]
     fn weights_go_sixteen_to_a_slot_each_run_from_a_slot_of_its_own() {
@@ -274,5 +275,80 @@ mod tests {
         assert_eq!(joints[3].to_cols_array(), two);
         assert_eq!(pack_weights(&[], &mut joints), 4);
         assert_eq!(joints.len(), 4);
+    }
+
+    #[test]
+    fn the_framer_hands_the_renderer_weights_and_model_matrices() {
+        use crate::view::framer::{self, Framer};
+        let mut tl = timeline();
+        tl.key_nodes(10, &[(0, moved(10.0))]).unwrap();
+        tl.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        let mut pose = Pose::new(tl.scene());
+        pose.update(&tl, 10, Interpolation::Linear);
+        let (mut draws, mut joints) = (vec![], vec![Mat4::IDENTITY]);
+        framer::draws(&pose, &mut draws, &mut joints);
+        assert_eq!(draws.len(), 2);
+        let sheet = draws.iter().find(|d| d.morph.is_some()).unwrap();
+        // framer::draws starts afresh: the pose's matrices first.
+        let m = sheet.skin.unwrap() as usize;
+        assert_eq!(
+            joints[m],
+            pose.joints()[pose.deform_of(0).unwrap() as usize]
+        );
+        let w = joints[sheet.morph.unwrap() as usize].to_cols_array();
+        assert_eq!(&w[..3], &[1.0, 0.5, 0.0]);
+        // With marks and ghosts: the ghosts' joints and weights after the
+        // pose's, each ghost pointing at its own.
+        let mut f = Framer::new();
+        f.pose(
+            &tl,
+            10,
+            Interpolation::Linear,
+            &crate::anim::Overrides::NONE,
+        );
+        f.onion_skin(&tl, Interpolation::Linear, Some(0), &[5, 0]);
+        let doc = crate::anim::Document::from(tl.clone());
+        let stage = crate::view::stage::Stage::for_document(&doc);
+        let camera = stage.still_camera(1.0);
+        let p = f.params(&camera, 1.0, &stage, 0.0, true);
+        let ghosts: Vec<_> = p
+            .draws
+            .iter()
+            .filter(|d| d.mark == crate::common::frame::Mark::Ghost && d.morph.is_some())
+            .collect();
+        assert_eq!(ghosts.len(), 2);
+        // Each ghost points at its own run (the second's after the first's).
+        let ghost = *ghosts
+            .iter()
+            .find(|g| p.joints[g.morph.unwrap() as usize].to_cols_array()[0] == 0.25)
+            .unwrap();
+        let other = *ghosts.iter().find(|g| g.morph != ghost.morph).unwrap();
+        assert_eq!(
+            &p.joints[other.morph.unwrap() as usize].to_cols_array()[..2],
+            &tl.node_weights(0, 5, Interpolation::Linear)[..]
+        );
+        let mut at_5 = Pose::new(tl.scene());
+        at_5.update(&tl, 5, Interpolation::Linear);
+        assert_eq!(
+            p.joints[other.skin.unwrap() as usize],
+            at_5.world(0) * tl.scene().meshes()[0].placement
+        );
+        let live = p
+            .draws
+            .iter()
+            .find(|d| d.mark != crate::common::frame::Mark::Ghost && d.morph.is_some())
+            .unwrap();
+        assert_ne!(ghost.morph, live.morph);
+        let at =
+            |d: &crate::common::frame::Draw| p.joints[d.morph.unwrap() as usize].to_cols_array();
+        assert_eq!(&at(live)[..2], &[1.0, 0.5]);
+        assert_eq!(&at(ghost)[..2], &[0.25, 0.0], "frame 0's");
+        assert_ne!(ghost.skin, live.skin);
+        let mut at_0 = Pose::new(tl.scene());
+        at_0.update(&tl, 0, Interpolation::Linear);
+        assert_eq!(
+            p.joints[ghost.skin.unwrap() as usize],
+            at_0.world(0) * tl.scene().meshes()[0].placement
+        );
     }
 }
