@@ -122,3 +122,21 @@ fn the_hole_of_a_torus_and_the_corner_of_a_box_are_empty() {
     let p = pose(&[(Shape::Cube, Transform::default())]);
     assert!(pick(&p, &ray_at(&front, Vec3::new(0.9, 0.9, 1.0))).is_some());
 }
+
+#[test]
+fn of_two_nodes_in_one_place_the_first_in_the_tree_is_picked() {
+    // The same shape at the same place is hit at the same distance through
+    // both: a tie goes to the node met first (nearest box, then tree order),
+    // never to the later one, however the nodes are ordered.
+    let place = Transform {
+        translation: Vec3::new(0.2, -0.1, 0.0),
+        ..Transform::default()
+    };
+    for camera in cameras() {
+        for shape in [Shape::Cube, Shape::Sphere] {
+            let p = pose(&[(shape, place), (shape, place), (Shape::Cone, place)]);
+            let hit = pick(&p, &ray_at(&camera, place.translation)).unwrap();
+            assert_eq!(hit.node, 0, "{shape:?} from {:?}", camera.eye);
+        }
+    }
+}

@@ -98,18 +98,25 @@ fn invert(m: Mat4) -> Option<Mat4> {
     (det.is_finite() && det.abs() > 1e-20).then(|| m.inverse())
 }
 
-/// Where the ray o + t d is inside [-1, 1]^3: (t entering, t leaving).
+/// How far the box reaches past [-1, 1] on each axis, so that a ray along a
+/// face still meets the triangles on it.
+const BOX_SLACK: f32 = 1e-4;
+
+/// Where the ray o + t d is inside [-1, 1]^3 (widened by [`BOX_SLACK`]):
+/// (t entering, t leaving).
 fn unit_box(o: Vec3, d: Vec3) -> Option<(f32, f32)> {
     let (mut lo, mut hi) = (f32::NEG_INFINITY, f32::INFINITY);
+    let reach = 1.0 + BOX_SLACK;
     for k in 0..3 {
         if d[k].abs() < 1e-12 {
-            if o[k].abs() > 1.0 + 1e-6 {
+            // Parallel to this axis' faces: inside the slab all along, or never.
+            if o[k].abs() > reach {
                 return None;
             }
             continue;
         }
         let inv = 1.0 / d[k];
-        let (a, b) = ((-1.0 - 1e-4 - o[k]) * inv, (1.0 + 1e-4 - o[k]) * inv);
+        let (a, b) = ((-reach - o[k]) * inv, (reach - o[k]) * inv);
         lo = lo.max(a.min(b));
         hi = hi.min(a.max(b));
     }
@@ -162,6 +169,26 @@ mod tests {
         let (enter, exit) = unit_box(Vec3::new(0.0, 0.0, 5.0), Vec3::NEG_Z).unwrap();
         assert!((enter - 4.0).abs() < 1e-3 && (exit - 6.0).abs() < 1e-3);
         assert!(unit_box(Vec3::new(3.0, 0.0, 5.0), Vec3::NEG_Z).is_none());
+    }
+
+    #[test]
+    fn a_ray_along_a_face_meets_the_box_as_a_ray_nearly_along_it_does() {
+        // Parallel to the x faces, just inside the slack and just outside
+        // it: the same answer as a ray tilted by a hair, which takes the
+        // general slab test.
+        for (x, inside) in [
+            (1.0 + 0.5 * BOX_SLACK, true),
+            (1.0 + 2.0 * BOX_SLACK, false),
+        ] {
+            let o = Vec3::new(x, 0.0, 5.0);
+            let along = unit_box(o, Vec3::NEG_Z);
+            let tilted = unit_box(o, Vec3::new(1e-9, 0.0, -1.0).normalize());
+            assert_eq!(along.is_some(), inside, "x = {x}");
+            assert_eq!(tilted.is_some(), inside, "x = {x}, tilted");
+            if let (Some(a), Some(t)) = (along, tilted) {
+                assert!((a.0 - t.0).abs() < 1e-3 && (a.1 - t.1).abs() < 1e-3);
+            }
+        }
     }
 
     #[test]
