@@ -17,10 +17,12 @@
 //!   skipped: emissive, occlusion and metal/roughness maps, morph
 //!   targets' TANGENT offsets, orthographic cameras, points and lines.
 
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+mod buffers;
+mod precheck;
 
-use base64::Engine;
+use std::collections::HashMap;
+use std::path::Path;
+
 use glam::{Mat4, Quat, Vec3, Vec4};
 use gltf::accessor::Dimensions;
 use gltf::animation::{Interpolation as GInterp, Property};
@@ -42,7 +44,9 @@ use crate::common::geometry::{
     Texture, Vertex, Wrap,
 };
 use crate::common::material::{Material, ParamValueError, Shader, ShaderRegistry, Shape, ShapeRef};
-use crate::formats::MAX_FILE_BYTES;
+use buffers::uri_bytes;
+use precheck::QUANTIZATION;
+pub(crate) use precheck::read_limited;
 
 /// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
 pub const MAX_FRAMES: u32 = 1_000_000;
@@ -87,21 +91,6 @@ pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
     import_bytes(&bytes, path, options)
 }
 
-/// Reads a whole file, refusing one above [`MAX_FILE_BYTES`].
-pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, GltfError> {
-    match crate::common::atomic_file::read_limited(path, MAX_FILE_BYTES) {
-        Ok(Ok(bytes)) => Ok(bytes),
-        Ok(Err(bytes)) => Err(GltfError::TooLarge {
-            path: path.to_path_buf(),
-            bytes,
-        }),
-        Err(source) => Err(GltfError::Read {
-            path: path.to_path_buf(),
-            source,
-        }),
-    }
-}
-
 /// Our object under `extras.inbetween`, if there is one.
 fn ours(extras: &gltf::json::Extras) -> Option<Value> {
     let raw = extras.as_ref()?;
@@ -109,101 +98,11 @@ fn ours(extras: &gltf::json::Extras) -> Option<Value> {
     v.get_mut(EXTRAS_KEY).map(Value::take)
 }
 
-fn parse_error(path: &Path, e: gltf::Error) -> GltfError {
-    match e {
-        gltf::Error::Validation(problems) => {
-            let (at, what) = &problems[0];
-            let more = match problems.len() {
-                1 => String::new(),
-                n => format!(" (and {} more problems)", n - 1),
-            };
-            GltfError::invalid(path, at.to_string(), format!("{what}{more}"))
-        }
-        gltf::Error::Deserialize(e) => GltfError::Parse {
-            path: path.to_path_buf(),
-            detail: format!("{e}"),
-        },
-        other => GltfError::Parse {
-            path: path.to_path_buf(),
-            detail: other.to_string(),
-        },
-    }
-}
-
-/// Extensions a file may require that we can read it with: the first
-/// punctual light is imported, a texture transform is applied to the
-/// coordinates it moves ([`UvRead`]), quantized attributes are read
-/// ([`QUANTIZATION`]). The KHR_materials_* ones layer effects on the core
-/// material (clear coat, sheen, refraction, ...) or pick among materials
-/// (variants; the core one is the default) and lambert draws the core
-/// base colour and texture without them. Any other required extension is
-/// refused by name ([`precheck`]): a specular-glossiness material, for
-/// one, keeps its colour where we would not read it.
-const READABLE: [&str; 15] = [
-    "KHR_lights_punctual",
-    QUANTIZATION,
-    "KHR_materials_anisotropy",
-    "KHR_materials_clearcoat",
-    "KHR_materials_dispersion",
-    "KHR_materials_emissive_strength",
-    "KHR_materials_ior",
-    "KHR_materials_iridescence",
-    "KHR_materials_sheen",
-    "KHR_materials_specular",
-    "KHR_materials_transmission",
-    "KHR_materials_unlit",
-    "KHR_materials_variants",
-    "KHR_materials_volume",
-    "KHR_texture_transform",
-];
-
-/// The `gltf` crate's parse and schema validation, less its refusal of
-/// required extensions it has no feature for: which extensions a file may
-/// require is [`precheck`]'s to say ([`READABLE`]), checked before.
-fn parse(bytes: &[u8]) -> Result<gltf::Gltf, gltf::Error> {
-    use gltf::json::validation::{Error, Validate};
-    let gltf = gltf::Gltf::from_slice_without_validation(bytes)?;
-    let root = gltf.document.as_json();
-    let mut problems = Vec::new();
-    root.validate(root, gltf::json::Path::new, &mut |at, error| {
-        let at = at();
-        let required = at.as_str().starts_with("extensionsRequired");
-        if !(required && matches!(error, Error::Unsupported)) {
-            problems.push((at, error));
-        }
-    });
-    if problems.is_empty() {
-        Ok(gltf)
-    } else {
-        Err(gltf::Error::Validation(problems))
-    }
-}
-
-/// Attributes stored as bytes and shorts (positions, normals, tangents,
-/// texture coordinates and morph offsets), read as the extension's table
-/// allows ([`Ints`]); their scale and offset are the node's transform.
-const QUANTIZATION: &str = "KHR_mesh_quantization";
-
 /// Imports glTF or GLB bytes; `path` names the file in errors and is where
 /// relative buffer URIs are looked up.
 pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Imported, GltfError> {
-    precheck(bytes, path)?;
-    // The `gltf` crate's validation indexes some arrays unchecked; what
-    // precheck does not catch still must not take the program down.
-    let gltf = std::panic::catch_unwind(|| parse(bytes))
-        .map_err(|panic| GltfError::Parse {
-            path: path.to_path_buf(),
-            detail: format!(
-                "the glTF reader failed on it ({})",
-                panic
-                    .downcast_ref::<String>()
-                    .map(String::as_str)
-                    .or_else(|| panic.downcast_ref::<&str>().copied())
-                    .unwrap_or("a malformed file")
-            ),
-        })?
-        .map_err(|e| parse_error(path, e))?;
-    let buffers = load_buffers(&gltf, path)?;
+    let gltf = precheck::read_gltf(bytes, path)?;
+    let buffers = buffers::load_buffers(&gltf, path)?;
     let reader = Reader {
         path,
         buffers: &buffers,
@@ -539,78 +438,6 @@ fn fit_timeline(
     })
 }
 
-/// The JSON of a .gltf, or of a GLB's first chunk; None when it is neither
-/// (the reader then says what is wrong).
-fn json_of(bytes: &[u8]) -> Option<Value> {
-    let text = if bytes.starts_with(b"glTF") {
-        let len = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
-        bytes.get(20..20usize.checked_add(len)?)?
-    } else {
-        bytes
-    };
-    serde_json::from_slice(text).ok()
-}
-
-/// What is refused before the `gltf` crate reads the file: an extension it
-/// requires that is not [`READABLE`] (said here by name, not as the crate's
-/// "Unsupported extension"); and what the crate's validation reads
-/// unchecked (gltf-json 1.4.1 indexes `accessors` by a primitive's POSITION
-/// while validating): every accessor a primitive names must exist.
-fn precheck(bytes: &[u8], path: &Path) -> Result<(), GltfError> {
-    let Some(json) = json_of(bytes) else {
-        return Ok(());
-    };
-    let required = json.get("extensionsRequired").and_then(Value::as_array);
-    if let Some(ext) = required
-        .into_iter()
-        .flatten()
-        .filter_map(Value::as_str)
-        .find(|e| !READABLE.contains(e))
-    {
-        return Err(GltfError::Unsupported {
-            path: path.to_path_buf(),
-            detail: format!("the file requires the extension {ext}, which inbetween cannot read"),
-        });
-    }
-    let accessors = json
-        .get("accessors")
-        .and_then(Value::as_array)
-        .map_or(0, Vec::len) as u64;
-    let meshes = json.get("meshes").and_then(Value::as_array);
-    for (m, mesh) in meshes.into_iter().flatten().enumerate() {
-        let prims = mesh.get("primitives").and_then(Value::as_array);
-        for (p, prim) in prims.into_iter().flatten().enumerate() {
-            let at = format!("meshes[{m}].primitives[{p}]");
-            let mut named: Vec<(String, &Value)> = Vec::new();
-            let attrs = prim.get("attributes").and_then(Value::as_object);
-            named.extend(attrs.into_iter().flatten().map(|(k, v)| (k.clone(), v)));
-            named.extend(prim.get("indices").map(|v| ("indices".to_string(), v)));
-            let targets = prim.get("targets").and_then(Value::as_array);
-            for (t, target) in targets.into_iter().flatten().enumerate() {
-                let attrs = target.as_object();
-                named.extend(
-                    attrs
-                        .into_iter()
-                        .flatten()
-                        .map(|(k, v)| (format!("targets[{t}].{k}"), v)),
-                );
-            }
-            for (what, v) in named {
-                if let Some(i) = v.as_u64()
-                    && i >= accessors
-                {
-                    return Err(GltfError::invalid(
-                        path,
-                        &at,
-                        format!("{what} names accessor {i}, but the file has {accessors}"),
-                    ));
-                }
-            }
-        }
-    }
-    Ok(())
-}
-
 /// Warnings, each said once.
 #[derive(Default)]
 struct Warnings(Vec<String>);
@@ -634,90 +461,6 @@ fn infer_fps(times: &[f32]) -> f32 {
             })
         })
         .unwrap_or(DEFAULT_FPS)
-}
-
-fn percent_decode(s: &str) -> String {
-    let b = s.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        let hex = |c: u8| (c as char).to_digit(16);
-        if b[i] == b'%'
-            && i + 2 < b.len()
-            && let (Some(h), Some(l)) = (hex(b[i + 1]), hex(b[i + 2]))
-        {
-            out.push((h * 16 + l) as u8);
-            i += 3;
-        } else {
-            out.push(b[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8_lossy(&out).into_owned()
-}
-
-/// What a buffer's or image's URI holds: a base64 data URI's bytes, or a
-/// file's, relative to the glTF file (`at` names the part in errors).
-fn uri_bytes(uri: &str, path: &Path, at: &str) -> Result<Vec<u8>, GltfError> {
-    if uri.starts_with("data:") {
-        let (_, data) = uri
-            .split_once(";base64,")
-            .ok_or_else(|| GltfError::invalid(path, at, "a data URI that is not base64"))?;
-        return base64::engine::general_purpose::STANDARD
-            .decode(data)
-            .map_err(|e| GltfError::invalid(path, at, format!("bad base64 data: {e}")));
-    }
-    if uri.contains("://") {
-        return Err(GltfError::invalid(
-            path,
-            at,
-            format!("{uri} is a URL; inbetween reads only files"),
-        ));
-    }
-    let file: PathBuf = path
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join(percent_decode(uri));
-    read_limited(&file).map_err(|e| {
-        let why = match e {
-            GltfError::Read { source, .. } => source.to_string(),
-            GltfError::TooLarge { bytes, .. } => format!("{bytes} bytes is too large"),
-            other => other.to_string(),
-        };
-        GltfError::invalid(path, at, format!("cannot read {}: {why}", file.display()))
-    })
-}
-
-/// Every buffer's bytes: the GLB chunk, a base64 data URI, or a file
-/// beside the glTF file. Each must hold at least its byteLength.
-fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, GltfError> {
-    let mut out = Vec::new();
-    for buffer in gltf.buffers() {
-        let at = format!("buffers[{}]", buffer.index());
-        let data = match buffer.source() {
-            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
-                GltfError::invalid(
-                    path,
-                    &at,
-                    "refers to the GLB binary chunk, which the file lacks",
-                )
-            })?,
-            gltf::buffer::Source::Uri(uri) => uri_bytes(uri, path, &at)?,
-        };
-        if (data.len() as u64) < buffer.length() as u64 {
-            return Err(GltfError::invalid(
-                path,
-                &at,
-                format!(
-                    "byteLength is {} but only {} bytes are there",
-                    buffer.length(),
-                    data.len()
-                ),
-            ));
-        }
-        out.push(data);
-    }
-    Ok(out)
 }
 
 /// The default scene's root nodes (the first scene's, or every node no
@@ -2024,29 +1767,6 @@ fn stage_from(
                 intensity: 1.0,
             });
             break;
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// RFC 3986 percent-encoding: %XX is the byte XX (so multi-byte UTF-8
-    /// decodes), and a % that starts no escape stays as it is.
-    #[test]
-    fn percent_escapes_decode_and_stray_percent_signs_stay() {
-        for (uri, want) in [
-            ("a%20b.bin", "a b.bin"),
-            ("%41%42", "AB"),
-            ("%e2%82%AC", "\u{20ac}"),
-            ("100%", "100%"),
-            ("x%2", "x%2"),
-            ("%4", "%4"),
-            ("%zz%", "%zz%"),
-            ("", ""),
-        ] {
-            assert_eq!(percent_decode(uri), want, "{uri}");
         }
     }
 }
