@@ -18,7 +18,9 @@
 //!   targets' TANGENT offsets, orthographic cameras, points and lines.
 
 mod buffers;
+mod extras;
 mod precheck;
+mod stage;
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -29,15 +31,13 @@ use gltf::animation::{Interpolation as GInterp, Property};
 use gltf::mesh::Mode;
 use serde_json::Value;
 
+use super::GltfError;
 use super::accessor::{Ints, Reader};
 use super::curve::{Channel, Interp, NodeCurves, Track};
 use super::fit::{self, Playback};
-use super::{EXTRAS_KEY, GltfError};
 use crate::anim::curve::{Interpolation, Tangents};
 use crate::anim::document::{Clip, Clips, Document};
-use crate::anim::pose::Pose;
 use crate::anim::scene::{Mesh, Scene};
-use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
 use crate::common::geometry::{
     self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin,
@@ -45,6 +45,7 @@ use crate::common::geometry::{
 };
 use crate::common::material::{Material, ParamValueError, Shader, ShaderRegistry, Shape, ShapeRef};
 use buffers::uri_bytes;
+use extras::{our_extras, our_scene_extras};
 use precheck::QUANTIZATION;
 pub(crate) use precheck::read_limited;
 
@@ -89,13 +90,6 @@ pub struct Imported {
 pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
     let bytes = read_limited(path)?;
     import_bytes(&bytes, path, options)
-}
-
-/// Our object under `extras.inbetween`, if there is one.
-fn ours(extras: &gltf::json::Extras) -> Option<Value> {
-    let raw = extras.as_ref()?;
-    let mut v: Value = serde_json::from_str(raw.get()).ok()?;
-    v.get_mut(EXTRAS_KEY).map(Value::take)
 }
 
 /// Imports glTF or GLB bytes; `path` names the file in errors and is where
@@ -181,14 +175,11 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
                 })?,
         ]],
     };
-    let scene_extras = gltf
-        .default_scene()
-        .or_else(|| gltf.scenes().next())
-        .and_then(|s| ours(s.extras()));
+    let scene_extras = our_scene_extras(&gltf);
     let anim_extras = groups
         .first()
         .and_then(|g| g.first())
-        .and_then(|a| ours(a.extras()));
+        .and_then(|a| our_extras(a.extras()));
     // Each group's curves: the nodes' own values where no channel drives them.
     let mut grouped: Vec<(Vec<NodeCurves>, f32)> = Vec::with_capacity(groups.len().max(1));
     // The key times of channels not imported (weights of a node without
@@ -302,7 +293,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         if let Some(length) = groups
             .get(i)
             .and_then(|g| g.first())
-            .and_then(|a| ours(a.extras()))
+            .and_then(|a| our_extras(a.extras()))
             .and_then(|v| v.get("length").and_then(Value::as_u64))
         {
             tl.set_length(length.min(MAX_FRAMES as u64) as u32);
@@ -359,7 +350,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         sky: None,
         clips,
     };
-    stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
+    stage::stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
     Ok(Imported {
         document,
         warnings: warnings.0,
@@ -402,7 +393,7 @@ fn clip_groups(gltf: &gltf::Gltf) -> Vec<Vec<gltf::Animation<'_>>> {
     // Our own export marks its clips: they stay clips, disjoint or not.
     let marked = all
         .iter()
-        .any(|a| ours(a.extras()).is_some_and(|v| v["clip"] == true));
+        .any(|a| our_extras(a.extras()).is_some_and(|v| v["clip"] == true));
     if overlap || marked {
         all.into_iter().map(|a| vec![a]).collect()
     } else if all.is_empty() {
@@ -572,7 +563,7 @@ impl SceneBuilder<'_> {
             // Our export's root node drawing the skinned mesh of a node
             // with a parent: the mesh goes back onto that node.
             if parent.is_none()
-                && let Some(target) = ours(node.extras())
+                && let Some(target) = our_extras(node.extras())
                     .and_then(|v| v.get("mesh_of").and_then(Value::as_str).map(str::to_string))
                     .and_then(|n| self.scene.index_of(&n))
                 && self.scene.nodes()[target].mesh.is_none()
@@ -722,7 +713,7 @@ impl SceneBuilder<'_> {
         if let Some(done) = self.materials.get(&m.index()) {
             return *done;
         }
-        let out = match ours(m.extras()).and_then(|v| material_from_extras(&v).ok()) {
+        let out = match our_extras(m.extras()).and_then(|v| material_from_extras(&v).ok()) {
             Some(mat) => mat,
             None => {
                 let pbr = m.pbr_metallic_roughness();
@@ -829,7 +820,7 @@ impl SceneBuilder<'_> {
                 )),
             }
         }
-        let hint = ours(mesh.extras())
+        let hint = our_extras(mesh.extras())
             .and_then(|v| v.get("shape").and_then(Value::as_str).map(str::to_string))
             .and_then(|s| Shape::ALL.into_iter().find(|b| b.name() == s));
         let name = mesh
@@ -1687,86 +1678,4 @@ fn read_track(
         interp,
         rotation,
     })
-}
-
-/// Camera and light: ours from the extras, else the file's first
-/// perspective camera and first punctual light, where they are at frame 0.
-fn stage_from(
-    gltf: &gltf::Gltf,
-    from_gltf: &[Option<usize>],
-    doc: &mut Document,
-    extras: Option<&Value>,
-) {
-    let get = |key: &str| extras.and_then(|v| v.get(key)).cloned();
-    doc.camera = get("camera")
-        .and_then(|v| serde_json::from_value::<CameraSpec>(v).ok())
-        .filter(|c| {
-            let (eye, target) = (Vec3::from(c.eye), Vec3::from(c.target));
-            eye.is_finite()
-                && target.is_finite()
-                && eye != target
-                && c.fov_deg > 1.0
-                && c.fov_deg < 170.0
-        });
-    doc.light = get("light")
-        .and_then(|v| serde_json::from_value::<LightSpec>(v).ok())
-        .filter(|l| {
-            Vec3::from(l.position).is_finite()
-                && Vec3::from(l.color).is_finite()
-                && Vec3::from(l.color).min_element() >= 0.0
-                && l.intensity.is_finite()
-                && l.intensity >= 0.0
-        });
-    doc.sky = get("sky")
-        .and_then(|v| serde_json::from_value::<SkySpec>(v).ok())
-        .filter(|s| {
-            [s.zenith, s.horizon, s.ground]
-                .iter()
-                .all(|c| Vec3::from(*c).is_finite() && Vec3::from(*c).min_element() >= 0.0)
-        });
-    if doc.camera.is_some() && doc.light.is_some() {
-        return;
-    }
-    let tl = &doc.timeline;
-    let mut pose = Pose::new(tl.scene());
-    pose.update(tl, 0, Interpolation::Linear);
-    let world = |g: usize| from_gltf[g].map(|i| pose.world(i));
-    if doc.camera.is_none() {
-        for node in gltf.nodes() {
-            let (Some(cam), Some(m)) = (node.camera(), world(node.index())) else {
-                continue;
-            };
-            if let gltf::camera::Projection::Perspective(p) = cam.projection() {
-                let eye = m.transform_point3(Vec3::ZERO);
-                let forward = m.transform_vector3(-Vec3::Z).normalize_or(-Vec3::Z);
-                let distance = eye.length().max(1.0);
-                doc.camera = Some(CameraSpec {
-                    eye: eye.to_array(),
-                    target: (eye + forward * distance).to_array(),
-                    fov_deg: p.yfov().to_degrees().clamp(1.5, 169.0),
-                });
-                break;
-            }
-        }
-    }
-    if doc.light.is_none() {
-        for node in gltf.nodes() {
-            let (Some(light), Some(m)) = (node.light(), world(node.index())) else {
-                continue;
-            };
-            let position = match light.kind() {
-                gltf::khr_lights_punctual::Kind::Directional => {
-                    // Far back along the light's direction (it shines down −Z).
-                    m.transform_vector3(Vec3::Z).normalize_or(Vec3::Y) * 50.0
-                }
-                _ => m.transform_point3(Vec3::ZERO),
-            };
-            doc.light = Some(LightSpec {
-                position: position.to_array(),
-                color: light.color().map(|c| c.max(0.0)),
-                intensity: 1.0,
-            });
-            break;
-        }
-    }
 }
