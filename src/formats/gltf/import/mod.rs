@@ -18,6 +18,7 @@
 //!   targets' TANGENT offsets, orthographic cameras, points and lines.
 
 mod buffers;
+mod builder;
 mod extras;
 mod precheck;
 mod stage;
@@ -45,8 +46,8 @@ use crate::common::geometry::{
 };
 use crate::common::material::{Material, ParamValueError, Shader, ShaderRegistry, Shape, ShapeRef};
 use buffers::uri_bytes;
+use builder::{BuiltScene, DrawnPart, PendingSkin, SceneBuilder, Warnings};
 use extras::{our_extras, our_scene_extras};
-use precheck::QUANTIZATION;
 pub(crate) use precheck::read_limited;
 
 /// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
@@ -102,34 +103,12 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         buffers: &buffers,
     };
     let mut warnings = Warnings::default();
-    let mut b = SceneBuilder {
-        path,
-        reader: &reader,
-        scene: Scene::new(),
-        curves: Vec::new(),
-        from_gltf: vec![None; gltf.nodes().len()],
-        drawn_by: vec![Vec::new(); gltf.nodes().len()],
-        meshes: HashMap::new(),
-        skinned: Vec::new(),
-        materials: HashMap::new(),
-        textures: HashMap::new(),
-        warnings: &mut warnings,
-        renamed: 0,
-        quantized: gltf.extensions_used().any(|e| e == QUANTIZATION),
-    };
-    let roots = scene_roots(&gltf, path)?;
-    b.hierarchy(&gltf, &roots)?;
-    b.bind_skins(&gltf)?;
-    if b.scene.is_empty() {
-        return Err(GltfError::invalid(path, "scene", "has no nodes"));
-    }
-    if b.renamed > 0 {
-        let n = b.renamed;
-        b.warnings.add(format!(
-            "{n} repeated or missing node names were made unique (`name.001`, ...)"
-        ));
-    }
-    let (scene, mut curves, from_gltf, drawn_by) = (b.scene, b.curves, b.from_gltf, b.drawn_by);
+    let BuiltScene {
+        scene,
+        mut curves,
+        from_gltf,
+        drawn_by,
+    } = build_scene(&gltf, &reader, &mut warnings)?;
 
     let maps = gltf
         .materials()
@@ -353,7 +332,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
     stage::stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
     Ok(Imported {
         document,
-        warnings: warnings.0,
+        warnings: warnings.into_lines(),
         animations,
         imported: groups
             .first()
@@ -361,6 +340,30 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             .unwrap_or_default(),
         mode,
     })
+}
+
+/// The default scene's nodes as our scene, with their meshes, skins and
+/// morph targets.
+fn build_scene(
+    gltf: &gltf::Gltf,
+    reader: &Reader,
+    warnings: &mut Warnings,
+) -> Result<BuiltScene, GltfError> {
+    let path = reader.path;
+    let mut builder = SceneBuilder::new(gltf, reader, warnings);
+    let roots = scene_roots(gltf, path)?;
+    builder.hierarchy(gltf, &roots)?;
+    builder.bind_skins(gltf)?;
+    if builder.scene.is_empty() {
+        return Err(GltfError::invalid(path, "scene", "has no nodes"));
+    }
+    if builder.renamed > 0 {
+        let n = builder.renamed;
+        builder.warnings.add(format!(
+            "{n} repeated or missing node names were made unique (`name.001`, ...)"
+        ));
+    }
+    Ok(builder.finish())
 }
 
 /// The animations to import when the user names none, as timelines: all
@@ -429,19 +432,6 @@ fn fit_timeline(
     })
 }
 
-/// Warnings, each said once.
-#[derive(Default)]
-struct Warnings(Vec<String>);
-
-impl Warnings {
-    fn add(&mut self, w: impl Into<String>) {
-        let w = w.into();
-        if !self.0.contains(&w) {
-            self.0.push(w);
-        }
-    }
-}
-
 fn infer_fps(times: &[f32]) -> f32 {
     LIKELY_FPS
         .into_iter()
@@ -494,10 +484,6 @@ fn scene_roots(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<usize>, GltfError> 
     Ok(roots)
 }
 
-/// One material's part of a glTF mesh: what it draws, with what, and the
-/// material's name (for the child node that draws it).
-type Group = (ShapeRef, Material, String);
-
 /// A glTF mesh's primitives of one material, merged: the material, the
 /// triangles, drawn from both sides, the skin's influences, the texture
 /// coordinates per vertex and the morph targets (offsets in the file's
@@ -511,31 +497,6 @@ type Part = (
     Vec<MorphTarget>,
     Option<Vec<[f32; 4]>>,
 );
-
-struct SceneBuilder<'a> {
-    path: &'a Path,
-    reader: &'a Reader<'a>,
-    scene: Scene,
-    curves: Vec<NodeCurves>,
-    /// Our node for each glTF node in the scene.
-    from_gltf: Vec<Option<usize>>,
-    /// For each glTF node, our nodes that draw its mesh (the node, and a
-    /// child per further material): what its morph target weights drive.
-    drawn_by: Vec<Vec<usize>>,
-    /// What each glTF mesh draws (with the skin it is drawn with): (shape,
-    /// material) per material group.
-    meshes: HashMap<(usize, Option<usize>), Vec<Group>>,
-    /// Our skinned meshes and the glTF skin each waits for (the joints'
-    /// names are known once the whole hierarchy is).
-    skinned: Vec<(u32, usize, Vec<Influence>)>,
-    materials: HashMap<Option<usize>, Material>,
-    /// Each glTF texture, decoded once.
-    textures: HashMap<usize, std::sync::Arc<Texture>>,
-    warnings: &'a mut Warnings,
-    renamed: usize,
-    /// The file uses KHR_mesh_quantization: attributes may be integers.
-    quantized: bool,
-}
 
 impl SceneBuilder<'_> {
     fn unique(&mut self, base: &str) -> String {
@@ -570,7 +531,10 @@ impl SceneBuilder<'_> {
                 && let Some(m) = node.mesh()
             {
                 let groups = self.mesh(&m, node.skin().map(|s| s.index()))?;
-                if let Some((shape, material, _)) = groups.into_iter().next() {
+                if let Some(DrawnPart {
+                    shape, material, ..
+                }) = groups.into_iter().next()
+                {
                     self.scene.set_mesh(target, Some(Mesh { shape, material }));
                     self.drawn_by[g].push(target);
                     self.fixed_weights(node, target)?;
@@ -591,9 +555,11 @@ impl SceneBuilder<'_> {
                 None => Vec::new(),
             };
             let mut groups = groups.into_iter();
-            let first = groups
-                .next()
-                .map(|(shape, material, _)| Mesh { shape, material });
+            let first = groups.next().map(
+                |DrawnPart {
+                     shape, material, ..
+                 }| Mesh { shape, material },
+            );
             let index = self
                 .scene
                 .add(&name, parent, first)
@@ -604,7 +570,12 @@ impl SceneBuilder<'_> {
                 self.drawn_by[g].push(index);
                 self.fixed_weights(node, index)?;
             }
-            for (shape, material, label) in groups {
+            for DrawnPart {
+                shape,
+                material,
+                label,
+            } in groups
+            {
                 let child = self.unique(&format!("{name}.{label}"));
                 let c = self
                     .scene
@@ -734,7 +705,11 @@ impl SceneBuilder<'_> {
 
     /// The (shape, material, label) groups a glTF mesh draws, read once
     /// for each skin it is drawn with (`skin`: a glTF skin's index).
-    fn mesh(&mut self, mesh: &gltf::Mesh, skin: Option<usize>) -> Result<Vec<Group>, GltfError> {
+    fn mesh(
+        &mut self,
+        mesh: &gltf::Mesh,
+        skin: Option<usize>,
+    ) -> Result<Vec<DrawnPart>, GltfError> {
         if let Some(done) = self.meshes.get(&(mesh.index(), skin)) {
             return Ok(done.clone());
         }
@@ -928,7 +903,11 @@ impl SceneBuilder<'_> {
                     }
                     let index = self.scene.add_mesh(custom);
                     if let Some(skin) = skin {
-                        self.skinned.push((index, skin, influences));
+                        self.skinned.push(PendingSkin {
+                            mesh: index,
+                            skin,
+                            influences,
+                        });
                     }
                     ShapeRef::Custom(index)
                 }
@@ -938,7 +917,11 @@ impl SceneBuilder<'_> {
                 .find(|m| m.index() == key)
                 .and_then(|m| m.name())
                 .map_or_else(|| format!("material{k}"), str::to_string);
-            out.push((shape, material, label));
+            out.push(DrawnPart {
+                shape,
+                material,
+                label,
+            });
         }
         self.meshes.insert((mesh.index(), skin), out.clone());
         Ok(out)
@@ -1191,7 +1174,12 @@ impl SceneBuilder<'_> {
 
     /// Gives each skinned mesh its skin, now that every joint has its name.
     fn bind_skins(&mut self, gltf: &gltf::Gltf) -> Result<(), GltfError> {
-        for (mesh, skin, influences) in std::mem::take(&mut self.skinned) {
+        for PendingSkin {
+            mesh,
+            skin,
+            influences,
+        } in std::mem::take(&mut self.skinned)
+        {
             let skin = gltf.skins().nth(skin).expect("a skin the file has");
             let at = format!("skins[{}]", skin.index());
             let mut joints = Vec::new();
