@@ -17,45 +17,38 @@
 //!   skipped: emissive, occlusion and metal/roughness maps, morph
 //!   targets' TANGENT offsets, orthographic cameras, points and lines.
 
+mod animation;
 mod buffers;
 mod builder;
+mod channels;
 mod extras;
+mod material;
 mod precheck;
 mod stage;
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use glam::{Mat4, Quat, Vec3, Vec4};
 use gltf::accessor::Dimensions;
-use gltf::animation::{Interpolation as GInterp, Property};
 use gltf::mesh::Mode;
 use serde_json::Value;
 
 use super::GltfError;
 use super::accessor::{Ints, Reader};
-use super::curve::{Channel, Interp, NodeCurves, Track};
-use super::fit::{self, Playback};
-use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::document::{Clip, Clips, Document};
-use crate::anim::scene::{Mesh, Scene};
-use crate::anim::timeline::DEFAULT_FPS;
+use super::curve::{Channel, NodeCurves};
+use crate::anim::curve::Interpolation;
+use crate::anim::document::Document;
+use crate::anim::scene::Mesh;
 use crate::common::geometry::{
     self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin,
     Texture, Vertex, Wrap,
 };
-use crate::common::material::{Material, ParamValueError, Shader, ShaderRegistry, Shape, ShapeRef};
+use crate::common::material::{Material, Shader, Shape, ShapeRef};
+pub use animation::MAX_FRAMES;
 use buffers::uri_bytes;
 use builder::{BuiltScene, DrawnPart, PendingSkin, SceneBuilder, Warnings};
 use extras::{our_extras, our_scene_extras};
 pub(crate) use precheck::read_limited;
-
-/// Frames above this in an imported animation are refused (over 9 hours at 30 fps).
-pub const MAX_FRAMES: u32 = 1_000_000;
-
-/// Frame rates tried, in order, for a file that does not say its own: the
-/// first on which every key time falls on a frame.
-const LIKELY_FPS: [f32; 7] = [30.0, 24.0, 25.0, 60.0, 50.0, 48.0, 120.0];
 
 /// Choices for an import.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -103,224 +96,31 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         buffers: &buffers,
     };
     let mut warnings = Warnings::default();
-    let BuiltScene {
-        scene,
-        mut curves,
-        from_gltf,
-        drawn_by,
-    } = build_scene(&gltf, &reader, &mut warnings)?;
+    let built = build_scene(&gltf, &reader, &mut warnings)?;
+    material::warn_of_maps_not_read(&gltf, &mut warnings);
 
-    let maps = gltf
-        .materials()
-        .filter(|m| {
-            m.emissive_texture().is_some()
-                || m.occlusion_texture().is_some()
-                || m.pbr_metallic_roughness()
-                    .metallic_roughness_texture()
-                    .is_some()
-        })
-        .count();
-    if maps > 0 {
-        warnings.add(format!(
-            "{maps} materials have emissive, occlusion or metal/roughness maps, which \
-             are not imported (base-colour textures and normal maps are)"
-        ));
-    }
-
-    // Animations: list them, pick one.
-    let animations: Vec<String> = gltf
-        .animations()
-        .map(|a| match a.name() {
-            Some(n) => format!("{} \"{n}\"", a.index()),
-            None => format!("{} (unnamed)", a.index()),
-        })
-        .collect();
-    // Groups of animations, one timeline each: the one asked for; or all
-    // together when they drive disjoint channels; or one clip each.
-    let groups: Vec<Vec<gltf::Animation>> = match &options.animation {
-        None => clip_groups(&gltf),
-        Some(want) => vec![vec![
-            gltf.animations()
-                .find(|a| a.name() == Some(want.as_str()))
-                .or_else(|| {
-                    want.parse::<usize>()
-                        .ok()
-                        .and_then(|i| gltf.animations().nth(i))
-                })
-                .ok_or_else(|| GltfError::NoAnimation {
-                    path: path.to_path_buf(),
-                    wanted: want.clone(),
-                    available: animations.clone(),
-                })?,
-        ]],
-    };
+    let animations = animation::animation_list(&gltf);
+    let groups =
+        animation::groups_to_import(&gltf, options.animation.as_deref(), &animations, path)?;
     let scene_extras = our_scene_extras(&gltf);
     let anim_extras = groups
         .first()
         .and_then(|g| g.first())
         .and_then(|a| our_extras(a.extras()));
-    // Each group's curves: the nodes' own values where no channel drives them.
-    let mut grouped: Vec<(Vec<NodeCurves>, f32)> = Vec::with_capacity(groups.len().max(1));
-    // The key times of channels not imported (weights of a node without
-    // morph targets): the file's clock all the same, for the fps.
-    let mut skipped_times: Vec<f32> = Vec::new();
-    for group in groups
-        .iter()
-        .chain(groups.is_empty().then_some(&Vec::new()))
-    {
-        let mut curves = curves.clone();
-        let mut max_time = 0f32;
-        for anim in group {
-            for ch in anim.channels() {
-                let node = ch.target().node().index();
-                let property = ch.target().property();
-                // Weights drive the nodes that draw the glTF node's mesh,
-                // which for our export's root node of a skinned mesh is
-                // the node it folded back onto (not in `from_gltf`).
-                if property == Property::MorphTargetWeights
-                    && (from_gltf[node].is_some() || !drawn_by[node].is_empty())
-                {
-                    let drives: Vec<(usize, usize)> = drawn_by[node]
-                        .iter()
-                        .filter_map(|&n| Some((n, scene.morph_of(n)?.targets.len())))
-                        .collect();
-                    if drives.is_empty() {
-                        warnings.add(
-                            "morph target weights of a node whose mesh has no morph targets \
-                             were skipped",
-                        );
-                        // Read leniently: a channel not imported does not fail the import.
-                        let input = ch.sampler().input();
-                        if let Ok(t) =
-                            reader.floats(&input, "weights input", Dimensions::Scalar, Ints::NONE)
-                        {
-                            skipped_times.extend(t);
-                        }
-                        continue;
-                    }
-                    for (n, targets) in drives {
-                        let tracks = read_weight_tracks(&reader, &ch, targets)?;
-                        max_time = tracks.iter().fold(max_time, |m, t| m.max(t.end()));
-                        curves[n].weights = tracks.into_iter().map(Channel::Track).collect();
-                    }
-                    continue;
-                }
-                let Some(ours_at) = from_gltf[node] else {
-                    continue; // not in the scene we import
-                };
-                let track = read_track(&reader, &ch, property)?;
-                max_time = max_time.max(track.end());
-                let c = &mut curves[ours_at];
-                let slot = match property {
-                    Property::Translation => &mut c.translation,
-                    Property::Rotation => &mut c.rotation,
-                    _ => &mut c.scale,
-                };
-                *slot = Channel::Track(track);
-            }
-        }
-        grouped.push((curves, max_time));
-    }
-    curves.clear();
-
-    // How the keyframes will be played (one fps for every clip).
-    let extras_f32 = |v: &Option<Value>, key: &str| {
-        v.as_ref()
-            .and_then(|v| v.get(key))
-            .and_then(Value::as_f64)
-            .map(|f| f as f32)
-    };
-    let times: Vec<f32> = grouped
-        .iter()
-        .flat_map(|(c, _)| c.iter().flat_map(|c| c.times()))
-        .chain(skipped_times)
-        .collect();
-    let fps = match options.fps.or_else(|| extras_f32(&scene_extras, "fps")) {
-        Some(f) if f.is_finite() && f > 0.0 => f,
-        Some(f) => {
-            return Err(GltfError::Unsupported {
-                path: path.to_path_buf(),
-                detail: format!("fps must be a positive number, not {f}"),
-            });
-        }
-        None => infer_fps(&times),
-    };
-    let exported_mode = anim_extras
-        .as_ref()
-        .and_then(|v| v.get("interpolation"))
-        .and_then(|v| serde_json::from_value::<Interpolation>(v.clone()).ok());
-    let mode = options.mode.or(exported_mode).unwrap_or_default();
-    let tangents = anim_extras
-        .as_ref()
-        .and_then(|v| v.get("tangents"))
-        .and_then(|v| serde_json::from_value::<Tangents>(v.clone()).ok())
-        .unwrap_or(match mode {
-            Interpolation::Linear => Tangents::Uniform,
-            // A foreign cubic curve on uneven keys: time-aware tangents fit it
-            // with fewer keys.
-            Interpolation::Cubic => Tangents::TimeAware,
-        });
-    let playback = Playback {
-        fps,
-        mode,
-        tangents,
-    };
-    let mut timelines = Vec::with_capacity(grouped.len());
-    for (i, (curves, max_time)) in grouped.iter().enumerate() {
-        let mut tl = fit_timeline(scene.clone(), curves, *max_time, &playback, path)?;
-        // A clip of our own export says how long it plays.
-        if let Some(length) = groups
-            .get(i)
-            .and_then(|g| g.first())
-            .and_then(|a| our_extras(a.extras()))
-            .and_then(|v| v.get("length").and_then(Value::as_u64))
-        {
-            tl.set_length(length.min(MAX_FRAMES as u64) as u32);
-        }
-        timelines.push(tl);
-    }
+    let read = channels::read_groups(&groups, &built, &reader, &mut warnings)?;
+    let playback = animation::playback(
+        options.fps,
+        options.mode,
+        &read,
+        scene_extras.as_ref(),
+        anim_extras.as_ref(),
+        path,
+    )?;
+    let mut timelines =
+        animation::fit_timelines(&built.scene, &groups, &read.groups, &playback, path)?;
     let mut timeline = timelines.remove(0);
-    if let Some(length) = scene_extras
-        .as_ref()
-        .and_then(|v| v.get("length"))
-        .and_then(Value::as_u64)
-    {
-        timeline.set_length(length.min(MAX_FRAMES as u64) as u32);
-    }
-    let clips = if groups.len() > 1 {
-        let mut names: Vec<String> = Vec::new();
-        for g in &groups {
-            let a = &g[0];
-            let base = a
-                .name()
-                .filter(|n| !n.is_empty())
-                .map_or_else(|| format!("animation{}", a.index()), str::to_string);
-            let mut name = base.clone();
-            let mut k = 1;
-            while names.contains(&name) {
-                name = format!("{base}.{k:03}");
-                k += 1;
-            }
-            names.push(name);
-        }
-        let mut all = vec![Clip {
-            name: names[0].clone(),
-            fps,
-            length: 0,
-            keys: Vec::new(),
-            shapes: Vec::new(),
-            weights: Vec::new(),
-        }];
-        all.extend(
-            names[1..]
-                .iter()
-                .zip(&timelines)
-                .map(|(n, tl)| Clip::of(n, tl)),
-        );
-        Clips { active: 0, all }
-    } else {
-        Clips::default()
-    };
+    animation::set_scene_length(&mut timeline, scene_extras.as_ref());
+    let clips = animation::clips(&groups, &timelines, playback.fps);
 
     let mut document = Document {
         timeline,
@@ -329,7 +129,12 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         sky: None,
         clips,
     };
-    stage::stage_from(&gltf, &from_gltf, &mut document, scene_extras.as_ref());
+    stage::stage_from(
+        &gltf,
+        &built.from_gltf,
+        &mut document,
+        scene_extras.as_ref(),
+    );
     Ok(Imported {
         document,
         warnings: warnings.into_lines(),
@@ -338,7 +143,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
             .first()
             .map(|g| g.iter().map(|a| a.index()).collect())
             .unwrap_or_default(),
-        mode,
+        mode: playback.mode,
     })
 }
 
@@ -364,84 +169,6 @@ fn build_scene(
         ));
     }
     Ok(builder.finish())
-}
-
-/// The animations to import when the user names none, as timelines: all
-/// in one when no two drive the same channel of the same node (Blender
-/// exports one animation per object, meant to play together); otherwise
-/// one clip each (an "Idle" and a "Walk" of one character).
-fn clip_groups(gltf: &gltf::Gltf) -> Vec<Vec<gltf::Animation<'_>>> {
-    let all: Vec<gltf::Animation> = gltf.animations().collect();
-    let mut driven: HashMap<(usize, u8), usize> = HashMap::new();
-    let mut overlap = false;
-    for a in &all {
-        for ch in a.channels() {
-            let key = (
-                ch.target().node().index(),
-                match ch.target().property() {
-                    Property::Translation => 0,
-                    Property::Rotation => 1,
-                    Property::Scale => 2,
-                    Property::MorphTargetWeights => 3,
-                },
-            );
-            if driven
-                .insert(key, a.index())
-                .is_some_and(|o| o != a.index())
-            {
-                overlap = true;
-            }
-        }
-    }
-    // Our own export marks its clips: they stay clips, disjoint or not.
-    let marked = all
-        .iter()
-        .any(|a| our_extras(a.extras()).is_some_and(|v| v["clip"] == true));
-    if overlap || marked {
-        all.into_iter().map(|a| vec![a]).collect()
-    } else if all.is_empty() {
-        Vec::new()
-    } else {
-        vec![all]
-    }
-}
-
-/// Keyframes reproducing `curves` (lasting `max_time` seconds) as they
-/// will be played.
-fn fit_timeline(
-    scene: Scene,
-    curves: &[NodeCurves],
-    max_time: f32,
-    playback: &Playback,
-    path: &Path,
-) -> Result<crate::anim::timeline::Timeline, GltfError> {
-    let fps = playback.fps;
-    let last_f = (max_time as f64 * fps as f64 - 1e-3).ceil().max(0.0);
-    if last_f > MAX_FRAMES as f64 {
-        return Err(GltfError::Unsupported {
-            path: path.to_path_buf(),
-            detail: format!(
-                "the animation lasts {max_time} s, {last_f} frames at {fps} fps; \
-                 inbetween imports at most {MAX_FRAMES} frames"
-            ),
-        });
-    }
-    fit::fit(scene, curves, last_f as u32, playback).map_err(|e| GltfError::Unsupported {
-        path: path.to_path_buf(),
-        detail: format!("the animation cannot be keyed: {e}"),
-    })
-}
-
-fn infer_fps(times: &[f32]) -> f32 {
-    LIKELY_FPS
-        .into_iter()
-        .find(|&fps| {
-            times.iter().all(|&t| {
-                let f = t as f64 * fps as f64;
-                (f - f.round()).abs() < 1e-3
-            })
-        })
-        .unwrap_or(DEFAULT_FPS)
 }
 
 /// The default scene's root nodes (the first scene's, or every node no
@@ -678,29 +405,6 @@ impl SceneBuilder<'_> {
             });
         }
         Ok(out)
-    }
-
-    fn material(&mut self, m: &gltf::Material) -> Material {
-        if let Some(done) = self.materials.get(&m.index()) {
-            return *done;
-        }
-        let out = match our_extras(m.extras()).and_then(|v| material_from_extras(&v).ok()) {
-            Some(mat) => mat,
-            None => {
-                let pbr = m.pbr_metallic_roughness();
-                let c = pbr.base_color_factor();
-                let mut mat = Material::new(Shader::Lambert);
-                let color = [c[0], c[1], c[2]].map(|v| v.clamp(0.0, 1.0));
-                let _ = mat.set("color", &color);
-                // GGX roughness to a Blinn-Phong exponent: n = 2/α² − 2, α = r².
-                let r = pbr.roughness_factor().clamp(0.05, 1.0);
-                let shininess = (2.0 / (r * r * r * r) - 2.0).clamp(1.0, 256.0);
-                let _ = mat.set("shininess", &[shininess]);
-                mat
-            }
-        };
-        self.materials.insert(m.index(), out);
-        out
     }
 
     /// The (shape, material, label) groups a glTF mesh draws, read once
@@ -1385,29 +1089,6 @@ fn same_geometry(a: &Geometry, b: &Geometry) -> bool {
         })
 }
 
-/// Why our extras on a material do not make a material: then the material
-/// is the glTF one's look in lambert.
-#[derive(Debug, thiserror::Error)]
-pub(crate) enum ExtrasError {
-    #[error("shader: {0}")]
-    Shader(serde_json::Error),
-    #[error(transparent)]
-    Param(#[from] ParamValueError),
-}
-
-/// A material from our extras: `{ "shader": "fire", "params": { ... } }`,
-/// with the built-in shaders' parameters.
-pub(crate) fn material_from_extras(v: &Value) -> Result<Material, ExtrasError> {
-    let shader: Shader = serde_json::from_value(v.get("shader").cloned().unwrap_or_default())
-        .map_err(ExtrasError::Shader)?;
-    let mut m = Material::new(shader);
-    if let Some(params) = v.get("params").and_then(Value::as_object) {
-        let params = params.iter().map(|(k, v)| (k.as_str(), v));
-        m.set_params_json_in(ShaderRegistry::builtin(), params)?;
-    }
-    Ok(m)
-}
-
 /// How a material's textures read a mesh's texture coordinates: the
 /// TEXCOORD set, and the affine map of KHR_texture_transform on it, which
 /// import applies to the coordinates themselves (exactly: texture lookups
@@ -1544,126 +1225,4 @@ fn trs(node: &gltf::Node, name: &str, path: &Path) -> Result<(Vec3, Quat, Vec3),
             Ok((t, r.normalize(), s))
         }
     }
-}
-
-/// A weights channel's sampler as one scalar track per morph target (of
-/// `targets`): glTF stores each key's weights together (with CUBICSPLINE,
-/// all in-tangents, then all values, then all out-tangents).
-fn read_weight_tracks(
-    r: &Reader,
-    ch: &gltf::animation::Channel,
-    targets: usize,
-) -> Result<Vec<Track>, GltfError> {
-    let (times, out, interp, at) = read_sampler(r, ch, Dimensions::Scalar, Ints::NORMALIZED)?;
-    let per_key = if interp == Interp::CubicSpline { 3 } else { 1 };
-    if out.len() != times.len() * per_key * targets {
-        return Err(GltfError::invalid(
-            r.path,
-            &at,
-            format!(
-                "{} output values for {} key times of {targets} morph targets; {} expected",
-                out.len(),
-                times.len(),
-                times.len() * per_key * targets
-            ),
-        ));
-    }
-    Ok((0..targets)
-        .map(|t| Track {
-            times: times.clone(),
-            values: (0..times.len() * per_key)
-                .map(|k| Vec4::new(out[k * targets + t], 0.0, 0.0, 0.0))
-                .collect(),
-            interp,
-            rotation: false,
-        })
-        .collect())
-}
-
-/// A channel's sampler: its key times (checked), its output values
-/// (flattened, of type `dims`), its interpolation, and where it is.
-fn read_sampler(
-    r: &Reader,
-    ch: &gltf::animation::Channel,
-    dims: Dimensions,
-    ints: Ints,
-) -> Result<(Vec<f32>, Vec<f32>, Interp, String), GltfError> {
-    let s = ch.sampler();
-    let at = format!(
-        "animations[{}].samplers[{}]",
-        ch.animation().index(),
-        s.index()
-    );
-    let times = r.floats(
-        &s.input(),
-        &format!("input of {at}"),
-        Dimensions::Scalar,
-        Ints::NONE,
-    )?;
-    if times.is_empty() {
-        return Err(GltfError::invalid(r.path, &at, "has no key times"));
-    }
-    if times[0] < 0.0 || times.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(GltfError::invalid(
-            r.path,
-            &at,
-            "key times must be zero or more and strictly increasing",
-        ));
-    }
-    let out = r.floats(&s.output(), &format!("output of {at}"), dims, ints)?;
-    let interp = match s.interpolation() {
-        GInterp::Step => Interp::Step,
-        GInterp::Linear => Interp::Linear,
-        GInterp::CubicSpline => Interp::CubicSpline,
-    };
-    Ok((times, out, interp, at))
-}
-
-fn read_track(
-    r: &Reader,
-    ch: &gltf::animation::Channel,
-    property: Property,
-) -> Result<Track, GltfError> {
-    let rotation = property == Property::Rotation;
-    let dims = if rotation {
-        Dimensions::Vec4
-    } else {
-        Dimensions::Vec3
-    };
-    let width = dims.multiplicity();
-    let ints = if rotation {
-        Ints::NORMALIZED
-    } else {
-        Ints::NONE
-    };
-    let (times, out, interp, at) = read_sampler(r, ch, dims, ints)?;
-    let per_key = if interp == Interp::CubicSpline { 3 } else { 1 };
-    if out.len() / width != times.len() * per_key {
-        return Err(GltfError::invalid(
-            r.path,
-            &at,
-            format!(
-                "{} output values for {} key times; {} expected",
-                out.len() / width,
-                times.len(),
-                times.len() * per_key
-            ),
-        ));
-    }
-    let values = out
-        .chunks(width)
-        .map(|c| {
-            if rotation {
-                Vec4::from_slice(c)
-            } else {
-                Vec3::from_slice(c).extend(0.0)
-            }
-        })
-        .collect();
-    Ok(Track {
-        times,
-        values,
-        interp,
-        rotation,
-    })
 }
