@@ -25,6 +25,7 @@ mod extras;
 mod material;
 mod precheck;
 mod stage;
+mod texture;
 
 use std::path::Path;
 
@@ -40,15 +41,14 @@ use crate::anim::curve::Interpolation;
 use crate::anim::document::Document;
 use crate::anim::scene::Mesh;
 use crate::common::geometry::{
-    self, CustomMesh, Filter, Geometry, Influence, Morph, MorphTarget, NormalMap, Sampler, Skin,
-    Texture, Vertex, Wrap,
+    self, CustomMesh, Geometry, Influence, Morph, MorphTarget, Skin, Vertex,
 };
 use crate::common::material::{Material, Shader, Shape, ShapeRef};
 pub use animation::MAX_FRAMES;
-use buffers::uri_bytes;
 use builder::{BuiltScene, DrawnPart, PendingSkin, SceneBuilder, Warnings};
 use extras::{our_extras, our_scene_extras};
 pub(crate) use precheck::read_limited;
+use texture::UvRead;
 
 /// Choices for an import.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -526,7 +526,7 @@ impl SceneBuilder<'_> {
             // A normal map needs coordinates to be read at: the mesh's one
             // set (the base colour's, where it has one).
             let sets_differ = match gltf_material {
-                Some(m) => UvRead::of(m, self.path)?.1,
+                Some(m) => UvRead::of(m, self.path)?.normal_map_reads_others,
                 None => false,
             };
             let normal_map = normal_map.filter(|_| {
@@ -645,7 +645,7 @@ impl SceneBuilder<'_> {
         at: &str,
         vertices: usize,
     ) -> Result<Vec<[f32; 2]>, GltfError> {
-        let read = UvRead::of(&prim.material(), self.path)?.0;
+        let read = UvRead::of(&prim.material(), self.path)?.read;
         let set = read.set;
         let Some(a) = prim.get(&gltf::Semantic::TexCoords(set)) else {
             return Ok(Vec::new());
@@ -672,106 +672,6 @@ impl SceneBuilder<'_> {
             ));
         }
         Ok(uvs)
-    }
-
-    /// A material's base-colour texture, decoded (PNG or JPEG) once per
-    /// glTF texture, with its sampler.
-    fn base_color(
-        &mut self,
-        m: &gltf::Material,
-    ) -> Result<Option<std::sync::Arc<Texture>>, GltfError> {
-        match m.pbr_metallic_roughness().base_color_texture() {
-            Some(info) => Ok(Some(self.decode(info.texture())?)),
-            None => Ok(None),
-        }
-    }
-
-    /// A material's normal map, decoded once per glTF texture, and its
-    /// scale.
-    fn normal_map(&mut self, m: &gltf::Material) -> Result<Option<NormalMap>, GltfError> {
-        let Some(info) = m.normal_texture() else {
-            return Ok(None);
-        };
-        let scale = info.scale();
-        if !scale.is_finite() {
-            return Err(GltfError::invalid(
-                self.path,
-                format!("materials[{}].normalTexture.scale", m.index().unwrap_or(0)),
-                "is not a finite number",
-            ));
-        }
-        Ok(Some(NormalMap {
-            texture: self.decode(info.texture())?,
-            scale,
-        }))
-    }
-
-    /// A glTF texture's image, decoded (PNG or JPEG) once, with its sampler.
-    fn decode(&mut self, t: gltf::texture::Texture) -> Result<std::sync::Arc<Texture>, GltfError> {
-        if let Some(done) = self.textures.get(&t.index()) {
-            return Ok(done.clone());
-        }
-        let image = t.source();
-        let at = format!("images[{}]", image.index());
-        let bytes: Vec<u8> = match image.source() {
-            gltf::image::Source::View { view, .. } => {
-                let data = &self.reader.buffers[view.buffer().index()];
-                let (start, len) = (view.offset(), view.length());
-                data.get(start..start + len)
-                    .ok_or_else(|| {
-                        GltfError::invalid(
-                            self.path,
-                            &at,
-                            format!("bufferViews[{}] runs past its buffer", view.index()),
-                        )
-                    })?
-                    .to_vec()
-            }
-            gltf::image::Source::Uri { uri, .. } => uri_bytes(uri, self.path, &at)?,
-        };
-        let decoded = image::load_from_memory(&bytes)
-            .map_err(|e| {
-                GltfError::invalid(self.path, &at, format!("not a PNG or JPEG image: {e}"))
-            })?
-            .to_rgba8();
-        let (w, h) = decoded.dimensions();
-        let s = t.sampler();
-        let wrap = |w: gltf::texture::WrappingMode| match w {
-            gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
-            gltf::texture::WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
-            gltf::texture::WrappingMode::ClampToEdge => Wrap::ClampToEdge,
-        };
-        use gltf::texture::{MagFilter, MinFilter};
-        let (minify, mipmaps) = match s.min_filter() {
-            Some(MinFilter::Nearest) => (Filter::Nearest, false),
-            Some(MinFilter::Linear) => (Filter::Linear, false),
-            Some(MinFilter::NearestMipmapNearest | MinFilter::NearestMipmapLinear) => {
-                (Filter::Nearest, true)
-            }
-            Some(MinFilter::LinearMipmapNearest | MinFilter::LinearMipmapLinear) | None => {
-                (Filter::Linear, true)
-            }
-        };
-        let sampler = Sampler {
-            wrap_u: wrap(s.wrap_s()),
-            wrap_v: wrap(s.wrap_t()),
-            magnify: match s.mag_filter() {
-                Some(MagFilter::Nearest) => Filter::Nearest,
-                _ => Filter::Linear,
-            },
-            minify,
-            mipmaps,
-        };
-        let name = image
-            .name()
-            .or(t.name())
-            .map_or_else(|| format!("image{}", image.index()), str::to_string);
-        let texture = Texture::new(&name, w, h, decoded.into_raw(), sampler).ok_or_else(|| {
-            GltfError::invalid(self.path, &at, format!("is {w}x{h}: 1 to 16384 a side"))
-        })?;
-        let texture = std::sync::Arc::new(texture);
-        self.textures.insert(t.index(), texture.clone());
-        Ok(texture)
     }
 
     /// A primitive's TANGENT (xyz unit, w ±1), one per vertex; None where
@@ -1087,94 +987,6 @@ fn same_geometry(a: &Geometry, b: &Geometry) -> bool {
                 .max_element()
                 < 1e-4
         })
-}
-
-/// How a material's textures read a mesh's texture coordinates: the
-/// TEXCOORD set, and the affine map of KHR_texture_transform on it, which
-/// import applies to the coordinates themselves (exactly: texture lookups
-/// interpolate coordinates linearly, and the map is affine).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct UvRead {
-    set: u32,
-    /// The rows of uv' = T·R·S·uv (KHR_texture_transform's specification:
-    /// scale, then rotation by `rotation` radians, then offset).
-    rows: [[f32; 3]; 2],
-}
-
-impl UvRead {
-    /// Set `set` as written.
-    fn plain(set: u32) -> Self {
-        UvRead {
-            set,
-            rows: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
-        }
-    }
-
-    /// Set `set` (or the transform's own `tex_coord`) under a
-    /// KHR_texture_transform of `offset`, `rotation` and `scale`.
-    fn transformed(
-        set: u32,
-        [ox, oy]: [f32; 2],
-        rotation: f32,
-        [sx, sy]: [f32; 2],
-        tex_coord: Option<u32>,
-    ) -> Self {
-        let (sin, cos) = rotation.sin_cos();
-        UvRead {
-            set: tex_coord.unwrap_or(set),
-            rows: [[cos * sx, sin * sy, ox], [-sin * sx, cos * sy, oy]],
-        }
-    }
-
-    /// `uv` as the texture reads it.
-    fn map(&self, [u, v]: [f32; 2]) -> [f32; 2] {
-        let [a, b] = self.rows;
-        [a[0] * u + a[1] * v + a[2], b[0] * u + b[1] * v + b[2]]
-    }
-
-    /// The coordinates `m`'s base colour reads, or without one its normal
-    /// map's (set 0 without either); and whether the normal map would read
-    /// others, which the one set a mesh keeps cannot give it.
-    fn of(m: &gltf::Material, path: &Path) -> Result<(UvRead, bool), GltfError> {
-        let base =
-            m.pbr_metallic_roughness()
-                .base_color_texture()
-                .map(|t| match t.texture_transform() {
-                    Some(x) => UvRead::transformed(
-                        t.tex_coord(),
-                        x.offset(),
-                        x.rotation(),
-                        x.scale(),
-                        x.tex_coord(),
-                    ),
-                    None => UvRead::plain(t.tex_coord()),
-                });
-        let normal = match m.normal_texture() {
-            Some(n) => Some(match n.extension_value("KHR_texture_transform") {
-                Some(v) => {
-                    let x: gltf::json::extensions::texture::TextureTransform =
-                        serde_json::from_value(v.clone()).map_err(|e| {
-                            GltfError::invalid(
-                                path,
-                                format!("materials[{}].normalTexture", m.index().unwrap_or(0)),
-                                format!("KHR_texture_transform: {e}"),
-                            )
-                        })?;
-                    UvRead::transformed(
-                        n.tex_coord(),
-                        x.offset.0,
-                        x.rotation.0,
-                        x.scale.0,
-                        x.tex_coord,
-                    )
-                }
-                None => UvRead::plain(n.tex_coord()),
-            }),
-            None => None,
-        };
-        let read = base.or(normal).unwrap_or(UvRead::plain(0));
-        Ok((read, normal.is_some_and(|n| n != read)))
-    }
 }
 
 /// A node's translation, rotation and scale; a matrix is decomposed, and

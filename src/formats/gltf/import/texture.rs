@@ -1,0 +1,239 @@
+//! A material's textures: its base-colour texture and normal map, each
+//! glTF texture's image decoded once (PNG or JPEG) with its sampler, and
+//! how the textures read a mesh's texture coordinates ([`UvRead`]: the
+//! TEXCOORD set and KHR_texture_transform).
+
+use std::path::Path;
+use std::sync::Arc;
+
+use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+
+use super::buffers::uri_bytes;
+use super::builder::SceneBuilder;
+use crate::common::geometry::{Filter, NormalMap, Sampler, Texture, Wrap};
+use crate::formats::gltf::GltfError;
+
+impl SceneBuilder<'_> {
+    /// A material's base-colour texture, decoded (PNG or JPEG) once per
+    /// glTF texture, with its sampler.
+    pub(super) fn base_color(
+        &mut self,
+        m: &gltf::Material,
+    ) -> Result<Option<Arc<Texture>>, GltfError> {
+        match m.pbr_metallic_roughness().base_color_texture() {
+            Some(info) => Ok(Some(self.load_texture(info.texture())?)),
+            None => Ok(None),
+        }
+    }
+
+    /// A material's normal map, decoded once per glTF texture, and its
+    /// scale.
+    pub(super) fn normal_map(
+        &mut self,
+        m: &gltf::Material,
+    ) -> Result<Option<NormalMap>, GltfError> {
+        let Some(info) = m.normal_texture() else {
+            return Ok(None);
+        };
+        let scale = info.scale();
+        if !scale.is_finite() {
+            return Err(GltfError::invalid(
+                self.path,
+                format!("materials[{}].normalTexture.scale", m.index().unwrap_or(0)),
+                "is not a finite number",
+            ));
+        }
+        Ok(Some(NormalMap {
+            texture: self.load_texture(info.texture())?,
+            scale,
+        }))
+    }
+
+    /// A glTF texture's image, decoded (PNG or JPEG) once, with its sampler.
+    fn load_texture(&mut self, t: gltf::texture::Texture) -> Result<Arc<Texture>, GltfError> {
+        if let Some(done) = self.textures.get(&t.index()) {
+            return Ok(done.clone());
+        }
+        let image = t.source();
+        let at = format!("images[{}]", image.index());
+        let bytes = self.image_bytes(&image, &at)?;
+        let decoded = image::load_from_memory(&bytes)
+            .map_err(|e| {
+                GltfError::invalid(self.path, &at, format!("not a PNG or JPEG image: {e}"))
+            })?
+            .to_rgba8();
+        let (w, h) = decoded.dimensions();
+        let sampler = sampler_of(&t.sampler());
+        let name = image
+            .name()
+            .or(t.name())
+            .map_or_else(|| format!("image{}", image.index()), str::to_string);
+        let texture = Texture::new(&name, w, h, decoded.into_raw(), sampler).ok_or_else(|| {
+            GltfError::invalid(self.path, &at, format!("is {w}x{h}: 1 to 16384 a side"))
+        })?;
+        let texture = Arc::new(texture);
+        self.textures.insert(t.index(), texture.clone());
+        Ok(texture)
+    }
+
+    /// An image's encoded bytes: a buffer view's, or its URI's (`at` names
+    /// the image in errors).
+    fn image_bytes(&self, image: &gltf::Image, at: &str) -> Result<Vec<u8>, GltfError> {
+        Ok(match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let data = &self.reader.buffers[view.buffer().index()];
+                let (start, len) = (view.offset(), view.length());
+                data.get(start..start + len)
+                    .ok_or_else(|| {
+                        GltfError::invalid(
+                            self.path,
+                            at,
+                            format!("bufferViews[{}] runs past its buffer", view.index()),
+                        )
+                    })?
+                    .to_vec()
+            }
+            gltf::image::Source::Uri { uri, .. } => uri_bytes(uri, self.path, at)?,
+        })
+    }
+}
+
+/// A glTF sampler as ours: wrapping, filters and whether to mipmap
+/// (glTF's default minification is linear with mipmaps).
+fn sampler_of(s: &gltf::texture::Sampler) -> Sampler {
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::Repeat => Wrap::Repeat,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+    };
+    let (minify, mipmaps) = match s.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, false),
+        Some(MinFilter::Linear) => (Filter::Linear, false),
+        Some(MinFilter::NearestMipmapNearest | MinFilter::NearestMipmapLinear) => {
+            (Filter::Nearest, true)
+        }
+        Some(MinFilter::LinearMipmapNearest | MinFilter::LinearMipmapLinear) | None => {
+            (Filter::Linear, true)
+        }
+    };
+    Sampler {
+        wrap_u: wrap(s.wrap_s()),
+        wrap_v: wrap(s.wrap_t()),
+        magnify: match s.mag_filter() {
+            Some(MagFilter::Nearest) => Filter::Nearest,
+            _ => Filter::Linear,
+        },
+        minify,
+        mipmaps,
+    }
+}
+
+/// How a material's textures read a mesh's texture coordinates: the
+/// TEXCOORD set, and the affine map of KHR_texture_transform on it, which
+/// import applies to the coordinates themselves (exactly: texture lookups
+/// interpolate coordinates linearly, and the map is affine).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct UvRead {
+    pub(super) set: u32,
+    /// The rows of uv' = T·R·S·uv (KHR_texture_transform's specification:
+    /// scale, then rotation by `rotation` radians, then offset).
+    rows: [[f32; 3]; 2],
+}
+
+/// The coordinates a material's textures read ([`UvRead::of`]).
+pub(super) struct MaterialUvs {
+    /// What its base colour reads, or without one its normal map (set 0
+    /// without either).
+    pub(super) read: UvRead,
+    /// The normal map reads other coordinates than `read`, which the one
+    /// set a mesh keeps cannot give it.
+    pub(super) normal_map_reads_others: bool,
+}
+
+impl UvRead {
+    /// Set `set` as written.
+    fn plain(set: u32) -> Self {
+        UvRead {
+            set,
+            rows: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        }
+    }
+
+    /// Set `set` (or the transform's own `tex_coord`) under a
+    /// KHR_texture_transform of `offset`, `rotation` and `scale`.
+    fn transformed(
+        set: u32,
+        [ox, oy]: [f32; 2],
+        rotation: f32,
+        [sx, sy]: [f32; 2],
+        tex_coord: Option<u32>,
+    ) -> Self {
+        let (sin, cos) = rotation.sin_cos();
+        UvRead {
+            set: tex_coord.unwrap_or(set),
+            rows: [[cos * sx, sin * sy, ox], [-sin * sx, cos * sy, oy]],
+        }
+    }
+
+    /// `uv` as the texture reads it.
+    pub(super) fn map(&self, [u, v]: [f32; 2]) -> [f32; 2] {
+        let [a, b] = self.rows;
+        [a[0] * u + a[1] * v + a[2], b[0] * u + b[1] * v + b[2]]
+    }
+
+    /// The coordinates `m`'s base colour reads, or without one its normal
+    /// map's (set 0 without either); and whether the normal map would read
+    /// others, which the one set a mesh keeps cannot give it.
+    pub(super) fn of(m: &gltf::Material, path: &Path) -> Result<MaterialUvs, GltfError> {
+        let base =
+            m.pbr_metallic_roughness()
+                .base_color_texture()
+                .map(|t| match t.texture_transform() {
+                    Some(x) => UvRead::transformed(
+                        t.tex_coord(),
+                        x.offset(),
+                        x.rotation(),
+                        x.scale(),
+                        x.tex_coord(),
+                    ),
+                    None => UvRead::plain(t.tex_coord()),
+                });
+        let normal = match m.normal_texture() {
+            Some(n) => Some(UvRead::of_normal_map(m, &n, path)?),
+            None => None,
+        };
+        let read = base.or(normal).unwrap_or(UvRead::plain(0));
+        Ok(MaterialUvs {
+            read,
+            normal_map_reads_others: normal.is_some_and(|n| n != read),
+        })
+    }
+
+    /// The coordinates normal map `n` of material `m` reads.
+    fn of_normal_map(
+        m: &gltf::Material,
+        n: &gltf::material::NormalTexture,
+        path: &Path,
+    ) -> Result<UvRead, GltfError> {
+        Ok(match n.extension_value("KHR_texture_transform") {
+            Some(v) => {
+                let x: gltf::json::extensions::texture::TextureTransform =
+                    serde_json::from_value(v.clone()).map_err(|e| {
+                        GltfError::invalid(
+                            path,
+                            format!("materials[{}].normalTexture", m.index().unwrap_or(0)),
+                            format!("KHR_texture_transform: {e}"),
+                        )
+                    })?;
+                UvRead::transformed(
+                    n.tex_coord(),
+                    x.offset.0,
+                    x.rotation.0,
+                    x.scale.0,
+                    x.tex_coord,
+                )
+            }
+            None => UvRead::plain(n.tex_coord()),
+        })
+    }
+}
