@@ -27,10 +27,10 @@ pub(super) fn stage_from(
     pose.update(tl, 0, Interpolation::Linear);
     let world = |g: usize| from_gltf[g].map(|i| pose.world(i));
     if doc.camera.is_none() {
-        doc.camera = first_camera(gltf, &world);
+        doc.camera = first_camera(gltf, world);
     }
     if doc.light.is_none() {
-        doc.light = first_light(gltf, &world);
+        doc.light = first_light(gltf, world);
     }
 }
 
