@@ -11,6 +11,7 @@ use clap::Args;
 use super::shard::{self, Shard};
 use super::stitch::Manifest;
 use super::{FileArg, FrameRange, InterpArg, progress_bar};
+use crate::anim::Document;
 use crate::render::headless::Headless;
 use crate::render::{ContextOptions, Settings};
 use crate::sink::{FrameSink, SinkError, Spec, Target, frame_path, png};
@@ -181,44 +182,69 @@ pub fn run(args: RenderArgs) -> Result<()> {
         (None, Some(file)) => Some(Target::video(file)?),
         (None, None) => None, // --no-write
     };
-
-    let choice = shard::choose(args.shard, args.shards, |k| std::env::var(k).ok())?;
-    let range = match &choice {
-        Some(c) => {
-            if let Some(Target::Video(..)) = target {
-                let unset = if c.from == "--shard" {
-                    ""
-                } else {
-                    " (or unset those variables to render it all here)"
-                };
-                bail!(
-                    "{} asks for a slice of the frames, but --video writes one file of them all: \
-                     render the slices as PNG frames with --out DIR, then join them with \
-                     `inbetween stitch DIR --video FILE`{unset}",
-                    c.from
-                );
-            }
-            let slice = c.shard.slice(whole.first, whole.last);
-            let said = match slice {
-                Some((a, b)) => format!("frames {a}..{b}"),
-                None => "no frames (there are more slices than frames)".into(),
-            };
-            eprintln!(
-                "shard {} ({}): {said} of {}..{}",
-                c.shard, c.from, whole.first, whole.last
-            );
-            slice.map(|(first, last)| FrameRange { first, last })
-        }
-        None => Some(whole),
-    };
-
-    let mut sink: Option<Box<dyn FrameSink>> = match &target {
+    let range = frames_of_this_shard(&args, whole, target.as_ref())?;
+    let sink: Option<Box<dyn FrameSink>> = match &target {
         Some(t) => Some(t.open(spec)?),
         None => None,
     };
-    // Which frames to render: on --resume, those not already there.
+    let todo = frames_to_render(&args, whole, spec, range, target.as_ref())?;
+    if todo.is_empty() && target.is_some() {
+        if let Some(s) = sink {
+            s.finish()?;
+        }
+        eprintln!("nothing to render");
+        return Ok(());
+    }
+    render_frames(&args, &anim, &todo, sink)
+}
+
+/// The frames this run renders of `whole`: a slice of them where `--shard`
+/// (or a farm's environment) asks for one, None where the slice is empty.
+fn frames_of_this_shard(
+    args: &RenderArgs,
+    whole: FrameRange,
+    target: Option<&Target>,
+) -> Result<Option<FrameRange>> {
+    let choice = shard::choose(args.shard, args.shards, |k| std::env::var(k).ok())?;
+    let Some(c) = &choice else {
+        return Ok(Some(whole));
+    };
+    if let Some(Target::Video(..)) = target {
+        let unset = if c.from == "--shard" {
+            ""
+        } else {
+            " (or unset those variables to render it all here)"
+        };
+        bail!(
+            "{} asks for a slice of the frames, but --video writes one file of them all: \
+             render the slices as PNG frames with --out DIR, then join them with \
+             `inbetween stitch DIR --video FILE`{unset}",
+            c.from
+        );
+    }
+    let slice = c.shard.slice(whole.first, whole.last);
+    let said = match slice {
+        Some((a, b)) => format!("frames {a}..{b}"),
+        None => "no frames (there are more slices than frames)".into(),
+    };
+    eprintln!(
+        "shard {} ({}): {said} of {}..{}",
+        c.shard, c.from, whole.first, whole.last
+    );
+    Ok(slice.map(|(first, last)| FrameRange { first, last }))
+}
+
+/// Which frames of `range` to render: into a folder, the manifest is
+/// recorded first, and on --resume the frames already there are skipped.
+fn frames_to_render(
+    args: &RenderArgs,
+    whole: FrameRange,
+    spec: Spec,
+    range: Option<FrameRange>,
+    target: Option<&Target>,
+) -> Result<Vec<u32>> {
     let mut todo: Vec<u32> = range.map(|r| r.frames().collect()).unwrap_or_default();
-    if let Some(Target::Frames(dir)) = &target {
+    if let Some(Target::Frames(dir)) = target {
         Manifest::new(whole, spec, args.interp).record(dir, args.resume)?;
         if args.resume {
             let before = todo.len();
@@ -231,15 +257,19 @@ pub fn run(args: RenderArgs) -> Result<()> {
             );
         }
     }
+    Ok(todo)
+}
 
-    if todo.is_empty() && target.is_some() {
-        if let Some(s) = sink {
-            s.finish()?;
-        }
-        eprintln!("nothing to render");
-        return Ok(());
-    }
-
+/// Renders `todo` into `sink` (or nowhere, for --no-write), and says how
+/// fast and, with --profile, what each pass cost.
+fn render_frames(
+    args: &RenderArgs,
+    anim: &Document,
+    todo: &[u32],
+    mut sink: Option<Box<dyn FrameSink>>,
+) -> Result<()> {
+    let tl = &anim.timeline;
+    let Size { width, height } = args.size;
     let started = Instant::now();
     let settings = args.quality.settings();
     let mut gpu = Headless::with_settings(
@@ -254,7 +284,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         gpu.enable_profiling()?;
     }
     gpu.set_custom_meshes(tl.scene().meshes())?;
-    let stage = Stage::for_document(&anim);
+    let stage = Stage::for_document(anim);
     let aspect = width as f32 / height as f32;
     let mut framer = Framer::new();
     let bar = progress_bar(todo.len() as u64, gpu.ctx.device_name.clone());
@@ -266,7 +296,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         }
         bar.inc(1);
     };
-    for &frame in &todo {
+    for &frame in todo {
         let params = framer.at(tl, &stage, frame, args.interp.into(), aspect);
         gpu.render(&params, frame as u64, &mut done)?;
         if write_error.borrow().is_some() {
