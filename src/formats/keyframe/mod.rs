@@ -29,7 +29,7 @@ use serde_json::Value;
 use crate::anim::curve::{KeyShape, RotationCurve, Tangents};
 use crate::anim::document::{Clip, Clips, Document};
 use crate::formats::MAX_FILE_BYTES;
-use meshes::MeshDataV2;
+use meshes::{MeshDataV2, MeshError, MeshFault};
 
 pub(crate) mod meshes;
 use crate::anim::scene::SceneError;
@@ -169,7 +169,7 @@ pub enum Problem {
     Clip { clip: String, why: String },
     /// A custom mesh that does not hold together; the text names the mesh.
     #[error("{0}")]
-    Mesh(String),
+    Mesh(MeshError),
     #[error("node `{0}`: a mesh has a \"shape\" or a \"custom\" mesh, not both")]
     ShapeAndCustom(String),
     #[error("node `{0}`: a mesh needs a \"shape\" (or, in version 2, a \"custom\" mesh)")]
@@ -618,9 +618,10 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
         .into_iter()
         .find(|(_, j)| scene.index_of(j).is_none())
     {
-        return Err(Problem::Mesh(format!(
-            "{at}: its skin's joint `{joint}` is not a node"
-        )));
+        return Err(Problem::Mesh(MeshError {
+            mesh: at,
+            fault: MeshFault::JointNotANode(joint),
+        }));
     }
     if file.version < VERSION_3 && (!file.clips.is_empty() || file.clip.is_some()) {
         return Err(Problem::ClipsNeedVersion3(file.version));
