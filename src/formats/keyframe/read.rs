@@ -1,0 +1,206 @@
+//! Reading a keyframe file: the text checked for what it is and its version,
+//! then its scene built and every check made that the [`Timeline`] assumes.
+//!
+//! [`Timeline`]: crate::anim::timeline::Timeline
+
+use std::path::Path;
+
+use serde_json::Value;
+
+use super::checks::vec3;
+use super::error::{FileError, Problem};
+use super::keys::{clips_of, timeline_of};
+use super::meshes::{MeshDataV2, MeshError, MeshFault};
+use super::schema::{FileV1, Header, MeshV1, NodeV1};
+use super::version::{FORMAT, VERSION, VERSION_1, VERSION_3, VERSION_4, VERSION_5};
+use crate::anim::document::Document;
+use crate::anim::scene::{Mesh, Scene};
+use crate::common::material::{Material, ShaderRegistry, ShapeRef};
+use crate::formats::MAX_FILE_BYTES;
+
+/// Loads a keyframe file, its materials checked against the built-in
+/// parameter tables.
+pub fn load(path: &Path) -> Result<Document, FileError> {
+    load_in(path, ShaderRegistry::builtin())
+}
+
+/// Loads a keyframe file, its materials checked against `tables`.
+pub fn load_in(path: &Path, tables: &ShaderRegistry) -> Result<Document, FileError> {
+    let bytes = crate::common::atomic_file::read_limited(path, MAX_FILE_BYTES)
+        .map_err(|e| FileError::new(path, Problem::Read(e)))?
+        .map_err(|size| FileError::new(path, Problem::TooLarge(size)))?;
+    let text = String::from_utf8(bytes).map_err(|_| FileError::new(path, Problem::NotUtf8))?;
+    parse_in(&text, path, tables)
+}
+
+/// Parses keyframe-file text; `origin` names it in errors. A UTF-8 byte
+/// order mark at the start (some Windows editors write one) is skipped.
+/// Materials are checked against the built-in parameter tables.
+pub fn parse(text: &str, origin: &Path) -> Result<Document, FileError> {
+    parse_in(text, origin, ShaderRegistry::builtin())
+}
+
+/// [`parse`], materials checked against `tables`.
+pub fn parse_in(text: &str, origin: &Path, tables: &ShaderRegistry) -> Result<Document, FileError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if text.trim().is_empty() {
+        return Err(FileError::new(origin, Problem::Empty));
+    }
+    let header: Header = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
+    let fail = |problem| Err(FileError::new(origin, problem));
+    match header.format {
+        Some(Value::String(f)) if f == FORMAT => {}
+        Some(other) => return fail(Problem::WrongFormat(other.to_string())),
+        None => return fail(Problem::NoFormat),
+    }
+    match header.version {
+        Some(Value::Number(n)) if matches!(n.as_u64(), Some(VERSION_1..=VERSION)) => {}
+        Some(v) => return fail(Problem::UnsupportedVersion(v.to_string())),
+        None => return fail(Problem::NoVersion),
+    }
+    let file: FileV1 = serde_json::from_str(text).map_err(|e| FileError::json(origin, e))?;
+    build(file, tables).map_err(|problem| FileError::new(origin, problem))
+}
+
+fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem> {
+    if file.nodes.is_empty() {
+        return Err(Problem::NoNodes);
+    }
+    if file.version == VERSION_1 && !file.meshes.is_empty() {
+        return Err(Problem::MeshesNeedVersion2);
+    }
+    if file.version < VERSION_3 && file.meshes.iter().any(MeshDataV2::has_skin) {
+        return Err(Problem::SkinsNeedVersion3(file.version));
+    }
+    if file.version < VERSION_5 && file.meshes.iter().any(MeshDataV2::has_texture) {
+        return Err(Problem::TexturesNeedVersion5(file.version));
+    }
+    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::needs_version_6) {
+        return Err(Problem::MorphsNeedVersion6(file.version));
+    }
+    let mut scene = Scene::new();
+    let mut joints: Vec<(String, String)> = Vec::new();
+    for (i, m) in file.meshes.into_iter().enumerate() {
+        let at = format!("mesh {i} `{}`", m.name());
+        joints.extend(m.joints().iter().map(|j| (at.clone(), j.clone())));
+        scene.add_mesh(m.build(&at).map_err(Problem::Mesh)?);
+    }
+    fn add(
+        scene: &mut Scene,
+        node: NodeV1,
+        parent: Option<usize>,
+        tables: &ShaderRegistry,
+    ) -> Result<(), Problem> {
+        let mesh = node.mesh.map(|m| mesh(&node.name, m, tables)).transpose()?;
+        let index = scene.add(&node.name, parent, mesh)?;
+        for child in node.children {
+            add(scene, child, Some(index), tables)?;
+        }
+        Ok(())
+    }
+    for node in file.nodes {
+        add(&mut scene, node, None, tables)?;
+    }
+    if let Some((at, joint)) = joints
+        .into_iter()
+        .find(|(_, j)| scene.index_of(j).is_none())
+    {
+        return Err(Problem::Mesh(MeshError {
+            mesh: at,
+            fault: MeshFault::JointNotANode(joint),
+        }));
+    }
+    if file.version < VERSION_3 && (!file.clips.is_empty() || file.clip.is_some()) {
+        return Err(Problem::ClipsNeedVersion3(file.version));
+    }
+    let clips = clips_of(
+        &scene,
+        std::mem::take(&mut file.clips),
+        file.clip.as_deref(),
+        (file.fps, file.tangents, file.rotation),
+        file.version >= VERSION_4,
+    )?;
+    let partial = file.version >= VERSION_4;
+    let (mut timeline, mut cameras) = timeline_of(
+        scene,
+        partial,
+        file.keyframes,
+        file.fps,
+        file.length,
+        file.tangents,
+        file.rotation,
+    )?;
+    if cameras.iter().any(|(_, c)| c.is_some()) {
+        if file.camera.is_some() {
+            return Err(Problem::CameraKeyedAndFixed);
+        }
+        cameras.sort_by_key(|(f, _)| *f);
+        let first = cameras[0].1;
+        for (frame, camera) in &cameras {
+            let camera = camera.ok_or(Problem::CameraNotKeyed(*frame))?;
+            camera
+                .check()
+                .map_err(|why| Problem::BadKeyedCamera { frame: *frame, why })?;
+            timeline.key_camera(*frame, camera, first.expect("checked above"))?;
+        }
+    }
+    if let Some(c) = &file.camera {
+        let eye = vec3(c.eye, || "camera eye".into())?;
+        let target = vec3(c.target, || "camera target".into())?;
+        if eye == target {
+            return Err(Problem::CameraEyeIsTarget);
+        }
+        if !(c.fov_deg > 1.0 && c.fov_deg < 170.0) {
+            return Err(Problem::BadFov(c.fov_deg));
+        }
+    }
+    if let Some(l) = &file.light {
+        vec3(l.position, || "light position".into())?;
+        let c = vec3(l.color, || "light color".into())?;
+        if c.min_element() < 0.0 {
+            return Err(Problem::NegativeColor {
+                what: "light color",
+                value: c,
+            });
+        }
+        if !(l.intensity.is_finite() && l.intensity >= 0.0) {
+            return Err(Problem::BadIntensity(l.intensity));
+        }
+    }
+    if let Some(s) = &file.sky {
+        for (what, c) in [
+            ("sky zenith", s.zenith),
+            ("sky horizon", s.horizon),
+            ("sky ground", s.ground),
+        ] {
+            let c = vec3(c, || what.into())?;
+            if c.min_element() < 0.0 {
+                return Err(Problem::NegativeColor { what, value: c });
+            }
+        }
+    }
+    Ok(Document {
+        timeline,
+        camera: file.camera,
+        light: file.light,
+        sky: file.sky,
+        clips,
+    })
+}
+
+fn mesh(node: &str, m: MeshV1, tables: &ShaderRegistry) -> Result<Mesh, Problem> {
+    let mut material = Material::new_in(tables, m.shader);
+    material
+        .set_params_json_in(tables, m.params.0.iter().map(|(k, v)| (k.as_str(), v)))
+        .map_err(|source| Problem::Param {
+            node: node.to_string(),
+            source,
+        })?;
+    let shape = match (m.shape, m.custom) {
+        (Some(s), None) => s.into(),
+        (None, Some(c)) => ShapeRef::Custom(c),
+        (Some(_), Some(_)) => return Err(Problem::ShapeAndCustom(node.to_string())),
+        (None, None) => return Err(Problem::NoShape(node.to_string())),
+    };
+    Ok(Mesh { shape, material })
+}
