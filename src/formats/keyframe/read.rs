@@ -7,14 +7,15 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use super::checks::vec3;
+use super::checks::check_stage;
 use super::error::{FileError, Problem};
-use super::keys::{clips_of, timeline_of};
+use super::keys::{KeyedCameras, clips_of, timeline_of};
 use super::meshes::{MeshDataV2, MeshError, MeshFault};
 use super::schema::{FileV1, Header, MeshV1, NodeV1};
 use super::version::{FORMAT, VERSION, VERSION_1, VERSION_3, VERSION_4, VERSION_5};
 use crate::anim::document::Document;
 use crate::anim::scene::{Mesh, Scene};
+use crate::anim::timeline::Timeline;
 use crate::common::material::{Material, ShaderRegistry, ShapeRef};
 use crate::formats::MAX_FILE_BYTES;
 
@@ -62,7 +63,49 @@ pub fn parse_in(text: &str, origin: &Path, tables: &ShaderRegistry) -> Result<Do
     build(file, tables).map_err(|problem| FileError::new(origin, problem))
 }
 
+/// The document of a file, checked: what its version allows, its scene,
+/// its clips, its keyframes and cameras, and its stage, in that order (the
+/// first problem found is the one reported).
 fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem> {
+    check_version_allows(&file)?;
+    let scene = scene_of(
+        std::mem::take(&mut file.meshes),
+        std::mem::take(&mut file.nodes),
+        tables,
+    )?;
+    if file.version < VERSION_3 && (!file.clips.is_empty() || file.clip.is_some()) {
+        return Err(Problem::ClipsNeedVersion3(file.version));
+    }
+    let clips = clips_of(
+        &scene,
+        std::mem::take(&mut file.clips),
+        file.clip.as_deref(),
+        (file.fps, file.tangents, file.rotation),
+        file.version >= VERSION_4,
+    )?;
+    let partial = file.version >= VERSION_4;
+    let (mut timeline, cameras) = timeline_of(
+        scene,
+        partial,
+        file.keyframes,
+        file.fps,
+        file.length,
+        file.tangents,
+        file.rotation,
+    )?;
+    key_cameras(&mut timeline, cameras, file.camera.is_some())?;
+    check_stage(file.camera.as_ref(), file.light.as_ref(), file.sky.as_ref())?;
+    Ok(Document {
+        timeline,
+        camera: file.camera,
+        light: file.light,
+        sky: file.sky,
+        clips,
+    })
+}
+
+/// A file has nodes, and its meshes hold only what its version knows.
+fn check_version_allows(file: &FileV1) -> Result<(), Problem> {
     if file.nodes.is_empty() {
         return Err(Problem::NoNodes);
     }
@@ -78,9 +121,19 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
     if file.version < VERSION && file.meshes.iter().any(MeshDataV2::needs_version_6) {
         return Err(Problem::MorphsNeedVersion6(file.version));
     }
+    Ok(())
+}
+
+/// The scene: the file's own meshes, checked, then the hierarchy of nodes,
+/// then that every joint of a skin is a node.
+fn scene_of(
+    meshes: Vec<MeshDataV2>,
+    nodes: Vec<NodeV1>,
+    tables: &ShaderRegistry,
+) -> Result<Scene, Problem> {
     let mut scene = Scene::new();
     let mut joints: Vec<(String, String)> = Vec::new();
-    for (i, m) in file.meshes.into_iter().enumerate() {
+    for (i, m) in meshes.into_iter().enumerate() {
         let at = format!("mesh {i} `{}`", m.name());
         joints.extend(m.joints().iter().map(|j| (at.clone(), j.clone())));
         scene.add_mesh(m.build(&at).map_err(Problem::Mesh)?);
@@ -98,7 +151,7 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
         }
         Ok(())
     }
-    for node in file.nodes {
+    for node in nodes {
         add(&mut scene, node, None, tables)?;
     }
     if let Some((at, joint)) = joints
@@ -110,82 +163,32 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
             fault: MeshFault::JointNotANode(joint),
         }));
     }
-    if file.version < VERSION_3 && (!file.clips.is_empty() || file.clip.is_some()) {
-        return Err(Problem::ClipsNeedVersion3(file.version));
+    Ok(scene)
+}
+
+/// An animated camera, keyed into the timeline: in every keyframe, each
+/// one checked, and no still camera beside it (`still`: the file has one).
+fn key_cameras(
+    timeline: &mut Timeline,
+    mut cameras: KeyedCameras,
+    still: bool,
+) -> Result<(), Problem> {
+    if !cameras.iter().any(|(_, c)| c.is_some()) {
+        return Ok(());
     }
-    let clips = clips_of(
-        &scene,
-        std::mem::take(&mut file.clips),
-        file.clip.as_deref(),
-        (file.fps, file.tangents, file.rotation),
-        file.version >= VERSION_4,
-    )?;
-    let partial = file.version >= VERSION_4;
-    let (mut timeline, mut cameras) = timeline_of(
-        scene,
-        partial,
-        file.keyframes,
-        file.fps,
-        file.length,
-        file.tangents,
-        file.rotation,
-    )?;
-    if cameras.iter().any(|(_, c)| c.is_some()) {
-        if file.camera.is_some() {
-            return Err(Problem::CameraKeyedAndFixed);
-        }
-        cameras.sort_by_key(|(f, _)| *f);
-        let first = cameras[0].1;
-        for (frame, camera) in &cameras {
-            let camera = camera.ok_or(Problem::CameraNotKeyed(*frame))?;
-            camera
-                .check()
-                .map_err(|why| Problem::BadKeyedCamera { frame: *frame, why })?;
-            timeline.key_camera(*frame, camera, first.expect("checked above"))?;
-        }
+    if still {
+        return Err(Problem::CameraKeyedAndFixed);
     }
-    if let Some(c) = &file.camera {
-        let eye = vec3(c.eye, || "camera eye".into())?;
-        let target = vec3(c.target, || "camera target".into())?;
-        if eye == target {
-            return Err(Problem::CameraEyeIsTarget);
-        }
-        if !(c.fov_deg > 1.0 && c.fov_deg < 170.0) {
-            return Err(Problem::BadFov(c.fov_deg));
-        }
+    cameras.sort_by_key(|(f, _)| *f);
+    let first = cameras[0].1;
+    for (frame, camera) in &cameras {
+        let camera = camera.ok_or(Problem::CameraNotKeyed(*frame))?;
+        camera
+            .check()
+            .map_err(|why| Problem::BadKeyedCamera { frame: *frame, why })?;
+        timeline.key_camera(*frame, camera, first.expect("checked above"))?;
     }
-    if let Some(l) = &file.light {
-        vec3(l.position, || "light position".into())?;
-        let c = vec3(l.color, || "light color".into())?;
-        if c.min_element() < 0.0 {
-            return Err(Problem::NegativeColor {
-                what: "light color",
-                value: c,
-            });
-        }
-        if !(l.intensity.is_finite() && l.intensity >= 0.0) {
-            return Err(Problem::BadIntensity(l.intensity));
-        }
-    }
-    if let Some(s) = &file.sky {
-        for (what, c) in [
-            ("sky zenith", s.zenith),
-            ("sky horizon", s.horizon),
-            ("sky ground", s.ground),
-        ] {
-            let c = vec3(c, || what.into())?;
-            if c.min_element() < 0.0 {
-                return Err(Problem::NegativeColor { what, value: c });
-            }
-        }
-    }
-    Ok(Document {
-        timeline,
-        camera: file.camera,
-        light: file.light,
-        sky: file.sky,
-        clips,
-    })
+    Ok(())
 }
 
 fn mesh(node: &str, m: MeshV1, tables: &ShaderRegistry) -> Result<Mesh, Problem> {

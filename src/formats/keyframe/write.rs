@@ -10,53 +10,16 @@ use super::version::{FORMAT, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4
 use crate::anim::curve::KeyShape;
 use crate::anim::document::Document;
 use crate::anim::scene::{Scene, Transform};
+use crate::anim::timeline::Timeline;
 use crate::common::material::{ShaderRegistry, ShapeRef};
 
+/// The document as the file's structs, materials written with `tables`.
 fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     let tl = &doc.timeline;
     let scene = tl.scene();
-    fn node(scene: &Scene, i: usize, tables: &ShaderRegistry) -> NodeV1 {
-        let n = &scene.nodes()[i];
-        NodeV1 {
-            name: n.name.clone(),
-            mesh: n.mesh.map(|m| MeshV1 {
-                shape: m.shape.builtin(),
-                custom: match m.shape {
-                    ShapeRef::Custom(c) => Some(c),
-                    ShapeRef::Builtin(_) => None,
-                },
-                shader: m.material.shader,
-                params: Entries(m.material.params_json_in(tables).into_iter().collect()),
-            }),
-            children: scene
-                .children(Some(i))
-                .map(|c| node(scene, c, tables))
-                .collect(),
-        }
-    }
     FileV1 {
         format: FORMAT.into(),
-        version: if scene
-            .meshes()
-            .iter()
-            .any(|m| m.morph.is_some() || m.normal_map.is_some())
-        {
-            VERSION
-        } else if scene
-            .meshes()
-            .iter()
-            .any(|m| !m.uvs.is_empty() || m.texture.is_some())
-        {
-            VERSION_5
-        } else if partial_keys(doc) {
-            VERSION_4
-        } else if !doc.clips.all.is_empty() || scene.meshes().iter().any(|m| m.skin.is_some()) {
-            VERSION_3
-        } else if !scene.meshes().is_empty() {
-            VERSION_2
-        } else {
-            VERSION_1
-        },
+        version: version_of(doc),
         fps: tl.fps(),
         length: Some(tl.length() as u64),
         tangents: tl.tangents(),
@@ -67,35 +30,87 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
         meshes: scene.meshes().iter().map(|m| MeshDataV2::of(m)).collect(),
         nodes: scene
             .children(None)
-            .map(|r| node(scene, r, tables))
+            .map(|r| node_v1(scene, r, tables))
             .collect(),
-        keyframes: tl
-            .frames()
-            .iter()
-            .map(|&frame| {
-                let key = tl.keyframe(frame).expect("listed frame");
-                KeyframeV1 {
-                    frame: frame as i64,
-                    camera: key.camera().copied(),
-                    nodes: Entries(
-                        scene
-                            .nodes()
-                            .iter()
-                            .enumerate()
-                            .filter_map(|(i, n)| {
-                                let mut t = transform_v1(key.transform(i)?);
-                                shape_v1(&mut t, key.shape(i));
-                                t.weights = key.weights(i).to_vec();
-                                Some((n.name.clone(), t))
-                            })
-                            .collect(),
-                    ),
-                }
-            })
-            .collect(),
+        keyframes: keyframes_v1(tl),
         clip: doc.active_clip().map(str::to_string),
         clips: clips_to_file(doc),
     }
+}
+
+/// The oldest version that holds everything in the document.
+fn version_of(doc: &Document) -> u64 {
+    let scene = doc.timeline.scene();
+    if scene
+        .meshes()
+        .iter()
+        .any(|m| m.morph.is_some() || m.normal_map.is_some())
+    {
+        VERSION
+    } else if scene
+        .meshes()
+        .iter()
+        .any(|m| !m.uvs.is_empty() || m.texture.is_some())
+    {
+        VERSION_5
+    } else if partial_keys(doc) {
+        VERSION_4
+    } else if !doc.clips.all.is_empty() || scene.meshes().iter().any(|m| m.skin.is_some()) {
+        VERSION_3
+    } else if !scene.meshes().is_empty() {
+        VERSION_2
+    } else {
+        VERSION_1
+    }
+}
+
+/// Node `i` of the scene and, nested, its children.
+fn node_v1(scene: &Scene, i: usize, tables: &ShaderRegistry) -> NodeV1 {
+    let n = &scene.nodes()[i];
+    NodeV1 {
+        name: n.name.clone(),
+        mesh: n.mesh.map(|m| MeshV1 {
+            shape: m.shape.builtin(),
+            custom: match m.shape {
+                ShapeRef::Custom(c) => Some(c),
+                ShapeRef::Builtin(_) => None,
+            },
+            shader: m.material.shader,
+            params: Entries(m.material.params_json_in(tables).into_iter().collect()),
+        }),
+        children: scene
+            .children(Some(i))
+            .map(|c| node_v1(scene, c, tables))
+            .collect(),
+    }
+}
+
+/// The timeline's keyframes, each with the nodes it keys.
+fn keyframes_v1(tl: &Timeline) -> Vec<KeyframeV1> {
+    let scene = tl.scene();
+    tl.frames()
+        .iter()
+        .map(|&frame| {
+            let key = tl.keyframe(frame).expect("listed frame");
+            KeyframeV1 {
+                frame: frame as i64,
+                camera: key.camera().copied(),
+                nodes: Entries(
+                    scene
+                        .nodes()
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, n)| {
+                            let mut t = transform_v1(key.transform(i)?);
+                            shape_v1(&mut t, key.shape(i));
+                            t.weights = key.weights(i).to_vec();
+                            Some((n.name.clone(), t))
+                        })
+                        .collect(),
+                ),
+            }
+        })
+        .collect()
 }
 
 fn transform_v1(t: &Transform) -> TransformV1 {
