@@ -79,15 +79,34 @@ fn problem(text: &str) -> (keyframe::Problem, String) {
     (e.problem, message)
 }
 
+/// A text with one fault, what the problem must be, and its whole message
+/// (after "test.json: ").
+type ProblemCase = (String, fn(&keyframe::Problem) -> bool, &'static str);
+
 /// Every check of the loader has its own variant and its whole message: a
 /// test that matched only a word any failure contains would pass on any of them.
 #[test]
 fn each_problem_has_its_own_variant_and_message() {
-    use inbetween::anim::{SceneError, TimelineError};
+    let cases = [
+        keyframe_problems(),
+        scene_and_number_problems(),
+        parameter_problems(),
+        header_and_stage_problems(),
+    ];
+    let mut checked = 0;
+    for (text, is, message) in cases.into_iter().flatten() {
+        let (p, got) = problem(&text);
+        assert!(is(&p), "{message}: got {p:?}");
+        assert_eq!(got, format!("test.json: {message}"));
+        checked += 1;
+    }
+    assert_eq!(checked, 34, "every case is checked");
+}
+
+/// Faults of the keyframes: their frames, and the nodes they key.
+fn keyframe_problems() -> Vec<ProblemCase> {
     use keyframe::Problem as P;
-    let camera = |c: &str| with("\"fps\": 24,", &format!("\"fps\": 24, \"camera\": {c},"));
-    #[allow(clippy::type_complexity)]
-    let cases: Vec<(String, fn(&P) -> bool, &str)> = vec![
+    vec![
         (
             with("\"frame\": 12", "\"frame\": 0"),
             |p| matches!(p, P::TwoKeyframes(0)),
@@ -142,6 +161,14 @@ fn each_problem_has_its_own_variant_and_message() {
             |p| matches!(p, P::NodeTwice { frame: 0, node } if node == "arm"),
             "keyframe at frame 0 lists node `arm` twice",
         ),
+    ]
+}
+
+/// Faults of the scene's names, the timing, and numbers that are not finite.
+fn scene_and_number_problems() -> Vec<ProblemCase> {
+    use inbetween::anim::{SceneError, TimelineError};
+    use keyframe::Problem as P;
+    vec![
         (
             with("\"name\": \"arm\"", "\"name\": \"base\""),
             |p| matches!(p, P::Scene(SceneError::DuplicateName(n)) if n == "base"),
@@ -193,6 +220,13 @@ fn each_problem_has_its_own_variant_and_message() {
             |p| matches!(p, P::NotFinite { what, .. } if what == "keyframe at frame 12, node `arm`, scale"),
             "keyframe at frame 12, node `arm`, scale: [2, 2, inf] is not a finite number",
         ),
+    ]
+}
+
+/// Faults of a mesh's shader parameters.
+fn parameter_problems() -> Vec<ProblemCase> {
+    use keyframe::Problem as P;
+    vec![
         (
             with("\"speed\": 2", "\"sped\": 2"),
             |p| matches!(p, P::Param { node, source: ParamValueError::Param(ParamError::Unknown { .. }) } if node == "arm"),
@@ -235,6 +269,14 @@ fn each_problem_has_its_own_variant_and_message() {
             |p| matches!(p, P::Param { node, source: ParamValueError::NotNumbers { param } } if node == "arm" && param == "color1"),
             "node `arm`: parameter `color1` must hold numbers",
         ),
+    ]
+}
+
+/// Faults of the top of the file: what it is, its version, its nodes, the camera and the light.
+fn header_and_stage_problems() -> Vec<ProblemCase> {
+    use keyframe::Problem as P;
+    let camera = |c: &str| with("\"fps\": 24,", &format!("\"fps\": 24, \"camera\": {c},"));
+    vec![
         (
             with("inbetween-keyframes", "blender"),
             |p| matches!(p, P::WrongFormat(_)),
@@ -294,12 +336,7 @@ fn each_problem_has_its_own_variant_and_message() {
             |p| matches!(p, P::NotFinite { what, .. } if what == "light position"),
             "light position: [0, inf, 0] is not a finite number",
         ),
-    ];
-    for (text, is, message) in cases {
-        let (p, got) = problem(&text);
-        assert!(is(&p), "{message}: got {p:?}");
-        assert_eq!(got, format!("test.json: {message}"));
-    }
+    ]
 }
 
 #[test]
@@ -1019,30 +1056,35 @@ fn lines_wrap_past_120_bytes() {
 }
 
 /// Every number is an f32 in memory: it is written in the shortest form that
-/// reads back as the same f32 (0.1, not 0.10000000149011612).
+/// reads back as the same f32 (0.1, not 0.10000000149011612), as serde_json
+/// writes that decimal (a whole number with ".0", an exponent with its sign).
 #[test]
 fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
-    let values = [
-        0.1f32,
-        1.0 / 3.0,
-        1e-8,
-        1e20,
-        -4.5,
-        16_777_216.0,
-        f32::MAX,
-        f32::MIN_POSITIVE,
+    // Each value, and the translation [v, -v, 0] as the file writes it.
+    let values: [(f32, &str); 8] = [
+        (0.1, "[0.1, -0.1, 0.0]"),
+        (1.0 / 3.0, "[0.33333334, -0.33333334, 0.0]"),
+        (1e-8, "[1e-8, -1e-8, 0.0]"),
+        (1e20, "[1e+20, -1e+20, 0.0]"),
+        (-4.5, "[-4.5, 4.5, 0.0]"),
+        (16_777_216.0, "[16777216.0, -16777216.0, 0.0]"),
+        (f32::MAX, "[3.4028235e+38, -3.4028235e+38, 0.0]"),
+        (f32::MIN_POSITIVE, "[1.1754944e-38, -1.1754944e-38, 0.0]"),
     ];
     let mut scene = Scene::new();
     scene.add("n", None, None).unwrap();
-    for (i, v) in values.into_iter().enumerate() {
+    for (i, (v, written)) in values.into_iter().enumerate() {
+        // The expectation itself is right: its first number is v.
+        let first = written[1..].split(',').next().unwrap();
+        assert_eq!(first.parse::<f32>(), Ok(v), "{first}");
         let t = Transform {
             translation: Vec3::new(v, -v, 0.0),
             ..Transform::default()
         };
         let doc = Document::from(Timeline::new(scene.clone(), vec![t]).unwrap());
         let text = keyframe::to_text(&doc);
-        let written = format!("[{}, {}, 0.0]", tidy(v), tidy(-v));
-        assert!(text.contains(&written), "{i}: {v} as {written} in\n{text}");
+        let line = format!("\"translation\": {written}");
+        assert!(text.contains(&line), "{i}: {v} as {written} in\n{text}");
         let back = parse(&text).unwrap();
         assert_eq!(
             back.timeline.keyframe(0).unwrap().transforms().unwrap()[0],
@@ -1050,16 +1092,6 @@ fn numbers_are_written_in_their_shortest_form_and_read_back_exactly() {
             "{v}"
         );
     }
-    assert_eq!(tidy(0.1), "0.1");
-    assert_eq!(tidy(1.0 / 3.0), "0.33333334");
-    assert_eq!(tidy(1e20), "1e+20");
-}
-
-/// What serde_json writes for the f64 nearest the f32's shortest decimal form.
-fn tidy(v: f32) -> String {
-    serde_json::Number::from_f64(v.to_string().parse().unwrap())
-        .unwrap()
-        .to_string()
 }
 
 /// What a file leaves out takes its documented default.
