@@ -7,7 +7,7 @@ use super::error::Problem;
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 
 /// `v` as a vector, if every part is finite; `what` names it in the error.
-pub(super) fn vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, Problem> {
+pub(super) fn finite_vec3(v: [f32; 3], what: impl Fn() -> String) -> Result<Vec3, Problem> {
     let v = Vec3::from(v);
     if v.is_finite() {
         Ok(v)
@@ -26,8 +26,8 @@ pub(super) fn check_stage(
     sky: Option<&SkySpec>,
 ) -> Result<(), Problem> {
     if let Some(c) = camera {
-        let eye = vec3(c.eye, || "camera eye".into())?;
-        let target = vec3(c.target, || "camera target".into())?;
+        let eye = finite_vec3(c.eye, || "camera eye".into())?;
+        let target = finite_vec3(c.target, || "camera target".into())?;
         if eye == target {
             return Err(Problem::CameraEyeIsTarget);
         }
@@ -36,8 +36,8 @@ pub(super) fn check_stage(
         }
     }
     if let Some(l) = light {
-        vec3(l.position, || "light position".into())?;
-        let c = vec3(l.color, || "light color".into())?;
+        finite_vec3(l.position, || "light position".into())?;
+        let c = finite_vec3(l.color, || "light color".into())?;
         if c.min_element() < 0.0 {
             return Err(Problem::NegativeColor {
                 what: "light color",
@@ -54,7 +54,7 @@ pub(super) fn check_stage(
             ("sky horizon", s.horizon),
             ("sky ground", s.ground),
         ] {
-            let c = vec3(c, || what.into())?;
+            let c = finite_vec3(c, || what.into())?;
             if c.min_element() < 0.0 {
                 return Err(Problem::NegativeColor { what, value: c });
             }

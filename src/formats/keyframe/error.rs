@@ -116,8 +116,10 @@ pub enum Problem {
     #[error("clip `{clip}`: {why}")]
     Clip { clip: String, why: String },
     /// A custom mesh that does not hold together; the text names the mesh.
+    /// (Boxed: a fault can hold an image decoder's error, and every
+    /// [`FileError`] would be as large.)
     #[error("{0}")]
-    Mesh(MeshError),
+    Mesh(Box<MeshError>),
     #[error("node `{0}`: a mesh has a \"shape\" or a \"custom\" mesh, not both")]
     ShapeAndCustom(String),
     #[error("node `{0}`: a mesh needs a \"shape\" (or, in version 2, a \"custom\" mesh)")]

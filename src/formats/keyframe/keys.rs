@@ -3,7 +3,7 @@
 
 use std::collections::HashSet;
 
-use super::checks::vec3;
+use super::checks::finite_vec3;
 use super::error::Problem;
 use super::schema::{ClipV3, Entries, KeyframeV1, TransformV1};
 use super::version::MAX_FRAME;
@@ -117,9 +117,9 @@ fn read_transforms(
             read.weights.push((frame, i, t.weights));
         }
         slots[i] = Some(Transform {
-            translation: vec3(t.translation, || at("translation"))?,
-            rotation_deg: vec3(t.rotation_deg, || at("rotation_deg"))?,
-            scale: vec3(t.scale, || at("scale"))?,
+            translation: finite_vec3(t.translation, || at("translation"))?,
+            rotation_deg: finite_vec3(t.rotation_deg, || at("rotation_deg"))?,
+            scale: finite_vec3(t.scale, || at("scale"))?,
         });
     }
     Ok(slots)

@@ -15,7 +15,7 @@ pub(super) fn layout(value: &Value) -> String {
 /// Every float in the file comes from an f32; give it the f32's shortest
 /// decimal form, so that 0.1 is saved as 0.1 and not 0.10000000149011612.
 /// Parsing it back gives the same f32.
-pub(super) fn tidy_numbers(value: &mut Value) {
+pub(super) fn shorten_floats(value: &mut Value) {
     match value {
         Value::Number(n) if n.is_f64() => {
             let x = n.as_f64().unwrap_or_default() as f32;
@@ -28,23 +28,23 @@ pub(super) fn tidy_numbers(value: &mut Value) {
                 *n = tidy;
             }
         }
-        Value::Array(items) => items.iter_mut().for_each(tidy_numbers),
-        Value::Object(map) => map.values_mut().for_each(tidy_numbers),
+        Value::Array(items) => items.iter_mut().for_each(shorten_floats),
+        Value::Object(map) => map.values_mut().for_each(shorten_floats),
         _ => {}
     }
 }
 
-fn inline(value: &Value) -> String {
+fn one_line(value: &Value) -> String {
     match value {
         Value::Array(items) => {
-            let parts: Vec<_> = items.iter().map(inline).collect();
+            let parts: Vec<_> = items.iter().map(one_line).collect();
             format!("[{}]", parts.join(", "))
         }
         Value::Object(map) if map.is_empty() => "{}".to_string(),
         Value::Object(map) => {
             let parts: Vec<_> = map
                 .iter()
-                .map(|(k, v)| format!("{}: {}", Value::String(k.clone()), inline(v)))
+                .map(|(k, v)| format!("{}: {}", Value::String(k.clone()), one_line(v)))
                 .collect();
             format!("{{ {} }}", parts.join(", "))
         }
@@ -68,7 +68,7 @@ fn write_value(out: &mut String, value: &Value, indent: usize, column: usize) {
         _ => false,
     };
     if !holds_object {
-        let flat = inline(value);
+        let flat = one_line(value);
         if column + flat.len() <= WIDTH || !(value.is_array() || value.is_object()) {
             out.push_str(&flat);
             return;

@@ -136,7 +136,7 @@ fn scene_of(
     for (i, m) in meshes.into_iter().enumerate() {
         let at = format!("mesh {i} `{}`", m.name());
         joints.extend(m.joints().iter().map(|j| (at.clone(), j.clone())));
-        scene.add_mesh(m.build(&at).map_err(Problem::Mesh)?);
+        scene.add_mesh(m.build(&at).map_err(|e| Problem::Mesh(Box::new(e)))?);
     }
     fn add(
         scene: &mut Scene,
@@ -144,7 +144,10 @@ fn scene_of(
         parent: Option<usize>,
         tables: &ShaderRegistry,
     ) -> Result<(), Problem> {
-        let mesh = node.mesh.map(|m| mesh(&node.name, m, tables)).transpose()?;
+        let mesh = node
+            .mesh
+            .map(|m| mesh_of(&node.name, m, tables))
+            .transpose()?;
         let index = scene.add(&node.name, parent, mesh)?;
         for child in node.children {
             add(scene, child, Some(index), tables)?;
@@ -158,10 +161,10 @@ fn scene_of(
         .into_iter()
         .find(|(_, j)| scene.index_of(j).is_none())
     {
-        return Err(Problem::Mesh(MeshError {
+        return Err(Problem::Mesh(Box::new(MeshError {
             mesh: at,
             fault: MeshFault::JointNotANode(joint),
-        }));
+        })));
     }
     Ok(scene)
 }
@@ -191,7 +194,7 @@ fn key_cameras(
     Ok(())
 }
 
-fn mesh(node: &str, m: MeshV1, tables: &ShaderRegistry) -> Result<Mesh, Problem> {
+fn mesh_of(node: &str, m: MeshV1, tables: &ShaderRegistry) -> Result<Mesh, Problem> {
     let mut material = Material::new_in(tables, m.shader);
     material
         .set_params_json_in(tables, m.params.0.iter().map(|(k, v)| (k.as_str(), v)))

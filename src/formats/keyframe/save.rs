@@ -23,7 +23,7 @@ pub fn save(doc: &Document, path: &Path) -> Result<(), FileError> {
 /// [`save`], materials written with the parameters of `tables`.
 pub fn save_in(doc: &Document, path: &Path, tables: &ShaderRegistry) -> Result<(), FileError> {
     let value = to_value(doc, tables);
-    let depth = nesting(&value);
+    let depth = nesting_depth(&value);
     if depth > MAX_NESTING {
         return Err(FileError::new(path, Problem::TooDeepToSave(depth)));
     }
@@ -41,10 +41,10 @@ pub fn atomic_write(
 }
 
 /// Levels of arrays and objects, as serde_json counts them for its limit.
-fn nesting(value: &Value) -> usize {
+fn nesting_depth(value: &Value) -> usize {
     match value {
-        Value::Array(items) => 1 + items.iter().map(nesting).max().unwrap_or(0),
-        Value::Object(map) => 1 + map.values().map(nesting).max().unwrap_or(0),
+        Value::Array(items) => 1 + items.iter().map(nesting_depth).max().unwrap_or(0),
+        Value::Object(map) => 1 + map.values().map(nesting_depth).max().unwrap_or(0),
         _ => 0,
     }
 }

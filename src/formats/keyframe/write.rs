@@ -3,7 +3,7 @@
 
 use serde_json::Value;
 
-use super::layout::{layout, tidy_numbers};
+use super::layout::{layout, shorten_floats};
 use super::meshes::MeshDataV2;
 use super::schema::{ClipV3, Entries, FileV1, KeyframeV1, MeshV1, NodeV1, TransformV1};
 use super::version::{FORMAT, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4, VERSION_5};
@@ -235,6 +235,6 @@ pub fn to_text_in(doc: &Document, tables: &ShaderRegistry) -> String {
 
 pub(super) fn to_value(doc: &Document, tables: &ShaderRegistry) -> Value {
     let mut value = serde_json::to_value(to_file(doc, tables)).expect("keyframe file serialises");
-    tidy_numbers(&mut value);
+    shorten_floats(&mut value);
     value
 }

@@ -1,6 +1,7 @@
 //! What can be wrong with one of the file's own meshes: the fault, and the
-//! mesh it is in (`mesh 0 `teapot``). The messages reach the user through
-//! [`super::super::Problem::Mesh`], after the file's name.
+//! mesh it is in (its index and name). The messages reach the user through
+//! [`Problem::Mesh`](crate::formats::keyframe::Problem::Mesh), after the
+//! file's name.
 
 use glam::Vec3;
 
