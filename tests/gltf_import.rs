@@ -304,113 +304,115 @@ fn a_skin_with_unsigned_byte_joints_comes_in_bound_to_its_bone() {
     assert!(pose.deformed(1).is_none(), "the bone draws nothing");
 }
 
+/// Each bad file of tests/gltf/bad, and what its error must say.
+const BAD_FILES: &[(&str, &[&str])] = &[
+    (
+        "syntax.gltf",
+        &["not a readable glTF file", "trailing comma", "line 3"],
+    ),
+    (
+        "missing-buffer.gltf",
+        &["buffers[0]", "nowhere.bin", "No such file"],
+    ),
+    (
+        "short-buffer.gltf",
+        &[
+            "buffers[0]",
+            "byteLength is 4096 but only 648 bytes are there",
+        ],
+    ),
+    (
+        "accessor-range.gltf",
+        &[
+            "accessors[0] (POSITION",
+            "run past the end of bufferViews[0]",
+        ],
+    ),
+    (
+        "component-type.gltf",
+        &[
+            "accessors[0]",
+            "componentType is UNSIGNED_SHORT, expected FLOAT",
+        ],
+    ),
+    (
+        "normal-type.gltf",
+        &["accessors[1] (NORMAL", "type is VEC4, expected VEC3"],
+    ),
+    (
+        "index-type.gltf",
+        &["accessors[2]", "type is VEC2, expected SCALAR"],
+    ),
+    ("huge-count.gltf", &["accessors[2]", "count 4000000000"]),
+    (
+        "count-at-limit.gltf",
+        &["accessors[2]", "run past the end of bufferViews[2]"],
+    ),
+    (
+        "position-count-at-limit.gltf",
+        &[
+            "accessors[0] (POSITION",
+            "run past the end of bufferViews[0]",
+        ],
+    ),
+    (
+        "bad-index.gltf",
+        &["indices of meshes[0]", "index 5", "outside the 3 vertices"],
+    ),
+    ("shear-matrix.gltf", &["node `bar`", "shear"]),
+    ("singular-matrix.gltf", &["node `bar`", "singular"]),
+    ("projective-matrix.gltf", &["node `bar`", "projective"]),
+    ("infinite-matrix.gltf", &["node `bar`", "not finite"]),
+    (
+        "two-parents.gltf",
+        &["nodes[2]", "child of both nodes[0] and nodes[1]"],
+    ),
+    (
+        "decreasing-times.gltf",
+        &["animations[0].samplers[0]", "strictly increasing"],
+    ),
+    ("truncated.glb", &["not a readable glTF file"]),
+    (
+        "position-index.gltf",
+        &[
+            "meshes[0].primitives[0]",
+            "POSITION names accessor 2147483648, but the file has 3",
+        ],
+    ),
+    (
+        "skin-no-weight.gltf",
+        &[
+            "meshes[0].primitives[0]",
+            "vertex 0 has no positive joint weight",
+        ],
+    ),
+    (
+        "skin-joint-index.gltf",
+        &["skins[0]", "a vertex names joint 3, but the skin has 1"],
+    ),
+    (
+        "skin-no-weights.gltf",
+        &[
+            "meshes[0].primitives[0]",
+            "has only one of JOINTS_0 and WEIGHTS_0",
+        ],
+    ),
+    (
+        "skin-inverse-binds.gltf",
+        &["skins[0]", "1 inverse bind matrices for 2 joints"],
+    ),
+    (
+        "skin-float-joints.gltf",
+        &[
+            "JOINTS_0",
+            "componentType is FLOAT, expected UNSIGNED_BYTE or UNSIGNED_SHORT",
+        ],
+    ),
+];
+
 #[test]
 fn every_bad_file_is_an_error_naming_the_file_and_the_problem() {
-    let cases: &[(&str, &[&str])] = &[
-        (
-            "syntax.gltf",
-            &["not a readable glTF file", "trailing comma", "line 3"],
-        ),
-        (
-            "missing-buffer.gltf",
-            &["buffers[0]", "nowhere.bin", "No such file"],
-        ),
-        (
-            "short-buffer.gltf",
-            &[
-                "buffers[0]",
-                "byteLength is 4096 but only 648 bytes are there",
-            ],
-        ),
-        (
-            "accessor-range.gltf",
-            &[
-                "accessors[0] (POSITION",
-                "run past the end of bufferViews[0]",
-            ],
-        ),
-        (
-            "component-type.gltf",
-            &[
-                "accessors[0]",
-                "componentType is UNSIGNED_SHORT, expected FLOAT",
-            ],
-        ),
-        (
-            "normal-type.gltf",
-            &["accessors[1] (NORMAL", "type is VEC4, expected VEC3"],
-        ),
-        (
-            "index-type.gltf",
-            &["accessors[2]", "type is VEC2, expected SCALAR"],
-        ),
-        ("huge-count.gltf", &["accessors[2]", "count 4000000000"]),
-        (
-            "count-at-limit.gltf",
-            &["accessors[2]", "run past the end of bufferViews[2]"],
-        ),
-        (
-            "position-count-at-limit.gltf",
-            &[
-                "accessors[0] (POSITION",
-                "run past the end of bufferViews[0]",
-            ],
-        ),
-        (
-            "bad-index.gltf",
-            &["indices of meshes[0]", "index 5", "outside the 3 vertices"],
-        ),
-        ("shear-matrix.gltf", &["node `bar`", "shear"]),
-        ("singular-matrix.gltf", &["node `bar`", "singular"]),
-        ("projective-matrix.gltf", &["node `bar`", "projective"]),
-        ("infinite-matrix.gltf", &["node `bar`", "not finite"]),
-        (
-            "two-parents.gltf",
-            &["nodes[2]", "child of both nodes[0] and nodes[1]"],
-        ),
-        (
-            "decreasing-times.gltf",
-            &["animations[0].samplers[0]", "strictly increasing"],
-        ),
-        ("truncated.glb", &["not a readable glTF file"]),
-        (
-            "position-index.gltf",
-            &[
-                "meshes[0].primitives[0]",
-                "POSITION names accessor 2147483648, but the file has 3",
-            ],
-        ),
-        (
-            "skin-no-weight.gltf",
-            &[
-                "meshes[0].primitives[0]",
-                "vertex 0 has no positive joint weight",
-            ],
-        ),
-        (
-            "skin-joint-index.gltf",
-            &["skins[0]", "a vertex names joint 3, but the skin has 1"],
-        ),
-        (
-            "skin-no-weights.gltf",
-            &[
-                "meshes[0].primitives[0]",
-                "has only one of JOINTS_0 and WEIGHTS_0",
-            ],
-        ),
-        (
-            "skin-inverse-binds.gltf",
-            &["skins[0]", "1 inverse bind matrices for 2 joints"],
-        ),
-        (
-            "skin-float-joints.gltf",
-            &[
-                "JOINTS_0",
-                "componentType is FLOAT, expected UNSIGNED_BYTE or UNSIGNED_SHORT",
-            ],
-        ),
-    ];
-    for (name, want) in cases {
+    for (name, want) in BAD_FILES {
         let path = fixture(&format!("bad/{name}"));
         let e = gltf::import(&path, &Options::default())
             .expect_err(name)
@@ -2734,75 +2736,80 @@ fn texture_transforms_move_the_coordinates_a_texture_reads() {
     );
 }
 
+/// A triangle written as gltfpack quantizes it (see the tests below), into
+/// `dir` as `name`; `used`: the file declares KHR_mesh_quantization;
+/// `change` edits the accessors first.
+fn quantized_file(
+    dir: &Path,
+    name: &str,
+    used: bool,
+    change: &dyn Fn(&mut [serde_json::Value]),
+) -> Result<Document, gltf::GltfError> {
+    let mut h = Hand::default();
+    let shorts =
+        |v: &[[i16; 4]]| -> Vec<u8> { v.iter().flatten().flat_map(|c| c.to_le_bytes()).collect() };
+    let view = h.view(&shorts(&[[0, 0, 0, 0], [1000, 0, 0, 0], [0, 1000, 0, 0]]));
+    h.views[view]["byteStride"] = serde_json::json!(8);
+    let position = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5122, "count": 3, "type": "VEC3",
+        "min": [0, 0, 0], "max": [1000, 1000, 0]
+    }));
+    let view = h.view(&[0, 0, 127, 0].repeat(3));
+    h.views[view]["byteStride"] = serde_json::json!(4);
+    let normal = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5120, "normalized": true, "count": 3,
+        "type": "VEC3"
+    }));
+    let uvs: Vec<u8> = [0u16, 0, 2, 0, 0, 2]
+        .iter()
+        .flat_map(|c| c.to_le_bytes())
+        .collect();
+    let view = h.view(&uvs);
+    let uv = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5123, "count": 3, "type": "VEC2"
+    }));
+    let view = h.view(&shorts(&[[32767, 0, 0, 32767]; 3]));
+    let tangent = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5122, "normalized": true, "count": 3,
+        "type": "VEC4"
+    }));
+    let view = h.view(&shorts(&[[0; 4], [0; 4], [0, 0, -1, 0]]));
+    h.views[view]["byteStride"] = serde_json::json!(8);
+    let sink = h.accessor(serde_json::json!({
+        "bufferView": view, "componentType": 5122, "count": 3, "type": "VEC3",
+        "min": [0, 0, -1], "max": [0, 0, 0]
+    }));
+    let mut scene = with_pixel_material(
+        one_mesh(serde_json::json!([{
+            "attributes": {
+                "POSITION": position, "NORMAL": normal, "TEXCOORD_0": uv, "TANGENT": tangent
+            },
+            "targets": [{ "POSITION": sink }],
+            "material": 0
+        }])),
+        serde_json::json!({
+            "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } },
+            "normalTexture": { "index": 0 }
+        }),
+    );
+    scene["nodes"][0]["scale"] = serde_json::json!([0.001, 0.001, 0.001]);
+    if used {
+        scene["extensionsUsed"] = serde_json::json!(["KHR_mesh_quantization"]);
+        scene["extensionsRequired"] = serde_json::json!(["KHR_mesh_quantization"]);
+    }
+    change(&mut h.accessors);
+    let path = h.write(dir, name, scene);
+    gltf::import(&path, &Options::default()).map(|im| im.document)
+}
+
 /// KHR_mesh_quantization, as gltfpack writes it: positions as shorts
 /// scaled back by their node, normals as normalised bytes, texture
 /// coordinates as unsigned shorts, tangents as normalised shorts, a morph
-/// target's position offsets as shorts, each padded to 4 bytes. Where the
-/// file does not use the extension, or stores a type even it does not
-/// allow, the accessor is refused naming what may be.
+/// target's position offsets as shorts, each padded to 4 bytes.
 #[test]
 fn quantized_attributes_are_read_where_the_file_uses_the_extension() {
     let dir = scratch_with_pixel("hand-quantized");
-    let file = |name: &str, used: bool, change: &dyn Fn(&mut [serde_json::Value])| {
-        let mut h = Hand::default();
-        let shorts = |v: &[[i16; 4]]| -> Vec<u8> {
-            v.iter().flatten().flat_map(|c| c.to_le_bytes()).collect()
-        };
-        let view = h.view(&shorts(&[[0, 0, 0, 0], [1000, 0, 0, 0], [0, 1000, 0, 0]]));
-        h.views[view]["byteStride"] = serde_json::json!(8);
-        let position = h.accessor(serde_json::json!({
-            "bufferView": view, "componentType": 5122, "count": 3, "type": "VEC3",
-            "min": [0, 0, 0], "max": [1000, 1000, 0]
-        }));
-        let view = h.view(&[0, 0, 127, 0].repeat(3));
-        h.views[view]["byteStride"] = serde_json::json!(4);
-        let normal = h.accessor(serde_json::json!({
-            "bufferView": view, "componentType": 5120, "normalized": true, "count": 3,
-            "type": "VEC3"
-        }));
-        let uvs: Vec<u8> = [0u16, 0, 2, 0, 0, 2]
-            .iter()
-            .flat_map(|c| c.to_le_bytes())
-            .collect();
-        let view = h.view(&uvs);
-        let uv = h.accessor(serde_json::json!({
-            "bufferView": view, "componentType": 5123, "count": 3, "type": "VEC2"
-        }));
-        let view = h.view(&shorts(&[[32767, 0, 0, 32767]; 3]));
-        let tangent = h.accessor(serde_json::json!({
-            "bufferView": view, "componentType": 5122, "normalized": true, "count": 3,
-            "type": "VEC4"
-        }));
-        let view = h.view(&shorts(&[[0; 4], [0; 4], [0, 0, -1, 0]]));
-        h.views[view]["byteStride"] = serde_json::json!(8);
-        let sink = h.accessor(serde_json::json!({
-            "bufferView": view, "componentType": 5122, "count": 3, "type": "VEC3",
-            "min": [0, 0, -1], "max": [0, 0, 0]
-        }));
-        let mut scene = with_pixel_material(
-            one_mesh(serde_json::json!([{
-                "attributes": {
-                    "POSITION": position, "NORMAL": normal, "TEXCOORD_0": uv, "TANGENT": tangent
-                },
-                "targets": [{ "POSITION": sink }],
-                "material": 0
-            }])),
-            serde_json::json!({
-                "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } },
-                "normalTexture": { "index": 0 }
-            }),
-        );
-        scene["nodes"][0]["scale"] = serde_json::json!([0.001, 0.001, 0.001]);
-        if used {
-            scene["extensionsUsed"] = serde_json::json!(["KHR_mesh_quantization"]);
-            scene["extensionsRequired"] = serde_json::json!(["KHR_mesh_quantization"]);
-        }
-        change(&mut h.accessors);
-        let path = h.write(&dir, name, scene);
-        gltf::import(&path, &Options::default()).map(|im| im.document)
-    };
-
-    let doc = file("quantized", true, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let doc = quantized_file(&dir, "quantized", true, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
     let (v, _) = triangles_of(&doc, 0)[0];
     assert_eq!(
         v,
@@ -2831,9 +2838,15 @@ fn quantized_attributes_are_read_where_the_file_uses_the_extension() {
     let offset = m.placement.transform_vector3(Vec3::from(sink[2]));
     assert!(close(offset, Vec3::new(0.0, 0.0, -1.0), 1e-6), "{offset}");
     assert_eq!(sink[..2], [[0.0; 3]; 2]);
+}
 
+/// Where a file does not use KHR_mesh_quantization, or stores a type even
+/// it does not allow, the accessor is refused naming what may be.
+#[test]
+fn quantized_types_the_file_may_not_hold_are_refused_naming_what_may() {
+    let dir = scratch_with_pixel("hand-quantized-refused");
     let refused = |name: &str, used: bool, change: &dyn Fn(&mut [serde_json::Value])| {
-        file(name, used, change)
+        quantized_file(&dir, name, used, change)
             .map(|_| ())
             .unwrap_err()
             .to_string()
