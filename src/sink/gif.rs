@@ -17,7 +17,7 @@ use std::thread::JoinHandle;
 use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame, RgbaImage};
 
-use super::{FrameSink, SinkError, Spec, Target, VideoFormat, Written, check_frame};
+use super::{FrameSink, SinkError, Spec, Target, VideoFormat, WriteReport, check_frame};
 
 /// NeuQuant's sampling: 1 looks at every pixel (about 5x slower), 30 at a
 /// thirtieth of them; 10 is the usual balance.
@@ -148,7 +148,7 @@ impl FrameSink for GifFile {
         Ok(())
     }
 
-    fn finish(mut self: Box<Self>) -> Result<Written, SinkError> {
+    fn finish(mut self: Box<Self>) -> Result<WriteReport, SinkError> {
         if self.taken == 0 {
             return Err(SinkError::NoFrames {
                 path: self.path.clone(),
@@ -158,7 +158,7 @@ impl FrameSink for GifFile {
             let _ = tx.send(Msg::Done);
         }
         self.join()?;
-        Ok(Written {
+        Ok(WriteReport {
             target: Target::Video(self.path.clone(), VideoFormat::Gif),
             frames: self.taken,
             range: self.range,

@@ -27,7 +27,7 @@ pub trait FrameSink {
 
     /// Waits for every frame taken and closes the output: what was written,
     /// or the first error (and then no output file).
-    fn finish(self: Box<Self>) -> Result<Written, SinkError>;
+    fn finish(self: Box<Self>) -> Result<WriteReport, SinkError>;
 }
 
 /// The formats a video file can have, told by its extension.
@@ -186,7 +186,7 @@ impl fmt::Display for Target {
 
 /// What a finished sink wrote.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Written {
+pub struct WriteReport {
     pub target: Target,
     pub frames: u64,
     /// The first and last frame numbers taken.
@@ -200,7 +200,7 @@ pub struct Written {
     pub note: Option<String>,
 }
 
-impl fmt::Display for Written {
+impl fmt::Display for WriteReport {
     /// `150 frames at 1280x720 to out.mp4 (MP4 (H.264), 2.31 MB)`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} frames", self.frames)?;

@@ -14,7 +14,7 @@ use std::thread::JoinHandle;
 use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 
-use super::{FrameSink, SinkError, Target, Written};
+use super::{FrameSink, SinkError, Target, WriteReport};
 
 /// `DIR/frame_00042.png`.
 pub fn frame_path(dir: &Path, frame: u32) -> PathBuf {
@@ -184,13 +184,13 @@ impl FrameSink for PngSequence {
         }
     }
 
-    fn finish(mut self: Box<Self>) -> Result<Written, SinkError> {
+    fn finish(mut self: Box<Self>) -> Result<WriteReport, SinkError> {
         self.join();
         let mut t = lock(&self.tally);
         match t.error.take() {
             Some(e) => Err(e),
             None if self.failed => Err(SinkError::WritersStopped),
-            None => Ok(Written {
+            None => Ok(WriteReport {
                 target: Target::Frames(self.dir.clone()),
                 frames: t.written,
                 range: t.range,

@@ -12,7 +12,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
-use super::{FrameSink, SinkError, Spec, Target, VideoFormat, Written, check_frame, temp_path};
+use super::{FrameSink, SinkError, Spec, Target, VideoFormat, WriteReport, check_frame, temp_path};
 
 /// H.264: the fastest preset, so that encoding keeps as close to rendering
 /// as it can on two cores (interleaved rounds of `cargo bench --bench
@@ -203,7 +203,7 @@ impl FrameSink for Ffmpeg {
         Ok(())
     }
 
-    fn finish(mut self: Box<Self>) -> Result<Written, SinkError> {
+    fn finish(mut self: Box<Self>) -> Result<WriteReport, SinkError> {
         self.done = true;
         let result = self.wait();
         let outcome = result.and_then(|()| {
@@ -225,7 +225,7 @@ impl FrameSink for Ffmpeg {
             let _ = fs::remove_file(&self.tmp);
         }
         outcome?;
-        Ok(Written {
+        Ok(WriteReport {
             target: Target::Video(self.path.clone(), self.format),
             frames: self.taken,
             range: self.range,
