@@ -21,8 +21,9 @@ use inbetween::anim::{Document, Interpolation, Mesh, Scene, Timeline, Transform}
 use inbetween::common::geometry;
 use inbetween::common::material::{Material, Shader, Shape, ShapeRef};
 use inbetween::generate::{Spec, grid};
-use inbetween::render::cull::{Frustum, LOD_SEGMENTS, LodView, world_sphere};
+use inbetween::render::cull::{Frustum, world_sphere};
 use inbetween::render::headless::Headless;
+use inbetween::render::lod::{LOD_SEGMENTS, LodView};
 use inbetween::render::{ContextOptions, FrameParams, Settings};
 use inbetween::view::framer::Framer;
 use inbetween::view::stage::Stage;

@@ -131,7 +131,7 @@ pub struct Settings {
     /// shadow map, outside the light's view): the same picture, cheaper.
     pub cull: bool,
     /// Draw curved shapes that are small on screen with fewer segments, at
-    /// most [`crate::render::cull::LOD_MAX_ERROR_PX`] off their true outline.
+    /// most [`crate::render::lod::LOD_MAX_ERROR_PX`] off their true outline.
     pub lod: bool,
     /// Draw runs of lambert nodes (and shadow casters) that share a mesh as
     /// one instanced draw, their model matrices and parameters read from the

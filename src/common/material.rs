@@ -284,7 +284,7 @@ impl Shader {
 
     /// How far, in pixels, a coarser level of detail may move its outline.
     /// Lambert's shading follows the surface's normals, so half a pixel
-    /// ([`crate::render::cull::LOD_MAX_ERROR_PX`]); the noise shaders'
+    /// ([`crate::render::lod::LOD_MAX_ERROR_PX`]); the noise shaders'
     /// patterns live on model-space positions, which move onto the chords
     /// of a coarser mesh and shift the pattern, so they keep their detail
     /// far longer (0.03 px: below 7 px across).

@@ -7,9 +7,10 @@
 
 use glam::Vec3;
 
-use super::cull::{Frustum, LodView, world_sphere};
+use super::cull::{Frustum, world_sphere};
 use super::layout::{EXACT_INTS, Morphing, PUSH_CONSTANTS_SIZE, PushConstants};
-use super::mesh::MeshRange;
+use super::lod::LodView;
+use super::ranges::{MeshLookup, MeshRange};
 use crate::common::frame::{Draw, Mark};
 use crate::common::material::{Pass, Shape, ShapeRef};
 
@@ -23,13 +24,6 @@ pub const MAX_INSTANCES: usize = 65_536;
 /// Joint matrices a frame's skinned draws may read; a skinned draw past
 /// them is not drawn.
 pub const MAX_JOINTS: usize = 16_384;
-
-/// Where the mesh ranges come from (the mesh registry; a table in tests).
-pub trait MeshLookup {
-    /// A mesh at a level of detail (0: full; past the last, the last); None
-    /// for a mesh that is not there.
-    fn range_at(&self, shape: ShapeRef, level: usize) -> Option<MeshRange>;
-}
 
 /// Which pipeline draws an item: a material's, or the shadow pass's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -362,7 +356,7 @@ mod tests {
 
     use super::*;
     use crate::common::material::{Material, Shader};
-    use crate::render::mesh::{MorphRange, SkinRange};
+    use crate::render::ranges::{MorphRange, SkinRange};
 
     /// Each builtin shape at `levels` levels, 100 indices a level apart;
     /// custom mesh 0 exists, others do not.

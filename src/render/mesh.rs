@@ -8,79 +8,18 @@ use ash::vk;
 use glam::Vec3;
 
 use super::context::Context;
-use super::cull::LOD_SEGMENTS;
 use super::error::{Context as _, Result};
+use super::lod::{LEVELS, LOD_SEGMENTS, area_scale};
 use super::memory::Buffer;
+use super::ranges::{MeshLookup, MeshRange, MorphRange, SkinRange};
 use super::texture::GpuTexture;
 use crate::common::geometry::{self, CustomMesh, Geometry, Texture, Vertex};
 use crate::common::material::{Shape, ShapeRef};
-
-/// Where one mesh lies in the shared buffers.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MeshRange {
-    pub first_index: u32,
-    pub index_count: u32,
-    pub vertex_offset: i32,
-    /// Drawn from both sides (planes, open meshes).
-    pub two_sided: bool,
-    /// The radius of a sphere about the model-space origin that holds every
-    /// vertex: what culling and level of detail test.
-    pub radius: f32,
-    /// A skinned mesh: where its vertices' joints and weights are.
-    pub skin: Option<SkinRange>,
-    /// A mesh with morph targets: where their offsets are.
-    pub morph: Option<MorphRange>,
-    /// Its textures (base colour, normal map): an index into the upload's
-    /// texture sets (None: the white and the flat texel).
-    pub texture: Option<u32>,
-}
-
-/// Where a skinned mesh's influences lie in [`Meshes::influences`], and how
-/// many joint matrices its draws read.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct SkinRange {
-    /// The influence of the mesh's first vertex.
-    pub first: u32,
-    pub joints: u32,
-}
-
-/// Where a mesh's morph target offsets lie in [`Meshes::influences`]: one
-/// record per vertex per target (target by target), the position offset
-/// in the record's first four words (as float bits) and the normal offset
-/// in its last four, read by glsl/instance.glsl's `morphed`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct MorphRange {
-    /// The record of the first target's first vertex.
-    pub first: u32,
-    pub targets: u32,
-    /// Records per target: the mesh's vertices.
-    pub vertices: u32,
-}
 
 /// Bytes of one vertex's influence in the storage buffer: four joint
 /// indices (uint) and four weights (float), as `Influence` in
 /// glsl/instance.glsl.
 pub const INFLUENCE_BYTES: usize = 32;
-
-/// Levels of detail of each shape: the curved shapes at each of
-/// [`LOD_SEGMENTS`] around; the cube and plane the same at every level.
-pub const LEVELS: usize = LOD_SEGMENTS.len();
-
-/// How much a coarser level of `shape` with `segments` around is scaled so
-/// that its outline keeps the area of the true one: a sphere's n-gon
-/// outline inscribed in its circle has (n/2) sin(2 pi / n) r^2 of the
-/// circle's pi r^2 (a hexagon 17% less), and thousands of far spheres would
-/// darken by that much. Scaled by the square root of the ratio, the polygon
-/// has the circle's area and strays from it less (see
-/// [`super::cull::outline_error`]). The other curved shapes keep their size.
-pub fn area_scale(shape: Shape, segments: u32) -> f32 {
-    if shape != Shape::Sphere {
-        return 1.0;
-    }
-    let n = segments as f32;
-    let polygon = 0.5 * n * (std::f32::consts::TAU / n).sin();
-    (std::f32::consts::PI / polygon).sqrt()
-}
 
 /// Every shape, and the scene's meshes, in device-local memory.
 pub struct Meshes {
@@ -488,7 +427,7 @@ impl Textures {
     }
 }
 
-impl super::drawlist::MeshLookup for Meshes {
+impl MeshLookup for Meshes {
     fn range_at(&self, shape: ShapeRef, level: usize) -> Option<MeshRange> {
         Meshes::range_at(self, shape, level)
     }

@@ -11,7 +11,8 @@ use super::context::Context;
 use super::error::{Context as _, Result};
 use super::inflight::Finished;
 use super::memory::{Buffer, Image, ImageDesc, begin_commands, copy_to_host, image_barrier};
-use super::renderer::{Output, Renderer};
+use super::output::Output;
+use super::renderer::Renderer;
 use super::targets::SceneTargets;
 use crate::common::frame::{Fidelity, FrameParams};
 

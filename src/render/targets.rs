@@ -12,6 +12,7 @@ use ash::vk;
 use super::context::Context;
 use super::error::{Context as _, Result};
 use super::memory::{Image, ImageDesc, Use};
+use super::output::Output;
 use super::pipeline::Layouts;
 
 /// The scene pass's colour format when rendering HDR.
@@ -205,7 +206,7 @@ impl SceneTargets {
 
     /// Where the scene pass's single-sample colour goes: the HDR picture, or
     /// the output itself.
-    pub fn resolved_view(&self, out: &super::renderer::Output) -> vk::ImageView {
+    pub fn resolved_view(&self, out: &Output) -> vk::ImageView {
         if self.has_hdr {
             self.hdr.view
         } else {

@@ -17,9 +17,19 @@ use ash::vk;
 
 use super::context::Context;
 use super::drawlist::{Faces, Item, Pipe, Source, batched_push};
+use super::memory::Use;
 use super::mesh::Meshes;
 use super::pipeline::Layouts;
 use super::profile::Profiler;
+
+use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+
+/// A colour attachment, written and blended.
+pub const AS_COLOR: Use = (
+    P::COLOR_ATTACHMENT_OUTPUT,
+    A::from_raw(A::COLOR_ATTACHMENT_READ.as_raw() | A::COLOR_ATTACHMENT_WRITE.as_raw()),
+    L::COLOR_ATTACHMENT_OPTIMAL,
+);
 
 /// The pipelines, in one list so that creating and destroying them is one loop.
 pub struct Pipelines {

@@ -7,20 +7,13 @@
 
 use ash::vk;
 
-use super::{Recorder, sky};
+use super::{AS_COLOR, Recorder, sky};
 use crate::render::drawlist::Item;
 use crate::render::memory::Use;
-use crate::render::renderer::Output;
+use crate::render::output::{Output, rows_of};
 use crate::render::targets::SceneTargets;
 
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-
-/// A colour attachment, written and blended.
-pub const AS_COLOR: Use = (
-    P::COLOR_ATTACHMENT_OUTPUT,
-    A::from_raw(A::COLOR_ATTACHMENT_READ.as_raw() | A::COLOR_ATTACHMENT_WRITE.as_raw()),
-    L::COLOR_ATTACHMENT_OPTIMAL,
-);
 
 /// The depth attachment, tested, written, and read by a resolve.
 const AS_DEPTH: Use = (
@@ -141,7 +134,7 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDe
     unsafe { r.ctx.device.cmd_begin_rendering(r.cmd, &rendering) };
     r.viewport(desc.rect);
     if let Some(band) = desc.band {
-        r.scissor(crate::render::renderer::rows_of(
+        r.scissor(rows_of(
             desc.rect,
             (
                 band.offset.y as u32,

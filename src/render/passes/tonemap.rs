@@ -3,11 +3,10 @@
 
 use ash::vk;
 
-use super::Recorder;
-use super::scene::AS_COLOR;
+use super::{AS_COLOR, Recorder};
 use crate::common::frame::CLEAR;
 use crate::render::memory::Use;
-use crate::render::renderer::Output;
+use crate::render::output::Output;
 use crate::render::targets::SceneTargets;
 
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
