@@ -107,97 +107,28 @@ impl Context {
         let reports = Arc::new(Reports::default());
 
         // ---- instance
-        // SAFETY: plain queries on a loaded entry.
-        let layers = unsafe { entry.enumerate_instance_layer_properties() }
-            .map_err(RenderError::NoDriver)?;
-        let has_layer = layers
-            .iter()
-            .any(|l| l.layer_name_as_c_str().is_ok_and(|n| n == VALIDATION_LAYER));
-        if validate && !has_layer {
-            return Err(RenderError::NoValidationLayer);
-        }
-        let available = |layer: Option<&CStr>| -> Vec<CString> {
-            // SAFETY: plain query.
-            unsafe { entry.enumerate_instance_extension_properties(layer) }
-                .unwrap_or_default()
-                .iter()
-                .filter_map(|e| e.extension_name_as_c_str().ok().map(CStr::to_owned))
-                .collect()
-        };
-        let mut instance_exts: Vec<CString> = available(None);
-        if validate {
-            instance_exts.extend(available(Some(VALIDATION_LAYER)));
-        }
-        let has_ext = |name: &CStr| instance_exts.iter().any(|e| e.as_c_str() == name);
-        let debug_utils = validate && has_ext(ash::ext::debug_utils::NAME);
-        let mut enable: Vec<*const c_char> = Vec::new();
-        if debug_utils {
-            enable.push(ash::ext::debug_utils::NAME.as_ptr());
-        }
-        let validation_features = validate && has_ext(ash::ext::validation_features::NAME);
-        if validation_features {
-            enable.push(ash::ext::validation_features::NAME.as_ptr());
-        }
-        if let Some(w) = window {
-            let needed = ash_window::enumerate_required_extensions(w.display)
-                .ctx("finding window-system extensions")?;
-            enable.extend_from_slice(needed);
-        }
-        let app_name = c"inbetween";
-        let app = vk::ApplicationInfo::default()
-            .application_name(app_name)
-            .engine_name(app_name)
-            .api_version(vk::API_VERSION_1_3);
-        let layer_ptrs = [VALIDATION_LAYER.as_ptr()];
-        let sync_validation = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
-        let mut features =
-            vk::ValidationFeaturesEXT::default().enabled_validation_features(&sync_validation);
-        // One for the instance's pNext chain (messages during instance creation
-        // and destruction), one for the messenger itself: chaining sets pNext.
-        let mut messenger_chain = messenger_info(&reports);
-        let mut info = vk::InstanceCreateInfo::default()
-            .application_info(&app)
-            .enabled_extension_names(&enable);
-        if validate {
-            info = info.enabled_layer_names(&layer_ptrs);
-            if validation_features {
-                info = info.push_next(&mut features);
-            }
-            if debug_utils {
-                info = info.push_next(&mut messenger_chain);
-            }
-        }
-        // SAFETY: valid create info; the instance is destroyed in Drop.
-        let instance = match unsafe { entry.create_instance(&info, None) } {
-            Ok(instance) => instance,
-            Err(
-                e @ (vk::Result::ERROR_INCOMPATIBLE_DRIVER
-                | vk::Result::ERROR_INITIALIZATION_FAILED),
-            ) => return Err(RenderError::NoDriver(e)),
-            Err(e) => return Err(e).ctx("creating the Vulkan instance"),
-        };
+        let extensions = InstanceExtensions::new(&entry, validate, window)?;
+        let instance = create_instance(&entry, validate, &extensions, &reports)?;
         // From here on, a failure must clean up what exists: build a partial
         // context step by step and let its Drop do that.
-        let debug = if debug_utils {
+        let mut partial = Partial {
+            entry: &entry,
+            instance: &instance,
+            debug: None,
+            surface: None,
+            device: None,
+        };
+        let debug = if extensions.debug_utils {
             let utils = ash::ext::debug_utils::Instance::new(&entry, &instance);
             // SAFETY: valid create info; destroyed in Drop before the instance.
             match unsafe { utils.create_debug_utils_messenger(&messenger_info(&reports), None) } {
                 Ok(m) => Some((utils, m)),
-                Err(e) => {
-                    // SAFETY: nothing else was made from this instance yet.
-                    unsafe { instance.destroy_instance(None) };
-                    return Err(e).ctx("creating the debug messenger");
-                }
+                Err(e) => return Err(e).ctx("creating the debug messenger"),
             }
         } else {
             None
         };
-        let mut partial = Partial {
-            entry: &entry,
-            instance: &instance,
-            debug: debug.clone(),
-            surface: None,
-        };
+        partial.debug = debug.clone();
         let surface = match window {
             Some(w) => {
                 let loader = ash::khr::surface::Instance::new(&entry, &instance);
@@ -214,32 +145,17 @@ impl Context {
 
         // ---- device
         let chosen = Self::pick_device(&instance, options, surface.as_ref())?;
-        let priorities = [1.0f32];
-        let queue_info = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(chosen.queue_family.expect("picked with a queue"))
-            .queue_priorities(&priorities)];
-        let mut device_exts: Vec<*const c_char> = Vec::new();
-        if surface.is_some() {
-            device_exts.push(ash::khr::swapchain::NAME.as_ptr());
-        }
-        // maintenance4: glslang's SPIR-V 1.6 declares compute sizes with LocalSizeId.
-        let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
-            .dynamic_rendering(true)
-            .synchronization2(true)
-            .maintenance4(true);
-        let device_info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_info)
-            .enabled_extension_names(&device_exts)
-            .push_next(&mut v13);
-        // SAFETY: valid create info for a device enumerated from this instance.
-        let device = unsafe { instance.create_device(chosen.physical, &device_info, None) }
-            .ctx(format!("creating a device on {}", chosen.name))?;
+        let device = create_device(&instance, &chosen, surface.is_some())?;
+        partial.device = Some(device.clone());
         let queue_family = chosen.queue_family.expect("picked with a queue");
         // SAFETY: the queue exists: we asked for one in this family.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let namer = Namer {
-            utils: debug_utils.then(|| ash::ext::debug_utils::Device::new(&instance, &device)),
+            utils: extensions
+                .debug_utils
+                .then(|| ash::ext::debug_utils::Device::new(&instance, &device)),
         };
+        // Dropped, should the command pool fail, before `partial` destroys the device.
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.clone(),
             device: device.clone(),
@@ -247,15 +163,8 @@ impl Context {
             debug_settings: Default::default(),
             buffer_device_address: false,
             allocation_sizes: Default::default(),
-        });
-        let allocator = match allocator {
-            Ok(a) => a,
-            Err(e) => {
-                // SAFETY: nothing was made from the device yet.
-                unsafe { device.destroy_device(None) };
-                return Err(e).ctx("creating the memory allocator");
-            }
-        };
+        })
+        .ctx("creating the memory allocator")?;
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
             .flags(
@@ -265,12 +174,7 @@ impl Context {
         // SAFETY: valid create info; destroyed in Drop.
         let once_pool = match unsafe { device.create_command_pool(&pool_info, None) } {
             Ok(p) => p,
-            Err(e) => {
-                drop(allocator);
-                // SAFETY: the allocator holding device memory is gone.
-                unsafe { device.destroy_device(None) };
-                return Err(e).ctx("creating a command pool");
-            }
+            Err(e) => return Err(e).ctx("creating a command pool"),
         };
         std::mem::forget(partial); // the context owns everything now
         let ctx = Context {
@@ -458,19 +362,162 @@ impl Context {
     }
 }
 
-/// Cleans up a half-built context when `Context::new` fails after the instance exists.
+/// The instance extensions to enable, and which of the optional ones are
+/// there.
+struct InstanceExtensions {
+    enable: Vec<*const c_char>,
+    /// VK_EXT_debug_utils (validation only): the messenger and the names.
+    debug_utils: bool,
+    /// VK_EXT_validation_features (validation only): synchronization validation.
+    validation_features: bool,
+}
+
+impl InstanceExtensions {
+    /// What `validate` and `window` need, of what the loader (and the
+    /// validation layer, when validating) offers.
+    fn new(
+        entry: &ash::Entry,
+        validate: bool,
+        window: Option<WindowHandles>,
+    ) -> Result<InstanceExtensions> {
+        // SAFETY: plain queries on a loaded entry.
+        let layers = unsafe { entry.enumerate_instance_layer_properties() }
+            .map_err(RenderError::NoDriver)?;
+        let has_layer = layers
+            .iter()
+            .any(|l| l.layer_name_as_c_str().is_ok_and(|n| n == VALIDATION_LAYER));
+        if validate && !has_layer {
+            return Err(RenderError::NoValidationLayer);
+        }
+        let available = |layer: Option<&CStr>| -> Vec<CString> {
+            // SAFETY: plain query.
+            unsafe { entry.enumerate_instance_extension_properties(layer) }
+                .unwrap_or_default()
+                .iter()
+                .filter_map(|e| e.extension_name_as_c_str().ok().map(CStr::to_owned))
+                .collect()
+        };
+        let mut instance_exts: Vec<CString> = available(None);
+        if validate {
+            instance_exts.extend(available(Some(VALIDATION_LAYER)));
+        }
+        let has_ext = |name: &CStr| instance_exts.iter().any(|e| e.as_c_str() == name);
+        let debug_utils = validate && has_ext(ash::ext::debug_utils::NAME);
+        let mut enable: Vec<*const c_char> = Vec::new();
+        if debug_utils {
+            enable.push(ash::ext::debug_utils::NAME.as_ptr());
+        }
+        let validation_features = validate && has_ext(ash::ext::validation_features::NAME);
+        if validation_features {
+            enable.push(ash::ext::validation_features::NAME.as_ptr());
+        }
+        if let Some(w) = window {
+            let needed = ash_window::enumerate_required_extensions(w.display)
+                .ctx("finding window-system extensions")?;
+            enable.extend_from_slice(needed);
+        }
+        Ok(InstanceExtensions {
+            enable,
+            debug_utils,
+            validation_features,
+        })
+    }
+}
+
+/// The Vulkan 1.3 instance, with the validation layer (synchronization
+/// validation and the messenger chained, so instance creation is reported
+/// too) when validating.
+fn create_instance(
+    entry: &ash::Entry,
+    validate: bool,
+    extensions: &InstanceExtensions,
+    reports: &Arc<Reports>,
+) -> Result<ash::Instance> {
+    let app_name = c"inbetween";
+    let app = vk::ApplicationInfo::default()
+        .application_name(app_name)
+        .engine_name(app_name)
+        .api_version(vk::API_VERSION_1_3);
+    let layer_ptrs = [VALIDATION_LAYER.as_ptr()];
+    let sync_validation = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+    let mut features =
+        vk::ValidationFeaturesEXT::default().enabled_validation_features(&sync_validation);
+    // One for the instance's pNext chain (messages during instance creation
+    // and destruction), one for the messenger itself: chaining sets pNext.
+    let mut messenger_chain = messenger_info(reports);
+    let mut info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_extension_names(&extensions.enable);
+    if validate {
+        info = info.enabled_layer_names(&layer_ptrs);
+        if extensions.validation_features {
+            info = info.push_next(&mut features);
+        }
+        if extensions.debug_utils {
+            info = info.push_next(&mut messenger_chain);
+        }
+    }
+    // SAFETY: valid create info; the instance is destroyed in Drop.
+    match unsafe { entry.create_instance(&info, None) } {
+        Ok(instance) => Ok(instance),
+        Err(
+            e @ (vk::Result::ERROR_INCOMPATIBLE_DRIVER | vk::Result::ERROR_INITIALIZATION_FAILED),
+        ) => Err(RenderError::NoDriver(e)),
+        Err(e) => Err(e).ctx("creating the Vulkan instance"),
+    }
+}
+
+/// The logical device on `chosen`: one queue, the Vulkan 1.3 features the
+/// renderer uses, and the swapchain extension when drawing to a window.
+fn create_device(
+    instance: &ash::Instance,
+    chosen: &Candidate,
+    window: bool,
+) -> Result<ash::Device> {
+    let priorities = [1.0f32];
+    let queue_info = [vk::DeviceQueueCreateInfo::default()
+        .queue_family_index(chosen.queue_family.expect("picked with a queue"))
+        .queue_priorities(&priorities)];
+    let mut device_exts: Vec<*const c_char> = Vec::new();
+    if window {
+        device_exts.push(ash::khr::swapchain::NAME.as_ptr());
+    }
+    // maintenance4: glslang's SPIR-V 1.6 declares compute sizes with LocalSizeId.
+    let mut v13 = vk::PhysicalDeviceVulkan13Features::default()
+        .dynamic_rendering(true)
+        .synchronization2(true)
+        .maintenance4(true);
+    let device_info = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queue_info)
+        .enabled_extension_names(&device_exts)
+        .push_next(&mut v13);
+    // SAFETY: valid create info for a device enumerated from this instance.
+    unsafe { instance.create_device(chosen.physical, &device_info, None) }
+        .ctx(format!("creating a device on {}", chosen.name))
+}
+
+/// Cleans up a half-built context when `Context::new` fails after the
+/// instance exists: the cleanup guard of the context's own start (the
+/// renderer's [`super::guard::Guard`] destroys through a context, which
+/// does not exist yet here).
 struct Partial<'a> {
     entry: &'a ash::Entry,
     instance: &'a ash::Instance,
     debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
     surface: Option<(ash::khr::surface::Instance, vk::SurfaceKHR)>,
+    /// The device, once made; its allocator (if any) is dropped before this.
+    device: Option<ash::Device>,
 }
 
 impl Drop for Partial<'_> {
     fn drop(&mut self) {
         let _ = self.entry;
-        // SAFETY: these objects were made from this instance and nothing uses them now.
+        // SAFETY: these objects were made from this instance and nothing uses them now; the
+        // device has no children left (the allocator went first).
         unsafe {
+            if let Some(device) = self.device.take() {
+                device.destroy_device(None);
+            }
             if let Some((loader, s)) = self.surface.take() {
                 loader.destroy_surface(s, None);
             }

@@ -9,6 +9,7 @@ use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::guard::{Guard, destroy_by_own_method};
 use super::inflight::Finished;
 
 pub struct Buffer {
@@ -33,38 +34,34 @@ impl Buffer {
         let raw = unsafe { ctx.device.create_buffer(&info, None) }
             .ctx(format!("creating buffer {name}"))?;
         ctx.namer.name(raw, name);
+        // SAFETY: created just above; nothing uses it before it is returned.
+        let raw = unsafe { Guard::new(ctx, raw) };
         // SAFETY: raw is a live buffer of this device.
-        let requirements = unsafe { ctx.device.get_buffer_memory_requirements(raw) };
-        let allocation = ctx.alloc().allocate(&AllocationCreateDesc {
-            name,
-            requirements,
-            location,
-            linear: true,
-            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        });
-        let allocation = match allocation {
-            Ok(a) => a,
-            Err(e) => {
-                // SAFETY: `raw` was created just above and never bound or used.
-                unsafe { ctx.device.destroy_buffer(raw, None) };
-                return Err(e).ctx(format!("allocating {size} bytes for buffer {name}"));
-            }
-        };
+        let requirements = unsafe { ctx.device.get_buffer_memory_requirements(*raw) };
+        let allocation = ctx
+            .alloc()
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location,
+                linear: true,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .ctx(format!("allocating {size} bytes for buffer {name}"))?;
+        // SAFETY: a fresh allocation, bound to nothing else; freed before the buffer if the
+        // bind fails.
+        let allocation = unsafe { Guard::new(ctx, allocation) };
         // SAFETY: fresh allocation sized for this buffer.
         if let Err(e) = unsafe {
             ctx.device
-                .bind_buffer_memory(raw, allocation.memory(), allocation.offset())
+                .bind_buffer_memory(*raw, allocation.memory(), allocation.offset())
         } {
-            let _ = ctx.alloc().free(allocation);
-            // SAFETY: the bind failed, so `raw` is unbound and unused; its allocation was freed
-            // above.
-            unsafe { ctx.device.destroy_buffer(raw, None) };
             return Err(e).ctx(format!("binding memory of buffer {name}"));
         }
         Ok(Buffer {
-            raw,
+            raw: raw.keep(),
             size,
-            allocation,
+            allocation: allocation.keep(),
         })
     }
 
@@ -112,34 +109,28 @@ impl Buffer {
             vk::BufferUsageFlags::TRANSFER_SRC,
             &format!("{name} (staging)"),
         )?;
-        let result = Buffer::new(
+        // SAFETY: never kept: it goes when this function returns, after `submit_once` (which
+        // waits) finished the copy that reads it, or never ran it.
+        let staging = unsafe { Guard::new(ctx, staging) };
+        let dst = Buffer::new(
             ctx,
             data.len() as u64,
             usage | vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuOnly,
             name,
-        )
-        .and_then(|dst| {
-            let copied = ctx.submit_once(&format!("uploading {name}"), |cmd| {
-                let region = [vk::BufferCopy::default().size(data.len() as u64)];
-                // SAFETY: both buffers are alive and large enough.
-                unsafe {
-                    ctx.device
-                        .cmd_copy_buffer(cmd, staging.raw, dst.raw, &region)
-                };
-            });
-            match copied {
-                Ok(()) => Ok(dst),
-                Err(e) => {
-                    // SAFETY: `submit_once` returned, so the copy finished or never ran.
-                    unsafe { dst.destroy(ctx) };
-                    Err(e)
-                }
-            }
-        });
-        // SAFETY: as above: the copy reading it finished or never ran.
-        unsafe { staging.destroy(ctx) };
-        result
+        )?;
+        // SAFETY: only the copy below uses it before it is kept, and `submit_once` returns once
+        // that copy finished or never ran.
+        let dst = unsafe { Guard::new(ctx, dst) };
+        ctx.submit_once(&format!("uploading {name}"), |cmd| {
+            let region = [vk::BufferCopy::default().size(data.len() as u64)];
+            // SAFETY: both buffers are alive and large enough.
+            unsafe {
+                ctx.device
+                    .cmd_copy_buffer(cmd, staging.raw, dst.raw, &region)
+            };
+        })?;
+        Ok(dst.keep())
     }
 
     /// Frees the buffer and its memory.
@@ -239,92 +230,82 @@ impl Image {
         let raw = unsafe { ctx.device.create_image(&info, None) }
             .ctx(format!("creating image {name}"))?;
         ctx.namer.name(raw, name);
+        // SAFETY: created just above; nothing uses it before it is returned.
+        let raw = unsafe { Guard::new(ctx, raw) };
         // SAFETY: `raw` was created just above on this device.
-        let requirements = unsafe { ctx.device.get_image_memory_requirements(raw) };
-        let allocation = match ctx.alloc().allocate(&AllocationCreateDesc {
-            name,
-            requirements,
-            location: MemoryLocation::GpuOnly,
-            linear: false,
-            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        }) {
-            Ok(a) => a,
-            Err(e) => {
-                // SAFETY: `raw` was created just above and never bound or used.
-                unsafe { ctx.device.destroy_image(raw, None) };
-                return Err(e).ctx(format!("allocating image {name}"));
-            }
-        };
+        let requirements = unsafe { ctx.device.get_image_memory_requirements(*raw) };
+        let allocation = ctx
+            .alloc()
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location: MemoryLocation::GpuOnly,
+                linear: false,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .ctx(format!("allocating image {name}"))?;
+        // SAFETY: a fresh allocation; freed before the image if a later step fails.
+        let allocation = unsafe { Guard::new(ctx, allocation) };
+        // SAFETY: `allocation` was made for `raw`'s requirements and is bound once, at its own
+        // offset.
+        unsafe {
+            ctx.device
+                .bind_image_memory(*raw, allocation.memory(), allocation.offset())
+        }
+        .ctx(format!("binding memory of image {name}"))?;
+        let mut views = Self::views(ctx, *raw, d)?;
+        let view = views.remove(0);
+        ctx.namer.name(view, &format!("{name} view"));
+        for (i, v) in views.iter().enumerate() {
+            ctx.namer.name(*v, &format!("{name} mip {i} view"));
+        }
+        Ok(Image {
+            raw: raw.keep(),
+            view,
+            mip_views: views,
+            format: d.format,
+            extent: d.extent,
+            samples: d.samples,
+            mips: d.mips.max(1),
+            aspect: d.aspect,
+            state: Cell::new(UNUSED),
+            allocation: allocation.keep(),
+        })
+    }
+
+    /// The views of `raw`, bound to memory: the first of every level, then
+    /// (when there are several) one per level.
+    fn views(ctx: &Context, raw: vk::Image, d: &ImageDesc) -> Result<Vec<vk::ImageView>> {
         let view_type = if d.kind == vk::ImageType::TYPE_3D {
             vk::ImageViewType::TYPE_3D
         } else {
             vk::ImageViewType::TYPE_2D
         };
-        // SAFETY: `allocation` was made for `raw`'s requirements and is bound once, at its own
-        // offset.
-        let bound = unsafe {
-            ctx.device
-                .bind_image_memory(raw, allocation.memory(), allocation.offset())
-        }
-        .ctx(format!("binding memory of image {name}"))
-        .and_then(|_| {
-            let mips = d.mips.max(1);
-            let mut views = Vec::new();
-            let levels = if mips > 1 { 0..mips + 1 } else { 0..1 };
-            for level in levels {
-                // The first view has every level; then one per level.
-                let range = if level == 0 {
-                    subresource(d.aspect).level_count(mips)
-                } else {
-                    subresource(d.aspect).base_mip_level(level - 1)
-                };
-                let view_info = vk::ImageViewCreateInfo::default()
-                    .image(raw)
-                    .view_type(view_type)
-                    .format(d.format)
-                    .subresource_range(range);
-                // SAFETY: `raw` is bound to memory and `range` lies within its mips and layers.
-                match unsafe { ctx.device.create_image_view(&view_info, None) } {
-                    Ok(v) => views.push(v),
-                    Err(e) => {
-                        for v in views {
-                            // SAFETY: the views were created above and never used.
-                            unsafe { ctx.device.destroy_image_view(v, None) };
-                        }
-                        return Err(e).ctx(format!("creating a view of image {name}"));
-                    }
+        let mips = d.mips.max(1);
+        // SAFETY: the views are made just below and nothing uses them before they are returned.
+        let mut views = unsafe { Guard::new(ctx, Vec::new()) };
+        let levels = if mips > 1 { 0..mips + 1 } else { 0..1 };
+        for level in levels {
+            // The first view has every level; then one per level.
+            let range = if level == 0 {
+                subresource(d.aspect).level_count(mips)
+            } else {
+                subresource(d.aspect).base_mip_level(level - 1)
+            };
+            let view_info = vk::ImageViewCreateInfo::default()
+                .image(raw)
+                .view_type(view_type)
+                .format(d.format)
+                .subresource_range(range);
+            // SAFETY: `raw` is bound to memory and `range` lies within its mips and layers.
+            match unsafe { ctx.device.create_image_view(&view_info, None) } {
+                Ok(v) => views.push(v),
+                Err(e) => {
+                    return Err(e).ctx(format!("creating a view of image {}", d.name));
                 }
             }
-            Ok(views)
-        });
-        match bound {
-            Ok(mut views) => {
-                let view = views.remove(0);
-                ctx.namer.name(view, &format!("{name} view"));
-                for (i, v) in views.iter().enumerate() {
-                    ctx.namer.name(*v, &format!("{name} mip {i} view"));
-                }
-                Ok(Image {
-                    raw,
-                    view,
-                    mip_views: views,
-                    format: d.format,
-                    extent: d.extent,
-                    samples: d.samples,
-                    mips: d.mips.max(1),
-                    aspect: d.aspect,
-                    state: Cell::new(UNUSED),
-                    allocation,
-                })
-            }
-            Err(e) => {
-                let _ = ctx.alloc().free(allocation);
-                // SAFETY: view creation failed, so `raw` was never used; its allocation was freed
-                // above.
-                unsafe { ctx.device.destroy_image(raw, None) };
-                Err(e)
-            }
         }
+        Ok(views.keep())
     }
 
     /// The extent of a mip level.
@@ -383,6 +364,8 @@ impl Image {
         let _ = ctx.alloc().free(self.allocation);
     }
 }
+
+destroy_by_own_method!(Buffer, Image);
 
 /// The first mip level of a single-layer image (the whole of a one-level image).
 pub fn subresource(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {

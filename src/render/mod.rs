@@ -7,6 +7,7 @@ pub mod cull;
 pub mod debug;
 pub mod drawlist;
 pub mod error;
+pub mod guard;
 pub mod headless;
 pub mod inflight;
 pub mod layout;

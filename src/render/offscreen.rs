@@ -9,6 +9,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::guard::{Destroy, Guard};
 use super::inflight::Finished;
 use super::memory::{Buffer, Image, ImageDesc, begin_commands, copy_to_host, image_barrier};
 use super::output::Output;
@@ -76,32 +77,29 @@ impl Offscreen {
         let pool = unsafe { ctx.device.create_command_pool(&info, None) }
             .ctx("creating the offscreen command pool")?;
         ctx.namer.name(pool, "offscreen command pool");
-        let mut target = Offscreen {
-            fidelity: Fidelity::FULL,
-            extent,
-            format: desc.format,
-            pool,
-            slots: Vec::new(),
-            targets: None,
-            next: 0,
-            first_uniform: desc.first_uniform,
-            swizzled: Vec::new(),
+        // SAFETY: `Offscreen::destroy` waits for the device before it destroys anything.
+        let mut target = unsafe {
+            Guard::new(
+                ctx,
+                Offscreen {
+                    fidelity: Fidelity::FULL,
+                    extent,
+                    format: desc.format,
+                    pool,
+                    slots: Vec::new(),
+                    targets: None,
+                    next: 0,
+                    first_uniform: desc.first_uniform,
+                    swizzled: Vec::new(),
+                },
+            )
         };
-        let built = (|| -> Result<()> {
-            target.targets = Some(renderer.targets(ctx, extent, "offscreen")?);
-            for i in 0..desc.frames_in_flight {
-                let slot = Self::slot(ctx, pool, extent, desc.format, i)?;
-                target.slots.push(slot);
-            }
-            Ok(())
-        })();
-        match built {
-            Ok(()) => Ok(target),
-            Err(e) => {
-                target.destroy(ctx);
-                Err(e)
-            }
+        target.targets = Some(renderer.targets(ctx, extent, "offscreen")?);
+        for i in 0..desc.frames_in_flight {
+            let slot = Self::slot(ctx, pool, extent, desc.format, i)?;
+            target.slots.push(slot);
         }
+        Ok(target.keep())
     }
 
     fn slot(
@@ -121,6 +119,8 @@ impl Offscreen {
                 vk::ImageAspectFlags::COLOR,
             ),
         )?;
+        // SAFETY: nothing refers to it before the slot is returned.
+        let color = unsafe { Guard::new(ctx, color) };
         let bytes = extent.width as u64 * extent.height as u64 * 4;
         let readback = Buffer::new(
             ctx,
@@ -128,53 +128,31 @@ impl Offscreen {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
             &format!("readback {i}"),
-        );
-        let readback = match readback {
-            Ok(b) => b,
-            Err(e) => {
-                // SAFETY: made just above; nothing refers to it yet.
-                unsafe { color.destroy(ctx) };
-                return Err(e);
-            }
-        };
+        )?;
+        // SAFETY: as for the colour image.
+        let readback = unsafe { Guard::new(ctx, readback) };
         let alloc = vk::CommandBufferAllocateInfo::default()
             .command_pool(pool)
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
-        // SAFETY: valid infos; freed with the pool, fence destroyed in `destroy`.
-        let made = unsafe { ctx.device.allocate_command_buffers(&alloc) }
-            .ctx("allocating an offscreen command buffer")
-            .and_then(|c| {
-                // Made signalled: the slot has no frame in flight.
-                let signalled =
-                    vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
-                // SAFETY: the device is live; the fence is owned by the target and destroyed in
-                // `destroy`.
-                let fence = unsafe { ctx.device.create_fence(&signalled, None) }
-                    .ctx("creating an offscreen fence")?;
-                Ok((c[0], fence))
-            });
-        match made {
-            Ok((cmd, fence)) => {
-                ctx.namer.name(cmd, &format!("offscreen commands {i}"));
-                ctx.namer.name(fence, &format!("offscreen fence {i}"));
-                Ok(Slot {
-                    color,
-                    readback,
-                    cmd,
-                    fence,
-                    pending: None,
-                })
-            }
-            Err(e) => {
-                // SAFETY: made just above; nothing refers to them yet.
-                unsafe {
-                    color.destroy(ctx);
-                    readback.destroy(ctx);
-                }
-                Err(e)
-            }
-        }
+        // SAFETY: valid infos; freed with the pool.
+        let cmd = unsafe { ctx.device.allocate_command_buffers(&alloc) }
+            .ctx("allocating an offscreen command buffer")?[0];
+        // Made signalled: the slot has no frame in flight.
+        let signalled = vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED);
+        // SAFETY: the device is live; the fence is owned by the target and destroyed in
+        // `destroy`.
+        let fence = unsafe { ctx.device.create_fence(&signalled, None) }
+            .ctx("creating an offscreen fence")?;
+        ctx.namer.name(cmd, &format!("offscreen commands {i}"));
+        ctx.namer.name(fence, &format!("offscreen fence {i}"));
+        Ok(Slot {
+            color: color.keep(),
+            readback: readback.keep(),
+            cmd,
+            fence,
+            pending: None,
+        })
     }
 
     pub fn frames_in_flight(&self) -> usize {
@@ -334,5 +312,11 @@ impl Offscreen {
         // SAFETY: we waited for the device to be idle above, so no command buffer from the pool is
         // pending.
         unsafe { ctx.device.destroy_command_pool(self.pool, None) };
+    }
+}
+
+impl Destroy for Offscreen {
+    unsafe fn destroy(self, ctx: &Context) {
+        Offscreen::destroy(self, ctx);
     }
 }

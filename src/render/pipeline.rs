@@ -11,6 +11,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
+use super::guard::{Guard, destroy_by_own_method};
 use super::layout::PUSH_CONSTANTS_SIZE;
 use super::shaders;
 use crate::common::geometry::Vertex;
@@ -81,87 +82,83 @@ impl Layouts {
         }
         use vk::DescriptorType as T;
         use vk::ShaderStageFlags as S;
-        let mut l = Layouts {
-            frame: vk::DescriptorSetLayout::null(),
-            target: vk::DescriptorSetLayout::null(),
-            texture: vk::DescriptorSetLayout::null(),
-            pipeline: vk::PipelineLayout::null(),
-            bloom_set: vk::DescriptorSetLayout::null(),
-            bloom: vk::PipelineLayout::null(),
+        // SAFETY: no pipeline is built with them before they are returned.
+        let mut l = unsafe {
+            Guard::new(
+                ctx,
+                Layouts {
+                    frame: vk::DescriptorSetLayout::null(),
+                    target: vk::DescriptorSetLayout::null(),
+                    texture: vk::DescriptorSetLayout::null(),
+                    pipeline: vk::PipelineLayout::null(),
+                    bloom_set: vk::DescriptorSetLayout::null(),
+                    bloom: vk::PipelineLayout::null(),
+                },
+            )
         };
-        let built = (|| -> Result<()> {
-            l.frame = set_layout(
-                ctx,
-                "frame",
-                &[
-                    (T::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT),
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                    (T::STORAGE_BUFFER, S::VERTEX),
-                    (T::STORAGE_BUFFER, S::VERTEX),
-                    (T::STORAGE_BUFFER, S::VERTEX),
-                    (T::STORAGE_BUFFER, S::VERTEX),
-                ],
-            )?;
-            l.texture = set_layout(
-                ctx,
-                "texture",
-                &[
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                ],
-            )?;
-            l.target = set_layout(
-                ctx,
-                "target",
-                &[
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                    (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                ],
-            )?;
-            l.bloom_set = set_layout(
-                ctx,
-                "bloom",
-                &[
-                    (T::COMBINED_IMAGE_SAMPLER, S::COMPUTE),
-                    (T::STORAGE_IMAGE, S::COMPUTE),
-                ],
-            )?;
-            let ranges = [vk::PushConstantRange::default()
-                .stage_flags(S::VERTEX | S::FRAGMENT)
-                .size(PUSH_CONSTANTS_SIZE)];
-            let sets = [l.frame, l.target, l.texture];
-            let info = vk::PipelineLayoutCreateInfo::default()
-                .set_layouts(&sets)
-                .push_constant_ranges(&ranges);
-            // SAFETY: valid create infos; destroyed in `destroy`.
-            l.pipeline = unsafe { ctx.device.create_pipeline_layout(&info, None) }
-                .ctx("creating the pipeline layout")?;
-            ctx.namer.name(l.pipeline, "graphics pipeline layout");
-            let ranges = [vk::PushConstantRange::default()
-                .stage_flags(S::COMPUTE)
-                .size(BLOOM_PUSH_SIZE)];
-            let sets = [l.bloom_set];
-            let info = vk::PipelineLayoutCreateInfo::default()
-                .set_layouts(&sets)
-                .push_constant_ranges(&ranges);
-            // SAFETY: the device is live and `info` points at the set layouts and ranges above,
-            // which outlive the call; the layout is owned by `l` and destroyed with it.
-            l.bloom = unsafe { ctx.device.create_pipeline_layout(&info, None) }
-                .ctx("creating the bloom pipeline layout")?;
-            ctx.namer.name(l.bloom, "bloom pipeline layout");
-            Ok(())
-        })();
-        match built {
-            Ok(()) => Ok(l),
-            Err(e) => {
-                // SAFETY: made just above; no pipeline was built with them yet.
-                unsafe { l.destroy(ctx) };
-                Err(e)
-            }
-        }
+        l.frame = set_layout(
+            ctx,
+            "frame",
+            &[
+                (T::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT),
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                (T::STORAGE_BUFFER, S::VERTEX),
+                (T::STORAGE_BUFFER, S::VERTEX),
+                (T::STORAGE_BUFFER, S::VERTEX),
+                (T::STORAGE_BUFFER, S::VERTEX),
+            ],
+        )?;
+        l.texture = set_layout(
+            ctx,
+            "texture",
+            &[
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+            ],
+        )?;
+        l.target = set_layout(
+            ctx,
+            "target",
+            &[
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+            ],
+        )?;
+        l.bloom_set = set_layout(
+            ctx,
+            "bloom",
+            &[
+                (T::COMBINED_IMAGE_SAMPLER, S::COMPUTE),
+                (T::STORAGE_IMAGE, S::COMPUTE),
+            ],
+        )?;
+        let ranges = [vk::PushConstantRange::default()
+            .stage_flags(S::VERTEX | S::FRAGMENT)
+            .size(PUSH_CONSTANTS_SIZE)];
+        let sets = [l.frame, l.target, l.texture];
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(&sets)
+            .push_constant_ranges(&ranges);
+        // SAFETY: valid create infos; destroyed in `destroy`.
+        l.pipeline = unsafe { ctx.device.create_pipeline_layout(&info, None) }
+            .ctx("creating the pipeline layout")?;
+        ctx.namer.name(l.pipeline, "graphics pipeline layout");
+        let ranges = [vk::PushConstantRange::default()
+            .stage_flags(S::COMPUTE)
+            .size(BLOOM_PUSH_SIZE)];
+        let sets = [l.bloom_set];
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(&sets)
+            .push_constant_ranges(&ranges);
+        // SAFETY: the device is live and `info` points at the set layouts and ranges above,
+        // which outlive the call; the layout is owned by `l` and destroyed with it.
+        l.bloom = unsafe { ctx.device.create_pipeline_layout(&info, None) }
+            .ctx("creating the bloom pipeline layout")?;
+        ctx.namer.name(l.bloom, "bloom pipeline layout");
+        Ok(l.keep())
     }
 
     /// Destroys what it owns.
@@ -181,6 +178,8 @@ impl Layouts {
         }
     }
 }
+
+destroy_by_own_method!(Layouts);
 
 /// What a graphics pass renders into.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -258,7 +257,8 @@ pub fn graphics_pipelines(
             })
             .collect()
     });
-    let mut pipelines = Vec::new();
+    // SAFETY: never used before they are returned.
+    let mut pipelines = unsafe { Guard::new(ctx, Vec::new()) };
     let mut error = None;
     for r in results {
         match r {
@@ -266,71 +266,32 @@ pub fn graphics_pipelines(
             Err(e) => error = error.or(Some(e)),
         }
     }
-    if let Some(e) = error {
-        for p in pipelines {
-            // SAFETY: never used.
-            unsafe { ctx.device.destroy_pipeline(p, None) };
-        }
-        return Err(e);
+    match error {
+        Some(e) => Err(e),
+        None => Ok(pipelines.keep()),
     }
-    Ok(pipelines)
 }
 
+/// One graphics pipeline as `r` says, with `layout`.
 pub fn graphics_pipeline(
     ctx: &Context,
     layout: vk::PipelineLayout,
     r: &Recipe,
 ) -> Result<vk::Pipeline> {
     let vert = shader_module(ctx, r.vertex, &format!("{} vertex", r.name))?;
+    // SAFETY: only the pipeline creation below reads the modules, and it is done with them
+    // when it returns.
+    let vert = unsafe { Guard::new(ctx, vert) };
     let frag = match r.fragment {
-        Some(spirv) => match shader_module(ctx, spirv, &format!("{} fragment", r.name)) {
-            Ok(m) => Some(m),
-            Err(e) => {
-                // SAFETY: never used.
-                unsafe { ctx.device.destroy_shader_module(vert, None) };
-                return Err(e);
-            }
-        },
+        Some(spirv) => {
+            let frag = shader_module(ctx, spirv, &format!("{} fragment", r.name))?;
+            // SAFETY: as for the vertex shader's module.
+            Some(unsafe { Guard::new(ctx, frag) })
+        }
         None => None,
     };
-    let mut stages = vec![
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vert)
-            .name(ENTRY),
-    ];
-    if let Some(frag) = frag {
-        stages.push(
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(frag)
-                .name(ENTRY),
-        );
-    }
-    let bindings = [vk::VertexInputBindingDescription::default()
-        .binding(0)
-        .stride(std::mem::size_of::<Vertex>() as u32)
-        .input_rate(vk::VertexInputRate::VERTEX)];
-    let attributes = [
-        vk::VertexInputAttributeDescription::default()
-            .location(0)
-            .binding(0)
-            .format(vk::Format::R32G32B32_SFLOAT)
-            .offset(std::mem::offset_of!(Vertex, position) as u32),
-        vk::VertexInputAttributeDescription::default()
-            .location(1)
-            .binding(0)
-            .format(vk::Format::R32G32B32_SFLOAT)
-            .offset(std::mem::offset_of!(Vertex, normal) as u32),
-    ];
-    let used = if r.normals { 2 } else { 1 };
-    let vertex_input = if r.meshes {
-        vk::PipelineVertexInputStateCreateInfo::default()
-            .vertex_binding_descriptions(&bindings)
-            .vertex_attribute_descriptions(&attributes[..used])
-    } else {
-        vk::PipelineVertexInputStateCreateInfo::default()
-    };
+    let stages = shader_stages(*vert, frag.as_deref().copied());
+    let vertex_input = vertex_input(r);
     let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
         .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
     let viewport = vk::PipelineViewportStateCreateInfo::default()
@@ -348,36 +309,13 @@ pub fn graphics_pipeline(
         .depth_test_enable(r.depth_test.is_some())
         .depth_write_enable(r.depth_write)
         .depth_compare_op(r.depth_test.unwrap_or(vk::CompareOp::ALWAYS));
-    let blend_state = if r.additive {
-        vk::PipelineColorBlendAttachmentState::default()
-            .blend_enable(true)
-            .src_color_blend_factor(vk::BlendFactor::ONE)
-            .dst_color_blend_factor(vk::BlendFactor::ONE)
-            .color_blend_op(vk::BlendOp::ADD)
-            .src_alpha_blend_factor(vk::BlendFactor::ZERO)
-            .dst_alpha_blend_factor(vk::BlendFactor::ONE)
-            .alpha_blend_op(vk::BlendOp::ADD)
-            .color_write_mask(vk::ColorComponentFlags::RGBA)
-    } else {
-        vk::PipelineColorBlendAttachmentState::default()
-            .color_write_mask(vk::ColorComponentFlags::RGBA)
-    };
-    let attachments = [blend_state];
+    let attachments = [blend_attachment(r)];
     let blend = if r.pass.color.is_some() {
         vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments)
     } else {
         vk::PipelineColorBlendStateCreateInfo::default()
     };
-    // Cull mode is dynamic: planes and open meshes two-sided, closed shapes
-    // back-face culled, the flame's box front-face culled.
-    let mut dynamic_states = vec![
-        vk::DynamicState::VIEWPORT,
-        vk::DynamicState::SCISSOR,
-        vk::DynamicState::CULL_MODE,
-    ];
-    if r.depth_bias {
-        dynamic_states.push(vk::DynamicState::DEPTH_BIAS);
-    }
+    let dynamic_states = dynamic_states(r);
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
     let color_formats: Vec<vk::Format> = r.pass.color.into_iter().collect();
     let mut rendering = vk::PipelineRenderingCreateInfo::default()
@@ -400,18 +338,106 @@ pub fn graphics_pipeline(
         ctx.device
             .create_graphics_pipelines(vk::PipelineCache::null(), &info, None)
     };
-    // SAFETY: the modules are no longer needed once the pipeline exists.
-    unsafe {
-        ctx.device.destroy_shader_module(vert, None);
-        if let Some(f) = frag {
-            ctx.device.destroy_shader_module(f, None);
-        }
-    }
+    // The modules are no longer needed once the pipeline exists.
+    drop(vert);
+    drop(frag);
     let pipeline = result
         .map_err(|(_, e)| e)
         .ctx(format!("creating the {} pipeline", r.name))?[0];
     ctx.namer.name(pipeline, &format!("{} pipeline", r.name));
     Ok(pipeline)
+}
+
+/// The vertex stage, and the fragment stage when there is one.
+fn shader_stages(
+    vert: vk::ShaderModule,
+    frag: Option<vk::ShaderModule>,
+) -> Vec<vk::PipelineShaderStageCreateInfo<'static>> {
+    let mut stages = vec![
+        vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::VERTEX)
+            .module(vert)
+            .name(ENTRY),
+    ];
+    if let Some(frag) = frag {
+        stages.push(
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(frag)
+                .name(ENTRY),
+        );
+    }
+    stages
+}
+
+/// The mesh vertex buffer: one binding of [`Vertex`]es.
+const VERTEX_BINDINGS: [vk::VertexInputBindingDescription; 1] =
+    [vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: std::mem::size_of::<Vertex>() as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    }];
+
+/// A vertex's position (location 0) and normal (location 1).
+const VERTEX_ATTRIBUTES: [vk::VertexInputAttributeDescription; 2] = [
+    vk::VertexInputAttributeDescription {
+        location: 0,
+        binding: 0,
+        format: vk::Format::R32G32B32_SFLOAT,
+        offset: std::mem::offset_of!(Vertex, position) as u32,
+    },
+    vk::VertexInputAttributeDescription {
+        location: 1,
+        binding: 0,
+        format: vk::Format::R32G32B32_SFLOAT,
+        offset: std::mem::offset_of!(Vertex, normal) as u32,
+    },
+];
+
+/// What the pipeline reads of the vertex buffer: positions and normals,
+/// positions only, or nothing (drawn from gl_VertexIndex).
+fn vertex_input(r: &Recipe) -> vk::PipelineVertexInputStateCreateInfo<'static> {
+    let used = if r.normals { 2 } else { 1 };
+    if r.meshes {
+        vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&VERTEX_BINDINGS)
+            .vertex_attribute_descriptions(&VERTEX_ATTRIBUTES[..used])
+    } else {
+        vk::PipelineVertexInputStateCreateInfo::default()
+    }
+}
+
+/// How the colour attachment is written: added to (the flame), or replaced.
+fn blend_attachment(r: &Recipe) -> vk::PipelineColorBlendAttachmentState {
+    if r.additive {
+        vk::PipelineColorBlendAttachmentState::default()
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::ONE)
+            .dst_color_blend_factor(vk::BlendFactor::ONE)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+            .alpha_blend_op(vk::BlendOp::ADD)
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+    } else {
+        vk::PipelineColorBlendAttachmentState::default()
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+    }
+}
+
+/// Cull mode is dynamic: planes and open meshes two-sided, closed shapes
+/// back-face culled, the flame's box front-face culled; viewport and
+/// scissor too, and the shadow pass's depth bias.
+fn dynamic_states(r: &Recipe) -> Vec<vk::DynamicState> {
+    let mut dynamic_states = vec![
+        vk::DynamicState::VIEWPORT,
+        vk::DynamicState::SCISSOR,
+        vk::DynamicState::CULL_MODE,
+    ];
+    if r.depth_bias {
+        dynamic_states.push(vk::DynamicState::DEPTH_BIAS);
+    }
+    dynamic_states
 }
 
 pub fn compute_pipeline(

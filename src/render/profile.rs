@@ -12,6 +12,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
+use super::guard::Guard;
 use super::inflight::Finished;
 
 /// Timestamps one frame may write: the start and one per pass.
@@ -93,7 +94,8 @@ impl Profiler {
                 ctx.device_name
             )));
         }
-        let mut pools = Vec::new();
+        // SAFETY: never used before they are returned.
+        let mut pools = unsafe { Guard::new(ctx, Vec::new()) };
         for i in 0..frames_in_flight {
             let info = vk::QueryPoolCreateInfo::default()
                 .query_type(vk::QueryType::TIMESTAMP)
@@ -104,15 +106,10 @@ impl Profiler {
                     ctx.namer.name(pool, &format!("pass timestamps {i}"));
                     pools.push(pool);
                 }
-                Err(e) => {
-                    for p in pools {
-                        // SAFETY: created above, never used.
-                        unsafe { ctx.device.destroy_query_pool(p, None) };
-                    }
-                    return Err(e).ctx("creating a timestamp query pool");
-                }
+                Err(e) => return Err(e).ctx("creating a timestamp query pool"),
             }
         }
+        let pools = pools.keep();
         Ok(Profiler {
             names: RefCell::new(vec![Vec::new(); pools.len()]),
             pools,

@@ -6,6 +6,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
+use super::guard::{Guard, destroy_by_own_method};
 use super::inflight::{Finished, Idle};
 
 pub struct Swapchain {
@@ -145,24 +146,24 @@ impl Swapchain {
         }
         let raw = created?;
         ctx.namer.name(raw, "swapchain");
-        let mut s = Swapchain {
-            loader,
-            raw,
-            images: Vec::new(),
-            views: Vec::new(),
-            render_finished: Vec::new(),
-            format,
-            extent,
-            can_copy,
+        // SAFETY: none of its images is acquired before it is returned.
+        let mut s = unsafe {
+            Guard::new(
+                ctx,
+                Swapchain {
+                    loader,
+                    raw,
+                    images: Vec::new(),
+                    views: Vec::new(),
+                    render_finished: Vec::new(),
+                    format,
+                    extent,
+                    can_copy,
+                },
+            )
         };
-        match s.fill(ctx) {
-            Ok(()) => Ok(Some(s)),
-            Err(e) => {
-                // SAFETY: made just above; none of its images was acquired yet.
-                unsafe { s.destroy(ctx) };
-                Err(e)
-            }
-        }
+        s.fill(ctx)?;
+        Ok(Some(s.keep()))
     }
 
     fn fill(&mut self, ctx: &Context) -> Result<()> {
@@ -251,3 +252,5 @@ impl Swapchain {
         }
     }
 }
+
+destroy_by_own_method!(Swapchain);

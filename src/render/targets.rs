@@ -11,6 +11,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::guard::{Guard, destroy_by_own_method};
 use super::memory::{Image, ImageDesc, Use};
 use super::output::Output;
 use super::pipeline::Layouts;
@@ -64,6 +65,9 @@ pub struct TargetDesc {
 }
 
 impl SceneTargets {
+    /// The targets `d` describes, named after `name` ("window",
+    /// "offscreen"), with their sets; the images read before any pass
+    /// writes them cleared.
     pub fn new(
         ctx: &Context,
         layouts: &Layouts,
@@ -71,18 +75,7 @@ impl SceneTargets {
         d: &TargetDesc,
         name: &str,
     ) -> Result<SceneTargets> {
-        use vk::ImageUsageFlags as U;
-        let color = vk::ImageAspectFlags::COLOR;
-        let depth = vk::ImageAspectFlags::DEPTH;
         let multi = d.samples != vk::SampleCountFlags::TYPE_1;
-        let one = vk::Extent2D {
-            width: 1,
-            height: 1,
-        };
-        let quarter = vk::Extent2D {
-            width: (d.extent.width / 4).max(1),
-            height: (d.extent.height / 4).max(1),
-        };
         let names = [
             "msaa colour",
             "depth",
@@ -92,116 +85,44 @@ impl SceneTargets {
             "lowered",
         ]
         .map(|what| format!("{name} {what}"));
-        let scene_format = if d.hdr { HDR_FORMAT } else { d.output_format };
-        let depth_usage = if multi {
-            U::DEPTH_STENCIL_ATTACHMENT
-        } else {
-            U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED
-        };
-        // In this order; the multisampled ones only when multisampling.
-        let mut descs = Vec::new();
-        if multi {
-            descs.push(
-                ImageDesc::d2(
-                    &names[0],
-                    scene_format,
-                    d.extent,
-                    U::COLOR_ATTACHMENT | U::TRANSIENT_ATTACHMENT,
-                    color,
-                )
-                .samples(d.samples),
-            );
+        // SAFETY: nothing refers to them before the targets are returned.
+        let mut made = unsafe { Guard::new(ctx, Vec::new()) };
+        for desc in &image_descs(d, &names) {
+            made.push(Image::new(ctx, desc)?);
         }
-        descs.push(
-            ImageDesc::d2(&names[1], DEPTH_FORMAT, d.extent, depth_usage, depth).samples(d.samples),
-        );
-        if multi {
-            descs.push(ImageDesc::d2(
-                &names[2],
-                DEPTH_FORMAT,
-                d.extent,
-                U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED,
-                depth,
-            ));
-        }
-        descs.push(ImageDesc::d2(
-            &names[3],
-            HDR_FORMAT,
-            if d.hdr { d.extent } else { one },
-            U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
-            color,
-        ));
-        descs.push(
-            ImageDesc::d2(
-                &names[4],
-                HDR_FORMAT,
-                if d.bloom { quarter } else { one },
-                U::STORAGE | U::SAMPLED | U::TRANSFER_DST,
-                color,
-            )
-            .mips(if d.bloom {
-                BLOOM_LEVELS.min(quarter.width.max(quarter.height).ilog2() + 1)
-            } else {
-                1
-            }),
-        );
-        // A lowered frame's tone-mapped picture, at the scene's size, before
-        // it is scaled up into the output (a 1x1 stand-in without HDR).
-        descs.push(ImageDesc::d2(
-            &names[5],
-            d.output_format,
-            if d.hdr { d.extent } else { one },
-            U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
-            color,
-        ));
-        let mut made: Vec<Image> = Vec::new();
-        for desc in &descs {
-            match Image::new(ctx, desc) {
-                Ok(i) => made.push(i),
-                Err(e) => {
-                    for i in made {
-                        // SAFETY: made just above; nothing refers to them yet.
-                        unsafe { i.destroy(ctx) };
-                    }
-                    return Err(e);
-                }
-            }
-        }
-        let mut images = made.into_iter();
+        let mut images = made.keep().into_iter();
         let mut next = || images.next().expect("one image per description");
         let msaa = multi.then(&mut next);
         let depth = next();
         let resolved = multi.then(&mut next);
         let (hdr, bloom, lowered) = (next(), next(), next());
         static MADE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
-        let mut t = SceneTargets {
-            id: MADE.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-            extent: d.extent,
-            samples: d.samples,
-            msaa_color: msaa,
-            depth,
-            depth_resolved: resolved,
-            hdr,
-            has_hdr: d.hdr,
-            bloom,
-            has_bloom: d.bloom,
-            lowered,
-            pool: vk::DescriptorPool::null(),
-            set: vk::DescriptorSet::null(),
-            bloom_sets: Vec::new(),
+        // SAFETY: the clear runs through `submit_once`, which waits (or it never runs); nothing
+        // else uses them before they are returned.
+        let mut t = unsafe {
+            Guard::new(
+                ctx,
+                SceneTargets {
+                    id: MADE.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+                    extent: d.extent,
+                    samples: d.samples,
+                    msaa_color: msaa,
+                    depth,
+                    depth_resolved: resolved,
+                    hdr,
+                    has_hdr: d.hdr,
+                    bloom,
+                    has_bloom: d.bloom,
+                    lowered,
+                    pool: vk::DescriptorPool::null(),
+                    set: vk::DescriptorSet::null(),
+                    bloom_sets: Vec::new(),
+                },
+            )
         };
-        match t
-            .describe(ctx, layouts, samplers, name)
-            .and_then(|_| t.clear_unwritten(ctx))
-        {
-            Ok(()) => Ok(t),
-            Err(e) => {
-                // SAFETY: made just above; the clear ran through `submit_once`, which waited
-                // (or it never ran).
-                unsafe { t.destroy(ctx) };
-                Err(e)
-            }
-        }
+        t.describe(ctx, layouts, samplers, name)?;
+        t.clear_unwritten(ctx)?;
+        Ok(t.keep())
     }
 
     /// Where the scene pass's single-sample colour goes: the HDR picture, or
@@ -426,3 +347,87 @@ impl SceneTargets {
         }
     }
 }
+
+/// The targets' images, in this order: the multisampled colour (when
+/// multisampled), the depth, the resolved depth (when multisampled), the
+/// HDR picture, the bloom chain, the lowered picture; `names` in the order
+/// of [`SceneTargets::new`]'s.
+fn image_descs<'a>(d: &TargetDesc, names: &'a [String; 6]) -> Vec<ImageDesc<'a>> {
+    use vk::ImageUsageFlags as U;
+    let color = vk::ImageAspectFlags::COLOR;
+    let depth = vk::ImageAspectFlags::DEPTH;
+    let multi = d.samples != vk::SampleCountFlags::TYPE_1;
+    let one = vk::Extent2D {
+        width: 1,
+        height: 1,
+    };
+    let quarter = vk::Extent2D {
+        width: (d.extent.width / 4).max(1),
+        height: (d.extent.height / 4).max(1),
+    };
+    let scene_format = if d.hdr { HDR_FORMAT } else { d.output_format };
+    let depth_usage = if multi {
+        U::DEPTH_STENCIL_ATTACHMENT
+    } else {
+        U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED
+    };
+    // In this order; the multisampled ones only when multisampling.
+    let mut descs = Vec::new();
+    if multi {
+        descs.push(
+            ImageDesc::d2(
+                &names[0],
+                scene_format,
+                d.extent,
+                U::COLOR_ATTACHMENT | U::TRANSIENT_ATTACHMENT,
+                color,
+            )
+            .samples(d.samples),
+        );
+    }
+    descs.push(
+        ImageDesc::d2(&names[1], DEPTH_FORMAT, d.extent, depth_usage, depth).samples(d.samples),
+    );
+    if multi {
+        descs.push(ImageDesc::d2(
+            &names[2],
+            DEPTH_FORMAT,
+            d.extent,
+            U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED,
+            depth,
+        ));
+    }
+    descs.push(ImageDesc::d2(
+        &names[3],
+        HDR_FORMAT,
+        if d.hdr { d.extent } else { one },
+        U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+        color,
+    ));
+    descs.push(
+        ImageDesc::d2(
+            &names[4],
+            HDR_FORMAT,
+            if d.bloom { quarter } else { one },
+            U::STORAGE | U::SAMPLED | U::TRANSFER_DST,
+            color,
+        )
+        .mips(if d.bloom {
+            BLOOM_LEVELS.min(quarter.width.max(quarter.height).ilog2() + 1)
+        } else {
+            1
+        }),
+    );
+    // A lowered frame's tone-mapped picture, at the scene's size, before
+    // it is scaled up into the output (a 1x1 stand-in without HDR).
+    descs.push(ImageDesc::d2(
+        &names[5],
+        d.output_format,
+        if d.hdr { d.extent } else { one },
+        U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+        color,
+    ));
+    descs
+}
+
+destroy_by_own_method!(SceneTargets);

@@ -11,6 +11,7 @@ use gpu_allocator::MemoryLocation;
 
 use super::context::{Context, ContextOptions, WindowHandles};
 use super::error::{Context as _, RenderError, Result};
+use super::guard::Guard;
 use super::inflight::Finished;
 use super::memory::{Buffer, begin_commands, copy_to_host, image_barrier};
 use super::offscreen::{Offscreen, OffscreenDesc};
@@ -133,6 +134,8 @@ impl WindowRenderer {
             let fence = unsafe { ctx.device.create_fence(&signalled, None) }
                 .ctx("creating a frame fence")?;
             ctx.namer.name(fence, &format!("window frame fence {i}"));
+            // SAFETY: never submitted before it is kept.
+            let fence = unsafe { Guard::new(ctx, fence) };
             // SAFETY: the device is live; the semaphore is owned by this frame and destroyed in
             // `destroy`.
             let acquired = match unsafe {
@@ -140,16 +143,12 @@ impl WindowRenderer {
                     .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
             } {
                 Ok(s) => s,
-                Err(e) => {
-                    // SAFETY: the fence was created just above and never submitted.
-                    unsafe { ctx.device.destroy_fence(fence, None) };
-                    return Err(e).ctx("creating a semaphore");
-                }
+                Err(e) => return Err(e).ctx("creating a semaphore"),
             };
             ctx.namer.name(acquired, &format!("image acquired {i}"));
             self.frames.push(FrameSync {
                 cmd,
-                fence,
+                fence: fence.keep(),
                 acquired,
                 frees: Vec::new(),
             });
