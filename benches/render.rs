@@ -190,7 +190,7 @@ fn startup(c: &mut Criterion) {
         inbetween::render::Context::new(&ContextOptions::default(), None).expect("a Vulkan device");
     g.bench_function("noise volume 128^3 (compute shader)", |b| {
         b.iter(|| {
-            let volume = inbetween::render::noise::NoiseVolume::new(&ctx).unwrap();
+            let volume = inbetween::render::noise::volume(&ctx).unwrap();
             // SAFETY: `new` waited for its fill; nothing else ever used the volume.
             unsafe { volume.destroy(&ctx) }
         })

@@ -22,6 +22,7 @@ pub mod pipeline;
 pub mod profile;
 pub mod ranges;
 pub mod renderer;
+pub mod sampled;
 pub mod shaders;
 pub mod swapchain;
 pub mod targets;

@@ -9,8 +9,10 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::guard::Guard;
 use super::memory::{Image, ImageDesc, copy_to_host, image_barrier};
 use super::pipeline::shader_module;
+use super::sampled::SampledImage;
 use super::shaders;
 
 pub const NOISE_SIZE: u32 = 128;
@@ -20,74 +22,46 @@ pub const BASE_CELLS: u32 = 4;
 const _: () = assert!(BASE_CELLS.is_power_of_two() && NOISE_SIZE.is_multiple_of(BASE_CELLS << 3));
 pub const SEED: u32 = 0x1b873593;
 
-pub struct NoiseVolume {
-    pub image: Image,
-    pub sampler: vk::Sampler,
-}
-
-impl NoiseVolume {
-    pub fn new(ctx: &Context) -> Result<NoiseVolume> {
-        let image = Image::new(
-            ctx,
-            &ImageDesc {
-                name: "noise volume",
-                kind: vk::ImageType::TYPE_3D,
-                format: vk::Format::R8G8B8A8_UNORM,
-                extent: vk::Extent3D {
-                    width: NOISE_SIZE,
-                    height: NOISE_SIZE,
-                    depth: NOISE_SIZE,
-                },
-                usage: vk::ImageUsageFlags::STORAGE
-                    | vk::ImageUsageFlags::SAMPLED
-                    | vk::ImageUsageFlags::TRANSFER_SRC,
-                aspect: vk::ImageAspectFlags::COLOR,
-                samples: vk::SampleCountFlags::TYPE_1,
-                // No mip levels: blitting them took 130 ms of start-up on
-                // lavapipe; the shaders fade their finest octaves by
-                // screen-space derivatives instead (noise_aa in shading.glsl).
-                mips: 1,
+/// The noise volume, generated (see [`generate`]) and ready to sample with
+/// REPEAT.
+pub fn volume(ctx: &Context) -> Result<SampledImage> {
+    let image = Image::new(
+        ctx,
+        &ImageDesc {
+            name: "noise volume",
+            kind: vk::ImageType::TYPE_3D,
+            format: vk::Format::R8G8B8A8_UNORM,
+            extent: vk::Extent3D {
+                width: NOISE_SIZE,
+                height: NOISE_SIZE,
+                depth: NOISE_SIZE,
             },
-        )?;
-        let filled = generate(ctx, &image);
-        let sampler_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::REPEAT)
-            .address_mode_v(vk::SamplerAddressMode::REPEAT)
-            .address_mode_w(vk::SamplerAddressMode::REPEAT)
-            .max_lod(0.0);
-        let sampler = filled.and_then(|_| {
-            // SAFETY: valid create info; destroyed in `destroy`.
-            unsafe { ctx.device.create_sampler(&sampler_info, None) }
-                .ctx("creating the noise sampler")
-        });
-        match sampler {
-            Ok(sampler) => {
-                ctx.namer.name(sampler, "noise sampler");
-                Ok(NoiseVolume { image, sampler })
-            }
-            Err(e) => {
-                // SAFETY: the fill ran through `submit_once`, which waited for it (or it
-                // never ran); nothing else has the image yet.
-                unsafe { image.destroy(ctx) };
-                Err(e)
-            }
-        }
-    }
-
-    /// Destroys what it owns.
-    ///
-    /// # Safety
-    /// The GPU no longer uses it: no pending command buffer samples the volume.
-    pub unsafe fn destroy(self, ctx: &Context) {
-        // SAFETY: this function's own contract: no submission samples with them.
-        unsafe {
-            ctx.device.destroy_sampler(self.sampler, None);
-            self.image.destroy(ctx);
-        }
-    }
+            usage: vk::ImageUsageFlags::STORAGE
+                | vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::TRANSFER_SRC,
+            aspect: vk::ImageAspectFlags::COLOR,
+            samples: vk::SampleCountFlags::TYPE_1,
+            // No mip levels: blitting them took 130 ms of start-up on
+            // lavapipe; the shaders fade their finest octaves by
+            // screen-space derivatives instead (noise_aa in shading.glsl).
+            mips: 1,
+        },
+    )?;
+    // SAFETY: the fill runs through `submit_once`, which waits for it (or it never runs);
+    // nothing else has the image before it is returned.
+    let image = unsafe { Guard::new(ctx, image) };
+    generate(ctx, &image)?;
+    let sampler_info = vk::SamplerCreateInfo::default()
+        .mag_filter(vk::Filter::LINEAR)
+        .min_filter(vk::Filter::LINEAR)
+        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+        .address_mode_u(vk::SamplerAddressMode::REPEAT)
+        .address_mode_v(vk::SamplerAddressMode::REPEAT)
+        .address_mode_w(vk::SamplerAddressMode::REPEAT)
+        .max_lod(0.0);
+    let volume = SampledImage::new(ctx, image, &sampler_info, "creating the noise sampler")?;
+    ctx.namer.name(volume.sampler, "noise sampler");
+    Ok(volume)
 }
 
 /// Runs noise.comp over the image and leaves it in SHADER_READ_ONLY_OPTIMAL.

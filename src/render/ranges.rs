@@ -6,7 +6,7 @@
 use crate::common::material::ShapeRef;
 
 /// Where one mesh lies in the shared buffers.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MeshRange {
     pub first_index: u32,
     pub index_count: u32,

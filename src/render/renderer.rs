@@ -28,7 +28,7 @@ use super::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE};
 use super::lod::LodView;
 use super::memory::{Buffer, Image, ImageDesc};
 use super::mesh::Meshes;
-use super::noise::NoiseVolume;
+use super::noise;
 use super::output::{Band, Output, rows_of};
 use super::passes::{self, Pipelines, Recorder};
 use super::pipeline::{
@@ -36,6 +36,7 @@ use super::pipeline::{
     material_name,
 };
 use super::profile::{PassTimes, Profiler};
+use super::sampled::SampledImage;
 use super::shaders;
 use super::targets::{DEPTH_FORMAT, HDR_FORMAT, SceneTargets, TargetDesc};
 use crate::common::frame::{Contents, Fidelity, FrameParams, Settings, Shot};
@@ -111,7 +112,7 @@ struct Retired {
 
 pub struct Renderer {
     meshes: Meshes,
-    noise: NoiseVolume,
+    noise: SampledImage,
     layouts: Layouts,
     pipelines: Pipelines,
     shadow_map: Image,
@@ -301,7 +302,7 @@ impl Renderer {
                 return Err(e);
             }
         };
-        let noise = match NoiseVolume::new(ctx) {
+        let noise = match noise::volume(ctx) {
             Ok(n) => n,
             Err(e) => {
                 // SAFETY: made just above; its uploads waited and nothing draws from it yet.

@@ -10,7 +10,9 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::guard::Guard;
 use super::memory::{Buffer, Image, ImageDesc, Use};
+use super::sampled::SampledImage;
 use crate::common::geometry::{Filter, Texture, Wrap};
 
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
@@ -18,12 +20,6 @@ use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 /// How many mip levels an image of this size has, down to 1x1.
 pub fn mip_levels(width: u32, height: u32) -> u32 {
     32 - width.max(height).max(1).leading_zeros()
-}
-
-/// One texture on the device, ready to be sampled.
-pub struct GpuTexture {
-    pub image: Image,
-    pub sampler: vk::Sampler,
 }
 
 const READ: Use = (
@@ -47,76 +43,58 @@ fn filter(f: Filter) -> vk::Filter {
     }
 }
 
-impl GpuTexture {
-    /// Uploads `t` (its pixels, then its mip chain; sRGB colour, or
-    /// linear data where not `srgb`) and makes its sampler.
-    pub fn new(ctx: &Context, t: &Texture, srgb: bool) -> Result<GpuTexture> {
-        let mips = if t.sampler.mipmaps {
-            mip_levels(t.width, t.height)
-        } else {
-            1
-        };
-        let extent = vk::Extent2D {
-            width: t.width,
-            height: t.height,
-        };
-        let image = Image::new(
-            ctx,
-            &ImageDesc::d2(
-                &format!("texture `{}`", t.name),
-                if srgb {
-                    vk::Format::R8G8B8A8_SRGB
-                } else {
-                    vk::Format::R8G8B8A8_UNORM
-                },
-                extent,
-                vk::ImageUsageFlags::SAMPLED
-                    | vk::ImageUsageFlags::TRANSFER_DST
-                    | vk::ImageUsageFlags::TRANSFER_SRC,
-                vk::ImageAspectFlags::COLOR,
-            )
-            .mips(mips),
-        )?;
-        let made = upload(ctx, &image, t).and_then(|()| {
-            let s = t.sampler;
-            let mipmap = match s.minify {
-                Filter::Nearest => vk::SamplerMipmapMode::NEAREST,
-                Filter::Linear => vk::SamplerMipmapMode::LINEAR,
-            };
-            let info = vk::SamplerCreateInfo::default()
-                .mag_filter(filter(s.magnify))
-                .min_filter(filter(s.minify))
-                .mipmap_mode(mipmap)
-                .address_mode_u(address(s.wrap_u))
-                .address_mode_v(address(s.wrap_v))
-                .address_mode_w(vk::SamplerAddressMode::REPEAT)
-                .max_lod(mips as f32);
-            // SAFETY: valid create info; destroyed in `destroy`.
-            unsafe { ctx.device.create_sampler(&info, None) }
-                .ctx(format!("creating the sampler of texture `{}`", t.name))
-        });
-        match made {
-            Ok(sampler) => Ok(GpuTexture { image, sampler }),
-            Err(e) => {
-                // SAFETY: the upload ran through `submit_once`, which waited (or it never ran).
-                unsafe { image.destroy(ctx) };
-                Err(e)
-            }
-        }
-    }
-
-    /// Destroys the image and sampler.
-    ///
-    /// # Safety
-    /// The GPU no longer uses it: no pending command buffer binds a set
-    /// that names it.
-    pub unsafe fn destroy(self, ctx: &Context) {
-        // SAFETY: this function's own contract.
-        unsafe {
-            ctx.device.destroy_sampler(self.sampler, None);
-            self.image.destroy(ctx);
-        }
-    }
+/// Uploads `t` (its pixels, then its mip chain; sRGB colour, or linear
+/// data where not `srgb`) and makes its sampler (its glTF wrap and filter).
+pub fn upload(ctx: &Context, t: &Texture, srgb: bool) -> Result<SampledImage> {
+    let mips = if t.sampler.mipmaps {
+        mip_levels(t.width, t.height)
+    } else {
+        1
+    };
+    let extent = vk::Extent2D {
+        width: t.width,
+        height: t.height,
+    };
+    let image = Image::new(
+        ctx,
+        &ImageDesc::d2(
+            &format!("texture `{}`", t.name),
+            if srgb {
+                vk::Format::R8G8B8A8_SRGB
+            } else {
+                vk::Format::R8G8B8A8_UNORM
+            },
+            extent,
+            vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::TRANSFER_DST
+                | vk::ImageUsageFlags::TRANSFER_SRC,
+            vk::ImageAspectFlags::COLOR,
+        )
+        .mips(mips),
+    )?;
+    // SAFETY: the upload runs through `submit_once`, which waits (or it never runs); nothing
+    // else has the image before it is returned.
+    let image = unsafe { Guard::new(ctx, image) };
+    fill_levels(ctx, &image, t)?;
+    let s = t.sampler;
+    let mipmap = match s.minify {
+        Filter::Nearest => vk::SamplerMipmapMode::NEAREST,
+        Filter::Linear => vk::SamplerMipmapMode::LINEAR,
+    };
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(filter(s.magnify))
+        .min_filter(filter(s.minify))
+        .mipmap_mode(mipmap)
+        .address_mode_u(address(s.wrap_u))
+        .address_mode_v(address(s.wrap_v))
+        .address_mode_w(vk::SamplerAddressMode::REPEAT)
+        .max_lod(mips as f32);
+    SampledImage::new(
+        ctx,
+        image,
+        &info,
+        format!("creating the sampler of texture `{}`", t.name),
+    )
 }
 
 /// A draw's set 2 from `pool` with `layout`: `base` as its base colour
@@ -125,8 +103,8 @@ pub fn material_set(
     ctx: &Context,
     pool: vk::DescriptorPool,
     layout: vk::DescriptorSetLayout,
-    base: &GpuTexture,
-    normal: &GpuTexture,
+    base: &SampledImage,
+    normal: &SampledImage,
 ) -> Result<vk::DescriptorSet> {
     let layouts = [layout];
     let alloc = vk::DescriptorSetAllocateInfo::default()
@@ -135,7 +113,7 @@ pub fn material_set(
     // SAFETY: the pool was sized for every set of the upload; the layout is live.
     let set =
         unsafe { ctx.device.allocate_descriptor_sets(&alloc) }.ctx("allocating a texture set")?[0];
-    let info = |t: &GpuTexture| {
+    let info = |t: &SampledImage| {
         [vk::DescriptorImageInfo::default()
             .sampler(t.sampler)
             .image_view(t.image.view)
@@ -161,7 +139,7 @@ pub fn material_set(
 
 /// Copies the pixels into level 0, blits each level from the one above
 /// (linear filtering, halving), and leaves every level ready to sample.
-fn upload(ctx: &Context, image: &Image, t: &Texture) -> Result<()> {
+fn fill_levels(ctx: &Context, image: &Image, t: &Texture) -> Result<()> {
     let staging = Buffer::with_data(
         ctx,
         &t.rgba,

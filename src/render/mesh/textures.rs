@@ -1,0 +1,126 @@
+//! The textures of one mesh upload on the device, and the descriptor sets
+//! (set 2) draws bind: a set per pair of images (base colour, normal map)
+//! some mesh draws with, and the plain set of the white and the flat texel
+//! for meshes with neither.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::pack::TexturePair;
+use crate::common::geometry::{Sampler, Texture};
+use crate::render::context::Context;
+use crate::render::error::{Context as _, Result};
+use crate::render::guard::{Guard, destroy_by_own_method};
+use crate::render::sampled::SampledImage;
+use crate::render::texture;
+
+/// The textures of one upload: each image once per use, the white texel
+/// (no base colour) and the flat one (no normal map), a set per pair of
+/// them that some mesh draws with, the set of neither, and their pool.
+pub struct Textures {
+    all: Vec<SampledImage>,
+    white: SampledImage,
+    flat: SampledImage,
+    sets: Vec<vk::DescriptorSet>,
+    plain: vk::DescriptorSet,
+    pool: vk::DescriptorPool,
+}
+
+impl Textures {
+    /// Uploads `images` and makes a set for each of `pairs` (and the plain
+    /// set) with `layout`.
+    pub fn new(
+        ctx: &Context,
+        images: &[(Arc<Texture>, bool)],
+        pairs: &[TexturePair],
+        layout: vk::DescriptorSetLayout,
+    ) -> Result<Textures> {
+        let sets = pairs.len() as u32 + 1;
+        let sizes = [vk::DescriptorPoolSize::default()
+            .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(2 * sets)];
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(sets)
+            .pool_sizes(&sizes);
+        // SAFETY: valid create info; destroyed with the meshes.
+        let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }
+            .ctx("creating the texture descriptor pool")?;
+        // SAFETY: no command buffer binds its sets before the textures are returned.
+        let pool = unsafe { Guard::new(ctx, pool) };
+        // SAFETY: their uploads ran through `submit_once`, which waited; nothing uses them
+        // before they are returned.
+        let mut all = unsafe { Guard::new(ctx, Vec::new()) };
+        // A flat normal: (0, 0, 1) as 128, 128, 255.
+        all.push(texture::upload(ctx, &texel("white", [255; 4]), true)?);
+        all.push(texture::upload(
+            ctx,
+            &texel("flat", [128, 128, 255, 255]),
+            false,
+        )?);
+        for (t, srgb) in images {
+            all.push(texture::upload(ctx, t, *srgb)?);
+        }
+        let set = |p: &TexturePair| {
+            let base = &all[p.0.map_or(0, |i| i + 2)];
+            let normal = &all[p.1.map_or(1, |i| i + 2)];
+            texture::material_set(ctx, *pool, layout, base, normal)
+        };
+        let plain = set(&(None, None))?;
+        let sets = pairs.iter().map(set).collect::<Result<Vec<_>>>()?;
+        let mut all = all.keep().into_iter();
+        let (white, flat) = (all.next().expect("white"), all.next().expect("flat"));
+        Ok(Textures {
+            all: all.collect(),
+            white,
+            flat,
+            sets,
+            plain,
+            pool: pool.keep(),
+        })
+    }
+
+    /// The set of pair `pair` (an index into the upload's pairs), or the
+    /// plain set.
+    pub fn set(&self, pair: Option<u32>) -> vk::DescriptorSet {
+        pair.and_then(|t| self.sets.get(t as usize))
+            .copied()
+            .unwrap_or(self.plain)
+    }
+
+    /// How many images the upload holds (each once per use).
+    pub fn count(&self) -> usize {
+        self.all.len()
+    }
+
+    /// # Safety
+    /// The GPU no longer uses them: no pending command buffer binds a set.
+    pub unsafe fn destroy(self, ctx: &Context) {
+        // SAFETY: this function's own contract (the sets go with their pool).
+        unsafe {
+            for t in self.all {
+                t.destroy(ctx);
+            }
+            self.white.destroy(ctx);
+            self.flat.destroy(ctx);
+            ctx.device.destroy_descriptor_pool(self.pool, None);
+        }
+    }
+}
+
+/// A 1x1 texture of one colour, without mip levels.
+fn texel(name: &str, rgba: [u8; 4]) -> Texture {
+    Texture::new(
+        name,
+        1,
+        1,
+        rgba.to_vec(),
+        Sampler {
+            mipmaps: false,
+            ..Default::default()
+        },
+    )
+    .expect("a 1x1 texture")
+}
+
+destroy_by_own_method!(Textures);
