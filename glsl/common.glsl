@@ -1,6 +1,25 @@
 // Layouts shared by every shader. Mirrored on the Rust side by
 // render::PushConstants and render::FrameUniforms; a test checks both agree.
 
+// The descriptor sets and their bindings, named once: src/render/bindings.rs
+// holds the same numbers, and a test there checks this text against them.
+#define FRAME_SET 0           // per frame
+#define FRAME_UNIFORMS 0      // the Frame block
+#define FRAME_NOISE 1         // noise_volume
+#define FRAME_SHADOW_MAP 2    // shadow_map
+#define FRAME_INSTANCES 3     // the batched draws' Instances
+#define FRAME_JOINTS 4        // the skinned draws' Joints
+#define FRAME_INFLUENCES 5    // the mesh registry's Influences
+#define FRAME_SURFACES 6      // the mesh registry's Surfaces
+#define TARGET_SET 1          // per target: what passes after the scene pass read (post.glsl)
+#define TARGET_SCENE_DEPTH 0  // single-sample depth
+#define TARGET_HDR 1          // the resolved HDR picture
+#define TARGET_BLOOM 2        // the bloom chain's top level
+#define TARGET_LOWERED 3      // a lowered frame's tone-mapped picture (upscale.frag)
+#define TEXTURE_SET 2         // per draw: the mesh's textures (lambert.frag)
+#define TEXTURE_BASE_COLOR 0
+#define TEXTURE_NORMAL_MAP 1
+
 // Per draw, 128 bytes (the guaranteed minimum of maxPushConstantsSize).
 layout(push_constant) uniform Push {
     mat4 model;       // model -> world
@@ -9,7 +28,7 @@ layout(push_constant) uniform Push {
 } pc;
 
 // Per frame.
-layout(set = 0, binding = 0) uniform Frame {
+layout(set = FRAME_SET, binding = FRAME_UNIFORMS) uniform Frame {
     mat4 view;
     mat4 proj;
     mat4 shadow;        // world -> the shadow map's clip space
@@ -33,10 +52,10 @@ layout(set = 0, binding = 0) uniform Frame {
 
 // Tileable 3D Perlin noise: r, g, b, a each twice the frequency and half the
 // amplitude of the one before (spec §3.1). Sampled with REPEAT.
-layout(set = 0, binding = 1) uniform sampler3D noise_volume;
+layout(set = FRAME_SET, binding = FRAME_NOISE) uniform sampler3D noise_volume;
 
 // Depth from the point light (a spot shadow map aimed at the scene).
-layout(set = 0, binding = 2) uniform sampler2DShadow shadow_map;
+layout(set = FRAME_SET, binding = FRAME_SHADOW_MAP) uniform sampler2DShadow shadow_map;
 
 // Per frame: the model matrices and parameters of batched draws, laid out
 // as the push constants are (see instance.glsl).
@@ -44,13 +63,13 @@ struct Instance {
     mat4 model;
     vec4 params[4];
 };
-layout(std430, set = 0, binding = 3) readonly buffer Instances {
+layout(std430, set = FRAME_SET, binding = FRAME_INSTANCES) readonly buffer Instances {
     Instance instances[];
 };
 
 // Per frame: the joint matrices of skinned draws (each takes a mesh's model
 // space to the world; see instance.glsl).
-layout(std430, set = 0, binding = 4) readonly buffer Joints {
+layout(std430, set = FRAME_SET, binding = FRAME_JOINTS) readonly buffer Joints {
     mat4 joints[];
 };
 
@@ -60,7 +79,7 @@ struct Influence {
     uvec4 joints;
     vec4 weights;
 };
-layout(std430, set = 0, binding = 5) readonly buffer Influences {
+layout(std430, set = FRAME_SET, binding = FRAME_INFLUENCES) readonly buffer Influences {
     Influence influences[];
 };
 
@@ -73,7 +92,7 @@ struct Surface {
     float normal_scale;
     float unused;
 };
-layout(std430, set = 0, binding = 6) readonly buffer Surfaces {
+layout(std430, set = FRAME_SET, binding = FRAME_SURFACES) readonly buffer Surfaces {
     Surface surfaces[];
 };
 

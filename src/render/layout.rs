@@ -1,6 +1,6 @@
 //! The CPU side of `glsl/common.glsl`: the per-draw push constant and the
 //! per-frame uniform block. Tests compare these against the offsets glslang
-//! put into the compiled SPIR-V.
+//! put into the compiled SPIR-V (read by [`super::spirv`]).
 
 use glam::Mat4;
 
@@ -168,68 +168,12 @@ impl FrameUniforms {
     }
 }
 
-/// Where a block lives, to find it in SPIR-V without debug names (the
-/// optimiser strips those).
-#[derive(Clone, Copy, Debug)]
-pub enum BlockKind {
-    PushConstant,
-    /// A uniform buffer at this binding.
-    Uniform(u32),
-}
-
-/// Member offsets, in member order, of the block variable of `kind` in a
-/// SPIR-V module: read from OpVariable, OpTypePointer, OpDecorate Binding and
-/// OpMemberDecorate Offset (SPIR-V specification, section 3).
-pub fn spirv_block_offsets(words: &[u32], kind: BlockKind) -> Option<Vec<u32>> {
-    const OP_DECORATE: u32 = 71;
-    const OP_MEMBER_DECORATE: u32 = 72;
-    const OP_TYPE_POINTER: u32 = 32;
-    const OP_VARIABLE: u32 = 59;
-    const DECORATION_BINDING: u32 = 33;
-    const DECORATION_OFFSET: u32 = 35;
-    const STORAGE_UNIFORM: u32 = 2;
-    const STORAGE_PUSH_CONSTANT: u32 = 9;
-    let mut pointers = std::collections::HashMap::new(); // pointer id -> pointee
-    let mut variables = Vec::new(); // (pointer type, id, storage class)
-    let mut bindings = std::collections::HashMap::new(); // id -> binding
-    let mut offsets = Vec::new(); // (struct, member, offset)
-    let mut i = 5; // after the header
-    while i < words.len() {
-        let count = (words[i] >> 16) as usize;
-        let inst = words.get(i..i + count.max(1))?;
-        match (words[i] & 0xffff, inst) {
-            (OP_TYPE_POINTER, [_, id, _, pointee]) => {
-                pointers.insert(*id, *pointee);
-            }
-            (OP_VARIABLE, [_, ty, id, storage, ..]) => variables.push((*ty, *id, *storage)),
-            (OP_DECORATE, [_, id, DECORATION_BINDING, b]) => {
-                bindings.insert(*id, *b);
-            }
-            (OP_MEMBER_DECORATE, [_, id, member, DECORATION_OFFSET, o]) => {
-                offsets.push((*id, *member, *o))
-            }
-            _ => {}
-        }
-        i += count.max(1);
-    }
-    let (ty, _, _) = variables.into_iter().find(|(_, id, storage)| match kind {
-        BlockKind::PushConstant => *storage == STORAGE_PUSH_CONSTANT,
-        BlockKind::Uniform(b) => *storage == STORAGE_UNIFORM && bindings.get(id) == Some(&b),
-    })?;
-    let block = *pointers.get(&ty)?;
-    let mut members: Vec<(u32, u32)> = offsets
-        .into_iter()
-        .filter(|(id, _, _)| *id == block)
-        .map(|(_, m, o)| (m, o))
-        .collect();
-    members.sort();
-    Some(members.into_iter().map(|(_, o)| o).collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::bindings;
     use crate::render::shaders;
+    use crate::render::spirv::{BlockKind, spirv_block_offsets};
     use std::mem::offset_of;
 
     #[test]
@@ -256,7 +200,7 @@ mod tests {
     #[test]
     fn frame_uniforms_match_the_glsl_block() {
         let words = shaders::words(shaders::MESH_VERT);
-        let offsets = spirv_block_offsets(&words, BlockKind::Uniform(0))
+        let offsets = spirv_block_offsets(&words, BlockKind::Uniform(bindings::frame::UNIFORMS))
             .expect("frame uniforms in mesh.vert");
         assert_eq!(
             offsets,

@@ -2,6 +2,7 @@
 //! flat list of [`Draw`]s with a camera, a light and a shader time into an
 //! offscreen image or a swapchain image; it knows nothing of keyframes.
 
+pub mod bindings;
 pub mod context;
 pub mod cull;
 pub mod debug;
@@ -24,6 +25,7 @@ pub mod ranges;
 pub mod renderer;
 pub mod sampled;
 pub mod shaders;
+pub mod spirv;
 pub mod swapchain;
 pub mod targets;
 pub mod texture;

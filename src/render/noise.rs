@@ -7,11 +7,12 @@
 
 use ash::vk;
 
+use super::bindings::{self, NOISE_SLOTS};
 use super::context::Context;
 use super::error::{Context as _, Result};
-use super::guard::Guard;
+use super::guard::{Destroy, Guard};
 use super::memory::{Image, ImageDesc, copy_to_host, image_barrier};
-use super::pipeline::shader_module;
+use super::pipeline::{set_layout, shader_module};
 use super::sampled::SampledImage;
 use super::shaders;
 
@@ -66,38 +67,41 @@ pub fn volume(ctx: &Context) -> Result<SampledImage> {
 
 /// Runs noise.comp over the image and leaves it in SHADER_READ_ONLY_OPTIMAL.
 fn generate(ctx: &Context, image: &Image) -> Result<()> {
-    let d = &ctx.device;
-    let binding = [vk::DescriptorSetLayoutBinding::default()
-        .binding(0)
-        .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
-        .descriptor_count(1)
-        .stage_flags(vk::ShaderStageFlags::COMPUTE)];
-    // All objects below live only for this one dispatch; destroyed at the end
-    // whether or not it worked (destroying a null handle is a no-op).
-    let mut set_layout = vk::DescriptorSetLayout::null();
-    let mut layout = vk::PipelineLayout::null();
-    let mut pool = vk::DescriptorPool::null();
-    let mut module = vk::ShaderModule::null();
-    let mut pipeline = vk::Pipeline::null();
-    let result = (|| -> Result<()> {
-        // SAFETY: valid create infos for objects destroyed below.
-        // (This holds for every unsafe block of this closure.)
-        set_layout = unsafe {
-            d.create_descriptor_set_layout(
-                &vk::DescriptorSetLayoutCreateInfo::default().bindings(&binding),
-                None,
-            )
-        }
-        .ctx("creating the noise set layout")?;
-        ctx.namer.name(set_layout, "noise set layout");
+    // SAFETY: never kept: it goes when this function returns, after `submit_once` waited for
+    // the dispatch (or it never ran).
+    let mut g = unsafe { Guard::new(ctx, Generator::default()) };
+    g.set_layout = set_layout(ctx, "noise", &NOISE_SLOTS)?;
+    g.layout = g.make_layout(ctx)?;
+    g.module = shader_module(ctx, shaders::NOISE_COMP, "noise.comp")?;
+    g.pipeline = g.make_pipeline(ctx)?;
+    g.pool = g.make_pool(ctx)?;
+    let set = g.make_set(ctx, image)?;
+    g.dispatch(ctx, image, set)
+}
+
+/// What noise.comp runs with, for one dispatch: destroyed together at its
+/// end, whether or not it worked (null handles, not made yet, are skipped
+/// by Vulkan).
+#[derive(Default)]
+struct Generator {
+    set_layout: vk::DescriptorSetLayout,
+    layout: vk::PipelineLayout,
+    module: vk::ShaderModule,
+    pipeline: vk::Pipeline,
+    pool: vk::DescriptorPool,
+}
+
+impl Generator {
+    /// The set layout and a 12-byte push constant (size, cells, seed).
+    fn make_layout(&self, ctx: &Context) -> Result<vk::PipelineLayout> {
         let ranges = [vk::PushConstantRange::default()
             .stage_flags(vk::ShaderStageFlags::COMPUTE)
             .size(12)];
-        let sets = [set_layout];
+        let sets = [self.set_layout];
         // SAFETY: the device is live and `set_layout` was created above; the layout is destroyed
-        // at the end of this function.
-        layout = unsafe {
-            d.create_pipeline_layout(
+        // with the generator.
+        let layout = unsafe {
+            ctx.device.create_pipeline_layout(
                 &vk::PipelineLayoutCreateInfo::default()
                     .set_layouts(&sets)
                     .push_constant_ranges(&ranges),
@@ -106,26 +110,37 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
         }
         .ctx("creating the noise pipeline layout")?;
         ctx.namer.name(layout, "noise pipeline layout");
-        module = shader_module(ctx, shaders::NOISE_COMP, "noise.comp")?;
+        Ok(layout)
+    }
+
+    fn make_pipeline(&self, ctx: &Context) -> Result<vk::Pipeline> {
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
-            .module(module)
+            .module(self.module)
             .name(c"main");
         let info = [vk::ComputePipelineCreateInfo::default()
             .stage(stage)
-            .layout(layout)];
+            .layout(self.layout)];
         // SAFETY: `stage` names the module created above and `layout` is live; both outlive the
         // call.
-        pipeline = unsafe { d.create_compute_pipelines(vk::PipelineCache::null(), &info, None) }
-            .map_err(|(_, e)| e)
-            .ctx("creating the noise pipeline")?[0];
+        let pipeline = unsafe {
+            ctx.device
+                .create_compute_pipelines(vk::PipelineCache::null(), &info, None)
+        }
+        .map_err(|(_, e)| e)
+        .ctx("creating the noise pipeline")?[0];
         ctx.namer.name(pipeline, "noise pipeline");
+        Ok(pipeline)
+    }
+
+    /// A pool for the one set.
+    fn make_pool(&self, ctx: &Context) -> Result<vk::DescriptorPool> {
         let sizes = [vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::STORAGE_IMAGE)
             .descriptor_count(1)];
-        // SAFETY: the device is live; the pool is destroyed at the end of this function.
-        pool = unsafe {
-            d.create_descriptor_pool(
+        // SAFETY: the device is live; the pool is destroyed with the generator.
+        let pool = unsafe {
+            ctx.device.create_descriptor_pool(
                 &vk::DescriptorPoolCreateInfo::default()
                     .max_sets(1)
                     .pool_sizes(&sizes),
@@ -134,11 +149,17 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
         }
         .ctx("creating the noise descriptor pool")?;
         ctx.namer.name(pool, "noise descriptor pool");
+        Ok(pool)
+    }
+
+    /// The set that names `image` as the volume written.
+    fn make_set(&self, ctx: &Context, image: &Image) -> Result<vk::DescriptorSet> {
+        let sets = [self.set_layout];
         // SAFETY: the pool holds one storage-image descriptor and `set_layout` is live.
         let set = unsafe {
-            d.allocate_descriptor_sets(
+            ctx.device.allocate_descriptor_sets(
                 &vk::DescriptorSetAllocateInfo::default()
-                    .descriptor_pool(pool)
+                    .descriptor_pool(self.pool)
                     .set_layouts(&sets),
             )
         }
@@ -149,11 +170,17 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             .image_layout(vk::ImageLayout::GENERAL)];
         let write = [vk::WriteDescriptorSet::default()
             .dst_set(set)
-            .dst_binding(0)
+            .dst_binding(bindings::noise::VOLUME)
             .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
             .image_info(&image_info)];
         // SAFETY: the set is fresh and unused; the view it names is owned by the returned volume.
-        unsafe { d.update_descriptor_sets(&write, &[]) };
+        unsafe { ctx.device.update_descriptor_sets(&write, &[]) };
+        Ok(set)
+    }
+
+    /// Fills `image` and waits for it.
+    fn dispatch(&self, ctx: &Context, image: &Image, set: vk::DescriptorSet) -> Result<()> {
+        let d = &ctx.device;
         let params: Vec<u8> = [NOISE_SIZE, BASE_CELLS, SEED]
             .iter()
             .flat_map(|v| v.to_ne_bytes())
@@ -179,16 +206,16 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
             // SAFETY: `cmd` is recording; the pipeline, layout and set are live until the submit
             // below has waited.
             unsafe {
-                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
                 d.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::COMPUTE,
-                    layout,
-                    0,
+                    self.layout,
+                    bindings::noise::SET,
                     &[set],
                     &[],
                 );
-                d.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::COMPUTE, 0, &params);
+                d.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::COMPUTE, 0, &params);
                 d.cmd_dispatch(cmd, NOISE_SIZE.div_ceil(64), NOISE_SIZE, NOISE_SIZE);
             }
             // SHADER_READ rather than SHADER_SAMPLED_READ: Debian's 1.3.239
@@ -210,17 +237,21 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
                 ),
             );
         })
-    })();
-    // SAFETY: `submit` waited for the fence, so the GPU is done with these objects (or they were
-    // never used).
-    unsafe {
-        d.destroy_pipeline(pipeline, None);
-        d.destroy_shader_module(module, None);
-        d.destroy_descriptor_pool(pool, None);
-        d.destroy_pipeline_layout(layout, None);
-        d.destroy_descriptor_set_layout(set_layout, None);
     }
-    result
+}
+
+impl Destroy for Generator {
+    unsafe fn destroy(self, ctx: &Context) {
+        let d = &ctx.device;
+        // SAFETY: the caller's promise: the dispatch finished (or never ran).
+        unsafe {
+            d.destroy_pipeline(self.pipeline, None);
+            d.destroy_shader_module(self.module, None);
+            d.destroy_descriptor_pool(self.pool, None);
+            d.destroy_pipeline_layout(self.layout, None);
+            d.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
 }
 
 /// Copies the noise volume back to the host (RGBA8, x fastest, then y, then z):

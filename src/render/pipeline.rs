@@ -9,6 +9,9 @@ use std::ffi::CStr;
 
 use ash::vk;
 
+use super::bindings::{
+    BLOOM_SLOTS, FRAME_SET, FRAME_SLOTS, Slot, TARGET_SET, TARGET_SLOTS, TEXTURE_SET, TEXTURE_SLOTS,
+};
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
 use super::guard::{Guard, destroy_by_own_method};
@@ -29,20 +32,16 @@ pub fn shader_module(ctx: &Context, spirv: &[u8], name: &str) -> Result<vk::Shad
     Ok(module)
 }
 
-fn set_layout(
-    ctx: &Context,
-    name: &str,
-    bindings: &[(vk::DescriptorType, vk::ShaderStageFlags)],
-) -> Result<vk::DescriptorSetLayout> {
-    let bindings: Vec<_> = bindings
+/// A descriptor set layout of `slots` (one descriptor each).
+pub fn set_layout(ctx: &Context, name: &str, slots: &[Slot]) -> Result<vk::DescriptorSetLayout> {
+    let bindings: Vec<_> = slots
         .iter()
-        .enumerate()
-        .map(|(i, (ty, stages))| {
+        .map(|&(binding, ty, stages)| {
             vk::DescriptorSetLayoutBinding::default()
-                .binding(i as u32)
-                .descriptor_type(*ty)
+                .binding(binding)
+                .descriptor_type(ty)
                 .descriptor_count(1)
-                .stage_flags(*stages)
+                .stage_flags(stages)
         })
         .collect();
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
@@ -80,7 +79,6 @@ impl Layouts {
                 ctx.device_name, ctx.limits.max_push_constants_size
             )));
         }
-        use vk::DescriptorType as T;
         use vk::ShaderStageFlags as S;
         // SAFETY: no pipeline is built with them before they are returned.
         let mut l = unsafe {
@@ -96,48 +94,15 @@ impl Layouts {
                 },
             )
         };
-        l.frame = set_layout(
-            ctx,
-            "frame",
-            &[
-                (T::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT),
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                (T::STORAGE_BUFFER, S::VERTEX),
-                (T::STORAGE_BUFFER, S::VERTEX),
-                (T::STORAGE_BUFFER, S::VERTEX),
-                (T::STORAGE_BUFFER, S::VERTEX),
-            ],
-        )?;
-        l.texture = set_layout(
-            ctx,
-            "texture",
-            &[
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-            ],
-        )?;
-        l.target = set_layout(
-            ctx,
-            "target",
-            &[
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-                (T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
-            ],
-        )?;
-        l.bloom_set = set_layout(
-            ctx,
-            "bloom",
-            &[
-                (T::COMBINED_IMAGE_SAMPLER, S::COMPUTE),
-                (T::STORAGE_IMAGE, S::COMPUTE),
-            ],
-        )?;
+        l.frame = set_layout(ctx, "frame", &FRAME_SLOTS)?;
+        l.texture = set_layout(ctx, "texture", &TEXTURE_SLOTS)?;
+        l.target = set_layout(ctx, "target", &TARGET_SLOTS)?;
+        l.bloom_set = set_layout(ctx, "bloom", &BLOOM_SLOTS)?;
         let ranges = [vk::PushConstantRange::default()
             .stage_flags(S::VERTEX | S::FRAGMENT)
             .size(PUSH_CONSTANTS_SIZE)];
+        // In the order of their numbers.
+        const _: () = assert!(FRAME_SET == 0 && TARGET_SET == 1 && TEXTURE_SET == 2);
         let sets = [l.frame, l.target, l.texture];
         let info = vk::PipelineLayoutCreateInfo::default()
             .set_layouts(&sets)

@@ -9,6 +9,7 @@
 
 use ash::vk;
 
+use super::bindings::{bloom, target};
 use super::context::Context;
 use super::error::{Context as _, Result};
 use super::guard::{Guard, destroy_by_own_method};
@@ -206,30 +207,41 @@ impl SceneTargets {
             self.bloom.view
         };
         let images = [
-            [vk::DescriptorImageInfo::default()
-                .sampler(nearest)
-                .image_view(self.sampled_depth().view)
-                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
-            [vk::DescriptorImageInfo::default()
-                .sampler(nearest)
-                .image_view(self.hdr.view)
-                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
-            [vk::DescriptorImageInfo::default()
-                .sampler(linear)
-                .image_view(top)
-                .image_layout(bloom_layout)],
-            [vk::DescriptorImageInfo::default()
-                .sampler(linear)
-                .image_view(self.lowered.view)
-                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            (
+                target::SCENE_DEPTH,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(nearest)
+                    .image_view(self.sampled_depth().view)
+                    .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            ),
+            (
+                target::HDR,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(nearest)
+                    .image_view(self.hdr.view)
+                    .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            ),
+            (
+                target::BLOOM,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(linear)
+                    .image_view(top)
+                    .image_layout(bloom_layout)],
+            ),
+            (
+                target::LOWERED,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(linear)
+                    .image_view(self.lowered.view)
+                    .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            ),
         ];
         let writes: Vec<_> = images
             .iter()
-            .enumerate()
-            .map(|(i, info)| {
+            .map(|(binding, info)| {
                 vk::WriteDescriptorSet::default()
                     .dst_set(self.set)
-                    .dst_binding(i as u32)
+                    .dst_binding(*binding)
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(info)
             })
@@ -254,12 +266,12 @@ impl SceneTargets {
             let writes = [
                 vk::WriteDescriptorSet::default()
                     .dst_set(*set)
-                    .dst_binding(0)
+                    .dst_binding(bloom::SOURCE)
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&src_info),
                 vk::WriteDescriptorSet::default()
                     .dst_set(*set)
-                    .dst_binding(1)
+                    .dst_binding(bloom::DESTINATION)
                     .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
                     .image_info(&dst_info),
             ];

@@ -8,6 +8,7 @@
 
 use ash::vk;
 
+use super::bindings;
 use super::context::Context;
 use super::error::{Context as _, Result};
 use super::guard::Guard;
@@ -97,8 +98,8 @@ pub fn upload(ctx: &Context, t: &Texture, srgb: bool) -> Result<SampledImage> {
     )
 }
 
-/// A draw's set 2 from `pool` with `layout`: `base` as its base colour
-/// (binding 0), `normal` as its normal map (binding 1).
+/// A draw's set 2 from `pool` with `layout`: `base` as its base colour,
+/// `normal` as its normal map.
 pub fn material_set(
     ctx: &Context,
     pool: vk::DescriptorPool,
@@ -123,12 +124,12 @@ pub fn material_set(
     let write = [
         vk::WriteDescriptorSet::default()
             .dst_set(set)
-            .dst_binding(0)
+            .dst_binding(bindings::texture::BASE_COLOR)
             .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
             .image_info(&b),
         vk::WriteDescriptorSet::default()
             .dst_set(set)
-            .dst_binding(1)
+            .dst_binding(bindings::texture::NORMAL_MAP)
             .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
             .image_info(&n),
     ];

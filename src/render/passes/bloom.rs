@@ -4,6 +4,7 @@
 use ash::vk;
 
 use super::Recorder;
+use crate::render::bindings;
 use crate::render::pipeline::BLOOM_PUSH_SIZE;
 use crate::render::targets::SceneTargets;
 
@@ -72,7 +73,7 @@ pub fn record(r: &Recorder, targets: &SceneTargets) {
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
                 r.layouts.bloom,
-                0,
+                bindings::bloom::SET,
                 &[set],
                 &[],
             );

@@ -15,6 +15,7 @@ pub mod volume;
 
 use ash::vk;
 
+use super::bindings::{FRAME_SET, TEXTURE_SET};
 use super::context::Context;
 use super::drawlist::{Faces, Item, Pipe, Source, batched_push};
 use super::memory::Use;
@@ -106,7 +107,7 @@ impl Recorder<'_> {
         unsafe { self.ctx.device.cmd_set_scissor(self.cmd, 0, &[rect]) };
     }
 
-    /// Binds graphics sets from set 0.
+    /// Binds graphics sets from set 0 (the frame's, then the target's).
     pub fn bind_sets(&self, sets: &[vk::DescriptorSet]) {
         // SAFETY: recording; the sets outlive the submission.
         unsafe {
@@ -114,7 +115,7 @@ impl Recorder<'_> {
                 self.cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 self.layouts.pipeline,
-                0,
+                FRAME_SET,
                 sets,
                 &[],
             )
@@ -159,7 +160,7 @@ impl Recorder<'_> {
                         cmd,
                         vk::PipelineBindPoint::GRAPHICS,
                         self.layouts.pipeline,
-                        2,
+                        TEXTURE_SET,
                         &[set],
                         &[],
                     )
