@@ -1,0 +1,162 @@
+//! The renderer's pipelines: what each is made from (its recipe, from the
+//! settings and the output's format), all of them built at start-up, and a
+//! material's rebuilt from edited SPIR-V while frames are in flight.
+
+use ash::vk;
+
+use super::Renderer;
+use super::deletion::Garbage;
+use crate::common::material::{Pass, Shader};
+use crate::render::context::Context;
+use crate::render::error::Result;
+use crate::render::pipeline::{
+    PassFormat, Recipe, compute_pipeline, graphics_pipeline, graphics_pipelines, material_name,
+};
+use crate::render::shaders;
+use crate::render::targets::{DEPTH_FORMAT, HDR_FORMAT};
+
+impl Renderer {
+    /// The scene pass's formats.
+    pub(super) fn scene_format(&self) -> PassFormat {
+        PassFormat {
+            color: Some(if self.settings.hdr {
+                HDR_FORMAT
+            } else {
+                self.output_format
+            }),
+            depth: Some(DEPTH_FORMAT),
+            samples: self.samples,
+        }
+    }
+
+    /// The flame pass: onto the resolved picture, one sample, no depth.
+    pub(super) fn flame_format(&self) -> PassFormat {
+        PassFormat {
+            depth: None,
+            samples: vk::SampleCountFlags::TYPE_1,
+            ..self.scene_format()
+        }
+    }
+
+    /// The recipe of a material shader's pipeline, from its fragment SPIR-V.
+    pub(super) fn material_recipe<'a>(
+        &self,
+        shader: Shader,
+        name: &'a str,
+        frag: &'a [u8],
+    ) -> Recipe<'a> {
+        if shader.pass() == Pass::Volume {
+            Recipe {
+                name,
+                vertex: shaders::FLAME_VERT,
+                fragment: Some(frag),
+                meshes: true,
+                normals: true,
+                pass: self.flame_format(),
+                depth_test: None,
+                depth_write: false,
+                additive: true,
+                depth_bias: false,
+            }
+        } else {
+            Recipe::material(name, frag, self.scene_format())
+        }
+    }
+
+    /// Every pipeline: one per material shader, the sky, the shadow map's
+    /// depth, the tone map (and its upscaling form), and bloom.
+    pub(super) fn build_pipelines(&mut self, ctx: &Context) -> Result<()> {
+        let names: Vec<String> = Shader::ALL.iter().map(|&s| material_name(s)).collect();
+        let mut recipes: Vec<Recipe> = Shader::ALL
+            .iter()
+            .zip(&names)
+            .map(|(&s, name)| self.material_recipe(s, name, shaders::fragment(s)))
+            .collect();
+        recipes.extend(self.pass_recipes());
+        let mut made = graphics_pipelines(ctx, self.layouts.pipeline, &recipes)?;
+        self.pipelines.upscale = made.pop().expect("made");
+        self.pipelines.tonemap = made.pop().expect("made");
+        self.pipelines.shadow = made.pop().expect("made");
+        self.pipelines.sky = made.pop().expect("made");
+        self.pipelines.materials = made;
+        self.pipelines.bloom =
+            compute_pipeline(ctx, self.layouts.bloom, shaders::BLOOM_COMP, "bloom")?;
+        Ok(())
+    }
+
+    /// The recipes of the passes' own pipelines, in this order: the sky,
+    /// the shadow map, the tone map, the tone map scaled up.
+    fn pass_recipes(&self) -> Vec<Recipe<'static>> {
+        let mut recipes = vec![
+            Recipe {
+                name: "sky",
+                vertex: shaders::FULLSCREEN_VERT,
+                fragment: Some(shaders::SKY_FRAG),
+                meshes: false,
+                normals: false,
+                pass: self.scene_format(),
+                depth_test: Some(vk::CompareOp::LESS_OR_EQUAL),
+                depth_write: false,
+                additive: false,
+                depth_bias: false,
+            },
+            Recipe {
+                name: "shadow",
+                vertex: shaders::SHADOW_VERT,
+                fragment: None,
+                meshes: true,
+                normals: false,
+                pass: PassFormat {
+                    color: None,
+                    depth: Some(DEPTH_FORMAT),
+                    samples: vk::SampleCountFlags::TYPE_1,
+                },
+                depth_test: Some(vk::CompareOp::LESS),
+                depth_write: true,
+                additive: false,
+                depth_bias: true,
+            },
+        ];
+        for (name, fragment) in [
+            ("tone mapping", shaders::TONEMAP_FRAG),
+            ("tone mapping, scaled up", shaders::UPSCALE_FRAG),
+        ] {
+            recipes.push(Recipe {
+                name,
+                vertex: shaders::FULLSCREEN_VERT,
+                fragment: Some(fragment),
+                meshes: false,
+                normals: false,
+                pass: PassFormat {
+                    color: Some(self.output_format),
+                    depth: None,
+                    samples: vk::SampleCountFlags::TYPE_1,
+                },
+                depth_test: None,
+                depth_write: false,
+                additive: false,
+                depth_bias: false,
+            });
+        }
+        recipes
+    }
+
+    /// Swaps a material shader's pipeline for one built from new fragment
+    /// SPIR-V (a shader edited while the program runs). On failure the old
+    /// pipeline keeps drawing; the old one is destroyed once every frame
+    /// that used it has finished.
+    pub fn replace_material(
+        &mut self,
+        ctx: &Context,
+        shader: Shader,
+        fragment: &[u8],
+    ) -> Result<()> {
+        let name = format!("{} (edited)", material_name(shader));
+        let recipe = self.material_recipe(shader, &name, fragment);
+        let pipeline = graphics_pipeline(ctx, self.layouts.pipeline, &recipe)?;
+        let old = std::mem::replace(&mut self.pipelines.materials[shader as usize], pipeline);
+        self.forget_pictures();
+        self.deletion.retire(ctx, Garbage::Pipeline(old));
+        Ok(())
+    }
+}
