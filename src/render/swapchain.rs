@@ -47,6 +47,28 @@ pub fn pick_format(ctx: &Context) -> Result<vk::Format> {
         })
 }
 
+/// FIFO with `vsync` (always supported); else the first of MAILBOX and
+/// IMMEDIATE the surface offers, or FIFO.
+fn present_mode(ctx: &Context, vsync: bool) -> Result<vk::PresentModeKHR> {
+    let (surface_loader, surface) = ctx
+        .surface
+        .as_ref()
+        .ok_or_else(|| RenderError::Other("no window surface".into()))?;
+    // SAFETY: `surface` was created from this instance and `ctx.physical` supports presenting
+    // to it.
+    let modes =
+        unsafe { surface_loader.get_physical_device_surface_present_modes(ctx.physical, *surface) }
+            .ctx("querying present modes")?;
+    Ok(if vsync {
+        vk::PresentModeKHR::FIFO // always supported
+    } else {
+        [vk::PresentModeKHR::MAILBOX, vk::PresentModeKHR::IMMEDIATE]
+            .into_iter()
+            .find(|m| modes.contains(m))
+            .unwrap_or(vk::PresentModeKHR::FIFO)
+    })
+}
+
 impl Swapchain {
     /// A swapchain for the window at about `wanted` pixels, replacing `old`
     /// (destroyed here: the [`Idle`] says the GPU is done with it).
@@ -94,20 +116,7 @@ impl Swapchain {
         if caps.max_image_count > 0 {
             count = count.min(caps.max_image_count);
         }
-        // SAFETY: `surface` was created from this instance and `ctx.physical` supports presenting
-        // to it.
-        let modes = unsafe {
-            surface_loader.get_physical_device_surface_present_modes(ctx.physical, *surface)
-        }
-        .ctx("querying present modes")?;
-        let present_mode = if vsync {
-            vk::PresentModeKHR::FIFO // always supported
-        } else {
-            [vk::PresentModeKHR::MAILBOX, vk::PresentModeKHR::IMMEDIATE]
-                .into_iter()
-                .find(|m| modes.contains(m))
-                .unwrap_or(vk::PresentModeKHR::FIFO)
-        };
+        let present_mode = present_mode(ctx, vsync)?;
         let can_copy = caps
             .supported_usage_flags
             .contains(vk::ImageUsageFlags::TRANSFER_SRC);
@@ -166,6 +175,7 @@ impl Swapchain {
         Ok(Some(s.keep()))
     }
 
+    /// Its images' views and render-finished semaphores.
     fn fill(&mut self, ctx: &Context) -> Result<()> {
         // SAFETY: queries and creation on live objects.
         self.images = unsafe { self.loader.get_swapchain_images(self.raw) }

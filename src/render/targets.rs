@@ -154,6 +154,7 @@ impl SceneTargets {
         passes
     }
 
+    /// The descriptor pool, set 1 and the bloom passes' sets, written.
     fn describe(
         &mut self,
         ctx: &Context,
@@ -196,6 +197,20 @@ impl SceneTargets {
         self.set = all.remove(0);
         ctx.namer.name(self.set, &format!("{name} set"));
         self.bloom_sets = all;
+        // SAFETY: the sets were just allocated and are not in use by any submission.
+        unsafe {
+            self.write_set(ctx, (linear, nearest));
+            self.write_bloom_sets(ctx, linear, passes);
+        }
+        Ok(())
+    }
+
+    /// Points set 1 at the scene's depth, the HDR picture, the bloom
+    /// chain's top and the lowered picture.
+    ///
+    /// # Safety
+    /// No submission uses the set.
+    unsafe fn write_set(&self, ctx: &Context, (linear, nearest): (vk::Sampler, vk::Sampler)) {
         let bloom_layout = if self.has_bloom {
             vk::ImageLayout::GENERAL
         } else {
@@ -246,9 +261,21 @@ impl SceneTargets {
                     .image_info(info)
             })
             .collect();
-        // SAFETY: the sets were just allocated and are not in use by any submission; the views
-        // they name are owned by these targets.
-        unsafe { d.update_descriptor_sets(&writes, &[]) };
+        // SAFETY: the caller's promise; the views the set names are owned by these targets.
+        unsafe { ctx.device.update_descriptor_sets(&writes, &[]) };
+    }
+
+    /// Points each bloom pass's set at its source (`passes`) and its
+    /// destination level.
+    ///
+    /// # Safety
+    /// No submission uses the sets.
+    unsafe fn write_bloom_sets(
+        &self,
+        ctx: &Context,
+        linear: vk::Sampler,
+        passes: Vec<(vk::ImageView, u32)>,
+    ) {
         for (set, (src, level)) in self.bloom_sets.iter().zip(passes) {
             // The HDR picture is read in SHADER_READ_ONLY; the chain stays GENERAL.
             let src_layout = if src == self.hdr.view {
@@ -275,11 +302,10 @@ impl SceneTargets {
                     .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
                     .image_info(&dst_info),
             ];
-            // SAFETY: as above: fresh sets, not yet used by any submission; the images are owned
-            // by these targets.
-            unsafe { d.update_descriptor_sets(&writes, &[]) };
+            // SAFETY: the caller's promise: fresh sets, not yet used by any submission; the
+            // images are owned by these targets.
+            unsafe { ctx.device.update_descriptor_sets(&writes, &[]) };
         }
-        Ok(())
     }
 
     /// Images set 1 may be read from before any pass wrote them start

@@ -21,6 +21,8 @@ use super::swapchain::{Swapchain, pick_format};
 use super::targets::SceneTargets;
 use crate::common::frame::{Fidelity, FrameParams, Settings};
 
+use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+
 /// Frames the window keeps in flight.
 pub const WINDOW_FRAMES: usize = 2;
 /// Frames a capture keeps in flight, after the window's in the renderer's uniform slots.
@@ -32,6 +34,13 @@ struct FrameSync {
     acquired: vk::Semaphore,
     /// egui textures this frame stopped using: freed once its fence is signalled.
     frees: Vec<TextureId>,
+}
+
+/// The swapchain image a frame draws into, as acquired.
+struct Acquired {
+    image_index: u32,
+    /// The swapchain is suboptimal: recreated after this frame.
+    suboptimal: bool,
 }
 
 /// The UI of one frame, as egui hands it over.
@@ -226,11 +235,38 @@ impl WindowRenderer {
         if self.swapchain.is_none() {
             return Ok(Drawn::default()); // minimised: nothing to draw into
         }
-        let d = &self.ctx.device;
         let i = self.current;
-        // Frame i's last frame is done: reusing its objects is safe from here
-        // on (this holds for every unsafe block of this function, which use
-        // objects of this context).
+        let Some((finished, acquired)) = self.acquire(i, ui)? else {
+            return Ok(Drawn::default());
+        };
+        let image = acquired.image_index;
+        self.record_scene(i, finished, image, scene, viewport, fidelity)?;
+        self.record_ui(i, image, ui)?;
+        let shot = self.record_present(i, image, screenshot)?;
+        self.submit(i, image)?;
+        let sc = self.swapchain.as_ref().expect("checked");
+        let fresh = sc.present(&self.ctx, image)?;
+        if !fresh || acquired.suboptimal {
+            self.recreate = true;
+        }
+        let screenshot = match shot {
+            Some(buf) => Some(self.read_screenshot(i, buf)?),
+            None => None,
+        };
+        self.current = (i + 1) % self.frames.len();
+        Ok(Drawn {
+            presented: true,
+            screenshot,
+        })
+    }
+
+    /// Waits for frame `i`'s last use (what it proves finished, for the
+    /// renderer), frees the UI textures that frame stopped using, acquires
+    /// the next image, resets the frame's fence and uploads the UI's new
+    /// textures. None when the swapchain is out of date: nothing was
+    /// submitted, and the fence stays signalled.
+    fn acquire(&mut self, i: usize, ui: &UiFrame) -> Result<Option<(Finished, Acquired)>> {
+        // Frame i's last frame is done: reusing its objects is safe from here on.
         let finished = Finished::wait(&self.ctx, self.frames[i].fence, i)?;
         let egui = self.egui.as_mut().expect("built");
         for id in std::mem::take(&mut self.frames[i].frees) {
@@ -241,12 +277,13 @@ impl WindowRenderer {
         let Some((image_index, suboptimal)) = sc.acquire(self.frames[i].acquired, &finished)?
         else {
             self.recreate = true; // fence stays signalled: nothing was submitted
-            return Ok(Drawn::default());
+            return Ok(None);
         };
         // Only now that a frame will be submitted: reset its fence.
         // SAFETY: the wait above returned, so the fence is signalled and no pending submission
         // uses it.
-        unsafe { d.reset_fences(&[self.frames[i].fence]) }.ctx("resetting a frame fence")?;
+        unsafe { self.ctx.device.reset_fences(&[self.frames[i].fence]) }
+            .ctx("resetting a frame fence")?;
         for (id, deltas) in &ui.textures.set {
             for delta in deltas {
                 egui.set_texture(self.ctx.queue, self.upload_pool, *id, delta)
@@ -256,21 +293,37 @@ impl WindowRenderer {
         self.frames[i]
             .frees
             .extend(ui.textures.free.iter().copied());
+        Ok(Some((
+            finished,
+            Acquired {
+                image_index,
+                suboptimal,
+            },
+        )))
+    }
 
-        let f = &self.frames[i];
+    /// Begins frame `i`'s commands: the acquired image made a colour
+    /// attachment (the transition chains onto the acquire semaphore's wait,
+    /// at COLOR_ATTACHMENT_OUTPUT), then `scene` drawn into `viewport` of it.
+    fn record_scene(
+        &mut self,
+        i: usize,
+        finished: Finished,
+        image_index: u32,
+        scene: &FrameParams,
+        viewport: vk::Rect2D,
+        fidelity: Fidelity,
+    ) -> Result<()> {
+        let sc = self.swapchain.as_ref().expect("checked");
         let image = sc.images[image_index as usize];
         let extent = sc.extent;
-        let cmd = f.cmd;
+        let cmd = self.frames[i].cmd;
         begin_commands(&self.ctx, cmd, "a window frame", &finished)?;
-        use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
-        let color = vk::ImageAspectFlags::COLOR;
-        // The acquire semaphore is waited on at COLOR_ATTACHMENT_OUTPUT; the
-        // transition chains onto that wait.
         image_barrier(
             &self.ctx,
             cmd,
             image,
-            color,
+            vk::ImageAspectFlags::COLOR,
             (P::COLOR_ATTACHMENT_OUTPUT, A::NONE, L::UNDEFINED),
             (
                 P::COLOR_ATTACHMENT_OUTPUT,
@@ -278,9 +331,8 @@ impl WindowRenderer {
                 L::COLOR_ATTACHMENT_OPTIMAL,
             ),
         );
-        let view = sc.views[image_index as usize];
         let out = Output {
-            view,
+            view: sc.views[image_index as usize],
             extent,
             viewport: clamp_rect(viewport, extent),
             fidelity,
@@ -288,9 +340,17 @@ impl WindowRenderer {
         let targets = self.targets.as_ref().expect("made with the swapchain");
         let renderer = self.renderer.as_mut().expect("built");
         renderer.record(&self.ctx, cmd, finished, targets, &out, scene);
-        // The UI over everything, in a pass of its own (no depth).
+        Ok(())
+    }
+
+    /// The UI over everything, in a pass of its own (no depth).
+    fn record_ui(&mut self, i: usize, image_index: u32, ui: &UiFrame) -> Result<()> {
+        let d = &self.ctx.device;
+        let sc = self.swapchain.as_ref().expect("checked");
+        let extent = sc.extent;
+        let cmd = self.frames[i].cmd;
         let attachment = [vk::RenderingAttachmentInfo::default()
-            .image_view(view)
+            .image_view(sc.views[image_index as usize])
             .image_layout(L::COLOR_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::LOAD)
             .store_op(vk::AttachmentStoreOp::STORE)];
@@ -301,11 +361,28 @@ impl WindowRenderer {
         // SAFETY: `cmd` is recording and every attachment view in `pass` outlives the frame's
         // submission.
         unsafe { d.cmd_begin_rendering(cmd, &pass) };
+        let egui = self.egui.as_mut().expect("built");
         egui.cmd_draw(cmd, extent, ui.pixels_per_point, ui.primitives)
             .map_err(|e| RenderError::Other(format!("recording the UI: {e}")))?;
         // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { d.cmd_end_rendering(cmd) };
+        Ok(())
+    }
 
+    /// The image's way to presentation: through a copy into a host buffer,
+    /// which it returns, when `screenshot` asks for one and the swapchain's
+    /// images can be copied; else straight.
+    fn record_present(
+        &self,
+        i: usize,
+        image_index: u32,
+        screenshot: bool,
+    ) -> Result<Option<Buffer>> {
+        let sc = self.swapchain.as_ref().expect("checked");
+        let image = sc.images[image_index as usize];
+        let extent = sc.extent;
+        let cmd = self.frames[i].cmd;
+        let color = vk::ImageAspectFlags::COLOR;
         let shot = if screenshot && sc.can_copy {
             Some(Buffer::new(
                 &self.ctx,
@@ -349,14 +426,25 @@ impl WindowRenderer {
         } else {
             image_barrier(&self.ctx, cmd, image, color, attachment_done, to_present);
         }
+        Ok(shot)
+    }
+
+    /// Ends frame `i`'s commands and submits them: after the acquire, at
+    /// COLOR_ATTACHMENT_OUTPUT; signalling the image's render-finished
+    /// semaphore and the frame's fence.
+    fn submit(&self, i: usize, image_index: u32) -> Result<()> {
+        let d = &self.ctx.device;
+        let f = &self.frames[i];
+        let sc = self.swapchain.as_ref().expect("checked");
         let finished = sc.render_finished[image_index as usize];
-        // SAFETY: `cmd` is recording; the semaphores and fence belong to this frame and its image,
-        // and its previous use was waited for.
+        // SAFETY: `f.cmd` is recording; the semaphores and fence belong to this frame and its
+        // image, and its previous use was waited for.
         unsafe {
-            d.end_command_buffer(cmd).ctx("recording a window frame")?;
+            d.end_command_buffer(f.cmd)
+                .ctx("recording a window frame")?;
             let waits = [f.acquired];
             let stages = [vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT];
-            let cmds = [cmd];
+            let cmds = [f.cmd];
             let signals = [finished];
             let submit = [vk::SubmitInfo::default()
                 .wait_semaphores(&waits)
@@ -366,33 +454,26 @@ impl WindowRenderer {
             d.queue_submit(self.ctx.queue, &submit, f.fence)
                 .ctx("submitting a window frame")?;
         }
-        let fresh = sc.present(&self.ctx, image_index)?;
-        if !fresh || suboptimal {
-            self.recreate = true;
+        Ok(())
+    }
+
+    /// Waits for frame `i` and takes the screenshot out of `buf`: (width,
+    /// height, RGBA8 sRGB pixels).
+    fn read_screenshot(&self, i: usize, buf: Buffer) -> Result<(u32, u32, Vec<u8>)> {
+        let d = &self.ctx.device;
+        let extent = self.swapchain.as_ref().expect("checked").extent;
+        // SAFETY: the fence belongs to this device and the frame was just submitted with it.
+        let waited = unsafe { d.wait_for_fences(&[self.frames[i].fence], true, u64::MAX) }
+            .ctx("waiting for a screenshot");
+        let mut px = buf.mapped().to_vec();
+        // SAFETY: the frame that copied into it finished (the wait above; a failed wait
+        // means a lost device, which runs nothing any more).
+        unsafe { buf.destroy(&self.ctx) };
+        waited?;
+        if self.format == vk::Format::B8G8R8A8_SRGB {
+            px.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
         }
-        let screenshot = match shot {
-            Some(buf) => {
-                // SAFETY: the fence belongs to this device and the frame was just submitted with
-                // it.
-                let waited = unsafe { d.wait_for_fences(&[f.fence], true, u64::MAX) }
-                    .ctx("waiting for a screenshot");
-                let mut px = buf.mapped().to_vec();
-                // SAFETY: the frame that copied into it finished (the wait above; a failed wait
-                // means a lost device, which runs nothing any more).
-                unsafe { buf.destroy(&self.ctx) };
-                waited?;
-                if self.format == vk::Format::B8G8R8A8_SRGB {
-                    px.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
-                }
-                Some((extent.width, extent.height, px))
-            }
-            None => None,
-        };
-        self.current = (i + 1) % self.frames.len();
-        Ok(Drawn {
-            presented: true,
-            screenshot,
-        })
+        Ok((extent.width, extent.height, px))
     }
 
     /// Turns on GPU timestamps per pass ([`Renderer::enable_profiling`]).

@@ -3,6 +3,7 @@
 //! exposure, bloom's strength, and where the scene, the view and the
 //! lowered picture lie.
 
+use ash::vk;
 use glam::Mat4;
 
 use super::Renderer;
@@ -106,25 +107,20 @@ impl Renderer {
                 targets.extent.width as f32,
                 targets.extent.height as f32,
             ],
-            viewport: [
-                v.offset.x as f32,
-                v.offset.y as f32,
-                v.extent.width as f32,
-                v.extent.height as f32,
-            ],
-            output: [
-                o.offset.x as f32,
-                o.offset.y as f32,
-                o.extent.width as f32,
-                o.extent.height as f32,
-            ],
-            lowered: [
-                l.offset.x as f32,
-                l.offset.y as f32,
-                l.extent.width as f32,
-                l.extent.height as f32,
-            ],
+            viewport: rect_floats(v),
+            output: rect_floats(o),
+            lowered: rect_floats(l),
         };
         (u, shadow)
     }
+}
+
+/// A rectangle as the shaders read it: x, y, width, height, in pixels.
+fn rect_floats(r: vk::Rect2D) -> [f32; 4] {
+    [
+        r.offset.x as f32,
+        r.offset.y as f32,
+        r.extent.width as f32,
+        r.extent.height as f32,
+    ]
 }
