@@ -85,7 +85,7 @@ layout(std430, set = FRAME_SET, binding = FRAME_INFLUENCES) readonly buffer Infl
 
 // The mesh registry's surface records, one per vertex at gl_VertexIndex
 // (zeros for meshes without): the tangent (xyz; w the bitangent's sign),
-// texture coordinates, and the normal map's scale (src/render/mesh.rs).
+// texture coordinates, and the normal map's scale (src/render/mesh/pack.rs).
 struct Surface {
     vec4 tangent;
     vec2 uv;

@@ -121,14 +121,11 @@ destroy_handle!(
     vk::Buffer => destroy_buffer,
     vk::Image => destroy_image,
     vk::ImageView => destroy_image_view,
-    vk::Sampler => destroy_sampler,
     vk::Fence => destroy_fence,
-    vk::Semaphore => destroy_semaphore,
     vk::QueryPool => destroy_query_pool,
     vk::DescriptorPool => destroy_descriptor_pool,
     vk::ShaderModule => destroy_shader_module,
     vk::Pipeline => destroy_pipeline,
-    vk::CommandPool => destroy_command_pool,
 );
 
 /// Memory goes back to the allocator (a failure to free is ignored, as

@@ -300,9 +300,7 @@ impl Image {
             // SAFETY: `raw` is bound to memory and `range` lies within its mips and layers.
             match unsafe { ctx.device.create_image_view(&view_info, None) } {
                 Ok(v) => views.push(v),
-                Err(e) => {
-                    return Err(e).ctx(format!("creating a view of image {}", d.name));
-                }
+                Err(e) => return Err(e).ctx(format!("creating a view of image {}", d.name)),
             }
         }
         Ok(views.keep())

@@ -83,3 +83,72 @@ pub fn rows_of(r: vk::Rect2D, (from, to): (u32, u32)) -> vk::Rect2D {
         },
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(x: i32, y: i32, width: u32, height: u32) -> vk::Rect2D {
+        vk::Rect2D {
+            offset: vk::Offset2D { x, y },
+            extent: vk::Extent2D { width, height },
+        }
+    }
+
+    #[test]
+    fn bands_cover_the_picture_top_to_bottom_without_gaps() {
+        for (height, of) in [(96, 4), (97, 3), (5, 8), (1, 1), (720, 6)] {
+            let mut next = 0;
+            for index in 0..of {
+                let band = Band { index, of };
+                let (from, to) = band.rows(height, false);
+                assert_eq!(from, next, "{height} rows, band {index} of {of}");
+                assert!(to >= from);
+                assert_eq!(band.rows(height, true), (0, to));
+                assert_eq!(band.last(), index + 1 == of);
+                next = to;
+            }
+            assert_eq!(next, height, "{height} rows in {of} bands");
+        }
+    }
+
+    #[test]
+    fn rows_of_clips_a_rectangle_to_the_rows() {
+        let r = rect(10, 20, 100, 50);
+        assert_eq!(rows_of(r, (0, 1000)), r);
+        assert_eq!(rows_of(r, (30, 40)), rect(10, 30, 100, 10));
+        assert_eq!(rows_of(r, (0, 25)), rect(10, 20, 100, 5));
+        assert_eq!(rows_of(r, (65, 90)), rect(10, 65, 100, 5));
+        // Rows that miss it: empty.
+        assert_eq!(rows_of(r, (0, 10)).extent.height, 0);
+        assert_eq!(rows_of(r, (80, 90)).extent.height, 0);
+    }
+
+    #[test]
+    fn a_lowered_scene_is_drawn_at_the_targets_origin() {
+        let view = vk::ImageView::null();
+        let extent = vk::Extent2D {
+            width: 200,
+            height: 100,
+        };
+        let full = Output {
+            viewport: rect(40, 10, 160, 90),
+            ..Output::full(view, extent)
+        };
+        assert_eq!(full.scene_rect(), full.viewport);
+        assert_eq!(
+            Output::full(view, extent).scene_rect(),
+            rect(0, 0, 200, 100)
+        );
+        let lowered = Output {
+            fidelity: Fidelity {
+                scale: 0.5,
+                ..Fidelity::FULL
+            },
+            ..full
+        };
+        let (width, height) = lowered.fidelity.scene_size(160, 90);
+        assert_eq!(lowered.scene_rect(), rect(0, 0, width, height));
+        assert!(width < 160 && height < 90);
+    }
+}
