@@ -23,8 +23,8 @@ pub const BASE_CELLS: u32 = 4;
 const _: () = assert!(BASE_CELLS.is_power_of_two() && NOISE_SIZE.is_multiple_of(BASE_CELLS << 3));
 pub const SEED: u32 = 0x1b873593;
 
-/// The noise volume, generated (see [`generate`]) and ready to sample with
-/// REPEAT.
+/// The noise volume, generated on the device by glsl/noise.comp and ready to
+/// sample with REPEAT.
 pub fn volume(ctx: &Context) -> Result<SampledImage> {
     let image = Image::new(
         ctx,

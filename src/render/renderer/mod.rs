@@ -13,27 +13,27 @@
 //! 3. at what fidelity ([`crate::common::frame::Fidelity`], per [`Output`]): a
 //!    lowered frame draws the scene smaller and the tone map scales it up.
 //!
-//! This file declares the renderer and its public face; the rooms below
-//! operate on it: [`construct`] (making and destroying it), [`pipelines`],
-//! [`slots`] (per-frame uniforms, instances, joints, set 0), [`deletion`]
-//! (the deletion queue), [`record`] (one frame's passes), [`uniforms`],
-//! [`draws`] (the frame's draw list), [`shadow`] (the shadow map's maths
-//! and contents), [`reuse`] (a frame that shows the last picture again) and
-//! [`bands`] (a picture drawn band by band).
+//! This file declares the renderer and its public face; the rooms beside
+//! it operate on it: `construct` (making and destroying it), `pipelines`,
+//! `slots` (per-frame uniforms, instances, joints, set 0), `deletion` (the
+//! deletion queue), `record` (one frame's passes), `uniforms`, `draws` (the
+//! frame's draw list), `shadow` (the shadow map's maths and contents),
+//! `reuse` (a frame that shows the last picture again) and `bands` (a
+//! picture drawn band by band).
 //!
 //! [`Draw`]: crate::common::frame::Draw
 //! [`FrameParams`]: crate::common::frame::FrameParams
 
-pub mod bands;
-pub mod construct;
-pub mod deletion;
-pub mod draws;
-pub mod pipelines;
-pub mod record;
-pub mod reuse;
-pub mod shadow;
-pub mod slots;
-pub mod uniforms;
+mod bands;
+mod construct;
+mod deletion;
+mod draws;
+mod pipelines;
+mod record;
+mod reuse;
+mod shadow;
+mod slots;
+mod uniforms;
 
 use std::sync::Arc;
 
