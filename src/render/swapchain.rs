@@ -6,6 +6,7 @@ use ash::vk;
 
 use super::context::Context;
 use super::error::{Context as _, RenderError, Result};
+use super::guard::{Guard, destroy_by_own_method};
 use super::inflight::{Finished, Idle};
 
 pub struct Swapchain {
@@ -44,6 +45,28 @@ pub fn pick_format(ctx: &Context) -> Result<vk::Format> {
                 "the window offers no sRGB 8-bit format (it offers {formats:?})"
             ))
         })
+}
+
+/// FIFO with `vsync` (always supported); else the first of MAILBOX and
+/// IMMEDIATE the surface offers, or FIFO.
+fn present_mode(ctx: &Context, vsync: bool) -> Result<vk::PresentModeKHR> {
+    let (surface_loader, surface) = ctx
+        .surface
+        .as_ref()
+        .ok_or_else(|| RenderError::Other("no window surface".into()))?;
+    // SAFETY: `surface` was created from this instance and `ctx.physical` supports presenting
+    // to it.
+    let modes =
+        unsafe { surface_loader.get_physical_device_surface_present_modes(ctx.physical, *surface) }
+            .ctx("querying present modes")?;
+    Ok(if vsync {
+        vk::PresentModeKHR::FIFO // always supported
+    } else {
+        [vk::PresentModeKHR::MAILBOX, vk::PresentModeKHR::IMMEDIATE]
+            .into_iter()
+            .find(|m| modes.contains(m))
+            .unwrap_or(vk::PresentModeKHR::FIFO)
+    })
 }
 
 impl Swapchain {
@@ -93,20 +116,7 @@ impl Swapchain {
         if caps.max_image_count > 0 {
             count = count.min(caps.max_image_count);
         }
-        // SAFETY: `surface` was created from this instance and `ctx.physical` supports presenting
-        // to it.
-        let modes = unsafe {
-            surface_loader.get_physical_device_surface_present_modes(ctx.physical, *surface)
-        }
-        .ctx("querying present modes")?;
-        let present_mode = if vsync {
-            vk::PresentModeKHR::FIFO // always supported
-        } else {
-            [vk::PresentModeKHR::MAILBOX, vk::PresentModeKHR::IMMEDIATE]
-                .into_iter()
-                .find(|m| modes.contains(m))
-                .unwrap_or(vk::PresentModeKHR::FIFO)
-        };
+        let present_mode = present_mode(ctx, vsync)?;
         let can_copy = caps
             .supported_usage_flags
             .contains(vk::ImageUsageFlags::TRANSFER_SRC);
@@ -145,26 +155,27 @@ impl Swapchain {
         }
         let raw = created?;
         ctx.namer.name(raw, "swapchain");
-        let mut s = Swapchain {
-            loader,
-            raw,
-            images: Vec::new(),
-            views: Vec::new(),
-            render_finished: Vec::new(),
-            format,
-            extent,
-            can_copy,
+        // SAFETY: none of its images is acquired before it is returned.
+        let mut s = unsafe {
+            Guard::new(
+                ctx,
+                Swapchain {
+                    loader,
+                    raw,
+                    images: Vec::new(),
+                    views: Vec::new(),
+                    render_finished: Vec::new(),
+                    format,
+                    extent,
+                    can_copy,
+                },
+            )
         };
-        match s.fill(ctx) {
-            Ok(()) => Ok(Some(s)),
-            Err(e) => {
-                // SAFETY: made just above; none of its images was acquired yet.
-                unsafe { s.destroy(ctx) };
-                Err(e)
-            }
-        }
+        s.fill(ctx)?;
+        Ok(Some(s.keep()))
     }
 
+    /// Its images' views and render-finished semaphores.
     fn fill(&mut self, ctx: &Context) -> Result<()> {
         // SAFETY: queries and creation on live objects.
         self.images = unsafe { self.loader.get_swapchain_images(self.raw) }
@@ -251,3 +262,5 @@ impl Swapchain {
         }
     }
 }
+
+destroy_by_own_method!(Swapchain);

@@ -9,9 +9,12 @@
 
 use ash::vk;
 
+use super::bindings::{bloom, target};
 use super::context::Context;
 use super::error::{Context as _, Result};
+use super::guard::{Guard, destroy_by_own_method};
 use super::memory::{Image, ImageDesc, Use};
+use super::output::Output;
 use super::pipeline::Layouts;
 
 /// The scene pass's colour format when rendering HDR.
@@ -63,6 +66,9 @@ pub struct TargetDesc {
 }
 
 impl SceneTargets {
+    /// The targets `d` describes, named after `name` ("window",
+    /// "offscreen"), with their sets; the images read before any pass
+    /// writes them cleared.
     pub fn new(
         ctx: &Context,
         layouts: &Layouts,
@@ -70,18 +76,7 @@ impl SceneTargets {
         d: &TargetDesc,
         name: &str,
     ) -> Result<SceneTargets> {
-        use vk::ImageUsageFlags as U;
-        let color = vk::ImageAspectFlags::COLOR;
-        let depth = vk::ImageAspectFlags::DEPTH;
         let multi = d.samples != vk::SampleCountFlags::TYPE_1;
-        let one = vk::Extent2D {
-            width: 1,
-            height: 1,
-        };
-        let quarter = vk::Extent2D {
-            width: (d.extent.width / 4).max(1),
-            height: (d.extent.height / 4).max(1),
-        };
         let names = [
             "msaa colour",
             "depth",
@@ -91,121 +86,49 @@ impl SceneTargets {
             "lowered",
         ]
         .map(|what| format!("{name} {what}"));
-        let scene_format = if d.hdr { HDR_FORMAT } else { d.output_format };
-        let depth_usage = if multi {
-            U::DEPTH_STENCIL_ATTACHMENT
-        } else {
-            U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED
-        };
-        // In this order; the multisampled ones only when multisampling.
-        let mut descs = Vec::new();
-        if multi {
-            descs.push(
-                ImageDesc::d2(
-                    &names[0],
-                    scene_format,
-                    d.extent,
-                    U::COLOR_ATTACHMENT | U::TRANSIENT_ATTACHMENT,
-                    color,
-                )
-                .samples(d.samples),
-            );
+        // SAFETY: nothing refers to them before the targets are returned.
+        let mut made = unsafe { Guard::new(ctx, Vec::new()) };
+        for desc in &image_descs(d, &names) {
+            made.push(Image::new(ctx, desc)?);
         }
-        descs.push(
-            ImageDesc::d2(&names[1], DEPTH_FORMAT, d.extent, depth_usage, depth).samples(d.samples),
-        );
-        if multi {
-            descs.push(ImageDesc::d2(
-                &names[2],
-                DEPTH_FORMAT,
-                d.extent,
-                U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED,
-                depth,
-            ));
-        }
-        descs.push(ImageDesc::d2(
-            &names[3],
-            HDR_FORMAT,
-            if d.hdr { d.extent } else { one },
-            U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
-            color,
-        ));
-        descs.push(
-            ImageDesc::d2(
-                &names[4],
-                HDR_FORMAT,
-                if d.bloom { quarter } else { one },
-                U::STORAGE | U::SAMPLED | U::TRANSFER_DST,
-                color,
-            )
-            .mips(if d.bloom {
-                BLOOM_LEVELS.min(quarter.width.max(quarter.height).ilog2() + 1)
-            } else {
-                1
-            }),
-        );
-        // A lowered frame's tone-mapped picture, at the scene's size, before
-        // it is scaled up into the output (a 1x1 stand-in without HDR).
-        descs.push(ImageDesc::d2(
-            &names[5],
-            d.output_format,
-            if d.hdr { d.extent } else { one },
-            U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
-            color,
-        ));
-        let mut made: Vec<Image> = Vec::new();
-        for desc in &descs {
-            match Image::new(ctx, desc) {
-                Ok(i) => made.push(i),
-                Err(e) => {
-                    for i in made {
-                        // SAFETY: made just above; nothing refers to them yet.
-                        unsafe { i.destroy(ctx) };
-                    }
-                    return Err(e);
-                }
-            }
-        }
-        let mut images = made.into_iter();
+        let mut images = made.keep().into_iter();
         let mut next = || images.next().expect("one image per description");
         let msaa = multi.then(&mut next);
         let depth = next();
         let resolved = multi.then(&mut next);
         let (hdr, bloom, lowered) = (next(), next(), next());
         static MADE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
-        let mut t = SceneTargets {
-            id: MADE.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-            extent: d.extent,
-            samples: d.samples,
-            msaa_color: msaa,
-            depth,
-            depth_resolved: resolved,
-            hdr,
-            has_hdr: d.hdr,
-            bloom,
-            has_bloom: d.bloom,
-            lowered,
-            pool: vk::DescriptorPool::null(),
-            set: vk::DescriptorSet::null(),
-            bloom_sets: Vec::new(),
+        // SAFETY: the clear runs through `submit_once`, which waits (or it never runs); nothing
+        // else uses them before they are returned.
+        let mut t = unsafe {
+            Guard::new(
+                ctx,
+                SceneTargets {
+                    id: MADE.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+                    extent: d.extent,
+                    samples: d.samples,
+                    msaa_color: msaa,
+                    depth,
+                    depth_resolved: resolved,
+                    hdr,
+                    has_hdr: d.hdr,
+                    bloom,
+                    has_bloom: d.bloom,
+                    lowered,
+                    pool: vk::DescriptorPool::null(),
+                    set: vk::DescriptorSet::null(),
+                    bloom_sets: Vec::new(),
+                },
+            )
         };
-        match t
-            .describe(ctx, layouts, samplers, name)
-            .and_then(|_| t.clear_unwritten(ctx))
-        {
-            Ok(()) => Ok(t),
-            Err(e) => {
-                // SAFETY: made just above; the clear ran through `submit_once`, which waited
-                // (or it never ran).
-                unsafe { t.destroy(ctx) };
-                Err(e)
-            }
-        }
+        t.describe(ctx, layouts, samplers, name)?;
+        t.clear_unwritten(ctx)?;
+        Ok(t.keep())
     }
 
     /// Where the scene pass's single-sample colour goes: the HDR picture, or
     /// the output itself.
-    pub fn resolved_view(&self, out: &super::renderer::Output) -> vk::ImageView {
+    pub fn resolved_view(&self, out: &Output) -> vk::ImageView {
         if self.has_hdr {
             self.hdr.view
         } else {
@@ -231,6 +154,7 @@ impl SceneTargets {
         passes
     }
 
+    /// The descriptor pool, set 1 and the bloom passes' sets, written.
     fn describe(
         &mut self,
         ctx: &Context,
@@ -273,6 +197,20 @@ impl SceneTargets {
         self.set = all.remove(0);
         ctx.namer.name(self.set, &format!("{name} set"));
         self.bloom_sets = all;
+        // SAFETY: the sets were just allocated and are not in use by any submission.
+        unsafe {
+            self.write_set(ctx, (linear, nearest));
+            self.write_bloom_sets(ctx, linear, passes);
+        }
+        Ok(())
+    }
+
+    /// Points set 1 at the scene's depth, the HDR picture, the bloom
+    /// chain's top and the lowered picture.
+    ///
+    /// # Safety
+    /// No submission uses the set.
+    unsafe fn write_set(&self, ctx: &Context, (linear, nearest): (vk::Sampler, vk::Sampler)) {
         let bloom_layout = if self.has_bloom {
             vk::ImageLayout::GENERAL
         } else {
@@ -284,37 +222,60 @@ impl SceneTargets {
             self.bloom.view
         };
         let images = [
-            [vk::DescriptorImageInfo::default()
-                .sampler(nearest)
-                .image_view(self.sampled_depth().view)
-                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
-            [vk::DescriptorImageInfo::default()
-                .sampler(nearest)
-                .image_view(self.hdr.view)
-                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
-            [vk::DescriptorImageInfo::default()
-                .sampler(linear)
-                .image_view(top)
-                .image_layout(bloom_layout)],
-            [vk::DescriptorImageInfo::default()
-                .sampler(linear)
-                .image_view(self.lowered.view)
-                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            (
+                target::SCENE_DEPTH,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(nearest)
+                    .image_view(self.sampled_depth().view)
+                    .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            ),
+            (
+                target::HDR,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(nearest)
+                    .image_view(self.hdr.view)
+                    .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            ),
+            (
+                target::BLOOM,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(linear)
+                    .image_view(top)
+                    .image_layout(bloom_layout)],
+            ),
+            (
+                target::LOWERED,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(linear)
+                    .image_view(self.lowered.view)
+                    .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            ),
         ];
         let writes: Vec<_> = images
             .iter()
-            .enumerate()
-            .map(|(i, info)| {
+            .map(|(binding, info)| {
                 vk::WriteDescriptorSet::default()
                     .dst_set(self.set)
-                    .dst_binding(i as u32)
+                    .dst_binding(*binding)
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(info)
             })
             .collect();
-        // SAFETY: the sets were just allocated and are not in use by any submission; the views
-        // they name are owned by these targets.
-        unsafe { d.update_descriptor_sets(&writes, &[]) };
+        // SAFETY: the caller's promise; the views the set names are owned by these targets.
+        unsafe { ctx.device.update_descriptor_sets(&writes, &[]) };
+    }
+
+    /// Points each bloom pass's set at its source (`passes`) and its
+    /// destination level.
+    ///
+    /// # Safety
+    /// No submission uses the sets.
+    unsafe fn write_bloom_sets(
+        &self,
+        ctx: &Context,
+        linear: vk::Sampler,
+        passes: Vec<(vk::ImageView, u32)>,
+    ) {
         for (set, (src, level)) in self.bloom_sets.iter().zip(passes) {
             // The HDR picture is read in SHADER_READ_ONLY; the chain stays GENERAL.
             let src_layout = if src == self.hdr.view {
@@ -332,20 +293,19 @@ impl SceneTargets {
             let writes = [
                 vk::WriteDescriptorSet::default()
                     .dst_set(*set)
-                    .dst_binding(0)
+                    .dst_binding(bloom::SOURCE)
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&src_info),
                 vk::WriteDescriptorSet::default()
                     .dst_set(*set)
-                    .dst_binding(1)
+                    .dst_binding(bloom::DESTINATION)
                     .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
                     .image_info(&dst_info),
             ];
-            // SAFETY: as above: fresh sets, not yet used by any submission; the images are owned
-            // by these targets.
-            unsafe { d.update_descriptor_sets(&writes, &[]) };
+            // SAFETY: the caller's promise: fresh sets, not yet used by any submission; the
+            // images are owned by these targets.
+            unsafe { ctx.device.update_descriptor_sets(&writes, &[]) };
         }
-        Ok(())
     }
 
     /// Images set 1 may be read from before any pass wrote them start
@@ -425,3 +385,87 @@ impl SceneTargets {
         }
     }
 }
+
+/// The targets' images, in this order: the multisampled colour (when
+/// multisampled), the depth, the resolved depth (when multisampled), the
+/// HDR picture, the bloom chain, the lowered picture; `names` in the order
+/// of [`SceneTargets::new`]'s.
+fn image_descs<'a>(d: &TargetDesc, names: &'a [String; 6]) -> Vec<ImageDesc<'a>> {
+    use vk::ImageUsageFlags as U;
+    let color = vk::ImageAspectFlags::COLOR;
+    let depth = vk::ImageAspectFlags::DEPTH;
+    let multi = d.samples != vk::SampleCountFlags::TYPE_1;
+    let one = vk::Extent2D {
+        width: 1,
+        height: 1,
+    };
+    let quarter = vk::Extent2D {
+        width: (d.extent.width / 4).max(1),
+        height: (d.extent.height / 4).max(1),
+    };
+    let scene_format = if d.hdr { HDR_FORMAT } else { d.output_format };
+    let depth_usage = if multi {
+        U::DEPTH_STENCIL_ATTACHMENT
+    } else {
+        U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED
+    };
+    // In this order; the multisampled ones only when multisampling.
+    let mut descs = Vec::new();
+    if multi {
+        descs.push(
+            ImageDesc::d2(
+                &names[0],
+                scene_format,
+                d.extent,
+                U::COLOR_ATTACHMENT | U::TRANSIENT_ATTACHMENT,
+                color,
+            )
+            .samples(d.samples),
+        );
+    }
+    descs.push(
+        ImageDesc::d2(&names[1], DEPTH_FORMAT, d.extent, depth_usage, depth).samples(d.samples),
+    );
+    if multi {
+        descs.push(ImageDesc::d2(
+            &names[2],
+            DEPTH_FORMAT,
+            d.extent,
+            U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED,
+            depth,
+        ));
+    }
+    descs.push(ImageDesc::d2(
+        &names[3],
+        HDR_FORMAT,
+        if d.hdr { d.extent } else { one },
+        U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+        color,
+    ));
+    descs.push(
+        ImageDesc::d2(
+            &names[4],
+            HDR_FORMAT,
+            if d.bloom { quarter } else { one },
+            U::STORAGE | U::SAMPLED | U::TRANSFER_DST,
+            color,
+        )
+        .mips(if d.bloom {
+            BLOOM_LEVELS.min(quarter.width.max(quarter.height).ilog2() + 1)
+        } else {
+            1
+        }),
+    );
+    // A lowered frame's tone-mapped picture, at the scene's size, before
+    // it is scaled up into the output (a 1x1 stand-in without HDR).
+    descs.push(ImageDesc::d2(
+        &names[5],
+        d.output_format,
+        if d.hdr { d.extent } else { one },
+        U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+        color,
+    ));
+    descs
+}
+
+destroy_by_own_method!(SceneTargets);

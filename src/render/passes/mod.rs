@@ -15,11 +15,22 @@ pub mod volume;
 
 use ash::vk;
 
+use super::bindings::{FRAME_SET, TEXTURE_SET};
 use super::context::Context;
 use super::drawlist::{Faces, Item, Pipe, Source, batched_push};
+use super::memory::Use;
 use super::mesh::Meshes;
 use super::pipeline::Layouts;
 use super::profile::Profiler;
+
+use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
+
+/// A colour attachment, written and blended.
+pub const AS_COLOR: Use = (
+    P::COLOR_ATTACHMENT_OUTPUT,
+    A::from_raw(A::COLOR_ATTACHMENT_READ.as_raw() | A::COLOR_ATTACHMENT_WRITE.as_raw()),
+    L::COLOR_ATTACHMENT_OPTIMAL,
+);
 
 /// The pipelines, in one list so that creating and destroying them is one loop.
 pub struct Pipelines {
@@ -96,7 +107,7 @@ impl Recorder<'_> {
         unsafe { self.ctx.device.cmd_set_scissor(self.cmd, 0, &[rect]) };
     }
 
-    /// Binds graphics sets from set 0.
+    /// Binds graphics sets from set 0 (the frame's, then the target's).
     pub fn bind_sets(&self, sets: &[vk::DescriptorSet]) {
         // SAFETY: recording; the sets outlive the submission.
         unsafe {
@@ -104,7 +115,7 @@ impl Recorder<'_> {
                 self.cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 self.layouts.pipeline,
-                0,
+                FRAME_SET,
                 sets,
                 &[],
             )
@@ -149,7 +160,7 @@ impl Recorder<'_> {
                         cmd,
                         vk::PipelineBindPoint::GRAPHICS,
                         self.layouts.pipeline,
-                        2,
+                        TEXTURE_SET,
                         &[set],
                         &[],
                     )
