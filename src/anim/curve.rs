@@ -109,6 +109,26 @@ pub fn gaps(x: [u32; 4]) -> (f32, f32, f32) {
     (h0, h, h3)
 }
 
+/// The one rule for how a segment's tangents take the chords beyond it: the
+/// scales (r0, r3) of the end chords P1 − P0 and P3 − P2 of the segment
+/// x1 → x2 (frames `x`). Uniform tangents take each chord as it is, (1, 1);
+/// time-aware ones take it as a slope scaled to the segment, (h/h0, h/h3)
+/// with the [`gaps`]. A key's tangent weighs the chord before it by A·r0 and
+/// the one after by B (Kochanek-Bartels, [`KeyShape::outgoing`]); Catmull-Rom
+/// is A = B = ½, so its end shares are a = ½·r0 = h/(2·h0) and b = ½·r3
+/// (exactly: halving commutes with rounding). [`time_aware_weights`],
+/// [`tcb_weights`] and the glTF export's CUBICSPLINE tangents all take them
+/// from here.
+#[inline]
+pub fn chord_scales(x: [u32; 4], time_aware: bool) -> (f32, f32) {
+    if time_aware {
+        let (h0, h, h3) = gaps(x);
+        (h / h0, h / h3)
+    } else {
+        (1.0, 1.0)
+    }
+}
+
 /// Catmull-Rom with time-aware tangents, as cubic Hermite weights on the four
 /// control points; `x` are their frames.
 ///
@@ -123,10 +143,9 @@ pub fn gaps(x: [u32; 4]) -> (f32, f32, f32) {
 /// out, which keeps the result identical to the uniform form on even spacing,
 /// corner cases included.
 pub fn time_aware_weights(x: [u32; 4], t: f32) -> Weights {
-    let (h0, h, h3) = gaps(x);
     // v1 = -a P0 + (a - ½) P1 + ½ P2,  v2 = -½ P1 + (½ - b) P2 + b P3
-    let a = h / (2.0 * h0);
-    let b = h / (2.0 * h3);
+    let (r0, r3) = chord_scales(x, true);
+    let (a, b) = (0.5 * r0, 0.5 * r3);
     let (t2, t3) = (t * t, t * t * t);
     let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
     let h10 = t3 - 2.0 * t2 + t;
@@ -211,12 +230,7 @@ pub fn tcb_weights(
     to: &KeyShape,
     time_aware: bool,
 ) -> Weights {
-    let (r0, r3) = if time_aware {
-        let (h0, h, h3) = gaps(x);
-        (h / h0, h / h3)
-    } else {
-        (1.0, 1.0)
-    };
+    let (r0, r3) = chord_scales(x, time_aware);
     // m1 = A r0 (P1 − P0) + B (P2 − P1),  m2 = C (P2 − P1) + D r3 (P3 − P2)
     let (a, b) = from.outgoing();
     let (c, d) = to.incoming();
@@ -242,6 +256,24 @@ mod tests {
         assert_eq!(gaps([2, 3, 10, 30]), (1.0, 7.0, 20.0));
         assert_eq!(gaps([3, 3, 6, 6]), (3.0, 3.0, 3.0));
         assert_eq!(gaps([0, 4, 10, 10]), (4.0, 6.0, 6.0));
+    }
+
+    /// The end chords' scales, and Catmull-Rom's shares as their halves, bit
+    /// for bit the h/(2·h0) and h/(2·h3) the rule is written as.
+    #[test]
+    fn the_chord_scales_are_the_gap_ratios_and_halve_exactly() {
+        assert_eq!(chord_scales([2, 3, 10, 30], true), (7.0, 0.35));
+        assert_eq!(chord_scales([2, 3, 10, 30], false), (1.0, 1.0));
+        assert_eq!(chord_scales([3, 3, 6, 6], true), (1.0, 1.0));
+        for x0 in [0u32, 1, 3, 7] {
+            for (h0, h, h3) in [(1u32, 7u32, 20u32), (3, 3, 3), (11, 5, 9), (1000, 1, 777)] {
+                let x = [x0, x0 + h0, x0 + h0 + h, x0 + h0 + h + h3];
+                let (r0, r3) = chord_scales(x, true);
+                let (g0, g, g3) = gaps(x);
+                assert_eq!((0.5 * r0).to_bits(), (g / (2.0 * g0)).to_bits(), "{x:?}");
+                assert_eq!((0.5 * r3).to_bits(), (g / (2.0 * g3)).to_bits(), "{x:?}");
+            }
+        }
     }
 
     #[test]

@@ -26,7 +26,7 @@ use serde::Serialize;
 use serde_json::{Map, Value, json};
 
 use super::{EXTRAS_KEY, GltfError};
-use crate::anim::curve::{Interpolation, KeyShape, RotationCurve, Tangents};
+use crate::anim::curve::{Interpolation, KeyShape, RotationCurve, Tangents, chord_scales};
 use crate::anim::document::Document;
 use crate::anim::rotation::{angle_between, slerp};
 use crate::anim::scene::Transform;
@@ -993,9 +993,10 @@ fn dense_rotations(tl: &Timeline, node: usize) -> (Vec<u32>, Vec<Quat>) {
 /// For the segment from key k to k+1 our curve is the cubic Hermite with
 /// unit-segment tangents M1 = −a·P0 + (a − ½)·P1 + ½·P2 and
 /// M2 = −½·P1 + (½ − b)·P2 + b·P3 on the control keys (k−1, k, k+1, k+2;
-/// the spec repeats an end key where there is none), with a = b = ½ for the
-/// spec's uniform tangents and a = h/(2·h0), b = h/(2·h3) for time-aware ones
-/// (see [`crate::anim::curve::time_aware_weights`]). glTF evaluates
+/// the spec repeats an end key where there is none), with a and b half of
+/// [`chord_scales`]: ½ for the spec's uniform tangents, h/(2·h0) and
+/// h/(2·h3) for time-aware ones (see
+/// [`crate::anim::curve::time_aware_weights`]). glTF evaluates
 /// p(s) = h00·v_k + h10·td·b_k + h01·v_{k+1} + h11·td·a_{k+1}, with td the
 /// segment's duration in seconds, so b_k = M1 / td and a_{k+1} = M2 / td.
 fn cubic_tangents(
@@ -1010,16 +1011,13 @@ fn cubic_tangents(
     for k in 0..n.saturating_sub(1) {
         let (i0, i1, i2, i3) = (k.saturating_sub(1), k, k + 1, (k + 2).min(n - 1));
         let (from, to) = (&shapes[i1], &shapes[i2]);
+        let (r0, r3) = chord_scales(
+            [i0, i1, i2, i3].map(|i| frames[i]),
+            tangents == Tangents::TimeAware,
+        );
         if !(from.is_smooth() && to.is_smooth()) {
             // Kochanek-Bartels: each chord's share as the keys' shapes say
             // (crate::anim::curve::tcb_weights), time-aware chords as slopes.
-            let (r0, r3) = match tangents {
-                Tangents::Uniform => (1.0, 1.0),
-                Tangents::TimeAware => {
-                    let (h0, h, h3) = crate::anim::curve::gaps([i0, i1, i2, i3].map(|i| frames[i]));
-                    (h / h0, h / h3)
-                }
-            };
             let [p0, p1, p2, p3] = [i0, i1, i2, i3].map(|i| values[i]);
             let (a, b) = from.outgoing();
             let (c, d) = to.incoming();
@@ -1030,13 +1028,8 @@ fn cubic_tangents(
             out[k + 1].0 = m2 / td;
             continue;
         }
-        let (a, b) = match tangents {
-            Tangents::Uniform => (0.5, 0.5),
-            Tangents::TimeAware => {
-                let (h0, h, h3) = crate::anim::curve::gaps([i0, i1, i2, i3].map(|i| frames[i]));
-                (h / (2.0 * h0), h / (2.0 * h3))
-            }
-        };
+        // Catmull-Rom: half of each end chord (exactly ½ for uniform tangents).
+        let (a, b) = (0.5 * r0, 0.5 * r3);
         let [p0, p1, p2, p3] = [i0, i1, i2, i3].map(|i| values[i]);
         let m1 = -a * p0 + (a - 0.5) * p1 + 0.5 * p2;
         let m2 = -0.5 * p1 + (0.5 - b) * p2 + b * p3;
