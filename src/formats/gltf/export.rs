@@ -429,7 +429,7 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
     // played clip's frame 0; another clip's is written unless it is that.
     let write = |b: &mut Builder, clip: &Timeline, rotations: &[Vec<Quat>]| {
         let base = (!std::ptr::eq(clip, tl)).then_some(first);
-        let targets = Targets {
+        let targets = WeightTargets {
             draws_at: &draws_at,
             own: base.map(|_| tl),
         };
@@ -522,15 +522,25 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
 
 // ---- meshes and materials -------------------------------------------------
 
-/// A material's identity: its shader, its parameters' bits, whether it is
-/// drawn from both sides, its base-colour texture (a glTF texture index)
-/// and its normal map (a glTF texture index and its scale's bits).
-type MaterialKey = (Shader, [u32; 16], bool, Option<usize>, Option<(usize, u32)>);
+/// A material's identity in the export: two of ours with the same key are
+/// one glTF material.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+struct MaterialKey {
+    shader: Shader,
+    /// Its parameters' bits.
+    params: [u32; 16],
+    /// Drawn from both sides.
+    two_sided: bool,
+    /// The base-colour texture, a glTF texture index.
+    base_color_texture: Option<usize>,
+    /// The normal map: a glTF texture index and its scale's bits.
+    normal_map: Option<(usize, u32)>,
+}
 
 #[derive(Default)]
 struct Meshes {
     /// The accessors of each shape written so far.
-    geometry: HashMap<ShapeRef, Option<Written>>,
+    geometry: HashMap<ShapeRef, Option<ShapeAccessors>>,
     /// The glTF skin of each skinned mesh written so far.
     skin_of: HashMap<u32, usize>,
     /// The morph targets of each custom mesh written so far: per target
@@ -622,17 +632,17 @@ impl Meshes {
             }
             _ => None,
         };
-        let key: MaterialKey = (
-            material.shader,
-            material.params.map(f32::to_bits),
+        let key = MaterialKey {
+            shader: material.shader,
+            params: material.params.map(f32::to_bits),
             two_sided,
-            texture,
+            base_color_texture: texture,
             normal_map,
-        );
+        };
         if let Some(&m) = self.by_pair.get(&(shape, key)) {
             return Some(m);
         }
-        let Written {
+        let ShapeAccessors {
             position,
             normal,
             indices,
@@ -765,7 +775,7 @@ impl Meshes {
 /// The accessors of a shape's geometry: POSITION, NORMAL, indices, and a
 /// skinned mesh's JOINTS_0 and WEIGHTS_0.
 #[derive(Clone, Copy)]
-struct Written {
+struct ShapeAccessors {
     position: usize,
     normal: usize,
     indices: usize,
@@ -778,7 +788,7 @@ struct Written {
 
 /// Writes a shape's vertices and triangles: a custom mesh back in its own
 /// coordinates, every normal of unit length (glTF requires it).
-fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Written> {
+fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<ShapeAccessors> {
     let (g, placement, skin, uvs, tangents) = match shape {
         ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY, None, &[][..], &[][..]),
         ShapeRef::Custom(c) => {
@@ -813,7 +823,7 @@ fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Wr
         normals.extend(n.to_array());
     }
     let triangles = &g.indices[..g.indices.len() / 3 * 3];
-    Some(Written {
+    Some(ShapeAccessors {
         position: b.floats(&positions, 3, Some(ARRAY_BUFFER), true),
         normal: b.floats(&normals, 3, Some(ARRAY_BUFFER), false),
         indices: b.indices(triangles),
@@ -843,10 +853,19 @@ fn scale(c: [f32; 3], s: f32) -> [f32; 3] {
     c.map(|v| (v * s).clamp(0.0, 1.0))
 }
 
-/// What a PBR viewer can show of a shader: base colour, emission, roughness.
-/// A parameter the shader lacks (its table can be edited while the program
-/// runs) counts as mid grey, or 1.
-fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
+/// What a PBR viewer can show of one of our materials: glTF's
+/// metallic-roughness factors (metallic is always 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PbrFactors {
+    base_color: [f32; 3],
+    emissive: [f32; 3],
+    roughness: f32,
+}
+
+/// The PBR factors that look most like a material's shader. A parameter
+/// the shader lacks (its table can be edited while the program runs)
+/// counts as mid grey, or 1.
+fn pbr_factors(m: &Material) -> PbrFactors {
     let c = |name: &str| -> [f32; 3] {
         match m.get(name) {
             Some(&[r, g, b]) => [r, g, b],
@@ -855,7 +874,7 @@ fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
     };
     let s = |name: &str| m.get(name).map_or(1.0, |v| v[0]);
     const BLACK: [f32; 3] = [0.0; 3];
-    match m.shader {
+    let (base_color, emissive, roughness) = match m.shader {
         // Blinn-Phong exponent to a GGX roughness: α² ≈ 2 / (n + 2).
         Shader::Lambert => (
             c("color"),
@@ -881,11 +900,20 @@ fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
             scale(c("color"), (s("rim") * 0.5).min(1.0)),
             0.5,
         ),
+    };
+    PbrFactors {
+        base_color,
+        emissive,
+        roughness,
     }
 }
 
 fn material_json(m: &Material, two_sided: bool) -> Value {
-    let (base, emissive, roughness) = look(m);
+    let PbrFactors {
+        base_color: base,
+        emissive,
+        roughness,
+    } = pbr_factors(m);
     let mut out = json!({
         "name": m.shader.name(),
         "pbrMetallicRoughness": {
@@ -1044,16 +1072,16 @@ fn cubic_tangents(
 /// that is more than a frame before the next, one more key at the frame
 /// before the next, with the held value (no frame falls between it and the
 /// next key, so what glTF does there is never seen).
-struct Held {
+struct KeysWithHoldEnds {
     frames: Vec<u32>,
     /// Per key of `frames`: the key of the node it stands for, and whether
     /// it is the added end of a hold.
     from: Vec<(usize, bool)>,
 }
 
-impl Held {
-    fn new(frames: &[u32], shapes: &[KeyShape]) -> Held {
-        let mut out = Held {
+impl KeysWithHoldEnds {
+    fn new(frames: &[u32], shapes: &[KeyShape]) -> KeysWithHoldEnds {
+        let mut out = KeysWithHoldEnds {
             frames: Vec::with_capacity(frames.len()),
             from: Vec::with_capacity(frames.len()),
         };
@@ -1107,12 +1135,12 @@ impl Held {
 /// that draws its mesh; and for a clip other than the played one, the
 /// played timeline, whose frame-0 weights the nodes hold (a clip's channel
 /// that never leaves them is left out).
-struct Targets<'a> {
+struct WeightTargets<'a> {
     draws_at: &'a [usize],
     own: Option<&'a Timeline>,
 }
 
-impl Targets<'_> {
+impl WeightTargets<'_> {
     /// Node `node`'s weights where no channel drives them, given the
     /// clip's own first ones.
     fn own<'a>(&'a self, node: usize, first: &'a [f32]) -> &'a [f32] {
@@ -1131,25 +1159,25 @@ fn weights_output(per_key: &[Vec<Vec<f32>>]) -> Vec<f32> {
 
 /// A node's weights as CUBICSPLINE (in-tangents, values, out-tangents per
 /// key), our Catmull-Rom or Kochanek-Bartels curve exactly: the targets
-/// three at a time through [`cubic_tangents`] and [`Held::tangents`], whose
+/// three at a time through [`cubic_tangents`] and [`KeysWithHoldEnds::tangents`], whose
 /// arithmetic is per component.
 fn cubic_weights(
     values: &[Vec<f32>],
-    held: &Held,
+    gltf_keys: &KeysWithHoldEnds,
     frames: &[u32],
     times: &[f32],
     tl: &Timeline,
     shapes: &[KeyShape],
 ) -> Vec<Vec<Vec<f32>>> {
     let targets = values.first().map_or(0, Vec::len);
-    let mut out = vec![vec![vec![0.0; targets]; 3]; held.frames.len()];
+    let mut out = vec![vec![vec![0.0; targets]; 3]; gltf_keys.frames.len()];
     for start in (0..targets).step_by(3) {
         let lane = |v: &Vec<f32>| {
             Vec3::from_array([0, 1, 2].map(|k| v.get(start + k).copied().unwrap_or(0.0)))
         };
         let packed: Vec<Vec3> = values.iter().map(lane).collect();
         let tangents = cubic_tangents(&packed, frames, times, tl.tangents(), shapes);
-        for (key, (a, v, o)) in held
+        for (key, (a, v, o)) in gltf_keys
             .tangents(&packed, &tangents, tl.fps())
             .into_iter()
             .enumerate()
@@ -1164,6 +1192,17 @@ fn cubic_weights(
     out
 }
 
+/// One baked channel's output: the glTF node and property it drives, the
+/// values at every frame (`width` floats each), and whether they never
+/// change from the node's own (then it is left out).
+struct BakedOutput {
+    node: usize,
+    path: &'static str,
+    values: Vec<f32>,
+    width: usize,
+    constant: bool,
+}
+
 /// Every node's channels sampled at every frame from 0 to the last
 /// keyframe, as LINEAR keys (quaternions sign-matched frame to frame, so a
 /// component lerp between two keys takes the short way); a channel that
@@ -1173,7 +1212,7 @@ fn baked_animation(
     tl: &Timeline,
     mode: Interpolation,
     base: Option<&[Transform]>,
-    targets: &Targets,
+    targets: &WeightTargets,
 ) -> Option<Animation> {
     let last = tl.last_frame();
     if last == 0 {
@@ -1196,40 +1235,52 @@ fn baked_animation(
         }
         // Left out: a channel that never changes and is the node's own value.
         let own = base.map(|b| b[node]);
-        let mut outputs: Vec<(usize, &'static str, Vec<f32>, usize, bool)> = vec![
-            (
+        let mut outputs = vec![
+            BakedOutput {
                 node,
-                "translation",
-                t.iter().flat_map(|v| v.to_array()).collect(),
-                3,
-                t.iter().all(|v| *v == t[0]) && own.is_none_or(|o| o.translation == t[0]),
-            ),
-            (
+                path: "translation",
+                values: t.iter().flat_map(|v| v.to_array()).collect(),
+                width: 3,
+                constant: t.iter().all(|v| *v == t[0]) && own.is_none_or(|o| o.translation == t[0]),
+            },
+            BakedOutput {
                 node,
-                "rotation",
-                q.iter().flat_map(|v| v.to_array()).collect(),
-                4,
-                q.iter().all(|v| *v == q[0]) && own.is_none(),
-            ),
-            (
+                path: "rotation",
+                values: q.iter().flat_map(|v| v.to_array()).collect(),
+                width: 4,
+                constant: q.iter().all(|v| *v == q[0]) && own.is_none(),
+            },
+            BakedOutput {
                 node,
-                "scale",
-                sc.iter().flat_map(|v| v.to_array()).collect(),
-                3,
-                sc.iter().all(|v| *v == sc[0]) && own.is_none_or(|o| o.scale == sc[0]),
-            ),
+                path: "scale",
+                values: sc.iter().flat_map(|v| v.to_array()).collect(),
+                width: 3,
+                constant: sc.iter().all(|v| *v == sc[0]) && own.is_none_or(|o| o.scale == sc[0]),
+            },
         ];
         if tl.scene().morph_of(node).is_some() {
             let w: Vec<Vec<f32>> = (0..=last).map(|f| tl.node_weights(node, f, mode)).collect();
             let constant = w.iter().all(|v| v[..] == *targets.own(node, &w[0]));
-            let output = weights_output(&[w]);
-            outputs.push((targets.draws_at[node], "weights", output, 1, constant));
+            outputs.push(BakedOutput {
+                node: targets.draws_at[node],
+                path: "weights",
+                values: weights_output(&[w]),
+                width: 1,
+                constant,
+            });
         }
-        for (node, path, output, width, constant) in outputs {
+        for BakedOutput {
+            node,
+            path,
+            values,
+            width,
+            constant,
+        } in outputs
+        {
             if constant {
                 continue;
             }
-            let output = b.floats(&output, width, None, false);
+            let output = b.floats(&values, width, None, false);
             samplers.push(Sampler {
                 input,
                 output,
@@ -1283,7 +1334,7 @@ fn animation(
     mode: Interpolation,
     rotations: &[Vec<Quat>],
     base: Option<&[Transform]>,
-    targets: &Targets,
+    targets: &WeightTargets,
 ) -> Option<Animation> {
     if tl.frames().len() < 2 {
         return None; // one keyframe: a still scene, all in the nodes
@@ -1321,7 +1372,7 @@ fn animation(
             .collect();
         // A held key keeps its value up to the frame before the next key:
         // one more key there makes that exact at every frame.
-        let held = Held::new(frames, &shapes);
+        let gltf_keys = KeysWithHoldEnds::new(frames, &shapes);
         for (path, get) in [
             ("translation", (|t| t.translation) as fn(&Transform) -> Vec3),
             ("scale", |t| t.scale),
@@ -1333,7 +1384,8 @@ fn animation(
             }
             let (output, how) = match mode {
                 Interpolation::Linear => (
-                    held.values(&values)
+                    gltf_keys
+                        .values(&values)
                         .iter()
                         .flat_map(|v| v.to_array())
                         .collect(),
@@ -1342,7 +1394,8 @@ fn animation(
                 Interpolation::Cubic => {
                     let tangents = cubic_tangents(&values, frames, &times, tl.tangents(), &shapes);
                     (
-                        held.tangents(&values, &tangents, fps)
+                        gltf_keys
+                            .tangents(&values, &tangents, fps)
                             .iter()
                             .flat_map(|&(a, v, o)| [a, v, o])
                             .flat_map(|v| v.to_array())
@@ -1351,9 +1404,9 @@ fn animation(
                     )
                 }
             };
-            channel(b, node, path, output, 3, how, &held.frames);
+            channel(b, node, path, output, 3, how, &gltf_keys.frames);
         }
-        let track = &held.values(&rotations[node]);
+        let track = &gltf_keys.values(&rotations[node]);
         let own = base.map_or(keys[0].rotation_deg, |b| b[node].rotation_deg);
         if keys.iter().any(|k| k.rotation_deg != own) {
             if mode == Interpolation::Cubic && tl.rotation_curve() == RotationCurve::Squad {
@@ -1363,7 +1416,7 @@ fn animation(
                 channel(b, node, "rotation", output, 4, "LINEAR", &frames);
             } else {
                 let output = track.iter().flat_map(|q| q.to_array()).collect();
-                channel(b, node, "rotation", output, 4, "LINEAR", &held.frames);
+                channel(b, node, "rotation", output, 4, "LINEAR", &gltf_keys.frames);
             }
         }
         if tl.scene().morph_of(node).is_some() {
@@ -1376,14 +1429,18 @@ fn animation(
                 .any(|v| v[..] != *targets.own(node, &values[0]))
             {
                 let (output, how) = match mode {
-                    Interpolation::Linear => (weights_output(&[held.values(&values)]), "LINEAR"),
+                    Interpolation::Linear => {
+                        (weights_output(&[gltf_keys.values(&values)]), "LINEAR")
+                    }
                     Interpolation::Cubic => (
-                        weights_output(&cubic_weights(&values, &held, frames, &times, tl, &shapes)),
+                        weights_output(&cubic_weights(
+                            &values, &gltf_keys, frames, &times, tl, &shapes,
+                        )),
                         "CUBICSPLINE",
                     ),
                 };
                 let at = targets.draws_at[node];
-                channel(b, at, "weights", output, 1, how, &held.frames);
+                channel(b, at, "weights", output, 1, how, &gltf_keys.frames);
             }
         }
     }
@@ -1416,6 +1473,12 @@ mod tests {
             m.set(name, v).unwrap();
         }
         m
+    }
+
+    /// A material's PBR factors as (base colour, emission, roughness).
+    fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
+        let f = pbr_factors(m);
+        (f.base_color, f.emissive, f.roughness)
     }
 
     fn near(a: [f32; 3], b: [f32; 3]) -> bool {
