@@ -15,14 +15,14 @@
 //!   sign-continuous so even a viewer that does not take the shorter arc
 //!   takes ours. glTF holds the last key, as we do.
 
-use std::borrow::Cow;
+mod buffer;
+mod schema;
+
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::Path;
 
-use base64::Engine;
 use glam::{Mat4, Quat, Vec3};
-use serde::Serialize;
 use serde_json::{Map, Value, json};
 
 use super::{EXTRAS_KEY, GltfError};
@@ -33,12 +33,8 @@ use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
 use crate::common::geometry::{self, Filter, Texture, Wrap};
 use crate::common::material::{Material, Shader, ShaderRegistry, ShapeRef};
-
-const ARRAY_BUFFER: u32 = 34962;
-const ELEMENT_ARRAY_BUFFER: u32 = 34963;
-const FLOAT: u32 = 5126;
-const UNSIGNED_INT: u32 = 5125;
-const UNSIGNED_SHORT: u32 = 5123;
+use buffer::{Builder, glb_file, gltf_file};
+use schema::{ARRAY_BUFFER, Animation, Channel, Node, Root, Sampler, Target};
 
 /// Which container to write.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,122 +57,6 @@ impl Format {
     }
 }
 
-// The glTF objects there are thousands of (one accessor, view, sampler and
-// channel per animated property of every node, a node per node) are typed,
-// so that writing them allocates nothing per field; the few others are
-// JSON values.
-
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-struct Root {
-    asset: Value,
-    scene: usize,
-    scenes: Vec<Value>,
-    nodes: Vec<Node>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    meshes: Vec<Value>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    materials: Vec<Value>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    textures: Vec<Value>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    images: Vec<Value>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    samplers: Vec<Value>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    skins: Vec<Value>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    animations: Vec<Animation>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    buffers: Vec<Buffer>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    buffer_views: Vec<View>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    accessors: Vec<Accessor>,
-}
-
-#[derive(Serialize)]
-struct Node {
-    name: String,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    translation: Option<[f32; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    rotation: Option<[f32; 4]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    scale: Option<[f32; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    mesh: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    skin: Option<usize>,
-    /// The weights of its mesh's morph targets where no animation drives
-    /// them, when they are not the mesh's own.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    weights: Option<Vec<f32>>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    children: Vec<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    extras: Option<Value>,
-}
-
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-struct Buffer {
-    byte_length: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    uri: Option<String>,
-}
-
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-struct View {
-    buffer: usize,
-    byte_offset: usize,
-    byte_length: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    target: Option<u32>,
-}
-
-#[derive(Serialize)]
-#[serde(rename_all = "camelCase")]
-struct Accessor {
-    buffer_view: usize,
-    component_type: u32,
-    count: usize,
-    #[serde(rename = "type")]
-    kind: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    min: Option<Vec<f32>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    max: Option<Vec<f32>>,
-}
-
-#[derive(Serialize)]
-struct Animation {
-    name: String,
-    samplers: Vec<Sampler>,
-    channels: Vec<Channel>,
-    extras: Value,
-}
-
-#[derive(Serialize)]
-struct Sampler {
-    input: usize,
-    output: usize,
-    interpolation: &'static str,
-}
-
-#[derive(Serialize)]
-struct Channel {
-    sampler: usize,
-    target: Target,
-}
-
-#[derive(Serialize)]
-struct Target {
-    node: usize,
-    path: &'static str,
-}
-
 /// The glTF of a document and its one binary buffer (not yet referenced by
 /// a URI).
 pub struct Exported {
@@ -186,30 +66,10 @@ pub struct Exported {
 
 impl Exported {
     /// The bytes of a `.gltf` or `.glb` file.
-    pub fn to_bytes(mut self, format: Format) -> Vec<u8> {
+    pub fn to_bytes(self, format: Format) -> Vec<u8> {
         match format {
-            Format::Gltf => {
-                if let Some(b) = self.root.buffers.first_mut() {
-                    let data = base64::engine::general_purpose::STANDARD.encode(&self.bin);
-                    b.uri = Some(format!("data:application/octet-stream;base64,{data}"));
-                }
-                let mut out = serde_json::to_vec(&self.root).expect("glTF serialises");
-                out.push(b'\n');
-                out
-            }
-            Format::Glb => {
-                let json = serde_json::to_vec(&self.root).expect("glTF serialises");
-                let glb = gltf::binary::Glb {
-                    header: gltf::binary::Header {
-                        magic: *b"glTF",
-                        version: 2,
-                        length: 0, // to_vec works the length out itself
-                    },
-                    json: Cow::Owned(json),
-                    bin: (!self.bin.is_empty()).then_some(Cow::Owned(self.bin)),
-                };
-                glb.to_vec().expect("writing to memory does not fail")
-            }
+            Format::Gltf => gltf_file(self.root, &self.bin),
+            Format::Glb => glb_file(&self.root, self.bin),
         }
     }
 }
@@ -250,106 +110,6 @@ pub fn save_with(
             source,
         }
     })
-}
-
-/// The accessors, buffer views and bytes being built.
-#[derive(Default)]
-struct Builder {
-    bin: Vec<u8>,
-    views: Vec<View>,
-    accessors: Vec<Accessor>,
-}
-
-impl Builder {
-    fn view(&mut self, bytes: impl Iterator<Item = [u8; 4]>, target: Option<u32>) -> usize {
-        // Every view starts 4-byte aligned, as f32 and u32 accessors need.
-        let offset = self.bin.len();
-        for b in bytes {
-            self.bin.extend_from_slice(&b);
-        }
-        self.views.push(View {
-            buffer: 0,
-            byte_offset: offset,
-            byte_length: self.bin.len() - offset,
-            target,
-        });
-        self.views.len() - 1
-    }
-
-    /// An accessor of `width`-component float elements (SCALAR, VEC3, VEC4),
-    /// with min and max when `bounds` (positions and animation inputs need them).
-    fn floats(&mut self, data: &[f32], width: usize, target: Option<u32>, bounds: bool) -> usize {
-        let view = self.view(data.iter().map(|f| f.to_le_bytes()), target);
-        let kind = match width {
-            1 => "SCALAR",
-            2 => "VEC2",
-            3 => "VEC3",
-            4 => "VEC4",
-            16 => "MAT4",
-            _ => unreachable!("only scalars, VEC2, VEC3, VEC4 and MAT4 are written"),
-        };
-        let mut a = Accessor {
-            buffer_view: view,
-            component_type: FLOAT,
-            count: data.len() / width,
-            kind,
-            min: None,
-            max: None,
-        };
-        if bounds {
-            let mut lo = vec![f32::MAX; width];
-            let mut hi = vec![f32::MIN; width];
-            for e in data.chunks(width) {
-                for k in 0..width {
-                    lo[k] = lo[k].min(e[k]);
-                    hi[k] = hi[k].max(e[k]);
-                }
-            }
-            a.min = Some(lo);
-            a.max = Some(hi);
-        }
-        self.accessors.push(a);
-        self.accessors.len() - 1
-    }
-
-    /// A JOINTS_0 accessor: four unsigned shorts per vertex.
-    fn joints(&mut self, data: impl Iterator<Item = [u16; 4]>) -> usize {
-        let mut count = 0;
-        let words = data.flat_map(|j| {
-            count += 1;
-            let b = j.map(u16::to_le_bytes);
-            [
-                [b[0][0], b[0][1], b[1][0], b[1][1]],
-                [b[2][0], b[2][1], b[3][0], b[3][1]],
-            ]
-        });
-        let view = self.view(words, Some(ARRAY_BUFFER));
-        self.accessors.push(Accessor {
-            buffer_view: view,
-            component_type: UNSIGNED_SHORT,
-            count,
-            kind: "VEC4",
-            min: None,
-            max: None,
-        });
-        self.accessors.len() - 1
-    }
-
-    fn indices(&mut self, data: &[u32]) -> usize {
-        let view = self.view(
-            data.iter().map(|i| i.to_le_bytes()),
-            Some(ELEMENT_ARRAY_BUFFER),
-        );
-        self.accessors.push(Accessor {
-            buffer_view: view,
-            component_type: UNSIGNED_INT,
-            count: data.len(),
-            kind: "SCALAR",
-            min: None,
-            max: None,
-        });
-        self.accessors.len() - 1
-    }
 }
 
 /// The glTF of a document; `mode` picks how translation and scale are
@@ -489,16 +249,6 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
     if let Some(sky) = &doc.sky {
         scene_extras.insert("sky".into(), json!(sky));
     }
-    // Views start 4-byte aligned, so the buffer is a multiple of 4 long, as
-    // GLB requires of its chunk.
-    let buffers = if b.bin.is_empty() {
-        Vec::new()
-    } else {
-        vec![Buffer {
-            byte_length: b.bin.len(),
-            uri: None,
-        }]
-    };
     let root = Root {
         asset: json!({ "version": "2.0", "generator": concat!("inbetween ", env!("CARGO_PKG_VERSION")) }),
         scene: 0,
@@ -513,7 +263,7 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
         samplers: meshes.samplers,
         skins: meshes.skins,
         animations,
-        buffers,
+        buffers: b.buffers(),
         buffer_views: b.views,
         accessors: b.accessors,
     };
@@ -1466,6 +1216,7 @@ fn animation(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use base64::Engine;
 
     fn material(shader: Shader, params: &[(&str, &[f32])]) -> Material {
         let mut m = Material::new(shader);
