@@ -16,14 +16,19 @@
 //!   takes ours. glTF holds the last key, as we do.
 
 mod buffer;
+mod material;
+mod mesh;
+mod scene;
 mod schema;
+mod skin;
+mod texture;
 
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::Path;
 
-use glam::{Mat4, Quat, Vec3};
-use serde_json::{Map, Value, json};
+use glam::{Quat, Vec3};
+use serde_json::json;
 
 use super::{EXTRAS_KEY, GltfError};
 use crate::anim::curve::{Interpolation, KeyShape, RotationCurve, Tangents, chord_scales};
@@ -31,10 +36,11 @@ use crate::anim::document::Document;
 use crate::anim::rotation::{angle_between, slerp};
 use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
-use crate::common::geometry::{self, Filter, Texture, Wrap};
-use crate::common::material::{Material, Shader, ShaderRegistry, ShapeRef};
 use buffer::{Builder, glb_file, gltf_file};
-use schema::{ARRAY_BUFFER, Animation, Channel, Node, Root, Sampler, Target};
+use mesh::Meshes;
+use scene::{Hierarchy, scene_json};
+use schema::{Animation, Channel, Root, Sampler, Target};
+use skin::Skins;
 
 /// Which container to write.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -121,76 +127,19 @@ pub fn export(doc: &Document, mode: Interpolation) -> Exported {
 /// [`export`], with the curves written as `curves` says.
 pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Exported {
     let tl = &doc.timeline;
-    let scene = tl.scene();
     let mut b = Builder::default();
     let mut meshes = Meshes::default();
+    let mut skins = Skins::default();
     let first = tl.rest();
     let rotations = rotation_tracks(tl);
-
-    let mut nodes: Vec<Node> = Vec::with_capacity(scene.len());
-    // Skinned meshes of nodes that have a parent, drawn from extra root nodes.
-    let mut lifted: Vec<Node> = Vec::new();
-    // Per node, the glTF node that draws its mesh (what weights target):
-    // the node itself, or (as `!lifted`) its lifted one.
-    let mut draws_at: Vec<usize> = (0..scene.len()).collect();
-    for (i, node) in scene.nodes().iter().enumerate() {
-        // Frame 0's weights, where they are not the mesh's own.
-        let weights = scene
-            .morph_of(i)
-            .map(|m| (tl.keyframe(0).expect("frame 0").weights(i), &m.weights))
-            .filter(|(w, own)| w != own)
-            .map(|(w, _)| w.to_vec());
-        let (t, q) = (first[i], rotations[i][0]);
-        let mut mesh = node
-            .mesh
-            .and_then(|m| meshes.mesh(&mut b, doc, m.shape, &m.material));
-        let mut skin = node.mesh.and_then(|m| meshes.skin(&mut b, doc, m.shape));
-        // A skinned mesh ignores its node's transform, and glTF validators
-        // warn where it has a parent (whose transform looks as if it should
-        // move it): such a mesh is drawn by a root node of its own that our
-        // import folds back onto its node (extras `mesh_of`).
-        let mut own_weights = weights;
-        if skin.is_some() && node.parent.is_some() {
-            draws_at[i] = !lifted.len();
-            lifted.push(Node {
-                name: format!("{} (skinned mesh)", node.name),
-                translation: None,
-                rotation: None,
-                scale: None,
-                mesh: mesh.take(),
-                skin: skin.take(),
-                weights: own_weights.take(),
-                children: Vec::new(),
-                extras: Some(json!({ EXTRAS_KEY: { "mesh_of": node.name } })),
-            });
-        }
-        nodes.push(Node {
-            name: node.name.clone(),
-            translation: (t.translation != Vec3::ZERO).then(|| t.translation.to_array()),
-            rotation: (q != Quat::IDENTITY).then(|| q.to_array()),
-            scale: (t.scale != Vec3::ONE).then(|| t.scale.to_array()),
-            mesh,
-            skin,
-            weights: own_weights,
-            children: scene.children(Some(i)).collect(),
-            extras: None,
-        });
-    }
-    let mut roots: Vec<usize> = scene.children(None).collect();
-    roots.extend(nodes.len()..nodes.len() + lifted.len());
-    for at in &mut draws_at {
-        if *at >= scene.len() {
-            *at = nodes.len() + !*at;
-        }
-    }
-    nodes.extend(lifted);
+    let hierarchy = Hierarchy::new(&mut b, &mut meshes, &mut skins, doc, &rotations);
 
     // A channel that never changes is left to the node's own value, the
     // played clip's frame 0; another clip's is written unless it is that.
     let write = |b: &mut Builder, clip: &Timeline, rotations: &[Vec<Quat>]| {
         let base = (!std::ptr::eq(clip, tl)).then_some(first);
         let targets = WeightTargets {
-            draws_at: &draws_at,
+            draws_at: &hierarchy.draws_at,
             own: base.map(|_| tl),
         };
         match curves {
@@ -237,449 +186,23 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
         animations[..=i].rotate_right(1);
     }
 
-    let mut scene_extras = Map::new();
-    scene_extras.insert("fps".into(), json!(tl.fps()));
-    scene_extras.insert("length".into(), json!(tl.length()));
-    if let Some(c) = &doc.camera {
-        scene_extras.insert("camera".into(), json!(c));
-    }
-    if let Some(l) = &doc.light {
-        scene_extras.insert("light".into(), json!(l));
-    }
-    if let Some(sky) = &doc.sky {
-        scene_extras.insert("sky".into(), json!(sky));
-    }
     let root = Root {
         asset: json!({ "version": "2.0", "generator": concat!("inbetween ", env!("CARGO_PKG_VERSION")) }),
         scene: 0,
-        scenes: vec![
-            json!({ "name": "Scene", "nodes": roots, "extras": { EXTRAS_KEY: scene_extras } }),
-        ],
-        nodes,
+        scenes: vec![scene_json(doc, &hierarchy.roots)],
+        nodes: hierarchy.nodes,
         meshes: meshes.json,
-        materials: meshes.materials,
-        textures: meshes.textures,
-        images: meshes.images,
-        samplers: meshes.samplers,
-        skins: meshes.skins,
+        materials: meshes.materials.json,
+        textures: meshes.textures.textures,
+        images: meshes.textures.images,
+        samplers: meshes.textures.samplers,
+        skins: skins.json,
         animations,
         buffers: b.buffers(),
         buffer_views: b.views,
         accessors: b.accessors,
     };
     Exported { root, bin: b.bin }
-}
-
-// ---- meshes and materials -------------------------------------------------
-
-/// A material's identity in the export: two of ours with the same key are
-/// one glTF material.
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
-struct MaterialKey {
-    shader: Shader,
-    /// Its parameters' bits.
-    params: [u32; 16],
-    /// Drawn from both sides.
-    two_sided: bool,
-    /// The base-colour texture, a glTF texture index.
-    base_color_texture: Option<usize>,
-    /// The normal map: a glTF texture index and its scale's bits.
-    normal_map: Option<(usize, u32)>,
-}
-
-#[derive(Default)]
-struct Meshes {
-    /// The accessors of each shape written so far.
-    geometry: HashMap<ShapeRef, Option<ShapeAccessors>>,
-    /// The glTF skin of each skinned mesh written so far.
-    skin_of: HashMap<u32, usize>,
-    /// The morph targets of each custom mesh written so far: per target
-    /// its POSITION offsets' accessor and its NORMAL offsets' (if any).
-    targets_of: HashMap<u32, Vec<(usize, Option<usize>)>>,
-    skins: Vec<Value>,
-    by_pair: HashMap<(ShapeRef, MaterialKey), usize>,
-    by_material: HashMap<MaterialKey, usize>,
-    json: Vec<Value>,
-    materials: Vec<Value>,
-    /// The glTF texture of each of our textures written so far (by address).
-    texture_of: HashMap<*const Texture, usize>,
-    textures: Vec<Value>,
-    images: Vec<Value>,
-    samplers: Vec<Value>,
-}
-
-impl Meshes {
-    /// The glTF texture of `t` (its image as PNG in the buffer, its
-    /// sampler), written once.
-    fn texture(&mut self, b: &mut Builder, t: &std::sync::Arc<Texture>) -> usize {
-        if let Some(&i) = self.texture_of.get(&std::sync::Arc::as_ptr(t)) {
-            return i;
-        }
-        let mut png = crate::formats::keyframe::meshes::png_of(t);
-        let length = png.len();
-        png.resize(length.div_ceil(4) * 4, 0);
-        let view = b.view(png.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]), None);
-        b.views[view].byte_length = length;
-        self.images
-            .push(json!({ "name": t.name, "bufferView": view, "mimeType": "image/png" }));
-        let wrap = |w: Wrap| match w {
-            Wrap::Repeat => 10497,
-            Wrap::MirroredRepeat => 33648,
-            Wrap::ClampToEdge => 33071,
-        };
-        let s = t.sampler;
-        let mag = match s.magnify {
-            Filter::Nearest => 9728,
-            Filter::Linear => 9729,
-        };
-        let min = match (s.minify, s.mipmaps) {
-            (Filter::Nearest, false) => 9728,
-            (Filter::Linear, false) => 9729,
-            (Filter::Nearest, true) => 9986,
-            (Filter::Linear, true) => 9987,
-        };
-        self.samplers.push(json!({
-            "magFilter": mag, "minFilter": min, "wrapS": wrap(s.wrap_u), "wrapT": wrap(s.wrap_v),
-        }));
-        self.textures.push(json!({
-            "source": self.images.len() - 1, "sampler": self.samplers.len() - 1,
-        }));
-        let index = self.textures.len() - 1;
-        self.texture_of.insert(std::sync::Arc::as_ptr(t), index);
-        index
-    }
-
-    /// The glTF mesh drawing `shape` with `material`; None for an empty mesh.
-    fn mesh(
-        &mut self,
-        b: &mut Builder,
-        doc: &Document,
-        shape: ShapeRef,
-        material: &Material,
-    ) -> Option<usize> {
-        let scene = doc.timeline.scene();
-        let two_sided = match shape {
-            ShapeRef::Builtin(s) => s == crate::common::material::Shape::Plane,
-            ShapeRef::Custom(c) => scene.meshes()[c as usize].two_sided,
-        };
-        let texture = match shape {
-            ShapeRef::Custom(c) if material.shader == Shader::Lambert => {
-                let m = &scene.meshes()[c as usize];
-                m.texture
-                    .as_ref()
-                    .filter(|_| !m.uvs.is_empty())
-                    .map(|t| self.texture(b, t))
-            }
-            _ => None,
-        };
-        let normal_map = match shape {
-            ShapeRef::Custom(c) if material.shader == Shader::Lambert => {
-                let m = &scene.meshes()[c as usize];
-                m.normal_map
-                    .as_ref()
-                    .filter(|_| !m.uvs.is_empty())
-                    .map(|n| (self.texture(b, &n.texture), n.scale.to_bits()))
-            }
-            _ => None,
-        };
-        let key = MaterialKey {
-            shader: material.shader,
-            params: material.params.map(f32::to_bits),
-            two_sided,
-            base_color_texture: texture,
-            normal_map,
-        };
-        if let Some(&m) = self.by_pair.get(&(shape, key)) {
-            return Some(m);
-        }
-        let ShapeAccessors {
-            position,
-            normal,
-            indices,
-            skin,
-            uv,
-            tangent,
-        } = (*self
-            .geometry
-            .entry(shape)
-            .or_insert_with(|| write_geometry(b, doc, shape)))?;
-        let next = self.materials.len();
-        let mat = *self.by_material.entry(key).or_insert(next);
-        if mat == next {
-            let mut m = material_json(material, two_sided);
-            if let Some(t) = texture {
-                m["pbrMetallicRoughness"]["baseColorTexture"] = json!({ "index": t });
-            }
-            if let Some((t, scale)) = normal_map {
-                m["normalTexture"] = json!({ "index": t, "scale": f32::from_bits(scale) });
-            }
-            self.materials.push(m);
-        }
-        let mut attributes = json!({ "POSITION": position, "NORMAL": normal });
-        if let Some(uv) = uv.filter(|_| texture.is_some() || normal_map.is_some()) {
-            attributes["TEXCOORD_0"] = json!(uv);
-        }
-        if let Some(t) = tangent.filter(|_| normal_map.is_some()) {
-            attributes["TANGENT"] = json!(t);
-        }
-        if let Some([joints, weights]) = skin {
-            attributes["JOINTS_0"] = json!(joints);
-            attributes["WEIGHTS_0"] = json!(weights);
-        }
-        let mut mesh = json!({
-            "name": scene.shape_name(shape),
-            "primitives": [{
-                "attributes": attributes,
-                "indices": indices,
-                "material": mat,
-            }],
-        });
-        if let ShapeRef::Custom(c) = shape
-            && let Some(morph) = &scene.meshes()[c as usize].morph
-        {
-            let targets = self.targets(b, doc, c);
-            mesh["primitives"][0]["targets"] = targets
-                .iter()
-                .map(|&(p, n)| match n {
-                    Some(n) => json!({ "POSITION": p, "NORMAL": n }),
-                    None => json!({ "POSITION": p }),
-                })
-                .collect();
-            mesh["weights"] = json!(morph.weights);
-            // Blender's importer and three.js name the targets from here.
-            let names: Vec<&str> = morph.targets.iter().map(|t| t.name.as_str()).collect();
-            mesh["extras"] = json!({ "targetNames": names });
-        }
-        if let ShapeRef::Builtin(s) = shape {
-            mesh["extras"] = json!({ EXTRAS_KEY: { "shape": s.name() } });
-        }
-        self.json.push(mesh);
-        let index = self.json.len() - 1;
-        self.by_pair.insert((shape, key), index);
-        Some(index)
-    }
-}
-
-impl Meshes {
-    /// The accessors of custom mesh `c`'s morph targets, written once: the
-    /// offsets back in the mesh's own coordinates (POSITION with its
-    /// bounds, as glTF requires of a target's).
-    fn targets(&mut self, b: &mut Builder, doc: &Document, c: u32) -> Vec<(usize, Option<usize>)> {
-        if let Some(t) = self.targets_of.get(&c) {
-            return t.clone();
-        }
-        let mesh = &doc.timeline.scene().meshes()[c as usize];
-        let scale = mesh.placement.x_axis.x;
-        let out: Vec<(usize, Option<usize>)> = mesh
-            .morph
-            .iter()
-            .flat_map(|m| &m.targets)
-            .map(|t| {
-                let positions: Vec<f32> = t
-                    .positions
-                    .iter()
-                    .flat_map(|d| (Vec3::from(*d) * scale).to_array())
-                    .collect();
-                let normals: Vec<f32> = t.normals.iter().flatten().copied().collect();
-                (
-                    b.floats(&positions, 3, Some(ARRAY_BUFFER), true),
-                    (!normals.is_empty()).then(|| b.floats(&normals, 3, Some(ARRAY_BUFFER), false)),
-                )
-            })
-            .collect();
-        self.targets_of.insert(c, out.clone());
-        out
-    }
-
-    /// The glTF skin of a node drawing `shape`, if the shape is a skinned
-    /// mesh: its joints (our nodes keep their indices in the export) and
-    /// inverse bind matrices, written once per mesh.
-    fn skin(&mut self, b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<usize> {
-        let ShapeRef::Custom(c) = shape else {
-            return None;
-        };
-        if let Some(&s) = self.skin_of.get(&c) {
-            return Some(s);
-        }
-        let scene = doc.timeline.scene();
-        let skin = scene.meshes()[c as usize].skin.as_ref()?;
-        let joints: Vec<usize> = skin
-            .joints
-            .iter()
-            .map(|j| scene.index_of(j))
-            .collect::<Option<_>>()?;
-        let matrices: Vec<f32> = skin
-            .inverse_bind
-            .iter()
-            .flat_map(Mat4::to_cols_array)
-            .collect();
-        let ibm = b.floats(&matrices, 16, None, false);
-        self.skins
-            .push(json!({ "joints": joints, "inverseBindMatrices": ibm }));
-        let index = self.skins.len() - 1;
-        self.skin_of.insert(c, index);
-        Some(index)
-    }
-}
-
-/// The accessors of a shape's geometry: POSITION, NORMAL, indices, and a
-/// skinned mesh's JOINTS_0 and WEIGHTS_0.
-#[derive(Clone, Copy)]
-struct ShapeAccessors {
-    position: usize,
-    normal: usize,
-    indices: usize,
-    skin: Option<[usize; 2]>,
-    /// TEXCOORD_0, for a mesh with texture coordinates.
-    uv: Option<usize>,
-    /// TANGENT, for a mesh with a normal map.
-    tangent: Option<usize>,
-}
-
-/// Writes a shape's vertices and triangles: a custom mesh back in its own
-/// coordinates, every normal of unit length (glTF requires it).
-fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<ShapeAccessors> {
-    let (g, placement, skin, uvs, tangents) = match shape {
-        ShapeRef::Builtin(s) => (geometry::shape(s), Mat4::IDENTITY, None, &[][..], &[][..]),
-        ShapeRef::Custom(c) => {
-            let m = &doc.timeline.scene().meshes()[c as usize];
-            let tangents = if m.normal_map.is_some() {
-                &m.tangents[..]
-            } else {
-                &[]
-            };
-            (
-                &m.geometry,
-                m.placement,
-                m.skin.as_ref(),
-                &m.uvs[..],
-                tangents,
-            )
-        }
-    };
-    if g.vertices.is_empty() || g.indices.len() < 3 {
-        return None;
-    }
-    let mut positions = Vec::with_capacity(g.vertices.len() * 3);
-    let mut normals = Vec::with_capacity(g.vertices.len() * 3);
-    for v in &g.vertices {
-        positions.extend(
-            placement
-                .transform_point3(Vec3::from(v.position))
-                .to_array(),
-        );
-        // The placement scales uniformly, so normals keep their direction.
-        let n = Vec3::from(v.normal).try_normalize().unwrap_or(Vec3::Y);
-        normals.extend(n.to_array());
-    }
-    let triangles = &g.indices[..g.indices.len() / 3 * 3];
-    Some(ShapeAccessors {
-        position: b.floats(&positions, 3, Some(ARRAY_BUFFER), true),
-        normal: b.floats(&normals, 3, Some(ARRAY_BUFFER), false),
-        indices: b.indices(triangles),
-        skin: skin.map(|s| {
-            let weights: Vec<f32> = s.influences.iter().flat_map(|i| i.weights).collect();
-            [
-                b.joints(s.influences.iter().map(|i| i.joints)),
-                b.floats(&weights, 4, Some(ARRAY_BUFFER), false),
-            ]
-        }),
-        uv: (!uvs.is_empty()).then(|| {
-            let flat: Vec<f32> = uvs.iter().flatten().copied().collect();
-            b.floats(&flat, 2, Some(ARRAY_BUFFER), false)
-        }),
-        tangent: (!tangents.is_empty()).then(|| {
-            let flat: Vec<f32> = tangents.iter().flatten().copied().collect();
-            b.floats(&flat, 4, Some(ARRAY_BUFFER), false)
-        }),
-    })
-}
-
-fn mix(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
-    [0, 1, 2].map(|k| (a[k] + (b[k] - a[k]) * t).clamp(0.0, 1.0))
-}
-
-fn scale(c: [f32; 3], s: f32) -> [f32; 3] {
-    c.map(|v| (v * s).clamp(0.0, 1.0))
-}
-
-/// What a PBR viewer can show of one of our materials: glTF's
-/// metallic-roughness factors (metallic is always 0).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct PbrFactors {
-    base_color: [f32; 3],
-    emissive: [f32; 3],
-    roughness: f32,
-}
-
-/// The PBR factors that look most like a material's shader. A parameter
-/// the shader lacks (its table can be edited while the program runs)
-/// counts as mid grey, or 1.
-fn pbr_factors(m: &Material) -> PbrFactors {
-    let c = |name: &str| -> [f32; 3] {
-        match m.get(name) {
-            Some(&[r, g, b]) => [r, g, b],
-            _ => [0.5; 3],
-        }
-    };
-    let s = |name: &str| m.get(name).map_or(1.0, |v| v[0]);
-    const BLACK: [f32; 3] = [0.0; 3];
-    let (base_color, emissive, roughness) = match m.shader {
-        // Blinn-Phong exponent to a GGX roughness: α² ≈ 2 / (n + 2).
-        Shader::Lambert => (
-            c("color"),
-            BLACK,
-            (2.0 / (s("shininess") + 2.0)).sqrt().sqrt(),
-        ),
-        Shader::Fire | Shader::Flame => {
-            let flame = mix(c("color2"), c("color1"), 0.5);
-            (flame, scale(flame, s("intensity").min(1.0)), 1.0)
-        }
-        Shader::Clouds => (mix(c("sky"), c("cloud"), s("coverage")), BLACK, 0.9),
-        Shader::Marble => (mix(c("base"), c("vein"), 0.2), BLACK, 0.3),
-        Shader::Lava => (
-            mix(c("hot"), c("crust"), s("crust_amount")),
-            scale(
-                c("hot"),
-                (1.0 - s("crust_amount")) * (s("glow") * 0.5).min(1.0),
-            ),
-            0.8,
-        ),
-        Shader::Plasma => (
-            mix(c("core"), c("color"), 0.5),
-            scale(c("color"), (s("rim") * 0.5).min(1.0)),
-            0.5,
-        ),
-    };
-    PbrFactors {
-        base_color,
-        emissive,
-        roughness,
-    }
-}
-
-fn material_json(m: &Material, two_sided: bool) -> Value {
-    let PbrFactors {
-        base_color: base,
-        emissive,
-        roughness,
-    } = pbr_factors(m);
-    let mut out = json!({
-        "name": m.shader.name(),
-        "pbrMetallicRoughness": {
-            "baseColorFactor": [base[0], base[1], base[2], 1.0],
-            "metallicFactor": 0.0,
-            "roughnessFactor": roughness.clamp(0.0, 1.0),
-        },
-        "extras": { EXTRAS_KEY: { "shader": m.shader.name(), "params": m.params_json_in(ShaderRegistry::builtin()) } },
-    });
-    if emissive != [0.0; 3] {
-        out["emissiveFactor"] = json!(emissive);
-    }
-    if two_sided {
-        out["doubleSided"] = json!(true);
-    }
-    out
 }
 
 // ---- the animation --------------------------------------------------------
@@ -1217,106 +740,7 @@ fn animation(
 mod tests {
     use super::*;
     use base64::Engine;
-
-    fn material(shader: Shader, params: &[(&str, &[f32])]) -> Material {
-        let mut m = Material::new(shader);
-        for (name, v) in params {
-            m.set(name, v).unwrap();
-        }
-        m
-    }
-
-    /// A material's PBR factors as (base colour, emission, roughness).
-    fn look(m: &Material) -> ([f32; 3], [f32; 3], f32) {
-        let f = pbr_factors(m);
-        (f.base_color, f.emissive, f.roughness)
-    }
-
-    fn near(a: [f32; 3], b: [f32; 3]) -> bool {
-        (0..3).all(|k| (a[k] - b[k]).abs() < 1e-6)
-    }
-
-    /// Each shader's base colour, emission and roughness, from parameters
-    /// chosen so every term shows (values worked by hand).
-    #[test]
-    fn each_shader_looks_as_its_parameters_say() {
-        let lambert = material(
-            Shader::Lambert,
-            &[("color", &[0.2, 0.4, 0.6]), ("shininess", &[30.0])],
-        );
-        let (base, glow, rough) = look(&lambert);
-        // α = (2 / (30 + 2))^½, roughness = α^½ = (1/16)^¼.
-        assert!(near(base, [0.2, 0.4, 0.6]) && glow == [0.0; 3]);
-        assert!((rough - 0.5).abs() < 1e-6, "{rough}");
-
-        for shader in [Shader::Fire, Shader::Flame] {
-            let dim = material(
-                shader,
-                &[
-                    ("color1", &[1.0, 0.5, 0.0]),
-                    ("color2", &[0.0, 0.5, 1.0]),
-                    ("intensity", &[0.5]),
-                ],
-            );
-            let (base, glow, rough) = look(&dim);
-            assert!(near(base, [0.5, 0.5, 0.5]), "{base:?}");
-            assert!(near(glow, [0.25, 0.25, 0.25]), "{glow:?}");
-            assert_eq!(rough, 1.0);
-            let bright = material(shader, &[("intensity", &[3.0])]);
-            let (base, glow, _) = look(&bright);
-            assert!(near(glow, base), "emission at most the colour");
-        }
-
-        let clouds = material(
-            Shader::Clouds,
-            &[
-                ("sky", &[0.0, 0.0, 1.0]),
-                ("cloud", &[1.0, 1.0, 1.0]),
-                ("coverage", &[0.25]),
-            ],
-        );
-        assert_eq!(look(&clouds), ([0.25, 0.25, 1.0], [0.0; 3], 0.9));
-
-        let marble = material(
-            Shader::Marble,
-            &[("base", &[0.0, 0.0, 0.0]), ("vein", &[1.0, 0.5, 0.0])],
-        );
-        let (base, glow, rough) = look(&marble);
-        assert!(near(base, [0.2, 0.1, 0.0]) && glow == [0.0; 3] && rough == 0.3);
-
-        let lava = material(
-            Shader::Lava,
-            &[
-                ("hot", &[1.0, 0.5, 0.0]),
-                ("crust", &[0.0, 0.0, 0.0]),
-                ("crust_amount", &[0.25]),
-                ("glow", &[1.0]),
-            ],
-        );
-        let (base, glow, rough) = look(&lava);
-        assert!(near(base, [0.75, 0.375, 0.0]), "{base:?}");
-        // (1 − 0.25) · min(1 · 0.5, 1) of the molten colour.
-        assert!(near(glow, [0.375, 0.1875, 0.0]), "{glow:?}");
-        assert_eq!(rough, 0.8);
-        let molten = material(Shader::Lava, &[("glow", &[4.0]), ("crust_amount", &[0.0])]);
-        let (_, glow, _) = look(&molten);
-        assert!(near(glow, molten.get("hot").unwrap().try_into().unwrap()));
-
-        let plasma = material(
-            Shader::Plasma,
-            &[
-                ("core", &[1.0, 1.0, 1.0]),
-                ("color", &[0.0, 0.0, 1.0]),
-                ("rim", &[1.0]),
-            ],
-        );
-        let (base, glow, rough) = look(&plasma);
-        assert!(near(base, [0.5, 0.5, 1.0]) && near(glow, [0.0, 0.0, 0.5]));
-        assert_eq!(rough, 0.5);
-        let strong = material(Shader::Plasma, &[("rim", &[3.0])]);
-        let (_, glow, _) = look(&strong);
-        assert!(near(glow, strong.get("color").unwrap().try_into().unwrap()));
-    }
+    use serde_json::Value;
 
     /// Squad through two keys is a slerp: the export keeps only the keys;
     /// through three uneven ones it needs frames between, but not all.
@@ -1429,39 +853,5 @@ mod tests {
                 .rotation;
             assert!(angle_between(*q, ours) < 1e-5, "frame {f}");
         }
-    }
-
-    #[test]
-    fn mixes_and_scales_stay_in_the_unit_range() {
-        assert_eq!(
-            mix([0.0, 1.0, 0.5], [1.0, 0.0, 0.5], 0.25),
-            [0.25, 0.75, 0.5]
-        );
-        assert_eq!(mix([0.0; 3], [1.0; 3], 2.0), [1.0; 3]);
-        assert_eq!(mix([0.0; 3], [1.0; 3], -1.0), [0.0; 3]);
-        assert_eq!(scale([0.5, 0.25, 1.0], 2.0), [1.0, 0.5, 1.0]);
-        assert_eq!(scale([0.5; 3], -1.0), [0.0; 3]);
-    }
-
-    /// A material's glTF: its look's factors, its own shader and
-    /// parameters in the extras, emission only where there is some.
-    #[test]
-    fn a_material_writes_its_look_and_its_own_parameters() {
-        let lambert = material(Shader::Lambert, &[("color", &[0.2, 0.4, 0.6])]);
-        let j = material_json(&lambert, false);
-        assert_eq!(j["name"], "lambert");
-        let f = &j["pbrMetallicRoughness"]["baseColorFactor"];
-        assert_eq!(f.as_array().unwrap().len(), 4);
-        assert!((f[1].as_f64().unwrap() - 0.4).abs() < 1e-6 && f[3] == 1.0);
-        assert_eq!(j["pbrMetallicRoughness"]["metallicFactor"], 0.0);
-        assert!(j.get("emissiveFactor").is_none() && j.get("doubleSided").is_none());
-        assert_eq!(j["extras"][EXTRAS_KEY]["shader"], "lambert");
-        let params = &j["extras"][EXTRAS_KEY]["params"];
-        assert!((params["shininess"].as_f64().unwrap() - 32.0).abs() < 1e-6);
-        assert!(params["color"].is_array());
-        let fire = material(Shader::Fire, &[]);
-        let j = material_json(&fire, true);
-        assert!(j["emissiveFactor"].is_array() && j["doubleSided"] == true);
-        assert_eq!(j["extras"][EXTRAS_KEY]["params"]["world_up"], false);
     }
 }
