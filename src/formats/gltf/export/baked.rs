@@ -2,11 +2,12 @@
 //! frame, as LINEAR keys, for importers that ignore CUBICSPLINE tangents or
 //! lerp quaternion components (Blender's).
 
-use glam::{Quat, Vec3};
+use glam::Vec3;
 use serde_json::json;
 
 use super::buffer::Builder;
 use super::channels::{Channels, WeightTargets, weights_output};
+use super::keys::sign_matched;
 use super::schema::{Animation, Target};
 use crate::anim::Sample;
 use crate::anim::curve::Interpolation;
@@ -89,12 +90,7 @@ fn transform_outputs(
 ) -> Vec<BakedOutput> {
     let t: Vec<Vec3> = samples.iter().map(|s| s[node].translation).collect();
     let sc: Vec<Vec3> = samples.iter().map(|s| s[node].scale).collect();
-    let mut q: Vec<Quat> = samples.iter().map(|s| s[node].rotation).collect();
-    for i in 1..q.len() {
-        if q[i].dot(q[i - 1]) < 0.0 {
-            q[i] = -q[i];
-        }
-    }
+    let q = sign_matched(samples.iter().map(|s| s[node].rotation));
     vec![
         BakedOutput {
             node,

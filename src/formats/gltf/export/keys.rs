@@ -9,25 +9,29 @@ use crate::anim::scene::Transform;
 use crate::anim::timeline::Timeline;
 
 /// Every node's rotation at each of its keys, as quaternions from our Euler
-/// conversion, each the sign nearer the one before (q and −q are the same
-/// rotation), so consecutive keys are never more than a half turn apart
-/// in 4D and a plain slerp between them takes the shorter arc, as ours does.
+/// conversion, [`sign_matched`] so that a plain slerp between them takes
+/// the shorter arc, as ours does.
 pub(super) fn rotation_tracks(tl: &Timeline) -> Vec<Vec<Quat>> {
     (0..tl.scene().len())
-        .map(|node| {
-            let mut track: Vec<Quat> = Vec::with_capacity(tl.node_frames(node).len());
-            for t in node_keys(tl, node) {
-                let mut q = t.rotation();
-                if let Some(prev) = track.last()
-                    && prev.dot(q) < 0.0
-                {
-                    q = -q;
-                }
-                track.push(q);
-            }
-            track
-        })
+        .map(|node| sign_matched(node_keys(tl, node).map(|t| t.rotation())))
         .collect()
+}
+
+/// `rotations`, each the sign nearer the one before (q and −q are the same
+/// rotation), so consecutive ones are never more than a half turn apart in
+/// 4D: a slerp between two, or a lerp of their components, takes the
+/// shorter arc.
+pub(super) fn sign_matched(rotations: impl Iterator<Item = Quat>) -> Vec<Quat> {
+    let mut track: Vec<Quat> = Vec::with_capacity(rotations.size_hint().0);
+    for mut q in rotations {
+        if let Some(prev) = track.last()
+            && prev.dot(q) < 0.0
+        {
+            q = -q;
+        }
+        track.push(q);
+    }
+    track
 }
 
 /// Node `node`'s transforms at its own keys, in frame order.

@@ -4,6 +4,7 @@
 
 use glam::Quat;
 
+use super::keys::sign_matched;
 use crate::anim::curve::Interpolation;
 use crate::anim::rotation::{angle_between, slerp};
 use crate::anim::timeline::Timeline;
@@ -16,8 +17,7 @@ pub const SQUAD_TOLERANCE: f32 = 2e-5;
 /// glTF's LINEAR: every keyframe, and in each segment between keys the
 /// fewest evenly spread frames (1, 2, 4, … parts, up to every frame) with
 /// which slerp between them stays within [`SQUAD_TOLERANCE`] of our squad at
-/// every frame. Signs follow each other, as in
-/// [`rotation_tracks`](super::keys::rotation_tracks).
+/// every frame; the quaternions [`sign_matched`].
 pub(super) fn dense_rotations(tl: &Timeline, node: usize) -> (Vec<u32>, Vec<Quat>) {
     let at = |f: u32| tl.sample_node(node, f, Interpolation::Cubic).rotation;
     let keys = tl.node_frames(node);
@@ -46,16 +46,7 @@ pub(super) fn dense_rotations(tl: &Timeline, node: usize) -> (Vec<u32>, Vec<Quat
         }
         frames.extend(pick(parts).into_iter().skip(1));
     }
-    let mut track: Vec<Quat> = Vec::with_capacity(frames.len());
-    for &f in &frames {
-        let mut q = at(f);
-        if let Some(prev) = track.last()
-            && prev.dot(q) < 0.0
-        {
-            q = -q;
-        }
-        track.push(q);
-    }
+    let track = sign_matched(frames.iter().map(|&f| at(f)));
     (frames, track)
 }
 
