@@ -2,7 +2,7 @@
 //! xvfb-run): destroyed without a request to close (`xdotool windowclose`)
 //! or its client's connection cut (`xdotool windowkill`). Either way the
 //! program ends with status 1 and one line, no panic, and unsaved changes
-//! in a recovery file beside the document (src/app/lost.rs). In a test
+//! in a recovery file beside the document (src/app/recovery.rs). In a test
 //! binary of its own, one window at a time, so that no other window takes
 //! the keyboard focus.
 

@@ -16,8 +16,8 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
 use super::editor::{Command, Editor};
-use super::lost;
-use super::quality::{Governor, Picture, Policy};
+use super::recovery;
+use super::adaptive::{Governor, Picture, Policy};
 use super::ui::{Drawn as PanelDrawn, PanelState, panel};
 use super::watch::ShaderWatch;
 use crate::anim::Document;
@@ -164,7 +164,7 @@ pub fn run(
         picture: Picture::default(),
         opts,
     };
-    lost::on_x_connection_lost();
+    recovery::on_x_connection_lost();
     if let Err(e) = event_loop.run_app(&mut app) {
         app.fail(anyhow!(e).context("running the window"), false);
     }
@@ -353,7 +353,7 @@ impl App {
         // What a broken X connection keeps: unsaved changes not given up on quitting.
         let e = &self.editor;
         let keep = e.is_dirty() && !e.prompts().quit;
-        lost::remember(
+        recovery::remember(
             e.history().current().doc_id(),
             keep,
             e.doc(),
@@ -643,28 +643,28 @@ impl App {
         }
         let mut line = format!("{why:#}");
         if self.editor.is_dirty() {
-            let kept = lost::keep(self.editor.doc(), self.editor.path(), self.editor.shaders());
+            let kept = recovery::keep(self.editor.doc(), self.editor.path(), self.editor.shaders());
             line = format!("{line}; {kept}");
         } else if lost_window {
             line.push_str("; nothing was unsaved");
         }
-        lost::closing(&line);
+        recovery::closing(&line);
         self.error = Some(anyhow!(line));
     }
 
     /// Runs a step of the loop that asks X about the window; see
-    /// [`lost::guard`]: when the window is found gone, the session ends.
+    /// [`recovery::guard`]: when the window is found gone, the session ends.
     fn guarded(&mut self, el: &ActiveEventLoop, step: impl FnOnce(&mut App, &ActiveEventLoop)) {
         if self.error.is_some() {
             return; // ending: the window may be gone
         }
         let window = self.window.clone();
-        let still_there = lost::guard(
+        let still_there = recovery::guard(
             || step(self, el),
-            move || window.is_some_and(|w| lost::probe(&w)),
+            move || window.is_some_and(|w| recovery::probe(&w)),
         );
         if !still_there {
-            self.fail(anyhow!(lost::WHY_WINDOW), true);
+            self.fail(anyhow!(recovery::WHY_WINDOW), true);
             el.exit();
         }
     }
@@ -697,8 +697,8 @@ impl App {
                     // The surface may be lost because the window is: say which.
                     let surface_lost =
                         matches!(e.downcast_ref(), Some(RenderError::SurfaceLost { .. }));
-                    if surface_lost && self.window.as_deref().is_some_and(lost::window_gone) {
-                        self.fail(anyhow!(lost::WHY_WINDOW), true);
+                    if surface_lost && self.window.as_deref().is_some_and(recovery::window_gone) {
+                        self.fail(anyhow!(recovery::WHY_WINDOW), true);
                     } else {
                         self.fail(e, false);
                     }
@@ -726,7 +726,7 @@ impl ApplicationHandler for App {
         if let WindowEvent::Destroyed = event {
             // We never destroy the window while the loop runs: someone else did.
             if !self.editor.prompts().quit {
-                self.fail(anyhow!(lost::WHY_WINDOW), true);
+                self.fail(anyhow!(recovery::WHY_WINDOW), true);
             }
             el.exit();
             return;

@@ -7,7 +7,7 @@ use clap::Args;
 
 use super::FileArg;
 use super::render::{GpuArgs, Size};
-use crate::app::quality::{DEFAULT_TARGET_FPS, Policy, Quality};
+use crate::app::adaptive::{DEFAULT_TARGET_FPS, Policy, Quality};
 use crate::app::window::{self, PlayOptions};
 use crate::formats::open;
 

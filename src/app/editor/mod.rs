@@ -17,7 +17,7 @@ use std::sync::Arc;
 use glam::Mat4;
 
 use super::history::{History, MergeKey, Snapshot};
-use super::quality::{Policy, Quality};
+use super::adaptive::{Policy, Quality};
 use crate::anim::{
     CameraSpec, Channel, Document, EditNode, Interpolation, KeyShape, Mesh, NodeId, Overrides,
     Pose, RotationCurve, Source, Transform, TreeEdit,

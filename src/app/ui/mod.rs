@@ -17,7 +17,7 @@ use egui::{Color32, Key, Modifiers, Rect};
 use egui_file_dialog::{DialogState, FileDialog};
 
 use super::editor::{Answer, Command, Edit, Editor, Pending, Space, Tool};
-use super::quality::Quality;
+use super::adaptive::Quality;
 
 /// The files File > Import… reads (and File > Open also opens).
 const MODELS: &str = "Models to import (*.gltf, *.glb, *.obj)";
