@@ -15,9 +15,9 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
+use super::adaptive::{Governor, Picture, Policy};
 use super::editor::{Command, Editor};
 use super::recovery;
-use super::adaptive::{Governor, Picture, Policy};
 use super::ui::{Drawn as PanelDrawn, PanelState, panel};
 use super::watch::ShaderWatch;
 use crate::anim::Document;

@@ -1,8 +1,15 @@
 //! Commands: what the panel asks for, applied one by one; the session
 //! commands here, document edits through `edits.rs`.
 
+use std::path::{Path, PathBuf};
+
 use super::edits::first_line;
-use super::*;
+use super::{Answer, Command, Edit, Editor, Message, Pending, ViewCamera};
+use crate::anim::{Document, Mesh};
+use crate::common::material::Shader;
+use crate::common::shader_source::Decl;
+use crate::formats::{keyframe, open};
+use crate::view::stage::{Camera, Orbit, Stage};
 
 impl Editor {
     pub fn apply(&mut self, command: Command) {

@@ -1,6 +1,8 @@
 //! Document edits: each one undoable step through the history.
 
-use super::*;
+use super::{Edit, EditError, Editor, ViewCamera};
+use crate::anim::{CameraSpec, Interpolation, Mesh, RotationCurve, Transform};
+use crate::app::history::{MergeKey, Snapshot};
 
 impl Editor {
     pub(super) fn edit(&mut self, edit: Edit) {

@@ -3,9 +3,10 @@
 //! continuous Euler degrees (running on past ±180° as the handles store
 //! them), and its own keys' values.
 
-use super::*;
-use crate::anim::TimelineError;
+use super::{EditError, Editor, KeyDrag};
 use crate::anim::rotation::euler_near;
+use crate::anim::{Channel, TimelineError, Transform};
+use crate::app::history::MergeKey;
 
 impl Editor {
     /// Node `node`'s channels (in the order of [`Channel::ALL`]) at each of

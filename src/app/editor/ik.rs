@@ -7,9 +7,11 @@
 use glam::{Affine3A, Vec3};
 
 use super::edits::transform_in;
-use super::*;
+use super::{EditError, Editor};
+use crate::anim::Transform;
 use crate::anim::ik::{self, Chain};
 use crate::anim::rotation::euler_near;
+use crate::app::history::MergeKey;
 
 impl Editor {
     /// The joints IK turns when `node` is dragged, root first: its

@@ -11,23 +11,18 @@
 //! the viewport read), `time.rs` (playing), `commands.rs` (applying
 //! commands), `edits.rs` (document edits), `tree.rs` (tree surgery).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
-use glam::Mat4;
-
-use super::history::{History, MergeKey, Snapshot};
 use super::adaptive::{Policy, Quality};
+use super::history::History;
 use crate::anim::{
-    CameraSpec, Channel, Document, EditNode, Interpolation, KeyShape, Mesh, NodeId, Overrides,
-    Pose, RotationCurve, Source, Transform, TreeEdit,
+    Channel, Document, Interpolation, KeyShape, NodeId, Overrides, Pose, RotationCurve, Transform,
 };
-use crate::common::material::{Material, Shader, ShaderRegistry, Shape};
+use crate::common::material::{Shader, ShaderRegistry, Shape};
 use crate::common::shader_source::Decl;
-use crate::formats::keyframe;
-use crate::formats::open;
-use crate::sink::{Target, frame_path};
-use crate::view::stage::{Camera, Orbit, Stage};
+use crate::sink::Target;
+use crate::view::stage::{Orbit, Stage};
 pub use error::EditError;
 
 mod commands;

@@ -1,8 +1,20 @@
 //! Reading the editor: the document, the session, and what is derived
 //! from them for the panel and the viewport (the pose, cameras, paths).
 
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::Mat4;
+
 use super::edits::transform_in;
-use super::*;
+use super::{
+    CameraState, Capture, Editor, Playback, PoseKey, Prompts, Selection, View, ViewCamera,
+};
+use crate::anim::{Document, Interpolation, KeyShape, Mesh, NodeId, Overrides, Pose, Transform};
+use crate::app::history::History;
+use crate::common::material::{Material, ShaderRegistry};
+use crate::sink::frame_path;
+use crate::view::stage::Camera;
 
 impl Editor {
     pub fn doc(&self) -> &Document {

@@ -1,6 +1,6 @@
 //! Time: playing, the current frame, capture of played frames.
 
-use super::*;
+use super::Editor;
 
 impl Editor {
     /// Advances time by `dt` seconds. Returns the frame to capture, if this

@@ -1,7 +1,11 @@
 //! Tree surgery: adding, deleting, renaming, duplicating and reparenting
 //! nodes, each with its keyframes kept in step.
 
-use super::*;
+use glam::Mat4;
+
+use super::{EditError, Editor};
+use crate::anim::{EditNode, Mesh, NodeId, Overrides, Source, Transform, TreeEdit};
+use crate::common::material::{Material, Shader, Shape};
 
 impl Editor {
     /// Runs a hierarchy edit as one step: the tree edit, the keyframes

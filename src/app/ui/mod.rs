@@ -16,8 +16,8 @@ use std::path::PathBuf;
 use egui::{Color32, Key, Modifiers, Rect};
 use egui_file_dialog::{DialogState, FileDialog};
 
-use super::editor::{Answer, Command, Edit, Editor, Pending, Space, Tool};
 use super::adaptive::Quality;
+use super::editor::{Answer, Command, Edit, Editor, Pending, Space, Tool};
 
 /// The files File > Import… reads (and File > Open also opens).
 const MODELS: &str = "Models to import (*.gltf, *.glb, *.obj)";
