@@ -6,7 +6,7 @@
 
 use glam::{Affine3A, Vec3};
 
-use super::edits::transform_in;
+use super::snapshot::transform_in;
 use super::{EditError, Editor};
 use crate::anim::Transform;
 use crate::anim::ik::{self, Chain};

@@ -8,8 +8,12 @@
 //! camera, the selection, capture; none of that touches the history.
 //!
 //! Here: the types and the state. Beside it: `read.rs` (what the panel and
-//! the viewport read), `time.rs` (playing), `commands.rs` (applying
-//! commands), `edits.rs` (document edits), `tree.rs` (tree surgery).
+//! the viewport read), `time.rs` (playing and capture), `commands.rs`
+//! (applying commands), `files.rs` (new, open, save, quit and the question
+//! about unsaved changes), `edits.rs` (document edits, dispatched),
+//! `keys.rs` (keyframe edits), `snapshot.rs` (what edits read of a history
+//! state), `graph.rs` (the graph editor's curves and drag), `ik.rs`
+//! (posing by IK), `tree.rs` (tree surgery).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -28,9 +32,12 @@ pub use error::EditError;
 mod commands;
 mod edits;
 mod error;
+mod files;
 mod graph;
 mod ik;
+mod keys;
 mod read;
+mod snapshot;
 mod time;
 mod tree;
 

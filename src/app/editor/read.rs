@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use glam::Mat4;
 
-use super::edits::transform_in;
+use super::snapshot::transform_in;
 use super::{
     CameraState, Capture, Editor, Playback, PoseKey, Prompts, Selection, View, ViewCamera,
 };

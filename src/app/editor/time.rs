@@ -1,6 +1,12 @@
 //! Time: playing, the current frame, capture of played frames.
 
+use std::path::PathBuf;
+
 use super::Editor;
+use crate::sink::Target;
+
+/// Why the capture's target cannot change now.
+const STILL_CAPTURING: &str = "the capture goes on where it started: stop it first";
 
 impl Editor {
     /// Advances time by `dt` seconds. Returns the frame to capture, if this
@@ -66,6 +72,68 @@ impl Editor {
             self.history.seal();
         }
         self.playback.frame = frame;
+    }
+
+    /// Moves by `n` frames, within the animation.
+    pub(super) fn step(&mut self, n: i64) {
+        let f = (self.playback.frame as i64 + n).clamp(0, self.last_frame() as i64);
+        self.go_to(f as u32);
+    }
+
+    /// Play! or Stop. Playing from the last frame starts over (not while
+    /// capturing); with "Capture to file" on, playing captures.
+    pub(super) fn toggle_play(&mut self) {
+        if self.playback.playing {
+            self.stop();
+            return;
+        }
+        if self.playback.frame >= self.last_frame() && !self.capture.enabled {
+            self.go_to(0);
+        }
+        self.playback.playing = true;
+        self.playback.carry = 0.0;
+        self.capture.capturing = self.capture.enabled;
+        self.capture.captured_current = false;
+        if self.capture.capturing
+            && let Err(e) = std::fs::create_dir_all(self.capture.target.folder())
+        {
+            self.stop();
+            let dir = self.capture.target.folder().display();
+            self.fail(format!("cannot capture into {dir}: {e}"));
+        }
+    }
+
+    /// "Capture to file": unchecking it ends a capture under way.
+    pub(super) fn set_capture(&mut self, on: bool) {
+        self.capture.enabled = on;
+        if !on {
+            self.capture.capturing = false;
+        }
+    }
+
+    /// Capture into folder `dir`; not while capturing (the frames so far
+    /// went to the old target).
+    pub(super) fn set_capture_dir(&mut self, dir: PathBuf) {
+        if self.capture.capturing {
+            self.say(STILL_CAPTURING);
+        } else {
+            self.capture.target = self.capture.target.in_folder(&dir);
+        }
+    }
+
+    /// Capture to PNG frames or to a video file; not while capturing.
+    pub(super) fn set_capture_to(&mut self, target: Target) {
+        if self.capture.capturing {
+            self.say(STILL_CAPTURING);
+        } else {
+            self.capture.target = target;
+        }
+    }
+
+    /// The capture's output failed (the window says so): stop, and say why.
+    pub(super) fn capture_failed(&mut self, why: &str) {
+        self.stop();
+        self.fail(format!("capture stopped: {why}"));
     }
 
     pub(super) fn stop(&mut self) {
