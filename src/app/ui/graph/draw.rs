@@ -8,7 +8,8 @@ use std::collections::BTreeSet;
 use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Stroke, Vec2};
 
 use super::channels::color;
-use super::state::{Drag, KeyId, Plot};
+use super::keys::KeyId;
+use super::state::{Drag, Plot};
 use super::view::{GraphView, KEY_RADIUS};
 use crate::app::editor::Editor;
 

@@ -9,7 +9,8 @@
 //! cursor. Every drag is one undo step.
 //!
 //! As Blender's `space_graph/` splits it: here the frame's orchestration;
-//! beside it `view.rs` (the mapping and the framing), `state.rs` (what is
+//! beside it `keys.rs` (a key by frame and channel), `view.rs` (the
+//! mapping and the framing), `state.rs` (what is
 //! kept between frames), `select.rs` (which keys the pointer picks),
 //! `input.rs` (keys, wheel, drags and the menu), `draw.rs` (the plot) and
 //! `channels.rs` (the colours and the channel list).
@@ -17,11 +18,13 @@
 mod channels;
 mod draw;
 mod input;
+mod keys;
 mod select;
 mod state;
 mod view;
 
-pub use state::{GraphState, KeyId};
+pub use keys::KeyId;
+pub use state::GraphState;
 pub use view::GraphView;
 
 use egui::{Color32, Pos2, Rect, Sense, Vec2};

@@ -6,7 +6,8 @@ use std::collections::BTreeSet;
 
 use egui::{Pos2, Rect};
 
-use super::state::{KeyId, Plot};
+use super::keys::KeyId;
+use super::state::Plot;
 use super::view::KEY_RADIUS;
 
 /// Which key is under a point: the nearest drawn one within reach.

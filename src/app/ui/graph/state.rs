@@ -5,15 +5,9 @@ use std::collections::BTreeSet;
 
 use egui::{Pos2, Rect};
 
+use super::keys::{KeyId, Keys};
 use super::view::GraphView;
 use crate::anim::Channel;
-
-/// A key of the shown node: its frame and channel.
-pub type KeyId = (u32, Channel);
-
-/// The shown node's keys: each keyed frame and the nine channels' values
-/// there (as [`crate::app::editor::Editor::channel_keys`] gives them).
-pub type Keys = [(u32, [f32; 9])];
 
 pub(super) enum Drag {
     /// Keys being dragged: where the drag began.

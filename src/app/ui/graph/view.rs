@@ -7,7 +7,7 @@ use std::collections::BTreeSet;
 
 use egui::{Pos2, Rect};
 
-use super::state::KeyId;
+use super::keys::KeyId;
 use crate::anim::Channel;
 use crate::app::editor::Editor;
 
