@@ -4,9 +4,11 @@
 //! Layout: the menu bar on top; the timeline (the Animation panel's
 //! controls and the keyframe strip) along the bottom with a status line
 //! under it; the scene tree and the inspector on the right, each scrolling
-//! on its own; the 3D view in the middle.
+//! on its own; the 3D view in the middle. The keyframe strip is a folder
+//! of its own (`strip/`), as the graph editor is (`graph/`).
 
 pub mod graph;
+mod strip;
 mod timeline;
 mod tree;
 mod viewport;
@@ -43,7 +45,7 @@ pub struct PanelState {
     import: FileDialog,
     purpose: Option<Purpose>,
     tree: tree::TreeState,
-    strip: timeline::StripState,
+    strip: strip::StripState,
     graph: graph::GraphState,
     view: viewport::ViewportState,
     styled: bool,
