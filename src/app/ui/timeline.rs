@@ -6,7 +6,7 @@
 
 use egui::Color32;
 
-use super::Purpose;
+use super::dialogs::Purpose;
 use super::strip::{StripState, keyframe_strip};
 use crate::anim::{Interpolation, RotationCurve};
 use crate::app::editor::{Command, Edit, Editor};
