@@ -10,7 +10,7 @@
 //! `menus.rs`, `shortcuts.rs` (and the help window), `status.rs`,
 //! `timeline.rs` (the controls) over `strip/` (the keyframe strip),
 //! `graph/` (the graph editor), `tree.rs` (scene tree and inspector),
-//! `viewport.rs` (the 3D view's interaction and overlays), `question.rs`
+//! `viewport/` (the 3D view's interaction and overlays), `question.rs`
 //! (unsaved changes) and `dialogs.rs` (the file dialogs).
 
 mod dialogs;
