@@ -1,0 +1,28 @@
+//! What the panel last laid out, kept for --report: where the timeline and
+//! the graph editor's plot are, and the window's size.
+
+use egui::Rect;
+
+use crate::app::ui::PanelOutput;
+use crate::app::ui::graph::GraphView;
+
+/// What the panel last laid out, in points, for the report.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PanelLayout {
+    /// The timeline's controls and keyframe strip.
+    pub timeline: Rect,
+    /// The whole window.
+    pub screen: Rect,
+    /// The graph editor's plot and view, when it shows a node.
+    pub graph: Option<(Rect, GraphView)>,
+}
+
+impl PanelLayout {
+    pub fn of(output: &PanelOutput) -> PanelLayout {
+        PanelLayout {
+            timeline: output.timeline_rect,
+            screen: output.screen_rect,
+            graph: output.graph,
+        }
+    }
+}
