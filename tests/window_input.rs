@@ -11,6 +11,8 @@ use std::process::Command;
 /// Held by each test for its window's life.
 static ONE_WINDOW: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
+/// A fixed pause: only where nothing the window reports tells that it is
+/// done (each use says why); elsewhere the tests wait on the report.
 fn pause(ms: u64) {
     std::thread::sleep(std::time::Duration::from_millis(ms));
 }
@@ -46,7 +48,6 @@ fn clicking_dragging_and_undoing_with_real_input() {
     wait_for(&w.report, |r| r["selected"] == "shoulder");
     xdotool(&["keydown", "alt", "click", "1", "keyup", "alt"]);
     wait_for(&w.report, |r| r["selected"] == "upper_arm");
-    pause(200);
 
     // Its translate arrow along local x, grabbed 70% of the way out.
     let start = tl.keyframe(0).unwrap().transforms().unwrap()[node];
@@ -65,16 +66,28 @@ fn clicking_dragging_and_undoing_with_real_input() {
     let dir = (to - from).normalize();
     let [x, y] = at(grab);
     xdotool(&["mousemove", "--window", &w.window, &x, &y, "mousedown", "1"]);
+    // A press alone changes nothing the report shows: a pause, so that the
+    // window sees it before the first move.
     pause(200);
+    // Each step (10 points, past egui's click distance) moves the node:
+    // the report shows it before the next, so the drag spans many frames.
+    let translation = |r: &serde_json::Value| -> Vec<f32> {
+        serde_json::from_value(r["transform"]["translation"].clone()).unwrap()
+    };
+    let mut was = start.translation.to_array().to_vec();
     for step in 1..=8 {
         let [x, y] = at(grab + dir * (10.0 * step as f32));
         xdotool(&["mousemove", "--window", &w.window, &x, &y]);
-        pause(60);
+        let r = wait_for(&w.report, |r| translation(r) != was);
+        assert_eq!(r["undo"], "Move upper_arm", "step {step}: {r}");
+        was = translation(&r);
     }
     xdotool(&["mouseup", "1"]);
-    pause(300);
     xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
-    pause(300);
+    let back = start.translation.to_array().to_vec();
+    wait_for(&w.report, |r| {
+        r["redo"] == "Move upper_arm" && translation(r) == back
+    });
     quit_cleanly(&mut w.child);
     let r = read();
     assert_eq!(r["selected"], "upper_arm", "{r}");
@@ -260,18 +273,22 @@ fn shaders_edited_while_running_are_swapped_in() {
     wait_for(&report, |r| r["presented"].as_u64() >= Some(10));
     let fire = glsl.join("fire.frag");
     let original = std::fs::read_to_string(&fire).unwrap();
-    // Modification times have a resolution; make sure this one is new.
-    pause(1100);
-    std::fs::write(&fire, original.replace("emit(", "emit(no_such_thing + ")).unwrap();
+    // The watcher tells a save by a new modification time, and those have
+    // a resolution (a second or two on some file systems): each save here
+    // is stamped 10 s past the one before, instead of waiting for the
+    // clock to move on.
+    let copied = std::fs::metadata(&fire).unwrap().modified().unwrap();
+    let save = |text: String, n: u64| {
+        std::fs::write(&fire, text).unwrap();
+        let f = std::fs::File::options().write(true).open(&fire).unwrap();
+        f.set_modified(copied + std::time::Duration::from_secs(10 * n))
+            .unwrap();
+    };
+    save(original.replace("emit(", "emit(no_such_thing + "), 1);
     let r = wait_for(&report, |r| r["shader_error"].is_string());
     let error = r["shader_error"].as_str().unwrap();
     assert!(error.contains("fire.frag:"), "{error}");
-    pause(1100);
-    std::fs::write(
-        &fire,
-        original.replace("emit(", "emit(vec3(0.2, 0.0, 0.0) + "),
-    )
-    .unwrap();
+    save(original.replace("emit(", "emit(vec3(0.2, 0.0, 0.0) + "), 2);
     let r = wait_for(&report, |r| r["shader_error"].is_null());
     assert!(
         r["message"]
@@ -296,21 +313,24 @@ fn shaders_edited_while_running_are_swapped_in() {
 }
 
 /// Esc with a menu open closes the menu and nothing else (the selection
-/// stays); with no menu open it deselects.
+/// stays); with no menu open it deselects. The report says when the menu
+/// is open: the first report with it closed is of the frame that took the
+/// Esc, so the selection there is what that Esc left.
 #[test]
 fn escape_closes_an_open_menu_before_it_deselects() {
     let mut w = start("escape", &["--size", "1000x640", "--select", "elbow"]);
+    assert_eq!(w.first["menu_open"], false, "{}", w.first);
     // The File menu, top left of the menu bar.
     xdotool(&["mousemove", "--window", &w.window, "20", "11", "click", "1"]);
-    pause(600);
+    let r = wait_for(&w.report, |r| r["menu_open"] == true);
+    assert_eq!(r["selected"], "elbow", "{r}");
     xdotool(&["key", "Escape"]);
-    pause(600);
-    let r = wait_for(&w.report, |r| r["selected"] == "elbow");
+    let r = wait_for(&w.report, |r| r["menu_open"] == false);
     assert_eq!(r["selected"], "elbow", "Esc closed the menu only: {r}");
     // The menu is closed: the next Esc is the view's, and deselects.
     xdotool(&["key", "Escape"]);
     let r = wait_for(&w.report, |r| r["selected"].is_null());
-    assert!(r["selected"].is_null(), "{r}");
+    assert_eq!(r["menu_open"], false, "{r}");
     quit_cleanly(&mut w.child);
 }
 
@@ -327,6 +347,8 @@ fn quitting_unsaved_and_saving_writes_the_typed_name() {
     xdotool(&["key", "k"]);
     wait_for(&w.report, |r| r["dirty"] == true);
     xdotool(&["key", "--clearmodifiers", "ctrl+q"]);
+    // The question is not in the report: a pause for it to be drawn (a
+    // click lands on what the frame before laid out).
     pause(800);
     // The question's Save button, then the dialog's file name field.
     xdotool(&[
@@ -338,7 +360,10 @@ fn quitting_unsaved_and_saving_writes_the_typed_name() {
         "click",
         "1",
     ]);
-    pause(1000);
+    // Save without a file asks where; the Save As dialog itself is not in
+    // the report: a pause for egui to lay it out before it takes a click.
+    wait_for(&w.report, |r| r["message"] == "choose where to save it");
+    pause(500);
     xdotool(&[
         "mousemove",
         "--window",
@@ -348,6 +373,7 @@ fn quitting_unsaved_and_saving_writes_the_typed_name() {
         "click",
         "1",
     ]);
+    // The field's focus and the typed name are not in the report either.
     pause(500);
     xdotool(&["key", "--clearmodifiers", "ctrl+a"]);
     xdotool(&["type", "typed"]);
@@ -427,15 +453,22 @@ fn dragging_a_key_in_the_graph_editor_changes_that_value() {
         "mousedown",
         "1",
     ]);
+    // A press alone changes nothing the report shows: a pause, so that the
+    // window sees it before the first move.
     pause(200);
+    // The report follows the drag step by step: from the second step on
+    // (the first, 5 points, is within egui's click distance and starts no
+    // drag) each shows its value before the next is made.
+    let near = |got: f32, want: f32| (got - want).abs() < 1e-3 * want.abs().max(1.0);
     for step in 1..=8 {
         let to = format!("{}", y - 5.0 * step as f32);
         xdotool(&["mousemove", "--window", &w.window, &format!("{x}"), &to]);
-        pause(60);
+        if step >= 2 {
+            let want = key.rotation_deg.x + 5.0 * step as f32 * f("values_per_point");
+            wait_for(&w.report, |r| near(rotation(r)[0], want));
+        }
     }
     xdotool(&["mouseup", "1"]);
-    // The report follows the drag step by step: wait for where it ends
-    // (a loaded machine shows the steps before it).
     let want = key.rotation_deg.x + 40.0 * f("values_per_point");
     let r = wait_for(&w.report, |r| {
         r["undo"] == "Change rotation x of elbow at frame 22"
@@ -493,6 +526,9 @@ fn dragging_a_key_sideways_in_the_graph_editor_moves_it_in_time() {
         "mousedown",
         "1",
     ]);
+    // Paced, not waited on: a press, and steps of less than a frame in
+    // time, show nothing in the report (it shows frame 0); the pauses
+    // spread the drag over many frames, which is what this test is about.
     pause(200);
     for step in 1..=8 {
         let to = format!("{}", (x + dx * step as f32 / 8.0).round());
@@ -549,6 +585,9 @@ fn alt_dragging_the_move_handle_poses_the_chain_by_ik() {
     let [x, y] = at(grab);
     xdotool(&["mousemove", "--window", &w.window, &x, &y]);
     xdotool(&["keydown", "alt", "mousedown", "1"]);
+    // Paced, not waited on: the report shows the torch, which IK does not
+    // move (its ancestors turn), so no step shows there; the pauses spread
+    // the drag over frames as a hand would.
     pause(200);
     for step in 1..=8 {
         let [x, y] = at(grab - dir * (8.0 * step as f32));
@@ -565,6 +604,8 @@ fn alt_dragging_the_move_handle_poses_the_chain_by_ik() {
     );
     // docs/images/ik.png is this moment (ImageMagick's import, when asked).
     if let Some(png) = std::env::var_os("INBETWEEN_IK_PICTURE") {
+        // The report is written once the frame is presented; nothing says
+        // when the X server shows it: a pause before the screen is read.
         pause(500);
         let ok = Command::new("import")
             .args(["-window", "root"])

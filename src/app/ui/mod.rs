@@ -72,6 +72,9 @@ pub struct PanelOutput {
     pub graph: Option<(Rect, graph::GraphView)>,
     /// The whole window, in points.
     pub screen_rect: Rect,
+    /// A menu (or another popup) is open at the end of the frame: the next
+    /// Esc closes it and does nothing else.
+    pub menu_open: bool,
 }
 
 pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> PanelOutput {
@@ -152,5 +155,6 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         timeline_rect,
         graph: st.graph.shown,
         screen_rect: ctx.content_rect(),
+        menu_open: egui::Popup::is_any_open(&ctx),
     }
 }

@@ -1,5 +1,6 @@
 //! What the panel last laid out, kept for --report: where the timeline and
-//! the graph editor's plot are, and the window's size.
+//! the graph editor's plot are, the window's size, and whether a menu is
+//! open.
 
 use egui::Rect;
 
@@ -15,6 +16,8 @@ pub(super) struct PanelLayout {
     pub screen: Rect,
     /// The graph editor's plot and view, when it shows a node.
     pub graph: Option<(Rect, GraphView)>,
+    /// A menu (or another popup) is open: Esc is its.
+    pub menu_open: bool,
 }
 
 impl PanelLayout {
@@ -23,6 +26,7 @@ impl PanelLayout {
             timeline: output.timeline_rect,
             screen: output.screen_rect,
             graph: output.graph,
+            menu_open: output.menu_open,
         }
     }
 }

@@ -31,6 +31,7 @@ impl App {
                 "plot": [r.min.x, r.min.y, r.max.x, r.max.y],
                 "start": v.start, "frames_per_point": v.frames_per_point,
                 "top": v.top, "values_per_point": v.values_per_point })),
+            "menu_open": layout.map(|l| l.menu_open),
             "pixels_per_point": self.window.as_ref().map(|w| w.scale_factor()),
             "camera": { "eye": camera.eye.to_array(), "target": camera.target.to_array(),
                         "fov_deg": camera.fov_y_deg },
