@@ -87,6 +87,18 @@ fn names_in(dir: &Path) -> Vec<String> {
     names
 }
 
+/// Whether a process runs with an argument that ends in `name` (Linux's
+/// /proc: each process's command line, its arguments apart by NULs).
+fn running_with(name: &str) -> bool {
+    let procs = std::fs::read_dir("/proc").expect("/proc, to see which processes run");
+    procs.flatten().any(|p| {
+        std::fs::read(p.path().join("cmdline")).is_ok_and(|line| {
+            line.split(|&b| b == 0)
+                .any(|arg| arg.ends_with(name.as_bytes()))
+        })
+    })
+}
+
 #[test]
 fn mp4_and_webm_have_the_frames_size_and_rate_of_the_file() {
     let dir = scratch("probe");
@@ -372,7 +384,18 @@ fn a_killed_encode_leaves_no_file_that_looks_complete() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(500)); // ffmpeg sees the pipe close
+    // ffmpeg sees the pipe close, finishes its file and ends: until then
+    // it may still write (the MP4 muxer reopens its output to move the
+    // index to the front), so wait for it to end.
+    let tmp = names_in(&dir);
+    let killed = std::time::Instant::now();
+    while tmp.iter().any(|name| running_with(name)) {
+        assert!(
+            killed.elapsed().as_secs() < 30,
+            "ffmpeg still writes {tmp:?}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
     assert!(!video.exists(), "a killed render left {}", video.display());
     let names = names_in(&dir);
     assert!(
