@@ -8,34 +8,36 @@
 //! camera, the selection, capture; none of that touches the history.
 //!
 //! Here: the types and the state. Beside it: `read.rs` (what the panel and
-//! the viewport read), `time.rs` (playing), `commands.rs` (applying
-//! commands), `edits.rs` (document edits), `tree.rs` (tree surgery).
+//! the viewport read), `time.rs` (playing and capture), `commands.rs`
+//! (applying commands), `files.rs` (new, open, save, quit and the question
+//! about unsaved changes), `edits.rs` (document edits, dispatched),
+//! `keys.rs` (keyframe edits), `snapshot.rs` (what edits read of a history
+//! state), `graph.rs` (the graph editor's curves and drag), `ik.rs`
+//! (posing by IK), `tree.rs` (tree surgery).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
-use glam::Mat4;
-
-use super::history::{History, MergeKey, Snapshot};
-use super::quality::{Policy, Quality};
+use super::adaptive::{Policy, Quality};
+use super::history::History;
 use crate::anim::{
-    CameraSpec, Channel, Document, EditNode, Interpolation, KeyShape, Mesh, NodeId, Overrides,
-    Pose, RotationCurve, Source, Transform, TreeEdit,
+    Channel, Document, Interpolation, KeyShape, NodeId, Overrides, Pose, RotationCurve, Transform,
 };
-use crate::common::material::{Material, Shader, ShaderRegistry, Shape};
+use crate::common::material::{Shader, ShaderRegistry, Shape};
 use crate::common::shader_source::Decl;
-use crate::formats::keyframe;
-use crate::formats::open;
-use crate::sink::{Target, frame_path};
-use crate::view::stage::{Camera, Orbit, Stage};
+use crate::sink::Target;
+use crate::view::stage::{Orbit, Stage};
 pub use error::EditError;
 
 mod commands;
 mod edits;
 mod error;
+mod files;
 mod graph;
 mod ik;
+mod keys;
 mod read;
+mod snapshot;
 mod time;
 mod tree;
 
