@@ -23,7 +23,7 @@
 // Per draw, 128 bytes (the guaranteed minimum of maxPushConstantsSize).
 layout(push_constant) uniform Push {
     mat4 model;       // model -> world
-    vec4 params[4];   // the shader's parameters, slots as in src/material.rs;
+    vec4 params[4];   // the shader's parameters, slots as in src/common/material.rs;
                       // slot 15 (params[3].w) is the editor's mark of the draw
 } pc;
 

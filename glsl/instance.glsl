@@ -22,7 +22,7 @@ bool deformed() {
 
 // The vertex's position (normal: false) or normal (true) moved by the
 // draw's morph targets at their weights: v + sum of w_t * offset_t, in
-// target order, as src/geometry.rs (Morph::apply) does it on the CPU.
+// target order, as src/common/geometry.rs (Morph::apply) does it on the CPU.
 vec3 morphed(vec3 v, bool normal) {
     uint count = deformed() ? uint(pc.model[0][3]) : 0u;
     uint slot = uint(pc.model[1][0]);
@@ -40,7 +40,7 @@ vec3 morphed(vec3 v, bool normal) {
 }
 
 // Linear blend skinning (glTF 2.0 3.7.3): the vertex's joint matrices mixed
-// by its weights; src/anim/pose.rs does the same on the CPU.
+// by its weights; src/anim/pose/morphs.rs does the same on the CPU.
 mat4 skin_matrix() {
     uint first = uint(pc.model[0][0]);
     Influence v = influences[gl_VertexIndex + int(pc.model[0][1])];

@@ -14,7 +14,7 @@ layout(location = 10) flat in vec4 v_params[4];
 layout(location = 0) out vec4 out_color;
 
 // Each material shader declares its parameters (`// @param` lines) and
-// reads them as P_<name> after `#include "params"` (src/shader_source.rs).
+// reads them as P_<name> after `#include "params"` (src/common/shader_source.rs).
 
 // The object's noise seed (slot 12): the `seed` parameter, or when that is
 // 0 a hash of the node's name (filled in per draw, see src/framer.rs).
