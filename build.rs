@@ -18,8 +18,8 @@ use glslang_link as _;
 mod shader_source;
 
 /// The material shaders, in `Shader::ALL` order (src/common/material.rs).
-const MATERIALS: [&str; 7] = [
-    "lambert", "fire", "clouds", "marble", "lava", "plasma", "flame",
+const MATERIALS: [&str; 8] = [
+    "lambert", "fire", "clouds", "marble", "lava", "plasma", "flame", "pbr",
 ];
 
 fn main() {

@@ -19,6 +19,9 @@
 #define TEXTURE_SET 2         // per draw: the mesh's textures (lambert.frag)
 #define TEXTURE_BASE_COLOR 0
 #define TEXTURE_NORMAL_MAP 1
+#define TEXTURE_METAL_ROUGH 2   // pbr.frag: blue metalness, green roughness
+#define TEXTURE_OCCLUSION 3     // pbr.frag: red
+#define TEXTURE_EMISSIVE 4      // pbr.frag
 
 // Per draw, 128 bytes (the guaranteed minimum of maxPushConstantsSize).
 layout(push_constant) uniform Push {
@@ -83,14 +86,16 @@ layout(std430, set = FRAME_SET, binding = FRAME_INFLUENCES) readonly buffer Infl
     Influence influences[];
 };
 
-// The mesh registry's surface records, one per vertex at gl_VertexIndex
-// (zeros for meshes without): the tangent (xyz; w the bitangent's sign),
-// texture coordinates, and the normal map's scale (src/render/mesh/pack.rs).
+// The mesh registry's surface records, one per vertex at gl_VertexIndex:
+// the tangent (xyz; w the bitangent's sign), texture coordinates, the normal
+// map's scale, and the vertex colour (alpha -1: none); zeros and no colour
+// for meshes without (src/render/mesh/pack.rs).
 struct Surface {
     vec4 tangent;
     vec2 uv;
     float normal_scale;
     float unused;
+    vec4 color;
 };
 layout(std430, set = FRAME_SET, binding = FRAME_SURFACES) readonly buffer Surfaces {
     Surface surfaces[];

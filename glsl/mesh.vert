@@ -17,6 +17,8 @@ layout(location = 10) flat out vec4 v_params[4];
 layout(location = 14) out vec2 v_uv;
 layout(location = 4) out vec4 v_tangent;
 layout(location = 5) out float v_normal_scale;
+// The vertex colour (surface.glsl's vertex_color).
+layout(location = 6) out vec4 v_color;
 
 void main() {
     mat4 model = draw_model();
@@ -34,5 +36,6 @@ void main() {
     v_uv = s.uv;
     v_tangent = vec4(mat3(model) * s.tangent.xyz, s.tangent.w);
     v_normal_scale = s.normal_scale;
+    v_color = s.color;
     gl_Position = frame.proj * frame.view * world;
 }

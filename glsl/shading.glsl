@@ -111,10 +111,11 @@ vec3 fogged(vec3 color) {
 // 3 an onion-skin ghost. 0 everywhere else, and in every render.
 #define DRAW_MARK (DRAW_PARAMS[3].w)
 
-// Writes the shaded colour (linear radiance; emissive shaders go above 1),
-// fogged, with the editor's mark: a rim tint for the node under the cursor
-// and the selected one, a see-through tint for ghosts.
-void emit(vec3 color) {
+// Writes the shaded colour (linear radiance; emissive shaders go above 1)
+// with its alpha (what a blending or alpha-to-coverage pipeline reads; 1
+// otherwise), fogged, with the editor's mark: a rim tint for the node
+// under the cursor and the selected one, a see-through tint for ghosts.
+void emit_with_alpha(vec3 color, float alpha) {
     color = fogged(color);
     float mark = DRAW_MARK;
     if (mark > 2.5) {
@@ -129,5 +130,10 @@ void emit(vec3 color) {
         vec3 tint = selected ? vec3(1.0, 0.55, 0.1) : vec3(1.0, 0.85, 0.5);
         color = mix(color, tint, selected ? 0.15 + 0.75 * rim : 0.06 + 0.4 * rim);
     }
-    out_color = vec4(color, 1.0);
+    out_color = vec4(color, alpha);
+}
+
+// emit_with_alpha, opaque.
+void emit(vec3 color) {
+    emit_with_alpha(color, 1.0);
 }

@@ -193,6 +193,31 @@ pub struct CustomMesh {
     /// the bitangent's sign (w, ±1: bitangent = w · normal × tangent),
     /// glTF's TANGENT.
     pub tangents: Vec<[f32; 4]>,
+    /// The vertex colours, one per vertex of `geometry` (or none): glTF's
+    /// COLOR_0 as linear RGBA in [0, 1], which multiplies the material's
+    /// base colour (lambert's and pbr's).
+    pub colors: Vec<[f32; 4]>,
+    /// The pbr shader's other maps, read at `uvs`.
+    pub maps: PbrMaps,
+}
+
+/// The maps of glTF's metallic-roughness material besides the base colour
+/// and the normal map, each linear but the emissive one (sRGB).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PbrMaps {
+    /// metallicRoughnessTexture: blue the metalness, green the roughness,
+    /// each multiplying its factor.
+    pub metal_rough: Option<Arc<Texture>>,
+    /// occlusionTexture: red, how much indirect light reaches the point.
+    pub occlusion: Option<Arc<Texture>>,
+    /// emissiveTexture: sRGB, multiplying the emissive factor.
+    pub emissive: Option<Arc<Texture>>,
+}
+
+impl PbrMaps {
+    pub fn is_empty(&self) -> bool {
+        self.metal_rough.is_none() && self.occlusion.is_none() && self.emissive.is_none()
+    }
 }
 
 /// A normal map: its image (linear RGBA8, +x right, +y up the texture's
@@ -500,6 +525,8 @@ impl CustomMesh {
             morph: None,
             normal_map: None,
             tangents: Vec::new(),
+            colors: Vec::new(),
+            maps: PbrMaps::default(),
         }
     }
 
@@ -541,6 +568,16 @@ impl CustomMesh {
             texture,
             ..self
         }
+    }
+
+    /// The mesh with a colour per vertex (linear RGBA).
+    pub fn colored(self, colors: Vec<[f32; 4]>) -> CustomMesh {
+        CustomMesh { colors, ..self }
+    }
+
+    /// The mesh with the pbr shader's other maps (`uvs` must be there).
+    pub fn with_maps(self, maps: PbrMaps) -> CustomMesh {
+        CustomMesh { maps, ..self }
     }
 }
 

@@ -90,6 +90,34 @@ pub enum Shader {
     /// A volumetric flame: noise ray-marched inside the node's box, added
     /// on top of the scene (beyond the spec).
     Flame,
+    /// glTF 2.0's metallic-roughness material (its Appendix B BRDF): what
+    /// every imported glTF material is drawn with.
+    Pbr,
+}
+
+/// How a material's alpha counts (glTF's `alphaMode`): not at all; as a
+/// cut at the material's cutoff; or blended over what is behind. Only the
+/// pbr shader has an alpha; the others are opaque whatever this says.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Alpha {
+    #[default]
+    Opaque,
+    Mask,
+    Blend,
+}
+
+impl Alpha {
+    pub const ALL: [Alpha; 3] = [Alpha::Opaque, Alpha::Mask, Alpha::Blend];
+
+    /// glTF's name of it (`OPAQUE`, `MASK`, `BLEND`).
+    pub fn gltf_name(self) -> &'static str {
+        match self {
+            Alpha::Opaque => "OPAQUE",
+            Alpha::Mask => "MASK",
+            Alpha::Blend => "BLEND",
+        }
+    }
 }
 
 /// Which pass draws a material: data of the material, so the renderer
@@ -167,7 +195,7 @@ include!(concat!(env!("OUT_DIR"), "/params.rs"));
 /// shader reads the file back with its own built-in tables).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShaderRegistry {
-    tables: [Cow<'static, [ParamSpec]>; 7],
+    tables: [Cow<'static, [ParamSpec]>; Shader::ALL.len()],
 }
 
 static BUILTIN: ShaderRegistry = ShaderRegistry {
@@ -179,6 +207,7 @@ static BUILTIN: ShaderRegistry = ShaderRegistry {
         Cow::Borrowed(LAVA_PARAMS),
         Cow::Borrowed(PLASMA_PARAMS),
         Cow::Borrowed(FLAME_PARAMS),
+        Cow::Borrowed(PBR_PARAMS),
     ],
 };
 
@@ -253,7 +282,7 @@ impl ShaderRegistry {
 }
 
 impl Shader {
-    pub const ALL: [Shader; 7] = [
+    pub const ALL: [Shader; 8] = [
         Shader::Lambert,
         Shader::Fire,
         Shader::Clouds,
@@ -261,6 +290,7 @@ impl Shader {
         Shader::Lava,
         Shader::Plasma,
         Shader::Flame,
+        Shader::Pbr,
     ];
 
     pub fn name(self) -> &'static str {
@@ -272,6 +302,7 @@ impl Shader {
             Shader::Lava => "lava",
             Shader::Plasma => "plasma",
             Shader::Flame => "flame",
+            Shader::Pbr => "pbr",
         }
     }
 
@@ -290,15 +321,27 @@ impl Shader {
     /// of a coarser mesh and shift the pattern, so they keep their detail
     /// far longer (0.03 px: below 7 px across).
     pub fn lod_error_px(self) -> f32 {
-        if self == Shader::Lambert { 0.5 } else { 0.03 }
+        if self.lit_by_normals() { 0.5 } else { 0.03 }
+    }
+
+    /// Lambert and pbr: shading that follows the surface's normals and its
+    /// textures, with no pattern of its own on model-space positions.
+    fn lit_by_normals(self) -> bool {
+        matches!(self, Shader::Lambert | Shader::Pbr)
     }
 
     /// Whether nodes of it that share a mesh may be drawn as one instanced
     /// draw: its fragment shader reads its parameters from the vertex
     /// shader's outputs (which read the instance's), not from the push
-    /// constants. Lambert's does; the noise shaders read `pc` directly.
+    /// constants. Lambert's and pbr's do; the noise shaders read `pc`
+    /// directly.
     pub fn instanced(self) -> bool {
-        self == Shader::Lambert
+        self.lit_by_normals()
+    }
+
+    /// Whether the shader reads the material's [`Alpha`] (only pbr does).
+    pub fn has_alpha(self) -> bool {
+        self == Shader::Pbr
     }
 
     /// The shader's built-in parameters, in the order declared.
@@ -348,11 +391,13 @@ pub enum ParamError {
     },
 }
 
-/// A shader with its packed parameter values.
+/// A shader with its packed parameter values, and how its alpha counts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
     pub shader: Shader,
     pub params: [f32; PARAM_SLOTS],
+    /// Read only where [`Shader::has_alpha`]; kept through a change of shader.
+    pub alpha: Alpha,
 }
 
 impl Material {
@@ -366,6 +411,7 @@ impl Material {
         Material {
             shader,
             params: tables.default_params(shader),
+            alpha: Alpha::Opaque,
         }
     }
 
@@ -439,7 +485,10 @@ impl Material {
 
     /// [`Material::with_shader`] with the parameters of `tables`.
     pub fn with_shader_in(&self, tables: &ShaderRegistry, shader: Shader) -> Material {
-        let mut out = Material::new_in(tables, shader);
+        let mut out = Material {
+            alpha: self.alpha,
+            ..Material::new_in(tables, shader)
+        };
         for p in tables.params(shader) {
             if let Some(old) = tables
                 .param(self.shader, &p.name)

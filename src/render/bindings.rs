@@ -53,10 +53,15 @@ pub mod target {
     pub const LOWERED: u32 = 3;
 }
 
-/// Set 2's bindings (glsl/lambert.frag).
+/// Set 2's bindings (glsl/surface.glsl, glsl/pbr.frag).
 pub mod texture {
     pub const BASE_COLOR: u32 = 0;
     pub const NORMAL_MAP: u32 = 1;
+    /// glTF's metallicRoughnessTexture (blue metalness, green roughness).
+    pub const METAL_ROUGH: u32 = 2;
+    /// glTF's occlusionTexture (red).
+    pub const OCCLUSION: u32 = 3;
+    pub const EMISSIVE: u32 = 4;
 }
 
 /// The bloom passes' only set (glsl/bloom.comp).
@@ -101,9 +106,12 @@ pub const TARGET_SLOTS: [Slot; 4] = [
 ];
 
 /// Set 2's layout.
-pub const TEXTURE_SLOTS: [Slot; 2] = [
+pub const TEXTURE_SLOTS: [Slot; 5] = [
     (texture::BASE_COLOR, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
     (texture::NORMAL_MAP, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+    (texture::METAL_ROUGH, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+    (texture::OCCLUSION, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+    (texture::EMISSIVE, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
 ];
 
 /// The bloom set's layout.
@@ -158,6 +166,9 @@ mod tests {
             ("TEXTURE_SET", TEXTURE_SET),
             ("TEXTURE_BASE_COLOR", texture::BASE_COLOR),
             ("TEXTURE_NORMAL_MAP", texture::NORMAL_MAP),
+            ("TEXTURE_METAL_ROUGH", texture::METAL_ROUGH),
+            ("TEXTURE_OCCLUSION", texture::OCCLUSION),
+            ("TEXTURE_EMISSIVE", texture::EMISSIVE),
         ]
         .into_iter()
         .map(|(name, n)| (name.to_string(), n))

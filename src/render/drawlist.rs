@@ -12,7 +12,7 @@ use super::layout::{EXACT_INTS, Morphing, PUSH_CONSTANTS_SIZE, PushConstants};
 use super::lod::LodView;
 use super::ranges::{MeshLookup, MeshRange};
 use crate::common::frame::{Draw, Mark};
-use crate::common::material::{Pass, Shape, ShapeRef};
+use crate::common::material::{Alpha, Pass, Shader, Shape, ShapeRef};
 
 /// One draw's push constants, as bytes.
 pub type Push = [u8; PUSH_CONSTANTS_SIZE as usize];
@@ -25,11 +25,14 @@ pub const MAX_INSTANCES: usize = 65_536;
 /// them is not drawn.
 pub const MAX_JOINTS: usize = 16_384;
 
-/// Which pipeline draws an item: a material's, or the shadow pass's.
+/// Which pipeline draws an item: a material's (by its alpha, which is
+/// opaque for every shader but pbr), or the shadow pass's (a masked
+/// caster's with its holes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pipe {
-    Material(crate::common::material::Shader),
+    Material(Shader, Alpha),
     Shadow,
+    ShadowMasked,
 }
 
 /// Which faces are culled.
@@ -63,7 +66,8 @@ pub struct Item {
 
 /// What a pass drawn through one view may skip (outside `frustum`) or
 /// coarsen (by its size in that view, `lod`, but never finer than in
-/// `no_finer_than`'s view).
+/// `no_finer_than`'s view), and where it is seen from (blended draws go
+/// back to front from `eye`).
 #[derive(Clone, Copy, Debug)]
 pub struct PassView {
     pub frustum: Option<Frustum>,
@@ -72,14 +76,16 @@ pub struct PassView {
     /// stand outside its own surface and shadow it (acne), so it is at
     /// least as coarse as in the camera's view.
     pub no_finer_than: Option<LodView>,
+    pub eye: Vec3,
 }
 
 impl PassView {
-    /// Everything, at full detail.
+    /// Everything, at full detail, seen from the origin.
     pub const ALL: PassView = PassView {
         frustum: None,
         lod: None,
         no_finer_than: None,
+        eye: Vec3::ZERO,
     };
 }
 
@@ -89,29 +95,48 @@ impl PassView {
 pub struct FrameDraws {
     pub shadow: Vec<Item>,
     pub scene: Vec<Item>,
+    /// The scene's blended draws, farthest first: drawn over the rest.
+    pub blend: Vec<Item>,
     pub volume: Vec<Item>,
     pub instances: Vec<Push>,
     /// Which of `instances` the shadow pass's batches read.
     pub shadow_instances: std::ops::Range<usize>,
+    /// The order of the draws a pass takes (kept for its allocation).
+    order: Vec<usize>,
 }
 
 /// Which draws a pass takes, and how.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PassKind {
-    /// Depth from the light: every scene-pass material but ghosts.
+    /// Depth from the light: every scene-pass material but ghosts and
+    /// blended ones (which cast no shadow).
     Shadow,
+    /// The scene's opaque and masked draws.
     Scene,
+    /// The scene's blended draws.
+    Blend,
     Volume,
 }
 
 impl PassKind {
     fn takes(self, d: &Draw) -> bool {
         let pass = d.material.shader.pass();
+        let blended = alpha_of(d) == Alpha::Blend;
         match self {
-            PassKind::Shadow => pass == Pass::Scene && d.mark != Mark::Ghost,
-            PassKind::Scene => pass == Pass::Scene,
+            PassKind::Shadow => pass == Pass::Scene && d.mark != Mark::Ghost && !blended,
+            PassKind::Scene => pass == Pass::Scene && !blended,
+            PassKind::Blend => pass == Pass::Scene && blended,
             PassKind::Volume => pass == Pass::Volume,
         }
+    }
+}
+
+/// How a draw's alpha counts: its material's, where its shader has one.
+fn alpha_of(d: &Draw) -> Alpha {
+    if d.material.shader.has_alpha() {
+        d.material.alpha
+    } else {
+        Alpha::Opaque
     }
 }
 
@@ -119,6 +144,7 @@ impl FrameDraws {
     pub fn clear(&mut self) {
         self.shadow.clear();
         self.scene.clear();
+        self.blend.clear();
         self.volume.clear();
         self.instances.clear();
         self.shadow_instances = 0..0;
@@ -138,6 +164,7 @@ impl FrameDraws {
         let mut list = std::mem::take(match kind {
             PassKind::Shadow => &mut self.shadow,
             PassKind::Scene => &mut self.scene,
+            PassKind::Blend => &mut self.blend,
             PassKind::Volume => &mut self.volume,
         });
         let first_instance = self.instances.len();
@@ -147,8 +174,11 @@ impl FrameDraws {
             open: None,
             items: Vec::new(),
         };
-        for draw in draws.iter().filter(|d| kind.takes(d)) {
+        let mut order = std::mem::take(&mut self.order);
+        pass_order(&mut order, kind, draws, view.eye);
+        for draw in order.iter().map(|&i| &draws[i]) {
             let shader = draw.material.shader;
+            let alpha = alpha_of(draw);
             let volume = shader.pass() == Pass::Volume;
             // A volume fills its node's box, whatever the node's shape.
             let mesh = if volume {
@@ -188,10 +218,10 @@ impl FrameDraws {
             } else {
                 Faces::CullBack
             };
-            let pipe = if shadow {
-                Pipe::Shadow
-            } else {
-                Pipe::Material(shader)
+            let pipe = match (shadow, alpha) {
+                (true, Alpha::Mask) => Pipe::ShadowMasked,
+                (true, _) => Pipe::Shadow,
+                (false, _) => Pipe::Material(shader, alpha),
             };
             let deform = match (draw.skin, volume) {
                 (Some(first), false) => match deforming(first, draw.morph, &full, &range) {
@@ -201,8 +231,12 @@ impl FrameDraws {
                 _ => None,
             };
             // Depth only reads the model matrix: every caster may batch. A
-            // deformed mesh reads its own joints: it never does.
-            let batchable = instancing && deform.is_none() && (shadow || shader.instanced());
+            // deformed mesh reads its own joints: it never does. Blended
+            // draws keep their order.
+            let batchable = instancing
+                && deform.is_none()
+                && kind != PassKind::Blend
+                && (shadow || shader.instanced());
             let push = match deform {
                 Some((first, skin, morph)) => {
                     PushConstants::deformed(first, skin, morph, &draw.material.params, draw.mark)
@@ -221,14 +255,29 @@ impl FrameDraws {
             );
         }
         batcher.close();
+        self.order = order;
         if kind == PassKind::Shadow {
             self.shadow_instances = first_instance..self.instances.len();
         }
         *match kind {
             PassKind::Shadow => &mut self.shadow,
             PassKind::Scene => &mut self.scene,
+            PassKind::Blend => &mut self.blend,
             PassKind::Volume => &mut self.volume,
         } = list;
+    }
+}
+
+/// Into `order`, the indices of the draws `kind` takes, in the order it
+/// draws them: as given, but the blended ones farthest from `eye` first
+/// (each over what is behind it), by the distance of their mesh's centre;
+/// ties keep their order.
+fn pass_order(order: &mut Vec<usize>, kind: PassKind, draws: &[Draw], eye: Vec3) {
+    order.clear();
+    order.extend((0..draws.len()).filter(|&i| kind.takes(&draws[i])));
+    if kind == PassKind::Blend {
+        let far = |i: usize| draws[i].model.transform_point3(Vec3::ZERO).distance_squared(eye);
+        order.sort_by(|&a, &b| far(b).total_cmp(&far(a)));
     }
 }
 
@@ -404,6 +453,7 @@ mod tests {
         match kind {
             PassKind::Shadow => &f.shadow,
             PassKind::Scene => &f.scene,
+            PassKind::Blend => &f.blend,
             PassKind::Volume => &f.volume,
         }
     }
@@ -430,7 +480,7 @@ mod tests {
         // Fire reads its push constants: one draw each.
         assert!(matches!(f.scene[1].source, Source::Push(_)));
         assert!(matches!(f.scene[2].source, Source::Push(_)));
-        assert_eq!(f.scene[1].pipe, Pipe::Material(Shader::Fire));
+        assert_eq!(f.scene[1].pipe, Pipe::Material(Shader::Fire, Alpha::Opaque));
         // A run of one is a single draw.
         assert!(matches!(f.scene[3].source, Source::Push(_)));
         assert_eq!(f.scene[3].range.first_index, Shape::Cube as u32 * 1000);
@@ -492,12 +542,13 @@ mod tests {
             frustum: None,
             lod: Some(LodView::new(view, proj, 64.0, 64.0)),
             no_finer_than: None,
+            eye: Vec3::ZERO,
         };
         let f = build(PassKind::Volume, &draws, &lod, true);
         assert_eq!(f.volume.len(), 1);
         let v = f.volume[0];
         assert_eq!(v.faces, Faces::CullFront);
-        assert_eq!(v.pipe, Pipe::Material(Shader::Flame));
+        assert_eq!(v.pipe, Pipe::Material(Shader::Flame, Alpha::Opaque));
         assert_eq!(v.range.first_index, Shape::Cube as u32 * 1000);
         // The scene's far sphere is coarsened; the volume was not.
         let s = build(PassKind::Scene, &draws, &lod, true);
@@ -520,6 +571,7 @@ mod tests {
             frustum: Some(Frustum::new(proj * view)),
             lod: None,
             no_finer_than: None,
+            eye: Vec3::ZERO,
         };
         let mut missing = draw(Shape::Sphere, Shader::Lambert, Vec3::ZERO);
         missing.mesh = ShapeRef::Custom(7);
@@ -556,6 +608,7 @@ mod tests {
             frustum: None,
             lod,
             no_finer_than: None,
+            eye: Vec3::ZERO,
         };
         let (fine, coarse) = (
             level(far(Shader::Lambert), &only(sharp)),
@@ -566,12 +619,14 @@ mod tests {
             frustum: None,
             lod: sharp,
             no_finer_than: blunt,
+            eye: Vec3::ZERO,
         };
         assert_eq!(level(far(Shader::Lambert), &both), coarse);
         let reversed = PassView {
             frustum: None,
             lod: blunt,
             no_finer_than: sharp,
+            eye: Vec3::ZERO,
         };
         assert_eq!(level(far(Shader::Lambert), &reversed), coarse);
         // A noise shader at the same size keeps more of its detail.
@@ -807,6 +862,7 @@ mod tests {
             frustum: Some(Frustum::new(proj * view)),
             lod: None,
             no_finer_than: None,
+            eye: Vec3::ZERO,
         };
         let model = Mat4::from_translation(Vec3::new(0.0, 3.93, 0.0))
             * Mat4::from_rotation_z(std::f32::consts::FRAC_PI_4);

@@ -170,10 +170,26 @@ pub struct Recipe<'a> {
     pub pass: PassFormat,
     pub depth_test: Option<vk::CompareOp>,
     pub depth_write: bool,
-    /// Adds its colour to what is there (the flame).
-    pub additive: bool,
+    pub blending: Blending,
+    /// The fragment's alpha is its coverage of the pixel's samples (a
+    /// masked material under MSAA).
+    pub alpha_to_coverage: bool,
+    /// The fragment shader's specialization constant 0 (pbr.frag's
+    /// `ALPHA_MODE`; shaders without it ignore it).
+    pub alpha_mode: u32,
     /// Depth bias set per draw (the shadow pass).
     pub depth_bias: bool,
+}
+
+/// How a pipeline's colour meets what is already there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Blending {
+    /// It replaces it.
+    Replace,
+    /// It is added to it (the flame).
+    Add,
+    /// It is laid over it by its alpha (glTF's BLEND: c·a + d·(1 − a)).
+    Over,
 }
 
 impl Recipe<'_> {
@@ -188,7 +204,9 @@ impl Recipe<'_> {
             pass,
             depth_test: Some(vk::CompareOp::LESS),
             depth_write: true,
-            additive: false,
+            blending: Blending::Replace,
+            alpha_to_coverage: false,
+            alpha_mode: 0,
             depth_bias: false,
         }
     }
@@ -255,7 +273,16 @@ pub fn graphics_pipeline(
         }
         None => None,
     };
-    let stages = shader_stages(*vert, frag.as_deref().copied());
+    let constants = [vk::SpecializationMapEntry {
+        constant_id: 0,
+        offset: 0,
+        size: 4,
+    }];
+    let data = r.alpha_mode.to_ne_bytes();
+    let specialization = vk::SpecializationInfo::default()
+        .map_entries(&constants)
+        .data(&data);
+    let stages = shader_stages(*vert, frag.as_deref().copied(), &specialization);
     let vertex_input = vertex_input(r);
     let assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
         .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
@@ -268,8 +295,9 @@ pub fn graphics_pipeline(
         .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
         .depth_bias_enable(r.depth_bias)
         .line_width(1.0);
-    let multisample =
-        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(r.pass.samples);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+        .rasterization_samples(r.pass.samples)
+        .alpha_to_coverage_enable(r.alpha_to_coverage);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(r.depth_test.is_some())
         .depth_write_enable(r.depth_write)
@@ -314,10 +342,11 @@ pub fn graphics_pipeline(
 }
 
 /// The vertex stage, and the fragment stage when there is one.
-fn shader_stages(
+fn shader_stages<'a>(
     vert: vk::ShaderModule,
     frag: Option<vk::ShaderModule>,
-) -> Vec<vk::PipelineShaderStageCreateInfo<'static>> {
+    specialization: &'a vk::SpecializationInfo<'a>,
+) -> Vec<vk::PipelineShaderStageCreateInfo<'a>> {
     let mut stages = vec![
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::VERTEX)
@@ -329,7 +358,8 @@ fn shader_stages(
             vk::PipelineShaderStageCreateInfo::default()
                 .stage(vk::ShaderStageFlags::FRAGMENT)
                 .module(frag)
-                .name(ENTRY),
+                .name(ENTRY)
+                .specialization_info(specialization),
         );
     }
     stages
@@ -374,20 +404,22 @@ fn vertex_input(r: &Recipe) -> vk::PipelineVertexInputStateCreateInfo<'static> {
 
 /// How the colour attachment is written: added to (the flame), or replaced.
 fn blend_attachment(r: &Recipe) -> vk::PipelineColorBlendAttachmentState {
-    if r.additive {
-        vk::PipelineColorBlendAttachmentState::default()
-            .blend_enable(true)
-            .src_color_blend_factor(vk::BlendFactor::ONE)
-            .dst_color_blend_factor(vk::BlendFactor::ONE)
-            .color_blend_op(vk::BlendOp::ADD)
-            .src_alpha_blend_factor(vk::BlendFactor::ZERO)
-            .dst_alpha_blend_factor(vk::BlendFactor::ONE)
-            .alpha_blend_op(vk::BlendOp::ADD)
-            .color_write_mask(vk::ColorComponentFlags::RGBA)
-    } else {
-        vk::PipelineColorBlendAttachmentState::default()
-            .color_write_mask(vk::ColorComponentFlags::RGBA)
-    }
+    let plain =
+        vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
+    let (src, dst) = match r.blending {
+        Blending::Replace => return plain,
+        Blending::Add => (vk::BlendFactor::ONE, vk::BlendFactor::ONE),
+        Blending::Over => (vk::BlendFactor::SRC_ALPHA, vk::BlendFactor::ONE_MINUS_SRC_ALPHA),
+    };
+    // The target's alpha stays what the opaque scene left.
+    plain
+        .blend_enable(true)
+        .src_color_blend_factor(src)
+        .dst_color_blend_factor(dst)
+        .color_blend_op(vk::BlendOp::ADD)
+        .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+        .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+        .alpha_blend_op(vk::BlendOp::ADD)
 }
 
 /// Cull mode is dynamic: planes and open meshes two-sided, closed shapes

@@ -11,6 +11,8 @@ macro_rules! spirv {
 pub const MESH_VERT: &[u8] = spirv!("mesh.vert");
 pub const NOISE_COMP: &[u8] = spirv!("noise.comp");
 pub const SHADOW_VERT: &[u8] = spirv!("shadow.vert");
+pub const SHADOW_MASK_VERT: &[u8] = spirv!("shadow_mask.vert");
+pub const SHADOW_MASK_FRAG: &[u8] = spirv!("shadow_mask.frag");
 pub const FULLSCREEN_VERT: &[u8] = spirv!("fullscreen.vert");
 pub const SKY_FRAG: &[u8] = spirv!("sky.frag");
 pub const TONEMAP_FRAG: &[u8] = spirv!("tonemap.frag");
@@ -28,6 +30,7 @@ pub fn fragment(shader: Shader) -> &'static [u8] {
         Shader::Lava => spirv!("lava.frag"),
         Shader::Plasma => spirv!("plasma.frag"),
         Shader::Flame => spirv!("flame.frag"),
+        Shader::Pbr => spirv!("pbr.frag"),
     }
 }
 

@@ -98,14 +98,16 @@ pub fn upload(ctx: &Context, t: &Texture, srgb: bool) -> Result<SampledImage> {
     )
 }
 
-/// A draw's set 2 from `pool` with `layout`: `base` as its base colour,
-/// `normal` as its normal map.
+/// The maps of a draw's set 2, in binding order ([`bindings::texture`]):
+/// base colour, normal map, metal/rough, occlusion, emissive.
+pub const MAPS: usize = bindings::TEXTURE_SLOTS.len();
+
+/// A draw's set 2 from `pool` with `layout`: `maps` in binding order.
 pub fn material_set(
     ctx: &Context,
     pool: vk::DescriptorPool,
     layout: vk::DescriptorSetLayout,
-    base: &SampledImage,
-    normal: &SampledImage,
+    maps: &[&SampledImage; MAPS],
 ) -> Result<vk::DescriptorSet> {
     let layouts = [layout];
     let alloc = vk::DescriptorSetAllocateInfo::default()
@@ -120,19 +122,18 @@ pub fn material_set(
             .image_view(t.image.view)
             .image_layout(L::SHADER_READ_ONLY_OPTIMAL)]
     };
-    let (b, n) = (info(base), info(normal));
-    let write = [
-        vk::WriteDescriptorSet::default()
-            .dst_set(set)
-            .dst_binding(bindings::texture::BASE_COLOR)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .image_info(&b),
-        vk::WriteDescriptorSet::default()
-            .dst_set(set)
-            .dst_binding(bindings::texture::NORMAL_MAP)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .image_info(&n),
-    ];
+    let infos = maps.map(info);
+    let write: Vec<_> = bindings::TEXTURE_SLOTS
+        .iter()
+        .zip(&infos)
+        .map(|(&(binding, ty, _), info)| {
+            vk::WriteDescriptorSet::default()
+                .dst_set(set)
+                .dst_binding(binding)
+                .descriptor_type(ty)
+                .image_info(info)
+        })
+        .collect();
     // SAFETY: a fresh set no submission uses; the views and samplers are live.
     unsafe { ctx.device.update_descriptor_sets(&write, &[]) };
     Ok(set)

@@ -67,7 +67,7 @@ impl Meshes {
             U::STORAGE_BUFFER,
             "mesh texture coordinates",
         )?;
-        let textures = Textures::new(ctx, &packed.images, &packed.pairs, texture_layout)?;
+        let textures = Textures::new(ctx, &packed.images, &packed.sets, texture_layout)?;
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Ok(Meshes {
             vertices: vertices.keep(),

@@ -1,7 +1,7 @@
 //! The mesh registry's data before it goes to the device: every shape at
 //! each level of detail and the scene's own meshes, packed into one vertex
 //! and one index list, the skinned and morphed meshes' influence records,
-//! one surface record per vertex, and which images (and pairs of them) the
+//! one surface record per vertex, and which images (and sets of them) the
 //! meshes' textures need. Plain data, no Vulkan.
 
 use std::sync::Arc;
@@ -12,6 +12,7 @@ use crate::common::geometry::{self, CustomMesh, Geometry, Texture, Vertex};
 use crate::common::material::Shape;
 use crate::render::lod::{LEVELS, LOD_SEGMENTS, area_scale};
 use crate::render::ranges::{MeshRange, MorphRange, SkinRange};
+use crate::render::texture::MAPS;
 
 /// Bytes of one vertex's influence in the storage buffer: four joint
 /// indices (uint) and four weights (float), as `Influence` in
@@ -19,13 +20,20 @@ use crate::render::ranges::{MeshRange, MorphRange, SkinRange};
 pub const INFLUENCE_BYTES: usize = 32;
 
 /// Floats of one vertex's surface record: the tangent (xyz, and the
-/// bitangent's sign), the texture coordinates, the normal map's scale and
-/// one unused (glsl/common.glsl's `Surface`, 32 bytes).
-pub const SURFACE_FLOATS: usize = 8;
+/// bitangent's sign), the texture coordinates, the normal map's scale, one
+/// unused, and the vertex colour (glsl/common.glsl's `Surface`, 48 bytes).
+pub const SURFACE_FLOATS: usize = 12;
 
-/// The textures one mesh draws with: its base colour and its normal map,
-/// each an index into [`Packed::images`] (None: the white or the flat texel).
-pub type TexturePair = (Option<usize>, Option<usize>);
+/// The surface of a vertex without any: no tangent, no coordinates, and a
+/// colour whose alpha of -1 says there is none (exactly white in the
+/// shaders, glsl/surface.glsl's `vertex_color`).
+pub const PLAIN_SURFACE: [f32; SURFACE_FLOATS] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, -1.0];
+
+/// The textures one mesh draws with, in set 2's binding order (base colour,
+/// normal map, metal/rough, occlusion, emissive), each an index into
+/// [`Packed::images`] (None: the white texel, or for the normal map the
+/// flat one).
+pub type TextureSet = [Option<usize>; MAPS];
 
 /// Every mesh of one upload, as the registry's buffers hold it.
 #[derive(Debug, Default)]
@@ -37,11 +45,11 @@ pub struct Packed {
     pub influences: Vec<u8>,
     /// One per vertex of `vertices` (zeros for meshes without).
     pub surfaces: Vec<[f32; SURFACE_FLOATS]>,
-    /// Each image once per use: a base colour is sRGB (true), a normal map
-    /// linear.
+    /// Each image once per use: a base colour or emission is sRGB (true),
+    /// a normal, metal/rough or occlusion map linear.
     pub images: Vec<(Arc<Texture>, bool)>,
-    /// Each pair of images some mesh draws with, once.
-    pub pairs: Vec<TexturePair>,
+    /// Each set of images some mesh draws with, once.
+    pub sets: Vec<TextureSet>,
     /// Each shape at each level of detail.
     pub builtin: [[MeshRange; LEVELS]; Shape::ALL.len()],
     /// The scene's meshes, in order.
@@ -57,8 +65,7 @@ impl Packed {
         if p.influences.is_empty() {
             p.influences = vec![0; INFLUENCE_BYTES];
         }
-        p.surfaces
-            .resize(p.vertices.len().max(1), [0.0; SURFACE_FLOATS]);
+        p.surfaces.resize(p.vertices.len().max(1), PLAIN_SURFACE);
         p
     }
 
@@ -112,22 +119,15 @@ impl Packed {
     fn custom_mesh(&mut self, m: &CustomMesh) -> MeshRange {
         let mut range = self.add(&m.geometry, m.two_sided);
         self.surfaces
-            .resize(range.vertex_offset as usize, [0.0; SURFACE_FLOATS]);
+            .resize(range.vertex_offset as usize, PLAIN_SURFACE);
         self.surfaces
             .extend((0..m.geometry.vertices.len()).map(|v| surface(m, v)));
-        let pair = (
-            m.texture.as_ref().map(|t| self.image(t, true)),
-            m.normal_map.as_ref().map(|n| self.image(&n.texture, false)),
-        );
-        if pair != (None, None) {
-            let at = self
-                .pairs
-                .iter()
-                .position(|p| *p == pair)
-                .unwrap_or_else(|| {
-                    self.pairs.push(pair);
-                    self.pairs.len() - 1
-                });
+        let set = self.texture_set(m);
+        if set != [None; MAPS] {
+            let at = self.sets.iter().position(|s| *s == set).unwrap_or_else(|| {
+                self.sets.push(set);
+                self.sets.len() - 1
+            });
             range.texture = Some(at as u32);
         }
         if let Some(skin) = &m.skin {
@@ -160,6 +160,19 @@ impl Packed {
             }
         }
         range
+    }
+
+    /// The images `m` draws with, each added once per use.
+    fn texture_set(&mut self, m: &CustomMesh) -> TextureSet {
+        let maps = &m.maps;
+        [
+            m.texture.as_ref().map(|t| (t, true)),
+            m.normal_map.as_ref().map(|n| (&n.texture, false)),
+            maps.metal_rough.as_ref().map(|t| (t, false)),
+            maps.occlusion.as_ref().map(|t| (t, false)),
+            maps.emissive.as_ref().map(|t| (t, true)),
+        ]
+        .map(|map| map.map(|(t, srgb)| self.image(t, srgb)))
     }
 
     /// The index of `t` used as sRGB colour or not, added when new.
@@ -212,5 +225,6 @@ fn surface(m: &CustomMesh, v: usize) -> [f32; SURFACE_FLOATS] {
         Some(n) => (m.tangents.get(v).copied().unwrap_or([0.0; 4]), n.scale),
         None => ([0.0; 4], 0.0),
     };
-    [t[0], t[1], t[2], t[3], uv[0], uv[1], scale, 0.0]
+    let [r, g, b, a] = m.colors.get(v).copied().unwrap_or([1.0, 1.0, 1.0, -1.0]);
+    [t[0], t[1], t[2], t[3], uv[0], uv[1], scale, 0.0, r, g, b, a]
 }

@@ -1,23 +1,25 @@
 //! The textures of one mesh upload on the device, and the descriptor sets
-//! (set 2) draws bind: a set per pair of images (base colour, normal map)
-//! some mesh draws with, and the plain set of the white and the flat texel
-//! for meshes with neither.
+//! (set 2) draws bind: a set per set of maps (base colour, normal map,
+//! metal/rough, occlusion, emissive) some mesh draws with, and the plain
+//! set of white texels and the flat one for meshes with none.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::pack::TexturePair;
+use super::pack::TextureSet;
 use crate::common::geometry::{Sampler, Texture};
 use crate::render::context::Context;
 use crate::render::error::{Context as _, Result};
 use crate::render::guard::{Guard, destroy_by_own_method};
 use crate::render::sampled::SampledImage;
-use crate::render::texture;
+use crate::render::bindings::texture::NORMAL_MAP;
+use crate::render::texture::{self, MAPS};
 
 /// The textures of one upload: each image once per use, the white texel
-/// (no base colour) and the flat one (no normal map), a set per pair of
-/// them that some mesh draws with, the set of neither, and their pool.
+/// (no base colour, metal/rough, occlusion or emission: 1 times the
+/// factor) and the flat one (no normal map), a set per set of maps some
+/// mesh draws with, the set of none, and their pool.
 pub struct Textures {
     all: Vec<SampledImage>,
     white: SampledImage,
@@ -28,18 +30,18 @@ pub struct Textures {
 }
 
 impl Textures {
-    /// Uploads `images` and makes a set for each of `pairs` (and the plain
+    /// Uploads `images` and makes a set for each of `maps` (and the plain
     /// set) with `layout`.
     pub fn new(
         ctx: &Context,
         images: &[(Arc<Texture>, bool)],
-        pairs: &[TexturePair],
+        maps: &[TextureSet],
         layout: vk::DescriptorSetLayout,
     ) -> Result<Textures> {
-        let sets = pairs.len() as u32 + 1;
+        let sets = maps.len() as u32 + 1;
         let sizes = [vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(2 * sets)];
+            .descriptor_count(MAPS as u32 * sets)];
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(sets)
             .pool_sizes(&sizes);
@@ -61,13 +63,17 @@ impl Textures {
         for (t, srgb) in images {
             all.push(texture::upload(ctx, t, *srgb)?);
         }
-        let set = |p: &TexturePair| {
-            let base = &all[p.0.map_or(0, |i| i + 2)];
-            let normal = &all[p.1.map_or(1, |i| i + 2)];
-            texture::material_set(ctx, *pool, layout, base, normal)
+        // The white texel stands in for every missing map but the normal
+        // map, which the flat one stands in for.
+        let set = |m: &TextureSet| {
+            let images: [&SampledImage; MAPS] = std::array::from_fn(|k| {
+                let stand_in = usize::from(k == NORMAL_MAP as usize);
+                &all[m[k].map_or(stand_in, |i| i + 2)]
+            });
+            texture::material_set(ctx, *pool, layout, &images)
         };
-        let plain = set(&(None, None))?;
-        let sets = pairs.iter().map(set).collect::<Result<Vec<_>>>()?;
+        let plain = set(&[None; MAPS])?;
+        let sets = maps.iter().map(set).collect::<Result<Vec<_>>>()?;
         let mut all = all.keep().into_iter();
         let (white, flat) = (all.next().expect("white"), all.next().expect("flat"));
         Ok(Textures {
@@ -80,10 +86,10 @@ impl Textures {
         })
     }
 
-    /// The set of pair `pair` (an index into the upload's pairs), or the
+    /// The set of `maps` (an index into the upload's sets of maps), or the
     /// plain set.
-    pub fn set(&self, pair: Option<u32>) -> vk::DescriptorSet {
-        pair.and_then(|t| self.sets.get(t as usize))
+    pub fn set(&self, maps: Option<u32>) -> vk::DescriptorSet {
+        maps.and_then(|t| self.sets.get(t as usize))
             .copied()
             .unwrap_or(self.plain)
     }

@@ -15,6 +15,8 @@ pub mod volume;
 
 use ash::vk;
 
+use crate::common::material::Alpha;
+
 use super::bindings::{FRAME_SET, TEXTURE_SET};
 use super::context::Context;
 use super::drawlist::{Faces, Item, Pipe, Source, batched_push};
@@ -36,8 +38,13 @@ pub const AS_COLOR: Use = (
 pub struct Pipelines {
     /// One per `Shader::ALL`, in the pass its material names.
     pub materials: Vec<vk::Pipeline>,
+    /// pbr's material with alpha MASK, and with alpha BLEND.
+    pub masked: vk::Pipeline,
+    pub blended: vk::Pipeline,
     pub sky: vk::Pipeline,
     pub shadow: vk::Pipeline,
+    /// A masked caster's depth, with its holes.
+    pub shadow_masked: vk::Pipeline,
     pub tonemap: vk::Pipeline,
     /// The tone map of a scene drawn smaller than the view.
     pub upscale: vk::Pipeline,
@@ -47,8 +54,11 @@ pub struct Pipelines {
 impl Pipelines {
     pub fn all(&self) -> impl Iterator<Item = vk::Pipeline> + '_ {
         self.materials.iter().copied().chain([
+            self.masked,
+            self.blended,
             self.sky,
             self.shadow,
+            self.shadow_masked,
             self.tonemap,
             self.upscale,
             self.bloom,
@@ -57,8 +67,11 @@ impl Pipelines {
 
     pub fn get(&self, pipe: Pipe) -> vk::Pipeline {
         match pipe {
-            Pipe::Material(s) => self.materials[s as usize],
+            Pipe::Material(_, Alpha::Mask) => self.masked,
+            Pipe::Material(_, Alpha::Blend) => self.blended,
+            Pipe::Material(s, Alpha::Opaque) => self.materials[s as usize],
             Pipe::Shadow => self.shadow,
+            Pipe::ShadowMasked => self.shadow_masked,
         }
     }
 }

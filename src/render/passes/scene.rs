@@ -1,6 +1,7 @@
 //! The scene pass: every mesh of the draw list (push constants or
 //! instances: model matrix and parameters), lit with hemisphere ambient and
-//! the shadowed light, then the sky behind them, into the multisampled
+//! the shadowed light, then the sky behind them, then the blended meshes
+//! over both, farthest first, into the multisampled
 //! target resolved at the end: into the HDR picture, or straight into the
 //! output without HDR. Its depth is resolved (or kept) only when a pass
 //! after it reads it.
@@ -44,6 +45,8 @@ pub struct SceneDesc<'a> {
     /// A pass after this one samples the depth.
     pub keep_depth: bool,
     pub items: &'a [Item],
+    /// Drawn over the meshes and the sky, in their order (farthest first).
+    pub blended: &'a [Item],
     /// Where in the targets the scene is drawn ([`Output::scene_rect`]).
     pub rect: vk::Rect2D,
     /// The rows of the targets this frame draws, when the picture is drawn
@@ -147,6 +150,7 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDe
     if desc.sky {
         sky::record(r);
     }
+    r.draw_items(desc.blended);
     // SAFETY: recording inside the rendering begun above.
     unsafe { r.ctx.device.cmd_end_rendering(r.cmd) };
     r.stamp("scene");

@@ -61,8 +61,11 @@ impl Renderer {
                     layouts: layouts.keep(),
                     pipelines: Pipelines {
                         materials: Vec::new(),
+                        masked: vk::Pipeline::null(),
+                        blended: vk::Pipeline::null(),
                         sky: vk::Pipeline::null(),
                         shadow: vk::Pipeline::null(),
+                        shadow_masked: vk::Pipeline::null(),
                         tonemap: vk::Pipeline::null(),
                         upscale: vk::Pipeline::null(),
                         bloom: vk::Pipeline::null(),

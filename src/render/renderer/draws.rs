@@ -32,6 +32,7 @@ impl Renderer {
                 )
             }),
             no_finer_than: None,
+            eye: frame.shot.eye,
         };
         let draws = &mut self.draws;
         draws.clear();
@@ -48,6 +49,7 @@ impl Renderer {
                     LodView::new(view, proj, SHADOW_SIZE as f32, SHADOW_SIZE as f32)
                 }),
                 no_finer_than: camera.lod,
+                eye: frame.shot.light.position,
             };
             draws.add_pass(
                 PassKind::Shadow,
@@ -59,6 +61,13 @@ impl Renderer {
         }
         draws.add_pass(
             PassKind::Scene,
+            frame.draws,
+            &self.meshes,
+            &camera,
+            s.instancing,
+        );
+        draws.add_pass(
+            PassKind::Blend,
             frame.draws,
             &self.meshes,
             &camera,

@@ -9,8 +9,10 @@ use super::deletion::Garbage;
 use crate::common::material::{Pass, Shader};
 use crate::render::context::Context;
 use crate::render::error::Result;
+use crate::render::guard::Guard;
 use crate::render::pipeline::{
-    PassFormat, Recipe, compute_pipeline, graphics_pipeline, graphics_pipelines, material_name,
+    Blending, PassFormat, Recipe, compute_pipeline, graphics_pipeline, graphics_pipelines,
+    material_name,
 };
 use crate::render::shaders;
 use crate::render::targets::{DEPTH_FORMAT, HDR_FORMAT};
@@ -55,7 +57,9 @@ impl Renderer {
                 pass: self.flame_format(),
                 depth_test: None,
                 depth_write: false,
-                additive: true,
+                blending: Blending::Add,
+                alpha_to_coverage: false,
+                alpha_mode: 0,
                 depth_bias: false,
             }
         } else {
@@ -63,8 +67,31 @@ impl Renderer {
         }
     }
 
-    /// Every pipeline: one per material shader, the sky, the shadow map's
-    /// depth, the tone map (and its upscaling form), and bloom.
+    /// The recipes of pbr's masked and blended pipelines (glTF's MASK and
+    /// BLEND), from its fragment SPIR-V: a mask cuts its fragments, or
+    /// under MSAA covers the samples its alpha says; a blend is laid over
+    /// the opaque scene, depth-tested but not written.
+    fn alpha_recipes<'a>(&self, names: &'a [String; 2], frag: &'a [u8]) -> [Recipe<'a>; 2] {
+        let msaa = self.samples != vk::SampleCountFlags::TYPE_1;
+        let material = |name| Recipe::material(name, frag, self.scene_format());
+        [
+            Recipe {
+                alpha_to_coverage: msaa,
+                alpha_mode: if msaa { 3 } else { 1 },
+                ..material(&names[0])
+            },
+            Recipe {
+                blending: Blending::Over,
+                depth_write: false,
+                alpha_mode: 2,
+                ..material(&names[1])
+            },
+        ]
+    }
+
+    /// Every pipeline: one per material shader, pbr's masked and blended
+    /// ones, the sky, the shadow map's depth (and a masked caster's), the
+    /// tone map (and its upscaling form), and bloom.
     pub(super) fn build_pipelines(&mut self, ctx: &Context) -> Result<()> {
         let names: Vec<String> = Shader::ALL.iter().map(|&s| material_name(s)).collect();
         let mut recipes: Vec<Recipe> = Shader::ALL
@@ -72,12 +99,17 @@ impl Renderer {
             .zip(&names)
             .map(|(&s, name)| self.material_recipe(s, name, shaders::fragment(s)))
             .collect();
+        let alpha_names = alpha_names(Shader::Pbr);
+        recipes.extend(self.alpha_recipes(&alpha_names, shaders::fragment(Shader::Pbr)));
         recipes.extend(self.pass_recipes());
         let mut made = graphics_pipelines(ctx, self.layouts.pipeline, &recipes)?;
         self.pipelines.upscale = made.pop().expect("made");
         self.pipelines.tonemap = made.pop().expect("made");
+        self.pipelines.shadow_masked = made.pop().expect("made");
         self.pipelines.shadow = made.pop().expect("made");
         self.pipelines.sky = made.pop().expect("made");
+        self.pipelines.blended = made.pop().expect("made");
+        self.pipelines.masked = made.pop().expect("made");
         self.pipelines.materials = made;
         self.pipelines.bloom =
             compute_pipeline(ctx, self.layouts.bloom, shaders::BLOOM_COMP, "bloom")?;
@@ -85,7 +117,8 @@ impl Renderer {
     }
 
     /// The recipes of the passes' own pipelines, in this order: the sky,
-    /// the shadow map, the tone map, the tone map scaled up.
+    /// the shadow map, a masked caster's, the tone map, the tone map scaled
+    /// up.
     fn pass_recipes(&self) -> Vec<Recipe<'static>> {
         let mut recipes = vec![
             Recipe {
@@ -97,7 +130,9 @@ impl Renderer {
                 pass: self.scene_format(),
                 depth_test: Some(vk::CompareOp::LESS_OR_EQUAL),
                 depth_write: false,
-                additive: false,
+                blending: Blending::Replace,
+                alpha_to_coverage: false,
+                alpha_mode: 0,
                 depth_bias: false,
             },
             Recipe {
@@ -113,7 +148,27 @@ impl Renderer {
                 },
                 depth_test: Some(vk::CompareOp::LESS),
                 depth_write: true,
-                additive: false,
+                blending: Blending::Replace,
+                alpha_to_coverage: false,
+                alpha_mode: 0,
+                depth_bias: true,
+            },
+            Recipe {
+                name: "shadow, masked",
+                vertex: shaders::SHADOW_MASK_VERT,
+                fragment: Some(shaders::SHADOW_MASK_FRAG),
+                meshes: true,
+                normals: false,
+                pass: PassFormat {
+                    color: None,
+                    depth: Some(DEPTH_FORMAT),
+                    samples: vk::SampleCountFlags::TYPE_1,
+                },
+                depth_test: Some(vk::CompareOp::LESS),
+                depth_write: true,
+                blending: Blending::Replace,
+                alpha_to_coverage: false,
+                alpha_mode: 0,
                 depth_bias: true,
             },
         ];
@@ -134,7 +189,9 @@ impl Renderer {
                 },
                 depth_test: None,
                 depth_write: false,
-                additive: false,
+                blending: Blending::Replace,
+                alpha_to_coverage: false,
+                alpha_mode: 0,
                 depth_bias: false,
             });
         }
@@ -152,11 +209,42 @@ impl Renderer {
         fragment: &[u8],
     ) -> Result<()> {
         let name = format!("{} (edited)", material_name(shader));
+        let layout = self.layouts.pipeline;
         let recipe = self.material_recipe(shader, &name, fragment);
-        let pipeline = graphics_pipeline(ctx, self.layouts.pipeline, &recipe)?;
-        let old = std::mem::replace(&mut self.pipelines.materials[shader as usize], pipeline);
+        let opaque = graphics_pipeline(ctx, layout, &recipe)?;
+        // SAFETY: a fresh pipeline no submission uses; destroyed by the guard if a variant
+        // below fails to build.
+        let opaque = unsafe { Guard::new(ctx, opaque) };
+        let variants = if shader.has_alpha() {
+            let names = alpha_names(shader).map(|n| format!("{n} (edited)"));
+            let [masked, blended] = self.alpha_recipes(&names, fragment);
+            let masked = graphics_pipeline(ctx, layout, &masked)?;
+            // SAFETY: as the opaque one's.
+            let masked = unsafe { Guard::new(ctx, masked) };
+            let blended = graphics_pipeline(ctx, layout, &blended)?;
+            Some((masked.keep(), blended))
+        } else {
+            None
+        };
+        let p = &mut self.pipelines;
+        let mut old = vec![std::mem::replace(
+            &mut p.materials[shader as usize],
+            opaque.keep(),
+        )];
+        if let Some((masked, blended)) = variants {
+            old.push(std::mem::replace(&mut p.masked, masked));
+            old.push(std::mem::replace(&mut p.blended, blended));
+        }
         self.forget_pictures();
-        self.deletion.retire(ctx, Garbage::Pipeline(old));
+        for p in old {
+            self.deletion.retire(ctx, Garbage::Pipeline(p));
+        }
         Ok(())
     }
+}
+
+/// The names of a shader's masked and blended pipelines.
+fn alpha_names(shader: Shader) -> [String; 2] {
+    let name = material_name(shader);
+    [format!("{name}, masked"), format!("{name}, blended")]
 }

@@ -137,6 +137,7 @@ impl Renderer {
                 sky: self.settings.sky,
                 keep_depth: !draws.volume.is_empty(),
                 items: &draws.scene,
+                blended: &draws.blend,
                 rect: scene_rect,
                 band: area,
                 keep_bands: band.is_some_and(|b| b.index > 0),

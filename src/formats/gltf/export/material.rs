@@ -125,6 +125,7 @@ fn pbr_factors(m: &Material) -> PbrFactors {
             scale(c("color"), (s("rim") * 0.5).min(1.0)),
             0.5,
         ),
+        Shader::Pbr => (c("color"), c("emissive"), s("roughness")),
     };
     PbrFactors {
         base_color,

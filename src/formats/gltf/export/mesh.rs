@@ -120,7 +120,7 @@ impl Meshes {
             ShapeRef::Custom(c) => scene.meshes()[c as usize].two_sided,
         };
         let texture = match shape {
-            ShapeRef::Custom(c) if material.shader == Shader::Lambert => {
+            ShapeRef::Custom(c) if matches!(material.shader, Shader::Lambert | Shader::Pbr) => {
                 let m = &scene.meshes()[c as usize];
                 m.texture
                     .as_ref()
@@ -130,7 +130,7 @@ impl Meshes {
             _ => None,
         };
         let normal_map = match shape {
-            ShapeRef::Custom(c) if material.shader == Shader::Lambert => {
+            ShapeRef::Custom(c) if matches!(material.shader, Shader::Lambert | Shader::Pbr) => {
                 let m = &scene.meshes()[c as usize];
                 m.normal_map
                     .as_ref()

@@ -1,12 +1,14 @@
 //! glTF materials as ours: our shader and its parameters from our extras,
-//! else the core material's look in lambert (base colour, and roughness as
-//! shininess); and the one warning for the maps that are not read.
+//! else the core material as it is, in pbr: its factors, alpha mode and
+//! cutoff, KHR_materials_emissive_strength and KHR_materials_unlit.
 
 use serde_json::Value;
 
-use super::builder::{SceneBuilder, Warnings};
+use super::builder::SceneBuilder;
 use super::extras::our_extras;
-use crate::common::material::{Material, ParamValueError, Shader, ShaderRegistry};
+use crate::common::material::{
+    Alpha, Material, ParamKind, ParamValueError, Shader, ShaderRegistry,
+};
 
 impl SceneBuilder<'_> {
     /// Material `m` as ours, made once per glTF material.
@@ -16,25 +18,50 @@ impl SceneBuilder<'_> {
         }
         let out = match our_extras(m.extras()).and_then(|v| material_from_extras(&v).ok()) {
             Some(mat) => mat,
-            None => lambert_of(m),
+            None => pbr_of(m),
         };
         self.materials.insert(m.index(), out);
         out
     }
 }
 
-/// The core material's look in lambert: its base colour, and its roughness
-/// as shininess.
-fn lambert_of(m: &gltf::Material) -> Material {
+/// The core material in pbr: every factor as the file gives it (within
+/// the parameters' ranges), its alpha mode and cutoff, and the two
+/// extensions that are factors too.
+fn pbr_of(m: &gltf::Material) -> Material {
     let pbr = m.pbr_metallic_roughness();
+    let mut mat = Material::new(Shader::Pbr);
+    let mut set = |name: &str, value: &[f32]| {
+        let (lo, hi) = match Shader::Pbr.param(name).map(|p| p.kind) {
+            Some(ParamKind::Scalar { min, max }) => (min, max),
+            _ => (0.0, 1.0),
+        };
+        let clamped: Vec<f32> = value.iter().map(|v| v.clamp(lo, hi)).collect();
+        mat.set(name, &clamped).expect("pbr has the parameter");
+    };
     let c = pbr.base_color_factor();
-    let mut mat = Material::new(Shader::Lambert);
-    let color = [c[0], c[1], c[2]].map(|v| v.clamp(0.0, 1.0));
-    let _ = mat.set("color", &color);
-    // GGX roughness to a Blinn-Phong exponent: n = 2/α² − 2, α = r².
-    let r = pbr.roughness_factor().clamp(0.05, 1.0);
-    let shininess = (2.0 / (r * r * r * r) - 2.0).clamp(1.0, 256.0);
-    let _ = mat.set("shininess", &[shininess]);
+    set("color", &c[..3]);
+    set("alpha", &c[3..]);
+    set("metallic", &[pbr.metallic_factor()]);
+    set("roughness", &[pbr.roughness_factor()]);
+    set("emissive", &m.emissive_factor());
+    let strength = m
+        .extension_value("KHR_materials_emissive_strength")
+        .and_then(|v| v.get("emissiveStrength"))
+        .and_then(Value::as_f64)
+        .map_or(1.0, |s| s as f32);
+    set("emissive_strength", &[strength]);
+    if let Some(o) = m.occlusion_texture() {
+        set("occlusion", &[o.strength()]);
+    }
+    set("alpha_cutoff", &[m.alpha_cutoff().unwrap_or(0.5)]);
+    let unlit = m.extension_value("KHR_materials_unlit").is_some();
+    set("unlit", &[if unlit { 1.0 } else { 0.0 }]);
+    mat.alpha = match m.alpha_mode() {
+        gltf::material::AlphaMode::Opaque => Alpha::Opaque,
+        gltf::material::AlphaMode::Mask => Alpha::Mask,
+        gltf::material::AlphaMode::Blend => Alpha::Blend,
+    };
     mat
 }
 
@@ -59,25 +86,4 @@ pub(super) fn material_from_extras(v: &Value) -> Result<Material, ExtrasError> {
         m.set_params_json_in(ShaderRegistry::builtin(), params)?;
     }
     Ok(m)
-}
-
-/// One warning for the materials with maps that are not imported:
-/// emissive, occlusion and metal/roughness.
-pub(super) fn warn_of_maps_not_read(gltf: &gltf::Gltf, warnings: &mut Warnings) {
-    let maps = gltf
-        .materials()
-        .filter(|m| {
-            m.emissive_texture().is_some()
-                || m.occlusion_texture().is_some()
-                || m.pbr_metallic_roughness()
-                    .metallic_roughness_texture()
-                    .is_some()
-        })
-        .count();
-    if maps > 0 {
-        warnings.add(format!(
-            "{maps} materials have emissive, occlusion or metal/roughness maps, which \
-             are not imported (base-colour textures and normal maps are)"
-        ));
-    }
 }

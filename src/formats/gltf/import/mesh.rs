@@ -1,8 +1,8 @@
 //! A glTF mesh as our meshes: its primitives read and merged per material
 //! ([`MaterialPart`]), each part a mesh of the scene's own (normalised,
-//! textured, normal-mapped, morphed, skinned) or, for a mesh we exported
-//! from a built-in shape, that shape again; read once per skin it is drawn
-//! with.
+//! textured, normal-mapped, vertex-coloured, morphed, skinned) or, for a
+//! mesh we exported from a built-in shape, that shape again; read once per
+//! skin it is drawn with.
 
 use std::sync::Arc;
 
@@ -14,7 +14,7 @@ use super::extras::our_extras;
 use super::morph::extras_target_names;
 use super::texture::UvRead;
 use crate::common::geometry::{
-    self, CustomMesh, Geometry, Influence, Morph, MorphTarget, NormalMap, Texture,
+    self, CustomMesh, Geometry, Influence, Morph, MorphTarget, NormalMap, PbrMaps, Texture,
 };
 use crate::common::material::{Material, Shader, Shape, ShapeRef};
 use crate::formats::gltf::GltfError;
@@ -32,6 +32,8 @@ struct MaterialPart {
     influences: Vec<Influence>,
     /// The texture coordinates per vertex, or none.
     uvs: Vec<[f32; 2]>,
+    /// The vertex colours (COLOR_0), or none.
+    colors: Vec<[f32; 4]>,
     targets: Vec<MorphTarget>,
     /// The file's tangents, where every primitive merged has them.
     tangents: Option<Vec<[f32; 4]>>,
@@ -66,6 +68,15 @@ impl MaterialPart {
             }
             (false, false) => into_uvs.extend(uvs),
         }
+        // Colours for all or none of the vertices: glTF's white without.
+        let (into_colors, colors) = (&mut self.colors, other.colors);
+        if !(into_colors.is_empty() && colors.is_empty()) {
+            into_colors.resize(had, [1.0; 4]);
+            match colors.is_empty() {
+                true => into_colors.resize(had + adds, [1.0; 4]),
+                false => into_colors.extend(colors),
+            }
+        }
         for (into, t) in self.targets.iter_mut().zip(other.targets) {
             into.positions.extend(t.positions);
             // Normal offsets for all or none of the vertices.
@@ -79,6 +90,20 @@ impl MaterialPart {
                 (false, false) => into.normals.extend(t.normals),
             }
         }
+    }
+}
+
+/// The maps a part draws with.
+#[derive(Default)]
+struct PartMaps {
+    texture: Option<Arc<Texture>>,
+    normal_map: Option<NormalMap>,
+    pbr: PbrMaps,
+}
+
+impl PartMaps {
+    fn is_empty(&self) -> bool {
+        self.texture.is_none() && self.normal_map.is_none() && self.pbr.is_empty()
     }
 }
 
@@ -188,12 +213,14 @@ impl SceneBuilder<'_> {
             None => Vec::new(),
         };
         let uvs = self.uvs(prim, at, g.vertices.len())?;
+        let colors = self.colors(prim, at, g.vertices.len())?;
         Ok(Some(MaterialPart {
             material: prim.material().index(),
             geometry: g,
             two_sided: prim.material().double_sided(),
             influences,
             uvs,
+            colors,
             targets,
             tangents,
         }))
@@ -211,31 +238,22 @@ impl SceneBuilder<'_> {
         let material = gltf_material
             .map(|m| self.material(m))
             .unwrap_or_else(|| Material::new(Shader::Lambert));
-        let (texture, normal_map) = match gltf_material {
-            Some(m) if material.shader == Shader::Lambert => {
-                (self.base_color(m)?, self.normal_map(m)?)
-            }
-            _ => (None, None),
+        let maps = match gltf_material {
+            Some(m) => self.part_maps(m, material.shader, &part.uvs)?,
+            None => PartMaps::default(),
         };
-        // A normal map needs coordinates to be read at: the mesh's one
-        // set (the base colour's, where it has one).
-        let sets_differ = match gltf_material {
-            Some(m) => UvRead::of(m, self.path)?.normal_map_reads_others,
-            None => false,
-        };
-        let normal_map = normal_map.filter(|_| self.normal_map_readable(sets_differ, &part.uvs));
         let shape = match cx.hint {
             Some(s)
                 if cx.single
                     && cx.skin.is_none()
-                    && texture.is_none()
-                    && normal_map.is_none()
+                    && maps.is_empty()
+                    && part.colors.is_empty()
                     && part.targets.is_empty()
                     && same_geometry(&part.geometry, geometry::shape(s)) =>
             {
                 ShapeRef::Builtin(s)
             }
-            _ => ShapeRef::Custom(self.custom_mesh(cx, k, part, texture, normal_map)?),
+            _ => ShapeRef::Custom(self.custom_mesh(cx, k, part, maps)?),
         };
         let label = gltf_material
             .and_then(|m| m.name())
@@ -244,6 +262,43 @@ impl SceneBuilder<'_> {
             shape,
             material,
             label,
+        })
+    }
+
+    /// The maps a part of material `m` drawn with `shader` reads: lambert
+    /// and pbr read the base colour and the normal map, pbr its other maps
+    /// too; each only where it reads the coordinates the mesh keeps (the
+    /// base colour's) and the part has some (`uvs`), warned where not.
+    fn part_maps(
+        &mut self,
+        m: &gltf::Material,
+        shader: Shader,
+        uvs: &[[f32; 2]],
+    ) -> Result<PartMaps, GltfError> {
+        if !matches!(shader, Shader::Lambert | Shader::Pbr) {
+            return Ok(PartMaps::default());
+        }
+        let reads = UvRead::of(m, self.path)?;
+        let texture = self.base_color(m)?;
+        let normal_map = self
+            .normal_map(m)?
+            .filter(|_| self.normal_map_readable(reads.normal_map_reads_others, uvs));
+        let pbr = if shader == Shader::Pbr {
+            for map in &reads.pbr_maps_reading_others {
+                self.warnings.add(format!(
+                    "a material's {} on other texture coordinates than its base colour \
+                     was skipped (a mesh keeps one set)",
+                    map.gltf_name()
+                ));
+            }
+            self.pbr_maps(m, &reads.pbr_maps_reading_others)?
+        } else {
+            PbrMaps::default()
+        };
+        Ok(PartMaps {
+            texture,
+            normal_map,
+            pbr,
         })
     }
 
@@ -267,15 +322,14 @@ impl SceneBuilder<'_> {
     }
 
     /// Part `k` of `cx.mesh` as a mesh of the scene's own, normalised, with
-    /// its texture, normal map, morph targets and (waiting for the
+    /// its maps, vertex colours, morph targets and (waiting for the
     /// hierarchy) its skin; its index.
     fn custom_mesh(
         &mut self,
         cx: &MeshContext,
         k: usize,
         part: MaterialPart,
-        texture: Option<Arc<Texture>>,
-        normal_map: Option<NormalMap>,
+        maps: PartMaps,
     ) -> Result<u32, GltfError> {
         let mesh_name = if cx.single {
             cx.name.clone()
@@ -287,19 +341,25 @@ impl SceneBuilder<'_> {
             two_sided,
             influences,
             uvs,
+            colors,
             mut targets,
             tangents,
             ..
         } = part;
-        let mut custom = CustomMesh::normalized(&mesh_name, geometry, two_sided);
-        if texture.is_some() || normal_map.is_some() {
+        let PartMaps {
+            texture,
+            normal_map,
+            pbr,
+        } = maps;
+        let mut custom = CustomMesh::normalized(&mesh_name, geometry, two_sided).colored(colors);
+        if texture.is_some() || normal_map.is_some() || !pbr.is_empty() {
             // Texture coordinates only with a texture to look up.
             let uvs = if uvs.is_empty() {
                 vec![[0.0; 2]; custom.geometry.vertices.len()]
             } else {
                 uvs
             };
-            custom = custom.textured(uvs, texture.clone());
+            custom = custom.textured(uvs, texture.clone()).with_maps(pbr);
         }
         if let Some(map) = normal_map {
             let tangents =

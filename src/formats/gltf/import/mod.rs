@@ -102,7 +102,6 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
     };
     let mut warnings = Warnings::default();
     let built = build_scene(&gltf, &reader, &mut warnings)?;
-    material::warn_of_maps_not_read(&gltf, &mut warnings);
 
     let animations = animation::animation_list(&gltf);
     let groups =

@@ -1,7 +1,8 @@
 //! A primitive's attributes read: its triangles (strips and fans
 //! unrolled), positions and normals (smooth ones where the file has none),
-//! tangents and texture coordinates, each checked against POSITION's count
-//! and read as KHR_mesh_quantization allows where the file uses it.
+//! tangents, texture coordinates and vertex colours, each checked against
+//! POSITION's count and read as KHR_mesh_quantization allows where the file
+//! uses it.
 
 use glam::Vec3;
 use gltf::accessor::Dimensions;
@@ -55,6 +56,49 @@ impl SceneBuilder<'_> {
             ));
         }
         Ok(uvs)
+    }
+
+    /// A primitive's COLOR_0 as linear RGBA (an RGB one opaque), one per
+    /// vertex; none without. glTF 2.0 §3.7.2.1: VEC3 or VEC4 of floats, or
+    /// of normalised unsigned bytes or shorts.
+    pub(super) fn colors(
+        &self,
+        prim: &gltf::Primitive,
+        at: &str,
+        vertices: usize,
+    ) -> Result<Vec<[f32; 4]>, GltfError> {
+        let Some(a) = prim.get(&gltf::Semantic::Colors(0)) else {
+            return Ok(Vec::new());
+        };
+        let role = format!("COLOR_0 of {at}");
+        let n = match a.dimensions() {
+            Dimensions::Vec3 => 3,
+            Dimensions::Vec4 => 4,
+            other => {
+                return Err(GltfError::invalid(
+                    self.path,
+                    at,
+                    format!("COLOR_0 is {other:?}, expected VEC3 or VEC4"),
+                ));
+            }
+        };
+        let v = self.reader.floats(&a, &role, a.dimensions(), Ints::NORMALIZED)?;
+        if v.len() != vertices * n {
+            return Err(GltfError::invalid(
+                self.path,
+                at,
+                format!("COLOR_0 has {} elements, POSITION {vertices}", v.len() / n),
+            ));
+        }
+        if v.iter().any(|f| !f.is_finite()) {
+            return Err(GltfError::invalid(self.path, at, "COLOR_0 is not finite"));
+        }
+        Ok(v.chunks_exact(n)
+            .map(|c| {
+                let alpha = if n == 4 { c[3] } else { 1.0 };
+                [c[0], c[1], c[2], alpha].map(|f| f.clamp(0.0, 1.0))
+            })
+            .collect())
     }
 
     /// A primitive's TANGENT (xyz unit, w ±1), one per vertex; None where

@@ -1,7 +1,8 @@
-//! A material's textures: its base-colour texture and normal map, each
-//! glTF texture's image decoded once (PNG or JPEG) with its sampler, and
-//! how the textures read a mesh's texture coordinates ([`UvRead`]: the
-//! TEXCOORD set and KHR_texture_transform).
+//! A material's textures: its base-colour texture, normal map and the pbr
+//! maps (metal/rough, occlusion, emissive), each glTF texture's image
+//! decoded once (PNG or JPEG) with its sampler, and how the textures read a
+//! mesh's texture coordinates ([`UvRead`]: the TEXCOORD set and
+//! KHR_texture_transform).
 
 use std::path::Path;
 use std::sync::Arc;
@@ -10,7 +11,7 @@ use gltf::texture::{MagFilter, MinFilter, WrappingMode};
 
 use super::buffers::uri_bytes;
 use super::builder::SceneBuilder;
-use crate::common::geometry::{Filter, NormalMap, Sampler, Texture, Wrap};
+use crate::common::geometry::{Filter, NormalMap, PbrMaps, Sampler, Texture, Wrap};
 use crate::formats::gltf::GltfError;
 
 impl SceneBuilder<'_> {
@@ -47,6 +48,33 @@ impl SceneBuilder<'_> {
             texture: self.load_texture(info.texture())?,
             scale,
         }))
+    }
+
+    /// A material's metal/rough, occlusion and emissive maps, each decoded
+    /// once per glTF texture; those that read other coordinates than the
+    /// mesh keeps (`others`, from [`UvRead::of`]) are left out.
+    pub(super) fn pbr_maps(
+        &mut self,
+        m: &gltf::Material,
+        others: &[PbrMap],
+    ) -> Result<PbrMaps, GltfError> {
+        let pbr = m.pbr_metallic_roughness();
+        let textures = [
+            (PbrMap::MetalRough, pbr.metallic_roughness_texture().map(|i| i.texture())),
+            (PbrMap::Occlusion, m.occlusion_texture().map(|o| o.texture())),
+            (PbrMap::Emissive, m.emissive_texture().map(|i| i.texture())),
+        ];
+        let mut loaded = Vec::with_capacity(textures.len());
+        for (map, texture) in textures {
+            let texture = texture.filter(|_| !others.contains(&map));
+            loaded.push(texture.map(|t| self.load_texture(t)).transpose()?);
+        }
+        let [metal_rough, occlusion, emissive] = <[_; 3]>::try_from(loaded).expect("three maps");
+        Ok(PbrMaps {
+            metal_rough,
+            occlusion,
+            emissive,
+        })
     }
 
     /// A glTF texture's image, decoded (PNG or JPEG) once, with its sampler.
@@ -148,6 +176,27 @@ pub(super) struct MaterialUvs {
     /// The normal map reads other coordinates than `read`, which the one
     /// set a mesh keeps cannot give it.
     pub(super) normal_map_reads_others: bool,
+    /// The pbr maps that read other coordinates than `read`.
+    pub(super) pbr_maps_reading_others: Vec<PbrMap>,
+}
+
+/// One of the pbr shader's maps besides the base colour and normal map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum PbrMap {
+    MetalRough,
+    Occlusion,
+    Emissive,
+}
+
+impl PbrMap {
+    /// Its name in the glTF material.
+    pub(super) fn gltf_name(self) -> &'static str {
+        match self {
+            PbrMap::MetalRough => "metallicRoughnessTexture",
+            PbrMap::Occlusion => "occlusionTexture",
+            PbrMap::Emissive => "emissiveTexture",
+        }
+    }
 }
 
 impl UvRead {
@@ -185,55 +234,75 @@ impl UvRead {
     /// map's (set 0 without either); and whether the normal map would read
     /// others, which the one set a mesh keeps cannot give it.
     pub(super) fn of(m: &gltf::Material, path: &Path) -> Result<MaterialUvs, GltfError> {
-        let base =
-            m.pbr_metallic_roughness()
-                .base_color_texture()
-                .map(|t| match t.texture_transform() {
-                    Some(x) => UvRead::transformed(
-                        t.tex_coord(),
-                        x.offset(),
-                        x.rotation(),
-                        x.scale(),
-                        x.tex_coord(),
-                    ),
-                    None => UvRead::plain(t.tex_coord()),
-                });
+        let pbr = m.pbr_metallic_roughness();
+        let base = pbr.base_color_texture().map(|t| UvRead::of_info(&t));
         let normal = match m.normal_texture() {
-            Some(n) => Some(UvRead::of_normal_map(m, &n, path)?),
+            Some(n) => Some(UvRead::of_extension(
+                n.tex_coord(),
+                n.extension_value("KHR_texture_transform"),
+                format!("materials[{}].normalTexture", m.index().unwrap_or(0)),
+                path,
+            )?),
+            None => None,
+        };
+        let occlusion = match m.occlusion_texture() {
+            Some(o) => Some(UvRead::of_extension(
+                o.tex_coord(),
+                o.extension_value("KHR_texture_transform"),
+                format!("materials[{}].occlusionTexture", m.index().unwrap_or(0)),
+                path,
+            )?),
             None => None,
         };
         let read = base.or(normal).unwrap_or(UvRead::plain(0));
+        let maps = [
+            (PbrMap::MetalRough, pbr.metallic_roughness_texture().map(|t| UvRead::of_info(&t))),
+            (PbrMap::Occlusion, occlusion),
+            (PbrMap::Emissive, m.emissive_texture().map(|t| UvRead::of_info(&t))),
+        ];
         Ok(MaterialUvs {
             read,
             normal_map_reads_others: normal.is_some_and(|n| n != read),
+            pbr_maps_reading_others: maps
+                .into_iter()
+                .filter(|(_, r)| r.is_some_and(|r| r != read))
+                .map(|(map, _)| map)
+                .collect(),
         })
     }
 
-    /// The coordinates normal map `n` of material `m` reads.
-    fn of_normal_map(
-        m: &gltf::Material,
-        n: &gltf::material::NormalTexture,
+    /// The coordinates a texture of the core material reads: its set, or
+    /// its KHR_texture_transform's.
+    fn of_info(t: &gltf::texture::Info) -> UvRead {
+        match t.texture_transform() {
+            Some(x) => UvRead::transformed(
+                t.tex_coord(),
+                x.offset(),
+                x.rotation(),
+                x.scale(),
+                x.tex_coord(),
+            ),
+            None => UvRead::plain(t.tex_coord()),
+        }
+    }
+
+    /// The coordinates a normal or occlusion texture (at `at`) reads, whose
+    /// KHR_texture_transform the crate gives as JSON (`transform`).
+    fn of_extension(
+        tex_coord: u32,
+        transform: Option<&serde_json::Value>,
+        at: String,
         path: &Path,
     ) -> Result<UvRead, GltfError> {
-        Ok(match n.extension_value("KHR_texture_transform") {
+        Ok(match transform {
             Some(v) => {
                 let x: gltf::json::extensions::texture::TextureTransform =
                     serde_json::from_value(v.clone()).map_err(|e| {
-                        GltfError::invalid(
-                            path,
-                            format!("materials[{}].normalTexture", m.index().unwrap_or(0)),
-                            format!("KHR_texture_transform: {e}"),
-                        )
+                        GltfError::invalid(path, at, format!("KHR_texture_transform: {e}"))
                     })?;
-                UvRead::transformed(
-                    n.tex_coord(),
-                    x.offset.0,
-                    x.rotation.0,
-                    x.scale.0,
-                    x.tex_coord,
-                )
+                UvRead::transformed(tex_coord, x.offset.0, x.rotation.0, x.scale.0, x.tex_coord)
             }
-            None => UvRead::plain(n.tex_coord()),
+            None => UvRead::plain(tex_coord),
         })
     }
 }

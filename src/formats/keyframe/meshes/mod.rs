@@ -31,7 +31,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::common::geometry::{CustomMesh, Geometry, Vertex};
+use crate::common::geometry::{CustomMesh, Geometry, PbrMaps, Vertex};
 
 mod error;
 mod morph;
@@ -215,6 +215,8 @@ impl MeshDataV2 {
             morph,
             normal_map,
             tangents,
+            colors: Vec::new(),
+            maps: PbrMaps::default(),
         })
     }
 }
