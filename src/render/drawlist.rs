@@ -276,7 +276,12 @@ fn pass_order(order: &mut Vec<usize>, kind: PassKind, draws: &[Draw], eye: Vec3)
     order.clear();
     order.extend((0..draws.len()).filter(|&i| kind.takes(&draws[i])));
     if kind == PassKind::Blend {
-        let far = |i: usize| draws[i].model.transform_point3(Vec3::ZERO).distance_squared(eye);
+        let far = |i: usize| {
+            draws[i]
+                .model
+                .transform_point3(Vec3::ZERO)
+                .distance_squared(eye)
+        };
         order.sort_by(|&a, &b| far(b).total_cmp(&far(a)));
     }
 }

@@ -404,12 +404,15 @@ fn vertex_input(r: &Recipe) -> vk::PipelineVertexInputStateCreateInfo<'static> {
 
 /// How the colour attachment is written: added to (the flame), or replaced.
 fn blend_attachment(r: &Recipe) -> vk::PipelineColorBlendAttachmentState {
-    let plain =
-        vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
+    let plain = vk::PipelineColorBlendAttachmentState::default()
+        .color_write_mask(vk::ColorComponentFlags::RGBA);
     let (src, dst) = match r.blending {
         Blending::Replace => return plain,
         Blending::Add => (vk::BlendFactor::ONE, vk::BlendFactor::ONE),
-        Blending::Over => (vk::BlendFactor::SRC_ALPHA, vk::BlendFactor::ONE_MINUS_SRC_ALPHA),
+        Blending::Over => (
+            vk::BlendFactor::SRC_ALPHA,
+            vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+        ),
     };
     // The target's alpha stays what the opaque scene left.
     plain

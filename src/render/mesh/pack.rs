@@ -27,7 +27,8 @@ pub const SURFACE_FLOATS: usize = 12;
 /// The surface of a vertex without any: no tangent, no coordinates, and a
 /// colour whose alpha of -1 says there is none (exactly white in the
 /// shaders, glsl/surface.glsl's `vertex_color`).
-pub const PLAIN_SURFACE: [f32; SURFACE_FLOATS] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, -1.0];
+pub const PLAIN_SURFACE: [f32; SURFACE_FLOATS] =
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, -1.0];
 
 /// The textures one mesh draws with, in set 2's binding order (base colour,
 /// normal map, metal/rough, occlusion, emissive), each an index into

@@ -9,11 +9,11 @@ use ash::vk;
 
 use super::pack::TextureSet;
 use crate::common::geometry::{Sampler, Texture};
+use crate::render::bindings::texture::NORMAL_MAP;
 use crate::render::context::Context;
 use crate::render::error::{Context as _, Result};
 use crate::render::guard::{Guard, destroy_by_own_method};
 use crate::render::sampled::SampledImage;
-use crate::render::bindings::texture::NORMAL_MAP;
 use crate::render::texture::{self, MAPS};
 
 /// The textures of one upload: each image once per use, the white texel

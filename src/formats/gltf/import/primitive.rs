@@ -82,7 +82,9 @@ impl SceneBuilder<'_> {
                 ));
             }
         };
-        let v = self.reader.floats(&a, &role, a.dimensions(), Ints::NORMALIZED)?;
+        let v = self
+            .reader
+            .floats(&a, &role, a.dimensions(), Ints::NORMALIZED)?;
         if v.len() != vertices * n {
             return Err(GltfError::invalid(
                 self.path,

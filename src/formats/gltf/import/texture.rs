@@ -60,8 +60,14 @@ impl SceneBuilder<'_> {
     ) -> Result<PbrMaps, GltfError> {
         let pbr = m.pbr_metallic_roughness();
         let textures = [
-            (PbrMap::MetalRough, pbr.metallic_roughness_texture().map(|i| i.texture())),
-            (PbrMap::Occlusion, m.occlusion_texture().map(|o| o.texture())),
+            (
+                PbrMap::MetalRough,
+                pbr.metallic_roughness_texture().map(|i| i.texture()),
+            ),
+            (
+                PbrMap::Occlusion,
+                m.occlusion_texture().map(|o| o.texture()),
+            ),
             (PbrMap::Emissive, m.emissive_texture().map(|i| i.texture())),
         ];
         let mut loaded = Vec::with_capacity(textures.len());
@@ -256,9 +262,16 @@ impl UvRead {
         };
         let read = base.or(normal).unwrap_or(UvRead::plain(0));
         let maps = [
-            (PbrMap::MetalRough, pbr.metallic_roughness_texture().map(|t| UvRead::of_info(&t))),
+            (
+                PbrMap::MetalRough,
+                pbr.metallic_roughness_texture()
+                    .map(|t| UvRead::of_info(&t)),
+            ),
             (PbrMap::Occlusion, occlusion),
-            (PbrMap::Emissive, m.emissive_texture().map(|t| UvRead::of_info(&t))),
+            (
+                PbrMap::Emissive,
+                m.emissive_texture().map(|t| UvRead::of_info(&t)),
+            ),
         ];
         Ok(MaterialUvs {
             read,
