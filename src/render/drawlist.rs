@@ -885,4 +885,79 @@ mod tests {
         f.add_pass(PassKind::Scene, &[at(None)], &Deforming, &pass, true);
         assert_eq!(f.scene.len(), 0, "a rigid mesh of radius 1 there is not");
     }
+
+    fn with_alpha(shader: Shader, alpha: Alpha, at: Vec3) -> Draw {
+        let mut d = draw(Shape::Sphere, shader, at);
+        d.material.alpha = alpha;
+        d
+    }
+
+    #[test]
+    fn blended_draws_go_to_their_own_list_farthest_first_and_cast_no_shadow() {
+        let view = PassView {
+            eye: Vec3::new(0.0, 0.0, 10.0),
+            ..PassView::ALL
+        };
+        let draws = [
+            with_alpha(Shader::Pbr, Alpha::Blend, Vec3::new(0.0, 0.0, 2.0)),
+            with_alpha(Shader::Pbr, Alpha::Opaque, Vec3::ZERO),
+            with_alpha(Shader::Pbr, Alpha::Blend, Vec3::new(0.0, 0.0, -3.0)),
+            with_alpha(Shader::Pbr, Alpha::Blend, Vec3::new(1.0, 0.0, 0.0)),
+        ];
+        let mut f = FrameDraws::default();
+        for kind in [PassKind::Shadow, PassKind::Scene, PassKind::Blend] {
+            f.add_pass(kind, &draws, &Table, &view, true);
+        }
+        assert_eq!(f.scene.len(), 1, "the opaque one alone");
+        assert_eq!(f.shadow.len(), 1, "blended draws cast no shadow");
+        assert!(
+            f.blend
+                .iter()
+                .all(|i| i.pipe == Pipe::Material(Shader::Pbr, Alpha::Blend))
+        );
+        // Farthest from the eye first: z = -3 (13 away), x = 1 (about 10.05), z = 2 (8).
+        let order: Vec<Vec3> = f
+            .blend
+            .iter()
+            .map(|i| match i.source {
+                Source::Push(p) => {
+                    let floats: Vec<f32> = p
+                        .chunks_exact(4)
+                        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+                        .collect();
+                    Vec3::new(floats[12], floats[13], floats[14])
+                }
+                Source::Instances { .. } => panic!("blended draws are never batched"),
+            })
+            .collect();
+        assert_eq!(
+            order,
+            [Vec3::new(0.0, 0.0, -3.0), Vec3::X, Vec3::new(0.0, 0.0, 2.0)]
+        );
+    }
+
+    #[test]
+    fn a_masked_draw_cuts_its_holes_in_both_passes_and_alpha_means_nothing_to_other_shaders() {
+        let draws = [
+            with_alpha(Shader::Pbr, Alpha::Mask, Vec3::ZERO),
+            with_alpha(Shader::Lambert, Alpha::Blend, Vec3::X),
+            with_alpha(Shader::Fire, Alpha::Mask, Vec3::Y),
+        ];
+        let mut f = FrameDraws::default();
+        for kind in [PassKind::Shadow, PassKind::Scene, PassKind::Blend] {
+            f.add_pass(kind, &draws, &Table, &PassView::ALL, false);
+        }
+        assert!(f.blend.is_empty(), "only pbr blends");
+        let pipes: Vec<Pipe> = f.scene.iter().map(|i| i.pipe).collect();
+        assert_eq!(
+            pipes,
+            [
+                Pipe::Material(Shader::Pbr, Alpha::Mask),
+                Pipe::Material(Shader::Lambert, Alpha::Opaque),
+                Pipe::Material(Shader::Fire, Alpha::Opaque),
+            ]
+        );
+        let casters: Vec<Pipe> = f.shadow.iter().map(|i| i.pipe).collect();
+        assert_eq!(casters, [Pipe::ShadowMasked, Pipe::Shadow, Pipe::Shadow]);
+    }
 }
