@@ -101,6 +101,16 @@ fn rendering(c: &mut Criterion) {
         (1280, 720),
         |_, _| {},
     );
+    // glTF's metallic-roughness material against lambert on the same
+    // geometry: issue 29 asks for at most 1.2x.
+    bench_frames(
+        c,
+        "render 1280x720",
+        "demo geometry, all pbr",
+        &all(Shader::Pbr),
+        (1280, 720),
+        |_, _| {},
+    );
     bench_frames(
         c,
         "render 1280x720",

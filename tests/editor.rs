@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use inbetween::anim::{Document, Interpolation, Overrides, Pose, Transform};
 use inbetween::app::editor::{Answer, CameraState, Command, Edit, Editor, Pending, ViewCamera};
-use inbetween::common::material::{Shader, Shape};
+use inbetween::common::material::{Alpha, Shader, Shape};
 use inbetween::formats::keyframe;
 use inbetween::view::stage::Camera;
 use proptest::prelude::*;
@@ -426,6 +426,55 @@ fn selecting_a_mesh_sets_its_shader_and_parameters() {
     assert!(e.selected_material().is_none());
     e.apply(Command::Select(Some(9999)));
     assert_eq!(e.selected(), None);
+}
+
+#[test]
+fn a_pbr_materials_alpha_mode_is_an_undoable_edit_kept_through_a_change_of_shader() {
+    let mut e = editor();
+    let torch = node(&e, "torch");
+    e.apply(Command::Select(Some(torch)));
+    edit(
+        &mut e,
+        Edit::SetShader {
+            node: torch,
+            shader: Shader::Pbr,
+        },
+    );
+    edit(
+        &mut e,
+        Edit::SetAlpha {
+            node: torch,
+            alpha: Alpha::Blend,
+        },
+    );
+    assert_eq!(e.selected_material().unwrap().1.alpha, Alpha::Blend);
+    assert_eq!(e.history().undo_label(), Some("Alpha of torch: BLEND"));
+    // a round trip through another shader keeps it
+    for shader in [Shader::Lambert, Shader::Pbr] {
+        edit(
+            &mut e,
+            Edit::SetShader {
+                node: torch,
+                shader,
+            },
+        );
+    }
+    assert_eq!(e.selected_material().unwrap().1.alpha, Alpha::Blend);
+    for _ in 0..3 {
+        e.apply(Command::Undo);
+    }
+    let m = e.selected_material().unwrap().1;
+    assert_eq!((m.shader, m.alpha), (Shader::Pbr, Alpha::Opaque));
+    // a node without a mesh is refused
+    let robot = node(&e, "robot");
+    edit(
+        &mut e,
+        Edit::SetAlpha {
+            node: robot,
+            alpha: Alpha::Mask,
+        },
+    );
+    assert!(error(&e).ends_with("has no mesh"), "{}", error(&e));
 }
 
 #[test]
@@ -952,6 +1001,10 @@ fn arb_edit() -> impl Strategy<Value = Edit> {
         (node.clone(), 0usize..6).prop_map(|(node, s)| Edit::SetShader {
             node,
             shader: Shader::ALL[s],
+        }),
+        (node.clone(), 0usize..3).prop_map(|(node, a)| Edit::SetAlpha {
+            node,
+            alpha: Alpha::ALL[a],
         }),
         (node.clone(), 1.0f32..256.0).prop_map(|(node, v)| Edit::SetParam {
             node,

@@ -8,7 +8,7 @@ use super::snapshot::{key_camera, keyed_pose, transform_in};
 use super::{Edit, EditError, Editor, ViewCamera};
 use crate::anim::{CameraSpec, Mesh, RotationCurve, Transform};
 use crate::app::history::MergeKey;
-use crate::common::material::Shader;
+use crate::common::material::{Alpha, Shader};
 
 impl Editor {
     /// Makes `edit`: the status line's message goes with it (it was about
@@ -42,6 +42,7 @@ impl Editor {
             Edit::MoveKeyframe { from, to } => self.move_keyframe(from, to),
             Edit::SetShader { node, shader } => self.set_shader(node, shader),
             Edit::SetParam { node, name, value } => self.set_param(node, name, value),
+            Edit::SetAlpha { node, alpha } => self.set_alpha(node, alpha),
             Edit::SetWeights { node, weights } => self.set_weights(node, weights),
             Edit::SetTransform { node, transform } => self.set_transform(node, transform),
             Edit::AddNode { parent, shape } => self.add_node(parent, shape),
@@ -131,6 +132,18 @@ impl Editor {
             mesh.material.set_in(tables, &name, &value)?;
             s.doc_mut().timeline.set_mesh(node, Some(mesh));
             Ok(label)
+        })
+    }
+
+    fn set_alpha(&mut self, node: usize, alpha: Alpha) -> Result<(), EditError> {
+        let Some(mut mesh) = self.mesh(node) else {
+            return Err(EditError::NoMesh(node));
+        };
+        let name = self.node_name(node).to_string();
+        mesh.material.alpha = alpha;
+        self.history.edit(None, |s| {
+            s.doc_mut().timeline.set_mesh(node, Some(mesh));
+            Ok(format!("Alpha of {name}: {}", alpha.gltf_name()))
         })
     }
 

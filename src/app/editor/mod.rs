@@ -23,7 +23,7 @@ use super::history::History;
 use crate::anim::{
     Channel, Document, Interpolation, KeyShape, NodeId, Overrides, Pose, RotationCurve, Transform,
 };
-use crate::common::material::{Shader, ShaderRegistry, Shape};
+use crate::common::material::{Alpha, Shader, ShaderRegistry, Shape};
 use crate::common::shader_source::Decl;
 use crate::sink::Target;
 use crate::view::stage::{Orbit, Stage};
@@ -84,6 +84,12 @@ pub enum Edit {
         node: usize,
         name: String,
         value: Vec<f32>,
+    },
+    /// How node `node`'s material treats its alpha (glTF's alphaMode); a
+    /// shader without an alpha ([`Shader::has_alpha`]) keeps it for later.
+    SetAlpha {
+        node: usize,
+        alpha: Alpha,
     },
     /// The weights of node `node`'s morph targets at the current frame,
     /// keyed there (the node keyed with its pose there if it was not).

@@ -10,7 +10,7 @@ use egui::{Color32, RichText, Sense, Vec2};
 
 use crate::anim::{KeyShape, Transform};
 use crate::app::editor::{Command, Edit, Editor};
-use crate::common::material::{ParamKind, Shader, Shape};
+use crate::common::material::{Alpha, ParamKind, Shader, Shape};
 
 const ROW: f32 = 20.0;
 
@@ -340,6 +340,9 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
         if shader != material.shader {
             out.push(Command::Edit(Edit::SetShader { node, shader }));
         }
+        if material.shader.has_alpha() {
+            alpha_mode(ui, node, material.alpha, out);
+        }
         for p in editor.shaders().params(material.shader) {
             let value = material
                 .get_in(editor.shaders(), &p.name)
@@ -380,6 +383,28 @@ pub fn inspector(ui: &mut egui::Ui, editor: &Editor, st: &mut TreeState, out: &m
                 ui.label(&*p.name).on_hover_text(&*p.help);
             });
         }
+    }
+}
+
+/// glTF's alphaMode of a material that reads alpha: opaque, cut at the
+/// `alpha_cutoff` parameter, or blended over what is behind it.
+fn alpha_mode(ui: &mut egui::Ui, node: usize, current: Alpha, out: &mut Vec<Command>) {
+    let mut alpha = current;
+    egui::ComboBox::from_label("Alpha")
+        .selected_text(alpha.gltf_name())
+        .show_ui(ui, |ui| {
+            for a in Alpha::ALL {
+                ui.selectable_value(&mut alpha, a, a.gltf_name());
+            }
+        })
+        .response
+        .on_hover_text(
+            "OPAQUE ignores alpha; MASK cuts holes where alpha is below alpha_cutoff \
+             (in the shadow too); BLEND draws the surface over what is behind it, \
+             farthest first, and casts no shadow",
+        );
+    if alpha != current {
+        out.push(Command::Edit(Edit::SetAlpha { node, alpha }));
     }
 }
 
