@@ -606,21 +606,8 @@ fn weights_that_never_change_are_written_once_not_as_a_channel() {
 
 #[test]
 fn a_normal_map_and_its_tangents_export_validator_clean() {
-    use glam::Vec3;
-    use inbetween::common::geometry::{
-        CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of,
-    };
-    let mut g = Geometry::default();
-    for p in [
-        [-1.0, -1.0, 0.0],
-        [1.0, -1.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [-1.0, 1.0, 0.0],
-    ] {
-        g.vertex(Vec3::from(p), Vec3::Z);
-    }
-    g.indices = vec![0, 1, 2, 0, 2, 3];
-    let uvs = vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]];
+    use inbetween::common::geometry::{CustomMesh, NormalMap, Sampler, Texture, tangents_of};
+    let (g, uvs) = support::unit_square();
     let tangents = tangents_of(&g, &uvs);
     let map = Texture::new(
         "map",

@@ -11,28 +11,12 @@ use std::sync::Arc;
 
 use base64::Engine;
 use glam::Vec3;
-use inbetween::common::geometry::{CustomMesh, Geometry, NormalMap, Sampler, Texture, tangents_of};
+use inbetween::common::geometry::{CustomMesh, NormalMap, Sampler, Texture, tangents_of};
 use inbetween::common::material::{Material, Shader, ShapeRef};
 use inbetween::formats::gltf::{self, Options};
 use inbetween::formats::{keyframe, open};
 use inbetween::render::Draw;
 use support::*;
-
-/// The square in the xy plane, facing +z, u along +x and v down (−y), as
-/// glTF lays out an image on it.
-fn square() -> (Geometry, Vec<[f32; 2]>) {
-    let mut g = Geometry::default();
-    for p in [
-        [-1.0, -1.0, 0.0],
-        [1.0, -1.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [-1.0, 1.0, 0.0],
-    ] {
-        g.vertex(Vec3::from(p), Vec3::Z);
-    }
-    g.indices = vec![0, 1, 2, 0, 2, 3];
-    (g, vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
-}
 
 /// A 2x2 map of one normal (tangent space), as glTF encodes it.
 fn map_of(n: Vec3) -> Texture {
@@ -42,7 +26,7 @@ fn map_of(n: Vec3) -> Texture {
 }
 
 fn mapped(n: Option<Vec3>) -> CustomMesh {
-    let (g, uvs) = square();
+    let (g, uvs) = unit_square();
     let tangents = tangents_of(&g, &uvs);
     let mesh = CustomMesh::normalized("square", g, false).textured(uvs, None);
     match n {
@@ -83,7 +67,7 @@ fn brightness(mesh: CustomMesh, light: Vec3) -> f32 {
 
 #[test]
 fn tangents_run_along_u_with_the_bitangent_up_the_image() {
-    let (g, uvs) = square();
+    let (g, uvs) = unit_square();
     for t in tangents_of(&g, &uvs) {
         assert_eq!(t, [1.0, 0.0, 0.0, 1.0]);
     }
@@ -140,7 +124,7 @@ fn a_normal_map_bends_the_light_the_way_it_tilts() {
 /// A glTF of the square with a normal map (a data URI PNG), TANGENT given
 /// or not.
 fn gltf_square(dir: &Path, name: &str, with_tangents: bool) -> std::path::PathBuf {
-    let (g, uvs) = square();
+    let (g, uvs) = unit_square();
     let mut bin: Vec<u8> = Vec::new();
     let mut views = Vec::new();
     let mut accessors = Vec::new();
@@ -308,7 +292,7 @@ fn bumps() -> Texture {
 
 #[test]
 fn bumps_show_where_the_light_comes_from() {
-    let (g, uvs) = square();
+    let (g, uvs) = unit_square();
     let tangents = tangents_of(&g, &uvs);
     let plain = CustomMesh::normalized("square", g, false).textured(uvs, None);
     let bumpy = plain.clone().normal_mapped(

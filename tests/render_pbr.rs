@@ -11,12 +11,12 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use glam::{DVec3, Mat4, Vec2, Vec3};
-use inbetween::common::geometry::{CustomMesh, Geometry, Sampler, Texture};
+use inbetween::common::geometry::{CustomMesh, Sampler, Texture};
 use inbetween::common::material::{Alpha, Material, Shader, ShapeRef};
 use inbetween::render::headless::Headless;
 use inbetween::render::{Draw, FrameParams, Settings, Shot, Sky};
 use inbetween::view::pick::Ray;
-use support::{assert_clean, front_camera, gpu_with, linear, sphere};
+use support::{assert_clean, front_camera, gpu_with, linear, sphere, unit_square};
 
 const W: u32 = 192;
 const H: u32 = 144;
@@ -177,17 +177,7 @@ fn the_sphere_grid_matches_the_appendix_b_brdf_in_f64() {
 /// A unit square in the xy-plane facing +z, as a custom mesh: texture
 /// coordinates (0, 0) top left, and a colour per corner.
 fn square(two_sided: bool, colors: Vec<[f32; 4]>, texture: Option<Texture>) -> CustomMesh {
-    let mut g = Geometry::default();
-    for p in [
-        [-1.0, -1.0, 0.0],
-        [1.0, -1.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [-1.0, 1.0, 0.0],
-    ] {
-        g.vertex(Vec3::from(p), Vec3::Z);
-    }
-    g.indices = vec![0, 1, 2, 0, 2, 3];
-    let uvs = vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]];
+    let (g, uvs) = unit_square();
     CustomMesh::normalized("square", g, two_sided)
         .textured(uvs, texture.map(Arc::new))
         .colored(colors)

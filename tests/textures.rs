@@ -14,7 +14,7 @@ use inbetween::formats::keyframe;
 use inbetween::formats::open;
 use std::sync::Arc;
 
-use inbetween::common::geometry::{CustomMesh, Filter, Geometry, Sampler, Texture, Wrap};
+use inbetween::common::geometry::{CustomMesh, Filter, Sampler, Texture, Wrap};
 use inbetween::common::material::{Material, Shader, ShapeRef};
 use inbetween::render::Draw;
 use inbetween::view::framer::Framer;
@@ -252,16 +252,7 @@ fn broken_images_and_coordinates_are_refused_with_the_part_named() {
 /// A square facing the camera with a 2x2 checker (red, blue / blue, red)
 /// and texture coordinates from -1 to 2, drawn at 96x96 with `sampler`.
 fn square_with(sampler: Sampler) -> Vec<u8> {
-    let mut g = Geometry::default();
-    for p in [
-        [-1.0, -1.0, 0.0],
-        [1.0, -1.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [-1.0, 1.0, 0.0],
-    ] {
-        g.vertex(glam::Vec3::from(p), glam::Vec3::Z);
-    }
-    g.indices = vec![0, 1, 2, 0, 2, 3];
+    let (g, _) = unit_square();
     let (r, b) = ([230u8, 51, 26, 255], [26u8, 77, 230, 255]);
     let image = [r, b, b, r].concat();
     let t = Texture::new("2x2", 2, 2, image, sampler).unwrap();

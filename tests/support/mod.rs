@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
+use inbetween::common::geometry::Geometry;
 use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::render::headless::Headless;
 use inbetween::render::{ContextOptions, Draw, FrameParams, Light, Reports, Settings, Shot, Sky};
@@ -299,4 +300,20 @@ pub fn swelling_rig_of(targets: usize) -> inbetween::anim::Timeline {
         .collect();
     tl.key_weights(40, tube, &falling).unwrap();
     tl
+}
+
+/// The square in the xy plane, facing +z, u along +x and v down (−y), as
+/// glTF lays out an image on it.
+pub fn unit_square() -> (Geometry, Vec<[f32; 2]>) {
+    let mut g = Geometry::default();
+    for p in [
+        [-1.0, -1.0, 0.0],
+        [1.0, -1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [-1.0, 1.0, 0.0],
+    ] {
+        g.vertex(Vec3::from(p), Vec3::Z);
+    }
+    g.indices = vec![0, 1, 2, 0, 2, 3];
+    (g, vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
 }
