@@ -408,6 +408,67 @@ const BAD_FILES: &[(&str, &[&str])] = &[
             "componentType is FLOAT, expected UNSIGNED_BYTE or UNSIGNED_SHORT",
         ],
     ),
+    // Indices the gltf crate follows with an unwrap, which its validation
+    // does not all check (a channel's target node panicked, found by fuzzing).
+    (
+        "channel-node.gltf",
+        &[
+            "animations[1].channels[1]",
+            "target node 57, but the file has 4 nodes",
+        ],
+    ),
+    (
+        "channel-sampler.gltf",
+        &[
+            "animations[0].channels[1]",
+            "sampler 2, but the animation has 2 samplers",
+        ],
+    ),
+    (
+        "channel-path.gltf",
+        &[
+            "animations[0].channels[0]",
+            "target path `color` is none of",
+        ],
+    ),
+    (
+        "child-node.gltf",
+        &["nodes[1]", "child 4, but the file has 4 nodes"],
+    ),
+    (
+        "scene-node.gltf",
+        &["scenes[0]", "names node 7, but the file has 4 nodes"],
+    ),
+    (
+        "camera-object.gltf",
+        &[
+            "cameras[0]",
+            "is orthographic but has no `orthographic` object",
+        ],
+    ),
+    (
+        "skin-joint-node.gltf",
+        &["skins[0]", "joint 9, but the file has 2 nodes"],
+    ),
+    (
+        "texture-source.gltf",
+        &["textures[0]", "source image 1, but the file has 1 images"],
+    ),
+    (
+        "material-texture.gltf",
+        &[
+            "materials[0]",
+            "normalTexture names texture 3, but the file has 0 textures",
+        ],
+    ),
+    (
+        "image-mime.gltf",
+        &["images[0]", "has a bufferView but no mimeType"],
+    ),
+    (
+        "image-source.gltf",
+        &["images[0]", "has neither a uri nor a bufferView"],
+    ),
 ];
 
 #[test]

@@ -8,6 +8,7 @@ an embedded base64 buffer, an external .bin, a .glb, a skin, and one bad
 file per error case. Uses only the standard library.
 """
 import base64
+import copy
 import json
 import math
 import os
@@ -338,3 +339,47 @@ with open(os.path.join(HERE, "box.glb"), "rb") as f:
     data = f.read()
 with open(os.path.join(BAD, "truncated.glb"), "wb") as f:
     f.write(data[: len(data) // 2])
+
+# ---- indices the gltf crate (1.4.1) follows with an unwrap -----------------
+# Its validation checks most indices but never an animation channel's target
+# (found by fuzzing: a target node past the end panicked in Target::node), nor
+# an image's source, nor a camera's object: the importer's precheck says
+# which element is broken.
+def changed(doc, **changes):
+    """A deep copy of `doc` (whose material simple() shares) with `changes`."""
+    doc = copy.deepcopy(doc)
+    for path, value in changes.items():
+        target = doc
+        keys = path.split("/")
+        for k in keys[:-1]:
+            target = target[int(k) if k.isdigit() else k]
+        last = keys[-1]
+        target[int(last) if last.isdigit() else last] = value
+    return doc
+
+
+def nested_with(**changes):
+    return changed(json.load(open(os.path.join(HERE, "nested.gltf"))), **changes)
+
+
+bad("channel-node.gltf", nested_with(**{"animations/1/channels/1/target/node": 57}))
+bad("channel-sampler.gltf", nested_with(**{"animations/0/channels/1/sampler": 2}))
+bad("channel-path.gltf", nested_with(**{"animations/0/channels/0/target/path": "color"}))
+bad("child-node.gltf", nested_with(**{"nodes/1/children": [2, 4]}))
+bad("scene-node.gltf", nested_with(**{"scenes/0/nodes": [0, 7]}))
+bad("camera-object.gltf", nested_with(**{"cameras/0/type": "orthographic"}))
+joint_node = skinned()
+joint_node["skins"][0]["joints"] = [9]
+bad("skin-joint-node.gltf", joint_node)
+tex = changed(simple(), **{"materials/0/pbrMetallicRoughness/baseColorTexture": {"index": 0}})
+tex["textures"] = [{"source": 1}]
+tex["images"] = [{"uri": "checker.png"}]
+bad("texture-source.gltf", tex)
+bad("material-texture.gltf", changed(simple(), **{"materials/0/normalTexture": {"index": 3}}))
+no_mime = changed(simple(), **{"materials/0/pbrMetallicRoughness/baseColorTexture": {"index": 0}})
+no_mime["textures"] = [{"source": 0}]
+no_mime["images"] = [{"bufferView": 0}]
+bad("image-mime.gltf", no_mime)
+no_source = copy.deepcopy(no_mime)
+no_source["images"] = [{"name": "nothing"}]
+bad("image-source.gltf", no_source)

@@ -21,7 +21,8 @@
 //!   targets' TANGENT offsets, orthographic cameras, points and lines.
 //!
 //! The rooms, in the order an import runs them: [`precheck`] (size,
-//! required extensions, parse), [`buffers`] (buffers and URIs), the scene
+//! required extensions, the indices the `gltf` crate would unwrap on
+//! ([`references`]), parse), [`buffers`] (buffers and URIs), the scene
 //! ([`builder`]'s state, filled by [`hierarchy`], [`mesh`], [`primitive`],
 //! [`material`], [`texture`], [`skin`] and [`morph`]), the animation
 //! ([`channels`] read into curves, [`animation`] fitted into timelines and
@@ -39,6 +40,7 @@ mod mesh;
 mod morph;
 mod precheck;
 mod primitive;
+mod references;
 mod skin;
 mod stage;
 mod texture;

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
+use super::references;
 use crate::formats::MAX_FILE_BYTES;
 use crate::formats::gltf::GltfError;
 
@@ -135,9 +136,10 @@ fn json_of(bytes: &[u8]) -> Option<Value> {
 
 /// What is refused before the `gltf` crate reads the file: an extension it
 /// requires that is not [`READABLE`] (said here by name, not as the crate's
-/// "Unsupported extension"); and what the crate's validation reads
-/// unchecked (gltf-json 1.4.1 indexes `accessors` by a primitive's POSITION
-/// while validating): every accessor a primitive names must exist.
+/// "Unsupported extension"); and what the crate would read unchecked
+/// ([`references::check`]: gltf-json 1.4.1 indexes `accessors` by a
+/// primitive's POSITION while validating, gltf 1.4.1 unwraps a channel's
+/// target node, ...).
 fn precheck(bytes: &[u8], path: &Path) -> Result<(), GltfError> {
     let Some(json) = json_of(bytes) else {
         return Ok(());
@@ -154,57 +156,5 @@ fn precheck(bytes: &[u8], path: &Path) -> Result<(), GltfError> {
             detail: format!("the file requires the extension {ext}, which inbetween cannot read"),
         });
     }
-    let accessors = json
-        .get("accessors")
-        .and_then(Value::as_array)
-        .map_or(0, Vec::len) as u64;
-    let meshes = json.get("meshes").and_then(Value::as_array);
-    for (m, mesh) in meshes.into_iter().flatten().enumerate() {
-        let prims = mesh.get("primitives").and_then(Value::as_array);
-        for (p, prim) in prims.into_iter().flatten().enumerate() {
-            check_accessors_named(
-                prim,
-                &format!("meshes[{m}].primitives[{p}]"),
-                accessors,
-                path,
-            )?;
-        }
-    }
-    Ok(())
-}
-
-/// Every accessor primitive `prim` (at `at`) names, as an attribute, its
-/// indices or a morph target's attribute, is one of the file's `accessors`.
-fn check_accessors_named(
-    prim: &Value,
-    at: &str,
-    accessors: u64,
-    path: &Path,
-) -> Result<(), GltfError> {
-    let mut named: Vec<(String, &Value)> = Vec::new();
-    let attrs = prim.get("attributes").and_then(Value::as_object);
-    named.extend(attrs.into_iter().flatten().map(|(k, v)| (k.clone(), v)));
-    named.extend(prim.get("indices").map(|v| ("indices".to_string(), v)));
-    let targets = prim.get("targets").and_then(Value::as_array);
-    for (t, target) in targets.into_iter().flatten().enumerate() {
-        let attrs = target.as_object();
-        named.extend(
-            attrs
-                .into_iter()
-                .flatten()
-                .map(|(k, v)| (format!("targets[{t}].{k}"), v)),
-        );
-    }
-    for (what, v) in named {
-        if let Some(i) = v.as_u64()
-            && i >= accessors
-        {
-            return Err(GltfError::invalid(
-                path,
-                at,
-                format!("{what} names accessor {i}, but the file has {accessors}"),
-            ));
-        }
-    }
-    Ok(())
+    references::check(&json, path)
 }
