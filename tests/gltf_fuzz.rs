@@ -137,7 +137,8 @@ fn remove(json: &mut Value, p: &str) {
 
 /// The files mutated: hand-made ones and Blender's (and gltfpack's), each
 /// with skins, morph targets, animations, textures or quantized attributes.
-const FILES: [&str; 9] = [
+const FILES: [&str; 10] = [
+    "gltf/imperfect/good.gltf",
     "gltf/nested.gltf",
     "gltf/skin.gltf",
     "gltf/external.gltf",

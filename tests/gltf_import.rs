@@ -2948,3 +2948,127 @@ fn quantized_types_the_file_may_not_hold_are_refused_naming_what_may() {
         );
     }
 }
+
+// ---- images that are missing or do not decode ---------------------------
+
+/// The textured box of tests/gltf/imperfect/ (make_fixtures.py), imported.
+fn imperfect(name: &str) -> (Imported, inbetween::common::geometry::CustomMesh) {
+    let im = import(&format!("imperfect/{name}"), &Options::default());
+    let scene = im.document.timeline.scene();
+    assert_eq!(scene.meshes().len(), 1, "{name}");
+    let mesh = (*scene.meshes()[0]).clone();
+    (im, mesh)
+}
+
+/// A base-colour image cut short, one whose file is not there, and a
+/// normal map whose bytes are no image: each file opens with one warning
+/// naming the image and the material; the mesh keeps its geometry, its
+/// coordinates and the other map, and loses only the broken one.
+#[test]
+fn a_missing_or_broken_image_is_a_warning_and_only_its_map_is_dropped() {
+    let (good, whole) = imperfect("good.gltf");
+    assert!(good.warnings.is_empty(), "{:?}", good.warnings);
+    let base = whole.texture.clone().expect("the base colour");
+    assert_eq!(
+        (base.width, base.height, base.name.as_str()),
+        (8, 8, "base")
+    );
+    let normal = whole.normal_map.clone().expect("the normal map");
+    assert_eq!((normal.texture.width, normal.scale), (8, 0.5));
+    assert_eq!(whole.uvs.len(), 24);
+    for (name, image, why, role) in [
+        (
+            "truncated-base.gltf",
+            "images[0] \"base\" (truncated.png)",
+            "not a PNG or JPEG image",
+            "base-colour texture",
+        ),
+        (
+            "missing-image.gltf",
+            "images[0] \"base\" (nowhere.png)",
+            "cannot read",
+            "base-colour texture",
+        ),
+        (
+            "garbage-normal.gltf",
+            "images[1] \"normal\"",
+            "not a PNG or JPEG image",
+            "normal map",
+        ),
+    ] {
+        let (im, mesh) = imperfect(name);
+        assert_eq!(im.warnings.len(), 1, "{name}: {:?}", im.warnings);
+        let w = &im.warnings[0];
+        for part in [
+            image,
+            why,
+            &format!("materials[0] \"painted\" is drawn without its {role}"),
+        ] {
+            assert!(w.contains(part), "{name}: `{w}` should say `{part}`");
+        }
+        assert_eq!(mesh.geometry, whole.geometry, "{name}");
+        assert_eq!(mesh.placement, whole.placement, "{name}");
+        assert_eq!(mesh.uvs, whole.uvs, "{name}");
+        if role == "normal map" {
+            assert_eq!(mesh.texture, whole.texture, "{name}");
+            assert!(mesh.normal_map.is_none(), "{name}");
+        } else {
+            assert!(mesh.texture.is_none(), "{name}");
+            assert_eq!(mesh.normal_map, whole.normal_map, "{name}");
+            assert_eq!(mesh.tangents, whole.tangents, "{name}");
+        }
+    }
+}
+
+/// A missing image's file is named where it was looked for; two materials
+/// on one broken texture are each warned of; an image's buffer view past
+/// its buffer is still a broken file, refused naming the image.
+#[test]
+fn broken_images_name_their_file_and_each_material_and_broken_views_are_errors() {
+    let text = std::fs::read_to_string(fixture("imperfect/missing-image.gltf")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let (_, mesh) = imperfect("missing-image.gltf");
+    let path = fixture("imperfect/missing-image.gltf");
+    let im = gltf::import_bytes(text.as_bytes(), &path, &Options::default()).unwrap();
+    let looked = fixture("imperfect/nowhere.png").display().to_string();
+    assert!(im.warnings[0].contains(&looked), "{:?}", im.warnings);
+    assert!(mesh.texture.is_none());
+
+    // A second material on the same texture, drawn by a second primitive.
+    let mut second = doc["materials"][0].clone();
+    second["name"] = "other".into();
+    doc["materials"].as_array_mut().unwrap().push(second);
+    let mut prim = doc["meshes"][0]["primitives"][0].clone();
+    prim["material"] = 1.into();
+    doc["meshes"][0]["primitives"]
+        .as_array_mut()
+        .unwrap()
+        .push(prim);
+    let two = serde_json::to_vec(&doc).unwrap();
+    let im = gltf::import_bytes(&two, &path, &Options::default()).unwrap();
+    let without: Vec<&String> = im
+        .warnings
+        .iter()
+        .filter(|w| w.contains("nowhere.png"))
+        .collect();
+    assert_eq!(without.len(), 2, "{:?}", im.warnings);
+    assert!(without[0].contains("materials[0] \"painted\""));
+    assert!(without[1].contains("materials[1] \"other\""));
+
+    // The normal map's image in a buffer view that runs past the buffer.
+    let text = std::fs::read_to_string(fixture("imperfect/garbage-normal.gltf")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let view = doc["images"][1]["bufferView"].as_u64().unwrap() as usize;
+    doc["bufferViews"][view]["byteOffset"] = 1_000_000.into();
+    let e = gltf::import_bytes(
+        &serde_json::to_vec(&doc).unwrap(),
+        &path,
+        &Options::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("images[1]") && e.contains(&format!("bufferViews[{view}] runs past its buffer")),
+        "{e}"
+    );
+}

@@ -2,7 +2,8 @@
 //! a 64x64 checker of 8-texel squares) imports with its image, sampler and
 //! texture coordinates, renders on lavapipe (validation on) with the
 //! checker on its faces, and survives the keyframe file and glTF export;
-//! broken images are refused with the file and the part named.
+//! a broken image is a warning (the cube drawn without it), broken
+//! coordinates are refused with the file and the part named.
 
 mod support;
 
@@ -215,9 +216,10 @@ fn a_texture_survives_the_keyframe_file_and_gltf_export() {
 }
 
 #[test]
-fn broken_images_and_coordinates_are_refused_with_the_part_named() {
+fn broken_images_are_warned_of_and_broken_coordinates_refused_with_the_part_named() {
     let glb = std::fs::read(fixture("textured.glb")).unwrap();
-    // The PNG's signature sits in the binary chunk: break it.
+    // The PNG's signature sits in the binary chunk: break it. The cube
+    // opens without its texture, the warning naming the image.
     let at = glb
         .windows(8)
         .position(|w| w == b"\x89PNG\r\n\x1a\n")
@@ -225,11 +227,22 @@ fn broken_images_and_coordinates_are_refused_with_the_part_named() {
     let mut broken = glb.clone();
     broken[at + 1..at + 4].copy_from_slice(b"XYZ");
     let path = Path::new("broken.glb");
-    let e = gltf::import_bytes(&broken, path, &Options::default())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("broken.glb") && e.contains("images[0]"), "{e}");
-    assert!(e.contains("not a PNG or JPEG image"), "{e}");
+    let im = gltf::import_bytes(&broken, path, &Options::default()).unwrap();
+    let w = im.warnings.join("\n");
+    assert!(
+        w.contains("images[0]") && w.contains("not a PNG or JPEG image"),
+        "{w}"
+    );
+    assert!(
+        w.contains("is drawn without its base-colour texture"),
+        "{w}"
+    );
+    let meshes = im.document.timeline.scene().meshes();
+    assert!(meshes[0].texture.is_none());
+    assert_eq!(
+        meshes[0].geometry,
+        textured().timeline.scene().meshes()[0].geometry
+    );
 
     // In a keyframe file: a texture that is not base64, and uvs that do not
     // match the positions.

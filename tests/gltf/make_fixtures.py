@@ -383,3 +383,80 @@ bad("image-mime.gltf", no_mime)
 no_source = copy.deepcopy(no_mime)
 no_source["images"] = [{"name": "nothing"}]
 bad("image-source.gltf", no_source)
+
+# ---- imperfect/: images that are missing or do not decode ------------------
+# The box with texture coordinates, a base-colour texture and a normal map;
+# `good.gltf` has both images, the others break one: the file opens with a
+# warning, and the material is drawn without that map.
+IMPERFECT = os.path.join(HERE, "imperfect")
+os.makedirs(IMPERFECT, exist_ok=True)
+
+
+def png(width, height, pixel):
+    """An RGB PNG whose pixel (x, y) is pixel(x, y), standard library only."""
+    import zlib
+
+    def chunk(kind, data):
+        body = kind + data
+        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body) & 0xFFFFFFFF)
+
+    rows = b"".join(b"\0" + bytes(c for x in range(width) for c in pixel(x, y)) for y in range(height))
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b"")
+
+
+BASE_PNG = png(8, 8, lambda x, y: (230, 51, 26) if (x // 4 + y // 4) % 2 else (26, 77, 230))
+# A normal map tilted towards +u on the left half.
+NORMAL_PNG = png(8, 8, lambda x, y: (200, 128, 220) if x < 4 else (128, 128, 255))
+
+
+def textured_box(base_uri="base.png", normal_image=None):
+    """The box of `simple()` with TEXCOORD_0 (each face the whole image), a
+    base-colour texture (images[0], at `base_uri`) and a normal map
+    (images[1]: normal.png, or `normal_image` as it is)."""
+    buf = Buffer()
+    p, n, i = box(buf, (-1, -1, -1), (1, 1, 1))
+    uv = buf.floats([[a, b] for _ in range(6) for a, b in ((0, 1), (1, 1), (1, 0), (0, 0))], "VEC2", target=34962)
+    doc = {
+        "asset": ASSET,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"name": "box", "mesh": 0}],
+        "meshes": [{"name": "box", "primitives": [{"attributes": {"POSITION": p, "NORMAL": n, "TEXCOORD_0": uv}, "indices": i, "material": 0}]}],
+        "materials": [{
+            "name": "painted",
+            "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "baseColorTexture": {"index": 0}, "metallicFactor": 0},
+            "normalTexture": {"index": 1, "scale": 0.5},
+        }],
+        "textures": [{"source": 0}, {"source": 1}],
+        "images": [{"name": "base", "uri": base_uri}, normal_image or {"name": "normal", "uri": "normal.png"}],
+    }
+    return finish(doc, buf, "base64")
+
+
+def write_to(folder, name, data):
+    with open(os.path.join(folder, name), "wb") as f:
+        f.write(data)
+
+
+write_to(IMPERFECT, "base.png", BASE_PNG)
+write_to(IMPERFECT, "normal.png", NORMAL_PNG)
+write_to(IMPERFECT, "truncated.png", BASE_PNG[: len(BASE_PNG) // 2])
+for name, doc in [
+    ("good.gltf", textured_box()),
+    ("truncated-base.gltf", textured_box(base_uri="truncated.png")),
+    ("missing-image.gltf", textured_box(base_uri="nowhere.png")),
+]:
+    with open(os.path.join(IMPERFECT, name), "w") as f:
+        json.dump(doc, f, indent=1)
+        f.write("\n")
+# The normal map's image in the buffer: bytes that are no image at all.
+garbage = textured_box()
+blob = bytearray(base64.b64decode(garbage["buffers"][0]["uri"].split(",", 1)[1]))
+view = {"buffer": 0, "byteOffset": len(blob), "byteLength": 64}
+blob += bytes((i * 37 + 11) % 256 for i in range(64))
+garbage["bufferViews"].append(view)
+garbage["images"][1] = {"name": "normal", "bufferView": len(garbage["bufferViews"]) - 1, "mimeType": "image/png"}
+garbage["buffers"][0] = {"byteLength": len(blob), "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(blob)).decode()}
+with open(os.path.join(IMPERFECT, "garbage-normal.gltf"), "w") as f:
+    json.dump(garbage, f, indent=1)
+    f.write("\n")

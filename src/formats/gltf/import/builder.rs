@@ -84,8 +84,8 @@ pub(super) struct SceneBuilder<'a> {
     /// Our skinned meshes, each waiting for its glTF skin.
     pub(super) skinned: Vec<PendingSkin>,
     pub(super) materials: HashMap<Option<usize>, Material>,
-    /// Each glTF texture, decoded once.
-    pub(super) textures: HashMap<usize, Arc<Texture>>,
+    /// Each glTF texture, decoded once, or why its image gives none.
+    pub(super) textures: HashMap<usize, Result<Arc<Texture>, String>>,
     pub(super) warnings: &'a mut Warnings,
     /// Nodes whose name was missing or taken, renamed.
     pub(super) renamed: usize,

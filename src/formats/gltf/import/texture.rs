@@ -1,5 +1,7 @@
 //! A material's textures: its base-colour texture and normal map, each
-//! glTF texture's image decoded once (PNG or JPEG) with its sampler, and
+//! glTF texture's image decoded once (PNG or JPEG) with its sampler (an
+//! image that is missing or does not decode is warned of and its map
+//! left off the material), and
 //! how the textures read a mesh's texture coordinates ([`UvRead`]: the
 //! TEXCOORD set and KHR_texture_transform).
 
@@ -13,21 +15,32 @@ use super::builder::SceneBuilder;
 use crate::common::geometry::{Filter, NormalMap, Sampler, Texture, Wrap};
 use crate::formats::gltf::GltfError;
 
+/// Why an image gives no texture.
+enum NoImage {
+    /// The file itself is broken (the image's buffer view runs past its
+    /// buffer): the import fails, naming it.
+    Broken(GltfError),
+    /// The image is missing or does not decode: the material is drawn
+    /// without the map, and a warning says why.
+    Unusable(String),
+}
+
 impl SceneBuilder<'_> {
     /// A material's base-colour texture, decoded (PNG or JPEG) once per
-    /// glTF texture, with its sampler.
+    /// glTF texture, with its sampler; None (warned) where its image is
+    /// missing or does not decode.
     pub(super) fn base_color(
         &mut self,
         m: &gltf::Material,
     ) -> Result<Option<Arc<Texture>>, GltfError> {
         match m.pbr_metallic_roughness().base_color_texture() {
-            Some(info) => Ok(Some(self.load_texture(info.texture())?)),
+            Some(info) => self.load_texture(info.texture(), m, "base-colour texture"),
             None => Ok(None),
         }
     }
 
     /// A material's normal map, decoded once per glTF texture, and its
-    /// scale.
+    /// scale; None (warned) where its image is missing or does not decode.
     pub(super) fn normal_map(
         &mut self,
         m: &gltf::Material,
@@ -43,24 +56,65 @@ impl SceneBuilder<'_> {
                 "is not a finite number",
             ));
         }
-        Ok(Some(NormalMap {
-            texture: self.load_texture(info.texture())?,
-            scale,
-        }))
+        Ok(self
+            .load_texture(info.texture(), m, "normal map")?
+            .map(|texture| NormalMap { texture, scale }))
     }
 
-    /// A glTF texture's image, decoded (PNG or JPEG) once, with its sampler.
-    fn load_texture(&mut self, t: gltf::texture::Texture) -> Result<Arc<Texture>, GltfError> {
-        if let Some(done) = self.textures.get(&t.index()) {
-            return Ok(done.clone());
+    /// A glTF texture's image, decoded (PNG or JPEG) once, with its
+    /// sampler, as material `m`'s `role`; None where the image is missing
+    /// or does not decode, with a warning naming the image and `m`.
+    fn load_texture(
+        &mut self,
+        t: gltf::texture::Texture,
+        m: &gltf::Material,
+        role: &str,
+    ) -> Result<Option<Arc<Texture>>, GltfError> {
+        let done = match self.textures.get(&t.index()) {
+            Some(done) => done.clone(),
+            None => {
+                let made = match self.decode(&t) {
+                    Ok(texture) => Ok(Arc::new(texture)),
+                    Err(NoImage::Broken(e)) => return Err(e),
+                    Err(NoImage::Unusable(why)) => Err(why),
+                };
+                self.textures.insert(t.index(), made.clone());
+                made
+            }
+        };
+        match done {
+            Ok(texture) => Ok(Some(texture)),
+            Err(why) => {
+                let material = match (m.index(), m.name()) {
+                    (Some(i), Some(name)) => format!("materials[{i}] \"{name}\""),
+                    (Some(i), None) => format!("materials[{i}]"),
+                    (None, _) => "the default material".to_string(),
+                };
+                self.warnings
+                    .add(format!("{why}; {material} is drawn without its {role}"));
+                Ok(None)
+            }
         }
+    }
+
+    /// A glTF texture's image decoded, with its sampler, or why not (the
+    /// reason names the image: `images[0] "skin" (skin.png): ...`).
+    fn decode(&self, t: &gltf::texture::Texture) -> Result<Texture, NoImage> {
         let image = t.source();
         let at = format!("images[{}]", image.index());
-        let bytes = self.image_bytes(&image, &at)?;
-        let decoded = image::load_from_memory(&bytes)
-            .map_err(|e| {
-                GltfError::invalid(self.path, &at, format!("not a PNG or JPEG image: {e}"))
-            })?
+        let named = match (image.name(), image.source()) {
+            (Some(n), gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
+                format!("{at} \"{n}\" ({uri})")
+            }
+            (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
+                format!("{at} ({uri})")
+            }
+            (Some(n), _) => format!("{at} \"{n}\""),
+            (None, _) => at.clone(),
+        };
+        let bytes = self.image_bytes(&image, &at, &named)?;
+        let decoded = decode_image(&bytes)
+            .map_err(|e| NoImage::Unusable(format!("{named}: not a PNG or JPEG image: {e}")))?
             .to_rgba8();
         let (w, h) = decoded.dimensions();
         let sampler = sampler_of(&t.sampler());
@@ -68,34 +122,53 @@ impl SceneBuilder<'_> {
             .name()
             .or(t.name())
             .map_or_else(|| format!("image{}", image.index()), str::to_string);
-        let texture = Texture::new(&name, w, h, decoded.into_raw(), sampler).ok_or_else(|| {
-            GltfError::invalid(self.path, &at, format!("is {w}x{h}: 1 to 16384 a side"))
-        })?;
-        let texture = Arc::new(texture);
-        self.textures.insert(t.index(), texture.clone());
-        Ok(texture)
+        Texture::new(&name, w, h, decoded.into_raw(), sampler)
+            .ok_or_else(|| NoImage::Unusable(format!("{named}: is {w}x{h}: 1 to 16384 a side")))
     }
 
     /// An image's encoded bytes: a buffer view's, or its URI's (`at` names
-    /// the image in errors).
-    fn image_bytes(&self, image: &gltf::Image, at: &str) -> Result<Vec<u8>, GltfError> {
-        Ok(match image.source() {
+    /// the image in errors, `named` in warnings). A view past its buffer is
+    /// a broken file; a URI that cannot be read, an image that is not there.
+    fn image_bytes(&self, image: &gltf::Image, at: &str, named: &str) -> Result<Vec<u8>, NoImage> {
+        match image.source() {
             gltf::image::Source::View { view, .. } => {
                 let data = &self.reader.buffers[view.buffer().index()];
                 let (start, len) = (view.offset(), view.length());
-                data.get(start..start + len)
-                    .ok_or_else(|| {
-                        GltfError::invalid(
-                            self.path,
-                            at,
-                            format!("bufferViews[{}] runs past its buffer", view.index()),
-                        )
-                    })?
-                    .to_vec()
+                let bytes = start.checked_add(len).and_then(|end| data.get(start..end));
+                bytes.map(<[u8]>::to_vec).ok_or_else(|| {
+                    NoImage::Broken(GltfError::invalid(
+                        self.path,
+                        at,
+                        format!("bufferViews[{}] runs past its buffer", view.index()),
+                    ))
+                })
             }
-            gltf::image::Source::Uri { uri, .. } => uri_bytes(uri, self.path, at)?,
-        })
+            gltf::image::Source::Uri { uri, .. } => {
+                uri_bytes(uri, self.path, at).map_err(|e| match e {
+                    GltfError::Invalid { detail, .. } => {
+                        NoImage::Unusable(format!("{named}: {detail}"))
+                    }
+                    other => NoImage::Unusable(other.to_string()),
+                })
+            }
+        }
     }
+}
+
+/// The largest side of an image decoded ([`Texture::new`]'s bound), given
+/// to the decoder so that a header asking for more is refused before
+/// anything is allocated for it.
+const MAX_SIDE: u32 = 16384;
+
+/// PNG or JPEG bytes decoded, within [`MAX_SIDE`] a side and the image
+/// crate's default allocation limit (512 MiB).
+fn decode_image(bytes: &[u8]) -> Result<image::DynamicImage, image::ImageError> {
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format()?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_SIDE);
+    limits.max_image_height = Some(MAX_SIDE);
+    reader.limits(limits);
+    reader.decode()
 }
 
 /// A glTF sampler as ours: wrapping, filters and whether to mipmap
