@@ -1,5 +1,7 @@
 //! An imported glTF mesh draws on lavapipe (validation on), where its own
-//! coordinates put it: the same pixels as the built-in cube moved there.
+//! coordinates put it: the same pixels as the built-in cube moved there;
+//! and a file without a camera is framed, as `render` draws it, with the
+//! whole animation in view.
 
 mod support;
 
@@ -9,8 +11,10 @@ use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Pose};
 use inbetween::common::material::{Material, Shader, Shape};
 use inbetween::formats::gltf::{self, Options};
+use inbetween::formats::open;
 use inbetween::render::Draw;
-use inbetween::view::framer;
+use inbetween::view::framer::{self, Framer};
+use inbetween::view::stage::Stage;
 use support::*;
 
 const SIZE: u32 = 128;
@@ -78,4 +82,69 @@ fn an_imported_mesh_draws_where_the_file_puts_it() {
         .count();
     assert!(same as f32 > 0.995 * drawn.len() as f32, "{same}");
     assert_clean(gpu);
+}
+
+/// `render` of a file without a camera frames the whole animation: at
+/// every frame it plays, in both interpolations and at wide, square and
+/// tall pictures, every drawn node's box (the one the renderer culls by:
+/// a skinned mesh's from its joints) lies inside the stage's bounds and
+/// projects inside the frame the framer hands the renderer. Keyed poses
+/// alone do not hold them: between keys the robot arm leaves its keyed
+/// box by 0.45 (a slerp's arc), the orbits by 0.30.
+#[test]
+fn a_file_without_a_camera_keeps_every_pose_of_its_animation_in_the_frame() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for file in [
+        "assets/robot-arm.json",
+        "assets/orbits.json",
+        "assets/shader-gallery.json",
+        "assets/walk-cycle.json",
+        "assets/waving-creature.json",
+        "tests/blender/rig.glb",
+        "tests/blender/actions.glb",
+        "tests/blender/morph.glb",
+        "tests/gltf/nested.gltf",
+    ] {
+        let mut doc = open::open(&root.join(file)).unwrap().document;
+        doc.camera = None;
+        let tl = &doc.timeline;
+        assert!(!tl.camera_keyed(), "{file}");
+        let stage = Stage::for_document(&doc);
+        let (lo, hi) = stage.bounds;
+        let mut framer = Framer::new();
+        let mut worst = 0f32;
+        for aspect in [16.0 / 9.0, 1.0, 0.5] {
+            for mode in [Interpolation::Linear, Interpolation::Cubic] {
+                for frame in 0..=tl.length() {
+                    let shot = framer.at(tl, &stage, frame, mode, aspect).shot;
+                    let clip = shot.proj * shot.view;
+                    for (_, model, _) in framer.current_pose().draws() {
+                        for i in 0..8 {
+                            let corner = Vec3::new(
+                                if i & 1 == 0 { -1.0 } else { 1.0 },
+                                if i & 2 == 0 { -1.0 } else { 1.0 },
+                                if i & 4 == 0 { -1.0 } else { 1.0 },
+                            );
+                            let p = model.transform_point3(corner);
+                            let out = (lo - p).max(p - hi).max_element();
+                            assert!(
+                                out < 1e-4 * (hi - lo).length(),
+                                "{file} frame {frame} {mode:?}: {p} is {out} outside {lo}..{hi}"
+                            );
+                            let q = clip.project_point3(p);
+                            worst = worst.max(q.x.abs()).max(q.y.abs());
+                            assert!(
+                                q.x.abs() <= 1.0 && q.y.abs() <= 1.0 && (0.0..=1.0).contains(&q.z),
+                                "{file} frame {frame} {mode:?} at {aspect}: {p} projects to {q}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            worst > 0.3,
+            "{file}: framed, not lost in the middle ({worst})"
+        );
+    }
 }

@@ -127,32 +127,66 @@ impl Orbit {
     }
 }
 
-/// The bounds of all meshes over every keyframe of the animation, so the
-/// framing camera holds still while the animation plays.
+/// How many node poses [`animation_bounds`] evaluates at most for one
+/// interpolation, beyond the keyframes: every frame of a 30-node scene's
+/// 1,600-frame animation, every 48th of a 10,000-node grid's 240. A node
+/// pose costs about 55 ns here (walk-cycle, 30 nodes, both interpolations
+/// over its 240 frames: 0.8 ms, test profile), so a stage costs at most
+/// about 6 ms, once per edit in the window.
+const BOUNDS_BUDGET: u64 = 50_000;
+
+/// Every how many frames [`animation_bounds`] poses an animation of
+/// `frames` frames and `nodes` nodes: 1 within [`BOUNDS_BUDGET`].
+fn bounds_step(frames: u64, nodes: u64) -> usize {
+    (frames * nodes.max(1)).div_ceil(BOUNDS_BUDGET).max(1) as usize
+}
+
+/// The frames [`animation_bounds`] poses: every keyframe, and every frame
+/// the animation plays (0 to `length`, and the last keyframe), or where
+/// that is more than [`BOUNDS_BUDGET`] node poses, evenly spaced ones.
+fn bounds_frames(tl: &Timeline) -> Vec<u32> {
+    let last = tl.length().max(tl.last_frame());
+    let step = bounds_step(last as u64 + 1, tl.scene().nodes().len() as u64);
+    let mut frames: Vec<u32> = (0..=last).step_by(step).collect();
+    frames.extend_from_slice(tl.frames());
+    frames.push(last);
+    frames.sort_unstable();
+    frames.dedup();
+    frames
+}
+
+/// The bounds of all meshes over the whole animation, as it plays in
+/// either interpolation (between keyframes a pose can leave the box of
+/// the keyed ones: a slerp's arc, a cubic curve's overshoot), so that the
+/// framing camera holds still while the animation plays and keeps all of
+/// it in view.
 pub fn animation_bounds(tl: &Timeline) -> (Vec3, Vec3) {
     let mut pose = Pose::new(tl.scene());
     let mut out: Option<(Vec3, Vec3)> = None;
-    for &f in tl.frames() {
-        pose.update(tl, f, Interpolation::Linear);
-        if let Some((lo, hi)) = pose.mesh_bounds() {
-            out = Some(match out {
-                Some((a, b)) => (a.min(lo), b.max(hi)),
-                None => (lo, hi),
-            });
+    let frames = bounds_frames(tl);
+    for mode in [Interpolation::Linear, Interpolation::Cubic] {
+        for &f in &frames {
+            pose.update(tl, f, mode);
+            if let Some((lo, hi)) = pose.mesh_bounds() {
+                out = Some(match out {
+                    Some((a, b)) => (a.min(lo), b.max(hi)),
+                    None => (lo, hi),
+                });
+            }
         }
     }
     out.unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)))
 }
 
 /// Camera, light and sky of a document: the file's, or a camera framing
-/// the bounds of the scene over all keyframes (at whatever aspect the
+/// the bounds of the scene over its whole animation (at whatever aspect the
 /// picture has) and a white light above, in front and to the right of it.
 /// Where the timeline keys the camera, that is the camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stage {
     /// The document's still camera, if it has one.
     pub camera: Option<Camera>,
-    /// Bounds of every mesh over every keyframe.
+    /// Bounds of every mesh over the whole animation ([`animation_bounds`]).
     pub bounds: (Vec3, Vec3),
     pub light: Light,
     pub sky: Sky,
@@ -273,5 +307,52 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn bounds_pose_every_frame_within_the_budget_and_every_keyframe_beyond_it() {
+        assert_eq!(bounds_step(241, 30), 1);
+        assert_eq!(bounds_step(1666, 30), 1);
+        assert_eq!(bounds_step(1667, 30), 2);
+        assert_eq!(bounds_step(240, 10_000), 48);
+        assert_eq!(bounds_step(10, 0), 1);
+        let mut tl = crate::anim::fixtures::timeline();
+        tl.key_nodes(7, &[(0, crate::anim::fixtures::moved(1.0))])
+            .unwrap();
+        tl.set_length(12);
+        let frames = bounds_frames(&tl);
+        assert_eq!(frames, (0..=12).collect::<Vec<u32>>());
+    }
+
+    /// Between keyframes a cubic curve overshoots the keyed values: the
+    /// bounds hold the overshoot too.
+    #[test]
+    fn bounds_hold_the_poses_between_keyframes_in_both_interpolations() {
+        use crate::anim::fixtures::{moved, timeline};
+        let mut tl = timeline();
+        for (f, x) in [(10, 0.0), (20, 10.0), (30, 10.0)] {
+            tl.key_nodes(f, &[(0, moved(x))]).unwrap();
+        }
+        let (lo, hi) = animation_bounds(&tl);
+        let mut pose = Pose::new(tl.scene());
+        let mut reach = f32::MIN;
+        for f in 0..=30 {
+            for mode in [Interpolation::Linear, Interpolation::Cubic] {
+                pose.update(&tl, f, mode);
+                let (a, b) = pose.mesh_bounds().unwrap();
+                assert!(a.cmpge(lo).all() && b.cmple(hi).all(), "{f} {mode:?}");
+                reach = reach.max(b.x);
+            }
+        }
+        let mut keyed = f32::MIN;
+        for &f in tl.frames() {
+            pose.update(&tl, f, Interpolation::Cubic);
+            keyed = keyed.max(pose.mesh_bounds().unwrap().1.x);
+        }
+        assert!(
+            reach > keyed + 0.1,
+            "the curve overshoots: {reach} > {keyed}"
+        );
+        assert_eq!(hi.x, reach);
     }
 }
