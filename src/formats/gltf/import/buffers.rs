@@ -1,11 +1,13 @@
 //! Where a glTF file's bytes live: its buffers (the GLB chunk, a base64
-//! data URI, or a file beside the glTF file) and the URIs of its buffers
-//! and images, percent-decoded and read relative to the file.
+//! data URI, or a file beside the glTF file; meshopt-compressed views
+//! decoded into them) and the URIs of its buffers and images,
+//! percent-decoded and read relative to the file.
 
 use std::path::{Path, PathBuf};
 
 use base64::Engine;
 
+use super::meshopt;
 use super::precheck::read_limited;
 use crate::formats::gltf::GltfError;
 
@@ -64,12 +66,17 @@ pub(super) fn uri_bytes(uri: &str, path: &Path, at: &str) -> Result<Vec<u8>, Glt
 }
 
 /// Every buffer's bytes: the GLB chunk, a base64 data URI, or a file
-/// beside the glTF file. Each must hold at least its byteLength.
+/// beside the glTF file (each must hold at least its byteLength), or for
+/// an EXT_meshopt_compression fallback buffer without any, zeros; then
+/// the compressed views decoded into them ([`meshopt::decode_views`]).
 pub(super) fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, GltfError> {
     let mut out = Vec::new();
     for buffer in gltf.buffers() {
         let at = format!("buffers[{}]", buffer.index());
         let data = match buffer.source() {
+            gltf::buffer::Source::Bin if meshopt::is_fallback(&buffer) => {
+                meshopt::fallback_bytes(buffer.length(), &at, path)?
+            }
             gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
                 GltfError::invalid(
                     path,
@@ -92,6 +99,7 @@ pub(super) fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>
         }
         out.push(data);
     }
+    meshopt::decode_views(gltf, &mut out, path)?;
     Ok(out)
 }
 

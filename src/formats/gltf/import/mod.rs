@@ -22,7 +22,8 @@
 //!
 //! The rooms, in the order an import runs them: [`precheck`] (size,
 //! required extensions, the indices the `gltf` crate would unwrap on
-//! ([`references`]), parse), [`buffers`] (buffers and URIs), the scene
+//! ([`references`]), parse), [`buffers`] (buffers and URIs, [`meshopt`]'s
+//! compressed views decoded), the scene
 //! ([`builder`]'s state, filled by [`hierarchy`], [`mesh`], [`primitive`],
 //! [`material`], [`texture`], [`skin`] and [`morph`]), the animation
 //! ([`channels`] read into curves, [`animation`] fitted into timelines and
@@ -37,6 +38,7 @@ mod extras;
 mod hierarchy;
 mod material;
 mod mesh;
+mod meshopt;
 mod morph;
 mod precheck;
 mod primitive;

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
+use super::meshopt::MESHOPT;
 use super::references;
 use crate::formats::MAX_FILE_BYTES;
 use crate::formats::gltf::GltfError;
@@ -14,15 +15,17 @@ use crate::formats::gltf::GltfError;
 /// Extensions a file may require that we can read it with: the first
 /// punctual light is imported, a texture transform is applied to the
 /// coordinates it moves (`UvRead`), quantized attributes are read
-/// ([`QUANTIZATION`]). The KHR_materials_* ones layer effects on the core
+/// ([`QUANTIZATION`]), meshopt-compressed buffer views are decoded
+/// ([`MESHOPT`]). The KHR_materials_* ones layer effects on the core
 /// material (clear coat, sheen, refraction, ...) or pick among materials
 /// (variants; the core one is the default) and lambert draws the core
 /// base colour and texture without them. Any other required extension is
 /// refused by name ([`precheck`]): a specular-glossiness material, for
 /// one, keeps its colour where we would not read it.
-pub(super) const READABLE: [&str; 15] = [
+pub(super) const READABLE: [&str; 16] = [
     "KHR_lights_punctual",
     QUANTIZATION,
+    MESHOPT,
     "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
     "KHR_materials_dispersion",
