@@ -301,3 +301,73 @@ fn compressed_views_that_do_not_fit_are_errors_naming_the_file_and_the_view() {
         assert!(e.contains(&at) && e.contains("do not fit"), "{mode}: {e}");
     }
 }
+
+/// glTF Transform's Draco files (edgebreaker, quantized positions,
+/// normals and coordinates): the points and triangles Google's decoder
+/// gives three.js.
+#[test]
+fn draco_files_decode_as_three_js_decodes_them() {
+    for name in ["rig-draco", "textured-draco", "morph-draco"] {
+        assert_matches_three(name);
+    }
+}
+
+/// A Draco stream cut short, or accessors that do not say what it
+/// decodes, are errors naming the file and the primitive.
+#[test]
+fn draco_streams_that_do_not_fit_are_errors_naming_the_file_and_the_primitive() {
+    let glb = std::fs::read(fixture("textured-draco.glb")).unwrap();
+    let json = glb_json(&glb);
+    let prim = &json["meshes"][0]["primitives"][0];
+    let ext = &prim["extensions"]["KHR_draco_mesh_compression"];
+    let view = ext["bufferView"].as_u64().unwrap() as usize;
+    let at = "meshes[0].primitives[0]: KHR_draco_mesh_compression: ";
+
+    let mut j = json.clone();
+    let half = json["bufferViews"][view]["byteLength"].as_u64().unwrap() / 2;
+    j["bufferViews"][view]["byteLength"] = half.into();
+    let e = import_error("draco-short", &with_json(&glb, &j));
+    assert!(
+        e.contains(".glb") && e.contains(at) && e.contains("does not decode"),
+        "{e}"
+    );
+
+    let mut j = json.clone();
+    j["bufferViews"][view]["byteOffset"] = (1u64 << 30).into();
+    let e = import_error("draco-past", &with_json(&glb, &j));
+    assert!(e.contains(at) && e.contains("runs past the end"), "{e}");
+
+    let position = prim["attributes"]["POSITION"].as_u64().unwrap() as usize;
+    let mut j = json.clone();
+    j["accessors"][position]["count"] = 25.into();
+    let e = import_error("draco-count", &with_json(&glb, &j));
+    assert!(
+        e.contains(&format!(
+            "accessors[{position}]: count 25, but the Draco stream decodes 24 points"
+        )),
+        "{e}"
+    );
+
+    let indices = prim["indices"].as_u64().unwrap() as usize;
+    let mut j = json.clone();
+    j["accessors"][indices]["count"] = 33.into();
+    let e = import_error("draco-indices", &with_json(&glb, &j));
+    assert!(
+        e.contains("33 indices, but the Draco stream decodes 12 triangles"),
+        "{e}"
+    );
+
+    let mut j = json.clone();
+    j["accessors"][position]["componentType"] = 5123.into();
+    let e = import_error("draco-type", &with_json(&glb, &j));
+    assert!(e.contains("componentType 5123, but Draco attribute"), "{e}");
+
+    let mut j = json.clone();
+    j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] =
+        99.into();
+    let e = import_error("draco-view", &with_json(&glb, &j));
+    assert!(
+        e.contains(at.trim_end_matches(": ")) && e.contains("bufferView 99"),
+        "{e}"
+    );
+}

@@ -2274,14 +2274,12 @@ fn required_extensions_are_read_or_refused_by_name() {
         "KHR_materials_variants",
         "KHR_materials_volume",
         "KHR_texture_transform",
+        "EXT_meshopt_compression",
+        "KHR_draco_mesh_compression",
     ];
     let path = requiring("fine", &fine);
     gltf::import(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
-    for ext in [
-        "KHR_draco_mesh_compression",
-        "KHR_materials_pbrSpecularGlossiness",
-        "KHR_texture_basisu",
-    ] {
+    for ext in ["KHR_materials_pbrSpecularGlossiness", "KHR_texture_basisu"] {
         let path = requiring(ext, &["KHR_lights_punctual", ext]);
         let e = gltf::import(&path, &Options::default())
             .unwrap_err()

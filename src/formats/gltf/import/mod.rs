@@ -23,7 +23,8 @@
 //! The rooms, in the order an import runs them: [`precheck`] (size,
 //! required extensions, the indices the `gltf` crate would unwrap on
 //! ([`references`]), parse), [`buffers`] (buffers and URIs, [`meshopt`]'s
-//! compressed views decoded), the scene
+//! compressed views decoded), [`draco`] (Draco primitives decoded into a
+//! buffer of their own), the scene
 //! ([`builder`]'s state, filled by [`hierarchy`], [`mesh`], [`primitive`],
 //! [`material`], [`texture`], [`skin`] and [`morph`]), the animation
 //! ([`channels`] read into curves, [`animation`] fitted into timelines and
@@ -34,6 +35,7 @@ mod animation;
 mod buffers;
 mod builder;
 mod channels;
+mod draco;
 mod extras;
 mod hierarchy;
 mod material;
@@ -99,7 +101,8 @@ pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
 /// relative buffer URIs are looked up.
 pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Imported, GltfError> {
     let gltf = precheck::read_gltf(bytes, path)?;
-    let buffers = buffers::load_buffers(&gltf, path)?;
+    let mut buffers = buffers::load_buffers(&gltf, path)?;
+    let gltf = draco::inflate(gltf, &mut buffers, path)?;
     let reader = Reader {
         path,
         buffers: &buffers,

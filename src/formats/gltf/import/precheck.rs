@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
+use super::draco::{self, DRACO};
 use super::meshopt::MESHOPT;
 use super::references;
 use crate::formats::MAX_FILE_BYTES;
@@ -16,16 +17,17 @@ use crate::formats::gltf::GltfError;
 /// punctual light is imported, a texture transform is applied to the
 /// coordinates it moves (`UvRead`), quantized attributes are read
 /// ([`QUANTIZATION`]), meshopt-compressed buffer views are decoded
-/// ([`MESHOPT`]). The KHR_materials_* ones layer effects on the core
+/// ([`MESHOPT`]), Draco primitives are decoded ([`DRACO`]). The KHR_materials_* ones layer effects on the core
 /// material (clear coat, sheen, refraction, ...) or pick among materials
 /// (variants; the core one is the default) and lambert draws the core
 /// base colour and texture without them. Any other required extension is
 /// refused by name ([`precheck`]): a specular-glossiness material, for
 /// one, keeps its colour where we would not read it.
-pub(super) const READABLE: [&str; 16] = [
+pub(super) const READABLE: [&str; 17] = [
     "KHR_lights_punctual",
     QUANTIZATION,
     MESHOPT,
+    DRACO,
     "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
     "KHR_materials_dispersion",
@@ -110,11 +112,18 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf, gltf::Error> {
     use gltf::json::validation::{Error, Validate};
     let gltf = gltf::Gltf::from_slice_without_validation(bytes)?;
     let root = gltf.document.as_json();
+    let draco = draco::filled_accessors(&gltf);
     let mut problems = Vec::new();
     root.validate(root, gltf::json::Path::new, &mut |at, error| {
         let at = at();
         let required = at.as_str().starts_with("extensionsRequired");
-        if !(required && matches!(error, Error::Unsupported)) {
+        // A Draco primitive's accessors have their data from its stream.
+        let from_draco = draco
+            .iter()
+            .any(|a| at.as_str() == format!("accessors[{a}].bufferView"));
+        let skip = (required && matches!(error, Error::Unsupported))
+            || (from_draco && matches!(error, Error::Missing));
+        if !skip {
             problems.push((at, error));
         }
     });
