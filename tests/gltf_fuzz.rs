@@ -7,7 +7,11 @@
 //!   unwrap), every string by one no enum holds, every member removed;
 //! - random, on the bytes: bits flipped and bytes overwritten anywhere in a
 //!   GLB (the JSON chunk, the binary buffers: images, accessors, compressed
-//!   data), and the file cut short.
+//!   data), and the file cut short;
+//! - aimed, on the bytes a view holds: meshopt-compressed views, Draco
+//!   streams and embedded images broken inside their own ranges, where a
+//!   random mutation of the whole file seldom lands. A broken image must
+//!   not stop the file opening (a warning names it).
 //!
 //! A panic is reported with the mutation that made it.
 
@@ -137,7 +141,7 @@ fn remove(json: &mut Value, p: &str) {
 
 /// The files mutated: hand-made ones and Blender's (and gltfpack's), each
 /// with skins, morph targets, animations, textures or quantized attributes.
-const FILES: [&str; 10] = [
+const FILES: [&str; 14] = [
     "gltf/imperfect/good.gltf",
     "gltf/nested.gltf",
     "gltf/skin.gltf",
@@ -148,6 +152,10 @@ const FILES: [&str; 10] = [
     "blender/morph.glb",
     "blender/gltfpack/textured.glb",
     "blender/gltfpack/morph.glb",
+    "blender/compressed/textured-cc.glb",
+    "blender/compressed/morph-indices.glb",
+    "blender/compressed/morph-cf.glb",
+    "blender/compressed/textured-draco.glb",
 ];
 
 #[test]
@@ -236,6 +244,109 @@ fn flipped_bits_overwritten_bytes_and_cut_files_give_no_panic() {
             failures.push(format!("run {run}, {name}, {what}: {why}"));
         }
     }
+    assert!(
+        failures.is_empty(),
+        "{} of {runs} mutated files failed:\n{}",
+        failures.len(),
+        failures[..failures.len().min(20)].join("\n")
+    );
+}
+
+/// The byte ranges in a GLB (from its start) of what `json` says is
+/// compressed (meshopt views' compressed bytes, Draco streams) and of its
+/// embedded images, each with what it is.
+fn aimed_ranges(json: &Value, bin_start: usize) -> Vec<(usize, usize, &'static str)> {
+    let view_range = |v: &Value| {
+        let start = bin_start + v["byteOffset"].as_u64().unwrap_or(0) as usize;
+        (start, start + v["byteLength"].as_u64().unwrap() as usize)
+    };
+    let views = json["bufferViews"].as_array().cloned().unwrap_or_default();
+    let mut out = Vec::new();
+    for v in &views {
+        let ext = &v["extensions"]["EXT_meshopt_compression"];
+        if ext.is_object() && ext["buffer"].as_u64() == Some(0) {
+            let (a, b) = view_range(ext);
+            out.push((a, b, "meshopt"));
+        }
+    }
+    for m in json["meshes"].as_array().into_iter().flatten() {
+        for p in m["primitives"].as_array().into_iter().flatten() {
+            if let Some(i) = p["extensions"]["KHR_draco_mesh_compression"]["bufferView"].as_u64() {
+                let (a, b) = view_range(&views[i as usize]);
+                out.push((a, b, "draco"));
+            }
+        }
+    }
+    for img in json["images"].as_array().into_iter().flatten() {
+        if let Some(i) = img["bufferView"].as_u64() {
+            let (a, b) = view_range(&views[i as usize]);
+            out.push((a, b, "image"));
+        }
+    }
+    out
+}
+
+#[test]
+fn broken_compressed_data_and_broken_images_give_no_panic_and_images_no_error() {
+    let files = [
+        "blender/compressed/rig-cc.glb",
+        "blender/compressed/textured-cc.glb",
+        "blender/compressed/morph-indices.glb",
+        "blender/compressed/actions-c.glb",
+        "blender/compressed/rig-draco.glb",
+        "blender/compressed/textured-draco.glb",
+        "blender/compressed/morph-draco.glb",
+        "blender/textured.glb",
+    ];
+    let mut rng = Rng(0x5eed_c0de);
+    let mut failures = Vec::new();
+    let mut kinds = std::collections::BTreeMap::new();
+    let runs = 1500;
+    for run in 0..runs {
+        let name = files[run % files.len()];
+        let path = fixture(name);
+        let mut bytes = std::fs::read(&path).unwrap();
+        let (json, _) = split(&bytes);
+        let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+        let ranges = aimed_ranges(&json, 20 + len + 8);
+        assert!(!ranges.is_empty(), "{name}");
+        let (start, end, kind) = ranges[rng.below(ranges.len())];
+        *kinds.entry(kind).or_insert(0) += 1;
+        let what = match rng.below(3) {
+            0 => {
+                for _ in 0..=rng.below(8) {
+                    let i = start + rng.below(end - start);
+                    bytes[i] ^= 1 << rng.below(8);
+                }
+                "bits flipped"
+            }
+            1 => {
+                let at = start + rng.below(end - start);
+                for b in bytes[at..end].iter_mut().take(1 + rng.below(16)) {
+                    *b = rng.next() as u8;
+                }
+                "bytes overwritten"
+            }
+            _ => {
+                // Zeros from a point to the range's end: a stream cut short.
+                let at = start + rng.below(end - start);
+                bytes[at..end].fill(0);
+                "zeroed to its end"
+            }
+        };
+        let outcome = if kind == "image" {
+            match gltf::import_bytes(&bytes, &path, &Options::default()) {
+                Ok(_) => Ok(()),
+                Err(e) => Err(format!("the file did not open: {e}")),
+            }
+        } else {
+            import_survives(&bytes, &path)
+        };
+        if let Err(why) = outcome {
+            failures.push(format!("run {run}, {name}, {kind} {what}: {why}"));
+        }
+    }
+    assert!(kinds.values().all(|&n| n > 100), "{kinds:?}");
     assert!(
         failures.is_empty(),
         "{} of {runs} mutated files failed:\n{}",
