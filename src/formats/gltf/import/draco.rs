@@ -419,4 +419,74 @@ mod tests {
             assert!(decode(stream).unwrap_err().contains("does not decode"));
         }
     }
+    #[test]
+    fn triangles_become_indices_of_the_accessors_type_and_must_fit_it() {
+        let mut mesh = Mesh::new();
+        mesh.set_num_points(300);
+        mesh.set_num_faces(2);
+        mesh.set_faces_from_flat_indices(&[0, 1, 299, 2, 3, 4]);
+        let acc = |component: u64, count: u64| json!({"type": "SCALAR", "componentType": component, "count": count});
+        let want16: Vec<u8> = [0u16, 1, 299, 2, 3, 4]
+            .iter()
+            .flat_map(|i| i.to_le_bytes())
+            .collect();
+        assert_eq!(index_bytes(&mesh, &acc(5123, 6)).unwrap(), want16);
+        let want32: Vec<u8> = [0u32, 1, 299, 2, 3, 4]
+            .iter()
+            .flat_map(|i| i.to_le_bytes())
+            .collect();
+        assert_eq!(index_bytes(&mesh, &acc(5125, 6)).unwrap(), want32);
+        let e = index_bytes(&mesh, &acc(5121, 6)).unwrap_err();
+        assert!(
+            e.contains("index 299 does not fit componentType 5121"),
+            "{e}"
+        );
+        let e = index_bytes(&mesh, &acc(5123, 9)).unwrap_err();
+        assert!(
+            e.contains("9 indices, but the Draco stream decodes 2 triangles"),
+            "{e}"
+        );
+        let e = index_bytes(&mesh, &acc(5126, 6)).unwrap_err();
+        assert!(e.contains("not one indices have"), "{e}");
+        mesh.set_num_points(299);
+        let e = index_bytes(&mesh, &acc(5123, 6)).unwrap_err();
+        assert!(
+            e.contains("index 299 is past the stream's 299 points"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn placed_accessors_name_new_views_of_a_new_buffer() {
+        let mut json = json!({"accessors": [{"count": 1}, {"count": 2, "byteOffset": 8}],
+            "bufferViews": [{"buffer": 0, "byteLength": 4}]});
+        let placed = [
+            Placed {
+                accessor: 1,
+                offset: 0,
+                length: 12,
+            },
+            Placed {
+                accessor: 0,
+                offset: 12,
+                length: 4,
+            },
+        ];
+        point_accessors(&mut json, 1, 16, &placed);
+        assert_eq!(json["buffers"], json!([{"byteLength": 16}]));
+        assert_eq!(
+            json["bufferViews"],
+            json!([{"buffer": 0, "byteLength": 4},
+                {"buffer": 1, "byteOffset": 0, "byteLength": 12},
+                {"buffer": 1, "byteOffset": 12, "byteLength": 4}])
+        );
+        assert_eq!(
+            json["accessors"][1],
+            json!({"count": 2, "byteOffset": 0, "bufferView": 1})
+        );
+        assert_eq!(
+            json["accessors"][0],
+            json!({"count": 1, "byteOffset": 0, "bufferView": 2})
+        );
+    }
 }
