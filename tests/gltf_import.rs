@@ -105,7 +105,7 @@ fn nested_nodes_with_a_matrix_and_trs_keep_names_meshes_and_world_pose() {
     for i in [1, 2] {
         let m = s.nodes()[i].mesh.unwrap();
         assert_eq!(m.shape, ShapeRef::Custom(0));
-        assert_eq!(m.material.shader, Shader::Lambert);
+        assert_eq!(m.material.shader, Shader::Pbr);
         assert_eq!(m.material.get("color"), Some(&[0.8, 0.1, 0.1][..]));
     }
     // The camera: yfov 0.8 rad, 8 units along the root's local z.
@@ -407,6 +407,67 @@ const BAD_FILES: &[(&str, &[&str])] = &[
             "JOINTS_0",
             "componentType is FLOAT, expected UNSIGNED_BYTE or UNSIGNED_SHORT",
         ],
+    ),
+    // Indices the gltf crate follows with an unwrap, which its validation
+    // does not all check (a channel's target node panicked, found by fuzzing).
+    (
+        "channel-node.gltf",
+        &[
+            "animations[1].channels[1]",
+            "target node 57, but the file has 4 nodes",
+        ],
+    ),
+    (
+        "channel-sampler.gltf",
+        &[
+            "animations[0].channels[1]",
+            "sampler 2, but the animation has 2 samplers",
+        ],
+    ),
+    (
+        "channel-path.gltf",
+        &[
+            "animations[0].channels[0]",
+            "target path `color` is none of",
+        ],
+    ),
+    (
+        "child-node.gltf",
+        &["nodes[1]", "child 4, but the file has 4 nodes"],
+    ),
+    (
+        "scene-node.gltf",
+        &["scenes[0]", "names node 7, but the file has 4 nodes"],
+    ),
+    (
+        "camera-object.gltf",
+        &[
+            "cameras[0]",
+            "is orthographic but has no `orthographic` object",
+        ],
+    ),
+    (
+        "skin-joint-node.gltf",
+        &["skins[0]", "joint 9, but the file has 2 nodes"],
+    ),
+    (
+        "texture-source.gltf",
+        &["textures[0]", "source image 1, but the file has 1 images"],
+    ),
+    (
+        "material-texture.gltf",
+        &[
+            "materials[0]",
+            "normalTexture names texture 3, but the file has 0 textures",
+        ],
+    ),
+    (
+        "image-mime.gltf",
+        &["images[0]", "has a bufferView but no mimeType"],
+    ),
+    (
+        "image-source.gltf",
+        &["images[0]", "has neither a uri nor a bufferView"],
     ),
 ];
 
@@ -1467,22 +1528,26 @@ fn a_channel_ending_between_frames_is_keyed_on_the_frame_after() {
     assert_eq!(tl.node_frames(0), &[0, 30]);
 }
 
-/// glTF's roughness comes in as our lambert's Blinn-Phong exponent:
-/// n = 2/α² − 2 with α = roughness² (GGX's width), kept within 1..256.
+/// glTF's metallic and roughness factors come in as pbr's own, as written,
+/// each with the other's default beside it (metallic 1, roughness 1).
 #[test]
-fn roughness_becomes_a_shininess_exponent() {
+fn metallic_and_roughness_factors_come_in_as_they_are() {
     let dir = scratch("hand-rough");
     let mut h = Hand::default();
     let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
     let cases = [
-        (0.5, 30.0),
-        (0.3, 2.0 / 0.0081 - 2.0),
-        (1.0, 1.0),
-        (0.2, 256.0),
+        (serde_json::json!({ "roughnessFactor": 0.3 }), 1.0, 0.3),
+        (serde_json::json!({ "metallicFactor": 0.25 }), 0.25, 1.0),
+        (
+            serde_json::json!({ "metallicFactor": 0.0, "roughnessFactor": 0.0 }),
+            0.0,
+            0.0,
+        ),
+        (serde_json::json!({}), 1.0, 1.0),
     ];
     let materials: Vec<serde_json::Value> = cases
         .iter()
-        .map(|(r, _)| serde_json::json!({ "pbrMetallicRoughness": { "roughnessFactor": r } }))
+        .map(|(pbr, _, _)| serde_json::json!({ "pbrMetallicRoughness": pbr }))
         .collect();
     let meshes: Vec<serde_json::Value> = (0..cases.len())
         .map(|m| serde_json::json!({ "primitives": [{ "attributes": { "POSITION": tri }, "material": m }] }))
@@ -1505,18 +1570,12 @@ fn roughness_becomes_a_shininess_exponent() {
         .unwrap_or_else(|e| panic!("{e}"))
         .document;
     let scene = doc.timeline.scene();
-    for (m, (r, want)) in cases.iter().enumerate() {
+    for (m, (pbr, metallic, roughness)) in cases.iter().enumerate() {
         let n = scene.index_of(&format!("n{m}")).unwrap();
-        let got = scene.nodes()[n]
-            .mesh
-            .unwrap()
-            .material
-            .get("shininess")
-            .unwrap()[0];
-        assert!(
-            (got - want).abs() < 1e-3 * want,
-            "roughness {r}: {got}, not {want}"
-        );
+        let material = scene.nodes()[n].mesh.unwrap().material;
+        assert_eq!(material.shader, Shader::Pbr, "{pbr}");
+        assert_eq!(material.get("metallic"), Some(&[*metallic][..]), "{pbr}");
+        assert_eq!(material.get("roughness"), Some(&[*roughness][..]), "{pbr}");
     }
 }
 
@@ -2114,37 +2173,48 @@ fn the_first_punctual_light_in_the_scene_lights_it() {
     assert_eq!(ours.position, [1.0, 2.0, 3.0]);
 }
 
-/// Emissive, occlusion and metal/roughness maps are not imported: one
-/// warning counts the materials that have any of them.
+/// Emissive, occlusion and metal/roughness maps are read; where their
+/// image is missing, each is one warning naming the image, the material
+/// and the map it loses.
 #[test]
-fn materials_with_maps_not_imported_are_counted_in_a_warning() {
+fn a_pbr_map_without_its_image_is_a_warning_naming_the_map() {
     let dir = scratch("hand-maps");
+    let mut h = Hand::default();
+    let tri = h.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0], "VEC3");
     let texture = serde_json::json!({ "index": 0 });
-    let path = Hand::default().write(
+    let path = h.write(
         &dir,
         "maps",
         serde_json::json!({
             "scene": 0,
-            "scenes": [{ "nodes": [0] }],
-            "nodes": [{ "name": "empty" }],
+            "scenes": [{ "nodes": [0, 1, 2] }],
+            "nodes": [{ "name": "a", "mesh": 0 }, { "name": "b", "mesh": 1 }, { "name": "c", "mesh": 2 }],
             "materials": [
-                { "emissiveTexture": texture },
-                { "occlusionTexture": texture },
-                { "pbrMetallicRoughness": { "metallicRoughnessTexture": texture } },
-                { "pbrMetallicRoughness": { "baseColorFactor": [1.0, 0.0, 0.0, 1.0] } }
+                { "name": "glow", "emissiveTexture": texture },
+                { "name": "dark", "occlusionTexture": texture },
+                { "name": "worn", "pbrMetallicRoughness": { "metallicRoughnessTexture": texture } }
             ],
+            "meshes": (0..3)
+                .map(|m| serde_json::json!({ "primitives": [{ "attributes": { "POSITION": tri }, "material": m }] }))
+                .collect::<Vec<_>>(),
             "textures": [{ "source": 0 }],
             "images": [{ "uri": "nowhere.png" }]
         }),
     );
     let im = gltf::import(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(
-        im.warnings,
-        [
-            "3 materials have emissive, occlusion or metal/roughness maps, which are not \
-          imported (base-colour textures and normal maps are)"
-        ]
-    );
+    assert_eq!(im.warnings.len(), 3, "{:?}", im.warnings);
+    for (w, (i, name, role)) in im.warnings.iter().zip([
+        (0, "glow", "emissive map"),
+        (1, "dark", "occlusion map"),
+        (2, "worn", "metal/rough map"),
+    ]) {
+        for part in [
+            "images[0] (nowhere.png)".to_string(),
+            format!("materials[{i}] \"{name}\" is drawn without its {role}"),
+        ] {
+            assert!(w.contains(&part), "`{w}` should say `{part}`");
+        }
+    }
 }
 
 /// A node matrix is split into translation, rotation and scale; the check
@@ -2213,14 +2283,12 @@ fn required_extensions_are_read_or_refused_by_name() {
         "KHR_materials_variants",
         "KHR_materials_volume",
         "KHR_texture_transform",
+        "EXT_meshopt_compression",
+        "KHR_draco_mesh_compression",
     ];
     let path = requiring("fine", &fine);
     gltf::import(&path, &Options::default()).unwrap_or_else(|e| panic!("{e}"));
-    for ext in [
-        "KHR_draco_mesh_compression",
-        "KHR_materials_pbrSpecularGlossiness",
-        "KHR_texture_basisu",
-    ] {
+    for ext in ["KHR_materials_pbrSpecularGlossiness", "KHR_texture_basisu"] {
         let path = requiring(ext, &["KHR_lights_punctual", ext]);
         let e = gltf::import(&path, &Options::default())
             .unwrap_err()
@@ -2886,4 +2954,128 @@ fn quantized_types_the_file_may_not_hold_are_refused_naming_what_may() {
             "{e}"
         );
     }
+}
+
+// ---- images that are missing or do not decode ---------------------------
+
+/// The textured box of tests/gltf/imperfect/ (make_fixtures.py), imported.
+fn imperfect(name: &str) -> (Imported, inbetween::common::geometry::CustomMesh) {
+    let im = import(&format!("imperfect/{name}"), &Options::default());
+    let scene = im.document.timeline.scene();
+    assert_eq!(scene.meshes().len(), 1, "{name}");
+    let mesh = (*scene.meshes()[0]).clone();
+    (im, mesh)
+}
+
+/// A base-colour image cut short, one whose file is not there, and a
+/// normal map whose bytes are no image: each file opens with one warning
+/// naming the image and the material; the mesh keeps its geometry, its
+/// coordinates and the other map, and loses only the broken one.
+#[test]
+fn a_missing_or_broken_image_is_a_warning_and_only_its_map_is_dropped() {
+    let (good, whole) = imperfect("good.gltf");
+    assert!(good.warnings.is_empty(), "{:?}", good.warnings);
+    let base = whole.texture.clone().expect("the base colour");
+    assert_eq!(
+        (base.width, base.height, base.name.as_str()),
+        (8, 8, "base")
+    );
+    let normal = whole.normal_map.clone().expect("the normal map");
+    assert_eq!((normal.texture.width, normal.scale), (8, 0.5));
+    assert_eq!(whole.uvs.len(), 24);
+    for (name, image, why, role) in [
+        (
+            "truncated-base.gltf",
+            "images[0] \"base\" (truncated.png)",
+            "not a PNG or JPEG image",
+            "base-colour texture",
+        ),
+        (
+            "missing-image.gltf",
+            "images[0] \"base\" (nowhere.png)",
+            "cannot read",
+            "base-colour texture",
+        ),
+        (
+            "garbage-normal.gltf",
+            "images[1] \"normal\"",
+            "not a PNG or JPEG image",
+            "normal map",
+        ),
+    ] {
+        let (im, mesh) = imperfect(name);
+        assert_eq!(im.warnings.len(), 1, "{name}: {:?}", im.warnings);
+        let w = &im.warnings[0];
+        for part in [
+            image,
+            why,
+            &format!("materials[0] \"painted\" is drawn without its {role}"),
+        ] {
+            assert!(w.contains(part), "{name}: `{w}` should say `{part}`");
+        }
+        assert_eq!(mesh.geometry, whole.geometry, "{name}");
+        assert_eq!(mesh.placement, whole.placement, "{name}");
+        assert_eq!(mesh.uvs, whole.uvs, "{name}");
+        if role == "normal map" {
+            assert_eq!(mesh.texture, whole.texture, "{name}");
+            assert!(mesh.normal_map.is_none(), "{name}");
+        } else {
+            assert!(mesh.texture.is_none(), "{name}");
+            assert_eq!(mesh.normal_map, whole.normal_map, "{name}");
+            assert_eq!(mesh.tangents, whole.tangents, "{name}");
+        }
+    }
+}
+
+/// A missing image's file is named where it was looked for; two materials
+/// on one broken texture are each warned of; an image's buffer view past
+/// its buffer is still a broken file, refused naming the image.
+#[test]
+fn broken_images_name_their_file_and_each_material_and_broken_views_are_errors() {
+    let text = std::fs::read_to_string(fixture("imperfect/missing-image.gltf")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let (_, mesh) = imperfect("missing-image.gltf");
+    let path = fixture("imperfect/missing-image.gltf");
+    let im = gltf::import_bytes(text.as_bytes(), &path, &Options::default()).unwrap();
+    let looked = fixture("imperfect/nowhere.png").display().to_string();
+    assert!(im.warnings[0].contains(&looked), "{:?}", im.warnings);
+    assert!(mesh.texture.is_none());
+
+    // A second material on the same texture, drawn by a second primitive.
+    let mut second = doc["materials"][0].clone();
+    second["name"] = "other".into();
+    doc["materials"].as_array_mut().unwrap().push(second);
+    let mut prim = doc["meshes"][0]["primitives"][0].clone();
+    prim["material"] = 1.into();
+    doc["meshes"][0]["primitives"]
+        .as_array_mut()
+        .unwrap()
+        .push(prim);
+    let two = serde_json::to_vec(&doc).unwrap();
+    let im = gltf::import_bytes(&two, &path, &Options::default()).unwrap();
+    let without: Vec<&String> = im
+        .warnings
+        .iter()
+        .filter(|w| w.contains("nowhere.png"))
+        .collect();
+    assert_eq!(without.len(), 2, "{:?}", im.warnings);
+    assert!(without[0].contains("materials[0] \"painted\""));
+    assert!(without[1].contains("materials[1] \"other\""));
+
+    // The normal map's image in a buffer view that runs past the buffer.
+    let text = std::fs::read_to_string(fixture("imperfect/garbage-normal.gltf")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let view = doc["images"][1]["bufferView"].as_u64().unwrap() as usize;
+    doc["bufferViews"][view]["byteOffset"] = 1_000_000.into();
+    let e = gltf::import_bytes(
+        &serde_json::to_vec(&doc).unwrap(),
+        &path,
+        &Options::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("images[1]") && e.contains(&format!("bufferViews[{view}] runs past its buffer")),
+        "{e}"
+    );
 }
