@@ -349,8 +349,10 @@ impl Morph {
 }
 
 /// A base-colour image: sRGB RGBA8 pixels, rows from the top, and how it
-/// is sampled (glTF's sampler).
-#[derive(Clone, Debug, PartialEq)]
+/// is sampled (glTF's sampler). Two are equal when they draw the same:
+/// name, size, pixels and sampler; the bytes they were decoded from
+/// (`encoded`) are how one is stored, not what it is.
+#[derive(Clone, Debug)]
 pub struct Texture {
     pub name: String,
     pub width: u32,
@@ -358,10 +360,64 @@ pub struct Texture {
     /// `width` × `height` × 4 bytes: sRGB colour, straight alpha.
     pub rgba: Vec<u8>,
     pub sampler: Sampler,
+    /// The PNG or JPEG the pixels were decoded from, as the file held it
+    /// (shared by every texture of the same image); None for an image made
+    /// in memory. Files we write store these bytes as they are, so a JPEG
+    /// stays that JPEG.
+    pub encoded: Option<EncodedImage>,
+}
+
+/// An image's bytes as a file held them, and which format they are.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EncodedImage {
+    pub format: ImageFormat,
+    pub bytes: Arc<[u8]>,
+}
+
+/// The two image formats glTF 2.0 allows (§5.18 image.mimeType).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ImageFormat {
+    Png,
+    Jpeg,
+}
+
+impl ImageFormat {
+    /// Its MIME type, as glTF names it.
+    pub fn mime_type(self) -> &'static str {
+        match self {
+            ImageFormat::Png => "image/png",
+            ImageFormat::Jpeg => "image/jpeg",
+        }
+    }
+
+    /// The format whose signature `bytes` start with: PNG's eight bytes
+    /// (ISO/IEC 15948 §5.2), or JPEG's start-of-image marker and the next
+    /// marker's 0xFF (ITU T.81 §B.1.1.3).
+    pub fn sniff(bytes: &[u8]) -> Option<ImageFormat> {
+        if bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
+            Some(ImageFormat::Png)
+        } else if bytes.starts_with(&[0xFF, 0xD8, 0xFF]) {
+            Some(ImageFormat::Jpeg)
+        } else {
+            None
+        }
+    }
+}
+
+impl EncodedImage {
+    /// `bytes` as an encoded PNG or JPEG, by their signature; None for
+    /// anything else.
+    pub fn sniffed(bytes: Vec<u8>) -> Option<EncodedImage> {
+        let format = ImageFormat::sniff(&bytes)?;
+        Some(EncodedImage {
+            format,
+            bytes: bytes.into(),
+        })
+    }
 }
 
 /// How a texture repeats past its edges, per axis (glTF's wrapS, wrapT).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Wrap {
     #[default]
     Repeat,
@@ -370,7 +426,7 @@ pub enum Wrap {
 }
 
 /// Between texels: the nearest, or linear.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Filter {
     Nearest,
     #[default]
@@ -379,7 +435,7 @@ pub enum Filter {
 
 /// A texture's sampler (glTF 2.0 §5.26): wrap per axis, the filters when
 /// magnified and minified, and whether minified lookups use mip maps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Sampler {
     pub wrap_u: Wrap,
     pub wrap_v: Wrap,
@@ -399,6 +455,16 @@ impl Default for Sampler {
             minify: Filter::Linear,
             mipmaps: true,
         }
+    }
+}
+
+impl PartialEq for Texture {
+    fn eq(&self, other: &Texture) -> bool {
+        self.name == other.name
+            && self.width == other.width
+            && self.height == other.height
+            && self.sampler == other.sampler
+            && self.rgba == other.rgba
     }
 }
 
@@ -422,7 +488,13 @@ impl Texture {
                 height,
                 rgba,
                 sampler,
+                encoded: None,
             })
+    }
+
+    /// The texture, remembering the bytes its pixels were decoded from.
+    pub fn with_encoded(self, encoded: Option<EncodedImage>) -> Texture {
+        Texture { encoded, ..self }
     }
 }
 

@@ -85,7 +85,7 @@ fn a_value_of_the_wrong_type_says_what_it_should_be() {
             "\"mesh\": { \"shape\": \"cube\" }",
             "\"mesh\": 7",
             "invalid type: integer `7`, expected a mesh: { \"shape\": ..., \"shader\": ..., \
-             \"params\": { ... } }",
+             \"params\": { ... }, \"alpha\": ... }",
         ),
         (
             "\"base\": {}",
@@ -141,8 +141,8 @@ fn wrong_format_or_version() {
         &["no \"format\""],
     );
     assert_err(
-        &with("\"version\": 1", "\"version\": 7"),
-        &["version 7 is not supported", "reads versions 1 to 6"],
+        &with("\"version\": 1", "\"version\": 8"),
+        &["version 8 is not supported", "reads versions 1 to 7"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
 }

@@ -105,6 +105,13 @@ pub enum Problem {
         "a mesh's \"morph\" targets and \"normal_map\" need version 6 (this file says version {0})"
     )]
     MorphsNeedVersion6(u64),
+    #[error(
+        "a mesh's \"colors\", \"metal_rough_map\", \"occlusion_map\", \"emissive_map\" and \
+         \"jpeg\" textures need version 7 (this file says version {0})"
+    )]
+    MapsNeedVersion7(u64),
+    #[error("node `{node}`: \"alpha\" needs version 7 (this file says version {version})")]
+    AlphaNeedsVersion7 { node: String, version: u64 },
     #[error("keyframe at frame {frame}, node `{node}`, weights: {why}")]
     BadWeights {
         frame: u32,

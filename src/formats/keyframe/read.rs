@@ -12,11 +12,11 @@ use super::error::{FileError, Problem};
 use super::keys::{KeyedCameras, clips_of, timeline_of};
 use super::meshes::{MeshDataV2, MeshError, MeshFault};
 use super::schema::{FileV1, Header, MeshV1, NodeV1};
-use super::version::{FORMAT, VERSION, VERSION_1, VERSION_3, VERSION_4, VERSION_5};
+use super::version::{FORMAT, VERSION, VERSION_1, VERSION_3, VERSION_4, VERSION_5, VERSION_6};
 use crate::anim::document::Document;
 use crate::anim::scene::{Mesh, Scene};
 use crate::anim::timeline::Timeline;
-use crate::common::material::{Material, ShaderRegistry, ShapeRef};
+use crate::common::material::{Alpha, Material, ShaderRegistry, ShapeRef};
 use crate::formats::MAX_FILE_BYTES;
 
 /// Loads a keyframe file, its materials checked against the built-in
@@ -118,10 +118,32 @@ fn check_version_allows(file: &FileV1) -> Result<(), Problem> {
     if file.version < VERSION_5 && file.meshes.iter().any(MeshDataV2::has_texture) {
         return Err(Problem::TexturesNeedVersion5(file.version));
     }
-    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::needs_version_6) {
+    if file.version < VERSION_6 && file.meshes.iter().any(MeshDataV2::needs_version_6) {
         return Err(Problem::MorphsNeedVersion6(file.version));
     }
+    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::needs_version_7) {
+        return Err(Problem::MapsNeedVersion7(file.version));
+    }
+    if file.version < VERSION
+        && let Some(node) = first_with_alpha(&file.nodes)
+    {
+        return Err(Problem::AlphaNeedsVersion7 {
+            node: node.to_string(),
+            version: file.version,
+        });
+    }
     Ok(())
+}
+
+/// The first node, depth first, whose mesh says how its alpha counts.
+fn first_with_alpha(nodes: &[NodeV1]) -> Option<&str> {
+    nodes.iter().find_map(|n| {
+        if n.mesh.as_ref().is_some_and(|m| m.alpha != Alpha::Opaque) {
+            Some(n.name.as_str())
+        } else {
+            first_with_alpha(&n.children)
+        }
+    })
 }
 
 /// The scene: the file's own meshes, checked, then the hierarchy of nodes,
@@ -195,7 +217,10 @@ fn key_cameras(
 }
 
 fn mesh_of(node: &str, m: MeshV1, tables: &ShaderRegistry) -> Result<Mesh, Problem> {
-    let mut material = Material::new_in(tables, m.shader);
+    let mut material = Material {
+        alpha: m.alpha,
+        ..Material::new_in(tables, m.shader)
+    };
     material
         .set_params_json_in(tables, m.params.0.iter().map(|(k, v)| (k.as_str(), v)))
         .map_err(|source| Problem::Param {

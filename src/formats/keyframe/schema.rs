@@ -15,7 +15,7 @@ use super::meshes::MeshDataV2;
 use crate::anim::curve::{RotationCurve, Tangents};
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
-use crate::common::material::{Shader, Shape};
+use crate::common::material::{Alpha, Shader, Shape};
 
 /// The top of the file, read first so that a file of another kind or
 /// version is named as such before its fields are checked. Only an object
@@ -157,7 +157,7 @@ pub(super) struct NodeV1 {
 #[derive(Serialize, Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "a mesh: { \"shape\": ..., \"shader\": ..., \"params\": { ... } }"
+    expecting = "a mesh: { \"shape\": ..., \"shader\": ..., \"params\": { ... }, \"alpha\": ... }"
 )]
 pub(super) struct MeshV1 {
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -169,6 +169,14 @@ pub(super) struct MeshV1 {
     pub(super) shader: Shader,
     #[serde(default, skip_serializing_if = "Entries::is_empty")]
     pub(super) params: Entries<Value>,
+    /// Version 7: how the material's alpha counts (`"mask"`, `"blend"`;
+    /// absent: opaque).
+    #[serde(default, skip_serializing_if = "is_opaque")]
+    pub(super) alpha: Alpha,
+}
+
+fn is_opaque(a: &Alpha) -> bool {
+    *a == Alpha::Opaque
 }
 
 fn default_shader() -> Shader {

@@ -3,10 +3,15 @@
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
+/// Version 7: a node's mesh may have an alpha mode (glTF's alphaMode), and
+/// a mesh vertex colours, the pbr shader's metal/rough, occlusion and
+/// emissive maps, and a texture as the JPEG it came from; written only
+/// when the document has one of them.
+pub const VERSION: u64 = 7;
 /// Version 6: a mesh may have morph targets (and a node's key their
 /// weights) and a normal map with tangents; written only when a mesh has
 /// one of them.
-pub const VERSION: u64 = 6;
+pub const VERSION_6: u64 = 6;
 /// Version 5: a mesh may have texture coordinates and a base-colour
 /// texture; written only when one does.
 pub const VERSION_5: u64 = 5;

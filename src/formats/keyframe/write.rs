@@ -6,20 +6,23 @@ use serde_json::Value;
 use super::layout::{layout, shorten_floats};
 use super::meshes::MeshDataV2;
 use super::schema::{ClipV3, Entries, FileV1, KeyframeV1, MeshV1, NodeV1, TransformV1};
-use super::version::{FORMAT, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4, VERSION_5};
+use super::version::{
+    FORMAT, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4, VERSION_5, VERSION_6,
+};
 use crate::anim::curve::KeyShape;
 use crate::anim::document::Document;
 use crate::anim::scene::{Scene, Transform};
 use crate::anim::timeline::Timeline;
-use crate::common::material::{ShaderRegistry, ShapeRef};
+use crate::common::material::{Alpha, ShaderRegistry, ShapeRef};
 
 /// The document as the file's structs, materials written with `tables`.
 fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     let tl = &doc.timeline;
     let scene = tl.scene();
+    let meshes: Vec<MeshDataV2> = scene.meshes().iter().map(|m| MeshDataV2::of(m)).collect();
     FileV1 {
         format: FORMAT.into(),
-        version: version_of(doc),
+        version: version_of(doc, &meshes),
         fps: tl.fps(),
         length: Some(tl.length() as u64),
         tangents: tl.tangents(),
@@ -27,7 +30,7 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
         camera: doc.camera,
         light: doc.light,
         sky: doc.sky,
-        meshes: scene.meshes().iter().map(|m| MeshDataV2::of(m)).collect(),
+        meshes,
         nodes: scene
             .children(None)
             .map(|r| node_v1(scene, r, tables))
@@ -38,15 +41,18 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     }
 }
 
-/// The oldest version that holds everything in the document.
-fn version_of(doc: &Document) -> u64 {
+/// The oldest version that holds everything in the document (its meshes
+/// as the file stores them: `meshes`).
+fn version_of(doc: &Document, meshes: &[MeshDataV2]) -> u64 {
     let scene = doc.timeline.scene();
-    if scene
+    if needs_version_7(scene, meshes) {
+        VERSION
+    } else if scene
         .meshes()
         .iter()
         .any(|m| m.morph.is_some() || m.normal_map.is_some())
     {
-        VERSION
+        VERSION_6
     } else if scene
         .meshes()
         .iter()
@@ -64,6 +70,16 @@ fn version_of(doc: &Document) -> u64 {
     }
 }
 
+/// Whether the scene holds what version 7 added: a material's alpha mode,
+/// or in its `meshes` vertex colours, pbr maps, a texture stored as a JPEG.
+fn needs_version_7(scene: &Scene, meshes: &[MeshDataV2]) -> bool {
+    let alpha = scene
+        .nodes()
+        .iter()
+        .any(|n| n.mesh.is_some_and(|m| m.material.alpha != Alpha::Opaque));
+    alpha || meshes.iter().any(MeshDataV2::needs_version_7)
+}
+
 /// Node `i` of the scene and, nested, its children.
 fn node_v1(scene: &Scene, i: usize, tables: &ShaderRegistry) -> NodeV1 {
     let n = &scene.nodes()[i];
@@ -77,6 +93,7 @@ fn node_v1(scene: &Scene, i: usize, tables: &ShaderRegistry) -> NodeV1 {
             },
             shader: m.material.shader,
             params: Entries(m.material.params_json_in(tables).into_iter().collect()),
+            alpha: m.material.alpha,
         }),
         children: scene
             .children(Some(i))

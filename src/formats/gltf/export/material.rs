@@ -1,13 +1,34 @@
-//! Materials: each of our shaders as the glTF material that looks most
-//! like it (base colour, emission, roughness), with its own shader and
-//! parameters in our extras; one glTF material per [`MaterialKey`].
+//! Materials: pbr as the core glTF material it is (glTF 2.0 §5.19, §5.22:
+//! its factors, alpha mode and cutoff, its maps, and the extensions
+//! KHR_materials_emissive_strength and KHR_materials_unlit), each other
+//! shader as the glTF material that looks most like it (base colour,
+//! emission, roughness); every one with its own shader and parameters in
+//! our extras; one glTF material per [`MaterialKey`].
 
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
 
 use serde_json::{Value, json};
 
-use crate::common::material::{Material, Shader, ShaderRegistry};
+use crate::common::material::{Alpha, Material, Shader, ShaderRegistry};
 use crate::formats::gltf::EXTRAS_KEY;
+
+/// The glTF textures a material reads, by index (written before it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub(super) struct TextureRefs {
+    pub(super) base_color: Option<usize>,
+    /// The normal map and its scale's bits.
+    pub(super) normal_map: Option<(usize, u32)>,
+    pub(super) metal_rough: Option<usize>,
+    pub(super) occlusion: Option<usize>,
+    pub(super) emissive: Option<usize>,
+}
+
+impl TextureRefs {
+    /// Whether it reads any texture (and so texture coordinates).
+    pub(super) fn any(&self) -> bool {
+        *self != TextureRefs::default()
+    }
+}
 
 /// A material's identity in the export: two of ours with the same key are
 /// one glTF material.
@@ -16,39 +37,34 @@ pub(super) struct MaterialKey {
     shader: Shader,
     /// Its parameters' bits.
     params: [u32; 16],
+    alpha: Alpha,
     /// Drawn from both sides.
     two_sided: bool,
-    /// The base-colour texture, a glTF texture index.
-    pub(super) base_color_texture: Option<usize>,
-    /// The normal map: a glTF texture index and its scale's bits.
-    pub(super) normal_map: Option<(usize, u32)>,
+    pub(super) textures: TextureRefs,
 }
 
 impl MaterialKey {
-    /// The key of `material` drawn from both sides or not, with a
-    /// base-colour texture and a normal map (texture, scale) or not.
-    pub(super) fn new(
-        material: &Material,
-        two_sided: bool,
-        base_color_texture: Option<usize>,
-        normal_map: Option<(usize, f32)>,
-    ) -> MaterialKey {
+    /// The key of `material` drawn from both sides or not, with the
+    /// textures `textures`.
+    pub(super) fn new(material: &Material, two_sided: bool, textures: TextureRefs) -> MaterialKey {
         MaterialKey {
             shader: material.shader,
             params: material.params.map(f32::to_bits),
+            alpha: material.alpha,
             two_sided,
-            base_color_texture,
-            normal_map: normal_map.map(|(t, scale)| (t, scale.to_bits())),
+            textures,
         }
     }
 }
 
-/// The glTF materials written so far.
+/// The glTF materials written so far, and the extensions they use.
 #[derive(Default)]
 pub(super) struct Materials {
     /// The glTF material of each key written so far.
     index_of: HashMap<MaterialKey, usize>,
     pub(super) json: Vec<Value>,
+    /// The extensions the materials use (the root's `extensionsUsed`).
+    pub(super) extensions: BTreeSet<&'static str>,
 }
 
 impl Materials {
@@ -57,17 +73,105 @@ impl Materials {
         let next = self.json.len();
         let mat = *self.index_of.entry(key).or_insert(next);
         if mat == next {
-            let mut m = material_json(material, key.two_sided);
-            if let Some(t) = key.base_color_texture {
-                m["pbrMetallicRoughness"]["baseColorTexture"] = json!({ "index": t });
-            }
-            if let Some((t, scale)) = key.normal_map {
-                m["normalTexture"] = json!({ "index": t, "scale": f32::from_bits(scale) });
+            let mut m = if material.shader == Shader::Pbr {
+                pbr_json(material, key.two_sided)
+            } else {
+                material_json(material, key.two_sided)
+            };
+            with_textures(&mut m, material, &key.textures);
+            if let Some(used) = m.get("extensions").and_then(Value::as_object) {
+                for name in [EMISSIVE_STRENGTH, UNLIT] {
+                    if used.contains_key(name) {
+                        self.extensions.insert(name);
+                    }
+                }
             }
             self.json.push(m);
         }
         mat
     }
+}
+
+const EMISSIVE_STRENGTH: &str = "KHR_materials_emissive_strength";
+const UNLIT: &str = "KHR_materials_unlit";
+
+/// A texture reference (textureInfo, §5.23), reading TEXCOORD_0.
+fn info(index: usize) -> Value {
+    json!({ "index": index })
+}
+
+/// Material `m`'s textures put in its glTF material `j`: the base colour
+/// and the normal map (with its scale), and the pbr maps, occlusion with
+/// its strength (the `occlusion` parameter).
+fn with_textures(j: &mut Value, m: &Material, t: &TextureRefs) {
+    if let Some(i) = t.base_color {
+        j["pbrMetallicRoughness"]["baseColorTexture"] = info(i);
+    }
+    if let Some((i, scale)) = t.normal_map {
+        j["normalTexture"] = json!({ "index": i, "scale": f32::from_bits(scale) });
+    }
+    if let Some(i) = t.metal_rough {
+        j["pbrMetallicRoughness"]["metallicRoughnessTexture"] = info(i);
+    }
+    if let Some(i) = t.occlusion {
+        let strength = m.get("occlusion").map_or(1.0, |v| v[0]);
+        j["occlusionTexture"] = json!({ "index": i, "strength": strength });
+    }
+    if let Some(i) = t.emissive {
+        j["emissiveTexture"] = info(i);
+    }
+}
+
+/// The pbr shader as the core glTF material: baseColorFactor (colour and
+/// alpha), metallicFactor, roughnessFactor, emissiveFactor (where not
+/// black) with KHR_materials_emissive_strength (where not 1), alphaMode
+/// (where not OPAQUE) and alphaCutoff (for MASK, the only mode it means
+/// anything in), doubleSided, KHR_materials_unlit; and its parameters in
+/// our extras. A parameter the shader lacks (its table can be edited while
+/// the program runs) is glTF's default.
+fn pbr_json(m: &Material, two_sided: bool) -> Value {
+    let get = |name: &str, default: &[f32]| -> Vec<f32> {
+        m.get(name)
+            .filter(|v| v.len() == default.len())
+            .map_or_else(|| default.to_vec(), <[f32]>::to_vec)
+    };
+    let color = get("color", &[1.0; 3]);
+    let alpha = get("alpha", &[1.0])[0];
+    let mut out = json!({
+        "name": m.shader.name(),
+        "pbrMetallicRoughness": {
+            "baseColorFactor": [color[0], color[1], color[2], alpha],
+            "metallicFactor": get("metallic", &[1.0])[0],
+            "roughnessFactor": get("roughness", &[1.0])[0],
+        },
+        "extras": our_extras(m),
+    });
+    let emissive = get("emissive", &[0.0; 3]);
+    if emissive != [0.0; 3] {
+        out["emissiveFactor"] = json!(emissive);
+    }
+    let strength = get("emissive_strength", &[1.0])[0];
+    if strength != 1.0 {
+        out["extensions"][EMISSIVE_STRENGTH] = json!({ "emissiveStrength": strength });
+    }
+    if get("unlit", &[0.0])[0] != 0.0 {
+        out["extensions"][UNLIT] = json!({});
+    }
+    if m.alpha != Alpha::Opaque {
+        out["alphaMode"] = json!(m.alpha.gltf_name());
+    }
+    if m.alpha == Alpha::Mask {
+        out["alphaCutoff"] = json!(get("alpha_cutoff", &[0.5])[0]);
+    }
+    if two_sided {
+        out["doubleSided"] = json!(true);
+    }
+    out
+}
+
+/// Our shader and its parameters, under our key.
+fn our_extras(m: &Material) -> Value {
+    json!({ EXTRAS_KEY: { "shader": m.shader.name(), "params": m.params_json_in(ShaderRegistry::builtin()) } })
 }
 
 fn mix(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
@@ -125,6 +229,7 @@ fn pbr_factors(m: &Material) -> PbrFactors {
             scale(c("color"), (s("rim") * 0.5).min(1.0)),
             0.5,
         ),
+        // Written as itself (pbr_json); its look, for completeness.
         Shader::Pbr => (c("color"), c("emissive"), s("roughness")),
     };
     PbrFactors {
@@ -147,7 +252,7 @@ fn material_json(m: &Material, two_sided: bool) -> Value {
             "metallicFactor": 0.0,
             "roughnessFactor": roughness.clamp(0.0, 1.0),
         },
-        "extras": { EXTRAS_KEY: { "shader": m.shader.name(), "params": m.params_json_in(ShaderRegistry::builtin()) } },
+        "extras": our_extras(m),
     });
     if emissive != [0.0; 3] {
         out["emissiveFactor"] = json!(emissive);

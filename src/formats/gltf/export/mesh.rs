@@ -4,16 +4,17 @@
 //! targets.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
 use serde_json::{Value, json};
 
 use super::buffer::Builder;
-use super::material::{MaterialKey, Materials};
+use super::material::{MaterialKey, Materials, TextureRefs};
 use super::schema::ARRAY_BUFFER;
 use super::texture::Textures;
 use crate::anim::document::Document;
-use crate::common::geometry::{self, Geometry, Skin};
+use crate::common::geometry::{self, Geometry, Skin, Texture};
 use crate::common::material::{Material, Shader, Shape, ShapeRef};
 use crate::formats::gltf::EXTRAS_KEY;
 
@@ -54,18 +55,22 @@ impl Meshes {
             skin,
             uv,
             tangent,
+            color,
         } = (*self
             .geometry
             .entry(shape)
             .or_insert_with(|| write_geometry(b, doc, shape)))?;
         let mat = self.materials.material(key, material);
-        let (texture, normal_map) = (key.base_color_texture, key.normal_map);
+        let textures = key.textures;
         let mut attributes = json!({ "POSITION": position, "NORMAL": normal });
-        if let Some(uv) = uv.filter(|_| texture.is_some() || normal_map.is_some()) {
+        if let Some(uv) = uv.filter(|_| textures.any()) {
             attributes["TEXCOORD_0"] = json!(uv);
         }
-        if let Some(t) = tangent.filter(|_| normal_map.is_some()) {
+        if let Some(t) = tangent.filter(|_| textures.normal_map.is_some()) {
             attributes["TANGENT"] = json!(t);
+        }
+        if let Some(c) = color {
+            attributes["COLOR_0"] = json!(c);
         }
         if let Some([joints, weights]) = skin {
             attributes["JOINTS_0"] = json!(joints);
@@ -105,8 +110,9 @@ impl Meshes {
     }
 
     /// The key of `material` drawing `shape`: a plane or a two-sided mesh
-    /// is drawn from both sides; a lambert on a mesh with texture
-    /// coordinates shows its texture and normal map (written here, once).
+    /// is drawn from both sides; a lambert or pbr on a mesh with texture
+    /// coordinates shows its texture and normal map, a pbr its other maps
+    /// too (each written here, once).
     fn material_key(
         &mut self,
         b: &mut Builder,
@@ -115,31 +121,31 @@ impl Meshes {
         material: &Material,
     ) -> MaterialKey {
         let scene = doc.timeline.scene();
-        let two_sided = match shape {
-            ShapeRef::Builtin(s) => s == Shape::Plane,
-            ShapeRef::Custom(c) => scene.meshes()[c as usize].two_sided,
-        };
-        let texture = match shape {
-            ShapeRef::Custom(c) if matches!(material.shader, Shader::Lambert | Shader::Pbr) => {
+        let (two_sided, mesh) = match shape {
+            ShapeRef::Builtin(s) => (s == Shape::Plane, None),
+            ShapeRef::Custom(c) => {
                 let m = &scene.meshes()[c as usize];
-                m.texture
-                    .as_ref()
-                    .filter(|_| !m.uvs.is_empty())
-                    .map(|t| self.textures.texture(b, t))
+                (m.two_sided, Some(m).filter(|m| !m.uvs.is_empty()))
             }
-            _ => None,
         };
-        let normal_map = match shape {
-            ShapeRef::Custom(c) if matches!(material.shader, Shader::Lambert | Shader::Pbr) => {
-                let m = &scene.meshes()[c as usize];
-                m.normal_map
-                    .as_ref()
-                    .filter(|_| !m.uvs.is_empty())
-                    .map(|n| (self.textures.texture(b, &n.texture), n.scale))
-            }
-            _ => None,
+        let mut refs = TextureRefs::default();
+        let Some(m) = mesh.filter(|_| matches!(material.shader, Shader::Lambert | Shader::Pbr))
+        else {
+            return MaterialKey::new(material, two_sided, refs);
         };
-        MaterialKey::new(material, two_sided, texture, normal_map)
+        let mut texture =
+            |t: &Option<Arc<Texture>>| t.as_ref().map(|t| self.textures.texture(b, t));
+        refs.base_color = texture(&m.texture);
+        if material.shader == Shader::Pbr {
+            refs.metal_rough = texture(&m.maps.metal_rough);
+            refs.occlusion = texture(&m.maps.occlusion);
+            refs.emissive = texture(&m.maps.emissive);
+        }
+        refs.normal_map = m
+            .normal_map
+            .as_ref()
+            .map(|n| (self.textures.texture(b, &n.texture), n.scale.to_bits()));
+        MaterialKey::new(material, two_sided, refs)
     }
 
     /// The accessors of custom mesh `c`'s morph targets, written once: the
@@ -185,6 +191,8 @@ struct ShapeAccessors {
     uv: Option<usize>,
     /// TANGENT, for a mesh with a normal map.
     tangent: Option<usize>,
+    /// COLOR_0 (VEC4 floats), for a mesh with vertex colours.
+    color: Option<usize>,
 }
 
 /// What a shape's accessors are written from.
@@ -197,6 +205,8 @@ struct ShapeData<'a> {
     uvs: &'a [[f32; 2]],
     /// Tangents per vertex, for a mesh with a normal map.
     tangents: &'a [[f32; 4]],
+    /// Linear RGBA per vertex, if any.
+    colors: &'a [[f32; 4]],
 }
 
 impl ShapeData<'_> {
@@ -208,6 +218,7 @@ impl ShapeData<'_> {
                 skin: None,
                 uvs: &[],
                 tangents: &[],
+                colors: &[],
             },
             ShapeRef::Custom(c) => {
                 let m = &doc.timeline.scene().meshes()[c as usize];
@@ -222,6 +233,7 @@ impl ShapeData<'_> {
                     skin: m.skin.as_ref(),
                     uvs: &m.uvs[..],
                     tangents,
+                    colors: &m.colors[..],
                 }
             }
         }
@@ -237,6 +249,7 @@ fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Sh
         skin,
         uvs,
         tangents,
+        colors,
     } = ShapeData::of(doc, shape);
     if g.vertices.is_empty() || g.indices.len() < 3 {
         return None;
@@ -271,6 +284,10 @@ fn write_geometry(b: &mut Builder, doc: &Document, shape: ShapeRef) -> Option<Sh
         }),
         tangent: (!tangents.is_empty()).then(|| {
             let flat: Vec<f32> = tangents.iter().flatten().copied().collect();
+            b.floats(&flat, 4, Some(ARRAY_BUFFER), false)
+        }),
+        color: (!colors.is_empty()).then(|| {
+            let flat: Vec<f32> = colors.iter().flatten().copied().collect();
             b.floats(&flat, 4, Some(ARRAY_BUFFER), false)
         }),
     })

@@ -168,6 +168,7 @@ pub fn export_with(doc: &Document, mode: Interpolation, curves: Curves) -> Expor
 
     let root = Root {
         asset: json!({ "version": "2.0", "generator": concat!("inbetween ", env!("CARGO_PKG_VERSION")) }),
+        extensions_used: meshes.materials.extensions.iter().copied().collect(),
         scene: 0,
         scenes: vec![scene_json(doc, &hierarchy.roots)],
         nodes: hierarchy.nodes,

@@ -17,6 +17,8 @@ pub(super) const UNSIGNED_SHORT: u32 = 5123;
 #[serde(rename_all = "camelCase")]
 pub(super) struct Root {
     pub(super) asset: Value,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub(super) extensions_used: Vec<&'static str>,
     pub(super) scene: usize,
     pub(super) scenes: Vec<Value>,
     pub(super) nodes: Vec<Node>,

@@ -86,6 +86,8 @@ pub(super) struct SceneBuilder<'a> {
     pub(super) materials: HashMap<Option<usize>, Material>,
     /// Each glTF texture, decoded once.
     pub(super) textures: HashMap<usize, Arc<Texture>>,
+    /// Each glTF image, decoded once: the first texture made of it.
+    pub(super) images: HashMap<usize, Arc<Texture>>,
     pub(super) warnings: &'a mut Warnings,
     /// Nodes whose name was missing or taken, renamed.
     pub(super) renamed: usize,
@@ -111,6 +113,7 @@ impl<'a> SceneBuilder<'a> {
             skinned: Vec::new(),
             materials: HashMap::new(),
             textures: HashMap::new(),
+            images: HashMap::new(),
             warnings,
             renamed: 0,
             quantized: gltf.extensions_used().any(|e| e == QUANTIZATION),

@@ -17,7 +17,11 @@ impl SceneBuilder<'_> {
             return *done;
         }
         let out = match our_extras(m.extras()).and_then(|v| material_from_extras(&v).ok()) {
-            Some(mat) => mat,
+            // Our shader and parameters; the alpha mode is the core one's.
+            Some(mat) => Material {
+                alpha: alpha_of(m),
+                ..mat
+            },
             None => pbr_of(m),
         };
         self.materials.insert(m.index(), out);
@@ -57,12 +61,17 @@ fn pbr_of(m: &gltf::Material) -> Material {
     set("alpha_cutoff", &[m.alpha_cutoff().unwrap_or(0.5)]);
     let unlit = m.extension_value("KHR_materials_unlit").is_some();
     set("unlit", &[if unlit { 1.0 } else { 0.0 }]);
-    mat.alpha = match m.alpha_mode() {
+    mat.alpha = alpha_of(m);
+    mat
+}
+
+/// glTF's alphaMode as ours.
+fn alpha_of(m: &gltf::Material) -> Alpha {
+    match m.alpha_mode() {
         gltf::material::AlphaMode::Opaque => Alpha::Opaque,
         gltf::material::AlphaMode::Mask => Alpha::Mask,
         gltf::material::AlphaMode::Blend => Alpha::Blend,
-    };
-    mat
+    }
 }
 
 /// Why our extras on a material do not make a material: then the material

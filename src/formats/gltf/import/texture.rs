@@ -1,7 +1,7 @@
 //! A material's textures: its base-colour texture, normal map and the pbr
-//! maps (metal/rough, occlusion, emissive), each glTF texture's image
-//! decoded once (PNG or JPEG) with its sampler, and how the textures read a
-//! mesh's texture coordinates ([`UvRead`]: the TEXCOORD set and
+//! maps (metal/rough, occlusion, emissive), each glTF image decoded once
+//! (PNG or JPEG, its encoded bytes kept) and each texture with its sampler,
+//! and how the textures read a mesh's texture coordinates ([`UvRead`]: the TEXCOORD set and
 //! KHR_texture_transform).
 
 use std::path::Path;
@@ -11,7 +11,7 @@ use gltf::texture::{MagFilter, MinFilter, WrappingMode};
 
 use super::buffers::uri_bytes;
 use super::builder::SceneBuilder;
-use crate::common::geometry::{Filter, NormalMap, PbrMaps, Sampler, Texture, Wrap};
+use crate::common::geometry::{EncodedImage, Filter, NormalMap, PbrMaps, Sampler, Texture, Wrap};
 use crate::formats::gltf::GltfError;
 
 impl SceneBuilder<'_> {
@@ -60,8 +60,14 @@ impl SceneBuilder<'_> {
     ) -> Result<PbrMaps, GltfError> {
         let pbr = m.pbr_metallic_roughness();
         let textures = [
-            (PbrMap::MetalRough, pbr.metallic_roughness_texture().map(|i| i.texture())),
-            (PbrMap::Occlusion, m.occlusion_texture().map(|o| o.texture())),
+            (
+                PbrMap::MetalRough,
+                pbr.metallic_roughness_texture().map(|i| i.texture()),
+            ),
+            (
+                PbrMap::Occlusion,
+                m.occlusion_texture().map(|o| o.texture()),
+            ),
             (PbrMap::Emissive, m.emissive_texture().map(|i| i.texture())),
         ];
         let mut loaded = Vec::with_capacity(textures.len());
@@ -77,31 +83,50 @@ impl SceneBuilder<'_> {
         })
     }
 
-    /// A glTF texture's image, decoded (PNG or JPEG) once, with its sampler.
+    /// A glTF texture's image, decoded (PNG or JPEG) once per image
+    /// however many textures use it, with the texture's sampler.
     fn load_texture(&mut self, t: gltf::texture::Texture) -> Result<Arc<Texture>, GltfError> {
         if let Some(done) = self.textures.get(&t.index()) {
             return Ok(done.clone());
         }
         let image = t.source();
+        let sampler = sampler_of(&t.sampler());
+        let name = image
+            .name()
+            .or(t.name())
+            .map_or_else(|| format!("image{}", image.index()), str::to_string);
+        let texture = match self.images.get(&image.index()) {
+            Some(first) => same_image(first, name, sampler),
+            None => {
+                let decoded = Arc::new(self.decode_image(&image, name, sampler)?);
+                self.images.insert(image.index(), decoded.clone());
+                decoded
+            }
+        };
+        self.textures.insert(t.index(), texture.clone());
+        Ok(texture)
+    }
+
+    /// Image `image` decoded, as a texture named `name` sampled by
+    /// `sampler`, keeping the PNG or JPEG bytes it came from.
+    fn decode_image(
+        &self,
+        image: &gltf::Image,
+        name: String,
+        sampler: Sampler,
+    ) -> Result<Texture, GltfError> {
         let at = format!("images[{}]", image.index());
-        let bytes = self.image_bytes(&image, &at)?;
+        let bytes = self.image_bytes(image, &at)?;
         let decoded = image::load_from_memory(&bytes)
             .map_err(|e| {
                 GltfError::invalid(self.path, &at, format!("not a PNG or JPEG image: {e}"))
             })?
             .to_rgba8();
         let (w, h) = decoded.dimensions();
-        let sampler = sampler_of(&t.sampler());
-        let name = image
-            .name()
-            .or(t.name())
-            .map_or_else(|| format!("image{}", image.index()), str::to_string);
         let texture = Texture::new(&name, w, h, decoded.into_raw(), sampler).ok_or_else(|| {
             GltfError::invalid(self.path, &at, format!("is {w}x{h}: 1 to 16384 a side"))
         })?;
-        let texture = Arc::new(texture);
-        self.textures.insert(t.index(), texture.clone());
-        Ok(texture)
+        Ok(texture.with_encoded(EncodedImage::sniffed(bytes)))
     }
 
     /// An image's encoded bytes: a buffer view's, or its URI's (`at` names
@@ -124,6 +149,20 @@ impl SceneBuilder<'_> {
             gltf::image::Source::Uri { uri, .. } => uri_bytes(uri, self.path, at)?,
         })
     }
+}
+
+/// Another texture of the image `first` was decoded from: `first` itself
+/// where it has the same name and sampler (one texture to upload), else
+/// its pixels and encoded bytes again under `name` and `sampler`.
+fn same_image(first: &Arc<Texture>, name: String, sampler: Sampler) -> Arc<Texture> {
+    if first.name == name && first.sampler == sampler {
+        return first.clone();
+    }
+    Arc::new(Texture {
+        name,
+        sampler,
+        ..Texture::clone(first)
+    })
 }
 
 /// A glTF sampler as ours: wrapping, filters and whether to mipmap
@@ -256,9 +295,16 @@ impl UvRead {
         };
         let read = base.or(normal).unwrap_or(UvRead::plain(0));
         let maps = [
-            (PbrMap::MetalRough, pbr.metallic_roughness_texture().map(|t| UvRead::of_info(&t))),
+            (
+                PbrMap::MetalRough,
+                pbr.metallic_roughness_texture()
+                    .map(|t| UvRead::of_info(&t)),
+            ),
             (PbrMap::Occlusion, occlusion),
-            (PbrMap::Emissive, m.emissive_texture().map(|t| UvRead::of_info(&t))),
+            (
+                PbrMap::Emissive,
+                m.emissive_texture().map(|t| UvRead::of_info(&t)),
+            ),
         ];
         Ok(MaterialUvs {
             read,

@@ -51,12 +51,28 @@ pub enum MeshFault {
         texture: String,
         source: image::ImageError,
     },
+    #[error("texture `{texture}` is not a JPEG image: {source}")]
+    NotJpeg {
+        texture: String,
+        source: image::ImageError,
+    },
+    #[error("texture `{0}` has no image (a \"png\" or, in version 7, a \"jpeg\")")]
+    TextureNoImage(String),
+    #[error("texture `{0}` has both a \"png\" and a \"jpeg\" (one image a texture)")]
+    TextureTwoImages(String),
     #[error("texture `{texture}` is {width}x{height}: 1 to 16384 a side")]
     TextureSize {
         texture: String,
         width: u32,
         height: u32,
     },
+    #[error("{colors} colors for {positions} positions")]
+    ColorCount { colors: usize, positions: usize },
+    #[error("color {index} {color:?} is not four numbers from 0 to 1")]
+    ColorOutside { index: usize, color: [f32; 4] },
+    /// `map` names it: "metal_rough_map".
+    #[error("a {map} needs uvs, one per position")]
+    MapWithoutUvs { map: &'static str },
     #[error("a skin has 1 to {max} joints, not {0}", max = u16::MAX)]
     JointCount(usize),
     #[error("{matrices} inverse bind matrices for {joints} joints")]

@@ -25,6 +25,13 @@
 //! "texture": { "name": "checker", "png": "iVBORw0KGgo...",
 //!              "wrap": ["repeat", "repeat"], "filter": ["linear", "linear"], "mipmaps": true }
 //! ```
+//!
+//! Version 7 adds what glTF's metallic-roughness material reads from a
+//! mesh: `"colors"` (one linear `[r, g, b, a]` per position, each 0 to 1,
+//! glTF's COLOR_0), the pbr shader's other maps (`"metal_rough_map"`,
+//! `"occlusion_map"`, `"emissive_map"`, each a texture as `"texture"` is,
+//! read at `uvs`), and a texture stored as the JPEG it came from
+//! (`"jpeg"` in place of `"png"`).
 
 use std::sync::Arc;
 
@@ -41,7 +48,7 @@ mod texture;
 pub use error::{MeshError, MeshFault};
 use morph::MorphDataV6;
 use skin::SkinDataV3;
-pub(crate) use texture::png_of;
+pub(crate) use texture::encoded_of;
 use texture::{NormalMapDataV6, TextureDataV5};
 
 /// Positions may overshoot [-1, 1] by this much (rounding in other tools).
@@ -83,6 +90,18 @@ pub(super) struct MeshDataV2 {
     /// and the bitangent's sign (±1).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     tangents: Vec<[f32; 4]>,
+    /// Version 7: a linear RGBA colour per position.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    colors: Vec<[f32; 4]>,
+    /// Version 7: the pbr shader's metal (blue) and roughness (green) map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    metal_rough_map: Option<TextureDataV5>,
+    /// Version 7: the pbr shader's occlusion map (red).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    occlusion_map: Option<TextureDataV5>,
+    /// Version 7: the pbr shader's emissive map (sRGB).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    emissive_map: Option<TextureDataV5>,
 }
 
 fn is_false(b: &bool) -> bool {
@@ -135,7 +154,28 @@ impl MeshDataV2 {
             } else {
                 Vec::new()
             },
+            colors: m.colors.clone(),
+            metal_rough_map: m.maps.metal_rough.as_deref().map(TextureDataV5::of),
+            occlusion_map: m.maps.occlusion.as_deref().map(TextureDataV5::of),
+            emissive_map: m.maps.emissive.as_deref().map(TextureDataV5::of),
         }
+    }
+
+    /// Whether it holds what version 7 added (vertex colours, the pbr
+    /// maps, a JPEG texture).
+    pub(super) fn needs_version_7(&self) -> bool {
+        let images = [
+            self.texture.as_ref(),
+            self.normal_map.as_ref().map(NormalMapDataV6::texture),
+            self.metal_rough_map.as_ref(),
+            self.occlusion_map.as_ref(),
+            self.emissive_map.as_ref(),
+        ];
+        !self.colors.is_empty()
+            || self.metal_rough_map.is_some()
+            || self.occlusion_map.is_some()
+            || self.emissive_map.is_some()
+            || images.into_iter().flatten().any(TextureDataV5::is_jpeg)
     }
 
     /// Whether it holds what version 6 added (morph targets, a normal map).
@@ -180,6 +220,10 @@ impl MeshDataV2 {
             morph,
             normal_map,
             tangents,
+            colors,
+            metal_rough_map,
+            occlusion_map,
+            emissive_map,
         } = self;
         let placement = placement.matrix()?;
         check_vertices(&positions, &normals, &triangles)?;
@@ -197,6 +241,17 @@ impl MeshDataV2 {
             None => None,
         };
         check_tangents(&tangents)?;
+        check_colors(&colors, n)?;
+        let map = |name: &'static str, data: Option<TextureDataV5>| match data {
+            Some(_) if uvs.len() != n => Err(MeshFault::MapWithoutUvs { map: name }),
+            Some(t) => t.build().map(|t| Some(Arc::new(t))),
+            None => Ok(None),
+        };
+        let maps = PbrMaps {
+            metal_rough: map("metal_rough_map", metal_rough_map)?,
+            occlusion: map("occlusion_map", occlusion_map)?,
+            emissive: map("emissive_map", emissive_map)?,
+        };
         Ok(CustomMesh {
             name,
             geometry: Geometry {
@@ -215,8 +270,8 @@ impl MeshDataV2 {
             morph,
             normal_map,
             tangents,
-            colors: Vec::new(),
-            maps: PbrMaps::default(),
+            colors,
+            maps,
         })
     }
 }
@@ -286,6 +341,27 @@ fn check_normal_map_inputs(
         return Err(MeshFault::NormalMapTangentCount {
             tangents: tangents.len(),
             positions,
+        });
+    }
+    Ok(())
+}
+
+/// Vertex colours: none, or one per position, each four numbers from 0 to
+/// 1 (glTF's COLOR_0 is linear and in that range).
+fn check_colors(colors: &[[f32; 4]], positions: usize) -> Result<(), MeshFault> {
+    if !colors.is_empty() && colors.len() != positions {
+        return Err(MeshFault::ColorCount {
+            colors: colors.len(),
+            positions,
+        });
+    }
+    if let Some(index) = colors
+        .iter()
+        .position(|c| !c.iter().all(|v| (0.0..=1.0).contains(v)))
+    {
+        return Err(MeshFault::ColorOutside {
+            index,
+            color: colors[index],
         });
     }
     Ok(())
