@@ -1316,3 +1316,284 @@ fn cubic_export_on_uneven_keys_has_different_in_and_out_tangents() {
     let differs = (0..3).any(|k| (a[k] - b[k]).abs() > 1e-6 * (1.0 + a[k].abs()));
     assert!(differs, "in {a:?} out {b:?}");
 }
+
+// ---- materials: pbr, alpha, sides, vertex colours, images -------------------
+
+/// `a` and `b` draw the same surfaces, bit for bit: the same nodes with
+/// the same shapes and materials (every parameter's bits, the alpha mode),
+/// the same custom meshes (geometry, sides, coordinates, vertex colours,
+/// tangents, every map's pixels and sampler) and each map the same encoded
+/// bytes (`what` names the comparison).
+fn assert_same_surfaces(a: &Document, b: &Document, what: &str) {
+    use inbetween::common::geometry::{CustomMesh, Texture};
+    let (sa, sb) = (a.timeline.scene(), b.timeline.scene());
+    assert_eq!(sa.len(), sb.len(), "{what}: nodes");
+    for (na, nb) in sa.nodes().iter().zip(sb.nodes()) {
+        assert_eq!(na.name, nb.name, "{what}");
+        match (&na.mesh, &nb.mesh) {
+            (Some(ma), Some(mb)) => {
+                assert_eq!(ma.shape, mb.shape, "{what}: {}", na.name);
+                let (pa, pb) = (&ma.material, &mb.material);
+                assert_eq!(pa.shader, pb.shader, "{what}: {}", na.name);
+                assert_eq!(pa.alpha, pb.alpha, "{what}: {}", na.name);
+                assert_eq!(
+                    pa.params.map(f32::to_bits),
+                    pb.params.map(f32::to_bits),
+                    "{what}: {} {:?} {:?}",
+                    na.name,
+                    pa.params,
+                    pb.params
+                );
+            }
+            (None, None) => {}
+            _ => panic!("{what}: {} has a mesh in one only", na.name),
+        }
+    }
+    assert_eq!(sa.meshes().len(), sb.meshes().len(), "{what}: meshes");
+    let maps = |m: &CustomMesh| -> Vec<Option<std::sync::Arc<Texture>>> {
+        vec![
+            m.texture.clone(),
+            m.normal_map.as_ref().map(|n| n.texture.clone()),
+            m.maps.metal_rough.clone(),
+            m.maps.occlusion.clone(),
+            m.maps.emissive.clone(),
+        ]
+    };
+    for (ma, mb) in sa.meshes().iter().zip(sb.meshes()) {
+        // Positions are stored normalized to the unit box beside a
+        // placement (CustomMesh::normalized), so the file's positions come
+        // back through (p - centre) / half and centre + half * p: within a
+        // few float roundings of the mesh's size, not bit for bit.
+        let world = |m: &CustomMesh| -> Vec<glam::Vec3> {
+            let g = &m.geometry;
+            g.vertices
+                .iter()
+                .map(|v| m.placement.transform_point3(glam::Vec3::from(v.position)))
+                .collect()
+        };
+        let size = ma.placement.to_scale_rotation_translation().0.max_element();
+        for (pa, pb) in world(ma).into_iter().zip(world(mb)) {
+            assert!(
+                (pa - pb).abs().max_element() <= 4e-7 * size.max(1.0),
+                "{what}: {}: {pa} {pb}",
+                ma.name
+            );
+        }
+        let bits = |m: &CustomMesh| -> Vec<u32> {
+            let g = &m.geometry;
+            g.vertices
+                .iter()
+                .flat_map(|v| v.normal.iter())
+                .chain(m.uvs.iter().flatten())
+                .chain(m.colors.iter().flatten())
+                .chain(m.tangents.iter().flatten())
+                .map(|f| f.to_bits())
+                .collect()
+        };
+        assert_eq!(ma.name, mb.name, "{what}");
+        assert_eq!(ma.two_sided, mb.two_sided, "{what}: {}", ma.name);
+        assert_eq!(
+            ma.geometry.indices, mb.geometry.indices,
+            "{what}: {}",
+            ma.name
+        );
+        assert_eq!(
+            (ma.uvs.len(), ma.colors.len(), ma.tangents.len()),
+            (mb.uvs.len(), mb.colors.len(), mb.tangents.len()),
+            "{what}: {}",
+            ma.name
+        );
+        let (ba, bb) = (bits(ma), bits(mb));
+        if let Some(i) = (0..ba.len()).find(|&i| ba[i] != bb[i]) {
+            panic!(
+                "{what}: {}'s numbers differ at {i} of {}: {} against {}",
+                ma.name,
+                ba.len(),
+                f32::from_bits(ba[i]),
+                f32::from_bits(bb[i])
+            );
+        }
+        for (ta, tb) in maps(ma).into_iter().zip(maps(mb)) {
+            assert_eq!(ta, tb, "{what}: {}'s maps", ma.name);
+            if let (Some(ta), Some(tb)) = (ta, tb) {
+                assert!(ta.encoded.is_some(), "{what}: {} keeps its bytes", ta.name);
+                assert_eq!(ta.encoded, tb.encoded, "{what}: {}'s bytes", ta.name);
+            }
+        }
+    }
+}
+
+/// The file at `path` as JSON: a .gltf's text, or a .glb's JSON chunk.
+fn gltf_json(path: &Path) -> Value {
+    let bytes = std::fs::read(path).unwrap();
+    if bytes.starts_with(b"glTF") {
+        let length = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+        serde_json::from_slice(&bytes[20..20 + length]).unwrap()
+    } else {
+        serde_json::from_slice(&bytes).unwrap()
+    }
+}
+
+/// A .glb's binary chunk.
+fn glb_bin(path: &Path) -> Vec<u8> {
+    let bytes = std::fs::read(path).unwrap();
+    let length = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let at = 20 + length;
+    let bin = u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+    bytes[at + 8..at + 8 + bin].to_vec()
+}
+
+/// Image `i` of a .glb's JSON `json` and binary chunk `bin`: its bytes.
+fn glb_image(json: &Value, bin: &[u8], i: usize) -> Vec<u8> {
+    let view = &json["bufferViews"][json["images"][i]["bufferView"].as_u64().unwrap() as usize];
+    let at = view["byteOffset"].as_u64().unwrap_or(0) as usize;
+    let n = view["byteLength"].as_u64().unwrap() as usize;
+    bin[at..at + n].to_vec()
+}
+
+/// `json` (a .gltf written by us) with our extras removed from every
+/// material: what another tool that knows only core glTF reads.
+fn core_only(mut json: Value) -> Value {
+    for m in json["materials"].as_array_mut().unwrap() {
+        m.as_object_mut().unwrap().remove("extras");
+    }
+    json
+}
+
+#[test]
+fn blender_pbr_materials_come_back_bit_for_bit_from_core_gltf_validator_clean() {
+    let dir = scratch("materials");
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["features", "spheres"] {
+        let input = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/blender/{name}.glb"));
+        let a = gltf::import(&input, &Options::default()).unwrap().document;
+        let mut files = Vec::new();
+        for ext in ["glb", "gltf"] {
+            let out = dir.join(format!("{name}.{ext}"));
+            gltf::save(&a, &out, Interpolation::Linear).unwrap();
+            files.push(out);
+        }
+        // The core material alone, without our extras, must say it all.
+        let core = dir.join(format!("{name}.core.gltf"));
+        std::fs::write(&core, core_only(gltf_json(&files[1])).to_string()).unwrap();
+        files.push(core);
+        for r in validate(&files) {
+            assert_eq!(r["errors"], 0, "{r:#}");
+            assert_eq!(r["warnings"], 0, "{r:#}");
+        }
+        for f in &files {
+            let b = gltf::import(f, &Options::default()).unwrap().document;
+            assert_same_surfaces(&a, &b, &f.display().to_string());
+            // And again: export of the import is a fixed point.
+            let again = f.with_extension("again.glb");
+            gltf::save(&b, &again, Interpolation::Linear).unwrap();
+            let c = gltf::import(&again, &Options::default()).unwrap().document;
+            assert_same_surfaces(&b, &c, &again.display().to_string());
+        }
+        // Each image as the source had it, once.
+        let (src, out) = (gltf_json(&input), gltf_json(&files[0]));
+        let (src_bin, out_bin) = (glb_bin(&input), glb_bin(&files[0]));
+        let images = |j: &Value| {
+            j.get("images")
+                .and_then(Value::as_array)
+                .map_or(0, Vec::len)
+        };
+        assert_eq!(images(&out), images(&src), "{name}");
+        for i in 0..images(&src) {
+            assert_eq!(out["images"][i]["mimeType"], src["images"][i]["mimeType"]);
+            assert!(
+                glb_image(&out, &out_bin, i) == glb_image(&src, &src_bin, i),
+                "{name}"
+            );
+        }
+    }
+}
+
+#[test]
+fn features_export_as_core_alpha_sides_emission_and_vertex_colours() {
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/features.glb");
+    let dir = scratch("features");
+    std::fs::create_dir_all(&dir).unwrap();
+    let doc = gltf::import(&input, &Options::default()).unwrap().document;
+    let out = dir.join("features.gltf");
+    gltf::save(&doc, &out, Interpolation::Linear).unwrap();
+    let j = gltf_json(&out);
+    let materials = j["materials"].as_array().unwrap();
+    let with = |key: &'static str, value: Value| materials.iter().filter(move |m| m[key] == value);
+    // The checker-masked plane: MASK at 0.5, its texture read at TEXCOORD_0.
+    let mask: Vec<_> = with("alphaMode", "MASK".into()).collect();
+    assert_eq!(mask.len(), 1, "{materials:#?}");
+    assert_eq!(mask[0]["alphaCutoff"], 0.5);
+    let base = &mask[0]["pbrMetallicRoughness"]["baseColorTexture"];
+    assert!(base["index"].is_u64() && base.get("texCoord").is_none_or(|t| t == 0));
+    // The pane: BLEND at alpha 0.5, no cutoff (it means nothing there).
+    let blend: Vec<_> = with("alphaMode", "BLEND".into()).collect();
+    assert_eq!(blend.len(), 1, "{materials:#?}");
+    assert_eq!(blend[0]["pbrMetallicRoughness"]["baseColorFactor"][3], 0.5);
+    assert!(blend[0].get("alphaCutoff").is_none());
+    // The one double-sided plane.
+    assert_eq!(
+        with("doubleSided", true.into()).count(),
+        1,
+        "{materials:#?}"
+    );
+    // The green glow at strength 4, its extension declared.
+    let glow: Vec<_> = materials
+        .iter()
+        .filter(|m| m["extensions"]["KHR_materials_emissive_strength"]["emissiveStrength"] == 4.0)
+        .collect();
+    assert_eq!(glow.len(), 1, "{materials:#?}");
+    let src = gltf_json(&input);
+    let src_glow = src["materials"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["extensions"]["KHR_materials_emissive_strength"].is_object())
+        .unwrap();
+    let numbers = |v: &Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(
+        numbers(&glow[0]["emissiveFactor"]),
+        numbers(&src_glow["emissiveFactor"])
+    );
+    assert!(
+        j["extensionsUsed"]
+            .as_array()
+            .unwrap()
+            .contains(&"KHR_materials_emissive_strength".into())
+    );
+    assert!(j.get("extensionsRequired").is_none());
+    // The vertex-coloured cube's COLOR_0: FLOAT VEC4, within [0, 1].
+    let colors: Vec<usize> = j["meshes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|m| m["primitives"].as_array().unwrap())
+        .filter_map(|p| p["attributes"]["COLOR_0"].as_u64())
+        .map(|a| a as usize)
+        .collect();
+    assert_eq!(colors.len(), 1);
+    let acc = &j["accessors"][colors[0]];
+    assert_eq!(
+        (acc["componentType"].as_u64(), acc["type"].as_str()),
+        (Some(5126), Some("VEC4"))
+    );
+    assert!(
+        acc["min"]
+            .as_array()
+            .is_none_or(|m| m.iter().all(|v| v.as_f64().unwrap() >= 0.0))
+    );
+    // Every pbr material is metallic-roughness in core glTF.
+    for m in materials {
+        let pbr = &m["pbrMetallicRoughness"];
+        assert!(
+            pbr["metallicFactor"].is_number() && pbr["roughnessFactor"].is_number(),
+            "{m}"
+        );
+    }
+}
