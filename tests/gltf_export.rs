@@ -1597,3 +1597,141 @@ fn features_export_as_core_alpha_sides_emission_and_vertex_colours() {
         );
     }
 }
+
+/// A .gltf of two quads whose five maps all read one JPEG (`jpeg`): the
+/// first draws it as base colour, the second as base colour under another
+/// sampler and as its metal/rough, occlusion and emissive maps.
+fn one_jpeg_five_maps(jpeg: &[u8]) -> Value {
+    let floats = |v: &[f32]| v.iter().flat_map(|f| f.to_le_bytes()).collect::<Vec<u8>>();
+    let mut bin = floats(&[0., 0., 0., 1., 0., 0., 1., 1., 0., 0., 1., 0.]);
+    bin.extend(floats(&[0., 0., 1.].repeat(4)));
+    bin.extend(floats(&[0., 1., 1., 1., 1., 0., 0., 0.]));
+    bin.extend([0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()));
+    let image_at = bin.len();
+    bin.extend(jpeg);
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(&bin)
+    );
+    let t = |i: usize| serde_json::json!({ "index": i });
+    let meshes = [0, 1].map(|m| {
+        serde_json::json!({ "primitives": [{
+            "attributes": { "POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2 }, "indices": 3, "material": m,
+        }] })
+    });
+    serde_json::json!({
+        "asset": { "version": "2.0" },
+        "scene": 0,
+        "scenes": [{ "nodes": [0, 1] }],
+        "nodes": [{ "name": "one", "mesh": 0 }, { "name": "two", "mesh": 1, "translation": [2, 0, 0] }],
+        "meshes": meshes,
+        "materials": [
+            { "pbrMetallicRoughness": { "baseColorTexture": t(0) } },
+            {
+                "pbrMetallicRoughness": { "baseColorTexture": t(1), "metallicRoughnessTexture": t(0) },
+                "occlusionTexture": { "index": 0, "strength": 0.25 },
+                "emissiveTexture": t(0), "emissiveFactor": [1, 0.5, 0.25],
+            },
+        ],
+        "textures": [{ "source": 0, "sampler": 0 }, { "source": 0, "sampler": 1 }],
+        "samplers": [{}, { "magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33648 }],
+        "images": [{ "name": "photo", "bufferView": 4, "mimeType": "image/jpeg" }],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0] },
+            { "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" },
+            { "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" },
+        ],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 48 },
+            { "buffer": 0, "byteOffset": 48, "byteLength": 48 },
+            { "buffer": 0, "byteOffset": 96, "byteLength": 32 },
+            { "buffer": 0, "byteOffset": 128, "byteLength": 12 },
+            { "buffer": 0, "byteOffset": image_at, "byteLength": jpeg.len() },
+        ],
+        "buffers": [{ "byteLength": bin.len(), "uri": uri }],
+    })
+}
+
+#[test]
+fn a_jpeg_read_by_five_maps_stays_that_jpeg_decoded_once_and_written_once() {
+    use inbetween::common::geometry::ImageFormat;
+    let dir = scratch("jpeg");
+    std::fs::create_dir_all(&dir).unwrap();
+    let photo = image::RgbImage::from_fn(32, 16, |x, y| {
+        image::Rgb([(x * 8) as u8, (y * 16) as u8, ((x ^ y) * 8) as u8])
+    });
+    let mut jpeg = Vec::new();
+    image::codecs::jpeg::JpegEncoder::new_with_quality(&mut jpeg, 85)
+        .encode_image(&photo)
+        .unwrap();
+    let input = dir.join("photo.gltf");
+    std::fs::write(&input, one_jpeg_five_maps(&jpeg).to_string()).unwrap();
+    let doc = gltf::import(&input, &Options::default()).unwrap().document;
+    let meshes = doc.timeline.scene().meshes();
+    assert_eq!(meshes.len(), 2);
+    let two = &meshes[1];
+    let maps = [
+        meshes[0].texture.clone().unwrap(),
+        two.texture.clone().unwrap(),
+        two.maps.metal_rough.clone().unwrap(),
+        two.maps.occlusion.clone().unwrap(),
+        two.maps.emissive.clone().unwrap(),
+    ];
+    // One decode: the first texture's pixels under both samplers, the same
+    // bytes behind all five; the first sampler's texture one Arc.
+    for m in &maps {
+        let e = m.encoded.as_ref().unwrap();
+        assert_eq!(e.format, ImageFormat::Jpeg);
+        assert!(*e.bytes == jpeg[..]);
+        assert!(std::sync::Arc::ptr_eq(
+            &e.bytes,
+            &maps[0].encoded.as_ref().unwrap().bytes
+        ));
+        assert_eq!(m.rgba, maps[0].rgba);
+    }
+    for m in [&maps[2], &maps[3], &maps[4]] {
+        assert!(std::sync::Arc::ptr_eq(m, &maps[0]));
+    }
+    assert_ne!(maps[1].sampler, maps[0].sampler);
+
+    // glTF: the JPEG once, as itself; a texture per sampler.
+    let out = dir.join("photo.glb");
+    gltf::save(&doc, &out, Interpolation::Linear).unwrap();
+    for r in validate(std::slice::from_ref(&out)) {
+        assert_eq!(r["errors"], 0, "{r:#}");
+        assert_eq!(r["warnings"], 0, "{r:#}");
+    }
+    let j = gltf_json(&out);
+    assert_eq!(j["images"].as_array().unwrap().len(), 1, "{}", j["images"]);
+    assert_eq!(j["images"][0]["mimeType"], "image/jpeg");
+    assert!(glb_image(&j, &glb_bin(&out), 0) == jpeg);
+    assert_eq!(j["textures"].as_array().unwrap().len(), 2);
+    assert_eq!(j["samplers"].as_array().unwrap().len(), 2);
+    let m1 = &j["materials"][1];
+    for t in [
+        &m1["pbrMetallicRoughness"]["metallicRoughnessTexture"],
+        &m1["occlusionTexture"],
+        &m1["emissiveTexture"],
+    ] {
+        assert_eq!(
+            t["index"],
+            j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"]
+        );
+    }
+    assert_eq!(m1["occlusionTexture"]["strength"], 0.25);
+    let back = gltf::import(&out, &Options::default()).unwrap().document;
+    assert_same_surfaces(&doc, &back, "photo.glb");
+
+    // The keyframe file: version 7, the JPEG as it came.
+    let text = keyframe::to_text(&doc);
+    let file: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(file["version"], 7);
+    assert!(!text.contains("\"png\""));
+    let stored = base64::engine::general_purpose::STANDARD
+        .decode(file["meshes"][1]["emissive_map"]["jpeg"].as_str().unwrap())
+        .unwrap();
+    assert!(stored == jpeg);
+    let reread = keyframe::parse(&text, &dir.join("photo.json")).unwrap();
+    assert_same_surfaces(&doc, &reread, "photo.json");
+}
