@@ -5,6 +5,7 @@
 mod support;
 
 mod layout;
+mod materials;
 mod problems;
 mod refusals;
 mod round_trips;
