@@ -84,8 +84,11 @@ pub(super) struct SceneBuilder<'a> {
     /// Our skinned meshes, each waiting for its glTF skin.
     pub(super) skinned: Vec<PendingSkin>,
     pub(super) materials: HashMap<Option<usize>, Material>,
-    /// Each glTF texture, decoded once, or why its image gives none.
+    /// Each glTF texture, made once, or why its image gives none.
     pub(super) textures: HashMap<usize, Result<Arc<Texture>, String>>,
+    /// Each glTF image, decoded once (the first texture made of it), or
+    /// why it gives none.
+    pub(super) images: HashMap<usize, Result<Arc<Texture>, String>>,
     pub(super) warnings: &'a mut Warnings,
     /// Nodes whose name was missing or taken, renamed.
     pub(super) renamed: usize,
@@ -111,6 +114,7 @@ impl<'a> SceneBuilder<'a> {
             skinned: Vec::new(),
             materials: HashMap::new(),
             textures: HashMap::new(),
+            images: HashMap::new(),
             warnings,
             renamed: 0,
             quantized: gltf.extensions_used().any(|e| e == QUANTIZATION),

@@ -1,7 +1,8 @@
 //! A material's textures: its base-colour texture, normal map and the pbr
-//! maps (metal/rough, occlusion, emissive), each glTF texture's image
-//! decoded once (PNG or JPEG) with its sampler (an image that is missing or
-//! does not decode is warned of and its map left off the material), and
+//! maps (metal/rough, occlusion, emissive), each glTF image decoded once
+//! however many textures use it (PNG or JPEG, its encoded bytes kept), each
+//! texture with its sampler (an image that is missing or does not decode is
+//! warned of and its map left off the material), and
 //! how the textures read a mesh's texture coordinates ([`UvRead`]: the
 //! TEXCOORD set and KHR_texture_transform).
 
@@ -12,7 +13,7 @@ use gltf::texture::{MagFilter, MinFilter, WrappingMode};
 
 use super::buffers::uri_bytes;
 use super::builder::SceneBuilder;
-use crate::common::geometry::{Filter, NormalMap, PbrMaps, Sampler, Texture, Wrap};
+use crate::common::geometry::{EncodedImage, Filter, NormalMap, PbrMaps, Sampler, Texture, Wrap};
 use crate::formats::gltf::GltfError;
 
 /// Why an image gives no texture.
@@ -97,9 +98,10 @@ impl SceneBuilder<'_> {
         })
     }
 
-    /// A glTF texture's image, decoded (PNG or JPEG) once, with its
-    /// sampler, as material `m`'s `role`; None where the image is missing
-    /// or does not decode, with a warning naming the image and `m`.
+    /// A glTF texture: its image decoded (PNG or JPEG) once however many
+    /// textures use it, with the texture's sampler, as material `m`'s
+    /// `role`; None where the image is missing or does not decode, with a
+    /// warning naming the image and `m`.
     fn load_texture(
         &mut self,
         t: gltf::texture::Texture,
@@ -109,11 +111,7 @@ impl SceneBuilder<'_> {
         let done = match self.textures.get(&t.index()) {
             Some(done) => done.clone(),
             None => {
-                let made = match self.decode(&t) {
-                    Ok(texture) => Ok(Arc::new(texture)),
-                    Err(NoImage::Broken(e)) => return Err(e),
-                    Err(NoImage::Unusable(why)) => Err(why),
-                };
+                let made = self.texture_of(&t)?;
                 self.textures.insert(t.index(), made.clone());
                 made
             }
@@ -133,10 +131,42 @@ impl SceneBuilder<'_> {
         }
     }
 
-    /// A glTF texture's image decoded, with its sampler, or why not (the
-    /// reason names the image: `images[0] "skin" (skin.png): ...`).
-    fn decode(&self, t: &gltf::texture::Texture) -> Result<Texture, NoImage> {
+    /// Texture `t`, of its image as first decoded (or why that image gives
+    /// none); Err where the file itself is broken.
+    fn texture_of(
+        &mut self,
+        t: &gltf::texture::Texture,
+    ) -> Result<Result<Arc<Texture>, String>, GltfError> {
         let image = t.source();
+        let sampler = sampler_of(&t.sampler());
+        let name = image
+            .name()
+            .or(t.name())
+            .map_or_else(|| format!("image{}", image.index()), str::to_string);
+        let first = match self.images.get(&image.index()) {
+            Some(first) => first.clone(),
+            None => {
+                let decoded = match self.decode_image(&image, name.clone(), sampler) {
+                    Ok(texture) => Ok(Arc::new(texture)),
+                    Err(NoImage::Broken(e)) => return Err(e),
+                    Err(NoImage::Unusable(why)) => Err(why),
+                };
+                self.images.insert(image.index(), decoded.clone());
+                decoded
+            }
+        };
+        Ok(first.map(|first| same_image(&first, name, sampler)))
+    }
+
+    /// Image `image` decoded as a texture named `name` sampled by
+    /// `sampler`, keeping the PNG or JPEG bytes it came from, or why not
+    /// (the reason names the image: `images[0] "skin" (skin.png): ...`).
+    fn decode_image(
+        &self,
+        image: &gltf::Image,
+        name: String,
+        sampler: Sampler,
+    ) -> Result<Texture, NoImage> {
         let at = format!("images[{}]", image.index());
         let named = match (image.name(), image.source()) {
             (Some(n), gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
@@ -148,18 +178,14 @@ impl SceneBuilder<'_> {
             (Some(n), _) => format!("{at} \"{n}\""),
             (None, _) => at.clone(),
         };
-        let bytes = self.image_bytes(&image, &at, &named)?;
+        let bytes = self.image_bytes(image, &at, &named)?;
         let decoded = decode_image(&bytes)
             .map_err(|e| NoImage::Unusable(format!("{named}: not a PNG or JPEG image: {e}")))?
             .to_rgba8();
         let (w, h) = decoded.dimensions();
-        let sampler = sampler_of(&t.sampler());
-        let name = image
-            .name()
-            .or(t.name())
-            .map_or_else(|| format!("image{}", image.index()), str::to_string);
-        Texture::new(&name, w, h, decoded.into_raw(), sampler)
-            .ok_or_else(|| NoImage::Unusable(format!("{named}: is {w}x{h}: 1 to 16384 a side")))
+        let texture = Texture::new(&name, w, h, decoded.into_raw(), sampler)
+            .ok_or_else(|| NoImage::Unusable(format!("{named}: is {w}x{h}: 1 to 16384 a side")))?;
+        Ok(texture.with_encoded(EncodedImage::sniffed(bytes)))
     }
 
     /// An image's encoded bytes: a buffer view's, or its URI's (`at` names
@@ -205,6 +231,20 @@ fn decode_image(bytes: &[u8]) -> Result<image::DynamicImage, image::ImageError> 
     limits.max_image_height = Some(MAX_SIDE);
     reader.limits(limits);
     reader.decode()
+}
+
+/// Another texture of the image `first` was decoded from: `first` itself
+/// where it has the same name and sampler (one texture to upload), else
+/// its pixels and encoded bytes again under `name` and `sampler`.
+fn same_image(first: &Arc<Texture>, name: String, sampler: Sampler) -> Arc<Texture> {
+    if first.name == name && first.sampler == sampler {
+        return first.clone();
+    }
+    Arc::new(Texture {
+        name,
+        sampler,
+        ..Texture::clone(first)
+    })
 }
 
 /// A glTF sampler as ours: wrapping, filters and whether to mipmap
