@@ -1087,7 +1087,7 @@ fn the_stage_follows_edits_that_move_geometry_past_its_bounds() {
     let mut e = editor();
     let before = e.view().stage;
     let n = node(&e, "crucible");
-    let far = Vec3::new(6.0, -2.0, -4.0);
+    let far = Vec3::new(10.0, -3.0, -8.0);
     let transform = Transform {
         translation: far,
         ..e.transform(n)
