@@ -1710,15 +1710,35 @@ fn a_jpeg_read_by_five_maps_stays_that_jpeg_decoded_once_and_written_once() {
     let back = gltf::import(&out, &Options::default()).unwrap().document;
     assert_same_surfaces(&doc, &back, "photo.glb");
 
-    // The keyframe file: version 7, the JPEG as it came.
+    // The keyframe file: version 7, the JPEG as it came, once, each of
+    // the five textures naming it.
     let text = keyframe::to_text(&doc);
     let file: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(file["version"], 7);
     assert!(!text.contains("\"png\""));
+    assert_eq!(file["images"].as_array().unwrap().len(), 1);
     let stored = base64::engine::general_purpose::STANDARD
-        .decode(file["meshes"][1]["emissive_map"]["jpeg"].as_str().unwrap())
+        .decode(file["images"][0]["jpeg"].as_str().unwrap())
         .unwrap();
     assert!(stored == jpeg);
+    assert_eq!(file["meshes"][1]["emissive_map"]["image"], 0);
+    assert_eq!(text.matches("\"image\": 0").count(), 5);
     let reread = keyframe::parse(&text, &dir.join("photo.json")).unwrap();
     assert_same_surfaces(&doc, &reread, "photo.json");
+    // Read back, the image is decoded once: one Arc per name and sampler.
+    let m = reread.timeline.scene().meshes();
+    let (a, b) = (
+        m[0].texture.as_ref().unwrap(),
+        m[1].maps.emissive.as_ref().unwrap(),
+    );
+    assert!(std::sync::Arc::ptr_eq(a, b));
+    let (c, d) = (
+        m[1].texture.as_ref().unwrap(),
+        m[1].maps.occlusion.as_ref().unwrap(),
+    );
+    assert!(!std::sync::Arc::ptr_eq(c, d) && c.sampler != d.sampler);
+    assert!(std::sync::Arc::ptr_eq(
+        &c.encoded.as_ref().unwrap().bytes,
+        &d.encoded.as_ref().unwrap().bytes
+    ));
 }

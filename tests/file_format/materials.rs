@@ -177,8 +177,15 @@ fn a_version_7_mesh_reads_its_colours_maps_and_jpeg() {
     // Written back: version 7, the JPEGs as themselves.
     let again = keyframe::to_text(&doc);
     assert!(again.contains("\"version\": 7"));
-    assert_eq!(again.matches(&jpeg64).count(), 3);
+    // The JPEG three textures read is stored once, at the top; the PNG
+    // only one reads stays in its texture.
+    assert_eq!(again.matches(&jpeg64).count(), 1);
     assert_eq!(again.matches(&png64).count(), 1);
+    let file: serde_json::Value = serde_json::from_str(&again).unwrap();
+    assert_eq!(file["images"].as_array().unwrap().len(), 1);
+    assert!(file["images"][0]["jpeg"].is_string());
+    assert_eq!(again.matches("\"image\": 0").count(), 3);
+    assert!(file["meshes"][0]["metal_rough_map"]["png"].is_string());
     assert_same_surfaces(&doc, &parse(&again).unwrap(), "again");
     // A document of none of it stays at its old version.
     assert!(keyframe::to_text(&parse(&triangle(7, "", "")).unwrap()).contains("\"version\": 5"));
@@ -190,8 +197,8 @@ fn version_7_fields_are_refused_below_it_and_every_bad_one_is_named() {
     let jpeg = |name: &str| texture(name, &format!("\"jpeg\": \"{jpeg64}\""));
     let png = |name: &str| texture(name, &format!("\"png\": \"{png64}\""));
     let colors = r#", "colors": [[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]]"#;
-    let need7 = "a mesh's \"colors\", \"metal_rough_map\", \"occlusion_map\", \"emissive_map\" and \
-                 \"jpeg\" textures need version 7 (this file says version 6)";
+    let need7 = "a mesh's \"colors\", \"metal_rough_map\", \"occlusion_map\", \"emissive_map\", \
+                 \"jpeg\" textures and shared \"images\" need version 7 (this file says version 6)";
     let cases: Vec<(String, String)> = vec![
         (triangle(6, colors, ""), need7.into()),
         (
@@ -249,7 +256,7 @@ fn version_7_fields_are_refused_below_it_and_every_bad_one_is_named() {
                 ),
                 "",
             ),
-            "mesh 0 `tri`: texture `photo` has both a \"png\" and a \"jpeg\" (one image a texture)"
+            "mesh 0 `tri`: texture `photo` has more than one of \"png\", \"jpeg\" and \"image\" (one image a texture)"
                 .into(),
         ),
         (
@@ -285,7 +292,7 @@ fn version_7_fields_are_refused_below_it_and_every_bad_one_is_named() {
     let e = parse(&triangle(7, no_image, "")).unwrap_err();
     assert!(
         e.ends_with(
-            "mesh 0 `tri`: texture `photo` has no image (a \"png\" or, in version 7, a \"jpeg\")"
+            "mesh 0 `tri`: texture `photo` has no image (a \"png\" or, in version 7, a \"jpeg\" or an \"image\")"
         ),
         "{e}"
     );
@@ -296,6 +303,53 @@ fn version_7_fields_are_refused_below_it_and_every_bad_one_is_named() {
         e.ends_with("mesh 0 `tri`: a occlusion_map needs uvs, one per position"),
         "{e}"
     );
+    // The shared images: named in range, decoded, at version 7.
+    let shared = |version: u32, images: &str, texture: &str| {
+        triangle(version, &format!(", \"texture\": {texture}"), "").replacen(
+            &format!("\"version\": {version},"),
+            &format!("\"version\": {version}, \"images\": [{images}],"),
+            1,
+        )
+    };
+    let good = format!("{{ \"jpeg\": \"{jpeg64}\" }}");
+    let named = |i: &str| self::texture("photo", &format!("\"image\": {i}"));
+    let doc = parse(&shared(7, &good, &named("0"))).unwrap();
+    let t = doc.timeline.scene().meshes()[0].texture.clone().unwrap();
+    assert_eq!(t.encoded.as_ref().unwrap().format, ImageFormat::Jpeg);
+    for (text, want) in [
+        (shared(6, &good, &png("photo")), need7.to_string()),
+        (shared(6, "", &named("0")), need7.to_string()),
+        (
+            shared(7, &good, &named("1")),
+            "mesh 0 `tri`: texture `photo` names image 1, but the file has 1 images".into(),
+        ),
+        (
+            shared(
+                7,
+                &good,
+                &texture("photo", &format!("\"image\": 0, \"png\": \"{png64}\"")),
+            ),
+            "mesh 0 `tri`: texture `photo` has more than one of".into(),
+        ),
+        (
+            shared(7, &format!("{{ \"jpeg\": \"{png64}\" }}"), &named("0")),
+            "mesh 0 `tri`: texture `photo` is not a JPEG image".into(),
+        ),
+        (
+            shared(7, "{}", &named("0")),
+            "mesh 0 `tri`: texture `photo` has no image".into(),
+        ),
+        (
+            shared(7, &format!("{{ \"gif\": \"{png64}\" }}"), &named("0")),
+            "unknown field `gif`, expected `png` or `jpeg`".into(),
+        ),
+    ] {
+        let e = parse(&text).expect_err(&want);
+        assert!(
+            e.starts_with("test.json") && e.contains(&want),
+            "`{e}` should say `{want}`"
+        );
+    }
     // The pinned file stays what it was: an alpha of "opaque" is as good as none.
     let opaque = with(
         "\"shape\": \"cube\"",

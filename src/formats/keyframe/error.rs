@@ -106,8 +106,8 @@ pub enum Problem {
     )]
     MorphsNeedVersion6(u64),
     #[error(
-        "a mesh's \"colors\", \"metal_rough_map\", \"occlusion_map\", \"emissive_map\" and \
-         \"jpeg\" textures need version 7 (this file says version {0})"
+        "a mesh's \"colors\", \"metal_rough_map\", \"occlusion_map\", \"emissive_map\", \
+         \"jpeg\" textures and shared \"images\" need version 7 (this file says version {0})"
     )]
     MapsNeedVersion7(u64),
     #[error("node `{node}`: \"alpha\" needs version 7 (this file says version {version})")]

@@ -10,7 +10,7 @@ use serde_json::Value;
 use super::checks::check_stage;
 use super::error::{FileError, Problem};
 use super::keys::{KeyedCameras, clips_of, timeline_of};
-use super::meshes::{MeshDataV2, MeshError, MeshFault};
+use super::meshes::{ImageTable, MeshDataV2, MeshError, MeshFault};
 use super::schema::{FileV1, Header, MeshV1, NodeV1};
 use super::version::{FORMAT, VERSION, VERSION_1, VERSION_3, VERSION_4, VERSION_5, VERSION_6};
 use crate::anim::document::Document;
@@ -70,6 +70,7 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
     check_version_allows(&file)?;
     let scene = scene_of(
         std::mem::take(&mut file.meshes),
+        ImageTable::new(std::mem::take(&mut file.images)),
         std::mem::take(&mut file.nodes),
         tables,
     )?;
@@ -121,7 +122,9 @@ fn check_version_allows(file: &FileV1) -> Result<(), Problem> {
     if file.version < VERSION_6 && file.meshes.iter().any(MeshDataV2::needs_version_6) {
         return Err(Problem::MorphsNeedVersion6(file.version));
     }
-    if file.version < VERSION && file.meshes.iter().any(MeshDataV2::needs_version_7) {
+    if file.version < VERSION
+        && (!file.images.is_empty() || file.meshes.iter().any(MeshDataV2::needs_version_7))
+    {
         return Err(Problem::MapsNeedVersion7(file.version));
     }
     if file.version < VERSION
@@ -150,6 +153,7 @@ fn first_with_alpha(nodes: &[NodeV1]) -> Option<&str> {
 /// then that every joint of a skin is a node.
 fn scene_of(
     meshes: Vec<MeshDataV2>,
+    mut images: ImageTable,
     nodes: Vec<NodeV1>,
     tables: &ShaderRegistry,
 ) -> Result<Scene, Problem> {
@@ -158,7 +162,7 @@ fn scene_of(
     for (i, m) in meshes.into_iter().enumerate() {
         let at = format!("mesh {i} `{}`", m.name());
         joints.extend(m.joints().iter().map(|j| (at.clone(), j.clone())));
-        scene.add_mesh(m.build(&at).map_err(|e| Problem::Mesh(Box::new(e)))?);
+        scene.add_mesh(m.build(&at, &mut images).map_err(|e| Problem::Mesh(Box::new(e)))?);
     }
     fn add(
         scene: &mut Scene,

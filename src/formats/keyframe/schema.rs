@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::error::WHAT_A_FILE_IS;
-use super::meshes::MeshDataV2;
+use super::meshes::{ImageDataV7, MeshDataV2};
 use crate::anim::curve::{RotationCurve, Tangents};
 use crate::anim::stage_spec::{CameraSpec, LightSpec, SkySpec};
 use crate::anim::timeline::DEFAULT_FPS;
@@ -100,6 +100,10 @@ pub(super) struct FileV1 {
     pub(super) light: Option<LightSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(super) sky: Option<SkySpec>,
+    /// Version 7: the images two or more of the meshes' textures share,
+    /// each stored once.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(super) images: Vec<ImageDataV7>,
     /// Version 2: the scene's own meshes.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub(super) meshes: Vec<MeshDataV2>,

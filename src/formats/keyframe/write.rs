@@ -4,7 +4,7 @@
 use serde_json::Value;
 
 use super::layout::{layout, shorten_floats};
-use super::meshes::MeshDataV2;
+use super::meshes::{MeshDataV2, SharedImages, encoded_of};
 use super::schema::{ClipV3, Entries, FileV1, KeyframeV1, MeshV1, NodeV1, TransformV1};
 use super::version::{
     FORMAT, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4, VERSION_5, VERSION_6,
@@ -19,7 +19,12 @@ use crate::common::material::{Alpha, ShaderRegistry, ShapeRef};
 fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
     let tl = &doc.timeline;
     let scene = tl.scene();
-    let meshes: Vec<MeshDataV2> = scene.meshes().iter().map(|m| MeshDataV2::of(m)).collect();
+    let shared = SharedImages::of(scene.meshes(), encoded_of);
+    let meshes: Vec<MeshDataV2> = scene
+        .meshes()
+        .iter()
+        .map(|m| MeshDataV2::of(m, &shared))
+        .collect();
     FileV1 {
         format: FORMAT.into(),
         version: version_of(doc, &meshes),
@@ -30,6 +35,7 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
         camera: doc.camera,
         light: doc.light,
         sky: doc.sky,
+        images: shared.into_data(),
         meshes,
         nodes: scene
             .children(None)

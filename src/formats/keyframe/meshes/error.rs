@@ -56,10 +56,20 @@ pub enum MeshFault {
         texture: String,
         source: image::ImageError,
     },
-    #[error("texture `{0}` has no image (a \"png\" or, in version 7, a \"jpeg\")")]
+    #[error(
+        "texture `{0}` has no image (a \"png\" or, in version 7, a \"jpeg\" or an \"image\")"
+    )]
     TextureNoImage(String),
-    #[error("texture `{0}` has both a \"png\" and a \"jpeg\" (one image a texture)")]
+    #[error(
+        "texture `{0}` has more than one of \"png\", \"jpeg\" and \"image\" (one image a texture)"
+    )]
     TextureTwoImages(String),
+    #[error("texture `{texture}` names image {index}, but the file has {images} images")]
+    NoSuchImage {
+        texture: String,
+        index: usize,
+        images: usize,
+    },
     #[error("texture `{texture}` is {width}x{height}: 1 to 16384 a side")]
     TextureSize {
         texture: String,

@@ -33,8 +33,6 @@
 //! read at `uvs`), and a texture stored as the JPEG it came from
 //! (`"jpeg"` in place of `"png"`).
 
-use std::sync::Arc;
-
 use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -43,11 +41,13 @@ use crate::common::geometry::{CustomMesh, Geometry, PbrMaps, Vertex};
 mod error;
 mod morph;
 mod skin;
+mod images;
 mod texture;
 
 pub use error::{MeshError, MeshFault};
 use morph::MorphDataV6;
 use skin::SkinDataV3;
+pub use images::{ImageDataV7, ImageTable, SharedImages};
 pub(crate) use texture::encoded_of;
 use texture::{NormalMapDataV6, TextureDataV5};
 
@@ -127,7 +127,8 @@ impl MeshDataV2 {
 
     /// The on-disk form. The placement is a translation and a scale (what
     /// [`CustomMesh::normalized`] makes).
-    pub(super) fn of(m: &CustomMesh) -> MeshDataV2 {
+    /// `m` as the file stores it, the images of `shared` named by index.
+    pub(super) fn of(m: &CustomMesh, shared: &SharedImages) -> MeshDataV2 {
         let p = m.placement;
         MeshDataV2 {
             name: m.name.clone(),
@@ -146,18 +147,18 @@ impl MeshDataV2 {
                 .collect(),
             skin: m.skin.as_ref().map(SkinDataV3::of),
             uvs: m.uvs.clone(),
-            texture: m.texture.as_deref().map(TextureDataV5::of),
+            texture: m.texture.as_deref().map(|t| TextureDataV5::of(t, shared)),
             morph: m.morph.as_ref().map(MorphDataV6::of),
-            normal_map: m.normal_map.as_ref().map(NormalMapDataV6::of),
+            normal_map: m.normal_map.as_ref().map(|n| NormalMapDataV6::of(n, shared)),
             tangents: if m.normal_map.is_some() {
                 m.tangents.clone()
             } else {
                 Vec::new()
             },
             colors: m.colors.clone(),
-            metal_rough_map: m.maps.metal_rough.as_deref().map(TextureDataV5::of),
-            occlusion_map: m.maps.occlusion.as_deref().map(TextureDataV5::of),
-            emissive_map: m.maps.emissive.as_deref().map(TextureDataV5::of),
+            metal_rough_map: m.maps.metal_rough.as_deref().map(|t| TextureDataV5::of(t, shared)),
+            occlusion_map: m.maps.occlusion.as_deref().map(|t| TextureDataV5::of(t, shared)),
+            emissive_map: m.maps.emissive.as_deref().map(|t| TextureDataV5::of(t, shared)),
         }
     }
 
@@ -175,7 +176,7 @@ impl MeshDataV2 {
             || self.metal_rough_map.is_some()
             || self.occlusion_map.is_some()
             || self.emissive_map.is_some()
-            || images.into_iter().flatten().any(TextureDataV5::is_jpeg)
+            || images.into_iter().flatten().any(TextureDataV5::is_version_7)
     }
 
     /// Whether it holds what version 6 added (morph targets, a normal map).
@@ -197,16 +198,17 @@ impl MeshDataV2 {
         self.skin.as_ref().map_or(&[], SkinDataV3::joints)
     }
 
-    /// The mesh, checked: `at` names it in errors (`mesh 0 "teapot"`).
-    pub(super) fn build(self, at: &str) -> Result<CustomMesh, MeshError> {
-        self.checked().map_err(|fault| MeshError {
+    /// The mesh, checked: `at` names it in errors (`mesh 0 "teapot"`);
+    /// its textures that name a shared image are made from `images`.
+    pub(super) fn build(self, at: &str, images: &mut ImageTable) -> Result<CustomMesh, MeshError> {
+        self.checked(images).map_err(|fault| MeshError {
             mesh: at.to_string(),
             fault,
         })
     }
 
     /// The mesh, checked part by part in the order the faults are reported.
-    fn checked(self) -> Result<CustomMesh, MeshFault> {
+    fn checked(self, images: &mut ImageTable) -> Result<CustomMesh, MeshFault> {
         let MeshDataV2 {
             name,
             placement,
@@ -230,21 +232,21 @@ impl MeshDataV2 {
         let n = positions.len();
         let skin = skin.map(|s| s.build(n)).transpose()?;
         check_uvs(&uvs, n)?;
-        let texture = texture.map(|t| t.build().map(Arc::new)).transpose()?;
+        let texture = texture.map(|t| t.build(images)).transpose()?;
         let morph = morph.map(|m| m.build(n)).transpose()?;
         let normal_map = match normal_map {
             Some(m) => {
                 check_normal_map_inputs(&uvs, &tangents, n)?;
-                Some(m.build()?)
+                Some(m.build(images)?)
             }
             None if !tangents.is_empty() => return Err(MeshFault::TangentsWithoutNormalMap),
             None => None,
         };
         check_tangents(&tangents)?;
         check_colors(&colors, n)?;
-        let map = |name: &'static str, data: Option<TextureDataV5>| match data {
+        let mut map = |name: &'static str, data: Option<TextureDataV5>| match data {
             Some(_) if uvs.len() != n => Err(MeshFault::MapWithoutUvs { map: name }),
-            Some(t) => t.build().map(|t| Some(Arc::new(t))),
+            Some(t) => t.build(images).map(Some),
             None => Ok(None),
         };
         let maps = PbrMaps {
@@ -380,6 +382,8 @@ fn check_tangents(tangents: &[[f32; 4]]) -> Result<(), MeshFault> {
 
 #[cfg(test)]
 mod tests {
+    use std::sync::Arc;
+
     use super::*;
     use crate::common::geometry::{Filter, Sampler, Texture, Wrap};
 
@@ -405,10 +409,10 @@ mod tests {
 
     /// `m` written as the file writes it, read back and checked.
     fn through_the_file(m: &CustomMesh) -> Result<CustomMesh, MeshError> {
-        let text = serde_json::to_string(&MeshDataV2::of(m)).unwrap();
+        let text = serde_json::to_string(&MeshDataV2::of(m, &SharedImages::default())).unwrap();
         let data: MeshDataV2 = serde_json::from_str(&text).unwrap();
         assert!(data.has_texture());
-        data.build("mesh 0 `square`")
+        data.build("mesh 0 `square`", &mut ImageTable::new(Vec::new()))
     }
 
     #[test]
@@ -440,18 +444,18 @@ mod tests {
         assert_eq!((t.width, t.height, t.name.as_str()), (2, 1, "two"));
         // Without a texture the mesh holds nothing of version 5.
         let plain = CustomMesh::normalized("plain", m.geometry.clone(), false);
-        assert!(!MeshDataV2::of(&plain).has_texture());
+        assert!(!MeshDataV2::of(&plain, &SharedImages::default()).has_texture());
         let only_uvs = plain.clone().textured(m.uvs.clone(), None);
-        assert!(MeshDataV2::of(&only_uvs).has_texture());
+        assert!(MeshDataV2::of(&only_uvs, &SharedImages::default()).has_texture());
     }
 
     #[test]
     fn broken_textures_and_coordinates_say_what_is_wrong() {
         let m = square(Sampler::default());
-        let mut data = serde_json::to_value(MeshDataV2::of(&m)).unwrap();
+        let mut data = serde_json::to_value(MeshDataV2::of(&m, &SharedImages::default())).unwrap();
         let fail = |v: &serde_json::Value| {
             let d: MeshDataV2 = serde_json::from_value(v.clone()).unwrap();
-            d.build("mesh 0 `square`").unwrap_err().to_string()
+            d.build("mesh 0 `square`", &mut ImageTable::new(Vec::new())).unwrap_err().to_string()
         };
         let good = data.clone();
         data["uvs"][1] = serde_json::json!([0.5, null]);

@@ -1,14 +1,15 @@
 //! A mesh's images on disk: the base-colour texture (version 5), a base64
 //! PNG with its sampler; the normal map (version 6), a texture and how
 //! much it bends; and (version 7) a texture may be a base64 JPEG instead,
-//! the bytes it was decoded from kept as they were.
+//! the bytes it was decoded from kept as they were, or name one of the
+//! file's shared images (`images`).
 
 use std::sync::Arc;
 
-use base64::Engine as _;
 use serde::{Deserialize, Serialize};
 
 use super::error::MeshFault;
+use super::images::{ImageDataV7, ImageTable, SharedImages, decode, one_image};
 use crate::common::geometry::{
     EncodedImage, Filter, ImageFormat, NormalMap, Sampler, Texture, Wrap,
 };
@@ -24,6 +25,10 @@ pub(super) struct TextureDataV5 {
     /// Version 7: the image as the JPEG it came from, instead of `png`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     jpeg: Option<String>,
+    /// Version 7: the image as the file's shared image of this index,
+    /// instead of `png` or `jpeg`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    image: Option<usize>,
     /// u, v.
     wrap: [WrapV5; 2],
     /// Magnified, minified.
@@ -121,63 +126,38 @@ pub(crate) fn encoded_of(t: &Texture) -> EncodedImage {
 }
 
 impl TextureDataV5 {
-    pub(super) fn of(t: &Texture) -> TextureDataV5 {
+    /// `t` as the file stores it: its image as the shared one of `shared`
+    /// where it is one, else its bytes (PNG or JPEG) in place.
+    pub(super) fn of(t: &Texture, shared: &SharedImages) -> TextureDataV5 {
         let s = t.sampler;
         let encoded = encoded_of(t);
-        let base64 = Some(base64::engine::general_purpose::STANDARD.encode(&encoded.bytes));
-        let (png, jpeg) = match encoded.format {
-            ImageFormat::Png => (base64, None),
-            ImageFormat::Jpeg => (None, base64),
+        let image = shared.index(&encoded.bytes);
+        let ImageDataV7 { png, jpeg } = match image {
+            Some(_) => ImageDataV7 {
+                png: None,
+                jpeg: None,
+            },
+            None => ImageDataV7::of(&encoded),
         };
         TextureDataV5 {
             name: t.name.clone(),
             png,
             jpeg,
+            image,
             wrap: [s.wrap_u.into(), s.wrap_v.into()],
             filter: [s.magnify.into(), s.minify.into()],
             mipmaps: s.mipmaps,
         }
     }
 
-    /// Whether it holds what version 7 added (a JPEG).
-    pub(super) fn is_jpeg(&self) -> bool {
-        self.jpeg.is_some()
+    /// Whether it holds what version 7 added (a JPEG, a shared image).
+    pub(super) fn is_version_7(&self) -> bool {
+        self.jpeg.is_some() || self.image.is_some()
     }
 
-    /// The texture, decoded from its PNG or JPEG, which it keeps.
-    pub(super) fn build(self) -> Result<Texture, MeshFault> {
-        let (format, text) = match (&self.png, &self.jpeg) {
-            (Some(png), None) => (ImageFormat::Png, png),
-            (None, Some(jpeg)) => (ImageFormat::Jpeg, jpeg),
-            (None, None) => return Err(MeshFault::TextureNoImage(self.name)),
-            (Some(_), Some(_)) => return Err(MeshFault::TextureTwoImages(self.name)),
-        };
-        let bytes = base64::engine::general_purpose::STANDARD
-            .decode(text)
-            .map_err(|source| MeshFault::NotBase64 {
-                texture: self.name.clone(),
-                source,
-            })?;
-        let decoded = match format {
-            ImageFormat::Png => {
-                image::load_from_memory_with_format(&bytes, image::ImageFormat::Png).map_err(
-                    |source| MeshFault::NotPng {
-                        texture: self.name.clone(),
-                        source,
-                    },
-                )
-            }
-            ImageFormat::Jpeg => {
-                image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg).map_err(
-                    |source| MeshFault::NotJpeg {
-                        texture: self.name.clone(),
-                        source,
-                    },
-                )
-            }
-        };
-        let img = decoded?.to_rgba8();
-        let (w, h) = img.dimensions();
+    /// The texture, decoded from its PNG or JPEG, which it keeps, or made
+    /// of its shared image in `images`.
+    pub(super) fn build(self, images: &mut ImageTable) -> Result<Arc<Texture>, MeshFault> {
         let sampler = Sampler {
             wrap_u: self.wrap[0].into(),
             wrap_v: self.wrap[1].into(),
@@ -185,17 +165,12 @@ impl TextureDataV5 {
             minify: self.filter[1].into(),
             mipmaps: self.mipmaps,
         };
-        let texture = Texture::new(&self.name, w, h, img.into_raw(), sampler).ok_or_else(|| {
-            MeshFault::TextureSize {
-                texture: self.name.clone(),
-                width: w,
-                height: h,
-            }
-        })?;
-        Ok(texture.with_encoded(Some(EncodedImage {
-            format,
-            bytes: Arc::from(bytes),
-        })))
+        if let (None, None, Some(index)) = (&self.png, &self.jpeg, self.image) {
+            return images.texture(index, &self.name, sampler);
+        }
+        let (format, text) =
+            one_image(&self.name, self.png.as_ref(), self.jpeg.as_ref(), self.image)?;
+        decode(&self.name, format, text, sampler).map(Arc::new)
     }
 }
 
@@ -205,21 +180,21 @@ impl NormalMapDataV6 {
         &self.texture
     }
 
-    pub(super) fn of(n: &NormalMap) -> NormalMapDataV6 {
+    pub(super) fn of(n: &NormalMap, shared: &SharedImages) -> NormalMapDataV6 {
         NormalMapDataV6 {
-            texture: TextureDataV5::of(&n.texture),
+            texture: TextureDataV5::of(&n.texture, shared),
             scale: n.scale,
         }
     }
 
     /// The normal map, checked (that the mesh has the uvs and tangents it
     /// needs is checked with the mesh, first).
-    pub(super) fn build(self) -> Result<NormalMap, MeshFault> {
+    pub(super) fn build(self, images: &mut ImageTable) -> Result<NormalMap, MeshFault> {
         if !self.scale.is_finite() {
             return Err(MeshFault::NormalMapScaleNotFinite);
         }
         Ok(NormalMap {
-            texture: Arc::new(self.texture.build()?),
+            texture: self.texture.build(images)?,
             scale: self.scale,
         })
     }

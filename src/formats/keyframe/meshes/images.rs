@@ -1,0 +1,221 @@
+//! The images several textures share (version 7): each stored once at the
+//! top of the file (`"images": [{ "jpeg": "..." }, { "png": "..." }]`), the
+//! textures naming it by index (`"image": 0`), and decoded once on reading.
+//! Images are the same when their encoded bytes are: an image used by one
+//! texture stays in that texture, as versions 5 and 6 have it.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use base64::Engine as _;
+use serde::{Deserialize, Serialize};
+
+use super::error::MeshFault;
+use crate::common::geometry::{CustomMesh, EncodedImage, ImageFormat, Sampler, Texture};
+
+/// An image on disk (version 7): its PNG or JPEG, base64, and no more.
+#[derive(Serialize, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an image: { \"png\": \"...\" } or { \"jpeg\": \"...\" }"
+)]
+pub struct ImageDataV7 {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) png: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) jpeg: Option<String>,
+}
+
+impl ImageDataV7 {
+    /// `e` as the file stores it.
+    pub(super) fn of(e: &EncodedImage) -> ImageDataV7 {
+        let text = Some(base64::engine::general_purpose::STANDARD.encode(&e.bytes));
+        match e.format {
+            ImageFormat::Png => ImageDataV7 {
+                png: text,
+                jpeg: None,
+            },
+            ImageFormat::Jpeg => ImageDataV7 {
+                png: None,
+                jpeg: text,
+            },
+        }
+    }
+}
+
+/// Every texture a mesh draws with: base colour, normal map, metal/rough,
+/// occlusion, emissive.
+pub(super) fn textures_of(m: &CustomMesh) -> impl Iterator<Item = &Arc<Texture>> {
+    [
+        m.texture.as_ref(),
+        m.normal_map.as_ref().map(|n| &n.texture),
+        m.maps.metal_rough.as_ref(),
+        m.maps.occlusion.as_ref(),
+        m.maps.emissive.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+}
+
+/// The images the file stores once, on writing: those of two or more of
+/// the textures (by their encoded bytes), in the order first used.
+#[derive(Default)]
+pub struct SharedImages {
+    index_of: HashMap<Arc<[u8]>, usize>,
+    data: Vec<ImageDataV7>,
+}
+
+impl SharedImages {
+    /// The images of `meshes` that two or more of their textures hold
+    /// (each texture an image in memory counts as its pixels' PNG:
+    /// `encoded`).
+    pub fn of<'a>(
+        meshes: impl IntoIterator<Item = &'a Arc<CustomMesh>>,
+        encoded: impl Fn(&Texture) -> EncodedImage,
+    ) -> SharedImages {
+        let mut uses: Vec<(EncodedImage, usize)> = Vec::new();
+        let mut at: HashMap<Arc<[u8]>, usize> = HashMap::new();
+        for m in meshes {
+            for t in textures_of(m) {
+                let e = encoded(t);
+                match at.get(&e.bytes) {
+                    Some(&i) => uses[i].1 += 1,
+                    None => {
+                        at.insert(e.bytes.clone(), uses.len());
+                        uses.push((e, 1));
+                    }
+                }
+            }
+        }
+        let mut shared = SharedImages::default();
+        for (e, n) in uses {
+            if n > 1 {
+                shared.index_of.insert(e.bytes.clone(), shared.data.len());
+                shared.data.push(ImageDataV7::of(&e));
+            }
+        }
+        shared
+    }
+
+    /// The images, as the file's `images`.
+    pub fn into_data(self) -> Vec<ImageDataV7> {
+        self.data
+    }
+
+    /// The index of the image of bytes `bytes`, if it is shared.
+    pub(super) fn index(&self, bytes: &[u8]) -> Option<usize> {
+        self.index_of.get(bytes).copied()
+    }
+}
+
+/// A file's shared images on reading: each decoded the first time a
+/// texture names it, and each texture of one image, name and sampler made
+/// once (so that it is uploaded once).
+pub struct ImageTable {
+    data: Vec<ImageDataV7>,
+    decoded: Vec<Option<Texture>>,
+    textures: HashMap<(usize, String, Sampler), Arc<Texture>>,
+}
+
+impl ImageTable {
+    pub fn new(data: Vec<ImageDataV7>) -> ImageTable {
+        let n = data.len();
+        ImageTable {
+            data,
+            decoded: (0..n).map(|_| None).collect(),
+            textures: HashMap::new(),
+        }
+    }
+
+    /// Texture `name` of image `index` sampled by `sampler`: its pixels
+    /// decoded once (faults named by the texture), one texture per name
+    /// and sampler.
+    pub(super) fn texture(
+        &mut self,
+        index: usize,
+        name: &str,
+        sampler: Sampler,
+    ) -> Result<Arc<Texture>, MeshFault> {
+        let key = (index, name.to_string(), sampler);
+        if let Some(t) = self.textures.get(&key) {
+            return Ok(t.clone());
+        }
+        if index >= self.decoded.len() {
+            return Err(MeshFault::NoSuchImage {
+                texture: name.to_string(),
+                index,
+                images: self.decoded.len(),
+            });
+        }
+        if self.decoded[index].is_none() {
+            let data = &self.data[index];
+            let (format, text) = one_image(name, data.png.as_ref(), data.jpeg.as_ref(), None)?;
+            self.decoded[index] = Some(decode(name, format, text, sampler)?);
+        }
+        let first = self.decoded[index].as_ref().expect("decoded above");
+        let t = Arc::new(Texture {
+            name: name.to_string(),
+            sampler,
+            ..first.clone()
+        });
+        self.textures.insert(key, t.clone());
+        Ok(t)
+    }
+}
+
+/// Which of a texture's `png`, `jpeg` and `image` (a shared image's index)
+/// it has: exactly one of them.
+pub(super) fn one_image<'a>(
+    texture: &str,
+    png: Option<&'a String>,
+    jpeg: Option<&'a String>,
+    image: Option<usize>,
+) -> Result<(ImageFormat, &'a str), MeshFault> {
+    match (png, jpeg, image) {
+        (Some(png), None, None) => Ok((ImageFormat::Png, png)),
+        (None, Some(jpeg), None) => Ok((ImageFormat::Jpeg, jpeg)),
+        (None, None, None) => Err(MeshFault::TextureNoImage(texture.to_string())),
+        _ => Err(MeshFault::TextureTwoImages(texture.to_string())),
+    }
+}
+
+/// Base64 `text` of a `format` image decoded as texture `name` sampled
+/// by `sampler`, keeping the bytes it was decoded from.
+pub(super) fn decode(
+    name: &str,
+    format: ImageFormat,
+    text: &str,
+    sampler: Sampler,
+) -> Result<Texture, MeshFault> {
+    let bytes = base64::engine::general_purpose::STANDARD
+        .decode(text)
+        .map_err(|source| MeshFault::NotBase64 {
+            texture: name.to_string(),
+            source,
+        })?;
+    let decoded = match format {
+        ImageFormat::Png => image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .map_err(|source| MeshFault::NotPng {
+                texture: name.to_string(),
+                source,
+            }),
+        ImageFormat::Jpeg => image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg)
+            .map_err(|source| MeshFault::NotJpeg {
+                texture: name.to_string(),
+                source,
+            }),
+    };
+    let img = decoded?.to_rgba8();
+    let (width, height) = img.dimensions();
+    let texture = Texture::new(name, width, height, img.into_raw(), sampler).ok_or_else(|| {
+        MeshFault::TextureSize {
+            texture: name.to_string(),
+            width,
+            height,
+        }
+    })?;
+    Ok(texture.with_encoded(Some(EncodedImage {
+        format,
+        bytes: Arc::from(bytes),
+    })))
+}
