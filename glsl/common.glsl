@@ -11,6 +11,9 @@
 #define FRAME_JOINTS 4        // the skinned draws' Joints
 #define FRAME_INFLUENCES 5    // the mesh registry's Influences
 #define FRAME_SURFACES 6      // the mesh registry's Surfaces
+#define FRAME_ENVIRONMENT 7   // environment: the sky's cube, prefiltered by roughness (ibl.glsl)
+#define FRAME_IRRADIANCE 8    // irradiance_sh: the sky's irradiance, 9 SH coefficients (ibl.glsl)
+#define FRAME_BRDF_LUT 9      // brdf_lut_map: the split sum's scale and bias of F0 (ibl.glsl)
 #define TARGET_SET 1          // per target: what passes after the scene pass read (post.glsl)
 #define TARGET_SCENE_DEPTH 0  // single-sample depth
 #define TARGET_HDR 1          // the resolved HDR picture
@@ -95,6 +98,18 @@ struct Surface {
 layout(std430, set = FRAME_SET, binding = FRAME_SURFACES) readonly buffer Surfaces {
     Surface surfaces[];
 };
+
+// Per sky (src/render/environment): the sky as a cube seen from the middle
+// of the scene, level 0 its radiance and each level after it prefiltered
+// for a rougher GGX lobe; its irradiance over pi as nine spherical-harmonic
+// coefficients (rgb; the order of sh.glsl); and the split sum's lookup
+// table (red A, green B, by n.v across and roughness down). Read through
+// ibl.glsl.
+layout(set = FRAME_SET, binding = FRAME_ENVIRONMENT) uniform samplerCube environment;
+layout(std430, set = FRAME_SET, binding = FRAME_IRRADIANCE) readonly buffer Irradiance {
+    vec4 irradiance_sh[9];
+};
+layout(set = FRAME_SET, binding = FRAME_BRDF_LUT) uniform sampler2D brdf_lut_map;
 
 // How much of the point light reaches point p with normal n: the shadow map
 // with a 3x3 percentage-closer filter (each tap a 2x2 hardware compare). The

@@ -39,6 +39,12 @@ pub mod frame {
     pub const INFLUENCES: u32 = 5;
     /// The mesh registry's surface records (texture coordinates, tangents).
     pub const SURFACES: u32 = 6;
+    /// The sky's environment cube, prefiltered by roughness (glsl/ibl.glsl).
+    pub const ENVIRONMENT: u32 = 7;
+    /// Its irradiance, nine spherical-harmonic coefficients (glsl/ibl.glsl).
+    pub const IRRADIANCE: u32 = 8;
+    /// The split sum's lookup table (glsl/ibl.glsl).
+    pub const BRDF_LUT: u32 = 9;
 }
 
 /// Set 1's bindings (glsl/post.glsl, glsl/upscale.frag).
@@ -69,6 +75,27 @@ pub mod bloom {
     pub const DESTINATION: u32 = 1;
 }
 
+/// The environment's compute passes (glsl/env_*.comp, glsl/brdf_lut.comp):
+/// each pass's only set holds some of these, under these numbers.
+pub mod environment {
+    /// Its number in each pass's pipeline layout.
+    pub const SET: u32 = 0;
+    /// The level or cube read.
+    pub const SOURCE: u32 = 0;
+    /// The level (or the lookup table) written.
+    pub const DESTINATION: u32 = 1;
+    /// The irradiance coefficients written.
+    pub const IRRADIANCE: u32 = 2;
+}
+
+/// The IBL probe's own set, after the frame set (glsl/ibl_probe.comp).
+pub mod probe {
+    /// Its number in the probe pipeline layout (set 0 is the frame's).
+    pub const SET: u32 = 1;
+    /// The questions, and the answers written into them.
+    pub const PROBES: u32 = 0;
+}
+
 /// The noise generator's only set (glsl/noise.comp).
 pub mod noise {
     /// Its number in the noise pipeline layout.
@@ -77,8 +104,9 @@ pub mod noise {
     pub const VOLUME: u32 = 0;
 }
 
-/// Set 0's layout.
-pub const FRAME_SLOTS: [Slot; 7] = [
+/// Set 0's layout. The environment's bindings are read by compute too (the
+/// IBL probe, glsl/ibl_probe.comp).
+pub const FRAME_SLOTS: [Slot; 10] = [
     (
         frame::UNIFORMS,
         T::UNIFORM_BUFFER,
@@ -90,7 +118,13 @@ pub const FRAME_SLOTS: [Slot; 7] = [
     (frame::JOINTS, T::STORAGE_BUFFER, S::VERTEX),
     (frame::INFLUENCES, T::STORAGE_BUFFER, S::VERTEX),
     (frame::SURFACES, T::STORAGE_BUFFER, S::VERTEX),
+    (frame::ENVIRONMENT, T::COMBINED_IMAGE_SAMPLER, FRAGMENT_COMPUTE),
+    (frame::IRRADIANCE, T::STORAGE_BUFFER, FRAGMENT_COMPUTE),
+    (frame::BRDF_LUT, T::COMBINED_IMAGE_SAMPLER, FRAGMENT_COMPUTE),
 ];
+
+/// The stages that read the environment.
+const FRAGMENT_COMPUTE: S = S::from_raw(S::FRAGMENT.as_raw() | S::COMPUTE.as_raw());
 
 /// Set 1's layout.
 pub const TARGET_SLOTS: [Slot; 4] = [
@@ -111,6 +145,25 @@ pub const BLOOM_SLOTS: [Slot; 2] = [
     (bloom::SOURCE, T::COMBINED_IMAGE_SAMPLER, S::COMPUTE),
     (bloom::DESTINATION, T::STORAGE_IMAGE, S::COMPUTE),
 ];
+
+/// The environment passes' set layouts: each names only what its pass
+/// reads and writes (a set layout with bindings left unwritten crashed
+/// lavapipe 22.3 when bound). The sky into the cube (glsl/env_sky.comp)
+/// and the lookup table (glsl/brdf_lut.comp) write an image.
+pub const ENV_WRITE_SLOTS: [Slot; 1] = [(environment::DESTINATION, T::STORAGE_IMAGE, S::COMPUTE)];
+/// The prefilter (glsl/env_prefilter.comp): the cube read, a level written.
+pub const ENV_PREFILTER_SLOTS: [Slot; 2] = [
+    (environment::SOURCE, T::COMBINED_IMAGE_SAMPLER, S::COMPUTE),
+    (environment::DESTINATION, T::STORAGE_IMAGE, S::COMPUTE),
+];
+/// The irradiance (glsl/env_sh.comp): a level read, the coefficients written.
+pub const ENV_SH_SLOTS: [Slot; 2] = [
+    (environment::SOURCE, T::COMBINED_IMAGE_SAMPLER, S::COMPUTE),
+    (environment::IRRADIANCE, T::STORAGE_BUFFER, S::COMPUTE),
+];
+
+/// The probe set's layout.
+pub const PROBE_SLOTS: [Slot; 1] = [(probe::PROBES, T::STORAGE_BUFFER, S::COMPUTE)];
 
 /// The noise set's layout.
 pub const NOISE_SLOTS: [Slot; 1] = [(noise::VOLUME, T::STORAGE_IMAGE, S::COMPUTE)];
@@ -150,6 +203,9 @@ mod tests {
             ("FRAME_JOINTS", frame::JOINTS),
             ("FRAME_INFLUENCES", frame::INFLUENCES),
             ("FRAME_SURFACES", frame::SURFACES),
+            ("FRAME_ENVIRONMENT", frame::ENVIRONMENT),
+            ("FRAME_IRRADIANCE", frame::IRRADIANCE),
+            ("FRAME_BRDF_LUT", frame::BRDF_LUT),
             ("TARGET_SET", TARGET_SET),
             ("TARGET_SCENE_DEPTH", target::SCENE_DEPTH),
             ("TARGET_HDR", target::HDR),
@@ -198,18 +254,27 @@ mod tests {
         }
     }
 
-    /// The sets a pipeline layout has: each set's number and its slots.
-    type Sets = Vec<(u32, &'static [Slot])>;
+    /// The sets a pipeline layout has: each set's number, the name of its
+    /// slot list and its slots.
+    type Sets = Vec<(u32, &'static str, &'static [Slot])>;
 
     /// The bindings each compiled shader declares are in the layouts its
     /// pipeline is made with, at the same number and of the same type.
     #[test]
     fn every_shader_binds_what_its_layout_declares() {
+        let frame: (u32, &str, &[Slot]) = (FRAME_SET, "frame", &FRAME_SLOTS);
         let graphics: Sets = vec![
-            (FRAME_SET, &FRAME_SLOTS),
-            (TARGET_SET, &TARGET_SLOTS),
-            (TEXTURE_SET, &TEXTURE_SLOTS),
+            frame,
+            (TARGET_SET, "target", &TARGET_SLOTS),
+            (TEXTURE_SET, "texture", &TEXTURE_SLOTS),
         ];
+        let bloom: Sets = vec![(bloom::SET, "bloom", &BLOOM_SLOTS)];
+        let noise: Sets = vec![(noise::SET, "noise", &NOISE_SLOTS)];
+        let env_write: Sets = vec![(environment::SET, "environment write", &ENV_WRITE_SLOTS)];
+        let env_prefilter: Sets = vec![(environment::SET, "prefilter", &ENV_PREFILTER_SLOTS)];
+        let env_sh: Sets = vec![(environment::SET, "irradiance", &ENV_SH_SLOTS)];
+        // The probe reads the frame's set 0 and its own set 1.
+        let probe: Sets = vec![frame, (probe::SET, "probe", &PROBE_SLOTS)];
         let mut shaders: Vec<(&str, &[u8], Sets)> = vec![
             ("mesh.vert", shaders::MESH_VERT, graphics.clone()),
             ("shadow.vert", shaders::SHADOW_VERT, graphics.clone()),
@@ -222,16 +287,17 @@ mod tests {
             ("sky.frag", shaders::SKY_FRAG, graphics.clone()),
             ("tonemap.frag", shaders::TONEMAP_FRAG, graphics.clone()),
             ("upscale.frag", shaders::UPSCALE_FRAG, graphics.clone()),
+            ("bloom.comp", shaders::BLOOM_COMP, bloom.clone()),
+            ("noise.comp", shaders::NOISE_COMP, noise.clone()),
+            ("env_sky.comp", shaders::ENV_SKY_COMP, env_write.clone()),
             (
-                "bloom.comp",
-                shaders::BLOOM_COMP,
-                vec![(bloom::SET, &BLOOM_SLOTS)],
+                "env_prefilter.comp",
+                shaders::ENV_PREFILTER_COMP,
+                env_prefilter.clone(),
             ),
-            (
-                "noise.comp",
-                shaders::NOISE_COMP,
-                vec![(noise::SET, &NOISE_SLOTS)],
-            ),
+            ("env_sh.comp", shaders::ENV_SH_COMP, env_sh.clone()),
+            ("brdf_lut.comp", shaders::BRDF_LUT_COMP, env_write.clone()),
+            ("ibl_probe.comp", shaders::IBL_PROBE_COMP, probe.clone()),
         ];
         for s in crate::common::material::Shader::ALL {
             shaders.push((s.name(), shaders::fragment(s), graphics.clone()));
@@ -240,33 +306,25 @@ mod tests {
         for (name, spirv, layouts) in shaders {
             let declared = spirv_descriptors(&shaders::words(spirv));
             for (set, binding, ty) in declared {
-                let slot = layouts
-                    .iter()
-                    .find(|(n, _)| *n == set)
-                    .and_then(|(_, slots)| slots.iter().find(|s| s.0 == binding));
+                let found = layouts.iter().find(|(n, _, _)| *n == set);
+                let slot = found.and_then(|(_, _, slots)| slots.iter().find(|s| s.0 == binding));
                 assert_eq!(
                     slot.map(|s| s.1),
                     Some(ty),
                     "{name}: set {set} binding {binding}"
                 );
-                seen.insert((name.contains(".comp"), set, binding));
+                if let Some((_, list, _)) = found {
+                    seen.insert((*list, binding));
+                }
             }
         }
-        // Every binding of the graphics sets is read by some shader.
-        for (set, slots) in graphics {
+        // Every binding of every set is read by some shader.
+        let all = [graphics, bloom, noise, env_write, env_prefilter, env_sh, probe].concat();
+        for (set, list, slots) in all {
             for slot in slots {
                 assert!(
-                    seen.contains(&(false, set, slot.0)),
-                    "set {set} binding {}",
-                    slot.0
-                );
-            }
-        }
-        for (set, slots) in [(bloom::SET, &BLOOM_SLOTS[..]), (noise::SET, &NOISE_SLOTS)] {
-            for slot in slots {
-                assert!(
-                    seen.contains(&(true, set, slot.0)),
-                    "compute set {set} binding {}",
+                    seen.contains(&(list, slot.0)),
+                    "{list} set {set} binding {}",
                     slot.0
                 );
             }

@@ -126,6 +126,7 @@ destroy_handle!(
     vk::DescriptorPool => destroy_descriptor_pool,
     vk::ShaderModule => destroy_shader_module,
     vk::Pipeline => destroy_pipeline,
+    vk::Sampler => destroy_sampler,
 );
 
 /// Memory goes back to the allocator (a failure to free is ignored, as

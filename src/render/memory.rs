@@ -212,14 +212,52 @@ impl<'a> ImageDesc<'a> {
     }
 }
 
+/// How many layers an image has and how its views see them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Layers {
+    /// One layer: 2D or 3D views.
+    One,
+    /// Six square layers, the faces of a cube (+x, -x, +y, -y, +z, -z): the
+    /// first view is a cube of every level, the level views 2D arrays of the
+    /// six faces (what a compute shader writes a level through).
+    Cube,
+}
+
 impl Image {
     pub fn new(ctx: &Context, d: &ImageDesc) -> Result<Image> {
+        Self::with_layers(ctx, d, Layers::One)
+    }
+
+    /// A cube map of `d.extent.width` square faces (a 2D `d`; its height
+    /// is the width), one sample. Its views: [`Image::view`] the cube with
+    /// every level, [`Image::mip_views`] each level's six faces as a 2D
+    /// array (also when it has one level).
+    pub fn cube(ctx: &Context, d: &ImageDesc) -> Result<Image> {
+        let square = ImageDesc {
+            extent: vk::Extent3D {
+                width: d.extent.width,
+                height: d.extent.width,
+                depth: 1,
+            },
+            kind: vk::ImageType::TYPE_2D,
+            samples: vk::SampleCountFlags::TYPE_1,
+            ..*d
+        };
+        Self::with_layers(ctx, &square, Layers::Cube)
+    }
+
+    fn with_layers(ctx: &Context, d: &ImageDesc, layers: Layers) -> Result<Image> {
+        let (flags, count) = match layers {
+            Layers::One => (vk::ImageCreateFlags::empty(), 1),
+            Layers::Cube => (vk::ImageCreateFlags::CUBE_COMPATIBLE, 6),
+        };
         let info = vk::ImageCreateInfo::default()
+            .flags(flags)
             .image_type(d.kind)
             .format(d.format)
             .extent(d.extent)
             .mip_levels(d.mips.max(1))
-            .array_layers(1)
+            .array_layers(count)
             .samples(d.samples)
             .tiling(vk::ImageTiling::OPTIMAL)
             .usage(d.usage)
@@ -253,7 +291,7 @@ impl Image {
                 .bind_image_memory(*raw, allocation.memory(), allocation.offset())
         }
         .ctx(format!("binding memory of image {name}"))?;
-        let mut views = Self::views(ctx, *raw, d)?;
+        let mut views = Self::views(ctx, *raw, d, layers)?;
         let view = views.remove(0);
         ctx.namer.name(view, &format!("{name} view"));
         for (i, v) in views.iter().enumerate() {
@@ -275,28 +313,39 @@ impl Image {
 
     /// The views of `raw`, bound to memory: the first of every level, then
     /// (when there are several) one per level.
-    fn views(ctx: &Context, raw: vk::Image, d: &ImageDesc) -> Result<Vec<vk::ImageView>> {
-        let view_type = if d.kind == vk::ImageType::TYPE_3D {
-            vk::ImageViewType::TYPE_3D
-        } else {
-            vk::ImageViewType::TYPE_2D
+    fn views(
+        ctx: &Context,
+        raw: vk::Image,
+        d: &ImageDesc,
+        layers: Layers,
+    ) -> Result<Vec<vk::ImageView>> {
+        let (whole_type, level_type, count) = match layers {
+            Layers::One if d.kind == vk::ImageType::TYPE_3D => {
+                (vk::ImageViewType::TYPE_3D, vk::ImageViewType::TYPE_3D, 1)
+            }
+            Layers::One => (vk::ImageViewType::TYPE_2D, vk::ImageViewType::TYPE_2D, 1),
+            Layers::Cube => (vk::ImageViewType::CUBE, vk::ImageViewType::TYPE_2D_ARRAY, 6),
         };
         let mips = d.mips.max(1);
         // SAFETY: the views are made just below and nothing uses them before they are returned.
         let mut views = unsafe { Guard::new(ctx, Vec::new()) };
-        let levels = if mips > 1 { 0..mips + 1 } else { 0..1 };
+        let levels = if mips > 1 || layers == Layers::Cube {
+            0..mips + 1
+        } else {
+            0..1
+        };
         for level in levels {
             // The first view has every level; then one per level.
-            let range = if level == 0 {
-                subresource(d.aspect).level_count(mips)
+            let (range, view_type) = if level == 0 {
+                (subresource(d.aspect).level_count(mips), whole_type)
             } else {
-                subresource(d.aspect).base_mip_level(level - 1)
+                (subresource(d.aspect).base_mip_level(level - 1), level_type)
             };
             let view_info = vk::ImageViewCreateInfo::default()
                 .image(raw)
                 .view_type(view_type)
                 .format(d.format)
-                .subresource_range(range);
+                .subresource_range(range.layer_count(count));
             // SAFETY: `raw` is bound to memory and `range` lies within its mips and layers.
             match unsafe { ctx.device.create_image_view(&view_info, None) } {
                 Ok(v) => views.push(v),
@@ -373,12 +422,12 @@ pub fn subresource(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
         .layer_count(1)
 }
 
-/// Every mip level of a single-layer image.
+/// Every mip level and layer of an image (a cube's six faces).
 pub fn all_levels(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
     vk::ImageSubresourceRange::default()
         .aspect_mask(aspect)
         .level_count(vk::REMAINING_MIP_LEVELS)
-        .layer_count(1)
+        .layer_count(vk::REMAINING_ARRAY_LAYERS)
 }
 
 /// Where an image is used: stages, access and layout, before or after a barrier.

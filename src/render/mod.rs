@@ -7,6 +7,7 @@ pub mod context;
 pub mod cull;
 pub mod debug;
 pub mod drawlist;
+pub mod environment;
 pub mod error;
 pub mod guard;
 pub mod headless;

@@ -17,6 +17,11 @@ pub const TONEMAP_FRAG: &[u8] = spirv!("tonemap.frag");
 pub const UPSCALE_FRAG: &[u8] = spirv!("upscale.frag");
 pub const FLAME_VERT: &[u8] = spirv!("flame.vert");
 pub const BLOOM_COMP: &[u8] = spirv!("bloom.comp");
+pub const ENV_SKY_COMP: &[u8] = spirv!("env_sky.comp");
+pub const ENV_PREFILTER_COMP: &[u8] = spirv!("env_prefilter.comp");
+pub const ENV_SH_COMP: &[u8] = spirv!("env_sh.comp");
+pub const BRDF_LUT_COMP: &[u8] = spirv!("brdf_lut.comp");
+pub const IBL_PROBE_COMP: &[u8] = spirv!("ibl_probe.comp");
 
 /// The fragment shader of each material shader.
 pub fn fragment(shader: Shader) -> &'static [u8] {

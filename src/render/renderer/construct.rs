@@ -13,6 +13,7 @@ use super::slots::{FrameSlot, SharedImages, frame_pool};
 use crate::common::frame::Settings;
 use crate::render::context::Context;
 use crate::render::drawlist::FrameDraws;
+use crate::render::environment::Environment;
 use crate::render::error::{Context as _, Result};
 use crate::render::guard::{Guard, destroy_by_own_method};
 use crate::render::mesh::Meshes;
@@ -51,6 +52,8 @@ impl Renderer {
         let noise = unsafe { Guard::new(ctx, noise::volume(ctx)?) };
         // SAFETY: as above.
         let shadow_map = unsafe { Guard::new(ctx, shadow_map(ctx, settings.shadows)?) };
+        // SAFETY: as above (the lookup table's fill is waited for).
+        let environment = unsafe { Guard::new(ctx, Environment::new(ctx)?) };
         // SAFETY: as above; `destroy` skips what is not made yet (null handles, no slots).
         let mut r = unsafe {
             Guard::new(
@@ -68,6 +71,7 @@ impl Renderer {
                         bloom: vk::Pipeline::null(),
                     },
                     shadow_map: shadow_map.keep(),
+                    environment: environment.keep(),
                     samplers: Samplers::default(),
                     pool: vk::DescriptorPool::null(),
                     slots: Vec::new(),
@@ -98,6 +102,7 @@ impl Renderer {
             noise: &self.noise,
             shadow_map: &self.shadow_map,
             shadow_sampler: self.samplers.shadow,
+            environment: &self.environment,
         };
         for i in 0..frames_in_flight {
             let pool = (self.pool, self.layouts.frame);
@@ -128,6 +133,7 @@ impl Renderer {
                 s.destroy(ctx);
             }
             self.shadow_map.destroy(ctx);
+            self.environment.destroy(ctx);
             self.layouts.destroy(ctx);
             self.noise.destroy(ctx);
             self.meshes.destroy(ctx);

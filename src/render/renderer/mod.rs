@@ -41,6 +41,8 @@ use ash::vk;
 
 use super::context::Context;
 use super::drawlist::FrameDraws;
+use super::environment::Environment;
+use super::environment::probe::{self, Answer, Question};
 use super::error::Result;
 use super::inflight::Idle;
 use super::memory::Image;
@@ -68,6 +70,8 @@ pub struct Renderer {
     layouts: Layouts,
     pipelines: Pipelines,
     shadow_map: Image,
+    /// The sky's environment: what image-based light reads.
+    environment: Environment,
     samplers: Samplers,
     /// Where the frame slots' sets come from.
     pool: vk::DescriptorPool,
@@ -108,6 +112,24 @@ impl Renderer {
     /// The noise volume, for tests that read it back.
     pub fn noise_image(&self) -> &Image {
         &self.noise.image
+    }
+
+    /// The sky's environment (what glsl/ibl.glsl reads), for tests that
+    /// read it back.
+    pub fn environment(&self) -> &Environment {
+        &self.environment
+    }
+
+    /// Asks glsl/ibl.glsl `questions` about the environment the last
+    /// frame drew, through a frame slot's set 0, and waits for the
+    /// answers (see [`probe::ask`]). For tests; call between frames.
+    pub fn probe_ibl(&self, ctx: &Context, questions: &[Question]) -> Result<Vec<Answer>> {
+        if self.environment.holds().is_none() {
+            return Err(super::error::RenderError::Other(
+                "the environment is drawn by the first frame: render one first".into(),
+            ));
+        }
+        probe::ask(ctx, self.layouts.frame, self.slots[0].set, questions)
     }
 
     /// The targets a frame of this size is drawn through.

@@ -11,6 +11,7 @@ use super::reuse::PictureKey;
 use super::shadow::ShadowHolds;
 use crate::common::frame::{Fidelity, FrameParams};
 use crate::render::context::Context;
+use crate::render::environment::look::CubeLook;
 use crate::render::inflight::Finished;
 use crate::render::output::{Band, Output, rows_of};
 use crate::render::passes::{self, Recorder};
@@ -58,6 +59,10 @@ impl Renderer {
         if let Some(p) = &self.profiler {
             p.begin(ctx, cmd, &finished);
         }
+        // The sky's environment, drawn anew only when the sky changed.
+        let look = CubeLook::of(&frame.shot, self.settings.sky);
+        self.environment
+            .update(ctx, cmd, &look, self.profiler.as_ref());
         if !shows_last_picture {
             self.build_draws(frame, out, shadow);
             // The batched draws read their instances when the frame runs,

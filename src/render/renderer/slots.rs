@@ -11,6 +11,7 @@ use gpu_allocator::MemoryLocation;
 use crate::render::bindings::frame;
 use crate::render::context::Context;
 use crate::render::drawlist::{MAX_INSTANCES, MAX_JOINTS, Push};
+use crate::render::environment::{Environment, IRRADIANCE_BYTES};
 use crate::render::error::{Context as _, Result};
 use crate::render::guard::Guard;
 use crate::render::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE};
@@ -35,6 +36,8 @@ pub struct SharedImages<'a> {
     pub noise: &'a SampledImage,
     pub shadow_map: &'a Image,
     pub shadow_sampler: vk::Sampler,
+    /// The sky's environment: its cube, irradiance and lookup table.
+    pub environment: &'a Environment,
 }
 
 /// A descriptor pool for `frames_in_flight` sets 0.
@@ -46,10 +49,10 @@ pub fn frame_pool(ctx: &Context, frames_in_flight: usize) -> Result<vk::Descript
             .descriptor_count(n),
         vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(2 * n),
+            .descriptor_count(4 * n),
         vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::STORAGE_BUFFER)
-            .descriptor_count(4 * n),
+            .descriptor_count(5 * n),
     ];
     let info = vk::DescriptorPoolCreateInfo::default()
         .max_sets(n)
@@ -142,6 +145,18 @@ impl FrameSlot {
             .sampler(shared.shadow_sampler)
             .image_view(shared.shadow_map.view)
             .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)];
+        let env = shared.environment;
+        let sampled = |view| {
+            [vk::DescriptorImageInfo::default()
+                .sampler(env.sampler)
+                .image_view(view)
+                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)]
+        };
+        let cube_info = sampled(env.specular.view);
+        let lut_info = sampled(env.lut.view);
+        let irradiance_info = [vk::DescriptorBufferInfo::default()
+            .buffer(env.irradiance.raw)
+            .range(IRRADIANCE_BYTES)];
         let write = |binding, ty| {
             vk::WriteDescriptorSet::default()
                 .dst_set(self.set)
@@ -155,6 +170,9 @@ impl FrameSlot {
             write(frame::SHADOW_MAP, T::COMBINED_IMAGE_SAMPLER).image_info(&shadow_info),
             write(frame::INSTANCES, T::STORAGE_BUFFER).buffer_info(&instance_info),
             write(frame::JOINTS, T::STORAGE_BUFFER).buffer_info(&joint_info),
+            write(frame::ENVIRONMENT, T::COMBINED_IMAGE_SAMPLER).image_info(&cube_info),
+            write(frame::IRRADIANCE, T::STORAGE_BUFFER).buffer_info(&irradiance_info),
+            write(frame::BRDF_LUT, T::COMBINED_IMAGE_SAMPLER).image_info(&lut_info),
         ];
         // SAFETY: the caller's promise; the buffers and images the set names are the
         // renderer's, which outlive every frame recorded with them.

@@ -9,6 +9,7 @@ use glam::Mat4;
 use super::Renderer;
 use super::shadow::{SHADOW_SIZE, shadow_matrix};
 use crate::common::frame::FrameParams;
+use crate::render::environment::look::fog_distances;
 use crate::render::layout::FrameUniforms;
 use crate::render::output::{Band, Output};
 use crate::render::targets::SceneTargets;
@@ -33,15 +34,12 @@ impl Renderer {
             .shadows_on(out)
             .then(|| shadow_matrix(frame.shot.light.position, frame.shot.bounds))
             .flatten();
-        let (lo, hi) = frame.shot.bounds;
-        let center = (lo + hi) * 0.5;
-        let radius = ((hi - lo).length() * 0.5).max(1.0);
         // Fog begins past the far side of the scene and is full a few
         // scene-sizes out: the scene stays clear, the floor's far edge fades.
-        let to_center = (center - frame.shot.eye).length();
+        let [fog_start, fog_full] = fog_distances(frame.shot.bounds, frame.shot.eye);
         let fog = [
-            to_center + radius * 0.6,
-            to_center + radius * 3.0,
+            fog_start,
+            fog_full,
             self.settings.exposure,
             // Bloom reads the whole picture: only the last band has it.
             if self.bloom_on(out) && band.is_none_or(Band::last) {
