@@ -8,11 +8,13 @@
 // (Ramamoorthi and Hanrahan, SIGGRAPH 2001). Radiance is linear, in the
 // sky's units (what the sky pass writes before exposure), and the
 // environment is at infinity: its light does not depend on where the
-// surface is. Include after common.glsl (shading.glsl includes it).
+// surface is. Include after common.glsl (or shading.glsl).
 //
 // Conventions: directions are unit world-space vectors (y up), n the
 // shading normal, v toward the eye; roughness is glTF's perceptual
 // roughness (alpha = roughness^2); f0 the reflectance at normal incidence.
+#ifndef IBL_GLSL
+#define IBL_GLSL
 #include "sh.glsl"
 
 // The prefiltered levels of `environment`: level m holds roughness
@@ -60,3 +62,4 @@ vec3 ibl_diffuse(vec3 n) {
     }
     return max(e, vec3(0.0));
 }
+#endif

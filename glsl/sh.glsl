@@ -4,6 +4,8 @@
 // Hanrahan, "An Efficient Representation for Irradiance Environment
 // Maps", SIGGRAPH 2001, equation 3, with x, y, z the direction's own).
 // Shared by the projection (env_sh.comp) and ibl_diffuse (ibl.glsl).
+#ifndef SH_GLSL
+#define SH_GLSL
 void sh9(vec3 d, out float y[9]) {
     y[0] = 0.282095;
     y[1] = 0.488603 * d.y;
@@ -15,3 +17,4 @@ void sh9(vec3 d, out float y[9]) {
     y[7] = 1.092548 * d.x * d.z;
     y[8] = 0.546274 * (d.x * d.x - d.y * d.y);
 }
+#endif

@@ -1,10 +1,12 @@
 #version 450
-// The background: a gradient sky from the horizon colour to the zenith
-// colour, a soft glow around the light, and below the horizon an endless
-// floor in the ground colour (where the scene has one): lit by the light
-// with the scene's shadows, ruled every unit, and fogged into the horizon
-// like every surface (sky.glsl). Drawn after the meshes at depth 1, so it
-// shades only empty pixels.
+// The background: the sky (a gradient from the horizon colour to the
+// zenith colour, a soft glow around the light, the ground colour below
+// the horizon) read from the environment cube, which drew it once for
+// this sky (env_sky.comp, sky.glsl); and below the horizon the endless
+// floor (where the scene has one), drawn per pixel: lit by the light with
+// the scene's shadows, ruled every unit, and fogged into the horizon like
+// every surface. Drawn after the meshes at depth 1, so it shades only
+// empty pixels.
 #include "common.glsl"
 #include "sky.glsl"
 
@@ -18,13 +20,17 @@ void main() {
     float up = dir.y;
     SkyLook s = SkyLook(frame.sky_zenith.rgb, frame.sky_horizon.rgb, frame.ground.rgb,
                         frame.light_pos.xyz, frame.light_color.rgb, frame.fog.xy);
-    vec3 color = sky_above(s, dir, normalize(frame.light_pos.xyz - eye));
+    // The sky is at infinity: the cube's level 0 (its radiance) in this
+    // direction, seen from the middle of the scene rather than the eye
+    // (only the light's glow moves, by the angle the two subtend at it).
+    vec3 color = textureLod(environment, dir, 0.0).rgb;
     bool has_floor = frame.sky_horizon.w > 0.5;
     float height = frame.ground.w;
-    if (up < 0.0) {
-        // Past any floor, far below the horizon: the ground colour.
+    if (up < 0.0 && has_floor) {
+        // The cube holds the floor as the middle of the scene sees it;
+        // from an eye at or below it, the ground colour past the floor.
         color = sky_below(s, up);
-        if (has_floor && eye.y > height) {
+        if (eye.y > height) {
             float t = (height - eye.y) / up;
             vec3 p = eye + dir * t;
             float lit = light_visibility_at(p, vec3(0.0, 1.0, 0.0));

@@ -1,5 +1,5 @@
 // The sky's look, written once for the two that draw it: the sky pass
-// (sky.frag and floor.frag, per pixel, seen from the eye) and the
+// (sky.frag: the floor per pixel, seen from the eye) and the
 // environment cube (env_sky.comp, per texel, seen from the middle of the
 // scene). Plain functions of their inputs: nothing here reads a descriptor.
 
