@@ -12,7 +12,7 @@ use std::f64::consts::PI;
 
 use glam::Vec3;
 use inbetween::render::environment::probe::{Answer, Question};
-use inbetween::render::environment::{LUT_SIZE, SPECULAR_LEVELS};
+use inbetween::render::environment::{CUBE_SIZE, LUT_SIZE, SPECULAR_LEVELS};
 use inbetween::render::headless::Headless;
 use inbetween::render::{FrameParams, Settings, Sky};
 use support::*;
@@ -390,7 +390,7 @@ fn the_cube_is_drawn_once_per_sky_and_the_sky_pass_reads_it() {
         .environment()
         .read_specular(&gpu.ctx, SPECULAR_LEVELS - 1)
         .unwrap();
-    assert_eq!(coarse.size, 128 >> (SPECULAR_LEVELS - 1));
+    assert_eq!(coarse.size, CUBE_SIZE >> (SPECULAR_LEVELS - 1));
     // Another sky: drawn anew, and the picture follows.
     let mut red = f;
     red.shot.sky.zenith = Vec3::new(0.9, 0.1, 0.1);
@@ -401,5 +401,35 @@ fn the_cube_is_drawn_once_per_sky_and_the_sky_pass_reads_it() {
     // Pixels: blue then red, everywhere (nothing drawn).
     let (b, r) = (&first[0..4], &second[0..4]);
     assert!(b[2] > b[0] + 100 && r[0] > r[2] + 100, "{b:?} {r:?}");
+    assert_clean(gpu);
+}
+
+/// The environment's GPU time (`--profile`'s "environment" pass) on a warm
+/// renderer, one new sky a frame; printed for the README. It runs in the
+/// frames whose sky changed and in no other.
+#[test]
+fn the_environment_runs_only_when_the_sky_changes_and_is_timed() {
+    let mut gpu = gpu_with(1280, 720, Settings::default());
+    let mut f = sky_frame(DIM);
+    f.shot.sky.floor = Some(-1.0);
+    f.shot.light.color = Vec3::ONE;
+    gpu.still(&f).unwrap();
+    gpu.enable_profiling().unwrap();
+    let mut times = Vec::new();
+    for i in 0..4 {
+        let mut g = f;
+        g.shot.sky.zenith = Vec3::new(0.1 + 0.1 * i as f32, 0.3, 0.6);
+        gpu.reset_pass_times();
+        gpu.still(&g).unwrap();
+        gpu.still(&g).unwrap();
+        let t = gpu.pass_times().unwrap();
+        let env = t.passes.iter().find(|p| p.0 == "environment").copied();
+        let (_, ms, count) = env.expect("an environment pass");
+        assert_eq!(count, 1, "{t:?}");
+        assert_eq!(t.frames(), 2, "{t:?}");
+        times.push(ms);
+    }
+    eprintln!("environment pass (GPU ms, lavapipe), one per new sky: {times:.1?}");
+    assert_eq!(gpu.renderer().environment().renders(), 5);
     assert_clean(gpu);
 }

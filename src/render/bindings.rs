@@ -118,7 +118,11 @@ pub const FRAME_SLOTS: [Slot; 10] = [
     (frame::JOINTS, T::STORAGE_BUFFER, S::VERTEX),
     (frame::INFLUENCES, T::STORAGE_BUFFER, S::VERTEX),
     (frame::SURFACES, T::STORAGE_BUFFER, S::VERTEX),
-    (frame::ENVIRONMENT, T::COMBINED_IMAGE_SAMPLER, FRAGMENT_COMPUTE),
+    (
+        frame::ENVIRONMENT,
+        T::COMBINED_IMAGE_SAMPLER,
+        FRAGMENT_COMPUTE,
+    ),
     (frame::IRRADIANCE, T::STORAGE_BUFFER, FRAGMENT_COMPUTE),
     (frame::BRDF_LUT, T::COMBINED_IMAGE_SAMPLER, FRAGMENT_COMPUTE),
 ];
@@ -319,7 +323,16 @@ mod tests {
             }
         }
         // Every binding of every set is read by some shader.
-        let all = [graphics, bloom, noise, env_write, env_prefilter, env_sh, probe].concat();
+        let all = [
+            graphics,
+            bloom,
+            noise,
+            env_write,
+            env_prefilter,
+            env_sh,
+            probe,
+        ]
+        .concat();
         for (set, list, slots) in all {
             for slot in slots {
                 assert!(

@@ -39,16 +39,23 @@ use passes::{Named, Passes};
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 
 /// Texels across each face of the cube's level 0.
-pub const CUBE_SIZE: u32 = 128;
-/// The radiance cube's levels: 128 texels down to 1.
-pub const RADIANCE_LEVELS: u32 = 8;
-/// The specular cube's levels (128 texels down to 4), for roughness 0, 0.2,
+///
+/// Sized to the prefilter's budget (at most 50 ms on lavapipe on a 2-core
+/// EPYC, README): the sky the sky pass reads from it is a smooth gradient
+/// and glow (the floor is drawn per pixel), which 64 texels across a
+/// right angle hold under bilinear filtering.
+pub const CUBE_SIZE: u32 = 64;
+/// The radiance cube's levels: 64 texels down to 1.
+pub const RADIANCE_LEVELS: u32 = 7;
+/// The specular cube's levels (64 texels down to 2), for roughness 0, 0.2,
 /// .. 1; glsl/ibl.glsl's IBL_SPECULAR_LEVELS.
 pub const SPECULAR_LEVELS: u32 = 6;
-/// GGX samples per texel of a specular level.
-pub const PREFILTER_SAMPLES: u32 = 64;
+/// GGX samples per texel of a specular level: few, as each reads the
+/// radiance chain at the level its solid angle covers (filtered importance
+/// sampling, glsl/env_prefilter.comp).
+pub const PREFILTER_SAMPLES: u32 = 32;
 /// The radiance level the irradiance is projected from (32 texels a face).
-pub const SH_LEVEL: u32 = 2;
+pub const SH_LEVEL: u32 = 1;
 /// Texels across the lookup table (n.v) and down it (roughness).
 pub const LUT_SIZE: u32 = 32;
 /// GGX samples per texel of the lookup table.

@@ -98,14 +98,24 @@ impl Passes {
     pub fn new(ctx: &Context, named: &Named) -> Result<Passes> {
         // SAFETY: nothing records with them before they are returned.
         let mut p = unsafe { Guard::new(ctx, Passes::default()) };
-        p.sky = Pass::new(ctx, "environment sky", &ENV_WRITE_SLOTS, shaders::ENV_SKY_COMP)?;
+        p.sky = Pass::new(
+            ctx,
+            "environment sky",
+            &ENV_WRITE_SLOTS,
+            shaders::ENV_SKY_COMP,
+        )?;
         p.prefilter = Pass::new(
             ctx,
             "environment prefilter",
             &ENV_PREFILTER_SLOTS,
             shaders::ENV_PREFILTER_COMP,
         )?;
-        p.sh = Pass::new(ctx, "environment irradiance", &ENV_SH_SLOTS, shaders::ENV_SH_COMP)?;
+        p.sh = Pass::new(
+            ctx,
+            "environment irradiance",
+            &ENV_SH_SLOTS,
+            shaders::ENV_SH_COMP,
+        )?;
         p.lut = Pass::new(ctx, "brdf lookup", &ENV_WRITE_SLOTS, shaders::BRDF_LUT_COMP)?;
         p.pool = pool(ctx)?;
         p.sets = p.allocate(ctx)?;
@@ -174,8 +184,7 @@ impl Passes {
         let mut writes = vec![
             write(self.sets.sky, environment::DESTINATION, T::STORAGE_IMAGE).image_info(&sky_dst),
             write(self.sets.lut, environment::DESTINATION, T::STORAGE_IMAGE).image_info(&lut_dst),
-            write(self.sets.sh, environment::SOURCE, T::COMBINED_IMAGE_SAMPLER)
-                .image_info(&sh_src),
+            write(self.sets.sh, environment::SOURCE, T::COMBINED_IMAGE_SAMPLER).image_info(&sh_src),
             write(self.sets.sh, environment::IRRADIANCE, T::STORAGE_BUFFER).buffer_info(&sh_dst),
         ];
         for (set, level) in self.sets.prefilter.iter().zip(&levels) {

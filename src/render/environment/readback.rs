@@ -168,7 +168,10 @@ impl Environment {
             );
         })?;
         let mut out = [[0.0; 3]; 9];
-        for (o, c) in out.iter_mut().zip(self.irradiance.mapped().chunks_exact(16)) {
+        for (o, c) in out
+            .iter_mut()
+            .zip(self.irradiance.mapped().chunks_exact(16))
+        {
             for (v, b) in o.iter_mut().zip(c.chunks_exact(4)) {
                 *v = f32::from_ne_bytes([b[0], b[1], b[2], b[3]]);
             }

@@ -10,9 +10,7 @@ use ash::vk;
 
 use super::look::{CubeLook, push_bytes};
 use super::passes::Pass;
-use super::{
-    CUBE_SIZE, Environment, PREFILTER_SAMPLES, RADIANCE_LEVELS, READ, SPECULAR_LEVELS,
-};
+use super::{CUBE_SIZE, Environment, PREFILTER_SAMPLES, RADIANCE_LEVELS, READ, SPECULAR_LEVELS};
 use crate::render::bindings::environment;
 use crate::render::context::Context;
 use crate::render::memory::{Use, range_barrier};
@@ -181,7 +179,10 @@ impl Environment {
             self.dispatch(
                 ctx,
                 cmd,
-                (self.passes.prefilter, self.passes.sets.prefilter[m as usize]),
+                (
+                    self.passes.prefilter,
+                    self.passes.sets.prefilter[m as usize],
+                ),
                 &push,
                 [groups, groups, 6],
             );
