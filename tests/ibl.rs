@@ -346,10 +346,9 @@ fn the_irradiance_of_a_known_sky_is_its_analytic_projection() {
             roughness: 0.5,
         }],
     )[0];
-    let series = want[0] * 0.282_095
-        + want[1] * 0.488_603
-        + want[8] * 0.546_274 * -1.0
-        + want[6] * 0.315_392 * -1.0;
+    // The harmonics at +y: y[8] = 0.546274 (0 - 1), y[6] = 0.315392 (0 - 1).
+    let series =
+        want[0] * 0.282_095 + want[1] * 0.488_603 - want[8] * 0.546_274 - want[6] * 0.315_392;
     let exact = 2.0 / (P + 2.0);
     let up = f64::from(a.diffuse.x);
     assert!(
