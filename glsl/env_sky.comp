@@ -1,6 +1,7 @@
 #version 450
 // The sky into level 0 of the environment cube, seen from the middle of
-// the scene: the sky pass's gradient, glow and ground (sky.glsl), and the
+// the scene: the sky pass's gradient and ground (sky.glsl; not the light's
+// glow, which the sky pass adds per pixel), and the
 // endless floor where there is one, lit and fogged as the sky pass draws
 // it but without shadows (the cube is drawn once per sky, not per frame
 // of moving casters). The floor's lines are anti-aliased by the texel's
@@ -47,7 +48,7 @@ void main() {
     vec3 dir = cube_dir(id.xy, id.z, size);
     vec3 color;
     if (dir.y >= 0.0) {
-        color = sky_above(s, dir, normalize(s.light_pos - look.center.xyz));
+        color = sky_gradient(s, dir);
     } else {
         color = sky_below(s, dir.y);
         vec4 hit = floor_hit(dir);

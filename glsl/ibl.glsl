@@ -1,8 +1,9 @@
 // Image-based light from the sky: what a shader calls for the light that
 // reaches a surface from everything but the point light. The environment is
-// the sky the sky pass draws (gradient, glow, ground and the endless
-// floor's horizon) rendered into a cube seen from the middle of the scene
-// whenever the sky changes (src/render/environment), prefiltered for GGX
+// the sky the sky pass draws (gradient, ground and the endless floor to
+// its horizon; not the light's glow: the point light lights directly)
+// rendered into a cube seen from the middle of the scene whenever the sky
+// changes (src/render/environment), prefiltered for GGX
 // by the split sum of Karis, "Real Shading in Unreal Engine 4" (SIGGRAPH
 // 2013), and projected on spherical harmonics for diffuse light
 // (Ramamoorthi and Hanrahan, SIGGRAPH 2001). Radiance is linear, in the

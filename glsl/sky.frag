@@ -1,8 +1,8 @@
 #version 450
 // The background: the sky (a gradient from the horizon colour to the
-// zenith colour, a soft glow around the light, the ground colour below
-// the horizon) read from the environment cube, which drew it once for
-// this sky (env_sky.comp, sky.glsl); and below the horizon the endless
+// zenith colour, the ground colour below the horizon) read from the
+// environment cube, which drew it once for this sky (env_sky.comp,
+// sky.glsl), with a soft glow around the light added per pixel; and below the horizon the endless
 // floor (where the scene has one), drawn per pixel: lit by the light with
 // the scene's shadows, ruled every unit, and fogged into the horizon like
 // every surface. Drawn after the meshes at depth 1, so it shades only
@@ -21,9 +21,11 @@ void main() {
     SkyLook s = SkyLook(frame.sky_zenith.rgb, frame.sky_horizon.rgb, frame.ground.rgb,
                         frame.light_pos.xyz, frame.light_color.rgb, frame.fog.xy);
     // The sky is at infinity: the cube's level 0 (its radiance) in this
-    // direction, seen from the middle of the scene rather than the eye
-    // (only the light's glow moves, by the angle the two subtend at it).
+    // direction; the light's glow, which moves with the eye, per pixel.
     vec3 color = textureLod(environment, dir, 0.0).rgb;
+    if (up >= 0.0) {
+        color += sky_glow(s, dir, normalize(frame.light_pos.xyz - eye));
+    }
     bool has_floor = frame.sky_horizon.w > 0.5;
     float height = frame.ground.w;
     if (up < 0.0 && has_floor) {

@@ -14,12 +14,18 @@ struct SkyLook {
 };
 
 // Above the horizon, along the unit direction `dir`: the gradient from the
-// horizon colour to the zenith colour and a soft glow around the light
-// (`to_light`: the unit direction toward it from where the sky is seen).
-vec3 sky_above(SkyLook s, vec3 dir, vec3 to_light) {
-    vec3 color = mix(s.horizon, s.zenith, pow(clamp(dir.y, 0.0, 1.0), 0.55));
+// horizon colour to the zenith colour.
+vec3 sky_gradient(SkyLook s, vec3 dir) {
+    return mix(s.horizon, s.zenith, pow(clamp(dir.y, 0.0, 1.0), 0.55));
+}
+
+// The soft glow around the light above the horizon (`to_light`: the unit
+// direction toward it from the eye). Not in the environment cube: the light
+// is near, so its glow depends on where it is seen from, and a surface's
+// own highlight of it is the point light's, not the sky's.
+vec3 sky_glow(SkyLook s, vec3 dir, vec3 to_light) {
     float glow = pow(max(dot(dir, to_light), 0.0), 24.0);
-    return color + s.light_color * glow * 0.25;
+    return s.light_color * glow * 0.25;
 }
 
 // Below the horizon past any floor (up = dir.y < 0): the horizon colour

@@ -1,5 +1,5 @@
-//! What the environment cube is drawn from: the sky, the light (its glow
-//! and the floor's light), the point it is seen from (the middle of the
+//! What the environment cube is drawn from: the sky, the light (the floor's
+//! light), the point it is seen from (the middle of the
 //! scene's bounds) and whether the endless floor is in it. Two frames with
 //! the same [`CubeLook`] share one cube; a frame with another draws it
 //! anew. Also the push constants of glsl/env_sky.comp, and the fog
