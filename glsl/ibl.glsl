@@ -38,21 +38,27 @@ vec3 ibl_radiance(vec3 r, float roughness) {
     return textureLod(environment, r, lod).rgb;
 }
 
+// The share of the environment's light the specular lobe reflects toward
+// v off a surface with normal n, reflectance f0 and roughness: the split
+// sum's f0 * A + B (Karis 2013). What it does not reflect is left to the
+// diffuse lobe: a white dielectric in a white environment returns it.
+vec3 ibl_reflectance(vec3 n, vec3 v, vec3 f0, float roughness) {
+    vec2 ab = brdf_lut(clamp(dot(n, v), 1e-4, 1.0), roughness);
+    return f0 * ab.x + ab.y;
+}
+
 // The specular light the environment sends toward v off a surface with
 // normal n, reflectance f0 and roughness: the prefiltered radiance in the
-// mirror direction times the split sum's f0 * A + B (Karis 2013). The
-// glTF BRDF's specular lobe (glTF 2.0, Appendix B) lit by the sky; add it
-// to the diffuse term for the surface's light from the sky.
+// mirror direction times ibl_reflectance. The glTF BRDF's specular lobe
+// (glTF 2.0, Appendix B) lit by the sky.
 vec3 ibl_specular(vec3 n, vec3 v, vec3 f0, float roughness) {
-    float n_dot_v = clamp(dot(n, v), 1e-4, 1.0);
-    vec2 ab = brdf_lut(n_dot_v, roughness);
-    return ibl_radiance(reflect(-v, n), roughness) * (f0 * ab.x + ab.y);
+    return ibl_radiance(reflect(-v, n), roughness) * ibl_reflectance(n, v, f0, roughness);
 }
 
 // The environment's irradiance at normal n divided by pi: the radiance a
 // white Lambertian surface facing n reflects, so that c_diff * ibl_diffuse(n)
-// is a diffuse surface's light from the sky (times (1 - F) where the
-// specular lobe takes its share). From nine spherical-harmonic coefficients:
+// is a diffuse surface's light from the sky (times 1 - ibl_reflectance
+// where the specular lobe takes its share). From nine spherical-harmonic coefficients:
 // smooth, and within a few percent of the exact integral for a sky.
 vec3 ibl_diffuse(vec3 n) {
     float y[9];

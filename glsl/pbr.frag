@@ -27,6 +27,7 @@
 // @param alpha_cutoff scalar 0 1 0.5 "MASK: alpha below this is cut (alphaCutoff)"
 // @param unlit toggle off "base colour only, no light (KHR_materials_unlit)"
 #include "surface.glsl"
+#include "ibl.glsl"
 #include "params"
 
 // 0: OPAQUE; 1: MASK, cut; 2: BLEND; 3: MASK by coverage, under MSAA
@@ -76,26 +77,18 @@ vec3 brdf(vec3 n, vec3 v, vec3 l, vec3 c_diff, vec3 f0, float alpha) {
     return diffuse + specular;
 }
 
-// The split-sum's scale and bias of F0 for an environment's specular light,
-// by the analytic fit of Karis, "Physically Based Shading on Mobile" (2014).
-vec2 environment_brdf(float n_dot_v, float roughness) {
-    const vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022);
-    const vec4 c1 = vec4(1.0, 0.0425, 1.04, -0.04);
-    vec4 r = roughness * c0 + c1;
-    float a004 = min(r.x * r.x, exp2(-9.28 * n_dot_v)) * r.x + r.y;
-    return vec2(-1.04, 1.04) * a004 + r.zw;
-}
-
-// Light from everything but the point light: the hemisphere's ambient (as
-// lambert has it) for the diffuse lobe, and for the specular lobe the
-// hemisphere in the reflected direction, blurred toward the normal's with
-// roughness; both darkened by occlusion.
+// Light from everything but the point light: the sky's, through its
+// environment (ibl.glsl): the GGX-prefiltered cube with the split sum for
+// the specular lobe, and the SH irradiance for the diffuse lobe, which
+// gets what the specular lobe does not reflect (the Khronos Sample
+// Viewer's weighting, without its multiple-scattering term); both
+// darkened by occlusion. The sky lights at its own radiance, as glTF
+// viewers' image-based light does (lambert's ambient is 0.45 of it).
 vec3 indirect(vec3 n, vec3 v, vec3 c_diff, vec3 f0, float roughness, float occlusion) {
-    vec3 r = reflect(-v, n);
-    vec3 toward = normalize(mix(r, n, roughness * roughness));
-    vec2 ab = environment_brdf(clamp(abs(dot(n, v)), 1e-4, 1.0), roughness);
-    vec3 specular = ambient(toward) * (f0 * ab.x + ab.y);
-    return (c_diff * ambient(n) + specular) * occlusion;
+    vec3 reflected = ibl_reflectance(n, v, f0, roughness);
+    vec3 specular = ibl_radiance(reflect(-v, n), roughness) * reflected;
+    vec3 diffuse = c_diff * (1.0 - reflected) * ibl_diffuse(n);
+    return (diffuse + specular) * occlusion;
 }
 
 // The fragment's alpha: cut at the cutoff (MASK), the coverage of a crisp

@@ -1,6 +1,7 @@
 //! The pbr material on lavapipe: a grid of spheres against an independent
 //! f64 evaluation of the glTF 2.0 Appendix B BRDF (written here from the
-//! specification, not from the shader); alpha MASK's holes (in the picture
+//! specification, not from the shader); the same spheres, white, in a
+//! white furnace (the sky's image-based light); alpha MASK's holes (in the picture
 //! and in the shadow map), BLEND's order, the two sides of a double-sided
 //! plane, vertex colours, and emission above 1 feeding bloom. Every render
 //! runs with the validation layer on.
@@ -13,9 +14,11 @@ use std::sync::Arc;
 use glam::{DVec3, Mat4, Vec2, Vec3};
 use inbetween::common::geometry::{CustomMesh, Sampler, Texture};
 use inbetween::common::material::{Alpha, Material, Shader, ShapeRef};
+use inbetween::render::environment::LUT_SIZE;
 use inbetween::render::headless::Headless;
 use inbetween::render::{Draw, FrameParams, Settings, Shot, Sky};
 use inbetween::view::pick::Ray;
+use support::brdf::{d_ggx, split_sum, v_smith};
 use support::{assert_clean, front_camera, gpu_with, linear, sphere, unit_square};
 
 const W: u32 = 192;
@@ -78,17 +81,13 @@ fn pbr(color: [f32; 3], metallic: f32, roughness: f32) -> Material {
 /// with F0 = 0.04 mixed to the base colour by metalness.
 fn appendix_b(n: DVec3, v: DVec3, l: DVec3, base: DVec3, metallic: f64, roughness: f64) -> DVec3 {
     let alpha = (roughness * roughness).max(2e-3);
-    let a2 = alpha * alpha;
     let h = (l + v).normalize();
     let (nl, nv) = (n.dot(l).max(0.0), n.dot(v).abs().max(1e-4));
     let (nh, vh) = (n.dot(h).max(0.0), v.dot(h).max(0.0));
     let c_diff = base * (1.0 - metallic);
     let f0 = DVec3::splat(0.04) * (1.0 - metallic) + base * metallic;
     let f = f0 + (DVec3::ONE - f0) * (1.0 - vh).powi(5);
-    let d = a2 / (PI * (nh * nh * (a2 - 1.0) + 1.0).powi(2));
-    let g = nl * (nv * nv * (1.0 - a2) + a2).sqrt() + nv * (nl * nl * (1.0 - a2) + a2).sqrt();
-    let vis = if g > 0.0 { 0.5 / g } else { 0.0 };
-    (DVec3::ONE - f) * c_diff / PI + f * d * vis
+    (DVec3::ONE - f) * c_diff / PI + f * d_ggx(nh, alpha) * v_smith(nl, nv, alpha)
 }
 
 /// Where the ray through pixel (x, y) first meets the sphere at `c` of
@@ -172,6 +171,130 @@ fn the_sphere_grid_matches_the_appendix_b_brdf_in_f64() {
     }
     assert!(compared > 3000, "{compared} pixels compared");
     eprintln!("{compared} pixels, the largest difference {worst:.4}");
+}
+
+/// The pixels of white spheres drawn by `draws` (centre, radius, metalness,
+/// roughness) whose normal faces the eye by at least 0.35: each with its
+/// sphere's index, n.v and the linear colour drawn.
+fn sphere_pixels(px: &[u8], spheres: &[(DVec3, f64, f64, f64)]) -> Vec<(usize, f64, DVec3)> {
+    let eye = front_camera().eye.as_dvec3();
+    let mut out = Vec::new();
+    for y in 0..H {
+        for x in 0..W {
+            for (k, &(c, r, _, _)) in spheres.iter().enumerate() {
+                let Some(p) = hit(x, y, c, r) else {
+                    continue;
+                };
+                let n_dot_v = (p - c).normalize().dot((eye - p).normalize());
+                if n_dot_v < 0.35 {
+                    continue; // the silhouette: the mesh's outline is not the sphere's
+                }
+                let at = ((y * W + x) * 4) as usize;
+                let got = DVec3::new(
+                    linear(px[at]) as f64,
+                    linear(px[at + 1]) as f64,
+                    linear(px[at + 2]) as f64,
+                );
+                out.push((k, n_dot_v, got));
+            }
+        }
+    }
+    out
+}
+
+/// A white furnace, drawn: white spheres, dielectric (bottom row) and
+/// metal (top), roughness 0 to 1 across, in an even sky of 0.5 and no
+/// point light, so that all their light is the sky's image-based light.
+/// A white dielectric returns the sky (the diffuse lobe gets what the
+/// specular does not reflect); a white metal returns the sky times the
+/// split sum's A + B at its n.v (tests/support/brdf.rs, in f64): what
+/// single-scattering GGX keeps, all of it at roughness 0, and at
+/// roughness 1 0.54 at n.v 0.35 down to 0.32 facing the eye (printed),
+/// the rest the energy GGX without multiple scattering loses. Each pixel
+/// within 3 % (measured: 0.6 % for the dielectrics, 1.0 to 1.4 % for the
+/// metals, printed).
+#[test]
+fn white_spheres_in_a_white_furnace_return_the_sky_less_what_single_scattering_loses() {
+    let sky = 0.5f32;
+    let even = Sky {
+        zenith: Vec3::splat(sky),
+        horizon: Vec3::splat(sky),
+        ground: Vec3::splat(sky),
+        floor: None,
+    };
+    let roughnesses = [0.0, 0.25, 0.5, 0.75, 1.0];
+    let radius = 0.3;
+    let mut draws = Vec::new();
+    let mut spheres = Vec::new();
+    for (j, metallic) in [0.0f32, 1.0].into_iter().enumerate() {
+        for (i, roughness) in roughnesses.into_iter().enumerate() {
+            let c = Vec3::new(0.72 * (i as f32 - 2.0), 0.8 * (j as f32 - 0.5), 0.0);
+            draws.push(Draw {
+                model: Mat4::from_translation(c) * Mat4::from_scale(Vec3::splat(radius)),
+                material: pbr([1.0; 3], metallic, roughness),
+                ..sphere(Shader::Pbr)
+            });
+            spheres.push((
+                c.as_dvec3(),
+                radius as f64,
+                metallic as f64,
+                roughness as f64,
+            ));
+        }
+    }
+    let mut gpu = gpu_with(W, H, plain());
+    let px = render(
+        &mut gpu,
+        &draws,
+        shot((Vec3::new(0.0, 5.0, 5.0), Vec3::ZERO), even),
+    );
+    assert_clean(gpu);
+    // The split sum's A + B by n.v, every 0.05 from 0.35, per roughness.
+    let steps: Vec<f64> = (0..=13).map(|k| 0.35 + 0.05 * k as f64).collect();
+    let kept: Vec<Vec<f64>> = roughnesses
+        .iter()
+        .map(|&r| {
+            steps
+                .iter()
+                .map(|&nv| {
+                    // Within the lookup table's texel centres, as it is sampled.
+                    let edge = 0.5 / f64::from(LUT_SIZE);
+                    let (a, b) = split_sum(nv.min(0.999), f64::from(r).clamp(edge, 1.0 - edge));
+                    a + b
+                })
+                .collect()
+        })
+        .collect();
+    let kept_at = |i: usize, nv: f64| {
+        let t = ((nv - 0.35) / 0.05).clamp(0.0, 12.999);
+        let k = t as usize;
+        kept[i][k] + (kept[i][k + 1] - kept[i][k]) * (t - k as f64)
+    };
+    eprintln!(
+        "single-scattering GGX keeps, roughness 1, n.v 0.35 .. 1: {:.3} .. {:.3}",
+        kept[4][0], kept[4][13]
+    );
+    let pixels = sphere_pixels(&px, &spheres);
+    let mut seen = [0usize; 10];
+    let mut worst = [0.0f64; 10];
+    for &(k, n_dot_v, got) in &pixels {
+        let (_, _, metallic, _) = spheres[k];
+        let i = k % roughnesses.len();
+        let want = f64::from(sky)
+            * if metallic > 0.5 {
+                kept_at(i, n_dot_v)
+            } else {
+                1.0
+            };
+        worst[k] = worst[k].max((got - DVec3::splat(want)).abs().max_element() / want);
+        seen[k] += 1;
+    }
+    eprintln!("largest relative difference per sphere (dielectrics, then metals): {worst:.4?}");
+    assert!(
+        worst.iter().all(|&w| w <= 0.03),
+        "dielectrics, then metals, by roughness: {worst:.4?}"
+    );
+    assert!(seen.iter().all(|&n| n > 150), "pixels per sphere: {seen:?}");
 }
 
 /// A unit square in the xy-plane facing +z, as a custom mesh: texture

@@ -2,6 +2,8 @@
 //! scenes to draw, and image measurements.
 #![allow(dead_code)]
 
+pub mod brdf;
+
 use std::path::PathBuf;
 use std::sync::Arc;
 

@@ -162,7 +162,10 @@ fn scene_of(
     for (i, m) in meshes.into_iter().enumerate() {
         let at = format!("mesh {i} `{}`", m.name());
         joints.extend(m.joints().iter().map(|j| (at.clone(), j.clone())));
-        scene.add_mesh(m.build(&at, &mut images).map_err(|e| Problem::Mesh(Box::new(e)))?);
+        scene.add_mesh(
+            m.build(&at, &mut images)
+                .map_err(|e| Problem::Mesh(Box::new(e)))?,
+        );
     }
     fn add(
         scene: &mut Scene,

@@ -56,9 +56,7 @@ pub enum MeshFault {
         texture: String,
         source: image::ImageError,
     },
-    #[error(
-        "texture `{0}` has no image (a \"png\" or, in version 7, a \"jpeg\" or an \"image\")"
-    )]
+    #[error("texture `{0}` has no image (a \"png\" or, in version 7, a \"jpeg\" or an \"image\")")]
     TextureNoImage(String),
     #[error(
         "texture `{0}` has more than one of \"png\", \"jpeg\" and \"image\" (one image a texture)"

@@ -39,15 +39,15 @@ use serde::{Deserialize, Serialize};
 use crate::common::geometry::{CustomMesh, Geometry, PbrMaps, Vertex};
 
 mod error;
+mod images;
 mod morph;
 mod skin;
-mod images;
 mod texture;
 
 pub use error::{MeshError, MeshFault};
+pub use images::{ImageDataV7, ImageTable, SharedImages};
 use morph::MorphDataV6;
 use skin::SkinDataV3;
-pub use images::{ImageDataV7, ImageTable, SharedImages};
 pub(crate) use texture::encoded_of;
 use texture::{NormalMapDataV6, TextureDataV5};
 
@@ -149,16 +149,31 @@ impl MeshDataV2 {
             uvs: m.uvs.clone(),
             texture: m.texture.as_deref().map(|t| TextureDataV5::of(t, shared)),
             morph: m.morph.as_ref().map(MorphDataV6::of),
-            normal_map: m.normal_map.as_ref().map(|n| NormalMapDataV6::of(n, shared)),
+            normal_map: m
+                .normal_map
+                .as_ref()
+                .map(|n| NormalMapDataV6::of(n, shared)),
             tangents: if m.normal_map.is_some() {
                 m.tangents.clone()
             } else {
                 Vec::new()
             },
             colors: m.colors.clone(),
-            metal_rough_map: m.maps.metal_rough.as_deref().map(|t| TextureDataV5::of(t, shared)),
-            occlusion_map: m.maps.occlusion.as_deref().map(|t| TextureDataV5::of(t, shared)),
-            emissive_map: m.maps.emissive.as_deref().map(|t| TextureDataV5::of(t, shared)),
+            metal_rough_map: m
+                .maps
+                .metal_rough
+                .as_deref()
+                .map(|t| TextureDataV5::of(t, shared)),
+            occlusion_map: m
+                .maps
+                .occlusion
+                .as_deref()
+                .map(|t| TextureDataV5::of(t, shared)),
+            emissive_map: m
+                .maps
+                .emissive
+                .as_deref()
+                .map(|t| TextureDataV5::of(t, shared)),
         }
     }
 
@@ -176,7 +191,10 @@ impl MeshDataV2 {
             || self.metal_rough_map.is_some()
             || self.occlusion_map.is_some()
             || self.emissive_map.is_some()
-            || images.into_iter().flatten().any(TextureDataV5::is_version_7)
+            || images
+                .into_iter()
+                .flatten()
+                .any(TextureDataV5::is_version_7)
     }
 
     /// Whether it holds what version 6 added (morph targets, a normal map).
@@ -455,7 +473,9 @@ mod tests {
         let mut data = serde_json::to_value(MeshDataV2::of(&m, &SharedImages::default())).unwrap();
         let fail = |v: &serde_json::Value| {
             let d: MeshDataV2 = serde_json::from_value(v.clone()).unwrap();
-            d.build("mesh 0 `square`", &mut ImageTable::new(Vec::new())).unwrap_err().to_string()
+            d.build("mesh 0 `square`", &mut ImageTable::new(Vec::new()))
+                .unwrap_err()
+                .to_string()
         };
         let good = data.clone();
         data["uvs"][1] = serde_json::json!([0.5, null]);

@@ -168,8 +168,12 @@ impl TextureDataV5 {
         if let (None, None, Some(index)) = (&self.png, &self.jpeg, self.image) {
             return images.texture(index, &self.name, sampler);
         }
-        let (format, text) =
-            one_image(&self.name, self.png.as_ref(), self.jpeg.as_ref(), self.image)?;
+        let (format, text) = one_image(
+            &self.name,
+            self.png.as_ref(),
+            self.jpeg.as_ref(),
+            self.image,
+        )?;
         decode(&self.name, format, text, sampler).map(Arc::new)
     }
 }
