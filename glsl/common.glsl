@@ -16,6 +16,7 @@
 #define TARGET_HDR 1          // the resolved HDR picture
 #define TARGET_BLOOM 2        // the bloom chain's top level
 #define TARGET_LOWERED 3      // a lowered frame's tone-mapped picture (upscale.frag)
+#define TARGET_VOLUME 4       // the volumes drawn smaller (volume_upsample.frag)
 #define TEXTURE_SET 2         // per draw: the mesh's textures (lambert.frag)
 #define TEXTURE_BASE_COLOR 0
 #define TEXTURE_NORMAL_MAP 1
@@ -36,7 +37,8 @@ layout(set = FRAME_SET, binding = FRAME_UNIFORMS) uniform Frame {
     mat4 proj;
     mat4 shadow;        // world -> the shadow map's clip space
     mat4 inv_view_proj; // clip space -> world
-    vec4 camera_pos;    // xyz: eye in world space
+    vec4 camera_pos;    // xyz: eye in world space; w: the volume pass's divisor
+                        // (volume_texel.glsl)
     vec4 light_pos;     // xyz: point light in world space; w: 1 when shadows are on
     vec4 light_color;   // rgb: colour times intensity (linear); a: 1 to dither the output
     vec4 sky_zenith;    // rgb: sky colour straight up

@@ -8,7 +8,9 @@
 // any solid it starts from, and the march stops at the scene's depth, so it
 // never shows through what stands in front of it. The box's back faces are
 // drawn (front faces culled), so the camera may be inside. Cost: the pixels
-// the box covers times `steps`.
+// the box covers times `steps`; with HDR it is drawn at half or a quarter of
+// the scene's resolution (volume_texel.glsl) and scaled up by the scene's
+// depth (volume_upsample.frag).
 // @param color1 color 1.0 0.75 0.3 "the hot core"
 // @param speed scalar 0 4 1 "how fast the flame rises and flickers"
 // @param color2 color 0.9 0.18 0.02 "the cooler edge"
@@ -21,6 +23,7 @@
 #include "shading.glsl"
 #include "params"
 #include "post.glsl"
+#include "volume_texel.glsl"
 
 layout(location = 4) flat in vec3 v_eye_model;
 layout(location = 5) flat in vec3 v_up_model;
@@ -61,9 +64,10 @@ void main() {
     float t_out = span.y;
     // The scene's surface behind this pixel, in the same model-space units.
     ivec2 px = ivec2(gl_FragCoord.xy);
-    float depth = texelFetch(scene_depth, px, 0).r;
+    ivec2 at = volume_texel(px);
+    float depth = texelFetch(scene_depth, at, 0).r;
     if (depth < 1.0) {
-        vec2 ndc = (gl_FragCoord.xy - frame.viewport.xy) / frame.viewport.zw * 2.0 - 1.0;
+        vec2 ndc = (vec2(at) + 0.5 - frame.viewport.xy) / frame.viewport.zw * 2.0 - 1.0;
         vec4 w = frame.inv_view_proj * vec4(ndc, depth, 1.0);
         vec3 hit = (v_to_model * vec4(w.xyz / w.w, 1.0)).xyz;
         t_out = min(t_out, length(hit - ro));

@@ -51,6 +51,8 @@ pub mod target {
     pub const BLOOM: u32 = 2;
     /// A lowered frame's tone-mapped picture, which the upscale reads.
     pub const LOWERED: u32 = 3;
+    /// The volumes drawn smaller than the scene, which their upsample reads.
+    pub const VOLUME: u32 = 4;
 }
 
 /// Set 2's bindings (glsl/surface.glsl, glsl/pbr.frag).
@@ -98,11 +100,12 @@ pub const FRAME_SLOTS: [Slot; 7] = [
 ];
 
 /// Set 1's layout.
-pub const TARGET_SLOTS: [Slot; 4] = [
+pub const TARGET_SLOTS: [Slot; 5] = [
     (target::SCENE_DEPTH, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
     (target::HDR, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
     (target::BLOOM, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
     (target::LOWERED, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+    (target::VOLUME, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
 ];
 
 /// Set 2's layout.
@@ -163,6 +166,7 @@ mod tests {
             ("TARGET_HDR", target::HDR),
             ("TARGET_BLOOM", target::BLOOM),
             ("TARGET_LOWERED", target::LOWERED),
+            ("TARGET_VOLUME", target::VOLUME),
             ("TEXTURE_SET", TEXTURE_SET),
             ("TEXTURE_BASE_COLOR", texture::BASE_COLOR),
             ("TEXTURE_NORMAL_MAP", texture::NORMAL_MAP),
@@ -233,6 +237,11 @@ mod tests {
             ("sky.frag", shaders::SKY_FRAG, graphics.clone()),
             ("tonemap.frag", shaders::TONEMAP_FRAG, graphics.clone()),
             ("upscale.frag", shaders::UPSCALE_FRAG, graphics.clone()),
+            (
+                "volume_upsample.frag",
+                shaders::VOLUME_UPSAMPLE_FRAG,
+                graphics.clone(),
+            ),
             (
                 "bloom.comp",
                 shaders::BLOOM_COMP,

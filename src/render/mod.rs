@@ -29,6 +29,7 @@ pub mod spirv;
 pub mod swapchain;
 pub mod targets;
 pub mod texture;
+pub mod volume_scale;
 pub mod window;
 
 pub use crate::common::frame::{Draw, FrameParams, Light, Mark, Settings, Shot, Sky};

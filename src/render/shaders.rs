@@ -17,6 +17,7 @@ pub const FULLSCREEN_VERT: &[u8] = spirv!("fullscreen.vert");
 pub const SKY_FRAG: &[u8] = spirv!("sky.frag");
 pub const TONEMAP_FRAG: &[u8] = spirv!("tonemap.frag");
 pub const UPSCALE_FRAG: &[u8] = spirv!("upscale.frag");
+pub const VOLUME_UPSAMPLE_FRAG: &[u8] = spirv!("volume_upsample.frag");
 pub const FLAME_VERT: &[u8] = spirv!("flame.vert");
 pub const BLOOM_COMP: &[u8] = spirv!("bloom.comp");
 

@@ -1,6 +1,7 @@
 //! The images a frame is drawn through on its way to its output, for one
 //! size: the multisampled colour and depth of the scene pass, the resolved
-//! HDR picture and depth, and the bloom chain; with set 1 describing them
+//! HDR picture and depth, the volumes' smaller picture, the bloom chain and
+//! the lowered picture; with set 1 describing them
 //! to the passes after the scene pass, and the bloom passes' sets.
 //!
 //! One `SceneTargets` serves every frame in flight of a target (they run one
@@ -16,6 +17,7 @@ use super::guard::{Guard, destroy_by_own_method};
 use super::memory::{Image, ImageDesc, Use};
 use super::output::Output;
 use super::pipeline::Layouts;
+use super::volume_scale::{MIN_VOLUME_DIVISOR, volume_extent};
 
 /// The scene pass's colour format when rendering HDR.
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
@@ -47,6 +49,11 @@ pub struct SceneTargets {
     /// the upscale pass scales into the output (or a 1x1 stand-in without
     /// HDR). Between frames it stays in SHADER_READ_ONLY, as set 1 names it.
     pub lowered: Image,
+    /// The volumes (the flame), drawn at half the targets' size or less
+    /// before their upsample adds them to the HDR picture (a 1x1 stand-in
+    /// without HDR, where they are drawn straight into the output). Between
+    /// frames in SHADER_READ_ONLY, as set 1 names it.
+    pub volume: Image,
     pool: vk::DescriptorPool,
     /// Set 1: scene depth, HDR picture, bloom.
     pub set: vk::DescriptorSet,
@@ -84,6 +91,7 @@ impl SceneTargets {
             "hdr",
             "bloom",
             "lowered",
+            "volume",
         ]
         .map(|what| format!("{name} {what}"));
         // SAFETY: nothing refers to them before the targets are returned.
@@ -96,7 +104,7 @@ impl SceneTargets {
         let msaa = multi.then(&mut next);
         let depth = next();
         let resolved = multi.then(&mut next);
-        let (hdr, bloom, lowered) = (next(), next(), next());
+        let (hdr, bloom, lowered, volume) = (next(), next(), next(), next());
         static MADE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         // SAFETY: the clear runs through `submit_once`, which waits (or it never runs); nothing
         // else uses them before they are returned.
@@ -115,6 +123,7 @@ impl SceneTargets {
                     bloom,
                     has_bloom: d.bloom,
                     lowered,
+                    volume,
                     pool: vk::DescriptorPool::null(),
                     set: vk::DescriptorSet::null(),
                     bloom_sets: Vec::new(),
@@ -171,7 +180,7 @@ impl SceneTargets {
         let sizes = [
             vk::DescriptorPoolSize::default()
                 .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .descriptor_count(4 + passes.len() as u32),
+                .descriptor_count(5 + passes.len() as u32),
             vk::DescriptorPoolSize::default()
                 .ty(vk::DescriptorType::STORAGE_IMAGE)
                 .descriptor_count(passes.len().max(1) as u32),
@@ -206,7 +215,7 @@ impl SceneTargets {
     }
 
     /// Points set 1 at the scene's depth, the HDR picture, the bloom
-    /// chain's top and the lowered picture.
+    /// chain's top, the lowered picture and the volumes' picture.
     ///
     /// # Safety
     /// No submission uses the set.
@@ -248,6 +257,13 @@ impl SceneTargets {
                 [vk::DescriptorImageInfo::default()
                     .sampler(linear)
                     .image_view(self.lowered.view)
+                    .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            ),
+            (
+                target::VOLUME,
+                [vk::DescriptorImageInfo::default()
+                    .sampler(nearest)
+                    .image_view(self.volume.view)
                     .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
             ),
         ];
@@ -319,6 +335,7 @@ impl SceneTargets {
         let images: Vec<(&Image, Use)> = [
             (!self.has_hdr).then_some((&self.hdr, read(L::SHADER_READ_ONLY_OPTIMAL))),
             Some((&self.lowered, read(L::SHADER_READ_ONLY_OPTIMAL))),
+            Some((&self.volume, read(L::SHADER_READ_ONLY_OPTIMAL))),
             Some((
                 &self.bloom,
                 read(if self.has_bloom {
@@ -376,6 +393,7 @@ impl SceneTargets {
             Some(self.hdr),
             Some(self.bloom),
             Some(self.lowered),
+            Some(self.volume),
         ]
         .into_iter()
         .flatten()
@@ -388,9 +406,9 @@ impl SceneTargets {
 
 /// The targets' images, in this order: the multisampled colour (when
 /// multisampled), the depth, the resolved depth (when multisampled), the
-/// HDR picture, the bloom chain, the lowered picture; `names` in the order
-/// of [`SceneTargets::new`]'s.
-fn image_descs<'a>(d: &TargetDesc, names: &'a [String; 6]) -> Vec<ImageDesc<'a>> {
+/// HDR picture, the bloom chain, the lowered picture, the volumes'
+/// picture; `names` in the order of [`SceneTargets::new`]'s.
+fn image_descs<'a>(d: &TargetDesc, names: &'a [String; 7]) -> Vec<ImageDesc<'a>> {
     use vk::ImageUsageFlags as U;
     let color = vk::ImageAspectFlags::COLOR;
     let depth = vk::ImageAspectFlags::DEPTH;
@@ -462,6 +480,17 @@ fn image_descs<'a>(d: &TargetDesc, names: &'a [String; 6]) -> Vec<ImageDesc<'a>>
         &names[5],
         d.output_format,
         if d.hdr { d.extent } else { one },
+        U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+        color,
+    ));
+    descs.push(ImageDesc::d2(
+        &names[6],
+        HDR_FORMAT,
+        if d.hdr {
+            volume_extent(d.extent, MIN_VOLUME_DIVISOR)
+        } else {
+            one
+        },
         U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
         color,
     ));

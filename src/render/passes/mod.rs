@@ -48,6 +48,8 @@ pub struct Pipelines {
     pub tonemap: vk::Pipeline,
     /// The tone map of a scene drawn smaller than the view.
     pub upscale: vk::Pipeline,
+    /// The volumes drawn smaller, added onto the HDR picture.
+    pub volume_upsample: vk::Pipeline,
     pub bloom: vk::Pipeline,
 }
 
@@ -61,6 +63,7 @@ impl Pipelines {
             self.shadow_masked,
             self.tonemap,
             self.upscale,
+            self.volume_upsample,
             self.bloom,
         ])
     }

@@ -69,11 +69,17 @@ pub fn record(r: &Recorder, targets: &SceneTargets, out: &Output, desc: &SceneDe
         }
         targets.hdr.transition(r.ctx, r.cmd, AS_COLOR);
     }
-    targets.depth.discard();
+    // A band after the first keeps the depth the bands before it drew: the
+    // volumes' upsample reads a few rows above the band (volume_scale.rs).
+    if !desc.keep_bands {
+        targets.depth.discard();
+    }
     targets.depth.transition(r.ctx, r.cmd, AS_DEPTH);
     let resolve_depth = desc.keep_depth && targets.depth_resolved.is_some();
     if let Some(resolved) = targets.depth_resolved.as_ref().filter(|_| resolve_depth) {
-        resolved.discard();
+        if !desc.keep_bands {
+            resolved.discard();
+        }
         resolved.transition(r.ctx, r.cmd, AS_DEPTH_RESOLVE);
     }
     let single = targets.resolved_view(out);

@@ -68,6 +68,7 @@ impl Renderer {
                         shadow_masked: vk::Pipeline::null(),
                         tonemap: vk::Pipeline::null(),
                         upscale: vk::Pipeline::null(),
+                        volume_upsample: vk::Pipeline::null(),
                         bloom: vk::Pipeline::null(),
                     },
                     shadow_map: shadow_map.keep(),

@@ -103,6 +103,7 @@ impl Renderer {
         recipes.extend(self.alpha_recipes(&alpha_names, shaders::fragment(Shader::Pbr)));
         recipes.extend(self.pass_recipes());
         let mut made = graphics_pipelines(ctx, self.layouts.pipeline, &recipes)?;
+        self.pipelines.volume_upsample = made.pop().expect("made");
         self.pipelines.upscale = made.pop().expect("made");
         self.pipelines.tonemap = made.pop().expect("made");
         self.pipelines.shadow_masked = made.pop().expect("made");
@@ -118,7 +119,7 @@ impl Renderer {
 
     /// The recipes of the passes' own pipelines, in this order: the sky,
     /// the shadow map, a masked caster's, the tone map, the tone map scaled
-    /// up.
+    /// up, the volumes' upsample.
     fn pass_recipes(&self) -> Vec<Recipe<'static>> {
         let mut recipes = vec![
             Recipe {
@@ -195,6 +196,20 @@ impl Renderer {
                 depth_bias: false,
             });
         }
+        recipes.push(Recipe {
+            name: "volume upsample",
+            vertex: shaders::FULLSCREEN_VERT,
+            fragment: Some(shaders::VOLUME_UPSAMPLE_FRAG),
+            meshes: false,
+            normals: false,
+            pass: self.flame_format(),
+            depth_test: None,
+            depth_write: false,
+            blending: Blending::Add,
+            alpha_to_coverage: false,
+            alpha_mode: 0,
+            depth_bias: false,
+        });
         recipes
     }
 

@@ -15,6 +15,7 @@ use crate::render::inflight::Finished;
 use crate::render::output::{Band, Output, rows_of};
 use crate::render::passes::{self, Recorder};
 use crate::render::targets::SceneTargets;
+use crate::render::volume_scale::{upsampled_rows, volume_divisor};
 
 /// What a frame records, decided before anything is.
 #[derive(Clone, Copy, Debug)]
@@ -144,14 +145,15 @@ impl Renderer {
             };
             passes::scene::record(rec, targets, out, &scene);
             if !draws.volume.is_empty() {
-                let within = area.map_or(scene_rect, |a| {
-                    rows_of(
-                        scene_rect,
-                        (a.offset.y as u32, a.offset.y as u32 + a.extent.height),
-                    )
-                });
-                if within.extent.height > 0 {
-                    passes::volume::record(rec, targets, out, scene_rect, within, &draws.volume);
+                let divisor = volume_divisor(&out.fidelity, self.settings.hdr);
+                let rows = upsampled_rows(band, targets.extent.height, divisor);
+                let volume = passes::volume::VolumeDesc {
+                    rect: scene_rect,
+                    area: rows_of(scene_rect, rows),
+                    divisor,
+                };
+                if volume.area.extent.height > 0 {
+                    passes::volume::record(rec, targets, out, &volume, &draws.volume);
                 }
             }
             if self.bloom_on(out) && last {

@@ -12,6 +12,7 @@ use crate::common::frame::FrameParams;
 use crate::render::layout::FrameUniforms;
 use crate::render::output::{Band, Output};
 use crate::render::targets::SceneTargets;
+use crate::render::volume_scale::volume_divisor;
 
 /// The bloom chain starts at a quarter of the picture's size: the glow
 /// the half-size level added (about a fifth of the whole, measured on the
@@ -65,7 +66,11 @@ impl Renderer {
             inv_view_proj: (frame.shot.proj * frame.shot.view)
                 .inverse()
                 .to_cols_array(),
-            camera_pos: frame.shot.eye.extend(1.0).into(),
+            camera_pos: frame
+                .shot
+                .eye
+                .extend(volume_divisor(&out.fidelity, self.settings.hdr) as f32)
+                .into(),
             light_pos: frame
                 .shot
                 .light
