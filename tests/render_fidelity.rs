@@ -9,6 +9,8 @@ mod support;
 use glam::{Mat4, Vec3};
 use inbetween::common::frame::Fidelity;
 use inbetween::common::material::{Shader, Shape};
+use inbetween::render::output::Band;
+use inbetween::render::volume_scale::{upsampled_rows, volume_divisor};
 use inbetween::render::{FrameParams, Settings};
 use support::*;
 
@@ -167,15 +169,26 @@ fn a_still_picture_drawn_in_bands_ends_as_the_whole_picture_byte_for_byte() {
     });
     let low = gpu.still(&frame).unwrap();
     // Still: five bands. Before the last, the rows drawn so far are the
-    // picture without its bloom (which needs all of it), the rest the
-    // lowered picture; the last band makes the whole picture.
+    // picture without its bloom (which needs all of it), but for the last
+    // few, whose volumes (marched at a lower resolution) wait for the
+    // depth of the band below; the rest the lowered picture; the last band
+    // makes the whole picture.
     gpu.reset_pass_times();
-    gpu.set_fidelity(Fidelity::in_bands(5));
+    let bands = Fidelity::in_bands(5);
+    gpu.set_fidelity(bands);
+    let d = volume_divisor(&bands, true);
+    assert!(d > 1, "the test needs the volumes lowered: {d}");
     for k in 0..5u32 {
         let shot = gpu.still(&frame).unwrap();
         let done = H * (k + 1) / 5;
+        let (_, finished) = upsampled_rows(Some(Band { index: k, of: 5 }), H, d);
         if k < 4 {
-            assert_eq!(rows(&shot, 0, done), rows(&unbloomed, 0, done), "band {k}");
+            assert!(
+                finished < done && finished + 2 * d >= done,
+                "band {k}: {finished}"
+            );
+            let (a, b) = (rows(&shot, 0, finished), rows(&unbloomed, 0, finished));
+            assert_eq!(a, b, "band {k}");
             assert_eq!(rows(&shot, done, H), rows(&low, done, H), "band {k}");
         } else {
             assert_eq!(shot, whole, "the last band");

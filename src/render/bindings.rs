@@ -57,6 +57,8 @@ pub mod target {
     pub const BLOOM: u32 = 2;
     /// A lowered frame's tone-mapped picture, which the upscale reads.
     pub const LOWERED: u32 = 3;
+    /// The volumes drawn smaller than the scene, which their upsample reads.
+    pub const VOLUME: u32 = 4;
 }
 
 /// Set 2's bindings (glsl/surface.glsl, glsl/pbr.frag).
@@ -136,11 +138,12 @@ pub const FRAME_SLOTS: [Slot; 10] = [
 const FRAGMENT_COMPUTE: S = S::from_raw(S::FRAGMENT.as_raw() | S::COMPUTE.as_raw());
 
 /// Set 1's layout.
-pub const TARGET_SLOTS: [Slot; 4] = [
+pub const TARGET_SLOTS: [Slot; 5] = [
     (target::SCENE_DEPTH, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
     (target::HDR, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
     (target::BLOOM, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
     (target::LOWERED, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
+    (target::VOLUME, T::COMBINED_IMAGE_SAMPLER, S::FRAGMENT),
 ];
 
 /// Set 2's layout.
@@ -223,6 +226,7 @@ mod tests {
             ("TARGET_HDR", target::HDR),
             ("TARGET_BLOOM", target::BLOOM),
             ("TARGET_LOWERED", target::LOWERED),
+            ("TARGET_VOLUME", target::VOLUME),
             ("TEXTURE_SET", TEXTURE_SET),
             ("TEXTURE_BASE_COLOR", texture::BASE_COLOR),
             ("TEXTURE_NORMAL_MAP", texture::NORMAL_MAP),
@@ -309,6 +313,11 @@ mod tests {
                 "env_prefilter.comp",
                 shaders::ENV_PREFILTER_COMP,
                 env_prefilter.clone(),
+            ),
+            (
+                "volume_upsample.frag",
+                shaders::VOLUME_UPSAMPLE_FRAG,
+                graphics.clone(),
             ),
             ("env_sh.comp", shaders::ENV_SH_COMP, env_sh.clone()),
             ("brdf_lut.comp", shaders::BRDF_LUT_COMP, env_write.clone()),
