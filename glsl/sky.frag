@@ -1,12 +1,13 @@
 #version 450
 // The background: the sky (a gradient from the horizon colour to the
-// zenith colour, the ground colour below the horizon) read from the
-// environment cube, which drew it once for this sky (env_sky.comp,
-// sky.glsl), with a soft glow around the light added per pixel; and below the horizon the endless
-// floor (where the scene has one), drawn per pixel: lit by the light with
-// the scene's shadows, ruled every unit, and fogged into the horizon like
-// every surface. Drawn after the meshes at depth 1, so it shades only
-// empty pixels.
+// zenith colour, the ground colour below the horizon) with a soft glow
+// around the light, and below the horizon the endless floor (where the
+// scene has one): lit by the light with the scene's shadows, ruled every
+// unit, and fogged into the horizon like every surface. All of it per
+// pixel, from sky.glsl, which the environment cube (env_sky.comp) draws
+// the same sky from: read from the 64-texel cube, the gradient stepped
+// at the horizon, where pow(y, 0.55) is steepest. Drawn after the meshes
+// at depth 1, so it shades only empty pixels.
 #include "common.glsl"
 #include "sky.glsl"
 
@@ -20,24 +21,16 @@ void main() {
     float up = dir.y;
     SkyLook s = SkyLook(frame.sky_zenith.rgb, frame.sky_horizon.rgb, frame.ground.rgb,
                         frame.light_pos.xyz, frame.light_color.rgb, frame.fog.xy);
-    // The sky is at infinity: the cube's level 0 (its radiance) in this
-    // direction; the light's glow, which moves with the eye, per pixel.
-    vec3 color = textureLod(environment, dir, 0.0).rgb;
-    if (up >= 0.0) {
-        color += sky_glow(s, dir, normalize(frame.light_pos.xyz - eye));
-    }
+    vec3 color = up >= 0.0
+        ? sky_gradient(s, dir) + sky_glow(s, dir, normalize(frame.light_pos.xyz - eye))
+        : sky_below(s, up);
     bool has_floor = frame.sky_horizon.w > 0.5;
     float height = frame.ground.w;
-    if (up < 0.0 && has_floor) {
-        // The cube holds the floor as the middle of the scene sees it;
-        // from an eye at or below it, the ground colour past the floor.
-        color = sky_below(s, up);
-        if (eye.y > height) {
-            float t = (height - eye.y) / up;
-            vec3 p = eye + dir * t;
-            float lit = light_visibility_at(p, vec3(0.0, 1.0, 0.0));
-            color = floor_color(s, p, t, fwidth(p.xz), lit);
-        }
+    if (up < 0.0 && has_floor && eye.y > height) {
+        float t = (height - eye.y) / up;
+        vec3 p = eye + dir * t;
+        float lit = light_visibility_at(p, vec3(0.0, 1.0, 0.0));
+        color = floor_color(s, p, t, fwidth(p.xz), lit);
     }
     out_color = vec4(color, 1.0);
 }
