@@ -49,17 +49,26 @@ impl PassTimes {
         self.passes.iter().map(|p| p.2).max().unwrap_or(0)
     }
 
-    /// One line per pass and a total: "shadow 4.10 ms (12 %)".
+    /// One line per pass and a total: "shadow 4.10 ms (12 %)". The total
+    /// is the mean frame's (each pass's time over every frame measured);
+    /// a pass that ran in fewer frames (the environment, drawn when the
+    /// sky changes) says in how many, its time the mean of those.
     pub fn report(&self) -> String {
-        let means = self.means();
-        let total: f64 = means.iter().map(|m| m.1).sum();
-        let mut s = format!(
-            "GPU time per frame, mean of {} frames: {total:.2} ms\n",
-            self.frames()
-        );
-        for (name, ms) in means {
-            let share = if total > 0.0 { ms / total * 100.0 } else { 0.0 };
-            s.push_str(&format!("  {name:<10} {ms:>8.2} ms  {share:>4.0} %\n"));
+        let frames = self.frames();
+        let per_frame = |sum: f64| sum / f64::from(frames.max(1));
+        let total: f64 = self.passes.iter().map(|p| per_frame(p.1)).sum();
+        let mut s = format!("GPU time per frame, mean of {frames} frames: {total:.2} ms\n");
+        for (&(name, sum, count), (_, ms)) in self.passes.iter().zip(self.means()) {
+            let share = if total > 0.0 {
+                per_frame(sum) / total * 100.0
+            } else {
+                0.0
+            };
+            s.push_str(&format!("  {name:<10} {ms:>8.2} ms  {share:>4.0} %"));
+            if count < frames {
+                s.push_str(&format!("  (in {count} of {frames} frames)"));
+            }
+            s.push('\n');
         }
         s
     }
@@ -226,15 +235,27 @@ mod tests {
     fn times_add_up_per_pass_in_order_and_report_means() {
         let mut t = PassTimes::default();
         t.add("shadow", 2.0);
-        t.add("scene", 10.0);
+        t.add("scene", 12.0);
         t.add("shadow", 4.0);
-        assert_eq!(t.means(), vec![("shadow", 3.0), ("scene", 10.0)]);
+        assert_eq!(t.means(), vec![("shadow", 3.0), ("scene", 12.0)]);
         assert_eq!(t.frames(), 2);
         let r = t.report();
-        assert!(r.contains("mean of 2 frames: 13.00 ms"), "{r}");
-        assert!(r.contains("shadow"), "{r}");
-        assert!(r.contains("3.00 ms"), "{r}");
-        assert!(r.contains("77 %"), "{r}");
+        // The mean frame: shadow's 6 ms and scene's 12 over two frames.
+        assert!(r.contains("mean of 2 frames: 9.00 ms"), "{r}");
+        let lines: Vec<&str> = r.lines().collect();
+        assert!(
+            lines[1].contains("shadow") && lines[1].contains("3.00 ms"),
+            "{r}"
+        );
+        assert!(
+            lines[1].contains("33 %") && !lines[1].contains(" of "),
+            "{r}"
+        );
+        assert!(
+            lines[2].contains("12.00 ms") && lines[2].contains("67 %"),
+            "{r}"
+        );
+        assert!(lines[2].ends_with("(in 1 of 2 frames)"), "{r}");
         assert_eq!(PassTimes::default().frames(), 0);
     }
 }
