@@ -9,7 +9,7 @@ use std::path::Path;
 
 use glam::{Mat4, Vec3};
 use inbetween::anim::{Interpolation, Pose};
-use inbetween::common::material::{Material, Shader, Shape};
+use inbetween::common::material::{Shader, Shape};
 use inbetween::formats::gltf::{self, Options};
 use inbetween::formats::open;
 use inbetween::render::Draw;
@@ -58,9 +58,11 @@ fn an_imported_mesh_draws_where_the_file_puts_it() {
         });
     assert!(2 * px[0] > 3 * px[1] && 2 * px[0] > 3 * px[2], "{px:?}");
 
-    // The built-in cube scaled and moved onto the bar draws the same pixels.
-    let mut material = Material::new(Shader::Lambert);
-    material.set("color", &[0.8, 0.1, 0.1]).unwrap();
+    // The built-in cube scaled and moved onto the bar, in the material the
+    // import made (pbr, the file's red), draws the same pixels.
+    let material = draws[0].material;
+    assert_eq!(material.shader, Shader::Pbr);
+    assert_eq!(material.get("color"), Some(&[0.8f32, 0.1, 0.1][..]));
     let cube = Draw {
         model: Mat4::from_translation(Vec3::new(1.0, 0.0, -1.0))
             * Mat4::from_scale(Vec3::new(1.0, 0.5, 0.5)),
