@@ -67,10 +67,11 @@ fn edited_shaders_swap_in_and_broken_ones_leave_the_old_one_drawing() {
     // Changed and valid: a red tint, and a parameter declared for it.
     let changed = original
         .replace(
-            "#include \"shading.glsl\"",
-            "// @param tint color 1 0 0 \"a tint, added while running\"\n#include \"shading.glsl\"",
+            "#include \"params\"",
+            "// @param tint color 1 0 0 \"a tint, added while running\"\n#include \"params\"",
         )
         .replace("emit(", "emit(P_tint * 0.6 + ");
+    assert!(changed.contains("@param tint") && changed.contains("P_tint * 0.6"));
     std::fs::write(&file, &changed).unwrap();
     let (spirv, decls) = compile(&tables).expect("compiles");
     gpu.replace_material(Shader::Lambert, &spirv).unwrap();
