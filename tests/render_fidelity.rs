@@ -197,7 +197,9 @@ fn a_still_picture_drawn_in_bands_ends_as_the_whole_picture_byte_for_byte() {
     let t = gpu.pass_times().unwrap();
     let runs = |name: &str| t.passes.iter().find(|p| p.0 == name).map_or(0, |p| p.2);
     assert_eq!(runs("scene"), 5, "{t:?}");
-    assert_eq!(runs("volume"), 5, "{t:?}");
+    // The volumes run only in the bands their box reaches (here
+    // four of the five), and the picture is whole all the same.
+    assert_eq!(runs("volume"), 4, "{t:?}");
     assert_eq!(runs("bloom"), 1, "{t:?}");
     // Kept: the same frame again runs the tone map only.
     gpu.reset_pass_times();

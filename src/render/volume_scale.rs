@@ -12,6 +12,7 @@
 //! picture stays byte for byte the one drawn in one frame).
 
 use ash::vk;
+use glam::{Mat4, Vec2, Vec4};
 
 use crate::common::frame::Fidelity;
 use crate::render::output::Band;
@@ -93,6 +94,69 @@ pub fn volume_rect(rect: vk::Rect2D, d: u32, size: vk::Extent2D) -> vk::Rect2D {
             height: y1 - y0,
         },
     }
+}
+
+/// The part of `rect` (the scene's pixels, drawn through `view_proj`)
+/// that volumes drawn at `models` can add light to: the pixels their
+/// boxes (model space [-1, 1]^3, which every mesh lies in) cover, grown by
+/// `margin` pixels on every side (the upsample reads the volume pixels
+/// around a pixel: `2 d` covers them); all of `rect` where a box reaches
+/// the eye's plane or behind it; None where none is in the picture. The
+/// volume pass marches and upsamples only there: the flame covers a
+/// fraction of the picture, and an upsample of nothing adds nothing.
+pub fn volumes_cover(
+    models: impl IntoIterator<Item = Mat4>,
+    view_proj: Mat4,
+    rect: vk::Rect2D,
+    margin: u32,
+) -> Option<vk::Rect2D> {
+    let (mut lo, mut hi) = (Vec2::INFINITY, Vec2::NEG_INFINITY);
+    for model in models {
+        let to_clip = view_proj * model;
+        for k in 0..8 {
+            let corner = |bit: u32| if k & bit == 0 { -1.0 } else { 1.0 };
+            let p = to_clip * Vec4::new(corner(1), corner(2), corner(4), 1.0);
+            if p.w <= 1e-6 {
+                return Some(rect);
+            }
+            let ndc = Vec2::new(p.x, p.y) / p.w;
+            (lo, hi) = (lo.min(ndc), hi.max(ndc));
+        }
+    }
+    let origin = Vec2::new(rect.offset.x as f32, rect.offset.y as f32);
+    let size = Vec2::new(rect.extent.width as f32, rect.extent.height as f32);
+    let pixel = |ndc: Vec2| origin + (ndc + 1.0) * 0.5 * size;
+    let from = (pixel(lo) - margin as f32).floor().max(origin);
+    let to = (pixel(hi) + margin as f32).ceil().min(origin + size);
+    // Also false for no models at all (lo and hi still infinite).
+    if !(from.x < to.x && from.y < to.y) {
+        return None;
+    }
+    Some(vk::Rect2D {
+        offset: vk::Offset2D {
+            x: from.x as i32,
+            y: from.y as i32,
+        },
+        extent: vk::Extent2D {
+            width: (to.x - from.x) as u32,
+            height: (to.y - from.y) as u32,
+        },
+    })
+}
+
+/// Where `a` and `b` overlap, or None.
+pub fn overlap(a: vk::Rect2D, b: vk::Rect2D) -> Option<vk::Rect2D> {
+    let x0 = a.offset.x.max(b.offset.x);
+    let y0 = a.offset.y.max(b.offset.y);
+    let x1 = (a.offset.x + a.extent.width as i32).min(b.offset.x + b.extent.width as i32);
+    let y1 = (a.offset.y + a.extent.height as i32).min(b.offset.y + b.extent.height as i32);
+    (x0 < x1 && y0 < y1).then(|| vk::Rect2D {
+        offset: vk::Offset2D { x: x0, y: y0 },
+        extent: vk::Extent2D {
+            width: (x1 - x0) as u32,
+            height: (y1 - y0) as u32,
+        },
+    })
 }
 
 /// The viewport the volumes are drawn with into their image: the scene's
@@ -223,5 +287,46 @@ mod tests {
         let v = volume_viewport(rect(40, 10, 161, 90), 2);
         assert_eq!((v.x, v.y, v.width, v.height), (20.0, 5.0, 80.5, 45.0));
         assert_eq!((v.min_depth, v.max_depth), (0.0, 1.0));
+    }
+
+    #[test]
+    fn the_cover_is_the_boxes_on_screen_grown_by_the_margin() {
+        let whole = rect(10, 20, 200, 100);
+        // Model space straight to NDC: a box half the picture wide.
+        let half = Mat4::from_scale(glam::Vec3::new(0.5, 0.5, 0.5));
+        let at = |x: f32, y: f32| Mat4::from_translation(glam::Vec3::new(x, y, 0.5)) * half;
+        // x from -0.5 to 0.5 of 200 px: 60..160 (offset 10), grown by 3.
+        let r = volumes_cover([half], Mat4::IDENTITY, whole, 3).unwrap();
+        assert_eq!(r, rect(10 + 50 - 3, 20 + 25 - 3, 100 + 6, 50 + 6));
+        // Two boxes: one rectangle round both, clipped to the picture.
+        let r = volumes_cover([at(-0.8, 0.0), at(0.8, 0.6)], Mat4::IDENTITY, whole, 0).unwrap();
+        assert_eq!(r, rect(10, 20 + 25, 200, 75));
+        // Off the picture, or none: nothing to draw.
+        assert_eq!(
+            volumes_cover([at(3.0, 0.0)], Mat4::IDENTITY, whole, 2),
+            None
+        );
+        assert_eq!(volumes_cover([], Mat4::IDENTITY, whole, 2), None);
+        // A box reaching behind the eye: all of it.
+        let behind = Mat4::from_cols_array_2d(&[
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 1.0],
+            [0.0, 0.0, 0.0, 0.5],
+        ]);
+        assert_eq!(volumes_cover([half], behind, whole, 0), Some(whole));
+    }
+
+    #[test]
+    fn rectangles_overlap_where_both_are() {
+        let a = rect(0, 0, 100, 50);
+        assert_eq!(
+            overlap(a, rect(40, 10, 100, 100)),
+            Some(rect(40, 10, 60, 40))
+        );
+        assert_eq!(overlap(a, a), Some(a));
+        assert_eq!(overlap(a, rect(100, 0, 10, 10)), None);
+        assert_eq!(overlap(a, rect(0, 50, 10, 10)), None);
+        assert_eq!(overlap(rect(-5, -5, 10, 10), a), Some(rect(0, 0, 5, 5)));
     }
 }

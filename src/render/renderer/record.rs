@@ -10,13 +10,14 @@ use super::bands::KeptLowered;
 use super::reuse::PictureKey;
 use super::shadow::ShadowHolds;
 use crate::common::frame::{Fidelity, FrameParams};
+use crate::common::material::Pass;
 use crate::render::context::Context;
 use crate::render::environment::look::CubeLook;
 use crate::render::inflight::Finished;
 use crate::render::output::{Band, Output, rows_of};
 use crate::render::passes::{self, Recorder};
 use crate::render::targets::SceneTargets;
-use crate::render::volume_scale::{upsampled_rows, volume_divisor};
+use crate::render::volume_scale::{overlap, upsampled_rows, volume_divisor, volumes_cover};
 
 /// What a frame records, decided before anything is.
 #[derive(Clone, Copy, Debug)]
@@ -152,12 +153,23 @@ impl Renderer {
             if !draws.volume.is_empty() {
                 let divisor = volume_divisor(&out.fidelity, self.settings.hdr);
                 let rows = upsampled_rows(band, targets.extent.height, divisor);
-                let volume = passes::volume::VolumeDesc {
-                    rect: scene_rect,
-                    area: rows_of(scene_rect, rows),
-                    divisor,
-                };
-                if volume.area.extent.height > 0 {
+                let volumes = frame
+                    .draws
+                    .iter()
+                    .filter(|d| d.material.shader.pass() == Pass::Volume);
+                let cover = volumes_cover(
+                    volumes.map(|d| d.model),
+                    frame.shot.proj * frame.shot.view,
+                    scene_rect,
+                    2 * divisor,
+                );
+                let area = cover.and_then(|c| overlap(rows_of(scene_rect, rows), c));
+                if let Some(area) = area {
+                    let volume = passes::volume::VolumeDesc {
+                        rect: scene_rect,
+                        area,
+                        divisor,
+                    };
                     passes::volume::record(rec, targets, out, &volume, &draws.volume);
                 }
             }
