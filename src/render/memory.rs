@@ -492,6 +492,24 @@ pub fn range_barrier(
     unsafe { ctx.device.cmd_pipeline_barrier2(cmd, &dep) };
 }
 
+/// The barrier that makes all of `buffer`, written at `stage` by `access`,
+/// readable by the host once the submission's fence signals.
+pub fn host_read(
+    buffer: vk::Buffer,
+    stage: vk::PipelineStageFlags2,
+    access: vk::AccessFlags2,
+) -> vk::BufferMemoryBarrier2<'static> {
+    vk::BufferMemoryBarrier2::default()
+        .src_stage_mask(stage)
+        .src_access_mask(access)
+        .dst_stage_mask(vk::PipelineStageFlags2::HOST)
+        .dst_access_mask(vk::AccessFlags2::HOST_READ)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .buffer(buffer)
+        .size(vk::WHOLE_SIZE)
+}
+
 /// Records a copy of a whole single-layer colour image, which must be in
 /// TRANSFER_SRC_OPTIMAL, into `buffer` (tightly packed rows), and the barrier
 /// that makes it readable by the host once the submission's fence signals.
@@ -510,15 +528,7 @@ pub fn copy_to_host(
                 .layer_count(1),
         )
         .image_extent(extent)];
-    let to_host = [vk::BufferMemoryBarrier2::default()
-        .src_stage_mask(P::COPY)
-        .src_access_mask(A::TRANSFER_WRITE)
-        .dst_stage_mask(P::HOST)
-        .dst_access_mask(A::HOST_READ)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .buffer(buffer.raw)
-        .size(vk::WHOLE_SIZE)];
+    let to_host = [host_read(buffer.raw, P::COPY, A::TRANSFER_WRITE)];
     // SAFETY: recording into a command buffer in the recording state; both objects outlive
     // the submission (destroying them while it is pending breaks `destroy`'s contract).
     unsafe {

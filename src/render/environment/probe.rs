@@ -13,7 +13,7 @@ use crate::render::bindings::{FRAME_SET, PROBE_SLOTS, probe};
 use crate::render::context::Context;
 use crate::render::error::{Context as _, Result};
 use crate::render::guard::{Destroy, Guard};
-use crate::render::memory::Buffer;
+use crate::render::memory::{Buffer, host_read};
 use crate::render::pipeline::{compute_pipeline, set_layout};
 use crate::render::shaders;
 
@@ -153,15 +153,11 @@ impl Prober {
         let buffer = self.buffer.as_ref().expect("made before the run").raw;
         ctx.submit_once("probing ibl.glsl", |cmd| {
             use vk::{AccessFlags2 as A, PipelineStageFlags2 as P};
-            let to_host = [vk::BufferMemoryBarrier2::default()
-                .src_stage_mask(P::COMPUTE_SHADER)
-                .src_access_mask(A::SHADER_STORAGE_WRITE)
-                .dst_stage_mask(P::HOST)
-                .dst_access_mask(A::HOST_READ)
-                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-                .buffer(buffer)
-                .size(vk::WHOLE_SIZE)];
+            let to_host = [host_read(
+                buffer,
+                P::COMPUTE_SHADER,
+                A::SHADER_STORAGE_WRITE,
+            )];
             // SAFETY: recording; the pipeline, layout and sets are live until the submit has
             // waited; the frame set's images are in their read layouts (a frame drew them).
             unsafe {

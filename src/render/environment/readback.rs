@@ -9,7 +9,7 @@ use gpu_allocator::MemoryLocation;
 use super::{Environment, READ};
 use crate::render::context::Context;
 use crate::render::error::{RenderError, Result};
-use crate::render::memory::{Buffer, Image, image_barrier};
+use crate::render::memory::{Buffer, Image, host_read, image_barrier};
 
 use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 
@@ -84,15 +84,7 @@ pub fn read_level(ctx: &Context, image: &Image, level: u32, layers: u32) -> Resu
                 height: extent.height,
                 depth: 1,
             })];
-        let to_host = [vk::BufferMemoryBarrier2::default()
-            .src_stage_mask(P::COPY)
-            .src_access_mask(A::TRANSFER_WRITE)
-            .dst_stage_mask(P::HOST)
-            .dst_access_mask(A::HOST_READ)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .buffer(buffer.raw)
-            .size(vk::WHOLE_SIZE)];
+        let to_host = [host_read(buffer.raw, P::COPY, A::TRANSFER_WRITE)];
         // SAFETY: recording; the image is a transfer source (the barrier above) and the
         // buffer holds every texel of the level's layers; both outlive the submission.
         unsafe {

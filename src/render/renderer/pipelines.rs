@@ -154,25 +154,14 @@ impl Renderer {
                 alpha_mode: 0,
                 depth_bias: true,
             },
-            Recipe {
-                name: "shadow, masked",
-                vertex: shaders::SHADOW_MASK_VERT,
-                fragment: Some(shaders::SHADOW_MASK_FRAG),
-                meshes: true,
-                normals: false,
-                pass: PassFormat {
-                    color: None,
-                    depth: Some(DEPTH_FORMAT),
-                    samples: vk::SampleCountFlags::TYPE_1,
-                },
-                depth_test: Some(vk::CompareOp::LESS),
-                depth_write: true,
-                blending: Blending::Replace,
-                alpha_to_coverage: false,
-                alpha_mode: 0,
-                depth_bias: true,
-            },
         ];
+        // A masked caster's: the same, cutting its holes (glsl/shadow_mask.frag).
+        recipes.push(Recipe {
+            name: "shadow, masked",
+            vertex: shaders::SHADOW_MASK_VERT,
+            fragment: Some(shaders::SHADOW_MASK_FRAG),
+            ..recipes[1]
+        });
         for (name, fragment) in [
             ("tone mapping", shaders::TONEMAP_FRAG),
             ("tone mapping, scaled up", shaders::UPSCALE_FRAG),
