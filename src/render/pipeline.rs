@@ -219,27 +219,35 @@ pub fn graphics_pipelines(
     layout: vk::PipelineLayout,
     recipes: &[Recipe],
 ) -> Result<Vec<vk::Pipeline>> {
-    let results: Vec<Result<vk::Pipeline>> = std::thread::scope(|scope| {
-        let halves: Vec<_> = recipes
-            .chunks(recipes.len().div_ceil(2).max(1))
-            .map(|chunk| {
+    // Two threads, the recipes dealt out in turn (lavapipe compiles a
+    // pipeline on the calling thread, and neighbouring recipes cost alike:
+    // pbr's three, the passes'), put back in order.
+    const LANES: usize = 2;
+    let mut results: Vec<(usize, Result<vk::Pipeline>)> = std::thread::scope(|scope| {
+        let lanes: Vec<_> = (0..LANES)
+            .map(|lane| {
                 scope.spawn(move || {
-                    chunk
-                        .iter()
-                        .map(|r| graphics_pipeline(ctx, layout, r))
+                    (lane..recipes.len())
+                        .step_by(LANES)
+                        .map(|i| (i, graphics_pipeline(ctx, layout, &recipes[i])))
                         .collect::<Vec<_>>()
                 })
             })
             .collect();
-        halves
+        lanes
             .into_iter()
             .flat_map(|h| {
                 h.join().unwrap_or_else(|_| {
-                    vec![Err(RenderError::Other("pipeline thread panicked".into()))]
+                    vec![(
+                        0,
+                        Err(RenderError::Other("pipeline thread panicked".into())),
+                    )]
                 })
             })
             .collect()
     });
+    results.sort_by_key(|r| r.0);
+    let results = results.into_iter().map(|r| r.1);
     // SAFETY: never used before they are returned.
     let mut pipelines = unsafe { Guard::new(ctx, Vec::new()) };
     let mut error = None;
