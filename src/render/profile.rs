@@ -257,5 +257,13 @@ mod tests {
         );
         assert!(lines[2].ends_with("(in 1 of 2 frames)"), "{r}");
         assert_eq!(PassTimes::default().frames(), 0);
+        // Passes that took no time: no share, not a division by nothing.
+        let mut idle = PassTimes::default();
+        idle.add("shadow", 0.0);
+        let r = idle.report();
+        assert!(
+            r.contains("0.00 ms") && r.contains(" 0 %") && !r.contains("NaN"),
+            "{r}"
+        );
     }
 }

@@ -251,6 +251,8 @@ mod tests {
         let band = Band { index: 2, of: 4 };
         assert_eq!(upsampled_rows(Some(band), 400, 1), band.rows(400, false));
         assert_eq!(upsampled_rows(Some(band), 400, 2), (196, 296));
+        // The margin is 2 d rows: 8 at d = 4.
+        assert_eq!(upsampled_rows(Some(band), 400, 4), (192, 292));
     }
 
     #[test]
@@ -301,6 +303,25 @@ mod tests {
         // Two boxes: one rectangle round both, clipped to the picture.
         let r = volumes_cover([at(-0.8, 0.0), at(0.8, 0.6)], Mat4::IDENTITY, whole, 0).unwrap();
         assert_eq!(r, rect(10, 20 + 25, 200, 75));
+        // A box turned 45 degrees about the view axis: its corners, not its
+        // faces' centres, set the cover (x and y to 0.5 times the square
+        // root of 2 from the middle: 100 +- 70.7 and 50 +- 35.4 pixels).
+        let turned = Mat4::from_rotation_z(std::f32::consts::FRAC_PI_4) * half;
+        let r = volumes_cover([turned], Mat4::IDENTITY, whole, 0).unwrap();
+        assert_eq!(r, rect(10 + 29, 20 + 14, 142, 72));
+        // Through a projection with w = 2: the box at half the size.
+        let far = Mat4::from_diagonal(glam::Vec4::new(1.0, 1.0, 1.0, 2.0));
+        let r = volumes_cover([half], far, whole, 0).unwrap();
+        assert_eq!(r, rect(10 + 75, 20 + 37, 50, 26));
+        // A box whose left edge is the picture's right edge, or whose top
+        // is its bottom, adds nothing.
+        for past in [
+            glam::Vec3::new(2.0, 0.0, 0.5),
+            glam::Vec3::new(0.0, 2.0, 0.5),
+        ] {
+            let past = Mat4::from_translation(past);
+            assert_eq!(volumes_cover([past], Mat4::IDENTITY, whole, 0), None);
+        }
         // Off the picture, or none: nothing to draw.
         assert_eq!(
             volumes_cover([at(3.0, 0.0)], Mat4::IDENTITY, whole, 2),
