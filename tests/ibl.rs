@@ -3,8 +3,8 @@
 //! from the prefiltered specular and the SH diffuse at every roughness),
 //! the split sum's lookup table against an f64 integration written here
 //! from the glTF BRDF, the irradiance of a known sky against its analytic
-//! projection on spherical harmonics, the cube drawn once per sky, and the
-//! sky pass reading it. No Vulkan device is a failure, not a skip.
+//! projection on spherical harmonics, and the cube drawn once per sky. No
+//! Vulkan device is a failure, not a skip.
 
 mod support;
 
@@ -306,7 +306,7 @@ fn the_irradiance_of_a_known_sky_is_its_analytic_projection() {
 }
 
 #[test]
-fn the_cube_is_drawn_once_per_sky_and_the_sky_pass_reads_it() {
+fn the_cube_is_drawn_once_per_sky_and_anew_for_another() {
     let mut gpu = gpu_with(W, H, Settings::default());
     let blue = Sky {
         zenith: Vec3::new(0.1, 0.2, 0.9),
@@ -336,7 +336,7 @@ fn the_cube_is_drawn_once_per_sky_and_the_sky_pass_reads_it() {
         .read_specular(&gpu.ctx, SPECULAR_LEVELS - 1)
         .unwrap();
     assert_eq!(coarse.size, CUBE_SIZE >> (SPECULAR_LEVELS - 1));
-    // Another sky: drawn anew, and the picture follows.
+    // Another sky: drawn anew, and the picture (the sky pass's) follows.
     let mut red = f;
     red.shot.sky.zenith = Vec3::new(0.9, 0.1, 0.1);
     red.shot.sky.horizon = Vec3::new(0.9, 0.1, 0.1);

@@ -41,9 +41,10 @@ use vk::{AccessFlags2 as A, ImageLayout as L, PipelineStageFlags2 as P};
 /// Texels across each face of the cube's level 0.
 ///
 /// Sized to the prefilter's budget (at most 50 ms on lavapipe on a 2-core
-/// EPYC): the sky the sky pass reads from it is a smooth gradient (the
-/// glow and the floor are drawn per pixel), which 64 texels across a right
-/// angle hold under bilinear filtering.
+/// EPYC): what it holds is lighting, read through GGX lobes and spherical
+/// harmonics that blur it further. The sky pass draws the sky itself per
+/// pixel: read from this cube, its gradient stepped at the horizon, where
+/// pow(y, 0.55) is steepest.
 pub const CUBE_SIZE: u32 = 64;
 /// The radiance cube's levels: 64 texels down to 1.
 pub const RADIANCE_LEVELS: u32 = 7;
