@@ -400,4 +400,45 @@ mod tests {
         assert!(j["emissiveFactor"].is_array() && j["doubleSided"] == true);
         assert_eq!(j["extras"][EXTRAS_KEY]["params"]["world_up"], false);
     }
+
+    /// pbr as the core glTF material: emission's strength and unlit only
+    /// where they say something (and then in `extensionsUsed`), textures by
+    /// index, one glTF material per key however often it is asked for.
+    #[test]
+    fn pbr_writes_its_extensions_and_textures_only_where_they_say_something() {
+        let glowing = material(
+            Shader::Pbr,
+            &[
+                ("emissive", &[1.0, 0.5, 0.0]),
+                ("emissive_strength", &[4.0]),
+            ],
+        );
+        let refs = TextureRefs {
+            base_color: Some(3),
+            emissive: Some(5),
+            ..TextureRefs::default()
+        };
+        let mut all = Materials::default();
+        let key = MaterialKey::new(&glowing, false, refs);
+        assert_eq!(all.material(key, &glowing), 0);
+        assert_eq!(all.material(key, &glowing), 0, "written once");
+        let j = &all.json[0];
+        assert_eq!(j["emissiveFactor"], json!([1.0, 0.5, 0.0]));
+        assert_eq!(j["extensions"][EMISSIVE_STRENGTH]["emissiveStrength"], 4.0);
+        assert_eq!(
+            j["pbrMetallicRoughness"]["baseColorTexture"],
+            json!({ "index": 3 })
+        );
+        assert_eq!(j["emissiveTexture"], json!({ "index": 5 }));
+        assert_eq!(all.extensions, BTreeSet::from([EMISSIVE_STRENGTH]));
+
+        let dull = material(Shader::Pbr, &[("emissive", &[1.0, 0.5, 0.0])]);
+        let at = all.material(
+            MaterialKey::new(&dull, false, TextureRefs::default()),
+            &dull,
+        );
+        assert_eq!(at, 1);
+        assert!(all.json[1].get("extensions").is_none(), "{}", all.json[1]);
+        assert!(all.json[1].get("emissiveTexture").is_none());
+    }
 }

@@ -96,3 +96,69 @@ pub(super) fn material_from_extras(v: &Value) -> Result<Material, ExtrasError> {
     }
     Ok(m)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The materials of a glTF made of `materials` (JSON).
+    fn materials(materials: &str) -> gltf::Document {
+        let text = format!(
+            r#"{{ "asset": {{ "version": "2.0" }},
+                 "extensionsUsed": ["KHR_materials_emissive_strength", "KHR_materials_unlit"],
+                 "materials": {materials} }}"#
+        );
+        gltf::Gltf::from_slice(text.as_bytes()).unwrap().document
+    }
+
+    /// Every factor of the core material lands in its pbr parameter, each
+    /// clamped to the parameter's own range (emission's strength goes to
+    /// 100), and glTF's defaults where the file says nothing.
+    #[test]
+    fn the_core_material_is_pbr_with_every_factor_the_file_gives() {
+        let doc = materials(
+            r#"[{ "pbrMetallicRoughness": { "baseColorFactor": [0.1, 0.2, 0.3, 0.4],
+                    "metallicFactor": 0.75, "roughnessFactor": 0.25 },
+                  "emissiveFactor": [1.0, 0.5, 0.0], "alphaMode": "MASK", "alphaCutoff": 0.3,
+                  "extensions": { "KHR_materials_emissive_strength": { "emissiveStrength": 40 },
+                                  "KHR_materials_unlit": {} } },
+                { "alphaMode": "BLEND",
+                  "extensions": { "KHR_materials_emissive_strength": { "emissiveStrength": 400 } } },
+                {}]"#,
+        );
+        let all: Vec<Material> = doc.materials().map(|m| pbr_of(&m)).collect();
+        let get = |m: &Material, name: &str| m.get(name).unwrap().to_vec();
+        let m = &all[0];
+        assert_eq!(m.shader, Shader::Pbr);
+        assert_eq!(get(m, "color"), [0.1, 0.2, 0.3]);
+        assert_eq!(get(m, "alpha"), [0.4]);
+        assert_eq!(
+            (get(m, "metallic"), get(m, "roughness")),
+            (vec![0.75], vec![0.25])
+        );
+        assert_eq!(get(m, "emissive"), [1.0, 0.5, 0.0]);
+        assert_eq!(get(m, "emissive_strength"), [40.0]);
+        assert_eq!(
+            (get(m, "alpha_cutoff"), get(m, "unlit")),
+            (vec![0.3], vec![1.0])
+        );
+        assert_eq!(m.alpha, Alpha::Mask);
+        assert_eq!(
+            get(&all[1], "emissive_strength"),
+            [100.0],
+            "clamped to its range"
+        );
+        assert_eq!(all[1].alpha, Alpha::Blend);
+        let plain = &all[2];
+        assert_eq!(
+            (get(plain, "metallic"), get(plain, "roughness")),
+            (vec![1.0], vec![1.0])
+        );
+        assert_eq!(get(plain, "emissive_strength"), [1.0]);
+        assert_eq!(
+            (get(plain, "alpha_cutoff"), get(plain, "unlit")),
+            (vec![0.5], vec![0.0])
+        );
+        assert_eq!(plain.alpha, Alpha::Opaque);
+    }
+}

@@ -443,3 +443,66 @@ impl UvRead {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn near(a: [f32; 2], b: [f32; 2]) {
+        assert!(
+            (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6,
+            "{a:?} against {b:?}"
+        );
+    }
+
+    /// KHR_texture_transform's uv' = T·R·S·uv, worked by hand for a quarter
+    /// turn, scale (2, 3) and offset (0.5, 0.25): S takes (1, 0) to (2, 0),
+    /// R (cos 0, sin 1) to (0, -2), T to (0.5, -1.75); (0, 1) goes to
+    /// (0, 3), (3, 0), (3.5, 0.25).
+    #[test]
+    fn a_transform_scales_then_turns_then_offsets() {
+        let quarter = std::f32::consts::FRAC_PI_2;
+        let r = UvRead::transformed(0, [0.5, 0.25], quarter, [2.0, 3.0], None);
+        near(r.map([1.0, 0.0]), [0.5, -1.75]);
+        near(r.map([0.0, 1.0]), [3.5, 0.25]);
+        near(r.map([0.0, 0.0]), [0.5, 0.25]);
+        // Unturned, each axis scales by its own factor.
+        let r = UvRead::transformed(0, [0.0; 2], 0.0, [2.0, 3.0], None);
+        near(r.map([1.0, 1.0]), [2.0, 3.0]);
+        assert_eq!(r.set, 0);
+        // The transform's own tex_coord wins over the texture's.
+        assert_eq!(
+            UvRead::transformed(0, [0.0; 2], 0.0, [1.0; 2], Some(1)).set,
+            1
+        );
+        let plain = UvRead::plain(2);
+        near(plain.map([0.3, 0.7]), [0.3, 0.7]);
+        assert_eq!(plain.set, 2);
+    }
+
+    /// Two textures of one image share the decoded texture only when
+    /// nothing about them differs; otherwise the second is its own, with
+    /// the same pixels and bytes.
+    #[test]
+    fn a_second_texture_of_an_image_is_the_first_only_when_it_is_the_same() {
+        let texture = Texture::new("skin", 1, 1, vec![1, 2, 3, 4], Sampler::default()).unwrap();
+        let first = Arc::new(texture);
+        assert!(Arc::ptr_eq(
+            &same_image(&first, "skin".into(), Sampler::default()),
+            &first
+        ));
+        let renamed = same_image(&first, "skin 2".into(), Sampler::default());
+        assert!(!Arc::ptr_eq(&renamed, &first));
+        assert_eq!(
+            (renamed.name.as_str(), &renamed.rgba),
+            ("skin 2", &first.rgba)
+        );
+        let clamped = Sampler {
+            wrap_u: Wrap::ClampToEdge,
+            ..Sampler::default()
+        };
+        let other = same_image(&first, "skin".into(), clamped);
+        assert!(!Arc::ptr_eq(&other, &first));
+        assert_eq!((other.sampler, &other.rgba), (clamped, &first.rgba));
+    }
+}

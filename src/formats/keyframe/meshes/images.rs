@@ -219,3 +219,75 @@ pub(super) fn decode(
         bytes: Arc::from(bytes),
     })))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::square;
+    use super::*;
+
+    /// A square whose one texture is named `name`.
+    fn textured(name: &str) -> Arc<CustomMesh> {
+        let t = Texture::new(name, 1, 1, vec![0; 4], Sampler::default()).unwrap();
+        let m = square(Sampler::default());
+        let uvs = m.uvs.clone();
+        Arc::new(m.textured(uvs, Some(Arc::new(t))))
+    }
+
+    /// The file stores an image at the top only when two or more textures
+    /// hold it, in the order first used, each as the format it is.
+    #[test]
+    fn only_images_used_twice_are_shared_in_the_order_first_used() {
+        let meshes: Vec<_> = ["a", "b", "a", "jc", "jc"].map(textured).into();
+        // Each texture's "encoded bytes" are its name; a `j` name a JPEG.
+        let encoded = |t: &Texture| EncodedImage {
+            format: if t.name.starts_with('j') {
+                ImageFormat::Jpeg
+            } else {
+                ImageFormat::Png
+            },
+            bytes: Arc::from(t.name.as_bytes()),
+        };
+        let shared = SharedImages::of(&meshes, encoded);
+        assert_eq!(shared.index(b"a"), Some(0));
+        assert_eq!(shared.index(b"jc"), Some(1));
+        assert_eq!(shared.index(b"b"), None, "used once: kept in its texture");
+        let data = shared.into_data();
+        let text = |s: &str| Some(base64::engine::general_purpose::STANDARD.encode(s));
+        assert_eq!(data.len(), 2);
+        assert_eq!((&data[0].png, &data[0].jpeg), (&text("a"), &None));
+        assert_eq!((&data[1].png, &data[1].jpeg), (&None, &text("jc")));
+    }
+
+    #[test]
+    fn a_texture_has_exactly_one_image() {
+        let (png, jpeg) = ("p".to_string(), "j".to_string());
+        assert!(matches!(
+            one_image("t", Some(&png), None, None),
+            Ok((ImageFormat::Png, "p"))
+        ));
+        assert!(matches!(
+            one_image("t", None, Some(&jpeg), None),
+            Ok((ImageFormat::Jpeg, "j"))
+        ));
+        assert!(matches!(
+            one_image("t", None, None, None),
+            Err(MeshFault::TextureNoImage(t)) if t == "t"
+        ));
+        for (p, j, i) in [
+            (Some(&png), Some(&jpeg), None),
+            (Some(&png), None, Some(0)),
+            (None, Some(&jpeg), Some(0)),
+        ] {
+            assert!(matches!(
+                one_image("t", p, j, i),
+                Err(MeshFault::TextureTwoImages(_))
+            ));
+        }
+        // A shared image's index alone is not an image of its own here: the
+        // caller looks it up.
+        assert!(matches!(
+            one_image("t", None, None, Some(0)),
+            Err(MeshFault::TextureTwoImages(_))
+        ));
+    }
+}

@@ -406,7 +406,7 @@ mod tests {
     use crate::common::geometry::{Filter, Sampler, Texture, Wrap};
 
     /// A textured square: four vertices, two triangles, a 2x1 image.
-    fn square(sampler: Sampler) -> CustomMesh {
+    pub(super) fn square(sampler: Sampler) -> CustomMesh {
         let mut g = Geometry::default();
         for p in [
             [-1.0, -1.0, 0.0],
