@@ -440,5 +440,31 @@ mod tests {
         assert_eq!(at, 1);
         assert!(all.json[1].get("extensions").is_none(), "{}", all.json[1]);
         assert!(all.json[1].get("emissiveTexture").is_none());
+        assert!(
+            all.json[1].get("alphaMode").is_none(),
+            "OPAQUE is glTF's default"
+        );
+        assert!(refs.any() && !TextureRefs::default().any());
+    }
+
+    /// alphaMode where it is not OPAQUE; alphaCutoff only with MASK, the
+    /// one mode it means anything in.
+    #[test]
+    fn pbr_writes_its_alpha_mode_and_the_cutoff_only_for_mask() {
+        let written = |alpha: Alpha| {
+            let mut m = material(Shader::Pbr, &[("alpha_cutoff", &[0.25])]);
+            m.alpha = alpha;
+            pbr_json(&m, false)
+        };
+        let mask = written(Alpha::Mask);
+        assert_eq!(
+            (&mask["alphaMode"], &mask["alphaCutoff"]),
+            (&json!("MASK"), &json!(0.25))
+        );
+        let blend = written(Alpha::Blend);
+        assert_eq!(blend["alphaMode"], "BLEND");
+        assert!(blend.get("alphaCutoff").is_none());
+        let opaque = written(Alpha::Opaque);
+        assert!(opaque.get("alphaMode").is_none() && opaque.get("alphaCutoff").is_none());
     }
 }

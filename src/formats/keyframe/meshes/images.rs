@@ -290,4 +290,42 @@ mod tests {
             Err(MeshFault::TextureTwoImages(_))
         ));
     }
+
+    /// A shared image is decoded once; each texture of it keeps its own
+    /// name and sampler; an index past the images is refused by name.
+    #[test]
+    fn textures_of_a_shared_image_keep_their_names_and_samplers() {
+        let mut png = Vec::new();
+        image::RgbaImage::from_pixel(1, 1, image::Rgba([10, 20, 30, 255]))
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .unwrap();
+        let png = Some(base64::engine::general_purpose::STANDARD.encode(&png));
+        let mut table = ImageTable::new(vec![ImageDataV7 { png, jpeg: None }]);
+        let clamped = Sampler {
+            wrap_u: crate::common::geometry::Wrap::ClampToEdge,
+            ..Sampler::default()
+        };
+        let a = table.texture(0, "a", Sampler::default()).unwrap();
+        let b = table.texture(0, "b", clamped).unwrap();
+        assert_eq!((a.name.as_str(), a.sampler), ("a", Sampler::default()));
+        assert_eq!((b.name.as_str(), b.sampler), ("b", clamped));
+        assert_eq!(
+            (&a.rgba, &b.rgba),
+            (&vec![10, 20, 30, 255], &vec![10, 20, 30, 255])
+        );
+        assert!(Arc::ptr_eq(
+            &a,
+            &table.texture(0, "a", Sampler::default()).unwrap()
+        ));
+        match table.texture(1, "c", Sampler::default()) {
+            Err(MeshFault::NoSuchImage {
+                texture,
+                index,
+                images,
+            }) => {
+                assert_eq!((texture.as_str(), index, images), ("c", 1, 1));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
 }
