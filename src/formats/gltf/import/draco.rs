@@ -454,6 +454,35 @@ mod tests {
             e.contains("index 299 is past the stream's 299 points"),
             "{e}"
         );
+        // Bytes hold indices up to 255, the largest included.
+        mesh.set_num_points(300);
+        mesh.set_faces_from_flat_indices(&[0, 1, 255, 2, 3, 4]);
+        assert_eq!(
+            index_bytes(&mesh, &acc(5121, 6)).unwrap(),
+            [0, 1, 255, 2, 3, 4]
+        );
+    }
+
+    /// Each decoded accessor starts on a multiple of four bytes of the new
+    /// buffer, as glTF asks of an accessor (its offset a multiple of its
+    /// component's size, §3.6.2.4), whatever came before it.
+    #[test]
+    fn decoded_accessors_start_four_bytes_aligned() {
+        let name = "tests/blender/compressed/textured-draco.glb";
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let gltf =
+            gltf::Gltf::from_slice_without_validation(&std::fs::read(&path).unwrap()).unwrap();
+        let mut buffers = vec![gltf.blob.clone().unwrap()];
+        let inflated = inflate(gltf, &mut buffers, &path).unwrap();
+        let new = buffers.len() - 1;
+        let offsets: Vec<usize> = inflated
+            .accessors()
+            .filter_map(|a| a.view().map(|v| (v, a.offset())))
+            .filter(|(v, _)| v.buffer().index() == new)
+            .map(|(v, at)| v.offset() + at)
+            .collect();
+        assert!(offsets.len() >= 3, "{offsets:?}");
+        assert!(offsets.iter().all(|o| o % 4 == 0), "{offsets:?}");
     }
 
     #[test]
