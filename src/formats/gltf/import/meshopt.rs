@@ -362,6 +362,7 @@ mod tests {
                 "QUATERNION needs a byteStride of 8",
             ),
             (json!({"count": 1u64 << 40}), "is more than the"),
+            (json!({"count": MAX_COUNT + 1}), "is more than the"),
             (json!({"count": -1}), "count is -1, not a whole number"),
             (json!({"count": null}), "count is null"),
             (json!({"buffer": "x"}), "buffer is \"x\""),
@@ -385,6 +386,7 @@ mod tests {
             json!({"filter": "EXPONENTIAL", "byteStride": 12}),
             json!({"mode": "TRIANGLES", "byteStride": 4, "count": 6}),
             json!({"byteStride": 256}),
+            json!({"count": MAX_COUNT}),
         ] {
             let mut ext = base.clone();
             for (k, v) in ok.as_object().unwrap() {
@@ -392,6 +394,27 @@ mod tests {
             }
             assert!(parsed(ext.clone()).is_ok(), "{ext}");
         }
+    }
+
+    /// A fallback buffer is zeros, up to the most a file may hold (its
+    /// pages untouched, so even that costs no memory here), and refused
+    /// past it, naming it.
+    #[test]
+    fn a_fallback_buffer_is_zeros_up_to_the_most_a_file_holds() {
+        let path = Path::new("f.glb");
+        assert_eq!(fallback_bytes(3, "buffers[1]", path).unwrap(), [0, 0, 0]);
+        let most = MAX_FILE_BYTES as usize;
+        assert_eq!(
+            fallback_bytes(most, "buffers[1]", path).unwrap().len(),
+            most
+        );
+        let e = fallback_bytes(most + 1, "buffers[1]", path)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("buffers[1]") && e.contains("more than the 1024 MiB"),
+            "{e}"
+        );
     }
 
     /// Round trips through meshoptimizer's encoders: what they write, the
