@@ -168,16 +168,11 @@ impl SceneBuilder<'_> {
         sampler: Sampler,
     ) -> Result<Texture, NoImage> {
         let at = format!("images[{}]", image.index());
-        let named = match (image.name(), image.source()) {
-            (Some(n), gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
-                format!("{at} \"{n}\" ({uri})")
-            }
-            (None, gltf::image::Source::Uri { uri, .. }) if !uri.starts_with("data:") => {
-                format!("{at} ({uri})")
-            }
-            (Some(n), _) => format!("{at} \"{n}\""),
-            (None, _) => at.clone(),
+        let uri = match image.source() {
+            gltf::image::Source::Uri { uri, .. } => Some(uri),
+            gltf::image::Source::View { .. } => None,
         };
+        let named = image_label(&at, image.name(), uri);
         let bytes = self.image_bytes(image, &at, &named)?;
         let decoded = decode_image(&bytes)
             .map_err(|e| NoImage::Unusable(format!("{named}: not a PNG or JPEG image: {e}")))?
@@ -214,6 +209,19 @@ impl SceneBuilder<'_> {
                 })
             }
         }
+    }
+}
+
+/// How a warning names the image at `at` (`images[0]`): with its name and
+/// its file, `images[0] "skin" (skin.png)`; an image in the file (a `data:`
+/// URI, a buffer view) without its bytes.
+fn image_label(at: &str, name: Option<&str>, uri: Option<&str>) -> String {
+    let file = uri.filter(|u| !u.starts_with("data:"));
+    match (name, file) {
+        (Some(n), Some(f)) => format!("{at} \"{n}\" ({f})"),
+        (None, Some(f)) => format!("{at} ({f})"),
+        (Some(n), None) => format!("{at} \"{n}\""),
+        (None, None) => at.to_string(),
     }
 }
 
@@ -478,6 +486,21 @@ mod tests {
         let plain = UvRead::plain(2);
         near(plain.map([0.3, 0.7]), [0.3, 0.7]);
         assert_eq!(plain.set, 2);
+    }
+
+    #[test]
+    fn an_image_is_named_by_its_name_and_file_but_never_its_bytes() {
+        let label = |name, uri| image_label("images[2]", name, uri);
+        assert_eq!(
+            label(Some("skin"), Some("skin.png")),
+            "images[2] \"skin\" (skin.png)"
+        );
+        assert_eq!(label(None, Some("skin.png")), "images[2] (skin.png)");
+        assert_eq!(label(Some("skin"), None), "images[2] \"skin\"");
+        assert_eq!(label(None, None), "images[2]");
+        let embedded = Some("data:image/png;base64,iVBORw0KGgo=");
+        assert_eq!(label(Some("skin"), embedded), "images[2] \"skin\"");
+        assert_eq!(label(None, embedded), "images[2]");
     }
 
     /// Two textures of one image share the decoded texture only when
