@@ -12,7 +12,7 @@ use super::context::Context;
 use super::error::{Context as _, Result};
 use super::guard::{Destroy, Guard};
 use super::memory::{Image, ImageDesc, copy_to_host, image_barrier};
-use super::pipeline::{set_layout, shader_module};
+use super::pipeline::{descriptor_pool, set_layout, shader_module};
 use super::sampled::SampledImage;
 use super::shaders;
 
@@ -74,7 +74,7 @@ fn generate(ctx: &Context, image: &Image) -> Result<()> {
     g.layout = g.make_layout(ctx)?;
     g.module = shader_module(ctx, shaders::NOISE_COMP, "noise.comp")?;
     g.pipeline = g.make_pipeline(ctx)?;
-    g.pool = g.make_pool(ctx)?;
+    g.pool = descriptor_pool(ctx, "noise", &[&NOISE_SLOTS])?;
     let set = g.make_set(ctx, image)?;
     g.dispatch(ctx, image, set)
 }
@@ -131,25 +131,6 @@ impl Generator {
         .ctx("creating the noise pipeline")?[0];
         ctx.namer.name(pipeline, "noise pipeline");
         Ok(pipeline)
-    }
-
-    /// A pool for the one set.
-    fn make_pool(&self, ctx: &Context) -> Result<vk::DescriptorPool> {
-        let sizes = [vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::STORAGE_IMAGE)
-            .descriptor_count(1)];
-        // SAFETY: the device is live; the pool is destroyed with the generator.
-        let pool = unsafe {
-            ctx.device.create_descriptor_pool(
-                &vk::DescriptorPoolCreateInfo::default()
-                    .max_sets(1)
-                    .pool_sizes(&sizes),
-                None,
-            )
-        }
-        .ctx("creating the noise descriptor pool")?;
-        ctx.namer.name(pool, "noise descriptor pool");
-        Ok(pool)
     }
 
     /// The set that names `image` as the volume written.

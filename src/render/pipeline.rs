@@ -52,6 +52,37 @@ pub fn set_layout(ctx: &Context, name: &str, slots: &[Slot]) -> Result<vk::Descr
     Ok(layout)
 }
 
+/// What a pool that holds exactly `sets` needs, each set given by its
+/// layout's slots (one descriptor a slot): the descriptors of each type,
+/// in the order the types first appear.
+pub fn pool_sizes(sets: &[&[Slot]]) -> Vec<vk::DescriptorPoolSize> {
+    let mut sizes: Vec<vk::DescriptorPoolSize> = Vec::new();
+    for &(_, ty, _) in sets.iter().flat_map(|s| s.iter()) {
+        match sizes.iter_mut().find(|p| p.ty == ty) {
+            Some(p) => p.descriptor_count += 1,
+            None => sizes.push(vk::DescriptorPoolSize {
+                ty,
+                descriptor_count: 1,
+            }),
+        }
+    }
+    sizes
+}
+
+/// A descriptor pool for exactly `sets` ([`pool_sizes`]), named `name`;
+/// the caller destroys it.
+pub fn descriptor_pool(ctx: &Context, name: &str, sets: &[&[Slot]]) -> Result<vk::DescriptorPool> {
+    let sizes = pool_sizes(sets);
+    let info = vk::DescriptorPoolCreateInfo::default()
+        .max_sets(sets.len() as u32)
+        .pool_sizes(&sizes);
+    // SAFETY: valid create info; destroyed by the owner.
+    let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }
+        .ctx(format!("creating the {name} descriptor pool"))?;
+    ctx.namer.name(pool, &format!("{name} descriptor pool"));
+    Ok(pool)
+}
+
 /// The descriptor set layouts and pipeline layouts every pipeline uses.
 pub struct Layouts {
     /// Set 0, per frame: uniforms, noise volume, shadow map, instances,
@@ -479,4 +510,60 @@ pub fn compute_pipeline(
 /// The material shaders' fragment SPIR-V names, for the pipelines' labels.
 pub fn material_name(shader: Shader) -> String {
     format!("{} material", shader.name())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::bindings::{ENV_PREFILTER_SLOTS, ENV_SH_SLOTS, ENV_WRITE_SLOTS};
+
+    fn count(sizes: &[vk::DescriptorPoolSize], ty: vk::DescriptorType) -> u32 {
+        sizes
+            .iter()
+            .filter(|p| p.ty == ty)
+            .map(|p| p.descriptor_count)
+            .sum()
+    }
+
+    /// A pool is sized by the slots of the sets it holds: each type once,
+    /// counted over every set, in the order the types first appear.
+    #[test]
+    fn a_pool_holds_every_slot_of_its_sets_by_type() {
+        use vk::DescriptorType as T;
+        let sets: [&[Slot]; 4] = [&TARGET_SLOTS, &BLOOM_SLOTS, &BLOOM_SLOTS, &FRAME_SLOTS];
+        let sizes = pool_sizes(&sets);
+        let types: Vec<_> = sizes.iter().map(|p| p.ty).collect();
+        // The target set's five samplers come first, then bloom's storage
+        // image, then what only set 0 has.
+        assert_eq!(&types[..2], [T::COMBINED_IMAGE_SAMPLER, T::STORAGE_IMAGE]);
+        let each = |ty| {
+            sets.iter()
+                .flat_map(|s| s.iter())
+                .filter(|slot| slot.1 == ty)
+                .count() as u32
+        };
+        for ty in [
+            T::COMBINED_IMAGE_SAMPLER,
+            T::STORAGE_IMAGE,
+            T::UNIFORM_BUFFER,
+            T::STORAGE_BUFFER,
+        ] {
+            assert_eq!(count(&sizes, ty), each(ty), "{ty:?}");
+            assert_eq!(
+                sizes.iter().filter(|p| p.ty == ty).count(),
+                1,
+                "{ty:?} once"
+            );
+        }
+        assert_eq!(count(&sizes, T::STORAGE_IMAGE), 2);
+        // The environment's nine sets: sky, irradiance and table write an
+        // image each; six prefilter levels read the cube and write a level.
+        let mut env: Vec<&[Slot]> = vec![&ENV_WRITE_SLOTS, &ENV_SH_SLOTS, &ENV_WRITE_SLOTS];
+        env.extend([&ENV_PREFILTER_SLOTS[..]; 6]);
+        let sizes = pool_sizes(&env);
+        assert_eq!(count(&sizes, T::STORAGE_IMAGE), 8);
+        assert_eq!(count(&sizes, T::COMBINED_IMAGE_SAMPLER), 7);
+        assert_eq!(count(&sizes, T::STORAGE_BUFFER), 1);
+        assert!(pool_sizes(&[]).is_empty());
+    }
 }

@@ -10,13 +10,13 @@
 
 use ash::vk;
 
-use super::bindings::{bloom, target};
+use super::bindings::{BLOOM_SLOTS, Slot, TARGET_SLOTS, bloom, target};
 use super::context::Context;
 use super::error::{Context as _, Result};
 use super::guard::{Guard, destroy_by_own_method};
 use super::memory::{Image, ImageDesc, Use};
 use super::output::Output;
-use super::pipeline::Layouts;
+use super::pipeline::{Layouts, descriptor_pool};
 use super::volume_scale::{MIN_VOLUME_DIVISOR, volume_extent};
 
 /// The scene pass's colour format when rendering HDR.
@@ -176,25 +176,12 @@ impl SceneTargets {
         } else {
             Vec::new()
         };
-        let sets = 1 + passes.len() as u32;
-        let sizes = [
-            vk::DescriptorPoolSize::default()
-                .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                .descriptor_count(5 + passes.len() as u32),
-            vk::DescriptorPoolSize::default()
-                .ty(vk::DescriptorType::STORAGE_IMAGE)
-                .descriptor_count(passes.len().max(1) as u32),
-        ];
-        let info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(sets)
-            .pool_sizes(&sizes);
+        let mut sets: Vec<&[Slot]> = vec![&TARGET_SLOTS];
+        sets.extend(std::iter::repeat_n(&BLOOM_SLOTS[..], passes.len()));
+        self.pool = descriptor_pool(ctx, name, &sets)?;
         let d = &ctx.device;
         // SAFETY: valid infos; the pool is destroyed in `destroy`.
         // (This holds for every unsafe block of this function.)
-        self.pool = unsafe { d.create_descriptor_pool(&info, None) }
-            .ctx(format!("creating the {name} descriptor pool"))?;
-        ctx.namer
-            .name(self.pool, &format!("{name} descriptor pool"));
         let mut layouts_list = vec![layouts.target];
         layouts_list.extend(std::iter::repeat_n(layouts.bloom_set, passes.len()));
         let alloc = vk::DescriptorSetAllocateInfo::default()

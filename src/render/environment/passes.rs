@@ -15,7 +15,7 @@ use crate::render::context::Context;
 use crate::render::error::{Context as _, Result};
 use crate::render::guard::{Guard, destroy_by_own_method};
 use crate::render::memory::{Buffer, Image};
-use crate::render::pipeline::{compute_pipeline, set_layout};
+use crate::render::pipeline::{compute_pipeline, descriptor_pool, set_layout};
 use crate::render::shaders;
 
 /// Bytes of push constants every environment pass may read.
@@ -238,30 +238,10 @@ pub fn pipeline_layout(
     Ok(layout)
 }
 
-/// A pool for the passes' sets.
+/// A pool for the passes' sets: the sky's, the irradiance's, the lookup
+/// table's and one prefilter set per specular level.
 fn pool(ctx: &Context) -> Result<vk::DescriptorPool> {
-    let sets = 3 + SPECULAR_LEVELS;
-    let sizes = [
-        vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::STORAGE_IMAGE)
-            .descriptor_count(2 + SPECULAR_LEVELS),
-        vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(1 + SPECULAR_LEVELS),
-        vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::STORAGE_BUFFER)
-            .descriptor_count(1),
-    ];
-    // SAFETY: valid create info; destroyed with the passes.
-    let pool = unsafe {
-        ctx.device.create_descriptor_pool(
-            &vk::DescriptorPoolCreateInfo::default()
-                .max_sets(sets)
-                .pool_sizes(&sizes),
-            None,
-        )
-    }
-    .ctx("creating the environment's descriptor pool")?;
-    ctx.namer.name(pool, "environment descriptor pool");
-    Ok(pool)
+    let mut sets: Vec<&[Slot]> = vec![&ENV_WRITE_SLOTS, &ENV_SH_SLOTS, &ENV_WRITE_SLOTS];
+    sets.extend([&ENV_PREFILTER_SLOTS[..]; SPECULAR_LEVELS as usize]);
+    descriptor_pool(ctx, "environment", &sets)
 }

@@ -14,7 +14,7 @@ use crate::render::context::Context;
 use crate::render::error::{Context as _, Result};
 use crate::render::guard::{Destroy, Guard};
 use crate::render::memory::{Buffer, host_read};
-use crate::render::pipeline::{compute_pipeline, set_layout};
+use crate::render::pipeline::{compute_pipeline, descriptor_pool, set_layout};
 use crate::render::shaders;
 
 /// One question for ibl.glsl.
@@ -71,7 +71,7 @@ pub fn ask(
     )?;
     buffer.mapped_mut().copy_from_slice(&bytes);
     p.buffer = Some(buffer);
-    p.pool = probe_pool(ctx)?;
+    p.pool = descriptor_pool(ctx, "ibl probe", &[&PROBE_SLOTS])?;
     let set = p.make_set(ctx)?;
     p.run(ctx, frame_set, set, questions.len() as u32)?;
     let mapped = p.buffer.as_ref().expect("made above").mapped();
@@ -194,25 +194,6 @@ impl Destroy for Prober {
             }
         }
     }
-}
-
-/// A pool for the probe set.
-fn probe_pool(ctx: &Context) -> Result<vk::DescriptorPool> {
-    let sizes = [vk::DescriptorPoolSize::default()
-        .ty(vk::DescriptorType::STORAGE_BUFFER)
-        .descriptor_count(1)];
-    // SAFETY: valid create info; destroyed with the prober.
-    let pool = unsafe {
-        ctx.device.create_descriptor_pool(
-            &vk::DescriptorPoolCreateInfo::default()
-                .max_sets(1)
-                .pool_sizes(&sizes),
-            None,
-        )
-    }
-    .ctx("creating the ibl probe's pool")?;
-    ctx.namer.name(pool, "ibl probe pool");
-    Ok(pool)
 }
 
 #[cfg(test)]

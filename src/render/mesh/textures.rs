@@ -9,10 +9,12 @@ use ash::vk;
 
 use super::pack::TextureSet;
 use crate::common::geometry::{Sampler, Texture};
+use crate::render::bindings::TEXTURE_SLOTS;
 use crate::render::bindings::texture::NORMAL_MAP;
 use crate::render::context::Context;
-use crate::render::error::{Context as _, Result};
+use crate::render::error::Result;
 use crate::render::guard::{Guard, destroy_by_own_method};
+use crate::render::pipeline::descriptor_pool;
 use crate::render::sampled::SampledImage;
 use crate::render::texture::{self, MAPS};
 
@@ -38,16 +40,7 @@ impl Textures {
         maps: &[TextureSet],
         layout: vk::DescriptorSetLayout,
     ) -> Result<Textures> {
-        let sets = maps.len() as u32 + 1;
-        let sizes = [vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(MAPS as u32 * sets)];
-        let info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(sets)
-            .pool_sizes(&sizes);
-        // SAFETY: valid create info; destroyed with the meshes.
-        let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }
-            .ctx("creating the texture descriptor pool")?;
+        let pool = descriptor_pool(ctx, "texture", &vec![&TEXTURE_SLOTS[..]; maps.len() + 1])?;
         // SAFETY: no command buffer binds its sets before the textures are returned.
         let pool = unsafe { Guard::new(ctx, pool) };
         // SAFETY: their uploads ran through `submit_once`, which waited; nothing uses them

@@ -8,7 +8,7 @@ use ash::vk;
 use glam::Mat4;
 use gpu_allocator::MemoryLocation;
 
-use crate::render::bindings::frame;
+use crate::render::bindings::{FRAME_SLOTS, frame};
 use crate::render::context::Context;
 use crate::render::drawlist::{MAX_INSTANCES, MAX_JOINTS, Push};
 use crate::render::environment::{Environment, IRRADIANCE_BYTES};
@@ -17,6 +17,7 @@ use crate::render::guard::Guard;
 use crate::render::layout::{FrameUniforms, PUSH_CONSTANTS_SIZE};
 use crate::render::memory::{Buffer, Image};
 use crate::render::mesh::Meshes;
+use crate::render::pipeline::descriptor_pool;
 use crate::render::sampled::SampledImage;
 
 /// One frame in flight's buffers and set 0.
@@ -42,26 +43,7 @@ pub struct SharedImages<'a> {
 
 /// A descriptor pool for `frames_in_flight` sets 0.
 pub fn frame_pool(ctx: &Context, frames_in_flight: usize) -> Result<vk::DescriptorPool> {
-    let n = frames_in_flight as u32;
-    let sizes = [
-        vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::UNIFORM_BUFFER)
-            .descriptor_count(n),
-        vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(4 * n),
-        vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::STORAGE_BUFFER)
-            .descriptor_count(5 * n),
-    ];
-    let info = vk::DescriptorPoolCreateInfo::default()
-        .max_sets(n)
-        .pool_sizes(&sizes);
-    // SAFETY: valid create info; destroyed with the renderer.
-    let pool = unsafe { ctx.device.create_descriptor_pool(&info, None) }
-        .ctx("creating the descriptor pool")?;
-    ctx.namer.name(pool, "frame descriptor pool");
-    Ok(pool)
+    descriptor_pool(ctx, "frame", &vec![&FRAME_SLOTS[..]; frames_in_flight])
 }
 
 /// Bytes of a slot's uniform buffer.
