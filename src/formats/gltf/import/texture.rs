@@ -503,6 +503,24 @@ mod tests {
         assert_eq!(label(None, embedded), "images[2]");
     }
 
+    /// The names warnings give the pbr maps: glTF's, and ours.
+    #[test]
+    fn each_pbr_map_is_named_as_gltf_names_it_and_as_the_warnings_do() {
+        let maps = [PbrMap::MetalRough, PbrMap::Occlusion, PbrMap::Emissive];
+        assert_eq!(
+            maps.map(PbrMap::gltf_name),
+            [
+                "metallicRoughnessTexture",
+                "occlusionTexture",
+                "emissiveTexture"
+            ]
+        );
+        assert_eq!(
+            maps.map(PbrMap::role),
+            ["metal/rough map", "occlusion map", "emissive map"]
+        );
+    }
+
     /// Two textures of one image share the decoded texture only when
     /// nothing about them differs; otherwise the second is its own, with
     /// the same pixels and bytes.
