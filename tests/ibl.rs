@@ -308,6 +308,16 @@ fn the_irradiance_of_a_known_sky_is_its_analytic_projection() {
 #[test]
 fn the_cube_is_drawn_once_per_sky_and_anew_for_another() {
     let mut gpu = gpu_with(W, H, Settings::default());
+    // Before any frame there is no cube to read, and the reader says why;
+    // the lookup table is made at start-up.
+    let env = gpu.renderer().environment();
+    for e in [
+        env.read_specular(&gpu.ctx, 0).unwrap_err(),
+        env.read_irradiance(&gpu.ctx).unwrap_err(),
+    ] {
+        assert!(e.to_string().contains("render one first"), "{e}");
+    }
+    assert!(env.read_lut(&gpu.ctx).is_ok());
     let blue = Sky {
         zenith: Vec3::new(0.1, 0.2, 0.9),
         horizon: Vec3::new(0.1, 0.2, 0.9),
