@@ -124,7 +124,9 @@ fn nested_nodes_with_a_matrix_and_trs_keep_names_meshes_and_world_pose() {
 #[test]
 fn linear_curves_get_keys_only_on_their_own_key_frames() {
     let im = import("nested.gltf", &Options::default());
-    assert_eq!(im.imported, [0]);
+    // Both animations, as clips: "bob" plays.
+    assert_eq!(im.imported, [0, 1]);
+    assert_eq!(im.playing, None);
     let tl = &im.document.timeline;
     // "bob": translation keys at 0, 0.5, 2 s; rotation at 0, 1 s; 30 fps.
     assert_eq!(tl.fps(), 30.0);

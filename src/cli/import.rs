@@ -1,4 +1,4 @@
-//! `inbetween import`: a glTF 2.0 (`.gltf`, `.glb`) or OBJ file as a
+//! `inbetween import`: a glTF 2.0 (`.gltf`, `.glb`), OBJ or BVH file as a
 //! keyframe file.
 
 use std::path::PathBuf;
@@ -7,12 +7,12 @@ use anyhow::Result;
 use clap::Args;
 
 use super::InterpArg;
-use crate::formats::gltf::Options;
+use crate::formats::gltf::{Imported, Options};
 use crate::formats::{keyframe, open};
 
 #[derive(Args, Debug)]
 pub struct ImportArgs {
-    /// The file to import: .gltf, .glb or .obj.
+    /// The file to import: .gltf, .glb, .obj or .bvh.
     pub input: PathBuf,
     /// Where to write the keyframe file.
     #[arg(long, value_name = "SCENE.json")]
@@ -41,42 +41,16 @@ pub fn run(args: ImportArgs) -> Result<()> {
     for w in &imported.warnings {
         eprintln!("inbetween: warning: {}: {w}", args.input.display());
     }
-    if imported.animations.len() > 1 {
-        let chosen = match imported.imported.len() {
-            0 => "none".to_string(),
-            n if n == imported.animations.len() => "all of them (they play together)".to_string(),
-            _ => imported
-                .imported
-                .iter()
-                .filter_map(|&i| imported.animations.get(i))
-                .cloned()
-                .collect::<Vec<_>>()
-                .join(", "),
-        };
-        eprintln!(
-            "{} animations in {}:\n  {}\nimported {chosen} (choose another with --animation NAME|INDEX)",
-            imported.animations.len(),
-            args.input.display(),
-            imported.animations.join("\n  ")
-        );
-    }
-    let clips = imported.document.clip_names();
-    if !clips.is_empty() {
-        eprintln!(
-            "{} clips (they drive the same nodes): {}; the file plays {} (pick another with --clip NAME \
-             in sample, render, export and play, or the clip menu in the window)",
-            clips.len(),
-            clips.join(", "),
-            clips[0]
-        );
+    if let Some(line) = animation_report(&imported, &args.input.display().to_string()) {
+        eprintln!("{line}");
     }
     keyframe::save(&imported.document, &args.out)?;
     let tl = &imported.document.timeline;
     eprintln!(
-        "wrote {} nodes, {} meshes of their own, {} keyframes at {} fps (for {} interpolation) to {}",
-        tl.scene().len(),
-        tl.scene().meshes().len(),
-        tl.frames().len(),
+        "wrote {}, {} of their own, {} at {} fps (for {} interpolation) to {}",
+        counted(tl.scene().len(), "node"),
+        counted(tl.scene().meshes().len(), "mesh"),
+        counted(tl.frames().len(), "keyframe"),
         tl.fps(),
         match imported.mode {
             crate::anim::Interpolation::Linear => "linear",
@@ -85,4 +59,55 @@ pub fn run(args: ImportArgs) -> Result<()> {
         args.out.display()
     );
     Ok(())
+}
+
+/// What became of a file's animations, in one statement (none for a file
+/// without): its one, every one played together, every one a clip (and
+/// which plays), or the one asked for.
+fn animation_report(imported: &Imported, file: &str) -> Option<String> {
+    let all = &imported.animations;
+    match all.as_slice() {
+        [] => return None,
+        [one] => return Some(format!("imported the one animation in {file}: {one}")),
+        _ => {}
+    }
+    let listed = format!(
+        "{} animations in {file}:\n  {}",
+        all.len(),
+        all.join("\n  ")
+    );
+    let clips = imported.document.clip_names();
+    Some(if !clips.is_empty() {
+        format!(
+            "{listed}\nimported all {} as clips, because they drive the same nodes; the file plays \
+             `{}` (pick another with --clip NAME in sample, render, export and play, or the clip menu \
+             in the window)",
+            clips.len(),
+            clips[0]
+        )
+    } else if imported.imported.len() == all.len() {
+        format!(
+            "{listed}\nimported all {} as one animation: they drive different nodes",
+            all.len()
+        )
+    } else {
+        let chosen: Vec<&str> = imported
+            .imported
+            .iter()
+            .filter_map(|&i| all.get(i).map(String::as_str))
+            .collect();
+        format!(
+            "{listed}\nimported {} (choose another with --animation NAME|INDEX)",
+            chosen.join(", ")
+        )
+    })
+}
+
+/// `1 node`, `2 nodes`, `3 meshes`.
+fn counted(n: usize, noun: &str) -> String {
+    match (n, noun.ends_with('h')) {
+        (1, _) => format!("1 {noun}"),
+        (_, true) => format!("{n} {noun}es"),
+        _ => format!("{n} {noun}s"),
+    }
 }

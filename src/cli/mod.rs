@@ -62,11 +62,12 @@ pub enum Command {
 /// A keyframe file argument; none means the embedded demo.
 #[derive(Args, Debug, Clone)]
 pub struct FileArg {
-    /// Keyframe file (JSON), or a glTF (.gltf, .glb) or OBJ file imported on
-    /// the fly. Without one, the embedded demo.
+    /// Keyframe file (JSON), or a glTF (.gltf, .glb), OBJ or BVH file
+    /// imported on the fly. Without one, the embedded demo.
     pub file: Option<PathBuf>,
-    /// Play this clip of the file (a character's "Walk", "Idle", ...;
-    /// default: the one the file plays).
+    /// Play this clip of the file (a character's "Walk", "Idle", ...; or
+    /// the name of a glTF file's only animation; default: the one the file
+    /// plays).
     #[arg(long, value_name = "NAME")]
     pub clip: Option<String>,
 }
@@ -75,18 +76,26 @@ impl FileArg {
     /// The document, playing `--clip` if given; an import's warnings go to
     /// stderr.
     pub fn load(&self) -> Result<Document> {
-        let (mut doc, name) = match &self.file {
+        let (mut doc, name, playing) = match &self.file {
             Some(path) => {
                 let opened = open::open(path)?;
                 for w in &opened.warnings {
                     eprintln!("inbetween: warning: {}: {w}", path.display());
                 }
-                (opened.document, path.display().to_string())
+                (opened.document, path.display().to_string(), opened.playing)
             }
-            None => (Document::demo(), DEMO_NAME.to_string()),
+            None => (Document::demo(), DEMO_NAME.to_string(), None),
         };
-        if let Some(clip) = &self.clip {
-            doc.play_clip(clip).with_context(|| name.clone())?;
+        match (&self.clip, playing) {
+            (None, _) => {}
+            // A file of one animation has no clips: its name is the one
+            // it plays.
+            (Some(clip), Some(only)) if doc.clips.all.is_empty() => {
+                if *clip != only {
+                    anyhow::bail!("{name}: no clip `{clip}`; the file's one animation is `{only}`");
+                }
+            }
+            (Some(clip), _) => doc.play_clip(clip).with_context(|| name.clone())?,
         }
         Ok(doc)
     }

@@ -100,6 +100,7 @@ pub fn import(path: &Path) -> Result<Imported, GltfError> {
         warnings,
         animations: Vec::new(),
         imported: Vec::new(),
+        playing: None,
         mode: Interpolation::Linear,
     })
 }

@@ -1,10 +1,11 @@
 //! Opening any file a user has: a keyframe file, or a glTF (`.gltf`,
-//! `.glb`) or OBJ file imported on the fly. Every command that takes a FILE
+//! `.glb`), OBJ or BVH (motion capture) file imported on the fly. Every command that takes a FILE
 //! and the window's File > Open go through [`open`], so they accept the
 //! same files and say the same things about them.
 
 use std::path::{Path, PathBuf};
 
+use super::bvh;
 use super::gltf::{self, GltfError, Imported, Options};
 use super::keyframe::{self, FileError};
 use super::obj;
@@ -16,7 +17,7 @@ use crate::common::material::ShaderRegistry;
 pub enum Kind {
     /// An inbetween keyframe file.
     Keyframes,
-    /// A glTF or OBJ file, imported.
+    /// A glTF, OBJ or BVH file, imported.
     Imported,
 }
 
@@ -28,6 +29,9 @@ pub struct Opened {
     /// One line each for what an import skipped or changed (none for a
     /// keyframe file).
     pub warnings: Vec<String>,
+    /// The name of the one animation an imported document plays when it
+    /// has no clips (see [`Imported::playing`]).
+    pub playing: Option<String>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -38,14 +42,20 @@ pub enum OpenError {
     Import(#[from] GltfError),
 }
 
+/// The extensions of the files imported rather than loaded.
+pub const IMPORTED_EXTENSIONS: [&str; 4] = ["gltf", "glb", "obj", "bvh"];
+
+/// Whether `path`'s extension is `ext`, in any case.
+fn has_extension(path: &Path, ext: &str) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case(ext))
+}
+
 /// Whether `path` names a file to import (by its extension: `.gltf`,
-/// `.glb`, `.obj`, any case) rather than a keyframe file.
+/// `.glb`, `.obj`, `.bvh`, any case) rather than a keyframe file.
 pub fn is_importable(path: &Path) -> bool {
-    path.extension().and_then(|e| e.to_str()).is_some_and(|e| {
-        ["gltf", "glb", "obj"]
-            .iter()
-            .any(|x| e.eq_ignore_ascii_case(x))
-    })
+    IMPORTED_EXTENSIONS.iter().any(|x| has_extension(path, x))
 }
 
 /// Opens `path`: a keyframe file as it is, a glTF or OBJ file imported with
@@ -63,24 +73,25 @@ pub fn open_in(path: &Path, tables: &ShaderRegistry) -> Result<Opened, OpenError
             document: imported.document,
             kind: Kind::Imported,
             warnings: imported.warnings,
+            playing: imported.playing,
         })
     } else {
         Ok(Opened {
             document: keyframe::load_in(path, tables)?,
             kind: Kind::Keyframes,
             warnings: Vec::new(),
+            playing: None,
         })
     }
 }
 
-/// Imports a glTF (`.gltf`, `.glb`) or OBJ (`.obj`) file, by its extension.
+/// Imports a glTF (`.gltf`, `.glb`), OBJ (`.obj`) or BVH (`.bvh`) file, by
+/// its extension. `options` are glTF's; a BVH file's fps is its own.
 pub fn import(path: &Path, options: &Options) -> Result<Imported, GltfError> {
-    let is_obj = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
-    if is_obj {
+    if has_extension(path, "obj") {
         obj::import(path)
+    } else if has_extension(path, "bvh") {
+        bvh::import(path)
     } else {
         gltf::import(path, options)
     }
@@ -98,7 +109,7 @@ mod tests {
 
     #[test]
     fn imports_go_by_extension_in_any_case() {
-        for p in ["a.gltf", "b.GLB", "dir/c.Obj"] {
+        for p in ["a.gltf", "b.GLB", "dir/c.Obj", "walk.Bvh"] {
             assert!(is_importable(Path::new(p)), "{p}");
         }
         for p in ["a.json", "b", "c.gltf.json", "glb"] {

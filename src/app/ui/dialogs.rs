@@ -9,14 +9,14 @@ use egui_file_dialog::{DialogState, FileDialog};
 use crate::app::editor::{Answer, Command, Editor};
 
 /// The files File > Import… reads (and File > Open also opens).
-const MODELS: &str = "Models to import (*.gltf, *.glb, *.obj)";
-const MODEL_EXTENSIONS: [&str; 3] = ["gltf", "glb", "obj"];
+const MODELS: &str = "Models and motion to import (*.gltf, *.glb, *.obj, *.bvh)";
+use crate::formats::open::IMPORTED_EXTENSIONS as MODEL_EXTENSIONS;
 
 /// What a file dialog was opened for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Purpose {
     Open,
-    /// File > Import…: a glTF or OBJ file, opened as a new document.
+    /// File > Import…: a glTF, OBJ or BVH file, opened as a new document.
     Import,
     SaveAs,
     CaptureDir,

@@ -9,9 +9,9 @@
 //! back, so a round trip keeps everything.
 
 mod accessor;
-mod curve;
+pub(crate) mod curve;
 pub mod export;
-mod fit;
+pub(crate) mod fit;
 pub mod import;
 
 use std::path::{Path, PathBuf};

@@ -83,10 +83,14 @@ pub struct Imported {
     pub warnings: Vec<String>,
     /// The file's animations as `0 "walk"`, in order.
     pub animations: Vec<String>,
-    /// The animations imported, by index: the one asked for, or every one
-    /// when they drive disjoint channels (Blender's one action per object),
-    /// else the first.
+    /// The animations imported, by index: the one asked for, or else every
+    /// one (played together when they drive disjoint channels, Blender's
+    /// one action per object; else as clips, the first played).
     pub imported: Vec<usize>,
+    /// The name of the one animation the document plays when it has no
+    /// clips (the file's only animation, or the one asked for): `--clip`
+    /// accepts it.
+    pub playing: Option<String>,
     /// The interpolation the keyframes are fitted for: play them so.
     pub mode: Interpolation,
 }
@@ -150,10 +154,11 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         document,
         warnings: warnings.into_lines(),
         animations,
-        imported: groups
-            .first()
-            .map(|g| g.iter().map(|a| a.index()).collect())
-            .unwrap_or_default(),
+        imported: groups.iter().flatten().map(|a| a.index()).collect(),
+        playing: match groups.as_slice() {
+            [one] if one.len() == 1 => one[0].name().map(str::to_string),
+            _ => None,
+        },
         mode: playback.mode,
     })
 }
