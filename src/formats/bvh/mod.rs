@@ -19,9 +19,10 @@
 //!   Time frames a second: a whole number when the frame time is that
 //!   number's written to six places (0.041667 is 24).
 //!
-//! The keys are fitted to the frames as a glTF file's linear curves are
-//! ([`crate::formats::gltf::fit`]): every frame of a joint that moves is a
-//! key; a channel that never changes is not keyed after frame 0.
+//! The keys are made from the frames as a glTF file's are from its curves
+//! ([`crate::formats::gltf::fit::keyed_on_frames`]): every frame of a joint
+//! that moves is a key, its Euler angles running on from frame to frame; a
+//! joint whose channels never change is not keyed after frame 0.
 
 pub mod parse;
 mod skeleton;
@@ -74,12 +75,10 @@ pub fn import_text(text: &str, path: &Path) -> Result<Imported, GltfError> {
         tangents: Tangents::Uniform,
     };
     let frames = bvh.frames() as u32;
-    let mut timeline =
-        fit::fit(scene, &curves, frames.saturating_sub(1), &playback).map_err(|e| {
-            GltfError::Unsupported {
-                path: path.to_path_buf(),
-                detail: format!("the motion cannot be keyed: {e}"),
-            }
+    let mut timeline = fit::keyed_on_frames(scene, &curves, frames.saturating_sub(1), &playback)
+        .map_err(|e| GltfError::Unsupported {
+            path: path.to_path_buf(),
+            detail: format!("the motion cannot be keyed: {e}"),
         })?;
     timeline.set_length(frames.max(1));
     let mut warnings = Vec::new();

@@ -54,6 +54,11 @@ impl Track {
         let k = self.times.partition_point(|&x| x <= t) - 1;
         let td = self.times[k + 1] - self.times[k];
         let s = (t - self.times[k]) / td;
+        if s == 0.0 {
+            // On a key (every frame of a BVH file's motion): every
+            // interpolation gives the key itself.
+            return self.finish(self.key(k));
+        }
         match self.interp {
             Interp::Step => self.finish(self.key(k)),
             Interp::Linear if self.rotation => {

@@ -213,17 +213,47 @@ pub fn fit(
         }
         key_all(&mut tl, added)?;
     }
-    // The final keys with Euler angles that run on from key to key (190°
-    // after 170°, not −170°): the same rotations, easier to edit.
+    keyed_at(scene, curves, &keys, p)
+}
+
+/// A timeline of `scene` keyed from `curves` at every frame that is one of
+/// their key times, and at frame 0 (a node that never moves is keyed at
+/// frame 0 only). It reproduces them at every frame from 0 to `last` when
+/// each track has a key on every one of those frames (a BVH file's
+/// motion); [`fit`] adds the keys other curves need.
+pub fn keyed_on_frames(
+    scene: Scene,
+    curves: &[NodeCurves],
+    last: u32,
+    p: &Playback,
+) -> Result<Timeline, TimelineError> {
+    let keys: Vec<BTreeSet<u32>> = curves.iter().map(|c| first_keys(c, last, p.fps)).collect();
+    keyed_at(scene, curves, &keys, p)
+}
+
+/// The timeline of `scene` with node `n` keyed from its curves at the
+/// frames `keys[n]`, its Euler angles running on from key to key (190°
+/// after 170°, not −170°): the same rotations, easier to edit.
+fn keyed_at(
+    scene: Scene,
+    curves: &[NodeCurves],
+    keys: &[BTreeSet<u32>],
+    p: &Playback,
+) -> Result<Timeline, TimelineError> {
     let mut out: Vec<Key> = Vec::new();
-    for (n, (c, frames)) in curves.iter().zip(&keys).enumerate() {
+    for (n, (c, frames)) in curves.iter().zip(keys).enumerate() {
         let mut previous = Vec3::ZERO;
         for &f in frames {
-            let mut key = key_of(c, n, f, p.fps);
-            let (_, q, _) = c.at(time(f, p.fps));
-            key.2.rotation_deg = continuing(q, previous);
-            previous = key.2.rotation_deg;
-            out.push(key);
+            let t = time(f, p.fps);
+            let (translation, q, scale) = c.at(t);
+            let rotation_deg = continuing(q, previous);
+            previous = rotation_deg;
+            let transform = Transform {
+                translation,
+                rotation_deg,
+                scale,
+            };
+            out.push((f, n, transform, c.weights_at(t)));
         }
     }
     let first: Vec<Transform> = out.iter().filter(|k| k.0 == 0).map(|k| k.2).collect();
