@@ -1,6 +1,6 @@
 //! Importing motion capture: a BVH file of 10,000 frames and 60 joints (a
 //! root with six channels, 59 joints with three, every one moving at every
-//! frame: 1.83 million values, 15 MiB of text), read, parsed and keyed, as
+//! frame: 1.83 million values, 18 MiB of text), read, parsed and keyed, as
 //! `inbetween walk.bvh` opens it. Target: at most 0.5 s.
 //!
 //! Run: `cargo bench --bench bvh`. The file is written into the target

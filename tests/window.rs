@@ -117,9 +117,17 @@ fn frames_in(dir: &Path) -> Vec<u32> {
 #[test]
 fn captured_frames_equal_render_pixel_for_pixel() {
     let pendulum = support::asset("pendulum-chain.json");
+    let mocap = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/bvh/cmu_style.bvh")
+        .display()
+        .to_string();
     // The embedded demo as it starts, then another file (its own camera and
-    // light) opened over it.
-    for (name, open) in [("demo", None), ("opened", Some(pendulum.as_str()))] {
+    // light) opened over it, then a BVH file (imported, its bones skinned).
+    for (name, open) in [
+        ("demo", None),
+        ("opened", Some(pendulum.as_str())),
+        ("mocap", Some(mocap.as_str())),
+    ] {
         let dir = scratch(&format!("same_{name}"));
         let (window, rendered) = (dir.join("window"), dir.join("render"));
         let window_s = window.display().to_string();

@@ -40,7 +40,7 @@ fn file_menu(
     }
     if ui
         .button("Import…")
-        .on_hover_text("A glTF (.gltf, .glb) or OBJ model; Save writes a keyframe file beside it")
+        .on_hover_text("A glTF (.gltf, .glb) or OBJ model, or BVH motion capture; Save writes a keyframe file beside it")
         .clicked()
     {
         *open_dialog = Some(Purpose::Import);

@@ -63,8 +63,14 @@ impl App {
         }
         if let Some(path) = self.opts.open.clone() {
             self.editor.apply(Command::Open(path.clone()));
-            // A script must not go on with another document than it asked for.
-            if self.editor.path() != Some(path.as_path()) {
+            // A script must not go on with another document than it asked
+            // for (an imported file's document saves beside it).
+            let saves_to = if crate::formats::open::is_importable(&path) {
+                crate::formats::open::keyframe_path(&path)
+            } else {
+                path.clone()
+            };
+            if self.editor.path() != Some(saves_to.as_path()) {
                 let why = self.editor.prompts().message.as_ref();
                 return Err(anyhow!("--open: {}", why.map_or("", |m| m.text.as_str())));
             }
