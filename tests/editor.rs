@@ -1172,6 +1172,55 @@ fn playing_another_clip_is_one_undo_step() {
     assert!(error(&e).contains("no clip `run`"), "{}", error(&e));
 }
 
+/// Making, renaming and deleting clips: each one undo step, refused with
+/// the reason where the name is taken or the clip is the last.
+#[test]
+fn clips_are_made_renamed_and_deleted_one_undo_step_each() {
+    let mut e = editor();
+    let demo = e.doc().clone();
+    edit(
+        &mut e,
+        Edit::NewClip {
+            name: "wave".into(),
+            copy: false,
+        },
+    );
+    assert_eq!(e.doc().clip_names(), ["Action", "wave"]);
+    assert_eq!(e.doc().active_clip(), Some("wave"));
+    assert_eq!(e.doc().timeline.frames(), [0]);
+    assert_eq!(e.history().undo_label(), Some("New clip wave"));
+    edit(
+        &mut e,
+        Edit::NewClip {
+            name: "wave".into(),
+            copy: true,
+        },
+    );
+    assert_eq!(error(&e), "there is a clip `wave` already");
+    edit(
+        &mut e,
+        Edit::RenameClip {
+            from: "wave".into(),
+            to: "walk".into(),
+        },
+    );
+    assert_eq!(e.doc().clip_names(), ["Action", "walk"]);
+    assert_eq!(e.history().undo_label(), Some("Rename clip wave to walk"));
+    edit(&mut e, Edit::DeleteClip("walk".into()));
+    assert_eq!(e.doc().clip_names(), ["Action"]);
+    assert_eq!(e.doc().timeline, demo.timeline);
+    edit(&mut e, Edit::DeleteClip("Action".into()));
+    assert!(error(&e).contains("only clip"), "{}", error(&e));
+    // Back, one step at a time, to the demo as it was.
+    e.apply(Command::Undo);
+    assert_eq!(e.doc().clip_names(), ["Action", "walk"]);
+    assert_eq!(e.doc().active_clip(), Some("walk"));
+    e.apply(Command::Undo);
+    assert_eq!(e.doc().clip_names(), ["Action", "wave"]);
+    e.apply(Command::Undo);
+    assert_eq!(e.doc(), &demo);
+}
+
 /// The motion path is the node's world position at every frame, as `sample`
 /// reports it (the pose's world matrices), in the panel's interpolation; at the
 /// current frame it shows the unkeyed pose being edited.

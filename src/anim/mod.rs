@@ -4,6 +4,7 @@
 //! ([`crate::generate`]) build on it.
 
 pub mod channel;
+pub mod clips;
 pub mod curve;
 pub mod document;
 #[cfg(test)]
@@ -17,8 +18,9 @@ pub mod stage_spec;
 pub mod timeline;
 
 pub use channel::{Channel, Property};
+pub use clips::{Clip, ClipError, Clips, FIRST_CLIP};
 pub use curve::{Interpolation, KeyShape, RotationCurve, Tangents};
-pub use document::{Clip, ClipError, Clips, Document};
+pub use document::Document;
 pub use overrides::Overrides;
 pub use pose::Pose;
 pub use scene::{EditNode, Mesh, Node, NodeId, Scene, SceneError, Source, Transform, TreeEdit};

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 
-use super::InterpArg;
+use super::{InterpArg, counted};
 use crate::formats::gltf::{Imported, Options};
 use crate::formats::{keyframe, open};
 
@@ -101,13 +101,4 @@ fn animation_report(imported: &Imported, file: &str) -> Option<String> {
             chosen.join(", ")
         )
     })
-}
-
-/// `1 node`, `2 nodes`, `3 meshes`.
-fn counted(n: usize, noun: &str) -> String {
-    match (n, noun.ends_with('h')) {
-        (1, _) => format!("1 {noun}"),
-        (_, true) => format!("{n} {noun}es"),
-        _ => format!("{n} {noun}s"),
-    }
 }

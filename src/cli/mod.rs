@@ -10,6 +10,7 @@ use crate::anim::Document;
 use crate::anim::Interpolation;
 use crate::formats::open;
 
+mod clip;
 mod export;
 mod generate;
 mod import;
@@ -52,8 +53,10 @@ pub enum Command {
     Generate(generate::GenerateArgs),
     /// Write the animation as glTF 2.0 (.gltf or .glb).
     Export(export::ExportArgs),
-    /// Read a glTF 2.0 (.gltf, .glb) or OBJ file into a keyframe file.
+    /// Read a glTF 2.0 (.gltf, .glb), OBJ or BVH file into a keyframe file.
     Import(import::ImportArgs),
+    /// List a file's clips, or make, rename or delete one, or set its length.
+    Clip(clip::ClipArgs),
     /// Make the README's gallery from the current code: a contact sheet of
     /// every example, the demo as a GIF, before/after pictures of each feature.
     Reel(reel::ReelArgs),
@@ -156,6 +159,15 @@ impl std::str::FromStr for FrameRange {
     }
 }
 
+/// `1 node`, `2 nodes`, `3 meshes`.
+pub(crate) fn counted(n: usize, noun: &str) -> String {
+    match (n, noun.ends_with('h')) {
+        (1, _) => format!("1 {noun}"),
+        (_, true) => format!("{n} {noun}es"),
+        _ => format!("{n} {noun}s"),
+    }
+}
+
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Sample(args)) => sample::run(args),
@@ -166,6 +178,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Generate(args)) => generate::run(args),
         Some(Command::Export(args)) => export::run(args),
         Some(Command::Import(args)) => import::run(args),
+        Some(Command::Clip(args)) => clip::run(args),
         None => play::run(cli.play),
     }
 }
@@ -201,4 +214,17 @@ fn progress_bar(len: u64, message: String) -> indicatif::ProgressBar {
     );
     bar.set_message(message);
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::counted;
+
+    #[test]
+    fn counts_say_one_or_the_plural() {
+        assert_eq!(counted(1, "node"), "1 node");
+        assert_eq!(counted(0, "node"), "0 nodes");
+        assert_eq!(counted(2, "mesh"), "2 meshes");
+        assert_eq!(counted(1, "mesh"), "1 mesh");
+    }
 }

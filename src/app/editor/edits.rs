@@ -48,6 +48,9 @@ impl Editor {
             Edit::AddNode { parent, shape } => self.add_node(parent, shape),
             Edit::DeleteNode(node) => self.delete_node(node),
             Edit::PlayClip(name) => self.play_clip(name),
+            Edit::NewClip { name, copy } => self.new_clip(name, copy),
+            Edit::RenameClip { from, to } => self.rename_clip(from, to),
+            Edit::DeleteClip(name) => self.delete_clip(name),
             Edit::RenameNode { node, name } => self.rename(node, name),
             Edit::DuplicateNode(node) => self.duplicate(node),
             Edit::Reparent {
@@ -152,6 +155,33 @@ impl Editor {
             s.doc_mut().play_clip(&name)?;
             s.overrides.clear();
             Ok(format!("Play clip {name}"))
+        })
+    }
+
+    fn new_clip(&mut self, name: String, copy: bool) -> Result<(), EditError> {
+        self.history.edit(None, |s| {
+            s.doc_mut().new_clip(&name, copy)?;
+            s.overrides.clear();
+            Ok(if copy {
+                format!("New clip {name}, a copy")
+            } else {
+                format!("New clip {name}")
+            })
+        })
+    }
+
+    fn rename_clip(&mut self, from: String, to: String) -> Result<(), EditError> {
+        self.history.edit(None, |s| {
+            s.doc_mut().rename_clip(&from, &to)?;
+            Ok(format!("Rename clip {from} to {to}"))
+        })
+    }
+
+    fn delete_clip(&mut self, name: String) -> Result<(), EditError> {
+        self.history.edit(None, |s| {
+            s.doc_mut().delete_clip(&name)?;
+            s.overrides.clear();
+            Ok(format!("Delete clip {name}"))
         })
     }
 

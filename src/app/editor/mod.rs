@@ -115,6 +115,19 @@ pub enum Edit {
     /// Plays another of the document's clips (the timeline's keys go back
     /// to their own clip).
     PlayClip(String),
+    /// Makes a clip and plays it: empty (the pose of this clip's frame 0)
+    /// or a copy of the clip playing.
+    NewClip {
+        name: String,
+        copy: bool,
+    },
+    RenameClip {
+        from: String,
+        to: String,
+    },
+    /// Deletes a clip (not the document's last); where it plays, its
+    /// neighbour plays.
+    DeleteClip(String),
     RenameNode {
         node: usize,
         name: String,

@@ -174,26 +174,103 @@ fn capture(
     }
 }
 
-/// The file's clips of this scene, where it has any: which one plays.
+/// The document's clips: which one plays (where it has several), and the
+/// Clip menu that makes, renames and deletes them.
 fn clips(ui: &mut egui::Ui, editor: &Editor, out: &mut Vec<Command>) {
     let clips = editor.doc().clip_names();
-    if clips.is_empty() {
-        return;
-    }
     ui.separator();
-    room_for(ui, 200.0);
-    let playing = editor.doc().active_clip().unwrap_or_default().to_string();
-    egui::ComboBox::from_label("clip")
-        .selected_text(&playing)
-        .show_ui(ui, |ui| {
-            for name in &clips {
-                if ui.selectable_label(*name == playing, name).clicked() && *name != playing {
-                    out.push(Command::Edit(Edit::PlayClip(name.clone())));
+    room_for(ui, if clips.is_empty() { 60.0 } else { 240.0 });
+    let playing = editor.doc().active_clip().map(str::to_string);
+    if let Some(playing) = &playing {
+        egui::ComboBox::from_label("clip")
+            .selected_text(playing)
+            .show_ui(ui, |ui| {
+                for name in &clips {
+                    if ui.selectable_label(name == playing, name).clicked() && name != playing {
+                        out.push(Command::Edit(Edit::PlayClip(name.clone())));
+                    }
                 }
-            }
-        })
-        .response
-        .on_hover_text("The file's animations of this scene: a walk, an idle, ...");
+            })
+            .response
+            .on_hover_text("The file's animations of this scene: a walk, an idle, ...");
+    }
+    // The menu has a text field: a click in it must not close the menu.
+    let config = egui::containers::menu::MenuConfig::new()
+        .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+    egui::containers::menu::MenuButton::new("Clip")
+        .config(config)
+        .ui(ui, |ui| clip_menu(ui, &clips, playing.as_deref(), out))
+        .0
+        .on_hover_text("Make a clip (empty, or a copy of this one), rename or delete one");
+}
+
+/// New (empty or a copy), rename and delete, with the name typed here.
+fn clip_menu(ui: &mut egui::Ui, clips: &[String], playing: Option<&str>, out: &mut Vec<Command>) {
+    let id = ui.make_persistent_id("clip name");
+    let mut name: String = ui
+        .data_mut(|d| d.get_temp(id))
+        .unwrap_or_else(|| free_clip_name(clips));
+    ui.horizontal(|ui| {
+        ui.label("Name");
+        ui.add(egui::TextEdit::singleline(&mut name).desired_width(140.0));
+    });
+    ui.data_mut(|d| d.insert_temp(id, name.clone()));
+    let taken = clips.contains(&name);
+    let usable = !name.trim().is_empty() && !taken;
+    let mut pushed = None;
+    if ui
+        .add_enabled(usable, egui::Button::new("New empty clip"))
+        .on_hover_text("This clip's frame-0 pose, keyed there only")
+        .clicked()
+    {
+        pushed = Some(Edit::NewClip {
+            name: name.clone(),
+            copy: false,
+        });
+    }
+    if ui
+        .add_enabled(usable, egui::Button::new("New copy of this clip"))
+        .clicked()
+    {
+        pushed = Some(Edit::NewClip {
+            name: name.clone(),
+            copy: true,
+        });
+    }
+    if let Some(p) = playing {
+        if ui
+            .add_enabled(usable, egui::Button::new(format!("Rename {p} to this")))
+            .clicked()
+        {
+            pushed = Some(Edit::RenameClip {
+                from: p.to_string(),
+                to: name.clone(),
+            });
+        }
+        if ui
+            .add_enabled(clips.len() > 1, egui::Button::new(format!("Delete {p}")))
+            .clicked()
+        {
+            pushed = Some(Edit::DeleteClip(p.to_string()));
+        }
+    }
+    if taken {
+        ui.weak(format!("there is a clip `{name}` already"));
+    }
+    if let Some(edit) = pushed {
+        // The next time the menu opens, it offers a fresh name.
+        ui.data_mut(|d| d.remove::<String>(id));
+        out.push(Command::Edit(edit));
+        ui.close();
+    }
+}
+
+/// `Clip`, or the first of `Clip.001`, `Clip.002`, ... no clip has.
+fn free_clip_name(clips: &[String]) -> String {
+    std::iter::once("Clip".to_string())
+        .chain((1..).map(|k| format!("Clip.{k:03}")))
+        .find(|n| !clips.contains(n))
+        .expect("some number is free")
 }
 
 /// The frame rate and the length.
