@@ -102,3 +102,50 @@ fn animation_report(imported: &Imported, file: &str) -> Option<String> {
         )
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report(file: &str, animation: Option<&str>) -> Option<String> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        let options = Options {
+            animation: animation.map(str::to_string),
+            ..Options::default()
+        };
+        animation_report(&open::import(&path, &options).unwrap(), "F")
+    }
+
+    #[test]
+    fn the_report_says_one_thing_about_the_animations() {
+        assert_eq!(
+            report("tests/blender/rig.glb", None).unwrap(),
+            "imported the one animation in F: 0 \"rigAction\""
+        );
+        let listed = "2 animations in F:\n  0 \"bob\"\n  1 \"spin\"\n";
+        assert_eq!(
+            report("tests/gltf/nested.gltf", None).unwrap(),
+            format!(
+                "{listed}imported all 2 as clips, because they drive the same nodes; the file \
+                 plays `bob` (pick another with --clip NAME in sample, render, export and play, \
+                 or the clip menu in the window)"
+            )
+        );
+        assert_eq!(
+            report("tests/gltf/nested.gltf", Some("spin")).unwrap(),
+            format!("{listed}imported 1 \"spin\" (choose another with --animation NAME|INDEX)")
+        );
+        assert!(
+            report("tests/blender/actions.glb", None)
+                .unwrap()
+                .ends_with("\nimported all 3 as one animation: they drive different nodes")
+        );
+        let mut none = open::import(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb"),
+            &Options::default(),
+        )
+        .unwrap();
+        none.animations.clear();
+        assert_eq!(animation_report(&none, "F"), None);
+    }
+}

@@ -233,6 +233,91 @@ mod tests {
         }
     }
 
+    fn imported(text: &str) -> Imported {
+        import_text(text, Path::new("walk.bvh")).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    const ARM: &str = "HIERARCHY\nROOT hips\n{\n OFFSET 0 1 0\n CHANNELS 3 Xposition Yposition Zposition\n JOINT arm\n {\n  OFFSET 0 2 0\n  CHANNELS 1 Zrotation\n  JOINT hand\n  {\n   OFFSET 0 3 0\n   CHANNELS 1 Xrotation\n   End Site\n   {\n    OFFSET 0 1 0\n   }\n  }\n }\n}\nMOTION\nFrames: 3\nFrame Time: 0.5\n0 1 0 0 5\n0 1 0 90 5\n0 1 0 45 5\n";
+
+    #[test]
+    fn a_joint_that_never_moves_is_keyed_at_frame_0_only() {
+        let im = imported(ARM);
+        let tl = &im.document.timeline;
+        assert_eq!(tl.fps(), 2.0);
+        assert_eq!(tl.length(), 3);
+        // hips: positions that stay; arm: a rotation that moves; hand: one
+        // that stays at 5°, kept from frame 0 on.
+        assert_eq!(tl.node_frames(0), [0]);
+        assert_eq!(tl.node_frames(1), [0, 1, 2]);
+        assert_eq!(tl.node_frames(2), [0]);
+        assert!((tl.sample(2, Interpolation::Linear)[2].rotation_deg.x - 5.0).abs() < 1e-4);
+        assert_eq!(im.playing.as_deref(), Some("walk"));
+        assert!(im.warnings.is_empty());
+    }
+
+    #[test]
+    fn the_bones_are_drawn_from_each_joint_to_the_next_at_rest() {
+        let im = imported(ARM);
+        let scene = im.document.timeline.scene();
+        assert_eq!(scene.nodes()[3].name, "walk");
+        let mesh = &scene.meshes()[0];
+        let skin = mesh.skin.as_ref().unwrap();
+        // Heads at rest: the OFFSETs summed down the chain.
+        let heads: Vec<Vec3> = skin
+            .inverse_bind
+            .iter()
+            .map(|m| -m.w_axis.truncate())
+            .collect();
+        assert_eq!(
+            heads,
+            [Vec3::Y, Vec3::new(0.0, 3.0, 0.0), Vec3::new(0.0, 6.0, 0.0)]
+        );
+        let top = mesh
+            .geometry
+            .vertices
+            .iter()
+            .map(|v| mesh.placement.transform_point3(Vec3::from(v.position)).y)
+            .fold(f32::MIN, f32::max);
+        // The hand's bone ends at its End Site, 7 up.
+        assert!((top - 7.0).abs() < 1e-5, "{top}");
+    }
+
+    #[test]
+    fn a_file_without_frames_or_bones_or_with_repeated_names_imports() {
+        // No frames: the rest pose.
+        let still = imported(&ARM.replace("Frames: 3", "Frames: 0"));
+        assert_eq!(still.document.timeline.frames(), [0]);
+        assert_eq!(still.document.timeline.length(), 1);
+        assert_eq!(
+            still.document.timeline.sample(0, Interpolation::Linear)[1].translation,
+            Vec3::new(0.0, 2.0, 0.0)
+        );
+        // One joint, no bone to draw: no mesh, no node for one.
+        let one = imported(
+            "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 1 Yrotation\n}\nMOTION\nFrames: 2\nFrame Time: 1\n0\n10\n",
+        );
+        assert_eq!(one.document.timeline.scene().len(), 1);
+        assert!(one.document.timeline.scene().meshes().is_empty());
+        // Names said twice and three times: made unique, and said so.
+        let twice = imported(
+            &ARM.replace("JOINT arm", "JOINT hips")
+                .replace("JOINT hand", "JOINT hips"),
+        );
+        let names: Vec<&str> = twice
+            .document
+            .timeline
+            .scene()
+            .nodes()
+            .iter()
+            .map(|n| n.name.as_str())
+            .collect();
+        assert_eq!(names, ["hips", "hips.001", "hips.002", "walk"]);
+        assert_eq!(
+            twice.warnings,
+            ["2 repeated joint names were made unique (`name.001`, ...)"]
+        );
+    }
+
     fn joint(channels: &[Channel]) -> Joint {
         Joint {
             name: "j".into(),

@@ -538,7 +538,7 @@ mod tests {
 
     #[test]
     fn a_broken_hierarchy_names_its_line() {
-        let cases: [(&str, &str, usize, &str); 12] = [
+        let cases: [(&str, &str, usize, &str); 13] = [
             (
                 "HIERARCHY\n",
                 "HIERARCHIES\n",
@@ -606,6 +606,12 @@ mod tests {
                 18,
                 "unexpected `0.5` after the frame time",
             ),
+            (
+                "Frame Time: 0.5",
+                "Frame Tyme: 0.5",
+                18,
+                "expected `Time:`, found `Tyme:`",
+            ),
         ];
         for (from, to, line, detail) in cases {
             let text = TWO.replacen(from, to, 1);
@@ -668,6 +674,16 @@ mod tests {
         assert_eq!(
             error_of(&text).detail,
             "1000000 frames of 102 channels is more than the 100000000 values inbetween reads"
+        );
+        // Exactly the most: read (and here cut short).
+        let exact = text.replacen(
+            "CHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation Zrotation",
+            "CHANNELS 4 Xposition Yposition Zposition Xrotation",
+            1,
+        );
+        assert_eq!(
+            error_of(&exact).detail,
+            "the file ends after 0 of its 1000000 frames"
         );
     }
 }
