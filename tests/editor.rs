@@ -1221,6 +1221,103 @@ fn clips_are_made_renamed_and_deleted_one_undo_step_each() {
     assert_eq!(e.doc(), &demo);
 }
 
+/// Pose tools on a motion-capture skeleton (CMU names, symmetric across
+/// x = 0 at rest): the whole pose pasted mirrored puts every joint where
+/// its partner was, reflected; one undo step; reset puts the joints at
+/// rest; the other side's joint is selected by name.
+#[test]
+fn a_pose_is_copied_pasted_mirrored_and_reset() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bvh/cmu_style.bvh");
+    let doc = inbetween::formats::open::open(&path).unwrap().document;
+    let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
+    edit(&mut e, Edit::PastePose { mirrored: false });
+    assert_eq!(error(&e), "no pose copied yet: Pose > Copy pose first");
+    e.apply(Command::JumpTo(40));
+    let at = |e: &Editor, name: &str| {
+        let n = node(e, name);
+        e.pose().world(n).w_axis.truncate()
+    };
+    let scene = doc.timeline.scene().clone();
+    let joints: Vec<String> = scene.nodes()[..31].iter().map(|n| n.name.clone()).collect();
+    let before: Vec<Vec3> = joints.iter().map(|j| at(&e, j)).collect();
+    e.apply(Command::CopyPose);
+    assert_eq!(e.pose_copied(), 32);
+    edit(&mut e, Edit::PastePose { mirrored: true });
+    assert_eq!(
+        e.history().undo_label(),
+        Some("Paste pose mirrored (32 nodes)")
+    );
+    let size = 30.0;
+    // The plane is fitted through the partners' midpoints at rest: the
+    // legs' at x = 0, the arms' at 0.09 (CMU's spine leans to one side),
+    // so x = 7 × 0.09 / 12 over the twelve pairs. The legs' rest is
+    // symmetric about the hips: they and the hips land on the reflection.
+    let plane = 7.0 * 0.09 / 12.0;
+    let mirrored = |j: &str| inbetween::anim::mirror::mirror_name(j).unwrap_or(j.to_string());
+    for (j, was) in joints.iter().zip(&before) {
+        let other = mirrored(j);
+        let got = at(&e, &other);
+        if j == "Hips" || j.contains("Leg") || j.contains("Foot") || j.contains("Toe") {
+            let want = Vec3::new(2.0 * plane - was.x, was.y, was.z);
+            assert!(
+                got.distance(want) < 1e-5 * size,
+                "{j} -> {other}: {got} against {want}"
+            );
+        }
+    }
+    // Every bone of the other side as long and as turned as this side's
+    // was, reflected: the arms' shape carried over.
+    for pair in scene.nodes()[..31].iter().filter(|n| n.parent.is_some()) {
+        let parent = &scene.nodes()[pair.parent.unwrap()].name;
+        let i = joints.iter().position(|j| *j == pair.name).unwrap();
+        let k = joints.iter().position(|j| j == parent).unwrap();
+        let was = before[i] - before[k];
+        let now = at(&e, &mirrored(&pair.name)) - at(&e, &mirrored(parent));
+        if pair.name.contains("Arm") || pair.name.contains("Hand") {
+            assert!(
+                now.distance(Vec3::new(-was.x, was.y, was.z)) < 1e-3,
+                "{}: {now} against {was}",
+                pair.name
+            );
+        }
+    }
+    // Unkeyed edits: the keys are as they were; undo puts the pose back.
+    assert_eq!(e.doc().timeline, doc.timeline);
+    e.apply(Command::Undo);
+    for (j, was) in joints.iter().zip(&before) {
+        assert!(at(&e, j).distance(*was) < 1e-6 * size, "{j}");
+    }
+    // With auto-key, a paste is a key of the nodes pasted.
+    e.apply(Command::SetAutoKey(true));
+    e.apply(Command::JumpTo(41));
+    edit(&mut e, Edit::PastePose { mirrored: false });
+    assert!(e.doc().timeline.keyframe(41).is_some());
+    assert!(
+        at(&e, "LeftFoot").distance(before[joints.iter().position(|j| j == "LeftFoot").unwrap()])
+            < 1e-4
+    );
+    e.apply(Command::Undo);
+    e.apply(Command::SetAutoKey(false));
+    // Reset the left leg: it hangs at rest from where the hips are now.
+    e.apply(Command::Select(Some(node(&e, "LeftUpLeg"))));
+    edit(&mut e, Edit::ResetPose);
+    assert_eq!(e.history().undo_label(), Some("Reset 4 nodes to rest"));
+    let hips_now = at(&e, "LeftUpLeg");
+    let foot = at(&e, "LeftFoot") - hips_now;
+    let rest_foot =
+        Vec3::new(1.36 + 2.45 + 2.56, -1.79 - 6.73 - 7.04, 0.84) - Vec3::new(1.36, -1.79, 0.84);
+    let hips = e.pose().world(node(&e, "LHipJoint"));
+    let want = hips.transform_vector3(rest_foot);
+    assert!(foot.distance(want) < 1e-4, "{foot} against {want}");
+    // The other side's joint.
+    e.apply(Command::Select(Some(node(&e, "LeftHand"))));
+    e.apply(Command::SelectMirror);
+    assert_eq!(e.selected(), Some(node(&e, "RightHand")));
+    e.apply(Command::Select(Some(node(&e, "Head"))));
+    e.apply(Command::SelectMirror);
+    assert_eq!(e.selected(), Some(node(&e, "Head")));
+}
+
 /// The motion path is the node's world position at every frame, as `sample`
 /// reports it (the pose's world matrices), in the panel's interpolation; at the
 /// current frame it shows the unkeyed pose being edited.

@@ -10,6 +10,7 @@ pub mod document;
 #[cfg(test)]
 pub(crate) mod fixtures;
 pub mod ik;
+pub mod mirror;
 pub mod overrides;
 pub mod pose;
 pub mod rotation;

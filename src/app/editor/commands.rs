@@ -51,6 +51,8 @@ impl Editor {
             Command::Select(n) => self.selection.node = n.and_then(|i| self.id_of(i)),
             Command::SelectParent => self.select_parent(),
             Command::SelectChild => self.select_child(),
+            Command::SelectMirror => self.select_mirror(),
+            Command::CopyPose => self.copy_pose(),
             Command::Hover(n) => self.selection.hover = n.and_then(|i| self.id_of(i)),
             Command::New => self.file_new(),
             Command::Open(path) => self.file_open(path),

@@ -31,6 +31,8 @@ pub enum EditError {
     NoChain(String),
     #[error("select a node to key it")]
     NothingSelected,
+    #[error("no pose copied yet: Pose > Copy pose first")]
+    NothingCopied,
     #[error("the camera is not animated")]
     CameraNotAnimated,
     #[error("the animation has a keyframe at frame {last}: it is at least {min} frames long")]

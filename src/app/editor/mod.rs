@@ -36,6 +36,7 @@ mod files;
 mod graph;
 mod ik;
 mod keys;
+mod pose_tools;
 mod read;
 mod snapshot;
 mod time;
@@ -128,6 +129,13 @@ pub enum Edit {
     /// Deletes a clip (not the document's last); where it plays, its
     /// neighbour plays.
     DeleteClip(String),
+    /// The copied pose at the current frame: on the nodes it came from, or
+    /// mirrored onto the other side's.
+    PastePose {
+        mirrored: bool,
+    },
+    /// The selected node and everything under it (or every node) at rest.
+    ResetPose,
     RenameNode {
         node: usize,
         name: String,
@@ -197,6 +205,11 @@ pub enum Command {
     /// Walk the tree from the selection: to its parent, to its first child.
     SelectParent,
     SelectChild,
+    /// Select the other side's joint (`hand.R` for `hand.L`).
+    SelectMirror,
+    /// Copy the pose of the selected node and everything under it (or of
+    /// every node) for a paste.
+    CopyPose,
     /// The node under the cursor, for highlighting.
     Hover(Option<usize>),
     /// File > New: a scene of one cube; asks first when there is unsaved work.
@@ -417,6 +430,8 @@ pub struct Editor {
     /// The shaders' parameter tables this session edits, opens and saves
     /// with: the built-in ones, and those of shaders edited while it runs.
     shaders: ShaderRegistry,
+    /// The pose Copy pose took: local transforms by node name.
+    pose_clipboard: Vec<(String, Transform)>,
 }
 
 /// What a pose is of: the document, the frame, the interpolation and the
@@ -469,6 +484,7 @@ impl Editor {
             pose_cache: std::cell::RefCell::new(None),
             prompts: Prompts::default(),
             shaders: ShaderRegistry::default(),
+            pose_clipboard: Vec::new(),
         }
     }
 }

@@ -1,4 +1,4 @@
-//! The menu bar: File, Edit and View (with View > Quality), then the
+//! The menu bar: File, Edit, Pose and View (with View > Quality), then the
 //! document's name, marked while it has unsaved work.
 
 use super::dialogs::Purpose;
@@ -14,6 +14,7 @@ pub(super) fn menus(
 ) {
     ui.menu_button("File", |ui| file_menu(ui, editor, open_dialog, out));
     ui.menu_button("Edit", |ui| edit_menu(ui, editor, out));
+    ui.menu_button("Pose", |ui| pose_menu(ui, editor, out));
     ui.menu_button("View", |ui| view_menu(ui, editor, out));
     ui.label(format!(
         "{}{}",
@@ -60,6 +61,56 @@ fn file_menu(
     ui.separator();
     if ui.button("Quit  (Ctrl+Q)").clicked() {
         out.push(Command::Quit);
+    }
+}
+
+/// Copy and paste a pose (as it was, or mirrored onto the other side),
+/// reset to rest, select the other side's joint: for the selected node and
+/// everything under it, or the whole scene with nothing selected.
+fn pose_menu(ui: &mut egui::Ui, editor: &Editor, out: &mut Vec<Command>) {
+    let of = match editor.selected() {
+        Some(n) => format!("of {} and below", editor.node_name(n)),
+        None => "of every node".to_string(),
+    };
+    if ui
+        .button("Copy pose")
+        .on_hover_text(format!("The pose at this frame {of}"))
+        .clicked()
+    {
+        out.push(Command::CopyPose);
+    }
+    let copied = editor.pose_copied() > 0;
+    if ui
+        .add_enabled(copied, egui::Button::new("Paste pose"))
+        .on_disabled_hover_text("Copy a pose first")
+        .clicked()
+    {
+        out.push(Command::Edit(Edit::PastePose { mirrored: false }));
+    }
+    if ui
+        .add_enabled(copied, egui::Button::new("Paste mirrored"))
+        .on_hover_text("Onto the other side's joints (hand.L onto hand.R, LeftArm onto RightArm), across the character's mirror plane")
+        .on_disabled_hover_text("Copy a pose first")
+        .clicked()
+    {
+        out.push(Command::Edit(Edit::PastePose { mirrored: true }));
+    }
+    ui.separator();
+    if ui
+        .button("Reset to rest")
+        .on_hover_text(format!("The rest pose {of} (a skin's bind pose)"))
+        .clicked()
+    {
+        out.push(Command::Edit(Edit::ResetPose));
+    }
+    if ui
+        .add_enabled(
+            editor.selected().is_some(),
+            egui::Button::new("Select other side"),
+        )
+        .clicked()
+    {
+        out.push(Command::SelectMirror);
     }
 }
 
