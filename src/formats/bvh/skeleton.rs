@@ -100,7 +100,10 @@ mod tests {
     #[test]
     fn an_octahedron_is_closed_and_faces_out() {
         let mut g = Geometry::default();
-        let (head, tail) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 2.0, 5.0));
+        // A bone along no axis: its ring must still be square to it.
+        let (head, tail) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(2.0, 3.0, 5.0));
+        let axis = (tail - head).normalize();
+        let length = 6f32.sqrt();
         octahedron(&mut g, head, tail);
         assert_eq!((g.vertices.len(), g.indices.len()), (24, 24));
         let p = |i: u32| Vec3::from(g.vertices[i as usize].position);
@@ -111,16 +114,32 @@ mod tests {
             // Counter-clockwise from outside: the winding's normal is the
             // vertex normal, which points away from the bone's axis.
             assert!((b - a).cross(c - a).normalize().dot(n) > 0.999);
-            let centre = (a + b + c) / 3.0;
-            assert!(n.dot(centre - head.with_z(centre.z)) > 0.0);
+            let off = (a + b + c) / 3.0 - head;
+            assert!(n.dot(off - axis * axis.dot(off)) > 0.0);
             volume += a.dot(b.cross(c)) / 6.0;
         }
-        // Two square pyramids on a square of side w·√2 (w = 0.2): heights
-        // 0.2 and 1.8, the base 0.08.
-        assert!((volume - 0.08 * 2.0 / 3.0).abs() < 1e-5, "{volume}");
-        let lo = g.vertices.iter().map(|v| v.position[2]).fold(9.0, f32::min);
-        let hi = g.vertices.iter().map(|v| v.position[2]).fold(0.0, f32::max);
-        assert_eq!((lo, hi), (3.0, 5.0));
+        // Two square pyramids on a square of side w·√2 (w = L/10): heights
+        // L/10 and 9L/10, so 0.02·L³/3 in all.
+        let want = 0.02 * length.powi(3) / 3.0;
+        assert!((volume - want).abs() < 1e-5, "{volume} against {want}");
+        // Along the bone, from head to tail; the waist L/10 from the axis.
+        let along: Vec<f32> = g
+            .vertices
+            .iter()
+            .map(|v| axis.dot(Vec3::from(v.position) - head))
+            .collect();
+        let lo = along.iter().copied().fold(9.0, f32::min);
+        let hi = along.iter().copied().fold(-9.0, f32::max);
+        assert!(lo.abs() < 1e-5 && (hi - length).abs() < 1e-5, "{lo} {hi}");
+        let widest = g
+            .vertices
+            .iter()
+            .map(|v| {
+                let off = Vec3::from(v.position) - head;
+                (off - axis * axis.dot(off)).length()
+            })
+            .fold(0.0, f32::max);
+        assert!((widest - length / 10.0).abs() < 1e-5, "{widest}");
         let mut none = Geometry::default();
         octahedron(&mut none, head, head + Vec3::splat(1e-7));
         assert!(none.vertices.is_empty());
