@@ -7,6 +7,9 @@
 //! compared, within 1e-4 of the skeleton's size. Then broken files: an
 //! error naming the file and the line, and no panic on any mutation.
 
+mod support;
+use support::Rng;
+
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -217,22 +220,6 @@ fn the_cli_imports_samples_and_names_the_one_animation() {
             fixture("rig_walk.bvh").display()
         )
     );
-}
-
-/// xorshift64*: a fixed sequence, so a failure can be run again.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
 }
 
 /// Imports `text`; the panic's message if it panics. An error must name

@@ -319,3 +319,20 @@ pub fn unit_square() -> (Geometry, Vec<[f32; 2]>) {
     g.indices = vec![0, 1, 2, 0, 2, 3];
     (g, vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]])
 }
+
+/// xorshift64*: a fixed sequence, so a failure of a fuzz test can be run
+/// again.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}

@@ -182,6 +182,17 @@ impl<'a> Cursor<'a> {
         Ok((name.to_string(), brace))
     }
 
+    /// The value after `label:` (in any case): on the same word
+    /// (`Frames:7`) or the next.
+    fn labelled(&mut self, label: &str, what: &str) -> Result<&'a str> {
+        let w = self.expect_word(&format!("`{label}:`"))?;
+        match w.split_once(':') {
+            Some((k, "")) if k.eq_ignore_ascii_case(label) => self.expect_word(what),
+            Some((k, value)) if k.eq_ignore_ascii_case(label) => Ok(value),
+            _ => Err(self.error(format!("expected `{label}:`, found `{w}`"))),
+        }
+    }
+
     /// A finite number (`what` says what for).
     fn number(&mut self, what: &str) -> Result<f64> {
         let w = self.expect_word(what)?;
@@ -345,17 +356,7 @@ fn read_channels(c: &mut Cursor) -> Result<Vec<Channel>> {
 
 /// `Frames: n` (or `Frames:n`).
 fn read_count(c: &mut Cursor) -> Result<usize> {
-    let w = c.expect_word("`Frames:`")?;
-    let count = match w.split_once(':') {
-        Some((k, rest)) if k.eq_ignore_ascii_case("frames") => {
-            if rest.is_empty() {
-                c.expect_word("the number of frames")?
-            } else {
-                rest
-            }
-        }
-        _ => return Err(c.error(format!("expected `Frames:`, found `{w}`"))),
-    };
+    let count = c.labelled("Frames", "the number of frames")?;
     let max = crate::formats::gltf::import::MAX_FRAMES as usize;
     count
         .parse::<usize>()
@@ -367,17 +368,7 @@ fn read_count(c: &mut Cursor) -> Result<usize> {
 /// `Frame Time: t`, a positive number of seconds.
 fn read_frame_time(c: &mut Cursor) -> Result<f64> {
     c.keyword("Frame")?;
-    let w = c.expect_word("`Time:`")?;
-    let t = match w.split_once(':') {
-        Some((k, rest)) if k.eq_ignore_ascii_case("time") => {
-            if rest.is_empty() {
-                c.expect_word("the frame time")?
-            } else {
-                rest
-            }
-        }
-        _ => return Err(c.error(format!("expected `Time:`, found `{w}`"))),
-    };
+    let t = c.labelled("Time", "the frame time")?;
     number(t).filter(|&t| t > 0.0).ok_or_else(|| {
         c.error(format!(
             "Frame Time: `{t}` is not a positive number of seconds"
