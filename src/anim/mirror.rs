@@ -16,7 +16,7 @@
 
 use glam::{Mat3, Mat4, Quat, Vec3};
 
-use super::rotation::euler_near;
+use super::rotation::euler_continuing;
 use super::scene::{Scene, Transform};
 
 /// The name of `name`'s partner on the other side, if `name` says a side:
@@ -181,7 +181,7 @@ impl Mirror {
         let (translation, r, scale) = self.rest[n];
         Transform {
             translation,
-            rotation_deg: euler_near(r, near),
+            rotation_deg: euler_continuing(r, near),
             scale,
         }
     }
@@ -205,7 +205,7 @@ impl Mirror {
         };
         Transform {
             translation,
-            rotation_deg: euler_near(rotation, near),
+            rotation_deg: euler_continuing(rotation, near),
             scale: t.scale,
         }
     }

@@ -13,6 +13,7 @@ pub mod ik;
 pub mod mirror;
 pub mod overrides;
 pub mod pose;
+pub mod retarget;
 pub mod rotation;
 pub mod scene;
 pub mod stage_spec;

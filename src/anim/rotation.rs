@@ -148,6 +148,37 @@ pub(crate) fn turned_toward(e: Vec3, reference: Vec3) -> Vec3 {
 /// the true arc by under 1e-6 there.
 pub const SLERP_LINEAR_THRESHOLD: f32 = 0.9995;
 
+/// Our Euler angles (radians) for `q`, giving `q` back to within f32
+/// rounding at every pitch. [`quat_to_euler`] takes pitches within about
+/// 0.08° of ±90° for exactly ±90° (where f32 cannot tell a from c), which
+/// costs up to 1.4e-3 rad there; an import meets such rotations among
+/// thousands of keys, so there the spec's formula is evaluated in f64 on
+/// the quaternion normalised in f64 ([`quat_to_euler_f64`]), where it holds.
+pub fn euler_of(q: Quat) -> Vec3 {
+    let e = quat_to_euler(q);
+    let miss = angle_between(euler_to_quat(e), q);
+    if miss <= 1e-6 {
+        return e;
+    }
+    let exact = quat_to_euler_f64(q);
+    if angle_between(euler_to_quat(exact), q) < miss {
+        exact
+    } else {
+        e
+    }
+}
+
+/// Euler degrees for `q` that run on from `previous` (190° after 170°, not
+/// −170°), as [`euler_near`] gives them, or by whole turns from
+/// [`euler_of`] where that one is nearer the rotation.
+pub fn euler_continuing(q: Quat, previous: Vec3) -> Vec3 {
+    let near = euler_near(q, previous);
+    if angle_between(euler_to_quat(near * (PI / 180.0)), q) <= 1e-6 {
+        return near;
+    }
+    turned_toward(euler_of(q) * (180.0 / PI), previous)
+}
+
 /// Spherical linear interpolation from `a` (t = 0) to `b` (t = 1) along the
 /// shorter arc, with a unit-length result.
 ///
@@ -431,6 +462,42 @@ fn sin_cos_quadrant(x: Vec4) -> (Vec4, Vec4) {
 mod tests {
     use super::*;
     use glam::Mat3;
+
+    #[test]
+    fn euler_angles_of_imported_rotations_give_the_rotation_back() {
+        let deg = std::f32::consts::PI / 180.0;
+        for pitch in [0.0, 45.0, 89.0, 89.9, 89.97, 89.995, 90.0, -89.97, -90.0] {
+            // Angles past 90° on x and z: a whole turn taken the wrong
+            // way round would show as a jump of 360° from `prev`.
+            let q = euler_to_quat(Vec3::new(117.0, pitch, -133.0) * deg);
+            let err = angle_between(euler_to_quat(euler_of(q)), q);
+            assert!(err < 2e-6, "pitch {pitch}: {err}");
+            let prev = Vec3::new(480.0, pitch, -490.0);
+            let c = euler_continuing(q, prev);
+            assert!(
+                angle_between(euler_to_quat(c * deg), q) < 2e-6,
+                "pitch {pitch}"
+            );
+            assert!(
+                (c - prev).abs().max_element() < 180.0,
+                "{c} runs on from {prev}"
+            );
+        }
+    }
+
+    /// A pitch that runs on past 90° stays a pitch (0°, 100°, 0° after
+    /// 0°, 80°, 0°), not the other triple of the same rotation (180°, 80°,
+    /// 180°), which is a jump of half a turn on x and z.
+    #[test]
+    fn a_pitch_past_a_quarter_turn_runs_on() {
+        let deg = std::f32::consts::PI / 180.0;
+        let q = euler_to_quat(Vec3::new(0.0, 100.0, 0.0) * deg);
+        let c = euler_continuing(q, Vec3::new(0.0, 80.0, 0.0));
+        assert!(
+            (c - Vec3::new(0.0, 100.0, 0.0)).abs().max_element() < 1e-3,
+            "{c}"
+        );
+    }
 
     #[test]
     fn the_angle_between_rotations_is_exact_for_small_and_large_turns() {

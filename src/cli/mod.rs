@@ -17,6 +17,7 @@ mod import;
 mod play;
 mod reel;
 pub mod render;
+mod retarget;
 mod sample;
 pub mod shard;
 pub mod stitch;
@@ -57,6 +58,8 @@ pub enum Command {
     Import(import::ImportArgs),
     /// List a file's clips, or make, rename or delete one, or set its length.
     Clip(clip::ClipArgs),
+    /// Put one skeleton's motion (a BVH file, a clip) on another character's joints.
+    Retarget(retarget::RetargetArgs),
     /// Make the README's gallery from the current code: a contact sheet of
     /// every example, the demo as a GIF, before/after pictures of each feature.
     Reel(reel::ReelArgs),
@@ -179,6 +182,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Export(args)) => export::run(args),
         Some(Command::Import(args)) => import::run(args),
         Some(Command::Clip(args)) => clip::run(args),
+        Some(Command::Retarget(args)) => retarget::run(args),
         None => play::run(cli.play),
     }
 }

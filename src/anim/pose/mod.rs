@@ -15,11 +15,13 @@ use super::timeline::sampling::SquadCache;
 use crate::common::geometry::{self, CustomMesh, Geometry};
 use crate::common::material::ShapeRef;
 
+pub use rest::rest_world;
 pub use skinning::blend;
 
 mod bounds;
 mod hierarchy;
 mod morphs;
+mod rest;
 mod skinning;
 
 const NO_PARENT: u32 = u32::MAX;

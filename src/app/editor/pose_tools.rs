@@ -4,11 +4,10 @@
 //! select the other side's joint. A paste or reset is one undo step, keyed
 //! only where the user keys (with auto-key on; otherwise unkeyed edits).
 
-use glam::Mat4;
-
 use super::{EditError, Editor};
+use crate::anim::Transform;
 use crate::anim::mirror::Mirror;
-use crate::anim::{Interpolation, Transform};
+use crate::anim::pose::rest_world;
 
 impl Editor {
     /// The selected node and everything under it, or every node.
@@ -20,43 +19,14 @@ impl Editor {
         }
     }
 
-    /// Each node's world matrix at rest: a skin's joints as they were bound
-    /// (their inverse bind matrices), every other node at its frame-0 pose
-    /// under its parent's rest.
-    fn rest_world(&self) -> Vec<Mat4> {
-        let tl = &self.doc().timeline;
-        let scene = tl.scene();
-        let mut bound: Vec<Option<Mat4>> = vec![None; scene.len()];
-        for skin in scene.meshes().iter().filter_map(|m| m.skin.as_ref()) {
-            for (name, ibm) in skin.joints.iter().zip(&skin.inverse_bind) {
-                if let Some(j) = scene.index_of(name) {
-                    bound[j] = Some(ibm.inverse());
-                }
-            }
-        }
-        let first = tl.sample(0, Interpolation::Linear);
-        let mut world: Vec<Mat4> = Vec::with_capacity(scene.len());
-        for (i, node) in scene.nodes().iter().enumerate() {
-            let s = &first[i];
-            let local = Transform {
-                translation: s.translation,
-                rotation_deg: s.rotation_deg,
-                scale: s.scale,
-            }
-            .matrix();
-            let w = bound[i].unwrap_or_else(|| node.parent.map_or(local, |p| world[p] * local));
-            world.push(w);
-        }
-        world
-    }
-
     /// How many nodes' pose Copy pose holds.
     pub fn pose_copied(&self) -> usize {
         self.pose_clipboard.len()
     }
 
     fn mirror(&self) -> Mirror {
-        Mirror::new(self.doc().timeline.scene(), &self.rest_world())
+        let tl = &self.doc().timeline;
+        Mirror::new(tl.scene(), &rest_world(tl))
     }
 
     /// Copies the pose (as it is at this frame, unkeyed edits included) of

@@ -10,13 +10,11 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use glam::{Quat, Vec3, Vec3A};
+use glam::{Vec3, Vec3A};
 
 use super::curve::NodeCurves;
 use crate::anim::curve::{Interpolation, Tangents};
-use crate::anim::rotation::{
-    angle_between, euler_near, euler_to_quat, quat_to_euler, quat_to_euler_f64, turned_toward,
-};
+use crate::anim::rotation::{angle_between, euler_continuing, euler_of};
 use crate::anim::scene::{Scene, Transform};
 use crate::anim::timeline::{Timeline, TimelineError};
 
@@ -26,37 +24,6 @@ use crate::anim::timeline::{Timeline, TimelineError};
 pub const TOLERANCE: f32 = 5e-5;
 
 const DEG: f32 = std::f32::consts::PI / 180.0;
-
-/// Our Euler angles (radians) for `q`, giving `q` back to within f32
-/// rounding at every pitch. [`quat_to_euler`] takes pitches within about
-/// 0.08° of ±90° for exactly ±90° (where f32 cannot tell a from c), which
-/// costs up to 1.4e-3 rad there; an import meets such rotations among
-/// thousands of keys, so there the spec's formula is evaluated in f64 on
-/// the quaternion normalised in f64 ([`quat_to_euler_f64`]), where it holds.
-fn euler_of(q: Quat) -> Vec3 {
-    let e = quat_to_euler(q);
-    let miss = angle_between(euler_to_quat(e), q);
-    if miss <= 1e-6 {
-        return e;
-    }
-    let exact = quat_to_euler_f64(q);
-    if angle_between(euler_to_quat(exact), q) < miss {
-        exact
-    } else {
-        e
-    }
-}
-
-/// Euler degrees for `q` that run on from `previous` (190° after 170°, not
-/// −170°), as [`euler_near`] gives them, or by whole turns from
-/// [`euler_of`] where that one is nearer the rotation.
-fn continuing(q: Quat, previous: Vec3) -> Vec3 {
-    let near = euler_near(q, previous);
-    if angle_between(euler_to_quat(near * DEG), q) <= 1e-6 {
-        return near;
-    }
-    turned_toward(euler_of(q) / DEG, previous)
-}
 
 /// How the fitted timeline will be played.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -246,7 +213,7 @@ fn keyed_at(
         for &f in frames {
             let t = time(f, p.fps);
             let (translation, q, scale) = c.at(t);
-            let rotation_deg = continuing(q, previous);
+            let rotation_deg = euler_continuing(q, previous);
             previous = rotation_deg;
             let transform = Transform {
                 translation,
@@ -263,45 +230,4 @@ fn keyed_at(
     tl.set_fps(p.fps)?;
     tl.set_tangents(p.tangents);
     Ok(tl)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn euler_angles_of_imported_rotations_give_the_rotation_back() {
-        let deg = std::f32::consts::PI / 180.0;
-        for pitch in [0.0, 45.0, 89.0, 89.9, 89.97, 89.995, 90.0, -89.97, -90.0] {
-            // Angles past 90° on x and z: a whole turn taken the wrong
-            // way round would show as a jump of 360° from `prev`.
-            let q = euler_to_quat(Vec3::new(117.0, pitch, -133.0) * deg);
-            let err = angle_between(euler_to_quat(euler_of(q)), q);
-            assert!(err < 2e-6, "pitch {pitch}: {err}");
-            let prev = Vec3::new(480.0, pitch, -490.0);
-            let c = continuing(q, prev);
-            assert!(
-                angle_between(euler_to_quat(c * deg), q) < 2e-6,
-                "pitch {pitch}"
-            );
-            assert!(
-                (c - prev).abs().max_element() < 180.0,
-                "{c} runs on from {prev}"
-            );
-        }
-    }
-
-    /// A pitch that runs on past 90° stays a pitch (0°, 100°, 0° after
-    /// 0°, 80°, 0°), not the other triple of the same rotation (180°, 80°,
-    /// 180°), which is a jump of half a turn on x and z.
-    #[test]
-    fn a_pitch_past_a_quarter_turn_runs_on() {
-        let deg = std::f32::consts::PI / 180.0;
-        let q = euler_to_quat(Vec3::new(0.0, 100.0, 0.0) * deg);
-        let c = continuing(q, Vec3::new(0.0, 80.0, 0.0));
-        assert!(
-            (c - Vec3::new(0.0, 100.0, 0.0)).abs().max_element() < 1e-3,
-            "{c}"
-        );
-    }
 }
