@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use inbetween::anim::retarget::{match_joints, retarget};
 use inbetween::anim::{Interpolation, Pose, Timeline};
 use inbetween::formats::{bvh, keyframe};
@@ -95,7 +95,14 @@ fn a_motion_on_its_own_skeleton_is_itself() {
     let source = imported(&cmu_text(), "walk.bvh");
     let matched = match_joints(source.scene(), source.scene(), &[]);
     assert!(matched.iter().enumerate().all(|(i, m)| *m == Some(i)));
-    let out = retarget(&source, &source, &matched, Interpolation::Linear).unwrap();
+    let out = retarget(
+        &source,
+        &source,
+        &matched,
+        Interpolation::Linear,
+        Quat::IDENTITY,
+    )
+    .unwrap();
     assert_eq!((out.fps(), out.length()), (source.fps(), source.length()));
     let miss = worst(&positions(&out, &JOINTS), &positions(&source, &JOINTS));
     // 30 units tall: f32 rounding through the Euler angles of every key,
@@ -110,7 +117,14 @@ fn on_a_copy_twice_the_size_the_root_travels_twice_as_far() {
     let source = imported(&text, "walk.bvh");
     let big = imported(&scaled(&text, 2.0), "big.bvh");
     let matched = match_joints(source.scene(), big.scene(), &[]);
-    let out = retarget(&source, &big, &matched, Interpolation::Linear).unwrap();
+    let out = retarget(
+        &source,
+        &big,
+        &matched,
+        Interpolation::Linear,
+        Quat::IDENTITY,
+    )
+    .unwrap();
     // The big file moves as the small one does, twice the size: the
     // retargeted motion is the big file's own.
     let miss = worst(&positions(&out, &JOINTS), &positions(&big, &JOINTS));
@@ -162,7 +176,14 @@ fn named_another_way_the_aliases_match_and_the_motion_is_the_same() {
         .collect();
     // Only the skeleton's mesh node, named after its file.
     assert_eq!(unmatched, ["other"]);
-    let out = retarget(&source, &other, &matched, Interpolation::Linear).unwrap();
+    let out = retarget(
+        &source,
+        &other,
+        &matched,
+        Interpolation::Linear,
+        Quat::IDENTITY,
+    )
+    .unwrap();
     let theirs = [
         "pelvis",
         "thigh.L",
@@ -231,4 +252,59 @@ fn the_cli_adds_the_motion_as_a_clip_of_the_character() {
         &positions(&imported(&text, "walk.bvh"), &["Hips", "RightFoot"]),
     );
     assert!(miss < 1e-6 * 30.0, "{miss}");
+}
+
+/// Blender's own BVH exporter's file of an armature's action
+/// (tests/bvh/rig_walk.bvh, Z up as Blender writes it) put on the glTF
+/// Blender exported of the same armature and action (tests/blender/rig.glb,
+/// Y up): every joint where the glTF's own animation has it, relative to the
+/// skeleton's root (the BVH carries the bones, not the armature object's
+/// own travel), at every frame the two share (the BVH at 24 fps, the glTF
+/// read at 30: every fourth BVH frame is every fifth glTF frame).
+#[test]
+fn blenders_bvh_on_blenders_gltf_of_the_same_armature_moves_as_the_gltf() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let bvh = inbetween::formats::open::open(&root.join("tests/bvh/rig_walk.bvh"))
+        .unwrap()
+        .document
+        .timeline;
+    let glb = inbetween::formats::open::open(&root.join("tests/blender/rig.glb"))
+        .unwrap()
+        .document
+        .timeline;
+    let matched = match_joints(bvh.scene(), glb.scene(), &[]);
+    let named = |i: usize| glb.scene().nodes()[i].name.as_str();
+    let driven: Vec<&str> = (0..glb.scene().len())
+        .filter(|&i| matched[i].is_some())
+        .map(named)
+        .collect();
+    assert_eq!(driven, ["lower", "middle", "upper"]);
+    let z_up = Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2);
+    let out = retarget(&bvh, &glb, &matched, Interpolation::Linear, z_up).unwrap();
+    let joints = ["lower", "middle", "upper"];
+    let (mut ours, mut theirs) = (Pose::new(out.scene()), Pose::new(glb.scene()));
+    let mut worst = 0.0f32;
+    for k in (0..49).step_by(4) {
+        ours.update(&out, k, Interpolation::Linear);
+        theirs.update(&glb, k * 5 / 4, Interpolation::Linear);
+        let at = |p: &Pose, j: &str| {
+            let i = glb.scene().index_of(j).unwrap();
+            let root = glb.scene().index_of("lower").unwrap();
+            (p.world(i).w_axis - p.world(root).w_axis).truncate()
+        };
+        for j in joints {
+            let miss = at(&ours, j).distance(at(&theirs, j));
+            assert!(miss < 1e-4, "frame {k} `{j}`: {miss}");
+            worst = worst.max(miss);
+        }
+        // The root stays on the floor.
+        assert!(
+            ours.world(glb.scene().index_of("lower").unwrap())
+                .w_axis
+                .y
+                .abs()
+                < 1e-6
+        );
+    }
+    eprintln!("Blender's BVH on Blender's glTF: {worst:.2e} at most");
 }

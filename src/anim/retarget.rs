@@ -4,7 +4,8 @@
 //! one group of [`ALIASES`]); each matched joint's rotation is carried
 //! over relative to both rest poses: the source's change from its rest, in
 //! world space, applied to the target's rest
-//! (`Wₜ' = Wₛ'·Wₛ⁻¹·Wₜ`, rotations only), then taken back into the
+//! (`Wₜ' = G·Wₛ'·Wₛ⁻¹·G⁻¹·Wₜ`, rotations only, `G` the turn from the
+//! source's up axis to the target's), then taken back into the
 //! target's parent; the root joint's travel is scaled by the ratio of the
 //! two skeletons' hip heights (the legs' lengths). Unmatched joints keep
 //! their pose. The rest poses are [`rest_world`]'s.
@@ -120,12 +121,15 @@ fn hip_height(rest: &[Mat4], joints: &[usize]) -> f32 {
 /// `source`'s motion (every frame of it, played as `mode`) on `target`'s
 /// joints: a timeline of `target`'s scene keyed at each of those frames on
 /// the nodes matched (`matched`, from [`match_joints`]), the others at
-/// their frame-0 pose.
+/// their frame-0 pose. `turn` takes the source's world axes onto the
+/// target's (a Z-up file onto a Y-up character: −90° about x; else the
+/// identity): its changes from rest are turned with it.
 pub fn retarget(
     source: &Timeline,
     target: &Timeline,
     matched: &[Option<usize>],
     mode: Interpolation,
+    turn: Quat,
 ) -> Result<Timeline, TimelineError> {
     let scene = target.scene();
     let (s_rest, t_rest) = (rest_world(source), rest_world(target));
@@ -157,13 +161,15 @@ pub fn retarget(
                 continue;
             };
             let s_now = rotation(&s_pose.world(s));
-            let w = (s_now * s_rot[s].inverse() * t_rot[i]).normalize();
+            let change = turn * s_now * s_rot[s].inverse() * turn.inverse();
+            let w = (change * t_rot[i]).normalize();
             world_rot.push(w);
             let local = (parent_rot.inverse() * w).normalize();
             let translation = if Some(i) == root {
                 // Where it stands at rest, moved as far as the source's
                 // root has moved from its own rest, scaled.
-                let moved = s_pose.world(s).w_axis.truncate() - s_rest[s].w_axis.truncate();
+                let moved =
+                    turn * (s_pose.world(s).w_axis.truncate() - s_rest[s].w_axis.truncate());
                 let parent = node.parent.map_or(Mat4::IDENTITY, |p| t_rest[p]).inverse();
                 parent.transform_point3(t_rest[i].w_axis.truncate() + moved * scale)
             } else {

@@ -12,6 +12,12 @@ use crate::anim::Interpolation;
 use crate::anim::retarget::{match_joints, retarget};
 use crate::formats::{keyframe, open};
 
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Up {
+    Y,
+    Z,
+}
+
 #[derive(Args, Debug)]
 pub struct RetargetArgs {
     /// The motion: a BVH file, or a character's file (--clip picks its clip).
@@ -27,6 +33,10 @@ pub struct RetargetArgs {
     /// table: `thigh_L=LeftUpLeg` (repeatable; a group may name several).
     #[arg(long, value_name = "A=B[=C..]")]
     pub alias: Vec<String>,
+    /// The motion's up axis: y (BVH's own convention, CMU's, three.js's),
+    /// or z (Blender's BVH exporter writes Blender's Z-up axes).
+    #[arg(long, value_enum, default_value = "y")]
+    pub up: Up,
     /// Where to write the character with its new clip.
     #[arg(long, value_name = "SCENE.json")]
     pub out: PathBuf,
@@ -59,6 +69,10 @@ pub fn run(args: RetargetArgs) -> Result<()> {
         &target.timeline,
         &matched,
         Interpolation::Linear,
+        match args.up {
+            Up::Y => glam::Quat::IDENTITY,
+            Up::Z => glam::Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2),
+        },
     )
     .with_context(|| args.onto.display().to_string())?;
     let name = args.name.clone().unwrap_or_else(|| {
