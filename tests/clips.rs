@@ -97,3 +97,19 @@ fn clips_made_on_the_command_line_play_save_and_export() {
         assert!(err.contains(&format!("{f}: {says}")), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn a_clip_made_of_an_imported_file_is_saved_beside_it() {
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender/rig.glb");
+    let copy = scratch("rig.glb");
+    std::fs::copy(&source, &copy).unwrap();
+    let beside = copy.with_extension("json");
+    let _ = std::fs::remove_file(&beside);
+    ok(&["clip", copy.to_str().unwrap(), "--new", "wave"]);
+    let doc = inbetween::formats::keyframe::load(&beside).unwrap();
+    assert_eq!(doc.clip_names(), ["Action", "wave"]);
+    assert_eq!(
+        std::fs::read(&copy).unwrap(),
+        std::fs::read(&source).unwrap()
+    );
+}

@@ -1248,11 +1248,10 @@ fn a_pose_is_copied_pasted_mirrored_and_reset() {
         Some("Paste pose mirrored (32 nodes)")
     );
     let size = 30.0;
-    // The plane is fitted through the partners' midpoints at rest: the
-    // legs' at x = 0, the arms' at 0.09 (CMU's spine leans to one side),
-    // so x = 7 × 0.09 / 12 over the twelve pairs. The legs' rest is
-    // symmetric about the hips: they and the hips land on the reflection.
-    let plane = 7.0 * 0.09 / 12.0;
+    // Each joint's change from its rest is reflected (the plane's normal
+    // is x): the hips rest at x = 0 and the legs' rest is symmetric about
+    // them, so they land on the reflection about x = 0.
+    let plane = 0.0;
     let mirrored = |j: &str| inbetween::anim::mirror::mirror_name(j).unwrap_or(j.to_string());
     for (j, was) in joints.iter().zip(&before) {
         let other = mirrored(j);

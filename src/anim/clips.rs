@@ -203,12 +203,11 @@ impl Document {
             return Err(ClipError::CameraKeyed);
         }
         if self.clips.all.is_empty() {
-            let mut first = FIRST_CLIP.to_string();
-            let mut k = 1;
-            while first == name {
-                first = format!("{FIRST_CLIP}.{k:03}");
-                k += 1;
-            }
+            let first = if name == FIRST_CLIP {
+                format!("{FIRST_CLIP}.001")
+            } else {
+                FIRST_CLIP.to_string()
+            };
             self.clips = Clips {
                 active: 0,
                 all: vec![Clip::of(&first, &self.timeline)],
@@ -387,6 +386,21 @@ mod tests {
         let mut other = Document::demo();
         other.new_clip(FIRST_CLIP, true).unwrap();
         assert_eq!(other.clip_names(), ["Action.001", FIRST_CLIP]);
+    }
+
+    #[test]
+    fn an_empty_clip_keeps_frame_0s_morph_weights() {
+        let mut tl = timeline();
+        tl.key_weights(0, 0, &[0.25, 0.5]).unwrap();
+        tl.key_nodes(6, &[(0, moved(2.0))]).unwrap();
+        tl.key_weights(6, 0, &[1.0, 0.0]).unwrap();
+        let mut doc = Document::from(tl);
+        doc.new_clip("still", false).unwrap();
+        assert_eq!(doc.timeline.frames(), [0]);
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.25, 0.5]);
+        // Only the node with targets has weights.
+        let clip = Clip::of("x", &doc.timeline);
+        assert_eq!(clip.weights, [(0, "sheet".to_string(), vec![0.25, 0.5])]);
     }
 
     #[test]

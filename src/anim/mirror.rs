@@ -2,9 +2,10 @@
 //! ([`mirror_name`]), and a pose carried across the character's own mirror
 //! plane onto the partners ([`Mirror`]).
 //!
-//! The plane is fitted to the rest pose: through the midpoints of the
-//! partners' rest positions, square to the line between them. A pose is
-//! mirrored as a change from the rest, in each joint's own frame, as
+//! The plane is fitted to the rest pose: square to the lines between the
+//! partners' rest positions. A pose is mirrored as a change from the rest,
+//! in each joint's own frame (so a root is reflected about where it rests,
+//! and a mirrored rest is the rest), as
 //! Blender's Paste Pose Flipped does, so rigs whose left and right frames
 //! are not reflections of each other axis for axis (Mixamo's, Blender's
 //! rolled bones) mirror right too: with `Wᵢ` the rest world rotation of
@@ -12,7 +13,7 @@
 //! `C = Wₙᵀ·M·Wₚ` (a reflection, determinant −1) takes `n`'s frame onto
 //! `p`'s, and `n`'s change from rest `Δ` becomes `p`'s `Cᵀ·Δ·C`; a
 //! translation's change goes through the same map of the parents' frames
-//! (`M` itself, and the plane's offset, for a root).
+//! (`M` itself for a root).
 
 use glam::{Mat3, Mat4, Quat, Vec3};
 
@@ -90,9 +91,6 @@ pub struct Mirror {
     frame: Vec<Mat3>,
     /// Per node: the map of its parent's frame onto its partner's parent's.
     parent_frame: Vec<Mat3>,
-    /// Per root node: the reflection's translation (twice the plane's
-    /// offset along its normal); zero elsewhere.
-    shift: Vec<Vec3>,
 }
 
 /// A world matrix's rotation, without its scale.
@@ -113,29 +111,16 @@ impl Mirror {
                     .unwrap_or(i)
             })
             .collect();
-        // The plane: normal along the partners' offsets, through their midpoints.
+        // The plane's normal: along the partners' offsets at rest. Where
+        // the plane lies does not matter: each joint's change from its own
+        // rest is reflected.
         let at = |i: usize| rest[i].w_axis.truncate();
-        let pairs: Vec<(usize, usize)> = partner
-            .iter()
-            .enumerate()
-            .filter(|(i, p)| *i < **p)
-            .map(|(i, &p)| (i, p))
-            .collect();
         let mut normal = Vec3::ZERO;
-        for &(i, p) in &pairs {
+        for (i, &p) in partner.iter().enumerate().filter(|(i, p)| *i < **p) {
             let d = at(i) - at(p);
             normal += if d.dot(normal) < 0.0 { -d } else { d };
         }
         let normal = normal.try_normalize().unwrap_or(Vec3::X);
-        let offset = if pairs.is_empty() {
-            0.0
-        } else {
-            pairs
-                .iter()
-                .map(|&(i, p)| normal.dot((at(i) + at(p)) * 0.5))
-                .sum::<f32>()
-                / pairs.len() as f32
-        };
         let m = Mat3::IDENTITY
             - 2.0 * Mat3::from_cols(normal * normal.x, normal * normal.y, normal * normal.z);
         let world_rot: Vec<Mat3> = rest.iter().map(rotation_of).collect();
@@ -155,16 +140,6 @@ impl Mirror {
                 .collect(),
             parent_frame: (0..nodes.len())
                 .map(|i| parent_rot(i).transpose() * m * parent_rot(partner[i]))
-                .collect(),
-            shift: nodes
-                .iter()
-                .map(|n| {
-                    if n.parent.is_none() {
-                        2.0 * offset * normal
-                    } else {
-                        Vec3::ZERO
-                    }
-                })
                 .collect(),
             rest: rest_local,
             partner,
@@ -197,12 +172,7 @@ impl Mirror {
         let turned = Quat::from_mat3(&(c.transpose() * change * c));
         let rotation = (p_rest_r * turned).normalize();
         let cp = self.parent_frame[n];
-        let translation = if self.shift[p] != Vec3::ZERO || self.shift[n] != Vec3::ZERO {
-            // Roots: the reflection itself, the plane's offset with it.
-            cp.transpose() * t.translation + self.shift[n]
-        } else {
-            p_rest_t + cp.transpose() * (t.translation - rest_t)
-        };
+        let translation = p_rest_t + cp.transpose() * (t.translation - rest_t);
         Transform {
             translation,
             rotation_deg: euler_continuing(rotation, near),
