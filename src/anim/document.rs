@@ -76,12 +76,44 @@ impl Document {
         }
         Ok(())
     }
+
+    /// The clips' names, in order (none for a document of one animation).
+    pub fn clip_names(&self) -> Vec<String> {
+        self.clips.names()
+    }
+
+    /// The clip the timeline plays, by name.
+    pub fn active_clip(&self) -> Option<&str> {
+        self.clips.playing()
+    }
+
+    /// Plays clip `name` ([`Clips::play`]).
+    pub fn play_clip(&mut self, name: &str) -> Result<(), ClipError> {
+        self.clips.play(&mut self.timeline, name)
+    }
+
+    /// Makes clip `name` and plays it ([`Clips::make`]).
+    pub fn new_clip(&mut self, name: &str, copy: bool) -> Result<(), ClipError> {
+        self.clips.make(&mut self.timeline, name, copy)
+    }
+
+    /// Renames clip `from` to `to` ([`Clips::rename`]).
+    pub fn rename_clip(&mut self, from: &str, to: &str) -> Result<(), ClipError> {
+        self.clips.rename(from, to)
+    }
+
+    /// Deletes clip `name` ([`Clips::delete`]).
+    pub fn delete_clip(&mut self, name: &str) -> Result<(), ClipError> {
+        self.clips.delete(&mut self.timeline, name)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::anim::clips::FIRST_CLIP;
     use crate::anim::curve::KeyShape;
+    use crate::anim::fixtures::{moved, timeline};
 
     #[test]
     fn a_rename_renames_the_node_in_every_part_of_the_other_clips_only() {
@@ -125,5 +157,158 @@ mod tests {
         assert_eq!(shape_names, ["renamed", b.as_str()]);
         let weight_names: Vec<&str> = clip.weights.iter().map(|w| w.1.as_str()).collect();
         assert_eq!(weight_names, ["renamed", b.as_str()]);
+    }
+
+    #[test]
+    fn clips_keep_their_weights_through_switches_and_renames() {
+        use crate::anim::document::{Clip, Clips, Document};
+        let mut walk = timeline();
+        walk.key_nodes(10, &[(0, moved(1.0))]).unwrap();
+        walk.key_weights(10, 0, &[1.0, 0.5]).unwrap();
+        let mut idle = timeline();
+        idle.key_weights(0, 0, &[0.0, 1.0]).unwrap();
+        idle.key_nodes(6, &[(0, moved(2.0))]).unwrap();
+        idle.key_weights(6, 0, &[0.75, 0.0]).unwrap();
+        let idle_clip = Clip::of("idle", &idle);
+        assert_eq!(
+            idle_clip.weights,
+            [
+                (0, "sheet".to_string(), vec![0.0, 1.0]),
+                (6, "sheet".to_string(), vec![0.75, 0.0])
+            ]
+        );
+        let mut doc = Document {
+            timeline: walk.clone(),
+            camera: None,
+            light: None,
+            sky: None,
+            clips: Clips {
+                active: 0,
+                all: vec![Clip::of("walk", &walk), idle_clip],
+            },
+        };
+        doc.clips.all[0].weights.clear();
+        doc.play_clip("idle").unwrap();
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.0, 1.0]);
+        assert_eq!(doc.timeline.keyframe(6).unwrap().weights(0), &[0.75, 0.0]);
+        assert!(
+            doc.clips.all[1].weights.is_empty(),
+            "the played clip's slot is empty"
+        );
+        assert_eq!(
+            doc.clips.all[0].weights.len(),
+            2,
+            "walk's went back to its clip"
+        );
+        doc.rename_node(0, "cloth").unwrap();
+        assert!(doc.clips.all[0].weights.iter().all(|w| w.1 == "cloth"));
+        doc.play_clip("walk").unwrap();
+        assert_eq!(doc.timeline.keyframe(10).unwrap().weights(0), &[1.0, 0.5]);
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.25, 0.0]);
+    }
+
+    #[test]
+    fn a_new_clip_makes_the_one_animation_a_clip_and_plays_empty_or_a_copy() {
+        let mut doc = Document::demo();
+        let before = doc.timeline.clone();
+        let frames = before.frames();
+        assert!(frames.len() > 2);
+        doc.new_clip("wave", false).unwrap();
+        assert_eq!(doc.clip_names(), [FIRST_CLIP, "wave"]);
+        assert_eq!(doc.active_clip(), Some("wave"));
+        // Empty: frame 0's pose only, as long and as fast.
+        assert_eq!(doc.timeline.frames(), [0]);
+        assert_eq!(doc.timeline.rest(), before.rest());
+        assert_eq!(doc.timeline.length(), before.length());
+        assert_eq!(doc.timeline.fps(), before.fps());
+        // A copy of the one playing ("wave"), then back to the first.
+        doc.timeline
+            .key_nodes(7, &[(0, Transform::default())])
+            .unwrap();
+        doc.new_clip("wave 2", true).unwrap();
+        assert_eq!(doc.timeline.frames(), [0, 7]);
+        doc.play_clip(FIRST_CLIP).unwrap();
+        assert_eq!(doc.timeline.frames(), frames);
+        assert_eq!(doc.timeline, before);
+        // A first clip named as the new one would be is numbered.
+        let mut other = Document::demo();
+        other.new_clip(FIRST_CLIP, true).unwrap();
+        assert_eq!(other.clip_names(), ["Action.001", FIRST_CLIP]);
+    }
+
+    #[test]
+    fn an_empty_clip_keeps_frame_0s_morph_weights() {
+        let mut tl = timeline();
+        tl.key_weights(0, 0, &[0.25, 0.5]).unwrap();
+        tl.key_nodes(6, &[(0, moved(2.0))]).unwrap();
+        tl.key_weights(6, 0, &[1.0, 0.0]).unwrap();
+        let mut doc = Document::from(tl);
+        doc.new_clip("still", false).unwrap();
+        assert_eq!(doc.timeline.frames(), [0]);
+        assert_eq!(doc.timeline.keyframe(0).unwrap().weights(0), &[0.25, 0.5]);
+        // Only the node with targets has weights.
+        let clip = Clip::of("x", &doc.timeline);
+        assert_eq!(clip.weights, [(0, "sheet".to_string(), vec![0.25, 0.5])]);
+    }
+
+    #[test]
+    fn clip_names_are_unique_and_not_empty() {
+        let mut doc = Document::demo();
+        doc.new_clip("a", false).unwrap();
+        for bad in ["", "  "] {
+            assert_eq!(doc.new_clip(bad, false), Err(ClipError::EmptyName));
+            assert_eq!(doc.rename_clip("a", bad), Err(ClipError::EmptyName));
+        }
+        assert_eq!(
+            doc.new_clip("a", true),
+            Err(ClipError::NameTaken("a".into()))
+        );
+        assert_eq!(
+            doc.rename_clip(FIRST_CLIP, "a"),
+            Err(ClipError::NameTaken("a".into()))
+        );
+        assert_eq!(doc.rename_clip("a", "a"), Ok(()));
+        doc.rename_clip("a", "b").unwrap();
+        assert_eq!(doc.clip_names(), [FIRST_CLIP, "b"]);
+        assert_eq!(doc.active_clip(), Some("b"));
+        assert!(matches!(
+            doc.rename_clip("zz", "c"),
+            Err(ClipError::NoClip { .. })
+        ));
+        assert_eq!(
+            ClipError::NameTaken("a".into()).to_string(),
+            "there is a clip `a` already"
+        );
+    }
+
+    #[test]
+    fn deleting_the_playing_clip_plays_its_neighbour_and_the_last_clip_stays() {
+        let mut doc = Document::demo();
+        let first = doc.timeline.clone();
+        doc.new_clip("b", false).unwrap();
+        doc.new_clip("c", true).unwrap();
+        doc.timeline
+            .key_nodes(5, &[(0, Transform::default())])
+            .unwrap();
+        // c plays; deleting b keeps c playing, at its new place.
+        doc.delete_clip("b").unwrap();
+        assert_eq!(doc.clip_names(), [FIRST_CLIP, "c"]);
+        assert_eq!(doc.active_clip(), Some("c"));
+        assert_eq!(doc.timeline.frames(), [0, 5]);
+        // Deleting the last one, playing, plays the one before.
+        doc.delete_clip("c").unwrap();
+        assert_eq!(doc.active_clip(), Some(FIRST_CLIP));
+        assert_eq!(doc.timeline, first);
+        assert_eq!(
+            doc.delete_clip(FIRST_CLIP),
+            Err(ClipError::LastClip(FIRST_CLIP.into()))
+        );
+        // Deleting the first, playing, plays the one after.
+        doc.new_clip("d", false).unwrap();
+        doc.play_clip(FIRST_CLIP).unwrap();
+        doc.delete_clip(FIRST_CLIP).unwrap();
+        assert_eq!(doc.clip_names(), ["d"]);
+        assert_eq!((doc.active_clip(), doc.clips.active), (Some("d"), 0));
+        assert_eq!(doc.timeline.frames(), [0]);
     }
 }
