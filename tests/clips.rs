@@ -72,6 +72,8 @@ fn clips_made_on_the_command_line_play_save_and_export() {
     assert_eq!(back.clip_names(), ["hold", "Action", "run"]);
     assert_eq!(back.active_clip(), Some("hold"));
     assert_eq!(back.timeline.length(), 20);
+    // As short as its last keyframe allows, and no shorter (below).
+    ok(&["clip", f, "--clip", "run", "--length", "150"]);
     // Deleting the playing one plays its neighbour.
     assert_eq!(
         ok(&["clip", f, "--delete", "hold"]),
