@@ -5,6 +5,8 @@
 //! Also the smooth rotation mode (squad) beside slerp, and squad's cost on
 //! the first frame of a segment, where it makes the control quaternions.
 //!
+//! And the strip track: two clips crossfading beside one clip alone.
+//!
 //! Run: `cargo bench --bench sample`. Figures are per sampled frame; divide by
 //! 10,000 for the cost per node.
 
@@ -12,7 +14,10 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Mat4, Quat, Vec3};
-use inbetween::anim::{Interpolation, Pose, RotationCurve, Scene, Timeline, Transform};
+use inbetween::anim::strips::{Sequence, parse_strips};
+use inbetween::anim::{
+    Document, FIRST_CLIP, Interpolation, Pose, RotationCurve, Scene, Timeline, Transform,
+};
 
 const NODES: usize = 10_000;
 const KEYS: u32 = 16;
@@ -184,6 +189,30 @@ fn bench(c: &mut Criterion) {
                 reference(&tl, black_box(frame), cubic, &mut out);
                 black_box(*out.last().unwrap())
             })
+        });
+    }
+    g.finish();
+    strips(&tl);
+}
+
+/// The strip track: two clips of the 10,000 nodes crossfading (the second
+/// a copy of the first, played 25 frames behind), sampled mid-fade, beside
+/// one clip sampled alone at the same frame; both between keys.
+fn strips(tl: &Timeline) {
+    let mut c = Criterion::default().configure_from_args();
+    let mut doc = Document::from(tl.clone());
+    doc.new_clip("b", true).unwrap();
+    let frame = (tl.frames()[7] + tl.frames()[8]) / 2;
+    let spec = format!("{FIRST_CLIP}@0,b@{}+50", frame - 25);
+    let seq = Sequence::new(&doc, parse_strips(&spec).unwrap()).unwrap();
+    let mut g = c.benchmark_group("strips 10k nodes");
+    g.throughput(Throughput::Elements(NODES as u64));
+    for mode in [Interpolation::Linear, Interpolation::Cubic] {
+        g.bench_function(format!("one clip, {mode:?}"), |b| {
+            b.iter(|| black_box(tl.sample(black_box(frame), mode)))
+        });
+        g.bench_function(format!("two clips crossfading, {mode:?}"), |b| {
+            b.iter(|| black_box(seq.sample(black_box(frame), mode)))
         });
     }
     g.finish();

@@ -249,6 +249,28 @@ impl Clips {
         self.play(timeline, name)
     }
 
+    /// Puts `keys` (a timeline of the same scene) in clip `name`, made
+    /// where there is none and replaced where there is, and plays it.
+    pub fn put(
+        &mut self,
+        timeline: &mut Timeline,
+        name: &str,
+        keys: &Timeline,
+    ) -> Result<(), ClipError> {
+        match self.all.iter().position(|c| c.name == name) {
+            Some(i) if i == self.active => *timeline = keys.clone(),
+            Some(i) => {
+                self.all[i] = Clip::of(name, keys);
+                self.play(timeline, name)?;
+            }
+            None => {
+                self.make(timeline, name, false)?;
+                *timeline = keys.clone();
+            }
+        }
+        Ok(())
+    }
+
     /// Renames clip `from` to `to` (a name no other clip has).
     pub fn rename(&mut self, from: &str, to: &str) -> Result<(), ClipError> {
         let i = self.clip_index(from)?;

@@ -3,8 +3,10 @@
 //! and write it; nothing here knows about files.
 
 pub use super::clips::{Clip, ClipError, Clips};
+use super::curve::Interpolation;
 use super::scene::{Mesh, Scene, Transform};
 use super::stage_spec::{CameraSpec, LightSpec, SkySpec};
+use super::strips::{STRIPS_CLIP, Sequence, Strip, StripError};
 use super::timeline::{DEFAULT_FPS, Timeline, TimelineError};
 use crate::common::material::{Material, Shader, Shape};
 
@@ -95,6 +97,18 @@ impl Document {
     /// Makes clip `name` and plays it ([`Clips::make`]).
     pub fn new_clip(&mut self, name: &str, copy: bool) -> Result<(), ClipError> {
         self.clips.make(&mut self.timeline, name, copy)
+    }
+
+    /// Bakes `strips` of this document's clips ([`Sequence::bake`]) into
+    /// clip [`STRIPS_CLIP`] (made, or replaced) and plays it.
+    pub fn play_strips(
+        &mut self,
+        strips: Vec<Strip>,
+        mode: Interpolation,
+    ) -> Result<(), StripError> {
+        let baked = Sequence::new(self, strips)?.bake(mode)?;
+        self.clips.put(&mut self.timeline, STRIPS_CLIP, &baked)?;
+        Ok(())
     }
 
     /// Renames clip `from` to `to` ([`Clips::rename`]).

@@ -17,6 +17,7 @@ pub mod retarget;
 pub mod rotation;
 pub mod scene;
 pub mod stage_spec;
+pub mod strips;
 pub mod timeline;
 
 pub use channel::{Channel, Property};

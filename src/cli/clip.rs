@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 
 use super::{FileArg, counted};
-use crate::anim::Document;
+use crate::anim::{Document, Interpolation};
 use crate::formats::{keyframe, open};
 
 #[derive(Args, Debug)]
@@ -38,7 +38,7 @@ pub struct ClipArgs {
 }
 
 pub fn run(args: ClipArgs) -> Result<()> {
-    let mut doc = args.file.load()?;
+    let mut doc = args.file.load(Interpolation::Linear)?;
     let name = args
         .file
         .file

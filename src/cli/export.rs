@@ -36,7 +36,7 @@ pub fn run(args: ExportArgs) -> Result<()> {
             args.out.display()
         );
     }
-    let doc = args.file.load()?;
+    let doc = args.file.load(args.interp.into())?;
     let curves = if args.bake {
         gltf::Curves::Baked
     } else {

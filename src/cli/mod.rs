@@ -8,6 +8,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::anim::Document;
 use crate::anim::Interpolation;
+use crate::anim::strips::parse_strips;
 use crate::formats::open;
 
 mod clip;
@@ -76,12 +77,18 @@ pub struct FileArg {
     /// plays).
     #[arg(long, value_name = "NAME")]
     pub clip: Option<String>,
+    /// Play clips in sequence instead, crossfading: `Walk@0,Run@30+12`
+    /// plays Walk from frame 0, then Run from frame 30, fading in over 12
+    /// frames (each strip loops as its clip does until the next starts).
+    /// The sequence is baked into a clip named "Strips", which plays.
+    #[arg(long, value_name = "SPEC", conflicts_with = "clip")]
+    pub strips: Option<String>,
 }
 
 impl FileArg {
-    /// The document, playing `--clip` if given; an import's warnings go to
-    /// stderr.
-    pub fn load(&self) -> Result<Document> {
+    /// The document, playing `--clip` or `--strips` (baked as `mode`
+    /// plays the clips) if given; an import's warnings go to stderr.
+    pub fn load(&self, mode: Interpolation) -> Result<Document> {
         let (mut doc, name, playing) = match &self.file {
             Some(path) => {
                 let opened = open::open(path)?;
@@ -102,6 +109,11 @@ impl FileArg {
                 }
             }
             (Some(clip), _) => doc.play_clip(clip).with_context(|| name.clone())?,
+        }
+        if let Some(spec) = &self.strips {
+            let strips = parse_strips(spec).with_context(|| format!("--strips {spec}"))?;
+            doc.play_strips(strips, mode)
+                .with_context(|| format!("{name}: --strips {spec}"))?;
         }
         Ok(doc)
     }

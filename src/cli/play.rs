@@ -7,6 +7,7 @@ use clap::Args;
 
 use super::FileArg;
 use super::render::{GpuArgs, Size};
+use crate::anim::Interpolation;
 use crate::app::adaptive::{DEFAULT_TARGET_FPS, Policy, Quality};
 use crate::app::window::{self, PlayOptions};
 use crate::formats::open;
@@ -132,7 +133,11 @@ pub struct PlayArgs {
 }
 
 pub fn run(args: PlayArgs) -> Result<()> {
-    let doc = args.file.load()?;
+    let doc = args.file.load(if args.cubic {
+        Interpolation::Cubic
+    } else {
+        Interpolation::Linear
+    })?;
     if (!args.resize.is_empty() || args.screenshot.is_some() || args.save_as.is_some())
         && args.exit_after.is_none()
     {

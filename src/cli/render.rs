@@ -162,7 +162,7 @@ pub struct RenderArgs {
 }
 
 pub fn run(args: RenderArgs) -> Result<()> {
-    let anim = args.file.load()?;
+    let anim = args.file.load(args.interp.into())?;
     let tl = &anim.timeline;
     let whole = args.frames.unwrap_or(FrameRange {
         first: 0,

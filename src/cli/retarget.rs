@@ -43,7 +43,7 @@ pub struct RetargetArgs {
 }
 
 pub fn run(args: RetargetArgs) -> Result<()> {
-    let source = args.source.load()?;
+    let source = args.source.load(Interpolation::Linear)?;
     let Some(source_path) = &args.source.file else {
         bail!("give the motion to retarget: a BVH file or a character's file");
     };

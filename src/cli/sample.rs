@@ -122,7 +122,7 @@ pub fn run(args: SampleArgs) -> Result<()> {
         (None, false) => args.frame.clone(),
         (None, true) => bail!("say which frames: --frame N (repeatable) or --frames A..B"),
     };
-    let anim = args.file.load()?;
+    let anim = args.file.load(args.interp.into())?;
     let tl = &anim.timeline;
     let mode = args.interp.into();
     let mut pose = Pose::new(tl.scene());
