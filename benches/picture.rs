@@ -187,6 +187,7 @@ fn one_box(shader: Shader) -> Document {
         light: None,
         sky: None,
         clips: Default::default(),
+        strips: Vec::new(),
     }
 }
 

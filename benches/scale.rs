@@ -131,6 +131,7 @@ fn merged(doc: &Document) -> Document {
         light: doc.light,
         sky: doc.sky,
         clips: Default::default(),
+        strips: Vec::new(),
     }
 }
 

@@ -258,6 +258,7 @@ fn named_fire(name: &str) -> (Timeline, Stage) {
         light: None,
         sky: None,
         clips: Default::default(),
+        strips: Vec::new(),
     };
     let stage = Stage::for_document(&doc);
     (tl, stage)

@@ -165,7 +165,7 @@ fn the_sequence_exports_baked_beside_the_clips_and_comes_back_playing_so() {
     let direct = open::open(Path::new(&file)).unwrap().document;
     let mut baked = direct.clone();
     baked
-        .play_strips(
+        .set_strips(
             inbetween::anim::strips::parse_strips(spec).unwrap(),
             Interpolation::Linear,
         )

@@ -54,6 +54,8 @@ pub enum ClipError {
     NameTaken(String),
     #[error("`{0}` is the document's only clip: a document keeps one animation")]
     LastClip(String),
+    #[error("clip `{clip}` plays in the strip track (from frame {start}): delete its strips first")]
+    InStrips { clip: String, start: u32 },
 }
 
 impl Clip {

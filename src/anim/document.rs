@@ -22,6 +22,9 @@ pub struct Document {
     pub sky: Option<SkySpec>,
     /// Other animations of the same scene; the timeline plays one of them.
     pub clips: Clips,
+    /// The strip track: clips in sequence, baked into clip [`STRIPS_CLIP`]
+    /// whenever they change; empty for none.
+    pub strips: Vec<Strip>,
 }
 
 /// A document of this timeline alone: no camera, light or sky of its own
@@ -35,6 +38,7 @@ impl From<Timeline> for Document {
             light: None,
             sky: None,
             clips: Clips::default(),
+            strips: Vec::new(),
         }
     }
 }
@@ -99,25 +103,40 @@ impl Document {
         self.clips.make(&mut self.timeline, name, copy)
     }
 
-    /// Bakes `strips` of this document's clips ([`Sequence::bake`]) into
-    /// clip [`STRIPS_CLIP`] (made, or replaced) and plays it.
-    pub fn play_strips(
+    /// The strip track is `strips`, of this document's clips: baked
+    /// ([`Sequence::bake`], clips played as `mode` plays them) into clip
+    /// [`STRIPS_CLIP`] (made, or replaced), which plays. No strips: no
+    /// track (the clip it baked into stays a clip).
+    pub fn set_strips(
         &mut self,
         strips: Vec<Strip>,
         mode: Interpolation,
     ) -> Result<(), StripError> {
-        let baked = Sequence::new(self, strips)?.bake(mode)?;
-        self.clips.put(&mut self.timeline, STRIPS_CLIP, &baked)?;
+        if !strips.is_empty() {
+            let baked = Sequence::new(self, strips.clone())?.bake(mode)?;
+            self.clips.put(&mut self.timeline, STRIPS_CLIP, &baked)?;
+        }
+        self.strips = strips;
         Ok(())
     }
 
-    /// Renames clip `from` to `to` ([`Clips::rename`]).
+    /// Renames clip `from` to `to` ([`Clips::rename`]), in the strips too.
     pub fn rename_clip(&mut self, from: &str, to: &str) -> Result<(), ClipError> {
-        self.clips.rename(from, to)
+        self.clips.rename(from, to)?;
+        for s in self.strips.iter_mut().filter(|s| s.clip == from) {
+            s.clip = to.to_string();
+        }
+        Ok(())
     }
 
-    /// Deletes clip `name` ([`Clips::delete`]).
+    /// Deletes clip `name` ([`Clips::delete`]); not one a strip plays.
     pub fn delete_clip(&mut self, name: &str) -> Result<(), ClipError> {
+        if let Some(s) = self.strips.iter().find(|s| s.clip == name) {
+            return Err(ClipError::InStrips {
+                clip: name.to_string(),
+                start: s.start,
+            });
+        }
         self.clips.delete(&mut self.timeline, name)
     }
 }
@@ -200,6 +219,7 @@ mod tests {
                 active: 0,
                 all: vec![Clip::of("walk", &walk), idle_clip],
             },
+            strips: Vec::new(),
         };
         doc.clips.all[0].weights.clear();
         doc.play_clip("idle").unwrap();

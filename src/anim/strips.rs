@@ -15,14 +15,17 @@
 use std::fmt;
 use std::str::FromStr;
 
+use glam::{Quat, Vec3A};
+
 use super::clips::ClipError;
 use super::curve::Interpolation;
 use super::document::Document;
-use super::rotation::{euler_continuing, slerp};
+use super::rotation::{euler_continuing, quat_to_euler_deg, slerp};
 use super::scene::Transform;
+use super::timeline::sampling::SquadCache;
 use super::timeline::{Sample, Timeline, TimelineError};
 
-/// The clip a document's strips bake into ([`Document::play_strips`]).
+/// The clip a document's strips bake into ([`Document::set_strips`]).
 pub const STRIPS_CLIP: &str = "Strips";
 
 /// One strip: clip `clip` played from frame `start`, its weight rising
@@ -61,6 +64,12 @@ pub enum StripError {
         first: String,
         first_fps: f32,
     },
+    #[error("two strips start at frame {0}: one strip a frame")]
+    SameStart(u32),
+    #[error("`{STRIPS_CLIP}` is what the strips bake into: it cannot be a strip of its own")]
+    OwnBake,
+    #[error("no strip {0}: the track has {1}")]
+    NoStrip(usize, usize),
     #[error(transparent)]
     Clip(#[from] ClipError),
     #[error("the strips' sequence cannot be keyed: {0}")]
@@ -112,6 +121,90 @@ pub fn parse_strips(spec: &str) -> Result<Vec<Strip>, StripError> {
         .collect()
 }
 
+/// Whether `strips` can play, apart from their clips: at least one, in
+/// the order they start (one a frame), the first without a fade, none of
+/// [`STRIPS_CLIP`].
+pub fn check(strips: &[Strip]) -> Result<(), StripError> {
+    let first = strips.first().ok_or(StripError::Empty)?;
+    if first.fade > 0 {
+        return Err(StripError::FirstFades(first.clip.clone()));
+    }
+    if strips.iter().any(|s| s.clip == STRIPS_CLIP) {
+        return Err(StripError::OwnBake);
+    }
+    for pair in strips.windows(2) {
+        if pair[1].start <= pair[0].start {
+            return Err(StripError::OutOfOrder {
+                clip: pair[1].clip.clone(),
+                start: pair[1].start,
+                before: pair[0].start,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `strips` with clip `clip` added from frame `start`, in its place by
+/// start (a first strip's fade, if it gets one before it, is its own to
+/// set: it gets none).
+pub fn strip_added(strips: &[Strip], clip: &str, start: u32) -> Result<Vec<Strip>, StripError> {
+    if strips.iter().any(|s| s.start == start) {
+        return Err(StripError::SameStart(start));
+    }
+    let at = strips.partition_point(|s| s.start < start);
+    let mut out = strips.to_vec();
+    out.insert(
+        at,
+        Strip {
+            clip: clip.to_string(),
+            start,
+            fade: 0,
+        },
+    );
+    Ok(out)
+}
+
+/// `strips` with strip `i` starting at frame `start` instead, in its place
+/// by start.
+pub fn strip_moved(strips: &[Strip], i: usize, start: u32) -> Result<Vec<Strip>, StripError> {
+    let mut out = strips.to_vec();
+    if i >= out.len() {
+        return Err(StripError::NoStrip(i, out.len()));
+    }
+    if out
+        .iter()
+        .enumerate()
+        .any(|(k, s)| k != i && s.start == start)
+    {
+        return Err(StripError::SameStart(start));
+    }
+    out[i].start = start;
+    out.sort_by_key(|s| s.start);
+    Ok(out)
+}
+
+/// `strips` with strip `i` fading in over `fade` frames.
+pub fn strip_faded(strips: &[Strip], i: usize, fade: u32) -> Result<Vec<Strip>, StripError> {
+    let mut out = strips.to_vec();
+    let n = out.len();
+    out.get_mut(i).ok_or(StripError::NoStrip(i, n))?.fade = fade;
+    Ok(out)
+}
+
+/// `strips` without strip `i` (the new first strip, if it had a fade,
+/// cuts in).
+pub fn strip_removed(strips: &[Strip], i: usize) -> Result<Vec<Strip>, StripError> {
+    if i >= strips.len() {
+        return Err(StripError::NoStrip(i, strips.len()));
+    }
+    let mut out = strips.to_vec();
+    out.remove(i);
+    if let Some(first) = out.first_mut() {
+        first.fade = 0;
+    }
+    Ok(out)
+}
+
 /// Strips ready to play: each strip's clip as a timeline of the same scene.
 #[derive(Clone, Debug)]
 pub struct Sequence {
@@ -124,19 +217,8 @@ impl Sequence {
     /// `strips` of `doc`'s clips: at least one, starting at increasing
     /// frames, the first without a fade, every clip of one frame rate.
     pub fn new(doc: &Document, strips: Vec<Strip>) -> Result<Sequence, StripError> {
-        let first = strips.first().ok_or(StripError::Empty)?;
-        if first.fade > 0 {
-            return Err(StripError::FirstFades(first.clip.clone()));
-        }
-        for pair in strips.windows(2) {
-            if pair[1].start <= pair[0].start {
-                return Err(StripError::OutOfOrder {
-                    clip: pair[1].clip.clone(),
-                    start: pair[1].start,
-                    before: pair[0].start,
-                });
-            }
-        }
+        check(&strips)?;
+        let first = &strips[0];
         let mut clips: Vec<Timeline> = Vec::with_capacity(strips.len());
         for strip in &strips {
             let tl = match strips.iter().position(|s| s.clip == strip.clip) {
@@ -207,20 +289,44 @@ impl Sequence {
     }
 
     /// Every node's local transform at `frame`: the strip playing there,
-    /// blended with the ones it fades in from. Costs one clip's sample per
-    /// strip in the blend (two during a fade) and the blend.
+    /// blended with the ones it fades in from. Outside a fade, the clip's
+    /// own sample, bit for bit; in one, each clip's local transforms
+    /// (without Euler angles), blended, then one set of angles.
     pub fn sample(&self, frame: u32, mode: Interpolation) -> Vec<Sample> {
         let strips = self.blended(frame);
-        let first = *strips.start();
-        let mut out = self.clips[first].sample(self.local(first, frame), mode);
-        for k in first + 1..=*strips.end() {
-            let w = self.weight(k, frame);
-            let next = self.clips[k].sample(self.local(k, frame), mode);
-            for (a, b) in out.iter_mut().zip(next) {
-                *a = blend(a, &b, w);
-            }
+        let (first, last) = (*strips.start(), *strips.end());
+        if first == last {
+            return self.clips[first].sample(self.local(first, frame), mode);
         }
-        out
+        let mut cache = SquadCache::default();
+        let mut locals: Vec<(Vec3A, Quat, Vec3A)> = Vec::with_capacity(self.nodes());
+        self.clips[first].for_each_local(
+            self.local(first, frame),
+            mode,
+            &mut cache,
+            |_, t, r, s| locals.push((t, r, s)),
+        );
+        for k in first + 1..=last {
+            let w = self.weight(k, frame);
+            let mut cache = SquadCache::default();
+            self.clips[k].for_each_local(self.local(k, frame), mode, &mut cache, |n, t, r, s| {
+                let a = &mut locals[n];
+                *a = (a.0.lerp(t, w), slerp(a.1, r, w), a.2.lerp(s, w));
+            });
+        }
+        locals
+            .into_iter()
+            .map(|(translation, rotation, scale)| Sample {
+                translation: translation.into(),
+                rotation,
+                rotation_deg: quat_to_euler_deg(rotation),
+                scale: scale.into(),
+            })
+            .collect()
+    }
+
+    fn nodes(&self) -> usize {
+        self.clips[0].scene().len()
     }
 
     /// Node `node`'s morph target weights at `frame`, blended as
@@ -246,7 +352,7 @@ impl Sequence {
     pub fn bake(&self, mode: Interpolation) -> Result<Timeline, StripError> {
         let length = self.length();
         let template = &self.clips[0];
-        let n = template.scene().len();
+        let n = self.nodes();
         let mut previous = vec![glam::Vec3::ZERO; n];
         let mut keyed: Option<Timeline> = None;
         for frame in 0..length {
@@ -286,18 +392,6 @@ impl Sequence {
         let mut tl = keyed.expect("a sequence plays at least one frame");
         tl.set_length(length);
         Ok(tl)
-    }
-}
-
-/// `a` and `b` mixed with weight `w` on `b`: translation and scale lerped,
-/// rotation slerped the shortest way.
-fn blend(a: &Sample, b: &Sample, w: f32) -> Sample {
-    let rotation = slerp(a.rotation, b.rotation, w);
-    Sample {
-        translation: a.translation.lerp(b.translation, w),
-        rotation,
-        rotation_deg: super::rotation::quat_to_euler_deg(rotation),
-        scale: a.scale.lerp(b.scale, w),
     }
 }
 
@@ -478,7 +572,7 @@ mod tests {
                 "frame {f}"
             );
         }
-        doc.play_strips(strips("a@0,b@20+10"), Interpolation::Linear)
+        doc.set_strips(strips("a@0,b@20+10"), Interpolation::Linear)
             .unwrap();
         assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
         assert_eq!(doc.active_clip(), Some(STRIPS_CLIP));
@@ -486,11 +580,11 @@ mod tests {
         // Baked again (while another clip plays, then while it plays
         // itself): replaced, not added.
         doc.play_clip("a").unwrap();
-        doc.play_strips(strips("b@0,a@3+2"), Interpolation::Linear)
+        doc.set_strips(strips("b@0,a@3+2"), Interpolation::Linear)
             .unwrap();
         assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
         assert_eq!(doc.timeline.length(), 13);
-        doc.play_strips(strips("b@0"), Interpolation::Linear)
+        doc.set_strips(strips("b@0"), Interpolation::Linear)
             .unwrap();
         assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
         assert_eq!(doc.timeline.length(), 5);
@@ -500,5 +594,78 @@ mod tests {
                 .x,
             100.0
         );
+    }
+
+    #[test]
+    fn strips_are_added_moved_faded_and_removed_in_the_order_they_play() {
+        let track = strips("a@0,b@20+10");
+        let names = |t: &[Strip]| t.iter().map(Strip::to_string).collect::<Vec<_>>();
+        assert_eq!(
+            names(&strip_added(&track, "b", 5).unwrap()),
+            ["a@0", "b@5", "b@20+10"]
+        );
+        assert_eq!(
+            names(&strip_added(&track, "a", 30).unwrap()),
+            ["a@0", "b@20+10", "a@30"]
+        );
+        assert_eq!(strip_added(&track, "a", 20), Err(StripError::SameStart(20)));
+        assert_eq!(
+            names(&strip_moved(&track, 0, 25).unwrap()),
+            ["b@20+10", "a@25"]
+        );
+        assert_eq!(
+            names(&strip_moved(&track, 1, 20).unwrap()),
+            ["a@0", "b@20+10"]
+        );
+        assert_eq!(strip_moved(&track, 1, 0), Err(StripError::SameStart(0)));
+        assert_eq!(strip_moved(&track, 2, 4), Err(StripError::NoStrip(2, 2)));
+        assert_eq!(
+            names(&strip_faded(&track, 1, 3).unwrap()),
+            ["a@0", "b@20+3"]
+        );
+        assert_eq!(strip_faded(&track, 2, 3), Err(StripError::NoStrip(2, 2)));
+        assert_eq!(
+            names(&strip_removed(&track, 0).unwrap()),
+            ["b@20"],
+            "the new first cuts in"
+        );
+        assert_eq!(names(&strip_removed(&track, 1).unwrap()), ["a@0"]);
+        assert_eq!(strip_removed(&track, 2), Err(StripError::NoStrip(2, 2)));
+        assert_eq!(check(&strips("Strips@0")), Err(StripError::OwnBake));
+        assert_eq!(check(&track), Ok(()));
+    }
+
+    #[test]
+    fn the_track_follows_its_clips_renames_and_keeps_the_clips_it_plays() {
+        let mut doc = two_clips();
+        doc.set_strips(strips("a@0,b@20+10"), Interpolation::Linear)
+            .unwrap();
+        doc.rename_clip("b", "run").unwrap();
+        assert_eq!(doc.strips, strips("a@0,run@20+10"));
+        assert_eq!(
+            doc.delete_clip("run"),
+            Err(ClipError::InStrips {
+                clip: "run".into(),
+                start: 20
+            })
+        );
+        assert_eq!(
+            doc.delete_clip("run").unwrap_err().to_string(),
+            "clip `run` plays in the strip track (from frame 20): delete its strips first"
+        );
+        // The bake is a clip: deleted, the track stays, baked again on its
+        // next change.
+        doc.delete_clip(STRIPS_CLIP).unwrap();
+        assert_eq!(doc.strips.len(), 2);
+        let before = doc.clone();
+        assert!(
+            doc.set_strips(strips("a@0+1"), Interpolation::Linear)
+                .is_err()
+        );
+        assert_eq!(doc, before, "nothing changes when the strips cannot play");
+        doc.set_strips(Vec::new(), Interpolation::Linear).unwrap();
+        assert!(doc.strips.is_empty());
+        assert_eq!(doc.clip_names(), before.clip_names());
+        doc.delete_clip("run").unwrap();
     }
 }

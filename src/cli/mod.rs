@@ -112,7 +112,7 @@ impl FileArg {
         }
         if let Some(spec) = &self.strips {
             let strips = parse_strips(spec).with_context(|| format!("--strips {spec}"))?;
-            doc.play_strips(strips, mode)
+            doc.set_strips(strips, mode)
                 .with_context(|| format!("{name}: --strips {spec}"))?;
         }
         Ok(doc)

@@ -18,5 +18,6 @@ pub(super) fn framed(timeline: Timeline, camera: CameraSpec, light_at: [f32; 3])
         }),
         sky: None,
         clips: Default::default(),
+        strips: Vec::new(),
     }
 }

@@ -256,3 +256,57 @@ fn the_other_clips_keep_their_weights_through_the_file() {
         );
     }
 }
+
+/// The strip track came in with version 8: written only when there are
+/// strips, read back as it was (with the clip it bakes into); below 8, a
+/// strip of a clip the file lacks, or strips that cannot play are refused,
+/// naming the file and the strip.
+#[test]
+fn strips_are_version_8_and_refused_below() {
+    use inbetween::anim::strips::parse_strips;
+    use inbetween::anim::{Clip, Clips, Interpolation};
+    let mut doc = Document::demo();
+    let mut idle = Clip::of("idle", &doc.timeline);
+    idle.keys.truncate(1);
+    idle.length = 12;
+    doc.clips = Clips {
+        active: 0,
+        all: vec![Clip::of("walk", &doc.timeline), idle],
+    };
+    let without = keyframe::to_text(&doc);
+    assert!(without.contains("\"version\": 3") && !without.contains("\"strips\""));
+    doc.set_strips(
+        parse_strips("walk@0,idle@20+5").unwrap(),
+        Interpolation::Linear,
+    )
+    .unwrap();
+    let text = keyframe::to_text(&doc);
+    assert!(text.contains("\"version\": 8"), "strips need version 8");
+    assert!(text.contains("\"fade\": 5"), "{text}");
+    let back = keyframe::parse(&text, Path::new("strips.json")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.strips, doc.strips);
+    assert_eq!(back.clip_names(), ["walk", "idle", "Strips"]);
+    assert_eq!(back.active_clip(), Some("Strips"));
+    let refused = |text: &str| {
+        keyframe::parse(text, Path::new("bad.json"))
+            .unwrap_err()
+            .to_string()
+    };
+    let e = refused(&text.replace("\"version\": 8", "\"version\": 7"));
+    assert!(
+        e.contains("bad.json")
+            && e.contains("\"strips\" need version 8 (this file says version 7)"),
+        "{e}"
+    );
+    let e = refused(&text.replace("\"clip\": \"idle\"", "\"clip\": \"run\""));
+    assert!(
+        e.contains("\"strips\": no clip `run`; the file has walk, idle, Strips"),
+        "{e}"
+    );
+    let e = refused(&text.replace("\"start\": 20", "\"start\": 0"));
+    assert!(e.contains("not after the strip before it"), "{e}");
+    let e = refused(&text.replace("\"start\": 20", "\"start\": 200000000"));
+    assert!(e.contains("frames go up to 100000000"), "{e}");
+    let e = refused(&text.replace("\"fade\": 5", "\"fade\": 5, \"speed\": 2"));
+    assert!(e.contains("speed"), "{e}");
+}

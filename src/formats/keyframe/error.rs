@@ -122,6 +122,10 @@ pub enum Problem {
     ClipsNeedVersion3(u64),
     #[error("clip `{clip}`: {why}")]
     Clip { clip: String, why: String },
+    #[error("\"strips\" need version 8 (this file says version {0})")]
+    StripsNeedVersion8(u64),
+    #[error("\"strips\": {0}")]
+    Strips(String),
     /// A custom mesh that does not hold together; the text names the mesh.
     /// (Boxed: a fault can hold an image decoder's error, and every
     /// [`FileError`] would be as large.)

@@ -42,7 +42,7 @@ pub use read::{load, load_in, parse, parse_in};
 pub use save::{atomic_write, save, save_in};
 pub use version::{
     FORMAT, MAX_FRAME, MAX_NESTING, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4, VERSION_5,
-    VERSION_6,
+    VERSION_6, VERSION_7,
 };
 pub use write::{to_text, to_text_in};
 

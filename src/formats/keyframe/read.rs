@@ -11,10 +11,13 @@ use super::checks::check_stage;
 use super::error::{FileError, Problem};
 use super::keys::{KeyedCameras, clips_of, timeline_of};
 use super::meshes::{ImageTable, MeshDataV2, MeshError, MeshFault};
-use super::schema::{FileV1, Header, MeshV1, NodeV1};
-use super::version::{FORMAT, VERSION, VERSION_1, VERSION_3, VERSION_4, VERSION_5, VERSION_6};
-use crate::anim::document::Document;
+use super::schema::{FileV1, Header, MeshV1, NodeV1, StripV8};
+use super::version::{
+    FORMAT, MAX_FRAME, VERSION, VERSION_1, VERSION_3, VERSION_4, VERSION_5, VERSION_6, VERSION_7,
+};
+use crate::anim::document::{Clips, Document};
 use crate::anim::scene::{Mesh, Scene};
+use crate::anim::strips::{Strip, check};
 use crate::anim::timeline::Timeline;
 use crate::common::material::{Alpha, Material, ShaderRegistry, ShapeRef};
 use crate::formats::MAX_FILE_BYTES;
@@ -96,13 +99,51 @@ fn build(mut file: FileV1, tables: &ShaderRegistry) -> Result<Document, Problem>
     )?;
     key_cameras(&mut timeline, cameras, file.camera.is_some())?;
     check_stage(file.camera.as_ref(), file.light.as_ref(), file.sky.as_ref())?;
+    let strips = strips_of(std::mem::take(&mut file.strips), &clips)?;
     Ok(Document {
         timeline,
         camera: file.camera,
         light: file.light,
         sky: file.sky,
         clips,
+        strips,
     })
+}
+
+/// The strip track: each strip of a clip the file has, at a frame it
+/// allows, in the order they play.
+fn strips_of(file: Vec<StripV8>, clips: &Clips) -> Result<Vec<Strip>, Problem> {
+    if file.is_empty() {
+        return Ok(Vec::new());
+    }
+    let names = clips.names();
+    let mut strips = Vec::with_capacity(file.len());
+    for s in file {
+        if !names.contains(&s.clip) {
+            return Err(Problem::Strips(format!(
+                "no clip `{}`; the file has {}",
+                s.clip,
+                if names.is_empty() {
+                    "no clips".to_string()
+                } else {
+                    names.join(", ")
+                }
+            )));
+        }
+        if s.start > MAX_FRAME || s.fade > MAX_FRAME {
+            return Err(Problem::Strips(format!(
+                "strip `{}`: frames go up to {MAX_FRAME}",
+                s.clip
+            )));
+        }
+        strips.push(Strip {
+            clip: s.clip,
+            start: s.start as u32,
+            fade: s.fade as u32,
+        });
+    }
+    check(&strips).map_err(|e| Problem::Strips(e.to_string()))?;
+    Ok(strips)
 }
 
 /// A file has nodes, and its meshes hold only what its version knows.
@@ -122,18 +163,21 @@ fn check_version_allows(file: &FileV1) -> Result<(), Problem> {
     if file.version < VERSION_6 && file.meshes.iter().any(MeshDataV2::needs_version_6) {
         return Err(Problem::MorphsNeedVersion6(file.version));
     }
-    if file.version < VERSION
+    if file.version < VERSION_7
         && (!file.images.is_empty() || file.meshes.iter().any(MeshDataV2::needs_version_7))
     {
         return Err(Problem::MapsNeedVersion7(file.version));
     }
-    if file.version < VERSION
+    if file.version < VERSION_7
         && let Some(node) = first_with_alpha(&file.nodes)
     {
         return Err(Problem::AlphaNeedsVersion7 {
             node: node.to_string(),
             version: file.version,
         });
+    }
+    if file.version < VERSION && !file.strips.is_empty() {
+        return Err(Problem::StripsNeedVersion8(file.version));
     }
     Ok(())
 }

@@ -116,6 +116,25 @@ pub(super) struct FileV1 {
     /// no keyframes of its own (they are the top-level ones).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub(super) clips: Vec<ClipV3>,
+    /// Version 8: the strip track, in the order the strips play.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(super) strips: Vec<StripV8>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a strip: { \"clip\": \"Walk\", \"start\": 0, \"fade\": 12 }"
+)]
+pub(super) struct StripV8 {
+    pub(super) clip: String,
+    pub(super) start: u64,
+    #[serde(default, skip_serializing_if = "is_no_fade")]
+    pub(super) fade: u64,
+}
+
+fn is_no_fade(n: &u64) -> bool {
+    *n == 0
 }
 
 #[derive(Serialize, Deserialize)]

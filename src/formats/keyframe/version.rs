@@ -3,11 +3,14 @@
 
 pub const FORMAT: &str = "inbetween-keyframes";
 /// The newest version this build reads and writes; it reads every older one.
+/// Version 8: the strip track (`strips`: clips in sequence, crossfading);
+/// written only when the document has strips.
+pub const VERSION: u64 = 8;
 /// Version 7: a node's mesh may have an alpha mode (glTF's alphaMode), and
 /// a mesh vertex colours, the pbr shader's metal/rough, occlusion and
 /// emissive maps, and a texture as the JPEG it came from; written only
 /// when the document has one of them.
-pub const VERSION: u64 = 7;
+pub const VERSION_7: u64 = 7;
 /// Version 6: a mesh may have morph targets (and a node's key their
 /// weights) and a normal map with tangents; written only when a mesh has
 /// one of them.

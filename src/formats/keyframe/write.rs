@@ -5,9 +5,9 @@ use serde_json::Value;
 
 use super::layout::{layout, shorten_floats};
 use super::meshes::{MeshDataV2, SharedImages, encoded_of};
-use super::schema::{ClipV3, Entries, FileV1, KeyframeV1, MeshV1, NodeV1, TransformV1};
+use super::schema::{ClipV3, Entries, FileV1, KeyframeV1, MeshV1, NodeV1, StripV8, TransformV1};
 use super::version::{
-    FORMAT, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4, VERSION_5, VERSION_6,
+    FORMAT, VERSION, VERSION_1, VERSION_2, VERSION_3, VERSION_4, VERSION_5, VERSION_6, VERSION_7,
 };
 use crate::anim::curve::KeyShape;
 use crate::anim::document::Document;
@@ -44,6 +44,15 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
         keyframes: keyframes_v1(tl),
         clip: doc.active_clip().map(str::to_string),
         clips: clips_to_file(doc),
+        strips: doc
+            .strips
+            .iter()
+            .map(|s| StripV8 {
+                clip: s.clip.clone(),
+                start: s.start as u64,
+                fade: s.fade as u64,
+            })
+            .collect(),
     }
 }
 
@@ -51,8 +60,10 @@ fn to_file(doc: &Document, tables: &ShaderRegistry) -> FileV1 {
 /// as the file stores them: `meshes`).
 fn version_of(doc: &Document, meshes: &[MeshDataV2]) -> u64 {
     let scene = doc.timeline.scene();
-    if needs_version_7(scene, meshes) {
+    if !doc.strips.is_empty() {
         VERSION
+    } else if needs_version_7(scene, meshes) {
+        VERSION_7
     } else if scene
         .meshes()
         .iter()

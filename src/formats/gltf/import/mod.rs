@@ -143,6 +143,7 @@ pub fn import_bytes(bytes: &[u8], path: &Path, options: &Options) -> Result<Impo
         light: None,
         sky: None,
         clips,
+        strips: Vec::new(),
     };
     stage::stage_from(
         &gltf,
