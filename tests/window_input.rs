@@ -618,3 +618,142 @@ fn alt_dragging_the_move_handle_poses_the_chain_by_ik() {
     assert_eq!(r["dirty"], false, "{r}");
     quit_cleanly(&mut w.child);
 }
+
+/// The strip track with real input on a character of two clips: Add strip
+/// twice (Walk, then Wave after it), drag Wave along the lane to frame 30,
+/// drag its fade field; each one undo step, the track baked into the clip
+/// Strips that plays; Ctrl+Z takes each back, the fade's whole drag at once.
+#[test]
+fn strips_are_added_dragged_and_faded_with_real_input() {
+    let walker = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/strips/walker.glb");
+    let mut w = start("strips", &["--size", "1280x720", walker.to_str().unwrap()]);
+    let track = &w.first["track"];
+    assert!(
+        track.is_object(),
+        "a file of clips shows the track: {}",
+        w.first
+    );
+    let f = |v: &serde_json::Value, i: usize| v[i].as_f64().unwrap();
+    let add = &track["add"];
+    let (add_x, add_y) = ((f(add, 0) + f(add, 2)) / 2.0, (f(add, 1) + f(add, 3)) / 2.0);
+    // The menu lists the clips under the button, a row each.
+    let pick = |row: f64| {
+        let s = |v: f64| format!("{}", v.round());
+        xdotool(&[
+            "mousemove",
+            "--window",
+            &w.window,
+            &s(add_x),
+            &s(add_y),
+            "click",
+            "1",
+        ]);
+        wait_for(&w.report, |r| r["menu_open"] == true);
+        let y = f(add, 3) + 15.0 + 21.0 * row;
+        xdotool(&[
+            "mousemove",
+            "--window",
+            &w.window,
+            &s(f(add, 0) + 20.0),
+            &s(y),
+            "click",
+            "1",
+        ]);
+    };
+    pick(0.0);
+    let r = wait_for(&w.report, |r| r["strips"] == serde_json::json!(["Walk@0"]));
+    assert_eq!(r["clip"], "Strips", "{r}");
+    pick(1.0);
+    // Wave goes after Walk's 25 frames (an imported clip lasts one frame
+    // past its last key).
+    // The report's layout is the last frame's: wait for the lane drawn
+    // with Wave (25 + 37 frames).
+    let r = wait_for(&w.report, |r| {
+        r["strips"] == serde_json::json!(["Walk@0", "Wave@25"]) && r["track"]["last"] == 62.0
+    });
+    assert_eq!(r["undo"], "Add strip Wave at frame 25", "{r}");
+    // Dragged five frames later along the lane.
+    let lane = &r["track"]["lane"];
+    let last = r["track"]["last"].as_f64().unwrap();
+    let per_frame = (f(lane, 2) - f(lane, 0) - 20.0) / last;
+    let x = |frame: f64| f(lane, 0) + 10.0 + frame * per_frame;
+    let y = format!("{}", ((f(lane, 1) + f(lane, 3)) / 2.0).round());
+    let (from, to) = (x(27.0), x(32.0));
+    xdotool(&[
+        "mousemove",
+        "--window",
+        &w.window,
+        &format!("{from:.0}"),
+        &y,
+    ]);
+    // The pointer on the strip before the press: egui takes a press where
+    // it last saw the pointer.
+    pause(300);
+    xdotool(&["mousedown", "1"]);
+    // A press alone changes nothing the report shows: a pause, so that the
+    // window sees it before the first move, and one between moves.
+    pause(200);
+    for k in 1..=5 {
+        let at = from + (to - from) * k as f64 / 5.0;
+        pause(150);
+        xdotool(&["mousemove", "--window", &w.window, &format!("{at:.0}"), &y]);
+    }
+    pause(150);
+    xdotool(&["mouseup", "1"]);
+    let r = wait_for(&w.report, |r| {
+        r["strips"] == serde_json::json!(["Walk@0", "Wave@30"])
+            && r["track"]["last"] == 67.0
+            && r["track"]["fade"].is_array()
+    });
+    assert_eq!(r["undo"], "Move strip Wave to frame 30", "{r}");
+    // Its fade: the field beside its name, dragged right in steps.
+    let field = &r["track"]["fade"];
+    assert!(
+        field.is_array(),
+        "the dragged strip is the selected one: {r}"
+    );
+    let fy = format!("{}", ((f(field, 1) + f(field, 3)) / 2.0).round());
+    let fx = (f(field, 0) + f(field, 2)) / 2.0;
+    xdotool(&["mousemove", "--window", &w.window, &format!("{fx:.0}"), &fy]);
+    pause(300);
+    xdotool(&["mousedown", "1"]);
+    pause(200);
+    for k in 1..=8 {
+        pause(150);
+        xdotool(&[
+            "mousemove",
+            "--window",
+            &w.window,
+            &format!("{:.0}", fx + 6.0 * k as f64),
+            &fy,
+        ]);
+    }
+    pause(100);
+    xdotool(&["mouseup", "1"]);
+    let r = wait_for(&w.report, |r| {
+        r["strips"][1]
+            .as_str()
+            .is_some_and(|s| s.starts_with("Wave@30+"))
+    });
+    let faded = r["strips"][1].as_str().unwrap().to_string();
+    assert!(
+        r["undo"]
+            .as_str()
+            .unwrap()
+            .starts_with("Fade strip Wave in over"),
+        "{r}"
+    );
+    // Undo: the fade at once, then the move, then each strip.
+    for want in [
+        serde_json::json!(["Walk@0", "Wave@30"]),
+        serde_json::json!(["Walk@0", "Wave@25"]),
+        serde_json::json!(["Walk@0"]),
+        serde_json::json!([]),
+    ] {
+        xdotool(&["key", "--clearmodifiers", "ctrl+z"]);
+        wait_for(&w.report, |r| r["strips"] == want);
+    }
+    let r = wait_for(&w.report, |r| r["dirty"] == false);
+    assert_ne!(r["clip"], "Strips", "{faded} undone: {r}");
+    quit_cleanly(&mut w.child);
+}

@@ -88,6 +88,17 @@ impl Document {
         self.clips.names()
     }
 
+    /// How many frames clip `name` plays (the timeline's, for the one it
+    /// plays); None for no such clip.
+    pub fn clip_length(&self, name: &str) -> Option<u32> {
+        let i = self.clips.all.iter().position(|c| c.name == name)?;
+        Some(if i == self.clips.active {
+            self.timeline.length()
+        } else {
+            self.clips.all[i].length
+        })
+    }
+
     /// The clip the timeline plays, by name.
     pub fn active_clip(&self) -> Option<&str> {
         self.clips.playing()

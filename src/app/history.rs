@@ -77,6 +77,8 @@ pub enum MergeKey {
     Ik(NodeId),
     Fps,
     Length,
+    /// A strip's fade, dragged in its menu (the strip by its start frame).
+    StripFade(u32),
 }
 
 /// How much history is kept.

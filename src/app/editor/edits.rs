@@ -51,6 +51,7 @@ impl Editor {
             Edit::NewClip { name, copy } => self.new_clip(name, copy),
             Edit::RenameClip { from, to } => self.rename_clip(from, to),
             Edit::DeleteClip(name) => self.delete_clip(name),
+            Edit::Strips(edit) => self.edit_strips(edit),
             Edit::PastePose { mirrored } => self.paste_pose(mirrored),
             Edit::ResetPose => self.reset_pose(),
             Edit::RenameNode { node, name } => self.rename(node, name),

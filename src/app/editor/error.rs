@@ -1,5 +1,6 @@
 //! Why an edit was refused: the status line says it, and nothing changed.
 
+use crate::anim::strips::StripError;
 use crate::anim::{ClipError, SceneError, TimelineError};
 use crate::common::material::ParamError;
 
@@ -13,6 +14,8 @@ pub enum EditError {
     Clip(#[from] ClipError),
     #[error(transparent)]
     Param(#[from] ParamError),
+    #[error(transparent)]
+    Strips(#[from] StripError),
     #[error("there is no node {0}")]
     NoNode(usize),
     #[error("node {0} has no mesh")]

@@ -28,6 +28,7 @@ use crate::common::shader_source::Decl;
 use crate::sink::Target;
 use crate::view::stage::{Orbit, Stage};
 pub use error::EditError;
+pub use strips::StripEdit;
 
 mod commands;
 mod edits;
@@ -39,6 +40,7 @@ mod keys;
 mod pose_tools;
 mod read;
 mod snapshot;
+mod strips;
 mod time;
 mod tree;
 
@@ -129,6 +131,9 @@ pub enum Edit {
     /// Deletes a clip (not the document's last); where it plays, its
     /// neighbour plays.
     DeleteClip(String),
+    /// A change of the strip track, baked and played as the editor plays
+    /// (linear or cubic).
+    Strips(StripEdit),
     /// The copied pose at the current frame: on the nodes it came from, or
     /// mirrored onto the other side's.
     PastePose {

@@ -8,7 +8,8 @@
 //!
 //! Here the frame's orchestration; each part in a room of its own:
 //! `menus.rs`, `shortcuts.rs` (and the help window), `status.rs`,
-//! `timeline.rs` (the controls) over `strip/` (the keyframe strip),
+//! `timeline.rs` (the controls) over `strip/` (the keyframe strip) over
+//! `track.rs` (the strip track),
 //! `graph/` (the graph editor), `tree.rs` (scene tree and inspector),
 //! `viewport/` (the 3D view's interaction and overlays), `question.rs`
 //! (unsaved changes) and `dialogs.rs` (the file dialogs).
@@ -21,12 +22,14 @@ mod shortcuts;
 mod status;
 mod strip;
 mod timeline;
+mod track;
 mod tree;
 mod viewport;
 
 pub use dialogs::Purpose;
 pub use shortcuts::SHORTCUTS;
 pub use status::Drawn;
+pub use track::TrackLayout;
 
 use egui::{Color32, Rect};
 
@@ -38,6 +41,7 @@ pub struct PanelState {
     dialogs: Dialogs,
     tree: tree::TreeState,
     strip: strip::StripState,
+    track: track::TrackState,
     graph: graph::GraphState,
     view: viewport::ViewportState,
     styled: bool,
@@ -52,6 +56,7 @@ impl Default for PanelState {
             dialogs: Dialogs::default(),
             tree: tree::TreeState::new(),
             strip: Default::default(),
+            track: Default::default(),
             graph: Default::default(),
             view: Default::default(),
             styled: false,
@@ -70,6 +75,8 @@ pub struct PanelOutput {
     pub timeline_rect: Rect,
     /// The graph editor's plot and its view, when it is open and shows a node.
     pub graph: Option<(Rect, graph::GraphView)>,
+    /// The strip track's lane and the frame at its right end, when shown.
+    pub track: Option<track::TrackLayout>,
     /// The whole window, in points.
     pub screen_rect: Rect,
     /// A menu (or another popup) is open at the end of the frame: the next
@@ -105,7 +112,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         .exact_size(24.0)
         .frame(egui::Frame::side_top_panel(&ctx.global_style()).fill(Color32::from_gray(22)))
         .show(root, |ui| status::status(ui, editor, &st.drawn));
-    let timeline_rect = egui::Panel::bottom("timeline")
+    let (timeline_rect, track) = egui::Panel::bottom("timeline")
         .resizable(false)
         .show(root, |ui| {
             st.graph.shown = None;
@@ -113,7 +120,8 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
                 graph::graph_editor(ui, editor, &mut st.graph, &mut out);
             }
             timeline::timeline(ui, editor, &mut st.strip, &mut open_dialog, &mut out);
-            ui.min_rect()
+            let track = track::track(ui, editor, &mut st.track, &mut out);
+            (ui.min_rect(), track)
         })
         .inner;
     egui::Panel::right("scene")
@@ -154,6 +162,7 @@ pub fn panel(root: &mut egui::Ui, editor: &Editor, st: &mut PanelState) -> Panel
         scene_rect: central.inner,
         timeline_rect,
         graph: st.graph.shown,
+        track,
         screen_rect: ctx.content_rect(),
         menu_open: egui::Popup::is_any_open(&ctx),
     }

@@ -1,5 +1,5 @@
-//! What the panel last laid out, kept for --report: where the timeline and
-//! the graph editor's plot are, the window's size, and whether a menu is
+//! What the panel last laid out, kept for --report: where the timeline,
+//! the strip track and the graph editor's plot are, the window's size, and whether a menu is
 //! open.
 
 use egui::Rect;
@@ -16,6 +16,8 @@ pub(super) struct PanelLayout {
     pub screen: Rect,
     /// The graph editor's plot and view, when it shows a node.
     pub graph: Option<(Rect, GraphView)>,
+    /// The strip track's lane and the frame at its right end, when shown.
+    pub track: Option<crate::app::ui::TrackLayout>,
     /// A menu (or another popup) is open: Esc is its.
     pub menu_open: bool,
 }
@@ -26,6 +28,7 @@ impl PanelLayout {
             timeline: output.timeline_rect,
             screen: output.screen_rect,
             graph: output.graph,
+            track: output.track,
             menu_open: output.menu_open,
         }
     }

@@ -31,6 +31,13 @@ impl App {
                 "plot": [r.min.x, r.min.y, r.max.x, r.max.y],
                 "start": v.start, "frames_per_point": v.frames_per_point,
                 "top": v.top, "values_per_point": v.values_per_point })),
+            "track": layout.and_then(|l| l.track).map(|t| {
+                let r = |r: egui::Rect| [r.min.x, r.min.y, r.max.x, r.max.y];
+                serde_json::json!({ "lane": r(t.lane), "last": t.last, "add": r(t.add),
+                                    "fade": t.fade.map(r) })
+            }),
+            "strips": e.doc().strips.iter().map(ToString::to_string).collect::<Vec<_>>(),
+            "clip": e.doc().active_clip(),
             "menu_open": layout.map(|l| l.menu_open),
             "pixels_per_point": self.window.as_ref().map(|w| w.scale_factor()),
             "camera": { "eye": camera.eye.to_array(), "target": camera.target.to_array(),
