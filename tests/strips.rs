@@ -225,3 +225,46 @@ fn strips_that_cannot_play_are_refused_naming_the_file() {
     let err = fail(&["render", &file, "--strips", "Walk@0", "--clip", "Walk"]);
     assert!(err.contains("cannot be used with"), "{err}");
 }
+
+#[test]
+fn the_clip_command_saves_the_track_and_its_bake() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("strips");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("walker-track.json");
+    let out = out.to_str().unwrap();
+    let spec = "Walk@0,Wave@30+12";
+    ok(&["clip", &walker(), "--strips", spec, "--out", out]);
+    let saved = open::open(Path::new(out)).unwrap().document;
+    assert_eq!(
+        saved.strips,
+        inbetween::anim::strips::parse_strips(spec).unwrap()
+    );
+    assert_eq!(saved.active_clip(), Some("Strips"));
+    // The saved file plays its bake as --strips plays the glTF.
+    let frames = ["--frames", "0..66"];
+    let from_file = ok(&[&["sample", out][..], &frames[..]].concat());
+    let direct = ok(&[&["sample", &walker(), "--strips", spec][..], &frames[..]].concat());
+    let (a, b): (Value, Value) = (
+        serde_json::from_str(&from_file).unwrap(),
+        serde_json::from_str(&direct).unwrap(),
+    );
+    assert!(near(&a, &b, 1e-6), "the saved bake plays as the strips do");
+}
+
+/// Two JSON values alike but for numbers within `tol` (a saved -0 is 0).
+fn near(a: &Value, b: &Value, tol: f64) -> bool {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            (x.as_f64().unwrap() - y.as_f64().unwrap()).abs() <= tol
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(x, y)| near(x, y, tol))
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            x.len() == y.len()
+                && x.iter()
+                    .all(|(k, v)| y.get(k).is_some_and(|w| near(v, w, tol)))
+        }
+        _ => a == b,
+    }
+}

@@ -1,6 +1,7 @@
 //! `inbetween clip`: a file's clips listed, or one made (empty or a copy of
-//! the one playing), renamed, deleted or given a length, and the keyframe
-//! file written: what the timeline's Clip menu does, for scripts.
+//! the one playing), renamed, deleted or given a length, or strips baked
+//! (`--strips`), and the keyframe file written: what the timeline's Clip
+//! menu and strip track do, for scripts.
 
 use std::path::PathBuf;
 
@@ -8,6 +9,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 
 use super::{FileArg, counted};
+use crate::anim::strips::STRIPS_CLIP;
 use crate::anim::{Document, Interpolation};
 use crate::formats::{keyframe, open};
 
@@ -87,6 +89,9 @@ fn act(args: &ClipArgs, doc: &mut Document) -> Result<Option<String>> {
         }
         doc.timeline.set_length(length);
         format!("set the length to {}", counted(length as usize, "frame"))
+    } else if let Some(spec) = &args.file.strips {
+        // Loading baked them; saving keeps the track and its bake.
+        format!("baked the strips {spec} into clip `{STRIPS_CLIP}`")
     } else {
         return Ok(None);
     }))
