@@ -204,7 +204,7 @@ fn strips(tl: &Timeline) {
     doc.new_clip("b", true).unwrap();
     let frame = (tl.frames()[7] + tl.frames()[8]) / 2;
     let spec = format!("{FIRST_CLIP}@0,b@{}+50", frame - 25);
-    let seq = Sequence::new(&doc, parse_strips(&spec).unwrap()).unwrap();
+    let seq = Sequence::new(&doc.timeline, &doc.clips, parse_strips(&spec).unwrap()).unwrap();
     let mut g = c.benchmark_group("strips 10k nodes");
     g.throughput(Throughput::Elements(NODES as u64));
     for mode in [Interpolation::Linear, Interpolation::Cubic] {

@@ -124,7 +124,7 @@ impl Document {
         mode: Interpolation,
     ) -> Result<(), StripError> {
         if !strips.is_empty() {
-            let baked = Sequence::new(self, strips.clone())?.bake(mode)?;
+            let baked = Sequence::new(&self.timeline, &self.clips, strips.clone())?.bake(mode)?;
             self.clips.put(&mut self.timeline, STRIPS_CLIP, &baked)?;
         }
         self.strips = strips;
@@ -157,7 +157,7 @@ mod tests {
     use super::*;
     use crate::anim::clips::FIRST_CLIP;
     use crate::anim::curve::KeyShape;
-    use crate::anim::fixtures::{moved, timeline};
+    use crate::anim::fixtures::{moved, timeline, two_clips};
 
     #[test]
     fn a_rename_renames_the_node_in_every_part_of_the_other_clips_only() {
@@ -355,5 +355,83 @@ mod tests {
         assert_eq!(doc.clip_names(), ["d"]);
         assert_eq!((doc.active_clip(), doc.clips.active), (Some("d"), 0));
         assert_eq!(doc.timeline.frames(), [0]);
+    }
+
+    /// Two clips ([`two_clips`]) as a document, `b` playing.
+    fn two_clip_doc() -> Document {
+        let (timeline, clips) = two_clips();
+        Document {
+            clips,
+            ..Document::from(timeline)
+        }
+    }
+
+    fn strips(spec: &str) -> Vec<Strip> {
+        crate::anim::strips::parse_strips(spec).unwrap()
+    }
+
+    #[test]
+    fn strips_bake_into_a_clip_that_plays_and_is_replaced_when_they_change() {
+        let mut doc = two_clip_doc();
+        let baked = Sequence::new(&doc.timeline, &doc.clips, strips("a@0,b@20+10"))
+            .unwrap()
+            .bake(Interpolation::Linear)
+            .unwrap();
+        doc.set_strips(strips("a@0,b@20+10"), Interpolation::Linear)
+            .unwrap();
+        assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
+        assert_eq!(doc.active_clip(), Some(STRIPS_CLIP));
+        assert_eq!(doc.timeline, baked);
+        // Baked again (while another clip plays, then while it plays
+        // itself): replaced, not added.
+        doc.play_clip("a").unwrap();
+        doc.set_strips(strips("b@0,a@3+2"), Interpolation::Linear)
+            .unwrap();
+        assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
+        assert_eq!(doc.timeline.length(), 13);
+        doc.set_strips(strips("b@0"), Interpolation::Linear)
+            .unwrap();
+        assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
+        assert_eq!(doc.timeline.length(), 5);
+        assert_eq!(
+            doc.timeline.sample(0, Interpolation::Linear)[crate::anim::fixtures::CUBE]
+                .translation
+                .x,
+            100.0
+        );
+    }
+
+    #[test]
+    fn the_track_follows_its_clips_renames_and_keeps_the_clips_it_plays() {
+        let mut doc = two_clip_doc();
+        doc.set_strips(strips("a@0,b@20+10"), Interpolation::Linear)
+            .unwrap();
+        doc.rename_clip("b", "run").unwrap();
+        assert_eq!(doc.strips, strips("a@0,run@20+10"));
+        assert_eq!(
+            doc.delete_clip("run"),
+            Err(ClipError::InStrips {
+                clip: "run".into(),
+                start: 20
+            })
+        );
+        assert_eq!(
+            doc.delete_clip("run").unwrap_err().to_string(),
+            "clip `run` plays in the strip track (from frame 20): delete its strips first"
+        );
+        // The bake is a clip: deleted, the track stays, baked again on its
+        // next change.
+        doc.delete_clip(STRIPS_CLIP).unwrap();
+        assert_eq!(doc.strips.len(), 2);
+        let before = doc.clone();
+        assert!(
+            doc.set_strips(strips("a@0+1"), Interpolation::Linear)
+                .is_err()
+        );
+        assert_eq!(doc, before, "nothing changes when the strips cannot play");
+        doc.set_strips(Vec::new(), Interpolation::Linear).unwrap();
+        assert!(doc.strips.is_empty());
+        assert_eq!(doc.clip_names(), before.clip_names());
+        doc.delete_clip("run").unwrap();
     }
 }

@@ -1,9 +1,11 @@
 //! Scenes the unit tests share (compiled for tests only): a triangle with
-//! morph targets, a timeline of it beside a cube, and a moved transform.
+//! morph targets, a timeline of it beside a cube, a moved transform, and
+//! two clips of that timeline.
 //! The core's tests and those of the layers above it build on these.
 
 use glam::Vec3;
 
+use crate::anim::clips::{Clips, FIRST_CLIP};
 use crate::anim::scene::{Mesh, Scene, Transform};
 use crate::anim::timeline::Timeline;
 use crate::common::geometry::{CustomMesh, Geometry, Morph, MorphTarget, Vertex};
@@ -64,4 +66,29 @@ pub(crate) fn moved(x: f32) -> Transform {
         translation: Vec3::new(x, 0.0, 0.0),
         ..Transform::default()
     }
+}
+
+/// The nodes of [`timeline`].
+pub(crate) const SHEET: usize = 0;
+pub(crate) const CUBE: usize = 1;
+
+/// Clips `a` (the cube from x = 0 to 10 over 10 frames, the sheet's
+/// weights 0, 0; 10 frames) and `b` (the cube at x = 100 turned 90° about
+/// y, the sheet's weights 1, 0.5; 5 frames) of [`timeline`], `b` playing.
+pub(crate) fn two_clips() -> (Timeline, Clips) {
+    let mut tl = timeline();
+    tl.key_nodes(10, &[(CUBE, moved(10.0))]).unwrap();
+    tl.key_weights(0, SHEET, &[0.0, 0.0]).unwrap();
+    tl.set_length(10);
+    let mut clips = Clips::default();
+    clips.make(&mut tl, "b", false).unwrap();
+    clips.rename(FIRST_CLIP, "a").unwrap();
+    let turned = Transform {
+        rotation_deg: Vec3::new(0.0, 90.0, 0.0),
+        ..moved(100.0)
+    };
+    tl.key_nodes(0, &[(CUBE, turned)]).unwrap();
+    tl.key_weights(0, SHEET, &[1.0, 0.5]).unwrap();
+    tl.set_length(5);
+    (tl, clips)
 }

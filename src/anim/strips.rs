@@ -17,15 +17,14 @@ use std::str::FromStr;
 
 use glam::{Quat, Vec3A};
 
-use super::clips::ClipError;
+use super::clips::{ClipError, Clips};
 use super::curve::Interpolation;
-use super::document::Document;
 use super::rotation::{euler_continuing, quat_to_euler_deg, slerp};
 use super::scene::Transform;
 use super::timeline::sampling::SquadCache;
 use super::timeline::{Sample, Timeline, TimelineError};
 
-/// The clip a document's strips bake into ([`Document::set_strips`]).
+/// The clip a document's strips bake into (`Document::set_strips`).
 pub const STRIPS_CLIP: &str = "Strips";
 
 /// One strip: clip `clip` played from frame `start`, its weight rising
@@ -214,9 +213,14 @@ pub struct Sequence {
 }
 
 impl Sequence {
-    /// `strips` of `doc`'s clips: at least one, starting at increasing
-    /// frames, the first without a fade, every clip of one frame rate.
-    pub fn new(doc: &Document, strips: Vec<Strip>) -> Result<Sequence, StripError> {
+    /// `strips` of `clips` (the timeline plays one of them): at least one,
+    /// starting at increasing frames, the first without a fade, every clip
+    /// of one frame rate.
+    pub fn new(
+        timeline: &Timeline,
+        clips_of: &Clips,
+        strips: Vec<Strip>,
+    ) -> Result<Sequence, StripError> {
         check(&strips)?;
         let first = &strips[0];
         let mut clips: Vec<Timeline> = Vec::with_capacity(strips.len());
@@ -224,9 +228,9 @@ impl Sequence {
             let tl = match strips.iter().position(|s| s.clip == strip.clip) {
                 Some(i) if i < clips.len() => clips[i].clone(),
                 _ => {
-                    let mut d = doc.clone();
-                    d.play_clip(&strip.clip)?;
-                    d.timeline
+                    let (mut tl, mut others) = (timeline.clone(), clips_of.clone());
+                    others.play(&mut tl, &strip.clip)?;
+                    tl
                 }
             };
             if tl.fps() != clips.first().unwrap_or(&tl).fps() {
@@ -397,42 +401,19 @@ impl Sequence {
 
 #[cfg(test)]
 mod tests {
-    use glam::{Quat, Vec3};
+    use glam::Quat;
 
     use super::*;
-    use crate::anim::fixtures::{moved, timeline};
+    use crate::anim::fixtures::{CUBE, SHEET, two_clips};
     use crate::anim::rotation::angle_between;
-
-    const CUBE: usize = 1;
-    const SHEET: usize = 0;
-
-    /// Clips `a` (the cube from x = 0 to 10 over 10 frames, the sheet's
-    /// weights 0, 0; 10 frames) and `b` (the cube at x = 100 turned 90°
-    /// about y, the sheet's weights 1, 0.5; 5 frames), `b` playing.
-    fn two_clips() -> Document {
-        let mut a = timeline();
-        a.key_nodes(10, &[(CUBE, moved(10.0))]).unwrap();
-        a.key_weights(0, SHEET, &[0.0, 0.0]).unwrap();
-        a.set_length(10);
-        let mut doc = Document::from(a);
-        doc.new_clip("b", false).unwrap();
-        doc.rename_clip(crate::anim::FIRST_CLIP, "a").unwrap();
-        let turned = Transform {
-            rotation_deg: Vec3::new(0.0, 90.0, 0.0),
-            ..moved(100.0)
-        };
-        doc.timeline.key_nodes(0, &[(CUBE, turned)]).unwrap();
-        doc.timeline.key_weights(0, SHEET, &[1.0, 0.5]).unwrap();
-        doc.timeline.set_length(5);
-        doc
-    }
 
     fn strips(spec: &str) -> Vec<Strip> {
         parse_strips(spec).unwrap()
     }
 
     fn sequence(spec: &str) -> Sequence {
-        Sequence::new(&two_clips(), strips(spec)).unwrap()
+        let (tl, clips) = two_clips();
+        Sequence::new(&tl, &clips, strips(spec)).unwrap()
     }
 
     fn cube_x(seq: &Sequence, frame: u32) -> f32 {
@@ -470,8 +451,8 @@ mod tests {
 
     #[test]
     fn strips_that_cannot_play_say_why() {
-        let doc = two_clips();
-        let new = |spec: &str| Sequence::new(&doc, strips(spec)).unwrap_err();
+        let (tl, clips) = two_clips();
+        let new = |spec: &str| Sequence::new(&tl, &clips, strips(spec)).unwrap_err();
         assert_eq!(new(""), StripError::Empty);
         assert_eq!(new("a@0+5"), StripError::FirstFades("a".into()));
         assert_eq!(
@@ -486,9 +467,9 @@ mod tests {
             new("a@0,c@4"),
             StripError::Clip(ClipError::NoClip { .. })
         ));
-        let mut faster = doc.clone();
-        faster.timeline.set_fps(60.0).unwrap();
-        let err = Sequence::new(&faster, strips("a@0,b@4")).unwrap_err();
+        let mut faster = tl.clone();
+        faster.set_fps(60.0).unwrap();
+        let err = Sequence::new(&faster, &clips, strips("a@0,b@4")).unwrap_err();
         assert_eq!(
             err.to_string(),
             "clip `b` plays at 60 fps and `a` at 30: a track's clips share one frame rate"
@@ -551,9 +532,9 @@ mod tests {
     }
 
     #[test]
-    fn the_bake_keys_every_frame_as_the_strips_play_and_plays_as_a_clip() {
-        let mut doc = two_clips();
-        let seq = Sequence::new(&doc, strips("a@0,b@20+10")).unwrap();
+    fn the_bake_keys_every_frame_as_the_strips_play() {
+        let (tl, clips) = two_clips();
+        let seq = Sequence::new(&tl, &clips, strips("a@0,b@20+10")).unwrap();
         let baked = seq.bake(Interpolation::Linear).unwrap();
         assert_eq!(baked.length(), 25);
         assert_eq!(baked.frames().len(), 25);
@@ -572,28 +553,6 @@ mod tests {
                 "frame {f}"
             );
         }
-        doc.set_strips(strips("a@0,b@20+10"), Interpolation::Linear)
-            .unwrap();
-        assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
-        assert_eq!(doc.active_clip(), Some(STRIPS_CLIP));
-        assert_eq!(doc.timeline, baked);
-        // Baked again (while another clip plays, then while it plays
-        // itself): replaced, not added.
-        doc.play_clip("a").unwrap();
-        doc.set_strips(strips("b@0,a@3+2"), Interpolation::Linear)
-            .unwrap();
-        assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
-        assert_eq!(doc.timeline.length(), 13);
-        doc.set_strips(strips("b@0"), Interpolation::Linear)
-            .unwrap();
-        assert_eq!(doc.clip_names(), ["a", "b", STRIPS_CLIP]);
-        assert_eq!(doc.timeline.length(), 5);
-        assert_eq!(
-            doc.timeline.sample(0, Interpolation::Linear)[CUBE]
-                .translation
-                .x,
-            100.0
-        );
     }
 
     #[test]
@@ -633,39 +592,5 @@ mod tests {
         assert_eq!(strip_removed(&track, 2), Err(StripError::NoStrip(2, 2)));
         assert_eq!(check(&strips("Strips@0")), Err(StripError::OwnBake));
         assert_eq!(check(&track), Ok(()));
-    }
-
-    #[test]
-    fn the_track_follows_its_clips_renames_and_keeps_the_clips_it_plays() {
-        let mut doc = two_clips();
-        doc.set_strips(strips("a@0,b@20+10"), Interpolation::Linear)
-            .unwrap();
-        doc.rename_clip("b", "run").unwrap();
-        assert_eq!(doc.strips, strips("a@0,run@20+10"));
-        assert_eq!(
-            doc.delete_clip("run"),
-            Err(ClipError::InStrips {
-                clip: "run".into(),
-                start: 20
-            })
-        );
-        assert_eq!(
-            doc.delete_clip("run").unwrap_err().to_string(),
-            "clip `run` plays in the strip track (from frame 20): delete its strips first"
-        );
-        // The bake is a clip: deleted, the track stays, baked again on its
-        // next change.
-        doc.delete_clip(STRIPS_CLIP).unwrap();
-        assert_eq!(doc.strips.len(), 2);
-        let before = doc.clone();
-        assert!(
-            doc.set_strips(strips("a@0+1"), Interpolation::Linear)
-                .is_err()
-        );
-        assert_eq!(doc, before, "nothing changes when the strips cannot play");
-        doc.set_strips(Vec::new(), Interpolation::Linear).unwrap();
-        assert!(doc.strips.is_empty());
-        assert_eq!(doc.clip_names(), before.clip_names());
-        doc.delete_clip("run").unwrap();
     }
 }
