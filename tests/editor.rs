@@ -2288,3 +2288,97 @@ fn shape_key_sliders_key_the_weights_at_the_frame_in_one_step() {
     }));
     assert!(error(&plain).contains("morph targets"), "{}", error(&plain));
 }
+
+/// The strip track's edits: each one undo step named for what it did,
+/// baking the track into the clip Strips and playing it; a drag of a fade
+/// (edits with no gesture's end between) one step; refusals say why and
+/// change nothing.
+#[test]
+fn strips_are_added_moved_faded_and_deleted_as_undo_steps() {
+    use inbetween::app::editor::StripEdit;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/strips/walker.glb");
+    let doc = inbetween::formats::open::open(&path).unwrap().document;
+    let mut e = Editor::new(doc.clone(), None, 16.0 / 9.0);
+    let strips =
+        |e: &Editor| -> Vec<String> { e.doc().strips.iter().map(ToString::to_string).collect() };
+    let add = |clip: &str, start| {
+        Edit::Strips(StripEdit::Add {
+            clip: clip.into(),
+            start,
+        })
+    };
+    edit(&mut e, add("Walk", 0));
+    assert_eq!(e.history().undo_label(), Some("Add strip Walk at frame 0"));
+    assert_eq!(e.doc().active_clip(), Some("Strips"));
+    assert_eq!(e.doc().timeline.length(), 25);
+    edit(&mut e, add("Wave", 25));
+    edit(
+        &mut e,
+        Edit::Strips(StripEdit::Move {
+            index: 1,
+            start: 30,
+        }),
+    );
+    assert_eq!(
+        e.history().undo_label(),
+        Some("Move strip Wave to frame 30")
+    );
+    assert_eq!(strips(&e), ["Walk@0", "Wave@30"]);
+    assert_eq!(e.doc().timeline.length(), 30 + 37);
+    // A drag of the fade field: three values, one step.
+    for fade in [2, 6, 12] {
+        e.apply(Command::Edit(Edit::Strips(StripEdit::Fade {
+            index: 1,
+            fade,
+        })));
+    }
+    e.apply(Command::EndGesture);
+    assert_eq!(strips(&e), ["Walk@0", "Wave@30+12"]);
+    assert_eq!(
+        e.history().undo_label(),
+        Some("Fade strip Wave in over 12 frames")
+    );
+    // What plays is the bake: at frame 36 the blend, half way.
+    let seq = inbetween::anim::strips::Sequence::new(
+        &doc.timeline,
+        &doc.clips,
+        inbetween::anim::strips::parse_strips("Walk@0,Wave@30+12").unwrap(),
+    )
+    .unwrap();
+    let want = seq.sample(36, Interpolation::Linear);
+    let got = e.doc().timeline.sample(36, Interpolation::Linear);
+    for (w, g) in want.iter().zip(&got) {
+        assert!(w.translation.distance(g.translation) < 1e-6);
+    }
+    e.apply(Command::Undo);
+    assert_eq!(strips(&e), ["Walk@0", "Wave@30"], "the fade's drag at once");
+    e.apply(Command::Redo);
+    // Refused, with the reason, nothing changed.
+    let before = e.doc().clone();
+    edit(&mut e, add("Walk", 30));
+    assert_eq!(error(&e), "two strips start at frame 30: one strip a frame");
+    edit(&mut e, Edit::Strips(StripEdit::Fade { index: 0, fade: 4 }));
+    assert_eq!(
+        error(&e),
+        "the first strip (`Walk`) has nothing to fade in from: its fade must be 0"
+    );
+    edit(&mut e, Edit::Strips(StripEdit::Move { index: 5, start: 3 }));
+    assert_eq!(error(&e), "no strip 5: the track has 2");
+    edit(&mut e, Edit::DeleteClip("Wave".into()));
+    assert_eq!(
+        error(&e),
+        "clip `Wave` plays in the strip track (from frame 30): delete its strips first"
+    );
+    assert_eq!(e.doc(), &before);
+    // Deleting the first strip: the next cuts in.
+    edit(&mut e, Edit::Strips(StripEdit::Delete(0)));
+    assert_eq!(e.history().undo_label(), Some("Delete strip Walk"));
+    assert_eq!(strips(&e), ["Wave@30"]);
+    edit(&mut e, Edit::Strips(StripEdit::Delete(0)));
+    assert!(strips(&e).is_empty());
+    assert_eq!(
+        e.doc().active_clip(),
+        Some("Strips"),
+        "the bake stays a clip"
+    );
+}
