@@ -4,26 +4,16 @@
 //! own and comes back as a clip; renames and deletes are refused with the
 //! file named where they cannot be made.
 
+mod support;
+use support::ok;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use inbetween::formats::open;
 
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_inbetween"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
+    support::inbetween(args, &[])
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -3,9 +3,12 @@
 //! Blender's glTF exporter (`tests/strips/`, README there), and the
 //! sequence exported baked beside the clips it plays.
 
+mod support;
+use support::ok;
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use inbetween::anim::Interpolation;
 use inbetween::anim::rotation::angle_between;
@@ -13,20 +16,7 @@ use inbetween::formats::open;
 use serde_json::Value;
 
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_inbetween"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
+    support::inbetween(args, &[])
 }
 
 fn fixture(name: &str) -> PathBuf {

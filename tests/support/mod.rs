@@ -26,6 +26,18 @@ pub fn inbetween(args: &[&str], env: &[(&str, &str)]) -> std::process::Output {
     cmd.output().expect("run inbetween")
 }
 
+/// Runs the real binary with `args`, which must succeed: its stdout (on
+/// failure, the panic shows the args and stderr).
+pub fn ok(args: &[&str]) -> String {
+    let o = inbetween(args, &[]);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
+
 /// The path of a shipped example animation, as a string for the command line.
 pub fn asset(name: &str) -> String {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
