@@ -224,9 +224,9 @@ fn header_and_stage_problems() -> Vec<ProblemCase> {
             "not an inbetween keyframe file: no \"format\": \"inbetween-keyframes\" at the top",
         ),
         (
-            with("\"version\": 1", "\"version\": 8"),
+            with("\"version\": 1", "\"version\": 9"),
             |p| matches!(p, P::UnsupportedVersion(_)),
-            "file version 8 is not supported; this build reads versions 1 to 7",
+            "file version 9 is not supported; this build reads versions 1 to 8",
         ),
         (
             with("\"version\": 1,", ""),

@@ -141,8 +141,8 @@ fn wrong_format_or_version() {
         &["no \"format\""],
     );
     assert_err(
-        &with("\"version\": 1", "\"version\": 8"),
-        &["version 8 is not supported", "reads versions 1 to 7"],
+        &with("\"version\": 1", "\"version\": 9"),
+        &["version 9 is not supported", "reads versions 1 to 8"],
     );
     assert_err(&with("\"version\": 1,", ""), &["no \"version\""]);
 }
