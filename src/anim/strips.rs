@@ -497,6 +497,12 @@ mod tests {
         assert_eq!(weights(25), [0.5, 0.25]);
         assert_eq!(weights(31), [1.0, 0.5]);
         assert!(seq.node_weights(CUBE, 25, Interpolation::Linear).is_empty());
+        // Fading from weights that are not 0: half way from b's to a's.
+        let back = sequence("b@0,a@5+10");
+        assert_eq!(
+            back.node_weights(SHEET, 10, Interpolation::Linear),
+            [0.5, 0.25]
+        );
     }
 
     #[test]
